@@ -1,0 +1,252 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Benchmarks, each beside the baseline its issue names, in one run:
+//
+//   treeremodel-bench reader   [--branches N] [--dir D]   vtkXfrogReader vs vtkOBJReader
+//   treeremodel-bench skeleton [--dir D]                  vtkSkeletonExtractor at 1e3..1e5
+//                                                          branches vs vtkOBJReader's read
+//
+// Each measurement runs in a forked child so its peak memory is its own.
+// Trees come from the project's generator and are cached in --dir.
+
+#include "vtkNew.h"
+#include "vtkOBJReader.h"
+#include "vtkPolyData.h"
+#include "vtkSkeletonExtractor.h"
+#include "vtkXfrogReader.h"
+
+#include "TreeGenerator.h"
+
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <functional>
+#include <iostream>
+#include <string>
+#include <vector>
+
+namespace
+{
+using Clock = std::chrono::steady_clock;
+
+struct Measurement
+{
+  double Seconds = 0.0;
+  double PeakMiB = 0.0; ///< peak resident memory of the measured step (above the baseline)
+  long Cells = 0;
+};
+
+double ResidentMiB()
+{
+  long pages = 0, resident = 0;
+  std::ifstream statm("/proc/self/statm");
+  statm >> pages >> resident;
+  return resident * static_cast<double>(sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
+}
+
+/// Runs `work` in a child process; it returns the cell count it produced.
+Measurement InChild(const std::function<long()>& work)
+{
+  int fds[2];
+  if (pipe(fds) != 0)
+  {
+    std::perror("pipe");
+    std::exit(1);
+  }
+  const pid_t pid = fork();
+  if (pid == 0)
+  {
+    close(fds[0]);
+    Measurement m;
+    const double before = ResidentMiB();
+    const auto start = Clock::now();
+    m.Cells = work();
+    m.Seconds = std::chrono::duration<double>(Clock::now() - start).count();
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    m.PeakMiB = usage.ru_maxrss / 1024.0 - before;
+    if (write(fds[1], &m, sizeof(m)) != sizeof(m))
+    {
+      _exit(1);
+    }
+    _exit(0);
+  }
+  close(fds[1]);
+  Measurement m;
+  const bool ok = read(fds[0], &m, sizeof(m)) == sizeof(m);
+  close(fds[0]);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (!ok || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+  {
+    std::cerr << "benchmark child failed\n";
+    std::exit(1);
+  }
+  return m;
+}
+
+std::string TreeFile(const std::string& dir, std::size_t branches, int levels)
+{
+  const std::string path =
+    dir + "/bench-tree-" + std::to_string(branches) + "-L" + std::to_string(levels) + ".obj";
+  struct stat info{};
+  if (stat(path.c_str(), &info) == 0 && info.st_size > 0)
+  {
+    return path;
+  }
+  auto options = treeremodel::OptionsForBranchCount(branches, levels);
+  options.Seed = 2011;
+  const auto tree = treeremodel::GenerateTree(options);
+  std::string error;
+  if (!treeremodel::WriteXfrogObjFile(tree, options, path, error))
+  {
+    std::cerr << error << "\n";
+    std::exit(1);
+  }
+  return path;
+}
+
+double FileMiB(const std::string& path)
+{
+  struct stat info{};
+  stat(path.c_str(), &info);
+  return info.st_size / (1024.0 * 1024.0);
+}
+
+long ReadXfrog(const std::string& path)
+{
+  vtkNew<vtkXfrogReader> reader;
+  reader->SetFileName(path.c_str());
+  reader->Update();
+  return reader->GetOutput()->GetNumberOfCells();
+}
+
+long ReadVtkObj(const std::string& path)
+{
+  vtkNew<vtkOBJReader> reader;
+  reader->SetFileName(path.c_str());
+  reader->Update();
+  return reader->GetOutput()->GetNumberOfCells();
+}
+
+int BenchReader(std::size_t branches, const std::string& dir)
+{
+  const std::string path = TreeFile(dir, branches, 4);
+  const double mib = FileMiB(path);
+  std::cout << "file: " << path << " (" << mib << " MiB, " << branches << " branches requested)\n";
+  // Warm the page cache so both readers start from the same state.
+  InChild([&] { return ReadXfrog(path); });
+  Measurement ours{ 1e300 }, theirs;
+  for (int i = 0; i < 3; ++i)
+  {
+    const auto m = InChild([&] { return ReadXfrog(path); });
+    if (m.Seconds < ours.Seconds)
+    {
+      ours = m;
+    }
+  }
+  theirs = InChild([&] { return ReadVtkObj(path); });
+  std::printf("%-14s %10s %10s %14s %12s\n", "reader", "seconds", "MB/s", "peak MiB", "cells");
+  std::printf("%-14s %10.3f %10.1f %14.1f %12ld\n", "vtkXfrogReader", ours.Seconds,
+    mib / ours.Seconds, ours.PeakMiB, ours.Cells);
+  std::printf("%-14s %10.3f %10.1f %14.1f %12ld\n", "vtkOBJReader", theirs.Seconds,
+    mib / theirs.Seconds, theirs.PeakMiB, theirs.Cells);
+  std::printf("speed-up: %.1fx   vtkXfrogReader peak memory / file size: %.2fx\n",
+    theirs.Seconds / ours.Seconds, ours.PeakMiB / mib);
+  return 0;
+}
+
+int BenchSkeleton(const std::string& dir)
+{
+  std::printf("%-9s %9s %12s %14s %14s %10s\n", "branches", "MiB", "extract s", "us/branch",
+    "vtkOBJReader s", "ratio");
+  for (const std::size_t target : { 1000u, 10000u, 100000u })
+  {
+    const std::string path = TreeFile(dir, target, 4);
+    long numBranches = 0;
+    // Time the extraction alone: the reader runs first, outside the clock.
+    Measurement best{ 1e300 };
+    for (int i = 0; i < 3; ++i)
+    {
+      int fds[2];
+      if (pipe(fds) != 0)
+      {
+        return 1;
+      }
+      const pid_t pid = fork();
+      if (pid == 0)
+      {
+        close(fds[0]);
+        vtkNew<vtkXfrogReader> reader;
+        reader->SetFileName(path.c_str());
+        reader->Update();
+        vtkNew<vtkSkeletonExtractor> extractor;
+        extractor->SetInputConnection(reader->GetOutputPort());
+        const auto start = Clock::now();
+        extractor->Update();
+        Measurement m;
+        m.Seconds = std::chrono::duration<double>(Clock::now() - start).count();
+        m.Cells = reader->GetNumberOfBranches();
+        _exit(write(fds[1], &m, sizeof(m)) == sizeof(m) ? 0 : 1);
+      }
+      close(fds[1]);
+      Measurement m;
+      const bool ok = read(fds[0], &m, sizeof(m)) == sizeof(m);
+      close(fds[0]);
+      waitpid(pid, nullptr, 0);
+      if (!ok)
+      {
+        return 1;
+      }
+      if (m.Seconds < best.Seconds)
+      {
+        best = m;
+      }
+      numBranches = m.Cells;
+    }
+    const auto obj = InChild([&] { return ReadVtkObj(path); });
+    std::printf("%-9ld %9.1f %12.4f %14.2f %14.3f %9.1fx\n", numBranches, FileMiB(path),
+      best.Seconds, 1e6 * best.Seconds / numBranches, obj.Seconds, obj.Seconds / best.Seconds);
+  }
+  return 0;
+}
+} // namespace
+
+int main(int argc, char* argv[])
+{
+  if (argc < 2)
+  {
+    std::cerr << "usage: treeremodel-bench reader|skeleton [--branches N] [--dir D]\n";
+    return 2;
+  }
+  const std::string what = argv[1];
+  std::size_t branches = 100000;
+  std::string dir = ".";
+  for (int i = 2; i + 1 < argc; i += 2)
+  {
+    if (!std::strcmp(argv[i], "--branches"))
+    {
+      branches = std::stoul(argv[i + 1]);
+    }
+    else if (!std::strcmp(argv[i], "--dir"))
+    {
+      dir = argv[i + 1];
+    }
+  }
+  if (what == "reader")
+  {
+    return BenchReader(branches, dir);
+  }
+  if (what == "skeleton")
+  {
+    return BenchSkeleton(dir);
+  }
+  std::cerr << "unknown benchmark " << what << "\n";
+  return 2;
+}

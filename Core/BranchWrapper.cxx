@@ -1,0 +1,1047 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "BranchWrapper.h"
+
+#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
+#include <OpenMesh/Core/Utils/PropertyManager.hh>
+
+#include <glm/geometric.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace treeremodel
+{
+
+namespace
+{
+
+// Double precision points: trees span 1e4 x their thinnest twig.
+struct WrapTraits : public OpenMesh::DefaultTraits
+{
+  typedef OpenMesh::Vec3d Point;
+};
+using WrapMesh = OpenMesh::TriMesh_ArrayKernelT<WrapTraits>;
+
+using glm::dvec2;
+using glm::dvec3;
+
+dvec3 AnyPerpendicular(const dvec3& t)
+{
+  const dvec3 a = std::abs(t.x) < 0.9 ? dvec3(1, 0, 0) : dvec3(0, 1, 0);
+  return glm::normalize(a - t * glm::dot(a, t));
+}
+
+/// Rotate x by the minimal rotation taking unit `from` onto unit `to` (Rodrigues with the
+/// unnormalised axis from x to; exact, no trigonometry).
+dvec3 Transport(const dvec3& x, const dvec3& from, const dvec3& to)
+{
+  const double c = glm::dot(from, to);
+  if (c < -1.0 + 1e-12)
+  {
+    // Half turn about any axis perpendicular to `from`.
+    const dvec3 a = AnyPerpendicular(from);
+    return 2.0 * a * glm::dot(a, x) - x;
+  }
+  const dvec3 k = glm::cross(from, to);
+  return x * c + glm::cross(k, x) + k * (glm::dot(k, x) / (1.0 + c));
+}
+
+dvec3 ProjectPerpendicular(const dvec3& x, const dvec3& t)
+{
+  return x - t * glm::dot(x, t);
+}
+
+struct Frame
+{
+  dvec3 T{ 0, 0, 1 }, U{ 1, 0, 0 }, V{ 0, 1, 0 };
+};
+
+/// Re-orthonormalise after transport (rounding drift over long branches).
+Frame MakeFrame(const dvec3& t, const dvec3& uHint)
+{
+  Frame f;
+  f.T = t;
+  dvec3 u = ProjectPerpendicular(uHint, t);
+  const double l = glm::length(u);
+  f.U = l > 1e-12 ? u / l : AnyPerpendicular(t);
+  f.V = glm::cross(t, f.U); // so that U x V = T and the ring order is CCW about T
+  return f;
+}
+
+Frame TransportFrame(const Frame& f, const dvec3& to)
+{
+  return MakeFrame(to, Transport(f.U, f.T, to));
+}
+
+/// Outward normal of ring side i (between slots i and i+1) for the slot order
+/// (+u+v), (-u+v), (-u-v), (+u-v).
+dvec3 SideNormal(const Frame& f, int i)
+{
+  switch (i & 3)
+  {
+    case 0:
+      return f.V;
+    case 1:
+      return -f.U;
+    case 2:
+      return -f.V;
+    default:
+      return f.U;
+  }
+}
+
+const double SlotU[4] = { 1, -1, -1, 1 };
+const double SlotV[4] = { 1, 1, -1, -1 };
+
+using Ring = std::array<int, 4>;
+
+/// What a parent hands to a child: the hole in its knuckle.
+struct Opening
+{
+  bool Valid = false;
+  Ring Ids{ { -1, -1, -1, -1 } }; ///< CCW about Normal (the hole's own boundary direction)
+  dvec3 Centre{ 0.0 }, Normal{ 0.0 };
+  dvec3 AxisPoint{ 0.0 }, AxisTangent{ 0.0 }; ///< the parent's knuckle axis
+  double ParentHalfWidth = 0.0;
+  double Width = 0.0; ///< the child's root width, already limited by the hole's edges
+};
+
+struct Knuckle
+{
+  double Start = 0.0, End = 0.0, Centre = 0.0; ///< arcs along the parent
+  dvec3 C{ 0.0 };
+  Frame F;
+  std::array<int, 4> FaceChild{ { -1, -1, -1, -1 } };
+  Ring Ring0{ { -1, -1, -1, -1 } }, Ring1{ { -1, -1, -1, -1 } };
+  double W0 = 0.0, W1 = 0.0;
+  double Nominal = 0.0; ///< widest nominal child width sharing it
+};
+
+enum class StationKind
+{
+  Joint,
+  Knuckle0,
+  Knuckle1
+};
+
+struct Station
+{
+  double Arc = 0.0;
+  StationKind Kind = StationKind::Joint;
+  int Index = 0; ///< joint or knuckle index
+};
+
+class Wrapper
+{
+public:
+  Wrapper(const Skeleton& s, const BranchWrapperOptions& o, WrappedMesh& m)
+    : Skel(s)
+    , Options(o)
+    , Out(m)
+  {
+  }
+
+  bool Run(std::string& error);
+
+private:
+  bool WrapBranch(int b, std::string& error);
+
+  // Per-branch geometry (valid during WrapBranch).
+  void Prepare(int b);
+  dvec3 PointAt(double s) const;
+  dvec3 TangentAt(double s) const;
+  int NearJoint(double s, double tol) const;
+  int BoneAt(double s) const;
+  double WidthAt(double s) const;
+  Frame FrameAt(double s, const dvec3& t) const;
+  dvec3 ChildDirection(int child, const dvec3& parentTangent, double parentWidth) const;
+  void JointInfluences(int joint, std::vector<BoneInfluence>& inf) const;
+  void KnuckleInfluences(const Knuckle& k, std::vector<BoneInfluence>& inf) const;
+
+  int AddVertex(const dvec3& p,
+    int joint,
+    double slotU,
+    double arc,
+    const std::vector<BoneInfluence>& inf);
+  Ring AddRing(const dvec3& c,
+    const Frame& f,
+    double w,
+    int joint,
+    double arc,
+    const std::vector<BoneInfluence>& inf);
+  bool AddTriangle(int a, int b, int c, int branch, std::string& error);
+
+  const Skeleton& Skel;
+  const BranchWrapperOptions& Options;
+  WrappedMesh& Out;
+  WrapMesh Mesh;
+  std::vector<Opening> Openings;
+  std::vector<int> FaceBranch;
+  double Scale = 1.0;
+  double ReachFactor = 1.05;
+
+  // Scratch of the current branch, reused to avoid per-branch allocations.
+  const SkeletonBranch* B = nullptr;
+  int BranchId = -1;
+  int NumJoints = 0;
+  double Length = 0.0, RootWidth = 0.0, End = 0.0;
+  int StartJoint = 0;
+  dvec3 Fallback{ 0, 1, 0 };
+  std::vector<double> Arc;
+  std::vector<dvec3> JointT;
+  std::vector<Frame> JointF;
+  std::vector<Knuckle> Knuckles;
+  /// Knuckle ends and the widest nominal child width from each knuckle on: a simplified
+  /// branch ends at its last child, where Expression 1 reaches 0, so the branch is kept at
+  /// least as wide as every child it still has to carry.
+  std::vector<double> KnuckleEnd, KnuckleFloor;
+  std::vector<Station> Stations;
+  std::vector<std::pair<int, int>> ChildSlot; ///< (knuckle, face) per child
+  std::vector<BoneInfluence> Inf;
+
+  // Summary counters for warnings.
+  int Extended = 0, Shifted = 0, Shared = 0, NarrowedChildren = 0, ApexPushed = 0;
+};
+
+void Wrapper::Prepare(int b)
+{
+  B = &Skel.Branches[b];
+  BranchId = b;
+  NumJoints = static_cast<int>(B->Joints.size());
+  Arc.assign(NumJoints, 0.0);
+  for (int j = 1; j < NumJoints; ++j)
+  {
+    Arc[j] = Arc[j - 1] + glm::distance(B->Joints[j], B->Joints[j - 1]);
+  }
+  Length = Arc.back();
+  End = Length;
+  const Opening& op = Openings[b];
+  if (op.Valid)
+  {
+    Fallback = op.Normal;
+  }
+  else
+  {
+    const double l = glm::length(B->Normal);
+    Fallback = l > 0.0 ? B->Normal / l : dvec3(0, 1, 0);
+  }
+  // Joint tangent: normalised sum of the adjacent non-degenerate bone directions.
+  JointT.assign(NumJoints, Fallback);
+  dvec3 last = Fallback;
+  std::vector<dvec3>& t = JointT;
+  for (int j = 0; j < NumJoints; ++j)
+  {
+    dvec3 sum(0.0);
+    if (j > 0 && Arc[j] > Arc[j - 1])
+    {
+      sum += (B->Joints[j] - B->Joints[j - 1]) / (Arc[j] - Arc[j - 1]);
+    }
+    if (j + 1 < NumJoints && Arc[j + 1] > Arc[j])
+    {
+      sum += (B->Joints[j + 1] - B->Joints[j]) / (Arc[j + 1] - Arc[j]);
+    }
+    const double l = glm::length(sum);
+    if (l > 1e-9)
+    {
+      t[j] = sum / l;
+    }
+    else if (j + 1 < NumJoints && Arc[j + 1] > Arc[j])
+    {
+      t[j] = (B->Joints[j + 1] - B->Joints[j]) / (Arc[j + 1] - Arc[j]); // hairpin
+    }
+    else
+    {
+      t[j] = last;
+    }
+    last = t[j];
+  }
+}
+
+dvec3 Wrapper::PointAt(double s) const
+{
+  if (s <= 0.0 || NumJoints == 1)
+  {
+    return B->Joints.front() + (NumJoints == 1 ? s : 0.0) * JointT.front();
+  }
+  if (s >= Length)
+  {
+    // Past the tip (a branch too short for its knuckles): continue straight on.
+    return B->Joints.back() + (s - Length) * JointT.back();
+  }
+  const int j = static_cast<int>(std::upper_bound(Arc.begin(), Arc.end(), s) - Arc.begin()) - 1;
+  const double d = Arc[j + 1] - Arc[j];
+  const double t = d > 0.0 ? (s - Arc[j]) / d : 0.0;
+  return B->Joints[j] + t * (B->Joints[j + 1] - B->Joints[j]);
+}
+
+int Wrapper::BoneAt(double s) const
+{
+  if (NumJoints == 1)
+  {
+    return 0;
+  }
+  const int j = static_cast<int>(std::upper_bound(Arc.begin(), Arc.end(), s) - Arc.begin()) - 1;
+  return std::max(0, std::min(j, NumJoints - 2));
+}
+
+int Wrapper::NearJoint(double s, double tol) const
+{
+  const auto it = std::lower_bound(Arc.begin(), Arc.end(), s - tol);
+  if (it != Arc.end() && *it <= s + tol)
+  {
+    // the closest of the joints within tol
+    int best = static_cast<int>(it - Arc.begin());
+    for (int j = best + 1; j < NumJoints && Arc[j] <= s + tol; ++j)
+    {
+      if (std::abs(Arc[j] - s) < std::abs(Arc[best] - s))
+      {
+        best = j;
+      }
+    }
+    return best;
+  }
+  return -1;
+}
+
+dvec3 Wrapper::TangentAt(double s) const
+{
+  const double tol = 1e-9 * std::max(Length, Scale);
+  const int j = NearJoint(s, tol);
+  if (j >= 0)
+  {
+    return JointT[j];
+  }
+  if (s >= Length || NumJoints == 1)
+  {
+    return JointT.back();
+  }
+  const int k = BoneAt(s);
+  return glm::normalize(B->Joints[k + 1] - B->Joints[k]);
+}
+
+double Wrapper::WidthAt(double s) const
+{
+  double w;
+  if (Options.Widths == WidthModel::Expression1)
+  {
+    w = Expression1Width(Length > 0.0 ? s / Length : 0.0, RootWidth);
+  }
+  else
+  {
+    if (s <= 0.0 || NumJoints == 1)
+    {
+      w = B->Widths.front();
+    }
+    else if (s >= Length)
+    {
+      w = B->Widths.back();
+    }
+    else
+    {
+      const int j = BoneAt(s);
+      const double d = Arc[j + 1] - Arc[j];
+      const double t = d > 0.0 ? (s - Arc[j]) / d : 0.0;
+      w = B->Widths[j] + t * (B->Widths[j + 1] - B->Widths[j]);
+    }
+    if (B->Parent >= 0)
+    {
+      w = std::min(w, RootWidth); // never wider than the opening
+    }
+  }
+  w = std::max(w, Options.MinimumWidthFraction * RootWidth);
+  // Never thinner than a child still to come (see KnuckleFloor).
+  const auto it = std::lower_bound(KnuckleEnd.begin(), KnuckleEnd.end(), s);
+  if (it != KnuckleEnd.end())
+  {
+    w = std::max(w, KnuckleFloor[it - KnuckleEnd.begin()]);
+  }
+  return w;
+}
+
+Frame Wrapper::FrameAt(double s, const dvec3& t) const
+{
+  // Frames live on the joints (transported joint to joint); anything in between
+  // is the previous joint's frame turned minimally onto its own tangent.
+  int j = StartJoint;
+  if (s > Arc[StartJoint])
+  {
+    j =
+      static_cast<int>(std::upper_bound(Arc.begin(), Arc.end(), s + 1e-12 * Scale) - Arc.begin()) -
+      1;
+    j = std::max(StartJoint, std::min(j, NumJoints - 1));
+  }
+  return TransportFrame(JointF[j], t);
+}
+
+void Wrapper::JointInfluences(int joint, std::vector<BoneInfluence>& inf) const
+{
+  inf.clear();
+  const int first = B->FirstBone;
+  if (NumJoints == 1 || joint <= 0)
+  {
+    inf.push_back({ first, 1.0 });
+  }
+  else if (joint >= NumJoints - 1)
+  {
+    inf.push_back({ first + B->NumBones - 1, 1.0 });
+  }
+  else
+  {
+    inf.push_back({ first + joint - 1, 0.5 });
+    inf.push_back({ first + joint, 0.5 });
+  }
+}
+
+void Wrapper::KnuckleInfluences(const Knuckle& k, std::vector<BoneInfluence>& inf) const
+{
+  const int j = NearJoint(k.Centre, 0.5 * (k.End - k.Start));
+  if (j >= 0)
+  {
+    JointInfluences(j, inf);
+  }
+  else
+  {
+    inf.clear();
+    inf.push_back({ B->FirstBone + BoneAt(k.Centre), 1.0 });
+  }
+}
+
+dvec3 Wrapper::ChildDirection(int child, const dvec3& pt, double pw) const
+{
+  // Where the child emerges (about a parent width along it), seen from the attach point,
+  // then its first bone; both without their component along the parent.
+  const SkeletonBranch& c = Skel.Branches[child];
+  dvec3 probe = c.Joints.back();
+  double arc = 0.0;
+  for (std::size_t j = 1; j < c.Joints.size(); ++j)
+  {
+    const double d = glm::distance(c.Joints[j], c.Joints[j - 1]);
+    if (arc + d >= pw)
+    {
+      probe = c.Joints[j - 1] + (d > 0.0 ? (pw - arc) / d : 0.0) * (c.Joints[j] - c.Joints[j - 1]);
+      break;
+    }
+    arc += d;
+  }
+  dvec3 d = ProjectPerpendicular(probe - c.AttachPoint, pt);
+  if (glm::length(d) > 0.1 * glm::length(probe - c.AttachPoint) && glm::length(d) > 0.0)
+  {
+    return glm::normalize(d);
+  }
+  if (c.Joints.size() > 1)
+  {
+    d = ProjectPerpendicular(c.Joints[1] - c.Joints[0], pt);
+    if (glm::length(d) > 1e-3 * glm::distance(c.Joints[1], c.Joints[0]) && glm::length(d) > 0.0)
+    {
+      return glm::normalize(d);
+    }
+  }
+  return dvec3(0.0); // any free face
+}
+
+int Wrapper::AddVertex(const dvec3& p,
+  int joint,
+  double slotU,
+  double arc,
+  const std::vector<BoneInfluence>& inf)
+{
+  const auto vh = Mesh.add_vertex(WrapMesh::Point(p.x, p.y, p.z));
+  Out.Points.push_back(p);
+  Out.TextureCoords.emplace_back(slotU, RootWidth > 0.0 ? arc / RootWidth : 0.0);
+  Out.PointBranch.push_back(BranchId);
+  Out.PointJoint.push_back(joint);
+  Out.PointInfluences.emplace_back();
+  auto& pi = Out.PointInfluences.back();
+  pi.reserve(4); // room for a child's bone without reallocating
+  pi.assign(inf.begin(), inf.end());
+  return vh.idx();
+}
+
+Ring Wrapper::AddRing(const dvec3& c,
+  const Frame& f,
+  double w,
+  int joint,
+  double arc,
+  const std::vector<BoneInfluence>& inf)
+{
+  Ring r;
+  for (int i = 0; i < 4; ++i)
+  {
+    r[i] = AddVertex(c + 0.5 * w * (SlotU[i] * f.U + SlotV[i] * f.V), joint, 0.25 * i, arc, inf);
+  }
+  return r;
+}
+
+bool Wrapper::AddTriangle(int a, int b, int c, int branch, std::string& error)
+{
+  const auto fh =
+    Mesh.add_face(OpenMesh::VertexHandle(a), OpenMesh::VertexHandle(b), OpenMesh::VertexHandle(c));
+  if (!fh.is_valid())
+  {
+    error = "internal error: non-manifold triangle while wrapping branch '" +
+      Skel.Branches[branch].Name + "' (index " + std::to_string(branch) + ")";
+    return false;
+  }
+  FaceBranch.push_back(branch);
+  return true;
+}
+
+bool Wrapper::WrapBranch(int b, std::string& error)
+{
+  Prepare(b);
+  KnuckleEnd.clear();
+  KnuckleFloor.clear();
+  const Opening& op = Openings[b];
+  const bool trunk = !op.Valid;
+  if (!trunk)
+  {
+    RootWidth = op.Width;
+  }
+  else
+  {
+    RootWidth = B->RootWidth > 0.0 ? B->RootWidth : B->Widths.front();
+    RootWidth = std::max(RootWidth, 1e-4 * Scale);
+  }
+
+  Out.BranchRootWidth[b] = RootWidth;
+  if (!trunk)
+  {
+    Out.BranchOpening[b] = op.Ids;
+  }
+
+  // 1. Where the branch starts: the trunk at its root joint; a child at its first joint
+  //    outside the parent (joints inside would fold the surface back through the parent).
+  StartJoint = 0;
+  double openArc = 0.0; // arc of the branch at its hole
+  if (!trunk)
+  {
+    // Joints up to the point of the branch closest to its hole stay inside too (a knuckle
+    // moved along the parent puts the hole ahead of the branch's own root).
+    openArc = 0.0;
+    double best = std::numeric_limits<double>::infinity();
+    for (int j = 0; j + 1 < NumJoints; ++j)
+    {
+      const dvec3 d = B->Joints[j + 1] - B->Joints[j];
+      const double l2 = glm::dot(d, d);
+      const double t =
+        l2 > 0.0 ? std::min(1.0, std::max(0.0, glm::dot(op.Centre - B->Joints[j], d) / l2)) : 0.0;
+      const double dist = glm::distance(B->Joints[j] + t * d, op.Centre);
+      if (dist < best)
+      {
+        best = dist;
+        openArc = Arc[j] + t * (Arc[j + 1] - Arc[j]);
+      }
+    }
+    StartJoint = NumJoints - 1;
+    for (int j = 0; j < NumJoints; ++j)
+    {
+      const dvec3 r = B->Joints[j] - op.AxisPoint;
+      const double axial = glm::length(ProjectPerpendicular(r, op.AxisTangent));
+      const double front = glm::dot(B->Joints[j] - op.Centre, op.Normal);
+      if (Arc[j] > openArc && axial >= ReachFactor * op.ParentHalfWidth &&
+        front > 0.05 * op.ParentHalfWidth)
+      {
+        StartJoint = j;
+        break;
+      }
+    }
+  }
+  const double start = Arc[StartJoint];
+
+  // 2. Joint frames by parallel transport from the start.
+  JointF.resize(NumJoints);
+  if (trunk)
+  {
+    JointF[StartJoint] = MakeFrame(JointT[StartJoint], AnyPerpendicular(JointT[StartJoint]));
+  }
+  else
+  {
+    // u along an opening edge (slot 0 -> 1 runs along -u), so the rings line up untwisted.
+    const dvec3 t = JointT[StartJoint];
+    const dvec3 e0 = Out.Points[op.Ids[1]] - Out.Points[op.Ids[0]];
+    const dvec3 e1 = Out.Points[op.Ids[2]] - Out.Points[op.Ids[1]];
+    const dvec3 p0 = ProjectPerpendicular(e0, t);
+    if (glm::length(p0) > 0.1 * glm::length(e0))
+    {
+      JointF[StartJoint] = MakeFrame(t, -p0);
+    }
+    else
+    {
+      // slot 1 -> 2 runs along -v, and u = v x t
+      JointF[StartJoint] = MakeFrame(t, glm::cross(-ProjectPerpendicular(e1, t), t));
+    }
+  }
+  for (int j = StartJoint + 1; j < NumJoints; ++j)
+  {
+    JointF[j] = TransportFrame(JointF[j - 1], JointT[j]);
+  }
+
+  // 3. Knuckles for the children, in attach order. A child shares the previous knuckle
+  //    when its interval overlaps it and a free side faces it; otherwise it gets its own,
+  //    moved forward past the occupied interval, so knuckle intervals never overlap.
+  Knuckles.clear();
+  std::vector<std::pair<int, int>>& childSlot = ChildSlot;
+  childSlot.clear();
+  // Knuckles start a little past the root ring, or for a child past its hole (not past its
+  // first outside joint: siblings would pile up there).
+  const double lo = trunk ? start + 0.25 * WidthAt(start) : openArc + 0.5 * RootWidth;
+  for (int c : B->Children)
+  {
+    const SkeletonBranch& cb = Skel.Branches[c];
+    const Bone& ab = Skel.Bones[cb.AttachBone];
+    double a = ab.Branch == b ? ab.ArcStart + cb.AttachParameter * ab.Length : start;
+    const double pw = WidthAt(std::max(a, lo));
+    double nominal = Options.Widths == WidthModel::Expression1 ? cb.RootWidth : cb.Widths.front();
+    nominal = std::max(nominal, 1e-4 * Scale);
+    const double len = std::max(nominal, 0.1 * pw);
+    const double gap = 0.1 * pw;
+    int knuckle = -1, face = -1;
+    if (!Knuckles.empty() && a - 0.5 * len < Knuckles.back().End + gap)
+    {
+      Knuckle& k = Knuckles.back();
+      const dvec3 d = ChildDirection(c, k.F.T, pw);
+      std::array<std::pair<double, int>, 4> order;
+      for (int i = 0; i < 4; ++i)
+      {
+        order[i] = { -glm::dot(d, SideNormal(k.F, i)), i };
+      }
+      std::sort(order.begin(), order.end());
+      const bool any = glm::length(d) == 0.0;
+      for (const auto& o : order)
+      {
+        if (k.FaceChild[o.second] < 0 && (any || -o.first > 0.0))
+        {
+          face = o.second;
+          break;
+        }
+      }
+      if (face >= 0)
+      {
+        knuckle = static_cast<int>(Knuckles.size()) - 1;
+        k.FaceChild[face] = c;
+        k.Nominal = std::max(k.Nominal, nominal);
+        ++Shared;
+      }
+    }
+    if (knuckle < 0)
+    {
+      double s0 = std::max(a - 0.5 * len, lo);
+      if (!Knuckles.empty() && s0 < Knuckles.back().End + gap)
+      {
+        s0 = Knuckles.back().End + gap;
+        ++Shifted;
+      }
+      double s1 = s0 + len;
+      const double hi = Length - 0.25 * pw; // room for the apex
+      if (s1 > hi)
+      {
+        if (hi - s0 >= 0.5 * len)
+        {
+          s1 = hi; // narrower knuckle: the child is narrowed to the hole below
+        }
+        else
+        {
+          // No room left: the branch continues straight past its tip.
+          s1 = s0 + len;
+          End = std::max(End, s1 + 0.25 * pw);
+          ++Extended;
+        }
+      }
+      Knuckle k;
+      k.Start = s0;
+      k.End = s1;
+      k.Centre = 0.5 * (s0 + s1);
+      k.C = PointAt(k.Centre);
+      k.F = FrameAt(k.Centre, TangentAt(k.Centre));
+      k.Nominal = nominal;
+      const dvec3 d = ChildDirection(c, k.F.T, pw);
+      face = 0;
+      double best = -std::numeric_limits<double>::infinity();
+      for (int i = 0; i < 4; ++i)
+      {
+        const double dot = glm::dot(d, SideNormal(k.F, i));
+        if (dot > best)
+        {
+          best = dot;
+          face = i;
+        }
+      }
+      k.FaceChild[face] = c;
+      Knuckles.push_back(k);
+      knuckle = static_cast<int>(Knuckles.size()) - 1;
+    }
+    childSlot.emplace_back(knuckle, face);
+  }
+  End = std::max(End, Length);
+  KnuckleEnd.resize(Knuckles.size());
+  KnuckleFloor.resize(Knuckles.size());
+  for (std::size_t k = Knuckles.size(); k-- > 0;)
+  {
+    KnuckleEnd[k] = Knuckles[k].End;
+    KnuckleFloor[k] =
+      std::max(Knuckles[k].Nominal, k + 1 < Knuckles.size() ? KnuckleFloor[k + 1] : 0.0);
+  }
+
+  // 4. Stations: the knuckle rings, and the joint rings not inside (or right next to) a
+  //    knuckle nor a sliver away from the previous ring.
+  Stations.clear();
+  std::size_t kn = 0;
+  double lastArc = -std::numeric_limits<double>::infinity();
+  const int lastJoint = NumJoints == 1 ? (trunk ? 0 : -1) : NumJoints - 2; // the tip is the apex
+  for (int j = StartJoint; j <= lastJoint; ++j)
+  {
+    const double s = Arc[j];
+    const double eps = 0.05 * WidthAt(s);
+    while (kn < Knuckles.size() && Knuckles[kn].End + eps < s)
+    {
+      Stations.push_back({ Knuckles[kn].Start, StationKind::Knuckle0, static_cast<int>(kn) });
+      Stations.push_back({ Knuckles[kn].End, StationKind::Knuckle1, static_cast<int>(kn) });
+      lastArc = Knuckles[kn].End;
+      ++kn;
+    }
+    const bool base = trunk && j == 0;
+    if (!base)
+    {
+      if (kn < Knuckles.size() && Knuckles[kn].Start - eps <= s)
+      {
+        continue; // the knuckle rings replace it
+      }
+      if (s - lastArc < 0.4 * eps)
+      {
+        continue;
+      }
+    }
+    Stations.push_back({ s, StationKind::Joint, j });
+    lastArc = s;
+  }
+  for (; kn < Knuckles.size(); ++kn)
+  {
+    Stations.push_back({ Knuckles[kn].Start, StationKind::Knuckle0, static_cast<int>(kn) });
+    Stations.push_back({ Knuckles[kn].End, StationKind::Knuckle1, static_cast<int>(kn) });
+  }
+
+  // 5. The apex, and the last joint ring dropped when it sits on the apex.
+  dvec3 apex = PointAt(End);
+  auto stationCentre = [&](const Station& st, dvec3& t)
+  {
+    if (st.Kind == StationKind::Joint)
+    {
+      t = JointT[st.Index];
+      return B->Joints[st.Index];
+    }
+    const Knuckle& k = Knuckles[st.Index];
+    t = k.F.T;
+    return k.C + (st.Kind == StationKind::Knuckle0 ? -0.5 : 0.5) * (k.End - k.Start) * k.F.T;
+  };
+  while (!Stations.empty() && Stations.back().Kind == StationKind::Joint &&
+    !(trunk && Stations.back().Index == 0))
+  {
+    dvec3 t;
+    const dvec3 c = stationCentre(Stations.back(), t);
+    if (glm::dot(apex - c, t) >= 0.1 * WidthAt(Stations.back().Arc))
+    {
+      break;
+    }
+    Stations.pop_back();
+  }
+  {
+    dvec3 t = op.Normal;
+    dvec3 c = op.Centre;
+    double w = RootWidth;
+    if (!Stations.empty())
+    {
+      c = stationCentre(Stations.back(), t);
+      w = 0.5 * WidthAt(Stations.back().Arc);
+    }
+    if (glm::dot(apex - c, t) < 0.1 * w)
+    {
+      apex = c + w * t;
+      ++ApexPushed;
+    }
+  }
+
+  // 6. Vertices and triangles.
+  Ring prev = op.Ids;
+  bool havePrev = !trunk;
+  std::array<bool, 4> open{ { false, false, false, false } };
+  auto joinRings = [&](const Ring& a, const Ring& r)
+  {
+    for (int i = 0; i < 4; ++i)
+    {
+      if (open[i])
+      {
+        continue;
+      }
+      const int i1 = (i + 1) & 3;
+      if (!AddTriangle(a[i], a[i1], r[i1], b, error) || !AddTriangle(a[i], r[i1], r[i], b, error))
+      {
+        return false;
+      }
+    }
+    return true;
+  };
+  bool first = true;
+  for (const Station& st : Stations)
+  {
+    Ring r;
+    open.fill(false);
+    if (st.Kind == StationKind::Joint)
+    {
+      JointInfluences(st.Index, Inf);
+      r = AddRing(B->Joints[st.Index], JointF[st.Index], WidthAt(st.Arc), st.Index, st.Arc, Inf);
+    }
+    else
+    {
+      Knuckle& k = Knuckles[st.Index];
+      KnuckleInfluences(k, Inf);
+      dvec3 t;
+      const dvec3 c = stationCentre(st, t);
+      const double w = WidthAt(st.Arc);
+      r = AddRing(c, k.F, w, -1, st.Arc, Inf);
+      if (st.Kind == StationKind::Knuckle0)
+      {
+        k.Ring0 = r;
+        k.W0 = w;
+      }
+      else
+      {
+        k.Ring1 = r;
+        k.W1 = w;
+        for (int i = 0; i < 4; ++i)
+        {
+          open[i] = k.FaceChild[i] >= 0;
+        }
+      }
+    }
+    if (first && !trunk)
+    {
+      // Turn the opening so that its slot i meets ring slot i with the least twist.
+      dvec3 t;
+      const dvec3 c = stationCentre(st, t);
+      int bestShift = 0;
+      double best = -std::numeric_limits<double>::infinity();
+      for (int shift = 0; shift < 4; ++shift)
+      {
+        double sum = 0.0;
+        for (int i = 0; i < 4; ++i)
+        {
+          const dvec3 po = ProjectPerpendicular(Out.Points[op.Ids[(i + shift) & 3]] - op.Centre, t);
+          const double l = glm::length(po);
+          sum += l > 0.0 ? glm::dot(po / l, glm::normalize(Out.Points[r[i]] - c)) : 0.0;
+        }
+        if (sum > best)
+        {
+          best = sum;
+          bestShift = shift;
+        }
+      }
+      for (int i = 0; i < 4; ++i)
+      {
+        prev[i] = op.Ids[(i + bestShift) & 3];
+      }
+    }
+    if (havePrev && !joinRings(prev, r))
+    {
+      return false;
+    }
+    if (trunk && first)
+    {
+      Out.BaseRing.assign(r.begin(), r.end());
+    }
+    prev = r;
+    havePrev = true;
+    first = false;
+  }
+  if (first && !trunk)
+  {
+    prev = op.Ids;
+  }
+  open.fill(false);
+  {
+    Inf.clear();
+    Inf.push_back({ B->FirstBone + B->NumBones - 1, 1.0 });
+    const int tip = AddVertex(apex, -1, 0.5, End, Inf);
+    for (int i = 0; i < 4; ++i)
+    {
+      if (!AddTriangle(prev[i], prev[(i + 1) & 3], tip, b, error))
+      {
+        return false;
+      }
+    }
+  }
+
+  // 7. Hand each child its hole.
+  for (std::size_t ci = 0; ci < B->Children.size(); ++ci)
+  {
+    const int c = B->Children[ci];
+    const Knuckle& k = Knuckles[childSlot[ci].first];
+    const int f = childSlot[ci].second;
+    const int f1 = (f + 1) & 3;
+    Opening& o = Openings[c];
+    o.Valid = true;
+    o.Ids = { { k.Ring0[f], k.Ring0[f1], k.Ring1[f1], k.Ring1[f] } };
+    o.Centre = 0.25 *
+      (Out.Points[o.Ids[0]] + Out.Points[o.Ids[1]] + Out.Points[o.Ids[2]] + Out.Points[o.Ids[3]]);
+    o.Normal = SideNormal(k.F, f);
+    o.AxisPoint = k.C;
+    o.AxisTangent = k.F.T;
+    o.ParentHalfWidth = 0.5 * std::max(k.W0, k.W1);
+    const SkeletonBranch& cb = Skel.Branches[c];
+    double nominal = Options.Widths == WidthModel::Expression1 ? cb.RootWidth : cb.Widths.front();
+    nominal = std::max(nominal, 1e-4 * Scale);
+    o.Width = std::min({ nominal, k.End - k.Start, k.W0, k.W1 });
+    if (o.Width < nominal * (1.0 - 1e-9))
+    {
+      ++NarrowedChildren;
+    }
+    const int firstBone = cb.FirstBone;
+    for (int id : o.Ids)
+    {
+      Out.PointInfluences[id].push_back({ firstBone, 1.0 });
+    }
+  }
+  return true;
+}
+
+bool Wrapper::Run(std::string& error)
+{
+  const std::size_t nb = Skel.Branches.size();
+  if (nb == 0)
+  {
+    error = "empty skeleton";
+    return false;
+  }
+  dvec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
+  std::size_t joints = 0;
+  for (const SkeletonBranch& br : Skel.Branches)
+  {
+    if (br.Joints.empty() || br.Joints.size() != br.Widths.size() || br.NumBones < 1)
+    {
+      error = "branch '" + br.Name + "' has no joints, no bones or a width count mismatch";
+      return false;
+    }
+    for (const dvec3& p : br.Joints)
+    {
+      lo = glm::min(lo, p);
+      hi = glm::max(hi, p);
+    }
+    joints += br.Joints.size();
+  }
+  Scale = std::max(glm::distance(lo, hi), 1e-9);
+  if (Skel.Branches[0].Parent != -1)
+  {
+    error = "the first branch must be the trunk";
+    return false;
+  }
+  for (std::size_t b = 1; b < nb; ++b)
+  {
+    if (Skel.Branches[b].Parent < 0 || Skel.Branches[b].Parent >= static_cast<int>(b))
+    {
+      error = "branch '" + Skel.Branches[b].Name + "' is not ordered after its parent";
+      return false;
+    }
+  }
+
+  // Rings per joint plus two per child, four vertices each, eight triangles between rings.
+  const std::size_t rings = joints + 2 * nb;
+  const std::size_t nv = 4 * rings + nb;
+  const std::size_t nf = 8 * rings + 4 * nb;
+  Mesh.reserve(nv, nv + nf, nf);
+  Out.Points.reserve(nv);
+  Out.TextureCoords.reserve(nv);
+  Out.PointBranch.reserve(nv);
+  Out.PointJoint.reserve(nv);
+  Out.PointInfluences.reserve(nv);
+  FaceBranch.reserve(nf);
+  Openings.assign(nb, Opening());
+  Out.BranchOpening.assign(nb, { { -1, -1, -1, -1 } });
+  Out.BranchRootWidth.assign(nb, 0.0);
+
+  for (std::size_t b = 0; b < nb; ++b)
+  {
+    if (!WrapBranch(static_cast<int>(b), error))
+    {
+      return false;
+    }
+  }
+
+  // The halfedge structure says whether the surface closed up: only the base ring may
+  // stay open.
+  std::size_t boundary = 0;
+  for (const auto heh : Mesh.halfedges())
+  {
+    boundary += heh.is_boundary() ? 1 : 0;
+  }
+  if (boundary != 4)
+  {
+    error = "internal error: the wrapped mesh has " + std::to_string(boundary) +
+      " boundary edges, expected the 4 of the base ring";
+    return false;
+  }
+
+  auto faceBranch = OpenMesh::makeTemporaryProperty<OpenMesh::FaceHandle, int>(Mesh);
+  for (const auto fh : Mesh.faces())
+  {
+    faceBranch[fh] = FaceBranch[fh.idx()];
+  }
+  Out.Triangles.reserve(Mesh.n_faces());
+  Out.TriangleBranch.reserve(Mesh.n_faces());
+  Out.TriangleLevel.reserve(Mesh.n_faces());
+  Out.TriangleArea.reserve(Mesh.n_faces());
+  for (const auto fh : Mesh.faces())
+  {
+    std::array<std::int32_t, 3> tri;
+    int i = 0;
+    for (const auto vh : fh.vertices())
+    {
+      tri[i++] = vh.idx();
+    }
+    const dvec3& p0 = Out.Points[tri[0]];
+    const double area =
+      0.5 * glm::length(glm::cross(Out.Points[tri[1]] - p0, Out.Points[tri[2]] - p0));
+    Out.Triangles.push_back(tri);
+    const int br = faceBranch[fh];
+    Out.TriangleBranch.push_back(br);
+    Out.TriangleLevel.push_back(Skel.Branches[br].Level);
+    Out.TriangleArea.push_back(area);
+  }
+
+  if (Extended > 0)
+  {
+    Out.Warnings.push_back(std::to_string(Extended) +
+      " knuckle(s) did not fit inside their branch; those branches continue straight past "
+      "their tip to hold them");
+  }
+  if (NarrowedChildren > 0)
+  {
+    Out.Warnings.push_back(std::to_string(NarrowedChildren) +
+      " child branch(es) were narrowed to the hole in their parent's knuckle");
+  }
+  return true;
+}
+
+} // namespace
+
+double Expression1Width(double x, double rootWidth)
+{
+  x = std::min(1.0, std::max(0.0, x));
+  return ((1.0 / (3.0 * x + 1.0)) - 0.25) / 0.75 * rootWidth;
+}
+
+bool WrapSkeleton(const Skeleton& skeleton,
+  const BranchWrapperOptions& options,
+  WrappedMesh& mesh,
+  std::string& error)
+{
+  mesh = WrappedMesh();
+  Wrapper w(skeleton, options, mesh);
+  if (!w.Run(error))
+  {
+    mesh = WrappedMesh();
+    return false;
+  }
+  return true;
+}
+
+} // namespace treeremodel

@@ -1,0 +1,115 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @file BranchWrapper.h
+ * @brief One continuous, manifold, low-poly mesh around a tree skeleton (paper 3.2, no VTK).
+ *
+ * Walks each branch from root to tip placing a ring of four vertices around every
+ * joint (parallel-transported frames, so rings never twist), joins consecutive rings
+ * with triangles and recurses into the children. Where a child joins, two parallel
+ * rings on the parent form a knuckle; the knuckle side facing the child is left open
+ * and its four vertices become the child's first ring, so parent and child share
+ * them. Tips are closed by an apex vertex; the trunk base stays open.
+ *
+ * Decisions:
+ * - Frames: a frame per joint, parallel-transported (minimal rotation between joint tangents,
+ *   tangent = normalised sum of the adjacent bone directions). Rings elsewhere (knuckles) take
+ *   the previous joint's frame turned onto their own tangent. Ring slots (+u+v) (-u+v) (-u-v)
+ *   (+u-v), CCW about the tangent; side i (slots i, i+1) faces +v, -u, -v, +u.
+ * - Knuckle: two parallel rings at the child's attach arc +- (its nominal root width)/2, kept
+ *   past the parent's root ring (a child: past its own hole) and 0.25 width before the apex.
+ *   Children in attach order: one overlapping the previous knuckle shares it through the best
+ *   free side with a positive dot with its direction, else gets its own knuckle moved forward
+ *   past the occupied interval (so intervals never overlap and no side holds two children).
+ *   A knuckle that does not fit is narrowed (the child narrows with it) or, with no room at
+ *   all, the parent continues straight past its tip (a warning counts these).
+ * - Widths: a branch is never thinner than any child still ahead of it (a simplified branch
+ *   ends at its last child, where Expression 1 would be 0). A child's root width is
+ *   min(nominal, hole edges); FileWidths are clamped to it too.
+ * - A child skips its joints up to its hole and those inside the parent (centre closer than
+ *   1.05 x the parent half-width to the knuckle axis, or not in front of the hole); with none
+ *   left, the hole is closed by an apex pushed out by the child's width.
+ * - Joint rings within 0.05 width of a knuckle, or within 0.02 width of the previous ring, are
+ *   dropped; their bones may then drive no vertex (bones wholly inside the parent too).
+ * - Influences: joint ring 0.5/0.5, end ring 1.0, knuckle rings as the joint they surround
+ *   (else 1.0 of the containing bone), apex 1.0 of the last bone; hole vertices add 1.0 of
+ *   the child's first bone, so two siblings on adjacent sides both reach their shared edge.
+ *
+ * The mesh is built in an OpenMesh halfedge mesh (kept private to the .cxx); the
+ * result is flat arrays, ready to become a vtkPolyData.
+ */
+#ifndef treeremodel_BranchWrapper_h
+#define treeremodel_BranchWrapper_h
+
+#include "Skeleton.h"
+
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace treeremodel
+{
+
+enum class WidthModel
+{
+  Expression1, ///< paper's 1/x curve from the root width (parent's width at the attach point)
+  FileWidths   ///< the widths read from the file, interpolated along the bones
+};
+
+struct BranchWrapperOptions
+{
+  WidthModel Widths = WidthModel::Expression1;
+  /// Widths below this fraction of the branch's root width are raised to it, so no
+  /// ring collapses (zero-width tips are closed by the apex instead).
+  double MinimumWidthFraction = 0.05;
+};
+
+/// Expression 1 of the paper: width at normalised position x (0 root .. 1 tip) of a
+/// branch whose root width is `rootWidth`: ((1 / (3x + 1)) - 0.25) / 0.75 * rootWidth.
+double Expression1Width(double x, double rootWidth);
+
+/// Influence of one bone on one vertex.
+struct BoneInfluence
+{
+  int Bone = -1;
+  double Weight = 0.0;
+};
+
+struct WrappedMesh
+{
+  std::vector<glm::dvec3> Points;
+  std::vector<std::array<std::int32_t, 3>> Triangles; ///< counter-clockwise seen from outside
+  // Per point:
+  std::vector<glm::dvec2> TextureCoords; ///< u around the branch (0..1), v along (arc / width)
+  std::vector<std::int32_t> PointBranch; ///< branch whose ring created the point
+  std::vector<std::int32_t> PointJoint;  ///< joint index within that branch (-1: knuckle/apex)
+  /// Construction-time influences, before normalisation (SkinWeights normalises):
+  /// 0.5 + 0.5 for the two bones at a joint, 1.0 at a branch end, accumulated where
+  /// a vertex is shared by a parent's knuckle and a child's first ring.
+  std::vector<std::vector<BoneInfluence>> PointInfluences;
+  // Per triangle:
+  std::vector<std::int32_t> TriangleBranch;
+  std::vector<std::int32_t> TriangleLevel;
+  std::vector<double> TriangleArea;
+  // Per branch:
+  /// The child's first ring: the four ids of the hole left in its parent's knuckle,
+  /// counter-clockwise about the hole's outward normal (-1s for the trunk).
+  std::vector<std::array<std::int32_t, 4>> BranchOpening;
+  /// Root width used (for a child at most the edges of its hole; Expression1 scales by it).
+  std::vector<double> BranchRootWidth;
+  // Boundary: the open ring at the trunk base (point ids, in order).
+  std::vector<std::int32_t> BaseRing;
+  std::vector<std::string> Warnings;
+};
+
+/// Wrap `skeleton`. Returns false with an error naming the branch on failure.
+bool WrapSkeleton(const Skeleton& skeleton,
+  const BranchWrapperOptions& options,
+  WrappedMesh& mesh,
+  std::string& error);
+
+} // namespace treeremodel
+#endif

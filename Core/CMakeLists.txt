@@ -1,0 +1,43 @@
+# Plain C++ algorithm cores (no VTK), unit-tested on their own and wrapped by
+# the VTK modules in Filters/ and Rendering/.
+if (CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
+  # Standalone build of the cores and their tests (quick iteration).
+  cmake_minimum_required(VERSION 3.16)
+  project(TreeRemodelCore CXX)
+  set(CMAKE_CXX_STANDARD 17)
+  set(CMAKE_CXX_STANDARD_REQUIRED ON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  enable_testing()
+  set(TREEREMODEL_CORE_TESTS ON)
+endif ()
+
+find_package(Threads REQUIRED)
+find_package(glm REQUIRED)
+find_package(OpenMesh REQUIRED)
+
+add_library(TreeRemodelCore STATIC
+  ObjParser.cxx
+  XfrogTree.cxx
+  TreeGenerator.cxx
+  Skeleton.cxx
+  BranchWrapper.cxx
+  SkinWeights.cxx)
+target_include_directories(TreeRemodelCore PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(TreeRemodelCore PUBLIC glm::glm Threads::Threads)
+# OpenMesh stays an implementation detail of the mesh builder (no OpenMesh in headers).
+target_link_libraries(TreeRemodelCore PRIVATE OpenMeshCore)
+set_target_properties(TreeRemodelCore PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+if (TREEREMODEL_CORE_TESTS)
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_executable(TreeRemodelCoreTests
+    Testing/TestObjParser.cxx
+    Testing/TestXfrogTree.cxx
+    Testing/TestTreeGenerator.cxx
+    Testing/TestSkeleton.cxx
+    Testing/TestBranchWrapper.cxx
+    Testing/TestSkinWeights.cxx)
+  target_link_libraries(TreeRemodelCoreTests PRIVATE TreeRemodelCore GTest::gtest_main)
+  gtest_discover_tests(TreeRemodelCoreTests DISCOVERY_TIMEOUT 60)
+endif ()

@@ -1,0 +1,761 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "Skeleton.h"
+
+#include <glm/geometric.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <sstream>
+#include <thread>
+
+namespace treeremodel
+{
+namespace
+{
+using glm::dvec3;
+
+constexpr double Inf = std::numeric_limits<double>::infinity();
+
+// One input branch while it is being processed (original, deduplicated joints).
+struct Work
+{
+  std::vector<dvec3> J;
+  std::vector<double> W;
+  std::vector<int> Src; // input joint index per joint
+  std::vector<double> Arc;
+  int Level = 0;
+  bool Reversed = false;
+  int Parent = -1;    // work index
+  int AttachBone = 0; // local bone on the parent's original skeleton
+  double T = 0.0;
+  dvec3 AttachPoint{ 0.0 };
+  double AttachArc = 0.0;
+  double RootWidth = 0.0;
+  double RootDistance = 0.0;
+  bool Orphan = false;
+  bool Dropped = false;
+
+  int NumBones() const { return std::max<int>(1, static_cast<int>(J.size()) - 1); }
+  void Reverse()
+  {
+    std::reverse(J.begin(), J.end());
+    std::reverse(W.begin(), W.end());
+    std::reverse(Src.begin(), Src.end());
+    this->Reversed = !this->Reversed;
+  }
+  void ComputeArc()
+  {
+    this->Arc.assign(J.size(), 0.0);
+    for (std::size_t i = 1; i < J.size(); ++i)
+    {
+      this->Arc[i] = this->Arc[i - 1] + glm::distance(J[i - 1], J[i]);
+    }
+  }
+  // Width and arc length at parameter t of local bone b (a one-joint branch is a point).
+  double WidthAt(int b, double t) const
+  {
+    const std::size_t i1 = std::min<std::size_t>(b + 1, W.size() - 1);
+    return W[b] * (1.0 - t) + W[i1] * t;
+  }
+  double ArcAt(int b, double t) const
+  {
+    const std::size_t i1 = std::min<std::size_t>(b + 1, Arc.size() - 1);
+    return Arc[b] * (1.0 - t) + Arc[i1] * t;
+  }
+};
+
+struct Segment
+{
+  dvec3 A, B;
+  int Work;
+  int Bone;
+};
+
+struct Hit
+{
+  double Dist2 = Inf;
+  int Work = -1;
+  int Bone = -1;
+  double T = 0.0;
+  dvec3 Point{ 0.0 };
+
+  // Exact ties go to the lower work (input) index, then bone, so results do not depend on
+  // the traversal order.
+  bool Better(const Hit& o) const
+  {
+    if (this->Dist2 != o.Dist2)
+    {
+      return this->Dist2 < o.Dist2;
+    }
+    return this->Work != o.Work ? this->Work < o.Work : this->Bone < o.Bone;
+  }
+};
+
+void ClosestOnSegment(const dvec3& p, const dvec3& a, const dvec3& b, double& t, dvec3& q)
+{
+  const dvec3 d = b - a;
+  const double l2 = glm::dot(d, d);
+  t = l2 > 0.0 ? std::clamp(glm::dot(p - a, d) / l2, 0.0, 1.0) : 0.0;
+  q = a + t * d;
+}
+
+// AABB tree over the bone segments of one level: median split on the longest axis of the
+// centroid bounds, flat node array (left child follows its parent), branch-and-bound queries.
+class SegmentBvh
+{
+public:
+  void Build(std::vector<Segment> segments)
+  {
+    this->Segs = std::move(segments);
+    this->Nodes.clear();
+    if (this->Segs.empty())
+    {
+      return;
+    }
+    this->Nodes.reserve(2 * this->Segs.size() / LeafSize + 2);
+    this->BuildRange(0, static_cast<int>(this->Segs.size()));
+  }
+
+  bool Empty() const { return this->Segs.empty(); }
+
+  Hit Closest(const dvec3& p) const
+  {
+    Hit best;
+    if (this->Nodes.empty())
+    {
+      return best;
+    }
+    int stack[128];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0)
+    {
+      const Node& node = this->Nodes[stack[--top]];
+      if (BoxDist2(node, p) > best.Dist2)
+      {
+        continue;
+      }
+      if (node.Count > 0)
+      {
+        for (int i = node.First; i < node.First + node.Count; ++i)
+        {
+          const Segment& s = this->Segs[i];
+          Hit h;
+          ClosestOnSegment(p, s.A, s.B, h.T, h.Point);
+          const dvec3 d = h.Point - p;
+          h.Dist2 = glm::dot(d, d);
+          h.Work = s.Work;
+          h.Bone = s.Bone;
+          if (h.Better(best))
+          {
+            best = h;
+          }
+        }
+        continue;
+      }
+      // Visit the nearer child first (pushed last) so the bound tightens early.
+      const int left = static_cast<int>(&node - this->Nodes.data()) + 1;
+      const int right = node.Right;
+      const double dl = BoxDist2(this->Nodes[left], p);
+      const double dr = BoxDist2(this->Nodes[right], p);
+      if (dl <= dr)
+      {
+        stack[top++] = right;
+        stack[top++] = left;
+      }
+      else
+      {
+        stack[top++] = left;
+        stack[top++] = right;
+      }
+    }
+    return best;
+  }
+
+private:
+  static constexpr int LeafSize = 4;
+  struct Node
+  {
+    dvec3 Min, Max;
+    int First = 0, Count = 0; // leaf range when Count > 0
+    int Right = -1;
+  };
+
+  static double BoxDist2(const Node& n, const dvec3& p)
+  {
+    const dvec3 d = glm::max(glm::max(n.Min - p, p - n.Max), dvec3(0.0));
+    return glm::dot(d, d);
+  }
+
+  int BuildRange(int begin, int end)
+  {
+    const int index = static_cast<int>(this->Nodes.size());
+    this->Nodes.emplace_back();
+    dvec3 lo(Inf), hi(-Inf), clo(Inf), chi(-Inf);
+    for (int i = begin; i < end; ++i)
+    {
+      const Segment& s = this->Segs[i];
+      lo = glm::min(lo, glm::min(s.A, s.B));
+      hi = glm::max(hi, glm::max(s.A, s.B));
+      const dvec3 c = 0.5 * (s.A + s.B);
+      clo = glm::min(clo, c);
+      chi = glm::max(chi, c);
+    }
+    this->Nodes[index].Min = lo;
+    this->Nodes[index].Max = hi;
+    if (end - begin <= LeafSize)
+    {
+      this->Nodes[index].First = begin;
+      this->Nodes[index].Count = end - begin;
+      return index;
+    }
+    const dvec3 ext = chi - clo;
+    const int axis = ext.x >= ext.y && ext.x >= ext.z ? 0 : (ext.y >= ext.z ? 1 : 2);
+    const int mid = begin + (end - begin) / 2;
+    std::nth_element(this->Segs.begin() + begin,
+      this->Segs.begin() + mid,
+      this->Segs.begin() + end,
+      [axis](const Segment& a, const Segment& b)
+      { return a.A[axis] + a.B[axis] < b.A[axis] + b.B[axis]; });
+    this->BuildRange(begin, mid);
+    const int right = this->BuildRange(mid, end);
+    this->Nodes[index].Right = right;
+    return index;
+  }
+
+  std::vector<Segment> Segs;
+  std::vector<Node> Nodes;
+};
+
+template<typename F>
+void ParallelFor(std::size_t n, int threads, F&& fn)
+{
+  // Threads only pay off for large levels; small ones run inline.
+  const std::size_t minPerThread = 1024;
+  std::size_t t = std::max(1, threads);
+  t = std::min(t, std::max<std::size_t>(1, n / minPerThread));
+  if (t <= 1)
+  {
+    fn(std::size_t(0), n);
+    return;
+  }
+  std::vector<std::thread> pool;
+  const std::size_t chunk = (n + t - 1) / t;
+  for (std::size_t k = 0; k < t; ++k)
+  {
+    const std::size_t b = k * chunk, e = std::min(n, b + chunk);
+    if (b < e)
+    {
+      pool.emplace_back([&fn, b, e] { fn(b, e); });
+    }
+  }
+  for (std::thread& th : pool)
+  {
+    th.join();
+  }
+}
+
+std::string Label(const std::vector<SkeletonBranchInput>& in, std::size_t i)
+{
+  return "'" + in[i].Name + "' (input #" + std::to_string(i) + ")";
+}
+
+std::string NameList(const std::vector<SkeletonBranchInput>& in, const std::vector<int>& ids)
+{
+  // Long lists are cut so that a broken file does not produce a megabyte of error text.
+  std::string s;
+  const std::size_t shown = std::min<std::size_t>(ids.size(), 10);
+  for (std::size_t k = 0; k < shown; ++k)
+  {
+    s += (k ? ", " : "") + Label(in, ids[k]);
+  }
+  if (ids.size() > shown)
+  {
+    s += " and " + std::to_string(ids.size() - shown) + " more";
+  }
+  return s;
+}
+
+bool Validate(const std::vector<SkeletonBranchInput>& in, int& numLevels, std::string& error)
+{
+  if (in.empty())
+  {
+    error = "no branches";
+    return false;
+  }
+  std::vector<int> empty;
+  int maxLevel = 0;
+  for (std::size_t i = 0; i < in.size(); ++i)
+  {
+    const SkeletonBranchInput& b = in[i];
+    if (b.Level < 0)
+    {
+      error = "branch " + Label(in, i) + " has negative level " + std::to_string(b.Level);
+      return false;
+    }
+    maxLevel = std::max(maxLevel, b.Level);
+    if (b.Joints.empty())
+    {
+      empty.push_back(static_cast<int>(i));
+      continue;
+    }
+    if (b.Widths.size() != b.Joints.size())
+    {
+      error = "branch " + Label(in, i) + " has " + std::to_string(b.Joints.size()) +
+        " joints but " + std::to_string(b.Widths.size()) + " widths";
+      return false;
+    }
+    for (std::size_t j = 0; j < b.Joints.size(); ++j)
+    {
+      const dvec3& p = b.Joints[j];
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+      {
+        error =
+          "branch " + Label(in, i) + " has a non-finite coordinate at joint " + std::to_string(j);
+        return false;
+      }
+      if (!std::isfinite(b.Widths[j]) || b.Widths[j] < 0.0)
+      {
+        error = "branch " + Label(in, i) + " has an invalid width at joint " + std::to_string(j) +
+          " (must be finite and >= 0)";
+        return false;
+      }
+    }
+  }
+  if (!empty.empty())
+  {
+    error = std::string(empty.size() == 1 ? "branch" : "branches") +
+      " without joints: " + NameList(in, empty);
+    return false;
+  }
+  // A level above the branch count implies a gap; checking first avoids a huge allocation.
+  std::vector<int> firstOfLevel(std::min<std::size_t>(maxLevel, in.size()) + 1, -1);
+  std::vector<int> trunks;
+  for (std::size_t i = 0; i < in.size(); ++i)
+  {
+    if (in[i].Level == 0)
+    {
+      trunks.push_back(static_cast<int>(i));
+    }
+    if (in[i].Level < static_cast<int>(firstOfLevel.size()) && firstOfLevel[in[i].Level] < 0)
+    {
+      firstOfLevel[in[i].Level] = static_cast<int>(i);
+    }
+  }
+  if (trunks.empty())
+  {
+    error = "no trunk: no branch has level 0";
+    return false;
+  }
+  if (trunks.size() > 1)
+  {
+    error = "exactly one level-0 branch (the trunk) expected, found " +
+      std::to_string(trunks.size()) + ": " + NameList(in, trunks);
+    return false;
+  }
+  for (std::size_t l = 1; static_cast<int>(l) <= maxLevel; ++l)
+  {
+    if (l >= firstOfLevel.size() || firstOfLevel[l] < 0)
+    {
+      // Name the first branch above the gap.
+      std::size_t offender = 0;
+      for (std::size_t i = 0; i < in.size(); ++i)
+      {
+        if (in[i].Level > static_cast<int>(l))
+        {
+          offender = i;
+          break;
+        }
+      }
+      error = "levels must run 0.." + std::to_string(maxLevel) +
+        " without gaps: no branch has level " + std::to_string(l) + ", but branch " +
+        Label(in, offender) + " has level " + std::to_string(in[offender].Level);
+      return false;
+    }
+  }
+  numLevels = maxLevel + 1;
+  return true;
+}
+
+std::string Num(double v)
+{
+  std::ostringstream s;
+  s.precision(6);
+  s << v;
+  return s.str();
+}
+
+} // namespace
+
+bool BuildSkeleton(const std::vector<SkeletonBranchInput>& input,
+  const SkeletonOptions& options,
+  Skeleton& skeleton,
+  std::string& error)
+{
+  skeleton = Skeleton();
+  error.clear();
+  int numLevels = 0;
+  if (!Validate(input, numLevels, error))
+  {
+    return false;
+  }
+  const int threads = options.NumThreads > 0
+    ? options.NumThreads
+    : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+
+  // Tolerances scale with the tree so that units do not matter.
+  dvec3 lo(Inf), hi(-Inf);
+  for (const SkeletonBranchInput& b : input)
+  {
+    for (const dvec3& p : b.Joints)
+    {
+      lo = glm::min(lo, p);
+      hi = glm::max(hi, p);
+    }
+  }
+  const double extent = glm::distance(lo, hi);
+  const double tol = std::max(0.0, options.CoincidenceTolerance) * extent;
+  const double orphanEps = 1e-6 * extent;
+
+  // Deduplicate consecutive coincident joints.
+  const std::size_t n = input.size();
+  std::vector<Work> works(n);
+  std::vector<int> deduped;
+  std::size_t removedJoints = 0;
+  std::vector<std::vector<int>> byLevel(numLevels);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    const SkeletonBranchInput& b = input[i];
+    Work& w = works[i];
+    w.Level = b.Level;
+    byLevel[b.Level].push_back(static_cast<int>(i));
+    w.J.reserve(b.Joints.size());
+    w.W.reserve(b.Joints.size());
+    w.Src.reserve(b.Joints.size());
+    for (std::size_t j = 0; j < b.Joints.size(); ++j)
+    {
+      if (!w.J.empty() && glm::distance(w.J.back(), b.Joints[j]) <= tol)
+      {
+        w.W.back() = std::max(w.W.back(), b.Widths[j]);
+        ++removedJoints;
+        if (deduped.empty() || deduped.back() != static_cast<int>(i))
+        {
+          deduped.push_back(static_cast<int>(i));
+        }
+        continue;
+      }
+      w.J.push_back(b.Joints[j]);
+      w.W.push_back(b.Widths[j]);
+      w.Src.push_back(static_cast<int>(j));
+    }
+  }
+  if (removedJoints > 0)
+  {
+    skeleton.Warnings.push_back("removed " + std::to_string(removedJoints) +
+      " coincident joint(s) from " + std::to_string(deduped.size()) +
+      " branch(es): " + NameList(input, deduped));
+  }
+
+  // The trunk's root is its wider end.
+  const int trunk = byLevel[0][0];
+  {
+    Work& t = works[trunk];
+    if (t.W.back() > t.W.front())
+    {
+      t.Reverse();
+    }
+    t.ComputeArc();
+    t.RootWidth = t.W.front();
+  }
+
+  std::vector<SegmentBvh> bvhs(numLevels);
+  auto buildBvh = [&](int level)
+  {
+    std::vector<Segment> segs;
+    for (int wi : byLevel[level])
+    {
+      const Work& w = works[wi];
+      if (w.J.size() == 1)
+      {
+        segs.push_back({ w.J[0], w.J[0], wi, 0 });
+      }
+      for (std::size_t k = 0; k + 1 < w.J.size(); ++k)
+      {
+        segs.push_back({ w.J[k], w.J[k + 1], wi, static_cast<int>(k) });
+      }
+    }
+    bvhs[level].Build(std::move(segs));
+  };
+  // Flip w so its root is the end nearer to `query`'s geometry; return the root's hit.
+  auto orient = [&](Work& w, auto&& query)
+  {
+    const Hit front = query(w.J.front());
+    if (w.J.size() == 1)
+    {
+      return front;
+    }
+    const Hit back = query(w.J.back());
+    const double df = std::sqrt(front.Dist2), db = std::sqrt(back.Dist2);
+    bool flip = db < df - tol;
+    if (std::abs(db - df) <= tol)
+    {
+      flip = w.W.back() > w.W.front();
+    }
+    if (flip)
+    {
+      w.Reverse();
+      return back;
+    }
+    return front;
+  };
+  auto attach = [&](Work& w, const Hit& h)
+  {
+    const Work& p = works[h.Work];
+    w.Parent = h.Work;
+    w.AttachBone = h.Bone;
+    w.T = h.T;
+    w.AttachPoint = h.Point;
+    w.AttachArc = p.ArcAt(h.Bone, h.T);
+    w.RootWidth = p.WidthAt(h.Bone, h.T);
+    w.RootDistance = std::sqrt(h.Dist2);
+  };
+
+  for (int level = 1; level < numLevels; ++level)
+  {
+    buildBvh(level - 1);
+    const SegmentBvh& bvh = bvhs[level - 1];
+    const std::vector<int>& ids = byLevel[level];
+    std::vector<Hit> hits(ids.size());
+    ParallelFor(ids.size(),
+      threads,
+      [&](std::size_t b, std::size_t e)
+      {
+        for (std::size_t k = b; k < e; ++k)
+        {
+          Work& w = works[ids[k]];
+          hits[k] = orient(w, [&bvh](const dvec3& p) { return bvh.Closest(p); });
+          attach(w, hits[k]);
+          const double limit =
+            options.OrphanDistanceFactor * std::max({ w.RootWidth, w.W.front(), orphanEps });
+          w.Orphan = w.RootDistance > limit;
+        }
+      });
+    std::size_t orphans = 0;
+    for (int wi : ids)
+    {
+      orphans += works[wi].Orphan ? 1 : 0;
+    }
+    if (2 * orphans > ids.size())
+    {
+      error = "level " + std::to_string(level) + " branches do not grow from level " +
+        std::to_string(level - 1) + ": are the levels in the wrong order? (" +
+        std::to_string(orphans) + " of " + std::to_string(ids.size()) + " level " +
+        std::to_string(level) + " branches are farther than " + Num(options.OrphanDistanceFactor) +
+        " widths from level " + std::to_string(level - 1) + ")";
+      skeleton = Skeleton();
+      return false;
+    }
+    for (std::size_t k = 0; k < ids.size(); ++k)
+    {
+      Work& w = works[ids[k]];
+      if (w.Orphan)
+      {
+        std::string msg = "branch " + Label(input, ids[k]) + " (level " + std::to_string(level) +
+          ") is an orphan: its root is " + Num(w.RootDistance) + " from the closest level " +
+          std::to_string(level - 1) + " branch " + Label(input, w.Parent);
+        if (options.Orphans == OrphanPolicy::Drop)
+        {
+          w.Dropped = true;
+          skeleton.Warnings.push_back(msg + "; dropped with its descendants");
+          continue;
+        }
+        // Closest point over all lower levels; equal distances keep the higher level.
+        auto queryAll = [&](const dvec3& p)
+        {
+          Hit best;
+          for (int l = level - 1; l >= 0; --l)
+          {
+            const Hit h = bvhs[l].Closest(p);
+            if (h.Dist2 < best.Dist2)
+            {
+              best = h;
+            }
+          }
+          return best;
+        };
+        const Hit h = orient(w, queryAll);
+        attach(w, h);
+        skeleton.Warnings.push_back(msg + "; attached to " + Label(input, h.Work) + " (level " +
+          std::to_string(works[h.Work].Level) + ") at distance " + Num(w.RootDistance));
+      }
+      else if (works[w.Parent].Dropped)
+      {
+        w.Dropped = true;
+        skeleton.Warnings.push_back("branch " + Label(input, ids[k]) +
+          " dropped because its parent " + Label(input, w.Parent) + " was dropped");
+      }
+    }
+    for (int wi : ids)
+    {
+      works[wi].ComputeArc();
+    }
+  }
+
+  // Children along the parent's original skeleton.
+  std::vector<std::vector<int>> children(n);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    if (works[i].Dropped)
+    {
+      skeleton.DroppedInputs.push_back(static_cast<int>(i));
+    }
+    else if (static_cast<int>(i) != trunk)
+    {
+      children[works[i].Parent].push_back(static_cast<int>(i));
+    }
+  }
+  for (std::vector<int>& c : children)
+  {
+    std::sort(c.begin(),
+      c.end(),
+      [&works](int a, int b)
+      {
+        return works[a].AttachArc != works[b].AttachArc ? works[a].AttachArc < works[b].AttachArc
+                                                        : a < b;
+      });
+  }
+
+  // Depth-first output order, children in attach order.
+  std::vector<int> order;
+  std::vector<int> outIndex(n, -1);
+  order.reserve(n);
+  {
+    std::vector<int> stack{ trunk };
+    while (!stack.empty())
+    {
+      const int wi = stack.back();
+      stack.pop_back();
+      outIndex[wi] = static_cast<int>(order.size());
+      order.push_back(wi);
+      stack.insert(stack.end(), children[wi].rbegin(), children[wi].rend());
+    }
+  }
+
+  skeleton.NumLevels = numLevels;
+  skeleton.Branches.resize(order.size());
+  std::vector<int> attachJoint(n, -1); // joint of the simplified parent a child attaches at
+  std::size_t totalBones = 0;
+  for (std::size_t o = 0; o < order.size(); ++o)
+  {
+    const int wi = order[o];
+    Work& w = works[wi];
+    SkeletonBranch& sb = skeleton.Branches[o];
+    const SkeletonBranchInput& in = input[wi];
+    sb.Name = in.Name;
+    sb.Level = w.Level;
+    sb.InputIndex = wi;
+    sb.Normal = in.Normal;
+    sb.Reversed = w.Reversed;
+    sb.Orphan = w.Orphan;
+    sb.RootDistance = w.RootDistance;
+    sb.RootWidth = w.RootWidth;
+    sb.AttachPoint = wi == trunk ? w.J.front() : w.AttachPoint;
+    sb.Parent = wi == trunk ? -1 : outIndex[w.Parent];
+    for (int c : children[wi])
+    {
+      sb.Children.push_back(outIndex[c]);
+    }
+    if (options.Simplify && !children[wi].empty())
+    {
+      // Root joint, then the children's attach points; coincident ones share a joint.
+      sb.Joints = { w.J.front() };
+      sb.Widths = { w.W.front() };
+      sb.JointInput = { w.Src.front() };
+      for (int c : children[wi])
+      {
+        Work& cw = works[c];
+        const double merge = std::max(tol, options.AttachMergeFactor * cw.RootWidth);
+        if (glm::distance(sb.Joints.back(), cw.AttachPoint) <= merge)
+        {
+          // Whorl: the child moves onto the shared joint, so that AttachPoint stays on its
+          // attach bone.
+          cw.AttachPoint = sb.Joints.back();
+          cw.RootWidth = sb.Widths.back();
+          cw.RootDistance = glm::distance(cw.J.front(), cw.AttachPoint);
+        }
+        else
+        {
+          sb.Joints.push_back(cw.AttachPoint);
+          sb.Widths.push_back(cw.RootWidth);
+          // Attach points at an original joint keep track of it.
+          const int src = cw.T <= 0.0
+            ? w.Src[cw.AttachBone]
+            : (cw.T >= 1.0 ? w.Src[std::min<std::size_t>(cw.AttachBone + 1, w.Src.size() - 1)]
+                           : -1);
+          sb.JointInput.push_back(src);
+        }
+        attachJoint[c] = static_cast<int>(sb.Joints.size()) - 1;
+      }
+    }
+    else
+    {
+      // The hierarchy is complete, so the work copy is no longer needed.
+      sb.Joints = std::move(w.J);
+      sb.Widths = std::move(w.W);
+      sb.JointInput = std::move(w.Src);
+    }
+    totalBones += std::max<std::size_t>(1, sb.Joints.size() - 1);
+  }
+
+  skeleton.Bones.reserve(totalBones);
+  for (std::size_t o = 0; o < order.size(); ++o)
+  {
+    const int wi = order[o];
+    const Work& w = works[wi];
+    SkeletonBranch& sb = skeleton.Branches[o];
+    if (sb.Parent >= 0)
+    {
+      const SkeletonBranch& parent = skeleton.Branches[sb.Parent];
+      if (attachJoint[wi] >= 0)
+      {
+        sb.AttachBone = parent.FirstBone + std::max(0, attachJoint[wi] - 1);
+        sb.AttachParameter = attachJoint[wi] > 0 ? 1.0 : 0.0;
+      }
+      else
+      {
+        sb.AttachBone = parent.FirstBone + w.AttachBone;
+        sb.AttachParameter = w.T;
+      }
+    }
+    sb.FirstBone = static_cast<int>(skeleton.Bones.size());
+    const std::size_t nj = sb.Joints.size();
+    sb.NumBones = static_cast<int>(std::max<std::size_t>(1, nj - 1));
+    double arc = 0.0;
+    for (int k = 0; k < sb.NumBones; ++k)
+    {
+      const std::size_t i0 = k, i1 = std::min<std::size_t>(k + 1, nj - 1);
+      Bone bone;
+      bone.Branch = static_cast<int>(o);
+      bone.Level = sb.Level;
+      bone.Start = sb.Joints[i0];
+      bone.End = sb.Joints[i1];
+      bone.StartWidth = sb.Widths[i0];
+      bone.EndWidth = sb.Widths[i1];
+      bone.Length = glm::distance(bone.Start, bone.End);
+      bone.ArcStart = arc;
+      arc += bone.Length;
+      bone.ArcEnd = arc;
+      bone.ParentBone = k > 0 ? sb.FirstBone + k - 1 : (sb.Parent >= 0 ? sb.AttachBone : -1);
+      skeleton.Bones.push_back(bone);
+    }
+    sb.Length = arc;
+    const auto mm = std::minmax_element(sb.Widths.begin(), sb.Widths.end());
+    sb.MinWidth = *mm.first;
+    sb.MaxWidth = *mm.second;
+  }
+  return true;
+}
+
+} // namespace treeremodel

@@ -1,0 +1,1454 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "XfrogTree.h"
+
+#include <glm/geometric.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <numeric>
+#include <thread>
+#include <unordered_map>
+
+namespace treeremodel
+{
+namespace
+{
+
+using Int32 = std::int32_t;
+
+/// Kd-tree for nearest-point queries. Section centres lie on curves, so a
+/// uniform grid ends up with most cells empty and a few crowded ones. Points
+/// are copied and reordered in place so that building and searching stream
+/// through memory instead of chasing indices.
+class PointGrid
+{
+public:
+  void Build(const std::vector<glm::dvec3>& points)
+  {
+    this->Items.resize(points.size());
+    for (std::size_t i = 0; i < points.size(); ++i)
+    {
+      this->Items[i] = Item{ { points[i].x, points[i].y, points[i].z }, static_cast<Int32>(i) };
+    }
+    this->Nodes.clear();
+    this->Nodes.reserve(2 * points.size() / LeafSize + 2);
+    if (!points.empty())
+    {
+      this->BuildNode(0, static_cast<Int32>(points.size()));
+    }
+  }
+
+  /// Index of the nearest point (-1 if none); `dist` gets its distance.
+  /// Points no nearer than `bound` are not reported (a cheap second probe).
+  Int32 Nearest(const glm::dvec3& q,
+    double& dist,
+    double bound = std::numeric_limits<double>::infinity()) const
+  {
+    double best2 = bound * bound;
+    Int32 best = -1;
+    if (!this->Nodes.empty())
+    {
+      const double p[3] = { q.x, q.y, q.z };
+      this->Search(0, p, best2, best);
+    }
+    dist = std::sqrt(best2);
+    return best;
+  }
+
+private:
+  static constexpr Int32 LeafSize = 8;
+
+  struct Item
+  {
+    double P[3];
+    Int32 Id;
+  };
+
+  struct Node
+  {
+    Int32 Begin, End;  // range in Items
+    Int32 Left, Right; // children, -1 for a leaf
+    int Axis;
+    double Split;
+  };
+
+  Int32 BuildNode(Int32 begin, Int32 end)
+  {
+    const Int32 id = static_cast<Int32>(this->Nodes.size());
+    this->Nodes.push_back(Node{ begin, end, -1, -1, 0, 0.0 });
+    if (end - begin <= LeafSize)
+    {
+      return id;
+    }
+    double lo[3], hi[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      lo[a] = hi[a] = this->Items[static_cast<std::size_t>(begin)].P[a];
+    }
+    for (Int32 i = begin; i < end; ++i)
+    {
+      const double* p = this->Items[static_cast<std::size_t>(i)].P;
+      for (int a = 0; a < 3; ++a)
+      {
+        lo[a] = std::min(lo[a], p[a]);
+        hi[a] = std::max(hi[a], p[a]);
+      }
+    }
+    int axis = 0;
+    for (int a = 1; a < 3; ++a)
+    {
+      axis = hi[a] - lo[a] > hi[axis] - lo[axis] ? a : axis;
+    }
+    const Int32 mid = begin + (end - begin) / 2;
+    std::nth_element(this->Items.begin() + begin,
+      this->Items.begin() + mid,
+      this->Items.begin() + end,
+      [axis](const Item& a, const Item& b) { return a.P[axis] < b.P[axis]; });
+    const double split = this->Items[static_cast<std::size_t>(mid)].P[axis];
+    const Int32 left = this->BuildNode(begin, mid);
+    const Int32 right = this->BuildNode(mid, end);
+    Node& n = this->Nodes[static_cast<std::size_t>(id)];
+    n.Left = left;
+    n.Right = right;
+    n.Axis = axis;
+    n.Split = split;
+    return id;
+  }
+
+  void Search(Int32 id, const double* q, double& best2, Int32& best) const
+  {
+    const Node& n = this->Nodes[static_cast<std::size_t>(id)];
+    if (n.Left < 0)
+    {
+      for (Int32 k = n.Begin; k < n.End; ++k)
+      {
+        const Item& it = this->Items[static_cast<std::size_t>(k)];
+        const double dx = it.P[0] - q[0], dy = it.P[1] - q[1], dz = it.P[2] - q[2];
+        const double d2 = dx * dx + dy * dy + dz * dz;
+        if (d2 < best2 || (d2 == best2 && it.Id < best))
+        {
+          best2 = d2;
+          best = it.Id;
+        }
+      }
+      return;
+    }
+    const double diff = q[n.Axis] - n.Split;
+    this->Search(diff < 0.0 ? n.Left : n.Right, q, best2, best);
+    if (diff * diff <= best2)
+    {
+      this->Search(diff < 0.0 ? n.Right : n.Left, q, best2, best);
+    }
+  }
+
+  std::vector<Item> Items;
+  std::vector<Node> Nodes;
+};
+
+double Median(std::vector<double> v)
+{
+  if (v.empty())
+  {
+    return 0.0;
+  }
+  const std::size_t mid = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + mid, v.end());
+  double m = v[mid];
+  if (v.size() % 2 == 0)
+  {
+    m = 0.5 * (m + *std::max_element(v.begin(), v.begin() + mid));
+  }
+  return m;
+}
+
+std::string Lower(std::string s)
+{
+  for (char& c : s)
+  {
+    c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  }
+  return s;
+}
+
+/// Cyclic order of 4 corners with the shortest perimeter: for a convex quad
+/// that is the order around the normal, and it needs no normal (zero-width
+/// and sliver squares have none).
+std::array<int, 4> OrderQuad(const glm::dvec3* p)
+{
+  static const std::array<int, 4> orders[3] = { { 0, 1, 2, 3 }, { 0, 1, 3, 2 }, { 0, 2, 1, 3 } };
+  double best = std::numeric_limits<double>::infinity();
+  int bestOrder = 0;
+  for (int o = 0; o < 3; ++o)
+  {
+    double perimeter = 0.0;
+    for (int i = 0; i < 4; ++i)
+    {
+      perimeter += glm::distance(p[orders[o][i]], p[orders[o][(i + 1) % 4]]);
+    }
+    if (perimeter < best)
+    {
+      best = perimeter;
+      bestOrder = o;
+    }
+  }
+  return orders[bestOrder];
+}
+
+/// Newell's normal of a closed polygon (unnormalised, twice the area).
+glm::dvec3 NewellSum(const glm::dvec3* p, std::size_t n, const std::int32_t* order = nullptr)
+{
+  glm::dvec3 nrm(0.0);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    const glm::dvec3& a = p[order ? order[i] : i];
+    const glm::dvec3& b = p[order ? order[(i + 1) % n] : (i + 1) % n];
+    nrm.x += (a.y - b.y) * (a.z + b.z);
+    nrm.y += (a.z - b.z) * (a.x + b.x);
+    nrm.z += (a.x - b.x) * (a.y + b.y);
+  }
+  return nrm;
+}
+
+/// Unit normal, or zero when the polygon has (almost) no area.
+glm::dvec3 UnitOrZero(const glm::dvec3& n, double width)
+{
+  const double len = glm::length(n);
+  if (!(len > 0.0) || len <= 1e-9 * width * width)
+  {
+    return glm::dvec3(0.0);
+  }
+  return n / len;
+}
+
+/// Ends of a branch whatever the file order of its sections: the section
+/// farthest from the mean, and the one farthest from that.
+void Ends(const std::vector<CrossSection>& secs, glm::dvec3& a, glm::dvec3& b)
+{
+  glm::dvec3 mean(0.0);
+  for (const CrossSection& s : secs)
+  {
+    mean += s.Center;
+  }
+  mean /= static_cast<double>(secs.size());
+  auto farthest = [&secs](const glm::dvec3& from)
+  {
+    glm::dvec3 best = secs.front().Center;
+    double bestD = -1.0;
+    for (const CrossSection& s : secs)
+    {
+      const double d = glm::distance(s.Center, from);
+      if (d > bestD)
+      {
+        bestD = d;
+        best = s.Center;
+      }
+    }
+    return best;
+  };
+  a = farthest(mean);
+  b = farthest(a);
+}
+
+/// Centre lines of one level: each branch's section centres ordered along
+/// its end-to-end axis (a cheap stand-in for the skeleton's ordering).
+struct CentreLines
+{
+  std::vector<glm::dvec3> Points;
+  std::vector<Int32> Prev, Next; // neighbours on the same branch, -1 at the ends
+  std::vector<Int32> Owner;      // branch index per point
+  PointGrid Grid;
+
+  void Add(const std::vector<CrossSection>& secs, Int32 owner)
+  {
+    glm::dvec3 a, b;
+    Ends(secs, a, b);
+    const glm::dvec3 axis = b - a;
+    std::vector<std::pair<double, std::size_t>> order;
+    for (std::size_t i = 0; i < secs.size(); ++i)
+    {
+      order.emplace_back(glm::dot(secs[i].Center - a, axis), i);
+    }
+    std::sort(order.begin(), order.end());
+    const Int32 first = static_cast<Int32>(this->Points.size());
+    const Int32 n = static_cast<Int32>(secs.size());
+    for (Int32 i = 0; i < n; ++i)
+    {
+      this->Points.push_back(secs[order[static_cast<std::size_t>(i)].second].Center);
+      this->Prev.push_back(i > 0 ? first + i - 1 : -1);
+      this->Next.push_back(i + 1 < n ? first + i + 1 : -1);
+      this->Owner.push_back(owner);
+    }
+  }
+
+  /// Distance to the nearest centre line, via the segments at the nearest centre.
+  double Distance(const glm::dvec3& q) const
+  {
+    double d = 0.0;
+    const Int32 j = this->Grid.Nearest(q, d);
+    if (j < 0)
+    {
+      return d;
+    }
+    const glm::dvec3& p = this->Points[static_cast<std::size_t>(j)];
+    for (const Int32 k :
+      { this->Prev[static_cast<std::size_t>(j)], this->Next[static_cast<std::size_t>(j)] })
+    {
+      if (k >= 0)
+      {
+        const glm::dvec3 e = this->Points[static_cast<std::size_t>(k)] - p;
+        const double len2 = glm::dot(e, e);
+        const double t = len2 > 0.0 ? std::min(1.0, std::max(0.0, glm::dot(q - p, e) / len2)) : 0.0;
+        d = std::min(d, glm::distance(q, p + t * e));
+      }
+    }
+    return d;
+  }
+};
+
+struct BranchInput
+{
+  std::string Name, LevelName, Group;
+  long Number = 0;
+  std::size_t FaceBegin = 0, FaceEnd = 0; // into Builder::BranchFaces
+};
+
+class Builder
+{
+public:
+  Builder(const ObjMesh& mesh,
+    const std::string& fileName,
+    const XfrogTreeOptions& options,
+    XfrogTree& tree)
+    : Mesh(mesh)
+    , File(fileName)
+    , Options(options)
+    , Tree(tree)
+  {
+  }
+
+  bool Run(std::string& error)
+  {
+    if (!this->CheckMesh(error) || !this->Classify(error) || !this->Sections(error) ||
+      !this->Levels(error))
+    {
+      return false;
+    }
+    this->SortBranches();
+    this->Leaves();
+    return true;
+  }
+
+private:
+  glm::dvec3 Point(Int32 v) const
+  {
+    const float* p = this->Mesh.Positions.data() + 3 * static_cast<std::size_t>(v);
+    return glm::dvec3(p[0], p[1], p[2]);
+  }
+
+  std::size_t FaceBegin(Int32 f) const
+  {
+    return static_cast<std::size_t>(this->Mesh.FaceOffsets[static_cast<std::size_t>(f)]);
+  }
+  std::size_t FaceEnd(Int32 f) const
+  {
+    return static_cast<std::size_t>(this->Mesh.FaceOffsets[static_cast<std::size_t>(f) + 1]);
+  }
+
+  std::string FaceLine(Int32 f) const
+  {
+    const auto& lines = this->Mesh.FaceLine;
+    return static_cast<std::size_t>(f) < lines.size()
+      ? std::to_string(lines[static_cast<std::size_t>(f)])
+      : "?";
+  }
+
+  /// A hand-built mesh may be inconsistent: check what we index with.
+  bool CheckMesh(std::string& error)
+  {
+    const ObjMesh& m = this->Mesh;
+    const std::size_t nf = m.NumFaces();
+    if (m.FaceOffsets.empty() || m.FaceOffsets[0] != 0 || m.FaceGroup.size() != nf ||
+      (!m.FaceSmoothing.empty() && m.FaceSmoothing.size() != nf) ||
+      static_cast<std::size_t>(m.FaceOffsets.back()) != m.FaceVertices.size() ||
+      m.Positions.size() % 3 != 0)
+    {
+      error = this->File + ": inconsistent mesh arrays";
+      return false;
+    }
+    for (std::size_t f = 0; f < nf; ++f)
+    {
+      if (m.FaceOffsets[f + 1] - m.FaceOffsets[f] < 3 || m.FaceGroup[f] < 0 ||
+        static_cast<std::size_t>(m.FaceGroup[f]) >= m.GroupNames.size())
+      {
+        error = this->File + ": inconsistent mesh arrays (face " + std::to_string(f) + ")";
+        return false;
+      }
+    }
+    const Int32 np = static_cast<Int32>(m.NumPoints());
+    for (const Int32 v : m.FaceVertices)
+    {
+      if (v < 0 || v >= np)
+      {
+        error = this->File + ": inconsistent mesh arrays (vertex index " + std::to_string(v) + ")";
+        return false;
+      }
+    }
+    if (nf == 0)
+    {
+      error = this->File + ": no faces";
+      return false;
+    }
+    return true;
+  }
+
+  bool IsLeafName(const std::string& name) const
+  {
+    const std::string lower = Lower(name);
+    for (const std::string& pattern : this->Options.LeafPatterns)
+    {
+      if (!pattern.empty() && lower.find(Lower(pattern)) != std::string::npos)
+      {
+        return true;
+      }
+    }
+    return false;
+  }
+
+  Int32 Smoothing(std::size_t f) const
+  {
+    return this->Mesh.FaceSmoothing.empty() ? 0 : this->Mesh.FaceSmoothing[f];
+  }
+
+  /// Groups faces (counting sort by group) and decides what each group is.
+  bool Classify(std::string& error)
+  {
+    const ObjMesh& m = this->Mesh;
+    const std::size_t ng = m.GroupNames.size(), nf = m.NumFaces();
+    std::vector<std::size_t> start(ng + 1, 0);
+    for (std::size_t f = 0; f < nf; ++f)
+    {
+      ++start[static_cast<std::size_t>(m.FaceGroup[f]) + 1];
+    }
+    std::partial_sum(start.begin(), start.end(), start.begin());
+    std::vector<Int32> byGroup(nf);
+    {
+      std::vector<std::size_t> fill(start.begin(), start.end() - 1);
+      for (std::size_t f = 0; f < nf; ++f)
+      {
+        byGroup[fill[static_cast<std::size_t>(m.FaceGroup[f])]++] = static_cast<Int32>(f);
+      }
+    }
+
+    // Arbaro: some branch-like group holds several smoothing groups.
+    std::vector<char> leaf(ng, 0);
+    bool arbaro = false;
+    for (std::size_t g = 0; g < ng; ++g)
+    {
+      leaf[g] = this->IsLeafName(m.GroupNames[g]);
+      Int32 first = 0;
+      for (std::size_t k = start[g]; k < start[g + 1] && !leaf[g] && !arbaro; ++k)
+      {
+        const Int32 s = this->Smoothing(static_cast<std::size_t>(byGroup[k]));
+        if (s != 0 && first != 0 && s != first)
+        {
+          arbaro = true;
+        }
+        first = first ? first : s;
+      }
+    }
+
+    this->LeafFace.assign(nf, 0);
+    this->BranchFaces.reserve(nf);
+    std::vector<std::pair<Int32, Int32>> bySmoothing;
+    for (std::size_t g = 0; g < ng; ++g)
+    {
+      if (start[g] == start[g + 1])
+      {
+        continue; // no faces: nothing to build
+      }
+      const std::string& name = m.GroupNames[g];
+      std::string prefix;
+      long number = 0;
+      const bool branch = !leaf[g] && (arbaro || SplitBranchName(name, prefix, number));
+      if (!branch)
+      {
+        if (!leaf[g])
+        {
+          this->Tree.Warnings.push_back("group '" + name +
+            "' is neither a leaf nor named <Level><N>; its faces are kept as leaf geometry");
+        }
+        for (std::size_t k = start[g]; k < start[g + 1]; ++k)
+        {
+          this->LeafFace[static_cast<std::size_t>(byGroup[k])] = 1;
+        }
+        continue;
+      }
+      if (!arbaro)
+      {
+        BranchInput b;
+        b.Name = name;
+        b.LevelName = prefix;
+        b.Group = name;
+        b.Number = number;
+        b.FaceBegin = this->BranchFaces.size();
+        this->BranchFaces.insert(
+          this->BranchFaces.end(), byGroup.begin() + start[g], byGroup.begin() + start[g + 1]);
+        b.FaceEnd = this->BranchFaces.size();
+        this->Inputs.push_back(std::move(b));
+        continue;
+      }
+      // Arbaro: the group is a level, each smoothing group one branch.
+      bySmoothing.clear();
+      for (std::size_t k = start[g]; k < start[g + 1]; ++k)
+      {
+        bySmoothing.emplace_back(this->Smoothing(static_cast<std::size_t>(byGroup[k])), byGroup[k]);
+      }
+      std::sort(bySmoothing.begin(), bySmoothing.end());
+      for (std::size_t k = 0; k < bySmoothing.size();)
+      {
+        const Int32 s = bySmoothing[k].first;
+        BranchInput b;
+        b.Name = name + "/s" + std::to_string(s);
+        b.LevelName = name;
+        b.Group = name;
+        b.Number = s;
+        b.FaceBegin = this->BranchFaces.size();
+        for (; k < bySmoothing.size() && bySmoothing[k].first == s; ++k)
+        {
+          this->BranchFaces.push_back(bySmoothing[k].second);
+        }
+        b.FaceEnd = this->BranchFaces.size();
+        this->Inputs.push_back(std::move(b));
+      }
+    }
+    if (this->Inputs.empty())
+    {
+      error = this->File + ": no branch groups (expected groups named <Level><N>, e.g. Branch12)";
+      return false;
+    }
+    return true;
+  }
+
+  Int32 Find(Int32 v)
+  {
+    while (this->Parent[static_cast<std::size_t>(v)] != v)
+    {
+      Int32& p = this->Parent[static_cast<std::size_t>(v)];
+      p = this->Parent[static_cast<std::size_t>(p)]; // path halving
+      v = p;
+    }
+    return v;
+  }
+
+  /// Union-find over the vertices of `faces`; fills Comp (per face, in order of
+  /// first face) and returns the component count. Stamp marks visited vertices.
+  Int32 Components(const Int32* faces, std::size_t n, std::vector<Int32>& comp)
+  {
+    const Int32 stamp = ++this->StampValue;
+    const auto& fv = this->Mesh.FaceVertices;
+    for (std::size_t k = 0; k < n; ++k)
+    {
+      const Int32 f = faces[k];
+      for (std::size_t c = this->FaceBegin(f); c < this->FaceEnd(f); ++c)
+      {
+        const Int32 v = fv[c];
+        if (this->Stamp[static_cast<std::size_t>(v)] != stamp)
+        {
+          this->Stamp[static_cast<std::size_t>(v)] = stamp;
+          this->Parent[static_cast<std::size_t>(v)] = v;
+        }
+      }
+      const Int32 a = this->Find(fv[this->FaceBegin(f)]);
+      for (std::size_t c = this->FaceBegin(f) + 1; c < this->FaceEnd(f); ++c)
+      {
+        const Int32 b = this->Find(fv[c]);
+        if (a != b)
+        {
+          this->Parent[static_cast<std::size_t>(b)] = a;
+        }
+      }
+    }
+    const Int32 compStamp = ++this->StampValue;
+    Int32 count = 0;
+    comp.resize(n);
+    for (std::size_t k = 0; k < n; ++k)
+    {
+      const std::size_t r = static_cast<std::size_t>(this->Find(fv[this->FaceBegin(faces[k])]));
+      if (this->Stamp2[r] != compStamp)
+      {
+        this->Stamp2[r] = compStamp;
+        this->Local[r] = count++;
+      }
+      comp[k] = this->Local[r];
+    }
+    return count;
+  }
+
+  bool Sections(std::string& error)
+  {
+    const std::size_t np = this->Mesh.NumPoints();
+    this->Parent.resize(np);
+    this->Stamp.assign(np, 0);
+    this->Stamp2.assign(np, 0);
+    this->Local.resize(np);
+    this->Tree.Branches.resize(this->Inputs.size());
+    for (std::size_t b = 0; b < this->Inputs.size(); ++b)
+    {
+      const BranchInput& in = this->Inputs[b];
+      XfrogBranch& out = this->Tree.Branches[b];
+      out.Name = in.Name;
+      out.LevelName = in.LevelName;
+      out.Number = in.Number;
+      if (!this->BranchSections(in, out, error))
+      {
+        return false;
+      }
+      this->MergeDuplicates(out);
+    }
+    return true;
+  }
+
+  bool BranchSections(const BranchInput& in, XfrogBranch& out, std::string& error)
+  {
+    const Int32* faces = this->BranchFaces.data() + in.FaceBegin;
+    const std::size_t n = in.FaceEnd - in.FaceBegin;
+    const Int32 count = this->Components(faces, n, this->Comp);
+    // Faces per component, in file order (counting sort).
+    this->CompStart.assign(static_cast<std::size_t>(count) + 1, 0);
+    for (std::size_t k = 0; k < n; ++k)
+    {
+      ++this->CompStart[static_cast<std::size_t>(this->Comp[k]) + 1];
+    }
+    std::partial_sum(this->CompStart.begin(), this->CompStart.end(), this->CompStart.begin());
+    this->CompFaces.resize(n);
+    this->Fill.assign(this->CompStart.begin(), this->CompStart.end() - 1);
+    for (std::size_t k = 0; k < n; ++k)
+    {
+      this->CompFaces[this->Fill[static_cast<std::size_t>(this->Comp[k])]++] = faces[k];
+    }
+    const auto& fv = this->Mesh.FaceVertices;
+    for (Int32 c = 0; c < count; ++c)
+    {
+      const Int32* cf = this->CompFaces.data() + this->CompStart[static_cast<std::size_t>(c)];
+      const std::size_t cn = this->CompStart[static_cast<std::size_t>(c) + 1] -
+        this->CompStart[static_cast<std::size_t>(c)];
+      // Distinct vertices in order of first use.
+      const Int32 stamp = ++this->StampValue;
+      this->Verts.clear();
+      for (std::size_t k = 0; k < cn; ++k)
+      {
+        for (std::size_t i = this->FaceBegin(cf[k]); i < this->FaceEnd(cf[k]); ++i)
+        {
+          const std::size_t v = static_cast<std::size_t>(fv[i]);
+          if (this->Stamp[v] != stamp)
+          {
+            this->Stamp[v] = stamp;
+            this->Local[v] = static_cast<Int32>(this->Verts.size());
+            this->Verts.push_back(fv[i]);
+          }
+        }
+      }
+      if (this->Verts.size() == 4)
+      {
+        this->Square(cf, cn, out);
+      }
+      else if (this->Verts.size() < 6 || !this->Tube(cf, cn, out))
+      {
+        error = this->File + ":" + this->FaceLine(cf[0]) + ": group '" + in.Group + "'" +
+          (in.Name != in.Group ? " (branch '" + in.Name + "')" : std::string()) +
+          ": cross-section component of " + std::to_string(cn) + " face(s) and " +
+          std::to_string(this->Verts.size()) +
+          " vertices is neither a square nor a tube of equal rings";
+        return false;
+      }
+    }
+    return true;
+  }
+
+  void Square(const Int32* cf, std::size_t cn, XfrogBranch& out)
+  {
+    glm::dvec3 p[4];
+    CrossSection s;
+    for (int i = 0; i < 4; ++i)
+    {
+      p[i] = this->Point(this->Verts[static_cast<std::size_t>(i)]);
+      s.Center += p[i];
+    }
+    s.Center *= 0.25;
+    const std::array<int, 4> order = OrderQuad(p);
+    glm::dvec3 q[4];
+    for (int i = 0; i < 4; ++i)
+    {
+      q[i] = p[order[static_cast<std::size_t>(i)]];
+    }
+    std::vector<glm::dvec3>& ring = this->Ring;
+    ring.assign(q, q + 4);
+    s.Width = RingWidth(ring, s.Center);
+    // The ordered ring is robust to triangle winding; the first face picks the side.
+    glm::dvec3 nrm = NewellSum(q, 4);
+    this->Pts.clear();
+    for (std::size_t i = this->FaceBegin(cf[0]); i < this->FaceEnd(cf[0]); ++i)
+    {
+      this->Pts.push_back(this->Point(this->Mesh.FaceVertices[i]));
+    }
+    if (glm::dot(nrm, NewellSum(this->Pts.data(), this->Pts.size())) < 0.0)
+    {
+      nrm = -nrm;
+    }
+    s.Normal = UnitOrZero(nrm, s.Width);
+    s.Faces.assign(cf, cf + cn);
+    out.Sections.push_back(std::move(s));
+  }
+
+  /// Rings of an open tube: BFS layers from one boundary loop.
+  bool Tube(const Int32* cf, std::size_t cn, XfrogBranch& out)
+  {
+    const auto& fv = this->Mesh.FaceVertices;
+    const std::size_t nv = this->Verts.size();
+    this->Edges.clear();
+    for (std::size_t k = 0; k < cn; ++k)
+    {
+      const std::size_t b = this->FaceBegin(cf[k]), e = this->FaceEnd(cf[k]);
+      for (std::size_t i = b; i < e; ++i)
+      {
+        std::uint64_t x = static_cast<std::uint64_t>(this->Local[static_cast<std::size_t>(fv[i])]);
+        std::uint64_t y = static_cast<std::uint64_t>(
+          this->Local[static_cast<std::size_t>(fv[i + 1 < e ? i + 1 : b])]);
+        if (x == y)
+        {
+          return false;
+        }
+        this->Edges.push_back(std::min(x, y) << 32 | std::max(x, y));
+      }
+    }
+    std::sort(this->Edges.begin(), this->Edges.end());
+    // Unique edges (CSR adjacency) and boundary edges (used by one face).
+    this->Degree.assign(nv + 1, 0);
+    this->BoundaryDegree.assign(nv, 0);
+    this->Unique.clear();
+    this->Boundary.clear();
+    for (std::size_t i = 0; i < this->Edges.size();)
+    {
+      std::size_t j = i;
+      while (j < this->Edges.size() && this->Edges[j] == this->Edges[i])
+      {
+        ++j;
+      }
+      if (j - i > 2)
+      {
+        return false; // non-manifold
+      }
+      const std::uint64_t e = this->Edges[i];
+      this->Unique.push_back(e);
+      ++this->Degree[(e >> 32) + 1];
+      ++this->Degree[(e & 0xffffffffu) + 1];
+      if (j - i == 1)
+      {
+        this->Boundary.push_back(e);
+        ++this->BoundaryDegree[e >> 32];
+        ++this->BoundaryDegree[e & 0xffffffffu];
+      }
+      i = j;
+    }
+    std::partial_sum(this->Degree.begin(), this->Degree.end(), this->Degree.begin());
+    this->Adj.resize(2 * this->Unique.size());
+    this->Fill.assign(this->Degree.begin(), this->Degree.end() - 1);
+    for (const std::uint64_t e : this->Unique)
+    {
+      const std::size_t a = e >> 32, b = e & 0xffffffffu;
+      this->Adj[this->Fill[a]++] = static_cast<Int32>(b);
+      this->Adj[this->Fill[b]++] = static_cast<Int32>(a);
+    }
+    // Seed loop: the boundary loop through the earliest boundary vertex.
+    std::size_t seed = nv;
+    for (std::size_t v = 0; v < nv; ++v)
+    {
+      if (this->BoundaryDegree[v] != 0 && this->BoundaryDegree[v] != 2)
+      {
+        return false;
+      }
+      if (seed == nv && this->BoundaryDegree[v] == 2)
+      {
+        seed = v;
+      }
+    }
+    if (seed == nv)
+    {
+      return false; // closed surface
+    }
+    this->Dist.assign(nv, -1);
+    this->Queue.clear();
+    this->Queue.push_back(static_cast<Int32>(seed));
+    this->Dist[seed] = 0;
+    for (std::size_t h = 0; h < this->Queue.size(); ++h)
+    {
+      // flood along boundary edges only
+      const std::size_t v = static_cast<std::size_t>(this->Queue[h]);
+      for (std::size_t i = this->Degree[v]; i < this->Degree[v + 1]; ++i)
+      {
+        const std::size_t w = static_cast<std::size_t>(this->Adj[i]);
+        const std::uint64_t key = static_cast<std::uint64_t>(std::min(v, w)) << 32 | std::max(v, w);
+        if (this->Dist[w] < 0 &&
+          std::binary_search(this->Boundary.begin(), this->Boundary.end(), key))
+        {
+          this->Dist[w] = 0;
+          this->Queue.push_back(static_cast<Int32>(w));
+        }
+      }
+    }
+    const std::size_t k = this->Queue.size();
+    if (k < 3 || nv % k != 0)
+    {
+      return false;
+    }
+    for (std::size_t h = 0; h < this->Queue.size(); ++h)
+    {
+      const std::size_t v = static_cast<std::size_t>(this->Queue[h]);
+      for (std::size_t i = this->Degree[v]; i < this->Degree[v + 1]; ++i)
+      {
+        const std::size_t w = static_cast<std::size_t>(this->Adj[i]);
+        if (this->Dist[w] < 0)
+        {
+          this->Dist[w] = this->Dist[v] + 1;
+          this->Queue.push_back(static_cast<Int32>(w));
+        }
+      }
+    }
+    const std::size_t layers = nv / k;
+    if (layers < 2 || this->Queue.size() != nv ||
+      static_cast<std::size_t>(this->Dist[static_cast<std::size_t>(this->Queue.back())]) + 1 !=
+        layers)
+    {
+      return false;
+    }
+    // BFS order is layer order, so equal sizes mean the queue splits into rings.
+    for (std::size_t l = 0; l < layers; ++l)
+    {
+      for (std::size_t i = l * k; i < (l + 1) * k; ++i)
+      {
+        if (static_cast<std::size_t>(this->Dist[static_cast<std::size_t>(this->Queue[i])]) != l)
+        {
+          return false;
+        }
+      }
+    }
+    const std::size_t first = out.Sections.size();
+    for (std::size_t l = 0; l < layers; ++l)
+    {
+      // Walk the ring along same-layer edges: it must be one closed loop.
+      const Int32* layer = this->Queue.data() + l * k;
+      this->Ordered.assign(1, layer[0]);
+      Int32 prev = -1, cur = layer[0];
+      for (std::size_t step = 1; step <= k; ++step)
+      {
+        Int32 next = -1;
+        int sameLayer = 0;
+        for (std::size_t i = this->Degree[static_cast<std::size_t>(cur)];
+             i < this->Degree[static_cast<std::size_t>(cur) + 1];
+             ++i)
+        {
+          const Int32 w = this->Adj[i];
+          if (static_cast<std::size_t>(this->Dist[static_cast<std::size_t>(w)]) == l)
+          {
+            ++sameLayer;
+            if (w != prev && next < 0)
+            {
+              next = w;
+            }
+          }
+        }
+        if (sameLayer != 2 || next < 0)
+        {
+          return false;
+        }
+        if (step == k)
+        {
+          if (next != layer[0])
+          {
+            return false;
+          }
+          break;
+        }
+        if (next == layer[0])
+        {
+          return false;
+        }
+        this->Ordered.push_back(next);
+        prev = cur;
+        cur = next;
+      }
+      CrossSection s;
+      this->Ring.clear();
+      for (const Int32 lv : this->Ordered)
+      {
+        this->Ring.push_back(this->Point(this->Verts[static_cast<std::size_t>(lv)]));
+        s.Center += this->Ring.back();
+      }
+      s.Center /= static_cast<double>(k);
+      s.Width = RingWidth(this->Ring, s.Center);
+      s.Normal = UnitOrZero(NewellSum(this->Ring.data(), k), s.Width);
+      out.Sections.push_back(std::move(s));
+    }
+    // A face belongs to the ring of its lowest layer (the last ring has none).
+    for (std::size_t f = 0; f < cn; ++f)
+    {
+      std::size_t l = layers;
+      for (std::size_t i = this->FaceBegin(cf[f]); i < this->FaceEnd(cf[f]); ++i)
+      {
+        l = std::min(l,
+          static_cast<std::size_t>(
+            this->Dist[static_cast<std::size_t>(this->Local[static_cast<std::size_t>(fv[i])])]));
+      }
+      out.Sections[first + l].Faces.push_back(cf[f]);
+    }
+    return true;
+  }
+
+  void MergeDuplicates(XfrogBranch& b)
+  {
+    auto& secs = b.Sections;
+    const std::size_t n = secs.size();
+    if (n < 2)
+    {
+      return;
+    }
+    glm::dvec3 lo = secs[0].Center, hi = lo;
+    double maxWidth = 0.0;
+    for (const CrossSection& s : secs)
+    {
+      lo = glm::min(lo, s.Center);
+      hi = glm::max(hi, s.Center);
+      maxWidth = std::max(maxWidth, s.Width);
+    }
+    const double extent = glm::distance(lo, hi);
+    const double window = 1e-6 * (maxWidth + extent);
+    // Sweep along x: only near-equal x can be duplicates.
+    this->SortIdx.resize(n);
+    std::iota(this->SortIdx.begin(), this->SortIdx.end(), 0);
+    std::sort(this->SortIdx.begin(),
+      this->SortIdx.end(),
+      [&secs](Int32 x, Int32 y)
+      {
+        return secs[static_cast<std::size_t>(x)].Center.x <
+          secs[static_cast<std::size_t>(y)].Center.x;
+      });
+    this->Keep.assign(n, -1);
+    std::size_t merged = 0;
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      const CrossSection& a = secs[static_cast<std::size_t>(this->SortIdx[i])];
+      for (std::size_t j = i + 1; j < n; ++j)
+      {
+        const CrossSection& c = secs[static_cast<std::size_t>(this->SortIdx[j])];
+        if (c.Center.x - a.Center.x > window)
+        {
+          break;
+        }
+        const double tol = 1e-6 * (std::max(a.Width, c.Width) + extent);
+        if (glm::distance(a.Center, c.Center) <= tol && std::abs(a.Width - c.Width) <= tol)
+        {
+          // the later one in file order goes into the earlier one
+          Int32 x = this->SortIdx[i], y = this->SortIdx[j];
+          if (x > y)
+          {
+            std::swap(x, y);
+          }
+          while (this->Keep[static_cast<std::size_t>(x)] >= 0)
+          {
+            x = this->Keep[static_cast<std::size_t>(x)];
+          }
+          while (this->Keep[static_cast<std::size_t>(y)] >= 0)
+          {
+            y = this->Keep[static_cast<std::size_t>(y)];
+          }
+          if (x != y)
+          {
+            this->Keep[static_cast<std::size_t>(std::max(x, y))] = std::min(x, y);
+            ++merged;
+          }
+        }
+      }
+    }
+    if (merged == 0)
+    {
+      return;
+    }
+    std::vector<CrossSection> kept;
+    kept.reserve(n - merged);
+    std::vector<Int32> newIndex(n, -1);
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      Int32 r = static_cast<Int32>(i);
+      while (this->Keep[static_cast<std::size_t>(r)] >= 0)
+      {
+        r = this->Keep[static_cast<std::size_t>(r)];
+      }
+      if (r == static_cast<Int32>(i))
+      {
+        newIndex[i] = static_cast<Int32>(kept.size());
+        kept.push_back(std::move(secs[i]));
+      }
+      else
+      {
+        auto& faces = kept[static_cast<std::size_t>(newIndex[static_cast<std::size_t>(r)])].Faces;
+        faces.insert(faces.end(), secs[i].Faces.begin(), secs[i].Faces.end());
+      }
+    }
+    secs = std::move(kept);
+    this->Tree.Warnings.push_back(
+      "branch '" + b.Name + "': merged " + std::to_string(merged) + " duplicate cross-section(s)");
+  }
+
+  static double MaxWidth(const XfrogBranch& b)
+  {
+    double w = 0.0;
+    for (const CrossSection& s : b.Sections)
+    {
+      w = std::max(w, s.Width);
+    }
+    return w;
+  }
+
+  static std::string JoinNames(const std::vector<std::string>& names)
+  {
+    std::string s;
+    for (const std::string& n : names)
+    {
+      s += (s.empty() ? "" : ", ") + n;
+    }
+    return s;
+  }
+
+  bool Levels(std::string& error)
+  {
+    auto& branches = this->Tree.Branches;
+    if (!this->Options.LevelNames.empty())
+    {
+      std::unordered_map<std::string, int> index;
+      for (std::size_t i = 0; i < this->Options.LevelNames.size(); ++i)
+      {
+        index.emplace(this->Options.LevelNames[i], static_cast<int>(i));
+      }
+      std::vector<char> used(this->Options.LevelNames.size(), 0);
+      for (std::size_t b = 0; b < branches.size(); ++b)
+      {
+        auto it = index.find(branches[b].LevelName);
+        if (it == index.end())
+        {
+          error = this->File + ": group '" + this->Inputs[b].Group + "': level '" +
+            branches[b].LevelName + "' is not among the given level names (" +
+            JoinNames(this->Options.LevelNames) + ")";
+          return false;
+        }
+        branches[b].Level = it->second;
+        used[static_cast<std::size_t>(it->second)] = 1;
+      }
+      for (std::size_t i = 0; i < used.size(); ++i)
+      {
+        if (!used[i])
+        {
+          this->Tree.Warnings.push_back(
+            "level '" + this->Options.LevelNames[i] + "' has no branches");
+        }
+      }
+      this->Tree.LevelNames = this->Options.LevelNames;
+      this->Tree.LevelsInferred = false;
+      return true;
+    }
+
+    // Infer: thicker levels come first.
+    std::unordered_map<std::string, int> index;
+    std::vector<std::string> names;
+    std::vector<std::vector<Int32>> members;
+    for (std::size_t b = 0; b < branches.size(); ++b)
+    {
+      auto it = index.emplace(branches[b].LevelName, static_cast<int>(names.size()));
+      if (it.second)
+      {
+        names.push_back(branches[b].LevelName);
+        members.emplace_back();
+      }
+      members[static_cast<std::size_t>(it.first->second)].push_back(static_cast<Int32>(b));
+    }
+    const std::size_t nl = names.size();
+    std::vector<double> median(nl);
+    for (std::size_t l = 0; l < nl; ++l)
+    {
+      std::vector<double> widths;
+      widths.reserve(members[l].size());
+      for (const Int32 b : members[l])
+      {
+        widths.push_back(MaxWidth(branches[static_cast<std::size_t>(b)]));
+      }
+      median[l] = Median(std::move(widths));
+    }
+    std::vector<std::size_t> order(nl);
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(),
+      order.end(),
+      [&median](std::size_t a, std::size_t b) { return median[a] > median[b]; });
+    for (std::size_t i = 0; i + 1 < nl; ++i)
+    {
+      const double a = median[order[i]], b = median[order[i + 1]];
+      if (a - b <= 0.02 * std::max(a, b))
+      {
+        error = this->File + ": cannot infer the level order (" + names[order[i]] + " and " +
+          names[order[i + 1]] + " look alike); give the level names";
+        return false;
+      }
+    }
+    if (members[order[0]].size() != 1)
+    {
+      std::string counts;
+      for (const std::size_t l : order)
+      {
+        counts += (counts.empty() ? "" : ", ") + names[l] + ": " +
+          std::to_string(members[l].size()) + " branches";
+      }
+      error = this->File + ": cannot infer: no level holds a single trunk (" + counts +
+        "); give the level names";
+      return false;
+    }
+    // Each level should start on the centre lines of the level before it
+    // rather than on those of the level after.
+    std::vector<std::vector<Int32>> byLevel(nl);
+    for (std::size_t i = 0; i < nl; ++i)
+    {
+      byLevel[i] = members[order[i]];
+    }
+    if (nl >= 3)
+    {
+      // The deepest level (most of the points) only competes as "the level
+      // after": a strided sample of its branches is enough for a median, and
+      // skips most of the search-tree build. Leaves() rebuilds it in full.
+      std::vector<std::vector<Int32>> sampled = byLevel;
+      auto& deepest = sampled.back();
+      const std::size_t stride = deepest.size() / 8192 + 1;
+      if (stride > 1)
+      {
+        std::vector<Int32> kept;
+        for (std::size_t m = 0; m < deepest.size(); m += stride)
+        {
+          kept.push_back(deepest[m]);
+        }
+        deepest.swap(kept);
+        this->LinesComplete = false;
+      }
+      this->BuildLines(sampled);
+    }
+    const std::vector<CentreLines>& lines = this->Lines;
+    for (std::size_t i = 1; i + 1 < nl; ++i)
+    {
+      std::vector<double> toPrev, toNext;
+      // A median needs no more than a sample: cap the queries per level.
+      const auto& level = members[order[i]];
+      const std::size_t stride = level.size() / 4096 + 1;
+      for (std::size_t m = 0; m < level.size(); m += stride)
+      {
+        const Int32 b = level[m];
+        // The root is the end nearer the level before; this level's children
+        // start further along, so from the root the level after is farther.
+        glm::dvec3 front, back;
+        Ends(branches[static_cast<std::size_t>(b)].Sections, front, back);
+        const double dFront = lines[i - 1].Distance(front);
+        const double dBack = lines[i - 1].Distance(back);
+        toPrev.push_back(std::min(dFront, dBack));
+        toNext.push_back(lines[i + 1].Distance(dFront <= dBack ? front : back));
+      }
+      const double mp = Median(std::move(toPrev)), mn = Median(std::move(toNext));
+      if (mp > mn)
+      {
+        error = this->File + ": cannot infer the level order (" + names[order[i]] +
+          " branches start nearer to " + names[order[i + 1]] + " than to " + names[order[i - 1]] +
+          "); give the level names";
+        return false;
+      }
+    }
+    std::vector<int> levelOf(nl);
+    for (std::size_t i = 0; i < nl; ++i)
+    {
+      levelOf[order[i]] = static_cast<int>(i);
+      this->Tree.LevelNames.push_back(names[order[i]]);
+    }
+    for (std::size_t l = 0; l < nl; ++l)
+    {
+      for (const Int32 b : members[l])
+      {
+        branches[static_cast<std::size_t>(b)].Level = levelOf[l];
+      }
+    }
+    this->Tree.LevelsInferred = true;
+    return true;
+  }
+
+  /// Centre lines and search trees per level (branch indices before sorting).
+  void BuildLines(const std::vector<std::vector<Int32>>& byLevel)
+  {
+    const std::size_t nl = byLevel.size();
+    this->Lines.assign(nl, CentreLines{});
+    auto build = [&](std::size_t i)
+    {
+      for (const Int32 b : byLevel[i])
+      {
+        this->Lines[i].Add(this->Tree.Branches[static_cast<std::size_t>(b)].Sections, b);
+      }
+      this->Lines[i].Grid.Build(this->Lines[i].Points);
+    };
+    if (nl == 0)
+    {
+      return;
+    }
+    // the lowest level is most of the work: give it a thread of its own
+    std::thread last(build, nl - 1);
+    for (std::size_t i = 0; i + 1 < nl; ++i)
+    {
+      build(i);
+    }
+    last.join();
+  }
+
+  void SortBranches()
+  {
+    auto& branches = this->Tree.Branches;
+    std::vector<std::size_t> order(branches.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(),
+      order.end(),
+      [&branches](std::size_t a, std::size_t b)
+      {
+        return branches[a].Level != branches[b].Level ? branches[a].Level < branches[b].Level
+                                                      : branches[a].Number < branches[b].Number;
+      });
+    std::vector<XfrogBranch> sorted;
+    sorted.reserve(branches.size());
+    this->NewIndex.resize(branches.size());
+    for (const std::size_t i : order)
+    {
+      this->NewIndex[i] = static_cast<Int32>(sorted.size());
+      sorted.push_back(std::move(branches[i]));
+    }
+    branches = std::move(sorted);
+  }
+
+  void Leaves()
+  {
+    const std::size_t nf = this->Mesh.NumFaces();
+    auto& tree = this->Tree;
+    for (std::size_t f = 0; f < nf; ++f)
+    {
+      if (this->LeafFace[f])
+      {
+        tree.LeafFaces.push_back(static_cast<Int32>(f));
+      }
+    }
+    if (tree.LeafFaces.empty())
+    {
+      return;
+    }
+    const Int32 count = this->Components(tree.LeafFaces.data(), tree.LeafFaces.size(), tree.LeafId);
+    // Leaf centroid: mean of its distinct vertices.
+    std::vector<glm::dvec3> sum(static_cast<std::size_t>(count), glm::dvec3(0.0));
+    std::vector<double> num(static_cast<std::size_t>(count), 0.0);
+    const Int32 stamp = ++this->StampValue;
+    const auto& fv = this->Mesh.FaceVertices;
+    for (std::size_t k = 0; k < tree.LeafFaces.size(); ++k)
+    {
+      const Int32 f = tree.LeafFaces[k];
+      for (std::size_t i = this->FaceBegin(f); i < this->FaceEnd(f); ++i)
+      {
+        const std::size_t v = static_cast<std::size_t>(fv[i]);
+        if (this->Stamp[v] != stamp)
+        {
+          this->Stamp[v] = stamp;
+          sum[static_cast<std::size_t>(tree.LeafId[k])] += this->Point(fv[i]);
+          num[static_cast<std::size_t>(tree.LeafId[k])] += 1.0;
+        }
+      }
+    }
+    if (this->Lines.empty() || !this->LinesComplete)
+    {
+      // not built by the level check: group the (sorted) branches by level
+      std::vector<std::vector<Int32>> byLevel(tree.LevelNames.size());
+      for (std::size_t b = 0; b < tree.Branches.size(); ++b)
+      {
+        byLevel[static_cast<std::size_t>(tree.Branches[b].Level)].push_back(static_cast<Int32>(b));
+      }
+      this->BuildLines(byLevel);
+      this->LinesSorted = true;
+    }
+    // A leaf hangs off its branch by its stem edge, which the centroid misses
+    // (about half of the generator's leaves would go to a neighbour), so the
+    // edge midpoints are probed too. Corners are not: they reach into the
+    // neighbours' space as often as the stem.
+    std::vector<Int32> branchOf(static_cast<std::size_t>(count), -1);
+    std::vector<std::size_t> leafStart(static_cast<std::size_t>(count) + 1, 0);
+    for (const Int32 l : tree.LeafId)
+    {
+      ++leafStart[static_cast<std::size_t>(l) + 1];
+    }
+    std::partial_sum(leafStart.begin(), leafStart.end(), leafStart.begin());
+    std::vector<Int32> leafFaces(tree.LeafFaces.size());
+    {
+      std::vector<std::size_t> fill(leafStart.begin(), leafStart.end() - 1);
+      for (std::size_t k = 0; k < tree.LeafFaces.size(); ++k)
+      {
+        leafFaces[fill[static_cast<std::size_t>(tree.LeafId[k])]++] = tree.LeafFaces[k];
+      }
+    }
+    auto probeLeaves = [&](std::size_t begin, std::size_t end)
+    {
+      for (std::size_t l = begin; l < end; ++l)
+      {
+        double best = std::numeric_limits<double>::infinity(), d = 0.0;
+        auto probe = [&](const glm::dvec3& p)
+        {
+          for (const CentreLines& lines : this->Lines)
+          {
+            const Int32 i = lines.Grid.Nearest(p, d, best);
+            if (i >= 0 && d < best)
+            {
+              best = d;
+              const Int32 b = lines.Owner[static_cast<std::size_t>(i)];
+              branchOf[l] = this->LinesSorted ? b : this->NewIndex[static_cast<std::size_t>(b)];
+            }
+          }
+        };
+        for (std::size_t k = leafStart[l]; k < leafStart[l + 1]; ++k)
+        {
+          const Int32 f = leafFaces[k];
+          const std::size_t b = this->FaceBegin(f), e = this->FaceEnd(f);
+          for (std::size_t i = b; i < e; ++i)
+          {
+            probe(0.5 * (this->Point(fv[i]) + this->Point(fv[i + 1 < e ? i + 1 : b])));
+          }
+        }
+        probe(sum[l] / std::max(1.0, num[l]));
+      }
+    };
+    // Queries are independent: split them over the cores.
+    const std::size_t nt = std::max<std::size_t>(
+      1, std::min<std::size_t>(std::thread::hardware_concurrency(), branchOf.size() / 4096));
+    std::vector<std::thread> threads;
+    for (std::size_t t = 1; t < nt; ++t)
+    {
+      threads.emplace_back(probeLeaves, branchOf.size() * t / nt, branchOf.size() * (t + 1) / nt);
+    }
+    probeLeaves(0, branchOf.size() / nt);
+    for (std::thread& t : threads)
+    {
+      t.join();
+    }
+    tree.LeafBranch.resize(tree.LeafFaces.size());
+    for (std::size_t k = 0; k < tree.LeafFaces.size(); ++k)
+    {
+      tree.LeafBranch[k] = branchOf[static_cast<std::size_t>(tree.LeafId[k])];
+    }
+  }
+
+  const ObjMesh& Mesh;
+  const std::string& File;
+  const XfrogTreeOptions& Options;
+  XfrogTree& Tree;
+
+  std::vector<BranchInput> Inputs;
+  std::vector<CentreLines> Lines; // per level, once built
+  bool LinesSorted = false;       // Lines' owners are sorted branch indices
+  bool LinesComplete = true;      // false when the level check sampled the deepest level
+  std::vector<Int32> NewIndex;    // branch index before sorting -> after
+  std::vector<Int32> BranchFaces;
+  std::vector<char> LeafFace;
+
+  // Per-vertex scratch, reused by every branch (stamps avoid clearing).
+  std::vector<Int32> Parent, Stamp, Stamp2, Local;
+  Int32 StampValue = 0;
+
+  // Per-branch scratch.
+  std::vector<Int32> Comp, CompFaces, Verts, Adj, Dist, Queue, Ordered, SortIdx, Keep;
+  std::vector<std::size_t> CompStart, Fill, Degree;
+  std::vector<int> BoundaryDegree;
+  std::vector<std::uint64_t> Edges, Unique, Boundary;
+  std::vector<glm::dvec3> Ring, Pts;
+};
+
+} // namespace
+
+bool SplitBranchName(const std::string& name, std::string& prefix, long& number)
+{
+  std::size_t i = name.size();
+  while (i > 0 && std::isdigit(static_cast<unsigned char>(name[i - 1])))
+  {
+    --i;
+  }
+  const std::size_t digits = name.size() - i;
+  if (digits == 0 || digits > 18)
+  {
+    return false;
+  }
+  std::size_t end = i;
+  if (end > 0 && name[end - 1] == '_')
+  {
+    --end; // "twig_003": the separator is not part of the level name
+  }
+  if (end == 0)
+  {
+    return false;
+  }
+  long value = 0;
+  for (std::size_t k = i; k < name.size(); ++k)
+  {
+    value = value * 10 + (name[k] - '0');
+  }
+  prefix = name.substr(0, end);
+  number = value;
+  return true;
+}
+
+double RingWidth(const std::vector<glm::dvec3>& ring, const glm::dvec3& center)
+{
+  const std::size_t n = ring.size();
+  if (n == 0)
+  {
+    return 0.0;
+  }
+  if (n == 4)
+  {
+    // Mean side of the square, whatever order the corners come in.
+    const std::array<int, 4> o = OrderQuad(ring.data());
+    double perimeter = 0.0;
+    for (int i = 0; i < 4; ++i)
+    {
+      perimeter += glm::distance(ring[static_cast<std::size_t>(o[static_cast<std::size_t>(i)])],
+        ring[static_cast<std::size_t>(o[static_cast<std::size_t>((i + 1) % 4)])]);
+    }
+    return 0.25 * perimeter;
+  }
+  double r = 0.0;
+  for (const glm::dvec3& p : ring)
+  {
+    r += glm::distance(p, center);
+  }
+  return 2.0 * r / static_cast<double>(n);
+}
+
+bool BuildXfrogTree(const ObjMesh& mesh,
+  const std::string& fileName,
+  const XfrogTreeOptions& options,
+  XfrogTree& tree,
+  std::string& error)
+{
+  tree = XfrogTree{};
+  error.clear();
+  Builder builder(mesh, fileName, options, tree);
+  if (!builder.Run(error))
+  {
+    tree = XfrogTree{};
+    return false;
+  }
+  return true;
+}
+
+} // namespace treeremodel

@@ -1,0 +1,434 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// tree-remodel: command-line front end of the TreeRemodel filters.
+//
+//   tree-remodel info FILE [--levels A,B,C] [--json]
+//   tree-remodel remodel FILE [--levels A,B,C] [--no-simplify] [--drop-orphans]
+//                        --skeleton OUT.vtp
+//   tree-remodel generate OUT.obj [--branches N] [--levels L] [--seed S]
+//                        [--layout quads|triangles|tube|arbaro] [--names xfrog|lower|upper]
+//                        [--leaves] [--z-up] [--whorls] [--truth TRUTH.json]
+//
+// Errors go to stderr and the exit status is non-zero. Outputs are written to a
+// temporary file next to the target and renamed, so a failure never leaves a
+// half-written file.
+
+#include "vtkAlgorithm.h"
+#include "vtkCommand.h"
+#include "vtkExecutive.h"
+#include "vtkFieldData.h"
+#include "vtkIntArray.h"
+#include "vtkNew.h"
+#include "vtkPolyData.h"
+#include "vtkSkeletonExtractor.h"
+#include "vtkStringArray.h"
+#include "vtkXMLPolyDataWriter.h"
+#include "vtkXfrogReader.h"
+
+#include "TreeGenerator.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace
+{
+constexpr const char* Usage =
+  "usage:\n"
+  "  tree-remodel info FILE [--levels A,B,C] [--json]\n"
+  "  tree-remodel remodel FILE [--levels A,B,C] [--no-simplify] [--drop-orphans]\n"
+  "                       --skeleton OUT.vtp\n"
+  "  tree-remodel generate OUT.obj [--branches N] [--levels L] [--seed S]\n"
+  "                       [--layout quads|triangles|tube|arbaro] [--names xfrog|lower|upper]\n"
+  "                       [--leaves] [--z-up] [--whorls] [--truth TRUTH.json]\n";
+
+/// Collects VTK errors so they reach stderr once, cleanly, without VTK's banner.
+class ErrorCollector : public vtkCommand
+{
+public:
+  static ErrorCollector* New() { return new ErrorCollector; }
+  void Execute(vtkObject*, unsigned long event, void* data) override
+  {
+    if (!data)
+    {
+      return;
+    }
+    const std::string message = static_cast<const char*>(data);
+    // The executive's own "returned failure for request" dump repeats the
+    // algorithm's error in pipeline jargon: the algorithm's message suffices.
+    if (message.find("returned failure for request") != std::string::npos)
+    {
+      return;
+    }
+    (event == vtkCommand::ErrorEvent ? this->Errors : this->Warnings).push_back(Strip(message));
+  }
+  void Watch(vtkAlgorithm* algorithm)
+  {
+    algorithm->AddObserver(vtkCommand::ErrorEvent, this);
+    algorithm->AddObserver(vtkCommand::WarningEvent, this);
+    algorithm->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, this);
+  }
+  std::vector<std::string> Errors, Warnings;
+
+private:
+  /// VTK messages read "ERROR: In file, line N\nclass (0x...): text": keep the text.
+  static std::string Strip(const std::string& message)
+  {
+    std::string text = message;
+    const auto banner = text.find("): ");
+    if (banner != std::string::npos)
+    {
+      text = text.substr(banner + 3);
+    }
+    while (!text.empty() && (text.back() == '\n' || text.back() == ' '))
+    {
+      text.pop_back();
+    }
+    return text;
+  }
+};
+
+struct Arguments
+{
+  std::vector<std::string> Positional;
+  std::map<std::string, std::string> Options; // "--key" -> value ("" for flags)
+};
+
+bool ParseArguments(int argc, char* argv[], const std::vector<std::string>& withValue,
+  const std::vector<std::string>& flags, Arguments& args, std::string& error)
+{
+  for (int i = 2; i < argc; ++i)
+  {
+    const std::string arg = argv[i];
+    if (arg.rfind("--", 0) != 0)
+    {
+      args.Positional.push_back(arg);
+      continue;
+    }
+    if (std::find(withValue.begin(), withValue.end(), arg) != withValue.end())
+    {
+      if (i + 1 >= argc)
+      {
+        error = "option " + arg + " needs a value";
+        return false;
+      }
+      args.Options[arg] = argv[++i];
+    }
+    else if (std::find(flags.begin(), flags.end(), arg) != flags.end())
+    {
+      args.Options[arg] = "";
+    }
+    else
+    {
+      error = "unknown option " + arg;
+      return false;
+    }
+  }
+  return true;
+}
+
+int Fail(const std::string& message)
+{
+  std::cerr << "tree-remodel: error: " << message << "\n";
+  return 1;
+}
+
+int FailAll(const ErrorCollector& errors, const std::string& fallback)
+{
+  if (errors.Errors.empty())
+  {
+    return Fail(fallback);
+  }
+  for (const auto& e : errors.Errors)
+  {
+    std::cerr << "tree-remodel: error: " << e;
+    if (e.empty() || e.back() != '\n')
+    {
+      std::cerr << "\n";
+    }
+  }
+  return 1;
+}
+
+/// Write `data` atomically: to OUT.tmp first, then rename over OUT.
+bool WritePolyData(vtkPolyData* data, const std::string& path, std::string& error)
+{
+  const std::string temporary = path + ".tmp";
+  vtkNew<vtkXMLPolyDataWriter> writer;
+  writer->SetFileName(temporary.c_str());
+  writer->SetInputData(data);
+  writer->SetDataModeToAppended();
+  writer->SetCompressorTypeToZLib();
+  if (writer->Write() != 1 || writer->GetErrorCode() != 0)
+  {
+    std::remove(temporary.c_str());
+    error = "cannot write " + path;
+    return false;
+  }
+  if (std::rename(temporary.c_str(), path.c_str()) != 0)
+  {
+    std::remove(temporary.c_str());
+    error = "cannot move the output into place: " + path;
+    return false;
+  }
+  return true;
+}
+
+int Info(int argc, char* argv[])
+{
+  Arguments args;
+  std::string error;
+  if (!ParseArguments(argc, argv, { "--levels" }, { "--json" }, args, error) ||
+    args.Positional.size() != 1)
+  {
+    return Fail(error.empty() ? std::string("info needs exactly one FILE\n") + Usage : error);
+  }
+  vtkNew<ErrorCollector> errors;
+  vtkNew<vtkXfrogReader> reader;
+  errors->Watch(reader);
+  reader->SetFileName(args.Positional[0].c_str());
+  if (args.Options.count("--levels"))
+  {
+    reader->SetLevelNames(args.Options["--levels"].c_str());
+  }
+  reader->Update();
+  vtkPolyData* branches = reader->GetOutput(0);
+  if (!errors->Errors.empty() || branches->GetNumberOfCells() == 0)
+  {
+    return FailAll(*errors, "no branch geometry read from " + args.Positional[0]);
+  }
+
+  // Per level: branches and cross-sections.
+  const int numLevels = reader->GetNumberOfLevels();
+  std::vector<long> levelBranches(numLevels, 0), levelSections(numLevels, 0);
+  auto* branchLevel = vtkIntArray::SafeDownCast(branches->GetFieldData()->GetArray("BranchLevel"));
+  auto* sectionOffset =
+    vtkIntArray::SafeDownCast(branches->GetFieldData()->GetArray("BranchSectionOffset"));
+  for (vtkIdType b = 0; b < reader->GetNumberOfBranches(); ++b)
+  {
+    const int level = branchLevel->GetValue(b);
+    levelBranches[level]++;
+    levelSections[level] += sectionOffset->GetValue(b + 1) - sectionOffset->GetValue(b);
+  }
+
+  if (args.Options.count("--json"))
+  {
+    nlohmann::json out;
+    out["file"] = args.Positional[0];
+    out["branches"] = reader->GetNumberOfBranches();
+    out["crossSections"] = reader->GetNumberOfCrossSections();
+    out["leaves"] = reader->GetNumberOfLeaves();
+    out["levelsInferred"] = reader->GetLevelsWereInferred();
+    out["readSeconds"] = reader->GetReadTime();
+    out["levels"] = nlohmann::json::array();
+    for (int l = 0; l < numLevels; ++l)
+    {
+      out["levels"].push_back({ { "name", reader->GetLevelName(l) },
+        { "branches", levelBranches[l] }, { "crossSections", levelSections[l] } });
+    }
+    out["warnings"] = errors->Warnings;
+    std::cout << out.dump(2) << "\n";
+    return 0;
+  }
+  std::cout << "file:           " << args.Positional[0] << "\n"
+            << "branches:       " << reader->GetNumberOfBranches() << "\n"
+            << "cross-sections: " << reader->GetNumberOfCrossSections() << "\n"
+            << "leaves:         " << reader->GetNumberOfLeaves() << "\n"
+            << "read time:      " << reader->GetReadTime() << " s\n"
+            << "levels (" << (reader->GetLevelsWereInferred() ? "inferred" : "given")
+            << ", root first):\n";
+  for (int l = 0; l < numLevels; ++l)
+  {
+    std::cout << "  " << l << " " << reader->GetLevelName(l) << ": " << levelBranches[l]
+              << " branches, " << levelSections[l] << " cross-sections\n";
+  }
+  for (const auto& w : errors->Warnings)
+  {
+    std::cerr << "tree-remodel: warning: " << w << (w.empty() || w.back() != '\n' ? "\n" : "");
+  }
+  return 0;
+}
+
+int Remodel(int argc, char* argv[])
+{
+  Arguments args;
+  std::string error;
+  if (!ParseArguments(argc, argv, { "--levels", "--skeleton" }, { "--no-simplify", "--drop-orphans" },
+        args, error) ||
+    args.Positional.size() != 1)
+  {
+    return Fail(error.empty() ? std::string("remodel needs exactly one FILE\n") + Usage : error);
+  }
+  if (!args.Options.count("--skeleton"))
+  {
+    return Fail("remodel needs an output: --skeleton OUT.vtp");
+  }
+  vtkNew<ErrorCollector> errors;
+  vtkNew<vtkXfrogReader> reader;
+  errors->Watch(reader);
+  reader->SetFileName(args.Positional[0].c_str());
+  if (args.Options.count("--levels"))
+  {
+    reader->SetLevelNames(args.Options["--levels"].c_str());
+  }
+  vtkNew<vtkSkeletonExtractor> skeleton;
+  errors->Watch(skeleton);
+  skeleton->SetInputConnection(reader->GetOutputPort(0));
+  skeleton->SetSimplify(!args.Options.count("--no-simplify"));
+  if (args.Options.count("--drop-orphans"))
+  {
+    skeleton->SetOrphanPolicy(vtkSkeletonExtractor::DROP_ORPHANS);
+  }
+  skeleton->Update();
+  if (!errors->Errors.empty() || skeleton->GetOutput()->GetNumberOfCells() == 0)
+  {
+    return FailAll(*errors, "no skeleton could be built from " + args.Positional[0]);
+  }
+  for (const auto& w : errors->Warnings)
+  {
+    std::cerr << "tree-remodel: warning: " << w << (w.empty() || w.back() != '\n' ? "\n" : "");
+  }
+  if (!WritePolyData(skeleton->GetOutput(), args.Options["--skeleton"], error))
+  {
+    return Fail(error);
+  }
+  std::cout << "skeleton: " << skeleton->GetOutput()->GetNumberOfCells() << " bones, "
+            << reader->GetNumberOfBranches() << " branches -> " << args.Options["--skeleton"]
+            << "\n";
+  return 0;
+}
+
+int Generate(int argc, char* argv[])
+{
+  Arguments args;
+  std::string error;
+  if (!ParseArguments(argc, argv,
+        { "--branches", "--levels", "--seed", "--layout", "--names", "--truth" },
+        { "--leaves", "--z-up", "--whorls" }, args, error) ||
+    args.Positional.size() != 1)
+  {
+    return Fail(error.empty() ? std::string("generate needs exactly one OUT.obj\n") + Usage : error);
+  }
+  treeremodel::TreeGeneratorOptions options;
+  try
+  {
+    const int levels = args.Options.count("--levels") ? std::stoi(args.Options["--levels"]) : 3;
+    if (levels < 1 || levels > 5)
+    {
+      return Fail("--levels must be 1 to 5");
+    }
+    if (args.Options.count("--branches"))
+    {
+      const long n = std::stol(args.Options["--branches"]);
+      if (n < 1 || n > 10000000)
+      {
+        return Fail("--branches must be 1 to 10000000");
+      }
+      options = treeremodel::OptionsForBranchCount(static_cast<std::size_t>(n), levels);
+    }
+    options.Levels = levels;
+    if (args.Options.count("--seed"))
+    {
+      options.Seed = static_cast<std::uint32_t>(std::stoul(args.Options["--seed"]));
+    }
+  }
+  catch (const std::exception&)
+  {
+    return Fail("--branches, --levels and --seed take whole numbers");
+  }
+  const std::string layout = args.Options.count("--layout") ? args.Options["--layout"] : "quads";
+  const std::map<std::string, treeremodel::SectionLayout> layouts{
+    { "quads", treeremodel::SectionLayout::Quads },
+    { "triangles", treeremodel::SectionLayout::TrianglePairs },
+    { "tube", treeremodel::SectionLayout::Tube }, { "arbaro", treeremodel::SectionLayout::Arbaro }
+  };
+  if (!layouts.count(layout))
+  {
+    return Fail("unknown --layout " + layout);
+  }
+  options.Layout = layouts.at(layout);
+  const std::string names = args.Options.count("--names") ? args.Options["--names"] : "xfrog";
+  const std::map<std::string, treeremodel::NameStyle> styles{
+    { "xfrog", treeremodel::NameStyle::Capitalized },
+    { "lower", treeremodel::NameStyle::Lowercase }, { "upper", treeremodel::NameStyle::Uppercase }
+  };
+  if (!styles.count(names))
+  {
+    return Fail("unknown --names " + names);
+  }
+  options.Names = styles.at(names);
+  options.Leaves = args.Options.count("--leaves") > 0;
+  options.ZUp = args.Options.count("--z-up") > 0;
+  options.Whorls = args.Options.count("--whorls") > 0;
+
+  const auto tree = treeremodel::GenerateTree(options);
+  const std::string out = args.Positional[0];
+  if (!treeremodel::WriteXfrogObjFile(tree, options, out + ".tmp", error) ||
+    std::rename((out + ".tmp").c_str(), out.c_str()) != 0)
+  {
+    std::remove((out + ".tmp").c_str());
+    return Fail(error.empty() ? "cannot write " + out : error);
+  }
+  if (args.Options.count("--truth"))
+  {
+    nlohmann::json truth;
+    truth["levels"] = tree.LevelNames;
+    truth["branches"] = nlohmann::json::array();
+    for (const auto& b : tree.Branches)
+    {
+      truth["branches"].push_back({ { "name", b.Name }, { "level", b.Level },
+        { "parent", b.Parent },
+        { "attachPoint", { b.AttachPoint.x, b.AttachPoint.y, b.AttachPoint.z } },
+        { "sections", b.Joints.size() } });
+    }
+    truth["leaves"] = tree.NumLeaves;
+    const std::string truthPath = args.Options["--truth"];
+    std::ofstream file(truthPath + ".tmp");
+    file << truth.dump(1) << "\n";
+    file.close();
+    if (!file || std::rename((truthPath + ".tmp").c_str(), truthPath.c_str()) != 0)
+    {
+      std::remove((truthPath + ".tmp").c_str());
+      return Fail("cannot write " + truthPath);
+    }
+  }
+  std::cout << "generated " << tree.Branches.size() << " branches over " << tree.LevelNames.size()
+            << " levels -> " << out << "\n";
+  return 0;
+}
+} // namespace
+
+int main(int argc, char* argv[])
+{
+  if (argc < 2)
+  {
+    std::cerr << Usage;
+    return 2;
+  }
+  const std::string command = argv[1];
+  if (command == "info")
+  {
+    return Info(argc, argv);
+  }
+  if (command == "remodel")
+  {
+    return Remodel(argc, argv);
+  }
+  if (command == "generate")
+  {
+    return Generate(argc, argv);
+  }
+  if (command == "--help" || command == "-h" || command == "help")
+  {
+    std::cout << Usage;
+    return 0;
+  }
+  std::cerr << "tree-remodel: error: unknown command '" << command << "'\n" << Usage;
+  return 2;
+}

@@ -1,0 +1,340 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vtkXfrogReader.h"
+
+#include "vtkCellArray.h"
+#include "vtkCellData.h"
+#include "vtkDoubleArray.h"
+#include "vtkFieldData.h"
+#include "vtkFloatArray.h"
+#include "vtkInformation.h"
+#include "vtkInformationVector.h"
+#include "vtkIntArray.h"
+#include "vtkObjectFactory.h"
+#include "vtkPoints.h"
+#include "vtkPolyData.h"
+#include "vtkStringArray.h"
+#include "vtkTypeInt32Array.h"
+#include "vtkTypeInt64Array.h"
+
+#include "ObjParser.h"
+#include "XfrogTree.h"
+
+#include <algorithm>
+#include <chrono>
+#include <limits>
+
+vtkStandardNewMacro(vtkXfrogReader);
+
+namespace
+{
+std::vector<std::string> SplitList(const char* text)
+{
+  std::vector<std::string> items;
+  if (!text)
+  {
+    return items;
+  }
+  std::string current;
+  auto flush = [&]() {
+    const auto begin = current.find_first_not_of(" \t");
+    if (begin != std::string::npos)
+    {
+      const auto end = current.find_last_not_of(" \t");
+      items.push_back(current.substr(begin, end - begin + 1));
+    }
+    current.clear();
+  };
+  for (const char* c = text; *c; ++c)
+  {
+    if (*c == ',')
+    {
+      flush();
+    }
+    else
+    {
+      current.push_back(*c);
+    }
+  }
+  flush();
+  return items;
+}
+
+/// Copies the given faces into `output`, keeping only the points they use.
+/// Offsets/connectivity use 32-bit storage when they fit (halves the memory).
+template <typename IdArray>
+void FillFaces(const treeremodel::ObjMesh& mesh, const std::vector<std::int32_t>& faces,
+  vtkPolyData* output)
+{
+  std::vector<std::int32_t> newId(mesh.NumPoints(), -1);
+  std::int64_t numCorners = 0;
+  for (const auto f : faces)
+  {
+    numCorners += mesh.FaceOffsets[f + 1] - mesh.FaceOffsets[f];
+  }
+
+  vtkNew<IdArray> offsets;
+  offsets->SetNumberOfValues(static_cast<vtkIdType>(faces.size()) + 1);
+  vtkNew<IdArray> connectivity;
+  connectivity->SetNumberOfValues(numCorners);
+  std::int32_t numPoints = 0;
+  vtkIdType corner = 0;
+  for (std::size_t i = 0; i < faces.size(); ++i)
+  {
+    offsets->SetValue(static_cast<vtkIdType>(i), corner);
+    const auto f = faces[i];
+    for (auto c = mesh.FaceOffsets[f]; c < mesh.FaceOffsets[f + 1]; ++c)
+    {
+      const auto old = mesh.FaceVertices[c];
+      if (newId[old] < 0)
+      {
+        newId[old] = numPoints++;
+      }
+      connectivity->SetValue(corner++, newId[old]);
+    }
+  }
+  offsets->SetValue(static_cast<vtkIdType>(faces.size()), corner);
+
+  vtkNew<vtkFloatArray> coords;
+  coords->SetNumberOfComponents(3);
+  coords->SetNumberOfTuples(numPoints);
+  float* xyz = coords->GetPointer(0);
+  for (std::size_t old = 0; old < newId.size(); ++old)
+  {
+    if (newId[old] >= 0)
+    {
+      std::copy_n(&mesh.Positions[3 * old], 3, xyz + 3 * static_cast<std::size_t>(newId[old]));
+    }
+  }
+  vtkNew<vtkPoints> points;
+  points->SetData(coords);
+  vtkNew<vtkCellArray> polys;
+  polys->SetData(offsets, connectivity);
+  output->SetPoints(points);
+  output->SetPolys(polys);
+}
+
+void CopyFaces(
+  const treeremodel::ObjMesh& mesh, const std::vector<std::int32_t>& faces, vtkPolyData* output)
+{
+  if (mesh.FaceVertices.size() < static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
+  {
+    FillFaces<vtkTypeInt32Array>(mesh, faces, output);
+  }
+  else
+  {
+    FillFaces<vtkTypeInt64Array>(mesh, faces, output);
+  }
+}
+
+vtkNew<vtkIntArray> MakeIntArray(const char* name, vtkIdType size)
+{
+  vtkNew<vtkIntArray> array;
+  array->SetName(name);
+  array->SetNumberOfValues(size);
+  return array;
+}
+} // namespace
+
+//------------------------------------------------------------------------------
+vtkXfrogReader::vtkXfrogReader()
+{
+  this->SetNumberOfInputPorts(0);
+  this->SetNumberOfOutputPorts(2);
+  this->SetLeafPatterns("leaf,needle,flower,blossom,frond");
+}
+
+//------------------------------------------------------------------------------
+vtkXfrogReader::~vtkXfrogReader()
+{
+  this->SetFileName(nullptr);
+  this->SetLevelNames(nullptr);
+  this->SetLeafPatterns(nullptr);
+}
+
+//------------------------------------------------------------------------------
+int vtkXfrogReader::GetNumberOfLevels() const
+{
+  return static_cast<int>(this->FoundLevelNames.size());
+}
+
+//------------------------------------------------------------------------------
+const char* vtkXfrogReader::GetLevelName(int level) const
+{
+  if (level < 0 || level >= this->GetNumberOfLevels())
+  {
+    return nullptr;
+  }
+  return this->FoundLevelNames[level].c_str();
+}
+
+//------------------------------------------------------------------------------
+int vtkXfrogReader::RequestData(
+  vtkInformation*, vtkInformationVector**, vtkInformationVector* outputVector)
+{
+  vtkPolyData* branches = vtkPolyData::GetData(outputVector, 0);
+  vtkPolyData* leaves = vtkPolyData::GetData(outputVector, 1);
+  branches->Initialize();
+  leaves->Initialize();
+  this->FoundLevelNames.clear();
+  this->Warnings.clear();
+  this->NumberOfBranches = this->NumberOfCrossSections = this->NumberOfLeaves = 0;
+
+  if (!this->FileName || !*this->FileName)
+  {
+    vtkErrorMacro(<< "No FileName was set.");
+    return 0;
+  }
+  const auto start = std::chrono::steady_clock::now();
+
+  treeremodel::ObjMesh mesh;
+  std::string error;
+  treeremodel::ObjParseOptions parseOptions;
+  parseOptions.NumThreads = this->NumberOfThreads;
+  if (!treeremodel::ParseObjFile(this->FileName, mesh, error, parseOptions))
+  {
+    vtkErrorMacro(<< error);
+    return 0;
+  }
+  this->UpdateProgress(0.5);
+  if (this->GetAbortExecute())
+  {
+    return 1;
+  }
+
+  treeremodel::XfrogTreeOptions treeOptions;
+  treeOptions.LevelNames = SplitList(this->LevelNames);
+  treeOptions.LeafPatterns = SplitList(this->LeafPatterns);
+  treeremodel::XfrogTree tree;
+  if (!treeremodel::BuildXfrogTree(mesh, this->FileName, treeOptions, tree, error))
+  {
+    vtkErrorMacro(<< error);
+    return 0;
+  }
+  this->UpdateProgress(0.7);
+
+  // Port 0: branch faces in branch order, then cross-section order.
+  std::vector<std::int32_t> branchFaces;
+  branchFaces.reserve(mesh.NumFaces());
+  vtkIdType numSections = 0;
+  for (const auto& branch : tree.Branches)
+  {
+    numSections += static_cast<vtkIdType>(branch.Sections.size());
+    for (const auto& section : branch.Sections)
+    {
+      branchFaces.insert(branchFaces.end(), section.Faces.begin(), section.Faces.end());
+    }
+  }
+  CopyFaces(mesh, branchFaces, branches);
+
+  const auto numFaces = static_cast<vtkIdType>(branchFaces.size());
+  auto branchId = MakeIntArray("BranchId", numFaces);
+  auto level = MakeIntArray("Level", numFaces);
+  auto crossSection = MakeIntArray("CrossSection", numFaces);
+  const auto numBranches = static_cast<vtkIdType>(tree.Branches.size());
+  vtkNew<vtkStringArray> branchName;
+  branchName->SetName("BranchName");
+  branchName->SetNumberOfValues(numBranches);
+  auto branchLevel = MakeIntArray("BranchLevel", numBranches);
+  auto sectionOffset = MakeIntArray("BranchSectionOffset", numBranches + 1);
+  vtkNew<vtkDoubleArray> sectionCenter;
+  sectionCenter->SetName("SectionCenter");
+  sectionCenter->SetNumberOfComponents(3);
+  sectionCenter->SetNumberOfTuples(numSections);
+  vtkNew<vtkDoubleArray> sectionNormal;
+  sectionNormal->SetName("SectionNormal");
+  sectionNormal->SetNumberOfComponents(3);
+  sectionNormal->SetNumberOfTuples(numSections);
+  vtkNew<vtkDoubleArray> sectionWidth;
+  sectionWidth->SetName("SectionWidth");
+  sectionWidth->SetNumberOfValues(numSections);
+
+  vtkIdType cell = 0;
+  vtkIdType section = 0;
+  for (vtkIdType b = 0; b < numBranches; ++b)
+  {
+    const auto& branch = tree.Branches[b];
+    branchName->SetValue(b, branch.Name);
+    branchLevel->SetValue(b, branch.Level);
+    sectionOffset->SetValue(b, static_cast<int>(section));
+    for (std::size_t s = 0; s < branch.Sections.size(); ++s, ++section)
+    {
+      const auto& cs = branch.Sections[s];
+      sectionCenter->SetTuple3(section, cs.Center.x, cs.Center.y, cs.Center.z);
+      sectionNormal->SetTuple3(section, cs.Normal.x, cs.Normal.y, cs.Normal.z);
+      sectionWidth->SetValue(section, cs.Width);
+      for (std::size_t f = 0; f < cs.Faces.size(); ++f, ++cell)
+      {
+        branchId->SetValue(cell, static_cast<int>(b));
+        level->SetValue(cell, branch.Level);
+        crossSection->SetValue(cell, static_cast<int>(s));
+      }
+    }
+  }
+  sectionOffset->SetValue(numBranches, static_cast<int>(section));
+  branches->GetCellData()->AddArray(branchId);
+  branches->GetCellData()->AddArray(level);
+  branches->GetCellData()->AddArray(crossSection);
+  branches->GetCellData()->SetActiveScalars("Level");
+
+  vtkNew<vtkStringArray> levelNames;
+  levelNames->SetName("LevelNames");
+  for (const auto& name : tree.LevelNames)
+  {
+    levelNames->InsertNextValue(name);
+  }
+  vtkFieldData* fd = branches->GetFieldData();
+  fd->AddArray(branchName);
+  fd->AddArray(branchLevel);
+  fd->AddArray(levelNames);
+  fd->AddArray(sectionOffset);
+  fd->AddArray(sectionCenter);
+  fd->AddArray(sectionWidth);
+  fd->AddArray(sectionNormal);
+  this->UpdateProgress(0.9);
+
+  // Port 1: leaves and other non-branch geometry.
+  if (!tree.LeafFaces.empty())
+  {
+    CopyFaces(mesh, tree.LeafFaces, leaves);
+    const auto numLeafFaces = static_cast<vtkIdType>(tree.LeafFaces.size());
+    auto leafId = MakeIntArray("LeafId", numLeafFaces);
+    auto leafBranch = MakeIntArray("BranchId", numLeafFaces);
+    std::int32_t maxLeaf = -1;
+    for (vtkIdType i = 0; i < numLeafFaces; ++i)
+    {
+      leafId->SetValue(i, tree.LeafId[i]);
+      leafBranch->SetValue(i, tree.LeafBranch[i]);
+      maxLeaf = std::max(maxLeaf, tree.LeafId[i]);
+    }
+    leaves->GetCellData()->AddArray(leafId);
+    leaves->GetCellData()->AddArray(leafBranch);
+    this->NumberOfLeaves = maxLeaf + 1;
+  }
+
+  this->FoundLevelNames = tree.LevelNames;
+  this->Warnings = tree.Warnings;
+  for (const auto& warning : this->Warnings)
+  {
+    vtkWarningMacro(<< warning);
+  }
+  this->LevelsWereInferred = tree.LevelsInferred;
+  this->NumberOfBranches = numBranches;
+  this->NumberOfCrossSections = numSections;
+  this->ReadTime =
+    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  this->UpdateProgress(1.0);
+  return 1;
+}
+
+//------------------------------------------------------------------------------
+void vtkXfrogReader::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "FileName: " << (this->FileName ? this->FileName : "(none)") << "\n";
+  os << indent << "LevelNames: " << (this->LevelNames ? this->LevelNames : "(inferred)") << "\n";
+  os << indent << "LeafPatterns: " << (this->LeafPatterns ? this->LeafPatterns : "") << "\n";
+  os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
+  os << indent << "NumberOfBranches: " << this->NumberOfBranches << "\n";
+  os << indent << "NumberOfCrossSections: " << this->NumberOfCrossSections << "\n";
+  os << indent << "NumberOfLeaves: " << this->NumberOfLeaves << "\n";
+}

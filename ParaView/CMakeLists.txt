@@ -1,0 +1,7 @@
+# The same module sources, built as a ParaView 5.11 plugin. The server-manager
+# XML lives here so the VTK modules build without ParaView.
+paraview_add_plugin(TreeRemodel
+  VERSION "${PROJECT_VERSION}"
+  MODULES TreeRemodel::Filters
+  MODULE_FILES ${treeremodel_module_files}
+  SERVER_MANAGER_XML TreeRemodel.xml)

@@ -1,0 +1,47 @@
+# Tests of the VTK modules and the command-line program. The plain C++ cores
+# register their own GoogleTest suite in Core/.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+set(TREEREMODEL_TEST_DATA "${CMAKE_CURRENT_SOURCE_DIR}/Data")
+set(TREEREMODEL_TEST_TEMP "${CMAKE_BINARY_DIR}/Testing/Temporary")
+file(MAKE_DIRECTORY "${TREEREMODEL_TEST_TEMP}")
+
+add_executable(TreeRemodelFiltersTests
+  Cxx/TestXfrogReader.cxx
+  Cxx/TestSkeletonExtractor.cxx)
+target_link_libraries(TreeRemodelFiltersTests PRIVATE
+  TreeRemodel::Filters TreeRemodelCore GTest::gtest_main
+  VTK::CommonCore VTK::CommonDataModel VTK::IOXML VTK::IOGeometry)
+target_compile_definitions(TreeRemodelFiltersTests PRIVATE
+  TREEREMODEL_TEST_DATA="${TREEREMODEL_TEST_DATA}"
+  TREEREMODEL_TEST_TEMP="${TREEREMODEL_TEST_TEMP}")
+vtk_module_autoinit(TARGETS TreeRemodelFiltersTests
+  MODULES TreeRemodel::Filters VTK::IOXML VTK::IOGeometry)
+gtest_discover_tests(TreeRemodelFiltersTests DISCOVERY_TIMEOUT 60)
+
+# The cores must stay free of VTK (TTK's rule): they are reused and fuzzed alone.
+add_test(NAME CoreHasNoVTKInclude
+  COMMAND sh -c "! grep -rnE '#include [<\"]vtk' '${PROJECT_SOURCE_DIR}/Core'")
+
+# Command-line program.
+set(sample "${TREEREMODEL_TEST_DATA}/sample-tree.obj")
+add_test(NAME CLI.InfoJson COMMAND tree-remodel info "${sample}" --json)
+set_tests_properties(CLI.InfoJson PROPERTIES
+  PASS_REGULAR_EXPRESSION "\"branches\": [1-9][0-9]*")
+add_test(NAME CLI.InfoText COMMAND tree-remodel info "${sample}")
+set_tests_properties(CLI.InfoText PROPERTIES
+  PASS_REGULAR_EXPRESSION "levels \\(inferred, root first\\)")
+add_test(NAME CLI.MissingFileFails COMMAND tree-remodel info "${TREEREMODEL_TEST_TEMP}/no-such.obj")
+set_tests_properties(CLI.MissingFileFails PROPERTIES WILL_FAIL ON)
+add_test(NAME CLI.MissingFileNamesFile COMMAND tree-remodel info "${TREEREMODEL_TEST_TEMP}/no-such.obj")
+set_tests_properties(CLI.MissingFileNamesFile PROPERTIES
+  PASS_REGULAR_EXPRESSION "error: .*no-such.obj")
+add_test(NAME CLI.UnknownCommandFails COMMAND tree-remodel frobnicate)
+set_tests_properties(CLI.UnknownCommandFails PROPERTIES WILL_FAIL ON)
+add_test(NAME CLI.GenerateThenInfo COMMAND sh -c
+  "'$<TARGET_FILE:tree-remodel>' generate '${TREEREMODEL_TEST_TEMP}/cli-gen.obj' --branches 200 --levels 3 --leaves --truth '${TREEREMODEL_TEST_TEMP}/cli-gen.json' && '$<TARGET_FILE:tree-remodel>' info '${TREEREMODEL_TEST_TEMP}/cli-gen.obj' --json > '${TREEREMODEL_TEST_TEMP}/cli-gen-info.json' && python3 '${CMAKE_CURRENT_SOURCE_DIR}/Python/compare_info_truth.py' '${TREEREMODEL_TEST_TEMP}/cli-gen-info.json' '${TREEREMODEL_TEST_TEMP}/cli-gen.json'")
+add_test(NAME CLI.RemodelSkeleton COMMAND sh -c
+  "rm -f '${TREEREMODEL_TEST_TEMP}/cli-skel.vtp' && '$<TARGET_FILE:tree-remodel>' remodel '${sample}' --skeleton '${TREEREMODEL_TEST_TEMP}/cli-skel.vtp' && test -s '${TREEREMODEL_TEST_TEMP}/cli-skel.vtp' && grep -q BranchParent '${TREEREMODEL_TEST_TEMP}/cli-skel.vtp'")
+add_test(NAME CLI.RemodelBadInputWritesNothing COMMAND sh -c
+  "printf 'v 1 2\\nf 1 2 3\\n' > '${TREEREMODEL_TEST_TEMP}/bad.obj'; rm -f '${TREEREMODEL_TEST_TEMP}/bad-skel.vtp'; if '$<TARGET_FILE:tree-remodel>' remodel '${TREEREMODEL_TEST_TEMP}/bad.obj' --skeleton '${TREEREMODEL_TEST_TEMP}/bad-skel.vtp'; then exit 1; fi; test ! -e '${TREEREMODEL_TEST_TEMP}/bad-skel.vtp' && test ! -e '${TREEREMODEL_TEST_TEMP}/bad-skel.vtp.tmp'")

@@ -1,0 +1,75 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Shared helpers of the VTK-level tests.
+#ifndef TreeRemodel_TestUtilities_h
+#define TreeRemodel_TestUtilities_h
+
+#include "vtkAlgorithm.h"
+#include "vtkCommand.h"
+#include "vtkExecutive.h"
+#include "vtkNew.h"
+
+#include "TreeGenerator.h"
+
+#include <glm/glm.hpp>
+
+#include <stdexcept>
+#include <string>
+
+namespace treeremodel
+{
+/// Writes a generated tree to the test temporary folder and returns the path.
+inline std::string WriteTemporaryTree(
+  const GeneratedTree& tree, const TreeGeneratorOptions& options, const std::string& stem)
+{
+  const std::string path = std::string(TREEREMODEL_TEST_TEMP) + "/" + stem + ".obj";
+  std::string error;
+  if (!WriteXfrogObjFile(tree, options, path, error))
+  {
+    throw std::runtime_error(error);
+  }
+  return path;
+}
+
+/// Collects error (and warning) messages instead of printing them.
+class MessageCollector : public vtkCommand
+{
+public:
+  static MessageCollector* New() { return new MessageCollector; }
+  void Execute(vtkObject*, unsigned long event, void* data) override
+  {
+    if (data)
+    {
+      (event == vtkCommand::ErrorEvent ? this->Errors : this->Warnings) +=
+        static_cast<const char*>(data);
+    }
+  }
+  std::string Errors, Warnings;
+};
+
+/// Updates `algorithm` with its messages captured; returns the executive's result
+/// (1 success, 0 failure). `errors`, if given, receives the error text.
+inline int UpdateQuietly(vtkAlgorithm* algorithm, std::string* errors = nullptr,
+  std::string* warnings = nullptr)
+{
+  vtkNew<MessageCollector> collector;
+  const auto e = algorithm->AddObserver(vtkCommand::ErrorEvent, collector);
+  const auto w = algorithm->AddObserver(vtkCommand::WarningEvent, collector);
+  // The executive reports "returned failure for request" itself: keep it quiet too.
+  vtkExecutive* executive = algorithm->GetExecutive();
+  const auto x = executive->AddObserver(vtkCommand::ErrorEvent, collector);
+  const int result = executive->Update();
+  algorithm->RemoveObserver(e);
+  algorithm->RemoveObserver(w);
+  executive->RemoveObserver(x);
+  if (errors)
+  {
+    *errors = collector->Errors;
+  }
+  if (warnings)
+  {
+    *warnings = collector->Warnings;
+  }
+  return result;
+}
+} // namespace treeremodel
+#endif

@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# Sets up a fresh Debian 12 machine, builds TreeRemodel and runs the main job on
+# the bundled sample tree: read it, print its structure, extract its skeleton.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/install-deps.sh vtk
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=OFF -DTREEREMODEL_BENCHMARKS=OFF >/dev/null
+cmake --build build -j"$(nproc)" --target tree-remodel
+sample=Testing/Data/sample-tree.obj
+mkdir -p out
+./build/bin/tree-remodel info "$sample"
+./build/bin/tree-remodel remodel "$sample" --skeleton out/sample-skeleton.vtp
+echo "Open out/sample-skeleton.vtp in ParaView (colour by Level)."
