@@ -316,6 +316,643 @@ struct BranchInput
   std::size_t FaceBegin = 0, FaceEnd = 0; // into Builder::BranchFaces
 };
 
+/// Cuts branches into cross-sections. One per thread: vertex ids are mapped
+/// to a small local range per face set (the id range itself when dense, else
+/// the sorted distinct ids), so threads share nothing and no scratch array
+/// grows with the whole mesh.
+class SectionWorker
+{
+public:
+  SectionWorker(const ObjMesh& mesh, const std::string& fileName)
+    : Mesh(&mesh)
+    , File(&fileName)
+  {
+  }
+
+  /// Section faces of the branches done by this worker, in section order;
+  /// CrossSection::FaceBegin indexes here until the builder gathers them.
+  std::vector<Int32> Faces;
+  /// (branch index, message) in branch order.
+  std::vector<std::pair<std::size_t, std::string>> Warnings;
+
+  // Local-index scratch (stamps avoid clearing; stale ones are always older).
+  std::vector<Int32> Parent, Stamp, Stamp2, Local;
+  Int32 StampValue = 0;
+
+  std::size_t FaceBegin(Int32 f) const
+  {
+    return static_cast<std::size_t>(this->Mesh->FaceOffsets[static_cast<std::size_t>(f)]);
+  }
+  std::size_t FaceEnd(Int32 f) const
+  {
+    return static_cast<std::size_t>(this->Mesh->FaceOffsets[static_cast<std::size_t>(f) + 1]);
+  }
+
+  /// Local index of vertex `v` of the face set last given to MapVertices().
+  std::size_t Loc(Int32 v) const
+  {
+    if (this->Dense)
+    {
+      return static_cast<std::size_t>(v - this->Lo);
+    }
+    return static_cast<std::size_t>(
+      std::lower_bound(this->Sorted.begin(), this->Sorted.end(), v) - this->Sorted.begin());
+  }
+
+  /// Union-find over the vertices of `faces`; fills `comp` (per face, in order
+  /// of first face) and returns the component count. Also sets up Loc().
+  Int32 Components(const Int32* faces, std::size_t n, std::vector<Int32>& comp)
+  {
+    this->MapVertices(faces, n);
+    const Int32 stamp = ++this->StampValue;
+    const auto& fv = this->Mesh->FaceVertices;
+    for (std::size_t k = 0; k < n; ++k)
+    {
+      const Int32 f = faces[k];
+      for (std::size_t c = this->FaceBegin(f); c < this->FaceEnd(f); ++c)
+      {
+        const std::size_t v = this->Loc(fv[c]);
+        if (this->Stamp[v] != stamp)
+        {
+          this->Stamp[v] = stamp;
+          this->Parent[v] = static_cast<Int32>(v);
+        }
+      }
+      const Int32 a = this->Find(static_cast<Int32>(this->Loc(fv[this->FaceBegin(f)])));
+      for (std::size_t c = this->FaceBegin(f) + 1; c < this->FaceEnd(f); ++c)
+      {
+        const Int32 b = this->Find(static_cast<Int32>(this->Loc(fv[c])));
+        if (a != b)
+        {
+          this->Parent[static_cast<std::size_t>(b)] = a;
+        }
+      }
+    }
+    const Int32 compStamp = ++this->StampValue;
+    Int32 count = 0;
+    comp.resize(n);
+    for (std::size_t k = 0; k < n; ++k)
+    {
+      const std::size_t r = static_cast<std::size_t>(
+        this->Find(static_cast<Int32>(this->Loc(fv[this->FaceBegin(faces[k])]))));
+      if (this->Stamp2[r] != compStamp)
+      {
+        this->Stamp2[r] = compStamp;
+        this->Local[r] = count++;
+      }
+      comp[k] = this->Local[r];
+    }
+    return count;
+  }
+
+  /// Sections of one branch, appended to `out.Sections` (faces to Faces).
+  bool BranchSections(const BranchInput& in,
+    const Int32* faces,
+    std::size_t index,
+    XfrogBranch& out,
+    std::string& error)
+  {
+    const std::size_t n = in.FaceEnd - in.FaceBegin;
+    const std::size_t base = this->Faces.size();
+    const Int32 count = this->Components(faces, n, this->Comp);
+    // Faces per component, in file order (counting sort).
+    this->CompStart.assign(static_cast<std::size_t>(count) + 1, 0);
+    for (std::size_t k = 0; k < n; ++k)
+    {
+      ++this->CompStart[static_cast<std::size_t>(this->Comp[k]) + 1];
+    }
+    std::partial_sum(this->CompStart.begin(), this->CompStart.end(), this->CompStart.begin());
+    this->CompFaces.resize(n);
+    this->Fill.assign(this->CompStart.begin(), this->CompStart.end() - 1);
+    for (std::size_t k = 0; k < n; ++k)
+    {
+      this->CompFaces[this->Fill[static_cast<std::size_t>(this->Comp[k])]++] = faces[k];
+    }
+    const auto& fv = this->Mesh->FaceVertices;
+    out.Sections.reserve(static_cast<std::size_t>(count)); // exact for squares
+    for (Int32 c = 0; c < count; ++c)
+    {
+      const Int32* cf = this->CompFaces.data() + this->CompStart[static_cast<std::size_t>(c)];
+      const std::size_t cn = this->CompStart[static_cast<std::size_t>(c) + 1] -
+        this->CompStart[static_cast<std::size_t>(c)];
+      // Distinct vertices in order of first use.
+      const Int32 stamp = ++this->StampValue;
+      this->Verts.clear();
+      for (std::size_t k = 0; k < cn; ++k)
+      {
+        for (std::size_t i = this->FaceBegin(cf[k]); i < this->FaceEnd(cf[k]); ++i)
+        {
+          const std::size_t v = this->Loc(fv[i]);
+          if (this->Stamp[v] != stamp)
+          {
+            this->Stamp[v] = stamp;
+            this->Local[v] = static_cast<Int32>(this->Verts.size());
+            this->Verts.push_back(fv[i]);
+          }
+        }
+      }
+      if (this->Verts.size() == 4)
+      {
+        this->Square(cf, cn, out);
+      }
+      else if (this->Verts.size() < 6 || !this->Tube(cf, cn, out))
+      {
+        const auto& lines = this->Mesh->FaceLine;
+        const std::size_t f0 = static_cast<std::size_t>(cf[0]);
+        error = *this->File + ":" + (f0 < lines.size() ? std::to_string(lines[f0]) : "?") +
+          ": group '" + in.Group + "'" +
+          (out.Name != in.Group ? " (branch '" + out.Name + "')" : std::string()) +
+          ": cross-section component of " + std::to_string(cn) + " face(s) and " +
+          std::to_string(this->Verts.size()) +
+          " vertices is neither a square nor a tube of equal rings";
+        return false;
+      }
+    }
+    this->MergeDuplicates(out, base, index);
+    return true;
+  }
+
+private:
+  glm::dvec3 Point(Int32 v) const
+  {
+    const float* p = this->Mesh->Positions.data() + 3 * static_cast<std::size_t>(v);
+    return glm::dvec3(p[0], p[1], p[2]);
+  }
+
+  Int32 Find(Int32 v)
+  {
+    while (this->Parent[static_cast<std::size_t>(v)] != v)
+    {
+      Int32& p = this->Parent[static_cast<std::size_t>(v)];
+      p = this->Parent[static_cast<std::size_t>(p)]; // path halving
+      v = p;
+    }
+    return v;
+  }
+
+  void MapVertices(const Int32* faces, std::size_t n)
+  {
+    const auto& fv = this->Mesh->FaceVertices;
+    Int32 lo = std::numeric_limits<Int32>::max(), hi = -1;
+    std::size_t corners = 0;
+    for (std::size_t k = 0; k < n; ++k)
+    {
+      for (std::size_t c = this->FaceBegin(faces[k]); c < this->FaceEnd(faces[k]); ++c)
+      {
+        lo = std::min(lo, fv[c]);
+        hi = std::max(hi, fv[c]);
+      }
+      corners += this->FaceEnd(faces[k]) - this->FaceBegin(faces[k]);
+    }
+    const std::size_t range = corners ? static_cast<std::size_t>(hi - lo) + 1 : 0;
+    this->Lo = lo;
+    this->Dense = range <= 4 * corners + 64;
+    std::size_t size = range;
+    if (!this->Dense)
+    {
+      this->Sorted.clear();
+      for (std::size_t k = 0; k < n; ++k)
+      {
+        this->Sorted.insert(this->Sorted.end(),
+          fv.begin() + static_cast<std::ptrdiff_t>(this->FaceBegin(faces[k])),
+          fv.begin() + static_cast<std::ptrdiff_t>(this->FaceEnd(faces[k])));
+      }
+      std::sort(this->Sorted.begin(), this->Sorted.end());
+      this->Sorted.erase(std::unique(this->Sorted.begin(), this->Sorted.end()), this->Sorted.end());
+      size = this->Sorted.size();
+    }
+    if (this->Parent.size() < size)
+    {
+      this->Parent.resize(size);
+      this->Stamp.resize(size, 0);
+      this->Stamp2.resize(size, 0);
+      this->Local.resize(size);
+    }
+  }
+
+  void Square(const Int32* cf, std::size_t cn, XfrogBranch& out)
+  {
+    glm::dvec3 p[4];
+    CrossSection s;
+    for (int i = 0; i < 4; ++i)
+    {
+      p[i] = this->Point(this->Verts[static_cast<std::size_t>(i)]);
+      s.Center += p[i];
+    }
+    s.Center *= 0.25;
+    // OrderQuad() then RingWidth() on the ordered ring, from the 6 corner
+    // distances computed once (same sums in the same order: same results).
+    static const int orders[3][4] = { { 0, 1, 2, 3 }, { 0, 1, 3, 2 }, { 0, 2, 1, 3 } };
+    double d[4][4];
+    for (int i = 0; i < 4; ++i)
+    {
+      d[i][i] = 0.0;
+      for (int j = i + 1; j < 4; ++j)
+      {
+        d[i][j] = d[j][i] = glm::distance(p[i], p[j]);
+      }
+    }
+    auto shortest = [&d](const int* map, double& best)
+    {
+      best = std::numeric_limits<double>::infinity();
+      int bestOrder = 0;
+      for (int o = 0; o < 3; ++o)
+      {
+        double perimeter = 0.0;
+        for (int i = 0; i < 4; ++i)
+        {
+          perimeter += d[map[orders[o][i]]][map[orders[o][(i + 1) % 4]]];
+        }
+        if (perimeter < best)
+        {
+          best = perimeter;
+          bestOrder = o;
+        }
+      }
+      return bestOrder;
+    };
+    double perimeter = 0.0;
+    const int* order = orders[shortest(orders[0], perimeter)];
+    shortest(order, perimeter);
+    s.Width = 0.25 * perimeter;
+    glm::dvec3 q[4];
+    for (int i = 0; i < 4; ++i)
+    {
+      q[i] = p[order[i]];
+    }
+    // The ordered ring is robust to triangle winding; the first face picks the side.
+    glm::dvec3 nrm = NewellSum(q, 4);
+    this->Pts.clear();
+    for (std::size_t i = this->FaceBegin(cf[0]); i < this->FaceEnd(cf[0]); ++i)
+    {
+      this->Pts.push_back(this->Point(this->Mesh->FaceVertices[i]));
+    }
+    if (glm::dot(nrm, NewellSum(this->Pts.data(), this->Pts.size())) < 0.0)
+    {
+      nrm = -nrm;
+    }
+    s.Normal = UnitOrZero(nrm, s.Width);
+    s.FaceBegin = this->Faces.size();
+    s.FaceCount = cn;
+    this->Faces.insert(this->Faces.end(), cf, cf + cn);
+    out.Sections.push_back(s);
+  }
+
+  /// Rings of an open tube: BFS layers from one boundary loop.
+  bool Tube(const Int32* cf, std::size_t cn, XfrogBranch& out)
+  {
+    const auto& fv = this->Mesh->FaceVertices;
+    const std::size_t nv = this->Verts.size();
+    this->Edges.clear();
+    for (std::size_t k = 0; k < cn; ++k)
+    {
+      const std::size_t b = this->FaceBegin(cf[k]), e = this->FaceEnd(cf[k]);
+      for (std::size_t i = b; i < e; ++i)
+      {
+        std::uint64_t x = static_cast<std::uint64_t>(this->Local[this->Loc(fv[i])]);
+        std::uint64_t y =
+          static_cast<std::uint64_t>(this->Local[this->Loc(fv[i + 1 < e ? i + 1 : b])]);
+        if (x == y)
+        {
+          return false;
+        }
+        this->Edges.push_back(std::min(x, y) << 32 | std::max(x, y));
+      }
+    }
+    std::sort(this->Edges.begin(), this->Edges.end());
+    // Unique edges (CSR adjacency) and boundary edges (used by one face).
+    this->Degree.assign(nv + 1, 0);
+    this->BoundaryDegree.assign(nv, 0);
+    this->Unique.clear();
+    this->Boundary.clear();
+    for (std::size_t i = 0; i < this->Edges.size();)
+    {
+      std::size_t j = i;
+      while (j < this->Edges.size() && this->Edges[j] == this->Edges[i])
+      {
+        ++j;
+      }
+      if (j - i > 2)
+      {
+        return false; // non-manifold
+      }
+      const std::uint64_t e = this->Edges[i];
+      this->Unique.push_back(e);
+      ++this->Degree[(e >> 32) + 1];
+      ++this->Degree[(e & 0xffffffffu) + 1];
+      if (j - i == 1)
+      {
+        this->Boundary.push_back(e);
+        ++this->BoundaryDegree[e >> 32];
+        ++this->BoundaryDegree[e & 0xffffffffu];
+      }
+      i = j;
+    }
+    std::partial_sum(this->Degree.begin(), this->Degree.end(), this->Degree.begin());
+    this->Adj.resize(2 * this->Unique.size());
+    this->Fill.assign(this->Degree.begin(), this->Degree.end() - 1);
+    for (const std::uint64_t e : this->Unique)
+    {
+      const std::size_t a = e >> 32, b = e & 0xffffffffu;
+      this->Adj[this->Fill[a]++] = static_cast<Int32>(b);
+      this->Adj[this->Fill[b]++] = static_cast<Int32>(a);
+    }
+    // Seed loop: the boundary loop through the earliest boundary vertex.
+    std::size_t seed = nv;
+    for (std::size_t v = 0; v < nv; ++v)
+    {
+      if (this->BoundaryDegree[v] != 0 && this->BoundaryDegree[v] != 2)
+      {
+        return false;
+      }
+      if (seed == nv && this->BoundaryDegree[v] == 2)
+      {
+        seed = v;
+      }
+    }
+    if (seed == nv)
+    {
+      return false; // closed surface
+    }
+    this->Dist.assign(nv, -1);
+    this->Queue.clear();
+    this->Queue.push_back(static_cast<Int32>(seed));
+    this->Dist[seed] = 0;
+    for (std::size_t h = 0; h < this->Queue.size(); ++h)
+    {
+      // flood along boundary edges only
+      const std::size_t v = static_cast<std::size_t>(this->Queue[h]);
+      for (std::size_t i = this->Degree[v]; i < this->Degree[v + 1]; ++i)
+      {
+        const std::size_t w = static_cast<std::size_t>(this->Adj[i]);
+        const std::uint64_t key = static_cast<std::uint64_t>(std::min(v, w)) << 32 | std::max(v, w);
+        if (this->Dist[w] < 0 &&
+          std::binary_search(this->Boundary.begin(), this->Boundary.end(), key))
+        {
+          this->Dist[w] = 0;
+          this->Queue.push_back(static_cast<Int32>(w));
+        }
+      }
+    }
+    const std::size_t k = this->Queue.size();
+    if (k < 3 || nv % k != 0)
+    {
+      return false;
+    }
+    for (std::size_t h = 0; h < this->Queue.size(); ++h)
+    {
+      const std::size_t v = static_cast<std::size_t>(this->Queue[h]);
+      for (std::size_t i = this->Degree[v]; i < this->Degree[v + 1]; ++i)
+      {
+        const std::size_t w = static_cast<std::size_t>(this->Adj[i]);
+        if (this->Dist[w] < 0)
+        {
+          this->Dist[w] = this->Dist[v] + 1;
+          this->Queue.push_back(static_cast<Int32>(w));
+        }
+      }
+    }
+    const std::size_t layers = nv / k;
+    if (layers < 2 || this->Queue.size() != nv ||
+      static_cast<std::size_t>(this->Dist[static_cast<std::size_t>(this->Queue.back())]) + 1 !=
+        layers)
+    {
+      return false;
+    }
+    // BFS order is layer order, so equal sizes mean the queue splits into rings.
+    for (std::size_t l = 0; l < layers; ++l)
+    {
+      for (std::size_t i = l * k; i < (l + 1) * k; ++i)
+      {
+        if (static_cast<std::size_t>(this->Dist[static_cast<std::size_t>(this->Queue[i])]) != l)
+        {
+          return false;
+        }
+      }
+    }
+    const std::size_t first = out.Sections.size();
+    for (std::size_t l = 0; l < layers; ++l)
+    {
+      // Walk the ring along same-layer edges: it must be one closed loop.
+      const Int32* layer = this->Queue.data() + l * k;
+      this->Ordered.assign(1, layer[0]);
+      Int32 prev = -1, cur = layer[0];
+      for (std::size_t step = 1; step <= k; ++step)
+      {
+        Int32 next = -1;
+        int sameLayer = 0;
+        for (std::size_t i = this->Degree[static_cast<std::size_t>(cur)];
+             i < this->Degree[static_cast<std::size_t>(cur) + 1];
+             ++i)
+        {
+          const Int32 w = this->Adj[i];
+          if (static_cast<std::size_t>(this->Dist[static_cast<std::size_t>(w)]) == l)
+          {
+            ++sameLayer;
+            if (w != prev && next < 0)
+            {
+              next = w;
+            }
+          }
+        }
+        if (sameLayer != 2 || next < 0)
+        {
+          return false;
+        }
+        if (step == k)
+        {
+          if (next != layer[0])
+          {
+            return false;
+          }
+          break;
+        }
+        if (next == layer[0])
+        {
+          return false;
+        }
+        this->Ordered.push_back(next);
+        prev = cur;
+        cur = next;
+      }
+      CrossSection s;
+      this->Ring.clear();
+      for (const Int32 lv : this->Ordered)
+      {
+        this->Ring.push_back(this->Point(this->Verts[static_cast<std::size_t>(lv)]));
+        s.Center += this->Ring.back();
+      }
+      s.Center /= static_cast<double>(k);
+      s.Width = RingWidth(this->Ring, s.Center);
+      s.Normal = UnitOrZero(NewellSum(this->Ring.data(), k), s.Width);
+      out.Sections.push_back(s);
+    }
+    // A face belongs to the ring of its lowest layer (the last ring has none);
+    // counting sort keeps file order within a ring.
+    this->Keep.resize(cn);
+    this->Fill.assign(layers + 1, 0);
+    for (std::size_t f = 0; f < cn; ++f)
+    {
+      std::size_t l = layers - 1;
+      for (std::size_t i = this->FaceBegin(cf[f]); i < this->FaceEnd(cf[f]); ++i)
+      {
+        l = std::min(l,
+          static_cast<std::size_t>(
+            this->Dist[static_cast<std::size_t>(this->Local[this->Loc(fv[i])])]));
+      }
+      this->Keep[f] = static_cast<Int32>(l);
+      ++this->Fill[l + 1];
+    }
+    const std::size_t base = this->Faces.size();
+    for (std::size_t l = 0; l < layers; ++l)
+    {
+      CrossSection& s = out.Sections[first + l];
+      s.FaceBegin = base + this->Fill[l];
+      s.FaceCount = this->Fill[l + 1];
+      this->Fill[l + 1] += this->Fill[l];
+    }
+    this->Faces.resize(base + cn);
+    for (std::size_t f = 0; f < cn; ++f)
+    {
+      this->Faces[base + this->Fill[static_cast<std::size_t>(this->Keep[f])]++] = cf[f];
+    }
+    return true;
+  }
+
+  /// `base`: where the branch starts in Faces.
+  void MergeDuplicates(XfrogBranch& b, std::size_t base, std::size_t index)
+  {
+    auto& secs = b.Sections;
+    const std::size_t n = secs.size();
+    if (n < 2)
+    {
+      return;
+    }
+    glm::dvec3 lo = secs[0].Center, hi = lo;
+    double maxWidth = 0.0;
+    for (const CrossSection& s : secs)
+    {
+      lo = glm::min(lo, s.Center);
+      hi = glm::max(hi, s.Center);
+      maxWidth = std::max(maxWidth, s.Width);
+    }
+    const double extent = glm::distance(lo, hi);
+    const double window = 1e-6 * (maxWidth + extent);
+    // Sweep along x: only near-equal x can be duplicates.
+    this->SortIdx.resize(n);
+    std::iota(this->SortIdx.begin(), this->SortIdx.end(), 0);
+    std::sort(this->SortIdx.begin(),
+      this->SortIdx.end(),
+      [&secs](Int32 x, Int32 y)
+      {
+        return secs[static_cast<std::size_t>(x)].Center.x <
+          secs[static_cast<std::size_t>(y)].Center.x;
+      });
+    this->Keep.assign(n, -1);
+    std::size_t merged = 0;
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      const CrossSection& a = secs[static_cast<std::size_t>(this->SortIdx[i])];
+      for (std::size_t j = i + 1; j < n; ++j)
+      {
+        const CrossSection& c = secs[static_cast<std::size_t>(this->SortIdx[j])];
+        if (c.Center.x - a.Center.x > window)
+        {
+          break;
+        }
+        const double tol = 1e-6 * (std::max(a.Width, c.Width) + extent);
+        if (glm::distance(a.Center, c.Center) <= tol && std::abs(a.Width - c.Width) <= tol)
+        {
+          // the later one in file order goes into the earlier one
+          Int32 x = this->SortIdx[i], y = this->SortIdx[j];
+          if (x > y)
+          {
+            std::swap(x, y);
+          }
+          while (this->Keep[static_cast<std::size_t>(x)] >= 0)
+          {
+            x = this->Keep[static_cast<std::size_t>(x)];
+          }
+          while (this->Keep[static_cast<std::size_t>(y)] >= 0)
+          {
+            y = this->Keep[static_cast<std::size_t>(y)];
+          }
+          if (x != y)
+          {
+            this->Keep[static_cast<std::size_t>(std::max(x, y))] = std::min(x, y);
+            ++merged;
+          }
+        }
+      }
+    }
+    if (merged == 0)
+    {
+      return;
+    }
+    // A kept section's faces: its own, then its duplicates' in file order.
+    std::vector<CrossSection> kept;
+    kept.reserve(n - merged);
+    std::vector<Int32> newIndex(n, -1), root(n);
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      Int32 r = static_cast<Int32>(i);
+      while (this->Keep[static_cast<std::size_t>(r)] >= 0)
+      {
+        r = this->Keep[static_cast<std::size_t>(r)];
+      }
+      root[i] = r;
+      if (r == static_cast<Int32>(i))
+      {
+        newIndex[i] = static_cast<Int32>(kept.size());
+        kept.push_back(secs[i]);
+      }
+      else
+      {
+        kept[static_cast<std::size_t>(newIndex[static_cast<std::size_t>(r)])].FaceCount +=
+          secs[i].FaceCount;
+      }
+    }
+    std::size_t next = base;
+    for (CrossSection& s : kept)
+    {
+      s.FaceBegin = next;
+      next += s.FaceCount;
+    }
+    const std::vector<Int32> old(
+      this->Faces.begin() + static_cast<std::ptrdiff_t>(base), this->Faces.end());
+    std::vector<std::size_t> fill(kept.size());
+    for (std::size_t k = 0; k < kept.size(); ++k)
+    {
+      fill[k] = kept[k].FaceBegin;
+    }
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      std::size_t& to = fill[static_cast<std::size_t>(newIndex[static_cast<std::size_t>(root[i])])];
+      const auto from = old.begin() + static_cast<std::ptrdiff_t>(secs[i].FaceBegin - base);
+      std::copy(from,
+        from + static_cast<std::ptrdiff_t>(secs[i].FaceCount),
+        this->Faces.begin() + static_cast<std::ptrdiff_t>(to));
+      to += secs[i].FaceCount;
+    }
+    secs = std::move(kept);
+    this->Warnings.emplace_back(index,
+      "branch '" + b.Name + "': merged " + std::to_string(merged) + " duplicate cross-section(s)");
+  }
+
+  const ObjMesh* Mesh;
+  const std::string* File;
+  Int32 Lo = 0;
+  bool Dense = true;
+  std::vector<Int32> Sorted; // distinct vertex ids when not dense
+
+  // Per-branch scratch.
+  std::vector<Int32> Comp, CompFaces, Verts, Adj, Dist, Queue, Ordered, SortIdx, Keep;
+  std::vector<std::size_t> CompStart, Fill, Degree;
+  std::vector<int> BoundaryDegree;
+  std::vector<std::uint64_t> Edges, Unique, Boundary;
+  std::vector<glm::dvec3> Ring, Pts;
+};
+
 class Builder
 {
 public:
@@ -338,6 +975,7 @@ public:
       return false;
     }
     this->SortBranches();
+    this->GatherFaces();
     this->Leaves();
     return true;
   }
@@ -533,474 +1171,113 @@ private:
     return true;
   }
 
-  Int32 Find(Int32 v)
-  {
-    while (this->Parent[static_cast<std::size_t>(v)] != v)
-    {
-      Int32& p = this->Parent[static_cast<std::size_t>(v)];
-      p = this->Parent[static_cast<std::size_t>(p)]; // path halving
-      v = p;
-    }
-    return v;
-  }
-
-  /// Union-find over the vertices of `faces`; fills Comp (per face, in order of
-  /// first face) and returns the component count. Stamp marks visited vertices.
-  Int32 Components(const Int32* faces, std::size_t n, std::vector<Int32>& comp)
-  {
-    const Int32 stamp = ++this->StampValue;
-    const auto& fv = this->Mesh.FaceVertices;
-    for (std::size_t k = 0; k < n; ++k)
-    {
-      const Int32 f = faces[k];
-      for (std::size_t c = this->FaceBegin(f); c < this->FaceEnd(f); ++c)
-      {
-        const Int32 v = fv[c];
-        if (this->Stamp[static_cast<std::size_t>(v)] != stamp)
-        {
-          this->Stamp[static_cast<std::size_t>(v)] = stamp;
-          this->Parent[static_cast<std::size_t>(v)] = v;
-        }
-      }
-      const Int32 a = this->Find(fv[this->FaceBegin(f)]);
-      for (std::size_t c = this->FaceBegin(f) + 1; c < this->FaceEnd(f); ++c)
-      {
-        const Int32 b = this->Find(fv[c]);
-        if (a != b)
-        {
-          this->Parent[static_cast<std::size_t>(b)] = a;
-        }
-      }
-    }
-    const Int32 compStamp = ++this->StampValue;
-    Int32 count = 0;
-    comp.resize(n);
-    for (std::size_t k = 0; k < n; ++k)
-    {
-      const std::size_t r = static_cast<std::size_t>(this->Find(fv[this->FaceBegin(faces[k])]));
-      if (this->Stamp2[r] != compStamp)
-      {
-        this->Stamp2[r] = compStamp;
-        this->Local[r] = count++;
-      }
-      comp[k] = this->Local[r];
-    }
-    return count;
-  }
-
   bool Sections(std::string& error)
   {
-    const std::size_t np = this->Mesh.NumPoints();
-    this->Parent.resize(np);
-    this->Stamp.assign(np, 0);
-    this->Stamp2.assign(np, 0);
-    this->Local.resize(np);
-    this->Tree.Branches.resize(this->Inputs.size());
-    for (std::size_t b = 0; b < this->Inputs.size(); ++b)
+    const std::size_t nb = this->Inputs.size();
+    this->Tree.Branches.resize(nb);
+    // Branches are independent: contiguous runs of them (balanced by face
+    // count) go to the threads, and results are merged in branch order.
+    const std::size_t nf = this->BranchFaces.size();
+    const std::size_t nt = std::max<std::size_t>(
+      1, std::min<std::size_t>({ std::thread::hardware_concurrency(), nf / 8192, nb }));
+    this->Workers.assign(nt, SectionWorker(this->Mesh, this->File));
+    this->BranchWorker.assign(nb, 0);
+    std::vector<std::size_t> bounds(nt + 1, nb);
+    for (std::size_t t = 0; t < nt; ++t)
     {
-      const BranchInput& in = this->Inputs[b];
-      XfrogBranch& out = this->Tree.Branches[b];
-      out.Name = in.Name;
-      out.LevelName = in.LevelName;
-      out.Number = in.Number;
-      if (!this->BranchSections(in, out, error))
+      const std::size_t at = nf * t / nt;
+      bounds[t] = static_cast<std::size_t>(
+        std::lower_bound(this->Inputs.begin(),
+          this->Inputs.end(),
+          at,
+          [](const BranchInput& in, std::size_t f) { return in.FaceBegin < f; }) -
+        this->Inputs.begin());
+    }
+    bounds[0] = 0;
+    std::vector<std::string> errors(nt);
+    std::vector<char> failed(nt, 0);
+    auto run = [&](std::size_t t)
+    {
+      SectionWorker& worker = this->Workers[t];
+      for (std::size_t b = bounds[t]; b < bounds[t + 1]; ++b)
       {
+        BranchInput& in = this->Inputs[b];
+        XfrogBranch& out = this->Tree.Branches[b];
+        this->BranchWorker[b] = static_cast<Int32>(t);
+        out.Name = std::move(in.Name);
+        out.LevelName = std::move(in.LevelName);
+        out.Number = in.Number;
+        if (!worker.BranchSections(in, this->BranchFaces.data() + in.FaceBegin, b, out, errors[t]))
+        {
+          failed[t] = 1;
+          return;
+        }
+      }
+    };
+    std::vector<std::thread> threads;
+    for (std::size_t t = 1; t < nt; ++t)
+    {
+      threads.emplace_back(run, t);
+    }
+    run(0);
+    for (std::thread& t : threads)
+    {
+      t.join();
+    }
+    for (std::size_t t = 0; t < nt; ++t)
+    {
+      if (failed[t])
+      {
+        error = errors[t]; // the first failing branch in file order
         return false;
       }
-      this->MergeDuplicates(out);
+    }
+    for (SectionWorker& worker : this->Workers)
+    {
+      for (auto& w : worker.Warnings)
+      {
+        this->Tree.Warnings.push_back(std::move(w.second));
+      }
+      worker.Warnings.clear();
     }
     return true;
   }
 
-  bool BranchSections(const BranchInput& in, XfrogBranch& out, std::string& error)
+  /// Section faces into XfrogTree::SectionFaces, in (sorted) branch order.
+  void GatherFaces()
   {
-    const Int32* faces = this->BranchFaces.data() + in.FaceBegin;
-    const std::size_t n = in.FaceEnd - in.FaceBegin;
-    const Int32 count = this->Components(faces, n, this->Comp);
-    // Faces per component, in file order (counting sort).
-    this->CompStart.assign(static_cast<std::size_t>(count) + 1, 0);
-    for (std::size_t k = 0; k < n; ++k)
+    auto& tree = this->Tree;
+    std::vector<Int32> oldIndex(this->NewIndex.size());
+    for (std::size_t i = 0; i < this->NewIndex.size(); ++i)
     {
-      ++this->CompStart[static_cast<std::size_t>(this->Comp[k]) + 1];
+      oldIndex[static_cast<std::size_t>(this->NewIndex[i])] = static_cast<Int32>(i);
     }
-    std::partial_sum(this->CompStart.begin(), this->CompStart.end(), this->CompStart.begin());
-    this->CompFaces.resize(n);
-    this->Fill.assign(this->CompStart.begin(), this->CompStart.end() - 1);
-    for (std::size_t k = 0; k < n; ++k)
+    std::size_t total = 0;
+    for (const SectionWorker& worker : this->Workers)
     {
-      this->CompFaces[this->Fill[static_cast<std::size_t>(this->Comp[k])]++] = faces[k];
+      total += worker.Faces.size();
     }
-    const auto& fv = this->Mesh.FaceVertices;
-    for (Int32 c = 0; c < count; ++c)
+    tree.SectionFaces.resize(total);
+    std::size_t next = 0;
+    for (std::size_t b = 0; b < tree.Branches.size(); ++b)
     {
-      const Int32* cf = this->CompFaces.data() + this->CompStart[static_cast<std::size_t>(c)];
-      const std::size_t cn = this->CompStart[static_cast<std::size_t>(c) + 1] -
-        this->CompStart[static_cast<std::size_t>(c)];
-      // Distinct vertices in order of first use.
-      const Int32 stamp = ++this->StampValue;
-      this->Verts.clear();
-      for (std::size_t k = 0; k < cn; ++k)
+      const auto& from = this
+                           ->Workers[static_cast<std::size_t>(
+                             this->BranchWorker[static_cast<std::size_t>(oldIndex[b])])]
+                           .Faces;
+      for (CrossSection& s : tree.Branches[b].Sections)
       {
-        for (std::size_t i = this->FaceBegin(cf[k]); i < this->FaceEnd(cf[k]); ++i)
-        {
-          const std::size_t v = static_cast<std::size_t>(fv[i]);
-          if (this->Stamp[v] != stamp)
-          {
-            this->Stamp[v] = stamp;
-            this->Local[v] = static_cast<Int32>(this->Verts.size());
-            this->Verts.push_back(fv[i]);
-          }
-        }
-      }
-      if (this->Verts.size() == 4)
-      {
-        this->Square(cf, cn, out);
-      }
-      else if (this->Verts.size() < 6 || !this->Tube(cf, cn, out))
-      {
-        error = this->File + ":" + this->FaceLine(cf[0]) + ": group '" + in.Group + "'" +
-          (in.Name != in.Group ? " (branch '" + in.Name + "')" : std::string()) +
-          ": cross-section component of " + std::to_string(cn) + " face(s) and " +
-          std::to_string(this->Verts.size()) +
-          " vertices is neither a square nor a tube of equal rings";
-        return false;
+        std::copy_n(from.begin() + static_cast<std::ptrdiff_t>(s.FaceBegin),
+          s.FaceCount,
+          tree.SectionFaces.begin() + static_cast<std::ptrdiff_t>(next));
+        s.FaceBegin = next;
+        next += s.FaceCount;
       }
     }
-    return true;
-  }
-
-  void Square(const Int32* cf, std::size_t cn, XfrogBranch& out)
-  {
-    glm::dvec3 p[4];
-    CrossSection s;
-    for (int i = 0; i < 4; ++i)
+    for (SectionWorker& worker : this->Workers)
     {
-      p[i] = this->Point(this->Verts[static_cast<std::size_t>(i)]);
-      s.Center += p[i];
+      worker.Faces = std::vector<Int32>();
     }
-    s.Center *= 0.25;
-    const std::array<int, 4> order = OrderQuad(p);
-    glm::dvec3 q[4];
-    for (int i = 0; i < 4; ++i)
-    {
-      q[i] = p[order[static_cast<std::size_t>(i)]];
-    }
-    std::vector<glm::dvec3>& ring = this->Ring;
-    ring.assign(q, q + 4);
-    s.Width = RingWidth(ring, s.Center);
-    // The ordered ring is robust to triangle winding; the first face picks the side.
-    glm::dvec3 nrm = NewellSum(q, 4);
-    this->Pts.clear();
-    for (std::size_t i = this->FaceBegin(cf[0]); i < this->FaceEnd(cf[0]); ++i)
-    {
-      this->Pts.push_back(this->Point(this->Mesh.FaceVertices[i]));
-    }
-    if (glm::dot(nrm, NewellSum(this->Pts.data(), this->Pts.size())) < 0.0)
-    {
-      nrm = -nrm;
-    }
-    s.Normal = UnitOrZero(nrm, s.Width);
-    s.Faces.assign(cf, cf + cn);
-    out.Sections.push_back(std::move(s));
-  }
-
-  /// Rings of an open tube: BFS layers from one boundary loop.
-  bool Tube(const Int32* cf, std::size_t cn, XfrogBranch& out)
-  {
-    const auto& fv = this->Mesh.FaceVertices;
-    const std::size_t nv = this->Verts.size();
-    this->Edges.clear();
-    for (std::size_t k = 0; k < cn; ++k)
-    {
-      const std::size_t b = this->FaceBegin(cf[k]), e = this->FaceEnd(cf[k]);
-      for (std::size_t i = b; i < e; ++i)
-      {
-        std::uint64_t x = static_cast<std::uint64_t>(this->Local[static_cast<std::size_t>(fv[i])]);
-        std::uint64_t y = static_cast<std::uint64_t>(
-          this->Local[static_cast<std::size_t>(fv[i + 1 < e ? i + 1 : b])]);
-        if (x == y)
-        {
-          return false;
-        }
-        this->Edges.push_back(std::min(x, y) << 32 | std::max(x, y));
-      }
-    }
-    std::sort(this->Edges.begin(), this->Edges.end());
-    // Unique edges (CSR adjacency) and boundary edges (used by one face).
-    this->Degree.assign(nv + 1, 0);
-    this->BoundaryDegree.assign(nv, 0);
-    this->Unique.clear();
-    this->Boundary.clear();
-    for (std::size_t i = 0; i < this->Edges.size();)
-    {
-      std::size_t j = i;
-      while (j < this->Edges.size() && this->Edges[j] == this->Edges[i])
-      {
-        ++j;
-      }
-      if (j - i > 2)
-      {
-        return false; // non-manifold
-      }
-      const std::uint64_t e = this->Edges[i];
-      this->Unique.push_back(e);
-      ++this->Degree[(e >> 32) + 1];
-      ++this->Degree[(e & 0xffffffffu) + 1];
-      if (j - i == 1)
-      {
-        this->Boundary.push_back(e);
-        ++this->BoundaryDegree[e >> 32];
-        ++this->BoundaryDegree[e & 0xffffffffu];
-      }
-      i = j;
-    }
-    std::partial_sum(this->Degree.begin(), this->Degree.end(), this->Degree.begin());
-    this->Adj.resize(2 * this->Unique.size());
-    this->Fill.assign(this->Degree.begin(), this->Degree.end() - 1);
-    for (const std::uint64_t e : this->Unique)
-    {
-      const std::size_t a = e >> 32, b = e & 0xffffffffu;
-      this->Adj[this->Fill[a]++] = static_cast<Int32>(b);
-      this->Adj[this->Fill[b]++] = static_cast<Int32>(a);
-    }
-    // Seed loop: the boundary loop through the earliest boundary vertex.
-    std::size_t seed = nv;
-    for (std::size_t v = 0; v < nv; ++v)
-    {
-      if (this->BoundaryDegree[v] != 0 && this->BoundaryDegree[v] != 2)
-      {
-        return false;
-      }
-      if (seed == nv && this->BoundaryDegree[v] == 2)
-      {
-        seed = v;
-      }
-    }
-    if (seed == nv)
-    {
-      return false; // closed surface
-    }
-    this->Dist.assign(nv, -1);
-    this->Queue.clear();
-    this->Queue.push_back(static_cast<Int32>(seed));
-    this->Dist[seed] = 0;
-    for (std::size_t h = 0; h < this->Queue.size(); ++h)
-    {
-      // flood along boundary edges only
-      const std::size_t v = static_cast<std::size_t>(this->Queue[h]);
-      for (std::size_t i = this->Degree[v]; i < this->Degree[v + 1]; ++i)
-      {
-        const std::size_t w = static_cast<std::size_t>(this->Adj[i]);
-        const std::uint64_t key = static_cast<std::uint64_t>(std::min(v, w)) << 32 | std::max(v, w);
-        if (this->Dist[w] < 0 &&
-          std::binary_search(this->Boundary.begin(), this->Boundary.end(), key))
-        {
-          this->Dist[w] = 0;
-          this->Queue.push_back(static_cast<Int32>(w));
-        }
-      }
-    }
-    const std::size_t k = this->Queue.size();
-    if (k < 3 || nv % k != 0)
-    {
-      return false;
-    }
-    for (std::size_t h = 0; h < this->Queue.size(); ++h)
-    {
-      const std::size_t v = static_cast<std::size_t>(this->Queue[h]);
-      for (std::size_t i = this->Degree[v]; i < this->Degree[v + 1]; ++i)
-      {
-        const std::size_t w = static_cast<std::size_t>(this->Adj[i]);
-        if (this->Dist[w] < 0)
-        {
-          this->Dist[w] = this->Dist[v] + 1;
-          this->Queue.push_back(static_cast<Int32>(w));
-        }
-      }
-    }
-    const std::size_t layers = nv / k;
-    if (layers < 2 || this->Queue.size() != nv ||
-      static_cast<std::size_t>(this->Dist[static_cast<std::size_t>(this->Queue.back())]) + 1 !=
-        layers)
-    {
-      return false;
-    }
-    // BFS order is layer order, so equal sizes mean the queue splits into rings.
-    for (std::size_t l = 0; l < layers; ++l)
-    {
-      for (std::size_t i = l * k; i < (l + 1) * k; ++i)
-      {
-        if (static_cast<std::size_t>(this->Dist[static_cast<std::size_t>(this->Queue[i])]) != l)
-        {
-          return false;
-        }
-      }
-    }
-    const std::size_t first = out.Sections.size();
-    for (std::size_t l = 0; l < layers; ++l)
-    {
-      // Walk the ring along same-layer edges: it must be one closed loop.
-      const Int32* layer = this->Queue.data() + l * k;
-      this->Ordered.assign(1, layer[0]);
-      Int32 prev = -1, cur = layer[0];
-      for (std::size_t step = 1; step <= k; ++step)
-      {
-        Int32 next = -1;
-        int sameLayer = 0;
-        for (std::size_t i = this->Degree[static_cast<std::size_t>(cur)];
-             i < this->Degree[static_cast<std::size_t>(cur) + 1];
-             ++i)
-        {
-          const Int32 w = this->Adj[i];
-          if (static_cast<std::size_t>(this->Dist[static_cast<std::size_t>(w)]) == l)
-          {
-            ++sameLayer;
-            if (w != prev && next < 0)
-            {
-              next = w;
-            }
-          }
-        }
-        if (sameLayer != 2 || next < 0)
-        {
-          return false;
-        }
-        if (step == k)
-        {
-          if (next != layer[0])
-          {
-            return false;
-          }
-          break;
-        }
-        if (next == layer[0])
-        {
-          return false;
-        }
-        this->Ordered.push_back(next);
-        prev = cur;
-        cur = next;
-      }
-      CrossSection s;
-      this->Ring.clear();
-      for (const Int32 lv : this->Ordered)
-      {
-        this->Ring.push_back(this->Point(this->Verts[static_cast<std::size_t>(lv)]));
-        s.Center += this->Ring.back();
-      }
-      s.Center /= static_cast<double>(k);
-      s.Width = RingWidth(this->Ring, s.Center);
-      s.Normal = UnitOrZero(NewellSum(this->Ring.data(), k), s.Width);
-      out.Sections.push_back(std::move(s));
-    }
-    // A face belongs to the ring of its lowest layer (the last ring has none).
-    for (std::size_t f = 0; f < cn; ++f)
-    {
-      std::size_t l = layers;
-      for (std::size_t i = this->FaceBegin(cf[f]); i < this->FaceEnd(cf[f]); ++i)
-      {
-        l = std::min(l,
-          static_cast<std::size_t>(
-            this->Dist[static_cast<std::size_t>(this->Local[static_cast<std::size_t>(fv[i])])]));
-      }
-      out.Sections[first + l].Faces.push_back(cf[f]);
-    }
-    return true;
-  }
-
-  void MergeDuplicates(XfrogBranch& b)
-  {
-    auto& secs = b.Sections;
-    const std::size_t n = secs.size();
-    if (n < 2)
-    {
-      return;
-    }
-    glm::dvec3 lo = secs[0].Center, hi = lo;
-    double maxWidth = 0.0;
-    for (const CrossSection& s : secs)
-    {
-      lo = glm::min(lo, s.Center);
-      hi = glm::max(hi, s.Center);
-      maxWidth = std::max(maxWidth, s.Width);
-    }
-    const double extent = glm::distance(lo, hi);
-    const double window = 1e-6 * (maxWidth + extent);
-    // Sweep along x: only near-equal x can be duplicates.
-    this->SortIdx.resize(n);
-    std::iota(this->SortIdx.begin(), this->SortIdx.end(), 0);
-    std::sort(this->SortIdx.begin(),
-      this->SortIdx.end(),
-      [&secs](Int32 x, Int32 y)
-      {
-        return secs[static_cast<std::size_t>(x)].Center.x <
-          secs[static_cast<std::size_t>(y)].Center.x;
-      });
-    this->Keep.assign(n, -1);
-    std::size_t merged = 0;
-    for (std::size_t i = 0; i < n; ++i)
-    {
-      const CrossSection& a = secs[static_cast<std::size_t>(this->SortIdx[i])];
-      for (std::size_t j = i + 1; j < n; ++j)
-      {
-        const CrossSection& c = secs[static_cast<std::size_t>(this->SortIdx[j])];
-        if (c.Center.x - a.Center.x > window)
-        {
-          break;
-        }
-        const double tol = 1e-6 * (std::max(a.Width, c.Width) + extent);
-        if (glm::distance(a.Center, c.Center) <= tol && std::abs(a.Width - c.Width) <= tol)
-        {
-          // the later one in file order goes into the earlier one
-          Int32 x = this->SortIdx[i], y = this->SortIdx[j];
-          if (x > y)
-          {
-            std::swap(x, y);
-          }
-          while (this->Keep[static_cast<std::size_t>(x)] >= 0)
-          {
-            x = this->Keep[static_cast<std::size_t>(x)];
-          }
-          while (this->Keep[static_cast<std::size_t>(y)] >= 0)
-          {
-            y = this->Keep[static_cast<std::size_t>(y)];
-          }
-          if (x != y)
-          {
-            this->Keep[static_cast<std::size_t>(std::max(x, y))] = std::min(x, y);
-            ++merged;
-          }
-        }
-      }
-    }
-    if (merged == 0)
-    {
-      return;
-    }
-    std::vector<CrossSection> kept;
-    kept.reserve(n - merged);
-    std::vector<Int32> newIndex(n, -1);
-    for (std::size_t i = 0; i < n; ++i)
-    {
-      Int32 r = static_cast<Int32>(i);
-      while (this->Keep[static_cast<std::size_t>(r)] >= 0)
-      {
-        r = this->Keep[static_cast<std::size_t>(r)];
-      }
-      if (r == static_cast<Int32>(i))
-      {
-        newIndex[i] = static_cast<Int32>(kept.size());
-        kept.push_back(std::move(secs[i]));
-      }
-      else
-      {
-        auto& faces = kept[static_cast<std::size_t>(newIndex[static_cast<std::size_t>(r)])].Faces;
-        faces.insert(faces.end(), secs[i].Faces.begin(), secs[i].Faces.end());
-      }
-    }
-    secs = std::move(kept);
-    this->Tree.Warnings.push_back(
-      "branch '" + b.Name + "': merged " + std::to_string(merged) + " duplicate cross-section(s)");
   }
 
   static double MaxWidth(const XfrogBranch& b)
@@ -1249,21 +1526,23 @@ private:
     {
       return;
     }
-    const Int32 count = this->Components(tree.LeafFaces.data(), tree.LeafFaces.size(), tree.LeafId);
+    SectionWorker worker(this->Mesh, this->File);
+    const Int32 count =
+      worker.Components(tree.LeafFaces.data(), tree.LeafFaces.size(), tree.LeafId);
     // Leaf centroid: mean of its distinct vertices.
     std::vector<glm::dvec3> sum(static_cast<std::size_t>(count), glm::dvec3(0.0));
     std::vector<double> num(static_cast<std::size_t>(count), 0.0);
-    const Int32 stamp = ++this->StampValue;
+    const Int32 stamp = ++worker.StampValue;
     const auto& fv = this->Mesh.FaceVertices;
     for (std::size_t k = 0; k < tree.LeafFaces.size(); ++k)
     {
       const Int32 f = tree.LeafFaces[k];
       for (std::size_t i = this->FaceBegin(f); i < this->FaceEnd(f); ++i)
       {
-        const std::size_t v = static_cast<std::size_t>(fv[i]);
-        if (this->Stamp[v] != stamp)
+        const std::size_t v = worker.Loc(fv[i]);
+        if (worker.Stamp[v] != stamp)
         {
-          this->Stamp[v] = stamp;
+          worker.Stamp[v] = stamp;
           sum[static_cast<std::size_t>(tree.LeafId[k])] += this->Point(fv[i]);
           num[static_cast<std::size_t>(tree.LeafId[k])] += 1.0;
         }
@@ -1362,16 +1641,8 @@ private:
   std::vector<Int32> BranchFaces;
   std::vector<char> LeafFace;
 
-  // Per-vertex scratch, reused by every branch (stamps avoid clearing).
-  std::vector<Int32> Parent, Stamp, Stamp2, Local;
-  Int32 StampValue = 0;
-
-  // Per-branch scratch.
-  std::vector<Int32> Comp, CompFaces, Verts, Adj, Dist, Queue, Ordered, SortIdx, Keep;
-  std::vector<std::size_t> CompStart, Fill, Degree;
-  std::vector<int> BoundaryDegree;
-  std::vector<std::uint64_t> Edges, Unique, Boundary;
-  std::vector<glm::dvec3> Ring, Pts;
+  std::vector<SectionWorker> Workers; // per thread, from Sections()
+  std::vector<Int32> BranchWorker;    // branch index before sorting -> its worker
 };
 
 } // namespace

@@ -25,9 +25,12 @@ namespace treeremodel
 struct CrossSection
 {
   glm::dvec3 Center{ 0.0 };
-  double Width = 0.0;              ///< square: its side; round ring: its diameter
-  glm::dvec3 Normal{ 0.0 };        ///< plane normal (unit, or zero when degenerate)
-  std::vector<std::int32_t> Faces; ///< faces of this section (indices into ObjMesh)
+  double Width = 0.0;       ///< square: its side; round ring: its diameter
+  glm::dvec3 Normal{ 0.0 }; ///< plane normal (unit, or zero when degenerate)
+  /// Faces of this section (indices into ObjMesh): XfrogTree::SectionFaces
+  /// [FaceBegin, FaceBegin + FaceCount). One flat array, not one per section.
+  std::size_t FaceBegin = 0;
+  std::size_t FaceCount = 0;
 };
 
 struct XfrogBranch
@@ -45,6 +48,8 @@ struct XfrogTree
   std::vector<std::string> LevelNames; ///< root level first
   bool LevelsInferred = false;         ///< true when the order was not given
   std::vector<XfrogBranch> Branches;   ///< sorted by (Level, Number)
+  /// Faces of all sections, in branch then section order (see CrossSection).
+  std::vector<std::int32_t> SectionFaces;
   std::vector<std::int32_t> LeafFaces; ///< faces of leaf/non-branch groups
   std::vector<std::int32_t> LeafId;    ///< per LeafFaces entry: connected leaf index
   /// Per LeafFaces entry: the branch with the section centre nearest to the leaf

@@ -1,7 +1,11 @@
 set(classes
-  vtkXfrogReader
-  vtkSkeletonExtractor)
+  vtkBranchWrapper
+  vtkSkeletonExtractor
+  vtkSkinWeighter
+  vtkXfrogReader)
 
 vtk_module_add_module(TreeRemodel::Filters
-  CLASSES ${classes})
+  CLASSES ${classes}
+  SOURCES SkeletonArrays.cxx
+  PRIVATE_HEADERS SkeletonArrays.h)
 vtk_module_link(TreeRemodel::Filters PRIVATE TreeRemodelCore)

@@ -35,7 +35,8 @@ std::vector<std::string> SplitList(const char* text)
     return items;
   }
   std::string current;
-  auto flush = [&]() {
+  auto flush = [&]()
+  {
     const auto begin = current.find_first_not_of(" \t");
     if (begin != std::string::npos)
     {
@@ -61,48 +62,72 @@ std::vector<std::string> SplitList(const char* text)
 
 /// Copies the given faces into `output`, keeping only the points they use.
 /// Offsets/connectivity use 32-bit storage when they fit (halves the memory).
-template <typename IdArray>
-void FillFaces(const treeremodel::ObjMesh& mesh, const std::vector<std::int32_t>& faces,
+template<typename IdArray>
+void FillFaces(const treeremodel::ObjMesh& mesh,
+  const std::vector<std::int32_t>& faces,
   vtkPolyData* output)
 {
-  std::vector<std::int32_t> newId(mesh.NumPoints(), -1);
-  std::int64_t numCorners = 0;
-  for (const auto f : faces)
-  {
-    numCorners += mesh.FaceOffsets[f + 1] - mesh.FaceOffsets[f];
-  }
-
+  using Id = typename IdArray::ValueType;
+  const std::size_t np = mesh.NumPoints();
   vtkNew<IdArray> offsets;
   offsets->SetNumberOfValues(static_cast<vtkIdType>(faces.size()) + 1);
-  vtkNew<IdArray> connectivity;
-  connectivity->SetNumberOfValues(numCorners);
-  std::int32_t numPoints = 0;
-  vtkIdType corner = 0;
+  Id* off = offsets->GetPointer(0);
+  std::int64_t numCorners = 0;
   for (std::size_t i = 0; i < faces.size(); ++i)
   {
-    offsets->SetValue(static_cast<vtkIdType>(i), corner);
+    off[i] = static_cast<Id>(numCorners);
     const auto f = faces[i];
-    for (auto c = mesh.FaceOffsets[f]; c < mesh.FaceOffsets[f + 1]; ++c)
-    {
-      const auto old = mesh.FaceVertices[c];
-      if (newId[old] < 0)
-      {
-        newId[old] = numPoints++;
-      }
-      connectivity->SetValue(corner++, newId[old]);
-    }
+    numCorners += mesh.FaceOffsets[f + 1] - mesh.FaceOffsets[f];
   }
-  offsets->SetValue(static_cast<vtkIdType>(faces.size()), corner);
+  off[faces.size()] = static_cast<Id>(numCorners);
 
+  vtkNew<IdArray> connectivity;
+  connectivity->SetNumberOfValues(numCorners);
+  Id* conn = connectivity->GetPointer(0);
   vtkNew<vtkFloatArray> coords;
   coords->SetNumberOfComponents(3);
-  coords->SetNumberOfTuples(numPoints);
-  float* xyz = coords->GetPointer(0);
-  for (std::size_t old = 0; old < newId.size(); ++old)
+  // Every point used once, in order (the usual Xfrog layout: faces are the
+  // file's faces in file order): no renumbering, one straight copy.
+  bool identity = faces.size() == mesh.NumFaces() && numCorners == static_cast<std::int64_t>(np);
+  for (std::size_t i = 0; identity && i < faces.size(); ++i)
   {
-    if (newId[old] >= 0)
+    identity = faces[i] == static_cast<std::int32_t>(i);
+  }
+  for (std::size_t c = 0; identity && c < np; ++c)
+  {
+    identity = mesh.FaceVertices[c] == static_cast<std::int32_t>(c);
+  }
+  if (identity)
+  {
+    std::copy(mesh.FaceVertices.begin(), mesh.FaceVertices.end(), conn);
+    coords->SetNumberOfTuples(static_cast<vtkIdType>(np));
+    std::copy(mesh.Positions.begin(), mesh.Positions.end(), coords->GetPointer(0));
+  }
+  else
+  {
+    std::vector<std::int32_t> newId(np, -1);
+    std::int32_t numPoints = 0;
+    Id* out = conn;
+    for (const auto f : faces)
     {
-      std::copy_n(&mesh.Positions[3 * old], 3, xyz + 3 * static_cast<std::size_t>(newId[old]));
+      for (auto c = mesh.FaceOffsets[f]; c < mesh.FaceOffsets[f + 1]; ++c)
+      {
+        const auto old = mesh.FaceVertices[c];
+        if (newId[old] < 0)
+        {
+          newId[old] = numPoints++;
+        }
+        *out++ = static_cast<Id>(newId[old]);
+      }
+    }
+    coords->SetNumberOfTuples(numPoints);
+    float* xyz = coords->GetPointer(0);
+    for (std::size_t old = 0; old < np; ++old)
+    {
+      if (newId[old] >= 0)
+      {
+        std::copy_n(&mesh.Positions[3 * old], 3, xyz + 3 * static_cast<std::size_t>(newId[old]));
+      }
     }
   }
   vtkNew<vtkPoints> points;
@@ -113,8 +138,9 @@ void FillFaces(const treeremodel::ObjMesh& mesh, const std::vector<std::int32_t>
   output->SetPolys(polys);
 }
 
-void CopyFaces(
-  const treeremodel::ObjMesh& mesh, const std::vector<std::int32_t>& faces, vtkPolyData* output)
+void CopyFaces(const treeremodel::ObjMesh& mesh,
+  const std::vector<std::int32_t>& faces,
+  vtkPolyData* output)
 {
   if (mesh.FaceVertices.size() < static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
   {
@@ -168,8 +194,9 @@ const char* vtkXfrogReader::GetLevelName(int level) const
 }
 
 //------------------------------------------------------------------------------
-int vtkXfrogReader::RequestData(
-  vtkInformation*, vtkInformationVector**, vtkInformationVector* outputVector)
+int vtkXfrogReader::RequestData(vtkInformation*,
+  vtkInformationVector**,
+  vtkInformationVector* outputVector)
 {
   vtkPolyData* branches = vtkPolyData::GetData(outputVector, 0);
   vtkPolyData* leaves = vtkPolyData::GetData(outputVector, 1);
@@ -211,18 +238,18 @@ int vtkXfrogReader::RequestData(
     return 0;
   }
   this->UpdateProgress(0.7);
+  // Not needed for the output: free them before it is built (lower peak).
+  mesh.FaceLine = std::vector<std::int64_t>();
+  mesh.FaceGroup = std::vector<std::int32_t>();
+  mesh.FaceSmoothing = std::vector<std::int32_t>();
 
-  // Port 0: branch faces in branch order, then cross-section order.
-  std::vector<std::int32_t> branchFaces;
-  branchFaces.reserve(mesh.NumFaces());
+  // Port 0: branch faces in branch order, then cross-section order (the
+  // order of tree.SectionFaces).
+  const std::vector<std::int32_t>& branchFaces = tree.SectionFaces;
   vtkIdType numSections = 0;
   for (const auto& branch : tree.Branches)
   {
     numSections += static_cast<vtkIdType>(branch.Sections.size());
-    for (const auto& section : branch.Sections)
-    {
-      branchFaces.insert(branchFaces.end(), section.Faces.begin(), section.Faces.end());
-    }
   }
   CopyFaces(mesh, branchFaces, branches);
 
@@ -248,7 +275,13 @@ int vtkXfrogReader::RequestData(
   sectionWidth->SetName("SectionWidth");
   sectionWidth->SetNumberOfValues(numSections);
 
-  vtkIdType cell = 0;
+  // Raw pointers: the per-value setters cost more than the work here.
+  int* branchIdOut = branchId->GetPointer(0);
+  int* levelOut = level->GetPointer(0);
+  int* sectionOut = crossSection->GetPointer(0);
+  double* centerOut = sectionCenter->GetPointer(0);
+  double* normalOut = sectionNormal->GetPointer(0);
+  double* widthOut = sectionWidth->GetPointer(0);
   vtkIdType section = 0;
   for (vtkIdType b = 0; b < numBranches; ++b)
   {
@@ -259,15 +292,17 @@ int vtkXfrogReader::RequestData(
     for (std::size_t s = 0; s < branch.Sections.size(); ++s, ++section)
     {
       const auto& cs = branch.Sections[s];
-      sectionCenter->SetTuple3(section, cs.Center.x, cs.Center.y, cs.Center.z);
-      sectionNormal->SetTuple3(section, cs.Normal.x, cs.Normal.y, cs.Normal.z);
-      sectionWidth->SetValue(section, cs.Width);
-      for (std::size_t f = 0; f < cs.Faces.size(); ++f, ++cell)
-      {
-        branchId->SetValue(cell, static_cast<int>(b));
-        level->SetValue(cell, branch.Level);
-        crossSection->SetValue(cell, static_cast<int>(s));
-      }
+      const std::size_t t = static_cast<std::size_t>(section);
+      centerOut[3 * t] = cs.Center.x;
+      centerOut[3 * t + 1] = cs.Center.y;
+      centerOut[3 * t + 2] = cs.Center.z;
+      normalOut[3 * t] = cs.Normal.x;
+      normalOut[3 * t + 1] = cs.Normal.y;
+      normalOut[3 * t + 2] = cs.Normal.z;
+      widthOut[t] = cs.Width;
+      std::fill_n(branchIdOut + cs.FaceBegin, cs.FaceCount, static_cast<int>(b));
+      std::fill_n(levelOut + cs.FaceBegin, cs.FaceCount, branch.Level);
+      std::fill_n(sectionOut + cs.FaceBegin, cs.FaceCount, static_cast<int>(s));
     }
   }
   sectionOffset->SetValue(numBranches, static_cast<int>(section));
@@ -299,13 +334,9 @@ int vtkXfrogReader::RequestData(
     const auto numLeafFaces = static_cast<vtkIdType>(tree.LeafFaces.size());
     auto leafId = MakeIntArray("LeafId", numLeafFaces);
     auto leafBranch = MakeIntArray("BranchId", numLeafFaces);
-    std::int32_t maxLeaf = -1;
-    for (vtkIdType i = 0; i < numLeafFaces; ++i)
-    {
-      leafId->SetValue(i, tree.LeafId[i]);
-      leafBranch->SetValue(i, tree.LeafBranch[i]);
-      maxLeaf = std::max(maxLeaf, tree.LeafId[i]);
-    }
+    std::copy(tree.LeafId.begin(), tree.LeafId.end(), leafId->GetPointer(0));
+    std::copy(tree.LeafBranch.begin(), tree.LeafBranch.end(), leafBranch->GetPointer(0));
+    const std::int32_t maxLeaf = *std::max_element(tree.LeafId.begin(), tree.LeafId.end());
     leaves->GetCellData()->AddArray(leafId);
     leaves->GetCellData()->AddArray(leafBranch);
     this->NumberOfLeaves = maxLeaf + 1;
@@ -320,8 +351,7 @@ int vtkXfrogReader::RequestData(
   this->LevelsWereInferred = tree.LevelsInferred;
   this->NumberOfBranches = numBranches;
   this->NumberOfCrossSections = numSections;
-  this->ReadTime =
-    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  this->ReadTime = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   this->UpdateProgress(1.0);
   return 1;
 }

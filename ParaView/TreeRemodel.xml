@@ -72,5 +72,66 @@
         <ShowInMenu category="Tree Remodel" />
       </Hints>
     </SourceProxy>
+    <SourceProxy name="BranchWrapper" class="vtkBranchWrapper" label="Tree Branch Wrapper">
+      <Documentation short_help="Wraps a tree skeleton in one continuous low-poly mesh."
+                     long_help="Builds rings of four vertices around every joint, knuckles with openings where children join, and closes the tips (Reynolds et al. 2011, section 3.2).">
+        One manifold triangle mesh (open only at the trunk base) with BranchId, Level and
+        FaceArea per face, texture coordinates and construction bone influences per vertex,
+        and the bone table in field data.
+      </Documentation>
+      <InputProperty name="Input" command="SetInputConnection">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources" />
+          <Group name="filters" />
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkPolyData" />
+        </DataTypeDomain>
+        <Documentation>A skeleton made by Tree Skeleton.</Documentation>
+      </InputProperty>
+      <IntVectorProperty name="WidthModel" command="SetWidthModel" number_of_elements="1"
+                         default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Expression 1 (paper)" />
+          <Entry value="1" text="File widths" />
+        </EnumerationDomain>
+        <Documentation>Ring widths from the paper's 1/x curve or from the file.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="MinimumWidthFraction" command="SetMinimumWidthFraction"
+                            number_of_elements="1" default_values="0.05"
+                            panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0" max="1" />
+        <Documentation>Smallest ring width as a fraction of the branch root width.</Documentation>
+      </DoubleVectorProperty>
+      <Hints>
+        <ShowInMenu category="Tree Remodel" />
+      </Hints>
+    </SourceProxy>
+    <SourceProxy name="SkinWeighter" class="vtkSkinWeighter" label="Tree Skin Weights">
+      <Documentation short_help="Bone weights of a wrapped tree, known from construction."
+                     long_help="BoneIds and BoneWeights per vertex (four bones, summing to 1) and every influencing bone per face, packed for the GPU (Reynolds et al. 2011, section 3.2).">
+        Adds point data BoneIds and BoneWeights, cell data FaceBoneOffset and FaceBoneCount,
+        and field data FaceBones and FaceBoneWeights.
+      </Documentation>
+      <InputProperty name="Input" command="SetInputConnection">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources" />
+          <Group name="filters" />
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkPolyData" />
+        </DataTypeDomain>
+        <Documentation>A mesh made by Tree Branch Wrapper.</Documentation>
+      </InputProperty>
+      <IntVectorProperty name="SelectedBone" command="SetSelectedBone" number_of_elements="1"
+                         default_values="-1">
+        <IntRangeDomain name="range" min="-1" />
+        <Documentation>Bone whose weight is output as SelectedBoneWeight, to colour the mesh
+          by that bone's influence; -1 for none.</Documentation>
+      </IntVectorProperty>
+      <Hints>
+        <ShowInMenu category="Tree Remodel" />
+      </Hints>
+    </SourceProxy>
   </ProxyGroup>
 </ServerManagerConfiguration>

@@ -8,11 +8,12 @@ set(TREEREMODEL_TEST_TEMP "${CMAKE_BINARY_DIR}/Testing/Temporary")
 file(MAKE_DIRECTORY "${TREEREMODEL_TEST_TEMP}")
 
 add_executable(TreeRemodelFiltersTests
-  Cxx/TestXfrogReader.cxx
-  Cxx/TestSkeletonExtractor.cxx)
+  Cxx/TestBranchWrapperFilter.cxx
+  Cxx/TestSkeletonExtractor.cxx
+  Cxx/TestXfrogReader.cxx)
 target_link_libraries(TreeRemodelFiltersTests PRIVATE
   TreeRemodel::Filters TreeRemodelCore GTest::gtest_main
-  VTK::CommonCore VTK::CommonDataModel VTK::IOXML VTK::IOGeometry)
+  VTK::CommonCore VTK::CommonDataModel VTK::FiltersCore VTK::IOXML VTK::IOGeometry)
 target_compile_definitions(TreeRemodelFiltersTests PRIVATE
   TREEREMODEL_TEST_DATA="${TREEREMODEL_TEST_DATA}"
   TREEREMODEL_TEST_TEMP="${TREEREMODEL_TEST_TEMP}")
@@ -45,3 +46,23 @@ add_test(NAME CLI.RemodelSkeleton COMMAND sh -c
   "rm -f '${TREEREMODEL_TEST_TEMP}/cli-skel.vtp' && '$<TARGET_FILE:tree-remodel>' remodel '${sample}' --skeleton '${TREEREMODEL_TEST_TEMP}/cli-skel.vtp' && test -s '${TREEREMODEL_TEST_TEMP}/cli-skel.vtp' && grep -q BranchParent '${TREEREMODEL_TEST_TEMP}/cli-skel.vtp'")
 add_test(NAME CLI.RemodelBadInputWritesNothing COMMAND sh -c
   "printf 'v 1 2\\nf 1 2 3\\n' > '${TREEREMODEL_TEST_TEMP}/bad.obj'; rm -f '${TREEREMODEL_TEST_TEMP}/bad-skel.vtp'; if '$<TARGET_FILE:tree-remodel>' remodel '${TREEREMODEL_TEST_TEMP}/bad.obj' --skeleton '${TREEREMODEL_TEST_TEMP}/bad-skel.vtp'; then exit 1; fi; test ! -e '${TREEREMODEL_TEST_TEMP}/bad-skel.vtp' && test ! -e '${TREEREMODEL_TEST_TEMP}/bad-skel.vtp.tmp'")
+
+# Rendering regression tests: vtkRegressionTestImage against Testing/Data/Baseline.
+# They need an OpenGL context: the suite runs under scripts/run-headless.sh.
+set(rendering_tests
+  TestBaseMeshRendering.cxx)
+create_test_sourcelist(rendering_sources TreeRemodelRenderingTests.cxx ${rendering_tests})
+list(TRANSFORM rendering_tests PREPEND "Rendering/")
+add_executable(TreeRemodelRenderingTests TreeRemodelRenderingTests.cxx ${rendering_tests})
+target_link_libraries(TreeRemodelRenderingTests PRIVATE
+  TreeRemodel::Filters VTK::CommonCore VTK::RenderingCore VTK::RenderingOpenGL2
+  VTK::InteractionStyle VTK::TestingRendering)
+vtk_module_autoinit(TARGETS TreeRemodelRenderingTests
+  MODULES TreeRemodel::Filters VTK::RenderingOpenGL2 VTK::InteractionStyle)
+foreach (test IN ITEMS TestBaseMeshRendering)
+  add_test(NAME Rendering.${test}
+    COMMAND TreeRemodelRenderingTests ${test}
+      -D "${TREEREMODEL_TEST_DATA}"
+      -V "${TREEREMODEL_TEST_DATA}/Baseline/${test}.png"
+      -T "${TREEREMODEL_TEST_TEMP}")
+endforeach ()

@@ -258,7 +258,7 @@ TEST(XfrogTree, TrianglePairs)
 {
   const XfrogTree tree = Build(SmallTree(true).Text);
   ExpectSmallTree(tree);
-  EXPECT_EQ(tree.Branches[0].Sections[0].Faces.size(), 2u);
+  EXPECT_EQ(tree.Branches[0].Sections[0].FaceCount, 2u);
 }
 
 TEST(XfrogTree, ShuffledFacesAndCorners)
@@ -295,7 +295,7 @@ TEST(XfrogTree, ShuffledFacesAndCorners)
     const int i = expectedOrder[k];
     ExpectNear(secs[k].Center, glm::dvec3(0, i, 0));
     EXPECT_NEAR(secs[k].Width, 1.0 - 0.1 * i, 1e-6);
-    EXPECT_EQ(secs[k].Faces.size(), 2u);
+    EXPECT_EQ(secs[k].FaceCount, 2u);
   }
 }
 
@@ -345,8 +345,8 @@ TEST(XfrogTree, TubeForm)
     EXPECT_NEAR(trunk[static_cast<std::size_t>(r)].Width, 1.0, 1e-6);
     EXPECT_NEAR(std::abs(trunk[static_cast<std::size_t>(r)].Normal.y), 1.0, 1e-6);
   }
-  EXPECT_EQ(trunk[0].Faces.size(), 8u);
-  EXPECT_TRUE(trunk[4].Faces.empty());
+  EXPECT_EQ(trunk[0].FaceCount, 8u);
+  EXPECT_EQ(trunk[4].FaceCount, 0u);
   const auto& branch = tree.Branches[1].Sections;
   ASSERT_EQ(branch.size(), 3u);
   ExpectNear(branch[2].Center, glm::dvec3(1, 4, 0));
@@ -443,7 +443,7 @@ TEST(XfrogTree, ZeroWidthSquares)
   EXPECT_EQ(secs[1].Width, 0.0);
   EXPECT_EQ(secs[1].Normal, glm::dvec3(0.0));
   ExpectNear(secs[2].Center, glm::dvec3(2.2, 1, 0));
-  EXPECT_EQ(secs[2].Faces.size(), 2u);
+  EXPECT_EQ(secs[2].FaceCount, 2u);
 }
 
 TEST(XfrogTree, DuplicateSquaresAndSingleSquareBranch)
@@ -463,7 +463,7 @@ TEST(XfrogTree, DuplicateSquaresAndSingleSquareBranch)
   EXPECT_EQ(b3.Name, "Branch3");
   ASSERT_EQ(b3.Sections.size(), 3u);
   ExpectNear(b3.Sections[2].Center, glm::dvec3(2.2, 1, 0));
-  EXPECT_EQ(b3.Sections[0].Faces.size(), 2u); // the duplicate's face is kept with it
+  EXPECT_EQ(b3.Sections[0].FaceCount, 2u); // the duplicate's face is kept with it
   EXPECT_EQ(std::count_if(tree.Warnings.begin(),
               tree.Warnings.end(),
               [](const std::string& s) { return s.find("Branch3") != std::string::npos; }),

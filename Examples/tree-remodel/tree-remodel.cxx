@@ -3,7 +3,7 @@
 //
 //   tree-remodel info FILE [--levels A,B,C] [--json]
 //   tree-remodel remodel FILE [--levels A,B,C] [--no-simplify] [--drop-orphans]
-//                        --skeleton OUT.vtp
+//                        [--file-widths] [--skeleton S.vtp] [--mesh M.vtp]
 //   tree-remodel generate OUT.obj [--branches N] [--levels L] [--seed S]
 //                        [--layout quads|triangles|tube|arbaro] [--names xfrog|lower|upper]
 //                        [--leaves] [--z-up] [--whorls] [--truth TRUTH.json]
@@ -13,6 +13,7 @@
 // half-written file.
 
 #include "vtkAlgorithm.h"
+#include "vtkBranchWrapper.h"
 #include "vtkCommand.h"
 #include "vtkExecutive.h"
 #include "vtkFieldData.h"
@@ -20,6 +21,7 @@
 #include "vtkNew.h"
 #include "vtkPolyData.h"
 #include "vtkSkeletonExtractor.h"
+#include "vtkSkinWeighter.h"
 #include "vtkStringArray.h"
 #include "vtkXMLPolyDataWriter.h"
 #include "vtkXfrogReader.h"
@@ -43,7 +45,7 @@ constexpr const char* Usage =
   "usage:\n"
   "  tree-remodel info FILE [--levels A,B,C] [--json]\n"
   "  tree-remodel remodel FILE [--levels A,B,C] [--no-simplify] [--drop-orphans]\n"
-  "                       --skeleton OUT.vtp\n"
+  "                       [--file-widths] [--skeleton S.vtp] [--mesh M.vtp]\n"
   "  tree-remodel generate OUT.obj [--branches N] [--levels L] [--seed S]\n"
   "                       [--layout quads|triangles|tube|arbaro] [--names xfrog|lower|upper]\n"
   "                       [--leaves] [--z-up] [--whorls] [--truth TRUTH.json]\n";
@@ -259,15 +261,15 @@ int Remodel(int argc, char* argv[])
 {
   Arguments args;
   std::string error;
-  if (!ParseArguments(argc, argv, { "--levels", "--skeleton" }, { "--no-simplify", "--drop-orphans" },
-        args, error) ||
+  if (!ParseArguments(argc, argv, { "--levels", "--skeleton", "--mesh" },
+        { "--no-simplify", "--drop-orphans", "--file-widths" }, args, error) ||
     args.Positional.size() != 1)
   {
     return Fail(error.empty() ? std::string("remodel needs exactly one FILE\n") + Usage : error);
   }
-  if (!args.Options.count("--skeleton"))
+  if (!args.Options.count("--skeleton") && !args.Options.count("--mesh"))
   {
-    return Fail("remodel needs an output: --skeleton OUT.vtp");
+    return Fail("remodel needs an output: --skeleton S.vtp and/or --mesh M.vtp");
   }
   vtkNew<ErrorCollector> errors;
   vtkNew<vtkXfrogReader> reader;
@@ -285,22 +287,51 @@ int Remodel(int argc, char* argv[])
   {
     skeleton->SetOrphanPolicy(vtkSkeletonExtractor::DROP_ORPHANS);
   }
-  skeleton->Update();
-  if (!errors->Errors.empty() || skeleton->GetOutput()->GetNumberOfCells() == 0)
+  vtkNew<vtkBranchWrapper> wrapper;
+  errors->Watch(wrapper);
+  wrapper->SetInputConnection(skeleton->GetOutputPort());
+  if (args.Options.count("--file-widths"))
   {
-    return FailAll(*errors, "no skeleton could be built from " + args.Positional[0]);
+    wrapper->SetWidthModel(vtkBranchWrapper::FILE_WIDTHS);
+  }
+  vtkNew<vtkSkinWeighter> weighter;
+  errors->Watch(weighter);
+  weighter->SetInputConnection(wrapper->GetOutputPort());
+
+  // Run everything asked for before writing anything, so a failure writes nothing.
+  vtkAlgorithm* last = args.Options.count("--mesh") ? static_cast<vtkAlgorithm*>(weighter)
+                                                   : static_cast<vtkAlgorithm*>(skeleton);
+  last->Update();
+  if (!errors->Errors.empty() || skeleton->GetOutput()->GetNumberOfCells() == 0 ||
+    (args.Options.count("--mesh") && weighter->GetOutput()->GetNumberOfCells() == 0))
+  {
+    return FailAll(*errors, "no skeleton or mesh could be built from " + args.Positional[0]);
   }
   for (const auto& w : errors->Warnings)
   {
     std::cerr << "tree-remodel: warning: " << w << (w.empty() || w.back() != '\n' ? "\n" : "");
   }
-  if (!WritePolyData(skeleton->GetOutput(), args.Options["--skeleton"], error))
+  if (args.Options.count("--skeleton"))
   {
-    return Fail(error);
+    if (!WritePolyData(skeleton->GetOutput(), args.Options["--skeleton"], error))
+    {
+      return Fail(error);
+    }
+    std::cout << "skeleton: " << skeleton->GetOutput()->GetNumberOfCells() << " bones, "
+              << reader->GetNumberOfBranches() << " branches -> " << args.Options["--skeleton"]
+              << "\n";
   }
-  std::cout << "skeleton: " << skeleton->GetOutput()->GetNumberOfCells() << " bones, "
-            << reader->GetNumberOfBranches() << " branches -> " << args.Options["--skeleton"]
-            << "\n";
+  if (args.Options.count("--mesh"))
+  {
+    if (!WritePolyData(weighter->GetOutput(), args.Options["--mesh"], error))
+    {
+      return Fail(error);
+    }
+    std::cout << "mesh: " << weighter->GetOutput()->GetNumberOfCells() << " triangles, "
+              << weighter->GetOutput()->GetNumberOfPoints() << " vertices, "
+              << wrapper->GetTrianglesPerBone() << " triangles per bone -> "
+              << args.Options["--mesh"] << "\n";
+  }
   return 0;
 }
 

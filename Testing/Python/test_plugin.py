@@ -39,4 +39,19 @@ roots = [i for i in range(parents.GetNumberOfTuples()) if parents.GetValue(i) < 
 assert roots == [0], f"expected one trunk first, got {roots[:5]}"
 assert bones.GetNumberOfCells() >= len(groups)
 print(f"{len(groups)} branches, {bones.GetNumberOfCells()} bones")
+
+# Wrap and weigh: one mesh, weights summing to one, colourable by a bone's weight.
+mesh_filter = TreeBranchWrapper(Input=skeleton)  # noqa: F821
+weights_filter = TreeSkinWeights(Input=mesh_filter, SelectedBone=1)  # noqa: F821
+weights_filter.UpdatePipeline()
+mesh = servermanager.Fetch(weights_filter)
+assert mesh.GetNumberOfCells() > 4 * bones.GetNumberOfCells()
+w = mesh.GetPointData().GetArray("BoneWeights")
+for i in range(0, mesh.GetNumberOfPoints(), 7):
+    total = sum(w.GetComponent(i, c) for c in range(4))
+    assert abs(total - 1.0) < 1e-5, f"weights of point {i} sum to {total}"
+selected = mesh.GetPointData().GetArray("SelectedBoneWeight")
+assert selected is not None and selected.GetRange()[1] > 0.0
+print(f"mesh: {mesh.GetNumberOfCells()} triangles")
+print("MESH TEST PASSED")
 print("PLUGIN TEST PASSED")

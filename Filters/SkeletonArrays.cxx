@@ -1,0 +1,227 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "SkeletonArrays.h"
+
+#include "vtkCellArray.h"
+#include "vtkCellData.h"
+#include "vtkDataArray.h"
+#include "vtkDoubleArray.h"
+#include "vtkFieldData.h"
+#include "vtkFloatArray.h"
+#include "vtkIdList.h"
+#include "vtkIntArray.h"
+#include "vtkNew.h"
+#include "vtkPointData.h"
+#include "vtkPolyData.h"
+#include "vtkStringArray.h"
+
+#include <glm/geometric.hpp>
+
+#include <algorithm>
+
+namespace treeremodel
+{
+namespace
+{
+vtkDataArray* Need(vtkFieldData* fd, const char* name, vtkIdType tuples, int components,
+  std::string& missing)
+{
+  vtkDataArray* array = fd->GetArray(name);
+  if (!array || array->GetNumberOfTuples() != tuples || array->GetNumberOfComponents() != components)
+  {
+    missing += missing.empty() ? name : std::string(", ") + name;
+    return nullptr;
+  }
+  return array;
+}
+} // namespace
+
+bool SkeletonFromPolyData(vtkPolyData* input, Skeleton& skeleton, std::string& error)
+{
+  skeleton = Skeleton{};
+  vtkFieldData* fd = input->GetFieldData();
+  auto* names = vtkStringArray::SafeDownCast(fd->GetAbstractArray("BranchName"));
+  if (!names)
+  {
+    error = "input is not a skeleton (no BranchName field data): connect vtkSkeletonExtractor";
+    return false;
+  }
+  const vtkIdType nb = names->GetNumberOfValues();
+  const vtkIdType nbones = input->GetNumberOfCells();
+  std::string missing;
+  vtkDataArray* level = Need(fd, "BranchLevel", nb, 1, missing);
+  vtkDataArray* parent = Need(fd, "BranchParent", nb, 1, missing);
+  vtkDataArray* attachPoint = Need(fd, "BranchAttachPoint", nb, 3, missing);
+  vtkDataArray* attachBone = Need(fd, "BranchAttachBone", nb, 1, missing);
+  vtkDataArray* attachParameter = Need(fd, "BranchAttachParameter", nb, 1, missing);
+  vtkDataArray* length = Need(fd, "BranchLength", nb, 1, missing);
+  vtkDataArray* rootWidth = Need(fd, "BranchRootWidth", nb, 1, missing);
+  vtkDataArray* minWidth = Need(fd, "BranchMinWidth", nb, 1, missing);
+  vtkDataArray* maxWidth = Need(fd, "BranchMaxWidth", nb, 1, missing);
+  vtkDataArray* firstBone = Need(fd, "BranchFirstBone", nb, 1, missing);
+  vtkDataArray* numBones = Need(fd, "BranchNumberOfBones", nb, 1, missing);
+  vtkCellData* cd = input->GetCellData();
+  vtkDataArray* boneBranch = cd->GetArray("BranchId");
+  vtkDataArray* parentBone = cd->GetArray("ParentBoneId");
+  vtkDataArray* position = cd->GetArray("PositionAlongBranch");
+  vtkDataArray* width = input->GetPointData()->GetArray("Width");
+  if (!boneBranch || !parentBone || !position || position->GetNumberOfComponents() != 2 || !width)
+  {
+    missing += std::string(missing.empty() ? "" : ", ") +
+      "BranchId/ParentBoneId/PositionAlongBranch cell data or Width point data";
+  }
+  if (!missing.empty())
+  {
+    error = "skeleton input lacks or has malformed arrays: " + missing;
+    return false;
+  }
+  if (input->GetNumberOfLines() != nbones)
+  {
+    error = "skeleton input must hold only line cells (one per bone)";
+    return false;
+  }
+
+  skeleton.Bones.resize(static_cast<std::size_t>(nbones));
+  std::vector<std::array<vtkIdType, 2>> ends(static_cast<std::size_t>(nbones));
+  vtkNew<vtkIdList> ids;
+  vtkCellArray* lines = input->GetLines();
+  lines->InitTraversal();
+  for (vtkIdType i = 0; i < nbones; ++i)
+  {
+    lines->GetNextCell(ids);
+    if (ids->GetNumberOfIds() != 2)
+    {
+      error = "bone " + std::to_string(i) + " is not a 2-point line";
+      return false;
+    }
+    Bone& bone = skeleton.Bones[static_cast<std::size_t>(i)];
+    ends[static_cast<std::size_t>(i)] = { ids->GetId(0), ids->GetId(1) };
+    double a[3], b[3];
+    input->GetPoint(ids->GetId(0), a);
+    input->GetPoint(ids->GetId(1), b);
+    bone.Start = glm::dvec3(a[0], a[1], a[2]);
+    bone.End = glm::dvec3(b[0], b[1], b[2]);
+    bone.StartWidth = width->GetComponent(ids->GetId(0), 0);
+    bone.EndWidth = width->GetComponent(ids->GetId(1), 0);
+    bone.Length = glm::length(bone.End - bone.Start);
+    bone.ArcStart = position->GetComponent(i, 0);
+    bone.ArcEnd = position->GetComponent(i, 1);
+    bone.Branch = static_cast<int>(boneBranch->GetComponent(i, 0));
+    bone.ParentBone = static_cast<int>(parentBone->GetComponent(i, 0));
+    if (bone.Branch < 0 || bone.Branch >= nb || bone.ParentBone < -1 || bone.ParentBone >= nbones)
+    {
+      error = "bone " + std::to_string(i) + " refers to a missing branch or parent bone";
+      return false;
+    }
+  }
+
+  skeleton.Branches.resize(static_cast<std::size_t>(nb));
+  for (vtkIdType b = 0; b < nb; ++b)
+  {
+    SkeletonBranch& branch = skeleton.Branches[static_cast<std::size_t>(b)];
+    branch.Name = names->GetValue(b);
+    branch.Level = static_cast<int>(level->GetComponent(b, 0));
+    branch.Parent = static_cast<int>(parent->GetComponent(b, 0));
+    branch.AttachBone = static_cast<int>(attachBone->GetComponent(b, 0));
+    branch.AttachParameter = attachParameter->GetComponent(b, 0);
+    branch.AttachPoint = glm::dvec3(attachPoint->GetComponent(b, 0),
+      attachPoint->GetComponent(b, 1), attachPoint->GetComponent(b, 2));
+    branch.RootWidth = rootWidth->GetComponent(b, 0);
+    branch.Length = length->GetComponent(b, 0);
+    branch.MinWidth = minWidth->GetComponent(b, 0);
+    branch.MaxWidth = maxWidth->GetComponent(b, 0);
+    branch.FirstBone = static_cast<int>(firstBone->GetComponent(b, 0));
+    branch.NumBones = static_cast<int>(numBones->GetComponent(b, 0));
+    branch.InputIndex = static_cast<int>(b);
+    if (branch.NumBones < 1 || branch.FirstBone < 0 || branch.FirstBone + branch.NumBones > nbones ||
+      branch.Parent >= b || (b > 0 && branch.Parent < 0) ||
+      (branch.Parent >= 0 && (branch.AttachBone < 0 || branch.AttachBone >= nbones)))
+    {
+      error = "branch '" + branch.Name + "' has an inconsistent bone range or parent";
+      return false;
+    }
+    // Joints: a branch's bones share their joint points; a one-joint branch has a
+    // single zero-length bone from the joint to itself.
+    vtkIdType last = -1;
+    for (int k = 0; k < branch.NumBones; ++k)
+    {
+      const auto bone = static_cast<std::size_t>(branch.FirstBone + k);
+      skeleton.Bones[bone].Level = branch.Level;
+      for (const vtkIdType id : ends[bone])
+      {
+        if (id != last)
+        {
+          double p[3];
+          input->GetPoint(id, p);
+          branch.Joints.emplace_back(p[0], p[1], p[2]);
+          branch.Widths.push_back(width->GetComponent(id, 0));
+          last = id;
+        }
+      }
+    }
+    if (branch.Parent >= 0)
+    {
+      skeleton.Branches[static_cast<std::size_t>(branch.Parent)].Children.push_back(
+        static_cast<int>(b));
+    }
+  }
+  // Children ordered along their parent, as the extractor made them.
+  for (auto& branch : skeleton.Branches)
+  {
+    std::stable_sort(branch.Children.begin(), branch.Children.end(), [&](int x, int y) {
+      const auto& a = skeleton.Branches[static_cast<std::size_t>(x)];
+      const auto& c = skeleton.Branches[static_cast<std::size_t>(y)];
+      return a.AttachBone != c.AttachBone ? a.AttachBone < c.AttachBone
+                                          : a.AttachParameter < c.AttachParameter;
+    });
+  }
+  int maxLevel = 0;
+  for (const auto& branch : skeleton.Branches)
+  {
+    maxLevel = std::max(maxLevel, branch.Level);
+  }
+  skeleton.NumLevels = nb > 0 ? maxLevel + 1 : 0;
+  return true;
+}
+
+void AddBoneTable(
+  const Skeleton& skeleton, vtkFieldData* fd, const std::vector<double>* rootWidths)
+{
+  const auto n = static_cast<vtkIdType>(skeleton.Bones.size());
+  auto make = [&](const char* name, int components, bool floating) -> vtkDataArray* {
+    vtkDataArray* array = floating ? static_cast<vtkDataArray*>(vtkFloatArray::New())
+                                   : static_cast<vtkDataArray*>(vtkIntArray::New());
+    array->SetName(name);
+    array->SetNumberOfComponents(components);
+    array->SetNumberOfTuples(n);
+    fd->AddArray(array);
+    array->Delete();
+    return array;
+  };
+  vtkDataArray* start = make("BoneStart", 3, true);
+  vtkDataArray* end = make("BoneEnd", 3, true);
+  vtkDataArray* length = make("BoneLength", 1, true);
+  vtkDataArray* arc = make("BoneArcLength", 2, true);
+  vtkDataArray* branch = make("BoneBranch", 1, false);
+  vtkDataArray* level = make("BoneLevel", 1, false);
+  vtkDataArray* parent = make("BoneParent", 1, false);
+  vtkDataArray* branchLength = make("BoneBranchLength", 1, true);
+  vtkDataArray* widthRange = make("BoneBranchWidthRange", 2, true);
+  vtkDataArray* rootWidth = make("BoneBranchRootWidth", 1, true);
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    const Bone& bone = skeleton.Bones[static_cast<std::size_t>(i)];
+    const SkeletonBranch& owner = skeleton.Branches[static_cast<std::size_t>(bone.Branch)];
+    start->SetTuple3(i, bone.Start.x, bone.Start.y, bone.Start.z);
+    end->SetTuple3(i, bone.End.x, bone.End.y, bone.End.z);
+    length->SetTuple1(i, bone.Length);
+    arc->SetTuple2(i, bone.ArcStart, bone.ArcEnd);
+    branch->SetTuple1(i, bone.Branch);
+    level->SetTuple1(i, owner.Level);
+    parent->SetTuple1(i, bone.ParentBone);
+    branchLength->SetTuple1(i, owner.Length);
+    widthRange->SetTuple2(i, owner.MinWidth, owner.MaxWidth);
+    rootWidth->SetTuple1(
+      i, rootWidths ? (*rootWidths)[static_cast<std::size_t>(bone.Branch)] : owner.RootWidth);
+  }
+}
+} // namespace treeremodel

@@ -1,0 +1,240 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// vtkBranchWrapper + vtkSkinWeighter through the pipeline, checked with VTK's own
+// topology filters (an independent check of the core's manifold claims).
+#include "TestUtilities.h"
+
+#include "vtkBranchWrapper.h"
+#include "vtkCellArray.h"
+#include "vtkCellData.h"
+#include "vtkFeatureEdges.h"
+#include "vtkFieldData.h"
+#include "vtkFloatArray.h"
+#include "vtkIdList.h"
+#include "vtkIntArray.h"
+#include "vtkPointData.h"
+#include "vtkPolyData.h"
+#include "vtkPolyDataConnectivityFilter.h"
+#include "vtkSkeletonExtractor.h"
+#include "vtkSkinWeighter.h"
+#include "vtkXMLPolyDataReader.h"
+#include "vtkXMLPolyDataWriter.h"
+#include "vtkXfrogReader.h"
+
+#include <gtest/gtest.h>
+
+#include <map>
+#include <set>
+#include <utility>
+
+using namespace treeremodel;
+
+namespace
+{
+struct Pipeline
+{
+  vtkNew<vtkXfrogReader> Reader;
+  vtkNew<vtkSkeletonExtractor> Skeleton;
+  vtkNew<vtkBranchWrapper> Wrapper;
+  vtkNew<vtkSkinWeighter> Weighter;
+
+  explicit Pipeline(const std::string& path)
+  {
+    this->Reader->SetFileName(path.c_str());
+    this->Skeleton->SetInputConnection(this->Reader->GetOutputPort());
+    this->Wrapper->SetInputConnection(this->Skeleton->GetOutputPort());
+    this->Weighter->SetInputConnection(this->Wrapper->GetOutputPort());
+  }
+};
+
+vtkIdType CountEdges(vtkPolyData* mesh, bool boundary, bool nonManifold)
+{
+  vtkNew<vtkFeatureEdges> edges;
+  edges->SetInputData(mesh);
+  edges->SetBoundaryEdges(boundary);
+  edges->SetNonManifoldEdges(nonManifold);
+  edges->SetFeatureEdges(false);
+  edges->SetManifoldEdges(false);
+  edges->Update();
+  return edges->GetOutput()->GetNumberOfLines();
+}
+
+void CheckMesh(vtkPolyData* mesh, const std::string& what)
+{
+  SCOPED_TRACE(what);
+  ASSERT_GT(mesh->GetNumberOfCells(), 0);
+  EXPECT_EQ(CountEdges(mesh, false, true), 0) << "non-manifold edges";
+  EXPECT_EQ(CountEdges(mesh, true, false), 4) << "only the trunk base is open";
+
+  vtkNew<vtkPolyDataConnectivityFilter> connectivity;
+  connectivity->SetInputData(mesh);
+  connectivity->SetExtractionModeToAllRegions();
+  connectivity->Update();
+  EXPECT_EQ(connectivity->GetNumberOfExtractedRegions(), 1) << "one continuous surface";
+
+  // Consistent orientation: every directed edge appears at most once.
+  std::set<std::pair<vtkIdType, vtkIdType>> directed;
+  vtkNew<vtkIdList> ids;
+  vtkCellArray* polys = mesh->GetPolys();
+  polys->InitTraversal();
+  int repeated = 0;
+  while (polys->GetNextCell(ids))
+  {
+    ASSERT_EQ(ids->GetNumberOfIds(), 3);
+    for (int k = 0; k < 3; ++k)
+    {
+      repeated += !directed.emplace(ids->GetId(k), ids->GetId((k + 1) % 3)).second;
+    }
+  }
+  EXPECT_EQ(repeated, 0) << "inconsistently oriented faces";
+
+  // Weights: four bones per vertex summing to 1, face lists agree with them.
+  auto* boneIds = vtkIntArray::SafeDownCast(mesh->GetPointData()->GetArray("BoneIds"));
+  auto* boneWeights = vtkFloatArray::SafeDownCast(mesh->GetPointData()->GetArray("BoneWeights"));
+  auto* offset = vtkIntArray::SafeDownCast(mesh->GetCellData()->GetArray("FaceBoneOffset"));
+  auto* count = vtkIntArray::SafeDownCast(mesh->GetCellData()->GetArray("FaceBoneCount"));
+  auto* faceBones = vtkIntArray::SafeDownCast(mesh->GetFieldData()->GetArray("FaceBones"));
+  auto* faceWeights =
+    vtkFloatArray::SafeDownCast(mesh->GetFieldData()->GetArray("FaceBoneWeights"));
+  ASSERT_TRUE(boneIds && boneWeights && offset && count && faceBones && faceWeights);
+  ASSERT_EQ(boneIds->GetNumberOfComponents(), 4);
+  const vtkIdType numBones = mesh->GetFieldData()->GetArray("BoneStart")->GetNumberOfTuples();
+  for (vtkIdType p = 0; p < mesh->GetNumberOfPoints(); ++p)
+  {
+    double sum = 0.0;
+    for (int c = 0; c < 4; ++c)
+    {
+      sum += boneWeights->GetTypedComponent(p, c);
+      const int bone = boneIds->GetTypedComponent(p, c);
+      ASSERT_LT(bone, numBones);
+      ASSERT_TRUE(bone >= 0 || boneWeights->GetTypedComponent(p, c) == 0.0f);
+    }
+    ASSERT_NEAR(sum, 1.0, 1e-6) << "point " << p;
+  }
+  auto weightAt = [&](vtkIdType point, int bone) {
+    for (int c = 0; c < 4; ++c)
+    {
+      if (boneIds->GetTypedComponent(point, c) == bone)
+      {
+        return static_cast<double>(boneWeights->GetTypedComponent(point, c));
+      }
+    }
+    return 0.0;
+  };
+  polys->InitTraversal();
+  for (vtkIdType f = 0; polys->GetNextCell(ids); ++f)
+  {
+    std::set<int> expected;
+    for (int k = 0; k < 3; ++k)
+    {
+      for (int c = 0; c < 4; ++c)
+      {
+        if (boneIds->GetTypedComponent(ids->GetId(k), c) >= 0)
+        {
+          expected.insert(boneIds->GetTypedComponent(ids->GetId(k), c));
+        }
+      }
+    }
+    std::set<int> listed;
+    for (int e = offset->GetValue(f); e < offset->GetValue(f) + count->GetValue(f); ++e)
+    {
+      const int bone = faceBones->GetValue(e);
+      listed.insert(bone);
+      for (int k = 0; k < 3; ++k)
+      {
+        ASSERT_NEAR(faceWeights->GetTypedComponent(e, k), weightAt(ids->GetId(k), bone), 1e-6);
+      }
+    }
+    ASSERT_EQ(listed, expected) << "face " << f;
+  }
+}
+} // namespace
+
+TEST(BranchWrapperFilter, OneClosedManifoldSkinnedMeshForEveryLayout)
+{
+  for (const auto layout : { SectionLayout::Quads, SectionLayout::TrianglePairs,
+         SectionLayout::Tube, SectionLayout::Arbaro })
+  {
+    for (const bool whorls : { false, true })
+    {
+      TreeGeneratorOptions options;
+      options.Seed = 3;
+      options.Layout = layout;
+      options.Whorls = whorls;
+      options.Leaves = true;
+      const auto path = WriteTemporaryTree(GenerateTree(options), options, "wrap-layout");
+      Pipeline pipeline(path);
+      ASSERT_EQ(UpdateQuietly(pipeline.Weighter), 1);
+      CheckMesh(pipeline.Weighter->GetOutput(),
+        "layout " + std::to_string(static_cast<int>(layout)) + (whorls ? " whorls" : ""));
+      EXPECT_GT(pipeline.Wrapper->GetTrianglesPerBone(), 2.0);
+      EXPECT_LT(pipeline.Wrapper->GetTrianglesPerBone(), 16.0) << "low-poly budget";
+    }
+  }
+}
+
+TEST(BranchWrapperFilter, RandomTreesStayManifold)
+{
+  for (std::uint32_t seed = 1; seed <= 8; ++seed)
+  {
+    TreeGeneratorOptions options;
+    options.Seed = seed;
+    options.Levels = 3 + static_cast<int>(seed % 3);
+    options.ChildrenPerBranch = { 4, 3, 2, 2 };
+    options.ZeroWidthFraction = seed % 2 ? 0.3 : 0.0;
+    options.SingleSquareTwigs = seed % 3 == 0;
+    const auto path = WriteTemporaryTree(GenerateTree(options), options, "wrap-random");
+    Pipeline pipeline(path);
+    pipeline.Skeleton->SetSimplify(seed % 2 == 0);
+    pipeline.Wrapper->SetWidthModel(
+      seed % 4 == 1 ? vtkBranchWrapper::FILE_WIDTHS : vtkBranchWrapper::EXPRESSION_1);
+    ASSERT_EQ(UpdateQuietly(pipeline.Weighter), 1) << "seed " << seed;
+    CheckMesh(pipeline.Weighter->GetOutput(), "seed " + std::to_string(seed));
+  }
+}
+
+TEST(BranchWrapperFilter, SavedVtpHoldsEverythingTheMapperNeeds)
+{
+  TreeGeneratorOptions options;
+  const auto path = WriteTemporaryTree(GenerateTree(options), options, "wrap-vtp");
+  Pipeline pipeline(path);
+  ASSERT_EQ(UpdateQuietly(pipeline.Weighter), 1);
+  const std::string vtp = std::string(TREEREMODEL_TEST_TEMP) + "/mesh.vtp";
+  vtkNew<vtkXMLPolyDataWriter> writer;
+  writer->SetFileName(vtp.c_str());
+  writer->SetInputConnection(pipeline.Weighter->GetOutputPort());
+  ASSERT_EQ(writer->Write(), 1);
+  vtkNew<vtkXMLPolyDataReader> back;
+  back->SetFileName(vtp.c_str());
+  back->Update();
+  vtkPolyData* mesh = back->GetOutput();
+  CheckMesh(mesh, "after a .vtp round trip");
+  for (const char* name : { "BoneStart", "BoneEnd", "BoneLength", "BoneArcLength", "BoneLevel",
+         "BoneBranchWidthRange", "BoneBranchRootWidth", "FaceBones", "FaceBoneWeights" })
+  {
+    EXPECT_TRUE(mesh->GetFieldData()->GetArray(name)) << name;
+  }
+  for (const char* name : { "BranchId", "Level", "FaceArea", "FaceBoneOffset", "FaceBoneCount" })
+  {
+    EXPECT_TRUE(mesh->GetCellData()->GetArray(name)) << name;
+  }
+  EXPECT_TRUE(mesh->GetPointData()->GetTCoords());
+}
+
+TEST(BranchWrapperFilter, RejectsInputThatIsNotASkeleton)
+{
+  TreeGeneratorOptions options;
+  const auto path = WriteTemporaryTree(GenerateTree(options), options, "wrap-bad");
+  vtkNew<vtkXfrogReader> reader;
+  reader->SetFileName(path.c_str());
+  vtkNew<vtkBranchWrapper> wrapper;
+  wrapper->SetInputConnection(reader->GetOutputPort()); // the reader, not the skeleton
+  std::string errors;
+  EXPECT_EQ(UpdateQuietly(wrapper, &errors), 0);
+  EXPECT_NE(errors.find("skeleton"), std::string::npos) << errors;
+  EXPECT_EQ(wrapper->GetOutput()->GetNumberOfCells(), 0);
+
+  vtkNew<vtkSkinWeighter> weighter;
+  weighter->SetInputConnection(reader->GetOutputPort());
+  EXPECT_EQ(UpdateQuietly(weighter, &errors), 0);
+  EXPECT_NE(errors.find("vtkBranchWrapper"), std::string::npos) << errors;
+}
