@@ -51,6 +51,10 @@ if (TREEREMODEL_PARAVIEW_PLUGIN)
   return()
 endif ()
 
+# The tessellation mapper is a VTK-build module for now; the plugin stays Filters-only.
+list(APPEND treeremodel_module_files
+  "${CMAKE_CURRENT_SOURCE_DIR}/Rendering/vtk.module")
+
 find_package(MPI COMPONENTS C)
 find_package(VTK 9.1 REQUIRED COMPONENTS
   CommonCore CommonDataModel CommonExecutionModel CommonSystem
@@ -59,7 +63,7 @@ find_package(VTK 9.1 REQUIRED COMPONENTS
 
 vtk_module_scan(
   MODULE_FILES ${treeremodel_module_files}
-  REQUEST_MODULES TreeRemodel::Filters
+  REQUEST_MODULES TreeRemodel::Filters TreeRemodel::Rendering
   PROVIDES_MODULES treeremodel_modules
   ENABLE_TESTS OFF)
 vtk_module_build(

@@ -4,14 +4,19 @@
 //   treeremodel-bench reader   [--branches N] [--dir D]   vtkXfrogReader vs vtkOBJReader
 //   treeremodel-bench skeleton [--dir D]                  vtkSkeletonExtractor at 1e3..1e5
 //                                                          branches vs vtkOBJReader's read
+//   treeremodel-bench wrap     [--dir D]                  vtkBranchWrapper + vtkSkinWeighter at
+//                                                          1e3..1e5 branches, and the whole
+//                                                          remodel vs vtkOBJReader's read
 //
 // Each measurement runs in a forked child so its peak memory is its own.
 // Trees come from the project's generator and are cached in --dir.
 
 #include "vtkNew.h"
 #include "vtkOBJReader.h"
+#include "vtkBranchWrapper.h"
 #include "vtkPolyData.h"
 #include "vtkSkeletonExtractor.h"
+#include "vtkSkinWeighter.h"
 #include "vtkXfrogReader.h"
 
 #include "TreeGenerator.h"
@@ -216,13 +221,100 @@ int BenchSkeleton(const std::string& dir)
   }
   return 0;
 }
+/// Times of one remodel, measured in one child process.
+struct RemodelTimes
+{
+  double Read = 0.0, Extract = 0.0, Wrap = 0.0, Weigh = 0.0;
+  long Bones = 0, Triangles = 0;
+};
+
+RemodelTimes TimeRemodel(const std::string& path)
+{
+  int fds[2];
+  if (pipe(fds) != 0)
+  {
+    std::exit(1);
+  }
+  const pid_t pid = fork();
+  if (pid == 0)
+  {
+    close(fds[0]);
+    RemodelTimes t;
+    auto lap = [last = Clock::now()]() mutable {
+      const auto now = Clock::now();
+      const double s = std::chrono::duration<double>(now - last).count();
+      last = now;
+      return s;
+    };
+    vtkNew<vtkXfrogReader> reader;
+    reader->SetFileName(path.c_str());
+    vtkNew<vtkSkeletonExtractor> extractor;
+    extractor->SetInputConnection(reader->GetOutputPort());
+    vtkNew<vtkBranchWrapper> wrapper;
+    wrapper->SetInputConnection(extractor->GetOutputPort());
+    vtkNew<vtkSkinWeighter> weighter;
+    weighter->SetInputConnection(wrapper->GetOutputPort());
+    lap();
+    reader->Update();
+    t.Read = lap();
+    extractor->Update();
+    t.Extract = lap();
+    wrapper->Update();
+    t.Wrap = lap();
+    weighter->Update();
+    t.Weigh = lap();
+    t.Bones = extractor->GetOutput()->GetNumberOfCells();
+    t.Triangles = weighter->GetOutput()->GetNumberOfCells();
+    _exit(write(fds[1], &t, sizeof(t)) == sizeof(t) ? 0 : 1);
+  }
+  close(fds[1]);
+  RemodelTimes t;
+  const bool ok = read(fds[0], &t, sizeof(t)) == sizeof(t);
+  close(fds[0]);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (!ok || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+  {
+    std::cerr << "benchmark child failed\n";
+    std::exit(1);
+  }
+  return t;
+}
+
+int BenchWrap(const std::string& dir)
+{
+  std::printf("%-9s %9s %10s %9s %9s %9s %9s %10s %12s %9s\n", "branches", "bones", "triangles",
+    "read s", "extract", "wrap s", "weigh s", "ns/bone", "vtkOBJReader", "ratio");
+  for (const std::size_t target : { 1000u, 10000u, 100000u })
+  {
+    const std::string path = TreeFile(dir, target, 4);
+    RemodelTimes best;
+    double bestWrap = 1e300;
+    for (int i = 0; i < 3; ++i)
+    {
+      const RemodelTimes t = TimeRemodel(path);
+      if (t.Wrap + t.Weigh < bestWrap)
+      {
+        bestWrap = t.Wrap + t.Weigh;
+        best = t;
+      }
+    }
+    const auto obj = InChild([&] { return ReadVtkObj(path); });
+    const double whole = best.Read + best.Extract + best.Wrap + best.Weigh;
+    std::printf("%-9zu %9ld %10ld %9.3f %9.3f %9.3f %9.3f %10.0f %12.3f %8.1fx\n", target,
+      best.Bones, best.Triangles, best.Read, best.Extract, best.Wrap, best.Weigh,
+      1e9 * (best.Wrap + best.Weigh) / best.Bones, obj.Seconds, obj.Seconds / whole);
+  }
+  std::printf("ratio = vtkOBJReader read time / whole remodel (read + extract + wrap + weigh)\n");
+  return 0;
+}
 } // namespace
 
 int main(int argc, char* argv[])
 {
   if (argc < 2)
   {
-    std::cerr << "usage: treeremodel-bench reader|skeleton [--branches N] [--dir D]\n";
+    std::cerr << "usage: treeremodel-bench reader|skeleton|wrap [--branches N] [--dir D]\n";
     return 2;
   }
   const std::string what = argv[1];
@@ -246,6 +338,10 @@ int main(int argc, char* argv[])
   if (what == "skeleton")
   {
     return BenchSkeleton(dir);
+  }
+  if (what == "wrap")
+  {
+    return BenchWrap(dir);
   }
   std::cerr << "unknown benchmark " << what << "\n";
   return 2;

@@ -156,8 +156,10 @@ private:
   double WidthAt(double s) const;
   Frame FrameAt(double s, const dvec3& t) const;
   dvec3 ChildDirection(int child, const dvec3& parentTangent, double parentWidth) const;
+  bool Clear(const dvec3& c, const dvec3& t, double w) const;
   void JointInfluences(int joint, std::vector<BoneInfluence>& inf) const;
   void KnuckleInfluences(const Knuckle& k, std::vector<BoneInfluence>& inf) const;
+  void CoverBones();
 
   int AddVertex(const dvec3& p,
     int joint,
@@ -179,7 +181,15 @@ private:
   std::vector<Opening> Openings;
   std::vector<int> FaceBranch;
   double Scale = 1.0;
-  double ReachFactor = 1.05;
+  /// Child rings must clear the plane of their hole by this x root width (and so does the
+  /// collar); see Clear.
+  double ClearHeight = 0.15;
+  /// ... and face away from it: tangent . hole normal at least this.
+  double MinFacing = 0.2;
+  /// A crowded branch's knuckles (and children) are narrowed by down to this factor.
+  double MinKnuckleFit = 0.25;
+  /// A child shares a knuckle only through a side whose normal . its direction exceeds this.
+  double MinShareFacing = 0.5;
 
   // Scratch of the current branch, reused to avoid per-branch allocations.
   const SkeletonBranch* B = nullptr;
@@ -199,9 +209,17 @@ private:
   std::vector<Station> Stations;
   std::vector<std::pair<int, int>> ChildSlot; ///< (knuckle, face) per child
   std::vector<BoneInfluence> Inf;
+  struct OwnRing
+  {
+    double Arc;
+    int First, Count; ///< vertex ids First .. First + Count - 1 (equal influences)
+    int Reserved;     ///< influence slots kept for children's bones (knuckle rings)
+  };
+  std::vector<OwnRing> OwnRings;
+  std::vector<char> BoneUsed;
 
   // Summary counters for warnings.
-  int Extended = 0, Shifted = 0, Shared = 0, NarrowedChildren = 0, ApexPushed = 0;
+  int Extended = 0, Shifted = 0, Shared = 0, NarrowedChildren = 0, ApexPushed = 0, Collars = 0;
 };
 
 void Wrapper::Prepare(int b)
@@ -407,6 +425,67 @@ void Wrapper::KnuckleInfluences(const Knuckle& k, std::vector<BoneInfluence>& in
   }
 }
 
+bool Wrapper::Clear(const dvec3& c, const dvec3& t, double w) const
+{
+  // A ring of (at most) the root width about c, perpendicular to t, lies wholly in front of
+  // the hole's plane: (w / sqrt 2) sin(angle to the normal) is the most a corner can drop
+  // below the centre whatever the ring's turn. The parent's knuckle lies behind that plane,
+  // so a segment between two such rings (or a ring and the collar) cannot cut it.
+  const Opening& op = Openings[BranchId];
+  const double tn = glm::dot(t, op.Normal);
+  if (tn < MinFacing)
+  {
+    return false;
+  }
+  const double drop = w * std::sqrt(std::max(0.0, 0.5 * (1.0 - tn * tn)));
+  return glm::dot(c - op.Centre, op.Normal) - drop >= ClearHeight * RootWidth;
+}
+
+void Wrapper::CoverBones()
+{
+  // A bone whose joints were skipped (inside the parent) or whose rings were dropped
+  // (next to a knuckle, slivers) would drive nothing: it weights the closest ring by arc
+  // that still has a free influence slot, as the ring that replaced its joint.
+  BoneUsed.assign(B->NumBones, 0);
+  for (const OwnRing& r : OwnRings)
+  {
+    for (const BoneInfluence& in : Out.PointInfluences[r.First])
+    {
+      const int k = in.Bone - B->FirstBone;
+      if (k >= 0 && k < B->NumBones)
+      {
+        BoneUsed[k] = 1;
+      }
+    }
+  }
+  for (int k = 0; k < B->NumBones; ++k)
+  {
+    if (BoneUsed[k])
+    {
+      continue;
+    }
+    const double mid = NumJoints > 1 ? 0.5 * (Arc[k] + Arc[k + 1]) : 0.0;
+    int best = -1;
+    for (int i = 0; i < static_cast<int>(OwnRings.size()); ++i)
+    {
+      const OwnRing& r = OwnRings[i];
+      if (Out.PointInfluences[r.First].size() + r.Reserved < 4 &&
+        (best < 0 || std::abs(r.Arc - mid) < std::abs(OwnRings[best].Arc - mid)))
+      {
+        best = i;
+      }
+    }
+    if (best >= 0)
+    {
+      const OwnRing& r = OwnRings[best];
+      for (int v = r.First; v < r.First + r.Count; ++v)
+      {
+        Out.PointInfluences[v].push_back({ B->FirstBone + k, 0.5 });
+      }
+    }
+  }
+}
+
 dvec3 Wrapper::ChildDirection(int child, const dvec3& pt, double pw) const
 {
   // Where the child emerges (about a parent width along it), seen from the attach point,
@@ -513,7 +592,8 @@ bool Wrapper::WrapBranch(int b, std::string& error)
   // 1. Where the branch starts: the trunk at its root joint; a child at its first joint
   //    outside the parent (joints inside would fold the surface back through the parent).
   StartJoint = 0;
-  double openArc = 0.0; // arc of the branch at its hole
+  double openArc = 0.0;  // arc of the branch at its hole
+  double clearArc = 0.0; // arc from which its rings clear the parent
   if (!trunk)
   {
     // Joints up to the point of the branch closest to its hole stay inside too (a knuckle
@@ -536,14 +616,28 @@ bool Wrapper::WrapBranch(int b, std::string& error)
     StartJoint = NumJoints - 1;
     for (int j = 0; j < NumJoints; ++j)
     {
-      const dvec3 r = B->Joints[j] - op.AxisPoint;
-      const double axial = glm::length(ProjectPerpendicular(r, op.AxisTangent));
-      const double front = glm::dot(B->Joints[j] - op.Centre, op.Normal);
-      if (Arc[j] > openArc && axial >= ReachFactor * op.ParentHalfWidth &&
-        front > 0.05 * op.ParentHalfWidth)
+      if (Arc[j] > openArc && Clear(B->Joints[j], JointT[j], RootWidth))
       {
         StartJoint = j;
         break;
+      }
+    }
+    // Where along the bone before the start joint the branch first clears the parent: its
+    // own knuckles may start there (not at the start joint, or grandchildren pile up).
+    clearArc = Arc[StartJoint];
+    if (StartJoint > 0 && Clear(B->Joints[StartJoint], JointT[StartJoint], RootWidth))
+    {
+      double a0 = std::max(openArc, Arc[StartJoint - 1]), a1 = Arc[StartJoint];
+      const dvec3 t = B->Joints[StartJoint] - B->Joints[StartJoint - 1];
+      const double tl = glm::length(t);
+      if (tl > 0.0 && a1 > a0)
+      {
+        for (int it = 0; it < 12; ++it)
+        {
+          const double m = 0.5 * (a0 + a1);
+          (Clear(PointAt(m), t / tl, WidthAt(m)) ? a1 : a0) = m;
+        }
+        clearArc = a1;
       }
     }
   }
@@ -580,99 +674,131 @@ bool Wrapper::WrapBranch(int b, std::string& error)
   // 3. Knuckles for the children, in attach order. A child shares the previous knuckle
   //    when its interval overlaps it and a free side faces it; otherwise it gets its own,
   //    moved forward past the occupied interval, so knuckle intervals never overlap.
-  Knuckles.clear();
+  //    A crowded branch (tens of twigs on a short limb) cannot hold full-width knuckles:
+  //    they would be pushed parent widths away from their twigs, or past the tip, and the
+  //    twigs' joints would then all lie behind their holes. So the knuckles (and with them
+  //    the children) are narrowed until every child sits within about a parent width of
+  //    its attach point.
   std::vector<std::pair<int, int>>& childSlot = ChildSlot;
-  childSlot.clear();
-  // Knuckles start a little past the root ring, or for a child past its hole (not past its
-  // first outside joint: siblings would pile up there).
-  const double lo = trunk ? start + 0.25 * WidthAt(start) : openArc + 0.5 * RootWidth;
-  for (int c : B->Children)
+  // Knuckles start a little past the root ring, or for a child past its hole and where its
+  // rings clear the parent (not at its first clear joint: siblings would pile up there).
+  const double lo = trunk ? start + 0.25 * WidthAt(start)
+                          : std::max(openArc + 0.5 * RootWidth, std::min(clearArc, Length));
+  int extended = 0, shifted = 0, shared = 0;
+  double used = 0.0; // knuckle length plus gaps
+  auto place = [&](double fit)
   {
-    const SkeletonBranch& cb = Skel.Branches[c];
-    const Bone& ab = Skel.Bones[cb.AttachBone];
-    double a = ab.Branch == b ? ab.ArcStart + cb.AttachParameter * ab.Length : start;
-    const double pw = WidthAt(std::max(a, lo));
-    double nominal = Options.Widths == WidthModel::Expression1 ? cb.RootWidth : cb.Widths.front();
-    nominal = std::max(nominal, 1e-4 * Scale);
-    const double len = std::max(nominal, 0.1 * pw);
-    const double gap = 0.1 * pw;
-    int knuckle = -1, face = -1;
-    if (!Knuckles.empty() && a - 0.5 * len < Knuckles.back().End + gap)
+    Knuckles.clear();
+    childSlot.clear();
+    End = Length;
+    extended = shifted = shared = 0;
+    used = 0.0;
+    for (int c : B->Children)
     {
-      Knuckle& k = Knuckles.back();
-      const dvec3 d = ChildDirection(c, k.F.T, pw);
-      std::array<std::pair<double, int>, 4> order;
-      for (int i = 0; i < 4; ++i)
+      const SkeletonBranch& cb = Skel.Branches[c];
+      const Bone& ab = Skel.Bones[cb.AttachBone];
+      double a = ab.Branch == b ? ab.ArcStart + cb.AttachParameter * ab.Length : start;
+      const double pw = WidthAt(std::max(a, lo));
+      double nominal = Options.Widths == WidthModel::Expression1 ? cb.RootWidth : cb.Widths.front();
+      nominal = std::max(nominal, 1e-4 * Scale);
+      const double len = std::max(fit * nominal, 0.1 * pw);
+      const double gap = 0.1 * fit * pw;
+      int knuckle = -1, face = -1;
+      if (!Knuckles.empty() && a - 0.5 * len < Knuckles.back().End + gap)
       {
-        order[i] = { -glm::dot(d, SideNormal(k.F, i)), i };
-      }
-      std::sort(order.begin(), order.end());
-      const bool any = glm::length(d) == 0.0;
-      for (const auto& o : order)
-      {
-        if (k.FaceChild[o.second] < 0 && (any || -o.first > 0.0))
+        Knuckle& k = Knuckles.back();
+        const dvec3 d = ChildDirection(c, k.F.T, pw);
+        std::array<std::pair<double, int>, 4> order;
+        for (int i = 0; i < 4; ++i)
         {
-          face = o.second;
-          break;
+          order[i] = { -glm::dot(d, SideNormal(k.F, i)), i };
+        }
+        std::sort(order.begin(), order.end());
+        const bool any = glm::length(d) == 0.0;
+        for (const auto& o : order)
+        {
+          // a side well turned away would leave the child no joint that clears the hole
+          if (k.FaceChild[o.second] < 0 && (any || -o.first > MinShareFacing))
+          {
+            face = o.second;
+            break;
+          }
+        }
+        if (face >= 0)
+        {
+          knuckle = static_cast<int>(Knuckles.size()) - 1;
+          k.FaceChild[face] = c;
+          k.Nominal = std::max(k.Nominal, nominal);
+          ++shared;
         }
       }
-      if (face >= 0)
+      if (knuckle < 0)
       {
-        knuckle = static_cast<int>(Knuckles.size()) - 1;
+        double s0 = std::max(a - 0.5 * len, lo);
+        if (!Knuckles.empty() && s0 < Knuckles.back().End + gap)
+        {
+          s0 = Knuckles.back().End + gap;
+          ++shifted;
+        }
+        double s1 = s0 + len;
+        const double hi = Length - 0.25 * pw; // room for the apex
+        if (s1 > hi)
+        {
+          if (hi - s0 >= 0.5 * len)
+          {
+            s1 = hi; // narrower knuckle: the child is narrowed to the hole below
+          }
+          else
+          {
+            // No room left: the branch continues straight past its tip.
+            s1 = s0 + len;
+            End = std::max(End, s1 + 0.25 * pw);
+            ++extended;
+          }
+        }
+        used += len + gap;
+        Knuckle k;
+        k.Start = s0;
+        k.End = s1;
+        k.Centre = 0.5 * (s0 + s1);
+        k.C = PointAt(k.Centre);
+        k.F = FrameAt(k.Centre, TangentAt(k.Centre));
+        k.Nominal = nominal;
+        const dvec3 d = ChildDirection(c, k.F.T, pw);
+        face = 0;
+        double best = -std::numeric_limits<double>::infinity();
+        for (int i = 0; i < 4; ++i)
+        {
+          const double dot = glm::dot(d, SideNormal(k.F, i));
+          if (dot > best)
+          {
+            best = dot;
+            face = i;
+          }
+        }
         k.FaceChild[face] = c;
-        k.Nominal = std::max(k.Nominal, nominal);
-        ++Shared;
+        Knuckles.push_back(k);
+        knuckle = static_cast<int>(Knuckles.size()) - 1;
       }
+      childSlot.emplace_back(knuckle, face);
     }
-    if (knuckle < 0)
+  };
+  {
+    // Crowded when the knuckles need more than the branch has from `lo` to half a width
+    // past its tip (a simplified branch ends at its last child); children piled up at `lo`
+    // alone do not narrow anything.
+    double fit = 1.0;
+    place(fit);
+    const double supply = std::max(Length - lo, 0.0) + 0.5 * WidthAt(Length);
+    for (int pass = 0; pass < 4 && used > 1.05 * supply && fit > MinKnuckleFit; ++pass)
     {
-      double s0 = std::max(a - 0.5 * len, lo);
-      if (!Knuckles.empty() && s0 < Knuckles.back().End + gap)
-      {
-        s0 = Knuckles.back().End + gap;
-        ++Shifted;
-      }
-      double s1 = s0 + len;
-      const double hi = Length - 0.25 * pw; // room for the apex
-      if (s1 > hi)
-      {
-        if (hi - s0 >= 0.5 * len)
-        {
-          s1 = hi; // narrower knuckle: the child is narrowed to the hole below
-        }
-        else
-        {
-          // No room left: the branch continues straight past its tip.
-          s1 = s0 + len;
-          End = std::max(End, s1 + 0.25 * pw);
-          ++Extended;
-        }
-      }
-      Knuckle k;
-      k.Start = s0;
-      k.End = s1;
-      k.Centre = 0.5 * (s0 + s1);
-      k.C = PointAt(k.Centre);
-      k.F = FrameAt(k.Centre, TangentAt(k.Centre));
-      k.Nominal = nominal;
-      const dvec3 d = ChildDirection(c, k.F.T, pw);
-      face = 0;
-      double best = -std::numeric_limits<double>::infinity();
-      for (int i = 0; i < 4; ++i)
-      {
-        const double dot = glm::dot(d, SideNormal(k.F, i));
-        if (dot > best)
-        {
-          best = dot;
-          face = i;
-        }
-      }
-      k.FaceChild[face] = c;
-      Knuckles.push_back(k);
-      knuckle = static_cast<int>(Knuckles.size()) - 1;
+      fit = std::max(MinKnuckleFit, fit * supply / used);
+      place(fit);
     }
-    childSlot.emplace_back(knuckle, face);
   }
+  Extended += extended;
+  Shifted += shifted;
+  Shared += shared;
   End = std::max(End, Length);
   KnuckleEnd.resize(Knuckles.size());
   KnuckleFloor.resize(Knuckles.size());
@@ -681,6 +807,10 @@ bool Wrapper::WrapBranch(int b, std::string& error)
     KnuckleEnd[k] = Knuckles[k].End;
     KnuckleFloor[k] =
       std::max(Knuckles[k].Nominal, k + 1 < Knuckles.size() ? KnuckleFloor[k + 1] : 0.0);
+    if (!trunk)
+    {
+      KnuckleFloor[k] = std::min(KnuckleFloor[k], RootWidth); // never wider than the hole
+    }
   }
 
   // 4. Stations: the knuckle rings, and the joint rings not inside (or right next to) a
@@ -754,7 +884,9 @@ bool Wrapper::WrapBranch(int b, std::string& error)
       c = stationCentre(Stations.back(), t);
       w = 0.5 * WidthAt(Stations.back().Arc);
     }
-    if (glm::dot(apex - c, t) < 0.1 * w)
+    // Over a bare hole the apex must also clear the collar below it.
+    const double need = Stations.empty() ? 2.0 * ClearHeight * RootWidth : 0.1 * w;
+    if (glm::dot(apex - c, t) < need)
     {
       apex = c + w * t;
       ++ApexPushed;
@@ -762,7 +894,9 @@ bool Wrapper::WrapBranch(int b, std::string& error)
   }
 
   // 6. Vertices and triangles.
+  OwnRings.clear();
   Ring prev = op.Ids;
+  dvec3 prevCentre = op.Centre;
   bool havePrev = !trunk;
   std::array<bool, 4> open{ { false, false, false, false } };
   auto joinRings = [&](const Ring& a, const Ring& r)
@@ -781,24 +915,121 @@ bool Wrapper::WrapBranch(int b, std::string& error)
     }
     return true;
   };
+  // Turn ring `a` (about ca) so that its slot i meets slot i of r (about cr) with the least
+  // twist, seen along t.
+  auto align = [&](const Ring& a, const dvec3& ca, const Ring& r, const dvec3& cr, const dvec3& t)
+  {
+    int bestShift = 0;
+    double best = -std::numeric_limits<double>::infinity();
+    for (int shift = 0; shift < 4; ++shift)
+    {
+      double sum = 0.0;
+      for (int i = 0; i < 4; ++i)
+      {
+        const dvec3 po = ProjectPerpendicular(Out.Points[a[(i + shift) & 3]] - ca, t);
+        const double l = glm::length(po);
+        sum += l > 0.0 ? glm::dot(po / l, glm::normalize(Out.Points[r[i]] - cr)) : 0.0;
+      }
+      if (sum > best)
+      {
+        best = sum;
+        bestShift = shift;
+      }
+    }
+    Ring out;
+    for (int i = 0; i < 4; ++i)
+    {
+      out[i] = a[(i + bestShift) & 3];
+    }
+    return out;
+  };
+  auto ringCentre = [&](const Station& st, Frame& f, double& w)
+  {
+    dvec3 t;
+    const dvec3 c = stationCentre(st, t);
+    f = st.Kind == StationKind::Joint ? JointF[st.Index] : Knuckles[st.Index].F;
+    w = WidthAt(st.Arc);
+    return c;
+  };
+  if (!trunk)
+  {
+    // The collar: a ring just in front of the hole, inside the prism the hole sweeps along its
+    // normal, unless the first ring (or the bare apex) already lies in that prism. The first
+    // segment then cannot reach the parent's surface beside the hole, and the next ring clears
+    // the hole's plane (Clear), so neither can the second.
+    const double inset = 0.02 * RootWidth;
+    auto inPrism = [&](const dvec3& p)
+    {
+      if (glm::dot(p - op.Centre, op.Normal) < 0.5 * ClearHeight * RootWidth)
+      {
+        return false;
+      }
+      for (int i = 0; i < 4; ++i)
+      {
+        const dvec3& a = Out.Points[op.Ids[i]];
+        const dvec3 e = Out.Points[op.Ids[(i + 1) & 3]] - a;
+        if (glm::dot(glm::cross(e, p - a), op.Normal) < inset * glm::length(e))
+        {
+          return false;
+        }
+      }
+      return true;
+    };
+    bool contained = true;
+    double wNext = RootWidth;
+    if (Stations.empty())
+    {
+      contained = inPrism(apex);
+    }
+    else
+    {
+      Frame f;
+      const dvec3 c = ringCentre(Stations.front(), f, wNext);
+      for (int i = 0; i < 4 && contained; ++i)
+      {
+        contained = inPrism(c + 0.5 * wNext * (SlotU[i] * f.U + SlotV[i] * f.V));
+      }
+    }
+    if (!contained)
+    {
+      // Narrower than the hole and the next ring, so it sits inside the prism and the
+      // segment after it does not flare over the parent.
+      const double w = 0.9 * std::min(RootWidth, wNext);
+      const dvec3 c = op.Centre + ClearHeight * RootWidth * op.Normal;
+      const Frame f = MakeFrame(op.Normal, Out.Points[op.Ids[0]] - Out.Points[op.Ids[1]]);
+      Inf.clear();
+      Inf.push_back({ B->FirstBone, 1.0 });
+      const Ring r = AddRing(c, f, w, -1, openArc, Inf);
+      OwnRings.push_back({ openArc, r[0], 4, 0 });
+      if (!joinRings(align(op.Ids, op.Centre, r, c, op.Normal), r))
+      {
+        return false;
+      }
+      prev = r;
+      prevCentre = c;
+      ++Collars;
+    }
+  }
   bool first = true;
   for (const Station& st : Stations)
   {
     Ring r;
     open.fill(false);
+    Frame f;
+    double w;
+    const dvec3 c = ringCentre(st, f, w);
     if (st.Kind == StationKind::Joint)
     {
       JointInfluences(st.Index, Inf);
-      r = AddRing(B->Joints[st.Index], JointF[st.Index], WidthAt(st.Arc), st.Index, st.Arc, Inf);
+      r = AddRing(c, f, w, st.Index, st.Arc, Inf);
+      OwnRings.push_back({ st.Arc, r[0], 4, 0 });
     }
     else
     {
       Knuckle& k = Knuckles[st.Index];
       KnuckleInfluences(k, Inf);
-      dvec3 t;
-      const dvec3 c = stationCentre(st, t);
-      const double w = WidthAt(st.Arc);
-      r = AddRing(c, k.F, w, -1, st.Arc, Inf);
+      r = AddRing(c, f, w, -1, st.Arc, Inf);
+      OwnRings.push_back({ st.Arc, r[0], 4, 2 }); // room for two children's bones
       if (st.Kind == StationKind::Knuckle0)
       {
         k.Ring0 = r;
@@ -816,30 +1047,7 @@ bool Wrapper::WrapBranch(int b, std::string& error)
     }
     if (first && !trunk)
     {
-      // Turn the opening so that its slot i meets ring slot i with the least twist.
-      dvec3 t;
-      const dvec3 c = stationCentre(st, t);
-      int bestShift = 0;
-      double best = -std::numeric_limits<double>::infinity();
-      for (int shift = 0; shift < 4; ++shift)
-      {
-        double sum = 0.0;
-        for (int i = 0; i < 4; ++i)
-        {
-          const dvec3 po = ProjectPerpendicular(Out.Points[op.Ids[(i + shift) & 3]] - op.Centre, t);
-          const double l = glm::length(po);
-          sum += l > 0.0 ? glm::dot(po / l, glm::normalize(Out.Points[r[i]] - c)) : 0.0;
-        }
-        if (sum > best)
-        {
-          best = sum;
-          bestShift = shift;
-        }
-      }
-      for (int i = 0; i < 4; ++i)
-      {
-        prev[i] = op.Ids[(i + bestShift) & 3];
-      }
+      prev = align(prev, prevCentre, r, c, f.T);
     }
     if (havePrev && !joinRings(prev, r))
     {
@@ -853,15 +1061,12 @@ bool Wrapper::WrapBranch(int b, std::string& error)
     havePrev = true;
     first = false;
   }
-  if (first && !trunk)
-  {
-    prev = op.Ids;
-  }
   open.fill(false);
   {
     Inf.clear();
     Inf.push_back({ B->FirstBone + B->NumBones - 1, 1.0 });
     const int tip = AddVertex(apex, -1, 0.5, End, Inf);
+    OwnRings.push_back({ End, tip, 1, 0 });
     for (int i = 0; i < 4; ++i)
     {
       if (!AddTriangle(prev[i], prev[(i + 1) & 3], tip, b, error))
@@ -870,6 +1075,7 @@ bool Wrapper::WrapBranch(int b, std::string& error)
       }
     }
   }
+  CoverBones();
 
   // 7. Hand each child its hole.
   for (std::size_t ci = 0; ci < B->Children.size(); ++ci)

@@ -16,23 +16,43 @@
  *   the previous joint's frame turned onto their own tangent. Ring slots (+u+v) (-u+v) (-u-v)
  *   (+u-v), CCW about the tangent; side i (slots i, i+1) faces +v, -u, -v, +u.
  * - Knuckle: two parallel rings at the child's attach arc +- (its nominal root width)/2, kept
- *   past the parent's root ring (a child: past its own hole) and 0.25 width before the apex.
- *   Children in attach order: one overlapping the previous knuckle shares it through the best
- *   free side with a positive dot with its direction, else gets its own knuckle moved forward
- *   past the occupied interval (so intervals never overlap and no side holds two children).
- *   A knuckle that does not fit is narrowed (the child narrows with it) or, with no room at
- *   all, the parent continues straight past its tip (a warning counts these).
+ *   past the parent's root ring (a child: past its hole and where its rings clear its own
+ *   parent, see Clear below) and 0.25 width before the apex. Children in attach order: one
+ *   overlapping the previous knuckle shares it through the best free side whose normal . its
+ *   direction > 0.5 (a side turned further away leaves it no joint that clears the hole),
+ *   else gets its own knuckle moved forward past the occupied interval (so intervals never
+ *   overlap and no side holds two children). A knuckle that does not fit is narrowed (the
+ *   child narrows with it) or, with no room at all, the parent continues straight past its
+ *   tip (a warning counts these).
+ * - Crowding: when the knuckles need more length (plus 0.1 width gaps) than the branch has,
+ *   all its knuckles and children are narrowed by supply/demand (at least 0.25, a few passes).
+ *   Before, a limb with ~26 twigs (OptionsForBranchCount(1e5, 4)) pushed its knuckles ~5 parent
+ *   widths ahead of their twigs and past its tip, the twigs' joints then all lay behind their
+ *   holes and 46% of the twigs were bare pyramids (2.9 triangles/bone, vs 7.6 now).
  * - Widths: a branch is never thinner than any child still ahead of it (a simplified branch
- *   ends at its last child, where Expression 1 would be 0). A child's root width is
- *   min(nominal, hole edges); FileWidths are clamped to it too.
- * - A child skips its joints up to its hole and those inside the parent (centre closer than
- *   1.05 x the parent half-width to the knuckle axis, or not in front of the hole); with none
- *   left, the hole is closed by an apex pushed out by the child's width.
+ *   ends at its last child, where Expression 1 would be 0), but a child never wider than its
+ *   hole. A child's root width is min(nominal, hole edges); FileWidths are clamped to it too.
+ * - Clear: a child's ring of width w at c with tangent t clears its hole when t . n >= 0.2 and
+ *   every corner, whatever the ring's turn, is 0.15 root width in front of the hole's plane:
+ *   (c - hole) . n - (w / sqrt 2) sin(t, n) >= 0.15 root width. The parent's knuckle lies
+ *   behind that plane, so segments between clear rings cannot cut it. A child skips its joints
+ *   up to its hole and those not clear (with w = root width, the widest a ring can be); with
+ *   none left, the hole is closed by an apex pushed out by the child's width.
+ * - Collar: unless the child's first ring (or bare apex) lies inside the prism its hole sweeps
+ *   along n, a ring 0.9 x min(root width, next ring width) wide is put 0.15 root width in front
+ *   of the hole, square to it; the first segment then stays in the prism (cannot reach the
+ *   parent beside the hole) and the second in front of the plane. Checked by the Moller test
+ *   (JunctionsDoNotSelfIntersect). Known limit: a grandchild attached where its parent is still
+ *   inside the grandparent gets its knuckle where the parent clears, which can be parent widths
+ *   from its bones (the skeleton itself runs inside the grandparent there).
  * - Joint rings within 0.05 width of a knuckle, or within 0.02 width of the previous ring, are
- *   dropped; their bones may then drive no vertex (bones wholly inside the parent too).
+ *   dropped.
  * - Influences: joint ring 0.5/0.5, end ring 1.0, knuckle rings as the joint they surround
- *   (else 1.0 of the containing bone), apex 1.0 of the last bone; hole vertices add 1.0 of
- *   the child's first bone, so two siblings on adjacent sides both reach their shared edge.
+ *   (else 1.0 of the containing bone), collar 1.0 of the first bone, apex 1.0 of the last bone;
+ *   hole vertices add 1.0 of the child's first bone, so two siblings on adjacent sides both
+ *   reach their shared edge. A bone that drives no ring (its joints skipped or dropped) adds
+ *   0.5 to the ring closest by arc with a free slot (knuckle rings keep two for children), so
+ *   every bone drives some vertex and no vertex needs more than four.
  *
  * The mesh is built in an OpenMesh halfedge mesh (kept private to the .cxx); the
  * result is flat arrays, ready to become a vtkPolyData.
@@ -88,7 +108,8 @@ struct WrappedMesh
   std::vector<std::int32_t> PointJoint;  ///< joint index within that branch (-1: knuckle/apex)
   /// Construction-time influences, before normalisation (SkinWeights normalises):
   /// 0.5 + 0.5 for the two bones at a joint, 1.0 at a branch end, accumulated where
-  /// a vertex is shared by a parent's knuckle and a child's first ring.
+  /// a vertex is shared by a parent's knuckle and a child's first ring, plus 0.5 of each bone
+  /// that drives no ring of its own (see Influences above).
   std::vector<std::vector<BoneInfluence>> PointInfluences;
   // Per triangle:
   std::vector<std::int32_t> TriangleBranch;

@@ -73,29 +73,33 @@ int vtkBranchWrapper::RequestData(
     return 1;
   }
 
+  // Raw-pointer fills: these arrays hold millions of values on large trees.
   const auto np = static_cast<vtkIdType>(mesh.Points.size());
   const auto nt = static_cast<vtkIdType>(mesh.Triangles.size());
-  vtkNew<vtkPoints> points;
-  points->SetDataTypeToFloat();
-  points->SetNumberOfPoints(np);
-  for (vtkIdType i = 0; i < np; ++i)
+  vtkNew<vtkFloatArray> coords;
+  coords->SetNumberOfComponents(3);
+  coords->SetNumberOfTuples(np);
+  float* xyz = coords->GetPointer(0);
+  for (std::size_t i = 0; i < mesh.Points.size(); ++i)
   {
-    const auto& p = mesh.Points[static_cast<std::size_t>(i)];
-    points->SetPoint(i, p.x, p.y, p.z);
+    xyz[3 * i] = static_cast<float>(mesh.Points[i].x);
+    xyz[3 * i + 1] = static_cast<float>(mesh.Points[i].y);
+    xyz[3 * i + 2] = static_cast<float>(mesh.Points[i].z);
   }
+  vtkNew<vtkPoints> points;
+  points->SetData(coords);
   vtkNew<vtkTypeInt32Array> offsets;
   offsets->SetNumberOfValues(nt + 1);
   vtkNew<vtkTypeInt32Array> connectivity;
   connectivity->SetNumberOfValues(3 * nt);
-  for (vtkIdType t = 0; t < nt; ++t)
+  std::int32_t* off = offsets->GetPointer(0);
+  std::int32_t* conn = connectivity->GetPointer(0);
+  for (std::size_t t = 0; t < mesh.Triangles.size(); ++t)
   {
-    offsets->SetValue(t, static_cast<int>(3 * t));
-    for (int k = 0; k < 3; ++k)
-    {
-      connectivity->SetValue(3 * t + k, mesh.Triangles[static_cast<std::size_t>(t)][k]);
-    }
+    off[t] = static_cast<std::int32_t>(3 * t);
+    std::copy_n(mesh.Triangles[t].data(), 3, conn + 3 * t);
   }
-  offsets->SetValue(nt, static_cast<int>(3 * nt));
+  off[nt] = static_cast<std::int32_t>(3 * nt);
   vtkNew<vtkCellArray> polys;
   polys->SetData(offsets, connectivity);
   output->SetPoints(points);
@@ -105,18 +109,15 @@ int vtkBranchWrapper::RequestData(
   vtkNew<vtkIntArray> cellBranch;
   cellBranch->SetName("BranchId");
   cellBranch->SetNumberOfValues(nt);
+  std::copy(mesh.TriangleBranch.begin(), mesh.TriangleBranch.end(), cellBranch->GetPointer(0));
   vtkNew<vtkIntArray> cellLevel;
   cellLevel->SetName("Level");
   cellLevel->SetNumberOfValues(nt);
+  std::copy(mesh.TriangleLevel.begin(), mesh.TriangleLevel.end(), cellLevel->GetPointer(0));
   vtkNew<vtkDoubleArray> area;
   area->SetName("FaceArea");
   area->SetNumberOfValues(nt);
-  for (vtkIdType t = 0; t < nt; ++t)
-  {
-    cellBranch->SetValue(t, mesh.TriangleBranch[static_cast<std::size_t>(t)]);
-    cellLevel->SetValue(t, mesh.TriangleLevel[static_cast<std::size_t>(t)]);
-    area->SetValue(t, mesh.TriangleArea[static_cast<std::size_t>(t)]);
-  }
+  std::copy(mesh.TriangleArea.begin(), mesh.TriangleArea.end(), area->GetPointer(0));
   output->GetCellData()->AddArray(cellBranch);
   output->GetCellData()->AddArray(cellLevel);
   output->GetCellData()->AddArray(area);
@@ -127,41 +128,47 @@ int vtkBranchWrapper::RequestData(
   tcoords->SetName("TextureCoordinates");
   tcoords->SetNumberOfComponents(2);
   tcoords->SetNumberOfTuples(np);
+  float* uv = tcoords->GetPointer(0);
   vtkNew<vtkIntArray> pointBranch;
   pointBranch->SetName("BranchId");
   pointBranch->SetNumberOfValues(np);
+  std::copy(mesh.PointBranch.begin(), mesh.PointBranch.end(), pointBranch->GetPointer(0));
   vtkNew<vtkIntArray> pointJoint;
   pointJoint->SetName("JointId");
   pointJoint->SetNumberOfValues(np);
+  std::copy(mesh.PointJoint.begin(), mesh.PointJoint.end(), pointJoint->GetPointer(0));
   vtkNew<vtkIntArray> influenceBones;
   influenceBones->SetName("InfluenceBones");
   influenceBones->SetNumberOfComponents(MaxInfluences);
   influenceBones->SetNumberOfTuples(np);
+  int* ib = influenceBones->GetPointer(0);
   vtkNew<vtkDoubleArray> influenceWeights;
   influenceWeights->SetName("InfluenceWeights");
   influenceWeights->SetNumberOfComponents(MaxInfluences);
   influenceWeights->SetNumberOfTuples(np);
+  double* iw = influenceWeights->GetPointer(0);
   std::size_t overfull = 0;
-  for (vtkIdType i = 0; i < np; ++i)
+  std::vector<treeremodel::BoneInfluence> strongest;
+  for (std::size_t k = 0; k < mesh.Points.size(); ++k)
   {
-    const auto k = static_cast<std::size_t>(i);
-    tcoords->SetTuple2(i, mesh.TextureCoords[k].x, mesh.TextureCoords[k].y);
-    pointBranch->SetValue(i, mesh.PointBranch[k]);
-    pointJoint->SetValue(i, mesh.PointJoint[k]);
-    auto influences = mesh.PointInfluences[k];
-    if (influences.size() > MaxInfluences)
+    uv[2 * k] = static_cast<float>(mesh.TextureCoords[k].x);
+    uv[2 * k + 1] = static_cast<float>(mesh.TextureCoords[k].y);
+    const auto* influences = &mesh.PointInfluences[k];
+    if (influences->size() > MaxInfluences)
     {
       // Keep the strongest; vtkSkinWeighter keeps four of these anyway.
-      std::sort(influences.begin(), influences.end(),
+      strongest = *influences;
+      std::sort(strongest.begin(), strongest.end(),
         [](const auto& a, const auto& b) { return a.Weight > b.Weight; });
-      influences.resize(MaxInfluences);
+      strongest.resize(MaxInfluences);
+      influences = &strongest;
       ++overfull;
     }
     for (int c = 0; c < MaxInfluences; ++c)
     {
-      const bool used = c < static_cast<int>(influences.size());
-      influenceBones->SetTypedComponent(i, c, used ? influences[c].Bone : -1);
-      influenceWeights->SetTypedComponent(i, c, used ? influences[c].Weight : 0.0);
+      const bool used = c < static_cast<int>(influences->size());
+      ib[MaxInfluences * k + c] = used ? (*influences)[c].Bone : -1;
+      iw[MaxInfluences * k + c] = used ? (*influences)[c].Weight : 0.0;
     }
   }
   if (overfull)

@@ -4,6 +4,7 @@
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
 #include "vtkDataArray.h"
+#include "vtkDoubleArray.h"
 #include "vtkFieldData.h"
 #include "vtkFloatArray.h"
 #include "vtkIdList.h"
@@ -15,6 +16,8 @@
 #include "vtkPolyData.h"
 
 #include "SkinWeights.h"
+
+#include <algorithm>
 
 vtkStandardNewMacro(vtkSkinWeighter);
 
@@ -51,31 +54,44 @@ int vtkSkinWeighter::RequestData(
   mesh.Points.resize(static_cast<std::size_t>(np));
   mesh.PointInfluences.resize(static_cast<std::size_t>(np));
   const int nc = bones->GetNumberOfComponents();
+  auto* bonesInt = vtkIntArray::SafeDownCast(bones);
+  auto* weightsDouble = vtkDoubleArray::SafeDownCast(weights);
   for (vtkIdType i = 0; i < np; ++i)
   {
+    auto& influences = mesh.PointInfluences[static_cast<std::size_t>(i)];
     for (int c = 0; c < nc; ++c)
     {
-      const int bone = static_cast<int>(bones->GetComponent(i, c));
+      // Typed access when the arrays are what vtkBranchWrapper writes (they may
+      // come back from a file as other types).
+      const int bone = bonesInt ? bonesInt->GetTypedComponent(i, c)
+                                : static_cast<int>(bones->GetComponent(i, c));
       if (bone >= 0)
       {
-        mesh.PointInfluences[static_cast<std::size_t>(i)].push_back(
-          { bone, weights->GetComponent(i, c) });
+        influences.push_back({ bone,
+          weightsDouble ? weightsDouble->GetTypedComponent(i, c) : weights->GetComponent(i, c) });
       }
     }
   }
   mesh.Triangles.reserve(static_cast<std::size_t>(nt));
-  vtkNew<vtkIdList> ids;
   vtkCellArray* polys = input->GetPolys();
-  polys->InitTraversal();
-  while (polys->GetNextCell(ids))
-  {
-    if (ids->GetNumberOfIds() != 3)
+  bool triangles = true;
+  polys->Visit([&](auto* state) {
+    for (vtkIdType c = 0; c < state->GetNumberOfCells(); ++c)
     {
-      vtkErrorMacro(<< "Input must hold triangles only.");
-      return 0;
+      const auto range = state->GetCellRange(c);
+      if (range.size() != 3)
+      {
+        triangles = false;
+        return;
+      }
+      mesh.Triangles.push_back({ static_cast<std::int32_t>(range[0]),
+        static_cast<std::int32_t>(range[1]), static_cast<std::int32_t>(range[2]) });
     }
-    mesh.Triangles.push_back({ static_cast<std::int32_t>(ids->GetId(0)),
-      static_cast<std::int32_t>(ids->GetId(1)), static_cast<std::int32_t>(ids->GetId(2)) });
+  });
+  if (!triangles)
+  {
+    vtkErrorMacro(<< "Input must hold triangles only.");
+    return 0;
   }
   this->UpdateProgress(0.3);
 
@@ -92,13 +108,10 @@ int vtkSkinWeighter::RequestData(
   boneWeights->SetName("BoneWeights");
   boneWeights->SetNumberOfComponents(4);
   boneWeights->SetNumberOfTuples(np);
-  for (vtkIdType i = 0; i < np; ++i)
+  for (std::size_t i = 0; i < skin.BoneIds.size(); ++i)
   {
-    for (int c = 0; c < 4; ++c)
-    {
-      boneIds->SetTypedComponent(i, c, skin.BoneIds[static_cast<std::size_t>(i)][c]);
-      boneWeights->SetTypedComponent(i, c, skin.BoneWeights[static_cast<std::size_t>(i)][c]);
-    }
+    std::copy_n(skin.BoneIds[i].data(), 4, boneIds->GetPointer(0) + 4 * i);
+    std::copy_n(skin.BoneWeights[i].data(), 4, boneWeights->GetPointer(0) + 4 * i);
   }
   output->GetPointData()->AddArray(boneIds);
   output->GetPointData()->AddArray(boneWeights);
@@ -126,14 +139,11 @@ int vtkSkinWeighter::RequestData(
   vtkNew<vtkIntArray> faceOffset;
   faceOffset->SetName("FaceBoneOffset");
   faceOffset->SetNumberOfValues(nt);
+  std::copy(skin.FaceOffset.begin(), skin.FaceOffset.end(), faceOffset->GetPointer(0));
   vtkNew<vtkIntArray> faceCount;
   faceCount->SetName("FaceBoneCount");
   faceCount->SetNumberOfValues(nt);
-  for (vtkIdType t = 0; t < nt; ++t)
-  {
-    faceOffset->SetValue(t, skin.FaceOffset[static_cast<std::size_t>(t)]);
-    faceCount->SetValue(t, skin.FaceCount[static_cast<std::size_t>(t)]);
-  }
+  std::copy(skin.FaceCount.begin(), skin.FaceCount.end(), faceCount->GetPointer(0));
   output->GetCellData()->AddArray(faceOffset);
   output->GetCellData()->AddArray(faceCount);
 
@@ -141,16 +151,14 @@ int vtkSkinWeighter::RequestData(
   vtkNew<vtkIntArray> faceBones;
   faceBones->SetName("FaceBones");
   faceBones->SetNumberOfValues(ne);
+  std::copy(skin.FaceBones.begin(), skin.FaceBones.end(), faceBones->GetPointer(0));
   vtkNew<vtkFloatArray> faceBoneWeights;
   faceBoneWeights->SetName("FaceBoneWeights");
   faceBoneWeights->SetNumberOfComponents(3);
   faceBoneWeights->SetNumberOfTuples(ne);
-  for (vtkIdType e = 0; e < ne; ++e)
+  for (std::size_t e = 0; e < skin.FaceBoneWeights.size(); ++e)
   {
-    const auto k = static_cast<std::size_t>(e);
-    faceBones->SetValue(e, skin.FaceBones[k]);
-    faceBoneWeights->SetTuple3(
-      e, skin.FaceBoneWeights[k][0], skin.FaceBoneWeights[k][1], skin.FaceBoneWeights[k][2]);
+    std::copy_n(skin.FaceBoneWeights[e].data(), 3, faceBoneWeights->GetPointer(0) + 3 * e);
   }
   output->GetFieldData()->AddArray(faceBones);
   output->GetFieldData()->AddArray(faceBoneWeights);

@@ -190,8 +190,8 @@ TEST(SkinWeights, GeneratedTrees)
       const std::string what = "seed " + std::to_string(seed) + (simplify ? " simplified" : "");
       CheckWeights(s, m, w, what);
       EXPECT_EQ(w.TruncatedVertices, 0u) << what;
-      // every branch drives some triangles; bones whose joints lie inside the parent (or
-      // whose rings were dropped as slivers) drive none: counted, see the report
+      // every branch and every bone drives some triangles (a bone whose joints lie inside
+      // the parent, or whose rings were dropped, weights the ring that replaced them)
       std::vector<int> perBone(s.Bones.size(), 0), perBranch(s.Branches.size(), 0);
       for (int b : w.FaceBones)
       {
@@ -202,7 +202,9 @@ TEST(SkinWeights, GeneratedTrees)
       {
         EXPECT_GT(perBranch[b], 0) << what << " branch " << b;
       }
-      silent += std::count(perBone.begin(), perBone.end(), 0);
+      const auto none = std::count(perBone.begin(), perBone.end(), 0);
+      EXPECT_EQ(none, 0) << what << ": bones driving no vertex";
+      silent += none;
       allBones += s.Bones.size();
       if (simplify)
       {

@@ -1,0 +1,184 @@
+//VTK::System::Dec
+
+// vtkTreeTessellationMapper, tessellation evaluation stage: places every vertex of
+// the refined face around the face's bones (paper 3.3, Expression 3), adds the
+// displacement map, and hands VTK's fragment stage the varyings it expects.
+
+layout(triangles, fractional_odd_spacing, ccw) in;
+
+in vec3 positionMCTC[];
+in vec2 tcoordTC[];
+in vec4 colorTC[];
+
+uniform samplerBuffer treeFaces;     // see the control stage
+uniform samplerBuffer treeFaceBones; // per entry: (bone id, weight at v0, v1, v2)
+// 3 texels per bone: (start xyz, arc length at start), (end xyz, arc length at end),
+// (branch length, branch root width, bone level, 0).
+uniform samplerBuffer treeBones;
+uniform sampler2D treeDisplacement;
+
+uniform mat4 MCDCMatrix;
+uniform mat4 MCVCMatrix;
+uniform mat3 normalMatrix;
+
+uniform int treeWidthMode; // 0: Expression 1, 1: interpolated from the base mesh
+uniform float treeMinimumWidthFraction;
+uniform float treeJunctionFalloff;
+uniform float treeDisplacementScale;
+uniform float treeMaxTessellationLevel;
+uniform float treeMaxTessellationDistance;
+uniform float treeTessellationStartDistance;
+
+//TREE::Output::Dec
+
+int treeBoneOffset;
+int treeBoneCount;
+vec2 treeUV[3];
+
+// Expression 1: width at normalised arc length x of a branch with the given root width.
+float treeExpression1(float x, float rootWidth)
+{
+  return ((1.0 / (3.0 * x + 1.0)) - 0.25) / 0.75 * rootWidth;
+}
+
+vec3 treeClosestOnBone(vec3 p, vec3 s, vec3 e, out float t)
+{
+  vec3 axis = e - s;
+  float len2 = dot(axis, axis);
+  t = len2 > 0.0 ? clamp(dot(p - s, axis) / len2, 0.0, 1.0) : 0.0;
+  return s + t * axis;
+}
+
+// How much of the displacement map shows at model point p: none beyond the distance
+// where tessellation starts, rising with the level the largest faces get there.
+// A function of position only, so shared edges and vertices agree.
+float treeDisplacementFade(vec3 p)
+{
+  float distance = length((MCVCMatrix * vec4(p, 1.0)).xyz);
+  if (distance >= treeTessellationStartDistance)
+  {
+    return 0.0;
+  }
+  float level = (1.0 - distance / treeMaxTessellationDistance) * treeMaxTessellationLevel;
+  return clamp((level - 2.0) / 4.0, 0.0, 1.0);
+}
+
+// The refined surface at barycentric coordinates b (Expression 3).
+vec3 treeEvaluate(vec3 b)
+{
+  vec3 p = b.x * positionMCTC[0] + b.y * positionMCTC[1] + b.z * positionMCTC[2];
+  vec2 uv = b.x * treeUV[0] + b.y * treeUV[1] + b.z * treeUV[2];
+  float bump = 0.0;
+  if (treeDisplacementScale != 0.0)
+  {
+    float h = textureLod(treeDisplacement, uv, 0.0).r;
+    bump = treeDisplacementScale * treeDisplacementFade(p) * (2.0 * h - 1.0);
+  }
+
+  vec3 sum = vec3(0.0);
+  float weightSum = 0.0;
+  for (int k = 0; k < treeBoneCount; ++k)
+  {
+    vec4 entry = texelFetch(treeFaceBones, treeBoneOffset + k);
+    float w = max(dot(b, entry.yzw), 0.0);
+    if (w <= 0.0)
+    {
+      continue;
+    }
+    int bone = int(entry.x + 0.5);
+    vec4 s = texelFetch(treeBones, 3 * bone);
+    vec4 e = texelFetch(treeBones, 3 * bone + 1);
+    vec4 m = texelFetch(treeBones, 3 * bone + 2);
+
+    float t;
+    vec3 c = treeClosestOnBone(p, s.xyz, e.xyz, t);
+    vec3 offset = p - c;
+    float r = length(offset);
+    if (r <= 1e-12)
+    {
+      // on the bone itself: no direction to push along
+      sum += w * p;
+      weightSum += w;
+      continue;
+    }
+    vec3 direction = offset / r;
+
+    float radius;
+    if (treeWidthMode == 0)
+    {
+      float x = m.x > 0.0 ? clamp(mix(s.w, e.w, t) / m.x, 0.0, 1.0) : 0.0;
+      radius = 0.5 * max(treeExpression1(x, m.y), treeMinimumWidthFraction * m.y);
+    }
+    else
+    {
+      // each corner's own distance from this bone, interpolated: exact at the base
+      // vertices whatever width model built them, round in between
+      float t0, t1, t2;
+      float r0 = length(positionMCTC[0] - treeClosestOnBone(positionMCTC[0], s.xyz, e.xyz, t0));
+      float r1 = length(positionMCTC[1] - treeClosestOnBone(positionMCTC[1], s.xyz, e.xyz, t1));
+      float r2 = length(positionMCTC[2] - treeClosestOnBone(positionMCTC[2], s.xyz, e.xyz, t2));
+      radius = dot(b, vec3(r0, r1, r2));
+    }
+    radius *= 1.0 + bump;
+
+    // Junctions: a bone one level lower counts treeJunctionFalloff times more, so the
+    // trunk's influence fades more slowly than the limb's. Within one level the factor
+    // cancels in the normalisation.
+    w *= pow(treeJunctionFalloff, -m.z);
+    sum += w * (c + radius * direction);
+    weightSum += w;
+  }
+  return weightSum > 0.0 ? sum / weightSum : p;
+}
+
+// Tangent of the surface along barycentric direction d, by a one-sided difference
+// that stays inside the face.
+vec3 treeTangent(vec3 b, vec3 p, vec3 d, float h)
+{
+  vec3 q = b + h * d;
+  if (min(q.x, min(q.y, q.z)) >= 0.0)
+  {
+    return (treeEvaluate(q) - p) / h;
+  }
+  return (p - treeEvaluate(b - h * d)) / h;
+}
+
+void main()
+{
+  vec3 b = gl_TessCoord.xyz;
+  vec4 info = texelFetch(treeFaces, 3 * gl_PrimitiveID + 1);
+  treeBoneOffset = int(info.y + 0.5);
+  treeBoneCount = int(info.z + 0.5);
+
+  // u runs around the branch; a face across the u seam (0.75 .. 0) would otherwise
+  // squeeze the whole map into one face. The map repeats in u, so 1.0 matches 0.0.
+  treeUV[0] = tcoordTC[0];
+  treeUV[1] = tcoordTC[1];
+  treeUV[2] = tcoordTC[2];
+  float uMin = min(treeUV[0].x, min(treeUV[1].x, treeUV[2].x));
+  float uMax = max(treeUV[0].x, max(treeUV[1].x, treeUV[2].x));
+  if (uMax - uMin > 0.5)
+  {
+    for (int i = 0; i < 3; ++i)
+    {
+      treeUV[i].x += treeUV[i].x < 0.5 ? 1.0 : 0.0;
+    }
+  }
+
+  vec3 p = treeEvaluate(b);
+  const float h = 0.02;
+  vec3 du = treeTangent(b, p, vec3(-1.0, 1.0, 0.0), h);
+  vec3 dv = treeTangent(b, p, vec3(-1.0, 0.0, 1.0), h);
+  vec3 n = cross(du, dv);
+  float nl = length(n);
+  if (nl <= 0.0)
+  {
+    n = cross(positionMCTC[1] - positionMCTC[0], positionMCTC[2] - positionMCTC[0]);
+    nl = max(length(n), 1e-30);
+  }
+  n /= nl;
+
+  vec4 position = vec4(p, 1.0);
+  gl_Position = MCDCMatrix * position;
+  //TREE::Output::Impl
+}
