@@ -36,8 +36,10 @@ vtkTreeTessellationProgram::~vtkTreeTessellationProgram()
   this->TessEvaluationHandle = 0;
 }
 
-bool vtkTreeTessellationProgram::CompileStage(
-  unsigned int type, const std::string& source, unsigned int& handle, const char* stageName)
+bool vtkTreeTessellationProgram::CompileStage(unsigned int type,
+  const std::string& source,
+  unsigned int& handle,
+  const char* stageName)
 {
   if (handle == 0)
   {
@@ -78,10 +80,14 @@ int vtkTreeTessellationProgram::CompileShader()
       return 0;
     }
   }
-  if (!this->CompileStage(GL_TESS_CONTROL_SHADER, this->TessControlSource,
-        this->TessControlHandle, "tessellation control") ||
-    !this->CompileStage(GL_TESS_EVALUATION_SHADER, this->TessEvaluationSource,
-      this->TessEvaluationHandle, "tessellation evaluation"))
+  if (!this->CompileStage(GL_TESS_CONTROL_SHADER,
+        this->TessControlSource,
+        this->TessControlHandle,
+        "tessellation control") ||
+    !this->CompileStage(GL_TESS_EVALUATION_SHADER,
+      this->TessEvaluationSource,
+      this->TessEvaluationHandle,
+      "tessellation evaluation"))
   {
     return 0;
   }
@@ -134,6 +140,5 @@ void vtkTreeTessellationProgram::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "TessControlSource: " << this->TessControlSource.size() << " characters\n";
-  os << indent << "TessEvaluationSource: " << this->TessEvaluationSource.size()
-     << " characters\n";
+  os << indent << "TessEvaluationSource: " << this->TessEvaluationSource.size() << " characters\n";
 }

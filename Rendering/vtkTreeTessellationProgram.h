@@ -49,7 +49,9 @@ private:
   vtkTreeTessellationProgram(const vtkTreeTessellationProgram&) = delete;
   void operator=(const vtkTreeTessellationProgram&) = delete;
 
-  bool CompileStage(unsigned int type, const std::string& source, unsigned int& handle,
+  bool CompileStage(unsigned int type,
+    const std::string& source,
+    unsigned int& handle,
     const char* stageName);
   void DeleteStages();
 

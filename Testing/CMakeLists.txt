@@ -44,25 +44,39 @@ add_test(NAME CLI.GenerateThenInfo COMMAND sh -c
   "'$<TARGET_FILE:tree-remodel>' generate '${TREEREMODEL_TEST_TEMP}/cli-gen.obj' --branches 200 --levels 3 --leaves --truth '${TREEREMODEL_TEST_TEMP}/cli-gen.json' && '$<TARGET_FILE:tree-remodel>' info '${TREEREMODEL_TEST_TEMP}/cli-gen.obj' --json > '${TREEREMODEL_TEST_TEMP}/cli-gen-info.json' && python3 '${CMAKE_CURRENT_SOURCE_DIR}/Python/compare_info_truth.py' '${TREEREMODEL_TEST_TEMP}/cli-gen-info.json' '${TREEREMODEL_TEST_TEMP}/cli-gen.json'")
 add_test(NAME CLI.RemodelSkeleton COMMAND sh -c
   "rm -f '${TREEREMODEL_TEST_TEMP}/cli-skel.vtp' && '$<TARGET_FILE:tree-remodel>' remodel '${sample}' --skeleton '${TREEREMODEL_TEST_TEMP}/cli-skel.vtp' && test -s '${TREEREMODEL_TEST_TEMP}/cli-skel.vtp' && grep -q BranchParent '${TREEREMODEL_TEST_TEMP}/cli-skel.vtp'")
+add_test(NAME CLI.RemodelMesh COMMAND sh -c
+  "rm -f '${TREEREMODEL_TEST_TEMP}/cli-mesh.vtp' && '$<TARGET_FILE:tree-remodel>' remodel '${sample}' --mesh '${TREEREMODEL_TEST_TEMP}/cli-mesh.vtp' && grep -q FaceBoneWeights '${TREEREMODEL_TEST_TEMP}/cli-mesh.vtp' && grep -q BoneBranchRootWidth '${TREEREMODEL_TEST_TEMP}/cli-mesh.vtp'")
 add_test(NAME CLI.RemodelBadInputWritesNothing COMMAND sh -c
   "printf 'v 1 2\\nf 1 2 3\\n' > '${TREEREMODEL_TEST_TEMP}/bad.obj'; rm -f '${TREEREMODEL_TEST_TEMP}/bad-skel.vtp'; if '$<TARGET_FILE:tree-remodel>' remodel '${TREEREMODEL_TEST_TEMP}/bad.obj' --skeleton '${TREEREMODEL_TEST_TEMP}/bad-skel.vtp'; then exit 1; fi; test ! -e '${TREEREMODEL_TEST_TEMP}/bad-skel.vtp' && test ! -e '${TREEREMODEL_TEST_TEMP}/bad-skel.vtp.tmp'")
 
 # Rendering regression tests: vtkRegressionTestImage against Testing/Data/Baseline.
 # They need an OpenGL context: the suite runs under scripts/run-headless.sh.
 set(rendering_tests
-  TestBaseMeshRendering.cxx)
+  TestBaseMeshRendering.cxx
+  TestTreeTessellationFallback.cxx
+  TestTreeTessellationFar.cxx
+  TestTreeTessellationMiddle.cxx
+  TestTreeTessellationNear.cxx
+  TestTreeTessellationPrimitives.cxx)
 create_test_sourcelist(rendering_sources TreeRemodelRenderingTests.cxx ${rendering_tests})
 list(TRANSFORM rendering_tests PREPEND "Rendering/")
 add_executable(TreeRemodelRenderingTests TreeRemodelRenderingTests.cxx ${rendering_tests})
 target_link_libraries(TreeRemodelRenderingTests PRIVATE
-  TreeRemodel::Filters VTK::CommonCore VTK::RenderingCore VTK::RenderingOpenGL2
-  VTK::InteractionStyle VTK::TestingRendering)
+  TreeRemodel::Filters TreeRemodel::Rendering VTK::CommonCore VTK::RenderingCore
+  VTK::RenderingOpenGL2 VTK::InteractionStyle VTK::TestingRendering)
 vtk_module_autoinit(TARGETS TreeRemodelRenderingTests
-  MODULES TreeRemodel::Filters VTK::RenderingOpenGL2 VTK::InteractionStyle)
-foreach (test IN ITEMS TestBaseMeshRendering)
+  MODULES TreeRemodel::Filters TreeRemodel::Rendering VTK::RenderingOpenGL2
+    VTK::InteractionStyle)
+foreach (test IN ITEMS TestBaseMeshRendering TestTreeTessellationFar TestTreeTessellationMiddle
+    TestTreeTessellationNear)
   add_test(NAME Rendering.${test}
     COMMAND TreeRemodelRenderingTests ${test}
       -D "${TREEREMODEL_TEST_DATA}"
       -V "${TREEREMODEL_TEST_DATA}/Baseline/${test}.png"
       -T "${TREEREMODEL_TEST_TEMP}")
+endforeach ()
+# Counting tests: no image.
+foreach (test IN ITEMS TestTreeTessellationFallback TestTreeTessellationPrimitives)
+  add_test(NAME Rendering.${test}
+    COMMAND TreeRemodelRenderingTests ${test} -D "${TREEREMODEL_TEST_DATA}")
 endforeach ()

@@ -9,5 +9,5 @@ cmake --build build -j"$(nproc)" --target tree-remodel
 sample=Testing/Data/sample-tree.obj
 mkdir -p out
 ./build/bin/tree-remodel info "$sample"
-./build/bin/tree-remodel remodel "$sample" --skeleton out/sample-skeleton.vtp
-echo "Open out/sample-skeleton.vtp in ParaView (colour by Level)."
+./build/bin/tree-remodel remodel "$sample" --skeleton out/sample-skeleton.vtp --mesh out/sample-mesh.vtp
+echo "Open out/sample-skeleton.vtp and out/sample-mesh.vtp in ParaView (colour by Level)."

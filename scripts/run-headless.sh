@@ -4,7 +4,7 @@
 # VTK is GLX-only; Mesa llvmpipe then gives OpenGL 4.5 with tessellation).
 set -euo pipefail
 osmesa_vtk() {
-  grep -rqs "define VTK_OPENGL_HAS_OSMESA" /usr/include/vtk-*/vtkRenderingOpenGLConfigure.h \
+  grep -rqsE "^#[[:space:]]*define VTK_OPENGL_HAS_OSMESA" /usr/include/vtk-*/vtkRenderingOpenGLConfigure.h \
     /usr/include/paraview-*/vtkRenderingOpenGLConfigure.h 2>/dev/null
 }
 if [ -n "${DISPLAY:-}" ] || osmesa_vtk; then

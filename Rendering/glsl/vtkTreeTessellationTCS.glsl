@@ -22,6 +22,7 @@ uniform samplerBuffer treeLevels;
 uniform int treeNumberOfLevels;
 
 uniform mat4 MCVCMatrix;
+uniform int treePrimitiveBase; // first face of this draw call (patches are drawn in batches)
 uniform float treeMaxFaceArea;
 uniform float treeMaxTessellationLevel;
 uniform float treeMaxTessellationDistance;
@@ -58,7 +59,7 @@ void main()
 
   if (gl_InvocationID == 0)
   {
-    float own = treeFaceLevel(gl_PrimitiveID);
+    float own = treeFaceLevel(treePrimitiveBase + gl_PrimitiveID);
     if (own <= 0.0)
     {
       gl_TessLevelOuter[0] = 0.0;
@@ -70,7 +71,7 @@ void main()
     {
       // An edge takes the larger level of its two faces: both sides then split it
       // identically and the refined surface has no cracks.
-      vec4 neighbours = texelFetch(treeFaces, 3 * gl_PrimitiveID + 2);
+      vec4 neighbours = texelFetch(treeFaces, 3 * (treePrimitiveBase + gl_PrimitiveID) + 2);
       for (int i = 0; i < 3; ++i)
       {
         int n = int(neighbours[i] + (neighbours[i] < 0.0 ? -0.5 : 0.5));

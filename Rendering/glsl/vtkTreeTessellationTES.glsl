@@ -19,6 +19,7 @@ uniform sampler2D treeDisplacement;
 
 uniform mat4 MCDCMatrix;
 uniform mat4 MCVCMatrix;
+uniform int treePrimitiveBase; // first face of this draw call (patches are drawn in batches)
 uniform mat3 normalMatrix;
 
 uniform int treeWidthMode; // 0: Expression 1, 1: interpolated from the base mesh
@@ -103,23 +104,25 @@ vec3 treeEvaluate(vec3 b)
     }
     vec3 direction = offset / r;
 
-    float radius;
+    // each corner's own distance from this bone, interpolated: exact at the base
+    // vertices whatever width model built them, round in between
+    float t0, t1, t2;
+    float r0 = length(positionMCTC[0] - treeClosestOnBone(positionMCTC[0], s.xyz, e.xyz, t0));
+    float r1 = length(positionMCTC[1] - treeClosestOnBone(positionMCTC[1], s.xyz, e.xyz, t1));
+    float r2 = length(positionMCTC[2] - treeClosestOnBone(positionMCTC[2], s.xyz, e.xyz, t2));
+    float radius = dot(b, vec3(r0, r1, r2));
     if (treeWidthMode == 0)
     {
+      // Expression 1 at the closest point, never thinner than the base mesh: the
+      // wrapper keeps a simplified branch wide enough for its knuckles past the
+      // point where Expression 1 runs out, and those widths are not in the bone table.
       float x = m.x > 0.0 ? clamp(mix(s.w, e.w, t) / m.x, 0.0, 1.0) : 0.0;
-      radius = 0.5 * max(treeExpression1(x, m.y), treeMinimumWidthFraction * m.y);
+      float w1 = max(treeExpression1(x, m.y), treeMinimumWidthFraction * m.y);
+      radius = max(radius, 0.5 * w1);
     }
-    else
-    {
-      // each corner's own distance from this bone, interpolated: exact at the base
-      // vertices whatever width model built them, round in between
-      float t0, t1, t2;
-      float r0 = length(positionMCTC[0] - treeClosestOnBone(positionMCTC[0], s.xyz, e.xyz, t0));
-      float r1 = length(positionMCTC[1] - treeClosestOnBone(positionMCTC[1], s.xyz, e.xyz, t1));
-      float r2 = length(positionMCTC[2] - treeClosestOnBone(positionMCTC[2], s.xyz, e.xyz, t2));
-      radius = dot(b, vec3(r0, r1, r2));
-    }
-    radius *= 1.0 + bump;
+    // relative to the branch's root radius, not the local one: a knuckle vertex far
+    // from a bone would otherwise be pushed by a large amount
+    radius += bump * 0.5 * m.y;
 
     // Junctions: a bone one level lower counts treeJunctionFalloff times more, so the
     // trunk's influence fades more slowly than the limb's. Within one level the factor
@@ -146,7 +149,7 @@ vec3 treeTangent(vec3 b, vec3 p, vec3 d, float h)
 void main()
 {
   vec3 b = gl_TessCoord.xyz;
-  vec4 info = texelFetch(treeFaces, 3 * gl_PrimitiveID + 1);
+  vec4 info = texelFetch(treeFaces, 3 * (treePrimitiveBase + gl_PrimitiveID) + 1);
   treeBoneOffset = int(info.y + 0.5);
   treeBoneCount = int(info.z + 0.5);
 

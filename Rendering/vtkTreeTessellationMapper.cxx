@@ -1,0 +1,977 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vtkTreeTessellationMapper.h"
+
+#include "vtkActor.h"
+#include "vtkCellArray.h"
+#include "vtkCellData.h"
+#include "vtkCommand.h"
+#include "vtkDataArray.h"
+#include "vtkFieldData.h"
+#include "vtkHardwareSelector.h"
+#include "vtkImageData.h"
+#include "vtkMath.h"
+#include "vtkObjectFactory.h"
+#include "vtkOpenGLBufferObject.h"
+#include "vtkOpenGLCellToVTKCellMap.h"
+#include "vtkOpenGLHelper.h"
+#include "vtkOpenGLIndexBufferObject.h"
+#include "vtkOpenGLRenderWindow.h"
+#include "vtkOpenGLShaderCache.h"
+#include "vtkOpenGLVertexArrayObject.h"
+#include "vtkOpenGLVertexBufferObject.h"
+#include "vtkOpenGLVertexBufferObjectGroup.h"
+#include "vtkPointData.h"
+#include "vtkPoints.h"
+#include "vtkPolyData.h"
+#include "vtkProperty.h"
+#include "vtkRenderer.h"
+#include "vtkShader.h"
+#include "vtkShaderProgram.h"
+#include "vtkTextureObject.h"
+#include "vtkTreeTessellationProgram.h"
+#include "vtk_glew.h"
+
+#include "vtkTreeTessellationTCS.h"
+#include "vtkTreeTessellationTES.h"
+#include "vtkTreeTessellationVS.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <sstream>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+vtkStandardNewMacro(vtkTreeTessellationMapper);
+
+namespace
+{
+// Tessellation stages need GLSL 4.00; all five stages use it so that they link.
+const char* const GLSLVersion = "#version 400 core\n";
+
+const char* const SystemDeclarations = "#define highp\n"
+                                       "#define mediump\n"
+                                       "#define lowp\n"
+                                       "#define texelFetchBuffer texelFetch\n"
+                                       "#define texture1D texture\n"
+                                       "#define texture2D texture\n"
+                                       "#define texture3D texture\n";
+
+// The fragment inputs that the evaluation stage knows how to feed, with the
+// expression (in the evaluation stage's main) that gives each.
+struct Varying
+{
+  const char* Type;
+  const char* Name;
+  const char* Value;
+};
+const Varying KnownVaryings[] = {
+  { "vec4", "vertexVCVSOutput", "MCVCMatrix * position" },
+  { "vec3", "normalVCVSOutput", "normalMatrix * n" },
+  { "vec4", "vertexColorVSOutput", "b.x * colorTC[0] + b.y * colorTC[1] + b.z * colorTC[2]" },
+  { "vec2", "tcoordVCVSOutput", "b.x * treeUV[0] + b.y * treeUV[1] + b.z * treeUV[2]" },
+};
+
+std::string Trim(const std::string& s)
+{
+  const auto first = s.find_first_not_of(" \t\r");
+  if (first == std::string::npos)
+  {
+    return std::string();
+  }
+  const auto last = s.find_last_not_of(" \t\r");
+  return s.substr(first, last - first + 1);
+}
+
+// Deterministic, tileable value noise on a period x period lattice.
+class PeriodicNoise
+{
+public:
+  PeriodicNoise(int period, std::uint32_t seed)
+    : Period(period)
+    , Values(static_cast<std::size_t>(period * period))
+  {
+    std::uint32_t state = seed;
+    for (auto& v : this->Values)
+    {
+      state = state * 1664525u + 1013904223u;
+      v = static_cast<double>(state >> 8) / static_cast<double>(1u << 24);
+    }
+  }
+  // x, y in lattice units; the result repeats every Period in both.
+  double operator()(double x, double y) const
+  {
+    const double fx = std::floor(x), fy = std::floor(y);
+    const int x0 = static_cast<int>(fx), y0 = static_cast<int>(fy);
+    const double tx = x - fx, ty = y - fy;
+    const double sx = tx * tx * (3.0 - 2.0 * tx), sy = ty * ty * (3.0 - 2.0 * ty);
+    auto at = [this](int i, int j)
+    {
+      i = ((i % this->Period) + this->Period) % this->Period;
+      j = ((j % this->Period) + this->Period) % this->Period;
+      return this->Values[static_cast<std::size_t>(j * this->Period + i)];
+    };
+    const double a = at(x0, y0) + sx * (at(x0 + 1, y0) - at(x0, y0));
+    const double b = at(x0, y0 + 1) + sx * (at(x0 + 1, y0 + 1) - at(x0, y0 + 1));
+    return a + sy * (b - a);
+  }
+
+private:
+  int Period;
+  std::vector<double> Values;
+};
+
+// Procedural bark: furrows running along the branch (v), wavering with a low
+// frequency noise, plus fine roughness. Tiles in u and v, values in [0, 1].
+std::vector<float> BuildBarkMap(int size)
+{
+  const PeriodicNoise warp(4, 7u), detail(32, 11u), plates(8, 23u);
+  std::vector<double> h(static_cast<std::size_t>(size * size));
+  const double furrows = 10.0; // around the branch
+  for (int j = 0; j < size; ++j)
+  {
+    for (int i = 0; i < size; ++i)
+    {
+      const double u = static_cast<double>(i) / size, v = static_cast<double>(j) / size;
+      const double phase = furrows * u + 0.8 * (warp(4.0 * u, 4.0 * v) - 0.5);
+      const double ridge = 1.0 - std::pow(std::fabs(std::sin(vtkMath::Pi() * phase)), 0.6);
+      const double value =
+        0.6 * (1.0 - ridge) + 0.25 * plates(8.0 * u, 8.0 * v) + 0.15 * detail(32.0 * u, 32.0 * v);
+      h[static_cast<std::size_t>(j * size + i)] = value;
+    }
+  }
+  const auto range = std::minmax_element(h.begin(), h.end());
+  const double lo = *range.first, span = std::max(*range.second - lo, 1e-12);
+  std::vector<float> out(h.size());
+  for (std::size_t k = 0; k < h.size(); ++k)
+  {
+    out[k] = static_cast<float>((h[k] - lo) / span);
+  }
+  return out;
+}
+
+vtkDataArray* CellArray(vtkPolyData* poly, const char* name)
+{
+  return poly->GetCellData()->GetArray(name);
+}
+
+vtkDataArray* FieldArray(vtkPolyData* poly, const char* name)
+{
+  return poly->GetFieldData() ? poly->GetFieldData()->GetArray(name) : nullptr;
+}
+
+void UploadTexture(vtkSmartPointer<vtkOpenGLBufferObject>& buffer,
+  vtkSmartPointer<vtkTextureObject>& texture,
+  vtkOpenGLRenderWindow* renWin,
+  const std::vector<float>& data)
+{
+  if (!buffer)
+  {
+    buffer = vtkSmartPointer<vtkOpenGLBufferObject>::New();
+    buffer->SetType(vtkOpenGLBufferObject::TextureBuffer);
+  }
+  if (!texture)
+  {
+    texture = vtkSmartPointer<vtkTextureObject>::New();
+  }
+  texture->SetContext(renWin);
+  // a buffer texture cannot be empty: one zero texel stands for no data
+  std::vector<float> padded = data.empty() ? std::vector<float>(4, 0.0f) : data;
+  buffer->Upload(padded, vtkOpenGLBufferObject::TextureBuffer);
+  texture->CreateTextureBuffer(static_cast<unsigned int>(padded.size() / 4), 4, VTK_FLOAT, buffer);
+}
+}
+
+//------------------------------------------------------------------------------
+vtkTreeTessellationMapper::vtkTreeTessellationMapper()
+{
+  // The bones are model coordinates; the vertex buffer must stay in that frame.
+  this->SetVBOShiftScaleMethod(vtkOpenGLVertexBufferObject::DISABLE_SHIFT_SCALE);
+}
+
+vtkTreeTessellationMapper::~vtkTreeTessellationMapper()
+{
+  this->SetDisplacementMap(nullptr);
+}
+
+//------------------------------------------------------------------------------
+void vtkTreeTessellationMapper::SetDisplacementMap(vtkImageData* image)
+{
+  vtkSetObjectBodyMacro(DisplacementMap, vtkImageData, image);
+}
+
+void vtkTreeTessellationMapper::SetLevelCullDistance(int level, double distance)
+{
+  if (level < 0)
+  {
+    vtkErrorMacro(<< "SetLevelCullDistance: level " << level << " is negative.");
+    return;
+  }
+  distance = std::max(distance, 0.0);
+  const double old = this->GetLevelCullDistance(level);
+  if (old == distance)
+  {
+    return;
+  }
+  if (distance == 0.0)
+  {
+    this->LevelCullDistances.erase(level);
+  }
+  else
+  {
+    this->LevelCullDistances[level] = distance;
+  }
+  this->Modified();
+}
+
+double vtkTreeTessellationMapper::GetLevelCullDistance(int level) const
+{
+  const auto found = this->LevelCullDistances.find(level);
+  return found == this->LevelCullDistances.end() ? 0.0 : found->second;
+}
+
+void vtkTreeTessellationMapper::RemoveAllLevelCullDistances()
+{
+  if (!this->LevelCullDistances.empty())
+  {
+    this->LevelCullDistances.clear();
+    this->Modified();
+  }
+}
+
+double vtkTreeTessellationMapper::EffectiveMaxTessellationDistance()
+{
+  return this->MaxTessellationDistance > 0.0 ? this->MaxTessellationDistance
+                                             : 3.0 * this->InputDiagonal;
+}
+
+double vtkTreeTessellationMapper::EffectiveTessellationStartDistance()
+{
+  return this->TessellationStartDistance > 0.0 ? this->TessellationStartDistance
+                                               : this->EffectiveMaxTessellationDistance();
+}
+
+//------------------------------------------------------------------------------
+void vtkTreeTessellationMapper::ComputeBounds()
+{
+  this->Superclass::ComputeBounds();
+  vtkPolyData* input = this->GetInput();
+  if (!input || !vtkMath::AreBoundsInitialized(this->Bounds))
+  {
+    return;
+  }
+  double pad = 0.0;
+  if (vtkDataArray* root = FieldArray(input, "BoneBranchRootWidth"))
+  {
+    for (vtkIdType i = 0; i < root->GetNumberOfTuples(); ++i)
+    {
+      pad = std::max(pad, 0.5 * root->GetComponent(i, 0));
+    }
+  }
+  pad *= 1.0 + std::fabs(this->DisplacementScale);
+  for (int i = 0; i < 3; ++i)
+  {
+    this->Bounds[2 * i] -= pad;
+    this->Bounds[2 * i + 1] += pad;
+  }
+}
+
+//------------------------------------------------------------------------------
+bool vtkTreeTessellationMapper::ContextSupportsTessellation(vtkOpenGLRenderWindow* renWin)
+{
+  if (renWin != this->CheckedWindow || this->ContextMajor < 0)
+  {
+    int major = 0, minor = 0;
+    renWin->GetOpenGLVersion(major, minor);
+    this->ContextMajor = major;
+    this->CheckedWindow = renWin;
+  }
+  if (this->ContextMajor >= 4 && glPatchParameteri != nullptr)
+  {
+    return true;
+  }
+  if (!this->WarnedNoTessellation)
+  {
+    vtkWarningMacro(<< "The OpenGL context (version " << this->ContextMajor
+                    << ") has no tessellation shaders (OpenGL 4.0): drawing the base mesh.");
+    this->WarnedNoTessellation = true;
+  }
+  return false;
+}
+
+bool vtkTreeTessellationMapper::CanTessellate(vtkRenderer* ren, vtkActor* act)
+{
+  if (!this->Tessellation || this->ProgramFailed || ren->GetSelector() != nullptr)
+  {
+    return false;
+  }
+  vtkProperty* prop = act->GetProperty();
+  if (prop->GetRepresentation() != VTK_SURFACE || prop->GetEdgeVisibility())
+  {
+    return false;
+  }
+  auto* renWin = static_cast<vtkOpenGLRenderWindow*>(ren->GetRenderWindow());
+  if (!this->ContextSupportsTessellation(renWin))
+  {
+    return false;
+  }
+  return this->UpdateTreeData(renWin);
+}
+
+//------------------------------------------------------------------------------
+// Face, face-bone and bone tables into buffer textures, once per input change.
+bool vtkTreeTessellationMapper::UpdateTreeData(vtkOpenGLRenderWindow* renWin)
+{
+  vtkPolyData* poly = this->CurrentInput;
+  if (poly == this->TreeDataInput && this->TreeDataTime > poly->GetMTime())
+  {
+    return this->TreeDataValid;
+  }
+  this->TreeDataInput = poly;
+  this->TreeDataTime.Modified();
+  this->TreeDataValid = false;
+
+  auto reject = [this](const std::string& why)
+  {
+    if (!this->WarnedBadInput)
+    {
+      vtkWarningMacro(<< "Input cannot be tessellated (" << why << "): drawing the base mesh.");
+      this->WarnedBadInput = true;
+    }
+    return false;
+  };
+
+  vtkCellArray* polys = poly->GetPolys();
+  const vtkIdType numFaces = polys ? polys->GetNumberOfCells() : 0;
+  if (numFaces == 0 || numFaces != poly->GetNumberOfCells())
+  {
+    return reject("it must consist of triangles only");
+  }
+  if (polys->GetMaxCellSize() != 3 || polys->GetNumberOfConnectivityIds() != 3 * numFaces)
+  {
+    return reject("a polygon is not a triangle");
+  }
+  vtkDataArray* area = CellArray(poly, "FaceArea");
+  vtkDataArray* level = CellArray(poly, "Level");
+  vtkDataArray* offset = CellArray(poly, "FaceBoneOffset");
+  vtkDataArray* count = CellArray(poly, "FaceBoneCount");
+  vtkDataArray* faceBones = FieldArray(poly, "FaceBones");
+  vtkDataArray* faceWeights = FieldArray(poly, "FaceBoneWeights");
+  vtkDataArray* start = FieldArray(poly, "BoneStart");
+  vtkDataArray* end = FieldArray(poly, "BoneEnd");
+  vtkDataArray* arc = FieldArray(poly, "BoneArcLength");
+  vtkDataArray* boneLevel = FieldArray(poly, "BoneLevel");
+  vtkDataArray* branchLength = FieldArray(poly, "BoneBranchLength");
+  vtkDataArray* rootWidth = FieldArray(poly, "BoneBranchRootWidth");
+  const std::pair<const char*, vtkDataArray*> required[] = { { "FaceArea", area },
+    { "Level", level },
+    { "FaceBoneOffset", offset },
+    { "FaceBoneCount", count },
+    { "FaceBones", faceBones },
+    { "FaceBoneWeights", faceWeights },
+    { "BoneStart", start },
+    { "BoneEnd", end },
+    { "BoneArcLength", arc },
+    { "BoneLevel", boneLevel },
+    { "BoneBranchLength", branchLength },
+    { "BoneBranchRootWidth", rootWidth } };
+  for (const auto& r : required)
+  {
+    if (!r.second)
+    {
+      return reject(std::string("no array ") + r.first + "; run vtkSkinWeighter first");
+    }
+  }
+  const vtkIdType numBones = start->GetNumberOfTuples();
+  const vtkIdType numEntries = faceBones->GetNumberOfTuples();
+  if (start->GetNumberOfComponents() != 3 || end->GetNumberOfComponents() != 3 ||
+    arc->GetNumberOfComponents() != 2 || faceWeights->GetNumberOfComponents() != 3 ||
+    end->GetNumberOfTuples() != numBones || arc->GetNumberOfTuples() != numBones ||
+    boneLevel->GetNumberOfTuples() != numBones || branchLength->GetNumberOfTuples() != numBones ||
+    rootWidth->GetNumberOfTuples() != numBones || faceWeights->GetNumberOfTuples() != numEntries)
+  {
+    return reject("the bone or face-bone tables have inconsistent sizes");
+  }
+
+  // Faces: centroid and area, level and bone range, neighbours across each edge.
+  vtkPoints* points = poly->GetPoints();
+  std::vector<float> faces(static_cast<std::size_t>(12 * numFaces), -1.0f);
+  std::unordered_map<std::uint64_t, std::pair<vtkIdType, int>> openEdges;
+  openEdges.reserve(static_cast<std::size_t>(2 * numFaces));
+  this->MaxFaceArea = 0.0;
+  int maxLevel = 0;
+  vtkIdType f = 0;
+  vtkIdType npts;
+  const vtkIdType* pts;
+  for (polys->InitTraversal(); polys->GetNextCell(npts, pts); ++f)
+  {
+    const vtkIdType o = static_cast<vtkIdType>(numEntries);
+    const double first = offset->GetComponent(f, 0);
+    const double n = count->GetComponent(f, 0);
+    if (first < 0 || n < 0 || first + n > static_cast<double>(o))
+    {
+      return reject("a face's bone range lies outside FaceBones");
+    }
+    double c[3] = { 0.0, 0.0, 0.0 };
+    for (int k = 0; k < 3; ++k)
+    {
+      double p[3];
+      points->GetPoint(pts[k], p);
+      for (int j = 0; j < 3; ++j)
+      {
+        c[j] += p[j] / 3.0;
+      }
+    }
+    const double a = area->GetComponent(f, 0);
+    const int lv = std::max(0, static_cast<int>(level->GetComponent(f, 0)));
+    this->MaxFaceArea = std::max(this->MaxFaceArea, a);
+    maxLevel = std::max(maxLevel, lv);
+    float* t = &faces[static_cast<std::size_t>(12 * f)];
+    t[0] = static_cast<float>(c[0]);
+    t[1] = static_cast<float>(c[1]);
+    t[2] = static_cast<float>(c[2]);
+    t[3] = static_cast<float>(a);
+    t[4] = static_cast<float>(lv);
+    t[5] = static_cast<float>(first);
+    t[6] = static_cast<float>(n);
+    t[7] = 0.0f;
+    t[11] = 0.0f;
+    // edge k is opposite vertex k, matching gl_TessLevelOuter[k]
+    for (int k = 0; k < 3; ++k)
+    {
+      const auto v0 = static_cast<std::uint64_t>(pts[(k + 1) % 3]);
+      const auto v1 = static_cast<std::uint64_t>(pts[(k + 2) % 3]);
+      const std::uint64_t key = std::min(v0, v1) << 32 | std::max(v0, v1);
+      const auto found = openEdges.find(key);
+      if (found == openEdges.end())
+      {
+        openEdges.emplace(key, std::make_pair(f, k));
+      }
+      else
+      {
+        const vtkIdType g = found->second.first;
+        t[8 + k] = static_cast<float>(g);
+        faces[static_cast<std::size_t>(12 * g + 8 + found->second.second)] = static_cast<float>(f);
+        openEdges.erase(found);
+      }
+    }
+  }
+  if (this->MaxFaceArea <= 0.0)
+  {
+    return reject("FaceArea is zero everywhere");
+  }
+  this->NumberOfLevels = maxLevel + 1;
+
+  std::vector<float> entries(static_cast<std::size_t>(4 * numEntries));
+  for (vtkIdType e = 0; e < numEntries; ++e)
+  {
+    const double bone = faceBones->GetComponent(e, 0);
+    if (bone < 0 || bone >= static_cast<double>(numBones))
+    {
+      return reject("FaceBones names a bone that is not in the bone table");
+    }
+    float* t = &entries[static_cast<std::size_t>(4 * e)];
+    t[0] = static_cast<float>(bone);
+    for (int k = 0; k < 3; ++k)
+    {
+      t[1 + k] = static_cast<float>(faceWeights->GetComponent(e, k));
+    }
+  }
+
+  std::vector<float> bones(static_cast<std::size_t>(12 * numBones));
+  for (vtkIdType b = 0; b < numBones; ++b)
+  {
+    float* t = &bones[static_cast<std::size_t>(12 * b)];
+    for (int k = 0; k < 3; ++k)
+    {
+      t[k] = static_cast<float>(start->GetComponent(b, k));
+      t[4 + k] = static_cast<float>(end->GetComponent(b, k));
+    }
+    t[3] = static_cast<float>(arc->GetComponent(b, 0));
+    t[7] = static_cast<float>(arc->GetComponent(b, 1));
+    t[8] = static_cast<float>(branchLength->GetComponent(b, 0));
+    t[9] = static_cast<float>(rootWidth->GetComponent(b, 0));
+    t[10] = static_cast<float>(boneLevel->GetComponent(b, 0));
+    t[11] = 0.0f;
+  }
+
+  double bounds[6];
+  poly->GetBounds(bounds);
+  const double dx = bounds[1] - bounds[0], dy = bounds[3] - bounds[2], dz = bounds[5] - bounds[4];
+  this->InputDiagonal = std::max(std::sqrt(dx * dx + dy * dy + dz * dz), 1e-12);
+
+  UploadTexture(this->FaceBuffer, this->FaceTexture, renWin, faces);
+  UploadTexture(this->FaceBoneBuffer, this->FaceBoneTexture, renWin, entries);
+  UploadTexture(this->BoneBuffer, this->BoneTexture, renWin, bones);
+  this->LevelDataTime = vtkTimeStamp(); // levels may have changed with the input
+  this->TreeDataValid = true;
+  return true;
+}
+
+void vtkTreeTessellationMapper::UpdateLevelData(vtkOpenGLRenderWindow* renWin)
+{
+  if (this->LevelTexture && this->LevelDataTime > this->GetMTime() &&
+    this->LevelDataTime > this->TreeDataTime)
+  {
+    return;
+  }
+  std::vector<float> levels(static_cast<std::size_t>(4 * this->NumberOfLevels), 0.0f);
+  for (int l = 0; l < this->NumberOfLevels; ++l)
+  {
+    levels[static_cast<std::size_t>(4 * l)] = static_cast<float>(this->GetLevelCullDistance(l));
+    levels[static_cast<std::size_t>(4 * l + 1)] =
+      static_cast<float>(std::pow(this->LevelFalloff, l));
+  }
+  UploadTexture(this->LevelBuffer, this->LevelTexture, renWin, levels);
+  this->LevelDataTime.Modified();
+}
+
+void vtkTreeTessellationMapper::UpdateDisplacementTexture(vtkOpenGLRenderWindow* renWin)
+{
+  const bool builtIn = this->DisplacementMap == nullptr;
+  if (this->DisplacementTexture && builtIn == this->DisplacementIsBuiltIn &&
+    (builtIn || this->DisplacementTime > this->DisplacementMap->GetMTime()))
+  {
+    return;
+  }
+  int width = 256, height = 256;
+  std::vector<float> values;
+  if (builtIn)
+  {
+    values = BuildBarkMap(width);
+  }
+  else
+  {
+    int dims[3];
+    this->DisplacementMap->GetDimensions(dims);
+    vtkDataArray* scalars = this->DisplacementMap->GetPointData()->GetScalars();
+    if (!scalars || dims[0] < 1 || dims[1] < 1 ||
+      scalars->GetNumberOfTuples() < static_cast<vtkIdType>(dims[0]) * dims[1])
+    {
+      vtkErrorMacro(<< "DisplacementMap has no scalars for its " << dims[0] << " x " << dims[1]
+                    << " points; using the built-in bark map.");
+      values = BuildBarkMap(width);
+    }
+    else
+    {
+      width = dims[0];
+      height = dims[1];
+      const bool integral =
+        scalars->GetDataType() != VTK_FLOAT && scalars->GetDataType() != VTK_DOUBLE;
+      const double lo = integral ? scalars->GetDataTypeMin() : 0.0;
+      const double span = integral ? scalars->GetDataTypeMax() - lo : 1.0;
+      values.resize(static_cast<std::size_t>(width) * height);
+      for (std::size_t i = 0; i < values.size(); ++i)
+      {
+        values[i] =
+          static_cast<float>((scalars->GetComponent(static_cast<vtkIdType>(i), 0) - lo) / span);
+      }
+    }
+  }
+  if (!this->DisplacementTexture)
+  {
+    this->DisplacementTexture = vtkSmartPointer<vtkTextureObject>::New();
+  }
+  this->DisplacementTexture->SetContext(renWin);
+  this->DisplacementTexture->SetWrapS(vtkTextureObject::Repeat);
+  this->DisplacementTexture->SetWrapT(vtkTextureObject::Repeat);
+  this->DisplacementTexture->SetMinificationFilter(vtkTextureObject::Linear);
+  this->DisplacementTexture->SetMagnificationFilter(vtkTextureObject::Linear);
+  this->DisplacementTexture->Create2DFromRaw(static_cast<unsigned int>(width),
+    static_cast<unsigned int>(height),
+    1,
+    VTK_FLOAT,
+    values.data());
+  this->DisplacementIsBuiltIn = builtIn;
+  this->DisplacementTime.Modified();
+}
+
+//------------------------------------------------------------------------------
+void vtkTreeTessellationMapper::RenderPieceStart(vtkRenderer* ren, vtkActor* act)
+{
+  this->Superclass::RenderPieceStart(ren, act);
+  this->Tessellating = this->CanTessellate(ren, act);
+  if (this->Tessellating)
+  {
+    auto* renWin = static_cast<vtkOpenGLRenderWindow*>(ren->GetRenderWindow());
+    this->UpdateLevelData(renWin);
+    this->UpdateDisplacementTexture(renWin);
+    this->FaceTexture->Activate();
+    this->FaceBoneTexture->Activate();
+    this->BoneTexture->Activate();
+    this->LevelTexture->Activate();
+    this->DisplacementTexture->Activate();
+    this->TexturesActive = true;
+  }
+}
+
+void vtkTreeTessellationMapper::RenderPieceDraw(vtkRenderer* ren, vtkActor* act)
+{
+  if (this->PrimitivesQuery == 0)
+  {
+    glGenQueries(1, &this->PrimitivesQuery);
+  }
+  glBeginQuery(GL_PRIMITIVES_GENERATED, this->PrimitivesQuery);
+
+  vtkOpenGLHelper& tris = this->Primitives[vtkOpenGLPolyDataMapper::PrimitiveTris];
+  bool drawn = false;
+  if (this->Tessellating && tris.IBO->IndexCount)
+  {
+    this->UpdateShaders(tris, ren, act);
+    if (this->Tessellating) // still, unless the program could not be built
+    {
+      const int numVerts = this->VBOs->GetNumberOfTuples("vertexMC");
+      glPatchParameteri(GL_PATCH_VERTICES, 3);
+      tris.IBO->Bind();
+      // Drawn in batches of PatchBatch patches, gl_PrimitiveID offset by a uniform:
+      // Mesa's llvmpipe (22.3) restarts the control stage's gl_PrimitiveID within
+      // large draws (measured: right up to 256 patches, wrong from 384), which
+      // would give faces other faces' data. A few more draw calls cost nothing.
+      const std::size_t PatchBatch = 256;
+      const std::size_t total = tris.IBO->IndexCount / 3;
+      const std::size_t chunk = PatchBatch;
+      for (std::size_t first = 0; first < total; first += chunk)
+      {
+        const std::size_t n = std::min(chunk, total - first);
+        tris.Program->SetUniformi("treePrimitiveBase", static_cast<int>(first));
+        glDrawRangeElements(GL_PATCHES,
+          0,
+          static_cast<GLuint>(numVerts - 1),
+          static_cast<GLsizei>(3 * n),
+          GL_UNSIGNED_INT,
+          reinterpret_cast<const void*>(first * 3 * sizeof(GLuint)));
+      }
+      tris.IBO->Release();
+      drawn = true;
+    }
+  }
+  if (!drawn)
+  {
+    this->Tessellating = false;
+    this->Superclass::RenderPieceDraw(ren, act);
+  }
+
+  glEndQuery(GL_PRIMITIVES_GENERATED);
+  this->LastDrawTessellated = drawn;
+}
+
+void vtkTreeTessellationMapper::RenderPieceFinish(vtkRenderer* ren, vtkActor* act)
+{
+  if (this->TexturesActive)
+  {
+    this->TexturesActive = false;
+    for (vtkTextureObject* t : { this->FaceTexture.Get(),
+           this->FaceBoneTexture.Get(),
+           this->BoneTexture.Get(),
+           this->LevelTexture.Get(),
+           this->DisplacementTexture.Get() })
+    {
+      t->Deactivate();
+    }
+  }
+  this->Superclass::RenderPieceFinish(ren, act);
+  if (this->PrimitivesQuery != 0)
+  {
+    GLuint generated = 0;
+    glGetQueryObjectuiv(this->PrimitivesQuery, GL_QUERY_RESULT, &generated);
+    this->LastPrimitivesGenerated = static_cast<vtkIdType>(generated);
+  }
+  this->Tessellating = false;
+}
+
+//------------------------------------------------------------------------------
+void vtkTreeTessellationMapper::ReplaceShaderNormal(std::map<vtkShader::Type, vtkShader*> shaders,
+  vtkRenderer* ren,
+  vtkActor* act)
+{
+  if (!this->Tessellating || this->PrimitiveInfo[this->LastBoundBO].LastLightComplexity <= 0)
+  {
+    this->Superclass::ReplaceShaderNormal(shaders, ren, act);
+    return;
+  }
+  // The refined surface's normal comes from the evaluation stage; the base mesh's
+  // normals (if any) describe the unrefined facets and are not used.
+  std::string fs = shaders[vtkShader::Fragment]->GetSource();
+  vtkShaderProgram::Substitute(fs,
+    "//VTK::Normal::Dec",
+    "//VTK::Normal::Dec\n"
+    "uniform mat3 normalMatrix;\n"
+    "in vec3 normalVCVSOutput;");
+  vtkShaderProgram::Substitute(fs,
+    "//VTK::Normal::Impl",
+    "vec3 normalVCVSOutput = normalize(normalVCVSOutput);\n"
+    "  if (gl_FrontFacing == false) { normalVCVSOutput = -normalVCVSOutput; }\n"
+    "//VTK::Normal::Impl");
+  shaders[vtkShader::Fragment]->SetSource(fs);
+}
+
+// Turns VTK's vertex/fragment pair for this mapper into the five-stage program:
+// VTK's fragment stage (lighting, colour, property) is kept, the vertex stage is
+// ours, and the evaluation stage writes exactly the varyings that the fragment
+// stage reads.
+bool vtkTreeTessellationMapper::BuildTessellationShaders(vtkOpenGLHelper& cellBO,
+  vtkRenderer* ren,
+  vtkActor* act)
+{
+  auto* renWin = static_cast<vtkOpenGLRenderWindow*>(ren->GetRenderWindow());
+  std::map<vtkShader::Type, vtkShader*> shaders;
+  vtkNew<vtkShader> vss, gss, fss;
+  vss->SetType(vtkShader::Vertex);
+  gss->SetType(vtkShader::Geometry);
+  fss->SetType(vtkShader::Fragment);
+  shaders[vtkShader::Vertex] = vss;
+  shaders[vtkShader::Geometry] = gss;
+  shaders[vtkShader::Fragment] = fss;
+  this->BuildShaders(shaders, ren, act);
+
+  auto fail = [this](const std::string& why)
+  {
+    vtkWarningMacro(<< why << ": drawing the base mesh from now on.");
+    this->ProgramFailed = true; // not retried every frame; ReleaseGraphicsResources resets it
+    return false;
+  };
+  if (!Trim(gss->GetSource()).empty())
+  {
+    return fail("VTK asked for a geometry stage, which the tessellated path does not have");
+  }
+
+  // The fragment inputs: each must be one that the evaluation stage can produce.
+  std::string fs = fss->GetSource();
+  std::string outDec, outImpl;
+  {
+    std::istringstream lines(fs);
+    std::string line;
+    while (std::getline(lines, line))
+    {
+      const std::string l = Trim(line);
+      if (l.compare(0, 3, "in ") != 0 && l.compare(0, 8, "flat in ") != 0)
+      {
+        continue;
+      }
+      bool known = false;
+      for (const Varying& v : KnownVaryings)
+      {
+        if (l == std::string("in ") + v.Type + " " + v.Name + ";")
+        {
+          known = true;
+          outDec += std::string("out ") + v.Type + " " + v.Name + ";\n";
+          outImpl += std::string("  ") + v.Name + " = " + v.Value + ";\n";
+        }
+      }
+      if (!known)
+      {
+        return fail("The fragment stage reads '" + l + "', which tessellation cannot provide");
+      }
+    }
+  }
+  // Cell data (colours, picking ids) is indexed by the base face: the patch id.
+  const bool primitiveId = vtkShaderProgram::Substitute(fs, "gl_PrimitiveID", "treePrimitiveId");
+  if (primitiveId)
+  {
+    outDec += "flat out int treePrimitiveId;\n";
+    outImpl += "  treePrimitiveId = treePrimitiveBase + gl_PrimitiveID;\n";
+  }
+
+  // What vtkOpenGLShaderCache would do for the version and outputs, at GLSL 4.00.
+  unsigned int outputs = 0;
+  std::string fragDecls;
+  for (;; ++outputs)
+  {
+    const std::string from = "gl_FragData[" + std::to_string(outputs) + "]";
+    const std::string to = "fragOutput" + std::to_string(outputs);
+    if (!vtkShaderProgram::Substitute(fs, from, to))
+    {
+      break;
+    }
+    fragDecls += "out vec4 " + to + ";\n";
+  }
+  vtkShaderProgram::Substitute(fs, "//VTK::Output::Dec", fragDecls);
+  const std::string header = std::string(GLSLVersion) + SystemDeclarations;
+  vtkShaderProgram::Substitute(fs,
+    "//VTK::System::Dec",
+    header + "#define varying in\n" + (primitiveId ? "flat in int treePrimitiveId;\n" : ""));
+
+  std::string vs = vtkTreeTessellationVS;
+  std::string tcs = vtkTreeTessellationTCS;
+  std::string tes = vtkTreeTessellationTES;
+  vtkShaderProgram::Substitute(vs, "//VTK::System::Dec", header);
+  vtkShaderProgram::Substitute(tcs, "//VTK::System::Dec", header);
+  vtkShaderProgram::Substitute(tes, "//VTK::System::Dec", header);
+  vtkShaderProgram::Substitute(tes, "//TREE::Output::Dec", outDec);
+  vtkShaderProgram::Substitute(tes, "//TREE::Output::Impl", outImpl);
+
+  // Reuse the compiled program while the sources stay the same (parameter changes
+  // only touch uniforms and buffers).
+  vtkTreeTessellationProgram* program = this->Program;
+  if (!program || program->GetVertexShader()->GetSource() != vs ||
+    program->GetFragmentShader()->GetSource() != fs || program->GetTessControlSource() != tcs ||
+    program->GetTessEvaluationSource() != tes)
+  {
+    if (program)
+    {
+      program->ReleaseGraphicsResources(renWin);
+    }
+    this->Program = vtkSmartPointer<vtkTreeTessellationProgram>::New();
+    program = this->Program;
+    program->GetVertexShader()->SetSource(vs);
+    program->GetFragmentShader()->SetSource(fs);
+    program->SetTessControlSource(tcs);
+    program->SetTessEvaluationSource(tes);
+    program->SetNumberOfOutputs(outputs);
+  }
+
+  // The shader cache compiles (through our CompileShader) and binds it.
+  vtkShaderProgram* ready = renWin->GetShaderCache()->ReadyShaderProgram(program);
+  if (!ready)
+  {
+    return fail("The tessellation program did not compile or link (see the errors above)");
+  }
+  if (ready != cellBO.Program || ready->GetMTime() > cellBO.AttributeUpdateTime)
+  {
+    cellBO.Program = ready;
+    cellBO.VAO->ReleaseGraphicsResources(); // attribute bindings belong to a program
+  }
+  cellBO.ShaderSourceTime.Modified();
+  return true;
+}
+
+void vtkTreeTessellationMapper::UpdateShaders(vtkOpenGLHelper& cellBO,
+  vtkRenderer* ren,
+  vtkActor* act)
+{
+  const bool tessellate =
+    this->Tessellating && &cellBO == &this->Primitives[vtkOpenGLPolyDataMapper::PrimitiveTris];
+  const bool haveTessellated = this->Program && cellBO.Program == this->Program.Get();
+  if (!tessellate)
+  {
+    if (haveTessellated)
+    {
+      cellBO.Program = nullptr; // forces VTK to build its own program again
+    }
+    this->Superclass::UpdateShaders(cellBO, ren, act);
+    return;
+  }
+
+  auto* renWin = static_cast<vtkOpenGLRenderWindow*>(ren->GetRenderWindow());
+  cellBO.VAO->Bind();
+  this->LastBoundBO = &cellBO;
+  // GetNeedToRebuildShaders also records the light complexity that
+  // ReplaceShaderNormal reads, so it is asked first.
+  const bool rebuild = this->GetNeedToRebuildShaders(cellBO, ren, act) || !haveTessellated;
+  if (rebuild)
+  {
+    if (!this->BuildTessellationShaders(cellBO, ren, act))
+    {
+      cellBO.Program = nullptr;
+      this->Tessellating = false;
+      return;
+    }
+  }
+  else
+  {
+    renWin->GetShaderCache()->ReadyShaderProgram(cellBO.Program);
+    if (cellBO.Program->GetMTime() > cellBO.AttributeUpdateTime)
+    {
+      cellBO.VAO->ReleaseGraphicsResources();
+    }
+  }
+
+  this->SetCustomUniforms(cellBO, act);
+  this->SetMapperShaderParameters(cellBO, ren, act);
+  this->SetPropertyShaderParameters(cellBO, ren, act);
+  this->SetCameraShaderParameters(cellBO, ren, act);
+  this->SetLightingShaderParameters(cellBO, ren, act);
+  this->InvokeEvent(vtkCommand::UpdateShaderEvent, cellBO.Program);
+}
+
+void vtkTreeTessellationMapper::SetMapperShaderParameters(vtkOpenGLHelper& cellBO,
+  vtkRenderer* ren,
+  vtkActor* act)
+{
+  this->Superclass::SetMapperShaderParameters(cellBO, ren, act);
+  if (!this->Tessellating || !this->Program || cellBO.Program != this->Program.Get())
+  {
+    return;
+  }
+  vtkShaderProgram* program = cellBO.Program;
+  program->SetUniformi("treeFaces", this->FaceTexture->GetTextureUnit());
+  program->SetUniformi("treeFaceBones", this->FaceBoneTexture->GetTextureUnit());
+  program->SetUniformi("treeBones", this->BoneTexture->GetTextureUnit());
+  program->SetUniformi("treeLevels", this->LevelTexture->GetTextureUnit());
+  program->SetUniformi("treeDisplacement", this->DisplacementTexture->GetTextureUnit());
+  program->SetUniformi("treeNumberOfLevels", this->NumberOfLevels);
+  program->SetUniformi("treeWidthMode", this->WidthMode);
+  program->SetUniformf("treeMaxFaceArea", static_cast<float>(this->MaxFaceArea));
+  program->SetUniformf("treeMaxTessellationLevel", static_cast<float>(this->MaxTessellationLevel));
+  program->SetUniformf(
+    "treeMaxTessellationDistance", static_cast<float>(this->EffectiveMaxTessellationDistance()));
+  program->SetUniformf("treeTessellationStartDistance",
+    static_cast<float>(this->EffectiveTessellationStartDistance()));
+  program->SetUniformf("treeMinimumWidthFraction", static_cast<float>(this->MinimumWidthFraction));
+  program->SetUniformf("treeJunctionFalloff", static_cast<float>(this->JunctionFalloff));
+  program->SetUniformf("treeDisplacementScale", static_cast<float>(this->DisplacementScale));
+}
+
+//------------------------------------------------------------------------------
+void vtkTreeTessellationMapper::ReleaseGraphicsResources(vtkWindow* win)
+{
+  if (this->Program)
+  {
+    this->Program->ReleaseGraphicsResources(win);
+    this->Program = nullptr;
+  }
+  for (auto* texture : { &this->FaceTexture,
+         &this->FaceBoneTexture,
+         &this->BoneTexture,
+         &this->LevelTexture,
+         &this->DisplacementTexture })
+  {
+    if (*texture)
+    {
+      (*texture)->ReleaseGraphicsResources(win);
+      *texture = nullptr;
+    }
+  }
+  for (auto* buffer :
+    { &this->FaceBuffer, &this->FaceBoneBuffer, &this->BoneBuffer, &this->LevelBuffer })
+  {
+    if (*buffer)
+    {
+      (*buffer)->ReleaseGraphicsResources();
+      *buffer = nullptr;
+    }
+  }
+  if (this->PrimitivesQuery != 0 && win)
+  {
+    glDeleteQueries(1, &this->PrimitivesQuery);
+  }
+  this->PrimitivesQuery = 0;
+  this->ProgramFailed = false;
+  this->TreeDataInput = nullptr; // uploads again on the next render
+  this->CheckedWindow = nullptr;
+  this->Superclass::ReleaseGraphicsResources(win);
+}
+
+//------------------------------------------------------------------------------
+void vtkTreeTessellationMapper::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "Tessellation: " << (this->Tessellation ? "On" : "Off") << "\n";
+  os << indent << "MaxTessellationLevel: " << this->MaxTessellationLevel << "\n";
+  os << indent << "MaxTessellationDistance: " << this->MaxTessellationDistance << "\n";
+  os << indent << "TessellationStartDistance: " << this->TessellationStartDistance << "\n";
+  os << indent << "LevelFalloff: " << this->LevelFalloff << "\n";
+  for (const auto& cull : this->LevelCullDistances)
+  {
+    os << indent << "LevelCullDistance[" << cull.first << "]: " << cull.second << "\n";
+  }
+  os << indent
+     << "WidthMode: " << (this->WidthMode == WIDTH_EXPRESSION1 ? "Expression1" : "BaseMesh")
+     << "\n";
+  os << indent << "MinimumWidthFraction: " << this->MinimumWidthFraction << "\n";
+  os << indent << "JunctionFalloff: " << this->JunctionFalloff << "\n";
+  os << indent << "DisplacementScale: " << this->DisplacementScale << "\n";
+  os << indent << "DisplacementMap: " << static_cast<void*>(this->DisplacementMap) << "\n";
+  os << indent << "LastPrimitivesGenerated: " << this->LastPrimitivesGenerated << "\n";
+}

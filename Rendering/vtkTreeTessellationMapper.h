@@ -1,0 +1,284 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @class   vtkTreeTessellationMapper
+ * @brief   Draws a wrapped tree with GPU tessellation (Reynolds et al. 2011, 3.3).
+ *
+ * The input is vtkSkinWeighter's output: the low-polygon mesh of vtkBranchWrapper
+ * with per-face `FaceArea`, `Level`, `FaceBoneOffset`, `FaceBoneCount`, field data
+ * `FaceBones`, `FaceBoneWeights` and the bone table `BoneStart`, `BoneEnd`,
+ * `BoneArcLength`, `BoneLevel`, `BoneBranchLength`, `BoneBranchRootWidth`
+ * (optional point `TextureCoordinates`, used by the displacement map).
+ *
+ * Each triangle is drawn as a patch of three vertices. A tessellation control
+ * stage picks the face's subdivision from Expression 2,
+ * `(1 - FaceDistance / MaxTessellationDistance) * (FaceArea / MaxFaceArea) *
+ * MaxTessellationLevel`, times a weight per branch level (trunk and large limbs
+ * first), clamped to [1, MaxTessellationLevel]; beyond TessellationStartDistance a
+ * face is drawn as it is (level 1), and a face whose level has a cull distance
+ * (SetLevelCullDistance) that it exceeds gets level 0 and is dropped. An edge
+ * takes the larger level of its two faces, so neighbours split it identically.
+ * The evaluation stage places every new vertex around each bone of its face (the
+ * closest point on the bone gives the direction, Expression 1 the width at that
+ * point of the branch), blends these positions by the bone weights interpolated
+ * across the face (Expression 3; bones of a lower level fall off more slowly,
+ * JunctionFalloff) and adds a single-channel displacement map that fades in with
+ * the tessellation level. Normals are taken from the refined surface.
+ *
+ * Face and bone data live in buffer textures indexed by gl_PrimitiveID and bone
+ * id, uploaded once per input change. Camera, actor matrix, vtkProperty colours
+ * and VTK lights work as for vtkOpenGLPolyDataMapper: only the vertex stage is
+ * replaced, VTK's fragment stage is kept and fed the same varyings
+ * (vertexVCVSOutput, normalVCVSOutput, and colours or texture coordinates when it
+ * asks for them; cell scalars get the patch id).
+ *
+ * Where tessellation is switched off, the context is older than OpenGL 4.0 (a
+ * warning, once), or the input lacks the arrays, the standard
+ * vtkOpenGLPolyDataMapper path draws the base mesh. The same is done for hardware
+ * picking, wireframe and points representations, and edge visibility.
+ *
+ * GetLastPrimitivesGenerated() returns the GL_PRIMITIVES_GENERATED count of the
+ * last draw (tessellated triangles, or base triangles on the standard path).
+ *
+ * Coordinate shift and scale of the vertex buffer is disabled: the bones are in
+ * model coordinates and the refined vertices must be in the same frame.
+ *
+ * @sa vtkSkinWeighter vtkBranchWrapper
+ */
+#ifndef vtkTreeTessellationMapper_h
+#define vtkTreeTessellationMapper_h
+
+#include "TreeRemodelRenderingModule.h" // for export macro
+#include "vtkOpenGLPolyDataMapper.h"
+#include "vtkSmartPointer.h" // for members
+
+#include <map> // for the cull distances
+
+class vtkImageData;
+class vtkOpenGLBufferObject;
+class vtkOpenGLRenderWindow;
+class vtkTextureObject;
+class vtkTreeTessellationProgram;
+
+class TREEREMODELRENDERING_EXPORT vtkTreeTessellationMapper : public vtkOpenGLPolyDataMapper
+{
+public:
+  static vtkTreeTessellationMapper* New();
+  vtkTypeMacro(vtkTreeTessellationMapper, vtkOpenGLPolyDataMapper);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  ///@{
+  /**
+   * Tessellate (on) or draw the base mesh with the standard path (off).
+   * Default: on.
+   */
+  vtkSetMacro(Tessellation, bool);
+  vtkGetMacro(Tessellation, bool);
+  vtkBooleanMacro(Tessellation, bool);
+  ///@}
+
+  ///@{
+  /**
+   * Largest tessellation level a face can get (Expression 2's MaxTessellationLevel).
+   * Default: 16. Clamped to [1, 64] (64 is the smallest GL_MAX_TESS_GEN_LEVEL).
+   */
+  vtkSetClampMacro(MaxTessellationLevel, double, 1.0, 64.0);
+  vtkGetMacro(MaxTessellationLevel, double);
+  ///@}
+
+  ///@{
+  /**
+   * Viewer distance at which Expression 2 falls to zero, in world units (distance
+   * from the eye to the face centre). 0 means 3 times the diagonal of the input's
+   * bounds. Default: 0.
+   */
+  vtkSetClampMacro(MaxTessellationDistance, double, 0.0, VTK_DOUBLE_MAX);
+  vtkGetMacro(MaxTessellationDistance, double);
+  ///@}
+
+  ///@{
+  /**
+   * Viewer distance at which tessellation begins: faces farther away are drawn
+   * unrefined (level 1) and without displacement. 0 means MaxTessellationDistance.
+   * Default: 0.
+   */
+  vtkSetClampMacro(TessellationStartDistance, double, 0.0, VTK_DOUBLE_MAX);
+  vtkGetMacro(TessellationStartDistance, double);
+  ///@}
+
+  ///@{
+  /**
+   * Weight of branch level L in the level computation: LevelFalloff^L, so the
+   * trunk (level 0) and large limbs refine first. Default: 0.5.
+   */
+  vtkSetClampMacro(LevelFalloff, double, 0.0, 1.0);
+  vtkGetMacro(LevelFalloff, double);
+  ///@}
+
+  ///@{
+  /**
+   * Faces of branch level `level` farther than `distance` from the viewer are
+   * culled, face by face (paper, Figure 4). A distance of 0 (the default for every
+   * level) never culls. RemoveAllLevelCullDistances() restores the default.
+   */
+  void SetLevelCullDistance(int level, double distance);
+  double GetLevelCullDistance(int level) const;
+  void RemoveAllLevelCullDistances();
+  ///@}
+
+  enum WidthModes
+  {
+    WIDTH_EXPRESSION1 = 0, ///< Expression 1 at the closest point of each bone (the paper)
+    WIDTH_BASE_MESH = 1    ///< only each base vertex's distance from the bone, interpolated
+  };
+
+  ///@{
+  /**
+   * How the evaluation stage sizes a branch. Both interpolate each base vertex's
+   * distance from the bone across the face (exact at the base vertices, round in
+   * between). WIDTH_EXPRESSION1 (the paper) widens that to Expression 1 at the
+   * closest point on the bone; the base radius stays a lower bound because
+   * vtkBranchWrapper keeps simplified branches wide enough for their knuckles past
+   * the point where Expression 1 runs out, and those widths are not in the bone
+   * table. WIDTH_BASE_MESH uses the interpolated base radius alone (any width model).
+   * Default: WIDTH_BASE_MESH: on vtkBranchWrapper's meshes WIDTH_EXPRESSION1 still
+   * bulges at junctions and on twigs (a child bone's root width is applied around
+   * its start to knuckle vertices it barely weighs).
+   */
+  vtkSetClampMacro(WidthMode, int, WIDTH_EXPRESSION1, WIDTH_BASE_MESH);
+  vtkGetMacro(WidthMode, int);
+  void SetWidthModeToExpression1() { this->SetWidthMode(WIDTH_EXPRESSION1); }
+  void SetWidthModeToBaseMesh() { this->SetWidthMode(WIDTH_BASE_MESH); }
+  ///@}
+
+  ///@{
+  /**
+   * Smallest width, as a fraction of the branch's root width, that Expression 1
+   * may give (Expression 1 reaches 0 at a branch's end). Default: 0.05, as
+   * vtkBranchWrapper's MinimumWidthFraction.
+   */
+  vtkSetClampMacro(MinimumWidthFraction, double, 0.0, 1.0);
+  vtkGetMacro(MinimumWidthFraction, double);
+  ///@}
+
+  ///@{
+  /**
+   * At junctions, how much more a bone one level lower counts than its interpolated
+   * weight says: the trunk shapes the join more than the limb leaving it (paper
+   * 3.3). 1 gives plain linear interpolation. Default: 2.
+   */
+  vtkSetClampMacro(JunctionFalloff, double, 1.0, 1000.0);
+  vtkGetMacro(JunctionFalloff, double);
+  ///@}
+
+  ///@{
+  /**
+   * Amplitude of the displacement map as a fraction of the branch's root radius: a
+   * map value h in [0, 1] adds DisplacementScale * (2h - 1) * RootWidth / 2 to the
+   * vertex's distance from the bone. 0 switches displacement off. Default: 0.15.
+   */
+  vtkSetMacro(DisplacementScale, double);
+  vtkGetMacro(DisplacementScale, double);
+  ///@}
+
+  ///@{
+  /**
+   * Single-channel displacement map, addressed by the mesh's texture coordinates
+   * (u around the branch, v along it; both repeat). Integer scalars are scaled by
+   * their type's range, floating-point ones are used as they are (expected in
+   * [0, 1]); only the first component is read. nullptr (the default) uses a built-in
+   * procedural bark map (furrows along the branch and noise, 256 x 256).
+   */
+  virtual void SetDisplacementMap(vtkImageData* image);
+  vtkGetObjectMacro(DisplacementMap, vtkImageData);
+  ///@}
+
+  /**
+   * Primitives (triangles) generated by the last draw, from a GL_PRIMITIVES_GENERATED
+   * query around it; -1 before the first draw. Reading it waits for the draw to end.
+   */
+  vtkIdType GetLastPrimitivesGenerated() const { return this->LastPrimitivesGenerated; }
+
+  /// Whether the last draw went through the tessellation stages.
+  bool GetLastDrawTessellated() const { return this->LastDrawTessellated; }
+
+  /// Bounds of the input, grown by the widest branch's radius times
+  /// (1 + DisplacementScale): rounding and displacement may leave the base mesh.
+  void ComputeBounds() override;
+
+  void ReleaseGraphicsResources(vtkWindow* win) override;
+
+protected:
+  vtkTreeTessellationMapper();
+  ~vtkTreeTessellationMapper() override;
+
+  void RenderPieceStart(vtkRenderer* ren, vtkActor* act) override;
+  void RenderPieceDraw(vtkRenderer* ren, vtkActor* act) override;
+  void RenderPieceFinish(vtkRenderer* ren, vtkActor* act) override;
+  void UpdateShaders(vtkOpenGLHelper& cellBO, vtkRenderer* ren, vtkActor* act) override;
+  void ReplaceShaderNormal(std::map<vtkShader::Type, vtkShader*> shaders,
+    vtkRenderer* ren,
+    vtkActor* act) override;
+  void SetMapperShaderParameters(vtkOpenGLHelper& cellBO, vtkRenderer* ren, vtkActor* act) override;
+
+  bool Tessellation = true;
+  double MaxTessellationLevel = 16.0;
+  double MaxTessellationDistance = 0.0;
+  double TessellationStartDistance = 0.0;
+  double LevelFalloff = 0.5;
+  int WidthMode = WIDTH_BASE_MESH;
+  double MinimumWidthFraction = 0.05;
+  double JunctionFalloff = 2.0;
+  double DisplacementScale = 0.15;
+  vtkImageData* DisplacementMap = nullptr;
+  std::map<int, double> LevelCullDistances;
+
+private:
+  vtkTreeTessellationMapper(const vtkTreeTessellationMapper&) = delete;
+  void operator=(const vtkTreeTessellationMapper&) = delete;
+
+  bool CanTessellate(vtkRenderer* ren, vtkActor* act);
+  bool ContextSupportsTessellation(vtkOpenGLRenderWindow* renWin);
+  bool UpdateTreeData(vtkOpenGLRenderWindow* renWin);
+  void UpdateLevelData(vtkOpenGLRenderWindow* renWin);
+  void UpdateDisplacementTexture(vtkOpenGLRenderWindow* renWin);
+  bool BuildTessellationShaders(vtkOpenGLHelper& cellBO, vtkRenderer* ren, vtkActor* act);
+  double EffectiveMaxTessellationDistance();
+  double EffectiveTessellationStartDistance();
+
+  // what the draw in progress does
+  bool Tessellating = false;
+  bool LastDrawTessellated = false;
+  vtkIdType LastPrimitivesGenerated = -1;
+  unsigned int PrimitivesQuery = 0;
+
+  // once-only warnings
+  bool WarnedNoTessellation = false;
+  bool WarnedBadInput = false;
+  bool ProgramFailed = false;
+  bool TexturesActive = false;
+
+  // GPU copies of the tree tables
+  vtkSmartPointer<vtkTreeTessellationProgram> Program;
+  vtkSmartPointer<vtkOpenGLBufferObject> FaceBuffer;
+  vtkSmartPointer<vtkOpenGLBufferObject> FaceBoneBuffer;
+  vtkSmartPointer<vtkOpenGLBufferObject> BoneBuffer;
+  vtkSmartPointer<vtkOpenGLBufferObject> LevelBuffer;
+  vtkSmartPointer<vtkTextureObject> FaceTexture;
+  vtkSmartPointer<vtkTextureObject> FaceBoneTexture;
+  vtkSmartPointer<vtkTextureObject> BoneTexture;
+  vtkSmartPointer<vtkTextureObject> LevelTexture;
+  vtkSmartPointer<vtkTextureObject> DisplacementTexture;
+  vtkPolyData* TreeDataInput = nullptr; // identity only, never dereferenced stale
+  vtkTimeStamp TreeDataTime;
+  vtkTimeStamp LevelDataTime;
+  vtkTimeStamp DisplacementTime;
+  bool TreeDataValid = false;
+  bool DisplacementIsBuiltIn = false;
+  int NumberOfLevels = 1;
+  double MaxFaceArea = 1.0;
+  double InputDiagonal = 1.0;
+  int ContextMajor = -1; // GL version of the context last checked
+  vtkOpenGLRenderWindow* CheckedWindow = nullptr;
+};
+
+#endif
