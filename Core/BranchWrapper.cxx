@@ -1,14 +1,17 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "BranchWrapper.h"
 
-#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
-#include <OpenMesh/Core/Utils/PropertyManager.hh>
+#include <OpenMesh/Core/Mesh/PolyConnectivity.hh>
 
 #include <glm/geometric.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <condition_variable>
 #include <limits>
+#include <mutex>
+#include <thread>
 
 namespace treeremodel
 {
@@ -16,12 +19,138 @@ namespace treeremodel
 namespace
 {
 
-// Double precision points: trees span 1e4 x their thinnest twig.
-struct WrapTraits : public OpenMesh::DefaultTraits
+/// The halfedge structure only checks the surface (connectivity, no properties): the points
+/// live in WrappedMesh (double precision: trees span 1e4 x their thinnest twig).
+using WrapMesh = OpenMesh::PolyConnectivity;
+
+/// Feeds the triangles, in order, to OpenMesh's add_face, on a second thread while the
+/// wrapper produces them (or all at the end). Elements [0, published) of the triangle array
+/// are complete and the array never reallocates while the thread runs.
+class ManifoldChecker
 {
-  typedef OpenMesh::Vec3d Point;
+public:
+  ~ManifoldChecker() { this->Stop(); }
+
+  void Start(const std::vector<std::array<std::int32_t, 3>>& triangles, bool threaded)
+  {
+    this->Triangles = &triangles;
+    if (threaded)
+    {
+      this->Thread = std::thread([this] { this->Consume(); });
+    }
+  }
+
+  /// Producer: triangles [0, n) are complete.
+  void Publish(std::size_t n)
+  {
+    if (!this->Thread.joinable())
+    {
+      return;
+    }
+    {
+      std::lock_guard<std::mutex> lock(this->Mutex);
+      this->Published = n;
+    }
+    this->Wake.notify_one();
+  }
+
+  /// Producer: no more triangles (or the array is about to grow); checks whatever is left.
+  void Stop()
+  {
+    if (this->Thread.joinable())
+    {
+      {
+        std::lock_guard<std::mutex> lock(this->Mutex);
+        this->Finished = true;
+      }
+      this->Wake.notify_one();
+      this->Thread.join();
+    }
+  }
+
+  /// Check the triangles [Done, n) on the calling thread (after Stop).
+  void CheckUpTo(std::size_t n) { this->Check(n); }
+
+  /// Index of the first triangle add_face refused, -1 if none so far.
+  long Failure() const { return this->FirstFailure.load(std::memory_order_acquire); }
+
+  /// Halfedges without a face (after Stop and CheckUpTo): the surface's boundary.
+  std::size_t BoundaryHalfedges() const { return this->Mesh.n_halfedges() - this->Corners; }
+
+  WrapMesh Mesh;
+
+private:
+  void Consume()
+  {
+    std::unique_lock<std::mutex> lock(this->Mutex);
+    for (;;)
+    {
+      this->Wake.wait(lock, [this] { return this->Published > this->Done || this->Finished; });
+      const std::size_t n = this->Published;
+      const bool finished = this->Finished;
+      lock.unlock();
+      if (!this->Check(n))
+      {
+        return;
+      }
+      lock.lock();
+      if (finished && this->Done >= this->Published)
+      {
+        return;
+      }
+    }
+  }
+
+  bool Check(std::size_t n)
+  {
+    if (this->Failure() >= 0)
+    {
+      return false;
+    }
+    const std::array<std::int32_t, 3>* t = this->Triangles->data();
+    OpenMesh::VertexHandle vh[4];
+    std::size_t f = this->Done;
+    while (f < n)
+    {
+      // Two triangles (p, q, s) (p, s, u) in a row are the quad (p, q, s, u) split along p-s
+      // (how rings are joined): one add_face, half the work. The diagonal is then not an edge
+      // of the halfedge mesh; it joins two consecutive rings and no other triangle uses it.
+      const bool quad = f + 1 < n && t[f + 1][0] == t[f][0] && t[f + 1][1] == t[f][2] &&
+        t[f + 1][2] != t[f][1] && t[f + 1][2] != t[f][0] && t[f + 1][2] != t[f][2];
+      const std::int32_t hi =
+        std::max({ t[f][0], t[f][1], t[f][2], quad ? t[f + 1][2] : std::int32_t(0) });
+      while (static_cast<std::int32_t>(this->Mesh.n_vertices()) <= hi)
+      {
+        this->Mesh.new_vertex();
+      }
+      vh[0] = OpenMesh::VertexHandle(t[f][0]);
+      vh[1] = OpenMesh::VertexHandle(t[f][1]);
+      vh[2] = OpenMesh::VertexHandle(t[f][2]);
+      vh[3] = OpenMesh::VertexHandle(quad ? t[f + 1][2] : -1);
+      const int valence = quad ? 4 : 3;
+      if (!this->Mesh.add_face(vh, static_cast<std::size_t>(valence)).is_valid())
+      {
+        this->FirstFailure.store(static_cast<long>(f), std::memory_order_release);
+        this->Done = f;
+        return false;
+      }
+      this->Corners += static_cast<std::size_t>(valence);
+      f += quad ? 2 : 1;
+    }
+    this->Done = std::max(this->Done, f);
+    return true;
+  }
+
+  const std::vector<std::array<std::int32_t, 3>>* Triangles = nullptr;
+  std::thread Thread;
+  std::mutex Mutex;
+  std::condition_variable Wake;
+  std::size_t Published = 0; ///< guarded by Mutex
+  bool Finished = false;     ///< guarded by Mutex
+  std::size_t Done = 0;      ///< the checker's own (read by others only after Stop)
+  std::size_t Corners = 0;   ///< face corners added (= halfedges with a face)
+  std::atomic<long> FirstFailure{ -1 };
 };
-using WrapMesh = OpenMesh::TriMesh_ArrayKernelT<WrapTraits>;
 
 using glm::dvec2;
 using glm::dvec3;
@@ -158,6 +287,7 @@ private:
   dvec3 ChildDirection(int child, const dvec3& parentTangent, double parentWidth) const;
   bool Clear(const dvec3& c, const dvec3& t, double w) const;
   void JointInfluences(int joint, std::vector<BoneInfluence>& inf) const;
+  void AddInfluence(int v, int bone, double weight);
   void KnuckleInfluences(const Knuckle& k, std::vector<BoneInfluence>& inf) const;
   void CoverBones();
 
@@ -177,9 +307,9 @@ private:
   const Skeleton& Skel;
   const BranchWrapperOptions& Options;
   WrappedMesh& Out;
-  WrapMesh Mesh;
+  ManifoldChecker Checker;
+  std::size_t PublishedTriangles = 0;
   std::vector<Opening> Openings;
-  std::vector<int> FaceBranch;
   double Scale = 1.0;
   /// Child rings must clear the plane of their hole by this x root width (and so does the
   /// collar); see Clear.
@@ -217,6 +347,7 @@ private:
   };
   std::vector<OwnRing> OwnRings;
   std::vector<char> BoneUsed;
+  std::vector<int> Overfull; ///< vertices offered a ninth influence (with repeats)
 
   // Summary counters for warnings.
   int Extended = 0, Shifted = 0, Shared = 0, NarrowedChildren = 0, ApexPushed = 0, Collars = 0;
@@ -449,10 +580,10 @@ void Wrapper::CoverBones()
   BoneUsed.assign(B->NumBones, 0);
   for (const OwnRing& r : OwnRings)
   {
-    for (const BoneInfluence& in : Out.PointInfluences[r.First])
+    for (const std::int32_t bone : Out.PointInfluenceBones[r.First])
     {
-      const int k = in.Bone - B->FirstBone;
-      if (k >= 0 && k < B->NumBones)
+      const int k = bone - B->FirstBone;
+      if (bone >= 0 && k >= 0 && k < B->NumBones)
       {
         BoneUsed[k] = 1;
       }
@@ -469,7 +600,7 @@ void Wrapper::CoverBones()
     for (int i = 0; i < static_cast<int>(OwnRings.size()); ++i)
     {
       const OwnRing& r = OwnRings[i];
-      if (Out.PointInfluences[r.First].size() + r.Reserved < 4 &&
+      if (Out.InfluenceCount(r.First) + r.Reserved < 4 &&
         (best < 0 || std::abs(r.Arc - mid) < std::abs(OwnRings[best].Arc - mid)))
       {
         best = i;
@@ -480,7 +611,7 @@ void Wrapper::CoverBones()
       const OwnRing& r = OwnRings[best];
       for (int v = r.First; v < r.First + r.Count; ++v)
       {
-        Out.PointInfluences[v].push_back({ B->FirstBone + k, 0.5 });
+        AddInfluence(v, B->FirstBone + k, 0.5);
       }
     }
   }
@@ -525,16 +656,50 @@ int Wrapper::AddVertex(const dvec3& p,
   double arc,
   const std::vector<BoneInfluence>& inf)
 {
-  const auto vh = Mesh.add_vertex(WrapMesh::Point(p.x, p.y, p.z));
+  const int v = static_cast<int>(Out.Points.size());
   Out.Points.push_back(p);
-  Out.TextureCoords.emplace_back(slotU, RootWidth > 0.0 ? arc / RootWidth : 0.0);
+  Out.TextureCoords.emplace_back(
+    static_cast<float>(slotU), static_cast<float>(RootWidth > 0.0 ? arc / RootWidth : 0.0));
   Out.PointBranch.push_back(BranchId);
   Out.PointJoint.push_back(joint);
-  Out.PointInfluences.emplace_back();
-  auto& pi = Out.PointInfluences.back();
-  pi.reserve(4); // room for a child's bone without reallocating
-  pi.assign(inf.begin(), inf.end());
-  return vh.idx();
+  std::array<std::int32_t, MaxPointInfluences> bones;
+  bones.fill(-1);
+  Out.PointInfluenceBones.push_back(bones);
+  Out.PointInfluenceWeights.emplace_back();
+  Out.PointInfluenceWeights.back().fill(0.f);
+  for (const BoneInfluence& in : inf)
+  {
+    AddInfluence(v, in.Bone, in.Weight);
+  }
+  return v;
+}
+
+void Wrapper::AddInfluence(int v, int bone, double weight)
+{
+  auto& bones = Out.PointInfluenceBones[v];
+  auto& weights = Out.PointInfluenceWeights[v];
+  const int n = Out.InfluenceCount(v);
+  if (n < MaxPointInfluences)
+  {
+    bones[n] = bone;
+    weights[n] = static_cast<float>(weight);
+    return;
+  }
+  // Full (only where a knuckle vertex is shared by several openings): keep the strongest.
+  Overfull.push_back(v);
+  int weakest = 0;
+  for (int k = 1; k < MaxPointInfluences; ++k)
+  {
+    if (weights[k] < weights[weakest])
+    {
+      weakest = k;
+    }
+  }
+  if (static_cast<float>(weight) > weights[weakest])
+  {
+    bones[weakest] = bone;
+    weights[weakest] = static_cast<float>(weight);
+  }
 }
 
 Ring Wrapper::AddRing(const dvec3& c,
@@ -552,17 +717,19 @@ Ring Wrapper::AddRing(const dvec3& c,
   return r;
 }
 
-bool Wrapper::AddTriangle(int a, int b, int c, int branch, std::string& error)
+bool Wrapper::AddTriangle(int a, int b, int c, int branch, std::string&)
 {
-  const auto fh =
-    Mesh.add_face(OpenMesh::VertexHandle(a), OpenMesh::VertexHandle(b), OpenMesh::VertexHandle(c));
-  if (!fh.is_valid())
+  if (Out.Triangles.size() == Out.Triangles.capacity())
   {
-    error = "internal error: non-manifold triangle while wrapping branch '" +
-      Skel.Branches[branch].Name + "' (index " + std::to_string(branch) + ")";
-    return false;
+    // (Not expected: Run reserves an upper bound.) The checker reads the array: let it
+    // finish before the array moves, and check the rest at the end.
+    Checker.Stop();
   }
-  FaceBranch.push_back(branch);
+  Out.Triangles.push_back({ { a, b, c } });
+  Out.TriangleBranch.push_back(branch);
+  Out.TriangleLevel.push_back(Skel.Branches[branch].Level);
+  const dvec3& p0 = Out.Points[a];
+  Out.TriangleArea.push_back(0.5 * glm::length(glm::cross(Out.Points[b] - p0, Out.Points[c] - p0)));
   return true;
 }
 
@@ -741,7 +908,10 @@ bool Wrapper::WrapBranch(int b, std::string& error)
           ++shifted;
         }
         double s1 = s0 + len;
-        const double hi = Length - 0.25 * pw; // room for the apex
+        // A simplified branch ends at its last child: that knuckle, centred on the tip, may
+        // reach half its length past it (by design, no warning); the tip then moves on to
+        // leave room for the apex.
+        const double hi = Length + 0.5 * len;
         if (s1 > hi)
         {
           if (hi - s0 >= 0.5 * len)
@@ -750,11 +920,14 @@ bool Wrapper::WrapBranch(int b, std::string& error)
           }
           else
           {
-            // No room left: the branch continues straight past its tip.
-            s1 = s0 + len;
-            End = std::max(End, s1 + 0.25 * pw);
+            // No room left (knuckles pushed forward by crowding): the branch continues
+            // straight past its tip.
             ++extended;
           }
+        }
+        if (s1 > Length - 0.25 * pw)
+        {
+          End = std::max(End, s1 + 0.25 * pw); // room for the apex
         }
         used += len + gap;
         Knuckle k;
@@ -794,6 +967,19 @@ bool Wrapper::WrapBranch(int b, std::string& error)
     {
       fit = std::max(MinKnuckleFit, fit * supply / used);
       place(fit);
+    }
+  }
+  if (!trunk)
+  {
+    // Children attached where this branch still runs inside its parent (before `lo`): their
+    // knuckles wait until it clears, away from their own roots (see "Known limit").
+    for (std::size_t ci = 0; ci < B->Children.size(); ++ci)
+    {
+      const int c = B->Children[ci];
+      const SkeletonBranch& cb = Skel.Branches[c];
+      const Bone& ab = Skel.Bones[cb.AttachBone];
+      const double a = ab.Branch == b ? ab.ArcStart + cb.AttachParameter * ab.Length : start;
+      Out.BranchDisplaced[c] = a < lo ? 1 : 0;
     }
   }
   Extended += extended;
@@ -1104,8 +1290,13 @@ bool Wrapper::WrapBranch(int b, std::string& error)
     const int firstBone = cb.FirstBone;
     for (int id : o.Ids)
     {
-      Out.PointInfluences[id].push_back({ firstBone, 1.0 });
+      AddInfluence(id, firstBone, 1.0);
     }
+  }
+  if (Out.Triangles.size() - PublishedTriangles >= 16384)
+  {
+    PublishedTriangles = Out.Triangles.size();
+    Checker.Publish(PublishedTriangles);
   }
   return true;
 }
@@ -1149,80 +1340,95 @@ bool Wrapper::Run(std::string& error)
     }
   }
 
-  // Rings per joint plus two per child, four vertices each, eight triangles between rings.
-  const std::size_t rings = joints + 2 * nb;
+  // Upper bounds (so the arrays never move while the checker reads them): per branch at most
+  // one ring per joint, two per child (a knuckle) and a collar, four vertices each, eight
+  // triangles joining each ring to the previous one, and an apex with its four triangles.
+  const std::size_t rings = joints + 3 * nb;
   const std::size_t nv = 4 * rings + nb;
   const std::size_t nf = 8 * rings + 4 * nb;
-  Mesh.reserve(nv, nv + nf, nf);
   Out.Points.reserve(nv);
   Out.TextureCoords.reserve(nv);
   Out.PointBranch.reserve(nv);
   Out.PointJoint.reserve(nv);
-  Out.PointInfluences.reserve(nv);
-  FaceBranch.reserve(nf);
+  Out.PointInfluenceBones.reserve(nv);
+  Out.PointInfluenceWeights.reserve(nv);
+  Out.Triangles.reserve(nf);
+  Out.TriangleBranch.reserve(nf);
+  Out.TriangleLevel.reserve(nf);
+  Out.TriangleArea.reserve(nf);
   Openings.assign(nb, Opening());
   Out.BranchOpening.assign(nb, { { -1, -1, -1, -1 } });
   Out.BranchRootWidth.assign(nb, 0.0);
+  Out.BranchDisplaced.assign(nb, 0);
+  // OpenMesh's arrays, sized like a closed 4-sided tube of this many rings (edges = 3 per face
+  // / 2); reserve only allocates, untouched pages cost nothing.
+  Checker.Mesh.reserve(nv, nv + nf, nf);
+  const int threads = Options.NumberOfThreads > 0
+    ? Options.NumberOfThreads
+    : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  Checker.Start(Out.Triangles, threads > 1 && nb > 64);
 
-  for (std::size_t b = 0; b < nb; ++b)
+  bool ok = true;
+  for (std::size_t b = 0; b < nb && ok; ++b)
   {
-    if (!WrapBranch(static_cast<int>(b), error))
+    ok = WrapBranch(static_cast<int>(b), error) && Checker.Failure() < 0;
+  }
+  if (ok)
+  {
+    std::sort(Overfull.begin(), Overfull.end());
+    Out.OverfullVertices =
+      static_cast<std::size_t>(std::unique(Overfull.begin(), Overfull.end()) - Overfull.begin());
+    Out.DisplacedBranches = static_cast<std::size_t>(
+      std::count(Out.BranchDisplaced.begin(), Out.BranchDisplaced.end(), 1));
+    if (Extended > 0)
     {
-      return false;
+      Out.Warnings.push_back(std::to_string(Extended) +
+        " knuckle(s) did not fit inside their branch; those branches continue straight past "
+        "their tip to hold them");
     }
+    if (NarrowedChildren > 0)
+    {
+      Out.Warnings.push_back(std::to_string(NarrowedChildren) +
+        " child branch(es) were narrowed to the hole in their parent's knuckle");
+    }
+    if (Out.DisplacedBranches > 0)
+    {
+      Out.Warnings.push_back(std::to_string(Out.DisplacedBranches) +
+        " child branch(es) attach where their parent still runs inside its own parent; their "
+        "knuckles sit where the parent emerges, away from their bones (BranchDisplaced)");
+    }
+    if (Options.Generated)
+    {
+      // The mesh is complete; the caller copies it out while the checker finishes.
+      Options.Generated(Out);
+    }
+  }
+  Checker.Stop();
+  if (ok)
+  {
+    Checker.CheckUpTo(Out.Triangles.size());
+  }
+  if (Checker.Failure() >= 0)
+  {
+    // add_face refused a face (a non-manifold addition): name the branch that made it.
+    const int branch = Out.TriangleBranch[static_cast<std::size_t>(Checker.Failure())];
+    error = "internal error: non-manifold triangle while wrapping branch '" +
+      Skel.Branches[branch].Name + "' (index " + std::to_string(branch) + ")";
+    return false;
+  }
+  if (!ok)
+  {
+    return false;
   }
 
   // The halfedge structure says whether the surface closed up: only the base ring may
-  // stay open.
-  std::size_t boundary = 0;
-  for (const auto heh : Mesh.halfedges())
-  {
-    boundary += heh.is_boundary() ? 1 : 0;
-  }
+  // stay open (halfedges without a face are boundary).
+  const std::size_t boundary = Checker.BoundaryHalfedges();
   if (boundary != 4)
   {
     error = "internal error: the wrapped mesh has " + std::to_string(boundary) +
       " boundary edges, expected the 4 of the base ring";
     return false;
-  }
-
-  auto faceBranch = OpenMesh::makeTemporaryProperty<OpenMesh::FaceHandle, int>(Mesh);
-  for (const auto fh : Mesh.faces())
-  {
-    faceBranch[fh] = FaceBranch[fh.idx()];
-  }
-  Out.Triangles.reserve(Mesh.n_faces());
-  Out.TriangleBranch.reserve(Mesh.n_faces());
-  Out.TriangleLevel.reserve(Mesh.n_faces());
-  Out.TriangleArea.reserve(Mesh.n_faces());
-  for (const auto fh : Mesh.faces())
-  {
-    std::array<std::int32_t, 3> tri;
-    int i = 0;
-    for (const auto vh : fh.vertices())
-    {
-      tri[i++] = vh.idx();
-    }
-    const dvec3& p0 = Out.Points[tri[0]];
-    const double area =
-      0.5 * glm::length(glm::cross(Out.Points[tri[1]] - p0, Out.Points[tri[2]] - p0));
-    Out.Triangles.push_back(tri);
-    const int br = faceBranch[fh];
-    Out.TriangleBranch.push_back(br);
-    Out.TriangleLevel.push_back(Skel.Branches[br].Level);
-    Out.TriangleArea.push_back(area);
-  }
-
-  if (Extended > 0)
-  {
-    Out.Warnings.push_back(std::to_string(Extended) +
-      " knuckle(s) did not fit inside their branch; those branches continue straight past "
-      "their tip to hold them");
-  }
-  if (NarrowedChildren > 0)
-  {
-    Out.Warnings.push_back(std::to_string(NarrowedChildren) +
-      " child branch(es) were narrowed to the hole in their parent's knuckle");
   }
   return true;
 }

@@ -21,9 +21,11 @@
  *   overlapping the previous knuckle shares it through the best free side whose normal . its
  *   direction > 0.5 (a side turned further away leaves it no joint that clears the hole),
  *   else gets its own knuckle moved forward past the occupied interval (so intervals never
- *   overlap and no side holds two children). A knuckle that does not fit is narrowed (the
- *   child narrows with it) or, with no room at all, the parent continues straight past its
- *   tip (a warning counts these).
+ *   overlap and no side holds two children). A knuckle may end half its length past the
+ *   parent's tip: a simplified branch ends exactly at its last child, whose knuckle is then
+ *   centred on the tip, and the tip (apex) moves on by design, without a warning. A knuckle
+ *   pushed further (crowding) is narrowed (the child narrows with it) or, with no room at all,
+ *   the parent continues straight past its tip (a warning counts these).
  * - Crowding: when the knuckles need more length (plus 0.1 width gaps) than the branch has,
  *   all its knuckles and children are narrowed by supply/demand (at least 0.25, a few passes).
  *   Before, a limb with ~26 twigs (OptionsForBranchCount(1e5, 4)) pushed its knuckles ~5 parent
@@ -42,9 +44,14 @@
  *   along n, a ring 0.9 x min(root width, next ring width) wide is put 0.15 root width in front
  *   of the hole, square to it; the first segment then stays in the prism (cannot reach the
  *   parent beside the hole) and the second in front of the plane. Checked by the Moller test
- *   (JunctionsDoNotSelfIntersect). Known limit: a grandchild attached where its parent is still
- *   inside the grandparent gets its knuckle where the parent clears, which can be parent widths
- *   from its bones (the skeleton itself runs inside the grandparent there).
+ *   (JunctionsDoNotSelfIntersect).
+ * - Displaced children (known limit, kept): a child attached where its parent still runs
+ *   inside the grandparent (before the parent's first knuckle position: past its hole and
+ *   where its rings clear) gets its knuckle where the parent emerges, which can be parent
+ *   widths from its bones (the skeleton itself runs inside the grandparent there, so there is
+ *   no surface to attach to). Its mesh can then lie beside its bones and its normals face
+ *   them on average. WrappedMesh::BranchDisplaced records these children, DisplacedBranches
+ *   counts them (a warning too); about 3-4% of the branches of the generated test trees.
  * - Joint rings within 0.05 width of a knuckle, or within 0.02 width of the previous ring, are
  *   dropped.
  * - Influences: joint ring 0.5/0.5, end ring 1.0, knuckle rings as the joint they surround
@@ -54,8 +61,14 @@
  *   0.5 to the ring closest by arc with a free slot (knuckle rings keep two for children), so
  *   every bone drives some vertex and no vertex needs more than four.
  *
- * The mesh is built in an OpenMesh halfedge mesh (kept private to the .cxx); the
- * result is flat arrays, ready to become a vtkPolyData.
+ * Performance: the triangles go, in order, to an OpenMesh halfedge mesh (connectivity only,
+ * kept private to the .cxx) whose add_face refuses non-manifold additions; it runs on a second
+ * thread while the rings are placed (consecutive triangle pairs of a ring join go in as one
+ * quad: half the calls), so the wrapper never waits for it on two cores. All arrays are
+ * reserved to an upper bound first (they never move while the checker reads them). The
+ * result is flat arrays in the VTK layouts (influences as 8 int32 + 8 float slots per point,
+ * no per-point allocations), ready to become a vtkPolyData with one memcpy each;
+ * BranchWrapperOptions::Generated lets the caller copy them while the checker finishes.
  */
 #ifndef treeremodel_BranchWrapper_h
 #define treeremodel_BranchWrapper_h
@@ -66,7 +79,9 @@
 #include <glm/vec3.hpp>
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -77,14 +92,6 @@ enum class WidthModel
 {
   Expression1, ///< paper's 1/x curve from the root width (parent's width at the attach point)
   FileWidths   ///< the widths read from the file, interpolated along the bones
-};
-
-struct BranchWrapperOptions
-{
-  WidthModel Widths = WidthModel::Expression1;
-  /// Widths below this fraction of the branch's root width are raised to it, so no
-  /// ring collapses (zero-width tips are closed by the apex instead).
-  double MinimumWidthFraction = 0.05;
 };
 
 /// Expression 1 of the paper: width at normalised position x (0 root .. 1 tip) of a
@@ -98,19 +105,28 @@ struct BoneInfluence
   double Weight = 0.0;
 };
 
+/// Construction influences kept per vertex (the strongest when there are more).
+constexpr int MaxPointInfluences = 8;
+
 struct WrappedMesh
 {
   std::vector<glm::dvec3> Points;
-  std::vector<std::array<std::int32_t, 3>> Triangles; ///< counter-clockwise seen from outside
+  /// Counter-clockwise seen from outside; laid out as a flat connectivity array (3 ids each).
+  std::vector<std::array<std::int32_t, 3>> Triangles;
   // Per point:
-  std::vector<glm::dvec2> TextureCoords; ///< u around the branch (0..1), v along (arc / width)
+  std::vector<glm::vec2> TextureCoords;  ///< u around the branch (0..1), v along (arc / width)
   std::vector<std::int32_t> PointBranch; ///< branch whose ring created the point
   std::vector<std::int32_t> PointJoint;  ///< joint index within that branch (-1: knuckle/apex)
   /// Construction-time influences, before normalisation (SkinWeights normalises):
   /// 0.5 + 0.5 for the two bones at a joint, 1.0 at a branch end, accumulated where
   /// a vertex is shared by a parent's knuckle and a child's first ring, plus 0.5 of each bone
-  /// that drives no ring of its own (see Influences above).
-  std::vector<std::vector<BoneInfluence>> PointInfluences;
+  /// that drives no ring of its own (see Influences above). In insertion order, padded with
+  /// bone -1 / weight 0; a bone may appear twice (SkinWeights sums). Weights are multiples of
+  /// 0.5, exact in float.
+  std::vector<std::array<std::int32_t, MaxPointInfluences>> PointInfluenceBones;
+  std::vector<std::array<float, MaxPointInfluences>> PointInfluenceWeights;
+  /// Vertices that were offered more than MaxPointInfluences influences (the strongest kept).
+  std::size_t OverfullVertices = 0;
   // Per triangle:
   std::vector<std::int32_t> TriangleBranch;
   std::vector<std::int32_t> TriangleLevel;
@@ -121,9 +137,40 @@ struct WrappedMesh
   std::vector<std::array<std::int32_t, 4>> BranchOpening;
   /// Root width used (for a child at most the edges of its hole; Expression1 scales by it).
   std::vector<double> BranchRootWidth;
+  /// 1 for a child whose knuckle was placed where its parent clears the grandparent, because
+  /// it attaches where the parent still runs inside the grandparent (see "Known limit"): its
+  /// first ring can lie away from its own bones. 0 elsewhere.
+  std::vector<std::uint8_t> BranchDisplaced;
+  std::size_t DisplacedBranches = 0; ///< how many BranchDisplaced are 1
   // Boundary: the open ring at the trunk base (point ids, in order).
   std::vector<std::int32_t> BaseRing;
   std::vector<std::string> Warnings;
+
+  /// Number of influences of vertex v (its used slots).
+  int InfluenceCount(std::size_t v) const
+  {
+    int n = 0;
+    while (n < MaxPointInfluences && PointInfluenceBones[v][n] >= 0)
+    {
+      ++n;
+    }
+    return n;
+  }
+};
+
+struct BranchWrapperOptions
+{
+  WidthModel Widths = WidthModel::Expression1;
+  /// Widths below this fraction of the branch's root width are raised to it, so no
+  /// ring collapses (zero-width tips are closed by the apex instead).
+  double MinimumWidthFraction = 0.05;
+  /// Threads: 0 = hardware concurrency, 1 = none. With two or more, OpenMesh's manifold checks
+  /// (add_face) run on a second thread while the wrapper places the next rings.
+  int NumberOfThreads = 0;
+  /// Optional: called once the mesh is complete, while OpenMesh may still be checking it on
+  /// the second thread, so a caller can copy the arrays out meanwhile. The mesh is valid only
+  /// if WrapSkeleton then returns true (it is cleared when it returns false).
+  std::function<void(const WrappedMesh&)> Generated;
 };
 
 /// Wrap `skeleton`. Returns false with an error naming the branch on failure.

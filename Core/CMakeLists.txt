@@ -21,7 +21,8 @@ add_library(TreeRemodelCore STATIC
   TreeGenerator.cxx
   Skeleton.cxx
   BranchWrapper.cxx
-  SkinWeights.cxx)
+  SkinWeights.cxx
+  TreeRefinement.cxx)
 target_include_directories(TreeRemodelCore PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(TreeRemodelCore PUBLIC glm::glm Threads::Threads)
 # OpenMesh stays an implementation detail of the mesh builder (no OpenMesh in headers).
@@ -37,7 +38,8 @@ if (TREEREMODEL_CORE_TESTS)
     Testing/TestTreeGenerator.cxx
     Testing/TestSkeleton.cxx
     Testing/TestBranchWrapper.cxx
-    Testing/TestSkinWeights.cxx)
+    Testing/TestSkinWeights.cxx
+    Testing/TestTreeRefinement.cxx)
   target_link_libraries(TreeRemodelCoreTests PRIVATE TreeRemodelCore GTest::gtest_main)
   gtest_discover_tests(TreeRemodelCoreTests DISCOVERY_TIMEOUT 60)
 endif ()

@@ -2,6 +2,7 @@ set(classes
   vtkBranchWrapper
   vtkSkeletonExtractor
   vtkSkinWeighter
+  vtkTreeRefinement
   vtkXfrogReader)
 
 vtk_module_add_module(TreeRemodel::Filters

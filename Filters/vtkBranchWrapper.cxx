@@ -20,59 +20,29 @@
 #include "SkeletonArrays.h"
 
 #include <algorithm>
+#include <cstring>
 
 vtkStandardNewMacro(vtkBranchWrapper);
 
 namespace
 {
 constexpr int MaxInfluences = 8; // per vertex in the output arrays
+
+/// Copy a core array into a VTK array's memory of the same layout.
+template<typename T, typename U>
+void CopyTo(const std::vector<T>& from, U* to)
+{
+  static_assert(sizeof(T) % sizeof(U) == 0, "layouts match");
+  if (!from.empty())
+  {
+    std::memcpy(to, from.data(), from.size() * sizeof(T));
+  }
 }
 
-//------------------------------------------------------------------------------
-int vtkBranchWrapper::RequestData(
-  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+/// The mesh's points, triangles and per-point / per-triangle arrays into `output`. The core's
+/// arrays already have the VTK layouts (one memcpy each).
+void FillMesh(const treeremodel::WrappedMesh& mesh, vtkPolyData* output)
 {
-  vtkPolyData* input = vtkPolyData::GetData(inputVector[0], 0);
-  vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
-  output->Initialize();
-  this->Warnings.clear();
-  this->TrianglesPerBone = 0.0;
-  if (!input || input->GetNumberOfCells() == 0)
-  {
-    vtkWarningMacro(<< "Empty skeleton: nothing to wrap.");
-    return 1;
-  }
-
-  treeremodel::Skeleton skeleton;
-  std::string error;
-  if (!treeremodel::SkeletonFromPolyData(input, skeleton, error))
-  {
-    vtkErrorMacro(<< error);
-    return 0;
-  }
-  this->UpdateProgress(0.1);
-
-  treeremodel::BranchWrapperOptions options;
-  options.Widths = this->WidthModel == FILE_WIDTHS ? treeremodel::WidthModel::FileWidths
-                                                   : treeremodel::WidthModel::Expression1;
-  options.MinimumWidthFraction = this->MinimumWidthFraction;
-  treeremodel::WrappedMesh mesh;
-  if (!treeremodel::WrapSkeleton(skeleton, options, mesh, error))
-  {
-    vtkErrorMacro(<< error);
-    return 0;
-  }
-  this->Warnings = mesh.Warnings;
-  for (const auto& warning : this->Warnings)
-  {
-    vtkWarningMacro(<< warning);
-  }
-  this->UpdateProgress(0.7);
-  if (this->GetAbortExecute())
-  {
-    return 1;
-  }
-
   // Raw-pointer fills: these arrays hold millions of values on large trees.
   const auto np = static_cast<vtkIdType>(mesh.Points.size());
   const auto nt = static_cast<vtkIdType>(mesh.Triangles.size());
@@ -93,13 +63,11 @@ int vtkBranchWrapper::RequestData(
   vtkNew<vtkTypeInt32Array> connectivity;
   connectivity->SetNumberOfValues(3 * nt);
   std::int32_t* off = offsets->GetPointer(0);
-  std::int32_t* conn = connectivity->GetPointer(0);
-  for (std::size_t t = 0; t < mesh.Triangles.size(); ++t)
+  for (vtkIdType t = 0; t <= nt; ++t)
   {
     off[t] = static_cast<std::int32_t>(3 * t);
-    std::copy_n(mesh.Triangles[t].data(), 3, conn + 3 * t);
   }
-  off[nt] = static_cast<std::int32_t>(3 * nt);
+  CopyTo(mesh.Triangles, connectivity->GetPointer(0));
   vtkNew<vtkCellArray> polys;
   polys->SetData(offsets, connectivity);
   output->SetPoints(points);
@@ -109,15 +77,15 @@ int vtkBranchWrapper::RequestData(
   vtkNew<vtkIntArray> cellBranch;
   cellBranch->SetName("BranchId");
   cellBranch->SetNumberOfValues(nt);
-  std::copy(mesh.TriangleBranch.begin(), mesh.TriangleBranch.end(), cellBranch->GetPointer(0));
+  CopyTo(mesh.TriangleBranch, cellBranch->GetPointer(0));
   vtkNew<vtkIntArray> cellLevel;
   cellLevel->SetName("Level");
   cellLevel->SetNumberOfValues(nt);
-  std::copy(mesh.TriangleLevel.begin(), mesh.TriangleLevel.end(), cellLevel->GetPointer(0));
+  CopyTo(mesh.TriangleLevel, cellLevel->GetPointer(0));
   vtkNew<vtkDoubleArray> area;
   area->SetName("FaceArea");
   area->SetNumberOfValues(nt);
-  std::copy(mesh.TriangleArea.begin(), mesh.TriangleArea.end(), area->GetPointer(0));
+  CopyTo(mesh.TriangleArea, area->GetPointer(0));
   output->GetCellData()->AddArray(cellBranch);
   output->GetCellData()->AddArray(cellLevel);
   output->GetCellData()->AddArray(area);
@@ -128,60 +96,92 @@ int vtkBranchWrapper::RequestData(
   tcoords->SetName("TextureCoordinates");
   tcoords->SetNumberOfComponents(2);
   tcoords->SetNumberOfTuples(np);
-  float* uv = tcoords->GetPointer(0);
+  CopyTo(mesh.TextureCoords, tcoords->GetPointer(0));
   vtkNew<vtkIntArray> pointBranch;
   pointBranch->SetName("BranchId");
   pointBranch->SetNumberOfValues(np);
-  std::copy(mesh.PointBranch.begin(), mesh.PointBranch.end(), pointBranch->GetPointer(0));
+  CopyTo(mesh.PointBranch, pointBranch->GetPointer(0));
   vtkNew<vtkIntArray> pointJoint;
   pointJoint->SetName("JointId");
   pointJoint->SetNumberOfValues(np);
-  std::copy(mesh.PointJoint.begin(), mesh.PointJoint.end(), pointJoint->GetPointer(0));
+  CopyTo(mesh.PointJoint, pointJoint->GetPointer(0));
+  static_assert(treeremodel::MaxPointInfluences == MaxInfluences, "8 components");
   vtkNew<vtkIntArray> influenceBones;
   influenceBones->SetName("InfluenceBones");
   influenceBones->SetNumberOfComponents(MaxInfluences);
   influenceBones->SetNumberOfTuples(np);
-  int* ib = influenceBones->GetPointer(0);
-  vtkNew<vtkDoubleArray> influenceWeights;
+  CopyTo(mesh.PointInfluenceBones, influenceBones->GetPointer(0));
+  vtkNew<vtkFloatArray> influenceWeights;
   influenceWeights->SetName("InfluenceWeights");
   influenceWeights->SetNumberOfComponents(MaxInfluences);
   influenceWeights->SetNumberOfTuples(np);
-  double* iw = influenceWeights->GetPointer(0);
-  std::size_t overfull = 0;
-  std::vector<treeremodel::BoneInfluence> strongest;
-  for (std::size_t k = 0; k < mesh.Points.size(); ++k)
-  {
-    uv[2 * k] = static_cast<float>(mesh.TextureCoords[k].x);
-    uv[2 * k + 1] = static_cast<float>(mesh.TextureCoords[k].y);
-    const auto* influences = &mesh.PointInfluences[k];
-    if (influences->size() > MaxInfluences)
-    {
-      // Keep the strongest; vtkSkinWeighter keeps four of these anyway.
-      strongest = *influences;
-      std::sort(strongest.begin(), strongest.end(),
-        [](const auto& a, const auto& b) { return a.Weight > b.Weight; });
-      strongest.resize(MaxInfluences);
-      influences = &strongest;
-      ++overfull;
-    }
-    for (int c = 0; c < MaxInfluences; ++c)
-    {
-      const bool used = c < static_cast<int>(influences->size());
-      ib[MaxInfluences * k + c] = used ? (*influences)[c].Bone : -1;
-      iw[MaxInfluences * k + c] = used ? (*influences)[c].Weight : 0.0;
-    }
-  }
-  if (overfull)
-  {
-    vtkWarningMacro(<< overfull << " vertices had more than " << MaxInfluences
-                    << " construction influences; the strongest were kept.");
-  }
+  CopyTo(mesh.PointInfluenceWeights, influenceWeights->GetPointer(0));
   vtkPointData* pd = output->GetPointData();
   pd->SetTCoords(tcoords);
   pd->AddArray(pointBranch);
   pd->AddArray(pointJoint);
   pd->AddArray(influenceBones);
   pd->AddArray(influenceWeights);
+}
+}
+
+//------------------------------------------------------------------------------
+int vtkBranchWrapper::RequestData(vtkInformation*,
+  vtkInformationVector** inputVector,
+  vtkInformationVector* outputVector)
+{
+  vtkPolyData* input = vtkPolyData::GetData(inputVector[0], 0);
+  vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
+  output->Initialize();
+  this->Warnings.clear();
+  this->TrianglesPerBone = 0.0;
+  this->NumberOfDisplacedBranches = 0;
+  if (!input || input->GetNumberOfCells() == 0)
+  {
+    vtkWarningMacro(<< "Empty skeleton: nothing to wrap.");
+    return 1;
+  }
+
+  treeremodel::Skeleton skeleton;
+  std::string error;
+  if (!treeremodel::SkeletonFromPolyData(input, skeleton, error))
+  {
+    vtkErrorMacro(<< error);
+    return 0;
+  }
+  this->UpdateProgress(0.1);
+
+  treeremodel::BranchWrapperOptions options;
+  options.Widths = this->WidthModel == FILE_WIDTHS ? treeremodel::WidthModel::FileWidths
+                                                   : treeremodel::WidthModel::Expression1;
+  options.MinimumWidthFraction = this->MinimumWidthFraction;
+  // The arrays are copied out while OpenMesh finishes checking the surface.
+  options.Generated = [output](const treeremodel::WrappedMesh& m) { FillMesh(m, output); };
+  treeremodel::WrappedMesh mesh;
+  if (!treeremodel::WrapSkeleton(skeleton, options, mesh, error))
+  {
+    output->Initialize();
+    vtkErrorMacro(<< error);
+    return 0;
+  }
+  this->Warnings = mesh.Warnings;
+  for (const auto& warning : this->Warnings)
+  {
+    vtkWarningMacro(<< warning);
+  }
+  this->UpdateProgress(0.7);
+  if (this->GetAbortExecute())
+  {
+    output->Initialize();
+    return 1;
+  }
+
+  if (mesh.OverfullVertices)
+  {
+    vtkWarningMacro(<< mesh.OverfullVertices << " vertices had more than " << MaxInfluences
+                    << " construction influences; the strongest were kept.");
+  }
+  this->NumberOfDisplacedBranches = static_cast<vtkIdType>(mesh.DisplacedBranches);
 
   // Field data: the bone table (for the mapper) and the branch table.
   vtkFieldData* fd = output->GetFieldData();
@@ -201,8 +201,9 @@ int vtkBranchWrapper::RequestData(
   }
   fd->AddArray(baseRing);
 
-  this->TrianglesPerBone =
-    skeleton.Bones.empty() ? 0.0 : static_cast<double>(nt) / static_cast<double>(skeleton.Bones.size());
+  this->TrianglesPerBone = skeleton.Bones.empty()
+    ? 0.0
+    : static_cast<double>(mesh.Triangles.size()) / static_cast<double>(skeleton.Bones.size());
   this->UpdateProgress(1.0);
   return 1;
 }

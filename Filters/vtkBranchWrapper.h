@@ -68,6 +68,13 @@ public:
   /// Triangles per bone of the last output (the polygon budget).
   double GetTrianglesPerBone() const { return this->TrianglesPerBone; }
 
+  /**
+   * Children of the last output attached where their parent still ran inside the
+   * grandparent: their knuckle sits where the parent emerges, which can be away from their
+   * own bones (a known limit, see BranchWrapper.h).
+   */
+  vtkIdType GetNumberOfDisplacedBranches() const { return this->NumberOfDisplacedBranches; }
+
   /// Warnings of the last execution.
   const std::vector<std::string>& GetWarnings() const { return this->Warnings; }
 
@@ -85,6 +92,7 @@ private:
   void operator=(const vtkBranchWrapper&) = delete;
 
   double TrianglesPerBone = 0.0;
+  vtkIdType NumberOfDisplacedBranches = 0;
   std::vector<std::string> Warnings;
 };
 

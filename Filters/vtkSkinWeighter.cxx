@@ -4,10 +4,8 @@
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
 #include "vtkDataArray.h"
-#include "vtkDoubleArray.h"
 #include "vtkFieldData.h"
 #include "vtkFloatArray.h"
-#include "vtkIdList.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
 #include "vtkIntArray.h"
@@ -17,13 +15,15 @@
 
 #include "SkinWeights.h"
 
-#include <algorithm>
+#include <cstdint>
+#include <vector>
 
 vtkStandardNewMacro(vtkSkinWeighter);
 
 //------------------------------------------------------------------------------
-int vtkSkinWeighter::RequestData(
-  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+int vtkSkinWeighter::RequestData(vtkInformation*,
+  vtkInformationVector** inputVector,
+  vtkInformationVector* outputVector)
 {
   vtkPolyData* input = vtkPolyData::GetData(inputVector[0], 0);
   vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
@@ -36,7 +36,9 @@ int vtkSkinWeighter::RequestData(
   }
   vtkDataArray* bones = input->GetPointData()->GetArray("InfluenceBones");
   vtkDataArray* weights = input->GetPointData()->GetArray("InfluenceWeights");
-  if (!bones || !weights || bones->GetNumberOfComponents() != weights->GetNumberOfComponents())
+  if (!bones || !weights || bones->GetNumberOfComponents() != weights->GetNumberOfComponents() ||
+    bones->GetNumberOfTuples() != input->GetNumberOfPoints() ||
+    weights->GetNumberOfTuples() != input->GetNumberOfPoints())
   {
     vtkErrorMacro(<< "Input lacks the construction influences (point data InfluenceBones and "
                      "InfluenceWeights): connect the output of vtkBranchWrapper.");
@@ -50,55 +52,95 @@ int vtkSkinWeighter::RequestData(
     return 0;
   }
 
-  treeremodel::WrappedMesh mesh;
-  mesh.Points.resize(static_cast<std::size_t>(np));
-  mesh.PointInfluences.resize(static_cast<std::size_t>(np));
+  // The influences as flat int32 / float arrays: vtkBranchWrapper's own arrays are read in
+  // place; other types (e.g. an older file with double weights) are converted once.
   const int nc = bones->GetNumberOfComponents();
-  auto* bonesInt = vtkIntArray::SafeDownCast(bones);
-  auto* weightsDouble = vtkDoubleArray::SafeDownCast(weights);
-  for (vtkIdType i = 0; i < np; ++i)
+  const auto n = static_cast<std::size_t>(np) * static_cast<std::size_t>(nc);
+  std::vector<std::int32_t> bonesCopy;
+  std::vector<float> weightsCopy;
+  const std::int32_t* ib = nullptr;
+  const float* iw = nullptr;
+  if (auto* typed = vtkIntArray::SafeDownCast(bones))
   {
-    auto& influences = mesh.PointInfluences[static_cast<std::size_t>(i)];
-    for (int c = 0; c < nc; ++c)
-    {
-      // Typed access when the arrays are what vtkBranchWrapper writes (they may
-      // come back from a file as other types).
-      const int bone = bonesInt ? bonesInt->GetTypedComponent(i, c)
-                                : static_cast<int>(bones->GetComponent(i, c));
-      if (bone >= 0)
-      {
-        influences.push_back({ bone,
-          weightsDouble ? weightsDouble->GetTypedComponent(i, c) : weights->GetComponent(i, c) });
-      }
-    }
+    ib = typed->GetPointer(0);
   }
-  mesh.Triangles.reserve(static_cast<std::size_t>(nt));
-  vtkCellArray* polys = input->GetPolys();
-  bool triangles = true;
-  polys->Visit([&](auto* state) {
-    for (vtkIdType c = 0; c < state->GetNumberOfCells(); ++c)
+  else
+  {
+    bonesCopy.resize(n);
+    for (vtkIdType i = 0; i < np; ++i)
     {
-      const auto range = state->GetCellRange(c);
-      if (range.size() != 3)
+      for (int c = 0; c < nc; ++c)
       {
-        triangles = false;
-        return;
+        bonesCopy[static_cast<std::size_t>(i) * nc + c] =
+          static_cast<std::int32_t>(bones->GetComponent(i, c));
       }
-      mesh.Triangles.push_back({ static_cast<std::int32_t>(range[0]),
-        static_cast<std::int32_t>(range[1]), static_cast<std::int32_t>(range[2]) });
     }
-  });
+    ib = bonesCopy.data();
+  }
+  if (auto* typed = vtkFloatArray::SafeDownCast(weights))
+  {
+    iw = typed->GetPointer(0);
+  }
+  else
+  {
+    weightsCopy.resize(n);
+    for (vtkIdType i = 0; i < np; ++i)
+    {
+      for (int c = 0; c < nc; ++c)
+      {
+        weightsCopy[static_cast<std::size_t>(i) * nc + c] =
+          static_cast<float>(weights->GetComponent(i, c));
+      }
+    }
+    iw = weightsCopy.data();
+  }
+
+  // Triangles as a flat id array: the connectivity itself when it is 32-bit (all cells are
+  // triangles iff the offsets are 0, 3, 6, ...), else converted.
+  vtkCellArray* polys = input->GetPolys();
+  std::vector<std::int32_t> trianglesCopy;
+  const std::int32_t* tris = nullptr;
+  bool triangles = polys->GetNumberOfConnectivityIds() == 3 * nt;
+  if (triangles && polys->IsStorage64Bit())
+  {
+    const auto* offsets = polys->GetOffsetsArray64()->GetPointer(0);
+    const auto* conn = polys->GetConnectivityArray64()->GetPointer(0);
+    trianglesCopy.resize(static_cast<std::size_t>(3 * nt));
+    for (vtkIdType c = 0; c < nt && triangles; ++c)
+    {
+      triangles = offsets[c + 1] - offsets[c] == 3;
+    }
+    for (vtkIdType i = 0; i < 3 * nt && triangles; ++i)
+    {
+      trianglesCopy[static_cast<std::size_t>(i)] = static_cast<std::int32_t>(conn[i]);
+    }
+    tris = trianglesCopy.data();
+  }
+  else if (triangles)
+  {
+    const auto* offsets = polys->GetOffsetsArray32()->GetPointer(0);
+    for (vtkIdType c = 0; c < nt && triangles; ++c)
+    {
+      triangles = offsets[c + 1] - offsets[c] == 3;
+    }
+    tris = polys->GetConnectivityArray32()->GetPointer(0);
+  }
   if (!triangles)
   {
     vtkErrorMacro(<< "Input must hold triangles only.");
     return 0;
   }
-  this->UpdateProgress(0.3);
+  for (vtkIdType i = 0; i < 3 * nt; ++i)
+  {
+    if (tris[i] < 0 || tris[i] >= np)
+    {
+      vtkErrorMacro(<< "Triangle " << i / 3 << " refers to a missing point.");
+      return 0;
+    }
+  }
+  this->UpdateProgress(0.2);
 
-  const treeremodel::SkinWeights skin = treeremodel::ComputeSkinWeights(mesh);
-  this->NumberOfTruncatedVertices = static_cast<vtkIdType>(skin.TruncatedVertices);
-  this->UpdateProgress(0.8);
-
+  // Computed straight into the output arrays (no intermediate copies).
   output->ShallowCopy(input);
   vtkNew<vtkIntArray> boneIds;
   boneIds->SetName("BoneIds");
@@ -108,11 +150,10 @@ int vtkSkinWeighter::RequestData(
   boneWeights->SetName("BoneWeights");
   boneWeights->SetNumberOfComponents(4);
   boneWeights->SetNumberOfTuples(np);
-  for (std::size_t i = 0; i < skin.BoneIds.size(); ++i)
-  {
-    std::copy_n(skin.BoneIds[i].data(), 4, boneIds->GetPointer(0) + 4 * i);
-    std::copy_n(skin.BoneWeights[i].data(), 4, boneWeights->GetPointer(0) + 4 * i);
-  }
+  std::int32_t* ids = boneIds->GetPointer(0);
+  float* ws = boneWeights->GetPointer(0);
+  this->NumberOfTruncatedVertices = static_cast<vtkIdType>(
+    treeremodel::ComputeVertexWeights(static_cast<std::size_t>(np), nc, ib, iw, ids, ws));
   output->GetPointData()->AddArray(boneIds);
   output->GetPointData()->AddArray(boneWeights);
   if (this->SelectedBone >= 0)
@@ -120,46 +161,49 @@ int vtkSkinWeighter::RequestData(
     vtkNew<vtkFloatArray> selected;
     selected->SetName("SelectedBoneWeight");
     selected->SetNumberOfValues(np);
+    float* sel = selected->GetPointer(0);
     for (vtkIdType i = 0; i < np; ++i)
     {
       float w = 0.0f;
       for (int c = 0; c < 4; ++c)
       {
-        if (skin.BoneIds[static_cast<std::size_t>(i)][c] == this->SelectedBone)
+        if (ids[4 * i + c] == this->SelectedBone)
         {
-          w = skin.BoneWeights[static_cast<std::size_t>(i)][c];
+          w = ws[4 * i + c];
         }
       }
-      selected->SetValue(i, w);
+      sel[i] = w;
     }
     output->GetPointData()->AddArray(selected);
     output->GetPointData()->SetActiveScalars("SelectedBoneWeight");
   }
+  this->UpdateProgress(0.5);
 
   vtkNew<vtkIntArray> faceOffset;
   faceOffset->SetName("FaceBoneOffset");
   faceOffset->SetNumberOfValues(nt);
-  std::copy(skin.FaceOffset.begin(), skin.FaceOffset.end(), faceOffset->GetPointer(0));
   vtkNew<vtkIntArray> faceCount;
   faceCount->SetName("FaceBoneCount");
   faceCount->SetNumberOfValues(nt);
-  std::copy(skin.FaceCount.begin(), skin.FaceCount.end(), faceCount->GetPointer(0));
+  const std::size_t ne = treeremodel::CountFaceBones(
+    static_cast<std::size_t>(nt), tris, ids, faceOffset->GetPointer(0), faceCount->GetPointer(0));
   output->GetCellData()->AddArray(faceOffset);
   output->GetCellData()->AddArray(faceCount);
 
-  const auto ne = static_cast<vtkIdType>(skin.FaceBones.size());
   vtkNew<vtkIntArray> faceBones;
   faceBones->SetName("FaceBones");
-  faceBones->SetNumberOfValues(ne);
-  std::copy(skin.FaceBones.begin(), skin.FaceBones.end(), faceBones->GetPointer(0));
+  faceBones->SetNumberOfValues(static_cast<vtkIdType>(ne));
   vtkNew<vtkFloatArray> faceBoneWeights;
   faceBoneWeights->SetName("FaceBoneWeights");
   faceBoneWeights->SetNumberOfComponents(3);
-  faceBoneWeights->SetNumberOfTuples(ne);
-  for (std::size_t e = 0; e < skin.FaceBoneWeights.size(); ++e)
-  {
-    std::copy_n(skin.FaceBoneWeights[e].data(), 3, faceBoneWeights->GetPointer(0) + 3 * e);
-  }
+  faceBoneWeights->SetNumberOfTuples(static_cast<vtkIdType>(ne));
+  treeremodel::FillFaceBones(static_cast<std::size_t>(nt),
+    tris,
+    ids,
+    ws,
+    faceOffset->GetPointer(0),
+    faceBones->GetPointer(0),
+    faceBoneWeights->GetPointer(0));
   output->GetFieldData()->AddArray(faceBones);
   output->GetFieldData()->AddArray(faceBoneWeights);
   this->UpdateProgress(1.0);

@@ -193,7 +193,31 @@ struct MeshReport
   std::size_t BadBoundary = 0;
   double Volume = 0.0;
   double MinArea = 1e300, MinAngle = 1e300;
-  std::size_t InwardBranches = 0;
+  std::size_t InwardBranches = 0; ///< not counting displaced children (see CheckMesh)
+  std::size_t InwardDisplaced = 0;
+  std::size_t Displaced = 0;
+  std::size_t Branches = 0;
+};
+
+/// Displaced children over all the trees a test wrapped: they must stay rare.
+struct DisplacedTally
+{
+  std::size_t Displaced = 0, Branches = 0, Inward = 0;
+  void Add(const MeshReport& r)
+  {
+    Displaced += r.Displaced;
+    Branches += r.Branches;
+    Inward += r.InwardDisplaced;
+  }
+  void Check(const char* test) const
+  {
+    std::printf("[ displaced ] %s: %zu of %zu children displaced (%zu of them inward)\n",
+      test,
+      Displaced,
+      Branches,
+      Inward);
+    EXPECT_LT(double(Displaced), 0.05 * double(Branches)) << test;
+  }
 };
 
 /// The topological and geometric checks every wrapped tree must pass.
@@ -204,7 +228,9 @@ MeshReport CheckMesh(const Skeleton& s, const WrappedMesh& m, const std::string&
   EXPECT_EQ(m.TextureCoords.size(), nv) << what;
   EXPECT_EQ(m.PointBranch.size(), nv) << what;
   EXPECT_EQ(m.PointJoint.size(), nv) << what;
-  EXPECT_EQ(m.PointInfluences.size(), nv) << what;
+  EXPECT_EQ(m.PointInfluenceBones.size(), nv) << what;
+  EXPECT_EQ(m.PointInfluenceWeights.size(), nv) << what;
+  EXPECT_EQ(m.OverfullVertices, 0u) << what;
   EXPECT_EQ(m.TriangleBranch.size(), nf) << what;
   EXPECT_EQ(m.TriangleLevel.size(), nf) << what;
   EXPECT_EQ(m.TriangleArea.size(), nf) << what;
@@ -322,10 +348,23 @@ MeshReport CheckMesh(const Skeleton& s, const WrappedMesh& m, const std::string&
     }
     outward[b] += glm::dot(n, c - best);
   }
+  // A child attached where its parent still runs inside the grandparent has its knuckle where
+  // the parent emerges, away from its bones (documented, recorded by the wrapper): its normals
+  // may point towards its bones on average. Exempt exactly those, and only while they are rare.
+  EXPECT_EQ(m.BranchDisplaced.size(), s.Branches.size()) << what;
+  std::size_t displaced = 0;
   for (std::size_t b = 0; b < outward.size(); ++b)
   {
-    r.InwardBranches += outward[b] > 0.0 ? 0 : 1;
+    const bool exempt = b < m.BranchDisplaced.size() && m.BranchDisplaced[b];
+    displaced += exempt ? 1 : 0;
+    if (!(outward[b] > 0.0))
+    {
+      (exempt ? r.InwardDisplaced : r.InwardBranches) += 1;
+    }
   }
+  EXPECT_EQ(displaced, m.DisplacedBranches) << what;
+  r.Displaced = displaced;
+  r.Branches = s.Branches.size();
 
   EXPECT_EQ(r.NonManifoldEdges, 0u) << what;
   EXPECT_EQ(r.BoundaryEdges, 4u) << what;
@@ -704,26 +743,32 @@ TEST(BranchWrapper, GeneratorLayouts)
     o.ZUp = true;
     cases.push_back({ "duplicates-zup", o });
   }
+  DisplacedTally tally;
   for (const Case& c : cases)
   {
     for (bool simplify : { true, false })
     {
       for (WidthModel wm : { WidthModel::Expression1, WidthModel::FileWidths })
       {
+        MeshReport r;
         WrapAndCheck(c.Options,
           simplify,
           wm,
           c.Name + (simplify ? " simplified" : " full") +
-            (wm == WidthModel::Expression1 ? " expr1" : " file"));
+            (wm == WidthModel::Expression1 ? " expr1" : " file"),
+          &r);
+        tally.Add(r);
       }
     }
   }
+  tally.Check("GeneratorLayouts");
 }
 
 TEST(BranchWrapper, RandomTrees)
 {
   std::size_t bones[2] = { 0, 0 }, triangles[2] = { 0, 0 };
   double minAngle = 1e300;
+  DisplacedTally tally;
   for (std::uint32_t seed = 1; seed <= 20; ++seed)
   {
     TreeGeneratorOptions o = Small(seed);
@@ -742,8 +787,10 @@ TEST(BranchWrapper, RandomTrees)
         &bones[simplify],
         &triangles[simplify]);
       minAngle = std::min(minAngle, r.MinAngle);
+      tally.Add(r);
     }
   }
+  tally.Check("RandomTrees");
   const double perBone = double(triangles[1]) / double(bones[1]);
   std::printf("[ triangles/bone ] simplified %.2f, full %.2f; min angle %.3g deg\n",
     perBone,

@@ -39,6 +39,23 @@ Skeleton Build(const GeneratedTree& tree, bool simplify)
   return s;
 }
 
+/// Construction influences from per-vertex lists (at most MaxPointInfluences each).
+void SetInfluences(WrappedMesh& m, const std::vector<std::vector<BoneInfluence>>& lists)
+{
+  m.PointInfluenceBones.assign(lists.size(), {});
+  m.PointInfluenceWeights.assign(lists.size(), {});
+  for (std::size_t v = 0; v < lists.size(); ++v)
+  {
+    m.PointInfluenceBones[v].fill(-1);
+    m.PointInfluenceWeights[v].fill(0.f);
+    for (std::size_t k = 0; k < lists[v].size() && k < MaxPointInfluences; ++k)
+    {
+      m.PointInfluenceBones[v][k] = lists[v][k].Bone;
+      m.PointInfluenceWeights[v][k] = static_cast<float>(lists[v][k].Weight);
+    }
+  }
+}
+
 /// Vertex weights normalised and owned by the right branches; face lists consistent.
 void CheckWeights(const Skeleton& s,
   const WrappedMesh& m,
@@ -140,11 +157,12 @@ TEST(SkinWeights, SumsDuplicatesTruncatesAndNormalises)
   WrappedMesh m;
   m.Points = { dvec3(0), dvec3(1, 0, 0), dvec3(0, 1, 0) };
   m.Triangles = { { 0, 1, 2 } };
-  m.PointInfluences = {
-    { { 3, 0.5 }, { 4, 0.5 }, { 3, 1.0 } },                         // 3 summed to 1.5
-    { { 1, 0.1 }, { 2, 0.2 }, { 3, 0.3 }, { 4, 0.4 }, { 5, 0.5 } }, // five: truncated
-    { { 7, 1.0 } },
-  };
+  SetInfluences(m,
+    {
+      { { 3, 0.5 }, { 4, 0.5 }, { 3, 1.0 } },                         // 3 summed to 1.5
+      { { 1, 0.1 }, { 2, 0.2 }, { 3, 0.3 }, { 4, 0.4 }, { 5, 0.5 } }, // five: truncated
+      { { 7, 1.0 } },
+    });
   const SkinWeights w = ComputeSkinWeights(m);
   EXPECT_EQ(w.BoneIds[0][0], 3);
   EXPECT_FLOAT_EQ(w.BoneWeights[0][0], 0.75f);

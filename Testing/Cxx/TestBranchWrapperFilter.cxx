@@ -110,7 +110,8 @@ void CheckMesh(vtkPolyData* mesh, const std::string& what)
     }
     ASSERT_NEAR(sum, 1.0, 1e-6) << "point " << p;
   }
-  auto weightAt = [&](vtkIdType point, int bone) {
+  auto weightAt = [&](vtkIdType point, int bone)
+  {
     for (int c = 0; c < 4; ++c)
     {
       if (boneIds->GetTypedComponent(point, c) == bone)
@@ -151,8 +152,10 @@ void CheckMesh(vtkPolyData* mesh, const std::string& what)
 
 TEST(BranchWrapperFilter, OneClosedManifoldSkinnedMeshForEveryLayout)
 {
-  for (const auto layout : { SectionLayout::Quads, SectionLayout::TrianglePairs,
-         SectionLayout::Tube, SectionLayout::Arbaro })
+  for (const auto layout : { SectionLayout::Quads,
+         SectionLayout::TrianglePairs,
+         SectionLayout::Tube,
+         SectionLayout::Arbaro })
   {
     for (const bool whorls : { false, true })
     {
@@ -168,6 +171,10 @@ TEST(BranchWrapperFilter, OneClosedManifoldSkinnedMeshForEveryLayout)
         "layout " + std::to_string(static_cast<int>(layout)) + (whorls ? " whorls" : ""));
       EXPECT_GT(pipeline.Wrapper->GetTrianglesPerBone(), 2.0);
       EXPECT_LT(pipeline.Wrapper->GetTrianglesPerBone(), 16.0) << "low-poly budget";
+      // Construction influences: 8 int bones and 8 float weights per point.
+      vtkPointData* pd = pipeline.Wrapper->GetOutput()->GetPointData();
+      EXPECT_NE(vtkIntArray::SafeDownCast(pd->GetArray("InfluenceBones")), nullptr);
+      EXPECT_NE(vtkFloatArray::SafeDownCast(pd->GetArray("InfluenceWeights")), nullptr);
     }
   }
 }
@@ -208,8 +215,15 @@ TEST(BranchWrapperFilter, SavedVtpHoldsEverythingTheMapperNeeds)
   back->Update();
   vtkPolyData* mesh = back->GetOutput();
   CheckMesh(mesh, "after a .vtp round trip");
-  for (const char* name : { "BoneStart", "BoneEnd", "BoneLength", "BoneArcLength", "BoneLevel",
-         "BoneBranchWidthRange", "BoneBranchRootWidth", "FaceBones", "FaceBoneWeights" })
+  for (const char* name : { "BoneStart",
+         "BoneEnd",
+         "BoneLength",
+         "BoneArcLength",
+         "BoneLevel",
+         "BoneBranchWidthRange",
+         "BoneBranchRootWidth",
+         "FaceBones",
+         "FaceBoneWeights" })
   {
     EXPECT_TRUE(mesh->GetFieldData()->GetArray(name)) << name;
   }

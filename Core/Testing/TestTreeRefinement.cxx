@@ -1,0 +1,101 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "TreeRefinement.h"
+
+#include <gtest/gtest.h>
+
+#include <map>
+#include <utility>
+
+using namespace treeremodel;
+
+namespace
+{
+// Two triangles of a strip around one bone along x, the second half as large, so the
+// shared edge and the faces get different levels.
+RefinementInput TwoFaces()
+{
+  RefinementInput in;
+  in.Points = { { 0, 0, 1 }, { 2, 0, 1 }, { 0, 1, 0 }, { 1, 1, 0 } };
+  in.Faces = { { { 0, 1, 2 } }, { { 2, 1, 3 } } };
+  in.FaceArea = { 1.0f, 0.5f };
+  in.FaceLevel = { 0, 0 };
+  in.FaceBoneOffset = { 0, 1 };
+  in.FaceBoneCount = { 1, 1 };
+  in.FaceBones = { 0, 0 };
+  in.FaceBoneWeights = { glm::vec3(1.0f), glm::vec3(1.0f) };
+  in.BoneStart = { glm::vec3(-1, 0, 0) };
+  in.BoneEnd = { glm::vec3(3, 0, 0) };
+  in.BoneArcLength = { glm::vec2(0, 4) };
+  in.BoneLevel = { 0.0f };
+  in.BoneBranchLength = { 4.0f };
+  in.BoneBranchRootWidth = { 2.0f };
+  return in;
+}
+}
+
+TEST(TreeRefinement, OddSpacingRoundsUpToOdd)
+{
+  EXPECT_EQ(OddSegments(1.0f, 64), 1);
+  EXPECT_EQ(OddSegments(1.01f, 64), 3);
+  EXPECT_EQ(OddSegments(3.0f, 64), 3);
+  EXPECT_EQ(OddSegments(16.0f, 64), 17);
+  EXPECT_EQ(OddSegments(64.0f, 64), 63); // clamped to max - 1 for an even max
+  EXPECT_EQ(OddSegments(0.2f, 64), 1);
+}
+
+TEST(TreeRefinement, PatchCountFormula)
+{
+  auto count = [](float inner, float o0, float o1, float o2)
+  {
+    FaceTessellation t;
+    t.Inner = inner;
+    t.Outer = { { o0, o1, o2 } };
+    return PatchTriangleCount(t, 64);
+  };
+  EXPECT_EQ(count(1, 1, 1, 1), 1);
+  EXPECT_EQ(count(3, 3, 3, 3), 13);  // 9 outer segments + 6 - 2
+  EXPECT_EQ(count(1, 3, 1, 1), 9);   // inner 1 + epsilon: 5 outer segments + 6 - 2
+  EXPECT_EQ(count(5, 5, 5, 5), 37);
+  EXPECT_EQ(count(0, 0, 0, 0), 0);
+  EXPECT_EQ(count(16, 16, 16, 16), 3 * 17 + 6 * 64 - 2);
+}
+
+TEST(TreeRefinement, GeneratedTrianglesMatchTheCountAndShareEdges)
+{
+  const RefinementInput in = TwoFaces();
+  for (double level : { 1.0, 2.0, 3.5, 6.0, 9.0, 16.0 })
+  {
+    RefinementParameters p;
+    p.CameraPosition = glm::dvec3(0.7, 0.3, 0.6);
+    p.MaxTessellationDistance = 1000.0;
+    p.MaxTessellationLevel = level;
+    p.DisplacementScale = 0.0;
+    const RefinementResult r = RefineTree(in, p, 1);
+    ASSERT_TRUE(r.Error.empty()) << r.Error;
+    std::int64_t expected = 0;
+    for (const auto& l : r.Levels)
+    {
+      expected += PatchTriangleCount(l, 64);
+    }
+    EXPECT_EQ(static_cast<std::int64_t>(r.Triangles.size()), expected) << "level " << level;
+    // watertight inside: every edge used once (boundary) or twice, in opposite directions
+    std::map<std::pair<std::int64_t, std::int64_t>, int> directed;
+    for (const auto& t : r.Triangles)
+    {
+      for (int k = 0; k < 3; ++k)
+      {
+        ++directed[{ t[k], t[(k + 1) % 3] }];
+      }
+    }
+    for (const auto& e : directed)
+    {
+      EXPECT_EQ(e.second, 1) << "edge used twice in one direction at level " << level;
+    }
+    // refined points lie on the round surface around the bone (radius interpolated)
+    for (const auto& q : r.Points)
+    {
+      EXPECT_GT(std::hypot(q.y, q.z), 0.69f);
+      EXPECT_LT(std::hypot(q.y, q.z), 1.01f);
+    }
+  }
+}

@@ -1,0 +1,640 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "TreeRefinement.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <thread>
+#include <unordered_map>
+
+namespace treeremodel
+{
+namespace refine
+{
+namespace
+{
+// Deterministic, tileable value noise on a period x period lattice.
+class PeriodicNoise
+{
+public:
+  PeriodicNoise(int period, std::uint32_t seed)
+    : Period(period)
+    , Values(static_cast<std::size_t>(period * period))
+  {
+    std::uint32_t state = seed;
+    for (auto& v : this->Values)
+    {
+      state = state * 1664525u + 1013904223u;
+      v = static_cast<double>(state >> 8) / static_cast<double>(1u << 24);
+    }
+  }
+  // x, y in lattice units; the result repeats every Period in both.
+  double operator()(double x, double y) const
+  {
+    const double fx = std::floor(x), fy = std::floor(y);
+    const int x0 = static_cast<int>(fx), y0 = static_cast<int>(fy);
+    const double tx = x - fx, ty = y - fy;
+    const double sx = tx * tx * (3.0 - 2.0 * tx), sy = ty * ty * (3.0 - 2.0 * ty);
+    auto at = [this](int i, int j)
+    {
+      i = ((i % this->Period) + this->Period) % this->Period;
+      j = ((j % this->Period) + this->Period) % this->Period;
+      return this->Values[static_cast<std::size_t>(j * this->Period + i)];
+    };
+    const double a = at(x0, y0) + sx * (at(x0 + 1, y0) - at(x0, y0));
+    const double b = at(x0, y0 + 1) + sx * (at(x0 + 1, y0 + 1) - at(x0, y0 + 1));
+    return a + sy * (b - a);
+  }
+
+private:
+  int Period;
+  std::vector<double> Values;
+};
+}
+
+// Procedural bark: furrows running along the branch (v), wavering with a low
+// frequency noise, plus fine roughness. Tiles in u and v, values in [0, 1].
+std::vector<float> BuildBarkMap(int size)
+{
+  const double pi = 3.14159265358979323846;
+  const PeriodicNoise warp(4, 7u), detail(32, 11u), plates(8, 23u);
+  std::vector<double> h(static_cast<std::size_t>(size * size));
+  const double furrows = 10.0; // around the branch
+  for (int j = 0; j < size; ++j)
+  {
+    for (int i = 0; i < size; ++i)
+    {
+      const double u = static_cast<double>(i) / size, v = static_cast<double>(j) / size;
+      const double phase = furrows * u + 0.8 * (warp(4.0 * u, 4.0 * v) - 0.5);
+      const double ridge = 1.0 - std::pow(std::fabs(std::sin(pi * phase)), 0.6);
+      const double value =
+        0.6 * (1.0 - ridge) + 0.25 * plates(8.0 * u, 8.0 * v) + 0.15 * detail(32.0 * u, 32.0 * v);
+      h[static_cast<std::size_t>(j * size + i)] = value;
+    }
+  }
+  const auto range = std::minmax_element(h.begin(), h.end());
+  const double lo = *range.first, span = std::max(*range.second - lo, 1e-12);
+  std::vector<float> out(h.size());
+  for (std::size_t k = 0; k < h.size(); ++k)
+  {
+    out[k] = static_cast<float>((h[k] - lo) / span);
+  }
+  return out;
+}
+} // namespace refine
+
+namespace
+{
+std::uint64_t EdgeKey(std::int64_t a, std::int64_t b)
+{
+  const auto lo = static_cast<std::uint64_t>(std::min(a, b));
+  const auto hi = static_cast<std::uint64_t>(std::max(a, b));
+  return lo << 32 | hi;
+}
+
+// Largest level the tessellator accepts with fractional_odd_spacing (an odd number).
+float OddClampMax(int maxTessGenLevel)
+{
+  return static_cast<float>(maxTessGenLevel % 2 == 0 ? maxTessGenLevel - 1 : maxTessGenLevel);
+}
+
+// Vertex positions 0 = x_0 < ... < x_n = 1 along an edge of level f with
+// fractional_odd_spacing: n - 2 segments of 1/f and two equal shorter ones, placed
+// symmetrically beside the middle segment; x_{n-i} = 1 - x_i exactly, so both faces
+// of an edge (which walk it in opposite directions) agree.
+std::vector<float> OddPattern(float level, int maxTessGenLevel)
+{
+  const float f = std::min(std::max(level, 1.0f), OddClampMax(maxTessGenLevel));
+  const int n = OddSegments(level, maxTessGenLevel);
+  std::vector<float> x(static_cast<std::size_t>(n) + 1, 0.0f);
+  x[n] = 1.0f;
+  if (n == 1)
+  {
+    return x;
+  }
+  const float full = 1.0f / f;
+  const float shortSegment = 0.5f * (1.0f - static_cast<float>(n - 2) * full);
+  const int shortLeft = (n - 3) / 2; // index of the left short segment; its mirror is n-1-it
+  float position = 0.0f;
+  for (int i = 1; 2 * i <= n; ++i)
+  {
+    position += (i - 1 == shortLeft) ? shortSegment : full;
+    x[i] = position;
+  }
+  for (int i = 1; 2 * i <= n; ++i)
+  {
+    x[n - i] = 1.0f - x[i];
+  }
+  return x;
+}
+
+struct LocalVertex
+{
+  // kind 0: base vertex A; 1: edge point Index of edge (A, B) counted from min(A, B);
+  // 2: interior point, unique
+  int Kind;
+  std::int64_t A, B;
+  int Index;
+  glm::vec3 Position, Normal;
+};
+
+struct FaceOutput
+{
+  std::vector<LocalVertex> Vertices;
+  std::vector<std::array<int, 3>> Triangles; // local indices
+};
+
+// Fills `out` with face f's refined triangles (OpenGL's triangle tessellation layout).
+template <typename EyeDistance>
+void RefineFace(std::int64_t f, const RefinementInput& input, const refine::Uniforms& uniforms,
+  const refine::DisplacementMap& displacement, const EyeDistance& eye,
+  const std::vector<glm::vec4>& entries, const std::vector<glm::vec4>& boneTable,
+  const FaceTessellation& levels, int maxTessGenLevel, FaceOutput& out)
+{
+  out.Vertices.clear();
+  out.Triangles.clear();
+  if (levels.Inner <= 0.0f)
+  {
+    return;
+  }
+  const auto& face = input.Faces[static_cast<std::size_t>(f)];
+  refine::Patch patch;
+  for (int k = 0; k < 3; ++k)
+  {
+    patch.Position[k] = input.Points[static_cast<std::size_t>(face[k])];
+    patch.UV[k] = input.TCoords.empty() ? glm::vec2(0.0f)
+                                        : input.TCoords[static_cast<std::size_t>(face[k])];
+  }
+  refine::FixSeam(patch.UV);
+  patch.Bones = entries.data() + input.FaceBoneOffset[static_cast<std::size_t>(f)];
+  patch.BoneCount = input.FaceBoneCount[static_cast<std::size_t>(f)];
+  patch.BoneTable = boneTable.data();
+
+  auto add = [&](glm::vec3 b, int kind, std::int64_t a, std::int64_t bb, int index)
+  {
+    LocalVertex v{ kind, a, bb, index, glm::vec3(0.0f), glm::vec3(0.0f) };
+    refine::EvaluateVertex(patch, b, uniforms, displacement, eye, v.Position, v.Normal);
+    out.Vertices.push_back(v);
+    return static_cast<int>(out.Vertices.size() - 1);
+  };
+  int corner[3];
+  const glm::vec3 unit[3] = { glm::vec3(1, 0, 0), glm::vec3(0, 1, 0), glm::vec3(0, 0, 1) };
+  for (int k = 0; k < 3; ++k)
+  {
+    corner[k] = add(unit[k], 0, face[k], face[k], 0);
+  }
+
+  int outerN[3];
+  for (int k = 0; k < 3; ++k)
+  {
+    outerN[k] = OddSegments(levels.Outer[k], maxTessGenLevel);
+  }
+  int m = OddSegments(levels.Inner, maxTessGenLevel);
+  float innerLevel = levels.Inner;
+  if (m == 1 && outerN[0] == 1 && outerN[1] == 1 && outerN[2] == 1)
+  {
+    out.Triangles.push_back({ { corner[0], corner[1], corner[2] } });
+    return;
+  }
+  if (m == 1)
+  {
+    // GL: "treated as though it were originally specified as 1 + epsilon"
+    innerLevel = std::nextafter(1.0f, 2.0f);
+    m = 3;
+  }
+  const std::vector<float> xi = OddPattern(innerLevel, maxTessGenLevel);
+
+  // Side j runs from vertex A = j+1 to B = j+2 (mod 3), opposite vertex j. Each side
+  // is a polyline with its parameter along the side, per ring (ring 0: the outer edge).
+  struct Side
+  {
+    std::vector<int> Ids;
+    std::vector<float> Parameter;
+  };
+  auto bary = [](int j, float a, float b, float c)
+  {
+    glm::vec3 r;
+    r[(j + 1) % 3] = a;
+    r[(j + 2) % 3] = b;
+    r[j] = c;
+    return r;
+  };
+  std::array<Side, 3> outer;
+  for (int j = 0; j < 3; ++j)
+  {
+    const int a = (j + 1) % 3, b = (j + 2) % 3;
+    const std::vector<float> x = OddPattern(levels.Outer[j], maxTessGenLevel);
+    const int n = outerN[j];
+    outer[j].Ids.push_back(corner[a]);
+    outer[j].Parameter.push_back(0.0f);
+    const bool forward = face[a] < face[b];
+    for (int i = 1; i < n; ++i)
+    {
+      outer[j].Ids.push_back(add(bary(j, 1.0f - x[i], x[i], 0.0f), 1, face[a], face[b],
+        forward ? i : n - i));
+      outer[j].Parameter.push_back(x[i]);
+    }
+    outer[j].Ids.push_back(corner[b]);
+    outer[j].Parameter.push_back(1.0f);
+  }
+
+  // Concentric inner rings (GL 4.x, 11.2.2.1): ring k's side opposite vertex j holds
+  // the inner pattern's points i = k .. m-k, at (1 - x_i - x_k/3, x_i - x_k/3, 2 x_k/3).
+  auto strip = [&out](const Side& p, const Side& q)
+  {
+    std::size_t i = 0, j = 0;
+    while (i + 1 < p.Ids.size() || j + 1 < q.Ids.size())
+    {
+      const bool advanceP = j + 1 >= q.Ids.size() ||
+        (i + 1 < p.Ids.size() && p.Parameter[i + 1] <= q.Parameter[j + 1]);
+      if (advanceP)
+      {
+        out.Triangles.push_back({ { p.Ids[i], p.Ids[i + 1], q.Ids[j] } });
+        ++i;
+      }
+      else
+      {
+        out.Triangles.push_back({ { p.Ids[i], q.Ids[j + 1], q.Ids[j] } });
+        ++j;
+      }
+    }
+  };
+  std::array<Side, 3> previous = outer;
+  for (int k = 1; m - 2 * k >= 0; ++k)
+  {
+    std::array<Side, 3> ring;
+    const float xk = xi[static_cast<std::size_t>(k)];
+    if (m - 2 * k == 0)
+    {
+      const int centre = add(glm::vec3(1.0f / 3.0f), 2, 0, 0, 0);
+      for (int j = 0; j < 3; ++j)
+      {
+        ring[j].Ids = { centre };
+        ring[j].Parameter = { 0.5f };
+      }
+    }
+    else
+    {
+      // corners first, shared by the two sides that meet there
+      int ringCorner[3];
+      for (int a = 0; a < 3; ++a)
+      {
+        glm::vec3 b(2.0f * xk / 3.0f);
+        b[a] = 1.0f - 4.0f * xk / 3.0f;
+        ringCorner[a] = add(b, 2, 0, 0, 0);
+      }
+      const float span = 1.0f - 2.0f * xk;
+      for (int j = 0; j < 3; ++j)
+      {
+        const int a = (j + 1) % 3, b = (j + 2) % 3;
+        ring[j].Ids.push_back(ringCorner[a]);
+        ring[j].Parameter.push_back(0.0f);
+        for (int i = k + 1; i < m - k; ++i)
+        {
+          const float x = xi[static_cast<std::size_t>(i)];
+          ring[j].Ids.push_back(
+            add(bary(j, 1.0f - x - xk / 3.0f, x - xk / 3.0f, 2.0f * xk / 3.0f), 2, 0, 0, 0));
+          ring[j].Parameter.push_back((x - xk) / span);
+        }
+        ring[j].Ids.push_back(ringCorner[b]);
+        ring[j].Parameter.push_back(1.0f);
+      }
+    }
+    for (int j = 0; j < 3; ++j)
+    {
+      strip(previous[j], ring[j]);
+    }
+    if (m - 2 * k == 1)
+    {
+      out.Triangles.push_back({ { ring[0].Ids[0], ring[1].Ids[0], ring[2].Ids[0] } });
+    }
+    if (m - 2 * k <= 1)
+    {
+      break;
+    }
+    previous = ring;
+  }
+}
+} // namespace
+
+//------------------------------------------------------------------------------
+std::vector<std::array<std::int64_t, 3>> FaceNeighbours(
+  const std::vector<std::array<std::int64_t, 3>>& faces)
+{
+  std::vector<std::array<std::int64_t, 3>> neighbours(faces.size(), { { -1, -1, -1 } });
+  std::unordered_map<std::uint64_t, std::pair<std::int64_t, int>> open;
+  open.reserve(2 * faces.size());
+  for (std::size_t f = 0; f < faces.size(); ++f)
+  {
+    // edge k is opposite vertex k; as the mapper pairs them: first with the next
+    for (int k = 0; k < 3; ++k)
+    {
+      const std::uint64_t key = EdgeKey(faces[f][(k + 1) % 3], faces[f][(k + 2) % 3]);
+      const auto found = open.find(key);
+      if (found == open.end())
+      {
+        open.emplace(key, std::make_pair(static_cast<std::int64_t>(f), k));
+      }
+      else
+      {
+        neighbours[f][k] = found->second.first;
+        neighbours[static_cast<std::size_t>(found->second.first)][found->second.second] =
+          static_cast<std::int64_t>(f);
+        open.erase(found);
+      }
+    }
+  }
+  return neighbours;
+}
+
+int OddSegments(float level, int maxTessGenLevel)
+{
+  const float f = std::min(std::max(level, 1.0f), OddClampMax(maxTessGenLevel));
+  int n = static_cast<int>(std::ceil(f));
+  return n % 2 == 1 ? n : n + 1;
+}
+
+std::int64_t PatchTriangleCount(const FaceTessellation& levels, int maxTessGenLevel)
+{
+  if (levels.Inner <= 0.0f || levels.Outer[0] <= 0.0f || levels.Outer[1] <= 0.0f ||
+    levels.Outer[2] <= 0.0f)
+  {
+    return 0;
+  }
+  std::int64_t outer = 0;
+  for (float o : levels.Outer)
+  {
+    outer += OddSegments(o, maxTessGenLevel);
+  }
+  int m = OddSegments(levels.Inner, maxTessGenLevel);
+  if (m == 1 && outer == 3)
+  {
+    return 1;
+  }
+  m = std::max(m, 3);
+  const std::int64_t k = (m - 1) / 2;
+  return outer + 6 * k * k - 2;
+}
+
+std::vector<FaceTessellation> ComputeFaceLevels(
+  const RefinementInput& input, const RefinementParameters& parameters, std::string& error)
+{
+  const std::size_t numFaces = input.Faces.size();
+  std::vector<FaceTessellation> result;
+  if (numFaces == 0 || input.FaceArea.size() != numFaces || input.FaceLevel.size() != numFaces)
+  {
+    error = "the input needs one FaceArea and Level per triangle";
+    return result;
+  }
+  // The uniforms, as the mapper computes and uploads them.
+  double maxArea = 0.0;
+  int maxLevel = 0;
+  for (std::size_t f = 0; f < numFaces; ++f)
+  {
+    maxArea = std::max(maxArea, static_cast<double>(input.FaceArea[f]));
+    maxLevel = std::max(maxLevel, std::max(0, input.FaceLevel[f]));
+  }
+  if (maxArea <= 0.0)
+  {
+    error = "FaceArea is zero everywhere";
+    return result;
+  }
+  glm::dvec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
+  for (const auto& p : input.Points)
+  {
+    lo = glm::min(lo, glm::dvec3(p));
+    hi = glm::max(hi, glm::dvec3(p));
+  }
+  const double diagonal = std::max(glm::length(hi - lo), 1e-12);
+  const double maxDistance = parameters.MaxTessellationDistance > 0.0
+    ? parameters.MaxTessellationDistance
+    : 3.0 * diagonal;
+  const double startDistance =
+    parameters.TessellationStartDistance > 0.0 ? parameters.TessellationStartDistance : maxDistance;
+  refine::Uniforms u;
+  u.MaxFaceArea = static_cast<float>(maxArea);
+  u.MaxTessellationLevel = static_cast<float>(std::min(std::max(parameters.MaxTessellationLevel, 1.0), 64.0));
+  u.MaxTessellationDistance = static_cast<float>(maxDistance);
+  u.TessellationStartDistance = static_cast<float>(startDistance);
+
+  const int numLevels = maxLevel + 1;
+  std::vector<refine::LevelEntry> levels(static_cast<std::size_t>(numLevels));
+  for (int l = 0; l < numLevels; ++l)
+  {
+    const double cull = static_cast<std::size_t>(l) < parameters.LevelCullDistances.size()
+      ? std::max(parameters.LevelCullDistances[static_cast<std::size_t>(l)], 0.0)
+      : 0.0;
+    levels[static_cast<std::size_t>(l)].CullDistance = static_cast<float>(cull);
+    levels[static_cast<std::size_t>(l)].Weight =
+      static_cast<float>(std::pow(parameters.LevelFalloff, l));
+  }
+
+  const glm::vec3 eye(parameters.CameraPosition);
+  std::vector<float> own(numFaces);
+  for (std::size_t f = 0; f < numFaces; ++f)
+  {
+    // centroid in double, stored as float (the face texture)
+    glm::dvec3 c(0.0);
+    for (int k = 0; k < 3; ++k)
+    {
+      c += glm::dvec3(input.Points[static_cast<std::size_t>(input.Faces[f][k])]) / 3.0;
+    }
+    const float distance = glm::length(glm::vec3(c) - eye);
+    const int level = std::min(std::max(input.FaceLevel[f], 0), numLevels - 1);
+    own[f] = refine::FaceLevel(distance, input.FaceArea[f], levels[level], u);
+  }
+
+  const auto neighbours = FaceNeighbours(input.Faces);
+  result.resize(numFaces);
+  for (std::size_t f = 0; f < numFaces; ++f)
+  {
+    FaceTessellation& t = result[f];
+    if (own[f] <= 0.0f)
+    {
+      t.Inner = 0.0f;
+      t.Outer = { { 0.0f, 0.0f, 0.0f } };
+      continue;
+    }
+    // an edge takes the larger level of its two faces (no cracks)
+    for (int k = 0; k < 3; ++k)
+    {
+      const std::int64_t n = neighbours[f][k];
+      t.Outer[k] = n >= 0 ? std::max(own[f], own[static_cast<std::size_t>(n)]) : own[f];
+    }
+    t.Inner = own[f];
+  }
+  return result;
+}
+
+RefinementResult RefineTree(
+  const RefinementInput& input, const RefinementParameters& parameters, unsigned threads)
+{
+  RefinementResult result;
+  result.Levels = ComputeFaceLevels(input, parameters, result.Error);
+  if (!result.Error.empty())
+  {
+    return result;
+  }
+  const std::size_t numFaces = input.Faces.size();
+  const std::size_t numBones = input.BoneStart.size();
+  const std::size_t numEntries = input.FaceBones.size();
+  if (input.FaceBoneOffset.size() != numFaces || input.FaceBoneCount.size() != numFaces ||
+    input.FaceBoneWeights.size() != numEntries || input.BoneEnd.size() != numBones ||
+    input.BoneArcLength.size() != numBones || input.BoneLevel.size() != numBones ||
+    input.BoneBranchLength.size() != numBones || input.BoneBranchRootWidth.size() != numBones ||
+    (!input.TCoords.empty() && input.TCoords.size() != input.Points.size()))
+  {
+    result.Error = "the face, bone or face-bone tables have inconsistent sizes";
+    return result;
+  }
+  for (std::size_t f = 0; f < numFaces; ++f)
+  {
+    const int o = input.FaceBoneOffset[f], n = input.FaceBoneCount[f];
+    if (o < 0 || n < 0 || static_cast<std::size_t>(o) + static_cast<std::size_t>(n) > numEntries)
+    {
+      result.Error = "a face's bone range lies outside FaceBones";
+      return result;
+    }
+    for (int k = 0; k < 3; ++k)
+    {
+      if (input.Faces[f][k] < 0 || static_cast<std::size_t>(input.Faces[f][k]) >= input.Points.size())
+      {
+        result.Error = "a triangle names a point that does not exist";
+        return result;
+      }
+    }
+  }
+  // The texture tables, as uploaded.
+  std::vector<glm::vec4> entries(numEntries);
+  for (std::size_t e = 0; e < numEntries; ++e)
+  {
+    if (input.FaceBones[e] < 0 || static_cast<std::size_t>(input.FaceBones[e]) >= numBones)
+    {
+      result.Error = "FaceBones names a bone that is not in the bone table";
+      return result;
+    }
+    entries[e] = glm::vec4(static_cast<float>(input.FaceBones[e]), input.FaceBoneWeights[e]);
+  }
+  std::vector<glm::vec4> boneTable(3 * numBones);
+  for (std::size_t b = 0; b < numBones; ++b)
+  {
+    boneTable[3 * b] = glm::vec4(input.BoneStart[b], input.BoneArcLength[b].x);
+    boneTable[3 * b + 1] = glm::vec4(input.BoneEnd[b], input.BoneArcLength[b].y);
+    boneTable[3 * b + 2] =
+      glm::vec4(input.BoneBranchLength[b], input.BoneBranchRootWidth[b], input.BoneLevel[b], 0.0f);
+  }
+
+  // Uniforms of the evaluation stage (ComputeFaceLevels resolved the distances).
+  refine::Uniforms u;
+  {
+    glm::dvec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
+    for (const auto& p : input.Points)
+    {
+      lo = glm::min(lo, glm::dvec3(p));
+      hi = glm::max(hi, glm::dvec3(p));
+    }
+    const double maxDistance = parameters.MaxTessellationDistance > 0.0
+      ? parameters.MaxTessellationDistance
+      : 3.0 * std::max(glm::length(hi - lo), 1e-12);
+    u.MaxTessellationLevel =
+      static_cast<float>(std::min(std::max(parameters.MaxTessellationLevel, 1.0), 64.0));
+    u.MaxTessellationDistance = static_cast<float>(maxDistance);
+    u.TessellationStartDistance = static_cast<float>(
+      parameters.TessellationStartDistance > 0.0 ? parameters.TessellationStartDistance : maxDistance);
+    u.WidthMode = parameters.WidthMode;
+    u.MinimumWidthFraction = static_cast<float>(parameters.MinimumWidthFraction);
+    u.JunctionFalloff = static_cast<float>(parameters.JunctionFalloff);
+    u.DisplacementScale = static_cast<float>(parameters.DisplacementScale);
+  }
+  refine::DisplacementMap builtIn;
+  const refine::DisplacementMap* displacement = &parameters.Displacement;
+  if (parameters.Displacement.Values.empty())
+  {
+    builtIn.Width = builtIn.Height = 256;
+    builtIn.Values = refine::BuildBarkMap(256);
+    displacement = &builtIn;
+  }
+  const glm::vec3 eye(parameters.CameraPosition);
+  const auto eyeDistance = [eye](glm::vec3 p) { return glm::length(p - eye); };
+
+  // Faces refine independently; shared vertices are merged afterwards, in face order.
+  if (threads == 0)
+  {
+    threads = std::max(1u, std::thread::hardware_concurrency());
+  }
+  threads = static_cast<unsigned>(std::min<std::size_t>(threads, std::max<std::size_t>(numFaces / 64, 1)));
+  std::vector<FaceOutput> outputs(numFaces);
+  auto work = [&](std::size_t begin, std::size_t end)
+  {
+    for (std::size_t f = begin; f < end; ++f)
+    {
+      RefineFace(static_cast<std::int64_t>(f), input, u, *displacement, eyeDistance, entries,
+        boneTable, result.Levels[f], parameters.MaxTessGenLevel, outputs[f]);
+    }
+  };
+  if (threads <= 1)
+  {
+    work(0, numFaces);
+  }
+  else
+  {
+    std::vector<std::thread> pool;
+    const std::size_t chunk = (numFaces + threads - 1) / threads;
+    for (unsigned t = 0; t < threads; ++t)
+    {
+      const std::size_t begin = std::min(numFaces, t * chunk);
+      const std::size_t end = std::min(numFaces, begin + chunk);
+      pool.emplace_back(work, begin, end);
+    }
+    for (auto& t : pool)
+    {
+      t.join();
+    }
+  }
+
+  std::unordered_map<std::int64_t, std::int64_t> baseIds;
+  struct EdgePointHash
+  {
+    std::size_t operator()(const std::pair<std::uint64_t, int>& k) const
+    {
+      return std::hash<std::uint64_t>()(k.first * 131u + static_cast<std::uint64_t>(k.second));
+    }
+  };
+  std::unordered_map<std::pair<std::uint64_t, int>, std::int64_t, EdgePointHash> edgeIds;
+  std::vector<std::int64_t> global;
+  for (std::size_t f = 0; f < numFaces; ++f)
+  {
+    const FaceOutput& o = outputs[f];
+    global.resize(o.Vertices.size());
+    for (std::size_t v = 0; v < o.Vertices.size(); ++v)
+    {
+      const LocalVertex& lv = o.Vertices[v];
+      const auto next = static_cast<std::int64_t>(result.Points.size());
+      std::int64_t id = next;
+      if (lv.Kind == 0)
+      {
+        id = baseIds.emplace(lv.A, next).first->second;
+      }
+      else if (lv.Kind == 1)
+      {
+        id = edgeIds.emplace(std::make_pair(EdgeKey(lv.A, lv.B), lv.Index), next).first->second;
+      }
+      if (id == next)
+      {
+        result.Points.push_back(lv.Position);
+        result.Normals.push_back(lv.Normal);
+      }
+      global[v] = id;
+    }
+    for (const auto& t : o.Triangles)
+    {
+      result.Triangles.push_back({ { global[t[0]], global[t[1]], global[t[2]] } });
+      result.SourceFace.push_back(static_cast<std::int64_t>(f));
+    }
+    outputs[f] = FaceOutput(); // free as we go
+  }
+  return result;
+}
+
+} // namespace treeremodel

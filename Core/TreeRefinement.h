@@ -1,0 +1,107 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @file TreeRefinement.h
+ * @brief CPU version of vtkTreeTessellationMapper's refinement (paper 3.3, no VTK).
+ *
+ * Computes every base face's tessellation levels as the control stage does (Expression 2,
+ * per-level weight and cull distance, an edge takes the larger level of its two faces),
+ * generates the triangle pattern that OpenGL's tessellator generates for a triangle patch
+ * with `fractional_odd_spacing` (the evaluation stage's layout), and places each vertex
+ * with the evaluation stage's Expression 3 and displacement (TreeRefinementMath.h mirrors
+ * the GLSL). The triangle count equals GL_PRIMITIVES_GENERATED of the mapper at the same
+ * view; vertex positions along a fractional edge follow the GL rules, whose free choice
+ * (where the two short segments sit) is made symmetric around the edge's middle.
+ *
+ * Vertices are shared: base vertices between all their faces, edge vertices between the
+ * two faces of the edge (both split it with the same level), so the output is watertight
+ * where the base mesh is.
+ */
+#ifndef treeremodel_TreeRefinement_h
+#define treeremodel_TreeRefinement_h
+
+#include "TreeRefinementMath.h"
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace treeremodel
+{
+
+/// vtkSkinWeighter's output, as the mapper uploads it.
+struct RefinementInput
+{
+  std::vector<glm::vec3> Points;
+  std::vector<glm::vec2> TCoords; ///< optional (empty: 0); the displacement map needs them
+  std::vector<std::array<std::int64_t, 3>> Faces;
+  std::vector<float> FaceArea;
+  std::vector<int> FaceLevel;
+  std::vector<int> FaceBoneOffset;
+  std::vector<int> FaceBoneCount;
+  std::vector<int> FaceBones;
+  std::vector<glm::vec3> FaceBoneWeights;
+  std::vector<glm::vec3> BoneStart, BoneEnd;
+  std::vector<glm::vec2> BoneArcLength;
+  std::vector<float> BoneLevel, BoneBranchLength, BoneBranchRootWidth;
+};
+
+/// The mapper's parameters; distances are world units (0: the mapper's defaults).
+struct RefinementParameters
+{
+  glm::dvec3 CameraPosition{ 0.0 };
+  double MaxTessellationLevel = 16.0;
+  double MaxTessellationDistance = 0.0;   ///< 0: 3 x the input's bounding diagonal
+  double TessellationStartDistance = 0.0; ///< 0: MaxTessellationDistance
+  double LevelFalloff = 0.5;
+  std::vector<double> LevelCullDistances; ///< per level, 0 (or missing) = never
+  int WidthMode = 1;                      ///< 0: Expression 1, 1: base mesh
+  double MinimumWidthFraction = 0.05;
+  double JunctionFalloff = 2.0;
+  double DisplacementScale = 0.15;
+  refine::DisplacementMap Displacement; ///< empty: the built-in bark map (256 x 256)
+  int MaxTessGenLevel = 64;             ///< GL_MAX_TESS_GEN_LEVEL
+};
+
+/// Levels of one face as the control stage writes them (0: culled).
+struct FaceTessellation
+{
+  float Inner = 1.0f;
+  std::array<float, 3> Outer{ { 1.0f, 1.0f, 1.0f } }; ///< edge k is opposite vertex k
+};
+
+struct RefinementResult
+{
+  std::vector<glm::vec3> Points;
+  std::vector<glm::vec3> Normals;
+  std::vector<std::array<std::int64_t, 3>> Triangles;
+  std::vector<std::int64_t> SourceFace; ///< per triangle: the base face it refines
+  std::vector<FaceTessellation> Levels; ///< per base face
+  std::string Error;                    ///< non-empty: the input was rejected
+};
+
+/// Per face, the neighbour across edge k (opposite vertex k), -1 on a boundary.
+std::vector<std::array<std::int64_t, 3>> FaceNeighbours(
+  const std::vector<std::array<std::int64_t, 3>>& faces);
+
+/// Segments OpenGL gives an edge of level `level` with fractional_odd_spacing
+/// (clamped to [1, max - 1] for an even max, rounded up to odd).
+int OddSegments(float level, int maxTessGenLevel);
+
+/// Triangles OpenGL generates for one triangle patch with these levels and
+/// fractional_odd_spacing: 0 if culled, 1 if all levels round to 1; otherwise
+/// outer segments + 6 K^2 - 2 with inner segments m = 2K + 1 (an inner 1 with an outer
+/// above 1 counts as 1 + epsilon, so m = 3).
+std::int64_t PatchTriangleCount(const FaceTessellation& levels, int maxTessGenLevel);
+
+/// Control stage levels of every face (exactly the GPU's formula, in float).
+std::vector<FaceTessellation> ComputeFaceLevels(
+  const RefinementInput& input, const RefinementParameters& parameters, std::string& error);
+
+/// The whole refinement: levels, pattern, Expression 3 placement. `threads` 0: all cores.
+RefinementResult RefineTree(
+  const RefinementInput& input, const RefinementParameters& parameters, unsigned threads = 0);
+
+} // namespace treeremodel
+
+#endif

@@ -1,0 +1,248 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @file TreeRefinementMath.h
+ * @brief The tessellation mapper's shader formulas in GLM (float), for the CPU refinement.
+ *
+ * KEEP IN SYNC with Rendering/glsl/vtkTreeTessellationTCS.glsl (FaceLevel) and
+ * Rendering/glsl/vtkTreeTessellationTES.glsl (Expression1 .. EvaluateNormal): each function
+ * below is the GLSL function of the same name (without the `tree` prefix), line by line,
+ * in the same float precision and the same order of operations, so that vtkTreeRefinement
+ * and vtkTreeTessellationMapper compute the same levels and place the same vertices.
+ * Testing/Rendering/TestTreeRefinementMatchesGPU fails when they drift apart.
+ */
+#ifndef treeremodel_TreeRefinementMath_h
+#define treeremodel_TreeRefinementMath_h
+
+#include <glm/glm.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace treeremodel
+{
+namespace refine
+{
+
+/// The shader uniforms (all float or int on the GPU).
+struct Uniforms
+{
+  float MaxFaceArea = 1.0f;
+  float MaxTessellationLevel = 16.0f;
+  float MaxTessellationDistance = 1.0f;
+  float TessellationStartDistance = 1.0f;
+  int WidthMode = 1; // 0: Expression 1, 1: interpolated from the base mesh
+  float MinimumWidthFraction = 0.05f;
+  float JunctionFalloff = 2.0f;
+  float DisplacementScale = 0.0f;
+};
+
+/// treeLevels texel: (cull distance, 0 = never; level weight).
+struct LevelEntry
+{
+  float CullDistance = 0.0f;
+  float Weight = 1.0f;
+};
+
+/// Single-channel map sampled like a GL_LINEAR / GL_REPEAT texture at level 0.
+struct DisplacementMap
+{
+  int Width = 0;
+  int Height = 0;
+  std::vector<float> Values; ///< row-major, Width * Height
+
+  float Sample(glm::vec2 uv) const
+  {
+    if (this->Width <= 0 || this->Height <= 0)
+    {
+      return 0.5f;
+    }
+    const float x = uv.x * static_cast<float>(this->Width) - 0.5f;
+    const float y = uv.y * static_cast<float>(this->Height) - 0.5f;
+    const float fx = std::floor(x), fy = std::floor(y);
+    const float tx = x - fx, ty = y - fy;
+    auto wrap = [](int i, int n) { return ((i % n) + n) % n; };
+    const int x0 = wrap(static_cast<int>(fx), this->Width);
+    const int x1 = wrap(static_cast<int>(fx) + 1, this->Width);
+    const int y0 = wrap(static_cast<int>(fy), this->Height);
+    const int y1 = wrap(static_cast<int>(fy) + 1, this->Height);
+    auto at = [this](int i, int j)
+    { return this->Values[static_cast<std::size_t>(j) * this->Width + i]; };
+    const float a = at(x0, y0) + tx * (at(x1, y0) - at(x0, y0));
+    const float b = at(x0, y1) + tx * (at(x1, y1) - at(x0, y1));
+    return a + ty * (b - a);
+  }
+};
+
+/// The built-in procedural bark map (furrows along v, noise), size x size, in [0, 1].
+/// The mapper uploads this very array when it has no DisplacementMap.
+std::vector<float> BuildBarkMap(int size);
+
+// --- vtkTreeTessellationTCS.glsl -------------------------------------------------
+
+/// treeFaceLevel: `distance` is the length of the face centroid in eye coordinates.
+inline float FaceLevel(float distance, float area, const LevelEntry& perLevel, const Uniforms& u)
+{
+  if (perLevel.CullDistance > 0.0f && distance > perLevel.CullDistance)
+  {
+    return 0.0f;
+  }
+  if (distance >= u.TessellationStartDistance)
+  {
+    return 1.0f;
+  }
+  // Expression 2, weighted per branch level
+  const float t = (1.0f - distance / u.MaxTessellationDistance) * (area / u.MaxFaceArea) *
+    u.MaxTessellationLevel * perLevel.Weight;
+  return glm::clamp(t, 1.0f, u.MaxTessellationLevel);
+}
+
+// --- vtkTreeTessellationTES.glsl -------------------------------------------------
+
+/// One patch: what the evaluation stage reads for gl_PrimitiveID.
+struct Patch
+{
+  glm::vec3 Position[3];  ///< positionMCTC
+  glm::vec2 UV[3];        ///< treeUV (after the seam fix, see FixSeam)
+  const glm::vec4* Bones; ///< treeFaceBones from the face's offset: (bone id, weight v0, v1, v2)
+  int BoneCount;
+  const glm::vec4* BoneTable; ///< treeBones: 3 texels per bone
+};
+
+inline float Expression1(float x, float rootWidth)
+{
+  return ((1.0f / (3.0f * x + 1.0f)) - 0.25f) / 0.75f * rootWidth;
+}
+
+inline glm::vec3 ClosestOnBone(glm::vec3 p, glm::vec3 s, glm::vec3 e, float& t)
+{
+  const glm::vec3 axis = e - s;
+  const float len2 = glm::dot(axis, axis);
+  t = len2 > 0.0f ? glm::clamp(glm::dot(p - s, axis) / len2, 0.0f, 1.0f) : 0.0f;
+  return s + t * axis;
+}
+
+/// treeDisplacementFade; `distance` is the point's length in eye coordinates.
+inline float DisplacementFade(float distance, const Uniforms& u)
+{
+  if (distance >= u.TessellationStartDistance)
+  {
+    return 0.0f;
+  }
+  const float level = (1.0f - distance / u.MaxTessellationDistance) * u.MaxTessellationLevel;
+  return glm::clamp((level - 2.0f) / 4.0f, 0.0f, 1.0f);
+}
+
+/// The seam fix of the evaluation stage's main (u wraps around the branch).
+inline void FixSeam(glm::vec2 uv[3])
+{
+  const float uMin = std::min(uv[0].x, std::min(uv[1].x, uv[2].x));
+  const float uMax = std::max(uv[0].x, std::max(uv[1].x, uv[2].x));
+  if (uMax - uMin > 0.5f)
+  {
+    for (int i = 0; i < 3; ++i)
+    {
+      uv[i].x += uv[i].x < 0.5f ? 1.0f : 0.0f;
+    }
+  }
+}
+
+/// treeEvaluate (Expression 3). `eye` maps a model point to its eye-space distance.
+template <typename EyeDistance>
+glm::vec3 Evaluate(const Patch& patch, glm::vec3 b, const Uniforms& u,
+  const DisplacementMap& displacement, const EyeDistance& eye)
+{
+  const glm::vec3 p =
+    b.x * patch.Position[0] + b.y * patch.Position[1] + b.z * patch.Position[2];
+  const glm::vec2 uv = b.x * patch.UV[0] + b.y * patch.UV[1] + b.z * patch.UV[2];
+  float bump = 0.0f;
+  if (u.DisplacementScale != 0.0f)
+  {
+    const float h = displacement.Sample(uv);
+    bump = u.DisplacementScale * DisplacementFade(eye(p), u) * (2.0f * h - 1.0f);
+  }
+
+  glm::vec3 sum(0.0f);
+  float weightSum = 0.0f;
+  for (int k = 0; k < patch.BoneCount; ++k)
+  {
+    const glm::vec4 entry = patch.Bones[k];
+    float w = std::max(glm::dot(b, glm::vec3(entry.y, entry.z, entry.w)), 0.0f);
+    if (w <= 0.0f)
+    {
+      continue;
+    }
+    const int bone = static_cast<int>(entry.x + 0.5f);
+    const glm::vec4 s = patch.BoneTable[3 * bone];
+    const glm::vec4 e = patch.BoneTable[3 * bone + 1];
+    const glm::vec4 m = patch.BoneTable[3 * bone + 2];
+
+    float t;
+    const glm::vec3 c = ClosestOnBone(p, glm::vec3(s), glm::vec3(e), t);
+    const glm::vec3 offset = p - c;
+    const float r = glm::length(offset);
+    if (r <= 1e-12f)
+    {
+      sum += w * p;
+      weightSum += w;
+      continue;
+    }
+    const glm::vec3 direction = offset / r;
+
+    float t0, t1, t2;
+    const glm::vec3* q = patch.Position;
+    const float r0 = glm::length(q[0] - ClosestOnBone(q[0], glm::vec3(s), glm::vec3(e), t0));
+    const float r1 = glm::length(q[1] - ClosestOnBone(q[1], glm::vec3(s), glm::vec3(e), t1));
+    const float r2 = glm::length(q[2] - ClosestOnBone(q[2], glm::vec3(s), glm::vec3(e), t2));
+    float radius = glm::dot(b, glm::vec3(r0, r1, r2));
+    if (u.WidthMode == 0)
+    {
+      const float x = m.x > 0.0f ? glm::clamp(glm::mix(s.w, e.w, t) / m.x, 0.0f, 1.0f) : 0.0f;
+      const float w1 = std::max(Expression1(x, m.y), u.MinimumWidthFraction * m.y);
+      radius = std::max(radius, 0.5f * w1);
+    }
+    radius += bump * 0.5f * m.y;
+
+    w *= std::pow(u.JunctionFalloff, -m.z);
+    sum += w * (c + radius * direction);
+    weightSum += w;
+  }
+  return weightSum > 0.0f ? sum / weightSum : p;
+}
+
+/// treeTangent: one-sided difference along barycentric direction d, inside the face.
+template <typename EyeDistance>
+glm::vec3 Tangent(const Patch& patch, glm::vec3 b, glm::vec3 p, glm::vec3 d, float h,
+  const Uniforms& u, const DisplacementMap& displacement, const EyeDistance& eye)
+{
+  const glm::vec3 q = b + h * d;
+  if (std::min(q.x, std::min(q.y, q.z)) >= 0.0f)
+  {
+    return (Evaluate(patch, q, u, displacement, eye) - p) / h;
+  }
+  return (p - Evaluate(patch, b - h * d, u, displacement, eye)) / h;
+}
+
+/// The position and model-space normal of the evaluation stage's main.
+template <typename EyeDistance>
+void EvaluateVertex(const Patch& patch, glm::vec3 b, const Uniforms& u,
+  const DisplacementMap& displacement, const EyeDistance& eye, glm::vec3& p, glm::vec3& n)
+{
+  p = Evaluate(patch, b, u, displacement, eye);
+  const float h = 0.02f;
+  const glm::vec3 du = Tangent(patch, b, p, glm::vec3(-1.0f, 1.0f, 0.0f), h, u, displacement, eye);
+  const glm::vec3 dv = Tangent(patch, b, p, glm::vec3(-1.0f, 0.0f, 1.0f), h, u, displacement, eye);
+  n = glm::cross(du, dv);
+  float nl = glm::length(n);
+  if (nl <= 0.0f)
+  {
+    n = glm::cross(patch.Position[1] - patch.Position[0], patch.Position[2] - patch.Position[0]);
+    nl = std::max(glm::length(n), 1e-30f);
+  }
+  n /= nl;
+}
+
+} // namespace refine
+} // namespace treeremodel
+
+#endif

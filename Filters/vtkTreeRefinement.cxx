@@ -1,0 +1,345 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vtkTreeRefinement.h"
+
+#include "vtkCellArray.h"
+#include "vtkCellData.h"
+#include "vtkDataArray.h"
+#include "vtkFieldData.h"
+#include "vtkFloatArray.h"
+#include "vtkIdTypeArray.h"
+#include "vtkImageData.h"
+#include "vtkInformation.h"
+#include "vtkInformationVector.h"
+#include "vtkIntArray.h"
+#include "vtkNew.h"
+#include "vtkObjectFactory.h"
+#include "vtkPointData.h"
+#include "vtkPoints.h"
+#include "vtkPolyData.h"
+
+#include "TreeRefinement.h"
+
+#include <string>
+
+vtkStandardNewMacro(vtkTreeRefinement);
+
+vtkTreeRefinement::vtkTreeRefinement() = default;
+
+vtkTreeRefinement::~vtkTreeRefinement()
+{
+  this->SetDisplacementMap(nullptr);
+}
+
+void vtkTreeRefinement::SetDisplacementMap(vtkImageData* image)
+{
+  vtkSetObjectBodyMacro(DisplacementMap, vtkImageData, image);
+}
+
+void vtkTreeRefinement::SetLevelCullDistance(int level, double distance)
+{
+  if (level < 0)
+  {
+    vtkErrorMacro(<< "SetLevelCullDistance: level " << level << " is negative.");
+    return;
+  }
+  distance = std::max(distance, 0.0);
+  if (this->GetLevelCullDistance(level) == distance)
+  {
+    return;
+  }
+  if (distance == 0.0)
+  {
+    this->LevelCullDistances.erase(level);
+  }
+  else
+  {
+    this->LevelCullDistances[level] = distance;
+  }
+  this->Modified();
+}
+
+double vtkTreeRefinement::GetLevelCullDistance(int level) const
+{
+  const auto found = this->LevelCullDistances.find(level);
+  return found == this->LevelCullDistances.end() ? 0.0 : found->second;
+}
+
+void vtkTreeRefinement::RemoveAllLevelCullDistances()
+{
+  if (!this->LevelCullDistances.empty())
+  {
+    this->LevelCullDistances.clear();
+    this->Modified();
+  }
+}
+
+int vtkTreeRefinement::RequestData(vtkInformation*,
+  vtkInformationVector** inputVector,
+  vtkInformationVector* outputVector)
+{
+  vtkPolyData* input = vtkPolyData::GetData(inputVector[0], 0);
+  vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
+  this->NumberOfGeneratedTriangles = 0;
+  if (!input || input->GetNumberOfPoints() == 0)
+  {
+    return 1;
+  }
+  vtkCellArray* polys = input->GetPolys();
+  const vtkIdType numFaces = polys ? polys->GetNumberOfCells() : 0;
+  if (numFaces == 0 || numFaces != input->GetNumberOfCells() || polys->GetMaxCellSize() != 3 ||
+    polys->GetNumberOfConnectivityIds() != 3 * numFaces)
+  {
+    vtkErrorMacro(<< "Input must consist of triangles only.");
+    return 0;
+  }
+  vtkCellData* cd = input->GetCellData();
+  vtkFieldData* fd = input->GetFieldData();
+  auto field = [fd](const char* name) { return fd ? fd->GetArray(name) : nullptr; };
+  vtkDataArray* area = cd->GetArray("FaceArea");
+  vtkDataArray* level = cd->GetArray("Level");
+  vtkDataArray* offset = cd->GetArray("FaceBoneOffset");
+  vtkDataArray* count = cd->GetArray("FaceBoneCount");
+  vtkDataArray* faceBones = field("FaceBones");
+  vtkDataArray* faceWeights = field("FaceBoneWeights");
+  vtkDataArray* start = field("BoneStart");
+  vtkDataArray* end = field("BoneEnd");
+  vtkDataArray* arc = field("BoneArcLength");
+  vtkDataArray* boneLevel = field("BoneLevel");
+  vtkDataArray* branchLength = field("BoneBranchLength");
+  vtkDataArray* rootWidth = field("BoneBranchRootWidth");
+  const std::pair<const char*, vtkDataArray*> required[] = { { "FaceArea", area },
+    { "Level", level }, { "FaceBoneOffset", offset }, { "FaceBoneCount", count },
+    { "FaceBones", faceBones }, { "FaceBoneWeights", faceWeights }, { "BoneStart", start },
+    { "BoneEnd", end }, { "BoneArcLength", arc }, { "BoneLevel", boneLevel },
+    { "BoneBranchLength", branchLength }, { "BoneBranchRootWidth", rootWidth } };
+  for (const auto& r : required)
+  {
+    if (!r.second)
+    {
+      vtkErrorMacro(<< "Input has no array " << r.first << "; run vtkSkinWeighter first.");
+      return 0;
+    }
+  }
+  if (start->GetNumberOfComponents() != 3 || end->GetNumberOfComponents() != 3 ||
+    arc->GetNumberOfComponents() != 2 || faceWeights->GetNumberOfComponents() != 3)
+  {
+    vtkErrorMacro(<< "The bone or face-bone tables have the wrong number of components.");
+    return 0;
+  }
+
+  // The same float tables the mapper uploads.
+  treeremodel::RefinementInput in;
+  const vtkIdType numPoints = input->GetNumberOfPoints();
+  in.Points.resize(static_cast<std::size_t>(numPoints));
+  for (vtkIdType i = 0; i < numPoints; ++i)
+  {
+    double p[3];
+    input->GetPoint(i, p);
+    in.Points[static_cast<std::size_t>(i)] = glm::vec3(glm::dvec3(p[0], p[1], p[2]));
+  }
+  vtkDataArray* tcoords = input->GetPointData()->GetTCoords();
+  if (!tcoords)
+  {
+    tcoords = input->GetPointData()->GetArray("TextureCoordinates");
+  }
+  if (tcoords && tcoords->GetNumberOfComponents() >= 2)
+  {
+    in.TCoords.resize(static_cast<std::size_t>(numPoints));
+    for (vtkIdType i = 0; i < numPoints; ++i)
+    {
+      in.TCoords[static_cast<std::size_t>(i)] = glm::vec2(
+        static_cast<float>(tcoords->GetComponent(i, 0)), static_cast<float>(tcoords->GetComponent(i, 1)));
+    }
+  }
+  in.Faces.reserve(static_cast<std::size_t>(numFaces));
+  {
+    vtkIdType npts;
+    const vtkIdType* pts;
+    for (polys->InitTraversal(); polys->GetNextCell(npts, pts);)
+    {
+      in.Faces.push_back({ { pts[0], pts[1], pts[2] } });
+    }
+  }
+  for (vtkIdType f = 0; f < numFaces; ++f)
+  {
+    in.FaceArea.push_back(static_cast<float>(area->GetComponent(f, 0)));
+    in.FaceLevel.push_back(static_cast<int>(level->GetComponent(f, 0)));
+    in.FaceBoneOffset.push_back(static_cast<int>(offset->GetComponent(f, 0)));
+    in.FaceBoneCount.push_back(static_cast<int>(count->GetComponent(f, 0)));
+  }
+  for (vtkIdType e = 0; e < faceBones->GetNumberOfTuples(); ++e)
+  {
+    in.FaceBones.push_back(static_cast<int>(faceBones->GetComponent(e, 0)));
+  }
+  for (vtkIdType e = 0; e < faceWeights->GetNumberOfTuples(); ++e)
+  {
+    in.FaceBoneWeights.emplace_back(static_cast<float>(faceWeights->GetComponent(e, 0)),
+      static_cast<float>(faceWeights->GetComponent(e, 1)),
+      static_cast<float>(faceWeights->GetComponent(e, 2)));
+  }
+  auto vec3 = [](vtkDataArray* a, vtkIdType i)
+  {
+    return glm::vec3(static_cast<float>(a->GetComponent(i, 0)),
+      static_cast<float>(a->GetComponent(i, 1)), static_cast<float>(a->GetComponent(i, 2)));
+  };
+  for (vtkIdType b = 0; b < start->GetNumberOfTuples(); ++b)
+  {
+    in.BoneStart.push_back(vec3(start, b));
+  }
+  for (vtkIdType b = 0; b < end->GetNumberOfTuples(); ++b)
+  {
+    in.BoneEnd.push_back(vec3(end, b));
+  }
+  for (vtkIdType b = 0; b < arc->GetNumberOfTuples(); ++b)
+  {
+    in.BoneArcLength.emplace_back(
+      static_cast<float>(arc->GetComponent(b, 0)), static_cast<float>(arc->GetComponent(b, 1)));
+  }
+  for (vtkIdType b = 0; b < boneLevel->GetNumberOfTuples(); ++b)
+  {
+    in.BoneLevel.push_back(static_cast<float>(boneLevel->GetComponent(b, 0)));
+  }
+  for (vtkIdType b = 0; b < branchLength->GetNumberOfTuples(); ++b)
+  {
+    in.BoneBranchLength.push_back(static_cast<float>(branchLength->GetComponent(b, 0)));
+  }
+  for (vtkIdType b = 0; b < rootWidth->GetNumberOfTuples(); ++b)
+  {
+    in.BoneBranchRootWidth.push_back(static_cast<float>(rootWidth->GetComponent(b, 0)));
+  }
+
+  treeremodel::RefinementParameters p;
+  p.CameraPosition = glm::dvec3(this->CameraPosition[0], this->CameraPosition[1], this->CameraPosition[2]);
+  p.MaxTessellationLevel = this->MaxTessellationLevel;
+  p.MaxTessellationDistance = this->MaxTessellationDistance;
+  p.TessellationStartDistance = this->TessellationStartDistance;
+  p.LevelFalloff = this->LevelFalloff;
+  for (const auto& cull : this->LevelCullDistances)
+  {
+    if (p.LevelCullDistances.size() <= static_cast<std::size_t>(cull.first))
+    {
+      p.LevelCullDistances.resize(static_cast<std::size_t>(cull.first) + 1, 0.0);
+    }
+    p.LevelCullDistances[static_cast<std::size_t>(cull.first)] = cull.second;
+  }
+  p.WidthMode = this->WidthMode;
+  p.MinimumWidthFraction = this->MinimumWidthFraction;
+  p.JunctionFalloff = this->JunctionFalloff;
+  p.DisplacementScale = this->DisplacementScale;
+  if (this->DisplacementMap)
+  {
+    // as the mapper converts it (vtkTreeTessellationMapper::UpdateDisplacementTexture)
+    int dims[3];
+    this->DisplacementMap->GetDimensions(dims);
+    vtkDataArray* scalars = this->DisplacementMap->GetPointData()->GetScalars();
+    if (!scalars || dims[0] < 1 || dims[1] < 1 ||
+      scalars->GetNumberOfTuples() < static_cast<vtkIdType>(dims[0]) * dims[1])
+    {
+      vtkErrorMacro(<< "DisplacementMap has no scalars for its " << dims[0] << " x " << dims[1]
+                    << " points; using the built-in bark map.");
+    }
+    else
+    {
+      const bool integral =
+        scalars->GetDataType() != VTK_FLOAT && scalars->GetDataType() != VTK_DOUBLE;
+      const double lo = integral ? scalars->GetDataTypeMin() : 0.0;
+      const double span = integral ? scalars->GetDataTypeMax() - lo : 1.0;
+      p.Displacement.Width = dims[0];
+      p.Displacement.Height = dims[1];
+      p.Displacement.Values.resize(static_cast<std::size_t>(dims[0]) * dims[1]);
+      for (std::size_t i = 0; i < p.Displacement.Values.size(); ++i)
+      {
+        p.Displacement.Values[i] =
+          static_cast<float>((scalars->GetComponent(static_cast<vtkIdType>(i), 0) - lo) / span);
+      }
+    }
+  }
+
+  const treeremodel::RefinementResult r =
+    treeremodel::RefineTree(in, p, static_cast<unsigned>(this->NumberOfThreads));
+  if (!r.Error.empty())
+  {
+    vtkErrorMacro(<< "Cannot refine the input: " << r.Error << ".");
+    return 0;
+  }
+
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToFloat();
+  points->SetNumberOfPoints(static_cast<vtkIdType>(r.Points.size()));
+  vtkNew<vtkFloatArray> normals;
+  normals->SetName("Normals");
+  normals->SetNumberOfComponents(3);
+  normals->SetNumberOfTuples(static_cast<vtkIdType>(r.Points.size()));
+  for (std::size_t i = 0; i < r.Points.size(); ++i)
+  {
+    const auto id = static_cast<vtkIdType>(i);
+    points->SetPoint(id, r.Points[i].x, r.Points[i].y, r.Points[i].z);
+    normals->SetTypedTuple(id, &r.Normals[i].x);
+  }
+  const auto numTriangles = static_cast<vtkIdType>(r.Triangles.size());
+  vtkNew<vtkIdTypeArray> connectivity;
+  connectivity->SetNumberOfValues(3 * numTriangles);
+  vtkNew<vtkIdTypeArray> offsets;
+  offsets->SetNumberOfValues(numTriangles + 1);
+  vtkNew<vtkIdTypeArray> source;
+  source->SetName("SourceFaceId");
+  source->SetNumberOfValues(numTriangles);
+  for (vtkIdType t = 0; t < numTriangles; ++t)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      connectivity->SetValue(3 * t + k, static_cast<vtkIdType>(r.Triangles[static_cast<std::size_t>(t)][k]));
+    }
+    offsets->SetValue(t, 3 * t);
+    source->SetValue(t, static_cast<vtkIdType>(r.SourceFace[static_cast<std::size_t>(t)]));
+  }
+  offsets->SetValue(numTriangles, 3 * numTriangles);
+  vtkNew<vtkCellArray> triangles;
+  triangles->SetData(offsets, connectivity);
+
+  output->SetPoints(points);
+  output->SetPolys(triangles);
+  output->GetPointData()->SetNormals(normals);
+  output->GetCellData()->AddArray(source);
+  // the base face's branch and level, for colouring and culling downstream
+  for (const char* name : { "Level", "BranchId" })
+  {
+    vtkDataArray* from = cd->GetArray(name);
+    if (!from)
+    {
+      continue;
+    }
+    vtkNew<vtkIntArray> to;
+    to->SetName(name);
+    to->SetNumberOfValues(numTriangles);
+    for (vtkIdType t = 0; t < numTriangles; ++t)
+    {
+      to->SetValue(t, static_cast<int>(from->GetComponent(source->GetValue(t), 0)));
+    }
+    output->GetCellData()->AddArray(to);
+  }
+  this->NumberOfGeneratedTriangles = numTriangles;
+  return 1;
+}
+
+void vtkTreeRefinement::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "CameraPosition: " << this->CameraPosition[0] << " " << this->CameraPosition[1]
+     << " " << this->CameraPosition[2] << "\n";
+  os << indent << "MaxTessellationLevel: " << this->MaxTessellationLevel << "\n";
+  os << indent << "MaxTessellationDistance: " << this->MaxTessellationDistance << "\n";
+  os << indent << "TessellationStartDistance: " << this->TessellationStartDistance << "\n";
+  os << indent << "LevelFalloff: " << this->LevelFalloff << "\n";
+  for (const auto& cull : this->LevelCullDistances)
+  {
+    os << indent << "LevelCullDistance[" << cull.first << "]: " << cull.second << "\n";
+  }
+  os << indent << "WidthMode: " << this->WidthMode << "\n";
+  os << indent << "MinimumWidthFraction: " << this->MinimumWidthFraction << "\n";
+  os << indent << "JunctionFalloff: " << this->JunctionFalloff << "\n";
+  os << indent << "DisplacementScale: " << this->DisplacementScale << "\n";
+  os << indent << "DisplacementMap: " << static_cast<void*>(this->DisplacementMap) << "\n";
+  os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
+  os << indent << "NumberOfGeneratedTriangles: " << this->NumberOfGeneratedTriangles << "\n";
+}
