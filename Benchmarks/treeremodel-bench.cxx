@@ -55,8 +55,10 @@ double ResidentMiB()
   return resident * static_cast<double>(sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
 }
 
-/// Runs `work` in a child process; it returns the cell count it produced.
-Measurement InChild(const std::function<long()>& work)
+/// Runs `work` in a forked child and returns what it computed (a plain struct),
+/// so each measurement has the process, and its peak memory, to itself.
+template <typename Result>
+Result RunInChild(const std::function<Result()>& work)
 {
   int fds[2];
   if (pipe(fds) != 0)
@@ -68,23 +70,12 @@ Measurement InChild(const std::function<long()>& work)
   if (pid == 0)
   {
     close(fds[0]);
-    Measurement m;
-    const double before = ResidentMiB();
-    const auto start = Clock::now();
-    m.Cells = work();
-    m.Seconds = std::chrono::duration<double>(Clock::now() - start).count();
-    rusage usage{};
-    getrusage(RUSAGE_SELF, &usage);
-    m.PeakMiB = usage.ru_maxrss / 1024.0 - before;
-    if (write(fds[1], &m, sizeof(m)) != sizeof(m))
-    {
-      _exit(1);
-    }
-    _exit(0);
+    const Result r = work();
+    _exit(write(fds[1], &r, sizeof(r)) == sizeof(r) ? 0 : 1);
   }
   close(fds[1]);
-  Measurement m;
-  const bool ok = read(fds[0], &m, sizeof(m)) == sizeof(m);
+  Result r{};
+  const bool ok = read(fds[0], &r, sizeof(r)) == sizeof(r);
   close(fds[0]);
   int status = 0;
   waitpid(pid, &status, 0);
@@ -93,7 +84,23 @@ Measurement InChild(const std::function<long()>& work)
     std::cerr << "benchmark child failed\n";
     std::exit(1);
   }
-  return m;
+  return r;
+}
+
+/// Times `work` (which returns a cell count) in a child, with its peak memory.
+Measurement InChild(const std::function<long()>& work)
+{
+  return RunInChild<Measurement>([&] {
+    Measurement m;
+    const double before = ResidentMiB();
+    const auto start = Clock::now();
+    m.Cells = work();
+    m.Seconds = std::chrono::duration<double>(Clock::now() - start).count();
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    m.PeakMiB = usage.ru_maxrss / 1024.0 - before;
+    return m;
+  });
 }
 
 std::string TreeFile(const std::string& dir, std::size_t branches, int levels)
@@ -179,15 +186,7 @@ int BenchSkeleton(const std::string& dir)
     Measurement best{ 1e300 };
     for (int i = 0; i < 3; ++i)
     {
-      int fds[2];
-      if (pipe(fds) != 0)
-      {
-        return 1;
-      }
-      const pid_t pid = fork();
-      if (pid == 0)
-      {
-        close(fds[0]);
+      const Measurement m = RunInChild<Measurement>([&] {
         vtkNew<vtkXfrogReader> reader;
         reader->SetFileName(path.c_str());
         reader->Update();
@@ -195,20 +194,11 @@ int BenchSkeleton(const std::string& dir)
         extractor->SetInputConnection(reader->GetOutputPort());
         const auto start = Clock::now();
         extractor->Update();
-        Measurement m;
-        m.Seconds = std::chrono::duration<double>(Clock::now() - start).count();
-        m.Cells = reader->GetNumberOfBranches();
-        _exit(write(fds[1], &m, sizeof(m)) == sizeof(m) ? 0 : 1);
-      }
-      close(fds[1]);
-      Measurement m;
-      const bool ok = read(fds[0], &m, sizeof(m)) == sizeof(m);
-      close(fds[0]);
-      waitpid(pid, nullptr, 0);
-      if (!ok)
-      {
-        return 1;
-      }
+        Measurement r;
+        r.Seconds = std::chrono::duration<double>(Clock::now() - start).count();
+        r.Cells = reader->GetNumberOfBranches();
+        return r;
+      });
       if (m.Seconds < best.Seconds)
       {
         best = m;
@@ -230,15 +220,7 @@ struct RemodelTimes
 
 RemodelTimes TimeRemodel(const std::string& path)
 {
-  int fds[2];
-  if (pipe(fds) != 0)
-  {
-    std::exit(1);
-  }
-  const pid_t pid = fork();
-  if (pid == 0)
-  {
-    close(fds[0]);
+  return RunInChild<RemodelTimes>([&] {
     RemodelTimes t;
     auto lap = [last = Clock::now()]() mutable {
       const auto now = Clock::now();
@@ -265,20 +247,8 @@ RemodelTimes TimeRemodel(const std::string& path)
     t.Weigh = lap();
     t.Bones = extractor->GetOutput()->GetNumberOfCells();
     t.Triangles = weighter->GetOutput()->GetNumberOfCells();
-    _exit(write(fds[1], &t, sizeof(t)) == sizeof(t) ? 0 : 1);
-  }
-  close(fds[1]);
-  RemodelTimes t;
-  const bool ok = read(fds[0], &t, sizeof(t)) == sizeof(t);
-  close(fds[0]);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  if (!ok || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
-  {
-    std::cerr << "benchmark child failed\n";
-    std::exit(1);
-  }
-  return t;
+    return t;
+  });
 }
 
 int BenchWrap(const std::string& dir)
