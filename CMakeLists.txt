@@ -58,8 +58,9 @@ list(APPEND treeremodel_module_files
 find_package(MPI COMPONENTS C)
 find_package(VTK 9.1 REQUIRED COMPONENTS
   CommonCore CommonDataModel CommonExecutionModel CommonSystem
-  IOXML IOGeometry FiltersCore
-  RenderingCore RenderingOpenGL2 InteractionStyle TestingRendering)
+  IOXML IOGeometry IOImage FiltersCore
+  RenderingCore RenderingOpenGL2 InteractionStyle TestingRendering
+  ChartsCore ViewsContext2D RenderingContextOpenGL2)
 
 vtk_module_scan(
   MODULE_FILES ${treeremodel_module_files}

@@ -1,5 +1,13 @@
 # Benchmarks beside their baselines (see docs/benchmarks.md for figures).
 add_executable(treeremodel-bench treeremodel-bench.cxx)
+target_include_directories(treeremodel-bench PRIVATE
+  "${PROJECT_SOURCE_DIR}/Examples/tree-remodel") # TreeRenderTiming.h, shared with the CLI
+target_compile_definitions(treeremodel-bench PRIVATE
+  TREEREMODEL_SAMPLE_TREE="${PROJECT_SOURCE_DIR}/Testing/Data/sample-tree.obj")
 target_link_libraries(treeremodel-bench PRIVATE
-  TreeRemodel::Filters TreeRemodelCore VTK::CommonCore VTK::CommonDataModel VTK::IOGeometry)
-vtk_module_autoinit(TARGETS treeremodel-bench MODULES TreeRemodel::Filters VTK::IOGeometry)
+  TreeRemodel::Filters TreeRemodel::Rendering TreeRemodelCore VTK::CommonCore
+  VTK::CommonDataModel VTK::IOGeometry VTK::IOImage VTK::RenderingCore VTK::RenderingOpenGL2
+  VTK::ChartsCore VTK::ViewsContext2D VTK::RenderingContextOpenGL2)
+vtk_module_autoinit(TARGETS treeremodel-bench
+  MODULES TreeRemodel::Filters TreeRemodel::Rendering VTK::IOGeometry VTK::IOImage
+    VTK::RenderingOpenGL2 VTK::RenderingContextOpenGL2)

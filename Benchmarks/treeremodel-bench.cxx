@@ -7,11 +7,27 @@
 //   treeremodel-bench wrap     [--dir D]                  vtkBranchWrapper + vtkSkinWeighter at
 //                                                          1e3..1e5 branches, and the whole
 //                                                          remodel vs vtkOBJReader's read
+//   treeremodel-bench table1   [--frames N] [--size WxH] [--obj FILE] [--plot OUT.png]
+//                                                          paper Table 1: tessellated frames/s
+//                                                          at four distances vs the static mesh
+//                                                          (run under scripts/run-headless.sh)
 //
 // Each measurement runs in a forked child so its peak memory is its own.
 // Trees come from the project's generator and are cached in --dir.
 
+#include "vtkAxis.h"
+#include "vtkChartXY.h"
+#include "vtkContextScene.h"
+#include "vtkContextView.h"
+#include "vtkDoubleArray.h"
 #include "vtkNew.h"
+#include "vtkPNGWriter.h"
+#include "vtkPen.h"
+#include "vtkPlot.h"
+#include "vtkTable.h"
+#include "vtkTextProperty.h"
+#include "vtkTreeTessellationMapper.h"
+#include "vtkWindowToImageFilter.h"
 #include "vtkOBJReader.h"
 #include "vtkBranchWrapper.h"
 #include "vtkPolyData.h"
@@ -20,6 +36,7 @@
 #include "vtkXfrogReader.h"
 
 #include "TreeGenerator.h"
+#include "TreeRenderTiming.h"
 
 #include <sys/resource.h>
 #include <sys/stat.h>
@@ -29,6 +46,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <functional>
@@ -278,18 +296,158 @@ int BenchWrap(const std::string& dir)
   std::printf("ratio = vtkOBJReader read time / whole remodel (read + extract + wrap + weigh)\n");
   return 0;
 }
+
+// Paper Table 1 (Reynolds et al. 2011): a maple at four viewer distances, frames/s of
+// the remodelled, tessellated tree against 1660 frames/s of the static original.
+struct Table1Row
+{
+  double PaperDistance;
+  double PaperFps;
+};
+const Table1Row PaperTable1[] = { { 13.5, 120.0 }, { 25.0, 255.0 }, { 45.5, 350.0 },
+  { 66.5, 400.0 } };
+const double PaperStaticFps = 1660.0;
+
+// The plot of measured and paper ratios, written with VTK's charts (no matplotlib here).
+bool PlotTable1(const std::string& path, const std::vector<double>& paperDistance,
+  const std::vector<double>& measured, const std::vector<double>& paper)
+{
+  vtkNew<vtkTable> table;
+  vtkNew<vtkDoubleArray> x, m, q;
+  x->SetName("paper distance");
+  m->SetName("measured fps / static fps");
+  q->SetName("paper fps / static fps");
+  for (std::size_t i = 0; i < paperDistance.size(); ++i)
+  {
+    x->InsertNextValue(paperDistance[i]);
+    m->InsertNextValue(measured[i]);
+    q->InsertNextValue(paper[i]);
+  }
+  table->AddColumn(x);
+  table->AddColumn(m);
+  table->AddColumn(q);
+  vtkNew<vtkContextView> view;
+  view->GetRenderWindow()->SetOffScreenRendering(1);
+  view->GetRenderWindow()->SetSize(640, 420);
+  view->GetRenderer()->SetBackground(1.0, 1.0, 1.0);
+  vtkNew<vtkChartXY> chart;
+  view->GetScene()->AddItem(chart);
+  chart->SetShowLegend(true);
+  chart->SetTitle("Table 1: tessellated frames/s relative to the static mesh");
+  chart->GetAxis(vtkAxis::BOTTOM)->SetTitle("viewer distance (paper units; scaled to the tree)");
+  chart->GetAxis(vtkAxis::LEFT)->SetTitle("fps / fps static");
+  const unsigned char colours[2][3] = { { 200, 80, 40 }, { 40, 90, 200 } };
+  for (int c = 0; c < 2; ++c)
+  {
+    vtkPlot* line = chart->AddPlot(vtkChart::LINE);
+    line->SetInputData(table, 0, c + 1);
+    line->SetColor(colours[c][0], colours[c][1], colours[c][2], 255);
+    line->SetWidth(2.0);
+  }
+  view->GetRenderWindow()->Render();
+  vtkNew<vtkWindowToImageFilter> grab;
+  grab->SetInput(view->GetRenderWindow());
+  grab->ReadFrontBufferOff();
+  const std::string temporary = path + ".tmp";
+  vtkNew<vtkPNGWriter> png;
+  png->SetFileName(temporary.c_str());
+  png->SetInputConnection(grab->GetOutputPort());
+  png->Write();
+  if (png->GetErrorCode() != 0 || std::rename(temporary.c_str(), path.c_str()) != 0)
+  {
+    std::remove(temporary.c_str());
+    return false;
+  }
+  return true;
+}
+
+int BenchTable1(const std::string& obj, int frames, int width, int height, const std::string& plot)
+{
+  vtkNew<vtkXfrogReader> reader;
+  reader->SetFileName(obj.c_str());
+  vtkNew<vtkSkeletonExtractor> skeleton;
+  skeleton->SetInputConnection(reader->GetOutputPort(0));
+  vtkNew<vtkBranchWrapper> wrapper;
+  wrapper->SetInputConnection(skeleton->GetOutputPort());
+  vtkNew<vtkSkinWeighter> weighter;
+  weighter->SetInputConnection(wrapper->GetOutputPort());
+  weighter->Update();
+  vtkPolyData* base = weighter->GetOutput();
+  vtkPolyData* original = reader->GetOutput(0);
+  if (base->GetNumberOfCells() == 0 || original->GetNumberOfCells() == 0)
+  {
+    std::cerr << "table1: " << obj << " did not remodel\n";
+    return 1;
+  }
+
+  treerender::Scene tessellated(width, height), plain(width, height);
+  vtkNew<vtkTreeTessellationMapper> mapper; // the mapper's defaults
+  mapper->SetInputData(base);
+  mapper->ScalarVisibilityOff();
+  tessellated.Actor->SetMapper(mapper);
+  vtkNew<vtkPolyDataMapper> staticMapper;
+  staticMapper->SetInputData(original);
+  staticMapper->ScalarVisibilityOff();
+  plain.Actor->SetMapper(staticMapper);
+
+  double centre[3];
+  const double diagonal = treerender::CentreAndDiagonal(base, centre);
+  // Scale: the paper's farthest distance (66.5) becomes 3.5 diagonals, half a diagonal
+  // beyond the mapper's default MaxTessellationDistance = TessellationStartDistance =
+  // 3 diagonals, where every face is past the start and the base mesh alone is drawn.
+  const double scale = 3.5 * diagonal / 66.5;
+  const long long staticTriangles = treerender::TriangleCount(original);
+  std::printf("Table 1 on %s: base mesh %lld triangles, static input %lld triangles, "
+              "%dx%d window, %d frames each\n",
+    obj.c_str(), static_cast<long long>(base->GetNumberOfCells()), staticTriangles, width, height,
+    frames);
+  std::printf("distance scale: world = paper x %.4g (paper 66.5 = 3.5 x bounds diagonal %.4g)\n",
+    scale, diagonal);
+  std::printf("%8s %9s %7s %11s %9s %11s %9s %9s\n", "paper d", "world d", "x diag", "primitives",
+    "fps", "fps static", "ratio", "paper");
+  std::vector<double> paperDistance, measured, paper;
+  for (const Table1Row& row : PaperTable1)
+  {
+    const double d = row.PaperDistance * scale;
+    treerender::PlaceCamera(tessellated.Renderer, centre, d);
+    const double fps = treerender::TimeFrames(tessellated.Window, frames);
+    const long long primitives = static_cast<long long>(mapper->GetLastPrimitivesGenerated());
+    treerender::PlaceCamera(plain.Renderer, centre, d);
+    const double fpsStatic = treerender::TimeFrames(plain.Window, frames);
+    const double ratio = fps / fpsStatic, paperRatio = row.PaperFps / PaperStaticFps;
+    std::printf("%8.1f %9.3g %7.3f %11lld %9.1f %11.1f %9.3f %9.3f\n", row.PaperDistance, d,
+      d / diagonal, primitives, fps, fpsStatic, ratio, paperRatio);
+    paperDistance.push_back(row.PaperDistance);
+    measured.push_back(ratio);
+    paper.push_back(paperRatio);
+  }
+  if (!plot.empty())
+  {
+    if (!PlotTable1(plot, paperDistance, measured, paper))
+    {
+      std::cerr << "table1: cannot write " << plot << "\n";
+      return 1;
+    }
+    std::printf("plot -> %s\n", plot.c_str());
+  }
+  return 0;
+}
 } // namespace
 
 int main(int argc, char* argv[])
 {
   if (argc < 2)
   {
-    std::cerr << "usage: treeremodel-bench reader|skeleton|wrap [--branches N] [--dir D]\n";
+    std::cerr << "usage: treeremodel-bench reader|skeleton|wrap [--branches N] [--dir D]\n"
+                 "       treeremodel-bench table1 [--frames N] [--size WxH] [--obj FILE] "
+                 "[--plot OUT.png]\n";
     return 2;
   }
   const std::string what = argv[1];
   std::size_t branches = 100000;
   std::string dir = ".";
+  int frames = 20, width = 400, height = 500;
+  std::string obj = TREEREMODEL_SAMPLE_TREE, plot;
   for (int i = 2; i + 1 < argc; i += 2)
   {
     if (!std::strcmp(argv[i], "--branches"))
@@ -300,6 +458,26 @@ int main(int argc, char* argv[])
     {
       dir = argv[i + 1];
     }
+    else if (!std::strcmp(argv[i], "--frames"))
+    {
+      frames = std::max(1, std::atoi(argv[i + 1]));
+    }
+    else if (!std::strcmp(argv[i], "--size"))
+    {
+      if (std::sscanf(argv[i + 1], "%dx%d", &width, &height) != 2 || width < 1 || height < 1)
+      {
+        std::cerr << "--size needs WIDTHxHEIGHT\n";
+        return 2;
+      }
+    }
+    else if (!std::strcmp(argv[i], "--obj"))
+    {
+      obj = argv[i + 1];
+    }
+    else if (!std::strcmp(argv[i], "--plot"))
+    {
+      plot = argv[i + 1];
+    }
   }
   if (what == "reader")
   {
@@ -308,6 +486,10 @@ int main(int argc, char* argv[])
   if (what == "skeleton")
   {
     return BenchSkeleton(dir);
+  }
+  if (what == "table1")
+  {
+    return BenchTable1(obj, frames, width, height, plot);
   }
   if (what == "wrap")
   {

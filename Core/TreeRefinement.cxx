@@ -146,11 +146,17 @@ struct FaceOutput
 };
 
 // Fills `out` with face f's refined triangles (OpenGL's triangle tessellation layout).
-template <typename EyeDistance>
-void RefineFace(std::int64_t f, const RefinementInput& input, const refine::Uniforms& uniforms,
-  const refine::DisplacementMap& displacement, const EyeDistance& eye,
-  const std::vector<glm::vec4>& entries, const std::vector<glm::vec4>& boneTable,
-  const FaceTessellation& levels, int maxTessGenLevel, FaceOutput& out)
+template<typename EyeDistance>
+void RefineFace(std::int64_t f,
+  const RefinementInput& input,
+  const refine::Uniforms& uniforms,
+  const refine::DisplacementMap& displacement,
+  const EyeDistance& eye,
+  const std::vector<glm::vec4>& entries,
+  const std::vector<glm::vec4>& boneTable,
+  const FaceTessellation& levels,
+  int maxTessGenLevel,
+  FaceOutput& out)
 {
   out.Vertices.clear();
   out.Triangles.clear();
@@ -163,8 +169,8 @@ void RefineFace(std::int64_t f, const RefinementInput& input, const refine::Unif
   for (int k = 0; k < 3; ++k)
   {
     patch.Position[k] = input.Points[static_cast<std::size_t>(face[k])];
-    patch.UV[k] = input.TCoords.empty() ? glm::vec2(0.0f)
-                                        : input.TCoords[static_cast<std::size_t>(face[k])];
+    patch.UV[k] =
+      input.TCoords.empty() ? glm::vec2(0.0f) : input.TCoords[static_cast<std::size_t>(face[k])];
   }
   refine::FixSeam(patch.UV);
   patch.Bones = entries.data() + input.FaceBoneOffset[static_cast<std::size_t>(f)];
@@ -231,8 +237,8 @@ void RefineFace(std::int64_t f, const RefinementInput& input, const refine::Unif
     const bool forward = face[a] < face[b];
     for (int i = 1; i < n; ++i)
     {
-      outer[j].Ids.push_back(add(bary(j, 1.0f - x[i], x[i], 0.0f), 1, face[a], face[b],
-        forward ? i : n - i));
+      outer[j].Ids.push_back(
+        add(bary(j, 1.0f - x[i], x[i], 0.0f), 1, face[a], face[b], forward ? i : n - i));
       outer[j].Parameter.push_back(x[i]);
     }
     outer[j].Ids.push_back(corner[b]);
@@ -246,8 +252,8 @@ void RefineFace(std::int64_t f, const RefinementInput& input, const refine::Unif
     std::size_t i = 0, j = 0;
     while (i + 1 < p.Ids.size() || j + 1 < q.Ids.size())
     {
-      const bool advanceP = j + 1 >= q.Ids.size() ||
-        (i + 1 < p.Ids.size() && p.Parameter[i + 1] <= q.Parameter[j + 1]);
+      const bool advanceP =
+        j + 1 >= q.Ids.size() || (i + 1 < p.Ids.size() && p.Parameter[i + 1] <= q.Parameter[j + 1]);
       if (advanceP)
       {
         out.Triangles.push_back({ { p.Ids[i], p.Ids[i + 1], q.Ids[j] } });
@@ -377,8 +383,9 @@ std::int64_t PatchTriangleCount(const FaceTessellation& levels, int maxTessGenLe
   return outer + 6 * k * k - 2;
 }
 
-std::vector<FaceTessellation> ComputeFaceLevels(
-  const RefinementInput& input, const RefinementParameters& parameters, std::string& error)
+std::vector<FaceTessellation> ComputeFaceLevels(const RefinementInput& input,
+  const RefinementParameters& parameters,
+  std::string& error)
 {
   const std::size_t numFaces = input.Faces.size();
   std::vector<FaceTessellation> result;
@@ -407,14 +414,14 @@ std::vector<FaceTessellation> ComputeFaceLevels(
     hi = glm::max(hi, glm::dvec3(p));
   }
   const double diagonal = std::max(glm::length(hi - lo), 1e-12);
-  const double maxDistance = parameters.MaxTessellationDistance > 0.0
-    ? parameters.MaxTessellationDistance
-    : 3.0 * diagonal;
+  const double maxDistance =
+    parameters.MaxTessellationDistance > 0.0 ? parameters.MaxTessellationDistance : 3.0 * diagonal;
   const double startDistance =
     parameters.TessellationStartDistance > 0.0 ? parameters.TessellationStartDistance : maxDistance;
   refine::Uniforms u;
   u.MaxFaceArea = static_cast<float>(maxArea);
-  u.MaxTessellationLevel = static_cast<float>(std::min(std::max(parameters.MaxTessellationLevel, 1.0), 64.0));
+  u.MaxTessellationLevel =
+    static_cast<float>(std::min(std::max(parameters.MaxTessellationLevel, 1.0), 64.0));
   u.MaxTessellationDistance = static_cast<float>(maxDistance);
   u.TessellationStartDistance = static_cast<float>(startDistance);
 
@@ -467,8 +474,9 @@ std::vector<FaceTessellation> ComputeFaceLevels(
   return result;
 }
 
-RefinementResult RefineTree(
-  const RefinementInput& input, const RefinementParameters& parameters, unsigned threads)
+RefinementResult RefineTree(const RefinementInput& input,
+  const RefinementParameters& parameters,
+  unsigned threads)
 {
   RefinementResult result;
   result.Levels = ComputeFaceLevels(input, parameters, result.Error);
@@ -498,7 +506,8 @@ RefinementResult RefineTree(
     }
     for (int k = 0; k < 3; ++k)
     {
-      if (input.Faces[f][k] < 0 || static_cast<std::size_t>(input.Faces[f][k]) >= input.Points.size())
+      if (input.Faces[f][k] < 0 ||
+        static_cast<std::size_t>(input.Faces[f][k]) >= input.Points.size())
       {
         result.Error = "a triangle names a point that does not exist";
         return result;
@@ -540,8 +549,9 @@ RefinementResult RefineTree(
     u.MaxTessellationLevel =
       static_cast<float>(std::min(std::max(parameters.MaxTessellationLevel, 1.0), 64.0));
     u.MaxTessellationDistance = static_cast<float>(maxDistance);
-    u.TessellationStartDistance = static_cast<float>(
-      parameters.TessellationStartDistance > 0.0 ? parameters.TessellationStartDistance : maxDistance);
+    u.TessellationStartDistance = static_cast<float>(parameters.TessellationStartDistance > 0.0
+        ? parameters.TessellationStartDistance
+        : maxDistance);
     u.WidthMode = parameters.WidthMode;
     u.MinimumWidthFraction = static_cast<float>(parameters.MinimumWidthFraction);
     u.JunctionFalloff = static_cast<float>(parameters.JunctionFalloff);
@@ -563,14 +573,23 @@ RefinementResult RefineTree(
   {
     threads = std::max(1u, std::thread::hardware_concurrency());
   }
-  threads = static_cast<unsigned>(std::min<std::size_t>(threads, std::max<std::size_t>(numFaces / 64, 1)));
+  threads =
+    static_cast<unsigned>(std::min<std::size_t>(threads, std::max<std::size_t>(numFaces / 64, 1)));
   std::vector<FaceOutput> outputs(numFaces);
   auto work = [&](std::size_t begin, std::size_t end)
   {
     for (std::size_t f = begin; f < end; ++f)
     {
-      RefineFace(static_cast<std::int64_t>(f), input, u, *displacement, eyeDistance, entries,
-        boneTable, result.Levels[f], parameters.MaxTessGenLevel, outputs[f]);
+      RefineFace(static_cast<std::int64_t>(f),
+        input,
+        u,
+        *displacement,
+        eyeDistance,
+        entries,
+        boneTable,
+        result.Levels[f],
+        parameters.MaxTessGenLevel,
+        outputs[f]);
     }
   };
   if (threads <= 1)

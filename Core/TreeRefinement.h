@@ -95,12 +95,14 @@ int OddSegments(float level, int maxTessGenLevel);
 std::int64_t PatchTriangleCount(const FaceTessellation& levels, int maxTessGenLevel);
 
 /// Control stage levels of every face (exactly the GPU's formula, in float).
-std::vector<FaceTessellation> ComputeFaceLevels(
-  const RefinementInput& input, const RefinementParameters& parameters, std::string& error);
+std::vector<FaceTessellation> ComputeFaceLevels(const RefinementInput& input,
+  const RefinementParameters& parameters,
+  std::string& error);
 
 /// The whole refinement: levels, pattern, Expression 3 placement. `threads` 0: all cores.
-RefinementResult RefineTree(
-  const RefinementInput& input, const RefinementParameters& parameters, unsigned threads = 0);
+RefinementResult RefineTree(const RefinementInput& input,
+  const RefinementParameters& parameters,
+  unsigned threads = 0);
 
 } // namespace treeremodel
 

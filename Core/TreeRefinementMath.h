@@ -148,12 +148,14 @@ inline void FixSeam(glm::vec2 uv[3])
 }
 
 /// treeEvaluate (Expression 3). `eye` maps a model point to its eye-space distance.
-template <typename EyeDistance>
-glm::vec3 Evaluate(const Patch& patch, glm::vec3 b, const Uniforms& u,
-  const DisplacementMap& displacement, const EyeDistance& eye)
+template<typename EyeDistance>
+glm::vec3 Evaluate(const Patch& patch,
+  glm::vec3 b,
+  const Uniforms& u,
+  const DisplacementMap& displacement,
+  const EyeDistance& eye)
 {
-  const glm::vec3 p =
-    b.x * patch.Position[0] + b.y * patch.Position[1] + b.z * patch.Position[2];
+  const glm::vec3 p = b.x * patch.Position[0] + b.y * patch.Position[1] + b.z * patch.Position[2];
   const glm::vec2 uv = b.x * patch.UV[0] + b.y * patch.UV[1] + b.z * patch.UV[2];
   float bump = 0.0f;
   if (u.DisplacementScale != 0.0f)
@@ -211,9 +213,15 @@ glm::vec3 Evaluate(const Patch& patch, glm::vec3 b, const Uniforms& u,
 }
 
 /// treeTangent: one-sided difference along barycentric direction d, inside the face.
-template <typename EyeDistance>
-glm::vec3 Tangent(const Patch& patch, glm::vec3 b, glm::vec3 p, glm::vec3 d, float h,
-  const Uniforms& u, const DisplacementMap& displacement, const EyeDistance& eye)
+template<typename EyeDistance>
+glm::vec3 Tangent(const Patch& patch,
+  glm::vec3 b,
+  glm::vec3 p,
+  glm::vec3 d,
+  float h,
+  const Uniforms& u,
+  const DisplacementMap& displacement,
+  const EyeDistance& eye)
 {
   const glm::vec3 q = b + h * d;
   if (std::min(q.x, std::min(q.y, q.z)) >= 0.0f)
@@ -224,9 +232,14 @@ glm::vec3 Tangent(const Patch& patch, glm::vec3 b, glm::vec3 p, glm::vec3 d, flo
 }
 
 /// The position and model-space normal of the evaluation stage's main.
-template <typename EyeDistance>
-void EvaluateVertex(const Patch& patch, glm::vec3 b, const Uniforms& u,
-  const DisplacementMap& displacement, const EyeDistance& eye, glm::vec3& p, glm::vec3& n)
+template<typename EyeDistance>
+void EvaluateVertex(const Patch& patch,
+  glm::vec3 b,
+  const Uniforms& u,
+  const DisplacementMap& displacement,
+  const EyeDistance& eye,
+  glm::vec3& p,
+  glm::vec3& n)
 {
   p = Evaluate(patch, b, u, displacement, eye);
   const float h = 0.02f;

@@ -108,10 +108,17 @@ int vtkTreeRefinement::RequestData(vtkInformation*,
   vtkDataArray* branchLength = field("BoneBranchLength");
   vtkDataArray* rootWidth = field("BoneBranchRootWidth");
   const std::pair<const char*, vtkDataArray*> required[] = { { "FaceArea", area },
-    { "Level", level }, { "FaceBoneOffset", offset }, { "FaceBoneCount", count },
-    { "FaceBones", faceBones }, { "FaceBoneWeights", faceWeights }, { "BoneStart", start },
-    { "BoneEnd", end }, { "BoneArcLength", arc }, { "BoneLevel", boneLevel },
-    { "BoneBranchLength", branchLength }, { "BoneBranchRootWidth", rootWidth } };
+    { "Level", level },
+    { "FaceBoneOffset", offset },
+    { "FaceBoneCount", count },
+    { "FaceBones", faceBones },
+    { "FaceBoneWeights", faceWeights },
+    { "BoneStart", start },
+    { "BoneEnd", end },
+    { "BoneArcLength", arc },
+    { "BoneLevel", boneLevel },
+    { "BoneBranchLength", branchLength },
+    { "BoneBranchRootWidth", rootWidth } };
   for (const auto& r : required)
   {
     if (!r.second)
@@ -147,8 +154,9 @@ int vtkTreeRefinement::RequestData(vtkInformation*,
     in.TCoords.resize(static_cast<std::size_t>(numPoints));
     for (vtkIdType i = 0; i < numPoints; ++i)
     {
-      in.TCoords[static_cast<std::size_t>(i)] = glm::vec2(
-        static_cast<float>(tcoords->GetComponent(i, 0)), static_cast<float>(tcoords->GetComponent(i, 1)));
+      in.TCoords[static_cast<std::size_t>(i)] =
+        glm::vec2(static_cast<float>(tcoords->GetComponent(i, 0)),
+          static_cast<float>(tcoords->GetComponent(i, 1)));
     }
   }
   in.Faces.reserve(static_cast<std::size_t>(numFaces));
@@ -180,7 +188,8 @@ int vtkTreeRefinement::RequestData(vtkInformation*,
   auto vec3 = [](vtkDataArray* a, vtkIdType i)
   {
     return glm::vec3(static_cast<float>(a->GetComponent(i, 0)),
-      static_cast<float>(a->GetComponent(i, 1)), static_cast<float>(a->GetComponent(i, 2)));
+      static_cast<float>(a->GetComponent(i, 1)),
+      static_cast<float>(a->GetComponent(i, 2)));
   };
   for (vtkIdType b = 0; b < start->GetNumberOfTuples(); ++b)
   {
@@ -209,7 +218,8 @@ int vtkTreeRefinement::RequestData(vtkInformation*,
   }
 
   treeremodel::RefinementParameters p;
-  p.CameraPosition = glm::dvec3(this->CameraPosition[0], this->CameraPosition[1], this->CameraPosition[2]);
+  p.CameraPosition =
+    glm::dvec3(this->CameraPosition[0], this->CameraPosition[1], this->CameraPosition[2]);
   p.MaxTessellationLevel = this->MaxTessellationLevel;
   p.MaxTessellationDistance = this->MaxTessellationDistance;
   p.TessellationStartDistance = this->TessellationStartDistance;
@@ -288,7 +298,8 @@ int vtkTreeRefinement::RequestData(vtkInformation*,
   {
     for (int k = 0; k < 3; ++k)
     {
-      connectivity->SetValue(3 * t + k, static_cast<vtkIdType>(r.Triangles[static_cast<std::size_t>(t)][k]));
+      connectivity->SetValue(
+        3 * t + k, static_cast<vtkIdType>(r.Triangles[static_cast<std::size_t>(t)][k]));
     }
     offsets->SetValue(t, 3 * t);
     source->SetValue(t, static_cast<vtkIdType>(r.SourceFace[static_cast<std::size_t>(t)]));

@@ -28,4 +28,4 @@ vtk_module_add_module(TreeRemodel::Rendering
 # The tessellation stages are compiled with direct GL calls (VTK 9.1's vtkShader
 # knows no such stage).
 find_package(OpenGL REQUIRED)
-vtk_module_link(TreeRemodel::Rendering PRIVATE OpenGL::GL)
+vtk_module_link(TreeRemodel::Rendering PRIVATE OpenGL::GL TreeRemodelCore)

@@ -31,6 +31,8 @@
 #include "vtkTreeTessellationProgram.h"
 #include "vtk_glew.h"
 
+#include "TreeRefinementMath.h"
+
 #include "vtkTreeTessellationTCS.h"
 #include "vtkTreeTessellationTES.h"
 #include "vtkTreeTessellationVS.h"
@@ -84,71 +86,10 @@ std::string Trim(const std::string& s)
   return s.substr(first, last - first + 1);
 }
 
-// Deterministic, tileable value noise on a period x period lattice.
-class PeriodicNoise
-{
-public:
-  PeriodicNoise(int period, std::uint32_t seed)
-    : Period(period)
-    , Values(static_cast<std::size_t>(period * period))
-  {
-    std::uint32_t state = seed;
-    for (auto& v : this->Values)
-    {
-      state = state * 1664525u + 1013904223u;
-      v = static_cast<double>(state >> 8) / static_cast<double>(1u << 24);
-    }
-  }
-  // x, y in lattice units; the result repeats every Period in both.
-  double operator()(double x, double y) const
-  {
-    const double fx = std::floor(x), fy = std::floor(y);
-    const int x0 = static_cast<int>(fx), y0 = static_cast<int>(fy);
-    const double tx = x - fx, ty = y - fy;
-    const double sx = tx * tx * (3.0 - 2.0 * tx), sy = ty * ty * (3.0 - 2.0 * ty);
-    auto at = [this](int i, int j)
-    {
-      i = ((i % this->Period) + this->Period) % this->Period;
-      j = ((j % this->Period) + this->Period) % this->Period;
-      return this->Values[static_cast<std::size_t>(j * this->Period + i)];
-    };
-    const double a = at(x0, y0) + sx * (at(x0 + 1, y0) - at(x0, y0));
-    const double b = at(x0, y0 + 1) + sx * (at(x0 + 1, y0 + 1) - at(x0, y0 + 1));
-    return a + sy * (b - a);
-  }
-
-private:
-  int Period;
-  std::vector<double> Values;
-};
-
-// Procedural bark: furrows running along the branch (v), wavering with a low
-// frequency noise, plus fine roughness. Tiles in u and v, values in [0, 1].
+// The bark map is shared with the CPU refinement (vtkTreeRefinement).
 std::vector<float> BuildBarkMap(int size)
 {
-  const PeriodicNoise warp(4, 7u), detail(32, 11u), plates(8, 23u);
-  std::vector<double> h(static_cast<std::size_t>(size * size));
-  const double furrows = 10.0; // around the branch
-  for (int j = 0; j < size; ++j)
-  {
-    for (int i = 0; i < size; ++i)
-    {
-      const double u = static_cast<double>(i) / size, v = static_cast<double>(j) / size;
-      const double phase = furrows * u + 0.8 * (warp(4.0 * u, 4.0 * v) - 0.5);
-      const double ridge = 1.0 - std::pow(std::fabs(std::sin(vtkMath::Pi() * phase)), 0.6);
-      const double value =
-        0.6 * (1.0 - ridge) + 0.25 * plates(8.0 * u, 8.0 * v) + 0.15 * detail(32.0 * u, 32.0 * v);
-      h[static_cast<std::size_t>(j * size + i)] = value;
-    }
-  }
-  const auto range = std::minmax_element(h.begin(), h.end());
-  const double lo = *range.first, span = std::max(*range.second - lo, 1e-12);
-  std::vector<float> out(h.size());
-  for (std::size_t k = 0; k < h.size(); ++k)
-  {
-    out[k] = static_cast<float>((h[k] - lo) / span);
-  }
-  return out;
+  return treeremodel::refine::BuildBarkMap(size);
 }
 
 vtkDataArray* CellArray(vtkPolyData* poly, const char* name)

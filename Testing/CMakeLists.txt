@@ -49,6 +49,20 @@ add_test(NAME CLI.RemodelMesh COMMAND sh -c
 add_test(NAME CLI.RemodelBadInputWritesNothing COMMAND sh -c
   "printf 'v 1 2\\nf 1 2 3\\n' > '${TREEREMODEL_TEST_TEMP}/bad.obj'; rm -f '${TREEREMODEL_TEST_TEMP}/bad-skel.vtp'; if '$<TARGET_FILE:tree-remodel>' remodel '${TREEREMODEL_TEST_TEMP}/bad.obj' --skeleton '${TREEREMODEL_TEST_TEMP}/bad-skel.vtp'; then exit 1; fi; test ! -e '${TREEREMODEL_TEST_TEMP}/bad-skel.vtp' && test ! -e '${TREEREMODEL_TEST_TEMP}/bad-skel.vtp.tmp'")
 
+# render draws offscreen: these need the suite's X server (scripts/run-headless.sh).
+set(render_small "--size 120x150 --frames 2")
+set(check_render "${CMAKE_CURRENT_SOURCE_DIR}/Python/check_render_json.py")
+add_test(NAME CLI.RenderJson COMMAND sh -c
+  "'$<TARGET_FILE:tree-remodel>' render '${sample}' ${render_small} --json > '${TREEREMODEL_TEST_TEMP}/cli-render.json' && python3 '${check_render}' '${TREEREMODEL_TEST_TEMP}/cli-render.json' tessellated")
+add_test(NAME CLI.RenderStaticCountsFileTriangles COMMAND sh -c
+  "'$<TARGET_FILE:tree-remodel>' render '${sample}' --static ${render_small} --json > '${TREEREMODEL_TEST_TEMP}/cli-render-static.json' && python3 '${check_render}' '${TREEREMODEL_TEST_TEMP}/cli-render-static.json' static '${sample}'")
+add_test(NAME CLI.RenderVtpImage COMMAND sh -c
+  "rm -f '${TREEREMODEL_TEST_TEMP}/cli-render.png' && '$<TARGET_FILE:tree-remodel>' remodel '${sample}' --mesh '${TREEREMODEL_TEST_TEMP}/cli-render-mesh.vtp' && '$<TARGET_FILE:tree-remodel>' render '${TREEREMODEL_TEST_TEMP}/cli-render-mesh.vtp' ${render_small} --distance 10 --image '${TREEREMODEL_TEST_TEMP}/cli-render.png' --json > '${TREEREMODEL_TEST_TEMP}/cli-render-vtp.json' && python3 '${check_render}' '${TREEREMODEL_TEST_TEMP}/cli-render-vtp.json' tessellated && test -s '${TREEREMODEL_TEST_TEMP}/cli-render.png' && test ! -e '${TREEREMODEL_TEST_TEMP}/cli-render.png.tmp'")
+add_test(NAME CLI.RenderBadFileFails COMMAND sh -c
+  "printf 'v 1 2\\nf 1 2 3\\n' > '${TREEREMODEL_TEST_TEMP}/bad-render.obj'; rm -f '${TREEREMODEL_TEST_TEMP}/bad-render.png'; if '$<TARGET_FILE:tree-remodel>' render '${TREEREMODEL_TEST_TEMP}/bad-render.obj' --image '${TREEREMODEL_TEST_TEMP}/bad-render.png' 2> '${TREEREMODEL_TEST_TEMP}/bad-render.err'; then exit 1; fi; grep -q 'error: .*bad-render.obj' '${TREEREMODEL_TEST_TEMP}/bad-render.err' && test ! -e '${TREEREMODEL_TEST_TEMP}/bad-render.png'")
+add_test(NAME CLI.RenderBadOptionFails COMMAND tree-remodel render "${sample}" --size 12by3)
+set_tests_properties(CLI.RenderBadOptionFails PROPERTIES WILL_FAIL ON)
+
 # Rendering regression tests: vtkRegressionTestImage against Testing/Data/Baseline.
 # They need an OpenGL context: the suite runs under scripts/run-headless.sh.
 set(rendering_tests
@@ -57,7 +71,8 @@ set(rendering_tests
   TestTreeTessellationFar.cxx
   TestTreeTessellationMiddle.cxx
   TestTreeTessellationNear.cxx
-  TestTreeTessellationPrimitives.cxx)
+  TestTreeTessellationPrimitives.cxx
+  TestTreeRefinementMatchesGPU.cxx)
 create_test_sourcelist(rendering_sources TreeRemodelRenderingTests.cxx ${rendering_tests})
 list(TRANSFORM rendering_tests PREPEND "Rendering/")
 add_executable(TreeRemodelRenderingTests TreeRemodelRenderingTests.cxx ${rendering_tests})
@@ -76,7 +91,8 @@ foreach (test IN ITEMS TestBaseMeshRendering TestTreeTessellationFar TestTreeTes
       -T "${TREEREMODEL_TEST_TEMP}")
 endforeach ()
 # Counting tests: no image.
-foreach (test IN ITEMS TestTreeTessellationFallback TestTreeTessellationPrimitives)
+foreach (test IN ITEMS TestTreeTessellationFallback TestTreeTessellationPrimitives
+    TestTreeRefinementMatchesGPU)
   add_test(NAME Rendering.${test}
     COMMAND TreeRemodelRenderingTests ${test} -D "${TREEREMODEL_TEST_DATA}")
 endforeach ()

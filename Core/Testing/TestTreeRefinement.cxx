@@ -53,8 +53,8 @@ TEST(TreeRefinement, PatchCountFormula)
     return PatchTriangleCount(t, 64);
   };
   EXPECT_EQ(count(1, 1, 1, 1), 1);
-  EXPECT_EQ(count(3, 3, 3, 3), 13);  // 9 outer segments + 6 - 2
-  EXPECT_EQ(count(1, 3, 1, 1), 9);   // inner 1 + epsilon: 5 outer segments + 6 - 2
+  EXPECT_EQ(count(3, 3, 3, 3), 13); // 9 outer segments + 6 - 2
+  EXPECT_EQ(count(1, 3, 1, 1), 9);  // inner 1 + epsilon: 5 outer segments + 6 - 2
   EXPECT_EQ(count(5, 5, 5, 5), 37);
   EXPECT_EQ(count(0, 0, 0, 0), 0);
   EXPECT_EQ(count(16, 16, 16, 16), 3 * 17 + 6 * 64 - 2);

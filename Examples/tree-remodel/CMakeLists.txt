@@ -2,6 +2,9 @@
 find_package(nlohmann_json 3 REQUIRED)
 add_executable(tree-remodel tree-remodel.cxx)
 target_link_libraries(tree-remodel PRIVATE
-  TreeRemodel::Filters TreeRemodelCore nlohmann_json::nlohmann_json
-  VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
-vtk_module_autoinit(TARGETS tree-remodel MODULES TreeRemodel::Filters VTK::IOXML)
+  TreeRemodel::Filters TreeRemodel::Rendering TreeRemodelCore nlohmann_json::nlohmann_json
+  VTK::CommonCore VTK::CommonDataModel VTK::IOXML VTK::IOImage VTK::RenderingCore
+  VTK::RenderingOpenGL2)
+vtk_module_autoinit(TARGETS tree-remodel
+  MODULES TreeRemodel::Filters TreeRemodel::Rendering VTK::IOXML VTK::IOImage
+    VTK::RenderingOpenGL2)

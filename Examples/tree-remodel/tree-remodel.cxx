@@ -7,6 +7,8 @@
 //   tree-remodel generate OUT.obj [--branches N] [--levels L] [--seed S]
 //                        [--layout quads|triangles|tube|arbaro] [--names xfrog|lower|upper]
 //                        [--leaves] [--z-up] [--whorls] [--truth TRUTH.json]
+//   tree-remodel render FILE [--distance D] [--size WxH] [--frames N] [--image OUT.png]
+//                        [--static] [--json]
 //
 // Errors go to stderr and the exit status is non-zero. Outputs are written to a
 // temporary file next to the target and renamed, so a failure never leaves a
@@ -23,19 +25,27 @@
 #include "vtkSkeletonExtractor.h"
 #include "vtkSkinWeighter.h"
 #include "vtkStringArray.h"
+#include "vtkPNGWriter.h"
+#include "vtkTreeTessellationMapper.h"
+#include "vtkWindowToImageFilter.h"
+#include "vtkXMLPolyDataReader.h"
 #include "vtkXMLPolyDataWriter.h"
 #include "vtkXfrogReader.h"
 
 #include "TreeGenerator.h"
+#include "TreeRenderTiming.h"
 
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cstdio>
+#include <cctype>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -48,7 +58,13 @@ constexpr const char* Usage =
   "                       [--file-widths] [--skeleton S.vtp] [--mesh M.vtp]\n"
   "  tree-remodel generate OUT.obj [--branches N] [--levels L] [--seed S]\n"
   "                       [--layout quads|triangles|tube|arbaro] [--names xfrog|lower|upper]\n"
-  "                       [--leaves] [--z-up] [--whorls] [--truth TRUTH.json]\n";
+  "                       [--leaves] [--z-up] [--whorls] [--truth TRUTH.json]\n"
+  "  tree-remodel render FILE [--distance D] [--size WxH] [--frames N] [--image OUT.png]\n"
+  "                       [--static] [--json]\n"
+  "      FILE: an Xfrog .obj (remodelled on the fly) or a remodelled .vtp (remodel --mesh).\n"
+  "      Draws offscreen with vtkTreeTessellationMapper, the camera D world units from the\n"
+  "      centre of the tree's bounds (default 1.5 x their diagonal); --static draws the\n"
+  "      .obj's own branch faces with vtkPolyDataMapper instead (the baseline).\n";
 
 /// Collects VTK errors so they reach stderr once, cleanly, without VTK's banner.
 class ErrorCollector : public vtkCommand
@@ -433,6 +449,182 @@ int Generate(int argc, char* argv[])
             << " levels -> " << out << "\n";
   return 0;
 }
+
+bool EndsWith(const std::string& s, const std::string& tail)
+{
+  return s.size() >= tail.size() &&
+    std::equal(tail.rbegin(), tail.rend(), s.rbegin(),
+      [](char a, char b) { return std::tolower(static_cast<unsigned char>(a)) == b; });
+}
+
+bool ParseNumber(const std::string& text, double& value)
+{
+  std::istringstream in(text);
+  in >> value;
+  return in && in.peek() == std::char_traits<char>::eof() && std::isfinite(value);
+}
+
+int Render(int argc, char* argv[])
+{
+  Arguments args;
+  std::string error;
+  if (!ParseArguments(argc, argv, { "--distance", "--size", "--frames", "--image" },
+        { "--static", "--json" }, args, error) ||
+    args.Positional.size() != 1)
+  {
+    return Fail(error.empty() ? std::string("render needs exactly one FILE\n") + Usage : error);
+  }
+  const std::string file = args.Positional[0];
+  const bool isStatic = args.Options.count("--static") > 0;
+  int width = 400, height = 500, frames = 10;
+  if (args.Options.count("--size"))
+  {
+    char x = 0, extra = 0;
+    std::istringstream in(args.Options["--size"]);
+    if (!(in >> width >> x >> height) || x != 'x' || (in >> extra) || width < 1 || height < 1 ||
+      width > 8192 || height > 8192)
+    {
+      return Fail("--size needs WIDTHxHEIGHT, e.g. 400x500, got '" + args.Options["--size"] + "'");
+    }
+  }
+  if (args.Options.count("--frames"))
+  {
+    double n = 0.0;
+    if (!ParseNumber(args.Options["--frames"], n) || n < 1 || n != std::floor(n) || n > 1e6)
+    {
+      return Fail("--frames needs a positive whole number, got '" + args.Options["--frames"] + "'");
+    }
+    frames = static_cast<int>(n);
+  }
+  double distance = 0.0;
+  if (args.Options.count("--distance") &&
+    (!ParseNumber(args.Options["--distance"], distance) || distance <= 0.0))
+  {
+    return Fail("--distance needs a positive number, got '" + args.Options["--distance"] + "'");
+  }
+
+  // The mesh to draw: the remodelled base mesh, or with --static the file's own faces.
+  vtkNew<ErrorCollector> errors;
+  vtkSmartPointer<vtkPolyData> mesh;
+  const bool vtp = EndsWith(file, ".vtp");
+  if (vtp)
+  {
+    vtkNew<vtkXMLPolyDataReader> reader;
+    errors->Watch(reader);
+    reader->SetFileName(file.c_str());
+    reader->Update();
+    mesh = reader->GetOutput();
+  }
+  else
+  {
+    vtkNew<vtkXfrogReader> reader;
+    errors->Watch(reader);
+    reader->SetFileName(file.c_str());
+    if (isStatic)
+    {
+      reader->Update();
+      mesh = reader->GetOutput(0); // branches only: the part that is remodelled
+    }
+    else
+    {
+      vtkNew<vtkSkeletonExtractor> skeleton;
+      errors->Watch(skeleton);
+      skeleton->SetInputConnection(reader->GetOutputPort(0));
+      vtkNew<vtkBranchWrapper> wrapper;
+      errors->Watch(wrapper);
+      wrapper->SetInputConnection(skeleton->GetOutputPort());
+      vtkNew<vtkSkinWeighter> weighter;
+      errors->Watch(weighter);
+      weighter->SetInputConnection(wrapper->GetOutputPort());
+      weighter->Update();
+      mesh = weighter->GetOutput();
+    }
+  }
+  if (!errors->Errors.empty() || !mesh || mesh->GetNumberOfCells() == 0)
+  {
+    return FailAll(*errors, "nothing to render in " + file);
+  }
+  if (!isStatic && !mesh->GetFieldData()->GetArray("FaceBones"))
+  {
+    return Fail(file + " is not a remodelled mesh (no FaceBones); write one with remodel --mesh");
+  }
+
+  treerender::Scene scene(width, height);
+  vtkSmartPointer<vtkPolyDataMapper> mapper;
+  vtkTreeTessellationMapper* tessellation = nullptr;
+  if (isStatic)
+  {
+    mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+  }
+  else
+  {
+    auto t = vtkSmartPointer<vtkTreeTessellationMapper>::New();
+    tessellation = t;
+    mapper = t;
+  }
+  mapper->SetInputData(mesh);
+  mapper->ScalarVisibilityOff();
+  scene.Actor->SetMapper(mapper);
+  double centre[3];
+  const double diagonal = treerender::CentreAndDiagonal(mesh, centre);
+  if (distance <= 0.0)
+  {
+    distance = 1.5 * diagonal;
+  }
+  treerender::PlaceCamera(scene.Renderer, centre, distance);
+  const double fps = treerender::TimeFrames(scene.Window, frames);
+
+  const long long baseTriangles = treerender::TriangleCount(mesh);
+  long long primitives = baseTriangles;
+  bool tessellated = false;
+  if (tessellation)
+  {
+    primitives = static_cast<long long>(tessellation->GetLastPrimitivesGenerated());
+    tessellated = tessellation->GetLastDrawTessellated();
+  }
+
+  if (args.Options.count("--image"))
+  {
+    const std::string out = args.Options["--image"];
+    const std::string temporary = out + ".tmp";
+    vtkNew<vtkWindowToImageFilter> grab;
+    grab->SetInput(scene.Window);
+    grab->ReadFrontBufferOff();
+    vtkNew<vtkPNGWriter> png;
+    png->SetFileName(temporary.c_str());
+    png->SetInputConnection(grab->GetOutputPort());
+    png->Write();
+    if (png->GetErrorCode() != 0 || std::rename(temporary.c_str(), out.c_str()) != 0)
+    {
+      std::remove(temporary.c_str());
+      return Fail("cannot write " + out);
+    }
+  }
+
+  if (args.Options.count("--json"))
+  {
+    nlohmann::json j;
+    j["file"] = file;
+    j["mode"] = isStatic ? "static" : "tessellated";
+    j["tessellated"] = tessellated;
+    j["distance"] = distance;
+    j["diagonal"] = diagonal;
+    j["size"] = { width, height };
+    j["frames"] = frames;
+    j["fps"] = fps;
+    j["primitives"] = primitives;
+    j["triangles_base"] = baseTriangles;
+    std::cout << j.dump(2) << "\n";
+  }
+  else
+  {
+    std::cout << (isStatic ? "static" : (tessellated ? "tessellated" : "base mesh (no tessellation)"))
+              << ": " << primitives << " primitives (" << baseTriangles << " base triangles), "
+              << fps << " frames/s over " << frames << " frames at distance " << distance
+              << " (bounds diagonal " << diagonal << ")\n";
+  }
+  return 0;
+}
 } // namespace
 
 int main(int argc, char* argv[])
@@ -446,6 +638,10 @@ int main(int argc, char* argv[])
   if (command == "info")
   {
     return Info(argc, argv);
+  }
+  if (command == "render")
+  {
+    return Render(argc, argv);
   }
   if (command == "remodel")
   {

@@ -1,0 +1,110 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Offscreen scene, camera and frame timing shared by `tree-remodel render` and
+// `treeremodel-bench table1`, so the CLI and the benchmark measure the same way.
+#ifndef TreeRenderTiming_h
+#define TreeRenderTiming_h
+
+#include "vtkActor.h"
+#include "vtkCamera.h"
+#include "vtkCellArray.h"
+#include "vtkPolyData.h"
+#include "vtkPolyDataMapper.h"
+#include "vtkProperty.h"
+#include "vtkRenderWindow.h"
+#include "vtkRenderer.h"
+#include "vtkSmartPointer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace treerender
+{
+struct Scene
+{
+  vtkSmartPointer<vtkRenderer> Renderer = vtkSmartPointer<vtkRenderer>::New();
+  vtkSmartPointer<vtkRenderWindow> Window = vtkSmartPointer<vtkRenderWindow>::New();
+  vtkSmartPointer<vtkActor> Actor = vtkSmartPointer<vtkActor>::New();
+
+  Scene(int width, int height)
+  {
+    this->Window->SetOffScreenRendering(1);
+    this->Window->SetSize(width, height);
+    this->Window->SetMultiSamples(0);
+    this->Window->AddRenderer(this->Renderer);
+    this->Renderer->SetBackground(1.0, 1.0, 1.0);
+    this->Renderer->AddActor(this->Actor);
+    vtkProperty* p = this->Actor->GetProperty();
+    p->SetColor(0.55, 0.40, 0.28); // bark brown
+    p->SetAmbient(0.15);
+    p->SetDiffuse(0.85);
+    p->SetSpecular(0.1);
+  }
+};
+
+/// Centre and diagonal of a data set's bounds.
+inline double CentreAndDiagonal(vtkPolyData* data, double centre[3])
+{
+  double b[6];
+  data->GetBounds(b);
+  double d2 = 0.0;
+  for (int i = 0; i < 3; ++i)
+  {
+    centre[i] = 0.5 * (b[2 * i] + b[2 * i + 1]);
+    d2 += (b[2 * i + 1] - b[2 * i]) * (b[2 * i + 1] - b[2 * i]);
+  }
+  return std::sqrt(d2);
+}
+
+/// Camera `distance` from `target`, a little from the side and above (+y up, as Xfrog
+/// trees grow), 30 degree view angle.
+inline void PlaceCamera(vtkRenderer* renderer, const double target[3], double distance)
+{
+  vtkCamera* camera = renderer->GetActiveCamera();
+  const double azimuth = 0.5, elevation = 0.15; // radians
+  camera->SetFocalPoint(target[0], target[1], target[2]);
+  camera->SetPosition(target[0] + distance * std::cos(elevation) * std::sin(azimuth),
+    target[1] + distance * std::sin(elevation),
+    target[2] + distance * std::cos(elevation) * std::cos(azimuth));
+  camera->SetViewUp(0.0, 1.0, 0.0);
+  camera->SetViewAngle(30.0);
+  renderer->ResetCameraClippingRange();
+}
+
+/// Frames per second over `frames` renders after one warm-up render (shader
+/// compilation and uploads); each frame waits for the GPU to finish.
+inline double TimeFrames(vtkRenderWindow* window, int frames)
+{
+  window->Render();
+  window->WaitForCompletion();
+  const auto start = std::chrono::steady_clock::now();
+  for (int i = 0; i < frames; ++i)
+  {
+    window->Render();
+    window->WaitForCompletion();
+  }
+  const double seconds =
+    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return seconds > 0.0 ? frames / seconds : 0.0;
+}
+
+/// Triangles vtkPolyDataMapper draws for the polygons and strips of `data`.
+inline long long TriangleCount(vtkPolyData* data)
+{
+  long long n = 0;
+  for (vtkCellArray* cells : { data->GetPolys(), data->GetStrips() })
+  {
+    if (!cells)
+    {
+      continue;
+    }
+    for (vtkIdType c = 0; c < cells->GetNumberOfCells(); ++c)
+    {
+      n += std::max<vtkIdType>(cells->GetCellSize(c) - 2, 0);
+    }
+  }
+  return n;
+}
+}
+
+#endif
