@@ -60,15 +60,20 @@ struct ChunkResult
   const char* Begin = nullptr;
   const char* End = nullptr;
 
-  std::vector<float> Positions;
+  // The first chunk's arrays become the mesh's (Stitch appends the others),
+  // so it reserves for the whole data and its FaceEnds starts with a 0.
+  bool First = false;
+  std::size_t ReserveBytes = 0; // data size to reserve the arrays for
+
+  LargeVector<float> Positions;
   Int64 NumTexCoords = 0;
   Int64 NumNormals = 0;
-  std::vector<Int64> FaceEnds; // chunk-local corner end offset per face
-  std::vector<Int32> Corners;  // absolute, or chunk-relative where RelBits is set
+  LargeVector<Int64> FaceEnds; // chunk-local corner end offset per face
+  LargeVector<Int32> Corners;  // absolute, or chunk-relative where RelBits is set
   std::vector<std::uint64_t> RelBits;
-  std::vector<Int32> FaceState;  // index into States, Unset = state at chunk start
-  std::vector<Int32> FaceSmooth; // Unset = smoothing at chunk start
-  std::vector<Int64> FaceLine;   // chunk-local, 0-based
+  LargeVector<Int32> FaceState;  // index into States, Unset = state at chunk start
+  LargeVector<Int32> FaceSmooth; // Unset = smoothing at chunk start
+  LargeVector<Int64> FaceLine;   // chunk-local, 0-based
   std::vector<std::string> Names;
   std::vector<GroupState> States;
   bool HasG = false;
@@ -278,6 +283,10 @@ public:
   void Run()
   {
     this->Reserve();
+    if (this->R.First)
+    {
+      this->R.FaceEnds.push_back(0);
+    }
     Int64 line = 0;
     while (this->P < this->E)
     {
@@ -319,8 +328,10 @@ private:
   void Reserve()
   {
     // Estimate counts from a sample; the vectors still grow if it is off.
+    // Untouched capacity costs no memory, only address space.
     const std::size_t size = static_cast<std::size_t>(this->E - this->P);
     const std::size_t sampleSize = std::min<std::size_t>(size, 1 << 18);
+    const std::size_t reserveSize = std::max(size, this->R.ReserveBytes);
     std::size_t verts = 0, faces = 0, blanks = 0;
     const char* s = this->P;
     const char* se = this->P + sampleSize;
@@ -343,10 +354,12 @@ private:
       }
       s = le + 1;
     }
-    const double scale = sampleSize ? 1.05 * static_cast<double>(size) / sampleSize : 0.0;
+    // A generous margin for the first chunk: growing it would copy everything.
+    const double margin = reserveSize > size ? 1.2 : 1.05;
+    const double scale = sampleSize ? margin * static_cast<double>(reserveSize) / sampleSize : 0.0;
     auto est = [scale](std::size_t n) { return static_cast<std::size_t>(n * scale) + 16; };
     this->R.Positions.reserve(3 * est(verts));
-    this->R.FaceEnds.reserve(est(faces));
+    this->R.FaceEnds.reserve(est(faces) + 1);
     this->R.FaceState.reserve(est(faces));
     this->R.FaceSmooth.reserve(est(faces));
     this->R.FaceLine.reserve(est(faces));
@@ -865,6 +878,8 @@ std::vector<ChunkResult> ParseChunks(const char* data,
     }
     chunks[i].Begin = prev;
     chunks[i].End = end;
+    chunks[i].First = i == 0;
+    chunks[i].ReserveBytes = i == 0 ? size : 0;
     prev = end;
   }
   ParallelFor(n, [&chunks](std::size_t i) { ChunkParser(chunks[i]).Run(); });
@@ -914,7 +929,7 @@ bool Stitch(std::vector<ChunkResult>& chunks,
     q.T = p.T + c.NumTexCoords;
     q.N = p.N + c.NumNormals;
     q.Lines = p.Lines + c.Lines;
-    q.Faces = p.Faces + static_cast<Int64>(c.FaceEnds.size());
+    q.Faces = p.Faces + static_cast<Int64>(c.FaceEnds.size() - (c.First ? 1 : 0));
     q.Corners = p.Corners + static_cast<Int64>(c.Corners.size());
   }
   const Prefix& total = prefix[n];
@@ -977,49 +992,67 @@ bool Stitch(std::vector<ChunkResult>& chunks,
     std::vector<std::string>().swap(c.Names);
   }
 
-  // Copy array by array, freeing each chunk's part at once, so the peak stays
-  // near one copy of the data plus its largest array.
+  // The first chunk's arrays are moved in (its values are already final or
+  // are fixed in place); the others are appended array by array, each
+  // chunk's part freed at once, so the peak stays near one copy of the data
+  // plus its largest array, and less fresh memory is touched.
   mesh.NumTexCoords = static_cast<std::size_t>(total.T);
   mesh.NumNormals = static_cast<std::size_t>(total.N);
+  mesh.Positions = std::move(chunks[0].Positions);
   mesh.Positions.resize(static_cast<std::size_t>(total.V) * 3);
   ParallelFor(n,
     [&](std::size_t i)
     {
-      std::copy(chunks[i].Positions.begin(),
-        chunks[i].Positions.end(),
-        mesh.Positions.begin() + prefix[i].V * 3);
-      std::vector<float>().swap(chunks[i].Positions);
+      if (i > 0)
+      {
+        std::copy(chunks[i].Positions.begin(),
+          chunks[i].Positions.end(),
+          mesh.Positions.begin() + prefix[i].V * 3);
+        LargeVector<float>().swap(chunks[i].Positions);
+      }
     });
+  // Chunk 0's relative corners need no shift (no vertices before it).
+  mesh.FaceVertices = std::move(chunks[0].Corners);
   mesh.FaceVertices.resize(static_cast<std::size_t>(total.Corners));
   ParallelFor(n,
     [&](std::size_t i)
     {
       ChunkResult& c = chunks[i];
-      Int32* out = mesh.FaceVertices.data() + prefix[i].Corners;
-      const Int32 add = static_cast<Int32>(prefix[i].V);
-      const std::size_t m = c.Corners.size();
-      for (std::size_t k = 0; k < m; ++k)
+      if (i > 0)
       {
-        const bool rel = k / 64 < c.RelBits.size() && ((c.RelBits[k / 64] >> (k % 64)) & 1);
-        out[k] = c.Corners[k] + (rel ? add : 0);
+        Int32* out = mesh.FaceVertices.data() + prefix[i].Corners;
+        const Int32 add = static_cast<Int32>(prefix[i].V);
+        const std::size_t m = c.Corners.size();
+        for (std::size_t k = 0; k < m; ++k)
+        {
+          const bool rel = k / 64 < c.RelBits.size() && ((c.RelBits[k / 64] >> (k % 64)) & 1);
+          out[k] = c.Corners[k] + (rel ? add : 0);
+        }
+        LargeVector<Int32>().swap(c.Corners);
       }
-      std::vector<Int32>().swap(c.Corners);
       std::vector<std::uint64_t>().swap(c.RelBits);
     });
+  // Chunk 0's FaceEnds already start with 0 and need no shift.
+  mesh.FaceOffsets = std::move(chunks[0].FaceEnds);
   mesh.FaceOffsets.resize(static_cast<std::size_t>(total.Faces) + 1);
-  mesh.FaceOffsets[0] = 0;
   ParallelFor(n,
     [&](std::size_t i)
     {
       ChunkResult& c = chunks[i];
-      Int64* out = mesh.FaceOffsets.data() + prefix[i].Faces + 1;
-      for (std::size_t k = 0; k < c.FaceEnds.size(); ++k)
+      if (i > 0)
       {
-        out[k] = c.FaceEnds[k] + prefix[i].Corners;
+        Int64* out = mesh.FaceOffsets.data() + prefix[i].Faces + 1;
+        for (std::size_t k = 0; k < c.FaceEnds.size(); ++k)
+        {
+          out[k] = c.FaceEnds[k] + prefix[i].Corners;
+        }
+        LargeVector<Int64>().swap(c.FaceEnds);
       }
-      std::vector<Int64>().swap(c.FaceEnds);
     });
+  const std::size_t firstFaces = chunks[0].FaceState.size();
+  mesh.FaceGroup = std::move(chunks[0].FaceState);
   mesh.FaceGroup.resize(static_cast<std::size_t>(total.Faces));
+  mesh.FaceSmoothing = std::move(chunks[0].FaceSmooth);
   mesh.FaceSmoothing.resize(static_cast<std::size_t>(total.Faces));
   ParallelFor(n,
     [&](std::size_t i)
@@ -1027,27 +1060,35 @@ bool Stitch(std::vector<ChunkResult>& chunks,
       ChunkResult& c = chunks[i];
       Int32* group = mesh.FaceGroup.data() + prefix[i].Faces;
       Int32* smooth = mesh.FaceSmoothing.data() + prefix[i].Faces;
-      for (std::size_t k = 0; k < c.FaceState.size(); ++k)
+      // Chunk 0 is resolved in place (each value read before it is written).
+      const Int32* state = i == 0 ? group : c.FaceState.data();
+      const Int32* smoothIn = i == 0 ? smooth : c.FaceSmooth.data();
+      const std::size_t m = i == 0 ? firstFaces : c.FaceState.size();
+      for (std::size_t k = 0; k < m; ++k)
       {
-        const Int32 s = c.FaceState[k];
+        const Int32 s = state[k];
         group[k] = s == Unset ? startGroup[i] : stateGroup[i][static_cast<std::size_t>(s)];
-        const Int32 sm = c.FaceSmooth[k];
+        const Int32 sm = smoothIn[k];
         smooth[k] = sm == Unset ? startSmooth[i] : sm;
       }
-      std::vector<Int32>().swap(c.FaceState);
-      std::vector<Int32>().swap(c.FaceSmooth);
+      LargeVector<Int32>().swap(c.FaceState);
+      LargeVector<Int32>().swap(c.FaceSmooth);
     });
+  const std::size_t firstLines = chunks[0].FaceLine.size();
+  mesh.FaceLine = std::move(chunks[0].FaceLine);
   mesh.FaceLine.resize(static_cast<std::size_t>(total.Faces));
   ParallelFor(n,
     [&](std::size_t i)
     {
       ChunkResult& c = chunks[i];
       Int64* out = mesh.FaceLine.data() + prefix[i].Faces;
-      for (std::size_t k = 0; k < c.FaceLine.size(); ++k)
+      const Int64* in = i == 0 ? out : c.FaceLine.data();
+      const std::size_t m = i == 0 ? firstLines : c.FaceLine.size();
+      for (std::size_t k = 0; k < m; ++k)
       {
-        out[k] = c.FaceLine[k] + prefix[i].Lines + 1;
+        out[k] = in[k] + prefix[i].Lines + 1;
       }
-      std::vector<Int64>().swap(c.FaceLine);
+      LargeVector<Int64>().swap(c.FaceLine);
     });
   mesh.NumSkippedStatements = 0;
   for (const ChunkResult& c : chunks)

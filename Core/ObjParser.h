@@ -11,6 +11,8 @@
 #ifndef treeremodel_ObjParser_h
 #define treeremodel_ObjParser_h
 
+#include "LargeAllocation.h"
+
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -22,14 +24,15 @@ namespace treeremodel
 /// resolved (negative/relative indices turned absolute) and range-checked.
 struct ObjMesh
 {
-  std::vector<float> Positions;               ///< xyz per `v`
+  // Big arrays on huge pages (see LargeAllocation.h): faster first touch.
+  LargeVector<float> Positions;               ///< xyz per `v`
   std::size_t NumTexCoords = 0;               ///< number of `vt` (validated, not kept)
   std::size_t NumNormals = 0;                 ///< number of `vn` (validated, not kept)
-  std::vector<std::int64_t> FaceOffsets{ 0 }; ///< size NumFaces()+1, into FaceVertices
-  std::vector<std::int32_t> FaceVertices;     ///< position index per face corner
-  std::vector<std::int32_t> FaceGroup;        ///< per face: index into GroupNames
-  std::vector<std::int32_t> FaceSmoothing;    ///< per face: `s` group number, 0 = off
-  std::vector<std::int64_t> FaceLine;         ///< per face: 1-based line of its `f`
+  LargeVector<std::int64_t> FaceOffsets{ 0 }; ///< size NumFaces()+1, into FaceVertices
+  LargeVector<std::int32_t> FaceVertices;     ///< position index per face corner
+  LargeVector<std::int32_t> FaceGroup;        ///< per face: index into GroupNames
+  LargeVector<std::int32_t> FaceSmoothing;    ///< per face: `s` group number, 0 = off
+  LargeVector<std::int64_t> FaceLine;         ///< per face: 1-based line of its `f`
   /// Names from `g` (or `o` when a file uses no `g`); index 0 is "default" for faces
   /// before any group statement (and for a bare `g`). Names with several words keep
   /// the first word. Repeated names share one index. In a file with at least one

@@ -16,12 +16,14 @@
 #include "vtkTypeInt32Array.h"
 #include "vtkTypeInt64Array.h"
 
+#include "LargeAllocation.h"
 #include "ObjParser.h"
 #include "XfrogTree.h"
 
 #include <algorithm>
 #include <chrono>
 #include <limits>
+#include <new>
 
 vtkStandardNewMacro(vtkXfrogReader);
 
@@ -60,6 +62,22 @@ std::vector<std::string> SplitList(const char* text)
   return items;
 }
 
+/// Gives `array` `count` uninitialised values and returns them. Big buffers
+/// come from AllocateLarge (huge pages: fewer first-touch faults in a fresh
+/// process); VTK releases them with free(), which is valid for either kind.
+template<typename Array>
+typename Array::ValueType* AllocateValues(Array* array, vtkIdType count)
+{
+  using T = typename Array::ValueType;
+  void* p = treeremodel::AllocateLarge(static_cast<std::size_t>(count) * sizeof(T));
+  if (!p)
+  {
+    throw std::bad_alloc();
+  }
+  array->SetArray(static_cast<T*>(p), count, 0, vtkAbstractArray::VTK_DATA_ARRAY_FREE);
+  return static_cast<T*>(p);
+}
+
 /// Copies the given faces into `output`, keeping only the points they use.
 /// Offsets/connectivity use 32-bit storage when they fit (halves the memory).
 template<typename IdArray>
@@ -70,8 +88,7 @@ void FillFaces(const treeremodel::ObjMesh& mesh,
   using Id = typename IdArray::ValueType;
   const std::size_t np = mesh.NumPoints();
   vtkNew<IdArray> offsets;
-  offsets->SetNumberOfValues(static_cast<vtkIdType>(faces.size()) + 1);
-  Id* off = offsets->GetPointer(0);
+  Id* off = AllocateValues(offsets.Get(), static_cast<vtkIdType>(faces.size()) + 1);
   std::int64_t numCorners = 0;
   for (std::size_t i = 0; i < faces.size(); ++i)
   {
@@ -82,8 +99,7 @@ void FillFaces(const treeremodel::ObjMesh& mesh,
   off[faces.size()] = static_cast<Id>(numCorners);
 
   vtkNew<IdArray> connectivity;
-  connectivity->SetNumberOfValues(numCorners);
-  Id* conn = connectivity->GetPointer(0);
+  Id* conn = AllocateValues(connectivity.Get(), numCorners);
   vtkNew<vtkFloatArray> coords;
   coords->SetNumberOfComponents(3);
   // Every point used once, in order (the usual Xfrog layout: faces are the
@@ -100,8 +116,9 @@ void FillFaces(const treeremodel::ObjMesh& mesh,
   if (identity)
   {
     std::copy(mesh.FaceVertices.begin(), mesh.FaceVertices.end(), conn);
-    coords->SetNumberOfTuples(static_cast<vtkIdType>(np));
-    std::copy(mesh.Positions.begin(), mesh.Positions.end(), coords->GetPointer(0));
+    std::copy(mesh.Positions.begin(),
+      mesh.Positions.end(),
+      AllocateValues(coords.Get(), 3 * static_cast<vtkIdType>(np)));
   }
   else
   {
@@ -120,8 +137,7 @@ void FillFaces(const treeremodel::ObjMesh& mesh,
         *out++ = static_cast<Id>(newId[old]);
       }
     }
-    coords->SetNumberOfTuples(numPoints);
-    float* xyz = coords->GetPointer(0);
+    float* xyz = AllocateValues(coords.Get(), 3 * static_cast<vtkIdType>(numPoints));
     for (std::size_t old = 0; old < np; ++old)
     {
       if (newId[old] >= 0)
@@ -156,7 +172,7 @@ vtkNew<vtkIntArray> MakeIntArray(const char* name, vtkIdType size)
 {
   vtkNew<vtkIntArray> array;
   array->SetName(name);
-  array->SetNumberOfValues(size);
+  AllocateValues(array.Get(), size);
   return array;
 }
 } // namespace
@@ -239,9 +255,9 @@ int vtkXfrogReader::RequestData(vtkInformation*,
   }
   this->UpdateProgress(0.7);
   // Not needed for the output: free them before it is built (lower peak).
-  mesh.FaceLine = std::vector<std::int64_t>();
-  mesh.FaceGroup = std::vector<std::int32_t>();
-  mesh.FaceSmoothing = std::vector<std::int32_t>();
+  treeremodel::LargeVector<std::int64_t>().swap(mesh.FaceLine);
+  treeremodel::LargeVector<std::int32_t>().swap(mesh.FaceGroup);
+  treeremodel::LargeVector<std::int32_t>().swap(mesh.FaceSmoothing);
 
   // Port 0: branch faces in branch order, then cross-section order (the
   // order of tree.SectionFaces).
@@ -266,14 +282,14 @@ int vtkXfrogReader::RequestData(vtkInformation*,
   vtkNew<vtkDoubleArray> sectionCenter;
   sectionCenter->SetName("SectionCenter");
   sectionCenter->SetNumberOfComponents(3);
-  sectionCenter->SetNumberOfTuples(numSections);
+  AllocateValues(sectionCenter.Get(), 3 * numSections);
   vtkNew<vtkDoubleArray> sectionNormal;
   sectionNormal->SetName("SectionNormal");
   sectionNormal->SetNumberOfComponents(3);
-  sectionNormal->SetNumberOfTuples(numSections);
+  AllocateValues(sectionNormal.Get(), 3 * numSections);
   vtkNew<vtkDoubleArray> sectionWidth;
   sectionWidth->SetName("SectionWidth");
-  sectionWidth->SetNumberOfValues(numSections);
+  AllocateValues(sectionWidth.Get(), numSections);
 
   // Raw pointers: the per-value setters cost more than the work here.
   int* branchIdOut = branchId->GetPointer(0);

@@ -90,11 +90,11 @@ TEST(ObjParser, Vertices)
 {
   const ObjMesh m = Parse("v 1 2 3\nv -4.5 5e2 .25 1\nv 7 8 9 0.1 0.2 0.3\nv +1 -0 1E-3\n");
   EXPECT_EQ(
-    m.Positions, (std::vector<float>{ 1, 2, 3, -4.5f, 500, 0.25f, 7, 8, 9, 1, -0.0f, 1e-3f }));
+    m.Positions, (LargeVector<float>{ 1, 2, 3, -4.5f, 500, 0.25f, 7, 8, 9, 1, -0.0f, 1e-3f }));
   EXPECT_TRUE(std::signbit(m.Positions[10]));
   EXPECT_EQ(m.NumPoints(), 4u);
   EXPECT_EQ(m.NumFaces(), 0u);
-  EXPECT_EQ(m.FaceOffsets, std::vector<std::int64_t>{ 0 });
+  EXPECT_EQ(m.FaceOffsets, LargeVector<std::int64_t>{ 0 });
   EXPECT_EQ(m.GroupNames, std::vector<std::string>{ "default" });
 }
 
@@ -146,12 +146,12 @@ TEST(ObjParser, FaceIndexForms)
     "f 1//1 3//1 4//1\n"
     "f 1/1/1 2/2/1 3/3/1 4/3/1\n"
     "f 1 2/2 3//1 4/3/1\n"); // mixed forms are accepted
-  EXPECT_EQ(m.FaceOffsets, (std::vector<std::int64_t>{ 0, 3, 6, 9, 13, 17 }));
+  EXPECT_EQ(m.FaceOffsets, (LargeVector<std::int64_t>{ 0, 3, 6, 9, 13, 17 }));
   EXPECT_EQ(m.FaceVertices,
-    (std::vector<std::int32_t>{ 0, 1, 2, 0, 1, 2, 0, 2, 3, 0, 1, 2, 3, 0, 1, 2, 3 }));
-  EXPECT_EQ(m.FaceLine, (std::vector<std::int64_t>{ 9, 10, 11, 12, 13 }));
-  EXPECT_EQ(m.FaceGroup, (std::vector<std::int32_t>(5, 0)));
-  EXPECT_EQ(m.FaceSmoothing, (std::vector<std::int32_t>(5, 0)));
+    (LargeVector<std::int32_t>{ 0, 1, 2, 0, 1, 2, 0, 2, 3, 0, 1, 2, 3, 0, 1, 2, 3 }));
+  EXPECT_EQ(m.FaceLine, (LargeVector<std::int64_t>{ 9, 10, 11, 12, 13 }));
+  EXPECT_EQ(m.FaceGroup, (LargeVector<std::int32_t>(5, 0)));
+  EXPECT_EQ(m.FaceSmoothing, (LargeVector<std::int32_t>(5, 0)));
 }
 
 TEST(ObjParser, NegativeIndicesAndPolygons)
@@ -159,8 +159,8 @@ TEST(ObjParser, NegativeIndicesAndPolygons)
   const ObjMesh m = Parse(Quad + "vt 0 0\nvn 0 0 1\nf -4/-1/-1 -3/-1/-1 -2//-1 -1\n" + Quad +
     "f -1 -2 -3 -4 -5 -6\nf 8 -1 1 -8\n");
   EXPECT_EQ(
-    m.FaceVertices, (std::vector<std::int32_t>{ 0, 1, 2, 3, 7, 6, 5, 4, 3, 2, 7, 7, 0, 0 }));
-  EXPECT_EQ(m.FaceOffsets, (std::vector<std::int64_t>{ 0, 4, 10, 14 }));
+    m.FaceVertices, (LargeVector<std::int32_t>{ 0, 1, 2, 3, 7, 6, 5, 4, 3, 2, 7, 7, 0, 0 }));
+  EXPECT_EQ(m.FaceOffsets, (LargeVector<std::int64_t>{ 0, 4, 10, 14 }));
 }
 
 TEST(ObjParser, Groups)
@@ -179,18 +179,18 @@ TEST(ObjParser, Groups)
     "g EmptyGroup\n");
   EXPECT_EQ(
     m.GroupNames, (std::vector<std::string>{ "default", "Branch1", "Twig2", "EmptyGroup" }));
-  EXPECT_EQ(m.FaceGroup, (std::vector<std::int32_t>{ 0, 1, 0, 2, 1 }));
+  EXPECT_EQ(m.FaceGroup, (LargeVector<std::int32_t>{ 0, 1, 0, 2, 1 }));
 }
 
 TEST(ObjParser, ObjectNamesWithoutGroups)
 {
   const ObjMesh m = Parse(Quad + "f 1 2 3\no Trunk1\nf 1 2 3\no Branch1\nf 2 3 4\n");
   EXPECT_EQ(m.GroupNames, (std::vector<std::string>{ "default", "Trunk1", "Branch1" }));
-  EXPECT_EQ(m.FaceGroup, (std::vector<std::int32_t>{ 0, 1, 2 }));
+  EXPECT_EQ(m.FaceGroup, (LargeVector<std::int32_t>{ 0, 1, 2 }));
   // a single `g` anywhere (even later) makes `o` plain object names
   const ObjMesh g = Parse(Quad + "o Trunk1\nf 1 2 3\ng Branch1\nf 2 3 4\n");
   EXPECT_EQ(g.GroupNames, (std::vector<std::string>{ "default", "Branch1" }));
-  EXPECT_EQ(g.FaceGroup, (std::vector<std::int32_t>{ 0, 1 }));
+  EXPECT_EQ(g.FaceGroup, (LargeVector<std::int32_t>{ 0, 1 }));
 }
 
 TEST(ObjParser, Smoothing)
@@ -198,7 +198,7 @@ TEST(ObjParser, Smoothing)
   const ObjMesh m = Parse(Quad +
     "f 1 2 3\ns 1\nf 1 2 3\ns off\nf 1 2 3\ns 12\nf 1 2 3\ns 0\n"
     "f 1 2 3\ns 7 # comment\nf 1 2 3\n");
-  EXPECT_EQ(m.FaceSmoothing, (std::vector<std::int32_t>{ 0, 1, 0, 12, 0, 7 }));
+  EXPECT_EQ(m.FaceSmoothing, (LargeVector<std::int32_t>{ 0, 1, 0, 12, 0, 7 }));
 }
 
 TEST(ObjParser, WhitespaceCommentsAndLineEnds)
@@ -221,11 +221,11 @@ TEST(ObjParser, WhitespaceCommentsAndLineEnds)
                            "v 100 100 100\n"
                            "f -1 -2 -3"; // no final newline
   const ObjMesh m = Parse(text);
-  EXPECT_EQ(m.Positions, (std::vector<float>{ 1, 2, 3, 4, 5, 6, 7, 8, 9 }));
-  EXPECT_EQ(m.FaceVertices, (std::vector<std::int32_t>{ 0, 1, 2, 2, 1, 0 }));
-  EXPECT_EQ(m.FaceLine, (std::vector<std::int64_t>{ 13, 17 }));
+  EXPECT_EQ(m.Positions, (LargeVector<float>{ 1, 2, 3, 4, 5, 6, 7, 8, 9 }));
+  EXPECT_EQ(m.FaceVertices, (LargeVector<std::int32_t>{ 0, 1, 2, 2, 1, 0 }));
+  EXPECT_EQ(m.FaceLine, (LargeVector<std::int64_t>{ 13, 17 }));
   EXPECT_EQ(m.GroupNames, (std::vector<std::string>{ "default", "Branch3" }));
-  EXPECT_EQ(m.FaceGroup, (std::vector<std::int32_t>{ 1, 1 }));
+  EXPECT_EQ(m.FaceGroup, (LargeVector<std::int32_t>{ 1, 1 }));
 }
 
 TEST(ObjParser, SkippedStatements)
@@ -240,7 +240,7 @@ TEST(ObjParser, SkippedStatements)
     "f 1 2 3\n");
   EXPECT_EQ(m.NumSkippedStatements, 28u);
   EXPECT_EQ(m.NumFaces(), 1u);
-  EXPECT_EQ(m.FaceLine, std::vector<std::int64_t>{ 34 });
+  EXPECT_EQ(m.FaceLine, LargeVector<std::int64_t>{ 34 });
 }
 
 TEST(ObjParser, FileMatchesBuffer)
