@@ -170,18 +170,23 @@ int BenchReader(std::size_t branches, const std::string& dir)
   const std::string path = TreeFile(dir, branches, 4);
   const double mib = FileMiB(path);
   std::cout << "file: " << path << " (" << mib << " MiB, " << branches << " branches requested)\n";
-  // Warm the page cache so both readers start from the same state.
+  // Warm the page cache so both readers start from the same state, then
+  // alternate the two readers so machine noise hits both alike.
   InChild([&] { return ReadXfrog(path); });
-  Measurement ours{ 1e300 }, theirs;
-  for (int i = 0; i < 3; ++i)
+  constexpr int runs = 5;
+  std::vector<Measurement> ourRuns, theirRuns;
+  for (int i = 0; i < runs; ++i)
   {
-    const auto m = InChild([&] { return ReadXfrog(path); });
-    if (m.Seconds < ours.Seconds)
-    {
-      ours = m;
-    }
+    ourRuns.push_back(InChild([&] { return ReadXfrog(path); }));
+    theirRuns.push_back(InChild([&] { return ReadVtkObj(path); }));
   }
-  theirs = InChild([&] { return ReadVtkObj(path); });
+  auto median = [](std::vector<Measurement> m) {
+    std::sort(m.begin(), m.end(),
+      [](const Measurement& a, const Measurement& b) { return a.Seconds < b.Seconds; });
+    return m[m.size() / 2];
+  };
+  const Measurement ours = median(ourRuns), theirs = median(theirRuns);
+  std::printf("median of %d alternating runs, each in a fresh process\n", runs);
   std::printf("%-14s %10s %10s %14s %12s\n", "reader", "seconds", "MB/s", "peak MiB", "cells");
   std::printf("%-14s %10.3f %10.1f %14.1f %12ld\n", "vtkXfrogReader", ours.Seconds,
     mib / ours.Seconds, ours.PeakMiB, ours.Cells);
