@@ -14,7 +14,7 @@ common=(build-essential cmake pkg-config python3 libopenmesh-dev libglm-dev libg
   libbenchmark-dev libfast-float-dev nlohmann-json3-dev xvfb xauth libgl1-mesa-dri
   libosmesa6-dev)
 vtk=(libvtk9-dev)
-paraview=(paraview-dev python3-paraview qtbase5-dev qttools5-dev libqt5svg5-dev
+paraview=(paraview-dev python3-paraview qtbase5-dev qttools5-dev libqt5svg5-dev libqt5opengl5-dev
   qtxmlpatterns5-dev-tools)
 
 have() { dpkg-query -W -f='${Status}' "$1" 2>/dev/null | grep -q "install ok installed"; }
