@@ -1,13 +1,17 @@
 #!/usr/bin/env bash
 # Sets up a fresh Debian 12 machine, builds TreeRemodel and runs the main job on
-# the bundled sample tree: read it, print its structure, extract its skeleton.
+# the bundled sample tree: read it, print its structure, remodel it (skeleton and
+# skinned mesh) and render it with the tessellation mapper.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh vtk
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=OFF -DTREEREMODEL_BENCHMARKS=OFF >/dev/null
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j"$(nproc)" --target tree-remodel
 sample=Testing/Data/sample-tree.obj
 mkdir -p out
 ./build/bin/tree-remodel info "$sample"
 ./build/bin/tree-remodel remodel "$sample" --skeleton out/sample-skeleton.vtp --mesh out/sample-mesh.vtp
-echo "Open out/sample-skeleton.vtp and out/sample-mesh.vtp in ParaView (colour by Level)."
+bash scripts/run-headless.sh ./build/bin/tree-remodel render "$sample" --size 480x600 --frames 5 \
+  --image out/sample-tree.png --json
+echo "Open out/sample-skeleton.vtp and out/sample-mesh.vtp in ParaView (colour by Level);"
+echo "out/sample-tree.png is the tree drawn by the tessellation mapper."
