@@ -16,23 +16,23 @@
 // Trees come from the project's generator and are cached in --dir.
 
 #include "vtkAxis.h"
+#include "vtkBranchWrapper.h"
 #include "vtkChartXY.h"
 #include "vtkContextScene.h"
 #include "vtkContextView.h"
 #include "vtkDoubleArray.h"
 #include "vtkNew.h"
+#include "vtkOBJReader.h"
 #include "vtkPNGWriter.h"
 #include "vtkPen.h"
 #include "vtkPlot.h"
+#include "vtkPolyData.h"
+#include "vtkSkeletonExtractor.h"
+#include "vtkSkinWeighter.h"
 #include "vtkTable.h"
 #include "vtkTextProperty.h"
 #include "vtkTreeTessellationMapper.h"
 #include "vtkWindowToImageFilter.h"
-#include "vtkOBJReader.h"
-#include "vtkBranchWrapper.h"
-#include "vtkPolyData.h"
-#include "vtkSkeletonExtractor.h"
-#include "vtkSkinWeighter.h"
 #include "vtkXfrogReader.h"
 
 #include "TreeGenerator.h"
@@ -75,7 +75,7 @@ double ResidentMiB()
 
 /// Runs `work` in a forked child and returns what it computed (a plain struct),
 /// so each measurement has the process, and its peak memory, to itself.
-template <typename Result>
+template<typename Result>
 Result RunInChild(const std::function<Result()>& work)
 {
   int fds[2];
@@ -108,24 +108,28 @@ Result RunInChild(const std::function<Result()>& work)
 /// Times `work` (which returns a cell count) in a child, with its peak memory.
 Measurement InChild(const std::function<long()>& work)
 {
-  return RunInChild<Measurement>([&] {
-    Measurement m;
-    const double before = ResidentMiB();
-    const auto start = Clock::now();
-    m.Cells = work();
-    m.Seconds = std::chrono::duration<double>(Clock::now() - start).count();
-    rusage usage{};
-    getrusage(RUSAGE_SELF, &usage);
-    m.PeakMiB = usage.ru_maxrss / 1024.0 - before;
-    return m;
-  });
+  return RunInChild<Measurement>(
+    [&]
+    {
+      Measurement m;
+      const double before = ResidentMiB();
+      const auto start = Clock::now();
+      m.Cells = work();
+      m.Seconds = std::chrono::duration<double>(Clock::now() - start).count();
+      rusage usage{};
+      getrusage(RUSAGE_SELF, &usage);
+      m.PeakMiB = usage.ru_maxrss / 1024.0 - before;
+      return m;
+    });
 }
 
 std::string TreeFile(const std::string& dir, std::size_t branches, int levels)
 {
   const std::string path =
     dir + "/bench-tree-" + std::to_string(branches) + "-L" + std::to_string(levels) + ".obj";
-  struct stat info{};
+  struct stat info
+  {
+  };
   if (stat(path.c_str(), &info) == 0 && info.st_size > 0)
   {
     return path;
@@ -144,7 +148,9 @@ std::string TreeFile(const std::string& dir, std::size_t branches, int levels)
 
 double FileMiB(const std::string& path)
 {
-  struct stat info{};
+  struct stat info
+  {
+  };
   stat(path.c_str(), &info);
   return info.st_size / (1024.0 * 1024.0);
 }
@@ -180,27 +186,43 @@ int BenchReader(std::size_t branches, const std::string& dir)
     ourRuns.push_back(InChild([&] { return ReadXfrog(path); }));
     theirRuns.push_back(InChild([&] { return ReadVtkObj(path); }));
   }
-  auto median = [](std::vector<Measurement> m) {
-    std::sort(m.begin(), m.end(),
+  auto median = [](std::vector<Measurement> m)
+  {
+    std::sort(m.begin(),
+      m.end(),
       [](const Measurement& a, const Measurement& b) { return a.Seconds < b.Seconds; });
     return m[m.size() / 2];
   };
   const Measurement ours = median(ourRuns), theirs = median(theirRuns);
   std::printf("median of %d alternating runs, each in a fresh process\n", runs);
   std::printf("%-14s %10s %10s %14s %12s\n", "reader", "seconds", "MB/s", "peak MiB", "cells");
-  std::printf("%-14s %10.3f %10.1f %14.1f %12ld\n", "vtkXfrogReader", ours.Seconds,
-    mib / ours.Seconds, ours.PeakMiB, ours.Cells);
-  std::printf("%-14s %10.3f %10.1f %14.1f %12ld\n", "vtkOBJReader", theirs.Seconds,
-    mib / theirs.Seconds, theirs.PeakMiB, theirs.Cells);
+  std::printf("%-14s %10.3f %10.1f %14.1f %12ld\n",
+    "vtkXfrogReader",
+    ours.Seconds,
+    mib / ours.Seconds,
+    ours.PeakMiB,
+    ours.Cells);
+  std::printf("%-14s %10.3f %10.1f %14.1f %12ld\n",
+    "vtkOBJReader",
+    theirs.Seconds,
+    mib / theirs.Seconds,
+    theirs.PeakMiB,
+    theirs.Cells);
   std::printf("speed-up: %.1fx   vtkXfrogReader peak memory / file size: %.2fx\n",
-    theirs.Seconds / ours.Seconds, ours.PeakMiB / mib);
+    theirs.Seconds / ours.Seconds,
+    ours.PeakMiB / mib);
   return 0;
 }
 
 int BenchSkeleton(const std::string& dir)
 {
-  std::printf("%-9s %9s %12s %14s %14s %10s\n", "branches", "MiB", "extract s", "us/branch",
-    "vtkOBJReader s", "ratio");
+  std::printf("%-9s %9s %12s %14s %14s %10s\n",
+    "branches",
+    "MiB",
+    "extract s",
+    "us/branch",
+    "vtkOBJReader s",
+    "ratio");
   for (const std::size_t target : { 1000u, 10000u, 100000u })
   {
     const std::string path = TreeFile(dir, target, 4);
@@ -209,19 +231,21 @@ int BenchSkeleton(const std::string& dir)
     Measurement best{ 1e300 };
     for (int i = 0; i < 3; ++i)
     {
-      const Measurement m = RunInChild<Measurement>([&] {
-        vtkNew<vtkXfrogReader> reader;
-        reader->SetFileName(path.c_str());
-        reader->Update();
-        vtkNew<vtkSkeletonExtractor> extractor;
-        extractor->SetInputConnection(reader->GetOutputPort());
-        const auto start = Clock::now();
-        extractor->Update();
-        Measurement r;
-        r.Seconds = std::chrono::duration<double>(Clock::now() - start).count();
-        r.Cells = reader->GetNumberOfBranches();
-        return r;
-      });
+      const Measurement m = RunInChild<Measurement>(
+        [&]
+        {
+          vtkNew<vtkXfrogReader> reader;
+          reader->SetFileName(path.c_str());
+          reader->Update();
+          vtkNew<vtkSkeletonExtractor> extractor;
+          extractor->SetInputConnection(reader->GetOutputPort());
+          const auto start = Clock::now();
+          extractor->Update();
+          Measurement r;
+          r.Seconds = std::chrono::duration<double>(Clock::now() - start).count();
+          r.Cells = reader->GetNumberOfBranches();
+          return r;
+        });
       if (m.Seconds < best.Seconds)
       {
         best = m;
@@ -229,8 +253,13 @@ int BenchSkeleton(const std::string& dir)
       numBranches = m.Cells;
     }
     const auto obj = InChild([&] { return ReadVtkObj(path); });
-    std::printf("%-9ld %9.1f %12.4f %14.2f %14.3f %9.1fx\n", numBranches, FileMiB(path),
-      best.Seconds, 1e6 * best.Seconds / numBranches, obj.Seconds, obj.Seconds / best.Seconds);
+    std::printf("%-9ld %9.1f %12.4f %14.2f %14.3f %9.1fx\n",
+      numBranches,
+      FileMiB(path),
+      best.Seconds,
+      1e6 * best.Seconds / numBranches,
+      obj.Seconds,
+      obj.Seconds / best.Seconds);
   }
   return 0;
 }
@@ -243,41 +272,53 @@ struct RemodelTimes
 
 RemodelTimes TimeRemodel(const std::string& path)
 {
-  return RunInChild<RemodelTimes>([&] {
-    RemodelTimes t;
-    auto lap = [last = Clock::now()]() mutable {
-      const auto now = Clock::now();
-      const double s = std::chrono::duration<double>(now - last).count();
-      last = now;
-      return s;
-    };
-    vtkNew<vtkXfrogReader> reader;
-    reader->SetFileName(path.c_str());
-    vtkNew<vtkSkeletonExtractor> extractor;
-    extractor->SetInputConnection(reader->GetOutputPort());
-    vtkNew<vtkBranchWrapper> wrapper;
-    wrapper->SetInputConnection(extractor->GetOutputPort());
-    vtkNew<vtkSkinWeighter> weighter;
-    weighter->SetInputConnection(wrapper->GetOutputPort());
-    lap();
-    reader->Update();
-    t.Read = lap();
-    extractor->Update();
-    t.Extract = lap();
-    wrapper->Update();
-    t.Wrap = lap();
-    weighter->Update();
-    t.Weigh = lap();
-    t.Bones = extractor->GetOutput()->GetNumberOfCells();
-    t.Triangles = weighter->GetOutput()->GetNumberOfCells();
-    return t;
-  });
+  return RunInChild<RemodelTimes>(
+    [&]
+    {
+      RemodelTimes t;
+      auto lap = [last = Clock::now()]() mutable
+      {
+        const auto now = Clock::now();
+        const double s = std::chrono::duration<double>(now - last).count();
+        last = now;
+        return s;
+      };
+      vtkNew<vtkXfrogReader> reader;
+      reader->SetFileName(path.c_str());
+      vtkNew<vtkSkeletonExtractor> extractor;
+      extractor->SetInputConnection(reader->GetOutputPort());
+      vtkNew<vtkBranchWrapper> wrapper;
+      wrapper->SetInputConnection(extractor->GetOutputPort());
+      vtkNew<vtkSkinWeighter> weighter;
+      weighter->SetInputConnection(wrapper->GetOutputPort());
+      lap();
+      reader->Update();
+      t.Read = lap();
+      extractor->Update();
+      t.Extract = lap();
+      wrapper->Update();
+      t.Wrap = lap();
+      weighter->Update();
+      t.Weigh = lap();
+      t.Bones = extractor->GetOutput()->GetNumberOfCells();
+      t.Triangles = weighter->GetOutput()->GetNumberOfCells();
+      return t;
+    });
 }
 
 int BenchWrap(const std::string& dir)
 {
-  std::printf("%-9s %9s %10s %9s %9s %9s %9s %10s %12s %9s\n", "branches", "bones", "triangles",
-    "read s", "extract", "wrap s", "weigh s", "ns/bone", "vtkOBJReader", "ratio");
+  std::printf("%-9s %9s %10s %9s %9s %9s %9s %10s %12s %9s\n",
+    "branches",
+    "bones",
+    "triangles",
+    "read s",
+    "extract",
+    "wrap s",
+    "weigh s",
+    "ns/bone",
+    "vtkOBJReader",
+    "ratio");
   for (const std::size_t target : { 1000u, 10000u, 100000u })
   {
     const std::string path = TreeFile(dir, target, 4);
@@ -294,9 +335,17 @@ int BenchWrap(const std::string& dir)
     }
     const auto obj = InChild([&] { return ReadVtkObj(path); });
     const double whole = best.Read + best.Extract + best.Wrap + best.Weigh;
-    std::printf("%-9zu %9ld %10ld %9.3f %9.3f %9.3f %9.3f %10.0f %12.3f %8.1fx\n", target,
-      best.Bones, best.Triangles, best.Read, best.Extract, best.Wrap, best.Weigh,
-      1e9 * (best.Wrap + best.Weigh) / best.Bones, obj.Seconds, obj.Seconds / whole);
+    std::printf("%-9zu %9ld %10ld %9.3f %9.3f %9.3f %9.3f %10.0f %12.3f %8.1fx\n",
+      target,
+      best.Bones,
+      best.Triangles,
+      best.Read,
+      best.Extract,
+      best.Wrap,
+      best.Weigh,
+      1e9 * (best.Wrap + best.Weigh) / best.Bones,
+      obj.Seconds,
+      obj.Seconds / whole);
   }
   std::printf("ratio = vtkOBJReader read time / whole remodel (read + extract + wrap + weigh)\n");
   return 0;
@@ -309,13 +358,17 @@ struct Table1Row
   double PaperDistance;
   double PaperFps;
 };
-const Table1Row PaperTable1[] = { { 13.5, 120.0 }, { 25.0, 255.0 }, { 45.5, 350.0 },
+const Table1Row PaperTable1[] = { { 13.5, 120.0 },
+  { 25.0, 255.0 },
+  { 45.5, 350.0 },
   { 66.5, 400.0 } };
 const double PaperStaticFps = 1660.0;
 
 // The plot of measured and paper ratios, written with VTK's charts (no matplotlib here).
-bool PlotTable1(const std::string& path, const std::vector<double>& paperDistance,
-  const std::vector<double>& measured, const std::vector<double>& paper)
+bool PlotTable1(const std::string& path,
+  const std::vector<double>& paperDistance,
+  const std::vector<double>& measured,
+  const std::vector<double>& paper)
 {
   vtkNew<vtkTable> table;
   vtkNew<vtkDoubleArray> x, m, q;
@@ -404,12 +457,24 @@ int BenchTable1(const std::string& obj, int frames, int width, int height, const
   const long long staticTriangles = treerender::TriangleCount(original);
   std::printf("Table 1 on %s: base mesh %lld triangles, static input %lld triangles, "
               "%dx%d window, %d frames each\n",
-    obj.c_str(), static_cast<long long>(base->GetNumberOfCells()), staticTriangles, width, height,
+    obj.c_str(),
+    static_cast<long long>(base->GetNumberOfCells()),
+    staticTriangles,
+    width,
+    height,
     frames);
   std::printf("distance scale: world = paper x %.4g (paper 66.5 = 3.5 x bounds diagonal %.4g)\n",
-    scale, diagonal);
-  std::printf("%8s %9s %7s %11s %9s %11s %9s %9s\n", "paper d", "world d", "x diag", "primitives",
-    "fps", "fps static", "ratio", "paper");
+    scale,
+    diagonal);
+  std::printf("%8s %9s %7s %11s %9s %11s %9s %9s\n",
+    "paper d",
+    "world d",
+    "x diag",
+    "primitives",
+    "fps",
+    "fps static",
+    "ratio",
+    "paper");
   std::vector<double> paperDistance, measured, paper;
   for (const Table1Row& row : PaperTable1)
   {
@@ -420,8 +485,15 @@ int BenchTable1(const std::string& obj, int frames, int width, int height, const
     treerender::PlaceCamera(plain.Renderer, centre, d);
     const double fpsStatic = treerender::TimeFrames(plain.Window, frames);
     const double ratio = fps / fpsStatic, paperRatio = row.PaperFps / PaperStaticFps;
-    std::printf("%8.1f %9.3g %7.3f %11lld %9.1f %11.1f %9.3f %9.3f\n", row.PaperDistance, d,
-      d / diagonal, primitives, fps, fpsStatic, ratio, paperRatio);
+    std::printf("%8.1f %9.3g %7.3f %11lld %9.1f %11.1f %9.3f %9.3f\n",
+      row.PaperDistance,
+      d,
+      d / diagonal,
+      primitives,
+      fps,
+      fpsStatic,
+      ratio,
+      paperRatio);
     paperDistance.push_back(row.PaperDistance);
     measured.push_back(ratio);
     paper.push_back(paperRatio);

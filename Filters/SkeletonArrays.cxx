@@ -22,11 +22,15 @@ namespace treeremodel
 {
 namespace
 {
-vtkDataArray* Need(vtkFieldData* fd, const char* name, vtkIdType tuples, int components,
+vtkDataArray* Need(vtkFieldData* fd,
+  const char* name,
+  vtkIdType tuples,
+  int components,
   std::string& missing)
 {
   vtkDataArray* array = fd->GetArray(name);
-  if (!array || array->GetNumberOfTuples() != tuples || array->GetNumberOfComponents() != components)
+  if (!array || array->GetNumberOfTuples() != tuples ||
+    array->GetNumberOfComponents() != components)
   {
     missing += missing.empty() ? name : std::string(", ") + name;
     return nullptr;
@@ -124,7 +128,8 @@ bool SkeletonFromPolyData(vtkPolyData* input, Skeleton& skeleton, std::string& e
     branch.AttachBone = static_cast<int>(attachBone->GetComponent(b, 0));
     branch.AttachParameter = attachParameter->GetComponent(b, 0);
     branch.AttachPoint = glm::dvec3(attachPoint->GetComponent(b, 0),
-      attachPoint->GetComponent(b, 1), attachPoint->GetComponent(b, 2));
+      attachPoint->GetComponent(b, 1),
+      attachPoint->GetComponent(b, 2));
     branch.RootWidth = rootWidth->GetComponent(b, 0);
     branch.Length = length->GetComponent(b, 0);
     branch.MinWidth = minWidth->GetComponent(b, 0);
@@ -132,8 +137,9 @@ bool SkeletonFromPolyData(vtkPolyData* input, Skeleton& skeleton, std::string& e
     branch.FirstBone = static_cast<int>(firstBone->GetComponent(b, 0));
     branch.NumBones = static_cast<int>(numBones->GetComponent(b, 0));
     branch.InputIndex = static_cast<int>(b);
-    if (branch.NumBones < 1 || branch.FirstBone < 0 || branch.FirstBone + branch.NumBones > nbones ||
-      branch.Parent >= b || (b > 0 && branch.Parent < 0) ||
+    if (branch.NumBones < 1 || branch.FirstBone < 0 ||
+      branch.FirstBone + branch.NumBones > nbones || branch.Parent >= b ||
+      (b > 0 && branch.Parent < 0) ||
       (branch.Parent >= 0 && (branch.AttachBone < 0 || branch.AttachBone >= nbones)))
     {
       error = "branch '" + branch.Name + "' has an inconsistent bone range or parent";
@@ -167,12 +173,15 @@ bool SkeletonFromPolyData(vtkPolyData* input, Skeleton& skeleton, std::string& e
   // Children ordered along their parent, as the extractor made them.
   for (auto& branch : skeleton.Branches)
   {
-    std::stable_sort(branch.Children.begin(), branch.Children.end(), [&](int x, int y) {
-      const auto& a = skeleton.Branches[static_cast<std::size_t>(x)];
-      const auto& c = skeleton.Branches[static_cast<std::size_t>(y)];
-      return a.AttachBone != c.AttachBone ? a.AttachBone < c.AttachBone
-                                          : a.AttachParameter < c.AttachParameter;
-    });
+    std::stable_sort(branch.Children.begin(),
+      branch.Children.end(),
+      [&](int x, int y)
+      {
+        const auto& a = skeleton.Branches[static_cast<std::size_t>(x)];
+        const auto& c = skeleton.Branches[static_cast<std::size_t>(y)];
+        return a.AttachBone != c.AttachBone ? a.AttachBone < c.AttachBone
+                                            : a.AttachParameter < c.AttachParameter;
+      });
   }
   int maxLevel = 0;
   for (const auto& branch : skeleton.Branches)
@@ -183,11 +192,11 @@ bool SkeletonFromPolyData(vtkPolyData* input, Skeleton& skeleton, std::string& e
   return true;
 }
 
-void AddBoneTable(
-  const Skeleton& skeleton, vtkFieldData* fd, const std::vector<double>* rootWidths)
+void AddBoneTable(const Skeleton& skeleton, vtkFieldData* fd, const std::vector<double>* rootWidths)
 {
   const auto n = static_cast<vtkIdType>(skeleton.Bones.size());
-  auto make = [&](const char* name, int components, bool floating) -> vtkDataArray* {
+  auto make = [&](const char* name, int components, bool floating) -> vtkDataArray*
+  {
     vtkDataArray* array = floating ? static_cast<vtkDataArray*>(vtkFloatArray::New())
                                    : static_cast<vtkDataArray*>(vtkIntArray::New());
     array->SetName(name);

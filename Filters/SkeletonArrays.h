@@ -22,7 +22,8 @@ bool SkeletonFromPolyData(vtkPolyData* input, Skeleton& skeleton, std::string& e
 /// BoneLength, BoneArcLength (2: arc at start and end), BoneBranch, BoneLevel,
 /// BoneParent, BoneBranchLength, BoneBranchWidthRange (2: min, max),
 /// BoneBranchRootWidth (from `rootWidths` when given: the widths the mesh was built with).
-void AddBoneTable(
-  const Skeleton& skeleton, vtkFieldData* fd, const std::vector<double>* rootWidths = nullptr);
+void AddBoneTable(const Skeleton& skeleton,
+  vtkFieldData* fd,
+  const std::vector<double>* rootWidths = nullptr);
 } // namespace treeremodel
 #endif

@@ -23,7 +23,7 @@ vtkStandardNewMacro(vtkSkeletonExtractor);
 
 namespace
 {
-template <typename T>
+template<typename T>
 vtkNew<T> MakeArray(const char* name, int components, vtkIdType tuples)
 {
   vtkNew<T> array;
@@ -38,8 +38,9 @@ vtkNew<T> MakeArray(const char* name, int components, vtkIdType tuples)
 vtkSkeletonExtractor::vtkSkeletonExtractor() = default;
 
 //------------------------------------------------------------------------------
-int vtkSkeletonExtractor::RequestData(
-  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+int vtkSkeletonExtractor::RequestData(vtkInformation*,
+  vtkInformationVector** inputVector,
+  vtkInformationVector* outputVector)
 {
   vtkPolyData* input = vtkPolyData::GetData(inputVector[0], 0);
   vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
@@ -116,8 +117,9 @@ int vtkSkeletonExtractor::RequestData(
   treeremodel::SkeletonOptions options;
   options.Simplify = this->Simplify;
   options.OrphanDistanceFactor = this->OrphanDistanceFactor;
-  options.Orphans = this->OrphanPolicy == DROP_ORPHANS ? treeremodel::OrphanPolicy::Drop
-                                                        : treeremodel::OrphanPolicy::AttachToNearestLowerLevel;
+  options.Orphans = this->OrphanPolicy == DROP_ORPHANS
+    ? treeremodel::OrphanPolicy::Drop
+    : treeremodel::OrphanPolicy::AttachToNearestLowerLevel;
   treeremodel::Skeleton skeleton;
   std::string error;
   if (!treeremodel::BuildSkeleton(branches, options, skeleton, error))
@@ -229,8 +231,18 @@ int vtkSkeletonExtractor::RequestData(
   cd->SetActiveScalars("Level");
   vtkFieldData* ofd = output->GetFieldData();
   for (vtkAbstractArray* array : std::initializer_list<vtkAbstractArray*>{ branchName,
-         branchLevel, branchParent, attachPoint, attachBone, attachParameter, branchLength,
-         rootWidth, minWidth, maxWidth, firstBone, boneCount, sourceId })
+         branchLevel,
+         branchParent,
+         attachPoint,
+         attachBone,
+         attachParameter,
+         branchLength,
+         rootWidth,
+         minWidth,
+         maxWidth,
+         firstBone,
+         boneCount,
+         sourceId })
   {
     ofd->AddArray(array);
   }

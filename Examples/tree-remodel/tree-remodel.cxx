@@ -21,11 +21,11 @@
 #include "vtkFieldData.h"
 #include "vtkIntArray.h"
 #include "vtkNew.h"
+#include "vtkPNGWriter.h"
 #include "vtkPolyData.h"
 #include "vtkSkeletonExtractor.h"
 #include "vtkSkinWeighter.h"
 #include "vtkStringArray.h"
-#include "vtkPNGWriter.h"
 #include "vtkTreeTessellationMapper.h"
 #include "vtkWindowToImageFilter.h"
 #include "vtkXMLPolyDataReader.h"
@@ -38,9 +38,9 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <cstdio>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
@@ -118,8 +118,12 @@ struct Arguments
   std::map<std::string, std::string> Options; // "--key" -> value ("" for flags)
 };
 
-bool ParseArguments(int argc, char* argv[], const std::vector<std::string>& withValue,
-  const std::vector<std::string>& flags, Arguments& args, std::string& error)
+bool ParseArguments(int argc,
+  char* argv[],
+  const std::vector<std::string>& withValue,
+  const std::vector<std::string>& flags,
+  Arguments& args,
+  std::string& error)
 {
   for (int i = 2; i < argc; ++i)
   {
@@ -248,7 +252,8 @@ int Info(int argc, char* argv[])
     for (int l = 0; l < numLevels; ++l)
     {
       out["levels"].push_back({ { "name", reader->GetLevelName(l) },
-        { "branches", levelBranches[l] }, { "crossSections", levelSections[l] } });
+        { "branches", levelBranches[l] },
+        { "crossSections", levelSections[l] } });
     }
     out["warnings"] = errors->Warnings;
     std::cout << out.dump(2) << "\n";
@@ -277,8 +282,12 @@ int Remodel(int argc, char* argv[])
 {
   Arguments args;
   std::string error;
-  if (!ParseArguments(argc, argv, { "--levels", "--skeleton", "--mesh" },
-        { "--no-simplify", "--drop-orphans", "--file-widths" }, args, error) ||
+  if (!ParseArguments(argc,
+        argv,
+        { "--levels", "--skeleton", "--mesh" },
+        { "--no-simplify", "--drop-orphans", "--file-widths" },
+        args,
+        error) ||
     args.Positional.size() != 1)
   {
     return Fail(error.empty() ? std::string("remodel needs exactly one FILE\n") + Usage : error);
@@ -316,7 +325,7 @@ int Remodel(int argc, char* argv[])
 
   // Run everything asked for before writing anything, so a failure writes nothing.
   vtkAlgorithm* last = args.Options.count("--mesh") ? static_cast<vtkAlgorithm*>(weighter)
-                                                   : static_cast<vtkAlgorithm*>(skeleton);
+                                                    : static_cast<vtkAlgorithm*>(skeleton);
   last->Update();
   if (!errors->Errors.empty() || skeleton->GetOutput()->GetNumberOfCells() == 0 ||
     (args.Options.count("--mesh") && weighter->GetOutput()->GetNumberOfCells() == 0))
@@ -355,12 +364,16 @@ int Generate(int argc, char* argv[])
 {
   Arguments args;
   std::string error;
-  if (!ParseArguments(argc, argv,
+  if (!ParseArguments(argc,
+        argv,
         { "--branches", "--levels", "--seed", "--layout", "--names", "--truth" },
-        { "--leaves", "--z-up", "--whorls" }, args, error) ||
+        { "--leaves", "--z-up", "--whorls" },
+        args,
+        error) ||
     args.Positional.size() != 1)
   {
-    return Fail(error.empty() ? std::string("generate needs exactly one OUT.obj\n") + Usage : error);
+    return Fail(
+      error.empty() ? std::string("generate needs exactly one OUT.obj\n") + Usage : error);
   }
   treeremodel::TreeGeneratorOptions options;
   try
@@ -393,7 +406,8 @@ int Generate(int argc, char* argv[])
   const std::map<std::string, treeremodel::SectionLayout> layouts{
     { "quads", treeremodel::SectionLayout::Quads },
     { "triangles", treeremodel::SectionLayout::TrianglePairs },
-    { "tube", treeremodel::SectionLayout::Tube }, { "arbaro", treeremodel::SectionLayout::Arbaro }
+    { "tube", treeremodel::SectionLayout::Tube },
+    { "arbaro", treeremodel::SectionLayout::Arbaro }
   };
   if (!layouts.count(layout))
   {
@@ -403,7 +417,8 @@ int Generate(int argc, char* argv[])
   const std::string names = args.Options.count("--names") ? args.Options["--names"] : "xfrog";
   const std::map<std::string, treeremodel::NameStyle> styles{
     { "xfrog", treeremodel::NameStyle::Capitalized },
-    { "lower", treeremodel::NameStyle::Lowercase }, { "upper", treeremodel::NameStyle::Uppercase }
+    { "lower", treeremodel::NameStyle::Lowercase },
+    { "upper", treeremodel::NameStyle::Uppercase }
   };
   if (!styles.count(names))
   {
@@ -429,7 +444,8 @@ int Generate(int argc, char* argv[])
     truth["branches"] = nlohmann::json::array();
     for (const auto& b : tree.Branches)
     {
-      truth["branches"].push_back({ { "name", b.Name }, { "level", b.Level },
+      truth["branches"].push_back({ { "name", b.Name },
+        { "level", b.Level },
         { "parent", b.Parent },
         { "attachPoint", { b.AttachPoint.x, b.AttachPoint.y, b.AttachPoint.z } },
         { "sections", b.Joints.size() } });
@@ -453,7 +469,9 @@ int Generate(int argc, char* argv[])
 bool EndsWith(const std::string& s, const std::string& tail)
 {
   return s.size() >= tail.size() &&
-    std::equal(tail.rbegin(), tail.rend(), s.rbegin(),
+    std::equal(tail.rbegin(),
+      tail.rend(),
+      s.rbegin(),
       [](char a, char b) { return std::tolower(static_cast<unsigned char>(a)) == b; });
 }
 
@@ -468,8 +486,12 @@ int Render(int argc, char* argv[])
 {
   Arguments args;
   std::string error;
-  if (!ParseArguments(argc, argv, { "--distance", "--size", "--frames", "--image" },
-        { "--static", "--json" }, args, error) ||
+  if (!ParseArguments(argc,
+        argv,
+        { "--distance", "--size", "--frames", "--image" },
+        { "--static", "--json" },
+        args,
+        error) ||
     args.Positional.size() != 1)
   {
     return Fail(error.empty() ? std::string("render needs exactly one FILE\n") + Usage : error);
@@ -618,7 +640,8 @@ int Render(int argc, char* argv[])
   }
   else
   {
-    std::cout << (isStatic ? "static" : (tessellated ? "tessellated" : "base mesh (no tessellation)"))
+    std::cout << (isStatic ? "static"
+                           : (tessellated ? "tessellated" : "base mesh (no tessellation)"))
               << ": " << primitives << " primitives (" << baseTriangles << " base triangles), "
               << fps << " frames/s over " << frames << " frames at distance " << distance
               << " (bounds diagonal " << diagonal << ")\n";

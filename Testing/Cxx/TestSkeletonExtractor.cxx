@@ -67,8 +67,10 @@ double WidthAt(const GroundTruthBranch& branch, const glm::dvec3& p)
 
 TEST(SkeletonExtractor, HierarchyMatchesGroundTruthForEveryLayout)
 {
-  for (const auto layout : { SectionLayout::Quads, SectionLayout::TrianglePairs,
-         SectionLayout::Tube, SectionLayout::Arbaro })
+  for (const auto layout : { SectionLayout::Quads,
+         SectionLayout::TrianglePairs,
+         SectionLayout::Tube,
+         SectionLayout::Arbaro })
   {
     for (const bool simplify : { true, false })
     {
@@ -163,8 +165,8 @@ TEST(SkeletonExtractor, OutputSurvivesAVtpRoundTrip)
   {
     EXPECT_TRUE(in->GetCellData()->GetArray(name)) << name;
   }
-  for (const char* name : { "BranchLevel", "BranchParent", "BranchAttachPoint",
-         "BranchAttachBone", "BranchLength" })
+  for (const char* name :
+    { "BranchLevel", "BranchParent", "BranchAttachPoint", "BranchAttachBone", "BranchLength" })
   {
     EXPECT_TRUE(in->GetFieldData()->GetArray(name)) << name;
   }

@@ -18,8 +18,9 @@
 namespace treeremodel
 {
 /// Writes a generated tree to the test temporary folder and returns the path.
-inline std::string WriteTemporaryTree(
-  const GeneratedTree& tree, const TreeGeneratorOptions& options, const std::string& stem)
+inline std::string WriteTemporaryTree(const GeneratedTree& tree,
+  const TreeGeneratorOptions& options,
+  const std::string& stem)
 {
   const std::string path = std::string(TREEREMODEL_TEST_TEMP) + "/" + stem + ".obj";
   std::string error;
@@ -48,7 +49,8 @@ public:
 
 /// Updates `algorithm` with its messages captured; returns the executive's result
 /// (1 success, 0 failure). `errors`, if given, receives the error text.
-inline int UpdateQuietly(vtkAlgorithm* algorithm, std::string* errors = nullptr,
+inline int UpdateQuietly(vtkAlgorithm* algorithm,
+  std::string* errors = nullptr,
   std::string* warnings = nullptr)
 {
   vtkNew<MessageCollector> collector;

@@ -34,8 +34,10 @@ public:
 
 TEST(XfrogReader, MatchesGroundTruthForEveryLayout)
 {
-  for (const auto layout : { SectionLayout::Quads, SectionLayout::TrianglePairs,
-         SectionLayout::Tube, SectionLayout::Arbaro })
+  for (const auto layout : { SectionLayout::Quads,
+         SectionLayout::TrianglePairs,
+         SectionLayout::Tube,
+         SectionLayout::Arbaro })
   {
     TreeGeneratorOptions options;
     options.Seed = 11;
@@ -74,8 +76,8 @@ TEST(XfrogReader, MatchesGroundTruthForEveryLayout)
       ASSERT_TRUE(byName.count(truth.Name)) << truth.Name;
       const vtkIdType b = byName[truth.Name];
       EXPECT_EQ(levels->GetValue(b), truth.Level) << truth.Name;
-      EXPECT_EQ(offsets->GetValue(b + 1) - offsets->GetValue(b),
-        static_cast<int>(truth.Joints.size()))
+      EXPECT_EQ(
+        offsets->GetValue(b + 1) - offsets->GetValue(b), static_cast<int>(truth.Joints.size()))
         << truth.Name;
     }
 
