@@ -164,10 +164,13 @@ int vtkBranchWrapper::RequestData(vtkInformation*,
     vtkErrorMacro(<< error);
     return 0;
   }
+  // These findings (narrowed children on crowded limbs, displaced children) are
+  // normal on dense trees: report them as debug output and through GetWarnings()
+  // rather than as warnings that pop up for every tree in ParaView.
   this->Warnings = mesh.Warnings;
   for (const auto& warning : this->Warnings)
   {
-    vtkWarningMacro(<< warning);
+    vtkDebugMacro(<< warning);
   }
   this->UpdateProgress(0.7);
   if (this->GetAbortExecute())

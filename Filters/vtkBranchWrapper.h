@@ -75,7 +75,8 @@ public:
    */
   vtkIdType GetNumberOfDisplacedBranches() const { return this->NumberOfDisplacedBranches; }
 
-  /// Warnings of the last execution.
+  /// Findings of the last execution (children narrowed to their opening on
+  /// crowded limbs, displaced children...): printed only with DebugOn().
   const std::vector<std::string>& GetWarnings() const { return this->Warnings; }
 
 protected:

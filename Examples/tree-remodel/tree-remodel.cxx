@@ -336,6 +336,13 @@ int Remodel(int argc, char* argv[])
   {
     std::cerr << "tree-remodel: warning: " << w << (w.empty() || w.back() != '\n' ? "\n" : "");
   }
+  if (args.Options.count("--mesh"))
+  {
+    for (const auto& note : wrapper->GetWarnings())
+    {
+      std::cerr << "tree-remodel: note: " << note << "\n";
+    }
+  }
   if (args.Options.count("--skeleton"))
   {
     if (!WritePolyData(skeleton->GetOutput(), args.Options["--skeleton"], error))
