@@ -13,11 +13,15 @@
 #ifndef treeremodel_LargeAllocation_h
 #define treeremodel_LargeAllocation_h
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdlib>
+#include <cstring>
+#include <initializer_list>
 #include <limits>
 #include <new>
-#include <vector>
+#include <type_traits>
+#include <utility>
 
 #if defined(__linux__)
 #include <sys/mman.h>
@@ -89,9 +93,164 @@ struct LargeAllocator
   }
 };
 
-/// std::vector whose big buffers live on huge pages.
+/// Minimal std::vector-like array of trivially copyable values whose buffer
+/// comes from AllocateLarge. Unlike std::vector it can give its buffer away
+/// (release()), so a reader can hand it to code that frees with free() instead
+/// of copying it into fresh memory.
 template<typename T>
-using LargeVector = std::vector<T, LargeAllocator<T>>;
+class LargeVector
+{
+  static_assert(std::is_trivially_copyable<T>::value, "values are moved with memcpy");
+  static_assert(alignof(T) <= alignof(std::max_align_t), "malloc alignment is not enough");
+
+public:
+  using value_type = T;
+  using size_type = std::size_t;
+  using difference_type = std::ptrdiff_t;
+  using reference = T&;
+  using const_reference = const T&;
+  using pointer = T*;
+  using const_pointer = const T*;
+  using iterator = T*;
+  using const_iterator = const T*;
+
+  LargeVector() noexcept = default;
+  explicit LargeVector(std::size_t n) { this->resize(n); }
+  LargeVector(std::size_t n, const T& value) { this->resize(n, value); }
+  LargeVector(std::initializer_list<T> values)
+  {
+    this->reserve(values.size());
+    for (const T& v : values)
+    {
+      this->Data[this->Size++] = v;
+    }
+  }
+  LargeVector(const LargeVector& other)
+  {
+    this->reserve(other.Size);
+    if (other.Size)
+    {
+      std::memcpy(this->Data, other.Data, other.Size * sizeof(T));
+    }
+    this->Size = other.Size;
+  }
+  LargeVector(LargeVector&& other) noexcept { this->swap(other); }
+  LargeVector& operator=(const LargeVector& other)
+  {
+    if (this != &other)
+    {
+      LargeVector(other).swap(*this);
+    }
+    return *this;
+  }
+  LargeVector& operator=(LargeVector&& other) noexcept
+  {
+    LargeVector(std::move(other)).swap(*this);
+    return *this;
+  }
+  ~LargeVector() { std::free(this->Data); }
+
+  std::size_t size() const noexcept { return this->Size; }
+  std::size_t capacity() const noexcept { return this->Capacity; }
+  bool empty() const noexcept { return this->Size == 0; }
+  T* data() noexcept { return this->Data; }
+  const T* data() const noexcept { return this->Data; }
+  T* begin() noexcept { return this->Data; }
+  T* end() noexcept { return this->Data + this->Size; }
+  const T* begin() const noexcept { return this->Data; }
+  const T* end() const noexcept { return this->Data + this->Size; }
+  T& operator[](std::size_t i) noexcept { return this->Data[i]; }
+  const T& operator[](std::size_t i) const noexcept { return this->Data[i]; }
+  T& back() noexcept { return this->Data[this->Size - 1]; }
+  const T& back() const noexcept { return this->Data[this->Size - 1]; }
+
+  void reserve(std::size_t n)
+  {
+    if (n <= this->Capacity)
+    {
+      return;
+    }
+    if (n > std::numeric_limits<std::size_t>::max() / sizeof(T))
+    {
+      throw std::bad_array_new_length();
+    }
+    T* p = static_cast<T*>(AllocateLarge(n * sizeof(T)));
+    if (!p)
+    {
+      throw std::bad_alloc();
+    }
+    if (this->Size)
+    {
+      std::memcpy(p, this->Data, this->Size * sizeof(T));
+    }
+    std::free(this->Data);
+    this->Data = p;
+    this->Capacity = n;
+  }
+  void resize(std::size_t n) { this->resize(n, T()); }
+  void resize(std::size_t n, const T& value)
+  {
+    this->reserve(n);
+    std::fill(this->Data + std::min(n, this->Size), this->Data + n, value);
+    this->Size = n;
+  }
+  void clear() noexcept { this->Size = 0; }
+  void push_back(const T& value)
+  {
+    if (this->Size == this->Capacity)
+    {
+      const T copy = value; // `value` may live in the old buffer
+      this->Grow(this->Size + 1);
+      this->Data[this->Size++] = copy;
+      return;
+    }
+    this->Data[this->Size++] = value;
+  }
+  /// Appends [first, last), which must not point into this array.
+  void insert(const T* pos, const T* first, const T* last)
+  {
+    const std::size_t at = static_cast<std::size_t>(pos - this->Data);
+    const std::size_t n = static_cast<std::size_t>(last - first);
+    if (this->Size + n > this->Capacity)
+    {
+      this->Grow(this->Size + n);
+    }
+    std::memmove(this->Data + at + n, this->Data + at, (this->Size - at) * sizeof(T));
+    std::memcpy(this->Data + at, first, n * sizeof(T));
+    this->Size += n;
+  }
+  void swap(LargeVector& other) noexcept
+  {
+    std::swap(this->Data, other.Data);
+    std::swap(this->Size, other.Size);
+    std::swap(this->Capacity, other.Capacity);
+  }
+  /// Gives the buffer (release with std::free; may be null when empty) and
+  /// leaves this array empty.
+  T* release() noexcept
+  {
+    T* p = this->Data;
+    this->Data = nullptr;
+    this->Size = this->Capacity = 0;
+    return p;
+  }
+
+  friend bool operator==(const LargeVector& a, const LargeVector& b)
+  {
+    return a.Size == b.Size && std::equal(a.begin(), a.end(), b.begin());
+  }
+  friend bool operator!=(const LargeVector& a, const LargeVector& b) { return !(a == b); }
+
+private:
+  void Grow(std::size_t need)
+  {
+    this->reserve(std::max(need, this->Capacity < 8 ? std::size_t(8) : 2 * this->Capacity));
+  }
+
+  T* Data = nullptr;
+  std::size_t Size = 0;
+  std::size_t Capacity = 0;
+};
 
 } // namespace treeremodel
 #endif

@@ -22,8 +22,10 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstring>
 #include <limits>
 #include <new>
+#include <type_traits>
 
 vtkStandardNewMacro(vtkXfrogReader);
 
@@ -78,32 +80,32 @@ typename Array::ValueType* AllocateValues(Array* array, vtkIdType count)
   return static_cast<T*>(p);
 }
 
+/// Lets `array` own `values` (a block from the parser, freed with free()).
+template<typename Array, typename T>
+void AdoptValues(Array* array, T* values, vtkIdType count)
+{
+  static_assert(std::is_same<typename Array::ValueType, T>::value, "no conversion");
+  array->SetArray(values, count, 0, vtkAbstractArray::VTK_DATA_ARRAY_FREE);
+}
+
 /// Copies the given faces into `output`, keeping only the points they use.
 /// Offsets/connectivity use 32-bit storage when they fit (halves the memory).
+/// With `mayTake`, the usual Xfrog layout (all faces in file order, each point
+/// used once, in order) takes the mesh's buffers instead of copying them:
+/// fresh memory is expensive to touch in a new process.
 template<typename IdArray>
-void FillFaces(const treeremodel::ObjMesh& mesh,
+void FillFaces(treeremodel::ObjMesh& mesh,
   const std::vector<std::int32_t>& faces,
+  bool mayTake,
   vtkPolyData* output)
 {
   using Id = typename IdArray::ValueType;
   const std::size_t np = mesh.NumPoints();
-  vtkNew<IdArray> offsets;
-  Id* off = AllocateValues(offsets.Get(), static_cast<vtkIdType>(faces.size()) + 1);
   std::int64_t numCorners = 0;
-  for (std::size_t i = 0; i < faces.size(); ++i)
+  for (const auto f : faces)
   {
-    off[i] = static_cast<Id>(numCorners);
-    const auto f = faces[i];
     numCorners += mesh.FaceOffsets[f + 1] - mesh.FaceOffsets[f];
   }
-  off[faces.size()] = static_cast<Id>(numCorners);
-
-  vtkNew<IdArray> connectivity;
-  Id* conn = AllocateValues(connectivity.Get(), numCorners);
-  vtkNew<vtkFloatArray> coords;
-  coords->SetNumberOfComponents(3);
-  // Every point used once, in order (the usual Xfrog layout: faces are the
-  // file's faces in file order): no renumbering, one straight copy.
   bool identity = faces.size() == mesh.NumFaces() && numCorners == static_cast<std::int64_t>(np);
   for (std::size_t i = 0; identity && i < faces.size(); ++i)
   {
@@ -113,36 +115,83 @@ void FillFaces(const treeremodel::ObjMesh& mesh,
   {
     identity = mesh.FaceVertices[c] == static_cast<std::int32_t>(c);
   }
-  if (identity)
+
+  vtkNew<IdArray> offsets;
+  vtkNew<IdArray> connectivity;
+  vtkNew<vtkFloatArray> coords;
+  coords->SetNumberOfComponents(3);
+  const auto numOffsets = static_cast<vtkIdType>(faces.size()) + 1;
+  if (identity && mayTake && numCorners > 0)
   {
-    std::copy(mesh.FaceVertices.begin(), mesh.FaceVertices.end(), conn);
-    std::copy(mesh.Positions.begin(),
-      mesh.Positions.end(),
-      AllocateValues(coords.Get(), 3 * static_cast<vtkIdType>(np)));
+    // Offsets are then the mesh's own; narrowed in place when Id is 32-bit
+    // (entry i moves to bytes [4i, 4i+4), never past unread entries).
+    // memcpy: the two views of one buffer must not be reordered (aliasing).
+    auto* bytes = reinterpret_cast<unsigned char*>(mesh.FaceOffsets.data());
+    for (vtkIdType i = 0; i < numOffsets; ++i)
+    {
+      std::int64_t wide;
+      std::memcpy(&wide, bytes + sizeof(wide) * i, sizeof(wide));
+      const Id narrow = static_cast<Id>(wide);
+      std::memcpy(bytes + sizeof(narrow) * i, &narrow, sizeof(narrow));
+    }
+    AdoptValues(offsets.Get(), reinterpret_cast<Id*>(mesh.FaceOffsets.release()), numOffsets);
+    if constexpr (std::is_same<Id, std::int32_t>::value)
+    {
+      AdoptValues(connectivity.Get(),
+        reinterpret_cast<Id*>(mesh.FaceVertices.release()),
+        static_cast<vtkIdType>(numCorners));
+    }
+    else
+    {
+      std::copy(mesh.FaceVertices.begin(),
+        mesh.FaceVertices.end(),
+        AllocateValues(connectivity.Get(), numCorners));
+    }
+    AdoptValues(coords.Get(), mesh.Positions.release(), 3 * static_cast<vtkIdType>(np));
   }
   else
   {
-    std::vector<std::int32_t> newId(np, -1);
-    std::int32_t numPoints = 0;
-    Id* out = conn;
-    for (const auto f : faces)
+    Id* off = AllocateValues(offsets.Get(), numOffsets);
+    std::int64_t corner = 0;
+    for (std::size_t i = 0; i < faces.size(); ++i)
     {
-      for (auto c = mesh.FaceOffsets[f]; c < mesh.FaceOffsets[f + 1]; ++c)
-      {
-        const auto old = mesh.FaceVertices[c];
-        if (newId[old] < 0)
-        {
-          newId[old] = numPoints++;
-        }
-        *out++ = static_cast<Id>(newId[old]);
-      }
+      off[i] = static_cast<Id>(corner);
+      const auto f = faces[i];
+      corner += mesh.FaceOffsets[f + 1] - mesh.FaceOffsets[f];
     }
-    float* xyz = AllocateValues(coords.Get(), 3 * static_cast<vtkIdType>(numPoints));
-    for (std::size_t old = 0; old < np; ++old)
+    off[faces.size()] = static_cast<Id>(corner);
+    Id* conn = AllocateValues(connectivity.Get(), numCorners);
+    if (identity)
     {
-      if (newId[old] >= 0)
+      std::copy(mesh.FaceVertices.begin(), mesh.FaceVertices.end(), conn);
+      std::copy(mesh.Positions.begin(),
+        mesh.Positions.end(),
+        AllocateValues(coords.Get(), 3 * static_cast<vtkIdType>(np)));
+    }
+    else
+    {
+      std::vector<std::int32_t> newId(np, -1);
+      std::int32_t numPoints = 0;
+      Id* out = conn;
+      for (const auto f : faces)
       {
-        std::copy_n(&mesh.Positions[3 * old], 3, xyz + 3 * static_cast<std::size_t>(newId[old]));
+        for (auto c = mesh.FaceOffsets[f]; c < mesh.FaceOffsets[f + 1]; ++c)
+        {
+          const auto old = mesh.FaceVertices[c];
+          if (newId[old] < 0)
+          {
+            newId[old] = numPoints++;
+          }
+          *out++ = static_cast<Id>(newId[old]);
+        }
+      }
+      float* xyz = AllocateValues(coords.Get(), 3 * static_cast<vtkIdType>(numPoints));
+      for (std::size_t old = 0; old < np; ++old)
+      {
+        if (newId[old] >= 0)
+        {
+          std::copy_n(&mesh.Positions[3 * old], 3, xyz + 3 * static_cast<std::size_t>(newId[old]));
+        }
       }
     }
   }
@@ -154,17 +203,19 @@ void FillFaces(const treeremodel::ObjMesh& mesh,
   output->SetPolys(polys);
 }
 
-void CopyFaces(const treeremodel::ObjMesh& mesh,
+/// `mayTake`: the mesh is not needed afterwards (see FillFaces).
+void CopyFaces(treeremodel::ObjMesh& mesh,
   const std::vector<std::int32_t>& faces,
+  bool mayTake,
   vtkPolyData* output)
 {
   if (mesh.FaceVertices.size() < static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
   {
-    FillFaces<vtkTypeInt32Array>(mesh, faces, output);
+    FillFaces<vtkTypeInt32Array>(mesh, faces, mayTake, output);
   }
   else
   {
-    FillFaces<vtkTypeInt64Array>(mesh, faces, output);
+    FillFaces<vtkTypeInt64Array>(mesh, faces, mayTake, output);
   }
 }
 
@@ -267,7 +318,7 @@ int vtkXfrogReader::RequestData(vtkInformation*,
   {
     numSections += static_cast<vtkIdType>(branch.Sections.size());
   }
-  CopyFaces(mesh, branchFaces, branches);
+  CopyFaces(mesh, branchFaces, tree.LeafFaces.empty(), branches);
 
   const auto numFaces = static_cast<vtkIdType>(branchFaces.size());
   auto branchId = MakeIntArray("BranchId", numFaces);
@@ -346,7 +397,7 @@ int vtkXfrogReader::RequestData(vtkInformation*,
   // Port 1: leaves and other non-branch geometry.
   if (!tree.LeafFaces.empty())
   {
-    CopyFaces(mesh, tree.LeafFaces, leaves);
+    CopyFaces(mesh, tree.LeafFaces, true, leaves);
     const auto numLeafFaces = static_cast<vtkIdType>(tree.LeafFaces.size());
     auto leafId = MakeIntArray("LeafId", numLeafFaces);
     auto leafBranch = MakeIntArray("BranchId", numLeafFaces);
