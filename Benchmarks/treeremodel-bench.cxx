@@ -211,6 +211,35 @@ int BenchReader(std::size_t branches, const std::string& dir)
   std::printf("speed-up: %.1fx   vtkXfrogReader peak memory / file size: %.2fx\n",
     theirs.Seconds / ours.Seconds,
     ours.PeakMiB / mib);
+
+  // Warm: as in a running application (or Google Benchmark's repeated
+  // iterations), both readers read again and again in one process, so the
+  // allocator reuses memory instead of faulting in fresh pages.
+  struct WarmTimes
+  {
+    double Ours, Theirs;
+  };
+  const WarmTimes warm = RunInChild<WarmTimes>([&] {
+    std::vector<double> o, t;
+    for (int i = 0; i < runs + 1; ++i)
+    {
+      auto start = Clock::now();
+      ReadXfrog(path);
+      o.push_back(std::chrono::duration<double>(Clock::now() - start).count());
+      start = Clock::now();
+      ReadVtkObj(path);
+      t.push_back(std::chrono::duration<double>(Clock::now() - start).count());
+    }
+    o.erase(o.begin()); // the first round faults everything in
+    t.erase(t.begin());
+    std::sort(o.begin(), o.end());
+    std::sort(t.begin(), t.end());
+    return WarmTimes{ o[o.size() / 2], t[t.size() / 2] };
+  });
+  std::printf("warm (one process, median of %d alternating reads after a first round):\n", runs);
+  std::printf("%-14s %10.3f %10.1f\n", "vtkXfrogReader", warm.Ours, mib / warm.Ours);
+  std::printf("%-14s %10.3f %10.1f\n", "vtkOBJReader", warm.Theirs, mib / warm.Theirs);
+  std::printf("warm speed-up: %.1fx\n", warm.Theirs / warm.Ours);
   return 0;
 }
 
