@@ -39,7 +39,13 @@ if (TREEREMODEL_CORE_TESTS)
     Testing/TestSkeleton.cxx
     Testing/TestBranchWrapper.cxx
     Testing/TestSkinWeights.cxx
-    Testing/TestTreeRefinement.cxx)
+    Testing/TestTreeRefinement.cxx
+    Testing/TestFuzzRegressions.cxx)
   target_link_libraries(TreeRemodelCoreTests PRIVATE TreeRemodelCore GTest::gtest_main)
+  # The fuzzers' bodies (Testing/Fuzz/FuzzTargets.h) replay the fuzz corpus and regressions.
+  get_filename_component(treeremodel_source "${CMAKE_CURRENT_SOURCE_DIR}/.." ABSOLUTE)
+  target_include_directories(TreeRemodelCoreTests PRIVATE "${treeremodel_source}/Testing/Fuzz")
+  target_compile_definitions(TreeRemodelCoreTests PRIVATE
+    TREEREMODEL_SOURCE_DIR="${treeremodel_source}")
   gtest_discover_tests(TreeRemodelCoreTests DISCOVERY_TIMEOUT 60)
 endif ()

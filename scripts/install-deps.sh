@@ -12,7 +12,8 @@ export DEBIAN_FRONTEND=noninteractive
 
 common=(build-essential cmake pkg-config python3 libopenmesh-dev libglm-dev libgtest-dev
   libbenchmark-dev libfast-float-dev nlohmann-json3-dev xvfb xauth libgl1-mesa-dri
-  libosmesa6-dev)
+  libosmesa6-dev
+  clang libclang-rt-14-dev) # libFuzzer targets (scripts/fuzz.sh); clang 14 on Debian 12
 vtk=(libvtk9-dev)
 paraview=(paraview-dev python3-paraview qtbase5-dev qttools5-dev libqt5svg5-dev libqt5opengl5-dev
   qtxmlpatterns5-dev-tools)

@@ -1,0 +1,227 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @file FuzzTargets.h
+ * @brief The fuzzers' bodies, shared by the libFuzzer targets (fuzz_reader.cxx,
+ * fuzz_chain.cxx) and the main suite's regression test (Core/Testing/TestFuzzRegressions.cxx),
+ * which replays the committed corpus and Testing/Data/fuzz-regressions through them.
+ *
+ * FuzzReader: ParseObjBuffer + BuildXfrogTree on arbitrary bytes. The buffer is parsed twice,
+ * sequentially and split into three chunks parsed in parallel: both must agree exactly (the
+ * chunk stitching must match a sequential read), errors must name the file.
+ *
+ * FuzzChain: the whole remodelling chain through the plain C++ cores as the VTK filters run
+ * it: parse, Xfrog tree, skeleton (the branch table built from the tree's sections as
+ * vtkSkeletonExtractor builds it from the reader's field data), wrapped mesh, skin weights.
+ * Each stage may refuse the input with an error; none may crash, hang, leak or hand the next
+ * stage an inconsistent result. The input's last byte picks the filter options (level
+ * names given or inferred, Simplify, orphan policy, width model).
+ */
+#ifndef treeremodel_FuzzTargets_h
+#define treeremodel_FuzzTargets_h
+
+#include "BranchWrapper.h"
+#include "ObjParser.h"
+#include "Skeleton.h"
+#include "SkinWeights.h"
+#include "XfrogTree.h"
+
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+namespace treeremodel
+{
+namespace fuzz
+{
+inline bool SameMesh(const treeremodel::ObjMesh& a, const treeremodel::ObjMesh& b)
+{
+  return a.Positions == b.Positions && a.NumTexCoords == b.NumTexCoords &&
+    a.NumNormals == b.NumNormals && a.FaceOffsets == b.FaceOffsets &&
+    a.FaceVertices == b.FaceVertices && a.FaceGroup == b.FaceGroup &&
+    a.FaceSmoothing == b.FaceSmoothing && a.FaceLine == b.FaceLine &&
+    a.GroupNames == b.GroupNames && a.NumSkippedStatements == b.NumSkippedStatements;
+}
+
+[[noreturn]] inline void ReaderFail(const char* what, const std::string& e1, const std::string& e2)
+{
+  std::fprintf(stderr, "fuzz_reader: %s\n  sequential: %s\n  chunked:    %s\n", what, e1.c_str(),
+    e2.c_str());
+  std::abort();
+}
+inline void FuzzReader(const std::uint8_t* data, std::size_t size)
+{
+  const char* text = reinterpret_cast<const char*>(data);
+  treeremodel::ObjMesh mesh;
+  std::string error;
+  treeremodel::ObjParseOptions one;
+  one.NumThreads = 1;
+  const bool ok = treeremodel::ParseObjBuffer(text, size, "fuzz.obj", mesh, error, one);
+
+  treeremodel::ObjMesh chunked;
+  std::string chunkedError;
+  treeremodel::ObjParseOptions three;
+  three.NumThreads = 3;
+  const bool chunkedOk =
+    treeremodel::ParseObjBuffer(text, size, "fuzz.obj", chunked, chunkedError, three);
+  if (ok != chunkedOk)
+  {
+    ReaderFail("sequential and chunked parses disagree on success", error, chunkedError);
+  }
+  if (!ok)
+  {
+    if (error != chunkedError)
+    {
+      ReaderFail("sequential and chunked parses report different errors", error, chunkedError);
+    }
+    if (error.rfind("fuzz.obj", 0) != 0)
+    {
+      ReaderFail("error does not name the file", error, chunkedError);
+    }
+    return;
+  }
+  if (!SameMesh(mesh, chunked))
+  {
+    ReaderFail("sequential and chunked parses differ", "", "");
+  }
+
+  treeremodel::XfrogTree tree;
+  if (!treeremodel::BuildXfrogTree(mesh, "fuzz.obj", {}, tree, error))
+  {
+    if (error.rfind("fuzz.obj", 0) != 0)
+    {
+      ReaderFail("tree error does not name the file", error, "");
+    }
+  }
+  return;
+}
+
+[[noreturn]] inline void ChainFail(const char* what)
+{
+  std::fprintf(stderr, "chain: %s\n", what);
+  std::abort();
+}
+
+// FUZZ_CHAIN_VERBOSE=1 prints how far each input got (to check what the corpus reaches).
+inline const char* ChainStop(const char* stage, const std::string& error)
+{
+  static const bool verbose = std::getenv("FUZZ_CHAIN_VERBOSE") != nullptr;
+  if (verbose)
+  {
+    std::fprintf(stderr, "chain: %s: %s\n", stage, error.c_str());
+  }
+  return stage;
+}
+/// Runs the chain; returns the stage that stopped it ("parse", "tree", "skeleton", "wrap")
+/// or "done". Aborts on a broken invariant.
+inline const char* FuzzChain(const std::uint8_t* data, std::size_t size)
+{
+  treeremodel::ObjMesh obj;
+  std::string error;
+  treeremodel::ObjParseOptions parse;
+  parse.NumThreads = 1;
+  if (!treeremodel::ParseObjBuffer(
+        reinterpret_cast<const char*>(data), size, "fuzz.obj", obj, error, parse))
+  {
+    return ChainStop("parse", error);
+  }
+  // The last byte picks the options the filters expose (so every path gets fuzzed):
+  // bit 3 gives the generator's level names instead of inferring them.
+  const std::uint8_t knobs = size > 0 ? data[size - 1] : 0;
+  treeremodel::XfrogTreeOptions treeOptions;
+  if (knobs & 8)
+  {
+    treeOptions.LevelNames = { "Trunk", "Branch", "Twig" };
+  }
+  treeremodel::XfrogTree tree;
+  if (!treeremodel::BuildXfrogTree(obj, "fuzz.obj", treeOptions, tree, error))
+  {
+    return ChainStop("tree", error);
+  }
+
+  std::vector<treeremodel::SkeletonBranchInput> branches(tree.Branches.size());
+  for (std::size_t b = 0; b < tree.Branches.size(); ++b)
+  {
+    const treeremodel::XfrogBranch& in = tree.Branches[b];
+    treeremodel::SkeletonBranchInput& branch = branches[b];
+    branch.Name = in.Name;
+    branch.Level = in.Level;
+    for (const treeremodel::CrossSection& s : in.Sections)
+    {
+      branch.Joints.push_back(s.Center);
+      branch.Widths.push_back(s.Width);
+    }
+    if (!in.Sections.empty())
+    {
+      branch.Normal = in.Sections.front().Normal;
+    }
+  }
+
+  // bits 0-2: no simplification, drop orphans, file widths.
+  treeremodel::SkeletonOptions skeletonOptions;
+  skeletonOptions.NumThreads = 1;
+  skeletonOptions.Simplify = (knobs & 1) == 0;
+  skeletonOptions.Orphans = (knobs & 2) ? treeremodel::OrphanPolicy::Drop
+                                        : treeremodel::OrphanPolicy::AttachToNearestLowerLevel;
+  treeremodel::Skeleton skeleton;
+  if (!treeremodel::BuildSkeleton(branches, skeletonOptions, skeleton, error))
+  {
+    if (!skeleton.Branches.empty() || !skeleton.Bones.empty())
+    {
+      ChainFail("BuildSkeleton failed but left a skeleton");
+    }
+    return ChainStop("skeleton", error);
+  }
+
+  treeremodel::BranchWrapperOptions wrapOptions;
+  wrapOptions.NumberOfThreads = 1;
+  wrapOptions.Widths =
+    (knobs & 4) ? treeremodel::WidthModel::FileWidths : treeremodel::WidthModel::Expression1;
+  treeremodel::WrappedMesh mesh;
+  if (!treeremodel::WrapSkeleton(skeleton, wrapOptions, mesh, error))
+  {
+    if (error.rfind("internal error", 0) == 0)
+    {
+      std::fprintf(stderr, "chain: %s\n", error.c_str());
+      std::abort(); // a skeleton BuildSkeleton accepted must wrap, or fail naming the input
+    }
+    return ChainStop("wrap", error);
+  }
+  const std::size_t np = mesh.Points.size();
+  for (const auto& t : mesh.Triangles)
+  {
+    for (std::int32_t id : t)
+    {
+      if (id < 0 || static_cast<std::size_t>(id) >= np)
+      {
+        ChainFail("triangle refers to a point that does not exist");
+      }
+    }
+  }
+  if (mesh.PointInfluenceBones.size() != np || mesh.PointInfluenceWeights.size() != np)
+  {
+    ChainFail("influence arrays do not match the points");
+  }
+  for (std::size_t v = 0; v < np; ++v)
+  {
+    for (std::int32_t bone : mesh.PointInfluenceBones[v])
+    {
+      if (bone >= static_cast<std::int32_t>(skeleton.Bones.size()))
+      {
+        ChainFail("influence refers to a bone that does not exist");
+      }
+    }
+  }
+
+  const treeremodel::SkinWeights weights = treeremodel::ComputeSkinWeights(mesh, 1);
+  if (weights.BoneIds.size() != np || weights.FaceOffset.size() != mesh.Triangles.size())
+  {
+    ChainFail("skin weights do not match the mesh");
+  }
+  return ChainStop("done", "");
+}
+
+} // namespace fuzz
+} // namespace treeremodel
+#endif

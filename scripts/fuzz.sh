@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets (Testing/Fuzz, clang, ASan+UBSan) and runs each for a
+# bounded time on the committed corpus (Testing/Fuzz/corpus/{chain,reader}: what the
+# fuzzers found beyond the seeds) plus freshly generated seed trees (make_fuzz_seeds). Fails on any
+# crash, hang (-timeout), memory blow-up (-rss_limit_mb), leak or UB report.
+#   fuzz.sh [SECONDS_PER_FUZZER]        default 75
+#   FUZZ_MERGE=1 fuzz.sh ...            afterwards merge what was found into the corpus
+# Artifacts (the failing inputs) land in build-fuzz/artifacts/.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seconds="${1:-75}"
+build=build-fuzz
+cmake -S Testing/Fuzz -B "$build" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+cmake --build "$build" -j"$(nproc)"
+
+work="$build/run"
+rm -rf "$work" && mkdir -p "$work/seeds" "$build/artifacts"
+"$build/make_fuzz_seeds" "$work/seeds" >/dev/null
+flags=(-dict=Testing/Fuzz/obj.dict -max_len=65536 -timeout=10 -rss_limit_mb=2048 -max_total_time="$seconds"
+  -print_final_stats=1 -error_exitcode=77 -timeout_exitcode=78)
+
+# Both fuzzers at once (one core each); new inputs go to a scratch dir, not the repo.
+pids=()
+for f in reader chain; do
+  mkdir -p "$work/$f"
+  "$build/fuzz_$f" "${flags[@]}" -artifact_prefix="$build/artifacts/$f-" \
+    "$work/$f" Testing/Fuzz/corpus/chain Testing/Fuzz/corpus/reader "$work/seeds" >"$work/$f.log" 2>&1 &
+  pids+=($!)
+done
+status=0
+i=0
+for f in reader chain; do
+  if wait "${pids[$i]}"; then
+    echo "== fuzz_$f: clean for ${seconds}s ($(grep -ao 'stat::number_of_executed_units: [0-9]*' "$work/$f.log" | grep -o '[0-9]*$') runs," \
+      "$(grep -ao 'stat::average_exec_per_sec: *[0-9]*' "$work/$f.log" | grep -o '[0-9]*$') exec/s)"
+  else
+    status=1
+    echo "== fuzz_$f FAILED; input in $build/artifacts/, log:"
+    tail -n 60 "$work/$f.log"
+  fi
+  i=$((i + 1))
+done
+if [ "${FUZZ_MERGE:-0}" = 1 ]; then
+  # Keep the committed corpus small: only inputs (cut to 3000 bytes) that add edges;
+  # corpus/reader holds only what corpus/chain does not already cover.
+  "$build/fuzz_chain" -merge=1 -use_counters=0 -max_len=3000 -timeout=10 \
+    Testing/Fuzz/corpus/chain "$work/chain" 2>&1 | grep -a "MERGE-OUTER: [0-9]* new" || true
+  rm -rf "$work/both" && mkdir -p "$work/both"
+  cp Testing/Fuzz/corpus/chain/* Testing/Fuzz/corpus/reader/* "$work/both/"
+  "$build/fuzz_reader" -merge=1 -use_counters=0 -max_len=3000 -timeout=10 \
+    "$work/both" "$work/reader" 2>&1 | grep -a "MERGE-OUTER: [0-9]* new" || true
+  for x in "$work/both"/*; do
+    [ -e "Testing/Fuzz/corpus/chain/${x##*/}" ] || cp "$x" Testing/Fuzz/corpus/reader/
+  done
+fi
+exit "$status"
