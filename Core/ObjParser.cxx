@@ -649,8 +649,10 @@ private:
     }
     if (raw > MaxIndex || raw < -MaxIndex)
     {
-      return this->Fail(
-        std::string(KindNames[kind]) + " index " + std::to_string(raw) + " out of range");
+      // Index() stops accumulating past the limit, so `raw` is not the file's
+      // number: name the limit instead of quoting a number the file does not hold.
+      return this->Fail(std::string(KindNames[kind]) + " index beyond " + (raw < 0 ? "-" : "") +
+        std::to_string(MaxIndex) + " out of range");
     }
     Int64 need;
     if (raw > 0)

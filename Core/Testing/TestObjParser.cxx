@@ -303,6 +303,9 @@ TEST(ObjParser, Errors)
   ExpectError(Quad + "f 1 2 5\n", 5, "vertex index 5 out of range (4 defined so far)");
   ExpectError(Quad + "f -1 -2 -5\n", 5, "vertex index -5 out of range");
   ExpectError("f 1 2 3\n" + Quad, 1, "vertex index 1 out of range (0 defined so far)");
+  // A huge index is reported by the limit it passes, not by a truncated number.
+  ExpectError(
+    Quad + "f 1 2 9223372036854775807\n", 5, "vertex index beyond 2147483647 out of range");
   ExpectError(Quad + "f 99999999999 1 2\n", 5, "out of range");
   ExpectError(Quad + "vt 0 0\nf 1/2 2/1 3/1\n", 6, "texture coordinate index 2 out of range");
   ExpectError(Quad + "vt 0 0\nf 1/0 2/1 3/1\n", 6, "index 0");
