@@ -656,4 +656,39 @@ RefinementResult RefineTree(const RefinementInput& input,
   return result;
 }
 
+bool SetLevelCullDistance(std::map<int, double>& table, int level, double distance)
+{
+  distance = std::max(distance, 0.0);
+  if (level < 0 || GetLevelCullDistance(table, level) == distance)
+  {
+    return false;
+  }
+  if (distance == 0.0)
+  {
+    table.erase(level);
+  }
+  else
+  {
+    table[level] = distance;
+  }
+  return true;
+}
+
+double GetLevelCullDistance(const std::map<int, double>& table, int level)
+{
+  const auto found = table.find(level);
+  return found == table.end() ? 0.0 : found->second;
+}
+
+std::vector<double> DenseLevelCullDistances(const std::map<int, double>& table)
+{
+  std::vector<double> dense(
+    table.empty() ? 0 : static_cast<std::size_t>(table.rbegin()->first) + 1, 0.0);
+  for (const auto& entry : table)
+  {
+    dense[static_cast<std::size_t>(entry.first)] = entry.second;
+  }
+  return dense;
+}
+
 } // namespace treeremodel

@@ -23,6 +23,7 @@
 
 #include <array>
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -62,6 +63,14 @@ struct RefinementParameters
   refine::DisplacementMap Displacement; ///< empty: the built-in bark map (256 x 256)
   int MaxTessGenLevel = 64;             ///< GL_MAX_TESS_GEN_LEVEL
 };
+
+/// Per-level cull distances as the mapper and vtkTreeRefinement keep them: a
+/// sparse map (a missing level, or 0, never culls); shared so both agree.
+/// Sets `distance` (negative counts as 0) for `level` >= 0; true if it changed.
+bool SetLevelCullDistance(std::map<int, double>& table, int level, double distance);
+double GetLevelCullDistance(const std::map<int, double>& table, int level);
+/// Dense per-level vector, as RefinementParameters::LevelCullDistances wants.
+std::vector<double> DenseLevelCullDistances(const std::map<int, double>& table);
 
 /// Levels of one face as the control stage writes them (0: culled).
 struct FaceTessellation

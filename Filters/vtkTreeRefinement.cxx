@@ -42,26 +42,15 @@ void vtkTreeRefinement::SetLevelCullDistance(int level, double distance)
     vtkErrorMacro(<< "SetLevelCullDistance: level " << level << " is negative.");
     return;
   }
-  distance = std::max(distance, 0.0);
-  if (this->GetLevelCullDistance(level) == distance)
+  if (treeremodel::SetLevelCullDistance(this->LevelCullDistances, level, distance))
   {
-    return;
+    this->Modified();
   }
-  if (distance == 0.0)
-  {
-    this->LevelCullDistances.erase(level);
-  }
-  else
-  {
-    this->LevelCullDistances[level] = distance;
-  }
-  this->Modified();
 }
 
 double vtkTreeRefinement::GetLevelCullDistance(int level) const
 {
-  const auto found = this->LevelCullDistances.find(level);
-  return found == this->LevelCullDistances.end() ? 0.0 : found->second;
+  return treeremodel::GetLevelCullDistance(this->LevelCullDistances, level);
 }
 
 void vtkTreeRefinement::RemoveAllLevelCullDistances()
@@ -224,14 +213,7 @@ int vtkTreeRefinement::RequestData(vtkInformation*,
   p.MaxTessellationDistance = this->MaxTessellationDistance;
   p.TessellationStartDistance = this->TessellationStartDistance;
   p.LevelFalloff = this->LevelFalloff;
-  for (const auto& cull : this->LevelCullDistances)
-  {
-    if (p.LevelCullDistances.size() <= static_cast<std::size_t>(cull.first))
-    {
-      p.LevelCullDistances.resize(static_cast<std::size_t>(cull.first) + 1, 0.0);
-    }
-    p.LevelCullDistances[static_cast<std::size_t>(cull.first)] = cull.second;
-  }
+  p.LevelCullDistances = treeremodel::DenseLevelCullDistances(this->LevelCullDistances);
   p.WidthMode = this->WidthMode;
   p.MinimumWidthFraction = this->MinimumWidthFraction;
   p.JunctionFalloff = this->JunctionFalloff;

@@ -31,6 +31,7 @@
 #include "vtkTreeTessellationProgram.h"
 #include "vtk_glew.h"
 
+#include "TreeRefinement.h"
 #include "TreeRefinementMath.h"
 
 #include "vtkTreeTessellationTCS.h"
@@ -149,27 +150,15 @@ void vtkTreeTessellationMapper::SetLevelCullDistance(int level, double distance)
     vtkErrorMacro(<< "SetLevelCullDistance: level " << level << " is negative.");
     return;
   }
-  distance = std::max(distance, 0.0);
-  const double old = this->GetLevelCullDistance(level);
-  if (old == distance)
+  if (treeremodel::SetLevelCullDistance(this->LevelCullDistances, level, distance))
   {
-    return;
+    this->Modified();
   }
-  if (distance == 0.0)
-  {
-    this->LevelCullDistances.erase(level);
-  }
-  else
-  {
-    this->LevelCullDistances[level] = distance;
-  }
-  this->Modified();
 }
 
 double vtkTreeTessellationMapper::GetLevelCullDistance(int level) const
 {
-  const auto found = this->LevelCullDistances.find(level);
-  return found == this->LevelCullDistances.end() ? 0.0 : found->second;
+  return treeremodel::GetLevelCullDistance(this->LevelCullDistances, level);
 }
 
 void vtkTreeTessellationMapper::RemoveAllLevelCullDistances()
