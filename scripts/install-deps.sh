@@ -34,6 +34,10 @@ fi
 if [ ${#missing[@]} -gt 0 ]; then
   echo "== installing: ${missing[*]}"
   $SUDO apt-get update -qq
-  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+  # The VTK side was verified with Debian's recommended packages, the ParaView
+  # side without them (they would pull in the whole ParaView GUI stack).
+  recommends=()
+  [ "$sdk" = paraview ] && recommends=(--no-install-recommends)
+  $SUDO apt-get install -y -qq "${recommends[@]}" "${missing[@]}" >/dev/null
 fi
 echo "== $sdk SDK ready"
