@@ -3,41 +3,9 @@
 // distance: trunk and limbs refined, twigs at level 1.
 #include "TreeTessellationTestHelpers.h"
 
-#include "vtkRegressionTestImage.h"
-#include "vtkRenderWindowInteractor.h"
-
-#include <iostream>
-
 int TestTreeTessellationMiddle(int argc, char* argv[])
 {
-  vtkNew<vtkTesting> testing;
-  for (int i = 0; i < argc; ++i)
-  {
-    testing->AddArgument(argv[i]);
-  }
-  treetest::Scene scene;
-  if (!treetest::BuildScene(scene, testing))
-  {
-    std::cerr << "the sample tree did not go through the pipeline\n";
-    return EXIT_FAILURE;
-  }
-  const double* target = scene.Centre;
-  treetest::PlaceCamera(scene, target, 1.3 * scene.Height);
-  vtkNew<vtkRenderWindowInteractor> interactor;
-  interactor->SetRenderWindow(scene.Window);
-  scene.Window->Render();
-
-  std::cout << "primitives generated: " << scene.Mapper->GetLastPrimitivesGenerated()
-            << " (base triangles: " << scene.Weighter->GetOutput()->GetNumberOfCells() << ")\n";
-  if (!scene.Mapper->GetLastDrawTessellated())
-  {
-    std::cerr << "the mapper did not tessellate\n";
-    return EXIT_FAILURE;
-  }
-  const int result = vtkRegressionTestImage(scene.Window);
-  if (result == vtkRegressionTester::DO_INTERACTOR)
-  {
-    interactor->Start();
-  }
-  return result == vtkRegressionTester::FAILED ? EXIT_FAILURE : EXIT_SUCCESS;
+  return treetest::RenderAndCompare(argc,
+    argv,
+    [](treetest::Scene& scene) { treetest::PlaceCamera(scene, scene.Centre, 1.3 * scene.Height); });
 }

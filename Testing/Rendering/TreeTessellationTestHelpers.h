@@ -10,7 +10,9 @@
 #include "vtkNew.h"
 #include "vtkPolyData.h"
 #include "vtkProperty.h"
+#include "vtkRegressionTestImage.h"
 #include "vtkRenderWindow.h"
+#include "vtkRenderWindowInteractor.h"
 #include "vtkRenderer.h"
 #include "vtkSkeletonExtractor.h"
 #include "vtkSkinWeighter.h"
@@ -20,6 +22,8 @@
 #include "vtkXfrogReader.h"
 
 #include <cmath>
+#include <cstdlib>
+#include <iostream>
 #include <string>
 
 namespace treetest
@@ -96,6 +100,42 @@ inline void PlaceCamera(Scene& scene, const double target[3], double distance)
   camera->SetViewAngle(30.0);
   scene.Renderer->ResetCameraClippingRange();
 }
+
+/// The regression-image tests' common path: the sample tree through the pipeline,
+/// `configure` (culling, camera...) applied to the scene, one render that must
+/// tessellate, then the image compared with its baseline.
+template<typename Configure>
+int RenderAndCompare(int argc, char* argv[], Configure configure)
+{
+  vtkNew<vtkTesting> testing;
+  for (int i = 0; i < argc; ++i)
+  {
+    testing->AddArgument(argv[i]);
+  }
+  Scene scene;
+  if (!BuildScene(scene, testing))
+  {
+    std::cerr << "the sample tree did not go through the pipeline\n";
+    return EXIT_FAILURE;
+  }
+  configure(scene);
+  vtkNew<vtkRenderWindowInteractor> interactor;
+  interactor->SetRenderWindow(scene.Window);
+  scene.Window->Render();
+  std::cout << "primitives generated: " << scene.Mapper->GetLastPrimitivesGenerated()
+            << " (base triangles: " << scene.Weighter->GetOutput()->GetNumberOfCells() << ")\n";
+  if (!scene.Mapper->GetLastDrawTessellated())
+  {
+    std::cerr << "the mapper did not tessellate\n";
+    return EXIT_FAILURE;
+  }
+  const int result = vtkRegressionTestImage(scene.Window);
+  if (result == vtkRegressionTester::DO_INTERACTOR)
+  {
+    interactor->Start();
+  }
+  return result == vtkRegressionTester::FAILED ? EXIT_FAILURE : EXIT_SUCCESS;
 }
+} // namespace treetest
 
 #endif
