@@ -13,6 +13,7 @@
 #include "vtkPointData.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
+#include "vtkSmartPointer.h"
 #include "vtkStringArray.h"
 #include "vtkTypeInt32Array.h"
 
@@ -37,6 +38,21 @@ void CopyTo(const std::vector<T>& from, U* to)
   {
     std::memcpy(to, from.data(), from.size() * sizeof(T));
   }
+}
+
+/// A named VTK array of `tuples` x `components` holding a copy of `from`.
+template<typename ArrayT, typename T>
+vtkSmartPointer<ArrayT> NamedCopy(const char* name,
+  int components,
+  vtkIdType tuples,
+  const std::vector<T>& from)
+{
+  auto array = vtkSmartPointer<ArrayT>::New();
+  array->SetName(name);
+  array->SetNumberOfComponents(components);
+  array->SetNumberOfTuples(tuples);
+  CopyTo(from, array->GetPointer(0));
+  return array;
 }
 
 /// The mesh's points, triangles and per-point / per-triangle arrays into `output`. The core's
@@ -74,54 +90,22 @@ void FillMesh(const treeremodel::WrappedMesh& mesh, vtkPolyData* output)
   output->SetPolys(polys);
 
   // Cell data.
-  vtkNew<vtkIntArray> cellBranch;
-  cellBranch->SetName("BranchId");
-  cellBranch->SetNumberOfValues(nt);
-  CopyTo(mesh.TriangleBranch, cellBranch->GetPointer(0));
-  vtkNew<vtkIntArray> cellLevel;
-  cellLevel->SetName("Level");
-  cellLevel->SetNumberOfValues(nt);
-  CopyTo(mesh.TriangleLevel, cellLevel->GetPointer(0));
-  vtkNew<vtkDoubleArray> area;
-  area->SetName("FaceArea");
-  area->SetNumberOfValues(nt);
-  CopyTo(mesh.TriangleArea, area->GetPointer(0));
-  output->GetCellData()->AddArray(cellBranch);
-  output->GetCellData()->AddArray(cellLevel);
-  output->GetCellData()->AddArray(area);
-  output->GetCellData()->SetActiveScalars("Level");
+  vtkCellData* cd = output->GetCellData();
+  cd->AddArray(NamedCopy<vtkIntArray>("BranchId", 1, nt, mesh.TriangleBranch));
+  cd->AddArray(NamedCopy<vtkIntArray>("Level", 1, nt, mesh.TriangleLevel));
+  cd->AddArray(NamedCopy<vtkDoubleArray>("FaceArea", 1, nt, mesh.TriangleArea));
+  cd->SetActiveScalars("Level");
 
   // Point data.
-  vtkNew<vtkFloatArray> tcoords;
-  tcoords->SetName("TextureCoordinates");
-  tcoords->SetNumberOfComponents(2);
-  tcoords->SetNumberOfTuples(np);
-  CopyTo(mesh.TextureCoords, tcoords->GetPointer(0));
-  vtkNew<vtkIntArray> pointBranch;
-  pointBranch->SetName("BranchId");
-  pointBranch->SetNumberOfValues(np);
-  CopyTo(mesh.PointBranch, pointBranch->GetPointer(0));
-  vtkNew<vtkIntArray> pointJoint;
-  pointJoint->SetName("JointId");
-  pointJoint->SetNumberOfValues(np);
-  CopyTo(mesh.PointJoint, pointJoint->GetPointer(0));
   static_assert(treeremodel::MaxPointInfluences == MaxInfluences, "8 components");
-  vtkNew<vtkIntArray> influenceBones;
-  influenceBones->SetName("InfluenceBones");
-  influenceBones->SetNumberOfComponents(MaxInfluences);
-  influenceBones->SetNumberOfTuples(np);
-  CopyTo(mesh.PointInfluenceBones, influenceBones->GetPointer(0));
-  vtkNew<vtkFloatArray> influenceWeights;
-  influenceWeights->SetName("InfluenceWeights");
-  influenceWeights->SetNumberOfComponents(MaxInfluences);
-  influenceWeights->SetNumberOfTuples(np);
-  CopyTo(mesh.PointInfluenceWeights, influenceWeights->GetPointer(0));
   vtkPointData* pd = output->GetPointData();
-  pd->SetTCoords(tcoords);
-  pd->AddArray(pointBranch);
-  pd->AddArray(pointJoint);
-  pd->AddArray(influenceBones);
-  pd->AddArray(influenceWeights);
+  pd->SetTCoords(NamedCopy<vtkFloatArray>("TextureCoordinates", 2, np, mesh.TextureCoords));
+  pd->AddArray(NamedCopy<vtkIntArray>("BranchId", 1, np, mesh.PointBranch));
+  pd->AddArray(NamedCopy<vtkIntArray>("JointId", 1, np, mesh.PointJoint));
+  pd->AddArray(
+    NamedCopy<vtkIntArray>("InfluenceBones", MaxInfluences, np, mesh.PointInfluenceBones));
+  pd->AddArray(
+    NamedCopy<vtkFloatArray>("InfluenceWeights", MaxInfluences, np, mesh.PointInfluenceWeights));
 }
 }
 
