@@ -22,7 +22,8 @@ add_library(TreeRemodelCore STATIC
   Skeleton.cxx
   BranchWrapper.cxx
   SkinWeights.cxx
-  TreeRefinement.cxx)
+  TreeRefinement.cxx
+  BoneAnimation.cxx)
 target_include_directories(TreeRemodelCore PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(TreeRemodelCore PUBLIC glm::glm Threads::Threads)
 # OpenMesh stays an implementation detail of the mesh builder (no OpenMesh in headers).
@@ -40,6 +41,7 @@ if (TREEREMODEL_CORE_TESTS)
     Testing/TestBranchWrapper.cxx
     Testing/TestSkinWeights.cxx
     Testing/TestTreeRefinement.cxx
+    Testing/TestBoneAnimation.cxx
     Testing/TestFuzzRegressions.cxx)
   target_link_libraries(TreeRemodelCoreTests PRIVATE TreeRemodelCore GTest::gtest_main)
   # The fuzzers' bodies (Testing/Fuzz/FuzzTargets.h) replay the fuzz corpus and regressions.

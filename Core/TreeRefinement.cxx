@@ -154,6 +154,7 @@ void RefineFace(std::int64_t f,
   const EyeDistance& eye,
   const std::vector<glm::vec4>& entries,
   const std::vector<glm::vec4>& boneTable,
+  const std::vector<glm::vec4>& poseTable,
   const FaceTessellation& levels,
   int maxTessGenLevel,
   FaceOutput& out)
@@ -176,6 +177,7 @@ void RefineFace(std::int64_t f,
   patch.Bones = entries.data() + input.FaceBoneOffset[static_cast<std::size_t>(f)];
   patch.BoneCount = input.FaceBoneCount[static_cast<std::size_t>(f)];
   patch.BoneTable = boneTable.data();
+  patch.Poses = poseTable.empty() ? nullptr : poseTable.data();
 
   auto add = [&](glm::vec3 b, int kind, std::int64_t a, std::int64_t bb, int index)
   {
@@ -491,7 +493,8 @@ RefinementResult RefineTree(const RefinementInput& input,
     input.FaceBoneWeights.size() != numEntries || input.BoneEnd.size() != numBones ||
     input.BoneArcLength.size() != numBones || input.BoneLevel.size() != numBones ||
     input.BoneBranchLength.size() != numBones || input.BoneBranchRootWidth.size() != numBones ||
-    (!input.TCoords.empty() && input.TCoords.size() != input.Points.size()))
+    (!input.TCoords.empty() && input.TCoords.size() != input.Points.size()) ||
+    (!input.BonePoses.empty() && input.BonePoses.size() != numBones))
   {
     result.Error = "the face, bone or face-bone tables have inconsistent sizes";
     return result;
@@ -532,6 +535,17 @@ RefinementResult RefineTree(const RefinementInput& input,
     boneTable[3 * b + 1] = glm::vec4(input.BoneEnd[b], input.BoneArcLength[b].y);
     boneTable[3 * b + 2] =
       glm::vec4(input.BoneBranchLength[b], input.BoneBranchRootWidth[b], input.BoneLevel[b], 0.0f);
+  }
+  // treeBonePoses: the rows of each pose
+  std::vector<glm::vec4> poseTable(3 * input.BonePoses.size());
+  for (std::size_t b = 0; b < input.BonePoses.size(); ++b)
+  {
+    const BonePose& m = input.BonePoses[b];
+    for (int row = 0; row < 3; ++row)
+    {
+      poseTable[3 * b + row] =
+        glm::vec4(m[4 * row], m[4 * row + 1], m[4 * row + 2], m[4 * row + 3]);
+    }
   }
 
   // Uniforms of the evaluation stage (ComputeFaceLevels resolved the distances).
@@ -587,6 +601,7 @@ RefinementResult RefineTree(const RefinementInput& input,
         eyeDistance,
         entries,
         boneTable,
+        poseTable,
         result.Levels[f],
         parameters.MaxTessGenLevel,
         outputs[f]);

@@ -19,6 +19,7 @@
 #ifndef treeremodel_TreeRefinement_h
 #define treeremodel_TreeRefinement_h
 
+#include "BoneAnimation.h"
 #include "TreeRefinementMath.h"
 
 #include <array>
@@ -45,6 +46,9 @@ struct RefinementInput
   std::vector<glm::vec3> BoneStart, BoneEnd;
   std::vector<glm::vec2> BoneArcLength;
   std::vector<float> BoneLevel, BoneBranchLength, BoneBranchRootWidth;
+  /// One per bone (the `BonePose` array), or empty for the rest pose: every refined
+  /// vertex is then skinned as the evaluation stage skins it (refine::Skin).
+  std::vector<BonePose> BonePoses;
 };
 
 /// The mapper's parameters; distances are world units (0: the mapper's defaults).

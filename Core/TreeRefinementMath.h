@@ -106,7 +106,8 @@ struct Patch
   glm::vec2 UV[3];        ///< treeUV (after the seam fix, see FixSeam)
   const glm::vec4* Bones; ///< treeFaceBones from the face's offset: (bone id, weight v0, v1, v2)
   int BoneCount;
-  const glm::vec4* BoneTable; ///< treeBones: 3 texels per bone
+  const glm::vec4* BoneTable;       ///< treeBones: 3 texels per bone
+  const glm::vec4* Poses = nullptr; ///< treeBonePoses: 3 texels (rows) per bone; nullptr: rest
 };
 
 inline float Expression1(float x, float rootWidth)
@@ -212,6 +213,45 @@ glm::vec3 Evaluate(const Patch& patch,
   return weightSum > 0.0f ? sum / weightSum : p;
 }
 
+/// treeSkin: linear blend skinning of the rest-pose point p by the face's bones, with
+/// the plain interpolated weights (no junction fall-off: that shapes the surface,
+/// while the skin must move shared edge points identically from both faces).
+inline glm::vec3 Skin(const Patch& patch, glm::vec3 b, glm::vec3 p)
+{
+  if (patch.Poses == nullptr)
+  {
+    return p;
+  }
+  glm::vec3 sum(0.0f);
+  float weightSum = 0.0f;
+  const glm::vec4 q(p, 1.0f);
+  for (int k = 0; k < patch.BoneCount; ++k)
+  {
+    const glm::vec4 entry = patch.Bones[k];
+    const float w = std::max(glm::dot(b, glm::vec3(entry.y, entry.z, entry.w)), 0.0f);
+    if (w <= 0.0f)
+    {
+      continue;
+    }
+    const int bone = static_cast<int>(entry.x + 0.5f);
+    const glm::vec4* m = patch.Poses + 3 * bone;
+    sum += w * glm::vec3(glm::dot(m[0], q), glm::dot(m[1], q), glm::dot(m[2], q));
+    weightSum += w;
+  }
+  return weightSum > 0.0f ? sum / weightSum : p;
+}
+
+/// treePosedEvaluate: the refined surface, then skinned.
+template<typename EyeDistance>
+glm::vec3 PosedEvaluate(const Patch& patch,
+  glm::vec3 b,
+  const Uniforms& u,
+  const DisplacementMap& displacement,
+  const EyeDistance& eye)
+{
+  return Skin(patch, b, Evaluate(patch, b, u, displacement, eye));
+}
+
 /// treeTangent: one-sided difference along barycentric direction d, inside the face.
 template<typename EyeDistance>
 glm::vec3 Tangent(const Patch& patch,
@@ -226,9 +266,9 @@ glm::vec3 Tangent(const Patch& patch,
   const glm::vec3 q = b + h * d;
   if (std::min(q.x, std::min(q.y, q.z)) >= 0.0f)
   {
-    return (Evaluate(patch, q, u, displacement, eye) - p) / h;
+    return (PosedEvaluate(patch, q, u, displacement, eye) - p) / h;
   }
-  return (p - Evaluate(patch, b - h * d, u, displacement, eye)) / h;
+  return (p - PosedEvaluate(patch, b - h * d, u, displacement, eye)) / h;
 }
 
 /// The position and model-space normal of the evaluation stage's main.
@@ -241,7 +281,7 @@ void EvaluateVertex(const Patch& patch,
   glm::vec3& p,
   glm::vec3& n)
 {
-  p = Evaluate(patch, b, u, displacement, eye);
+  p = PosedEvaluate(patch, b, u, displacement, eye);
   const float h = 0.02f;
   const glm::vec3 du = Tangent(patch, b, p, glm::vec3(-1.0f, 1.0f, 0.0f), h, u, displacement, eye);
   const glm::vec3 dv = Tangent(patch, b, p, glm::vec3(-1.0f, 0.0f, 1.0f), h, u, displacement, eye);
@@ -249,7 +289,10 @@ void EvaluateVertex(const Patch& patch,
   float nl = glm::length(n);
   if (nl <= 0.0f)
   {
-    n = glm::cross(patch.Position[1] - patch.Position[0], patch.Position[2] - patch.Position[0]);
+    const glm::vec3 q0 = Skin(patch, glm::vec3(1.0f, 0.0f, 0.0f), patch.Position[0]);
+    const glm::vec3 q1 = Skin(patch, glm::vec3(0.0f, 1.0f, 0.0f), patch.Position[1]);
+    const glm::vec3 q2 = Skin(patch, glm::vec3(0.0f, 0.0f, 1.0f), patch.Position[2]);
+    n = glm::cross(q1 - q0, q2 - q0);
     nl = std::max(glm::length(n), 1e-30f);
   }
   n /= nl;

@@ -1,8 +1,10 @@
 set(classes
   vtkBranchWrapper
   vtkSkeletonExtractor
+  vtkSkinDeformer
   vtkSkinWeighter
   vtkTreeRefinement
+  vtkWindAnimator
   vtkXfrogReader)
 
 vtk_module_add_module(TreeRemodel::Filters

@@ -17,6 +17,7 @@
 #include <glm/geometric.hpp>
 
 #include <algorithm>
+#include <cmath>
 
 namespace treeremodel
 {
@@ -232,5 +233,102 @@ void AddBoneTable(const Skeleton& skeleton, vtkFieldData* fd, const std::vector<
     rootWidth->SetTuple1(
       i, rootWidths ? (*rootWidths)[static_cast<std::size_t>(bone.Branch)] : owner.RootWidth);
   }
+}
+
+bool BoneTableFromFieldData(vtkFieldData* fd, BoneTable& bones, std::string& error)
+{
+  vtkDataArray* startArray = fd ? fd->GetArray("BoneStart") : nullptr;
+  if (!startArray || startArray->GetNumberOfComponents() != 3)
+  {
+    error = "no bone table (field data BoneStart); run vtkBranchWrapper first";
+    return false;
+  }
+  const vtkIdType n = startArray->GetNumberOfTuples();
+  std::string missing;
+  vtkDataArray* start = Need(fd, "BoneStart", n, 3, missing);
+  vtkDataArray* end = Need(fd, "BoneEnd", n, 3, missing);
+  vtkDataArray* parent = Need(fd, "BoneParent", n, 1, missing);
+  vtkDataArray* level = Need(fd, "BoneLevel", n, 1, missing);
+  vtkDataArray* branch = Need(fd, "BoneBranch", n, 1, missing);
+  vtkDataArray* branchLength = Need(fd, "BoneBranchLength", n, 1, missing);
+  vtkDataArray* rootWidth = Need(fd, "BoneBranchRootWidth", n, 1, missing);
+  if (!missing.empty())
+  {
+    error = "the bone table lacks or has wrongly sized arrays: " + missing;
+    return false;
+  }
+  bones = BoneTable();
+  const auto count = static_cast<std::size_t>(n);
+  bones.Start.resize(count);
+  bones.End.resize(count);
+  bones.Parent.resize(count);
+  bones.Level.resize(count);
+  bones.Branch.resize(count);
+  bones.BranchLength.resize(count);
+  bones.BranchRootWidth.resize(count);
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    const auto k = static_cast<std::size_t>(i);
+    double s[3], e[3];
+    start->GetTuple(i, s);
+    end->GetTuple(i, e);
+    bones.Start[k] = glm::vec3(s[0], s[1], s[2]);
+    bones.End[k] = glm::vec3(e[0], e[1], e[2]);
+    bones.Parent[k] = static_cast<int>(parent->GetComponent(i, 0));
+    bones.Level[k] = static_cast<int>(level->GetComponent(i, 0));
+    bones.Branch[k] = static_cast<int>(branch->GetComponent(i, 0));
+    bones.BranchLength[k] = static_cast<float>(branchLength->GetComponent(i, 0));
+    bones.BranchRootWidth[k] = static_cast<float>(rootWidth->GetComponent(i, 0));
+  }
+  error = CheckBoneTable(bones);
+  return error.empty();
+}
+
+bool BonePosesFromArray(vtkDataArray* array,
+  std::size_t numberOfBones,
+  std::vector<BonePose>& poses,
+  std::string& error)
+{
+  const int components = array ? array->GetNumberOfComponents() : 0;
+  if (!array || (components != 12 && components != 16) ||
+    static_cast<std::size_t>(array->GetNumberOfTuples()) != numberOfBones)
+  {
+    error = std::string("array ") + (array && array->GetName() ? array->GetName() : "BonePose") +
+      " must hold one pose per bone (" + std::to_string(numberOfBones) +
+      " tuples of 12 or 16 components); it has " +
+      (array ? std::to_string(array->GetNumberOfTuples()) + " of " + std::to_string(components)
+             : std::string("none"));
+    return false;
+  }
+  poses.resize(numberOfBones);
+  double m[16];
+  for (std::size_t k = 0; k < numberOfBones; ++k)
+  {
+    array->GetTuple(static_cast<vtkIdType>(k), m);
+    for (int i = 0; i < 12; ++i)
+    {
+      if (!std::isfinite(m[i]))
+      {
+        error = "bone " + std::to_string(k) + "'s pose is not finite";
+        return false;
+      }
+    }
+    poses[k] = PoseFromMatrix4(m);
+  }
+  return true;
+}
+
+vtkFloatArray* NewBonePoseArray(const std::vector<BonePose>& poses)
+{
+  vtkFloatArray* array = vtkFloatArray::New();
+  array->SetName(BonePoseArrayName);
+  array->SetNumberOfComponents(12);
+  array->SetNumberOfTuples(static_cast<vtkIdType>(poses.size()));
+  float* out = array->GetPointer(0);
+  for (const BonePose& pose : poses)
+  {
+    out = std::copy(pose.begin(), pose.end(), out);
+  }
+  return array;
 }
 } // namespace treeremodel

@@ -4,12 +4,15 @@
 #ifndef TreeRemodel_SkeletonArrays_h
 #define TreeRemodel_SkeletonArrays_h
 
+#include "BoneAnimation.h"
 #include "Skeleton.h"
 
 #include <string>
 #include <vector>
 
+class vtkDataArray;
 class vtkFieldData;
+class vtkFloatArray;
 class vtkPolyData;
 
 namespace treeremodel
@@ -25,5 +28,24 @@ bool SkeletonFromPolyData(vtkPolyData* input, Skeleton& skeleton, std::string& e
 void AddBoneTable(const Skeleton& skeleton,
   vtkFieldData* fd,
   const std::vector<double>* rootWidths = nullptr);
+
+/// Reads the rest-pose bone table (BoneStart, BoneEnd, BoneParent, BoneLevel,
+/// BoneBranch, BoneBranchLength, BoneBranchRootWidth) back from `fd`. Returns false
+/// with a message naming what is missing or wrong.
+bool BoneTableFromFieldData(vtkFieldData* fd, BoneTable& bones, std::string& error);
+
+/// Name of the per-bone pose array (12 components: rows of [R | t]; 16: a 4 x 4
+/// row-major matrix), in field data.
+constexpr const char* BonePoseArrayName = "BonePose";
+
+/// Reads `numberOfBones` poses from `array` (12 or 16 components). Returns false with
+/// a message when its shape does not fit or a value is not finite.
+bool BonePosesFromArray(vtkDataArray* array,
+  std::size_t numberOfBones,
+  std::vector<BonePose>& poses,
+  std::string& error);
+
+/// A new `BonePose` array (12 components) holding `poses`; the caller owns it.
+vtkFloatArray* NewBonePoseArray(const std::vector<BonePose>& poses);
 } // namespace treeremodel
 #endif

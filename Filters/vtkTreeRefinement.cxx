@@ -17,6 +17,7 @@
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
 
+#include "SkeletonArrays.h"
 #include "TreeRefinement.h"
 
 #include <string>
@@ -204,6 +205,16 @@ int vtkTreeRefinement::RequestData(vtkInformation*,
   for (vtkIdType b = 0; b < rootWidth->GetNumberOfTuples(); ++b)
   {
     in.BoneBranchRootWidth.push_back(static_cast<float>(rootWidth->GetComponent(b, 0)));
+  }
+  // The pose the mapper would draw (vtkWindAnimator's or the user's own).
+  if (vtkDataArray* pose = field(treeremodel::BonePoseArrayName))
+  {
+    std::string error;
+    if (!treeremodel::BonePosesFromArray(pose, in.BoneStart.size(), in.BonePoses, error))
+    {
+      vtkErrorMacro(<< "Input's " << error << ".");
+      return 0;
+    }
   }
 
   treeremodel::RefinementParameters p;

@@ -20,6 +20,11 @@
  * base edges are merged: the output is as watertight as the base mesh. Save it as .vtp
  * to use the refined tree elsewhere.
  *
+ * Where the input carries field data `BonePose` (vtkWindAnimator, or the user's own:
+ * one 12- or 16-component pose per bone), every refined vertex is skinned by it as
+ * the evaluation stage skins it: the posed high-detail mesh, comparable with what
+ * the mapper draws. Levels are chosen from the rest pose, as on the GPU.
+ *
  * The parameters mean what the mapper's of the same name mean, with the same defaults.
  * The actor is taken as untransformed (model = world coordinates).
  *

@@ -143,6 +143,29 @@ void vtkTreeTessellationMapper::SetDisplacementMap(vtkImageData* image)
   vtkSetObjectBodyMacro(DisplacementMap, vtkImageData, image);
 }
 
+void vtkTreeTessellationMapper::SetBonePoses(vtkDataArray* poses)
+{
+  if (this->BonePoses != poses)
+  {
+    this->BonePoses = poses;
+    this->Modified();
+  }
+}
+
+vtkDataArray* vtkTreeTessellationMapper::GetBonePoses()
+{
+  return this->BonePoses;
+}
+
+vtkDataArray* vtkTreeTessellationMapper::CurrentBonePoses(vtkPolyData* input)
+{
+  if (this->BonePoses)
+  {
+    return this->BonePoses;
+  }
+  return input ? FieldArray(input, "BonePose") : nullptr;
+}
+
 void vtkTreeTessellationMapper::SetLevelCullDistance(int level, double distance)
 {
   if (level < 0)
@@ -200,6 +223,36 @@ void vtkTreeTessellationMapper::ComputeBounds()
     }
   }
   pad *= 1.0 + std::fabs(this->DisplacementScale);
+  // A posed tree reaches where its posed bones (plus the widest radius) reach.
+  vtkDataArray* poses = this->CurrentBonePoses(input);
+  vtkDataArray* start = FieldArray(input, "BoneStart");
+  vtkDataArray* end = FieldArray(input, "BoneEnd");
+  if (poses && start && end && start->GetNumberOfComponents() == 3 &&
+    end->GetNumberOfComponents() == 3 && poses->GetNumberOfTuples() == start->GetNumberOfTuples() &&
+    end->GetNumberOfTuples() == start->GetNumberOfTuples() &&
+    (poses->GetNumberOfComponents() == 12 || poses->GetNumberOfComponents() == 16))
+  {
+    double m[16];
+    for (vtkIdType b = 0; b < start->GetNumberOfTuples(); ++b)
+    {
+      poses->GetTuple(b, m);
+      for (vtkDataArray* ends : { start, end })
+      {
+        double p[3];
+        ends->GetTuple(b, p);
+        for (int i = 0; i < 3; ++i)
+        {
+          const double q =
+            m[4 * i] * p[0] + m[4 * i + 1] * p[1] + m[4 * i + 2] * p[2] + m[4 * i + 3];
+          if (std::isfinite(q))
+          {
+            this->Bounds[2 * i] = std::min(this->Bounds[2 * i], q);
+            this->Bounds[2 * i + 1] = std::max(this->Bounds[2 * i + 1], q);
+          }
+        }
+      }
+    }
+  }
   for (int i = 0; i < 3; ++i)
   {
     this->Bounds[2 * i] -= pad;
@@ -250,11 +303,47 @@ bool vtkTreeTessellationMapper::CanTessellate(vtkRenderer* ren, vtkActor* act)
 }
 
 //------------------------------------------------------------------------------
+// The newest of what the face and bone tables are built from. Not the polydata's
+// own MTime: vtkWindAnimator shallow-copies the same arrays into a new output every
+// frame, and only the poses should go to the GPU again then.
+vtkMTimeType vtkTreeTessellationMapper::TreeDataMTime(vtkPolyData* poly)
+{
+  vtkMTimeType newest = 0;
+  auto see = [&newest](vtkObject* o)
+  {
+    if (o)
+    {
+      newest = std::max(newest, o->GetMTime());
+    }
+  };
+  see(poly->GetPoints());
+  see(poly->GetPolys());
+  see(poly->GetVerts());
+  see(poly->GetLines());
+  see(poly->GetStrips());
+  for (const char* name : { "FaceArea", "Level", "FaceBoneOffset", "FaceBoneCount" })
+  {
+    see(CellArray(poly, name));
+  }
+  for (const char* name : { "FaceBones",
+         "FaceBoneWeights",
+         "BoneStart",
+         "BoneEnd",
+         "BoneArcLength",
+         "BoneLevel",
+         "BoneBranchLength",
+         "BoneBranchRootWidth" })
+  {
+    see(FieldArray(poly, name));
+  }
+  return newest;
+}
+
 // Face, face-bone and bone tables into buffer textures, once per input change.
 bool vtkTreeTessellationMapper::UpdateTreeData(vtkOpenGLRenderWindow* renWin)
 {
   vtkPolyData* poly = this->CurrentInput;
-  if (poly == this->TreeDataInput && this->TreeDataTime > poly->GetMTime())
+  if (poly == this->TreeDataInput && this->TreeDataTime > this->TreeDataMTime(poly))
   {
     return this->TreeDataValid;
   }
@@ -435,6 +524,8 @@ bool vtkTreeTessellationMapper::UpdateTreeData(vtkOpenGLRenderWindow* renWin)
   UploadTexture(this->FaceBoneBuffer, this->FaceBoneTexture, renWin, entries);
   UploadTexture(this->BoneBuffer, this->BoneTexture, renWin, bones);
   this->LevelDataTime = vtkTimeStamp(); // levels may have changed with the input
+  this->NumberOfBones = static_cast<int>(numBones);
+  this->PoseArray = nullptr; // poses are checked against the new bone table
   this->TreeDataValid = true;
   return true;
 }
@@ -455,6 +546,53 @@ void vtkTreeTessellationMapper::UpdateLevelData(vtkOpenGLRenderWindow* renWin)
   }
   UploadTexture(this->LevelBuffer, this->LevelTexture, renWin, levels);
   this->LevelDataTime.Modified();
+}
+
+// The bone poses (rows of [R | t], 3 texels per bone), when they change: the one
+// upload per frame of an animation.
+void vtkTreeTessellationMapper::UpdatePoseData(vtkOpenGLRenderWindow* renWin)
+{
+  vtkDataArray* poses = this->CurrentBonePoses(this->CurrentInput);
+  this->Posed = false;
+  if (!poses)
+  {
+    return;
+  }
+  if (this->PoseTexture && poses == this->PoseArray && poses->GetMTime() == this->PoseArrayMTime)
+  {
+    this->Posed = this->PoseValid;
+    return;
+  }
+  this->PoseArray = poses;
+  this->PoseArrayMTime = poses->GetMTime();
+  this->PoseValid = false;
+  const int components = poses->GetNumberOfComponents();
+  if ((components != 12 && components != 16) || poses->GetNumberOfTuples() != this->NumberOfBones)
+  {
+    if (!this->WarnedBadPoses)
+    {
+      vtkWarningMacro(<< "Bone poses ignored: they must be one tuple of 12 or 16 components per "
+                         "bone ("
+                      << this->NumberOfBones << "), not " << poses->GetNumberOfTuples() << " of "
+                      << components << "; drawing the rest pose.");
+      this->WarnedBadPoses = true;
+    }
+    return;
+  }
+  std::vector<float> texels(static_cast<std::size_t>(12 * this->NumberOfBones));
+  double m[16];
+  for (vtkIdType b = 0; b < this->NumberOfBones; ++b)
+  {
+    poses->GetTuple(b, m);
+    for (int i = 0; i < 12; ++i)
+    {
+      texels[static_cast<std::size_t>(12 * b + i)] = static_cast<float>(m[i]);
+    }
+  }
+  UploadTexture(this->PoseBuffer, this->PoseTexture, renWin, texels);
+  this->PoseDataTime.Modified();
+  this->PoseValid = true;
+  this->Posed = true;
 }
 
 void vtkTreeTessellationMapper::UpdateDisplacementTexture(vtkOpenGLRenderWindow* renWin)
@@ -527,6 +665,11 @@ void vtkTreeTessellationMapper::RenderPieceStart(vtkRenderer* ren, vtkActor* act
     auto* renWin = static_cast<vtkOpenGLRenderWindow*>(ren->GetRenderWindow());
     this->UpdateLevelData(renWin);
     this->UpdateDisplacementTexture(renWin);
+    this->UpdatePoseData(renWin);
+    if (this->Posed)
+    {
+      this->PoseTexture->Activate();
+    }
     this->FaceTexture->Activate();
     this->FaceBoneTexture->Activate();
     this->BoneTexture->Activate();
@@ -584,6 +727,7 @@ void vtkTreeTessellationMapper::RenderPieceDraw(vtkRenderer* ren, vtkActor* act)
 
   glEndQuery(GL_PRIMITIVES_GENERATED);
   this->LastDrawTessellated = drawn;
+  this->LastDrawPosed = drawn && this->Posed;
 }
 
 void vtkTreeTessellationMapper::RenderPieceFinish(vtkRenderer* ren, vtkActor* act)
@@ -599,7 +743,12 @@ void vtkTreeTessellationMapper::RenderPieceFinish(vtkRenderer* ren, vtkActor* ac
     {
       t->Deactivate();
     }
+    if (this->Posed)
+    {
+      this->PoseTexture->Deactivate();
+    }
   }
+  this->Posed = false;
   this->Superclass::RenderPieceFinish(ren, act);
   if (this->PrimitivesQuery != 0)
   {
@@ -830,6 +979,11 @@ void vtkTreeTessellationMapper::SetMapperShaderParameters(vtkOpenGLHelper& cellB
   program->SetUniformi("treeBones", this->BoneTexture->GetTextureUnit());
   program->SetUniformi("treeLevels", this->LevelTexture->GetTextureUnit());
   program->SetUniformi("treeDisplacement", this->DisplacementTexture->GetTextureUnit());
+  // Unposed, the sampler still needs a buffer texture's unit: two sampler types on
+  // one unit make the draw invalid even where the shader never samples.
+  program->SetUniformi("treeBonePoses",
+    this->Posed ? this->PoseTexture->GetTextureUnit() : this->BoneTexture->GetTextureUnit());
+  program->SetUniformi("treePosed", this->Posed ? 1 : 0);
   program->SetUniformi("treeNumberOfLevels", this->NumberOfLevels);
   program->SetUniformi("treeWidthMode", this->WidthMode);
   program->SetUniformf("treeMaxFaceArea", static_cast<float>(this->MaxFaceArea));
@@ -855,7 +1009,8 @@ void vtkTreeTessellationMapper::ReleaseGraphicsResources(vtkWindow* win)
          &this->FaceBoneTexture,
          &this->BoneTexture,
          &this->LevelTexture,
-         &this->DisplacementTexture })
+         &this->DisplacementTexture,
+         &this->PoseTexture })
   {
     if (*texture)
     {
@@ -863,8 +1018,11 @@ void vtkTreeTessellationMapper::ReleaseGraphicsResources(vtkWindow* win)
       *texture = nullptr;
     }
   }
-  for (auto* buffer :
-    { &this->FaceBuffer, &this->FaceBoneBuffer, &this->BoneBuffer, &this->LevelBuffer })
+  for (auto* buffer : { &this->FaceBuffer,
+         &this->FaceBoneBuffer,
+         &this->BoneBuffer,
+         &this->LevelBuffer,
+         &this->PoseBuffer })
   {
     if (*buffer)
     {
@@ -879,6 +1037,7 @@ void vtkTreeTessellationMapper::ReleaseGraphicsResources(vtkWindow* win)
   this->PrimitivesQuery = 0;
   this->ProgramFailed = false;
   this->TreeDataInput = nullptr; // uploads again on the next render
+  this->PoseArray = nullptr;
   this->CheckedWindow = nullptr;
   this->Superclass::ReleaseGraphicsResources(win);
 }
@@ -903,5 +1062,6 @@ void vtkTreeTessellationMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "JunctionFalloff: " << this->JunctionFalloff << "\n";
   os << indent << "DisplacementScale: " << this->DisplacementScale << "\n";
   os << indent << "DisplacementMap: " << static_cast<void*>(this->DisplacementMap) << "\n";
+  os << indent << "BonePoses: " << static_cast<void*>(this->BonePoses.Get()) << "\n";
   os << indent << "LastPrimitivesGenerated: " << this->LastPrimitivesGenerated << "\n";
 }

@@ -16,6 +16,10 @@ uniform samplerBuffer treeFaceBones; // per entry: (bone id, weight at v0, v1, v
 // (branch length, branch root width, bone level, 0).
 uniform samplerBuffer treeBones;
 uniform sampler2D treeDisplacement;
+// 3 texels per bone: the rows of its rest-to-posed transform [R | t]; read only
+// when treePosed is 1 (the input or the mapper has bone poses).
+uniform samplerBuffer treeBonePoses;
+uniform int treePosed;
 
 uniform mat4 MCDCMatrix;
 uniform mat4 MCVCMatrix;
@@ -134,6 +138,44 @@ vec3 treeEvaluate(vec3 b)
   return weightSum > 0.0 ? sum / weightSum : p;
 }
 
+// Linear blend skinning of the rest-pose point p by the face's bones, with the
+// plain interpolated weights: at a base vertex these are the vertex's own weights,
+// and on an edge they depend on the edge's two vertices only, so both faces of an
+// edge move its points identically and no crack opens (the junction fall-off above
+// shapes the rest surface; it must not enter the skin).
+vec3 treeSkin(vec3 b, vec3 p)
+{
+  if (treePosed == 0)
+  {
+    return p;
+  }
+  vec3 sum = vec3(0.0);
+  float weightSum = 0.0;
+  vec4 q = vec4(p, 1.0);
+  for (int k = 0; k < treeBoneCount; ++k)
+  {
+    vec4 entry = texelFetch(treeFaceBones, treeBoneOffset + k);
+    float w = max(dot(b, entry.yzw), 0.0);
+    if (w <= 0.0)
+    {
+      continue;
+    }
+    int bone = int(entry.x + 0.5);
+    sum += w *
+      vec3(dot(texelFetch(treeBonePoses, 3 * bone), q),
+        dot(texelFetch(treeBonePoses, 3 * bone + 1), q),
+        dot(texelFetch(treeBonePoses, 3 * bone + 2), q));
+    weightSum += w;
+  }
+  return weightSum > 0.0 ? sum / weightSum : p;
+}
+
+// The refined surface in the current pose.
+vec3 treePosedEvaluate(vec3 b)
+{
+  return treeSkin(b, treeEvaluate(b));
+}
+
 // Tangent of the surface along barycentric direction d, by a one-sided difference
 // that stays inside the face.
 vec3 treeTangent(vec3 b, vec3 p, vec3 d, float h)
@@ -141,9 +183,9 @@ vec3 treeTangent(vec3 b, vec3 p, vec3 d, float h)
   vec3 q = b + h * d;
   if (min(q.x, min(q.y, q.z)) >= 0.0)
   {
-    return (treeEvaluate(q) - p) / h;
+    return (treePosedEvaluate(q) - p) / h;
   }
-  return (p - treeEvaluate(b - h * d)) / h;
+  return (p - treePosedEvaluate(b - h * d)) / h;
 }
 
 void main()
@@ -168,7 +210,7 @@ void main()
     }
   }
 
-  vec3 p = treeEvaluate(b);
+  vec3 p = treePosedEvaluate(b);
   const float h = 0.02;
   vec3 du = treeTangent(b, p, vec3(-1.0, 1.0, 0.0), h);
   vec3 dv = treeTangent(b, p, vec3(-1.0, 0.0, 1.0), h);
@@ -176,7 +218,10 @@ void main()
   float nl = length(n);
   if (nl <= 0.0)
   {
-    n = cross(positionMCTC[1] - positionMCTC[0], positionMCTC[2] - positionMCTC[0]);
+    vec3 q0 = treeSkin(vec3(1.0, 0.0, 0.0), positionMCTC[0]);
+    vec3 q1 = treeSkin(vec3(0.0, 1.0, 0.0), positionMCTC[1]);
+    vec3 q2 = treeSkin(vec3(0.0, 0.0, 1.0), positionMCTC[2]);
+    n = cross(q1 - q0, q2 - q0);
     nl = max(length(n), 1e-30);
   }
   n /= nl;

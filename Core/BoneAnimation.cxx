@@ -1,0 +1,337 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "BoneAnimation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+namespace treeremodel
+{
+namespace
+{
+constexpr double Pi = 3.14159265358979323846;
+
+// Per-branch random numbers without state: the same seed, branch and purpose give
+// the same value in every frame (splitmix64 finaliser).
+double Hash01(unsigned int seed, int branch, int salt)
+{
+  std::uint64_t x = (static_cast<std::uint64_t>(seed) << 32) ^
+    (static_cast<std::uint64_t>(static_cast<std::uint32_t>(branch)) << 8) ^
+    static_cast<std::uint64_t>(salt);
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  x ^= x >> 31;
+  return static_cast<double>(x >> 11) / static_cast<double>(1ull << 53);
+}
+
+glm::dmat3 AxisAngle(glm::dvec3 axis, double angle)
+{
+  const double c = std::cos(angle), s = std::sin(angle), t = 1.0 - c;
+  const double x = axis.x, y = axis.y, z = axis.z;
+  // column-major (GLM): m[column][row]
+  return glm::dmat3(t * x * x + c,
+    t * x * y + s * z,
+    t * x * z - s * y,
+    t * x * y - s * z,
+    t * y * y + c,
+    t * y * z + s * x,
+    t * x * z + s * y,
+    t * y * z - s * x,
+    t * z * z + c);
+}
+
+glm::dvec3 AnyPerpendicular(glm::dvec3 d)
+{
+  const glm::dvec3 helper =
+    std::fabs(d.x) < 0.9 ? glm::dvec3(1.0, 0.0, 0.0) : glm::dvec3(0.0, 1.0, 0.0);
+  return glm::normalize(glm::cross(d, helper));
+}
+
+// The trunk's direction: length-weighted sum of the level-0 bones (a tree may be
+// Y-up or Z-up).
+glm::dvec3 TrunkAxis(const BoneTable& bones)
+{
+  glm::dvec3 sum(0.0);
+  int lowest = 0x7fffffff;
+  for (std::size_t k = 0; k < bones.size(); ++k)
+  {
+    lowest = std::min(lowest, bones.Level[k]);
+  }
+  for (std::size_t k = 0; k < bones.size(); ++k)
+  {
+    if (bones.Level[k] == lowest)
+    {
+      sum += glm::dvec3(bones.End[k]) - glm::dvec3(bones.Start[k]);
+    }
+  }
+  const double l = glm::length(sum);
+  return l > 0.0 && std::isfinite(l) ? sum / l : glm::dvec3(0.0, 0.0, 1.0);
+}
+} // namespace
+
+//------------------------------------------------------------------------------
+BonePose IdentityPose()
+{
+  return BonePose{ { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0 } };
+}
+
+glm::vec3 ApplyPose(const BonePose& m, glm::vec3 p)
+{
+  // the same order of operations as the evaluation stage's dot(row, vec4(p, 1))
+  return glm::vec3(m[0] * p.x + m[1] * p.y + m[2] * p.z + m[3],
+    m[4] * p.x + m[5] * p.y + m[6] * p.z + m[7],
+    m[8] * p.x + m[9] * p.y + m[10] * p.z + m[11]);
+}
+
+glm::vec3 RotateByPose(const BonePose& m, glm::vec3 d)
+{
+  return glm::vec3(m[0] * d.x + m[1] * d.y + m[2] * d.z,
+    m[4] * d.x + m[5] * d.y + m[6] * d.z,
+    m[8] * d.x + m[9] * d.y + m[10] * d.z);
+}
+
+BonePose PoseFromMatrix4(const double m[16])
+{
+  BonePose pose;
+  for (int i = 0; i < 12; ++i)
+  {
+    pose[static_cast<std::size_t>(i)] = static_cast<float>(m[i]);
+  }
+  return pose;
+}
+
+//------------------------------------------------------------------------------
+std::string CheckBoneTable(const BoneTable& bones)
+{
+  const std::size_t n = bones.Start.size();
+  if (bones.End.size() != n || bones.Parent.size() != n || bones.Level.size() != n ||
+    bones.Branch.size() != n || bones.BranchLength.size() != n || bones.BranchRootWidth.size() != n)
+  {
+    return "the bone table's arrays have different lengths";
+  }
+  for (std::size_t k = 0; k < n; ++k)
+  {
+    const int p = bones.Parent[k];
+    if (p < -1 || p >= static_cast<int>(n) || p == static_cast<int>(k))
+    {
+      return "bone " + std::to_string(k) + " has parent " + std::to_string(p) +
+        ", which is not another bone of the table";
+    }
+  }
+  // A cycle leaves bones that never reach a root.
+  if (ParentFirstOrder(bones).size() != n)
+  {
+    return "the bone hierarchy has a cycle (a bone is its own ancestor)";
+  }
+  return std::string();
+}
+
+std::vector<int> ParentFirstOrder(const BoneTable& bones)
+{
+  const int n = static_cast<int>(bones.Parent.size());
+  // children lists in CSR form, then a breadth-first walk from the roots
+  std::vector<int> first(static_cast<std::size_t>(n) + 1, 0);
+  for (int k = 0; k < n; ++k)
+  {
+    const int p = bones.Parent[static_cast<std::size_t>(k)];
+    if (p >= 0 && p < n)
+    {
+      ++first[static_cast<std::size_t>(p) + 1];
+    }
+  }
+  for (int k = 0; k < n; ++k)
+  {
+    first[static_cast<std::size_t>(k) + 1] += first[static_cast<std::size_t>(k)];
+  }
+  std::vector<int> children(static_cast<std::size_t>(first.back()));
+  std::vector<int> fill(first.begin(), first.end() - 1);
+  std::vector<int> order;
+  order.reserve(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k)
+  {
+    const int p = bones.Parent[static_cast<std::size_t>(k)];
+    if (p >= 0 && p < n)
+    {
+      children[static_cast<std::size_t>(fill[static_cast<std::size_t>(p)]++)] = k;
+    }
+    else
+    {
+      order.push_back(k);
+    }
+  }
+  for (std::size_t i = 0; i < order.size(); ++i)
+  {
+    const int k = order[i];
+    for (int c = first[static_cast<std::size_t>(k)]; c < first[static_cast<std::size_t>(k) + 1];
+         ++c)
+    {
+      order.push_back(children[static_cast<std::size_t>(c)]);
+    }
+  }
+  return order;
+}
+
+std::vector<BonePose> ComposeBonePoses(const BoneTable& bones,
+  const std::vector<glm::mat3>& localRotations)
+{
+  const std::size_t n = bones.size();
+  // Stacked in double: a twig is the product of a dozen transforms.
+  std::vector<glm::dmat3> rotation(n, glm::dmat3(1.0));
+  std::vector<glm::dvec3> translation(n, glm::dvec3(0.0));
+  for (const int k : ParentFirstOrder(bones))
+  {
+    const auto kk = static_cast<std::size_t>(k);
+    const glm::dmat3 local =
+      kk < localRotations.size() ? glm::dmat3(localRotations[kk]) : glm::dmat3(1.0);
+    const glm::dvec3 s(bones.Start[kk]);
+    const int p = bones.Parent[kk];
+    const glm::dmat3 parentR = p >= 0 ? rotation[static_cast<std::size_t>(p)] : glm::dmat3(1.0);
+    const glm::dvec3 parentT = p >= 0 ? translation[static_cast<std::size_t>(p)] : glm::dvec3(0.0);
+    // x -> parent(s + local (x - s))
+    rotation[kk] = parentR * local;
+    translation[kk] = parentR * (s - local * s) + parentT;
+  }
+  std::vector<BonePose> poses(n);
+  for (std::size_t k = 0; k < n; ++k)
+  {
+    BonePose& m = poses[k];
+    for (int row = 0; row < 3; ++row)
+    {
+      for (int column = 0; column < 3; ++column)
+      {
+        m[static_cast<std::size_t>(4 * row + column)] =
+          static_cast<float>(rotation[k][column][row]);
+      }
+      m[static_cast<std::size_t>(4 * row + 3)] = static_cast<float>(translation[k][row]);
+    }
+  }
+  return poses;
+}
+
+//------------------------------------------------------------------------------
+double WindGust(const WindParameters& wind, double time)
+{
+  // Three incommensurate waves, squared so that gusts are short peaks over calm.
+  const double f = 2.0 * Pi * wind.GustFrequency * time;
+  const double p1 = 2.0 * Pi * Hash01(wind.Seed, -1, 1);
+  const double p2 = 2.0 * Pi * Hash01(wind.Seed, -1, 2);
+  const double p3 = 2.0 * Pi * Hash01(wind.Seed, -1, 3);
+  const double wave =
+    0.5 * std::sin(f + p1) + 0.3 * std::sin(2.31 * f + p2) + 0.2 * std::sin(0.43 * f + p3);
+  const double g = 0.5 + 0.5 * wave; // [0, 1]
+  return g * g;
+}
+
+std::vector<glm::mat3> WindRotations(const BoneTable& bones,
+  const WindParameters& wind,
+  double time)
+{
+  const std::size_t n = bones.size();
+  std::vector<glm::mat3> rotations(n, glm::mat3(1.0f));
+  if (wind.Strength == 0.0 || wind.Flexibility == 0.0 || n == 0)
+  {
+    return rotations; // exactly the rest pose
+  }
+  const glm::dvec3 up = TrunkAxis(bones);
+  // the wind blows across the trunk: its component along the trunk bends nothing
+  glm::dvec3 along = wind.Direction - glm::dot(wind.Direction, up) * up;
+  along = glm::length(along) > 1e-12 ? glm::normalize(along) : AnyPerpendicular(up);
+
+  for (std::size_t k = 0; k < n; ++k)
+  {
+    const glm::dvec3 d = glm::dvec3(bones.End[k]) - glm::dvec3(bones.Start[k]);
+    const double length = glm::length(d);
+    const double branchLength = bones.BranchLength[k];
+    if (!(length > 0.0) || !(branchLength > 0.0) || !std::isfinite(length))
+    {
+      continue; // a zero-length bone turns nothing
+    }
+    const glm::dvec3 dir = d / length;
+    glm::dvec3 bendAxis = glm::cross(dir, along); // turning about it tilts dir downwind
+    bendAxis = glm::length(bendAxis) > 1e-6 ? glm::normalize(bendAxis)
+                                            : glm::normalize(glm::cross(up, along));
+    glm::dvec3 swayAxis = along - glm::dot(along, dir) * dir; // tilts dir sideways
+    swayAxis = glm::length(swayAxis) > 1e-6 ? glm::normalize(swayAxis) : AnyPerpendicular(dir);
+
+    // How far the whole branch bends (radians at strength 1): slender and
+    // high-level branches give more. The bend is spread over the branch's bones by
+    // length, so a branch bends the same however finely it is segmented.
+    const int branch = bones.Branch[k];
+    const int level = std::max(0, bones.Level[k]);
+    const double width =
+      std::max(static_cast<double>(bones.BranchRootWidth[k]), 1e-6 * branchLength);
+    const double slenderness = std::min(branchLength / width, 1000.0);
+    const double flex =
+      std::min(wind.Flexibility * 0.0025 * slenderness * (1.0 + 0.5 * level), 1.5);
+    const double share = std::min(length / branchLength, 1.0);
+
+    // Each branch sways at its own frequency and phase; thin high levels faster.
+    const double frequency =
+      wind.SwayFrequency * (1.0 + 0.4 * level) * (0.8 + 0.4 * Hash01(wind.Seed, branch, 10));
+    const double phase = 2.0 * Pi * Hash01(wind.Seed, branch, 11);
+    const double crossPhase = 2.0 * Pi * Hash01(wind.Seed, branch, 12);
+    // the gust front reaches branches at slightly different times
+    const double delay = 0.5 * Hash01(wind.Seed, branch, 13);
+    const double force = wind.Strength * (1.0 + wind.GustStrength * WindGust(wind, time - delay));
+    const double w = 2.0 * Pi * frequency * time;
+    const double bend = flex * share * force * (0.6 + 0.4 * std::sin(w + phase));
+    const double sway = flex * share * force * 0.25 * std::sin(1.37 * w + crossPhase);
+
+    rotations[k] = glm::mat3(AxisAngle(swayAxis, sway) * AxisAngle(bendAxis, bend));
+  }
+  return rotations;
+}
+
+std::vector<BonePose> WindPoses(const BoneTable& bones, const WindParameters& wind, double time)
+{
+  return ComposeBonePoses(bones, WindRotations(bones, wind, time));
+}
+
+//------------------------------------------------------------------------------
+glm::vec3 SkinPoint(glm::vec3 p,
+  const int* boneIds,
+  const float* weights,
+  int count,
+  const std::vector<BonePose>& poses)
+{
+  glm::vec3 sum(0.0f);
+  float weightSum = 0.0f;
+  for (int i = 0; i < count; ++i)
+  {
+    const int bone = boneIds[i];
+    const float w = weights[i];
+    if (bone < 0 || static_cast<std::size_t>(bone) >= poses.size() || !(w > 0.0f))
+    {
+      continue;
+    }
+    sum += w * ApplyPose(poses[static_cast<std::size_t>(bone)], p);
+    weightSum += w;
+  }
+  return weightSum > 0.0f ? sum / weightSum : p;
+}
+
+glm::vec3 SkinDirection(glm::vec3 d,
+  const int* boneIds,
+  const float* weights,
+  int count,
+  const std::vector<BonePose>& poses)
+{
+  glm::vec3 sum(0.0f);
+  bool any = false;
+  for (int i = 0; i < count; ++i)
+  {
+    const int bone = boneIds[i];
+    const float w = weights[i];
+    if (bone < 0 || static_cast<std::size_t>(bone) >= poses.size() || !(w > 0.0f))
+    {
+      continue;
+    }
+    sum += w * RotateByPose(poses[static_cast<std::size_t>(bone)], d);
+    any = true;
+  }
+  const float l = glm::length(sum);
+  return any && l > 0.0f ? sum / l : d;
+}
+
+} // namespace treeremodel

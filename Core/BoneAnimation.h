@@ -1,0 +1,109 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @file BoneAnimation.h
+ * @brief Bone poses of a remodelled tree: forward kinematics, wind, skinning (no VTK).
+ *
+ * A pose is one rigid transform per bone that maps the bone (and every point it
+ * weighs) from the rest pose to the posed tree, in model coordinates. Poses are
+ * built by stacking local rotations from the trunk to the tips along the bone
+ * hierarchy (paper, 3.2 and future work): a bone turns about its own start, which
+ * lies on its parent bone, so a child follows its parent and no joint opens.
+ *
+ * Skinning is linear blend skinning with the construction weights of
+ * vtkSkinWeighter: a point with bones b_i and weights w_i moves to
+ * sum_i w_i P_i(p) / sum_i w_i. The mapper's evaluation stage applies the same
+ * formula (SkinPoint in TreeRefinementMath.h mirrors it) to every refined vertex,
+ * with the weights interpolated across its base face.
+ */
+#ifndef treeremodel_BoneAnimation_h
+#define treeremodel_BoneAnimation_h
+
+#include <glm/glm.hpp>
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace treeremodel
+{
+
+/// Rest-pose bone table, as vtkBranchWrapper writes it (BoneStart, BoneEnd, ...).
+struct BoneTable
+{
+  std::vector<glm::vec3> Start, End;
+  std::vector<int> Parent; ///< -1 for a root bone (the trunk's first)
+  std::vector<int> Level;  ///< branch level of the bone
+  std::vector<int> Branch; ///< branch of the bone
+  std::vector<float> BranchLength;
+  std::vector<float> BranchRootWidth;
+
+  std::size_t size() const { return this->Start.size(); }
+};
+
+/// Rest-to-posed transform of one bone: rows of a 3 x 4 matrix [R | t], p' = R p + t.
+/// The layout of the `BonePose` array (12 components) and of the mapper's texels.
+using BonePose = std::array<float, 12>;
+
+BonePose IdentityPose();
+glm::vec3 ApplyPose(const BonePose& pose, glm::vec3 p);
+/// The rotation part only (for directions and normals).
+glm::vec3 RotateByPose(const BonePose& pose, glm::vec3 d);
+/// From a 4 x 4 row-major matrix (its last row is ignored).
+BonePose PoseFromMatrix4(const double m[16]);
+
+/// Checks the table (sizes, parents in range, no cycles). Empty error: fine.
+std::string CheckBoneTable(const BoneTable& bones);
+
+/// Bones ordered so that every parent comes before its children (the table must
+/// pass CheckBoneTable).
+std::vector<int> ParentFirstOrder(const BoneTable& bones);
+
+/// Poses from a local rotation per bone (about the bone's rest start, in the rest
+/// frame), stacked from the roots to the tips: P_k = P_parent o Rot(start_k, R_k).
+std::vector<BonePose> ComposeBonePoses(const BoneTable& bones,
+  const std::vector<glm::mat3>& localRotations);
+
+/// The wind animator's settings (vtkWindAnimator documents each).
+struct WindParameters
+{
+  double Strength = 1.0;                 ///< 0: rest pose
+  glm::dvec3 Direction{ 1.0, 0.0, 0.0 }; ///< towards where the wind blows
+  double GustStrength = 0.6;             ///< gusts add up to this much strength
+  double GustFrequency = 0.15;           ///< gusts per second (Hz)
+  double SwayFrequency = 0.5;            ///< the trunk's sway (Hz); twigs faster
+  double Flexibility = 1.0;              ///< scales every bend
+  unsigned int Seed = 2011;              ///< per-branch phases and frequencies
+};
+
+/// Strength of the gusts at `time`, in [0, 1] (smooth, deterministic).
+double WindGust(const WindParameters& wind, double time);
+
+/// Local rotations of every bone at `time`. Each branch bends towards the wind by
+/// an angle that grows with its slenderness (length / root width) and its level,
+/// spread over its bones by length, and sways (along and across the wind) at a
+/// frequency of its own. Deterministic for a given seed and time.
+std::vector<glm::mat3> WindRotations(const BoneTable& bones,
+  const WindParameters& wind,
+  double time);
+
+/// ComposeBonePoses(bones, WindRotations(bones, wind, time)).
+std::vector<BonePose> WindPoses(const BoneTable& bones, const WindParameters& wind, double time);
+
+/// Linear blend skinning of one point by up to `count` bones; ids < 0 and
+/// weights <= 0 are skipped. Without any weight the point stays where it is.
+glm::vec3 SkinPoint(glm::vec3 p,
+  const int* boneIds,
+  const float* weights,
+  int count,
+  const std::vector<BonePose>& poses);
+
+/// The same for a direction (normals): rotation parts blended, then normalised.
+glm::vec3 SkinDirection(glm::vec3 d,
+  const int* boneIds,
+  const float* weights,
+  int count,
+  const std::vector<BonePose>& poses);
+
+} // namespace treeremodel
+
+#endif

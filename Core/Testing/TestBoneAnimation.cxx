@@ -1,0 +1,314 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "BoneAnimation.h"
+#include "BranchWrapper.h"
+#include "Skeleton.h"
+#include "SkinWeights.h"
+#include "TreeGenerator.h"
+
+#include <gtest/gtest.h>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <cmath>
+#include <map>
+#include <random>
+#include <string>
+#include <vector>
+
+using namespace treeremodel;
+
+namespace
+{
+
+// Rest-pose bone table of a skeleton, as vtkBranchWrapper writes it.
+BoneTable TableOf(const Skeleton& s)
+{
+  BoneTable t;
+  for (const Bone& b : s.Bones)
+  {
+    const SkeletonBranch& branch = s.Branches[static_cast<std::size_t>(b.Branch)];
+    t.Start.emplace_back(b.Start);
+    t.End.emplace_back(b.End);
+    t.Parent.push_back(b.ParentBone);
+    t.Level.push_back(b.Level);
+    t.Branch.push_back(b.Branch);
+    t.BranchLength.push_back(static_cast<float>(branch.Length));
+    t.BranchRootWidth.push_back(static_cast<float>(branch.RootWidth));
+  }
+  return t;
+}
+
+Skeleton GeneratedSkeleton(std::size_t branches, int levels, GeneratedTree* treeOut = nullptr)
+{
+  TreeGeneratorOptions options = OptionsForBranchCount(branches, levels);
+  const GeneratedTree tree = GenerateTree(options);
+  std::vector<SkeletonBranchInput> in;
+  for (const GroundTruthBranch& g : tree.Branches)
+  {
+    SkeletonBranchInput b;
+    b.Name = g.Name;
+    b.Level = g.Level;
+    b.Joints = g.Joints;
+    b.Widths = g.Widths;
+    in.push_back(b);
+  }
+  Skeleton s;
+  std::string error;
+  EXPECT_TRUE(BuildSkeleton(in, SkeletonOptions(), s, error)) << error;
+  if (treeOut)
+  {
+    *treeOut = tree;
+  }
+  return s;
+}
+
+// A straight chain of `n` unit bones along +z, each the child of the previous.
+BoneTable Chain(int n)
+{
+  BoneTable t;
+  for (int k = 0; k < n; ++k)
+  {
+    t.Start.emplace_back(0.0f, 0.0f, static_cast<float>(k));
+    t.End.emplace_back(0.0f, 0.0f, static_cast<float>(k + 1));
+    t.Parent.push_back(k - 1);
+    t.Level.push_back(0);
+    t.Branch.push_back(0);
+    t.BranchLength.push_back(static_cast<float>(n));
+    t.BranchRootWidth.push_back(0.5f);
+  }
+  return t;
+}
+
+float MaxRotationError(const BonePose& m)
+{
+  // R^T R = I for a rigid transform
+  float err = 0.0f;
+  for (int i = 0; i < 3; ++i)
+  {
+    for (int j = 0; j < 3; ++j)
+    {
+      float d = 0.0f;
+      for (int k = 0; k < 3; ++k)
+      {
+        d += m[static_cast<std::size_t>(4 * k + i)] * m[static_cast<std::size_t>(4 * k + j)];
+      }
+      err = std::max(err, std::fabs(d - (i == j ? 1.0f : 0.0f)));
+    }
+  }
+  return err;
+}
+
+} // namespace
+
+TEST(BoneAnimation, IdentityRotationsGiveTheRestPoseExactly)
+{
+  const BoneTable t = Chain(5);
+  const std::vector<BonePose> poses =
+    ComposeBonePoses(t, std::vector<glm::mat3>(t.size(), glm::mat3(1.0f)));
+  ASSERT_EQ(poses.size(), t.size());
+  for (const BonePose& p : poses)
+  {
+    EXPECT_EQ(p, IdentityPose());
+  }
+  WindParameters calm;
+  calm.Strength = 0.0;
+  for (const BonePose& p : WindPoses(t, calm, 3.7))
+  {
+    EXPECT_EQ(p, IdentityPose());
+  }
+}
+
+TEST(BoneAnimation, RotationsStackFromTheRootToTheTip)
+{
+  // Turning the first bone by 90 degrees about x swings the whole chain into -y;
+  // turning the second back by -90 degrees makes the rest point along z again.
+  const BoneTable t = Chain(3);
+  const glm::mat3 quarter(glm::rotate(glm::mat4(1.0f), glm::radians(90.0f), glm::vec3(1, 0, 0)));
+  const glm::mat3 back(glm::rotate(glm::mat4(1.0f), glm::radians(-90.0f), glm::vec3(1, 0, 0)));
+  const std::vector<BonePose> poses = ComposeBonePoses(t, { quarter, back, glm::mat3(1.0f) });
+  auto near = [](glm::vec3 a, glm::vec3 b) { return glm::length(a - b) < 1e-5f; };
+  EXPECT_TRUE(near(ApplyPose(poses[0], t.End[0]), glm::vec3(0, -1, 0)));
+  // the second bone starts where the first now ends, and points along +z again
+  EXPECT_TRUE(near(ApplyPose(poses[1], t.Start[1]), glm::vec3(0, -1, 0)));
+  EXPECT_TRUE(near(ApplyPose(poses[1], t.End[1]), glm::vec3(0, -1, 1)));
+  EXPECT_TRUE(near(ApplyPose(poses[2], t.End[2]), glm::vec3(0, -1, 2)));
+}
+
+TEST(BoneAnimation, RandomPosesKeepEveryJointClosedAndEveryBoneRigid)
+{
+  const Skeleton s = GeneratedSkeleton(300, 4);
+  const BoneTable t = TableOf(s);
+  ASSERT_EQ(CheckBoneTable(t), "");
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> angle(-0.6f, 0.6f), axis(-1.0f, 1.0f);
+  std::vector<glm::mat3> local(t.size());
+  for (auto& r : local)
+  {
+    glm::vec3 a(axis(rng), axis(rng), axis(rng));
+    r = glm::mat3(glm::rotate(glm::mat4(1.0f), angle(rng), glm::normalize(a + glm::vec3(1e-3f))));
+  }
+  const std::vector<BonePose> poses = ComposeBonePoses(t, local);
+  const float scale = glm::length(t.End.back() - t.Start.front()) + 1.0f;
+  for (std::size_t k = 0; k < t.size(); ++k)
+  {
+    EXPECT_LT(MaxRotationError(poses[k]), 1e-5f) << "bone " << k;
+    const float rest = glm::length(t.End[k] - t.Start[k]);
+    const float posed =
+      glm::length(ApplyPose(poses[k], t.End[k]) - ApplyPose(poses[k], t.Start[k]));
+    EXPECT_NEAR(posed, rest, 1e-5f * scale) << "bone " << k;
+    const int p = t.Parent[k];
+    if (p >= 0)
+    {
+      // a bone turns about its own start, which its parent carries along
+      const glm::vec3 byChild = ApplyPose(poses[k], t.Start[k]);
+      const glm::vec3 byParent = ApplyPose(poses[static_cast<std::size_t>(p)], t.Start[k]);
+      EXPECT_LT(glm::length(byChild - byParent), 1e-4f * scale) << "bone " << k;
+    }
+  }
+}
+
+TEST(BoneAnimation, WindBendsDownwindMoreForSlenderHighLevelBranches)
+{
+  const Skeleton s = GeneratedSkeleton(300, 4);
+  const BoneTable t = TableOf(s);
+  WindParameters wind;
+  wind.Strength = 1.0;
+  wind.Direction = glm::dvec3(1.0, 0.0, 0.0);
+  // the generator's trees are Y-up or Z-up; both are across x
+  const std::vector<BonePose> poses = WindPoses(t, wind, 1.25);
+  ASSERT_EQ(poses.size(), t.size());
+
+  // Every branch's tip moves downwind; the mean turn of a branch's tip direction
+  // grows with its level.
+  std::map<int, std::pair<double, int>> turnPerLevel;
+  int downwind = 0, branches = 0;
+  for (const SkeletonBranch& b : s.Branches)
+  {
+    if (b.NumBones == 0)
+    {
+      continue;
+    }
+    const std::size_t last = static_cast<std::size_t>(b.FirstBone + b.NumBones - 1);
+    const glm::vec3 moved = ApplyPose(poses[last], t.End[last]) - t.End[last];
+    ++branches;
+    downwind += moved.x > 0.0f ? 1 : 0;
+    const glm::vec3 d0 = glm::normalize(t.End[last] - t.Start[last] + glm::vec3(1e-9f));
+    const glm::vec3 d1 = RotateByPose(poses[last], d0);
+    auto& acc = turnPerLevel[b.Level];
+    acc.first += std::acos(std::min(1.0f, glm::dot(d0, d1)));
+    acc.second += 1;
+  }
+  EXPECT_GT(downwind, 0.9 * branches);
+  double previous = -1.0;
+  for (const auto& level : turnPerLevel)
+  {
+    const double mean = level.second.first / level.second.second;
+    EXPECT_GT(mean, previous) << "level " << level.first;
+    previous = mean;
+  }
+  EXPECT_GT(turnPerLevel.begin()->second.first, 0.0); // even the trunk moves
+}
+
+TEST(BoneAnimation, WindIsDeterministicAndSeeded)
+{
+  const BoneTable t = TableOf(GeneratedSkeleton(100, 3));
+  WindParameters wind;
+  wind.Strength = 2.0;
+  const auto a = WindPoses(t, wind, 0.8);
+  const auto b = WindPoses(t, wind, 0.8);
+  EXPECT_EQ(a, b);
+  const auto later = WindPoses(t, wind, 1.3);
+  EXPECT_NE(a, later);
+  WindParameters other = wind;
+  other.Seed = wind.Seed + 1;
+  EXPECT_NE(a, WindPoses(t, other, 0.8));
+  // stronger wind bends further
+  WindParameters strong = wind;
+  strong.Strength = 4.0;
+  const auto c = WindPoses(t, strong, 0.8);
+  const std::size_t tip = t.size() - 1;
+  EXPECT_GT(glm::length(ApplyPose(c[tip], t.End[tip]) - t.End[tip]),
+    glm::length(ApplyPose(a[tip], t.End[tip]) - t.End[tip]));
+  for (double time : { 0.0, 0.5, 7.0, 100.0 })
+  {
+    const double g = WindGust(wind, time);
+    EXPECT_GE(g, 0.0);
+    EXPECT_LE(g, 1.0);
+  }
+}
+
+TEST(BoneAnimation, BadHierarchiesAreNamed)
+{
+  BoneTable t = Chain(3);
+  EXPECT_EQ(CheckBoneTable(t), "");
+  t.Parent[0] = 2; // 0 -> 2 -> 1 -> 0
+  EXPECT_NE(CheckBoneTable(t).find("cycle"), std::string::npos);
+  t = Chain(3);
+  t.Parent[1] = 7;
+  EXPECT_NE(CheckBoneTable(t).find("bone 1"), std::string::npos);
+  t = Chain(3);
+  t.Level.pop_back();
+  EXPECT_NE(CheckBoneTable(t).find("lengths"), std::string::npos);
+}
+
+TEST(BoneAnimation, SkinningBlendsTheBonesByWeight)
+{
+  std::vector<BonePose> poses(2, IdentityPose());
+  poses[1][3] = 2.0f; // bone 1 moves by +2 in x
+  const int ids[4] = { 0, 1, -1, -1 };
+  const float half[4] = { 0.5f, 0.5f, 0.0f, 0.0f };
+  const float one[4] = { 0.0f, 1.0f, 0.0f, 0.0f };
+  const glm::vec3 p(1.0f, 2.0f, 3.0f);
+  EXPECT_EQ(SkinPoint(p, ids, half, 4, poses), glm::vec3(2.0f, 2.0f, 3.0f));
+  EXPECT_EQ(SkinPoint(p, ids, one, 4, poses), glm::vec3(3.0f, 2.0f, 3.0f));
+  const float none[4] = { 0.0f, 0.0f, 0.0f, 0.0f };
+  EXPECT_EQ(SkinPoint(p, ids, none, 4, poses), p);
+  const int bad[4] = { 9, -1, -1, -1 }; // out of range: ignored, not read
+  EXPECT_EQ(SkinPoint(p, bad, one, 4, poses), p);
+}
+
+TEST(BoneAnimation, StrongWindKeepsTheWrappedMeshInOnePiece)
+{
+  // Every junction vertex is shared by the knuckle and the child's first ring, and
+  // skinning moves each vertex once: no junction can open. What can go wrong is a
+  // weight pointing at a far bone, stretching an edge; bound the stretch.
+  const Skeleton s = GeneratedSkeleton(200, 4);
+  WrappedMesh mesh;
+  std::string error;
+  ASSERT_TRUE(WrapSkeleton(s, BranchWrapperOptions(), mesh, error)) << error;
+  const SkinWeights w = ComputeSkinWeights(mesh);
+  const BoneTable t = TableOf(s);
+  WindParameters wind;
+  wind.Strength = 4.0;
+  const std::vector<BonePose> poses = WindPoses(t, wind, 2.0);
+  std::vector<glm::vec3> posed(mesh.Points.size());
+  for (std::size_t v = 0; v < mesh.Points.size(); ++v)
+  {
+    posed[v] =
+      SkinPoint(glm::vec3(mesh.Points[v]), w.BoneIds[v].data(), w.BoneWeights[v].data(), 4, poses);
+    ASSERT_TRUE(
+      std::isfinite(posed[v].x) && std::isfinite(posed[v].y) && std::isfinite(posed[v].z));
+  }
+  double maxMove = 0.0, worstStretch = 0.0;
+  for (std::size_t v = 0; v < posed.size(); ++v)
+  {
+    maxMove =
+      std::max(maxMove, static_cast<double>(glm::length(posed[v] - glm::vec3(mesh.Points[v]))));
+  }
+  for (const auto& tri : mesh.Triangles)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      const auto a = static_cast<std::size_t>(tri[k]),
+                 b = static_cast<std::size_t>(tri[(k + 1) % 3]);
+      const double rest = glm::length(mesh.Points[a] - mesh.Points[b]);
+      const double now = glm::length(posed[a] - posed[b]);
+      if (rest > 1e-9)
+      {
+        worstStretch = std::max(worstStretch, now / rest);
+      }
+    }
+  }
+  EXPECT_GT(maxMove, 0.0);      // the wind does something
+  EXPECT_LT(worstStretch, 3.0); // and tears nothing apart
+}

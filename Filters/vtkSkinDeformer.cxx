@@ -1,0 +1,140 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vtkSkinDeformer.h"
+
+#include "vtkDataArray.h"
+#include "vtkFieldData.h"
+#include "vtkFloatArray.h"
+#include "vtkInformation.h"
+#include "vtkInformationVector.h"
+#include "vtkObjectFactory.h"
+#include "vtkPointData.h"
+#include "vtkPoints.h"
+#include "vtkPolyData.h"
+#include "vtkSMPTools.h"
+#include "vtkSmartPointer.h"
+
+#include "BoneAnimation.h"
+#include "SkeletonArrays.h"
+
+#include <string>
+#include <vector>
+
+vtkStandardNewMacro(vtkSkinDeformer);
+
+namespace
+{
+// Copies `array` (3 components per tuple) with every tuple passed through `move`.
+template<typename Move>
+vtkSmartPointer<vtkDataArray> Moved(vtkDataArray* array, const Move& move)
+{
+  vtkSmartPointer<vtkDataArray> out = vtk::TakeSmartPointer(array->NewInstance());
+  out->DeepCopy(array);
+  vtkSMPTools::For(0,
+    array->GetNumberOfTuples(),
+    [&](vtkIdType begin, vtkIdType end)
+    {
+      for (vtkIdType i = begin; i < end; ++i)
+      {
+        double v[3];
+        array->GetTuple(i, v);
+        const glm::vec3 r = move(i, glm::vec3(v[0], v[1], v[2]));
+        out->SetTuple3(i, r.x, r.y, r.z);
+      }
+    });
+  return out;
+}
+} // namespace
+
+int vtkSkinDeformer::RequestData(vtkInformation*,
+  vtkInformationVector** inputVector,
+  vtkInformationVector* outputVector)
+{
+  vtkPolyData* input = vtkPolyData::GetData(inputVector[0], 0);
+  vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
+  if (!input || !output)
+  {
+    return 0;
+  }
+  vtkFieldData* fd = input->GetFieldData();
+  vtkDataArray* poseArray = fd ? fd->GetArray(treeremodel::BonePoseArrayName) : nullptr;
+  if (!poseArray)
+  {
+    output->ShallowCopy(input);
+    return 1;
+  }
+  vtkDataArray* start = fd->GetArray("BoneStart");
+  vtkDataArray* end = fd->GetArray("BoneEnd");
+  vtkDataArray* ids = input->GetPointData()->GetArray("BoneIds");
+  vtkDataArray* weights = input->GetPointData()->GetArray("BoneWeights");
+  if (!start || !end || start->GetNumberOfComponents() != 3 || end->GetNumberOfComponents() != 3 ||
+    end->GetNumberOfTuples() != start->GetNumberOfTuples())
+  {
+    vtkErrorMacro(<< "Input has no bone table (BoneStart, BoneEnd); run vtkBranchWrapper first.");
+    return 0;
+  }
+  const vtkIdType numPoints = input->GetNumberOfPoints();
+  if (!ids || !weights || ids->GetNumberOfComponents() != 4 ||
+    weights->GetNumberOfComponents() != 4 || ids->GetNumberOfTuples() != numPoints ||
+    weights->GetNumberOfTuples() != numPoints)
+  {
+    vtkErrorMacro(<< "Input has no point BoneIds and BoneWeights (4 each); run vtkSkinWeighter "
+                     "first.");
+    return 0;
+  }
+  std::vector<treeremodel::BonePose> poses;
+  std::string error;
+  const auto numBones = static_cast<std::size_t>(start->GetNumberOfTuples());
+  if (!treeremodel::BonePosesFromArray(poseArray, numBones, poses, error))
+  {
+    vtkErrorMacro(<< "Input's " << error << ".");
+    return 0;
+  }
+
+  // Bones and weights once, as the skinning reads them.
+  std::vector<int> boneIds(static_cast<std::size_t>(4 * numPoints));
+  std::vector<float> boneWeights(static_cast<std::size_t>(4 * numPoints));
+  for (vtkIdType i = 0; i < numPoints; ++i)
+  {
+    for (int k = 0; k < 4; ++k)
+    {
+      boneIds[static_cast<std::size_t>(4 * i + k)] = static_cast<int>(ids->GetComponent(i, k));
+      boneWeights[static_cast<std::size_t>(4 * i + k)] =
+        static_cast<float>(weights->GetComponent(i, k));
+    }
+  }
+  auto skinPoint = [&](vtkIdType i, glm::vec3 p)
+  {
+    const auto o = static_cast<std::size_t>(4 * i);
+    return treeremodel::SkinPoint(p, &boneIds[o], &boneWeights[o], 4, poses);
+  };
+  auto skinNormal = [&](vtkIdType i, glm::vec3 n)
+  {
+    const auto o = static_cast<std::size_t>(4 * i);
+    return treeremodel::SkinDirection(n, &boneIds[o], &boneWeights[o], 4, poses);
+  };
+  auto poseOfBone = [&](vtkIdType b, glm::vec3 p)
+  { return treeremodel::ApplyPose(poses[static_cast<std::size_t>(b)], p); };
+
+  output->ShallowCopy(input);
+  this->UpdateProgress(0.1);
+  vtkNew<vtkPoints> points;
+  points->SetData(Moved(input->GetPoints()->GetData(), skinPoint));
+  output->SetPoints(points);
+  if (vtkDataArray* normals = input->GetPointData()->GetNormals())
+  {
+    vtkSmartPointer<vtkDataArray> moved = Moved(normals, skinNormal);
+    output->GetPointData()->SetNormals(moved);
+  }
+  this->UpdateProgress(0.9);
+  // The posed bones, so that the output's skeleton matches its surface.
+  vtkFieldData* outFd = output->GetFieldData();
+  outFd->AddArray(Moved(start, poseOfBone));
+  outFd->AddArray(Moved(end, poseOfBone));
+  outFd->RemoveArray(treeremodel::BonePoseArrayName);
+  return 1;
+}
+
+void vtkSkinDeformer::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+}

@@ -1,0 +1,140 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @class   vtkWindAnimator
+ * @brief   Bone poses of a remodelled tree in the wind, at the time the pipeline asks for.
+ *
+ * Input: a mesh with vtkBranchWrapper's bone table in field data (`BoneStart`,
+ * `BoneEnd`, `BoneParent`, `BoneLevel`, `BoneBranch`, `BoneBranchLength`,
+ * `BoneBranchRootWidth`), normally vtkSkinWeighter's output.
+ *
+ * Output: the input (shallow copy: no array is copied, so the mapper re-uploads
+ * only the poses) plus field data `BonePose`, one rigid rest-to-posed transform per
+ * bone (12 floats: the rows of [R | t]). The poses are stacked from the trunk to the
+ * tips along `BoneParent`: each bone turns about its own start, which its parent
+ * carries, so joints stay closed. Each branch bends downwind by an angle that grows
+ * with its slenderness (length over root width) and with its level, spread over
+ * its bones, and sways along and across the wind at a frequency and phase of its
+ * own; gusts raise the strength smoothly over time. Everything is a function of the
+ * time and the Seed: the same time gives the same pose.
+ *
+ * Time: the filter reports TIME_STEPS (NumberOfTimeSteps steps evenly over
+ * TimeRange) and TIME_RANGE, so VTK's time requests (UpdateTimeStep) and
+ * ParaView's animation toolbar drive it; without a time request it uses Time.
+ * vtkTreeTessellationMapper draws the posed tree, vtkTreeRefinement refines it and
+ * vtkSkinDeformer poses the base mesh on the CPU.
+ *
+ * @sa vtkSkinDeformer vtkTreeTessellationMapper vtkTreeRefinement
+ */
+#ifndef vtkWindAnimator_h
+#define vtkWindAnimator_h
+
+#include "TreeRemodelFiltersModule.h" // for export macro
+#include "vtkPolyDataAlgorithm.h"
+
+class TREEREMODELFILTERS_EXPORT vtkWindAnimator : public vtkPolyDataAlgorithm
+{
+public:
+  static vtkWindAnimator* New();
+  vtkTypeMacro(vtkWindAnimator, vtkPolyDataAlgorithm);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  ///@{
+  /**
+   * Strength of the wind: scales every bend. 0 gives the rest pose exactly.
+   * Default: 1 (a breeze: twigs bend by tens of degrees, the trunk by a few).
+   */
+  vtkSetClampMacro(WindStrength, double, 0.0, 100.0);
+  vtkGetMacro(WindStrength, double);
+  ///@}
+
+  ///@{
+  /**
+   * Where the wind blows to, in model coordinates; only its part across the trunk
+   * counts. Default: (1, 0, 0).
+   */
+  vtkSetVector3Macro(WindDirection, double);
+  vtkGetVector3Macro(WindDirection, double);
+  ///@}
+
+  ///@{
+  /**
+   * Gusts add up to GustStrength times the strength, GustFrequency times a second
+   * (smooth, irregular). Defaults: 0.6 and 0.15 Hz.
+   */
+  vtkSetClampMacro(GustStrength, double, 0.0, 100.0);
+  vtkGetMacro(GustStrength, double);
+  vtkSetClampMacro(GustFrequency, double, 0.0, 100.0);
+  vtkGetMacro(GustFrequency, double);
+  ///@}
+
+  ///@{
+  /**
+   * Sway frequency of the trunk level in Hz; each level up sways 40% faster, and
+   * every branch gets a random ±20%. Default: 0.5.
+   */
+  vtkSetClampMacro(SwayFrequency, double, 0.0, 100.0);
+  vtkGetMacro(SwayFrequency, double);
+  ///@}
+
+  ///@{
+  /**
+   * Scales how far a branch of a given slenderness bends (stiff wood < 1 < supple).
+   * Default: 1.
+   */
+  vtkSetClampMacro(Flexibility, double, 0.0, 100.0);
+  vtkGetMacro(Flexibility, double);
+  ///@}
+
+  ///@{
+  /// Seed of the per-branch phases and frequencies and of the gusts. Default: 2011.
+  vtkSetMacro(Seed, unsigned int);
+  vtkGetMacro(Seed, unsigned int);
+  ///@}
+
+  ///@{
+  /// Time (seconds) used when the pipeline requests none. Default: 0.
+  vtkSetMacro(Time, double);
+  vtkGetMacro(Time, double);
+  ///@}
+
+  ///@{
+  /**
+   * The time range and number of steps reported to the pipeline (TIME_STEPS,
+   * TIME_RANGE). Any time may be requested, not only the steps; 0 steps reports
+   * only the range. Defaults: 0 to 10 s, 241 steps (24 per second).
+   */
+  vtkSetVector2Macro(TimeRange, double);
+  vtkGetVector2Macro(TimeRange, double);
+  vtkSetClampMacro(NumberOfTimeSteps, int, 0, VTK_INT_MAX);
+  vtkGetMacro(NumberOfTimeSteps, int);
+  ///@}
+
+  /// The time the last output was posed at.
+  double GetLastTime() const { return this->LastTime; }
+
+protected:
+  vtkWindAnimator();
+  ~vtkWindAnimator() override = default;
+
+  int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+  double WindStrength = 1.0;
+  double WindDirection[3] = { 1.0, 0.0, 0.0 };
+  double GustStrength = 0.6;
+  double GustFrequency = 0.15;
+  double SwayFrequency = 0.5;
+  double Flexibility = 1.0;
+  unsigned int Seed = 2011;
+  double Time = 0.0;
+  double TimeRange[2] = { 0.0, 10.0 };
+  int NumberOfTimeSteps = 241;
+
+private:
+  vtkWindAnimator(const vtkWindAnimator&) = delete;
+  void operator=(const vtkWindAnimator&) = delete;
+
+  double LastTime = 0.0;
+};
+
+#endif
