@@ -67,6 +67,9 @@ set_tests_properties(CLI.RenderBadOptionFails PROPERTIES WILL_FAIL ON)
 # They need an OpenGL context: the suite runs under scripts/run-headless.sh.
 set(rendering_tests
   TestBaseMeshRendering.cxx
+  TestTreeAnimationMatchesCPU.cxx
+  TestTreeAnimationPosed.cxx
+  TestTreeAnimationRestPose.cxx
   TestTreeTessellationFallback.cxx
   TestTreeTessellationFar.cxx
   TestTreeTessellationMiddle.cxx
@@ -83,16 +86,22 @@ vtk_module_autoinit(TARGETS TreeRemodelRenderingTests
   MODULES TreeRemodel::Filters TreeRemodel::Rendering VTK::RenderingOpenGL2
     VTK::InteractionStyle)
 foreach (test IN ITEMS TestBaseMeshRendering TestTreeTessellationFar TestTreeTessellationMiddle
-    TestTreeTessellationNear)
+    TestTreeTessellationNear TestTreeAnimationPosed)
   add_test(NAME Rendering.${test}
     COMMAND TreeRemodelRenderingTests ${test}
       -D "${TREEREMODEL_TEST_DATA}"
       -V "${TREEREMODEL_TEST_DATA}/Baseline/${test}.png"
       -T "${TREEREMODEL_TEST_TEMP}")
 endforeach ()
+# The rest pose must draw the unanimated tree's image.
+add_test(NAME Rendering.TestTreeAnimationRestPose
+  COMMAND TreeRemodelRenderingTests TestTreeAnimationRestPose
+    -D "${TREEREMODEL_TEST_DATA}"
+    -V "${TREEREMODEL_TEST_DATA}/Baseline/TestTreeTessellationMiddle.png"
+    -T "${TREEREMODEL_TEST_TEMP}")
 # Counting tests: no image.
 foreach (test IN ITEMS TestTreeTessellationFallback TestTreeTessellationPrimitives
-    TestTreeRefinementMatchesGPU)
+    TestTreeRefinementMatchesGPU TestTreeAnimationMatchesCPU)
   add_test(NAME Rendering.${test}
     COMMAND TreeRemodelRenderingTests ${test} -D "${TREEREMODEL_TEST_DATA}")
 endforeach ()

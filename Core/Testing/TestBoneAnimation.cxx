@@ -4,6 +4,7 @@
 #include "Skeleton.h"
 #include "SkinWeights.h"
 #include "TreeGenerator.h"
+#include "TreeRefinement.h"
 
 #include <gtest/gtest.h>
 
@@ -311,4 +312,215 @@ TEST(BoneAnimation, StrongWindKeepsTheWrappedMeshInOnePiece)
   }
   EXPECT_GT(maxMove, 0.0);      // the wind does something
   EXPECT_LT(worstStretch, 3.0); // and tears nothing apart
+}
+
+namespace
+{
+// The whole core chain on a generated tree, as vtkTreeTessellationMapper uploads it.
+RefinementInput RefinementInputOf(const Skeleton& s)
+{
+  WrappedMesh mesh;
+  std::string error;
+  EXPECT_TRUE(WrapSkeleton(s, BranchWrapperOptions(), mesh, error)) << error;
+  const SkinWeights w = ComputeSkinWeights(mesh);
+  RefinementInput in;
+  for (const auto& p : mesh.Points)
+  {
+    in.Points.emplace_back(p);
+  }
+  in.TCoords = mesh.TextureCoords;
+  for (std::size_t f = 0; f < mesh.Triangles.size(); ++f)
+  {
+    const auto& t = mesh.Triangles[f];
+    in.Faces.push_back({ { t[0], t[1], t[2] } });
+    in.FaceArea.push_back(static_cast<float>(mesh.TriangleArea[f]));
+    in.FaceLevel.push_back(mesh.TriangleLevel[f]);
+    in.FaceBoneOffset.push_back(w.FaceOffset[f]);
+    in.FaceBoneCount.push_back(w.FaceCount[f]);
+  }
+  in.FaceBones.assign(w.FaceBones.begin(), w.FaceBones.end());
+  for (const auto& e : w.FaceBoneWeights)
+  {
+    in.FaceBoneWeights.emplace_back(e[0], e[1], e[2]);
+  }
+  for (const Bone& b : s.Bones)
+  {
+    const SkeletonBranch& branch = s.Branches[static_cast<std::size_t>(b.Branch)];
+    in.BoneStart.emplace_back(b.Start);
+    in.BoneEnd.emplace_back(b.End);
+    in.BoneArcLength.emplace_back(b.ArcStart, b.ArcEnd);
+    in.BoneLevel.push_back(static_cast<float>(b.Level));
+    in.BoneBranchLength.push_back(static_cast<float>(branch.Length));
+    in.BoneBranchRootWidth.push_back(
+      static_cast<float>(mesh.BranchRootWidth[static_cast<std::size_t>(b.Branch)]));
+  }
+  return in;
+}
+
+// Largest distance between the points that the two faces of an edge give it, at a few
+// places along every interior edge: the evaluation stage runs once per patch, so any
+// disagreement is a crack on screen.
+double LargestEdgeGap(const RefinementInput& in,
+  const std::vector<glm::vec4>& poseTable,
+  float displacementScale)
+{
+  std::vector<glm::vec4> entries, bones;
+  for (std::size_t e = 0; e < in.FaceBones.size(); ++e)
+  {
+    entries.emplace_back(static_cast<float>(in.FaceBones[e]), in.FaceBoneWeights[e]);
+  }
+  for (std::size_t b = 0; b < in.BoneStart.size(); ++b)
+  {
+    bones.emplace_back(in.BoneStart[b], in.BoneArcLength[b].x);
+    bones.emplace_back(in.BoneEnd[b], in.BoneArcLength[b].y);
+    bones.emplace_back(in.BoneBranchLength[b], in.BoneBranchRootWidth[b], in.BoneLevel[b], 0.0f);
+  }
+  refine::Uniforms u;
+  for (float a : in.FaceArea)
+  {
+    u.MaxFaceArea = std::max(u.MaxFaceArea, a);
+  }
+  u.MaxTessellationDistance = 1e6f;
+  u.TessellationStartDistance = 1e6f;
+  u.DisplacementScale = displacementScale; // at full strength everywhere (eye distance 0)
+  refine::DisplacementMap bark;
+  bark.Width = bark.Height = 256;
+  bark.Values = refine::BuildBarkMap(256);
+  const auto eye = [](glm::vec3) { return 0.0f; };
+
+  auto patchOf = [&](std::size_t f)
+  {
+    refine::Patch p;
+    for (int k = 0; k < 3; ++k)
+    {
+      p.Position[k] = in.Points[static_cast<std::size_t>(in.Faces[f][k])];
+      p.UV[k] = in.TCoords[static_cast<std::size_t>(in.Faces[f][k])];
+    }
+    refine::FixSeam(p.UV);
+    p.Bones = entries.data() + in.FaceBoneOffset[f];
+    p.BoneCount = in.FaceBoneCount[f];
+    p.BoneTable = bones.data();
+    p.Poses = poseTable.empty() ? nullptr : poseTable.data();
+    return p;
+  };
+  const auto neighbours = FaceNeighbours(in.Faces);
+  double gap = 0.0;
+  for (std::size_t f = 0; f < in.Faces.size(); ++f)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      const std::int64_t g = neighbours[f][k];
+      if (g < 0 || static_cast<std::size_t>(g) < f)
+      {
+        continue;
+      }
+      // edge k of f runs from vertex k+1 to k+2; find the same vertices in g
+      const std::int64_t a = in.Faces[f][(k + 1) % 3], b = in.Faces[f][(k + 2) % 3];
+      int ga = -1, gb = -1;
+      for (int j = 0; j < 3; ++j)
+      {
+        ga = in.Faces[static_cast<std::size_t>(g)][j] == a ? j : ga;
+        gb = in.Faces[static_cast<std::size_t>(g)][j] == b ? j : gb;
+      }
+      if (ga < 0 || gb < 0)
+      {
+        continue;
+      }
+      const refine::Patch pf = patchOf(f), pg = patchOf(static_cast<std::size_t>(g));
+      for (float t : { 0.0f, 0.3f, 0.5f, 0.8f })
+      {
+        glm::vec3 bf(0.0f), bg(0.0f);
+        bf[(k + 1) % 3] = 1.0f - t;
+        bf[(k + 2) % 3] = t;
+        bg[ga] = 1.0f - t;
+        bg[gb] = t;
+        const glm::vec3 x = refine::PosedEvaluate(pf, bf, u, bark, eye);
+        const glm::vec3 y = refine::PosedEvaluate(pg, bg, u, bark, eye);
+        gap = std::max(gap, static_cast<double>(glm::length(x - y)));
+      }
+    }
+  }
+  return gap;
+}
+
+std::vector<glm::vec4> PoseTexels(const std::vector<BonePose>& poses)
+{
+  std::vector<glm::vec4> texels;
+  for (const BonePose& m : poses)
+  {
+    for (int row = 0; row < 3; ++row)
+    {
+      texels.emplace_back(m[4 * row], m[4 * row + 1], m[4 * row + 2], m[4 * row + 3]);
+    }
+  }
+  return texels;
+}
+} // namespace
+
+TEST(BoneAnimation, PosedRefinedSurfaceHasNoCracks)
+{
+  const Skeleton s = GeneratedSkeleton(150, 4);
+  const RefinementInput in = RefinementInputOf(s);
+  const BoneTable t = TableOf(s);
+  WindParameters wind;
+  wind.Strength = 4.0; // a storm
+  const std::vector<BonePose> poses = WindPoses(t, wind, 2.0);
+  double size = 0.0;
+  for (const auto& p : in.Points)
+  {
+    size = std::max(size, static_cast<double>(glm::length(p - in.Points.front())));
+  }
+  const std::vector<glm::vec4> posedTexels = PoseTexels(poses);
+  EXPECT_LT(LargestEdgeGap(in, {}, 0.0f), 1e-5 * size);
+  EXPECT_LT(LargestEdgeGap(in, posedTexels, 0.0f), 1e-5 * size);
+  // With displacement, faces whose texture coordinates span half the branch (tip
+  // apexes, folded knuckle faces) sample the map along different paths and gaps
+  // open in the rest pose already (issue 5's note); skinning must add none.
+  const double restDisplaced = LargestEdgeGap(in, {}, 0.15f);
+  EXPECT_LT(LargestEdgeGap(in, posedTexels, 0.15f), restDisplaced + 1e-5 * size);
+
+  // Control: moving every face rigidly with its first bone (no blending across the
+  // face) must open cracks at the joints, or the measure could not see one.
+  std::vector<BonePose> perFace = poses;
+  RefinementInput rigid = in;
+  for (std::size_t f = 0; f < rigid.Faces.size(); ++f)
+  {
+    const int o = rigid.FaceBoneOffset[f];
+    for (int k = 1; k < rigid.FaceBoneCount[f]; ++k)
+    {
+      rigid.FaceBoneWeights[static_cast<std::size_t>(o + k)] = glm::vec3(0.0f);
+    }
+    rigid.FaceBoneWeights[static_cast<std::size_t>(o)] = glm::vec3(1.0f);
+  }
+  EXPECT_GT(LargestEdgeGap(rigid, PoseTexels(perFace), 0.0f), 1e-3 * size);
+
+  // And the posed CPU refinement is one closed surface but for the trunk base.
+  RefinementInput posedInput = in;
+  posedInput.BonePoses = poses;
+  RefinementParameters parameters;
+  parameters.CameraPosition = glm::dvec3(in.Points.front()) + glm::dvec3(0.0, 0.0, 0.3 * size);
+  const RefinementResult r = RefineTree(posedInput, parameters, 2);
+  ASSERT_TRUE(r.Error.empty()) << r.Error;
+  std::map<std::pair<std::int64_t, std::int64_t>, int> edges;
+  for (const auto& tri : r.Triangles)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      const std::int64_t a = tri[k], b = tri[(k + 1) % 3];
+      ++edges[{ std::min(a, b), std::max(a, b) }];
+    }
+  }
+  int boundary = 0, nonManifold = 0;
+  for (const auto& e : edges)
+  {
+    boundary += e.second == 1 ? 1 : 0;
+    nonManifold += e.second > 2 ? 1 : 0;
+  }
+  EXPECT_EQ(nonManifold, 0);
+  EXPECT_GT(boundary, 0);          // the open trunk base, refined
+  EXPECT_LT(boundary, 4 * 64 + 1); // and nothing else
+  for (const auto& p : r.Points)
+  {
+    ASSERT_TRUE(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z));
+  }
 }

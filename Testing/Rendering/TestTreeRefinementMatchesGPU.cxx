@@ -15,89 +15,6 @@
 #include <iostream>
 #include <vector>
 
-namespace
-{
-struct DepthImage
-{
-  int Width = 0, Height = 0;
-  std::vector<float> Z;
-};
-
-DepthImage GrabDepth(vtkRenderWindow* window)
-{
-  DepthImage image;
-  const int* size = window->GetSize();
-  image.Width = size[0];
-  image.Height = size[1];
-  image.Z.resize(static_cast<std::size_t>(size[0]) * size[1]);
-  window->GetZbufferData(0, 0, size[0] - 1, size[1] - 1, image.Z.data());
-  return image;
-}
-
-struct Difference
-{
-  double Silhouette = 0.0; // pixels covered by one image only, over pixels covered by either
-  double Depth = 0.0; // of the pixels covered by both, those whose depths differ by more than tol
-};
-
-// Eye-space depth of a window depth value, for the given clipping range.
-double EyeDepth(float z, double nearZ, double farZ)
-{
-  const double ndc = 2.0 * z - 1.0;
-  return 2.0 * nearZ * farZ / (farZ + nearZ - ndc * (farZ - nearZ));
-}
-
-// Rasterisers may place an edge a pixel apart: a pixel of one image differs only if no
-// pixel of the other within one pixel has the same coverage (silhouette) or, where both
-// are covered, a depth within tol.
-Difference Compare(const DepthImage& a, const DepthImage& b, const double range[2], double tol)
-{
-  auto matches =
-    [&](const DepthImage& from, const DepthImage& to, int x, int y, bool& covered, bool& depthMatch)
-  {
-    const float z = from.Z[static_cast<std::size_t>(y) * from.Width + x];
-    const bool c = z < 1.0f;
-    const double d = c ? EyeDepth(z, range[0], range[1]) : 0.0;
-    bool coverMatch = false;
-    depthMatch = false;
-    for (int j = std::max(0, y - 1); j <= std::min(to.Height - 1, y + 1); ++j)
-    {
-      for (int i = std::max(0, x - 1); i <= std::min(to.Width - 1, x + 1); ++i)
-      {
-        const float w = to.Z[static_cast<std::size_t>(j) * to.Width + i];
-        const bool cw = w < 1.0f;
-        coverMatch = coverMatch || cw == c;
-        depthMatch =
-          depthMatch || (c && cw && std::fabs(EyeDepth(w, range[0], range[1]) - d) <= tol);
-      }
-    }
-    covered = c;
-    return coverMatch;
-  };
-  std::size_t either = 0, one = 0, both = 0, far = 0;
-  for (int y = 0; y < a.Height; ++y)
-  {
-    for (int x = 0; x < a.Width; ++x)
-    {
-      bool ca, cb, da, db;
-      const bool ma = matches(a, b, x, y, ca, da);
-      const bool mb = matches(b, a, x, y, cb, db);
-      either += (ca || cb) ? 1 : 0;
-      one += (!ma || !mb) ? 1 : 0;
-      if (ca && cb)
-      {
-        ++both;
-        far += (!da || !db) ? 1 : 0;
-      }
-    }
-  }
-  Difference d;
-  d.Silhouette = either ? static_cast<double>(one) / either : 1.0;
-  d.Depth = both ? static_cast<double>(far) / both : 1.0;
-  return d;
-}
-}
-
 int TestTreeRefinementMatchesGPU(int argc, char* argv[])
 {
   vtkNew<vtkTesting> testing;
@@ -154,7 +71,7 @@ int TestTreeRefinementMatchesGPU(int argc, char* argv[])
     camera->GetClippingRange(range);
     scene.Actor->SetMapper(gpu);
     scene.Window->Render();
-    const DepthImage fromGPU = GrabDepth(scene.Window);
+    const treetest::DepthImage fromGPU = treetest::GrabDepth(scene.Window);
 
     cpu->SetCameraPosition(camera->GetPosition());
     cpu->SetJunctionFalloff(gpu->GetJunctionFalloff());
@@ -166,13 +83,13 @@ int TestTreeRefinementMatchesGPU(int argc, char* argv[])
     scene.Actor->SetMapper(plain);
     camera->SetClippingRange(range);
     scene.Window->Render();
-    const DepthImage fromCPU = GrabDepth(scene.Window);
+    const treetest::DepthImage fromCPU = treetest::GrabDepth(scene.Window);
 
     // Thresholds: measured on llvmpipe 6e-5 / 0.005 (the CPU places the two short
     // segments of a fractional edge beside the middle, Mesa's tessellator by its own
     // split rule, so displaced vertices sample the map at slightly different places).
     const double tol = 0.002 * h, maxSilhouette = 0.001, maxDepth = 0.01;
-    const Difference match = Compare(fromGPU, fromCPU, range, tol);
+    const treetest::Difference match = treetest::CompareDepth(fromGPU, fromCPU, range, tol);
     std::cout << "distance " << f << " x tree size: CPU vs GPU: silhouette " << match.Silhouette
               << ", depth " << match.Depth << "\n";
     if (match.Silhouette > maxSilhouette || match.Depth > maxDepth)
@@ -194,7 +111,8 @@ int TestTreeRefinementMatchesGPU(int argc, char* argv[])
       plain->SetInputData(other);
       camera->SetClippingRange(range);
       scene.Window->Render();
-      const Difference diverged = Compare(fromGPU, GrabDepth(scene.Window), range, tol);
+      const treetest::Difference diverged =
+        treetest::CompareDepth(fromGPU, treetest::GrabDepth(scene.Window), range, tol);
       std::cout << "  control, " << names[control] << ": silhouette " << diverged.Silhouette
                 << ", depth " << diverged.Depth << "\n";
       if (diverged.Silhouette <= maxSilhouette && diverged.Depth <= maxDepth)

@@ -21,10 +21,12 @@
 #include "vtkTreeTessellationMapper.h"
 #include "vtkXfrogReader.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
 #include <string>
+#include <vector>
 
 namespace treetest
 {
@@ -105,7 +107,7 @@ inline void PlaceCamera(Scene& scene, const double target[3], double distance)
 /// `configure` (culling, camera...) applied to the scene, one render that must
 /// tessellate, then the image compared with its baseline.
 template<typename Configure>
-int RenderAndCompare(int argc, char* argv[], Configure configure)
+int RenderAndCompare(int argc, char* argv[], Configure configure, bool expectPosed = false)
 {
   vtkNew<vtkTesting> testing;
   for (int i = 0; i < argc; ++i)
@@ -129,12 +131,102 @@ int RenderAndCompare(int argc, char* argv[], Configure configure)
     std::cerr << "the mapper did not tessellate\n";
     return EXIT_FAILURE;
   }
+  if (scene.Mapper->GetLastDrawPosed() != expectPosed)
+  {
+    std::cerr << "the mapper " << (expectPosed ? "did not skin" : "skinned") << " the tree\n";
+    return EXIT_FAILURE;
+  }
   const int result = vtkRegressionTestImage(scene.Window);
   if (result == vtkRegressionTester::DO_INTERACTOR)
   {
     interactor->Start();
   }
   return result == vtkRegressionTester::FAILED ? EXIT_FAILURE : EXIT_SUCCESS;
+}
+
+// --- depth-buffer comparison (CPU refinement against GPU tessellation) ---
+
+struct DepthImage
+{
+  int Width = 0, Height = 0;
+  std::vector<float> Z;
+};
+
+inline DepthImage GrabDepth(vtkRenderWindow* window)
+{
+  DepthImage image;
+  const int* size = window->GetSize();
+  image.Width = size[0];
+  image.Height = size[1];
+  image.Z.resize(static_cast<std::size_t>(size[0]) * size[1]);
+  window->GetZbufferData(0, 0, size[0] - 1, size[1] - 1, image.Z.data());
+  return image;
+}
+
+struct Difference
+{
+  double Silhouette = 0.0; // pixels covered by one image only, over pixels covered by either
+  double Depth = 0.0; // of the pixels covered by both, those whose depths differ by more than tol
+};
+
+// Eye-space depth of a window depth value, for the given clipping range.
+inline double EyeDepth(float z, double nearZ, double farZ)
+{
+  const double ndc = 2.0 * z - 1.0;
+  return 2.0 * nearZ * farZ / (farZ + nearZ - ndc * (farZ - nearZ));
+}
+
+// Rasterisers may place an edge a pixel apart: a pixel of one image differs only if no
+// pixel of the other within one pixel has the same coverage (silhouette) or, where both
+// are covered, a depth within tol.
+inline Difference CompareDepth(const DepthImage& a,
+  const DepthImage& b,
+  const double range[2],
+  double tol)
+{
+  auto matches =
+    [&](const DepthImage& from, const DepthImage& to, int x, int y, bool& covered, bool& depthMatch)
+  {
+    const float z = from.Z[static_cast<std::size_t>(y) * from.Width + x];
+    const bool c = z < 1.0f;
+    const double d = c ? EyeDepth(z, range[0], range[1]) : 0.0;
+    bool coverMatch = false;
+    depthMatch = false;
+    for (int j = std::max(0, y - 1); j <= std::min(to.Height - 1, y + 1); ++j)
+    {
+      for (int i = std::max(0, x - 1); i <= std::min(to.Width - 1, x + 1); ++i)
+      {
+        const float w = to.Z[static_cast<std::size_t>(j) * to.Width + i];
+        const bool cw = w < 1.0f;
+        coverMatch = coverMatch || cw == c;
+        depthMatch =
+          depthMatch || (c && cw && std::fabs(EyeDepth(w, range[0], range[1]) - d) <= tol);
+      }
+    }
+    covered = c;
+    return coverMatch;
+  };
+  std::size_t either = 0, one = 0, both = 0, far = 0;
+  for (int y = 0; y < a.Height; ++y)
+  {
+    for (int x = 0; x < a.Width; ++x)
+    {
+      bool ca, cb, da, db;
+      const bool ma = matches(a, b, x, y, ca, da);
+      const bool mb = matches(b, a, x, y, cb, db);
+      either += (ca || cb) ? 1 : 0;
+      one += (!ma || !mb) ? 1 : 0;
+      if (ca && cb)
+      {
+        ++both;
+        far += (!da || !db) ? 1 : 0;
+      }
+    }
+  }
+  Difference d;
+  d.Silhouette = either ? static_cast<double>(one) / either : 1.0;
+  d.Depth = both ? static_cast<double>(far) / both : 1.0;
+  return d;
 }
 } // namespace treetest
 
