@@ -8,6 +8,7 @@ set(TREEREMODEL_TEST_TEMP "${CMAKE_BINARY_DIR}/Testing/Temporary")
 file(MAKE_DIRECTORY "${TREEREMODEL_TEST_TEMP}")
 
 add_executable(TreeRemodelFiltersTests
+  Cxx/TestAnimationFilters.cxx
   Cxx/TestBranchWrapperFilter.cxx
   Cxx/TestSkeletonExtractor.cxx
   Cxx/TestXfrogReader.cxx)

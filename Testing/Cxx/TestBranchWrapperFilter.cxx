@@ -46,18 +46,6 @@ struct Pipeline
   }
 };
 
-vtkIdType CountEdges(vtkPolyData* mesh, bool boundary, bool nonManifold)
-{
-  vtkNew<vtkFeatureEdges> edges;
-  edges->SetInputData(mesh);
-  edges->SetBoundaryEdges(boundary);
-  edges->SetNonManifoldEdges(nonManifold);
-  edges->SetFeatureEdges(false);
-  edges->SetManifoldEdges(false);
-  edges->Update();
-  return edges->GetOutput()->GetNumberOfLines();
-}
-
 void CheckMesh(vtkPolyData* mesh, const std::string& what)
 {
   SCOPED_TRACE(what);
@@ -65,11 +53,7 @@ void CheckMesh(vtkPolyData* mesh, const std::string& what)
   EXPECT_EQ(CountEdges(mesh, false, true), 0) << "non-manifold edges";
   EXPECT_EQ(CountEdges(mesh, true, false), 4) << "only the trunk base is open";
 
-  vtkNew<vtkPolyDataConnectivityFilter> connectivity;
-  connectivity->SetInputData(mesh);
-  connectivity->SetExtractionModeToAllRegions();
-  connectivity->Update();
-  EXPECT_EQ(connectivity->GetNumberOfExtractedRegions(), 1) << "one continuous surface";
+  EXPECT_EQ(CountRegions(mesh), 1) << "one continuous surface";
 
   // Consistent orientation: every directed edge appears at most once.
   std::set<std::pair<vtkIdType, vtkIdType>> directed;

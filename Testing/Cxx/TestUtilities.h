@@ -6,7 +6,10 @@
 #include "vtkAlgorithm.h"
 #include "vtkCommand.h"
 #include "vtkExecutive.h"
+#include "vtkFeatureEdges.h"
 #include "vtkNew.h"
+#include "vtkPolyData.h"
+#include "vtkPolyDataConnectivityFilter.h"
 
 #include "TreeGenerator.h"
 
@@ -72,6 +75,29 @@ inline int UpdateQuietly(vtkAlgorithm* algorithm,
     *warnings = collector->Warnings;
   }
   return result;
+}
+
+/// Boundary and/or non-manifold edges of `mesh`, counted by vtkFeatureEdges.
+inline vtkIdType CountEdges(vtkPolyData* mesh, bool boundary, bool nonManifold)
+{
+  vtkNew<vtkFeatureEdges> edges;
+  edges->SetInputData(mesh);
+  edges->SetBoundaryEdges(boundary);
+  edges->SetNonManifoldEdges(nonManifold);
+  edges->SetFeatureEdges(false);
+  edges->SetManifoldEdges(false);
+  edges->Update();
+  return edges->GetOutput()->GetNumberOfLines();
+}
+
+/// Connected regions of `mesh`, counted by vtkPolyDataConnectivityFilter.
+inline int CountRegions(vtkPolyData* mesh)
+{
+  vtkNew<vtkPolyDataConnectivityFilter> connectivity;
+  connectivity->SetInputData(mesh);
+  connectivity->SetExtractionModeToAllRegions();
+  connectivity->Update();
+  return connectivity->GetNumberOfExtractedRegions();
 }
 } // namespace treeremodel
 #endif

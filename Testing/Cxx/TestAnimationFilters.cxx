@@ -1,0 +1,234 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// vtkWindAnimator, vtkSkinDeformer and the posed vtkTreeRefinement through the
+// pipeline: time information, determinism, shallow outputs, closed posed surfaces,
+// and errors on input that cannot be posed.
+#include "TestUtilities.h"
+
+#include "vtkBranchWrapper.h"
+#include "vtkFieldData.h"
+#include "vtkFloatArray.h"
+#include "vtkInformation.h"
+#include "vtkPointData.h"
+#include "vtkPoints.h"
+#include "vtkPolyData.h"
+#include "vtkSkeletonExtractor.h"
+#include "vtkSkinDeformer.h"
+#include "vtkSkinWeighter.h"
+#include "vtkStreamingDemandDrivenPipeline.h"
+#include "vtkTreeRefinement.h"
+#include "vtkWindAnimator.h"
+#include "vtkXfrogReader.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+using namespace treeremodel;
+
+namespace
+{
+struct AnimatedPipeline
+{
+  vtkNew<vtkXfrogReader> Reader;
+  vtkNew<vtkSkeletonExtractor> Skeleton;
+  vtkNew<vtkBranchWrapper> Wrapper;
+  vtkNew<vtkSkinWeighter> Weighter;
+  vtkNew<vtkWindAnimator> Wind;
+  vtkNew<vtkSkinDeformer> Deformer;
+
+  AnimatedPipeline()
+  {
+    this->Reader->SetFileName(TREEREMODEL_TEST_DATA "/sample-tree.obj");
+    this->Skeleton->SetInputConnection(this->Reader->GetOutputPort());
+    this->Wrapper->SetInputConnection(this->Skeleton->GetOutputPort());
+    this->Weighter->SetInputConnection(this->Wrapper->GetOutputPort());
+    this->Wind->SetInputConnection(this->Weighter->GetOutputPort());
+    this->Deformer->SetInputConnection(this->Wind->GetOutputPort());
+  }
+};
+
+vtkDataArray* Poses(vtkPolyData* mesh)
+{
+  return mesh->GetFieldData()->GetArray("BonePose");
+}
+
+double MaxDifference(vtkDataArray* a, vtkDataArray* b)
+{
+  double d = 0.0;
+  for (vtkIdType i = 0; i < a->GetNumberOfTuples(); ++i)
+  {
+    for (int c = 0; c < a->GetNumberOfComponents(); ++c)
+    {
+      d = std::max(d, std::fabs(a->GetComponent(i, c) - b->GetComponent(i, c)));
+    }
+  }
+  return d;
+}
+
+bool AllFinite(vtkPoints* points)
+{
+  for (vtkIdType i = 0; i < points->GetNumberOfPoints(); ++i)
+  {
+    double p[3];
+    points->GetPoint(i, p);
+    if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
+    {
+      return false;
+    }
+  }
+  return true;
+}
+} // namespace
+
+TEST(WindAnimator, ReportsItsTimeStepsAndPosesAtTheRequestedTime)
+{
+  AnimatedPipeline p;
+  p.Wind->SetTimeRange(0.0, 4.0);
+  p.Wind->SetNumberOfTimeSteps(97);
+  p.Wind->UpdateInformation();
+  vtkInformation* info = p.Wind->GetOutputInformation(0);
+  ASSERT_TRUE(info->Has(vtkStreamingDemandDrivenPipeline::TIME_STEPS()));
+  EXPECT_EQ(info->Length(vtkStreamingDemandDrivenPipeline::TIME_STEPS()), 97);
+  const double* range = info->Get(vtkStreamingDemandDrivenPipeline::TIME_RANGE());
+  EXPECT_EQ(range[0], 0.0);
+  EXPECT_EQ(range[1], 4.0);
+  const double* steps = info->Get(vtkStreamingDemandDrivenPipeline::TIME_STEPS());
+  EXPECT_DOUBLE_EQ(steps[1], 4.0 / 96.0);
+
+  ASSERT_EQ(p.Wind->UpdateTimeStep(1.5), 1);
+  vtkPolyData* out = p.Wind->GetOutput();
+  EXPECT_EQ(out->GetInformation()->Get(vtkDataObject::DATA_TIME_STEP()), 1.5);
+  EXPECT_EQ(p.Wind->GetLastTime(), 1.5);
+  vtkDataArray* poses = Poses(out);
+  ASSERT_NE(poses, nullptr);
+  EXPECT_EQ(poses->GetNumberOfComponents(), 12);
+  EXPECT_EQ(poses->GetNumberOfTuples(),
+    p.Weighter->GetOutput()->GetFieldData()->GetArray("BoneStart")->GetNumberOfTuples());
+  vtkNew<vtkFloatArray> first;
+  first->DeepCopy(poses);
+
+  // The output shares the input's geometry and arrays: only the poses are new.
+  EXPECT_EQ(out->GetPoints(), p.Weighter->GetOutput()->GetPoints());
+  EXPECT_EQ(out->GetPointData()->GetArray("BoneWeights"),
+    p.Weighter->GetOutput()->GetPointData()->GetArray("BoneWeights"));
+  EXPECT_EQ(Poses(p.Weighter->GetOutput()), nullptr);
+
+  ASSERT_EQ(p.Wind->UpdateTimeStep(2.5), 1);
+  EXPECT_GT(MaxDifference(first, Poses(p.Wind->GetOutput())), 1e-3) << "the tree moves";
+  ASSERT_EQ(p.Wind->UpdateTimeStep(1.5), 1);
+  EXPECT_EQ(MaxDifference(first, Poses(p.Wind->GetOutput())), 0.0) << "deterministic";
+
+  // No wind: the identity exactly.
+  p.Wind->SetWindStrength(0.0);
+  ASSERT_EQ(p.Wind->UpdateTimeStep(1.5), 1);
+  vtkDataArray* calm = Poses(p.Wind->GetOutput());
+  for (vtkIdType b = 0; b < calm->GetNumberOfTuples(); ++b)
+  {
+    for (int c = 0; c < 12; ++c)
+    {
+      ASSERT_EQ(calm->GetComponent(b, c), (c == 0 || c == 5 || c == 10) ? 1.0 : 0.0);
+    }
+  }
+}
+
+TEST(WindAnimator, RejectsInputWithoutBones)
+{
+  vtkNew<vtkXfrogReader> reader;
+  reader->SetFileName(TREEREMODEL_TEST_DATA "/sample-tree.obj");
+  vtkNew<vtkWindAnimator> wind;
+  wind->SetInputConnection(reader->GetOutputPort());
+  std::string errors;
+  EXPECT_EQ(UpdateQuietly(wind, &errors), 0);
+  EXPECT_NE(errors.find("BoneStart"), std::string::npos) << errors;
+  EXPECT_EQ(wind->GetOutput()->GetNumberOfPoints(), 0);
+}
+
+TEST(SkinDeformer, StrongWindKeepsTheBaseMeshOneClosedSurface)
+{
+  AnimatedPipeline p;
+  p.Wind->SetWindStrength(4.0);
+  ASSERT_EQ(p.Deformer->UpdateTimeStep(2.0), 1);
+  vtkPolyData* rest = p.Weighter->GetOutput();
+  vtkPolyData* posed = p.Deformer->GetOutput();
+  ASSERT_EQ(posed->GetNumberOfPoints(), rest->GetNumberOfPoints());
+  ASSERT_EQ(posed->GetNumberOfCells(), rest->GetNumberOfCells());
+  EXPECT_EQ(posed->GetPolys(), rest->GetPolys()) << "connectivity is shared, not rebuilt";
+  EXPECT_TRUE(AllFinite(posed->GetPoints()));
+  EXPECT_EQ(Poses(posed), nullptr) << "the output is posed already";
+
+  // Moved, but still one closed manifold surface open only at the trunk base.
+  EXPECT_GT(MaxDifference(posed->GetPoints()->GetData(), rest->GetPoints()->GetData()), 1e-3);
+  EXPECT_EQ(CountEdges(posed, false, true), 0);
+  EXPECT_EQ(CountEdges(posed, true, false), 4);
+  EXPECT_EQ(CountRegions(posed), 1);
+
+  // The posed bones: each bone's end moved by its own pose; the trunk's root stays.
+  vtkDataArray* restStart = rest->GetFieldData()->GetArray("BoneStart");
+  vtkDataArray* posedStart = posed->GetFieldData()->GetArray("BoneStart");
+  ASSERT_NE(posedStart, restStart);
+  double a[3], b[3];
+  restStart->GetTuple(0, a);
+  posedStart->GetTuple(0, b);
+  EXPECT_NEAR(a[0], b[0], 1e-5);
+  EXPECT_NEAR(a[1], b[1], 1e-5);
+  EXPECT_NEAR(a[2], b[2], 1e-5);
+  EXPECT_GT(MaxDifference(restStart, posedStart), 1e-3);
+}
+
+TEST(SkinDeformer, PassesAnUnposedMeshThroughAndRejectsBadPoses)
+{
+  AnimatedPipeline p;
+  vtkNew<vtkSkinDeformer> direct;
+  direct->SetInputConnection(p.Weighter->GetOutputPort());
+  ASSERT_EQ(UpdateQuietly(direct), 1);
+  EXPECT_EQ(direct->GetOutput()->GetPoints(), p.Weighter->GetOutput()->GetPoints());
+
+  // A BonePose of the wrong shape: a clear error naming the array, no output.
+  vtkNew<vtkPolyData> bad;
+  bad->ShallowCopy(p.Weighter->GetOutput());
+  vtkNew<vtkFloatArray> poses;
+  poses->SetName("BonePose");
+  poses->SetNumberOfComponents(9);
+  poses->SetNumberOfTuples(3);
+  poses->FillValue(0.0f);
+  bad->GetFieldData()->AddArray(poses);
+  vtkNew<vtkSkinDeformer> deformer;
+  deformer->SetInputData(bad);
+  std::string errors;
+  EXPECT_EQ(UpdateQuietly(deformer, &errors), 0);
+  EXPECT_NE(errors.find("BonePose"), std::string::npos) << errors;
+  vtkNew<vtkTreeRefinement> refinement;
+  refinement->SetInputData(bad);
+  EXPECT_EQ(UpdateQuietly(refinement, &errors), 0);
+  EXPECT_NE(errors.find("BonePose"), std::string::npos) << errors;
+}
+
+TEST(TreeRefinement, PosedRefinementStaysOneClosedSurface)
+{
+  AnimatedPipeline p;
+  p.Wind->SetWindStrength(4.0);
+  p.Wind->SetTime(2.0);
+  vtkNew<vtkTreeRefinement> posed, rest;
+  posed->SetInputConnection(p.Wind->GetOutputPort());
+  rest->SetInputConnection(p.Weighter->GetOutputPort());
+  p.Weighter->Update();
+  double bounds[6];
+  p.Weighter->GetOutput()->GetBounds(bounds);
+  const double eye[3] = { 0.5 * (bounds[0] + bounds[1]),
+    0.5 * (bounds[2] + bounds[3]),
+    bounds[5] + 0.5 * (bounds[3] - bounds[2]) };
+  posed->SetCameraPosition(eye);
+  rest->SetCameraPosition(eye);
+  ASSERT_EQ(UpdateQuietly(posed), 1);
+  ASSERT_EQ(UpdateQuietly(rest), 1);
+  vtkPolyData* a = posed->GetOutput();
+  vtkPolyData* r = rest->GetOutput();
+  ASSERT_GT(a->GetNumberOfCells(), p.Weighter->GetOutput()->GetNumberOfCells());
+  EXPECT_EQ(a->GetNumberOfCells(), r->GetNumberOfCells()) << "levels come from the rest pose";
+  EXPECT_TRUE(AllFinite(a->GetPoints()));
+  EXPECT_GT(MaxDifference(a->GetPoints()->GetData(), r->GetPoints()->GetData()), 1e-3);
+  EXPECT_EQ(CountEdges(a, false, true), 0);
+  EXPECT_EQ(CountEdges(a, true, false), CountEdges(r, true, false)) << "no new boundary";
+  EXPECT_EQ(CountRegions(a), 1);
+}
