@@ -1311,6 +1311,7 @@ bool Wrapper::Run(std::string& error)
   }
   dvec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
   std::size_t joints = 0;
+  double widest = 0.0;
   for (const SkeletonBranch& br : Skel.Branches)
   {
     if (br.Joints.empty() || br.Joints.size() != br.Widths.size() || br.NumBones < 1)
@@ -1323,9 +1324,21 @@ bool Wrapper::Run(std::string& error)
       lo = glm::min(lo, p);
       hi = glm::max(hi, p);
     }
+    for (double w : br.Widths)
+    {
+      widest = std::max(widest, w);
+    }
     joints += br.Joints.size();
   }
-  Scale = std::max(glm::distance(lo, hi), 1e-9);
+  // The tree's own size, never an absolute floor: a 1e-30 tree must not get 1e-13 rings. A
+  // one-joint trunk still has its width; a tree of one point and no width has no surface.
+  Scale = std::max(glm::distance(lo, hi), widest);
+  if (!(Scale > 0.0))
+  {
+    error = "branch '" + Skel.Branches[0].Name +
+      "': every joint of the tree is at one point and every width is zero: no surface to wrap";
+    return false;
+  }
   if (Skel.Branches[0].Parent != -1)
   {
     error = "the first branch must be the trunk";

@@ -549,11 +549,18 @@ bool BuildSkeleton(const std::vector<SkeletonBranchInput>& input,
     }
     if (2 * orphans > ids.size())
     {
+      // Name one offender, so the message points at something in the file.
+      std::size_t first = 0;
+      while (!works[ids[first]].Orphan)
+      {
+        ++first;
+      }
       error = "level " + std::to_string(level) + " branches do not grow from level " +
         std::to_string(level - 1) + ": are the levels in the wrong order? (" +
         std::to_string(orphans) + " of " + std::to_string(ids.size()) + " level " +
         std::to_string(level) + " branches are farther than " + Num(options.OrphanDistanceFactor) +
-        " widths from level " + std::to_string(level - 1) + ")";
+        " widths from level " + std::to_string(level - 1) + ", the first branch " +
+        Label(input, ids[first]) + ")";
       skeleton = Skeleton();
       return false;
     }
