@@ -404,7 +404,7 @@ std::vector<FaceTessellation> ComputeFaceLevels(const RefinementInput& input,
   }
   if (maxArea <= 0.0)
   {
-    error = "FaceArea is zero everywhere";
+    error = "FaceArea is zero everywhere (a mesh too small for float areas?)";
     return result;
   }
   glm::dvec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
@@ -474,7 +474,9 @@ std::vector<FaceTessellation> ComputeFaceLevels(const RefinementInput& input,
   return result;
 }
 
-RefinementResult RefineTree(const RefinementInput& input,
+namespace
+{
+RefinementResult RefineTreeAtScale(const RefinementInput& input,
   const RefinementParameters& parameters,
   unsigned threads)
 {
@@ -652,6 +654,97 @@ RefinementResult RefineTree(const RefinementInput& input,
       result.SourceFace.push_back(static_cast<std::int64_t>(f));
     }
     outputs[f] = FaceOutput(); // free as we go
+  }
+  return result;
+}
+
+bool AllFinite(const float* v, std::size_t n)
+{
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    if (!std::isfinite(v[i]))
+    {
+      return false;
+    }
+  }
+  return true;
+}
+template<typename T>
+bool AllFinite(const std::vector<T>& v)
+{
+  return AllFinite(reinterpret_cast<const float*>(v.data()), v.size() * sizeof(T) / sizeof(float));
+}
+} // namespace
+
+RefinementResult RefineTree(const RefinementInput& input,
+  const RefinementParameters& parameters,
+  unsigned threads)
+{
+  RefinementResult result;
+  if (!AllFinite(input.Points) || !AllFinite(input.FaceArea) || !AllFinite(input.BoneStart) ||
+    !AllFinite(input.BoneEnd) || !AllFinite(input.BoneArcLength) ||
+    !AllFinite(input.BoneBranchLength) || !AllFinite(input.BoneBranchRootWidth) ||
+    !AllFinite(input.FaceBoneWeights))
+  {
+    result.Error = "the input holds values that are not finite in float (a coordinate or face "
+                   "area beyond float range?)";
+    return result;
+  }
+  // The float formulas square lengths (and the normals' finite differences square them
+  // again), so a tree far from unit size overflows or underflows: beyond ~1e10 units its
+  // normals vanish, beyond ~1e19 its points turn to NaN. Scaling by a power of two is exact
+  // in float, so such a tree is refined at unit size and scaled back: the same result, in
+  // every bit, as the same tree refined at a sane size. Within the range nothing changes
+  // (the GPU comparison holds there).
+  glm::dvec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
+  for (const auto& p : input.Points)
+  {
+    lo = glm::min(lo, glm::dvec3(p));
+    hi = glm::max(hi, glm::dvec3(p));
+  }
+  const double diagonal = input.Points.empty() ? 0.0 : glm::length(hi - lo);
+  if (!(diagonal > 0.0))
+  {
+    return RefineTreeAtScale(input, parameters, threads);
+  }
+  const int k = diagonal >= 0x1p-16 && diagonal <= 0x1p16 ? 0 : -std::ilogb(diagonal);
+  if (k == 0)
+  {
+    return RefineTreeAtScale(input, parameters, threads);
+  }
+  RefinementInput moved = input;
+  auto scaleAll = [k](auto& values, int times)
+  {
+    float* v = reinterpret_cast<float*>(values.data());
+    const std::size_t n = values.size() * sizeof(values[0]) / sizeof(float);
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      v[i] = std::ldexp(v[i], times * k);
+    }
+  };
+  scaleAll(moved.Points, 1);
+  scaleAll(moved.BoneStart, 1);
+  scaleAll(moved.BoneEnd, 1);
+  scaleAll(moved.FaceArea, 2);
+  scaleAll(moved.BoneArcLength, 1);
+  scaleAll(moved.BoneBranchLength, 1);
+  scaleAll(moved.BoneBranchRootWidth, 1);
+  RefinementParameters p = parameters;
+  const double factor = std::ldexp(1.0, k);
+  p.CameraPosition *= factor;
+  p.MaxTessellationDistance *= factor;
+  p.TessellationStartDistance *= factor;
+  for (double& d : p.LevelCullDistances)
+  {
+    d *= factor;
+  }
+  result = RefineTreeAtScale(moved, p, threads);
+  for (glm::vec3& q : result.Points)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      q[c] = std::ldexp(q[c], -k);
+    }
   }
   return result;
 }
