@@ -40,12 +40,22 @@ if (TREEREMODEL_CORE_TESTS)
     Testing/TestBranchWrapper.cxx
     Testing/TestSkinWeights.cxx
     Testing/TestTreeRefinement.cxx
-    Testing/TestFuzzRegressions.cxx)
+    Testing/TestFuzzRegressions.cxx
+    Testing/TestDegenerateChain.cxx)
   target_link_libraries(TreeRemodelCoreTests PRIVATE TreeRemodelCore GTest::gtest_main)
   # The fuzzers' bodies (Testing/Fuzz/FuzzTargets.h) replay the fuzz corpus and regressions.
   get_filename_component(treeremodel_source "${CMAKE_CURRENT_SOURCE_DIR}/.." ABSOLUTE)
   target_include_directories(TreeRemodelCoreTests PRIVATE "${treeremodel_source}/Testing/Fuzz")
   target_compile_definitions(TreeRemodelCoreTests PRIVATE
     TREEREMODEL_SOURCE_DIR="${treeremodel_source}")
-  gtest_discover_tests(TreeRemodelCoreTests DISCOVERY_TIMEOUT 60)
+  if (CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+    # The million-branch test scales itself down there (see TestDegenerateChain.cxx).
+    target_compile_definitions(TreeRemodelCoreTests PRIVATE TREEREMODEL_SANITIZED=1)
+  endif ()
+  gtest_discover_tests(TreeRemodelCoreTests DISCOVERY_TIMEOUT 60
+    TEST_FILTER "-DegenerateChain.MillionBranchLevel")
+  # Long: its own label and timeout (ctest -LE long skips it).
+  gtest_discover_tests(TreeRemodelCoreTests DISCOVERY_TIMEOUT 60
+    TEST_FILTER "DegenerateChain.MillionBranchLevel"
+    PROPERTIES LABELS long TIMEOUT 900)
 endif ()

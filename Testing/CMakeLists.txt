@@ -49,6 +49,25 @@ add_test(NAME CLI.RemodelMesh COMMAND sh -c
 add_test(NAME CLI.RemodelBadInputWritesNothing COMMAND sh -c
   "printf 'v 1 2\\nf 1 2 3\\n' > '${TREEREMODEL_TEST_TEMP}/bad.obj'; rm -f '${TREEREMODEL_TEST_TEMP}/bad-skel.vtp'; if '$<TARGET_FILE:tree-remodel>' remodel '${TREEREMODEL_TEST_TEMP}/bad.obj' --skeleton '${TREEREMODEL_TEST_TEMP}/bad-skel.vtp'; then exit 1; fi; test ! -e '${TREEREMODEL_TEST_TEMP}/bad-skel.vtp' && test ! -e '${TREEREMODEL_TEST_TEMP}/bad-skel.vtp.tmp'")
 
+# Degenerate input (issue #7): a failed remodel exits non-zero, names the file on stderr and
+# leaves neither the output nor its temporary behind; a one-branch tree works.
+set(fuzz_regressions "${TREEREMODEL_TEST_DATA}/fuzz-regressions")
+foreach (bad IN ITEMS nan-coordinate all-points-coincident float-overflow)
+  set(out "${TREEREMODEL_TEST_TEMP}/cli-degenerate-${bad}")
+  add_test(NAME CLI.RemodelDegenerate.${bad} COMMAND sh -c
+    "rm -f '${out}.vtp' '${out}.vtp.tmp' '${out}-skel.vtp' '${out}-skel.vtp.tmp'; if '$<TARGET_FILE:tree-remodel>' remodel '${fuzz_regressions}/${bad}.obj' --skeleton '${out}-skel.vtp' --mesh '${out}.vtp' 2> '${out}.err'; then exit 1; fi; grep -q 'error: .*${bad}.obj' '${out}.err' && for f in '${out}.vtp' '${out}.vtp.tmp' '${out}-skel.vtp' '${out}-skel.vtp.tmp'; do test ! -e \"\$f\" || exit 1; done")
+endforeach ()
+# Past the reader: a trunk of one point and no width fails in the wrapper, naming the branch.
+set(point "${TREEREMODEL_TEST_TEMP}/cli-one-point")
+add_test(NAME CLI.RemodelDegenerate.one-point COMMAND sh -c
+  "printf 'g Trunk1\\nv 1 1 1\\nv 1 1 1\\nv 1 1 1\\nv 1 1 1\\nf 1 2 3 4\\n' > '${point}.obj' && rm -f '${point}.vtp' '${point}.vtp.tmp'; if '$<TARGET_FILE:tree-remodel>' remodel '${point}.obj' --mesh '${point}.vtp' 2> '${point}.err'; then exit 1; fi; grep -q \"error: .*'Trunk1'.*no surface\" '${point}.err' && test ! -e '${point}.vtp' && test ! -e '${point}.vtp.tmp'")
+set(one "${TREEREMODEL_TEST_TEMP}/cli-one-branch")
+add_test(NAME CLI.RemodelOneBranchTree COMMAND sh -c
+  "printf 'g Trunk1\\nv 0 0 0\\nv 1 0 0\\nv 1 0 1\\nv 0 0 1\\nf 1 2 3 4\\nv 0 3 0\\nv 0.5 3 0\\nv 0.5 3 0.5\\nv 0 3 0.5\\nf 5 6 7 8\\n' > '${one}.obj' && rm -f '${one}.vtp' && '$<TARGET_FILE:tree-remodel>' remodel '${one}.obj' --mesh '${one}.vtp' && grep -q FaceBoneWeights '${one}.vtp' && test ! -e '${one}.vtp.tmp'")
+set(single "${TREEREMODEL_TEST_TEMP}/cli-one-square")
+add_test(NAME CLI.RemodelOneSquareTree COMMAND sh -c
+  "printf 'g Trunk1\\nv 0 0 0\\nv 1 0 0\\nv 1 0 1\\nv 0 0 1\\nf 1 2 3 4\\n' > '${single}.obj' && rm -f '${single}.vtp' && '$<TARGET_FILE:tree-remodel>' remodel '${single}.obj' --mesh '${single}.vtp' && grep -q FaceBoneWeights '${single}.vtp'")
+
 # render draws offscreen: these need the suite's X server (scripts/run-headless.sh).
 set(render_small "--size 120x150 --frames 2")
 set(check_render "${CMAKE_CURRENT_SOURCE_DIR}/Python/check_render_json.py")

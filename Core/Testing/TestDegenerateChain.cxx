@@ -1,0 +1,888 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Degenerate geometry through the whole chain (issue #7): OBJ text -> ParseObjBuffer ->
+// BuildXfrogTree -> BuildSkeleton -> WrapSkeleton -> skin weights -> CPU refinement, as the
+// filters run it. Every case either works (one connected, manifold surface open only at the
+// trunk base, weights summing to 1, every output finite, in float too) or fails with an error
+// naming the file and line, or the branch, and leaves that stage's output empty.
+#include "BranchWrapper.h"
+#include "ObjParser.h"
+#include "Skeleton.h"
+#include "SkinWeights.h"
+#include "TreeGenerator.h"
+#include "TreeRefinement.h"
+#include "XfrogTree.h"
+
+#include <gtest/gtest.h>
+
+#include <glm/geometric.hpp>
+
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+#include <numeric>
+#include <string>
+#include <vector>
+
+using glm::dvec3;
+using namespace treeremodel;
+
+namespace
+{
+
+constexpr double FloatMax = static_cast<double>(std::numeric_limits<float>::max());
+
+struct ChainOptions
+{
+  std::vector<std::string> LevelNames; ///< empty: inferred
+  bool Simplify = true;
+  WidthModel Widths = WidthModel::Expression1;
+  int Threads = 1; ///< parse, skeleton, wrapper, weights, refinement
+  bool Refine = true;
+};
+
+struct ChainResult
+{
+  std::string Stage; ///< "parse", "tree", "skeleton", "wrap", "refine" (stopped there) or "done"
+  std::string Error;
+  XfrogTree Tree;
+  Skeleton Skel;
+  WrappedMesh Mesh;
+  SkinWeights Weights;
+  RefinementResult Refined;
+};
+
+/// The branch table as vtkSkeletonExtractor builds it from the reader's section tables.
+std::vector<SkeletonBranchInput> InputsOf(const XfrogTree& tree)
+{
+  std::vector<SkeletonBranchInput> branches(tree.Branches.size());
+  for (std::size_t b = 0; b < tree.Branches.size(); ++b)
+  {
+    const XfrogBranch& in = tree.Branches[b];
+    branches[b].Name = in.Name;
+    branches[b].Level = in.Level;
+    for (const CrossSection& s : in.Sections)
+    {
+      branches[b].Joints.push_back(s.Center);
+      branches[b].Widths.push_back(s.Width);
+    }
+    if (!in.Sections.empty())
+    {
+      branches[b].Normal = in.Sections.front().Normal;
+    }
+  }
+  return branches;
+}
+
+/// vtkSkinWeighter's output as vtkTreeRefinement converts it (the mapper's float tables).
+RefinementInput RefinementInputOf(const Skeleton& s, const WrappedMesh& m, const SkinWeights& w)
+{
+  RefinementInput in;
+  for (const dvec3& p : m.Points)
+  {
+    in.Points.emplace_back(p);
+  }
+  in.TCoords = m.TextureCoords;
+  for (std::size_t f = 0; f < m.Triangles.size(); ++f)
+  {
+    const auto& t = m.Triangles[f];
+    in.Faces.push_back({ { t[0], t[1], t[2] } });
+    in.FaceArea.push_back(static_cast<float>(m.TriangleArea[f]));
+    in.FaceLevel.push_back(m.TriangleLevel[f]);
+  }
+  in.FaceBoneOffset = w.FaceOffset;
+  in.FaceBoneCount = w.FaceCount;
+  in.FaceBones = w.FaceBones;
+  for (const auto& e : w.FaceBoneWeights)
+  {
+    in.FaceBoneWeights.emplace_back(e[0], e[1], e[2]);
+  }
+  for (const Bone& bone : s.Bones)
+  {
+    const SkeletonBranch& owner = s.Branches[static_cast<std::size_t>(bone.Branch)];
+    in.BoneStart.emplace_back(bone.Start);
+    in.BoneEnd.emplace_back(bone.End);
+    in.BoneArcLength.emplace_back(bone.ArcStart, bone.ArcEnd);
+    in.BoneLevel.push_back(static_cast<float>(owner.Level));
+    in.BoneBranchLength.push_back(static_cast<float>(owner.Length));
+    in.BoneBranchRootWidth.push_back(
+      static_cast<float>(m.BranchRootWidth[static_cast<std::size_t>(bone.Branch)]));
+  }
+  return in;
+}
+
+/// Skeleton onwards (the million-branch test starts here).
+void RunFromInputs(const std::vector<SkeletonBranchInput>& inputs,
+  const ChainOptions& options,
+  ChainResult& r)
+{
+  SkeletonOptions so;
+  so.Simplify = options.Simplify;
+  so.NumThreads = options.Threads;
+  if (!BuildSkeleton(inputs, so, r.Skel, r.Error))
+  {
+    r.Stage = "skeleton";
+    return;
+  }
+  BranchWrapperOptions wo;
+  wo.Widths = options.Widths;
+  wo.NumberOfThreads = options.Threads;
+  if (!WrapSkeleton(r.Skel, wo, r.Mesh, r.Error))
+  {
+    r.Stage = "wrap";
+    return;
+  }
+  r.Weights = ComputeSkinWeights(r.Mesh, options.Threads);
+  if (options.Refine)
+  {
+    // A view from 1.5 tree sizes away, where the base mesh is refined (levels above 1).
+    dvec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
+    for (const dvec3& p : r.Mesh.Points)
+    {
+      lo = glm::min(lo, p);
+      hi = glm::max(hi, p);
+    }
+    RefinementParameters p;
+    p.CameraPosition = 0.5 * lo + 0.5 * hi + 0.75 * (hi - lo) * dvec3(1.0, 0.3, 1.0);
+    r.Refined = RefineTree(RefinementInputOf(r.Skel, r.Mesh, r.Weights),
+      p,
+      static_cast<unsigned>(std::max(1, options.Threads)));
+    if (!r.Refined.Error.empty())
+    {
+      r.Stage = "refine";
+      r.Error = r.Refined.Error;
+      return;
+    }
+  }
+  r.Stage = "done";
+}
+
+ChainResult RunChain(const std::string& text, const std::string& name, const ChainOptions& options)
+{
+  ChainResult r;
+  ObjMesh obj;
+  ObjParseOptions po;
+  po.NumThreads = options.Threads;
+  if (!ParseObjBuffer(text.data(), text.size(), name, obj, r.Error, po))
+  {
+    r.Stage = "parse";
+    return r;
+  }
+  XfrogTreeOptions to;
+  to.LevelNames = options.LevelNames;
+  if (!BuildXfrogTree(obj, name, to, r.Tree, r.Error))
+  {
+    r.Stage = "tree";
+    return r;
+  }
+  RunFromInputs(InputsOf(r.Tree), options, r);
+  return r;
+}
+
+double Diagonal(const std::vector<dvec3>& points)
+{
+  dvec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
+  for (const dvec3& p : points)
+  {
+    lo = glm::min(lo, p);
+    hi = glm::max(hi, p);
+  }
+  return glm::distance(lo, hi);
+}
+
+bool Finite(const dvec3& p)
+{
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+}
+bool FiniteInFloat(const dvec3& p)
+{
+  return Finite(p) && std::abs(p.x) <= FloatMax && std::abs(p.y) <= FloatMax &&
+    std::abs(p.z) <= FloatMax;
+}
+
+std::uint64_t Key(std::int64_t a, std::int64_t b)
+{
+  return (static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint32_t>(b);
+}
+
+/// One connected manifold surface whose only boundary is the trunk base. Sorted edge keys,
+/// not a hash map: 8 bytes per directed edge, so the million-branch mesh fits too.
+void ExpectClosedManifold(const std::vector<std::array<std::int32_t, 3>>& triangles,
+  std::size_t numPoints,
+  const std::vector<std::int32_t>& baseRing,
+  const std::string& what)
+{
+  std::vector<std::uint64_t> directed;
+  directed.reserve(3 * triangles.size());
+  std::vector<int> parent(numPoints);
+  std::iota(parent.begin(), parent.end(), 0);
+  auto find = [&](int x)
+  {
+    while (parent[x] != x)
+    {
+      x = parent[x] = parent[parent[x]];
+    }
+    return x;
+  };
+  std::vector<char> used(numPoints, 0);
+  std::size_t degenerate = 0;
+  for (const auto& t : triangles)
+  {
+    for (int i = 0; i < 3; ++i)
+    {
+      ASSERT_TRUE(t[i] >= 0 && static_cast<std::size_t>(t[i]) < numPoints) << what;
+    }
+    degenerate += t[0] == t[1] || t[1] == t[2] || t[0] == t[2] ? 1 : 0;
+    for (int i = 0; i < 3; ++i)
+    {
+      used[t[i]] = 1;
+      directed.push_back(Key(t[i], t[(i + 1) % 3]));
+      parent[find(t[i])] = find(t[(i + 1) % 3]);
+    }
+  }
+  EXPECT_EQ(degenerate, 0u) << what;
+  std::sort(directed.begin(), directed.end());
+  const std::size_t repeated =
+    static_cast<std::size_t>(directed.end() - std::unique(directed.begin(), directed.end()));
+  EXPECT_EQ(repeated, 0u) << what << ": an edge used twice in one direction";
+  std::size_t boundary = 0, badBoundary = 0;
+  for (const std::uint64_t e : directed)
+  {
+    const auto a = static_cast<std::int64_t>(e >> 32);
+    const auto b = static_cast<std::int64_t>(e & 0xffffffffu);
+    if (!std::binary_search(directed.begin(), directed.end(), Key(b, a)))
+    {
+      ++boundary;
+      bool base = false;
+      for (std::size_t i = 0; i < baseRing.size(); ++i)
+      {
+        base |= baseRing[i] == a && baseRing[(i + 1) % baseRing.size()] == b;
+      }
+      badBoundary += base ? 0 : 1;
+    }
+  }
+  EXPECT_EQ(baseRing.size(), 4u) << what;
+  EXPECT_EQ(boundary, 4u) << what;
+  EXPECT_EQ(badBoundary, 0u) << what;
+  std::size_t components = 0, unused = 0;
+  for (std::size_t v = 0; v < numPoints; ++v)
+  {
+    unused += used[v] ? 0 : 1;
+    components += find(static_cast<int>(v)) == static_cast<int>(v) ? 1 : 0;
+  }
+  EXPECT_EQ(unused, 0u) << what;
+  EXPECT_EQ(components, 1u) << what;
+}
+
+/// `zeroNormals`: refined normals may be zero (not NaN) where float collapsed a base triangle.
+void ExpectWorks(const ChainResult& r, const std::string& what, bool zeroNormals = false)
+{
+  ASSERT_EQ(r.Stage, "done") << what << ": " << r.Error;
+  const WrappedMesh& m = r.Mesh;
+  ASSERT_FALSE(m.Points.empty()) << what;
+  ASSERT_FALSE(m.Triangles.empty()) << what;
+  std::size_t notFinite = 0;
+  for (const dvec3& p : m.Points)
+  {
+    notFinite += FiniteInFloat(p) ? 0 : 1; // VTK and the GPU get them as float
+  }
+  EXPECT_EQ(notFinite, 0u) << what << ": mesh points not finite (in float)";
+  for (const Bone& b : r.Skel.Bones)
+  {
+    EXPECT_TRUE(FiniteInFloat(b.Start) && FiniteInFloat(b.End)) << what;
+    EXPECT_TRUE(std::isfinite(b.Length) && std::isfinite(b.StartWidth)) << what;
+  }
+  for (std::size_t f = 0; f < m.TriangleArea.size(); ++f)
+  {
+    EXPECT_TRUE(std::isfinite(m.TriangleArea[f]) && m.TriangleArea[f] >= 0.0) << what;
+  }
+  for (const auto& tc : m.TextureCoords)
+  {
+    ASSERT_TRUE(std::isfinite(tc.x) && std::isfinite(tc.y)) << what;
+  }
+  ExpectClosedManifold(m.Triangles, m.Points.size(), m.BaseRing, what);
+
+  // Weights: at most four valid bones per vertex, summing to 1.
+  const SkinWeights& w = r.Weights;
+  ASSERT_EQ(w.BoneIds.size(), m.Points.size()) << what;
+  const auto numBones = static_cast<std::int32_t>(r.Skel.Bones.size());
+  std::size_t badSums = 0, badBones = 0;
+  for (std::size_t v = 0; v < w.BoneIds.size(); ++v)
+  {
+    float sum = 0.0f;
+    for (int k = 0; k < 4; ++k)
+    {
+      const std::int32_t b = w.BoneIds[v][k];
+      const float x = w.BoneWeights[v][k];
+      badBones += (b < -1 || b >= numBones || !std::isfinite(x) || x < 0.0f) ? 1 : 0;
+      sum += x;
+    }
+    badSums += std::abs(sum - 1.0f) <= 1e-5f ? 0 : 1;
+  }
+  EXPECT_EQ(badSums, 0u) << what << ": vertex weights not summing to 1";
+  EXPECT_EQ(badBones, 0u) << what;
+  ASSERT_EQ(w.FaceOffset.size(), m.Triangles.size()) << what;
+  for (const auto& e : w.FaceBoneWeights)
+  {
+    EXPECT_TRUE(std::isfinite(e[0]) && std::isfinite(e[1]) && std::isfinite(e[2])) << what;
+  }
+
+  // CPU refinement, where it ran: finite points and normals, triangles naming its points.
+  const RefinementResult& q = r.Refined;
+  if (!q.Triangles.empty())
+  {
+    std::size_t bad = 0;
+    for (std::size_t i = 0; i < q.Points.size(); ++i)
+    {
+      const glm::vec3& p = q.Points[i];
+      const glm::vec3& n = q.Normals[i];
+      bad += std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z) && std::isfinite(n.x) &&
+          std::isfinite(n.y) && std::isfinite(n.z)
+        ? 0
+        : 1;
+    }
+    EXPECT_EQ(bad, 0u) << what << ": refined points or normals not finite";
+    std::size_t notUnit = 0;
+    for (const glm::vec3& n : q.Normals)
+    {
+      const double l = glm::length(glm::dvec3(n));
+      notUnit += std::abs(l - 1.0) < 1e-3 || (zeroNormals && l == 0.0) ? 0 : 1;
+    }
+    EXPECT_EQ(notUnit, 0u) << what << ": refined normals not of unit length";
+    for (const auto& t : q.Triangles)
+    {
+      for (std::int64_t id : t)
+      {
+        ASSERT_TRUE(id >= 0 && static_cast<std::size_t>(id) < q.Points.size()) << what;
+      }
+    }
+    EXPECT_GT(q.Triangles.size(), m.Triangles.size() / 2) << what; // not all culled
+  }
+}
+
+/// A case that must fail at `stage` with a message naming `mention`, leaving nothing behind.
+void ExpectFails(const ChainResult& r,
+  const std::string& stage,
+  const std::string& mention,
+  const std::string& what)
+{
+  EXPECT_EQ(r.Stage, stage) << what << ": " << r.Error;
+  EXPECT_NE(r.Error.find(mention), std::string::npos) << what << ": " << r.Error;
+  if (stage == "parse" || stage == "tree")
+  {
+    EXPECT_TRUE(r.Tree.Branches.empty()) << what;
+  }
+  if (stage == "parse" || stage == "tree" || stage == "skeleton")
+  {
+    EXPECT_TRUE(r.Skel.Branches.empty() && r.Skel.Bones.empty()) << what;
+  }
+  EXPECT_TRUE(r.Mesh.Points.empty() && r.Mesh.Triangles.empty()) << what;
+  EXPECT_TRUE(r.Refined.Points.empty() && r.Refined.Triangles.empty()) << what;
+}
+
+/// Hand-made Xfrog OBJ text: one group per branch, one quad per square.
+struct ObjWriter
+{
+  std::string Text;
+  int Vertices = 0;
+  void Group(const std::string& name) { this->Text += "g " + name + "\n"; }
+  /// A square of side `width` centred at `c` in the plane normal to `t` (any frame if t = 0).
+  void Square(const dvec3& c, const dvec3& t, double width)
+  {
+    dvec3 n = glm::length(t) > 0.0 ? glm::normalize(t) : dvec3(0, 1, 0);
+    const dvec3 a = std::abs(n.x) < 0.9 ? dvec3(1, 0, 0) : dvec3(0, 0, 1);
+    const dvec3 s = 0.5 * width * glm::normalize(glm::cross(n, a));
+    const dvec3 u = glm::cross(n, s);
+    for (const dvec3& p : { c + s + u, c - s + u, c - s - u, c + s - u })
+    {
+      this->Vertex(p);
+    }
+    this->Face();
+  }
+  void Vertex(const dvec3& p)
+  {
+    char buf[96];
+    std::snprintf(buf, sizeof(buf), "v %.9g %.9g %.9g\n", p.x, p.y, p.z);
+    this->Text += buf;
+    ++this->Vertices;
+  }
+  void Face()
+  {
+    char buf[64];
+    const int v = this->Vertices;
+    std::snprintf(buf, sizeof(buf), "f %d %d %d %d\n", v - 3, v - 2, v - 1, v);
+    this->Text += buf;
+  }
+  /// A branch: one square per joint, facing along the polyline.
+  void Branch(const std::string& name,
+    const std::vector<dvec3>& joints,
+    const std::vector<double>& widths)
+  {
+    this->Group(name);
+    for (std::size_t j = 0; j < joints.size(); ++j)
+    {
+      dvec3 t(0.0);
+      if (j + 1 < joints.size())
+      {
+        t += joints[j + 1] - joints[j];
+      }
+      if (j > 0)
+      {
+        t += joints[j] - joints[j - 1];
+      }
+      this->Square(joints[j], t, widths[j]);
+    }
+  }
+};
+
+/// A generated tree written square by square from its ground truth, scaled about the origin
+/// and moved, with 9 significant digits (the generator writes 6).
+std::string GeneratedText(const GeneratedTree& tree, double scale, const dvec3& offset)
+{
+  ObjWriter w;
+  for (const GroundTruthBranch& b : tree.Branches)
+  {
+    w.Group(b.Name);
+    for (std::size_t j = 0; j < b.Joints.size(); ++j)
+    {
+      const double h = 0.5 * b.Widths[j];
+      const dvec3 s = h * b.Sides[j], v = h * glm::cross(b.Tangents[j], b.Sides[j]);
+      const dvec3 c = b.Joints[j];
+      for (const dvec3& p : { c + s + v, c - s + v, c - s - v, c + s - v })
+      {
+        w.Vertex(scale * p + offset);
+      }
+      w.Face();
+    }
+  }
+  return w.Text;
+}
+
+TreeGeneratorOptions SmallTree(std::uint32_t seed)
+{
+  TreeGeneratorOptions o;
+  o.Seed = seed;
+  o.Levels = 3;
+  o.ChildrenPerBranch = { 4, 3 };
+  o.SectionsPerBranch = 5;
+  return o;
+}
+
+/// Every option combination the filters expose that changes the chain's geometry.
+std::vector<std::pair<std::string, ChainOptions>> Variants()
+{
+  std::vector<std::pair<std::string, ChainOptions>> v;
+  for (bool simplify : { true, false })
+  {
+    for (WidthModel wm : { WidthModel::Expression1, WidthModel::FileWidths })
+    {
+      ChainOptions o;
+      o.Simplify = simplify;
+      o.Widths = wm;
+      v.emplace_back(std::string(simplify ? "simplified" : "full") +
+          (wm == WidthModel::Expression1 ? " expr1" : " file-widths"),
+        o);
+    }
+  }
+  v.back().second.Threads = 2; // the parallel parse and the wrapper's checker thread too
+  return v;
+}
+
+void ExpectWorksForEveryVariant(const std::string& text, const std::string& what)
+{
+  for (const auto& v : Variants())
+  {
+    ExpectWorks(RunChain(text, what + ".obj", v.second), what + " " + v.first);
+  }
+}
+
+std::vector<dvec3> Line(const dvec3& a, const dvec3& b, int n)
+{
+  std::vector<dvec3> joints;
+  for (int i = 0; i < n; ++i)
+  {
+    joints.push_back(a + (b - a) * (n > 1 ? double(i) / (n - 1) : 0.0));
+  }
+  return joints;
+}
+std::vector<double> Taper(double w0, double w1, int n)
+{
+  std::vector<double> widths;
+  for (int i = 0; i < n; ++i)
+  {
+    widths.push_back(w0 + (w1 - w0) * (n > 1 ? double(i) / (n - 1) : 0.0));
+  }
+  return widths;
+}
+
+} // namespace
+
+//------------------------------------------------------------------------------
+TEST(DegenerateChain, OneBranchTrees)
+{
+  {
+    ObjWriter w; // a trunk and nothing else
+    w.Branch("Trunk1", Line(dvec3(0), dvec3(0, 5, 0), 6), Taper(0.8, 0.2, 6));
+    ExpectWorksForEveryVariant(w.Text, "trunk-only");
+  }
+  {
+    ObjWriter w; // a trunk of one square: one zero-length bone
+    w.Branch("Trunk1", { dvec3(1, 2, 3) }, { 0.5 });
+    ExpectWorksForEveryVariant(w.Text, "trunk-one-square");
+    const ChainResult r = RunChain(w.Text, "trunk-one-square.obj", ChainOptions());
+    ASSERT_EQ(r.Skel.Bones.size(), 1u);
+    EXPECT_EQ(r.Skel.Bones[0].Length, 0.0);
+  }
+  {
+    // The generator's one-level tree.
+    TreeGeneratorOptions o;
+    o.Levels = 1;
+    ExpectWorksForEveryVariant(GeneratedText(GenerateTree(o), 1.0, dvec3(0)), "generated-trunk");
+  }
+}
+
+TEST(DegenerateChain, SingleSquareBranchesAtEveryLevel)
+{
+  const int levels = 4;
+  for (bool trunkSingle : { false, true })
+  {
+    ObjWriter w;
+    // A trunk, a limb, a twig and a shoot, each the single square of its level where asked,
+    // each child starting on (within a width of) its parent's last joint.
+    dvec3 at(0, 4, 0);
+    double width = 0.8;
+    if (trunkSingle)
+    {
+      w.Branch("Trunk1", { at }, { width });
+    }
+    else
+    {
+      w.Branch("Trunk1", Line(dvec3(0), at, 5), Taper(1.0, width, 5));
+    }
+    const char* names[] = { "Trunk", "Limb", "Twig", "Shoot" };
+    for (int level = 1; level < levels; ++level)
+    {
+      const dvec3 next = at + dvec3(0.3 * width, 0.2 * width, 0.1 * width * level);
+      width *= 0.5;
+      for (int k = 1; k <= 2; ++k) // two siblings: both single squares at one point
+      {
+        w.Branch(names[level] + std::to_string(k), { next + dvec3(0, 0, 0.01 * k) }, { width });
+      }
+      at = next + dvec3(0, 0, 0.01);
+    }
+    const std::string what = trunkSingle ? "all-single-squares" : "single-squares-on-a-trunk";
+    for (auto v : Variants())
+    {
+      v.second.LevelNames = { "Trunk", "Limb", "Twig", "Shoot" };
+      const ChainResult r = RunChain(w.Text, what + ".obj", v.second);
+      ExpectWorks(r, what + " " + v.first);
+      EXPECT_EQ(r.Skel.Branches.size(), 1u + 2u * (levels - 1)) << what;
+    }
+  }
+  // Generated trees whose whole lowest level is single squares, and a few of them.
+  TreeGeneratorOptions o = SmallTree(5);
+  o.SingleSquareTwigs = true;
+  o.ChildrenPerBranch = { 6, 5 };
+  ExpectWorksForEveryVariant(GeneratedText(GenerateTree(o), 1.0, dvec3(0)), "single-square-twigs");
+  GeneratedTree tree = GenerateTree(SmallTree(6));
+  for (GroundTruthBranch& b : tree.Branches)
+  {
+    if (b.Level == 2)
+    {
+      b.Joints.resize(1);
+      b.Widths.resize(1);
+      b.Tangents.resize(1);
+      b.Sides.resize(1);
+    }
+  }
+  ExpectWorksForEveryVariant(GeneratedText(tree, 1.0, dvec3(0)), "all-twigs-single");
+}
+
+TEST(DegenerateChain, CollinearJoints)
+{
+  {
+    // A long perfectly straight trunk, and a limb continuing it from its tip (collinear
+    // with its parent's bones, attached at parameter 1).
+    ObjWriter w;
+    w.Branch("Trunk1", Line(dvec3(0), dvec3(0, 8, 0), 17), Taper(1.0, 0.3, 17));
+    w.Branch("Branch1", Line(dvec3(0, 8, 0), dvec3(0, 11, 0), 4), Taper(0.3, 0.1, 4));
+    ExpectWorksForEveryVariant(w.Text, "continuation");
+  }
+  {
+    // A limb starting on the trunk's axis and running along it, inside and out of the
+    // trunk (parallel to its parent's tangent), and one along the axis downwards.
+    ObjWriter w;
+    w.Branch("Trunk1", Line(dvec3(0), dvec3(0, 8, 0), 9), Taper(1.0, 0.3, 9));
+    w.Branch("Branch1", Line(dvec3(0, 3, 0), dvec3(0, 10, 0), 5), Taper(0.4, 0.1, 5));
+    w.Branch("Branch2", Line(dvec3(0, 5, 0), dvec3(0, 1, 0), 4), Taper(0.3, 0.1, 4));
+    ExpectWorksForEveryVariant(w.Text, "along-the-parent");
+  }
+  {
+    // A branch that folds back on its own line: a 180-degree turn (the tangents at the
+    // turn cancel), and one that zig-zags on one line.
+    ObjWriter w;
+    w.Branch("Trunk1",
+      { dvec3(0, 0, 0), dvec3(0, 2, 0), dvec3(0, 4, 0), dvec3(0, 3, 0), dvec3(0, 5, 0) },
+      { 1.0, 0.9, 0.8, 0.7, 0.6 });
+    w.Branch("Branch1",
+      { dvec3(0.5, 2, 0), dvec3(2, 2, 0), dvec3(1, 2, 0), dvec3(3, 2, 0), dvec3(1.5, 2, 0) },
+      { 0.4, 0.35, 0.3, 0.25, 0.2 });
+    ExpectWorksForEveryVariant(w.Text, "fold-back");
+  }
+}
+
+TEST(DegenerateChain, CoincidentJointsAndZeroLengthBones)
+{
+  {
+    // Duplicated squares: consecutive, and a whole branch of one point repeated.
+    ObjWriter w;
+    std::vector<dvec3> trunk = Line(dvec3(0), dvec3(0, 6, 0), 7);
+    trunk.insert(trunk.begin() + 3, trunk[3]);
+    trunk.insert(trunk.begin() + 3, trunk[3]);
+    w.Branch("Trunk1", trunk, Taper(1.0, 0.3, 9));
+    w.Branch("Branch1", std::vector<dvec3>(4, dvec3(0.6, 3, 0)), { 0.3, 0.3, 0.3, 0.3 });
+    w.Branch("Branch2", Line(dvec3(-0.4, 4, 0), dvec3(-3, 5, 0), 4), Taper(0.3, 0.1, 4));
+    ExpectWorksForEveryVariant(w.Text, "duplicates");
+  }
+  {
+    // Joints a hair apart (just above and just below the coincidence tolerance): near-zero
+    // length bones, and a non-consecutive repeat (A B A).
+    ObjWriter w;
+    std::vector<dvec3> trunk = Line(dvec3(0), dvec3(0, 6, 0), 7);
+    trunk.insert(trunk.begin() + 2, trunk[2] + dvec3(0, 1e-7, 0));
+    trunk.insert(trunk.begin() + 5, trunk[5] + dvec3(0, 1e-12, 0));
+    w.Branch("Trunk1", trunk, Taper(1.0, 0.3, 9));
+    w.Branch("Branch1",
+      { dvec3(0.5, 3, 0), dvec3(2, 3.5, 0), dvec3(0.5, 3, 0), dvec3(3, 4, 0) },
+      { 0.3, 0.25, 0.2, 0.1 });
+    ExpectWorksForEveryVariant(w.Text, "near-coincident");
+  }
+  {
+    // Identical siblings: eight copies of one limb at one point.
+    ObjWriter w;
+    w.Branch("Trunk1", Line(dvec3(0), dvec3(0, 6, 0), 7), Taper(1.0, 0.3, 7));
+    for (int k = 1; k <= 8; ++k)
+    {
+      w.Branch("Branch" + std::to_string(k),
+        Line(dvec3(0.4, 3, 0), dvec3(3, 4, 0), 4),
+        Taper(0.3, 0.1, 4));
+    }
+    ExpectWorksForEveryVariant(w.Text, "identical-siblings");
+  }
+  {
+    // The generator's duplicated squares in every layout.
+    for (SectionLayout layout :
+      { SectionLayout::Quads, SectionLayout::TrianglePairs, SectionLayout::Tube })
+    {
+      TreeGeneratorOptions o = SmallTree(8);
+      o.DuplicateSomeSquares = true;
+      o.Layout = layout;
+      ExpectWorks(RunChain(XfrogObjText(GenerateTree(o), o), "dup.obj", ChainOptions()),
+        "generated duplicates, layout " + std::to_string(static_cast<int>(layout)));
+    }
+  }
+  {
+    // Every point of the file the same: all squares zero-width and coincident.
+    ObjWriter w;
+    w.Branch("Trunk1", std::vector<dvec3>(5, dvec3(1, 1, 1)), std::vector<double>(5, 0.0));
+    const ChainResult r = RunChain(w.Text, "one-point.obj", ChainOptions());
+    ExpectFails(r, "wrap", "Trunk1", "one point");
+  }
+}
+
+TEST(DegenerateChain, ZeroWidths)
+{
+  {
+    // A child branch of zero width throughout (its squares collapsed to points).
+    ObjWriter w;
+    w.Branch("Trunk1", Line(dvec3(0), dvec3(0, 6, 0), 7), Taper(1.0, 0.3, 7));
+    w.Branch("Branch1", Line(dvec3(0.4, 3, 0), dvec3(3, 4, 0), 4), { 0.0, 0.0, 0.0, 0.0 });
+    w.Branch("Branch2", Line(dvec3(-0.4, 2, 0), dvec3(-3, 3, 0), 4), Taper(0.3, 0.1, 4));
+    ExpectWorksForEveryVariant(w.Text, "zero-width-limb");
+  }
+  {
+    // A trunk of zero width. Inferred, the levels come out wrong (the limb is wider): an
+    // error naming the branch. Given, the trunk gets the wrapper's minimum width.
+    ObjWriter w;
+    w.Branch("Trunk1", Line(dvec3(0), dvec3(0, 6, 0), 7), std::vector<double>(7, 0.0));
+    w.Branch("Branch1", Line(dvec3(0.0, 3, 0), dvec3(3, 4, 0), 4), Taper(0.3, 0.1, 4));
+    for (auto v : Variants())
+    {
+      ExpectFails(RunChain(w.Text, "zero-width-trunk.obj", v.second),
+        "skeleton",
+        "'Trunk1'",
+        "zero-width trunk, inferred levels " + v.first);
+      v.second.LevelNames = { "Trunk", "Branch" };
+      ExpectWorks(RunChain(w.Text, "zero-width-trunk.obj", v.second),
+        "zero-width trunk, given levels " + v.first);
+    }
+  }
+  {
+    // The last third of every branch zero width, in every generated layout.
+    for (SectionLayout layout :
+      { SectionLayout::Quads, SectionLayout::TrianglePairs, SectionLayout::Tube })
+    {
+      TreeGeneratorOptions o = SmallTree(9);
+      o.ZeroWidthFraction = 1.0 / 3.0;
+      o.Layout = layout;
+      const std::string text = XfrogObjText(GenerateTree(o), o);
+      ExpectWorksForEveryVariant(text, "zero-width-third-" + std::to_string(int(layout)));
+    }
+  }
+}
+TEST(DegenerateChain, CoordinatesNearFloatLimits)
+{
+  const GeneratedTree tree = GenerateTree(SmallTree(3));
+  // Through the wrapper and the weights every scale works: the chain computes in double
+  // and the mesh stays within float (checked in ExpectWorks). The CPU refinement (float,
+  // as on the GPU) refines a far-from-unit tree at unit size: the same triangles at every
+  // scale it accepts; beyond float's range of face areas it refuses the input clearly.
+  std::size_t unitTriangles = 0;
+  double unitSize = 0.0;
+  for (double scale : { 1.0, 1e-20, 1e-10, 1e10, 1e18 })
+  {
+    const std::string what = "scale " + std::to_string(std::log10(scale));
+    const ChainResult r = RunChain(GeneratedText(tree, scale, dvec3(0)), "scaled.obj", {});
+    ExpectWorks(r, what);
+    unitTriangles = unitTriangles ? unitTriangles : r.Refined.Triangles.size();
+    EXPECT_EQ(r.Refined.Triangles.size(), unitTriangles) << what;
+    // The mesh scales with the tree (no absolute floor on its widths: it once made a
+    // 1e-20 tree's rings 1e-13 wide).
+    const double size = Diagonal(r.Mesh.Points) / scale;
+    unitSize = unitSize > 0.0 ? unitSize : size;
+    EXPECT_NEAR(size, unitSize, 1e-6 * unitSize) << what;
+  }
+  for (double scale : { 1e-30, 1e20, 1e30, 1e36, 2.5e37 }) // 2.5e37: top at 1e38, near FLT_MAX
+  {
+    const std::string what = "scale " + std::to_string(std::log10(scale));
+    const std::string text = GeneratedText(tree, scale, dvec3(0));
+    for (const auto& v : Variants())
+    {
+      ChainOptions o = v.second;
+      o.Refine = false;
+      ExpectWorks(RunChain(text, "scaled.obj", o), what + " " + v.first);
+    }
+    const ChainResult r = RunChain(text, "scaled.obj", {});
+    EXPECT_EQ(r.Stage, "refine") << what;
+    EXPECT_NE(r.Error.find("float"), std::string::npos) << what << ": " << r.Error;
+    EXPECT_TRUE(r.Refined.Points.empty() && r.Refined.Triangles.empty()) << what;
+  }
+  // Coordinates past FLT_MAX are a parse error naming the line.
+  ExpectFails(RunChain(GeneratedText(tree, 1e38, dvec3(0)), "huge.obj", {}),
+    "parse",
+    "huge.obj:",
+    "scale 1e38");
+
+  // A 10-unit tree 1e6 and 1e7 units from the origin. Float positions keep 0.1 and 1 unit
+  // there: at 1e6 it still works; at 1e7 the squares collapse, so inferring the levels fails
+  // naming the file, and with the levels given the chain still closes a finite mesh (the
+  // float tables of the refinement then hold collapsed triangles, whose normals are zero).
+  ExpectWorks(RunChain(GeneratedText(tree, 1.0, dvec3(1e6, 0, 1e6)), "offset.obj", {}), "1e6");
+  const std::string far = GeneratedText(tree, 1.0, dvec3(1e7, 1e7, -1e7));
+  ExpectFails(RunChain(far, "offset-1e7.obj", {}), "tree", "offset-1e7.obj: ", "1e7 inferred");
+  for (auto v : Variants())
+  {
+    v.second.LevelNames = tree.LevelNames;
+    const ChainResult r = RunChain(far, "offset-1e7.obj", v.second);
+    if (r.Stage != "done")
+    {
+      ADD_FAILURE() << "1e7 given " << v.first << ": " << r.Stage << ": " << r.Error;
+      continue;
+    }
+    ExpectWorks(r, "1e7 given levels " + v.first, true);
+  }
+}
+
+// A million-branch level, built in memory as core input structs (a file would be ~0.5 GB):
+// a trunk, 1000 limbs, 1000 twigs on each. It must finish in bounded time (ctest TIMEOUT) and
+// memory, and give one closed manifold with normalised weights like any tree. Under the
+// sanitizers (TREEREMODEL_SANITIZED) it defaults to 100 000 twigs (same shape, 100 per limb);
+// TREEREMODEL_MILLION_BRANCHES=N overrides. The refinement is left out (25 M base triangles).
+TEST(DegenerateChain, MillionBranchLevel)
+{
+#ifdef TREEREMODEL_SANITIZED
+  long twigs = 100000;
+#else
+  long twigs = 1000000;
+#endif
+  if (const char* n = std::getenv("TREEREMODEL_MILLION_BRANCHES"))
+  {
+    twigs = std::max(1L, std::atol(n));
+  }
+  const int limbs = 1000;
+  const long perLimb = std::max(1L, twigs / limbs);
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<SkeletonBranchInput> in;
+  in.reserve(1 + limbs + static_cast<std::size_t>(limbs * perLimb));
+  SkeletonBranchInput trunk;
+  trunk.Name = "Trunk1";
+  trunk.Joints = Line(dvec3(0), dvec3(0, 100, 0), 12);
+  trunk.Widths = Taper(4.0, 1.0, 12);
+  in.push_back(trunk);
+  const double golden = 2.399963229728653;
+  for (int l = 0; l < limbs; ++l)
+  {
+    const double y = 10.0 + 85.0 * l / limbs;
+    const dvec3 dir(std::cos(golden * l), 0.3, std::sin(golden * l));
+    SkeletonBranchInput limb;
+    limb.Name = "Limb" + std::to_string(l + 1);
+    limb.Level = 1;
+    limb.Joints = Line(dvec3(0, y, 0), dvec3(0, y, 0) + 30.0 * dir, 3);
+    limb.Widths = Taper(0.6, 0.1, 3);
+    in.push_back(limb);
+  }
+  for (int l = 0; l < limbs; ++l)
+  {
+    const dvec3 a = in[1 + l].Joints.front(), b = in[1 + l].Joints.back();
+    const dvec3 side = glm::normalize(glm::cross(b - a, dvec3(0, 1, 0)));
+    for (long k = 0; k < perLimb; ++k)
+    {
+      const double t = 0.1 + 0.85 * (k + 0.5) / perLimb;
+      const dvec3 root = a + t * (b - a);
+      SkeletonBranchInput twig;
+      twig.Name = "Twig" + std::to_string(l * perLimb + k + 1);
+      twig.Level = 2;
+      const double turn = golden * k;
+      twig.Joints = { root,
+        root +
+          1.5 *
+            (std::cos(turn) * side + dvec3(0, 0.5, 0) +
+              std::sin(turn) * glm::cross(side, glm::normalize(b - a))) };
+      twig.Widths = { 0.01, 0.002 };
+      in.push_back(std::move(twig));
+    }
+  }
+  ChainOptions o;
+  o.Threads = 0;
+  o.Refine = false;
+  ChainResult r;
+  RunFromInputs(in, o, r);
+  const double seconds =
+    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  in.clear();
+  in.shrink_to_fit();
+  ExpectWorks(r, "million");
+  EXPECT_EQ(r.Skel.Branches.size(), 1u + limbs + static_cast<std::size_t>(limbs * perLimb));
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  const double peak = 1024.0 * static_cast<double>(usage.ru_maxrss); // bytes (Linux: KiB)
+  const double branches = static_cast<double>(r.Skel.Branches.size());
+  std::printf("[ million ] %.0f branches, %zu bones, %zu points, %zu triangles: chain %.1f s, "
+              "peak RSS %.0f MB (%.0f bytes/branch)\n",
+    branches,
+    r.Skel.Bones.size(),
+    r.Mesh.Points.size(),
+    r.Mesh.Triangles.size(),
+    seconds,
+    peak / 1e6,
+    peak / branches);
+#ifndef TREEREMODEL_SANITIZED
+  // Linear in the branches: the whole chain, its checks included, under 16 KB a branch.
+  EXPECT_LT(peak / branches, 16384.0);
+#endif
+}
