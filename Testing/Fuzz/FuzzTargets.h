@@ -14,7 +14,8 @@
  * vtkSkeletonExtractor builds it from the reader's field data), wrapped mesh, skin weights.
  * Each stage may refuse the input with an error; none may crash, hang, leak or hand the next
  * stage an inconsistent result. The input's last byte picks the filter options (level
- * names given or inferred, Simplify, orphan policy, width model).
+ * names given or inferred, Simplify, orphan policy, width model) and whether the stages run
+ * multi-threaded (the parse in three chunks, like FuzzReader's second parse).
  */
 #ifndef treeremodel_FuzzTargets_h
 #define treeremodel_FuzzTargets_h
@@ -117,18 +118,21 @@ inline const char* ChainStop(const char* stage, const std::string& error)
 /// or "done". Aborts on a broken invariant.
 inline const char* FuzzChain(const std::uint8_t* data, std::size_t size)
 {
+  // The last byte picks the options the filters expose (so every path gets fuzzed):
+  // bit 3 gives the generator's level names instead of inferring them; bit 4 runs every
+  // stage multi-threaded (a parse in three chunks, as vtkXfrogReader with NumberOfThreads 3,
+  // the skeleton's queries, the wrapper's checker thread and the weights on two threads).
+  const std::uint8_t knobs = size > 0 ? data[size - 1] : 0;
+  const int threads = (knobs & 16) ? 2 : 1;
   treeremodel::ObjMesh obj;
   std::string error;
   treeremodel::ObjParseOptions parse;
-  parse.NumThreads = 1;
+  parse.NumThreads = (knobs & 16) ? 3 : 1;
   if (!treeremodel::ParseObjBuffer(
         reinterpret_cast<const char*>(data), size, "fuzz.obj", obj, error, parse))
   {
     return ChainStop("parse", error);
   }
-  // The last byte picks the options the filters expose (so every path gets fuzzed):
-  // bit 3 gives the generator's level names instead of inferring them.
-  const std::uint8_t knobs = size > 0 ? data[size - 1] : 0;
   treeremodel::XfrogTreeOptions treeOptions;
   if (knobs & 8)
   {
@@ -160,7 +164,7 @@ inline const char* FuzzChain(const std::uint8_t* data, std::size_t size)
 
   // bits 0-2: no simplification, drop orphans, file widths.
   treeremodel::SkeletonOptions skeletonOptions;
-  skeletonOptions.NumThreads = 1;
+  skeletonOptions.NumThreads = threads;
   skeletonOptions.Simplify = (knobs & 1) == 0;
   skeletonOptions.Orphans = (knobs & 2) ? treeremodel::OrphanPolicy::Drop
                                         : treeremodel::OrphanPolicy::AttachToNearestLowerLevel;
@@ -175,7 +179,7 @@ inline const char* FuzzChain(const std::uint8_t* data, std::size_t size)
   }
 
   treeremodel::BranchWrapperOptions wrapOptions;
-  wrapOptions.NumberOfThreads = 1;
+  wrapOptions.NumberOfThreads = threads;
   wrapOptions.Widths =
     (knobs & 4) ? treeremodel::WidthModel::FileWidths : treeremodel::WidthModel::Expression1;
   treeremodel::WrappedMesh mesh;
@@ -214,7 +218,7 @@ inline const char* FuzzChain(const std::uint8_t* data, std::size_t size)
     }
   }
 
-  const treeremodel::SkinWeights weights = treeremodel::ComputeSkinWeights(mesh, 1);
+  const treeremodel::SkinWeights weights = treeremodel::ComputeSkinWeights(mesh, threads);
   if (weights.BoneIds.size() != np || weights.FaceOffset.size() != mesh.Triangles.size())
   {
     ChainFail("skin weights do not match the mesh");
