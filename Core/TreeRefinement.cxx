@@ -155,6 +155,7 @@ void RefineFace(std::int64_t f,
   const std::vector<glm::vec4>& entries,
   const std::vector<glm::vec4>& boneTable,
   const std::vector<glm::vec4>& poseTable,
+  std::uint8_t displacementCorners,
   const FaceTessellation& levels,
   int maxTessGenLevel,
   FaceOutput& out)
@@ -178,6 +179,9 @@ void RefineFace(std::int64_t f,
   patch.BoneCount = input.FaceBoneCount[static_cast<std::size_t>(f)];
   patch.BoneTable = boneTable.data();
   patch.Poses = poseTable.empty() ? nullptr : poseTable.data();
+  patch.DisplacementCorners = glm::vec3(static_cast<float>(displacementCorners & 1),
+    static_cast<float>((displacementCorners >> 1) & 1),
+    static_cast<float>((displacementCorners >> 2) & 1));
 
   auto add = [&](glm::vec3 b, int kind, std::int64_t a, std::int64_t bb, int index)
   {
@@ -356,6 +360,64 @@ std::vector<std::array<std::int64_t, 3>> FaceNeighbours(
   return neighbours;
 }
 
+std::vector<std::uint8_t> DisplacementCorners(const std::vector<std::array<std::int64_t, 3>>& faces,
+  const std::vector<glm::vec2>& tcoords,
+  const std::vector<std::array<std::int64_t, 3>>& neighbours)
+{
+  std::vector<std::uint8_t> corners(faces.size(), 7);
+  if (tcoords.empty())
+  {
+    return corners; // u = 0 everywhere: nothing to unwrap
+  }
+  auto unwrapped = [&](std::size_t f)
+  {
+    glm::vec2 uv[3];
+    for (int k = 0; k < 3; ++k)
+    {
+      uv[k] = tcoords[static_cast<std::size_t>(faces[f][k])];
+    }
+    refine::FixSeam(uv);
+    return std::array<float, 3>{ { uv[0].x, uv[1].x, uv[2].x } };
+  };
+  std::vector<std::uint8_t> plain(tcoords.size(), 1);
+  for (std::size_t f = 0; f < faces.size(); ++f)
+  {
+    const std::array<float, 3> uf = unwrapped(f);
+    for (int k = 0; k < 3; ++k)
+    {
+      const std::int64_t g = neighbours[f][k];
+      if (g < 0 || static_cast<std::size_t>(g) < f)
+      {
+        continue;
+      }
+      const std::int64_t a = faces[f][(k + 1) % 3], b = faces[f][(k + 2) % 3];
+      const std::array<float, 3> ug = unwrapped(static_cast<std::size_t>(g));
+      float gA = 0.0f, gB = 0.0f;
+      for (int j = 0; j < 3; ++j)
+      {
+        gA = faces[static_cast<std::size_t>(g)][j] == a ? ug[j] : gA;
+        gB = faces[static_cast<std::size_t>(g)][j] == b ? ug[j] : gB;
+      }
+      // the same path from a to b on both faces, up to a whole turn in u
+      if (std::fabs((uf[(k + 1) % 3] - uf[(k + 2) % 3]) - (gA - gB)) > 1e-4f)
+      {
+        plain[static_cast<std::size_t>(a)] = 0;
+        plain[static_cast<std::size_t>(b)] = 0;
+      }
+    }
+  }
+  for (std::size_t f = 0; f < faces.size(); ++f)
+  {
+    std::uint8_t bits = 0;
+    for (int k = 0; k < 3; ++k)
+    {
+      bits |= static_cast<std::uint8_t>(plain[static_cast<std::size_t>(faces[f][k])] << k);
+    }
+    corners[f] = bits;
+  }
+  return corners;
+}
+
 int OddSegments(float level, int maxTessGenLevel)
 {
   const float f = std::min(std::max(level, 1.0f), OddClampMax(maxTessGenLevel));
@@ -519,6 +581,8 @@ RefinementResult RefineTreeAtScale(const RefinementInput& input,
       }
     }
   }
+  result.DisplacementCorners =
+    DisplacementCorners(input.Faces, input.TCoords, FaceNeighbours(input.Faces));
   // The texture tables, as uploaded.
   std::vector<glm::vec4> entries(numEntries);
   for (std::size_t e = 0; e < numEntries; ++e)
@@ -604,6 +668,7 @@ RefinementResult RefineTreeAtScale(const RefinementInput& input,
         entries,
         boneTable,
         poseTable,
+        result.DisplacementCorners[f],
         result.Levels[f],
         parameters.MaxTessGenLevel,
         outputs[f]);
@@ -699,7 +764,7 @@ RefinementResult RefineTree(const RefinementInput& input,
   if (!AllFinite(input.Points) || !AllFinite(input.FaceArea) || !AllFinite(input.BoneStart) ||
     !AllFinite(input.BoneEnd) || !AllFinite(input.BoneArcLength) ||
     !AllFinite(input.BoneBranchLength) || !AllFinite(input.BoneBranchRootWidth) ||
-    !AllFinite(input.FaceBoneWeights))
+    !AllFinite(input.FaceBoneWeights) || !AllFinite(input.BonePoses))
   {
     result.Error = "the input holds values that are not finite in float (a coordinate or face "
                    "area beyond float range?)";
@@ -744,6 +809,14 @@ RefinementResult RefineTree(const RefinementInput& input,
   scaleAll(moved.BoneArcLength, 1);
   scaleAll(moved.BoneBranchLength, 1);
   scaleAll(moved.BoneBranchRootWidth, 1);
+  for (BonePose& pose : moved.BonePoses)
+  {
+    // a rigid pose at the new scale: the same rotation, the translation scaled
+    for (const int t : { 3, 7, 11 })
+    {
+      pose[static_cast<std::size_t>(t)] = std::ldexp(pose[static_cast<std::size_t>(t)], k);
+    }
+  }
   RefinementParameters p = parameters;
   const double factor = std::ldexp(1.0, k);
   p.CameraPosition *= factor;

@@ -88,14 +88,25 @@ struct RefinementResult
   std::vector<glm::vec3> Points;
   std::vector<glm::vec3> Normals;
   std::vector<std::array<std::int64_t, 3>> Triangles;
-  std::vector<std::int64_t> SourceFace; ///< per triangle: the base face it refines
-  std::vector<FaceTessellation> Levels; ///< per base face
-  std::string Error;                    ///< non-empty: the input was rejected
+  std::vector<std::int64_t> SourceFace;          ///< per triangle: the base face it refines
+  std::vector<FaceTessellation> Levels;          ///< per base face
+  std::vector<std::uint8_t> DisplacementCorners; ///< per base face (see DisplacementCorners)
+  std::string Error;                             ///< non-empty: the input was rejected
 };
 
 /// Per face, the neighbour across edge k (opposite vertex k), -1 on a boundary.
 std::vector<std::array<std::int64_t, 3>> FaceNeighbours(
   const std::vector<std::array<std::int64_t, 3>>& faces);
+
+/// Per face, one bit per corner (bit k: vertex k) saying whether the displacement map
+/// may show there. The evaluation stage unwraps u per face (refine::FixSeam); where the
+/// two faces of an edge unwrap it differently (u half the branch apart: tip apexes,
+/// junction rings twisted against the parent's), they would sample the map along
+/// different paths and the surface would crack. Such an edge's two vertices get 0, so
+/// the displacement fades to nothing along it, from both sides alike.
+std::vector<std::uint8_t> DisplacementCorners(const std::vector<std::array<std::int64_t, 3>>& faces,
+  const std::vector<glm::vec2>& tcoords,
+  const std::vector<std::array<std::int64_t, 3>>& neighbours);
 
 /// Segments OpenGL gives an edge of level `level` with fractional_odd_spacing
 /// (clamped to [1, max - 1] for an even max, rounded up to odd).

@@ -106,8 +106,9 @@ struct Patch
   glm::vec2 UV[3];        ///< treeUV (after the seam fix, see FixSeam)
   const glm::vec4* Bones; ///< treeFaceBones from the face's offset: (bone id, weight v0, v1, v2)
   int BoneCount;
-  const glm::vec4* BoneTable;       ///< treeBones: 3 texels per bone
-  const glm::vec4* Poses = nullptr; ///< treeBonePoses: 3 texels (rows) per bone; nullptr: rest
+  const glm::vec4* BoneTable;            ///< treeBones: 3 texels per bone
+  const glm::vec4* Poses = nullptr;      ///< treeBonePoses: 3 texels (rows) per bone; nullptr: rest
+  glm::vec3 DisplacementCorners{ 1.0f }; ///< treeDisplacementCorners (TreeRefinement.h)
 };
 
 inline float Expression1(float x, float rootWidth)
@@ -162,7 +163,8 @@ glm::vec3 Evaluate(const Patch& patch,
   if (u.DisplacementScale != 0.0f)
   {
     const float h = displacement.Sample(uv);
-    bump = u.DisplacementScale * DisplacementFade(eye(p), u) * (2.0f * h - 1.0f);
+    bump = u.DisplacementScale * DisplacementFade(eye(p), u) *
+      glm::dot(b, patch.DisplacementCorners) * (2.0f * h - 1.0f);
   }
 
   glm::vec3 sum(0.0f);

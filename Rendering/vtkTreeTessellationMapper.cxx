@@ -39,11 +39,11 @@
 #include "vtkTreeTessellationVS.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <sstream>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
 vtkStandardNewMacro(vtkTreeTessellationMapper);
@@ -416,8 +416,8 @@ bool vtkTreeTessellationMapper::UpdateTreeData(vtkOpenGLRenderWindow* renWin)
   // Faces: centroid and area, level and bone range, neighbours across each edge.
   vtkPoints* points = poly->GetPoints();
   std::vector<float> faces(static_cast<std::size_t>(12 * numFaces), -1.0f);
-  std::unordered_map<std::uint64_t, std::pair<vtkIdType, int>> openEdges;
-  openEdges.reserve(static_cast<std::size_t>(2 * numFaces));
+  std::vector<std::array<std::int64_t, 3>> triangles;
+  triangles.reserve(static_cast<std::size_t>(numFaces));
   this->MaxFaceArea = 0.0;
   int maxLevel = 0;
   vtkIdType f = 0;
@@ -454,26 +454,32 @@ bool vtkTreeTessellationMapper::UpdateTreeData(vtkOpenGLRenderWindow* renWin)
     t[4] = static_cast<float>(lv);
     t[5] = static_cast<float>(first);
     t[6] = static_cast<float>(n);
-    t[7] = 0.0f;
     t[11] = 0.0f;
-    // edge k is opposite vertex k, matching gl_TessLevelOuter[k]
+    triangles.push_back({ { pts[0], pts[1], pts[2] } });
+  }
+  // Neighbours (edge k is opposite vertex k, matching gl_TessLevelOuter[k]) and the
+  // corners where the displacement map may show: as vtkTreeRefinement computes them.
+  const auto neighbours = treeremodel::FaceNeighbours(triangles);
+  std::vector<glm::vec2> uv;
+  vtkDataArray* tcoords = poly->GetPointData()->GetTCoords();
+  if (tcoords && tcoords->GetNumberOfComponents() >= 2)
+  {
+    uv.resize(static_cast<std::size_t>(poly->GetNumberOfPoints()));
+    for (vtkIdType i = 0; i < poly->GetNumberOfPoints(); ++i)
+    {
+      uv[static_cast<std::size_t>(i)] = glm::vec2(static_cast<float>(tcoords->GetComponent(i, 0)),
+        static_cast<float>(tcoords->GetComponent(i, 1)));
+    }
+  }
+  const std::vector<std::uint8_t> corners =
+    treeremodel::DisplacementCorners(triangles, uv, neighbours);
+  for (std::size_t i = 0; i < triangles.size(); ++i)
+  {
+    float* t = &faces[12 * i];
+    t[7] = static_cast<float>(corners[i]);
     for (int k = 0; k < 3; ++k)
     {
-      const auto v0 = static_cast<std::uint64_t>(pts[(k + 1) % 3]);
-      const auto v1 = static_cast<std::uint64_t>(pts[(k + 2) % 3]);
-      const std::uint64_t key = std::min(v0, v1) << 32 | std::max(v0, v1);
-      const auto found = openEdges.find(key);
-      if (found == openEdges.end())
-      {
-        openEdges.emplace(key, std::make_pair(f, k));
-      }
-      else
-      {
-        const vtkIdType g = found->second.first;
-        t[8 + k] = static_cast<float>(g);
-        faces[static_cast<std::size_t>(12 * g + 8 + found->second.second)] = static_cast<float>(f);
-        openEdges.erase(found);
-      }
+      t[8 + k] = static_cast<float>(neighbours[i][k]);
     }
   }
   if (this->MaxFaceArea <= 0.0)

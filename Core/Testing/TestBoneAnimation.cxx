@@ -362,7 +362,8 @@ RefinementInput RefinementInputOf(const Skeleton& s)
 // disagreement is a crack on screen.
 double LargestEdgeGap(const RefinementInput& in,
   const std::vector<glm::vec4>& poseTable,
-  float displacementScale)
+  float displacementScale,
+  bool fadeAtUnwrapConflicts = true)
 {
   std::vector<glm::vec4> entries, bones;
   for (std::size_t e = 0; e < in.FaceBones.size(); ++e)
@@ -388,6 +389,8 @@ double LargestEdgeGap(const RefinementInput& in,
   bark.Values = refine::BuildBarkMap(256);
   const auto eye = [](glm::vec3) { return 0.0f; };
 
+  const auto neighbours = FaceNeighbours(in.Faces);
+  const std::vector<std::uint8_t> corners = DisplacementCorners(in.Faces, in.TCoords, neighbours);
   auto patchOf = [&](std::size_t f)
   {
     refine::Patch p;
@@ -401,9 +404,10 @@ double LargestEdgeGap(const RefinementInput& in,
     p.BoneCount = in.FaceBoneCount[f];
     p.BoneTable = bones.data();
     p.Poses = poseTable.empty() ? nullptr : poseTable.data();
+    const int c = fadeAtUnwrapConflicts ? corners[f] : 7;
+    p.DisplacementCorners = glm::vec3(c & 1, (c >> 1) & 1, (c >> 2) & 1);
     return p;
   };
-  const auto neighbours = FaceNeighbours(in.Faces);
   double gap = 0.0;
   for (std::size_t f = 0; f < in.Faces.size(); ++f)
   {
@@ -473,11 +477,11 @@ TEST(BoneAnimation, PosedRefinedSurfaceHasNoCracks)
   const std::vector<glm::vec4> posedTexels = PoseTexels(poses);
   EXPECT_LT(LargestEdgeGap(in, {}, 0.0f), 1e-5 * size);
   EXPECT_LT(LargestEdgeGap(in, posedTexels, 0.0f), 1e-5 * size);
-  // With displacement, faces whose texture coordinates span half the branch (tip
-  // apexes, folded knuckle faces) sample the map along different paths and gaps
-  // open in the rest pose already (issue 5's note); skinning must add none.
-  const double restDisplaced = LargestEdgeGap(in, {}, 0.15f);
-  EXPECT_LT(LargestEdgeGap(in, posedTexels, 0.15f), restDisplaced + 1e-5 * size);
+  EXPECT_LT(LargestEdgeGap(in, {}, 0.15f), 1e-5 * size);
+  EXPECT_LT(LargestEdgeGap(in, posedTexels, 0.15f), 1e-5 * size);
+  // Control: where the two faces of an edge unwrap u differently (tip apexes, twisted
+  // junction rings), the map must fade out, or displacement alone cracks the surface.
+  EXPECT_GT(LargestEdgeGap(in, {}, 0.15f, false), 1e-3 * size);
 
   // Control: moving every face rigidly with its first bone (no blending across the
   // face) must open cracks at the joints, or the measure could not see one.

@@ -38,6 +38,9 @@ uniform float treeTessellationStartDistance;
 
 int treeBoneOffset;
 int treeBoneCount;
+// per corner, 1 where the displacement map may show: 0 at both ends of an edge whose
+// two faces unwrap u differently, so the map fades out along it from both sides alike
+vec3 treeDisplacementCorners;
 vec2 treeUV[3];
 
 // Expression 1: width at normalised arc length x of a branch with the given root width.
@@ -77,7 +80,8 @@ vec3 treeEvaluate(vec3 b)
   if (treeDisplacementScale != 0.0)
   {
     float h = textureLod(treeDisplacement, uv, 0.0).r;
-    bump = treeDisplacementScale * treeDisplacementFade(p) * (2.0 * h - 1.0);
+    bump = treeDisplacementScale * treeDisplacementFade(p) * dot(b, treeDisplacementCorners) *
+      (2.0 * h - 1.0);
   }
 
   vec3 sum = vec3(0.0);
@@ -194,6 +198,8 @@ void main()
   vec4 info = texelFetch(treeFaces, 3 * (treePrimitiveBase + gl_PrimitiveID) + 1);
   treeBoneOffset = int(info.y + 0.5);
   treeBoneCount = int(info.z + 0.5);
+  int corners = int(info.w + 0.5);
+  treeDisplacementCorners = vec3(float(corners & 1), float((corners >> 1) & 1), float((corners >> 2) & 1));
 
   // u runs around the branch; a face across the u seam (0.75 .. 0) would otherwise
   // squeeze the whole map into one face. The map repeats in u, so 1.0 matches 0.0.
