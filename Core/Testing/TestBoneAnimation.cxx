@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "BoneAnimation.h"
 #include "BranchWrapper.h"
+#include "ChainTestUtilities.h"
 #include "Skeleton.h"
 #include "SkinWeights.h"
 #include "TreeGenerator.h"
@@ -322,39 +323,7 @@ RefinementInput RefinementInputOf(const Skeleton& s)
   WrappedMesh mesh;
   std::string error;
   EXPECT_TRUE(WrapSkeleton(s, BranchWrapperOptions(), mesh, error)) << error;
-  const SkinWeights w = ComputeSkinWeights(mesh);
-  RefinementInput in;
-  for (const auto& p : mesh.Points)
-  {
-    in.Points.emplace_back(p);
-  }
-  in.TCoords = mesh.TextureCoords;
-  for (std::size_t f = 0; f < mesh.Triangles.size(); ++f)
-  {
-    const auto& t = mesh.Triangles[f];
-    in.Faces.push_back({ { t[0], t[1], t[2] } });
-    in.FaceArea.push_back(static_cast<float>(mesh.TriangleArea[f]));
-    in.FaceLevel.push_back(mesh.TriangleLevel[f]);
-    in.FaceBoneOffset.push_back(w.FaceOffset[f]);
-    in.FaceBoneCount.push_back(w.FaceCount[f]);
-  }
-  in.FaceBones.assign(w.FaceBones.begin(), w.FaceBones.end());
-  for (const auto& e : w.FaceBoneWeights)
-  {
-    in.FaceBoneWeights.emplace_back(e[0], e[1], e[2]);
-  }
-  for (const Bone& b : s.Bones)
-  {
-    const SkeletonBranch& branch = s.Branches[static_cast<std::size_t>(b.Branch)];
-    in.BoneStart.emplace_back(b.Start);
-    in.BoneEnd.emplace_back(b.End);
-    in.BoneArcLength.emplace_back(b.ArcStart, b.ArcEnd);
-    in.BoneLevel.push_back(static_cast<float>(b.Level));
-    in.BoneBranchLength.push_back(static_cast<float>(branch.Length));
-    in.BoneBranchRootWidth.push_back(
-      static_cast<float>(mesh.BranchRootWidth[static_cast<std::size_t>(b.Branch)]));
-  }
-  return in;
+  return RefinementInputOf(s, mesh, ComputeSkinWeights(mesh));
 }
 
 // Largest distance between the points that the two faces of an edge give it, at a few

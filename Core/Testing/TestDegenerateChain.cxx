@@ -5,6 +5,7 @@
 // trunk base, weights summing to 1, every output finite, in float too) or fails with an error
 // naming the file and line, or the branch, and leaves that stage's output empty.
 #include "BranchWrapper.h"
+#include "ChainTestUtilities.h"
 #include "ObjParser.h"
 #include "Skeleton.h"
 #include "SkinWeights.h"
@@ -79,44 +80,6 @@ std::vector<SkeletonBranchInput> InputsOf(const XfrogTree& tree)
   return branches;
 }
 
-/// vtkSkinWeighter's output as vtkTreeRefinement converts it (the mapper's float tables).
-RefinementInput RefinementInputOf(const Skeleton& s, const WrappedMesh& m, const SkinWeights& w)
-{
-  RefinementInput in;
-  for (const dvec3& p : m.Points)
-  {
-    in.Points.emplace_back(p);
-  }
-  in.TCoords = m.TextureCoords;
-  for (std::size_t f = 0; f < m.Triangles.size(); ++f)
-  {
-    const auto& t = m.Triangles[f];
-    in.Faces.push_back({ { t[0], t[1], t[2] } });
-    in.FaceArea.push_back(static_cast<float>(m.TriangleArea[f]));
-    in.FaceLevel.push_back(m.TriangleLevel[f]);
-  }
-  in.FaceBoneOffset = w.FaceOffset;
-  in.FaceBoneCount = w.FaceCount;
-  in.FaceBones = w.FaceBones;
-  for (const auto& e : w.FaceBoneWeights)
-  {
-    in.FaceBoneWeights.emplace_back(e[0], e[1], e[2]);
-  }
-  for (const Bone& bone : s.Bones)
-  {
-    const SkeletonBranch& owner = s.Branches[static_cast<std::size_t>(bone.Branch)];
-    in.BoneStart.emplace_back(bone.Start);
-    in.BoneEnd.emplace_back(bone.End);
-    in.BoneArcLength.emplace_back(bone.ArcStart, bone.ArcEnd);
-    in.BoneLevel.push_back(static_cast<float>(owner.Level));
-    in.BoneBranchLength.push_back(static_cast<float>(owner.Length));
-    in.BoneBranchRootWidth.push_back(
-      static_cast<float>(m.BranchRootWidth[static_cast<std::size_t>(bone.Branch)]));
-  }
-  return in;
-}
-
-/// Skeleton onwards (the million-branch test starts here).
 void RunFromInputs(const std::vector<SkeletonBranchInput>& inputs,
   const ChainOptions& options,
   ChainResult& r)
