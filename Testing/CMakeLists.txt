@@ -92,6 +92,7 @@ set(rendering_tests
   TestTreeAnimationRestPose.cxx
   TestTreeTessellationFallback.cxx
   TestTreeTessellationFar.cxx
+  TestTreeTessellationJunction.cxx
   TestTreeTessellationMiddle.cxx
   TestTreeTessellationNear.cxx
   TestTreeTessellationPrimitives.cxx
@@ -106,7 +107,7 @@ vtk_module_autoinit(TARGETS TreeRemodelRenderingTests
   MODULES TreeRemodel::Filters TreeRemodel::Rendering VTK::RenderingOpenGL2
     VTK::InteractionStyle)
 foreach (test IN ITEMS TestBaseMeshRendering TestTreeTessellationFar TestTreeTessellationMiddle
-    TestTreeTessellationNear TestTreeAnimationPosed)
+    TestTreeTessellationNear TestTreeTessellationJunction TestTreeAnimationPosed)
   add_test(NAME Rendering.${test}
     COMMAND TreeRemodelRenderingTests ${test}
       -D "${TREEREMODEL_TEST_DATA}"
