@@ -2,6 +2,7 @@
 #include "vtkTreeTessellationMapper.h"
 
 #include "vtkActor.h"
+#include "vtkCamera.h"
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
 #include "vtkCommand.h"
@@ -10,6 +11,7 @@
 #include "vtkHardwareSelector.h"
 #include "vtkImageData.h"
 #include "vtkMath.h"
+#include "vtkMatrix4x4.h"
 #include "vtkObjectFactory.h"
 #include "vtkOpenGLBufferObject.h"
 #include "vtkOpenGLCellToVTKCellMap.h"
@@ -42,6 +44,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <numeric>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -50,6 +53,13 @@ vtkStandardNewMacro(vtkTreeTessellationMapper);
 
 namespace
 {
+// Patches per draw call. Mesa's llvmpipe (22.3) restarts the control stage's
+// gl_PrimitiveID within large draws (measured: right up to 256 patches, wrong from
+// 384), which would give faces other faces' data; so patches are drawn in batches,
+// gl_PrimitiveID offset by a uniform. Runs of culled faces are skipped between
+// batches (see CulledRuns).
+constexpr std::size_t PatchBatch = 256;
+
 // Tessellation stages need GLSL 4.00; all five stages use it so that they link.
 const char* const GLSLVersion = "#version 400 core\n";
 
@@ -482,6 +492,42 @@ bool vtkTreeTessellationMapper::UpdateTreeData(vtkOpenGLRenderWindow* renWin)
       t[8 + k] = static_cast<float>(neighbours[i][k]);
     }
   }
+
+  // Runs of consecutive faces of one level (a branch's faces are consecutive), at most
+  // PatchBatch long, each with a sphere around its face centroids: a run whose every
+  // face is culled is not drawn at all (see CulledRuns).
+  this->Runs.clear();
+  for (std::size_t first = 0; first < triangles.size();)
+  {
+    const float lv = faces[12 * first + 4];
+    std::size_t last = first + 1;
+    while (last < triangles.size() && last - first < PatchBatch && faces[12 * last + 4] == lv)
+    {
+      ++last;
+    }
+    PatchRun run;
+    run.First = first;
+    run.Count = last - first;
+    run.Level = static_cast<int>(lv);
+    double lo[3] = { VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, VTK_DOUBLE_MAX };
+    double hi[3] = { -VTK_DOUBLE_MAX, -VTK_DOUBLE_MAX, -VTK_DOUBLE_MAX };
+    for (std::size_t i = first; i < last; ++i)
+    {
+      for (int j = 0; j < 3; ++j)
+      {
+        lo[j] = std::min(lo[j], static_cast<double>(faces[12 * i + j]));
+        hi[j] = std::max(hi[j], static_cast<double>(faces[12 * i + j]));
+      }
+    }
+    for (int j = 0; j < 3; ++j)
+    {
+      run.Centre[j] = 0.5 * (lo[j] + hi[j]);
+      run.Radius += 0.25 * (hi[j] - lo[j]) * (hi[j] - lo[j]);
+    }
+    run.Radius = std::sqrt(run.Radius);
+    this->Runs.push_back(run);
+    first = last;
+  }
   if (this->MaxFaceArea <= 0.0)
   {
     return reject("FaceArea is zero everywhere");
@@ -685,6 +731,48 @@ void vtkTreeTessellationMapper::RenderPieceStart(vtkRenderer* ren, vtkActor* act
   }
 }
 
+// Runs whose every face the control stage would cull (its level has a cull distance
+// and every face centroid's eye-space distance exceeds it): the nearest point of the
+// run's centroid sphere, in eye coordinates, is beyond the cull distance. Conservative,
+// so the primitive count is the same as without it. One flag per run.
+std::vector<char> vtkTreeTessellationMapper::CulledRuns(vtkRenderer* ren, vtkActor* act)
+{
+  std::vector<char> culled(this->Runs.size(), 0);
+  if (this->LevelCullDistances.empty())
+  {
+    return culled;
+  }
+  vtkNew<vtkMatrix4x4> modelView;
+  vtkMatrix4x4::Multiply4x4(
+    ren->GetActiveCamera()->GetModelViewTransformMatrix(), act->GetMatrix(), modelView);
+  double scale = 0.0; // largest stretch of the model-to-eye matrix
+  for (int j = 0; j < 3; ++j)
+  {
+    double column = 0.0;
+    for (int i = 0; i < 3; ++i)
+    {
+      column += modelView->GetElement(i, j) * modelView->GetElement(i, j);
+    }
+    scale = std::max(scale, std::sqrt(column));
+  }
+  for (std::size_t r = 0; r < this->Runs.size(); ++r)
+  {
+    const PatchRun& run = this->Runs[r];
+    const double cull = this->GetLevelCullDistance(run.Level);
+    if (cull <= 0.0)
+    {
+      continue;
+    }
+    const double c[4] = { run.Centre[0], run.Centre[1], run.Centre[2], 1.0 };
+    double e[4];
+    modelView->MultiplyPoint(c, e);
+    const double nearest = std::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]) - scale * run.Radius;
+    // a margin for the float arithmetic of the control stage
+    culled[r] = nearest > cull * (1.0 + 1e-4) ? 1 : 0;
+  }
+  return culled;
+}
+
 void vtkTreeTessellationMapper::RenderPieceDraw(vtkRenderer* ren, vtkActor* act)
 {
   if (this->PrimitivesQuery == 0)
@@ -703,24 +791,49 @@ void vtkTreeTessellationMapper::RenderPieceDraw(vtkRenderer* ren, vtkActor* act)
       const int numVerts = this->VBOs->GetNumberOfTuples("vertexMC");
       glPatchParameteri(GL_PATCH_VERTICES, 3);
       tris.IBO->Bind();
-      // Drawn in batches of PatchBatch patches, gl_PrimitiveID offset by a uniform:
-      // Mesa's llvmpipe (22.3) restarts the control stage's gl_PrimitiveID within
-      // large draws (measured: right up to 256 patches, wrong from 384), which
-      // would give faces other faces' data. A few more draw calls cost nothing.
-      const std::size_t PatchBatch = 256;
       const std::size_t total = tris.IBO->IndexCount / 3;
-      const std::size_t chunk = PatchBatch;
-      for (std::size_t first = 0; first < total; first += chunk)
+      const std::vector<char> culled = this->CulledRuns(ren, act);
+      this->LastSkippedPatches = 0;
+      // Consecutive drawn runs are merged into draws of at most PatchBatch patches.
+      std::size_t first = 0, count = 0;
+      auto flush = [&]()
       {
-        const std::size_t n = std::min(chunk, total - first);
-        tris.Program->SetUniformi("treePrimitiveBase", static_cast<int>(first));
-        glDrawRangeElements(GL_PATCHES,
-          0,
-          static_cast<GLuint>(numVerts - 1),
-          static_cast<GLsizei>(3 * n),
-          GL_UNSIGNED_INT,
-          reinterpret_cast<const void*>(first * 3 * sizeof(GLuint)));
+        if (count > 0)
+        {
+          tris.Program->SetUniformi("treePrimitiveBase", static_cast<int>(first));
+          glDrawRangeElements(GL_PATCHES,
+            0,
+            static_cast<GLuint>(numVerts - 1),
+            static_cast<GLsizei>(3 * count),
+            GL_UNSIGNED_INT,
+            reinterpret_cast<const void*>(first * 3 * sizeof(GLuint)));
+        }
+        count = 0;
+      };
+      for (std::size_t r = 0; r < this->Runs.size(); ++r)
+      {
+        const PatchRun& run = this->Runs[r];
+        if (run.First + run.Count > total)
+        {
+          break; // not the triangles the runs were made for
+        }
+        if (culled[r])
+        {
+          flush(); // every face of the run is beyond its level's cull distance
+          this->LastSkippedPatches += static_cast<vtkIdType>(run.Count);
+          continue;
+        }
+        if (count > 0 && (first + count != run.First || count + run.Count > PatchBatch))
+        {
+          flush();
+        }
+        if (count == 0)
+        {
+          first = run.First;
+        }
+        count += run.Count;
       }
+      flush();
       tris.IBO->Release();
       drawn = true;
     }

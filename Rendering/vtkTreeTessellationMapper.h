@@ -65,7 +65,8 @@
 #include "vtkOpenGLPolyDataMapper.h"
 #include "vtkSmartPointer.h" // for members
 
-#include <map> // for the cull distances
+#include <map>    // for the cull distances
+#include <vector> // for the runs of patches
 
 class vtkImageData;
 class vtkOpenGLBufferObject;
@@ -227,6 +228,10 @@ public:
    */
   vtkIdType GetLastPrimitivesGenerated() const { return this->LastPrimitivesGenerated; }
 
+  /// Patches the last draw skipped on the CPU: runs of faces of one level (a branch's)
+  /// that the control stage would all have culled, so the primitive count is the same.
+  vtkIdType GetLastSkippedPatches() const { return this->LastSkippedPatches; }
+
   /// Whether the last draw went through the tessellation stages.
   bool GetLastDrawTessellated() const { return this->LastDrawTessellated; }
 
@@ -273,6 +278,17 @@ private:
   void UpdatePoseData(vtkOpenGLRenderWindow* renWin);
   vtkDataArray* CurrentBonePoses(vtkPolyData* input);
   vtkMTimeType TreeDataMTime(vtkPolyData* poly);
+  std::vector<char> CulledRuns(vtkRenderer* ren, vtkActor* act);
+
+  // Consecutive faces of one level, with a sphere around their centroids.
+  struct PatchRun
+  {
+    std::size_t First = 0, Count = 0;
+    int Level = 0;
+    double Centre[3] = { 0.0, 0.0, 0.0 };
+    double Radius = 0.0;
+  };
+  std::vector<PatchRun> Runs;
   bool BuildTessellationShaders(vtkOpenGLHelper& cellBO, vtkRenderer* ren, vtkActor* act);
   double EffectiveMaxTessellationDistance();
   double EffectiveTessellationStartDistance();
@@ -283,6 +299,7 @@ private:
   bool LastDrawPosed = false;
   bool Posed = false; // the draw in progress skins with PoseTexture
   vtkIdType LastPrimitivesGenerated = -1;
+  vtkIdType LastSkippedPatches = 0;
   unsigned int PrimitivesQuery = 0;
 
   // once-only warnings

@@ -59,6 +59,14 @@ int TestTreeRefinementMatchesGPU(int argc, char* argv[])
       std::cerr << "  the CPU refinement does not generate the GPU's triangles\n";
       ++failures;
     }
+    // Beyond the twigs' cull distance whole runs of twig faces are skipped on the CPU;
+    // the counts above show that the skipping drops nothing the GPU would draw.
+    std::cout << "  patches skipped as culled: " << gpu->GetLastSkippedPatches() << "\n";
+    if (f > 2.5 && gpu->GetLastSkippedPatches() == 0)
+    {
+      std::cerr << "  no culled run was skipped beyond the cull distance\n";
+      ++failures;
+    }
   }
 
   // 2. Shape: depth buffers of the two at the same camera and clipping range.

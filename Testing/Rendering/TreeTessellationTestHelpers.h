@@ -125,7 +125,8 @@ int RenderAndCompare(int argc, char* argv[], Configure configure, bool expectPos
   interactor->SetRenderWindow(scene.Window);
   scene.Window->Render();
   std::cout << "primitives generated: " << scene.Mapper->GetLastPrimitivesGenerated()
-            << " (base triangles: " << scene.Weighter->GetOutput()->GetNumberOfCells() << ")\n";
+            << " (base triangles: " << scene.Weighter->GetOutput()->GetNumberOfCells()
+            << ", patches skipped as culled: " << scene.Mapper->GetLastSkippedPatches() << ")\n";
   if (!scene.Mapper->GetLastDrawTessellated())
   {
     std::cerr << "the mapper did not tessellate\n";
