@@ -289,13 +289,18 @@ std::vector<BonePose> WindPoses(const BoneTable& bones, const WindParameters& wi
 }
 
 //------------------------------------------------------------------------------
-glm::vec3 SkinPoint(glm::vec3 p,
-  const int* boneIds,
+namespace
+{
+// sum_i w_i move(pose_i) over the valid influences, and their weight.
+template<typename Move>
+float Blend(const int* boneIds,
   const float* weights,
   int count,
-  const std::vector<BonePose>& poses)
+  const std::vector<BonePose>& poses,
+  const Move& move,
+  glm::vec3& sum)
 {
-  glm::vec3 sum(0.0f);
+  sum = glm::vec3(0.0f);
   float weightSum = 0.0f;
   for (int i = 0; i < count; ++i)
   {
@@ -305,9 +310,22 @@ glm::vec3 SkinPoint(glm::vec3 p,
     {
       continue;
     }
-    sum += w * ApplyPose(poses[static_cast<std::size_t>(bone)], p);
+    sum += w * move(poses[static_cast<std::size_t>(bone)]);
     weightSum += w;
   }
+  return weightSum;
+}
+} // namespace
+
+glm::vec3 SkinPoint(glm::vec3 p,
+  const int* boneIds,
+  const float* weights,
+  int count,
+  const std::vector<BonePose>& poses)
+{
+  glm::vec3 sum;
+  const float weightSum = Blend(
+    boneIds, weights, count, poses, [p](const BonePose& m) { return ApplyPose(m, p); }, sum);
   return weightSum > 0.0f ? sum / weightSum : p;
 }
 
@@ -317,21 +335,11 @@ glm::vec3 SkinDirection(glm::vec3 d,
   int count,
   const std::vector<BonePose>& poses)
 {
-  glm::vec3 sum(0.0f);
-  bool any = false;
-  for (int i = 0; i < count; ++i)
-  {
-    const int bone = boneIds[i];
-    const float w = weights[i];
-    if (bone < 0 || static_cast<std::size_t>(bone) >= poses.size() || !(w > 0.0f))
-    {
-      continue;
-    }
-    sum += w * RotateByPose(poses[static_cast<std::size_t>(bone)], d);
-    any = true;
-  }
+  glm::vec3 sum;
+  const float weightSum = Blend(
+    boneIds, weights, count, poses, [d](const BonePose& m) { return RotateByPose(m, d); }, sum);
   const float l = glm::length(sum);
-  return any && l > 0.0f ? sum / l : d;
+  return weightSum > 0.0f && l > 0.0f ? sum / l : d;
 }
 
 } // namespace treeremodel

@@ -6,10 +6,38 @@
 #include "BranchWrapper.h"
 #include "Skeleton.h"
 #include "SkinWeights.h"
+#include "TreeGenerator.h"
 #include "TreeRefinement.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
 
 namespace treeremodel
 {
+/// The skeleton of a generated tree, from its ground-truth joints and widths.
+inline Skeleton SkeletonOf(const GeneratedTree& tree, bool simplify = true)
+{
+  std::vector<SkeletonBranchInput> in;
+  for (const GroundTruthBranch& g : tree.Branches)
+  {
+    SkeletonBranchInput b;
+    b.Name = g.Name;
+    b.Level = g.Level;
+    b.Joints = g.Joints;
+    b.Widths = g.Widths;
+    b.Normal = g.Tangents.empty() ? glm::dvec3(0, 1, 0) : g.Tangents.front();
+    in.push_back(b);
+  }
+  SkeletonOptions so;
+  so.Simplify = simplify;
+  Skeleton s;
+  std::string error;
+  EXPECT_TRUE(BuildSkeleton(in, so, s, error)) << error;
+  return s;
+}
+
 /// vtkSkinWeighter's output as vtkTreeRefinement converts it (the mapper's float tables).
 inline RefinementInput RefinementInputOf(const Skeleton& s,
   const WrappedMesh& m,

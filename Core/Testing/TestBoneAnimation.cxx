@@ -40,28 +40,9 @@ BoneTable TableOf(const Skeleton& s)
   return t;
 }
 
-Skeleton GeneratedSkeleton(std::size_t branches, int levels, GeneratedTree* treeOut = nullptr)
+Skeleton GeneratedSkeleton(std::size_t branches, int levels)
 {
-  TreeGeneratorOptions options = OptionsForBranchCount(branches, levels);
-  const GeneratedTree tree = GenerateTree(options);
-  std::vector<SkeletonBranchInput> in;
-  for (const GroundTruthBranch& g : tree.Branches)
-  {
-    SkeletonBranchInput b;
-    b.Name = g.Name;
-    b.Level = g.Level;
-    b.Joints = g.Joints;
-    b.Widths = g.Widths;
-    in.push_back(b);
-  }
-  Skeleton s;
-  std::string error;
-  EXPECT_TRUE(BuildSkeleton(in, SkeletonOptions(), s, error)) << error;
-  if (treeOut)
-  {
-    *treeOut = tree;
-  }
-  return s;
+  return SkeletonOf(GenerateTree(OptionsForBranchCount(branches, levels)));
 }
 
 // A straight chain of `n` unit bones along +z, each the child of the previous.

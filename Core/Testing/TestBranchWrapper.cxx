@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "BranchWrapper.h"
+#include "ChainTestUtilities.h"
 #include "Skeleton.h"
 #include "SkinWeights.h"
 #include "TreeGenerator.h"
@@ -24,27 +25,6 @@ using namespace treeremodel;
 
 namespace
 {
-
-Skeleton SkeletonOf(const GeneratedTree& tree, bool simplify)
-{
-  std::vector<SkeletonBranchInput> in;
-  for (const GroundTruthBranch& g : tree.Branches)
-  {
-    SkeletonBranchInput b;
-    b.Name = g.Name;
-    b.Level = g.Level;
-    b.Joints = g.Joints;
-    b.Widths = g.Widths;
-    b.Normal = g.Tangents.empty() ? dvec3(0, 1, 0) : g.Tangents.front();
-    in.push_back(b);
-  }
-  SkeletonOptions so;
-  so.Simplify = simplify;
-  Skeleton s;
-  std::string error;
-  EXPECT_TRUE(BuildSkeleton(in, so, s, error)) << error;
-  return s;
-}
 
 double ScaleOf(const WrappedMesh& m)
 {

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "BranchWrapper.h"
+#include "ChainTestUtilities.h"
 #include "Skeleton.h"
 #include "SkinWeights.h"
 #include "TreeGenerator.h"
@@ -17,27 +18,6 @@ using namespace treeremodel;
 
 namespace
 {
-
-Skeleton Build(const GeneratedTree& tree, bool simplify)
-{
-  std::vector<SkeletonBranchInput> in;
-  for (const GroundTruthBranch& g : tree.Branches)
-  {
-    SkeletonBranchInput b;
-    b.Name = g.Name;
-    b.Level = g.Level;
-    b.Joints = g.Joints;
-    b.Widths = g.Widths;
-    b.Normal = g.Tangents.empty() ? dvec3(0, 1, 0) : g.Tangents.front();
-    in.push_back(b);
-  }
-  SkeletonOptions so;
-  so.Simplify = simplify;
-  Skeleton s;
-  std::string error;
-  EXPECT_TRUE(BuildSkeleton(in, so, s, error)) << error;
-  return s;
-}
 
 /// Construction influences from per-vertex lists (at most MaxPointInfluences each).
 void SetInfluences(WrappedMesh& m, const std::vector<std::vector<BoneInfluence>>& lists)
@@ -200,7 +180,7 @@ TEST(SkinWeights, GeneratedTrees)
     o.SingleSquareTwigs = seed % 2 == 0;
     for (bool simplify : { true, false })
     {
-      const Skeleton s = Build(GenerateTree(o), simplify);
+      const Skeleton s = SkeletonOf(GenerateTree(o), simplify);
       WrappedMesh m;
       std::string error;
       ASSERT_TRUE(WrapSkeleton(s, BranchWrapperOptions(), m, error)) << error;

@@ -17,15 +17,9 @@
 
 int TestTreeRefinementMatchesGPU(int argc, char* argv[])
 {
-  vtkNew<vtkTesting> testing;
-  for (int i = 0; i < argc; ++i)
-  {
-    testing->AddArgument(argv[i]);
-  }
   treetest::Scene scene;
-  if (!treetest::BuildScene(scene, testing, 200, 250))
+  if (!treetest::StartScene(scene, argc, argv, 200, 250))
   {
-    std::cerr << "the sample tree did not go through the pipeline\n";
     return EXIT_FAILURE;
   }
   const double h = scene.Height;

@@ -12,15 +12,9 @@
 
 int TestTreeTessellationPrimitives(int argc, char* argv[])
 {
-  vtkNew<vtkTesting> testing;
-  for (int i = 0; i < argc; ++i)
-  {
-    testing->AddArgument(argv[i]);
-  }
   treetest::Scene scene;
-  if (!treetest::BuildScene(scene, testing, 120, 150))
+  if (!treetest::StartScene(scene, argc, argv, 120, 150))
   {
-    std::cerr << "the sample tree did not go through the pipeline\n";
     return EXIT_FAILURE;
   }
   const vtkIdType baseTriangles = scene.Weighter->GetOutput()->GetNumberOfCells();

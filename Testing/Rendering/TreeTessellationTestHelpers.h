@@ -32,6 +32,7 @@ namespace treetest
 {
 struct Scene
 {
+  vtkSmartPointer<vtkTesting> Testing; // the test's arguments (data folder, baseline)
   vtkSmartPointer<vtkSkinWeighter> Weighter;
   vtkSmartPointer<vtkTreeTessellationMapper> Mapper;
   vtkSmartPointer<vtkActor> Actor;
@@ -88,6 +89,22 @@ inline bool BuildScene(Scene& scene, vtkTesting* testing, int width = 240, int h
   return true;
 }
 
+/// BuildScene with a vtkTesting made from the test's arguments; says why on failure.
+inline bool StartScene(Scene& scene, int argc, char* argv[], int width = 240, int height = 300)
+{
+  scene.Testing = vtkSmartPointer<vtkTesting>::New();
+  for (int i = 0; i < argc; ++i)
+  {
+    scene.Testing->AddArgument(argv[i]);
+  }
+  if (!BuildScene(scene, scene.Testing, width, height))
+  {
+    std::cerr << "the sample tree did not go through the pipeline\n";
+    return false;
+  }
+  return true;
+}
+
 /// Camera looking at `target` from `distance` away, slightly from above and the side.
 inline void PlaceCamera(Scene& scene, const double target[3], double distance)
 {
@@ -109,15 +126,9 @@ inline void PlaceCamera(Scene& scene, const double target[3], double distance)
 template<typename Configure>
 int RenderAndCompare(int argc, char* argv[], Configure configure, bool expectPosed = false)
 {
-  vtkNew<vtkTesting> testing;
-  for (int i = 0; i < argc; ++i)
-  {
-    testing->AddArgument(argv[i]);
-  }
   Scene scene;
-  if (!BuildScene(scene, testing))
+  if (!StartScene(scene, argc, argv))
   {
-    std::cerr << "the sample tree did not go through the pipeline\n";
     return EXIT_FAILURE;
   }
   configure(scene);
