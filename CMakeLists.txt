@@ -59,7 +59,7 @@ find_package(MPI COMPONENTS C)
 find_package(VTK 9.1 REQUIRED COMPONENTS
   CommonCore CommonDataModel CommonExecutionModel CommonSystem
   IOXML IOGeometry IOImage FiltersCore
-  RenderingCore RenderingOpenGL2 InteractionStyle TestingRendering
+  RenderingCore RenderingOpenGL2 RenderingFreeType RenderingUI InteractionStyle TestingRendering
   ChartsCore ViewsContext2D RenderingContextOpenGL2)
 
 vtk_module_scan(

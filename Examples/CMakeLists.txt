@@ -1,1 +1,2 @@
 add_subdirectory(tree-remodel)
+add_subdirectory(tree-viewer)

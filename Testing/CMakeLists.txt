@@ -63,6 +63,45 @@ add_test(NAME CLI.RenderBadFileFails COMMAND sh -c
 add_test(NAME CLI.RenderBadOptionFails COMMAND tree-remodel render "${sample}" --size 12by3)
 set_tests_properties(CLI.RenderBadOptionFails PROPERTIES WILL_FAIL ON)
 
+# Animation (issue 6): the wind animator between the weighter and the mapper.
+set(check_frames "${CMAKE_CURRENT_SOURCE_DIR}/Python/check_frames.py")
+set(cli "$<TARGET_FILE:tree-remodel>")
+set(tmp "${TREEREMODEL_TEST_TEMP}")
+# The mapper skinned the draw, at the time the pipeline was asked for.
+add_test(NAME CLI.RenderTimeWindJson COMMAND sh -c
+  "'${cli}' render '${sample}' ${render_small} --time 1.25 --wind 2 --json > '${tmp}/cli-render-time.json' && python3 '${check_render}' '${tmp}/cli-render-time.json' posed 1.25 2")
+add_test(NAME CLI.RenderStaticTimeJson COMMAND sh -c
+  "'${cli}' render '${sample}' --static ${render_small} --time 1.25 --json > '${tmp}/cli-render-static-time.json' && python3 '${check_render}' '${tmp}/cli-render-static-time.json' static-posed 1.25 1")
+# Wind 0 is the rest pose: with wind the picture must change, on the GPU and on the CPU path.
+foreach (mode IN ITEMS tessellated static)
+  set(flag "")
+  if (mode STREQUAL "static")
+    set(flag "--static")
+  endif ()
+  add_test(NAME CLI.RenderWindMovesTree.${mode} COMMAND sh -c
+    "'${cli}' render '${sample}' ${flag} ${render_small} --time 2 --wind 0 --image '${tmp}/cli-wind0-${mode}.png' && '${cli}' render '${sample}' ${flag} ${render_small} --time 2 --wind 3 --image '${tmp}/cli-wind3-${mode}.png' && python3 '${check_frames}' differ '${tmp}/cli-wind0-${mode}.png' '${tmp}/cli-wind3-${mode}.png'")
+endforeach ()
+add_test(NAME CLI.RenderBadWindFails COMMAND tree-remodel render "${sample}" --time 1 --wind -1)
+set_tests_properties(CLI.RenderBadWindFails PROPERTIES WILL_FAIL ON)
+# N frames into a folder animate creates (two levels deep), progress on stderr.
+add_test(NAME CLI.AnimateWritesFrames COMMAND sh -c
+  "rm -rf '${tmp}/cli-anim' && '${cli}' animate '${sample}' --frames 5 --fps 12 --wind 2 --size 120x150 --out '${tmp}/cli-anim/frames' 2> '${tmp}/cli-anim.err' && grep -q 'frame 5/5' '${tmp}/cli-anim.err' && python3 '${check_frames}' frames '${tmp}/cli-anim/frames' 5")
+add_test(NAME CLI.AnimateBadFileWritesNothing COMMAND sh -c
+  "printf 'v 1 2\\nf 1 2 3\\n' > '${tmp}/bad-anim.obj'; rm -rf '${tmp}/bad-anim'; if '${cli}' animate '${tmp}/bad-anim.obj' --frames 3 --out '${tmp}/bad-anim' 2> '${tmp}/bad-anim.err'; then exit 1; fi; grep -q 'error: .*bad-anim.obj' '${tmp}/bad-anim.err' && test ! -e '${tmp}/bad-anim'")
+add_test(NAME CLI.AnimateNeedsOut COMMAND tree-remodel animate "${sample}" --frames 3)
+set_tests_properties(CLI.AnimateNeedsOut PROPERTIES WILL_FAIL ON)
+
+# The interactive viewer, headless: N timer steps through the X interactor (Xvfb), keys
+# pressed through the interactor's key events, then the same without a window.
+set(check_viewer "${CMAKE_CURRENT_SOURCE_DIR}/Python/check_viewer.py")
+add_test(NAME Viewer.TimerAndKeys COMMAND sh -c
+  "'$<TARGET_FILE:tree-viewer>' --frames 12 --size 200x250 --keys Up,Up,plus,minus,minus,t,t,t --json > '${tmp}/viewer-keys.json' && python3 '${check_viewer}' '${tmp}/viewer-keys.json' 12 1.5 15 off")
+add_test(NAME Viewer.Offscreen COMMAND sh -c
+  "'$<TARGET_FILE:tree-viewer>' '${sample}' --offscreen --frames 10 --size 200x250 --keys s,plus,plus --json > '${tmp}/viewer-offscreen.json' && python3 '${check_viewer}' '${tmp}/viewer-offscreen.json' 10 0.75 18 on")
+set_tests_properties(Viewer.TimerAndKeys Viewer.Offscreen PROPERTIES TIMEOUT 120)
+add_test(NAME Viewer.BadFileFails COMMAND tree-viewer "${tmp}/no-such.obj" --offscreen --frames 2)
+set_tests_properties(Viewer.BadFileFails PROPERTIES WILL_FAIL ON)
+
 # Rendering regression tests: vtkRegressionTestImage against Testing/Data/Baseline.
 # They need an OpenGL context: the suite runs under scripts/run-headless.sh.
 set(rendering_tests

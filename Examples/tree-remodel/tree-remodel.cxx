@@ -8,7 +8,9 @@
 //                        [--layout quads|triangles|tube|arbaro] [--names xfrog|lower|upper]
 //                        [--leaves] [--z-up] [--whorls] [--truth TRUTH.json]
 //   tree-remodel render FILE [--distance D] [--size WxH] [--frames N] [--image OUT.png]
-//                        [--static] [--json]
+//                        [--time T] [--wind S] [--static] [--json]
+//   tree-remodel animate FILE --frames N --out DIR [--fps F] [--wind S] [--distance D]
+//                        [--size WxH]
 //
 // Errors go to stderr and the exit status is non-zero. Outputs are written to a
 // temporary file next to the target and renamed, so a failure never leaves a
@@ -24,9 +26,11 @@
 #include "vtkPNGWriter.h"
 #include "vtkPolyData.h"
 #include "vtkSkeletonExtractor.h"
+#include "vtkSkinDeformer.h"
 #include "vtkSkinWeighter.h"
 #include "vtkStringArray.h"
 #include "vtkTreeTessellationMapper.h"
+#include "vtkWindAnimator.h"
 #include "vtkWindowToImageFilter.h"
 #include "vtkXMLPolyDataReader.h"
 #include "vtkXMLPolyDataWriter.h"
@@ -39,10 +43,13 @@
 
 #include <algorithm>
 #include <cctype>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <iostream>
 #include <map>
 #include <sstream>
@@ -60,11 +67,17 @@ constexpr const char* Usage =
   "                       [--layout quads|triangles|tube|arbaro] [--names xfrog|lower|upper]\n"
   "                       [--leaves] [--z-up] [--whorls] [--truth TRUTH.json]\n"
   "  tree-remodel render FILE [--distance D] [--size WxH] [--frames N] [--image OUT.png]\n"
-  "                       [--static] [--json]\n"
+  "                       [--time T] [--wind S] [--static] [--json]\n"
+  "  tree-remodel animate FILE --frames N --out DIR [--fps F] [--wind S] [--distance D]\n"
+  "                       [--size WxH]\n"
   "      FILE: an Xfrog .obj (remodelled on the fly) or a remodelled .vtp (remodel --mesh).\n"
   "      Draws offscreen with vtkTreeTessellationMapper, the camera D world units from the\n"
   "      centre of the tree's bounds (default 1.5 x their diagonal); --static draws the\n"
-  "      .obj's own branch faces with vtkPolyDataMapper instead (the baseline).\n";
+  "      .obj's own branch faces with vtkPolyDataMapper instead (the baseline).\n"
+  "      --time T poses the tree in the wind (vtkWindAnimator) at T seconds, with wind\n"
+  "      strength S (default 1); with --static the remodelled base mesh is posed on the\n"
+  "      CPU (vtkSkinDeformer). animate writes DIR/frame_0000.png ... at times i / F\n"
+  "      (default F = 24 frames per second).\n";
 
 /// Collects VTK errors so they reach stderr once, cleanly, without VTK's banner.
 class ErrorCollector : public vtkCommand
@@ -489,13 +502,125 @@ bool ParseNumber(const std::string& text, double& value)
   return in && in.peek() == std::char_traits<char>::eof() && std::isfinite(value);
 }
 
+/// Parses WIDTHxHEIGHT into `width` and `height` (each 1 to 8192).
+bool ParseSize(const std::string& text, int& width, int& height)
+{
+  char x = 0, extra = 0;
+  std::istringstream in(text);
+  return (in >> width >> x >> height) && x == 'x' && !(in >> extra) && width >= 1 && height >= 1 &&
+    width <= 8192 && height <= 8192;
+}
+
+/// Parses a whole number in [1, 1e6].
+bool ParseCount(const std::string& text, int& count)
+{
+  double n = 0.0;
+  if (!ParseNumber(text, n) || n < 1 || n != std::floor(n) || n > 1e6)
+  {
+    return false;
+  }
+  count = static_cast<int>(n);
+  return true;
+}
+
+/// The mesh FILE names: the remodelled, skinned base mesh (an .obj remodelled here,
+/// or a .vtp written by remodel --mesh), or with `ownFaces` an .obj's own branch
+/// faces. Null, with the errors collected, when nothing drawable comes out.
+vtkSmartPointer<vtkPolyData> LoadMesh(const std::string& file,
+  bool ownFaces,
+  ErrorCollector& errors,
+  std::string& error)
+{
+  vtkSmartPointer<vtkPolyData> mesh;
+  if (EndsWith(file, ".vtp"))
+  {
+    vtkNew<vtkXMLPolyDataReader> reader;
+    errors.Watch(reader);
+    reader->SetFileName(file.c_str());
+    reader->Update();
+    mesh = reader->GetOutput();
+    ownFaces = false; // a .vtp is already the remodelled mesh
+  }
+  else
+  {
+    vtkNew<vtkXfrogReader> reader;
+    errors.Watch(reader);
+    reader->SetFileName(file.c_str());
+    if (ownFaces)
+    {
+      reader->Update();
+      mesh = reader->GetOutput(0); // branches only: the part that is remodelled
+    }
+    else
+    {
+      vtkNew<vtkSkeletonExtractor> skeleton;
+      errors.Watch(skeleton);
+      skeleton->SetInputConnection(reader->GetOutputPort(0));
+      vtkNew<vtkBranchWrapper> wrapper;
+      errors.Watch(wrapper);
+      wrapper->SetInputConnection(skeleton->GetOutputPort());
+      vtkNew<vtkSkinWeighter> weighter;
+      errors.Watch(weighter);
+      weighter->SetInputConnection(wrapper->GetOutputPort());
+      weighter->Update();
+      mesh = weighter->GetOutput();
+    }
+  }
+  if (!errors.Errors.empty() || !mesh || mesh->GetNumberOfCells() == 0)
+  {
+    error = "nothing to render in " + file;
+    return nullptr;
+  }
+  if (!ownFaces && !mesh->GetFieldData()->GetArray("FaceBones"))
+  {
+    errors.Errors.clear();
+    error = file + " is not a remodelled mesh (no FaceBones); write one with remodel --mesh";
+    return nullptr;
+  }
+  return mesh;
+}
+
+/// Writes what `window` shows to `path` as PNG, atomically (path.tmp, then renamed).
+bool WriteWindowPng(vtkRenderWindow* window, const std::string& path, std::string& error)
+{
+  const std::string temporary = path + ".tmp";
+  vtkNew<vtkWindowToImageFilter> grab;
+  grab->SetInput(window);
+  grab->ReadFrontBufferOff();
+  vtkNew<vtkPNGWriter> png;
+  png->SetFileName(temporary.c_str());
+  png->SetInputConnection(grab->GetOutputPort());
+  png->Write();
+  if (png->GetErrorCode() != 0 || std::rename(temporary.c_str(), path.c_str()) != 0)
+  {
+    std::remove(temporary.c_str());
+    error = "cannot write " + path;
+    return false;
+  }
+  return true;
+}
+
+/// Reads --wind (default 1) into `wind`; false with a message when it is not a
+/// number in [0, 100] (vtkWindAnimator's range).
+bool ParseWind(Arguments& args, double& wind, std::string& error)
+{
+  wind = 1.0;
+  if (args.Options.count("--wind") &&
+    (!ParseNumber(args.Options["--wind"], wind) || wind < 0.0 || wind > 100.0))
+  {
+    error = "--wind needs a strength from 0 to 100, got '" + args.Options["--wind"] + "'";
+    return false;
+  }
+  return true;
+}
+
 int Render(int argc, char* argv[])
 {
   Arguments args;
   std::string error;
   if (!ParseArguments(argc,
         argv,
-        { "--distance", "--size", "--frames", "--image" },
+        { "--distance", "--size", "--frames", "--image", "--time", "--wind" },
         { "--static", "--json" },
         args,
         error) ||
@@ -506,24 +631,13 @@ int Render(int argc, char* argv[])
   const std::string file = args.Positional[0];
   const bool isStatic = args.Options.count("--static") > 0;
   int width = 400, height = 500, frames = 10;
-  if (args.Options.count("--size"))
+  if (args.Options.count("--size") && !ParseSize(args.Options["--size"], width, height))
   {
-    char x = 0, extra = 0;
-    std::istringstream in(args.Options["--size"]);
-    if (!(in >> width >> x >> height) || x != 'x' || (in >> extra) || width < 1 || height < 1 ||
-      width > 8192 || height > 8192)
-    {
-      return Fail("--size needs WIDTHxHEIGHT, e.g. 400x500, got '" + args.Options["--size"] + "'");
-    }
+    return Fail("--size needs WIDTHxHEIGHT, e.g. 400x500, got '" + args.Options["--size"] + "'");
   }
-  if (args.Options.count("--frames"))
+  if (args.Options.count("--frames") && !ParseCount(args.Options["--frames"], frames))
   {
-    double n = 0.0;
-    if (!ParseNumber(args.Options["--frames"], n) || n < 1 || n != std::floor(n) || n > 1e6)
-    {
-      return Fail("--frames needs a positive whole number, got '" + args.Options["--frames"] + "'");
-    }
-    frames = static_cast<int>(n);
+    return Fail("--frames needs a positive whole number, got '" + args.Options["--frames"] + "'");
   }
   double distance = 0.0;
   if (args.Options.count("--distance") &&
@@ -531,51 +645,25 @@ int Render(int argc, char* argv[])
   {
     return Fail("--distance needs a positive number, got '" + args.Options["--distance"] + "'");
   }
+  // --wind alone poses the tree at time 0.
+  const bool animated = args.Options.count("--time") || args.Options.count("--wind");
+  double time = 0.0, wind = 0.0;
+  if (args.Options.count("--time") && !ParseNumber(args.Options["--time"], time))
+  {
+    return Fail("--time needs a number of seconds, got '" + args.Options["--time"] + "'");
+  }
+  if (animated && !ParseWind(args, wind, error))
+  {
+    return Fail(error);
+  }
 
-  // The mesh to draw: the remodelled base mesh, or with --static the file's own faces.
+  // The mesh to draw: the remodelled base mesh, or with --static the file's own faces
+  // (posed, --static needs the remodelled mesh: the file's faces have no weights).
   vtkNew<ErrorCollector> errors;
-  vtkSmartPointer<vtkPolyData> mesh;
-  const bool vtp = EndsWith(file, ".vtp");
-  if (vtp)
+  vtkSmartPointer<vtkPolyData> mesh = LoadMesh(file, isStatic && !animated, *errors, error);
+  if (!mesh)
   {
-    vtkNew<vtkXMLPolyDataReader> reader;
-    errors->Watch(reader);
-    reader->SetFileName(file.c_str());
-    reader->Update();
-    mesh = reader->GetOutput();
-  }
-  else
-  {
-    vtkNew<vtkXfrogReader> reader;
-    errors->Watch(reader);
-    reader->SetFileName(file.c_str());
-    if (isStatic)
-    {
-      reader->Update();
-      mesh = reader->GetOutput(0); // branches only: the part that is remodelled
-    }
-    else
-    {
-      vtkNew<vtkSkeletonExtractor> skeleton;
-      errors->Watch(skeleton);
-      skeleton->SetInputConnection(reader->GetOutputPort(0));
-      vtkNew<vtkBranchWrapper> wrapper;
-      errors->Watch(wrapper);
-      wrapper->SetInputConnection(skeleton->GetOutputPort());
-      vtkNew<vtkSkinWeighter> weighter;
-      errors->Watch(weighter);
-      weighter->SetInputConnection(wrapper->GetOutputPort());
-      weighter->Update();
-      mesh = weighter->GetOutput();
-    }
-  }
-  if (!errors->Errors.empty() || !mesh || mesh->GetNumberOfCells() == 0)
-  {
-    return FailAll(*errors, "nothing to render in " + file);
-  }
-  if (!isStatic && !mesh->GetFieldData()->GetArray("FaceBones"))
-  {
-    return Fail(file + " is not a remodelled mesh (no FaceBones); write one with remodel --mesh");
+    return FailAll(*errors, error);
   }
 
   treerender::Scene scene(width, height);
@@ -591,43 +679,71 @@ int Render(int argc, char* argv[])
     tessellation = t;
     mapper = t;
   }
-  mapper->SetInputData(mesh);
+  // Animated: skinned mesh -> wind animator (-> CPU deformer for --static) -> mapper,
+  // and time T requested through the pipeline, as an animation would.
+  vtkNew<vtkWindAnimator> animator;
+  vtkNew<vtkSkinDeformer> deformer;
+  vtkAlgorithm* last = nullptr;
+  if (animated)
+  {
+    errors->Watch(animator);
+    animator->SetInputData(mesh);
+    animator->SetWindStrength(wind);
+    last = animator;
+    if (isStatic)
+    {
+      errors->Watch(deformer);
+      deformer->SetInputConnection(animator->GetOutputPort());
+      last = deformer;
+    }
+    mapper->SetInputConnection(last->GetOutputPort());
+    last->UpdateTimeStep(time);
+    if (!errors->Errors.empty())
+    {
+      return FailAll(*errors, "cannot pose " + file);
+    }
+  }
+  else
+  {
+    mapper->SetInputData(mesh);
+  }
   mapper->ScalarVisibilityOff();
   scene.Actor->SetMapper(mapper);
   double centre[3];
-  const double diagonal = treerender::CentreAndDiagonal(mesh, centre);
+  const double diagonal = treerender::CentreAndDiagonal(mesh, centre); // the rest pose's
   if (distance <= 0.0)
   {
     distance = 1.5 * diagonal;
   }
   treerender::PlaceCamera(scene.Renderer, centre, distance);
   const double fps = treerender::TimeFrames(scene.Window, frames);
+  if (!errors->Errors.empty())
+  {
+    return FailAll(*errors, "cannot render " + file);
+  }
 
   const long long baseTriangles = treerender::TriangleCount(mesh);
   long long primitives = baseTriangles;
-  bool tessellated = false;
+  bool tessellated = false, posed = false;
   if (tessellation)
   {
     primitives = static_cast<long long>(tessellation->GetLastPrimitivesGenerated());
     tessellated = tessellation->GetLastDrawTessellated();
+    posed = tessellation->GetLastDrawPosed();
+  }
+  else if (animated)
+  {
+    // Posed on the CPU: the deformer consumed the animator's BonePose.
+    vtkPolyData* drawn = deformer->GetOutput();
+    posed = drawn->GetNumberOfPoints() == mesh->GetNumberOfPoints() &&
+      animator->GetOutput()->GetFieldData()->GetArray("BonePose") &&
+      !drawn->GetFieldData()->GetArray("BonePose");
   }
 
-  if (args.Options.count("--image"))
+  if (args.Options.count("--image") &&
+    !WriteWindowPng(scene.Window, args.Options["--image"], error))
   {
-    const std::string out = args.Options["--image"];
-    const std::string temporary = out + ".tmp";
-    vtkNew<vtkWindowToImageFilter> grab;
-    grab->SetInput(scene.Window);
-    grab->ReadFrontBufferOff();
-    vtkNew<vtkPNGWriter> png;
-    png->SetFileName(temporary.c_str());
-    png->SetInputConnection(grab->GetOutputPort());
-    png->Write();
-    if (png->GetErrorCode() != 0 || std::rename(temporary.c_str(), out.c_str()) != 0)
-    {
-      std::remove(temporary.c_str());
-      return Fail("cannot write " + out);
-    }
+    return Fail(error);
   }
 
   if (args.Options.count("--json"))
@@ -643,16 +759,136 @@ int Render(int argc, char* argv[])
     j["fps"] = fps;
     j["primitives"] = primitives;
     j["triangles_base"] = baseTriangles;
+    // The time the animator actually posed at (the pipeline's request), not the option.
+    j["time"] = animated ? nlohmann::json(animator->GetLastTime()) : nlohmann::json(nullptr);
+    j["wind"] = animated ? nlohmann::json(wind) : nlohmann::json(nullptr);
+    j["posed"] = posed;
     std::cout << j.dump(2) << "\n";
   }
   else
   {
     std::cout << (isStatic ? "static"
                            : (tessellated ? "tessellated" : "base mesh (no tessellation)"))
-              << ": " << primitives << " primitives (" << baseTriangles << " base triangles), "
-              << fps << " frames/s over " << frames << " frames at distance " << distance
-              << " (bounds diagonal " << diagonal << ")\n";
+              << (posed ? ", posed" : "") << ": " << primitives << " primitives (" << baseTriangles
+              << " base triangles), " << fps << " frames/s over " << frames
+              << " frames at distance " << distance << " (bounds diagonal " << diagonal << ")";
+    if (animated)
+    {
+      std::cout << ", time " << animator->GetLastTime() << " s, wind " << wind;
+    }
+    std::cout << "\n";
   }
+  return 0;
+}
+
+int Animate(int argc, char* argv[])
+{
+  Arguments args;
+  std::string error;
+  if (!ParseArguments(argc,
+        argv,
+        { "--frames", "--out", "--fps", "--wind", "--distance", "--size" },
+        {},
+        args,
+        error) ||
+    args.Positional.size() != 1)
+  {
+    return Fail(error.empty() ? std::string("animate needs exactly one FILE\n") + Usage : error);
+  }
+  const std::string file = args.Positional[0];
+  int frames = 0, width = 400, height = 500;
+  if (!args.Options.count("--frames") || !ParseCount(args.Options["--frames"], frames))
+  {
+    return Fail("animate needs --frames N, a positive whole number");
+  }
+  if (!args.Options.count("--out") || args.Options["--out"].empty())
+  {
+    return Fail("animate needs --out DIR");
+  }
+  const std::string out = args.Options["--out"];
+  if (args.Options.count("--size") && !ParseSize(args.Options["--size"], width, height))
+  {
+    return Fail("--size needs WIDTHxHEIGHT, e.g. 400x500, got '" + args.Options["--size"] + "'");
+  }
+  double fps = 24.0, distance = 0.0, wind = 1.0;
+  if (args.Options.count("--fps") &&
+    (!ParseNumber(args.Options["--fps"], fps) || fps <= 0.0 || fps > 1e4))
+  {
+    return Fail("--fps needs a positive number, got '" + args.Options["--fps"] + "'");
+  }
+  if (args.Options.count("--distance") &&
+    (!ParseNumber(args.Options["--distance"], distance) || distance <= 0.0))
+  {
+    return Fail("--distance needs a positive number, got '" + args.Options["--distance"] + "'");
+  }
+  if (!ParseWind(args, wind, error))
+  {
+    return Fail(error);
+  }
+
+  // Everything that can fail on the input fails before DIR is touched.
+  vtkNew<ErrorCollector> errors;
+  vtkSmartPointer<vtkPolyData> mesh = LoadMesh(file, false, *errors, error);
+  if (!mesh)
+  {
+    return FailAll(*errors, error);
+  }
+  vtkNew<vtkWindAnimator> animator;
+  errors->Watch(animator);
+  animator->SetInputData(mesh);
+  animator->SetWindStrength(wind);
+  animator->UpdateTimeStep(0.0);
+  if (!errors->Errors.empty())
+  {
+    return FailAll(*errors, "cannot pose " + file);
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(out, ec);
+  if (ec || !std::filesystem::is_directory(out))
+  {
+    return Fail("cannot create the directory " + out + (ec ? ": " + ec.message() : ""));
+  }
+
+  treerender::Scene scene(width, height);
+  vtkNew<vtkTreeTessellationMapper> mapper;
+  mapper->SetInputConnection(animator->GetOutputPort());
+  mapper->ScalarVisibilityOff();
+  scene.Actor->SetMapper(mapper);
+  double centre[3];
+  const double diagonal = treerender::CentreAndDiagonal(mesh, centre);
+  if (distance <= 0.0)
+  {
+    distance = 1.5 * diagonal;
+  }
+  treerender::PlaceCamera(scene.Renderer, centre, distance); // fixed: the tree moves, not the view
+  const auto start = std::chrono::steady_clock::now();
+  for (int i = 0; i < frames; ++i)
+  {
+    animator->UpdateTimeStep(i / fps);
+    scene.Renderer->ResetCameraClippingRange(); // posed twigs may leave the rest bounds
+    scene.Window->Render();
+    if (!errors->Errors.empty())
+    {
+      return FailAll(*errors, "cannot render " + file);
+    }
+    // The standard path (no OpenGL 4 tessellation) would draw the rest pose N times.
+    if (!mapper->GetLastDrawPosed())
+    {
+      return Fail("frame " + std::to_string(i) + " was not drawn posed (no tessellation?)");
+    }
+    std::ostringstream name;
+    name << "frame_" << std::setw(4) << std::setfill('0') << i << ".png";
+    if (!WriteWindowPng(scene.Window, (std::filesystem::path(out) / name.str()).string(), error))
+    {
+      return Fail(error);
+    }
+    std::cerr << "frame " << i + 1 << "/" << frames << "\n";
+  }
+  const double seconds =
+    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::cout << frames << " frames (" << frames / fps << " s of animation at " << fps
+            << " frames/s, wind " << wind << ") -> " << out << "/frame_*.png in " << seconds
+            << " s\n";
   return 0;
 }
 } // namespace
@@ -672,6 +908,10 @@ int main(int argc, char* argv[])
   if (command == "render")
   {
     return Render(argc, argv);
+  }
+  if (command == "animate")
+  {
+    return Animate(argc, argv);
   }
   if (command == "remodel")
   {

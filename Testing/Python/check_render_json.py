@@ -2,11 +2,15 @@
 """Checks `tree-remodel render --json` output.
 
 usage: check_render_json.py RESULT.json tessellated|static [SOURCE.obj]
+       check_render_json.py RESULT.json posed|static-posed TIME WIND
 
 tessellated: the draw went through the tessellation stages and generated primitives
 (at least the base mesh's triangles). static: primitives equal the triangle count
 of SOURCE.obj's branch faces (every group but the Leaf groups, which the reader sends
-to its leaf port), counted here independently of VTK.
+to its leaf port), counted here independently of VTK. posed: tessellated as above, and the mapper
+skinned the draw with bone poses (`posed`) at the requested TIME and WIND.
+static-posed: vtkSkinDeformer posed the remodelled base mesh on the CPU, drawn with
+vtkPolyDataMapper (primitives are its triangles).
 """
 import json
 import sys
@@ -32,11 +36,24 @@ def main():
             sys.exit(f"no key {key} in {result}")
     if result["fps"] <= 0:
         sys.exit(f"fps {result['fps']} is not positive")
+    if mode in ("posed", "static-posed"):
+        time, wind = float(sys.argv[3]), float(sys.argv[4])
+        if result.get("posed") is not True:
+            sys.exit(f"not posed: {result}")
+        if result.get("time") != time or result.get("wind") != wind:
+            sys.exit(f"posed at time {result.get('time')} wind {result.get('wind')}, "
+                     f"asked for {time} and {wind}")
+        mode = "tessellated" if mode == "posed" else "static-posed"
+    elif result.get("posed") is not False or result.get("time") is not None:
+        sys.exit(f"posed without --time: {result}")
     if mode == "tessellated":
         if not result["tessellated"] or result["primitives"] <= 0:
             sys.exit(f"not tessellated: {result}")
         if result["primitives"] < result["triangles_base"]:
             sys.exit(f"fewer primitives than base triangles (nothing is culled by default): {result}")
+    elif mode == "static-posed":
+        if result["tessellated"] or result["primitives"] != result["triangles_base"]:
+            sys.exit(f"a posed static draw should draw the base mesh's triangles: {result}")
     else:
         expected = branch_triangles(sys.argv[3])
         if result["primitives"] != expected:

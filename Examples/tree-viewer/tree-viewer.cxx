@@ -1,0 +1,536 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// tree-viewer: the remodelled tree in the wind, interactively.
+//
+//   tree-viewer [FILE] [--size WxH] [--distance D] [--wind S]
+//               [--frames N [--offscreen] [--keys K1,K2,...] [--json]]
+//
+// FILE is an Xfrog .obj (remodelled on start) or a .vtp from `tree-remodel remodel
+// --mesh`; default: the bundled sample tree. A repeating timer advances
+// vtkWindAnimator's time with the wall clock and redraws. Keys:
+//   Up / w, Down / s   wind strength +/- 0.25
+//   + (=), -           maximum tessellation level +/- 1
+//   t                  tessellation on / off (off: the base mesh, posed on the CPU)
+//   q / e              quit; the mouse moves the camera as usual
+// --frames N runs N timer steps and exits (0), printing the measured frames/s; each
+// --keys entry (a key name as above: Up, Down, w, s, plus, minus, t) is pressed at one
+// step, in order, through the interactor. --offscreen does the N steps without a
+// window or an interactor.
+
+#include "vtkActor.h"
+#include "vtkBranchWrapper.h"
+#include "vtkCallbackCommand.h"
+#include "vtkCommand.h"
+#include "vtkExecutive.h"
+#include "vtkFieldData.h"
+#include "vtkInteractorStyleTrackballCamera.h"
+#include "vtkNew.h"
+#include "vtkObjectFactory.h"
+#include "vtkPolyData.h"
+#include "vtkPolyDataMapper.h"
+#include "vtkProperty.h"
+#include "vtkRenderWindow.h"
+#include "vtkRenderWindowInteractor.h"
+#include "vtkRenderer.h"
+#include "vtkSkeletonExtractor.h"
+#include "vtkSkinDeformer.h"
+#include "vtkSkinWeighter.h"
+#include "vtkSmartPointer.h"
+#include "vtkTextActor.h"
+#include "vtkTextProperty.h"
+#include "vtkTreeTessellationMapper.h"
+#include "vtkWindAnimator.h"
+#include "vtkXMLPolyDataReader.h"
+#include "vtkXfrogReader.h"
+
+#include "TreeRenderTiming.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <iomanip>
+#include <iostream>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace
+{
+using Clock = std::chrono::steady_clock;
+
+constexpr const char* Usage =
+  "usage: tree-viewer [FILE] [--size WxH] [--distance D] [--wind S]\n"
+  "                   [--frames N [--offscreen] [--keys K1,K2,...] [--json]]\n"
+  "  keys: Up/w Down/s wind, +/- maximum tessellation level, t tessellation, q quit\n";
+
+/// Whether the viewer uses `key` (a VTK key symbol).
+bool KnownKey(const std::string& key)
+{
+  for (const char* k :
+    { "Up", "w", "Down", "s", "plus", "equal", "KP_Add", "minus", "KP_Subtract", "t" })
+  {
+    if (key == k)
+    {
+      return true;
+    }
+  }
+  return false;
+}
+
+/// The viewer's scene and state; Step() is one timer tick.
+struct Viewer
+{
+  vtkNew<vtkWindAnimator> Animator;
+  vtkNew<vtkSkinDeformer> Deformer; // the posed base mesh, while tessellation is off
+  vtkNew<vtkTreeTessellationMapper> Mapper;
+  vtkNew<vtkPolyDataMapper> BaseMapper;
+  vtkNew<vtkActor> Actor;
+  vtkNew<vtkRenderer> Renderer;
+  vtkNew<vtkRenderWindow> Window;
+  vtkNew<vtkTextActor> Text;
+  vtkPolyData* Mesh = nullptr;
+  long long BaseTriangles = 0;
+
+  double Wind = 1.0;
+  bool Tessellation = true;
+  Clock::time_point Start = Clock::now(), LastStep;
+  double SmoothedFps = 0.0;
+  int Steps = 0, PosedSteps = 0;
+  std::set<double> Times;
+
+  void Build(vtkPolyData* mesh, int width, int height, double distance, bool offscreen)
+  {
+    this->Mesh = mesh;
+    this->BaseTriangles = treerender::TriangleCount(mesh);
+    this->Animator->SetInputData(mesh);
+    this->Animator->SetWindStrength(this->Wind);
+    this->Mapper->SetInputConnection(this->Animator->GetOutputPort());
+    this->Mapper->ScalarVisibilityOff();
+    this->Deformer->SetInputConnection(this->Animator->GetOutputPort());
+    this->BaseMapper->SetInputConnection(this->Deformer->GetOutputPort());
+    this->BaseMapper->ScalarVisibilityOff();
+    this->Actor->SetMapper(this->Mapper);
+    vtkProperty* p = this->Actor->GetProperty();
+    p->SetColor(0.55, 0.40, 0.28); // bark brown, as the CLI draws it
+    p->SetAmbient(0.15);
+    p->SetDiffuse(0.85);
+    p->SetSpecular(0.1);
+    this->Renderer->AddActor(this->Actor);
+    this->Renderer->SetBackground(1.0, 1.0, 1.0);
+    this->Text->GetTextProperty()->SetFontSize(14);
+    this->Text->GetTextProperty()->SetColor(0.1, 0.1, 0.1);
+    this->Text->SetDisplayPosition(10, 10);
+    this->Renderer->AddActor2D(this->Text);
+    this->Window->SetSize(width, height);
+    this->Window->SetMultiSamples(0);
+    this->Window->SetOffScreenRendering(offscreen ? 1 : 0);
+    this->Window->SetWindowName("TreeRemodel viewer");
+    this->Window->AddRenderer(this->Renderer);
+    double centre[3];
+    const double diagonal = treerender::CentreAndDiagonal(mesh, centre);
+    treerender::PlaceCamera(this->Renderer, centre, distance > 0.0 ? distance : 1.5 * diagonal);
+  }
+
+  /// Applies one key (a VTK key symbol); false when the viewer does not use it.
+  bool Key(const std::string& key)
+  {
+    if (!KnownKey(key))
+    {
+      return false;
+    }
+    if (key == "Up" || key == "w")
+    {
+      this->Wind = std::min(100.0, this->Wind + 0.25);
+    }
+    else if (key == "Down" || key == "s")
+    {
+      this->Wind = std::max(0.0, this->Wind - 0.25);
+    }
+    else if (key == "plus" || key == "equal" || key == "KP_Add")
+    {
+      this->Mapper->SetMaxTessellationLevel(this->Mapper->GetMaxTessellationLevel() + 1.0);
+    }
+    else if (key == "minus" || key == "KP_Subtract")
+    {
+      this->Mapper->SetMaxTessellationLevel(this->Mapper->GetMaxTessellationLevel() - 1.0);
+    }
+    else if (key == "t")
+    {
+      // The standard path draws the rest pose, so off means the CPU-posed base mesh.
+      this->Tessellation = !this->Tessellation;
+      this->Actor->SetMapper(this->Tessellation ? static_cast<vtkMapper*>(this->Mapper)
+                                                : static_cast<vtkMapper*>(this->BaseMapper));
+    }
+    this->Animator->SetWindStrength(this->Wind);
+    return true;
+  }
+
+  /// One frame: the animator at the wall-clock time, the overlay, a render.
+  void Step()
+  {
+    const Clock::time_point now = Clock::now();
+    const double time = std::chrono::duration<double>(now - this->Start).count();
+    if (this->Steps > 0)
+    {
+      const double dt = std::chrono::duration<double>(now - this->LastStep).count();
+      const double fps = dt > 0.0 ? 1.0 / dt : 0.0;
+      this->SmoothedFps = this->Steps == 1 ? fps : 0.9 * this->SmoothedFps + 0.1 * fps;
+    }
+    this->LastStep = now;
+    // Through the pipeline, as ParaView's animation would: the mapper's next update
+    // keeps this request and re-executes the animator only.
+    vtkAlgorithm* last = this->Tessellation ? static_cast<vtkAlgorithm*>(this->Animator)
+                                            : static_cast<vtkAlgorithm*>(this->Deformer);
+    const vtkMTimeType deformed = this->Deformer->GetOutput()->GetMTime();
+    last->UpdateTimeStep(time);
+    std::ostringstream text;
+    text.setf(std::ios::fixed);
+    text.precision(1);
+    text << "fps " << this->SmoothedFps << "   wind " << std::setprecision(2) << this->Wind
+         << "   max level " << std::setprecision(0) << this->Mapper->GetMaxTessellationLevel()
+         << "   tessellation " << (this->Tessellation ? "on" : "off") << "   " << this->Primitives()
+         << " primitives\n"
+         << "Up/Down wind, +/- level, t tessellation, q quit";
+    this->Text->SetInput(text.str().c_str());
+    this->Renderer->ResetCameraClippingRange(); // posed twigs may leave the rest bounds
+    this->Window->Render();
+    const bool posed = this->Tessellation ? this->Mapper->GetLastDrawPosed()
+                                          : this->Deformer->GetOutput()->GetMTime() > deformed;
+    this->PosedSteps += posed ? 1 : 0;
+    this->Times.insert(this->Animator->GetLastTime());
+    ++this->Steps;
+  }
+
+  /// Triangles of the last draw: the GPU's count, or the base mesh's.
+  long long Primitives() const
+  {
+    return this->Tessellation
+      ? std::max<long long>(0, static_cast<long long>(this->Mapper->GetLastPrimitivesGenerated()))
+      : this->BaseTriangles;
+  }
+};
+
+/// Keys of the trackball style, except those the viewer uses (the style's own w, s
+/// and t switch to wireframe, surface and trackball mode).
+class ViewerStyle : public vtkInteractorStyleTrackballCamera
+{
+public:
+  static ViewerStyle* New();
+  vtkTypeMacro(ViewerStyle, vtkInteractorStyleTrackballCamera);
+  Viewer* Owner = nullptr;
+
+  void OnKeyPress() override
+  {
+    if (!this->Owner || !this->Owner->Key(this->Interactor->GetKeySym()))
+    {
+      this->Superclass::OnKeyPress();
+    }
+  }
+  void OnChar() override
+  {
+    switch (this->Interactor->GetKeyCode())
+    {
+      case 'w':
+      case 's':
+      case 't':
+      case '+':
+      case '=':
+      case '-':
+        return; // handled in OnKeyPress
+      case 'q':
+      case 'e':
+        // Not the style's TerminateApp: VTK 9.1's X event loop crashes in XPending
+        // after it. Done ends the loop at the next event (the timer's, at the latest).
+        this->Interactor->SetDone(true);
+        return;
+      default:
+        this->Superclass::OnChar();
+    }
+  }
+};
+vtkStandardNewMacro(ViewerStyle);
+
+bool EndsWithVtp(const std::string& s)
+{
+  return s.size() >= 4 && s.compare(s.size() - 4, 4, ".vtp") == 0;
+}
+
+/// Collects error messages of the pipeline, to report them once.
+void CollectError(vtkObject*, unsigned long, void* clientData, void* callData)
+{
+  if (!callData)
+  {
+    return;
+  }
+  // VTK messages read "ERROR: In file, line N\nclass (0x...): text": keep the text. The
+  // executive's "returned failure for request" repeats it in pipeline jargon.
+  std::string text = static_cast<const char*>(callData);
+  if (text.find("returned failure for request") != std::string::npos)
+  {
+    return;
+  }
+  const auto banner = text.find("): ");
+  if (banner != std::string::npos)
+  {
+    text = text.substr(banner + 3);
+  }
+  while (!text.empty() && (text.back() == '\n' || text.back() == ' '))
+  {
+    text.pop_back();
+  }
+  static_cast<std::vector<std::string>*>(clientData)->push_back(text);
+}
+
+vtkSmartPointer<vtkPolyData> LoadMesh(const std::string& file, std::vector<std::string>& errors)
+{
+  vtkNew<vtkCallbackCommand> onError;
+  onError->SetCallback(CollectError);
+  onError->SetClientData(&errors);
+  vtkSmartPointer<vtkPolyData> mesh;
+  if (EndsWithVtp(file))
+  {
+    vtkNew<vtkXMLPolyDataReader> reader;
+    reader->AddObserver(vtkCommand::ErrorEvent, onError);
+    reader->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, onError);
+    reader->SetFileName(file.c_str());
+    reader->Update();
+    mesh = reader->GetOutput();
+  }
+  else
+  {
+    vtkNew<vtkXfrogReader> reader;
+    vtkNew<vtkSkeletonExtractor> skeleton;
+    vtkNew<vtkBranchWrapper> wrapper;
+    vtkNew<vtkSkinWeighter> weighter;
+    for (vtkAlgorithm* a : std::vector<vtkAlgorithm*>{ reader, skeleton, wrapper, weighter })
+    {
+      a->AddObserver(vtkCommand::ErrorEvent, onError);
+      a->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, onError);
+    }
+    reader->SetFileName(file.c_str());
+    skeleton->SetInputConnection(reader->GetOutputPort(0));
+    wrapper->SetInputConnection(skeleton->GetOutputPort());
+    weighter->SetInputConnection(wrapper->GetOutputPort());
+    weighter->Update();
+    mesh = weighter->GetOutput();
+  }
+  if (!errors.empty() || !mesh || mesh->GetNumberOfCells() == 0 ||
+    !mesh->GetFieldData()->GetArray("FaceBones"))
+  {
+    if (errors.empty())
+    {
+      errors.push_back(file + " is not a remodelled tree (no FaceBones)");
+    }
+    return nullptr;
+  }
+  return mesh;
+}
+
+bool ParseNumber(const std::string& text, double& value)
+{
+  std::istringstream in(text);
+  in >> value;
+  return in && in.peek() == std::char_traits<char>::eof() && std::isfinite(value);
+}
+
+int Fail(const std::string& message)
+{
+  std::cerr << "tree-viewer: error: " << message << "\n";
+  return 1;
+}
+} // namespace
+
+int main(int argc, char* argv[])
+{
+  std::string file = TREEVIEWER_SAMPLE_TREE;
+  int width = 800, height = 900, frames = 0;
+  double distance = 0.0, wind = 1.0;
+  bool offscreen = false, json = false;
+  std::vector<std::string> keys;
+  for (int i = 1; i < argc; ++i)
+  {
+    const std::string arg = argv[i];
+    const bool hasValue = i + 1 < argc;
+    double value = 0.0;
+    if (arg == "--help" || arg == "-h")
+    {
+      std::cout << Usage;
+      return 0;
+    }
+    if (arg == "--offscreen")
+    {
+      offscreen = true;
+    }
+    else if (arg == "--json")
+    {
+      json = true;
+    }
+    else if (arg == "--frames" && hasValue)
+    {
+      if (!ParseNumber(argv[++i], value) || value < 1 || value > 1e6 || value != std::floor(value))
+      {
+        return Fail("--frames needs a positive whole number");
+      }
+      frames = static_cast<int>(value);
+    }
+    else if (arg == "--size" && hasValue)
+    {
+      if (std::sscanf(argv[++i], "%dx%d", &width, &height) != 2 || width < 1 || height < 1 ||
+        width > 8192 || height > 8192)
+      {
+        return Fail("--size needs WIDTHxHEIGHT");
+      }
+    }
+    else if (arg == "--distance" && hasValue)
+    {
+      if (!ParseNumber(argv[++i], distance) || distance <= 0.0)
+      {
+        return Fail("--distance needs a positive number");
+      }
+    }
+    else if (arg == "--wind" && hasValue)
+    {
+      if (!ParseNumber(argv[++i], wind) || wind < 0.0 || wind > 100.0)
+      {
+        return Fail("--wind needs a strength from 0 to 100");
+      }
+    }
+    else if (arg == "--keys" && hasValue)
+    {
+      std::istringstream list(argv[++i]);
+      for (std::string key; std::getline(list, key, ',');)
+      {
+        keys.push_back(key);
+      }
+    }
+    else if (arg.rfind("--", 0) == 0)
+    {
+      std::cerr << Usage;
+      return Fail("unknown option or missing value: " + arg);
+    }
+    else
+    {
+      file = arg;
+    }
+  }
+  if (offscreen && frames == 0)
+  {
+    return Fail("--offscreen needs --frames N (there is nobody to close the window)");
+  }
+  if (!keys.empty() && keys.size() >= static_cast<std::size_t>(frames))
+  {
+    return Fail("--keys needs --frames N with more frames than keys (one after each)");
+  }
+
+  std::vector<std::string> errors;
+  vtkSmartPointer<vtkPolyData> mesh = LoadMesh(file, errors);
+  if (!mesh)
+  {
+    for (const auto& e : errors)
+    {
+      std::cerr << "tree-viewer: error: " << e << "\n";
+    }
+    return 1;
+  }
+
+  Viewer viewer;
+  viewer.Wind = wind;
+  viewer.Build(mesh, width, height, distance, offscreen);
+  for (const auto& key : keys)
+  {
+    if (!KnownKey(key)) // now, rather than unnoticed during the run
+    {
+      return Fail("unknown key '" + key + "' in --keys");
+    }
+  }
+
+  // Frame 0 compiles the shaders and uploads the tables: it is drawn before the clock
+  // starts. Key k is pressed before frame k + 1.
+  viewer.Step();
+  const Clock::time_point first = Clock::now();
+  if (offscreen)
+  {
+    for (int i = 1; i < frames; ++i)
+    {
+      if (i - 1 < static_cast<int>(keys.size()))
+      {
+        viewer.Key(keys[static_cast<std::size_t>(i - 1)]);
+      }
+      viewer.Step();
+    }
+  }
+  else
+  {
+    vtkNew<vtkRenderWindowInteractor> interactor;
+    vtkNew<ViewerStyle> style;
+    style->Owner = &viewer;
+    interactor->SetInteractorStyle(style);
+    interactor->SetRenderWindow(viewer.Window);
+    interactor->Initialize();
+    struct Tick
+    {
+      Viewer* Owner;
+      vtkRenderWindowInteractor* Interactor;
+      const std::vector<std::string>* Keys;
+      int Frames;
+    } tick{ &viewer, interactor, &keys, frames };
+    vtkNew<vtkCallbackCommand> onTimer;
+    onTimer->SetClientData(&tick);
+    onTimer->SetCallback(
+      [](vtkObject*, unsigned long, void* clientData, void*)
+      {
+        auto* t = static_cast<Tick*>(clientData);
+        const int i = t->Owner->Steps - 1; // ticks so far
+        if (i < static_cast<int>(t->Keys->size()))
+        {
+          // As if typed: through the interactor and the style's key handler.
+          const std::string& key = (*t->Keys)[static_cast<std::size_t>(i)];
+          t->Interactor->SetKeySym(key.c_str());
+          t->Interactor->SetKeyCode(key.size() == 1 ? key[0] : 0);
+          t->Interactor->InvokeEvent(vtkCommand::KeyPressEvent, nullptr);
+        }
+        t->Owner->Step();
+        if (t->Frames > 0 && t->Owner->Steps >= t->Frames)
+        {
+          t->Interactor->SetDone(true); // not TerminateApp: see ViewerStyle::OnChar
+        }
+      });
+    interactor->AddObserver(vtkCommand::TimerEvent, onTimer);
+    interactor->CreateRepeatingTimer(frames > 0 ? 1 : 10); // ms; --frames: as fast as it draws
+    if (frames == 0 || viewer.Steps < frames)
+    {
+      interactor->Start();
+    }
+  }
+
+  const double seconds = std::chrono::duration<double>(Clock::now() - first).count();
+  const double fps = viewer.Steps > 1 && seconds > 0.0 ? (viewer.Steps - 1) / seconds : 0.0;
+  if (json)
+  {
+    nlohmann::json j;
+    j["file"] = file;
+    j["frames"] = viewer.Steps;
+    j["fps"] = fps;
+    j["wind"] = viewer.Wind;
+    j["maxLevel"] = viewer.Mapper->GetMaxTessellationLevel();
+    j["tessellation"] = viewer.Tessellation;
+    j["primitives"] = viewer.Primitives();
+    j["baseTriangles"] = viewer.BaseTriangles;
+    j["posedFrames"] = viewer.PosedSteps;
+    j["distinctTimes"] = viewer.Times.size();
+    j["offscreen"] = offscreen;
+    std::cout << j.dump(2) << "\n";
+  }
+  else
+  {
+    std::cout << "tree-viewer: " << viewer.Steps << " frames, " << fps << " frames/s, wind "
+              << viewer.Wind << ", max level " << viewer.Mapper->GetMaxTessellationLevel()
+              << ", tessellation " << (viewer.Tessellation ? "on" : "off") << ", "
+              << viewer.Primitives() << " primitives, " << viewer.PosedSteps << " frames posed\n";
+  }
+  return 0;
+}
