@@ -15,3 +15,5 @@ echo "## wrap + weigh (issue 4)"
 "$bench" wrap --dir "$dir" 2>/dev/null
 echo "## Table 1 (issue 5)"
 bash scripts/run-headless.sh "$bench" table1 --plot docs/benchmark-table1.png
+echo "## animation cost (issue 6)"
+bash scripts/run-headless.sh "$bench" animation --frames 40 --rounds 3

@@ -11,6 +11,10 @@
 //                                                          paper Table 1: tessellated frames/s
 //                                                          at four distances vs the static mesh
 //                                                          (run under scripts/run-headless.sh)
+//   treeremodel-bench animation [--frames N] [--size WxH] [--obj FILE] [--rounds R]
+//                                                          issue 6: frames/s animated (wind
+//                                                          animator every frame) vs static,
+//                                                          same mapper, Table 1 distances
 //
 // Each measurement runs in a forked child so its peak memory is its own.
 // Trees come from the project's generator and are cached in --dir.
@@ -21,8 +25,11 @@
 #include "vtkContextScene.h"
 #include "vtkContextView.h"
 #include "vtkDoubleArray.h"
+#include "vtkFieldData.h"
+#include "vtkFloatArray.h"
 #include "vtkNew.h"
 #include "vtkOBJReader.h"
+#include "vtkObjectFactory.h"
 #include "vtkPNGWriter.h"
 #include "vtkPen.h"
 #include "vtkPlot.h"
@@ -32,6 +39,7 @@
 #include "vtkTable.h"
 #include "vtkTextProperty.h"
 #include "vtkTreeTessellationMapper.h"
+#include "vtkWindAnimator.h"
 #include "vtkWindowToImageFilter.h"
 #include "vtkXfrogReader.h"
 
@@ -219,23 +227,25 @@ int BenchReader(std::size_t branches, const std::string& dir)
   {
     double Ours, Theirs;
   };
-  const WarmTimes warm = RunInChild<WarmTimes>([&] {
-    std::vector<double> o, t;
-    for (int i = 0; i < runs + 1; ++i)
+  const WarmTimes warm = RunInChild<WarmTimes>(
+    [&]
     {
-      auto start = Clock::now();
-      ReadXfrog(path);
-      o.push_back(std::chrono::duration<double>(Clock::now() - start).count());
-      start = Clock::now();
-      ReadVtkObj(path);
-      t.push_back(std::chrono::duration<double>(Clock::now() - start).count());
-    }
-    o.erase(o.begin()); // the first round faults everything in
-    t.erase(t.begin());
-    std::sort(o.begin(), o.end());
-    std::sort(t.begin(), t.end());
-    return WarmTimes{ o[o.size() / 2], t[t.size() / 2] };
-  });
+      std::vector<double> o, t;
+      for (int i = 0; i < runs + 1; ++i)
+      {
+        auto start = Clock::now();
+        ReadXfrog(path);
+        o.push_back(std::chrono::duration<double>(Clock::now() - start).count());
+        start = Clock::now();
+        ReadVtkObj(path);
+        t.push_back(std::chrono::duration<double>(Clock::now() - start).count());
+      }
+      o.erase(o.begin()); // the first round faults everything in
+      t.erase(t.begin());
+      std::sort(o.begin(), o.end());
+      std::sort(t.begin(), t.end());
+      return WarmTimes{ o[o.size() / 2], t[t.size() / 2] };
+    });
   std::printf("warm (one process, median of %d alternating reads after a first round):\n", runs);
   std::printf("%-14s %10.3f %10.1f\n", "vtkXfrogReader", warm.Ours, mib / warm.Ours);
   std::printf("%-14s %10.3f %10.1f\n", "vtkOBJReader", warm.Theirs, mib / warm.Theirs);
@@ -538,6 +548,196 @@ int BenchTable1(const std::string& obj, int frames, int width, int height, const
   }
   return 0;
 }
+
+// vtkTreeTessellationMapper counting and timing its vertex-buffer rebuilds (the
+// superclass's BuildBufferObjects), to see what an animated frame uploads again.
+class CountingTessellationMapper : public vtkTreeTessellationMapper
+{
+public:
+  static CountingTessellationMapper* New();
+  vtkTypeMacro(CountingTessellationMapper, vtkTreeTessellationMapper);
+  int Rebuilds = 0;
+  double RebuildSeconds = 0.0;
+
+protected:
+  CountingTessellationMapper() = default;
+  void BuildBufferObjects(vtkRenderer* ren, vtkActor* act) override
+  {
+    const auto start = Clock::now();
+    this->Superclass::BuildBufferObjects(ren, act);
+    this->RebuildSeconds += std::chrono::duration<double>(Clock::now() - start).count();
+    ++this->Rebuilds;
+  }
+};
+vtkStandardNewMacro(CountingTessellationMapper);
+
+// Issue 6: the cost of animation. At the Table 1 distances, the same mapper draws the
+// tree static and animated (vtkWindAnimator executing every frame at a new time, the
+// mapper skinning), alternately, `rounds` times; the median frame rate of each is
+// reported, with their ratio (goal: >= 0.8). Two more modes find where the time
+// goes: "posed still", one fixed pose set once with SetBonePoses (the skinning in the
+// evaluation stage alone, nothing uploaded per frame), and "SetPoses", the animator's
+// poses copied into that one array every frame (animator and pose upload, but the
+// mapper's input polydata never changes, so no vertex buffer is rebuilt).
+int BenchAnimation(const std::string& obj, int frames, int width, int height, int rounds)
+{
+  vtkNew<vtkXfrogReader> reader;
+  reader->SetFileName(obj.c_str());
+  vtkNew<vtkSkeletonExtractor> skeleton;
+  skeleton->SetInputConnection(reader->GetOutputPort(0));
+  vtkNew<vtkBranchWrapper> wrapper;
+  wrapper->SetInputConnection(skeleton->GetOutputPort());
+  vtkNew<vtkSkinWeighter> weighter;
+  weighter->SetInputConnection(wrapper->GetOutputPort());
+  weighter->Update();
+  vtkPolyData* base = weighter->GetOutput();
+  if (base->GetNumberOfCells() == 0)
+  {
+    std::cerr << "animation: " << obj << " did not remodel\n";
+    return 1;
+  }
+  vtkNew<vtkWindAnimator> animator; // defaults: wind 1, gusts
+  animator->SetInputConnection(weighter->GetOutputPort());
+
+  treerender::Scene scene(width, height);
+  vtkNew<CountingTessellationMapper> mapper; // the mapper's defaults, as table1
+  mapper->ScalarVisibilityOff();
+  scene.Actor->SetMapper(mapper);
+  double time = 0.0;
+  const double step = 1.0 / 24.0; // 24 frames/s of animation time per frame
+  auto nextTime = [&]() { animator->UpdateTimeStep(time += step); };
+  vtkNew<vtkFloatArray> ownPoses; // the SetBonePoses mode's one array
+  auto nextPoses = [&]()
+  {
+    nextTime();
+    ownPoses->DeepCopy(animator->GetOutput()->GetFieldData()->GetArray("BonePose"));
+    ownPoses->Modified();
+  };
+
+  // The animator alone, without drawing: its share of an animated frame.
+  const int executions = std::max(frames, 50);
+  const auto start = Clock::now();
+  for (int i = 0; i < executions; ++i)
+  {
+    nextTime();
+  }
+  const double animatorMs =
+    1e3 * std::chrono::duration<double>(Clock::now() - start).count() / executions;
+
+  double centre[3];
+  const double diagonal = treerender::CentreAndDiagonal(base, centre);
+  const double scale = 3.5 * diagonal / 66.5; // as table1: paper 66.5 = 3.5 diagonals
+  std::printf("Animation cost on %s: base mesh %lld triangles, %lld bones, %dx%d window, "
+              "%d frames per measurement, median of %d alternating rounds\n",
+    obj.c_str(),
+    static_cast<long long>(base->GetNumberOfCells()),
+    static_cast<long long>(base->GetFieldData()->GetArray("BoneStart")->GetNumberOfTuples()),
+    width,
+    height,
+    frames,
+    rounds);
+  std::printf("vtkWindAnimator alone: %.3f ms per execution (poses of every bone)\n", animatorMs);
+  std::printf("%8s %7s %11s %10s %10s %7s %12s %12s\n",
+    "paper d",
+    "x diag",
+    "primitives",
+    "fps static",
+    "fps anim",
+    "ratio",
+    "posed still",
+    "SetPoses");
+  auto median = [](std::vector<double> v)
+  {
+    std::sort(v.begin(), v.end());
+    return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+  };
+  bool allPosed = true;
+  // Vertex-buffer rebuilds per mode, over the timed frames (not the warm-up frames).
+  enum
+  {
+    Still,
+    Animated,
+    PosedStill,
+    SetPoses,
+    Modes
+  };
+  int rebuilds[Modes] = {}, timedFrames[Modes] = {};
+  double rebuildSeconds[Modes] = {};
+  auto timed = [&](int mode, const std::function<void()>& beforeFrame)
+  {
+    int calls = 0, r0 = 0;
+    double s0 = 0.0;
+    auto counted = [&]()
+    {
+      if (++calls == 2) // before the first timed frame, after the warm-up frame
+      {
+        r0 = mapper->Rebuilds;
+        s0 = mapper->RebuildSeconds;
+      }
+      if (beforeFrame)
+      {
+        beforeFrame();
+      }
+    };
+    const double fps = treerender::TimeFrames(scene.Window, frames, counted);
+    rebuilds[mode] += mapper->Rebuilds - r0;
+    rebuildSeconds[mode] += mapper->RebuildSeconds - s0;
+    timedFrames[mode] += frames;
+    allPosed = allPosed && mapper->GetLastDrawPosed() == (mode != Still);
+    return fps;
+  };
+  for (const Table1Row& row : PaperTable1)
+  {
+    const double d = row.PaperDistance * scale;
+    treerender::PlaceCamera(scene.Renderer, centre, d);
+    std::vector<double> still, animated, posedStill, setPoses;
+    long long primitives = 0;
+    for (int r = 0; r < rounds; ++r)
+    {
+      mapper->SetInputConnection(weighter->GetOutputPort());
+      mapper->SetBonePoses(nullptr);
+      still.push_back(timed(Still, nullptr));
+      primitives = static_cast<long long>(mapper->GetLastPrimitivesGenerated());
+
+      mapper->SetInputConnection(animator->GetOutputPort());
+      animated.push_back(timed(Animated, nextTime));
+
+      mapper->SetInputConnection(weighter->GetOutputPort());
+      nextPoses();
+      mapper->SetBonePoses(ownPoses);
+      posedStill.push_back(timed(PosedStill, nullptr));
+      setPoses.push_back(timed(SetPoses, nextPoses));
+    }
+    const double fs = median(still), fa = median(animated);
+    std::printf("%8.1f %7.3f %11lld %10.1f %10.1f %7.3f %12.1f %12.1f\n",
+      row.PaperDistance,
+      d / diagonal,
+      primitives,
+      fs,
+      fa,
+      fa / fs,
+      median(posedStill),
+      median(setPoses));
+  }
+  const char* names[Modes] = { "static", "animated", "posed still", "SetPoses" };
+  std::printf("vertex buffers rebuilt (base mesh VBO/IBO, vtkOpenGLPolyDataMapper):");
+  for (int m = 0; m < Modes; ++m)
+  {
+    std::printf("%s %s %d of %d frames (%.3f ms each)",
+      m ? "," : "",
+      names[m],
+      rebuilds[m],
+      timedFrames[m],
+      rebuilds[m] ? 1e3 * rebuildSeconds[m] / rebuilds[m] : 0.0);
+  }
+  std::printf("\n");
+  if (!allPosed)
+  {
+    std::cerr << "animation: a draw was not posed as its mode says\n";
+    return 1;
+  }
+  return 0;
+}
 } // namespace
 
 int main(int argc, char* argv[])
@@ -546,13 +746,15 @@ int main(int argc, char* argv[])
   {
     std::cerr << "usage: treeremodel-bench reader|skeleton|wrap [--branches N] [--dir D]\n"
                  "       treeremodel-bench table1 [--frames N] [--size WxH] [--obj FILE] "
-                 "[--plot OUT.png]\n";
+                 "[--plot OUT.png]\n"
+                 "       treeremodel-bench animation [--frames N] [--size WxH] [--obj FILE] "
+                 "[--rounds R]\n";
     return 2;
   }
   const std::string what = argv[1];
   std::size_t branches = 100000;
   std::string dir = ".";
-  int frames = 20, width = 400, height = 500;
+  int frames = 20, width = 400, height = 500, rounds = 3;
   std::string obj = TREEREMODEL_SAMPLE_TREE, plot;
   for (int i = 2; i + 1 < argc; i += 2)
   {
@@ -580,6 +782,10 @@ int main(int argc, char* argv[])
     {
       obj = argv[i + 1];
     }
+    else if (!std::strcmp(argv[i], "--rounds"))
+    {
+      rounds = std::max(1, std::atoi(argv[i + 1]));
+    }
     else if (!std::strcmp(argv[i], "--plot"))
     {
       plot = argv[i + 1];
@@ -596,6 +802,10 @@ int main(int argc, char* argv[])
   if (what == "table1")
   {
     return BenchTable1(obj, frames, width, height, plot);
+  }
+  if (what == "animation")
+  {
+    return BenchAnimation(obj, frames, width, height, rounds);
   }
   if (what == "wrap")
   {

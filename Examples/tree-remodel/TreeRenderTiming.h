@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 
 namespace treerender
 {
@@ -72,14 +73,25 @@ inline void PlaceCamera(vtkRenderer* renderer, const double target[3], double di
 }
 
 /// Frames per second over `frames` renders after one warm-up render (shader
-/// compilation and uploads); each frame waits for the GPU to finish.
-inline double TimeFrames(vtkRenderWindow* window, int frames)
+/// compilation and uploads); each frame waits for the GPU to finish. `beforeFrame`,
+/// if given, runs before every render and is timed with it (an animation step).
+inline double TimeFrames(vtkRenderWindow* window,
+  int frames,
+  const std::function<void()>& beforeFrame = nullptr)
 {
+  if (beforeFrame)
+  {
+    beforeFrame();
+  }
   window->Render();
   window->WaitForCompletion();
   const auto start = std::chrono::steady_clock::now();
   for (int i = 0; i < frames; ++i)
   {
+    if (beforeFrame)
+    {
+      beforeFrame();
+    }
     window->Render();
     window->WaitForCompletion();
   }
