@@ -133,5 +133,104 @@
         <ShowInMenu category="Tree Remodel" />
       </Hints>
     </SourceProxy>
+    <SourceProxy name="TreeWind" class="vtkWindAnimator" label="Tree Wind">
+      <Documentation short_help="Poses a skinned tree in the wind at the animation time."
+                     long_help="Adds field data BonePose: one rigid rest-to-posed transform per bone (12 floats, the rows of [R | t]), stacked from the trunk to the tips so that joints stay closed. Branches bend downwind by their slenderness and level, sway at their own frequencies, and gusts come and go; the pose is a function of the time and the seed.">
+        The input passes through unchanged (shallow copy) with field data BonePose added.
+        The filter reports time steps (NumberOfTimeSteps over AnimationTimeRange), so the
+        animation toolbar plays it; any time may be requested. Follow it with Tree Skin
+        Deformer to see or save the posed mesh.
+      </Documentation>
+      <InputProperty name="Input" command="SetInputConnection">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources" />
+          <Group name="filters" />
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkPolyData" />
+        </DataTypeDomain>
+        <Documentation>A mesh made by Tree Skin Weights (it carries the bone table).</Documentation>
+      </InputProperty>
+      <DoubleVectorProperty name="WindStrength" command="SetWindStrength"
+                            number_of_elements="1" default_values="1.0">
+        <DoubleRangeDomain name="range" min="0" max="100" />
+        <Documentation>Scales every bend; 0 gives the rest pose exactly.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="WindDirection" command="SetWindDirection"
+                            number_of_elements="3" default_values="1 0 0">
+        <Documentation>Where the wind blows to, in model coordinates; only its part across
+          the trunk counts.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="GustStrength" command="SetGustStrength"
+                            number_of_elements="1" default_values="0.6">
+        <DoubleRangeDomain name="range" min="0" max="100" />
+        <Documentation>Gusts add up to this times the wind strength.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="GustFrequency" command="SetGustFrequency"
+                            number_of_elements="1" default_values="0.15"
+                            panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0" max="100" />
+        <Documentation>Gusts per second (Hz).</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="SwayFrequency" command="SetSwayFrequency"
+                            number_of_elements="1" default_values="0.5"
+                            panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0" max="100" />
+        <Documentation>Sway of the trunk level in Hz; each level up sways 40% faster.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="Flexibility" command="SetFlexibility"
+                            number_of_elements="1" default_values="1.0">
+        <DoubleRangeDomain name="range" min="0" max="100" />
+        <Documentation>How far a branch of a given slenderness bends (stiff wood &lt; 1 &lt; supple).</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="Seed" command="SetSeed" number_of_elements="1"
+                         default_values="2011" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="0" />
+        <Documentation>Seed of the per-branch phases and frequencies and of the gusts.</Documentation>
+      </IntVectorProperty>
+      <!-- Not named TimeRange: that name is the information property below, which the
+           time keeper reads. -->
+      <DoubleVectorProperty name="AnimationTimeRange" command="SetTimeRange"
+                            number_of_elements="2" default_values="0 10">
+        <Documentation>First and last time reported to the animation, in seconds.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="NumberOfTimeSteps" command="SetNumberOfTimeSteps"
+                         number_of_elements="1" default_values="241">
+        <IntRangeDomain name="range" min="0" />
+        <Documentation>Time steps reported, evenly over AnimationTimeRange (241 over 10 s:
+          24 per second); 0 reports only the range (Real Time / Sequence animation).</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="TimestepValues" information_only="1" repeatable="1">
+        <TimeStepsInformationHelper />
+        <Documentation>The time steps the filter reports.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="TimeRange" information_only="1">
+        <TimeRangeInformationHelper />
+        <Documentation>The time range the filter reports.</Documentation>
+      </DoubleVectorProperty>
+      <Hints>
+        <ShowInMenu category="Tree Remodel" />
+      </Hints>
+    </SourceProxy>
+    <SourceProxy name="TreeSkinDeformer" class="vtkSkinDeformer" label="Tree Skin Deformer">
+      <Documentation short_help="Poses a skinned tree mesh on the CPU (linear blend skinning)."
+                     long_help="Moves every point by its BoneIds and BoneWeights and the field data BonePose (from Tree Wind, or your own: one 12- or 16-component transform per bone), turns point normals alike and poses the bone table.">
+        Connectivity is untouched, so the posed mesh is as closed as the rest mesh; BonePose
+        is removed from the output. Without BonePose the input passes through unchanged.
+      </Documentation>
+      <InputProperty name="Input" command="SetInputConnection">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources" />
+          <Group name="filters" />
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkPolyData" />
+        </DataTypeDomain>
+        <Documentation>A mesh made by Tree Skin Weights and posed by Tree Wind.</Documentation>
+      </InputProperty>
+      <Hints>
+        <ShowInMenu category="Tree Remodel" />
+      </Hints>
+    </SourceProxy>
   </ProxyGroup>
 </ServerManagerConfiguration>

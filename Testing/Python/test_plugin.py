@@ -1,10 +1,12 @@
 """Loads the TreeRemodel plugin in pvbatch and checks the reader and the
-skeleton filter on the sample tree against counts taken from the file itself."""
+skeleton filter on the sample tree against counts taken from the file itself, the
+wrapper and weights, and the wind animator's time steps and poses."""
 import re
 import sys
 
 from paraview import servermanager
-from paraview.simple import LoadPlugin
+from paraview.simple import GetAnimationScene, GetTimeKeeper, LoadPlugin
+from vtkmodules.vtkCommonDataModel import vtkDataObject
 
 plugin_path, sample = sys.argv[1], sys.argv[2]
 LoadPlugin(plugin_path, remote=False, ns=globals())
@@ -54,4 +56,56 @@ selected = mesh.GetPointData().GetArray("SelectedBoneWeight")
 assert selected is not None and selected.GetRange()[1] > 0.0
 print(f"mesh: {mesh.GetNumberOfCells()} triangles")
 print("MESH TEST PASSED")
+
+# Wind (issue 6): the animator reports time steps the animation toolbar plays, and the
+# CPU deformer's points move with the requested time.
+wind = TreeWind(Input=weights_filter, WindStrength=2.0)  # noqa: F821
+wind.UpdatePipelineInformation()
+steps = list(wind.TimestepValues)
+assert len(steps) == 241, f"{len(steps)} time steps, expected 241"
+assert abs(steps[0]) < 1e-12 and abs(steps[-1] - 10.0) < 1e-9, f"steps {steps[:2]} .. {steps[-1:]}"
+assert abs(steps[24] - 1.0) < 1e-9, f"step 24 is {steps[24]}, not 1 s"
+assert [round(t, 9) for t in wind.TimeRange] == [0.0, 10.0], f"range {list(wind.TimeRange)}"
+scene = GetAnimationScene()
+scene.UpdateAnimationUsingDataTimeSteps()
+keeper = list(GetTimeKeeper().TimestepValues)
+assert len(keeper) == 241, f"the time keeper sees {len(keeper)} steps"
+
+# Fewer steps over another range reach the information properties too.
+wind.AnimationTimeRange = [2.0, 4.0]
+wind.NumberOfTimeSteps = 5
+wind.UpdatePipelineInformation()
+assert [round(t, 9) for t in wind.TimestepValues] == [2.0, 2.5, 3.0, 3.5, 4.0], list(
+    wind.TimestepValues)
+
+deformer = TreeSkinDeformer(Input=wind)  # noqa: F821
+
+
+def posed(time):
+    """Points (every 5th) and data time of the deformer's output at `time`."""
+    deformer.UpdatePipeline(time=time)
+    out = deformer.GetClientSideObject().GetOutputDataObject(0)
+    assert out.GetNumberOfPoints() == mesh.GetNumberOfPoints()
+    assert out.GetFieldData().GetArray("BonePose") is None, "BonePose left in the posed mesh"
+    data_time = out.GetInformation().Get(vtkDataObject.DATA_TIME_STEP())
+    points = out.GetPoints()
+    return [points.GetPoint(i) for i in range(0, out.GetNumberOfPoints(), 5)], data_time
+
+
+def largest_move(a, b):
+    return max(max(abs(p[k] - q[k]) for k in range(3)) for p, q in zip(a, b))
+
+
+bounds = mesh.GetBounds()
+size = max(bounds[1] - bounds[0], bounds[3] - bounds[2], bounds[5] - bounds[4])
+rest = [mesh.GetPoint(i) for i in range(0, mesh.GetNumberOfPoints(), 5)]
+at_2, time_2 = posed(2.0)
+at_3, time_3 = posed(3.5)
+again_2, _ = posed(2.0)
+assert abs(time_2 - 2.0) < 1e-12 and abs(time_3 - 3.5) < 1e-12, (time_2, time_3)
+assert largest_move(rest, at_2) > 1e-3 * size, "the wind did not move the tree"
+assert largest_move(at_2, at_3) > 1e-3 * size, "times 2 and 3.5 give the same pose"
+assert largest_move(at_2, again_2) < 1e-6 * size, "the same time gave another pose"
+print(f"wind: {len(steps)} steps, largest move {largest_move(at_2, at_3):.4g} of {size:.4g}")
+print("WIND TEST PASSED")
 print("PLUGIN TEST PASSED")
