@@ -82,12 +82,16 @@ deformer = TreeSkinDeformer(Input=wind)  # noqa: F821
 
 
 def posed(time):
-    """Points (every 5th) and data time of the deformer's output at `time`."""
+    """Points (every 5th) of the deformer's output at `time`, and the time the wind
+    filter posed at (its output's DATA_TIME_STEP; VTK does not pass that key on to
+    the deformer's output)."""
     deformer.UpdatePipeline(time=time)
     out = deformer.GetClientSideObject().GetOutputDataObject(0)
     assert out.GetNumberOfPoints() == mesh.GetNumberOfPoints()
     assert out.GetFieldData().GetArray("BonePose") is None, "BonePose left in the posed mesh"
-    data_time = out.GetInformation().Get(vtkDataObject.DATA_TIME_STEP())
+    poses = wind.GetClientSideObject().GetOutputDataObject(0)
+    assert poses.GetFieldData().GetArray("BonePose") is not None, "no BonePose from Tree Wind"
+    data_time = poses.GetInformation().Get(vtkDataObject.DATA_TIME_STEP())
     points = out.GetPoints()
     return [points.GetPoint(i) for i in range(0, out.GetNumberOfPoints(), 5)], data_time
 
