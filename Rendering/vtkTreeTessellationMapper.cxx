@@ -7,6 +7,7 @@
 #include "vtkCellData.h"
 #include "vtkCommand.h"
 #include "vtkDataArray.h"
+#include "vtkDataSetAttributes.h"
 #include "vtkFieldData.h"
 #include "vtkHardwareSelector.h"
 #include "vtkImageData.h"
@@ -29,6 +30,7 @@
 #include "vtkRenderer.h"
 #include "vtkShader.h"
 #include "vtkShaderProgram.h"
+#include "vtkTexture.h"
 #include "vtkTextureObject.h"
 #include "vtkTreeTessellationProgram.h"
 #include "vtk_glew.h"
@@ -155,11 +157,9 @@ void vtkTreeTessellationMapper::SetDisplacementMap(vtkImageData* image)
 
 void vtkTreeTessellationMapper::SetBonePoses(vtkDataArray* poses)
 {
-  if (this->BonePoses != poses)
-  {
-    this->BonePoses = poses;
-    this->Modified();
-  }
+  // No Modified(): the mapper's MTime would rebuild every vertex buffer, and only
+  // the pose texture depends on this (UpdatePoseData compares the array itself).
+  this->BonePoses = poses;
 }
 
 vtkDataArray* vtkTreeTessellationMapper::GetBonePoses()
@@ -705,6 +705,63 @@ void vtkTreeTessellationMapper::UpdateDisplacementTexture(vtkOpenGLRenderWindow*
     values.data());
   this->DisplacementIsBuiltIn = builtIn;
   this->DisplacementTime.Modified();
+}
+
+//------------------------------------------------------------------------------
+// As the superclass decides, but watching what the vertex buffers are built from (the
+// points, the cells, the point and cell arrays and which are active) instead of the
+// polydata's MTime: an animated input is a new shallow copy every frame that differs
+// only in its BonePose, which goes to the GPU through UpdatePoseData.
+bool vtkTreeTessellationMapper::GetNeedToRebuildBufferObjects(vtkRenderer* ren, vtkActor* act)
+{
+  vtkPolyData* poly = this->CurrentInput;
+  if (!poly)
+  {
+    return this->Superclass::GetNeedToRebuildBufferObjects(ren, act);
+  }
+  this->TempState.Clear();
+  this->TempState.Append(act->GetProperty()->GetMTime(), "actor mtime");
+  this->TempState.Append(act->GetTexture() ? act->GetTexture()->GetMTime() : 0, "texture mtime");
+  auto watch = [this](vtkObject* o, const char* what)
+  {
+    this->TempState.Append(reinterpret_cast<std::uintptr_t>(o), what);
+    this->TempState.Append(o ? o->GetMTime() : 0, what);
+  };
+  watch(poly->GetPoints(), "points");
+  watch(poly->GetVerts(), "verts");
+  watch(poly->GetLines(), "lines");
+  watch(poly->GetPolys(), "polys");
+  watch(poly->GetStrips(), "strips");
+  for (vtkDataSetAttributes* attributes :
+    { static_cast<vtkDataSetAttributes*>(poly->GetPointData()),
+      static_cast<vtkDataSetAttributes*>(poly->GetCellData()) })
+  {
+    for (int i = 0; i < attributes->GetNumberOfArrays(); ++i)
+    {
+      watch(attributes->GetAbstractArray(i), "array");
+    }
+    for (int a = 0; a < vtkDataSetAttributes::NUM_ATTRIBUTES; ++a)
+    {
+      this->TempState.Append(
+        reinterpret_cast<std::uintptr_t>(attributes->GetAttribute(a)), "active");
+    }
+  }
+  // field data can colour too (SCALAR_MODE_USE_FIELD_DATA); the poses cannot
+  vtkFieldData* fd = poly->GetFieldData();
+  for (int i = 0; fd && i < fd->GetNumberOfArrays(); ++i)
+  {
+    vtkAbstractArray* array = fd->GetAbstractArray(i);
+    if (!array->GetName() || std::string(array->GetName()) != "BonePose")
+    {
+      watch(array, "field array");
+    }
+  }
+  if (this->VBOBuildState != this->TempState || this->VBOBuildTime < this->GetMTime())
+  {
+    this->VBOBuildState = this->TempState;
+    return true;
+  }
+  return false;
 }
 
 //------------------------------------------------------------------------------

@@ -211,8 +211,10 @@ public:
   /**
    * Bone poses to draw with, instead of the input's `BonePose` field array (one
    * tuple per bone of 12 or 16 components; see the class description), for a
-   * simulation that poses bones itself without re-executing the pipeline. Call
-   * Modified() on the array (or set it again) after changing its values.
+   * simulation that poses bones itself without re-executing the pipeline: change
+   * the array's values in place and call Modified() on the array; only the poses
+   * are uploaded again at the next render. (Setting another array works too; it
+   * does not mark the mapper modified, so the vertex buffers stay.)
    * nullptr (the default): the input's `BonePose`, if any.
    */
   virtual void SetBonePoses(vtkDataArray* poses);
@@ -245,6 +247,7 @@ protected:
   vtkTreeTessellationMapper();
   ~vtkTreeTessellationMapper() override;
 
+  bool GetNeedToRebuildBufferObjects(vtkRenderer* ren, vtkActor* act) override;
   void RenderPieceStart(vtkRenderer* ren, vtkActor* act) override;
   void RenderPieceDraw(vtkRenderer* ren, vtkActor* act) override;
   void RenderPieceFinish(vtkRenderer* ren, vtkActor* act) override;

@@ -129,6 +129,7 @@ set(rendering_tests
   TestTreeAnimationMatchesCPU.cxx
   TestTreeAnimationPosed.cxx
   TestTreeAnimationRestPose.cxx
+  TestTreeAnimationUploads.cxx
   TestTreeTessellationFallback.cxx
   TestTreeTessellationFar.cxx
   TestTreeTessellationJunction.cxx
@@ -161,7 +162,7 @@ add_test(NAME Rendering.TestTreeAnimationRestPose
     -T "${TREEREMODEL_TEST_TEMP}")
 # Counting tests: no image.
 foreach (test IN ITEMS TestTreeTessellationFallback TestTreeTessellationPrimitives
-    TestTreeRefinementMatchesGPU TestTreeAnimationMatchesCPU)
+    TestTreeRefinementMatchesGPU TestTreeAnimationMatchesCPU TestTreeAnimationUploads)
   add_test(NAME Rendering.${test}
     COMMAND TreeRemodelRenderingTests ${test} -D "${TREEREMODEL_TEST_DATA}")
 endforeach ()
