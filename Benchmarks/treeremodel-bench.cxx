@@ -8,8 +8,10 @@
 //                                                          1e3..1e5 branches, and the whole
 //                                                          remodel vs vtkOBJReader's read
 //   treeremodel-bench table1   [--frames N] [--size WxH] [--obj FILE] [--plot OUT.png]
-//                                                          paper Table 1: tessellated frames/s
+//                              [--defaults]                paper Table 1: tessellated frames/s
 //                                                          at four distances vs the static mesh
+//                                                          (the paper's set-up, or the mapper's
+//                                                          defaults)
 //                                                          (run under scripts/run-headless.sh)
 //   treeremodel-bench animation [--frames N] [--size WxH] [--obj FILE] [--rounds R]
 //                                                          issue 6: frames/s animated (wind
@@ -21,6 +23,7 @@
 
 #include "vtkAxis.h"
 #include "vtkBranchWrapper.h"
+#include "vtkCellData.h"
 #include "vtkChartXY.h"
 #include "vtkContextScene.h"
 #include "vtkContextView.h"
@@ -458,7 +461,42 @@ bool PlotTable1(const std::string& path,
   return true;
 }
 
-int BenchTable1(const std::string& obj, int frames, int width, int height, const std::string& plot)
+// The paper's set-up of Table 1 for this tree: the largest subdivision near, lower
+// levels refining first, and distance culling of small branches (its Figure 4):
+// the twigs (the highest level) beyond 2 bounding diagonals, the level below them
+// beyond 3. `defaults` leaves the mapper as constructed (no culling, level 16).
+void ConfigureTable1(vtkTreeTessellationMapper* mapper,
+  vtkPolyData* base,
+  double diagonal,
+  bool defaults)
+{
+  if (defaults)
+  {
+    return;
+  }
+  int levels = 1;
+  if (vtkDataArray* level = base->GetCellData()->GetArray("Level"))
+  {
+    levels = static_cast<int>(level->GetRange()[1]) + 1;
+  }
+  mapper->SetMaxTessellationLevel(64.0);
+  mapper->SetLevelFalloff(0.6);
+  if (levels >= 2)
+  {
+    mapper->SetLevelCullDistance(levels - 1, 2.0 * diagonal);
+  }
+  if (levels >= 3)
+  {
+    mapper->SetLevelCullDistance(levels - 2, 3.0 * diagonal);
+  }
+}
+
+int BenchTable1(const std::string& obj,
+  int frames,
+  int width,
+  int height,
+  const std::string& plot,
+  bool defaults)
 {
   vtkNew<vtkXfrogReader> reader;
   reader->SetFileName(obj.c_str());
@@ -478,7 +516,7 @@ int BenchTable1(const std::string& obj, int frames, int width, int height, const
   }
 
   treerender::Scene tessellated(width, height), plain(width, height);
-  vtkNew<vtkTreeTessellationMapper> mapper; // the mapper's defaults
+  vtkNew<vtkTreeTessellationMapper> mapper;
   mapper->SetInputData(base);
   mapper->ScalarVisibilityOff();
   tessellated.Actor->SetMapper(mapper);
@@ -494,6 +532,19 @@ int BenchTable1(const std::string& obj, int frames, int width, int height, const
   // 3 diagonals, where every face is past the start and the base mesh alone is drawn.
   const double scale = 3.5 * diagonal / 66.5;
   const long long staticTriangles = treerender::TriangleCount(original);
+  ConfigureTable1(mapper, base, diagonal, defaults);
+  std::printf("mapper: %s (MaxTessellationLevel %g, LevelFalloff %g, cull distances",
+    defaults ? "defaults" : "the paper's set-up",
+    mapper->GetMaxTessellationLevel(),
+    mapper->GetLevelFalloff());
+  for (int l = 0; l < 8; ++l)
+  {
+    if (mapper->GetLevelCullDistance(l) > 0.0)
+    {
+      std::printf(" level %d: %.2f diagonals", l, mapper->GetLevelCullDistance(l) / diagonal);
+    }
+  }
+  std::printf(")\n");
   std::printf("Table 1 on %s: base mesh %lld triangles, static input %lld triangles, "
               "%dx%d window, %d frames each\n",
     obj.c_str(),
@@ -746,7 +797,7 @@ int main(int argc, char* argv[])
   {
     std::cerr << "usage: treeremodel-bench reader|skeleton|wrap [--branches N] [--dir D]\n"
                  "       treeremodel-bench table1 [--frames N] [--size WxH] [--obj FILE] "
-                 "[--plot OUT.png]\n"
+                 "[--plot OUT.png] [--defaults]\n"
                  "       treeremodel-bench animation [--frames N] [--size WxH] [--obj FILE] "
                  "[--rounds R]\n";
     return 2;
@@ -756,8 +807,19 @@ int main(int argc, char* argv[])
   std::string dir = ".";
   int frames = 20, width = 400, height = 500, rounds = 3;
   std::string obj = TREEREMODEL_SAMPLE_TREE, plot;
-  for (int i = 2; i + 1 < argc; i += 2)
+  bool defaults = false;
+  for (int i = 2; i < argc; i += 2)
   {
+    if (!std::strcmp(argv[i], "--defaults"))
+    {
+      defaults = true; // a flag: no value follows
+      --i;
+      continue;
+    }
+    if (i + 1 >= argc)
+    {
+      break;
+    }
     if (!std::strcmp(argv[i], "--branches"))
     {
       branches = std::stoul(argv[i + 1]);
@@ -801,7 +863,7 @@ int main(int argc, char* argv[])
   }
   if (what == "table1")
   {
-    return BenchTable1(obj, frames, width, height, plot);
+    return BenchTable1(obj, frames, width, height, plot, defaults);
   }
   if (what == "animation")
   {
