@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <thread>
 
 namespace treeremodel
 {
@@ -225,7 +226,8 @@ double WindGust(const WindParameters& wind, double time)
 
 std::vector<glm::mat3> WindRotations(const BoneTable& bones,
   const WindParameters& wind,
-  double time)
+  double time,
+  unsigned threads)
 {
   const std::size_t n = bones.size();
   std::vector<glm::mat3> rotations(n, glm::mat3(1.0f));
@@ -238,14 +240,14 @@ std::vector<glm::mat3> WindRotations(const BoneTable& bones,
   glm::dvec3 along = wind.Direction - glm::dot(wind.Direction, up) * up;
   along = glm::length(along) > 1e-12 ? glm::normalize(along) : AnyPerpendicular(up);
 
-  for (std::size_t k = 0; k < n; ++k)
+  auto rotate = [&](std::size_t k)
   {
     const glm::dvec3 d = glm::dvec3(bones.End[k]) - glm::dvec3(bones.Start[k]);
     const double length = glm::length(d);
     const double branchLength = bones.BranchLength[k];
     if (!(length > 0.0) || !(branchLength > 0.0) || !std::isfinite(length))
     {
-      continue; // a zero-length bone turns nothing
+      return; // a zero-length bone turns nothing
     }
     const glm::dvec3 dir = d / length;
     glm::dvec3 bendAxis = glm::cross(dir, along); // turning about it tilts dir downwind
@@ -279,6 +281,32 @@ std::vector<glm::mat3> WindRotations(const BoneTable& bones,
     const double sway = flex * share * force * 0.25 * std::sin(1.37 * w + crossPhase);
 
     rotations[k] = glm::mat3(AxisAngle(swayAxis, sway) * AxisAngle(bendAxis, bend));
+  };
+  // Bones turn independently: a large tree is split over the cores (the animator runs
+  // once per frame, on the render thread).
+  if (threads == 0)
+  {
+    threads = n < 8192 ? 1u : std::max(1u, std::thread::hardware_concurrency());
+  }
+  std::vector<std::thread> workers;
+  for (std::size_t t = 1; t < threads; ++t)
+  {
+    workers.emplace_back(
+      [&, t]
+      {
+        for (std::size_t k = t * n / threads; k < (t + 1) * n / threads; ++k)
+        {
+          rotate(k);
+        }
+      });
+  }
+  for (std::size_t k = 0; k < n / threads; ++k)
+  {
+    rotate(k);
+  }
+  for (std::thread& w : workers)
+  {
+    w.join();
   }
   return rotations;
 }

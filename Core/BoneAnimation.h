@@ -81,10 +81,12 @@ double WindGust(const WindParameters& wind, double time);
 /// Local rotations of every bone at `time`. Each branch bends towards the wind by
 /// an angle that grows with its slenderness (length / root width) and its level,
 /// spread over its bones by length, and sways (along and across the wind) at a
-/// frequency of its own. Deterministic for a given seed and time.
+/// frequency of its own. Deterministic for a given seed and time, whatever the
+/// number of threads (0: one below 8192 bones, else every core).
 std::vector<glm::mat3> WindRotations(const BoneTable& bones,
   const WindParameters& wind,
-  double time);
+  double time,
+  unsigned threads = 0);
 
 /// ComposeBonePoses(bones, WindRotations(bones, wind, time)).
 std::vector<BonePose> WindPoses(const BoneTable& bones, const WindParameters& wind, double time);

@@ -220,6 +220,18 @@ TEST(BoneAnimation, WindIsDeterministicAndSeeded)
   }
 }
 
+TEST(BoneAnimation, ThreadsGiveTheSameRotations)
+{
+  const BoneTable t = TableOf(GeneratedSkeleton(3000, 4));
+  ASSERT_GT(t.size(), 8192u); // the size from which the animator uses every core
+  WindParameters wind;
+  wind.Strength = 2.0;
+  const auto one = WindRotations(t, wind, 1.7, 1);
+  EXPECT_EQ(one, WindRotations(t, wind, 1.7, 2));
+  EXPECT_EQ(one, WindRotations(t, wind, 1.7, 3));
+  EXPECT_EQ(one, WindRotations(t, wind, 1.7));
+}
+
 TEST(BoneAnimation, BadHierarchiesAreNamed)
 {
   BoneTable t = Chain(3);
