@@ -5,7 +5,8 @@
  *
  * A reader fills ~100 MB of fresh memory once; with 4 KiB pages a fresh process
  * spends a large part of its time in page faults. Blocks of at least
- * LargeAllocationThreshold bytes are 2 MiB-aligned and advised MADV_HUGEPAGE
+ * LargeAllocationThreshold bytes (1 MiB) are rounded up to whole 2 MiB pages,
+ * 2 MiB-aligned and advised MADV_HUGEPAGE
  * (one fault per 2 MiB where the kernel allows it; silently ignored elsewhere).
  * Every block, large or small, is released with std::free, so it can be handed
  * to code that frees with free() (e.g. VTK_DATA_ARRAY_FREE).
@@ -31,7 +32,9 @@ namespace treeremodel
 {
 
 constexpr std::size_t HugePageSize = std::size_t(2) << 20;
-constexpr std::size_t LargeAllocationThreshold = std::size_t(2) << 20;
+/// Half a huge page: rounding such a block up wastes at most half of its
+/// page, and still saves hundreds of 4 KiB faults.
+constexpr std::size_t LargeAllocationThreshold = std::size_t(1) << 20;
 
 /// Like std::malloc (nullptr on failure); release with std::free.
 inline void* AllocateLarge(std::size_t bytes)
@@ -192,6 +195,13 @@ public:
   {
     this->reserve(n);
     std::fill(this->Data + std::min(n, this->Size), this->Data + n, value);
+    this->Size = n;
+  }
+  /// resize() that leaves the new values unset, for an array that is written
+  /// in full right after: no extra pass over fresh memory.
+  void resize_uninitialized(std::size_t n)
+  {
+    this->reserve(n);
     this->Size = n;
   }
   void clear() noexcept { this->Size = 0; }

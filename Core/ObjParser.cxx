@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <string_view>
 #include <thread>
 #include <unordered_map>
 
@@ -229,7 +230,7 @@ std::string HexByte(unsigned char c)
 /// Clinger's fast path for the common plain decimal ("-1.234567"): with at
 /// most 7 significant digits and <= 10 decimals, one float division is exact
 /// rounding, so the result equals fast_float's. Returns false to fall back.
-inline bool FastNumber(const char*& p, const char* e, float& out)
+inline bool ScalarNumber(const char*& p, const char* e, float& out)
 {
   static const float pow10[] = {
     1e0f, 1e1f, 1e2f, 1e3f, 1e4f, 1e5f, 1e6f, 1e7f, 1e8f, 1e9f, 1e10f
@@ -270,6 +271,88 @@ inline bool FastNumber(const char*& p, const char* e, float& out)
   return true;
 }
 
+/// Index of the first byte of `v` (little-endian, 8 chars) that is not a
+/// digit, or 8. Exact for the first non-digit (the digits before it borrow
+/// and carry nothing), which is all that is used.
+inline int DigitRun(std::uint64_t v)
+{
+  const std::uint64_t nonDigit =
+    ((v - 0x3030303030303030ull) | (v + 0x4646464646464646ull)) & 0x8080808080808080ull;
+  return nonDigit ? __builtin_ctzll(nonDigit) / 8 : 8;
+}
+
+/// Value of the first `n` (1..8) digit characters of `v`.
+inline std::uint32_t DigitsValue(std::uint64_t v, int n)
+{
+  // Digits to the high bytes, zeros ("leading zeros") below, then the usual
+  // three multiply steps of an 8-digit SWAR conversion.
+  v = (v - 0x3030303030303030ull) << (8 * (8 - n));
+  v = v * 10 + (v >> 8);
+  v = (((v & 0x000000FF000000FFull) * 0x000F424000000064ull) +
+        (((v >> 16) & 0x000000FF000000FFull) * 0x0000271000000001ull)) >>
+    32;
+  return static_cast<std::uint32_t>(v);
+}
+
+/// The same fast path for the usual "-d.dddddd", 8 bytes at a time. It takes
+/// exactly what ScalarNumber takes (same mantissa, decimals and end), or
+/// returns false and lets ScalarNumber decide.
+inline bool SwarNumber(const char*& p, const char* e, float& out)
+{
+  if (e - p < 24)
+  {
+    return false; // near the end: the scalar loop never reads past `e`
+  }
+  static const float pow10[] = { 1e0f, 1e1f, 1e2f, 1e3f, 1e4f, 1e5f, 1e6f, 1e7f };
+  static const std::uint64_t ipow10[] = { 1, 10, 100, 1000, 10000, 100000, 1000000, 10000000 };
+  const char* q = p;
+  const bool negative = *q == '-';
+  q += negative;
+  std::uint64_t v;
+  std::memcpy(&v, q, 8);
+  const int intDigits = DigitRun(v);
+  if (intDigits == 8)
+  {
+    return false;
+  }
+  std::uint64_t m = intDigits ? DigitsValue(v, intDigits) : 0;
+  q += intDigits;
+  int decimals = 0;
+  if (*q == '.')
+  {
+    ++q;
+    std::memcpy(&v, q, 8);
+    decimals = DigitRun(v);
+    if (decimals == 8 || (intDigits == 0 && decimals == 0))
+    {
+      return false;
+    }
+    if (decimals)
+    {
+      m = m * ipow10[decimals] + DigitsValue(v, decimals);
+    }
+    q += decimals;
+  }
+  else if (intDigits == 0)
+  {
+    return false;
+  }
+  // At most 7 significant digits (ScalarNumber's `digits` is m's digit count).
+  if (m >= 10000000 || !IsTokenEnd(q, e))
+  {
+    return false;
+  }
+  const float x = static_cast<float>(m) / pow10[decimals];
+  out = negative ? -x : x;
+  p = q;
+  return true;
+}
+
+inline bool FastNumber(const char*& p, const char* e, float& out)
+{
+  return SwarNumber(p, e, out) || ScalarNumber(p, e, out);
+}
+
 class ChunkParser
 {
 public:
@@ -299,6 +382,10 @@ public:
       {
         ++this->P;
         ++line;
+        continue;
+      }
+      if (this->PlainVertex() || this->PlainFace(line))
+      {
         continue;
       }
       this->StatementLine = line;
@@ -364,6 +451,97 @@ private:
     this->R.FaceSmooth.reserve(est(faces));
     this->R.FaceLine.reserve(est(faces));
     this->R.Corners.reserve(est(blanks));
+  }
+
+  // Xfrog files are almost all "v x y z" and "f a b c d" lines with single
+  // spaces. These two take exactly those (and nothing that could be an error)
+  // without the general statement machinery, leaving P at the newline; any
+  // other line is left untouched for Statement().
+
+  bool PlainVertex()
+  {
+    const char* q = this->P;
+    if (this->E - q < 2 || q[0] != 'v' || q[1] != ' ')
+    {
+      return false;
+    }
+    q += 2;
+    float xyz[3];
+    for (int i = 0; i < 3; ++i)
+    {
+      if (!SwarNumber(q, this->E, xyz[i]) || q >= this->E || *q != (i < 2 ? ' ' : '\n'))
+      {
+        return false;
+      }
+      q += i < 2;
+    }
+    this->R.Positions.insert(this->R.Positions.end(), xyz, xyz + 3);
+    this->P = q;
+    return true;
+  }
+
+  /// Positive indices without '/', 3 to 8 corners.
+  bool PlainFace(Int64 line)
+  {
+    const char* q = this->P;
+    if (this->E - q < 2 || q[0] != 'f' || q[1] != ' ')
+    {
+      return false;
+    }
+    q += 2;
+    constexpr int MaxCorners = 8;
+    Int64 index[MaxCorners];
+    int n = 0;
+    for (;;)
+    {
+      // 1 to 8 digits, 8 bytes at a time. Index 0, longer indices and
+      // everything else odd go the general way, which reports them.
+      if (this->E - q < 16 || n == MaxCorners)
+      {
+        return false;
+      }
+      std::uint64_t bytes;
+      std::memcpy(&bytes, q, 8);
+      const int digits = DigitRun(bytes);
+      if (digits == 0 || digits == 8)
+      {
+        return false;
+      }
+      const Int64 v = DigitsValue(bytes, digits);
+      q += digits;
+      if (v == 0)
+      {
+        return false;
+      }
+      index[n++] = v;
+      if (*q == '\n')
+      {
+        break;
+      }
+      if (*q != ' ')
+      {
+        return false;
+      }
+      ++q;
+    }
+    if (n < 3)
+    {
+      return false;
+    }
+    this->StatementLine = line;
+    const Int64 nv = static_cast<Int64>(this->R.Positions.size() / 3);
+    for (int k = 0; k < n; ++k)
+    {
+      Int64 abs = 0;
+      this->Resolve(index[k], nv, KindVertex, abs, line); // cannot fail here
+      this->R.Corners.push_back(static_cast<Int32>(abs));
+    }
+    this->R.FaceEnds.push_back(static_cast<Int64>(this->R.Corners.size()));
+    this->R.FaceState.push_back(this->CurrentState);
+    this->R.FaceSmooth.push_back(this->R.LastSmooth);
+    this->R.FaceLine.push_back(line);
+    this->P = q;
+    return true;
   }
 
   bool Fail(std::string what)
@@ -947,16 +1125,29 @@ bool Stitch(std::vector<ChunkResult>& chunks,
   {
     hasG = hasG || c.HasG;
   }
+  std::size_t numNames = 1;
+  for (const ChunkResult& c : chunks)
+  {
+    numNames += c.Names.size();
+  }
+  // Reserved in full, so GroupNames never moves its strings: the index keys
+  // are views of them (no second copy of every name).
+  mesh.GroupNames.reserve(numNames);
   mesh.GroupNames.assign(1, "default");
-  std::unordered_map<std::string, Int32> groupIndex{ { "default", 0 } };
+  std::unordered_map<std::string_view, Int32> groupIndex;
+  groupIndex.reserve(numNames);
+  groupIndex.emplace(mesh.GroupNames[0], 0);
   auto intern = [&](const std::string& s)
   {
-    auto it = groupIndex.emplace(s, static_cast<Int32>(mesh.GroupNames.size()));
-    if (it.second)
+    const auto found = groupIndex.find(s);
+    if (found != groupIndex.end())
     {
-      mesh.GroupNames.push_back(s);
+      return found->second;
     }
-    return it.first->second;
+    const Int32 index = static_cast<Int32>(mesh.GroupNames.size());
+    mesh.GroupNames.push_back(s); // a copy: states may name it again
+    groupIndex.emplace(mesh.GroupNames.back(), index);
+    return index;
   };
   std::vector<std::vector<Int32>> stateGroup(n);
   std::vector<Int32> startGroup(n), startSmooth(n);
@@ -995,13 +1186,14 @@ bool Stitch(std::vector<ChunkResult>& chunks,
   }
 
   // The first chunk's arrays are moved in (its values are already final or
-  // are fixed in place); the others are appended array by array, each
+  // are fixed in place) and grown without filling (every value is written
+  // below); the others are appended array by array, each
   // chunk's part freed at once, so the peak stays near one copy of the data
   // plus its largest array, and less fresh memory is touched.
   mesh.NumTexCoords = static_cast<std::size_t>(total.T);
   mesh.NumNormals = static_cast<std::size_t>(total.N);
   mesh.Positions = std::move(chunks[0].Positions);
-  mesh.Positions.resize(static_cast<std::size_t>(total.V) * 3);
+  mesh.Positions.resize_uninitialized(static_cast<std::size_t>(total.V) * 3);
   ParallelFor(n,
     [&](std::size_t i)
     {
@@ -1015,7 +1207,7 @@ bool Stitch(std::vector<ChunkResult>& chunks,
     });
   // Chunk 0's relative corners need no shift (no vertices before it).
   mesh.FaceVertices = std::move(chunks[0].Corners);
-  mesh.FaceVertices.resize(static_cast<std::size_t>(total.Corners));
+  mesh.FaceVertices.resize_uninitialized(static_cast<std::size_t>(total.Corners));
   ParallelFor(n,
     [&](std::size_t i)
     {
@@ -1036,7 +1228,7 @@ bool Stitch(std::vector<ChunkResult>& chunks,
     });
   // Chunk 0's FaceEnds already start with 0 and need no shift.
   mesh.FaceOffsets = std::move(chunks[0].FaceEnds);
-  mesh.FaceOffsets.resize(static_cast<std::size_t>(total.Faces) + 1);
+  mesh.FaceOffsets.resize_uninitialized(static_cast<std::size_t>(total.Faces) + 1);
   ParallelFor(n,
     [&](std::size_t i)
     {
@@ -1053,9 +1245,9 @@ bool Stitch(std::vector<ChunkResult>& chunks,
     });
   const std::size_t firstFaces = chunks[0].FaceState.size();
   mesh.FaceGroup = std::move(chunks[0].FaceState);
-  mesh.FaceGroup.resize(static_cast<std::size_t>(total.Faces));
+  mesh.FaceGroup.resize_uninitialized(static_cast<std::size_t>(total.Faces));
   mesh.FaceSmoothing = std::move(chunks[0].FaceSmooth);
-  mesh.FaceSmoothing.resize(static_cast<std::size_t>(total.Faces));
+  mesh.FaceSmoothing.resize_uninitialized(static_cast<std::size_t>(total.Faces));
   ParallelFor(n,
     [&](std::size_t i)
     {
@@ -1078,7 +1270,7 @@ bool Stitch(std::vector<ChunkResult>& chunks,
     });
   const std::size_t firstLines = chunks[0].FaceLine.size();
   mesh.FaceLine = std::move(chunks[0].FaceLine);
-  mesh.FaceLine.resize(static_cast<std::size_t>(total.Faces));
+  mesh.FaceLine.resize_uninitialized(static_cast<std::size_t>(total.Faces));
   ParallelFor(n,
     [&](std::size_t i)
     {

@@ -38,7 +38,20 @@ public:
     this->Nodes.reserve(2 * points.size() / LeafSize + 2);
     if (!points.empty())
     {
-      this->BuildNode(0, static_cast<Int32>(points.size()));
+      Box box;
+      for (int a = 0; a < 3; ++a)
+      {
+        box.Lo[a] = box.Hi[a] = this->Items[0].P[a];
+      }
+      for (const Item& it : this->Items)
+      {
+        for (int a = 0; a < 3; ++a)
+        {
+          box.Lo[a] = std::min(box.Lo[a], it.P[a]);
+          box.Hi[a] = std::max(box.Hi[a], it.P[a]);
+        }
+      }
+      this->BuildNode(0, static_cast<Int32>(points.size()), box);
     }
   }
 
@@ -76,7 +89,14 @@ private:
     double Split;
   };
 
-  Int32 BuildNode(Int32 begin, Int32 end)
+  struct Box
+  {
+    double Lo[3], Hi[3];
+  };
+
+  /// `box` bounds the items (the parent's box cut at its split: no pass over
+  /// the items per node). Any split axis keeps the search exact.
+  Int32 BuildNode(Int32 begin, Int32 end, const Box& box)
   {
     const Int32 id = static_cast<Int32>(this->Nodes.size());
     this->Nodes.push_back(Node{ begin, end, -1, -1, 0, 0.0 });
@@ -84,24 +104,10 @@ private:
     {
       return id;
     }
-    double lo[3], hi[3];
-    for (int a = 0; a < 3; ++a)
-    {
-      lo[a] = hi[a] = this->Items[static_cast<std::size_t>(begin)].P[a];
-    }
-    for (Int32 i = begin; i < end; ++i)
-    {
-      const double* p = this->Items[static_cast<std::size_t>(i)].P;
-      for (int a = 0; a < 3; ++a)
-      {
-        lo[a] = std::min(lo[a], p[a]);
-        hi[a] = std::max(hi[a], p[a]);
-      }
-    }
     int axis = 0;
     for (int a = 1; a < 3; ++a)
     {
-      axis = hi[a] - lo[a] > hi[axis] - lo[axis] ? a : axis;
+      axis = box.Hi[a] - box.Lo[a] > box.Hi[axis] - box.Lo[axis] ? a : axis;
     }
     const Int32 mid = begin + (end - begin) / 2;
     std::nth_element(this->Items.begin() + begin,
@@ -109,8 +115,11 @@ private:
       this->Items.begin() + end,
       [axis](const Item& a, const Item& b) { return a.P[axis] < b.P[axis]; });
     const double split = this->Items[static_cast<std::size_t>(mid)].P[axis];
-    const Int32 left = this->BuildNode(begin, mid);
-    const Int32 right = this->BuildNode(mid, end);
+    Box leftBox = box, rightBox = box;
+    leftBox.Hi[axis] = split;
+    rightBox.Lo[axis] = split;
+    const Int32 left = this->BuildNode(begin, mid, leftBox);
+    const Int32 right = this->BuildNode(mid, end, rightBox);
     Node& n = this->Nodes[static_cast<std::size_t>(id)];
     n.Left = left;
     n.Right = right;
@@ -213,6 +222,22 @@ glm::dvec3 NewellSum(const glm::dvec3* p, std::size_t n, const std::int32_t* ord
   return nrm;
 }
 
+/// NewellSum of a quad: the same sums in the same order, with the corner
+/// wrap-around known at compile time (no integer division per corner).
+glm::dvec3 NewellSum4(const glm::dvec3* p)
+{
+  glm::dvec3 nrm(0.0);
+  for (std::size_t i = 0; i < 4; ++i)
+  {
+    const glm::dvec3& a = p[i];
+    const glm::dvec3& b = p[(i + 1) & 3];
+    nrm.x += (a.y - b.y) * (a.z + b.z);
+    nrm.y += (a.z - b.z) * (a.x + b.x);
+    nrm.z += (a.x - b.x) * (a.y + b.y);
+  }
+  return nrm;
+}
+
 /// Unit normal, or zero when the polygon has (almost) no area.
 glm::dvec3 UnitOrZero(const glm::dvec3& n, double width)
 {
@@ -226,7 +251,7 @@ glm::dvec3 UnitOrZero(const glm::dvec3& n, double width)
 
 /// Ends of a branch whatever the file order of its sections: the section
 /// farthest from the mean, and the one farthest from that.
-void Ends(const std::vector<CrossSection>& secs, glm::dvec3& a, glm::dvec3& b)
+void Ends(const SectionList& secs, glm::dvec3& a, glm::dvec3& b)
 {
   glm::dvec3 mean(0.0);
   for (const CrossSection& s : secs)
@@ -261,13 +286,15 @@ struct CentreLines
   std::vector<Int32> Prev, Next; // neighbours on the same branch, -1 at the ends
   std::vector<Int32> Owner;      // branch index per point
   PointGrid Grid;
+  std::vector<std::pair<double, std::size_t>> Order; // Add()'s scratch
 
-  void Add(const std::vector<CrossSection>& secs, Int32 owner)
+  void Add(const SectionList& secs, Int32 owner)
   {
     glm::dvec3 a, b;
     Ends(secs, a, b);
     const glm::dvec3 axis = b - a;
-    std::vector<std::pair<double, std::size_t>> order;
+    auto& order = this->Order; // scratch: no allocation per branch
+    order.clear();
     for (std::size_t i = 0; i < secs.size(); ++i)
     {
       order.emplace_back(glm::dot(secs[i].Center - a, axis), i);
@@ -311,7 +338,8 @@ struct CentreLines
 
 struct BranchInput
 {
-  std::string Name, LevelName, Group;
+  std::string Name, LevelName;
+  const std::string* Group = nullptr; // its group's name, in ObjMesh::GroupNames
   long Number = 0;
   std::size_t FaceBegin = 0, FaceEnd = 0; // into Builder::BranchFaces
 };
@@ -332,6 +360,9 @@ public:
   /// Section faces of the branches done by this worker, in section order;
   /// CrossSection::FaceBegin indexes here until the builder gathers them.
   std::vector<Int32> Faces;
+  /// Sections of the branches done by this worker, in branch order (one flat
+  /// array instead of one per branch: far fewer allocations and page faults).
+  LargeVector<CrossSection> Secs;
   /// (branch index, message) in branch order.
   std::vector<std::pair<std::size_t, std::string>> Warnings;
 
@@ -405,7 +436,8 @@ public:
     return count;
   }
 
-  /// Sections of one branch, appended to `out.Sections` (faces to Faces).
+  /// Sections of one branch, appended to Secs (faces to Faces); `out` only
+  /// names the branch in messages.
   bool BranchSections(const BranchInput& in,
     const Int32* faces,
     std::size_t index,
@@ -414,6 +446,21 @@ public:
   {
     const std::size_t n = in.FaceEnd - in.FaceBegin;
     const std::size_t base = this->Faces.size();
+    const std::size_t secBase = this->Secs.size();
+    if (this->SeparateQuads(faces, n))
+    {
+      // Every face is a component of its own (the usual Xfrog export): the
+      // same squares as below, in the same order, without union-find.
+      for (std::size_t k = 0; k < n; ++k)
+      {
+        const std::size_t c = this->FaceBegin(faces[k]);
+        this->Verts.assign(this->Mesh->FaceVertices.begin() + static_cast<std::ptrdiff_t>(c),
+          this->Mesh->FaceVertices.begin() + static_cast<std::ptrdiff_t>(c + 4));
+        this->Square(faces + k, 1);
+      }
+      this->MergeDuplicates(out.Name, secBase, base, index);
+      return true;
+    }
     const Int32 count = this->Components(faces, n, this->Comp);
     // Faces per component, in file order (counting sort).
     this->CompStart.assign(static_cast<std::size_t>(count) + 1, 0);
@@ -429,7 +476,6 @@ public:
       this->CompFaces[this->Fill[static_cast<std::size_t>(this->Comp[k])]++] = faces[k];
     }
     const auto& fv = this->Mesh->FaceVertices;
-    out.Sections.reserve(static_cast<std::size_t>(count)); // exact for squares
     for (Int32 c = 0; c < count; ++c)
     {
       const Int32* cf = this->CompFaces.data() + this->CompStart[static_cast<std::size_t>(c)];
@@ -453,22 +499,22 @@ public:
       }
       if (this->Verts.size() == 4)
       {
-        this->Square(cf, cn, out);
+        this->Square(cf, cn);
       }
-      else if (this->Verts.size() < 6 || !this->Tube(cf, cn, out))
+      else if (this->Verts.size() < 6 || !this->Tube(cf, cn))
       {
         const auto& lines = this->Mesh->FaceLine;
         const std::size_t f0 = static_cast<std::size_t>(cf[0]);
         error = *this->File + ":" + (f0 < lines.size() ? std::to_string(lines[f0]) : "?") +
-          ": group '" + in.Group + "'" +
-          (out.Name != in.Group ? " (branch '" + out.Name + "')" : std::string()) +
+          ": group '" + *in.Group + "'" +
+          (out.Name != *in.Group ? " (branch '" + out.Name + "')" : std::string()) +
           ": cross-section component of " + std::to_string(cn) + " face(s) and " +
           std::to_string(this->Verts.size()) +
           " vertices is neither a square nor a tube of equal rings";
         return false;
       }
     }
-    this->MergeDuplicates(out, base, index);
+    this->MergeDuplicates(out.Name, secBase, base, index);
     return true;
   }
 
@@ -488,6 +534,34 @@ private:
       v = p;
     }
     return v;
+  }
+
+  /// True if every face is a quad and no vertex is used twice in `faces`.
+  bool SeparateQuads(const Int32* faces, std::size_t n)
+  {
+    for (std::size_t k = 0; k < n; ++k)
+    {
+      if (this->FaceEnd(faces[k]) - this->FaceBegin(faces[k]) != 4)
+      {
+        return false;
+      }
+    }
+    this->MapVertices(faces, n);
+    const Int32 stamp = ++this->StampValue;
+    const auto& fv = this->Mesh->FaceVertices;
+    for (std::size_t k = 0; k < n; ++k)
+    {
+      for (std::size_t c = this->FaceBegin(faces[k]); c < this->FaceEnd(faces[k]); ++c)
+      {
+        const std::size_t v = this->Loc(fv[c]);
+        if (this->Stamp[v] == stamp)
+        {
+          return false;
+        }
+        this->Stamp[v] = stamp;
+      }
+    }
+    return true;
   }
 
   void MapVertices(const Int32* faces, std::size_t n)
@@ -530,7 +604,7 @@ private:
     }
   }
 
-  void Square(const Int32* cf, std::size_t cn, XfrogBranch& out)
+  void Square(const Int32* cf, std::size_t cn)
   {
     glm::dvec3 p[4];
     CrossSection s;
@@ -581,13 +655,21 @@ private:
       q[i] = p[order[i]];
     }
     // The ordered ring is robust to triangle winding; the first face picks the side.
-    glm::dvec3 nrm = NewellSum(q, 4);
-    this->Pts.clear();
-    for (std::size_t i = this->FaceBegin(cf[0]); i < this->FaceEnd(cf[0]); ++i)
+    glm::dvec3 nrm = NewellSum4(q);
+    const std::size_t f0 = this->FaceBegin(cf[0]), f1 = this->FaceEnd(cf[0]);
+    const Int32* fv = this->Mesh->FaceVertices.data();
+    const glm::dvec3* first = p; // a lone quad's corners are p, in order
+    if (f1 - f0 != 4 || !std::equal(fv + f0, fv + f1, this->Verts.begin()))
     {
-      this->Pts.push_back(this->Point(this->Mesh->FaceVertices[i]));
+      this->Pts.clear();
+      for (std::size_t i = f0; i < f1; ++i)
+      {
+        this->Pts.push_back(this->Point(fv[i]));
+      }
+      first = this->Pts.data();
     }
-    if (glm::dot(nrm, NewellSum(this->Pts.data(), this->Pts.size())) < 0.0)
+    const glm::dvec3 firstNrm = f1 - f0 == 4 ? NewellSum4(first) : NewellSum(first, f1 - f0);
+    if (glm::dot(nrm, firstNrm) < 0.0)
     {
       nrm = -nrm;
     }
@@ -595,11 +677,11 @@ private:
     s.FaceBegin = this->Faces.size();
     s.FaceCount = cn;
     this->Faces.insert(this->Faces.end(), cf, cf + cn);
-    out.Sections.push_back(s);
+    this->Secs.push_back(s);
   }
 
   /// Rings of an open tube: BFS layers from one boundary loop.
-  bool Tube(const Int32* cf, std::size_t cn, XfrogBranch& out)
+  bool Tube(const Int32* cf, std::size_t cn)
   {
     const auto& fv = this->Mesh->FaceVertices;
     const std::size_t nv = this->Verts.size();
@@ -730,7 +812,7 @@ private:
         }
       }
     }
-    const std::size_t first = out.Sections.size();
+    const std::size_t first = this->Secs.size();
     for (std::size_t l = 0; l < layers; ++l)
     {
       // Walk the ring along same-layer edges: it must be one closed loop.
@@ -785,7 +867,7 @@ private:
       s.Center /= static_cast<double>(k);
       s.Width = RingWidth(this->Ring, s.Center);
       s.Normal = UnitOrZero(NewellSum(this->Ring.data(), k), s.Width);
-      out.Sections.push_back(s);
+      this->Secs.push_back(s);
     }
     // A face belongs to the ring of its lowest layer (the last ring has none);
     // counting sort keeps file order within a ring.
@@ -806,7 +888,7 @@ private:
     const std::size_t base = this->Faces.size();
     for (std::size_t l = 0; l < layers; ++l)
     {
-      CrossSection& s = out.Sections[first + l];
+      CrossSection& s = this->Secs[first + l];
       s.FaceBegin = base + this->Fill[l];
       s.FaceCount = this->Fill[l + 1];
       this->Fill[l + 1] += this->Fill[l];
@@ -819,18 +901,22 @@ private:
     return true;
   }
 
-  /// `base`: where the branch starts in Faces.
-  void MergeDuplicates(XfrogBranch& b, std::size_t base, std::size_t index)
+  /// The branch's sections are Secs[secBase, end); `base`: where the branch
+  /// starts in Faces.
+  void MergeDuplicates(const std::string& name,
+    std::size_t secBase,
+    std::size_t base,
+    std::size_t index)
   {
-    auto& secs = b.Sections;
-    const std::size_t n = secs.size();
+    CrossSection* secs = this->Secs.data() + secBase;
+    const std::size_t n = this->Secs.size() - secBase;
     if (n < 2)
     {
       return;
     }
     glm::dvec3 lo = secs[0].Center, hi = lo;
     double maxWidth = 0.0;
-    for (const CrossSection& s : secs)
+    for (const CrossSection& s : SectionList(secs, n))
     {
       lo = glm::min(lo, s.Center);
       hi = glm::max(hi, s.Center);
@@ -934,9 +1020,10 @@ private:
         this->Faces.begin() + static_cast<std::ptrdiff_t>(to));
       to += secs[i].FaceCount;
     }
-    secs = std::move(kept);
+    std::copy(kept.begin(), kept.end(), secs);
+    this->Secs.resize(secBase + kept.size());
     this->Warnings.emplace_back(index,
-      "branch '" + b.Name + "': merged " + std::to_string(merged) + " duplicate cross-section(s)");
+      "branch '" + name + "': merged " + std::to_string(merged) + " duplicate cross-section(s)");
   }
 
   const ObjMesh* Mesh;
@@ -1043,12 +1130,13 @@ private:
     return true;
   }
 
-  bool IsLeafName(const std::string& name) const
+  /// `patterns`: the leaf patterns, lower-cased once by the caller.
+  static bool IsLeafName(const std::string& name, const std::vector<std::string>& patterns)
   {
     const std::string lower = Lower(name);
-    for (const std::string& pattern : this->Options.LeafPatterns)
+    for (const std::string& pattern : patterns)
     {
-      if (!pattern.empty() && lower.find(Lower(pattern)) != std::string::npos)
+      if (!pattern.empty() && lower.find(pattern) != std::string::npos)
       {
         return true;
       }
@@ -1082,11 +1170,16 @@ private:
     }
 
     // Arbaro: some branch-like group holds several smoothing groups.
+    std::vector<std::string> patterns;
+    for (const std::string& pattern : this->Options.LeafPatterns)
+    {
+      patterns.push_back(Lower(pattern));
+    }
     std::vector<char> leaf(ng, 0);
     bool arbaro = false;
     for (std::size_t g = 0; g < ng; ++g)
     {
-      leaf[g] = this->IsLeafName(m.GroupNames[g]);
+      leaf[g] = IsLeafName(m.GroupNames[g], patterns);
       Int32 first = 0;
       for (std::size_t k = start[g]; k < start[g + 1] && !leaf[g] && !arbaro; ++k)
       {
@@ -1101,6 +1194,7 @@ private:
 
     this->LeafFace.assign(nf, 0);
     this->BranchFaces.reserve(nf);
+    this->Inputs.reserve(ng); // one per group, except in Arbaro files
     std::vector<std::pair<Int32, Int32>> bySmoothing;
     for (std::size_t g = 0; g < ng; ++g)
     {
@@ -1129,8 +1223,8 @@ private:
       {
         BranchInput b;
         b.Name = name;
-        b.LevelName = prefix;
-        b.Group = name;
+        b.LevelName = std::move(prefix);
+        b.Group = &name;
         b.Number = number;
         b.FaceBegin = this->BranchFaces.size();
         this->BranchFaces.insert(
@@ -1152,7 +1246,7 @@ private:
         BranchInput b;
         b.Name = name + "/s" + std::to_string(s);
         b.LevelName = name;
-        b.Group = name;
+        b.Group = &name;
         b.Number = s;
         b.FaceBegin = this->BranchFaces.size();
         for (; k < bySmoothing.size() && bySmoothing[k].first == s; ++k)
@@ -1196,9 +1290,18 @@ private:
     bounds[0] = 0;
     std::vector<std::string> errors(nt);
     std::vector<char> failed(nt, 0);
+    this->SectionFirst.assign(nb, 0);
+    this->SectionCount.assign(nb, 0);
     auto run = [&](std::size_t t)
     {
       SectionWorker& worker = this->Workers[t];
+      if (bounds[t] < bounds[t + 1])
+      {
+        // Squares give at most one section per face: no regrowth (untouched
+        // capacity costs no memory).
+        worker.Secs.reserve(this->Inputs[bounds[t + 1] - 1].FaceEnd -
+          this->Inputs[bounds[t]].FaceBegin + bounds[t + 1] - bounds[t]);
+      }
       for (std::size_t b = bounds[t]; b < bounds[t + 1]; ++b)
       {
         BranchInput& in = this->Inputs[b];
@@ -1207,11 +1310,13 @@ private:
         out.Name = std::move(in.Name);
         out.LevelName = std::move(in.LevelName);
         out.Number = in.Number;
+        this->SectionFirst[b] = worker.Secs.size();
         if (!worker.BranchSections(in, this->BranchFaces.data() + in.FaceBegin, b, out, errors[t]))
         {
           failed[t] = 1;
           return;
         }
+        this->SectionCount[b] = worker.Secs.size() - this->SectionFirst[b];
       }
     };
     std::vector<std::thread> threads;
@@ -1240,10 +1345,19 @@ private:
       }
       worker.Warnings.clear();
     }
+    // The workers' tables are complete: the views stay valid until GatherFaces.
+    for (std::size_t b = 0; b < nb; ++b)
+    {
+      this->Tree.Branches[b].Sections =
+        SectionList(this->Workers[static_cast<std::size_t>(this->BranchWorker[b])].Secs.data() +
+            this->SectionFirst[b],
+          this->SectionCount[b]);
+    }
     return true;
   }
 
-  /// Section faces into XfrogTree::SectionFaces, in (sorted) branch order.
+  /// Section faces into XfrogTree::SectionFaces, in (sorted) branch order, and
+  /// the workers' section tables into XfrogTree::SectionStorage.
   void GatherFaces()
   {
     auto& tree = this->Tree;
@@ -1261,13 +1375,15 @@ private:
     std::size_t next = 0;
     for (std::size_t b = 0; b < tree.Branches.size(); ++b)
     {
-      const auto& from = this
-                           ->Workers[static_cast<std::size_t>(
-                             this->BranchWorker[static_cast<std::size_t>(oldIndex[b])])]
-                           .Faces;
-      for (CrossSection& s : tree.Branches[b].Sections)
+      const std::size_t old = static_cast<std::size_t>(oldIndex[b]);
+      SectionWorker& worker = this->Workers[static_cast<std::size_t>(this->BranchWorker[old])];
+      // The sections stay where their worker put them (the views already
+      // point there); only their face ranges move to the gathered order.
+      CrossSection* secs = worker.Secs.data() + this->SectionFirst[old];
+      for (std::size_t k = 0; k < this->SectionCount[old]; ++k)
       {
-        std::copy_n(from.begin() + static_cast<std::ptrdiff_t>(s.FaceBegin),
+        CrossSection& s = secs[k];
+        std::copy_n(worker.Faces.begin() + static_cast<std::ptrdiff_t>(s.FaceBegin),
           s.FaceCount,
           tree.SectionFaces.begin() + static_cast<std::ptrdiff_t>(next));
         s.FaceBegin = next;
@@ -1277,6 +1393,8 @@ private:
     for (SectionWorker& worker : this->Workers)
     {
       worker.Faces = std::vector<Int32>();
+      // A move keeps the buffer, so the views stay valid.
+      tree.SectionStorage.push_back(std::move(worker.Secs));
     }
   }
 
@@ -1316,7 +1434,7 @@ private:
         auto it = index.find(branches[b].LevelName);
         if (it == index.end())
         {
-          error = this->File + ": group '" + this->Inputs[b].Group + "': level '" +
+          error = this->File + ": group '" + *this->Inputs[b].Group + "': level '" +
             branches[b].LevelName + "' is not among the given level names (" +
             JoinNames(this->Options.LevelNames) + ")";
           return false;
@@ -1491,24 +1609,56 @@ private:
   void SortBranches()
   {
     auto& branches = this->Tree.Branches;
-    std::vector<std::size_t> order(branches.size());
-    std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(),
-      order.end(),
-      [&branches](std::size_t a, std::size_t b)
-      {
-        return branches[a].Level != branches[b].Level ? branches[a].Level < branches[b].Level
-                                                      : branches[a].Number < branches[b].Number;
-      });
-    std::vector<XfrogBranch> sorted;
-    sorted.reserve(branches.size());
-    this->NewIndex.resize(branches.size());
-    for (const std::size_t i : order)
+    // Sort compact keys, not the branches (fewer cache misses).
+    struct Key
     {
-      this->NewIndex[i] = static_cast<Int32>(sorted.size());
-      sorted.push_back(std::move(branches[i]));
+      int Level;
+      long Number;
+      std::size_t Index;
+    };
+    std::vector<Key> keys(branches.size());
+    for (std::size_t i = 0; i < branches.size(); ++i)
+    {
+      keys[i] = Key{ branches[i].Level, branches[i].Number, i };
     }
-    branches = std::move(sorted);
+    std::stable_sort(keys.begin(),
+      keys.end(),
+      [](const Key& a, const Key& b)
+      { return a.Level != b.Level ? a.Level < b.Level : a.Number < b.Number; });
+    std::vector<std::size_t> order(branches.size());
+    for (std::size_t i = 0; i < keys.size(); ++i)
+    {
+      order[i] = keys[i].Index;
+    }
+    this->NewIndex.resize(branches.size());
+    for (std::size_t i = 0; i < order.size(); ++i)
+    {
+      this->NewIndex[order[i]] = static_cast<Int32>(i);
+    }
+    // Permute in place, cycle by cycle (no second array of branches):
+    // position j receives the branch that was at order[j].
+    std::vector<char> placed(branches.size(), 0);
+    for (std::size_t i = 0; i < branches.size(); ++i)
+    {
+      if (placed[i])
+      {
+        continue;
+      }
+      XfrogBranch first = std::move(branches[i]);
+      std::size_t j = i;
+      for (;;)
+      {
+        placed[j] = 1;
+        const std::size_t from = order[j];
+        if (from == i)
+        {
+          branches[j] = std::move(first);
+          break;
+        }
+        branches[j] = std::move(branches[from]);
+        j = from;
+      }
+    }
   }
 
   void Leaves()
@@ -1643,6 +1793,8 @@ private:
 
   std::vector<SectionWorker> Workers; // per thread, from Sections()
   std::vector<Int32> BranchWorker;    // branch index before sorting -> its worker
+  // Per branch before sorting: its sections in its worker's Secs.
+  std::vector<std::size_t> SectionFirst, SectionCount;
 };
 
 } // namespace

@@ -33,6 +33,30 @@ struct CrossSection
   std::size_t FaceCount = 0;
 };
 
+/// A branch's cross-sections: a read-only view into XfrogTree::SectionStorage
+/// (a few flat arrays for the whole tree, not one allocation per branch).
+class SectionList
+{
+public:
+  SectionList() = default;
+  SectionList(const CrossSection* first, std::size_t count)
+    : First(first)
+    , Count(count)
+  {
+  }
+  std::size_t size() const { return this->Count; }
+  bool empty() const { return this->Count == 0; }
+  const CrossSection* begin() const { return this->First; }
+  const CrossSection* end() const { return this->First + this->Count; }
+  const CrossSection& operator[](std::size_t i) const { return this->First[i]; }
+  const CrossSection& front() const { return this->First[0]; }
+  const CrossSection& back() const { return this->First[this->Count - 1]; }
+
+private:
+  const CrossSection* First = nullptr;
+  std::size_t Count = 0;
+};
+
 struct XfrogBranch
 {
   std::string Name;      ///< e.g. "Branch12" (Arbaro: "stems_1/s7")
@@ -40,14 +64,26 @@ struct XfrogBranch
   long Number = 0;       ///< e.g. 12
   int Level = -1;        ///< index into XfrogTree::LevelNames, 0 = trunk level
   /// In file order, duplicates merged. Ordering root->tip is the skeleton's job.
-  std::vector<CrossSection> Sections;
+  SectionList Sections;
 };
 
 struct XfrogTree
 {
+  // Move-only: the branches' SectionList views point into SectionStorage's
+  // buffers, which a move keeps and a copy would not.
+  XfrogTree() = default;
+  XfrogTree(XfrogTree&&) = default;
+  XfrogTree& operator=(XfrogTree&&) = default;
+  XfrogTree(const XfrogTree&) = delete;
+  XfrogTree& operator=(const XfrogTree&) = delete;
+
   std::vector<std::string> LevelNames; ///< root level first
   bool LevelsInferred = false;         ///< true when the order was not given
   std::vector<XfrogBranch> Branches;   ///< sorted by (Level, Number)
+  /// Backs the XfrogBranch::Sections views: one array per builder thread, each
+  /// holding its branches' sections back to back. Few big blocks on huge pages
+  /// instead of one small allocation per branch: far fewer first-touch faults.
+  std::vector<LargeVector<CrossSection>> SectionStorage;
   /// Faces of all sections, in branch then section order (see CrossSection).
   std::vector<std::int32_t> SectionFaces;
   std::vector<std::int32_t> LeafFaces; ///< faces of leaf/non-branch groups
