@@ -15,7 +15,6 @@
 #include <limits>
 #include <string_view>
 #include <thread>
-#include <unordered_map>
 
 namespace treeremodel
 {
@@ -1066,6 +1065,54 @@ std::vector<ChunkResult> ParseChunks(const char* data,
   return chunks;
 }
 
+/// Group name -> index, open addressing over views of strings that outlive
+/// it. Sized once for every name a file can hold: no rehash, and no
+/// allocation per name (unlike std::unordered_map, whose nodes are costly to
+/// allocate and first touch for ~10^5 groups).
+class NameIndex
+{
+public:
+  struct Slot
+  {
+    const char* Data = nullptr;
+    std::size_t Size = 0;
+    Int32 Index = -1; // -1: empty
+  };
+
+  explicit NameIndex(std::size_t maxNames)
+  {
+    std::size_t n = 16;
+    while (n < 2 * maxNames)
+    {
+      n *= 2;
+    }
+    this->Slots.resize(n);
+    this->Mask = n - 1;
+  }
+
+  /// The slot holding `name`, or the empty one where it belongs.
+  Slot& Lookup(std::string_view name)
+  {
+    std::uint64_t h = 1469598103934665603ull; // FNV-1a
+    for (const char c : name)
+    {
+      h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ull;
+    }
+    for (std::size_t i = static_cast<std::size_t>(h) & this->Mask;; i = (i + 1) & this->Mask)
+    {
+      Slot& slot = this->Slots[i];
+      if (slot.Index < 0 || std::string_view(slot.Data, slot.Size) == name)
+      {
+        return slot;
+      }
+    }
+  }
+
+private:
+  std::vector<Slot> Slots;
+  std::size_t Mask = 0;
+};
+
 std::string LineError(const std::string& name, Int64 line, const std::string& what)
 {
   return name + ":" + std::to_string(line) + ": " + what;
@@ -1134,20 +1181,20 @@ bool Stitch(std::vector<ChunkResult>& chunks,
   // are views of them (no second copy of every name).
   mesh.GroupNames.reserve(numNames);
   mesh.GroupNames.assign(1, "default");
-  std::unordered_map<std::string_view, Int32> groupIndex;
-  groupIndex.reserve(numNames);
-  groupIndex.emplace(mesh.GroupNames[0], 0);
+  NameIndex groupIndex(numNames);
+  groupIndex.Lookup(mesh.GroupNames[0]) =
+    NameIndex::Slot{ mesh.GroupNames[0].data(), mesh.GroupNames[0].size(), 0 };
   auto intern = [&](const std::string& s)
   {
-    const auto found = groupIndex.find(s);
-    if (found != groupIndex.end())
+    NameIndex::Slot& slot = groupIndex.Lookup(s);
+    if (slot.Index < 0)
     {
-      return found->second;
+      mesh.GroupNames.push_back(s); // a copy: states may name it again
+      const std::string& kept = mesh.GroupNames.back();
+      slot =
+        NameIndex::Slot{ kept.data(), kept.size(), static_cast<Int32>(mesh.GroupNames.size() - 1) };
     }
-    const Int32 index = static_cast<Int32>(mesh.GroupNames.size());
-    mesh.GroupNames.push_back(s); // a copy: states may name it again
-    groupIndex.emplace(mesh.GroupNames.back(), index);
-    return index;
+    return slot.Index;
   };
   std::vector<std::vector<Int32>> stateGroup(n);
   std::vector<Int32> startGroup(n), startSmooth(n);

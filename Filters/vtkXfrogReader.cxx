@@ -25,6 +25,8 @@
 #include <cstring>
 #include <limits>
 #include <new>
+#include <system_error>
+#include <thread>
 #include <type_traits>
 
 vtkStandardNewMacro(vtkXfrogReader);
@@ -349,30 +351,65 @@ int vtkXfrogReader::RequestData(vtkInformation*,
   double* centerOut = sectionCenter->GetPointer(0);
   double* normalOut = sectionNormal->GetPointer(0);
   double* widthOut = sectionWidth->GetPointer(0);
-  vtkIdType section = 0;
+  int* offsetOut = sectionOffset->GetPointer(0);
+  int section = 0;
   for (vtkIdType b = 0; b < numBranches; ++b)
   {
-    const auto& branch = tree.Branches[b];
-    branchName->SetValue(b, branch.Name);
-    branchLevel->SetValue(b, branch.Level);
-    sectionOffset->SetValue(b, static_cast<int>(section));
-    for (std::size_t s = 0; s < branch.Sections.size(); ++s, ++section)
+    offsetOut[b] = section;
+    section += static_cast<int>(tree.Branches[b].Sections.size());
+  }
+  offsetOut[numBranches] = section;
+  auto fill = [&](vtkIdType first, vtkIdType last)
+  {
+    for (vtkIdType b = first; b < last; ++b)
     {
-      const auto& cs = branch.Sections[s];
-      const std::size_t t = static_cast<std::size_t>(section);
-      centerOut[3 * t] = cs.Center.x;
-      centerOut[3 * t + 1] = cs.Center.y;
-      centerOut[3 * t + 2] = cs.Center.z;
-      normalOut[3 * t] = cs.Normal.x;
-      normalOut[3 * t + 1] = cs.Normal.y;
-      normalOut[3 * t + 2] = cs.Normal.z;
-      widthOut[t] = cs.Width;
-      std::fill_n(branchIdOut + cs.FaceBegin, cs.FaceCount, static_cast<int>(b));
-      std::fill_n(levelOut + cs.FaceBegin, cs.FaceCount, branch.Level);
-      std::fill_n(sectionOut + cs.FaceBegin, cs.FaceCount, static_cast<int>(s));
+      const auto& branch = tree.Branches[b];
+      for (std::size_t s = 0; s < branch.Sections.size(); ++s)
+      {
+        const auto& cs = branch.Sections[s];
+        const std::size_t t = static_cast<std::size_t>(offsetOut[b]) + s;
+        centerOut[3 * t] = cs.Center.x;
+        centerOut[3 * t + 1] = cs.Center.y;
+        centerOut[3 * t + 2] = cs.Center.z;
+        normalOut[3 * t] = cs.Normal.x;
+        normalOut[3 * t + 1] = cs.Normal.y;
+        normalOut[3 * t + 2] = cs.Normal.z;
+        widthOut[t] = cs.Width;
+        std::fill_n(branchIdOut + cs.FaceBegin, cs.FaceCount, static_cast<int>(b));
+        std::fill_n(levelOut + cs.FaceBegin, cs.FaceCount, branch.Level);
+        std::fill_n(sectionOut + cs.FaceBegin, cs.FaceCount, static_cast<int>(s));
+      }
+    }
+  };
+  // The second half of the branches (by sections) on a second thread: first
+  // touches of these fresh arrays are most of the cost, and they fault in
+  // parallel. Small trees are not worth a thread.
+  const vtkIdType half = section < (1 << 16)
+    ? numBranches
+    : static_cast<vtkIdType>(
+        std::upper_bound(offsetOut, offsetOut + numBranches, section / 2) - offsetOut);
+  std::thread second;
+  if (half < numBranches)
+  {
+    try
+    {
+      second = std::thread(fill, half, numBranches);
+    }
+    catch (const std::system_error&)
+    {
+      fill(half, numBranches);
     }
   }
-  sectionOffset->SetValue(numBranches, static_cast<int>(section));
+  fill(0, half); // cannot throw: the thread is always joined
+  if (second.joinable())
+  {
+    second.join();
+  }
+  for (vtkIdType b = 0; b < numBranches; ++b)
+  {
+    branchName->SetValue(b, tree.Branches[b].Name);
+    branchLevel->SetValue(b, tree.Branches[b].Level);
+  }
   branches->GetCellData()->AddArray(branchId);
   branches->GetCellData()->AddArray(level);
   branches->GetCellData()->AddArray(crossSection);
