@@ -336,11 +336,11 @@ struct CentreLines
   }
 };
 
+/// Where a branch's faces are (its name and number go straight into
+/// XfrogTree::Branches, in the same order).
 struct BranchInput
 {
-  std::string Name, LevelName;
-  const std::string* Group = nullptr; // its group's name, in ObjMesh::GroupNames
-  long Number = 0;
+  const std::string* Group = nullptr;     // its group's name, in ObjMesh::GroupNames
   std::size_t FaceBegin = 0, FaceEnd = 0; // into Builder::BranchFaces
 };
 
@@ -674,8 +674,8 @@ private:
       nrm = -nrm;
     }
     s.Normal = UnitOrZero(nrm, s.Width);
-    s.FaceBegin = this->Faces.size();
-    s.FaceCount = cn;
+    s.FaceBegin = static_cast<std::uint32_t>(this->Faces.size());
+    s.FaceCount = static_cast<std::uint32_t>(cn);
     this->Faces.insert(this->Faces.end(), cf, cf + cn);
     this->Secs.push_back(s);
   }
@@ -889,8 +889,8 @@ private:
     for (std::size_t l = 0; l < layers; ++l)
     {
       CrossSection& s = this->Secs[first + l];
-      s.FaceBegin = base + this->Fill[l];
-      s.FaceCount = this->Fill[l + 1];
+      s.FaceBegin = static_cast<std::uint32_t>(base + this->Fill[l]);
+      s.FaceCount = static_cast<std::uint32_t>(this->Fill[l + 1]);
       this->Fill[l + 1] += this->Fill[l];
     }
     this->Faces.resize(base + cn);
@@ -1001,7 +1001,7 @@ private:
     std::size_t next = base;
     for (CrossSection& s : kept)
     {
-      s.FaceBegin = next;
+      s.FaceBegin = static_cast<std::uint32_t>(next);
       next += s.FaceCount;
     }
     const std::vector<Int32> old(
@@ -1195,6 +1195,7 @@ private:
     this->LeafFace.assign(nf, 0);
     this->BranchFaces.reserve(nf);
     this->Inputs.reserve(ng); // one per group, except in Arbaro files
+    this->Tree.Branches.reserve(ng);
     std::vector<std::pair<Int32, Int32>> bySmoothing;
     for (std::size_t g = 0; g < ng; ++g)
     {
@@ -1221,16 +1222,17 @@ private:
       }
       if (!arbaro)
       {
+        XfrogBranch& out = this->Tree.Branches.emplace_back();
+        out.Name = name;
+        out.LevelName = std::move(prefix);
+        out.Number = number;
         BranchInput b;
-        b.Name = name;
-        b.LevelName = std::move(prefix);
         b.Group = &name;
-        b.Number = number;
         b.FaceBegin = this->BranchFaces.size();
         this->BranchFaces.insert(
           this->BranchFaces.end(), byGroup.begin() + start[g], byGroup.begin() + start[g + 1]);
         b.FaceEnd = this->BranchFaces.size();
-        this->Inputs.push_back(std::move(b));
+        this->Inputs.push_back(b);
         continue;
       }
       // Arbaro: the group is a level, each smoothing group one branch.
@@ -1243,18 +1245,19 @@ private:
       for (std::size_t k = 0; k < bySmoothing.size();)
       {
         const Int32 s = bySmoothing[k].first;
+        XfrogBranch& out = this->Tree.Branches.emplace_back();
+        out.Name = name + "/s" + std::to_string(s);
+        out.LevelName = name;
+        out.Number = s;
         BranchInput b;
-        b.Name = name + "/s" + std::to_string(s);
-        b.LevelName = name;
         b.Group = &name;
-        b.Number = s;
         b.FaceBegin = this->BranchFaces.size();
         for (; k < bySmoothing.size() && bySmoothing[k].first == s; ++k)
         {
           this->BranchFaces.push_back(bySmoothing[k].second);
         }
         b.FaceEnd = this->BranchFaces.size();
-        this->Inputs.push_back(std::move(b));
+        this->Inputs.push_back(b);
       }
     }
     if (this->Inputs.empty())
@@ -1268,7 +1271,6 @@ private:
   bool Sections(std::string& error)
   {
     const std::size_t nb = this->Inputs.size();
-    this->Tree.Branches.resize(nb);
     // Branches are independent: contiguous runs of them (balanced by face
     // count) go to the threads, and results are merged in branch order.
     const std::size_t nf = this->BranchFaces.size();
@@ -1304,12 +1306,9 @@ private:
       }
       for (std::size_t b = bounds[t]; b < bounds[t + 1]; ++b)
       {
-        BranchInput& in = this->Inputs[b];
+        const BranchInput& in = this->Inputs[b];
         XfrogBranch& out = this->Tree.Branches[b];
         this->BranchWorker[b] = static_cast<Int32>(t);
-        out.Name = std::move(in.Name);
-        out.LevelName = std::move(in.LevelName);
-        out.Number = in.Number;
         this->SectionFirst[b] = worker.Secs.size();
         if (!worker.BranchSections(in, this->BranchFaces.data() + in.FaceBegin, b, out, errors[t]))
         {
@@ -1386,7 +1385,7 @@ private:
         std::copy_n(worker.Faces.begin() + static_cast<std::ptrdiff_t>(s.FaceBegin),
           s.FaceCount,
           tree.SectionFaces.begin() + static_cast<std::ptrdiff_t>(next));
-        s.FaceBegin = next;
+        s.FaceBegin = static_cast<std::uint32_t>(next);
         next += s.FaceCount;
       }
     }

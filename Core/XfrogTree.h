@@ -15,6 +15,8 @@
 
 #include <glm/vec3.hpp>
 
+#include <cstdint>
+
 #include <string>
 #include <vector>
 
@@ -29,8 +31,9 @@ struct CrossSection
   glm::dvec3 Normal{ 0.0 }; ///< plane normal (unit, or zero when degenerate)
   /// Faces of this section (indices into ObjMesh): XfrogTree::SectionFaces
   /// [FaceBegin, FaceBegin + FaceCount). One flat array, not one per section.
-  std::size_t FaceBegin = 0;
-  std::size_t FaceCount = 0;
+  /// 32-bit like every face index here (a smaller table: less memory to touch).
+  std::uint32_t FaceBegin = 0;
+  std::uint32_t FaceCount = 0;
 };
 
 /// A branch's cross-sections: a read-only view into XfrogTree::SectionStorage
