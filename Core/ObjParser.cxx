@@ -1234,103 +1234,119 @@ bool Stitch(std::vector<ChunkResult>& chunks,
 
   // The first chunk's arrays are moved in (its values are already final or
   // are fixed in place) and grown without filling (every value is written
-  // below); the others are appended array by array, each
-  // chunk's part freed at once, so the peak stays near one copy of the data
-  // plus its largest array, and less fresh memory is touched.
+  // below); the others are appended array by array.
   mesh.NumTexCoords = static_cast<std::size_t>(total.T);
   mesh.NumNormals = static_cast<std::size_t>(total.N);
+  // Every chunk's values are split over all threads (not one chunk per
+  // thread): chunk 0 is in place already, and the first touch of the grown
+  // arrays costs more than the copy itself.
+  auto eachPart = [n](auto count, auto fn)
+  {
+    ParallelFor(n,
+      [&](std::size_t t)
+      {
+        for (std::size_t i = 0; i < n; ++i)
+        {
+          const std::size_t m = count(i);
+          fn(i, m * t / n, m * (t + 1) / n);
+        }
+      });
+  };
+  // Each array of the chunks is freed once copied: the peak stays near one
+  // copy of the data plus its largest array.
+  auto freeEach = [&chunks](auto release)
+  {
+    for (ChunkResult& c : chunks)
+    {
+      release(c);
+    }
+  };
   mesh.Positions = std::move(chunks[0].Positions);
   mesh.Positions.resize_uninitialized(static_cast<std::size_t>(total.V) * 3);
-  ParallelFor(n,
-    [&](std::size_t i)
+  eachPart([&](std::size_t i) { return i > 0 ? chunks[i].Positions.size() : 0; },
+    [&](std::size_t i, std::size_t b, std::size_t e)
     {
-      if (i > 0)
-      {
-        std::copy(chunks[i].Positions.begin(),
-          chunks[i].Positions.end(),
-          mesh.Positions.begin() + prefix[i].V * 3);
-        LargeVector<float>().swap(chunks[i].Positions);
-      }
+      std::copy(chunks[i].Positions.begin() + b,
+        chunks[i].Positions.begin() + e,
+        mesh.Positions.begin() + prefix[i].V * 3 + b);
     });
+  freeEach([](ChunkResult& c) { LargeVector<float>().swap(c.Positions); });
   // Chunk 0's relative corners need no shift (no vertices before it).
   mesh.FaceVertices = std::move(chunks[0].Corners);
   mesh.FaceVertices.resize_uninitialized(static_cast<std::size_t>(total.Corners));
-  ParallelFor(n,
-    [&](std::size_t i)
+  eachPart([&](std::size_t i) { return i > 0 ? chunks[i].Corners.size() : 0; },
+    [&](std::size_t i, std::size_t b, std::size_t e)
     {
-      ChunkResult& c = chunks[i];
-      if (i > 0)
+      const ChunkResult& c = chunks[i];
+      Int32* out = mesh.FaceVertices.data() + prefix[i].Corners;
+      const Int32 add = static_cast<Int32>(prefix[i].V);
+      for (std::size_t k = b; k < e; ++k)
       {
-        Int32* out = mesh.FaceVertices.data() + prefix[i].Corners;
-        const Int32 add = static_cast<Int32>(prefix[i].V);
-        const std::size_t m = c.Corners.size();
-        for (std::size_t k = 0; k < m; ++k)
-        {
-          const bool rel = k / 64 < c.RelBits.size() && ((c.RelBits[k / 64] >> (k % 64)) & 1);
-          out[k] = c.Corners[k] + (rel ? add : 0);
-        }
-        LargeVector<Int32>().swap(c.Corners);
+        const bool rel = k / 64 < c.RelBits.size() && ((c.RelBits[k / 64] >> (k % 64)) & 1);
+        out[k] = c.Corners[k] + (rel ? add : 0);
       }
+    });
+  freeEach(
+    [](ChunkResult& c)
+    {
+      LargeVector<Int32>().swap(c.Corners);
       std::vector<std::uint64_t>().swap(c.RelBits);
     });
   // Chunk 0's FaceEnds already start with 0 and need no shift.
   mesh.FaceOffsets = std::move(chunks[0].FaceEnds);
   mesh.FaceOffsets.resize_uninitialized(static_cast<std::size_t>(total.Faces) + 1);
-  ParallelFor(n,
-    [&](std::size_t i)
+  eachPart([&](std::size_t i) { return i > 0 ? chunks[i].FaceEnds.size() : 0; },
+    [&](std::size_t i, std::size_t b, std::size_t e)
     {
-      ChunkResult& c = chunks[i];
-      if (i > 0)
+      Int64* out = mesh.FaceOffsets.data() + prefix[i].Faces + 1;
+      for (std::size_t k = b; k < e; ++k)
       {
-        Int64* out = mesh.FaceOffsets.data() + prefix[i].Faces + 1;
-        for (std::size_t k = 0; k < c.FaceEnds.size(); ++k)
-        {
-          out[k] = c.FaceEnds[k] + prefix[i].Corners;
-        }
-        LargeVector<Int64>().swap(c.FaceEnds);
+        out[k] = chunks[i].FaceEnds[k] + prefix[i].Corners;
       }
     });
+  freeEach([](ChunkResult& c) { LargeVector<Int64>().swap(c.FaceEnds); });
   const std::size_t firstFaces = chunks[0].FaceState.size();
   mesh.FaceGroup = std::move(chunks[0].FaceState);
   mesh.FaceGroup.resize_uninitialized(static_cast<std::size_t>(total.Faces));
   mesh.FaceSmoothing = std::move(chunks[0].FaceSmooth);
   mesh.FaceSmoothing.resize_uninitialized(static_cast<std::size_t>(total.Faces));
-  ParallelFor(n,
-    [&](std::size_t i)
+  eachPart([&](std::size_t i) { return i == 0 ? firstFaces : chunks[i].FaceState.size(); },
+    [&](std::size_t i, std::size_t b, std::size_t e)
     {
-      ChunkResult& c = chunks[i];
+      const ChunkResult& c = chunks[i];
       Int32* group = mesh.FaceGroup.data() + prefix[i].Faces;
       Int32* smooth = mesh.FaceSmoothing.data() + prefix[i].Faces;
       // Chunk 0 is resolved in place (each value read before it is written).
       const Int32* state = i == 0 ? group : c.FaceState.data();
       const Int32* smoothIn = i == 0 ? smooth : c.FaceSmooth.data();
-      const std::size_t m = i == 0 ? firstFaces : c.FaceState.size();
-      for (std::size_t k = 0; k < m; ++k)
+      for (std::size_t k = b; k < e; ++k)
       {
-        const Int32 s = state[k];
-        group[k] = s == Unset ? startGroup[i] : stateGroup[i][static_cast<std::size_t>(s)];
+        const Int32 st = state[k];
+        group[k] = st == Unset ? startGroup[i] : stateGroup[i][static_cast<std::size_t>(st)];
         const Int32 sm = smoothIn[k];
         smooth[k] = sm == Unset ? startSmooth[i] : sm;
       }
+    });
+  freeEach(
+    [](ChunkResult& c)
+    {
       LargeVector<Int32>().swap(c.FaceState);
       LargeVector<Int32>().swap(c.FaceSmooth);
     });
   const std::size_t firstLines = chunks[0].FaceLine.size();
   mesh.FaceLine = std::move(chunks[0].FaceLine);
   mesh.FaceLine.resize_uninitialized(static_cast<std::size_t>(total.Faces));
-  ParallelFor(n,
-    [&](std::size_t i)
+  eachPart([&](std::size_t i) { return i == 0 ? firstLines : chunks[i].FaceLine.size(); },
+    [&](std::size_t i, std::size_t b, std::size_t e)
     {
-      ChunkResult& c = chunks[i];
       Int64* out = mesh.FaceLine.data() + prefix[i].Faces;
-      const Int64* in = i == 0 ? out : c.FaceLine.data();
-      const std::size_t m = i == 0 ? firstLines : c.FaceLine.size();
-      for (std::size_t k = 0; k < m; ++k)
+      const Int64* in = i == 0 ? out : chunks[i].FaceLine.data();
+      for (std::size_t k = b; k < e; ++k)
       {
         out[k] = in[k] + prefix[i].Lines + 1;
       }
-      LargeVector<Int64>().swap(c.FaceLine);
     });
+  freeEach([](ChunkResult& c) { LargeVector<Int64>().swap(c.FaceLine); });
   mesh.NumSkippedStatements = 0;
   for (const ChunkResult& c : chunks)
   {

@@ -228,6 +228,113 @@ vtkNew<vtkIntArray> MakeIntArray(const char* name, vtkIdType size)
   AllocateValues(array.Get(), size);
   return array;
 }
+
+/// The biggest output arrays (per face: BranchId, Level, CrossSection; per
+/// section: SectionCenter, SectionNormal, SectionWidth), allocated and first
+/// touched on a second thread while the tree is built. First touches of
+/// fresh memory are what a cold read spends most of its system time on, and
+/// most of the tree build runs on one core. Sized for every face being a
+/// branch face and a section (sections never outnumber faces); the reader
+/// falls back to exact fresh arrays when they do not fit (or would waste
+/// much). Unused blocks are freed here; adopted ones by VTK.
+class PreparedArrays
+{
+public:
+  enum Block
+  {
+    BranchIdBlock,
+    LevelBlock,
+    SectionBlock,
+    CenterBlock,
+    NormalBlock,
+    WidthBlock,
+    NumBlocks
+  };
+
+  explicit PreparedArrays(std::size_t numFaces)
+    : Capacity(numFaces)
+  {
+    try
+    {
+      this->Worker = std::thread([this] { this->Prepare(); });
+    }
+    catch (const std::system_error&)
+    {
+      // no thread: the reader allocates as usual
+    }
+  }
+  ~PreparedArrays()
+  {
+    this->Wait();
+    for (void*& p : this->Blocks)
+    {
+      std::free(p);
+    }
+  }
+  PreparedArrays(const PreparedArrays&) = delete;
+  PreparedArrays& operator=(const PreparedArrays&) = delete;
+
+  /// Gives block `b` if it holds `count` values and is not much larger; else null.
+  void* Take(Block b, std::size_t count)
+  {
+    this->Wait();
+    if (count > this->Capacity || 2 * count < this->Capacity)
+    {
+      return nullptr;
+    }
+    void* p = this->Blocks[b];
+    this->Blocks[b] = nullptr;
+    return p;
+  }
+
+private:
+  void Wait()
+  {
+    if (this->Worker.joinable())
+    {
+      this->Worker.join();
+    }
+  }
+
+  void Prepare()
+  {
+    static const std::size_t valueSize[NumBlocks] = {
+      sizeof(int), sizeof(int), sizeof(int), 3 * sizeof(double), 3 * sizeof(double), sizeof(double)
+    };
+    for (int b = 0; b < NumBlocks; ++b)
+    {
+      const std::size_t bytes = this->Capacity * valueSize[b];
+      auto* p = static_cast<unsigned char*>(treeremodel::AllocateLarge(bytes));
+      // One write per 4 KiB page faults it in (a huge page takes one).
+      for (std::size_t i = 0; p && i < bytes; i += 4096)
+      {
+        p[i] = 0;
+      }
+      this->Blocks[b] = p;
+    }
+  }
+
+  std::size_t Capacity;
+  void* Blocks[NumBlocks] = {};
+  std::thread Worker;
+};
+
+/// Lets `array` own `count` values from `prepared` (or fresh ones) and returns them.
+template<typename Array>
+typename Array::ValueType* PreparedValues(Array* array,
+  PreparedArrays& prepared,
+  PreparedArrays::Block block,
+  vtkIdType count)
+{
+  using T = typename Array::ValueType;
+  const vtkIdType values = count * array->GetNumberOfComponents();
+  if (void* p = prepared.Take(block, static_cast<std::size_t>(count)))
+  {
+    array->SetArray(static_cast<T*>(p), values, 0, vtkAbstractArray::VTK_DATA_ARRAY_FREE);
+    return static_cast<T*>(p);
+  }
+  return AllocateValues(array, values);
+}
 } // namespace
 
 //------------------------------------------------------------------------------
@@ -297,6 +404,7 @@ int vtkXfrogReader::RequestData(vtkInformation*,
     return 1;
   }
 
+  PreparedArrays prepared(mesh.NumFaces());
   treeremodel::XfrogTreeOptions treeOptions;
   treeOptions.LevelNames = SplitList(this->LevelNames);
   treeOptions.LeafPatterns = SplitList(this->LeafPatterns);
@@ -323,9 +431,13 @@ int vtkXfrogReader::RequestData(vtkInformation*,
   CopyFaces(mesh, branchFaces, tree.LeafFaces.empty(), branches);
 
   const auto numFaces = static_cast<vtkIdType>(branchFaces.size());
-  auto branchId = MakeIntArray("BranchId", numFaces);
-  auto level = MakeIntArray("Level", numFaces);
-  auto crossSection = MakeIntArray("CrossSection", numFaces);
+  vtkNew<vtkIntArray> branchId, level, crossSection;
+  branchId->SetName("BranchId");
+  level->SetName("Level");
+  crossSection->SetName("CrossSection");
+  PreparedValues(branchId.Get(), prepared, PreparedArrays::BranchIdBlock, numFaces);
+  PreparedValues(level.Get(), prepared, PreparedArrays::LevelBlock, numFaces);
+  PreparedValues(crossSection.Get(), prepared, PreparedArrays::SectionBlock, numFaces);
   const auto numBranches = static_cast<vtkIdType>(tree.Branches.size());
   vtkNew<vtkStringArray> branchName;
   branchName->SetName("BranchName");
@@ -335,14 +447,14 @@ int vtkXfrogReader::RequestData(vtkInformation*,
   vtkNew<vtkDoubleArray> sectionCenter;
   sectionCenter->SetName("SectionCenter");
   sectionCenter->SetNumberOfComponents(3);
-  AllocateValues(sectionCenter.Get(), 3 * numSections);
+  PreparedValues(sectionCenter.Get(), prepared, PreparedArrays::CenterBlock, numSections);
   vtkNew<vtkDoubleArray> sectionNormal;
   sectionNormal->SetName("SectionNormal");
   sectionNormal->SetNumberOfComponents(3);
-  AllocateValues(sectionNormal.Get(), 3 * numSections);
+  PreparedValues(sectionNormal.Get(), prepared, PreparedArrays::NormalBlock, numSections);
   vtkNew<vtkDoubleArray> sectionWidth;
   sectionWidth->SetName("SectionWidth");
-  AllocateValues(sectionWidth.Get(), numSections);
+  PreparedValues(sectionWidth.Get(), prepared, PreparedArrays::WidthBlock, numSections);
 
   // Raw pointers: the per-value setters cost more than the work here.
   int* branchIdOut = branchId->GetPointer(0);
@@ -381,9 +493,9 @@ int vtkXfrogReader::RequestData(vtkInformation*,
       }
     }
   };
-  // The second half of the branches (by sections) on a second thread: first
-  // touches of these fresh arrays are most of the cost, and they fault in
-  // parallel. Small trees are not worth a thread.
+  // The second half of the branches (by sections) on a second thread: this
+  // is memory-bound work (and first touches, where the arrays could not be
+  // prepared). Small trees are not worth a thread.
   const vtkIdType half = section < (1 << 16)
     ? numBranches
     : static_cast<vtkIdType>(
