@@ -15,6 +15,8 @@
 
 #include <glm/vec3.hpp>
 
+#include <cstdint>
+
 #include <string>
 #include <vector>
 
@@ -29,8 +31,33 @@ struct CrossSection
   glm::dvec3 Normal{ 0.0 }; ///< plane normal (unit, or zero when degenerate)
   /// Faces of this section (indices into ObjMesh): XfrogTree::SectionFaces
   /// [FaceBegin, FaceBegin + FaceCount). One flat array, not one per section.
-  std::size_t FaceBegin = 0;
-  std::size_t FaceCount = 0;
+  /// 32-bit like every face index here (a smaller table: less memory to touch).
+  std::uint32_t FaceBegin = 0;
+  std::uint32_t FaceCount = 0;
+};
+
+/// A branch's cross-sections: a read-only view into XfrogTree::SectionStorage
+/// (a few flat arrays for the whole tree, not one allocation per branch).
+class SectionList
+{
+public:
+  SectionList() = default;
+  SectionList(const CrossSection* first, std::size_t count)
+    : First(first)
+    , Count(count)
+  {
+  }
+  std::size_t size() const { return this->Count; }
+  bool empty() const { return this->Count == 0; }
+  const CrossSection* begin() const { return this->First; }
+  const CrossSection* end() const { return this->First + this->Count; }
+  const CrossSection& operator[](std::size_t i) const { return this->First[i]; }
+  const CrossSection& front() const { return this->First[0]; }
+  const CrossSection& back() const { return this->First[this->Count - 1]; }
+
+private:
+  const CrossSection* First = nullptr;
+  std::size_t Count = 0;
 };
 
 struct XfrogBranch
@@ -40,14 +67,26 @@ struct XfrogBranch
   long Number = 0;       ///< e.g. 12
   int Level = -1;        ///< index into XfrogTree::LevelNames, 0 = trunk level
   /// In file order, duplicates merged. Ordering root->tip is the skeleton's job.
-  std::vector<CrossSection> Sections;
+  SectionList Sections;
 };
 
 struct XfrogTree
 {
+  // Move-only: the branches' SectionList views point into SectionStorage's
+  // buffers, which a move keeps and a copy would not.
+  XfrogTree() = default;
+  XfrogTree(XfrogTree&&) = default;
+  XfrogTree& operator=(XfrogTree&&) = default;
+  XfrogTree(const XfrogTree&) = delete;
+  XfrogTree& operator=(const XfrogTree&) = delete;
+
   std::vector<std::string> LevelNames; ///< root level first
   bool LevelsInferred = false;         ///< true when the order was not given
   std::vector<XfrogBranch> Branches;   ///< sorted by (Level, Number)
+  /// Backs the XfrogBranch::Sections views: one array per builder thread, each
+  /// holding its branches' sections back to back. Few big blocks on huge pages
+  /// instead of one small allocation per branch: far fewer first-touch faults.
+  std::vector<LargeVector<CrossSection>> SectionStorage;
   /// Faces of all sections, in branch then section order (see CrossSection).
   std::vector<std::int32_t> SectionFaces;
   std::vector<std::int32_t> LeafFaces; ///< faces of leaf/non-branch groups
