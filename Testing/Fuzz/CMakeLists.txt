@@ -26,7 +26,7 @@ set(sanitize -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=u
 # The cores, instrumented for coverage and checked by ASan/UBSan.
 add_library(FuzzCore STATIC
   ${core}/ObjParser.cxx ${core}/XfrogTree.cxx ${core}/Skeleton.cxx
-  ${core}/BranchWrapper.cxx ${core}/SkinWeights.cxx)
+  ${core}/BranchWrapper.cxx ${core}/SkinWeights.cxx ${core}/BoneAnimation.cxx)
 target_include_directories(FuzzCore PUBLIC "${core}")
 target_compile_options(FuzzCore PUBLIC ${sanitize})
 target_link_options(FuzzCore PUBLIC -fsanitize=address,undefined)

@@ -15,17 +15,23 @@
  * Each stage may refuse the input with an error; none may crash, hang, leak or hand the next
  * stage an inconsistent result. The input's last byte picks the filter options (level
  * names given or inferred, Simplify, orphan policy, width model) and whether the stages run
- * multi-threaded (the parse in three chunks, like FuzzReader's second parse).
+ * multi-threaded (the parse in three chunks, like FuzzReader's second parse). A mesh that
+ * gets through is then posed in the wind (vtkWindAnimator's poses, skinned as
+ * vtkSkinDeformer skins): the bone table must be valid, the poses rigid, and the posed
+ * points finite wherever the tree is well inside float range.
  */
 #ifndef treeremodel_FuzzTargets_h
 #define treeremodel_FuzzTargets_h
 
+#include "BoneAnimation.h"
 #include "BranchWrapper.h"
 #include "ObjParser.h"
 #include "Skeleton.h"
 #include "SkinWeights.h"
 #include "XfrogTree.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -47,8 +53,8 @@ inline bool SameMesh(const treeremodel::ObjMesh& a, const treeremodel::ObjMesh& 
 
 [[noreturn]] inline void ReaderFail(const char* what, const std::string& e1, const std::string& e2)
 {
-  std::fprintf(stderr, "fuzz_reader: %s\n  sequential: %s\n  chunked:    %s\n", what, e1.c_str(),
-    e2.c_str());
+  std::fprintf(
+    stderr, "fuzz_reader: %s\n  sequential: %s\n  chunked:    %s\n", what, e1.c_str(), e2.c_str());
   std::abort();
 }
 inline void FuzzReader(const std::uint8_t* data, std::size_t size)
@@ -222,6 +228,58 @@ inline const char* FuzzChain(const std::uint8_t* data, std::size_t size)
   if (weights.BoneIds.size() != np || weights.FaceOffset.size() != mesh.Triangles.size())
   {
     ChainFail("skin weights do not match the mesh");
+  }
+
+  // Animation: the bone table as vtkBranchWrapper writes it, wind poses at a time and
+  // strength taken from the input (bits 5-7 of the last byte: strength 0..5.25).
+  treeremodel::BoneTable bones;
+  double extent = 0.0;
+  for (const treeremodel::Bone& b : skeleton.Bones)
+  {
+    bones.Start.emplace_back(b.Start);
+    bones.End.emplace_back(b.End);
+    bones.Parent.push_back(b.ParentBone);
+    bones.Level.push_back(b.Level);
+    bones.Branch.push_back(b.Branch);
+    const treeremodel::SkeletonBranch& owner =
+      skeleton.Branches[static_cast<std::size_t>(b.Branch)];
+    bones.BranchLength.push_back(static_cast<float>(owner.Length));
+    bones.BranchRootWidth.push_back(
+      static_cast<float>(mesh.BranchRootWidth[static_cast<std::size_t>(b.Branch)]));
+    extent = std::max({ extent,
+      std::fabs(b.Start.x),
+      std::fabs(b.Start.y),
+      std::fabs(b.Start.z),
+      std::fabs(b.End.x),
+      std::fabs(b.End.y),
+      std::fabs(b.End.z) });
+  }
+  if (!treeremodel::CheckBoneTable(bones).empty())
+  {
+    ChainFail("the skeleton's bone table is not a valid hierarchy");
+  }
+  treeremodel::WindParameters wind;
+  wind.Strength = 0.75 * (knobs >> 5);
+  const double time = 0.37 * static_cast<double>(size % 97);
+  const std::vector<treeremodel::BonePose> poses = treeremodel::WindPoses(bones, wind, time);
+  if (poses.size() != bones.size())
+  {
+    ChainFail("not one pose per bone");
+  }
+  if (extent < 1e30)
+  {
+    for (std::size_t v = 0; v < np; ++v)
+    {
+      const glm::vec3 p = treeremodel::SkinPoint(glm::vec3(mesh.Points[v]),
+        weights.BoneIds[v].data(),
+        weights.BoneWeights[v].data(),
+        4,
+        poses);
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+      {
+        ChainFail("a posed point is not finite");
+      }
+    }
   }
   return ChainStop("done", "");
 }
