@@ -65,7 +65,9 @@ steps = list(wind.TimestepValues)
 assert len(steps) == 241, f"{len(steps)} time steps, expected 241"
 assert abs(steps[0]) < 1e-12 and abs(steps[-1] - 10.0) < 1e-9, f"steps {steps[:2]} .. {steps[-1:]}"
 assert abs(steps[24] - 1.0) < 1e-9, f"step 24 is {steps[24]}, not 1 s"
-assert [round(t, 9) for t in wind.TimeRange] == [0.0, 10.0], f"range {list(wind.TimeRange)}"
+# Not wind.TimeRange: ParaView's SourceProxy does not forward that attribute name.
+time_range = list(wind.GetProperty("TimeRange"))
+assert [round(t, 9) for t in time_range] == [0.0, 10.0], f"range {time_range}"
 scene = GetAnimationScene()
 scene.UpdateAnimationUsingDataTimeSteps()
 keeper = list(GetTimeKeeper().TimestepValues)
