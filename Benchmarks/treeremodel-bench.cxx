@@ -461,6 +461,24 @@ bool PlotTable1(const std::string& path,
   return true;
 }
 
+// The sample tree (or --obj) remodelled: reader, skeleton, wrapper, weights.
+struct Remodelled
+{
+  vtkNew<vtkXfrogReader> Reader;
+  vtkNew<vtkSkeletonExtractor> Skeleton;
+  vtkNew<vtkBranchWrapper> Wrapper;
+  vtkNew<vtkSkinWeighter> Weighter;
+
+  explicit Remodelled(const std::string& obj)
+  {
+    this->Reader->SetFileName(obj.c_str());
+    this->Skeleton->SetInputConnection(this->Reader->GetOutputPort(0));
+    this->Wrapper->SetInputConnection(this->Skeleton->GetOutputPort());
+    this->Weighter->SetInputConnection(this->Wrapper->GetOutputPort());
+    this->Weighter->Update();
+  }
+};
+
 // The paper's set-up of Table 1 for this tree: the largest subdivision near, lower
 // levels refining first, and distance culling of small branches (its Figure 4):
 // the twigs (the highest level) beyond 2 bounding diagonals, the level below them
@@ -498,15 +516,9 @@ int BenchTable1(const std::string& obj,
   const std::string& plot,
   bool defaults)
 {
-  vtkNew<vtkXfrogReader> reader;
-  reader->SetFileName(obj.c_str());
-  vtkNew<vtkSkeletonExtractor> skeleton;
-  skeleton->SetInputConnection(reader->GetOutputPort(0));
-  vtkNew<vtkBranchWrapper> wrapper;
-  wrapper->SetInputConnection(skeleton->GetOutputPort());
-  vtkNew<vtkSkinWeighter> weighter;
-  weighter->SetInputConnection(wrapper->GetOutputPort());
-  weighter->Update();
+  Remodelled tree(obj);
+  vtkSkinWeighter* weighter = tree.Weighter;
+  vtkXfrogReader* reader = tree.Reader;
   vtkPolyData* base = weighter->GetOutput();
   vtkPolyData* original = reader->GetOutput(0);
   if (base->GetNumberOfCells() == 0 || original->GetNumberOfCells() == 0)
@@ -632,15 +644,8 @@ vtkStandardNewMacro(CountingTessellationMapper);
 // mapper's input polydata never changes, so no vertex buffer is rebuilt).
 int BenchAnimation(const std::string& obj, int frames, int width, int height, int rounds)
 {
-  vtkNew<vtkXfrogReader> reader;
-  reader->SetFileName(obj.c_str());
-  vtkNew<vtkSkeletonExtractor> skeleton;
-  skeleton->SetInputConnection(reader->GetOutputPort(0));
-  vtkNew<vtkBranchWrapper> wrapper;
-  wrapper->SetInputConnection(skeleton->GetOutputPort());
-  vtkNew<vtkSkinWeighter> weighter;
-  weighter->SetInputConnection(wrapper->GetOutputPort());
-  weighter->Update();
+  Remodelled tree(obj);
+  vtkSkinWeighter* weighter = tree.Weighter;
   vtkPolyData* base = weighter->GetOutput();
   if (base->GetNumberOfCells() == 0)
   {
