@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Sets up a fresh Debian 12 machine, builds TreeRemodel and runs the main job on
 # the bundled sample tree: read it, print its structure, remodel it (skeleton and
-# skinned mesh) and render it with the tessellation mapper.
+# skinned mesh), render it with the tessellation mapper, and animate it in the wind.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh vtk
@@ -13,5 +13,8 @@ mkdir -p out
 ./build/bin/tree-remodel remodel "$sample" --skeleton out/sample-skeleton.vtp --mesh out/sample-mesh.vtp
 bash scripts/run-headless.sh ./build/bin/tree-remodel render "$sample" --size 480x600 --frames 5 \
   --image out/sample-tree.png --json
+bash scripts/run-headless.sh ./build/bin/tree-remodel animate "$sample" --frames 48 --wind 2 \
+  --size 320x400 --out out/sample-wind
 echo "Open out/sample-skeleton.vtp and out/sample-mesh.vtp in ParaView (colour by Level);"
-echo "out/sample-tree.png is the tree drawn by the tessellation mapper."
+echo "out/sample-tree.png is the tree drawn by the tessellation mapper;"
+echo "out/sample-wind/frame_0000.png ... frame_0047.png are two seconds of it in the wind."
