@@ -105,6 +105,17 @@ std::vector<float> BuildBarkMap(int size)
   return treeremodel::refine::BuildBarkMap(size);
 }
 
+// What the face and bone tables are built from (vtkSkinWeighter's output).
+const char* const TreeCellArrays[] = { "FaceArea", "Level", "FaceBoneOffset", "FaceBoneCount" };
+const char* const TreeFieldArrays[] = { "FaceBones",
+  "FaceBoneWeights",
+  "BoneStart",
+  "BoneEnd",
+  "BoneArcLength",
+  "BoneLevel",
+  "BoneBranchLength",
+  "BoneBranchRootWidth" };
+
 vtkDataArray* CellArray(vtkPolyData* poly, const char* name)
 {
   return poly->GetCellData()->GetArray(name);
@@ -331,18 +342,11 @@ vtkMTimeType vtkTreeTessellationMapper::TreeDataMTime(vtkPolyData* poly)
   see(poly->GetVerts());
   see(poly->GetLines());
   see(poly->GetStrips());
-  for (const char* name : { "FaceArea", "Level", "FaceBoneOffset", "FaceBoneCount" })
+  for (const char* name : TreeCellArrays)
   {
     see(CellArray(poly, name));
   }
-  for (const char* name : { "FaceBones",
-         "FaceBoneWeights",
-         "BoneStart",
-         "BoneEnd",
-         "BoneArcLength",
-         "BoneLevel",
-         "BoneBranchLength",
-         "BoneBranchRootWidth" })
+  for (const char* name : TreeFieldArrays)
   {
     see(FieldArray(poly, name));
   }
@@ -381,6 +385,20 @@ bool vtkTreeTessellationMapper::UpdateTreeData(vtkOpenGLRenderWindow* renWin)
   {
     return reject("a polygon is not a triangle");
   }
+  for (const char* name : TreeCellArrays)
+  {
+    if (!CellArray(poly, name))
+    {
+      return reject(std::string("no array ") + name + "; run vtkSkinWeighter first");
+    }
+  }
+  for (const char* name : TreeFieldArrays)
+  {
+    if (!FieldArray(poly, name))
+    {
+      return reject(std::string("no array ") + name + "; run vtkSkinWeighter first");
+    }
+  }
   vtkDataArray* area = CellArray(poly, "FaceArea");
   vtkDataArray* level = CellArray(poly, "Level");
   vtkDataArray* offset = CellArray(poly, "FaceBoneOffset");
@@ -393,25 +411,6 @@ bool vtkTreeTessellationMapper::UpdateTreeData(vtkOpenGLRenderWindow* renWin)
   vtkDataArray* boneLevel = FieldArray(poly, "BoneLevel");
   vtkDataArray* branchLength = FieldArray(poly, "BoneBranchLength");
   vtkDataArray* rootWidth = FieldArray(poly, "BoneBranchRootWidth");
-  const std::pair<const char*, vtkDataArray*> required[] = { { "FaceArea", area },
-    { "Level", level },
-    { "FaceBoneOffset", offset },
-    { "FaceBoneCount", count },
-    { "FaceBones", faceBones },
-    { "FaceBoneWeights", faceWeights },
-    { "BoneStart", start },
-    { "BoneEnd", end },
-    { "BoneArcLength", arc },
-    { "BoneLevel", boneLevel },
-    { "BoneBranchLength", branchLength },
-    { "BoneBranchRootWidth", rootWidth } };
-  for (const auto& r : required)
-  {
-    if (!r.second)
-    {
-      return reject(std::string("no array ") + r.first + "; run vtkSkinWeighter first");
-    }
-  }
   const vtkIdType numBones = start->GetNumberOfTuples();
   const vtkIdType numEntries = faceBones->GetNumberOfTuples();
   if (start->GetNumberOfComponents() != 3 || end->GetNumberOfComponents() != 3 ||
