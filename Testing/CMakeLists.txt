@@ -140,6 +140,8 @@ set(rendering_tests
 create_test_sourcelist(rendering_sources TreeRemodelRenderingTests.cxx ${rendering_tests})
 list(TRANSFORM rendering_tests PREPEND "Rendering/")
 add_executable(TreeRemodelRenderingTests TreeRemodelRenderingTests.cxx ${rendering_tests})
+target_include_directories(TreeRemodelRenderingTests PRIVATE
+  "${PROJECT_SOURCE_DIR}/Examples/tree-remodel") # TreeRenderTiming.h, shared with the CLI
 target_link_libraries(TreeRemodelRenderingTests PRIVATE
   TreeRemodel::Filters TreeRemodel::Rendering VTK::CommonCore VTK::RenderingCore
   VTK::RenderingOpenGL2 VTK::InteractionStyle VTK::TestingRendering)

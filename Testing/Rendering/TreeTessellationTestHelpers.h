@@ -21,6 +21,8 @@
 #include "vtkTreeTessellationMapper.h"
 #include "vtkXfrogReader.h"
 
+#include "TreeRenderTiming.h" // the CLI's camera, shared
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -105,19 +107,11 @@ inline bool StartScene(Scene& scene, int argc, char* argv[], int width = 240, in
   return true;
 }
 
-/// Camera looking at `target` from `distance` away, slightly from above and the side.
+/// Camera looking at `target` from `distance` away, slightly from above and the side:
+/// the camera of `tree-remodel render` and the benchmarks.
 inline void PlaceCamera(Scene& scene, const double target[3], double distance)
 {
-  vtkCamera* camera = scene.Renderer->GetActiveCamera();
-  const double azimuth = 0.5, elevation = 0.15; // radians
-  camera->SetFocalPoint(target[0], target[1], target[2]);
-  // the sample tree grows along +y
-  camera->SetPosition(target[0] + distance * std::cos(elevation) * std::sin(azimuth),
-    target[1] + distance * std::sin(elevation),
-    target[2] + distance * std::cos(elevation) * std::cos(azimuth));
-  camera->SetViewUp(0.0, 1.0, 0.0);
-  camera->SetViewAngle(30.0);
-  scene.Renderer->ResetCameraClippingRange();
+  treerender::PlaceCamera(scene.Renderer, target, distance);
 }
 
 /// The regression-image tests' common path: the sample tree through the pipeline,
