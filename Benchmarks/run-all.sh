@@ -9,6 +9,7 @@ dir="${1:-/tmp/treeremodel-bench}"
 mkdir -p "$dir"
 echo "## reader (issue 2)"
 "$bench" reader --branches 50000 --dir "$dir"
+"$bench" pages
 echo "## skeleton (issue 3)"
 "$bench" skeleton --dir "$dir"
 echo "## wrap + weigh (issue 4)"

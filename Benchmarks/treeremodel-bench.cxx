@@ -13,6 +13,10 @@
 //                                                          (the paper's set-up, or the mapper's
 //                                                          defaults)
 //                                                          (run under scripts/run-headless.sh)
+//   treeremodel-bench pages                               why the reader avoids huge pages:
+//                                                          first touch of 100 MB, 4 KiB pages
+//                                                          vs MADV_HUGEPAGE, at once and
+//                                                          after a pause
 //   treeremodel-bench animation [--frames N] [--size WxH] [--obj FILE] [--rounds R]
 //                                                          issue 6: frames/s animated (wind
 //                                                          animator every frame) vs static,
@@ -49,6 +53,7 @@
 #include "TreeGenerator.h"
 #include "TreeRenderTiming.h"
 
+#include <sys/mman.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -794,6 +799,56 @@ int BenchAnimation(const std::string& obj, int frames, int width, int height, in
   }
   return 0;
 }
+/// Milliseconds to allocate and first-touch `bytes` of fresh memory in a fresh
+/// child process, on plain pages or advised onto transparent huge pages.
+double FirstTouchMs(std::size_t bytes, bool huge)
+{
+  return RunInChild<double>(
+    [&]
+    {
+      const auto start = Clock::now();
+      constexpr std::size_t hugePage = std::size_t(2) << 20;
+      auto* p = static_cast<unsigned char*>(std::aligned_alloc(hugePage, bytes));
+      if (!p)
+      {
+        return -1.0;
+      }
+      if (huge)
+      {
+        madvise(p, bytes, MADV_HUGEPAGE);
+      }
+      std::memset(p, 1, bytes);
+      const double ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+      const bool touched = p[bytes / 2] == 1;
+      std::free(p);
+      return touched ? ms : -1.0;
+    });
+}
+
+int BenchPages()
+{
+  constexpr std::size_t bytes = std::size_t(100) << 20;
+  constexpr int runs = 6;
+  std::cout << "first touch of 100 MB of fresh memory, each in a fresh process, " << runs
+            << " runs 2 s apart (ms)\n";
+  for (const bool huge : { false, true })
+  {
+    std::vector<double> ms;
+    for (int i = 0; i < runs; ++i)
+    {
+      sleep(2);
+      ms.push_back(FirstTouchMs(bytes, huge));
+    }
+    std::printf("%-14s", huge ? "MADV_HUGEPAGE" : "4 KiB pages");
+    for (const double m : ms)
+    {
+      std::printf(" %7.1f", m);
+    }
+    std::sort(ms.begin(), ms.end());
+    std::printf("   median %.1f, max %.1f\n", 0.5 * (ms[runs / 2 - 1] + ms[runs / 2]), ms.back());
+  }
+  return 0;
+}
 } // namespace
 
 int main(int argc, char* argv[])
@@ -801,6 +856,7 @@ int main(int argc, char* argv[])
   if (argc < 2)
   {
     std::cerr << "usage: treeremodel-bench reader|skeleton|wrap [--branches N] [--dir D]\n"
+                 "       treeremodel-bench pages\n"
                  "       treeremodel-bench table1 [--frames N] [--size WxH] [--obj FILE] "
                  "[--plot OUT.png] [--defaults]\n"
                  "       treeremodel-bench animation [--frames N] [--size WxH] [--obj FILE] "
@@ -861,6 +917,10 @@ int main(int argc, char* argv[])
   if (what == "reader")
   {
     return BenchReader(branches, dir);
+  }
+  if (what == "pages")
+  {
+    return BenchPages();
   }
   if (what == "skeleton")
   {

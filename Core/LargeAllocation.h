@@ -1,15 +1,18 @@
 // SPDX-License-Identifier: BSD-3-Clause
 /**
  * @file LargeAllocation.h
- * @brief Allocation of big arrays on transparent huge pages (plain C++, no VTK).
+ * @brief Big arrays whose buffer can be handed over to code that frees with free()
+ *        (plain C++, no VTK).
  *
- * A reader fills ~100 MB of fresh memory once; with 4 KiB pages a fresh process
- * spends a large part of its time in page faults. Blocks of at least
- * LargeAllocationThreshold bytes (1 MiB) are rounded up to whole 2 MiB pages,
- * 2 MiB-aligned and advised MADV_HUGEPAGE
- * (one fault per 2 MiB where the kernel allows it; silently ignored elsewhere).
- * Every block, large or small, is released with std::free, so it can be handed
- * to code that frees with free() (e.g. VTK_DATA_ARRAY_FREE).
+ * LargeVector is a minimal std::vector for trivially copyable values whose
+ * buffer comes from std::malloc and can be released, so the reader gives its
+ * parsed arrays to VTK (VTK_DATA_ARRAY_FREE) instead of copying them.
+ *
+ * Deliberately no transparent huge pages (MADV_HUGEPAGE): with the kernel's
+ * usual `defrag=madvise`, a huge-page fault compacts memory synchronously when no
+ * free 2 MiB page is at hand. On the project's VM a first touch then cost
+ * 0.2-3.5 ms per MB, against about 0.5 ms for 4 KiB pages, and cold reads were
+ * 1.5-2x slower (`treeremodel-bench pages`, docs/benchmarks.md).
  */
 #ifndef treeremodel_LargeAllocation_h
 #define treeremodel_LargeAllocation_h
@@ -24,34 +27,12 @@
 #include <type_traits>
 #include <utility>
 
-#if defined(__linux__)
-#include <sys/mman.h>
-#endif
-
 namespace treeremodel
 {
 
-constexpr std::size_t HugePageSize = std::size_t(2) << 20;
-/// Half a huge page: rounding such a block up wastes at most half of its
-/// page, and still saves hundreds of 4 KiB faults.
-constexpr std::size_t LargeAllocationThreshold = std::size_t(1) << 20;
-
-/// Like std::malloc (nullptr on failure); release with std::free.
+/// Like std::malloc (nullptr on failure, never for 0 bytes); release with std::free.
 inline void* AllocateLarge(std::size_t bytes)
 {
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-  if (bytes >= LargeAllocationThreshold &&
-    bytes <= std::numeric_limits<std::size_t>::max() - HugePageSize)
-  {
-    // Whole huge pages: aligned_alloc wants a multiple of the alignment.
-    const std::size_t rounded = (bytes + HugePageSize - 1) & ~(HugePageSize - 1);
-    if (void* p = std::aligned_alloc(HugePageSize, rounded))
-    {
-      ::madvise(p, rounded, MADV_HUGEPAGE); // only advice: failure is harmless
-      return p;
-    }
-  }
-#endif
   return std::malloc(bytes > 0 ? bytes : 1);
 }
 

@@ -24,7 +24,7 @@ namespace treeremodel
 /// resolved (negative/relative indices turned absolute) and range-checked.
 struct ObjMesh
 {
-  // Big arrays on huge pages (see LargeAllocation.h): faster first touch.
+  // LargeVector: buffers that can be handed to VTK without a copy.
   LargeVector<float> Positions;               ///< xyz per `v`
   std::size_t NumTexCoords = 0;               ///< number of `vt` (validated, not kept)
   std::size_t NumNormals = 0;                 ///< number of `vn` (validated, not kept)

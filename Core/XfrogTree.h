@@ -84,8 +84,8 @@ struct XfrogTree
   bool LevelsInferred = false;         ///< true when the order was not given
   std::vector<XfrogBranch> Branches;   ///< sorted by (Level, Number)
   /// Backs the XfrogBranch::Sections views: one array per builder thread, each
-  /// holding its branches' sections back to back. Few big blocks on huge pages
-  /// instead of one small allocation per branch: far fewer first-touch faults.
+  /// holding its branches' sections back to back: a few big blocks instead of
+  /// one small allocation per branch.
   std::vector<LargeVector<CrossSection>> SectionStorage;
   /// Faces of all sections, in branch then section order (see CrossSection).
   std::vector<std::int32_t> SectionFaces;

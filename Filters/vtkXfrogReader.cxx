@@ -66,9 +66,8 @@ std::vector<std::string> SplitList(const char* text)
   return items;
 }
 
-/// Gives `array` `count` uninitialised values and returns them. Big buffers
-/// come from AllocateLarge (huge pages: fewer first-touch faults in a fresh
-/// process); VTK releases them with free(), which is valid for either kind.
+/// Gives `array` `count` uninitialised values (from malloc, which VTK releases
+/// with free()) and returns them.
 template<typename Array>
 typename Array::ValueType* AllocateValues(Array* array, vtkIdType count)
 {
@@ -305,7 +304,7 @@ private:
     {
       const std::size_t bytes = this->Capacity * valueSize[b];
       auto* p = static_cast<unsigned char*>(treeremodel::AllocateLarge(bytes));
-      // One write per 4 KiB page faults it in (a huge page takes one).
+      // One write per 4 KiB page faults it in, here rather than on the critical path.
       for (std::size_t i = 0; p && i < bytes; i += 4096)
       {
         p[i] = 0;
