@@ -124,6 +124,20 @@ inline glm::vec3 ClosestOnBone(glm::vec3 p, glm::vec3 s, glm::vec3 e, float& t)
   return s + t * axis;
 }
 
+/// Each corner's rest distance from the bone s..e. Constant per face and bone, so
+/// vtkTreeTessellationMapper computes it once, on upload, into the face-bone table
+/// (the evaluation stage reads it as the second texel of an entry).
+inline glm::vec3 CornerDistances(const glm::vec3 corner[3], glm::vec3 s, glm::vec3 e)
+{
+  glm::vec3 r;
+  for (int k = 0; k < 3; ++k)
+  {
+    float t;
+    r[k] = glm::length(corner[k] - ClosestOnBone(corner[k], s, e, t));
+  }
+  return r;
+}
+
 /// treeDisplacementFade; `distance` is the point's length in eye coordinates.
 inline float DisplacementFade(float distance, const Uniforms& u)
 {
@@ -194,12 +208,8 @@ glm::vec3 Evaluate(const Patch& patch,
     }
     const glm::vec3 direction = offset / r;
 
-    float t0, t1, t2;
-    const glm::vec3* q = patch.Position;
-    const float r0 = glm::length(q[0] - ClosestOnBone(q[0], glm::vec3(s), glm::vec3(e), t0));
-    const float r1 = glm::length(q[1] - ClosestOnBone(q[1], glm::vec3(s), glm::vec3(e), t1));
-    const float r2 = glm::length(q[2] - ClosestOnBone(q[2], glm::vec3(s), glm::vec3(e), t2));
-    float radius = glm::dot(b, glm::vec3(r0, r1, r2));
+    float radius =
+      glm::dot(b, CornerDistances(patch.Position, glm::vec3(s), glm::vec3(e)));
     if (u.WidthMode == 0)
     {
       const float x = m.x > 0.0f ? glm::clamp(glm::mix(s.w, e.w, t) / m.x, 0.0f, 1.0f) : 0.0f;

@@ -381,6 +381,10 @@ bool vtkTreeTessellationMapper::UpdateTreeData(vtkOpenGLRenderWindow* renWin)
   {
     return reject("it must consist of triangles only");
   }
+  if (numFaces > (vtkIdType(1) << 24))
+  {
+    return reject("it has more than 2^24 faces (face indices travel as exact floats)");
+  }
   if (polys->GetMaxCellSize() != 3 || polys->GetNumberOfConnectivityIds() != 3 * numFaces)
   {
     return reject("a polygon is not a triangle");
@@ -533,19 +537,51 @@ bool vtkTreeTessellationMapper::UpdateTreeData(vtkOpenGLRenderWindow* renWin)
   }
   this->NumberOfLevels = maxLevel + 1;
 
-  std::vector<float> entries(static_cast<std::size_t>(4 * numEntries));
-  for (vtkIdType e = 0; e < numEntries; ++e)
+  // Face-bone entries, 2 texels each, rewritten per face in face order (so no two
+  // faces share one): (bone, weight at v0, v1, v2) and the rest distance of each
+  // corner from the bone. Those distances are constant per face and bone, so the
+  // evaluation stage reads them instead of computing 3 closest points per bone for
+  // each of its 3 surface evaluations.
+  std::vector<float> entries;
+  entries.reserve(static_cast<std::size_t>(8 * numEntries));
+  for (vtkIdType face = 0; face < numFaces; ++face)
   {
-    const double bone = faceBones->GetComponent(e, 0);
-    if (bone < 0 || bone >= static_cast<double>(numBones))
-    {
-      return reject("FaceBones names a bone that is not in the bone table");
-    }
-    float* t = &entries[static_cast<std::size_t>(4 * e)];
-    t[0] = static_cast<float>(bone);
+    float* t = &faces[static_cast<std::size_t>(12 * face)];
+    const vtkIdType first = static_cast<vtkIdType>(t[5]);
+    const vtkIdType n = static_cast<vtkIdType>(t[6]);
+    // the offset in two exact float parts: low 24 bits here, the rest in texel 3's w
+    const std::size_t entryOffset = entries.size() / 8;
+    t[5] = static_cast<float>(entryOffset & 0xFFFFFF);
+    t[11] = static_cast<float>(entryOffset >> 24);
+    glm::vec3 corner[3];
     for (int k = 0; k < 3; ++k)
     {
-      t[1 + k] = static_cast<float>(faceWeights->GetComponent(e, k));
+      double p[3];
+      points->GetPoint(triangles[static_cast<std::size_t>(face)][k], p);
+      corner[k] = glm::vec3(static_cast<float>(p[0]), static_cast<float>(p[1]),
+        static_cast<float>(p[2]));
+    }
+    for (vtkIdType e = first; e < first + n; ++e)
+    {
+      const double bone = faceBones->GetComponent(e, 0);
+      if (!(bone >= 0 && bone < static_cast<double>(numBones)))
+      {
+        return reject("FaceBones names a bone that is not in the bone table");
+      }
+      const vtkIdType b = static_cast<vtkIdType>(bone);
+      double s[3], q[3];
+      start->GetTuple(b, s);
+      end->GetTuple(b, q);
+      // in float, from the same floats the shaders see
+      const glm::vec3 r = treeremodel::refine::CornerDistances(corner,
+        glm::vec3(static_cast<float>(s[0]), static_cast<float>(s[1]), static_cast<float>(s[2])),
+        glm::vec3(static_cast<float>(q[0]), static_cast<float>(q[1]), static_cast<float>(q[2])));
+      entries.push_back(static_cast<float>(b));
+      for (int k = 0; k < 3; ++k)
+      {
+        entries.push_back(static_cast<float>(faceWeights->GetComponent(e, k)));
+      }
+      entries.insert(entries.end(), { r[0], r[1], r[2], 0.0f });
     }
   }
 

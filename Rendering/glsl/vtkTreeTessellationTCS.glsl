@@ -14,9 +14,10 @@ out vec3 positionMCTC[];
 out vec2 tcoordTC[];
 out vec4 colorTC[];
 
-// 3 texels per face: (centroid xyz, area), (level, bone offset, bone count, displacement
-// corner bits: see TreeRefinement.h, DisplacementCorners),
-// (neighbour across edge v1v2, across v2v0, across v0v1, 0), -1 on a boundary.
+// 3 texels per face: (centroid xyz, area), (level, face-bone entry offset mod 2^24, bone
+// count, displacement corner bits: see TreeRefinement.h, DisplacementCorners),
+// (neighbour across edge v1v2, across v2v0, across v0v1, entry offset / 2^24); a
+// neighbour is -1 on a boundary.
 uniform samplerBuffer treeFaces;
 // 1 texel per branch level: (cull distance, 0 = never; level weight; 0; 0).
 uniform samplerBuffer treeLevels;

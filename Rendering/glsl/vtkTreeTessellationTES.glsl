@@ -11,7 +11,9 @@ in vec2 tcoordTC[];
 in vec4 colorTC[];
 
 uniform samplerBuffer treeFaces;     // see the control stage
-uniform samplerBuffer treeFaceBones; // per entry: (bone id, weight at v0, v1, v2)
+// 2 texels per entry: (bone id, weight at v0, v1, v2), (rest distance of v0, v1, v2
+// from the bone, 0)
+uniform samplerBuffer treeFaceBones;
 // 3 texels per bone: (start xyz, arc length at start), (end xyz, arc length at end),
 // (branch length, branch root width, bone level, 0).
 uniform samplerBuffer treeBones;
@@ -71,132 +73,188 @@ float treeDisplacementFade(vec3 p)
   return clamp((level - 2.0) / 4.0, 0.0, 1.0);
 }
 
-// The refined surface at barycentric coordinates b (Expression 3).
-vec3 treeEvaluate(vec3 b)
+// One surface sample: barycentric coordinates, the interpolated (unrefined) point,
+// the displacement there, and the running sums of Expression 3 and of the skin.
+struct TreeSample
 {
-  vec3 p = b.x * positionMCTC[0] + b.y * positionMCTC[1] + b.z * positionMCTC[2];
-  vec2 uv = b.x * treeUV[0] + b.y * treeUV[1] + b.z * treeUV[2];
-  float bump = 0.0;
+  vec3 b;
+  vec3 p;
+  float bump;
+  vec3 sum;
+  float weightSum;
+  vec3 skinSum;
+  float skinWeightSum;
+};
+
+TreeSample treeStartSample(vec3 b)
+{
+  TreeSample q;
+  q.b = b;
+  q.p = b.x * positionMCTC[0] + b.y * positionMCTC[1] + b.z * positionMCTC[2];
+  q.bump = 0.0;
   if (treeDisplacementScale != 0.0)
   {
+    vec2 uv = b.x * treeUV[0] + b.y * treeUV[1] + b.z * treeUV[2];
     float h = textureLod(treeDisplacement, uv, 0.0).r;
-    bump = treeDisplacementScale * treeDisplacementFade(p) * dot(b, treeDisplacementCorners) *
+    q.bump = treeDisplacementScale * treeDisplacementFade(q.p) * dot(b, treeDisplacementCorners) *
       (2.0 * h - 1.0);
   }
+  q.sum = vec3(0.0);
+  q.weightSum = 0.0;
+  return q;
+}
 
-  vec3 sum = vec3(0.0);
-  float weightSum = 0.0;
+// One bone's term of Expression 3 at sample q. The bone's data (entry: id and
+// weights; radii: the corners' rest distances; s, e, m: the bone table) is fetched
+// once per bone for all samples of the vertex.
+void treeAddBone(inout TreeSample q, vec4 entry, vec3 radii, vec4 s, vec4 e, vec4 m, float falloff)
+{
+  float w = max(dot(q.b, entry.yzw), 0.0);
+  if (w <= 0.0)
+  {
+    return;
+  }
+  float t;
+  vec3 c = treeClosestOnBone(q.p, s.xyz, e.xyz, t);
+  vec3 offset = q.p - c;
+  float r = length(offset);
+  if (r <= 1e-12)
+  {
+    // on the bone itself: no direction to push along
+    q.sum += w * q.p;
+    q.weightSum += w;
+    return;
+  }
+  vec3 direction = offset / r;
+
+  // each corner's own distance from this bone, interpolated: exact at the base
+  // vertices whatever width model built them, round in between
+  float radius = dot(q.b, radii);
+  if (treeWidthMode == 0)
+  {
+    // Expression 1 at the closest point, never thinner than the base mesh: the
+    // wrapper keeps a simplified branch wide enough for its knuckles past the
+    // point where Expression 1 runs out, and those widths are not in the bone table.
+    float x = m.x > 0.0 ? clamp(mix(s.w, e.w, t) / m.x, 0.0, 1.0) : 0.0;
+    float w1 = max(treeExpression1(x, m.y), treeMinimumWidthFraction * m.y);
+    radius = max(radius, 0.5 * w1);
+  }
+  // relative to the branch's root radius, not the local one: a knuckle vertex far
+  // from a bone would otherwise be pushed by a large amount
+  radius += q.bump * 0.5 * m.y;
+
+  // Junctions: a bone one level lower counts treeJunctionFalloff times more, so the
+  // trunk's influence fades more slowly than the limb's. Within one level the factor
+  // cancels in the normalisation.
+  w *= falloff;
+  q.sum += w * (c + radius * direction);
+  q.weightSum += w;
+}
+
+// The refined rest surface at the sample (Expression 3).
+vec3 treeRestPoint(TreeSample q)
+{
+  return q.weightSum > 0.0 ? q.sum / q.weightSum : q.p;
+}
+
+// Linear blend skinning of the sample's rest point x by one bone, with the plain
+// interpolated weights: at a base vertex these are the vertex's own weights, and on
+// an edge they depend on the edge's two vertices only, so both faces of an edge move
+// its points identically and no crack opens (the junction fall-off above shapes the
+// rest surface; it must not enter the skin).
+void treeSkinBone(inout TreeSample q, vec4 x, vec4 entry, vec4 r0, vec4 r1, vec4 r2)
+{
+  float w = max(dot(q.b, entry.yzw), 0.0);
+  if (w > 0.0)
+  {
+    q.skinSum += w * vec3(dot(r0, x), dot(r1, x), dot(r2, x));
+    q.skinWeightSum += w;
+  }
+}
+
+// The refined surface in the current pose at three samples at once: one pass over
+// the face's bones for the surface and, when posed, one for the skin. (Three passes
+// of one sample each cost llvmpipe, which runs this stage on one CPU core, a third
+// more per frame; local arrays of bone data cost it more still.)
+void treeEvaluate(inout TreeSample q0, inout TreeSample q1, inout TreeSample q2,
+  out vec3 p0, out vec3 p1, out vec3 p2)
+{
   for (int k = 0; k < treeBoneCount; ++k)
   {
-    vec4 entry = texelFetch(treeFaceBones, treeBoneOffset + k);
-    float w = max(dot(b, entry.yzw), 0.0);
-    if (w <= 0.0)
-    {
-      continue;
-    }
+    int entryTexel = 2 * (treeBoneOffset + k);
+    vec4 entry = texelFetch(treeFaceBones, entryTexel);
+    vec3 radii = texelFetch(treeFaceBones, entryTexel + 1).xyz;
     int bone = int(entry.x + 0.5);
     vec4 s = texelFetch(treeBones, 3 * bone);
     vec4 e = texelFetch(treeBones, 3 * bone + 1);
     vec4 m = texelFetch(treeBones, 3 * bone + 2);
-
-    float t;
-    vec3 c = treeClosestOnBone(p, s.xyz, e.xyz, t);
-    vec3 offset = p - c;
-    float r = length(offset);
-    if (r <= 1e-12)
-    {
-      // on the bone itself: no direction to push along
-      sum += w * p;
-      weightSum += w;
-      continue;
-    }
-    vec3 direction = offset / r;
-
-    // each corner's own distance from this bone, interpolated: exact at the base
-    // vertices whatever width model built them, round in between
-    float t0, t1, t2;
-    float r0 = length(positionMCTC[0] - treeClosestOnBone(positionMCTC[0], s.xyz, e.xyz, t0));
-    float r1 = length(positionMCTC[1] - treeClosestOnBone(positionMCTC[1], s.xyz, e.xyz, t1));
-    float r2 = length(positionMCTC[2] - treeClosestOnBone(positionMCTC[2], s.xyz, e.xyz, t2));
-    float radius = dot(b, vec3(r0, r1, r2));
-    if (treeWidthMode == 0)
-    {
-      // Expression 1 at the closest point, never thinner than the base mesh: the
-      // wrapper keeps a simplified branch wide enough for its knuckles past the
-      // point where Expression 1 runs out, and those widths are not in the bone table.
-      float x = m.x > 0.0 ? clamp(mix(s.w, e.w, t) / m.x, 0.0, 1.0) : 0.0;
-      float w1 = max(treeExpression1(x, m.y), treeMinimumWidthFraction * m.y);
-      radius = max(radius, 0.5 * w1);
-    }
-    // relative to the branch's root radius, not the local one: a knuckle vertex far
-    // from a bone would otherwise be pushed by a large amount
-    radius += bump * 0.5 * m.y;
-
-    // Junctions: a bone one level lower counts treeJunctionFalloff times more, so the
-    // trunk's influence fades more slowly than the limb's. Within one level the factor
-    // cancels in the normalisation.
-    w *= pow(treeJunctionFalloff, -m.z);
-    sum += w * (c + radius * direction);
-    weightSum += w;
+    float falloff = pow(treeJunctionFalloff, -m.z);
+    treeAddBone(q0, entry, radii, s, e, m, falloff);
+    treeAddBone(q1, entry, radii, s, e, m, falloff);
+    treeAddBone(q2, entry, radii, s, e, m, falloff);
   }
-  return weightSum > 0.0 ? sum / weightSum : p;
+  p0 = treeRestPoint(q0);
+  p1 = treeRestPoint(q1);
+  p2 = treeRestPoint(q2);
+  if (treePosed == 0)
+  {
+    return;
+  }
+  vec4 x0 = vec4(p0, 1.0), x1 = vec4(p1, 1.0), x2 = vec4(p2, 1.0);
+  q0.skinSum = q1.skinSum = q2.skinSum = vec3(0.0);
+  q0.skinWeightSum = q1.skinWeightSum = q2.skinWeightSum = 0.0;
+  for (int k = 0; k < treeBoneCount; ++k)
+  {
+    vec4 entry = texelFetch(treeFaceBones, 2 * (treeBoneOffset + k));
+    int bone = int(entry.x + 0.5);
+    vec4 r0 = texelFetch(treeBonePoses, 3 * bone);
+    vec4 r1 = texelFetch(treeBonePoses, 3 * bone + 1);
+    vec4 r2 = texelFetch(treeBonePoses, 3 * bone + 2);
+    treeSkinBone(q0, x0, entry, r0, r1, r2);
+    treeSkinBone(q1, x1, entry, r0, r1, r2);
+    treeSkinBone(q2, x2, entry, r0, r1, r2);
+  }
+  p0 = q0.skinWeightSum > 0.0 ? q0.skinSum / q0.skinWeightSum : p0;
+  p1 = q1.skinWeightSum > 0.0 ? q1.skinSum / q1.skinWeightSum : p1;
+  p2 = q2.skinWeightSum > 0.0 ? q2.skinSum / q2.skinWeightSum : p2;
 }
 
-// Linear blend skinning of the rest-pose point p by the face's bones, with the
-// plain interpolated weights: at a base vertex these are the vertex's own weights,
-// and on an edge they depend on the edge's two vertices only, so both faces of an
-// edge move its points identically and no crack opens (the junction fall-off above
-// shapes the rest surface; it must not enter the skin).
-vec3 treeSkin(vec3 b, vec3 p)
+// Corner point x of the base face (barycentric b) in the current pose.
+vec3 treeSkinCorner(vec3 b, vec3 x)
 {
   if (treePosed == 0)
   {
-    return p;
+    return x;
   }
-  vec3 sum = vec3(0.0);
-  float weightSum = 0.0;
-  vec4 q = vec4(p, 1.0);
+  TreeSample q;
+  q.b = b;
+  q.skinSum = vec3(0.0);
+  q.skinWeightSum = 0.0;
   for (int k = 0; k < treeBoneCount; ++k)
   {
-    vec4 entry = texelFetch(treeFaceBones, treeBoneOffset + k);
-    float w = max(dot(b, entry.yzw), 0.0);
-    if (w <= 0.0)
-    {
-      continue;
-    }
+    vec4 entry = texelFetch(treeFaceBones, 2 * (treeBoneOffset + k));
     int bone = int(entry.x + 0.5);
-    sum += w *
-      vec3(dot(texelFetch(treeBonePoses, 3 * bone), q),
-        dot(texelFetch(treeBonePoses, 3 * bone + 1), q),
-        dot(texelFetch(treeBonePoses, 3 * bone + 2), q));
-    weightSum += w;
+    treeSkinBone(q, vec4(x, 1.0), entry, texelFetch(treeBonePoses, 3 * bone),
+      texelFetch(treeBonePoses, 3 * bone + 1), texelFetch(treeBonePoses, 3 * bone + 2));
   }
-  return weightSum > 0.0 ? sum / weightSum : p;
+  return q.skinWeightSum > 0.0 ? q.skinSum / q.skinWeightSum : x;
 }
 
-// The refined surface in the current pose.
-vec3 treePosedEvaluate(vec3 b)
-{
-  return treeSkin(b, treeEvaluate(b));
-}
-
-// Tangent of the surface along barycentric direction d, by a one-sided difference
-// that stays inside the face.
-vec3 treeTangent(vec3 b, vec3 p, vec3 d, float h)
+// Where the one-sided difference along barycentric direction d samples: forward
+// while that stays inside the face, else backward (sign -1).
+vec3 treeDifferenceSample(vec3 b, vec3 d, float h, out float sign)
 {
   vec3 q = b + h * d;
-  if (min(q.x, min(q.y, q.z)) >= 0.0)
-  {
-    return (treePosedEvaluate(q) - p) / h;
-  }
-  return (p - treePosedEvaluate(b - h * d)) / h;
+  sign = min(q.x, min(q.y, q.z)) >= 0.0 ? 1.0 : -1.0;
+  return b + sign * h * d;
 }
 
 void main()
 {
   vec3 b = gl_TessCoord.xyz;
   vec4 info = texelFetch(treeFaces, 3 * (treePrimitiveBase + gl_PrimitiveID) + 1);
-  treeBoneOffset = int(info.y + 0.5);
+  float offsetHigh = texelFetch(treeFaces, 3 * (treePrimitiveBase + gl_PrimitiveID) + 2).w;
+  treeBoneOffset = int(info.y + 0.5) + (int(offsetHigh + 0.5) << 24);
   treeBoneCount = int(info.z + 0.5);
   int corners = int(info.w + 0.5);
   treeDisplacementCorners = vec3(float(corners & 1), float((corners >> 1) & 1), float((corners >> 2) & 1));
@@ -216,18 +274,27 @@ void main()
     }
   }
 
-  vec3 p = treePosedEvaluate(b);
+  // The point and two one-sided differences for the tangents, in one pass.
   const float h = 0.02;
-  vec3 du = treeTangent(b, p, vec3(-1.0, 1.0, 0.0), h);
-  vec3 dv = treeTangent(b, p, vec3(-1.0, 0.0, 1.0), h);
+  float su, sv;
+  vec3 bu = treeDifferenceSample(b, vec3(-1.0, 1.0, 0.0), h, su);
+  vec3 bv = treeDifferenceSample(b, vec3(-1.0, 0.0, 1.0), h, sv);
+  TreeSample q0 = treeStartSample(b);
+  TreeSample q1 = treeStartSample(bu);
+  TreeSample q2 = treeStartSample(bv);
+  vec3 p, pu, pv;
+  treeEvaluate(q0, q1, q2, p, pu, pv);
+  vec3 du = su * (pu - p) / h;
+  vec3 dv = sv * (pv - p) / h;
   vec3 n = cross(du, dv);
   float nl = length(n);
   if (nl <= 0.0)
   {
-    vec3 q0 = treeSkin(vec3(1.0, 0.0, 0.0), positionMCTC[0]);
-    vec3 q1 = treeSkin(vec3(0.0, 1.0, 0.0), positionMCTC[1]);
-    vec3 q2 = treeSkin(vec3(0.0, 0.0, 1.0), positionMCTC[2]);
-    n = cross(q1 - q0, q2 - q0);
+    // the base face's corners in the current pose
+    vec3 q0p = treeSkinCorner(vec3(1.0, 0.0, 0.0), positionMCTC[0]);
+    vec3 q1p = treeSkinCorner(vec3(0.0, 1.0, 0.0), positionMCTC[1]);
+    vec3 q2p = treeSkinCorner(vec3(0.0, 0.0, 1.0), positionMCTC[2]);
+    n = cross(q1p - q0p, q2p - q0p);
     nl = max(length(n), 1e-30);
   }
   n /= nl;
