@@ -208,8 +208,7 @@ glm::vec3 Evaluate(const Patch& patch,
     }
     const glm::vec3 direction = offset / r;
 
-    float radius =
-      glm::dot(b, CornerDistances(patch.Position, glm::vec3(s), glm::vec3(e)));
+    float radius = glm::dot(b, CornerDistances(patch.Position, glm::vec3(s), glm::vec3(e)));
     if (u.WidthMode == 0)
     {
       const float x = m.x > 0.0f ? glm::clamp(glm::mix(s.w, e.w, t) / m.x, 0.0f, 1.0f) : 0.0f;

@@ -126,6 +126,14 @@ vtkDataArray* FieldArray(vtkPolyData* poly, const char* name)
   return poly->GetFieldData() ? poly->GetFieldData()->GetArray(name) : nullptr;
 }
 
+// Texels that one buffer texture may hold in this context.
+std::size_t MaxTexelsPerBuffer()
+{
+  GLint texels = 0;
+  glGetIntegerv(GL_MAX_TEXTURE_BUFFER_SIZE, &texels);
+  return texels > 0 ? static_cast<std::size_t>(texels) : 65536; // GL 3.1's minimum
+}
+
 void UploadTexture(vtkSmartPointer<vtkOpenGLBufferObject>& buffer,
   vtkSmartPointer<vtkTextureObject>& texture,
   vtkOpenGLRenderWindow* renWin,
@@ -142,9 +150,10 @@ void UploadTexture(vtkSmartPointer<vtkOpenGLBufferObject>& buffer,
   }
   texture->SetContext(renWin);
   // a buffer texture cannot be empty: one zero texel stands for no data
-  std::vector<float> padded = data.empty() ? std::vector<float>(4, 0.0f) : data;
-  buffer->Upload(padded, vtkOpenGLBufferObject::TextureBuffer);
-  texture->CreateTextureBuffer(static_cast<unsigned int>(padded.size() / 4), 4, VTK_FLOAT, buffer);
+  static const std::vector<float> noData(4, 0.0f);
+  const std::vector<float>& texels = data.empty() ? noData : data;
+  buffer->Upload(texels, vtkOpenGLBufferObject::TextureBuffer);
+  texture->CreateTextureBuffer(static_cast<unsigned int>(texels.size() / 4), 4, VTK_FLOAT, buffer);
 }
 }
 
@@ -558,8 +567,8 @@ bool vtkTreeTessellationMapper::UpdateTreeData(vtkOpenGLRenderWindow* renWin)
     {
       double p[3];
       points->GetPoint(triangles[static_cast<std::size_t>(face)][k], p);
-      corner[k] = glm::vec3(static_cast<float>(p[0]), static_cast<float>(p[1]),
-        static_cast<float>(p[2]));
+      corner[k] =
+        glm::vec3(static_cast<float>(p[0]), static_cast<float>(p[1]), static_cast<float>(p[2]));
     }
     for (vtkIdType e = first; e < first + n; ++e)
     {
@@ -607,6 +616,18 @@ bool vtkTreeTessellationMapper::UpdateTreeData(vtkOpenGLRenderWindow* renWin)
   const double dx = bounds[1] - bounds[0], dy = bounds[3] - bounds[2], dz = bounds[5] - bounds[4];
   this->InputDiagonal = std::max(std::sqrt(dx * dx + dy * dy + dz * dz), 1e-12);
 
+  const std::size_t maxTexels = MaxTexelsPerBuffer();
+  for (const auto& table : { std::make_pair("face", faces.size() / 4),
+         std::make_pair("face-bone", entries.size() / 4),
+         std::make_pair("bone", bones.size() / 4) })
+  {
+    if (table.second > maxTexels)
+    {
+      return reject(std::string("its ") + table.first + " table needs " +
+        std::to_string(table.second) + " texels, more than this OpenGL's " +
+        "GL_MAX_TEXTURE_BUFFER_SIZE of " + std::to_string(maxTexels));
+    }
+  }
   UploadTexture(this->FaceBuffer, this->FaceTexture, renWin, faces);
   UploadTexture(this->FaceBoneBuffer, this->FaceBoneTexture, renWin, entries);
   UploadTexture(this->BoneBuffer, this->BoneTexture, renWin, bones);
