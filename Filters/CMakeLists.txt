@@ -4,6 +4,7 @@ set(classes
   vtkSkinDeformer
   vtkSkinWeighter
   vtkTreeRefinement
+  vtkTreeRemodeler
   vtkWindAnimator
   vtkXfrogReader)
 

@@ -1,0 +1,102 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @class   vtkTreeRemodeler
+ * @brief   The whole remodelling in one filter: skeleton, wrapper and skin weights.
+ *
+ * Runs vtkSkeletonExtractor, vtkBranchWrapper and vtkSkinWeighter, in that order,
+ * on a shallow copy of its input, in a private pipeline that is re-executed only
+ * when this filter executes. The parameters below are forwarded to those filters
+ * and have their defaults; for the others, build the chain stage by stage.
+ *
+ * Input: port 0 of vtkXfrogReader (the branches and their branch and section
+ * tables). Output port 0: vtkSkinWeighter's output, the skinned base mesh with
+ * every array of the wrapper and the weighter (see docs/design.md). Output port 1:
+ * vtkSkeletonExtractor's output, the bones as lines with the branch hierarchy.
+ *
+ * Progress runs 0-0.3 over the skeleton, 0.3-0.8 over the wrapper and 0.8-1 over
+ * the weights. The stages' warnings are repeated as this filter's warnings.
+ *
+ * @warning If a stage fails, RequestData returns 0 with an error that names the
+ * stage and repeats its message, and both outputs are empty.
+ *
+ * @sa vtkXfrogReader vtkSkeletonExtractor vtkBranchWrapper vtkSkinWeighter
+ */
+#ifndef vtkTreeRemodeler_h
+#define vtkTreeRemodeler_h
+
+#include "TreeRemodelFiltersModule.h" // for export macro
+#include "vtkBranchWrapper.h"         // for WidthModels
+#include "vtkPolyDataAlgorithm.h"
+#include "vtkSkeletonExtractor.h" // for OrphanPolicies
+
+#include <string> // for std::string
+#include <vector> // for std::vector
+
+class TREEREMODELFILTERS_EXPORT vtkTreeRemodeler : public vtkPolyDataAlgorithm
+{
+public:
+  static vtkTreeRemodeler* New();
+  vtkTypeMacro(vtkTreeRemodeler, vtkPolyDataAlgorithm);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  ///@{
+  /**
+   * vtkSkeletonExtractor's Simplify: redefine every branch above the lowest level
+   * by its root and its children's roots (paper 3.1). Default: on.
+   */
+  vtkSetMacro(Simplify, bool);
+  vtkGetMacro(Simplify, bool);
+  vtkBooleanMacro(Simplify, bool);
+  ///@}
+
+  ///@{
+  /**
+   * vtkSkeletonExtractor's OrphanPolicy: attach orphans to the nearest lower level,
+   * or drop them (vtkSkeletonExtractor::OrphanPolicies). Default:
+   * ATTACH_TO_NEAREST_LOWER_LEVEL.
+   */
+  vtkSetClampMacro(OrphanPolicy,
+    int,
+    vtkSkeletonExtractor::ATTACH_TO_NEAREST_LOWER_LEVEL,
+    vtkSkeletonExtractor::DROP_ORPHANS);
+  vtkGetMacro(OrphanPolicy, int);
+  ///@}
+
+  ///@{
+  /**
+   * vtkBranchWrapper's WidthModel: ring widths from Expression 1 or from the file's
+   * cross-sections (vtkBranchWrapper::WidthModels). Default: EXPRESSION_1.
+   */
+  vtkSetClampMacro(WidthModel, int, vtkBranchWrapper::EXPRESSION_1, vtkBranchWrapper::FILE_WIDTHS);
+  vtkGetMacro(WidthModel, int);
+  ///@}
+
+  /// The skeleton (output port 1).
+  vtkPolyData* GetSkeletonOutput();
+
+  /// vtkBranchWrapper::GetTrianglesPerBone() of the last execution.
+  double GetTrianglesPerBone() const { return this->TrianglesPerBone; }
+
+  /// vtkBranchWrapper::GetWarnings() of the last execution (its findings are debug
+  /// output there, so they are not repeated as warnings here either).
+  const std::vector<std::string>& GetWrapperWarnings() const { return this->WrapperWarnings; }
+
+protected:
+  vtkTreeRemodeler();
+  ~vtkTreeRemodeler() override = default;
+
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+  bool Simplify = true;
+  int OrphanPolicy = vtkSkeletonExtractor::ATTACH_TO_NEAREST_LOWER_LEVEL;
+  int WidthModel = vtkBranchWrapper::EXPRESSION_1;
+
+private:
+  vtkTreeRemodeler(const vtkTreeRemodeler&) = delete;
+  void operator=(const vtkTreeRemodeler&) = delete;
+
+  double TrianglesPerBone = 0.0;
+  std::vector<std::string> WrapperWarnings;
+};
+
+#endif
