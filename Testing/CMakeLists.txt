@@ -11,6 +11,7 @@ add_executable(TreeRemodelFiltersTests
   Cxx/TestAnimationFilters.cxx
   Cxx/TestBranchWrapperFilter.cxx
   Cxx/TestSkeletonExtractor.cxx
+  Cxx/TestTreeRemodeler.cxx
   Cxx/TestXfrogReader.cxx)
 target_link_libraries(TreeRemodelFiltersTests PRIVATE
   TreeRemodel::Filters TreeRemodelCore GTest::gtest_main
