@@ -45,6 +45,7 @@
 #include "vtkSkinWeighter.h"
 #include "vtkTable.h"
 #include "vtkTextProperty.h"
+#include "vtkTreeRemodeler.h"
 #include "vtkTreeTessellationMapper.h"
 #include "vtkWindAnimator.h"
 #include "vtkWindowToImageFilter.h"
@@ -466,21 +467,17 @@ bool PlotTable1(const std::string& path,
   return true;
 }
 
-// The sample tree (or --obj) remodelled: reader, skeleton, wrapper, weights.
+// The sample tree (or --obj) remodelled: the reader, then skeleton, wrapper and weights.
 struct Remodelled
 {
   vtkNew<vtkXfrogReader> Reader;
-  vtkNew<vtkSkeletonExtractor> Skeleton;
-  vtkNew<vtkBranchWrapper> Wrapper;
-  vtkNew<vtkSkinWeighter> Weighter;
+  vtkNew<vtkTreeRemodeler> Remodeler;
 
   explicit Remodelled(const std::string& obj)
   {
     this->Reader->SetFileName(obj.c_str());
-    this->Skeleton->SetInputConnection(this->Reader->GetOutputPort(0));
-    this->Wrapper->SetInputConnection(this->Skeleton->GetOutputPort());
-    this->Weighter->SetInputConnection(this->Wrapper->GetOutputPort());
-    this->Weighter->Update();
+    this->Remodeler->SetInputConnection(this->Reader->GetOutputPort(0));
+    this->Remodeler->Update();
   }
 };
 
@@ -522,9 +519,9 @@ int BenchTable1(const std::string& obj,
   bool defaults)
 {
   Remodelled tree(obj);
-  vtkSkinWeighter* weighter = tree.Weighter;
+  vtkTreeRemodeler* remodeler = tree.Remodeler;
   vtkXfrogReader* reader = tree.Reader;
-  vtkPolyData* base = weighter->GetOutput();
+  vtkPolyData* base = remodeler->GetOutput();
   vtkPolyData* original = reader->GetOutput(0);
   if (base->GetNumberOfCells() == 0 || original->GetNumberOfCells() == 0)
   {
@@ -650,15 +647,15 @@ vtkStandardNewMacro(CountingTessellationMapper);
 int BenchAnimation(const std::string& obj, int frames, int width, int height, int rounds)
 {
   Remodelled tree(obj);
-  vtkSkinWeighter* weighter = tree.Weighter;
-  vtkPolyData* base = weighter->GetOutput();
+  vtkTreeRemodeler* remodeler = tree.Remodeler;
+  vtkPolyData* base = remodeler->GetOutput();
   if (base->GetNumberOfCells() == 0)
   {
     std::cerr << "animation: " << obj << " did not remodel\n";
     return 1;
   }
   vtkNew<vtkWindAnimator> animator; // defaults: wind 1, gusts
-  animator->SetInputConnection(weighter->GetOutputPort());
+  animator->SetInputConnection(remodeler->GetOutputPort());
 
   treerender::Scene scene(width, height);
   vtkNew<CountingTessellationMapper> mapper; // the mapper's defaults, as table1
@@ -755,7 +752,7 @@ int BenchAnimation(const std::string& obj, int frames, int width, int height, in
     long long primitives = 0;
     for (int r = 0; r < rounds; ++r)
     {
-      mapper->SetInputConnection(weighter->GetOutputPort());
+      mapper->SetInputConnection(remodeler->GetOutputPort());
       mapper->SetBonePoses(nullptr);
       still.push_back(timed(Still, nullptr));
       primitives = static_cast<long long>(mapper->GetLastPrimitivesGenerated());
@@ -763,7 +760,7 @@ int BenchAnimation(const std::string& obj, int frames, int width, int height, in
       mapper->SetInputConnection(animator->GetOutputPort());
       animated.push_back(timed(Animated, nextTime));
 
-      mapper->SetInputConnection(weighter->GetOutputPort());
+      mapper->SetInputConnection(remodeler->GetOutputPort());
       nextPoses();
       mapper->SetBonePoses(ownPoses);
       posedStill.push_back(timed(PosedStill, nullptr));

@@ -27,8 +27,8 @@
 #include "vtkPolyData.h"
 #include "vtkSkeletonExtractor.h"
 #include "vtkSkinDeformer.h"
-#include "vtkSkinWeighter.h"
 #include "vtkStringArray.h"
+#include "vtkTreeRemodeler.h"
 #include "vtkTreeTessellationMapper.h"
 #include "vtkWindAnimator.h"
 #include "vtkWindowToImageFilter.h"
@@ -317,31 +317,41 @@ int Remodel(int argc, char* argv[])
   {
     reader->SetLevelNames(args.Options["--levels"].c_str());
   }
-  vtkNew<vtkSkeletonExtractor> skeleton;
-  errors->Watch(skeleton);
-  skeleton->SetInputConnection(reader->GetOutputPort(0));
-  skeleton->SetSimplify(!args.Options.count("--no-simplify"));
-  if (args.Options.count("--drop-orphans"))
+  // --skeleton alone runs the first stage only, so a tree that cannot be wrapped still
+  // gives its skeleton; with --mesh the skeleton is the remodeler's second output.
+  const bool wantMesh = args.Options.count("--mesh") > 0;
+  const bool simplify = !args.Options.count("--no-simplify");
+  const int orphans = args.Options.count("--drop-orphans")
+    ? vtkSkeletonExtractor::DROP_ORPHANS
+    : vtkSkeletonExtractor::ATTACH_TO_NEAREST_LOWER_LEVEL;
+  vtkNew<vtkTreeRemodeler> remodeler;
+  vtkNew<vtkSkeletonExtractor> extractor;
+  vtkPolyDataAlgorithm* last = remodeler;
+  if (wantMesh)
   {
-    skeleton->SetOrphanPolicy(vtkSkeletonExtractor::DROP_ORPHANS);
+    remodeler->SetInputConnection(reader->GetOutputPort(0));
+    remodeler->SetSimplify(simplify);
+    remodeler->SetOrphanPolicy(orphans);
+    if (args.Options.count("--file-widths"))
+    {
+      remodeler->SetWidthModel(vtkBranchWrapper::FILE_WIDTHS);
+    }
   }
-  vtkNew<vtkBranchWrapper> wrapper;
-  errors->Watch(wrapper);
-  wrapper->SetInputConnection(skeleton->GetOutputPort());
-  if (args.Options.count("--file-widths"))
+  else
   {
-    wrapper->SetWidthModel(vtkBranchWrapper::FILE_WIDTHS);
+    extractor->SetInputConnection(reader->GetOutputPort(0));
+    extractor->SetSimplify(simplify);
+    extractor->SetOrphanPolicy(orphans);
+    last = extractor;
   }
-  vtkNew<vtkSkinWeighter> weighter;
-  errors->Watch(weighter);
-  weighter->SetInputConnection(wrapper->GetOutputPort());
+  errors->Watch(last);
 
   // Run everything asked for before writing anything, so a failure writes nothing.
-  vtkAlgorithm* last = args.Options.count("--mesh") ? static_cast<vtkAlgorithm*>(weighter)
-                                                    : static_cast<vtkAlgorithm*>(skeleton);
   last->Update();
-  if (!errors->Errors.empty() || skeleton->GetOutput()->GetNumberOfCells() == 0 ||
-    (args.Options.count("--mesh") && weighter->GetOutput()->GetNumberOfCells() == 0))
+  vtkPolyData* skeleton = wantMesh ? remodeler->GetSkeletonOutput() : extractor->GetOutput();
+  vtkPolyData* mesh = remodeler->GetOutput();
+  if (!errors->Errors.empty() || skeleton->GetNumberOfCells() == 0 ||
+    (wantMesh && mesh->GetNumberOfCells() == 0))
   {
     return FailAll(*errors, "no skeleton or mesh could be built from " + args.Positional[0]);
   }
@@ -349,32 +359,31 @@ int Remodel(int argc, char* argv[])
   {
     std::cerr << "tree-remodel: warning: " << w << (w.empty() || w.back() != '\n' ? "\n" : "");
   }
-  if (args.Options.count("--mesh"))
+  if (wantMesh)
   {
-    for (const auto& note : wrapper->GetWarnings())
+    for (const auto& note : remodeler->GetWrapperWarnings())
     {
       std::cerr << "tree-remodel: note: " << note << "\n";
     }
   }
   if (args.Options.count("--skeleton"))
   {
-    if (!WritePolyData(skeleton->GetOutput(), args.Options["--skeleton"], error))
+    if (!WritePolyData(skeleton, args.Options["--skeleton"], error))
     {
       return Fail(error);
     }
-    std::cout << "skeleton: " << skeleton->GetOutput()->GetNumberOfCells() << " bones, "
+    std::cout << "skeleton: " << skeleton->GetNumberOfCells() << " bones, "
               << reader->GetNumberOfBranches() << " branches -> " << args.Options["--skeleton"]
               << "\n";
   }
-  if (args.Options.count("--mesh"))
+  if (wantMesh)
   {
-    if (!WritePolyData(weighter->GetOutput(), args.Options["--mesh"], error))
+    if (!WritePolyData(mesh, args.Options["--mesh"], error))
     {
       return Fail(error);
     }
-    std::cout << "mesh: " << weighter->GetOutput()->GetNumberOfCells() << " triangles, "
-              << weighter->GetOutput()->GetNumberOfPoints() << " vertices, "
-              << wrapper->GetTrianglesPerBone() << " triangles per bone -> "
+    std::cout << "mesh: " << mesh->GetNumberOfCells() << " triangles, " << mesh->GetNumberOfPoints()
+              << " vertices, " << remodeler->GetTrianglesPerBone() << " triangles per bone -> "
               << args.Options["--mesh"] << "\n";
   }
   return 0;
@@ -553,17 +562,11 @@ vtkSmartPointer<vtkPolyData> LoadMesh(const std::string& file,
     }
     else
     {
-      vtkNew<vtkSkeletonExtractor> skeleton;
-      errors.Watch(skeleton);
-      skeleton->SetInputConnection(reader->GetOutputPort(0));
-      vtkNew<vtkBranchWrapper> wrapper;
-      errors.Watch(wrapper);
-      wrapper->SetInputConnection(skeleton->GetOutputPort());
-      vtkNew<vtkSkinWeighter> weighter;
-      errors.Watch(weighter);
-      weighter->SetInputConnection(wrapper->GetOutputPort());
-      weighter->Update();
-      mesh = weighter->GetOutput();
+      vtkNew<vtkTreeRemodeler> remodeler;
+      errors.Watch(remodeler);
+      remodeler->SetInputConnection(reader->GetOutputPort(0));
+      remodeler->Update();
+      mesh = remodeler->GetOutput();
     }
   }
   if (!errors.Errors.empty() || !mesh || mesh->GetNumberOfCells() == 0)

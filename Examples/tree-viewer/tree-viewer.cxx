@@ -17,7 +17,6 @@
 // window or an interactor.
 
 #include "vtkActor.h"
-#include "vtkBranchWrapper.h"
 #include "vtkCallbackCommand.h"
 #include "vtkCommand.h"
 #include "vtkExecutive.h"
@@ -31,12 +30,11 @@
 #include "vtkRenderWindow.h"
 #include "vtkRenderWindowInteractor.h"
 #include "vtkRenderer.h"
-#include "vtkSkeletonExtractor.h"
 #include "vtkSkinDeformer.h"
-#include "vtkSkinWeighter.h"
 #include "vtkSmartPointer.h"
 #include "vtkTextActor.h"
 #include "vtkTextProperty.h"
+#include "vtkTreeRemodeler.h"
 #include "vtkTreeTessellationMapper.h"
 #include "vtkWindAnimator.h"
 #include "vtkXMLPolyDataReader.h"
@@ -303,20 +301,16 @@ vtkSmartPointer<vtkPolyData> LoadMesh(const std::string& file, std::vector<std::
   else
   {
     vtkNew<vtkXfrogReader> reader;
-    vtkNew<vtkSkeletonExtractor> skeleton;
-    vtkNew<vtkBranchWrapper> wrapper;
-    vtkNew<vtkSkinWeighter> weighter;
-    for (vtkAlgorithm* a : std::vector<vtkAlgorithm*>{ reader, skeleton, wrapper, weighter })
+    vtkNew<vtkTreeRemodeler> remodeler;
+    for (vtkAlgorithm* a : std::vector<vtkAlgorithm*>{ reader, remodeler })
     {
       a->AddObserver(vtkCommand::ErrorEvent, onError);
       a->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, onError);
     }
     reader->SetFileName(file.c_str());
-    skeleton->SetInputConnection(reader->GetOutputPort(0));
-    wrapper->SetInputConnection(skeleton->GetOutputPort());
-    weighter->SetInputConnection(wrapper->GetOutputPort());
-    weighter->Update();
-    mesh = weighter->GetOutput();
+    remodeler->SetInputConnection(reader->GetOutputPort(0));
+    remodeler->Update();
+    mesh = remodeler->GetOutput();
   }
   if (!errors.empty() || !mesh || mesh->GetNumberOfCells() == 0 ||
     !mesh->GetFieldData()->GetArray("FaceBones"))

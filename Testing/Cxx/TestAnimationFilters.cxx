@@ -4,18 +4,16 @@
 // and errors on input that cannot be posed.
 #include "TestUtilities.h"
 
-#include "vtkBranchWrapper.h"
 #include "vtkFieldData.h"
 #include "vtkFloatArray.h"
 #include "vtkInformation.h"
 #include "vtkPointData.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
-#include "vtkSkeletonExtractor.h"
 #include "vtkSkinDeformer.h"
-#include "vtkSkinWeighter.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkTreeRefinement.h"
+#include "vtkTreeRemodeler.h"
 #include "vtkWindAnimator.h"
 #include "vtkXfrogReader.h"
 
@@ -31,19 +29,15 @@ namespace
 struct AnimatedPipeline
 {
   vtkNew<vtkXfrogReader> Reader;
-  vtkNew<vtkSkeletonExtractor> Skeleton;
-  vtkNew<vtkBranchWrapper> Wrapper;
-  vtkNew<vtkSkinWeighter> Weighter;
+  vtkNew<vtkTreeRemodeler> Remodeler;
   vtkNew<vtkWindAnimator> Wind;
   vtkNew<vtkSkinDeformer> Deformer;
 
   AnimatedPipeline()
   {
     this->Reader->SetFileName(TREEREMODEL_TEST_DATA "/sample-tree.obj");
-    this->Skeleton->SetInputConnection(this->Reader->GetOutputPort());
-    this->Wrapper->SetInputConnection(this->Skeleton->GetOutputPort());
-    this->Weighter->SetInputConnection(this->Wrapper->GetOutputPort());
-    this->Wind->SetInputConnection(this->Weighter->GetOutputPort());
+    this->Remodeler->SetInputConnection(this->Reader->GetOutputPort());
+    this->Wind->SetInputConnection(this->Remodeler->GetOutputPort());
     this->Deformer->SetInputConnection(this->Wind->GetOutputPort());
   }
 };
@@ -104,15 +98,15 @@ TEST(WindAnimator, ReportsItsTimeStepsAndPosesAtTheRequestedTime)
   ASSERT_NE(poses, nullptr);
   EXPECT_EQ(poses->GetNumberOfComponents(), 12);
   EXPECT_EQ(poses->GetNumberOfTuples(),
-    p.Weighter->GetOutput()->GetFieldData()->GetArray("BoneStart")->GetNumberOfTuples());
+    p.Remodeler->GetOutput()->GetFieldData()->GetArray("BoneStart")->GetNumberOfTuples());
   vtkNew<vtkFloatArray> first;
   first->DeepCopy(poses);
 
   // The output shares the input's geometry and arrays: only the poses are new.
-  EXPECT_EQ(out->GetPoints(), p.Weighter->GetOutput()->GetPoints());
+  EXPECT_EQ(out->GetPoints(), p.Remodeler->GetOutput()->GetPoints());
   EXPECT_EQ(out->GetPointData()->GetArray("BoneWeights"),
-    p.Weighter->GetOutput()->GetPointData()->GetArray("BoneWeights"));
-  EXPECT_EQ(Poses(p.Weighter->GetOutput()), nullptr);
+    p.Remodeler->GetOutput()->GetPointData()->GetArray("BoneWeights"));
+  EXPECT_EQ(Poses(p.Remodeler->GetOutput()), nullptr);
 
   ASSERT_EQ(p.Wind->UpdateTimeStep(2.5), 1);
   EXPECT_GT(MaxDifference(first, Poses(p.Wind->GetOutput())), 1e-3) << "the tree moves";
@@ -149,7 +143,7 @@ TEST(SkinDeformer, StrongWindKeepsTheBaseMeshOneClosedSurface)
   AnimatedPipeline p;
   p.Wind->SetWindStrength(4.0);
   ASSERT_EQ(p.Deformer->UpdateTimeStep(2.0), 1);
-  vtkPolyData* rest = p.Weighter->GetOutput();
+  vtkPolyData* rest = p.Remodeler->GetOutput();
   vtkPolyData* posed = p.Deformer->GetOutput();
   ASSERT_EQ(posed->GetNumberOfPoints(), rest->GetNumberOfPoints());
   ASSERT_EQ(posed->GetNumberOfCells(), rest->GetNumberOfCells());
@@ -180,13 +174,13 @@ TEST(SkinDeformer, PassesAnUnposedMeshThroughAndRejectsBadPoses)
 {
   AnimatedPipeline p;
   vtkNew<vtkSkinDeformer> direct;
-  direct->SetInputConnection(p.Weighter->GetOutputPort());
+  direct->SetInputConnection(p.Remodeler->GetOutputPort());
   ASSERT_EQ(UpdateQuietly(direct), 1);
-  EXPECT_EQ(direct->GetOutput()->GetPoints(), p.Weighter->GetOutput()->GetPoints());
+  EXPECT_EQ(direct->GetOutput()->GetPoints(), p.Remodeler->GetOutput()->GetPoints());
 
   // A BonePose of the wrong shape: a clear error naming the array, no output.
   vtkNew<vtkPolyData> bad;
-  bad->ShallowCopy(p.Weighter->GetOutput());
+  bad->ShallowCopy(p.Remodeler->GetOutput());
   vtkNew<vtkFloatArray> poses;
   poses->SetName("BonePose");
   poses->SetNumberOfComponents(9);
@@ -211,10 +205,10 @@ TEST(TreeRefinement, PosedRefinementStaysOneClosedSurface)
   p.Wind->SetTime(2.0);
   vtkNew<vtkTreeRefinement> posed, rest;
   posed->SetInputConnection(p.Wind->GetOutputPort());
-  rest->SetInputConnection(p.Weighter->GetOutputPort());
-  p.Weighter->Update();
+  rest->SetInputConnection(p.Remodeler->GetOutputPort());
+  p.Remodeler->Update();
   double bounds[6];
-  p.Weighter->GetOutput()->GetBounds(bounds);
+  p.Remodeler->GetOutput()->GetBounds(bounds);
   const double eye[3] = { 0.5 * (bounds[0] + bounds[1]),
     0.5 * (bounds[2] + bounds[3]),
     bounds[5] + 0.5 * (bounds[3] - bounds[2]) };
@@ -224,7 +218,7 @@ TEST(TreeRefinement, PosedRefinementStaysOneClosedSurface)
   ASSERT_EQ(UpdateQuietly(rest), 1);
   vtkPolyData* a = posed->GetOutput();
   vtkPolyData* r = rest->GetOutput();
-  ASSERT_GT(a->GetNumberOfCells(), p.Weighter->GetOutput()->GetNumberOfCells());
+  ASSERT_GT(a->GetNumberOfCells(), p.Remodeler->GetOutput()->GetNumberOfCells());
   EXPECT_EQ(a->GetNumberOfCells(), r->GetNumberOfCells()) << "levels come from the rest pose";
   EXPECT_TRUE(AllFinite(a->GetPoints()));
   EXPECT_GT(MaxDifference(a->GetPoints()->GetData(), r->GetPoints()->GetData()), 1e-3);

@@ -1,8 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Regression image of the sample tree's base mesh (vtkBranchWrapper + vtkSkinWeighter),
+// Regression image of the sample tree's base mesh (vtkTreeRemodeler: wrapper + weights),
 // coloured by level, lit, seen from the side.
 #include "vtkActor.h"
-#include "vtkBranchWrapper.h"
 #include "vtkCamera.h"
 #include "vtkNew.h"
 #include "vtkPolyData.h"
@@ -12,9 +11,8 @@
 #include "vtkRenderWindow.h"
 #include "vtkRenderWindowInteractor.h"
 #include "vtkRenderer.h"
-#include "vtkSkeletonExtractor.h"
-#include "vtkSkinWeighter.h"
 #include "vtkTesting.h"
+#include "vtkTreeRemodeler.h"
 #include "vtkXfrogReader.h"
 
 #include <string>
@@ -30,20 +28,16 @@ int TestBaseMeshRendering(int argc, char* argv[])
 
   vtkNew<vtkXfrogReader> reader;
   reader->SetFileName(sample.c_str());
-  vtkNew<vtkSkeletonExtractor> skeleton;
-  skeleton->SetInputConnection(reader->GetOutputPort());
-  vtkNew<vtkBranchWrapper> wrapper;
-  wrapper->SetInputConnection(skeleton->GetOutputPort());
-  vtkNew<vtkSkinWeighter> weighter;
-  weighter->SetInputConnection(wrapper->GetOutputPort());
-  weighter->Update();
-  if (weighter->GetOutput()->GetNumberOfCells() == 0)
+  vtkNew<vtkTreeRemodeler> remodeler;
+  remodeler->SetInputConnection(reader->GetOutputPort());
+  remodeler->Update();
+  if (remodeler->GetOutput()->GetNumberOfCells() == 0)
   {
     return EXIT_FAILURE;
   }
 
   vtkNew<vtkPolyDataMapper> mapper;
-  mapper->SetInputConnection(weighter->GetOutputPort());
+  mapper->SetInputConnection(remodeler->GetOutputPort());
   mapper->SetScalarModeToUseCellFieldData();
   mapper->SelectColorArray("Level");
   mapper->SetScalarRange(0, 3);

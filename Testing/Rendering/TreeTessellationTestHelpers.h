@@ -5,7 +5,6 @@
 #define TreeTessellationTestHelpers_h
 
 #include "vtkActor.h"
-#include "vtkBranchWrapper.h"
 #include "vtkCamera.h"
 #include "vtkNew.h"
 #include "vtkPolyData.h"
@@ -14,10 +13,9 @@
 #include "vtkRenderWindow.h"
 #include "vtkRenderWindowInteractor.h"
 #include "vtkRenderer.h"
-#include "vtkSkeletonExtractor.h"
-#include "vtkSkinWeighter.h"
 #include "vtkSmartPointer.h"
 #include "vtkTesting.h"
+#include "vtkTreeRemodeler.h"
 #include "vtkTreeTessellationMapper.h"
 #include "vtkXfrogReader.h"
 
@@ -35,7 +33,8 @@ namespace treetest
 struct Scene
 {
   vtkSmartPointer<vtkTesting> Testing; // the test's arguments (data folder, baseline)
-  vtkSmartPointer<vtkSkinWeighter> Weighter;
+  // The remodelled tree: its output is vtkSkinWeighter's, hence the name.
+  vtkSmartPointer<vtkTreeRemodeler> Weighter;
   vtkSmartPointer<vtkTreeTessellationMapper> Mapper;
   vtkSmartPointer<vtkActor> Actor;
   vtkSmartPointer<vtkRenderer> Renderer;
@@ -50,12 +49,8 @@ inline bool BuildScene(Scene& scene, vtkTesting* testing, int width = 240, int h
   const std::string sample = std::string(testing->GetDataRoot()) + "/sample-tree.obj";
   vtkNew<vtkXfrogReader> reader;
   reader->SetFileName(sample.c_str());
-  vtkNew<vtkSkeletonExtractor> skeleton;
-  skeleton->SetInputConnection(reader->GetOutputPort());
-  vtkNew<vtkBranchWrapper> wrapper;
-  wrapper->SetInputConnection(skeleton->GetOutputPort());
-  scene.Weighter = vtkSmartPointer<vtkSkinWeighter>::New();
-  scene.Weighter->SetInputConnection(wrapper->GetOutputPort());
+  scene.Weighter = vtkSmartPointer<vtkTreeRemodeler>::New();
+  scene.Weighter->SetInputConnection(reader->GetOutputPort());
   scene.Weighter->Update();
   vtkPolyData* mesh = scene.Weighter->GetOutput();
   if (mesh->GetNumberOfCells() == 0)
