@@ -133,6 +133,50 @@
         <ShowInMenu category="Tree Remodel" />
       </Hints>
     </SourceProxy>
+    <SourceProxy name="TreeRemodeler" class="vtkTreeRemodeler" label="Tree Remodel">
+      <Documentation short_help="Remodels an Xfrog tree in one step: skeleton, mesh and skin weights."
+                     long_help="Runs Tree Skeleton, Tree Branch Wrapper and Tree Skin Weights in one filter, with their defaults but for the properties below (Reynolds et al. 2011, sections 3.1 and 3.2).">
+        Output 0 is Tree Skin Weights' output: the continuous skinned mesh with every array
+        of the wrapper and the weights. Output 1 is Tree Skeleton's output: the bones and the
+        branch hierarchy. If a stage fails, the error names it and both outputs are empty.
+      </Documentation>
+      <OutputPort name="Mesh" index="0" />
+      <OutputPort name="Skeleton" index="1" />
+      <InputProperty name="Input" command="SetInputConnection">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources" />
+          <Group name="filters" />
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkPolyData" />
+        </DataTypeDomain>
+        <Documentation>Branches read by the Xfrog Tree Reader.</Documentation>
+      </InputProperty>
+      <IntVectorProperty name="Simplify" command="SetSimplify" number_of_elements="1"
+                         default_values="1">
+        <BooleanDomain name="bool" />
+        <Documentation>Redefine higher-level branches by their root and their children's roots.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="OrphanPolicy" command="SetOrphanPolicy" number_of_elements="1"
+                         default_values="0" panel_visibility="advanced">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Attach to nearest lower level" />
+          <Entry value="1" text="Drop" />
+        </EnumerationDomain>
+        <Documentation>What to do with branches far from every parent candidate.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="WidthModel" command="SetWidthModel" number_of_elements="1"
+                         default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Expression 1 (paper)" />
+          <Entry value="1" text="File widths" />
+        </EnumerationDomain>
+        <Documentation>Ring widths from the paper's 1/x curve or from the file.</Documentation>
+      </IntVectorProperty>
+      <Hints>
+        <ShowInMenu category="Tree Remodel" />
+      </Hints>
+    </SourceProxy>
     <SourceProxy name="TreeWind" class="vtkWindAnimator" label="Tree Wind">
       <Documentation short_help="Poses a skinned tree in the wind at the animation time."
                      long_help="Adds field data BonePose: one rigid rest-to-posed transform per bone (12 floats, the rows of [R | t]), stacked from the trunk to the tips so that joints stay closed. Branches bend downwind by their slenderness and level, sway at their own frequencies, and gusts come and go; the pose is a function of the time and the seed.">

@@ -1,6 +1,7 @@
 """Loads the TreeRemodel plugin in pvbatch and checks the reader and the
 skeleton filter on the sample tree against counts taken from the file itself, the
-wrapper and weights, and the wind animator's time steps and poses."""
+wrapper and weights, Tree Remodel against that chain, and the wind animator's time
+steps and poses."""
 import re
 import sys
 
@@ -56,6 +57,37 @@ selected = mesh.GetPointData().GetArray("SelectedBoneWeight")
 assert selected is not None and selected.GetRange()[1] > 0.0
 print(f"mesh: {mesh.GetNumberOfCells()} triangles")
 print("MESH TEST PASSED")
+
+# Tree Remodel: the three stages in one filter give the chain's mesh (every array of the
+# weights but the SelectedBone one, which the chain above asked for) and its skeleton.
+remodel = TreeRemodel(Input=reader)  # noqa: F821
+remodel.UpdatePipeline()
+one_step = servermanager.Fetch(remodel)
+assert one_step.GetNumberOfCells() == mesh.GetNumberOfCells(), (
+    f"{one_step.GetNumberOfCells()} triangles, the chain {mesh.GetNumberOfCells()}")
+assert one_step.GetNumberOfPoints() == mesh.GetNumberOfPoints()
+for data, names in ((lambda m: m.GetPointData(), ["BoneIds", "BoneWeights"]),
+                    (lambda m: m.GetCellData(), ["FaceBoneOffset", "FaceBoneCount"]),
+                    (lambda m: m.GetFieldData(), ["FaceBones", "FaceBoneWeights"])):
+    for name in names:
+        assert data(one_step).GetArray(name) is not None, f"Tree Remodel has no {name}"
+    chain_names = {data(mesh).GetArrayName(i) for i in range(data(mesh).GetNumberOfArrays())}
+    own_names = {data(one_step).GetArrayName(i) for i in range(data(one_step).GetNumberOfArrays())}
+    assert own_names == chain_names - {"SelectedBoneWeight"}, sorted(own_names ^ chain_names)
+a, b = one_step.GetPointData().GetArray("BoneWeights"), w
+for i in range(0, mesh.GetNumberOfPoints(), 7):
+    assert a.GetTuple(i) == b.GetTuple(i) and one_step.GetPoint(i) == mesh.GetPoint(i), i
+remodel_skeleton = remodel.GetClientSideObject().GetOutputDataObject(1)
+assert remodel_skeleton.GetNumberOfCells() == bones.GetNumberOfCells()
+# Its properties reach the stages: no simplification keeps more bones, as Tree Skeleton does.
+remodel.Simplify = 0
+remodel.UpdatePipeline()
+unsimplified = TreeSkeleton(Input=reader, Simplify=0)  # noqa: F821
+unsimplified.UpdatePipeline()
+more = remodel.GetClientSideObject().GetOutputDataObject(1).GetNumberOfCells()
+assert more == servermanager.Fetch(unsimplified).GetNumberOfCells() > bones.GetNumberOfCells()
+print(f"Tree Remodel: {one_step.GetNumberOfCells()} triangles, {more} bones unsimplified")
+print("REMODEL TEST PASSED")
 
 # Wind (issue 6): the animator reports time steps the animation toolbar plays, and the
 # CPU deformer's points move with the requested time.
