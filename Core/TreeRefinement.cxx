@@ -447,6 +447,28 @@ std::int64_t PatchTriangleCount(const FaceTessellation& levels, int maxTessGenLe
   return outer + 6 * k * k - 2;
 }
 
+namespace
+{
+// The bounding diagonal the mapper resolves the 0 distances against (its InputDiagonal).
+double InputDiagonal(const std::vector<glm::vec3>& points)
+{
+  glm::dvec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
+  for (const auto& p : points)
+  {
+    lo = glm::min(lo, glm::dvec3(p));
+    hi = glm::max(hi, glm::dvec3(p));
+  }
+  return std::max(glm::length(hi - lo), 1e-12);
+}
+
+// Core callers set the field directly, past the VTK setters' clamping.
+double ClampedMaxTessellationLevel(const refine::Parameters& parameters)
+{
+  const refine::Range range = refine::Parameters::MaxTessellationLevelRange;
+  return std::min(std::max(parameters.MaxTessellationLevel, range.Min), range.Max);
+}
+} // namespace
+
 std::vector<FaceTessellation> ComputeFaceLevels(const RefinementInput& input,
   const RefinementParameters& parameters,
   std::string& error)
@@ -471,34 +493,20 @@ std::vector<FaceTessellation> ComputeFaceLevels(const RefinementInput& input,
     error = "FaceArea is zero everywhere (a mesh too small for float areas?)";
     return result;
   }
-  glm::dvec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
-  for (const auto& p : input.Points)
-  {
-    lo = glm::min(lo, glm::dvec3(p));
-    hi = glm::max(hi, glm::dvec3(p));
-  }
-  const double diagonal = std::max(glm::length(hi - lo), 1e-12);
-  const double maxDistance =
-    parameters.MaxTessellationDistance > 0.0 ? parameters.MaxTessellationDistance : 3.0 * diagonal;
-  const double startDistance =
-    parameters.TessellationStartDistance > 0.0 ? parameters.TessellationStartDistance : maxDistance;
+  const double diagonal = InputDiagonal(input.Points);
   refine::Uniforms u;
   u.MaxFaceArea = static_cast<float>(maxArea);
-  u.MaxTessellationLevel =
-    static_cast<float>(std::min(std::max(parameters.MaxTessellationLevel, 1.0), 64.0));
-  u.MaxTessellationDistance = static_cast<float>(maxDistance);
-  u.TessellationStartDistance = static_cast<float>(startDistance);
+  u.MaxTessellationLevel = static_cast<float>(ClampedMaxTessellationLevel(parameters));
+  u.MaxTessellationDistance = static_cast<float>(parameters.MaxDistance(diagonal));
+  u.TessellationStartDistance = static_cast<float>(parameters.StartDistance(diagonal));
 
   const int numLevels = maxLevel + 1;
   std::vector<refine::LevelEntry> levels(static_cast<std::size_t>(numLevels));
   for (int l = 0; l < numLevels; ++l)
   {
-    const double cull = static_cast<std::size_t>(l) < parameters.LevelCullDistances.size()
-      ? std::max(parameters.LevelCullDistances[static_cast<std::size_t>(l)], 0.0)
-      : 0.0;
+    const double cull = std::max(parameters.GetLevelCullDistance(l), 0.0);
     levels[static_cast<std::size_t>(l)].CullDistance = static_cast<float>(cull);
-    levels[static_cast<std::size_t>(l)].Weight =
-      static_cast<float>(std::pow(parameters.LevelFalloff, l));
+    levels[static_cast<std::size_t>(l)].Weight = static_cast<float>(parameters.LevelWeight(l));
   }
 
   const glm::vec3 eye(parameters.CameraPosition);
@@ -617,21 +625,10 @@ RefinementResult RefineTreeAtScale(const RefinementInput& input,
   // Uniforms of the evaluation stage (ComputeFaceLevels resolved the distances).
   refine::Uniforms u;
   {
-    glm::dvec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
-    for (const auto& p : input.Points)
-    {
-      lo = glm::min(lo, glm::dvec3(p));
-      hi = glm::max(hi, glm::dvec3(p));
-    }
-    const double maxDistance = parameters.MaxTessellationDistance > 0.0
-      ? parameters.MaxTessellationDistance
-      : 3.0 * std::max(glm::length(hi - lo), 1e-12);
-    u.MaxTessellationLevel =
-      static_cast<float>(std::min(std::max(parameters.MaxTessellationLevel, 1.0), 64.0));
-    u.MaxTessellationDistance = static_cast<float>(maxDistance);
-    u.TessellationStartDistance = static_cast<float>(parameters.TessellationStartDistance > 0.0
-        ? parameters.TessellationStartDistance
-        : maxDistance);
+    const double diagonal = InputDiagonal(input.Points);
+    u.MaxTessellationLevel = static_cast<float>(ClampedMaxTessellationLevel(parameters));
+    u.MaxTessellationDistance = static_cast<float>(parameters.MaxDistance(diagonal));
+    u.TessellationStartDistance = static_cast<float>(parameters.StartDistance(diagonal));
     u.WidthMode = parameters.WidthMode;
     u.MinimumWidthFraction = static_cast<float>(parameters.MinimumWidthFraction);
     u.JunctionFalloff = static_cast<float>(parameters.JunctionFalloff);
@@ -822,9 +819,9 @@ RefinementResult RefineTree(const RefinementInput& input,
   p.CameraPosition *= factor;
   p.MaxTessellationDistance *= factor;
   p.TessellationStartDistance *= factor;
-  for (double& d : p.LevelCullDistances)
+  for (auto& cull : p.LevelCullDistances)
   {
-    d *= factor;
+    cull.second *= factor;
   }
   result = RefineTreeAtScale(moved, p, threads);
   for (glm::vec3& q : result.Points)
@@ -835,41 +832,6 @@ RefinementResult RefineTree(const RefinementInput& input,
     }
   }
   return result;
-}
-
-bool SetLevelCullDistance(std::map<int, double>& table, int level, double distance)
-{
-  distance = std::max(distance, 0.0);
-  if (level < 0 || GetLevelCullDistance(table, level) == distance)
-  {
-    return false;
-  }
-  if (distance == 0.0)
-  {
-    table.erase(level);
-  }
-  else
-  {
-    table[level] = distance;
-  }
-  return true;
-}
-
-double GetLevelCullDistance(const std::map<int, double>& table, int level)
-{
-  const auto found = table.find(level);
-  return found == table.end() ? 0.0 : found->second;
-}
-
-std::vector<double> DenseLevelCullDistances(const std::map<int, double>& table)
-{
-  std::vector<double> dense(
-    table.empty() ? 0 : static_cast<std::size_t>(table.rbegin()->first) + 1, 0.0);
-  for (const auto& entry : table)
-  {
-    dense[static_cast<std::size_t>(entry.first)] = entry.second;
-  }
-  return dense;
 }
 
 } // namespace treeremodel

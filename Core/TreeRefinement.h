@@ -20,11 +20,11 @@
 #define treeremodel_TreeRefinement_h
 
 #include "BoneAnimation.h"
+#include "RefinementParameters.h"
 #include "TreeRefinementMath.h"
 
 #include <array>
 #include <cstdint>
-#include <map>
 #include <string>
 #include <vector>
 
@@ -51,30 +51,20 @@ struct RefinementInput
   std::vector<BonePose> BonePoses;
 };
 
-/// The mapper's parameters; distances are world units (0: the mapper's defaults).
-struct RefinementParameters
+/// What RefineTree reads: the mapper's parameters (distances in world units, 0: the
+/// mapper's defaults), the viewer and the displacement map.
+struct RefinementParameters : refine::Parameters
 {
+  RefinementParameters() = default;
+  explicit RefinementParameters(const refine::Parameters& shared)
+    : refine::Parameters(shared)
+  {
+  }
+
   glm::dvec3 CameraPosition{ 0.0 };
-  double MaxTessellationLevel = 16.0;
-  double MaxTessellationDistance = 0.0;   ///< 0: 3 x the input's bounding diagonal
-  double TessellationStartDistance = 0.0; ///< 0: MaxTessellationDistance
-  double LevelFalloff = 0.5;
-  std::vector<double> LevelCullDistances; ///< per level, 0 (or missing) = never
-  int WidthMode = 1;                      ///< 0: Expression 1, 1: base mesh
-  double MinimumWidthFraction = 0.05;
-  double JunctionFalloff = 2.0;
-  double DisplacementScale = 0.15;
   refine::DisplacementMap Displacement; ///< empty: the built-in bark map (256 x 256)
   int MaxTessGenLevel = 64;             ///< GL_MAX_TESS_GEN_LEVEL
 };
-
-/// Per-level cull distances as the mapper and vtkTreeRefinement keep them: a
-/// sparse map (a missing level, or 0, never culls); shared so both agree.
-/// Sets `distance` (negative counts as 0) for `level` >= 0; true if it changed.
-bool SetLevelCullDistance(std::map<int, double>& table, int level, double distance);
-double GetLevelCullDistance(const std::map<int, double>& table, int level);
-/// Dense per-level vector, as RefinementParameters::LevelCullDistances wants.
-std::vector<double> DenseLevelCullDistances(const std::map<int, double>& table);
 
 /// Levels of one face as the control stage writes them (0: culled).
 struct FaceTessellation

@@ -9,6 +9,11 @@ set(classes
 
 vtk_module_add_module(TreeRemodel::Filters
   CLASSES ${classes}
-  SOURCES SkeletonArrays.cxx
-  PRIVATE_HEADERS SkeletonArrays.h)
+  SOURCES SkeletonArrays.cxx TreeRefinementParameters.cxx
+  PRIVATE_HEADERS SkeletonArrays.h TreeRefinementParameters.h)
 vtk_module_link(TreeRemodel::Filters PRIVATE TreeRemodelCore)
+# vtkTreeRefinement.h and vtkTreeTessellationMapper.h hold a
+# treeremodel::refine::Parameters (Core/RefinementParameters.h: no VTK, no GLM), so
+# their users need that folder; the Core library itself stays private.
+vtk_module_include(TreeRemodel::Filters
+  INTERFACE "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/../Core>")

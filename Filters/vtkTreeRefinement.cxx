@@ -36,33 +36,6 @@ void vtkTreeRefinement::SetDisplacementMap(vtkImageData* image)
   vtkSetObjectBodyMacro(DisplacementMap, vtkImageData, image);
 }
 
-void vtkTreeRefinement::SetLevelCullDistance(int level, double distance)
-{
-  if (level < 0)
-  {
-    vtkErrorMacro(<< "SetLevelCullDistance: level " << level << " is negative.");
-    return;
-  }
-  if (treeremodel::SetLevelCullDistance(this->LevelCullDistances, level, distance))
-  {
-    this->Modified();
-  }
-}
-
-double vtkTreeRefinement::GetLevelCullDistance(int level) const
-{
-  return treeremodel::GetLevelCullDistance(this->LevelCullDistances, level);
-}
-
-void vtkTreeRefinement::RemoveAllLevelCullDistances()
-{
-  if (!this->LevelCullDistances.empty())
-  {
-    this->LevelCullDistances.clear();
-    this->Modified();
-  }
-}
-
 int vtkTreeRefinement::RequestData(vtkInformation*,
   vtkInformationVector** inputVector,
   vtkInformationVector* outputVector)
@@ -217,45 +190,14 @@ int vtkTreeRefinement::RequestData(vtkInformation*,
     }
   }
 
-  treeremodel::RefinementParameters p;
+  treeremodel::RefinementParameters p(this->Parameters);
   p.CameraPosition =
     glm::dvec3(this->CameraPosition[0], this->CameraPosition[1], this->CameraPosition[2]);
-  p.MaxTessellationLevel = this->MaxTessellationLevel;
-  p.MaxTessellationDistance = this->MaxTessellationDistance;
-  p.TessellationStartDistance = this->TessellationStartDistance;
-  p.LevelFalloff = this->LevelFalloff;
-  p.LevelCullDistances = treeremodel::DenseLevelCullDistances(this->LevelCullDistances);
-  p.WidthMode = this->WidthMode;
-  p.MinimumWidthFraction = this->MinimumWidthFraction;
-  p.JunctionFalloff = this->JunctionFalloff;
-  p.DisplacementScale = this->DisplacementScale;
-  if (this->DisplacementMap)
+  std::string error;
+  if (this->DisplacementMap &&
+    !treeremodel::DisplacementMapFromImage(this->DisplacementMap, p.Displacement, error))
   {
-    // as the mapper converts it (vtkTreeTessellationMapper::UpdateDisplacementTexture)
-    int dims[3];
-    this->DisplacementMap->GetDimensions(dims);
-    vtkDataArray* scalars = this->DisplacementMap->GetPointData()->GetScalars();
-    if (!scalars || dims[0] < 1 || dims[1] < 1 ||
-      scalars->GetNumberOfTuples() < static_cast<vtkIdType>(dims[0]) * dims[1])
-    {
-      vtkErrorMacro(<< "DisplacementMap has no scalars for its " << dims[0] << " x " << dims[1]
-                    << " points; using the built-in bark map.");
-    }
-    else
-    {
-      const bool integral =
-        scalars->GetDataType() != VTK_FLOAT && scalars->GetDataType() != VTK_DOUBLE;
-      const double lo = integral ? scalars->GetDataTypeMin() : 0.0;
-      const double span = integral ? scalars->GetDataTypeMax() - lo : 1.0;
-      p.Displacement.Width = dims[0];
-      p.Displacement.Height = dims[1];
-      p.Displacement.Values.resize(static_cast<std::size_t>(dims[0]) * dims[1]);
-      for (std::size_t i = 0; i < p.Displacement.Values.size(); ++i)
-      {
-        p.Displacement.Values[i] =
-          static_cast<float>((scalars->GetComponent(static_cast<vtkIdType>(i), 0) - lo) / span);
-      }
-    }
+    vtkErrorMacro(<< error << "; using the built-in bark map.");
   }
 
   const treeremodel::RefinementResult r =
@@ -331,18 +273,7 @@ void vtkTreeRefinement::PrintSelf(ostream& os, vtkIndent indent)
   this->Superclass::PrintSelf(os, indent);
   os << indent << "CameraPosition: " << this->CameraPosition[0] << " " << this->CameraPosition[1]
      << " " << this->CameraPosition[2] << "\n";
-  os << indent << "MaxTessellationLevel: " << this->MaxTessellationLevel << "\n";
-  os << indent << "MaxTessellationDistance: " << this->MaxTessellationDistance << "\n";
-  os << indent << "TessellationStartDistance: " << this->TessellationStartDistance << "\n";
-  os << indent << "LevelFalloff: " << this->LevelFalloff << "\n";
-  for (const auto& cull : this->LevelCullDistances)
-  {
-    os << indent << "LevelCullDistance[" << cull.first << "]: " << cull.second << "\n";
-  }
-  os << indent << "WidthMode: " << this->WidthMode << "\n";
-  os << indent << "MinimumWidthFraction: " << this->MinimumWidthFraction << "\n";
-  os << indent << "JunctionFalloff: " << this->JunctionFalloff << "\n";
-  os << indent << "DisplacementScale: " << this->DisplacementScale << "\n";
+  treeremodel::PrintRefinementParameters(os, indent, this->Parameters);
   os << indent << "DisplacementMap: " << static_cast<void*>(this->DisplacementMap) << "\n";
   os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
   os << indent << "NumberOfGeneratedTriangles: " << this->NumberOfGeneratedTriangles << "\n";

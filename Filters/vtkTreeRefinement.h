@@ -25,7 +25,7 @@
  * the evaluation stage skins it: the posed high-detail mesh, comparable with what
  * the mapper draws. Levels are chosen from the rest pose, as on the GPU.
  *
- * The parameters mean what the mapper's of the same name mean, with the same defaults.
+ * The parameters are the mapper's: one treeremodel::refine::Parameters each.
  * The actor is taken as untransformed (model = world coordinates).
  *
  * @sa vtkTreeTessellationMapper vtkSkinWeighter
@@ -33,10 +33,9 @@
 #ifndef vtkTreeRefinement_h
 #define vtkTreeRefinement_h
 
+#include "TreeRefinementParameters.h" // for the parameters and their accessors
 #include "TreeRemodelFiltersModule.h" // for export macro
 #include "vtkPolyDataAlgorithm.h"
-
-#include <map> // for the cull distances
 
 class vtkImageData;
 
@@ -56,72 +55,21 @@ public:
   vtkGetVector3Macro(CameraPosition, double);
   ///@}
 
-  ///@{
-  /// Largest tessellation level, as the mapper's. Default: 16, clamped to [1, 64].
-  vtkSetClampMacro(MaxTessellationLevel, double, 1.0, 64.0);
-  vtkGetMacro(MaxTessellationLevel, double);
-  ///@}
-
-  ///@{
-  /// Distance where Expression 2 reaches 0; 0 means 3 x the input's bounding diagonal.
-  /// Default: 0.
-  vtkSetClampMacro(MaxTessellationDistance, double, 0.0, VTK_DOUBLE_MAX);
-  vtkGetMacro(MaxTessellationDistance, double);
-  ///@}
-
-  ///@{
-  /// Distance beyond which faces are not refined nor displaced; 0 means
-  /// MaxTessellationDistance. Default: 0.
-  vtkSetClampMacro(TessellationStartDistance, double, 0.0, VTK_DOUBLE_MAX);
-  vtkGetMacro(TessellationStartDistance, double);
-  ///@}
-
-  ///@{
-  /// Weight LevelFalloff^L of branch level L in Expression 2. Default: 0.5.
-  vtkSetClampMacro(LevelFalloff, double, 0.0, 1.0);
-  vtkGetMacro(LevelFalloff, double);
-  ///@}
-
-  ///@{
-  /// Faces of branch level `level` farther than `distance` are dropped; 0 (the
-  /// default for every level) never drops.
-  void SetLevelCullDistance(int level, double distance);
-  double GetLevelCullDistance(int level) const;
-  void RemoveAllLevelCullDistances();
-  ///@}
-
-  ///@{
   /**
-   * 0: Expression 1 at the closest point of each bone, never thinner than the base
-   * mesh; 1: each base vertex's distance from the bone, interpolated (the mapper's
-   * WIDTH_EXPRESSION1 / WIDTH_BASE_MESH). Default: 1.
+   * The refinement parameters, shared with vtkTreeTessellationMapper under the same
+   * names, defaults and ranges (documented in treeremodel::refine::Parameters,
+   * Core/RefinementParameters.h): Set/Get MaxTessellationLevel, MaxTessellationDistance,
+   * TessellationStartDistance, LevelFalloff, WidthMode (0: Expression 1, 1: base mesh),
+   * MinimumWidthFraction, JunctionFalloff, DisplacementScale; SetLevelCullDistance(level,
+   * distance), GetLevelCullDistance(level), RemoveAllLevelCullDistances().
    */
-  vtkSetClampMacro(WidthMode, int, 0, 1);
-  vtkGetMacro(WidthMode, int);
-  ///@}
-
-  ///@{
-  /// Smallest Expression 1 width as a fraction of the root width. Default: 0.05.
-  vtkSetClampMacro(MinimumWidthFraction, double, 0.0, 1.0);
-  vtkGetMacro(MinimumWidthFraction, double);
-  ///@}
-
-  ///@{
-  /// Extra weight of a bone one level lower at junctions. Default: 2.
-  vtkSetClampMacro(JunctionFalloff, double, 1.0, 1000.0);
-  vtkGetMacro(JunctionFalloff, double);
-  ///@}
-
-  ///@{
-  /// Displacement amplitude as a fraction of the root radius; 0: none. Default: 0.15.
-  vtkSetMacro(DisplacementScale, double);
-  vtkGetMacro(DisplacementScale, double);
-  ///@}
+  vtkTreeRefinementParametersMacro(Parameters);
 
   ///@{
   /**
-   * Single-channel displacement map (integer scalars scaled by their type's range,
-   * first component). nullptr (the default): the mapper's built-in bark map.
+   * Single-channel displacement map, converted as the mapper converts it
+   * (treeremodel::DisplacementMapFromImage). nullptr (the default): the mapper's
+   * built-in bark map.
    */
   virtual void SetDisplacementMap(vtkImageData* image);
   vtkGetObjectMacro(DisplacementMap, vtkImageData);
@@ -143,15 +91,7 @@ protected:
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   double CameraPosition[3] = { 0.0, 0.0, 0.0 };
-  double MaxTessellationLevel = 16.0;
-  double MaxTessellationDistance = 0.0;
-  double TessellationStartDistance = 0.0;
-  double LevelFalloff = 0.5;
-  std::map<int, double> LevelCullDistances;
-  int WidthMode = 1;
-  double MinimumWidthFraction = 0.05;
-  double JunctionFalloff = 2.0;
-  double DisplacementScale = 0.15;
+  treeremodel::refine::Parameters Parameters;
   vtkImageData* DisplacementMap = nullptr;
   int NumberOfThreads = 0;
 

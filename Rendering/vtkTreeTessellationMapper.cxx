@@ -187,45 +187,6 @@ vtkDataArray* vtkTreeTessellationMapper::CurrentBonePoses(vtkPolyData* input)
   return input ? FieldArray(input, "BonePose") : nullptr;
 }
 
-void vtkTreeTessellationMapper::SetLevelCullDistance(int level, double distance)
-{
-  if (level < 0)
-  {
-    vtkErrorMacro(<< "SetLevelCullDistance: level " << level << " is negative.");
-    return;
-  }
-  if (treeremodel::SetLevelCullDistance(this->LevelCullDistances, level, distance))
-  {
-    this->Modified();
-  }
-}
-
-double vtkTreeTessellationMapper::GetLevelCullDistance(int level) const
-{
-  return treeremodel::GetLevelCullDistance(this->LevelCullDistances, level);
-}
-
-void vtkTreeTessellationMapper::RemoveAllLevelCullDistances()
-{
-  if (!this->LevelCullDistances.empty())
-  {
-    this->LevelCullDistances.clear();
-    this->Modified();
-  }
-}
-
-double vtkTreeTessellationMapper::EffectiveMaxTessellationDistance()
-{
-  return this->MaxTessellationDistance > 0.0 ? this->MaxTessellationDistance
-                                             : 3.0 * this->InputDiagonal;
-}
-
-double vtkTreeTessellationMapper::EffectiveTessellationStartDistance()
-{
-  return this->TessellationStartDistance > 0.0 ? this->TessellationStartDistance
-                                               : this->EffectiveMaxTessellationDistance();
-}
-
 //------------------------------------------------------------------------------
 void vtkTreeTessellationMapper::ComputeBounds()
 {
@@ -243,7 +204,7 @@ void vtkTreeTessellationMapper::ComputeBounds()
       pad = std::max(pad, 0.5 * root->GetComponent(i, 0));
     }
   }
-  pad *= 1.0 + std::fabs(this->DisplacementScale);
+  pad *= 1.0 + std::fabs(this->Parameters.DisplacementScale);
   // A posed tree reaches where its posed bones (plus the widest radius) reach.
   vtkDataArray* poses = this->CurrentBonePoses(input);
   vtkDataArray* start = FieldArray(input, "BoneStart");
@@ -558,8 +519,8 @@ bool vtkTreeTessellationMapper::UpdateTreeData(vtkOpenGLRenderWindow* renWin)
     {
       double p[3];
       points->GetPoint(triangles[static_cast<std::size_t>(face)][k], p);
-      corner[k] = glm::vec3(static_cast<float>(p[0]), static_cast<float>(p[1]),
-        static_cast<float>(p[2]));
+      corner[k] =
+        glm::vec3(static_cast<float>(p[0]), static_cast<float>(p[1]), static_cast<float>(p[2]));
     }
     for (vtkIdType e = first; e < first + n; ++e)
     {
@@ -629,7 +590,7 @@ void vtkTreeTessellationMapper::UpdateLevelData(vtkOpenGLRenderWindow* renWin)
   {
     levels[static_cast<std::size_t>(4 * l)] = static_cast<float>(this->GetLevelCullDistance(l));
     levels[static_cast<std::size_t>(4 * l + 1)] =
-      static_cast<float>(std::pow(this->LevelFalloff, l));
+      static_cast<float>(this->Parameters.LevelWeight(l));
   }
   UploadTexture(this->LevelBuffer, this->LevelTexture, renWin, levels);
   this->LevelDataTime.Modified();
@@ -690,39 +651,16 @@ void vtkTreeTessellationMapper::UpdateDisplacementTexture(vtkOpenGLRenderWindow*
   {
     return;
   }
-  int width = 256, height = 256;
-  std::vector<float> values;
-  if (builtIn)
+  treeremodel::refine::DisplacementMap map;
+  std::string error;
+  if (!builtIn && !treeremodel::DisplacementMapFromImage(this->DisplacementMap, map, error))
   {
-    values = BuildBarkMap(width);
+    vtkErrorMacro(<< error << "; using the built-in bark map.");
   }
-  else
+  if (map.Values.empty())
   {
-    int dims[3];
-    this->DisplacementMap->GetDimensions(dims);
-    vtkDataArray* scalars = this->DisplacementMap->GetPointData()->GetScalars();
-    if (!scalars || dims[0] < 1 || dims[1] < 1 ||
-      scalars->GetNumberOfTuples() < static_cast<vtkIdType>(dims[0]) * dims[1])
-    {
-      vtkErrorMacro(<< "DisplacementMap has no scalars for its " << dims[0] << " x " << dims[1]
-                    << " points; using the built-in bark map.");
-      values = BuildBarkMap(width);
-    }
-    else
-    {
-      width = dims[0];
-      height = dims[1];
-      const bool integral =
-        scalars->GetDataType() != VTK_FLOAT && scalars->GetDataType() != VTK_DOUBLE;
-      const double lo = integral ? scalars->GetDataTypeMin() : 0.0;
-      const double span = integral ? scalars->GetDataTypeMax() - lo : 1.0;
-      values.resize(static_cast<std::size_t>(width) * height);
-      for (std::size_t i = 0; i < values.size(); ++i)
-      {
-        values[i] =
-          static_cast<float>((scalars->GetComponent(static_cast<vtkIdType>(i), 0) - lo) / span);
-      }
-    }
+    map.Width = map.Height = 256;
+    map.Values = BuildBarkMap(map.Width);
   }
   if (!this->DisplacementTexture)
   {
@@ -733,11 +671,11 @@ void vtkTreeTessellationMapper::UpdateDisplacementTexture(vtkOpenGLRenderWindow*
   this->DisplacementTexture->SetWrapT(vtkTextureObject::Repeat);
   this->DisplacementTexture->SetMinificationFilter(vtkTextureObject::Linear);
   this->DisplacementTexture->SetMagnificationFilter(vtkTextureObject::Linear);
-  this->DisplacementTexture->Create2DFromRaw(static_cast<unsigned int>(width),
-    static_cast<unsigned int>(height),
+  this->DisplacementTexture->Create2DFromRaw(static_cast<unsigned int>(map.Width),
+    static_cast<unsigned int>(map.Height),
     1,
     VTK_FLOAT,
-    values.data());
+    map.Values.data());
   this->DisplacementIsBuiltIn = builtIn;
   this->DisplacementTime.Modified();
 }
@@ -830,7 +768,7 @@ void vtkTreeTessellationMapper::RenderPieceStart(vtkRenderer* ren, vtkActor* act
 std::vector<char> vtkTreeTessellationMapper::CulledRuns(vtkRenderer* ren, vtkActor* act)
 {
   std::vector<char> culled(this->Runs.size(), 0);
-  if (this->LevelCullDistances.empty())
+  if (this->Parameters.LevelCullDistances.empty())
   {
     return culled;
   }
@@ -1196,16 +1134,17 @@ void vtkTreeTessellationMapper::SetMapperShaderParameters(vtkOpenGLHelper& cellB
     this->Posed ? this->PoseTexture->GetTextureUnit() : this->BoneTexture->GetTextureUnit());
   program->SetUniformi("treePosed", this->Posed ? 1 : 0);
   program->SetUniformi("treeNumberOfLevels", this->NumberOfLevels);
-  program->SetUniformi("treeWidthMode", this->WidthMode);
+  const treeremodel::refine::Parameters& p = this->Parameters;
+  program->SetUniformi("treeWidthMode", p.WidthMode);
   program->SetUniformf("treeMaxFaceArea", static_cast<float>(this->MaxFaceArea));
-  program->SetUniformf("treeMaxTessellationLevel", static_cast<float>(this->MaxTessellationLevel));
+  program->SetUniformf("treeMaxTessellationLevel", static_cast<float>(p.MaxTessellationLevel));
   program->SetUniformf(
-    "treeMaxTessellationDistance", static_cast<float>(this->EffectiveMaxTessellationDistance()));
-  program->SetUniformf("treeTessellationStartDistance",
-    static_cast<float>(this->EffectiveTessellationStartDistance()));
-  program->SetUniformf("treeMinimumWidthFraction", static_cast<float>(this->MinimumWidthFraction));
-  program->SetUniformf("treeJunctionFalloff", static_cast<float>(this->JunctionFalloff));
-  program->SetUniformf("treeDisplacementScale", static_cast<float>(this->DisplacementScale));
+    "treeMaxTessellationDistance", static_cast<float>(p.MaxDistance(this->InputDiagonal)));
+  program->SetUniformf(
+    "treeTessellationStartDistance", static_cast<float>(p.StartDistance(this->InputDiagonal)));
+  program->SetUniformf("treeMinimumWidthFraction", static_cast<float>(p.MinimumWidthFraction));
+  program->SetUniformf("treeJunctionFalloff", static_cast<float>(p.JunctionFalloff));
+  program->SetUniformf("treeDisplacementScale", static_cast<float>(p.DisplacementScale));
 }
 
 //------------------------------------------------------------------------------
@@ -1258,20 +1197,7 @@ void vtkTreeTessellationMapper::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "Tessellation: " << (this->Tessellation ? "On" : "Off") << "\n";
-  os << indent << "MaxTessellationLevel: " << this->MaxTessellationLevel << "\n";
-  os << indent << "MaxTessellationDistance: " << this->MaxTessellationDistance << "\n";
-  os << indent << "TessellationStartDistance: " << this->TessellationStartDistance << "\n";
-  os << indent << "LevelFalloff: " << this->LevelFalloff << "\n";
-  for (const auto& cull : this->LevelCullDistances)
-  {
-    os << indent << "LevelCullDistance[" << cull.first << "]: " << cull.second << "\n";
-  }
-  os << indent
-     << "WidthMode: " << (this->WidthMode == WIDTH_EXPRESSION1 ? "Expression1" : "BaseMesh")
-     << "\n";
-  os << indent << "MinimumWidthFraction: " << this->MinimumWidthFraction << "\n";
-  os << indent << "JunctionFalloff: " << this->JunctionFalloff << "\n";
-  os << indent << "DisplacementScale: " << this->DisplacementScale << "\n";
+  treeremodel::PrintRefinementParameters(os, indent, this->Parameters);
   os << indent << "DisplacementMap: " << static_cast<void*>(this->DisplacementMap) << "\n";
   os << indent << "BonePoses: " << static_cast<void*>(this->BonePoses.Get()) << "\n";
   os << indent << "LastPrimitivesGenerated: " << this->LastPrimitivesGenerated << "\n";

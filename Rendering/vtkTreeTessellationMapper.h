@@ -60,12 +60,12 @@
 #ifndef vtkTreeTessellationMapper_h
 #define vtkTreeTessellationMapper_h
 
+#include "TreeRefinementParameters.h"   // for the parameters and their accessors
 #include "TreeRemodelRenderingModule.h" // for export macro
 #include "vtkDataArray.h"               // for vtkSmartPointer<vtkDataArray>
 #include "vtkOpenGLPolyDataMapper.h"
 #include "vtkSmartPointer.h" // for members
 
-#include <map>    // for the cull distances
 #include <vector> // for the runs of patches
 
 class vtkImageData;
@@ -91,116 +91,32 @@ public:
   vtkBooleanMacro(Tessellation, bool);
   ///@}
 
-  ///@{
   /**
-   * Largest tessellation level a face can get (Expression 2's MaxTessellationLevel).
-   * Default: 16. Clamped to [1, 64] (64 is the smallest GL_MAX_TESS_GEN_LEVEL).
+   * The refinement parameters, shared with vtkTreeRefinement under the same names,
+   * defaults and ranges (documented in treeremodel::refine::Parameters,
+   * Core/RefinementParameters.h): Set/Get MaxTessellationLevel, MaxTessellationDistance,
+   * TessellationStartDistance, LevelFalloff, WidthMode (WidthModes below),
+   * MinimumWidthFraction, JunctionFalloff, DisplacementScale; SetLevelCullDistance(level,
+   * distance), GetLevelCullDistance(level), RemoveAllLevelCullDistances(). Each change
+   * marks the mapper modified, so the level table and vertex buffers are rebuilt.
    */
-  vtkSetClampMacro(MaxTessellationLevel, double, 1.0, 64.0);
-  vtkGetMacro(MaxTessellationLevel, double);
-  ///@}
-
-  ///@{
-  /**
-   * Viewer distance at which Expression 2 falls to zero, in world units (distance
-   * from the eye to the face centre). 0 means 3 times the diagonal of the input's
-   * bounds. Default: 0.
-   */
-  vtkSetClampMacro(MaxTessellationDistance, double, 0.0, VTK_DOUBLE_MAX);
-  vtkGetMacro(MaxTessellationDistance, double);
-  ///@}
-
-  ///@{
-  /**
-   * Viewer distance at which tessellation begins: faces farther away are drawn
-   * unrefined (level 1) and without displacement. 0 means MaxTessellationDistance.
-   * Default: 0.
-   */
-  vtkSetClampMacro(TessellationStartDistance, double, 0.0, VTK_DOUBLE_MAX);
-  vtkGetMacro(TessellationStartDistance, double);
-  ///@}
-
-  ///@{
-  /**
-   * Weight of branch level L in the level computation: LevelFalloff^L, so the
-   * trunk (level 0) and large limbs refine first. Default: 0.5.
-   */
-  vtkSetClampMacro(LevelFalloff, double, 0.0, 1.0);
-  vtkGetMacro(LevelFalloff, double);
-  ///@}
-
-  ///@{
-  /**
-   * Faces of branch level `level` farther than `distance` from the viewer are
-   * culled, face by face (paper, Figure 4). A distance of 0 (the default for every
-   * level) never culls. RemoveAllLevelCullDistances() restores the default.
-   */
-  void SetLevelCullDistance(int level, double distance);
-  double GetLevelCullDistance(int level) const;
-  void RemoveAllLevelCullDistances();
-  ///@}
+  vtkTreeRefinementParametersMacro(Parameters);
 
   enum WidthModes
   {
-    WIDTH_EXPRESSION1 = 0, ///< Expression 1 at the closest point of each bone (the paper)
-    WIDTH_BASE_MESH = 1    ///< only each base vertex's distance from the bone, interpolated
+    /// Expression 1 at the closest point of each bone (the paper)
+    WIDTH_EXPRESSION1 = treeremodel::refine::Parameters::WidthExpression1,
+    /// only each base vertex's distance from the bone, interpolated (the default)
+    WIDTH_BASE_MESH = treeremodel::refine::Parameters::WidthBaseMesh
   };
-
-  ///@{
-  /**
-   * How the evaluation stage sizes a branch. Both interpolate each base vertex's
-   * distance from the bone across the face (exact at the base vertices, round in
-   * between). WIDTH_EXPRESSION1 (the paper) widens that to Expression 1 at the
-   * closest point on the bone; the base radius stays a lower bound because
-   * vtkBranchWrapper keeps simplified branches wide enough for their knuckles past
-   * the point where Expression 1 runs out, and those widths are not in the bone
-   * table. WIDTH_BASE_MESH uses the interpolated base radius alone (any width model).
-   * Default: WIDTH_BASE_MESH: on vtkBranchWrapper's meshes WIDTH_EXPRESSION1 still
-   * bulges at junctions and on twigs (a child bone's root width is applied around
-   * its start to knuckle vertices it barely weighs).
-   */
-  vtkSetClampMacro(WidthMode, int, WIDTH_EXPRESSION1, WIDTH_BASE_MESH);
-  vtkGetMacro(WidthMode, int);
   void SetWidthModeToExpression1() { this->SetWidthMode(WIDTH_EXPRESSION1); }
   void SetWidthModeToBaseMesh() { this->SetWidthMode(WIDTH_BASE_MESH); }
-  ///@}
-
-  ///@{
-  /**
-   * Smallest width, as a fraction of the branch's root width, that Expression 1
-   * may give (Expression 1 reaches 0 at a branch's end). Default: 0.05, as
-   * vtkBranchWrapper's MinimumWidthFraction.
-   */
-  vtkSetClampMacro(MinimumWidthFraction, double, 0.0, 1.0);
-  vtkGetMacro(MinimumWidthFraction, double);
-  ///@}
-
-  ///@{
-  /**
-   * At junctions, how much more a bone one level lower counts than its interpolated
-   * weight says: the trunk shapes the join more than the limb leaving it (paper
-   * 3.3). 1 gives plain linear interpolation. Default: 2.
-   */
-  vtkSetClampMacro(JunctionFalloff, double, 1.0, 1000.0);
-  vtkGetMacro(JunctionFalloff, double);
-  ///@}
-
-  ///@{
-  /**
-   * Amplitude of the displacement map as a fraction of the branch's root radius: a
-   * map value h in [0, 1] adds DisplacementScale * (2h - 1) * RootWidth / 2 to the
-   * vertex's distance from the bone. 0 switches displacement off. Default: 0.15.
-   */
-  vtkSetMacro(DisplacementScale, double);
-  vtkGetMacro(DisplacementScale, double);
-  ///@}
 
   ///@{
   /**
    * Single-channel displacement map, addressed by the mesh's texture coordinates
-   * (u around the branch, v along it; both repeat). Integer scalars are scaled by
-   * their type's range, floating-point ones are used as they are (expected in
-   * [0, 1]); only the first component is read. nullptr (the default) uses a built-in
+   * (u around the branch, v along it; both repeat), converted by
+   * treeremodel::DisplacementMapFromImage. nullptr (the default) uses a built-in
    * procedural bark map (furrows along the branch and noise, 256 x 256).
    */
   virtual void SetDisplacementMap(vtkImageData* image);
@@ -258,16 +174,8 @@ protected:
   void SetMapperShaderParameters(vtkOpenGLHelper& cellBO, vtkRenderer* ren, vtkActor* act) override;
 
   bool Tessellation = true;
-  double MaxTessellationLevel = 16.0;
-  double MaxTessellationDistance = 0.0;
-  double TessellationStartDistance = 0.0;
-  double LevelFalloff = 0.5;
-  int WidthMode = WIDTH_BASE_MESH;
-  double MinimumWidthFraction = 0.05;
-  double JunctionFalloff = 2.0;
-  double DisplacementScale = 0.15;
+  treeremodel::refine::Parameters Parameters;
   vtkImageData* DisplacementMap = nullptr;
-  std::map<int, double> LevelCullDistances;
 
 private:
   vtkTreeTessellationMapper(const vtkTreeTessellationMapper&) = delete;
@@ -293,8 +201,6 @@ private:
   };
   std::vector<PatchRun> Runs;
   bool BuildTessellationShaders(vtkOpenGLHelper& cellBO, vtkRenderer* ren, vtkActor* act);
-  double EffectiveMaxTessellationDistance();
-  double EffectiveTessellationStartDistance();
 
   // what the draw in progress does
   bool Tessellating = false;

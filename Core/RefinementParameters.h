@@ -1,0 +1,136 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @file RefinementParameters.h
+ * @brief The refinement's parameters (paper 3.3), one definition for the GPU and the CPU.
+ *
+ * vtkTreeTessellationMapper (the GPU), vtkTreeRefinement (the CPU) and RefineTree read
+ * the same parameters; their meaning, defaults and ranges are written here only, so the
+ * two refinements cannot drift apart. The VTK classes hold one Parameters each and give
+ * it their Set/Get methods (Filters/vtkTreeRefinementParameters.h). No VTK and no GLM
+ * here: the public VTK headers include this file.
+ */
+#ifndef treeremodel_RefinementParameters_h
+#define treeremodel_RefinementParameters_h
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+namespace treeremodel
+{
+namespace refine
+{
+
+/// Closed range a parameter is clamped to by its VTK setter.
+struct Range
+{
+  double Min;
+  double Max;
+};
+
+struct Parameters
+{
+  /// Largest tessellation level a face can get (Expression 2's MaxTessellationLevel).
+  double MaxTessellationLevel = 16.0;
+  /// 64 is the smallest GL_MAX_TESS_GEN_LEVEL.
+  static constexpr Range MaxTessellationLevelRange{ 1.0, 64.0 };
+
+  /// Viewer distance at which Expression 2 falls to zero, in world units (distance
+  /// from the eye to the face centre). 0 means 3 times the diagonal of the input's
+  /// bounds (see MaxDistance).
+  double MaxTessellationDistance = 0.0;
+  /// Viewer distance at which tessellation begins: faces farther away are drawn
+  /// unrefined (level 1) and without displacement. 0 means MaxTessellationDistance.
+  double TessellationStartDistance = 0.0;
+  static constexpr Range DistanceRange{ 0.0, 1.0e+299 }; // VTK_DOUBLE_MAX (no VTK here)
+
+  /// Weight of branch level L in the level computation: LevelFalloff^L, so the trunk
+  /// (level 0) and large limbs refine first.
+  double LevelFalloff = 0.5;
+  static constexpr Range LevelFalloffRange{ 0.0, 1.0 };
+
+  /// Faces of branch level `level` farther than the level's distance from the viewer
+  /// are culled, face by face (paper, Figure 4). Sparse: a missing level (the default
+  /// for every level) never culls, and no entry is 0.
+  std::map<int, double> LevelCullDistances;
+
+  /// How the evaluation stage sizes a branch. Both modes interpolate each base
+  /// vertex's distance from the bone across the face (exact at the base vertices,
+  /// round in between). WidthExpression1 (the paper) widens that to Expression 1 at
+  /// the closest point on the bone; the base radius stays a lower bound because
+  /// vtkBranchWrapper keeps simplified branches wide enough for their knuckles past
+  /// the point where Expression 1 runs out, and those widths are not in the bone
+  /// table. WidthBaseMesh uses the interpolated base radius alone (any width model).
+  /// The default is WidthBaseMesh: on vtkBranchWrapper's meshes WidthExpression1 still
+  /// bulges at junctions and on twigs (a child bone's root width is applied around its
+  /// start to knuckle vertices it barely weighs).
+  int WidthMode = WidthBaseMesh;
+  static constexpr int WidthExpression1 = 0;
+  static constexpr int WidthBaseMesh = 1;
+
+  /// Smallest width, as a fraction of the branch's root width, that Expression 1 may
+  /// give (Expression 1 reaches 0 at a branch's end); as vtkBranchWrapper's
+  /// MinimumWidthFraction.
+  double MinimumWidthFraction = 0.05;
+  static constexpr Range MinimumWidthFractionRange{ 0.0, 1.0 };
+
+  /// At junctions, how much more a bone one level lower counts than its interpolated
+  /// weight says: the trunk shapes the join more than the limb leaving it (paper 3.3).
+  /// 1 gives plain linear interpolation.
+  double JunctionFalloff = 2.0;
+  static constexpr Range JunctionFalloffRange{ 1.0, 1000.0 };
+
+  /// Amplitude of the displacement map as a fraction of the branch's root radius: a
+  /// map value h in [0, 1] adds DisplacementScale * (2h - 1) * RootWidth / 2 to the
+  /// vertex's distance from the bone. 0 switches displacement off. Not clamped. The
+  /// map itself: DisplacementMapFromImage (Filters), or the built-in bark map.
+  double DisplacementScale = 0.15;
+
+  /// Sets `level`'s cull distance (negative counts as 0, which never culls). True if
+  /// it changed; a negative level changes nothing.
+  bool SetLevelCullDistance(int level, double distance)
+  {
+    distance = std::max(distance, 0.0);
+    if (level < 0 || this->GetLevelCullDistance(level) == distance)
+    {
+      return false;
+    }
+    if (distance == 0.0)
+    {
+      this->LevelCullDistances.erase(level);
+    }
+    else
+    {
+      this->LevelCullDistances[level] = distance;
+    }
+    return true;
+  }
+
+  /// 0 (never) for a level without a cull distance.
+  double GetLevelCullDistance(int level) const
+  {
+    const auto found = this->LevelCullDistances.find(level);
+    return found == this->LevelCullDistances.end() ? 0.0 : found->second;
+  }
+
+  /// The weight of level `level` in Expression 2.
+  double LevelWeight(int level) const { return std::pow(this->LevelFalloff, level); }
+
+  /// MaxTessellationDistance with its 0 resolved against the input's bounding diagonal.
+  double MaxDistance(double diagonal) const
+  {
+    return this->MaxTessellationDistance > 0.0 ? this->MaxTessellationDistance : 3.0 * diagonal;
+  }
+
+  /// TessellationStartDistance with its 0 resolved (MaxDistance).
+  double StartDistance(double diagonal) const
+  {
+    return this->TessellationStartDistance > 0.0 ? this->TessellationStartDistance
+                                                 : this->MaxDistance(diagonal);
+  }
+};
+
+} // namespace refine
+} // namespace treeremodel
+
+#endif
