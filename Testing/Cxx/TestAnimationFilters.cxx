@@ -1,21 +1,28 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // vtkWindAnimator, vtkSkinDeformer and the posed vtkTreeRefinement through the
 // pipeline: time information, determinism, shallow outputs, closed posed surfaces,
-// and errors on input that cannot be posed.
+// and errors on input that cannot be posed. Also the refinement parameters it shares
+// with the mapper (defaults, ranges, MTime) and the displacement image conversion.
 #include "TestUtilities.h"
+
+#include "TreeRefinementMath.h"
+#include "TreeRefinementParameters.h"
 
 #include "vtkBranchWrapper.h"
 #include "vtkFieldData.h"
 #include "vtkFloatArray.h"
+#include "vtkImageData.h"
 #include "vtkInformation.h"
 #include "vtkPointData.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
+#include "vtkShortArray.h"
 #include "vtkSkeletonExtractor.h"
 #include "vtkSkinDeformer.h"
 #include "vtkSkinWeighter.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkTreeRefinement.h"
+#include "vtkUnsignedCharArray.h"
 #include "vtkWindAnimator.h"
 #include "vtkXfrogReader.h"
 
@@ -231,4 +238,110 @@ TEST(TreeRefinement, PosedRefinementStaysOneClosedSurface)
   EXPECT_EQ(CountEdges(a, false, true), 0);
   EXPECT_EQ(CountEdges(a, true, false), CountEdges(r, true, false)) << "no new boundary";
   EXPECT_EQ(CountRegions(a), 1);
+}
+
+// The defaults and ranges the mapper's accessors and vtkTreeRefinement's had before
+// they were written once (treeremodel::refine::Parameters).
+TEST(TreeRefinement, ParametersKeepTheirDefaultsRangesAndMTime)
+{
+  vtkNew<vtkTreeRefinement> r;
+  EXPECT_EQ(r->GetMaxTessellationLevel(), 16.0);
+  EXPECT_EQ(r->GetMaxTessellationDistance(), 0.0);
+  EXPECT_EQ(r->GetTessellationStartDistance(), 0.0);
+  EXPECT_EQ(r->GetLevelFalloff(), 0.5);
+  EXPECT_EQ(r->GetWidthMode(), 1);
+  EXPECT_EQ(r->GetMinimumWidthFraction(), 0.05);
+  EXPECT_EQ(r->GetJunctionFalloff(), 2.0);
+  EXPECT_EQ(r->GetDisplacementScale(), 0.15);
+  EXPECT_EQ(r->GetLevelCullDistance(0), 0.0);
+
+  EXPECT_EQ(r->GetMaxTessellationLevelMinValue(), 1.0);
+  EXPECT_EQ(r->GetMaxTessellationLevelMaxValue(), 64.0);
+  EXPECT_EQ(r->GetMaxTessellationDistanceMaxValue(), VTK_DOUBLE_MAX);
+  EXPECT_EQ(r->GetTessellationStartDistanceMinValue(), 0.0);
+  EXPECT_EQ(r->GetWidthModeMaxValue(), 1);
+  EXPECT_EQ(r->GetJunctionFalloffMaxValue(), 1000.0);
+  r->SetMaxTessellationLevel(100.0);
+  EXPECT_EQ(r->GetMaxTessellationLevel(), 64.0);
+  r->SetLevelFalloff(-1.0);
+  EXPECT_EQ(r->GetLevelFalloff(), 0.0);
+  r->SetJunctionFalloff(0.5);
+  EXPECT_EQ(r->GetJunctionFalloff(), 1.0);
+  r->SetWidthMode(7);
+  EXPECT_EQ(r->GetWidthMode(), 1);
+  r->SetMinimumWidthFraction(2.0);
+  EXPECT_EQ(r->GetMinimumWidthFraction(), 1.0);
+  r->SetDisplacementScale(-3.0); // not clamped
+  EXPECT_EQ(r->GetDisplacementScale(), -3.0);
+
+  // Modified() on a change only, the cull distances included.
+  vtkMTimeType t = r->GetMTime();
+  r->SetMaxTessellationLevel(64.0);
+  r->SetDisplacementScale(-3.0);
+  r->SetLevelCullDistance(2, 0.0);
+  r->RemoveAllLevelCullDistances();
+  EXPECT_EQ(r->GetMTime(), t);
+  r->SetLevelCullDistance(2, 5.0);
+  EXPECT_GT(r->GetMTime(), t);
+  EXPECT_EQ(r->GetLevelCullDistance(2), 5.0);
+  t = r->GetMTime();
+  r->SetLevelCullDistance(2, 5.0);
+  EXPECT_EQ(r->GetMTime(), t);
+  r->SetLevelCullDistance(3, -1.0); // counts as 0: no change
+  EXPECT_EQ(r->GetMTime(), t);
+  r->RemoveAllLevelCullDistances();
+  EXPECT_GT(r->GetMTime(), t);
+  EXPECT_EQ(r->GetLevelCullDistance(2), 0.0);
+  t = r->GetMTime();
+  r->SetTessellationStartDistance(1.0);
+  EXPECT_GT(r->GetMTime(), t);
+}
+
+TEST(TreeRefinement, DisplacementImagesAreScaledByTheirTypeRange)
+{
+  auto convert = [](vtkDataArray* scalars, int width, treeremodel::refine::DisplacementMap& map)
+  {
+    vtkNew<vtkImageData> image;
+    image->SetDimensions(width, 1, 1);
+    if (scalars)
+    {
+      image->GetPointData()->SetScalars(scalars);
+    }
+    std::string error;
+    const bool ok = treeremodel::DisplacementMapFromImage(image, map, error);
+    EXPECT_EQ(ok, error.empty()) << error;
+    return ok;
+  };
+  treeremodel::refine::DisplacementMap map;
+  vtkNew<vtkUnsignedCharArray> bytes;
+  bytes->SetNumberOfComponents(2); // only the first component is read
+  bytes->InsertNextTuple2(0, 9);
+  bytes->InsertNextTuple2(255, 9);
+  bytes->InsertNextTuple2(51, 9);
+  ASSERT_TRUE(convert(bytes, 3, map));
+  EXPECT_EQ(map.Width, 3);
+  EXPECT_EQ(map.Height, 1);
+  ASSERT_EQ(map.Values.size(), 3u);
+  EXPECT_EQ(map.Values[0], 0.0f);
+  EXPECT_EQ(map.Values[1], 1.0f);
+  EXPECT_EQ(map.Values[2], 0.2f);
+
+  vtkNew<vtkShortArray> shorts;
+  shorts->InsertNextValue(VTK_SHORT_MIN);
+  shorts->InsertNextValue(VTK_SHORT_MAX);
+  ASSERT_TRUE(convert(shorts, 2, map));
+  EXPECT_EQ(map.Values[0], 0.0f);
+  EXPECT_EQ(map.Values[1], 1.0f);
+
+  vtkNew<vtkFloatArray> floats; // used as they are
+  floats->InsertNextValue(0.25f);
+  floats->InsertNextValue(1.5f);
+  ASSERT_TRUE(convert(floats, 2, map));
+  EXPECT_EQ(map.Values[0], 0.25f);
+  EXPECT_EQ(map.Values[1], 1.5f);
+
+  treeremodel::refine::DisplacementMap untouched;
+  EXPECT_FALSE(convert(nullptr, 2, untouched));
+  EXPECT_FALSE(convert(floats, 3, untouched)); // fewer values than points
+  EXPECT_TRUE(untouched.Values.empty());
 }
