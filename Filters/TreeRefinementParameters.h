@@ -40,18 +40,17 @@ TREEREMODELFILTERS_EXPORT void PrintRefinementParameters(ostream& os,
 } // namespace treeremodel
 
 // vtkSetClampMacro / vtkSetMacro / vtkGetMacro over `this->member.name`: the same
-// signatures, clamping, debug output and Modified() on change.
-#define vtkTreeRefinementSetGetMacro(member, name, type)                                           \
-  virtual void Set##name(type _arg)                                                                \
+// signatures, clamping, debug output and Modified() on change. The set body prints the
+// setter's own `_arg`, as VTK's does, and stores `value` (the clamped one).
+#define vtkTreeRefinementSetBodyMacro(member, name, value)                                         \
+  vtkDebugMacro(<< this->GetClassName() << " (" << this << "): setting " << #name " to " << _arg); \
+  if (this->member.name != (value))                                                                \
   {                                                                                                \
-    vtkDebugMacro(<< this->GetClassName() << " (" << this << "): setting " << #name " to "         \
-                  << _arg);                                                                        \
-    if (this->member.name != _arg)                                                                 \
-    {                                                                                              \
-      this->member.name = _arg;                                                                    \
-      this->Modified();                                                                            \
-    }                                                                                              \
-  }                                                                                                \
+    this->member.name = (value);                                                                   \
+    this->Modified();                                                                              \
+  }
+
+#define vtkTreeRefinementGetMacro(member, name, type)                                              \
   virtual type Get##name()                                                                         \
   {                                                                                                \
     vtkDebugMacro(<< this->GetClassName() << " (" << this << "): returning " << #name " of "       \
@@ -59,17 +58,18 @@ TREEREMODELFILTERS_EXPORT void PrintRefinementParameters(ostream& os,
     return this->member.name;                                                                      \
   }
 
+#define vtkTreeRefinementSetGetMacro(member, name, type)                                           \
+  virtual void Set##name(type _arg)                                                                \
+  {                                                                                                \
+    vtkTreeRefinementSetBodyMacro(member, name, _arg);                                             \
+  }                                                                                                \
+  vtkTreeRefinementGetMacro(member, name, type)
+
 #define vtkTreeRefinementSetGetClampMacro(member, name, type, min, max)                            \
   virtual void Set##name(type _arg)                                                                \
   {                                                                                                \
-    vtkDebugMacro(<< this->GetClassName() << " (" << this << "): setting " << #name " to "         \
-                  << _arg);                                                                        \
-    const type clamped = _arg < (min) ? (min) : (_arg > (max) ? (max) : _arg);                     \
-    if (this->member.name != clamped)                                                              \
-    {                                                                                              \
-      this->member.name = clamped;                                                                 \
-      this->Modified();                                                                            \
-    }                                                                                              \
+    vtkTreeRefinementSetBodyMacro(                                                                 \
+      member, name, _arg < (min) ? (min) : (_arg > (max) ? (max) : _arg));                         \
   }                                                                                                \
   virtual type Get##name##MinValue()                                                               \
   {                                                                                                \
@@ -79,12 +79,7 @@ TREEREMODELFILTERS_EXPORT void PrintRefinementParameters(ostream& os,
   {                                                                                                \
     return (max);                                                                                  \
   }                                                                                                \
-  virtual type Get##name()                                                                         \
-  {                                                                                                \
-    vtkDebugMacro(<< this->GetClassName() << " (" << this << "): returning " << #name " of "       \
-                  << this->member.name);                                                           \
-    return this->member.name;                                                                      \
-  }
+  vtkTreeRefinementGetMacro(member, name, type)
 
 // The clamped accessor over a field whose range is the refine::Parameters constant `range`.
 #define vtkTreeRefinementRangeMacro(member, name, type, range)                                     \
