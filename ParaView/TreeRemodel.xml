@@ -256,6 +256,93 @@
         <ShowInMenu category="Tree Remodel" />
       </Hints>
     </SourceProxy>
+    <SourceProxy name="TreeRefinement" class="vtkTreeRefinement" label="Tree Refinement">
+      <Documentation short_help="The high-detail mesh that the tessellation mapper draws, made on the CPU."
+                     long_help="Refines every face of a skinned tree mesh as the GPU's tessellation stages do for a viewer at CameraPosition: Expression 2 picks each face's level, faces of a level beyond its cull distance are dropped, and the new vertices are rounded around the bones (Expression 3) and displaced by the bark map.">
+        The output has point Normals and cell SourceFaceId, Level and BranchId; it is as
+        closed as the base mesh. With BonePose on the input (Tree Wind), it is posed too.
+        Save it as .vtp to use the refined tree elsewhere. Distances are in world units;
+        0 for MaxTessellationDistance means 3 times the diagonal of the tree's bounds.
+      </Documentation>
+      <InputProperty name="Input" command="SetInputConnection">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources" />
+          <Group name="filters" />
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkPolyData" />
+        </DataTypeDomain>
+        <Documentation>A mesh made by Tree Skin Weights or Tree Remodel.</Documentation>
+      </InputProperty>
+      <DoubleVectorProperty name="CameraPosition" command="SetCameraPosition"
+                            number_of_elements="3" default_values="0 0 0">
+        <Documentation>Where the viewer stands: each face's level depends on its distance
+          from here.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="MaxTessellationLevel" command="SetMaxTessellationLevel"
+                            number_of_elements="1" default_values="16">
+        <DoubleRangeDomain name="range" min="1" max="64" />
+        <Documentation>The largest level a face can get (Expression 2).</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="MaxTessellationDistance" command="SetMaxTessellationDistance"
+                            number_of_elements="1" default_values="0">
+        <DoubleRangeDomain name="range" min="0" />
+        <Documentation>Distance at which Expression 2 falls to zero; 0: 3 bounds diagonals.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="TessellationStartDistance" command="SetTessellationStartDistance"
+                            number_of_elements="1" default_values="0">
+        <DoubleRangeDomain name="range" min="0" />
+        <Documentation>Faces farther than this stay unrefined; 0: MaxTessellationDistance.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="LevelFalloff" command="SetLevelFalloff"
+                            number_of_elements="1" default_values="0.5">
+        <DoubleRangeDomain name="range" min="0" max="1" />
+        <Documentation>Branch level L weighs LevelFalloff^L: the trunk and limbs refine first.</Documentation>
+      </DoubleVectorProperty>
+      <!-- A string property only to give the pair its types: (int level, double distance). -->
+      <StringVectorProperty name="LevelCullDistances" command="SetLevelCullDistance"
+                            clean_command="RemoveAllLevelCullDistances" repeat_command="1"
+                            number_of_elements_per_command="2" number_of_elements="0"
+                            element_types="0 1">
+        <Documentation>Pairs (branch level, distance): faces of that level farther than the
+          distance are dropped (paper, Figure 4). Empty: nothing is culled.</Documentation>
+      </StringVectorProperty>
+      <IntVectorProperty name="WidthMode" command="SetWidthMode" number_of_elements="1"
+                         default_values="1" panel_visibility="advanced">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Expression 1" />
+          <Entry value="1" text="Base mesh" />
+        </EnumerationDomain>
+        <Documentation>Widths from Expression 1 at the closest bone point (never thinner than
+          the base mesh), or the base mesh's own distances from the bones.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="MinimumWidthFraction" command="SetMinimumWidthFraction"
+                            number_of_elements="1" default_values="0.05"
+                            panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0" max="1" />
+        <Documentation>Smallest Expression 1 width, as a fraction of the root width.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="JunctionFalloff" command="SetJunctionFalloff"
+                            number_of_elements="1" default_values="2"
+                            panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="1" max="1000" />
+        <Documentation>How much more a bone one level lower counts at a junction; 1: plain
+          interpolation.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="DisplacementScale" command="SetDisplacementScale"
+                            number_of_elements="1" default_values="0.15">
+        <Documentation>Bark relief: a map value h in [0, 1] moves the surface out by
+          DisplacementScale x (2h - 1) x the branch's root radius; 0: none.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="NumberOfThreads" command="SetNumberOfThreads"
+                         number_of_elements="1" default_values="0" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="0" max="1024" />
+        <Documentation>Threads for the refinement; 0: one per core.</Documentation>
+      </IntVectorProperty>
+      <Hints>
+        <ShowInMenu category="Tree Remodel" />
+      </Hints>
+    </SourceProxy>
     <SourceProxy name="TreeSkinDeformer" class="vtkSkinDeformer" label="Tree Skin Deformer">
       <Documentation short_help="Poses a skinned tree mesh on the CPU (linear blend skinning)."
                      long_help="Moves every point by its BoneIds and BoneWeights and the field data BonePose (from Tree Wind, or your own: one 12- or 16-component transform per bone), turns point normals alike and poses the bone table.">

@@ -89,6 +89,38 @@ assert more == servermanager.Fetch(unsimplified).GetNumberOfCells() > bones.GetN
 print(f"Tree Remodel: {one_step.GetNumberOfCells()} triangles, {more} bones unsimplified")
 print("REMODEL TEST PASSED")
 
+# Tree Refinement: the CPU refinement of the chain's mesh for a viewer near the tree gives
+# more triangles than the base mesh, level 1 gives the base mesh's count, and a level's
+# cull distance drops its faces (the LevelCullDistances pairs reach SetLevelCullDistance).
+bounds = mesh.GetBounds()
+centre = [0.5 * (bounds[2 * i] + bounds[2 * i + 1]) for i in range(3)]
+diagonal = sum((bounds[2 * i + 1] - bounds[2 * i]) ** 2 for i in range(3)) ** 0.5
+levels = mesh.GetCellData().GetArray("Level")
+top = int(levels.GetRange()[1])
+refine = TreeRefinement(Input=weights_filter,  # noqa: F821
+                        CameraPosition=[centre[0], centre[1], centre[2] + 0.7 * diagonal])
+refine.UpdatePipeline()
+fine = servermanager.Fetch(refine)
+assert fine.GetNumberOfCells() > 2 * mesh.GetNumberOfCells(), (
+    f"{fine.GetNumberOfCells()} refined triangles from {mesh.GetNumberOfCells()}")
+for name in ("SourceFaceId", "Level", "BranchId"):
+    assert fine.GetCellData().GetArray(name) is not None, f"Tree Refinement has no {name}"
+assert fine.GetPointData().GetArray("Normals") is not None, "Tree Refinement has no Normals"
+refine.MaxTessellationLevel = 1
+refine.UpdatePipeline()
+assert servermanager.Fetch(refine).GetNumberOfCells() == mesh.GetNumberOfCells()
+refine.MaxTessellationLevel = 16
+refine.LevelCullDistances = [str(top), "1e-9"]
+refine.UpdatePipeline()
+culled = servermanager.Fetch(refine)
+top_faces = sum(1 for i in range(mesh.GetNumberOfCells()) if levels.GetValue(i) == top)
+culled_levels = culled.GetCellData().GetArray("Level")
+assert top_faces > 0 and culled.GetNumberOfCells() < fine.GetNumberOfCells()
+assert culled_levels.GetRange()[1] < top, f"level {top} survived its cull distance"
+print(f"Tree Refinement: {fine.GetNumberOfCells()} triangles near, "
+      f"{culled.GetNumberOfCells()} with level {top} culled")
+print("REFINEMENT TEST PASSED")
+
 # Wind (issue 6): the animator reports time steps the animation toolbar plays, and the
 # CPU deformer's points move with the requested time.
 wind = TreeWind(Input=weights_filter, WindStrength=2.0)  # noqa: F821
