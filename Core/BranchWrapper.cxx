@@ -193,7 +193,8 @@ Frame MakeFrame(const dvec3& t, const dvec3& uHint)
   f.T = t;
   dvec3 u = ProjectPerpendicular(uHint, t);
   const double l = glm::length(u);
-  f.U = l > 1e-12 ? u / l : AnyPerpendicular(t);
+  // relative to the hint: hints are edge vectors, in the tree's own units
+  f.U = l > 1e-12 * glm::length(uHint) && l > 0.0 ? u / l : AnyPerpendicular(t);
   f.V = glm::cross(t, f.U); // so that U x V = T and the ring order is CCW about T
   return f;
 }

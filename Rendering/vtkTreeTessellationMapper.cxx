@@ -396,6 +396,24 @@ bool vtkTreeTessellationMapper::UpdateTreeData(vtkOpenGLRenderWindow* renWin)
     return reject("the bone or face-bone tables have inconsistent sizes");
   }
 
+  // The tables and the shaders work in model coordinates times ModelScale, a power of
+  // two that brings the tree to about unit size: float lengths, their squares and
+  // cross products then neither overflow nor underflow, whether the tree measures
+  // 1e-30 units or 1e30, and the scaling is exact (models that fit in float).
+  double bounds[6];
+  poly->GetBounds(bounds);
+  const double dx = bounds[1] - bounds[0], dy = bounds[3] - bounds[2], dz = bounds[5] - bounds[4];
+  const double diagonal = std::sqrt(dx * dx + dy * dy + dz * dz);
+  this->InputDiagonal = diagonal > 0.0 ? diagonal : 1.0;
+  this->ModelScale =
+    std::ldexp(1.0, std::max(-120, std::min(120, -std::ilogb(this->InputDiagonal))));
+  const float scale = static_cast<float>(this->ModelScale);
+  auto scaled = [scale](const double p[3])
+  {
+    return glm::vec3(static_cast<float>(p[0]), static_cast<float>(p[1]), static_cast<float>(p[2])) *
+      scale;
+  };
+
   // Faces: centroid and area, level and bone range, neighbours across each edge.
   vtkPoints* points = poly->GetPoints();
   std::vector<float> faces(static_cast<std::size_t>(12 * numFaces), -1.0f);
@@ -430,10 +448,11 @@ bool vtkTreeTessellationMapper::UpdateTreeData(vtkOpenGLRenderWindow* renWin)
     this->MaxFaceArea = std::max(this->MaxFaceArea, a);
     maxLevel = std::max(maxLevel, lv);
     float* t = &faces[static_cast<std::size_t>(12 * f)];
-    t[0] = static_cast<float>(c[0]);
-    t[1] = static_cast<float>(c[1]);
-    t[2] = static_cast<float>(c[2]);
-    t[3] = static_cast<float>(a);
+    const glm::vec3 centroid = scaled(c);
+    t[0] = centroid.x;
+    t[1] = centroid.y;
+    t[2] = centroid.z;
+    t[3] = static_cast<float>(a * this->ModelScale * this->ModelScale);
     t[4] = static_cast<float>(lv);
     t[5] = static_cast<float>(first);
     t[6] = static_cast<float>(n);
@@ -488,8 +507,9 @@ bool vtkTreeTessellationMapper::UpdateTreeData(vtkOpenGLRenderWindow* renWin)
     {
       for (int j = 0; j < 3; ++j)
       {
-        lo[j] = std::min(lo[j], static_cast<double>(faces[12 * i + j]));
-        hi[j] = std::max(hi[j], static_cast<double>(faces[12 * i + j]));
+        // in model coordinates, for the CPU-side cull test
+        lo[j] = std::min(lo[j], faces[12 * i + j] / this->ModelScale);
+        hi[j] = std::max(hi[j], faces[12 * i + j] / this->ModelScale);
       }
     }
     for (int j = 0; j < 3; ++j)
@@ -528,8 +548,7 @@ bool vtkTreeTessellationMapper::UpdateTreeData(vtkOpenGLRenderWindow* renWin)
     {
       double p[3];
       points->GetPoint(triangles[static_cast<std::size_t>(face)][k], p);
-      corner[k] =
-        glm::vec3(static_cast<float>(p[0]), static_cast<float>(p[1]), static_cast<float>(p[2]));
+      corner[k] = scaled(p);
     }
     for (vtkIdType e = first; e < first + n; ++e)
     {
@@ -543,9 +562,7 @@ bool vtkTreeTessellationMapper::UpdateTreeData(vtkOpenGLRenderWindow* renWin)
       start->GetTuple(b, s);
       end->GetTuple(b, q);
       // in float, from the same floats the shaders see
-      const glm::vec3 r = treeremodel::refine::CornerDistances(corner,
-        glm::vec3(static_cast<float>(s[0]), static_cast<float>(s[1]), static_cast<float>(s[2])),
-        glm::vec3(static_cast<float>(q[0]), static_cast<float>(q[1]), static_cast<float>(q[2])));
+      const glm::vec3 r = treeremodel::refine::CornerDistances(corner, scaled(s), scaled(q));
       entries.push_back(static_cast<float>(b));
       for (int k = 0; k < 3; ++k)
       {
@@ -561,21 +578,16 @@ bool vtkTreeTessellationMapper::UpdateTreeData(vtkOpenGLRenderWindow* renWin)
     float* t = &bones[static_cast<std::size_t>(12 * b)];
     for (int k = 0; k < 3; ++k)
     {
-      t[k] = static_cast<float>(start->GetComponent(b, k));
-      t[4 + k] = static_cast<float>(end->GetComponent(b, k));
+      t[k] = static_cast<float>(start->GetComponent(b, k)) * scale;
+      t[4 + k] = static_cast<float>(end->GetComponent(b, k)) * scale;
     }
-    t[3] = static_cast<float>(arc->GetComponent(b, 0));
-    t[7] = static_cast<float>(arc->GetComponent(b, 1));
-    t[8] = static_cast<float>(branchLength->GetComponent(b, 0));
-    t[9] = static_cast<float>(rootWidth->GetComponent(b, 0));
+    t[3] = static_cast<float>(arc->GetComponent(b, 0)) * scale;
+    t[7] = static_cast<float>(arc->GetComponent(b, 1)) * scale;
+    t[8] = static_cast<float>(branchLength->GetComponent(b, 0)) * scale;
+    t[9] = static_cast<float>(rootWidth->GetComponent(b, 0)) * scale;
     t[10] = static_cast<float>(boneLevel->GetComponent(b, 0));
     t[11] = 0.0f;
   }
-
-  double bounds[6];
-  poly->GetBounds(bounds);
-  const double dx = bounds[1] - bounds[0], dy = bounds[3] - bounds[2], dz = bounds[5] - bounds[4];
-  this->InputDiagonal = std::max(std::sqrt(dx * dx + dy * dy + dz * dz), 1e-12);
 
   const std::size_t maxTexels = MaxTexelsPerBuffer();
   for (const auto& table : { std::make_pair("face", faces.size() / 4),
@@ -609,7 +621,8 @@ void vtkTreeTessellationMapper::UpdateLevelData(vtkOpenGLRenderWindow* renWin)
   std::vector<float> levels(static_cast<std::size_t>(4 * this->NumberOfLevels), 0.0f);
   for (int l = 0; l < this->NumberOfLevels; ++l)
   {
-    levels[static_cast<std::size_t>(4 * l)] = static_cast<float>(this->GetLevelCullDistance(l));
+    levels[static_cast<std::size_t>(4 * l)] =
+      static_cast<float>(this->GetLevelCullDistance(l) * this->ModelScale);
     levels[static_cast<std::size_t>(4 * l + 1)] =
       static_cast<float>(this->Parameters.LevelWeight(l));
   }
@@ -655,7 +668,9 @@ void vtkTreeTessellationMapper::UpdatePoseData(vtkOpenGLRenderWindow* renWin)
     poses->GetTuple(b, m);
     for (int i = 0; i < 12; ++i)
     {
-      texels[static_cast<std::size_t>(12 * b + i)] = static_cast<float>(m[i]);
+      // the translations (3, 7, 11) in the tables' scaled coordinates
+      const double value = (i % 4 == 3) ? m[i] * this->ModelScale : m[i];
+      texels[static_cast<std::size_t>(12 * b + i)] = static_cast<float>(value);
     }
   }
   UploadTexture(this->PoseBuffer, this->PoseTexture, renWin, texels);
@@ -1157,12 +1172,16 @@ void vtkTreeTessellationMapper::SetMapperShaderParameters(vtkOpenGLHelper& cellB
   program->SetUniformi("treeNumberOfLevels", this->NumberOfLevels);
   const treeremodel::refine::Parameters& p = this->Parameters;
   program->SetUniformi("treeWidthMode", p.WidthMode);
-  program->SetUniformf("treeMaxFaceArea", static_cast<float>(this->MaxFaceArea));
+  // lengths, areas and distances in the tables' scaled units (see ModelScale)
+  const double scale = this->ModelScale;
+  program->SetUniformf("treeModelScale", static_cast<float>(scale));
+  program->SetUniformf("treeModelScaleInverse", static_cast<float>(1.0 / scale));
+  program->SetUniformf("treeMaxFaceArea", static_cast<float>(this->MaxFaceArea * scale * scale));
   program->SetUniformf("treeMaxTessellationLevel", static_cast<float>(p.MaxTessellationLevel));
   program->SetUniformf(
-    "treeMaxTessellationDistance", static_cast<float>(p.MaxDistance(this->InputDiagonal)));
-  program->SetUniformf(
-    "treeTessellationStartDistance", static_cast<float>(p.StartDistance(this->InputDiagonal)));
+    "treeMaxTessellationDistance", static_cast<float>(p.MaxDistance(this->InputDiagonal) * scale));
+  program->SetUniformf("treeTessellationStartDistance",
+    static_cast<float>(p.StartDistance(this->InputDiagonal) * scale));
   program->SetUniformf("treeMinimumWidthFraction", static_cast<float>(p.MinimumWidthFraction));
   program->SetUniformf("treeJunctionFalloff", static_cast<float>(p.JunctionFalloff));
   program->SetUniformf("treeDisplacementScale", static_cast<float>(p.DisplacementScale));

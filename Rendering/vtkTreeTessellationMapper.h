@@ -53,7 +53,10 @@
  * for a posed base mesh.
  *
  * Coordinate shift and scale of the vertex buffer is disabled: the bones are in
- * model coordinates and the refined vertices must be in the same frame.
+ * model coordinates and the refined vertices must be in the same frame. Instead the
+ * tables and the shaders multiply model coordinates by a power of two that brings
+ * the tree to about unit size, so a tree measured in units of 1e-15 or of 1e20
+ * refines as one of unit size (float squares of lengths would under- or overflow).
  *
  * @sa vtkSkinWeighter vtkBranchWrapper
  */
@@ -246,6 +249,9 @@ private:
   int NumberOfLevels = 1;
   double MaxFaceArea = 1.0;
   double InputDiagonal = 1.0;
+  /// Power of two that the face, bone and pose tables and the shaders multiply model
+  /// coordinates by, so that the tree is about unit size on the GPU.
+  double ModelScale = 1.0;
   int ContextMajor = -1; // GL version of the context last checked
   vtkOpenGLRenderWindow* CheckedWindow = nullptr;
 };

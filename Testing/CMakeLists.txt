@@ -155,6 +155,7 @@ set(rendering_tests
   TestTreeTessellationMiddle.cxx
   TestTreeTessellationNear.cxx
   TestTreeTessellationPrimitives.cxx
+  TestTreeTessellationScale.cxx
   TestTreeRefinementMatchesGPU.cxx)
 create_test_sourcelist(rendering_sources TreeRemodelRenderingTests.cxx ${rendering_tests})
 list(TRANSFORM rendering_tests PREPEND "Rendering/")
@@ -181,6 +182,10 @@ add_test(NAME Rendering.TestTreeAnimationRestPose
     -D "${TREEREMODEL_TEST_DATA}"
     -V "${TREEREMODEL_TEST_DATA}/Baseline/TestTreeTessellationMiddle.png"
     -T "${TREEREMODEL_TEST_TEMP}")
+# The sample tree at 2^66 and 2^-50 times its size (written to the temporary folder).
+add_test(NAME Rendering.TestTreeTessellationScale
+  COMMAND TreeRemodelRenderingTests TestTreeTessellationScale
+    -D "${TREEREMODEL_TEST_DATA}" -T "${TREEREMODEL_TEST_TEMP}")
 # Counting tests: no image.
 foreach (test IN ITEMS TestTreeTessellationFallback TestTreeTessellationPrimitives
     TestTreeRefinementMatchesGPU TestTreeAnimationMatchesCPU TestTreeAnimationUploads)

@@ -24,6 +24,10 @@ uniform samplerBuffer treeLevels;
 uniform int treeNumberOfLevels;
 
 uniform mat4 MCVCMatrix;
+// Positions, areas and distances here are in model units times treeModelScale (a power
+// of two that makes the tree about unit size; see the vertex stage).
+uniform float treeModelScale;
+uniform float treeModelScaleInverse;
 uniform int treePrimitiveBase; // first face of this draw call (patches are drawn in batches)
 uniform float treeMaxFaceArea;
 uniform float treeMaxTessellationLevel;
@@ -36,7 +40,8 @@ float treeFaceLevel(int f)
 {
   vec4 geometry = texelFetch(treeFaces, 3 * f);
   vec4 info = texelFetch(treeFaces, 3 * f + 1);
-  float distance = length((MCVCMatrix * vec4(geometry.xyz, 1.0)).xyz);
+  float distance =
+    length((MCVCMatrix * vec4(geometry.xyz * treeModelScaleInverse, 1.0)).xyz * treeModelScale);
   int level = clamp(int(info.x + 0.5), 0, treeNumberOfLevels - 1);
   vec4 perLevel = texelFetch(treeLevels, level);
   if (perLevel.x > 0.0 && distance > perLevel.x)

@@ -27,6 +27,11 @@ uniform mat4 MCDCMatrix;
 uniform mat4 MCVCMatrix;
 uniform int treePrimitiveBase; // first face of this draw call (patches are drawn in batches)
 uniform mat3 normalMatrix;
+// Positions and lengths here are in model units times treeModelScale (a power of two
+// that makes the tree about unit size; see the vertex stage); VTK's matrices take
+// model coordinates.
+uniform float treeModelScale;
+uniform float treeModelScaleInverse;
 
 uniform int treeWidthMode; // 0: Expression 1, 1: interpolated from the base mesh
 uniform float treeMinimumWidthFraction;
@@ -64,7 +69,8 @@ vec3 treeClosestOnBone(vec3 p, vec3 s, vec3 e, out float t)
 // A function of position only, so shared edges and vertices agree.
 float treeDisplacementFade(vec3 p)
 {
-  float distance = length((MCVCMatrix * vec4(p, 1.0)).xyz);
+  float distance =
+    length((MCVCMatrix * vec4(p * treeModelScaleInverse, 1.0)).xyz * treeModelScale);
   if (distance >= treeTessellationStartDistance)
   {
     return 0.0;
@@ -299,7 +305,7 @@ void main()
   }
   n /= nl;
 
-  vec4 position = vec4(p, 1.0);
+  vec4 position = vec4(p * treeModelScaleInverse, 1.0); // model coordinates
   gl_Position = MCDCMatrix * position;
   //TREE::Output::Impl
 }

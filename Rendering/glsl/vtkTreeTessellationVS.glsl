@@ -1,8 +1,9 @@
 //VTK::System::Dec
 
-// vtkTreeTessellationMapper, vertex stage: forwards the base mesh vertex in model
-// coordinates. Placing and projecting vertices happens after refinement, in the
-// evaluation stage, because the bones are given in model coordinates.
+// vtkTreeTessellationMapper, vertex stage: forwards the base mesh vertex in the
+// tables' coordinates (model coordinates times treeModelScale, a power of two that
+// makes the tree about unit size). Placing and projecting vertices happens after
+// refinement, in the evaluation stage, because the bones are given in those coordinates.
 
 in vec4 vertexMC;
 in vec2 tcoord;
@@ -12,9 +13,11 @@ out vec3 positionMCVS;
 out vec2 tcoordVS;
 out vec4 colorVS;
 
+uniform float treeModelScale;
+
 void main()
 {
-  positionMCVS = vertexMC.xyz / vertexMC.w;
+  positionMCVS = vertexMC.xyz / vertexMC.w * treeModelScale;
   tcoordVS = tcoord;
   colorVS = scalarColor;
 }

@@ -23,7 +23,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -43,12 +45,48 @@ struct Scene
   double Height = 1.0;
 };
 
-/// Reads the sample tree and runs it through the pipeline; false if that fails.
-inline bool BuildScene(Scene& scene, vtkTesting* testing, int width = 240, int height = 300)
+/// Reads the sample tree, scaled by `modelScale` about the origin (1: as it is), and
+/// runs it through the pipeline; false if that fails.
+inline bool BuildScene(Scene& scene,
+  vtkTesting* testing,
+  int width = 240,
+  int height = 300,
+  double modelScale = 1.0)
 {
   const std::string sample = std::string(testing->GetDataRoot()) + "/sample-tree.obj";
   vtkNew<vtkXfrogReader> reader;
   reader->SetFileName(sample.c_str());
+  if (modelScale != 1.0)
+  {
+    // The tree's units are in its text: the reader's section tables, not only its
+    // points, carry them. A copy with every `v` scaled goes to the temporary folder.
+    std::ifstream in(sample);
+    const std::string copy = std::string(testing->GetTempDirectory()) + "/sample-tree-scaled.obj";
+    std::ofstream out(copy);
+    std::string line;
+    while (std::getline(in, line))
+    {
+      double x, y, z;
+      if (line.compare(0, 2, "v ") == 0 &&
+        std::sscanf(line.c_str() + 2, "%lf %lf %lf", &x, &y, &z) == 3)
+      {
+        char scaled[128];
+        std::snprintf(scaled,
+          sizeof(scaled),
+          "v %.17g %.17g %.17g",
+          modelScale * x,
+          modelScale * y,
+          modelScale * z);
+        line = scaled;
+      }
+      out << line << "\n";
+    }
+    if (!in.eof() || !out)
+    {
+      return false;
+    }
+    reader->SetFileName(copy.c_str());
+  }
   scene.Weighter = vtkSmartPointer<vtkTreeRemodeler>::New();
   scene.Weighter->SetInputConnection(reader->GetOutputPort());
   scene.Weighter->Update();
@@ -87,14 +125,19 @@ inline bool BuildScene(Scene& scene, vtkTesting* testing, int width = 240, int h
 }
 
 /// BuildScene with a vtkTesting made from the test's arguments; says why on failure.
-inline bool StartScene(Scene& scene, int argc, char* argv[], int width = 240, int height = 300)
+inline bool StartScene(Scene& scene,
+  int argc,
+  char* argv[],
+  int width = 240,
+  int height = 300,
+  double modelScale = 1.0)
 {
   scene.Testing = vtkSmartPointer<vtkTesting>::New();
   for (int i = 0; i < argc; ++i)
   {
     scene.Testing->AddArgument(argv[i]);
   }
-  if (!BuildScene(scene, scene.Testing, width, height))
+  if (!BuildScene(scene, scene.Testing, width, height, modelScale))
   {
     std::cerr << "the sample tree did not go through the pipeline\n";
     return false;
