@@ -766,6 +766,39 @@ TEST(DegenerateChain, CoordinatesNearFloatLimits)
 // memory, and give one closed manifold with normalised weights like any tree. Under the
 // sanitizers (TREEREMODEL_SANITIZED) it defaults to 100 000 twigs (same shape, 100 per limb);
 // TREEREMODEL_MILLION_BRANCHES=N overrides. The refinement is left out (25 M base triangles).
+TEST(DegenerateChain, MeshDoesNotDependOnTheUnits)
+{
+  // The same tree in units 2^-50 to 2^60 times apart wraps to the same triangles, with
+  // every point where the unit mesh's point goes. (An absolute threshold in the
+  // wrapper's ring frames once gave a 1e-15 tree other rings at its openings.)
+  TreeGeneratorOptions options = SmallTree(12);
+  options.Levels = 4;
+  options.ChildrenPerBranch = { 5, 3, 2 };
+  const GeneratedTree tree = GenerateTree(options);
+  const ChainResult unit = RunChain(GeneratedText(tree, 1.0, dvec3(0)), "unit.obj", {});
+  ExpectWorks(unit, "unit");
+  const double size = Diagonal(unit.Mesh.Points);
+  for (const int exponent : { -50, -20, 20, 60 })
+  {
+    const double scale = std::ldexp(1.0, exponent);
+    const std::string what = "scale 2^" + std::to_string(exponent);
+    const ChainResult r = RunChain(GeneratedText(tree, scale, dvec3(0)), "scaled.obj", {});
+    ExpectWorks(r, what);
+    ASSERT_EQ(r.Mesh.Triangles.size(), unit.Mesh.Triangles.size()) << what;
+    const auto differs = std::mismatch(
+      unit.Mesh.Triangles.begin(), unit.Mesh.Triangles.end(), r.Mesh.Triangles.begin());
+    ASSERT_TRUE(differs.first == unit.Mesh.Triangles.end())
+      << what << ": triangle " << (differs.first - unit.Mesh.Triangles.begin()) << " differs";
+    ASSERT_EQ(r.Mesh.Points.size(), unit.Mesh.Points.size()) << what;
+    double worst = 0.0;
+    for (std::size_t i = 0; i < unit.Mesh.Points.size(); ++i)
+    {
+      worst = std::max(worst, glm::distance(r.Mesh.Points[i] / scale, unit.Mesh.Points[i]));
+    }
+    EXPECT_LT(worst, 1e-6 * size) << what;
+  }
+}
+
 TEST(DegenerateChain, MillionBranchLevel)
 {
 #ifdef TREEREMODEL_SANITIZED
