@@ -22,7 +22,7 @@ int TestTreeAnimationMatchesCPU(int argc, char* argv[])
   }
   const double h = scene.Height;
   vtkNew<vtkWindAnimator> wind;
-  wind->SetInputConnection(scene.Weighter->GetOutputPort());
+  wind->SetInputConnection(scene.Remodeler->GetOutputPort());
   wind->SetWindStrength(3.0);
   wind->SetTime(2.0);
   vtkTreeTessellationMapper* gpu = scene.Mapper;
@@ -31,7 +31,7 @@ int TestTreeAnimationMatchesCPU(int argc, char* argv[])
   vtkNew<vtkTreeRefinement> cpu;
   cpu->SetInputConnection(wind->GetOutputPort());
   vtkNew<vtkTreeRefinement> restCpu;
-  restCpu->SetInputConnection(scene.Weighter->GetOutputPort());
+  restCpu->SetInputConnection(scene.Remodeler->GetOutputPort());
   vtkNew<vtkPolyDataMapper> plain;
   plain->ScalarVisibilityOff();
   vtkCamera* camera = scene.Renderer->GetActiveCamera();
@@ -57,7 +57,7 @@ int TestTreeAnimationMatchesCPU(int argc, char* argv[])
     vtkNew<vtkPolyData> poses;
     wind->Update();
     poses->GetFieldData()->AddArray(wind->GetOutput()->GetFieldData()->GetArray("BonePose"));
-    gpu->SetInputConnection(scene.Weighter->GetOutputPort());
+    gpu->SetInputConnection(scene.Remodeler->GetOutputPort());
     gpu->SetBonePoses(poses->GetFieldData()->GetArray("BonePose"));
     camera->SetClippingRange(range);
     scene.Window->Render();

@@ -14,7 +14,7 @@ int TestTreeAnimationPosed(int argc, char* argv[])
     argv,
     [&](treetest::Scene& scene)
     {
-      wind->SetInputConnection(scene.Weighter->GetOutputPort());
+      wind->SetInputConnection(scene.Remodeler->GetOutputPort());
       wind->SetWindStrength(3.0);
       wind->SetWindDirection(1.0, 0.0, 0.0);
       scene.Mapper->SetInputConnection(wind->GetOutputPort());

@@ -13,7 +13,7 @@ int TestTreeAnimationRestPose(int argc, char* argv[])
     argv,
     [&](treetest::Scene& scene)
     {
-      calm->SetInputConnection(scene.Weighter->GetOutputPort());
+      calm->SetInputConnection(scene.Remodeler->GetOutputPort());
       calm->SetWindStrength(0.0);
       calm->SetTime(3.0);
       scene.Mapper->SetInputConnection(calm->GetOutputPort());

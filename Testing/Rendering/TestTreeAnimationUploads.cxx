@@ -39,7 +39,7 @@ int TestTreeAnimationUploads(int argc, char* argv[])
     return EXIT_FAILURE;
   }
   vtkNew<vtkWindAnimator> wind;
-  wind->SetInputConnection(scene.Weighter->GetOutputPort());
+  wind->SetInputConnection(scene.Remodeler->GetOutputPort());
   wind->SetWindStrength(3.0);
   vtkNew<CountingMapper> mapper;
   mapper->SetInputConnection(wind->GetOutputPort());
@@ -88,7 +88,7 @@ int TestTreeAnimationUploads(int argc, char* argv[])
   }
 
   // New points upstream: the buffers must follow.
-  scene.Weighter->GetOutput()->GetPoints()->Modified();
+  scene.Remodeler->GetOutput()->GetPoints()->Modified();
   scene.Window->Render();
   if (mapper->Rebuilds != 2)
   {

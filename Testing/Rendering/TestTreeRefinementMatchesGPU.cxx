@@ -29,7 +29,7 @@ int TestTreeRefinementMatchesGPU(int argc, char* argv[])
   gpu->SetLevelCullDistance(3, 1.8 * h);
 
   vtkNew<vtkTreeRefinement> cpu;
-  cpu->SetInputConnection(scene.Weighter->GetOutputPort());
+  cpu->SetInputConnection(scene.Remodeler->GetOutputPort());
   cpu->SetMaxTessellationDistance(3.0 * h);
   cpu->SetTessellationStartDistance(2.5 * h);
   cpu->SetLevelCullDistance(3, 1.8 * h);

@@ -15,7 +15,7 @@ int TestTreeTessellationFallback(int argc, char* argv[])
   {
     return EXIT_FAILURE;
   }
-  const vtkIdType baseTriangles = scene.Weighter->GetOutput()->GetNumberOfCells();
+  const vtkIdType baseTriangles = scene.Remodeler->GetOutput()->GetNumberOfCells();
   treetest::PlaceCamera(scene, scene.Centre, 0.5 * scene.Height);
   int failures = 0;
 
@@ -42,8 +42,8 @@ int TestTreeTessellationFallback(int argc, char* argv[])
 
   // A plain mesh (no bone tables) is drawn as it is, with a warning.
   vtkNew<vtkPolyData> plain;
-  plain->SetPoints(scene.Weighter->GetOutput()->GetPoints());
-  plain->SetPolys(scene.Weighter->GetOutput()->GetPolys());
+  plain->SetPoints(scene.Remodeler->GetOutput()->GetPoints());
+  plain->SetPolys(scene.Remodeler->GetOutput()->GetPolys());
   scene.Mapper->SetInputData(plain);
   scene.Window->Render();
   std::cout << "plain mesh: " << scene.Mapper->GetLastPrimitivesGenerated() << " primitives\n";

@@ -15,7 +15,7 @@ int TestTreeTessellationJunction(int argc, char* argv[])
     [](treetest::Scene& scene)
     {
       // The first bone of the widest level-1 branch starts at its junction with the trunk.
-      vtkFieldData* fd = scene.Weighter->GetOutput()->GetFieldData();
+      vtkFieldData* fd = scene.Remodeler->GetOutput()->GetFieldData();
       vtkDataArray* start = fd->GetArray("BoneStart");
       vtkDataArray* level = fd->GetArray("BoneLevel");
       vtkDataArray* parent = fd->GetArray("BoneParent");

@@ -17,7 +17,7 @@ int TestTreeTessellationPrimitives(int argc, char* argv[])
   {
     return EXIT_FAILURE;
   }
-  const vtkIdType baseTriangles = scene.Weighter->GetOutput()->GetNumberOfCells();
+  const vtkIdType baseTriangles = scene.Remodeler->GetOutput()->GetNumberOfCells();
   const double h = scene.Height;
   scene.Mapper->SetMaxTessellationDistance(3.0 * h);
   scene.Mapper->SetTessellationStartDistance(2.5 * h);
@@ -62,7 +62,7 @@ int TestTreeTessellationPrimitives(int argc, char* argv[])
 
   // culling the finest level (3) beyond 3 x the tree size removes its faces at 4 x
   vtkIdType levelThree = 0;
-  vtkDataArray* level = scene.Weighter->GetOutput()->GetCellData()->GetArray("Level");
+  vtkDataArray* level = scene.Remodeler->GetOutput()->GetCellData()->GetArray("Level");
   for (vtkIdType c = 0; c < baseTriangles; ++c)
   {
     levelThree += level->GetComponent(c, 0) == 3 ? 1 : 0;

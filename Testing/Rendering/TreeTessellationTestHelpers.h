@@ -35,8 +35,8 @@ namespace treetest
 struct Scene
 {
   vtkSmartPointer<vtkTesting> Testing; // the test's arguments (data folder, baseline)
-  // The remodelled tree: its output is vtkSkinWeighter's, hence the name.
-  vtkSmartPointer<vtkTreeRemodeler> Weighter;
+  // The remodelled tree: its output is vtkSkinWeighter's, the mapper's input.
+  vtkSmartPointer<vtkTreeRemodeler> Remodeler;
   vtkSmartPointer<vtkTreeTessellationMapper> Mapper;
   vtkSmartPointer<vtkActor> Actor;
   vtkSmartPointer<vtkRenderer> Renderer;
@@ -87,10 +87,10 @@ inline bool BuildScene(Scene& scene,
     }
     reader->SetFileName(copy.c_str());
   }
-  scene.Weighter = vtkSmartPointer<vtkTreeRemodeler>::New();
-  scene.Weighter->SetInputConnection(reader->GetOutputPort());
-  scene.Weighter->Update();
-  vtkPolyData* mesh = scene.Weighter->GetOutput();
+  scene.Remodeler = vtkSmartPointer<vtkTreeRemodeler>::New();
+  scene.Remodeler->SetInputConnection(reader->GetOutputPort());
+  scene.Remodeler->Update();
+  vtkPolyData* mesh = scene.Remodeler->GetOutput();
   if (mesh->GetNumberOfCells() == 0)
   {
     return false;
@@ -105,7 +105,7 @@ inline bool BuildScene(Scene& scene,
     (b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) + (b[5] - b[4]) * (b[5] - b[4]));
 
   scene.Mapper = vtkSmartPointer<vtkTreeTessellationMapper>::New();
-  scene.Mapper->SetInputConnection(scene.Weighter->GetOutputPort());
+  scene.Mapper->SetInputConnection(scene.Remodeler->GetOutputPort());
   scene.Mapper->ScalarVisibilityOff();
   scene.Actor = vtkSmartPointer<vtkActor>::New();
   scene.Actor->SetMapper(scene.Mapper);
@@ -168,7 +168,7 @@ int RenderAndCompare(int argc, char* argv[], Configure configure, bool expectPos
   interactor->SetRenderWindow(scene.Window);
   scene.Window->Render();
   std::cout << "primitives generated: " << scene.Mapper->GetLastPrimitivesGenerated()
-            << " (base triangles: " << scene.Weighter->GetOutput()->GetNumberOfCells()
+            << " (base triangles: " << scene.Remodeler->GetOutput()->GetNumberOfCells()
             << ", patches skipped as culled: " << scene.Mapper->GetLastSkippedPatches() << ")\n";
   if (!scene.Mapper->GetLastDrawTessellated())
   {
