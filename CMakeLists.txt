@@ -31,7 +31,8 @@ endif ()
 add_subdirectory(Core)
 
 set(treeremodel_module_files
-  "${CMAKE_CURRENT_SOURCE_DIR}/Filters/vtk.module")
+  "${CMAKE_CURRENT_SOURCE_DIR}/Filters/vtk.module"
+  "${CMAKE_CURRENT_SOURCE_DIR}/Rendering/vtk.module")
 
 if (TREEREMODEL_PARAVIEW_PLUGIN)
   find_package(ParaView 5.11 REQUIRED)
@@ -50,10 +51,6 @@ if (TREEREMODEL_PARAVIEW_PLUGIN)
   endif ()
   return()
 endif ()
-
-# The tessellation mapper is a VTK-build module for now; the plugin stays Filters-only.
-list(APPEND treeremodel_module_files
-  "${CMAKE_CURRENT_SOURCE_DIR}/Rendering/vtk.module")
 
 find_package(MPI COMPONENTS C)
 find_package(VTK 9.1 REQUIRED COMPONENTS

@@ -2,6 +2,6 @@
 # XML lives here so the VTK modules build without ParaView.
 paraview_add_plugin(TreeRemodel
   VERSION "${PROJECT_VERSION}"
-  MODULES TreeRemodel::Filters
+  MODULES TreeRemodel::Filters TreeRemodel::Rendering
   MODULE_FILES ${treeremodel_module_files}
   SERVER_MANAGER_XML TreeRemodel.xml)
