@@ -36,6 +36,8 @@ set(treeremodel_module_files
 
 if (TREEREMODEL_PARAVIEW_PLUGIN)
   find_package(ParaView 5.11 REQUIRED)
+  list(APPEND treeremodel_module_files
+    "${CMAKE_CURRENT_SOURCE_DIR}/ParaView/Representation/vtk.module")
   paraview_plugin_scan(
     PLUGIN_FILES "${CMAKE_CURRENT_SOURCE_DIR}/ParaView/paraview.plugin"
     PROVIDES_PLUGINS treeremodel_plugins
