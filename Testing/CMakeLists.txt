@@ -137,7 +137,12 @@ treeremodel_cli_test(Viewer.TimerAndKeys SH
   "'${viewer}' --frames 12 --size 200x250 --keys Up,Up,plus,minus,minus,t,t,t --json > '${tmp}/viewer-keys.json' && python3 '${check_viewer}' '${tmp}/viewer-keys.json' 12 1.5 15 off")
 treeremodel_cli_test(Viewer.Offscreen SH
   "'${viewer}' '${sample}' --offscreen --frames 10 --size 200x250 --keys s,plus,plus --json > '${tmp}/viewer-offscreen.json' && python3 '${check_viewer}' '${tmp}/viewer-offscreen.json' 10 0.75 18 on")
-set_tests_properties(Viewer.TimerAndKeys Viewer.Offscreen PROPERTIES TIMEOUT 120)
+# A 3 x 3 forest: nine trees posed every frame, counted together, switched off and on.
+treeremodel_cli_test(Viewer.Forest SH
+  "'${viewer}' --offscreen --frames 6 --forest 3 --size 300x250 --keys t,t --image '${tmp}/viewer-forest.png' --json > '${tmp}/viewer-forest.json' && python3 '${check_viewer}' '${tmp}/viewer-forest.json' 6 1 16 on 9 '${tmp}/viewer-forest.png'")
+set_tests_properties(Viewer.TimerAndKeys Viewer.Offscreen Viewer.Forest PROPERTIES TIMEOUT 120)
+treeremodel_cli_test(Viewer.BadForestFails COMMAND tree-viewer --offscreen --frames 2 --forest 0
+  WILL_FAIL)
 treeremodel_cli_test(Viewer.BadFileFails COMMAND tree-viewer "${tmp}/no-such.obj" --offscreen --frames 2
   WILL_FAIL)
 

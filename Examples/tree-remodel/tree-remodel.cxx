@@ -23,7 +23,6 @@
 #include "vtkFieldData.h"
 #include "vtkIntArray.h"
 #include "vtkNew.h"
-#include "vtkPNGWriter.h"
 #include "vtkPolyData.h"
 #include "vtkSkeletonExtractor.h"
 #include "vtkSkinDeformer.h"
@@ -31,13 +30,13 @@
 #include "vtkTreeRemodeler.h"
 #include "vtkTreeTessellationMapper.h"
 #include "vtkWindAnimator.h"
-#include "vtkWindowToImageFilter.h"
 #include "vtkXMLPolyDataReader.h"
 #include "vtkXMLPolyDataWriter.h"
 #include "vtkXfrogReader.h"
 
 #include "TreeGenerator.h"
 #include "TreeRenderTiming.h"
+#include "TreeWindowImage.h"
 
 #include <nlohmann/json.hpp>
 
@@ -583,26 +582,6 @@ vtkSmartPointer<vtkPolyData> LoadMesh(const std::string& file,
   return mesh;
 }
 
-/// Writes what `window` shows to `path` as PNG, atomically (path.tmp, then renamed).
-bool WriteWindowPng(vtkRenderWindow* window, const std::string& path, std::string& error)
-{
-  const std::string temporary = path + ".tmp";
-  vtkNew<vtkWindowToImageFilter> grab;
-  grab->SetInput(window);
-  grab->ReadFrontBufferOff();
-  vtkNew<vtkPNGWriter> png;
-  png->SetFileName(temporary.c_str());
-  png->SetInputConnection(grab->GetOutputPort());
-  png->Write();
-  if (png->GetErrorCode() != 0 || std::rename(temporary.c_str(), path.c_str()) != 0)
-  {
-    std::remove(temporary.c_str());
-    error = "cannot write " + path;
-    return false;
-  }
-  return true;
-}
-
 /// Reads --wind (default 1) into `wind`; false with a message when it is not a
 /// number in [0, 100] (vtkWindAnimator's range).
 bool ParseWind(Arguments& args, double& wind, std::string& error)
@@ -744,7 +723,7 @@ int Render(int argc, char* argv[])
   }
 
   if (args.Options.count("--image") &&
-    !WriteWindowPng(scene.Window, args.Options["--image"], error))
+    !treerender::WriteWindowPng(scene.Window, args.Options["--image"], error))
   {
     return Fail(error);
   }
@@ -881,7 +860,8 @@ int Animate(int argc, char* argv[])
     }
     std::ostringstream name;
     name << "frame_" << std::setw(4) << std::setfill('0') << i << ".png";
-    if (!WriteWindowPng(scene.Window, (std::filesystem::path(out) / name.str()).string(), error))
+    if (!treerender::WriteWindowPng(
+          scene.Window, (std::filesystem::path(out) / name.str()).string(), error))
     {
       return Fail(error);
     }

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // tree-viewer: the remodelled tree in the wind, interactively.
 //
-//   tree-viewer [FILE] [--size WxH] [--distance D] [--wind S]
-//               [--frames N [--offscreen] [--keys K1,K2,...] [--json]]
+//   tree-viewer [FILE] [--size WxH] [--distance D] [--wind S] [--forest N]
+//               [--frames N [--offscreen] [--keys K1,K2,...] [--image OUT.png] [--json]]
 //
 // FILE is an Xfrog .obj (remodelled on start) or a .vtp from `tree-remodel remodel
 // --mesh`; default: the bundled sample tree. A repeating timer advances
@@ -14,7 +14,10 @@
 // --frames N runs N timer steps and exits (0), printing the measured frames/s; each
 // --keys entry (a key name as above: Up, Down, w, s, plus, minus, t) is pressed at one
 // step, in order, through the interactor. --offscreen does the N steps without a
-// window or an interactor.
+// window or an interactor. --forest N plants N x N copies of the tree on a grid, each
+// turned and sized differently and swaying with its own gusts (its own animator seed
+// and mapper), so the level of detail and the culling differ from tree to tree.
+// --image writes the last frame as PNG.
 
 #include "vtkActor.h"
 #include "vtkCallbackCommand.h"
@@ -41,6 +44,7 @@
 #include "vtkXfrogReader.h"
 
 #include "TreeRenderTiming.h"
+#include "TreeWindowImage.h"
 
 #include <nlohmann/json.hpp>
 
@@ -51,6 +55,7 @@
 #include <cstdlib>
 #include <iomanip>
 #include <iostream>
+#include <memory>
 #include <set>
 #include <sstream>
 #include <string>
@@ -61,8 +66,8 @@ namespace
 using Clock = std::chrono::steady_clock;
 
 constexpr const char* Usage =
-  "usage: tree-viewer [FILE] [--size WxH] [--distance D] [--wind S]\n"
-  "                   [--frames N [--offscreen] [--keys K1,K2,...] [--json]]\n"
+  "usage: tree-viewer [FILE] [--size WxH] [--distance D] [--wind S] [--forest N]\n"
+  "                   [--frames N [--offscreen] [--keys K1,K2,...] [--image OUT.png] [--json]]\n"
   "  keys: Up/w Down/s wind, +/- maximum tessellation level, t tessellation, q quit\n";
 
 /// Whether the viewer uses `key` (a VTK key symbol).
@@ -79,20 +84,25 @@ bool KnownKey(const std::string& key)
   return false;
 }
 
-/// The viewer's scene and state; Step() is one timer tick.
-struct Viewer
+/// One tree of the scene: its own animator (seed), CPU deformer and mappers.
+struct Tree
 {
   vtkNew<vtkWindAnimator> Animator;
   vtkNew<vtkSkinDeformer> Deformer; // the posed base mesh, while tessellation is off
   vtkNew<vtkTreeTessellationMapper> Mapper;
   vtkNew<vtkPolyDataMapper> BaseMapper;
   vtkNew<vtkActor> Actor;
+};
+
+/// The viewer's scene and state; Step() is one timer tick.
+struct Viewer
+{
+  std::vector<std::unique_ptr<Tree>> Trees;
   vtkNew<vtkRenderer> Renderer;
   vtkNew<vtkRenderWindow> Window;
   vtkNew<vtkTextActor> Text;
   vtkPolyData* Mesh = nullptr;
-  long long BaseTriangles = 0;
-
+  long long BaseTriangles = 0; // of one tree
   double Wind = 1.0;
   bool Tessellation = true;
   Clock::time_point Start = Clock::now(), LastStep;
@@ -100,24 +110,64 @@ struct Viewer
   int Steps = 0, PosedSteps = 0;
   std::set<double> Times;
 
-  void Build(vtkPolyData* mesh, int width, int height, double distance, bool offscreen)
+  vtkTreeTessellationMapper* FirstMapper() const { return this->Trees.front()->Mapper; }
+
+  /// `forest` x `forest` trees (1: the tree alone, as it is).
+  void Build(vtkPolyData* mesh, int width, int height, double distance, int forest, bool offscreen)
   {
     this->Mesh = mesh;
     this->BaseTriangles = treerender::TriangleCount(mesh);
-    this->Animator->SetInputData(mesh);
-    this->Animator->SetWindStrength(this->Wind);
-    this->Mapper->SetInputConnection(this->Animator->GetOutputPort());
-    this->Mapper->ScalarVisibilityOff();
-    this->Deformer->SetInputConnection(this->Animator->GetOutputPort());
-    this->BaseMapper->SetInputConnection(this->Deformer->GetOutputPort());
-    this->BaseMapper->ScalarVisibilityOff();
-    this->Actor->SetMapper(this->Mapper);
-    vtkProperty* p = this->Actor->GetProperty();
-    p->SetColor(0.55, 0.40, 0.28); // bark brown, as the CLI draws it
-    p->SetAmbient(0.15);
-    p->SetDiffuse(0.85);
-    p->SetSpecular(0.1);
-    this->Renderer->AddActor(this->Actor);
+    double centre[3], bounds[6];
+    const double diagonal = treerender::CentreAndDiagonal(mesh, centre);
+    mesh->GetBounds(bounds);
+    // The tallest extent is up (Y-up and Z-up files alike); trees stand on its minimum.
+    int up = 0;
+    for (int a = 1; a < 3; ++a)
+    {
+      up = bounds[2 * a + 1] - bounds[2 * a] > bounds[2 * up + 1] - bounds[2 * up] ? a : up;
+    }
+    const int across[2] = { (up + 1) % 3, (up + 2) % 3 };
+    const double spacing = 0.9 *
+      std::max({ bounds[2 * across[0] + 1] - bounds[2 * across[0]],
+        bounds[2 * across[1] + 1] - bounds[2 * across[1]],
+        1e-6 * diagonal });
+    double base[3] = { centre[0], centre[1], centre[2] };
+    base[up] = bounds[2 * up];
+    for (int i = 0; i < forest * forest; ++i)
+    {
+      auto tree = std::make_unique<Tree>();
+      tree->Animator->SetInputData(mesh);
+      tree->Animator->SetWindStrength(this->Wind);
+      tree->Animator->SetSeed(2011u + static_cast<unsigned int>(i));
+      tree->Mapper->SetInputConnection(tree->Animator->GetOutputPort());
+      tree->Mapper->ScalarVisibilityOff();
+      tree->Deformer->SetInputConnection(tree->Animator->GetOutputPort());
+      tree->BaseMapper->SetInputConnection(tree->Deformer->GetOutputPort());
+      tree->BaseMapper->ScalarVisibilityOff();
+      vtkActor* actor = tree->Actor;
+      actor->SetMapper(tree->Mapper);
+      vtkProperty* p = actor->GetProperty();
+      p->SetColor(0.55, 0.40, 0.28); // bark brown, as the CLI draws it
+      p->SetAmbient(0.15);
+      p->SetDiffuse(0.85);
+      p->SetSpecular(0.1);
+      if (forest > 1)
+      {
+        // Grid position, a golden-angle turn and a size from 0.8 to 1.2 (deterministic).
+        double offset[3] = { 0.0, 0.0, 0.0 };
+        offset[across[0]] = spacing * ((i % forest) - 0.5 * (forest - 1));
+        offset[across[1]] = spacing * ((i / forest) - 0.5 * (forest - 1));
+        double axis[3] = { 0.0, 0.0, 0.0 };
+        axis[up] = 1.0;
+        actor->SetOrigin(base);
+        actor->SetPosition(offset);
+        actor->RotateWXYZ(std::fmod(137.508 * i, 360.0), axis[0], axis[1], axis[2]);
+        const double size = 0.8 + 0.4 * std::fmod(0.618034 * i, 1.0);
+        actor->SetScale(size);
+      }
+      this->Renderer->AddActor(actor);
+      this->Trees.push_back(std::move(tree));
+    }
     this->Renderer->SetBackground(1.0, 1.0, 1.0);
     this->Text->GetTextProperty()->SetFontSize(14);
     this->Text->GetTextProperty()->SetColor(0.1, 0.1, 0.1);
@@ -128,9 +178,10 @@ struct Viewer
     this->Window->SetOffScreenRendering(offscreen ? 1 : 0);
     this->Window->SetWindowName("TreeRemodel viewer");
     this->Window->AddRenderer(this->Renderer);
-    double centre[3];
-    const double diagonal = treerender::CentreAndDiagonal(mesh, centre);
-    treerender::PlaceCamera(this->Renderer, centre, distance > 0.0 ? distance : 1.5 * diagonal);
+    // A forest is seen whole: its diagonal grows with the grid.
+    const double extent =
+      std::sqrt(diagonal * diagonal + 2.0 * std::pow(spacing * (forest - 1), 2));
+    treerender::PlaceCamera(this->Renderer, centre, distance > 0.0 ? distance : 1.5 * extent);
   }
 
   /// Applies one key (a VTK key symbol); false when the viewer does not use it.
@@ -148,22 +199,22 @@ struct Viewer
     {
       this->Wind = std::max(0.0, this->Wind - 0.25);
     }
-    else if (key == "plus" || key == "equal" || key == "KP_Add")
-    {
-      this->Mapper->SetMaxTessellationLevel(this->Mapper->GetMaxTessellationLevel() + 1.0);
-    }
-    else if (key == "minus" || key == "KP_Subtract")
-    {
-      this->Mapper->SetMaxTessellationLevel(this->Mapper->GetMaxTessellationLevel() - 1.0);
-    }
     else if (key == "t")
     {
       // The standard path draws the rest pose, so off means the CPU-posed base mesh.
       this->Tessellation = !this->Tessellation;
-      this->Actor->SetMapper(this->Tessellation ? static_cast<vtkMapper*>(this->Mapper)
-                                                : static_cast<vtkMapper*>(this->BaseMapper));
     }
-    this->Animator->SetWindStrength(this->Wind);
+    const double level = this->FirstMapper()->GetMaxTessellationLevel();
+    const double step = (key == "plus" || key == "equal" || key == "KP_Add") ? 1.0
+      : (key == "minus" || key == "KP_Subtract")                             ? -1.0
+                                                                             : 0.0;
+    for (const auto& tree : this->Trees)
+    {
+      tree->Mapper->SetMaxTessellationLevel(level + step);
+      tree->Actor->SetMapper(this->Tessellation ? static_cast<vtkMapper*>(tree->Mapper)
+                                                : static_cast<vtkMapper*>(tree->BaseMapper));
+      tree->Animator->SetWindStrength(this->Wind);
+    }
     return true;
   }
 
@@ -181,34 +232,49 @@ struct Viewer
     this->LastStep = now;
     // Through the pipeline, as ParaView's animation would: the mapper's next update
     // keeps this request and re-executes the animator only.
-    vtkAlgorithm* last = this->Tessellation ? static_cast<vtkAlgorithm*>(this->Animator)
-                                            : static_cast<vtkAlgorithm*>(this->Deformer);
-    const vtkMTimeType deformed = this->Deformer->GetOutput()->GetMTime();
-    last->UpdateTimeStep(time);
+    std::vector<vtkMTimeType> deformed;
+    for (const auto& tree : this->Trees)
+    {
+      vtkAlgorithm* last = this->Tessellation ? static_cast<vtkAlgorithm*>(tree->Animator)
+                                              : static_cast<vtkAlgorithm*>(tree->Deformer);
+      deformed.push_back(tree->Deformer->GetOutput()->GetMTime());
+      last->UpdateTimeStep(time);
+    }
     std::ostringstream text;
     text.setf(std::ios::fixed);
     text.precision(1);
     text << "fps " << this->SmoothedFps << "   wind " << std::setprecision(2) << this->Wind
-         << "   max level " << std::setprecision(0) << this->Mapper->GetMaxTessellationLevel()
-         << "   tessellation " << (this->Tessellation ? "on" : "off") << "   " << this->Primitives()
-         << " primitives\n"
+         << "   max level " << std::setprecision(0)
+         << this->FirstMapper()->GetMaxTessellationLevel() << "   tessellation "
+         << (this->Tessellation ? "on" : "off") << "   " << this->Primitives() << " primitives\n"
          << "Up/Down wind, +/- level, t tessellation, q quit";
     this->Text->SetInput(text.str().c_str());
     this->Renderer->ResetCameraClippingRange(); // posed twigs may leave the rest bounds
     this->Window->Render();
-    const bool posed = this->Tessellation ? this->Mapper->GetLastDrawPosed()
-                                          : this->Deformer->GetOutput()->GetMTime() > deformed;
+    bool posed = true; // every tree
+    for (std::size_t i = 0; i < this->Trees.size(); ++i)
+    {
+      const Tree& tree = *this->Trees[i];
+      posed = posed &&
+        (this->Tessellation ? tree.Mapper->GetLastDrawPosed()
+                            : tree.Deformer->GetOutput()->GetMTime() > deformed[i]);
+    }
     this->PosedSteps += posed ? 1 : 0;
-    this->Times.insert(this->Animator->GetLastTime());
+    this->Times.insert(this->Trees.front()->Animator->GetLastTime());
     ++this->Steps;
   }
 
-  /// Triangles of the last draw: the GPU's count, or the base mesh's.
+  /// Triangles of the last frame, all trees: the GPU's counts, or the base meshes'.
   long long Primitives() const
   {
-    return this->Tessellation
-      ? std::max<long long>(0, static_cast<long long>(this->Mapper->GetLastPrimitivesGenerated()))
-      : this->BaseTriangles;
+    long long sum = 0;
+    for (const auto& tree : this->Trees)
+    {
+      sum += this->Tessellation
+        ? std::max<long long>(0, static_cast<long long>(tree->Mapper->GetLastPrimitivesGenerated()))
+        : this->BaseTriangles;
+    }
+    return sum;
   }
 };
 
@@ -343,6 +409,8 @@ int main(int argc, char* argv[])
   std::string file = TREEVIEWER_SAMPLE_TREE;
   int width = 800, height = 900, frames = 0;
   double distance = 0.0, wind = 1.0;
+  int forest = 1;
+  std::string image;
   bool offscreen = false, json = false;
   std::vector<std::string> keys;
   for (int i = 1; i < argc; ++i)
@@ -393,6 +461,19 @@ int main(int argc, char* argv[])
         return Fail("--wind needs a strength from 0 to 100");
       }
     }
+    else if (arg == "--image" && hasValue)
+    {
+      image = argv[++i];
+    }
+    else if (arg == "--forest" && hasValue)
+    {
+      double value = 0.0;
+      if (!ParseNumber(argv[++i], value) || value < 1 || value > 20 || value != std::floor(value))
+      {
+        return Fail("--forest needs a whole number from 1 to 20 (trees per row)");
+      }
+      forest = static_cast<int>(value);
+    }
     else if (arg == "--keys" && hasValue)
     {
       std::istringstream list(argv[++i]);
@@ -415,6 +496,10 @@ int main(int argc, char* argv[])
   {
     return Fail("--offscreen needs --frames N (there is nobody to close the window)");
   }
+  if (!image.empty() && frames == 0)
+  {
+    return Fail("--image needs --frames N (it writes the last frame)");
+  }
   if (!keys.empty() && keys.size() >= static_cast<std::size_t>(frames))
   {
     return Fail("--keys needs --frames N with more frames than keys (one after each)");
@@ -433,7 +518,7 @@ int main(int argc, char* argv[])
 
   Viewer viewer;
   viewer.Wind = wind;
-  viewer.Build(mesh, width, height, distance, offscreen);
+  viewer.Build(mesh, width, height, distance, forest, offscreen);
   for (const auto& key : keys)
   {
     if (!KnownKey(key)) // now, rather than unnoticed during the run
@@ -502,6 +587,11 @@ int main(int argc, char* argv[])
   }
 
   const double seconds = std::chrono::duration<double>(Clock::now() - first).count();
+  std::string imageError;
+  if (!image.empty() && !treerender::WriteWindowPng(viewer.Window, image, imageError))
+  {
+    return Fail(imageError);
+  }
   const double fps = viewer.Steps > 1 && seconds > 0.0 ? (viewer.Steps - 1) / seconds : 0.0;
   if (json)
   {
@@ -510,10 +600,11 @@ int main(int argc, char* argv[])
     j["frames"] = viewer.Steps;
     j["fps"] = fps;
     j["wind"] = viewer.Wind;
-    j["maxLevel"] = viewer.Mapper->GetMaxTessellationLevel();
+    j["maxLevel"] = viewer.FirstMapper()->GetMaxTessellationLevel();
+    j["trees"] = viewer.Trees.size();
     j["tessellation"] = viewer.Tessellation;
     j["primitives"] = viewer.Primitives();
-    j["baseTriangles"] = viewer.BaseTriangles;
+    j["baseTriangles"] = viewer.BaseTriangles * static_cast<long long>(viewer.Trees.size());
     j["posedFrames"] = viewer.PosedSteps;
     j["distinctTimes"] = viewer.Times.size();
     j["offscreen"] = offscreen;
@@ -522,7 +613,7 @@ int main(int argc, char* argv[])
   else
   {
     std::cout << "tree-viewer: " << viewer.Steps << " frames, " << fps << " frames/s, wind "
-              << viewer.Wind << ", max level " << viewer.Mapper->GetMaxTessellationLevel()
+              << viewer.Wind << ", max level " << viewer.FirstMapper()->GetMaxTessellationLevel()
               << ", tessellation " << (viewer.Tessellation ? "on" : "off") << ", "
               << viewer.Primitives() << " primitives, " << viewer.PosedSteps << " frames posed\n";
   }
