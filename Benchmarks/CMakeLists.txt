@@ -1,7 +1,7 @@
 # Benchmarks beside their baselines (see docs/benchmarks.md for figures).
 add_executable(treeremodel-bench treeremodel-bench.cxx)
 target_include_directories(treeremodel-bench PRIVATE
-  "${PROJECT_SOURCE_DIR}/Examples/tree-remodel") # TreeRenderTiming.h, shared with the CLI
+  "${PROJECT_SOURCE_DIR}/Examples/tree-remodel") # TreeRenderTiming.h, TreeWindowImage.h: the CLI's
 target_compile_definitions(treeremodel-bench PRIVATE
   TREEREMODEL_SAMPLE_TREE="${PROJECT_SOURCE_DIR}/Testing/Data/sample-tree.obj")
 target_link_libraries(treeremodel-bench PRIVATE

@@ -37,7 +37,6 @@
 #include "vtkNew.h"
 #include "vtkOBJReader.h"
 #include "vtkObjectFactory.h"
-#include "vtkPNGWriter.h"
 #include "vtkPen.h"
 #include "vtkPlot.h"
 #include "vtkPolyData.h"
@@ -48,11 +47,11 @@
 #include "vtkTreeRemodeler.h"
 #include "vtkTreeTessellationMapper.h"
 #include "vtkWindAnimator.h"
-#include "vtkWindowToImageFilter.h"
 #include "vtkXfrogReader.h"
 
 #include "TreeGenerator.h"
 #include "TreeRenderTiming.h"
+#include "TreeWindowImage.h"
 
 #include <sys/mman.h>
 #include <sys/resource.h>
@@ -451,20 +450,8 @@ bool PlotTable1(const std::string& path,
     line->SetWidth(2.0);
   }
   view->GetRenderWindow()->Render();
-  vtkNew<vtkWindowToImageFilter> grab;
-  grab->SetInput(view->GetRenderWindow());
-  grab->ReadFrontBufferOff();
-  const std::string temporary = path + ".tmp";
-  vtkNew<vtkPNGWriter> png;
-  png->SetFileName(temporary.c_str());
-  png->SetInputConnection(grab->GetOutputPort());
-  png->Write();
-  if (png->GetErrorCode() != 0 || std::rename(temporary.c_str(), path.c_str()) != 0)
-  {
-    std::remove(temporary.c_str());
-    return false;
-  }
-  return true;
+  std::string error;
+  return treerender::WriteWindowPng(view->GetRenderWindow(), path, error);
 }
 
 // The sample tree (or --obj) remodelled: the reader, then skeleton, wrapper and weights.
