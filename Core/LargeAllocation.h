@@ -36,47 +36,6 @@ inline void* AllocateLarge(std::size_t bytes)
   return std::malloc(bytes > 0 ? bytes : 1);
 }
 
-/// std::allocator replacement using AllocateLarge.
-template<typename T>
-struct LargeAllocator
-{
-  using value_type = T;
-  static_assert(alignof(T) <= alignof(std::max_align_t), "malloc alignment is not enough");
-
-  LargeAllocator() noexcept = default;
-  template<typename U>
-  LargeAllocator(const LargeAllocator<U>&) noexcept
-  {
-  }
-
-  T* allocate(std::size_t n)
-  {
-    if (n > std::numeric_limits<std::size_t>::max() / sizeof(T))
-    {
-      throw std::bad_array_new_length();
-    }
-    void* p = AllocateLarge(n * sizeof(T));
-    if (!p)
-    {
-      throw std::bad_alloc();
-    }
-    return static_cast<T*>(p);
-  }
-
-  void deallocate(T* p, std::size_t) noexcept { std::free(p); }
-
-  template<typename U>
-  bool operator==(const LargeAllocator<U>&) const noexcept
-  {
-    return true;
-  }
-  template<typename U>
-  bool operator!=(const LargeAllocator<U>&) const noexcept
-  {
-    return false;
-  }
-};
-
 /// Minimal std::vector-like array of trivially copyable values whose buffer
 /// comes from AllocateLarge. Unlike std::vector it can give its buffer away
 /// (release()), so a reader can hand it to code that frees with free() instead
