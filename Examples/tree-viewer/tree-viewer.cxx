@@ -191,6 +191,7 @@ struct Viewer
     {
       return false;
     }
+    double level = this->FirstMapper()->GetMaxTessellationLevel();
     if (key == "Up" || key == "w")
     {
       this->Wind = std::min(100.0, this->Wind + 0.25);
@@ -199,18 +200,22 @@ struct Viewer
     {
       this->Wind = std::max(0.0, this->Wind - 0.25);
     }
+    else if (key == "plus" || key == "equal" || key == "KP_Add")
+    {
+      level += 1.0;
+    }
+    else if (key == "minus" || key == "KP_Subtract")
+    {
+      level -= 1.0;
+    }
     else if (key == "t")
     {
       // The standard path draws the rest pose, so off means the CPU-posed base mesh.
       this->Tessellation = !this->Tessellation;
     }
-    const double level = this->FirstMapper()->GetMaxTessellationLevel();
-    const double step = (key == "plus" || key == "equal" || key == "KP_Add") ? 1.0
-      : (key == "minus" || key == "KP_Subtract")                             ? -1.0
-                                                                             : 0.0;
     for (const auto& tree : this->Trees)
     {
-      tree->Mapper->SetMaxTessellationLevel(level + step);
+      tree->Mapper->SetMaxTessellationLevel(level);
       tree->Actor->SetMapper(this->Tessellation ? static_cast<vtkMapper*>(tree->Mapper)
                                                 : static_cast<vtkMapper*>(tree->BaseMapper));
       tree->Animator->SetWindStrength(this->Wind);
