@@ -1005,7 +1005,11 @@ bool Wrapper::WrapBranch(int b, std::string& error)
   Stations.clear();
   std::size_t kn = 0;
   double lastArc = -std::numeric_limits<double>::infinity();
-  const int lastJoint = NumJoints == 1 ? (trunk ? 0 : -1) : NumJoints - 2; // the tip is the apex
+  // The tip is the apex; a round (measured) branch keeps its tip ring, so it ends as flat as
+  // its last cylinder, and the apex caps it just past (see the apex below).
+  const int lastJoint = NumJoints == 1 ? (trunk ? 0 : -1)
+    : Options.RoundSections            ? NumJoints - 1
+                                       : NumJoints - 2;
   for (int j = StartJoint; j <= lastJoint; ++j)
   {
     const double s = Arc[j];
@@ -1038,8 +1042,13 @@ bool Wrapper::WrapBranch(int b, std::string& error)
     Stations.push_back({ Knuckles[kn].End, StationKind::Knuckle1, static_cast<int>(kn) });
   }
 
-  // 5. The apex, and the last joint ring dropped when it sits on the apex.
+  // 5. The apex, and the last joint ring dropped when it sits on the apex. A round branch's
+  //    cap rises a quarter of its end width past the tip.
   dvec3 apex = PointAt(End);
+  if (Options.RoundSections && NumJoints > 1)
+  {
+    apex += 0.25 * WidthAt(End) * TangentAt(End);
+  }
   auto stationCentre = [&](const Station& st, dvec3& t)
   {
     if (st.Kind == StationKind::Joint)
@@ -1461,7 +1470,35 @@ bool WrapSkeleton(const Skeleton& skeleton,
   std::string& error)
 {
   mesh = WrappedMesh();
-  Wrapper w(skeleton, options, mesh);
+  if (!options.RoundSections)
+  {
+    Wrapper w(skeleton, options, mesh);
+    if (!w.Run(error))
+    {
+      mesh = WrappedMesh();
+      return false;
+    }
+    return true;
+  }
+  // The ring's corners go on the measured circle: its side is the diameter / sqrt 2.
+  Skeleton squares = skeleton;
+  const double side = 1.0 / std::sqrt(2.0);
+  for (SkeletonBranch& b : squares.Branches)
+  {
+    for (double& width : b.Widths)
+    {
+      width *= side;
+    }
+    b.RootWidth *= side;
+    b.MinWidth *= side;
+    b.MaxWidth *= side;
+  }
+  for (Bone& bone : squares.Bones)
+  {
+    bone.StartWidth *= side;
+    bone.EndWidth *= side;
+  }
+  Wrapper w(squares, options, mesh);
   if (!w.Run(error))
   {
     mesh = WrappedMesh();

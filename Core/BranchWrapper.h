@@ -164,6 +164,11 @@ struct BranchWrapperOptions
   /// Widths below this fraction of the branch's root width are raised to it, so no
   /// ring collapses (zero-width tips are closed by the apex instead).
   double MinimumWidthFraction = 0.05;
+  /// The widths are diameters of round sections (measured, as a QSM's), not the sides of
+  /// square ones (Xfrog's): each ring's corners then lie on the circle of that diameter (its
+  /// side is width / sqrt 2), so the rounded surface the mapper draws (Expression 3, which
+  /// rounds through the corners) has the measured diameter and encloses the measured volume.
+  bool RoundSections = false;
   /// Threads: 0 = hardware concurrency, 1 = none. With two or more, OpenMesh's manifold checks
   /// (add_face) run on a second thread while the wrapper places the next rings.
   int NumberOfThreads = 0;

@@ -14,6 +14,7 @@ endif ()
 find_package(Threads REQUIRED)
 find_package(glm REQUIRED)
 find_package(OpenMesh REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 
 add_library(TreeRemodelCore STATIC
   ObjParser.cxx
@@ -23,11 +24,16 @@ add_library(TreeRemodelCore STATIC
   BranchWrapper.cxx
   SkinWeights.cxx
   TreeRefinement.cxx
-  BoneAnimation.cxx)
+  QSMGenerator.cxx
+  BoneAnimation.cxx
+  QSMTable.cxx
+  QSMSkeleton.cxx)
 target_include_directories(TreeRemodelCore PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(TreeRemodelCore PUBLIC glm::glm Threads::Threads)
 # OpenMesh stays an implementation detail of the mesh builder (no OpenMesh in headers).
 target_link_libraries(TreeRemodelCore PRIVATE OpenMeshCore)
+# The QSM generator's ground truth is JSON (header-only).
+target_link_libraries(TreeRemodelCore PRIVATE nlohmann_json::nlohmann_json)
 set_target_properties(TreeRemodelCore PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 if (TREEREMODEL_CORE_TESTS)
@@ -37,6 +43,9 @@ if (TREEREMODEL_CORE_TESTS)
     Testing/TestObjParser.cxx
     Testing/TestXfrogTree.cxx
     Testing/TestTreeGenerator.cxx
+    Testing/TestQSMGenerator.cxx
+    Testing/TestQSMTable.cxx
+    Testing/TestQSMSkeleton.cxx
     Testing/TestSkeleton.cxx
     Testing/TestBranchWrapper.cxx
     Testing/TestSkinWeights.cxx
@@ -44,7 +53,8 @@ if (TREEREMODEL_CORE_TESTS)
     Testing/TestBoneAnimation.cxx
     Testing/TestFuzzRegressions.cxx
     Testing/TestDegenerateChain.cxx)
-  target_link_libraries(TreeRemodelCoreTests PRIVATE TreeRemodelCore GTest::gtest_main)
+  target_link_libraries(TreeRemodelCoreTests PRIVATE TreeRemodelCore GTest::gtest_main
+    nlohmann_json::nlohmann_json)
   # The fuzzers' bodies (Testing/Fuzz/FuzzTargets.h) replay the fuzz corpus and regressions.
   get_filename_component(treeremodel_source "${CMAKE_CURRENT_SOURCE_DIR}/.." ABSOLUTE)
   target_include_directories(TreeRemodelCoreTests PRIVATE "${treeremodel_source}/Testing/Fuzz")

@@ -1,5 +1,6 @@
 set(classes
   vtkBranchWrapper
+  vtkQSMReader
   vtkSkeletonExtractor
   vtkSkinDeformer
   vtkSkinWeighter

@@ -17,6 +17,12 @@ class vtkPolyData;
 
 namespace treeremodel
 {
+/// Writes `skeleton` into `output` as vtkSkeletonExtractor's contract: one 2-point line per
+/// bone, point Width, cell BoneId/BranchId/Level/ParentBoneId/PositionAlongBranch/
+/// NormalizedPosition and the per-branch field arrays (docs/design.md). LevelNames is left
+/// to the caller.
+void SkeletonToPolyData(const Skeleton& skeleton, vtkPolyData* output);
+
 /// Rebuilds the skeleton from a vtkSkeletonExtractor output. Returns false with a
 /// message naming the missing or inconsistent array.
 bool SkeletonFromPolyData(vtkPolyData* input, Skeleton& skeleton, std::string& error);

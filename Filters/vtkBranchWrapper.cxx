@@ -55,6 +55,20 @@ vtkSmartPointer<ArrayT> NamedCopy(const char* name,
   return array;
 }
 
+/// A skeleton whose field data `MeasuredWidths` is 1 (vtkQSMReader's) holds measured diameters.
+bool HasMeasuredWidths(vtkPolyData* skeleton)
+{
+  vtkDataArray* measured = skeleton->GetFieldData()->GetArray("MeasuredWidths");
+  return measured && measured->GetNumberOfTuples() > 0 && measured->GetComponent(0, 0) != 0.0;
+}
+
+/// AUTOMATIC means the file's widths where they were measured.
+bool UsesFileWidths(int model, vtkPolyData* skeleton)
+{
+  return model == vtkBranchWrapper::AUTOMATIC ? HasMeasuredWidths(skeleton)
+                                              : model == vtkBranchWrapper::FILE_WIDTHS;
+}
+
 /// The mesh's points, triangles and per-point / per-triangle arrays into `output`. The core's
 /// arrays already have the VTK layouts (one memcpy each).
 void FillMesh(const treeremodel::WrappedMesh& mesh, vtkPolyData* output)
@@ -136,9 +150,10 @@ int vtkBranchWrapper::RequestData(vtkInformation*,
   this->UpdateProgress(0.1);
 
   treeremodel::BranchWrapperOptions options;
-  options.Widths = this->WidthModel == FILE_WIDTHS ? treeremodel::WidthModel::FileWidths
-                                                   : treeremodel::WidthModel::Expression1;
+  options.Widths = UsesFileWidths(this->WidthModel, input) ? treeremodel::WidthModel::FileWidths
+                                                           : treeremodel::WidthModel::Expression1;
   options.MinimumWidthFraction = this->MinimumWidthFraction;
+  options.RoundSections = HasMeasuredWidths(input);
   // The arrays are copied out while OpenMesh finishes checking the surface.
   options.Generated = [output](const treeremodel::WrappedMesh& m) { FillMesh(m, output); };
   treeremodel::WrappedMesh mesh;
@@ -199,8 +214,8 @@ int vtkBranchWrapper::RequestData(vtkInformation*,
 void vtkBranchWrapper::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
-  os << indent << "WidthModel: " << (this->WidthModel == FILE_WIDTHS ? "FileWidths" : "Expression1")
-     << "\n";
+  const char* models[] = { "Expression1", "FileWidths", "Automatic" };
+  os << indent << "WidthModel: " << models[this->WidthModel] << "\n";
   os << indent << "MinimumWidthFraction: " << this->MinimumWidthFraction << "\n";
   os << indent << "TrianglesPerBone: " << this->TrianglesPerBone << "\n";
 }

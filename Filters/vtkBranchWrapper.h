@@ -43,15 +43,18 @@ public:
   enum WidthModels
   {
     EXPRESSION_1 = 0, ///< the paper's 1/x curve from the parent's width at the attach point
-    FILE_WIDTHS = 1   ///< the widths of the file's cross-sections
+    FILE_WIDTHS = 1,  ///< the widths of the file's cross-sections
+    AUTOMATIC = 2     ///< FILE_WIDTHS for measured widths (a QSM), else EXPRESSION_1
   };
 
   ///@{
   /**
-   * Where ring widths come from. Default: EXPRESSION_1 (paper, Expression 1),
-   * which falls smoothly to zero at each tip and starts at the parent's width.
+   * Where ring widths come from. Default: AUTOMATIC: the skeleton's own widths where they
+   * were measured (its field data `MeasuredWidths` is 1, as vtkQSMReader writes), else
+   * EXPRESSION_1 (paper, Expression 1), which falls smoothly to zero at each tip and
+   * starts at the parent's width (Xfrog's squares are modelled, not measured).
    */
-  vtkSetClampMacro(WidthModel, int, EXPRESSION_1, FILE_WIDTHS);
+  vtkSetClampMacro(WidthModel, int, EXPRESSION_1, AUTOMATIC);
   vtkGetMacro(WidthModel, int);
   ///@}
 
@@ -85,7 +88,7 @@ protected:
 
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
-  int WidthModel = EXPRESSION_1;
+  int WidthModel = AUTOMATIC;
   double MinimumWidthFraction = 0.05;
 
 private:

@@ -3,6 +3,7 @@
 
 #include "vtkCommand.h"
 #include "vtkExecutive.h"
+#include "vtkFieldData.h"
 #include "vtkInformationVector.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
@@ -68,6 +69,13 @@ public:
   double End = 1.0;
   std::vector<std::string> Errors;
 };
+/// The skeleton contract (bones and the branch hierarchy), not the reader's section tables.
+bool IsSkeleton(vtkPolyData* input)
+{
+  vtkFieldData* fd = input->GetFieldData();
+  return fd->GetAbstractArray("BranchFirstBone") && fd->GetAbstractArray("BranchParent") &&
+    !fd->GetAbstractArray("BranchSectionOffset");
+}
 } // namespace
 
 //------------------------------------------------------------------------------
@@ -104,12 +112,21 @@ int vtkTreeRemodeler::RequestData(vtkInformation*,
   // caller's, and runs whenever, and only when, this filter executes.
   vtkNew<vtkPolyData> tree;
   tree->ShallowCopy(input);
+  // A skeleton already (vtkQSMReader's output, a saved skeleton) skips the first stage.
+  const bool isSkeleton = IsSkeleton(input);
   vtkNew<vtkSkeletonExtractor> skeleton;
   skeleton->SetInputData(tree);
   skeleton->SetSimplify(this->Simplify);
   skeleton->SetOrphanPolicy(this->OrphanPolicy);
   vtkNew<vtkBranchWrapper> wrapper;
-  wrapper->SetInputConnection(skeleton->GetOutputPort());
+  if (isSkeleton)
+  {
+    wrapper->SetInputData(tree);
+  }
+  else
+  {
+    wrapper->SetInputConnection(skeleton->GetOutputPort());
+  }
   wrapper->SetWidthModel(this->WidthModel);
   vtkNew<vtkSkinWeighter> weighter;
   weighter->SetInputConnection(wrapper->GetOutputPort());
@@ -120,12 +137,17 @@ int vtkTreeRemodeler::RequestData(vtkInformation*,
     const char* Name;
     double Start, End;
   };
+  const double wrapStart = isSkeleton ? 0.0 : 0.3;
   const Stage stages[] = { { skeleton, "skeleton stage (vtkSkeletonExtractor)", 0.0, 0.3 },
-    { wrapper, "wrap stage (vtkBranchWrapper)", 0.3, 0.8 },
+    { wrapper, "wrap stage (vtkBranchWrapper)", wrapStart, 0.8 },
     { weighter, "weights stage (vtkSkinWeighter)", 0.8, 1.0 } };
   // One stage at a time, so a failure is known by its stage.
   for (const Stage& stage : stages)
   {
+    if (isSkeleton && stage.Filter == skeleton.GetPointer())
+    {
+      continue;
+    }
     vtkNew<StageObserver> observer;
     observer->Owner = this;
     observer->Start = stage.Start;
@@ -156,7 +178,7 @@ int vtkTreeRemodeler::RequestData(vtkInformation*,
   }
 
   output->ShallowCopy(weighter->GetOutput());
-  skeletonOutput->ShallowCopy(skeleton->GetOutput());
+  skeletonOutput->ShallowCopy(isSkeleton ? tree.GetPointer() : skeleton->GetOutput());
   this->TrianglesPerBone = wrapper->GetTrianglesPerBone();
   this->WrapperWarnings = wrapper->GetWarnings();
   return 1;

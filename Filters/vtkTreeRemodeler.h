@@ -9,7 +9,9 @@
  * and have their defaults; for the others, build the chain stage by stage.
  *
  * Input: port 0 of vtkXfrogReader (the branches and their branch and section
- * tables). Output port 0: vtkSkinWeighter's output, the skinned base mesh with
+ * tables), or a skeleton (vtkQSMReader's output, or a saved vtkSkeletonExtractor
+ * output), which skips the skeleton stage and is passed on to port 1 as it is; Simplify
+ * and OrphanPolicy then do not apply. Output port 0: vtkSkinWeighter's output, the skinned base mesh with
  * every array of the wrapper and the weighter (see docs/design.md). Output port 1:
  * vtkSkeletonExtractor's output, the bones as lines with the branch hierarchy.
  *
@@ -64,10 +66,11 @@ public:
 
   ///@{
   /**
-   * vtkBranchWrapper's WidthModel: ring widths from Expression 1 or from the file's
-   * cross-sections (vtkBranchWrapper::WidthModels). Default: EXPRESSION_1.
+   * vtkBranchWrapper's WidthModel: ring widths from Expression 1, from the file's
+   * cross-sections, or AUTOMATIC: measured widths (a QSM) as they are, Expression 1 for
+   * modelled ones (vtkBranchWrapper::WidthModels). Default: AUTOMATIC.
    */
-  vtkSetClampMacro(WidthModel, int, vtkBranchWrapper::EXPRESSION_1, vtkBranchWrapper::FILE_WIDTHS);
+  vtkSetClampMacro(WidthModel, int, vtkBranchWrapper::EXPRESSION_1, vtkBranchWrapper::AUTOMATIC);
   vtkGetMacro(WidthModel, int);
   ///@}
 
@@ -89,7 +92,7 @@ protected:
 
   bool Simplify = true;
   int OrphanPolicy = vtkSkeletonExtractor::ATTACH_TO_NEAREST_LOWER_LEVEL;
-  int WidthModel = vtkBranchWrapper::EXPRESSION_1;
+  int WidthModel = vtkBranchWrapper::AUTOMATIC;
 
 private:
   vtkTreeRemodeler(const vtkTreeRemodeler&) = delete;

@@ -31,6 +31,59 @@
         <ReaderFactory extensions="obj" file_description="Xfrog Tree OBJ" />
       </Hints>
     </SourceProxy>
+    <SourceProxy name="QSMReader" class="vtkQSMReader" label="QSM Reader">
+      <Documentation short_help="Reads a QSM cylinder table of a laser-scanned tree."
+                     long_help="Reads a quantitative structure model (TreeQSM text, SimpleForest/rTwig or aRchi CSV) into the skeleton that Tree Skeleton writes, ready for Tree Branch Wrapper or Tree Remodel.">
+        The output is the bones as lines with Width, BoneId, BranchId, Level, ParentBoneId and
+        the branch table, plus the QSM's own cylinder and branch ids (QSMCylinderId,
+        QSMBranchId) and MeasuredWidths, so Tree Remodel keeps the measured diameters.
+      </Documentation>
+      <StringVectorProperty name="FileName" command="SetFileName" number_of_elements="1"
+                            animateable="0" panel_visibility="never">
+        <FileListDomain name="files" />
+        <Documentation>The QSM table to read.</Documentation>
+      </StringVectorProperty>
+      <IntVectorProperty name="Format" command="SetFormat" number_of_elements="1"
+                         default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Automatic" />
+          <Entry value="1" text="SimpleForest / rTwig CSV" />
+          <Entry value="2" text="aRchi CSV" />
+          <Entry value="3" text="TreeQSM text" />
+        </EnumerationDomain>
+        <Documentation>The table's format; Automatic tells them apart by the header.</Documentation>
+      </IntVectorProperty>
+      <StringVectorProperty name="ColumnNames" command="SetColumnNames" number_of_elements="1"
+                            default_values="" panel_visibility="advanced">
+        <Documentation>For other tables: role=column pairs, comma separated (e.g.
+          id=cyl,parent=par,radius=r,startX=x0,...); a column is a header name or a 1-based
+          index.</Documentation>
+      </StringVectorProperty>
+      <IntVectorProperty name="Simplify" command="SetSimplify" number_of_elements="1"
+                         default_values="1">
+        <BooleanDomain name="bool" />
+        <Documentation>Merge runs of nearly collinear cylinders into one bone.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="SimplifyTolerance" command="SetSimplifyTolerance"
+                            number_of_elements="1" default_values="0.5"
+                            panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0" max="10" />
+        <Documentation>How far a merged bone may pass from a dropped joint, as a fraction of
+          the radius there.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="Recenter" command="SetRecenter" number_of_elements="1"
+                         default_values="1" panel_visibility="advanced">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Never" />
+          <Entry value="1" text="Automatic (georeferenced data)" />
+          <Entry value="2" text="Always" />
+        </EnumerationDomain>
+        <Documentation>Move the stem base to the origin (field QSMOrigin keeps the shift).</Documentation>
+      </IntVectorProperty>
+      <Hints>
+        <ReaderFactory extensions="csv txt" file_description="QSM cylinder table" />
+      </Hints>
+    </SourceProxy>
   </ProxyGroup>
   <ProxyGroup name="filters">
     <SourceProxy name="SkeletonExtractor" class="vtkSkeletonExtractor" label="Tree Skeleton">
@@ -90,12 +143,14 @@
         <Documentation>A skeleton made by Tree Skeleton.</Documentation>
       </InputProperty>
       <IntVectorProperty name="WidthModel" command="SetWidthModel" number_of_elements="1"
-                         default_values="0">
+                         default_values="2">
         <EnumerationDomain name="enum">
           <Entry value="0" text="Expression 1 (paper)" />
           <Entry value="1" text="File widths" />
+          <Entry value="2" text="Automatic" />
         </EnumerationDomain>
-        <Documentation>Ring widths from the paper's 1/x curve or from the file.</Documentation>
+        <Documentation>Ring widths from the paper's 1/x curve or from the file; Automatic
+          keeps measured widths (a QSM) and uses Expression 1 for modelled ones.</Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="MinimumWidthFraction" command="SetMinimumWidthFraction"
                             number_of_elements="1" default_values="0.05"
@@ -166,12 +221,14 @@
         <Documentation>What to do with branches far from every parent candidate.</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="WidthModel" command="SetWidthModel" number_of_elements="1"
-                         default_values="0">
+                         default_values="2">
         <EnumerationDomain name="enum">
           <Entry value="0" text="Expression 1 (paper)" />
           <Entry value="1" text="File widths" />
+          <Entry value="2" text="Automatic" />
         </EnumerationDomain>
-        <Documentation>Ring widths from the paper's 1/x curve or from the file.</Documentation>
+        <Documentation>Ring widths from the paper's 1/x curve or from the file; Automatic
+          keeps measured widths (a QSM) and uses Expression 1 for modelled ones.</Documentation>
       </IntVectorProperty>
       <Hints>
         <ShowInMenu category="Tree Remodel" />

@@ -11,6 +11,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdint>
+#include <numeric>
 #include <string>
 #include <vector>
 
@@ -77,7 +80,80 @@ inline RefinementInput RefinementInputOf(const Skeleton& s,
   return in;
 }
 
-/// Skeleton onwards (the million-branch test starts here).
+inline std::uint64_t EdgeKey(std::int64_t a, std::int64_t b)
+{
+  return (static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint32_t>(b);
+}
+
+/// One connected manifold surface whose only boundary is the trunk base. Sorted edge keys,
+/// not a hash map: 8 bytes per directed edge, so the million-branch mesh fits too.
+inline void ExpectClosedManifold(const std::vector<std::array<std::int32_t, 3>>& triangles,
+  std::size_t numPoints,
+  const std::vector<std::int32_t>& baseRing,
+  const std::string& what)
+{
+  std::vector<std::uint64_t> directed;
+  directed.reserve(3 * triangles.size());
+  std::vector<int> parent(numPoints);
+  std::iota(parent.begin(), parent.end(), 0);
+  auto find = [&](int x)
+  {
+    while (parent[x] != x)
+    {
+      x = parent[x] = parent[parent[x]];
+    }
+    return x;
+  };
+  std::vector<char> used(numPoints, 0);
+  std::size_t degenerate = 0;
+  for (const auto& t : triangles)
+  {
+    for (int i = 0; i < 3; ++i)
+    {
+      ASSERT_TRUE(t[i] >= 0 && static_cast<std::size_t>(t[i]) < numPoints) << what;
+    }
+    degenerate += t[0] == t[1] || t[1] == t[2] || t[0] == t[2] ? 1 : 0;
+    for (int i = 0; i < 3; ++i)
+    {
+      used[t[i]] = 1;
+      directed.push_back(EdgeKey(t[i], t[(i + 1) % 3]));
+      parent[find(t[i])] = find(t[(i + 1) % 3]);
+    }
+  }
+  EXPECT_EQ(degenerate, 0u) << what;
+  std::sort(directed.begin(), directed.end());
+  const std::size_t repeated =
+    static_cast<std::size_t>(directed.end() - std::unique(directed.begin(), directed.end()));
+  EXPECT_EQ(repeated, 0u) << what << ": an edge used twice in one direction";
+  std::size_t boundary = 0, badBoundary = 0;
+  for (const std::uint64_t e : directed)
+  {
+    const auto a = static_cast<std::int64_t>(e >> 32);
+    const auto b = static_cast<std::int64_t>(e & 0xffffffffu);
+    if (!std::binary_search(directed.begin(), directed.end(), EdgeKey(b, a)))
+    {
+      ++boundary;
+      bool base = false;
+      for (std::size_t i = 0; i < baseRing.size(); ++i)
+      {
+        base |= baseRing[i] == a && baseRing[(i + 1) % baseRing.size()] == b;
+      }
+      badBoundary += base ? 0 : 1;
+    }
+  }
+  EXPECT_EQ(baseRing.size(), 4u) << what;
+  EXPECT_EQ(boundary, 4u) << what;
+  EXPECT_EQ(badBoundary, 0u) << what;
+  std::size_t components = 0, unused = 0;
+  for (std::size_t v = 0; v < numPoints; ++v)
+  {
+    unused += used[v] ? 0 : 1;
+    components += find(static_cast<int>(v)) == static_cast<int>(v) ? 1 : 0;
+  }
+  EXPECT_EQ(unused, 0u) << what;
+  EXPECT_EQ(components, 1u) << what;
+}
+
 } // namespace treeremodel
 
 #endif

@@ -7,6 +7,8 @@
 #include "vtkActor.h"
 #include "vtkCamera.h"
 #include "vtkCellArray.h"
+#include "vtkDataArray.h"
+#include "vtkFieldData.h"
 #include "vtkPolyData.h"
 #include "vtkPolyDataMapper.h"
 #include "vtkProperty.h"
@@ -57,17 +59,57 @@ inline double CentreAndDiagonal(vtkPolyData* data, double centre[3])
   return std::sqrt(d2);
 }
 
-/// Camera `distance` from `target`, a little from the side and above (+y up, as Xfrog
-/// trees grow), 30 degree view angle.
-inline void PlaceCamera(vtkRenderer* renderer, const double target[3], double distance)
+/// The axis the tree grows along (0 x, 1 y, 2 z): the trunk's direction from its first bone's
+/// start to its last bone's end, snapped to the nearest axis. Xfrog trees grow along +y, laser
+/// scans (QSMs) along +z. Without a bone table: y.
+inline int TreeUpAxis(vtkPolyData* mesh)
+{
+  vtkFieldData* fd = mesh->GetFieldData();
+  vtkDataArray* start = fd->GetArray("BoneStart");
+  vtkDataArray* end = fd->GetArray("BoneEnd");
+  vtkDataArray* branch = fd->GetArray("BoneBranch");
+  if (!start || !end || !branch || start->GetNumberOfComponents() != 3 ||
+    end->GetNumberOfComponents() != 3 || start->GetNumberOfTuples() == 0 ||
+    end->GetNumberOfTuples() != start->GetNumberOfTuples() ||
+    branch->GetNumberOfTuples() != start->GetNumberOfTuples())
+  {
+    return 1;
+  }
+  vtkIdType last = 0;
+  while (last + 1 < branch->GetNumberOfTuples() && branch->GetComponent(last + 1, 0) == 0.0)
+  {
+    ++last;
+  }
+  int axis = 1;
+  double longest = 0.0;
+  for (int i = 0; i < 3; ++i)
+  {
+    const double d = end->GetComponent(last, i) - start->GetComponent(0, i);
+    if (std::fabs(d) > longest)
+    {
+      longest = std::fabs(d);
+      axis = i;
+    }
+  }
+  return axis;
+}
+
+/// Camera `distance` from `target`, a little from the side and above (`up`: the axis the tree
+/// grows along, see TreeUpAxis), 30 degree view angle.
+inline void PlaceCamera(vtkRenderer* renderer, const double target[3], double distance, int up = 1)
 {
   vtkCamera* camera = renderer->GetActiveCamera();
   const double azimuth = 0.5, elevation = 0.15; // radians
+  // The two other axes in cyclic order keep the view right-handed (y up: z ahead, x aside).
+  const int ahead = (up + 1) % 3, aside = (up + 2) % 3;
+  double position[3], viewUp[3] = { 0.0, 0.0, 0.0 };
+  position[up] = target[up] + distance * std::sin(elevation);
+  position[ahead] = target[ahead] + distance * std::cos(elevation) * std::cos(azimuth);
+  position[aside] = target[aside] + distance * std::cos(elevation) * std::sin(azimuth);
+  viewUp[up] = 1.0;
   camera->SetFocalPoint(target[0], target[1], target[2]);
-  camera->SetPosition(target[0] + distance * std::cos(elevation) * std::sin(azimuth),
-    target[1] + distance * std::sin(elevation),
-    target[2] + distance * std::cos(elevation) * std::cos(azimuth));
-  camera->SetViewUp(0.0, 1.0, 0.0);
+  camera->SetPosition(position);
+  camera->SetViewUp(viewUp);
   camera->SetViewAngle(30.0);
   renderer->ResetCameraClippingRange();
 }

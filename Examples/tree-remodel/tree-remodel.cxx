@@ -34,6 +34,7 @@
 #include "vtkXMLPolyDataWriter.h"
 #include "vtkXfrogReader.h"
 
+#include "TreeFileReader.h"
 #include "TreeGenerator.h"
 #include "TreeRenderTiming.h"
 #include "TreeWindowImage.h"
@@ -61,7 +62,8 @@ constexpr const char* Usage =
   "usage:\n"
   "  tree-remodel info FILE [--levels A,B,C] [--json]\n"
   "  tree-remodel remodel FILE [--levels A,B,C] [--no-simplify] [--drop-orphans]\n"
-  "                       [--file-widths] [--skeleton S.vtp] [--mesh M.vtp]\n"
+  "                       [--file-widths | --expression1-widths] [--skeleton S.vtp]\n"
+  "                       [--mesh M.vtp]\n"
   "  tree-remodel generate OUT.obj [--branches N] [--levels L] [--seed S]\n"
   "                       [--layout quads|triangles|tube|arbaro] [--names xfrog|lower|upper]\n"
   "                       [--leaves] [--z-up] [--whorls] [--truth TRUTH.json]\n"
@@ -69,7 +71,8 @@ constexpr const char* Usage =
   "                       [--time T] [--wind S] [--static] [--json]\n"
   "  tree-remodel animate FILE --frames N --out DIR [--fps F] [--wind S] [--distance D]\n"
   "                       [--size WxH]\n"
-  "      FILE: an Xfrog .obj (remodelled on the fly) or a remodelled .vtp (remodel --mesh).\n"
+  "      FILE: an Xfrog .obj or a QSM cylinder table (.csv: SimpleForest, rTwig, aRchi;\n"
+  "      .txt: TreeQSM), remodelled on the fly, or a remodelled .vtp (remodel --mesh).\n"
   "      Draws offscreen with vtkTreeTessellationMapper, the camera D world units from the\n"
   "      centre of the tree's bounds (default 1.5 x their diagonal); --static draws the\n"
   "      .obj's own branch faces with vtkPolyDataMapper instead (the baseline).\n"
@@ -214,6 +217,63 @@ bool WritePolyData(vtkPolyData* data, const std::string& path, std::string& erro
   return true;
 }
 
+/// `info` of a QSM table: cylinders, branches per order, length and volume.
+int InfoQSM(Arguments& args)
+{
+  vtkNew<ErrorCollector> errors;
+  vtkNew<vtkQSMReader> reader;
+  errors->Watch(reader);
+  reader->SetFileName(args.Positional[0].c_str());
+  reader->Update();
+  if (!errors->Errors.empty() || reader->GetOutput()->GetNumberOfCells() == 0)
+  {
+    return FailAll(*errors, "no cylinders read from " + args.Positional[0]);
+  }
+  if (args.Options.count("--json"))
+  {
+    nlohmann::json out;
+    out["file"] = args.Positional[0];
+    out["format"] = reader->GetFormatName();
+    out["cylinders"] = reader->GetNumberOfCylinders();
+    out["addedCylinders"] = reader->GetNumberOfAddedCylinders();
+    out["branches"] = reader->GetNumberOfBranches();
+    out["bones"] = reader->GetNumberOfBones();
+    out["totalLength"] = reader->GetTotalLength();
+    out["cylinderVolume"] = reader->GetCylinderVolume();
+    out["readSeconds"] = reader->GetReadTime();
+    out["origin"] = { reader->GetOrigin()[0], reader->GetOrigin()[1], reader->GetOrigin()[2] };
+    out["orders"] = nlohmann::json::array();
+    for (int o = 0; o < reader->GetNumberOfOrders(); ++o)
+    {
+      out["orders"].push_back(
+        { { "order", o }, { "branches", reader->GetNumberOfBranchesInOrder(o) } });
+    }
+    out["warnings"] = errors->Warnings;
+    std::cout << out.dump(2) << "\n";
+    return 0;
+  }
+  std::cout << "file:            " << args.Positional[0] << "\n"
+            << "format:          " << reader->GetFormatName() << "\n"
+            << "cylinders:       " << reader->GetNumberOfCylinders() << " ("
+            << reader->GetNumberOfAddedCylinders() << " added)\n"
+            << "branches:        " << reader->GetNumberOfBranches() << "\n"
+            << "bones:           " << reader->GetNumberOfBones()
+            << " (collinear cylinders merged)\n"
+            << "total length:    " << reader->GetTotalLength() << "\n"
+            << "cylinder volume: " << reader->GetCylinderVolume() << " (sum of pi r^2 l)\n"
+            << "read time:       " << reader->GetReadTime() << " s\n"
+            << "branches per order (0 = stem):\n";
+  for (int o = 0; o < reader->GetNumberOfOrders(); ++o)
+  {
+    std::cout << "  " << o << ": " << reader->GetNumberOfBranchesInOrder(o) << "\n";
+  }
+  for (const auto& w : errors->Warnings)
+  {
+    std::cerr << "tree-remodel: warning: " << w << "\n";
+  }
+  return 0;
+}
+
 int Info(int argc, char* argv[])
 {
   Arguments args;
@@ -222,6 +282,10 @@ int Info(int argc, char* argv[])
     args.Positional.size() != 1)
   {
     return Fail(error.empty() ? std::string("info needs exactly one FILE\n") + Usage : error);
+  }
+  if (IsQSMFile(args.Positional[0]))
+  {
+    return InfoQSM(args);
   }
   vtkNew<ErrorCollector> errors;
   vtkNew<vtkXfrogReader> reader;
@@ -297,7 +361,7 @@ int Remodel(int argc, char* argv[])
   if (!ParseArguments(argc,
         argv,
         { "--levels", "--skeleton", "--mesh" },
-        { "--no-simplify", "--drop-orphans", "--file-widths" },
+        { "--no-simplify", "--drop-orphans", "--file-widths", "--expression1-widths" },
         args,
         error) ||
     args.Positional.size() != 1)
@@ -309,12 +373,12 @@ int Remodel(int argc, char* argv[])
     return Fail("remodel needs an output: --skeleton S.vtp and/or --mesh M.vtp");
   }
   vtkNew<ErrorCollector> errors;
-  vtkNew<vtkXfrogReader> reader;
+  const bool isQSM = IsQSMFile(args.Positional[0]);
+  vtkSmartPointer<vtkAlgorithm> reader = NewTreeFileReader(args.Positional[0]);
   errors->Watch(reader);
-  reader->SetFileName(args.Positional[0].c_str());
-  if (args.Options.count("--levels"))
+  if (auto* xfrog = vtkXfrogReader::SafeDownCast(reader); xfrog && args.Options.count("--levels"))
   {
-    reader->SetLevelNames(args.Options["--levels"].c_str());
+    xfrog->SetLevelNames(args.Options["--levels"].c_str());
   }
   // --skeleton alone runs the first stage only, so a tree that cannot be wrapped still
   // gives its skeleton; with --mesh the skeleton is the remodeler's second output.
@@ -323,9 +387,13 @@ int Remodel(int argc, char* argv[])
   const int orphans = args.Options.count("--drop-orphans")
     ? vtkSkeletonExtractor::DROP_ORPHANS
     : vtkSkeletonExtractor::ATTACH_TO_NEAREST_LOWER_LEVEL;
+  if (auto* qsm = vtkQSMReader::SafeDownCast(reader))
+  {
+    qsm->SetSimplify(simplify); // a QSM's skeleton is the reader's, simplified there
+  }
   vtkNew<vtkTreeRemodeler> remodeler;
   vtkNew<vtkSkeletonExtractor> extractor;
-  vtkPolyDataAlgorithm* last = remodeler;
+  vtkAlgorithm* last = remodeler;
   if (wantMesh)
   {
     remodeler->SetInputConnection(reader->GetOutputPort(0));
@@ -335,6 +403,14 @@ int Remodel(int argc, char* argv[])
     {
       remodeler->SetWidthModel(vtkBranchWrapper::FILE_WIDTHS);
     }
+    if (args.Options.count("--expression1-widths"))
+    {
+      remodeler->SetWidthModel(vtkBranchWrapper::EXPRESSION_1);
+    }
+  }
+  else if (isQSM)
+  {
+    last = reader; // the reader's output is the skeleton
   }
   else
   {
@@ -347,7 +423,9 @@ int Remodel(int argc, char* argv[])
 
   // Run everything asked for before writing anything, so a failure writes nothing.
   last->Update();
-  vtkPolyData* skeleton = wantMesh ? remodeler->GetSkeletonOutput() : extractor->GetOutput();
+  vtkPolyData* skeleton = wantMesh ? remodeler->GetSkeletonOutput()
+    : isQSM                        ? vtkPolyData::SafeDownCast(reader->GetOutputDataObject(0))
+                                   : extractor->GetOutput();
   vtkPolyData* mesh = remodeler->GetOutput();
   if (!errors->Errors.empty() || skeleton->GetNumberOfCells() == 0 ||
     (wantMesh && mesh->GetNumberOfCells() == 0))
@@ -372,8 +450,8 @@ int Remodel(int argc, char* argv[])
       return Fail(error);
     }
     std::cout << "skeleton: " << skeleton->GetNumberOfCells() << " bones, "
-              << reader->GetNumberOfBranches() << " branches -> " << args.Options["--skeleton"]
-              << "\n";
+              << skeleton->GetFieldData()->GetAbstractArray("BranchName")->GetNumberOfValues()
+              << " branches -> " << args.Options["--skeleton"] << "\n";
   }
   if (wantMesh)
   {
@@ -551,13 +629,13 @@ vtkSmartPointer<vtkPolyData> LoadMesh(const std::string& file,
   }
   else
   {
-    vtkNew<vtkXfrogReader> reader;
+    vtkSmartPointer<vtkAlgorithm> reader = NewTreeFileReader(file);
     errors.Watch(reader);
-    reader->SetFileName(file.c_str());
+    ownFaces = ownFaces && !IsQSMFile(file); // a QSM has no faces: its base mesh is drawn
     if (ownFaces)
     {
       reader->Update();
-      mesh = reader->GetOutput(0); // branches only: the part that is remodelled
+      mesh = vtkPolyData::SafeDownCast(reader->GetOutputDataObject(0)); // branches only
     }
     else
     {
@@ -697,7 +775,7 @@ int Render(int argc, char* argv[])
   {
     distance = 1.5 * diagonal;
   }
-  treerender::PlaceCamera(scene.Renderer, centre, distance);
+  treerender::PlaceCamera(scene.Renderer, centre, distance, treerender::TreeUpAxis(mesh));
   const double fps = treerender::TimeFrames(scene.Window, frames);
   if (!errors->Errors.empty())
   {
@@ -842,7 +920,8 @@ int Animate(int argc, char* argv[])
   {
     distance = 1.5 * diagonal;
   }
-  treerender::PlaceCamera(scene.Renderer, centre, distance); // fixed: the tree moves, not the view
+  // Fixed: the tree moves, not the view.
+  treerender::PlaceCamera(scene.Renderer, centre, distance, treerender::TreeUpAxis(mesh));
   const auto start = std::chrono::steady_clock::now();
   for (int i = 0; i < frames; ++i)
   {

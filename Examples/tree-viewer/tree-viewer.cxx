@@ -4,7 +4,8 @@
 //   tree-viewer [FILE] [--size WxH] [--distance D] [--wind S] [--forest N]
 //               [--frames N [--offscreen] [--keys K1,K2,...] [--image OUT.png] [--json]]
 //
-// FILE is an Xfrog .obj (remodelled on start) or a .vtp from `tree-remodel remodel
+// FILE is an Xfrog .obj or a QSM .csv/.txt (remodelled on start) or a .vtp from `tree-remodel
+// remodel
 // --mesh`; default: the bundled sample tree. A repeating timer advances
 // vtkWindAnimator's time with the wall clock and redraws. Keys:
 //   Up / w, Down / s   wind strength +/- 0.25
@@ -43,6 +44,7 @@
 #include "vtkXMLPolyDataReader.h"
 #include "vtkXfrogReader.h"
 
+#include "TreeFileReader.h"
 #include "TreeRenderTiming.h"
 #include "TreeWindowImage.h"
 
@@ -120,12 +122,8 @@ struct Viewer
     double centre[3], bounds[6];
     const double diagonal = treerender::CentreAndDiagonal(mesh, centre);
     mesh->GetBounds(bounds);
-    // The tallest extent is up (Y-up and Z-up files alike); trees stand on its minimum.
-    int up = 0;
-    for (int a = 1; a < 3; ++a)
-    {
-      up = bounds[2 * a + 1] - bounds[2 * a] > bounds[2 * up + 1] - bounds[2 * up] ? a : up;
-    }
+    // The trunk's axis is up (Y-up Xfrog files, Z-up scans alike); trees stand on its minimum.
+    const int up = treerender::TreeUpAxis(mesh);
     const int across[2] = { (up + 1) % 3, (up + 2) % 3 };
     const double spacing = 0.9 *
       std::max({ bounds[2 * across[0] + 1] - bounds[2 * across[0]],
@@ -181,7 +179,7 @@ struct Viewer
     // A forest is seen whole: its diagonal grows with the grid.
     const double extent =
       std::sqrt(diagonal * diagonal + 2.0 * std::pow(spacing * (forest - 1), 2));
-    treerender::PlaceCamera(this->Renderer, centre, distance > 0.0 ? distance : 1.5 * extent);
+    treerender::PlaceCamera(this->Renderer, centre, distance > 0.0 ? distance : 1.5 * extent, up);
   }
 
   /// Applies one key (a VTK key symbol); false when the viewer does not use it.
@@ -371,14 +369,14 @@ vtkSmartPointer<vtkPolyData> LoadMesh(const std::string& file, std::vector<std::
   }
   else
   {
-    vtkNew<vtkXfrogReader> reader;
+    vtkSmartPointer<vtkAlgorithm> reader = NewTreeFileReader(file);
     vtkNew<vtkTreeRemodeler> remodeler;
-    for (vtkAlgorithm* a : std::vector<vtkAlgorithm*>{ reader, remodeler })
+    for (vtkAlgorithm* a :
+      std::vector<vtkAlgorithm*>{ reader.GetPointer(), remodeler.GetPointer() })
     {
       a->AddObserver(vtkCommand::ErrorEvent, onError);
       a->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, onError);
     }
-    reader->SetFileName(file.c_str());
     remodeler->SetInputConnection(reader->GetOutputPort(0));
     remodeler->Update();
     mesh = remodeler->GetOutput();

@@ -211,7 +211,7 @@ TEST(TreeRemodeler, ParametersReachTheirStages)
   remodeler->SetInputConnection(reader->GetOutputPort(0));
   EXPECT_TRUE(remodeler->GetSimplify());
   EXPECT_EQ(remodeler->GetOrphanPolicy(), vtkSkeletonExtractor::ATTACH_TO_NEAREST_LOWER_LEVEL);
-  EXPECT_EQ(remodeler->GetWidthModel(), vtkBranchWrapper::EXPRESSION_1);
+  EXPECT_EQ(remodeler->GetWidthModel(), vtkBranchWrapper::AUTOMATIC);
   std::string warnings;
   ASSERT_EQ(UpdateQuietly(remodeler, nullptr, &warnings), 1);
   // The skeleton's warning about the orphan comes through.

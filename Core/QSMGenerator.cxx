@@ -1,0 +1,599 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "QSMGenerator.h"
+
+#include <glm/geometric.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <random>
+
+namespace treeremodel
+{
+namespace
+{
+
+constexpr double Pi = 3.14159265358979323846;
+
+/// mt19937 with our own uniform helpers (as in TreeGenerator.cxx): std
+/// distributions differ between standard libraries.
+class Random
+{
+public:
+  explicit Random(std::uint32_t seed)
+    : Engine(seed)
+  {
+  }
+
+  /// [0, 1)
+  double Uniform() { return static_cast<double>(this->Engine()) * (1.0 / 4294967296.0); }
+  double Uniform(double lo, double hi) { return lo + (hi - lo) * this->Uniform(); }
+  /// [lo, hi], multiply-shift instead of modulo to avoid bias
+  int Integer(int lo, int hi)
+  {
+    const std::uint64_t span = static_cast<std::uint64_t>(hi - lo) + 1;
+    return lo + static_cast<int>((static_cast<std::uint64_t>(this->Engine()) * span) >> 32);
+  }
+  bool Chance(double p) { return this->Uniform() < p; }
+
+private:
+  std::mt19937 Engine;
+};
+
+/// One stream per feature, so switching one option on leaves the others' draws alone.
+enum class Stream : std::uint32_t
+{
+  Split = 1,
+  Offset,
+  Wider,
+  Gaps,
+  Shuffle
+};
+
+Random StreamFor(std::uint32_t seed, Stream stream)
+{
+  return Random(seed * 2246822519u + static_cast<std::uint32_t>(stream) * 3266489917u + 374761393u);
+}
+
+glm::dvec3 AnyPerpendicular(const glm::dvec3& t)
+{
+  const glm::dvec3 a = std::abs(t.x) < 0.6 ? glm::dvec3(1, 0, 0)
+    : std::abs(t.y) < 0.6                  ? glm::dvec3(0, 1, 0)
+                                           : glm::dvec3(0, 0, 1);
+  return glm::normalize(glm::cross(t, a));
+}
+
+/// A cylinder before ordering, scaling and offsetting.
+struct ChainCylinder
+{
+  glm::dvec3 Start{ 0.0 }, End{ 0.0 };
+  double Radius = 0.0;
+  bool Added = false;
+  /// Interval along the branch's joint polyline (the stem base below the scan is negative).
+  double ArcStart = 0.0, ArcEnd = 0.0;
+  /// True when Start and End are the joints themselves, so an AttachPoint is exactly on it.
+  bool OnJoints = false;
+  /// Where child branches start, as fractions of the unperturbed axis.
+  std::vector<double> ChildStarts;
+};
+
+struct BranchChain
+{
+  std::vector<ChainCylinder> Cylinders;
+  int ParentCylinder = -1; ///< in the parent branch's chain
+  std::vector<int> Children;
+};
+
+struct ChainPoint
+{
+  glm::dvec3 Position;
+  double Arc;
+  std::size_t Width; ///< joint index whose width applies
+  bool IsJoint;      ///< a joint of the branch (not the AttachPoint or a moved start)
+};
+
+/// Joint-to-joint cylinders of `points`, skipping points that would give zero length.
+std::vector<ChainCylinder> CylindersThrough(const std::vector<ChainPoint>& points,
+  const std::vector<double>& widths,
+  double minRadius)
+{
+  std::vector<ChainCylinder> cylinders;
+  std::size_t from = 0;
+  for (std::size_t i = 1; i < points.size(); ++i)
+  {
+    if (glm::distance(points[i].Position, points[from].Position) <= 0.0)
+    {
+      continue;
+    }
+    ChainCylinder c;
+    c.Start = points[from].Position;
+    c.End = points[i].Position;
+    c.Radius = std::max(minRadius, 0.25 * (widths[points[from].Width] + widths[points[i].Width]));
+    c.ArcStart = points[from].Arc;
+    c.ArcEnd = points[i].Arc;
+    c.OnJoints = points[from].IsJoint && points[i].IsJoint;
+    cylinders.push_back(c);
+    from = i;
+  }
+  return cylinders;
+}
+
+/// Parameter of the point of segment [a, b] closest to p, in [0, 1].
+double ClosestParameter(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b)
+{
+  const glm::dvec3 ab = b - a;
+  const double ll = glm::dot(ab, ab);
+  return ll > 0.0 ? std::min(1.0, std::max(0.0, glm::dot(p - a, ab) / ll)) : 0.0;
+}
+
+/// The cylinder of `chain` whose [ArcStart, ArcEnd) holds `arc` (the last at the tip).
+int CylinderAtArc(const BranchChain& chain, double arc)
+{
+  const int n = static_cast<int>(chain.Cylinders.size());
+  for (int i = 0; i < n; ++i)
+  {
+    if (arc < chain.Cylinders[static_cast<std::size_t>(i)].ArcEnd)
+    {
+      return i;
+    }
+  }
+  return n - 1;
+}
+
+double ArcLength(const std::vector<glm::dvec3>& joints)
+{
+  double length = 0.0;
+  for (std::size_t i = 1; i < joints.size(); ++i)
+  {
+    length += glm::distance(joints[i], joints[i - 1]);
+  }
+  return length;
+}
+
+/// The chains of every branch, parents first, with child starts, splits and stem base.
+std::vector<BranchChain> BuildChains(const GeneratedTree& tree,
+  const QSMGeneratorOptions& options,
+  std::uint32_t seed)
+{
+  const GroundTruthBranch& trunk = tree.Branches.front();
+  const double rootWidth = trunk.Widths.front();
+  // a radius must be positive even where the generator's widths reach zero
+  const double minRadius = rootWidth > 0.0 ? 1e-3 * rootWidth : 1e-9;
+  Random splitRng = StreamFor(seed, Stream::Split);
+  Random offsetRng = StreamFor(seed, Stream::Offset);
+  Random widerRng = StreamFor(seed, Stream::Wider);
+
+  std::vector<BranchChain> chains(tree.Branches.size());
+  for (std::size_t bi = 0; bi < tree.Branches.size(); ++bi)
+  {
+    const GroundTruthBranch& b = tree.Branches[bi];
+    BranchChain& chain = chains[bi];
+    std::vector<double> arc(1, 0.0);
+    for (std::size_t i = 1; i < b.Joints.size(); ++i)
+    {
+      arc.push_back(arc.back() + glm::distance(b.Joints[i], b.Joints[i - 1]));
+    }
+
+    std::vector<ChainPoint> points;
+    glm::dvec3 childStart(0.0);
+    double parentRadius = 0.0;
+    glm::dvec3 parentAxis(0.0);
+    if (b.Parent < 0)
+    {
+      for (std::size_t i = 0; i < b.Joints.size(); ++i)
+      {
+        points.push_back({ b.Joints[i], arc[i], i, true });
+      }
+    }
+    else
+    {
+      BranchChain& parentChain = chains[static_cast<std::size_t>(b.Parent)];
+      const GroundTruthBranch& parent = tree.Branches[static_cast<std::size_t>(b.Parent)];
+      chain.ParentCylinder =
+        CylinderAtArc(parentChain, b.AttachParameter * ArcLength(parent.Joints));
+      parentChain.Children.push_back(static_cast<int>(bi));
+      ChainCylinder& pc = parentChain.Cylinders[static_cast<std::size_t>(chain.ParentCylinder)];
+      const double u = ClosestParameter(b.AttachPoint, pc.Start, pc.End);
+      pc.ChildStarts.push_back(u);
+      // off the joints the AttachPoint is only near the written axis: start on the axis
+      childStart = pc.OnJoints ? b.AttachPoint : pc.Start + u * (pc.End - pc.Start);
+      parentRadius = pc.Radius;
+      parentAxis = glm::normalize(pc.End - pc.Start);
+
+      points.push_back({ childStart, 0.0, 0, false });
+      if (b.Joints.size() == 1)
+      {
+        points.push_back({ b.Joints[0], 0.0, 0, true });
+      }
+      for (std::size_t i = 1; i < b.Joints.size(); ++i)
+      {
+        points.push_back({ b.Joints[i], arc[i], i, true });
+      }
+    }
+
+    // draw for every child whether asked or not: the options stay independent
+    const bool offset = offsetRng.Chance(0.3);
+    const double offsetFactor = offsetRng.Uniform(0.3, 1.3);
+    const bool wider = widerRng.Chance(0.1);
+    const double widerFactor = widerRng.Uniform(1.2, 1.5);
+    if (b.Parent >= 0 && options.OffsetChildren && offset)
+    {
+      // towards the child, so it leaves its parent's surface the way a scanned one would
+      std::size_t next = 1;
+      while (next + 1 < points.size() && glm::distance(points[next].Position, childStart) <= 0.0)
+      {
+        ++next;
+      }
+      glm::dvec3 side = points[next].Position - childStart;
+      side -= glm::dot(side, parentAxis) * parentAxis;
+      const double sideLength = glm::length(side);
+      side = sideLength > 1e-12 ? side / sideLength : AnyPerpendicular(parentAxis);
+      points.front().Position = childStart + offsetFactor * parentRadius * side;
+    }
+
+    std::vector<ChainCylinder> cylinders = CylindersThrough(points, b.Widths, minRadius);
+    if (cylinders.empty())
+    {
+      // every point coincides: keep the branch with a tiny cylinder along its tangent
+      ChainCylinder c;
+      c.Start = points.front().Position;
+      c.End = c.Start + 1e-6 * std::max(rootWidth, 1e-3) * b.Tangents.front();
+      c.Radius = std::max(minRadius, 0.5 * b.Widths.front());
+      cylinders.push_back(c);
+    }
+    if (b.Parent >= 0 && options.WiderChildren && wider)
+    {
+      cylinders.front().Radius = widerFactor * parentRadius;
+    }
+
+    if (b.Parent < 0 && options.StemBaseBelowScan)
+    {
+      const ChainCylinder& first = cylinders.front();
+      const double below = 0.3 * rootWidth;
+      ChainCylinder base;
+      base.End = first.Start;
+      base.Start = first.Start - below * glm::normalize(first.End - first.Start);
+      base.Radius = first.Radius;
+      base.Added = true;
+      base.ArcStart = -below;
+      base.ArcEnd = 0.0;
+      cylinders.insert(cylinders.begin(), base);
+    }
+
+    for (std::size_t i = 0; i < cylinders.size(); ++i)
+    {
+      const bool inner = i > 0 && i + 1 < cylinders.size();
+      if (!splitRng.Chance(0.05) || !inner || !options.AddedCylinders || cylinders[i].Added)
+      {
+        chain.Cylinders.push_back(cylinders[i]);
+        continue;
+      }
+      ChainCylinder first = cylinders[i], second = cylinders[i];
+      first.End = second.Start = 0.5 * (cylinders[i].Start + cylinders[i].End);
+      first.ArcEnd = second.ArcStart = 0.5 * (cylinders[i].ArcStart + cylinders[i].ArcEnd);
+      first.OnJoints = second.OnJoints = false;
+      second.Added = true;
+      chain.Cylinders.push_back(first);
+      chain.Cylinders.push_back(second);
+    }
+  }
+  return chains;
+}
+
+/// Move every inner joint of every chain apart or together (see the header).
+void AddGapsAndOverlaps(std::vector<BranchChain>& chains, std::uint32_t seed)
+{
+  Random rng = StreamFor(seed, Stream::Gaps);
+  for (BranchChain& chain : chains)
+  {
+    std::vector<ChainCylinder>& cylinders = chain.Cylinders;
+    std::vector<double> lengths;
+    std::vector<glm::dvec3> axes;
+    for (const ChainCylinder& c : cylinders)
+    {
+      lengths.push_back(glm::distance(c.Start, c.End));
+      axes.push_back((c.End - c.Start) / lengths.back());
+    }
+    for (std::size_t i = 1; i < cylinders.size(); ++i)
+    {
+      const double shorter = std::min(lengths[i - 1], lengths[i]);
+      double shift = 0.5 * rng.Uniform(0.01, 0.08) * shorter;
+      const bool gap = rng.Chance(0.5);
+      // a gap must not uncover a child's start near this joint
+      const double endLimit = 1.0 - shift / lengths[i - 1], startLimit = shift / lengths[i];
+      const auto& before = cylinders[i - 1].ChildStarts;
+      const auto& after = cylinders[i].ChildStarts;
+      const bool uncovers =
+        std::any_of(before.begin(), before.end(), [&](double u) { return u >= endLimit; }) ||
+        std::any_of(after.begin(), after.end(), [&](double u) { return u <= startLimit; });
+      if (!gap || uncovers)
+      {
+        shift = -shift;
+      }
+      cylinders[i - 1].End -= shift * axes[i - 1];
+      cylinders[i].Start += shift * axes[i];
+    }
+  }
+}
+
+/// Append the shortest text that reads back as exactly `v`.
+void AppendNumber(std::string& text, double v)
+{
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof(buf), v);
+  text.append(buf, r.ptr);
+}
+
+void AppendInteger(std::string& text, long long v)
+{
+  char buf[24];
+  const auto r = std::to_chars(buf, buf + sizeof(buf), v);
+  text.append(buf, r.ptr);
+}
+
+long long FirstId(QSMWriteFormat format)
+{
+  return format == QSMWriteFormat::SimpleForest ? 0 : 1;
+}
+
+} // namespace
+
+GeneratedQSM GenerateQSM(const TreeGeneratorOptions& treeOptions,
+  const QSMGeneratorOptions& options)
+{
+  GeneratedQSM qsm;
+  qsm.Tree = GenerateTree(treeOptions);
+  qsm.Seed = treeOptions.Seed;
+  std::vector<BranchChain> chains = BuildChains(qsm.Tree, options, qsm.Seed);
+  if (options.GapsAndOverlaps)
+  {
+    AddGapsAndOverlaps(chains, qsm.Seed);
+  }
+
+  const long long firstId = FirstId(options.Format);
+  const long long noneId = firstId - 1;
+  qsm.BranchFirstCylinder.assign(chains.size(), -1);
+  qsm.BranchParentCylinder.assign(chains.size(), -1);
+  std::vector<int> pending(1, 0); // branches still to write, as a stack
+  while (!pending.empty())
+  {
+    const int bi = pending.back();
+    pending.pop_back();
+    const BranchChain& chain = chains[static_cast<std::size_t>(bi)];
+    const int first = static_cast<int>(qsm.Cylinders.size());
+    qsm.BranchFirstCylinder[static_cast<std::size_t>(bi)] = first;
+    if (chain.ParentCylinder >= 0)
+    {
+      const int parentBranch = qsm.Tree.Branches[static_cast<std::size_t>(bi)].Parent;
+      qsm.BranchParentCylinder[static_cast<std::size_t>(bi)] =
+        qsm.BranchFirstCylinder[static_cast<std::size_t>(parentBranch)] + chain.ParentCylinder;
+    }
+    for (std::size_t k = 0; k < chain.Cylinders.size(); ++k)
+    {
+      const ChainCylinder& c = chain.Cylinders[k];
+      QSMGroundTruthCylinder out;
+      out.Id = firstId + static_cast<long long>(qsm.Cylinders.size());
+      const int parentIndex = k > 0 ? first + static_cast<int>(k) - 1
+                                    : qsm.BranchParentCylinder[static_cast<std::size_t>(bi)];
+      out.Parent = parentIndex < 0 ? noneId : firstId + parentIndex;
+      out.Branch = bi;
+      out.PositionInBranch = static_cast<int>(k);
+      out.Start = options.Scale * c.Start + options.Offset;
+      out.End = options.Scale * c.End + options.Offset;
+      out.Radius = options.Scale * c.Radius;
+      out.Length = options.Scale * glm::distance(c.Start, c.End);
+      out.Axis = glm::normalize(c.End - c.Start);
+      out.Added = c.Added;
+      qsm.Volume += Pi * out.Radius * out.Radius * out.Length;
+      qsm.TotalLength += out.Length;
+      qsm.Cylinders.push_back(out);
+    }
+    // children by parent cylinder, then branch index; reversed onto the stack
+    std::vector<int> children = chain.Children;
+    std::stable_sort(children.begin(),
+      children.end(),
+      [&](int a, int b)
+      {
+        return chains[static_cast<std::size_t>(a)].ParentCylinder <
+          chains[static_cast<std::size_t>(b)].ParentCylinder;
+      });
+    pending.insert(pending.end(), children.rbegin(), children.rend());
+  }
+  return qsm;
+}
+
+std::string QSMText(const GeneratedQSM& qsm, const QSMGeneratorOptions& options)
+{
+  const std::vector<QSMGroundTruthCylinder>& cylinders = qsm.Cylinders;
+  const std::size_t n = cylinders.size();
+  const long long firstId = FirstId(options.Format);
+  const long long noneId = firstId - 1;
+  const auto idOf = [&](std::size_t index) { return firstId + static_cast<long long>(index); };
+  const auto indexOf = [&](long long id) { return static_cast<std::size_t>(id - firstId); };
+
+  // extension: the next cylinder of the same branch, if any
+  std::vector<long long> extension(n, noneId);
+  std::vector<double> growthLength(n, 0.0);
+  std::vector<int> reverseOrder(n, 1);
+  for (std::size_t i = n; i-- > 0;)
+  {
+    const QSMGroundTruthCylinder& c = cylinders[i];
+    growthLength[i] += c.Length;
+    if (c.Parent == noneId)
+    {
+      continue;
+    }
+    const std::size_t p = indexOf(c.Parent);
+    growthLength[p] += growthLength[i];
+    const bool continuation = cylinders[p].Branch == c.Branch;
+    if (continuation)
+    {
+      extension[p] = idOf(i);
+    }
+    reverseOrder[p] = std::max(reverseOrder[p], reverseOrder[i] + (continuation ? 0 : 1));
+  }
+
+  std::vector<std::size_t> rows(n);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    rows[i] = i;
+  }
+  if (options.ShuffleRows && options.Format != QSMWriteFormat::TreeQSMText)
+  {
+    Random rng = StreamFor(qsm.Seed, Stream::Shuffle);
+    for (std::size_t i = n; i > 1; --i)
+    {
+      std::swap(
+        rows[i - 1], rows[static_cast<std::size_t>(rng.Integer(0, static_cast<int>(i - 1)))]);
+    }
+  }
+
+  std::string text;
+  text.reserve(256 * (n + 1));
+  const auto number = [&](double v, char separator)
+  {
+    AppendNumber(text, v);
+    text.push_back(separator);
+  };
+  const auto integer = [&](long long v, char separator)
+  {
+    AppendInteger(text, v);
+    text.push_back(separator);
+  };
+  const auto point = [&](const glm::dvec3& p, char separator)
+  {
+    number(p.x, separator);
+    number(p.y, separator);
+    number(p.z, separator);
+  };
+
+  switch (options.Format)
+  {
+    case QSMWriteFormat::SimpleForest:
+      text += " ID, parentID, startX, startY, startZ, endX, endY, endZ, radius, length, "
+              "growthLength, averagePointDistance,segmentID, parentSegmentID, branchOrder, "
+              "reverseBranchOrder, branchID\n";
+      for (const std::size_t i : rows)
+      {
+        const QSMGroundTruthCylinder& c = cylinders[i];
+        const GroundTruthBranch& b = qsm.Tree.Branches[static_cast<std::size_t>(c.Branch)];
+        integer(c.Id, ',');
+        integer(c.Parent, ',');
+        point(c.Start, ',');
+        point(c.End, ',');
+        number(c.Radius, ',');
+        number(c.Length, ',');
+        number(growthLength[i], ',');
+        number(0.001 * options.Scale, ',');
+        integer(c.Branch, ',');
+        integer(b.Parent, ',');
+        integer(b.Level, ',');
+        integer(reverseOrder[i], ',');
+        integer(c.Branch, '\n');
+      }
+      break;
+    case QSMWriteFormat::ARchi:
+      text += "startX,startY,startZ,endX,endY,endZ,cyl_ID,parent_ID,extension_ID,radius_cyl,"
+              "length,volume,axis_ID,segment_ID,node_ID,branching_order\n";
+      for (const std::size_t i : rows)
+      {
+        const QSMGroundTruthCylinder& c = cylinders[i];
+        point(c.Start, ',');
+        point(c.End, ',');
+        integer(c.Id, ',');
+        integer(c.Parent, ',');
+        integer(extension[i], ',');
+        number(c.Radius, ',');
+        number(c.Length, ',');
+        number(Pi * c.Radius * c.Radius * c.Length, ',');
+        integer(c.Branch + 1, ',');
+        integer(c.Branch + 1, ',');
+        integer(0, ',');
+        integer(qsm.Tree.Branches[static_cast<std::size_t>(c.Branch)].Level, '\n');
+      }
+      break;
+    case QSMWriteFormat::TreeQSMText:
+      for (const std::size_t i : rows)
+      {
+        const QSMGroundTruthCylinder& c = cylinders[i];
+        number(c.Radius, '\t');
+        number(c.Length, '\t');
+        point(c.Start, '\t');
+        point(c.Axis, '\t');
+        integer(c.Parent, '\t');
+        integer(extension[i], '\t');
+        integer(c.Branch + 1, '\t');
+        integer(qsm.Tree.Branches[static_cast<std::size_t>(c.Branch)].Level, '\t');
+        integer(c.PositionInBranch + 1, '\t');
+        // mad and SurfCov of a perfect fit, where TreeQSM 2.4 writes them
+        integer(0, '\t');
+        integer(1, '\t');
+        integer(c.Added ? 1 : 0, '\n');
+      }
+      break;
+  }
+  return text;
+}
+
+bool WriteQSMFile(const GeneratedQSM& qsm,
+  const QSMGeneratorOptions& options,
+  const std::string& path,
+  std::string& error)
+{
+  std::ofstream out(path, std::ios::binary);
+  if (!out)
+  {
+    error = "cannot open '" + path + "' for writing";
+    return false;
+  }
+  const std::string text = QSMText(qsm, options);
+  out.write(text.data(), static_cast<std::streamsize>(text.size()));
+  out.close();
+  if (!out)
+  {
+    error = "error while writing '" + path + "'";
+    return false;
+  }
+  return true;
+}
+
+std::string QSMTruthJson(const GeneratedQSM& qsm)
+{
+  const auto point = [](const glm::dvec3& p) { return nlohmann::json::array({ p.x, p.y, p.z }); };
+  const long long noneId = qsm.Cylinders.empty() ? -1 : qsm.Cylinders.front().Parent;
+  nlohmann::json cylinders = nlohmann::json::array();
+  for (const QSMGroundTruthCylinder& c : qsm.Cylinders)
+  {
+    cylinders.push_back({ { "id", c.Id },
+      { "parent", c.Parent },
+      { "branch", c.Branch },
+      { "positionInBranch", c.PositionInBranch },
+      { "radius", c.Radius },
+      { "length", c.Length },
+      { "start", point(c.Start) },
+      { "end", point(c.End) },
+      { "axis", point(c.Axis) },
+      { "added", c.Added } });
+  }
+  nlohmann::json branches = nlohmann::json::array();
+  for (std::size_t i = 0; i < qsm.Tree.Branches.size(); ++i)
+  {
+    const int first = qsm.BranchFirstCylinder[i];
+    const int parent = qsm.BranchParentCylinder[i];
+    branches.push_back({ { "level", qsm.Tree.Branches[i].Level },
+      { "parent", qsm.Tree.Branches[i].Parent },
+      { "firstCylinderId", qsm.Cylinders[static_cast<std::size_t>(first)].Id },
+      { "parentCylinderId",
+        parent < 0 ? noneId : qsm.Cylinders[static_cast<std::size_t>(parent)].Id } });
+  }
+  nlohmann::json truth = { { "cylinders", std::move(cylinders) },
+    { "branches", std::move(branches) },
+    { "volume", qsm.Volume },
+    { "totalLength", qsm.TotalLength } };
+  return truth.dump(1);
+}
+
+} // namespace treeremodel
