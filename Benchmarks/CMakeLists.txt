@@ -7,7 +7,7 @@ target_compile_definitions(treeremodel-bench PRIVATE
 target_link_libraries(treeremodel-bench PRIVATE
   TreeRemodel::Filters TreeRemodel::Rendering TreeRemodelCore VTK::CommonCore
   VTK::CommonDataModel VTK::IOGeometry VTK::IOImage VTK::RenderingCore VTK::RenderingOpenGL2
-  VTK::ChartsCore VTK::ViewsContext2D VTK::RenderingContextOpenGL2)
+  VTK::ChartsCore VTK::ViewsContext2D VTK::RenderingContextOpenGL2 VTK::IOInfovis)
 vtk_module_autoinit(TARGETS treeremodel-bench
   MODULES TreeRemodel::Filters TreeRemodel::Rendering VTK::IOGeometry VTK::IOImage
     VTK::RenderingOpenGL2 VTK::RenderingContextOpenGL2)

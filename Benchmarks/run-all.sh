@@ -18,3 +18,7 @@ echo "## Table 1 (issue 5)"
 bash scripts/run-headless.sh "$bench" table1 --plot docs/benchmark-table1.png
 echo "## animation cost (issue 6)"
 bash scripts/run-headless.sh "$bench" animation --frames 40 --rounds 3
+echo "## QSM cylinder tables (issue 13)"
+qsm=()
+[ -f ../shared/data/qsm-simpleforest.csv ] && qsm=(--qsm ../shared/data/qsm-simpleforest.csv)
+"$bench" qsm --dir "$dir" "${qsm[@]}" 2>/dev/null

@@ -31,24 +31,30 @@
 #include "vtkChartXY.h"
 #include "vtkContextScene.h"
 #include "vtkContextView.h"
+#include "vtkDelimitedTextReader.h"
 #include "vtkDoubleArray.h"
 #include "vtkFieldData.h"
 #include "vtkFloatArray.h"
+#include "vtkIdList.h"
 #include "vtkNew.h"
 #include "vtkOBJReader.h"
 #include "vtkObjectFactory.h"
 #include "vtkPen.h"
 #include "vtkPlot.h"
 #include "vtkPolyData.h"
+#include "vtkQSMReader.h"
 #include "vtkSkeletonExtractor.h"
 #include "vtkSkinWeighter.h"
 #include "vtkTable.h"
 #include "vtkTextProperty.h"
+#include "vtkTreeRefinement.h"
 #include "vtkTreeRemodeler.h"
 #include "vtkTreeTessellationMapper.h"
 #include "vtkWindAnimator.h"
 #include "vtkXfrogReader.h"
 
+#include "MeshVolume.h"
+#include "QSMGenerator.h"
 #include "TreeGenerator.h"
 #include "TreeRenderTiming.h"
 #include "TreeWindowImage.h"
@@ -60,6 +66,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -835,11 +842,211 @@ int BenchPages()
 }
 } // namespace
 
+// QSM cylinder tables (issue 13): the whole remodel of a generated QSM against VTK's own
+// vtkDelimitedTextReader reading the same CSV, and the refined mesh's volume against the
+// cylinder volume.
+std::string QSMFile(const std::string& dir, std::size_t cylinders, std::size_t& written)
+{
+  // About 7.5 cylinders a branch at 4 levels: aim the branch count at the cylinders asked for.
+  auto options =
+    treeremodel::OptionsForBranchCount(std::max<std::size_t>(1, cylinders * 2 / 15), 4);
+  options.Seed = 2011;
+  const std::string path = dir + "/bench-qsm-" + std::to_string(cylinders) + ".csv";
+  const auto qsm = treeremodel::GenerateQSM(options, {});
+  written = qsm.Cylinders.size();
+  struct stat info
+  {
+  };
+  if (stat(path.c_str(), &info) == 0 && info.st_size > 0)
+  {
+    return path;
+  }
+  std::string error;
+  if (!treeremodel::WriteQSMFile(qsm, {}, path, error))
+  {
+    std::cerr << error << "\n";
+    std::exit(1);
+  }
+  return path;
+}
+
+struct QSMTimes
+{
+  double Read = 0.0, Remodel = 0.0;
+  long Bones = 0, Triangles = 0;
+};
+
+QSMTimes TimeQSMRemodel(const std::string& path, bool warm)
+{
+  return RunInChild<QSMTimes>(
+    [&]
+    {
+      QSMTimes t;
+      if (warm)
+      {
+        // Once before timing, so one-time costs (library initialisation, the first thread
+        // starts, the allocator's first pages) do not count: the steady per-cylinder cost.
+        vtkNew<vtkQSMReader> reader;
+        reader->SetFileName(path.c_str());
+        vtkNew<vtkTreeRemodeler> remodeler;
+        remodeler->SetInputConnection(reader->GetOutputPort());
+        remodeler->Update();
+      }
+      const auto start = Clock::now();
+      vtkNew<vtkQSMReader> reader;
+      reader->SetFileName(path.c_str());
+      vtkNew<vtkTreeRemodeler> remodeler;
+      remodeler->SetInputConnection(reader->GetOutputPort());
+      reader->Update();
+      t.Read = std::chrono::duration<double>(Clock::now() - start).count();
+      remodeler->Update();
+      t.Remodel = std::chrono::duration<double>(Clock::now() - start).count();
+      t.Bones = reader->GetOutput()->GetNumberOfCells();
+      t.Triangles = remodeler->GetOutput()->GetNumberOfCells();
+      return t;
+    });
+}
+
+long ReadDelimitedText(const std::string& path)
+{
+  vtkNew<vtkDelimitedTextReader> reader;
+  reader->SetFileName(path.c_str());
+  reader->SetFieldDelimiterCharacters(",");
+  reader->SetHaveHeaders(true);
+  reader->SetDetectNumericColumns(true); // numbers, as the remodel needs them
+  reader->Update();
+  return reader->GetOutput()->GetNumberOfRows();
+}
+
+/// The refined mesh (highest level, no displacement) of a QSM and its enclosed volume over
+/// the cylinder volume; the base mesh's figure too.
+void QSMVolume(const std::string& path, bool simplify, double& base, double& refined, long& bones)
+{
+  vtkNew<vtkQSMReader> reader;
+  reader->SetFileName(path.c_str());
+  reader->SetSimplify(simplify);
+  vtkNew<vtkTreeRemodeler> remodeler;
+  remodeler->SetInputConnection(reader->GetOutputPort());
+  vtkNew<vtkTreeRefinement> refinement;
+  refinement->SetInputConnection(remodeler->GetOutputPort());
+  refinement->SetMaxTessellationLevel(64.0);
+  refinement->SetMaxTessellationDistance(1e6);
+  refinement->SetLevelFalloff(1.0);
+  refinement->SetDisplacementScale(0.0);
+  remodeler->Update();
+  vtkPolyData* mesh = remodeler->GetOutput();
+  double b[6];
+  reader->GetOutput()->GetPoint(0, b); // the stem base: the camera, and the volume's apex
+  refinement->SetCameraPosition(b[0], b[1], b[2]);
+  refinement->Update();
+  auto volumeOf = [&](vtkPolyData* data)
+  {
+    std::vector<glm::dvec3> points(static_cast<std::size_t>(data->GetNumberOfPoints()));
+    for (vtkIdType i = 0; i < data->GetNumberOfPoints(); ++i)
+    {
+      data->GetPoint(i, &points[static_cast<std::size_t>(i)].x);
+    }
+    std::vector<std::array<vtkIdType, 3>> triangles;
+    vtkNew<vtkIdList> ids;
+    for (vtkIdType c = 0; c < data->GetNumberOfCells(); ++c)
+    {
+      data->GetCellPoints(c, ids);
+      triangles.push_back({ ids->GetId(0), ids->GetId(1), ids->GetId(2) });
+    }
+    return treeremodel::EnclosedVolume(points, triangles, glm::dvec3(b[0], b[1], b[2]));
+  };
+  base = volumeOf(mesh) / reader->GetCylinderVolume();
+  refined = volumeOf(refinement->GetOutput()) / reader->GetCylinderVolume();
+  bones = reader->GetNumberOfBones();
+}
+
+int BenchQSM(const std::string& dir, const std::string& file)
+{
+  std::printf("%-10s %8s %9s %10s %9s %11s %8s %8s %17s %9s\n",
+    "cylinders",
+    "MiB",
+    "bones",
+    "triangles",
+    "read s",
+    "remodel s",
+    "us/cyl",
+    "warm",
+    "DelimitedText s",
+    "ratio");
+  for (const std::size_t target : { 1000u, 10000u, 100000u })
+  {
+    std::size_t cylinders = 0;
+    const std::string path = QSMFile(dir, target, cylinders);
+    QSMTimes best, warm;
+    best.Remodel = warm.Remodel = 1e300;
+    for (int i = 0; i < 3; ++i)
+    {
+      const QSMTimes t = TimeQSMRemodel(path, false);
+      best = t.Remodel < best.Remodel ? t : best;
+      const QSMTimes w = TimeQSMRemodel(path, true);
+      warm = w.Remodel < warm.Remodel ? w : warm;
+    }
+    Measurement text;
+    text.Seconds = 1e300;
+    for (int i = 0; i < 3; ++i)
+    {
+      const Measurement m = InChild([&] { return ReadDelimitedText(path); });
+      text = m.Seconds < text.Seconds ? m : text;
+    }
+    std::printf("%-10zu %8.1f %9ld %10ld %9.4f %11.4f %8.2f %8.2f %17.3f %8.1fx\n",
+      cylinders,
+      FileMiB(path),
+      best.Bones,
+      best.Triangles,
+      best.Read,
+      best.Remodel,
+      1e6 * best.Remodel / cylinders,
+      1e6 * warm.Remodel / cylinders,
+      text.Seconds,
+      text.Seconds / best.Remodel);
+  }
+  std::printf("ratio = vtkDelimitedTextReader read time / whole remodel (read, skeleton, wrap, "
+              "weigh); best of 3 each, each run in a fresh process; us/cyl: the remodel's time\n"
+              "per cylinder, cold (the process's first remodel) and warm (after one untimed "
+              "remodel in the same process)\n\n");
+  std::printf("%-34s %10s %6s %12s %14s\n",
+    "volume / cylinder volume",
+    "simplified",
+    "bones",
+    "base mesh",
+    "refined (64)");
+  std::vector<std::string> files;
+  std::size_t unused = 0;
+  files.push_back(QSMFile(dir, 1000, unused));
+  if (!file.empty())
+  {
+    files.push_back(file);
+  }
+  for (const std::string& path : files)
+  {
+    for (const bool simplify : { false, true })
+    {
+      double base = 0.0, refined = 0.0;
+      long bones = 0;
+      QSMVolume(path, simplify, base, refined, bones);
+      const std::string name = path.size() > 34 ? "..." + path.substr(path.size() - 31) : path;
+      std::printf("%-34s %10s %6ld %12.3f %14.3f\n",
+        name.c_str(),
+        simplify ? "yes" : "no",
+        bones,
+        base,
+        refined);
+    }
+  }
+  return 0;
+}
+
 int main(int argc, char* argv[])
 {
   if (argc < 2)
   {
     std::cerr << "usage: treeremodel-bench reader|skeleton|wrap [--branches N] [--dir D]\n"
+                 "       treeremodel-bench qsm [--dir D] [--qsm FILE.csv]\n"
                  "       treeremodel-bench pages\n"
                  "       treeremodel-bench table1 [--frames N] [--size WxH] [--obj FILE] "
                  "[--plot OUT.png] [--defaults]\n"
@@ -851,7 +1058,7 @@ int main(int argc, char* argv[])
   std::size_t branches = 100000;
   std::string dir = ".";
   int frames = 20, width = 400, height = 500, rounds = 3;
-  std::string obj = TREEREMODEL_SAMPLE_TREE, plot;
+  std::string obj = TREEREMODEL_SAMPLE_TREE, plot, qsmFile;
   bool defaults = false;
   for (int i = 2; i < argc; i += 2)
   {
@@ -893,6 +1100,10 @@ int main(int argc, char* argv[])
     {
       rounds = std::max(1, std::atoi(argv[i + 1]));
     }
+    else if (!std::strcmp(argv[i], "--qsm"))
+    {
+      qsmFile = argv[i + 1];
+    }
     else if (!std::strcmp(argv[i], "--plot"))
     {
       plot = argv[i + 1];
@@ -921,6 +1132,10 @@ int main(int argc, char* argv[])
   if (what == "wrap")
   {
     return BenchWrap(dir);
+  }
+  if (what == "qsm")
+  {
+    return BenchQSM(dir, qsmFile);
   }
   std::cerr << "unknown benchmark " << what << "\n";
   return 2;

@@ -166,18 +166,18 @@ bool IsMissing(const Field& f)
 /// A number (missing values give NaN and true); false for anything else.
 bool ParseNumber(const Field& f, double& value)
 {
-  if (IsMissing(f))
-  {
-    value = std::numeric_limits<double>::quiet_NaN();
-    return true;
-  }
   const char* b = f.Begin;
   if (b < f.End && *b == '+')
   {
     ++b; // fast_float rejects a leading '+'
   }
   const auto result = fast_float::from_chars(b, f.End, value);
-  return result.ec == std::errc() && result.ptr == f.End;
+  if (b < f.End && result.ec == std::errc() && result.ptr == f.End)
+  {
+    return true;
+  }
+  value = std::numeric_limits<double>::quiet_NaN();
+  return IsMissing(f); // the rare case: only now a string is made
 }
 
 struct Line
@@ -213,6 +213,8 @@ std::vector<Line> ContentLines(const char* data, std::size_t size)
   }
   return lines;
 }
+
+constexpr double MaxMagnitude = 1e30;
 
 std::string Where(const std::string& file, std::size_t line)
 {
@@ -507,6 +509,16 @@ bool ParseQSMBuffer(const char* data,
     c.BranchOrder = static_cast<int>(std::max<long long>(-1, std::min<long long>(order, 1 << 20)));
     const std::string cylinder =
       Where(fileName, line.Number) + "cylinder " + std::to_string(c.Id) + ": ";
+    // The mesh and the GPU work in float: far past any tree, values stop being numbers there.
+    for (int r = StartX; r <= Radius; ++r)
+    {
+      if (std::isfinite(value[r]) && std::fabs(value[r]) > MaxMagnitude)
+      {
+        error =
+          cylinder + RoleNames[r] + " " + Num(value[r]) + " is beyond the +-1e30 a table may hold";
+        return false;
+      }
+    }
     c.Start = glm::dvec3(value[StartX], value[StartY], value[StartZ]);
     if (!std::isfinite(c.Start.x) || !std::isfinite(c.Start.y) || !std::isfinite(c.Start.z))
     {

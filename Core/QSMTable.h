@@ -27,6 +27,7 @@
  *   root, as are -1 and, when no cylinder has id 0, 0.
  * - Errors name the file, the line and, once it is known, the cylinder id:
  *   `<file>:<line>: cylinder <id>: <what>`. Non-positive or non-finite radii and lengths,
+ *   coordinates, radii or lengths beyond +-1e30 (the mesh and the GPU work in float),
  *   non-finite coordinates, duplicated ids and rows of the wrong width are errors here;
  *   parents that do not exist, cycles and several roots are found by BuildQSMSkeleton.
  */

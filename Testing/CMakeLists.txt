@@ -12,6 +12,7 @@ add_executable(TreeRemodelFiltersTests
   Cxx/TestBranchWrapperFilter.cxx
   Cxx/TestSkeletonExtractor.cxx
   Cxx/TestTreeRemodeler.cxx
+  Cxx/TestQSMReader.cxx
   Cxx/TestXfrogReader.cxx)
 target_link_libraries(TreeRemodelFiltersTests PRIVATE
   TreeRemodel::Filters TreeRemodelCore GTest::gtest_main
@@ -89,6 +90,32 @@ set(single "${tmp}/cli-one-square")
 treeremodel_cli_test(CLI.RemodelOneSquareTree SH
   "printf 'g Trunk1\\nv 0 0 0\\nv 1 0 0\\nv 1 0 1\\nv 0 0 1\\nf 1 2 3 4\\n' > '${single}.obj' && rm -f '${single}.vtp' && '${cli}' remodel '${single}.obj' --mesh '${single}.vtp' && grep -q FaceBoneWeights '${single}.vtp'")
 
+# QSM cylinder tables (issue 13): each format the generator writes, read back against its
+# ground truth, remodelled, drawn and animated; bad tables fail naming the file, line and
+# cylinder, with nothing written.
+set(check_qsm_info "${CMAKE_CURRENT_SOURCE_DIR}/Python/compare_qsm_info_truth.py")
+foreach (format IN ITEMS simpleforest archi treeqsm)
+  set(ext csv)
+  set(added "")
+  if (format STREQUAL "treeqsm")
+    set(ext txt)
+    set(added added) # only TreeQSM writes the flag
+  endif ()
+  set(qsm "${tmp}/cli-qsm-${format}")
+  treeremodel_cli_test(CLI.QSMGenerateThenInfo.${format} SH
+    "'${cli}' generate '${qsm}.${ext}' --qsm ${format} --branches 150 --oddities --truth '${qsm}.json' && '${cli}' info '${qsm}.${ext}' --json > '${qsm}-info.json' && python3 '${check_qsm_info}' '${qsm}-info.json' '${qsm}.json' ${added}")
+  treeremodel_cli_test(CLI.QSMRemodel.${format} SH
+    "'${cli}' generate '${qsm}-r.${ext}' --qsm ${format} --branches 150 && rm -f '${qsm}-mesh.vtp' '${qsm}-skel.vtp' && '${cli}' remodel '${qsm}-r.${ext}' --mesh '${qsm}-mesh.vtp' --skeleton '${qsm}-skel.vtp' && grep -q FaceBoneWeights '${qsm}-mesh.vtp' && grep -q QSMCylinderId '${qsm}-skel.vtp' && grep -q MeasuredWidths '${qsm}-skel.vtp'")
+endforeach ()
+set(qsm "${tmp}/cli-qsm-geo")
+treeremodel_cli_test(CLI.QSMGeoreferencedInfo SH
+  "'${cli}' generate '${qsm}.csv' --qsm simpleforest --offset 451234.5,5412345.25,253 --shuffle --scale 0.001 && '${cli}' info '${qsm}.csv' --json > '${qsm}.json' && grep -q '451234.5' '${qsm}.json' && grep -q 'shifted' '${qsm}.json'")
+set(qsm_bad "${tmp}/cli-qsm-bad")
+treeremodel_cli_test(CLI.QSMBadTableWritesNothing SH
+  "printf 'ID,parentID,startX,startY,startZ,endX,endY,endZ,radius\\n0,-1,0,0,0,0,0,1,0.1\\n1,7,0,0,1,0,0,2,0.1\\n' > '${qsm_bad}.csv'; rm -f '${qsm_bad}.vtp' '${qsm_bad}-s.vtp'; if '${cli}' remodel '${qsm_bad}.csv' --mesh '${qsm_bad}.vtp' --skeleton '${qsm_bad}-s.vtp' 2> '${qsm_bad}.err'; then exit 1; fi; grep -q 'error: .*cli-qsm-bad.csv:3: cylinder 1: parent 7 does not exist' '${qsm_bad}.err' && test ! -e '${qsm_bad}.vtp' && test ! -e '${qsm_bad}-s.vtp' && test ! -e '${qsm_bad}.vtp.tmp'")
+treeremodel_cli_test(CLI.QSMInfoBadTableFails SH
+  "printf 'ID,parentID,startX,startY,startZ,endX,endY,endZ,radius\\n0,-1,0,0,0,0,0,1,-2\\n' > '${qsm_bad}-r.csv'; if '${cli}' info '${qsm_bad}-r.csv' 2> '${qsm_bad}-r.err'; then exit 1; fi; grep -q 'cli-qsm-bad-r.csv:2: cylinder 0: radius -2' '${qsm_bad}-r.err'")
+
 # render draws offscreen: these need the suite's X server (scripts/run-headless.sh).
 set(render_small "--size 120x150 --frames 2")
 set(check_render "${CMAKE_CURRENT_SOURCE_DIR}/Python/check_render_json.py")
@@ -100,6 +127,12 @@ treeremodel_cli_test(CLI.RenderVtpImage SH
   "rm -f '${tmp}/cli-render.png' && '${cli}' remodel '${sample}' --mesh '${tmp}/cli-render-mesh.vtp' && '${cli}' render '${tmp}/cli-render-mesh.vtp' ${render_small} --distance 10 --image '${tmp}/cli-render.png' --json > '${tmp}/cli-render-vtp.json' && python3 '${check_render}' '${tmp}/cli-render-vtp.json' tessellated && test -s '${tmp}/cli-render.png' && test ! -e '${tmp}/cli-render.png.tmp'")
 treeremodel_cli_test(CLI.RenderBadFileFails SH
   "printf 'v 1 2\\nf 1 2 3\\n' > '${tmp}/bad-render.obj'; rm -f '${tmp}/bad-render.png'; if '${cli}' render '${tmp}/bad-render.obj' --image '${tmp}/bad-render.png' 2> '${tmp}/bad-render.err'; then exit 1; fi; grep -q 'error: .*bad-render.obj' '${tmp}/bad-render.err' && test ! -e '${tmp}/bad-render.png'")
+# A laser-scanned tree drawn and animated: a QSM goes where an .obj goes.
+set(qsm "${tmp}/cli-qsm-render")
+treeremodel_cli_test(CLI.QSMRenderJson SH
+  "'${cli}' generate '${qsm}.txt' --qsm treeqsm --branches 150 --oddities && '${cli}' render '${qsm}.txt' ${render_small} --json > '${qsm}.json' && python3 '${check_render}' '${qsm}.json' tessellated")
+treeremodel_cli_test(CLI.QSMAnimate SH
+  "'${cli}' generate '${qsm}-a.csv' --qsm archi --branches 150 && rm -rf '${qsm}-frames' && '${cli}' animate '${qsm}-a.csv' --frames 3 --wind 2 --size 120x150 --out '${qsm}-frames' 2> /dev/null && python3 '${CMAKE_CURRENT_SOURCE_DIR}/Python/check_frames.py' frames '${qsm}-frames' 3")
 treeremodel_cli_test(CLI.RenderBadOptionFails COMMAND tree-remodel render "${sample}" --size 12by3
   WILL_FAIL)
 

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (Testing/Fuzz, clang, ASan+UBSan) and runs each for a
-# bounded time on the committed corpus (Testing/Fuzz/corpus/{chain,reader}: what the
+# bounded time on the committed corpus (Testing/Fuzz/corpus/{chain,reader,qsm}: what the
 # fuzzers found beyond the seeds) plus freshly generated seed trees (make_fuzz_seeds). Fails on any
 # crash, hang (-timeout), memory blow-up (-rss_limit_mb), leak or UB report.
 #   fuzz.sh [SECONDS_PER_FUZZER]        default 75
@@ -19,17 +19,19 @@ rm -rf "$work" && mkdir -p "$work/seeds" "$build/artifacts"
 flags=(-dict=Testing/Fuzz/obj.dict -max_len=65536 -timeout=10 -rss_limit_mb=2048 -max_total_time="$seconds"
   -print_final_stats=1 -error_exitcode=77 -timeout_exitcode=78)
 
-# Both fuzzers at once (one core each); new inputs go to a scratch dir, not the repo.
+# The three fuzzers at once (on two cores); new inputs go to a scratch dir, not the repo.
 pids=()
-for f in reader chain; do
+for f in reader chain qsm; do
   mkdir -p "$work/$f"
+  corpus=(Testing/Fuzz/corpus/chain Testing/Fuzz/corpus/reader)
+  [ "$f" = qsm ] && corpus=(Testing/Fuzz/corpus/qsm)
   "$build/fuzz_$f" "${flags[@]}" -artifact_prefix="$build/artifacts/$f-" \
-    "$work/$f" Testing/Fuzz/corpus/chain Testing/Fuzz/corpus/reader "$work/seeds" >"$work/$f.log" 2>&1 &
+    "$work/$f" "${corpus[@]}" "$work/seeds" >"$work/$f.log" 2>&1 &
   pids+=($!)
 done
 status=0
 i=0
-for f in reader chain; do
+for f in reader chain qsm; do
   if wait "${pids[$i]}"; then
     echo "== fuzz_$f: clean for ${seconds}s ($(grep -ao 'stat::number_of_executed_units: [0-9]*' "$work/$f.log" | grep -o '[0-9]*$') runs," \
       "$(grep -ao 'stat::average_exec_per_sec: *[0-9]*' "$work/$f.log" | grep -o '[0-9]*$') exec/s)"
@@ -52,5 +54,7 @@ if [ "${FUZZ_MERGE:-0}" = 1 ]; then
   for x in "$work/both"/*; do
     [ -e "Testing/Fuzz/corpus/chain/${x##*/}" ] || cp "$x" Testing/Fuzz/corpus/reader/
   done
+  "$build/fuzz_qsm" -merge=1 -use_counters=0 -max_len=3000 -timeout=10 \
+    Testing/Fuzz/corpus/qsm "$work/qsm" 2>&1 | grep -a "MERGE-OUTER: [0-9]* new" || true
 fi
 exit "$status"

@@ -53,6 +53,7 @@ void ReplayDirectory(const fs::path& dir)
     const auto bytes = ReadAll(file);
     treeremodel::fuzz::FuzzReader(bytes.data(), bytes.size());
     treeremodel::fuzz::FuzzChain(bytes.data(), bytes.size());
+    treeremodel::fuzz::FuzzQSM(bytes.data(), bytes.size());
   }
 }
 } // namespace
@@ -70,4 +71,9 @@ TEST(FuzzRegressions, ReaderCorpus)
 TEST(FuzzRegressions, ChainCorpus)
 {
   ReplayDirectory(Source / "Testing/Fuzz/corpus/chain");
+}
+
+TEST(FuzzRegressions, QSMCorpus)
+{
+  ReplayDirectory(Source / "Testing/Fuzz/corpus/qsm");
 }

@@ -34,6 +34,7 @@
 #include "vtkXMLPolyDataWriter.h"
 #include "vtkXfrogReader.h"
 
+#include "QSMGenerator.h"
 #include "TreeFileReader.h"
 #include "TreeGenerator.h"
 #include "TreeRenderTiming.h"
@@ -67,6 +68,8 @@ constexpr const char* Usage =
   "  tree-remodel generate OUT.obj [--branches N] [--levels L] [--seed S]\n"
   "                       [--layout quads|triangles|tube|arbaro] [--names xfrog|lower|upper]\n"
   "                       [--leaves] [--z-up] [--whorls] [--truth TRUTH.json]\n"
+  "                       [--qsm simpleforest|archi|treeqsm [--oddities] [--shuffle]\n"
+  "                        [--offset X,Y,Z] [--scale S]]   (a QSM cylinder table instead)\n"
   "  tree-remodel render FILE [--distance D] [--size WxH] [--frames N] [--image OUT.png]\n"
   "                       [--time T] [--wind S] [--static] [--json]\n"
   "  tree-remodel animate FILE --frames N --out DIR [--fps F] [--wind S] [--distance D]\n"
@@ -466,14 +469,89 @@ int Remodel(int argc, char* argv[])
   return 0;
 }
 
+/// Writes `text` to `path` through `path`.tmp and a rename.
+bool WriteTextFile(const std::string& path, const std::string& text)
+{
+  std::ofstream file(path + ".tmp", std::ios::binary);
+  file << text;
+  file.close();
+  if (!file || std::rename((path + ".tmp").c_str(), path.c_str()) != 0)
+  {
+    std::remove((path + ".tmp").c_str());
+    return false;
+  }
+  return true;
+}
+
+bool ParseNumber(const std::string& text, double& value);
+
+/// `generate OUT --qsm FORMAT`: the tree as a QSM cylinder table (Core/QSMGenerator.h).
+int GenerateQSM(Arguments& args, const treeremodel::TreeGeneratorOptions& tree)
+{
+  const std::map<std::string, treeremodel::QSMWriteFormat> formats{
+    { "simpleforest", treeremodel::QSMWriteFormat::SimpleForest },
+    { "archi", treeremodel::QSMWriteFormat::ARchi },
+    { "treeqsm", treeremodel::QSMWriteFormat::TreeQSMText }
+  };
+  const std::string format = args.Options["--qsm"];
+  if (!formats.count(format))
+  {
+    return Fail("unknown --qsm " + format + " (simpleforest, archi or treeqsm)");
+  }
+  treeremodel::QSMGeneratorOptions options;
+  options.Format = formats.at(format);
+  if (args.Options.count("--oddities"))
+  {
+    options.GapsAndOverlaps = options.WiderChildren = options.OffsetChildren = true;
+    options.AddedCylinders = options.StemBaseBelowScan = true;
+  }
+  options.ShuffleRows = args.Options.count("--shuffle") > 0;
+  if (args.Options.count("--offset") &&
+    std::sscanf(args.Options["--offset"].c_str(),
+      "%lf,%lf,%lf",
+      &options.Offset.x,
+      &options.Offset.y,
+      &options.Offset.z) != 3)
+  {
+    return Fail("--offset needs X,Y,Z, got '" + args.Options["--offset"] + "'");
+  }
+  if (args.Options.count("--scale") &&
+    (!ParseNumber(args.Options["--scale"], options.Scale) || !(options.Scale > 0.0)))
+  {
+    return Fail("--scale needs a positive number, got '" + args.Options["--scale"] + "'");
+  }
+  const treeremodel::GeneratedQSM qsm = treeremodel::GenerateQSM(tree, options);
+  const std::string out = args.Positional[0];
+  if (!WriteTextFile(out, treeremodel::QSMText(qsm, options)))
+  {
+    return Fail("cannot write " + out);
+  }
+  if (args.Options.count("--truth") &&
+    !WriteTextFile(args.Options["--truth"], treeremodel::QSMTruthJson(qsm) + "\n"))
+  {
+    return Fail("cannot write " + args.Options["--truth"]);
+  }
+  std::cout << "generated " << qsm.Cylinders.size() << " cylinders, " << qsm.Tree.Branches.size()
+            << " branches (" << format << ") -> " << out << "\n";
+  return 0;
+}
+
 int Generate(int argc, char* argv[])
 {
   Arguments args;
   std::string error;
   if (!ParseArguments(argc,
         argv,
-        { "--branches", "--levels", "--seed", "--layout", "--names", "--truth" },
-        { "--leaves", "--z-up", "--whorls" },
+        { "--branches",
+          "--levels",
+          "--seed",
+          "--layout",
+          "--names",
+          "--truth",
+          "--qsm",
+          "--offset",
+          "--scale" },
+        { "--leaves", "--z-up", "--whorls", "--oddities", "--shuffle" },
         args,
         error) ||
     args.Positional.size() != 1)
@@ -535,6 +613,10 @@ int Generate(int argc, char* argv[])
   options.ZUp = args.Options.count("--z-up") > 0;
   options.Whorls = args.Options.count("--whorls") > 0;
 
+  if (args.Options.count("--qsm"))
+  {
+    return GenerateQSM(args, options);
+  }
   const auto tree = treeremodel::GenerateTree(options);
   const std::string out = args.Positional[0];
   if (!treeremodel::WriteXfrogObjFile(tree, options, out + ".tmp", error) ||

@@ -19,6 +19,9 @@
  * gets through is then posed in the wind (vtkWindAnimator's poses, skinned as
  * vtkSkinDeformer skins): the bone table must be valid, the poses rigid, and the posed
  * points finite wherever the tree is well inside float range.
+ *
+ * FuzzQSM: a QSM cylinder table (Core/QSMTable.h) through its skeleton and the same wrap,
+ * weights and poses: errors name the file, every cylinder has a bone.
  */
 #ifndef treeremodel_FuzzTargets_h
 #define treeremodel_FuzzTargets_h
@@ -26,6 +29,8 @@
 #include "BoneAnimation.h"
 #include "BranchWrapper.h"
 #include "ObjParser.h"
+#include "QSMSkeleton.h"
+#include "QSMTable.h"
 #include "Skeleton.h"
 #include "SkinWeights.h"
 #include "XfrogTree.h"
@@ -103,6 +108,11 @@ inline void FuzzReader(const std::uint8_t* data, std::size_t size)
   }
   return;
 }
+
+inline const char* WrapWeighAndPose(const treeremodel::Skeleton& skeleton,
+  const treeremodel::BranchWrapperOptions& wrapOptions,
+  std::uint8_t knobs,
+  std::size_t size);
 
 [[noreturn]] inline void ChainFail(const char* what)
 {
@@ -188,6 +198,64 @@ inline const char* FuzzChain(const std::uint8_t* data, std::size_t size)
   wrapOptions.NumberOfThreads = threads;
   wrapOptions.Widths =
     (knobs & 4) ? treeremodel::WidthModel::FileWidths : treeremodel::WidthModel::Expression1;
+  return WrapWeighAndPose(skeleton, wrapOptions, knobs, size);
+}
+
+/// FuzzQSM: a QSM cylinder table through ParseQSMBuffer and BuildQSMSkeleton (simplified or
+/// not, by the last byte's bit 0), then the same wrap, weights and poses as FuzzChain, with
+/// the measured widths as vtkBranchWrapper's AUTOMATIC model takes them (round sections).
+/// Returns the stage that stopped it ("parse", "skeleton", "wrap") or "done".
+inline const char* FuzzQSM(const std::uint8_t* data, std::size_t size)
+{
+  const std::uint8_t knobs = size > 0 ? data[size - 1] : 0;
+  treeremodel::QSMTable table;
+  std::string error;
+  if (!treeremodel::ParseQSMBuffer(
+        reinterpret_cast<const char*>(data), size, "fuzz.csv", {}, table, error))
+  {
+    if (error.rfind("fuzz.csv", 0) != 0)
+    {
+      ChainFail("a QSM table error does not name the file");
+    }
+    return ChainStop("parse", error);
+  }
+  treeremodel::QSMSkeletonOptions options;
+  options.Simplify = (knobs & 1) == 0;
+  treeremodel::QSMSkeleton qsm;
+  if (!treeremodel::BuildQSMSkeleton(table, options, qsm, error))
+  {
+    if (!qsm.Skeleton.Branches.empty() || error.rfind("fuzz.csv", 0) != 0)
+    {
+      ChainFail("BuildQSMSkeleton failed but left a skeleton, or its error names no file");
+    }
+    return ChainStop("skeleton", error);
+  }
+  if (qsm.CylinderBone.size() != table.Cylinders.size())
+  {
+    ChainFail("not one bone per cylinder");
+  }
+  for (const int bone : qsm.CylinderBone)
+  {
+    if (bone < 0 || bone >= static_cast<int>(qsm.Skeleton.Bones.size()))
+    {
+      ChainFail("a cylinder's bone does not exist");
+    }
+  }
+  treeremodel::BranchWrapperOptions wrapOptions;
+  wrapOptions.NumberOfThreads = (knobs & 16) ? 2 : 1;
+  wrapOptions.Widths = treeremodel::WidthModel::FileWidths;
+  wrapOptions.RoundSections = true;
+  return WrapWeighAndPose(qsm.Skeleton, wrapOptions, knobs, size);
+}
+
+/// Wraps an accepted skeleton, weighs the mesh and poses it; aborts on a broken invariant.
+inline const char* WrapWeighAndPose(const treeremodel::Skeleton& skeleton,
+  const treeremodel::BranchWrapperOptions& wrapOptions,
+  std::uint8_t knobs,
+  std::size_t size)
+{
+  const int threads = wrapOptions.NumberOfThreads;
+  std::string error;
   treeremodel::WrappedMesh mesh;
   if (!treeremodel::WrapSkeleton(skeleton, wrapOptions, mesh, error))
   {

@@ -2,6 +2,7 @@
 // Writes the fuzzers' seed corpus: small generated trees (treeremodel::GenerateTree) in
 // every layout and quirk the reader accepts, each a few KB.
 //   make_fuzz_seeds OUTDIR
+#include "QSMGenerator.h"
 #include "TreeGenerator.h"
 
 #include <cstdio>
@@ -17,13 +18,15 @@ int main(int argc, char** argv)
   }
   const std::string dir = argv[1];
   int written = 0;
-  auto write = [&](const std::string& name, treeremodel::TreeGeneratorOptions o) {
+  auto write = [&](const std::string& name, treeremodel::TreeGeneratorOptions o)
+  {
     const auto tree = treeremodel::GenerateTree(o);
     std::ofstream out(dir + "/seed-" + name + ".obj", std::ios::binary);
     treeremodel::WriteXfrogObj(tree, o, out);
     written += out ? 1 : 0;
   };
-  auto small = [](int levels) {
+  auto small = [](int levels)
+  {
     treeremodel::TreeGeneratorOptions o;
     o.Levels = levels;
     o.ChildrenPerBranch = { 2, 2, 1, 1 };
@@ -32,7 +35,9 @@ int main(int argc, char** argv)
   };
   using L = treeremodel::SectionLayout;
   const std::pair<const char*, L> layouts[] = { { "quads", L::Quads },
-    { "triangles", L::TrianglePairs }, { "tube", L::Tube }, { "arbaro", L::Arbaro } };
+    { "triangles", L::TrianglePairs },
+    { "tube", L::Tube },
+    { "arbaro", L::Arbaro } };
   for (const auto& [name, layout] : layouts)
   {
     for (int levels : { 1, 2, 3 })
@@ -71,6 +76,26 @@ int main(int argc, char** argv)
   o.DuplicateSomeSquares = true;
   o.Leaves = true;
   write("tube-duplicates-leaves", o);
+  // QSM tables in each format, plain and with every oddity (the QSM fuzzer's seeds; the
+  // others read them as garbage OBJ, which is fine too).
+  using F = treeremodel::QSMWriteFormat;
+  const std::pair<const char*, F> formats[] = {
+    { "simpleforest", F::SimpleForest }, { "archi", F::ARchi }, { "treeqsm", F::TreeQSMText }
+  };
+  for (const auto& [name, format] : formats)
+  {
+    for (const bool odd : { false, true })
+    {
+      treeremodel::QSMGeneratorOptions q;
+      q.Format = format;
+      q.GapsAndOverlaps = q.WiderChildren = q.OffsetChildren = q.AddedCylinders = odd;
+      q.StemBaseBelowScan = odd;
+      q.ShuffleRows = odd && format != F::TreeQSMText;
+      std::ofstream out(dir + "/seed-qsm-" + name + (odd ? "-odd" : "") + ".csv", std::ios::binary);
+      out << treeremodel::QSMText(treeremodel::GenerateQSM(small(3), q), q);
+      written += out ? 1 : 0;
+    }
+  }
   std::printf("%d seeds in %s\n", written, dir.c_str());
   return written > 0 ? 0 : 1;
 }
