@@ -1357,6 +1357,20 @@ bool Stitch(std::vector<ChunkResult>& chunks,
 
 } // namespace
 
+namespace
+{
+/// Editors on Windows start UTF-8 files with a byte order mark: it is no OBJ statement.
+void SkipByteOrderMark(const char*& data, std::size_t& size)
+{
+  if (size >= 3 && static_cast<unsigned char>(data[0]) == 0xEF &&
+    static_cast<unsigned char>(data[1]) == 0xBB && static_cast<unsigned char>(data[2]) == 0xBF)
+  {
+    data += 3;
+    size -= 3;
+  }
+}
+} // namespace
+
 bool ParseObjBuffer(const char* data,
   std::size_t size,
   const std::string& name,
@@ -1366,6 +1380,10 @@ bool ParseObjBuffer(const char* data,
 {
   mesh = ObjMesh{};
   error.clear();
+  if (data)
+  {
+    SkipByteOrderMark(data, size);
+  }
   if (size == 0 || !data)
   {
     error = name + ": empty file";
@@ -1387,7 +1405,8 @@ bool ParseObjFile(const std::string& path,
 {
   mesh = ObjMesh{};
   error.clear();
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  // O_NONBLOCK: opening a FIFO would otherwise wait for a writer forever (fstat refuses it).
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
   if (fd < 0)
   {
     error = path + ": cannot open (" + std::strerror(errno) + ")";
@@ -1428,7 +1447,16 @@ bool ParseObjFile(const std::string& path,
     return false;
   }
   ::madvise(map, size, MADV_SEQUENTIAL);
-  std::vector<ChunkResult> chunks = ParseChunks(static_cast<const char*>(map), size, options);
+  const char* text = static_cast<const char*>(map);
+  std::size_t textSize = size;
+  SkipByteOrderMark(text, textSize);
+  if (textSize == 0)
+  {
+    ::munmap(map, size);
+    error = path + ": empty file";
+    return false;
+  }
+  std::vector<ChunkResult> chunks = ParseChunks(text, textSize, options);
   // Chunks hold no pointers into the data that Stitch reads: unmap first to
   // keep the mapping and the final arrays from peaking together.
   ::munmap(map, size);

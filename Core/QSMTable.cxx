@@ -305,6 +305,12 @@ bool ParseQSMBuffer(const char* data,
 {
   table = QSMTable{};
   table.FileName = fileName;
+  if (size >= 3 && static_cast<unsigned char>(data[0]) == 0xEF &&
+    static_cast<unsigned char>(data[1]) == 0xBB && static_cast<unsigned char>(data[2]) == 0xBF)
+  {
+    data += 3; // a UTF-8 byte order mark (spreadsheets write one)
+    size -= 3;
+  }
   const std::vector<Line> lines = ContentLines(data, size);
   if (lines.empty())
   {

@@ -116,6 +116,30 @@ treeremodel_cli_test(CLI.QSMBadTableWritesNothing SH
 treeremodel_cli_test(CLI.QSMInfoBadTableFails SH
   "printf 'ID,parentID,startX,startY,startZ,endX,endY,endZ,radius\\n0,-1,0,0,0,0,0,1,-2\\n' > '${qsm_bad}-r.csv'; if '${cli}' info '${qsm_bad}-r.csv' 2> '${qsm_bad}-r.err'; then exit 1; fi; grep -q 'cli-qsm-bad-r.csv:2: cylinder 0: radius -2' '${qsm_bad}-r.err'")
 
+# Hostile paths (issue 14): inputs that are not regular files are refused without blocking;
+# outputs that are devices, FIFOs, links, the input itself or given twice are refused, with
+# nothing written or replaced; a run writes all of its outputs or none. The FIFO and the
+# device node are made in the test folder, never the system's.
+set(h "${tmp}/cli-hostile")
+treeremodel_cli_test(CLI.Hostile.FifoInputIsRefused SH
+  "rm -rf '${h}-fifo' && mkdir -p '${h}-fifo' && mkfifo '${h}-fifo/tree.obj' && if timeout 20 '${cli}' info '${h}-fifo/tree.obj' 2> '${h}-fifo.err'; then exit 1; fi; grep -q 'tree.obj: not a regular file' '${h}-fifo.err'")
+treeremodel_cli_test(CLI.Hostile.OutputOverInputIsRefused SH
+  "cp '${sample}' '${h}-in.obj' && cp '${h}-in.obj' '${h}-in.bak' && if '${cli}' remodel '${h}-in.obj' --mesh '${h}-in.obj' 2> '${h}-in.err'; then exit 1; fi; grep -q 'is the input' '${h}-in.err' && cmp -s '${h}-in.obj' '${h}-in.bak'")
+treeremodel_cli_test(CLI.Hostile.TwoOutputsOneFileIsRefused SH
+  "rm -f '${h}-x.vtp' && if '${cli}' remodel '${sample}' --skeleton '${h}-x.vtp' --mesh '${h}-x.vtp' 2> '${h}-x.err'; then exit 1; fi; grep -q 'given for two outputs' '${h}-x.err' && test ! -e '${h}-x.vtp'")
+treeremodel_cli_test(CLI.Hostile.AllOutputsOrNone SH
+  "rm -f '${h}-ok.vtp' && if '${cli}' remodel '${sample}' --skeleton '${h}-ok.vtp' --mesh '${h}-nodir/m.vtp' 2> '${h}-ok.err'; then exit 1; fi; grep -q 'folder .*does not exist' '${h}-ok.err' && test ! -e '${h}-ok.vtp' && rm -f '${h}-g.obj' && if '${cli}' generate '${h}-g.obj' --branches 20 --truth '${h}-nodir/t.json' 2> /dev/null; then exit 1; fi; test ! -e '${h}-g.obj'")
+treeremodel_cli_test(CLI.Hostile.DeviceFifoAndLinkOutputsAreNotReplaced SH
+  "rm -rf '${h}-dev' && mkdir -p '${h}-dev' && mknod '${h}-dev/null' c 1 3 && mkfifo '${h}-dev/fifo.vtp' && ln -s '${sample}' '${h}-dev/link.vtp' && for out in null fifo.vtp link.vtp; do if timeout 60 '${cli}' remodel '${sample}' --mesh '${h}-dev/'\$out 2> '${h}-dev/err'; then exit 1; fi; grep -q 'not replaced' '${h}-dev/err' || exit 1; done; test -c '${h}-dev/null' && test -p '${h}-dev/fifo.vtp' && test -L '${h}-dev/link.vtp' && test -z \"\$(ls -A '${h}-dev' | grep tree-remodel)\"")
+treeremodel_cli_test(CLI.Hostile.LongOutputName SH
+  "n=\$(printf 'm%.0s' \$(seq 1 250)) && rm -f '${tmp}/'\$n.vtp && '${cli}' remodel '${sample}' --mesh '${tmp}/'\$n.vtp && test -s '${tmp}/'\$n.vtp && rm -f '${tmp}/'\$n.vtp")
+treeremodel_cli_test(CLI.Hostile.NumbersAreReadWhole SH
+  "for bad in '--branches 12abc' '--branches 1e3' '--seed -1' '--levels 3x'; do if '${cli}' generate '${h}-n.obj' \$bad 2> '${h}-n.err'; then exit 1; fi; grep -q 'whole number' '${h}-n.err' || exit 1; done")
+treeremodel_cli_test(CLI.Hostile.ByteOrderMarkAndNonUtf8Json SH
+  "printf '\\357\\273\\277' > '${h}-bom.obj' && cat '${sample}' >> '${h}-bom.obj' && '${cli}' info '${h}-bom.obj' | grep -q 'branches: *115' && cp '${sample}' '${h}-'\$(printf 'latin\\377').obj && '${cli}' info '${h}-'\$(printf 'latin\\377').obj --json | python3 -c 'import json,sys; d=json.load(sys.stdin); assert d[\"branches\"] == 115'")
+treeremodel_cli_test(CLI.Hostile.UpperCaseVtpSuffix SH
+  "'${cli}' remodel '${sample}' --mesh '${h}-upper.VTP' && '${cli}' render '${h}-upper.VTP' --size 80x100 --frames 1 --json > '${h}-upper.json' && python3 '${CMAKE_CURRENT_SOURCE_DIR}/Python/check_render_json.py' '${h}-upper.json' tessellated")
+
 # render draws offscreen: these need the suite's X server (scripts/run-headless.sh).
 set(render_small "--size 120x150 --frames 2")
 set(check_render "${CMAKE_CURRENT_SOURCE_DIR}/Python/check_render_json.py")

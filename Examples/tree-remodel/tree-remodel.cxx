@@ -37,6 +37,7 @@
 #include "QSMGenerator.h"
 #include "TreeFileReader.h"
 #include "TreeGenerator.h"
+#include "TreeOutputFiles.h"
 #include "TreeRenderTiming.h"
 #include "TreeWindowImage.h"
 
@@ -179,7 +180,9 @@ int Fail(const std::string& message)
   return 1;
 }
 
-int FailAll(const ErrorCollector& errors, const std::string& fallback)
+/// Every collected error, each starting with `file` (a user running a batch over many files
+/// must see which one failed); `fallback` when none was collected.
+int FailAll(const ErrorCollector& errors, const std::string& fallback, const std::string& file)
 {
   if (errors.Errors.empty())
   {
@@ -187,7 +190,8 @@ int FailAll(const ErrorCollector& errors, const std::string& fallback)
   }
   for (const auto& e : errors.Errors)
   {
-    std::cerr << "tree-remodel: error: " << e;
+    const bool named = !file.empty() && e.find(file) != std::string::npos;
+    std::cerr << "tree-remodel: error: " << (named || file.empty() ? "" : file + ": ") << e;
     if (e.empty() || e.back() != '\n')
     {
       std::cerr << "\n";
@@ -196,28 +200,24 @@ int FailAll(const ErrorCollector& errors, const std::string& fallback)
   return 1;
 }
 
-/// Write `data` atomically: to OUT.tmp first, then rename over OUT.
-bool WritePolyData(vtkPolyData* data, const std::string& path, std::string& error)
+/// Writes `data` as VTK XML to `file` (a temporary of a treefiles::OutputSet).
+bool WritePolyData(vtkPolyData* data, const std::string& file)
 {
-  const std::string temporary = path + ".tmp";
   vtkNew<vtkXMLPolyDataWriter> writer;
-  writer->SetFileName(temporary.c_str());
+  writer->SetFileName(file.c_str());
   writer->SetInputData(data);
   writer->SetDataModeToAppended();
   writer->SetCompressorTypeToZLib();
-  if (writer->Write() != 1 || writer->GetErrorCode() != 0)
-  {
-    std::remove(temporary.c_str());
-    error = "cannot write " + path;
-    return false;
-  }
-  if (std::rename(temporary.c_str(), path.c_str()) != 0)
-  {
-    std::remove(temporary.c_str());
-    error = "cannot move the output into place: " + path;
-    return false;
-  }
-  return true;
+  return writer->Write() == 1 && writer->GetErrorCode() == 0;
+}
+
+/// Writes `text` to `file` (a temporary of a treefiles::OutputSet).
+bool WriteText(const std::string& file, const std::string& text)
+{
+  std::ofstream out(file, std::ios::binary | std::ios::trunc);
+  out << text;
+  out.close();
+  return static_cast<bool>(out);
 }
 
 /// `info` of a QSM table: cylinders, branches per order, length and volume.
@@ -230,7 +230,7 @@ int InfoQSM(Arguments& args)
   reader->Update();
   if (!errors->Errors.empty() || reader->GetOutput()->GetNumberOfCells() == 0)
   {
-    return FailAll(*errors, "no cylinders read from " + args.Positional[0]);
+    return FailAll(*errors, "no cylinders read from " + args.Positional[0], args.Positional[0]);
   }
   if (args.Options.count("--json"))
   {
@@ -252,7 +252,7 @@ int InfoQSM(Arguments& args)
         { { "order", o }, { "branches", reader->GetNumberOfBranchesInOrder(o) } });
     }
     out["warnings"] = errors->Warnings;
-    std::cout << out.dump(2) << "\n";
+    std::cout << out.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
     return 0;
   }
   std::cout << "file:            " << args.Positional[0] << "\n"
@@ -286,6 +286,10 @@ int Info(int argc, char* argv[])
   {
     return Fail(error.empty() ? std::string("info needs exactly one FILE\n") + Usage : error);
   }
+  if (!treefiles::CheckInputFile(args.Positional[0], error))
+  {
+    return Fail(error);
+  }
   if (IsQSMFile(args.Positional[0]))
   {
     return InfoQSM(args);
@@ -302,7 +306,8 @@ int Info(int argc, char* argv[])
   vtkPolyData* branches = reader->GetOutput(0);
   if (!errors->Errors.empty() || branches->GetNumberOfCells() == 0)
   {
-    return FailAll(*errors, "no branch geometry read from " + args.Positional[0]);
+    return FailAll(
+      *errors, "no branch geometry read from " + args.Positional[0], args.Positional[0]);
   }
 
   // Per level: branches and cross-sections.
@@ -335,7 +340,7 @@ int Info(int argc, char* argv[])
         { "crossSections", levelSections[l] } });
     }
     out["warnings"] = errors->Warnings;
-    std::cout << out.dump(2) << "\n";
+    std::cout << out.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
     return 0;
   }
   std::cout << "file:           " << args.Positional[0] << "\n"
@@ -374,6 +379,19 @@ int Remodel(int argc, char* argv[])
   if (!args.Options.count("--skeleton") && !args.Options.count("--mesh"))
   {
     return Fail("remodel needs an output: --skeleton S.vtp and/or --mesh M.vtp");
+  }
+  // Outputs are checked before anything runs and written together at the end.
+  treefiles::OutputSet outputs;
+  if (!treefiles::CheckInputFile(args.Positional[0], error))
+  {
+    return Fail(error);
+  }
+  for (const char* option : { "--skeleton", "--mesh" })
+  {
+    if (args.Options.count(option) && !outputs.Add(args.Options[option], args.Positional, error))
+    {
+      return Fail(error);
+    }
   }
   vtkNew<ErrorCollector> errors;
   const bool isQSM = IsQSMFile(args.Positional[0]);
@@ -433,7 +451,8 @@ int Remodel(int argc, char* argv[])
   if (!errors->Errors.empty() || skeleton->GetNumberOfCells() == 0 ||
     (wantMesh && mesh->GetNumberOfCells() == 0))
   {
-    return FailAll(*errors, "no skeleton or mesh could be built from " + args.Positional[0]);
+    return FailAll(
+      *errors, "no skeleton or mesh could be built from " + args.Positional[0], args.Positional[0]);
   }
   for (const auto& w : errors->Warnings)
   {
@@ -446,22 +465,32 @@ int Remodel(int argc, char* argv[])
       std::cerr << "tree-remodel: note: " << note << "\n";
     }
   }
+  const std::pair<const char*, vtkPolyData*> written[] = { { "--skeleton", skeleton },
+    { "--mesh", mesh } };
+  for (const auto& [option, data] : written)
+  {
+    if (args.Options.count(option))
+    {
+      const std::string& path = args.Options[option];
+      const std::string temporary = outputs.Temporary(path);
+      if (temporary.empty() || !WritePolyData(data, temporary))
+      {
+        return Fail("cannot write " + path);
+      }
+    }
+  }
+  if (!outputs.Commit(error))
+  {
+    return Fail(error);
+  }
   if (args.Options.count("--skeleton"))
   {
-    if (!WritePolyData(skeleton, args.Options["--skeleton"], error))
-    {
-      return Fail(error);
-    }
     std::cout << "skeleton: " << skeleton->GetNumberOfCells() << " bones, "
               << skeleton->GetFieldData()->GetAbstractArray("BranchName")->GetNumberOfValues()
               << " branches -> " << args.Options["--skeleton"] << "\n";
   }
   if (wantMesh)
   {
-    if (!WritePolyData(mesh, args.Options["--mesh"], error))
-    {
-      return Fail(error);
-    }
     std::cout << "mesh: " << mesh->GetNumberOfCells() << " triangles, " << mesh->GetNumberOfPoints()
               << " vertices, " << remodeler->GetTrianglesPerBone() << " triangles per bone -> "
               << args.Options["--mesh"] << "\n";
@@ -469,21 +498,31 @@ int Remodel(int argc, char* argv[])
   return 0;
 }
 
-/// Writes `text` to `path` through `path`.tmp and a rename.
-bool WriteTextFile(const std::string& path, const std::string& text)
-{
-  std::ofstream file(path + ".tmp", std::ios::binary);
-  file << text;
-  file.close();
-  if (!file || std::rename((path + ".tmp").c_str(), path.c_str()) != 0)
-  {
-    std::remove((path + ".tmp").c_str());
-    return false;
-  }
-  return true;
-}
-
 bool ParseNumber(const std::string& text, double& value);
+
+/// Writes each (path, text) through a treefiles::OutputSet: all of them or none.
+bool WriteTextFiles(const std::vector<std::pair<std::string, std::string>>& files,
+  std::string& error)
+{
+  treefiles::OutputSet outputs;
+  for (const auto& file : files)
+  {
+    if (!outputs.Add(file.first, {}, error))
+    {
+      return false;
+    }
+  }
+  for (const auto& file : files)
+  {
+    const std::string temporary = outputs.Temporary(file.first);
+    if (temporary.empty() || !WriteText(temporary, file.second))
+    {
+      error = "cannot write " + file.first;
+      return false;
+    }
+  }
+  return outputs.Commit(error);
+}
 
 /// `generate OUT --qsm FORMAT`: the tree as a QSM cylinder table (Core/QSMGenerator.h).
 int GenerateQSM(Arguments& args, const treeremodel::TreeGeneratorOptions& tree)
@@ -522,14 +561,16 @@ int GenerateQSM(Arguments& args, const treeremodel::TreeGeneratorOptions& tree)
   }
   const treeremodel::GeneratedQSM qsm = treeremodel::GenerateQSM(tree, options);
   const std::string out = args.Positional[0];
-  if (!WriteTextFile(out, treeremodel::QSMText(qsm, options)))
+  std::vector<std::pair<std::string, std::string>> files{ { out,
+    treeremodel::QSMText(qsm, options) } };
+  if (args.Options.count("--truth"))
   {
-    return Fail("cannot write " + out);
+    files.push_back({ args.Options["--truth"], treeremodel::QSMTruthJson(qsm) + "\n" });
   }
-  if (args.Options.count("--truth") &&
-    !WriteTextFile(args.Options["--truth"], treeremodel::QSMTruthJson(qsm) + "\n"))
+  std::string error;
+  if (!WriteTextFiles(files, error))
   {
-    return Fail("cannot write " + args.Options["--truth"]);
+    return Fail(error);
   }
   std::cout << "generated " << qsm.Cylinders.size() << " cylinders, " << qsm.Tree.Branches.size()
             << " branches (" << format << ") -> " << out << "\n";
@@ -560,31 +601,40 @@ int Generate(int argc, char* argv[])
       error.empty() ? std::string("generate needs exactly one OUT.obj\n") + Usage : error);
   }
   treeremodel::TreeGeneratorOptions options;
-  try
+  // Whole numbers, each read whole: "12abc", "1e3" and "-1" are refused, not read in part.
+  auto wholeNumber = [&args](const char* option, long long low, long long high, long long& value)
   {
-    const int levels = args.Options.count("--levels") ? std::stoi(args.Options["--levels"]) : 3;
-    if (levels < 1 || levels > 5)
-    {
-      return Fail("--levels must be 1 to 5");
-    }
-    if (args.Options.count("--branches"))
-    {
-      const long n = std::stol(args.Options["--branches"]);
-      if (n < 1 || n > 10000000)
-      {
-        return Fail("--branches must be 1 to 10000000");
-      }
-      options = treeremodel::OptionsForBranchCount(static_cast<std::size_t>(n), levels);
-    }
-    options.Levels = levels;
-    if (args.Options.count("--seed"))
-    {
-      options.Seed = static_cast<std::uint32_t>(std::stoul(args.Options["--seed"]));
-    }
+    const std::string& text = args.Options[option];
+    const bool digits = !text.empty() && text.size() <= 18 &&
+      std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
+    value = digits ? std::stoll(text) : -1;
+    return digits && value >= low && value <= high;
+  };
+  long long levels = 3, branches = 0, seed = 0;
+  if (args.Options.count("--levels") && !wholeNumber("--levels", 1, 5, levels))
+  {
+    return Fail(
+      "--levels must be a whole number from 1 to 5, got '" + args.Options["--levels"] + "'");
   }
-  catch (const std::exception&)
+  if (args.Options.count("--branches"))
   {
-    return Fail("--branches, --levels and --seed take whole numbers");
+    if (!wholeNumber("--branches", 1, 10000000, branches))
+    {
+      return Fail("--branches must be a whole number from 1 to 10000000, got '" +
+        args.Options["--branches"] + "'");
+    }
+    options = treeremodel::OptionsForBranchCount(
+      static_cast<std::size_t>(branches), static_cast<int>(levels));
+  }
+  options.Levels = static_cast<int>(levels);
+  if (args.Options.count("--seed"))
+  {
+    if (!wholeNumber("--seed", 0, 4294967295LL, seed))
+    {
+      return Fail(
+        "--seed must be a whole number from 0 to 4294967295, got '" + args.Options["--seed"] + "'");
+    }
+    options.Seed = static_cast<std::uint32_t>(seed);
   }
   const std::string layout = args.Options.count("--layout") ? args.Options["--layout"] : "quads";
   const std::map<std::string, treeremodel::SectionLayout> layouts{
@@ -619,11 +669,18 @@ int Generate(int argc, char* argv[])
   }
   const auto tree = treeremodel::GenerateTree(options);
   const std::string out = args.Positional[0];
-  if (!treeremodel::WriteXfrogObjFile(tree, options, out + ".tmp", error) ||
-    std::rename((out + ".tmp").c_str(), out.c_str()) != 0)
+  // The OBJ streams to its temporary (10^7 branches do not fit in a string); the truth
+  // joins it in the same all-or-nothing set.
+  treefiles::OutputSet outputs;
+  if (!outputs.Add(out, {}, error) ||
+    (args.Options.count("--truth") && !outputs.Add(args.Options["--truth"], {}, error)))
   {
-    std::remove((out + ".tmp").c_str());
-    return Fail(error.empty() ? "cannot write " + out : error);
+    return Fail(error);
+  }
+  const std::string objTemporary = outputs.Temporary(out);
+  if (objTemporary.empty() || !treeremodel::WriteXfrogObjFile(tree, options, objTemporary, error))
+  {
+    return Fail("cannot write " + out);
   }
   if (args.Options.count("--truth"))
   {
@@ -639,28 +696,21 @@ int Generate(int argc, char* argv[])
         { "sections", b.Joints.size() } });
     }
     truth["leaves"] = tree.NumLeaves;
-    const std::string truthPath = args.Options["--truth"];
-    std::ofstream file(truthPath + ".tmp");
-    file << truth.dump(1) << "\n";
-    file.close();
-    if (!file || std::rename((truthPath + ".tmp").c_str(), truthPath.c_str()) != 0)
+    const std::string truthTemporary = outputs.Temporary(args.Options["--truth"]);
+    if (truthTemporary.empty() ||
+      !WriteText(
+        truthTemporary, truth.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n"))
     {
-      std::remove((truthPath + ".tmp").c_str());
-      return Fail("cannot write " + truthPath);
+      return Fail("cannot write " + args.Options["--truth"]);
     }
+  }
+  if (!outputs.Commit(error))
+  {
+    return Fail(error);
   }
   std::cout << "generated " << tree.Branches.size() << " branches over " << tree.LevelNames.size()
             << " levels -> " << out << "\n";
   return 0;
-}
-
-bool EndsWith(const std::string& s, const std::string& tail)
-{
-  return s.size() >= tail.size() &&
-    std::equal(tail.rbegin(),
-      tail.rend(),
-      s.rbegin(),
-      [](char a, char b) { return std::tolower(static_cast<unsigned char>(a)) == b; });
 }
 
 bool ParseNumber(const std::string& text, double& value)
@@ -700,7 +750,11 @@ vtkSmartPointer<vtkPolyData> LoadMesh(const std::string& file,
   std::string& error)
 {
   vtkSmartPointer<vtkPolyData> mesh;
-  if (EndsWith(file, ".vtp"))
+  if (!treefiles::CheckInputFile(file, error))
+  {
+    return nullptr;
+  }
+  if (EndsWithNoCase(file, ".vtp"))
   {
     vtkNew<vtkXMLPolyDataReader> reader;
     errors.Watch(reader);
@@ -742,6 +796,27 @@ vtkSmartPointer<vtkPolyData> LoadMesh(const std::string& file,
   return mesh;
 }
 
+/// A tree OpenGL can draw in float: finite, between 1e-18 and 1e30 across, no farther than
+/// 1e30 from the origin (smaller trees vanish in the depth range, larger overflow).
+bool DrawableSize(double diagonal, const double centre[3], std::string& error)
+{
+  const double far = std::max({ std::fabs(centre[0]), std::fabs(centre[1]), std::fabs(centre[2]) });
+  if (!std::isfinite(diagonal) || !std::isfinite(far))
+  {
+    error = "nothing to draw: the points are not finite";
+    return false;
+  }
+  if (diagonal < 1e-18 || diagonal > 1e30 || far > 1e30)
+  {
+    std::ostringstream why;
+    why << "nothing can be drawn: the tree is " << diagonal << " across, " << far
+        << " from the origin; float rendering needs 1e-18 to 1e30 (scale the tree)";
+    error = why.str();
+    return false;
+  }
+  return true;
+}
+
 /// Reads --wind (default 1) into `wind`; false with a message when it is not a
 /// number in [0, 100] (vtkWindAnimator's range).
 bool ParseWind(Arguments& args, double& wind, std::string& error)
@@ -772,6 +847,13 @@ int Render(int argc, char* argv[])
   }
   const std::string file = args.Positional[0];
   const bool isStatic = args.Options.count("--static") > 0;
+  {
+    treefiles::OutputSet image; // checked before the work: never over the input or a device
+    if (args.Options.count("--image") && !image.Add(args.Options["--image"], { file }, error))
+    {
+      return Fail(error);
+    }
+  }
   int width = 400, height = 500, frames = 10;
   if (args.Options.count("--size") && !ParseSize(args.Options["--size"], width, height))
   {
@@ -805,7 +887,7 @@ int Render(int argc, char* argv[])
   vtkSmartPointer<vtkPolyData> mesh = LoadMesh(file, isStatic && !animated, *errors, error);
   if (!mesh)
   {
-    return FailAll(*errors, error);
+    return FailAll(*errors, error, file);
   }
 
   treerender::Scene scene(width, height);
@@ -842,7 +924,7 @@ int Render(int argc, char* argv[])
     last->UpdateTimeStep(time);
     if (!errors->Errors.empty())
     {
-      return FailAll(*errors, "cannot pose " + file);
+      return FailAll(*errors, "cannot pose " + file, file);
     }
   }
   else
@@ -853,6 +935,10 @@ int Render(int argc, char* argv[])
   scene.Actor->SetMapper(mapper);
   double centre[3];
   const double diagonal = treerender::CentreAndDiagonal(mesh, centre); // the rest pose's
+  if (!DrawableSize(diagonal, centre, error))
+  {
+    return Fail(file + ": " + error);
+  }
   if (distance <= 0.0)
   {
     distance = 1.5 * diagonal;
@@ -861,7 +947,7 @@ int Render(int argc, char* argv[])
   const double fps = treerender::TimeFrames(scene.Window, frames);
   if (!errors->Errors.empty())
   {
-    return FailAll(*errors, "cannot render " + file);
+    return FailAll(*errors, "cannot render " + file, file);
   }
 
   const long long baseTriangles = treerender::TriangleCount(mesh);
@@ -872,6 +958,10 @@ int Render(int argc, char* argv[])
     primitives = static_cast<long long>(tessellation->GetLastPrimitivesGenerated());
     tessellated = tessellation->GetLastDrawTessellated();
     posed = tessellation->GetLastDrawPosed();
+    if (tessellated && primitives == 0)
+    {
+      return Fail(file + ": nothing was drawn (every face culled or outside the view)");
+    }
   }
   else if (animated)
   {
@@ -883,7 +973,7 @@ int Render(int argc, char* argv[])
   }
 
   if (args.Options.count("--image") &&
-    !treerender::WriteWindowPng(scene.Window, args.Options["--image"], error))
+    !treerender::WriteWindowPng(scene.Window, args.Options["--image"], error, { file }))
   {
     return Fail(error);
   }
@@ -905,7 +995,7 @@ int Render(int argc, char* argv[])
     j["time"] = animated ? nlohmann::json(animator->GetLastTime()) : nlohmann::json(nullptr);
     j["wind"] = animated ? nlohmann::json(wind) : nlohmann::json(nullptr);
     j["posed"] = posed;
-    std::cout << j.dump(2) << "\n";
+    std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   }
   else
   {
@@ -973,7 +1063,7 @@ int Animate(int argc, char* argv[])
   vtkSmartPointer<vtkPolyData> mesh = LoadMesh(file, false, *errors, error);
   if (!mesh)
   {
-    return FailAll(*errors, error);
+    return FailAll(*errors, error, file);
   }
   vtkNew<vtkWindAnimator> animator;
   errors->Watch(animator);
@@ -982,7 +1072,7 @@ int Animate(int argc, char* argv[])
   animator->UpdateTimeStep(0.0);
   if (!errors->Errors.empty())
   {
-    return FailAll(*errors, "cannot pose " + file);
+    return FailAll(*errors, "cannot pose " + file, file);
   }
   std::error_code ec;
   std::filesystem::create_directories(out, ec);
@@ -998,6 +1088,10 @@ int Animate(int argc, char* argv[])
   scene.Actor->SetMapper(mapper);
   double centre[3];
   const double diagonal = treerender::CentreAndDiagonal(mesh, centre);
+  if (!DrawableSize(diagonal, centre, error))
+  {
+    return Fail(file + ": " + error);
+  }
   if (distance <= 0.0)
   {
     distance = 1.5 * diagonal;
@@ -1012,7 +1106,7 @@ int Animate(int argc, char* argv[])
     scene.Window->Render();
     if (!errors->Errors.empty())
     {
-      return FailAll(*errors, "cannot render " + file);
+      return FailAll(*errors, "cannot render " + file, file);
     }
     // The standard path (no OpenGL 4 tessellation) would draw the rest pose N times.
     if (!mapper->GetLastDrawPosed())

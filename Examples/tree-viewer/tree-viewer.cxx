@@ -321,11 +321,6 @@ public:
 };
 vtkStandardNewMacro(ViewerStyle);
 
-bool EndsWithVtp(const std::string& s)
-{
-  return s.size() >= 4 && s.compare(s.size() - 4, 4, ".vtp") == 0;
-}
-
 /// Collects error messages of the pipeline, to report them once.
 void CollectError(vtkObject*, unsigned long, void* clientData, void* callData)
 {
@@ -358,7 +353,13 @@ vtkSmartPointer<vtkPolyData> LoadMesh(const std::string& file, std::vector<std::
   onError->SetCallback(CollectError);
   onError->SetClientData(&errors);
   vtkSmartPointer<vtkPolyData> mesh;
-  if (EndsWithVtp(file))
+  std::string error;
+  if (!treefiles::CheckInputFile(file, error))
+  {
+    errors.push_back(error);
+    return nullptr;
+  }
+  if (EndsWithNoCase(file, ".vtp"))
   {
     vtkNew<vtkXMLPolyDataReader> reader;
     reader->AddObserver(vtkCommand::ErrorEvent, onError);
@@ -514,7 +515,9 @@ int main(int argc, char* argv[])
   {
     for (const auto& e : errors)
     {
-      std::cerr << "tree-viewer: error: " << e << "\n";
+      // Each error starts with the file it is about.
+      std::cerr << "tree-viewer: error: " << (e.find(file) == std::string::npos ? file + ": " : "")
+                << e << "\n";
     }
     return 1;
   }
@@ -611,7 +614,7 @@ int main(int argc, char* argv[])
     j["posedFrames"] = viewer.PosedSteps;
     j["distinctTimes"] = viewer.Times.size();
     j["offscreen"] = offscreen;
-    std::cout << j.dump(2) << "\n";
+    std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   }
   else
   {
