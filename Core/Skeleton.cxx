@@ -379,6 +379,123 @@ bool Validate(const std::vector<SkeletonBranchInput>& in, int& numLevels, std::s
   return true;
 }
 
+/// The order of a branch's joints along the branch, whatever order the file listed them in
+/// (Xfrog's face order must not decide the tree): the file order when it already is a
+/// shortest path through them (its length equals the minimum spanning tree's), otherwise
+/// the longest path of that tree, with any joint off it placed beside its nearest joint on
+/// the path, before or after it along the path. O(n^2) for n joints, only when n >= 3.
+std::vector<int> ChainOrder(const std::vector<dvec3>& joints, bool& reordered)
+{
+  const int n = static_cast<int>(joints.size());
+  std::vector<int> order(static_cast<std::size_t>(n));
+  std::iota(order.begin(), order.end(), 0);
+  reordered = false;
+  if (n < 3)
+  {
+    return order;
+  }
+  // Prim's minimum spanning tree.
+  std::vector<double> best(static_cast<std::size_t>(n), Inf);
+  std::vector<int> link(static_cast<std::size_t>(n), -1);
+  std::vector<char> done(static_cast<std::size_t>(n), 0);
+  best[0] = 0.0;
+  double weight = 0.0;
+  for (int k = 0; k < n; ++k)
+  {
+    int u = -1;
+    for (int v = 0; v < n; ++v)
+    {
+      u = !done[v] && (u < 0 || best[v] < best[u]) ? v : u;
+    }
+    done[u] = 1;
+    weight += best[u];
+    for (int v = 0; v < n; ++v)
+    {
+      const double d = glm::distance(joints[u], joints[v]);
+      if (!done[v] && d < best[v])
+      {
+        best[v] = d;
+        link[v] = u;
+      }
+    }
+  }
+  double fileLength = 0.0;
+  for (int j = 1; j < n; ++j)
+  {
+    fileLength += glm::distance(joints[j - 1], joints[j]);
+  }
+  if (fileLength <= weight * (1.0 + 1e-9))
+  {
+    return order;
+  }
+  // The tree's longest path: the farthest joint from any joint, then the farthest from it.
+  std::vector<std::vector<int>> adjacent(static_cast<std::size_t>(n));
+  for (int v = 1; v < n; ++v)
+  {
+    adjacent[v].push_back(link[v]);
+    adjacent[link[v]].push_back(v);
+  }
+  auto farthest = [&](int from, std::vector<int>& parent)
+  {
+    std::vector<double> dist(static_cast<std::size_t>(n), -1.0);
+    parent.assign(static_cast<std::size_t>(n), -1);
+    std::vector<int> stack{ from };
+    dist[from] = 0.0;
+    int far = from;
+    while (!stack.empty())
+    {
+      const int u = stack.back();
+      stack.pop_back();
+      far = dist[u] > dist[far] ? u : far;
+      for (int v : adjacent[u])
+      {
+        if (dist[v] < 0.0)
+        {
+          dist[v] = dist[u] + glm::distance(joints[u], joints[v]);
+          parent[v] = u;
+          stack.push_back(v);
+        }
+      }
+    }
+    return far;
+  };
+  std::vector<int> parent;
+  const int a = farthest(0, parent);
+  const int b = farthest(a, parent);
+  std::vector<int> path;
+  for (int v = b; v >= 0; v = parent[v])
+  {
+    path.push_back(v);
+  }
+  // Joints off the path: beside the path joint their tree branch leaves from.
+  std::vector<double> key(static_cast<std::size_t>(n), -1.0);
+  for (std::size_t i = 0; i < path.size(); ++i)
+  {
+    key[path[i]] = static_cast<double>(i);
+  }
+  for (int v = 0; v < n; ++v)
+  {
+    if (key[v] >= 0.0)
+    {
+      continue;
+    }
+    int anchor = v;
+    while (key[anchor] < 0.0)
+    {
+      anchor = parent[anchor]; // parent leads towards a, the path's far end, through the path
+    }
+    const std::size_t i = static_cast<std::size_t>(key[anchor]);
+    const dvec3 along =
+      joints[path[std::min(i + 1, path.size() - 1)]] - joints[path[i > 0 ? i - 1 : 0]];
+    const double side = glm::dot(joints[v] - joints[anchor], along);
+    key[v] = key[anchor] +
+      (side >= 0.0 ? 0.25 : -0.25) * (1.0 - 1.0 / (2.0 + glm::distance(joints[v], joints[anchor])));
+  }
+  std::stable_sort(order.begin(), order.end(), [&key](int x, int y) { return key[x] < key[y]; });
+  reordered = true;
+  return order;
+}
+
 std::string Num(double v)
 {
   std::ostringstream s;
@@ -425,6 +542,7 @@ bool BuildSkeleton(const std::vector<SkeletonBranchInput>& input,
   std::vector<int> deduped;
   std::size_t removedJoints = 0;
   std::vector<std::vector<int>> byLevel(numLevels);
+  std::vector<int> reorderedBranches;
   for (std::size_t i = 0; i < n; ++i)
   {
     const SkeletonBranchInput& b = input[i];
@@ -434,8 +552,15 @@ bool BuildSkeleton(const std::vector<SkeletonBranchInput>& input,
     w.J.reserve(b.Joints.size());
     w.W.reserve(b.Joints.size());
     w.Src.reserve(b.Joints.size());
-    for (std::size_t j = 0; j < b.Joints.size(); ++j)
+    bool reordered = false;
+    const std::vector<int> chain = ChainOrder(b.Joints, reordered);
+    if (reordered)
     {
+      reorderedBranches.push_back(static_cast<int>(i));
+    }
+    for (const int jj : chain)
+    {
+      const auto j = static_cast<std::size_t>(jj);
       if (!w.J.empty() && glm::distance(w.J.back(), b.Joints[j]) <= tol)
       {
         w.W.back() = std::max(w.W.back(), b.Widths[j]);
@@ -450,6 +575,13 @@ bool BuildSkeleton(const std::vector<SkeletonBranchInput>& input,
       w.W.push_back(b.Widths[j]);
       w.Src.push_back(static_cast<int>(j));
     }
+  }
+  if (!reorderedBranches.empty())
+  {
+    skeleton.Warnings.push_back("the cross-sections of " +
+      std::to_string(reorderedBranches.size()) +
+      " branch(es) were not listed along the branch and were put in order: " +
+      NameList(input, reorderedBranches));
   }
   if (removedJoints > 0)
   {

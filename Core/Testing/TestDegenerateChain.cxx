@@ -808,3 +808,51 @@ TEST(DegenerateChain, MillionBranchLevel)
   EXPECT_LT(peak / branches, 16384.0);
 #endif
 }
+
+TEST(DegenerateChain, ShuffledSectionsGiveTheOrderedTree)
+{
+  // Squares listed in random order within each group: the face order must not decide the
+  // tree (issue 12). Same parents, joints, attach points and mesh as the ordered file.
+  for (const std::uint32_t seed : { 1u, 2u, 3u })
+  {
+    TreeGeneratorOptions o;
+    o.Seed = seed;
+    o.Levels = 4;
+    o.ChildrenPerBranch = { 5, 3, 2 };
+    const GeneratedTree tree = GenerateTree(o);
+    const ChainResult ordered = RunChain(XfrogObjText(tree, o), "ordered.obj", {});
+    o.ShuffleFaces = true;
+    const ChainResult shuffled = RunChain(XfrogObjText(tree, o), "shuffled.obj", {});
+    ASSERT_EQ(ordered.Stage, "done") << ordered.Error;
+    ASSERT_EQ(shuffled.Stage, "done") << shuffled.Error;
+    const double tol = 1e-9 * Diagonal(ordered.Mesh.Points);
+    ASSERT_EQ(ordered.Skel.Branches.size(), shuffled.Skel.Branches.size());
+    std::size_t differ = 0;
+    for (std::size_t b = 0; b < ordered.Skel.Branches.size(); ++b)
+    {
+      const SkeletonBranch& x = ordered.Skel.Branches[b];
+      const SkeletonBranch& y = shuffled.Skel.Branches[b];
+      EXPECT_EQ(x.Name, y.Name);
+      EXPECT_EQ(x.Parent, y.Parent) << x.Name;
+      EXPECT_LE(glm::distance(x.AttachPoint, y.AttachPoint), tol) << x.Name;
+      ASSERT_EQ(x.Joints.size(), y.Joints.size()) << x.Name;
+      for (std::size_t j = 0; j < x.Joints.size(); ++j)
+      {
+        differ += glm::distance(x.Joints[j], y.Joints[j]) <= tol ? 0 : 1;
+      }
+    }
+    EXPECT_EQ(differ, 0u) << "seed " << seed;
+    EXPECT_EQ(ordered.Mesh.Triangles.size(), shuffled.Mesh.Triangles.size()) << "seed " << seed;
+    // The reordering is reported; the ordered file needs none.
+    bool reported = false;
+    for (const std::string& w : shuffled.Skel.Warnings)
+    {
+      reported |= w.find("were put in order") != std::string::npos;
+    }
+    EXPECT_TRUE(reported);
+    for (const std::string& w : ordered.Skel.Warnings)
+    {
+      EXPECT_EQ(w.find("were put in order"), std::string::npos) << w;
+    }
+  }
+}
