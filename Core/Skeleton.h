@@ -4,6 +4,10 @@
  * @brief Bone hierarchy of a tree from its branch cross-sections (paper 3.1, no VTK).
  *
  * Decisions (the contract beyond the field comments):
+ * - Order: a branch's joints may come in any order (an Xfrog group's faces shuffled). When
+ *   the file order is not a shortest path through them (its length exceeds the minimum
+ *   spanning tree's), they are put in the order of that tree's longest path, joints off it
+ *   beside their nearest path joint; a warning names the branches.
  * - Joints closer than CoincidenceTolerance x (bounding-box diagonal of all joints) to the
  *   previous joint of the same branch are removed; the kept joint takes the wider width of the
  *   two (a duplicated square must not thin the branch). One summary warning names the branches.
@@ -50,8 +54,8 @@
 namespace treeremodel
 {
 
-/// What the skeleton needs of one branch: its cross-section centres and widths in
-/// any order along the branch (file order), and the level it belongs to.
+/// What the skeleton needs of one branch: its cross-section centres and widths (in any
+/// order, see "Order" above), and the level it belongs to.
 struct SkeletonBranchInput
 {
   std::string Name;
