@@ -372,6 +372,13 @@ private:
       }
     }
 
+    if (this->Options.Layout == SectionLayout::Tube &&
+      (this->Options.RingVertices != 4 || this->Options.TipEnd != TubeEnd::Open ||
+        this->Options.CapBase))
+    {
+      this->WriteRingTube(b);
+      return;
+    }
     const long long first = this->VertexCount + 1;
     for (const int j : this->Order)
     {
@@ -436,6 +443,118 @@ private:
     for (const auto& f : this->Faces)
     {
       this->WriteFace(f);
+    }
+  }
+
+  /// The tube layout with rings of RingVertices vertices on the circle of the joint's width
+  /// (diameter), its tip open, closed by an apex at the last joint (a cone: the last ring is
+  /// left out), by one polygon or by a centre fan, and its base open or capped.
+  void WriteRingTube(const GroundTruthBranch& b)
+  {
+    const int n = static_cast<int>(this->Order.size());
+    const int k = std::max(3, this->Options.RingVertices);
+    const bool apex = this->Options.TipEnd == TubeEnd::Apex && n >= 2;
+    const int rings = apex ? n - 1 : n;
+    const long long first = this->VertexCount + 1;
+    for (int r = 0; r < rings; ++r)
+    {
+      const auto j = static_cast<std::size_t>(this->Order[static_cast<std::size_t>(r)]);
+      // Four vertices make a square of side Width (Xfrog's); more or fewer lie on the circle
+      // of diameter Width.
+      const double radius = (k == 4 ? 0.5 * std::sqrt(2.0) : 0.5) * b.Widths[j];
+      const glm::dvec3 u = b.Sides[j], v = glm::cross(b.Tangents[j], b.Sides[j]);
+      for (int i = 0; i < k; ++i)
+      {
+        const double a = 2.0 * 3.14159265358979323846 * (i + 0.5) / k;
+        this->Text.Vertex(b.Joints[j] + radius * (std::cos(a) * u + std::sin(a) * v));
+      }
+    }
+    this->VertexCount += static_cast<long long>(rings) * k;
+    auto ring = [first, k](int r, int i)
+    { return first + static_cast<long long>(r) * k + (i % k); };
+    this->Faces.clear();
+    std::vector<std::vector<long long>> polygons;
+    for (int r = 0; r + 1 < rings; ++r)
+    {
+      for (int i = 0; i < k; ++i)
+      {
+        this->Faces.push_back({ ring(r, i), ring(r, i + 1), ring(r + 1, i + 1), ring(r + 1, i) });
+      }
+    }
+    // Ends: a point (apex or fan centre) joined to a ring by triangles, or one polygon.
+    auto point = [this](const glm::dvec3& p)
+    {
+      this->Text.Vertex(p);
+      return ++this->VertexCount;
+    };
+    auto fan = [&](int r, long long centre, bool outward)
+    {
+      for (int i = 0; i < k; ++i)
+      {
+        if (outward)
+        {
+          this->Faces.push_back({ ring(r, i), ring(r, i + 1), centre, 0 });
+        }
+        else
+        {
+          this->Faces.push_back({ ring(r, i + 1), ring(r, i), centre, 0 });
+        }
+      }
+    };
+    auto polygon = [&](int r, bool outward)
+    {
+      std::vector<long long> p;
+      for (int i = 0; i < k; ++i)
+      {
+        p.push_back(ring(r, outward ? i : k - i));
+      }
+      polygons.push_back(p);
+    };
+    const auto last = static_cast<std::size_t>(this->Order.back());
+    const auto firstJoint = static_cast<std::size_t>(this->Order.front());
+    if (apex)
+    {
+      fan(rings - 1, point(b.Joints[last]), true);
+    }
+    else if (this->Options.TipEnd == TubeEnd::CentreFan)
+    {
+      fan(rings - 1, point(b.Joints[last]), true);
+    }
+    else if (this->Options.TipEnd == TubeEnd::Polygon)
+    {
+      polygon(rings - 1, true);
+    }
+    if (this->Options.CapBase && rings >= 1)
+    {
+      if (k >= 5)
+      {
+        polygon(0, false);
+      }
+      else
+      {
+        fan(0, point(b.Joints[firstJoint]), false);
+      }
+    }
+    if (this->Options.ShuffleFaces)
+    {
+      for (std::size_t i = this->Faces.size(); i > 1; --i)
+      {
+        std::swap(this->Faces[i - 1],
+          this->Faces[static_cast<std::size_t>(this->Rng.Integer(0, static_cast<int>(i - 1)))]);
+      }
+    }
+    for (const auto& f : this->Faces)
+    {
+      this->WriteFace(f);
+    }
+    for (const auto& p : polygons)
+    {
+      this->Text.Raw("f");
+      for (const long long idx : p)
+      {
+        this->Text.Integer(this->Options.NegativeIndices ? idx - this->VertexCount - 1 : idx);
+      }
+      this->Text.EndLine();
     }
   }
 

@@ -28,6 +28,15 @@ enum class SectionLayout
   Arbaro         ///< one group per level, one smoothing group per branch, squares as quads
 };
 
+/// How the Tube layout closes a branch's tip.
+enum class TubeEnd
+{
+  Open,     ///< the last ring is the tube's edge
+  Apex,     ///< triangles to one vertex at the last joint (Arbaro's cone; no last ring)
+  Polygon,  ///< one polygon over the last ring
+  CentreFan ///< triangles to a centre vertex in the last ring's plane (a flat cap)
+};
+
 enum class NameStyle
 {
   Capitalized, ///< Trunk1, Branch12, Twig3, Shoot4, Sprig5
@@ -62,6 +71,12 @@ struct TreeGeneratorOptions
   bool DuplicateSomeSquares = false;
   bool SingleSquareTwigs = false; ///< a few lowest-level branches have one square
   bool NegativeIndices = false;   ///< write face indices relative (negative)
+  /// Tube layout: vertices per ring (3..12; 4 with the other two defaults writes the classic
+  /// tube). Other than 4, they lie on the circle of the joint's width (a diameter).
+  int RingVertices = 4;
+  TubeEnd TipEnd = TubeEnd::Open; ///< Tube layout: how each tip is closed
+  /// Tube layout: close each base too (a polygon for 5+ vertices a ring, else a centre fan).
+  bool CapBase = false;
   bool CrlfLineEnds = false;
 };
 

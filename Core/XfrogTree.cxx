@@ -501,7 +501,7 @@ public:
       {
         this->Square(cf, cn);
       }
-      else if (this->Verts.size() < 6 || !this->Tube(cf, cn))
+      else if (this->Verts.size() < 5 || !this->Tube(cf, cn))
       {
         const auto& lines = this->Mesh->FaceLine;
         const std::size_t f0 = static_cast<std::size_t>(cf[0]);
@@ -681,14 +681,25 @@ private:
   }
 
   /// Rings of an open tube: BFS layers from one boundary loop.
+  /// A tube of rings of k >= 3 vertices (Xfrog's tube form, Arbaro's stems, Blender's
+  /// branches): consecutive rings joined by faces. Each end may be open, closed by an apex
+  /// (triangles to one vertex: a cone tip, kept as a section of width 0), by a centre fan in
+  /// the last ring's plane (a flat cap: no section) or by one polygon of 5 or more vertices.
+  /// Rings are found as breadth-first layers from an open end (or, closed at both ends, from
+  /// an end polygon's ring or an apex), so face order does not matter.
   bool Tube(const Int32* cf, std::size_t cn)
   {
     const auto& fv = this->Mesh->FaceVertices;
     const std::size_t nv = this->Verts.size();
+    // Edge keys (low << 32 | high), shifted left by two: bit 0 marks an edge of a cap
+    // polygon (5+ vertices), bit 1 an edge of a triangle, so the faces of one edge still sort
+    // next to each other.
+    constexpr std::uint64_t VertexMask = 0xffffffffu;
     this->Edges.clear();
     for (std::size_t k = 0; k < cn; ++k)
     {
       const std::size_t b = this->FaceBegin(cf[k]), e = this->FaceEnd(cf[k]);
+      const std::uint64_t kind = e - b >= 5 ? 1 : (e - b == 3 ? 2 : 0);
       for (std::size_t i = b; i < e; ++i)
       {
         std::uint64_t x = static_cast<std::uint64_t>(this->Local[this->Loc(fv[i])]);
@@ -698,35 +709,48 @@ private:
         {
           return false;
         }
-        this->Edges.push_back(std::min(x, y) << 32 | std::max(x, y));
+        this->Edges.push_back((std::min(x, y) << 32 | std::max(x, y)) << 2 | kind);
       }
     }
     std::sort(this->Edges.begin(), this->Edges.end());
-    // Unique edges (CSR adjacency) and boundary edges (used by one face).
+    // Unique edges (CSR adjacency); boundary edges (one face); for ends closed by a polygon,
+    // cap edges (a polygon and another face); for a triangle ring's triangle caps, edges of
+    // one triangle and one quad.
     this->Degree.assign(nv + 1, 0);
-    this->BoundaryDegree.assign(nv, 0);
     this->Unique.clear();
     this->Boundary.clear();
+    std::vector<std::uint64_t>& capEdges = this->Caps;
+    std::vector<std::uint64_t>& triangleEdges = this->TriangleCaps;
+    capEdges.clear();
+    triangleEdges.clear();
     for (std::size_t i = 0; i < this->Edges.size();)
     {
-      std::size_t j = i;
-      while (j < this->Edges.size() && this->Edges[j] == this->Edges[i])
+      const std::uint64_t key = this->Edges[i] >> 2;
+      std::size_t j = i, polygons = 0, triangles = 0;
+      while (j < this->Edges.size() && (this->Edges[j] >> 2) == key)
       {
+        polygons += (this->Edges[j] & 1) ? 1 : 0;
+        triangles += (this->Edges[j] & 2) ? 1 : 0;
         ++j;
       }
       if (j - i > 2)
       {
         return false; // non-manifold
       }
-      const std::uint64_t e = this->Edges[i];
-      this->Unique.push_back(e);
-      ++this->Degree[(e >> 32) + 1];
-      ++this->Degree[(e & 0xffffffffu) + 1];
+      this->Unique.push_back(key);
+      ++this->Degree[(key >> 32) + 1];
+      ++this->Degree[(key & VertexMask) + 1];
       if (j - i == 1)
       {
-        this->Boundary.push_back(e);
-        ++this->BoundaryDegree[e >> 32];
-        ++this->BoundaryDegree[e & 0xffffffffu];
+        this->Boundary.push_back(key);
+      }
+      else if (polygons == 1)
+      {
+        capEdges.push_back(key);
+      }
+      else if (triangles == 1 && polygons == 0)
+      {
+        triangleEdges.push_back(key);
       }
       i = j;
     }
@@ -735,51 +759,107 @@ private:
     this->Fill.assign(this->Degree.begin(), this->Degree.end() - 1);
     for (const std::uint64_t e : this->Unique)
     {
-      const std::size_t a = e >> 32, b = e & 0xffffffffu;
+      const std::size_t a = e >> 32, b = e & VertexMask;
       this->Adj[this->Fill[a]++] = static_cast<Int32>(b);
       this->Adj[this->Fill[b]++] = static_cast<Int32>(a);
     }
-    // Seed loop: the boundary loop through the earliest boundary vertex.
-    std::size_t seed = nv;
+    // The loop of `edges` through its earliest vertex: nv when there is none, or when the
+    // edges do not form loops.
+    auto loopSeed = [&](const std::vector<std::uint64_t>& edges) -> std::size_t
+    {
+      this->BoundaryDegree.assign(nv, 0);
+      for (const std::uint64_t e : edges)
+      {
+        ++this->BoundaryDegree[e >> 32];
+        ++this->BoundaryDegree[e & VertexMask];
+      }
+      std::size_t seed = nv;
+      for (std::size_t v = 0; v < nv; ++v)
+      {
+        if (this->BoundaryDegree[v] != 0 && this->BoundaryDegree[v] != 2)
+        {
+          return nv;
+        }
+        seed = seed == nv && this->BoundaryDegree[v] == 2 ? v : seed;
+      }
+      return seed;
+    };
+    // Seed: an open end's boundary loop, else a cap polygon's ring.
+    if (!this->Boundary.empty())
+    {
+      const std::size_t seed = loopSeed(this->Boundary);
+      return seed != nv && this->TubeFrom(seed, this->Boundary, cf, cn);
+    }
+    if (const std::size_t seed = loopSeed(capEdges);
+        seed != nv && this->TubeFrom(seed, capEdges, cf, cn))
+    {
+      return true;
+    }
+    // Closed at both ends by apexes or centre fans: a vertex all of whose faces are triangles,
+    // the farthest from the middle first (a cone's tip), a few tries at most.
+    std::vector<char>& fanOnly = this->FanOnly;
+    fanOnly.assign(nv, 1);
+    for (std::size_t k = 0; k < cn; ++k)
+    {
+      const std::size_t b = this->FaceBegin(cf[k]), e = this->FaceEnd(cf[k]);
+      for (std::size_t i = b; i < e && e - b != 3; ++i)
+      {
+        fanOnly[static_cast<std::size_t>(this->Local[this->Loc(fv[i])])] = 0;
+      }
+    }
+    glm::dvec3 mean(0.0);
     for (std::size_t v = 0; v < nv; ++v)
     {
-      if (this->BoundaryDegree[v] != 0 && this->BoundaryDegree[v] != 2)
-      {
-        return false;
-      }
-      if (seed == nv && this->BoundaryDegree[v] == 2)
-      {
-        seed = v;
-      }
+      mean += this->Point(this->Verts[v]) / static_cast<double>(nv);
     }
-    if (seed == nv)
+    std::vector<std::pair<double, std::size_t>> poles;
+    for (std::size_t v = 0; v < nv; ++v)
     {
-      return false; // closed surface
+      if (fanOnly[v] && this->Degree[v + 1] - this->Degree[v] >= 3)
+      {
+        poles.push_back({ -glm::distance(this->Point(this->Verts[v]), mean), v });
+      }
     }
+    std::sort(poles.begin(), poles.end());
+    for (std::size_t i = 0; i < poles.size() && i < 4; ++i)
+    {
+      if (this->TubeFrom(poles[i].second, {}, cf, cn))
+      {
+        return true;
+      }
+    }
+    // A ring of three closed at both ends by single triangles.
+    const std::size_t seed = loopSeed(triangleEdges);
+    return seed != nv && this->TubeFrom(seed, triangleEdges, cf, cn);
+  }
+
+  /// Tube() from a seed: the loop through `seed` along `loop` edges, or the single vertex
+  /// `seed` (an apex) when `loop` is empty.
+  bool TubeFrom(std::size_t seed,
+    const std::vector<std::uint64_t>& loop,
+    const Int32* cf,
+    std::size_t cn)
+  {
+    const auto& fv = this->Mesh->FaceVertices;
+    const std::size_t nv = this->Verts.size();
     this->Dist.assign(nv, -1);
     this->Queue.clear();
     this->Queue.push_back(static_cast<Int32>(seed));
     this->Dist[seed] = 0;
-    for (std::size_t h = 0; h < this->Queue.size(); ++h)
+    for (std::size_t h = 0; h < this->Queue.size() && !loop.empty(); ++h)
     {
-      // flood along boundary edges only
+      // flood along the loop's edges only
       const std::size_t v = static_cast<std::size_t>(this->Queue[h]);
       for (std::size_t i = this->Degree[v]; i < this->Degree[v + 1]; ++i)
       {
         const std::size_t w = static_cast<std::size_t>(this->Adj[i]);
         const std::uint64_t key = static_cast<std::uint64_t>(std::min(v, w)) << 32 | std::max(v, w);
-        if (this->Dist[w] < 0 &&
-          std::binary_search(this->Boundary.begin(), this->Boundary.end(), key))
+        if (this->Dist[w] < 0 && std::binary_search(loop.begin(), loop.end(), key))
         {
           this->Dist[w] = 0;
           this->Queue.push_back(static_cast<Int32>(w));
         }
       }
-    }
-    const std::size_t k = this->Queue.size();
-    if (k < 3 || nv % k != 0)
-    {
-      return false;
     }
     for (std::size_t h = 0; h < this->Queue.size(); ++h)
     {
@@ -794,29 +874,50 @@ private:
         }
       }
     }
-    const std::size_t layers = nv / k;
-    if (layers < 2 || this->Queue.size() != nv ||
-      static_cast<std::size_t>(this->Dist[static_cast<std::size_t>(this->Queue.back())]) + 1 !=
-        layers)
+    if (this->Queue.size() != nv)
     {
       return false;
     }
-    // BFS order is layer order, so equal sizes mean the queue splits into rings.
-    for (std::size_t l = 0; l < layers; ++l)
+    // Layers in BFS order: [apex] ring ... ring [apex], every ring of the same size k >= 3.
+    std::vector<std::size_t>& start = this->LayerStart;
+    start.assign(1, 0);
+    for (std::size_t i = 1; i < nv; ++i)
     {
-      for (std::size_t i = l * k; i < (l + 1) * k; ++i)
+      if (this->Dist[static_cast<std::size_t>(this->Queue[i])] !=
+        this->Dist[static_cast<std::size_t>(this->Queue[i - 1])])
       {
-        if (static_cast<std::size_t>(this->Dist[static_cast<std::size_t>(this->Queue[i])]) != l)
-        {
-          return false;
-        }
+        start.push_back(i);
+      }
+    }
+    start.push_back(nv);
+    const std::size_t layers = start.size() - 1;
+    auto size = [&start](std::size_t l) { return start[l + 1] - start[l]; };
+    const bool firstApex = size(0) == 1;
+    const bool lastApex = layers > 1 && size(layers - 1) == 1;
+    const std::size_t ringBegin = firstApex ? 1 : 0, ringEnd = layers - (lastApex ? 1 : 0);
+    if (ringEnd <= ringBegin || ringEnd - ringBegin + (firstApex ? 1 : 0) + (lastApex ? 1 : 0) < 2)
+    {
+      return false;
+    }
+    const std::size_t k = size(ringBegin);
+    if (k < 3)
+    {
+      return false;
+    }
+    for (std::size_t l = ringBegin; l < ringEnd; ++l)
+    {
+      if (size(l) != k)
+      {
+        return false;
       }
     }
     const std::size_t first = this->Secs.size();
-    for (std::size_t l = 0; l < layers; ++l)
+    std::vector<Int32>& sectionOf = this->LayerSection;
+    sectionOf.assign(layers, -1);
+    for (std::size_t l = ringBegin; l < ringEnd; ++l)
     {
       // Walk the ring along same-layer edges: it must be one closed loop.
-      const Int32* layer = this->Queue.data() + l * k;
+      const Int32* layer = this->Queue.data() + start[l];
       this->Ordered.assign(1, layer[0]);
       Int32 prev = -1, cur = layer[0];
       for (std::size_t step = 1; step <= k; ++step)
@@ -828,7 +929,8 @@ private:
              ++i)
         {
           const Int32 w = this->Adj[i];
-          if (static_cast<std::size_t>(this->Dist[static_cast<std::size_t>(w)]) == l)
+          if (static_cast<std::size_t>(this->Dist[static_cast<std::size_t>(w)]) ==
+            static_cast<std::size_t>(this->Dist[static_cast<std::size_t>(layer[0])]))
           {
             ++sameLayer;
             if (w != prev && next < 0)
@@ -839,19 +941,19 @@ private:
         }
         if (sameLayer != 2 || next < 0)
         {
-          return false;
+          return this->DropSections(first);
         }
         if (step == k)
         {
           if (next != layer[0])
           {
-            return false;
+            return this->DropSections(first);
           }
           break;
         }
         if (next == layer[0])
         {
-          return false;
+          return this->DropSections(first);
         }
         this->Ordered.push_back(next);
         prev = cur;
@@ -867,12 +969,53 @@ private:
       s.Center /= static_cast<double>(k);
       s.Width = RingWidth(this->Ring, s.Center);
       s.Normal = UnitOrZero(NewellSum(this->Ring.data(), k), s.Width);
+      sectionOf[l] = static_cast<Int32>(this->Secs.size() - first);
       this->Secs.push_back(s);
     }
-    // A face belongs to the ring of its lowest layer (the last ring has none);
-    // counting sort keeps file order within a ring.
+    // An apex off the neighbouring ring's plane is a cone tip: the branch's end, width 0. One
+    // in that plane (a centre fan) is a flat cap: its ring already ends the branch.
+    for (const std::size_t l : { std::size_t(0), layers - 1 })
+    {
+      if (size(l) != 1 || sectionOf[l] >= 0)
+      {
+        continue;
+      }
+      const std::size_t ringLayer = l == 0 ? ringBegin : ringEnd - 1;
+      const CrossSection& ring = this->Secs[first + static_cast<std::size_t>(sectionOf[ringLayer])];
+      const glm::dvec3 apex =
+        this->Point(this->Verts[static_cast<std::size_t>(this->Queue[start[l]])]);
+      const double height = std::fabs(glm::dot(apex - ring.Center, ring.Normal));
+      if (glm::length(ring.Normal) > 0.0 && height <= 0.1 * ring.Width)
+      {
+        sectionOf[l] = sectionOf[ringLayer];
+        continue;
+      }
+      CrossSection tipSection;
+      tipSection.Center = apex;
+      tipSection.Width = 0.0;
+      tipSection.Normal = ring.Normal;
+      sectionOf[l] = static_cast<Int32>(this->Secs.size() - first);
+      if (l == 0)
+      {
+        // A cone at the start: its tip comes first along the tube.
+        this->Secs.push_back(tipSection);
+        std::rotate(this->Secs.begin() + first, this->Secs.end() - 1, this->Secs.end());
+        for (std::size_t m = 1; m < layers; ++m)
+        {
+          sectionOf[m] += sectionOf[m] >= 0 ? 1 : 0;
+        }
+        sectionOf[0] = 0;
+      }
+      else
+      {
+        this->Secs.push_back(tipSection);
+      }
+    }
+    // A face belongs to the section of its lowest layer (the last ring has none, unless an
+    // apex follows it); counting sort keeps file order within a section.
+    const std::size_t sections = this->Secs.size() - first;
     this->Keep.resize(cn);
-    this->Fill.assign(layers + 1, 0);
+    this->Fill.assign(sections + 1, 0);
     for (std::size_t f = 0; f < cn; ++f)
     {
       std::size_t l = layers - 1;
@@ -882,15 +1025,16 @@ private:
           static_cast<std::size_t>(
             this->Dist[static_cast<std::size_t>(this->Local[this->Loc(fv[i])])]));
       }
-      this->Keep[f] = static_cast<Int32>(l);
-      ++this->Fill[l + 1];
+      const Int32 section = sectionOf[l];
+      this->Keep[f] = section;
+      ++this->Fill[static_cast<std::size_t>(section) + 1];
     }
     const std::size_t base = this->Faces.size();
-    for (std::size_t l = 0; l < layers; ++l)
+    for (std::size_t l = 0; l < sections; ++l)
     {
-      CrossSection& s = this->Secs[first + l];
-      s.FaceBegin = static_cast<std::uint32_t>(base + this->Fill[l]);
-      s.FaceCount = static_cast<std::uint32_t>(this->Fill[l + 1]);
+      CrossSection& sec = this->Secs[first + l];
+      sec.FaceBegin = static_cast<std::uint32_t>(base + this->Fill[l]);
+      sec.FaceCount = static_cast<std::uint32_t>(this->Fill[l + 1]);
       this->Fill[l + 1] += this->Fill[l];
     }
     this->Faces.resize(base + cn);
@@ -899,6 +1043,13 @@ private:
       this->Faces[base + this->Fill[static_cast<std::size_t>(this->Keep[f])]++] = cf[f];
     }
     return true;
+  }
+
+  /// Undoes the sections a failed TubeFrom() added; returns false.
+  bool DropSections(std::size_t first)
+  {
+    this->Secs.resize(first);
+    return false;
   }
 
   /// The branch's sections are Secs[secBase, end); `base`: where the branch
@@ -1036,7 +1187,10 @@ private:
   std::vector<Int32> Comp, CompFaces, Verts, Adj, Dist, Queue, Ordered, SortIdx, Keep;
   std::vector<std::size_t> CompStart, Fill, Degree;
   std::vector<int> BoundaryDegree;
-  std::vector<std::uint64_t> Edges, Unique, Boundary;
+  std::vector<std::uint64_t> Edges, Unique, Boundary, Caps, TriangleCaps;
+  std::vector<char> FanOnly;
+  std::vector<std::size_t> LayerStart;
+  std::vector<Int32> LayerSection;
   std::vector<glm::dvec3> Ring, Pts;
 };
 

@@ -856,3 +856,83 @@ TEST(DegenerateChain, ShuffledSectionsGiveTheOrderedTree)
     }
   }
 }
+
+TEST(DegenerateChain, TubesOfAnyRingSizeAndEndForm)
+{
+  // Rings of 3 to 12 vertices, tips open, closed by an apex (Arbaro's cone), a polygon or a
+  // centre fan, bases open or capped (issue 12): the same skeleton as the ground truth.
+  const std::pair<TubeEnd, const char*> ends[] = { { TubeEnd::Open, "open" },
+    { TubeEnd::Apex, "apex" },
+    { TubeEnd::Polygon, "polygon" },
+    { TubeEnd::CentreFan, "fan" } };
+  for (int k = 3; k <= 12; ++k)
+  {
+    for (const auto& [end, endName] : ends)
+    {
+      for (const bool capBase : { false, true })
+      {
+        if (end == TubeEnd::Polygon && k == 4 && capBase)
+        {
+          continue; // a quad cap is a quad: nothing tells it from the tube's own faces
+        }
+        TreeGeneratorOptions o;
+        o.Seed = static_cast<std::uint32_t>(k);
+        o.Levels = 3;
+        o.ChildrenPerBranch = { 3, 2 };
+        o.SectionsPerBranch = 5;
+        o.Layout = SectionLayout::Tube;
+        o.RingVertices = k;
+        o.TipEnd = end;
+        o.CapBase = capBase;
+        o.ShuffleFaces = k % 2 == 0;
+        const GeneratedTree tree = GenerateTree(o);
+        const std::string what =
+          std::to_string(k) + "-rings-" + endName + (capBase ? "-capped" : "");
+        ChainOptions unsimplified; // so that every branch keeps its tip
+        unsimplified.Simplify = false;
+        const ChainResult r = RunChain(XfrogObjText(tree, o), what + ".obj", unsimplified);
+        ExpectWorks(r, what);
+        if (r.Stage != "done")
+        {
+          continue;
+        }
+        ASSERT_EQ(r.Tree.Branches.size(), tree.Branches.size()) << what;
+        const double extent = Diagonal(r.Mesh.Points);
+        for (const SkeletonBranch& b : r.Skel.Branches)
+        {
+          const GroundTruthBranch* truth = nullptr;
+          for (const GroundTruthBranch& g : tree.Branches)
+          {
+            truth = g.Name == b.Name ? &g : truth;
+          }
+          ASSERT_NE(truth, nullptr) << what << ": " << b.Name;
+          // The tip is the last joint (the apex, or the last ring's centre).
+          EXPECT_LE(
+            glm::distance(b.Joints.back(), truth->Joints.back()), 1e-5 * extent) // float positions
+            << what << ": " << b.Name;
+          EXPECT_LE(glm::distance(b.Joints.front(), truth->Joints.front()), 1e-5 * extent)
+            << what << ": " << b.Name;
+          if (b.Parent >= 0)
+          {
+            const std::string& parentName = r.Skel.Branches[b.Parent].Name;
+            EXPECT_EQ(parentName, tree.Branches[truth->Parent].Name) << what << ": " << b.Name;
+            EXPECT_LE(glm::distance(b.AttachPoint, truth->AttachPoint),
+              0.1 * tree.Branches[truth->Parent].Widths.front())
+              << what << ": " << b.Name;
+          }
+        }
+        // One cross-section per ground-truth joint: the apex is a section, a flat cap none.
+        std::size_t sections = 0, truthJoints = 0;
+        for (const XfrogBranch& b : r.Tree.Branches)
+        {
+          sections += b.Sections.size();
+        }
+        for (const GroundTruthBranch& g : tree.Branches)
+        {
+          truthJoints += g.Joints.size();
+        }
+        EXPECT_EQ(sections, truthJoints) << what;
+      }
+    }
+  }
+}

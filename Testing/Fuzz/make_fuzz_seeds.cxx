@@ -76,6 +76,19 @@ int main(int argc, char** argv)
   o.DuplicateSomeSquares = true;
   o.Leaves = true;
   write("tube-duplicates-leaves", o);
+  // Tubes of other ring sizes and closed ends (Arbaro's cones, Blender's polygons and fans).
+  const std::pair<int, treeremodel::TubeEnd> tubes[] = { { 3, treeremodel::TubeEnd::Apex },
+    { 6, treeremodel::TubeEnd::Polygon },
+    { 8, treeremodel::TubeEnd::CentreFan } };
+  for (const auto& [ring, end] : tubes)
+  {
+    o = small(3);
+    o.Layout = L::Tube;
+    o.RingVertices = ring;
+    o.TipEnd = end;
+    o.CapBase = ring == 8;
+    write("tube-ring" + std::to_string(ring), o);
+  }
   // QSM tables in each format, plain and with every oddity (the QSM fuzzer's seeds; the
   // others read them as garbage OBJ, which is fine too).
   using F = treeremodel::QSMWriteFormat;
