@@ -337,9 +337,17 @@ public:
         this->Text.Integer(static_cast<long long>(i + 1));
         this->Text.EndLine();
       }
-      else
+      else if (this->Options.Grouping == BranchGrouping::PerBranch)
       {
         this->Text.Line("g " + b.Name);
+        this->Text.Line("usemtl bark");
+      }
+      else if (i == 0)
+      {
+        if (this->Options.Grouping == BranchGrouping::OneObject)
+        {
+          this->Text.Line("o tree");
+        }
         this->Text.Line("usemtl bark");
       }
       this->WriteBranch(b);
@@ -571,8 +579,11 @@ private:
     const glm::dvec3 t = b.Tangents.back();
     const glm::dvec3 s = b.Sides.back();
     const double n0 = 0.05 * size, n1 = 1.05 * size, w = 0.35 * size;
-    this->Text.Line("g Leaf" + std::to_string(number));
-    this->Text.Line("usemtl leaf");
+    if (this->Options.Grouping == BranchGrouping::PerBranch)
+    {
+      this->Text.Line("g Leaf" + std::to_string(number));
+      this->Text.Line("usemtl leaf");
+    }
     this->Text.Vertex(tip + n0 * t - w * s);
     this->Text.Vertex(tip + n0 * t + w * s);
     this->Text.Vertex(tip + n1 * t + w * s);

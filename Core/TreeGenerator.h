@@ -37,6 +37,14 @@ enum class TubeEnd
   CentreFan ///< triangles to a centre vertex in the last ring's plane (a flat cap)
 };
 
+/// How branches are told apart in the file.
+enum class BranchGrouping
+{
+  PerBranch, ///< a group per branch (Xfrog), or per level with smoothing groups (Arbaro)
+  None,      ///< no `g` or `o` at all: each branch is its own connected tube
+  OneObject  ///< `o tree` for everything, leaves mixed in (Blender)
+};
+
 enum class NameStyle
 {
   Capitalized, ///< Trunk1, Branch12, Twig3, Shoot4, Sprig5
@@ -77,6 +85,8 @@ struct TreeGeneratorOptions
   TubeEnd TipEnd = TubeEnd::Open; ///< Tube layout: how each tip is closed
   /// Tube layout: close each base too (a polygon for 5+ vertices a ring, else a centre fan).
   bool CapBase = false;
+  /// None and OneObject need the Tube layout (a branch is then one connected piece).
+  BranchGrouping Grouping = BranchGrouping::PerBranch;
   bool CrlfLineEnds = false;
 };
 

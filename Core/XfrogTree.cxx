@@ -1414,12 +1414,100 @@ private:
         this->Inputs.push_back(b);
       }
     }
-    if (this->Inputs.empty())
+    if (this->Inputs.empty() && !this->Pieces(start, byGroup, leaf))
     {
       error = this->File + ": no branch groups (expected groups named <Level><N>, e.g. Branch12)";
       return false;
     }
     return true;
+  }
+
+  /// No group names a branch (no groups at all, or one object for the whole tree, as Blender
+  /// writes): each connected piece of the groups that are not leaves is a branch, named
+  /// `<group>/<N>`; pieces that are no tube go to the leaves (Sections), levels come from the
+  /// geometry (Levels). False when there is nothing to split.
+  bool Pieces(const std::vector<std::size_t>& start,
+    const std::vector<Int32>& byGroup,
+    const std::vector<char>& leaf)
+  {
+    const ObjMesh& m = this->Mesh;
+    const std::size_t ng = m.GroupNames.size();
+    const std::size_t nv = m.Positions.size() / 3;
+    std::vector<Int32> parent(nv);
+    std::iota(parent.begin(), parent.end(), 0);
+    auto find = [&parent](Int32 v)
+    {
+      while (parent[static_cast<std::size_t>(v)] != v)
+      {
+        v = parent[static_cast<std::size_t>(v)] =
+          parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(v)])];
+      }
+      return v;
+    };
+    const auto& fv = m.FaceVertices;
+    for (std::size_t g = 0; g < ng; ++g)
+    {
+      for (std::size_t k = start[g]; k < start[g + 1] && !leaf[g]; ++k)
+      {
+        const Int32 f = byGroup[k];
+        const Int32 a = find(fv[this->FaceBegin(f)]);
+        for (std::size_t c = this->FaceBegin(f) + 1; c < this->FaceEnd(f); ++c)
+        {
+          const Int32 b = find(fv[c]);
+          if (a != b)
+          {
+            parent[static_cast<std::size_t>(b)] = a;
+          }
+        }
+      }
+    }
+    for (std::size_t g = 0; g < ng; ++g)
+    {
+      if (leaf[g] || start[g] == start[g + 1])
+      {
+        continue;
+      }
+      // The group's faces by piece, pieces in order of their first face.
+      std::vector<std::pair<Int32, Int32>> byPiece; // (piece order, face)
+      std::unordered_map<Int32, Int32> order;
+      for (std::size_t k = start[g]; k < start[g + 1]; ++k)
+      {
+        const Int32 f = byGroup[k];
+        const Int32 root = find(fv[this->FaceBegin(f)]);
+        const auto it = order.emplace(root, static_cast<Int32>(order.size())).first;
+        byPiece.emplace_back(it->second, f);
+      }
+      std::stable_sort(byPiece.begin(),
+        byPiece.end(),
+        [](const auto& x, const auto& y) { return x.first < y.first; });
+      const std::string& name = m.GroupNames[g];
+      for (std::size_t k = 0; k < byPiece.size();)
+      {
+        const Int32 piece = byPiece[k].first;
+        XfrogBranch& out = this->Tree.Branches.emplace_back();
+        out.Name = name + "/" + std::to_string(piece + 1);
+        out.Number = piece + 1;
+        BranchInput b;
+        b.Group = &name;
+        b.FaceBegin = this->BranchFaces.size();
+        for (; k < byPiece.size() && byPiece[k].first == piece; ++k)
+        {
+          this->BranchFaces.push_back(byPiece[k].second);
+          this->LeafFace[static_cast<std::size_t>(byPiece[k].second)] = 0;
+        }
+        b.FaceEnd = this->BranchFaces.size();
+        this->Inputs.push_back(b);
+      }
+    }
+    // The warnings that sent these groups to the leaves no longer hold.
+    auto& w = this->Tree.Warnings;
+    w.erase(std::remove_if(w.begin(),
+              w.end(),
+              [](const std::string& x)
+              { return x.find("is neither a leaf nor named <Level><N>") != std::string::npos; }),
+      w.end());
+    this->PieceMode = !this->Inputs.empty();
+    return this->PieceMode;
   }
 
   bool Sections(std::string& error)
@@ -1448,6 +1536,7 @@ private:
     std::vector<char> failed(nt, 0);
     this->SectionFirst.assign(nb, 0);
     this->SectionCount.assign(nb, 0);
+    this->PieceLeaf.assign(nb, 0);
     auto run = [&](std::size_t t)
     {
       SectionWorker& worker = this->Workers[t];
@@ -1464,8 +1553,29 @@ private:
         XfrogBranch& out = this->Tree.Branches[b];
         this->BranchWorker[b] = static_cast<Int32>(t);
         this->SectionFirst[b] = worker.Secs.size();
+        const std::size_t faces = in.FaceEnd - in.FaceBegin;
+        if (this->PieceMode && PieceVertices(in) <= 4)
+        {
+          this->PieceLeaf[b] = 1; // a card: no branch is one square
+          continue;
+        }
         if (!worker.BranchSections(in, this->BranchFaces.data() + in.FaceBegin, b, out, errors[t]))
         {
+          if (this->PieceMode && faces <= 64)
+          {
+            // A small piece that is no tube: a leaf (a card, a leaf with a stalk).
+            worker.Secs.resize(this->SectionFirst[b]);
+            this->PieceLeaf[b] = 1;
+            errors[t].clear();
+            continue;
+          }
+          if (this->PieceMode)
+          {
+            errors[t] = this->File + ":" + this->FaceLine(this->BranchFaces[in.FaceBegin]) + ": '" +
+              *in.Group + "' holds no cross-sections or tubes (piece " +
+              std::to_string(out.Number) + ", " + std::to_string(faces) +
+              " faces, is one welded surface): give each branch its own tube or group";
+          }
           failed[t] = 1;
           return;
         }
@@ -1498,13 +1608,79 @@ private:
       }
       worker.Warnings.clear();
     }
+    if (this->PieceMode && !this->DropLeafPieces(error))
+    {
+      return false;
+    }
     // The workers' tables are complete: the views stay valid until GatherFaces.
-    for (std::size_t b = 0; b < nb; ++b)
+    for (std::size_t b = 0; b < this->Inputs.size(); ++b)
     {
       this->Tree.Branches[b].Sections =
         SectionList(this->Workers[static_cast<std::size_t>(this->BranchWorker[b])].Secs.data() +
             this->SectionFirst[b],
           this->SectionCount[b]);
+    }
+    return true;
+  }
+
+  /// Distinct vertices of a piece.
+  std::size_t PieceVertices(const BranchInput& in) const
+  {
+    std::vector<Int32> v;
+    for (std::size_t k = in.FaceBegin; k < in.FaceEnd && v.size() <= 8; ++k)
+    {
+      for (std::size_t c = this->FaceBegin(this->BranchFaces[k]);
+           c < this->FaceEnd(this->BranchFaces[k]);
+           ++c)
+      {
+        if (std::find(v.begin(), v.end(), this->Mesh.FaceVertices[c]) == v.end())
+        {
+          v.push_back(this->Mesh.FaceVertices[c]);
+        }
+      }
+    }
+    return v.size();
+  }
+
+  /// Piece mode: the pieces Sections found to be leaves leave the branch list for the leaves.
+  bool DropLeafPieces(std::string& error)
+  {
+    std::size_t kept = 0, leaves = 0;
+    for (std::size_t b = 0; b < this->Inputs.size(); ++b)
+    {
+      if (this->PieceLeaf[b])
+      {
+        for (std::size_t k = this->Inputs[b].FaceBegin; k < this->Inputs[b].FaceEnd; ++k)
+        {
+          this->LeafFace[static_cast<std::size_t>(this->BranchFaces[k])] = 1;
+        }
+        ++leaves;
+        continue;
+      }
+      if (kept != b)
+      {
+        this->Inputs[kept] = this->Inputs[b];
+        this->Tree.Branches[kept] = std::move(this->Tree.Branches[b]);
+        this->SectionFirst[kept] = this->SectionFirst[b];
+        this->SectionCount[kept] = this->SectionCount[b];
+        this->BranchWorker[kept] = this->BranchWorker[b];
+      }
+      ++kept;
+    }
+    if (kept == 0)
+    {
+      error = this->File + ": no piece is a tube of rings: nothing to read as branches";
+      return false;
+    }
+    this->Inputs.resize(kept);
+    this->Tree.Branches.resize(kept);
+    this->SectionFirst.resize(kept);
+    this->SectionCount.resize(kept);
+    this->BranchWorker.resize(kept);
+    if (leaves > 0)
+    {
+      this->Tree.Warnings.push_back(std::to_string(kept) + " connected pieces read as branches, " +
+        std::to_string(leaves) + " small ones as leaves (the file names no branch groups)");
     }
     return true;
   }
@@ -1571,8 +1747,135 @@ private:
     return s;
   }
 
+  /// Piece mode: the hierarchy from the geometry. The widest piece is the trunk; each other
+  /// piece, widest first, hangs from the piece nearest to either of its ends among those
+  /// already placed (all wider), and its level is its depth. Given level names name the
+  /// depths. Nearest section centres through a logarithmic set of k-d trees (pieces are
+  /// added in width order), so the whole is O(n log^2 n).
+  bool PieceLevels(std::string& error)
+  {
+    auto& branches = this->Tree.Branches;
+    const std::size_t n = branches.size();
+    std::vector<double> width(n);
+    for (std::size_t b = 0; b < n; ++b)
+    {
+      width[b] = MaxWidth(branches[b]);
+    }
+    std::vector<std::size_t> rank(n);
+    std::iota(rank.begin(), rank.end(), 0);
+    std::stable_sort(rank.begin(),
+      rank.end(),
+      [&width](std::size_t x, std::size_t y) { return width[x] > width[y]; });
+    struct Bucket
+    {
+      std::vector<glm::dvec3> Points;
+      std::vector<double> Widths;
+      std::vector<Int32> Owners;
+      std::size_t Pieces = 0;
+      PointGrid Grid;
+    };
+    std::vector<Bucket> buckets;
+    std::vector<int> depth(n, 0);
+    int maxDepth = 0;
+    for (std::size_t r = 0; r < n; ++r)
+    {
+      const std::size_t b = rank[r];
+      const SectionList& secs = branches[b].Sections;
+      if (r > 0 && !secs.empty())
+      {
+        // Probes at each end and half a width beyond it along the branch: a child starts on
+        // or inside its parent, so the probe beyond its root end lies in the parent, nearer its
+        // centre line than any sibling starting beside it. The score is the distance to a
+        // candidate's surface (its sampled centre line minus half its width there).
+        const CrossSection& a = secs.front();
+        const CrossSection& z = secs.back();
+        const glm::dvec3 along = z.Center - a.Center;
+        const double length = glm::length(along);
+        const glm::dvec3 t = length > 0.0 ? along / length : glm::dvec3(0.0);
+        const glm::dvec3 probes[4] = { a.Center,
+          a.Center - 0.5 * std::max(a.Width, z.Width) * t,
+          z.Center,
+          z.Center + 0.5 * std::max(a.Width, z.Width) * t };
+        double best = std::numeric_limits<double>::infinity();
+        Int32 parent = static_cast<Int32>(rank[0]);
+        for (const glm::dvec3& probe : probes)
+        {
+          for (const Bucket& bucket : buckets)
+          {
+            double d = 0.0;
+            const Int32 i = bucket.Grid.Nearest(probe, d);
+            const double score =
+              i >= 0 ? d - 0.5 * bucket.Widths[static_cast<std::size_t>(i)] : best;
+            if (i >= 0 && score < best)
+            {
+              best = score;
+              parent = bucket.Owners[static_cast<std::size_t>(i)];
+            }
+          }
+        }
+        depth[b] = depth[static_cast<std::size_t>(parent)] + 1;
+        maxDepth = std::max(maxDepth, depth[b]);
+      }
+      // The piece's centre line, sampled at most half a width apart (sections of a long
+      // trunk can be far apart: their centres alone would lose it to a nearby twig).
+      Bucket added;
+      for (std::size_t k = 0; k < secs.size(); ++k)
+      {
+        added.Points.push_back(secs[k].Center);
+        added.Widths.push_back(secs[k].Width);
+        added.Owners.push_back(static_cast<Int32>(b));
+        if (k + 1 < secs.size())
+        {
+          const CrossSection& x = secs[k];
+          const CrossSection& y = secs[k + 1];
+          const double w = std::max(1e-12, 0.5 * std::min(x.Width, y.Width));
+          const int steps = std::min(16, static_cast<int>(glm::distance(x.Center, y.Center) / w));
+          for (int i = 1; i < steps; ++i)
+          {
+            const double f = static_cast<double>(i) / steps;
+            added.Points.push_back(x.Center + f * (y.Center - x.Center));
+            added.Widths.push_back(x.Width + f * (y.Width - x.Width));
+            added.Owners.push_back(static_cast<Int32>(b));
+          }
+        }
+      }
+      added.Pieces = 1;
+      while (!buckets.empty() && buckets.back().Pieces == added.Pieces)
+      {
+        Bucket& last = buckets.back();
+        added.Points.insert(added.Points.end(), last.Points.begin(), last.Points.end());
+        added.Widths.insert(added.Widths.end(), last.Widths.begin(), last.Widths.end());
+        added.Owners.insert(added.Owners.end(), last.Owners.begin(), last.Owners.end());
+        added.Pieces += last.Pieces;
+        buckets.pop_back();
+      }
+      added.Grid.Build(added.Points);
+      buckets.push_back(std::move(added));
+    }
+    std::vector<std::string> names;
+    for (int d = 0; d <= maxDepth; ++d)
+    {
+      names.push_back(static_cast<std::size_t>(d) < this->Options.LevelNames.size()
+          ? this->Options.LevelNames[static_cast<std::size_t>(d)]
+          : (d == 0 ? std::string("Trunk") : "Level" + std::to_string(d)));
+    }
+    for (std::size_t b = 0; b < n; ++b)
+    {
+      branches[b].Level = depth[b];
+      branches[b].LevelName = names[static_cast<std::size_t>(depth[b])];
+    }
+    this->Tree.LevelNames = names;
+    this->Tree.LevelsInferred = this->Options.LevelNames.empty();
+    (void)error;
+    return true;
+  }
+
   bool Levels(std::string& error)
   {
+    if (this->PieceMode)
+    {
+      return this->PieceLevels(error);
+    }
     auto& branches = this->Tree.Branches;
     if (!this->Options.LevelNames.empty())
     {
@@ -1943,6 +2246,8 @@ private:
   std::vector<Int32> NewIndex;    // branch index before sorting -> after
   std::vector<Int32> BranchFaces;
   std::vector<char> LeafFace;
+  bool PieceMode = false;      // branches are connected pieces (see Pieces)
+  std::vector<char> PieceLeaf; // per input in piece mode: a leaf, not a branch
 
   std::vector<SectionWorker> Workers; // per thread, from Sections()
   std::vector<Int32> BranchWorker;    // branch index before sorting -> its worker

@@ -27,6 +27,7 @@
 #include <cstdlib>
 #include <limits>
 #include <numeric>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -935,4 +936,102 @@ TEST(DegenerateChain, TubesOfAnyRingSizeAndEndForm)
       }
     }
   }
+}
+
+TEST(DegenerateChain, ConnectedPiecesWithoutGroups)
+{
+  // No groups at all, or one object for the whole tree with the leaves mixed in (Blender):
+  // each connected tube is a branch, its parent and level come from the geometry, small
+  // pieces are leaves (issue 12). The same hierarchy as the ground truth.
+  const std::pair<BranchGrouping, const char*> groupings[] = {
+    { BranchGrouping::None, "no-groups" }, { BranchGrouping::OneObject, "one-object" }
+  };
+  for (const auto& [grouping, groupingName] : groupings)
+  {
+    for (const int k : { 4, 8 })
+    {
+      for (const TubeEnd end : { TubeEnd::Open, TubeEnd::Apex })
+      {
+        TreeGeneratorOptions o;
+        o.Seed = static_cast<std::uint32_t>(10 + k);
+        o.Levels = 3;
+        o.ChildrenPerBranch = { 4, 3 };
+        o.SectionsPerBranch = 5;
+        o.Layout = SectionLayout::Tube;
+        o.RingVertices = k;
+        o.TipEnd = end;
+        o.Grouping = grouping;
+        o.Leaves = true;
+        const GeneratedTree tree = GenerateTree(o);
+        const std::string what = std::string(groupingName) + "-" + std::to_string(k) +
+          (end == TubeEnd::Apex ? "-apex" : "-open");
+        ChainOptions unsimplified;
+        unsimplified.Simplify = false;
+        const ChainResult r = RunChain(XfrogObjText(tree, o), what + ".obj", unsimplified);
+        ExpectWorks(r, what);
+        if (r.Stage != "done")
+        {
+          continue;
+        }
+        ASSERT_EQ(r.Skel.Branches.size(), tree.Branches.size()) << what;
+        // Pieces are numbered in file order, as the generator writes the branches.
+        auto truthOf = [&tree](const std::string& name)
+        {
+          const std::size_t slash = name.rfind('/');
+          const long number = slash == std::string::npos ? 0 : std::stol(name.substr(slash + 1));
+          return number >= 1 && number <= static_cast<long>(tree.Branches.size())
+            ? static_cast<int>(number - 1)
+            : -1;
+        };
+        for (const SkeletonBranch& b : r.Skel.Branches)
+        {
+          const int t = truthOf(b.Name);
+          ASSERT_GE(t, 0) << what << ": " << b.Name;
+          const GroundTruthBranch& g = tree.Branches[static_cast<std::size_t>(t)];
+          EXPECT_EQ(b.Level, g.Level) << what << ": " << b.Name;
+          if (b.Parent >= 0)
+          {
+            EXPECT_EQ(truthOf(r.Skel.Branches[b.Parent].Name), g.Parent) << what << ": " << b.Name;
+            EXPECT_LE(glm::distance(b.AttachPoint, g.AttachPoint),
+              0.1 * tree.Branches[static_cast<std::size_t>(g.Parent)].Widths.front())
+              << what << ": " << b.Name;
+          }
+        }
+        // The leaf cards went to the leaves, each on its branch.
+        std::set<std::int32_t> leaves(r.Tree.LeafId.begin(), r.Tree.LeafId.end());
+        EXPECT_EQ(leaves.size(), tree.NumLeaves) << what;
+      }
+    }
+  }
+}
+
+TEST(DegenerateChain, WeldedSurfaceIsRefusedNamingTheObject)
+{
+  // One surface for the whole tree (a laser-scan mesher's): no per-branch pieces.
+  std::string text = "o scan\n";
+  const int rings = 30, k = 8;
+  for (int r = 0; r < rings; ++r)
+  {
+    for (int i = 0; i < k; ++i)
+    {
+      const double a = 6.283185307179586 * i / k, radius = 1.0 + 0.5 * std::sin(0.7 * r * i);
+      text += "v " + std::to_string(radius * std::cos(a)) + " " + std::to_string(0.3 * r) + " " +
+        std::to_string(radius * std::sin(a) + 0.2 * (i % 3)) + "\n";
+    }
+  }
+  // Faces that join ring r to ring r + 1 and, across, ring r + 2: not a tube of rings.
+  for (int r = 0; r + 2 < rings; ++r)
+  {
+    for (int i = 0; i < k; ++i)
+    {
+      const int a = r * k + i + 1, b = r * k + (i + 1) % k + 1;
+      text += "f " + std::to_string(a) + " " + std::to_string(b) + " " +
+        std::to_string(b + k + (i % 2 ? k : 0)) + "\n";
+    }
+  }
+  const ChainResult r = RunChain(text, "scan.obj", {});
+  EXPECT_NE(r.Stage, "done");
+  EXPECT_NE(r.Error.find("scan.obj:"), std::string::npos) << r.Error;
+  EXPECT_NE(r.Error.find("'scan'"), std::string::npos) << r.Error;
+  EXPECT_NE(r.Error.find("holds no cross-sections or tubes"), std::string::npos) << r.Error;
 }
