@@ -72,8 +72,99 @@ public:
     return best;
   }
 
+  /// Per-point weights and keys for NearestScored (after Build, in the points' order).
+  void SetWeightsAndKeys(const std::vector<double>& weights, const std::vector<Int32>& keys)
+  {
+    this->ItemWeight.resize(this->Items.size());
+    this->ItemKey.resize(this->Items.size());
+    for (std::size_t k = 0; k < this->Items.size(); ++k)
+    {
+      this->ItemWeight[k] = weights[static_cast<std::size_t>(this->Items[k].Id)];
+      this->ItemKey[k] = keys[static_cast<std::size_t>(this->Items[k].Id)];
+    }
+    if (!this->Nodes.empty())
+    {
+      this->Summarise(0);
+    }
+  }
+
+  /// The point minimising (distance - weight) among those whose key is below `keyLimit`, or
+  /// -1; `score` gets that minimum. Subtrees are pruned by their largest weight and smallest
+  /// key, so narrow or excluded parts of the set cost little.
+  Int32 NearestScored(const glm::dvec3& q, Int32 keyLimit, double& score) const
+  {
+    score = std::numeric_limits<double>::infinity();
+    Int32 best = -1;
+    if (!this->Nodes.empty())
+    {
+      const double p[3] = { q.x, q.y, q.z };
+      this->SearchScored(0, p, keyLimit, score, best);
+    }
+    return best;
+  }
+
 private:
   static constexpr Int32 LeafSize = 8;
+
+  void Summarise(Int32 id)
+  {
+    Node& n = this->Nodes[static_cast<std::size_t>(id)];
+    n.MaxWeight = 0.0;
+    n.MinKey = std::numeric_limits<Int32>::max();
+    if (n.Left < 0)
+    {
+      for (Int32 k = n.Begin; k < n.End; ++k)
+      {
+        n.MaxWeight = std::max(n.MaxWeight, this->ItemWeight[static_cast<std::size_t>(k)]);
+        n.MinKey = std::min(n.MinKey, this->ItemKey[static_cast<std::size_t>(k)]);
+      }
+      return;
+    }
+    this->Summarise(n.Left);
+    this->Summarise(n.Right);
+    const Node& l = this->Nodes[static_cast<std::size_t>(n.Left)];
+    const Node& r = this->Nodes[static_cast<std::size_t>(n.Right)];
+    Node& m = this->Nodes[static_cast<std::size_t>(id)];
+    m.MaxWeight = std::max(l.MaxWeight, r.MaxWeight);
+    m.MinKey = std::min(l.MinKey, r.MinKey);
+  }
+
+  void SearchScored(Int32 id, const double* q, Int32 keyLimit, double& score, Int32& best) const
+  {
+    const Node& n = this->Nodes[static_cast<std::size_t>(id)];
+    if (n.MinKey >= keyLimit)
+    {
+      return;
+    }
+    if (n.Left < 0)
+    {
+      for (Int32 k = n.Begin; k < n.End; ++k)
+      {
+        const Item& it = this->Items[static_cast<std::size_t>(k)];
+        if (this->ItemKey[static_cast<std::size_t>(k)] >= keyLimit)
+        {
+          continue;
+        }
+        const double dx = it.P[0] - q[0], dy = it.P[1] - q[1], dz = it.P[2] - q[2];
+        const double s =
+          std::sqrt(dx * dx + dy * dy + dz * dz) - this->ItemWeight[static_cast<std::size_t>(k)];
+        if (s < score || (s == score && it.Id < best))
+        {
+          score = s;
+          best = it.Id;
+        }
+      }
+      return;
+    }
+    const double diff = q[n.Axis] - n.Split;
+    const Int32 nearSide = diff < 0.0 ? n.Left : n.Right;
+    const Int32 farSide = diff < 0.0 ? n.Right : n.Left;
+    this->SearchScored(nearSide, q, keyLimit, score, best);
+    if (std::fabs(diff) - this->Nodes[static_cast<std::size_t>(farSide)].MaxWeight <= score)
+    {
+      this->SearchScored(farSide, q, keyLimit, score, best);
+    }
+  }
 
   struct Item
   {
@@ -87,6 +178,8 @@ private:
     Int32 Left, Right; // children, -1 for a leaf
     int Axis;
     double Split;
+    double MaxWeight = 0.0; // of the subtree (NearestScored)
+    Int32 MinKey = 0;
   };
 
   struct Box
@@ -99,7 +192,7 @@ private:
   Int32 BuildNode(Int32 begin, Int32 end, const Box& box)
   {
     const Int32 id = static_cast<Int32>(this->Nodes.size());
-    this->Nodes.push_back(Node{ begin, end, -1, -1, 0, 0.0 });
+    this->Nodes.push_back(Node{ begin, end, -1, -1, 0, 0.0, 0.0, 0 });
     if (end - begin <= LeafSize)
     {
       return id;
@@ -156,6 +249,8 @@ private:
 
   std::vector<Item> Items;
   std::vector<Node> Nodes;
+  std::vector<double> ItemWeight; // per item (in Items order), for NearestScored only
+  std::vector<Int32> ItemKey;
 };
 
 double Median(std::vector<double> v)
@@ -1748,10 +1843,9 @@ private:
   }
 
   /// Piece mode: the hierarchy from the geometry. The widest piece is the trunk; each other
-  /// piece, widest first, hangs from the piece nearest to either of its ends among those
-  /// already placed (all wider), and its level is its depth. Given level names name the
-  /// depths. Nearest section centres through a logarithmic set of k-d trees (pieces are
-  /// added in width order), so the whole is O(n log^2 n).
+  /// piece hangs from the wider piece whose surface is nearest to either of its ends, and its
+  /// level is its depth. Given level names name the depths. One k-d tree over the sampled
+  /// centre lines, searched for the nearest surface among the wider pieces.
   bool PieceLevels(std::string& error)
   {
     auto& branches = this->Tree.Branches;
@@ -1766,64 +1860,24 @@ private:
     std::stable_sort(rank.begin(),
       rank.end(),
       [&width](std::size_t x, std::size_t y) { return width[x] > width[y]; });
-    struct Bucket
-    {
-      std::vector<glm::dvec3> Points;
-      std::vector<double> Widths;
-      std::vector<Int32> Owners;
-      std::size_t Pieces = 0;
-      PointGrid Grid;
-    };
-    std::vector<Bucket> buckets;
-    std::vector<int> depth(n, 0);
-    int maxDepth = 0;
+    std::vector<std::size_t> rankOf(n);
     for (std::size_t r = 0; r < n; ++r)
     {
-      const std::size_t b = rank[r];
+      rankOf[rank[r]] = r;
+    }
+    // Every piece's centre line, sampled at most half a width apart (sections of a long trunk
+    // can be far apart: their centres alone would lose it to a nearby twig), in one k-d tree.
+    std::vector<glm::dvec3> points;
+    std::vector<double> halfWidth;
+    std::vector<Int32> owner;
+    for (std::size_t b = 0; b < n; ++b)
+    {
       const SectionList& secs = branches[b].Sections;
-      if (r > 0 && !secs.empty())
-      {
-        // Probes at each end and half a width beyond it along the branch: a child starts on
-        // or inside its parent, so the probe beyond its root end lies in the parent, nearer its
-        // centre line than any sibling starting beside it. The score is the distance to a
-        // candidate's surface (its sampled centre line minus half its width there).
-        const CrossSection& a = secs.front();
-        const CrossSection& z = secs.back();
-        const glm::dvec3 along = z.Center - a.Center;
-        const double length = glm::length(along);
-        const glm::dvec3 t = length > 0.0 ? along / length : glm::dvec3(0.0);
-        const glm::dvec3 probes[4] = { a.Center,
-          a.Center - 0.5 * std::max(a.Width, z.Width) * t,
-          z.Center,
-          z.Center + 0.5 * std::max(a.Width, z.Width) * t };
-        double best = std::numeric_limits<double>::infinity();
-        Int32 parent = static_cast<Int32>(rank[0]);
-        for (const glm::dvec3& probe : probes)
-        {
-          for (const Bucket& bucket : buckets)
-          {
-            double d = 0.0;
-            const Int32 i = bucket.Grid.Nearest(probe, d);
-            const double score =
-              i >= 0 ? d - 0.5 * bucket.Widths[static_cast<std::size_t>(i)] : best;
-            if (i >= 0 && score < best)
-            {
-              best = score;
-              parent = bucket.Owners[static_cast<std::size_t>(i)];
-            }
-          }
-        }
-        depth[b] = depth[static_cast<std::size_t>(parent)] + 1;
-        maxDepth = std::max(maxDepth, depth[b]);
-      }
-      // The piece's centre line, sampled at most half a width apart (sections of a long
-      // trunk can be far apart: their centres alone would lose it to a nearby twig).
-      Bucket added;
       for (std::size_t k = 0; k < secs.size(); ++k)
       {
-        added.Points.push_back(secs[k].Center);
-        added.Widths.push_back(secs[k].Width);
-        added.Owners.push_back(static_cast<Int32>(b));
+        points.push_back(secs[k].Center);
+        halfWidth.push_back(0.5 * secs[k].Width);
+        owner.push_back(static_cast<Int32>(b));
         if (k + 1 < secs.size())
         {
           const CrossSection& x = secs[k];
@@ -1833,24 +1887,76 @@ private:
           for (int i = 1; i < steps; ++i)
           {
             const double f = static_cast<double>(i) / steps;
-            added.Points.push_back(x.Center + f * (y.Center - x.Center));
-            added.Widths.push_back(x.Width + f * (y.Width - x.Width));
-            added.Owners.push_back(static_cast<Int32>(b));
+            points.push_back(x.Center + f * (y.Center - x.Center));
+            halfWidth.push_back(0.5 * (x.Width + f * (y.Width - x.Width)));
+            owner.push_back(static_cast<Int32>(b));
           }
         }
       }
-      added.Pieces = 1;
-      while (!buckets.empty() && buckets.back().Pieces == added.Pieces)
+    }
+    std::vector<Int32> ownerRank(owner.size());
+    for (std::size_t i = 0; i < owner.size(); ++i)
+    {
+      ownerRank[i] = static_cast<Int32>(rankOf[static_cast<std::size_t>(owner[i])]);
+    }
+    PointGrid grid;
+    grid.Build(points);
+    grid.SetWeightsAndKeys(halfWidth, ownerRank);
+    // Parents do not depend on one another: found on every core, then depths in width order.
+    std::vector<Int32> parentOf(n, static_cast<Int32>(rank[0]));
+    auto findParents = [&](std::size_t from, std::size_t to)
+    {
+      for (std::size_t r = std::max<std::size_t>(from, 1); r < to; ++r)
       {
-        Bucket& last = buckets.back();
-        added.Points.insert(added.Points.end(), last.Points.begin(), last.Points.end());
-        added.Widths.insert(added.Widths.end(), last.Widths.begin(), last.Widths.end());
-        added.Owners.insert(added.Owners.end(), last.Owners.begin(), last.Owners.end());
-        added.Pieces += last.Pieces;
-        buckets.pop_back();
+        const std::size_t b = rank[r];
+        const SectionList& secs = branches[b].Sections;
+        if (secs.empty())
+        {
+          continue;
+        }
+        // A probe half a width beyond each end along the piece: a child starts on or inside
+        // its parent, so the probe beyond its root lies in the parent, nearer the parent's
+        // centre line than any sibling starting beside it. The score is the distance to a
+        // wider piece's surface (its sampled centre line less half its width there).
+        const CrossSection& first = secs.front();
+        const CrossSection& last = secs.back();
+        const glm::dvec3 along = last.Center - first.Center;
+        const double length = glm::length(along);
+        const glm::dvec3 t = length > 0.0 ? along / length : glm::dvec3(0.0);
+        const double reach = 0.5 * std::max(first.Width, last.Width);
+        const glm::dvec3 probes[2] = { first.Center - reach * t, last.Center + reach * t };
+        double best = std::numeric_limits<double>::infinity();
+        for (const glm::dvec3& probe : probes)
+        {
+          double score = 0.0;
+          const Int32 i = grid.NearestScored(probe, static_cast<Int32>(r), score);
+          if (i >= 0 && score < best)
+          {
+            best = score;
+            parentOf[b] = owner[static_cast<std::size_t>(i)];
+          }
+        }
       }
-      added.Grid.Build(added.Points);
-      buckets.push_back(std::move(added));
+    };
+    const std::size_t threads = std::max<std::size_t>(
+      1, std::min<std::size_t>(std::thread::hardware_concurrency(), n / 2048));
+    std::vector<std::thread> pool;
+    for (std::size_t t = 1; t < threads; ++t)
+    {
+      pool.emplace_back(findParents, n * t / threads, n * (t + 1) / threads);
+    }
+    findParents(0, n / threads);
+    for (std::thread& t : pool)
+    {
+      t.join();
+    }
+    std::vector<int> depth(n, 0);
+    int maxDepth = 0;
+    for (std::size_t r = 1; r < n; ++r)
+    {
+      const std::size_t b = rank[r];
+      depth[b] = depth[static_cast<std::size_t>(parentOf[b])] + 1;
+      maxDepth = std::max(maxDepth, depth[b]);
     }
     std::vector<std::string> names;
     for (int d = 0; d <= maxDepth; ++d)
