@@ -458,6 +458,9 @@ public:
   /// Sections of the branches done by this worker, in branch order (one flat
   /// array instead of one per branch: far fewer allocations and page faults).
   LargeVector<CrossSection> Secs;
+  /// Faces of the small pieces of branch groups that are leaves (see BranchSections).
+  std::vector<Int32> LeafFaces;
+  static constexpr std::size_t MaxLeafPieceFaces = 16;
   /// (branch index, message) in branch order.
   std::vector<std::pair<std::size_t, std::string>> Warnings;
 
@@ -598,6 +601,13 @@ public:
       }
       else if (this->Verts.size() < 5 || !this->Tube(cf, cn))
       {
+        if (cn <= MaxLeafPieceFaces)
+        {
+          // A small piece that is no square and no tube: a leaf card or a leaf with its
+          // stalk, in the branch's own group (Blender's birch puts them there).
+          this->LeafFaces.insert(this->LeafFaces.end(), cf, cf + cn);
+          continue;
+        }
         const auto& lines = this->Mesh->FaceLine;
         const std::size_t f0 = static_cast<std::size_t>(cf[0]);
         error = *this->File + ":" + (f0 < lines.size() ? std::to_string(lines[f0]) : "?") +
@@ -1703,7 +1713,31 @@ private:
       }
       worker.Warnings.clear();
     }
-    if (this->PieceMode && !this->DropLeafPieces(error))
+    std::size_t leafPieceFaces = 0;
+    for (SectionWorker& worker : this->Workers)
+    {
+      for (const Int32 f : worker.LeafFaces)
+      {
+        this->LeafFace[static_cast<std::size_t>(f)] = 1;
+      }
+      leafPieceFaces += worker.LeafFaces.size();
+      worker.LeafFaces.clear();
+    }
+    if (leafPieceFaces > 0 && !this->PieceMode)
+    {
+      this->Tree.Warnings.push_back(std::to_string(leafPieceFaces) +
+        " face(s) of small pieces in branch groups that are no square or tube were read as leaves");
+    }
+    bool emptyBranches = false;
+    for (std::size_t b = 0; b < nb; ++b)
+    {
+      if (this->SectionCount[b] == 0)
+      {
+        this->PieceLeaf[b] = 1; // every piece of it was a leaf
+        emptyBranches = true;
+      }
+    }
+    if ((this->PieceMode || emptyBranches) && !this->DropLeafPieces(error))
     {
       return false;
     }
@@ -1774,8 +1808,10 @@ private:
     this->BranchWorker.resize(kept);
     if (leaves > 0)
     {
-      this->Tree.Warnings.push_back(std::to_string(kept) + " connected pieces read as branches, " +
-        std::to_string(leaves) + " small ones as leaves (the file names no branch groups)");
+      this->Tree.Warnings.push_back(this->PieceMode
+          ? std::to_string(kept) + " connected pieces read as branches, " + std::to_string(leaves) +
+            " small ones as leaves (the file names no branch groups)"
+          : std::to_string(leaves) + " branch group(s) held only leaf pieces: read as leaves");
     }
     return true;
   }

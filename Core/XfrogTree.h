@@ -102,7 +102,13 @@ struct XfrogTreeOptions
   /// Level prefixes root first (e.g. {"Trunk","Branch","Twig"}); empty = infer.
   std::vector<std::string> LevelNames;
   /// Case-insensitive substrings marking non-branch groups.
-  std::vector<std::string> LeafPatterns{ "leaf", "needle", "flower", "blossom", "frond" };
+  std::vector<std::string> LeafPatterns{ "leaf",
+    "leaves",
+    "needle",
+    "flower",
+    "blossom",
+    "frond",
+    "foliage" }; // Blender names its leaf object "leaves"
 };
 
 /// Split "Branch12" -> ("Branch", 12). Returns false if the name has no trailing

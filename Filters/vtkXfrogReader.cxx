@@ -341,7 +341,7 @@ vtkXfrogReader::vtkXfrogReader()
 {
   this->SetNumberOfInputPorts(0);
   this->SetNumberOfOutputPorts(2);
-  this->SetLeafPatterns("leaf,needle,flower,blossom,frond");
+  this->SetLeafPatterns("leaf,leaves,needle,flower,blossom,frond,foliage");
 }
 
 //------------------------------------------------------------------------------

@@ -61,7 +61,7 @@ public:
   ///@{
   /**
    * Comma separated, case-insensitive substrings of group names that are not
-   * branches. Default: "leaf,needle,flower,blossom,frond".
+   * branches. Default: "leaf,leaves,needle,flower,blossom,frond,foliage".
    */
   vtkSetStringMacro(LeafPatterns);
   vtkGetStringMacro(LeafPatterns);

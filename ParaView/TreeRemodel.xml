@@ -19,7 +19,7 @@
           Empty: inferred from the file.</Documentation>
       </StringVectorProperty>
       <StringVectorProperty name="LeafPatterns" command="SetLeafPatterns" number_of_elements="1"
-                            default_values="leaf,needle,flower,blossom,frond">
+                            default_values="leaf,leaves,needle,flower,blossom,frond,foliage">
         <Documentation>Comma separated, case-insensitive substrings of non-branch group names.</Documentation>
       </StringVectorProperty>
       <IntVectorProperty name="NumberOfThreads" command="SetNumberOfThreads"

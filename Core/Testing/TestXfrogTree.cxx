@@ -353,20 +353,36 @@ TEST(XfrogTree, TubeForm)
   EXPECT_NEAR(branch[2].Width, 0.4, 1e-6);
 }
 
-TEST(XfrogTree, BadComponents)
+TEST(XfrogTree, SmallPiecesThatAreNoSectionAreLeaves)
 {
+  // Issue 12: a small piece that is no square and no tube (a card, a leaf with a stalk) is a
+  // leaf, even inside a branch's group; a group left with no section is no branch.
+  auto build = [](const std::string& text, XfrogTree& tree)
   {
-    // a lone triangle
+    const ObjMesh mesh = ParseText(text);
+    std::string error;
+    EXPECT_TRUE(BuildXfrogTree(mesh, "t.obj", {}, tree, error)) << error;
+  };
+  {
+    // a square and a lone triangle: the square is Branch3's section, the triangle a leaf
     ObjWriter w = SmallTree();
     w.Group("Branch3");
-    w.Square(glm::dvec3(5, 0, 0), 0.1, 1, false);
-    w.Face({ w.Count - 3, w.Count - 2, w.Count - 1 });
-    const std::string error = BuildError(w.Text);
-    const std::string line = std::to_string(std::count(w.Text.begin(), w.Text.end(), '\n'));
-    EXPECT_NE(error.find("t.obj:" + line + ": group 'Branch3'"), std::string::npos) << error;
+    w.Square(glm::dvec3(5, 0, 0), 0.1, 1, true);
+    w.Square(glm::dvec3(5, 0.5, 0), 0.1, 1, true);
+    w.Vertex(glm::dvec3(6, 0, 0));
+    w.Vertex(glm::dvec3(6.1, 0, 0));
+    w.Vertex(glm::dvec3(6, 0.1, 0));
+    w.Face({ w.Count - 2, w.Count - 1, w.Count });
+    XfrogTree tree;
+    build(w.Text, tree);
+    ASSERT_EQ(tree.Branches.size(), 4u);
+    EXPECT_EQ(tree.LeafFaces.size(), 1u);
+    EXPECT_EQ(Names(tree), (std::vector<std::string>{ "Trunk1", "Branch1", "Branch2", "Branch3" }));
+    EXPECT_EQ(tree.Branches.back().Sections.size(), 2u);
   }
   {
-    // a tube whose rings differ in size: 4 then 5 vertices
+    // a tube whose rings differ in size (4 then 5 vertices) and one big polygon: Branch3 holds
+    // only leaf pieces, so it is no branch
     ObjWriter w = SmallTree();
     w.Group("Branch3");
     const long a = w.Count + 1;
@@ -382,20 +398,55 @@ TEST(XfrogTree, BadComponents)
     w.Face({ a + 1, a + 2, a + 6, a + 5 });
     w.Face({ a + 2, a + 3, a + 7, a + 6 });
     w.Face({ a + 3, a, a + 4, a + 8, a + 7 });
-    const std::string error = BuildError(w.Text);
-    EXPECT_NE(error.find("group 'Branch3'"), std::string::npos) << error;
-  }
-  {
-    // one big polygon
-    ObjWriter w = SmallTree();
-    w.Group("Branch3");
     for (int j = 0; j < 6; ++j)
     {
-      w.Vertex(glm::dvec3(std::cos(j), 0, std::sin(j)));
+      w.Vertex(glm::dvec3(std::cos(j), 3, std::sin(j)));
     }
     w.Face({ w.Count - 5, w.Count - 4, w.Count - 3, w.Count - 2, w.Count - 1, w.Count });
-    EXPECT_NE(BuildError(w.Text).find("group 'Branch3'"), std::string::npos);
+    XfrogTree tree;
+    build(w.Text, tree);
+    for (const XfrogBranch& b : tree.Branches)
+    {
+      EXPECT_NE(b.Name, "Branch3") << b.Sections.size() << " sections";
+    }
+    EXPECT_EQ(tree.Branches.size(), 3u);
+    EXPECT_EQ(tree.LeafFaces.size(), 5u);
+    bool warned = false;
+    for (const std::string& warning : tree.Warnings)
+    {
+      warned |= warning.find("read as leaves") != std::string::npos;
+    }
+    EXPECT_TRUE(warned);
   }
+}
+
+TEST(XfrogTree, BadComponents)
+{
+  // A large piece that is no tube of equal rings is an error naming the group and line.
+  ObjWriter w = SmallTree();
+  w.Group("Branch3");
+  const long a = w.Count + 1;
+  for (int r = 0; r < 6; ++r)
+  {
+    for (int j = 0; j < 4 + (r % 2); ++j)
+    {
+      w.Vertex(glm::dvec3(j, r, 5));
+    }
+  }
+  // Rings alternate 4 and 5 vertices: joined by triangles to the next ring's first vertex.
+  long start = a;
+  for (int r = 0; r + 1 < 6; ++r)
+  {
+    const int k = 4 + (r % 2), next = 4 + ((r + 1) % 2);
+    for (int j = 0; j < k; ++j)
+    {
+      w.Face({ start + j, start + (j + 1) % k, start + k + (j % next) });
+    }
+    start += k;
+  }
+  const std::string error = BuildError(w.Text);
+  EXPECT_NE(error.find("group 'Branch3'"), std::string::npos) << error;
+  EXPECT_NE(error.find("neither a square nor a tube"), std::string::npos) << error;
 }
 
 TEST(XfrogTree, ArbaroForm)

@@ -14,7 +14,7 @@ LoadPlugin(plugin_path, remote=False, ns=globals())
 
 # Independent count: groups named <Level><N> that are not leaves.
 groups = set()
-leaf = re.compile(r"leaf|needle|flower|blossom|frond", re.I)
+leaf = re.compile(r"leaf|leaves|needle|flower|blossom|frond|foliage", re.I)
 with open(sample) as f:
     for line in f:
         if line.startswith("g "):
