@@ -11,8 +11,8 @@ set(classes
 
 vtk_module_add_module(TreeRemodel::Filters
   CLASSES ${classes}
-  SOURCES SkeletonArrays.cxx TreeRefinementParameters.cxx
-  PRIVATE_HEADERS SkeletonArrays.h TreeRefinementParameters.h)
+  SOURCES SkeletonArrays.cxx TreeDataValidation.cxx TreeRefinementParameters.cxx
+  PRIVATE_HEADERS SkeletonArrays.h TreeDataValidation.h TreeRefinementParameters.h)
 vtk_module_link(TreeRemodel::Filters PRIVATE TreeRemodelCore)
 # vtkTreeRefinement.h and vtkTreeTessellationMapper.h hold a
 # treeremodel::refine::Parameters (Core/RefinementParameters.h: no VTK, no GLM), so

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "SkeletonArrays.h"
+#include "TreeDataValidation.h"
 
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
@@ -211,6 +212,12 @@ bool SkeletonFromPolyData(vtkPolyData* input, Skeleton& skeleton, std::string& e
     error = "skeleton input must hold only line cells (one per bone)";
     return false;
   }
+  // A saved skeleton is hostile input too: its line ids are followed below.
+  if (!ValidateRemodelledTree(input, TreePoints | TreeCells, error))
+  {
+    error = "skeleton input: " + error;
+    return false;
+  }
 
   skeleton.Bones.resize(static_cast<std::size_t>(nbones));
   std::vector<std::array<vtkIdType, 2>> ends(static_cast<std::size_t>(nbones));
@@ -244,6 +251,18 @@ bool SkeletonFromPolyData(vtkPolyData* input, Skeleton& skeleton, std::string& e
       error = "bone " + std::to_string(i) + " refers to a missing branch or parent bone";
       return false;
     }
+  }
+
+  // ParentBoneId becomes the mesh's BoneParent, which poses follow from the roots.
+  BoneTable hierarchy;
+  for (const Bone& bone : skeleton.Bones)
+  {
+    hierarchy.Parent.push_back(bone.ParentBone);
+  }
+  if (ParentFirstOrder(hierarchy).size() != skeleton.Bones.size())
+  {
+    error = "ParentBoneId has a cycle (a bone is its own ancestor)";
+    return false;
   }
 
   skeleton.Branches.resize(static_cast<std::size_t>(nb));

@@ -15,6 +15,7 @@
 
 #include "BoneAnimation.h"
 #include "SkeletonArrays.h"
+#include "TreeDataValidation.h"
 
 #include <string>
 #include <vector>
@@ -62,31 +63,28 @@ int vtkSkinDeformer::RequestData(vtkInformation*,
     output->ShallowCopy(input);
     return 1;
   }
+  // What the skinning follows: every bone id of a point, the poses of every bone.
+  std::string error;
+  if (!treeremodel::ValidateRemodelledTree(input,
+        treeremodel::TreePoints | treeremodel::TreePointBones | treeremodel::TreeNormals |
+          treeremodel::TreeBonePose,
+        error))
+  {
+    vtkErrorMacro(<< "Invalid input: " << error << ".");
+    output->Initialize();
+    return 0;
+  }
   vtkDataArray* start = fd->GetArray("BoneStart");
   vtkDataArray* end = fd->GetArray("BoneEnd");
   vtkDataArray* ids = input->GetPointData()->GetArray("BoneIds");
   vtkDataArray* weights = input->GetPointData()->GetArray("BoneWeights");
-  if (!start || !end || start->GetNumberOfComponents() != 3 || end->GetNumberOfComponents() != 3 ||
-    end->GetNumberOfTuples() != start->GetNumberOfTuples())
-  {
-    vtkErrorMacro(<< "Input has no bone table (BoneStart, BoneEnd); run vtkBranchWrapper first.");
-    return 0;
-  }
   const vtkIdType numPoints = input->GetNumberOfPoints();
-  if (!ids || !weights || ids->GetNumberOfComponents() != 4 ||
-    weights->GetNumberOfComponents() != 4 || ids->GetNumberOfTuples() != numPoints ||
-    weights->GetNumberOfTuples() != numPoints)
-  {
-    vtkErrorMacro(<< "Input has no point BoneIds and BoneWeights (4 each); run vtkSkinWeighter "
-                     "first.");
-    return 0;
-  }
   std::vector<treeremodel::BonePose> poses;
-  std::string error;
   const auto numBones = static_cast<std::size_t>(start->GetNumberOfTuples());
   if (!treeremodel::BonePosesFromArray(poseArray, numBones, poses, error))
   {
     vtkErrorMacro(<< "Input's " << error << ".");
+    output->Initialize();
     return 0;
   }
 
@@ -117,9 +115,12 @@ int vtkSkinDeformer::RequestData(vtkInformation*,
 
   output->ShallowCopy(input);
   this->UpdateProgress(0.1);
-  vtkNew<vtkPoints> points;
-  points->SetData(Moved(input->GetPoints()->GetData(), skinPoint));
-  output->SetPoints(points);
+  if (vtkPoints* rest = input->GetPoints()) // none in an empty mesh
+  {
+    vtkNew<vtkPoints> points;
+    points->SetData(Moved(rest->GetData(), skinPoint));
+    output->SetPoints(points);
+  }
   if (vtkDataArray* normals = input->GetPointData()->GetNormals())
   {
     vtkSmartPointer<vtkDataArray> moved = Moved(normals, skinNormal);

@@ -18,6 +18,7 @@
 #include "vtkPolyData.h"
 
 #include "SkeletonArrays.h"
+#include "TreeDataValidation.h"
 #include "TreeRefinement.h"
 
 #include <string>
@@ -47,17 +48,29 @@ int vtkTreeRefinement::RequestData(vtkInformation*,
   {
     return 1;
   }
+  // A saved tree is hostile input: nothing below follows an index that this has not checked.
+  std::string invalid;
+  if (!treeremodel::ValidateRemodelledTree(input,
+        treeremodel::TreePoints | treeremodel::TreeTriangles | treeremodel::TreeAttributeSizes |
+          treeremodel::TreeFaceBones | treeremodel::TreeBoneShape |
+          treeremodel::TreeTextureCoordinates | treeremodel::TreeBonePose,
+        invalid))
+  {
+    vtkErrorMacro(<< "Invalid input: " << invalid << ".");
+    output->Initialize();
+    return 0;
+  }
   vtkCellArray* polys = input->GetPolys();
   const vtkIdType numFaces = polys ? polys->GetNumberOfCells() : 0;
-  if (numFaces == 0 || numFaces != input->GetNumberOfCells() || polys->GetMaxCellSize() != 3 ||
-    polys->GetNumberOfConnectivityIds() != 3 * numFaces)
+  if (numFaces == 0)
   {
     vtkErrorMacro(<< "Input must consist of triangles only.");
+    output->Initialize();
     return 0;
   }
   vtkCellData* cd = input->GetCellData();
   vtkFieldData* fd = input->GetFieldData();
-  auto field = [fd](const char* name) { return fd ? fd->GetArray(name) : nullptr; };
+  auto field = [fd](const char* name) { return fd->GetArray(name); };
   vtkDataArray* area = cd->GetArray("FaceArea");
   vtkDataArray* level = cd->GetArray("Level");
   vtkDataArray* offset = cd->GetArray("FaceBoneOffset");
@@ -70,32 +83,6 @@ int vtkTreeRefinement::RequestData(vtkInformation*,
   vtkDataArray* boneLevel = field("BoneLevel");
   vtkDataArray* branchLength = field("BoneBranchLength");
   vtkDataArray* rootWidth = field("BoneBranchRootWidth");
-  const std::pair<const char*, vtkDataArray*> required[] = { { "FaceArea", area },
-    { "Level", level },
-    { "FaceBoneOffset", offset },
-    { "FaceBoneCount", count },
-    { "FaceBones", faceBones },
-    { "FaceBoneWeights", faceWeights },
-    { "BoneStart", start },
-    { "BoneEnd", end },
-    { "BoneArcLength", arc },
-    { "BoneLevel", boneLevel },
-    { "BoneBranchLength", branchLength },
-    { "BoneBranchRootWidth", rootWidth } };
-  for (const auto& r : required)
-  {
-    if (!r.second)
-    {
-      vtkErrorMacro(<< "Input has no array " << r.first << "; run vtkSkinWeighter first.");
-      return 0;
-    }
-  }
-  if (start->GetNumberOfComponents() != 3 || end->GetNumberOfComponents() != 3 ||
-    arc->GetNumberOfComponents() != 2 || faceWeights->GetNumberOfComponents() != 3)
-  {
-    vtkErrorMacro(<< "The bone or face-bone tables have the wrong number of components.");
-    return 0;
-  }
 
   // The same float tables the mapper uploads.
   treeremodel::RefinementInput in;
@@ -186,6 +173,7 @@ int vtkTreeRefinement::RequestData(vtkInformation*,
     if (!treeremodel::BonePosesFromArray(pose, in.BoneStart.size(), in.BonePoses, error))
     {
       vtkErrorMacro(<< "Input's " << error << ".");
+      output->Initialize();
       return 0;
     }
   }
@@ -205,6 +193,7 @@ int vtkTreeRefinement::RequestData(vtkInformation*,
   if (!r.Error.empty())
   {
     vtkErrorMacro(<< "Cannot refine the input: " << r.Error << ".");
+    output->Initialize();
     return 0;
   }
 

@@ -11,6 +11,7 @@
 
 #include "BoneAnimation.h"
 #include "SkeletonArrays.h"
+#include "TreeDataValidation.h"
 
 #include <algorithm>
 #include <string>
@@ -59,9 +60,11 @@ int vtkWindAnimator::RequestData(vtkInformation*,
   }
   treeremodel::BoneTable bones;
   std::string error;
-  if (!treeremodel::BoneTableFromFieldData(input->GetFieldData(), bones, error))
+  // The bone table decides the poses of every frame downstream: checked whole, cycles too.
+  if (!treeremodel::ValidateRemodelledTree(input, treeremodel::TreeBoneHierarchy, error) ||
+    !treeremodel::BoneTableFromFieldData(input->GetFieldData(), bones, error))
   {
-    vtkErrorMacro(<< "Input: " << error << ".");
+    vtkErrorMacro(<< "Invalid input: " << error << ".");
     output->Initialize();
     return 0;
   }

@@ -35,6 +35,7 @@
 #include "vtkTreeTessellationProgram.h"
 #include "vtk_glew.h"
 
+#include "TreeDataValidation.h"
 #include "TreeRefinement.h"
 #include "TreeRefinementMath.h"
 
@@ -126,6 +127,27 @@ vtkDataArray* FieldArray(vtkPolyData* poly, const char* name)
   return poly->GetFieldData() ? poly->GetFieldData()->GetArray(name) : nullptr;
 }
 
+// Whether `poly` carries every table the tessellation reads (else it is a plain mesh,
+// drawn by the standard path).
+bool HasTreeArrays(vtkPolyData* poly)
+{
+  for (const char* name : TreeCellArrays)
+  {
+    if (!CellArray(poly, name))
+    {
+      return false;
+    }
+  }
+  for (const char* name : TreeFieldArrays)
+  {
+    if (!FieldArray(poly, name))
+    {
+      return false;
+    }
+  }
+  return true;
+}
+
 // Texels that one buffer texture may hold in this context.
 std::size_t MaxTexelsPerBuffer()
 {
@@ -197,10 +219,98 @@ vtkDataArray* vtkTreeTessellationMapper::CurrentBonePoses(vtkPolyData* input)
 }
 
 //------------------------------------------------------------------------------
+// Any input's points and cells are read by the bounds and the standard path; a tree's
+// tables by the uploads. Checked again only when one of the objects they come from is
+// replaced or modified (the poses are checked on their own, in UpdatePoseData), so an
+// animated input costs a comparison per frame and an invalid one is reported once.
+bool vtkTreeTessellationMapper::InputIsValid(vtkPolyData* input)
+{
+  std::vector<std::uintptr_t> state;
+  auto see = [&state](vtkObject* o)
+  {
+    state.push_back(reinterpret_cast<std::uintptr_t>(o));
+    state.push_back(o ? static_cast<std::uintptr_t>(o->GetMTime()) : 0);
+  };
+  see(input->GetPoints());
+  for (vtkCellArray* cells :
+    { input->GetVerts(), input->GetLines(), input->GetPolys(), input->GetStrips() })
+  {
+    see(cells);
+    see(cells ? cells->GetOffsetsArray() : nullptr);
+    see(cells ? cells->GetConnectivityArray() : nullptr);
+  }
+  vtkPointData* pd = input->GetPointData();
+  see(pd->GetTCoords());
+  see(pd->GetNormals());
+  for (vtkFieldData* data : { static_cast<vtkFieldData*>(pd),
+         static_cast<vtkFieldData*>(input->GetCellData()),
+         input->GetFieldData() })
+  {
+    const int arrays = data ? data->GetNumberOfArrays() : 0;
+    state.push_back(static_cast<std::uintptr_t>(arrays));
+    for (int i = 0; i < arrays; ++i)
+    {
+      vtkAbstractArray* array = data->GetAbstractArray(i);
+      if (!array->GetName() || std::string(array->GetName()) != "BonePose")
+      {
+        see(array);
+      }
+    }
+  }
+  if (state != this->CheckedInputState)
+  {
+    this->CheckedInputState = std::move(state);
+    unsigned parts = treeremodel::TreePoints | treeremodel::TreeCells |
+      treeremodel::TreeAttributeSizes | treeremodel::TreeNormals;
+    if (HasTreeArrays(input))
+    {
+      parts |= treeremodel::TreeTriangles | treeremodel::TreeFaceBones |
+        treeremodel::TreeBoneShape | treeremodel::TreeTextureCoordinates;
+    }
+    std::string error;
+    this->CheckedInputValid = treeremodel::ValidateRemodelledTree(input, parts, error);
+    if (!this->CheckedInputValid)
+    {
+      vtkErrorMacro(<< "Invalid input, not drawn: " << error << ".");
+    }
+  }
+  if (!this->CheckedInputValid)
+  {
+    // nothing of it is drawn, also where the renderer culls it for its empty bounds
+    this->LastPrimitivesGenerated = 0;
+    this->LastSkippedPatches = 0;
+    this->LastDrawTessellated = false;
+    this->LastDrawPosed = false;
+  }
+  return this->CheckedInputValid;
+}
+
+void vtkTreeTessellationMapper::RenderPiece(vtkRenderer* ren, vtkActor* act)
+{
+  // The superclass updates the input and then reads its cells: the update is done here
+  // first, so that an invalid input is refused before anything reads it.
+  if (!this->Static && this->GetNumberOfInputConnections(0) > 0)
+  {
+    this->GetInputAlgorithm()->Update();
+  }
+  vtkPolyData* input = this->GetInput();
+  if (input && !this->InputIsValid(input))
+  {
+    return;
+  }
+  this->Superclass::RenderPiece(ren, act);
+}
+
+//------------------------------------------------------------------------------
 void vtkTreeTessellationMapper::ComputeBounds()
 {
-  this->Superclass::ComputeBounds();
   vtkPolyData* input = this->GetInput();
+  if (input && !this->InputIsValid(input))
+  {
+    vtkMath::UninitializeBounds(this->Bounds); // the cells are not to be read
+    return;
+  }
+  this->Superclass::ComputeBounds();
   if (!input || !vtkMath::AreBoundsInitialized(this->Bounds))
   {
     return;
@@ -648,15 +758,12 @@ void vtkTreeTessellationMapper::UpdatePoseData(vtkOpenGLRenderWindow* renWin)
   this->PoseArray = poses;
   this->PoseArrayMTime = poses->GetMTime();
   this->PoseValid = false;
-  const int components = poses->GetNumberOfComponents();
-  if ((components != 12 && components != 16) || poses->GetNumberOfTuples() != this->NumberOfBones)
+  std::string error;
+  if (!treeremodel::ValidateBonePoses(poses, this->NumberOfBones, error))
   {
     if (!this->WarnedBadPoses)
     {
-      vtkWarningMacro(<< "Bone poses ignored: they must be one tuple of 12 or 16 components per "
-                         "bone ("
-                      << this->NumberOfBones << "), not " << poses->GetNumberOfTuples() << " of "
-                      << components << "; drawing the rest pose.");
+      vtkWarningMacro(<< "Bone poses ignored (" << error << "); drawing the rest pose.");
       this->WarnedBadPoses = true;
     }
     return;

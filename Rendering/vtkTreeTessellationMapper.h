@@ -39,6 +39,12 @@
  * GetLastPrimitivesGenerated() returns the GL_PRIMITIVES_GENERATED count of the
  * last draw (tessellated triangles, or base triangles on the standard path).
  *
+ * The input is checked before anything reads its cells (treeremodel::
+ * ValidateRemodelledTree): any input's points and cells, and, where it carries the
+ * tables above, their shapes, indices and values. An invalid input (a hostile .vtp)
+ * is an error, reported once per change of the input; it is not drawn
+ * (GetLastPrimitivesGenerated() is 0) and its bounds are uninitialised.
+ *
  * Animation: where the input carries field data `BonePose` (vtkWindAnimator's
  * output, or any array of one rigid rest-to-posed transform per bone: 12
  * components, the rows of [R | t], or 16, a row-major 4 x 4 matrix), or SetBonePoses
@@ -69,7 +75,8 @@
 #include "vtkOpenGLPolyDataMapper.h"
 #include "vtkSmartPointer.h" // for members
 
-#include <vector> // for the runs of patches
+#include <cstdint> // for std::uintptr_t
+#include <vector>  // for the runs of patches
 
 class vtkImageData;
 class vtkOpenGLBufferObject;
@@ -158,7 +165,11 @@ public:
 
   /// Bounds of the input, grown by the widest branch's radius times
   /// (1 + DisplacementScale): rounding and displacement may leave the base mesh.
+  /// Uninitialised for an invalid input.
   void ComputeBounds() override;
+
+  /// Updates and checks the input, then draws it, or nothing where it is invalid.
+  void RenderPiece(vtkRenderer* ren, vtkActor* act) override;
 
   void ReleaseGraphicsResources(vtkWindow* win) override;
 
@@ -184,6 +195,7 @@ private:
   vtkTreeTessellationMapper(const vtkTreeTessellationMapper&) = delete;
   void operator=(const vtkTreeTessellationMapper&) = delete;
 
+  bool InputIsValid(vtkPolyData* input);
   bool CanTessellate(vtkRenderer* ren, vtkActor* act);
   bool ContextSupportsTessellation(vtkOpenGLRenderWindow* renWin);
   bool UpdateTreeData(vtkOpenGLRenderWindow* renWin);
@@ -213,6 +225,10 @@ private:
   vtkIdType LastPrimitivesGenerated = -1;
   vtkIdType LastSkippedPatches = 0;
   unsigned int PrimitivesQuery = 0;
+
+  // the last input check: what it saw (objects and their MTimes) and its verdict
+  std::vector<std::uintptr_t> CheckedInputState;
+  bool CheckedInputValid = false;
 
   // once-only warnings
   bool WarnedNoTessellation = false;

@@ -11,6 +11,7 @@ add_executable(TreeRemodelFiltersTests
   Cxx/TestAnimationFilters.cxx
   Cxx/TestBranchWrapperFilter.cxx
   Cxx/TestSkeletonExtractor.cxx
+  Cxx/TestTreeDataValidation.cxx
   Cxx/TestTreeRemodeler.cxx
   Cxx/TestQSMReader.cxx
   Cxx/TestXfrogReader.cxx)
@@ -213,6 +214,7 @@ set(rendering_tests
   TestTreeAnimationUploads.cxx
   TestTreeTessellationFallback.cxx
   TestTreeTessellationFar.cxx
+  TestTreeTessellationInvalidInput.cxx
   TestTreeTessellationJunction.cxx
   TestTreeTessellationMiddle.cxx
   TestTreeTessellationNear.cxx
@@ -254,3 +256,6 @@ foreach (test IN ITEMS TestTreeTessellationFallback TestTreeTessellationPrimitiv
   add_test(NAME Rendering.${test}
     COMMAND TreeRemodelRenderingTests ${test} -D "${TREEREMODEL_TEST_DATA}")
 endforeach ()
+# A hostile remodelled tree (issue 14): not drawn, the error reported once, no crash.
+add_test(NAME Rendering.TestTreeTessellationInvalidInput
+  COMMAND TreeRemodelRenderingTests TestTreeTessellationInvalidInput -D "${TREEREMODEL_TEST_DATA}")

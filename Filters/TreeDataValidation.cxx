@@ -1,0 +1,696 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "TreeDataValidation.h"
+
+#include "BoneAnimation.h"
+
+#include "vtkCellArray.h"
+#include "vtkCellData.h"
+#include "vtkDataArray.h"
+#include "vtkDoubleArray.h"
+#include "vtkFieldData.h"
+#include "vtkFloatArray.h"
+#include "vtkPointData.h"
+#include "vtkPoints.h"
+#include "vtkPolyData.h"
+
+#include <algorithm>
+#include <climits>
+#include <cmath>
+#include <sstream>
+#include <vector>
+
+namespace treeremodel
+{
+namespace
+{
+const char* const WeighterHint = "run vtkSkinWeighter first";
+const char* const WrapperHint = "run vtkBranchWrapper first";
+
+// Values as a reader would write them: 1000000, -1, nan, 0.5 (indices exactly, others to
+// float precision).
+std::string Number(double value)
+{
+  if (value == std::floor(value) && std::fabs(value) < 1e18)
+  {
+    return std::to_string(static_cast<long long>(value));
+  }
+  std::ostringstream out;
+  out.precision(9);
+  out << value;
+  return out.str();
+}
+
+std::string Plural(vtkIdType n, const char* one, const char* many)
+{
+  return std::to_string(n) + " " + (n == 1 ? one : many);
+}
+
+std::string TupleText(vtkDataArray* array, vtkIdType tuple, int components)
+{
+  std::string text = "(";
+  for (int c = 0; c < components; ++c)
+  {
+    text += (c ? ", " : "") + Number(array->GetComponent(tuple, c));
+  }
+  return text + ")";
+}
+
+// An integer in [first, end); NaN is none.
+bool IsIndex(double value, double first, double end)
+{
+  return value >= first && value < end && value == std::floor(value);
+}
+
+// The first tuple with a non-finite value among its first `components`, or -1. Float and
+// double arrays are read in place: points and per-face tables can be large.
+vtkIdType FirstNonFinite(vtkDataArray* array, int components)
+{
+  const vtkIdType n = array->GetNumberOfTuples();
+  const int stride = array->GetNumberOfComponents();
+  components = std::min(components, stride);
+  auto scan = [&](const auto* values) -> vtkIdType
+  {
+    for (vtkIdType i = 0; i < n; ++i)
+    {
+      for (int c = 0; c < components; ++c)
+      {
+        if (!std::isfinite(values[i * stride + c]))
+        {
+          return i;
+        }
+      }
+    }
+    return -1;
+  };
+  if (auto* floats = vtkFloatArray::FastDownCast(array))
+  {
+    return scan(floats->GetPointer(0));
+  }
+  if (auto* doubles = vtkDoubleArray::FastDownCast(array))
+  {
+    return scan(doubles->GetPointer(0));
+  }
+  if (array->GetDataType() != VTK_FLOAT && array->GetDataType() != VTK_DOUBLE)
+  {
+    return -1; // integers are finite
+  }
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    for (int c = 0; c < components; ++c)
+    {
+      if (!std::isfinite(array->GetComponent(i, c)))
+      {
+        return i;
+      }
+    }
+  }
+  return -1;
+}
+
+// `what` names the tuple, e.g. "FaceArea of face": "FaceArea of face 3 is not finite (nan)".
+bool AllFinite(vtkDataArray* array, int components, const std::string& what, std::string& error)
+{
+  const vtkIdType bad = FirstNonFinite(array, components);
+  if (bad < 0)
+  {
+    return true;
+  }
+  error = what + " " + std::to_string(bad) + " is not finite " +
+    TupleText(array, bad, std::min(components, array->GetNumberOfComponents()));
+  return false;
+}
+
+// Every value must be an integer in [first, end); `describe(tuple, value)` says why not.
+template<typename Describe>
+bool AllIndices(vtkDataArray* array,
+  double first,
+  double end,
+  const Describe& describe,
+  std::string& error)
+{
+  const vtkIdType n = array->GetNumberOfTuples();
+  const int components = array->GetNumberOfComponents();
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    for (int c = 0; c < components; ++c)
+    {
+      const double value = array->GetComponent(i, c);
+      if (!IsIndex(value, first, end))
+      {
+        error = describe(i, value);
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
+std::string ComponentsText(int components)
+{
+  return Plural(components, "component", "components");
+}
+
+// The array `name` of `data` (`kind`: point, cell or field), with `tuples` tuples (any
+// where negative) of `components` components, one per `item`; nullptr and `error` if not.
+vtkDataArray* Need(vtkFieldData* data,
+  const char* kind,
+  const char* name,
+  vtkIdType tuples,
+  int components,
+  const char* item,
+  const char* hint,
+  std::string& error)
+{
+  vtkDataArray* array = data ? data->GetArray(name) : nullptr;
+  if (!array)
+  {
+    error = std::string("no ") + kind + " array " + name + "; " + hint;
+    return nullptr;
+  }
+  if ((tuples >= 0 && array->GetNumberOfTuples() != tuples) ||
+    array->GetNumberOfComponents() != components)
+  {
+    error = std::string(name) + " must hold " +
+      (tuples >= 0 ? std::to_string(tuples) + " tuples" : std::string("tuples")) + " of " +
+      ComponentsText(components) + " (one per " + item + "); it holds " +
+      std::to_string(array->GetNumberOfTuples()) + " of " +
+      ComponentsText(array->GetNumberOfComponents());
+    return nullptr;
+  }
+  return array;
+}
+
+std::string CellName(const char* kind, vtkIdType size)
+{
+  return std::string(kind) == "polygon" && size == 3 ? "triangle" : kind;
+}
+
+// One of the polydata's four cell arrays: offsets from 0 to the connectivity's end, never
+// decreasing, and point ids in [0, points); with `triangles`, only cells of 3 points.
+// `firstCell` is the id of its first cell in the polydata's numbering.
+template<typename Array>
+bool CheckCells(Array* offsetArray,
+  Array* idArray,
+  vtkIdType firstCell,
+  vtkIdType numPoints,
+  const char* kind,
+  bool triangles,
+  std::string& error)
+{
+  const vtkIdType numOffsets = offsetArray ? offsetArray->GetNumberOfValues() : 0;
+  const vtkIdType numIds = idArray ? idArray->GetNumberOfValues() : 0;
+  if (numOffsets == 0)
+  {
+    if (numIds == 0)
+    {
+      return true;
+    }
+    error = "the " + std::string(kind) + " connectivity holds " + std::to_string(numIds) +
+      " point ids but no cell offsets";
+    return false;
+  }
+  const auto* offsets = offsetArray->GetPointer(0);
+  const auto* ids = numIds > 0 ? idArray->GetPointer(0) : nullptr;
+  if (offsets[0] != 0 || offsets[numOffsets - 1] != numIds)
+  {
+    error = "the " + std::string(kind) + " offsets run from " + std::to_string(offsets[0]) +
+      " to " + std::to_string(offsets[numOffsets - 1]) + ", not from 0 to the " +
+      std::to_string(numIds) + " point ids of the connectivity";
+    return false;
+  }
+  for (vtkIdType c = 0; c + 1 < numOffsets; ++c)
+  {
+    const vtkIdType begin = offsets[c], end = offsets[c + 1];
+    if (end < begin || end > numIds)
+    {
+      error = "the " + std::string(kind) + " offsets of cell " + std::to_string(firstCell + c) +
+        " run from " + std::to_string(begin) + " to " + std::to_string(end) +
+        ", outside the connectivity's " + std::to_string(numIds) + " point ids or backwards";
+      return false;
+    }
+    if (triangles && end - begin != 3)
+    {
+      error = "cell " + std::to_string(firstCell + c) + " is a polygon of " +
+        std::to_string(end - begin) + " points; only triangles are read";
+      return false;
+    }
+    for (vtkIdType k = begin; k < end; ++k)
+    {
+      const vtkIdType id = ids[k];
+      if (id < 0 || id >= numPoints)
+      {
+        error = CellName(kind, end - begin) + " " + std::to_string(firstCell + c) +
+          " refers to point " + std::to_string(id) + " (the mesh has " +
+          Plural(numPoints, "point", "points") + ")";
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
+bool CheckCellArray(vtkCellArray* cells,
+  vtkIdType firstCell,
+  vtkIdType numPoints,
+  const char* kind,
+  bool triangles,
+  std::string& error)
+{
+  if (!cells)
+  {
+    return true;
+  }
+  return cells->IsStorage64Bit() ? CheckCells(cells->GetOffsetsArray64(),
+                                     cells->GetConnectivityArray64(),
+                                     firstCell,
+                                     numPoints,
+                                     kind,
+                                     triangles,
+                                     error)
+                                 : CheckCells(cells->GetOffsetsArray32(),
+                                     cells->GetConnectivityArray32(),
+                                     firstCell,
+                                     numPoints,
+                                     kind,
+                                     triangles,
+                                     error);
+}
+
+vtkIdType NumberOfCells(vtkCellArray* cells)
+{
+  return cells ? std::max<vtkIdType>(cells->GetNumberOfCells(), 0) : 0;
+}
+
+bool CheckCellArrays(vtkPolyData* mesh, bool triangles, std::string& error)
+{
+  const vtkIdType numPoints = mesh->GetNumberOfPoints();
+  vtkCellArray* verts = mesh->GetVerts();
+  vtkCellArray* lines = mesh->GetLines();
+  vtkCellArray* polys = mesh->GetPolys();
+  vtkCellArray* strips = mesh->GetStrips();
+  const vtkIdType numVerts = NumberOfCells(verts), numLines = NumberOfCells(lines);
+  const vtkIdType numPolys = NumberOfCells(polys);
+  if (!CheckCellArray(verts, 0, numPoints, "vertex", false, error) ||
+    !CheckCellArray(lines, numVerts, numPoints, "line", false, error) ||
+    !CheckCellArray(polys, numVerts + numLines, numPoints, "polygon", triangles, error) ||
+    !CheckCellArray(strips, numVerts + numLines + numPolys, numPoints, "strip", false, error))
+  {
+    return false;
+  }
+  const vtkIdType others = numVerts + numLines + NumberOfCells(strips);
+  if (triangles && others > 0)
+  {
+    error = "the mesh holds " +
+      Plural(others, "vertex, line or strip cell", "vertex, line or strip cells") +
+      "; only triangles are read";
+    return false;
+  }
+  return true;
+}
+
+bool CheckAttributeSizes(vtkFieldData* data,
+  vtkIdType expected,
+  const char* kind,
+  const char* many,
+  std::string& error)
+{
+  for (int i = 0; data && i < data->GetNumberOfArrays(); ++i)
+  {
+    vtkAbstractArray* array = data->GetAbstractArray(i);
+    if (array && array->GetNumberOfTuples() != expected)
+    {
+      error = std::string(array->GetName() ? array->GetName() : "an unnamed array") + " (" + kind +
+        " data) holds " + std::to_string(array->GetNumberOfTuples()) + " tuples for " +
+        std::to_string(expected) + " " + many;
+      return false;
+    }
+  }
+  return true;
+}
+
+std::string LevelText(const char* name, const char* item, vtkIdType i, double value)
+{
+  return std::string(name) + " of " + item + " " + std::to_string(i) + " is " + Number(value) +
+    " (levels run from 0 to " + std::to_string(MaxTreeLevel) + ")";
+}
+
+// BoneParent must reach a root from every bone: ParentFirstOrder leaves out the bones of a
+// cycle and those below it.
+bool CheckAcyclic(vtkDataArray* parentArray, std::string& error)
+{
+  BoneTable table;
+  const vtkIdType n = parentArray->GetNumberOfTuples();
+  table.Parent.resize(static_cast<std::size_t>(n));
+  for (vtkIdType k = 0; k < n; ++k)
+  {
+    table.Parent[static_cast<std::size_t>(k)] = static_cast<int>(parentArray->GetComponent(k, 0));
+  }
+  const std::vector<int> order = ParentFirstOrder(table);
+  if (static_cast<vtkIdType>(order.size()) == n)
+  {
+    return true;
+  }
+  std::vector<char> reached(static_cast<std::size_t>(n), 0);
+  for (const int k : order)
+  {
+    reached[static_cast<std::size_t>(k)] = 1;
+  }
+  int bone = static_cast<int>(std::find(reached.begin(), reached.end(), 0) - reached.begin());
+  // Unreached bones only have unreached parents: n steps up land on the cycle.
+  for (vtkIdType step = 0; step < n; ++step)
+  {
+    bone = table.Parent[static_cast<std::size_t>(bone)];
+  }
+  int smallest = bone;
+  for (int k = table.Parent[static_cast<std::size_t>(bone)]; k != bone;
+       k = table.Parent[static_cast<std::size_t>(k)])
+  {
+    smallest = std::min(smallest, k);
+  }
+  error =
+    "BoneParent has a cycle through bone " + std::to_string(smallest) + " (it is its own ancestor)";
+  return false;
+}
+} // namespace
+
+bool ValidateBonePoses(vtkDataArray* poses, vtkIdType numberOfBones, std::string& error)
+{
+  const std::string name = poses && poses->GetName() ? poses->GetName() : "BonePose";
+  const int components = poses ? poses->GetNumberOfComponents() : 0;
+  if (!poses || (components != 12 && components != 16) ||
+    poses->GetNumberOfTuples() != numberOfBones)
+  {
+    error = name + " must hold one pose per bone (" + std::to_string(numberOfBones) +
+      " tuples of 12 or 16 components); it has " +
+      (poses ? std::to_string(poses->GetNumberOfTuples()) + " of " + std::to_string(components)
+             : std::string("none"));
+    return false;
+  }
+  return AllFinite(poses, 12, name + " of bone", error);
+}
+
+bool ValidateRemodelledTree(vtkPolyData* mesh, unsigned parts, std::string& error)
+{
+  if (!mesh)
+  {
+    error = "no input";
+    return false;
+  }
+  if (parts & TreeTriangles)
+  {
+    parts |= TreeCells;
+  }
+  if (parts & (TreeFaceBones | TreePointBones | TreeBoneShape | TreeBoneHierarchy | TreeBonePose))
+  {
+    parts |= TreeBoneEnds; // they need the number of bones
+  }
+  const vtkIdType numPoints = mesh->GetNumberOfPoints();
+  vtkPointData* pd = mesh->GetPointData();
+  vtkCellData* cd = mesh->GetCellData();
+  vtkFieldData* fd = mesh->GetFieldData();
+
+  if ((parts & TreePoints) && mesh->GetPoints() &&
+    !AllFinite(mesh->GetPoints()->GetData(), 3, "point", error))
+  {
+    return false;
+  }
+  if ((parts & TreeCells) && !CheckCellArrays(mesh, (parts & TreeTriangles) != 0, error))
+  {
+    return false;
+  }
+  // Only now is the number of cells what the offsets say.
+  const vtkIdType numCells = mesh->GetNumberOfCells();
+  if ((parts & TreeAttributeSizes) &&
+    (!CheckAttributeSizes(pd, numPoints, "point", "points", error) ||
+      !CheckAttributeSizes(cd, numCells, "cell", "cells", error)))
+  {
+    return false;
+  }
+
+  vtkIdType numBones = 0;
+  if (parts & TreeBoneEnds)
+  {
+    vtkDataArray* start = fd ? fd->GetArray("BoneStart") : nullptr;
+    if (!start)
+    {
+      error = std::string("no bone table (field array BoneStart); ") + WrapperHint;
+      return false;
+    }
+    numBones = start->GetNumberOfTuples();
+    if (!Need(fd, "field", "BoneStart", numBones, 3, "bone", WrapperHint, error) ||
+      !AllFinite(start, 3, "BoneStart of bone", error))
+    {
+      return false;
+    }
+    vtkDataArray* end = Need(fd, "field", "BoneEnd", numBones, 3, "bone", WrapperHint, error);
+    if (!end || !AllFinite(end, 3, "BoneEnd of bone", error))
+    {
+      return false;
+    }
+  }
+  auto boneLevels = [&]() -> bool
+  {
+    vtkDataArray* level = Need(fd, "field", "BoneLevel", numBones, 1, "bone", WrapperHint, error);
+    return level &&
+      AllIndices(
+        level,
+        0.0,
+        MaxTreeLevel + 1.0,
+        [](vtkIdType i, double v) { return LevelText("BoneLevel", "bone", i, v); },
+        error);
+  };
+  auto boneBranchWidths = [&]() -> bool
+  {
+    for (const char* name : { "BoneBranchLength", "BoneBranchRootWidth" })
+    {
+      vtkDataArray* array = Need(fd, "field", name, numBones, 1, "bone", WrapperHint, error);
+      if (!array || !AllFinite(array, 1, std::string(name) + " of bone", error))
+      {
+        return false;
+      }
+    }
+    return true;
+  };
+  if (parts & TreeBoneShape)
+  {
+    vtkDataArray* arc = Need(fd, "field", "BoneArcLength", numBones, 2, "bone", WrapperHint, error);
+    if (!arc || !AllFinite(arc, 2, "BoneArcLength of bone", error) || !boneLevels() ||
+      !boneBranchWidths())
+    {
+      return false;
+    }
+  }
+  if (parts & TreeBoneHierarchy)
+  {
+    vtkDataArray* parent = Need(fd, "field", "BoneParent", numBones, 1, "bone", WrapperHint, error);
+    if (!parent ||
+      !AllIndices(
+        parent,
+        -1.0,
+        static_cast<double>(numBones),
+        [numBones](vtkIdType i, double v)
+        {
+          return "BoneParent of bone " + std::to_string(i) + " is " + Number(v) + " (there are " +
+            Plural(numBones, "bone", "bones") + "; -1 marks a root)";
+        },
+        error))
+    {
+      return false;
+    }
+    for (vtkIdType k = 0; k < numBones; ++k)
+    {
+      if (parent->GetComponent(k, 0) == static_cast<double>(k))
+      {
+        error = "BoneParent of bone " + std::to_string(k) + " is the bone itself";
+        return false;
+      }
+    }
+    if (!CheckAcyclic(parent, error) || !boneLevels())
+    {
+      return false;
+    }
+    vtkDataArray* branch = Need(fd, "field", "BoneBranch", numBones, 1, "bone", WrapperHint, error);
+    if (!branch ||
+      !AllIndices(
+        branch,
+        0.0,
+        static_cast<double>(INT_MAX),
+        [](vtkIdType i, double v)
+        {
+          return "BoneBranch of bone " + std::to_string(i) + " is " + Number(v) +
+            " (branch ids are integers from 0)";
+        },
+        error) ||
+      !boneBranchWidths())
+    {
+      return false;
+    }
+  }
+
+  if (parts & TreeFaceBones)
+  {
+    vtkDataArray* area = Need(cd, "cell", "FaceArea", numCells, 1, "face", WeighterHint, error);
+    if (!area || !AllFinite(area, 1, "FaceArea of face", error))
+    {
+      return false;
+    }
+    for (vtkIdType f = 0; f < numCells; ++f)
+    {
+      if (area->GetComponent(f, 0) < 0.0)
+      {
+        error = "FaceArea of face " + std::to_string(f) + " is negative (" +
+          Number(area->GetComponent(f, 0)) + ")";
+        return false;
+      }
+    }
+    vtkDataArray* level = Need(cd, "cell", "Level", numCells, 1, "face", WeighterHint, error);
+    if (!level ||
+      !AllIndices(
+        level,
+        0.0,
+        MaxTreeLevel + 1.0,
+        [](vtkIdType i, double v) { return LevelText("Level", "face", i, v); },
+        error))
+    {
+      return false;
+    }
+    vtkDataArray* offset =
+      Need(cd, "cell", "FaceBoneOffset", numCells, 1, "face", WeighterHint, error);
+    vtkDataArray* count = offset
+      ? Need(cd, "cell", "FaceBoneCount", numCells, 1, "face", WeighterHint, error)
+      : nullptr;
+    vtkDataArray* faceBones =
+      count ? Need(fd, "field", "FaceBones", -1, 1, "entry", WeighterHint, error) : nullptr;
+    if (!faceBones)
+    {
+      return false;
+    }
+    const vtkIdType numEntries = faceBones->GetNumberOfTuples();
+    vtkDataArray* weights =
+      Need(fd, "field", "FaceBoneWeights", numEntries, 3, "FaceBones entry", WeighterHint, error);
+    if (!weights || !AllFinite(weights, 3, "FaceBoneWeights of entry", error))
+    {
+      return false;
+    }
+    const std::string entries = Plural(numEntries, "entry", "entries");
+    for (vtkIdType f = 0; f < numCells; ++f)
+    {
+      const double first = offset->GetComponent(f, 0);
+      const double n = count->GetComponent(f, 0);
+      if (!IsIndex(first, 0.0, numEntries + 1.0))
+      {
+        error = "FaceBoneOffset of face " + std::to_string(f) + " is " + Number(first) +
+          " (FaceBones has " + entries + ")";
+        return false;
+      }
+      if (!IsIndex(n, 0.0, MaxBonesPerFace + 1.0))
+      {
+        error = "FaceBoneCount of face " + std::to_string(f) + " is " + Number(n) +
+          " (a face lists 0 to " + std::to_string(MaxBonesPerFace) + " bones)";
+        return false;
+      }
+      if (first + n > static_cast<double>(numEntries))
+      {
+        error = "FaceBoneOffset and FaceBoneCount of face " + std::to_string(f) + " give entries " +
+          Number(first) + " to " + Number(first + n - 1) + ", past the end of FaceBones (" +
+          entries + ")";
+        return false;
+      }
+    }
+    if (!AllIndices(
+          faceBones,
+          0.0,
+          static_cast<double>(numBones),
+          [numBones](vtkIdType e, double v)
+          {
+            return "FaceBones entry " + std::to_string(e) + " names bone " + Number(v) +
+              " (there are " + Plural(numBones, "bone", "bones") + ")";
+          },
+          error))
+    {
+      return false;
+    }
+  }
+
+  if (parts & TreePointBones)
+  {
+    vtkDataArray* ids = Need(pd, "point", "BoneIds", numPoints, 4, "point", WeighterHint, error);
+    if (!ids ||
+      !AllIndices(
+        ids,
+        -1.0,
+        static_cast<double>(numBones),
+        [numBones](vtkIdType i, double v)
+        {
+          return "BoneIds of point " + std::to_string(i) + " names bone " + Number(v) +
+            " (there are " + Plural(numBones, "bone", "bones") + ")";
+        },
+        error))
+    {
+      return false;
+    }
+    vtkDataArray* weights =
+      Need(pd, "point", "BoneWeights", numPoints, 4, "point", WeighterHint, error);
+    if (!weights || !AllFinite(weights, 4, "BoneWeights of point", error))
+    {
+      return false;
+    }
+  }
+
+  if (parts & TreeTextureCoordinates)
+  {
+    vtkDataArray* active = pd->GetTCoords();
+    vtkDataArray* named = pd->GetArray("TextureCoordinates");
+    for (vtkDataArray* tcoords : { active, named == active ? nullptr : named })
+    {
+      if (!tcoords)
+      {
+        continue;
+      }
+      const std::string name = tcoords->GetName() ? tcoords->GetName() : "(texture coordinates)";
+      if (tcoords->GetNumberOfTuples() != numPoints || tcoords->GetNumberOfComponents() < 2)
+      {
+        error = name + " must hold " + std::to_string(numPoints) +
+          " tuples of 2 components (one per point); it holds " +
+          std::to_string(tcoords->GetNumberOfTuples()) + " of " +
+          ComponentsText(tcoords->GetNumberOfComponents());
+        return false;
+      }
+      if (!AllFinite(tcoords, 2, name + " of point", error))
+      {
+        return false;
+      }
+    }
+  }
+
+  if (parts & TreeNormals)
+  {
+    if (vtkDataArray* normals = pd->GetNormals())
+    {
+      const std::string name = normals->GetName() ? normals->GetName() : "(normals)";
+      if (normals->GetNumberOfTuples() != numPoints || normals->GetNumberOfComponents() != 3)
+      {
+        error = name + " must hold " + std::to_string(numPoints) +
+          " tuples of 3 components (one per point); it holds " +
+          std::to_string(normals->GetNumberOfTuples()) + " of " +
+          ComponentsText(normals->GetNumberOfComponents());
+        return false;
+      }
+      if (!AllFinite(normals, 3, name + " of point", error))
+      {
+        return false;
+      }
+    }
+  }
+
+  if (parts & TreeBonePose)
+  {
+    vtkDataArray* poses = fd ? fd->GetArray("BonePose") : nullptr;
+    if (poses && !ValidateBonePoses(poses, numBones, error))
+    {
+      return false;
+    }
+  }
+  return true;
+}
+} // namespace treeremodel

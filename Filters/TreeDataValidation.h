@@ -1,0 +1,76 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The input check of the remodelled-tree contract (vtkSkinWeighter's output, the arrays of
+// docs/design.md). A .vtp read back is hostile input: every consumer (vtkTreeRefinement,
+// vtkSkinDeformer, vtkWindAnimator, vtkTreeTessellationMapper) runs this check on the parts
+// it reads before it follows any index, so a bad file fails with a message naming the array
+// and the first bad tuple instead of corrupting memory. A private header of the module; the
+// functions are exported for TreeRemodel::Rendering.
+#ifndef TreeRemodel_TreeDataValidation_h
+#define TreeRemodel_TreeDataValidation_h
+
+#include "TreeRemodelFiltersModule.h" // for export macro
+#include "vtkType.h"                  // for vtkIdType
+
+#include <string>
+
+class vtkDataArray;
+class vtkPolyData;
+
+namespace treeremodel
+{
+/// What ValidateRemodelledTree checks; each caller names the parts it reads (combine
+/// with |). A part that needs the number of bones also checks TreeBoneEnds.
+enum RemodelledTreePart : unsigned
+{
+  /// Point coordinates are finite.
+  TreePoints = 1u << 0,
+  /// Every cell array (verts, lines, polys, strips) has well-formed offsets, and its point
+  /// ids lie in [0, points).
+  TreeCells = 1u << 1,
+  /// TreeCells, and the cells are triangles only (polys of 3 points, nothing else).
+  TreeTriangles = 1u << 2,
+  /// Every point-data (cell-data) array holds one tuple per point (cell).
+  TreeAttributeSizes = 1u << 3,
+  /// Cell FaceArea (finite, not negative), Level, FaceBoneOffset, FaceBoneCount (one value
+  /// per cell) and field FaceBones (bone ids), FaceBoneWeights (3 finite weights per
+  /// entry): every face's entry range lies inside FaceBones.
+  TreeFaceBones = 1u << 4,
+  /// Point BoneIds (ids in [-1, bones)) and BoneWeights (finite), 4 components each.
+  TreePointBones = 1u << 5,
+  /// The active texture coordinates and TextureCoordinates, where present: one finite
+  /// tuple of at least 2 components per point.
+  TreeTextureCoordinates = 1u << 6,
+  /// The active point normals, where present: one finite 3-component tuple per point.
+  TreeNormals = 1u << 7,
+  /// Field BoneStart and BoneEnd (3 finite components); BoneStart's tuples are the bones.
+  TreeBoneEnds = 1u << 8,
+  /// TreeBoneEnds and BoneArcLength (2), BoneLevel, BoneBranchLength, BoneBranchRootWidth:
+  /// the bone table the refinement and the mapper read.
+  TreeBoneShape = 1u << 9,
+  /// TreeBoneEnds and BoneParent (ids in [-1, bones), no cycle), BoneLevel, BoneBranch,
+  /// BoneBranchLength, BoneBranchRootWidth: what BoneTableFromFieldData reads.
+  TreeBoneHierarchy = 1u << 10,
+  /// Field BonePose, where present (ValidateBonePoses).
+  TreeBonePose = 1u << 11,
+};
+
+/// Levels (face Level, BoneLevel) run from 0 to this: consumers size per-level tables.
+constexpr int MaxTreeLevel = 65535;
+
+/// Bones one face may list: four for each of its three corners (vtkSkinWeighter).
+constexpr int MaxBonesPerFace = 12;
+
+/// Checks the `parts` of `mesh` that its caller reads. Returns false with `error` naming
+/// the array and its first bad tuple, e.g. "triangle 17 refers to point 1000000 (the mesh
+/// has 5064 points)"; true leaves `error` as it is.
+TREEREMODELFILTERS_EXPORT bool ValidateRemodelledTree(vtkPolyData* mesh,
+  unsigned parts,
+  std::string& error);
+
+/// Checks a bone pose array (BonePose, or one given to the mapper): one tuple of 12 or 16
+/// components per bone, the 12 that are read finite.
+TREEREMODELFILTERS_EXPORT bool ValidateBonePoses(vtkDataArray* poses,
+  vtkIdType numberOfBones,
+  std::string& error);
+} // namespace treeremodel
+#endif

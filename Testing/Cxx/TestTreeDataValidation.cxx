@@ -1,0 +1,247 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The remodelled-tree input check (issue 14, Filters/TreeDataValidation.h): the sample tree
+// passes it whole; each corruption of TreeCorruptions.h is refused, through the pipeline,
+// by every filter that reads the broken array (an error naming the array and the bad tuple,
+// an empty output), and passed by those that do not read it.
+#include "TestUtilities.h"
+#include "TreeCorruptions.h"
+
+#include "TreeDataValidation.h"
+
+#include "vtkBranchWrapper.h"
+#include "vtkCellData.h"
+#include "vtkSkinDeformer.h"
+#include "vtkTreeRefinement.h"
+#include "vtkTreeRemodeler.h"
+#include "vtkWindAnimator.h"
+#include "vtkXfrogReader.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+using namespace treeremodel;
+
+namespace
+{
+constexpr unsigned EveryPart = TreePoints | TreeCells | TreeTriangles | TreeAttributeSizes |
+  TreeFaceBones | TreePointBones | TreeTextureCoordinates | TreeNormals | TreeBoneEnds |
+  TreeBoneShape | TreeBoneHierarchy | TreeBonePose;
+
+class TreeDataValidation : public ::testing::Test
+{
+protected:
+  static void SetUpTestSuite()
+  {
+    vtkNew<vtkXfrogReader> reader;
+    reader->SetFileName(TREEREMODEL_TEST_DATA "/sample-tree.obj");
+    vtkNew<vtkTreeRemodeler> remodeler;
+    remodeler->SetInputConnection(reader->GetOutputPort());
+    remodeler->Update();
+    Tree = vtkPolyData::New();
+    Tree->DeepCopy(remodeler->GetOutput(0));
+    Skeleton = vtkPolyData::New();
+    Skeleton->DeepCopy(remodeler->GetOutput(1));
+  }
+  static void TearDownTestSuite()
+  {
+    Tree->Delete();
+    Tree = nullptr;
+    Skeleton->Delete();
+    Skeleton = nullptr;
+  }
+  static vtkPolyData* Tree;
+  static vtkPolyData* Skeleton; // vtkSkeletonExtractor's contract, the wrapper's input
+};
+vtkPolyData* TreeDataValidation::Tree = nullptr;
+vtkPolyData* TreeDataValidation::Skeleton = nullptr;
+
+// vtkSkinDeformer only reads the skinning arrays of a posed input.
+vtkSmartPointer<vtkPolyData> Posed(vtkPolyData* mesh)
+{
+  auto posed = vtkSmartPointer<vtkPolyData>::New();
+  posed->ShallowCopy(mesh);
+  if (!posed->GetFieldData()->GetArray("BonePose"))
+  {
+    vtkNew<vtkFieldData> fd; // the input's own field data stays unposed
+    fd->ShallowCopy(mesh->GetFieldData());
+    fd->AddArray(treecorrupt::IdentityPoses(treecorrupt::NumberOfBones(mesh)));
+    posed->SetFieldData(fd);
+  }
+  return posed;
+}
+
+struct FilterRun
+{
+  int Result = 0;
+  std::string Errors;
+  vtkIdType OutputPoints = 0, OutputCells = 0;
+};
+
+template<typename Filter>
+FilterRun RunFilter(vtkPolyData* input)
+{
+  vtkNew<Filter> filter;
+  filter->SetInputData(input);
+  FilterRun run;
+  run.Result = UpdateQuietly(filter, &run.Errors);
+  run.OutputPoints = filter->GetOutput()->GetNumberOfPoints();
+  run.OutputCells = filter->GetOutput()->GetNumberOfCells();
+  return run;
+}
+} // namespace
+
+TEST_F(TreeDataValidation, TheRemodelledTreePassesWhole)
+{
+  std::string error;
+  EXPECT_TRUE(ValidateRemodelledTree(Tree, EveryPart, error)) << error;
+  vtkNew<vtkPolyData> copy;
+  copy->DeepCopy(Tree);
+  EXPECT_TRUE(ValidateRemodelledTree(copy, EveryPart, error)) << error;
+
+  const FilterRun refined = RunFilter<vtkTreeRefinement>(Tree);
+  EXPECT_EQ(refined.Result, 1) << refined.Errors;
+  EXPECT_GT(refined.OutputCells, Tree->GetNumberOfCells());
+  const FilterRun posed = RunFilter<vtkSkinDeformer>(Posed(Tree));
+  EXPECT_EQ(posed.Result, 1) << posed.Errors;
+  EXPECT_EQ(posed.OutputPoints, Tree->GetNumberOfPoints());
+  const FilterRun wind = RunFilter<vtkWindAnimator>(Tree);
+  EXPECT_EQ(wind.Result, 1) << wind.Errors;
+  EXPECT_EQ(wind.OutputCells, Tree->GetNumberOfCells());
+}
+
+TEST_F(TreeDataValidation, EachCorruptionIsRefusedByItsReaders)
+{
+  for (const treecorrupt::Corruption& c : treecorrupt::Corruptions(Tree))
+  {
+    SCOPED_TRACE(c.Name);
+    const vtkSmartPointer<vtkPolyData> bad = treecorrupt::Corrupted(Tree, c);
+    std::string error;
+    EXPECT_FALSE(ValidateRemodelledTree(bad, EveryPart, error));
+    EXPECT_NE(error.find(c.Expected), std::string::npos) << error;
+
+    const std::pair<unsigned, FilterRun> runs[] = {
+      { treecorrupt::Refinement, RunFilter<vtkTreeRefinement>(bad) },
+      { treecorrupt::Deformer, RunFilter<vtkSkinDeformer>(Posed(bad)) },
+      { treecorrupt::Wind, RunFilter<vtkWindAnimator>(bad) },
+    };
+    for (const auto& [reader, run] : runs)
+    {
+      SCOPED_TRACE("reader " + std::to_string(reader));
+      if (c.ReadBy & reader)
+      {
+        EXPECT_EQ(run.Result, 0) << "accepted";
+        EXPECT_NE(run.Errors.find("Invalid input: " + c.Expected), std::string::npos) << run.Errors;
+        EXPECT_EQ(run.OutputPoints, 0);
+        EXPECT_EQ(run.OutputCells, 0);
+      }
+      else
+      {
+        // a filter that never reads the broken array keeps working
+        EXPECT_EQ(run.Result, 1) << run.Errors;
+      }
+    }
+    // The corruption went to the copy only.
+    EXPECT_TRUE(ValidateRemodelledTree(Tree, EveryPart, error)) << error;
+  }
+}
+
+TEST_F(TreeDataValidation, ErrorsNameTheArrayAndTheFirstBadTuple)
+{
+  vtkNew<vtkPolyData> bad;
+  bad->DeepCopy(Tree);
+  const vtkIdType points = Tree->GetNumberOfPoints();
+  treecorrupt::SetConnectivity(bad, 3 * 17 + 2, 1000000);
+  treecorrupt::SetConnectivity(bad, 3 * 20, -1); // a later one is not the one reported
+  std::string error;
+  ASSERT_FALSE(ValidateRemodelledTree(bad, TreeCells, error));
+  EXPECT_EQ(error,
+    "triangle 17 refers to point 1000000 (the mesh has " + std::to_string(points) + " points)");
+  // The parts a caller does not ask for are not read.
+  error.clear();
+  EXPECT_TRUE(ValidateRemodelledTree(bad, TreePointBones | TreeBoneHierarchy, error)) << error;
+  EXPECT_TRUE(error.empty());
+
+  vtkNew<vtkPolyData> ids;
+  ids->DeepCopy(Tree);
+  ids->GetPointData()->GetArray("BoneIds")->SetComponent(3, 0, 99);
+  ids->GetPointData()->GetArray("BoneIds")->SetComponent(8, 0, -2);
+  const vtkIdType bones = treecorrupt::NumberOfBones(Tree);
+  ASSERT_GT(bones, 99);
+  EXPECT_TRUE(ValidateRemodelledTree(ids, EveryPart & ~TreePointBones, error)) << error;
+  ids->GetPointData()->GetArray("BoneIds")->SetComponent(3, 0, static_cast<double>(bones));
+  ASSERT_FALSE(ValidateRemodelledTree(ids, TreePointBones, error));
+  EXPECT_EQ(error,
+    "BoneIds of point 3 names bone " + std::to_string(bones) + " (there are " +
+      std::to_string(bones) + " bones)");
+
+  // A missing array is named, with the stage that writes it.
+  vtkNew<vtkPolyData> bare;
+  bare->DeepCopy(Tree);
+  bare->GetCellData()->RemoveArray("FaceBoneCount");
+  ASSERT_FALSE(ValidateRemodelledTree(bare, TreeFaceBones, error));
+  EXPECT_EQ(error, "no cell array FaceBoneCount; run vtkSkinWeighter first");
+  bare->GetFieldData()->RemoveArray("BoneStart");
+  ASSERT_FALSE(ValidateRemodelledTree(bare, TreeBoneHierarchy, error));
+  EXPECT_EQ(error, "no bone table (field array BoneStart); run vtkBranchWrapper first");
+  ASSERT_FALSE(ValidateRemodelledTree(nullptr, TreePoints, error));
+}
+
+TEST_F(TreeDataValidation, ACycleAnywhereInTheHierarchyIsNamed)
+{
+  vtkNew<vtkPolyData> bad;
+  bad->DeepCopy(Tree);
+  vtkDataArray* parent = bad->GetFieldData()->GetArray("BoneParent");
+  const vtkIdType last = parent->GetNumberOfTuples() - 1;
+  // The top of the last bone's ancestry (the bone below the trunk's first) hangs from the
+  // last bone: a cycle through many bones.
+  vtkIdType top = last;
+  while (parent->GetComponent(top, 0) > 0)
+  {
+    top = static_cast<vtkIdType>(parent->GetComponent(top, 0));
+  }
+  ASSERT_NE(top, last);
+  parent->SetComponent(top, 0, static_cast<double>(last));
+  std::string error;
+  ASSERT_FALSE(ValidateRemodelledTree(bad, TreeBoneHierarchy, error));
+  EXPECT_EQ(error.find("BoneParent has a cycle through bone "), 0u) << error;
+  // Itself as parent is a cycle of one.
+  parent->SetComponent(top, 0, static_cast<double>(top));
+  ASSERT_FALSE(ValidateRemodelledTree(bad, TreeBoneHierarchy, error));
+  EXPECT_EQ(error, "BoneParent of bone " + std::to_string(top) + " is the bone itself");
+}
+
+TEST_F(TreeDataValidation, AnEmptyTreeIsStillEmptyNotAnError)
+{
+  vtkNew<vtkPolyData> empty;
+  std::string error;
+  EXPECT_TRUE(ValidateRemodelledTree(empty, TreePoints | TreeTriangles | TreeAttributeSizes, error))
+    << error;
+  const FilterRun refined = RunFilter<vtkTreeRefinement>(empty);
+  EXPECT_EQ(refined.Result, 1) << refined.Errors;
+  EXPECT_EQ(refined.OutputCells, 0);
+}
+
+// The skeleton a wrapper reads back: its ParentBoneId becomes the mesh's BoneParent.
+TEST_F(TreeDataValidation, AHostileSkeletonIsRefusedByTheWrapper)
+{
+  const FilterRun valid = RunFilter<vtkBranchWrapper>(Skeleton);
+  ASSERT_EQ(valid.Result, 1) << valid.Errors;
+
+  vtkNew<vtkPolyData> cycle;
+  cycle->DeepCopy(Skeleton);
+  cycle->GetCellData()->GetArray("ParentBoneId")->SetComponent(0, 0, 1);
+  FilterRun run = RunFilter<vtkBranchWrapper>(cycle);
+  EXPECT_EQ(run.Result, 0);
+  EXPECT_NE(run.Errors.find("ParentBoneId has a cycle"), std::string::npos) << run.Errors;
+  EXPECT_EQ(run.OutputPoints, 0);
+
+  vtkNew<vtkPolyData> far;
+  far->DeepCopy(Skeleton);
+  far->GetLines()->GetConnectivityArray()->SetComponent(1, 0, 1000000);
+  run = RunFilter<vtkBranchWrapper>(far);
+  EXPECT_EQ(run.Result, 0);
+  EXPECT_NE(run.Errors.find("skeleton input: line 0 refers to point 1000000"), std::string::npos)
+    << run.Errors;
+  EXPECT_EQ(run.OutputPoints, 0);
+}
