@@ -55,6 +55,11 @@ enum RemodelledTreePart : unsigned
 };
 
 /// Levels (face Level, BoneLevel) run from 0 to this: consumers size per-level tables.
+/// Everything a remodelled tree holds (what `tree-remodel render` checks in a saved .vtp).
+constexpr unsigned AllTreeParts = TreePoints | TreeCells | TreeTriangles | TreeAttributeSizes |
+  TreeFaceBones | TreePointBones | TreeTextureCoordinates | TreeNormals | TreeBoneEnds |
+  TreeBoneShape | TreeBoneHierarchy | TreeBonePose;
+
 constexpr int MaxTreeLevel = 65535;
 
 /// Bones one face may list: four for each of its three corners (vtkSkinWeighter).

@@ -138,6 +138,20 @@ treeremodel_cli_test(CLI.Hostile.NumbersAreReadWhole SH
   "for bad in '--branches 12abc' '--branches 1e3' '--seed -1' '--levels 3x'; do if '${cli}' generate '${h}-n.obj' \$bad 2> '${h}-n.err'; then exit 1; fi; grep -q 'whole number' '${h}-n.err' || exit 1; done")
 treeremodel_cli_test(CLI.Hostile.ByteOrderMarkAndNonUtf8Json SH
   "printf '\\357\\273\\277' > '${h}-bom.obj' && cat '${sample}' >> '${h}-bom.obj' && '${cli}' info '${h}-bom.obj' | grep -q 'branches: *115' && cp '${sample}' '${h}-'\$(printf 'latin\\377').obj && '${cli}' info '${h}-'\$(printf 'latin\\377').obj --json | python3 -c 'import json,sys; d=json.load(sys.stdin); assert d[\"branches\"] == 115'")
+# A saved tree whose indices point past its tables: refused before anything follows them
+# (render, animate, the viewer), naming the file and the first bad tuple. Debian's python3
+# (the VTK bindings' one) writes the corrupted copies.
+set(corrupt "/usr/bin/python3 '${CMAKE_CURRENT_SOURCE_DIR}/Python/corrupt_vtp.py'")
+set(viewer_bin "$<TARGET_FILE:tree-viewer>")
+set(cases "connectivity -1" "connectivity 1000000" "connectivity points" "boneids 99999" "boneparent")
+set(i 0)
+foreach (case IN LISTS cases)
+  math(EXPR i "${i} + 1")
+  set(v "${tmp}/cli-corrupt-${i}")
+  string(REPLACE "points" "2535" case_args "${case}")
+  treeremodel_cli_test(CLI.Hostile.CorruptVtp.${i} SH
+    "'${cli}' remodel '${sample}' --mesh '${v}-good.vtp' && ${corrupt} '${v}-good.vtp' '${v}.vtp' ${case_args} && for run in \"'${cli}' render '${v}.vtp' --size 80x100 --frames 1\" \"'${cli}' animate '${v}.vtp' --frames 1 --size 80x100 --out '${v}-frames'\" \"'${viewer_bin}' '${v}.vtp' --offscreen --frames 1\"; do if sh -c \"\$run\" 2> '${v}.err'; then exit 1; fi; grep -q 'cli-corrupt-${i}.vtp: not a valid remodelled tree' '${v}.err' || exit 1; done; test ! -e '${v}-frames'")
+endforeach ()
 treeremodel_cli_test(CLI.Hostile.UpperCaseVtpSuffix SH
   "'${cli}' remodel '${sample}' --mesh '${h}-upper.VTP' && '${cli}' render '${h}-upper.VTP' --size 80x100 --frames 1 --json > '${h}-upper.json' && python3 '${CMAKE_CURRENT_SOURCE_DIR}/Python/check_render_json.py' '${h}-upper.json' tessellated")
 

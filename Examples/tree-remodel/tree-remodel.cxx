@@ -35,6 +35,7 @@
 #include "vtkXfrogReader.h"
 
 #include "QSMGenerator.h"
+#include "TreeDataValidation.h"
 #include "TreeFileReader.h"
 #include "TreeGenerator.h"
 #include "TreeOutputFiles.h"
@@ -791,6 +792,14 @@ vtkSmartPointer<vtkPolyData> LoadMesh(const std::string& file,
   {
     errors.Errors.clear();
     error = file + " is not a remodelled mesh (no FaceBones); write one with remodel --mesh";
+    return nullptr;
+  }
+  // A saved tree is hostile input: every index it holds is checked before anything follows
+  // one (the bounds, the mapper, the animator).
+  std::string invalid;
+  if (!ownFaces && !treeremodel::ValidateRemodelledTree(mesh, treeremodel::AllTreeParts, invalid))
+  {
+    error = file + ": not a valid remodelled tree: " + invalid;
     return nullptr;
   }
   return mesh;

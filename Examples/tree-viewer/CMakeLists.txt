@@ -2,7 +2,8 @@
 find_package(nlohmann_json 3 REQUIRED)
 add_executable(tree-viewer tree-viewer.cxx)
 target_include_directories(tree-viewer PRIVATE
-  "${PROJECT_SOURCE_DIR}/Examples/tree-remodel") # TreeRenderTiming.h, TreeWindowImage.h: the CLI's
+  "${PROJECT_SOURCE_DIR}/Examples/tree-remodel" # TreeRenderTiming.h, TreeWindowImage.h: the CLI's
+  "${PROJECT_SOURCE_DIR}/Filters") # TreeDataValidation.h: the saved tree's input check
 target_compile_definitions(tree-viewer PRIVATE
   TREEVIEWER_SAMPLE_TREE="${PROJECT_SOURCE_DIR}/Testing/Data/sample-tree.obj")
 target_link_libraries(tree-viewer PRIVATE

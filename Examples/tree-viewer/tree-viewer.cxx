@@ -44,6 +44,7 @@
 #include "vtkXMLPolyDataReader.h"
 #include "vtkXfrogReader.h"
 
+#include "TreeDataValidation.h"
 #include "TreeFileReader.h"
 #include "TreeRenderTiming.h"
 #include "TreeWindowImage.h"
@@ -389,6 +390,12 @@ vtkSmartPointer<vtkPolyData> LoadMesh(const std::string& file, std::vector<std::
     {
       errors.push_back(file + " is not a remodelled tree (no FaceBones)");
     }
+    return nullptr;
+  }
+  // A saved tree is hostile input: checked before anything follows an index in it.
+  if (!treeremodel::ValidateRemodelledTree(mesh, treeremodel::AllTreeParts, error))
+  {
+    errors.push_back(file + ": not a valid remodelled tree: " + error);
     return nullptr;
   }
   return mesh;
