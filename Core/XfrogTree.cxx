@@ -1903,17 +1903,39 @@ private:
     }
     // Every piece's centre line, sampled at most half a width apart (sections of a long trunk
     // can be far apart: their centres alone would lose it to a nearby twig), in one k-d tree.
+    // A piece's first width from its root end (its wider end) is left out, except the
+    // trunk's: that part of a child lies inside its own parent, where a sibling leaving
+    // beside it would otherwise find it nearer than the parent's surface.
     std::vector<glm::dvec3> points;
     std::vector<double> halfWidth;
     std::vector<Int32> owner;
     for (std::size_t b = 0; b < n; ++b)
     {
       const SectionList& secs = branches[b].Sections;
+      if (secs.empty())
+      {
+        continue;
+      }
+      const bool reversed = secs.back().Width > secs.front().Width;
+      const double skip = rankOf[b] == 0 ? -1.0 : (reversed ? secs.back() : secs.front()).Width;
+      std::vector<double> arc(secs.size(), 0.0);
+      for (std::size_t k = 1; k < secs.size(); ++k)
+      {
+        arc[k] = arc[k - 1] + glm::distance(secs[k - 1].Center, secs[k].Center);
+      }
+      auto add = [&](const glm::dvec3& p, double width, double at)
+      {
+        const double fromRoot = reversed ? arc.back() - at : at;
+        if (fromRoot >= skip || (reversed ? at <= 0.0 : at >= arc.back()))
+        {
+          points.push_back(p);
+          halfWidth.push_back(0.5 * width);
+          owner.push_back(static_cast<Int32>(b));
+        }
+      };
       for (std::size_t k = 0; k < secs.size(); ++k)
       {
-        points.push_back(secs[k].Center);
-        halfWidth.push_back(0.5 * secs[k].Width);
-        owner.push_back(static_cast<Int32>(b));
+        add(secs[k].Center, secs[k].Width, arc[k]);
         if (k + 1 < secs.size())
         {
           const CrossSection& x = secs[k];
@@ -1923,9 +1945,9 @@ private:
           for (int i = 1; i < steps; ++i)
           {
             const double f = static_cast<double>(i) / steps;
-            points.push_back(x.Center + f * (y.Center - x.Center));
-            halfWidth.push_back(0.5 * (x.Width + f * (y.Width - x.Width)));
-            owner.push_back(static_cast<Int32>(b));
+            add(x.Center + f * (y.Center - x.Center),
+              x.Width + f * (y.Width - x.Width),
+              arc[k] + f * (arc[k + 1] - arc[k]));
           }
         }
       }
