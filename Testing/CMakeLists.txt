@@ -68,6 +68,19 @@ treeremodel_cli_test(CLI.RemodelMesh SH
 treeremodel_cli_test(CLI.RemodelBadInputWritesNothing SH
   "printf 'v 1 2\\nf 1 2 3\\n' > '${tmp}/bad.obj'; rm -f '${tmp}/bad-skel.vtp'; if '${cli}' remodel '${tmp}/bad.obj' --skeleton '${tmp}/bad-skel.vtp'; then exit 1; fi; test ! -e '${tmp}/bad-skel.vtp' && test ! -e '${tmp}/bad-skel.vtp.tmp'")
 
+# Other generators' forms (issue 12): tubes of 8-vertex rings closed by polygons in one object
+# with the leaves mixed in (Blender), 4-vertex rings with cone tips and no groups at all
+# (Arbaro's stems), read back against the ground truth by level.
+foreach (form IN ITEMS "object;8;polygon;--cap-base" "none;4;apex;--z-up")
+  list(GET form 0 grouping)
+  list(GET form 1 ring)
+  list(GET form 2 tip)
+  list(GET form 3 extra)
+  set(f "${tmp}/cli-form-${grouping}")
+  treeremodel_cli_test(CLI.GenerateFormThenInfo.${grouping} SH
+    "'${cli}' generate '${f}.obj' --layout tube --ring ${ring} --tip ${tip} ${extra} --grouping ${grouping} --leaves --branches 60 --seed 5 --truth '${f}.json' && '${cli}' info '${f}.obj' --json > '${f}-info.json' && python3 '${CMAKE_CURRENT_SOURCE_DIR}/Python/compare_levels_truth.py' '${f}-info.json' '${f}.json' && '${cli}' remodel '${f}.obj' --mesh '${f}.vtp' && grep -q FaceBones '${f}.vtp'")
+endforeach ()
+
 # Degenerate input (issue #7): a failed remodel exits non-zero, names the file on stderr and
 # leaves neither the output nor its temporary behind; a one-branch tree works.
 set(fuzz_regressions "${TREEREMODEL_TEST_DATA}/fuzz-regressions")

@@ -70,6 +70,8 @@ constexpr const char* Usage =
   "  tree-remodel generate OUT.obj [--branches N] [--levels L] [--seed S]\n"
   "                       [--layout quads|triangles|tube|arbaro] [--names xfrog|lower|upper]\n"
   "                       [--leaves] [--z-up] [--whorls] [--truth TRUTH.json]\n"
+  "                       [--ring N] [--tip open|apex|polygon|fan] [--cap-base]\n"
+  "                       [--grouping branch|none|object]   (with --layout tube)\n"
   "                       [--qsm simpleforest|archi|treeqsm [--oddities] [--shuffle]\n"
   "                        [--offset X,Y,Z] [--scale S]]   (a QSM cylinder table instead)\n"
   "  tree-remodel render FILE [--distance D] [--size WxH] [--frames N] [--image OUT.png]\n"
@@ -592,8 +594,11 @@ int Generate(int argc, char* argv[])
           "--truth",
           "--qsm",
           "--offset",
-          "--scale" },
-        { "--leaves", "--z-up", "--whorls", "--oddities", "--shuffle" },
+          "--scale",
+          "--ring",
+          "--tip",
+          "--grouping" },
+        { "--leaves", "--z-up", "--whorls", "--oddities", "--shuffle", "--cap-base" },
         args,
         error) ||
     args.Positional.size() != 1)
@@ -660,6 +665,42 @@ int Generate(int argc, char* argv[])
     return Fail("unknown --names " + names);
   }
   options.Names = styles.at(names);
+  // Other generators' tube forms (issue 12): ring size, tip and base, grouping.
+  long long ring = 4;
+  if (args.Options.count("--ring") && !wholeNumber("--ring", 3, 64, ring))
+  {
+    return Fail("--ring must be a whole number from 3 to 64, got '" + args.Options["--ring"] + "'");
+  }
+  options.RingVertices = static_cast<int>(ring);
+  const std::map<std::string, treeremodel::TubeEnd> tips{ { "open", treeremodel::TubeEnd::Open },
+    { "apex", treeremodel::TubeEnd::Apex },
+    { "polygon", treeremodel::TubeEnd::Polygon },
+    { "fan", treeremodel::TubeEnd::CentreFan } };
+  const std::string tip = args.Options.count("--tip") ? args.Options["--tip"] : "open";
+  if (!tips.count(tip))
+  {
+    return Fail("unknown --tip " + tip + " (open, apex, polygon or fan)");
+  }
+  options.TipEnd = tips.at(tip);
+  options.CapBase = args.Options.count("--cap-base") > 0;
+  const std::map<std::string, treeremodel::BranchGrouping> groupings{
+    { "branch", treeremodel::BranchGrouping::PerBranch },
+    { "none", treeremodel::BranchGrouping::None },
+    { "object", treeremodel::BranchGrouping::OneObject }
+  };
+  const std::string grouping =
+    args.Options.count("--grouping") ? args.Options["--grouping"] : "branch";
+  if (!groupings.count(grouping))
+  {
+    return Fail("unknown --grouping " + grouping + " (branch, none or object)");
+  }
+  options.Grouping = groupings.at(grouping);
+  if ((options.RingVertices != 4 || options.TipEnd != treeremodel::TubeEnd::Open ||
+        options.CapBase || options.Grouping != treeremodel::BranchGrouping::PerBranch) &&
+    options.Layout != treeremodel::SectionLayout::Tube)
+  {
+    return Fail("--ring, --tip, --cap-base and --grouping need --layout tube");
+  }
   options.Leaves = args.Options.count("--leaves") > 0;
   options.ZUp = args.Options.count("--z-up") > 0;
   options.Whorls = args.Options.count("--whorls") > 0;
