@@ -1481,17 +1481,34 @@ private:
       }
       if (!arbaro)
       {
-        XfrogBranch& out = this->Tree.Branches.emplace_back();
-        out.Name = name;
-        out.LevelName = std::move(prefix);
-        out.Number = number;
-        BranchInput b;
-        b.Group = &name;
-        b.FaceBegin = this->BranchFaces.size();
-        this->BranchFaces.insert(
-          this->BranchFaces.end(), byGroup.begin() + start[g], byGroup.begin() + start[g + 1]);
-        b.FaceEnd = this->BranchFaces.size();
-        this->Inputs.push_back(b);
+        // A name given to two groups (`g Branch1` again after other groups) is two branches:
+        // its faces run in file order, so a jump starts the second.
+        for (std::size_t k = start[g]; k < start[g + 1];)
+        {
+          std::size_t end = k + 1;
+          while (end < start[g + 1] && byGroup[end] == byGroup[end - 1] + 1)
+          {
+            ++end;
+          }
+          if (k > start[g])
+          {
+            this->Tree.Warnings.push_back(this->File + ":" + this->FaceLine(byGroup[k]) +
+              ": group '" + name + "' appears again (first on line " +
+              this->FaceLine(byGroup[start[g]]) + "): read as another branch of that name");
+          }
+          XfrogBranch& out = this->Tree.Branches.emplace_back();
+          out.Name = name;
+          out.LevelName = prefix;
+          out.Number = number;
+          BranchInput b;
+          b.Group = &name;
+          b.FaceBegin = this->BranchFaces.size();
+          this->BranchFaces.insert(
+            this->BranchFaces.end(), byGroup.begin() + k, byGroup.begin() + end);
+          b.FaceEnd = this->BranchFaces.size();
+          this->Inputs.push_back(b);
+          k = end;
+        }
         continue;
       }
       // Arbaro: the group is a level, each smoothing group one branch.

@@ -777,3 +777,40 @@ TEST(XfrogTree, GeneratedLargeTree)
   o.Leaves = true;
   CheckGenerated(o, "3000 branches", 0.02);
 }
+
+TEST(XfrogTree, ADuplicatedGroupNameIsTwoBranches)
+{
+  // Two groups both named Branch2 (issue 14): kept apart, not one zig-zag branch, with a
+  // warning naming both lines.
+  ObjWriter w = SmallTree();
+  w.Group("Branch2");
+  for (int i = 0; i < 3; ++i)
+  {
+    w.Square(glm::dvec3(0, 4, 0.3 + i), 0.3 - 0.05 * i, 2, true);
+  }
+  const ObjMesh mesh = ParseText(w.Text);
+  XfrogTree tree;
+  std::string error;
+  ASSERT_TRUE(BuildXfrogTree(mesh, "t.obj", {}, tree, error)) << error;
+  ASSERT_EQ(tree.Branches.size(), 4u);
+  std::size_t named = 0;
+  for (const XfrogBranch& b : tree.Branches)
+  {
+    if (b.Name == "Branch2")
+    {
+      ++named;
+      EXPECT_EQ(b.Sections.size(), 3u);
+      // Each is one straight row of squares, not the two rows joined.
+      const double spread = glm::distance(b.Sections.front().Center, b.Sections.back().Center);
+      EXPECT_LT(spread, 2.5);
+    }
+  }
+  EXPECT_EQ(named, 2u);
+  bool warned = false;
+  for (const std::string& warning : tree.Warnings)
+  {
+    warned |= warning.find("group 'Branch2' appears again (first on line") != std::string::npos &&
+      warning.rfind("t.obj:", 0) == 0;
+  }
+  EXPECT_TRUE(warned);
+}
