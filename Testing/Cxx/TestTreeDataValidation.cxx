@@ -18,6 +18,9 @@
 
 #include <gtest/gtest.h>
 
+#include <iterator>
+#include <limits>
+#include <random>
 #include <string>
 
 using namespace treeremodel;
@@ -244,4 +247,80 @@ TEST_F(TreeDataValidation, AHostileSkeletonIsRefusedByTheWrapper)
   EXPECT_NE(run.Errors.find("skeleton input: line 0 refers to point 1000000"), std::string::npos)
     << run.Errors;
   EXPECT_EQ(run.OutputPoints, 0);
+}
+
+TEST_F(TreeDataValidation, RandomCorruptionsNeverCrashAConsumer)
+{
+  // Issue 14's fuzzing of the .vtp path, as a seeded random search run in every suite
+  // (the ASan build included): a random value (an index past a table, -1, a huge or
+  // non-finite number) in a random tuple of a random array, or an array cut short. Each
+  // consumer either works or fails with an error and an empty output; none may crash.
+  std::mt19937 random(2011);
+  const double integers[] = { -1.0, 0.0, 1.0, 2534.0, 2535.0, 1e6, 2147483647.0, -2147483648.0 };
+  const double reals[] = { -1.0,
+    1e6,
+    -1e30,
+    1e38,
+    std::numeric_limits<double>::quiet_NaN(),
+    std::numeric_limits<double>::infinity(),
+    -std::numeric_limits<double>::infinity() };
+  int refused = 0;
+  for (int trial = 0; trial < 300; ++trial)
+  {
+    vtkNew<vtkPolyData> bad;
+    bad->DeepCopy(Tree);
+    std::vector<vtkDataArray*> arrays{ bad->GetPoints()->GetData(),
+      bad->GetPolys()->GetConnectivityArray(),
+      bad->GetPolys()->GetOffsetsArray() };
+    for (vtkFieldData* data : { static_cast<vtkFieldData*>(bad->GetPointData()),
+           static_cast<vtkFieldData*>(bad->GetCellData()),
+           bad->GetFieldData() })
+    {
+      for (int i = 0; i < data->GetNumberOfArrays(); ++i)
+      {
+        if (data->GetArray(i))
+        {
+          arrays.push_back(data->GetArray(i));
+        }
+      }
+    }
+    vtkDataArray* array = arrays[random() % arrays.size()];
+    const vtkIdType tuples = array->GetNumberOfTuples();
+    std::string what = std::string(array->GetName() ? array->GetName() : "(cells)");
+    if (tuples > 1 && random() % 8 == 0)
+    {
+      array->SetNumberOfTuples(tuples / 2); // cut short
+      what += " cut to half";
+    }
+    else if (tuples > 0)
+    {
+      const bool real = array->GetDataType() == VTK_FLOAT || array->GetDataType() == VTK_DOUBLE;
+      const double value =
+        real ? reals[random() % std::size(reals)] : integers[random() % std::size(integers)];
+      const vtkIdType tuple = static_cast<vtkIdType>(random() % tuples);
+      const int component = static_cast<int>(random() % array->GetNumberOfComponents());
+      array->SetComponent(tuple, component, value);
+      what += "[" + std::to_string(tuple) + "][" + std::to_string(component) +
+        "] = " + std::to_string(value);
+    }
+    array->Modified();
+    SCOPED_TRACE("trial " + std::to_string(trial) + ": " + what);
+    std::string error;
+    refused += ValidateRemodelledTree(bad, EveryPart, error) ? 0 : 1;
+    for (const FilterRun& run : { RunFilter<vtkTreeRefinement>(bad),
+           RunFilter<vtkSkinDeformer>(Posed(bad)),
+           RunFilter<vtkWindAnimator>(bad) })
+    {
+      if (run.Result == 0)
+      {
+        EXPECT_FALSE(run.Errors.empty());
+        EXPECT_EQ(run.OutputPoints, 0);
+        EXPECT_EQ(run.OutputCells, 0);
+      }
+    }
+  }
+  // Both paths taken: many corruptions break the contract, some (a weight of 1, a bone id of
+  // 0) keep it.
+  EXPECT_GT(refused, 60);
+  EXPECT_LT(refused, 300);
 }
