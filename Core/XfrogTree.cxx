@@ -1958,7 +1958,8 @@ private:
           const CrossSection& x = secs[k];
           const CrossSection& y = secs[k + 1];
           const double w = std::max(1e-12, 0.5 * std::min(x.Width, y.Width));
-          const int steps = std::min(16, static_cast<int>(glm::distance(x.Center, y.Center) / w));
+          // In double first: a tiny width against a long segment does not fit an int.
+          const int steps = static_cast<int>(std::min(16.0, glm::distance(x.Center, y.Center) / w));
           for (int i = 1; i < steps; ++i)
           {
             const double f = static_cast<double>(i) / steps;
