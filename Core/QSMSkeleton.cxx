@@ -571,27 +571,12 @@ bool BuildQSMSkeleton(const QSMTable& table,
       sb.AttachBone = ps.FirstBone + w.AttachBone;
       sb.AttachParameter = w.AttachT;
     }
-    sb.FirstBone = static_cast<int>(skeleton.Bones.size());
+    AppendBranchBones(skeleton, static_cast<int>(o));
+    // The cylinders between each bone's joints (a one-joint branch: all of them).
     const std::size_t nj = sb.Joints.size();
-    sb.NumBones = static_cast<int>(std::max<std::size_t>(1, nj - 1));
-    double arc = 0.0;
     for (int k = 0; k < sb.NumBones; ++k)
     {
       const std::size_t i0 = k, i1 = std::min<std::size_t>(k + 1, nj - 1);
-      Bone bone;
-      bone.Branch = static_cast<int>(o);
-      bone.Level = sb.Level;
-      bone.Start = sb.Joints[i0];
-      bone.End = sb.Joints[i1];
-      bone.StartWidth = sb.Widths[i0];
-      bone.EndWidth = sb.Widths[i1];
-      bone.Length = glm::distance(bone.Start, bone.End);
-      bone.ArcStart = arc;
-      arc += bone.Length;
-      bone.ArcEnd = arc;
-      bone.ParentBone = k > 0 ? sb.FirstBone + k - 1 : (sb.Parent >= 0 ? sb.AttachBone : -1);
-      skeleton.Bones.push_back(bone);
-      // The cylinders between the bone's joints (a one-joint branch: all of them).
       const int from = w.Kept[i0];
       const int to = nj > 1 ? w.Kept[i1] : static_cast<int>(w.Cylinders.size());
       out.BoneFirstCylinderId.push_back(
@@ -600,7 +585,7 @@ bool BuildQSMSkeleton(const QSMTable& table,
       for (int c = from; c < std::max(to, from + 1) && c < static_cast<int>(w.Cylinders.size());
            ++c)
       {
-        out.CylinderBone[w.Cylinders[c]] = static_cast<int>(skeleton.Bones.size()) - 1;
+        out.CylinderBone[w.Cylinders[c]] = sb.FirstBone + k;
       }
     }
     // Cylinders before the first kept joint or after the last (coincident ones) join the ends.
@@ -611,10 +596,6 @@ bool BuildQSMSkeleton(const QSMTable& table,
         out.CylinderBone[w.Cylinders[c]] = sb.FirstBone + sb.NumBones - 1;
       }
     }
-    sb.Length = arc;
-    const auto mm = std::minmax_element(sb.Widths.begin(), sb.Widths.end());
-    sb.MinWidth = *mm.first;
-    sb.MaxWidth = *mm.second;
     out.BranchFileId[o] = fileId;
     out.BranchFileOrder[o] = first.BranchOrder;
     out.BranchFirstCylinderId[o] = first.Id;

@@ -868,33 +868,39 @@ bool BuildSkeleton(const std::vector<SkeletonBranchInput>& input,
         sb.AttachParameter = w.T;
       }
     }
-    sb.FirstBone = static_cast<int>(skeleton.Bones.size());
-    const std::size_t nj = sb.Joints.size();
-    sb.NumBones = static_cast<int>(std::max<std::size_t>(1, nj - 1));
-    double arc = 0.0;
-    for (int k = 0; k < sb.NumBones; ++k)
-    {
-      const std::size_t i0 = k, i1 = std::min<std::size_t>(k + 1, nj - 1);
-      Bone bone;
-      bone.Branch = static_cast<int>(o);
-      bone.Level = sb.Level;
-      bone.Start = sb.Joints[i0];
-      bone.End = sb.Joints[i1];
-      bone.StartWidth = sb.Widths[i0];
-      bone.EndWidth = sb.Widths[i1];
-      bone.Length = glm::distance(bone.Start, bone.End);
-      bone.ArcStart = arc;
-      arc += bone.Length;
-      bone.ArcEnd = arc;
-      bone.ParentBone = k > 0 ? sb.FirstBone + k - 1 : (sb.Parent >= 0 ? sb.AttachBone : -1);
-      skeleton.Bones.push_back(bone);
-    }
-    sb.Length = arc;
-    const auto mm = std::minmax_element(sb.Widths.begin(), sb.Widths.end());
-    sb.MinWidth = *mm.first;
-    sb.MaxWidth = *mm.second;
+    AppendBranchBones(skeleton, static_cast<int>(o));
   }
   return true;
+}
+
+void AppendBranchBones(Skeleton& skeleton, int branch)
+{
+  SkeletonBranch& sb = skeleton.Branches[static_cast<std::size_t>(branch)];
+  sb.FirstBone = static_cast<int>(skeleton.Bones.size());
+  const std::size_t nj = sb.Joints.size();
+  sb.NumBones = static_cast<int>(std::max<std::size_t>(1, nj - 1));
+  double arc = 0.0;
+  for (int k = 0; k < sb.NumBones; ++k)
+  {
+    const std::size_t i0 = k, i1 = std::min<std::size_t>(k + 1, nj - 1);
+    Bone bone;
+    bone.Branch = branch;
+    bone.Level = sb.Level;
+    bone.Start = sb.Joints[i0];
+    bone.End = sb.Joints[i1];
+    bone.StartWidth = sb.Widths[i0];
+    bone.EndWidth = sb.Widths[i1];
+    bone.Length = glm::distance(bone.Start, bone.End);
+    bone.ArcStart = arc;
+    arc += bone.Length;
+    bone.ArcEnd = arc;
+    bone.ParentBone = k > 0 ? sb.FirstBone + k - 1 : (sb.Parent >= 0 ? sb.AttachBone : -1);
+    skeleton.Bones.push_back(bone);
+  }
+  sb.Length = arc;
+  const auto mm = std::minmax_element(sb.Widths.begin(), sb.Widths.end());
+  sb.MinWidth = *mm.first;
+  sb.MaxWidth = *mm.second;
 }
 
 } // namespace treeremodel

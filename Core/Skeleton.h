@@ -143,5 +143,11 @@ bool BuildSkeleton(const std::vector<SkeletonBranchInput>& branches,
   Skeleton& skeleton,
   std::string& error);
 
+/// Appends the bones of `skeleton.Branches[branch]` (its joints, widths, Parent and, for a
+/// child, AttachBone already set; parents' bones already appended) and sets its FirstBone,
+/// NumBones, Length, MinWidth and MaxWidth: one bone per pair of consecutive joints, a
+/// one-joint branch one zero-length bone. Shared by BuildSkeleton and BuildQSMSkeleton.
+void AppendBranchBones(Skeleton& skeleton, int branch);
+
 } // namespace treeremodel
 #endif

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "TreeGenerator.h"
 
+#include "GeneratorRandom.h"
+
 #include <glm/geometric.hpp>
 
 #include <algorithm>
@@ -16,32 +18,8 @@ namespace treeremodel
 namespace
 {
 
-constexpr double Pi = 3.14159265358979323846;
-
-/// mt19937 with our own uniform helpers: std distributions differ between
-/// standard libraries, and the trees must be identical everywhere.
-class Random
-{
-public:
-  explicit Random(std::uint32_t seed)
-    : Engine(seed)
-  {
-  }
-
-  /// [0, 1)
-  double Uniform() { return static_cast<double>(this->Engine()) * (1.0 / 4294967296.0); }
-  double Uniform(double lo, double hi) { return lo + (hi - lo) * this->Uniform(); }
-  /// [lo, hi], multiply-shift instead of modulo to avoid bias
-  int Integer(int lo, int hi)
-  {
-    const std::uint64_t span = static_cast<std::uint64_t>(hi - lo) + 1;
-    return lo + static_cast<int>((static_cast<std::uint64_t>(this->Engine()) * span) >> 32);
-  }
-  bool Chance(double p) { return this->Uniform() < p; }
-
-private:
-  std::mt19937 Engine;
-};
+constexpr double Pi = GeneratorPi;
+using Random = GeneratorRandom;
 
 glm::dvec3 AnyPerpendicular(const glm::dvec3& t)
 {
@@ -473,7 +451,7 @@ private:
       const glm::dvec3 u = b.Sides[j], v = glm::cross(b.Tangents[j], b.Sides[j]);
       for (int i = 0; i < k; ++i)
       {
-        const double a = 2.0 * 3.14159265358979323846 * (i + 0.5) / k;
+        const double a = 2.0 * Pi * (i + 0.5) / k;
         this->Text.Vertex(b.Joints[j] + radius * (std::cos(a) * u + std::sin(a) * v));
       }
     }
