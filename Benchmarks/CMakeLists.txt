@@ -11,3 +11,10 @@ target_link_libraries(treeremodel-bench PRIVATE
 vtk_module_autoinit(TARGETS treeremodel-bench
   MODULES TreeRemodel::Filters TreeRemodel::Rendering VTK::IOGeometry VTK::IOImage
     VTK::RenderingOpenGL2 VTK::RenderingContextOpenGL2)
+# glTF export (issue 17): vtkTreeGLTFWriter beside VTK's vtkGLTFExporter on the same mesh.
+add_executable(treeremodel-gltf-bench gltf-bench.cxx)
+target_link_libraries(treeremodel-gltf-bench PRIVATE
+  TreeRemodel::Filters VTK::CommonCore VTK::CommonDataModel VTK::IOXML VTK::IOExport
+  VTK::RenderingCore VTK::RenderingOpenGL2)
+vtk_module_autoinit(TARGETS treeremodel-gltf-bench
+  MODULES TreeRemodel::Filters VTK::IOXML VTK::IOExport VTK::RenderingOpenGL2)

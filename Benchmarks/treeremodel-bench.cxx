@@ -13,6 +13,9 @@
 //                                                          (the paper's set-up, or the mapper's
 //                                                          defaults)
 //                                                          (run under scripts/run-headless.sh)
+//   treeremodel-bench write    [--branches N] [--dir D]   remodel --skeleton --mesh: writing
+//                                                          with zlib, LZ4 and no compression
+//                                                          vs computing (issue 19)
 //   treeremodel-bench pages                               why the reader avoids huge pages:
 //                                                          first touch of 100 MB, 4 KiB pages
 //                                                          vs MADV_HUGEPAGE, at once and
@@ -51,6 +54,8 @@
 #include "vtkTreeRemodeler.h"
 #include "vtkTreeTessellationMapper.h"
 #include "vtkWindAnimator.h"
+#include "vtkXMLPolyDataWriter.h"
+#include "vtkXMLWriter.h"
 #include "vtkXfrogReader.h"
 
 #include "MeshVolume.h"
@@ -402,6 +407,107 @@ int BenchWrap(const std::string& dir)
       obj.Seconds / whole);
   }
   std::printf("ratio = vtkOBJReader read time / whole remodel (read + extract + wrap + weigh)\n");
+  return 0;
+}
+
+// Issue 19: what `remodel --skeleton --mesh` spends writing its outputs beside computing
+// them, per compressor (VTK XML, appended raw binary), with the minor faults and system time
+// of each step, so a regression of the page-fault kind shows at once.
+struct WriteTimes
+{
+  double Compute = 0.0, ComputeSystem = 0.0;
+  long ComputeFaults = 0;
+  double Write[3] = { 0.0, 0.0, 0.0 }, WriteSystem[3] = { 0.0, 0.0, 0.0 };
+  long WriteFaults[3] = { 0, 0, 0 };
+  double MiB[3] = { 0.0, 0.0, 0.0 };
+  double PeakMiB = 0.0;
+  long Triangles = 0;
+};
+
+int BenchWrite(std::size_t branches, const std::string& dir)
+{
+  const std::string path = TreeFile(dir, branches, 4);
+  const int compressors[3] = { vtkXMLWriter::ZLIB, vtkXMLWriter::LZ4, vtkXMLWriter::NONE };
+  const char* names[3] = { "zlib", "lz4", "none" };
+  const WriteTimes t = RunInChild<WriteTimes>(
+    [&]
+    {
+      WriteTimes w;
+      auto usage = []
+      {
+        rusage u{};
+        getrusage(RUSAGE_SELF, &u);
+        return u;
+      };
+      auto seconds = [](const timeval& a, const timeval& b)
+      { return (b.tv_sec - a.tv_sec) + 1e-6 * (b.tv_usec - a.tv_usec); };
+      vtkNew<vtkXfrogReader> reader;
+      reader->SetFileName(path.c_str());
+      vtkNew<vtkTreeRemodeler> remodeler;
+      remodeler->SetInputConnection(reader->GetOutputPort());
+      rusage u0 = usage();
+      auto start = Clock::now();
+      remodeler->Update();
+      w.Compute = std::chrono::duration<double>(Clock::now() - start).count();
+      rusage u1 = usage();
+      w.ComputeSystem = seconds(u0.ru_stime, u1.ru_stime);
+      w.ComputeFaults = u1.ru_minflt - u0.ru_minflt;
+      w.Triangles = remodeler->GetOutput()->GetNumberOfCells();
+      for (int c = 0; c < 3; ++c)
+      {
+        const std::string out = dir + "/bench-write-" + names[c];
+        u0 = usage();
+        start = Clock::now();
+        double bytes = 0.0;
+        for (const auto& [suffix, data] :
+          { std::pair<const char*, vtkPolyData*>{ "-skeleton.vtp", remodeler->GetSkeletonOutput() },
+            { "-mesh.vtp", remodeler->GetOutput() } })
+        {
+          vtkNew<vtkXMLPolyDataWriter> writer;
+          writer->SetFileName((out + suffix).c_str());
+          writer->SetInputData(data);
+          writer->SetDataModeToAppended();
+          writer->EncodeAppendedDataOff();
+          writer->SetCompressorType(compressors[c]);
+          writer->Write();
+          bytes += FileMiB(out + suffix);
+        }
+        w.Write[c] = std::chrono::duration<double>(Clock::now() - start).count();
+        u1 = usage();
+        w.WriteSystem[c] = seconds(u0.ru_stime, u1.ru_stime);
+        w.WriteFaults[c] = u1.ru_minflt - u0.ru_minflt;
+        w.MiB[c] = bytes;
+        std::remove((out + "-skeleton.vtp").c_str());
+        std::remove((out + "-mesh.vtp").c_str());
+      }
+      w.PeakMiB = usage().ru_maxrss / 1024.0;
+      return w;
+    });
+  std::printf("%s: %.1f MiB, %ld triangles\n", path.c_str(), FileMiB(path), t.Triangles);
+  std::printf("compute (read, skeleton, wrap, weigh): %.3f s, %.3f s system, %ld minor faults; "
+              "peak %.0f MiB = %.1fx the file\n",
+    t.Compute,
+    t.ComputeSystem,
+    t.ComputeFaults,
+    t.PeakMiB,
+    t.PeakMiB / FileMiB(path));
+  std::printf("%-6s %9s %9s %10s %9s %16s\n",
+    "writer",
+    "write s",
+    "system s",
+    "faults",
+    "MiB",
+    "write / compute");
+  for (int c = 0; c < 3; ++c)
+  {
+    std::printf("%-6s %9.3f %9.3f %10ld %9.1f %15.2fx\n",
+      names[c],
+      t.Write[c],
+      t.WriteSystem[c],
+      t.WriteFaults[c],
+      t.MiB[c],
+      t.Write[c] / t.Compute);
+  }
   return 0;
 }
 
@@ -1047,6 +1153,7 @@ int main(int argc, char* argv[])
   {
     std::cerr << "usage: treeremodel-bench reader|skeleton|wrap [--branches N] [--dir D]\n"
                  "       treeremodel-bench qsm [--dir D] [--qsm FILE.csv]\n"
+                 "       treeremodel-bench write [--branches N] [--dir D]\n"
                  "       treeremodel-bench pages\n"
                  "       treeremodel-bench table1 [--frames N] [--size WxH] [--obj FILE] "
                  "[--plot OUT.png] [--defaults]\n"
@@ -1132,6 +1239,10 @@ int main(int argc, char* argv[])
   if (what == "wrap")
   {
     return BenchWrap(dir);
+  }
+  if (what == "write")
+  {
+    return BenchWrite(branches, dir);
   }
   if (what == "qsm")
   {

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <thread>
 
 namespace treeremodel
@@ -224,6 +225,28 @@ double WindGust(const WindParameters& wind, double time)
   return g * g;
 }
 
+std::vector<int> BoneTrees(const BoneTable& bones)
+{
+  std::vector<int> tree(bones.size(), 0);
+  int trees = 0;
+  for (std::size_t k = 0; k < bones.size(); ++k)
+  {
+    if (bones.Parent[k] < 0)
+    {
+      tree[k] = trees++;
+    }
+  }
+  for (const int k : ParentFirstOrder(bones))
+  {
+    const int p = bones.Parent[static_cast<std::size_t>(k)];
+    if (p >= 0)
+    {
+      tree[static_cast<std::size_t>(k)] = tree[static_cast<std::size_t>(p)];
+    }
+  }
+  return tree;
+}
+
 std::vector<glm::mat3> WindRotations(const BoneTable& bones,
   const WindParameters& wind,
   double time,
@@ -239,6 +262,37 @@ std::vector<glm::mat3> WindRotations(const BoneTable& bones,
   // the wind blows across the trunk: its component along the trunk bends nothing
   glm::dvec3 along = wind.Direction - glm::dot(wind.Direction, up) * up;
   along = glm::length(along) > 1e-12 ? glm::normalize(along) : AnyPerpendicular(up);
+
+  // Several trees: the gust front reaches each tree's root in turn, downwind. One tree
+  // keeps no delay of its own (its animation does not depend on where it stands).
+  std::vector<double> treeDelay;
+  std::vector<int> boneTree;
+  {
+    std::vector<std::size_t> roots;
+    for (std::size_t k = 0; k < n; ++k)
+    {
+      if (bones.Parent[k] < 0)
+      {
+        roots.push_back(k);
+      }
+    }
+    if (roots.size() > 1)
+    {
+      boneTree = BoneTrees(bones);
+      double upwind = std::numeric_limits<double>::infinity();
+      for (const std::size_t r : roots)
+      {
+        upwind = std::min(upwind, glm::dot(glm::dvec3(bones.Start[r]), along));
+      }
+      const double speed = std::max(wind.GustFrontSpeed, 1e-9);
+      for (std::size_t t = 0; t < roots.size(); ++t)
+      {
+        const double reach = glm::dot(glm::dvec3(bones.Start[roots[t]]), along) - upwind;
+        const double delay = reach / speed + 0.5 * Hash01(wind.Seed, static_cast<int>(t), 14);
+        treeDelay.push_back(std::isfinite(delay) ? delay : 0.0);
+      }
+    }
+  }
 
   auto rotate = [&](std::size_t k)
   {
@@ -274,7 +328,8 @@ std::vector<glm::mat3> WindRotations(const BoneTable& bones,
     const double phase = 2.0 * Pi * Hash01(wind.Seed, branch, 11);
     const double crossPhase = 2.0 * Pi * Hash01(wind.Seed, branch, 12);
     // the gust front reaches branches at slightly different times
-    const double delay = 0.5 * Hash01(wind.Seed, branch, 13);
+    const double delay = 0.5 * Hash01(wind.Seed, branch, 13) +
+      (boneTree.empty() ? 0.0 : treeDelay[static_cast<std::size_t>(boneTree[k])]);
     const double force = wind.Strength * (1.0 + wind.GustStrength * WindGust(wind, time - delay));
     const double w = 2.0 * Pi * frequency * time;
     const double bend = flex * share * force * (0.6 + 0.4 * std::sin(w + phase));

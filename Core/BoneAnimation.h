@@ -72,16 +72,25 @@ struct WindParameters
   double GustFrequency = 0.15;           ///< gusts per second (Hz)
   double SwayFrequency = 0.5;            ///< the trunk's sway (Hz); twigs faster
   double Flexibility = 1.0;              ///< scales every bend
-  unsigned int Seed = 2011;              ///< per-branch phases and frequencies
+  /// Several trees (several root bones): a gust front crosses the stand downwind at this
+  /// speed (world units per second), so neighbours sway alike and distant trees do not.
+  double GustFrontSpeed = 4.0;
+  unsigned int Seed = 2011; ///< per-branch phases and frequencies
 };
 
 /// Strength of the gusts at `time`, in [0, 1] (smooth, deterministic).
 double WindGust(const WindParameters& wind, double time);
 
+/// Per bone, the index of its tree: the root bones (Parent < 0) in table order are trees
+/// 0, 1, ...; every other bone belongs to its root's tree. The table must pass CheckBoneTable.
+std::vector<int> BoneTrees(const BoneTable& bones);
+
 /// Local rotations of every bone at `time`. Each branch bends towards the wind by
 /// an angle that grows with its slenderness (length / root width) and its level,
 /// spread over its bones by length, and sways (along and across the wind) at a
-/// frequency of its own. Deterministic for a given seed and time, whatever the
+/// frequency of its own. Several trees each get the gusts at their own time: when the
+/// gust front (GustFrontSpeed) reaches their root, plus a jitter of up to half a second
+/// of their own. Deterministic for a given seed and time, whatever the
 /// number of threads (0: one below 8192 bones, else every core).
 std::vector<glm::mat3> WindRotations(const BoneTable& bones,
   const WindParameters& wind,

@@ -1251,7 +1251,7 @@ bool Wrapper::WrapBranch(int b, std::string& error)
     }
     if (trunk && first)
     {
-      Out.BaseRing.assign(r.begin(), r.end());
+      Out.BaseRing.insert(Out.BaseRing.end(), r.begin(), r.end());
     }
     prev = r;
     havePrev = true;
@@ -1351,12 +1351,14 @@ bool Wrapper::Run(std::string& error)
   }
   if (Skel.Branches[0].Parent != -1)
   {
-    error = "the first branch must be the trunk";
+    error = "the first branch must be a trunk";
     return false;
   }
+  std::size_t trunks = 1; // each starts a tree of its own, with its own open base
   for (std::size_t b = 1; b < nb; ++b)
   {
-    if (Skel.Branches[b].Parent < 0 || Skel.Branches[b].Parent >= static_cast<int>(b))
+    trunks += Skel.Branches[b].Parent < 0 ? 1 : 0;
+    if (Skel.Branches[b].Parent >= static_cast<int>(b))
     {
       error = "branch '" + Skel.Branches[b].Name + "' is not ordered after its parent";
       return false;
@@ -1444,13 +1446,15 @@ bool Wrapper::Run(std::string& error)
     return false;
   }
 
-  // The halfedge structure says whether the surface closed up: only the base ring may
-  // stay open (halfedges without a face are boundary).
+  // The halfedge structure says whether the surface closed up: only each trunk's base ring
+  // may stay open (halfedges without a face are boundary).
   const std::size_t boundary = Checker.BoundaryHalfedges();
-  if (boundary != 4)
+  if (boundary != 4 * trunks)
   {
     error = "internal error: the wrapped mesh has " + std::to_string(boundary) +
-      " boundary edges, expected the 4 of the base ring";
+      " boundary edges, expected the 4 of " +
+      (trunks == 1 ? std::string("the base ring")
+                   : "each of the " + std::to_string(trunks) + " base rings");
     return false;
   }
   return true;

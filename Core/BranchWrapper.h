@@ -27,10 +27,8 @@
  *   pushed further (crowding) is narrowed (the child narrows with it) or, with no room at all,
  *   the parent continues straight past its tip (a warning counts these).
  * - Crowding: when the knuckles need more length (plus 0.1 width gaps) than the branch has,
- *   all its knuckles and children are narrowed by supply/demand (at least 0.25, a few passes).
- *   Before, a limb with ~26 twigs (OptionsForBranchCount(1e5, 4)) pushed its knuckles ~5 parent
- *   widths ahead of their twigs and past its tip, the twigs' joints then all lay behind their
- *   holes and 46% of the twigs were bare pyramids (2.9 triangles/bone, vs 7.6 now).
+ *   all its knuckles and children are narrowed by supply/demand (at least 0.25, a few passes),
+ *   so that crowded twigs keep their joints in front of their holes.
  * - Widths: a branch is never thinner than any child still ahead of it (a simplified branch
  *   ends at its last child, where Expression 1 would be 0), but a child never wider than its
  *   hole. A child's root width is min(nominal, hole edges); FileWidths are clamped to it too.
@@ -142,7 +140,8 @@ struct WrappedMesh
   /// first ring can lie away from its own bones. 0 elsewhere.
   std::vector<std::uint8_t> BranchDisplaced;
   std::size_t DisplacedBranches = 0; ///< how many BranchDisplaced are 1
-  // Boundary: the open ring at the trunk base (point ids, in order).
+  // Boundary: the open ring at each trunk's base (point ids, in order; 4 per tree, trees in
+  // skeleton order).
   std::vector<std::int32_t> BaseRing;
   std::vector<std::string> Warnings;
 

@@ -27,7 +27,9 @@ add_library(TreeRemodelCore STATIC
   QSMGenerator.cxx
   BoneAnimation.cxx
   QSMTable.cxx
-  QSMSkeleton.cxx)
+  QSMSkeleton.cxx
+  SkinExport.cxx
+  LeafAttachment.cxx)
 target_include_directories(TreeRemodelCore PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(TreeRemodelCore PUBLIC glm::glm Threads::Threads)
 # OpenMesh stays an implementation detail of the mesh builder (no OpenMesh in headers).
@@ -51,8 +53,10 @@ if (TREEREMODEL_CORE_TESTS)
     Testing/TestSkinWeights.cxx
     Testing/TestTreeRefinement.cxx
     Testing/TestBoneAnimation.cxx
+    Testing/TestSkinExport.cxx
     Testing/TestFuzzRegressions.cxx
-    Testing/TestDegenerateChain.cxx)
+    Testing/TestDegenerateChain.cxx
+    Testing/TestLeafAttachment.cxx)
   target_link_libraries(TreeRemodelCoreTests PRIVATE TreeRemodelCore GTest::gtest_main
     nlohmann_json::nlohmann_json)
   # The fuzzers' bodies (Testing/Fuzz/FuzzTargets.h) replay the fuzz corpus and regressions.

@@ -10,9 +10,8 @@
  *
  * Deliberately no transparent huge pages (MADV_HUGEPAGE): with the kernel's
  * usual `defrag=madvise`, a huge-page fault compacts memory synchronously when no
- * free 2 MiB page is at hand. On the project's VM a first touch then cost
- * 0.2-3.5 ms per MB, against about 0.5 ms for 4 KiB pages, and cold reads were
- * 1.5-2x slower (`treeremodel-bench pages`, docs/benchmarks.md).
+ * free 2 MiB page is at hand, which made cold reads slower here (the figures are
+ * in docs/benchmarks.md, `treeremodel-bench pages`).
  */
 #ifndef treeremodel_LargeAllocation_h
 #define treeremodel_LargeAllocation_h

@@ -335,7 +335,14 @@ GeneratedQSM GenerateQSM(const TreeGeneratorOptions& treeOptions,
   const long long noneId = firstId - 1;
   qsm.BranchFirstCylinder.assign(chains.size(), -1);
   qsm.BranchParentCylinder.assign(chains.size(), -1);
-  std::vector<int> pending(1, 0); // branches still to write, as a stack
+  std::vector<int> pending; // branches still to write, as a stack: each tree's stem in turn
+  for (std::size_t b = qsm.Tree.Branches.size(); b-- > 0;)
+  {
+    if (qsm.Tree.Branches[b].Parent < 0)
+    {
+      pending.push_back(static_cast<int>(b));
+    }
+  }
   while (!pending.empty())
   {
     const int bi = pending.back();

@@ -40,9 +40,10 @@
  * - Lengths, the TreeQSM axis and the volume are computed before Offset (exact even
  *   for georeferenced coordinates); Length = Scale x |end - start|.
  *
- * Order: depth-first over branches, parents before children: a branch's cylinders
- * root to tip, then its child branches (by parent cylinder, then branch index), each
- * with its own subtree. ShuffleRows then permutes the rows (ids stay).
+ * Order: tree after tree (TreeGeneratorOptions::Trees), each depth-first over branches,
+ * parents before children: a branch's cylinders root to tip, then its child branches (by parent
+ * cylinder, then branch index), each with its own subtree. ShuffleRows then permutes the rows (ids
+ * stay).
  *
  * Ids (Id == row number before shuffling, counted from the format's first id):
  * - SimpleForest: ID from 0, root parentID -1, segmentID and branchID = branch index

@@ -196,7 +196,7 @@ bool BuildQSMSkeleton(const QSMTable& table,
     }
     parent[i] = it->second;
   }
-  if (roots.size() > 1)
+  if (roots.size() > 1 && !options.SeparateTrees)
   {
     std::ostringstream list;
     for (std::size_t k = 0; k < std::min<std::size_t>(roots.size(), 4); ++k)
@@ -206,7 +206,8 @@ bool BuildQSMSkeleton(const QSMTable& table,
     }
     error = table.FileName + ": " + std::to_string(roots.size()) + " cylinders have no parent (" +
       list.str() + (roots.size() > 4 ? ", ..." : "") +
-      "): one tree needs exactly one stem base; split the table into one tree per file";
+      "): one tree needs exactly one stem base; split the table into one tree per file, or "
+      "keep them as separate trees (SeparateTrees, --separate-trees)";
     return false;
   }
 
@@ -235,7 +236,7 @@ bool BuildQSMSkeleton(const QSMTable& table,
   order.reserve(static_cast<std::size_t>(n));
   if (!roots.empty())
   {
-    order.push_back(roots.front());
+    order = roots;
     for (std::size_t k = 0; k < order.size(); ++k)
     {
       for (int c = childStart[order[k]]; c < childStart[order[k] + 1]; ++c)
@@ -285,7 +286,10 @@ bool BuildQSMSkeleton(const QSMTable& table,
   }
   for (int k = n - 1; k > 0; --k)
   {
-    growth[parent[order[k]]] += growth[order[k]];
+    if (parent[order[k]] >= 0)
+    {
+      growth[parent[order[k]]] += growth[order[k]];
+    }
   }
 
   // The child each cylinder's branch continues into (-1: the branch ends).
@@ -492,9 +496,17 @@ bool BuildQSMSkeleton(const QSMTable& table,
 
   // Depth-first output order, children along their parent.
   std::vector<std::vector<int>> branchChildren(works.size());
-  for (std::size_t b = 1; b < works.size(); ++b)
+  std::vector<int> stems; // one per tree, in file order
+  for (std::size_t b = 0; b < works.size(); ++b)
   {
-    branchChildren[works[b].Parent].push_back(static_cast<int>(b));
+    if (works[b].Parent < 0)
+    {
+      stems.push_back(static_cast<int>(b));
+    }
+    else
+    {
+      branchChildren[works[b].Parent].push_back(static_cast<int>(b));
+    }
   }
   for (auto& list : branchChildren)
   {
@@ -506,15 +518,20 @@ bool BuildQSMSkeleton(const QSMTable& table,
                                                         : a < b;
       });
   }
-  std::vector<int> outOrder, outIndex(works.size(), -1);
-  for (std::vector<int> stack{ 0 }; !stack.empty();)
+  std::vector<int> outOrder, outIndex(works.size(), -1), outTree;
+  for (std::size_t tree = 0; tree < stems.size(); ++tree)
   {
-    const int b = stack.back();
-    stack.pop_back();
-    outIndex[b] = static_cast<int>(outOrder.size());
-    outOrder.push_back(b);
-    stack.insert(stack.end(), branchChildren[b].rbegin(), branchChildren[b].rend());
+    for (std::vector<int> stack{ stems[tree] }; !stack.empty();)
+    {
+      const int b = stack.back();
+      stack.pop_back();
+      outIndex[b] = static_cast<int>(outOrder.size());
+      outOrder.push_back(b);
+      outTree.push_back(static_cast<int>(tree));
+      stack.insert(stack.end(), branchChildren[b].rbegin(), branchChildren[b].rend());
+    }
   }
+  out.Skeleton.NumTrees = static_cast<int>(stems.size());
 
   // File branch ids name the branches where they are unique.
   std::vector<long long> fileIds;
@@ -544,9 +561,11 @@ bool BuildQSMSkeleton(const QSMTable& table,
       std::upper_bound(sortedIds.begin(), sortedIds.end(), fileId) -
           std::lower_bound(sortedIds.begin(), sortedIds.end(), fileId) ==
         1;
-    sb.Name = w.Parent < 0 ? "Stem"
-      : unique             ? "Branch" + std::to_string(fileId)
-                           : "Branch" + std::to_string(o) + "@" + std::to_string(first.Id);
+    sb.Name = w.Parent < 0
+      ? (stems.size() > 1 ? "Stem" + std::to_string(outTree[o] + 1) : std::string("Stem"))
+      : unique ? "Branch" + std::to_string(fileId)
+               : "Branch" + std::to_string(o) + "@" + std::to_string(first.Id);
+    sb.Tree = outTree[o];
     sb.Level = w.Level;
     maxLevel = std::max(maxLevel, w.Level);
     sb.Parent = w.Parent < 0 ? -1 : outIndex[w.Parent];

@@ -61,9 +61,14 @@ struct QSMSkeletonOptions
   double Tolerance = 0.5;
   /// With Simplify, a bone spans at most this many times its width (0: no limit), so the
   /// wind can still bend a long straight stem, and its faces stay comparable in area to
-  /// the limbs' (the mapper refines by relative face area).
-  double MaxBoneLength = 4.0;
+  /// the twigs' (the mapper refines by relative face area: with 4, the refined volume of the
+  /// real scan fell 12 % short of the cylinders', with 2 it is 9 %; docs/benchmarks.md).
+  double MaxBoneLength = 2.0;
   QSMRecenter Recenter = QSMRecenter::Automatic;
+  /// A table with several cylinders without a parent holds several trees (a plot): each
+  /// such cylinder starts a stem. Off, that is an error (most tables hold one tree, and a
+  /// lost parent link would otherwise pass as a second tree).
+  bool SeparateTrees = false;
 };
 
 struct QSMSkeleton

@@ -278,7 +278,10 @@ std::string NameList(const std::vector<SkeletonBranchInput>& in, const std::vect
   return s;
 }
 
-bool Validate(const std::vector<SkeletonBranchInput>& in, int& numLevels, std::string& error)
+bool Validate(const std::vector<SkeletonBranchInput>& in,
+  bool severalTrees,
+  int& numLevels,
+  std::string& error)
 {
   if (in.empty())
   {
@@ -349,7 +352,7 @@ bool Validate(const std::vector<SkeletonBranchInput>& in, int& numLevels, std::s
     error = "no trunk: no branch has level 0";
     return false;
   }
-  if (trunks.size() > 1)
+  if (trunks.size() > 1 && !severalTrees)
   {
     error = "exactly one level-0 branch (the trunk) expected, found " +
       std::to_string(trunks.size()) + ": " + NameList(in, trunks);
@@ -504,6 +507,425 @@ std::string Num(double v)
   return s.str();
 }
 
+/// BuildSkeleton's passes over one input, in order: Prepare (joints in order, coincident ones
+/// merged), OrientTrunks, AttachLevel for each level (parents, orphans), OrderBranches (the
+/// depth-first output order, tree after tree), EmitBranches (simplification), EmitBones.
+class SkeletonBuilder
+{
+public:
+  SkeletonBuilder(const std::vector<SkeletonBranchInput>& input,
+    const SkeletonOptions& options,
+    int numLevels,
+    Skeleton& out)
+    : Input(input)
+    , Options(options)
+    , NumLevels(numLevels)
+    , Out(out)
+    , Threads(options.NumThreads > 0
+          ? options.NumThreads
+          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())))
+    , Bvhs(static_cast<std::size_t>(numLevels))
+  {
+  }
+
+  /// The work copies: joints in order along each branch, coincident ones merged.
+  void Prepare()
+  {
+    // Tolerances scale with the tree so that units do not matter.
+    dvec3 lo(Inf), hi(-Inf);
+    for (const SkeletonBranchInput& b : Input)
+    {
+      for (const dvec3& p : b.Joints)
+      {
+        lo = glm::min(lo, p);
+        hi = glm::max(hi, p);
+      }
+    }
+    const double extent = glm::distance(lo, hi);
+    Tol = std::max(0.0, Options.CoincidenceTolerance) * extent;
+    OrphanEps = 1e-6 * extent;
+
+    // Deduplicate consecutive coincident joints.
+    Works.assign(Input.size(), Work());
+    std::vector<int> deduped;
+    std::size_t removedJoints = 0;
+    ByLevel.assign(static_cast<std::size_t>(NumLevels), {});
+    std::vector<int> reorderedBranches;
+    for (std::size_t i = 0; i < Works.size(); ++i)
+    {
+      const SkeletonBranchInput& b = Input[i];
+      Work& w = Works[i];
+      w.Level = b.Level;
+      ByLevel[b.Level].push_back(static_cast<int>(i));
+      w.J.reserve(b.Joints.size());
+      w.W.reserve(b.Joints.size());
+      w.Src.reserve(b.Joints.size());
+      bool reordered = false;
+      const std::vector<int> chain = ChainOrder(b.Joints, reordered);
+      if (reordered)
+      {
+        reorderedBranches.push_back(static_cast<int>(i));
+      }
+      for (const int jj : chain)
+      {
+        const auto j = static_cast<std::size_t>(jj);
+        if (!w.J.empty() && glm::distance(w.J.back(), b.Joints[j]) <= Tol)
+        {
+          w.W.back() = std::max(w.W.back(), b.Widths[j]);
+          ++removedJoints;
+          if (deduped.empty() || deduped.back() != static_cast<int>(i))
+          {
+            deduped.push_back(static_cast<int>(i));
+          }
+          continue;
+        }
+        w.J.push_back(b.Joints[j]);
+        w.W.push_back(b.Widths[j]);
+        w.Src.push_back(static_cast<int>(j));
+      }
+    }
+    if (!reorderedBranches.empty())
+    {
+      Out.Warnings.push_back("the cross-sections of " + std::to_string(reorderedBranches.size()) +
+        " branch(es) were not listed along the branch and were put in order: " +
+        NameList(Input, reorderedBranches));
+    }
+    if (removedJoints > 0)
+    {
+      Out.Warnings.push_back("removed " + std::to_string(removedJoints) +
+        " coincident joint(s) from " + std::to_string(deduped.size()) +
+        " branch(es): " + NameList(Input, deduped));
+    }
+  }
+
+  void OrientTrunks()
+  {
+    // Each trunk starts a tree; its root is its wider end.
+    Trunks = ByLevel[0];
+    IsTrunk.assign(Works.size(), 0);
+    for (const int trunk : Trunks)
+    {
+      IsTrunk[trunk] = 1;
+      Work& t = Works[trunk];
+      if (t.W.back() > t.W.front())
+      {
+        t.Reverse();
+      }
+      t.ComputeArc();
+      t.RootWidth = t.W.front();
+    }
+  }
+
+  /// Orients level `level`'s branches and attaches them to level `level` - 1 (orphans to a
+  /// lower level, or dropped). False, with `error`, when most of the level is orphaned.
+  bool AttachLevel(int level, std::string& error)
+  {
+    BuildBvh(level - 1);
+    const SegmentBvh& bvh = Bvhs[level - 1];
+    const std::vector<int>& ids = ByLevel[level];
+    std::vector<Hit> hits(ids.size());
+    ParallelFor(ids.size(),
+      Threads,
+      [&](std::size_t b, std::size_t e)
+      {
+        for (std::size_t k = b; k < e; ++k)
+        {
+          Work& w = Works[ids[k]];
+          hits[k] = Orient(w, [&bvh](const dvec3& p) { return bvh.Closest(p); });
+          Attach(w, hits[k]);
+          const double limit =
+            Options.OrphanDistanceFactor * std::max({ w.RootWidth, w.W.front(), OrphanEps });
+          w.Orphan = w.RootDistance > limit;
+        }
+      });
+    std::size_t orphans = 0;
+    for (int wi : ids)
+    {
+      orphans += Works[wi].Orphan ? 1 : 0;
+    }
+    if (2 * orphans > ids.size())
+    {
+      // Name one offender, so the message points at something in the file.
+      std::size_t first = 0;
+      while (!Works[ids[first]].Orphan)
+      {
+        ++first;
+      }
+      error = "level " + std::to_string(level) + " branches do not grow from level " +
+        std::to_string(level - 1) + ": are the levels in the wrong order? (" +
+        std::to_string(orphans) + " of " + std::to_string(ids.size()) + " level " +
+        std::to_string(level) + " branches are farther than " + Num(Options.OrphanDistanceFactor) +
+        " widths from level " + std::to_string(level - 1) + ", the first branch " +
+        Label(Input, ids[first]) + ")";
+      Out = Skeleton();
+      return false;
+    }
+    for (std::size_t k = 0; k < ids.size(); ++k)
+    {
+      Work& w = Works[ids[k]];
+      if (w.Orphan)
+      {
+        std::string msg = "branch " + Label(Input, ids[k]) + " (level " + std::to_string(level) +
+          ") is an orphan: its root is " + Num(w.RootDistance) + " from the closest level " +
+          std::to_string(level - 1) + " branch " + Label(Input, w.Parent);
+        if (Options.Orphans == OrphanPolicy::Drop)
+        {
+          w.Dropped = true;
+          Out.Warnings.push_back(msg + "; dropped with its descendants");
+          continue;
+        }
+        // Closest point over all lower levels; equal distances keep the higher level.
+        auto queryAll = [&](const dvec3& p)
+        {
+          Hit best;
+          for (int l = level - 1; l >= 0; --l)
+          {
+            const Hit h = Bvhs[l].Closest(p);
+            if (h.Dist2 < best.Dist2)
+            {
+              best = h;
+            }
+          }
+          return best;
+        };
+        const Hit h = Orient(w, queryAll);
+        Attach(w, h);
+        Out.Warnings.push_back(msg + "; attached to " + Label(Input, h.Work) + " (level " +
+          std::to_string(Works[h.Work].Level) + ") at distance " + Num(w.RootDistance));
+      }
+      else if (Works[w.Parent].Dropped)
+      {
+        w.Dropped = true;
+        Out.Warnings.push_back("branch " + Label(Input, ids[k]) + " dropped because its parent " +
+          Label(Input, w.Parent) + " was dropped");
+      }
+    }
+    for (int wi : ids)
+    {
+      Works[wi].ComputeArc();
+    }
+    return true;
+  }
+
+  /// Children in attach order, then the depth-first output order from each trunk in turn.
+  void OrderBranches()
+  {
+    // Children along the parent's original skeleton.
+    Children.assign(Works.size(), {});
+    for (std::size_t i = 0; i < Works.size(); ++i)
+    {
+      if (Works[i].Dropped)
+      {
+        Out.DroppedInputs.push_back(static_cast<int>(i));
+      }
+      else if (!IsTrunk[i])
+      {
+        Children[Works[i].Parent].push_back(static_cast<int>(i));
+      }
+    }
+    for (std::vector<int>& c : Children)
+    {
+      std::sort(c.begin(),
+        c.end(),
+        [this](int a, int b)
+        {
+          return Works[a].AttachArc != Works[b].AttachArc ? Works[a].AttachArc < Works[b].AttachArc
+                                                          : a < b;
+        });
+    }
+
+    // Depth-first output order, children in attach order, one tree after another (so each
+    // tree's branches and bones are one contiguous range).
+    OutIndex.assign(Works.size(), -1);
+    Order.reserve(Works.size());
+    TreeOf.reserve(Works.size());
+    for (std::size_t tree = 0; tree < Trunks.size(); ++tree)
+    {
+      std::vector<int> stack{ Trunks[tree] };
+      while (!stack.empty())
+      {
+        const int wi = stack.back();
+        stack.pop_back();
+        OutIndex[wi] = static_cast<int>(Order.size());
+        Order.push_back(wi);
+        TreeOf.push_back(static_cast<int>(tree));
+        stack.insert(stack.end(), Children[wi].rbegin(), Children[wi].rend());
+      }
+    }
+  }
+
+  /// The output branches: with Simplify, a branch with children becomes its root joint and
+  /// their attach points (paper 3.1).
+  void EmitBranches()
+  {
+    Out.NumLevels = NumLevels;
+    Out.NumTrees = static_cast<int>(Trunks.size());
+    Out.Branches.resize(Order.size());
+    AttachJoint.assign(Works.size(), -1);
+    std::size_t totalBones = 0;
+    for (std::size_t o = 0; o < Order.size(); ++o)
+    {
+      const int wi = Order[o];
+      Work& w = Works[wi];
+      SkeletonBranch& sb = Out.Branches[o];
+      const SkeletonBranchInput& in = Input[wi];
+      sb.Name = in.Name;
+      sb.Level = w.Level;
+      sb.InputIndex = wi;
+      sb.Normal = in.Normal;
+      sb.Reversed = w.Reversed;
+      sb.Orphan = w.Orphan;
+      sb.RootDistance = w.RootDistance;
+      sb.RootWidth = w.RootWidth;
+      sb.Tree = TreeOf[o];
+      sb.AttachPoint = IsTrunk[wi] ? w.J.front() : w.AttachPoint;
+      sb.Parent = IsTrunk[wi] ? -1 : OutIndex[w.Parent];
+      for (int c : Children[wi])
+      {
+        sb.Children.push_back(OutIndex[c]);
+      }
+      if (Options.Simplify && !Children[wi].empty())
+      {
+        // Root joint, then the children's attach points; coincident ones share a joint.
+        sb.Joints = { w.J.front() };
+        sb.Widths = { w.W.front() };
+        sb.JointInput = { w.Src.front() };
+        for (int c : Children[wi])
+        {
+          Work& cw = Works[c];
+          const double merge = std::max(Tol, Options.AttachMergeFactor * cw.RootWidth);
+          if (glm::distance(sb.Joints.back(), cw.AttachPoint) <= merge)
+          {
+            // Whorl: the child moves onto the shared joint, so that AttachPoint stays on its
+            // attach bone.
+            cw.AttachPoint = sb.Joints.back();
+            cw.RootWidth = sb.Widths.back();
+            cw.RootDistance = glm::distance(cw.J.front(), cw.AttachPoint);
+          }
+          else
+          {
+            sb.Joints.push_back(cw.AttachPoint);
+            sb.Widths.push_back(cw.RootWidth);
+            // Attach points at an original joint keep track of it.
+            const int src = cw.T <= 0.0
+              ? w.Src[cw.AttachBone]
+              : (cw.T >= 1.0 ? w.Src[std::min<std::size_t>(cw.AttachBone + 1, w.Src.size() - 1)]
+                             : -1);
+            sb.JointInput.push_back(src);
+          }
+          AttachJoint[c] = static_cast<int>(sb.Joints.size()) - 1;
+        }
+      }
+      else
+      {
+        // The hierarchy is complete, so the work copy is no longer needed.
+        sb.Joints = std::move(w.J);
+        sb.Widths = std::move(w.W);
+        sb.JointInput = std::move(w.Src);
+      }
+      totalBones += std::max<std::size_t>(1, sb.Joints.size() - 1);
+    }
+    TotalBones = totalBones;
+  }
+
+  void EmitBones()
+  {
+    Out.Bones.reserve(TotalBones);
+    for (std::size_t o = 0; o < Order.size(); ++o)
+    {
+      const int wi = Order[o];
+      const Work& w = Works[wi];
+      SkeletonBranch& sb = Out.Branches[o];
+      if (sb.Parent >= 0)
+      {
+        const SkeletonBranch& parent = Out.Branches[sb.Parent];
+        if (AttachJoint[wi] >= 0)
+        {
+          sb.AttachBone = parent.FirstBone + std::max(0, AttachJoint[wi] - 1);
+          sb.AttachParameter = AttachJoint[wi] > 0 ? 1.0 : 0.0;
+        }
+        else
+        {
+          sb.AttachBone = parent.FirstBone + w.AttachBone;
+          sb.AttachParameter = w.T;
+        }
+      }
+      AppendBranchBones(Out, static_cast<int>(o));
+    }
+  }
+
+private:
+  void BuildBvh(int level)
+  {
+    std::vector<Segment> segs;
+    for (int wi : ByLevel[level])
+    {
+      const Work& w = Works[wi];
+      if (w.J.size() == 1)
+      {
+        segs.push_back({ w.J[0], w.J[0], wi, 0 });
+      }
+      for (std::size_t k = 0; k + 1 < w.J.size(); ++k)
+      {
+        segs.push_back({ w.J[k], w.J[k + 1], wi, static_cast<int>(k) });
+      }
+    }
+    Bvhs[level].Build(std::move(segs));
+  }
+
+  /// Flips w so its root is the end nearer to `query`'s geometry; returns the root's hit.
+  template<typename Query>
+  Hit Orient(Work& w, Query&& query) const
+  {
+    const Hit front = query(w.J.front());
+    if (w.J.size() == 1)
+    {
+      return front;
+    }
+    const Hit back = query(w.J.back());
+    const double df = std::sqrt(front.Dist2), db = std::sqrt(back.Dist2);
+    bool flip = db < df - Tol;
+    if (std::abs(db - df) <= Tol)
+    {
+      flip = w.W.back() > w.W.front();
+    }
+    if (flip)
+    {
+      w.Reverse();
+      return back;
+    }
+    return front;
+  }
+
+  void Attach(Work& w, const Hit& h) const
+  {
+    const Work& p = Works[h.Work];
+    w.Parent = h.Work;
+    w.AttachBone = h.Bone;
+    w.T = h.T;
+    w.AttachPoint = h.Point;
+    w.AttachArc = p.ArcAt(h.Bone, h.T);
+    w.RootWidth = p.WidthAt(h.Bone, h.T);
+    w.RootDistance = std::sqrt(h.Dist2);
+  }
+
+  const std::vector<SkeletonBranchInput>& Input;
+  const SkeletonOptions& Options;
+  const int NumLevels;
+  Skeleton& Out;
+  const int Threads;
+  double Tol = 0.0, OrphanEps = 0.0;
+  std::vector<Work> Works;
+  std::vector<std::vector<int>> ByLevel; ///< work indices per level
+  std::vector<int> Trunks;               ///< level 0, one per tree
+  std::vector<char> IsTrunk;
+  std::vector<SegmentBvh> Bvhs; ///< per level, built as the next level attaches
+  std::vector<std::vector<int>> Children;
+  std::vector<int> Order, OutIndex, TreeOf; ///< output order: work index, its inverse, tree
+  std::vector<int> AttachJoint;             ///< joint of the simplified parent a child attaches at
+  std::size_t TotalBones = 0;
+};
+
 } // namespace
 
 bool BuildSkeleton(const std::vector<SkeletonBranchInput>& input,
@@ -514,362 +936,24 @@ bool BuildSkeleton(const std::vector<SkeletonBranchInput>& input,
   skeleton = Skeleton();
   error.clear();
   int numLevels = 0;
-  if (!Validate(input, numLevels, error))
+  if (!Validate(input, options.SeveralTrees, numLevels, error))
   {
     return false;
   }
-  const int threads = options.NumThreads > 0
-    ? options.NumThreads
-    : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-
-  // Tolerances scale with the tree so that units do not matter.
-  dvec3 lo(Inf), hi(-Inf);
-  for (const SkeletonBranchInput& b : input)
-  {
-    for (const dvec3& p : b.Joints)
-    {
-      lo = glm::min(lo, p);
-      hi = glm::max(hi, p);
-    }
-  }
-  const double extent = glm::distance(lo, hi);
-  const double tol = std::max(0.0, options.CoincidenceTolerance) * extent;
-  const double orphanEps = 1e-6 * extent;
-
-  // Deduplicate consecutive coincident joints.
-  const std::size_t n = input.size();
-  std::vector<Work> works(n);
-  std::vector<int> deduped;
-  std::size_t removedJoints = 0;
-  std::vector<std::vector<int>> byLevel(numLevels);
-  std::vector<int> reorderedBranches;
-  for (std::size_t i = 0; i < n; ++i)
-  {
-    const SkeletonBranchInput& b = input[i];
-    Work& w = works[i];
-    w.Level = b.Level;
-    byLevel[b.Level].push_back(static_cast<int>(i));
-    w.J.reserve(b.Joints.size());
-    w.W.reserve(b.Joints.size());
-    w.Src.reserve(b.Joints.size());
-    bool reordered = false;
-    const std::vector<int> chain = ChainOrder(b.Joints, reordered);
-    if (reordered)
-    {
-      reorderedBranches.push_back(static_cast<int>(i));
-    }
-    for (const int jj : chain)
-    {
-      const auto j = static_cast<std::size_t>(jj);
-      if (!w.J.empty() && glm::distance(w.J.back(), b.Joints[j]) <= tol)
-      {
-        w.W.back() = std::max(w.W.back(), b.Widths[j]);
-        ++removedJoints;
-        if (deduped.empty() || deduped.back() != static_cast<int>(i))
-        {
-          deduped.push_back(static_cast<int>(i));
-        }
-        continue;
-      }
-      w.J.push_back(b.Joints[j]);
-      w.W.push_back(b.Widths[j]);
-      w.Src.push_back(static_cast<int>(j));
-    }
-  }
-  if (!reorderedBranches.empty())
-  {
-    skeleton.Warnings.push_back("the cross-sections of " +
-      std::to_string(reorderedBranches.size()) +
-      " branch(es) were not listed along the branch and were put in order: " +
-      NameList(input, reorderedBranches));
-  }
-  if (removedJoints > 0)
-  {
-    skeleton.Warnings.push_back("removed " + std::to_string(removedJoints) +
-      " coincident joint(s) from " + std::to_string(deduped.size()) +
-      " branch(es): " + NameList(input, deduped));
-  }
-
-  // The trunk's root is its wider end.
-  const int trunk = byLevel[0][0];
-  {
-    Work& t = works[trunk];
-    if (t.W.back() > t.W.front())
-    {
-      t.Reverse();
-    }
-    t.ComputeArc();
-    t.RootWidth = t.W.front();
-  }
-
-  std::vector<SegmentBvh> bvhs(numLevels);
-  auto buildBvh = [&](int level)
-  {
-    std::vector<Segment> segs;
-    for (int wi : byLevel[level])
-    {
-      const Work& w = works[wi];
-      if (w.J.size() == 1)
-      {
-        segs.push_back({ w.J[0], w.J[0], wi, 0 });
-      }
-      for (std::size_t k = 0; k + 1 < w.J.size(); ++k)
-      {
-        segs.push_back({ w.J[k], w.J[k + 1], wi, static_cast<int>(k) });
-      }
-    }
-    bvhs[level].Build(std::move(segs));
-  };
-  // Flip w so its root is the end nearer to `query`'s geometry; return the root's hit.
-  auto orient = [&](Work& w, auto&& query)
-  {
-    const Hit front = query(w.J.front());
-    if (w.J.size() == 1)
-    {
-      return front;
-    }
-    const Hit back = query(w.J.back());
-    const double df = std::sqrt(front.Dist2), db = std::sqrt(back.Dist2);
-    bool flip = db < df - tol;
-    if (std::abs(db - df) <= tol)
-    {
-      flip = w.W.back() > w.W.front();
-    }
-    if (flip)
-    {
-      w.Reverse();
-      return back;
-    }
-    return front;
-  };
-  auto attach = [&](Work& w, const Hit& h)
-  {
-    const Work& p = works[h.Work];
-    w.Parent = h.Work;
-    w.AttachBone = h.Bone;
-    w.T = h.T;
-    w.AttachPoint = h.Point;
-    w.AttachArc = p.ArcAt(h.Bone, h.T);
-    w.RootWidth = p.WidthAt(h.Bone, h.T);
-    w.RootDistance = std::sqrt(h.Dist2);
-  };
-
+  SkeletonBuilder builder(input, options, numLevels, skeleton);
+  builder.Prepare();
+  builder.OrientTrunks();
   for (int level = 1; level < numLevels; ++level)
   {
-    buildBvh(level - 1);
-    const SegmentBvh& bvh = bvhs[level - 1];
-    const std::vector<int>& ids = byLevel[level];
-    std::vector<Hit> hits(ids.size());
-    ParallelFor(ids.size(),
-      threads,
-      [&](std::size_t b, std::size_t e)
-      {
-        for (std::size_t k = b; k < e; ++k)
-        {
-          Work& w = works[ids[k]];
-          hits[k] = orient(w, [&bvh](const dvec3& p) { return bvh.Closest(p); });
-          attach(w, hits[k]);
-          const double limit =
-            options.OrphanDistanceFactor * std::max({ w.RootWidth, w.W.front(), orphanEps });
-          w.Orphan = w.RootDistance > limit;
-        }
-      });
-    std::size_t orphans = 0;
-    for (int wi : ids)
+    if (!builder.AttachLevel(level, error))
     {
-      orphans += works[wi].Orphan ? 1 : 0;
-    }
-    if (2 * orphans > ids.size())
-    {
-      // Name one offender, so the message points at something in the file.
-      std::size_t first = 0;
-      while (!works[ids[first]].Orphan)
-      {
-        ++first;
-      }
-      error = "level " + std::to_string(level) + " branches do not grow from level " +
-        std::to_string(level - 1) + ": are the levels in the wrong order? (" +
-        std::to_string(orphans) + " of " + std::to_string(ids.size()) + " level " +
-        std::to_string(level) + " branches are farther than " + Num(options.OrphanDistanceFactor) +
-        " widths from level " + std::to_string(level - 1) + ", the first branch " +
-        Label(input, ids[first]) + ")";
       skeleton = Skeleton();
       return false;
     }
-    for (std::size_t k = 0; k < ids.size(); ++k)
-    {
-      Work& w = works[ids[k]];
-      if (w.Orphan)
-      {
-        std::string msg = "branch " + Label(input, ids[k]) + " (level " + std::to_string(level) +
-          ") is an orphan: its root is " + Num(w.RootDistance) + " from the closest level " +
-          std::to_string(level - 1) + " branch " + Label(input, w.Parent);
-        if (options.Orphans == OrphanPolicy::Drop)
-        {
-          w.Dropped = true;
-          skeleton.Warnings.push_back(msg + "; dropped with its descendants");
-          continue;
-        }
-        // Closest point over all lower levels; equal distances keep the higher level.
-        auto queryAll = [&](const dvec3& p)
-        {
-          Hit best;
-          for (int l = level - 1; l >= 0; --l)
-          {
-            const Hit h = bvhs[l].Closest(p);
-            if (h.Dist2 < best.Dist2)
-            {
-              best = h;
-            }
-          }
-          return best;
-        };
-        const Hit h = orient(w, queryAll);
-        attach(w, h);
-        skeleton.Warnings.push_back(msg + "; attached to " + Label(input, h.Work) + " (level " +
-          std::to_string(works[h.Work].Level) + ") at distance " + Num(w.RootDistance));
-      }
-      else if (works[w.Parent].Dropped)
-      {
-        w.Dropped = true;
-        skeleton.Warnings.push_back("branch " + Label(input, ids[k]) +
-          " dropped because its parent " + Label(input, w.Parent) + " was dropped");
-      }
-    }
-    for (int wi : ids)
-    {
-      works[wi].ComputeArc();
-    }
   }
-
-  // Children along the parent's original skeleton.
-  std::vector<std::vector<int>> children(n);
-  for (std::size_t i = 0; i < n; ++i)
-  {
-    if (works[i].Dropped)
-    {
-      skeleton.DroppedInputs.push_back(static_cast<int>(i));
-    }
-    else if (static_cast<int>(i) != trunk)
-    {
-      children[works[i].Parent].push_back(static_cast<int>(i));
-    }
-  }
-  for (std::vector<int>& c : children)
-  {
-    std::sort(c.begin(),
-      c.end(),
-      [&works](int a, int b)
-      {
-        return works[a].AttachArc != works[b].AttachArc ? works[a].AttachArc < works[b].AttachArc
-                                                        : a < b;
-      });
-  }
-
-  // Depth-first output order, children in attach order.
-  std::vector<int> order;
-  std::vector<int> outIndex(n, -1);
-  order.reserve(n);
-  {
-    std::vector<int> stack{ trunk };
-    while (!stack.empty())
-    {
-      const int wi = stack.back();
-      stack.pop_back();
-      outIndex[wi] = static_cast<int>(order.size());
-      order.push_back(wi);
-      stack.insert(stack.end(), children[wi].rbegin(), children[wi].rend());
-    }
-  }
-
-  skeleton.NumLevels = numLevels;
-  skeleton.Branches.resize(order.size());
-  std::vector<int> attachJoint(n, -1); // joint of the simplified parent a child attaches at
-  std::size_t totalBones = 0;
-  for (std::size_t o = 0; o < order.size(); ++o)
-  {
-    const int wi = order[o];
-    Work& w = works[wi];
-    SkeletonBranch& sb = skeleton.Branches[o];
-    const SkeletonBranchInput& in = input[wi];
-    sb.Name = in.Name;
-    sb.Level = w.Level;
-    sb.InputIndex = wi;
-    sb.Normal = in.Normal;
-    sb.Reversed = w.Reversed;
-    sb.Orphan = w.Orphan;
-    sb.RootDistance = w.RootDistance;
-    sb.RootWidth = w.RootWidth;
-    sb.AttachPoint = wi == trunk ? w.J.front() : w.AttachPoint;
-    sb.Parent = wi == trunk ? -1 : outIndex[w.Parent];
-    for (int c : children[wi])
-    {
-      sb.Children.push_back(outIndex[c]);
-    }
-    if (options.Simplify && !children[wi].empty())
-    {
-      // Root joint, then the children's attach points; coincident ones share a joint.
-      sb.Joints = { w.J.front() };
-      sb.Widths = { w.W.front() };
-      sb.JointInput = { w.Src.front() };
-      for (int c : children[wi])
-      {
-        Work& cw = works[c];
-        const double merge = std::max(tol, options.AttachMergeFactor * cw.RootWidth);
-        if (glm::distance(sb.Joints.back(), cw.AttachPoint) <= merge)
-        {
-          // Whorl: the child moves onto the shared joint, so that AttachPoint stays on its
-          // attach bone.
-          cw.AttachPoint = sb.Joints.back();
-          cw.RootWidth = sb.Widths.back();
-          cw.RootDistance = glm::distance(cw.J.front(), cw.AttachPoint);
-        }
-        else
-        {
-          sb.Joints.push_back(cw.AttachPoint);
-          sb.Widths.push_back(cw.RootWidth);
-          // Attach points at an original joint keep track of it.
-          const int src = cw.T <= 0.0
-            ? w.Src[cw.AttachBone]
-            : (cw.T >= 1.0 ? w.Src[std::min<std::size_t>(cw.AttachBone + 1, w.Src.size() - 1)]
-                           : -1);
-          sb.JointInput.push_back(src);
-        }
-        attachJoint[c] = static_cast<int>(sb.Joints.size()) - 1;
-      }
-    }
-    else
-    {
-      // The hierarchy is complete, so the work copy is no longer needed.
-      sb.Joints = std::move(w.J);
-      sb.Widths = std::move(w.W);
-      sb.JointInput = std::move(w.Src);
-    }
-    totalBones += std::max<std::size_t>(1, sb.Joints.size() - 1);
-  }
-
-  skeleton.Bones.reserve(totalBones);
-  for (std::size_t o = 0; o < order.size(); ++o)
-  {
-    const int wi = order[o];
-    const Work& w = works[wi];
-    SkeletonBranch& sb = skeleton.Branches[o];
-    if (sb.Parent >= 0)
-    {
-      const SkeletonBranch& parent = skeleton.Branches[sb.Parent];
-      if (attachJoint[wi] >= 0)
-      {
-        sb.AttachBone = parent.FirstBone + std::max(0, attachJoint[wi] - 1);
-        sb.AttachParameter = attachJoint[wi] > 0 ? 1.0 : 0.0;
-      }
-      else
-      {
-        sb.AttachBone = parent.FirstBone + w.AttachBone;
-        sb.AttachParameter = w.T;
-      }
-    }
-    AppendBranchBones(skeleton, static_cast<int>(o));
-  }
+  builder.OrderBranches();
+  builder.EmitBranches();
+  builder.EmitBones();
   return true;
 }
 
@@ -886,6 +970,7 @@ void AppendBranchBones(Skeleton& skeleton, int branch)
     Bone bone;
     bone.Branch = branch;
     bone.Level = sb.Level;
+    bone.Tree = sb.Tree;
     bone.Start = sb.Joints[i0];
     bone.End = sb.Joints[i1];
     bone.StartWidth = sb.Widths[i0];

@@ -11,7 +11,10 @@
  * - Joints closer than CoincidenceTolerance x (bounding-box diagonal of all joints) to the
  *   previous joint of the same branch are removed; the kept joint takes the wider width of the
  *   two (a duplicated square must not thin the branch). One summary warning names the branches.
- * - Orientation: the trunk's root is its wider end (ties keep file order). A branch of level
+ * - Trees: each level-0 branch is the trunk of a tree. A child joins the tree of the branch it
+ *   attaches to (level L-1 of every tree is searched), so trees come apart where their crowns
+ *   do; a child nearer another tree's limb than its own joins that tree.
+ * - Orientation: a trunk's root is its wider end (ties keep file order). A branch of level
  *   L > 0 has its root at the end closer to the bone segments of level L-1 (ties: the wider
  *   end, then file order). An orphan attached to a lower level is oriented against all lower
  *   levels instead. Reversed tells whether the joints were flipped.
@@ -88,12 +91,16 @@ struct SkeletonOptions
   double AttachMergeFactor = 0.1;
   /// Threads for the closest-point queries; 0 = std::thread::hardware_concurrency().
   int NumThreads = 0;
+  /// Each level-0 branch starts a tree of its own (a plant group, a stand); false makes more
+  /// than one trunk an error.
+  bool SeveralTrees = true;
 };
 
 struct Bone
 {
   int Branch = -1;
   int Level = 0;
+  int Tree = 0; ///< the tree of its branch
   glm::dvec3 Start{ 0.0 }, End{ 0.0 };
   double StartWidth = 0.0, EndWidth = 0.0;
   double Length = 0.0;
@@ -105,7 +112,8 @@ struct SkeletonBranch
 {
   std::string Name;
   int Level = 0;
-  int Parent = -1;     ///< branch index, -1 for the trunk only (orphans never become roots)
+  int Parent = -1;     ///< branch index, -1 for a trunk only (orphans never become roots)
+  int Tree = 0;        ///< which tree (0..Skeleton::NumTrees-1, in the order of their trunks)
   int AttachBone = -1; ///< global bone index on the parent
   double AttachParameter = 0.0; ///< 0..1 along AttachBone
   glm::dvec3 AttachPoint{ 0.0 };
@@ -127,15 +135,19 @@ struct SkeletonBranch
 
 struct Skeleton
 {
-  std::vector<SkeletonBranch> Branches; ///< depth-first from the trunk, parents first
-  std::vector<Bone> Bones;              ///< grouped per branch, root to tip
+  /// Depth-first from each trunk, parents first; tree after tree, so a tree's branches (and
+  /// bones) are one contiguous range.
+  std::vector<SkeletonBranch> Branches;
+  std::vector<Bone> Bones; ///< grouped per branch, root to tip
   std::vector<std::string> Warnings;
   std::vector<int> DroppedInputs; ///< input indices left out by OrphanPolicy::Drop, ascending
   int NumLevels = 0;
+  int NumTrees = 0;
 };
 
-/// Build the hierarchy. Branch levels must run 0..n-1 with exactly one level-0
-/// branch (the trunk); otherwise returns false with an error naming the offender.
+/// Build the hierarchy. Branch levels must run 0..n-1; each level-0 branch (a trunk) starts
+/// a tree (exactly one trunk without SkeletonOptions::SeveralTrees); otherwise returns false
+/// with an error naming the offender.
 /// Every branch needs at least one joint, one width per joint (finite, >= 0) and finite
 /// coordinates. On failure the skeleton is left empty.
 bool BuildSkeleton(const std::vector<SkeletonBranchInput>& branches,

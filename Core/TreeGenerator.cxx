@@ -11,10 +11,27 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <random>
 
 namespace treeremodel
 {
+
+std::array<glm::dvec3, 4> LeafCardCorners(const GroundTruthBranch& b)
+{
+  double length = 0.0;
+  for (std::size_t i = 1; i < b.Joints.size(); ++i)
+  {
+    length += glm::distance(b.Joints[i], b.Joints[i - 1]);
+  }
+  const double size = std::max(0.3 * length, 4.0 * b.Widths.front());
+  const glm::dvec3 tip = b.Joints.back();
+  const glm::dvec3 t = b.Tangents.back();
+  const glm::dvec3 s = b.Sides.back();
+  const double n0 = 0.05 * size, n1 = 1.05 * size, w = 0.35 * size;
+  return { tip + n0 * t - w * s, tip + n0 * t + w * s, tip + n1 * t + w * s, tip + n1 * t - w * s };
+}
+
 namespace
 {
 
@@ -547,25 +564,15 @@ private:
   /// A leaf quad in the plane of the tip's tangent and side, just beyond the tip.
   void WriteLeaf(std::size_t number, const GroundTruthBranch& b)
   {
-    double length = 0.0;
-    for (std::size_t i = 1; i < b.Joints.size(); ++i)
-    {
-      length += glm::distance(b.Joints[i], b.Joints[i - 1]);
-    }
-    const double size = std::max(0.3 * length, 4.0 * b.Widths.front());
-    const glm::dvec3 tip = b.Joints.back();
-    const glm::dvec3 t = b.Tangents.back();
-    const glm::dvec3 s = b.Sides.back();
-    const double n0 = 0.05 * size, n1 = 1.05 * size, w = 0.35 * size;
     if (this->Options.Grouping == BranchGrouping::PerBranch)
     {
       this->Text.Line("g Leaf" + std::to_string(number));
       this->Text.Line("usemtl leaf");
     }
-    this->Text.Vertex(tip + n0 * t - w * s);
-    this->Text.Vertex(tip + n0 * t + w * s);
-    this->Text.Vertex(tip + n1 * t + w * s);
-    this->Text.Vertex(tip + n1 * t - w * s);
+    for (const glm::dvec3& corner : LeafCardCorners(b))
+    {
+      this->Text.Vertex(corner);
+    }
     const long long a = this->VertexCount + 1;
     this->VertexCount += 4;
     this->WriteFace({ a, a + 1, a + 2, a + 3 });
@@ -593,6 +600,92 @@ private:
   std::vector<int> Order;
   std::vector<std::array<long long, 4>> Faces;
 };
+
+/// Grows the branches of levels 1.. of the tree whose trunk is tree.Branches[trunkIndex]
+/// (the last branch so far), level by level, appended after it.
+void GrowLevels(Random& rng,
+  const TreeGeneratorOptions& options,
+  int levels,
+  const glm::dvec3& up,
+  double zeroFraction,
+  std::size_t trunkIndex,
+  GeneratedTree& tree,
+  std::vector<double>& arc)
+{
+  std::size_t levelBegin = trunkIndex, levelEnd = trunkIndex + 1;
+  for (int level = 1; level < levels; ++level)
+  {
+    const int base = BaseChildren(options, level - 1);
+    const int sections = SectionsForLevel(options, level);
+    const bool lowest = level == levels - 1;
+    for (std::size_t pi = levelBegin; pi < levelEnd; ++pi)
+    {
+      // copy what we need: push_back below may reallocate Branches
+      const GroundTruthBranch parent = tree.Branches[pi];
+      arc.assign(1, 0.0);
+      for (std::size_t i = 1; i < parent.Joints.size(); ++i)
+      {
+        arc.push_back(arc.back() + glm::distance(parent.Joints[i], parent.Joints[i - 1]));
+      }
+      const double parentLength = arc.back();
+      // attach only where the parent still has width (before its zero tail)
+      double hi = 0.95;
+      const auto firstZero = std::find(parent.Widths.begin(), parent.Widths.end(), 0.0);
+      if (firstZero != parent.Widths.end())
+      {
+        hi = std::min(hi,
+          0.98 * arc[static_cast<std::size_t>(firstZero - parent.Widths.begin())] / parentLength);
+      }
+      const double lo = std::min(0.1, 0.5 * hi);
+
+      const int count = ChildCount(base, rng.Integer(-1, 1), options.Whorls);
+      const int perGroup = options.Whorls ? 3 : 1;
+      for (int g = 0; g < count / perGroup; ++g)
+      {
+        const double t = rng.Uniform(lo, hi);
+        const Station st = StationAt(parent, arc, t);
+        const glm::dvec3 v = glm::cross(st.Tangent, st.Side);
+        const double phi0 = rng.Uniform(0.0, 2.0 * Pi);
+        for (int j = 0; j < perGroup; ++j)
+        {
+          const double phi =
+            phi0 + j * (2.0 * Pi / 3.0) + (perGroup > 1 ? rng.Uniform(-0.2, 0.2) : 0.0);
+          const double theta = rng.Uniform(30.0, 70.0) * (Pi / 180.0);
+          const glm::dvec3 radial = std::cos(phi) * st.Side + std::sin(phi) * v;
+          const glm::dvec3 dir =
+            glm::normalize(std::cos(theta) * st.Tangent + std::sin(theta) * radial);
+          // root a little off the centre line towards the child, still inside the parent
+          const glm::dvec3 root = st.Point + rng.Uniform(0.0, 0.08) * st.Width * radial;
+          int n = sections;
+          if (lowest && options.SingleSquareTwigs && rng.Chance(0.05))
+          {
+            n = 1;
+          }
+          GroundTruthBranch child;
+          child.Level = level;
+          child.Tree = parent.Tree;
+          child.Parent = static_cast<int>(pi);
+          child.AttachPoint = st.Point;
+          child.AttachParameter = t;
+          Grow(rng,
+            child,
+            root,
+            dir,
+            Orthogonalize(st.Tangent, dir),
+            up,
+            parentLength * rng.Uniform(0.35, 0.6),
+            n,
+            0.1,
+            0.03);
+          SetWidths(rng, child, st.Width * rng.Uniform(0.6, 0.8), zeroFraction);
+          tree.Branches.push_back(std::move(child));
+        }
+      }
+    }
+    levelBegin = levelEnd;
+    levelEnd = tree.Branches.size();
+  }
+}
 
 } // namespace
 
@@ -737,98 +830,42 @@ GeneratedTree GenerateTree(const TreeGeneratorOptions& options)
     tree.LevelNames.push_back(name);
   }
 
-  // Trunk: straight up with gentle wobble pulled back to vertical.
-  {
-    GroundTruthBranch trunk;
-    trunk.Level = 0;
-    Grow(rng,
-      trunk,
-      glm::dvec3(0.0),
-      up,
-      glm::dvec3(1, 0, 0),
-      up,
-      options.TrunkLength,
-      SectionsForLevel(options, 0),
-      0.04,
-      0.2);
-    SetWidths(rng, trunk, options.TrunkWidth, zeroFraction);
-    tree.Branches.push_back(std::move(trunk));
-  }
-
-  std::size_t levelBegin = 0, levelEnd = 1;
+  // Several trees stand on a square grid in the ground plane, far enough apart that no
+  // crown reaches another (so each branch's true parent is also its nearest).
+  const int trees = std::max(1, options.Trees);
+  const int columns = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(trees))));
+  const double spacing =
+    options.TreeSpacing > 0.0 ? options.TreeSpacing : 2.0 * options.TrunkLength;
+  const glm::dvec3 across = glm::dvec3(1, 0, 0);
+  const glm::dvec3 depthAxis = glm::cross(across, up);
   std::vector<double> arc;
-  for (int level = 1; level < levels; ++level)
+  for (int treeIndex = 0; treeIndex < trees; ++treeIndex)
   {
-    const int base = BaseChildren(options, level - 1);
-    const int sections = SectionsForLevel(options, level);
-    const bool lowest = level == levels - 1;
-    for (std::size_t pi = levelBegin; pi < levelEnd; ++pi)
+    const glm::dvec3 base = trees == 1 ? glm::dvec3(0.0)
+                                       : spacing *
+        (static_cast<double>(treeIndex % columns) * across +
+          static_cast<double>(treeIndex / columns) * depthAxis);
+    // Trunk: straight up with gentle wobble pulled back to vertical.
     {
-      // copy what we need: push_back below may reallocate Branches
-      const GroundTruthBranch parent = tree.Branches[pi];
-      arc.assign(1, 0.0);
-      for (std::size_t i = 1; i < parent.Joints.size(); ++i)
-      {
-        arc.push_back(arc.back() + glm::distance(parent.Joints[i], parent.Joints[i - 1]));
-      }
-      const double parentLength = arc.back();
-      // attach only where the parent still has width (before its zero tail)
-      double hi = 0.95;
-      const auto firstZero = std::find(parent.Widths.begin(), parent.Widths.end(), 0.0);
-      if (firstZero != parent.Widths.end())
-      {
-        hi = std::min(hi,
-          0.98 * arc[static_cast<std::size_t>(firstZero - parent.Widths.begin())] / parentLength);
-      }
-      const double lo = std::min(0.1, 0.5 * hi);
-
-      const int count = ChildCount(base, rng.Integer(-1, 1), options.Whorls);
-      const int perGroup = options.Whorls ? 3 : 1;
-      for (int g = 0; g < count / perGroup; ++g)
-      {
-        const double t = rng.Uniform(lo, hi);
-        const Station st = StationAt(parent, arc, t);
-        const glm::dvec3 v = glm::cross(st.Tangent, st.Side);
-        const double phi0 = rng.Uniform(0.0, 2.0 * Pi);
-        for (int j = 0; j < perGroup; ++j)
-        {
-          const double phi =
-            phi0 + j * (2.0 * Pi / 3.0) + (perGroup > 1 ? rng.Uniform(-0.2, 0.2) : 0.0);
-          const double theta = rng.Uniform(30.0, 70.0) * (Pi / 180.0);
-          const glm::dvec3 radial = std::cos(phi) * st.Side + std::sin(phi) * v;
-          const glm::dvec3 dir =
-            glm::normalize(std::cos(theta) * st.Tangent + std::sin(theta) * radial);
-          // root a little off the centre line towards the child, still inside the parent
-          const glm::dvec3 root = st.Point + rng.Uniform(0.0, 0.08) * st.Width * radial;
-          int n = sections;
-          if (lowest && options.SingleSquareTwigs && rng.Chance(0.05))
-          {
-            n = 1;
-          }
-          GroundTruthBranch child;
-          child.Level = level;
-          child.Parent = static_cast<int>(pi);
-          child.AttachPoint = st.Point;
-          child.AttachParameter = t;
-          Grow(rng,
-            child,
-            root,
-            dir,
-            Orthogonalize(st.Tangent, dir),
-            up,
-            parentLength * rng.Uniform(0.35, 0.6),
-            n,
-            0.1,
-            0.03);
-          SetWidths(rng, child, st.Width * rng.Uniform(0.6, 0.8), zeroFraction);
-          tree.Branches.push_back(std::move(child));
-        }
-      }
+      GroundTruthBranch trunk;
+      trunk.Level = 0;
+      trunk.Tree = treeIndex;
+      Grow(rng,
+        trunk,
+        base,
+        up,
+        glm::dvec3(1, 0, 0),
+        up,
+        options.TrunkLength,
+        SectionsForLevel(options, 0),
+        0.04,
+        0.2);
+      SetWidths(rng, trunk, options.TrunkWidth, zeroFraction);
+      trunk.AttachPoint = base;
+      tree.Branches.push_back(std::move(trunk));
     }
-    levelBegin = levelEnd;
-    levelEnd = tree.Branches.size();
+    GrowLevels(rng, options, levels, up, zeroFraction, tree.Branches.size() - 1, tree, arc);
   }
-
   std::vector<long> numbers(static_cast<std::size_t>(levels), 0);
   for (std::size_t i = 0; i < tree.Branches.size(); ++i)
   {
@@ -845,6 +882,29 @@ GeneratedTree GenerateTree(const TreeGeneratorOptions& options)
     if (options.Leaves && b.Level == levels - 1)
     {
       tree.LeafBranch.push_back(static_cast<int>(i));
+      // Truth: the segment of the branch's joints nearest to the card.
+      int segment = 0;
+      glm::dvec3 attach = b.Joints.front();
+      double best = std::numeric_limits<double>::infinity();
+      for (const glm::dvec3& corner : LeafCardCorners(b))
+      {
+        for (std::size_t k = 0; k + 1 < std::max<std::size_t>(b.Joints.size(), 2); ++k)
+        {
+          const glm::dvec3 a = b.Joints[k], e = b.Joints[std::min(k + 1, b.Joints.size() - 1)];
+          const glm::dvec3 d = e - a;
+          const double dd = glm::dot(d, d);
+          const double t = dd > 0.0 ? std::clamp(glm::dot(corner - a, d) / dd, 0.0, 1.0) : 0.0;
+          const glm::dvec3 c = a + t * d;
+          if (glm::distance(c, corner) < best)
+          {
+            best = glm::distance(c, corner);
+            segment = static_cast<int>(k);
+            attach = c;
+          }
+        }
+      }
+      tree.LeafSegment.push_back(segment);
+      tree.LeafAttachPoint.push_back(attach);
     }
   }
   tree.NumLeaves = tree.LeafBranch.size();

@@ -11,6 +11,7 @@
 
 #include <glm/vec3.hpp>
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <ostream>
@@ -88,13 +89,19 @@ struct TreeGeneratorOptions
   /// None and OneObject need the Tube layout (a branch is then one connected piece).
   BranchGrouping Grouping = BranchGrouping::PerBranch;
   bool CrlfLineEnds = false;
+  /// Trees in the file (a plant group, a stand): each with its own trunk, on a square grid
+  /// in the ground plane, TreeSpacing apart (0: twice the trunk length, so that no crown
+  /// reaches another). Branch numbers run on through the trees (Trunk1, Trunk2, ...).
+  int Trees = 1;
+  double TreeSpacing = 0.0;
 };
 
 struct GroundTruthBranch
 {
   std::string Name; ///< group name as written (Arbaro: "<group>/s<N>")
   int Level = 0;
-  int Parent = -1;                ///< index into GeneratedTree::Branches, -1 for the trunk
+  int Tree = 0;                   ///< which tree (0 .. Trees-1)
+  int Parent = -1;                ///< index into GeneratedTree::Branches, -1 for a trunk
   glm::dvec3 AttachPoint{ 0.0 };  ///< on the parent's centre line
   std::vector<glm::dvec3> Joints; ///< root to tip, square centres as written
   std::vector<double> Widths;     ///< per joint (square side)
@@ -111,7 +118,16 @@ struct GeneratedTree
   std::vector<GroundTruthBranch> Branches; ///< parents before children
   std::size_t NumLeaves = 0;
   std::vector<int> LeafBranch; ///< per leaf (in file order): the branch it sits on
+  /// Per leaf, ground truth from the branch's joints: the segment it hangs from (joint k
+  /// to k + 1 of its branch), and the closest point of the branch's centre line to the
+  /// card (its attach point).
+  std::vector<int> LeafSegment;
+  std::vector<glm::dvec3> LeafAttachPoint;
 };
+
+/// The four corners of the leaf card written for branch `b` (a quad in the plane of the
+/// tip's tangent and side, just beyond the tip).
+std::array<glm::dvec3, 4> LeafCardCorners(const GroundTruthBranch& b);
 
 /// Build the tree structure and ground truth (deterministic for a seed).
 /// Level-L branches get ChildrenPerBranch[L] +-1 (at least 1) children each.

@@ -137,6 +137,7 @@ struct LocalVertex
   std::int64_t A, B;
   int Index;
   glm::vec3 Position, Normal;
+  glm::vec3 Barycentric;
 };
 
 struct FaceOutput
@@ -185,7 +186,7 @@ void RefineFace(std::int64_t f,
 
   auto add = [&](glm::vec3 b, int kind, std::int64_t a, std::int64_t bb, int index)
   {
-    LocalVertex v{ kind, a, bb, index, glm::vec3(0.0f), glm::vec3(0.0f) };
+    LocalVertex v{ kind, a, bb, index, glm::vec3(0.0f), glm::vec3(0.0f), b };
     refine::EvaluateVertex(patch, b, uniforms, displacement, eye, v.Position, v.Normal);
     out.Vertices.push_back(v);
     return static_cast<int>(out.Vertices.size() - 1);
@@ -722,6 +723,8 @@ RefinementResult RefineTreeAtScale(const RefinementInput& input,
       {
         result.Points.push_back(lv.Position);
         result.Normals.push_back(lv.Normal);
+        result.VertexFace.push_back(static_cast<std::int64_t>(f));
+        result.VertexBarycentric.push_back(lv.Barycentric);
       }
       global[v] = id;
     }

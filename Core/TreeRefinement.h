@@ -78,7 +78,12 @@ struct RefinementResult
   std::vector<glm::vec3> Points;
   std::vector<glm::vec3> Normals;
   std::vector<std::array<std::int64_t, 3>> Triangles;
-  std::vector<std::int64_t> SourceFace;          ///< per triangle: the base face it refines
+  std::vector<std::int64_t> SourceFace; ///< per triangle: the base face it refines
+  /// Per vertex: a base face it lies on and its barycentric coordinates there (the
+  /// evaluation stage's gl_TessCoord), from which its skin weights interpolate. A vertex on
+  /// a shared edge gets the same weights from either face (they depend on the edge only).
+  std::vector<std::int64_t> VertexFace;
+  std::vector<glm::vec3> VertexBarycentric;
   std::vector<FaceTessellation> Levels;          ///< per base face
   std::vector<std::uint8_t> DisplacementCorners; ///< per base face (see DisplacementCorners)
   std::string Error;                             ///< non-empty: the input was rejected

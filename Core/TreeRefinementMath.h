@@ -59,13 +59,24 @@ struct DisplacementMap
     }
     const float x = uv.x * static_cast<float>(this->Width) - 0.5f;
     const float y = uv.y * static_cast<float>(this->Height) - 0.5f;
+    if (!std::isfinite(x) || !std::isfinite(y))
+    {
+      return 0.5f;
+    }
     const float fx = std::floor(x), fy = std::floor(y);
     const float tx = x - fx, ty = y - fy;
-    auto wrap = [](int i, int n) { return ((i % n) + n) % n; };
-    const int x0 = wrap(static_cast<int>(fx), this->Width);
-    const int x1 = wrap(static_cast<int>(fx) + 1, this->Width);
-    const int y0 = wrap(static_cast<int>(fy), this->Height);
-    const int y1 = wrap(static_cast<int>(fy) + 1, this->Height);
+    // Wrapped in float first (the texture repeats): a huge coordinate must not overflow the
+    // int cast. Exact for whole numbers below 2^24, the same texels as wrapping the int.
+    auto wrap = [](float i, int n)
+    {
+      const float m = static_cast<float>(n);
+      const int k = static_cast<int>(i - m * std::floor(i / m));
+      return std::min(std::max(k, 0), n - 1);
+    };
+    const int x0 = wrap(fx, this->Width);
+    const int x1 = (x0 + 1) % this->Width;
+    const int y0 = wrap(fy, this->Height);
+    const int y1 = (y0 + 1) % this->Height;
     auto at = [this](int i, int j)
     { return this->Values[static_cast<std::size_t>(j) * this->Width + i]; };
     const float a = at(x0, y0) + tx * (at(x1, y0) - at(x0, y0));

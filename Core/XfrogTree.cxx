@@ -35,7 +35,12 @@ public:
       this->Items[i] = Item{ { points[i].x, points[i].y, points[i].z }, static_cast<Int32>(i) };
     }
     this->Nodes.clear();
-    this->Nodes.reserve(2 * points.size() / LeafSize + 2);
+    this->SubtreeNodes.clear();
+    // Every subtree's node count is known from its size, so each subtree writes its own
+    // index range and the top levels build on two threads.
+    this->Nodes.resize(points.empty()
+        ? 0
+        : static_cast<std::size_t>(this->NodeCount(static_cast<Int32>(points.size()))));
     if (!points.empty())
     {
       Box box;
@@ -51,7 +56,7 @@ public:
           box.Hi[a] = std::max(box.Hi[a], it.P[a]);
         }
       }
-      this->BuildNode(0, static_cast<Int32>(points.size()), box);
+      this->BuildNode(0, 0, static_cast<Int32>(points.size()), box, 0);
     }
   }
 
@@ -187,12 +192,32 @@ private:
     double Lo[3], Hi[3];
   };
 
-  /// `box` bounds the items (the parent's box cut at its split: no pass over
-  /// the items per node). Any split axis keeps the search exact.
-  Int32 BuildNode(Int32 begin, Int32 end, const Box& box)
+  /// Nodes of a subtree over n items: 1 for a leaf, else 1 plus its halves'. Memoised (two
+  /// sizes per depth), and filled for every size before the build reads it from two threads.
+  Int32 NodeCount(Int32 n)
   {
-    const Int32 id = static_cast<Int32>(this->Nodes.size());
-    this->Nodes.push_back(Node{ begin, end, -1, -1, 0, 0.0, 0.0, 0 });
+    if (n <= LeafSize)
+    {
+      return 1;
+    }
+    const auto it = this->SubtreeNodes.find(n);
+    if (it != this->SubtreeNodes.end())
+    {
+      return it->second;
+    }
+    const Int32 count = 1 + this->NodeCount(n / 2) + this->NodeCount(n - n / 2);
+    this->SubtreeNodes.emplace(n, count);
+    return count;
+  }
+
+  Int32 KnownNodeCount(Int32 n) const { return n <= LeafSize ? 1 : this->SubtreeNodes.at(n); }
+
+  /// Node `id` over items [begin, end); its left subtree takes the ids right after it, its
+  /// right subtree those after the left's. `box` bounds the items (the parent's box cut at
+  /// its split: no pass over the items per node). Any split axis keeps the search exact.
+  Int32 BuildNode(Int32 id, Int32 begin, Int32 end, const Box& box, int depth)
+  {
+    this->Nodes[static_cast<std::size_t>(id)] = Node{ begin, end, -1, -1, 0, 0.0, 0.0, 0 };
     if (end - begin <= LeafSize)
     {
       return id;
@@ -211,8 +236,19 @@ private:
     Box leftBox = box, rightBox = box;
     leftBox.Hi[axis] = split;
     rightBox.Lo[axis] = split;
-    const Int32 left = this->BuildNode(begin, mid, leftBox);
-    const Int32 right = this->BuildNode(mid, end, rightBox);
+    const Int32 left = id + 1;
+    const Int32 right = left + this->KnownNodeCount(mid - begin);
+    if (depth == 0 && end - begin > 200000 && std::thread::hardware_concurrency() > 1)
+    {
+      std::thread other([&] { this->BuildNode(left, begin, mid, leftBox, depth + 1); });
+      this->BuildNode(right, mid, end, rightBox, depth + 1);
+      other.join();
+    }
+    else
+    {
+      this->BuildNode(left, begin, mid, leftBox, depth + 1);
+      this->BuildNode(right, mid, end, rightBox, depth + 1);
+    }
     Node& n = this->Nodes[static_cast<std::size_t>(id)];
     n.Left = left;
     n.Right = right;
@@ -249,6 +285,7 @@ private:
 
   std::vector<Item> Items;
   std::vector<Node> Nodes;
+  std::unordered_map<Int32, Int32> SubtreeNodes; // NodeCount's memo
   std::vector<double> ItemWeight; // per item (in Items order), for NearestScored only
   std::vector<Int32> ItemKey;
 };
@@ -1895,10 +1932,11 @@ private:
     return s;
   }
 
-  /// Piece mode: the hierarchy from the geometry. The widest piece is the trunk; each other
-  /// piece hangs from the wider piece whose surface is nearest to either of its ends, and its
-  /// level is its depth. Given level names name the depths. One k-d tree over the sampled
-  /// centre lines, searched for the nearest surface among the wider pieces.
+  /// Piece mode: the hierarchy from the geometry. The widest piece is a trunk; each other
+  /// piece hangs from the wider piece whose surface is nearest to either of its ends, unless it
+  /// is trunk-wide and stands apart (another tree's trunk). Its level is its depth. Given level
+  /// names name the depths. One k-d tree over the sampled centre lines, searched for the nearest
+  /// surface among the wider pieces.
   bool PieceLevels(std::string& error)
   {
     auto& branches = this->Tree.Branches;
@@ -1979,7 +2017,11 @@ private:
     grid.Build(points);
     grid.SetWeightsAndKeys(halfWidth, ownerRank);
     // Parents do not depend on one another: found on every core, then depths in width order.
+    // A trunk-wide piece far from every wider piece's surface (more than 4 of its widths)
+    // stands on its own: it is the trunk of another tree. A thinner one far from the rest
+    // still hangs from the nearest wider piece (a detached twig, not a tree).
     std::vector<Int32> parentOf(n, static_cast<Int32>(rank[0]));
+    const double trunkWidth = n > 0 ? width[rank[0]] : 0.0;
     auto findParents = [&](std::size_t from, std::size_t to)
     {
       for (std::size_t r = std::max<std::size_t>(from, 1); r < to; ++r)
@@ -2001,16 +2043,28 @@ private:
         const glm::dvec3 t = length > 0.0 ? along / length : glm::dvec3(0.0);
         const double reach = 0.5 * std::max(first.Width, last.Width);
         const glm::dvec3 probes[2] = { first.Center - reach * t, last.Center + reach * t };
+        // The root is the wider end (a piece tapers): when its probe lies inside a wider
+        // piece, that piece holds it, even where the tip pokes deeper into another (a twig
+        // curling back into the trunk); otherwise the end nearer a wider surface decides.
+        const int wider = last.Width > first.Width ? 1 : 0;
         double best = std::numeric_limits<double>::infinity();
-        for (const glm::dvec3& probe : probes)
+        for (const int end : { wider, 1 - wider })
         {
           double score = 0.0;
-          const Int32 i = grid.NearestScored(probe, static_cast<Int32>(r), score);
+          const Int32 i = grid.NearestScored(probes[end], static_cast<Int32>(r), score);
           if (i >= 0 && score < best)
           {
             best = score;
             parentOf[b] = owner[static_cast<std::size_t>(i)];
           }
+          if (end == wider && best < 0.0 && first.Width != last.Width)
+          {
+            break;
+          }
+        }
+        if (width[b] >= 0.25 * trunkWidth && best > 4.0 * width[b])
+        {
+          parentOf[b] = -1;
         }
       }
     };
@@ -2031,7 +2085,7 @@ private:
     for (std::size_t r = 1; r < n; ++r)
     {
       const std::size_t b = rank[r];
-      depth[b] = depth[static_cast<std::size_t>(parentOf[b])] + 1;
+      depth[b] = parentOf[b] < 0 ? 0 : depth[static_cast<std::size_t>(parentOf[b])] + 1;
       maxDepth = std::max(maxDepth, depth[b]);
     }
     std::vector<std::string> names;
@@ -2134,18 +2188,7 @@ private:
         return false;
       }
     }
-    if (members[order[0]].size() != 1)
-    {
-      std::string counts;
-      for (const std::size_t l : order)
-      {
-        counts += (counts.empty() ? "" : ", ") + names[l] + ": " +
-          std::to_string(members[l].size()) + " branches";
-      }
-      error = this->File + ": cannot infer: no level holds a single trunk (" + counts +
-        "); give the level names";
-      return false;
-    }
+    // The widest level holds the trunks: one per tree (a plant group, a stand).
     // Each level should start on the centre lines of the level before it
     // rather than on those of the level after.
     std::vector<std::vector<Int32>> byLevel(nl);

@@ -1,9 +1,12 @@
 set(classes
   vtkBranchWrapper
+  vtkLeafAttacher
+  vtkLeafFlutter
   vtkQSMReader
   vtkSkeletonExtractor
   vtkSkinDeformer
   vtkSkinWeighter
+  vtkTreeGLTFWriter
   vtkTreeRefinement
   vtkTreeRemodeler
   vtkWindAnimator
@@ -14,6 +17,9 @@ vtk_module_add_module(TreeRemodel::Filters
   SOURCES SkeletonArrays.cxx TreeDataValidation.cxx TreeRefinementParameters.cxx
   PRIVATE_HEADERS SkeletonArrays.h TreeDataValidation.h TreeRefinementParameters.h)
 vtk_module_link(TreeRemodel::Filters PRIVATE TreeRemodelCore)
+# vtkTreeGLTFWriter: tinygltf (header-only, Debian's libtinygltf-dev) on nlohmann-json.
+find_package(nlohmann_json 3 REQUIRED)
+vtk_module_link(TreeRemodel::Filters PRIVATE nlohmann_json::nlohmann_json)
 # vtkTreeRefinement.h and vtkTreeTessellationMapper.h hold a
 # treeremodel::refine::Parameters (Core/RefinementParameters.h: no VTK, no GLM), so
 # their users need that folder; the Core library itself stays private.

@@ -73,6 +73,7 @@ void SkeletonToPolyData(const Skeleton& skeleton, vtkPolyData* output)
   auto parentBone = MakeArray<vtkIntArray>("ParentBoneId", 1, numBones);
   auto position = MakeArray<vtkDoubleArray>("PositionAlongBranch", 2, numBones);
   auto normalized = MakeArray<vtkDoubleArray>("NormalizedPosition", 2, numBones);
+  auto boneTree = MakeArray<vtkIntArray>("TreeId", 1, numBones);
 
   const auto numOut = static_cast<vtkIdType>(skeleton.Branches.size());
   vtkNew<vtkStringArray> branchName;
@@ -90,6 +91,7 @@ void SkeletonToPolyData(const Skeleton& skeleton, vtkPolyData* output)
   auto firstBone = MakeArray<vtkIntArray>("BranchFirstBone", 1, numOut);
   auto boneCount = MakeArray<vtkIntArray>("BranchNumberOfBones", 1, numOut);
   auto sourceId = MakeArray<vtkIntArray>("BranchSourceId", 1, numOut);
+  auto branchTree = MakeArray<vtkIntArray>("BranchTreeId", 1, numOut);
 
   vtkIdType joint = 0;
   for (vtkIdType b = 0; b < numOut; ++b)
@@ -124,6 +126,7 @@ void SkeletonToPolyData(const Skeleton& skeleton, vtkPolyData* output)
     firstBone->SetValue(b, branch.FirstBone);
     boneCount->SetValue(b, branch.NumBones);
     sourceId->SetValue(b, branch.InputIndex);
+    branchTree->SetValue(b, branch.Tree);
   }
   for (vtkIdType i = 0; i < numBones; ++i)
   {
@@ -132,6 +135,7 @@ void SkeletonToPolyData(const Skeleton& skeleton, vtkPolyData* output)
     boneBranch->SetValue(i, bone.Branch);
     boneLevel->SetValue(i, bone.Level);
     parentBone->SetValue(i, bone.ParentBone);
+    boneTree->SetValue(i, bone.Tree);
     position->SetTuple2(i, bone.ArcStart, bone.ArcEnd);
     const double length = skeleton.Branches[bone.Branch].Length;
     const double scale = length > 0.0 ? 1.0 / length : 0.0;
@@ -148,6 +152,7 @@ void SkeletonToPolyData(const Skeleton& skeleton, vtkPolyData* output)
   cd->AddArray(parentBone);
   cd->AddArray(position);
   cd->AddArray(normalized);
+  cd->AddArray(boneTree);
   cd->SetActiveScalars("Level");
   vtkFieldData* ofd = output->GetFieldData();
   for (vtkAbstractArray* array : std::initializer_list<vtkAbstractArray*>{ branchName,
@@ -162,7 +167,8 @@ void SkeletonToPolyData(const Skeleton& skeleton, vtkPolyData* output)
          maxWidth,
          firstBone,
          boneCount,
-         sourceId })
+         sourceId,
+         branchTree })
   {
     ofd->AddArray(array);
   }
@@ -286,7 +292,6 @@ bool SkeletonFromPolyData(vtkPolyData* input, Skeleton& skeleton, std::string& e
     branch.InputIndex = static_cast<int>(b);
     if (branch.NumBones < 1 || branch.FirstBone < 0 ||
       branch.FirstBone + branch.NumBones > nbones || branch.Parent >= b ||
-      (b > 0 && branch.Parent < 0) ||
       (branch.Parent >= 0 && (branch.AttachBone < 0 || branch.AttachBone >= nbones)))
     {
       error = "branch '" + branch.Name + "' has an inconsistent bone range or parent";
@@ -311,10 +316,20 @@ bool SkeletonFromPolyData(vtkPolyData* input, Skeleton& skeleton, std::string& e
         }
       }
     }
+    // Trees from the hierarchy itself (parents come first): each root starts one.
     if (branch.Parent >= 0)
     {
-      skeleton.Branches[static_cast<std::size_t>(branch.Parent)].Children.push_back(
-        static_cast<int>(b));
+      auto& parentBranch = skeleton.Branches[static_cast<std::size_t>(branch.Parent)];
+      parentBranch.Children.push_back(static_cast<int>(b));
+      branch.Tree = parentBranch.Tree;
+    }
+    else
+    {
+      branch.Tree = skeleton.NumTrees++;
+    }
+    for (int k = 0; k < branch.NumBones; ++k)
+    {
+      skeleton.Bones[static_cast<std::size_t>(branch.FirstBone + k)].Tree = branch.Tree;
     }
   }
   // Children ordered along their parent, as the extractor made them.
@@ -363,6 +378,7 @@ void AddBoneTable(const Skeleton& skeleton, vtkFieldData* fd, const std::vector<
   vtkDataArray* branchLength = make("BoneBranchLength", 1, true);
   vtkDataArray* widthRange = make("BoneBranchWidthRange", 2, true);
   vtkDataArray* rootWidth = make("BoneBranchRootWidth", 1, true);
+  vtkDataArray* tree = make("BoneTree", 1, false);
   for (vtkIdType i = 0; i < n; ++i)
   {
     const Bone& bone = skeleton.Bones[static_cast<std::size_t>(i)];
@@ -372,6 +388,7 @@ void AddBoneTable(const Skeleton& skeleton, vtkFieldData* fd, const std::vector<
     length->SetTuple1(i, bone.Length);
     arc->SetTuple2(i, bone.ArcStart, bone.ArcEnd);
     branch->SetTuple1(i, bone.Branch);
+    tree->SetTuple1(i, owner.Tree);
     level->SetTuple1(i, owner.Level);
     parent->SetTuple1(i, bone.ParentBone);
     branchLength->SetTuple1(i, owner.Length);

@@ -201,12 +201,10 @@ bool CheckCells(Array* offsetArray,
   const vtkIdType numIds = idArray ? idArray->GetNumberOfValues() : 0;
   if (numOffsets == 0)
   {
-    if (numIds == 0)
-    {
-      return true;
-    }
-    error = "the " + std::string(kind) + " connectivity holds " + std::to_string(numIds) +
-      " point ids but no cell offsets";
+    // vtkCellArray then counts -1 cells: the mesh's cell count and every per-cell array
+    // would be off by one against the cells that are there.
+    error = "the " + std::string(kind) + " offsets are empty (they start with 0, even for no " +
+      "cells); the connectivity holds " + std::to_string(numIds) + " point ids";
     return false;
   }
   const auto* offsets = offsetArray->GetPointer(0);
@@ -659,6 +657,16 @@ bool ValidateRemodelledTree(vtkPolyData* mesh, unsigned parts, std::string& erro
       if (!AllFinite(tcoords, 2, name + " of point", error))
       {
         return false;
+      }
+      for (vtkIdType i = 0; i < numPoints; ++i)
+      {
+        const double u = tcoords->GetComponent(i, 0), v = tcoords->GetComponent(i, 1);
+        if (std::fabs(u) > MaxTextureCoordinate || std::fabs(v) > MaxTextureCoordinate)
+        {
+          error = name + " of point " + std::to_string(i) + " is " + TupleText(tcoords, i, 2) +
+            ", beyond +-" + Number(MaxTextureCoordinate);
+          return false;
+        }
       }
     }
   }

@@ -38,7 +38,7 @@ enum RemodelledTreePart : unsigned
   /// Point BoneIds (ids in [-1, bones)) and BoneWeights (finite), 4 components each.
   TreePointBones = 1u << 5,
   /// The active texture coordinates and TextureCoordinates, where present: one finite
-  /// tuple of at least 2 components per point.
+  /// tuple of at least 2 components per point, within +-MaxTextureCoordinate.
   TreeTextureCoordinates = 1u << 6,
   /// The active point normals, where present: one finite 3-component tuple per point.
   TreeNormals = 1u << 7,
@@ -61,6 +61,10 @@ constexpr unsigned AllTreeParts = TreePoints | TreeCells | TreeTriangles | TreeA
   TreeBoneShape | TreeBoneHierarchy | TreeBonePose;
 
 constexpr int MaxTreeLevel = 65535;
+
+/// Texture coordinates lie within +-this (the wrapper's are 0..1 around, length over root
+/// width along): the displacement map is sampled at them times its size in int texels.
+constexpr double MaxTextureCoordinate = 1048576.0;
 
 /// Bones one face may list: four for each of its three corners (vtkSkinWeighter).
 constexpr int MaxBonesPerFace = 12;

@@ -69,9 +69,26 @@ bool UsesFileWidths(int model, vtkPolyData* skeleton)
                                               : model == vtkBranchWrapper::FILE_WIDTHS;
 }
 
+/// `TreeId` of each point or triangle, from the branch that made it.
+vtkSmartPointer<vtkIntArray> TreeIds(const std::vector<std::int32_t>& branches,
+  const treeremodel::Skeleton& skeleton)
+{
+  auto ids = vtkSmartPointer<vtkIntArray>::New();
+  ids->SetName("TreeId");
+  ids->SetNumberOfValues(static_cast<vtkIdType>(branches.size()));
+  int* out = ids->GetPointer(0);
+  for (std::size_t i = 0; i < branches.size(); ++i)
+  {
+    out[i] = skeleton.Branches[static_cast<std::size_t>(branches[i])].Tree;
+  }
+  return ids;
+}
+
 /// The mesh's points, triangles and per-point / per-triangle arrays into `output`. The core's
 /// arrays already have the VTK layouts (one memcpy each).
-void FillMesh(const treeremodel::WrappedMesh& mesh, vtkPolyData* output)
+void FillMesh(const treeremodel::WrappedMesh& mesh,
+  const treeremodel::Skeleton& skeleton,
+  vtkPolyData* output)
 {
   // Raw-pointer fills: these arrays hold millions of values on large trees.
   const auto np = static_cast<vtkIdType>(mesh.Points.size());
@@ -108,6 +125,7 @@ void FillMesh(const treeremodel::WrappedMesh& mesh, vtkPolyData* output)
   cd->AddArray(NamedCopy<vtkIntArray>("BranchId", 1, nt, mesh.TriangleBranch));
   cd->AddArray(NamedCopy<vtkIntArray>("Level", 1, nt, mesh.TriangleLevel));
   cd->AddArray(NamedCopy<vtkDoubleArray>("FaceArea", 1, nt, mesh.TriangleArea));
+  cd->AddArray(TreeIds(mesh.TriangleBranch, skeleton));
   cd->SetActiveScalars("Level");
 
   // Point data.
@@ -116,6 +134,7 @@ void FillMesh(const treeremodel::WrappedMesh& mesh, vtkPolyData* output)
   pd->SetTCoords(NamedCopy<vtkFloatArray>("TextureCoordinates", 2, np, mesh.TextureCoords));
   pd->AddArray(NamedCopy<vtkIntArray>("BranchId", 1, np, mesh.PointBranch));
   pd->AddArray(NamedCopy<vtkIntArray>("JointId", 1, np, mesh.PointJoint));
+  pd->AddArray(TreeIds(mesh.PointBranch, skeleton));
   pd->AddArray(
     NamedCopy<vtkIntArray>("InfluenceBones", MaxInfluences, np, mesh.PointInfluenceBones));
   pd->AddArray(
@@ -155,7 +174,8 @@ int vtkBranchWrapper::RequestData(vtkInformation*,
   options.MinimumWidthFraction = this->MinimumWidthFraction;
   options.RoundSections = HasMeasuredWidths(input);
   // The arrays are copied out while OpenMesh finishes checking the surface.
-  options.Generated = [output](const treeremodel::WrappedMesh& m) { FillMesh(m, output); };
+  options.Generated = [output, &skeleton](const treeremodel::WrappedMesh& m)
+  { FillMesh(m, skeleton, output); };
   treeremodel::WrappedMesh mesh;
   if (!treeremodel::WrapSkeleton(skeleton, options, mesh, error))
   {
@@ -188,7 +208,8 @@ int vtkBranchWrapper::RequestData(vtkInformation*,
   // Field data: the bone table (for the mapper) and the branch table.
   vtkFieldData* fd = output->GetFieldData();
   treeremodel::AddBoneTable(skeleton, fd, &mesh.BranchRootWidth);
-  for (const char* name : { "BranchName", "BranchLevel", "BranchParent", "LevelNames" })
+  for (const char* name :
+    { "BranchName", "BranchLevel", "BranchParent", "BranchTreeId", "LevelNames" })
   {
     if (vtkAbstractArray* array = input->GetFieldData()->GetAbstractArray(name))
     {

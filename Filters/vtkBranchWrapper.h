@@ -1,26 +1,28 @@
 // SPDX-License-Identifier: BSD-3-Clause
 /**
  * @class   vtkBranchWrapper
- * @brief   Wraps a tree skeleton in ONE continuous, manifold, low-poly mesh (paper 3.2).
+ * @brief   Wraps a tree skeleton in ONE continuous, manifold, low-poly mesh per tree (3.2).
  *
  * From the trunk root each branch is walked to its tip placing a ring of four
  * vertices around every joint (parallel-transported frames, so rings do not twist)
  * and consecutive rings are joined by triangles. Where a child joins, two parallel
  * rings on the parent form a knuckle whose side facing the child is left open; its
  * four vertices become the child's first ring, so parent and child share them.
- * Tips are closed; the trunk base is the only boundary. The mesh is built in an
- * OpenMesh halfedge mesh.
+ * Tips are closed; the trunk base is the only boundary. The surface is checked in an
+ * OpenMesh halfedge mesh. A skeleton of several trees (several trunks) gives one such
+ * surface per tree, in one polydata.
  *
  * Input: the output of vtkSkeletonExtractor.
- * Output: triangles with cell data `BranchId`, `Level`, `FaceArea`; point data
+ * Output: triangles with cell data `BranchId`, `TreeId`, `Level`, `FaceArea`; point data
  * `TextureCoordinates` (u around, v along the branch; the active t-coords),
- * `BranchId`, `JointId` (-1 for knuckle and apex vertices), and the construction
+ * `BranchId`, `TreeId`, `JointId` (-1 for knuckle and apex vertices), and the construction
  * influences `InfluenceBones` / `InfluenceWeights` (8 components, -1/0 padded,
  * not normalised; vtkSkinWeighter turns them into skin weights). Field data: the
  * bone table the mapper needs (`BoneStart`, `BoneEnd`, `BoneLength`,
  * `BoneArcLength`, `BoneBranch`, `BoneLevel`, `BoneParent`, `BoneBranchLength`,
- * `BoneBranchWidthRange`, `BoneBranchRootWidth`), `BranchName`, `BranchLevel`,
- * `BranchParent`, and `BaseRing` (the point ids of the open trunk base).
+ * `BoneBranchWidthRange`, `BoneBranchRootWidth`, `BoneTree`), `BranchName`, `BranchLevel`,
+ * `BranchParent`, `BranchTreeId`, and `BaseRing` (the point ids of each open trunk base,
+ * 4 per tree).
  *
  * @sa vtkSkeletonExtractor vtkSkinWeighter
  */

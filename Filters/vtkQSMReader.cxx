@@ -61,6 +61,7 @@ void vtkQSMReader::ResetFindings()
   this->FormatName.clear();
   this->NumberOfCylinders = this->NumberOfAddedCylinders = 0;
   this->NumberOfBranches = this->NumberOfBones = 0;
+  this->NumberOfTrees = 0;
   this->BranchesPerOrder.clear();
   this->TotalLength = this->CylinderVolume = this->ReadTime = 0.0;
   this->Origin[0] = this->Origin[1] = this->Origin[2] = 0.0;
@@ -105,6 +106,7 @@ int vtkQSMReader::RequestData(vtkInformation*,
   treeremodel::QSMSkeletonOptions options;
   options.Simplify = this->Simplify;
   options.Tolerance = this->SimplifyTolerance;
+  options.SeparateTrees = this->SeparateTrees;
   const treeremodel::QSMRecenter recenter[] = { treeremodel::QSMRecenter::Never,
     treeremodel::QSMRecenter::Automatic,
     treeremodel::QSMRecenter::Always };
@@ -146,6 +148,7 @@ int vtkQSMReader::RequestData(vtkInformation*,
   this->NumberOfAddedCylinders = static_cast<vtkIdType>(qsm.NumberOfAddedCylinders);
   this->NumberOfBranches = static_cast<vtkIdType>(qsm.Skeleton.Branches.size());
   this->NumberOfBones = static_cast<vtkIdType>(qsm.Skeleton.Bones.size());
+  this->NumberOfTrees = qsm.Skeleton.NumTrees;
   this->BranchesPerOrder.assign(qsm.BranchesPerOrder.begin(), qsm.BranchesPerOrder.end());
   this->TotalLength = qsm.TotalLength;
   this->CylinderVolume = qsm.CylinderVolume;
@@ -173,4 +176,5 @@ void vtkQSMReader::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Simplify: " << this->Simplify << "\n";
   os << indent << "SimplifyTolerance: " << this->SimplifyTolerance << "\n";
   os << indent << "Recenter: " << this->Recenter << "\n";
+  os << indent << "SeparateTrees: " << this->SeparateTrees << "\n";
 }

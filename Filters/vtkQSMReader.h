@@ -100,6 +100,18 @@ public:
   vtkGetMacro(SimplifyTolerance, double);
   ///@}
 
+  ///@{
+  /**
+   * A table with several cylinders without a parent holds several trees (a plot, a
+   * forest): each such cylinder starts a stem, and TreeId / BranchTreeId say which tree
+   * each bone and branch belongs to. Default: off, so such a table is an error naming the
+   * parentless cylinders (a lost parent link would otherwise pass as a second tree).
+   */
+  vtkSetMacro(SeparateTrees, bool);
+  vtkGetMacro(SeparateTrees, bool);
+  vtkBooleanMacro(SeparateTrees, bool);
+  ///@}
+
   enum RecenterModes
   {
     NEVER = 0,
@@ -124,6 +136,7 @@ public:
   vtkIdType GetNumberOfAddedCylinders() const { return this->NumberOfAddedCylinders; }
   vtkIdType GetNumberOfBranches() const { return this->NumberOfBranches; }
   vtkIdType GetNumberOfBones() const { return this->NumberOfBones; }
+  int GetNumberOfTrees() const { return this->NumberOfTrees; }
   int GetNumberOfOrders() const { return static_cast<int>(this->BranchesPerOrder.size()); }
   /// Branches of order (level) `order`, the stem being order 0.
   vtkIdType GetNumberOfBranchesInOrder(int order) const;
@@ -151,6 +164,7 @@ protected:
   bool Simplify = true;
   double SimplifyTolerance = 0.5;
   int Recenter = AUTOMATIC_RECENTER;
+  bool SeparateTrees = false;
 
 private:
   vtkQSMReader(const vtkQSMReader&) = delete;
@@ -163,6 +177,7 @@ private:
   vtkIdType NumberOfAddedCylinders = 0;
   vtkIdType NumberOfBranches = 0;
   vtkIdType NumberOfBones = 0;
+  int NumberOfTrees = 0;
   std::vector<vtkIdType> BranchesPerOrder;
   double TotalLength = 0.0;
   double CylinderVolume = 0.0;

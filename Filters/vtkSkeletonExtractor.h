@@ -14,14 +14,17 @@
  * `BranchId`, `Level`, `ParentBoneId` (-1 for the trunk's first bone; for a
  * branch's first bone, the parent bone it leaves from), `PositionAlongBranch`
  * (arc length at start and end), `NormalizedPosition` (the same over the branch
- * length). Field data, one tuple per branch: `BranchName`, `BranchLevel`,
+ * length), `TreeId`. Field data, one tuple per branch: `BranchName`, `BranchLevel`,
  * `BranchParent` (-1 for the trunk), `BranchAttachPoint` (3), `BranchAttachBone`,
  * `BranchAttachParameter`, `BranchLength`, `BranchRootWidth`, `BranchMinWidth`,
  * `BranchMaxWidth`, `BranchFirstBone`, `BranchNumberOfBones`, `BranchSourceId`
- * (the reader's BranchId); and `LevelNames`.
+ * (the reader's BranchId), `BranchTreeId`; and `LevelNames`.
  *
- * Branches are numbered depth-first from the trunk, so a parent always comes
- * before its children.
+ * Several level-0 branches are several trees (a plant group, a stand): each trunk starts a
+ * tree and every other branch joins the tree of the branch it attaches to (`TreeId`,
+ * `BranchTreeId`: 0, 1, ... in trunk order). Branches are numbered depth-first from each
+ * trunk in turn, so a parent always comes before its children and a tree's branches and
+ * bones are contiguous.
  *
  * @sa vtkXfrogReader
  */

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkTreeRefinement.h"
 
+#include "vtkAbstractArray.h"
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
 #include "vtkDataArray.h"
@@ -21,6 +22,9 @@
 #include "TreeDataValidation.h"
 #include "TreeRefinement.h"
 
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <string>
 
 vtkStandardNewMacro(vtkTreeRefinement);
@@ -188,6 +192,25 @@ int vtkTreeRefinement::RequestData(vtkInformation*,
     vtkErrorMacro(<< error << "; using the built-in bark map.");
   }
 
+  // The map is sampled at uv (a seam adds 1) times its size, in int texels (the built-in
+  // map: 256): that must fit an int.
+  const double mapSize = p.Displacement.Values.empty()
+    ? 256.0
+    : static_cast<double>(std::max(p.Displacement.Width, p.Displacement.Height));
+  double maxUV = 0.0;
+  for (const glm::vec2& uv : in.TCoords)
+  {
+    maxUV = std::max(
+      { maxUV, std::fabs(static_cast<double>(uv.x)), std::fabs(static_cast<double>(uv.y)) });
+  }
+  if ((maxUV + 2.0) * mapSize >= 1073741824.0)
+  {
+    vtkErrorMacro(<< "Texture coordinates up to " << maxUV << " with a displacement map of "
+                  << mapSize << " texels across: the map cannot be sampled there.");
+    output->Initialize();
+    return 0;
+  }
+
   const treeremodel::RefinementResult r =
     treeremodel::RefineTree(in, p, static_cast<unsigned>(this->NumberOfThreads));
   if (!r.Error.empty())
@@ -237,7 +260,7 @@ int vtkTreeRefinement::RequestData(vtkInformation*,
   output->GetPointData()->SetNormals(normals);
   output->GetCellData()->AddArray(source);
   // the base face's branch and level, for colouring and culling downstream
-  for (const char* name : { "Level", "BranchId" })
+  for (const char* name : { "Level", "BranchId", "TreeId" })
   {
     vtkDataArray* from = cd->GetArray(name);
     if (!from)
@@ -253,8 +276,91 @@ int vtkTreeRefinement::RequestData(vtkInformation*,
     }
     output->GetCellData()->AddArray(to);
   }
+  if (this->SkinnedOutput)
+  {
+    this->AddSkin(in, r, fd, output);
+  }
   this->NumberOfGeneratedTriangles = numTriangles;
   return 1;
+}
+
+void vtkTreeRefinement::AddSkin(const treeremodel::RefinementInput& in,
+  const treeremodel::RefinementResult& r,
+  vtkFieldData* inputFields,
+  vtkPolyData* output)
+{
+  const auto numPoints = static_cast<vtkIdType>(r.Points.size());
+  vtkNew<vtkIntArray> ids;
+  ids->SetName("BoneIds");
+  ids->SetNumberOfComponents(4);
+  ids->SetNumberOfTuples(numPoints);
+  vtkNew<vtkFloatArray> weights;
+  weights->SetName("BoneWeights");
+  weights->SetNumberOfComponents(4);
+  weights->SetNumberOfTuples(numPoints);
+  vtkNew<vtkFloatArray> tcoords;
+  tcoords->SetName("TextureCoordinates");
+  tcoords->SetNumberOfComponents(2);
+  tcoords->SetNumberOfTuples(numPoints);
+  for (vtkIdType i = 0; i < numPoints; ++i)
+  {
+    const auto f = static_cast<std::size_t>(r.VertexFace[static_cast<std::size_t>(i)]);
+    const glm::vec3 b = r.VertexBarycentric[static_cast<std::size_t>(i)];
+    // The evaluation stage's weights at b (refine::Skin), the strongest four kept.
+    std::array<std::pair<float, int>, treeremodel::MaxBonesPerFace> entry{};
+    int n = 0;
+    const int first = in.FaceBoneOffset[f];
+    for (int k = 0; k < in.FaceBoneCount[f] && n < treeremodel::MaxBonesPerFace; ++k)
+    {
+      const auto e = static_cast<std::size_t>(first + k);
+      const float w = std::max(glm::dot(b, in.FaceBoneWeights[e]), 0.0f);
+      if (w > 0.0f)
+      {
+        entry[static_cast<std::size_t>(n++)] = { w, in.FaceBones[e] };
+      }
+    }
+    std::sort(entry.begin(),
+      entry.begin() + n,
+      [](const std::pair<float, int>& x, const std::pair<float, int>& y)
+      { return x.first > y.first || (x.first == y.first && x.second < y.second); });
+    n = std::min(n, 4);
+    float sum = 0.0f;
+    for (int k = 0; k < n; ++k)
+    {
+      sum += entry[static_cast<std::size_t>(k)].first;
+    }
+    for (int k = 0; k < 4; ++k)
+    {
+      const bool used = k < n && sum > 0.0f;
+      ids->SetTypedComponent(i, k, used ? entry[static_cast<std::size_t>(k)].second : -1);
+      weights->SetTypedComponent(
+        i, k, used ? entry[static_cast<std::size_t>(k)].first / sum : 0.0f);
+    }
+    glm::vec2 uv[3] = { glm::vec2(0.0f), glm::vec2(0.0f), glm::vec2(0.0f) };
+    if (!in.TCoords.empty())
+    {
+      for (int k = 0; k < 3; ++k)
+      {
+        uv[k] = in.TCoords[static_cast<std::size_t>(in.Faces[f][static_cast<std::size_t>(k)])];
+      }
+      treeremodel::refine::FixSeam(uv);
+    }
+    const glm::vec2 t = b.x * uv[0] + b.y * uv[1] + b.z * uv[2];
+    tcoords->SetTypedComponent(i, 0, t.x - std::floor(t.x));
+    tcoords->SetTypedComponent(i, 1, t.y);
+  }
+  output->GetPointData()->AddArray(ids);
+  output->GetPointData()->AddArray(weights);
+  output->GetPointData()->SetTCoords(tcoords);
+  for (int a = 0; a < inputFields->GetNumberOfArrays(); ++a)
+  {
+    vtkAbstractArray* array = inputFields->GetAbstractArray(a);
+    const std::string name = array && array->GetName() ? array->GetName() : "";
+    if (name.rfind("Bone", 0) == 0 && name != treeremodel::BonePoseArrayName)
+    {
+      output->GetFieldData()->AddArray(array);
+    }
+  }
 }
 
 void vtkTreeRefinement::PrintSelf(ostream& os, vtkIndent indent)
@@ -265,5 +371,6 @@ void vtkTreeRefinement::PrintSelf(ostream& os, vtkIndent indent)
   treeremodel::PrintRefinementParameters(os, indent, this->Parameters);
   os << indent << "DisplacementMap: " << static_cast<void*>(this->DisplacementMap) << "\n";
   os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
+  os << indent << "SkinnedOutput: " << this->SkinnedOutput << "\n";
   os << indent << "NumberOfGeneratedTriangles: " << this->NumberOfGeneratedTriangles << "\n";
 }

@@ -37,7 +37,14 @@
 #include "TreeRemodelFiltersModule.h" // for export macro
 #include "vtkPolyDataAlgorithm.h"
 
+class vtkFieldData;
 class vtkImageData;
+class vtkPolyData;
+namespace treeremodel
+{
+struct RefinementInput;
+struct RefinementResult;
+}
 
 class TREEREMODELFILTERS_EXPORT vtkTreeRefinement : public vtkPolyDataAlgorithm
 {
@@ -81,6 +88,20 @@ public:
   vtkGetMacro(NumberOfThreads, int);
   ///@}
 
+  ///@{
+  /**
+   * Also write what skinning and export need, so vtkSkinDeformer and vtkTreeGLTFWriter
+   * take the refined mesh: point BoneIds and BoneWeights (the four strongest of the base
+   * face's bone weights interpolated at the vertex, as the evaluation stage interpolates
+   * them, normalised), TextureCoordinates (interpolated, u unwrapped per face as the mapper
+   * does, then wrapped into [0, 1)) and the input's bone table (its `Bone*` field arrays,
+   * without `BonePose`). Refine the rest pose for export. Default: off.
+   */
+  vtkSetMacro(SkinnedOutput, bool);
+  vtkGetMacro(SkinnedOutput, bool);
+  vtkBooleanMacro(SkinnedOutput, bool);
+  ///@}
+
   /// Triangles of the last output (what GL_PRIMITIVES_GENERATED counts on the GPU).
   vtkIdType GetNumberOfGeneratedTriangles() const { return this->NumberOfGeneratedTriangles; }
 
@@ -94,8 +115,15 @@ protected:
   treeremodel::refine::Parameters Parameters;
   vtkImageData* DisplacementMap = nullptr;
   int NumberOfThreads = 0;
+  bool SkinnedOutput = false;
 
 private:
+  /// The SkinnedOutput arrays.
+  void AddSkin(const treeremodel::RefinementInput& in,
+    const treeremodel::RefinementResult& result,
+    vtkFieldData* inputFields,
+    vtkPolyData* output);
+
   vtkTreeRefinement(const vtkTreeRefinement&) = delete;
   void operator=(const vtkTreeRefinement&) = delete;
 

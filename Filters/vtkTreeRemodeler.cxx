@@ -4,7 +4,9 @@
 #include "vtkCommand.h"
 #include "vtkExecutive.h"
 #include "vtkFieldData.h"
+#include "vtkInformation.h"
 #include "vtkInformationVector.h"
+#include "vtkLeafAttacher.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkPolyData.h"
@@ -81,7 +83,25 @@ bool IsSkeleton(vtkPolyData* input)
 //------------------------------------------------------------------------------
 vtkTreeRemodeler::vtkTreeRemodeler()
 {
-  this->SetNumberOfOutputPorts(2);
+  this->SetNumberOfInputPorts(2);
+  this->SetNumberOfOutputPorts(3);
+}
+
+//------------------------------------------------------------------------------
+int vtkTreeRemodeler::FillInputPortInformation(int port, vtkInformation* info)
+{
+  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkPolyData");
+  if (port == 1)
+  {
+    info->Set(vtkAlgorithm::INPUT_IS_OPTIONAL(), 1); // the leaves
+  }
+  return 1;
+}
+
+//------------------------------------------------------------------------------
+vtkPolyData* vtkTreeRemodeler::GetLeavesOutput()
+{
+  return vtkPolyData::SafeDownCast(this->GetOutputDataObject(2));
 }
 
 //------------------------------------------------------------------------------
@@ -98,8 +118,11 @@ int vtkTreeRemodeler::RequestData(vtkInformation*,
   vtkPolyData* input = vtkPolyData::GetData(inputVector[0], 0);
   vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
   vtkPolyData* skeletonOutput = vtkPolyData::GetData(outputVector, 1);
+  vtkPolyData* leavesInput = vtkPolyData::GetData(inputVector[1], 0);
+  vtkPolyData* leavesOutput = vtkPolyData::GetData(outputVector, 2);
   output->Initialize();
   skeletonOutput->Initialize();
+  leavesOutput->Initialize();
   this->TrianglesPerBone = 0.0;
   this->WrapperWarnings.clear();
   if (!input)
@@ -177,8 +200,36 @@ int vtkTreeRemodeler::RequestData(vtkInformation*,
     }
   }
 
-  output->ShallowCopy(weighter->GetOutput());
-  skeletonOutput->ShallowCopy(isSkeleton ? tree.GetPointer() : skeleton->GetOutput());
+  // The leaves last (after the weights: they take the mesh's bone table).
+  vtkNew<vtkPolyData> mesh;
+  mesh->ShallowCopy(weighter->GetOutput());
+  vtkNew<vtkPolyData> bones;
+  bones->ShallowCopy(isSkeleton ? tree.GetPointer() : skeleton->GetOutput());
+  vtkNew<vtkLeafAttacher> attacher;
+  if (leavesInput && leavesInput->GetNumberOfCells() > 0)
+  {
+    vtkNew<vtkPolyData> leaves;
+    leaves->ShallowCopy(leavesInput);
+    attacher->SetInputData(leaves);
+    attacher->SetMeshData(mesh);
+    attacher->SetSkeletonData(bones);
+    vtkNew<StageObserver> observer;
+    observer->Owner = this;
+    attacher->AddObserver(vtkCommand::ErrorEvent, observer);
+    attacher->AddObserver(vtkCommand::WarningEvent, observer);
+    attacher->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, observer);
+    if (!attacher->GetExecutive()->Update() || !observer->Errors.empty())
+    {
+      vtkErrorMacro(<< "The leaf stage (vtkLeafAttacher) failed: "
+                    << (observer->Errors.empty() ? std::string("no message")
+                                                 : observer->Errors.front()));
+      return 0;
+    }
+    leavesOutput->ShallowCopy(attacher->GetOutput());
+  }
+
+  output->ShallowCopy(mesh);
+  skeletonOutput->ShallowCopy(bones);
   this->TrianglesPerBone = wrapper->GetTrianglesPerBone();
   this->WrapperWarnings = wrapper->GetWarnings();
   return 1;

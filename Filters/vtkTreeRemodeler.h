@@ -11,9 +11,16 @@
  * Input: port 0 of vtkXfrogReader (the branches and their branch and section
  * tables), or a skeleton (vtkQSMReader's output, or a saved vtkSkeletonExtractor
  * output), which skips the skeleton stage and is passed on to port 1 as it is; Simplify
- * and OrphanPolicy then do not apply. Output port 0: vtkSkinWeighter's output, the skinned base mesh with
- * every array of the wrapper and the weighter (see docs/design.md). Output port 1:
+ * and OrphanPolicy then do not apply. Output port 0: vtkSkinWeighter's output, the skinned base
+ * mesh with every array of the wrapper and the weighter (see docs/design.md). Output port 1:
  * vtkSkeletonExtractor's output, the bones as lines with the branch hierarchy.
+ *
+ * Leaves: input port 1 (optional) takes the reader's leaves (vtkXfrogReader's port 1;
+ * `SetLeavesConnection`). Output port 2 (`GetLeavesOutput`) then holds them hung on the
+ * bones by vtkLeafAttacher: point `BoneIds`/`BoneWeights`, cell `LeafBone`,
+ * `LeafAttachPoint`, `LeafSize`, `LeafNormal`, `TreeId` and the mesh's bone table, so
+ * vtkWindAnimator and vtkSkinDeformer pose them as the bark. Without leaves (no
+ * connection, an empty input, a skeleton input) output port 2 is empty.
  *
  * Progress runs 0-0.3 over the skeleton, 0.3-0.8 over the wrapper and 0.8-1 over
  * the weights. The stages' warnings are repeated as this filter's warnings.
@@ -77,6 +84,13 @@ public:
   /// The skeleton (output port 1).
   vtkPolyData* GetSkeletonOutput();
 
+  /// The reader's leaves (input port 1, optional).
+  void SetLeavesConnection(vtkAlgorithmOutput* output) { this->SetInputConnection(1, output); }
+  void SetLeavesData(vtkDataObject* leaves) { this->SetInputData(1, leaves); }
+
+  /// The leaves hung on the bones (output port 2; empty without leaves).
+  vtkPolyData* GetLeavesOutput();
+
   /// vtkBranchWrapper::GetTrianglesPerBone() of the last execution.
   double GetTrianglesPerBone() const { return this->TrianglesPerBone; }
 
@@ -88,6 +102,7 @@ protected:
   vtkTreeRemodeler();
   ~vtkTreeRemodeler() override = default;
 
+  int FillInputPortInformation(int port, vtkInformation* info) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   bool Simplify = true;

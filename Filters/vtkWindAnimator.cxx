@@ -80,6 +80,7 @@ int vtkWindAnimator::RequestData(vtkInformation*,
     glm::dvec3(this->WindDirection[0], this->WindDirection[1], this->WindDirection[2]);
   wind.GustStrength = this->GustStrength;
   wind.GustFrequency = this->GustFrequency;
+  wind.GustFrontSpeed = this->GustFrontSpeed;
   wind.SwayFrequency = this->SwayFrequency;
   wind.Flexibility = this->Flexibility;
   wind.Seed = this->Seed;
@@ -102,6 +103,7 @@ void vtkWindAnimator::PrintSelf(ostream& os, vtkIndent indent)
      << " " << this->WindDirection[2] << "\n";
   os << indent << "GustStrength: " << this->GustStrength << "\n";
   os << indent << "GustFrequency: " << this->GustFrequency << "\n";
+  os << indent << "GustFrontSpeed: " << this->GustFrontSpeed << "\n";
   os << indent << "SwayFrequency: " << this->SwayFrequency << "\n";
   os << indent << "Flexibility: " << this->Flexibility << "\n";
   os << indent << "Seed: " << this->Seed << "\n";

@@ -69,6 +69,17 @@ public:
 
   ///@{
   /**
+   * Several trees in one input (several trunks, TreeId): a gust front crosses them downwind
+   * at this speed, in world units per second, so each tree gets the gusts when the front
+   * reaches its trunk (plus up to half a second of its own), and neighbours sway alike.
+   * One tree is not affected. Default: 4.
+   */
+  vtkSetClampMacro(GustFrontSpeed, double, 1e-6, 1e6);
+  vtkGetMacro(GustFrontSpeed, double);
+  ///@}
+
+  ///@{
+  /**
    * Sway frequency of the trunk level in Hz; each level up sways 40% faster, and
    * every branch gets a random ±20%. Default: 0.5.
    */
@@ -123,6 +134,7 @@ protected:
   double WindDirection[3] = { 1.0, 0.0, 0.0 };
   double GustStrength = 0.6;
   double GustFrequency = 0.15;
+  double GustFrontSpeed = 4.0;
   double SwayFrequency = 0.5;
   double Flexibility = 1.0;
   unsigned int Seed = 2011;

@@ -52,7 +52,7 @@ public:
   /**
    * Level prefixes root level first, comma separated, e.g. "Trunk,Branch,Twig".
    * Default: empty, meaning the order is inferred (the root level holds the
-   * single trunk, widths fall with level); see GetLevelName() after Update().
+   * trunks, one per tree, and widths fall with level); see GetLevelName() after Update().
    */
   vtkSetStringMacro(LevelNames);
   vtkGetStringMacro(LevelNames);

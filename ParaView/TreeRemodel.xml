@@ -71,6 +71,13 @@
         <Documentation>How far a merged bone may pass from a dropped joint, as a fraction of
           the radius there.</Documentation>
       </DoubleVectorProperty>
+      <IntVectorProperty name="SeparateTrees" command="SetSeparateTrees"
+                         number_of_elements="1" default_values="0">
+        <BooleanDomain name="bool" />
+        <Documentation>A table with several parentless cylinders holds several trees (a
+          plot): each starts a stem, and TreeId says which tree each bone belongs to. Off,
+          such a table is an error.</Documentation>
+      </IntVectorProperty>
       <IntVectorProperty name="Recenter" command="SetRecenter" number_of_elements="1"
                          default_values="1" panel_visibility="advanced">
         <EnumerationDomain name="enum">
@@ -273,6 +280,13 @@
         <DoubleRangeDomain name="range" min="0" max="100" />
         <Documentation>Gusts per second (Hz).</Documentation>
       </DoubleVectorProperty>
+      <DoubleVectorProperty name="GustFrontSpeed" command="SetGustFrontSpeed"
+                            number_of_elements="1" default_values="4"
+                            panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0.000001" max="1000000" />
+        <Documentation>Several trees: the speed (world units per second) at which a gust
+          front crosses them downwind, so neighbours sway alike.</Documentation>
+      </DoubleVectorProperty>
       <DoubleVectorProperty name="SwayFrequency" command="SetSwayFrequency"
                             number_of_elements="1" default_values="0.5"
                             panel_visibility="advanced">
@@ -420,5 +434,43 @@
         <ShowInMenu category="Tree Remodel" />
       </Hints>
     </SourceProxy>
+  </ProxyGroup>
+  <ProxyGroup name="writers">
+    <WriterProxy name="TreeGLTFWriter" class="vtkTreeGLTFWriter" label="Tree glTF 2.0 (skinned)">
+      <Documentation short_help="Remodelled tree as glTF 2.0 with its skin and a wind clip.">
+        Writes the output of Tree Remodel (or Tree Skin Weights) as glTF 2.0: the skinned
+        mesh, one joint per bone and, with AnimationDuration above 0, a wind animation
+        sampled from a default Tree Wind. .glb is binary, .gltf JSON with the buffer embedded.
+      </Documentation>
+      <InputProperty name="Input" command="SetInputConnection">
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkPolyData" />
+        </DataTypeDomain>
+      </InputProperty>
+      <StringVectorProperty name="FileName" command="SetFileName" number_of_elements="1">
+        <FileListDomain name="files" />
+      </StringVectorProperty>
+      <IntVectorProperty name="MaxJoints" command="SetMaxJoints" number_of_elements="1"
+        default_values="0">
+        <IntRangeDomain name="range" min="0" max="65536" />
+        <Documentation>0: one joint per bone; else merge the smallest branches.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="AnimationDuration" command="SetAnimationDuration"
+        number_of_elements="1" default_values="0">
+        <DoubleRangeDomain name="range" min="0" max="3600" />
+        <Documentation>Seconds of wind clip; 0: no animation.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="FramesPerSecond" command="SetFramesPerSecond"
+        number_of_elements="1" default_values="24">
+        <DoubleRangeDomain name="range" min="0.01" max="1000" />
+      </DoubleVectorProperty>
+      <IntVectorProperty name="LoopAnimation" command="SetLoopAnimation" number_of_elements="1"
+        default_values="0">
+        <BooleanDomain name="bool" />
+      </IntVectorProperty>
+      <Hints>
+        <WriterFactory extensions="glb gltf" file_description="Tree glTF 2.0 (skinned)" />
+      </Hints>
+    </WriterProxy>
   </ProxyGroup>
 </ServerManagerConfiguration>

@@ -1,4 +1,5 @@
 set(classes
+  vtkTreeLeafMapper
   vtkTreeTessellationMapper)
 
 # The GLSL sources are developed as plain files and compiled in as C strings.

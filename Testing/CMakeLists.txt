@@ -10,6 +10,7 @@ file(MAKE_DIRECTORY "${TREEREMODEL_TEST_TEMP}")
 add_executable(TreeRemodelFiltersTests
   Cxx/TestAnimationFilters.cxx
   Cxx/TestBranchWrapperFilter.cxx
+  Cxx/TestLeafAttacher.cxx
   Cxx/TestSkeletonExtractor.cxx
   Cxx/TestTreeDataValidation.cxx
   Cxx/TestTreeRemodeler.cxx
@@ -24,6 +25,32 @@ target_compile_definitions(TreeRemodelFiltersTests PRIVATE
 vtk_module_autoinit(TARGETS TreeRemodelFiltersTests
   MODULES TreeRemodel::Filters VTK::IOXML VTK::IOGeometry)
 gtest_discover_tests(TreeRemodelFiltersTests DISCOVERY_TIMEOUT 60)
+
+# glTF export (issue 17): the file read back with tinygltf and skinned from its own joints,
+# against vtkSkinDeformer; VTK's vtkGLTFImporter (needs the suite's X server).
+find_package(nlohmann_json 3 REQUIRED)
+add_executable(TreeRemodelGLTFTests Cxx/TestTreeGLTF.cxx)
+target_link_libraries(TreeRemodelGLTFTests PRIVATE
+  TreeRemodel::Filters TreeRemodelCore GTest::gtest_main nlohmann_json::nlohmann_json
+  VTK::CommonCore VTK::CommonDataModel VTK::FiltersCore VTK::IOImport VTK::RenderingCore
+  VTK::RenderingOpenGL2)
+target_compile_definitions(TreeRemodelGLTFTests PRIVATE
+  TREEREMODEL_TEST_DATA="${TREEREMODEL_TEST_DATA}"
+  TREEREMODEL_TEST_TEMP="${TREEREMODEL_TEST_TEMP}")
+vtk_module_autoinit(TARGETS TreeRemodelGLTFTests
+  MODULES TreeRemodel::Filters VTK::IOImport VTK::RenderingOpenGL2)
+gtest_discover_tests(TreeRemodelGLTFTests DISCOVERY_TIMEOUT 60)
+
+# The .vtp fuzzers' bodies (Testing/Fuzz/FuzzTreeVtp.h) replay Testing/Data/fuzz-regressions
+# and their corpus, with the mapper's bounds (no GL context needed).
+add_executable(TreeRemodelFuzzVtpTests Cxx/TestFuzzVtpRegressions.cxx)
+target_include_directories(TreeRemodelFuzzVtpTests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/Fuzz")
+target_link_libraries(TreeRemodelFuzzVtpTests PRIVATE
+  TreeRemodel::Filters TreeRemodel::Rendering TreeRemodelCore GTest::gtest_main
+  VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
+target_compile_definitions(TreeRemodelFuzzVtpTests PRIVATE
+  TREEREMODEL_FUZZ_MAPPER=1 TREEREMODEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(TreeRemodelFuzzVtpTests DISCOVERY_TIMEOUT 60)
 
 # The cores must stay free of VTK (TTK's rule): they are reused and fuzzed alone.
 add_test(NAME CoreHasNoVTKInclude
@@ -68,6 +95,37 @@ treeremodel_cli_test(CLI.RemodelMesh SH
 treeremodel_cli_test(CLI.RemodelBadInputWritesNothing SH
   "printf 'v 1 2\\nf 1 2 3\\n' > '${tmp}/bad.obj'; rm -f '${tmp}/bad-skel.vtp'; if '${cli}' remodel '${tmp}/bad.obj' --skeleton '${tmp}/bad-skel.vtp'; then exit 1; fi; test ! -e '${tmp}/bad-skel.vtp' && test ! -e '${tmp}/bad-skel.vtp.tmp'")
 
+# .vtp files that crash VTK 9.1's own XML reader (found by fuzz_vtp_xml): refused before the
+# reader sees them, naming the file and the element, by render and by the viewer.
+file(GLOB vtk_reader_crashes "${CMAKE_CURRENT_SOURCE_DIR}/Fuzz/vtk-xml-reader-crashes/*.vtp")
+foreach (crash IN LISTS vtk_reader_crashes)
+  get_filename_component(name "${crash}" NAME_WE)
+  treeremodel_cli_test(CLI.Hostile.VtkXmlReaderCrash.${name} SH
+    "'${cli}' render '${crash}' --frames 1 2> '${tmp}/cli-xml-${name}.err'; rc=\$?; test \$rc -eq 1 && grep -q 'error: .*${name}.vtp: <VTKFile>' '${tmp}/cli-xml-${name}.err'")
+  add_test(NAME Viewer.Hostile.VtkXmlReaderCrash.${name} COMMAND sh -c
+    "'$<TARGET_FILE:tree-viewer>' '${crash}' --frames 1 --offscreen 2> '${tmp}/viewer-xml-${name}.err'; rc=\$?; test \$rc -eq 1 && grep -q '${name}.vtp: <VTKFile>' '${tmp}/viewer-xml-${name}.err'")
+endforeach ()
+
+# --compress (issue 19): LZ4 by default, zlib and none on request, each read back by render;
+# anything else is refused before any work.
+foreach (compress IN ITEMS "lz4;vtkLZ4DataCompressor" "zlib;vtkZLibDataCompressor" "none;")
+  list(GET compress 0 name)
+  list(GET compress 1 compressor)
+  set(f "${tmp}/cli-compress-${name}")
+  if (compressor)
+    set(check "grep -q 'compressor=\"${compressor}\"' '${f}.vtp'")
+  else ()
+    set(check "! grep -q 'compressor=' '${f}.vtp'")
+  endif ()
+  treeremodel_cli_test(CLI.RemodelCompress.${name} SH
+    "rm -f '${f}.vtp' && '${cli}' remodel '${sample}' --mesh '${f}.vtp' --compress ${name} && ${check} && grep -q 'encoding=\"raw\"' '${f}.vtp' && '${cli}' render '${f}.vtp' --frames 1 --json | grep -q '\"tessellated\": true'")
+endforeach ()
+set(f "${tmp}/cli-compress-default")
+treeremodel_cli_test(CLI.RemodelCompress.default SH
+  "rm -f '${f}.vtp' && '${cli}' remodel '${sample}' --mesh '${f}.vtp' && grep -q 'compressor=\"vtkLZ4DataCompressor\"' '${f}.vtp'")
+treeremodel_cli_test(CLI.RemodelCompress.bad SH
+  "rm -f '${tmp}/cli-compress-bad.vtp'; if '${cli}' remodel '${sample}' --mesh '${tmp}/cli-compress-bad.vtp' --compress lzma 2> '${tmp}/cli-compress-bad.err'; then exit 1; fi; grep -q 'compress must be zlib, lz4 or none' '${tmp}/cli-compress-bad.err' && test ! -e '${tmp}/cli-compress-bad.vtp'")
+
 # Other generators' forms (issue 12): tubes of 8-vertex rings closed by polygons in one object
 # with the leaves mixed in (Blender), 4-vertex rings with cone tips and no groups at all
 # (Arbaro's stems), read back against the ground truth by level.
@@ -80,6 +138,24 @@ foreach (form IN ITEMS "object;8;polygon;--cap-base" "none;4;apex;--z-up")
   treeremodel_cli_test(CLI.GenerateFormThenInfo.${grouping} SH
     "'${cli}' generate '${f}.obj' --layout tube --ring ${ring} --tip ${tip} ${extra} --grouping ${grouping} --leaves --branches 60 --seed 5 --truth '${f}.json' && '${cli}' info '${f}.obj' --json > '${f}-info.json' && python3 '${CMAKE_CURRENT_SOURCE_DIR}/Python/compare_levels_truth.py' '${f}-info.json' '${f}.json' && '${cli}' remodel '${f}.obj' --mesh '${f}.vtp' && grep -q FaceBones '${f}.vtp'")
 endforeach ()
+
+# Several trees in one file (issue 12): Xfrog groups with one Trunk<N> each, and tubes without
+# any groups; info lists every tree with its trunk's base and branches, the remodel makes one
+# surface per tree (TreeId) and render draws them. A QSM plot needs --separate-trees.
+foreach (form IN ITEMS "groups;--trees 11" "tubes;--trees 5 --layout tube --grouping none --ring 6 --tip apex")
+  list(GET form 0 name)
+  list(GET form 1 options)
+  set(f "${tmp}/cli-stand-${name}")
+  treeremodel_cli_test(CLI.SeveralTrees.${name} SH
+    "'${cli}' generate '${f}.obj' ${options} --seed 3 --truth '${f}.json' && '${cli}' info '${f}.obj' --json > '${f}-info.json' && python3 '${CMAKE_CURRENT_SOURCE_DIR}/Python/compare_trees_truth.py' '${f}-info.json' '${f}.json' && '${cli}' info '${f}.obj' | grep -q '^trees (' && '${cli}' remodel '${f}.obj' --mesh '${f}.vtp' && grep -q BranchTreeId '${f}.vtp'"
+    PASS "trees match the truth")
+endforeach ()
+set(f "${tmp}/cli-stand-render")
+treeremodel_cli_test(CLI.SeveralTrees.Render SH
+  "'${cli}' generate '${f}.obj' --trees 4 --branches 80 && '${cli}' render '${f}.obj' --frames 1 --time 0.5 --json --image '${f}.png' > '${f}.json' && test -s '${f}.png' && python3 -c \"import json,sys; d=json.load(open('${f}.json')); sys.exit(0 if d['tessellated'] and d['primitives'] > d['triangles_base'] else 1)\"")
+set(f "${tmp}/cli-stand-qsm")
+treeremodel_cli_test(CLI.SeveralTrees.QSMNeedsSeparateTrees SH
+  "'${cli}' generate '${f}.csv' --qsm simpleforest --trees 3 && if '${cli}' info '${f}.csv' 2> '${f}.err'; then exit 1; fi; grep -q 'cli-stand-qsm.csv: 3 cylinders have no parent' '${f}.err' && '${cli}' info '${f}.csv' --separate-trees | grep -q 'trees (3)' && '${cli}' remodel '${f}.csv' --separate-trees --mesh '${f}.vtp' && grep -q BranchTreeId '${f}.vtp'")
 
 # Degenerate input (issue #7): a failed remodel exits non-zero, names the file on stderr and
 # leaves neither the output nor its temporary behind; a one-branch tree works.
@@ -206,6 +282,16 @@ foreach (mode IN ITEMS tessellated static)
 endforeach ()
 treeremodel_cli_test(CLI.RenderBadWindFails COMMAND tree-remodel render "${sample}" --time 1 --wind -1
   WILL_FAIL)
+# Leaves and the default level of detail (issue 16).
+set(check_leaves "${CMAKE_CURRENT_SOURCE_DIR}/Python/check_leaves.py")
+treeremodel_cli_test(CLI.Leaves.DefaultLOD SH "python3 '${check_leaves}' lod '${cli}' '${sample}'")
+treeremodel_cli_test(CLI.Leaves.Drawn SH "python3 '${check_leaves}' draw '${cli}' '${sample}' '${tmp}'")
+treeremodel_cli_test(CLI.Leaves.SavedVtp SH "python3 '${check_leaves}' vtp '${cli}' '${sample}' '${tmp}'")
+treeremodel_cli_test(CLI.Leaves.MaterialTexture SH "python3 '${check_leaves}' texture '${cli}' '${sample}' '${tmp}'")
+treeremodel_cli_test(CLI.Leaves.MapperFlags SH
+  "'${cli}' render '${sample}' --size 80x100 --frames 1 --no-leaves --max-level 4 --cull 3=1.5d --cull 2=20 --displacement 0 --max-distance 2d --json > '${tmp}/cli-flags.json' && python3 -c \"import json,sys; p=json.load(open('${tmp}/cli-flags.json'))['parameters']; d=json.load(open('${tmp}/cli-flags.json'))['diagonal']; sys.exit(0 if p['max_level']==4 and abs(p['cull']['3']-1.5*d)<1e-9*d and p['cull']['2']==20 and p['displacement']==0 and abs(p['max_distance']-2*d)<1e-9*d else 1)\" && '${cli}' render '${sample}' --size 80x100 --frames 1 --no-cull --no-tessellation --json > '${tmp}/cli-flags2.json' && python3 -c \"import json,sys; j=json.load(open('${tmp}/cli-flags2.json')); sys.exit(0 if j['parameters']['cull']=={} and not j['tessellated'] and j['primitives']==j['triangles_base'] else 1)\"")
+treeremodel_cli_test(CLI.Leaves.BadCullFails COMMAND tree-remodel render "${sample}" --cull 3=far
+  WILL_FAIL)
 # N frames into a folder animate creates (two levels deep), progress on stderr.
 treeremodel_cli_test(CLI.AnimateWritesFrames SH
   "rm -rf '${tmp}/cli-anim' && '${cli}' animate '${sample}' --frames 5 --fps 12 --wind 2 --size 120x150 --out '${tmp}/cli-anim/frames' 2> '${tmp}/cli-anim.err' && grep -q 'frame 5/5' '${tmp}/cli-anim.err' && python3 '${check_frames}' frames '${tmp}/cli-anim/frames' 5")
@@ -226,10 +312,43 @@ treeremodel_cli_test(Viewer.Offscreen SH
 treeremodel_cli_test(Viewer.Forest SH
   "'${viewer}' --offscreen --frames 6 --forest 3 --size 300x250 --keys t,t --image '${tmp}/viewer-forest.png' --json > '${tmp}/viewer-forest.json' && python3 '${check_viewer}' '${tmp}/viewer-forest.json' 6 1 16 on 9 '${tmp}/viewer-forest.png'")
 set_tests_properties(Viewer.TimerAndKeys Viewer.Offscreen Viewer.Forest PROPERTIES TIMEOUT 120)
+# Leaves in the viewer: drawn (82 on the sample tree, per tree of a forest), l toggles them,
+# --no-leaves leaves them out.
+treeremodel_cli_test(Viewer.MapperFlags SH
+  "'${viewer}' --offscreen --frames 2 --size 120x100 --max-level 4 --cull 3=1d --cull 2=30 --no-tessellation --json > '${tmp}/viewer-flags.json' && python3 -c \"import json,sys; j=json.load(open('${tmp}/viewer-flags.json')); p=j['parameters']; sys.exit(0 if j['maxLevel']==4 and not j['tessellation'] and p['cull']['2']==30 and p['cull']['3']>0 and p['tessellation'] is False else 1)\"")
+treeremodel_cli_test(Viewer.Leaves SH
+  "'${viewer}' --offscreen --frames 3 --forest 2 --size 160x120 --json > '${tmp}/viewer-leaves-on.json' && '${viewer}' --offscreen --frames 3 --size 160x120 --keys l --json > '${tmp}/viewer-leaves-key.json' && '${viewer}' --offscreen --frames 2 --size 160x120 --no-leaves --json > '${tmp}/viewer-leaves-off.json' && python3 -c \"import json,sys; on,key,off=[json.load(open('${tmp}/viewer-leaves-'+n+'.json')) for n in ('on','key','off')]; sys.exit(0 if on['leaves']==4*82 and on['posedFrames']==3 and key['leaves']==0 and off['leaves']==0 else 1)\"")
 treeremodel_cli_test(Viewer.BadForestFails COMMAND tree-viewer --offscreen --frames 2 --forest 0
   WILL_FAIL)
 treeremodel_cli_test(Viewer.BadFileFails COMMAND tree-viewer "${tmp}/no-such.obj" --offscreen --frames 2
   WILL_FAIL)
+
+# glTF export (issue 17). Every kind of export goes through the Khronos glTF-Validator (npm
+# gltf-validator, installed by scripts/install-deps.sh vtk into build-tools/): 0 errors and
+# 0 warnings. Without Node or the validator the test is skipped (code 77), saying why.
+find_program(NODE_EXECUTABLE node)
+set(gltf_validator_modules "${PROJECT_SOURCE_DIR}/build-tools/node_modules")
+set(validate_gltf "${CMAKE_CURRENT_SOURCE_DIR}/Tools/validate_gltf.js")
+set(g "${tmp}/cli-gltf")
+treeremodel_cli_test(CLI.Export.KhronosValidator SH
+  "if [ ! -x '${NODE_EXECUTABLE}' ] || [ ! -f '${gltf_validator_modules}/gltf-validator/package.json' ]; then echo 'no node or gltf-validator: run scripts/install-deps.sh vtk'; exit 77; fi; rm -rf '${g}' && mkdir -p '${g}' && '${cli}' generate '${g}/gen.obj' --branches 120 --levels 3 --leaves --seed 3 > /dev/null && '${cli}' generate '${g}/qsm.txt' --qsm treeqsm --branches 80 --oddities > /dev/null && '${cli}' remodel '${sample}' --mesh '${g}/sample.vtp' && '${cli}' export '${sample}' '${g}/sample.glb' && '${cli}' export '${sample}' '${g}/sample-wind.gltf' --wind 1.5 --seconds 2 --fps 12 && '${cli}' export '${g}/sample.vtp' '${g}/sample-loop.glb' --wind 1 --seconds 1 --loop && '${cli}' export '${sample}' '${g}/sample-merged.glb' --max-joints 64 --seconds 1 && '${cli}' export '${g}/gen.obj' '${g}/gen.glb' --wind 2 --seconds 1 && '${cli}' export '${g}/qsm.txt' '${g}/qsm.glb' --seconds 1 --fps 10 && '${cli}' export '${sample}' '${g}/sample-level4.glb' --level 4 && '${cli}' export '${g}/sample.vtp' '${g}/sample-level16-wind.glb' --level 16 --seconds 1 && '${cli}' export '${sample}' '${g}/sample-distance.gltf' --distance 12 --seconds 1 && '${NODE_EXECUTABLE}' '${validate_gltf}' '${gltf_validator_modules}' '${g}'/*.glb '${g}'/*.gltf"
+  PASS "VALIDATION PASSED: 9 files")
+set_tests_properties(CLI.Export.KhronosValidator PROPERTIES SKIP_RETURN_CODE 77)
+treeremodel_cli_test(CLI.Export.ReportsTheMergeCost COMMAND tree-remodel export "${sample}"
+  "${tmp}/cli-gltf-merge.glb" --max-joints 100 --wind 1 --seconds 1
+  PASS "merged: +[0-9]+ branches into their parents; largest vertex displacement 0 in the rest pose, [0-9.e-]+ over the clip")
+# Bad input: clear error naming the file, non-zero exit, no output and no temporary left.
+set(gb "${tmp}/cli-gltf-bad")
+treeremodel_cli_test(CLI.Export.UnwritablePathFails SH
+  "rm -rf '${gb}' && mkdir -p '${gb}' && if '${cli}' export '${sample}' '${gb}/no-dir/t.glb' 2> '${gb}/err'; then exit 1; fi; grep -q 'error: .*no-dir/t.glb' '${gb}/err' && test -z \"\$(ls -A '${gb}' | grep -v err)\"")
+treeremodel_cli_test(CLI.Export.VtpWithoutBonesIsRefused SH
+  "rm -rf '${gb}-vtp' && mkdir -p '${gb}-vtp' && '${cli}' remodel '${sample}' --skeleton '${gb}-vtp/skeleton.vtp' && if '${cli}' export '${gb}-vtp/skeleton.vtp' '${gb}-vtp/t.glb' 2> '${gb}-vtp/err'; then exit 1; fi; grep -q 'error: .*skeleton.vtp is not a remodelled mesh' '${gb}-vtp/err' && test ! -e '${gb}-vtp/t.glb' && test -z \"\$(ls -A '${gb}-vtp' | grep tree-remodel)\"")
+treeremodel_cli_test(CLI.Export.ImpossibleMaxJointsFails SH
+  "rm -rf '${gb}-joints' && mkdir -p '${gb}-joints' && if '${cli}' export '${sample}' '${gb}-joints/t.glb' --max-joints 2 2> '${gb}-joints/err'; then exit 1; fi; grep -q 'error: .*sample-tree.obj: .*at most 2 joints asked' '${gb}-joints/err' && test -z \"\$(ls -A '${gb}-joints' | grep -v err)\"")
+treeremodel_cli_test(CLI.Export.BadExtensionFails COMMAND tree-remodel export "${sample}"
+  "${tmp}/cli-gltf.obj" WILL_FAIL)
+treeremodel_cli_test(CLI.Export.BadLevelFails COMMAND tree-remodel export "${sample}"
+  "${tmp}/cli-gltf-level.glb" --level 0 PASS "--level needs a tessellation level from 1 to 64")
 
 # Rendering regression tests: vtkRegressionTestImage against Testing/Data/Baseline.
 # They need an OpenGL context: the suite runs under scripts/run-headless.sh.
@@ -247,7 +366,8 @@ set(rendering_tests
   TestTreeTessellationNear.cxx
   TestTreeTessellationPrimitives.cxx
   TestTreeTessellationScale.cxx
-  TestTreeRefinementMatchesGPU.cxx)
+  TestTreeRefinementMatchesGPU.cxx
+  TestTreeLeafMapper.cxx)
 create_test_sourcelist(rendering_sources TreeRemodelRenderingTests.cxx ${rendering_tests})
 list(TRANSFORM rendering_tests PREPEND "Rendering/")
 add_executable(TreeRemodelRenderingTests TreeRemodelRenderingTests.cxx ${rendering_tests})
@@ -279,7 +399,8 @@ add_test(NAME Rendering.TestTreeTessellationScale
     -D "${TREEREMODEL_TEST_DATA}" -T "${TREEREMODEL_TEST_TEMP}")
 # Counting tests: no image.
 foreach (test IN ITEMS TestTreeTessellationFallback TestTreeTessellationPrimitives
-    TestTreeRefinementMatchesGPU TestTreeAnimationMatchesCPU TestTreeAnimationUploads)
+    TestTreeRefinementMatchesGPU TestTreeAnimationMatchesCPU TestTreeAnimationUploads
+    TestTreeLeafMapper)
   add_test(NAME Rendering.${test}
     COMMAND TreeRemodelRenderingTests ${test} -D "${TREEREMODEL_TEST_DATA}")
 endforeach ()

@@ -13,6 +13,7 @@ export DEBIAN_FRONTEND=noninteractive
 common=(build-essential cmake pkg-config python3 libopenmesh-dev libglm-dev libgtest-dev
   libbenchmark-dev libfast-float-dev nlohmann-json3-dev xvfb xauth libgl1-mesa-dri
   libosmesa6-dev
+  libtinygltf-dev # vtkTreeGLTFWriter (in the VTK and the ParaView builds) and its round trip
   clang libclang-rt-14-dev) # libFuzzer targets (scripts/fuzz.sh); clang 14 on Debian 12
 vtk=(libvtk9-dev)
 paraview=(paraview-dev python3-paraview qtbase5-dev qttools5-dev libqt5svg5-dev libqt5opengl5-dev
@@ -39,5 +40,16 @@ if [ ${#missing[@]} -gt 0 ]; then
   recommends=()
   [ "$sdk" = paraview ] && recommends=(--no-install-recommends)
   $SUDO apt-get install -y -qq "${recommends[@]}" "${missing[@]}" >/dev/null
+fi
+# Khronos glTF-Validator (npm gltf-validator), run by Node in the glTF export tests: into the
+# project's git-ignored build-tools/, once; without npm or the registry that test is skipped.
+if [ "$sdk" = vtk ] && command -v npm >/dev/null; then
+  tools="$(cd "$(dirname "$0")/.." && pwd)/build-tools"
+  if [ ! -f "$tools/node_modules/gltf-validator/package.json" ]; then
+    echo "== installing gltf-validator into $tools"
+    mkdir -p "$tools"
+    npm install --prefix "$tools" --no-audit --no-fund --silent gltf-validator@2.0.0-dev.3.10 ||
+      echo "== warning: gltf-validator not installed (no npm registry?): CLI.Export.KhronosValidator will be skipped" >&2
+  fi
 fi
 echo "== $sdk SDK ready"

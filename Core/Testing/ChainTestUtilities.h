@@ -85,12 +85,16 @@ inline std::uint64_t EdgeKey(std::int64_t a, std::int64_t b)
   return (static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint32_t>(b);
 }
 
-/// One connected manifold surface whose only boundary is the trunk base. Sorted edge keys,
-/// not a hash map: 8 bytes per directed edge, so the million-branch mesh fits too.
+/// One connected manifold surface per tree whose only boundary is its trunk base (baseRing:
+/// 4 ids per tree). With `triangleTree` (per triangle), each surface is exactly one tree's
+/// triangles. Sorted edge keys, not a hash map: 8 bytes per directed edge, so the
+/// million-branch mesh fits too.
 inline void ExpectClosedManifold(const std::vector<std::array<std::int32_t, 3>>& triangles,
   std::size_t numPoints,
   const std::vector<std::int32_t>& baseRing,
-  const std::string& what)
+  const std::string& what,
+  std::size_t trees = 1,
+  const std::vector<int>* triangleTree = nullptr)
 {
   std::vector<std::uint64_t> directed;
   directed.reserve(3 * triangles.size());
@@ -136,13 +140,14 @@ inline void ExpectClosedManifold(const std::vector<std::array<std::int32_t, 3>>&
       bool base = false;
       for (std::size_t i = 0; i < baseRing.size(); ++i)
       {
-        base |= baseRing[i] == a && baseRing[(i + 1) % baseRing.size()] == b;
+        const std::size_t next = i - i % 4 + (i + 1) % 4; // within this tree's ring
+        base |= baseRing[i] == a && next < baseRing.size() && baseRing[next] == b;
       }
       badBoundary += base ? 0 : 1;
     }
   }
-  EXPECT_EQ(baseRing.size(), 4u) << what;
-  EXPECT_EQ(boundary, 4u) << what;
+  EXPECT_EQ(baseRing.size(), 4 * trees) << what;
+  EXPECT_EQ(boundary, 4 * trees) << what;
   EXPECT_EQ(badBoundary, 0u) << what;
   std::size_t components = 0, unused = 0;
   for (std::size_t v = 0; v < numPoints; ++v)
@@ -151,7 +156,26 @@ inline void ExpectClosedManifold(const std::vector<std::array<std::int32_t, 3>>&
     components += find(static_cast<int>(v)) == static_cast<int>(v) ? 1 : 0;
   }
   EXPECT_EQ(unused, 0u) << what;
-  EXPECT_EQ(components, 1u) << what;
+  EXPECT_EQ(components, trees) << what;
+  if (triangleTree && triangleTree->size() == triangles.size())
+  {
+    // Each surface holds one tree, each tree one surface.
+    std::vector<int> treeOfComponent(numPoints, -1), componentOfTree(trees, -1);
+    std::size_t mixed = 0;
+    for (std::size_t f = 0; f < triangles.size(); ++f)
+    {
+      const int c = find(triangles[f][0]);
+      const int t = (*triangleTree)[f];
+      ASSERT_TRUE(t >= 0 && static_cast<std::size_t>(t) < trees) << what;
+      mixed += (treeOfComponent[c] >= 0 && treeOfComponent[c] != t) ||
+          (componentOfTree[t] >= 0 && componentOfTree[t] != c)
+        ? 1
+        : 0;
+      treeOfComponent[c] = t;
+      componentOfTree[t] = c;
+    }
+    EXPECT_EQ(mixed, 0u) << what << ": a surface mixes trees, or a tree has two surfaces";
+  }
 }
 
 } // namespace treeremodel

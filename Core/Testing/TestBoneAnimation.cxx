@@ -220,6 +220,79 @@ TEST(BoneAnimation, WindIsDeterministicAndSeeded)
   }
 }
 
+TEST(BoneAnimation, EachTreeGetsTheGustsWhenTheFrontReachesIt)
+{
+  // Two copies of one tree, the second `distance` downwind (same branch ids, so the same
+  // sway phases): only the gusts tell them apart, and they reach the second tree later by
+  // distance / GustFrontSpeed.
+  const BoneTable a = TableOf(GeneratedSkeleton(100, 3));
+  const std::size_t n = a.size();
+  auto forest = [&](double distance)
+  {
+    BoneTable t = a;
+    for (std::size_t k = 0; k < n; ++k)
+    {
+      t.Start.push_back(a.Start[k] + glm::vec3(static_cast<float>(distance), 0.0f, 0.0f));
+      t.End.push_back(a.End[k] + glm::vec3(static_cast<float>(distance), 0.0f, 0.0f));
+      t.Parent.push_back(a.Parent[k] < 0 ? -1 : a.Parent[k] + static_cast<int>(n));
+      t.Level.push_back(a.Level[k]);
+      t.Branch.push_back(a.Branch[k]);
+      t.BranchLength.push_back(a.BranchLength[k]);
+      t.BranchRootWidth.push_back(a.BranchRootWidth[k]);
+    }
+    return t;
+  };
+  const BoneTable near = forest(40.0), far = forest(60.0);
+  const std::vector<int> trees = BoneTrees(near);
+  for (std::size_t k = 0; k < 2 * n; ++k)
+  {
+    ASSERT_EQ(trees[k], k < n ? 0 : 1) << k;
+  }
+  WindParameters wind; // blows along +x
+  wind.Strength = 2.0;
+  WindParameters calm = wind;
+  calm.GustStrength = 0.0;
+  // Largest difference between the rotations of tree 0 in `x` and those of tree `tree` in
+  // `y` (float: the copy's coordinates round differently, so never exactly equal).
+  auto difference = [n](const std::vector<glm::mat3>& x, const std::vector<glm::mat3>& y, int tree)
+  {
+    float largest = 0.0f;
+    for (std::size_t k = 0; k < n; ++k)
+    {
+      for (int c = 0; c < 3; ++c)
+      {
+        largest = std::max(largest, glm::length(x[k][c] - y[tree * n + k][c]));
+      }
+    }
+    return largest;
+  };
+  // Without gusts the two sway alike.
+  const auto still = WindRotations(near, calm, 3.0);
+  EXPECT_LT(difference(still, still, 1), 1e-4f);
+  // With gusts they do not.
+  float apart = 0.0f;
+  for (const double time : { 0.7, 2.9, 6.1 })
+  {
+    const auto r = WindRotations(near, wind, time);
+    apart = std::max(apart, difference(r, r, 1));
+  }
+  EXPECT_GT(apart, 1e-2f);
+  // 20 units farther downwind, the second tree gets the same gusts 20 / GustFrontSpeed s
+  // later (with the sway frozen, SwayFrequency 0, the gusts are all that changes in time).
+  WindParameters frozen = wind;
+  frozen.SwayFrequency = 0.0;
+  for (const double time : { 0.7, 2.9, 6.1 })
+  {
+    const auto x = WindRotations(near, frozen, time);
+    const auto y = WindRotations(far, frozen, time + 20.0 / frozen.GustFrontSpeed);
+    // tree 1 of x against tree 1 of y: shift x so that its tree 1 is compared
+    const std::vector<glm::mat3> x1(x.begin() + static_cast<std::ptrdiff_t>(n), x.end());
+    EXPECT_LT(difference(x1, y, 1), 1e-4f) << time;
+  }
+  // The upwind tree does not depend on where the other stands.
+  EXPECT_LT(difference(WindRotations(near, wind, 2.0), WindRotations(far, wind, 2.0), 0), 1e-6f);
+}
+
 TEST(BoneAnimation, ThreadsGiveTheSameRotations)
 {
   const BoneTable t = TableOf(GeneratedSkeleton(3000, 4));

@@ -195,7 +195,17 @@ void ExpectWorks(const ChainResult& r, const std::string& what, bool zeroNormals
   {
     ASSERT_TRUE(std::isfinite(tc.x) && std::isfinite(tc.y)) << what;
   }
-  ExpectClosedManifold(m.Triangles, m.Points.size(), m.BaseRing, what);
+  std::vector<int> triangleTree(m.TriangleBranch.size(), 0);
+  for (std::size_t f = 0; f < triangleTree.size(); ++f)
+  {
+    triangleTree[f] = r.Skel.Branches[static_cast<std::size_t>(m.TriangleBranch[f])].Tree;
+  }
+  ExpectClosedManifold(m.Triangles,
+    m.Points.size(),
+    m.BaseRing,
+    what,
+    static_cast<std::size_t>(std::max(1, r.Skel.NumTrees)),
+    &triangleTree);
 
   // Weights: at most four valid bones per vertex, summing to 1.
   const SkinWeights& w = r.Weights;
@@ -998,6 +1008,130 @@ TEST(DegenerateChain, ConnectedPiecesWithoutGroups)
           }
         }
         // The leaf cards went to the leaves, each on its branch.
+        std::set<std::int32_t> leaves(r.Tree.LeafId.begin(), r.Tree.LeafId.end());
+        EXPECT_EQ(leaves.size(), tree.NumLeaves) << what;
+      }
+    }
+  }
+}
+
+TEST(DegenerateChain, SeveralTreesInOneFile)
+{
+  // A plant group or a stand in one file (issue 12): each trunk starts a tree, in every
+  // layout (Xfrog groups, Arbaro's level groups, tubes without groups, one object with
+  // leaves, shuffled faces). Every branch joins its own tree with its true parent; each tree
+  // is one closed surface of its own.
+  struct Form
+  {
+    const char* Name;
+    SectionLayout Layout;
+    BranchGrouping Grouping;
+    bool Shuffle;
+    int Trees;
+  };
+  const Form forms[] = { { "xfrog", SectionLayout::Quads, BranchGrouping::PerBranch, false, 11 },
+    { "xfrog-shuffled", SectionLayout::Quads, BranchGrouping::PerBranch, true, 4 },
+    { "arbaro", SectionLayout::Arbaro, BranchGrouping::PerBranch, false, 7 },
+    { "tubes-no-groups", SectionLayout::Tube, BranchGrouping::None, false, 5 },
+    { "one-object", SectionLayout::Tube, BranchGrouping::OneObject, true, 3 } };
+  for (const Form& form : forms)
+  {
+    for (const bool simplify : { true, false })
+    {
+      TreeGeneratorOptions o;
+      o.Seed = 7;
+      o.Levels = 3;
+      o.ChildrenPerBranch = { 4, 3 };
+      o.SectionsPerBranch = 5;
+      o.Layout = form.Layout;
+      o.Grouping = form.Grouping;
+      o.ShuffleFaces = form.Shuffle;
+      o.Leaves = form.Grouping == BranchGrouping::OneObject;
+      o.RingVertices = form.Layout == SectionLayout::Tube ? 6 : 4;
+      o.Trees = form.Trees;
+      const GeneratedTree tree = GenerateTree(o);
+      const std::string what = std::string(form.Name) + (simplify ? "" : "-unsimplified");
+      ChainOptions options;
+      options.Simplify = simplify;
+      const ChainResult r = RunChain(XfrogObjText(tree, o), what + ".obj", options);
+      ExpectWorks(r, what);
+      if (r.Stage != "done")
+      {
+        continue;
+      }
+      ASSERT_EQ(r.Skel.NumTrees, form.Trees) << what;
+      ASSERT_EQ(r.Skel.Branches.size(), tree.Branches.size()) << what;
+      const bool pieces = form.Grouping != BranchGrouping::PerBranch;
+      // Group names name the branches; pieces are numbered in file order.
+      auto truthOf = [&](const std::string& name) -> int
+      {
+        if (pieces)
+        {
+          const std::size_t slash = name.rfind('/');
+          const long n = slash == std::string::npos ? 0 : std::stol(name.substr(slash + 1));
+          return n >= 1 && n <= static_cast<long>(tree.Branches.size()) ? static_cast<int>(n - 1)
+                                                                        : -1;
+        }
+        for (std::size_t g = 0; g < tree.Branches.size(); ++g)
+        {
+          if (tree.Branches[g].Name == name)
+          {
+            return static_cast<int>(g);
+          }
+        }
+        return -1;
+      };
+      // The trees in the skeleton's order, against the generator's.
+      std::vector<int> truthTreeOf(static_cast<std::size_t>(form.Trees), -1);
+      std::size_t wrongParents = 0, wrongTrees = 0, farAttach = 0, overshoot = 0;
+      for (const SkeletonBranch& b : r.Skel.Branches)
+      {
+        const int t = truthOf(b.Name);
+        ASSERT_GE(t, 0) << what << ": " << b.Name;
+        const GroundTruthBranch& g = tree.Branches[static_cast<std::size_t>(t)];
+        int& mapped = truthTreeOf[static_cast<std::size_t>(b.Tree)];
+        wrongTrees += mapped >= 0 && mapped != g.Tree ? 1 : 0;
+        mapped = g.Tree;
+        EXPECT_EQ(b.Level, g.Level) << what << ": " << b.Name;
+        EXPECT_EQ(b.Parent < 0, g.Parent < 0) << what << ": " << b.Name;
+        if (b.Parent >= 0 && g.Parent >= 0)
+        {
+          wrongParents += truthOf(r.Skel.Branches[b.Parent].Name) == g.Parent ? 0 : 1;
+          farAttach += glm::distance(b.AttachPoint, g.AttachPoint) <=
+              0.1 * tree.Branches[static_cast<std::size_t>(g.Parent)].Widths.front()
+            ? 0
+            : 1;
+        }
+        // No overshoot: unsimplified, the tip is the true tip; simplified, a branch with
+        // children ends at its last child's attach point.
+        if (!simplify)
+        {
+          overshoot +=
+            glm::distance(b.Joints.back(), g.Joints.back()) <= 1e-5 * Diagonal(r.Mesh.Points) ? 0
+                                                                                              : 1;
+        }
+        else if (!b.Children.empty())
+        {
+          const SkeletonBranch& last = r.Skel.Branches[static_cast<std::size_t>(b.Children.back())];
+          overshoot += glm::distance(b.Joints.back(), last.AttachPoint) <= 1e-9 * b.Length ? 0 : 1;
+        }
+      }
+      EXPECT_EQ(wrongParents, 0u) << what;
+      EXPECT_EQ(wrongTrees, 0u) << what;
+      EXPECT_EQ(farAttach, 0u) << what;
+      EXPECT_EQ(overshoot, 0u) << what;
+      std::set<int> trees(truthTreeOf.begin(), truthTreeOf.end());
+      EXPECT_EQ(trees.size(), static_cast<std::size_t>(form.Trees)) << what;
+      EXPECT_EQ(*trees.begin(), 0) << what;
+      // Bones carry their branch's tree, and the trees' bones are contiguous.
+      for (std::size_t k = 0; k < r.Skel.Bones.size(); ++k)
+      {
+        const Bone& bone = r.Skel.Bones[k];
+        EXPECT_EQ(bone.Tree, r.Skel.Branches[static_cast<std::size_t>(bone.Branch)].Tree) << what;
+        EXPECT_TRUE(k == 0 || r.Skel.Bones[k - 1].Tree <= bone.Tree) << what;
+      }
+      if (o.Leaves)
+      {
         std::set<std::int32_t> leaves(r.Tree.LeafId.begin(), r.Tree.LeafId.end());
         EXPECT_EQ(leaves.size(), tree.NumLeaves) << what;
       }

@@ -143,9 +143,81 @@ TEST(QSMSkeleton, HierarchyMatchesGroundTruthInEveryFormat)
       }
       if (simplify)
       {
-        EXPECT_LT(s.Bones.size(), read.Qsm.NumberOfCylinders) << what;
+        // These cylinders follow curved joints a width or two apart: bones of at most
+        // MaxBoneLength (2) widths keep most of them; without the limit, collinear runs merge.
+        EXPECT_LE(s.Bones.size(), read.Qsm.NumberOfCylinders) << what;
+        QSMSkeletonOptions unlimited;
+        unlimited.MaxBoneLength = 0.0;
+        QSMSkeleton merged;
+        ASSERT_TRUE(BuildQSMSkeleton(read.Table, unlimited, merged, error)) << error;
+        EXPECT_LT(merged.Skeleton.Bones.size(), read.Qsm.NumberOfCylinders) << what;
       }
     }
+  }
+}
+
+TEST(QSMSkeleton, APlotOfSeveralTreesNeedsSeparateTrees)
+{
+  // Four parentless cylinders: an error naming them, unless they are asked to be trees;
+  // then each stem starts its own tree, and every branch joins its own.
+  TreeGeneratorOptions trees = TreeOptions(3);
+  trees.Trees = 4;
+  for (const Case& test : Cases())
+  {
+    const GeneratedQSM qsm = GenerateQSM(trees, test.Options);
+    const std::string text = QSMText(qsm, test.Options);
+    QSMTable table;
+    std::string error;
+    ASSERT_TRUE(ParseQSMBuffer(text.data(), text.size(), "plot.csv", {}, table, error)) << error;
+    QSMSkeleton one;
+    EXPECT_FALSE(BuildQSMSkeleton(table, {}, one, error)) << test.Name;
+    EXPECT_NE(error.find("plot.csv: 4 cylinders have no parent"), std::string::npos) << error;
+    EXPECT_NE(error.find("--separate-trees"), std::string::npos) << error;
+    EXPECT_TRUE(one.Skeleton.Branches.empty());
+
+    QSMSkeletonOptions separate;
+    separate.SeparateTrees = true;
+    QSMSkeleton plot;
+    ASSERT_TRUE(BuildQSMSkeleton(table, separate, plot, error)) << test.Name << ": " << error;
+    const Skeleton& s = plot.Skeleton;
+    ASSERT_EQ(s.NumTrees, 4) << test.Name;
+    ASSERT_EQ(s.Branches.size(), qsm.Tree.Branches.size()) << test.Name;
+    std::vector<int> truthOfTree(4, -1);
+    std::size_t wrong = 0;
+    for (std::size_t b = 0; b < s.Branches.size(); ++b)
+    {
+      const SkeletonBranch& branch = s.Branches[b];
+      const int truth = TruthBranch(qsm, plot.BranchFirstCylinderId[b]);
+      ASSERT_GE(truth, 0) << test.Name;
+      const GroundTruthBranch& g = qsm.Tree.Branches[static_cast<std::size_t>(truth)];
+      wrong += truthOfTree[branch.Tree] >= 0 && truthOfTree[branch.Tree] != g.Tree ? 1 : 0;
+      truthOfTree[branch.Tree] = g.Tree;
+      if (branch.Parent >= 0)
+      {
+        EXPECT_EQ(TruthBranch(qsm, plot.BranchFirstCylinderId[branch.Parent]), g.Parent)
+          << test.Name << " branch " << b;
+        EXPECT_EQ(s.Branches[branch.Parent].Tree, branch.Tree) << test.Name;
+      }
+      else
+      {
+        EXPECT_EQ(branch.Name, "Stem" + std::to_string(branch.Tree + 1)) << test.Name;
+      }
+    }
+    EXPECT_EQ(wrong, 0u) << test.Name;
+    EXPECT_EQ(std::count(truthOfTree.begin(), truthOfTree.end(), -1), 0) << test.Name;
+    // One closed surface per tree.
+    WrappedMesh mesh;
+    BranchWrapperOptions wo;
+    wo.Widths = WidthModel::FileWidths;
+    wo.RoundSections = true;
+    ASSERT_TRUE(WrapSkeleton(s, wo, mesh, error)) << test.Name << ": " << error;
+    std::vector<int> triangleTree;
+    for (const std::int32_t branch : mesh.TriangleBranch)
+    {
+      triangleTree.push_back(s.Branches[static_cast<std::size_t>(branch)].Tree);
+    }
+    ExpectClosedManifold(
+      mesh.Triangles, mesh.Points.size(), mesh.BaseRing, test.Name, 4, &triangleTree);
   }
 }
 

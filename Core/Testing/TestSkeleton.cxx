@@ -99,16 +99,28 @@ void CheckInvariants(const Skeleton& s)
   ASSERT_FALSE(s.Branches.empty());
   EXPECT_EQ(s.Branches[0].Level, 0);
   EXPECT_EQ(s.Branches[0].Parent, -1);
-  // Depth-first order: a preorder walk over Children visits 0, 1, 2, ...
-  std::vector<int> stack{ 0 }, walk;
-  while (!stack.empty())
+  // Depth-first order, tree after tree: a preorder walk over Children from each trunk in
+  // turn visits 0, 1, 2, ...
+  std::vector<int> stack, walk;
+  int trees = 0;
+  for (std::size_t root = 0; root < s.Branches.size(); ++root)
   {
-    const int b = stack.back();
-    stack.pop_back();
-    walk.push_back(b);
-    const auto& c = s.Branches[b].Children;
-    stack.insert(stack.end(), c.rbegin(), c.rend());
+    if (s.Branches[root].Parent >= 0)
+    {
+      continue;
+    }
+    EXPECT_EQ(s.Branches[root].Tree, trees++);
+    stack.push_back(static_cast<int>(root));
+    while (!stack.empty())
+    {
+      const int b = stack.back();
+      stack.pop_back();
+      walk.push_back(b);
+      const auto& c = s.Branches[b].Children;
+      stack.insert(stack.end(), c.rbegin(), c.rend());
+    }
   }
+  EXPECT_EQ(trees, s.NumTrees);
   ASSERT_EQ(walk.size(), s.Branches.size());
   for (std::size_t i = 0; i < walk.size(); ++i)
   {
@@ -125,10 +137,11 @@ void CheckInvariants(const Skeleton& s)
     EXPECT_EQ(b.FirstBone, nextBone);
     EXPECT_EQ(b.NumBones, std::max<int>(1, static_cast<int>(b.Joints.size()) - 1));
     nextBone += b.NumBones;
-    if (i > 0)
+    EXPECT_EQ(b.Parent < 0, b.Level == 0); // trunks, and only trunks, start trees
+    if (b.Parent >= 0)
     {
-      ASSERT_GE(b.Parent, 0);
       ASSERT_LT(b.Parent, static_cast<int>(i));
+      EXPECT_EQ(b.Tree, s.Branches[b.Parent].Tree);
       const SkeletonBranch& p = s.Branches[b.Parent];
       EXPECT_LT(p.Level, b.Level);
       EXPECT_NE(
@@ -164,7 +177,7 @@ void CheckInvariants(const Skeleton& s)
       EXPECT_NEAR(bone.ArcStart, length, 1e-9);
       length += bone.Length;
       EXPECT_NEAR(bone.ArcEnd, length, 1e-9);
-      const int expectParent = k > 0 ? b.FirstBone + k - 1 : (i > 0 ? b.AttachBone : -1);
+      const int expectParent = k > 0 ? b.FirstBone + k - 1 : (b.Parent >= 0 ? b.AttachBone : -1);
       EXPECT_EQ(bone.ParentBone, expectParent);
     }
     EXPECT_NEAR(b.Length, length, 1e-9);
@@ -629,6 +642,40 @@ TEST(Skeleton, ReversedTrunkAndTipToRootChildren)
   EXPECT_EQ(s.Branches[0].Children.size(), 3u);
 }
 
+TEST(Skeleton, SeveralTrunksAreSeveralTrees)
+{
+  // Trees in file order of their trunks; each limb joins the trunk it leaves, wherever it is
+  // listed; each tree's branches and bones are one contiguous range.
+  auto t2 = Line("Trunk2", 0, dvec3(20, 0, 0), dvec3(20, 10, 0), 11, 1.0, 0.2);
+  auto far = Limb("Branch3", 4.0, dvec3(-1, 0, 0));
+  for (dvec3& j : far.Joints)
+  {
+    j += dvec3(20, 0, 0);
+  }
+  const Skeleton s = Build({ Limb("Branch1", 3.0, dvec3(1, 0, 0)),
+    t2,
+    far,
+    Trunk(),
+    Limb("Branch2", 6.0, dvec3(0, 0, 1)) });
+  ASSERT_EQ(s.NumTrees, 2);
+  ASSERT_EQ(s.Branches.size(), 5u);
+  EXPECT_EQ(s.Branches[0].Name, "Trunk2"); // listed before Trunk1
+  EXPECT_EQ(ByName(s, "Branch3").Tree, 0);
+  EXPECT_EQ(s.Branches[ByName(s, "Branch3").Parent].Name, "Trunk2");
+  for (const char* name : { "Trunk1", "Branch1", "Branch2" })
+  {
+    EXPECT_EQ(ByName(s, name).Tree, 1) << name;
+  }
+  EXPECT_EQ(s.Branches[ByName(s, "Branch1").Parent].Name, "Trunk1");
+  EXPECT_EQ(ByName(s, "Trunk1").Parent, -1);
+  for (std::size_t k = 0; k < s.Bones.size(); ++k)
+  {
+    EXPECT_EQ(s.Bones[k].Tree, s.Branches[s.Bones[k].Branch].Tree);
+    EXPECT_TRUE(k == 0 || s.Bones[k - 1].Tree <= s.Bones[k].Tree);
+  }
+  EXPECT_EQ(s.Bones[ByName(s, "Trunk1").FirstBone].ParentBone, -1);
+}
+
 TEST(Skeleton, ValidationErrors)
 {
   auto limb = Limb("Branch1", 2.0, dvec3(1, 0, 0));
@@ -636,7 +683,10 @@ TEST(Skeleton, ValidationErrors)
   EXPECT_NE(BuildError({ limb }).find("level 0"), std::string::npos);
   auto t2 = Trunk();
   t2.Name = "Trunk2";
-  std::string e = BuildError({ Trunk(), t2, limb });
+  // Two trunks are two trees, unless one tree is asked for.
+  SkeletonOptions oneTree;
+  oneTree.SeveralTrees = false;
+  std::string e = BuildError({ Trunk(), t2, limb }, oneTree);
   EXPECT_NE(e.find("'Trunk1'"), std::string::npos) << e;
   EXPECT_NE(e.find("'Trunk2'"), std::string::npos) << e;
   auto gap = Limb("Twig7", 2.0, dvec3(1, 0, 0));

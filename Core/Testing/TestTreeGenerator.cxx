@@ -747,3 +747,47 @@ TEST(TreeGenerator, WritesFileAndReportsErrors)
   EXPECT_FALSE(WriteXfrogObjFile(tree, o, "/nonexistent-dir/x/tree.obj", error));
   EXPECT_NE(error.find("/nonexistent-dir/x/tree.obj"), std::string::npos);
 }
+
+TEST(TreeGenerator, SeveralTreesStandApartEachWithItsOwnTrunk)
+{
+  TreeGeneratorOptions one;
+  one.Seed = 4;
+  TreeGeneratorOptions five = one;
+  five.Trees = 5;
+  const GeneratedTree a = GenerateTree(one), b = GenerateTree(five);
+  // The first tree of five is the tree alone: the same random draws.
+  ASSERT_GT(b.Branches.size(), a.Branches.size());
+  for (std::size_t i = 0; i < a.Branches.size(); ++i)
+  {
+    ASSERT_EQ(a.Branches[i].Joints, b.Branches[i].Joints) << i;
+    EXPECT_EQ(a.Branches[i].Name, b.Branches[i].Name) << i;
+    EXPECT_EQ(b.Branches[i].Tree, 0);
+  }
+  std::vector<glm::dvec3> bases;
+  for (std::size_t i = 0; i < b.Branches.size(); ++i)
+  {
+    const GroundTruthBranch& g = b.Branches[i];
+    if (g.Parent < 0)
+    {
+      EXPECT_EQ(g.Level, 0);
+      EXPECT_EQ(g.Tree, static_cast<int>(bases.size()));
+      EXPECT_EQ(g.Name, "Trunk" + std::to_string(bases.size() + 1));
+      bases.push_back(g.Joints.front());
+    }
+    else
+    {
+      ASSERT_LT(g.Parent, static_cast<int>(i));
+      EXPECT_EQ(g.Tree, b.Branches[static_cast<std::size_t>(g.Parent)].Tree) << g.Name;
+    }
+  }
+  ASSERT_EQ(bases.size(), 5u);
+  // Twice the trunk length apart by default, on the ground plane (y up).
+  for (std::size_t i = 0; i < bases.size(); ++i)
+  {
+    EXPECT_EQ(bases[i].y, 0.0);
+    for (std::size_t j = 0; j < i; ++j)
+    {
+      EXPECT_GE(glm::distance(bases[i], bases[j]), 2.0 * five.TrunkLength - 1e-9);
+    }
+  }
+}

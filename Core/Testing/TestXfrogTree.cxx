@@ -552,13 +552,16 @@ TEST(XfrogTree, LevelInferenceErrors)
       << error;
   }
   {
+    // Two stems are two trees (issue 12): the widest level holds a trunk per tree.
     ObjWriter w;
     w.Branch("Stem1", glm::dvec3(0, 0, 0), 6, 1.0);
     w.Branch("Stem2", glm::dvec3(3, 0, 0), 6, 1.0);
     w.Branch("Limb1", glm::dvec3(1, 1, 0), 3, 0.3);
-    const std::string error = BuildError(w.Text);
-    EXPECT_NE(error.find("cannot infer: no level holds a single trunk"), std::string::npos)
-      << error;
+    const XfrogTree tree = Build(w.Text);
+    EXPECT_EQ(tree.LevelNames, (std::vector<std::string>{ "Stem", "Limb" }));
+    EXPECT_EQ(tree.Branches[0].Level, 0);
+    EXPECT_EQ(tree.Branches[1].Level, 0);
+    EXPECT_EQ(tree.Branches[2].Level, 1);
   }
   {
     // widths say Stem > Limb > Twig, but limbs sit on the twigs, far from the stem

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // tree-remodel: command-line front end of the TreeRemodel filters.
 //
-//   tree-remodel info FILE [--levels A,B,C] [--json]
+//   tree-remodel info FILE [--levels A,B,C] [--json] [--separate-trees]
 //   tree-remodel remodel FILE [--levels A,B,C] [--no-simplify] [--drop-orphans]
 //                        [--file-widths] [--skeleton S.vtp] [--mesh M.vtp]
 //   tree-remodel generate OUT.obj [--branches N] [--levels L] [--seed S]
@@ -11,6 +11,8 @@
 //                        [--time T] [--wind S] [--static] [--json]
 //   tree-remodel animate FILE --frames N --out DIR [--fps F] [--wind S] [--distance D]
 //                        [--size WxH]
+//   tree-remodel export FILE OUT.glb|OUT.gltf [--level N | --distance D] [--wind S]
+//                        [--seconds T] [--fps F] [--loop] [--max-joints N] [--no-leaves]
 //
 // Errors go to stderr and the exit status is non-zero. Outputs are written to a
 // temporary file next to the target and renamed, so a failure never leaves a
@@ -18,7 +20,10 @@
 
 #include "vtkAlgorithm.h"
 #include "vtkBranchWrapper.h"
+#include "vtkCell.h"
+#include "vtkCellData.h"
 #include "vtkCommand.h"
+#include "vtkDataArray.h"
 #include "vtkExecutive.h"
 #include "vtkFieldData.h"
 #include "vtkIntArray.h"
@@ -27,17 +32,22 @@
 #include "vtkSkeletonExtractor.h"
 #include "vtkSkinDeformer.h"
 #include "vtkStringArray.h"
+#include "vtkTreeGLTFWriter.h"
+#include "vtkTreeRefinement.h"
 #include "vtkTreeRemodeler.h"
 #include "vtkTreeTessellationMapper.h"
 #include "vtkWindAnimator.h"
 #include "vtkXMLPolyDataReader.h"
 #include "vtkXMLPolyDataWriter.h"
+#include "vtkXMLWriter.h"
 #include "vtkXfrogReader.h"
 
 #include "QSMGenerator.h"
 #include "TreeDataValidation.h"
 #include "TreeFileReader.h"
 #include "TreeGenerator.h"
+#include "TreeLeafActor.h"
+#include "TreeMapperOptions.h"
 #include "TreeOutputFiles.h"
 #include "TreeRenderTiming.h"
 #include "TreeWindowImage.h"
@@ -46,10 +56,12 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -63,23 +75,37 @@ namespace
 {
 constexpr const char* Usage =
   "usage:\n"
-  "  tree-remodel info FILE [--levels A,B,C] [--json]\n"
+  "  tree-remodel info FILE [--levels A,B,C] [--json] [--separate-trees]\n"
   "  tree-remodel remodel FILE [--levels A,B,C] [--no-simplify] [--drop-orphans]\n"
   "                       [--file-widths | --expression1-widths] [--skeleton S.vtp]\n"
-  "                       [--mesh M.vtp]\n"
+  "                       [--mesh M.vtp [--leaves L.vtp]] [--separate-trees]\n"
+  "                       [--compress lz4|zlib|none]\n"
   "  tree-remodel generate OUT.obj [--branches N] [--levels L] [--seed S]\n"
   "                       [--layout quads|triangles|tube|arbaro] [--names xfrog|lower|upper]\n"
-  "                       [--leaves] [--z-up] [--whorls] [--truth TRUTH.json]\n"
+  "                       [--leaves] [--z-up] [--whorls] [--truth TRUTH.json] [--trees N]\n"
   "                       [--ring N] [--tip open|apex|polygon|fan] [--cap-base]\n"
   "                       [--grouping branch|none|object]   (with --layout tube)\n"
   "                       [--qsm simpleforest|archi|treeqsm [--oddities] [--shuffle]\n"
   "                        [--offset X,Y,Z] [--scale S]]   (a QSM cylinder table instead)\n"
   "  tree-remodel render FILE [--distance D] [--size WxH] [--frames N] [--image OUT.png]\n"
   "                       [--time T] [--wind S] [--static] [--json]\n"
+  "                       [--leaves L.vtp | --no-leaves] [mapper options]\n"
   "  tree-remodel animate FILE --frames N --out DIR [--fps F] [--wind S] [--distance D]\n"
-  "                       [--size WxH]\n"
+  "                       [--size WxH] [--leaves L.vtp | --no-leaves] [mapper options]\n"
+  "      mapper options: [--max-level N] [--max-distance D] [--start-distance D]\n"
+  "                       [--cull LEVEL=D ...] [--no-cull] [--no-tessellation]\n"
+  "                       [--displacement S]   (D: world units, or Nd = N bounding\n"
+  "                       diagonals). Default: level 64, fall-off 0.6, the lowest level\n"
+  "                       culled beyond 2d and the next beyond 3d (the paper's set-up).\n"
+  "  tree-remodel export FILE OUT.glb|OUT.gltf [--level N | --distance D] [--wind S]\n"
+  "                       [--seconds T] [--fps F] [--loop] [--max-joints N] [--no-leaves]\n"
+  "      glTF 2.0 of the remodelled tree: skinned mesh, one joint per bone, and with --wind\n"
+  "      or --seconds a wind clip (default 4 s at 24 keyframes/s, strength 1); --level and\n"
+  "      --distance export the CPU refinement (vtkTreeRefinement) instead of the base mesh.\n"
   "      FILE: an Xfrog .obj or a QSM cylinder table (.csv: SimpleForest, rTwig, aRchi;\n"
   "      .txt: TreeQSM), remodelled on the fly, or a remodelled .vtp (remodel --mesh).\n"
+  "      A file may hold several trees (one trunk each); a QSM table of several needs\n"
+  "      --separate-trees (info, remodel, render, animate).\n"
   "      Draws offscreen with vtkTreeTessellationMapper, the camera D world units from the\n"
   "      centre of the tree's bounds (default 1.5 x their diagonal); --static draws the\n"
   "      .obj's own branch faces with vtkPolyDataMapper instead (the baseline).\n"
@@ -162,7 +188,10 @@ bool ParseArguments(int argc,
         error = "option " + arg + " needs a value";
         return false;
       }
-      args.Options[arg] = argv[++i];
+      const std::string value = argv[++i];
+      // --cull repeats (one level each); every other option keeps its last value.
+      args.Options[arg] =
+        arg == "--cull" && args.Options.count(arg) ? args.Options[arg] + "," + value : value;
     }
     else if (std::find(flags.begin(), flags.end(), arg) != flags.end())
     {
@@ -203,14 +232,27 @@ int FailAll(const ErrorCollector& errors, const std::string& fallback, const std
   return 1;
 }
 
-/// Writes `data` as VTK XML to `file` (a temporary of a treefiles::OutputSet).
-bool WritePolyData(vtkPolyData* data, const std::string& file)
+/// `--compress`: VTK's XML compressors. LZ4 by default: it writes several times faster than
+/// zlib for files about a third larger (docs/benchmarks.md), and every VTK reader since 8.0
+/// reads it.
+int CompressorOf(const std::string& name)
+{
+  return name == "zlib" ? vtkXMLWriter::ZLIB
+    : name == "none"    ? vtkXMLWriter::NONE
+    : name == "lz4"     ? vtkXMLWriter::LZ4
+                        : -1;
+}
+
+/// Writes `data` as VTK XML to `file` (a temporary of a treefiles::OutputSet): appended raw
+/// binary (not base64), compressed with `compressor` (a vtkXMLWriter::CompressorType).
+bool WritePolyData(vtkPolyData* data, const std::string& file, int compressor = vtkXMLWriter::LZ4)
 {
   vtkNew<vtkXMLPolyDataWriter> writer;
   writer->SetFileName(file.c_str());
   writer->SetInputData(data);
   writer->SetDataModeToAppended();
-  writer->SetCompressorTypeToZLib();
+  writer->EncodeAppendedDataOff();
+  writer->SetCompressorType(compressor);
   return writer->Write() == 1 && writer->GetErrorCode() == 0;
 }
 
@@ -223,6 +265,96 @@ bool WriteText(const std::string& file, const std::string& text)
   return static_cast<bool>(out);
 }
 
+/// The trees of a skeleton (vtkSkeletonExtractor's or vtkQSMReader's output): per tree its
+/// trunk, branch and bone counts, the trunk's base and the tree's height (its extent along
+/// the trunk, base to tip).
+nlohmann::json TreeList(vtkPolyData* skeleton)
+{
+  nlohmann::json trees = nlohmann::json::array();
+  vtkFieldData* fd = skeleton->GetFieldData();
+  auto* names = vtkStringArray::SafeDownCast(fd->GetAbstractArray("BranchName"));
+  vtkDataArray* branchTree = fd->GetArray("BranchTreeId");
+  vtkDataArray* parent = fd->GetArray("BranchParent");
+  vtkDataArray* firstBone = fd->GetArray("BranchFirstBone");
+  vtkDataArray* boneTree = skeleton->GetCellData()->GetArray("TreeId");
+  if (!names || !branchTree || !parent || !firstBone || !boneTree)
+  {
+    return trees;
+  }
+  std::vector<vtkIdType> bones;
+  for (vtkIdType k = 0; k < boneTree->GetNumberOfTuples(); ++k)
+  {
+    const auto t = static_cast<std::size_t>(boneTree->GetComponent(k, 0));
+    bones.resize(std::max(bones.size(), t + 1), 0);
+    ++bones[t];
+  }
+  std::vector<vtkIdType> branches(bones.size(), 0);
+  std::vector<double> lowest(bones.size(), 0.0), highest(bones.size(), 0.0);
+  std::vector<double> axis(3 * bones.size(), 0.0), base(3 * bones.size(), 0.0);
+  for (vtkIdType b = 0; b < names->GetNumberOfValues(); ++b)
+  {
+    const auto t = static_cast<std::size_t>(branchTree->GetComponent(b, 0));
+    if (t >= bones.size())
+    {
+      continue;
+    }
+    ++branches[t];
+    if (parent->GetComponent(b, 0) < 0)
+    {
+      // The trunk's first bone gives its base and its direction (the tree's up).
+      vtkCell* bone = skeleton->GetCell(static_cast<vtkIdType>(firstBone->GetComponent(b, 0)));
+      double p0[3], p1[3];
+      skeleton->GetPoint(bone->GetPointId(0), p0);
+      skeleton->GetPoint(bone->GetPointId(1), p1);
+      const double d[3] = { p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2] };
+      const double l = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+      for (int i = 0; i < 3; ++i)
+      {
+        base[3 * t + i] = p0[i];
+        axis[3 * t + i] = l > 0.0 ? d[i] / l : (i == 2 ? 1.0 : 0.0);
+      }
+      trees.push_back({ { "id", static_cast<int>(t) }, { "trunk", names->GetValue(b) } });
+    }
+  }
+  for (vtkIdType c = 0; c < skeleton->GetNumberOfCells(); ++c)
+  {
+    const auto t = static_cast<std::size_t>(boneTree->GetComponent(c, 0));
+    vtkCell* bone = skeleton->GetCell(c);
+    for (int e = 0; e < 2 && t < bones.size(); ++e)
+    {
+      double p[3];
+      skeleton->GetPoint(bone->GetPointId(e), p);
+      const double h = (p[0] - base[3 * t]) * axis[3 * t] +
+        (p[1] - base[3 * t + 1]) * axis[3 * t + 1] + (p[2] - base[3 * t + 2]) * axis[3 * t + 2];
+      lowest[t] = std::min(lowest[t], h);
+      highest[t] = std::max(highest[t], h);
+    }
+  }
+  for (auto& tree : trees)
+  {
+    const auto t = static_cast<std::size_t>(tree["id"].get<int>());
+    tree["branches"] = branches[t];
+    tree["bones"] = bones[t];
+    tree["base"] = { base[3 * t], base[3 * t + 1], base[3 * t + 2] };
+    tree["height"] = highest[t] - lowest[t];
+  }
+  return trees;
+}
+
+/// Prints TreeList's trees, one line each.
+void PrintTreeList(const nlohmann::json& trees)
+{
+  std::cout << "trees (" << trees.size() << "):\n";
+  for (const auto& tree : trees)
+  {
+    std::cout << "  " << tree["id"].get<int>() << " " << tree["trunk"].get<std::string>() << ": "
+              << tree["branches"].get<long long>() << " branches, "
+              << tree["bones"].get<long long>() << " bones, height " << tree["height"].get<double>()
+              << ", base (" << tree["base"][0].get<double>() << ", "
+              << tree["base"][1].get<double>() << ", " << tree["base"][2].get<double>() << ")\n";
+  }
+}
+
 /// `info` of a QSM table: cylinders, branches per order, length and volume.
 int InfoQSM(Arguments& args)
 {
@@ -230,6 +362,7 @@ int InfoQSM(Arguments& args)
   vtkNew<vtkQSMReader> reader;
   errors->Watch(reader);
   reader->SetFileName(args.Positional[0].c_str());
+  reader->SetSeparateTrees(args.Options.count("--separate-trees") > 0);
   reader->Update();
   if (!errors->Errors.empty() || reader->GetOutput()->GetNumberOfCells() == 0)
   {
@@ -254,6 +387,7 @@ int InfoQSM(Arguments& args)
       out["orders"].push_back(
         { { "order", o }, { "branches", reader->GetNumberOfBranchesInOrder(o) } });
     }
+    out["trees"] = TreeList(reader->GetOutput());
     out["warnings"] = errors->Warnings;
     std::cout << out.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
     return 0;
@@ -273,6 +407,10 @@ int InfoQSM(Arguments& args)
   {
     std::cout << "  " << o << ": " << reader->GetNumberOfBranchesInOrder(o) << "\n";
   }
+  if (reader->GetNumberOfTrees() > 1)
+  {
+    PrintTreeList(TreeList(reader->GetOutput()));
+  }
   for (const auto& w : errors->Warnings)
   {
     std::cerr << "tree-remodel: warning: " << w << "\n";
@@ -284,7 +422,7 @@ int Info(int argc, char* argv[])
 {
   Arguments args;
   std::string error;
-  if (!ParseArguments(argc, argv, { "--levels" }, { "--json" }, args, error) ||
+  if (!ParseArguments(argc, argv, { "--levels" }, { "--json", "--separate-trees" }, args, error) ||
     args.Positional.size() != 1)
   {
     return Fail(error.empty() ? std::string("info needs exactly one FILE\n") + Usage : error);
@@ -326,6 +464,36 @@ int Info(int argc, char* argv[])
     levelSections[level] += sectionOffset->GetValue(b + 1) - sectionOffset->GetValue(b);
   }
 
+  // Several trunks: which branch belongs to which tree is the skeleton stage's finding.
+  nlohmann::json trees = nlohmann::json::array();
+  if (numLevels > 0 && levelBranches[0] > 1)
+  {
+    vtkNew<vtkSkeletonExtractor> skeleton;
+    errors->Watch(skeleton);
+    skeleton->SetInputConnection(reader->GetOutputPort(0));
+    skeleton->Update();
+    if (!errors->Errors.empty())
+    {
+      return FailAll(*errors, "no skeleton built from " + args.Positional[0], args.Positional[0]);
+    }
+    trees = TreeList(skeleton->GetOutput());
+  }
+  else if (numLevels > 0)
+  {
+    // One tree: all of it (bones, base and height would need the skeleton stage).
+    auto* names =
+      vtkStringArray::SafeDownCast(branches->GetFieldData()->GetAbstractArray("BranchName"));
+    for (vtkIdType b = 0; names && b < reader->GetNumberOfBranches(); ++b)
+    {
+      if (branchLevel->GetValue(b) == 0)
+      {
+        trees.push_back({ { "id", 0 },
+          { "trunk", names->GetValue(b) },
+          { "branches", reader->GetNumberOfBranches() } });
+      }
+    }
+  }
+
   if (args.Options.count("--json"))
   {
     nlohmann::json out;
@@ -342,6 +510,7 @@ int Info(int argc, char* argv[])
         { "branches", levelBranches[l] },
         { "crossSections", levelSections[l] } });
     }
+    out["trees"] = trees;
     out["warnings"] = errors->Warnings;
     std::cout << out.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
     return 0;
@@ -358,6 +527,10 @@ int Info(int argc, char* argv[])
     std::cout << "  " << l << " " << reader->GetLevelName(l) << ": " << levelBranches[l]
               << " branches, " << levelSections[l] << " cross-sections\n";
   }
+  if (trees.size() > 1)
+  {
+    PrintTreeList(trees);
+  }
   for (const auto& w : errors->Warnings)
   {
     std::cerr << "tree-remodel: warning: " << w << (w.empty() || w.back() != '\n' ? "\n" : "");
@@ -371,8 +544,12 @@ int Remodel(int argc, char* argv[])
   std::string error;
   if (!ParseArguments(argc,
         argv,
-        { "--levels", "--skeleton", "--mesh" },
-        { "--no-simplify", "--drop-orphans", "--file-widths", "--expression1-widths" },
+        { "--levels", "--skeleton", "--mesh", "--leaves", "--compress" },
+        { "--no-simplify",
+          "--drop-orphans",
+          "--file-widths",
+          "--expression1-widths",
+          "--separate-trees" },
         args,
         error) ||
     args.Positional.size() != 1)
@@ -383,13 +560,23 @@ int Remodel(int argc, char* argv[])
   {
     return Fail("remodel needs an output: --skeleton S.vtp and/or --mesh M.vtp");
   }
+  if (args.Options.count("--leaves") && !args.Options.count("--mesh"))
+  {
+    return Fail("--leaves L.vtp needs --mesh M.vtp (the leaves hang on the mesh's bones)");
+  }
+  const int compressor =
+    CompressorOf(args.Options.count("--compress") ? args.Options["--compress"] : "lz4");
+  if (compressor < 0)
+  {
+    return Fail("--compress must be zlib, lz4 or none, got '" + args.Options["--compress"] + "'");
+  }
   // Outputs are checked before anything runs and written together at the end.
   treefiles::OutputSet outputs;
   if (!treefiles::CheckInputFile(args.Positional[0], error))
   {
     return Fail(error);
   }
-  for (const char* option : { "--skeleton", "--mesh" })
+  for (const char* option : { "--skeleton", "--mesh", "--leaves" })
   {
     if (args.Options.count(option) && !outputs.Add(args.Options[option], args.Positional, error))
     {
@@ -398,7 +585,8 @@ int Remodel(int argc, char* argv[])
   }
   vtkNew<ErrorCollector> errors;
   const bool isQSM = IsQSMFile(args.Positional[0]);
-  vtkSmartPointer<vtkAlgorithm> reader = NewTreeFileReader(args.Positional[0]);
+  vtkSmartPointer<vtkAlgorithm> reader =
+    NewTreeFileReader(args.Positional[0], args.Options.count("--separate-trees") > 0);
   errors->Watch(reader);
   if (auto* xfrog = vtkXfrogReader::SafeDownCast(reader); xfrog && args.Options.count("--levels"))
   {
@@ -421,6 +609,10 @@ int Remodel(int argc, char* argv[])
   if (wantMesh)
   {
     remodeler->SetInputConnection(reader->GetOutputPort(0));
+    if (reader->GetNumberOfOutputPorts() > 1)
+    {
+      remodeler->SetLeavesConnection(reader->GetOutputPort(1)); // the Xfrog reader's leaves
+    }
     remodeler->SetSimplify(simplify);
     remodeler->SetOrphanPolicy(orphans);
     if (args.Options.count("--file-widths"))
@@ -468,15 +660,17 @@ int Remodel(int argc, char* argv[])
       std::cerr << "tree-remodel: note: " << note << "\n";
     }
   }
-  const std::pair<const char*, vtkPolyData*> written[] = { { "--skeleton", skeleton },
-    { "--mesh", mesh } };
+  vtkPolyData* leaves = remodeler->GetLeavesOutput();
+  const std::pair<const char*, vtkPolyData*> written[] = {
+    { "--skeleton", skeleton }, { "--mesh", mesh }, { "--leaves", leaves }
+  };
   for (const auto& [option, data] : written)
   {
     if (args.Options.count(option))
     {
       const std::string& path = args.Options[option];
       const std::string temporary = outputs.Temporary(path);
-      if (temporary.empty() || !WritePolyData(data, temporary))
+      if (temporary.empty() || !WritePolyData(data, temporary, compressor))
       {
         return Fail("cannot write " + path);
       }
@@ -497,6 +691,13 @@ int Remodel(int argc, char* argv[])
     std::cout << "mesh: " << mesh->GetNumberOfCells() << " triangles, " << mesh->GetNumberOfPoints()
               << " vertices, " << remodeler->GetTrianglesPerBone() << " triangles per bone -> "
               << args.Options["--mesh"] << "\n";
+  }
+  if (args.Options.count("--leaves"))
+  {
+    vtkDataArray* leafIds = leaves->GetCellData()->GetArray("LeafId");
+    std::cout << "leaves: " << (leafIds ? static_cast<vtkIdType>(leafIds->GetRange()[1]) + 1 : 0)
+              << " leaves, " << leaves->GetNumberOfCells() << " faces -> "
+              << args.Options["--leaves"] << "\n";
   }
   return 0;
 }
@@ -597,7 +798,8 @@ int Generate(int argc, char* argv[])
           "--scale",
           "--ring",
           "--tip",
-          "--grouping" },
+          "--grouping",
+          "--trees" },
         { "--leaves", "--z-up", "--whorls", "--oddities", "--shuffle", "--cap-base" },
         args,
         error) ||
@@ -633,6 +835,13 @@ int Generate(int argc, char* argv[])
       static_cast<std::size_t>(branches), static_cast<int>(levels));
   }
   options.Levels = static_cast<int>(levels);
+  long long trees = 1;
+  if (args.Options.count("--trees") && !wholeNumber("--trees", 1, 100000, trees))
+  {
+    return Fail(
+      "--trees must be a whole number from 1 to 100000, got '" + args.Options["--trees"] + "'");
+  }
+  options.Trees = static_cast<int>(trees);
   if (args.Options.count("--seed"))
   {
     if (!wholeNumber("--seed", 0, 4294967295LL, seed))
@@ -733,11 +942,13 @@ int Generate(int argc, char* argv[])
     {
       truth["branches"].push_back({ { "name", b.Name },
         { "level", b.Level },
+        { "tree", b.Tree },
         { "parent", b.Parent },
         { "attachPoint", { b.AttachPoint.x, b.AttachPoint.y, b.AttachPoint.z } },
         { "sections", b.Joints.size() } });
     }
     truth["leaves"] = tree.NumLeaves;
+    truth["trees"] = options.Trees;
     const std::string truthTemporary = outputs.Temporary(args.Options["--truth"]);
     if (truthTemporary.empty() ||
       !WriteText(
@@ -783,13 +994,17 @@ bool ParseCount(const std::string& text, int& count)
   return true;
 }
 
+/// --separate-trees, for render and animate: a QSM table of several trees is read as such.
+bool SeparateQSMTrees = false;
+
 /// The mesh FILE names: the remodelled, skinned base mesh (an .obj remodelled here,
 /// or a .vtp written by remodel --mesh), or with `ownFaces` an .obj's own branch
 /// faces. Null, with the errors collected, when nothing drawable comes out.
 vtkSmartPointer<vtkPolyData> LoadMesh(const std::string& file,
   bool ownFaces,
   ErrorCollector& errors,
-  std::string& error)
+  std::string& error,
+  vtkSmartPointer<vtkPolyData>* leaves = nullptr)
 {
   vtkSmartPointer<vtkPolyData> mesh;
   if (!treefiles::CheckInputFile(file, error))
@@ -798,6 +1013,10 @@ vtkSmartPointer<vtkPolyData> LoadMesh(const std::string& file,
   }
   if (EndsWithNoCase(file, ".vtp"))
   {
+    if (!CheckVtpStructure(file, error))
+    {
+      return nullptr;
+    }
     vtkNew<vtkXMLPolyDataReader> reader;
     errors.Watch(reader);
     reader->SetFileName(file.c_str());
@@ -807,7 +1026,7 @@ vtkSmartPointer<vtkPolyData> LoadMesh(const std::string& file,
   }
   else
   {
-    vtkSmartPointer<vtkAlgorithm> reader = NewTreeFileReader(file);
+    vtkSmartPointer<vtkAlgorithm> reader = NewTreeFileReader(file, SeparateQSMTrees);
     errors.Watch(reader);
     ownFaces = ownFaces && !IsQSMFile(file); // a QSM has no faces: its base mesh is drawn
     if (ownFaces)
@@ -820,8 +1039,16 @@ vtkSmartPointer<vtkPolyData> LoadMesh(const std::string& file,
       vtkNew<vtkTreeRemodeler> remodeler;
       errors.Watch(remodeler);
       remodeler->SetInputConnection(reader->GetOutputPort(0));
+      if (leaves && reader->GetNumberOfOutputPorts() > 1)
+      {
+        remodeler->SetLeavesConnection(reader->GetOutputPort(1));
+      }
       remodeler->Update();
       mesh = remodeler->GetOutput();
+      if (leaves)
+      {
+        *leaves = remodeler->GetLeavesOutput();
+      }
     }
   }
   if (!errors.Errors.empty() || !mesh || mesh->GetNumberOfCells() == 0)
@@ -844,6 +1071,60 @@ vtkSmartPointer<vtkPolyData> LoadMesh(const std::string& file,
     return nullptr;
   }
   return mesh;
+}
+
+/// The leaves to draw beside `mesh`: those the remodel of an .obj gave (`fromMesh`), or
+/// `--leaves L.vtp` (remodel --leaves output). Null with --no-leaves or without any. Leaves
+/// that cannot be posed (no bones: a hand-made file) are refused with an error on stderr,
+/// and the bark is drawn alone.
+vtkSmartPointer<vtkPolyData> LoadLeaves(Arguments& args,
+  const std::string& file,
+  vtkPolyData* fromMesh,
+  std::string& error)
+{
+  if (args.Options.count("--no-leaves"))
+  {
+    return nullptr;
+  }
+  vtkSmartPointer<vtkPolyData> leaves = fromMesh;
+  std::string source = file;
+  if (args.Options.count("--leaves"))
+  {
+    source = args.Options["--leaves"];
+    if (!treefiles::CheckInputFile(source, error) || !CheckVtpStructure(source, error))
+    {
+      return nullptr;
+    }
+    vtkNew<ErrorCollector> errors;
+    vtkNew<vtkXMLPolyDataReader> reader;
+    errors->Watch(reader);
+    reader->SetFileName(source.c_str());
+    reader->Update();
+    if (!errors->Errors.empty())
+    {
+      error = source + ": " + errors->Errors.front();
+      return nullptr;
+    }
+    leaves = reader->GetOutput();
+  }
+  if (!leaves || leaves->GetNumberOfCells() == 0)
+  {
+    return nullptr;
+  }
+  std::string why;
+  if (!treerender::LeavesArePoseable(leaves, why))
+  {
+    std::cerr << "tree-remodel: error: " << source << ": leaves refused: " << why
+              << "; drawing the bark only\n";
+    return nullptr;
+  }
+  return leaves;
+}
+
+std::vector<std::string> Joined(std::vector<std::string> a, const std::vector<std::string>& b)
+{
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
 }
 
 /// A tree OpenGL can draw in float: finite, between 1e-18 and 1e30 across, no farther than
@@ -887,14 +1168,17 @@ int Render(int argc, char* argv[])
   std::string error;
   if (!ParseArguments(argc,
         argv,
-        { "--distance", "--size", "--frames", "--image", "--time", "--wind" },
-        { "--static", "--json" },
+        Joined({ "--distance", "--size", "--frames", "--image", "--time", "--wind", "--leaves" },
+          treerender::MapperOptions),
+        Joined(
+          { "--static", "--json", "--separate-trees", "--no-leaves" }, treerender::MapperFlags),
         args,
         error) ||
     args.Positional.size() != 1)
   {
     return Fail(error.empty() ? std::string("render needs exactly one FILE\n") + Usage : error);
   }
+  SeparateQSMTrees = args.Options.count("--separate-trees") > 0;
   const std::string file = args.Positional[0];
   const bool isStatic = args.Options.count("--static") > 0;
   {
@@ -934,10 +1218,19 @@ int Render(int argc, char* argv[])
   // The mesh to draw: the remodelled base mesh, or with --static the file's own faces
   // (posed, --static needs the remodelled mesh: the file's faces have no weights).
   vtkNew<ErrorCollector> errors;
-  vtkSmartPointer<vtkPolyData> mesh = LoadMesh(file, isStatic && !animated, *errors, error);
+  vtkSmartPointer<vtkPolyData> remodelledLeaves;
+  const bool ownFaces = isStatic && !animated;
+  vtkSmartPointer<vtkPolyData> mesh =
+    LoadMesh(file, ownFaces, *errors, error, ownFaces ? nullptr : &remodelledLeaves);
   if (!mesh)
   {
     return FailAll(*errors, error, file);
+  }
+  vtkSmartPointer<vtkPolyData> leaves =
+    ownFaces ? nullptr : LoadLeaves(args, file, remodelledLeaves, error);
+  if (!error.empty())
+  {
+    return Fail(error);
   }
 
   treerender::Scene scene(width, height);
@@ -993,7 +1286,32 @@ int Render(int argc, char* argv[])
   {
     distance = 1.5 * diagonal;
   }
+  nlohmann::json parameters;
+  if (tessellation &&
+    !treerender::ApplyMapperOptions(
+      args.Options, true, tessellation, mesh, diagonal, parameters, error))
+  {
+    return Fail(error);
+  }
   treerender::PlaceCamera(scene.Renderer, centre, distance, treerender::TreeUpAxis(mesh));
+  // The leaves of twigs the mapper culls from this camera go with them.
+  treerender::LeafLayer leafLayer;
+  if (leaves && tessellation && tessellation->GetTessellation())
+  {
+    leaves = treerender::LeavesNotCulled(
+      leaves.GetPointer(), tessellation, scene.Renderer->GetActiveCamera()->GetPosition());
+  }
+  std::string leafTexture = "built-in";
+  if (leaves)
+  {
+    // An OBJ's own leaf material (map_Kd, map_d), else the built-in leaf.
+    vtkSmartPointer<vtkTexture> texture =
+      EndsWithNoCase(file, ".obj") ? treerender::LeafTextureFromObj(file, leafTexture) : nullptr;
+    leafTexture = texture ? leafTexture : "built-in";
+    leafLayer.Setup(leaves, animated, wind, true, texture);
+    leafLayer.SetTime(time);
+    scene.Renderer->AddActor(leafLayer.Actor);
+  }
   const double fps = treerender::TimeFrames(scene.Window, frames);
   if (!errors->Errors.empty())
   {
@@ -1005,8 +1323,10 @@ int Render(int argc, char* argv[])
   bool tessellated = false, posed = false;
   if (tessellation)
   {
-    primitives = static_cast<long long>(tessellation->GetLastPrimitivesGenerated());
     tessellated = tessellation->GetLastDrawTessellated();
+    // Untessellated (--no-tessellation, no OpenGL 4): the standard path drew the base mesh.
+    primitives = tessellated ? static_cast<long long>(tessellation->GetLastPrimitivesGenerated())
+                             : baseTriangles;
     posed = tessellation->GetLastDrawPosed();
     if (tessellated && primitives == 0)
     {
@@ -1041,6 +1361,10 @@ int Render(int argc, char* argv[])
     j["fps"] = fps;
     j["primitives"] = primitives;
     j["triangles_base"] = baseTriangles;
+    j["leaves"] = treerender::LeafCount(leaves);
+    j["leaf_triangles"] = leaves ? treerender::TriangleCount(leaves) : 0;
+    j["leaf_texture"] = leaves ? nlohmann::json(leafTexture) : nlohmann::json(nullptr);
+    j["parameters"] = parameters.is_null() ? nlohmann::json(nullptr) : parameters;
     // The time the animator actually posed at (the pipeline's request), not the option.
     j["time"] = animated ? nlohmann::json(animator->GetLastTime()) : nlohmann::json(nullptr);
     j["wind"] = animated ? nlohmann::json(wind) : nlohmann::json(nullptr);
@@ -1054,6 +1378,11 @@ int Render(int argc, char* argv[])
               << (posed ? ", posed" : "") << ": " << primitives << " primitives (" << baseTriangles
               << " base triangles), " << fps << " frames/s over " << frames
               << " frames at distance " << distance << " (bounds diagonal " << diagonal << ")";
+    if (leaves)
+    {
+      std::cout << ", " << treerender::LeafCount(leaves) << " leaves ("
+                << treerender::TriangleCount(leaves) << " triangles)";
+    }
     if (animated)
     {
       std::cout << ", time " << animator->GetLastTime() << " s, wind " << wind;
@@ -1069,14 +1398,16 @@ int Animate(int argc, char* argv[])
   std::string error;
   if (!ParseArguments(argc,
         argv,
-        { "--frames", "--out", "--fps", "--wind", "--distance", "--size" },
-        {},
+        Joined({ "--frames", "--out", "--fps", "--wind", "--distance", "--size", "--leaves" },
+          treerender::MapperOptions),
+        Joined({ "--separate-trees", "--no-leaves" }, treerender::MapperFlags),
         args,
         error) ||
     args.Positional.size() != 1)
   {
     return Fail(error.empty() ? std::string("animate needs exactly one FILE\n") + Usage : error);
   }
+  SeparateQSMTrees = args.Options.count("--separate-trees") > 0;
   const std::string file = args.Positional[0];
   int frames = 0, width = 400, height = 500;
   if (!args.Options.count("--frames") || !ParseCount(args.Options["--frames"], frames))
@@ -1110,10 +1441,16 @@ int Animate(int argc, char* argv[])
 
   // Everything that can fail on the input fails before DIR is touched.
   vtkNew<ErrorCollector> errors;
-  vtkSmartPointer<vtkPolyData> mesh = LoadMesh(file, false, *errors, error);
+  vtkSmartPointer<vtkPolyData> remodelledLeaves;
+  vtkSmartPointer<vtkPolyData> mesh = LoadMesh(file, false, *errors, error, &remodelledLeaves);
   if (!mesh)
   {
     return FailAll(*errors, error, file);
+  }
+  vtkSmartPointer<vtkPolyData> leaves = LoadLeaves(args, file, remodelledLeaves, error);
+  if (!error.empty())
+  {
+    return Fail(error);
   }
   vtkNew<vtkWindAnimator> animator;
   errors->Watch(animator);
@@ -1146,12 +1483,34 @@ int Animate(int argc, char* argv[])
   {
     distance = 1.5 * diagonal;
   }
+  nlohmann::json parameters;
+  if (!treerender::ApplyMapperOptions(
+        args.Options, true, mapper, mesh, diagonal, parameters, error))
+  {
+    return Fail(error);
+  }
   // Fixed: the tree moves, not the view.
   treerender::PlaceCamera(scene.Renderer, centre, distance, treerender::TreeUpAxis(mesh));
+  treerender::LeafLayer leafLayer;
+  if (leaves)
+  {
+    std::string note;
+    vtkSmartPointer<vtkTexture> texture =
+      EndsWithNoCase(file, ".obj") ? treerender::LeafTextureFromObj(file, note) : nullptr;
+    leafLayer.Setup(
+      treerender::LeavesNotCulled(
+        leaves.GetPointer(), mapper.GetPointer(), scene.Renderer->GetActiveCamera()->GetPosition()),
+      true,
+      wind,
+      true,
+      texture);
+    scene.Renderer->AddActor(leafLayer.Actor);
+  }
   const auto start = std::chrono::steady_clock::now();
   for (int i = 0; i < frames; ++i)
   {
     animator->UpdateTimeStep(i / fps);
+    leafLayer.SetTime(i / fps);
     scene.Renderer->ResetCameraClippingRange(); // posed twigs may leave the rest bounds
     scene.Window->Render();
     if (!errors->Errors.empty())
@@ -1179,6 +1538,184 @@ int Animate(int argc, char* argv[])
             << " s\n";
   return 0;
 }
+/// `export`: glTF 2.0 through vtkTreeGLTFWriter, written to a temporary and renamed.
+int Export(int argc, char* argv[])
+{
+  Arguments args;
+  std::string error;
+  if (!ParseArguments(argc,
+        argv,
+        { "--level", "--distance", "--wind", "--seconds", "--fps", "--max-joints" },
+        { "--loop", "--no-leaves" },
+        args,
+        error) ||
+    args.Positional.size() != 2)
+  {
+    return Fail(
+      error.empty() ? std::string("export needs FILE and OUT.glb (or OUT.gltf)\n") + Usage : error);
+  }
+  const std::string file = args.Positional[0];
+  const std::string out = args.Positional[1];
+  if (!EndsWithNoCase(out, ".glb") && !EndsWithNoCase(out, ".gltf"))
+  {
+    return Fail(out + ": the output must end in .glb (binary glTF) or .gltf");
+  }
+  const bool animate = args.Options.count("--wind") || args.Options.count("--seconds");
+  double wind = 1.0, seconds = 4.0, fps = 24.0, maxJoints = 0.0;
+  if (!ParseWind(args, wind, error))
+  {
+    return Fail(error);
+  }
+  if (args.Options.count("--seconds") &&
+    (!ParseNumber(args.Options["--seconds"], seconds) || seconds <= 0.0 || seconds > 3600.0))
+  {
+    return Fail(
+      "--seconds needs a duration from 0 to 3600, got '" + args.Options["--seconds"] + "'");
+  }
+  if (args.Options.count("--fps") &&
+    (!ParseNumber(args.Options["--fps"], fps) || fps < 0.01 || fps > 1000.0))
+  {
+    return Fail(
+      "--fps needs keyframes per second from 0.01 to 1000, got '" + args.Options["--fps"] + "'");
+  }
+  if (args.Options.count("--max-joints") &&
+    (!ParseNumber(args.Options["--max-joints"], maxJoints) || maxJoints < 1 ||
+      maxJoints != std::floor(maxJoints) || maxJoints > 65536))
+  {
+    return Fail("--max-joints needs a whole number from 1 to 65536, got '" +
+      args.Options["--max-joints"] + "'");
+  }
+  double level = 0.0, distance = 0.0;
+  if (args.Options.count("--level") && args.Options.count("--distance"))
+  {
+    return Fail("give --level or --distance, not both");
+  }
+  if (args.Options.count("--level") &&
+    (!ParseNumber(args.Options["--level"], level) || level < 1 || level > 64 ||
+      level != std::floor(level)))
+  {
+    return Fail(
+      "--level needs a tessellation level from 1 to 64, got '" + args.Options["--level"] + "'");
+  }
+  if (args.Options.count("--distance") &&
+    (!ParseNumber(args.Options["--distance"], distance) || distance <= 0.0))
+  {
+    return Fail("--distance needs a positive number, got '" + args.Options["--distance"] + "'");
+  }
+  treefiles::OutputSet outputs;
+  if (!outputs.Add(out, { file }, error))
+  {
+    return Fail(error);
+  }
+  const auto start = std::chrono::steady_clock::now();
+  vtkNew<ErrorCollector> errors;
+  vtkSmartPointer<vtkPolyData> mesh = LoadMesh(file, false, *errors, error);
+  if (!mesh)
+  {
+    return FailAll(*errors, error, file);
+  }
+  vtkIdType baseTriangles = mesh->GetNumberOfPolys();
+  if (level > 0.0 || distance > 0.0)
+  {
+    // The CPU refinement the GPU would draw: from render's camera at D, or with every face
+    // at its level for a maximum of N (the viewer at the tree's centre).
+    vtkNew<vtkTreeRefinement> refine;
+    errors->Watch(refine);
+    refine->SetInputData(mesh);
+    refine->SkinnedOutputOn();
+    double centre[3];
+    treerender::CentreAndDiagonal(mesh, centre);
+    if (level > 0.0)
+    {
+      refine->SetMaxTessellationLevel(level);
+      refine->SetCameraPosition(centre);
+    }
+    else
+    {
+      vtkNew<vtkRenderer> renderer;
+      treerender::PlaceCamera(renderer, centre, distance, treerender::TreeUpAxis(mesh));
+      refine->SetCameraPosition(renderer->GetActiveCamera()->GetPosition());
+    }
+    refine->Update();
+    if (!errors->Errors.empty() || refine->GetOutput()->GetNumberOfPolys() == 0)
+    {
+      return FailAll(*errors, file + ": nothing left to export after the refinement", file);
+    }
+    mesh = refine->GetOutput();
+  }
+  const std::string temporary = outputs.Temporary(out);
+  if (temporary.empty())
+  {
+    return Fail(
+      out + ": cannot create a file in " + treefiles::FolderOf(out) + ": " + std::strerror(errno));
+  }
+  vtkNew<vtkTreeGLTFWriter> writer;
+  errors->Watch(writer);
+  writer->SetInputData(mesh);
+  writer->SetFileName(temporary.c_str());
+  writer->SetBinary(EndsWithNoCase(out, ".glb") ? 1 : 0);
+  writer->SetMaxJoints(static_cast<int>(maxJoints));
+  if (animate)
+  {
+    writer->SetAnimationDuration(seconds);
+    writer->SetFramesPerSecond(fps);
+    writer->SetLoopAnimation(args.Options.count("--loop") > 0);
+    writer->GetWindAnimator()->SetWindStrength(wind);
+  }
+  if (writer->Write() != 1 || writer->GetErrorCode() != 0 || !errors->Errors.empty())
+  {
+    outputs.Abandon();
+    for (std::string& e : errors->Errors) // the user knows the output by its own name
+    {
+      for (auto at = e.find(temporary); at != std::string::npos; at = e.find(temporary))
+      {
+        e.replace(at, temporary.size(), out);
+      }
+    }
+    return FailAll(*errors, "cannot export " + file + " to " + out, file);
+  }
+  if (!outputs.Commit(error))
+  {
+    return Fail(error);
+  }
+  const double elapsed =
+    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  double bounds[6];
+  mesh->GetBounds(bounds);
+  const double size = std::sqrt((bounds[1] - bounds[0]) * (bounds[1] - bounds[0]) +
+    (bounds[3] - bounds[2]) * (bounds[3] - bounds[2]) +
+    (bounds[5] - bounds[4]) * (bounds[5] - bounds[4]));
+  std::cout << "file:       " << out << "\n"
+            << "triangles:  " << writer->GetNumberOfTriangles();
+  if (writer->GetNumberOfTriangles() != baseTriangles)
+  {
+    std::cout << " (refined from " << baseTriangles << ")";
+  }
+  std::cout << "\n"
+            << "vertices:   " << writer->GetNumberOfVertices() << "\n"
+            << "joints:     " << writer->GetNumberOfJoints() << "\n";
+  if (writer->GetNumberOfMergedBranches() > 0)
+  {
+    std::cout << "merged:     " << writer->GetNumberOfMergedBranches()
+              << " branches into their parents; largest vertex displacement "
+              << writer->GetMergeDisplacementRest() << " in the rest pose";
+    if (animate)
+    {
+      std::cout << ", " << writer->GetMergeDisplacementClip() << " over the clip ("
+                << (size > 0.0 ? writer->GetMergeDisplacementClip() / size : 0.0)
+                << " of the tree size)";
+    }
+    std::cout << "\n";
+  }
+  if (animate)
+  {
+    std::cout << "animation:  " << writer->GetNumberOfKeyframes() << " keyframes over " << seconds
+              << " s (wind " << wind << (args.Options.count("--loop") ? ", looped" : "") << ")\n";
+  }
+  std::cout << "bytes:      " << std::filesystem::file_size(out) << "\n"
+            << "seconds:    " << elapsed << "\n";
+  return 0;
+}
 } // namespace
 
 int main(int argc, char* argv[])
@@ -1204,6 +1741,10 @@ int main(int argc, char* argv[])
   if (command == "remodel")
   {
     return Remodel(argc, argv);
+  }
+  if (command == "export")
+  {
+    return Export(argc, argv);
   }
   if (command == "generate")
   {

@@ -6,11 +6,13 @@
 //
 // FILE is an Xfrog .obj or a QSM .csv/.txt (remodelled on start) or a .vtp from `tree-remodel
 // remodel
-// --mesh`; default: the bundled sample tree. A repeating timer advances
-// vtkWindAnimator's time with the wall clock and redraws. Keys:
+// --mesh`; default: the bundled sample tree. The leaves (an .obj's, or --leaves L.vtp from
+// `remodel --leaves`) are drawn posed by the same wind; --no-leaves leaves them out. A repeating
+// timer advances vtkWindAnimator's time with the wall clock and redraws. Keys:
 //   Up / w, Down / s   wind strength +/- 0.25
 //   + (=), -           maximum tessellation level +/- 1
 //   t                  tessellation on / off (off: the base mesh, posed on the CPU)
+//   l                  leaves on / off
 //   q / e              quit; the mouse moves the camera as usual
 // --frames N runs N timer steps and exits (0), printing the measured frames/s; each
 // --keys entry (a key name as above: Up, Down, w, s, plus, minus, t) is pressed at one
@@ -18,7 +20,9 @@
 // window or an interactor. --forest N plants N x N copies of the tree on a grid, each
 // turned and sized differently and swaying with its own gusts (its own animator seed
 // and mapper), so the level of detail and the culling differ from tree to tree.
-// --image writes the last frame as PNG.
+// --image writes the last frame as PNG. The mapper options of `tree-remodel render`
+// (--max-level, --max-distance, --start-distance, --cull LEVEL=D, --no-cull, --no-tessellation,
+// --displacement) apply to every tree's mapper, on top of the mapper's own defaults.
 
 #include "vtkActor.h"
 #include "vtkCallbackCommand.h"
@@ -46,6 +50,8 @@
 
 #include "TreeDataValidation.h"
 #include "TreeFileReader.h"
+#include "TreeLeafActor.h"
+#include "TreeMapperOptions.h"
 #include "TreeRenderTiming.h"
 #include "TreeWindowImage.h"
 
@@ -58,6 +64,7 @@
 #include <cstdlib>
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <set>
 #include <sstream>
@@ -71,13 +78,16 @@ using Clock = std::chrono::steady_clock;
 constexpr const char* Usage =
   "usage: tree-viewer [FILE] [--size WxH] [--distance D] [--wind S] [--forest N]\n"
   "                   [--frames N [--offscreen] [--keys K1,K2,...] [--image OUT.png] [--json]]\n"
-  "  keys: Up/w Down/s wind, +/- maximum tessellation level, t tessellation, q quit\n";
+  "                   [--leaves L.vtp | --no-leaves] [--max-level N] [--max-distance D]\n"
+  "                   [--start-distance D] [--cull LEVEL=D ...] [--no-cull] [--no-tessellation]\n"
+  "                   [--displacement S]   (D: world units or Nd bounding diagonals)\n"
+  "  keys: Up/w Down/s wind, +/- maximum tessellation level, t tessellation, l leaves, q quit\n";
 
 /// Whether the viewer uses `key` (a VTK key symbol).
 bool KnownKey(const std::string& key)
 {
   for (const char* k :
-    { "Up", "w", "Down", "s", "plus", "equal", "KP_Add", "minus", "KP_Subtract", "t" })
+    { "Up", "w", "Down", "s", "plus", "equal", "KP_Add", "minus", "KP_Subtract", "t", "l" })
   {
     if (key == k)
     {
@@ -95,6 +105,7 @@ struct Tree
   vtkNew<vtkTreeTessellationMapper> Mapper;
   vtkNew<vtkPolyDataMapper> BaseMapper;
   vtkNew<vtkActor> Actor;
+  treerender::LeafLayer Leaves; // posed on the CPU by the same seed's wind
 };
 
 /// The viewer's scene and state; Step() is one timer tick.
@@ -105,6 +116,9 @@ struct Viewer
   vtkNew<vtkRenderWindow> Window;
   vtkNew<vtkTextActor> Text;
   vtkPolyData* Mesh = nullptr;
+  vtkPolyData* LeafData = nullptr;         // null: no leaves
+  vtkSmartPointer<vtkTexture> LeafTexture; // the OBJ's leaf material; null: the built-in leaf
+  bool ShowLeaves = true;
   long long BaseTriangles = 0; // of one tree
   double Wind = 1.0;
   bool Tessellation = true;
@@ -165,6 +179,18 @@ struct Viewer
         actor->SetScale(size);
       }
       this->Renderer->AddActor(actor);
+      if (this->LeafData)
+      {
+        tree->Leaves.Setup(this->LeafData, true, this->Wind, true, this->LeafTexture);
+        tree->Leaves.Wind->SetSeed(tree->Animator->GetSeed());
+        tree->Leaves.Flutter->SetSeed(tree->Animator->GetSeed());
+        vtkActor* leaves = tree->Leaves.Actor;
+        leaves->SetOrigin(actor->GetOrigin());
+        leaves->SetPosition(actor->GetPosition());
+        leaves->SetOrientation(actor->GetOrientation());
+        leaves->SetScale(actor->GetScale());
+        this->Renderer->AddActor(leaves);
+      }
       this->Trees.push_back(std::move(tree));
     }
     this->Renderer->SetBackground(1.0, 1.0, 1.0);
@@ -212,8 +238,15 @@ struct Viewer
       // The standard path draws the rest pose, so off means the CPU-posed base mesh.
       this->Tessellation = !this->Tessellation;
     }
+    else if (key == "l")
+    {
+      this->ShowLeaves = !this->ShowLeaves;
+    }
     for (const auto& tree : this->Trees)
     {
+      tree->Leaves.Actor->SetVisibility(this->ShowLeaves && this->LeafData);
+      tree->Leaves.Wind->SetWindStrength(this->Wind);
+      tree->Leaves.Flutter->SetWindStrength(this->Wind);
       tree->Mapper->SetMaxTessellationLevel(level);
       tree->Actor->SetMapper(this->Tessellation ? static_cast<vtkMapper*>(tree->Mapper)
                                                 : static_cast<vtkMapper*>(tree->BaseMapper));
@@ -243,6 +276,10 @@ struct Viewer
                                               : static_cast<vtkAlgorithm*>(tree->Deformer);
       deformed.push_back(tree->Deformer->GetOutput()->GetMTime());
       last->UpdateTimeStep(time);
+      if (this->LeafData && this->ShowLeaves)
+      {
+        tree->Leaves.SetTime(time);
+      }
     }
     std::ostringstream text;
     text.setf(std::ios::fixed);
@@ -250,8 +287,9 @@ struct Viewer
     text << "fps " << this->SmoothedFps << "   wind " << std::setprecision(2) << this->Wind
          << "   max level " << std::setprecision(0)
          << this->FirstMapper()->GetMaxTessellationLevel() << "   tessellation "
-         << (this->Tessellation ? "on" : "off") << "   " << this->Primitives() << " primitives\n"
-         << "Up/Down wind, +/- level, t tessellation, q quit";
+         << (this->Tessellation ? "on" : "off") << "   " << this->Primitives() << " primitives   "
+         << this->LeavesDrawn() << " leaves\n"
+         << "Up/Down wind, +/- level, t tessellation, l leaves, q quit";
     this->Text->SetInput(text.str().c_str());
     this->Renderer->ResetCameraClippingRange(); // posed twigs may leave the rest bounds
     this->Window->Render();
@@ -266,6 +304,14 @@ struct Viewer
     this->PosedSteps += posed ? 1 : 0;
     this->Times.insert(this->Trees.front()->Animator->GetLastTime());
     ++this->Steps;
+  }
+
+  /// Leaves drawn in a frame, all trees.
+  long long LeavesDrawn() const
+  {
+    return this->ShowLeaves
+      ? treerender::LeafCount(this->LeafData) * static_cast<long long>(this->Trees.size())
+      : 0;
   }
 
   /// Triangles of the last frame, all trees: the GPU's counts, or the base meshes'.
@@ -308,6 +354,7 @@ public:
       case '+':
       case '=':
       case '-':
+      case 'l':
         return; // handled in OnKeyPress
       case 'q':
       case 'e':
@@ -348,7 +395,9 @@ void CollectError(vtkObject*, unsigned long, void* clientData, void* callData)
   static_cast<std::vector<std::string>*>(clientData)->push_back(text);
 }
 
-vtkSmartPointer<vtkPolyData> LoadMesh(const std::string& file, std::vector<std::string>& errors)
+vtkSmartPointer<vtkPolyData> LoadMesh(const std::string& file,
+  std::vector<std::string>& errors,
+  vtkSmartPointer<vtkPolyData>* leaves = nullptr)
 {
   vtkNew<vtkCallbackCommand> onError;
   onError->SetCallback(CollectError);
@@ -362,6 +411,11 @@ vtkSmartPointer<vtkPolyData> LoadMesh(const std::string& file, std::vector<std::
   }
   if (EndsWithNoCase(file, ".vtp"))
   {
+    if (!CheckVtpStructure(file, error))
+    {
+      errors.push_back(error);
+      return nullptr;
+    }
     vtkNew<vtkXMLPolyDataReader> reader;
     reader->AddObserver(vtkCommand::ErrorEvent, onError);
     reader->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, onError);
@@ -380,8 +434,16 @@ vtkSmartPointer<vtkPolyData> LoadMesh(const std::string& file, std::vector<std::
       a->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, onError);
     }
     remodeler->SetInputConnection(reader->GetOutputPort(0));
+    if (leaves && reader->GetNumberOfOutputPorts() > 1)
+    {
+      remodeler->SetLeavesConnection(reader->GetOutputPort(1));
+    }
     remodeler->Update();
     mesh = remodeler->GetOutput();
+    if (leaves)
+    {
+      *leaves = remodeler->GetLeavesOutput();
+    }
   }
   if (!errors.empty() || !mesh || mesh->GetNumberOfCells() == 0 ||
     !mesh->GetFieldData()->GetArray("FaceBones"))
@@ -422,7 +484,9 @@ int main(int argc, char* argv[])
   double distance = 0.0, wind = 1.0;
   int forest = 1;
   std::string image;
-  bool offscreen = false, json = false;
+  bool offscreen = false, json = false, noLeaves = false;
+  std::string leavesFile;
+  std::map<std::string, std::string> mapperOptions; // the CLI's, on the mapper's defaults
   std::vector<std::string> keys;
   for (int i = 1; i < argc; ++i)
   {
@@ -441,6 +505,27 @@ int main(int argc, char* argv[])
     else if (arg == "--json")
     {
       json = true;
+    }
+    else if (arg == "--no-leaves")
+    {
+      noLeaves = true;
+    }
+    else if (arg == "--leaves" && hasValue)
+    {
+      leavesFile = argv[++i];
+    }
+    else if (std::find(treerender::MapperOptions.begin(), treerender::MapperOptions.end(), arg) !=
+        treerender::MapperOptions.end() &&
+      hasValue)
+    {
+      const std::string value = argv[++i];
+      mapperOptions[arg] =
+        arg == "--cull" && mapperOptions.count(arg) ? mapperOptions[arg] + "," + value : value;
+    }
+    else if (std::find(treerender::MapperFlags.begin(), treerender::MapperFlags.end(), arg) !=
+      treerender::MapperFlags.end())
+    {
+      mapperOptions[arg] = "";
     }
     else if (arg == "--frames" && hasValue)
     {
@@ -517,7 +602,8 @@ int main(int argc, char* argv[])
   }
 
   std::vector<std::string> errors;
-  vtkSmartPointer<vtkPolyData> mesh = LoadMesh(file, errors);
+  vtkSmartPointer<vtkPolyData> leaves;
+  vtkSmartPointer<vtkPolyData> mesh = LoadMesh(file, errors, noLeaves ? nullptr : &leaves);
   if (!mesh)
   {
     for (const auto& e : errors)
@@ -529,9 +615,65 @@ int main(int argc, char* argv[])
     return 1;
   }
 
+  if (!noLeaves && !leavesFile.empty())
+  {
+    std::string error;
+    if (!treefiles::CheckInputFile(leavesFile, error) || !CheckVtpStructure(leavesFile, error))
+    {
+      return Fail(error);
+    }
+    vtkNew<vtkXMLPolyDataReader> reader;
+    reader->SetFileName(leavesFile.c_str());
+    reader->Update();
+    leaves = reader->GetOutput();
+  }
+  if (leaves && leaves->GetNumberOfCells() > 0)
+  {
+    std::string why;
+    if (!treerender::LeavesArePoseable(leaves, why))
+    {
+      std::cerr << "tree-viewer: error: " << (leavesFile.empty() ? file : leavesFile)
+                << ": leaves refused: " << why << "; drawing the bark only\n";
+      leaves = nullptr;
+    }
+  }
+  else
+  {
+    leaves = nullptr;
+  }
+
   Viewer viewer;
   viewer.Wind = wind;
+  viewer.LeafData = leaves;
+  std::string leafTexture;
+  if (leaves && EndsWithNoCase(file, ".obj"))
+  {
+    viewer.LeafTexture = treerender::LeafTextureFromObj(file, leafTexture);
+  }
   viewer.Build(mesh, width, height, distance, forest, offscreen);
+  // The mapper options apply to every tree's mapper; --no-tessellation starts with the
+  // CPU-posed base mesh, as the t key does.
+  nlohmann::json parameters;
+  {
+    double centre[3];
+    const double diagonal = treerender::CentreAndDiagonal(mesh, centre);
+    std::map<std::string, std::string> options = mapperOptions;
+    options.erase("--no-tessellation");
+    for (const auto& tree : viewer.Trees)
+    {
+      std::string error;
+      if (!treerender::ApplyMapperOptions(
+            options, false, tree->Mapper, mesh, diagonal, parameters, error))
+      {
+        return Fail(error);
+      }
+    }
+    if (mapperOptions.count("--no-tessellation"))
+    {
+      viewer.Key("t");
+      parameters["tessellation"] = false;
+    }
+  }
   for (const auto& key : keys)
   {
     if (!KnownKey(key)) // now, rather than unnoticed during the run
@@ -619,6 +761,8 @@ int main(int argc, char* argv[])
     j["primitives"] = viewer.Primitives();
     j["baseTriangles"] = viewer.BaseTriangles * static_cast<long long>(viewer.Trees.size());
     j["posedFrames"] = viewer.PosedSteps;
+    j["leaves"] = viewer.LeavesDrawn();
+    j["parameters"] = parameters;
     j["distinctTimes"] = viewer.Times.size();
     j["offscreen"] = offscreen;
     std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";

@@ -16,7 +16,9 @@
 #include "vtkSkeletonExtractor.h"
 #include "vtkSkinWeighter.h"
 #include "vtkStringArray.h"
+#include "vtkTreeRefinement.h"
 #include "vtkTreeRemodeler.h"
+#include "vtkWindAnimator.h"
 #include "vtkXfrogReader.h"
 
 #include <gtest/gtest.h>
@@ -200,6 +202,97 @@ TEST(TreeRemodeler, SameOutputAsTheStageByStageChain)
     EXPECT_EQ(remodeler->GetTrianglesPerBone(), chain.Wrapper->GetTrianglesPerBone());
     EXPECT_EQ(remodeler->GetWrapperWarnings(), chain.Wrapper->GetWarnings());
   }
+}
+
+TEST(TreeRemodeler, SeveralTreesCarryTheirTreeIdThroughTheChain)
+{
+  // A stand of 6 trees in one file (issue 12): every output says which tree each bone,
+  // branch, point and triangle belongs to, each tree is one closed surface, and the
+  // refinement and the wind take the data as they take one tree.
+  TreeGeneratorOptions options;
+  options.Seed = 5;
+  options.ChildrenPerBranch = { 4, 3 };
+  options.Trees = 6;
+  const GeneratedTree truth = GenerateTree(options);
+  const auto path = WriteTemporaryTree(truth, options, "remodeler-stand");
+  vtkNew<vtkXfrogReader> reader;
+  reader->SetFileName(path.c_str());
+  vtkNew<vtkTreeRemodeler> remodeler;
+  remodeler->SetInputConnection(reader->GetOutputPort(0));
+  ASSERT_EQ(UpdateQuietly(remodeler), 1);
+  vtkPolyData* skeleton = remodeler->GetSkeletonOutput();
+  vtkPolyData* mesh = remodeler->GetOutput();
+
+  // Branches: the truth's tree, by the trunk each tree grew from.
+  auto* names =
+    vtkStringArray::SafeDownCast(skeleton->GetFieldData()->GetAbstractArray("BranchName"));
+  vtkDataArray* branchTree = skeleton->GetFieldData()->GetArray("BranchTreeId");
+  ASSERT_TRUE(names && branchTree);
+  std::vector<int> truthOfTree(options.Trees, -1);
+  std::size_t wrong = 0;
+  for (vtkIdType b = 0; b < names->GetNumberOfValues(); ++b)
+  {
+    const auto it = std::find_if(truth.Branches.begin(),
+      truth.Branches.end(),
+      [&](const GroundTruthBranch& g) { return g.Name == names->GetValue(b); });
+    ASSERT_NE(it, truth.Branches.end()) << names->GetValue(b);
+    const int tree = static_cast<int>(branchTree->GetComponent(b, 0));
+    ASSERT_TRUE(tree >= 0 && tree < options.Trees);
+    wrong += truthOfTree[tree] >= 0 && truthOfTree[tree] != it->Tree ? 1 : 0;
+    truthOfTree[tree] = it->Tree;
+  }
+  EXPECT_EQ(wrong, 0u);
+  EXPECT_EQ(std::count(truthOfTree.begin(), truthOfTree.end(), -1), 0);
+
+  // Bones, points and triangles carry their branch's tree.
+  auto treeOfBranch = [&](vtkIdType b) { return branchTree->GetComponent(b, 0); };
+  auto expectTreeIds = [&](vtkDataArray* trees, vtkDataArray* branches, const char* what)
+  {
+    ASSERT_TRUE(trees && branches) << what;
+    ASSERT_EQ(trees->GetNumberOfTuples(), branches->GetNumberOfTuples()) << what;
+    std::size_t bad = 0;
+    for (vtkIdType i = 0; i < trees->GetNumberOfTuples(); ++i)
+    {
+      bad += trees->GetComponent(i, 0) ==
+          treeOfBranch(static_cast<vtkIdType>(branches->GetComponent(i, 0)))
+        ? 0
+        : 1;
+    }
+    EXPECT_EQ(bad, 0u) << what;
+  };
+  expectTreeIds(skeleton->GetCellData()->GetArray("TreeId"),
+    skeleton->GetCellData()->GetArray("BranchId"),
+    "skeleton bones");
+  expectTreeIds(mesh->GetCellData()->GetArray("TreeId"),
+    mesh->GetCellData()->GetArray("BranchId"),
+    "triangles");
+  expectTreeIds(
+    mesh->GetPointData()->GetArray("TreeId"), mesh->GetPointData()->GetArray("BranchId"), "points");
+  expectTreeIds(mesh->GetFieldData()->GetArray("BoneTree"),
+    mesh->GetFieldData()->GetArray("BoneBranch"),
+    "bone table");
+
+  // One closed surface per tree: 6 regions, each open only at its base ring.
+  EXPECT_EQ(CountRegions(mesh), options.Trees);
+  EXPECT_EQ(CountEdges(mesh, true, false), 4 * options.Trees);
+  EXPECT_EQ(CountEdges(mesh, false, true), 0);
+  EXPECT_EQ(mesh->GetFieldData()->GetArray("BaseRing")->GetNumberOfTuples(), 4 * options.Trees);
+
+  // Posed and refined: the tree ids follow the refined triangles to their base faces.
+  vtkNew<vtkWindAnimator> wind;
+  wind->SetInputConnection(remodeler->GetOutputPort(0));
+  wind->SetTime(1.5);
+  vtkNew<vtkTreeRefinement> refinement;
+  refinement->SetInputConnection(wind->GetOutputPort());
+  const double* bounds = mesh->GetBounds();
+  refinement->SetCameraPosition(bounds[1], bounds[3], bounds[5]);
+  ASSERT_EQ(UpdateQuietly(refinement), 1);
+  vtkPolyData* refined = refinement->GetOutput();
+  EXPECT_GT(refined->GetNumberOfCells(), mesh->GetNumberOfCells());
+  expectTreeIds(refined->GetCellData()->GetArray("TreeId"),
+    refined->GetCellData()->GetArray("BranchId"),
+    "refined triangles");
+  EXPECT_EQ(CountRegions(refined), options.Trees);
 }
 
 TEST(TreeRemodeler, ParametersReachTheirStages)

@@ -1,9 +1,11 @@
-# libFuzzer targets for the plain C++ cores (no VTK, no GL). Not part of the main
-# build: configure it on its own with clang (Debian: clang + libclang-rt-14-dev):
+# libFuzzer targets: the plain C++ cores (no VTK, no GL) and, with VTK found, the .vtp
+# path (fuzz_vtp, fuzz_vtp_xml: the filters compiled here again, instrumented, against
+# Debian's gcc-built VTK; libstdc++ on both sides). Not part of the main build: configure
+# it on its own with clang (Debian: clang + libclang-rt-14-dev):
 #   cmake -S Testing/Fuzz -B build-fuzz -DCMAKE_CXX_COMPILER=clang++
 #   cmake --build build-fuzz -j2
 #   build-fuzz/fuzz_reader -max_len=65536 Testing/Fuzz/corpus/reader
-# scripts/fuzz.sh runs all three on the committed corpus for a bounded time (CI).
+# scripts/fuzz.sh runs them on the committed corpus for a bounded time (CI).
 cmake_minimum_required(VERSION 3.16)
 project(TreeRemodelFuzz CXX)
 set(CMAKE_CXX_STANDARD 17)
@@ -45,3 +47,63 @@ add_executable(make_fuzz_seeds make_fuzz_seeds.cxx ${core}/TreeGenerator.cxx
   ${core}/QSMGenerator.cxx)
 target_include_directories(make_fuzz_seeds PRIVATE "${core}")
 target_link_libraries(make_fuzz_seeds PRIVATE glm::glm nlohmann_json::nlohmann_json)
+
+# The .vtp fuzzers (FuzzTreeVtp.h): the filters and the mapper's module, instrumented.
+option(TREEREMODEL_FUZZ_VTK "Build the .vtp fuzzers (needs libvtk9-dev)" ON)
+if (TREEREMODEL_FUZZ_VTK)
+  enable_language(C) # Debian's VTK config looks for MPI::MPI_C
+  find_package(MPI COMPONENTS C)
+  find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel CommonExecutionModel
+    CommonSystem IOXML RenderingCore RenderingOpenGL2)
+  find_package(OpenGL REQUIRED)
+  set(filters "${CMAKE_CURRENT_SOURCE_DIR}/../../Filters")
+  set(rendering "${CMAKE_CURRENT_SOURCE_DIR}/../../Rendering")
+  # What vtk_module_add_module would generate: static here, nothing to export.
+  set(generated "${CMAKE_CURRENT_BINARY_DIR}/generated")
+  foreach (module IN ITEMS Filters Rendering)
+    string(TOUPPER "TREEREMODEL${module}" macro)
+    file(WRITE "${generated}/TreeRemodel${module}Module.h.in"
+      "#pragma once\n#define ${macro}_EXPORT\n#define ${macro}_NO_EXPORT\n")
+    configure_file("${generated}/TreeRemodel${module}Module.h.in"
+      "${generated}/TreeRemodel${module}Module.h" COPYONLY)
+  endforeach ()
+  if (NOT COMMAND vtk_encode_string)
+    include(vtkEncodeString)
+  endif ()
+  set(shader_sources)
+  foreach (stage IN ITEMS VS TCS TES)
+    vtk_encode_string(INPUT "${rendering}/glsl/vtkTreeTessellation${stage}.glsl"
+      HEADER_OUTPUT header SOURCE_OUTPUT source)
+    list(APPEND shader_sources "${source}")
+  endforeach ()
+  # Every core and filter source (the filters change often; a static library links only
+  # what the fuzzers reach), the cores FuzzCore already holds left out.
+  file(GLOB core_sources CONFIGURE_DEPENDS "${core}/*.cxx")
+  get_target_property(fuzz_core_sources FuzzCore SOURCES)
+  foreach (source IN LISTS fuzz_core_sources)
+    get_filename_component(name "${source}" NAME)
+    list(FILTER core_sources EXCLUDE REGEX "/${name}$")
+  endforeach ()
+  list(FILTER core_sources EXCLUDE REGEX "/SkinExport\\.cxx$")
+  add_library(FuzzCoreVtk STATIC ${core_sources})
+  target_link_libraries(FuzzCoreVtk PUBLIC FuzzCore PRIVATE OpenMeshCore)
+  file(GLOB filter_sources CONFIGURE_DEPENDS "${filters}/*.cxx")
+  # The glTF writer (tinygltf, on Core/SkinExport) reads no .vtp and is the slowest to compile.
+  list(FILTER filter_sources EXCLUDE REGEX "/vtkTreeGLTFWriter\\.cxx$")
+  add_library(FuzzFilters STATIC ${filter_sources}
+    ${rendering}/vtkTreeTessellationMapper.cxx ${rendering}/vtkTreeTessellationProgram.cxx
+    ${shader_sources})
+  target_include_directories(FuzzFilters PUBLIC "${filters}" "${rendering}" "${generated}"
+    "${CMAKE_CURRENT_BINARY_DIR}")
+  target_link_libraries(FuzzFilters PUBLIC FuzzCoreVtk VTK::CommonCore VTK::CommonDataModel
+    VTK::CommonExecutionModel VTK::CommonSystem VTK::IOXML VTK::RenderingCore
+    VTK::RenderingOpenGL2 VTK::glew OpenGL::GL)
+  target_compile_definitions(FuzzFilters PUBLIC TREEREMODEL_FUZZ_MAPPER=1)
+  foreach (target IN ITEMS fuzz_vtp fuzz_vtp_xml)
+    add_executable(${target} ${target}.cxx)
+    target_link_libraries(${target} PRIVATE FuzzFilters)
+    target_link_options(${target} PRIVATE -fsanitize=fuzzer)
+  endforeach ()
+  add_executable(make_vtp_seeds make_vtp_seeds.cxx)
+  target_link_libraries(make_vtp_seeds PRIVATE FuzzFilters)
+endif ()

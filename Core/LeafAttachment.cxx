@@ -1,0 +1,370 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "LeafAttachment.h"
+
+#include <glm/geometric.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace treeremodel
+{
+
+glm::dvec3 ClosestPointOnSegment(const glm::dvec3& a,
+  const glm::dvec3& b,
+  const glm::dvec3& p,
+  double& t)
+{
+  const glm::dvec3 d = b - a;
+  const double dd = glm::dot(d, d);
+  t = dd > 0.0 ? std::clamp(glm::dot(p - a, d) / dd, 0.0, 1.0) : 0.0;
+  return a + t * d;
+}
+
+namespace
+{
+struct Closest
+{
+  int Bone = -1;
+  double Distance2 = std::numeric_limits<double>::infinity();
+  double Parameter = 0.0;
+  glm::dvec3 Point{ 0.0 };
+};
+
+/// The closest (bone, point) to any of `points` among `bones`.
+template<typename Bones>
+Closest ClosestBone(const LeafAttachmentInput& in,
+  const std::vector<std::int64_t>& points,
+  const Bones& bones)
+{
+  Closest best;
+  for (const int bone : bones)
+  {
+    const auto b = static_cast<std::size_t>(bone);
+    for (const std::int64_t p : points)
+    {
+      double t = 0.0;
+      const glm::dvec3& x = in.Points[static_cast<std::size_t>(p)];
+      const glm::dvec3 c = ClosestPointOnSegment(in.BoneStart[b], in.BoneEnd[b], x, t);
+      const glm::dvec3 e = c - x;
+      const double d2 = glm::dot(e, e);
+      if (d2 < best.Distance2)
+      {
+        best = { bone, d2, t, c };
+      }
+    }
+  }
+  return best;
+}
+} // namespace
+
+LeafAttachmentResult AttachLeaves(const LeafAttachmentInput& in)
+{
+  LeafAttachmentResult out;
+  const std::size_t numBones = in.BoneStart.size();
+  if (numBones == 0)
+  {
+    out.Error = "the tree has no bones (BoneStart is empty): leaves cannot be attached";
+    return out;
+  }
+  if (in.BoneEnd.size() != numBones || in.BoneBranch.size() != numBones ||
+    in.BoneParent.size() != numBones || (!in.BoneTree.empty() && in.BoneTree.size() != numBones))
+  {
+    out.Error = "the bone table's arrays (BoneStart, BoneEnd, BoneBranch, BoneParent, "
+                "BoneTree) differ in length";
+    return out;
+  }
+  const std::size_t numFaces = in.FaceLeaf.size();
+  if (in.FaceOffsets.size() != numFaces + 1 || in.FaceSourceBranch.size() != numFaces)
+  {
+    out.Error = "the leaves' face arrays (offsets, LeafId, BranchId) differ in length";
+    return out;
+  }
+  int numLeaves = 0;
+  for (std::size_t f = 0; f < numFaces; ++f)
+  {
+    const std::int64_t begin = in.FaceOffsets[f], end = in.FaceOffsets[f + 1];
+    if (begin < 0 || end < begin || end > static_cast<std::int64_t>(in.FaceConnectivity.size()))
+    {
+      out.Error = "leaf face " + std::to_string(f) + " has a bad offset";
+      return out;
+    }
+    if (in.FaceLeaf[f] < 0)
+    {
+      out.Error = "leaf face " + std::to_string(f) + " has a negative LeafId";
+      return out;
+    }
+    numLeaves = std::max(numLeaves, in.FaceLeaf[f] + 1);
+  }
+  for (const std::int64_t p : in.FaceConnectivity)
+  {
+    if (p < 0 || p >= static_cast<std::int64_t>(in.Points.size()))
+    {
+      out.Error = "a leaf face refers to point " + std::to_string(p) + " (the leaves have " +
+        std::to_string(in.Points.size()) + " points)";
+      return out;
+    }
+  }
+
+  // Bones per skeleton branch, so a leaf searches only its own branch.
+  int numBranches = 0;
+  for (const int b : in.BoneBranch)
+  {
+    numBranches = std::max(numBranches, b + 1);
+  }
+  std::vector<std::vector<int>> branchBones(static_cast<std::size_t>(numBranches));
+  for (std::size_t b = 0; b < numBones; ++b)
+  {
+    if (in.BoneBranch[b] >= 0)
+    {
+      branchBones[static_cast<std::size_t>(in.BoneBranch[b])].push_back(static_cast<int>(b));
+    }
+  }
+  std::vector<int> allBones(numBones);
+  for (std::size_t b = 0; b < numBones; ++b)
+  {
+    allBones[b] = static_cast<int>(b);
+  }
+
+  // Faces and points of each leaf.
+  std::vector<std::vector<std::int64_t>> leafPoints(static_cast<std::size_t>(numLeaves));
+  std::vector<std::vector<std::size_t>> leafFaces(static_cast<std::size_t>(numLeaves));
+  for (std::size_t f = 0; f < numFaces; ++f)
+  {
+    const auto leaf = static_cast<std::size_t>(in.FaceLeaf[f]);
+    leafFaces[leaf].push_back(f);
+    for (std::int64_t k = in.FaceOffsets[f]; k < in.FaceOffsets[f + 1]; ++k)
+    {
+      leafPoints[leaf].push_back(in.FaceConnectivity[static_cast<std::size_t>(k)]);
+    }
+  }
+
+  out.Leaves.resize(static_cast<std::size_t>(numLeaves));
+  out.PointBoneIds.assign(4 * in.Points.size(), -1);
+  out.PointBoneWeights.assign(4 * in.Points.size(), 0.0f);
+  out.PointTCoords.assign(2 * in.Points.size(), 0.0f);
+  std::vector<char> assigned(in.Points.size(), 0);
+  for (std::size_t l = 0; l < leafPoints.size(); ++l)
+  {
+    std::vector<std::int64_t>& points = leafPoints[l];
+    if (points.empty())
+    {
+      continue;
+    }
+    std::sort(points.begin(), points.end());
+    points.erase(std::unique(points.begin(), points.end()), points.end());
+    LeafAttachmentResult::Leaf& leaf = out.Leaves[l];
+
+    // The leaf's branch: the first of its faces' that the skeleton knows.
+    int branch = -1;
+    for (const std::size_t f : leafFaces[l])
+    {
+      const int source = in.FaceSourceBranch[f];
+      if (source >= 0 && source < static_cast<int>(in.SourceBranchToBranch.size()))
+      {
+        const int b = in.SourceBranchToBranch[static_cast<std::size_t>(source)];
+        if (b >= 0 && b < numBranches && !branchBones[static_cast<std::size_t>(b)].empty())
+        {
+          branch = b;
+          break;
+        }
+      }
+    }
+    leaf.BranchKnown = branch >= 0;
+    const Closest c = leaf.BranchKnown
+      ? ClosestBone(in, points, branchBones[static_cast<std::size_t>(branch)])
+      : ClosestBone(in, points, allBones);
+    if (!leaf.BranchKnown)
+    {
+      ++out.UnknownBranchLeaves;
+    }
+    leaf.Bone = c.Bone;
+    leaf.Parameter = c.Parameter;
+    leaf.AttachPoint = c.Point;
+    const auto bone = static_cast<std::size_t>(c.Bone);
+    leaf.Branch = in.BoneBranch[bone];
+    leaf.Tree = in.BoneTree.empty() ? 0 : in.BoneTree[bone];
+
+    // On a joint of its branch: blended across it.
+    const double tol = in.JointTolerance;
+    if (c.Parameter <= tol)
+    {
+      const int parent = in.BoneParent[bone];
+      if (parent >= 0 && parent < static_cast<int>(numBones) &&
+        in.BoneBranch[static_cast<std::size_t>(parent)] == leaf.Branch)
+      {
+        leaf.OtherBone = parent;
+        leaf.Parameter = 0.0;
+        leaf.AttachPoint = in.BoneStart[bone];
+      }
+    }
+    else if (c.Parameter >= 1.0 - tol && leaf.Branch >= 0)
+    {
+      for (const int next : branchBones[static_cast<std::size_t>(leaf.Branch)])
+      {
+        if (in.BoneParent[static_cast<std::size_t>(next)] == c.Bone)
+        {
+          leaf.OtherBone = next;
+          leaf.Parameter = 1.0;
+          leaf.AttachPoint = in.BoneEnd[bone];
+          break;
+        }
+      }
+    }
+
+    // Size and normal.
+    glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-lo);
+    for (const std::int64_t p : points)
+    {
+      lo = glm::min(lo, in.Points[static_cast<std::size_t>(p)]);
+      hi = glm::max(hi, in.Points[static_cast<std::size_t>(p)]);
+    }
+    // Size: the largest distance between two of its vertices (rotation invariant); the
+    // bounding-box diagonal for a piece too large to compare all pairs.
+    leaf.Size = 0.0;
+    if (points.size() <= 256)
+    {
+      for (std::size_t a = 0; a < points.size(); ++a)
+      {
+        for (std::size_t b = a + 1; b < points.size(); ++b)
+        {
+          leaf.Size = std::max(leaf.Size,
+            glm::distance(in.Points[static_cast<std::size_t>(points[a])],
+              in.Points[static_cast<std::size_t>(points[b])]));
+        }
+      }
+    }
+    else
+    {
+      leaf.Size = glm::length(hi - lo);
+    }
+    glm::dvec3 normal(0.0);
+    for (const std::size_t f : leafFaces[l])
+    {
+      const std::int64_t begin = in.FaceOffsets[f], end = in.FaceOffsets[f + 1];
+      for (std::int64_t k = begin; k < end; ++k)
+      {
+        const std::int64_t k1 = k + 1 < end ? k + 1 : begin;
+        const glm::dvec3& a =
+          in.Points[static_cast<std::size_t>(in.FaceConnectivity[static_cast<std::size_t>(k)])];
+        const glm::dvec3& b =
+          in.Points[static_cast<std::size_t>(in.FaceConnectivity[static_cast<std::size_t>(k1)])];
+        normal += glm::cross(a, b); // Newell: twice the area vector, summed over edges
+      }
+    }
+    const double n = glm::length(normal);
+    leaf.Normal = n > 0.0 && std::isfinite(n) ? normal / n : glm::dvec3(0.0);
+
+    // Texture frame: along the leaf from the attach point, across it in its plane.
+    glm::dvec3 centroid(0.0);
+    for (const std::int64_t p : points)
+    {
+      centroid += in.Points[static_cast<std::size_t>(p)];
+    }
+    centroid /= static_cast<double>(points.size());
+    glm::dvec3 along = centroid - leaf.AttachPoint;
+    along -= glm::dot(along, leaf.Normal) * leaf.Normal;
+    if (!(glm::length(along) > 0.0))
+    {
+      along = hi - lo;
+    }
+    along = glm::length(along) > 0.0 ? glm::normalize(along) : glm::dvec3(0, 1, 0);
+    const glm::dvec3 across = glm::cross(leaf.Normal, along);
+    leaf.Across = across;
+    double vMin = std::numeric_limits<double>::infinity(), vMax = -vMin;
+    double uMin = vMin, uMax = vMax;
+    for (const std::int64_t p : points)
+    {
+      const glm::dvec3 d = in.Points[static_cast<std::size_t>(p)] - leaf.AttachPoint;
+      vMin = std::min(vMin, glm::dot(d, along));
+      vMax = std::max(vMax, glm::dot(d, along));
+      uMin = std::min(uMin, glm::dot(d, across));
+      uMax = std::max(uMax, glm::dot(d, across));
+    }
+
+    for (const std::int64_t p : points)
+    {
+      const auto i = static_cast<std::size_t>(p);
+      if (assigned[i])
+      {
+        continue; // a point two leaves share stays with the first
+      }
+      assigned[i] = 1;
+      const glm::dvec3 d = in.Points[i] - leaf.AttachPoint;
+      out.PointTCoords[2 * i] =
+        static_cast<float>(uMax > uMin ? (glm::dot(d, across) - uMin) / (uMax - uMin) : 0.5);
+      out.PointTCoords[2 * i + 1] =
+        static_cast<float>(vMax > vMin ? (glm::dot(d, along) - vMin) / (vMax - vMin) : 0.5);
+      out.PointBoneIds[4 * i] = leaf.Bone;
+      out.PointBoneWeights[4 * i] = leaf.OtherBone >= 0 ? 0.5f : 1.0f;
+      if (leaf.OtherBone >= 0)
+      {
+        out.PointBoneIds[4 * i + 1] = leaf.OtherBone;
+        out.PointBoneWeights[4 * i + 1] = 0.5f;
+      }
+    }
+  }
+  if (out.UnknownBranchLeaves > 0)
+  {
+    out.Warnings.push_back(std::to_string(out.UnknownBranchLeaves) +
+      " leaves sit on no branch the skeleton holds: each is attached to the nearest bone");
+  }
+  out.Ok = true;
+  return out;
+}
+
+namespace
+{
+/// The flutter angle of `leaf` at `time`.
+double FlutterAngle(int leaf, double time, double strength, const LeafFlutterOptions& options)
+{
+  // splitmix64 of (seed, leaf): a phase in [0, 2 pi)
+  std::uint64_t x =
+    (static_cast<std::uint64_t>(options.Seed) << 32) ^ static_cast<std::uint32_t>(leaf);
+  x += 0x9e3779b97f4a7c15ull;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  x ^= x >> 31;
+  const double phase = 6.283185307179586 * static_cast<double>(x >> 11) * 0x1.0p-53;
+  const double amplitude = std::min(1.0, options.Amplitude * std::max(strength, 0.0));
+  return amplitude * std::sin(6.283185307179586 * options.Frequency * time + phase);
+}
+
+/// Rodrigues' rotation of v about the unit axis k by angle a.
+glm::dvec3 Turn(const glm::dvec3& v, const glm::dvec3& k, double a)
+{
+  const double c = std::cos(a), s = std::sin(a);
+  return v * c + glm::cross(k, v) * s + k * glm::dot(k, v) * (1.0 - c);
+}
+} // namespace
+
+glm::dvec3 FlutterPoint(const glm::dvec3& point,
+  int leaf,
+  const glm::dvec3& pivot,
+  const glm::dvec3& axis,
+  double time,
+  double strength,
+  const LeafFlutterOptions& options)
+{
+  if (glm::dot(axis, axis) == 0.0)
+  {
+    return point;
+  }
+  return pivot + Turn(point - pivot, axis, FlutterAngle(leaf, time, strength, options));
+}
+
+glm::dvec3 FlutterDirection(const glm::dvec3& direction,
+  int leaf,
+  const glm::dvec3& axis,
+  double time,
+  double strength,
+  const LeafFlutterOptions& options)
+{
+  if (glm::dot(axis, axis) == 0.0)
+  {
+    return direction;
+  }
+  return Turn(direction, axis, FlutterAngle(leaf, time, strength, options));
+}
+
+} // namespace treeremodel

@@ -1,0 +1,410 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The leaves beside the bark, for `tree-remodel render`/`animate` and `tree-viewer`:
+// vtkLeafAttacher's output (vtkTreeRemodeler's port 2, or a `remodel --leaves` .vtp),
+// posed by the bark's poses (their own vtkWindAnimator, the same seed and strength as the
+// bark's, so the same BonePose) with each leaf's own flutter (vtkLeafFlutter), skinned on the GPU
+// by vtkTreeLeafMapper (or on the CPU by vtkSkinDeformer into vtkPolyDataMapper), with a built-in
+// alpha-tested leaf texture and two-sided lighting, in the opaque pass (correct depth against the
+// bark).
+#ifndef TreeLeafActor_h
+#define TreeLeafActor_h
+
+#include "vtkActor.h"
+#include "vtkCellArray.h"
+#include "vtkCellData.h"
+#include "vtkDataArray.h"
+#include "vtkFieldData.h"
+#include "vtkImageData.h"
+#include "vtkImageReader2.h"
+#include "vtkImageReader2Factory.h"
+#include "vtkLeafFlutter.h"
+#include "vtkNew.h"
+#include "vtkPointData.h"
+#include "vtkPolyData.h"
+#include "vtkPolyDataMapper.h"
+#include "vtkProperty.h"
+#include "vtkShaderProperty.h"
+#include "vtkSkinDeformer.h"
+#include "vtkSmartPointer.h"
+#include "vtkTexture.h"
+#include "vtkTreeLeafMapper.h"
+#include "vtkUnsignedCharArray.h"
+#include "vtkWindAnimator.h"
+
+#include "TreeDataValidation.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <fstream>
+#include <string>
+#include <vector>
+
+namespace treerender
+{
+/// A leaf, 64 x 128 RGBA: v runs from the stalk (0) to the tip (1), u across. Green with
+/// a lighter midrib; alpha 255 inside the outline (a short stalk, then a pointed
+/// ellipse), 0 outside.
+inline vtkSmartPointer<vtkTexture> BuiltInLeafTexture()
+{
+  const int w = 64, h = 128;
+  vtkNew<vtkImageData> image;
+  image->SetDimensions(w, h, 1);
+  vtkNew<vtkUnsignedCharArray> rgba;
+  rgba->SetNumberOfComponents(4);
+  rgba->SetNumberOfTuples(w * h);
+  for (int j = 0; j < h; ++j)
+  {
+    const double v = (j + 0.5) / h;
+    const double blade = v < 0.08 ? 0.0 : (v - 0.08) / 0.92;
+    const double half =
+      v < 0.08 ? 0.035 : 0.48 * std::pow(std::sin(3.14159265358979 * blade), 0.75);
+    for (int i = 0; i < w; ++i)
+    {
+      const double u = (i + 0.5) / w - 0.5;
+      const bool inside = std::fabs(u) < half;
+      const double rib = std::exp(-std::pow(u / 0.03, 2.0)) * (v < 0.95 ? 1.0 : 0.0);
+      const double shade = 0.85 + 0.15 * std::cos(12.0 * blade) * (std::fabs(u) / (half + 1e-9));
+      unsigned char* px = rgba->GetPointer(4 * (j * w + i));
+      px[0] = static_cast<unsigned char>(std::min(255.0, (70 + 60 * rib) * shade));
+      px[1] = static_cast<unsigned char>(std::min(255.0, (135 + 50 * rib) * shade));
+      px[2] = static_cast<unsigned char>(std::min(255.0, (45 + 30 * rib) * shade));
+      px[3] = inside ? 255 : 0;
+    }
+  }
+  image->GetPointData()->SetScalars(rgba);
+  auto texture = vtkSmartPointer<vtkTexture>::New();
+  texture->SetInputData(image);
+  texture->InterpolateOn();
+  texture->RepeatOff();
+  texture->EdgeClampOn();
+  return texture;
+}
+
+/// The leaf texture an OBJ names: the material of its leaf groups (the first `usemtl` under a
+/// group or object whose name holds leaf, needle, flower, blossom, frond or foliage), looked
+/// up in its `mtllib` files beside it: `map_Kd` (colour, with its own alpha if it has one) and
+/// `map_d` (alpha, its first channel; same size as map_Kd). Null, with `note` saying why, when
+/// there is none or it cannot be read; the built-in leaf is used then. The OBJ's own leaf
+/// texture coordinates are not kept by the reader: the image is laid on vtkLeafAttacher's
+/// (v from the stalk to the tip, u across), as leaf images usually are drawn.
+inline vtkSmartPointer<vtkTexture> LeafTextureFromObj(const std::string& objFile, std::string& note)
+{
+  auto lower = [](std::string text)
+  {
+    std::transform(text.begin(),
+      text.end(),
+      text.begin(),
+      [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return text;
+  };
+  auto isLeafGroup = [&](const std::string& name)
+  {
+    const std::string n = lower(name);
+    for (const char* pattern :
+      { "leaf", "leaves", "needle", "flower", "blossom", "frond", "foliage" })
+    {
+      if (n.find(pattern) != std::string::npos)
+      {
+        return true;
+      }
+    }
+    return false;
+  };
+  auto rest = [](const std::string& line, std::size_t from)
+  {
+    std::string value = line.substr(std::min(from, line.size()));
+    value.erase(0, value.find_first_not_of(" \t"));
+    while (!value.empty() && (value.back() == '\r' || value.back() == ' ' || value.back() == '\t'))
+    {
+      value.pop_back();
+    }
+    return value;
+  };
+  const std::string folder = objFile.find('/') == std::string::npos
+    ? std::string(".")
+    : objFile.substr(0, objFile.rfind('/'));
+  std::ifstream obj(objFile);
+  std::vector<std::string> libraries;
+  std::string group, material;
+  for (std::string line; material.empty() && std::getline(obj, line);)
+  {
+    if (line.rfind("mtllib ", 0) == 0)
+    {
+      libraries.push_back(rest(line, 7));
+    }
+    else if (line.rfind("g ", 0) == 0 || line.rfind("o ", 0) == 0)
+    {
+      group = rest(line, 2);
+    }
+    else if (line.rfind("usemtl ", 0) == 0 && isLeafGroup(group))
+    {
+      material = rest(line, 7);
+    }
+  }
+  if (material.empty())
+  {
+    note = "no leaf material";
+    return nullptr;
+  }
+  std::string colourFile, alphaFile, libraryFolder;
+  for (const std::string& library : libraries)
+  {
+    const std::string path = library.front() == '/' ? library : folder + "/" + library;
+    std::ifstream mtl(path);
+    bool current = false;
+    for (std::string line; std::getline(mtl, line);)
+    {
+      line = rest(line, 0);
+      if (line.rfind("newmtl ", 0) == 0)
+      {
+        current = rest(line, 7) == material;
+      }
+      else if (current && (line.rfind("map_Kd ", 0) == 0 || line.rfind("map_d ", 0) == 0))
+      {
+        // Options (-bm 1 ...) come first: the file is the last word.
+        const std::string file = line.substr(line.find_last_of(" \t") + 1);
+        const std::string full = file.front() == '/'
+          ? file
+          : (path.find('/') == std::string::npos ? std::string(".")
+                                                 : path.substr(0, path.rfind('/'))) +
+            "/" + file;
+        (line[4] == 'K' ? colourFile : alphaFile) = full;
+      }
+    }
+  }
+  if (colourFile.empty() && alphaFile.empty())
+  {
+    note = "material '" + material + "' has no map_Kd or map_d";
+    return nullptr;
+  }
+  auto read = [&](const std::string& file) -> vtkSmartPointer<vtkImageData>
+  {
+    vtkSmartPointer<vtkImageReader2> reader =
+      vtk::TakeSmartPointer(vtkImageReader2Factory::CreateImageReader2(file.c_str()));
+    if (!reader)
+    {
+      return nullptr;
+    }
+    reader->SetFileName(file.c_str());
+    reader->Update();
+    vtkImageData* image = reader->GetOutput();
+    vtkDataArray* scalars = image->GetPointData()->GetScalars();
+    if (!scalars || image->GetNumberOfPoints() == 0)
+    {
+      return nullptr;
+    }
+    auto copy = vtkSmartPointer<vtkImageData>::New();
+    copy->DeepCopy(image);
+    return copy;
+  };
+  vtkSmartPointer<vtkImageData> colour = colourFile.empty() ? nullptr : read(colourFile);
+  vtkSmartPointer<vtkImageData> alpha = alphaFile.empty() ? nullptr : read(alphaFile);
+  if ((!colourFile.empty() && !colour) || (!alphaFile.empty() && !alpha))
+  {
+    note = "cannot read " + (!colourFile.empty() && !colour ? colourFile : alphaFile);
+    return nullptr;
+  }
+  vtkImageData* shape = colour ? colour.Get() : alpha.Get();
+  int dims[3];
+  shape->GetDimensions(dims);
+  if (colour && alpha)
+  {
+    int other[3];
+    alpha->GetDimensions(other);
+    if (other[0] != dims[0] || other[1] != dims[1])
+    {
+      note = "map_d " + alphaFile + " is not the size of map_Kd " + colourFile;
+      return nullptr;
+    }
+  }
+  // RGBA, 8 bits: the colour's channels (grey repeated; white without map_Kd), the alpha
+  // from map_d, else the colour's own, else opaque.
+  const vtkIdType n = static_cast<vtkIdType>(dims[0]) * dims[1];
+  vtkNew<vtkUnsignedCharArray> rgba;
+  rgba->SetNumberOfComponents(4);
+  rgba->SetNumberOfTuples(n);
+  vtkDataArray* c = colour ? colour->GetPointData()->GetScalars() : nullptr;
+  vtkDataArray* a = alpha ? alpha->GetPointData()->GetScalars() : nullptr;
+  const double cScale = c && c->GetDataTypeMax() > 255.0 ? 255.0 / c->GetDataTypeMax() : 1.0;
+  const double aScale = a && a->GetDataTypeMax() > 255.0 ? 255.0 / a->GetDataTypeMax() : 1.0;
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    unsigned char* px = rgba->GetPointer(4 * i);
+    const int cc = c ? c->GetNumberOfComponents() : 0;
+    for (int k = 0; k < 3; ++k)
+    {
+      px[k] = static_cast<unsigned char>(
+        c ? std::clamp(c->GetComponent(i, cc >= 3 ? k : 0) * cScale, 0.0, 255.0) : 255.0);
+    }
+    px[3] = static_cast<unsigned char>(a ? std::clamp(a->GetComponent(i, 0) * aScale, 0.0, 255.0)
+        : (cc == 4 || cc == 2) ? std::clamp(c->GetComponent(i, cc - 1) * cScale, 0.0, 255.0)
+                               : 255.0);
+  }
+  vtkNew<vtkImageData> image;
+  image->SetDimensions(dims[0], dims[1], 1);
+  image->GetPointData()->SetScalars(rgba);
+  auto texture = vtkSmartPointer<vtkTexture>::New();
+  texture->SetInputData(image);
+  texture->InterpolateOn();
+  texture->EdgeClampOn();
+  note = colourFile.empty() ? alphaFile : colourFile;
+  return texture;
+}
+
+/// Leaves a .vtp or the remodeler gave: point BoneIds/BoneWeights and the bone table,
+/// checked as the bark is. False with the reason otherwise.
+inline bool LeavesArePoseable(vtkPolyData* leaves, std::string& error)
+{
+  if (!leaves->GetPointData()->GetArray("BoneIds") ||
+    !leaves->GetPointData()->GetArray("BoneWeights") ||
+    !leaves->GetFieldData()->GetArray("BoneStart"))
+  {
+    error = "leaves without bones (no point BoneIds/BoneWeights or field BoneStart: not "
+            "remodel --leaves output)";
+    return false;
+  }
+  return treeremodel::ValidateRemodelledTree(leaves,
+    treeremodel::TreePoints | treeremodel::TreePointBones | treeremodel::TreeNormals |
+      treeremodel::TreeBoneHierarchy,
+    error);
+}
+
+/// Distinct leaves (LeafIds) of an attached leaf set.
+inline long long LeafCount(vtkPolyData* leaves)
+{
+  vtkDataArray* ids = leaves ? leaves->GetCellData()->GetArray("LeafId") : nullptr;
+  if (!ids)
+  {
+    return 0;
+  }
+  std::vector<long long> values(static_cast<std::size_t>(ids->GetNumberOfTuples()));
+  for (vtkIdType c = 0; c < ids->GetNumberOfTuples(); ++c)
+  {
+    values[static_cast<std::size_t>(c)] = static_cast<long long>(ids->GetComponent(c, 0));
+  }
+  std::sort(values.begin(), values.end());
+  return static_cast<long long>(std::unique(values.begin(), values.end()) - values.begin());
+}
+
+/// The leaves whose bone's level the tessellation mapper would not cull, seen from `eye`
+/// (world units, rest pose): a leaf goes with its twig. The distance is the eye's to the
+/// leaf's attach point; the mapper measures each face's, so a leaf can go a little before
+/// or after the last face of its twig. `leaves` itself when nothing is culled.
+template<typename Mapper>
+vtkSmartPointer<vtkPolyData> LeavesNotCulled(vtkPolyData* leaves,
+  Mapper* mapper,
+  const double eye[3])
+{
+  vtkDataArray* bone = leaves->GetCellData()->GetArray("LeafBone");
+  vtkDataArray* attach = leaves->GetCellData()->GetArray("LeafAttachPoint");
+  vtkDataArray* level = leaves->GetFieldData()->GetArray("BoneLevel");
+  if (!bone || !attach || !level)
+  {
+    return leaves;
+  }
+  vtkNew<vtkCellArray> polys;
+  std::vector<vtkIdType> kept;
+  for (vtkIdType c = 0; c < leaves->GetNumberOfCells(); ++c)
+  {
+    const auto b = static_cast<vtkIdType>(bone->GetComponent(c, 0));
+    const double cull = b >= 0 && b < level->GetNumberOfTuples()
+      ? mapper->GetLevelCullDistance(static_cast<int>(level->GetComponent(b, 0)))
+      : 0.0;
+    double a[3];
+    attach->GetTuple(c, a);
+    const double d = std::sqrt((a[0] - eye[0]) * (a[0] - eye[0]) +
+      (a[1] - eye[1]) * (a[1] - eye[1]) + (a[2] - eye[2]) * (a[2] - eye[2]));
+    if (cull <= 0.0 || d <= cull)
+    {
+      kept.push_back(c);
+    }
+  }
+  if (kept.size() == static_cast<std::size_t>(leaves->GetNumberOfCells()))
+  {
+    return leaves;
+  }
+  auto out = vtkSmartPointer<vtkPolyData>::New();
+  out->SetPoints(leaves->GetPoints());
+  out->GetPointData()->ShallowCopy(leaves->GetPointData());
+  out->GetFieldData()->ShallowCopy(leaves->GetFieldData());
+  vtkCellData* in = leaves->GetCellData();
+  out->GetCellData()->CopyAllocate(in, static_cast<vtkIdType>(kept.size()));
+  for (const vtkIdType c : kept)
+  {
+    vtkIdType n = 0;
+    const vtkIdType* pts = nullptr;
+    leaves->GetPolys()->GetCellAtId(c, n, pts);
+    const vtkIdType id = polys->InsertNextCell(n, pts);
+    out->GetCellData()->CopyData(in, c, id);
+  }
+  out->SetPolys(polys);
+  return out;
+}
+
+struct LeafLayer
+{
+  vtkNew<vtkWindAnimator> Wind;
+  vtkNew<vtkLeafFlutter> Flutter; // each leaf's own turn, before the bones' pose
+  vtkNew<vtkSkinDeformer> Pose;   // the CPU path only
+  vtkSmartPointer<vtkPolyDataMapper> Mapper;
+  vtkNew<vtkActor> Actor;
+  bool Animated = false;
+  bool Gpu = true;
+
+  /// Draws `leaves`, posed by the wind at `strength` when `animated`: skinned on the GPU
+  /// (vtkTreeLeafMapper), or with `gpu` false on the CPU (vtkSkinDeformer). `texture`:
+  /// the leaf image (LeafTextureFromObj), null for the built-in leaf.
+  void Setup(vtkPolyData* leaves,
+    bool animated,
+    double strength,
+    bool gpu = true,
+    vtkTexture* texture = nullptr)
+  {
+    this->Animated = animated;
+    this->Gpu = gpu;
+    this->Mapper = gpu
+      ? vtkSmartPointer<vtkPolyDataMapper>(vtkSmartPointer<vtkTreeLeafMapper>::New())
+      : vtkSmartPointer<vtkPolyDataMapper>::New();
+    if (animated)
+    {
+      this->Wind->SetInputData(leaves);
+      this->Wind->SetWindStrength(strength);
+      this->Flutter->SetInputConnection(this->Wind->GetOutputPort());
+      this->Flutter->SetWindStrength(strength);
+      this->Pose->SetInputConnection(this->Flutter->GetOutputPort());
+      this->Mapper->SetInputConnection(
+        gpu ? this->Flutter->GetOutputPort() : this->Pose->GetOutputPort());
+    }
+    else
+    {
+      this->Mapper->SetInputData(leaves);
+    }
+    this->Mapper->ScalarVisibilityOff();
+    this->Actor->SetMapper(this->Mapper);
+    this->Actor->SetTexture(texture ? texture : BuiltInLeafTexture().Get());
+    this->Actor->ForceOpaqueOn(); // alpha-tested below: the opaque pass, with depth
+    vtkProperty* p = this->Actor->GetProperty();
+    p->SetColor(1.0, 1.0, 1.0); // the texture's colour
+    p->SetAmbient(0.25);
+    p->SetDiffuse(0.8);
+    p->SetSpecular(0.05);
+    p->BackfaceCullingOff();
+    this->Actor->GetShaderProperty()->AddFragmentShaderReplacement("//VTK::TCoord::Impl",
+      true,
+      "//VTK::TCoord::Impl\n  if (gl_FragData[0].a < 0.5) { discard; }\n",
+      false);
+  }
+
+  /// Poses the leaves at `seconds` (as the bark's animator is asked).
+  void SetTime(double seconds)
+  {
+    if (this->Animated)
+    {
+      (this->Gpu ? static_cast<vtkAlgorithm*>(this->Flutter) : this->Pose)->UpdateTimeStep(seconds);
+    }
+  }
+};
+} // namespace treerender
+
+#endif
