@@ -1,5 +1,5 @@
 # Benchmarks beside their baselines (see docs/benchmarks.md for figures).
-add_executable(treeremodel-bench treeremodel-bench.cxx)
+add_executable(treeremodel-bench treeremodel-bench.cxx surface-bench.cxx SurfaceQuality.cxx)
 target_include_directories(treeremodel-bench PRIVATE
   "${PROJECT_SOURCE_DIR}/Examples/tree-remodel") # TreeRenderTiming.h, TreeWindowImage.h: the CLI's
 target_compile_definitions(treeremodel-bench PRIVATE

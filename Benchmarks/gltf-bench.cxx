@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// treeremodel-gltf-bench MESH.vtp OUTDIR [MAX_JOINTS [SECONDS]]: the glTF export of a
-// remodelled tree (vtkTreeGLTFWriter, skinned, optionally with a wind clip) beside VTK's own
+// treeremodel-gltf-bench MESH.vtp OUTDIR [MAX_JOINTS [SECONDS [LEAVES.vtp]]]: the glTF export
+// of a remodelled tree (vtkTreeGLTFWriter, skinned, optionally with a wind clip, and with
+// LEAVES.vtp from `remodel --leaves` also with and without its leaves) beside VTK's own
 // vtkGLTFExporter on the same mesh (no skin, no animation): seconds, bytes, bytes per triangle.
 #include "vtkActor.h"
 #include "vtkGLTFExporter.h"
@@ -12,6 +13,7 @@
 #include "vtkTreeGLTFWriter.h"
 #include "vtkXMLPolyDataReader.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -37,7 +39,8 @@ int main(int argc, char* argv[])
 {
   if (argc < 3)
   {
-    std::cerr << "usage: treeremodel-gltf-bench MESH.vtp OUTDIR [MAX_JOINTS [SECONDS]]\n";
+    std::cerr
+      << "usage: treeremodel-gltf-bench MESH.vtp OUTDIR [MAX_JOINTS [SECONDS [LEAVES.vtp]]]\n";
     return 2;
   }
   const std::string out = argv[2];
@@ -68,6 +71,28 @@ int main(int argc, char* argv[])
             << writer->GetNumberOfJoints() << " joints, " << writer->GetNumberOfKeyframes()
             << " keyframes, merge displacement over the clip "
             << writer->GetMergeDisplacementClip() / mesh->GetLength() << " of the tree size\n";
+
+  if (argc > 5)
+  {
+    // The same write with the leaves as a second primitive.
+    vtkNew<vtkXMLPolyDataReader> leafReader;
+    leafReader->SetFileName(argv[5]);
+    leafReader->Update();
+    start = std::chrono::steady_clock::now();
+    const std::string leafy = out + "/tree-leaves.glb";
+    writer->SetFileName(leafy.c_str());
+    writer->SetLeavesData(leafReader->GetOutput());
+    if (writer->Write() != 1 || writer->GetErrorCode() != 0)
+    {
+      return 1;
+    }
+    std::cout << "with leaves:       " << Since(start) << " s, " << Size(leafy) << " bytes, "
+              << writer->GetNumberOfLeafTriangles() << " leaf triangles, "
+              << writer->GetNumberOfLeafVertices() << " leaf vertices, "
+              << static_cast<double>(Size(leafy) - Size(glb)) /
+        std::max<vtkIdType>(1, writer->GetNumberOfLeafTriangles())
+              << " bytes/leaf triangle\n";
+  }
 
   start = std::chrono::steady_clock::now();
   vtkNew<vtkPolyDataMapper> mapper;

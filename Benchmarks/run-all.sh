@@ -22,3 +22,5 @@ echo "## QSM cylinder tables (issue 13)"
 qsm=()
 [ -f ../shared/data/qsm-simpleforest.csv ] && qsm=(--qsm ../shared/data/qsm-simpleforest.csv)
 "$bench" qsm --dir "$dir" "${qsm[@]}" 2>/dev/null
+echo "## close-up surface quality (issue 20)"
+"$bench" surface --dir "$dir"

@@ -35,7 +35,9 @@
 #include "vtkContextScene.h"
 #include "vtkContextView.h"
 #include "vtkDelimitedTextReader.h"
+#include "vtkDemandDrivenPipeline.h"
 #include "vtkDoubleArray.h"
+#include "vtkExecutive.h"
 #include "vtkFieldData.h"
 #include "vtkFloatArray.h"
 #include "vtkIdList.h"
@@ -322,10 +324,15 @@ int BenchSkeleton(const std::string& dir)
   }
   return 0;
 }
-/// Times of one remodel, measured in one child process.
+/// Times of one remodel, measured in one child process, with each stage's system time and
+/// minor faults (fresh pages touched: what makes a stage slow on a freshly started machine,
+/// issue 19) and the peak resident memory of the whole run.
 struct RemodelTimes
 {
   double Read = 0.0, Extract = 0.0, Wrap = 0.0, Weigh = 0.0;
+  double System[4] = { 0.0, 0.0, 0.0, 0.0 }; ///< read, extract, wrap, weigh
+  long Faults[4] = { 0, 0, 0, 0 };
+  double PeakMiB = 0.0;
   long Bones = 0, Triangles = 0;
 };
 
@@ -335,32 +342,50 @@ RemodelTimes TimeRemodel(const std::string& path)
     [&]
     {
       RemodelTimes t;
-      auto lap = [last = Clock::now()]() mutable
+      auto usage = []
+      {
+        rusage u{};
+        getrusage(RUSAGE_SELF, &u);
+        return u;
+      };
+      // Seconds since the previous lap; the stage's system time and faults into slot `stage`.
+      auto lap = [&t, &usage, last = Clock::now(), before = usage()](int stage) mutable
       {
         const auto now = Clock::now();
+        const rusage u = usage();
         const double s = std::chrono::duration<double>(now - last).count();
+        if (stage >= 0)
+        {
+          t.System[stage] = (u.ru_stime.tv_sec - before.ru_stime.tv_sec) +
+            1e-6 * (u.ru_stime.tv_usec - before.ru_stime.tv_usec);
+          t.Faults[stage] = u.ru_minflt - before.ru_minflt;
+        }
         last = now;
+        before = u;
         return s;
       };
       vtkNew<vtkXfrogReader> reader;
       reader->SetFileName(path.c_str());
       vtkNew<vtkSkeletonExtractor> extractor;
       extractor->SetInputConnection(reader->GetOutputPort());
+      // As the CLI: the reader's mesh goes once the skeleton is built.
+      vtkDemandDrivenPipeline::SafeDownCast(reader->GetExecutive())->SetReleaseDataFlag(0, 1);
       vtkNew<vtkBranchWrapper> wrapper;
       wrapper->SetInputConnection(extractor->GetOutputPort());
       vtkNew<vtkSkinWeighter> weighter;
       weighter->SetInputConnection(wrapper->GetOutputPort());
-      lap();
+      lap(-1);
       reader->Update();
-      t.Read = lap();
+      t.Read = lap(0);
       extractor->Update();
-      t.Extract = lap();
+      t.Extract = lap(1);
       wrapper->Update();
-      t.Wrap = lap();
+      t.Wrap = lap(2);
       weighter->Update();
-      t.Weigh = lap();
+      t.Weigh = lap(3);
       t.Bones = extractor->GetOutput()->GetNumberOfCells();
       t.Triangles = weighter->GetOutput()->GetNumberOfCells();
+      t.PeakMiB = usage().ru_maxrss / 1024.0;
       return t;
     });
 }
@@ -378,6 +403,13 @@ int BenchWrap(const std::string& dir)
     "ns/bone",
     "vtkOBJReader",
     "ratio");
+  struct Row
+  {
+    std::size_t Target;
+    double FileMiB;
+    RemodelTimes Best;
+  };
+  std::vector<Row> rows;
   for (const std::size_t target : { 1000u, 10000u, 100000u })
   {
     const std::string path = TreeFile(dir, target, 4);
@@ -405,8 +437,27 @@ int BenchWrap(const std::string& dir)
       1e9 * (best.Wrap + best.Weigh) / best.Bones,
       obj.Seconds,
       obj.Seconds / whole);
+    rows.push_back({ target, FileMiB(path), best });
   }
   std::printf("ratio = vtkOBJReader read time / whole remodel (read + extract + wrap + weigh)\n");
+  std::printf("\nthe same runs: system s / minor faults per stage, peak resident memory\n");
+  std::printf("%-9s %18s %18s %18s %18s %10s %8s\n",
+    "branches",
+    "read",
+    "extract",
+    "wrap",
+    "weigh",
+    "peak MiB",
+    "x file");
+  for (const Row& row : rows)
+  {
+    std::printf("%-9zu", row.Target);
+    for (int stage = 0; stage < 4; ++stage)
+    {
+      std::printf(" %7.3f / %8ld", row.Best.System[stage], row.Best.Faults[stage]);
+    }
+    std::printf(" %10.0f %7.1fx\n", row.Best.PeakMiB, row.Best.PeakMiB / row.FileMiB);
+  }
   return 0;
 }
 
@@ -441,10 +492,15 @@ int BenchWrite(std::size_t branches, const std::string& dir)
       };
       auto seconds = [](const timeval& a, const timeval& b)
       { return (b.tv_sec - a.tv_sec) + 1e-6 * (b.tv_usec - a.tv_usec); };
+      // The CLI's pipeline: the skeleton first, then the reader's mesh is released before
+      // the remodeler wraps the skeleton.
       vtkNew<vtkXfrogReader> reader;
       reader->SetFileName(path.c_str());
+      vtkNew<vtkSkeletonExtractor> extractor;
+      extractor->SetInputConnection(reader->GetOutputPort());
+      vtkDemandDrivenPipeline::SafeDownCast(reader->GetExecutive())->SetReleaseDataFlag(0, 1);
       vtkNew<vtkTreeRemodeler> remodeler;
-      remodeler->SetInputConnection(reader->GetOutputPort());
+      remodeler->SetInputConnection(extractor->GetOutputPort());
       rusage u0 = usage();
       auto start = Clock::now();
       remodeler->Update();
@@ -1147,6 +1203,9 @@ int BenchQSM(const std::string& dir, const std::string& file)
   return 0;
 }
 
+// Benchmarks/surface-bench.cxx (issue 20).
+int BenchSurface(const std::string& sampleTree, const std::string& dir);
+
 int main(int argc, char* argv[])
 {
   if (argc < 2)
@@ -1155,6 +1214,7 @@ int main(int argc, char* argv[])
                  "       treeremodel-bench qsm [--dir D] [--qsm FILE.csv]\n"
                  "       treeremodel-bench write [--branches N] [--dir D]\n"
                  "       treeremodel-bench pages\n"
+                 "       treeremodel-bench surface [--obj FILE] [--dir D]\n"
                  "       treeremodel-bench table1 [--frames N] [--size WxH] [--obj FILE] "
                  "[--plot OUT.png] [--defaults]\n"
                  "       treeremodel-bench animation [--frames N] [--size WxH] [--obj FILE] "
@@ -1239,6 +1299,10 @@ int main(int argc, char* argv[])
   if (what == "wrap")
   {
     return BenchWrap(dir);
+  }
+  if (what == "surface")
+  {
+    return BenchSurface(obj, dir);
   }
   if (what == "write")
   {

@@ -31,7 +31,7 @@ class ManifoldChecker
 public:
   ~ManifoldChecker() { this->Stop(); }
 
-  void Start(const std::vector<std::array<std::int32_t, 3>>& triangles, bool threaded)
+  void Start(const LargeVector<std::array<std::int32_t, 3>>& triangles, bool threaded)
   {
     this->Triangles = &triangles;
     if (threaded)
@@ -141,7 +141,7 @@ private:
     return true;
   }
 
-  const std::vector<std::array<std::int32_t, 3>>* Triangles = nullptr;
+  const LargeVector<std::array<std::int32_t, 3>>* Triangles = nullptr;
   std::thread Thread;
   std::mutex Mutex;
   std::condition_variable Wake;

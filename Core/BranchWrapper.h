@@ -65,12 +65,14 @@
  * quad: half the calls), so the wrapper never waits for it on two cores. All arrays are
  * reserved to an upper bound first (they never move while the checker reads them). The
  * result is flat arrays in the VTK layouts (influences as 8 int32 + 8 float slots per point,
- * no per-point allocations), ready to become a vtkPolyData with one memcpy each;
- * BranchWrapperOptions::Generated lets the caller copy them while the checker finishes.
+ * no per-point allocations). All but the points are LargeVectors, so vtkBranchWrapper hands
+ * their buffers to VTK arrays (release()) instead of copying them: no second copy of the mesh
+ * in memory and no fresh pages touched for it (issue 19).
  */
 #ifndef treeremodel_BranchWrapper_h
 #define treeremodel_BranchWrapper_h
 
+#include "LargeAllocation.h"
 #include "Skeleton.h"
 
 #include <glm/vec2.hpp>
@@ -110,25 +112,25 @@ struct WrappedMesh
 {
   std::vector<glm::dvec3> Points;
   /// Counter-clockwise seen from outside; laid out as a flat connectivity array (3 ids each).
-  std::vector<std::array<std::int32_t, 3>> Triangles;
+  LargeVector<std::array<std::int32_t, 3>> Triangles;
   // Per point:
-  std::vector<glm::vec2> TextureCoords;  ///< u around the branch (0..1), v along (arc / width)
-  std::vector<std::int32_t> PointBranch; ///< branch whose ring created the point
-  std::vector<std::int32_t> PointJoint;  ///< joint index within that branch (-1: knuckle/apex)
+  LargeVector<glm::vec2> TextureCoords;  ///< u around the branch (0..1), v along (arc / width)
+  LargeVector<std::int32_t> PointBranch; ///< branch whose ring created the point
+  LargeVector<std::int32_t> PointJoint;  ///< joint index within that branch (-1: knuckle/apex)
   /// Construction-time influences, before normalisation (SkinWeights normalises):
   /// 0.5 + 0.5 for the two bones at a joint, 1.0 at a branch end, accumulated where
   /// a vertex is shared by a parent's knuckle and a child's first ring, plus 0.5 of each bone
   /// that drives no ring of its own (see Influences above). In insertion order, padded with
   /// bone -1 / weight 0; a bone may appear twice (SkinWeights sums). Weights are multiples of
   /// 0.5, exact in float.
-  std::vector<std::array<std::int32_t, MaxPointInfluences>> PointInfluenceBones;
-  std::vector<std::array<float, MaxPointInfluences>> PointInfluenceWeights;
+  LargeVector<std::array<std::int32_t, MaxPointInfluences>> PointInfluenceBones;
+  LargeVector<std::array<float, MaxPointInfluences>> PointInfluenceWeights;
   /// Vertices that were offered more than MaxPointInfluences influences (the strongest kept).
   std::size_t OverfullVertices = 0;
   // Per triangle:
-  std::vector<std::int32_t> TriangleBranch;
-  std::vector<std::int32_t> TriangleLevel;
-  std::vector<double> TriangleArea;
+  LargeVector<std::int32_t> TriangleBranch;
+  LargeVector<std::int32_t> TriangleLevel;
+  LargeVector<double> TriangleArea;
   // Per branch:
   /// The child's first ring: the four ids of the hole left in its parent's knuckle,
   /// counter-clockwise about the hole's outward normal (-1s for the trunk).

@@ -25,6 +25,7 @@
 #include <new>
 #include <type_traits>
 #include <utility>
+#include <vector>
 
 namespace treeremodel
 {
@@ -143,6 +144,11 @@ public:
     this->reserve(n);
     this->Size = n;
   }
+  void assign(std::size_t n, const T& value)
+  {
+    this->clear();
+    this->resize(n, value);
+  }
   void clear() noexcept { this->Size = 0; }
   void push_back(const T& value)
   {
@@ -154,6 +160,12 @@ public:
       return;
     }
     this->Data[this->Size++] = value;
+  }
+  template<typename... Args>
+  T& emplace_back(Args&&... args)
+  {
+    this->push_back(T(std::forward<Args>(args)...));
+    return this->back();
   }
   /// Appends [first, last), which must not point into this array.
   void insert(const T* pos, const T* first, const T* last)
@@ -183,6 +195,9 @@ public:
     this->Size = this->Capacity = 0;
     return p;
   }
+
+  /// A std::vector copy, for code written for one (tests, small meshes).
+  operator std::vector<T>() const { return std::vector<T>(this->begin(), this->end()); }
 
   friend bool operator==(const LargeVector& a, const LargeVector& b)
   {

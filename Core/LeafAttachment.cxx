@@ -121,10 +121,14 @@ LeafAttachmentResult AttachLeaves(const LeafAttachmentInput& in)
     }
   }
   std::vector<int> allBones(numBones);
+  glm::dvec3 treeLo(std::numeric_limits<double>::infinity()), treeHi(-treeLo);
   for (std::size_t b = 0; b < numBones; ++b)
   {
     allBones[b] = static_cast<int>(b);
+    treeLo = glm::min(treeLo, glm::min(in.BoneStart[b], in.BoneEnd[b]));
+    treeHi = glm::max(treeHi, glm::max(in.BoneStart[b], in.BoneEnd[b]));
   }
+  const double treeDiagonal = numBones > 0 ? glm::length(treeHi - treeLo) : 0.0;
 
   // Faces and points of each leaf.
   std::vector<std::vector<std::int64_t>> leafPoints(static_cast<std::size_t>(numLeaves));
@@ -171,12 +175,32 @@ LeafAttachmentResult AttachLeaves(const LeafAttachmentInput& in)
       }
     }
     leaf.BranchKnown = branch >= 0;
-    const Closest c = leaf.BranchKnown
+    Closest c = leaf.BranchKnown
       ? ClosestBone(in, points, branchBones[static_cast<std::size_t>(branch)])
       : ClosestBone(in, points, allBones);
     if (!leaf.BranchKnown)
     {
       ++out.UnknownBranchLeaves;
+    }
+    // A leaf with no branch near it (a stray card, whose reader branch is only the least far
+    // one): hung on the nearest bone of the whole tree, and counted for a warning. A leaf near
+    // some other branch but read as on its own keeps its own.
+    glm::dvec3 leafLo(std::numeric_limits<double>::infinity()), leafHi(-leafLo);
+    for (const std::int64_t p : points)
+    {
+      leafLo = glm::min(leafLo, in.Points[static_cast<std::size_t>(p)]);
+      leafHi = glm::max(leafHi, in.Points[static_cast<std::size_t>(p)]);
+    }
+    const double farLimit = std::max(5.0 * glm::length(leafHi - leafLo), 0.05 * treeDiagonal);
+    if (std::sqrt(c.Distance2) > farLimit)
+    {
+      const Closest nearest = leaf.BranchKnown ? ClosestBone(in, points, allBones) : c;
+      if (std::sqrt(nearest.Distance2) > farLimit)
+      {
+        c = nearest;
+        ++out.FarLeaves;
+        out.FarthestLeafGap = std::max(out.FarthestLeafGap, std::sqrt(c.Distance2));
+      }
     }
     leaf.Bone = c.Bone;
     leaf.Parameter = c.Parameter;
@@ -304,6 +328,12 @@ LeafAttachmentResult AttachLeaves(const LeafAttachmentInput& in)
       }
     }
   }
+  if (out.FarLeaves > 0)
+  {
+    out.Warnings.push_back(std::to_string(out.FarLeaves) +
+      " leaves sit far from every branch (the farthest " + std::to_string(out.FarthestLeafGap) +
+      " from a bone): each is attached to the nearest bone");
+  }
   if (out.UnknownBranchLeaves > 0)
   {
     out.Warnings.push_back(std::to_string(out.UnknownBranchLeaves) +
@@ -365,6 +395,45 @@ glm::dvec3 FlutterDirection(const glm::dvec3& direction,
     return direction;
   }
   return Turn(direction, axis, FlutterAngle(leaf, time, strength, options));
+}
+
+//------------------------------------------------------------------------------
+double LeafRank(long long leafId)
+{
+  const double golden = 0.61803398874989484820;
+  const double x = static_cast<double>(leafId + 1) * golden;
+  return x - std::floor(x);
+}
+
+double LeafKeptFraction(double distance, const LeafThinningOptions& options)
+{
+  if (!(options.StartDistance > 0.0) || !(distance > options.StartDistance))
+  {
+    return 1.0;
+  }
+  const double minimum = std::clamp(options.MinimumFraction, 1e-6, 1.0);
+  return std::clamp(
+    std::pow(options.StartDistance / distance, std::max(0.0, options.Exponent)), minimum, 1.0);
+}
+
+double LeafCardScale(double rank, double distance, const LeafThinningOptions& options)
+{
+  const double f = LeafKeptFraction(distance, options);
+  const double w = std::max(1e-6, options.FadeWidth);
+  const double a = f, b = f * (1.0 + w);
+  // The mean squared fade over ranks 0..1 (the fade is 1 to a, linear to 0 at b).
+  double meanSquare = 1.0;
+  if (b <= 1.0)
+  {
+    meanSquare = a + (b - a) / 3.0;
+  }
+  else if (a < 1.0)
+  {
+    const double cut = (b - 1.0) / (b - a);
+    meanSquare = a + (b - a) / 3.0 * (1.0 - cut * cut * cut);
+  }
+  const double fade = rank <= a ? 1.0 : rank >= b ? 0.0 : (b - rank) / (b - a);
+  return fade / std::sqrt(meanSquare);
 }
 
 } // namespace treeremodel

@@ -8,7 +8,9 @@
  * each bone segment. That vertex is the stalk, the closest point on the bone the
  * attach point. Where the branch is unknown (-1, or a reader branch the skeleton does
  * not hold) the nearest bone of the whole tree is taken, and a warning counts those
- * leaves.
+ * leaves. A leaf with no bone near it at all (a stray card: farther than 5 times its own
+ * extent and 5 % of the skeleton's diagonal from every bone) goes to the nearest bone of the
+ * whole tree, and a second warning counts those.
  *
  * Weights: rigid on that one bone (weight 1), except where the attach point sits on a
  * joint between two bones of the branch (within JointTolerance of the bone's length
@@ -86,6 +88,11 @@ struct LeafAttachmentResult
   };
   std::vector<Leaf> Leaves;
   int UnknownBranchLeaves = 0;
+  /// Leaves whose nearest vertex is farther from every bone of the tree than 5 times their
+  /// extent and 5 % of the skeleton's bounding diagonal: attached to the nearest bone of the
+  /// whole tree, with a warning. The largest such distance.
+  int FarLeaves = 0;
+  double FarthestLeafGap = 0.0;
 };
 
 /// Closest point of segment [a, b] to p; `t` gets its parameter (0 for a point bone).
@@ -126,6 +133,36 @@ glm::dvec3 FlutterDirection(const glm::dvec3& direction,
   double time,
   double strength,
   const LeafFlutterOptions& options);
+
+/// Thinning leaves with distance (vtkTreeLeafMapper's level of detail). Beyond
+/// StartDistance a growing share of the leaves is dropped, by a stable per-leaf rank, and
+/// the survivors grow so that the crown's covered area (the sum of the cards' areas) stays
+/// that of all the leaves: fewer, larger cards. The kept fraction is
+/// f(d) = max(MinimumFraction, (StartDistance / d)^Exponent) beyond StartDistance, 1 before
+/// (with Exponent 2 a kept card keeps its size on screen). A leaf of rank r keeps its full
+/// share while r <= f, fades linearly to nothing over r in [f, f (1 + FadeWidth)], and every
+/// card is scaled by 1 / sqrt(I(f)), I the mean squared fade over ranks 0..1, so the expected
+/// total area is constant and each leaf's size is continuous in d: no leaf pops.
+struct LeafThinningOptions
+{
+  double StartDistance = 0.0;   ///< world units; <= 0: no thinning
+  double Exponent = 2.0;        ///< how fast the kept fraction falls with distance
+  double MinimumFraction = 0.1; ///< never fewer than this share of the leaves
+  double FadeWidth = 0.25;      ///< the fade's width, relative to the kept fraction
+};
+
+/// A leaf's stable rank in [0, 1): the fractional part of (id + 1) x the golden ratio's
+/// inverse, a low-discrepancy sequence, so any leading share of ranks is spread evenly over
+/// the leaf ids (the kept area tracks its expectation closely even for a few leaves) and
+/// neighbours along a twig get ranks far apart.
+double LeafRank(long long leafId);
+
+/// The kept fraction f(d), in [MinimumFraction, 1] (1 when thinning is off).
+double LeafKeptFraction(double distance, const LeafThinningOptions& options);
+
+/// The scale of a card of rank `rank` at `distance` about its attach point: 0 for a dropped
+/// leaf, 1 before StartDistance, up to 1 / sqrt(MinimumFraction) far away.
+double LeafCardScale(double rank, double distance, const LeafThinningOptions& options);
 
 } // namespace treeremodel
 #endif

@@ -20,14 +20,13 @@
 namespace treeremodel
 {
 
-/// `Point` converts to glm::dvec3, `Triangle` indexes with [0..2].
-template<typename Point, typename Triangle>
-double EnclosedVolume(const std::vector<Point>& points,
-  const std::vector<Triangle>& triangles,
-  const glm::dvec3& apex)
+/// `Points` and `Triangles` are arrays (std::vector, LargeVector); a point converts to
+/// glm::dvec3, a triangle indexes with [0..2].
+template<typename Points, typename Triangles>
+double EnclosedVolume(const Points& points, const Triangles& triangles, const glm::dvec3& apex)
 {
   double six = 0.0;
-  for (const Triangle& t : triangles)
+  for (const auto& t : triangles)
   {
     const glm::dvec3 a = glm::dvec3(points[static_cast<std::size_t>(t[0])]) - apex;
     const glm::dvec3 b = glm::dvec3(points[static_cast<std::size_t>(t[1])]) - apex;

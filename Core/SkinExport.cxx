@@ -2,6 +2,7 @@
 #include "SkinExport.h"
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 
 namespace treeremodel
@@ -308,6 +309,59 @@ std::vector<BonePose> JointSkinMatrices(const BoneTable& bones,
     }
   }
   return skin;
+}
+
+NormalMap BakeNormalMap(const refine::DisplacementMap& displacement, double scale)
+{
+  NormalMap out;
+  const int w = displacement.Width, h = displacement.Height;
+  if (w <= 0 || h <= 0 ||
+    displacement.Values.size() < static_cast<std::size_t>(w) * static_cast<std::size_t>(h))
+  {
+    out.Width = out.Height = 1;
+    out.Normals.assign(1, glm::vec3(0.0f, 0.0f, 1.0f));
+    return out;
+  }
+  constexpr double pi = 3.14159265358979323846;
+  out.Width = w;
+  out.Height = h;
+  out.Normals.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
+  auto at = [&](int i, int j)
+  {
+    const int x = (i % w + w) % w, y = (j % h + h) % h;
+    return static_cast<double>(
+      displacement.Values[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) +
+        static_cast<std::size_t>(x)]);
+  };
+  for (int j = 0; j < h; ++j)
+  {
+    for (int i = 0; i < w; ++i)
+    {
+      // Per unit of u and v: one texel is 1 / w of u, 1 / h of v.
+      const double dhdu = (at(i + 1, j) - at(i - 1, j)) * 0.5 * w;
+      const double dhdv = (at(i, j + 1) - at(i, j - 1)) * 0.5 * h;
+      glm::dvec3 n(-scale / pi * dhdu, -scale * dhdv, 1.0);
+      const double len = glm::length(n);
+      n = std::isfinite(len) && len > 0.0 ? n / len : glm::dvec3(0.0, 0.0, 1.0);
+      out.Normals[static_cast<std::size_t>(j) * static_cast<std::size_t>(w) +
+        static_cast<std::size_t>(i)] = glm::vec3(n);
+    }
+  }
+  return out;
+}
+
+std::vector<std::uint8_t> EncodeNormalMap(const NormalMap& map)
+{
+  std::vector<std::uint8_t> rgb(3 * map.Normals.size());
+  for (std::size_t k = 0; k < map.Normals.size(); ++k)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      const float v = std::clamp((map.Normals[k][c] + 1.0f) * 0.5f, 0.0f, 1.0f);
+      rgb[3 * k + static_cast<std::size_t>(c)] = static_cast<std::uint8_t>(std::lround(255.0f * v));
+    }
+  }
+  return rgb;
 }
 
 } // namespace treeremodel

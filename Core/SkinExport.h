@@ -19,6 +19,7 @@
 #define treeremodel_SkinExport_h
 
 #include "BoneAnimation.h"
+#include "TreeRefinementMath.h" // refine::DisplacementMap
 
 #include <glm/gtc/quaternion.hpp>
 
@@ -77,6 +78,26 @@ std::vector<JointTransform> JointLocalTransforms(const BoneTable& bones,
 std::vector<BonePose> JointSkinMatrices(const BoneTable& bones,
   const JointMerge& joints,
   const std::vector<JointTransform>& local);
+
+/// A tangent-space normal map baked from the refinement's displacement map, texel for
+/// texel (row j at v = (j + 0.5) / height, as DisplacementMap::Sample reads it). The
+/// refinement moves a point out by scale * (2h - 1) * RootWidth / 2; u goes once round
+/// a branch of circumference ~ pi * RootWidth and v one RootWidth per unit, so the
+/// surface slopes are (scale / pi) dh/du across and scale dh/dv along (central
+/// differences, wrapping as the texture repeats). Each normal is
+/// normalize(-slope_u, -slope_v, 1): +X along increasing u, +Y along increasing v,
+/// +Z out of the bark (MikkTSpace's frame from the same texture coordinates). A flat
+/// map gives (0, 0, 1) everywhere; an empty map gives one texel (0, 0, 1).
+struct NormalMap
+{
+  int Width = 0;
+  int Height = 0;
+  std::vector<glm::vec3> Normals; ///< unit, row-major, Width * Height
+};
+NormalMap BakeNormalMap(const refine::DisplacementMap& displacement, double scale);
+
+/// The map as 8-bit RGB, row-major from row 0: (n + 1) / 2 rounded, as glTF stores normals.
+std::vector<std::uint8_t> EncodeNormalMap(const NormalMap& map);
 
 } // namespace treeremodel
 

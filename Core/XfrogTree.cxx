@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "XfrogTree.h"
 
+#include <glm/common.hpp>
 #include <glm/geometric.hpp>
 
 #include <algorithm>
@@ -23,16 +24,34 @@ using Int32 = std::int32_t;
 /// Kd-tree for nearest-point queries. Section centres lie on curves, so a
 /// uniform grid ends up with most cells empty and a few crowded ones. Points
 /// are copied and reordered in place so that building and searching stream
-/// through memory instead of chasing indices.
+/// through memory instead of chasing indices. They are kept as floats relative to
+/// the box centre: 16-byte items halve what the build moves and the fresh memory it
+/// touches (millions of samples in a group-less file), and distances are still taken
+/// in double, so even georeferenced trees keep their precision.
 class PointGrid
 {
 public:
   void Build(const std::vector<glm::dvec3>& points)
   {
+    glm::dvec3 lo(0.0), hi(0.0);
+    if (!points.empty())
+    {
+      lo = hi = points[0];
+    }
+    for (const glm::dvec3& p : points)
+    {
+      lo = glm::min(lo, p);
+      hi = glm::max(hi, p);
+    }
+    this->Origin = 0.5 * (lo + hi);
     this->Items.resize(points.size());
     for (std::size_t i = 0; i < points.size(); ++i)
     {
-      this->Items[i] = Item{ { points[i].x, points[i].y, points[i].z }, static_cast<Int32>(i) };
+      const glm::dvec3 local = points[i] - this->Origin;
+      this->Items[i] = Item{
+        { static_cast<float>(local.x), static_cast<float>(local.y), static_cast<float>(local.z) },
+        static_cast<Int32>(i)
+      };
     }
     this->Nodes.clear();
     this->SubtreeNodes.clear();
@@ -52,8 +71,8 @@ public:
       {
         for (int a = 0; a < 3; ++a)
         {
-          box.Lo[a] = std::min(box.Lo[a], it.P[a]);
-          box.Hi[a] = std::max(box.Hi[a], it.P[a]);
+          box.Lo[a] = std::min(box.Lo[a], static_cast<double>(it.P[a]));
+          box.Hi[a] = std::max(box.Hi[a], static_cast<double>(it.P[a]));
         }
       }
       this->BuildNode(0, 0, static_cast<Int32>(points.size()), box, 0);
@@ -70,7 +89,7 @@ public:
     Int32 best = -1;
     if (!this->Nodes.empty())
     {
-      const double p[3] = { q.x, q.y, q.z };
+      const double p[3] = { q.x - this->Origin.x, q.y - this->Origin.y, q.z - this->Origin.z };
       this->Search(0, p, best2, best);
     }
     dist = std::sqrt(best2);
@@ -102,7 +121,7 @@ public:
     Int32 best = -1;
     if (!this->Nodes.empty())
     {
-      const double p[3] = { q.x, q.y, q.z };
+      const double p[3] = { q.x - this->Origin.x, q.y - this->Origin.y, q.z - this->Origin.z };
       this->SearchScored(0, p, keyLimit, score, best);
     }
     return best;
@@ -150,7 +169,8 @@ private:
         {
           continue;
         }
-        const double dx = it.P[0] - q[0], dy = it.P[1] - q[1], dz = it.P[2] - q[2];
+        const double dx = double(it.P[0]) - q[0], dy = double(it.P[1]) - q[1],
+                     dz = double(it.P[2]) - q[2];
         const double s =
           std::sqrt(dx * dx + dy * dy + dz * dz) - this->ItemWeight[static_cast<std::size_t>(k)];
         if (s < score || (s == score && it.Id < best))
@@ -173,7 +193,7 @@ private:
 
   struct Item
   {
-    double P[3];
+    float P[3]; // relative to Origin
     Int32 Id;
   };
 
@@ -265,7 +285,8 @@ private:
       for (Int32 k = n.Begin; k < n.End; ++k)
       {
         const Item& it = this->Items[static_cast<std::size_t>(k)];
-        const double dx = it.P[0] - q[0], dy = it.P[1] - q[1], dz = it.P[2] - q[2];
+        const double dx = double(it.P[0]) - q[0], dy = double(it.P[1]) - q[1],
+                     dz = double(it.P[2]) - q[2];
         const double d2 = dx * dx + dy * dy + dz * dz;
         if (d2 < best2 || (d2 == best2 && it.Id < best))
         {
@@ -283,6 +304,7 @@ private:
     }
   }
 
+  glm::dvec3 Origin{ 0.0 };
   std::vector<Item> Items;
   std::vector<Node> Nodes;
   std::unordered_map<Int32, Int32> SubtreeNodes; // NodeCount's memo
@@ -822,6 +844,9 @@ private:
     this->Secs.push_back(s);
   }
 
+  /// The vertex bits of an edge key (low << 32 | high).
+  static constexpr std::uint64_t VertexMask = 0xffffffffu;
+
   /// Rings of an open tube: BFS layers from one boundary loop.
   /// A tube of rings of k >= 3 vertices (Xfrog's tube form, Arbaro's stems, Blender's
   /// branches): consecutive rings joined by faces. Each end may be open, closed by an apex
@@ -831,12 +856,43 @@ private:
   /// an end polygon's ring or an apex), so face order does not matter.
   bool Tube(const Int32* cf, std::size_t cn)
   {
+    if (!this->TubeEdges(cf, cn))
+    {
+      return false;
+    }
+    const std::size_t nv = this->Verts.size();
+    // Seed: an open end's boundary loop, else a cap polygon's ring.
+    if (!this->Boundary.empty())
+    {
+      const std::size_t seed = this->LoopSeed(this->Boundary);
+      return seed != nv && this->TubeFrom(seed, this->Boundary, cf, cn);
+    }
+    if (const std::size_t seed = this->LoopSeed(this->Caps);
+        seed != nv && this->TubeFrom(seed, this->Caps, cf, cn))
+    {
+      return true;
+    }
+    if (this->TubeFromApex(cf, cn))
+    {
+      return true;
+    }
+    // A ring of three closed at both ends by single triangles.
+    const std::size_t seed = this->LoopSeed(this->TriangleCaps);
+    return seed != nv && this->TubeFrom(seed, this->TriangleCaps, cf, cn);
+  }
+
+  /// Tube(), step 1: the component's unique edges as CSR adjacency (Degree, Adj), with its
+  /// boundary edges (one face), for ends closed by a polygon its cap edges (a polygon and
+  /// another face, Caps), and for a triangle ring's triangle caps the edges of one triangle
+  /// and one quad (TriangleCaps). False where a face repeats a vertex or an edge has more
+  /// than two faces.
+  bool TubeEdges(const Int32* cf, std::size_t cn)
+  {
     const auto& fv = this->Mesh->FaceVertices;
     const std::size_t nv = this->Verts.size();
     // Edge keys (low << 32 | high), shifted left by two: bit 0 marks an edge of a cap
     // polygon (5+ vertices), bit 1 an edge of a triangle, so the faces of one edge still sort
     // next to each other.
-    constexpr std::uint64_t VertexMask = 0xffffffffu;
     this->Edges.clear();
     for (std::size_t k = 0; k < cn; ++k)
     {
@@ -855,16 +911,11 @@ private:
       }
     }
     std::sort(this->Edges.begin(), this->Edges.end());
-    // Unique edges (CSR adjacency); boundary edges (one face); for ends closed by a polygon,
-    // cap edges (a polygon and another face); for a triangle ring's triangle caps, edges of
-    // one triangle and one quad.
     this->Degree.assign(nv + 1, 0);
     this->Unique.clear();
     this->Boundary.clear();
-    std::vector<std::uint64_t>& capEdges = this->Caps;
-    std::vector<std::uint64_t>& triangleEdges = this->TriangleCaps;
-    capEdges.clear();
-    triangleEdges.clear();
+    this->Caps.clear();
+    this->TriangleCaps.clear();
     for (std::size_t i = 0; i < this->Edges.size();)
     {
       const std::uint64_t key = this->Edges[i] >> 2;
@@ -888,11 +939,11 @@ private:
       }
       else if (polygons == 1)
       {
-        capEdges.push_back(key);
+        this->Caps.push_back(key);
       }
       else if (triangles == 1 && polygons == 0)
       {
-        triangleEdges.push_back(key);
+        this->TriangleCaps.push_back(key);
       }
       i = j;
     }
@@ -905,40 +956,38 @@ private:
       this->Adj[this->Fill[a]++] = static_cast<Int32>(b);
       this->Adj[this->Fill[b]++] = static_cast<Int32>(a);
     }
-    // The loop of `edges` through its earliest vertex: nv when there is none, or when the
-    // edges do not form loops.
-    auto loopSeed = [&](const std::vector<std::uint64_t>& edges) -> std::size_t
+    return true;
+  }
+
+  /// The loop of `edges` through its earliest vertex: the vertex count when there is none,
+  /// or when the edges do not form loops.
+  std::size_t LoopSeed(const std::vector<std::uint64_t>& edges)
+  {
+    const std::size_t nv = this->Verts.size();
+    this->BoundaryDegree.assign(nv, 0);
+    for (const std::uint64_t e : edges)
     {
-      this->BoundaryDegree.assign(nv, 0);
-      for (const std::uint64_t e : edges)
-      {
-        ++this->BoundaryDegree[e >> 32];
-        ++this->BoundaryDegree[e & VertexMask];
-      }
-      std::size_t seed = nv;
-      for (std::size_t v = 0; v < nv; ++v)
-      {
-        if (this->BoundaryDegree[v] != 0 && this->BoundaryDegree[v] != 2)
-        {
-          return nv;
-        }
-        seed = seed == nv && this->BoundaryDegree[v] == 2 ? v : seed;
-      }
-      return seed;
-    };
-    // Seed: an open end's boundary loop, else a cap polygon's ring.
-    if (!this->Boundary.empty())
-    {
-      const std::size_t seed = loopSeed(this->Boundary);
-      return seed != nv && this->TubeFrom(seed, this->Boundary, cf, cn);
+      ++this->BoundaryDegree[e >> 32];
+      ++this->BoundaryDegree[e & VertexMask];
     }
-    if (const std::size_t seed = loopSeed(capEdges);
-        seed != nv && this->TubeFrom(seed, capEdges, cf, cn))
+    std::size_t seed = nv;
+    for (std::size_t v = 0; v < nv; ++v)
     {
-      return true;
+      if (this->BoundaryDegree[v] != 0 && this->BoundaryDegree[v] != 2)
+      {
+        return nv;
+      }
+      seed = seed == nv && this->BoundaryDegree[v] == 2 ? v : seed;
     }
-    // Closed at both ends by apexes or centre fans: a vertex all of whose faces are triangles,
-    // the farthest from the middle first (a cone's tip), a few tries at most.
+    return seed;
+  }
+
+  /// Tube() closed at both ends by apexes or centre fans: from a vertex all of whose faces
+  /// are triangles, the farthest from the middle first (a cone's tip), a few tries at most.
+  bool TubeFromApex(const Int32* cf, std::size_t cn)
+  {
+    const auto& fv = this->Mesh->FaceVertices;
+    const std::size_t nv = this->Verts.size();
     std::vector<char>& fanOnly = this->FanOnly;
     fanOnly.assign(nv, 1);
     for (std::size_t k = 0; k < cn; ++k)
@@ -970,10 +1019,16 @@ private:
         return true;
       }
     }
-    // A ring of three closed at both ends by single triangles.
-    const std::size_t seed = loopSeed(triangleEdges);
-    return seed != nv && this->TubeFrom(seed, triangleEdges, cf, cn);
+    return false;
   }
+
+  /// The layers of a tube in BFS order: [apex] ring ... ring [apex].
+  struct TubeLayers
+  {
+    std::size_t Count = 0;                  ///< layers
+    std::size_t RingBegin = 0, RingEnd = 0; ///< the layers that are rings
+    std::size_t RingSize = 0;               ///< vertices per ring
+  };
 
   /// Tube() from a seed: the loop through `seed` along `loop` edges, or the single vertex
   /// `seed` (an apex) when `loop` is empty.
@@ -982,7 +1037,25 @@ private:
     const Int32* cf,
     std::size_t cn)
   {
-    const auto& fv = this->Mesh->FaceVertices;
+    TubeLayers layers;
+    if (!this->LayerVertices(seed, loop) || !this->SplitLayers(layers))
+    {
+      return false;
+    }
+    const std::size_t first = this->Secs.size();
+    if (!this->AddRingSections(layers, first))
+    {
+      return this->DropSections(first);
+    }
+    this->AddApexSections(layers, first);
+    this->AssignFacesToSections(layers, first, cf, cn);
+    return true;
+  }
+
+  /// TubeFrom(), step 1: every vertex's BFS distance (Dist) from the seed loop, in BFS
+  /// order (Queue). False where the seed does not reach every vertex.
+  bool LayerVertices(std::size_t seed, const std::vector<std::uint64_t>& loop)
+  {
     const std::size_t nv = this->Verts.size();
     this->Dist.assign(nv, -1);
     this->Queue.clear();
@@ -1016,11 +1089,14 @@ private:
         }
       }
     }
-    if (this->Queue.size() != nv)
-    {
-      return false;
-    }
-    // Layers in BFS order: [apex] ring ... ring [apex], every ring of the same size k >= 3.
+    return this->Queue.size() == nv;
+  }
+
+  /// TubeFrom(), step 2: the layers (LayerStart), which of them are rings; false unless
+  /// every ring has the same size k >= 3 and there are at least two layers.
+  bool SplitLayers(TubeLayers& layers)
+  {
+    const std::size_t nv = this->Verts.size();
     std::vector<std::size_t>& start = this->LayerStart;
     start.assign(1, 0);
     for (std::size_t i = 1; i < nv; ++i)
@@ -1032,74 +1108,52 @@ private:
       }
     }
     start.push_back(nv);
-    const std::size_t layers = start.size() - 1;
-    auto size = [&start](std::size_t l) { return start[l + 1] - start[l]; };
-    const bool firstApex = size(0) == 1;
-    const bool lastApex = layers > 1 && size(layers - 1) == 1;
-    const std::size_t ringBegin = firstApex ? 1 : 0, ringEnd = layers - (lastApex ? 1 : 0);
+    const std::size_t count = start.size() - 1;
+    const bool firstApex = this->LayerSize(0) == 1;
+    const bool lastApex = count > 1 && this->LayerSize(count - 1) == 1;
+    const std::size_t ringBegin = firstApex ? 1 : 0, ringEnd = count - (lastApex ? 1 : 0);
     if (ringEnd <= ringBegin || ringEnd - ringBegin + (firstApex ? 1 : 0) + (lastApex ? 1 : 0) < 2)
     {
       return false;
     }
-    const std::size_t k = size(ringBegin);
+    const std::size_t k = this->LayerSize(ringBegin);
     if (k < 3)
     {
       return false;
     }
     for (std::size_t l = ringBegin; l < ringEnd; ++l)
     {
-      if (size(l) != k)
+      if (this->LayerSize(l) != k)
       {
         return false;
       }
     }
-    const std::size_t first = this->Secs.size();
+    layers.Count = count;
+    layers.RingBegin = ringBegin;
+    layers.RingEnd = ringEnd;
+    layers.RingSize = k;
+    return true;
+  }
+
+  std::size_t LayerSize(std::size_t l) const
+  {
+    return this->LayerStart[l + 1] - this->LayerStart[l];
+  }
+
+  /// TubeFrom(), step 3: a section per ring, each ring walked along same-layer edges
+  /// (LayerSection: each layer's section, counted from `first`). False where a ring is
+  /// not one closed loop.
+  bool AddRingSections(const TubeLayers& layers, std::size_t first)
+  {
+    const std::size_t k = layers.RingSize;
     std::vector<Int32>& sectionOf = this->LayerSection;
-    sectionOf.assign(layers, -1);
-    for (std::size_t l = ringBegin; l < ringEnd; ++l)
+    sectionOf.assign(layers.Count, -1);
+    for (std::size_t l = layers.RingBegin; l < layers.RingEnd; ++l)
     {
-      // Walk the ring along same-layer edges: it must be one closed loop.
-      const Int32* layer = this->Queue.data() + start[l];
-      this->Ordered.assign(1, layer[0]);
-      Int32 prev = -1, cur = layer[0];
-      for (std::size_t step = 1; step <= k; ++step)
+      const Int32* layer = this->Queue.data() + this->LayerStart[l];
+      if (!this->OrderRing(layer, k))
       {
-        Int32 next = -1;
-        int sameLayer = 0;
-        for (std::size_t i = this->Degree[static_cast<std::size_t>(cur)];
-             i < this->Degree[static_cast<std::size_t>(cur) + 1];
-             ++i)
-        {
-          const Int32 w = this->Adj[i];
-          if (static_cast<std::size_t>(this->Dist[static_cast<std::size_t>(w)]) ==
-            static_cast<std::size_t>(this->Dist[static_cast<std::size_t>(layer[0])]))
-          {
-            ++sameLayer;
-            if (w != prev && next < 0)
-            {
-              next = w;
-            }
-          }
-        }
-        if (sameLayer != 2 || next < 0)
-        {
-          return this->DropSections(first);
-        }
-        if (step == k)
-        {
-          if (next != layer[0])
-          {
-            return this->DropSections(first);
-          }
-          break;
-        }
-        if (next == layer[0])
-        {
-          return this->DropSections(first);
-        }
-        this->Ordered.push_back(next);
-        prev = cur;
-        cur = next;
+        return false;
       }
       CrossSection s;
       this->Ring.clear();
@@ -1114,18 +1168,69 @@ private:
       sectionOf[l] = static_cast<Int32>(this->Secs.size() - first);
       this->Secs.push_back(s);
     }
-    // An apex off the neighbouring ring's plane is a cone tip: the branch's end, width 0. One
-    // in that plane (a centre fan) is a flat cap: its ring already ends the branch.
-    for (const std::size_t l : { std::size_t(0), layers - 1 })
+    return true;
+  }
+
+  /// The `k` vertices of one layer in loop order (Ordered), from its first vertex; false
+  /// where they are not one closed loop of same-layer edges.
+  bool OrderRing(const Int32* layer, std::size_t k)
+  {
+    this->Ordered.assign(1, layer[0]);
+    Int32 prev = -1, cur = layer[0];
+    for (std::size_t step = 1; step <= k; ++step)
     {
-      if (size(l) != 1 || sectionOf[l] >= 0)
+      Int32 next = -1;
+      int sameLayer = 0;
+      for (std::size_t i = this->Degree[static_cast<std::size_t>(cur)];
+           i < this->Degree[static_cast<std::size_t>(cur) + 1];
+           ++i)
+      {
+        const Int32 w = this->Adj[i];
+        if (static_cast<std::size_t>(this->Dist[static_cast<std::size_t>(w)]) ==
+          static_cast<std::size_t>(this->Dist[static_cast<std::size_t>(layer[0])]))
+        {
+          ++sameLayer;
+          if (w != prev && next < 0)
+          {
+            next = w;
+          }
+        }
+      }
+      if (sameLayer != 2 || next < 0)
+      {
+        return false;
+      }
+      if (step == k)
+      {
+        return next == layer[0];
+      }
+      if (next == layer[0])
+      {
+        return false;
+      }
+      this->Ordered.push_back(next);
+      prev = cur;
+      cur = next;
+    }
+    return true;
+  }
+
+  /// TubeFrom(), step 4: an apex off the neighbouring ring's plane is a cone tip: the
+  /// branch's end, width 0. One in that plane (a centre fan) is a flat cap: its ring
+  /// already ends the branch.
+  void AddApexSections(const TubeLayers& layers, std::size_t first)
+  {
+    std::vector<Int32>& sectionOf = this->LayerSection;
+    for (const std::size_t l : { std::size_t(0), layers.Count - 1 })
+    {
+      if (this->LayerSize(l) != 1 || sectionOf[l] >= 0)
       {
         continue;
       }
-      const std::size_t ringLayer = l == 0 ? ringBegin : ringEnd - 1;
+      const std::size_t ringLayer = l == 0 ? layers.RingBegin : layers.RingEnd - 1;
       const CrossSection& ring = this->Secs[first + static_cast<std::size_t>(sectionOf[ringLayer])];
       const glm::dvec3 apex =
-        this->Point(this->Verts[static_cast<std::size_t>(this->Queue[start[l]])]);
+        this->Point(this->Verts[static_cast<std::size_t>(this->Queue[this->LayerStart[l]])]);
       const double height = std::fabs(glm::dot(apex - ring.Center, ring.Normal));
       if (glm::length(ring.Normal) > 0.0 && height <= 0.1 * ring.Width)
       {
@@ -1142,7 +1247,7 @@ private:
         // A cone at the start: its tip comes first along the tube.
         this->Secs.push_back(tipSection);
         std::rotate(this->Secs.begin() + first, this->Secs.end() - 1, this->Secs.end());
-        for (std::size_t m = 1; m < layers; ++m)
+        for (std::size_t m = 1; m < layers.Count; ++m)
         {
           sectionOf[m] += sectionOf[m] >= 0 ? 1 : 0;
         }
@@ -1153,14 +1258,23 @@ private:
         this->Secs.push_back(tipSection);
       }
     }
-    // A face belongs to the section of its lowest layer (the last ring has none, unless an
-    // apex follows it); counting sort keeps file order within a section.
+  }
+
+  /// TubeFrom(), step 5: a face belongs to the section of its lowest layer (the last ring
+  /// has none, unless an apex follows it); counting sort keeps file order within a section.
+  void AssignFacesToSections(const TubeLayers& layers,
+    std::size_t first,
+    const Int32* cf,
+    std::size_t cn)
+  {
+    const auto& fv = this->Mesh->FaceVertices;
+    const std::vector<Int32>& sectionOf = this->LayerSection;
     const std::size_t sections = this->Secs.size() - first;
     this->Keep.resize(cn);
     this->Fill.assign(sections + 1, 0);
     for (std::size_t f = 0; f < cn; ++f)
     {
-      std::size_t l = layers - 1;
+      std::size_t l = layers.Count - 1;
       for (std::size_t i = this->FaceBegin(cf[f]); i < this->FaceEnd(cf[f]); ++i)
       {
         l = std::min(l,
@@ -1184,7 +1298,6 @@ private:
     {
       this->Faces[base + this->Fill[static_cast<std::size_t>(this->Keep[f])]++] = cf[f];
     }
-    return true;
   }
 
   /// Undoes the sections a failed TubeFrom() added; returns false.
@@ -2016,6 +2129,8 @@ private:
     PointGrid grid;
     grid.Build(points);
     grid.SetWeightsAndKeys(halfWidth, ownerRank);
+    std::vector<glm::dvec3>().swap(points); // the grid holds its own copy
+    std::vector<double>().swap(halfWidth);
     // Parents do not depend on one another: found on every core, then depths in width order.
     // A trunk-wide piece far from every wider piece's surface (more than 4 of its widths)
     // stands on its own: it is the trunk of another tree. A thinner one far from the rest

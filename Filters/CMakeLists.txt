@@ -15,7 +15,7 @@ set(classes
 vtk_module_add_module(TreeRemodel::Filters
   CLASSES ${classes}
   SOURCES SkeletonArrays.cxx TreeDataValidation.cxx TreeRefinementParameters.cxx
-  PRIVATE_HEADERS SkeletonArrays.h TreeDataValidation.h TreeRefinementParameters.h)
+  PRIVATE_HEADERS SkeletonArrays.h TreeArrayNames.h TreeDataValidation.h TreeRefinementParameters.h)
 vtk_module_link(TreeRemodel::Filters PRIVATE TreeRemodelCore)
 # vtkTreeGLTFWriter: tinygltf (header-only, Debian's libtinygltf-dev) on nlohmann-json.
 find_package(nlohmann_json 3 REQUIRED)

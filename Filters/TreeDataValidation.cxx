@@ -2,6 +2,7 @@
 #include "TreeDataValidation.h"
 
 #include "BoneAnimation.h"
+#include "TreeArrayNames.h"
 
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
@@ -373,7 +374,7 @@ bool CheckAcyclic(vtkDataArray* parentArray, std::string& error)
 
 bool ValidateBonePoses(vtkDataArray* poses, vtkIdType numberOfBones, std::string& error)
 {
-  const std::string name = poses && poses->GetName() ? poses->GetName() : "BonePose";
+  const std::string name = poses && poses->GetName() ? poses->GetName() : arrays::BonePose;
   const int components = poses ? poses->GetNumberOfComponents() : 0;
   if (!poses || (components != 12 && components != 16) ||
     poses->GetNumberOfTuples() != numberOfBones)
@@ -428,19 +429,19 @@ bool ValidateRemodelledTree(vtkPolyData* mesh, unsigned parts, std::string& erro
   vtkIdType numBones = 0;
   if (parts & TreeBoneEnds)
   {
-    vtkDataArray* start = fd ? fd->GetArray("BoneStart") : nullptr;
+    vtkDataArray* start = fd ? fd->GetArray(arrays::BoneStart) : nullptr;
     if (!start)
     {
       error = std::string("no bone table (field array BoneStart); ") + WrapperHint;
       return false;
     }
     numBones = start->GetNumberOfTuples();
-    if (!Need(fd, "field", "BoneStart", numBones, 3, "bone", WrapperHint, error) ||
+    if (!Need(fd, "field", arrays::BoneStart, numBones, 3, "bone", WrapperHint, error) ||
       !AllFinite(start, 3, "BoneStart of bone", error))
     {
       return false;
     }
-    vtkDataArray* end = Need(fd, "field", "BoneEnd", numBones, 3, "bone", WrapperHint, error);
+    vtkDataArray* end = Need(fd, "field", arrays::BoneEnd, numBones, 3, "bone", WrapperHint, error);
     if (!end || !AllFinite(end, 3, "BoneEnd of bone", error))
     {
       return false;
@@ -448,18 +449,19 @@ bool ValidateRemodelledTree(vtkPolyData* mesh, unsigned parts, std::string& erro
   }
   auto boneLevels = [&]() -> bool
   {
-    vtkDataArray* level = Need(fd, "field", "BoneLevel", numBones, 1, "bone", WrapperHint, error);
+    vtkDataArray* level =
+      Need(fd, "field", arrays::BoneLevel, numBones, 1, "bone", WrapperHint, error);
     return level &&
       AllIndices(
         level,
         0.0,
         MaxTreeLevel + 1.0,
-        [](vtkIdType i, double v) { return LevelText("BoneLevel", "bone", i, v); },
+        [](vtkIdType i, double v) { return LevelText(arrays::BoneLevel, "bone", i, v); },
         error);
   };
   auto boneBranchWidths = [&]() -> bool
   {
-    for (const char* name : { "BoneBranchLength", "BoneBranchRootWidth" })
+    for (const char* name : { arrays::BoneBranchLength, arrays::BoneBranchRootWidth })
     {
       vtkDataArray* array = Need(fd, "field", name, numBones, 1, "bone", WrapperHint, error);
       if (!array || !AllFinite(array, 1, std::string(name) + " of bone", error))
@@ -471,7 +473,8 @@ bool ValidateRemodelledTree(vtkPolyData* mesh, unsigned parts, std::string& erro
   };
   if (parts & TreeBoneShape)
   {
-    vtkDataArray* arc = Need(fd, "field", "BoneArcLength", numBones, 2, "bone", WrapperHint, error);
+    vtkDataArray* arc =
+      Need(fd, "field", arrays::BoneArcLength, numBones, 2, "bone", WrapperHint, error);
     if (!arc || !AllFinite(arc, 2, "BoneArcLength of bone", error) || !boneLevels() ||
       !boneBranchWidths())
     {
@@ -480,7 +483,8 @@ bool ValidateRemodelledTree(vtkPolyData* mesh, unsigned parts, std::string& erro
   }
   if (parts & TreeBoneHierarchy)
   {
-    vtkDataArray* parent = Need(fd, "field", "BoneParent", numBones, 1, "bone", WrapperHint, error);
+    vtkDataArray* parent =
+      Need(fd, "field", arrays::BoneParent, numBones, 1, "bone", WrapperHint, error);
     if (!parent ||
       !AllIndices(
         parent,
@@ -507,7 +511,8 @@ bool ValidateRemodelledTree(vtkPolyData* mesh, unsigned parts, std::string& erro
     {
       return false;
     }
-    vtkDataArray* branch = Need(fd, "field", "BoneBranch", numBones, 1, "bone", WrapperHint, error);
+    vtkDataArray* branch =
+      Need(fd, "field", arrays::BoneBranch, numBones, 1, "bone", WrapperHint, error);
     if (!branch ||
       !AllIndices(
         branch,
@@ -527,7 +532,8 @@ bool ValidateRemodelledTree(vtkPolyData* mesh, unsigned parts, std::string& erro
 
   if (parts & TreeFaceBones)
   {
-    vtkDataArray* area = Need(cd, "cell", "FaceArea", numCells, 1, "face", WeighterHint, error);
+    vtkDataArray* area =
+      Need(cd, "cell", arrays::FaceArea, numCells, 1, "face", WeighterHint, error);
     if (!area || !AllFinite(area, 1, "FaceArea of face", error))
     {
       return false;
@@ -541,31 +547,31 @@ bool ValidateRemodelledTree(vtkPolyData* mesh, unsigned parts, std::string& erro
         return false;
       }
     }
-    vtkDataArray* level = Need(cd, "cell", "Level", numCells, 1, "face", WeighterHint, error);
+    vtkDataArray* level = Need(cd, "cell", arrays::Level, numCells, 1, "face", WeighterHint, error);
     if (!level ||
       !AllIndices(
         level,
         0.0,
         MaxTreeLevel + 1.0,
-        [](vtkIdType i, double v) { return LevelText("Level", "face", i, v); },
+        [](vtkIdType i, double v) { return LevelText(arrays::Level, "face", i, v); },
         error))
     {
       return false;
     }
     vtkDataArray* offset =
-      Need(cd, "cell", "FaceBoneOffset", numCells, 1, "face", WeighterHint, error);
+      Need(cd, "cell", arrays::FaceBoneOffset, numCells, 1, "face", WeighterHint, error);
     vtkDataArray* count = offset
-      ? Need(cd, "cell", "FaceBoneCount", numCells, 1, "face", WeighterHint, error)
+      ? Need(cd, "cell", arrays::FaceBoneCount, numCells, 1, "face", WeighterHint, error)
       : nullptr;
     vtkDataArray* faceBones =
-      count ? Need(fd, "field", "FaceBones", -1, 1, "entry", WeighterHint, error) : nullptr;
+      count ? Need(fd, "field", arrays::FaceBones, -1, 1, "entry", WeighterHint, error) : nullptr;
     if (!faceBones)
     {
       return false;
     }
     const vtkIdType numEntries = faceBones->GetNumberOfTuples();
-    vtkDataArray* weights =
-      Need(fd, "field", "FaceBoneWeights", numEntries, 3, "FaceBones entry", WeighterHint, error);
+    vtkDataArray* weights = Need(
+      fd, "field", arrays::FaceBoneWeights, numEntries, 3, "FaceBones entry", WeighterHint, error);
     if (!weights || !AllFinite(weights, 3, "FaceBoneWeights of entry", error))
     {
       return false;
@@ -612,7 +618,8 @@ bool ValidateRemodelledTree(vtkPolyData* mesh, unsigned parts, std::string& erro
 
   if (parts & TreePointBones)
   {
-    vtkDataArray* ids = Need(pd, "point", "BoneIds", numPoints, 4, "point", WeighterHint, error);
+    vtkDataArray* ids =
+      Need(pd, "point", arrays::BoneIds, numPoints, 4, "point", WeighterHint, error);
     if (!ids ||
       !AllIndices(
         ids,
@@ -628,7 +635,7 @@ bool ValidateRemodelledTree(vtkPolyData* mesh, unsigned parts, std::string& erro
       return false;
     }
     vtkDataArray* weights =
-      Need(pd, "point", "BoneWeights", numPoints, 4, "point", WeighterHint, error);
+      Need(pd, "point", arrays::BoneWeights, numPoints, 4, "point", WeighterHint, error);
     if (!weights || !AllFinite(weights, 4, "BoneWeights of point", error))
     {
       return false;
@@ -638,7 +645,7 @@ bool ValidateRemodelledTree(vtkPolyData* mesh, unsigned parts, std::string& erro
   if (parts & TreeTextureCoordinates)
   {
     vtkDataArray* active = pd->GetTCoords();
-    vtkDataArray* named = pd->GetArray("TextureCoordinates");
+    vtkDataArray* named = pd->GetArray(arrays::TextureCoordinates);
     for (vtkDataArray* tcoords : { active, named == active ? nullptr : named })
     {
       if (!tcoords)
@@ -693,7 +700,7 @@ bool ValidateRemodelledTree(vtkPolyData* mesh, unsigned parts, std::string& erro
 
   if (parts & TreeBonePose)
   {
-    vtkDataArray* poses = fd ? fd->GetArray("BonePose") : nullptr;
+    vtkDataArray* poses = fd ? fd->GetArray(arrays::BonePose) : nullptr;
     if (poses && !ValidateBonePoses(poses, numBones, error))
     {
       return false;

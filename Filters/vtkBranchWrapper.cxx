@@ -29,29 +29,37 @@ namespace
 {
 constexpr int MaxInfluences = 8; // per vertex in the output arrays
 
-/// Copy a core array into a VTK array's memory of the same layout.
-template<typename T, typename U>
-void CopyTo(const std::vector<T>& from, U* to)
-{
-  static_assert(sizeof(T) % sizeof(U) == 0, "layouts match");
-  if (!from.empty())
-  {
-    std::memcpy(to, from.data(), from.size() * sizeof(T));
-  }
-}
-
-/// A named VTK array of `tuples` x `components` holding a copy of `from`.
+/// A named VTK array of `tuples` x `components` that takes over `from`'s buffer (both hold the
+/// values in the same layout): no copy, no fresh pages, and `from` is left empty.
 template<typename ArrayT, typename T>
-vtkSmartPointer<ArrayT> NamedCopy(const char* name,
+vtkSmartPointer<ArrayT> NamedAdopted(const char* name,
   int components,
   vtkIdType tuples,
-  const std::vector<T>& from)
+  treeremodel::LargeVector<T>& from)
 {
+  using Value = typename ArrayT::ValueType;
+  static_assert(sizeof(T) % sizeof(Value) == 0, "layouts match");
   auto array = vtkSmartPointer<ArrayT>::New();
   array->SetName(name);
   array->SetNumberOfComponents(components);
-  array->SetNumberOfTuples(tuples);
-  CopyTo(from, array->GetPointer(0));
+  const vtkIdType values = tuples * components;
+  if (values > 0 && static_cast<std::size_t>(values) * sizeof(Value) == from.size() * sizeof(T))
+  {
+    // LargeVector allocates with malloc: VTK frees it with free().
+    array->SetArray(
+      reinterpret_cast<Value*>(from.release()), values, 0, ArrayT::VTK_DATA_ARRAY_FREE);
+  }
+  else
+  {
+    array->SetNumberOfTuples(tuples);
+    if (!from.empty())
+    {
+      std::memcpy(array->GetPointer(0),
+        from.data(),
+        std::min(from.size() * sizeof(T), static_cast<std::size_t>(values) * sizeof(Value)));
+    }
+    from = treeremodel::LargeVector<T>();
+  }
   return array;
 }
 
@@ -70,7 +78,7 @@ bool UsesFileWidths(int model, vtkPolyData* skeleton)
 }
 
 /// `TreeId` of each point or triangle, from the branch that made it.
-vtkSmartPointer<vtkIntArray> TreeIds(const std::vector<std::int32_t>& branches,
+vtkSmartPointer<vtkIntArray> TreeIds(const treeremodel::LargeVector<std::int32_t>& branches,
   const treeremodel::Skeleton& skeleton)
 {
   auto ids = vtkSmartPointer<vtkIntArray>::New();
@@ -85,8 +93,10 @@ vtkSmartPointer<vtkIntArray> TreeIds(const std::vector<std::int32_t>& branches,
 }
 
 /// The mesh's points, triangles and per-point / per-triangle arrays into `output`. The core's
-/// arrays already have the VTK layouts (one memcpy each).
-void FillMesh(const treeremodel::WrappedMesh& mesh,
+/// arrays already have the VTK layouts: the VTK arrays take their buffers over, and `mesh` is
+/// left without them (only the points, double there and float here, are converted, and
+/// their double copy is freed at once).
+void MoveMesh(treeremodel::WrappedMesh& mesh,
   const treeremodel::Skeleton& skeleton,
   vtkPolyData* output)
 {
@@ -103,18 +113,17 @@ void FillMesh(const treeremodel::WrappedMesh& mesh,
     xyz[3 * i + 1] = static_cast<float>(mesh.Points[i].y);
     xyz[3 * i + 2] = static_cast<float>(mesh.Points[i].z);
   }
+  std::vector<glm::dvec3>().swap(mesh.Points);
   vtkNew<vtkPoints> points;
   points->SetData(coords);
   vtkNew<vtkTypeInt32Array> offsets;
   offsets->SetNumberOfValues(nt + 1);
-  vtkNew<vtkTypeInt32Array> connectivity;
-  connectivity->SetNumberOfValues(3 * nt);
   std::int32_t* off = offsets->GetPointer(0);
   for (vtkIdType t = 0; t <= nt; ++t)
   {
     off[t] = static_cast<std::int32_t>(3 * t);
   }
-  CopyTo(mesh.Triangles, connectivity->GetPointer(0));
+  auto connectivity = NamedAdopted<vtkTypeInt32Array>(nullptr, 1, 3 * nt, mesh.Triangles);
   vtkNew<vtkCellArray> polys;
   polys->SetData(offsets, connectivity);
   output->SetPoints(points);
@@ -122,23 +131,25 @@ void FillMesh(const treeremodel::WrappedMesh& mesh,
 
   // Cell data.
   vtkCellData* cd = output->GetCellData();
-  cd->AddArray(NamedCopy<vtkIntArray>("BranchId", 1, nt, mesh.TriangleBranch));
-  cd->AddArray(NamedCopy<vtkIntArray>("Level", 1, nt, mesh.TriangleLevel));
-  cd->AddArray(NamedCopy<vtkDoubleArray>("FaceArea", 1, nt, mesh.TriangleArea));
-  cd->AddArray(TreeIds(mesh.TriangleBranch, skeleton));
+  auto triangleTrees = TreeIds(mesh.TriangleBranch, skeleton); // before BranchId moves
+  cd->AddArray(NamedAdopted<vtkIntArray>("BranchId", 1, nt, mesh.TriangleBranch));
+  cd->AddArray(NamedAdopted<vtkIntArray>("Level", 1, nt, mesh.TriangleLevel));
+  cd->AddArray(NamedAdopted<vtkDoubleArray>("FaceArea", 1, nt, mesh.TriangleArea));
+  cd->AddArray(triangleTrees);
   cd->SetActiveScalars("Level");
 
   // Point data.
   static_assert(treeremodel::MaxPointInfluences == MaxInfluences, "8 components");
   vtkPointData* pd = output->GetPointData();
-  pd->SetTCoords(NamedCopy<vtkFloatArray>("TextureCoordinates", 2, np, mesh.TextureCoords));
-  pd->AddArray(NamedCopy<vtkIntArray>("BranchId", 1, np, mesh.PointBranch));
-  pd->AddArray(NamedCopy<vtkIntArray>("JointId", 1, np, mesh.PointJoint));
-  pd->AddArray(TreeIds(mesh.PointBranch, skeleton));
+  pd->SetTCoords(NamedAdopted<vtkFloatArray>("TextureCoordinates", 2, np, mesh.TextureCoords));
+  auto pointTrees = TreeIds(mesh.PointBranch, skeleton);
+  pd->AddArray(NamedAdopted<vtkIntArray>("BranchId", 1, np, mesh.PointBranch));
+  pd->AddArray(NamedAdopted<vtkIntArray>("JointId", 1, np, mesh.PointJoint));
+  pd->AddArray(pointTrees);
   pd->AddArray(
-    NamedCopy<vtkIntArray>("InfluenceBones", MaxInfluences, np, mesh.PointInfluenceBones));
+    NamedAdopted<vtkIntArray>("InfluenceBones", MaxInfluences, np, mesh.PointInfluenceBones));
   pd->AddArray(
-    NamedCopy<vtkFloatArray>("InfluenceWeights", MaxInfluences, np, mesh.PointInfluenceWeights));
+    NamedAdopted<vtkFloatArray>("InfluenceWeights", MaxInfluences, np, mesh.PointInfluenceWeights));
 }
 }
 
@@ -173,16 +184,16 @@ int vtkBranchWrapper::RequestData(vtkInformation*,
                                                            : treeremodel::WidthModel::Expression1;
   options.MinimumWidthFraction = this->MinimumWidthFraction;
   options.RoundSections = HasMeasuredWidths(input);
-  // The arrays are copied out while OpenMesh finishes checking the surface.
-  options.Generated = [output, &skeleton](const treeremodel::WrappedMesh& m)
-  { FillMesh(m, skeleton, output); };
   treeremodel::WrappedMesh mesh;
   if (!treeremodel::WrapSkeleton(skeleton, options, mesh, error))
   {
-    output->Initialize();
     vtkErrorMacro(<< error);
     return 0;
   }
+  // After the checker is gone (its halfedge mesh is freed): the VTK arrays take the mesh's
+  // buffers, so the mesh is never held twice.
+  const auto numberOfTriangles = static_cast<double>(mesh.Triangles.size());
+  MoveMesh(mesh, skeleton, output);
   // These findings (narrowed children on crowded limbs, displaced children) are
   // normal on dense trees: report them as debug output and through GetWarnings()
   // rather than as warnings that pop up for every tree in ParaView.
@@ -224,9 +235,8 @@ int vtkBranchWrapper::RequestData(vtkInformation*,
   }
   fd->AddArray(baseRing);
 
-  this->TrianglesPerBone = skeleton.Bones.empty()
-    ? 0.0
-    : static_cast<double>(mesh.Triangles.size()) / static_cast<double>(skeleton.Bones.size());
+  this->TrianglesPerBone =
+    skeleton.Bones.empty() ? 0.0 : numberOfTriangles / static_cast<double>(skeleton.Bones.size());
   this->UpdateProgress(1.0);
   return 1;
 }

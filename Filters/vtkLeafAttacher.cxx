@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkLeafAttacher.h"
+#include "TreeArrayNames.h"
 
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
@@ -109,10 +110,10 @@ int vtkLeafAttacher::RequestData(vtkInformation*,
   }
 
   treeremodel::LeafAttachmentInput in;
-  vtkDataArray* start = FieldArray(mesh, "BoneStart");
-  vtkDataArray* end = FieldArray(mesh, "BoneEnd");
-  vtkDataArray* branch = FieldArray(mesh, "BoneBranch");
-  vtkDataArray* parent = FieldArray(mesh, "BoneParent");
+  vtkDataArray* start = FieldArray(mesh, treeremodel::arrays::BoneStart);
+  vtkDataArray* end = FieldArray(mesh, treeremodel::arrays::BoneEnd);
+  vtkDataArray* branch = FieldArray(mesh, treeremodel::arrays::BoneBranch);
+  vtkDataArray* parent = FieldArray(mesh, treeremodel::arrays::BoneParent);
   if (!start || !end || !branch || !parent || start->GetNumberOfComponents() != 3 ||
     end->GetNumberOfComponents() != 3)
   {
@@ -124,8 +125,8 @@ int vtkLeafAttacher::RequestData(vtkInformation*,
   in.BoneEnd = Vec3Values(end);
   in.BoneBranch = IntValues(branch);
   in.BoneParent = IntValues(parent);
-  in.BoneTree = IntValues(FieldArray(mesh, "BoneTree"));
-  std::vector<int> sourceIds = IntValues(FieldArray(skeleton, "BranchSourceId"));
+  in.BoneTree = IntValues(FieldArray(mesh, treeremodel::arrays::BoneTree));
+  std::vector<int> sourceIds = IntValues(FieldArray(skeleton, treeremodel::arrays::BranchSourceId));
   for (std::size_t b = 0; b < sourceIds.size(); ++b)
   {
     const int source = sourceIds[b];
@@ -139,8 +140,8 @@ int vtkLeafAttacher::RequestData(vtkInformation*,
     }
   }
 
-  vtkDataArray* leafId = leaves->GetCellData()->GetArray("LeafId");
-  vtkDataArray* sourceBranch = leaves->GetCellData()->GetArray("BranchId");
+  vtkDataArray* leafId = leaves->GetCellData()->GetArray(treeremodel::arrays::LeafId);
+  vtkDataArray* sourceBranch = leaves->GetCellData()->GetArray(treeremodel::arrays::BranchId);
   const vtkIdType numCells = leaves->GetNumberOfCells();
   if (!leafId || leafId->GetNumberOfTuples() != numCells || !leaves->GetPoints() ||
     leaves->GetPolys()->GetNumberOfCells() != numCells)
@@ -186,27 +187,27 @@ int vtkLeafAttacher::RequestData(vtkInformation*,
   output->SetPoints(leaves->GetPoints());
   output->SetPolys(leaves->GetPolys());
   const vtkIdType numPoints = leaves->GetNumberOfPoints();
-  auto boneIds = NamedArray<vtkIntArray>("BoneIds", 4, numPoints);
-  auto boneWeights = NamedArray<vtkFloatArray>("BoneWeights", 4, numPoints);
-  auto normals = NamedArray<vtkFloatArray>("Normals", 3, numPoints);
+  auto boneIds = NamedArray<vtkIntArray>(treeremodel::arrays::BoneIds, 4, numPoints);
+  auto boneWeights = NamedArray<vtkFloatArray>(treeremodel::arrays::BoneWeights, 4, numPoints);
+  auto normals = NamedArray<vtkFloatArray>(treeremodel::arrays::Normals, 3, numPoints);
   std::copy(r.PointBoneIds.begin(), r.PointBoneIds.end(), boneIds->GetPointer(0));
   std::copy(r.PointBoneWeights.begin(), r.PointBoneWeights.end(), boneWeights->GetPointer(0));
   normals->Fill(0.0);
   output->GetPointData()->AddArray(boneIds);
   output->GetPointData()->AddArray(boneWeights);
-  auto tcoords = NamedArray<vtkFloatArray>("TextureCoordinates", 2, numPoints);
+  auto tcoords = NamedArray<vtkFloatArray>(treeremodel::arrays::TextureCoordinates, 2, numPoints);
   std::copy(r.PointTCoords.begin(), r.PointTCoords.end(), tcoords->GetPointer(0));
   output->GetPointData()->SetTCoords(tcoords);
 
   output->GetCellData()->AddArray(leafId);
-  auto cellBranch = NamedArray<vtkIntArray>("BranchId", 1, numCells);
-  auto cellSource = NamedArray<vtkIntArray>("SourceBranchId", 1, numCells);
-  auto cellBone = NamedArray<vtkIntArray>("LeafBone", 1, numCells);
-  auto cellTree = NamedArray<vtkIntArray>("TreeId", 1, numCells);
-  auto cellAttach = NamedArray<vtkDoubleArray>("LeafAttachPoint", 3, numCells);
-  auto cellSize = NamedArray<vtkDoubleArray>("LeafSize", 1, numCells);
-  auto cellNormal = NamedArray<vtkDoubleArray>("LeafNormal", 3, numCells);
-  auto cellAcross = NamedArray<vtkDoubleArray>("LeafAcross", 3, numCells);
+  auto cellBranch = NamedArray<vtkIntArray>(treeremodel::arrays::BranchId, 1, numCells);
+  auto cellSource = NamedArray<vtkIntArray>(treeremodel::arrays::SourceBranchId, 1, numCells);
+  auto cellBone = NamedArray<vtkIntArray>(treeremodel::arrays::LeafBone, 1, numCells);
+  auto cellTree = NamedArray<vtkIntArray>(treeremodel::arrays::TreeId, 1, numCells);
+  auto cellAttach = NamedArray<vtkDoubleArray>(treeremodel::arrays::LeafAttachPoint, 3, numCells);
+  auto cellSize = NamedArray<vtkDoubleArray>(treeremodel::arrays::LeafSize, 1, numCells);
+  auto cellNormal = NamedArray<vtkDoubleArray>(treeremodel::arrays::LeafNormal, 3, numCells);
+  auto cellAcross = NamedArray<vtkDoubleArray>(treeremodel::arrays::LeafAcross, 3, numCells);
   for (vtkIdType c = 0; c < numCells; ++c)
   {
     const auto& leaf = r.Leaves[static_cast<std::size_t>(in.FaceLeaf[static_cast<std::size_t>(c)])];

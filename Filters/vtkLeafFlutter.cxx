@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkLeafFlutter.h"
+#include "TreeArrayNames.h"
 
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
@@ -45,9 +46,9 @@ int vtkLeafFlutter::RequestData(vtkInformation*,
     output->ShallowCopy(input);
     return 1;
   }
-  vtkDataArray* leafId = input->GetCellData()->GetArray("LeafId");
-  vtkDataArray* attach = input->GetCellData()->GetArray("LeafAttachPoint");
-  vtkDataArray* across = input->GetCellData()->GetArray("LeafAcross");
+  vtkDataArray* leafId = input->GetCellData()->GetArray(treeremodel::arrays::LeafId);
+  vtkDataArray* attach = input->GetCellData()->GetArray(treeremodel::arrays::LeafAttachPoint);
+  vtkDataArray* across = input->GetCellData()->GetArray(treeremodel::arrays::LeafAcross);
   const vtkIdType numCells = input->GetNumberOfCells();
   if (!leafId || !attach || !across || attach->GetNumberOfComponents() != 3 ||
     across->GetNumberOfComponents() != 3 || leafId->GetNumberOfTuples() != numCells ||

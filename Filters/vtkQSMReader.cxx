@@ -15,6 +15,7 @@
 #include "QSMSkeleton.h"
 #include "QSMTable.h"
 #include "SkeletonArrays.h"
+#include "TreeArrayNames.h"
 
 #include <chrono>
 
@@ -121,24 +122,27 @@ int vtkQSMReader::RequestData(vtkInformation*,
 
   treeremodel::SkeletonToPolyData(qsm.Skeleton, output);
   vtkCellData* cd = output->GetCellData();
-  cd->AddArray(NamedArray<vtkIdTypeArray>("QSMCylinderId", qsm.BoneFirstCylinderId));
-  cd->AddArray(NamedArray<vtkIntArray>("QSMCylinderCount", qsm.BoneCylinderCount));
+  cd->AddArray(
+    NamedArray<vtkIdTypeArray>(treeremodel::arrays::QSMCylinderId, qsm.BoneFirstCylinderId));
+  cd->AddArray(
+    NamedArray<vtkIntArray>(treeremodel::arrays::QSMCylinderCount, qsm.BoneCylinderCount));
   vtkFieldData* fd = output->GetFieldData();
-  fd->AddArray(NamedArray<vtkStringArray>("LevelNames", qsm.LevelNames));
-  fd->AddArray(NamedArray<vtkIntArray>("MeasuredWidths", std::vector<int>{ 1 }));
-  fd->AddArray(NamedArray<vtkIdTypeArray>("QSMBranchId", qsm.BranchFileId));
-  fd->AddArray(NamedArray<vtkIntArray>("QSMBranchOrder", qsm.BranchFileOrder));
-  fd->AddArray(NamedArray<vtkIdTypeArray>("QSMBranchFirstCylinderId", qsm.BranchFirstCylinderId));
+  fd->AddArray(NamedArray<vtkStringArray>(treeremodel::arrays::LevelNames, qsm.LevelNames));
+  fd->AddArray(NamedArray<vtkIntArray>(treeremodel::arrays::MeasuredWidths, std::vector<int>{ 1 }));
+  fd->AddArray(NamedArray<vtkIdTypeArray>(treeremodel::arrays::QSMBranchId, qsm.BranchFileId));
+  fd->AddArray(NamedArray<vtkIntArray>(treeremodel::arrays::QSMBranchOrder, qsm.BranchFileOrder));
+  fd->AddArray(NamedArray<vtkIdTypeArray>(
+    treeremodel::arrays::QSMBranchFirstCylinderId, qsm.BranchFirstCylinderId));
   std::vector<long long> cylinderIds;
   cylinderIds.reserve(table.Cylinders.size());
   for (const auto& c : table.Cylinders)
   {
     cylinderIds.push_back(c.Id);
   }
-  fd->AddArray(NamedArray<vtkIdTypeArray>("QSMCylinderIds", cylinderIds));
-  fd->AddArray(NamedArray<vtkIntArray>("QSMCylinderBone", qsm.CylinderBone));
+  fd->AddArray(NamedArray<vtkIdTypeArray>(treeremodel::arrays::QSMCylinderIds, cylinderIds));
+  fd->AddArray(NamedArray<vtkIntArray>(treeremodel::arrays::QSMCylinderBone, qsm.CylinderBone));
   vtkNew<vtkDoubleArray> origin;
-  origin->SetName("QSMOrigin");
+  origin->SetName(treeremodel::arrays::QSMOrigin);
   origin->SetNumberOfComponents(3);
   origin->InsertNextTuple3(qsm.Origin.x, qsm.Origin.y, qsm.Origin.z);
   fd->AddArray(origin);

@@ -15,6 +15,7 @@
 
 #include "BoneAnimation.h"
 #include "SkeletonArrays.h"
+#include "TreeArrayNames.h"
 #include "TreeDataValidation.h"
 
 #include <string>
@@ -57,7 +58,7 @@ int vtkSkinDeformer::RequestData(vtkInformation*,
     return 0;
   }
   vtkFieldData* fd = input->GetFieldData();
-  vtkDataArray* poseArray = fd ? fd->GetArray(treeremodel::BonePoseArrayName) : nullptr;
+  vtkDataArray* poseArray = fd ? fd->GetArray(treeremodel::arrays::BonePose) : nullptr;
   if (!poseArray)
   {
     output->ShallowCopy(input);
@@ -74,10 +75,10 @@ int vtkSkinDeformer::RequestData(vtkInformation*,
     output->Initialize();
     return 0;
   }
-  vtkDataArray* start = fd->GetArray("BoneStart");
-  vtkDataArray* end = fd->GetArray("BoneEnd");
-  vtkDataArray* ids = input->GetPointData()->GetArray("BoneIds");
-  vtkDataArray* weights = input->GetPointData()->GetArray("BoneWeights");
+  vtkDataArray* start = fd->GetArray(treeremodel::arrays::BoneStart);
+  vtkDataArray* end = fd->GetArray(treeremodel::arrays::BoneEnd);
+  vtkDataArray* ids = input->GetPointData()->GetArray(treeremodel::arrays::BoneIds);
+  vtkDataArray* weights = input->GetPointData()->GetArray(treeremodel::arrays::BoneWeights);
   const vtkIdType numPoints = input->GetNumberOfPoints();
   std::vector<treeremodel::BonePose> poses;
   const auto numBones = static_cast<std::size_t>(start->GetNumberOfTuples());
@@ -131,7 +132,7 @@ int vtkSkinDeformer::RequestData(vtkInformation*,
   vtkFieldData* outFd = output->GetFieldData();
   outFd->AddArray(Moved(start, poseOfBone));
   outFd->AddArray(Moved(end, poseOfBone));
-  outFd->RemoveArray(treeremodel::BonePoseArrayName);
+  outFd->RemoveArray(treeremodel::arrays::BonePose);
   return 1;
 }
 

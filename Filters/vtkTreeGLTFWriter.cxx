@@ -1,25 +1,32 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkTreeGLTFWriter.h"
 
+#include "vtkAlgorithmOutput.h"
 #include "vtkCellArray.h"
 #include "vtkDataArray.h"
 #include "vtkErrorCode.h"
 #include "vtkFieldData.h"
+#include "vtkImageData.h"
 #include "vtkInformation.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
+#include "vtkPNGWriter.h"
 #include "vtkPointData.h"
 #include "vtkPolyData.h"
 #include "vtkSMPTools.h"
+#include "vtkUnsignedCharArray.h"
 #include "vtkWindAnimator.h"
 
 #include "BoneAnimation.h"
 #include "SkeletonArrays.h"
 #include "SkinExport.h"
 #include "TreeDataValidation.h"
-#include "TreeRefinementMath.h" // refine::FixSeam, the mapper's u unwrapping
+#include "TreeRefinementMath.h"       // refine::FixSeam, the mapper's u unwrapping
+#include "TreeRefinementParameters.h" // DisplacementMapFromImage, as the mapper reads it
 
-// The container: tinygltf (Debian's libtinygltf-dev) with nlohmann-json; no images. Its
+// The container: tinygltf (Debian's libtinygltf-dev) with nlohmann-json. Images (the leaf
+// texture, the bark normal map) are PNGs from vtkPNGWriter in a buffer view, so tinygltf
+// needs no image codec of its own. Its
 // implementation is compiled here with hidden visibility, so this library exports none of
 // it and cannot clash with another copy in the same process (a ParaView plugin's). The
 // headers it includes come first, outside the hidden region.
@@ -56,11 +63,12 @@ vtkStandardNewMacro(vtkTreeGLTFWriter);
 
 namespace
 {
-/// One primitive of the tree's mesh, skinned on the tree's skin. The bark is one; the
-/// leaves (a later issue) will be another with their own material.
+/// One primitive of the tree's mesh, skinned on the tree's skin: the bark, the leaves.
 struct SkinnedPrimitive
 {
   std::vector<float> Positions, Normals, TexCoords; // 3, 3, 2 per vertex
+  std::vector<float> TexCoords1;                    // 2 per vertex, or none
+  std::vector<float> Tangents;                      // 4 per vertex (xyz, handedness), or none
   std::vector<std::uint16_t> Joints;                // 4 per vertex
   std::vector<float> Weights;                       // 4 per vertex
   std::vector<std::uint32_t> Indices;               // 3 per triangle
@@ -173,6 +181,109 @@ bool EndsWith(const std::string& s, const std::string& tail)
   return true;
 }
 
+/// `image` (8-bit, 1 to 4 components, row 0 of the result at the image's top: VTK's
+/// last row) as PNG bytes; empty on failure.
+std::vector<unsigned char> EncodePNG(vtkImageData* image)
+{
+  vtkNew<vtkPNGWriter> png;
+  png->SetInputData(image);
+  png->WriteToMemoryOn();
+  png->Write();
+  vtkUnsignedCharArray* bytes = png->GetResult();
+  if (!bytes || png->GetErrorCode() != 0)
+  {
+    return {};
+  }
+  const unsigned char* p = bytes->GetPointer(0);
+  return std::vector<unsigned char>(p, p + bytes->GetNumberOfValues());
+}
+
+/// `image` with its rows in reverse order: VTK's row 0 is the bottom (t = 0), glTF's
+/// first image row is at v = 0, so a texture VTK draws with (s, t) reads the same in glTF.
+vtkSmartPointer<vtkImageData> FlippedRows(vtkImageData* image)
+{
+  int dims[3];
+  image->GetDimensions(dims);
+  auto out = vtkSmartPointer<vtkImageData>::New();
+  out->SetDimensions(dims[0], dims[1], 1);
+  const int components = image->GetNumberOfScalarComponents();
+  out->AllocateScalars(VTK_UNSIGNED_CHAR, components);
+  const auto rowBytes = static_cast<std::size_t>(dims[0]) * static_cast<std::size_t>(components);
+  const auto* from = static_cast<const unsigned char*>(image->GetScalarPointer());
+  auto* to = static_cast<unsigned char*>(out->GetScalarPointer());
+  for (int j = 0; j < dims[1]; ++j)
+  {
+    std::memcpy(to + static_cast<std::size_t>(dims[1] - 1 - j) * rowBytes,
+      from + static_cast<std::size_t>(j) * rowBytes,
+      rowBytes);
+  }
+  return out;
+}
+
+/// Per-vertex tangents for a normal map addressed by `uv` (2 per vertex): the area-weighted
+/// dP/du of the triangles, made orthogonal to the normal, with w = +1 where dP/dv runs along
+/// cross(normal, tangent) and -1 where against it (glTF's bitangent = cross(N, T) w).
+/// Where dP/du vanishes, any unit vector orthogonal to the normal.
+std::vector<float> Tangents(const std::vector<float>& positions,
+  const std::vector<float>& normals,
+  const std::vector<float>& uv,
+  const std::vector<std::uint32_t>& indices)
+{
+  const std::size_t n = positions.size() / 3;
+  std::vector<glm::dvec3> du(n, glm::dvec3(0.0)), dv(n, glm::dvec3(0.0));
+  auto p = [&](std::uint32_t i)
+  { return glm::dvec3(positions[3 * i], positions[3 * i + 1], positions[3 * i + 2]); };
+  auto t = [&](std::uint32_t i) { return glm::dvec2(uv[2 * i], uv[2 * i + 1]); };
+  for (std::size_t k = 0; k + 2 < indices.size(); k += 3)
+  {
+    const std::uint32_t a = indices[k], b = indices[k + 1], c = indices[k + 2];
+    const glm::dvec3 e1 = p(b) - p(a), e2 = p(c) - p(a);
+    const glm::dvec2 s1 = t(b) - t(a), s2 = t(c) - t(a);
+    const double det = s1.x * s2.y - s2.x * s1.y;
+    if (std::fabs(det) < 1e-300)
+    {
+      continue;
+    }
+    // Weighted by the triangle's area: |e1 x e2| / |det| times the unit-free derivatives.
+    const double area = glm::length(glm::cross(e1, e2));
+    const glm::dvec3 pu = (e1 * s2.y - e2 * s1.y) / det;
+    const glm::dvec3 pv = (e2 * s1.x - e1 * s2.x) / det;
+    const double lu = glm::length(pu), lv = glm::length(pv);
+    for (std::uint32_t v : { a, b, c })
+    {
+      if (lu > 0.0 && std::isfinite(lu))
+      {
+        du[v] += area * pu / lu;
+      }
+      if (lv > 0.0 && std::isfinite(lv))
+      {
+        dv[v] += area * pv / lv;
+      }
+    }
+  }
+  std::vector<float> out(4 * n);
+  for (std::size_t v = 0; v < n; ++v)
+  {
+    const glm::dvec3 normal(normals[3 * v], normals[3 * v + 1], normals[3 * v + 2]);
+    glm::dvec3 tangent = du[v] - glm::dot(du[v], normal) * normal;
+    double len = glm::length(tangent);
+    if (!(len > 1e-12) || !std::isfinite(len))
+    {
+      // Any direction in the tangent plane: the axis least aligned with the normal.
+      const glm::dvec3 a = std::fabs(normal.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0);
+      tangent = a - glm::dot(a, normal) * normal;
+      len = glm::length(tangent);
+    }
+    tangent /= len;
+    const double w = glm::dot(glm::cross(normal, tangent), dv[v]) < 0.0 ? -1.0 : 1.0;
+    out[4 * v + 0] = static_cast<float>(tangent.x);
+    out[4 * v + 1] = static_cast<float>(tangent.y);
+    out[4 * v + 2] = static_cast<float>(tangent.z);
+    out[4 * v + 3] = static_cast<float>(w);
+  }
+  return out;
+}
+
 /// Linear blend skinning of `p` by four joints' skin matrices.
 glm::vec3 SkinByJoints(glm::vec3 p,
   const std::uint16_t* joints,
@@ -191,12 +302,28 @@ glm::vec3 SkinByJoints(glm::vec3 p,
 vtkTreeGLTFWriter::vtkTreeGLTFWriter()
   : WindAnimator(vtkSmartPointer<vtkWindAnimator>::New())
 {
+  this->SetNumberOfInputPorts(2);
 }
 
 vtkTreeGLTFWriter::~vtkTreeGLTFWriter()
 {
   this->SetFileName(nullptr);
+  this->SetLeafTexture(nullptr);
+  this->SetDisplacementMap(nullptr);
 }
+
+void vtkTreeGLTFWriter::SetLeavesConnection(vtkAlgorithmOutput* output)
+{
+  this->SetInputConnection(1, output);
+}
+
+void vtkTreeGLTFWriter::SetLeavesData(vtkDataObject* leaves)
+{
+  this->SetInputData(1, leaves);
+}
+
+vtkCxxSetObjectMacro(vtkTreeGLTFWriter, LeafTexture, vtkImageData);
+vtkCxxSetObjectMacro(vtkTreeGLTFWriter, DisplacementMap, vtkImageData);
 
 vtkWindAnimator* vtkTreeGLTFWriter::GetWindAnimator()
 {
@@ -212,9 +339,13 @@ void vtkTreeGLTFWriter::SetWindAnimator(vtkWindAnimator* animator)
   }
 }
 
-int vtkTreeGLTFWriter::FillInputPortInformation(int, vtkInformation* info)
+int vtkTreeGLTFWriter::FillInputPortInformation(int port, vtkInformation* info)
 {
   info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkPolyData");
+  if (port == 1)
+  {
+    info->Set(vtkAlgorithm::INPUT_IS_OPTIONAL(), 1);
+  }
   return 1;
 }
 
@@ -224,6 +355,8 @@ void vtkTreeGLTFWriter::WriteData()
   this->NumberOfVertices = this->NumberOfTriangles = 0;
   this->MergeDisplacementRest = this->MergeDisplacementClip = 0.0;
   this->SourcePointIds.clear();
+  this->NumberOfLeafVertices = this->NumberOfLeafTriangles = 0;
+  this->LeafSourcePointIds.clear();
   const std::string file = this->FileName ? this->FileName : "";
   auto fail = [&](const std::string& message, unsigned long code)
   {
@@ -392,6 +525,10 @@ void vtkTreeGLTFWriter::WriteData()
       { static_cast<float>(n.x), static_cast<float>(n.y), static_cast<float>(n.z) });
     bark.TexCoords.insert(
       bark.TexCoords.end(), { uv.x, static_cast<float>(static_cast<double>(uv.y) * vScale(i)) });
+    if (this->BakeNormalMap) // the displacement map's own address, as the mapper reads it
+    {
+      bark.TexCoords1.insert(bark.TexCoords1.end(), { uv.x, uv.y });
+    }
     std::array<std::uint16_t, 4> j;
     std::array<float, 4> w;
     const auto o = static_cast<std::size_t>(4 * i);
@@ -424,6 +561,142 @@ void vtkTreeGLTFWriter::WriteData()
   }
   this->NumberOfVertices = static_cast<vtkIdType>(bark.VertexCount());
   this->NumberOfTriangles = numTriangles;
+  if (this->BakeNormalMap) // a normal map needs a tangent frame; the validator wants it given
+  {
+    bark.Tangents = Tangents(bark.Positions, bark.Normals, bark.TexCoords1, bark.Indices);
+  }
+
+  // --- The leaf primitive -------------------------------------------------------------
+  SkinnedPrimitive leafCards;
+  leafCards.Material = 1;
+  std::vector<glm::vec3> leafRest;
+  std::vector<int> leafBoneIds;
+  std::vector<float> leafBoneWeights;
+  vtkPolyData* leaves = this->ExportLeaves && this->GetNumberOfInputConnections(1) > 0
+    ? vtkPolyData::SafeDownCast(this->GetInputDataObject(1, 0))
+    : nullptr;
+  if (leaves && leaves->GetNumberOfPolys() > 0)
+  {
+    vtkPointData* lpd = leaves->GetPointData();
+    vtkDataArray* leafStart = leaves->GetFieldData()->GetArray("BoneStart");
+    if (!lpd->GetArray("BoneIds") || !lpd->GetArray("BoneWeights") || !leafStart)
+    {
+      fail("The leaves are not hung on the bones (no point BoneIds/BoneWeights or field "
+           "BoneStart): attach them first (vtkTreeRemodeler's port 2, vtkLeafAttacher). "
+           "Nothing written.",
+        vtkErrorCode::UserError);
+      return;
+    }
+    if (!treeremodel::ValidateRemodelledTree(leaves,
+          treeremodel::TreePoints | treeremodel::TreePointBones | treeremodel::TreeNormals |
+            treeremodel::TreeBoneHierarchy,
+          error))
+    {
+      fail("Invalid leaves: " + error + ". Nothing written.", vtkErrorCode::UserError);
+      return;
+    }
+    // The leaves' weights index the mesh's bones: the tables must be the same.
+    bool sameBones = leafStart->GetNumberOfTuples() == numBones;
+    for (int b = 0; sameBones && b < numBones; ++b)
+    {
+      double s[3];
+      leafStart->GetTuple(b, s);
+      const glm::vec3 d = glm::vec3(s[0], s[1], s[2]) - bones.Start[static_cast<std::size_t>(b)];
+      sameBones = glm::length(d) <=
+        1e-6f * static_cast<float>(1.0 + glm::length(glm::vec3(s[0], s[1], s[2])));
+    }
+    if (!sameBones)
+    {
+      fail("The leaves hang on another skeleton (" +
+          std::to_string(leafStart->GetNumberOfTuples()) + " bones, the mesh has " +
+          std::to_string(numBones) +
+          ", or their starts differ): attach them to this mesh. Nothing written.",
+        vtkErrorCode::UserError);
+      return;
+    }
+    vtkDataArray* leafIds = lpd->GetArray("BoneIds");
+    vtkDataArray* leafWeights = lpd->GetArray("BoneWeights");
+    vtkDataArray* leafNormals = lpd->GetNormals() ? lpd->GetNormals() : lpd->GetArray("Normals");
+    vtkDataArray* leafUV =
+      lpd->GetTCoords() ? lpd->GetTCoords() : lpd->GetArray("TextureCoordinates");
+    if (leafUV && leafUV->GetNumberOfComponents() < 2)
+    {
+      leafUV = nullptr;
+    }
+    const vtkIdType numLeafPoints = leaves->GetNumberOfPoints();
+    std::vector<std::int64_t> leafVertexOf(static_cast<std::size_t>(numLeafPoints), -1);
+    auto addLeafVertex = [&](vtkIdType i, const glm::dvec3& faceNormal)
+    {
+      std::int64_t& v = leafVertexOf[static_cast<std::size_t>(i)];
+      if (v >= 0)
+      {
+        return static_cast<std::uint32_t>(v);
+      }
+      v = static_cast<std::int64_t>(this->LeafSourcePointIds.size());
+      this->LeafSourcePointIds.push_back(i);
+      double p[3];
+      leaves->GetPoint(i, p);
+      leafRest.emplace_back(p[0], p[1], p[2]);
+      leafCards.Positions.insert(leafCards.Positions.end(),
+        { static_cast<float>(p[0]), static_cast<float>(p[1]), static_cast<float>(p[2]) });
+      glm::dvec3 n = faceNormal;
+      if (leafNormals)
+      {
+        double q[3];
+        leafNormals->GetTuple(i, q);
+        n = glm::dvec3(q[0], q[1], q[2]);
+      }
+      const double len = glm::length(n);
+      n = len > 0.0 && std::isfinite(len) ? n / len : glm::dvec3(0.0, 0.0, 1.0);
+      leafCards.Normals.insert(leafCards.Normals.end(),
+        { static_cast<float>(n.x), static_cast<float>(n.y), static_cast<float>(n.z) });
+      leafCards.TexCoords.insert(leafCards.TexCoords.end(),
+        { leafUV ? static_cast<float>(leafUV->GetComponent(i, 0)) : 0.0f,
+          leafUV ? static_cast<float>(leafUV->GetComponent(i, 1)) : 0.0f });
+      int idsOf[4];
+      float weightsOf[4];
+      for (int k = 0; k < 4; ++k)
+      {
+        idsOf[k] = static_cast<int>(leafIds->GetComponent(i, k));
+        weightsOf[k] = static_cast<float>(leafWeights->GetComponent(i, k));
+        leafBoneIds.push_back(idsOf[k]);
+        leafBoneWeights.push_back(weightsOf[k]);
+      }
+      std::array<std::uint16_t, 4> j;
+      std::array<float, 4> w;
+      treeremodel::JointWeights(idsOf, weightsOf, 4, merge.BoneJoint, j, w);
+      leafCards.Joints.insert(leafCards.Joints.end(), j.begin(), j.end());
+      leafCards.Weights.insert(leafCards.Weights.end(), w.begin(), w.end());
+      return static_cast<std::uint32_t>(v);
+    };
+    vtkIdType npts = 0;
+    const vtkIdType* pts = nullptr;
+    vtkCellArray* leafPolys = leaves->GetPolys();
+    for (leafPolys->InitTraversal(); leafPolys->GetNextCell(npts, pts);)
+    {
+      if (npts < 3)
+      {
+        continue;
+      }
+      // A card is planar and convex: a fan from its first corner.
+      double a[3], b[3], c[3];
+      leaves->GetPoint(pts[0], a);
+      leaves->GetPoint(pts[1], b);
+      leaves->GetPoint(pts[2], c);
+      const glm::dvec3 faceNormal =
+        glm::cross(glm::dvec3(b[0], b[1], b[2]) - glm::dvec3(a[0], a[1], a[2]),
+          glm::dvec3(c[0], c[1], c[2]) - glm::dvec3(a[0], a[1], a[2]));
+      for (vtkIdType k = 1; k + 1 < npts; ++k)
+      {
+        leafCards.Indices.push_back(addLeafVertex(pts[0], faceNormal));
+        leafCards.Indices.push_back(addLeafVertex(pts[k], faceNormal));
+        leafCards.Indices.push_back(addLeafVertex(pts[k + 1], faceNormal));
+      }
+    }
+    this->NumberOfLeafVertices = static_cast<vtkIdType>(leafCards.VertexCount());
+    this->NumberOfLeafTriangles = static_cast<vtkIdType>(leafCards.Indices.size() / 3);
+  }
+  const bool hasLeaves = !leafCards.Indices.empty();
   this->UpdateProgress(0.3);
 
   // --- Joints and the clip ------------------------------------------------------------
@@ -506,26 +779,40 @@ void vtkTreeGLTFWriter::WriteData()
         // What the merge costs at this keyframe: the file's skinning against every bone's.
         const std::vector<treeremodel::BonePose> skin =
           treeremodel::JointSkinMatrices(bones, merge, frames.back());
-        const std::size_t nv = bark.VertexCount();
-        std::vector<double> worst(nv, 0.0);
-        vtkSMPTools::For(0,
-          static_cast<vtkIdType>(nv),
-          [&](vtkIdType begin, vtkIdType end)
-          {
-            for (vtkIdType v = begin; v < end; ++v)
-            {
-              const auto src = static_cast<std::size_t>(this->SourcePointIds[v]);
-              const auto u = static_cast<std::size_t>(v);
-              const glm::vec3 p = rest[src];
-              const glm::vec3 a =
-                treeremodel::SkinPoint(p, &boneIds[4 * src], &boneWeights[4 * src], 4, poses);
-              const glm::vec3 b = SkinByJoints(p, &bark.Joints[4 * u], &bark.Weights[4 * u], skin);
-              worst[u] = glm::distance(glm::dvec3(a), glm::dvec3(b));
-            }
-          });
-        for (double d : worst)
+        // Bark vertices copy input points (SourcePointIds); leaf vertices are in order.
+        auto cost = [&](const SkinnedPrimitive& prim,
+                      const std::vector<vtkIdType>* source,
+                      const std::vector<glm::vec3>& points,
+                      const std::vector<int>& pointBones,
+                      const std::vector<float>& pointWeights)
         {
-          this->MergeDisplacementClip = std::max(this->MergeDisplacementClip, d);
+          const std::size_t nv = prim.VertexCount();
+          std::vector<double> worst(nv, 0.0);
+          vtkSMPTools::For(0,
+            static_cast<vtkIdType>(nv),
+            [&](vtkIdType begin, vtkIdType end)
+            {
+              for (vtkIdType v = begin; v < end; ++v)
+              {
+                const auto u = static_cast<std::size_t>(v);
+                const auto src = source ? static_cast<std::size_t>((*source)[u]) : u;
+                const glm::vec3 p = points[src];
+                const glm::vec3 a =
+                  treeremodel::SkinPoint(p, &pointBones[4 * src], &pointWeights[4 * src], 4, poses);
+                const glm::vec3 b =
+                  SkinByJoints(p, &prim.Joints[4 * u], &prim.Weights[4 * u], skin);
+                worst[u] = glm::distance(glm::dvec3(a), glm::dvec3(b));
+              }
+            });
+          for (double d : worst)
+          {
+            this->MergeDisplacementClip = std::max(this->MergeDisplacementClip, d);
+          }
+        };
+        cost(bark, &this->SourcePointIds, rest, boneIds, boneWeights);
+        if (hasLeaves)
+        {
+          cost(leafCards, nullptr, leafRest, leafBoneIds, leafBoneWeights);
         }
       }
       this->UpdateProgress(0.3 + 0.5 * f / steps);
@@ -547,11 +834,124 @@ void vtkTreeGLTFWriter::WriteData()
   };
   material.pbrMetallicRoughness.metallicFactor = 0.0;
   material.pbrMetallicRoughness.roughnessFactor = 0.9;
+  // A PNG image in the buffer, its texture and sampler: the texture's index, -1 on failure.
+  auto addTexture = [&](vtkImageData* image, const std::string& name, int wrap)
+  {
+    const std::vector<unsigned char> png = EncodePNG(image);
+    if (png.empty())
+    {
+      return -1;
+    }
+    tinygltf::Image gltfImage;
+    gltfImage.name = name;
+    gltfImage.mimeType = "image/png";
+    gltfImage.bufferView = buffer.AddView(png.data(), png.size(), -1);
+    model.images.push_back(gltfImage);
+    tinygltf::Sampler sampler;
+    sampler.magFilter = TINYGLTF_TEXTURE_FILTER_LINEAR;
+    sampler.minFilter = TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_LINEAR;
+    sampler.wrapS = sampler.wrapT = wrap;
+    model.samplers.push_back(sampler);
+    tinygltf::Texture texture;
+    texture.name = name;
+    texture.source = static_cast<int>(model.images.size() - 1);
+    texture.sampler = static_cast<int>(model.samplers.size() - 1);
+    model.textures.push_back(texture);
+    return static_cast<int>(model.textures.size() - 1);
+  };
+  if (this->BakeNormalMap)
+  {
+    // The map the mapper displaces with (its built-in bark without one), as RGB.
+    treeremodel::refine::DisplacementMap displacement;
+    if (this->DisplacementMap)
+    {
+      if (!treeremodel::DisplacementMapFromImage(this->DisplacementMap, displacement, error))
+      {
+        fail(
+          "Cannot bake the normal map: " + error + ". Nothing written.", vtkErrorCode::UserError);
+        return;
+      }
+    }
+    else
+    {
+      displacement.Width = displacement.Height = 256;
+      displacement.Values = treeremodel::refine::BuildBarkMap(256);
+    }
+    const treeremodel::NormalMap normals =
+      treeremodel::BakeNormalMap(displacement, this->DisplacementScale);
+    const std::vector<std::uint8_t> rgb = treeremodel::EncodeNormalMap(normals);
+    vtkNew<vtkImageData> image;
+    image->SetDimensions(normals.Width, normals.Height, 1);
+    image->AllocateScalars(VTK_UNSIGNED_CHAR, 3);
+    auto* texels = static_cast<unsigned char*>(image->GetScalarPointer());
+    const auto rowBytes = static_cast<std::size_t>(3 * normals.Width);
+    for (int j = 0; j < normals.Height; ++j) // map row j is the PNG's row j: VTK's H-1-j
+    {
+      std::memcpy(texels + static_cast<std::size_t>(normals.Height - 1 - j) * rowBytes,
+        rgb.data() + static_cast<std::size_t>(j) * rowBytes,
+        rowBytes);
+    }
+    const int texture = addTexture(image, "BarkNormal", TINYGLTF_TEXTURE_WRAP_REPEAT);
+    if (texture < 0)
+    {
+      fail("Cannot encode the bark normal map as PNG. Nothing written.", vtkErrorCode::UserError);
+      return;
+    }
+    material.normalTexture.index = texture;
+    material.normalTexture.texCoord = 1;
+  }
   model.materials.push_back(material);
+  if (hasLeaves)
+  {
+    tinygltf::Material leafMaterial;
+    leafMaterial.name = "Leaf";
+    leafMaterial.doubleSided = true; // cards are seen from both sides
+    leafMaterial.pbrMetallicRoughness.metallicFactor = 0.0;
+    leafMaterial.pbrMetallicRoughness.roughnessFactor = 0.7;
+    leafMaterial.pbrMetallicRoughness.baseColorFactor = {
+      this->LeafColor[0], this->LeafColor[1], this->LeafColor[2], 1.0
+    };
+    vtkImageData* leafImage = this->LeafTexture;
+    int leafDims[3] = { 0, 0, 0 };
+    if (leafImage)
+    {
+      leafImage->GetDimensions(leafDims);
+    }
+    if (leafImage && leafImage->GetPointData()->GetScalars() &&
+      leafImage->GetScalarType() == VTK_UNSIGNED_CHAR && leafDims[0] > 0 && leafDims[1] > 0 &&
+      leafDims[2] == 1)
+    {
+      const int texture =
+        addTexture(FlippedRows(leafImage), "Leaf", TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE);
+      if (texture < 0)
+      {
+        fail("Cannot encode the leaf texture as PNG. Nothing written.", vtkErrorCode::UserError);
+        return;
+      }
+      leafMaterial.pbrMetallicRoughness.baseColorTexture.index = texture;
+      leafMaterial.pbrMetallicRoughness.baseColorFactor = { 1.0, 1.0, 1.0, 1.0 };
+      if (leafImage->GetNumberOfScalarComponents() == 4 ||
+        leafImage->GetNumberOfScalarComponents() == 2)
+      {
+        leafMaterial.alphaMode = "MASK"; // the leaf's outline, as the CLI's alpha test
+        leafMaterial.alphaCutoff = 0.5;
+      }
+    }
+    else if (leafImage)
+    {
+      vtkWarningMacro(<< "LeafTexture is not a 2D 8-bit image: leaves written with LeafColor.");
+    }
+    model.materials.push_back(leafMaterial);
+  }
 
   tinygltf::Mesh mesh;
   mesh.name = "Tree";
-  for (const SkinnedPrimitive* prim : { &bark })
+  std::vector<const SkinnedPrimitive*> primitives = { &bark };
+  if (hasLeaves)
+  {
+    primitives.push_back(&leafCards);
+  }
+  for (const SkinnedPrimitive* prim : primitives)
   {
     tinygltf::Primitive p;
     p.mode = TINYGLTF_MODE_TRIANGLES;
@@ -572,6 +972,22 @@ void vtkTreeGLTFWriter::WriteData()
       TINYGLTF_TYPE_VEC2,
       2,
       TINYGLTF_TARGET_ARRAY_BUFFER);
+    if (!prim->Tangents.empty())
+    {
+      p.attributes["TANGENT"] = buffer.AddArray(prim->Tangents,
+        TINYGLTF_COMPONENT_TYPE_FLOAT,
+        TINYGLTF_TYPE_VEC4,
+        4,
+        TINYGLTF_TARGET_ARRAY_BUFFER);
+    }
+    if (!prim->TexCoords1.empty())
+    {
+      p.attributes["TEXCOORD_1"] = buffer.AddArray(prim->TexCoords1,
+        TINYGLTF_COMPONENT_TYPE_FLOAT,
+        TINYGLTF_TYPE_VEC2,
+        2,
+        TINYGLTF_TARGET_ARRAY_BUFFER);
+    }
     if (numJoints <= 256)
     {
       std::vector<std::uint8_t> small(prim->Joints.begin(), prim->Joints.end());
@@ -787,4 +1203,11 @@ void vtkTreeGLTFWriter::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "LoopAnimation: " << this->LoopAnimation << "\n";
   os << indent << "BarkColor: " << this->BarkColor[0] << ", " << this->BarkColor[1] << ", "
      << this->BarkColor[2] << "\n";
+  os << indent << "ExportLeaves: " << this->ExportLeaves << "\n";
+  os << indent << "LeafTexture: " << static_cast<void*>(this->LeafTexture) << "\n";
+  os << indent << "LeafColor: " << this->LeafColor[0] << ", " << this->LeafColor[1] << ", "
+     << this->LeafColor[2] << "\n";
+  os << indent << "BakeNormalMap: " << this->BakeNormalMap << "\n";
+  os << indent << "DisplacementMap: " << static_cast<void*>(this->DisplacementMap) << "\n";
+  os << indent << "DisplacementScale: " << this->DisplacementScale << "\n";
 }

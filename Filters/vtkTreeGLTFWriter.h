@@ -16,8 +16,19 @@
  *   length, so a tiling bark texture keeps its aspect; vertices are duplicated where u
  *   wraps round, as the mapper's seam fix unwraps it per face), JOINTS_0 and WEIGHTS_0
  *   (4 per vertex, normalised, decreasing, joint 0 where the weight is 0), and a PBR
- *   material of BarkColor. The mesh is built as a list of primitives on one skin, so the
- *   leaves can become a second one;
+ *   material of BarkColor; with BakeNormalMap, TEXCOORD_1 (the mapper's own u, v: the
+ *   displacement map's address), TANGENT (dP/du of TEXCOORD_1 orthogonal to the normal,
+ *   w the handedness of dP/dv) and a tangent-space normal map baked from the
+ *   displacement map (treeremodel::BakeNormalMap), a PNG in the buffer, as the bark
+ *   material's normalTexture;
+ * - with leaves on input port 1 (vtkTreeRemodeler's port 2, vtkLeafAttacher's output)
+ *   and ExportLeaves on, a second primitive on the same skin: the leaf cards (polygons
+ *   fanned into triangles), POSITION, NORMAL (the leaves' `Normals`), TEXCOORD_0 (the
+ *   leaves' `TextureCoordinates`), JOINTS_0/WEIGHTS_0 from their `BoneIds`/`BoneWeights`
+ *   through the same joint merge, and a double-sided material: LeafTexture alpha-masked
+ *   (MASK, cutoff 0.5) when given, else LeafColor. The clip poses them with their bones;
+ *   each leaf's own flutter (vtkLeafFlutter) is not in it (a clip has no per-leaf
+ *   channels); the leaves' bone table must be the mesh's;
  * - a skin with one joint per bone, as a node hierarchy following the bones' parents
  *   (`BoneParent`, the mesh's copy of the skeleton's `ParentBoneId`) under one
  *   `TreeSkeleton` root node. Each joint rests at its bone's start, unrotated; its
@@ -32,8 +43,8 @@
  * vertex displacement this costs is reported, in the rest pose and over the clip.
  *
  * Errors (vtkErrorMacro, GetErrorCode() non-zero, nothing written): an invalid or
- * non-remodelled input, more joints than MaxJoints allows, or a file that cannot be
- * written.
+ * non-remodelled input, leaves without bones or with another bone table, more joints
+ * than MaxJoints allows, or a file that cannot be written.
  *
  * @sa vtkTreeRemodeler vtkWindAnimator vtkSkinDeformer
  */
@@ -46,6 +57,9 @@
 
 #include <vector> // for the source point ids
 
+class vtkAlgorithmOutput;
+class vtkDataObject;
+class vtkImageData;
 class vtkPolyData;
 class vtkWindAnimator;
 
@@ -117,12 +131,71 @@ public:
   ///@}
 
   ///@{
+  /// The leaves (input port 1, optional): vtkTreeRemodeler's port 2 or vtkLeafAttacher's
+  /// output, hung on the bones of the mesh on port 0.
+  void SetLeavesConnection(vtkAlgorithmOutput* output);
+  void SetLeavesData(vtkDataObject* leaves);
+  ///@}
+
+  ///@{
+  /// Write the leaves of port 1 as a second primitive. Default: on.
+  vtkSetMacro(ExportLeaves, bool);
+  vtkGetMacro(ExportLeaves, bool);
+  vtkBooleanMacro(ExportLeaves, bool);
+  ///@}
+
+  ///@{
+  /**
+   * The leaf image (RGBA or RGB, 8 bits; e.g. the OBJ's map_Kd/map_d): the leaves'
+   * base colour texture, alpha-masked. nullptr: a plain LeafColor material. Default:
+   * nullptr.
+   */
+  void SetLeafTexture(vtkImageData* image);
+  vtkGetObjectMacro(LeafTexture, vtkImageData);
+  ///@}
+
+  ///@{
+  /// Base colour of the leaves without a texture (linear RGB). Default: (0.18, 0.40, 0.10).
+  vtkSetVector3Macro(LeafColor, double);
+  vtkGetVector3Macro(LeafColor, double);
+  ///@}
+
+  ///@{
+  /**
+   * Bake a tangent-space bark normal map from DisplacementMap and DisplacementScale
+   * (treeremodel::BakeNormalMap) and give it to the bark material, addressed by
+   * TEXCOORD_1. Default: off.
+   */
+  vtkSetMacro(BakeNormalMap, bool);
+  vtkGetMacro(BakeNormalMap, bool);
+  vtkBooleanMacro(BakeNormalMap, bool);
+  ///@}
+
+  ///@{
+  /**
+   * The displacement map the normal map is baked from, as the tessellation mapper and
+   * vtkTreeRefinement take it (treeremodel::DisplacementMapFromImage). nullptr: their
+   * built-in bark map. Default: nullptr.
+   */
+  void SetDisplacementMap(vtkImageData* image);
+  vtkGetObjectMacro(DisplacementMap, vtkImageData);
+  ///@}
+
+  ///@{
+  /// The displacement's strength, as the mapper's DisplacementScale. Default: 0.15.
+  vtkSetClampMacro(DisplacementScale, double, 0.0, 100.0);
+  vtkGetMacro(DisplacementScale, double);
+  ///@}
+
+  ///@{
   /// What the last write wrote.
   int GetNumberOfJoints() const { return this->NumberOfJoints; }
   int GetNumberOfMergedBranches() const { return this->NumberOfMergedBranches; }
   vtkIdType GetNumberOfVertices() const { return this->NumberOfVertices; }
   vtkIdType GetNumberOfTriangles() const { return this->NumberOfTriangles; }
   int GetNumberOfKeyframes() const { return this->NumberOfKeyframes; }
+  vtkIdType GetNumberOfLeafVertices() const { return this->NumberOfLeafVertices; }
+  vtkIdType GetNumberOfLeafTriangles() const { return this->NumberOfLeafTriangles; }
   ///@}
 
   ///@{
@@ -137,6 +210,8 @@ public:
 
   /// Per written vertex, the input point it copies (vertices are duplicated at the u seam).
   const std::vector<vtkIdType>& GetSourcePointIds() const { return this->SourcePointIds; }
+  /// Per written leaf vertex (the second primitive), the leaf point it copies.
+  const std::vector<vtkIdType>& GetLeafSourcePointIds() const { return this->LeafSourcePointIds; }
 
 protected:
   vtkTreeGLTFWriter();
@@ -153,6 +228,12 @@ protected:
   bool LoopAnimation = false;
   double BarkColor[3] = { 0.30, 0.20, 0.13 };
   vtkSmartPointer<vtkWindAnimator> WindAnimator;
+  bool ExportLeaves = true;
+  vtkImageData* LeafTexture = nullptr;
+  double LeafColor[3] = { 0.18, 0.40, 0.10 };
+  bool BakeNormalMap = false;
+  vtkImageData* DisplacementMap = nullptr;
+  double DisplacementScale = 0.15;
 
   int NumberOfJoints = 0;
   int NumberOfMergedBranches = 0;
@@ -162,6 +243,9 @@ protected:
   double MergeDisplacementRest = 0.0;
   double MergeDisplacementClip = 0.0;
   std::vector<vtkIdType> SourcePointIds;
+  vtkIdType NumberOfLeafVertices = 0;
+  vtkIdType NumberOfLeafTriangles = 0;
+  std::vector<vtkIdType> LeafSourcePointIds;
 
 private:
   vtkTreeGLTFWriter(const vtkTreeGLTFWriter&) = delete;

@@ -19,6 +19,7 @@
 #include "vtkPolyData.h"
 
 #include "SkeletonArrays.h"
+#include "TreeArrayNames.h"
 #include "TreeDataValidation.h"
 #include "TreeRefinement.h"
 
@@ -65,31 +66,85 @@ int vtkTreeRefinement::RequestData(vtkInformation*,
     return 0;
   }
   vtkCellArray* polys = input->GetPolys();
-  const vtkIdType numFaces = polys ? polys->GetNumberOfCells() : 0;
-  if (numFaces == 0)
+  if (!polys || polys->GetNumberOfCells() == 0)
   {
     vtkErrorMacro(<< "Input must consist of triangles only.");
     output->Initialize();
     return 0;
   }
+
+  // Progress: the refinement itself is most of the work; an abort between the steps
+  // leaves the output empty.
+  auto aborted = [this, output](double progress)
+  {
+    this->UpdateProgress(progress);
+    if (this->GetAbortExecute())
+    {
+      output->Initialize();
+      return true;
+    }
+    return false;
+  };
+  treeremodel::RefinementInput in;
+  if (!this->GatherInput(input, in))
+  {
+    output->Initialize();
+    return 0;
+  }
+  treeremodel::RefinementParameters p(this->Parameters);
+  if (!this->PrepareParameters(in, p))
+  {
+    output->Initialize();
+    return 0;
+  }
+  if (aborted(0.1))
+  {
+    return 1;
+  }
+  const treeremodel::RefinementResult r =
+    treeremodel::RefineTree(in, p, static_cast<unsigned>(this->NumberOfThreads));
+  if (!r.Error.empty())
+  {
+    vtkErrorMacro(<< "Cannot refine the input: " << r.Error << ".");
+    output->Initialize();
+    return 0;
+  }
+  if (aborted(0.8))
+  {
+    return 1;
+  }
+  this->WriteMesh(r, input->GetCellData(), output);
+  if (this->SkinnedOutput)
+  {
+    this->AddSkin(in, r, input->GetFieldData(), output);
+  }
+  this->NumberOfGeneratedTriangles = static_cast<vtkIdType>(r.Triangles.size());
+  this->UpdateProgress(1.0);
+  return 1;
+}
+
+// The same float tables the mapper uploads, and the pose the mapper would draw
+// (vtkWindAnimator's or the user's own).
+bool vtkTreeRefinement::GatherInput(vtkPolyData* input, treeremodel::RefinementInput& in)
+{
+  vtkTreeRefinement::GatherMesh(input, in);
+  return this->GatherBones(input->GetFieldData(), in);
+}
+
+// Points, texture coordinates, triangles and the per-face arrays and bone lists.
+void vtkTreeRefinement::GatherMesh(vtkPolyData* input, treeremodel::RefinementInput& in)
+{
+  vtkCellArray* polys = input->GetPolys();
+  const vtkIdType numFaces = polys->GetNumberOfCells();
   vtkCellData* cd = input->GetCellData();
   vtkFieldData* fd = input->GetFieldData();
-  auto field = [fd](const char* name) { return fd->GetArray(name); };
-  vtkDataArray* area = cd->GetArray("FaceArea");
-  vtkDataArray* level = cd->GetArray("Level");
-  vtkDataArray* offset = cd->GetArray("FaceBoneOffset");
-  vtkDataArray* count = cd->GetArray("FaceBoneCount");
-  vtkDataArray* faceBones = field("FaceBones");
-  vtkDataArray* faceWeights = field("FaceBoneWeights");
-  vtkDataArray* start = field("BoneStart");
-  vtkDataArray* end = field("BoneEnd");
-  vtkDataArray* arc = field("BoneArcLength");
-  vtkDataArray* boneLevel = field("BoneLevel");
-  vtkDataArray* branchLength = field("BoneBranchLength");
-  vtkDataArray* rootWidth = field("BoneBranchRootWidth");
+  vtkDataArray* area = cd->GetArray(treeremodel::arrays::FaceArea);
+  vtkDataArray* level = cd->GetArray(treeremodel::arrays::Level);
+  vtkDataArray* offset = cd->GetArray(treeremodel::arrays::FaceBoneOffset);
+  vtkDataArray* count = cd->GetArray(treeremodel::arrays::FaceBoneCount);
+  vtkDataArray* faceBones = fd->GetArray(treeremodel::arrays::FaceBones);
+  vtkDataArray* faceWeights = fd->GetArray(treeremodel::arrays::FaceBoneWeights);
 
-  // The same float tables the mapper uploads.
-  treeremodel::RefinementInput in;
   const vtkIdType numPoints = input->GetNumberOfPoints();
   in.Points.resize(static_cast<std::size_t>(numPoints));
   for (vtkIdType i = 0; i < numPoints; ++i)
@@ -101,7 +156,7 @@ int vtkTreeRefinement::RequestData(vtkInformation*,
   vtkDataArray* tcoords = input->GetPointData()->GetTCoords();
   if (!tcoords)
   {
-    tcoords = input->GetPointData()->GetArray("TextureCoordinates");
+    tcoords = input->GetPointData()->GetArray(treeremodel::arrays::TextureCoordinates);
   }
   if (tcoords && tcoords->GetNumberOfComponents() >= 2)
   {
@@ -139,6 +194,18 @@ int vtkTreeRefinement::RequestData(vtkInformation*,
       static_cast<float>(faceWeights->GetComponent(e, 1)),
       static_cast<float>(faceWeights->GetComponent(e, 2)));
   }
+}
+
+// The bone table and the poses; false (reported) where the poses do not fit.
+bool vtkTreeRefinement::GatherBones(vtkFieldData* fd, treeremodel::RefinementInput& in)
+{
+  auto field = [fd](const char* name) { return fd->GetArray(name); };
+  vtkDataArray* start = field(treeremodel::arrays::BoneStart);
+  vtkDataArray* end = field(treeremodel::arrays::BoneEnd);
+  vtkDataArray* arc = field(treeremodel::arrays::BoneArcLength);
+  vtkDataArray* boneLevel = field(treeremodel::arrays::BoneLevel);
+  vtkDataArray* branchLength = field(treeremodel::arrays::BoneBranchLength);
+  vtkDataArray* rootWidth = field(treeremodel::arrays::BoneBranchRootWidth);
   auto vec3 = [](vtkDataArray* a, vtkIdType i)
   {
     return glm::vec3(static_cast<float>(a->GetComponent(i, 0)),
@@ -170,19 +237,23 @@ int vtkTreeRefinement::RequestData(vtkInformation*,
   {
     in.BoneBranchRootWidth.push_back(static_cast<float>(rootWidth->GetComponent(b, 0)));
   }
-  // The pose the mapper would draw (vtkWindAnimator's or the user's own).
-  if (vtkDataArray* pose = field(treeremodel::BonePoseArrayName))
+  if (vtkDataArray* pose = field(treeremodel::arrays::BonePose))
   {
     std::string error;
     if (!treeremodel::BonePosesFromArray(pose, in.BoneStart.size(), in.BonePoses, error))
     {
       vtkErrorMacro(<< "Input's " << error << ".");
-      output->Initialize();
-      return 0;
+      return false;
     }
   }
+  return true;
+}
 
-  treeremodel::RefinementParameters p(this->Parameters);
+// The camera and the displacement map; the map must be sampleable at the input's
+// texture coordinates.
+bool vtkTreeRefinement::PrepareParameters(const treeremodel::RefinementInput& in,
+  treeremodel::RefinementParameters& p)
+{
   p.CameraPosition =
     glm::dvec3(this->CameraPosition[0], this->CameraPosition[1], this->CameraPosition[2]);
   std::string error;
@@ -207,24 +278,22 @@ int vtkTreeRefinement::RequestData(vtkInformation*,
   {
     vtkErrorMacro(<< "Texture coordinates up to " << maxUV << " with a displacement map of "
                   << mapSize << " texels across: the map cannot be sampled there.");
-    output->Initialize();
-    return 0;
+    return false;
   }
+  return true;
+}
 
-  const treeremodel::RefinementResult r =
-    treeremodel::RefineTree(in, p, static_cast<unsigned>(this->NumberOfThreads));
-  if (!r.Error.empty())
-  {
-    vtkErrorMacro(<< "Cannot refine the input: " << r.Error << ".");
-    output->Initialize();
-    return 0;
-  }
-
+// The refined triangles, their points and normals, the base face of each (SourceFaceId)
+// and the base face's Level, BranchId and TreeId, for colouring and culling downstream.
+void vtkTreeRefinement::WriteMesh(const treeremodel::RefinementResult& r,
+  vtkCellData* cd,
+  vtkPolyData* output)
+{
   vtkNew<vtkPoints> points;
   points->SetDataTypeToFloat();
   points->SetNumberOfPoints(static_cast<vtkIdType>(r.Points.size()));
   vtkNew<vtkFloatArray> normals;
-  normals->SetName("Normals");
+  normals->SetName(treeremodel::arrays::Normals);
   normals->SetNumberOfComponents(3);
   normals->SetNumberOfTuples(static_cast<vtkIdType>(r.Points.size()));
   for (std::size_t i = 0; i < r.Points.size(); ++i)
@@ -239,7 +308,7 @@ int vtkTreeRefinement::RequestData(vtkInformation*,
   vtkNew<vtkIdTypeArray> offsets;
   offsets->SetNumberOfValues(numTriangles + 1);
   vtkNew<vtkIdTypeArray> source;
-  source->SetName("SourceFaceId");
+  source->SetName(treeremodel::arrays::SourceFaceId);
   source->SetNumberOfValues(numTriangles);
   for (vtkIdType t = 0; t < numTriangles; ++t)
   {
@@ -259,8 +328,8 @@ int vtkTreeRefinement::RequestData(vtkInformation*,
   output->SetPolys(triangles);
   output->GetPointData()->SetNormals(normals);
   output->GetCellData()->AddArray(source);
-  // the base face's branch and level, for colouring and culling downstream
-  for (const char* name : { "Level", "BranchId", "TreeId" })
+  for (const char* name :
+    { treeremodel::arrays::Level, treeremodel::arrays::BranchId, treeremodel::arrays::TreeId })
   {
     vtkDataArray* from = cd->GetArray(name);
     if (!from)
@@ -276,12 +345,6 @@ int vtkTreeRefinement::RequestData(vtkInformation*,
     }
     output->GetCellData()->AddArray(to);
   }
-  if (this->SkinnedOutput)
-  {
-    this->AddSkin(in, r, fd, output);
-  }
-  this->NumberOfGeneratedTriangles = numTriangles;
-  return 1;
 }
 
 void vtkTreeRefinement::AddSkin(const treeremodel::RefinementInput& in,
@@ -291,15 +354,15 @@ void vtkTreeRefinement::AddSkin(const treeremodel::RefinementInput& in,
 {
   const auto numPoints = static_cast<vtkIdType>(r.Points.size());
   vtkNew<vtkIntArray> ids;
-  ids->SetName("BoneIds");
+  ids->SetName(treeremodel::arrays::BoneIds);
   ids->SetNumberOfComponents(4);
   ids->SetNumberOfTuples(numPoints);
   vtkNew<vtkFloatArray> weights;
-  weights->SetName("BoneWeights");
+  weights->SetName(treeremodel::arrays::BoneWeights);
   weights->SetNumberOfComponents(4);
   weights->SetNumberOfTuples(numPoints);
   vtkNew<vtkFloatArray> tcoords;
-  tcoords->SetName("TextureCoordinates");
+  tcoords->SetName(treeremodel::arrays::TextureCoordinates);
   tcoords->SetNumberOfComponents(2);
   tcoords->SetNumberOfTuples(numPoints);
   for (vtkIdType i = 0; i < numPoints; ++i)
@@ -356,7 +419,7 @@ void vtkTreeRefinement::AddSkin(const treeremodel::RefinementInput& in,
   {
     vtkAbstractArray* array = inputFields->GetAbstractArray(a);
     const std::string name = array && array->GetName() ? array->GetName() : "";
-    if (name.rfind("Bone", 0) == 0 && name != treeremodel::BonePoseArrayName)
+    if (name.rfind("Bone", 0) == 0 && name != treeremodel::arrays::BonePose)
     {
       output->GetFieldData()->AddArray(array);
     }

@@ -28,6 +28,10 @@
  * The parameters are the mapper's: one treeremodel::refine::Parameters each.
  * The actor is taken as untransformed (model = world coordinates).
  *
+ * Progress is reported between the steps (reading the tables, refining, writing the
+ * mesh); an abort (SetAbortExecute) is honoured there and leaves the output empty. The
+ * refinement itself (RefineTree) runs to its end once started.
+ *
  * @sa vtkTreeTessellationMapper vtkSkinWeighter
  */
 #ifndef vtkTreeRefinement_h
@@ -37,12 +41,14 @@
 #include "TreeRemodelFiltersModule.h" // for export macro
 #include "vtkPolyDataAlgorithm.h"
 
+class vtkCellData;
 class vtkFieldData;
 class vtkImageData;
 class vtkPolyData;
 namespace treeremodel
 {
 struct RefinementInput;
+struct RefinementParameters;
 struct RefinementResult;
 }
 
@@ -118,6 +124,19 @@ protected:
   bool SkinnedOutput = false;
 
 private:
+  /// The input's points, faces and tables as RefineTree reads them; false (reported)
+  /// where its poses do not fit its bones.
+  bool GatherInput(vtkPolyData* input, treeremodel::RefinementInput& in);
+  static void GatherMesh(vtkPolyData* input, treeremodel::RefinementInput& in);
+  bool GatherBones(vtkFieldData* fields, treeremodel::RefinementInput& in);
+  /// Adds the camera and the displacement map to `p`; false (reported) where the map
+  /// cannot be sampled at the input's texture coordinates.
+  bool PrepareParameters(const treeremodel::RefinementInput& in,
+    treeremodel::RefinementParameters& p);
+  /// The refined mesh and the cell arrays passed through from the base faces.
+  void WriteMesh(const treeremodel::RefinementResult& result,
+    vtkCellData* inputCells,
+    vtkPolyData* output);
   /// The SkinnedOutput arrays.
   void AddSkin(const treeremodel::RefinementInput& in,
     const treeremodel::RefinementResult& result,

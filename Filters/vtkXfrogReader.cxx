@@ -12,12 +12,14 @@
 #include "vtkObjectFactory.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
+#include "vtkSmartPointer.h"
 #include "vtkStringArray.h"
 #include "vtkTypeInt32Array.h"
 #include "vtkTypeInt64Array.h"
 
 #include "LargeAllocation.h"
 #include "ObjParser.h"
+#include "TreeArrayNames.h"
 #include "XfrogTree.h"
 
 #include <algorithm>
@@ -334,6 +336,165 @@ typename Array::ValueType* PreparedValues(Array* array,
   }
   return AllocateValues(array, values);
 }
+
+/// Port 0's arrays: per face BranchId, Level, CrossSection; per branch BranchName,
+/// BranchLevel, BranchSectionOffset (one more: the end); per section SectionCenter,
+/// SectionNormal, SectionWidth.
+struct BranchArrays
+{
+  vtkNew<vtkIntArray> BranchId, Level, CrossSection;
+  vtkNew<vtkStringArray> BranchName;
+  vtkSmartPointer<vtkIntArray> BranchLevel, SectionOffset;
+  vtkNew<vtkDoubleArray> SectionCenter, SectionNormal, SectionWidth;
+};
+
+/// Names and sizes the arrays, the largest from `prepared`.
+void AllocateBranchArrays(BranchArrays& a,
+  PreparedArrays& prepared,
+  vtkIdType numFaces,
+  vtkIdType numBranches,
+  vtkIdType numSections)
+{
+  a.BranchId->SetName(treeremodel::arrays::BranchId);
+  a.Level->SetName(treeremodel::arrays::Level);
+  a.CrossSection->SetName(treeremodel::arrays::CrossSection);
+  PreparedValues(a.BranchId.Get(), prepared, PreparedArrays::BranchIdBlock, numFaces);
+  PreparedValues(a.Level.Get(), prepared, PreparedArrays::LevelBlock, numFaces);
+  PreparedValues(a.CrossSection.Get(), prepared, PreparedArrays::SectionBlock, numFaces);
+  a.BranchName->SetName(treeremodel::arrays::BranchName);
+  a.BranchName->SetNumberOfValues(numBranches);
+  a.BranchLevel = MakeIntArray(treeremodel::arrays::BranchLevel, numBranches);
+  a.SectionOffset = MakeIntArray(treeremodel::arrays::BranchSectionOffset, numBranches + 1);
+  a.SectionCenter->SetName(treeremodel::arrays::SectionCenter);
+  a.SectionCenter->SetNumberOfComponents(3);
+  PreparedValues(a.SectionCenter.Get(), prepared, PreparedArrays::CenterBlock, numSections);
+  a.SectionNormal->SetName(treeremodel::arrays::SectionNormal);
+  a.SectionNormal->SetNumberOfComponents(3);
+  PreparedValues(a.SectionNormal.Get(), prepared, PreparedArrays::NormalBlock, numSections);
+  a.SectionWidth->SetName(treeremodel::arrays::SectionWidth);
+  PreparedValues(a.SectionWidth.Get(), prepared, PreparedArrays::WidthBlock, numSections);
+}
+
+/// Writes every branch's sections and faces into the arrays.
+void FillBranchArrays(const treeremodel::XfrogTree& tree, BranchArrays& a)
+{
+  const auto numBranches = static_cast<vtkIdType>(tree.Branches.size());
+  // Raw pointers: the per-value setters cost more than the work here.
+  int* branchIdOut = a.BranchId->GetPointer(0);
+  int* levelOut = a.Level->GetPointer(0);
+  int* sectionOut = a.CrossSection->GetPointer(0);
+  double* centerOut = a.SectionCenter->GetPointer(0);
+  double* normalOut = a.SectionNormal->GetPointer(0);
+  double* widthOut = a.SectionWidth->GetPointer(0);
+  int* offsetOut = a.SectionOffset->GetPointer(0);
+  int section = 0;
+  for (vtkIdType b = 0; b < numBranches; ++b)
+  {
+    offsetOut[b] = section;
+    section += static_cast<int>(tree.Branches[b].Sections.size());
+  }
+  offsetOut[numBranches] = section;
+  auto fill = [&](vtkIdType first, vtkIdType last)
+  {
+    for (vtkIdType b = first; b < last; ++b)
+    {
+      const auto& branch = tree.Branches[b];
+      for (std::size_t s = 0; s < branch.Sections.size(); ++s)
+      {
+        const auto& cs = branch.Sections[s];
+        const std::size_t t = static_cast<std::size_t>(offsetOut[b]) + s;
+        centerOut[3 * t] = cs.Center.x;
+        centerOut[3 * t + 1] = cs.Center.y;
+        centerOut[3 * t + 2] = cs.Center.z;
+        normalOut[3 * t] = cs.Normal.x;
+        normalOut[3 * t + 1] = cs.Normal.y;
+        normalOut[3 * t + 2] = cs.Normal.z;
+        widthOut[t] = cs.Width;
+        std::fill_n(branchIdOut + cs.FaceBegin, cs.FaceCount, static_cast<int>(b));
+        std::fill_n(levelOut + cs.FaceBegin, cs.FaceCount, branch.Level);
+        std::fill_n(sectionOut + cs.FaceBegin, cs.FaceCount, static_cast<int>(s));
+      }
+    }
+  };
+  // The second half of the branches (by sections) on a second thread: this
+  // is memory-bound work (and first touches, where the arrays could not be
+  // prepared). Small trees are not worth a thread.
+  const vtkIdType half = section < (1 << 16)
+    ? numBranches
+    : static_cast<vtkIdType>(
+        std::upper_bound(offsetOut, offsetOut + numBranches, section / 2) - offsetOut);
+  std::thread second;
+  if (half < numBranches)
+  {
+    try
+    {
+      second = std::thread(fill, half, numBranches);
+    }
+    catch (const std::system_error&)
+    {
+      fill(half, numBranches);
+    }
+  }
+  fill(0, half); // cannot throw: the thread is always joined
+  if (second.joinable())
+  {
+    second.join();
+  }
+  for (vtkIdType b = 0; b < numBranches; ++b)
+  {
+    a.BranchName->SetValue(b, tree.Branches[b].Name);
+    a.BranchLevel->SetValue(b, tree.Branches[b].Level);
+  }
+}
+
+/// Hands the arrays to port 0: the per-face ones as cell data (Level active), the
+/// tables and LevelNames as field data.
+void AddBranchArrays(BranchArrays& a,
+  const std::vector<std::string>& levelNames,
+  vtkPolyData* branches)
+{
+  branches->GetCellData()->AddArray(a.BranchId);
+  branches->GetCellData()->AddArray(a.Level);
+  branches->GetCellData()->AddArray(a.CrossSection);
+  branches->GetCellData()->SetActiveScalars(treeremodel::arrays::Level);
+
+  vtkNew<vtkStringArray> names;
+  names->SetName(treeremodel::arrays::LevelNames);
+  for (const auto& name : levelNames)
+  {
+    names->InsertNextValue(name);
+  }
+  vtkFieldData* fd = branches->GetFieldData();
+  fd->AddArray(a.BranchName);
+  fd->AddArray(a.BranchLevel);
+  fd->AddArray(names);
+  fd->AddArray(a.SectionOffset);
+  fd->AddArray(a.SectionCenter);
+  fd->AddArray(a.SectionWidth);
+  fd->AddArray(a.SectionNormal);
+}
+
+/// Port 1: the leaves and other non-branch faces with their LeafId and BranchId;
+/// returns the number of leaves.
+vtkIdType WriteLeaves(treeremodel::ObjMesh& mesh,
+  const treeremodel::XfrogTree& tree,
+  vtkPolyData* leaves)
+{
+  if (tree.LeafFaces.empty())
+  {
+    return 0;
+  }
+  CopyFaces(mesh, tree.LeafFaces, true, leaves);
+  const auto numLeafFaces = static_cast<vtkIdType>(tree.LeafFaces.size());
+  auto leafId = MakeIntArray(treeremodel::arrays::LeafId, numLeafFaces);
+  auto leafBranch = MakeIntArray(treeremodel::arrays::BranchId, numLeafFaces);
+  std::copy(tree.LeafId.begin(), tree.LeafId.end(), leafId->GetPointer(0));
+  std::copy(tree.LeafBranch.begin(), tree.LeafBranch.end(), leafBranch->GetPointer(0));
+  const std::int32_t maxLeaf = *std::max_element(tree.LeafId.begin(), tree.LeafId.end());
+  leaves->GetCellData()->AddArray(leafId);
+  leaves->GetCellData()->AddArray(leafBranch);
+  return maxLeaf + 1;
+}
 } // namespace
 
 //------------------------------------------------------------------------------
@@ -421,141 +582,22 @@ int vtkXfrogReader::RequestData(vtkInformation*,
 
   // Port 0: branch faces in branch order, then cross-section order (the
   // order of tree.SectionFaces).
-  const std::vector<std::int32_t>& branchFaces = tree.SectionFaces;
   vtkIdType numSections = 0;
   for (const auto& branch : tree.Branches)
   {
     numSections += static_cast<vtkIdType>(branch.Sections.size());
   }
-  CopyFaces(mesh, branchFaces, tree.LeafFaces.empty(), branches);
-
-  const auto numFaces = static_cast<vtkIdType>(branchFaces.size());
-  vtkNew<vtkIntArray> branchId, level, crossSection;
-  branchId->SetName("BranchId");
-  level->SetName("Level");
-  crossSection->SetName("CrossSection");
-  PreparedValues(branchId.Get(), prepared, PreparedArrays::BranchIdBlock, numFaces);
-  PreparedValues(level.Get(), prepared, PreparedArrays::LevelBlock, numFaces);
-  PreparedValues(crossSection.Get(), prepared, PreparedArrays::SectionBlock, numFaces);
+  CopyFaces(mesh, tree.SectionFaces, tree.LeafFaces.empty(), branches);
   const auto numBranches = static_cast<vtkIdType>(tree.Branches.size());
-  vtkNew<vtkStringArray> branchName;
-  branchName->SetName("BranchName");
-  branchName->SetNumberOfValues(numBranches);
-  auto branchLevel = MakeIntArray("BranchLevel", numBranches);
-  auto sectionOffset = MakeIntArray("BranchSectionOffset", numBranches + 1);
-  vtkNew<vtkDoubleArray> sectionCenter;
-  sectionCenter->SetName("SectionCenter");
-  sectionCenter->SetNumberOfComponents(3);
-  PreparedValues(sectionCenter.Get(), prepared, PreparedArrays::CenterBlock, numSections);
-  vtkNew<vtkDoubleArray> sectionNormal;
-  sectionNormal->SetName("SectionNormal");
-  sectionNormal->SetNumberOfComponents(3);
-  PreparedValues(sectionNormal.Get(), prepared, PreparedArrays::NormalBlock, numSections);
-  vtkNew<vtkDoubleArray> sectionWidth;
-  sectionWidth->SetName("SectionWidth");
-  PreparedValues(sectionWidth.Get(), prepared, PreparedArrays::WidthBlock, numSections);
-
-  // Raw pointers: the per-value setters cost more than the work here.
-  int* branchIdOut = branchId->GetPointer(0);
-  int* levelOut = level->GetPointer(0);
-  int* sectionOut = crossSection->GetPointer(0);
-  double* centerOut = sectionCenter->GetPointer(0);
-  double* normalOut = sectionNormal->GetPointer(0);
-  double* widthOut = sectionWidth->GetPointer(0);
-  int* offsetOut = sectionOffset->GetPointer(0);
-  int section = 0;
-  for (vtkIdType b = 0; b < numBranches; ++b)
-  {
-    offsetOut[b] = section;
-    section += static_cast<int>(tree.Branches[b].Sections.size());
-  }
-  offsetOut[numBranches] = section;
-  auto fill = [&](vtkIdType first, vtkIdType last)
-  {
-    for (vtkIdType b = first; b < last; ++b)
-    {
-      const auto& branch = tree.Branches[b];
-      for (std::size_t s = 0; s < branch.Sections.size(); ++s)
-      {
-        const auto& cs = branch.Sections[s];
-        const std::size_t t = static_cast<std::size_t>(offsetOut[b]) + s;
-        centerOut[3 * t] = cs.Center.x;
-        centerOut[3 * t + 1] = cs.Center.y;
-        centerOut[3 * t + 2] = cs.Center.z;
-        normalOut[3 * t] = cs.Normal.x;
-        normalOut[3 * t + 1] = cs.Normal.y;
-        normalOut[3 * t + 2] = cs.Normal.z;
-        widthOut[t] = cs.Width;
-        std::fill_n(branchIdOut + cs.FaceBegin, cs.FaceCount, static_cast<int>(b));
-        std::fill_n(levelOut + cs.FaceBegin, cs.FaceCount, branch.Level);
-        std::fill_n(sectionOut + cs.FaceBegin, cs.FaceCount, static_cast<int>(s));
-      }
-    }
-  };
-  // The second half of the branches (by sections) on a second thread: this
-  // is memory-bound work (and first touches, where the arrays could not be
-  // prepared). Small trees are not worth a thread.
-  const vtkIdType half = section < (1 << 16)
-    ? numBranches
-    : static_cast<vtkIdType>(
-        std::upper_bound(offsetOut, offsetOut + numBranches, section / 2) - offsetOut);
-  std::thread second;
-  if (half < numBranches)
-  {
-    try
-    {
-      second = std::thread(fill, half, numBranches);
-    }
-    catch (const std::system_error&)
-    {
-      fill(half, numBranches);
-    }
-  }
-  fill(0, half); // cannot throw: the thread is always joined
-  if (second.joinable())
-  {
-    second.join();
-  }
-  for (vtkIdType b = 0; b < numBranches; ++b)
-  {
-    branchName->SetValue(b, tree.Branches[b].Name);
-    branchLevel->SetValue(b, tree.Branches[b].Level);
-  }
-  branches->GetCellData()->AddArray(branchId);
-  branches->GetCellData()->AddArray(level);
-  branches->GetCellData()->AddArray(crossSection);
-  branches->GetCellData()->SetActiveScalars("Level");
-
-  vtkNew<vtkStringArray> levelNames;
-  levelNames->SetName("LevelNames");
-  for (const auto& name : tree.LevelNames)
-  {
-    levelNames->InsertNextValue(name);
-  }
-  vtkFieldData* fd = branches->GetFieldData();
-  fd->AddArray(branchName);
-  fd->AddArray(branchLevel);
-  fd->AddArray(levelNames);
-  fd->AddArray(sectionOffset);
-  fd->AddArray(sectionCenter);
-  fd->AddArray(sectionWidth);
-  fd->AddArray(sectionNormal);
+  BranchArrays arrays;
+  AllocateBranchArrays(
+    arrays, prepared, static_cast<vtkIdType>(tree.SectionFaces.size()), numBranches, numSections);
+  FillBranchArrays(tree, arrays);
+  AddBranchArrays(arrays, tree.LevelNames, branches);
   this->UpdateProgress(0.9);
 
   // Port 1: leaves and other non-branch geometry.
-  if (!tree.LeafFaces.empty())
-  {
-    CopyFaces(mesh, tree.LeafFaces, true, leaves);
-    const auto numLeafFaces = static_cast<vtkIdType>(tree.LeafFaces.size());
-    auto leafId = MakeIntArray("LeafId", numLeafFaces);
-    auto leafBranch = MakeIntArray("BranchId", numLeafFaces);
-    std::copy(tree.LeafId.begin(), tree.LeafId.end(), leafId->GetPointer(0));
-    std::copy(tree.LeafBranch.begin(), tree.LeafBranch.end(), leafBranch->GetPointer(0));
-    const std::int32_t maxLeaf = *std::max_element(tree.LeafId.begin(), tree.LeafId.end());
-    leaves->GetCellData()->AddArray(leafId);
-    leaves->GetCellData()->AddArray(leafBranch);
-    this->NumberOfLeaves = maxLeaf + 1;
-  }
+  this->NumberOfLeaves = WriteLeaves(mesh, tree, leaves);
 
   this->FoundLevelNames = tree.LevelNames;
   this->Warnings = tree.Warnings;

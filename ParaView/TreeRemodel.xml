@@ -204,6 +204,7 @@
       </Documentation>
       <OutputPort name="Mesh" index="0" />
       <OutputPort name="Skeleton" index="1" />
+      <OutputPort name="Leaves" index="2" />
       <InputProperty name="Input" command="SetInputConnection">
         <ProxyGroupDomain name="groups">
           <Group name="sources" />
@@ -213,6 +214,21 @@
           <DataType value="vtkPolyData" />
         </DataTypeDomain>
         <Documentation>Branches read by the Xfrog Tree Reader.</Documentation>
+      </InputProperty>
+      <InputProperty name="Leaves" port_index="1" command="SetInputConnection">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources" />
+          <Group name="filters" />
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkPolyData" />
+        </DataTypeDomain>
+        <Hints>
+          <Optional />
+        </Hints>
+        <Documentation>Optional: the Xfrog Tree Reader's Leaves output. Output 2 (Leaves)
+          then holds them hung on the mesh's bones; group it with the Mesh (Group Datasets)
+          to draw both with the Tree Tessellation representation.</Documentation>
       </InputProperty>
       <IntVectorProperty name="Simplify" command="SetSimplify" number_of_elements="1"
                          default_values="1">
@@ -441,6 +457,8 @@
         Writes the output of Tree Remodel (or Tree Skin Weights) as glTF 2.0: the skinned
         mesh, one joint per bone and, with AnimationDuration above 0, a wind animation
         sampled from a default Tree Wind. .glb is binary, .gltf JSON with the buffer embedded.
+        The leaves (Tree Remodel's third output) are not written from ParaView: Save Data
+        writes one output port; tree-remodel export writes them.
       </Documentation>
       <InputProperty name="Input" command="SetInputConnection">
         <DataTypeDomain name="input_type">
@@ -467,7 +485,26 @@
       <IntVectorProperty name="LoopAnimation" command="SetLoopAnimation" number_of_elements="1"
         default_values="0">
         <BooleanDomain name="bool" />
+        <Documentation>Make the clip loop without a jump (the last keyframe equals the first).</Documentation>
       </IntVectorProperty>
+      <DoubleVectorProperty name="BarkColor" command="SetBarkColor" number_of_elements="3"
+        default_values="0.30 0.20 0.13">
+        <DoubleRangeDomain name="range" min="0 0 0" max="1 1 1" />
+        <Documentation>Base colour of the bark material (linear RGB).</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="BakeNormalMap" command="SetBakeNormalMap" number_of_elements="1"
+        default_values="0">
+        <BooleanDomain name="bool" />
+        <Documentation>Bake a tangent-space bark normal map from the tessellation mapper's
+          built-in displacement map into the file (the bark material's normalTexture, on
+          TEXCOORD_1).</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="DisplacementScale" command="SetDisplacementScale"
+        number_of_elements="1" default_values="0.15">
+        <DoubleRangeDomain name="range" min="0" max="100" />
+        <Documentation>Strength of the displacement the normal map is baked from, as the
+          mapper's DisplacementScale.</Documentation>
+      </DoubleVectorProperty>
       <Hints>
         <WriterFactory extensions="glb gltf" file_description="Tree glTF 2.0 (skinned)" />
       </Hints>

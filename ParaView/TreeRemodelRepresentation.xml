@@ -1,6 +1,7 @@
 <ServerManagerConfiguration>
   <ProxyGroup name="representations">
-    <!-- Surface with vtkTreeTessellationMapper as its mapper. -->
+    <!-- Surface with vtkTreeTessellationMapper as its mapper; the leaves of a leaf block
+         by a second actor (vtkTreeLeafMapper). -->
     <RepresentationProxy name="TreeTessellationRepresentation"
                          class="vtkTreeTessellationRepresentation"
                          processes="client|renderserver|dataserver"
@@ -41,6 +42,25 @@
                             number_of_elements="1" default_values="0.15">
         <Documentation>Bark relief, times the branch's root radius; 0: none.</Documentation>
       </DoubleVectorProperty>
+      <IntVectorProperty name="Leaves" command="SetLeaves"
+                         number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool" />
+        <Documentation>Draw the leaves: the input's leaf block (Tree Remodel's Leaves output
+          grouped with its Mesh by Group Datasets), skinned by their bone poses, with a
+          built-in alpha-tested leaf texture.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="LeafThinningStartDistance"
+                            command="SetLeafThinningStartDistance"
+                            number_of_elements="1" default_values="0">
+        <DoubleRangeDomain name="range" min="0" />
+        <Documentation>Beyond this distance the leaves become fewer, larger cards that keep
+          the crown's covered area; 0: no thinning.</Documentation>
+      </DoubleVectorProperty>
+      <IdTypeVectorProperty name="LastDrawnLeaves" command="GetLastDrawnLeaves"
+                            information_only="1" number_of_elements="1" default_values="0">
+        <SimpleIdTypeInformationHelper />
+        <Documentation>Leaves drawn by the last render (after thinning).</Documentation>
+      </IdTypeVectorProperty>
       <IntVectorProperty name="LastDrawTessellated" command="GetLastDrawTessellated"
                          information_only="1" number_of_elements="1" default_values="0">
         <SimpleIntInformationHelper />
@@ -78,6 +98,8 @@
             <Property name="TessellationStartDistance" />
             <Property name="LevelFalloff" />
             <Property name="DisplacementScale" />
+            <Property name="Leaves" />
+            <Property name="LeafThinningStartDistance" />
             <Hints>
               <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
                                        property="Representation" value="Tree Tessellation" />
@@ -86,6 +108,7 @@
           <Property name="LastDrawTessellated" panel_visibility="never" />
           <Property name="LastDrawPosed" panel_visibility="never" />
           <Property name="LastPrimitivesGenerated" panel_visibility="never" />
+          <Property name="LastDrawnLeaves" panel_visibility="never" />
         </ExposedProperties>
       </SubProxy>
     </Extension>

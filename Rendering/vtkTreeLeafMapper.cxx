@@ -1,22 +1,41 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkTreeLeafMapper.h"
+#include "TreeArrayNames.h"
 
+#include "vtkActor.h"
+#include "vtkCamera.h"
+#include "vtkCellArray.h"
+#include "vtkCellData.h"
 #include "vtkDataArray.h"
 #include "vtkFieldData.h"
+#include "vtkFloatArray.h"
+#include "vtkImageData.h"
+#include "vtkMatrix4x4.h"
+#include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkOpenGLBufferObject.h"
 #include "vtkOpenGLHelper.h"
 #include "vtkOpenGLRenderWindow.h"
 #include "vtkOpenGLVertexBufferObject.h"
+#include "vtkPointData.h"
 #include "vtkPolyData.h"
+#include "vtkProperty.h"
 #include "vtkRenderer.h"
 #include "vtkShader.h"
 #include "vtkShaderProgram.h"
+#include "vtkShaderProperty.h"
+#include "vtkTexture.h"
 #include "vtkTextureObject.h"
+#include "vtkTreeTessellationMapper.h"
+#include "vtkUnsignedCharArray.h"
 
+#include "LeafAttachment.h"
 #include "TreeDataValidation.h"
 
+#include <algorithm>
+#include <cmath>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 vtkStandardNewMacro(vtkTreeLeafMapper);
@@ -30,6 +49,38 @@ uniform samplerBuffer leafPoses;
 uniform int leafPosed;
 in vec4 leafBoneIds;
 in vec4 leafBoneWeights;
+// Level of detail: the leaf's rest attach point and rank, its level's cull distance (0: none);
+// the eye in model coordinates and the thinning (treeremodel::LeafCardScale, the same sums).
+in vec4 leafLOD;
+in float leafCullDistance;
+uniform vec3 leafEyeMC;
+uniform int leafThinning;
+uniform float leafThinStart;
+uniform float leafThinExponent;
+uniform float leafThinMinimum;
+uniform float leafThinFade;
+float leafCardScale(float rank, float d)
+{
+  if (leafThinning == 0 || d <= leafThinStart)
+  {
+    return 1.0;
+  }
+  float f = clamp(pow(leafThinStart / d, leafThinExponent), leafThinMinimum, 1.0);
+  float a = f;
+  float b = f * (1.0 + leafThinFade);
+  float meanSquare = 1.0;
+  if (b <= 1.0)
+  {
+    meanSquare = a + (b - a) / 3.0;
+  }
+  else if (a < 1.0)
+  {
+    float cut = (b - 1.0) / (b - a);
+    meanSquare = a + (b - a) / 3.0 * (1.0 - cut * cut * cut);
+  }
+  float fade = rank <= a ? 1.0 : (rank >= b ? 0.0 : (b - rank) / (b - a));
+  return fade / sqrt(meanSquare);
+}
 vec3 leafApply(int b, vec3 p)
 {
   vec4 p4 = vec4(p, 1.0);
@@ -46,7 +97,12 @@ vec3 leafTurn(int b, vec3 n)
 std::string SkinCode(bool normals)
 {
   std::string code = R"(
-  vec4 leafSkinnedMC = vertexMC;
+  // The card scaled about its attach point (0: culled with its twig, or thinned away).
+  float leafDistance = distance(leafEyeMC, leafLOD.xyz);
+  float leafScale = (leafCullDistance > 0.0 && leafDistance > leafCullDistance)
+    ? 0.0 : leafCardScale(leafLOD.w, leafDistance);
+  vec3 leafRestMC = leafLOD.xyz + leafScale * (vertexMC.xyz / vertexMC.w - leafLOD.xyz);
+  vec4 leafSkinnedMC = vec4(leafRestMC, 1.0);
   NORMAL_REST
   if (leafPosed == 1)
   {
@@ -59,7 +115,7 @@ std::string SkinCode(bool normals)
       if (leafBoneIds[k] >= 0.0 && w > 0.0)
       {
         int b = int(leafBoneIds[k] + 0.5);
-        p += w * leafApply(b, vertexMC.xyz / vertexMC.w);
+        p += w * leafApply(b, leafRestMC);
         NORMAL_SKIN
         sum += w;
       }
@@ -99,9 +155,15 @@ vtkTreeLeafMapper::vtkTreeLeafMapper()
   // The poses act on model coordinates: the vertex buffer must stay in that frame.
   this->SetVBOShiftScaleMethod(vtkOpenGLVertexBufferObject::DISABLE_SHIFT_SCALE);
   this->MapDataArrayToVertexAttribute(
-    "leafBoneIds", "BoneIds", vtkDataObject::FIELD_ASSOCIATION_POINTS, -1);
+    "leafBoneIds", treeremodel::arrays::BoneIds, vtkDataObject::FIELD_ASSOCIATION_POINTS, -1);
+  this->MapDataArrayToVertexAttribute("leafBoneWeights",
+    treeremodel::arrays::BoneWeights,
+    vtkDataObject::FIELD_ASSOCIATION_POINTS,
+    -1);
   this->MapDataArrayToVertexAttribute(
-    "leafBoneWeights", "BoneWeights", vtkDataObject::FIELD_ASSOCIATION_POINTS, -1);
+    "leafLOD", "LeafLOD", vtkDataObject::FIELD_ASSOCIATION_POINTS, -1);
+  this->MapDataArrayToVertexAttribute(
+    "leafCullDistance", "LeafCullDistance", vtkDataObject::FIELD_ASSOCIATION_POINTS, -1);
 }
 
 vtkTreeLeafMapper::~vtkTreeLeafMapper() = default;
@@ -109,8 +171,9 @@ vtkTreeLeafMapper::~vtkTreeLeafMapper() = default;
 //------------------------------------------------------------------------------
 void vtkTreeLeafMapper::UpdatePoses(vtkRenderer* ren)
 {
-  vtkPolyData* input = this->CurrentInput;
-  vtkDataArray* poses = input ? input->GetFieldData()->GetArray("BonePose") : nullptr;
+  vtkPolyData* input = this->GetInput();
+  vtkDataArray* poses =
+    input ? input->GetFieldData()->GetArray(treeremodel::arrays::BonePose) : nullptr;
   if (this->PoseTexture && poses == this->PoseArray &&
     (!poses || poses->GetMTime() == this->PoseArrayMTime) && input &&
     input->GetMTime() == this->InputMTime)
@@ -169,8 +232,205 @@ void vtkTreeLeafMapper::UpdatePoses(vtkRenderer* ren)
 }
 
 //------------------------------------------------------------------------------
+void vtkTreeLeafMapper::SetLevelCullDistance(int level, double distance)
+{
+  const auto found = this->CullDistances.find(level);
+  if (distance > 0.0 && (found == this->CullDistances.end() || found->second != distance))
+  {
+    this->CullDistances[level] = distance;
+  }
+  else if (distance <= 0.0 && found != this->CullDistances.end())
+  {
+    this->CullDistances.erase(found);
+  }
+  else
+  {
+    return;
+  }
+  this->CullTime.Modified();
+  this->Modified();
+}
+
+double vtkTreeLeafMapper::GetLevelCullDistance(int level) const
+{
+  const auto found = this->CullDistances.find(level);
+  return found == this->CullDistances.end() ? 0.0 : found->second;
+}
+
+void vtkTreeLeafMapper::RemoveAllLevelCullDistances()
+{
+  if (!this->CullDistances.empty())
+  {
+    this->CullDistances.clear();
+    this->CullTime.Modified();
+    this->Modified();
+  }
+}
+
+void vtkTreeLeafMapper::CopyLevelCullDistances(vtkTreeTessellationMapper* bark)
+{
+  this->RemoveAllLevelCullDistances();
+  for (int level = 0; bark && level < 64; ++level)
+  {
+    this->SetLevelCullDistance(level, bark->GetLevelCullDistance(level));
+  }
+}
+
+//------------------------------------------------------------------------------
+vtkPolyData* vtkTreeLeafMapper::UpdateLODInput(vtkPolyData* input)
+{
+  vtkCellData* cells = input->GetCellData();
+  vtkDataArray* leafIds = cells->GetArray(treeremodel::arrays::LeafId);
+  vtkDataArray* attach = cells->GetArray(treeremodel::arrays::LeafAttachPoint);
+  vtkDataArray* bones = cells->GetArray(treeremodel::arrays::LeafBone);
+  vtkDataArray* levels = input->GetFieldData()->GetArray(treeremodel::arrays::BoneLevel);
+  vtkCellArray* polys = input->GetPolys();
+  const vtkIdType numPoints = input->GetNumberOfPoints();
+  // The per-point arrays depend on the cells, their leaf arrays and the culls only (a flutter
+  // moves the points every frame, not these).
+  vtkMTimeType key = std::max({ polys->GetMTime(),
+    this->CullTime.GetMTime(),
+    leafIds ? leafIds->GetMTime() : 0,
+    attach ? attach->GetMTime() : 0,
+    bones ? bones->GetMTime() : 0,
+    levels ? levels->GetMTime() : 0 });
+  key = key * 31 + static_cast<vtkMTimeType>(numPoints);
+  if (!this->LODPointArray || key != this->LODArraysKey ||
+    this->LODPointArray->GetNumberOfTuples() != numPoints)
+  {
+    this->LODArraysKey = key;
+    this->LODPointArray = vtkSmartPointer<vtkFloatArray>::New();
+    this->LODPointArray->SetName("LeafLOD");
+    this->LODPointArray->SetNumberOfComponents(4);
+    this->LODPointArray->SetNumberOfTuples(numPoints);
+    this->CullPointArray = vtkSmartPointer<vtkFloatArray>::New();
+    this->CullPointArray->SetName("LeafCullDistance");
+    this->CullPointArray->SetNumberOfTuples(numPoints);
+    // Without attach points a point is its own pivot (no scaling), rank 0, never culled.
+    for (vtkIdType p = 0; p < numPoints; ++p)
+    {
+      double x[3];
+      input->GetPoint(p, x);
+      this->LODPointArray->SetTuple4(p, x[0], x[1], x[2], 0.0);
+      this->CullPointArray->SetValue(p, 0.0f);
+    }
+    this->LeafAttach.clear();
+    this->LeafRanks.clear();
+    this->LeafCulls.clear();
+    this->LeafTriangles.clear();
+    const vtkIdType numCells = polys->GetNumberOfCells();
+    const bool usable = attach && attach->GetNumberOfComponents() == 3 &&
+      attach->GetNumberOfTuples() >= numCells && input->GetNumberOfCells() == numCells;
+    std::unordered_map<long long, std::size_t> leafIndex; // leaf id -> its CPU record
+    vtkIdType n = 0;
+    const vtkIdType* pts = nullptr;
+    for (vtkIdType c = 0; usable && c < numCells; ++c)
+    {
+      const long long id = leafIds && leafIds->GetNumberOfTuples() > c
+        ? static_cast<long long>(leafIds->GetComponent(c, 0))
+        : static_cast<long long>(c);
+      double a[3];
+      attach->GetTuple(c, a);
+      double cull = 0.0;
+      if (bones && levels && bones->GetNumberOfTuples() > c)
+      {
+        const double bone = bones->GetComponent(c, 0);
+        if (bone >= 0.0 && bone < static_cast<double>(levels->GetNumberOfTuples()))
+        {
+          cull = this->GetLevelCullDistance(
+            static_cast<int>(levels->GetComponent(static_cast<vtkIdType>(bone), 0)));
+        }
+      }
+      const double rank = treeremodel::LeafRank(id);
+      const auto record = leafIndex.emplace(id, this->LeafRanks.size());
+      if (record.second)
+      {
+        this->LeafAttach.insert(this->LeafAttach.end(), a, a + 3);
+        this->LeafRanks.push_back(rank);
+        this->LeafCulls.push_back(cull);
+        this->LeafTriangles.push_back(0);
+      }
+      polys->GetCellAtId(c, n, pts);
+      this->LeafTriangles[record.first->second] += std::max<vtkIdType>(0, n - 2);
+      for (vtkIdType k = 0; k < n; ++k)
+      {
+        if (pts[k] >= 0 && pts[k] < numPoints)
+        {
+          this->LODPointArray->SetTuple4(pts[k], a[0], a[1], a[2], rank);
+          this->CullPointArray->SetValue(pts[k], static_cast<float>(cull));
+        }
+      }
+    }
+  }
+  if (!this->LODInput || this->LODSource != input || this->LODInputMTime != input->GetMTime() ||
+    this->LODInput->GetPointData()->GetArray("LeafLOD") != this->LODPointArray)
+  {
+    this->LODSource = input;
+    this->LODInputMTime = input->GetMTime();
+    if (!this->LODInput)
+    {
+      this->LODInput = vtkSmartPointer<vtkPolyData>::New();
+    }
+    this->LODInput->ShallowCopy(input);
+    this->LODInput->GetPointData()->AddArray(this->LODPointArray);
+    this->LODInput->GetPointData()->AddArray(this->CullPointArray);
+  }
+  return this->LODInput;
+}
+
+void vtkTreeLeafMapper::EyeInModel(vtkRenderer* ren, vtkActor* act, double eye[3]) const
+{
+  double world[4] = { 0.0, 0.0, 0.0, 1.0 };
+  ren->GetActiveCamera()->GetPosition(world);
+  vtkNew<vtkMatrix4x4> toModel;
+  vtkMatrix4x4::Invert(act->GetMatrix(), toModel);
+  double model[4];
+  toModel->MultiplyPoint(world, model);
+  for (int i = 0; i < 3; ++i)
+  {
+    eye[i] = model[i] / (model[3] != 0.0 ? model[3] : 1.0);
+  }
+}
+
+void vtkTreeLeafMapper::CountDrawnLeaves(vtkRenderer* ren, vtkActor* act)
+{
+  double eye[3];
+  this->EyeInModel(ren, act, eye);
+  treeremodel::LeafThinningOptions thinning;
+  thinning.StartDistance = this->ThinningStartDistance;
+  thinning.Exponent = this->ThinningExponent;
+  thinning.MinimumFraction = this->ThinningMinimumFraction;
+  thinning.FadeWidth = this->ThinningFadeWidth;
+  this->LastDrawnLeafCount = 0;
+  this->LastUnculledLeafCount = 0;
+  this->LastDrawnCardArea = 0.0;
+  this->LastDrawnLeafTriangles = 0;
+  for (std::size_t leaf = 0; leaf < this->LeafRanks.size(); ++leaf)
+  {
+    const double* a = &this->LeafAttach[3 * leaf];
+    const double d = std::sqrt((a[0] - eye[0]) * (a[0] - eye[0]) +
+      (a[1] - eye[1]) * (a[1] - eye[1]) + (a[2] - eye[2]) * (a[2] - eye[2]));
+    if (this->LeafCulls[leaf] > 0.0 && d > this->LeafCulls[leaf])
+    {
+      continue;
+    }
+    ++this->LastUnculledLeafCount;
+    const double scale = treeremodel::LeafCardScale(this->LeafRanks[leaf], d, thinning);
+    if (scale > 0.0)
+    {
+      ++this->LastDrawnLeafCount;
+      this->LastDrawnLeafTriangles += this->LeafTriangles[leaf];
+      this->LastDrawnCardArea += scale * scale;
+    }
+  }
+}
+
+//------------------------------------------------------------------------------
 void vtkTreeLeafMapper::RenderPieceStart(vtkRenderer* ren, vtkActor* act)
 {
+  // The buffers are built from the input with the level-of-detail attributes.
+  this->CurrentInput = this->UpdateLODInput(this->CurrentInput);
+  this->CountDrawnLeaves(ren, act);
   this->Superclass::RenderPieceStart(ren, act);
   this->UpdatePoses(ren);
   this->PoseTexture->Activate();
@@ -220,6 +480,79 @@ void vtkTreeLeafMapper::SetMapperShaderParameters(vtkOpenGLHelper& cellBO,
     program->SetUniformi("leafPoses", this->PoseTexture->GetTextureUnit());
     program->SetUniformi("leafPosed", this->Posed ? 1 : 0);
   }
+  if (program && program->IsUniformUsed("leafEyeMC"))
+  {
+    double eye[3];
+    this->EyeInModel(ren, act, eye);
+    const float eyeF[3] = {
+      static_cast<float>(eye[0]), static_cast<float>(eye[1]), static_cast<float>(eye[2])
+    };
+    program->SetUniform3f("leafEyeMC", eyeF);
+    program->SetUniformi("leafThinning", this->ThinningStartDistance > 0.0 ? 1 : 0);
+    program->SetUniformf("leafThinStart", static_cast<float>(this->ThinningStartDistance));
+    program->SetUniformf("leafThinExponent", static_cast<float>(this->ThinningExponent));
+    program->SetUniformf("leafThinMinimum", static_cast<float>(this->ThinningMinimumFraction));
+    program->SetUniformf("leafThinFade", static_cast<float>(this->ThinningFadeWidth));
+  }
+}
+
+//------------------------------------------------------------------------------
+vtkTexture* vtkTreeLeafMapper::NewBuiltInLeafTexture()
+{
+  const int w = 64, h = 128;
+  vtkNew<vtkImageData> image;
+  image->SetDimensions(w, h, 1);
+  vtkNew<vtkUnsignedCharArray> rgba;
+  rgba->SetNumberOfComponents(4);
+  rgba->SetNumberOfTuples(w * h);
+  for (int j = 0; j < h; ++j)
+  {
+    const double v = (j + 0.5) / h;
+    const double blade = v < 0.08 ? 0.0 : (v - 0.08) / 0.92;
+    const double half =
+      v < 0.08 ? 0.035 : 0.48 * std::pow(std::sin(3.14159265358979 * blade), 0.75);
+    for (int i = 0; i < w; ++i)
+    {
+      const double u = (i + 0.5) / w - 0.5;
+      const bool inside = std::fabs(u) < half;
+      const double rib = std::exp(-std::pow(u / 0.03, 2.0)) * (v < 0.95 ? 1.0 : 0.0);
+      const double shade = 0.85 + 0.15 * std::cos(12.0 * blade) * (std::fabs(u) / (half + 1e-9));
+      unsigned char* px = rgba->GetPointer(4 * (j * w + i));
+      px[0] = static_cast<unsigned char>(std::min(255.0, (70 + 60 * rib) * shade));
+      px[1] = static_cast<unsigned char>(std::min(255.0, (135 + 50 * rib) * shade));
+      px[2] = static_cast<unsigned char>(std::min(255.0, (45 + 30 * rib) * shade));
+      px[3] = inside ? 255 : 0;
+    }
+  }
+  image->GetPointData()->SetScalars(rgba);
+  vtkTexture* texture = vtkTexture::New();
+  texture->SetInputData(image);
+  texture->InterpolateOn();
+  texture->RepeatOff();
+  texture->EdgeClampOn();
+  return texture;
+}
+
+void vtkTreeLeafMapper::SetUpLeafActor(vtkActor* actor, vtkTexture* texture)
+{
+  vtkSmartPointer<vtkTexture> leaf = texture;
+  if (!leaf)
+  {
+    leaf = vtk::TakeSmartPointer(NewBuiltInLeafTexture());
+  }
+  actor->SetTexture(leaf);
+  actor->ForceOpaqueOn(); // alpha-tested below: the opaque pass, with depth
+  vtkProperty* p = actor->GetProperty();
+  p->SetColor(1.0, 1.0, 1.0); // the texture's colour
+  p->SetAmbient(0.25);
+  p->SetDiffuse(0.8);
+  p->SetSpecular(0.05);
+  p->BackfaceCullingOff();
+  actor->GetShaderProperty()->ClearAllFragmentShaderReplacements();
+  actor->GetShaderProperty()->AddFragmentShaderReplacement("//VTK::TCoord::Impl",
+    true,
+    "//VTK::TCoord::Impl\n  if (gl_FragData[0].a < 0.5) { discard; }\n",
+    false);
 }
 
 //------------------------------------------------------------------------------
@@ -236,6 +569,8 @@ void vtkTreeLeafMapper::ReleaseGraphicsResources(vtkWindow* window)
     this->PoseBuffer = nullptr;
   }
   this->PoseArray = nullptr;
+  this->LODSource = nullptr;
+  this->LODInput = nullptr;
   this->Superclass::ReleaseGraphicsResources(window);
 }
 
@@ -244,4 +579,10 @@ void vtkTreeLeafMapper::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "LastDrawPosed: " << this->LastDrawPosed << "\n";
+  os << indent << "ThinningStartDistance: " << this->ThinningStartDistance << "\n";
+  os << indent << "ThinningExponent: " << this->ThinningExponent << "\n";
+  os << indent << "ThinningMinimumFraction: " << this->ThinningMinimumFraction << "\n";
+  os << indent << "ThinningFadeWidth: " << this->ThinningFadeWidth << "\n";
+  os << indent << "LevelCullDistances: " << this->CullDistances.size() << "\n";
+  os << indent << "LastDrawnLeafCount: " << this->LastDrawnLeafCount << "\n";
 }

@@ -12,6 +12,17 @@
  * vtkOpenGLPolyDataMapper's. Without `BonePose`, or with poses or point bones that do
  * not fit the bone table, the rest pose is drawn (a warning once per input change).
  *
+ * Level of detail (on the vertex stage, from the camera's distance to each leaf's rest
+ * attach point, cell `LeafAttachPoint`): a leaf whose bone's level (`LeafBone`, field
+ * `BoneLevel`) has a cull distance closer than that goes with its twig (SetLevelCullDistance,
+ * as vtkTreeTessellationMapper's; CopyLevelCullDistances takes the bark's), and beyond
+ * ThinningStartDistance the leaves are thinned into fewer, larger cards that keep the crown's
+ * covered area, each card growing or fading continuously about its attach point
+ * (treeremodel::LeafCardScale, Core/LeafAttachment.h, with a stable per-leaf rank from
+ * `LeafId`). A dropped leaf's card collapses onto its attach point and draws no pixel.
+ * Leaves without `LeafAttachPoint` are neither thinned nor culled. The last draw's count of
+ * leaves drawn and their total card area are reported.
+ *
  * Coordinate shift and scale is off: the poses act on model coordinates.
  *
  * @sa vtkLeafAttacher vtkWindAnimator vtkSkinDeformer vtkTreeTessellationMapper
@@ -23,8 +34,16 @@
 #include "vtkOpenGLPolyDataMapper.h"
 #include "vtkSmartPointer.h" // for vtkSmartPointer
 
+#include <map>    // for the cull distances
+#include <vector> // for the per-leaf level-of-detail data
+
+class vtkActor;
+class vtkFloatArray;
 class vtkOpenGLBufferObject;
+class vtkPolyData;
+class vtkTexture;
 class vtkTextureObject;
+class vtkTreeTessellationMapper;
 
 class TREEREMODELRENDERING_EXPORT vtkTreeLeafMapper : public vtkOpenGLPolyDataMapper
 {
@@ -35,6 +54,59 @@ public:
 
   /// Whether the last draw was skinned with the input's BonePose (false before any draw).
   bool GetLastDrawPosed() const { return this->LastDrawPosed; }
+
+  ///@{
+  /// Thinning with distance: beyond ThinningStartDistance (world units; <= 0 turns thinning
+  /// off) the kept share of leaves falls as (start / distance)^ThinningExponent, never below
+  /// ThinningMinimumFraction, and each leaf fades out over ThinningFadeWidth (relative to the
+  /// kept share) of rank. Defaults: 0 (off), 2 (a kept card keeps its size on screen), 0.1,
+  /// 0.25. See treeremodel::LeafThinningOptions.
+  vtkSetMacro(ThinningStartDistance, double);
+  vtkGetMacro(ThinningStartDistance, double);
+  vtkSetClampMacro(ThinningExponent, double, 0.0, 8.0);
+  vtkGetMacro(ThinningExponent, double);
+  vtkSetClampMacro(ThinningMinimumFraction, double, 0.001, 1.0);
+  vtkGetMacro(ThinningMinimumFraction, double);
+  vtkSetClampMacro(ThinningFadeWidth, double, 0.01, 4.0);
+  vtkGetMacro(ThinningFadeWidth, double);
+  ///@}
+
+  ///@{
+  /// Leaves whose bone's level is `level` are not drawn beyond `distance` (world units, from
+  /// the camera to the leaf's attach point); <= 0 removes the level's cull. Default: none.
+  /// CopyLevelCullDistances takes the tessellation mapper's (levels 0 .. 63), so the leaves
+  /// go with their twigs.
+  void SetLevelCullDistance(int level, double distance);
+  double GetLevelCullDistance(int level) const;
+  void RemoveAllLevelCullDistances();
+  void CopyLevelCullDistances(vtkTreeTessellationMapper* bark);
+  ///@}
+
+  /// Leaves (distinct `LeafId`) drawn by the last draw, i.e. neither culled nor thinned
+  /// away (0 before any draw).
+  vtkIdType GetLastDrawnLeafCount() const { return this->LastDrawnLeafCount; }
+
+  /// The sum of the squared card scales of the last draw's leaves: their covered area in
+  /// full-size leaves (the count of leaves not culled, to the rank sequence's accuracy,
+  /// whatever the thinning).
+  double GetLastDrawnCardArea() const { return this->LastDrawnCardArea; }
+
+  /// Leaves of the last draw that no cull removed (thinned or not).
+  vtkIdType GetLastUnculledLeafCount() const { return this->LastUnculledLeafCount; }
+
+  /// Triangles of the last draw's leaves (a polygon of n vertices counts n - 2).
+  vtkIdType GetLastDrawnLeafTriangles() const { return this->LastDrawnLeafTriangles; }
+
+  /// A new built-in leaf texture (the caller owns it): 64 x 128 RGBA, v from the stalk (0)
+  /// to the tip (1), u across, as vtkLeafAttacher lays its texture coordinates; green with a
+  /// lighter midrib, alpha 255 inside the outline (a short stalk, then a pointed ellipse) and
+  /// 0 outside.
+  static vtkTexture* NewBuiltInLeafTexture();
+
+  /// Sets `actor` up to draw leaves: `texture` (null: the built-in leaf), alpha-tested (a
+  /// fragment under alpha 0.5 is discarded) in the opaque pass, so leaves have correct depth
+  /// against the bark; white (the texture's colour), lit on both sides.
+  static void SetUpLeafActor(vtkActor* actor, vtkTexture* texture);
 
   void ReleaseGraphicsResources(vtkWindow* window) override;
 
@@ -54,6 +126,36 @@ private:
   void operator=(const vtkTreeLeafMapper&) = delete;
 
   void UpdatePoses(vtkRenderer* ren);
+  /// The input with the per-point level-of-detail attributes (`LeafLOD`: attach point and
+  /// rank; `LeafCullDistance`), rebuilt when the input or the culls change.
+  vtkPolyData* UpdateLODInput(vtkPolyData* input);
+  /// The camera's position in the actor's model coordinates.
+  void EyeInModel(vtkRenderer* ren, vtkActor* act, double eye[3]) const;
+  void CountDrawnLeaves(vtkRenderer* ren, vtkActor* act);
+
+  double ThinningStartDistance = 0.0;
+  double ThinningExponent = 2.0;
+  double ThinningMinimumFraction = 0.1;
+  double ThinningFadeWidth = 0.25;
+  std::map<int, double> CullDistances;
+  vtkTimeStamp CullTime;
+
+  // Level of detail: the augmented input, its per-point arrays, and per leaf (on the CPU,
+  // for the count) the attach point, rank and cull distance.
+  vtkSmartPointer<vtkPolyData> LODInput;
+  vtkSmartPointer<vtkFloatArray> LODPointArray;
+  vtkSmartPointer<vtkFloatArray> CullPointArray;
+  vtkMTimeType LODInputMTime = 0;
+  vtkPolyData* LODSource = nullptr; // identity only
+  vtkMTimeType LODArraysKey = 0;
+  std::vector<double> LeafAttach; // 3 per leaf
+  std::vector<double> LeafRanks;
+  std::vector<double> LeafCulls;
+  std::vector<vtkIdType> LeafTriangles;
+  vtkIdType LastDrawnLeafCount = 0;
+  vtkIdType LastUnculledLeafCount = 0;
+  vtkIdType LastDrawnLeafTriangles = 0;
+  double LastDrawnCardArea = 0.0;
 
   vtkSmartPointer<vtkOpenGLBufferObject> PoseBuffer;
   vtkSmartPointer<vtkTextureObject> PoseTexture;

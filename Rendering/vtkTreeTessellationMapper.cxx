@@ -35,9 +35,12 @@
 #include "vtkTreeTessellationProgram.h"
 #include "vtk_glew.h"
 
+#include "TreeArrayNames.h"
 #include "TreeDataValidation.h"
 #include "TreeRefinement.h"
 #include "TreeRefinementMath.h"
+#include "TreeTableLayout.h"
+#include "TreeTablePacker.h"
 
 #include "vtkTreeTessellationTCS.h"
 #include "vtkTreeTessellationTES.h"
@@ -100,22 +103,66 @@ std::string Trim(const std::string& s)
   return s.substr(first, last - first + 1);
 }
 
+// The evaluation stage's declarations and assignments of the varyings that fragment
+// source `fs` reads; false with the first input it cannot feed in `unknown`.
+bool EvaluationOutputsFor(const std::string& fs,
+  std::string& outDec,
+  std::string& outImpl,
+  std::string& unknown)
+{
+  std::istringstream lines(fs);
+  std::string line;
+  while (std::getline(lines, line))
+  {
+    const std::string l = Trim(line);
+    if (l.compare(0, 3, "in ") != 0 && l.compare(0, 8, "flat in ") != 0)
+    {
+      continue;
+    }
+    bool known = false;
+    for (const Varying& v : KnownVaryings)
+    {
+      if (l == std::string("in ") + v.Type + " " + v.Name + ";")
+      {
+        known = true;
+        outDec += std::string("out ") + v.Type + " " + v.Name + ";\n";
+        outImpl += std::string("  ") + v.Name + " = " + v.Value + ";\n";
+      }
+    }
+    if (!known)
+    {
+      unknown = l;
+      return false;
+    }
+  }
+  return true;
+}
+
+// gl_FragData[i] becomes a declared output fragOutput<i>, as vtkOpenGLShaderCache does
+// for core profiles; returns the number of outputs.
+unsigned int DeclareFragmentOutputs(std::string& fs)
+{
+  unsigned int outputs = 0;
+  std::string fragDecls;
+  for (;; ++outputs)
+  {
+    const std::string from = "gl_FragData[" + std::to_string(outputs) + "]";
+    const std::string to = "fragOutput" + std::to_string(outputs);
+    if (!vtkShaderProgram::Substitute(fs, from, to))
+    {
+      break;
+    }
+    fragDecls += "out vec4 " + to + ";\n";
+  }
+  vtkShaderProgram::Substitute(fs, "//VTK::Output::Dec", fragDecls);
+  return outputs;
+}
+
 // The bark map is shared with the CPU refinement (vtkTreeRefinement).
 std::vector<float> BuildBarkMap(int size)
 {
   return treeremodel::refine::BuildBarkMap(size);
 }
-
-// What the face and bone tables are built from (vtkSkinWeighter's output).
-const char* const TreeCellArrays[] = { "FaceArea", "Level", "FaceBoneOffset", "FaceBoneCount" };
-const char* const TreeFieldArrays[] = { "FaceBones",
-  "FaceBoneWeights",
-  "BoneStart",
-  "BoneEnd",
-  "BoneArcLength",
-  "BoneLevel",
-  "BoneBranchLength",
-  "BoneBranchRootWidth" };
 
 vtkDataArray* CellArray(vtkPolyData* poly, const char* name)
 {
@@ -127,33 +174,32 @@ vtkDataArray* FieldArray(vtkPolyData* poly, const char* name)
   return poly->GetFieldData() ? poly->GetFieldData()->GetArray(name) : nullptr;
 }
 
-// Whether `poly` carries every table the tessellation reads (else it is a plain mesh,
-// drawn by the standard path).
-bool HasTreeArrays(vtkPolyData* poly)
-{
-  for (const char* name : TreeCellArrays)
-  {
-    if (!CellArray(poly, name))
-    {
-      return false;
-    }
-  }
-  for (const char* name : TreeFieldArrays)
-  {
-    if (!FieldArray(poly, name))
-    {
-      return false;
-    }
-  }
-  return true;
-}
-
 // Texels that one buffer texture may hold in this context.
 std::size_t MaxTexelsPerBuffer()
 {
   GLint texels = 0;
   glGetIntegerv(GL_MAX_TEXTURE_BUFFER_SIZE, &texels);
   return texels > 0 ? static_cast<std::size_t>(texels) : 65536; // GL 3.1's minimum
+}
+
+// Whether each table fits one buffer texture of this context; else why not.
+bool TablesFitBufferTextures(const treeremodel::TreeTableTexels& texels, std::string& why)
+{
+  const std::size_t maxTexels = MaxTexelsPerBuffer();
+  constexpr std::size_t floatsPerTexel = treeremodel::tables::FloatsPerTexel;
+  for (const auto& table : { std::make_pair("face", texels.Faces.size() / floatsPerTexel),
+         std::make_pair("face-bone", texels.FaceBones.size() / floatsPerTexel),
+         std::make_pair("bone", texels.Bones.size() / floatsPerTexel) })
+  {
+    if (table.second > maxTexels)
+    {
+      why = std::string("its ") + table.first + " table needs " + std::to_string(table.second) +
+        " texels, more than this OpenGL's " + "GL_MAX_TEXTURE_BUFFER_SIZE of " +
+        std::to_string(maxTexels);
+      return false;
+    }
+  }
+  return true;
 }
 
 void UploadTexture(vtkSmartPointer<vtkOpenGLBufferObject>& buffer,
@@ -172,10 +218,12 @@ void UploadTexture(vtkSmartPointer<vtkOpenGLBufferObject>& buffer,
   }
   texture->SetContext(renWin);
   // a buffer texture cannot be empty: one zero texel stands for no data
-  static const std::vector<float> noData(4, 0.0f);
+  constexpr int floatsPerTexel = treeremodel::tables::FloatsPerTexel;
+  static const std::vector<float> noData(floatsPerTexel, 0.0f);
   const std::vector<float>& texels = data.empty() ? noData : data;
   buffer->Upload(texels, vtkOpenGLBufferObject::TextureBuffer);
-  texture->CreateTextureBuffer(static_cast<unsigned int>(texels.size() / 4), 4, VTK_FLOAT, buffer);
+  texture->CreateTextureBuffer(
+    static_cast<unsigned int>(texels.size() / floatsPerTexel), floatsPerTexel, VTK_FLOAT, buffer);
 }
 }
 
@@ -184,6 +232,7 @@ vtkTreeTessellationMapper::vtkTreeTessellationMapper()
 {
   // The bones are model coordinates; the vertex buffer must stay in that frame.
   this->SetVBOShiftScaleMethod(vtkOpenGLVertexBufferObject::DISABLE_SHIFT_SCALE);
+  this->Tables = std::make_unique<treeremodel::TreeTableSummary>();
 }
 
 vtkTreeTessellationMapper::~vtkTreeTessellationMapper()
@@ -215,7 +264,7 @@ vtkDataArray* vtkTreeTessellationMapper::CurrentBonePoses(vtkPolyData* input)
   {
     return this->BonePoses;
   }
-  return input ? FieldArray(input, "BonePose") : nullptr;
+  return input ? FieldArray(input, treeremodel::arrays::BonePose) : nullptr;
 }
 
 //------------------------------------------------------------------------------
@@ -251,7 +300,7 @@ bool vtkTreeTessellationMapper::InputIsValid(vtkPolyData* input)
     for (int i = 0; i < arrays; ++i)
     {
       vtkAbstractArray* array = data->GetAbstractArray(i);
-      if (!array->GetName() || std::string(array->GetName()) != "BonePose")
+      if (!array->GetName() || std::string(array->GetName()) != treeremodel::arrays::BonePose)
       {
         see(array);
       }
@@ -262,7 +311,7 @@ bool vtkTreeTessellationMapper::InputIsValid(vtkPolyData* input)
     this->CheckedInputState = std::move(state);
     unsigned parts = treeremodel::TreePoints | treeremodel::TreeCells |
       treeremodel::TreeAttributeSizes | treeremodel::TreeNormals;
-    if (HasTreeArrays(input))
+    if (treeremodel::HasTreeTableArrays(input))
     {
       parts |= treeremodel::TreeTriangles | treeremodel::TreeFaceBones |
         treeremodel::TreeBoneShape | treeremodel::TreeTextureCoordinates;
@@ -316,7 +365,7 @@ void vtkTreeTessellationMapper::ComputeBounds()
     return;
   }
   double pad = 0.0;
-  if (vtkDataArray* root = FieldArray(input, "BoneBranchRootWidth"))
+  if (vtkDataArray* root = FieldArray(input, treeremodel::arrays::BoneBranchRootWidth))
   {
     for (vtkIdType i = 0; i < root->GetNumberOfTuples(); ++i)
     {
@@ -326,8 +375,8 @@ void vtkTreeTessellationMapper::ComputeBounds()
   pad *= 1.0 + std::fabs(this->Parameters.DisplacementScale);
   // A posed tree reaches where its posed bones (plus the widest radius) reach.
   vtkDataArray* poses = this->CurrentBonePoses(input);
-  vtkDataArray* start = FieldArray(input, "BoneStart");
-  vtkDataArray* end = FieldArray(input, "BoneEnd");
+  vtkDataArray* start = FieldArray(input, treeremodel::arrays::BoneStart);
+  vtkDataArray* end = FieldArray(input, treeremodel::arrays::BoneEnd);
   if (poses && start && end && start->GetNumberOfComponents() == 3 &&
     end->GetNumberOfComponents() == 3 && poses->GetNumberOfTuples() == start->GetNumberOfTuples() &&
     end->GetNumberOfTuples() == start->GetNumberOfTuples() &&
@@ -422,11 +471,11 @@ vtkMTimeType vtkTreeTessellationMapper::TreeDataMTime(vtkPolyData* poly)
   see(poly->GetVerts());
   see(poly->GetLines());
   see(poly->GetStrips());
-  for (const char* name : TreeCellArrays)
+  for (const char* name : treeremodel::TreeTableCellArrays)
   {
     see(CellArray(poly, name));
   }
-  for (const char* name : TreeFieldArrays)
+  for (const char* name : treeremodel::TreeTableFieldArrays)
   {
     see(FieldArray(poly, name));
   }
@@ -445,7 +494,11 @@ bool vtkTreeTessellationMapper::UpdateTreeData(vtkOpenGLRenderWindow* renWin)
   this->TreeDataTime.Modified();
   this->TreeDataValid = false;
 
-  auto reject = [this](const std::string& why)
+  treeremodel::TreeTableSummary summary;
+  treeremodel::TreeTableTexels texels;
+  std::string why;
+  if (!treeremodel::PackTreeTables(poly, PatchBatch, summary, texels, why) ||
+    !TablesFitBufferTextures(texels, why))
   {
     if (!this->WarnedBadInput)
     {
@@ -453,272 +506,21 @@ bool vtkTreeTessellationMapper::UpdateTreeData(vtkOpenGLRenderWindow* renWin)
       this->WarnedBadInput = true;
     }
     return false;
-  };
-
-  vtkCellArray* polys = poly->GetPolys();
-  const vtkIdType numFaces = polys ? polys->GetNumberOfCells() : 0;
-  if (numFaces == 0 || numFaces != poly->GetNumberOfCells())
-  {
-    return reject("it must consist of triangles only");
   }
-  if (numFaces > (vtkIdType(1) << 24))
-  {
-    return reject("it has more than 2^24 faces (face indices travel as exact floats)");
-  }
-  if (polys->GetMaxCellSize() != 3 || polys->GetNumberOfConnectivityIds() != 3 * numFaces)
-  {
-    return reject("a polygon is not a triangle");
-  }
-  for (const char* name : TreeCellArrays)
-  {
-    if (!CellArray(poly, name))
-    {
-      return reject(std::string("no array ") + name + "; run vtkSkinWeighter first");
-    }
-  }
-  for (const char* name : TreeFieldArrays)
-  {
-    if (!FieldArray(poly, name))
-    {
-      return reject(std::string("no array ") + name + "; run vtkSkinWeighter first");
-    }
-  }
-  vtkDataArray* area = CellArray(poly, "FaceArea");
-  vtkDataArray* level = CellArray(poly, "Level");
-  vtkDataArray* offset = CellArray(poly, "FaceBoneOffset");
-  vtkDataArray* count = CellArray(poly, "FaceBoneCount");
-  vtkDataArray* faceBones = FieldArray(poly, "FaceBones");
-  vtkDataArray* faceWeights = FieldArray(poly, "FaceBoneWeights");
-  vtkDataArray* start = FieldArray(poly, "BoneStart");
-  vtkDataArray* end = FieldArray(poly, "BoneEnd");
-  vtkDataArray* arc = FieldArray(poly, "BoneArcLength");
-  vtkDataArray* boneLevel = FieldArray(poly, "BoneLevel");
-  vtkDataArray* branchLength = FieldArray(poly, "BoneBranchLength");
-  vtkDataArray* rootWidth = FieldArray(poly, "BoneBranchRootWidth");
-  const vtkIdType numBones = start->GetNumberOfTuples();
-  const vtkIdType numEntries = faceBones->GetNumberOfTuples();
-  if (start->GetNumberOfComponents() != 3 || end->GetNumberOfComponents() != 3 ||
-    arc->GetNumberOfComponents() != 2 || faceWeights->GetNumberOfComponents() != 3 ||
-    end->GetNumberOfTuples() != numBones || arc->GetNumberOfTuples() != numBones ||
-    boneLevel->GetNumberOfTuples() != numBones || branchLength->GetNumberOfTuples() != numBones ||
-    rootWidth->GetNumberOfTuples() != numBones || faceWeights->GetNumberOfTuples() != numEntries)
-  {
-    return reject("the bone or face-bone tables have inconsistent sizes");
-  }
-
-  // The tables and the shaders work in model coordinates times ModelScale, a power of
-  // two that brings the tree to about unit size: float lengths, their squares and
-  // cross products then neither overflow nor underflow, whether the tree measures
-  // 1e-30 units or 1e30, and the scaling is exact (models that fit in float).
-  double bounds[6];
-  poly->GetBounds(bounds);
-  const double dx = bounds[1] - bounds[0], dy = bounds[3] - bounds[2], dz = bounds[5] - bounds[4];
-  const double diagonal = std::sqrt(dx * dx + dy * dy + dz * dz);
-  this->InputDiagonal = diagonal > 0.0 ? diagonal : 1.0;
-  this->ModelScale =
-    std::ldexp(1.0, std::max(-120, std::min(120, -std::ilogb(this->InputDiagonal))));
-  const float scale = static_cast<float>(this->ModelScale);
-  auto scaled = [scale](const double p[3])
-  {
-    return glm::vec3(static_cast<float>(p[0]), static_cast<float>(p[1]), static_cast<float>(p[2])) *
-      scale;
-  };
-
-  // Faces: centroid and area, level and bone range, neighbours across each edge.
-  vtkPoints* points = poly->GetPoints();
-  std::vector<float> faces(static_cast<std::size_t>(12 * numFaces), -1.0f);
-  std::vector<std::array<std::int64_t, 3>> triangles;
-  triangles.reserve(static_cast<std::size_t>(numFaces));
-  this->MaxFaceArea = 0.0;
-  int maxLevel = 0;
-  vtkIdType f = 0;
-  vtkIdType npts;
-  const vtkIdType* pts;
-  for (polys->InitTraversal(); polys->GetNextCell(npts, pts); ++f)
-  {
-    const vtkIdType o = static_cast<vtkIdType>(numEntries);
-    const double first = offset->GetComponent(f, 0);
-    const double n = count->GetComponent(f, 0);
-    if (first < 0 || n < 0 || first + n > static_cast<double>(o))
-    {
-      return reject("a face's bone range lies outside FaceBones");
-    }
-    double c[3] = { 0.0, 0.0, 0.0 };
-    for (int k = 0; k < 3; ++k)
-    {
-      double p[3];
-      points->GetPoint(pts[k], p);
-      for (int j = 0; j < 3; ++j)
-      {
-        c[j] += p[j] / 3.0;
-      }
-    }
-    const double a = area->GetComponent(f, 0);
-    const int lv = std::max(0, static_cast<int>(level->GetComponent(f, 0)));
-    this->MaxFaceArea = std::max(this->MaxFaceArea, a);
-    maxLevel = std::max(maxLevel, lv);
-    float* t = &faces[static_cast<std::size_t>(12 * f)];
-    const glm::vec3 centroid = scaled(c);
-    t[0] = centroid.x;
-    t[1] = centroid.y;
-    t[2] = centroid.z;
-    t[3] = static_cast<float>(a * this->ModelScale * this->ModelScale);
-    t[4] = static_cast<float>(lv);
-    t[5] = static_cast<float>(first);
-    t[6] = static_cast<float>(n);
-    t[11] = 0.0f;
-    triangles.push_back({ { pts[0], pts[1], pts[2] } });
-  }
-  // Neighbours (edge k is opposite vertex k, matching gl_TessLevelOuter[k]) and the
-  // corners where the displacement map may show: as vtkTreeRefinement computes them.
-  const auto neighbours = treeremodel::FaceNeighbours(triangles);
-  std::vector<glm::vec2> uv;
-  vtkDataArray* tcoords = poly->GetPointData()->GetTCoords();
-  if (tcoords && tcoords->GetNumberOfComponents() >= 2)
-  {
-    uv.resize(static_cast<std::size_t>(poly->GetNumberOfPoints()));
-    for (vtkIdType i = 0; i < poly->GetNumberOfPoints(); ++i)
-    {
-      uv[static_cast<std::size_t>(i)] = glm::vec2(static_cast<float>(tcoords->GetComponent(i, 0)),
-        static_cast<float>(tcoords->GetComponent(i, 1)));
-    }
-  }
-  const std::vector<std::uint8_t> corners =
-    treeremodel::DisplacementCorners(triangles, uv, neighbours);
-  for (std::size_t i = 0; i < triangles.size(); ++i)
-  {
-    float* t = &faces[12 * i];
-    t[7] = static_cast<float>(corners[i]);
-    for (int k = 0; k < 3; ++k)
-    {
-      t[8 + k] = static_cast<float>(neighbours[i][k]);
-    }
-  }
-
-  // Runs of consecutive faces of one level (a branch's faces are consecutive), at most
-  // PatchBatch long, each with a sphere around its face centroids: a run whose every
-  // face is culled is not drawn at all (see CulledRuns).
-  this->Runs.clear();
-  for (std::size_t first = 0; first < triangles.size();)
-  {
-    const float lv = faces[12 * first + 4];
-    std::size_t last = first + 1;
-    while (last < triangles.size() && last - first < PatchBatch && faces[12 * last + 4] == lv)
-    {
-      ++last;
-    }
-    PatchRun run;
-    run.First = first;
-    run.Count = last - first;
-    run.Level = static_cast<int>(lv);
-    double lo[3] = { VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, VTK_DOUBLE_MAX };
-    double hi[3] = { -VTK_DOUBLE_MAX, -VTK_DOUBLE_MAX, -VTK_DOUBLE_MAX };
-    for (std::size_t i = first; i < last; ++i)
-    {
-      for (int j = 0; j < 3; ++j)
-      {
-        // in model coordinates, for the CPU-side cull test
-        lo[j] = std::min(lo[j], faces[12 * i + j] / this->ModelScale);
-        hi[j] = std::max(hi[j], faces[12 * i + j] / this->ModelScale);
-      }
-    }
-    for (int j = 0; j < 3; ++j)
-    {
-      run.Centre[j] = 0.5 * (lo[j] + hi[j]);
-      run.Radius += 0.25 * (hi[j] - lo[j]) * (hi[j] - lo[j]);
-    }
-    run.Radius = std::sqrt(run.Radius);
-    this->Runs.push_back(run);
-    first = last;
-  }
-  if (this->MaxFaceArea <= 0.0)
-  {
-    return reject("FaceArea is zero everywhere");
-  }
-  this->NumberOfLevels = maxLevel + 1;
-
-  // Face-bone entries, 2 texels each, rewritten per face in face order (so no two
-  // faces share one): (bone, weight at v0, v1, v2) and the rest distance of each
-  // corner from the bone. Those distances are constant per face and bone, so the
-  // evaluation stage reads them instead of computing 3 closest points per bone for
-  // each of its 3 surface evaluations.
-  std::vector<float> entries;
-  entries.reserve(static_cast<std::size_t>(8 * numEntries));
-  for (vtkIdType face = 0; face < numFaces; ++face)
-  {
-    float* t = &faces[static_cast<std::size_t>(12 * face)];
-    const vtkIdType first = static_cast<vtkIdType>(t[5]);
-    const vtkIdType n = static_cast<vtkIdType>(t[6]);
-    // the offset in two exact float parts: low 24 bits here, the rest in texel 3's w
-    const std::size_t entryOffset = entries.size() / 8;
-    t[5] = static_cast<float>(entryOffset & 0xFFFFFF);
-    t[11] = static_cast<float>(entryOffset >> 24);
-    glm::vec3 corner[3];
-    for (int k = 0; k < 3; ++k)
-    {
-      double p[3];
-      points->GetPoint(triangles[static_cast<std::size_t>(face)][k], p);
-      corner[k] = scaled(p);
-    }
-    for (vtkIdType e = first; e < first + n; ++e)
-    {
-      const double bone = faceBones->GetComponent(e, 0);
-      if (!(bone >= 0 && bone < static_cast<double>(numBones)))
-      {
-        return reject("FaceBones names a bone that is not in the bone table");
-      }
-      const vtkIdType b = static_cast<vtkIdType>(bone);
-      double s[3], q[3];
-      start->GetTuple(b, s);
-      end->GetTuple(b, q);
-      // in float, from the same floats the shaders see
-      const glm::vec3 r = treeremodel::refine::CornerDistances(corner, scaled(s), scaled(q));
-      entries.push_back(static_cast<float>(b));
-      for (int k = 0; k < 3; ++k)
-      {
-        entries.push_back(static_cast<float>(faceWeights->GetComponent(e, k)));
-      }
-      entries.insert(entries.end(), { r[0], r[1], r[2], 0.0f });
-    }
-  }
-
-  std::vector<float> bones(static_cast<std::size_t>(12 * numBones));
-  for (vtkIdType b = 0; b < numBones; ++b)
-  {
-    float* t = &bones[static_cast<std::size_t>(12 * b)];
-    for (int k = 0; k < 3; ++k)
-    {
-      t[k] = static_cast<float>(start->GetComponent(b, k)) * scale;
-      t[4 + k] = static_cast<float>(end->GetComponent(b, k)) * scale;
-    }
-    t[3] = static_cast<float>(arc->GetComponent(b, 0)) * scale;
-    t[7] = static_cast<float>(arc->GetComponent(b, 1)) * scale;
-    t[8] = static_cast<float>(branchLength->GetComponent(b, 0)) * scale;
-    t[9] = static_cast<float>(rootWidth->GetComponent(b, 0)) * scale;
-    t[10] = static_cast<float>(boneLevel->GetComponent(b, 0));
-    t[11] = 0.0f;
-  }
-
-  const std::size_t maxTexels = MaxTexelsPerBuffer();
-  for (const auto& table : { std::make_pair("face", faces.size() / 4),
-         std::make_pair("face-bone", entries.size() / 4),
-         std::make_pair("bone", bones.size() / 4) })
-  {
-    if (table.second > maxTexels)
-    {
-      return reject(std::string("its ") + table.first + " table needs " +
-        std::to_string(table.second) + " texels, more than this OpenGL's " +
-        "GL_MAX_TEXTURE_BUFFER_SIZE of " + std::to_string(maxTexels));
-    }
-  }
-  UploadTexture(this->FaceBuffer, this->FaceTexture, renWin, faces);
-  UploadTexture(this->FaceBoneBuffer, this->FaceBoneTexture, renWin, entries);
-  UploadTexture(this->BoneBuffer, this->BoneTexture, renWin, bones);
+  this->UploadTreeTables(renWin, texels);
+  *this->Tables = std::move(summary);
   this->LevelDataTime = vtkTimeStamp(); // levels may have changed with the input
-  this->NumberOfBones = static_cast<int>(numBones);
-  this->PoseArray = nullptr; // poses are checked against the new bone table
+  this->PoseArray = nullptr;            // poses are checked against the new bone table
   this->TreeDataValid = true;
   return true;
+}
+
+void vtkTreeTessellationMapper::UploadTreeTables(vtkOpenGLRenderWindow* renWin,
+  const treeremodel::TreeTableTexels& texels)
+{
+  UploadTexture(this->FaceBuffer, this->FaceTexture, renWin, texels.Faces);
+  UploadTexture(this->FaceBoneBuffer, this->FaceBoneTexture, renWin, texels.FaceBones);
+  UploadTexture(this->BoneBuffer, this->BoneTexture, renWin, texels.Bones);
 }
 
 void vtkTreeTessellationMapper::UpdateLevelData(vtkOpenGLRenderWindow* renWin)
@@ -728,14 +530,16 @@ void vtkTreeTessellationMapper::UpdateLevelData(vtkOpenGLRenderWindow* renWin)
   {
     return;
   }
-  std::vector<float> levels(static_cast<std::size_t>(4 * this->NumberOfLevels), 0.0f);
-  for (int l = 0; l < this->NumberOfLevels; ++l)
+  const int numLevels = this->Tables->NumberOfLevels;
+  std::vector<double> cullDistances(static_cast<std::size_t>(numLevels));
+  std::vector<double> weights(static_cast<std::size_t>(numLevels));
+  for (int l = 0; l < numLevels; ++l)
   {
-    levels[static_cast<std::size_t>(4 * l)] =
-      static_cast<float>(this->GetLevelCullDistance(l) * this->ModelScale);
-    levels[static_cast<std::size_t>(4 * l + 1)] =
-      static_cast<float>(this->Parameters.LevelWeight(l));
+    cullDistances[static_cast<std::size_t>(l)] = this->GetLevelCullDistance(l);
+    weights[static_cast<std::size_t>(l)] = this->Parameters.LevelWeight(l);
   }
+  const std::vector<float> levels =
+    treeremodel::PackLevelTable(cullDistances, weights, this->Tables->ModelScale);
   UploadTexture(this->LevelBuffer, this->LevelTexture, renWin, levels);
   this->LevelDataTime.Modified();
 }
@@ -759,7 +563,7 @@ void vtkTreeTessellationMapper::UpdatePoseData(vtkOpenGLRenderWindow* renWin)
   this->PoseArrayMTime = poses->GetMTime();
   this->PoseValid = false;
   std::string error;
-  if (!treeremodel::ValidateBonePoses(poses, this->NumberOfBones, error))
+  if (!treeremodel::ValidateBonePoses(poses, this->Tables->NumberOfBones, error))
   {
     if (!this->WarnedBadPoses)
     {
@@ -768,18 +572,8 @@ void vtkTreeTessellationMapper::UpdatePoseData(vtkOpenGLRenderWindow* renWin)
     }
     return;
   }
-  std::vector<float> texels(static_cast<std::size_t>(12 * this->NumberOfBones));
-  double m[16];
-  for (vtkIdType b = 0; b < this->NumberOfBones; ++b)
-  {
-    poses->GetTuple(b, m);
-    for (int i = 0; i < 12; ++i)
-    {
-      // the translations (3, 7, 11) in the tables' scaled coordinates
-      const double value = (i % 4 == 3) ? m[i] * this->ModelScale : m[i];
-      texels[static_cast<std::size_t>(12 * b + i)] = static_cast<float>(value);
-    }
-  }
+  const std::vector<float> texels =
+    treeremodel::PackPoseTable(poses, this->Tables->NumberOfBones, this->Tables->ModelScale);
   UploadTexture(this->PoseBuffer, this->PoseTexture, renWin, texels);
   this->PoseDataTime.Modified();
   this->PoseValid = true;
@@ -867,7 +661,7 @@ bool vtkTreeTessellationMapper::GetNeedToRebuildBufferObjects(vtkRenderer* ren, 
   for (int i = 0; fd && i < fd->GetNumberOfArrays(); ++i)
   {
     vtkAbstractArray* array = fd->GetAbstractArray(i);
-    if (!array->GetName() || std::string(array->GetName()) != "BonePose")
+    if (!array->GetName() || std::string(array->GetName()) != treeremodel::arrays::BonePose)
     {
       watch(array, "field array");
     }
@@ -910,7 +704,7 @@ void vtkTreeTessellationMapper::RenderPieceStart(vtkRenderer* ren, vtkActor* act
 // so the primitive count is the same as without it. One flag per run.
 std::vector<char> vtkTreeTessellationMapper::CulledRuns(vtkRenderer* ren, vtkActor* act)
 {
-  std::vector<char> culled(this->Runs.size(), 0);
+  std::vector<char> culled(this->Tables->Runs.size(), 0);
   if (this->Parameters.LevelCullDistances.empty())
   {
     return culled;
@@ -928,9 +722,9 @@ std::vector<char> vtkTreeTessellationMapper::CulledRuns(vtkRenderer* ren, vtkAct
     }
     scale = std::max(scale, std::sqrt(column));
   }
-  for (std::size_t r = 0; r < this->Runs.size(); ++r)
+  for (std::size_t r = 0; r < this->Tables->Runs.size(); ++r)
   {
-    const PatchRun& run = this->Runs[r];
+    const treeremodel::PatchRun& run = this->Tables->Runs[r];
     const double cull = this->GetLevelCullDistance(run.Level);
     if (cull <= 0.0)
     {
@@ -983,9 +777,9 @@ void vtkTreeTessellationMapper::RenderPieceDraw(vtkRenderer* ren, vtkActor* act)
         }
         count = 0;
       };
-      for (std::size_t r = 0; r < this->Runs.size(); ++r)
+      for (std::size_t r = 0; r < this->Tables->Runs.size(); ++r)
       {
-        const PatchRun& run = this->Runs[r];
+        const treeremodel::PatchRun& run = this->Tables->Runs[r];
         if (run.First + run.Count > total)
         {
           break; // not the triangles the runs were made for
@@ -1109,32 +903,10 @@ bool vtkTreeTessellationMapper::BuildTessellationShaders(vtkOpenGLHelper& cellBO
 
   // The fragment inputs: each must be one that the evaluation stage can produce.
   std::string fs = fss->GetSource();
-  std::string outDec, outImpl;
+  std::string outDec, outImpl, unknown;
+  if (!EvaluationOutputsFor(fs, outDec, outImpl, unknown))
   {
-    std::istringstream lines(fs);
-    std::string line;
-    while (std::getline(lines, line))
-    {
-      const std::string l = Trim(line);
-      if (l.compare(0, 3, "in ") != 0 && l.compare(0, 8, "flat in ") != 0)
-      {
-        continue;
-      }
-      bool known = false;
-      for (const Varying& v : KnownVaryings)
-      {
-        if (l == std::string("in ") + v.Type + " " + v.Name + ";")
-        {
-          known = true;
-          outDec += std::string("out ") + v.Type + " " + v.Name + ";\n";
-          outImpl += std::string("  ") + v.Name + " = " + v.Value + ";\n";
-        }
-      }
-      if (!known)
-      {
-        return fail("The fragment stage reads '" + l + "', which tessellation cannot provide");
-      }
-    }
+    return fail("The fragment stage reads '" + unknown + "', which tessellation cannot provide");
   }
   // Cell data (colours, picking ids) is indexed by the base face: the patch id.
   const bool primitiveId = vtkShaderProgram::Substitute(fs, "gl_PrimitiveID", "treePrimitiveId");
@@ -1145,20 +917,10 @@ bool vtkTreeTessellationMapper::BuildTessellationShaders(vtkOpenGLHelper& cellBO
   }
 
   // What vtkOpenGLShaderCache would do for the version and outputs, at GLSL 4.00.
-  unsigned int outputs = 0;
-  std::string fragDecls;
-  for (;; ++outputs)
-  {
-    const std::string from = "gl_FragData[" + std::to_string(outputs) + "]";
-    const std::string to = "fragOutput" + std::to_string(outputs);
-    if (!vtkShaderProgram::Substitute(fs, from, to))
-    {
-      break;
-    }
-    fragDecls += "out vec4 " + to + ";\n";
-  }
-  vtkShaderProgram::Substitute(fs, "//VTK::Output::Dec", fragDecls);
+  const unsigned int outputs = DeclareFragmentOutputs(fs);
   const std::string header = std::string(GLSLVersion) + SystemDeclarations;
+  // the table layout, for the stages that read the tables
+  const std::string tableHeader = header + treeremodel::tables::TableLayoutGLSLDefines();
   vtkShaderProgram::Substitute(fs,
     "//VTK::System::Dec",
     header + "#define varying in\n" + (primitiveId ? "flat in int treePrimitiveId;\n" : ""));
@@ -1167,8 +929,8 @@ bool vtkTreeTessellationMapper::BuildTessellationShaders(vtkOpenGLHelper& cellBO
   std::string tcs = vtkTreeTessellationTCS;
   std::string tes = vtkTreeTessellationTES;
   vtkShaderProgram::Substitute(vs, "//VTK::System::Dec", header);
-  vtkShaderProgram::Substitute(tcs, "//VTK::System::Dec", header);
-  vtkShaderProgram::Substitute(tes, "//VTK::System::Dec", header);
+  vtkShaderProgram::Substitute(tcs, "//VTK::System::Dec", tableHeader);
+  vtkShaderProgram::Substitute(tes, "//VTK::System::Dec", tableHeader);
   vtkShaderProgram::Substitute(tes, "//TREE::Output::Dec", outDec);
   vtkShaderProgram::Substitute(tes, "//TREE::Output::Impl", outImpl);
 
@@ -1276,19 +1038,20 @@ void vtkTreeTessellationMapper::SetMapperShaderParameters(vtkOpenGLHelper& cellB
   program->SetUniformi("treeBonePoses",
     this->Posed ? this->PoseTexture->GetTextureUnit() : this->BoneTexture->GetTextureUnit());
   program->SetUniformi("treePosed", this->Posed ? 1 : 0);
-  program->SetUniformi("treeNumberOfLevels", this->NumberOfLevels);
+  program->SetUniformi("treeNumberOfLevels", this->Tables->NumberOfLevels);
   const treeremodel::refine::Parameters& p = this->Parameters;
   program->SetUniformi("treeWidthMode", p.WidthMode);
   // lengths, areas and distances in the tables' scaled units (see ModelScale)
-  const double scale = this->ModelScale;
+  const treeremodel::TreeTableSummary& tables = *this->Tables;
+  const double scale = tables.ModelScale;
   program->SetUniformf("treeModelScale", static_cast<float>(scale));
   program->SetUniformf("treeModelScaleInverse", static_cast<float>(1.0 / scale));
-  program->SetUniformf("treeMaxFaceArea", static_cast<float>(this->MaxFaceArea * scale * scale));
+  program->SetUniformf("treeMaxFaceArea", static_cast<float>(tables.MaxFaceArea * scale * scale));
   program->SetUniformf("treeMaxTessellationLevel", static_cast<float>(p.MaxTessellationLevel));
   program->SetUniformf(
-    "treeMaxTessellationDistance", static_cast<float>(p.MaxDistance(this->InputDiagonal) * scale));
+    "treeMaxTessellationDistance", static_cast<float>(p.MaxDistance(tables.InputDiagonal) * scale));
   program->SetUniformf("treeTessellationStartDistance",
-    static_cast<float>(p.StartDistance(this->InputDiagonal) * scale));
+    static_cast<float>(p.StartDistance(tables.InputDiagonal) * scale));
   program->SetUniformf("treeMinimumWidthFraction", static_cast<float>(p.MinimumWidthFraction));
   program->SetUniformf("treeJunctionFalloff", static_cast<float>(p.JunctionFalloff));
   program->SetUniformf("treeDisplacementScale", static_cast<float>(p.DisplacementScale));

@@ -25,7 +25,8 @@
  * the tessellation level. Normals are taken from the refined surface.
  *
  * Face and bone data live in buffer textures indexed by gl_PrimitiveID and bone
- * id, uploaded once per input change. Camera, actor matrix, vtkProperty colours
+ * id, uploaded once per input change (their layout: Core/TreeTableLayout.h; packed
+ * on the CPU by Rendering/TreeTablePacker.h). Camera, actor matrix, vtkProperty colours
  * and VTK lights work as for vtkOpenGLPolyDataMapper: only the vertex stage is
  * replaced, VTK's fragment stage is kept and fed the same varyings
  * (vertexVCVSOutput, normalVCVSOutput, and colours or texture coordinates when it
@@ -76,13 +77,19 @@
 #include "vtkSmartPointer.h" // for members
 
 #include <cstdint> // for std::uintptr_t
-#include <vector>  // for the runs of patches
+#include <memory>  // for std::unique_ptr
+#include <vector>  // for the input state
 
 class vtkImageData;
 class vtkOpenGLBufferObject;
 class vtkOpenGLRenderWindow;
 class vtkTextureObject;
 class vtkTreeTessellationProgram;
+namespace treeremodel
+{
+struct TreeTableSummary;
+struct TreeTableTexels;
+}
 
 class TREEREMODELRENDERING_EXPORT vtkTreeTessellationMapper : public vtkOpenGLPolyDataMapper
 {
@@ -199,6 +206,7 @@ private:
   bool CanTessellate(vtkRenderer* ren, vtkActor* act);
   bool ContextSupportsTessellation(vtkOpenGLRenderWindow* renWin);
   bool UpdateTreeData(vtkOpenGLRenderWindow* renWin);
+  void UploadTreeTables(vtkOpenGLRenderWindow* renWin, const treeremodel::TreeTableTexels& texels);
   void UpdateLevelData(vtkOpenGLRenderWindow* renWin);
   void UpdateDisplacementTexture(vtkOpenGLRenderWindow* renWin);
   void UpdatePoseData(vtkOpenGLRenderWindow* renWin);
@@ -206,15 +214,6 @@ private:
   vtkMTimeType TreeDataMTime(vtkPolyData* poly);
   std::vector<char> CulledRuns(vtkRenderer* ren, vtkActor* act);
 
-  // Consecutive faces of one level, with a sphere around their centroids.
-  struct PatchRun
-  {
-    std::size_t First = 0, Count = 0;
-    int Level = 0;
-    double Centre[3] = { 0.0, 0.0, 0.0 };
-    double Radius = 0.0;
-  };
-  std::vector<PatchRun> Runs;
   bool BuildTessellationShaders(vtkOpenGLHelper& cellBO, vtkRenderer* ren, vtkActor* act);
 
   // what the draw in progress does
@@ -255,19 +254,15 @@ private:
   vtkMTimeType PoseArrayMTime = 0;
   bool PoseValid = false;
   vtkTimeStamp PoseDataTime;
-  int NumberOfBones = 0;
   vtkPolyData* TreeDataInput = nullptr; // identity only, never dereferenced stale
   vtkTimeStamp TreeDataTime;
   vtkTimeStamp LevelDataTime;
   vtkTimeStamp DisplacementTime;
   bool TreeDataValid = false;
   bool DisplacementIsBuiltIn = false;
-  int NumberOfLevels = 1;
-  double MaxFaceArea = 1.0;
-  double InputDiagonal = 1.0;
-  /// Power of two that the face, bone and pose tables and the shaders multiply model
-  /// coordinates by, so that the tree is about unit size on the GPU.
-  double ModelScale = 1.0;
+  /// What drawing needs of the uploaded tables: the patch runs, ModelScale (the power of
+  /// two that brings the tree to about unit size on the GPU), levels and bones.
+  std::unique_ptr<treeremodel::TreeTableSummary> Tables;
   int ContextMajor = -1; // GL version of the context last checked
   vtkOpenGLRenderWindow* CheckedWindow = nullptr;
 };

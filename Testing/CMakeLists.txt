@@ -32,8 +32,8 @@ find_package(nlohmann_json 3 REQUIRED)
 add_executable(TreeRemodelGLTFTests Cxx/TestTreeGLTF.cxx)
 target_link_libraries(TreeRemodelGLTFTests PRIVATE
   TreeRemodel::Filters TreeRemodelCore GTest::gtest_main nlohmann_json::nlohmann_json
-  VTK::CommonCore VTK::CommonDataModel VTK::FiltersCore VTK::IOImport VTK::RenderingCore
-  VTK::RenderingOpenGL2)
+  VTK::CommonCore VTK::CommonDataModel VTK::FiltersCore VTK::IOImage VTK::IOImport
+  VTK::RenderingCore VTK::RenderingOpenGL2)
 target_compile_definitions(TreeRemodelGLTFTests PRIVATE
   TREEREMODEL_TEST_DATA="${TREEREMODEL_TEST_DATA}"
   TREEREMODEL_TEST_TEMP="${TREEREMODEL_TEST_TEMP}")
@@ -51,6 +51,17 @@ target_link_libraries(TreeRemodelFuzzVtpTests PRIVATE
 target_compile_definitions(TreeRemodelFuzzVtpTests PRIVATE
   TREEREMODEL_FUZZ_MAPPER=1 TREEREMODEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(TreeRemodelFuzzVtpTests DISCOVERY_TIMEOUT 60)
+
+# The tessellation mapper's tables packed on the CPU (no GL context needed).
+add_executable(TreeRemodelTablePackerTests Cxx/TestTreeTablePacker.cxx)
+target_include_directories(TreeRemodelTablePackerTests PRIVATE "${PROJECT_SOURCE_DIR}/Rendering")
+target_link_libraries(TreeRemodelTablePackerTests PRIVATE
+  TreeRemodel::Filters TreeRemodel::Rendering GTest::gtest_main
+  VTK::CommonCore VTK::CommonDataModel)
+target_compile_definitions(TreeRemodelTablePackerTests PRIVATE
+  TREEREMODEL_TEST_DATA="${TREEREMODEL_TEST_DATA}")
+vtk_module_autoinit(TARGETS TreeRemodelTablePackerTests MODULES TreeRemodel::Filters)
+gtest_discover_tests(TreeRemodelTablePackerTests DISCOVERY_TIMEOUT 60)
 
 # The cores must stay free of VTK (TTK's rule): they are reused and fuzzed alone.
 add_test(NAME CoreHasNoVTKInclude
@@ -287,6 +298,8 @@ set(check_leaves "${CMAKE_CURRENT_SOURCE_DIR}/Python/check_leaves.py")
 treeremodel_cli_test(CLI.Leaves.DefaultLOD SH "python3 '${check_leaves}' lod '${cli}' '${sample}'")
 treeremodel_cli_test(CLI.Leaves.Drawn SH "python3 '${check_leaves}' draw '${cli}' '${sample}' '${tmp}'")
 treeremodel_cli_test(CLI.Leaves.SavedVtp SH "python3 '${check_leaves}' vtp '${cli}' '${sample}' '${tmp}'")
+treeremodel_cli_test(CLI.Leaves.Thinning SH "python3 '${check_leaves}' thinning '${cli}' '${sample}'")
+treeremodel_cli_test(CLI.Leaves.StrayLeaf SH "python3 '${check_leaves}' stray '${cli}' '${sample}' '${tmp}'")
 treeremodel_cli_test(CLI.Leaves.MaterialTexture SH "python3 '${check_leaves}' texture '${cli}' '${sample}' '${tmp}'")
 treeremodel_cli_test(CLI.Leaves.MapperFlags SH
   "'${cli}' render '${sample}' --size 80x100 --frames 1 --no-leaves --max-level 4 --cull 3=1.5d --cull 2=20 --displacement 0 --max-distance 2d --json > '${tmp}/cli-flags.json' && python3 -c \"import json,sys; p=json.load(open('${tmp}/cli-flags.json'))['parameters']; d=json.load(open('${tmp}/cli-flags.json'))['diagonal']; sys.exit(0 if p['max_level']==4 and abs(p['cull']['3']-1.5*d)<1e-9*d and p['cull']['2']==20 and p['displacement']==0 and abs(p['max_distance']-2*d)<1e-9*d else 1)\" && '${cli}' render '${sample}' --size 80x100 --frames 1 --no-cull --no-tessellation --json > '${tmp}/cli-flags2.json' && python3 -c \"import json,sys; j=json.load(open('${tmp}/cli-flags2.json')); sys.exit(0 if j['parameters']['cull']=={} and not j['tessellated'] and j['primitives']==j['triangles_base'] else 1)\"")
@@ -318,6 +331,10 @@ treeremodel_cli_test(Viewer.MapperFlags SH
   "'${viewer}' --offscreen --frames 2 --size 120x100 --max-level 4 --cull 3=1d --cull 2=30 --no-tessellation --json > '${tmp}/viewer-flags.json' && python3 -c \"import json,sys; j=json.load(open('${tmp}/viewer-flags.json')); p=j['parameters']; sys.exit(0 if j['maxLevel']==4 and not j['tessellation'] and p['cull']['2']==30 and p['cull']['3']>0 and p['tessellation'] is False else 1)\"")
 treeremodel_cli_test(Viewer.Leaves SH
   "'${viewer}' --offscreen --frames 3 --forest 2 --size 160x120 --json > '${tmp}/viewer-leaves-on.json' && '${viewer}' --offscreen --frames 3 --size 160x120 --keys l --json > '${tmp}/viewer-leaves-key.json' && '${viewer}' --offscreen --frames 2 --size 160x120 --no-leaves --json > '${tmp}/viewer-leaves-off.json' && python3 -c \"import json,sys; on,key,off=[json.load(open('${tmp}/viewer-leaves-'+n+'.json')) for n in ('on','key','off')]; sys.exit(0 if on['leaves']==4*82 and on['posedFrames']==3 and key['leaves']==0 and off['leaves']==0 else 1)\"")
+# The leaves' level of detail in the viewer (the render flags): off by default (all 82 drawn
+# at 1.7 diagonals), thinned with --leaf-thinning, culled with their twigs by --cull.
+treeremodel_cli_test(Viewer.LeafLOD SH
+  "'${viewer}' --offscreen --frames 2 --size 160x120 --distance 32 --json > '${tmp}/viewer-lod-all.json' && '${viewer}' --offscreen --frames 2 --size 160x120 --distance 32 --leaf-thinning 0.8d --json > '${tmp}/viewer-lod-thin.json' && '${viewer}' --offscreen --frames 2 --size 160x120 --distance 32 --cull 3=1.7d --json > '${tmp}/viewer-lod-cull.json' && python3 -c \"import json,sys; a,t,c=[json.load(open('${tmp}/viewer-lod-'+n+'.json')) for n in ('all','thin','cull')]; print(a['leaves'],t['leaves'],c['leaves']); sys.exit(0 if a['leaves']==82 and 0<t['leaves']<82 and t['parameters']['leaf_thinning_start']>0 and a['parameters']['leaf_thinning_start']==0 and c['leaves']<82 else 1)\"")
 treeremodel_cli_test(Viewer.BadForestFails COMMAND tree-viewer --offscreen --frames 2 --forest 0
   WILL_FAIL)
 treeremodel_cli_test(Viewer.BadFileFails COMMAND tree-viewer "${tmp}/no-such.obj" --offscreen --frames 2
@@ -329,11 +346,47 @@ treeremodel_cli_test(Viewer.BadFileFails COMMAND tree-viewer "${tmp}/no-such.obj
 find_program(NODE_EXECUTABLE node)
 set(gltf_validator_modules "${PROJECT_SOURCE_DIR}/build-tools/node_modules")
 set(validate_gltf "${CMAKE_CURRENT_SOURCE_DIR}/Tools/validate_gltf.js")
-set(g "${tmp}/cli-gltf")
-treeremodel_cli_test(CLI.Export.KhronosValidator SH
-  "if [ ! -x '${NODE_EXECUTABLE}' ] || [ ! -f '${gltf_validator_modules}/gltf-validator/package.json' ]; then echo 'no node or gltf-validator: run scripts/install-deps.sh vtk'; exit 77; fi; rm -rf '${g}' && mkdir -p '${g}' && '${cli}' generate '${g}/gen.obj' --branches 120 --levels 3 --leaves --seed 3 > /dev/null && '${cli}' generate '${g}/qsm.txt' --qsm treeqsm --branches 80 --oddities > /dev/null && '${cli}' remodel '${sample}' --mesh '${g}/sample.vtp' && '${cli}' export '${sample}' '${g}/sample.glb' && '${cli}' export '${sample}' '${g}/sample-wind.gltf' --wind 1.5 --seconds 2 --fps 12 && '${cli}' export '${g}/sample.vtp' '${g}/sample-loop.glb' --wind 1 --seconds 1 --loop && '${cli}' export '${sample}' '${g}/sample-merged.glb' --max-joints 64 --seconds 1 && '${cli}' export '${g}/gen.obj' '${g}/gen.glb' --wind 2 --seconds 1 && '${cli}' export '${g}/qsm.txt' '${g}/qsm.glb' --seconds 1 --fps 10 && '${cli}' export '${sample}' '${g}/sample-level4.glb' --level 4 && '${cli}' export '${g}/sample.vtp' '${g}/sample-level16-wind.glb' --level 16 --seconds 1 && '${cli}' export '${sample}' '${g}/sample-distance.gltf' --distance 12 --seconds 1 && '${NODE_EXECUTABLE}' '${validate_gltf}' '${gltf_validator_modules}' '${g}'/*.glb '${g}'/*.gltf"
-  PASS "VALIDATION PASSED: 9 files")
-set_tests_properties(CLI.Export.KhronosValidator PROPERTIES SKIP_RETURN_CODE 77)
+# treeremodel_gltf_validation(NAME SCRIPT PASS): SCRIPT writes the .glb/.gltf files into
+# DIR (the shell variable d, emptied first); all of them are validated, PASS must match.
+# One test per kind of tree, each a few seconds.
+set(gltf_have_validator "{ [ -x '${NODE_EXECUTABLE}' ] && [ -f '${gltf_validator_modules}/gltf-validator/package.json' ]; }")
+function (treeremodel_gltf_validation name script pass)
+  set(dir "${tmp}/cli-gltf-${name}")
+  treeremodel_cli_test(CLI.Export.Validator.${name} SH
+    "if ! ${gltf_have_validator}; then echo 'no node or gltf-validator: run scripts/install-deps.sh vtk'; exit 77; fi; d='${dir}'; rm -rf \"\$d\" && mkdir -p \"\$d\" && ${script} && '${NODE_EXECUTABLE}' '${validate_gltf}' '${gltf_validator_modules}' \"\$d\"/*.gl*"
+    PASS "${pass}")
+  set_tests_properties(CLI.Export.Validator.${name} PROPERTIES SKIP_RETURN_CODE 77)
+endfunction ()
+# The sample tree (with its leaves): still, in the wind (JSON), looped from its .vtp and
+# remodel --leaves' .vtp, merged,
+# bare (--no-leaves), with the baked bark normal map.
+treeremodel_gltf_validation(Sample
+  "'${cli}' remodel '${sample}' --mesh \"\$d/sample.vtp\" --leaves \"\$d/leaves.vtp\" && '${cli}' export '${sample}' \"\$d/a-still.glb\" | grep -q '^leaves: ' && '${cli}' export '${sample}' \"\$d/b-wind.gltf\" --wind 1.5 --seconds 2 --fps 12 && '${cli}' export \"\$d/sample.vtp\" \"\$d/c-loop.glb\" --leaves \"\$d/leaves.vtp\" --wind 1 --seconds 1 --loop && '${cli}' export '${sample}' \"\$d/d-merged.glb\" --max-joints 64 --seconds 1 && '${cli}' export '${sample}' \"\$d/e-bare.glb\" --no-leaves --seconds 1 && '${cli}' export '${sample}' \"\$d/f-normal-map.glb\" --normal-map --seconds 1"
+  "a-still.glb: 0 errors, 0 warnings.*2 draw calls, 2 materials.*c-loop.glb: 0 errors, 0 warnings.*1 animations.*2 draw calls.*e-bare.glb: 0 errors, 0 warnings.*1 draw calls.*f-normal-map.glb: 0 errors, 0 warnings.*textures: true.*VALIDATION PASSED: 6 files")
+# A generated tree with leaves (generate --leaves): still, with a clip, and merged with a clip.
+treeremodel_gltf_validation(GeneratedLeaves
+  "'${cli}' generate \"\$d/gen.obj\" --branches 120 --levels 3 --leaves --seed 3 > /dev/null && '${cli}' export \"\$d/gen.obj\" \"\$d/a-still.glb\" | grep -q '^leaves: ' && '${cli}' export \"\$d/gen.obj\" \"\$d/b-wind.glb\" --wind 2 --seconds 1 && '${cli}' export \"\$d/gen.obj\" \"\$d/c-merged.gltf\" --max-joints 24 --seconds 1"
+  "a-still.glb: 0 errors, 0 warnings.*0 animations.*2 draw calls.*b-wind.glb: 0 errors, 0 warnings.*1 animations.*2 draw calls.*c-merged.gltf: 0 errors, 0 warnings.*1 animations.*2 draw calls.*VALIDATION PASSED: 3 files")
+# The sample tree with a leaf image (its tree.mtl's material `leaf` given a map_Kd with alpha):
+# the leaves' alpha-masked texture, in the wind.
+treeremodel_gltf_validation(LeafTexture
+  "cp '${sample}' \"\$d/tree.obj\" && printf 'newmtl bark\\nKd 0.5 0.4 0.3\\nnewmtl leaf\\nmap_Kd leaf.png\\n' > \"\$d/tree.mtl\" && python3 '${CMAKE_CURRENT_SOURCE_DIR}/Tools/write_test_png.py' \"\$d/leaf.png\" 16 32 && '${cli}' export \"\$d/tree.obj\" \"\$d/a-textured.glb\" --seconds 1 | grep -q '^leaves: .*textured'"
+  "a-textured.glb: 0 errors, 0 warnings.*2 draw calls, 2 materials, textures: true.*VALIDATION PASSED: 1 files")
+# A QSM (no leaves), still and in the wind.
+treeremodel_gltf_validation(QSM
+  "'${cli}' generate \"\$d/qsm.txt\" --qsm treeqsm --branches 80 --oddities > /dev/null && '${cli}' export \"\$d/qsm.txt\" \"\$d/a-still.glb\" && '${cli}' export \"\$d/qsm.txt\" \"\$d/b-wind.glb\" --seconds 1 --fps 10"
+  "a-still.glb: 0 errors, 0 warnings.*0 animations.*b-wind.glb: 0 errors, 0 warnings.*1 animations.*VALIDATION PASSED: 2 files")
+# The CPU refinement: --level still and with a clip, --distance with a clip (JSON), and a
+# level with the normal map.
+treeremodel_gltf_validation(Levels
+  "'${cli}' remodel '${sample}' --mesh \"\$d/sample.vtp\" && '${cli}' export '${sample}' \"\$d/a-level4.glb\" --level 4 && '${cli}' export \"\$d/sample.vtp\" \"\$d/b-level16-wind.glb\" --level 16 --seconds 1 && '${cli}' export '${sample}' \"\$d/c-distance.gltf\" --distance 12 --seconds 1 && '${cli}' export '${sample}' \"\$d/d-level8-normal-map.glb\" --level 8 --normal-map"
+  "a-level4.glb: 0 errors, 0 warnings.*0 animations.*b-level16-wind.glb: 0 errors, 0 warnings.*1 animations.*c-distance.gltf: 0 errors, 0 warnings.*1 animations.*d-level8-normal-map.glb: 0 errors, 0 warnings.*textures: true.*VALIDATION PASSED: 4 files")
+# The ParaView writer proxy, checked without ParaView: well-formed (xmllint where there is
+# one) and consistent with vtkTreeGLTFWriter's Set methods, defaults and ranges. The
+# pvbatch SaveData test is ParaView.GLTFWriter (Testing/Python).
+treeremodel_cli_test(ParaView.WriterProxyMatchesTheWriter SH
+  "if command -v xmllint > /dev/null; then xmllint --noout '${PROJECT_SOURCE_DIR}/ParaView/TreeRemodel.xml' || exit 1; fi; python3 '${CMAKE_CURRENT_SOURCE_DIR}/Tools/check_writer_proxy.py' '${PROJECT_SOURCE_DIR}/ParaView/TreeRemodel.xml' '${PROJECT_SOURCE_DIR}/Filters/vtkTreeGLTFWriter.h'"
+  PASS "WRITER PROXY CONSISTENT")
 treeremodel_cli_test(CLI.Export.ReportsTheMergeCost COMMAND tree-remodel export "${sample}"
   "${tmp}/cli-gltf-merge.glb" --max-joints 100 --wind 1 --seconds 1
   PASS "merged: +[0-9]+ branches into their parents; largest vertex displacement 0 in the rest pose, [0-9.e-]+ over the clip")
@@ -367,7 +420,13 @@ set(rendering_tests
   TestTreeTessellationPrimitives.cxx
   TestTreeTessellationScale.cxx
   TestTreeRefinementMatchesGPU.cxx
-  TestTreeLeafMapper.cxx)
+  TestTreeLeafMapper.cxx
+  TestTreeLeafLOD.cxx
+  TestTreeLeavesNear.cxx
+  TestTreeLeavesMiddle.cxx
+  TestTreeLeavesFar.cxx
+  TestTreeLeavesWind.cxx
+  TestTreeLeavesWindLater.cxx)
 create_test_sourcelist(rendering_sources TreeRemodelRenderingTests.cxx ${rendering_tests})
 list(TRANSFORM rendering_tests PREPEND "Rendering/")
 add_executable(TreeRemodelRenderingTests TreeRemodelRenderingTests.cxx ${rendering_tests})
@@ -375,12 +434,15 @@ target_include_directories(TreeRemodelRenderingTests PRIVATE
   "${PROJECT_SOURCE_DIR}/Examples/tree-remodel") # TreeRenderTiming.h, shared with the CLI
 target_link_libraries(TreeRemodelRenderingTests PRIVATE
   TreeRemodel::Filters TreeRemodel::Rendering VTK::CommonCore VTK::RenderingCore
-  VTK::RenderingOpenGL2 VTK::InteractionStyle VTK::TestingRendering)
+  VTK::RenderingOpenGL2 VTK::InteractionStyle VTK::TestingRendering
+  TreeRemodelCore) # TestTreeLeafLOD: treeremodel::LeafCardScale, the mapper's sums on the CPU
 vtk_module_autoinit(TARGETS TreeRemodelRenderingTests
   MODULES TreeRemodel::Filters TreeRemodel::Rendering VTK::RenderingOpenGL2
     VTK::InteractionStyle)
 foreach (test IN ITEMS TestBaseMeshRendering TestTreeTessellationFar TestTreeTessellationMiddle
-    TestTreeTessellationNear TestTreeTessellationJunction TestTreeAnimationPosed)
+    TestTreeTessellationNear TestTreeTessellationJunction TestTreeAnimationPosed
+    TestTreeLeavesNear TestTreeLeavesMiddle TestTreeLeavesFar TestTreeLeavesWind
+    TestTreeLeavesWindLater)
   add_test(NAME Rendering.${test}
     COMMAND TreeRemodelRenderingTests ${test}
       -D "${TREEREMODEL_TEST_DATA}"
@@ -400,7 +462,7 @@ add_test(NAME Rendering.TestTreeTessellationScale
 # Counting tests: no image.
 foreach (test IN ITEMS TestTreeTessellationFallback TestTreeTessellationPrimitives
     TestTreeRefinementMatchesGPU TestTreeAnimationMatchesCPU TestTreeAnimationUploads
-    TestTreeLeafMapper)
+    TestTreeLeafMapper TestTreeLeafLOD)
   add_test(NAME Rendering.${test}
     COMMAND TreeRemodelRenderingTests ${test} -D "${TREEREMODEL_TEST_DATA}")
 endforeach ()

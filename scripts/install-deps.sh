@@ -49,7 +49,7 @@ if [ "$sdk" = vtk ] && command -v npm >/dev/null; then
     echo "== installing gltf-validator into $tools"
     mkdir -p "$tools"
     npm install --prefix "$tools" --no-audit --no-fund --silent gltf-validator@2.0.0-dev.3.10 ||
-      echo "== warning: gltf-validator not installed (no npm registry?): CLI.Export.KhronosValidator will be skipped" >&2
+      echo "== warning: gltf-validator not installed (no npm registry?): the CLI.Export.Validator.* tests will be skipped" >&2
   fi
 fi
 echo "== $sdk SDK ready"

@@ -167,3 +167,27 @@ TEST(LeafAttachment, BadInputIsAnError)
   badSizes.BoneParent.pop_back();
   EXPECT_FALSE(AttachLeaves(badSizes).Ok);
 }
+
+TEST(LeafAttachment, AStrayLeafGoesToTheNearestBoneWithAWarning)
+{
+  LeafAttachmentInput in = TwoBranches();
+  // Read as on the twig (reader branch 7), but far above the whole tree: nearest to the
+  // trunk's upper bone (0, 2, 0)-(0, 4, 0), 6 above its end.
+  AddCard(in, { 0.0, 10.0, 0.0 }, 0.1, 7);
+  const LeafAttachmentResult r = AttachLeaves(in);
+  ASSERT_TRUE(r.Ok) << r.Error;
+  EXPECT_EQ(r.Leaves[0].Bone, 1);
+  EXPECT_EQ(r.FarLeaves, 1);
+  EXPECT_NEAR(r.FarthestLeafGap, std::sqrt(0.05 * 0.05 + 5.95 * 5.95), 1e-9);
+  EXPECT_EQ(r.Leaves[0].AttachPoint, glm::dvec3(0, 4, 0));
+  ASSERT_EQ(r.Warnings.size(), 1u);
+  EXPECT_NE(r.Warnings[0].find("1 leaves sit far from every branch"), std::string::npos);
+  EXPECT_NE(r.Warnings[0].find("attached to the nearest bone"), std::string::npos);
+  // Beside the twig it stays on the twig, without a warning.
+  in = TwoBranches();
+  AddCard(in, { 1.0, 2.1, 0.0 }, 0.1, 7);
+  const LeafAttachmentResult near = AttachLeaves(in);
+  EXPECT_EQ(near.Leaves[0].Bone, 2);
+  EXPECT_EQ(near.FarLeaves, 0);
+  EXPECT_TRUE(near.Warnings.empty());
+}

@@ -150,3 +150,64 @@ TEST(SkinExport, LocalTransformsReproduceThePoses)
     }
   }
 }
+
+TEST(SkinExport, NormalMapOfAFlatDisplacementFacesOutward)
+{
+  treeremodel::refine::DisplacementMap flat;
+  flat.Width = 8;
+  flat.Height = 4;
+  flat.Values.assign(32, 0.37f);
+  const treeremodel::NormalMap map = treeremodel::BakeNormalMap(flat, 0.15);
+  ASSERT_EQ(map.Width, 8);
+  ASSERT_EQ(map.Height, 4);
+  const std::vector<std::uint8_t> rgb = treeremodel::EncodeNormalMap(map);
+  ASSERT_EQ(rgb.size(), 3u * 32u);
+  for (std::size_t k = 0; k < 32; ++k)
+  {
+    EXPECT_EQ(map.Normals[k], glm::vec3(0.0f, 0.0f, 1.0f));
+    // (0.5, 0.5, 1) in 8 bits: 128 (127.5 rounded), 128, 255.
+    EXPECT_EQ(rgb[3 * k + 0], 128);
+    EXPECT_EQ(rgb[3 * k + 1], 128);
+    EXPECT_EQ(rgb[3 * k + 2], 255);
+  }
+  // No map at all: one flat texel.
+  const treeremodel::NormalMap none = treeremodel::BakeNormalMap({}, 0.15);
+  ASSERT_EQ(none.Normals.size(), 1u);
+  EXPECT_EQ(none.Normals[0], glm::vec3(0.0f, 0.0f, 1.0f));
+}
+
+TEST(SkinExport, NormalMapOfTheBarkIsUnitAndTiltsAgainstTheSlope)
+{
+  treeremodel::refine::DisplacementMap bark;
+  bark.Width = bark.Height = 64;
+  bark.Values = treeremodel::refine::BuildBarkMap(64);
+  const treeremodel::NormalMap map = treeremodel::BakeNormalMap(bark, 0.15);
+  ASSERT_EQ(map.Normals.size(), 64u * 64u);
+  double tilted = 0.0;
+  for (const glm::vec3& n : map.Normals)
+  {
+    EXPECT_NEAR(glm::length(n), 1.0f, 1e-5f);
+    EXPECT_GT(n.z, 0.0f);
+    tilted = std::max(tilted, static_cast<double>(std::sqrt(n.x * n.x + n.y * n.y)));
+  }
+  EXPECT_GT(tilted, 0.05); // the furrows show
+  // A ramp up in u (h = u, wrapping aside): the normal leans to -u by atan(scale / pi).
+  treeremodel::refine::DisplacementMap ramp;
+  ramp.Width = 16;
+  ramp.Height = 2;
+  for (int j = 0; j < 2; ++j)
+  {
+    for (int i = 0; i < 16; ++i)
+    {
+      ramp.Values.push_back(static_cast<float>(i) / 16.0f);
+    }
+  }
+  const double scale = 0.5;
+  const treeremodel::NormalMap leaning = treeremodel::BakeNormalMap(ramp, scale);
+  const glm::vec3 n = leaning.Normals[5]; // inside the ramp, away from the wrap
+  const double pi = 3.14159265358979323846;
+  EXPECT_NEAR(n.x / n.z, -scale / pi, 1e-5);
+  EXPECT_NEAR(n.y, 0.0f, 1e-6f);
+  // Twice the scale leans it further.
+  EXPECT_LT(treeremodel::BakeNormalMap(ramp, 2 * scale).Normals[5].x, n.x);
+}

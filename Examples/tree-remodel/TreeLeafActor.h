@@ -42,43 +42,10 @@
 
 namespace treerender
 {
-/// A leaf, 64 x 128 RGBA: v runs from the stalk (0) to the tip (1), u across. Green with
-/// a lighter midrib; alpha 255 inside the outline (a short stalk, then a pointed
-/// ellipse), 0 outside.
+/// The built-in leaf (vtkTreeLeafMapper::NewBuiltInLeafTexture).
 inline vtkSmartPointer<vtkTexture> BuiltInLeafTexture()
 {
-  const int w = 64, h = 128;
-  vtkNew<vtkImageData> image;
-  image->SetDimensions(w, h, 1);
-  vtkNew<vtkUnsignedCharArray> rgba;
-  rgba->SetNumberOfComponents(4);
-  rgba->SetNumberOfTuples(w * h);
-  for (int j = 0; j < h; ++j)
-  {
-    const double v = (j + 0.5) / h;
-    const double blade = v < 0.08 ? 0.0 : (v - 0.08) / 0.92;
-    const double half =
-      v < 0.08 ? 0.035 : 0.48 * std::pow(std::sin(3.14159265358979 * blade), 0.75);
-    for (int i = 0; i < w; ++i)
-    {
-      const double u = (i + 0.5) / w - 0.5;
-      const bool inside = std::fabs(u) < half;
-      const double rib = std::exp(-std::pow(u / 0.03, 2.0)) * (v < 0.95 ? 1.0 : 0.0);
-      const double shade = 0.85 + 0.15 * std::cos(12.0 * blade) * (std::fabs(u) / (half + 1e-9));
-      unsigned char* px = rgba->GetPointer(4 * (j * w + i));
-      px[0] = static_cast<unsigned char>(std::min(255.0, (70 + 60 * rib) * shade));
-      px[1] = static_cast<unsigned char>(std::min(255.0, (135 + 50 * rib) * shade));
-      px[2] = static_cast<unsigned char>(std::min(255.0, (45 + 30 * rib) * shade));
-      px[3] = inside ? 255 : 0;
-    }
-  }
-  image->GetPointData()->SetScalars(rgba);
-  auto texture = vtkSmartPointer<vtkTexture>::New();
-  texture->SetInputData(image);
-  texture->InterpolateOn();
-  texture->RepeatOff();
-  texture->EdgeClampOn();
-  return texture;
+  return vtk::TakeSmartPointer(vtkTreeLeafMapper::NewBuiltInLeafTexture());
 }
 
 /// The leaf texture an OBJ names: the material of its leaf groups (the first `usemtl` under a
@@ -382,19 +349,12 @@ struct LeafLayer
     }
     this->Mapper->ScalarVisibilityOff();
     this->Actor->SetMapper(this->Mapper);
-    this->Actor->SetTexture(texture ? texture : BuiltInLeafTexture().Get());
-    this->Actor->ForceOpaqueOn(); // alpha-tested below: the opaque pass, with depth
-    vtkProperty* p = this->Actor->GetProperty();
-    p->SetColor(1.0, 1.0, 1.0); // the texture's colour
-    p->SetAmbient(0.25);
-    p->SetDiffuse(0.8);
-    p->SetSpecular(0.05);
-    p->BackfaceCullingOff();
-    this->Actor->GetShaderProperty()->AddFragmentShaderReplacement("//VTK::TCoord::Impl",
-      true,
-      "//VTK::TCoord::Impl\n  if (gl_FragData[0].a < 0.5) { discard; }\n",
-      false);
+    vtkTreeLeafMapper::SetUpLeafActor(this->Actor, texture);
   }
+
+  /// The GPU leaf mapper (its level of detail: thinning, culls, the drawn count); null on
+  /// the CPU path.
+  vtkTreeLeafMapper* LeafMapper() const { return vtkTreeLeafMapper::SafeDownCast(this->Mapper); }
 
   /// Poses the leaves at `seconds` (as the bark's animator is asked).
   void SetTime(double seconds)

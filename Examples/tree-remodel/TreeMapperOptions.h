@@ -3,13 +3,15 @@
 // (with the CLI's level-of-detail defaults) and `tree-viewer` (on top of the mapper's own
 // defaults): --max-level, --max-distance, --start-distance, --cull LEVEL=D (repeatable,
 // joined by commas), --no-cull, --no-tessellation, --displacement; distances in world units or
-// `Nd` for N bounding diagonals.
+// `Nd` for N bounding diagonals; and the leaves' level of detail: --leaf-thinning D (where
+// thinning starts), --no-leaf-thinning.
 #ifndef TreeMapperOptions_h
 #define TreeMapperOptions_h
 
 #include "vtkDataArray.h"
 #include "vtkFieldData.h"
 #include "vtkPolyData.h"
+#include "vtkTreeLeafMapper.h"
 #include "vtkTreeTessellationMapper.h"
 
 #include <nlohmann/json.hpp>
@@ -36,8 +38,16 @@ inline const std::vector<std::string> MapperOptions = { "--max-level",
   "--max-distance",
   "--start-distance",
   "--cull",
-  "--displacement" };
-inline const std::vector<std::string> MapperFlags = { "--no-cull", "--no-tessellation" };
+  "--displacement",
+  "--leaf-thinning" };
+inline const std::vector<std::string> MapperFlags = { "--no-cull",
+  "--no-tessellation",
+  "--no-leaf-thinning" };
+
+/// The CLI's default start of leaf thinning, in bounding diagonals: from there on the leaves
+/// become fewer, larger cards (vtkTreeLeafMapper), before the twigs and their leaves are
+/// culled at 2 diagonals.
+constexpr double DefaultLeafThinningDiagonals = 1.0;
 
 /// A distance in world units, or `Nd` for N bounding diagonals.
 inline bool ParseDistance(const std::string& text, double diagonal, double& value)
@@ -165,6 +175,52 @@ inline bool ApplyMapperOptions(std::map<std::string, std::string> options,
     }
   }
   parameters["cull"] = cull;
+  return true;
+}
+/// Sets the leaf mapper's level of detail from the options: the bark's culls (leaves go
+/// with their twigs; none when the bark is not tessellated), and thinning from
+/// --leaf-thinning D (world units or Nd), or with `cliDefaults` from
+/// DefaultLeafThinningDiagonals; --no-leaf-thinning turns it off. `parameters` gets
+/// `leaf_thinning_start` (0: off).
+inline bool ApplyLeafOptions(std::map<std::string, std::string> options,
+  bool cliDefaults,
+  vtkTreeLeafMapper* leaves,
+  vtkTreeTessellationMapper* bark,
+  double diagonal,
+  nlohmann::json& parameters,
+  std::string& error)
+{
+  if (options.count("--leaf-thinning") && options.count("--no-leaf-thinning"))
+  {
+    error = "--leaf-thinning and --no-leaf-thinning exclude each other";
+    return false;
+  }
+  double start = cliDefaults ? DefaultLeafThinningDiagonals * diagonal : 0.0;
+  if (options.count("--leaf-thinning") &&
+    (!ParseDistance(options["--leaf-thinning"], diagonal, start) || start <= 0.0))
+  {
+    error = "--leaf-thinning needs a positive distance (world units, or Nd for N bounding "
+            "diagonals), got '" +
+      options["--leaf-thinning"] + "'";
+    return false;
+  }
+  if (options.count("--no-leaf-thinning"))
+  {
+    start = 0.0;
+  }
+  parameters["leaf_thinning_start"] = start;
+  if (leaves)
+  {
+    leaves->SetThinningStartDistance(start);
+    if (bark && bark->GetTessellation())
+    {
+      leaves->CopyLevelCullDistances(bark);
+    }
+    else
+    {
+      leaves->RemoveAllLevelCullDistances();
+    }
+  }
   return true;
 }
 } // namespace treerender

@@ -12,7 +12,8 @@
 //   tree-remodel animate FILE --frames N --out DIR [--fps F] [--wind S] [--distance D]
 //                        [--size WxH]
 //   tree-remodel export FILE OUT.glb|OUT.gltf [--level N | --distance D] [--wind S]
-//                        [--seconds T] [--fps F] [--loop] [--max-joints N] [--no-leaves]
+//                        [--seconds T] [--fps F] [--loop] [--max-joints N]
+//                        [--leaves L.vtp | --no-leaves] [--normal-map]
 //
 // Errors go to stderr and the exit status is non-zero. Outputs are written to a
 // temporary file next to the target and renamed, so a failure never leaves a
@@ -24,6 +25,7 @@
 #include "vtkCellData.h"
 #include "vtkCommand.h"
 #include "vtkDataArray.h"
+#include "vtkDemandDrivenPipeline.h"
 #include "vtkExecutive.h"
 #include "vtkFieldData.h"
 #include "vtkIntArray.h"
@@ -94,14 +96,18 @@ constexpr const char* Usage =
   "                       [--size WxH] [--leaves L.vtp | --no-leaves] [mapper options]\n"
   "      mapper options: [--max-level N] [--max-distance D] [--start-distance D]\n"
   "                       [--cull LEVEL=D ...] [--no-cull] [--no-tessellation]\n"
-  "                       [--displacement S]   (D: world units, or Nd = N bounding\n"
-  "                       diagonals). Default: level 64, fall-off 0.6, the lowest level\n"
-  "                       culled beyond 2d and the next beyond 3d (the paper's set-up).\n"
+  "                       [--displacement S] [--leaf-thinning D | --no-leaf-thinning]\n"
+  "                       (D: world units, or Nd = N bounding diagonals). Default: level\n"
+  "                       64, fall-off 0.6, the lowest level culled beyond 2d and the next\n"
+  "                       beyond 3d (the paper's set-up); leaves thinned from 1d on.\n"
   "  tree-remodel export FILE OUT.glb|OUT.gltf [--level N | --distance D] [--wind S]\n"
-  "                       [--seconds T] [--fps F] [--loop] [--max-joints N] [--no-leaves]\n"
+  "                       [--seconds T] [--fps F] [--loop] [--max-joints N]\n"
+  "                       [--leaves L.vtp | --no-leaves] [--normal-map]\n"
   "      glTF 2.0 of the remodelled tree: skinned mesh, one joint per bone, and with --wind\n"
   "      or --seconds a wind clip (default 4 s at 24 keyframes/s, strength 1); --level and\n"
   "      --distance export the CPU refinement (vtkTreeRefinement) instead of the base mesh.\n"
+  "      The leaves (an .obj's, or --leaves L.vtp) are a second primitive on the same skin;\n"
+  "      --normal-map bakes a bark normal map from the displacement map.\n"
   "      FILE: an Xfrog .obj or a QSM cylinder table (.csv: SimpleForest, rTwig, aRchi;\n"
   "      .txt: TreeQSM), remodelled on the fly, or a remodelled .vtp (remodel --mesh).\n"
   "      A file may hold several trees (one trunk each); a QSM table of several needs\n"
@@ -606,9 +612,25 @@ int Remodel(int argc, char* argv[])
   vtkNew<vtkTreeRemodeler> remodeler;
   vtkNew<vtkSkeletonExtractor> extractor;
   vtkAlgorithm* last = remodeler;
-  if (wantMesh)
+  if (wantMesh && !isQSM)
+  {
+    // The skeleton first, here, so the reader's mesh can go as soon as the skeleton is built:
+    // its release flag frees it once the extractor has run, before the wrap, whose arrays
+    // then reuse its memory (issue 19). The remodeler takes the skeleton as its input (the
+    // same results as from the reader's output).
+    extractor->SetInputConnection(reader->GetOutputPort(0));
+    extractor->SetSimplify(simplify);
+    extractor->SetOrphanPolicy(orphans);
+    vtkDemandDrivenPipeline::SafeDownCast(reader->GetExecutive())->SetReleaseDataFlag(0, 1);
+    errors->Watch(extractor);
+    remodeler->SetInputConnection(extractor->GetOutputPort());
+  }
+  else if (wantMesh)
   {
     remodeler->SetInputConnection(reader->GetOutputPort(0));
+  }
+  if (wantMesh)
+  {
     if (reader->GetNumberOfOutputPorts() > 1)
     {
       remodeler->SetLeavesConnection(reader->GetOutputPort(1)); // the Xfrog reader's leaves
@@ -1232,6 +1254,11 @@ int Render(int argc, char* argv[])
   {
     return Fail(error);
   }
+  // What the reader and the remodel warned about (a stray leaf hung on the nearest bone...).
+  for (const auto& w : errors->Warnings)
+  {
+    std::cerr << "tree-remodel: warning: " << w << (w.empty() || w.back() != '\n' ? "\n" : "");
+  }
 
   treerender::Scene scene(width, height);
   vtkSmartPointer<vtkPolyDataMapper> mapper;
@@ -1312,6 +1339,18 @@ int Render(int argc, char* argv[])
     leafLayer.SetTime(time);
     scene.Renderer->AddActor(leafLayer.Actor);
   }
+  // The leaves' level of detail: thinned with distance, culled with their twigs.
+  if (!isStatic &&
+    !treerender::ApplyLeafOptions(args.Options,
+      true,
+      leaves ? leafLayer.LeafMapper() : nullptr,
+      tessellation,
+      diagonal,
+      parameters,
+      error))
+  {
+    return Fail(error);
+  }
   const double fps = treerender::TimeFrames(scene.Window, frames);
   if (!errors->Errors.empty())
   {
@@ -1361,8 +1400,12 @@ int Render(int argc, char* argv[])
     j["fps"] = fps;
     j["primitives"] = primitives;
     j["triangles_base"] = baseTriangles;
-    j["leaves"] = treerender::LeafCount(leaves);
-    j["leaf_triangles"] = leaves ? treerender::TriangleCount(leaves) : 0;
+    // What the leaf mapper drew in the last frame (after culling and thinning).
+    vtkTreeLeafMapper* leafMapper = leaves ? leafLayer.LeafMapper() : nullptr;
+    j["leaves"] = leafMapper ? leafMapper->GetLastDrawnLeafCount() : 0;
+    j["leaf_triangles"] = leafMapper ? leafMapper->GetLastDrawnLeafTriangles() : 0;
+    j["leaf_area"] = leafMapper ? leafMapper->GetLastDrawnCardArea() : 0.0;
+    j["leaves_unculled"] = leafMapper ? leafMapper->GetLastUnculledLeafCount() : 0;
     j["leaf_texture"] = leaves ? nlohmann::json(leafTexture) : nlohmann::json(nullptr);
     j["parameters"] = parameters.is_null() ? nlohmann::json(nullptr) : parameters;
     // The time the animator actually posed at (the pipeline's request), not the option.
@@ -1380,8 +1423,9 @@ int Render(int argc, char* argv[])
               << " frames at distance " << distance << " (bounds diagonal " << diagonal << ")";
     if (leaves)
     {
-      std::cout << ", " << treerender::LeafCount(leaves) << " leaves ("
-                << treerender::TriangleCount(leaves) << " triangles)";
+      vtkTreeLeafMapper* leafMapper = leafLayer.LeafMapper();
+      std::cout << ", " << (leafMapper ? leafMapper->GetLastDrawnLeafCount() : 0) << " leaves ("
+                << (leafMapper ? leafMapper->GetLastDrawnLeafTriangles() : 0) << " triangles)";
     }
     if (animated)
     {
@@ -1506,6 +1550,16 @@ int Animate(int argc, char* argv[])
       texture);
     scene.Renderer->AddActor(leafLayer.Actor);
   }
+  if (!treerender::ApplyLeafOptions(args.Options,
+        true,
+        leaves ? leafLayer.LeafMapper() : nullptr,
+        mapper,
+        diagonal,
+        parameters,
+        error))
+  {
+    return Fail(error);
+  }
   const auto start = std::chrono::steady_clock::now();
   for (int i = 0; i < frames; ++i)
   {
@@ -1545,8 +1599,8 @@ int Export(int argc, char* argv[])
   std::string error;
   if (!ParseArguments(argc,
         argv,
-        { "--level", "--distance", "--wind", "--seconds", "--fps", "--max-joints" },
-        { "--loop", "--no-leaves" },
+        { "--level", "--distance", "--wind", "--seconds", "--fps", "--max-joints", "--leaves" },
+        { "--loop", "--no-leaves", "--normal-map" },
         args,
         error) ||
     args.Positional.size() != 2)
@@ -1609,10 +1663,23 @@ int Export(int argc, char* argv[])
   }
   const auto start = std::chrono::steady_clock::now();
   vtkNew<ErrorCollector> errors;
-  vtkSmartPointer<vtkPolyData> mesh = LoadMesh(file, false, *errors, error);
+  vtkSmartPointer<vtkPolyData> remodelledLeaves;
+  vtkSmartPointer<vtkPolyData> mesh = LoadMesh(file, false, *errors, error, &remodelledLeaves);
   if (!mesh)
   {
     return FailAll(*errors, error, file);
+  }
+  // The leaves as render draws them: the .obj's (with its map_Kd/map_d), or --leaves L.vtp.
+  vtkSmartPointer<vtkPolyData> leaves = LoadLeaves(args, file, remodelledLeaves, error);
+  if (!error.empty())
+  {
+    return Fail(error);
+  }
+  vtkSmartPointer<vtkTexture> leafTexture;
+  if (leaves && EndsWithNoCase(file, ".obj"))
+  {
+    std::string note;
+    leafTexture = treerender::LeafTextureFromObj(file, note);
   }
   vtkIdType baseTriangles = mesh->GetNumberOfPolys();
   if (level > 0.0 || distance > 0.0)
@@ -1655,6 +1722,9 @@ int Export(int argc, char* argv[])
   writer->SetFileName(temporary.c_str());
   writer->SetBinary(EndsWithNoCase(out, ".glb") ? 1 : 0);
   writer->SetMaxJoints(static_cast<int>(maxJoints));
+  writer->SetLeavesData(leaves);
+  writer->SetLeafTexture(leafTexture ? leafTexture->GetInput() : nullptr);
+  writer->SetBakeNormalMap(args.Options.count("--normal-map") > 0);
   if (animate)
   {
     writer->SetAnimationDuration(seconds);
@@ -1694,6 +1764,12 @@ int Export(int argc, char* argv[])
   std::cout << "\n"
             << "vertices:   " << writer->GetNumberOfVertices() << "\n"
             << "joints:     " << writer->GetNumberOfJoints() << "\n";
+  if (writer->GetNumberOfLeafTriangles() > 0)
+  {
+    std::cout << "leaves:     " << treerender::LeafCount(leaves) << " ("
+              << writer->GetNumberOfLeafTriangles() << " triangles, "
+              << (leafTexture ? "textured" : "leaf green") << ")\n";
+  }
   if (writer->GetNumberOfMergedBranches() > 0)
   {
     std::cout << "merged:     " << writer->GetNumberOfMergedBranches()

@@ -48,6 +48,7 @@
 #include "vtkXMLPolyDataReader.h"
 #include "vtkXfrogReader.h"
 
+#include "TreeArrayNames.h"
 #include "TreeDataValidation.h"
 #include "TreeFileReader.h"
 #include "TreeLeafActor.h"
@@ -80,7 +81,8 @@ constexpr const char* Usage =
   "                   [--frames N [--offscreen] [--keys K1,K2,...] [--image OUT.png] [--json]]\n"
   "                   [--leaves L.vtp | --no-leaves] [--max-level N] [--max-distance D]\n"
   "                   [--start-distance D] [--cull LEVEL=D ...] [--no-cull] [--no-tessellation]\n"
-  "                   [--displacement S]   (D: world units or Nd bounding diagonals)\n"
+  "                   [--displacement S] [--leaf-thinning D | --no-leaf-thinning]\n"
+  "                   (D: world units or Nd bounding diagonals)\n"
   "  keys: Up/w Down/s wind, +/- maximum tessellation level, t tessellation, l leaves, q quit\n";
 
 /// Whether the viewer uses `key` (a VTK key symbol).
@@ -251,6 +253,12 @@ struct Viewer
       tree->Actor->SetMapper(this->Tessellation ? static_cast<vtkMapper*>(tree->Mapper)
                                                 : static_cast<vtkMapper*>(tree->BaseMapper));
       tree->Animator->SetWindStrength(this->Wind);
+      // Leaves go with culled twigs only while the bark is tessellated (and culled).
+      if (vtkTreeLeafMapper* leaves = tree->Leaves.LeafMapper())
+      {
+        this->Tessellation ? leaves->CopyLevelCullDistances(tree->Mapper)
+                           : leaves->RemoveAllLevelCullDistances();
+      }
     }
     return true;
   }
@@ -309,9 +317,14 @@ struct Viewer
   /// Leaves drawn in a frame, all trees.
   long long LeavesDrawn() const
   {
-    return this->ShowLeaves
-      ? treerender::LeafCount(this->LeafData) * static_cast<long long>(this->Trees.size())
-      : 0;
+    // The leaf mappers' own counts: after culling and thinning, 0 while hidden.
+    long long sum = 0;
+    for (const auto& tree : this->Trees)
+    {
+      vtkTreeLeafMapper* leaves = tree->Leaves.LeafMapper();
+      sum += this->ShowLeaves && this->LeafData && leaves ? leaves->GetLastDrawnLeafCount() : 0;
+    }
+    return sum;
   }
 
   /// Triangles of the last frame, all trees: the GPU's counts, or the base meshes'.
@@ -446,7 +459,7 @@ vtkSmartPointer<vtkPolyData> LoadMesh(const std::string& file,
     }
   }
   if (!errors.empty() || !mesh || mesh->GetNumberOfCells() == 0 ||
-    !mesh->GetFieldData()->GetArray("FaceBones"))
+    !mesh->GetFieldData()->GetArray(treeremodel::arrays::FaceBones))
   {
     if (errors.empty())
     {
@@ -663,7 +676,9 @@ int main(int argc, char* argv[])
     {
       std::string error;
       if (!treerender::ApplyMapperOptions(
-            options, false, tree->Mapper, mesh, diagonal, parameters, error))
+            options, false, tree->Mapper, mesh, diagonal, parameters, error) ||
+        !treerender::ApplyLeafOptions(
+          options, false, tree->Leaves.LeafMapper(), tree->Mapper, diagonal, parameters, error))
       {
         return Fail(error);
       }

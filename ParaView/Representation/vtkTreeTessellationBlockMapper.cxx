@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkTreeTessellationBlockMapper.h"
 
+#include "vtkCellData.h"
 #include "vtkCompositeDataIterator.h"
 #include "vtkCompositeDataSet.h"
 #include "vtkObjectFactory.h"
@@ -22,6 +23,36 @@ vtkTreeTessellationMapper* vtkTreeTessellationBlockMapper::GetTessellationMapper
   return this->Inner;
 }
 
+bool vtkTreeTessellationBlockMapper::IsLeafBlock(vtkPolyData* poly)
+{
+  return poly && poly->GetNumberOfCells() > 0 && poly->GetCellData()->GetArray("LeafId") &&
+    poly->GetCellData()->GetArray("LeafAttachPoint");
+}
+
+vtkPolyData* vtkTreeTessellationBlockMapper::FindLeaves(vtkDataObject* data)
+{
+  if (auto poly = vtkPolyData::SafeDownCast(data))
+  {
+    return IsLeafBlock(poly) ? poly : nullptr;
+  }
+  auto composite = vtkCompositeDataSet::SafeDownCast(data);
+  if (!composite)
+  {
+    return nullptr;
+  }
+  vtkSmartPointer<vtkCompositeDataIterator> it;
+  it.TakeReference(composite->NewIterator());
+  for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem())
+  {
+    auto poly = vtkPolyData::SafeDownCast(it->GetCurrentDataObject());
+    if (IsLeafBlock(poly))
+    {
+      return poly;
+    }
+  }
+  return nullptr;
+}
+
 vtkPolyData* vtkTreeTessellationBlockMapper::FindTree()
 {
   vtkDataObject* input = this->GetInputDataObject(0, 0);
@@ -40,9 +71,9 @@ vtkPolyData* vtkTreeTessellationBlockMapper::FindTree()
   for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem())
   {
     auto poly = vtkPolyData::SafeDownCast(it->GetCurrentDataObject());
-    if (!poly || poly->GetNumberOfCells() == 0)
+    if (!poly || poly->GetNumberOfCells() == 0 || IsLeafBlock(poly))
     {
-      continue;
+      continue; // empty, or the leaves (the representation's leaf actor draws them)
     }
     if (found)
     {

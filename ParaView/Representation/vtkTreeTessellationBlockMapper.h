@@ -8,8 +8,10 @@
  * draws one vtkPolyData. This vtkCompositePolyDataMapper2 finds the single non-empty
  * polydata leaf of its input and draws it with an inner vtkTreeTessellationMapper,
  * with the representation's actor (so its vtkProperty: colour, lighting, opacity)
- * and this mapper's colouring settings. Inputs with several non-empty leaves (or
- * none) are drawn by the standard composite path, with a warning once.
+ * and this mapper's colouring settings. A leaf block (IsLeafBlock: vtkLeafAttacher's
+ * leaves, Tree Remodel's Leaves output grouped with its Mesh) is not the tree: the
+ * representation draws it with its own leaf actor. Inputs with several other non-empty
+ * leaves (or none) are drawn by the standard composite path, with a warning once.
  *
  * Private to the ParaView plugin (not wrapped).
  */
@@ -33,6 +35,12 @@ public:
 
   /// The mapper that draws the tree; its parameters are the representation's.
   vtkTreeTessellationMapper* GetTessellationMapper();
+
+  /// Whether `poly` holds leaves (cell `LeafId` and `LeafAttachPoint`, non-empty).
+  static bool IsLeafBlock(vtkPolyData* poly);
+
+  /// The first leaf block of `data` (a polydata or a composite), or nullptr.
+  static vtkPolyData* FindLeaves(vtkDataObject* data);
 
   ///@{
   /// The inner mapper's statistics of the last draw; not tessellated, not posed and -1

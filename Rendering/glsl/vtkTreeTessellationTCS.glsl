@@ -14,13 +14,10 @@ out vec3 positionMCTC[];
 out vec2 tcoordTC[];
 out vec4 colorTC[];
 
-// 3 texels per face: (centroid xyz, area), (level, face-bone entry offset mod 2^24, bone
-// count, displacement corner bits: see TreeRefinement.h, DisplacementCorners),
-// (neighbour across edge v1v2, across v2v0, across v0v1, entry offset / 2^24); a
-// neighbour is -1 on a boundary.
-uniform samplerBuffer treeFaces;
-// 1 texel per branch level: (cull distance, 0 = never; level weight; 0; 0).
-uniform samplerBuffer treeLevels;
+// The tables' layouts (TREE_FACE_*, TREE_LEVEL_*, TREE_TEXEL, TREE_COMPONENT) are
+// #defines from Core/TreeTableLayout.h, injected with the system declarations.
+uniform samplerBuffer treeFaces;  // per face
+uniform samplerBuffer treeLevels; // per branch level
 uniform int treeNumberOfLevels;
 
 uniform mat4 MCVCMatrix;
@@ -38,13 +35,15 @@ uniform float treeTessellationStartDistance;
 // faces of an edge compute the same value for each other.
 float treeFaceLevel(int f)
 {
-  vec4 geometry = texelFetch(treeFaces, 3 * f);
-  vec4 info = texelFetch(treeFaces, 3 * f + 1);
+  vec4 geometry = texelFetch(treeFaces, TREE_FACE_TEXELS * f + TREE_TEXEL(TREE_FACE_CENTROID));
+  vec4 info = texelFetch(treeFaces, TREE_FACE_TEXELS * f + TREE_TEXEL(TREE_FACE_LEVEL));
   float distance =
     length((MCVCMatrix * vec4(geometry.xyz * treeModelScaleInverse, 1.0)).xyz * treeModelScale);
-  int level = clamp(int(info.x + 0.5), 0, treeNumberOfLevels - 1);
-  vec4 perLevel = texelFetch(treeLevels, level);
-  if (perLevel.x > 0.0 && distance > perLevel.x)
+  int level = clamp(int(info[TREE_COMPONENT(TREE_FACE_LEVEL)] + 0.5), 0, treeNumberOfLevels - 1);
+  vec4 perLevel =
+    texelFetch(treeLevels, TREE_LEVEL_TEXELS * level + TREE_TEXEL(TREE_LEVEL_CULL_DISTANCE));
+  float cullDistance = perLevel[TREE_COMPONENT(TREE_LEVEL_CULL_DISTANCE)]; // 0: never
+  if (cullDistance > 0.0 && distance > cullDistance)
   {
     return 0.0;
   }
@@ -53,8 +52,9 @@ float treeFaceLevel(int f)
     return 1.0;
   }
   // Expression 2, weighted per branch level so that the trunk and large limbs refine first.
-  float t = (1.0 - distance / treeMaxTessellationDistance) * (geometry.w / treeMaxFaceArea) *
-    treeMaxTessellationLevel * perLevel.y;
+  float area = geometry[TREE_COMPONENT(TREE_FACE_AREA)];
+  float t = (1.0 - distance / treeMaxTessellationDistance) * (area / treeMaxFaceArea) *
+    treeMaxTessellationLevel * perLevel[TREE_COMPONENT(TREE_LEVEL_WEIGHT)];
   return clamp(t, 1.0, treeMaxTessellationLevel);
 }
 
@@ -78,10 +78,13 @@ void main()
     {
       // An edge takes the larger level of its two faces: both sides then split it
       // identically and the refined surface has no cracks.
-      vec4 neighbours = texelFetch(treeFaces, 3 * (treePrimitiveBase + gl_PrimitiveID) + 2);
+      vec4 neighbours = texelFetch(treeFaces,
+        TREE_FACE_TEXELS * (treePrimitiveBase + gl_PrimitiveID) + TREE_TEXEL(TREE_FACE_NEIGHBOURS));
       for (int i = 0; i < 3; ++i)
       {
-        int n = int(neighbours[i] + (neighbours[i] < 0.0 ? -0.5 : 0.5));
+        // across the edge opposite vertex i; -1 on a boundary
+        float across = neighbours[TREE_COMPONENT(TREE_FACE_NEIGHBOURS) + i];
+        int n = int(across + (across < 0.0 ? -0.5 : 0.5));
         gl_TessLevelOuter[i] = n >= 0 ? max(own, treeFaceLevel(n)) : own;
       }
       gl_TessLevelInner[0] = own;

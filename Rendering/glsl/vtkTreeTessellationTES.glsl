@@ -10,16 +10,15 @@ in vec3 positionMCTC[];
 in vec2 tcoordTC[];
 in vec4 colorTC[];
 
-uniform samplerBuffer treeFaces;     // see the control stage
-// 2 texels per entry: (bone id, weight at v0, v1, v2), (rest distance of v0, v1, v2
-// from the bone, 0)
-uniform samplerBuffer treeFaceBones;
-// 3 texels per bone: (start xyz, arc length at start), (end xyz, arc length at end),
-// (branch length, branch root width, bone level, 0).
-uniform samplerBuffer treeBones;
+// The tables' layouts (TREE_FACE_*, TREE_FACE_BONE_*, TREE_BONE_*, TREE_POSE_*,
+// TREE_TEXEL, TREE_COMPONENT) are #defines from Core/TreeTableLayout.h, injected
+// with the system declarations.
+uniform samplerBuffer treeFaces;     // per face
+uniform samplerBuffer treeFaceBones; // per (face, bone) entry
+uniform samplerBuffer treeBones;     // per bone
 uniform sampler2D treeDisplacement;
-// 3 texels per bone: the rows of its rest-to-posed transform [R | t]; read only
-// when treePosed is 1 (the input or the mapper has bone poses).
+// per bone, the rows of its rest-to-posed transform [R | t]; read only when treePosed
+// is 1 (the input or the mapper has bone poses).
 uniform samplerBuffer treeBonePoses;
 uniform int treePosed;
 
@@ -111,8 +110,9 @@ TreeSample treeStartSample(vec3 b)
 }
 
 // One bone's term of Expression 3 at sample q. The bone's data (entry: id and
-// weights; radii: the corners' rest distances; s, e, m: the bone table) is fetched
-// once per bone for all samples of the vertex.
+// weights, the weights as .yzw; radii: the corners' rest distances; s, e, m: the bone
+// table's texels of the start, the end and the branch) is fetched once per bone for
+// all samples of the vertex.
 void treeAddBone(inout TreeSample q, vec4 entry, vec3 radii, vec4 s, vec4 e, vec4 m, float falloff)
 {
   float w = max(dot(q.b, entry.yzw), 0.0);
@@ -141,13 +141,17 @@ void treeAddBone(inout TreeSample q, vec4 entry, vec3 radii, vec4 s, vec4 e, vec
     // Expression 1 at the closest point, never thinner than the base mesh: the
     // wrapper keeps a simplified branch wide enough for its knuckles past the
     // point where Expression 1 runs out, and those widths are not in the bone table.
-    float x = m.x > 0.0 ? clamp(mix(s.w, e.w, t) / m.x, 0.0, 1.0) : 0.0;
-    float w1 = max(treeExpression1(x, m.y), treeMinimumWidthFraction * m.y);
+    float branchLength = m[TREE_COMPONENT(TREE_BONE_BRANCH_LENGTH)];
+    float arcLength = mix(s[TREE_COMPONENT(TREE_BONE_START_ARC_LENGTH)],
+      e[TREE_COMPONENT(TREE_BONE_END_ARC_LENGTH)], t);
+    float x = branchLength > 0.0 ? clamp(arcLength / branchLength, 0.0, 1.0) : 0.0;
+    float rootWidth = m[TREE_COMPONENT(TREE_BONE_BRANCH_ROOT_WIDTH)];
+    float w1 = max(treeExpression1(x, rootWidth), treeMinimumWidthFraction * rootWidth);
     radius = max(radius, 0.5 * w1);
   }
   // relative to the branch's root radius, not the local one: a knuckle vertex far
   // from a bone would otherwise be pushed by a large amount
-  radius += q.bump * 0.5 * m.y;
+  radius += q.bump * 0.5 * m[TREE_COMPONENT(TREE_BONE_BRANCH_ROOT_WIDTH)];
 
   // Junctions: a bone one level lower counts treeJunctionFalloff times more, so the
   // trunk's influence fades more slowly than the limb's. Within one level the factor
@@ -187,14 +191,16 @@ void treeEvaluate(inout TreeSample q0, inout TreeSample q1, inout TreeSample q2,
 {
   for (int k = 0; k < treeBoneCount; ++k)
   {
-    int entryTexel = 2 * (treeBoneOffset + k);
-    vec4 entry = texelFetch(treeFaceBones, entryTexel);
-    vec3 radii = texelFetch(treeFaceBones, entryTexel + 1).xyz;
-    int bone = int(entry.x + 0.5);
-    vec4 s = texelFetch(treeBones, 3 * bone);
-    vec4 e = texelFetch(treeBones, 3 * bone + 1);
-    vec4 m = texelFetch(treeBones, 3 * bone + 2);
-    float falloff = pow(treeJunctionFalloff, -m.z);
+    int entryTexel = TREE_FACE_BONE_TEXELS * (treeBoneOffset + k);
+    vec4 entry = texelFetch(treeFaceBones, entryTexel + TREE_TEXEL(TREE_FACE_BONE_BONE));
+    vec3 radii =
+      texelFetch(treeFaceBones, entryTexel + TREE_TEXEL(TREE_FACE_BONE_CORNER_DISTANCES)).xyz;
+    int bone = int(entry[TREE_COMPONENT(TREE_FACE_BONE_BONE)] + 0.5);
+    int boneTexel = TREE_BONE_TEXELS * bone;
+    vec4 s = texelFetch(treeBones, boneTexel + TREE_TEXEL(TREE_BONE_START));
+    vec4 e = texelFetch(treeBones, boneTexel + TREE_TEXEL(TREE_BONE_END));
+    vec4 m = texelFetch(treeBones, boneTexel + TREE_TEXEL(TREE_BONE_BRANCH_LENGTH));
+    float falloff = pow(treeJunctionFalloff, -m[TREE_COMPONENT(TREE_BONE_LEVEL)]);
     treeAddBone(q0, entry, radii, s, e, m, falloff);
     treeAddBone(q1, entry, radii, s, e, m, falloff);
     treeAddBone(q2, entry, radii, s, e, m, falloff);
@@ -211,11 +217,13 @@ void treeEvaluate(inout TreeSample q0, inout TreeSample q1, inout TreeSample q2,
   q0.skinWeightSum = q1.skinWeightSum = q2.skinWeightSum = 0.0;
   for (int k = 0; k < treeBoneCount; ++k)
   {
-    vec4 entry = texelFetch(treeFaceBones, 2 * (treeBoneOffset + k));
-    int bone = int(entry.x + 0.5);
-    vec4 r0 = texelFetch(treeBonePoses, 3 * bone);
-    vec4 r1 = texelFetch(treeBonePoses, 3 * bone + 1);
-    vec4 r2 = texelFetch(treeBonePoses, 3 * bone + 2);
+    vec4 entry = texelFetch(treeFaceBones,
+      TREE_FACE_BONE_TEXELS * (treeBoneOffset + k) + TREE_TEXEL(TREE_FACE_BONE_BONE));
+    int bone = int(entry[TREE_COMPONENT(TREE_FACE_BONE_BONE)] + 0.5);
+    int poseTexel = TREE_POSE_TEXELS * bone + TREE_TEXEL(TREE_POSE_ROWS);
+    vec4 r0 = texelFetch(treeBonePoses, poseTexel);
+    vec4 r1 = texelFetch(treeBonePoses, poseTexel + 1);
+    vec4 r2 = texelFetch(treeBonePoses, poseTexel + 2);
     treeSkinBone(q0, x0, entry, r0, r1, r2);
     treeSkinBone(q1, x1, entry, r0, r1, r2);
     treeSkinBone(q2, x2, entry, r0, r1, r2);
@@ -238,10 +246,12 @@ vec3 treeSkinCorner(vec3 b, vec3 x)
   q.skinWeightSum = 0.0;
   for (int k = 0; k < treeBoneCount; ++k)
   {
-    vec4 entry = texelFetch(treeFaceBones, 2 * (treeBoneOffset + k));
-    int bone = int(entry.x + 0.5);
-    treeSkinBone(q, vec4(x, 1.0), entry, texelFetch(treeBonePoses, 3 * bone),
-      texelFetch(treeBonePoses, 3 * bone + 1), texelFetch(treeBonePoses, 3 * bone + 2));
+    vec4 entry = texelFetch(treeFaceBones,
+      TREE_FACE_BONE_TEXELS * (treeBoneOffset + k) + TREE_TEXEL(TREE_FACE_BONE_BONE));
+    int bone = int(entry[TREE_COMPONENT(TREE_FACE_BONE_BONE)] + 0.5);
+    int poseTexel = TREE_POSE_TEXELS * bone + TREE_TEXEL(TREE_POSE_ROWS);
+    treeSkinBone(q, vec4(x, 1.0), entry, texelFetch(treeBonePoses, poseTexel),
+      texelFetch(treeBonePoses, poseTexel + 1), texelFetch(treeBonePoses, poseTexel + 2));
   }
   return q.skinWeightSum > 0.0 ? q.skinSum / q.skinWeightSum : x;
 }
@@ -258,11 +268,14 @@ vec3 treeDifferenceSample(vec3 b, vec3 d, float h, out float sign)
 void main()
 {
   vec3 b = gl_TessCoord.xyz;
-  vec4 info = texelFetch(treeFaces, 3 * (treePrimitiveBase + gl_PrimitiveID) + 1);
-  float offsetHigh = texelFetch(treeFaces, 3 * (treePrimitiveBase + gl_PrimitiveID) + 2).w;
-  treeBoneOffset = int(info.y + 0.5) + (int(offsetHigh + 0.5) << 24);
-  treeBoneCount = int(info.z + 0.5);
-  int corners = int(info.w + 0.5);
+  int faceTexel = TREE_FACE_TEXELS * (treePrimitiveBase + gl_PrimitiveID);
+  vec4 info = texelFetch(treeFaces, faceTexel + TREE_TEXEL(TREE_FACE_ENTRY_OFFSET_LOW));
+  vec4 lastTexel = texelFetch(treeFaces, faceTexel + TREE_TEXEL(TREE_FACE_ENTRY_OFFSET_HIGH));
+  float offsetHigh = lastTexel[TREE_COMPONENT(TREE_FACE_ENTRY_OFFSET_HIGH)];
+  treeBoneOffset =
+    int(info[TREE_COMPONENT(TREE_FACE_ENTRY_OFFSET_LOW)] + 0.5) + (int(offsetHigh + 0.5) << 24);
+  treeBoneCount = int(info[TREE_COMPONENT(TREE_FACE_BONE_COUNT)] + 0.5);
+  int corners = int(info[TREE_COMPONENT(TREE_FACE_DISPLACEMENT_CORNERS)] + 0.5);
   treeDisplacementCorners = vec3(float(corners & 1), float((corners >> 1) & 1), float((corners >> 2) & 1));
 
   // u runs around the branch; a face across the u seam (0.75 .. 0) would otherwise

@@ -4,6 +4,8 @@
 // attach point), posed by vtkWindAnimator + vtkSkinDeformer, and the refusals.
 #include "TestUtilities.h"
 
+#include "LeafAttachment.h"
+
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
 #include "vtkDataArray.h"
@@ -285,6 +287,97 @@ TEST(LeafAttacher, UnknownBranchesGoToTheNearestBoneWithAWarning)
   }
 }
 
+// A leaf far from every branch (a stray card above the crown, whose reader branch is only
+// the least far): hung on the nearest bone of the whole tree, with a warning.
+TEST(LeafAttacher, AStrayLeafGoesToTheNearestBoneWithAWarning)
+{
+  LeafPipeline p(1, 3);
+  ASSERT_EQ(UpdateQuietly(p.Remodeler), 1);
+  vtkPolyData* mesh = p.Remodeler->GetOutput();
+  vtkNew<vtkPolyData> leaves;
+  leaves->DeepCopy(p.Reader->GetOutput(1));
+  // Leaf 0 moved one tree diagonal above the top of the tree.
+  double bounds[6];
+  mesh->GetBounds(bounds);
+  const double lift = Diagonal(mesh) + (bounds[3] - bounds[2]);
+  vtkDataArray* ids = leaves->GetCellData()->GetArray("LeafId");
+  std::vector<char> moved(static_cast<std::size_t>(leaves->GetNumberOfPoints()), 0);
+  for (vtkIdType c = 0; c < leaves->GetNumberOfCells(); ++c)
+  {
+    if (ids->GetComponent(c, 0) != 0)
+    {
+      continue;
+    }
+    vtkIdType n = 0;
+    const vtkIdType* pts = nullptr;
+    leaves->GetPolys()->GetCellAtId(c, n, pts);
+    for (vtkIdType i = 0; i < n; ++i)
+    {
+      if (!moved[static_cast<std::size_t>(pts[i])])
+      {
+        moved[static_cast<std::size_t>(pts[i])] = 1;
+        double x[3];
+        leaves->GetPoint(pts[i], x);
+        leaves->GetPoints()->SetPoint(pts[i], x[0], x[1] + lift, x[2]);
+      }
+    }
+  }
+  vtkNew<vtkLeafAttacher> attacher;
+  attacher->SetInputData(leaves);
+  attacher->SetMeshData(mesh);
+  attacher->SetSkeletonData(p.Remodeler->GetSkeletonOutput());
+  std::string errors, warnings;
+  ASSERT_EQ(UpdateQuietly(attacher, &errors, &warnings), 1) << errors;
+  EXPECT_NE(warnings.find("1 leaves sit far from every branch"), std::string::npos) << warnings;
+  EXPECT_NE(warnings.find("attached to the nearest bone"), std::string::npos) << warnings;
+  // Its bone is the nearest of all (brute force over the bone table), its attach point on it.
+  vtkPolyData* out = attacher->GetOutput();
+  vtkDataArray* starts = out->GetFieldData()->GetArray("BoneStart");
+  vtkDataArray* ends = out->GetFieldData()->GetArray("BoneEnd");
+  vtkDataArray* bone = out->GetCellData()->GetArray("LeafBone");
+  vtkDataArray* attach = out->GetCellData()->GetArray("LeafAttachPoint");
+  for (vtkIdType c = 0; c < out->GetNumberOfCells(); ++c)
+  {
+    if (out->GetCellData()->GetArray("LeafId")->GetComponent(c, 0) != 0)
+    {
+      continue;
+    }
+    vtkIdType n = 0;
+    const vtkIdType* pts = nullptr;
+    out->GetPolys()->GetCellAtId(c, n, pts);
+    double best = 1e300;
+    for (vtkIdType b = 0; b < starts->GetNumberOfTuples(); ++b)
+    {
+      for (vtkIdType i = 0; i < n; ++i)
+      {
+        best = std::min(best,
+          DistanceToSegment(
+            Tuple3(starts, b), Tuple3(ends, b), Tuple3(out->GetPoints()->GetData(), pts[i])));
+      }
+    }
+    const auto b = static_cast<vtkIdType>(bone->GetComponent(c, 0));
+    double mine = 1e300;
+    for (vtkIdType i = 0; i < n; ++i)
+    {
+      mine = std::min(mine,
+        DistanceToSegment(
+          Tuple3(starts, b), Tuple3(ends, b), Tuple3(out->GetPoints()->GetData(), pts[i])));
+    }
+    EXPECT_NEAR(mine, best, 1e-9 * Diagonal(mesh));
+    EXPECT_GT(best, 0.5 * Diagonal(mesh)); // it really is far
+    EXPECT_LT(DistanceToSegment(Tuple3(starts, b), Tuple3(ends, b), Tuple3(attach, c)),
+      1e-9 * Diagonal(mesh));
+  }
+  // The other leaves are not far: no warning for the tree as generated.
+  vtkNew<vtkLeafAttacher> plain;
+  plain->SetInputData(p.Reader->GetOutput(1));
+  plain->SetMeshData(mesh);
+  plain->SetSkeletonData(p.Remodeler->GetSkeletonOutput());
+  warnings.clear();
+  ASSERT_EQ(UpdateQuietly(plain, &errors, &warnings), 1) << errors;
+  EXPECT_EQ(warnings.find("far from every branch"), std::string::npos) << warnings;
+}
+
 TEST(LeafAttacher, RefusesATreeWithoutBones)
 {
   LeafPipeline p(1, 5);
@@ -392,5 +485,99 @@ TEST(LeafFlutter, TurnsEachLeafAboutItsAttachPoint)
   {
     EXPECT_EQ(Tuple3(flutter->GetOutput()->GetPoints()->GetData(), i),
       Tuple3(rest->GetPoints()->GetData(), i));
+  }
+}
+
+// Thinning with distance (vtkTreeLeafMapper's level of detail, Core/LeafAttachment.h): the
+// count of drawn leaves falls monotonically, the covered area (sum of squared card scales)
+// stays that of all the leaves, and each leaf's size changes continuously with distance.
+TEST(LeafThinning, FewerLargerCardsKeepTheCoveredArea)
+{
+  LeafThinningOptions options;
+  options.StartDistance = 10.0;
+  for (const int leaves : { 82, 10800 })
+  {
+    std::vector<double> ranks;
+    for (int id = 0; id < leaves; ++id)
+    {
+      ranks.push_back(LeafRank(id));
+      ASSERT_GE(ranks.back(), 0.0);
+      ASSERT_LT(ranks.back(), 1.0);
+      ASSERT_EQ(ranks.back(), LeafRank(id)); // stable
+    }
+    int previous = leaves + 1;
+    for (double d = 1.0; d <= 200.0; d *= 1.05)
+    {
+      int drawn = 0;
+      double area = 0.0;
+      for (const double rank : ranks)
+      {
+        const double scale = LeafCardScale(rank, d, options);
+        ASSERT_GE(scale, 0.0);
+        drawn += scale > 0.0 ? 1 : 0;
+        area += scale * scale;
+      }
+      EXPECT_LE(drawn, previous) << leaves << " leaves at " << d;
+      previous = drawn;
+      // A few leaves cannot share the area as finely as many: 82 within 8 %, 10800 within 1 %.
+      EXPECT_NEAR(area / leaves, 1.0, leaves < 1000 ? 0.08 : 0.01) << leaves << " leaves at " << d;
+      if (d <= options.StartDistance)
+      {
+        EXPECT_EQ(drawn, leaves);
+        EXPECT_DOUBLE_EQ(area, leaves);
+      }
+    }
+    // Far away: the minimum share, each card 1 / sqrt(share) times larger.
+    const double far = 1000.0;
+    int drawn = 0;
+    double largest = 0.0;
+    for (const double rank : ranks)
+    {
+      const double scale = LeafCardScale(rank, far, options);
+      drawn += scale > 0.0 ? 1 : 0;
+      largest = std::max(largest, scale);
+    }
+    EXPECT_NEAR(static_cast<double>(drawn) / leaves,
+      options.MinimumFraction * (1.0 + options.FadeWidth),
+      leaves < 1000 ? 0.03 : 0.002);
+    EXPECT_GT(largest, 2.5);
+    EXPECT_LT(largest, 1.0 / std::sqrt(options.MinimumFraction));
+  }
+  EXPECT_DOUBLE_EQ(LeafKeptFraction(5.0, options), 1.0);
+  EXPECT_DOUBLE_EQ(LeafKeptFraction(20.0, options), 0.25);
+  EXPECT_DOUBLE_EQ(LeafKeptFraction(1e6, options), options.MinimumFraction);
+  options.StartDistance = 0.0; // off
+  EXPECT_DOUBLE_EQ(LeafCardScale(0.99, 1e6, options), 1.0);
+}
+
+TEST(LeafThinning, NoLeafPops)
+{
+  LeafThinningOptions options;
+  options.StartDistance = 10.0;
+  // The steepest change of any leaf's scale between two distances 1e-3 apart (a ten-thousandth
+  // of the start distance): a pop (a leaf appearing or vanishing at once) would be a jump of
+  // about 1; a continuous scale changes by at most about 3 per unit of distance here.
+  const double step = 1e-3;
+  for (int id = 0; id < 82; ++id)
+  {
+    const double rank = LeafRank(id);
+    double steepest = 0.0, wasDropped = -1.0;
+    for (double d = 5.0; d < 60.0; d += step)
+    {
+      const double a = LeafCardScale(rank, d, options);
+      const double b = LeafCardScale(rank, d + step, options);
+      steepest = std::max(steepest, std::fabs(b - a));
+      if (a > 0.0 && b == 0.0)
+      {
+        wasDropped = d;
+        EXPECT_LT(a, 1e-2) << "leaf " << id << " vanished at " << d;
+      }
+    }
+    EXPECT_LT(steepest, 1e-2) << "leaf " << id;
+    // Every leaf above the far share goes, fading out, somewhere past the start.
+    if (rank > options.MinimumFraction * (1.0 + options.FadeWidth))
+    {
+      EXPECT_GT(wasDropped, options.StartDistance) << "leaf " << id << " of rank " << rank;
+    }
   }
 }

@@ -8,8 +8,10 @@
 #include "vtkDataArray.h"
 #include "vtkFieldData.h"
 #include "vtkGLTFImporter.h"
+#include "vtkImageData.h"
 #include "vtkMapper.h"
 #include "vtkNew.h"
+#include "vtkPNGReader.h"
 #include "vtkPointData.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
@@ -22,6 +24,7 @@
 #include "vtkWindAnimator.h"
 #include "vtkXfrogReader.h"
 
+#include "SkinExport.h"
 #include "TestUtilities.h"
 
 #define TINYGLTF_IMPLEMENTATION
@@ -63,7 +66,7 @@ bool Exists(const std::string& path)
   return f != nullptr;
 }
 
-/// The sample tree, remodelled.
+/// The sample tree, remodelled, with its leaves hung on the bones (port 2).
 struct SampleTree
 {
   vtkNew<vtkXfrogReader> Reader;
@@ -73,11 +76,55 @@ struct SampleTree
   {
     this->Reader->SetFileName(Sample.c_str());
     this->Remodeler->SetInputConnection(this->Reader->GetOutputPort());
+    this->Remodeler->SetLeavesConnection(this->Reader->GetOutputPort(1));
     this->Remodeler->Update();
     this->Diagonal = this->Mesh()->GetLength();
   }
   vtkPolyData* Mesh() { return this->Remodeler->GetOutput(); }
+  vtkPolyData* Leaves() { return this->Remodeler->GetLeavesOutput(); }
 };
+
+/// tinygltf's image callback, decoding PNG with VTK (tinygltf is built without stb):
+/// rows from the top, as glTF stores them.
+bool DecodePNG(tinygltf::Image* image,
+  const int,
+  std::string* err,
+  std::string*,
+  int,
+  int,
+  const unsigned char* bytes,
+  int size,
+  void*)
+{
+  vtkNew<vtkPNGReader> png;
+  png->SetMemoryBuffer(bytes);
+  png->SetMemoryBufferLength(static_cast<vtkIdType>(size));
+  png->Update();
+  vtkImageData* decoded = png->GetOutput();
+  int dims[3];
+  decoded->GetDimensions(dims);
+  if (dims[0] < 1 || dims[1] < 1 || decoded->GetScalarType() != VTK_UNSIGNED_CHAR)
+  {
+    *err += "not an 8-bit PNG";
+    return false;
+  }
+  const int components = decoded->GetNumberOfScalarComponents();
+  image->width = dims[0];
+  image->height = dims[1];
+  image->component = components;
+  image->bits = 8;
+  image->pixel_type = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE;
+  const auto row = static_cast<std::size_t>(dims[0] * components);
+  image->image.resize(row * static_cast<std::size_t>(dims[1]));
+  const auto* texels = static_cast<const unsigned char*>(decoded->GetScalarPointer());
+  for (int j = 0; j < dims[1]; ++j) // VTK's row 0 is the PNG's last
+  {
+    std::memcpy(&image->image[row * static_cast<std::size_t>(j)],
+      texels + row * static_cast<std::size_t>(dims[1] - 1 - j),
+      row);
+  }
+  return true;
+}
 
 /// Element `i` of an accessor as doubles (float, unsigned byte / short / int).
 std::vector<double> Element(const tinygltf::Model& m, int accessor, std::size_t i)
@@ -127,7 +174,9 @@ std::vector<double> Element(const tinygltf::Model& m, int accessor, std::size_t 
 /// nodes' own transforms, no animation): joint world matrices from the node hierarchy and
 /// the animation's LINEAR samplers, times the inverse bind matrices, blended by
 /// JOINTS_0/WEIGHTS_0.
-std::vector<glm::dvec3> SkinFromFile(const tinygltf::Model& m, double time)
+std::vector<glm::dvec3> SkinFromFile(const tinygltf::Model& m,
+  double time,
+  std::size_t primitive = 0)
 {
   const std::size_t numNodes = m.nodes.size();
   std::vector<glm::dvec3> t(numNodes, glm::dvec3(0.0));
@@ -196,7 +245,7 @@ std::vector<glm::dvec3> SkinFromFile(const tinygltf::Model& m, double time)
     const std::vector<double> ibm = Element(m, skin.inverseBindMatrices, j);
     jointMatrix[j] = world(static_cast<std::size_t>(skin.joints[j])) * glm::make_mat4(ibm.data());
   }
-  const tinygltf::Primitive& prim = m.meshes.at(0).primitives.at(0);
+  const tinygltf::Primitive& prim = m.meshes.at(0).primitives.at(primitive);
   const int pos = prim.attributes.at("POSITION");
   const int joints = prim.attributes.at("JOINTS_0");
   const int weights = prim.attributes.at("WEIGHTS_0");
@@ -220,6 +269,7 @@ std::vector<glm::dvec3> SkinFromFile(const tinygltf::Model& m, double time)
 tinygltf::Model Load(const std::string& file)
 {
   tinygltf::TinyGLTF loader;
+  loader.SetImageLoader(DecodePNG, nullptr);
   tinygltf::Model model;
   std::string err, warn;
   const bool ok = loader.LoadBinaryFromFile(&model, &err, &warn, file);
@@ -617,4 +667,398 @@ TEST(TreeGLTF, VTKImporterReadsTheSameTriangles)
   }
   EXPECT_EQ(triangles, writer->GetNumberOfTriangles());
   EXPECT_EQ(triangles, tree.Mesh()->GetNumberOfPolys());
+
+  // With the leaves and the baked normal map (an image in the buffer): the bark's and the
+  // leaves' triangles, in two actors.
+  const std::string leafy = Temp("gltf-importer-leaves.glb");
+  writer->SetLeavesData(tree.Leaves());
+  writer->BakeNormalMapOn();
+  writer->SetFileName(leafy.c_str());
+  ASSERT_EQ(writer->Write(), 1);
+  ASSERT_GT(writer->GetNumberOfLeafTriangles(), 0);
+  vtkNew<vtkGLTFImporter> again;
+  again->SetFileName(leafy.c_str());
+  vtkNew<vtkRenderWindow> other;
+  other->SetOffScreenRendering(1);
+  again->SetRenderWindow(other);
+  again->Update();
+  vtkIdType both = 0;
+  int numActors = 0;
+  vtkActorCollection* all = again->GetRenderer()->GetActors();
+  all->InitTraversal();
+  while (vtkActor* actor = all->GetNextActor())
+  {
+    auto* data = vtkPolyData::SafeDownCast(actor->GetMapper()->GetInput());
+    ASSERT_NE(data, nullptr);
+    both += data->GetNumberOfPolys();
+    ++numActors;
+  }
+  EXPECT_EQ(numActors, 2);
+  EXPECT_EQ(both, writer->GetNumberOfTriangles() + writer->GetNumberOfLeafTriangles());
+}
+
+TEST(TreeGLTF, LeavesAreASecondPrimitiveThatRidesTheirBones)
+{
+  // The leaves on port 1 become primitive 1 on the bark's skin; the file's own skinning of
+  // them at several times is the leaves posed on the CPU (vtkWindAnimator +
+  // vtkSkinDeformer on vtkLeafAttacher's output), as the CLI and the viewer pose them
+  // without the per-leaf flutter.
+  SampleTree tree;
+  vtkPolyData* rest = tree.Mesh();
+  vtkPolyData* leaves = tree.Leaves();
+  ASSERT_GT(leaves->GetNumberOfCells(), 0);
+  const std::string file = Temp("gltf-leaves.glb");
+  vtkNew<vtkTreeGLTFWriter> writer;
+  writer->SetInputData(rest);
+  writer->SetLeavesData(leaves);
+  writer->SetFileName(file.c_str());
+  writer->SetAnimationDuration(2.0);
+  writer->SetFramesPerSecond(12.0);
+  writer->GetWindAnimator()->SetWindStrength(1.5);
+  ASSERT_EQ(writer->Write(), 1);
+  ASSERT_EQ(writer->GetErrorCode(), 0u);
+  const tinygltf::Model m = Load(file);
+  ASSERT_EQ(m.meshes.size(), 1u);
+  ASSERT_EQ(m.meshes[0].primitives.size(), 2u);
+  ASSERT_EQ(m.skins.size(), 1u);
+  const tinygltf::Primitive& prim = m.meshes[0].primitives[1];
+  // Fanned polygons: one triangle per corner beyond two.
+  vtkIdType expectedTriangles = 0;
+  {
+    vtkIdType npts = 0;
+    const vtkIdType* pts = nullptr;
+    vtkCellArray* polys = leaves->GetPolys();
+    for (polys->InitTraversal(); polys->GetNextCell(npts, pts);)
+    {
+      expectedTriangles += npts >= 3 ? npts - 2 : 0;
+    }
+  }
+  EXPECT_EQ(writer->GetNumberOfLeafTriangles(), expectedTriangles);
+  EXPECT_EQ(m.accessors[static_cast<std::size_t>(prim.indices)].count,
+    static_cast<std::size_t>(3 * expectedTriangles));
+  const std::size_t numVertices =
+    m.accessors[static_cast<std::size_t>(prim.attributes.at("POSITION"))].count;
+  ASSERT_EQ(writer->GetLeafSourcePointIds().size(), numVertices);
+  EXPECT_EQ(static_cast<vtkIdType>(numVertices), writer->GetNumberOfLeafVertices());
+  // Its own double-sided, leaf-coloured material, not the bark's.
+  ASSERT_GE(prim.material, 0);
+  const tinygltf::Material& material = m.materials[static_cast<std::size_t>(prim.material)];
+  EXPECT_NE(prim.material, m.meshes[0].primitives[0].material);
+  EXPECT_TRUE(material.doubleSided);
+  EXPECT_GT(material.pbrMetallicRoughness.baseColorFactor[1],
+    material.pbrMetallicRoughness.baseColorFactor[0]); // green
+  // Weights as the leaves' (rigid or a 0.5 / 0.5 joint blend), normalised; unit normals
+  // equal to the leaves' own; the leaves' texture coordinates.
+  vtkDataArray* normals = leaves->GetPointData()->GetNormals()
+    ? leaves->GetPointData()->GetNormals()
+    : leaves->GetPointData()->GetArray("Normals");
+  vtkDataArray* uv = leaves->GetPointData()->GetTCoords();
+  ASSERT_NE(normals, nullptr);
+  ASSERT_NE(uv, nullptr);
+  for (std::size_t v = 0; v < numVertices; ++v)
+  {
+    const vtkIdType p = writer->GetLeafSourcePointIds()[v];
+    const std::vector<double> w = Element(m, prim.attributes.at("WEIGHTS_0"), v);
+    EXPECT_NEAR(w[0] + w[1] + w[2] + w[3], 1.0, 1e-6);
+    const std::vector<double> n = Element(m, prim.attributes.at("NORMAL"), v);
+    double ref[3];
+    normals->GetTuple(p, ref);
+    const double len = std::sqrt(ref[0] * ref[0] + ref[1] * ref[1] + ref[2] * ref[2]);
+    for (int k = 0; k < 3; ++k)
+    {
+      EXPECT_NEAR(n[static_cast<std::size_t>(k)], ref[k] / len, 1e-6);
+    }
+    const std::vector<double> t = Element(m, prim.attributes.at("TEXCOORD_0"), v);
+    EXPECT_NEAR(t[0], uv->GetComponent(p, 0), 1e-6);
+    EXPECT_NEAR(t[1], uv->GetComponent(p, 1), 1e-6);
+  }
+
+  const double tolerance = 1e-5 * tree.Diagonal;
+  EXPECT_LT(MaxError(SkinFromFile(m, -1.0, 1), writer->GetLeafSourcePointIds(), leaves), tolerance);
+  for (double time : { 0.0, 0.5, 1.25, 2.0 })
+  {
+    vtkSmartPointer<vtkPolyData> posed = Posed(leaves, 1.5, time);
+    const std::vector<glm::dvec3> skinned = SkinFromFile(m, time, 1);
+    const double error = MaxError(skinned, writer->GetLeafSourcePointIds(), posed);
+    std::cout << "leaves, t = " << time << ": file vs CPU-posed leaves " << error / tree.Diagonal
+              << " of the tree size\n";
+    EXPECT_LT(error, tolerance) << "t = " << time;
+    // Controls: the leaves move, and another time's pose does not match.
+    EXPECT_GT(MaxError(skinned, writer->GetLeafSourcePointIds(), leaves), 1e-3 * tree.Diagonal);
+    EXPECT_GT(MaxError(skinned, writer->GetLeafSourcePointIds(), Posed(leaves, 1.5, time + 0.25)),
+      100 * tolerance);
+  }
+
+  // ExportLeaves off: the bark alone.
+  const std::string bare = Temp("gltf-no-leaves.glb");
+  writer->SetFileName(bare.c_str());
+  writer->ExportLeavesOff();
+  ASSERT_EQ(writer->Write(), 1);
+  EXPECT_EQ(Load(bare).meshes.at(0).primitives.size(), 1u);
+  EXPECT_EQ(writer->GetNumberOfLeafTriangles(), 0);
+}
+
+TEST(TreeGLTF, MergedJointsCarryTheLeavesWithinTheReportedCost)
+{
+  // With MaxJoints the leaves are re-weighted through the same merge: every joint index is
+  // in range, and the file's leaves stay within the reported clip displacement of the
+  // leaves posed with every bone.
+  SampleTree tree;
+  const std::string file = Temp("gltf-leaves-merged.glb");
+  vtkNew<vtkTreeGLTFWriter> writer;
+  writer->SetInputData(tree.Mesh());
+  writer->SetLeavesData(tree.Leaves());
+  writer->SetFileName(file.c_str());
+  writer->SetMaxJoints(40);
+  writer->SetAnimationDuration(1.0);
+  writer->SetFramesPerSecond(8.0);
+  ASSERT_EQ(writer->Write(), 1);
+  ASSERT_EQ(writer->GetNumberOfJoints(), 40);
+  const double cost = writer->GetMergeDisplacementClip();
+  EXPECT_GT(cost, 0.0);
+  const tinygltf::Model m = Load(file);
+  const tinygltf::Primitive& prim = m.meshes.at(0).primitives.at(1);
+  const std::size_t numVertices =
+    m.accessors[static_cast<std::size_t>(prim.attributes.at("POSITION"))].count;
+  for (std::size_t v = 0; v < numVertices; ++v)
+  {
+    for (double j : Element(m, prim.attributes.at("JOINTS_0"), v))
+    {
+      EXPECT_LT(j, 40.0);
+    }
+  }
+  double worst = 0.0;
+  for (double time : { 0.25, 0.5, 1.0 }) // keyframes: the cost is measured there
+  {
+    worst = std::max(worst,
+      MaxError(SkinFromFile(m, time, 1),
+        writer->GetLeafSourcePointIds(),
+        Posed(tree.Leaves(), 1.0, time)));
+  }
+  std::cout << "merged to 40 joints: leaves off by " << worst << ", reported " << cost << "\n";
+  EXPECT_LE(worst, cost + 1e-5 * tree.Diagonal);
+  EXPECT_GT(worst, 1e-5 * tree.Diagonal); // the merge does move leaves
+}
+
+TEST(TreeGLTF, LeafTextureIsAlphaMaskedAndKeepsItsOrientation)
+{
+  SampleTree tree;
+  // 4 x 2 RGBA: VTK's row 0 (t = 0, the stalk) red and opaque, row 1 blue, half clear.
+  vtkNew<vtkImageData> image;
+  image->SetDimensions(4, 2, 1);
+  image->AllocateScalars(VTK_UNSIGNED_CHAR, 4);
+  auto* texels = static_cast<unsigned char*>(image->GetScalarPointer());
+  for (int i = 0; i < 4; ++i)
+  {
+    const unsigned char bottom[4] = { 200, 0, 0, 255 };
+    const unsigned char top[4] = { 0, 0, 200, static_cast<unsigned char>(i < 2 ? 0 : 255) };
+    std::memcpy(texels + 4 * i, bottom, 4);
+    std::memcpy(texels + 16 + 4 * i, top, 4);
+  }
+  const std::string file = Temp("gltf-leaf-texture.glb");
+  vtkNew<vtkTreeGLTFWriter> writer;
+  writer->SetInputData(tree.Mesh());
+  writer->SetLeavesData(tree.Leaves());
+  writer->SetLeafTexture(image);
+  writer->SetFileName(file.c_str());
+  ASSERT_EQ(writer->Write(), 1);
+  const tinygltf::Model m = Load(file);
+  const tinygltf::Material& leaf =
+    m.materials.at(static_cast<std::size_t>(m.meshes.at(0).primitives.at(1).material));
+  EXPECT_EQ(leaf.alphaMode, "MASK");
+  EXPECT_DOUBLE_EQ(leaf.alphaCutoff, 0.5);
+  EXPECT_TRUE(leaf.doubleSided);
+  const int t = leaf.pbrMetallicRoughness.baseColorTexture.index;
+  ASSERT_GE(t, 0);
+  const tinygltf::Texture& texture = m.textures.at(static_cast<std::size_t>(t));
+  EXPECT_EQ(m.samplers.at(static_cast<std::size_t>(texture.sampler)).wrapT,
+    TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE);
+  const tinygltf::Image& png = m.images.at(static_cast<std::size_t>(texture.source));
+  EXPECT_EQ(png.mimeType, "image/png");
+  ASSERT_EQ(png.width, 4);
+  ASSERT_EQ(png.height, 2);
+  ASSERT_EQ(png.component, 4);
+  // glTF's first row is v = 0: the stalk's red row, as VTK draws it at t = 0.
+  EXPECT_EQ(png.image[0], 200);
+  EXPECT_EQ(png.image[3], 255);
+  EXPECT_EQ(png.image[16 + 2], 200);
+  EXPECT_EQ(png.image[16 + 3], 0);
+  // The bark keeps its own untextured material.
+  EXPECT_LT(m.materials.at(0).pbrMetallicRoughness.baseColorTexture.index, 0);
+}
+
+TEST(TreeGLTF, BakedNormalMapIsTheDisplacementMapsAndAddressedByTheMappersUV)
+{
+  SampleTree tree;
+  vtkPolyData* rest = tree.Mesh();
+  const std::string file = Temp("gltf-normal-map.glb");
+  vtkNew<vtkTreeGLTFWriter> writer;
+  writer->SetInputData(rest);
+  writer->SetFileName(file.c_str());
+  writer->BakeNormalMapOn();
+  ASSERT_EQ(writer->Write(), 1);
+  const tinygltf::Model m = Load(file);
+  const tinygltf::Material& bark = m.materials.at(0);
+  ASSERT_GE(bark.normalTexture.index, 0);
+  EXPECT_EQ(bark.normalTexture.texCoord, 1);
+  const tinygltf::Texture& texture =
+    m.textures.at(static_cast<std::size_t>(bark.normalTexture.index));
+  const tinygltf::Image& image = m.images.at(static_cast<std::size_t>(texture.source));
+  EXPECT_EQ(image.mimeType, "image/png");
+  ASSERT_EQ(image.width, 256);
+  ASSERT_EQ(image.height, 256);
+  ASSERT_EQ(image.component, 3);
+  // Texel for texel the built-in bark map's (the mapper's default) baked normals, row 0
+  // first; each a unit normal facing out, to 8-bit rounding.
+  treeremodel::refine::DisplacementMap builtIn;
+  builtIn.Width = builtIn.Height = 256;
+  builtIn.Values = treeremodel::refine::BuildBarkMap(256);
+  const std::vector<std::uint8_t> expected = treeremodel::EncodeNormalMap(
+    treeremodel::BakeNormalMap(builtIn, writer->GetDisplacementScale()));
+  ASSERT_EQ(image.image.size(), expected.size());
+  EXPECT_TRUE(std::equal(expected.begin(), expected.end(), image.image.begin()));
+  int tilted = 0;
+  for (std::size_t k = 0; k + 2 < image.image.size(); k += 3)
+  {
+    const glm::dvec3 n(image.image[k] / 127.5 - 1.0,
+      image.image[k + 1] / 127.5 - 1.0,
+      image.image[k + 2] / 127.5 - 1.0);
+    ASSERT_NEAR(glm::length(n), 1.0, 0.01) << "texel " << k / 3;
+    ASSERT_GT(n.z, 0.0);
+    tilted += std::fabs(n.x) > 0.02 ? 1 : 0;
+  }
+  EXPECT_GT(tilted, 256 * 256 / 10);
+  // TEXCOORD_1: the mesh's own u, v (one turn more at the seam), where the mapper samples.
+  const tinygltf::Primitive& prim = m.meshes.at(0).primitives.at(0);
+  ASSERT_TRUE(prim.attributes.count("TEXCOORD_1"));
+  vtkDataArray* tcoords = rest->GetPointData()->GetTCoords();
+  for (std::size_t v = 0; v < writer->GetSourcePointIds().size(); v += 5)
+  {
+    const vtkIdType p = writer->GetSourcePointIds()[v];
+    const std::vector<double> t = Element(m, prim.attributes.at("TEXCOORD_1"), v);
+    const double du = t[0] - tcoords->GetComponent(p, 0);
+    EXPECT_TRUE(std::fabs(du) < 1e-6 || std::fabs(du - 1.0) < 1e-6) << "vertex " << v;
+    EXPECT_NEAR(t[1], tcoords->GetComponent(p, 1), 1e-6);
+  }
+
+  // TANGENT: unit, orthogonal to the normal, w = +-1, along dP/du of TEXCOORD_1 and with
+  // cross(N, T) w along dP/dv, at (nearly) every corner of every triangle.
+  ASSERT_TRUE(prim.attributes.count("TANGENT"));
+  const int tangents = prim.attributes.at("TANGENT");
+  const int positions = prim.attributes.at("POSITION");
+  const int normals = prim.attributes.at("NORMAL");
+  const int uv1 = prim.attributes.at("TEXCOORD_1");
+  for (std::size_t v = 0; v < writer->GetSourcePointIds().size(); ++v)
+  {
+    const std::vector<double> t = Element(m, tangents, v);
+    const std::vector<double> n = Element(m, normals, v);
+    const glm::dvec3 tangent(t[0], t[1], t[2]), normal(n[0], n[1], n[2]);
+    ASSERT_NEAR(glm::length(tangent), 1.0, 1e-6) << "vertex " << v;
+    ASSERT_NEAR(glm::dot(tangent, normal), 0.0, 1e-5) << "vertex " << v;
+    ASSERT_EQ(std::fabs(t[3]), 1.0) << "vertex " << v;
+  }
+  double corners = 0.0, alongU = 0.0, alongV = 0.0; // weighted by the triangles' areas
+  for (std::size_t i = 0; i + 2 < m.accessors[static_cast<std::size_t>(prim.indices)].count; i += 3)
+  {
+    std::size_t v[3];
+    glm::dvec3 p[3];
+    glm::dvec2 st[3];
+    for (std::size_t k = 0; k < 3; ++k)
+    {
+      v[k] = static_cast<std::size_t>(Element(m, prim.indices, i + k)[0]);
+      const std::vector<double> q = Element(m, positions, v[k]);
+      const std::vector<double> w = Element(m, uv1, v[k]);
+      p[k] = glm::dvec3(q[0], q[1], q[2]);
+      st[k] = glm::dvec2(w[0], w[1]);
+    }
+    const glm::dvec3 e1 = p[1] - p[0], e2 = p[2] - p[0];
+    const glm::dvec2 s1 = st[1] - st[0], s2 = st[2] - st[0];
+    const double det = s1.x * s2.y - s2.x * s1.y;
+    if (std::fabs(det) < 1e-12)
+    {
+      continue;
+    }
+    const glm::dvec3 pu = (e1 * s2.y - e2 * s1.y) / det, pv = (e2 * s1.x - e1 * s2.x) / det;
+    for (std::size_t k = 0; k < 3; ++k)
+    {
+      const std::vector<double> t = Element(m, tangents, v[k]);
+      const std::vector<double> n = Element(m, normals, v[k]);
+      const glm::dvec3 tangent(t[0], t[1], t[2]), normal(n[0], n[1], n[2]);
+      const double area = glm::length(glm::cross(e1, e2));
+      corners += area;
+      alongU += glm::dot(tangent, pu) > 0.0 ? area : 0.0;
+      alongV += glm::dot(glm::cross(normal, tangent) * t[3], pv) > 0.0 ? area : 0.0;
+    }
+  }
+  std::cout << "tangent along dP/du on " << alongU / corners << ", bitangent along dP/dv on "
+            << alongV / corners << " of the bark's area\n";
+  EXPECT_GT(alongU, 0.97 * corners);
+  EXPECT_GT(alongV, 0.97 * corners);
+
+  // A flat displacement map: every texel (0.5, 0.5, 1).
+  vtkNew<vtkImageData> flat;
+  flat->SetDimensions(16, 8, 1);
+  flat->AllocateScalars(VTK_UNSIGNED_CHAR, 1);
+  std::memset(flat->GetScalarPointer(), 90, 16 * 8);
+  const std::string flatFile = Temp("gltf-normal-map-flat.glb");
+  writer->SetFileName(flatFile.c_str());
+  writer->SetDisplacementMap(flat);
+  ASSERT_EQ(writer->Write(), 1);
+  const tinygltf::Model f = Load(flatFile);
+  const tinygltf::Image& flatImage = f.images.at(0);
+  ASSERT_EQ(flatImage.width, 16);
+  ASSERT_EQ(flatImage.height, 8);
+  for (std::size_t k = 0; k + 2 < flatImage.image.size(); k += 3)
+  {
+    ASSERT_EQ(flatImage.image[k], 128);
+    ASSERT_EQ(flatImage.image[k + 1], 128);
+    ASSERT_EQ(flatImage.image[k + 2], 255);
+  }
+  // Off (the default): no image, no TEXCOORD_1.
+  vtkNew<vtkTreeGLTFWriter> plain;
+  plain->SetInputData(rest);
+  const std::string plainFile = Temp("gltf-no-normal-map.glb");
+  plain->SetFileName(plainFile.c_str());
+  ASSERT_EQ(plain->Write(), 1);
+  const tinygltf::Model p = Load(plainFile);
+  EXPECT_TRUE(p.images.empty());
+  EXPECT_FALSE(p.meshes.at(0).primitives.at(0).attributes.count("TEXCOORD_1"));
+  EXPECT_FALSE(p.meshes.at(0).primitives.at(0).attributes.count("TANGENT"));
+}
+
+TEST(TreeGLTF, RefusesLeavesWithoutBonesOrOnAnotherSkeleton)
+{
+  SampleTree tree;
+  // Leaves stripped of their weights (a hand-made .vtp): refused, nothing written.
+  vtkNew<vtkPolyData> bare;
+  bare->DeepCopy(tree.Leaves());
+  bare->GetPointData()->RemoveArray("BoneIds");
+  const std::string file = Temp("gltf-bad-leaves.glb");
+  std::remove(file.c_str());
+  vtkNew<vtkTreeGLTFWriter> writer;
+  vtkNew<treeremodel::MessageCollector> messages;
+  writer->AddObserver(vtkCommand::ErrorEvent, messages);
+  writer->SetInputData(tree.Mesh());
+  writer->SetLeavesData(bare);
+  writer->SetFileName(file.c_str());
+  writer->Write();
+  EXPECT_NE(writer->GetErrorCode(), 0u);
+  EXPECT_NE(messages->Errors.find("leaves are not hung on the bones"), std::string::npos)
+    << messages->Errors;
+  EXPECT_FALSE(Exists(file));
+  // Leaves of another tree (a bone moved): refused.
+  vtkNew<vtkPolyData> other;
+  other->DeepCopy(tree.Leaves());
+  vtkDataArray* start = other->GetFieldData()->GetArray("BoneStart");
+  start->SetComponent(3, 0, start->GetComponent(3, 0) + 0.5);
+  vtkNew<vtkTreeGLTFWriter> mismatched;
+  vtkNew<treeremodel::MessageCollector> more;
+  mismatched->AddObserver(vtkCommand::ErrorEvent, more);
+  mismatched->SetInputData(tree.Mesh());
+  mismatched->SetLeavesData(other);
+  mismatched->SetFileName(file.c_str());
+  mismatched->Write();
+  EXPECT_NE(mismatched->GetErrorCode(), 0u);
+  EXPECT_NE(more->Errors.find("another skeleton"), std::string::npos) << more->Errors;
+  EXPECT_FALSE(Exists(file));
 }

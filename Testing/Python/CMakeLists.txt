@@ -15,6 +15,14 @@ add_test(NAME ParaView.TreeTessellationRepresentation
     "${treeremodel_test_temp}")
 set_tests_properties(ParaView.TreeTessellationRepresentation PROPERTIES
   PASS_REGULAR_EXPRESSION "REPRESENTATION TEST PASSED" TIMEOUT 300)
+# The leaves in the "Tree Tessellation" representation (Tree Remodel's Leaves grouped with
+# its Mesh), the Leaves switch and thinning.
+add_test(NAME ParaView.TreeTessellationLeaves
+  COMMAND "${PVBATCH_EXECUTABLE}" --force-offscreen-rendering
+    "${CMAKE_CURRENT_SOURCE_DIR}/test_leaves_representation.py" "$<TARGET_FILE:TreeRemodel>"
+    "${sample}" "${treeremodel_test_temp}/pv-leaves")
+set_tests_properties(ParaView.TreeTessellationLeaves PROPERTIES
+  PASS_REGULAR_EXPRESSION "LEAVES REPRESENTATION TEST PASSED" TIMEOUT 300)
 # The QSM Reader on a QSM the generator writes (the ParaView build has no tree-remodel).
 add_executable(generate_qsm generate_qsm.cxx)
 target_link_libraries(generate_qsm PRIVATE TreeRemodelCore)
@@ -23,3 +31,10 @@ add_test(NAME ParaView.QSMReader
   COMMAND sh -c "mkdir -p '${treeremodel_test_temp}' && '$<TARGET_FILE:generate_qsm>' '${qsm}.csv' simpleforest 120 '${qsm}.json' && printf 'ID,parentID,startX,startY,startZ,endX,endY,endZ,radius\\n0,-1,0,0,0,0,0,1,0.1\\n1,9,0,0,1,0,0,2,0.1\\n' > '${qsm}-bad.csv' && '${PVBATCH_EXECUTABLE}' --force-offscreen-rendering '${CMAKE_CURRENT_SOURCE_DIR}/test_qsm_reader.py' '$<TARGET_FILE:TreeRemodel>' '${qsm}.csv' '${qsm}.json' '${qsm}-bad.csv'")
 set_tests_properties(ParaView.QSMReader PROPERTIES
   PASS_REGULAR_EXPRESSION "QSM READER TEST PASSED" TIMEOUT 300)
+# The Tree glTF 2.0 writer through SaveData: a .glb with its skin and wind clip.
+add_test(NAME ParaView.GLTFWriter
+  COMMAND "${PVBATCH_EXECUTABLE}" --force-offscreen-rendering
+    "${CMAKE_CURRENT_SOURCE_DIR}/test_gltf_writer.py" "$<TARGET_FILE:TreeRemodel>" "${sample}"
+    "${treeremodel_test_temp}/pv-gltf")
+set_tests_properties(ParaView.GLTFWriter PROPERTIES
+  PASS_REGULAR_EXPRESSION "GLTF WRITER TEST PASSED" TIMEOUT 300)

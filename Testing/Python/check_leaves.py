@@ -10,6 +10,14 @@ usage: check_leaves.py lod CLI FILE            the defaults at the paper's four 
        check_leaves.py vtp CLI FILE TMP        remodel --mesh --leaves, render M.vtp --leaves
                                                L.vtp draws them; leaves without bones are
                                                refused with an error and the bark is drawn
+       check_leaves.py thinning CLI FILE       the leaves' level of detail: from 0.8 to 1.95
+                                               diagonals the leaves drawn fall monotonically
+                                               while their card area stays within 10 % of the
+                                               unculled leaves'; --no-leaf-thinning draws all
+                                               of them, --leaf-thinning sets the start
+       check_leaves.py stray CLI FILE TMP      FILE with one more leaf far above the crown:
+                                               render warns that it is far from every branch
+                                               and hangs it on the nearest bone, and draws it
        check_leaves.py texture CLI FILE TMP    FILE copied beside a tree.mtl whose leaf
                                                material has map_Kd (red) and then also map_d
                                                (transparent): the leaves turn red, then vanish
@@ -160,6 +168,60 @@ def lod(cli, file):
     print(f"LOD OK: {counts}, range {counts[0] / counts[-1]:.1f}x")
 
 
+def thinning(cli, file):
+    diagonal = render_json(cli, [file, "--frames", "1", "--size", "40x50", "--no-leaves"])["diagonal"]
+    drawn = []
+    for k in (0.8, 1.0, 1.1, 1.25, 1.4, 1.55, 1.7, 1.85, 1.95):
+        j = render_json(cli, [file, "--frames", "1", "--size", "100x125", "--distance",
+                              str(k * diagonal)])
+        start = j["parameters"]["leaf_thinning_start"]
+        if abs(start - diagonal) > 1e-9 * diagonal:
+            sys.exit(f"the default thinning start is {start}, not one diagonal ({diagonal})")
+        unculled, area = j["leaves_unculled"], j["leaf_area"]
+        print(f"{k} diagonals: {j['leaves']} leaves drawn of {unculled} unculled, "
+              f"card area {area:.2f}, {j['leaf_triangles']} leaf triangles")
+        if unculled == 0 or abs(area / unculled - 1.0) > 0.1:
+            sys.exit(f"the card area {area} is not that of {unculled} leaves at {k} diagonals")
+        if j["leaf_triangles"] < j["leaves"]:
+            sys.exit(f"{j['leaf_triangles']} triangles for {j['leaves']} leaves")
+        drawn.append(j["leaves"])
+    if any(a < b for a, b in zip(drawn, drawn[1:])) or not drawn[-1] < 0.5 * drawn[0]:
+        sys.exit(f"the leaves drawn do not fall with distance: {drawn}")
+    far = ["--frames", "1", "--size", "100x125", "--distance", str(1.7 * diagonal)]
+    off = render_json(cli, [file] + far + ["--no-leaf-thinning"])
+    if off["leaves"] != off["leaves_unculled"] or off["parameters"]["leaf_thinning_start"] != 0:
+        sys.exit(f"--no-leaf-thinning thinned: {off['leaves']} of {off['leaves_unculled']}")
+    late = render_json(cli, [file] + far + ["--leaf-thinning", "1.4d"])
+    if not drawn[6] < late["leaves"] < off["leaves"]:
+        sys.exit(f"--leaf-thinning 1.4d: {late['leaves']} leaves, default {drawn[6]}, "
+                 f"none {off['leaves']}")
+    if run([cli, "render", file, "--leaf-thinning", "near"], expect_ok=False).returncode == 0:
+        sys.exit("--leaf-thinning near was accepted")
+    print(f"thinning OK: {drawn}")
+
+
+def stray(cli, file, tmp):
+    text = open(file).read()
+    vertices = sum(1 for line in text.splitlines() if line.startswith("v "))
+    lines = [line.split() for line in text.splitlines() if line.startswith("v ")]
+    top = max(float(v[2]) for v in lines)
+    high = top + 3.0 * (top - min(float(v[2]) for v in lines))  # far above the crown
+    obj = os.path.join(tmp, "stray-leaf.obj")
+    open(obj, "w").write(text + "\ng LeafStray\nusemtl leaf\n"
+                         f"v 0 {high} 0\nv 0.3 {high} 0\nv 0.3 {high + 0.4} 0\nv 0 {high + 0.4} 0\n"
+                         f"f {vertices + 1} {vertices + 2} {vertices + 3} {vertices + 4}\n")
+    base = render_json(cli, [file, "--frames", "1", "--size", "80x100", "--no-leaf-thinning"])
+    p = run([cli, "render", obj, "--frames", "1", "--size", "80x100", "--no-leaf-thinning",
+             "--json"])
+    j = json.loads(p.stdout)
+    if "far from every branch" not in p.stderr or "attached to the nearest bone" not in p.stderr:
+        sys.exit(f"no warning for the stray leaf: {p.stderr!r}")
+    if j["leaves_unculled"] != base["leaves_unculled"] + 1 or j["primitives"] <= 0:
+        sys.exit(f"the stray leaf was not kept: {j['leaves_unculled']} leaves, "
+                 f"{base['leaves_unculled']} without it")
+    print(f"stray OK: {p.stderr.strip().splitlines()[0]}")
+
+
 def draw(cli, file, tmp):
     with_leaves = os.path.join(tmp, "leaves-on.png")
     without = os.path.join(tmp, "leaves-off.png")
@@ -213,8 +275,8 @@ def vtp(cli, file, tmp):
     if p.returncode != 0:
         sys.exit(f"the bark was not drawn: {p.stderr}")
     j = json.loads(p.stdout)
-    if "leaves refused" not in p.stderr or "without bones" not in p.stderr or j["leaves"] != 0 \
-            or j["primitives"] <= 0:
+    if "leaves refused" not in p.stderr or "without bones" not in p.stderr or bare not in p.stderr \
+            or j["leaves"] != 0 or j["primitives"] <= 0:
         sys.exit(f"bone-less leaves: stderr {p.stderr!r}, {j}")
     # remodel --leaves needs --mesh.
     if run([cli, "remodel", file, "--leaves", leaves], expect_ok=False).returncode == 0:
@@ -229,6 +291,10 @@ def main():
         draw(sys.argv[2], sys.argv[3], sys.argv[4])
     elif len(sys.argv) == 5 and sys.argv[1] == "vtp":
         vtp(sys.argv[2], sys.argv[3], sys.argv[4])
+    elif len(sys.argv) == 5 and sys.argv[1] == "stray":
+        stray(sys.argv[2], sys.argv[3], sys.argv[4])
+    elif len(sys.argv) == 4 and sys.argv[1] == "thinning":
+        thinning(sys.argv[2], sys.argv[3])
     elif len(sys.argv) == 5 and sys.argv[1] == "texture":
         texture(sys.argv[2], sys.argv[3], sys.argv[4])
     else:

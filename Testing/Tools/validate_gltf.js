@@ -1,6 +1,7 @@
 // Runs the Khronos glTF-Validator (npm gltf-validator) on each file given and fails unless
 // every one has 0 errors and 0 warnings. Usage: node validate_gltf.js NODE_MODULES FILE...
-// Prints one line per file (errors, warnings, infos, triangles, joints...) and the
+// Prints one line per file (errors, warnings, infos, triangles, draw calls: one per
+// primitive, materials, textures...) and the
 // messages of any error or warning.
 'use strict';
 const fs = require('fs');
@@ -20,7 +21,9 @@ const validator = require(path.join(modules, 'gltf-validator'));
     const info = report.info || {};
     console.log(`${file}: ${i.numErrors} errors, ${i.numWarnings} warnings, ${i.numInfos} infos, ` +
       `${info.totalTriangleCount} triangles, ${info.totalVertexCount} vertices, ` +
-      `${info.animationCount} animations, skins: ${info.hasSkins}`);
+      `${info.animationCount} animations, skins: ${info.hasSkins}, ` +
+      `${info.drawCallCount} draw calls, ${info.materialCount} materials, ` +
+      `textures: ${info.hasTextures}`);
     for (const m of i.messages) {
       if (m.severity <= 1) {
         console.log(`  ${m.severity === 0 ? 'error' : 'warning'} ${m.code}: ${m.message} (${m.pointer || ''})`);

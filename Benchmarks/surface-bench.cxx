@@ -1,0 +1,153 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// `treeremodel-bench surface`: the close-up quality of the refined surface (issue 20), on the
+// CPU refinement (vtkTreeRefinement, which matches the GPU) of the sample tree and of
+// generated trees, with and without the bark displacement.
+#include "SurfaceQuality.h"
+
+#include "vtkNew.h"
+#include "vtkPolyData.h"
+#include "vtkTreeRefinement.h"
+#include "vtkTreeRemodeler.h"
+#include "vtkXfrogReader.h"
+
+#include "TreeGenerator.h"
+#include "TreeRenderTiming.h"
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <sys/stat.h>
+#include <vector>
+
+namespace
+{
+
+struct View
+{
+  const char* Name;
+  double Diagonals;    // camera distance from the tree's centre, in bounding diagonals
+  double LevelFalloff; // 1: every level refines as the trunk does
+};
+
+// The paper's near distance (Table 1's 13.5 at the bench's scale, 3.5 diagonals = 66.5) with
+// the CLI's level of detail, and the camera inside the crown with every level refined alike.
+const View Views[] = { { "near (0.71 d), falloff 0.6", 13.5 * 3.5 / 66.5, 0.6 },
+  { "in the crown (0.3 d), falloff 1", 0.3, 1.0 } };
+
+std::string GeneratedTree(const std::string& dir, std::size_t branches, int levels)
+{
+  const std::string path =
+    dir + "/surface-tree-" + std::to_string(branches) + "-L" + std::to_string(levels) + ".obj";
+  struct stat info
+  {
+  };
+  if (stat(path.c_str(), &info) == 0 && info.st_size > 0)
+  {
+    return path;
+  }
+  auto options = treeremodel::OptionsForBranchCount(branches, levels);
+  options.Seed = 2011;
+  std::string error;
+  if (!treeremodel::WriteXfrogObjFile(treeremodel::GenerateTree(options), options, path, error))
+  {
+    std::fprintf(stderr, "%s\n", error.c_str());
+    return std::string();
+  }
+  return path;
+}
+
+}
+
+int BenchSurface(const std::string& sampleTree, const std::string& dir)
+{
+  std::vector<std::string> trees{ sampleTree };
+  for (const auto& [branches, levels] : { std::pair<std::size_t, int>{ 60, 3 }, { 300, 4 } })
+  {
+    const std::string path = GeneratedTree(dir, branches, levels);
+    if (path.empty())
+    {
+      return 1;
+    }
+    trees.push_back(path);
+  }
+  std::printf("surface quality of vtkTreeRefinement's mesh (MaxTessellationLevel 64)\n");
+  std::printf("%-28s %-32s %5s %9s %7s %7s %7s %6s %8s %8s %8s\n",
+    "tree",
+    "view",
+    "bark",
+    "triangles",
+    ">20 %",
+    ">40 %",
+    ">60 %",
+    "cuts",
+    "trunk",
+    "limbs",
+    "median");
+  for (const std::string& path : trees)
+  {
+    vtkNew<vtkXfrogReader> reader;
+    reader->SetFileName(path.c_str());
+    vtkNew<vtkTreeRemodeler> remodel;
+    remodel->SetInputConnection(reader->GetOutputPort());
+    remodel->Update();
+    vtkPolyData* base = remodel->GetOutput();
+    if (base->GetNumberOfCells() == 0)
+    {
+      std::fprintf(stderr, "%s: the remodel failed\n", path.c_str());
+      return 1;
+    }
+    double centre[3];
+    const double diagonal = treerender::CentreAndDiagonal(base, centre);
+    const int up = treerender::TreeUpAxis(base);
+    for (const View& view : Views)
+    {
+      // As treerender::PlaceCamera places the renderer's camera.
+      const double d = view.Diagonals * diagonal, azimuth = 0.5, elevation = 0.15;
+      const int ahead = (up + 1) % 3, aside = (up + 2) % 3;
+      double eye[3];
+      eye[up] = centre[up] + d * std::sin(elevation);
+      eye[ahead] = centre[ahead] + d * std::cos(elevation) * std::cos(azimuth);
+      eye[aside] = centre[aside] + d * std::cos(elevation) * std::sin(azimuth);
+      for (const bool bark : { false, true })
+      {
+        vtkNew<vtkTreeRefinement> refine;
+        refine->SetInputData(base);
+        refine->SetCameraPosition(eye);
+        refine->SetMaxTessellationLevel(64.0);
+        refine->SetLevelFalloff(view.LevelFalloff);
+        if (!bark)
+        {
+          refine->SetDisplacementScale(0.0);
+        }
+        refine->Update();
+        treebench::SurfaceQuality q;
+        std::string error;
+        if (!treebench::MeasureSurface(base, refine->GetOutput(), q, error))
+        {
+          std::fprintf(stderr, "%s: %s\n", path.c_str(), error.c_str());
+          return 1;
+        }
+        const std::string name = path.substr(path.find_last_of('/') + 1);
+        const double edges = q.Edges > 0 ? 100.0 / q.Edges : 0.0;
+        std::printf("%-28s %-32s %5s %9lld %7.2f %7.2f %7.2f %6d %8.3f %8.3f %8.3f\n",
+          name.c_str(),
+          view.Name,
+          bark ? "yes" : "no",
+          static_cast<long long>(refine->GetOutput()->GetNumberOfCells()),
+          q.EdgesAbove20 * edges,
+          q.EdgesAbove40 * edges,
+          q.EdgesAbove60 * edges,
+          q.SectionsCut,
+          q.TrunkRoundness,
+          q.LimbRoundness,
+          q.MedianRoundness);
+      }
+    }
+  }
+  std::printf("creases: edges whose two triangles' normals differ by more than 20/40/60 degrees,\n"
+              "away from branch tips; cuts: mid-bone sections of levels 0-2 away from openings;\n"
+              "trunk, limbs: the worst (max - min) / mean radius of those sections (level 0,\n"
+              "levels 1-2), median: of all of them. Goals (issue 20): under 1 %% above 40 degrees\n"
+              "without bark, at most twice that with bark, roundness within 0.05.\n");
+  return 0;
+}

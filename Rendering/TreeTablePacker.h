@@ -1,0 +1,90 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The CPU side of vtkTreeTessellationMapper's buffer textures: packs a remodelled tree
+// (vtkSkinWeighter's output) into the face, face-bone, bone, level and pose tables of
+// Core/TreeTableLayout.h. No GL: the mapper uploads what this returns (private to the module).
+#ifndef TreeRemodel_TreeTablePacker_h
+#define TreeRemodel_TreeTablePacker_h
+
+#include "TreeArrayNames.h"
+#include "TreeRemodelRenderingModule.h" // for export macro
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+class vtkDataArray;
+class vtkPolyData;
+
+namespace treeremodel
+{
+/// The cell and field arrays the face and bone tables are built from.
+constexpr const char* TreeTableCellArrays[] = { arrays::FaceArea,
+  arrays::Level,
+  arrays::FaceBoneOffset,
+  arrays::FaceBoneCount };
+constexpr const char* TreeTableFieldArrays[] = { arrays::FaceBones,
+  arrays::FaceBoneWeights,
+  arrays::BoneStart,
+  arrays::BoneEnd,
+  arrays::BoneArcLength,
+  arrays::BoneLevel,
+  arrays::BoneBranchLength,
+  arrays::BoneBranchRootWidth };
+
+/// Whether `poly` carries every array above (else it is a plain mesh).
+TREEREMODELRENDERING_EXPORT bool HasTreeTableArrays(vtkPolyData* poly);
+
+/// Consecutive faces of one level (a branch's), with a sphere around their centroids in
+/// model coordinates: a run whose every face is culled need not be drawn.
+struct PatchRun
+{
+  std::size_t First = 0, Count = 0;
+  int Level = 0;
+  double Centre[3] = { 0.0, 0.0, 0.0 };
+  double Radius = 0.0;
+};
+
+/// The face, face-bone and bone tables, in the layout of TreeTableLayout.h.
+struct TreeTableTexels
+{
+  std::vector<float> Faces;
+  std::vector<float> FaceBones;
+  std::vector<float> Bones;
+};
+
+/// What drawing needs of the packed tables once they are uploaded.
+struct TreeTableSummary
+{
+  std::vector<PatchRun> Runs;
+  double MaxFaceArea = 1.0;
+  double InputDiagonal = 1.0; ///< of the input's bounds; 1 where they are empty
+  /// Power of two that the tables and the shaders multiply model coordinates by, so
+  /// that the tree is about unit size on the GPU.
+  double ModelScale = 1.0;
+  int NumberOfLevels = 1;
+  int NumberOfBones = 0;
+};
+
+/// Packs the face, face-bone and bone tables of `poly`, and cuts its faces into runs of
+/// at most `maxRunLength`. Returns false with the reason where the input cannot be
+/// tessellated (not triangles, missing or inconsistent arrays, out-of-range bone lists).
+TREEREMODELRENDERING_EXPORT bool PackTreeTables(vtkPolyData* poly,
+  std::size_t maxRunLength,
+  TreeTableSummary& summary,
+  TreeTableTexels& texels,
+  std::string& why);
+
+/// The level table: per level its cull distance (`cullDistances[l]`, model units; 0:
+/// never) and weight, lengths times `modelScale`.
+TREEREMODELRENDERING_EXPORT std::vector<float> PackLevelTable(
+  const std::vector<double>& cullDistances,
+  const std::vector<double>& weights,
+  double modelScale);
+
+/// The pose table of `numberOfBones` poses (12 or 16 components each, already
+/// validated), translations times `modelScale`.
+TREEREMODELRENDERING_EXPORT std::vector<float> PackPoseTable(vtkDataArray* poses,
+  int numberOfBones,
+  double modelScale);
+} // namespace treeremodel
+#endif
