@@ -92,6 +92,7 @@ if (TREEREMODEL_FUZZ_VTK)
   list(FILTER filter_sources EXCLUDE REGEX "/vtkTreeGLTFWriter\\.cxx$")
   add_library(FuzzFilters STATIC ${filter_sources}
     ${rendering}/vtkTreeTessellationMapper.cxx ${rendering}/vtkTreeTessellationProgram.cxx
+    ${rendering}/TreeTablePacker.cxx
     ${shader_sources})
   target_include_directories(FuzzFilters PUBLIC "${filters}" "${rendering}" "${generated}"
     "${CMAKE_CURRENT_BINARY_DIR}")
