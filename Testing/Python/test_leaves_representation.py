@@ -36,7 +36,7 @@ view.Background = [1.0, 1.0, 1.0]
 group = GroupDatasets(Input=[OutputPort(remodel, 0), OutputPort(remodel, 2)])
 rep = Show(group, view)
 rep.Representation = "Tree Tessellation"
-ColorBy(rep, None)
+rep.ColorArrayName = ['POINTS', '']  # solid colour (ColorBy(rep, None) fails on a group's 'NONE' association)
 rep.DiffuseColor = [0.45, 0.3, 0.15]
 rep.AmbientColor = [0.45, 0.3, 0.15]
 Render(view)
