@@ -2,14 +2,13 @@
 // Replays hostile inputs through the fuzzers' bodies (Testing/Fuzz/FuzzTargets.h), so the
 // main suite (and its ASan/UBSan build) keeps every input the fuzzers ever broke the cores
 // with (Testing/Data/fuzz-regressions) and the committed fuzz corpus.
+#include "FuzzReplay.h"
 #include "FuzzTargets.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <string>
 #include <vector>
 
@@ -17,29 +16,8 @@ namespace fs = std::filesystem;
 
 namespace
 {
-std::vector<std::uint8_t> ReadAll(const fs::path& path)
-{
-  std::ifstream in(path, std::ios::binary);
-  return std::vector<std::uint8_t>(
-    std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-
-std::vector<fs::path> FilesIn(const fs::path& dir)
-{
-  std::vector<fs::path> files;
-  if (fs::is_directory(dir))
-  {
-    for (const auto& entry : fs::directory_iterator(dir))
-    {
-      if (entry.is_regular_file() && entry.path().extension() != ".md")
-      {
-        files.push_back(entry.path());
-      }
-    }
-  }
-  std::sort(files.begin(), files.end());
-  return files;
-}
+using treeremodel::fuzz::FilesIn;
+using treeremodel::fuzz::ReadAll;
 
 const fs::path Source = TREEREMODEL_SOURCE_DIR;
 
