@@ -11,6 +11,18 @@ target_link_libraries(treeremodel-bench PRIVATE
 vtk_module_autoinit(TARGETS treeremodel-bench
   MODULES TreeRemodel::Filters TreeRemodel::Rendering VTK::IOGeometry VTK::IOImage
     VTK::RenderingOpenGL2 VTK::RenderingContextOpenGL2)
+# Forests (issue 18): vtkTreeForestMapper against one vtkTreeTessellationMapper per tree.
+add_executable(treeremodel-forest-bench forest-bench.cxx)
+target_include_directories(treeremodel-forest-bench PRIVATE
+  "${PROJECT_SOURCE_DIR}/Examples/tree-remodel" # TreeRenderTiming.h
+  "${PROJECT_SOURCE_DIR}/Testing/Rendering")    # TreeForestTestHelpers.h
+target_compile_definitions(treeremodel-forest-bench PRIVATE
+  TREEREMODEL_SAMPLE_TREE="${PROJECT_SOURCE_DIR}/Testing/Data/sample-tree.obj")
+target_link_libraries(treeremodel-forest-bench PRIVATE
+  TreeRemodel::Filters TreeRemodel::Rendering TreeRemodelCore VTK::CommonCore
+  VTK::CommonDataModel VTK::RenderingCore VTK::RenderingOpenGL2)
+vtk_module_autoinit(TARGETS treeremodel-forest-bench
+  MODULES TreeRemodel::Filters TreeRemodel::Rendering VTK::RenderingOpenGL2)
 # glTF export (issue 17): vtkTreeGLTFWriter beside VTK's vtkGLTFExporter on the same mesh.
 add_executable(treeremodel-gltf-bench gltf-bench.cxx)
 target_link_libraries(treeremodel-gltf-bench PRIVATE
@@ -18,3 +30,8 @@ target_link_libraries(treeremodel-gltf-bench PRIVATE
   VTK::RenderingCore VTK::RenderingOpenGL2)
 vtk_module_autoinit(TARGETS treeremodel-gltf-bench
   MODULES TreeRemodel::Filters VTK::IOXML VTK::IOExport VTK::RenderingOpenGL2)
+# Forests (issue 18): vtkTreeRemodeler on a forest, trees/s with 1 and 2 threads, memory per tree.
+add_executable(treeremodel-forest-remodel-bench forest-remodel-bench.cxx)
+target_link_libraries(treeremodel-forest-remodel-bench PRIVATE
+  TreeRemodel::Filters TreeRemodelCore VTK::CommonCore VTK::CommonDataModel)
+vtk_module_autoinit(TARGETS treeremodel-forest-remodel-bench MODULES TreeRemodel::Filters)

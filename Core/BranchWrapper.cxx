@@ -262,6 +262,33 @@ struct Station
   int Index = 0; ///< joint or knuckle index
 };
 
+/// The arcs of the current branch that WrapBranch's steps hand on to each other.
+struct BranchSpan
+{
+  bool Trunk = true;
+  double OpenArc = 0.0;     ///< arc of the branch at its hole
+  double ClearArc = 0.0;    ///< arc from which its rings clear the parent
+  double Start = 0.0;       ///< arc of the start joint
+  double KnuckleFrom = 0.0; ///< knuckles start past this arc
+};
+
+/// One child asking for a side of a knuckle, at one fit.
+struct KnuckleRequest
+{
+  int Child = -1;
+  double Attach = 0.0;            ///< its attach arc along the parent
+  double ParentWidth = 0.0;       ///< the parent's width there
+  double Nominal = 0.0;           ///< its nominal root width
+  double Length = 0.0, Gap = 0.0; ///< its knuckle's length, and the gap before it
+};
+
+/// What one placement of the knuckles counted.
+struct KnuckleTally
+{
+  int Extended = 0, Shifted = 0, Shared = 0;
+  double Used = 0.0; ///< knuckle length plus gaps
+};
+
 class Wrapper
 {
 public:
@@ -275,7 +302,47 @@ public:
   bool Run(std::string& error);
 
 private:
+  bool CheckSkeleton(std::size_t& joints, std::size_t& trunks, std::string& error);
+  void ReserveOutput(std::size_t joints);
+  void AddWarnings();
   bool WrapBranch(int b, std::string& error);
+  // WrapBranch's steps, in order.
+  void FindStartJoint(const Opening& op, BranchSpan& span);
+  void TransportFrames(const Opening& op, bool trunk);
+  void PlaceKnuckles(int b, BranchSpan& span);
+  KnuckleTally PlaceKnucklesAt(int b, const BranchSpan& span, double fit);
+  int ShareKnuckle(const KnuckleRequest& child);
+  int AddKnuckle(const KnuckleRequest& child, double from, KnuckleTally& tally);
+  void PlaceStations(bool trunk);
+  dvec3 PlaceApex(const Opening& op, bool trunk);
+  bool EmitRings(int b,
+    const Opening& op,
+    const BranchSpan& span,
+    const dvec3& apex,
+    std::string& error);
+  bool AddCollar(int b,
+    const Opening& op,
+    double openArc,
+    const dvec3& apex,
+    Ring& prev,
+    dvec3& prevCentre,
+    std::string& error);
+  void HandOutOpenings();
+  // Their shared pieces.
+  double AttachArc(int child, int b, double start) const;
+  double NominalWidth(int child) const;
+  dvec3 StationCentre(const Station& st, dvec3& t) const;
+  dvec3 RingCentre(const Station& st, Frame& f, double& w) const;
+  Ring AlignRing(const Ring& a,
+    const dvec3& ca,
+    const Ring& r,
+    const dvec3& cr,
+    const dvec3& t) const;
+  bool JoinRings(const Ring& a,
+    const Ring& r,
+    const std::array<bool, 4>& open,
+    int branch,
+    std::string& error);
 
   // Per-branch geometry (valid during WrapBranch).
   void Prepare(int b);
@@ -740,8 +807,9 @@ bool Wrapper::WrapBranch(int b, std::string& error)
   KnuckleEnd.clear();
   KnuckleFloor.clear();
   const Opening& op = Openings[b];
-  const bool trunk = !op.Valid;
-  if (!trunk)
+  BranchSpan span;
+  span.Trunk = !op.Valid;
+  if (!span.Trunk)
   {
     RootWidth = op.Width;
   }
@@ -752,21 +820,56 @@ bool Wrapper::WrapBranch(int b, std::string& error)
   }
 
   Out.BranchRootWidth[b] = RootWidth;
-  if (!trunk)
+  if (!span.Trunk)
   {
     Out.BranchOpening[b] = op.Ids;
   }
+  FindStartJoint(op, span);
+  TransportFrames(op, span.Trunk);
+  PlaceKnuckles(b, span);
+  PlaceStations(span.Trunk);
+  const dvec3 apex = PlaceApex(op, span.Trunk);
+  if (!EmitRings(b, op, span, apex, error))
+  {
+    return false;
+  }
+  CoverBones();
+  HandOutOpenings();
+  if (Out.Triangles.size() - PublishedTriangles >= 16384)
+  {
+    PublishedTriangles = Out.Triangles.size();
+    Checker.Publish(PublishedTriangles);
+  }
+  return true;
+}
 
-  // 1. Where the branch starts: the trunk at its root joint; a child at its first joint
-  //    outside the parent (joints inside would fold the surface back through the parent).
+double Wrapper::AttachArc(int child, int b, double start) const
+{
+  const SkeletonBranch& cb = Skel.Branches[child];
+  const Bone& ab = Skel.Bones[cb.AttachBone];
+  return ab.Branch == b ? ab.ArcStart + cb.AttachParameter * ab.Length : start;
+}
+
+double Wrapper::NominalWidth(int child) const
+{
+  const SkeletonBranch& cb = Skel.Branches[child];
+  const double nominal =
+    Options.Widths == WidthModel::Expression1 ? cb.RootWidth : cb.Widths.front();
+  return std::max(nominal, 1e-4 * Scale);
+}
+
+// 1. Where the branch starts: the trunk at its root joint; a child at its first joint
+//    outside the parent (joints inside would fold the surface back through the parent).
+void Wrapper::FindStartJoint(const Opening& op, BranchSpan& span)
+{
   StartJoint = 0;
-  double openArc = 0.0;  // arc of the branch at its hole
-  double clearArc = 0.0; // arc from which its rings clear the parent
-  if (!trunk)
+  span.OpenArc = 0.0;
+  span.ClearArc = 0.0;
+  if (!span.Trunk)
   {
     // Joints up to the point of the branch closest to its hole stay inside too (a knuckle
     // moved along the parent puts the hole ahead of the branch's own root).
-    openArc = 0.0;
+    double openArc = 0.0;
     double best = std::numeric_limits<double>::infinity();
     for (int j = 0; j + 1 < NumJoints; ++j)
     {
@@ -792,7 +895,7 @@ bool Wrapper::WrapBranch(int b, std::string& error)
     }
     // Where along the bone before the start joint the branch first clears the parent: its
     // own knuckles may start there (not at the start joint, or grandchildren pile up).
-    clearArc = Arc[StartJoint];
+    double clearArc = Arc[StartJoint];
     if (StartJoint > 0 && Clear(B->Joints[StartJoint], JointT[StartJoint], RootWidth))
     {
       double a0 = std::max(openArc, Arc[StartJoint - 1]), a1 = Arc[StartJoint];
@@ -808,10 +911,15 @@ bool Wrapper::WrapBranch(int b, std::string& error)
         clearArc = a1;
       }
     }
+    span.OpenArc = openArc;
+    span.ClearArc = clearArc;
   }
-  const double start = Arc[StartJoint];
+  span.Start = Arc[StartJoint];
+}
 
-  // 2. Joint frames by parallel transport from the start.
+// 2. Joint frames by parallel transport from the start.
+void Wrapper::TransportFrames(const Opening& op, bool trunk)
+{
   JointF.resize(NumJoints);
   if (trunk)
   {
@@ -838,154 +946,48 @@ bool Wrapper::WrapBranch(int b, std::string& error)
   {
     JointF[j] = TransportFrame(JointF[j - 1], JointT[j]);
   }
+}
 
-  // 3. Knuckles for the children, in attach order. A child shares the previous knuckle
-  //    when its interval overlaps it and a free side faces it; otherwise it gets its own,
-  //    moved forward past the occupied interval, so knuckle intervals never overlap.
-  //    A crowded branch (tens of twigs on a short limb) cannot hold full-width knuckles:
-  //    they would be pushed parent widths away from their twigs, or past the tip, and the
-  //    twigs' joints would then all lie behind their holes. So the knuckles (and with them
-  //    the children) are narrowed until every child sits within about a parent width of
-  //    its attach point.
-  std::vector<std::pair<int, int>>& childSlot = ChildSlot;
+// 3. Knuckles for the children, in attach order. A child shares the previous knuckle
+//    when its interval overlaps it and a free side faces it; otherwise it gets its own,
+//    moved forward past the occupied interval, so knuckle intervals never overlap.
+//    A crowded branch (tens of twigs on a short limb) cannot hold full-width knuckles:
+//    they would be pushed parent widths away from their twigs, or past the tip, and the
+//    twigs' joints would then all lie behind their holes. So the knuckles (and with them
+//    the children) are narrowed until every child sits within about a parent width of
+//    its attach point.
+void Wrapper::PlaceKnuckles(int b, BranchSpan& span)
+{
+  const bool trunk = span.Trunk;
   // Knuckles start a little past the root ring, or for a child past its hole and where its
   // rings clear the parent (not at its first clear joint: siblings would pile up there).
-  const double lo = trunk ? start + 0.25 * WidthAt(start)
-                          : std::max(openArc + 0.5 * RootWidth, std::min(clearArc, Length));
-  int extended = 0, shifted = 0, shared = 0;
-  double used = 0.0; // knuckle length plus gaps
-  auto place = [&](double fit)
+  const double lo = trunk
+    ? span.Start + 0.25 * WidthAt(span.Start)
+    : std::max(span.OpenArc + 0.5 * RootWidth, std::min(span.ClearArc, Length));
+  span.KnuckleFrom = lo;
+  // Crowded when the knuckles need more than the branch has from `lo` to half a width
+  // past its tip (a simplified branch ends at its last child); children piled up at `lo`
+  // alone do not narrow anything.
+  double fit = 1.0;
+  KnuckleTally tally = PlaceKnucklesAt(b, span, fit);
+  const double supply = std::max(Length - lo, 0.0) + 0.5 * WidthAt(Length);
+  for (int pass = 0; pass < 4 && tally.Used > 1.05 * supply && fit > MinKnuckleFit; ++pass)
   {
-    Knuckles.clear();
-    childSlot.clear();
-    End = Length;
-    extended = shifted = shared = 0;
-    used = 0.0;
-    for (int c : B->Children)
-    {
-      const SkeletonBranch& cb = Skel.Branches[c];
-      const Bone& ab = Skel.Bones[cb.AttachBone];
-      double a = ab.Branch == b ? ab.ArcStart + cb.AttachParameter * ab.Length : start;
-      const double pw = WidthAt(std::max(a, lo));
-      double nominal = Options.Widths == WidthModel::Expression1 ? cb.RootWidth : cb.Widths.front();
-      nominal = std::max(nominal, 1e-4 * Scale);
-      const double len = std::max(fit * nominal, 0.1 * pw);
-      const double gap = 0.1 * fit * pw;
-      int knuckle = -1, face = -1;
-      if (!Knuckles.empty() && a - 0.5 * len < Knuckles.back().End + gap)
-      {
-        Knuckle& k = Knuckles.back();
-        const dvec3 d = ChildDirection(c, k.F.T, pw);
-        std::array<std::pair<double, int>, 4> order;
-        for (int i = 0; i < 4; ++i)
-        {
-          order[i] = { -glm::dot(d, SideNormal(k.F, i)), i };
-        }
-        std::sort(order.begin(), order.end());
-        const bool any = glm::length(d) == 0.0;
-        for (const auto& o : order)
-        {
-          // a side well turned away would leave the child no joint that clears the hole
-          if (k.FaceChild[o.second] < 0 && (any || -o.first > MinShareFacing))
-          {
-            face = o.second;
-            break;
-          }
-        }
-        if (face >= 0)
-        {
-          knuckle = static_cast<int>(Knuckles.size()) - 1;
-          k.FaceChild[face] = c;
-          k.Nominal = std::max(k.Nominal, nominal);
-          ++shared;
-        }
-      }
-      if (knuckle < 0)
-      {
-        double s0 = std::max(a - 0.5 * len, lo);
-        if (!Knuckles.empty() && s0 < Knuckles.back().End + gap)
-        {
-          s0 = Knuckles.back().End + gap;
-          ++shifted;
-        }
-        double s1 = s0 + len;
-        // A simplified branch ends at its last child: that knuckle, centred on the tip, may
-        // reach half its length past it (by design, no warning); the tip then moves on to
-        // leave room for the apex.
-        const double hi = Length + 0.5 * len;
-        if (s1 > hi)
-        {
-          if (hi - s0 >= 0.5 * len)
-          {
-            s1 = hi; // narrower knuckle: the child is narrowed to the hole below
-          }
-          else
-          {
-            // No room left (knuckles pushed forward by crowding): the branch continues
-            // straight past its tip.
-            ++extended;
-          }
-        }
-        if (s1 > Length - 0.25 * pw)
-        {
-          End = std::max(End, s1 + 0.25 * pw); // room for the apex
-        }
-        used += len + gap;
-        Knuckle k;
-        k.Start = s0;
-        k.End = s1;
-        k.Centre = 0.5 * (s0 + s1);
-        k.C = PointAt(k.Centre);
-        k.F = FrameAt(k.Centre, TangentAt(k.Centre));
-        k.Nominal = nominal;
-        const dvec3 d = ChildDirection(c, k.F.T, pw);
-        face = 0;
-        double best = -std::numeric_limits<double>::infinity();
-        for (int i = 0; i < 4; ++i)
-        {
-          const double dot = glm::dot(d, SideNormal(k.F, i));
-          if (dot > best)
-          {
-            best = dot;
-            face = i;
-          }
-        }
-        k.FaceChild[face] = c;
-        Knuckles.push_back(k);
-        knuckle = static_cast<int>(Knuckles.size()) - 1;
-      }
-      childSlot.emplace_back(knuckle, face);
-    }
-  };
-  {
-    // Crowded when the knuckles need more than the branch has from `lo` to half a width
-    // past its tip (a simplified branch ends at its last child); children piled up at `lo`
-    // alone do not narrow anything.
-    double fit = 1.0;
-    place(fit);
-    const double supply = std::max(Length - lo, 0.0) + 0.5 * WidthAt(Length);
-    for (int pass = 0; pass < 4 && used > 1.05 * supply && fit > MinKnuckleFit; ++pass)
-    {
-      fit = std::max(MinKnuckleFit, fit * supply / used);
-      place(fit);
-    }
+    fit = std::max(MinKnuckleFit, fit * supply / tally.Used);
+    tally = PlaceKnucklesAt(b, span, fit);
   }
   if (!trunk)
   {
     // Children attached where this branch still runs inside its parent (before `lo`): their
     // knuckles wait until it clears, away from their own roots (see "Known limit").
-    for (std::size_t ci = 0; ci < B->Children.size(); ++ci)
+    for (int c : B->Children)
     {
-      const int c = B->Children[ci];
-      const SkeletonBranch& cb = Skel.Branches[c];
-      const Bone& ab = Skel.Bones[cb.AttachBone];
-      const double a = ab.Branch == b ? ab.ArcStart + cb.AttachParameter * ab.Length : start;
-      Out.BranchDisplaced[c] = a < lo ? 1 : 0;
+      Out.BranchDisplaced[c] = AttachArc(c, b, span.Start) < lo ? 1 : 0;
     }
   }
-  Extended += extended;
-  Shifted += shifted;
-  Shared += shared;
+  Extended += tally.Extended;
+  Shifted += tally.Shifted;
+  Shared += tally.Shared;
   End = std::max(End, Length);
   KnuckleEnd.resize(Knuckles.size());
   KnuckleFloor.resize(Knuckles.size());
@@ -999,14 +1001,140 @@ bool Wrapper::WrapBranch(int b, std::string& error)
       KnuckleFloor[k] = std::min(KnuckleFloor[k], RootWidth); // never wider than the hole
     }
   }
+}
 
-  // 4. Stations: the knuckle rings, and the joint rings not inside (or right next to) a
-  //    knuckle nor a sliver away from the previous ring.
+/// The knuckles of every child at one fit (1: full width), from scratch.
+KnuckleTally Wrapper::PlaceKnucklesAt(int b, const BranchSpan& span, double fit)
+{
+  Knuckles.clear();
+  ChildSlot.clear();
+  End = Length;
+  KnuckleTally tally;
+  for (int c : B->Children)
+  {
+    KnuckleRequest child;
+    child.Child = c;
+    child.Attach = AttachArc(c, b, span.Start);
+    child.ParentWidth = WidthAt(std::max(child.Attach, span.KnuckleFrom));
+    child.Nominal = NominalWidth(c);
+    child.Length = std::max(fit * child.Nominal, 0.1 * child.ParentWidth);
+    child.Gap = 0.1 * fit * child.ParentWidth;
+    int face = -1;
+    if (!Knuckles.empty() && child.Attach - 0.5 * child.Length < Knuckles.back().End + child.Gap)
+    {
+      face = ShareKnuckle(child);
+    }
+    if (face >= 0)
+    {
+      ++tally.Shared;
+    }
+    else
+    {
+      face = AddKnuckle(child, span.KnuckleFrom, tally);
+    }
+    ChildSlot.emplace_back(static_cast<int>(Knuckles.size()) - 1, face);
+  }
+  return tally;
+}
+
+/// The free side of the last knuckle that best faces `child`, taken; -1 if none does.
+int Wrapper::ShareKnuckle(const KnuckleRequest& child)
+{
+  Knuckle& k = Knuckles.back();
+  const dvec3 d = ChildDirection(child.Child, k.F.T, child.ParentWidth);
+  std::array<std::pair<double, int>, 4> order;
+  for (int i = 0; i < 4; ++i)
+  {
+    order[i] = { -glm::dot(d, SideNormal(k.F, i)), i };
+  }
+  std::sort(order.begin(), order.end());
+  const bool any = glm::length(d) == 0.0;
+  for (const auto& o : order)
+  {
+    // a side well turned away would leave the child no joint that clears the hole
+    if (k.FaceChild[o.second] < 0 && (any || -o.first > MinShareFacing))
+    {
+      k.FaceChild[o.second] = child.Child;
+      k.Nominal = std::max(k.Nominal, child.Nominal);
+      return o.second;
+    }
+  }
+  return -1;
+}
+
+/// A new knuckle for `child`, past the previous one and not before `from`; its side facing
+/// the child, taken.
+int Wrapper::AddKnuckle(const KnuckleRequest& child, double from, KnuckleTally& tally)
+{
+  const double len = child.Length;
+  const double pw = child.ParentWidth;
+  double s0 = std::max(child.Attach - 0.5 * len, from);
+  if (!Knuckles.empty() && s0 < Knuckles.back().End + child.Gap)
+  {
+    s0 = Knuckles.back().End + child.Gap;
+    ++tally.Shifted;
+  }
+  double s1 = s0 + len;
+  // A simplified branch ends at its last child: that knuckle, centred on the tip, may
+  // reach half its length past it (by design, no warning); the tip then moves on to
+  // leave room for the apex.
+  const double hi = Length + 0.5 * len;
+  if (s1 > hi)
+  {
+    if (hi - s0 >= 0.5 * len)
+    {
+      s1 = hi; // narrower knuckle: the child is narrowed to the hole below
+    }
+    else
+    {
+      // No room left (knuckles pushed forward by crowding): the branch continues
+      // straight past its tip.
+      ++tally.Extended;
+    }
+  }
+  if (s1 > Length - 0.25 * pw)
+  {
+    End = std::max(End, s1 + 0.25 * pw); // room for the apex
+  }
+  tally.Used += len + child.Gap;
+  Knuckle k;
+  k.Start = s0;
+  k.End = s1;
+  k.Centre = 0.5 * (s0 + s1);
+  k.C = PointAt(k.Centre);
+  k.F = FrameAt(k.Centre, TangentAt(k.Centre));
+  k.Nominal = child.Nominal;
+  const dvec3 d = ChildDirection(child.Child, k.F.T, pw);
+  int face = 0;
+  double best = -std::numeric_limits<double>::infinity();
+  for (int i = 0; i < 4; ++i)
+  {
+    const double dot = glm::dot(d, SideNormal(k.F, i));
+    if (dot > best)
+    {
+      best = dot;
+      face = i;
+    }
+  }
+  k.FaceChild[face] = child.Child;
+  Knuckles.push_back(k);
+  return face;
+}
+
+// 4. Stations: the knuckle rings, and the joint rings not inside (or right next to) a
+//    knuckle nor a sliver away from the previous ring.
+void Wrapper::PlaceStations(bool trunk)
+{
   Stations.clear();
   std::size_t kn = 0;
   double lastArc = -std::numeric_limits<double>::infinity();
+  auto addKnuckleRings = [&]()
+  {
+    Stations.push_back({ Knuckles[kn].Start, StationKind::Knuckle0, static_cast<int>(kn) });
+    Stations.push_back({ Knuckles[kn].End, StationKind::Knuckle1, static_cast<int>(kn) });
+  };
   // The tip is the apex; a round (measured) branch keeps its tip ring, so it ends as flat as
-  // its last cylinder, and the apex caps it just past (see the apex below).
+  // its last cylinder, and the apex caps it just past (see PlaceApex).
   const int lastJoint = NumJoints == 1 ? (trunk ? 0 : -1)
     : Options.RoundSections            ? NumJoints - 1
                                        : NumJoints - 2;
@@ -1016,8 +1144,7 @@ bool Wrapper::WrapBranch(int b, std::string& error)
     const double eps = 0.05 * WidthAt(s);
     while (kn < Knuckles.size() && Knuckles[kn].End + eps < s)
     {
-      Stations.push_back({ Knuckles[kn].Start, StationKind::Knuckle0, static_cast<int>(kn) });
-      Stations.push_back({ Knuckles[kn].End, StationKind::Knuckle1, static_cast<int>(kn) });
+      addKnuckleRings();
       lastArc = Knuckles[kn].End;
       ++kn;
     }
@@ -1038,173 +1165,212 @@ bool Wrapper::WrapBranch(int b, std::string& error)
   }
   for (; kn < Knuckles.size(); ++kn)
   {
-    Stations.push_back({ Knuckles[kn].Start, StationKind::Knuckle0, static_cast<int>(kn) });
-    Stations.push_back({ Knuckles[kn].End, StationKind::Knuckle1, static_cast<int>(kn) });
+    addKnuckleRings();
   }
+}
 
-  // 5. The apex, and the last joint ring dropped when it sits on the apex. A round branch's
-  //    cap rises a quarter of its end width past the tip.
+dvec3 Wrapper::StationCentre(const Station& st, dvec3& t) const
+{
+  if (st.Kind == StationKind::Joint)
+  {
+    t = JointT[st.Index];
+    return B->Joints[st.Index];
+  }
+  const Knuckle& k = Knuckles[st.Index];
+  t = k.F.T;
+  return k.C + (st.Kind == StationKind::Knuckle0 ? -0.5 : 0.5) * (k.End - k.Start) * k.F.T;
+}
+
+// 5. The apex, and the last joint ring dropped when it sits on the apex. A round branch's
+//    cap rises a quarter of its end width past the tip.
+dvec3 Wrapper::PlaceApex(const Opening& op, bool trunk)
+{
   dvec3 apex = PointAt(End);
   if (Options.RoundSections && NumJoints > 1)
   {
     apex += 0.25 * WidthAt(End) * TangentAt(End);
   }
-  auto stationCentre = [&](const Station& st, dvec3& t)
-  {
-    if (st.Kind == StationKind::Joint)
-    {
-      t = JointT[st.Index];
-      return B->Joints[st.Index];
-    }
-    const Knuckle& k = Knuckles[st.Index];
-    t = k.F.T;
-    return k.C + (st.Kind == StationKind::Knuckle0 ? -0.5 : 0.5) * (k.End - k.Start) * k.F.T;
-  };
   while (!Stations.empty() && Stations.back().Kind == StationKind::Joint &&
     !(trunk && Stations.back().Index == 0))
   {
     dvec3 t;
-    const dvec3 c = stationCentre(Stations.back(), t);
+    const dvec3 c = StationCentre(Stations.back(), t);
     if (glm::dot(apex - c, t) >= 0.1 * WidthAt(Stations.back().Arc))
     {
       break;
     }
     Stations.pop_back();
   }
+  dvec3 t = op.Normal;
+  dvec3 c = op.Centre;
+  double w = RootWidth;
+  if (!Stations.empty())
   {
-    dvec3 t = op.Normal;
-    dvec3 c = op.Centre;
-    double w = RootWidth;
-    if (!Stations.empty())
+    c = StationCentre(Stations.back(), t);
+    w = 0.5 * WidthAt(Stations.back().Arc);
+  }
+  // Over a bare hole the apex must also clear the collar below it.
+  const double need = Stations.empty() ? 2.0 * ClearHeight * RootWidth : 0.1 * w;
+  if (glm::dot(apex - c, t) < need)
+  {
+    apex = c + w * t;
+    ++ApexPushed;
+  }
+  return apex;
+}
+
+/// Two quads per side between rings `a` and `r`, but for the sides left `open` (holes).
+bool Wrapper::JoinRings(const Ring& a,
+  const Ring& r,
+  const std::array<bool, 4>& open,
+  int branch,
+  std::string& error)
+{
+  for (int i = 0; i < 4; ++i)
+  {
+    if (open[i])
     {
-      c = stationCentre(Stations.back(), t);
-      w = 0.5 * WidthAt(Stations.back().Arc);
+      continue;
     }
-    // Over a bare hole the apex must also clear the collar below it.
-    const double need = Stations.empty() ? 2.0 * ClearHeight * RootWidth : 0.1 * w;
-    if (glm::dot(apex - c, t) < need)
+    const int i1 = (i + 1) & 3;
+    if (!AddTriangle(a[i], a[i1], r[i1], branch, error) ||
+      !AddTriangle(a[i], r[i1], r[i], branch, error))
     {
-      apex = c + w * t;
-      ++ApexPushed;
+      return false;
     }
   }
+  return true;
+}
 
-  // 6. Vertices and triangles.
-  OwnRings.clear();
-  Ring prev = op.Ids;
-  dvec3 prevCentre = op.Centre;
-  bool havePrev = !trunk;
-  std::array<bool, 4> open{ { false, false, false, false } };
-  auto joinRings = [&](const Ring& a, const Ring& r)
+/// Ring `a` (about ca) turned so that its slot i meets slot i of r (about cr) with the least
+/// twist, seen along t.
+Ring Wrapper::AlignRing(const Ring& a,
+  const dvec3& ca,
+  const Ring& r,
+  const dvec3& cr,
+  const dvec3& t) const
+{
+  int bestShift = 0;
+  double best = -std::numeric_limits<double>::infinity();
+  for (int shift = 0; shift < 4; ++shift)
   {
+    double sum = 0.0;
     for (int i = 0; i < 4; ++i)
     {
-      if (open[i])
-      {
-        continue;
-      }
-      const int i1 = (i + 1) & 3;
-      if (!AddTriangle(a[i], a[i1], r[i1], b, error) || !AddTriangle(a[i], r[i1], r[i], b, error))
+      const dvec3 po = ProjectPerpendicular(Out.Points[a[(i + shift) & 3]] - ca, t);
+      const double l = glm::length(po);
+      sum += l > 0.0 ? glm::dot(po / l, glm::normalize(Out.Points[r[i]] - cr)) : 0.0;
+    }
+    if (sum > best)
+    {
+      best = sum;
+      bestShift = shift;
+    }
+  }
+  Ring out;
+  for (int i = 0; i < 4; ++i)
+  {
+    out[i] = a[(i + bestShift) & 3];
+  }
+  return out;
+}
+
+/// A station's ring: its centre (returned), frame and width.
+dvec3 Wrapper::RingCentre(const Station& st, Frame& f, double& w) const
+{
+  dvec3 t;
+  const dvec3 c = StationCentre(st, t);
+  f = st.Kind == StationKind::Joint ? JointF[st.Index] : Knuckles[st.Index].F;
+  w = WidthAt(st.Arc);
+  return c;
+}
+
+// The collar: a ring just in front of the hole, inside the prism the hole sweeps along its
+// normal, unless the first ring (or the bare apex) already lies in that prism. The first
+// segment then cannot reach the parent's surface beside the hole, and the next ring clears
+// the hole's plane (Clear), so neither can the second.
+bool Wrapper::AddCollar(int b,
+  const Opening& op,
+  double openArc,
+  const dvec3& apex,
+  Ring& prev,
+  dvec3& prevCentre,
+  std::string& error)
+{
+  const double inset = 0.02 * RootWidth;
+  auto inPrism = [&](const dvec3& p)
+  {
+    if (glm::dot(p - op.Centre, op.Normal) < 0.5 * ClearHeight * RootWidth)
+    {
+      return false;
+    }
+    for (int i = 0; i < 4; ++i)
+    {
+      const dvec3& a = Out.Points[op.Ids[i]];
+      const dvec3 e = Out.Points[op.Ids[(i + 1) & 3]] - a;
+      if (glm::dot(glm::cross(e, p - a), op.Normal) < inset * glm::length(e))
       {
         return false;
       }
     }
     return true;
   };
-  // Turn ring `a` (about ca) so that its slot i meets slot i of r (about cr) with the least
-  // twist, seen along t.
-  auto align = [&](const Ring& a, const dvec3& ca, const Ring& r, const dvec3& cr, const dvec3& t)
+  bool contained = true;
+  double wNext = RootWidth;
+  if (Stations.empty())
   {
-    int bestShift = 0;
-    double best = -std::numeric_limits<double>::infinity();
-    for (int shift = 0; shift < 4; ++shift)
-    {
-      double sum = 0.0;
-      for (int i = 0; i < 4; ++i)
-      {
-        const dvec3 po = ProjectPerpendicular(Out.Points[a[(i + shift) & 3]] - ca, t);
-        const double l = glm::length(po);
-        sum += l > 0.0 ? glm::dot(po / l, glm::normalize(Out.Points[r[i]] - cr)) : 0.0;
-      }
-      if (sum > best)
-      {
-        best = sum;
-        bestShift = shift;
-      }
-    }
-    Ring out;
-    for (int i = 0; i < 4; ++i)
-    {
-      out[i] = a[(i + bestShift) & 3];
-    }
-    return out;
-  };
-  auto ringCentre = [&](const Station& st, Frame& f, double& w)
+    contained = inPrism(apex);
+  }
+  else
   {
-    dvec3 t;
-    const dvec3 c = stationCentre(st, t);
-    f = st.Kind == StationKind::Joint ? JointF[st.Index] : Knuckles[st.Index].F;
-    w = WidthAt(st.Arc);
-    return c;
-  };
-  if (!trunk)
+    Frame f;
+    const dvec3 c = RingCentre(Stations.front(), f, wNext);
+    for (int i = 0; i < 4 && contained; ++i)
+    {
+      contained = inPrism(c + 0.5 * wNext * (SlotU[i] * f.U + SlotV[i] * f.V));
+    }
+  }
+  if (contained)
   {
-    // The collar: a ring just in front of the hole, inside the prism the hole sweeps along its
-    // normal, unless the first ring (or the bare apex) already lies in that prism. The first
-    // segment then cannot reach the parent's surface beside the hole, and the next ring clears
-    // the hole's plane (Clear), so neither can the second.
-    const double inset = 0.02 * RootWidth;
-    auto inPrism = [&](const dvec3& p)
-    {
-      if (glm::dot(p - op.Centre, op.Normal) < 0.5 * ClearHeight * RootWidth)
-      {
-        return false;
-      }
-      for (int i = 0; i < 4; ++i)
-      {
-        const dvec3& a = Out.Points[op.Ids[i]];
-        const dvec3 e = Out.Points[op.Ids[(i + 1) & 3]] - a;
-        if (glm::dot(glm::cross(e, p - a), op.Normal) < inset * glm::length(e))
-        {
-          return false;
-        }
-      }
-      return true;
-    };
-    bool contained = true;
-    double wNext = RootWidth;
-    if (Stations.empty())
-    {
-      contained = inPrism(apex);
-    }
-    else
-    {
-      Frame f;
-      const dvec3 c = ringCentre(Stations.front(), f, wNext);
-      for (int i = 0; i < 4 && contained; ++i)
-      {
-        contained = inPrism(c + 0.5 * wNext * (SlotU[i] * f.U + SlotV[i] * f.V));
-      }
-    }
-    if (!contained)
-    {
-      // Narrower than the hole and the next ring, so it sits inside the prism and the
-      // segment after it does not flare over the parent.
-      const double w = 0.9 * std::min(RootWidth, wNext);
-      const dvec3 c = op.Centre + ClearHeight * RootWidth * op.Normal;
-      const Frame f = MakeFrame(op.Normal, Out.Points[op.Ids[0]] - Out.Points[op.Ids[1]]);
-      Inf.clear();
-      Inf.push_back({ B->FirstBone, 1.0 });
-      const Ring r = AddRing(c, f, w, -1, openArc, Inf);
-      OwnRings.push_back({ openArc, r[0], 4, 0 });
-      if (!joinRings(align(op.Ids, op.Centre, r, c, op.Normal), r))
-      {
-        return false;
-      }
-      prev = r;
-      prevCentre = c;
-      ++Collars;
-    }
+    return true;
+  }
+  // Narrower than the hole and the next ring, so it sits inside the prism and the
+  // segment after it does not flare over the parent.
+  const double w = 0.9 * std::min(RootWidth, wNext);
+  const dvec3 c = op.Centre + ClearHeight * RootWidth * op.Normal;
+  const Frame f = MakeFrame(op.Normal, Out.Points[op.Ids[0]] - Out.Points[op.Ids[1]]);
+  Inf.clear();
+  Inf.push_back({ B->FirstBone, 1.0 });
+  const Ring r = AddRing(c, f, w, -1, openArc, Inf);
+  OwnRings.push_back({ openArc, r[0], 4, 0 });
+  const std::array<bool, 4> closed{ { false, false, false, false } };
+  if (!JoinRings(AlignRing(op.Ids, op.Centre, r, c, op.Normal), r, closed, b, error))
+  {
+    return false;
+  }
+  prev = r;
+  prevCentre = c;
+  ++Collars;
+  return true;
+}
+
+// 6. Vertices and triangles: the collar, a ring per station joined to the one before (the
+//    hole for a child), and the apex closing the last.
+bool Wrapper::EmitRings(int b,
+  const Opening& op,
+  const BranchSpan& span,
+  const dvec3& apex,
+  std::string& error)
+{
+  const bool trunk = span.Trunk;
+  OwnRings.clear();
+  Ring prev = op.Ids;
+  dvec3 prevCentre = op.Centre;
+  bool havePrev = !trunk;
+  std::array<bool, 4> open{ { false, false, false, false } };
+  if (!trunk && !AddCollar(b, op, span.OpenArc, apex, prev, prevCentre, error))
+  {
+    return false;
   }
   bool first = true;
   for (const Station& st : Stations)
@@ -1213,7 +1379,7 @@ bool Wrapper::WrapBranch(int b, std::string& error)
     open.fill(false);
     Frame f;
     double w;
-    const dvec3 c = ringCentre(st, f, w);
+    const dvec3 c = RingCentre(st, f, w);
     if (st.Kind == StationKind::Joint)
     {
       JointInfluences(st.Index, Inf);
@@ -1243,9 +1409,9 @@ bool Wrapper::WrapBranch(int b, std::string& error)
     }
     if (first && !trunk)
     {
-      prev = align(prev, prevCentre, r, c, f.T);
+      prev = AlignRing(prev, prevCentre, r, c, f.T);
     }
-    if (havePrev && !joinRings(prev, r))
+    if (havePrev && !JoinRings(prev, r, open, b, error))
     {
       return false;
     }
@@ -1257,28 +1423,28 @@ bool Wrapper::WrapBranch(int b, std::string& error)
     havePrev = true;
     first = false;
   }
-  open.fill(false);
+  Inf.clear();
+  Inf.push_back({ B->FirstBone + B->NumBones - 1, 1.0 });
+  const int tip = AddVertex(apex, -1, 0.5, End, Inf);
+  OwnRings.push_back({ End, tip, 1, 0 });
+  for (int i = 0; i < 4; ++i)
   {
-    Inf.clear();
-    Inf.push_back({ B->FirstBone + B->NumBones - 1, 1.0 });
-    const int tip = AddVertex(apex, -1, 0.5, End, Inf);
-    OwnRings.push_back({ End, tip, 1, 0 });
-    for (int i = 0; i < 4; ++i)
+    if (!AddTriangle(prev[i], prev[(i + 1) & 3], tip, b, error))
     {
-      if (!AddTriangle(prev[i], prev[(i + 1) & 3], tip, b, error))
-      {
-        return false;
-      }
+      return false;
     }
   }
-  CoverBones();
+  return true;
+}
 
-  // 7. Hand each child its hole.
+// 7. Hand each child its hole.
+void Wrapper::HandOutOpenings()
+{
   for (std::size_t ci = 0; ci < B->Children.size(); ++ci)
   {
     const int c = B->Children[ci];
-    const Knuckle& k = Knuckles[childSlot[ci].first];
-    const int f = childSlot[ci].second;
+    const Knuckle& k = Knuckles[ChildSlot[ci].first];
+    const int f = ChildSlot[ci].second;
     const int f1 = (f + 1) & 3;
     Opening& o = Openings[c];
     o.Valid = true;
@@ -1289,38 +1455,27 @@ bool Wrapper::WrapBranch(int b, std::string& error)
     o.AxisPoint = k.C;
     o.AxisTangent = k.F.T;
     o.ParentHalfWidth = 0.5 * std::max(k.W0, k.W1);
-    const SkeletonBranch& cb = Skel.Branches[c];
-    double nominal = Options.Widths == WidthModel::Expression1 ? cb.RootWidth : cb.Widths.front();
-    nominal = std::max(nominal, 1e-4 * Scale);
+    const double nominal = NominalWidth(c);
     o.Width = std::min({ nominal, k.End - k.Start, k.W0, k.W1 });
     if (o.Width < nominal * (1.0 - 1e-9))
     {
       ++NarrowedChildren;
     }
-    const int firstBone = cb.FirstBone;
+    const int firstBone = Skel.Branches[c].FirstBone;
     for (int id : o.Ids)
     {
       AddInfluence(id, firstBone, 1.0);
     }
   }
-  if (Out.Triangles.size() - PublishedTriangles >= 16384)
-  {
-    PublishedTriangles = Out.Triangles.size();
-    Checker.Publish(PublishedTriangles);
-  }
-  return true;
 }
 
-bool Wrapper::Run(std::string& error)
+/// The skeleton's branches have joints, widths and bones, are ordered after their parents,
+/// and span some size (Scale); `joints` and `trunks` count them.
+bool Wrapper::CheckSkeleton(std::size_t& joints, std::size_t& trunks, std::string& error)
 {
   const std::size_t nb = Skel.Branches.size();
-  if (nb == 0)
-  {
-    error = "empty skeleton";
-    return false;
-  }
   dvec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
-  std::size_t joints = 0;
+  joints = 0;
   double widest = 0.0;
   for (const SkeletonBranch& br : Skel.Branches)
   {
@@ -1354,7 +1509,7 @@ bool Wrapper::Run(std::string& error)
     error = "the first branch must be a trunk";
     return false;
   }
-  std::size_t trunks = 1; // each starts a tree of its own, with its own open base
+  trunks = 1; // each starts a tree of its own, with its own open base
   for (std::size_t b = 1; b < nb; ++b)
   {
     trunks += Skel.Branches[b].Parent < 0 ? 1 : 0;
@@ -1364,10 +1519,15 @@ bool Wrapper::Run(std::string& error)
       return false;
     }
   }
+  return true;
+}
 
-  // Upper bounds (so the arrays never move while the checker reads them): per branch at most
-  // one ring per joint, two per child (a knuckle) and a collar, four vertices each, eight
-  // triangles joining each ring to the previous one, and an apex with its four triangles.
+/// Upper bounds (so the arrays never move while the checker reads them): per branch at most
+/// one ring per joint, two per child (a knuckle) and a collar, four vertices each, eight
+/// triangles joining each ring to the previous one, and an apex with its four triangles.
+void Wrapper::ReserveOutput(std::size_t joints)
+{
+  const std::size_t nb = Skel.Branches.size();
   const std::size_t rings = joints + 3 * nb;
   const std::size_t nv = 4 * rings + nb;
   const std::size_t nf = 8 * rings + 4 * nb;
@@ -1388,6 +1548,43 @@ bool Wrapper::Run(std::string& error)
   // OpenMesh's arrays, sized like a closed 4-sided tube of this many rings (edges = 3 per face
   // / 2); reserve only allocates, untouched pages cost nothing.
   Checker.Mesh.reserve(nv, nv + nf, nf);
+}
+
+void Wrapper::AddWarnings()
+{
+  if (Extended > 0)
+  {
+    Out.Warnings.push_back(std::to_string(Extended) +
+      " knuckle(s) did not fit inside their branch; those branches continue straight past "
+      "their tip to hold them");
+  }
+  if (NarrowedChildren > 0)
+  {
+    Out.Warnings.push_back(std::to_string(NarrowedChildren) +
+      " child branch(es) were narrowed to the hole in their parent's knuckle");
+  }
+  if (Out.DisplacedBranches > 0)
+  {
+    Out.Warnings.push_back(std::to_string(Out.DisplacedBranches) +
+      " child branch(es) attach where their parent still runs inside its own parent; their "
+      "knuckles sit where the parent emerges, away from their bones (BranchDisplaced)");
+  }
+}
+
+bool Wrapper::Run(std::string& error)
+{
+  const std::size_t nb = Skel.Branches.size();
+  if (nb == 0)
+  {
+    error = "empty skeleton";
+    return false;
+  }
+  std::size_t joints = 0, trunks = 0;
+  if (!CheckSkeleton(joints, trunks, error))
+  {
+    return false;
+  }
+  ReserveOutput(joints);
   const int threads = Options.NumberOfThreads > 0
     ? Options.NumberOfThreads
     : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -1405,23 +1602,7 @@ bool Wrapper::Run(std::string& error)
       static_cast<std::size_t>(std::unique(Overfull.begin(), Overfull.end()) - Overfull.begin());
     Out.DisplacedBranches = static_cast<std::size_t>(
       std::count(Out.BranchDisplaced.begin(), Out.BranchDisplaced.end(), 1));
-    if (Extended > 0)
-    {
-      Out.Warnings.push_back(std::to_string(Extended) +
-        " knuckle(s) did not fit inside their branch; those branches continue straight past "
-        "their tip to hold them");
-    }
-    if (NarrowedChildren > 0)
-    {
-      Out.Warnings.push_back(std::to_string(NarrowedChildren) +
-        " child branch(es) were narrowed to the hole in their parent's knuckle");
-    }
-    if (Out.DisplacedBranches > 0)
-    {
-      Out.Warnings.push_back(std::to_string(Out.DisplacedBranches) +
-        " child branch(es) attach where their parent still runs inside its own parent; their "
-        "knuckles sit where the parent emerges, away from their bones (BranchDisplaced)");
-    }
+    AddWarnings();
     if (Options.Generated)
     {
       // The mesh is complete; the caller copies it out while the checker finishes.

@@ -56,43 +56,40 @@ Closest ClosestBone(const LeafAttachmentInput& in,
   }
   return best;
 }
-} // namespace
 
-LeafAttachmentResult AttachLeaves(const LeafAttachmentInput& in)
+using Leaf = LeafAttachmentResult::Leaf;
+
+/// The input's arrays agree in length and its faces' offsets and point ids are in range;
+/// `numLeaves` is one past the largest leaf id. Empty on success, else the error.
+std::string CheckLeafInput(const LeafAttachmentInput& in, int& numLeaves)
 {
-  LeafAttachmentResult out;
   const std::size_t numBones = in.BoneStart.size();
   if (numBones == 0)
   {
-    out.Error = "the tree has no bones (BoneStart is empty): leaves cannot be attached";
-    return out;
+    return "the tree has no bones (BoneStart is empty): leaves cannot be attached";
   }
   if (in.BoneEnd.size() != numBones || in.BoneBranch.size() != numBones ||
     in.BoneParent.size() != numBones || (!in.BoneTree.empty() && in.BoneTree.size() != numBones))
   {
-    out.Error = "the bone table's arrays (BoneStart, BoneEnd, BoneBranch, BoneParent, "
-                "BoneTree) differ in length";
-    return out;
+    return "the bone table's arrays (BoneStart, BoneEnd, BoneBranch, BoneParent, "
+           "BoneTree) differ in length";
   }
   const std::size_t numFaces = in.FaceLeaf.size();
   if (in.FaceOffsets.size() != numFaces + 1 || in.FaceSourceBranch.size() != numFaces)
   {
-    out.Error = "the leaves' face arrays (offsets, LeafId, BranchId) differ in length";
-    return out;
+    return "the leaves' face arrays (offsets, LeafId, BranchId) differ in length";
   }
-  int numLeaves = 0;
+  numLeaves = 0;
   for (std::size_t f = 0; f < numFaces; ++f)
   {
     const std::int64_t begin = in.FaceOffsets[f], end = in.FaceOffsets[f + 1];
     if (begin < 0 || end < begin || end > static_cast<std::int64_t>(in.FaceConnectivity.size()))
     {
-      out.Error = "leaf face " + std::to_string(f) + " has a bad offset";
-      return out;
+      return "leaf face " + std::to_string(f) + " has a bad offset";
     }
     if (in.FaceLeaf[f] < 0)
     {
-      out.Error = "leaf face " + std::to_string(f) + " has a negative LeafId";
-      return out;
+      return "leaf face " + std::to_string(f) + " has a negative LeafId";
     }
     numLeaves = std::max(numLeaves, in.FaceLeaf[f] + 1);
   }
@@ -100,40 +97,267 @@ LeafAttachmentResult AttachLeaves(const LeafAttachmentInput& in)
   {
     if (p < 0 || p >= static_cast<std::int64_t>(in.Points.size()))
     {
-      out.Error = "a leaf face refers to point " + std::to_string(p) + " (the leaves have " +
+      return "a leaf face refers to point " + std::to_string(p) + " (the leaves have " +
         std::to_string(in.Points.size()) + " points)";
-      return out;
     }
   }
+  return std::string();
+}
 
-  // Bones per skeleton branch, so a leaf searches only its own branch.
-  int numBranches = 0;
-  for (const int b : in.BoneBranch)
+/// The bones a leaf searches: per skeleton branch (a leaf searches only its own), or all.
+struct BoneSearch
+{
+  int NumBranches = 0;
+  std::vector<std::vector<int>> BranchBones;
+  std::vector<int> AllBones;
+  double TreeDiagonal = 0.0; ///< of the bones' bounding box
+
+  explicit BoneSearch(const LeafAttachmentInput& in)
   {
-    numBranches = std::max(numBranches, b + 1);
-  }
-  std::vector<std::vector<int>> branchBones(static_cast<std::size_t>(numBranches));
-  for (std::size_t b = 0; b < numBones; ++b)
-  {
-    if (in.BoneBranch[b] >= 0)
+    const std::size_t numBones = in.BoneStart.size();
+    for (const int b : in.BoneBranch)
     {
-      branchBones[static_cast<std::size_t>(in.BoneBranch[b])].push_back(static_cast<int>(b));
+      this->NumBranches = std::max(this->NumBranches, b + 1);
+    }
+    this->BranchBones.resize(static_cast<std::size_t>(this->NumBranches));
+    for (std::size_t b = 0; b < numBones; ++b)
+    {
+      if (in.BoneBranch[b] >= 0)
+      {
+        this->BranchBones[static_cast<std::size_t>(in.BoneBranch[b])].push_back(
+          static_cast<int>(b));
+      }
+    }
+    this->AllBones.resize(numBones);
+    glm::dvec3 treeLo(std::numeric_limits<double>::infinity()), treeHi(-treeLo);
+    for (std::size_t b = 0; b < numBones; ++b)
+    {
+      this->AllBones[b] = static_cast<int>(b);
+      treeLo = glm::min(treeLo, glm::min(in.BoneStart[b], in.BoneEnd[b]));
+      treeHi = glm::max(treeHi, glm::max(in.BoneStart[b], in.BoneEnd[b]));
+    }
+    this->TreeDiagonal = numBones > 0 ? glm::length(treeHi - treeLo) : 0.0;
+  }
+};
+
+/// The bounding box of `points` (indices into in.Points).
+void LeafBounds(const LeafAttachmentInput& in,
+  const std::vector<std::int64_t>& points,
+  glm::dvec3& lo,
+  glm::dvec3& hi)
+{
+  lo = glm::dvec3(std::numeric_limits<double>::infinity());
+  hi = -lo;
+  for (const std::int64_t p : points)
+  {
+    lo = glm::min(lo, in.Points[static_cast<std::size_t>(p)]);
+    hi = glm::max(hi, in.Points[static_cast<std::size_t>(p)]);
+  }
+}
+
+/// The closest bone of the leaf's own branch (the first of its faces' that the skeleton
+/// knows), else of the whole tree. A leaf with no branch near it (a stray card, whose reader
+/// branch is only the least far one) is hung on the nearest bone of the whole tree, and
+/// counted for a warning; a leaf near some other branch but read as on its own keeps its own.
+Closest FindLeafBone(const LeafAttachmentInput& in,
+  const BoneSearch& search,
+  const std::vector<std::int64_t>& points,
+  const std::vector<std::size_t>& faces,
+  double leafDiagonal,
+  Leaf& leaf,
+  LeafAttachmentResult& out)
+{
+  int branch = -1;
+  for (const std::size_t f : faces)
+  {
+    const int source = in.FaceSourceBranch[f];
+    if (source >= 0 && source < static_cast<int>(in.SourceBranchToBranch.size()))
+    {
+      const int b = in.SourceBranchToBranch[static_cast<std::size_t>(source)];
+      if (b >= 0 && b < search.NumBranches &&
+        !search.BranchBones[static_cast<std::size_t>(b)].empty())
+      {
+        branch = b;
+        break;
+      }
     }
   }
-  std::vector<int> allBones(numBones);
-  glm::dvec3 treeLo(std::numeric_limits<double>::infinity()), treeHi(-treeLo);
-  for (std::size_t b = 0; b < numBones; ++b)
+  leaf.BranchKnown = branch >= 0;
+  Closest c = leaf.BranchKnown
+    ? ClosestBone(in, points, search.BranchBones[static_cast<std::size_t>(branch)])
+    : ClosestBone(in, points, search.AllBones);
+  if (!leaf.BranchKnown)
   {
-    allBones[b] = static_cast<int>(b);
-    treeLo = glm::min(treeLo, glm::min(in.BoneStart[b], in.BoneEnd[b]));
-    treeHi = glm::max(treeHi, glm::max(in.BoneStart[b], in.BoneEnd[b]));
+    ++out.UnknownBranchLeaves;
   }
-  const double treeDiagonal = numBones > 0 ? glm::length(treeHi - treeLo) : 0.0;
+  const double farLimit = std::max(5.0 * leafDiagonal, 0.05 * search.TreeDiagonal);
+  if (std::sqrt(c.Distance2) > farLimit)
+  {
+    const Closest nearest = leaf.BranchKnown ? ClosestBone(in, points, search.AllBones) : c;
+    if (std::sqrt(nearest.Distance2) > farLimit)
+    {
+      c = nearest;
+      ++out.FarLeaves;
+      out.FarthestLeafGap = std::max(out.FarthestLeafGap, std::sqrt(c.Distance2));
+    }
+  }
+  return c;
+}
+
+/// Hangs `leaf` at `c`; on a joint of its branch, blended across it.
+void HangLeaf(const LeafAttachmentInput& in, const BoneSearch& search, const Closest& c, Leaf& leaf)
+{
+  leaf.Bone = c.Bone;
+  leaf.Parameter = c.Parameter;
+  leaf.AttachPoint = c.Point;
+  const auto bone = static_cast<std::size_t>(c.Bone);
+  leaf.Branch = in.BoneBranch[bone];
+  leaf.Tree = in.BoneTree.empty() ? 0 : in.BoneTree[bone];
+  const double tol = in.JointTolerance;
+  if (c.Parameter <= tol)
+  {
+    const int parent = in.BoneParent[bone];
+    if (parent >= 0 && parent < static_cast<int>(in.BoneStart.size()) &&
+      in.BoneBranch[static_cast<std::size_t>(parent)] == leaf.Branch)
+    {
+      leaf.OtherBone = parent;
+      leaf.Parameter = 0.0;
+      leaf.AttachPoint = in.BoneStart[bone];
+    }
+  }
+  else if (c.Parameter >= 1.0 - tol && leaf.Branch >= 0)
+  {
+    for (const int next : search.BranchBones[static_cast<std::size_t>(leaf.Branch)])
+    {
+      if (in.BoneParent[static_cast<std::size_t>(next)] == c.Bone)
+      {
+        leaf.OtherBone = next;
+        leaf.Parameter = 1.0;
+        leaf.AttachPoint = in.BoneEnd[bone];
+        break;
+      }
+    }
+  }
+}
+
+/// The leaf's size (the largest distance between two of its vertices, rotation invariant;
+/// the bounding-box diagonal for a piece too large to compare all pairs) and its unit normal.
+void MeasureLeaf(const LeafAttachmentInput& in,
+  const std::vector<std::int64_t>& points,
+  const std::vector<std::size_t>& faces,
+  double leafDiagonal,
+  Leaf& leaf)
+{
+  leaf.Size = 0.0;
+  if (points.size() <= 256)
+  {
+    for (std::size_t a = 0; a < points.size(); ++a)
+    {
+      for (std::size_t b = a + 1; b < points.size(); ++b)
+      {
+        leaf.Size = std::max(leaf.Size,
+          glm::distance(in.Points[static_cast<std::size_t>(points[a])],
+            in.Points[static_cast<std::size_t>(points[b])]));
+      }
+    }
+  }
+  else
+  {
+    leaf.Size = leafDiagonal;
+  }
+  glm::dvec3 normal(0.0);
+  for (const std::size_t f : faces)
+  {
+    const std::int64_t begin = in.FaceOffsets[f], end = in.FaceOffsets[f + 1];
+    for (std::int64_t k = begin; k < end; ++k)
+    {
+      const std::int64_t k1 = k + 1 < end ? k + 1 : begin;
+      const glm::dvec3& a =
+        in.Points[static_cast<std::size_t>(in.FaceConnectivity[static_cast<std::size_t>(k)])];
+      const glm::dvec3& b =
+        in.Points[static_cast<std::size_t>(in.FaceConnectivity[static_cast<std::size_t>(k1)])];
+      normal += glm::cross(a, b); // Newell: twice the area vector, summed over edges
+    }
+  }
+  const double n = glm::length(normal);
+  leaf.Normal = n > 0.0 && std::isfinite(n) ? normal / n : glm::dvec3(0.0);
+}
+
+/// The leaf's texture frame (along it from the attach point, across it in its plane), and its
+/// points' bones, weights and texture coordinates; a point two leaves share stays with the
+/// first (`assigned`).
+void SkinLeafPoints(const LeafAttachmentInput& in,
+  const std::vector<std::int64_t>& points,
+  const glm::dvec3& lo,
+  const glm::dvec3& hi,
+  Leaf& leaf,
+  std::vector<char>& assigned,
+  LeafAttachmentResult& out)
+{
+  glm::dvec3 centroid(0.0);
+  for (const std::int64_t p : points)
+  {
+    centroid += in.Points[static_cast<std::size_t>(p)];
+  }
+  centroid /= static_cast<double>(points.size());
+  glm::dvec3 along = centroid - leaf.AttachPoint;
+  along -= glm::dot(along, leaf.Normal) * leaf.Normal;
+  if (!(glm::length(along) > 0.0))
+  {
+    along = hi - lo;
+  }
+  along = glm::length(along) > 0.0 ? glm::normalize(along) : glm::dvec3(0, 1, 0);
+  const glm::dvec3 across = glm::cross(leaf.Normal, along);
+  leaf.Across = across;
+  double vMin = std::numeric_limits<double>::infinity(), vMax = -vMin;
+  double uMin = vMin, uMax = vMax;
+  for (const std::int64_t p : points)
+  {
+    const glm::dvec3 d = in.Points[static_cast<std::size_t>(p)] - leaf.AttachPoint;
+    vMin = std::min(vMin, glm::dot(d, along));
+    vMax = std::max(vMax, glm::dot(d, along));
+    uMin = std::min(uMin, glm::dot(d, across));
+    uMax = std::max(uMax, glm::dot(d, across));
+  }
+  for (const std::int64_t p : points)
+  {
+    const auto i = static_cast<std::size_t>(p);
+    if (assigned[i])
+    {
+      continue;
+    }
+    assigned[i] = 1;
+    const glm::dvec3 d = in.Points[i] - leaf.AttachPoint;
+    out.PointTCoords[2 * i] =
+      static_cast<float>(uMax > uMin ? (glm::dot(d, across) - uMin) / (uMax - uMin) : 0.5);
+    out.PointTCoords[2 * i + 1] =
+      static_cast<float>(vMax > vMin ? (glm::dot(d, along) - vMin) / (vMax - vMin) : 0.5);
+    out.PointBoneIds[4 * i] = leaf.Bone;
+    out.PointBoneWeights[4 * i] = leaf.OtherBone >= 0 ? 0.5f : 1.0f;
+    if (leaf.OtherBone >= 0)
+    {
+      out.PointBoneIds[4 * i + 1] = leaf.OtherBone;
+      out.PointBoneWeights[4 * i + 1] = 0.5f;
+    }
+  }
+}
+} // namespace
+
+LeafAttachmentResult AttachLeaves(const LeafAttachmentInput& in)
+{
+  LeafAttachmentResult out;
+  int numLeaves = 0;
+  out.Error = CheckLeafInput(in, numLeaves);
+  if (!out.Error.empty())
+  {
+    return out;
+  }
+  const BoneSearch search(in);
 
   // Faces and points of each leaf.
   std::vector<std::vector<std::int64_t>> leafPoints(static_cast<std::size_t>(numLeaves));
   std::vector<std::vector<std::size_t>> leafFaces(static_cast<std::size_t>(numLeaves));
-  for (std::size_t f = 0; f < numFaces; ++f)
+  for (std::size_t f = 0; f < in.FaceLeaf.size(); ++f)
   {
     const auto leaf = static_cast<std::size_t>(in.FaceLeaf[f]);
     leafFaces[leaf].push_back(f);
@@ -157,176 +381,13 @@ LeafAttachmentResult AttachLeaves(const LeafAttachmentInput& in)
     }
     std::sort(points.begin(), points.end());
     points.erase(std::unique(points.begin(), points.end()), points.end());
-    LeafAttachmentResult::Leaf& leaf = out.Leaves[l];
-
-    // The leaf's branch: the first of its faces' that the skeleton knows.
-    int branch = -1;
-    for (const std::size_t f : leafFaces[l])
-    {
-      const int source = in.FaceSourceBranch[f];
-      if (source >= 0 && source < static_cast<int>(in.SourceBranchToBranch.size()))
-      {
-        const int b = in.SourceBranchToBranch[static_cast<std::size_t>(source)];
-        if (b >= 0 && b < numBranches && !branchBones[static_cast<std::size_t>(b)].empty())
-        {
-          branch = b;
-          break;
-        }
-      }
-    }
-    leaf.BranchKnown = branch >= 0;
-    Closest c = leaf.BranchKnown
-      ? ClosestBone(in, points, branchBones[static_cast<std::size_t>(branch)])
-      : ClosestBone(in, points, allBones);
-    if (!leaf.BranchKnown)
-    {
-      ++out.UnknownBranchLeaves;
-    }
-    // A leaf with no branch near it (a stray card, whose reader branch is only the least far
-    // one): hung on the nearest bone of the whole tree, and counted for a warning. A leaf near
-    // some other branch but read as on its own keeps its own.
-    glm::dvec3 leafLo(std::numeric_limits<double>::infinity()), leafHi(-leafLo);
-    for (const std::int64_t p : points)
-    {
-      leafLo = glm::min(leafLo, in.Points[static_cast<std::size_t>(p)]);
-      leafHi = glm::max(leafHi, in.Points[static_cast<std::size_t>(p)]);
-    }
-    const double farLimit = std::max(5.0 * glm::length(leafHi - leafLo), 0.05 * treeDiagonal);
-    if (std::sqrt(c.Distance2) > farLimit)
-    {
-      const Closest nearest = leaf.BranchKnown ? ClosestBone(in, points, allBones) : c;
-      if (std::sqrt(nearest.Distance2) > farLimit)
-      {
-        c = nearest;
-        ++out.FarLeaves;
-        out.FarthestLeafGap = std::max(out.FarthestLeafGap, std::sqrt(c.Distance2));
-      }
-    }
-    leaf.Bone = c.Bone;
-    leaf.Parameter = c.Parameter;
-    leaf.AttachPoint = c.Point;
-    const auto bone = static_cast<std::size_t>(c.Bone);
-    leaf.Branch = in.BoneBranch[bone];
-    leaf.Tree = in.BoneTree.empty() ? 0 : in.BoneTree[bone];
-
-    // On a joint of its branch: blended across it.
-    const double tol = in.JointTolerance;
-    if (c.Parameter <= tol)
-    {
-      const int parent = in.BoneParent[bone];
-      if (parent >= 0 && parent < static_cast<int>(numBones) &&
-        in.BoneBranch[static_cast<std::size_t>(parent)] == leaf.Branch)
-      {
-        leaf.OtherBone = parent;
-        leaf.Parameter = 0.0;
-        leaf.AttachPoint = in.BoneStart[bone];
-      }
-    }
-    else if (c.Parameter >= 1.0 - tol && leaf.Branch >= 0)
-    {
-      for (const int next : branchBones[static_cast<std::size_t>(leaf.Branch)])
-      {
-        if (in.BoneParent[static_cast<std::size_t>(next)] == c.Bone)
-        {
-          leaf.OtherBone = next;
-          leaf.Parameter = 1.0;
-          leaf.AttachPoint = in.BoneEnd[bone];
-          break;
-        }
-      }
-    }
-
-    // Size and normal.
-    glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-lo);
-    for (const std::int64_t p : points)
-    {
-      lo = glm::min(lo, in.Points[static_cast<std::size_t>(p)]);
-      hi = glm::max(hi, in.Points[static_cast<std::size_t>(p)]);
-    }
-    // Size: the largest distance between two of its vertices (rotation invariant); the
-    // bounding-box diagonal for a piece too large to compare all pairs.
-    leaf.Size = 0.0;
-    if (points.size() <= 256)
-    {
-      for (std::size_t a = 0; a < points.size(); ++a)
-      {
-        for (std::size_t b = a + 1; b < points.size(); ++b)
-        {
-          leaf.Size = std::max(leaf.Size,
-            glm::distance(in.Points[static_cast<std::size_t>(points[a])],
-              in.Points[static_cast<std::size_t>(points[b])]));
-        }
-      }
-    }
-    else
-    {
-      leaf.Size = glm::length(hi - lo);
-    }
-    glm::dvec3 normal(0.0);
-    for (const std::size_t f : leafFaces[l])
-    {
-      const std::int64_t begin = in.FaceOffsets[f], end = in.FaceOffsets[f + 1];
-      for (std::int64_t k = begin; k < end; ++k)
-      {
-        const std::int64_t k1 = k + 1 < end ? k + 1 : begin;
-        const glm::dvec3& a =
-          in.Points[static_cast<std::size_t>(in.FaceConnectivity[static_cast<std::size_t>(k)])];
-        const glm::dvec3& b =
-          in.Points[static_cast<std::size_t>(in.FaceConnectivity[static_cast<std::size_t>(k1)])];
-        normal += glm::cross(a, b); // Newell: twice the area vector, summed over edges
-      }
-    }
-    const double n = glm::length(normal);
-    leaf.Normal = n > 0.0 && std::isfinite(n) ? normal / n : glm::dvec3(0.0);
-
-    // Texture frame: along the leaf from the attach point, across it in its plane.
-    glm::dvec3 centroid(0.0);
-    for (const std::int64_t p : points)
-    {
-      centroid += in.Points[static_cast<std::size_t>(p)];
-    }
-    centroid /= static_cast<double>(points.size());
-    glm::dvec3 along = centroid - leaf.AttachPoint;
-    along -= glm::dot(along, leaf.Normal) * leaf.Normal;
-    if (!(glm::length(along) > 0.0))
-    {
-      along = hi - lo;
-    }
-    along = glm::length(along) > 0.0 ? glm::normalize(along) : glm::dvec3(0, 1, 0);
-    const glm::dvec3 across = glm::cross(leaf.Normal, along);
-    leaf.Across = across;
-    double vMin = std::numeric_limits<double>::infinity(), vMax = -vMin;
-    double uMin = vMin, uMax = vMax;
-    for (const std::int64_t p : points)
-    {
-      const glm::dvec3 d = in.Points[static_cast<std::size_t>(p)] - leaf.AttachPoint;
-      vMin = std::min(vMin, glm::dot(d, along));
-      vMax = std::max(vMax, glm::dot(d, along));
-      uMin = std::min(uMin, glm::dot(d, across));
-      uMax = std::max(uMax, glm::dot(d, across));
-    }
-
-    for (const std::int64_t p : points)
-    {
-      const auto i = static_cast<std::size_t>(p);
-      if (assigned[i])
-      {
-        continue; // a point two leaves share stays with the first
-      }
-      assigned[i] = 1;
-      const glm::dvec3 d = in.Points[i] - leaf.AttachPoint;
-      out.PointTCoords[2 * i] =
-        static_cast<float>(uMax > uMin ? (glm::dot(d, across) - uMin) / (uMax - uMin) : 0.5);
-      out.PointTCoords[2 * i + 1] =
-        static_cast<float>(vMax > vMin ? (glm::dot(d, along) - vMin) / (vMax - vMin) : 0.5);
-      out.PointBoneIds[4 * i] = leaf.Bone;
-      out.PointBoneWeights[4 * i] = leaf.OtherBone >= 0 ? 0.5f : 1.0f;
-      if (leaf.OtherBone >= 0)
-      {
-        out.PointBoneIds[4 * i + 1] = leaf.OtherBone;
-        out.PointBoneWeights[4 * i + 1] = 0.5f;
-      }
-    }
+    Leaf& leaf = out.Leaves[l];
+    glm::dvec3 lo, hi;
+    LeafBounds(in, points, lo, hi);
+    const double diagonal = glm::length(hi - lo);
+    HangLeaf(in, search, FindLeafBone(in, search, points, leafFaces[l], diagonal, leaf, out), leaf);
+    MeasureLeaf(in, points, leafFaces[l], diagonal, leaf);
+    SkinLeafPoints(in, points, lo, hi, leaf, assigned, out);
   }
   if (out.FarLeaves > 0)
   {

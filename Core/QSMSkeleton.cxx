@@ -151,161 +151,248 @@ bool FillRadii(std::vector<double>& radii)
   return true;
 }
 
-} // namespace
-
-bool BuildQSMSkeleton(const QSMTable& table,
-  const QSMSkeletonOptions& options,
-  QSMSkeleton& out,
-  std::string& error)
+/// BuildQSMSkeleton's passes over one table, in order; those that can fail set the error.
+class QSMSkeletonBuilder
 {
-  out = QSMSkeleton{};
-  const auto& cyl = table.Cylinders;
-  const int n = static_cast<int>(cyl.size());
-  if (n == 0)
+public:
+  QSMSkeletonBuilder(const QSMTable& table,
+    const QSMSkeletonOptions& options,
+    QSMSkeleton& out,
+    std::string& error)
+    : Table(table)
+    , Cyl(table.Cylinders)
+    , N(static_cast<int>(table.Cylinders.size()))
+    , Options(options)
+    , Out(out)
+    , Error(error)
   {
-    error = table.FileName + ": no cylinders";
+  }
+
+  bool Run();
+
+private:
+  bool LinkParents();
+  bool OrderCylinders();
+  void ReportCycle();
+  void ChooseContinuations();
+  void CollectBranches();
+  bool SetJointsAndWidths();
+  void AttachToParent(BranchWork& w);
+  void SimplifyBranch(BranchWork& w) const;
+  void OrderOutput();
+  void EmitBranches();
+  void EmitBranchBones(const BranchWork& w, const SkeletonBranch& sb);
+  void AddFigures();
+
+  const QSMTable& Table;
+  const std::vector<QSMCylinder>& Cyl;
+  const int N;
+  const QSMSkeletonOptions& Options;
+  QSMSkeleton& Out;
+  std::string& Error;
+
+  // Per cylinder (table order).
+  std::vector<int> Parent;
+  std::vector<int> ChildStart, Children; ///< CSR
+  std::vector<int> Next;                 ///< the child its branch continues into, or -1
+  std::vector<int> Roots;
+  std::vector<int> Order; ///< breadth-first from the roots, parents first
+  // Per branch (work order, parents first).
+  std::vector<BranchWork> Works;
+  std::vector<std::vector<int>> BranchChildren; ///< sorted along the parent
+  std::vector<int> Stems;                       ///< one per tree, in file order
+  std::vector<int> OutOrder, OutIndex, OutTree; ///< depth-first output order
+  double Coincident = 0.0;                      ///< joints closer than this are one
+};
+
+bool QSMSkeletonBuilder::Run()
+{
+  Out = QSMSkeleton{};
+  if (N == 0)
+  {
+    Error = Table.FileName + ": no cylinders";
     return false;
   }
-
-  // Parent links by id.
-  std::vector<std::pair<long long, int>> ids(static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i)
+  if (!LinkParents() || !OrderCylinders())
   {
-    ids[i] = { cyl[i].Id, i };
+    return false;
+  }
+  ChooseContinuations();
+  CollectBranches();
+  if (!SetJointsAndWidths())
+  {
+    return false;
+  }
+  // Attach points and simplification, parents first.
+  for (BranchWork& w : Works)
+  {
+    if (w.Parent >= 0)
+    {
+      AttachToParent(w);
+    }
+    else
+    {
+      w.AttachPoint = w.Joints[0];
+      w.RootWidth = w.Widths[0];
+    }
+    SimplifyBranch(w);
+  }
+  OrderOutput();
+  EmitBranches();
+  AddFigures();
+  return true;
+}
+
+/// Parent links by id; the roots. One root unless SeparateTrees.
+bool QSMSkeletonBuilder::LinkParents()
+{
+  std::vector<std::pair<long long, int>> ids(static_cast<std::size_t>(N));
+  for (int i = 0; i < N; ++i)
+  {
+    ids[i] = { Cyl[i].Id, i };
   }
   std::sort(ids.begin(), ids.end());
-  std::vector<int> parent(static_cast<std::size_t>(n), -1);
-  std::vector<int> roots;
-  for (int i = 0; i < n; ++i)
+  Parent.assign(static_cast<std::size_t>(N), -1);
+  for (int i = 0; i < N; ++i)
   {
-    if (cyl[i].Parent < 0)
+    if (Cyl[i].Parent < 0)
     {
-      roots.push_back(i);
+      Roots.push_back(i);
       continue;
     }
-    const auto it = std::lower_bound(ids.begin(), ids.end(), std::make_pair(cyl[i].Parent, -1));
-    if (it == ids.end() || it->first != cyl[i].Parent)
+    const auto it = std::lower_bound(ids.begin(), ids.end(), std::make_pair(Cyl[i].Parent, -1));
+    if (it == ids.end() || it->first != Cyl[i].Parent)
     {
-      error = Where(table, cyl[i]) + "parent " + std::to_string(cyl[i].Parent) + " does not exist";
+      Error = Where(Table, Cyl[i]) + "parent " + std::to_string(Cyl[i].Parent) + " does not exist";
       return false;
     }
     if (it->second == i)
     {
-      error = Where(table, cyl[i]) + "is its own parent";
+      Error = Where(Table, Cyl[i]) + "is its own parent";
       return false;
     }
-    parent[i] = it->second;
+    Parent[i] = it->second;
   }
-  if (roots.size() > 1 && !options.SeparateTrees)
+  if (Roots.size() > 1 && !Options.SeparateTrees)
   {
     std::ostringstream list;
-    for (std::size_t k = 0; k < std::min<std::size_t>(roots.size(), 4); ++k)
+    for (std::size_t k = 0; k < std::min<std::size_t>(Roots.size(), 4); ++k)
     {
-      list << (k ? ", " : "") << "cylinder " << cyl[roots[k]].Id << " (line " << cyl[roots[k]].Line
+      list << (k ? ", " : "") << "cylinder " << Cyl[Roots[k]].Id << " (line " << Cyl[Roots[k]].Line
            << ")";
     }
-    error = table.FileName + ": " + std::to_string(roots.size()) + " cylinders have no parent (" +
-      list.str() + (roots.size() > 4 ? ", ..." : "") +
+    Error = Table.FileName + ": " + std::to_string(Roots.size()) + " cylinders have no parent (" +
+      list.str() + (Roots.size() > 4 ? ", ..." : "") +
       "): one tree needs exactly one stem base; split the table into one tree per file, or "
       "keep them as separate trees (SeparateTrees, --separate-trees)";
     return false;
   }
+  return true;
+}
 
-  // Children (CSR), then the cylinders reachable from the root, parents first.
-  std::vector<int> childStart(static_cast<std::size_t>(n) + 1, 0),
-    children(static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i)
+/// Children (CSR), then the cylinders reachable from the roots, parents first; every
+/// cylinder must be reached.
+bool QSMSkeletonBuilder::OrderCylinders()
+{
+  ChildStart.assign(static_cast<std::size_t>(N) + 1, 0);
+  Children.assign(static_cast<std::size_t>(N), 0);
+  for (int i = 0; i < N; ++i)
   {
-    if (parent[i] >= 0)
+    if (Parent[i] >= 0)
     {
-      ++childStart[parent[i] + 1];
+      ++ChildStart[Parent[i] + 1];
     }
   }
-  std::partial_sum(childStart.begin(), childStart.end(), childStart.begin());
+  std::partial_sum(ChildStart.begin(), ChildStart.end(), ChildStart.begin());
+  std::vector<int> fill(ChildStart.begin(), ChildStart.end() - 1);
+  for (int i = 0; i < N; ++i)
   {
-    std::vector<int> fill(childStart.begin(), childStart.end() - 1);
-    for (int i = 0; i < n; ++i)
+    if (Parent[i] >= 0)
     {
-      if (parent[i] >= 0)
+      Children[fill[Parent[i]]++] = i;
+    }
+  }
+  Order.reserve(static_cast<std::size_t>(N));
+  if (!Roots.empty())
+  {
+    Order = Roots;
+    for (std::size_t k = 0; k < Order.size(); ++k)
+    {
+      for (int c = ChildStart[Order[k]]; c < ChildStart[Order[k] + 1]; ++c)
       {
-        children[fill[parent[i]]++] = i;
+        Order.push_back(Children[c]);
       }
     }
   }
-  std::vector<int> order;
-  order.reserve(static_cast<std::size_t>(n));
-  if (!roots.empty())
+  if (static_cast<int>(Order.size()) < N)
   {
-    order = roots;
-    for (std::size_t k = 0; k < order.size(); ++k)
-    {
-      for (int c = childStart[order[k]]; c < childStart[order[k] + 1]; ++c)
-      {
-        order.push_back(children[c]);
-      }
-    }
-  }
-  if (static_cast<int>(order.size()) < n)
-  {
-    // Unreached cylinders: their parent links run in a circle somewhere above them.
-    std::vector<char> reached(static_cast<std::size_t>(n), 0);
-    for (int i : order)
-    {
-      reached[i] = 1;
-    }
-    int i = 0;
-    while (reached[i])
-    {
-      ++i;
-    }
-    std::vector<int> seen(static_cast<std::size_t>(n), 0);
-    while (!seen[i])
-    {
-      seen[i] = 1;
-      i = parent[i];
-    }
-    std::ostringstream cycle;
-    int j = i;
-    int shown = 0;
-    do
-    {
-      cycle << (shown ? " -> " : "") << cyl[j].Id;
-      j = parent[j];
-    } while (j != i && ++shown < 8);
-    cycle << (j == i ? " -> " + std::to_string(cyl[i].Id) : " -> ...");
-    error = Where(table, cyl[i]) + "its parent links form a cycle (" + cycle.str() + ")" +
-      (roots.empty() ? "; no cylinder is the stem base" : "");
+    ReportCycle();
     return false;
   }
+  return true;
+}
 
-  // Growth length: a cylinder's length plus all its descendants'.
-  std::vector<double> growth(static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i)
+/// Unreached cylinders: their parent links run in a circle somewhere above them.
+void QSMSkeletonBuilder::ReportCycle()
+{
+  std::vector<char> reached(static_cast<std::size_t>(N), 0);
+  for (int i : Order)
   {
-    growth[i] = glm::distance(cyl[i].Start, cyl[i].End);
+    reached[i] = 1;
   }
-  for (int k = n - 1; k > 0; --k)
+  int i = 0;
+  while (reached[i])
   {
-    if (parent[order[k]] >= 0)
+    ++i;
+  }
+  std::vector<int> seen(static_cast<std::size_t>(N), 0);
+  while (!seen[i])
+  {
+    seen[i] = 1;
+    i = Parent[i];
+  }
+  std::ostringstream cycle;
+  int j = i;
+  int shown = 0;
+  do
+  {
+    cycle << (shown ? " -> " : "") << Cyl[j].Id;
+    j = Parent[j];
+  } while (j != i && ++shown < 8);
+  cycle << (j == i ? " -> " + std::to_string(Cyl[i].Id) : " -> ...");
+  Error = Where(Table, Cyl[i]) + "its parent links form a cycle (" + cycle.str() + ")" +
+    (Roots.empty() ? "; no cylinder is the stem base" : "");
+}
+
+/// The child each cylinder's branch continues into: the file's extension link, else the
+/// child of the same file branch with the longest growth (its length plus its descendants').
+void QSMSkeletonBuilder::ChooseContinuations()
+{
+  std::vector<double> growth(static_cast<std::size_t>(N));
+  for (int i = 0; i < N; ++i)
+  {
+    growth[i] = glm::distance(Cyl[i].Start, Cyl[i].End);
+  }
+  for (int k = N - 1; k > 0; --k)
+  {
+    if (Parent[Order[k]] >= 0)
     {
-      growth[parent[order[k]]] += growth[order[k]];
+      growth[Parent[Order[k]]] += growth[Order[k]];
     }
   }
-
-  // The child each cylinder's branch continues into (-1: the branch ends).
-  std::vector<int> next(static_cast<std::size_t>(n), -1);
-  for (int i = 0; i < n; ++i)
+  Next.assign(static_cast<std::size_t>(N), -1);
+  for (int i = 0; i < N; ++i)
   {
     int best = -1;
-    for (int c = childStart[i]; c < childStart[i + 1]; ++c)
+    for (int c = ChildStart[i]; c < ChildStart[i + 1]; ++c)
     {
-      const int child = children[c];
-      if (table.HasExtensions && cyl[i].Extension >= 0 && cyl[child].Id == cyl[i].Extension)
+      const int child = Children[c];
+      if (Table.HasExtensions && Cyl[i].Extension >= 0 && Cyl[child].Id == Cyl[i].Extension)
       {
         best = child;
         break;
       }
-      if (table.HasBranches && cyl[child].Branch != cyl[i].Branch)
+      if (Table.HasBranches && Cyl[child].Branch != Cyl[i].Branch)
       {
         continue;
       }
@@ -315,74 +402,79 @@ bool BuildQSMSkeleton(const QSMTable& table,
         best = child;
       }
     }
-    next[i] = best;
+    Next[i] = best;
   }
+}
 
-  // Branches, parents first (the order is breadth-first over the cylinders).
-  std::vector<BranchWork> works;
-  std::vector<int> cylinderBranch(static_cast<std::size_t>(n), -1),
-    cylinderPosition(static_cast<std::size_t>(n), -1);
-  for (const int start : order)
+/// Branches, parents first (the order is breadth-first over the cylinders).
+void QSMSkeletonBuilder::CollectBranches()
+{
+  std::vector<int> cylinderBranch(static_cast<std::size_t>(N), -1),
+    cylinderPosition(static_cast<std::size_t>(N), -1);
+  for (const int start : Order)
   {
     if (cylinderBranch[start] >= 0)
     {
       continue;
     }
     BranchWork w;
-    if (parent[start] >= 0)
+    if (Parent[start] >= 0)
     {
-      w.Parent = cylinderBranch[parent[start]];
-      w.ParentPosition = cylinderPosition[parent[start]];
-      w.Level = works[w.Parent].Level + 1;
+      w.Parent = cylinderBranch[Parent[start]];
+      w.ParentPosition = cylinderPosition[Parent[start]];
+      w.Level = Works[w.Parent].Level + 1;
     }
-    const int index = static_cast<int>(works.size());
-    for (int c = start; c >= 0; c = next[c])
+    const int index = static_cast<int>(Works.size());
+    for (int c = start; c >= 0; c = Next[c])
     {
       cylinderBranch[c] = index;
       cylinderPosition[c] = static_cast<int>(w.Cylinders.size());
       w.Cylinders.push_back(c);
     }
-    works.push_back(std::move(w));
+    Works.push_back(std::move(w));
   }
+}
 
-  // Joints and widths, recentred where float would lose the tree.
+/// Joints and widths, recentred where float would lose the tree. Branches without any
+/// radius get NaN widths, set from their parent in AttachToParent.
+bool QSMSkeletonBuilder::SetJointsAndWidths()
+{
   dvec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
-  for (const QSMCylinder& c : cyl)
+  for (const QSMCylinder& c : Cyl)
   {
     lo = glm::min(lo, glm::min(c.Start, c.End));
     hi = glm::max(hi, glm::max(c.Start, c.End));
   }
   const double diagonal = glm::distance(lo, hi);
-  const bool recenter = options.Recenter == QSMRecenter::Always ||
-    (options.Recenter == QSMRecenter::Automatic && glm::length(0.5 * (lo + hi)) > 100.0 * diagonal);
-  out.Origin = recenter ? cyl[roots.front()].Start : dvec3(0.0);
+  const bool recenter = Options.Recenter == QSMRecenter::Always ||
+    (Options.Recenter == QSMRecenter::Automatic && glm::length(0.5 * (lo + hi)) > 100.0 * diagonal);
+  Out.Origin = recenter ? Cyl[Roots.front()].Start : dvec3(0.0);
   if (recenter)
   {
     std::ostringstream s;
     s.precision(12);
-    s << table.FileName << ": coordinates shifted by (" << -out.Origin.x << ", " << -out.Origin.y
-      << ", " << -out.Origin.z << ") to put the stem base at the origin (QSMOrigin keeps it)";
-    out.Warnings.push_back(s.str());
+    s << Table.FileName << ": coordinates shifted by (" << -Out.Origin.x << ", " << -Out.Origin.y
+      << ", " << -Out.Origin.z << ") to put the stem base at the origin (QSMOrigin keeps it)";
+    Out.Warnings.push_back(s.str());
   }
-  const double coincident = 1e-9 * std::max(diagonal, std::numeric_limits<double>::min());
+  Coincident = 1e-9 * std::max(diagonal, std::numeric_limits<double>::min());
   std::size_t expression1Branches = 0;
-  for (std::size_t b = 0; b < works.size(); ++b)
+  for (BranchWork& w : Works)
   {
-    BranchWork& w = works[b];
     const std::size_t m = w.Cylinders.size();
     std::vector<double> radii(m);
     for (std::size_t k = 0; k < m; ++k)
     {
-      radii[k] = cyl[w.Cylinders[k]].Radius;
+      radii[k] = Cyl[w.Cylinders[k]].Radius;
     }
     const bool measured = FillRadii(radii);
     w.Joints.resize(m + 1);
     w.Widths.resize(m + 1);
-    w.Joints[0] = cyl[w.Cylinders[0]].Start - out.Origin;
-    w.Joints[m] = cyl[w.Cylinders[m - 1]].End - out.Origin;
+    w.Joints[0] = Cyl[w.Cylinders[0]].Start - Out.Origin;
+    w.Joints[m] = Cyl[w.Cylinders[m - 1]].End - Out.Origin;
     for (std::size_t k = 1; k < m; ++k)
     {
-      w.Joints[k] = 0.5 * (cyl[w.Cylinders[k - 1]].End + cyl[w.Cylinders[k]].Start) - out.Origin;
+      w.Joints[k] = 0.5 * (Cyl[w.Cylinders[k - 1]].End + Cyl[w.Cylinders[k]].Start) - Out.Origin;
     }
     if (measured)
     {
@@ -395,10 +487,9 @@ bool BuildQSMSkeleton(const QSMTable& table,
     }
     else if (w.Parent < 0)
     {
-      error = Where(table, cyl[w.Cylinders[0]]) + "no cylinder of the stem has a radius";
+      Error = Where(Table, Cyl[w.Cylinders[0]]) + "no cylinder of the stem has a radius";
       return false;
     }
-    // Widths without a radius are set once the parent's attach width is known (below).
     w.Kept.clear();
     if (!measured)
     {
@@ -408,175 +499,178 @@ bool BuildQSMSkeleton(const QSMTable& table,
   }
   if (expression1Branches > 0)
   {
-    out.Warnings.push_back(table.FileName + ": " + std::to_string(expression1Branches) +
+    Out.Warnings.push_back(Table.FileName + ": " + std::to_string(expression1Branches) +
       " branch(es) without any radius take Expression 1 from their parent's width");
   }
+  return true;
+}
 
-  // Attach points and simplification, parents first.
-  for (std::size_t b = 0; b < works.size(); ++b)
+/// Where `w` leaves its (already simplified) parent, its root width there, and Expression 1
+/// widths where it has no radius.
+void QSMSkeletonBuilder::AttachToParent(BranchWork& w)
+{
+  BranchWork& p = Works[w.Parent];
+  // The parent cylinder's axis, then the simplified bone that covers it.
+  double t;
+  dvec3 onAxis;
+  ClosestOnSegment(
+    w.Joints[0], p.Joints[w.ParentPosition], p.Joints[w.ParentPosition + 1], t, onAxis);
+  const auto bone = std::upper_bound(p.Kept.begin(), p.Kept.end(), w.ParentPosition);
+  w.AttachBone = std::clamp(static_cast<int>(bone - p.Kept.begin()) - 1,
+    0,
+    std::max(0, static_cast<int>(p.Kept.size()) - 2));
+  const int a = p.Kept[w.AttachBone];
+  const int e = p.Kept[std::min<std::size_t>(w.AttachBone + 1, p.Kept.size() - 1)];
+  ClosestOnSegment(onAxis, p.Joints[a], p.Joints[e], w.AttachT, w.AttachPoint);
+  w.RootWidth = p.Widths[a] * (1.0 - w.AttachT) + p.Widths[e] * w.AttachT;
+  w.AttachArc = p.KeptArc[w.AttachBone] * (1.0 - w.AttachT) +
+    p.KeptArc[std::min<std::size_t>(w.AttachBone + 1, p.KeptArc.size() - 1)] * w.AttachT;
+  if (std::isnan(w.Widths[0]))
   {
-    BranchWork& w = works[b];
-    if (w.Parent >= 0)
+    double length = 0.0;
+    for (std::size_t k = 1; k < w.Joints.size(); ++k)
     {
-      BranchWork& p = works[w.Parent];
-      // The parent cylinder's axis, then the simplified bone that covers it.
-      double t;
-      dvec3 onAxis;
-      ClosestOnSegment(
-        w.Joints[0], p.Joints[w.ParentPosition], p.Joints[w.ParentPosition + 1], t, onAxis);
-      const auto bone = std::upper_bound(p.Kept.begin(), p.Kept.end(), w.ParentPosition);
-      w.AttachBone = std::clamp(static_cast<int>(bone - p.Kept.begin()) - 1,
-        0,
-        std::max(0, static_cast<int>(p.Kept.size()) - 2));
-      const int a = p.Kept[w.AttachBone];
-      const int e = p.Kept[std::min<std::size_t>(w.AttachBone + 1, p.Kept.size() - 1)];
-      ClosestOnSegment(onAxis, p.Joints[a], p.Joints[e], w.AttachT, w.AttachPoint);
-      w.RootWidth = p.Widths[a] * (1.0 - w.AttachT) + p.Widths[e] * w.AttachT;
-      w.AttachArc = p.KeptArc[w.AttachBone] * (1.0 - w.AttachT) +
-        p.KeptArc[std::min<std::size_t>(w.AttachBone + 1, p.KeptArc.size() - 1)] * w.AttachT;
-      if (std::isnan(w.Widths[0]))
-      {
-        double length = 0.0;
-        for (std::size_t k = 1; k < w.Joints.size(); ++k)
-        {
-          length += glm::distance(w.Joints[k - 1], w.Joints[k]);
-        }
-        double arc = 0.0;
-        for (std::size_t k = 0; k < w.Joints.size(); ++k)
-        {
-          arc += k ? glm::distance(w.Joints[k - 1], w.Joints[k]) : 0.0;
-          w.Widths[k] = Expression1Width(length > 0.0 ? arc / length : 0.0, w.RootWidth);
-        }
-      }
+      length += glm::distance(w.Joints[k - 1], w.Joints[k]);
     }
-    else
+    double arc = 0.0;
+    for (std::size_t k = 0; k < w.Joints.size(); ++k)
     {
-      w.AttachPoint = w.Joints[0];
-      w.RootWidth = w.Widths[0];
-    }
-
-    // Coincident joints go first (the tip stays); then the collinear runs.
-    std::vector<int> distinct{ 0 };
-    for (int j = 1; j < static_cast<int>(w.Joints.size()); ++j)
-    {
-      if (glm::distance(w.Joints[j], w.Joints[distinct.back()]) > coincident)
-      {
-        distinct.push_back(j);
-      }
-      else if (j == static_cast<int>(w.Joints.size()) - 1 && distinct.size() > 1)
-      {
-        distinct.back() = j;
-      }
-    }
-    if (options.Simplify && distinct.size() > 2)
-    {
-      std::vector<dvec3> joints;
-      std::vector<double> widths;
-      for (int j : distinct)
-      {
-        joints.push_back(w.Joints[j]);
-        widths.push_back(w.Widths[j]);
-      }
-      for (int k :
-        SimplifyJoints(joints, widths, options.Tolerance, options.MaxBoneLength, coincident))
-      {
-        w.Kept.push_back(distinct[k]);
-      }
-    }
-    else
-    {
-      w.Kept = distinct;
-    }
-    w.KeptArc.assign(w.Kept.size(), 0.0);
-    for (std::size_t k = 1; k < w.Kept.size(); ++k)
-    {
-      w.KeptArc[k] = w.KeptArc[k - 1] + glm::distance(w.Joints[w.Kept[k - 1]], w.Joints[w.Kept[k]]);
+      arc += k ? glm::distance(w.Joints[k - 1], w.Joints[k]) : 0.0;
+      w.Widths[k] = Expression1Width(length > 0.0 ? arc / length : 0.0, w.RootWidth);
     }
   }
+}
 
-  // Depth-first output order, children along their parent.
-  std::vector<std::vector<int>> branchChildren(works.size());
-  std::vector<int> stems; // one per tree, in file order
-  for (std::size_t b = 0; b < works.size(); ++b)
+/// The joints `w` keeps, and their arcs: coincident joints go first (the tip stays); then,
+/// with Simplify, the collinear runs.
+void QSMSkeletonBuilder::SimplifyBranch(BranchWork& w) const
+{
+  std::vector<int> distinct{ 0 };
+  for (int j = 1; j < static_cast<int>(w.Joints.size()); ++j)
   {
-    if (works[b].Parent < 0)
+    if (glm::distance(w.Joints[j], w.Joints[distinct.back()]) > Coincident)
     {
-      stems.push_back(static_cast<int>(b));
+      distinct.push_back(j);
+    }
+    else if (j == static_cast<int>(w.Joints.size()) - 1 && distinct.size() > 1)
+    {
+      distinct.back() = j;
+    }
+  }
+  if (Options.Simplify && distinct.size() > 2)
+  {
+    std::vector<dvec3> joints;
+    std::vector<double> widths;
+    for (int j : distinct)
+    {
+      joints.push_back(w.Joints[j]);
+      widths.push_back(w.Widths[j]);
+    }
+    for (int k :
+      SimplifyJoints(joints, widths, Options.Tolerance, Options.MaxBoneLength, Coincident))
+    {
+      w.Kept.push_back(distinct[k]);
+    }
+  }
+  else
+  {
+    w.Kept = distinct;
+  }
+  w.KeptArc.assign(w.Kept.size(), 0.0);
+  for (std::size_t k = 1; k < w.Kept.size(); ++k)
+  {
+    w.KeptArc[k] = w.KeptArc[k - 1] + glm::distance(w.Joints[w.Kept[k - 1]], w.Joints[w.Kept[k]]);
+  }
+}
+
+/// Depth-first output order, children along their parent.
+void QSMSkeletonBuilder::OrderOutput()
+{
+  BranchChildren.assign(Works.size(), {});
+  for (std::size_t b = 0; b < Works.size(); ++b)
+  {
+    if (Works[b].Parent < 0)
+    {
+      Stems.push_back(static_cast<int>(b));
     }
     else
     {
-      branchChildren[works[b].Parent].push_back(static_cast<int>(b));
+      BranchChildren[Works[b].Parent].push_back(static_cast<int>(b));
     }
   }
-  for (auto& list : branchChildren)
+  for (auto& list : BranchChildren)
   {
     std::sort(list.begin(),
       list.end(),
-      [&works](int a, int b)
+      [this](int a, int b)
       {
-        return works[a].AttachArc != works[b].AttachArc ? works[a].AttachArc < works[b].AttachArc
+        return Works[a].AttachArc != Works[b].AttachArc ? Works[a].AttachArc < Works[b].AttachArc
                                                         : a < b;
       });
   }
-  std::vector<int> outOrder, outIndex(works.size(), -1), outTree;
-  for (std::size_t tree = 0; tree < stems.size(); ++tree)
+  OutIndex.assign(Works.size(), -1);
+  for (std::size_t tree = 0; tree < Stems.size(); ++tree)
   {
-    for (std::vector<int> stack{ stems[tree] }; !stack.empty();)
+    for (std::vector<int> stack{ Stems[tree] }; !stack.empty();)
     {
       const int b = stack.back();
       stack.pop_back();
-      outIndex[b] = static_cast<int>(outOrder.size());
-      outOrder.push_back(b);
-      outTree.push_back(static_cast<int>(tree));
-      stack.insert(stack.end(), branchChildren[b].rbegin(), branchChildren[b].rend());
+      OutIndex[b] = static_cast<int>(OutOrder.size());
+      OutOrder.push_back(b);
+      OutTree.push_back(static_cast<int>(tree));
+      stack.insert(stack.end(), BranchChildren[b].rbegin(), BranchChildren[b].rend());
     }
   }
-  out.Skeleton.NumTrees = static_cast<int>(stems.size());
+  Out.Skeleton.NumTrees = static_cast<int>(Stems.size());
+}
 
-  // File branch ids name the branches where they are unique.
+/// The skeleton's branches and bones in output order, with their file ids and names (file
+/// branch ids name the branches where they are unique), and the levels.
+void QSMSkeletonBuilder::EmitBranches()
+{
   std::vector<long long> fileIds;
-  for (const BranchWork& w : works)
+  for (const BranchWork& w : Works)
   {
-    fileIds.push_back(cyl[w.Cylinders[0]].Branch);
+    fileIds.push_back(Cyl[w.Cylinders[0]].Branch);
   }
   std::vector<long long> sortedIds = fileIds;
   std::sort(sortedIds.begin(), sortedIds.end());
 
-  Skeleton& skeleton = out.Skeleton;
-  skeleton.Branches.resize(works.size());
-  out.BranchFileId.resize(works.size());
-  out.BranchFileOrder.resize(works.size());
-  out.BranchFirstCylinderId.resize(works.size());
-  out.CylinderBone.assign(static_cast<std::size_t>(n), -1);
+  Skeleton& skeleton = Out.Skeleton;
+  skeleton.Branches.resize(Works.size());
+  Out.BranchFileId.resize(Works.size());
+  Out.BranchFileOrder.resize(Works.size());
+  Out.BranchFirstCylinderId.resize(Works.size());
+  Out.CylinderBone.assign(static_cast<std::size_t>(N), -1);
   std::size_t orderDisagreements = 0;
   int maxLevel = 0;
-  for (std::size_t o = 0; o < outOrder.size(); ++o)
+  for (std::size_t o = 0; o < OutOrder.size(); ++o)
   {
-    const int b = outOrder[o];
-    const BranchWork& w = works[b];
+    const int b = OutOrder[o];
+    const BranchWork& w = Works[b];
     SkeletonBranch& sb = skeleton.Branches[o];
-    const QSMCylinder& first = cyl[w.Cylinders[0]];
+    const QSMCylinder& first = Cyl[w.Cylinders[0]];
     const long long fileId = fileIds[b];
-    const bool unique = table.HasBranches &&
+    const bool unique = Table.HasBranches &&
       std::upper_bound(sortedIds.begin(), sortedIds.end(), fileId) -
           std::lower_bound(sortedIds.begin(), sortedIds.end(), fileId) ==
         1;
     sb.Name = w.Parent < 0
-      ? (stems.size() > 1 ? "Stem" + std::to_string(outTree[o] + 1) : std::string("Stem"))
+      ? (Stems.size() > 1 ? "Stem" + std::to_string(OutTree[o] + 1) : std::string("Stem"))
       : unique ? "Branch" + std::to_string(fileId)
                : "Branch" + std::to_string(o) + "@" + std::to_string(first.Id);
-    sb.Tree = outTree[o];
+    sb.Tree = OutTree[o];
     sb.Level = w.Level;
     maxLevel = std::max(maxLevel, w.Level);
-    sb.Parent = w.Parent < 0 ? -1 : outIndex[w.Parent];
+    sb.Parent = w.Parent < 0 ? -1 : OutIndex[w.Parent];
     sb.InputIndex = b;
     sb.AttachPoint = w.AttachPoint;
     sb.RootWidth = w.RootWidth;
     sb.RootDistance = glm::distance(w.Joints[0], w.AttachPoint);
     sb.Normal = glm::normalize(first.End - first.Start);
-    for (int c : branchChildren[b])
+    for (int c : BranchChildren[b])
     {
-      sb.Children.push_back(outIndex[c]);
+      sb.Children.push_back(OutIndex[c]);
     }
     for (int k : w.Kept)
     {
@@ -591,64 +685,80 @@ bool BuildQSMSkeleton(const QSMTable& table,
       sb.AttachParameter = w.AttachT;
     }
     AppendBranchBones(skeleton, static_cast<int>(o));
-    // The cylinders between each bone's joints (a one-joint branch: all of them).
-    const std::size_t nj = sb.Joints.size();
-    for (int k = 0; k < sb.NumBones; ++k)
-    {
-      const std::size_t i0 = k, i1 = std::min<std::size_t>(k + 1, nj - 1);
-      const int from = w.Kept[i0];
-      const int to = nj > 1 ? w.Kept[i1] : static_cast<int>(w.Cylinders.size());
-      out.BoneFirstCylinderId.push_back(
-        cyl[w.Cylinders[std::min<std::size_t>(from, w.Cylinders.size() - 1)]].Id);
-      out.BoneCylinderCount.push_back(std::max(1, to - from));
-      for (int c = from; c < std::max(to, from + 1) && c < static_cast<int>(w.Cylinders.size());
-           ++c)
-      {
-        out.CylinderBone[w.Cylinders[c]] = sb.FirstBone + k;
-      }
-    }
-    // Cylinders before the first kept joint or after the last (coincident ones) join the ends.
-    for (std::size_t c = 0; c < w.Cylinders.size(); ++c)
-    {
-      if (out.CylinderBone[w.Cylinders[c]] < 0)
-      {
-        out.CylinderBone[w.Cylinders[c]] = sb.FirstBone + sb.NumBones - 1;
-      }
-    }
-    out.BranchFileId[o] = fileId;
-    out.BranchFileOrder[o] = first.BranchOrder;
-    out.BranchFirstCylinderId[o] = first.Id;
-    orderDisagreements += table.HasOrders && first.BranchOrder != w.Level ? 1 : 0;
+    EmitBranchBones(w, sb);
+    Out.BranchFileId[o] = fileId;
+    Out.BranchFileOrder[o] = first.BranchOrder;
+    Out.BranchFirstCylinderId[o] = first.Id;
+    orderDisagreements += Table.HasOrders && first.BranchOrder != w.Level ? 1 : 0;
   }
   skeleton.NumLevels = maxLevel + 1;
-  out.LevelNames.push_back("Stem");
+  Out.LevelNames.push_back("Stem");
   for (int l = 1; l <= maxLevel; ++l)
   {
-    out.LevelNames.push_back("Order" + std::to_string(l));
+    Out.LevelNames.push_back("Order" + std::to_string(l));
   }
   if (orderDisagreements > 0)
   {
-    out.Warnings.push_back(table.FileName + ": " + std::to_string(orderDisagreements) +
+    Out.Warnings.push_back(Table.FileName + ": " + std::to_string(orderDisagreements) +
       " branch(es) whose file branch order differs from their depth in the parent links (the "
       "depth is the level; QSMBranchOrder keeps the file's)");
   }
+}
 
-  // Figures.
-  out.NumberOfCylinders = static_cast<std::size_t>(n);
-  out.BranchesPerOrder.assign(static_cast<std::size_t>(maxLevel) + 1, 0);
-  for (const SkeletonBranch& sb : skeleton.Branches)
+/// The cylinders between each of `sb`'s bones' joints (a one-joint branch: all of them).
+void QSMSkeletonBuilder::EmitBranchBones(const BranchWork& w, const SkeletonBranch& sb)
+{
+  const std::size_t nj = sb.Joints.size();
+  for (int k = 0; k < sb.NumBones; ++k)
   {
-    ++out.BranchesPerOrder[sb.Level];
+    const std::size_t i0 = k, i1 = std::min<std::size_t>(k + 1, nj - 1);
+    const int from = w.Kept[i0];
+    const int to = nj > 1 ? w.Kept[i1] : static_cast<int>(w.Cylinders.size());
+    Out.BoneFirstCylinderId.push_back(
+      Cyl[w.Cylinders[std::min<std::size_t>(from, w.Cylinders.size() - 1)]].Id);
+    Out.BoneCylinderCount.push_back(std::max(1, to - from));
+    for (int c = from; c < std::max(to, from + 1) && c < static_cast<int>(w.Cylinders.size()); ++c)
+    {
+      Out.CylinderBone[w.Cylinders[c]] = sb.FirstBone + k;
+    }
   }
-  for (const QSMCylinder& c : cyl)
+  // Cylinders before the first kept joint or after the last (coincident ones) join the ends.
+  for (std::size_t c = 0; c < w.Cylinders.size(); ++c)
+  {
+    if (Out.CylinderBone[w.Cylinders[c]] < 0)
+    {
+      Out.CylinderBone[w.Cylinders[c]] = sb.FirstBone + sb.NumBones - 1;
+    }
+  }
+}
+
+/// Figures of the table, and its reader's warnings first.
+void QSMSkeletonBuilder::AddFigures()
+{
+  Out.NumberOfCylinders = static_cast<std::size_t>(N);
+  Out.BranchesPerOrder.assign(static_cast<std::size_t>(Out.Skeleton.NumLevels), 0);
+  for (const SkeletonBranch& sb : Out.Skeleton.Branches)
+  {
+    ++Out.BranchesPerOrder[sb.Level];
+  }
+  for (const QSMCylinder& c : Cyl)
   {
     const double length = glm::distance(c.Start, c.End);
-    out.TotalLength += length;
-    out.CylinderVolume += std::isnan(c.Radius) ? 0.0 : M_PI * c.Radius * c.Radius * length;
-    out.NumberOfAddedCylinders += c.Added ? 1 : 0;
+    Out.TotalLength += length;
+    Out.CylinderVolume += std::isnan(c.Radius) ? 0.0 : M_PI * c.Radius * c.Radius * length;
+    Out.NumberOfAddedCylinders += c.Added ? 1 : 0;
   }
-  out.Warnings.insert(out.Warnings.begin(), table.Warnings.begin(), table.Warnings.end());
-  return true;
+  Out.Warnings.insert(Out.Warnings.begin(), Table.Warnings.begin(), Table.Warnings.end());
+}
+
+} // namespace
+
+bool BuildQSMSkeleton(const QSMTable& table,
+  const QSMSkeletonOptions& options,
+  QSMSkeleton& out,
+  std::string& error)
+{
+  return QSMSkeletonBuilder(table, options, out, error).Run();
 }
 
 } // namespace treeremodel

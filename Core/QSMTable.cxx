@@ -277,6 +277,353 @@ bool ApplyColumnNames(const std::string& spec,
   return true;
 }
 
+/// How a table's rows read: the delimiter, the header, and the column of each role.
+struct TableLayout
+{
+  char Delimiter = 0; ///< 0: runs of blanks
+  bool HasHeader = false;
+  std::vector<std::string> Header; ///< normalised names
+  std::size_t NumColumns = 0;
+  std::array<int, NumberOfRoles> Columns; ///< -1: none
+  QSMFormat Format = QSMFormat::Named;
+  bool RowIds = false;  ///< TreeQSM without an id column: the row is the id
+  bool HasEnd = false;  ///< end points, else axis and length
+  std::size_t Line = 0; ///< the first line's number
+};
+
+/// The delimiter and the header from the first content line.
+void ReadFirstLine(const Line& first, TableLayout& layout)
+{
+  const std::string firstText(first.Begin, first.End);
+  layout.Line = first.Number;
+  layout.Delimiter = firstText.find(',') != std::string::npos ? ','
+    : firstText.find(';') != std::string::npos                ? ';'
+    : firstText.find('\t') != std::string::npos               ? '\t'
+                                                              : 0;
+  std::vector<Field> fields;
+  Split(first.Begin, first.End, layout.Delimiter, fields);
+  for (const Field& f : fields)
+  {
+    double v;
+    layout.HasHeader = layout.HasHeader || (!ParseNumber(f, v) && !IsMissing(f));
+  }
+  if (layout.HasHeader)
+  {
+    for (const Field& f : fields)
+    {
+      layout.Header.push_back(Normalise(f.Text()));
+    }
+  }
+  layout.NumColumns = fields.size();
+}
+
+/// Columns from the header's names (and the format they suggest), or TreeQSM's fixed layout
+/// for a table of ten or more unnamed columns.
+void AssignColumns(TableLayout& layout)
+{
+  auto& columns = layout.Columns;
+  const auto& header = layout.Header;
+  columns.fill(-1);
+  layout.Format = QSMFormat::Named;
+  if (layout.HasHeader)
+  {
+    const auto& aliases = QSMColumnAliases();
+    for (int r = 0; r < NumberOfRoles; ++r)
+    {
+      for (const std::string& alias : aliases[r])
+      {
+        const auto it = std::find(header.begin(), header.end(), alias);
+        if (columns[r] < 0 && it != header.end())
+        {
+          columns[r] = static_cast<int>(it - header.begin());
+        }
+      }
+    }
+    const auto has = [&header](const char* n)
+    { return std::find(header.begin(), header.end(), n) != header.end(); };
+    layout.Format = has("cylid") && has("parentid")     ? QSMFormat::ARchi
+      : has("id") && (has("parentid") || has("parent")) ? QSMFormat::SimpleForest
+                                                        : QSMFormat::Named;
+  }
+  else if (layout.NumColumns >= 10)
+  {
+    layout.Format = QSMFormat::TreeQSMText;
+    // TreeQSM 2.0 writes 14 columns (position in branch, then added); 2.4 puts mad and
+    // SurfCov between them and UnmodRadius after (17).
+    const int treeQSM[] = { Radius,
+      Length,
+      StartX,
+      StartY,
+      StartZ,
+      AxisX,
+      AxisY,
+      AxisZ,
+      Parent,
+      Extension,
+      Branch,
+      BranchOrder };
+    for (int c = 0; c < static_cast<int>(std::min<std::size_t>(layout.NumColumns, 12)); ++c)
+    {
+      columns[treeQSM[c]] = c;
+    }
+    if (layout.NumColumns >= 14)
+    {
+      columns[Added] = layout.NumColumns >= 16 ? 15 : 13;
+    }
+  }
+}
+
+/// The format asked for must be the one found; the column names given replace the found.
+bool ApplyReadOptions(const QSMReadOptions& options,
+  const std::string& fileName,
+  TableLayout& layout,
+  std::string& error)
+{
+  if (options.Format != QSMFormat::Automatic && options.Format != QSMFormat::Named &&
+    options.Format != layout.Format)
+  {
+    error = fileName + ":" + std::to_string(layout.Line) + ": not a " +
+      QSMFormatName(options.Format) + " table (" +
+      (layout.HasHeader ? "its header reads as " + std::string(QSMFormatName(layout.Format))
+                        : std::string("no header")) +
+      ")";
+    return false;
+  }
+  if (!options.Columns.empty())
+  {
+    if (!ApplyColumnNames(options.Columns, layout.Header, layout.Columns, error))
+    {
+      error = Where(fileName, layout.Line) + error;
+      return false;
+    }
+    if (layout.Format != QSMFormat::TreeQSMText || layout.HasHeader)
+    {
+      layout.Format = layout.HasHeader ? layout.Format : QSMFormat::Named;
+    }
+  }
+  return true;
+}
+
+/// The minimum: id (TreeQSM: the row), parent, radius, start, and end or axis + length; and
+/// no column past the table's.
+bool CheckColumns(const std::string& fileName, TableLayout& layout, std::string& error)
+{
+  const auto& columns = layout.Columns;
+  layout.RowIds = layout.Format == QSMFormat::TreeQSMText && columns[Id] < 0;
+  layout.HasEnd = columns[EndX] >= 0 && columns[EndY] >= 0 && columns[EndZ] >= 0;
+  const bool hasAxis =
+    columns[AxisX] >= 0 && columns[AxisY] >= 0 && columns[AxisZ] >= 0 && columns[Length] >= 0;
+  std::string missing;
+  for (const int r : { Id, Parent, Radius, StartX, StartY, StartZ })
+  {
+    if (columns[r] < 0 && !(r == Id && layout.RowIds))
+    {
+      missing += std::string(missing.empty() ? "" : ", ") + RoleNames[r];
+    }
+  }
+  if (!layout.HasEnd && !hasAxis)
+  {
+    missing +=
+      std::string(missing.empty() ? "" : ", ") + "endX/endY/endZ (or axisX/Y/Z and length)";
+  }
+  if (!missing.empty())
+  {
+    error = Where(fileName, layout.Line) + "no " + missing + " column" +
+      (layout.HasHeader ? " in the header" : "") +
+      " (name the columns, e.g. id=ID,parent=parentID,radius=r,...)";
+    return false;
+  }
+  for (int c : columns)
+  {
+    if (c >= static_cast<int>(layout.NumColumns))
+    {
+      error = Where(fileName, layout.Line) + "column " + std::to_string(c + 1) +
+        " named, but the table has " + std::to_string(layout.NumColumns) + " columns";
+      return false;
+    }
+  }
+  return true;
+}
+
+using RowValues = std::array<double, NumberOfRoles>;
+
+/// A row's value per role (NaN where missing or without a column).
+bool ReadRowValues(const Line& line,
+  const std::string& fileName,
+  const TableLayout& layout,
+  std::vector<Field>& fields,
+  RowValues& value,
+  std::string& error)
+{
+  Split(line.Begin, line.End, layout.Delimiter, fields);
+  if (fields.size() != layout.NumColumns)
+  {
+    error = Where(fileName, line.Number) + std::to_string(fields.size()) + " fields, expected " +
+      std::to_string(layout.NumColumns) + " (as on line " + std::to_string(layout.Line) + ")";
+    return false;
+  }
+  for (int r = 0; r < NumberOfRoles; ++r)
+  {
+    const int column = layout.Columns[r];
+    value[r] = std::numeric_limits<double>::quiet_NaN();
+    if (column >= 0 && !ParseNumber(fields[column], value[r]))
+    {
+      error = Where(fileName, line.Number) + RoleNames[r] + " '" + fields[column].Text() +
+        "' is not a number";
+      return false;
+    }
+  }
+  return true;
+}
+
+/// The cylinder's integer fields: id (or its row), parent, branch, order, extension.
+bool ReadRowLinks(const RowValues& value,
+  std::size_t row,
+  const std::string& fileName,
+  const Line& line,
+  const TableLayout& layout,
+  QSMCylinder& c,
+  std::string& error)
+{
+  const auto integral = [&](int r, long long missingValue, long long& out) -> bool
+  {
+    const double v = value[r];
+    if (std::isnan(v))
+    {
+      out = missingValue;
+      return true;
+    }
+    if (v != std::floor(v) || std::fabs(v) > 9.007199254740992e15)
+    {
+      error = Where(fileName, line.Number) + RoleNames[r] + " " + Num(v) + " is not an integer";
+      return false;
+    }
+    out = static_cast<long long>(v);
+    return true;
+  };
+  if (layout.RowIds)
+  {
+    c.Id = static_cast<long long>(row);
+  }
+  else if (std::isnan(value[Id]))
+  {
+    error = Where(fileName, line.Number) + "the cylinder has no id";
+    return false;
+  }
+  long long order = -1;
+  if (!(layout.RowIds || integral(Id, 0, c.Id)) || !integral(Parent, -1, c.Parent) ||
+    !integral(Branch, -1, c.Branch) || !integral(BranchOrder, -1, order) ||
+    !integral(Extension, -1, c.Extension))
+  {
+    return false;
+  }
+  c.BranchOrder = static_cast<int>(std::max<long long>(-1, std::min<long long>(order, 1 << 20)));
+  return true;
+}
+
+/// The cylinder's start, end and radius: finite, within what float holds, of some length.
+bool ReadRowGeometry(const RowValues& value,
+  const std::string& cylinder,
+  const TableLayout& layout,
+  QSMCylinder& c,
+  std::string& error)
+{
+  // The mesh and the GPU work in float: far past any tree, values stop being numbers there.
+  for (int r = StartX; r <= Radius; ++r)
+  {
+    if (std::isfinite(value[r]) && std::fabs(value[r]) > MaxMagnitude)
+    {
+      error =
+        cylinder + RoleNames[r] + " " + Num(value[r]) + " is beyond the +-1e30 a table may hold";
+      return false;
+    }
+  }
+  c.Start = glm::dvec3(value[StartX], value[StartY], value[StartZ]);
+  if (!std::isfinite(c.Start.x) || !std::isfinite(c.Start.y) || !std::isfinite(c.Start.z))
+  {
+    error = cylinder + "start is not a finite point";
+    return false;
+  }
+  const double length = value[Length];
+  if (layout.Columns[Length] >= 0 && !(std::isfinite(length) && length > 0.0) &&
+    !(layout.HasEnd && std::isnan(length)))
+  {
+    error = cylinder + "length " + Num(length) + " (must be positive and finite)";
+    return false;
+  }
+  if (layout.HasEnd)
+  {
+    c.End = glm::dvec3(value[EndX], value[EndY], value[EndZ]);
+  }
+  else
+  {
+    const glm::dvec3 axis(value[AxisX], value[AxisY], value[AxisZ]);
+    const double norm = glm::length(axis);
+    if (!std::isfinite(norm) || norm == 0.0)
+    {
+      error = cylinder + "axis is not a finite, non-zero direction";
+      return false;
+    }
+    c.End = c.Start + axis * (length / norm);
+  }
+  if (!std::isfinite(c.End.x) || !std::isfinite(c.End.y) || !std::isfinite(c.End.z))
+  {
+    error = cylinder + "end is not a finite point";
+    return false;
+  }
+  const double span = glm::distance(c.Start, c.End);
+  if (!(span > 0.0) || !std::isfinite(span))
+  {
+    error = cylinder + "zero length (start and end coincide)";
+    return false;
+  }
+  c.Radius = value[Radius];
+  if (!std::isnan(c.Radius) && !(std::isfinite(c.Radius) && c.Radius > 0.0))
+  {
+    error = cylinder + "radius " + Num(c.Radius) + " (must be positive and finite)";
+    return false;
+  }
+  return true;
+}
+
+/// Ids are unique; the "none" link is -1, or 0 where no cylinder is 0 (aRchi and TreeQSM
+/// count from 1).
+bool ResolveIds(QSMTable& table, std::string& error)
+{
+  std::vector<std::pair<long long, std::size_t>> ids(table.Cylinders.size());
+  for (std::size_t i = 0; i < ids.size(); ++i)
+  {
+    ids[i] = { table.Cylinders[i].Id, i };
+  }
+  std::sort(ids.begin(), ids.end());
+  for (std::size_t i = 1; i < ids.size(); ++i)
+  {
+    if (ids[i].first == ids[i - 1].first)
+    {
+      const QSMCylinder& c = table.Cylinders[ids[i].second];
+      error = Where(table.FileName, c.Line) + "cylinder " + std::to_string(c.Id) +
+        ": id already used on line " + std::to_string(table.Cylinders[ids[i - 1].second].Line);
+      return false;
+    }
+  }
+  const bool hasZero = !ids.empty() &&
+    std::binary_search(ids.begin(),
+      ids.end(),
+      std::pair<long long, std::size_t>(0, 0),
+      [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (QSMCylinder& c : table.Cylinders)
+  {
+    if (c.Parent == 0 && !hasZero)
+    {
+      c.Parent = -1;
+    }
+    if (c.Extension == 0 && !hasZero)
+    {
+      c.Extension = -1;
+    }
+  }
+  return true;
+}
 } // namespace
 
 const char* QSMFormatName(QSMFormat format)
@@ -317,266 +664,42 @@ bool ParseQSMBuffer(const char* data,
     error = fileName + ": empty file: no cylinders";
     return false;
   }
-
-  // Delimiter and header from the first line.
-  const Line& first = lines.front();
-  const std::string firstText(first.Begin, first.End);
-  const char delimiter = firstText.find(',') != std::string::npos ? ','
-    : firstText.find(';') != std::string::npos                    ? ';'
-    : firstText.find('\t') != std::string::npos                   ? '\t'
-                                                                  : 0;
-  std::vector<Field> fields;
-  Split(first.Begin, first.End, delimiter, fields);
-  bool hasHeader = false;
-  for (const Field& f : fields)
+  TableLayout layout;
+  ReadFirstLine(lines.front(), layout);
+  AssignColumns(layout);
+  if (!ApplyReadOptions(options, fileName, layout, error) || !CheckColumns(fileName, layout, error))
   {
-    double v;
-    hasHeader = hasHeader || (!ParseNumber(f, v) && !IsMissing(f));
-  }
-  std::vector<std::string> header;
-  if (hasHeader)
-  {
-    for (const Field& f : fields)
-    {
-      header.push_back(Normalise(f.Text()));
-    }
-  }
-  const std::size_t numColumns = fields.size();
-
-  std::array<int, NumberOfRoles> columns;
-  columns.fill(-1);
-  QSMFormat format = QSMFormat::Named;
-  if (hasHeader)
-  {
-    const auto& aliases = QSMColumnAliases();
-    for (int r = 0; r < NumberOfRoles; ++r)
-    {
-      for (const std::string& alias : aliases[r])
-      {
-        const auto it = std::find(header.begin(), header.end(), alias);
-        if (columns[r] < 0 && it != header.end())
-        {
-          columns[r] = static_cast<int>(it - header.begin());
-        }
-      }
-    }
-    const auto has = [&header](const char* n)
-    { return std::find(header.begin(), header.end(), n) != header.end(); };
-    format = has("cylid") && has("parentid")            ? QSMFormat::ARchi
-      : has("id") && (has("parentid") || has("parent")) ? QSMFormat::SimpleForest
-                                                        : QSMFormat::Named;
-  }
-  else if (numColumns >= 10)
-  {
-    format = QSMFormat::TreeQSMText;
-    // TreeQSM 2.0 writes 14 columns (position in branch, then added); 2.4 puts mad and
-    // SurfCov between them and UnmodRadius after (17).
-    const int treeQSM[] = { Radius,
-      Length,
-      StartX,
-      StartY,
-      StartZ,
-      AxisX,
-      AxisY,
-      AxisZ,
-      Parent,
-      Extension,
-      Branch,
-      BranchOrder };
-    for (int c = 0; c < static_cast<int>(std::min<std::size_t>(numColumns, 12)); ++c)
-    {
-      columns[treeQSM[c]] = c;
-    }
-    if (numColumns >= 14)
-    {
-      columns[Added] = numColumns >= 16 ? 15 : 13;
-    }
-  }
-  if (options.Format != QSMFormat::Automatic && options.Format != QSMFormat::Named &&
-    options.Format != format)
-  {
-    error = fileName + ":" + std::to_string(first.Number) + ": not a " +
-      QSMFormatName(options.Format) + " table (" +
-      (hasHeader ? "its header reads as " + std::string(QSMFormatName(format))
-                 : std::string("no header")) +
-      ")";
     return false;
   }
-  if (!options.Columns.empty())
-  {
-    if (!ApplyColumnNames(options.Columns, header, columns, error))
-    {
-      error = Where(fileName, first.Number) + error;
-      return false;
-    }
-    if (format != QSMFormat::TreeQSMText || hasHeader)
-    {
-      format = hasHeader ? format : QSMFormat::Named;
-    }
-  }
-  table.Format = format;
-
-  // The minimum: id (TreeQSM: the row), parent, radius, start, and end or axis + length.
-  const bool rowIds = format == QSMFormat::TreeQSMText && columns[Id] < 0;
-  const bool hasEnd = columns[EndX] >= 0 && columns[EndY] >= 0 && columns[EndZ] >= 0;
-  const bool hasAxis =
-    columns[AxisX] >= 0 && columns[AxisY] >= 0 && columns[AxisZ] >= 0 && columns[Length] >= 0;
-  std::string missing;
-  for (const int r : { Id, Parent, Radius, StartX, StartY, StartZ })
-  {
-    if (columns[r] < 0 && !(r == Id && rowIds))
-    {
-      missing += std::string(missing.empty() ? "" : ", ") + RoleNames[r];
-    }
-  }
-  if (!hasEnd && !hasAxis)
-  {
-    missing +=
-      std::string(missing.empty() ? "" : ", ") + "endX/endY/endZ (or axisX/Y/Z and length)";
-  }
-  if (!missing.empty())
-  {
-    error = Where(fileName, first.Number) + "no " + missing + " column" +
-      (hasHeader ? " in the header" : "") +
-      " (name the columns, e.g. id=ID,parent=parentID,radius=r,...)";
-    return false;
-  }
-  for (int c : columns)
-  {
-    if (c >= static_cast<int>(numColumns))
-    {
-      error = Where(fileName, first.Number) + "column " + std::to_string(c + 1) +
-        " named, but the table has " + std::to_string(numColumns) + " columns";
-      return false;
-    }
-  }
-  table.HasBranches = columns[Branch] >= 0;
-  table.HasOrders = columns[BranchOrder] >= 0;
-  table.HasExtensions = columns[Extension] >= 0;
+  table.Format = layout.Format;
+  table.HasBranches = layout.Columns[Branch] >= 0;
+  table.HasOrders = layout.Columns[BranchOrder] >= 0;
+  table.HasExtensions = layout.Columns[Extension] >= 0;
 
   // One cylinder a row.
-  const std::size_t firstRow = hasHeader ? 1 : 0;
+  const std::size_t firstRow = layout.HasHeader ? 1 : 0;
   table.Cylinders.reserve(lines.size() - firstRow);
-  std::array<double, NumberOfRoles> value;
+  std::vector<Field> fields;
+  RowValues value;
   for (std::size_t i = firstRow; i < lines.size(); ++i)
   {
     const Line& line = lines[i];
-    Split(line.Begin, line.End, delimiter, fields);
-    if (fields.size() != numColumns)
-    {
-      error = Where(fileName, line.Number) + std::to_string(fields.size()) + " fields, expected " +
-        std::to_string(numColumns) + " (as on line " + std::to_string(first.Number) + ")";
-      return false;
-    }
-    for (int r = 0; r < NumberOfRoles; ++r)
-    {
-      value[r] = std::numeric_limits<double>::quiet_NaN();
-      if (columns[r] >= 0 && !ParseNumber(fields[columns[r]], value[r]))
-      {
-        error = Where(fileName, line.Number) + RoleNames[r] + " '" + fields[columns[r]].Text() +
-          "' is not a number";
-        return false;
-      }
-    }
     QSMCylinder c;
     c.Line = line.Number;
-    const auto integral = [&](int r, long long missingValue, long long& out) -> bool
-    {
-      const double v = value[r];
-      if (std::isnan(v))
-      {
-        out = missingValue;
-        return true;
-      }
-      if (v != std::floor(v) || std::fabs(v) > 9.007199254740992e15)
-      {
-        error = Where(fileName, line.Number) + RoleNames[r] + " " + Num(v) + " is not an integer";
-        return false;
-      }
-      out = static_cast<long long>(v);
-      return true;
-    };
-    if (rowIds)
-    {
-      c.Id = static_cast<long long>(i - firstRow + 1);
-    }
-    else if (std::isnan(value[Id]))
-    {
-      error = Where(fileName, line.Number) + "the cylinder has no id";
-      return false;
-    }
-    long long order = -1;
-    if (!(rowIds || integral(Id, 0, c.Id)) || !integral(Parent, -1, c.Parent) ||
-      !integral(Branch, -1, c.Branch) || !integral(BranchOrder, -1, order) ||
-      !integral(Extension, -1, c.Extension))
+    if (!ReadRowValues(line, fileName, layout, fields, value, error) ||
+      !ReadRowLinks(value, i - firstRow + 1, fileName, line, layout, c, error) ||
+      !ReadRowGeometry(value,
+        Where(fileName, line.Number) + "cylinder " + std::to_string(c.Id) + ": ",
+        layout,
+        c,
+        error))
     {
       return false;
     }
-    c.BranchOrder = static_cast<int>(std::max<long long>(-1, std::min<long long>(order, 1 << 20)));
-    const std::string cylinder =
-      Where(fileName, line.Number) + "cylinder " + std::to_string(c.Id) + ": ";
-    // The mesh and the GPU work in float: far past any tree, values stop being numbers there.
-    for (int r = StartX; r <= Radius; ++r)
-    {
-      if (std::isfinite(value[r]) && std::fabs(value[r]) > MaxMagnitude)
-      {
-        error =
-          cylinder + RoleNames[r] + " " + Num(value[r]) + " is beyond the +-1e30 a table may hold";
-        return false;
-      }
-    }
-    c.Start = glm::dvec3(value[StartX], value[StartY], value[StartZ]);
-    if (!std::isfinite(c.Start.x) || !std::isfinite(c.Start.y) || !std::isfinite(c.Start.z))
-    {
-      error = cylinder + "start is not a finite point";
-      return false;
-    }
-    const double length = value[Length];
-    if (columns[Length] >= 0 && !(std::isfinite(length) && length > 0.0) &&
-      !(hasEnd && std::isnan(length)))
-    {
-      error = cylinder + "length " + Num(length) + " (must be positive and finite)";
-      return false;
-    }
-    if (hasEnd)
-    {
-      c.End = glm::dvec3(value[EndX], value[EndY], value[EndZ]);
-    }
-    else
-    {
-      const glm::dvec3 axis(value[AxisX], value[AxisY], value[AxisZ]);
-      const double norm = glm::length(axis);
-      if (!std::isfinite(norm) || norm == 0.0)
-      {
-        error = cylinder + "axis is not a finite, non-zero direction";
-        return false;
-      }
-      c.End = c.Start + axis * (length / norm);
-    }
-    if (!std::isfinite(c.End.x) || !std::isfinite(c.End.y) || !std::isfinite(c.End.z))
-    {
-      error = cylinder + "end is not a finite point";
-      return false;
-    }
-    const double span = glm::distance(c.Start, c.End);
-    if (!(span > 0.0) || !std::isfinite(span))
-    {
-      error = cylinder + "zero length (start and end coincide)";
-      return false;
-    }
-    c.Radius = value[Radius];
-    if (std::isnan(c.Radius))
-    {
-      ++table.MissingRadii;
-    }
-    else if (!(std::isfinite(c.Radius) && c.Radius > 0.0))
-    {
-      error = cylinder + "radius " + Num(c.Radius) + " (must be positive and finite)";
-      return false;
-    }
+    table.MissingRadii += std::isnan(c.Radius) ? 1 : 0;
     c.Added = !std::isnan(value[Added]) && value[Added] != 0.0;
     // TreeQSM numbers from 1: 0 means none.
-    if (format == QSMFormat::TreeQSMText && c.Extension == 0)
+    if (layout.Format == QSMFormat::TreeQSMText && c.Extension == 0)
     {
       c.Extension = -1;
     }
@@ -587,40 +710,9 @@ bool ParseQSMBuffer(const char* data,
     error = fileName + ": no cylinders (only a header)";
     return false;
   }
-
-  // Ids are unique.
-  std::vector<std::pair<long long, std::size_t>> ids(table.Cylinders.size());
-  for (std::size_t i = 0; i < ids.size(); ++i)
+  if (!ResolveIds(table, error))
   {
-    ids[i] = { table.Cylinders[i].Id, i };
-  }
-  std::sort(ids.begin(), ids.end());
-  for (std::size_t i = 1; i < ids.size(); ++i)
-  {
-    if (ids[i].first == ids[i - 1].first)
-    {
-      const QSMCylinder& c = table.Cylinders[ids[i].second];
-      error = Where(fileName, c.Line) + "cylinder " + std::to_string(c.Id) +
-        ": id already used on line " + std::to_string(table.Cylinders[ids[i - 1].second].Line);
-      return false;
-    }
-  }
-  // The "none" parent: -1, or 0 where no cylinder is 0 (aRchi and TreeQSM count from 1).
-  const bool hasZero = !ids.empty() &&
-    std::binary_search(ids.begin(),
-      ids.end(),
-      std::pair<long long, std::size_t>(0, 0),
-      [](const auto& a, const auto& b) { return a.first < b.first; });
-  for (QSMCylinder& c : table.Cylinders)
-  {
-    if (c.Parent == 0 && !hasZero)
-    {
-      c.Parent = -1;
-    }
-    if (c.Extension == 0 && !hasZero)
-    {
-      c.Extension = -1;
-    }
+    return false;
   }
   if (table.MissingRadii > 0)
   {

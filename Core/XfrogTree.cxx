@@ -26,8 +26,8 @@ using Int32 = std::int32_t;
 /// are copied and reordered in place so that building and searching stream
 /// through memory instead of chasing indices. They are kept as floats relative to
 /// the box centre: 16-byte items halve what the build moves and the fresh memory it
-/// touches (millions of samples in a group-less file), and distances are still taken
-/// in double, so even georeferenced trees keep their precision.
+/// touches (a section centre per item: hundreds of thousands in a large tree), and distances are
+/// still taken in double, so even georeferenced trees keep their precision.
 class PointGrid
 {
 public:
@@ -96,100 +96,8 @@ public:
     return best;
   }
 
-  /// Per-point weights and keys for NearestScored (after Build, in the points' order).
-  void SetWeightsAndKeys(const std::vector<double>& weights, const std::vector<Int32>& keys)
-  {
-    this->ItemWeight.resize(this->Items.size());
-    this->ItemKey.resize(this->Items.size());
-    for (std::size_t k = 0; k < this->Items.size(); ++k)
-    {
-      this->ItemWeight[k] = weights[static_cast<std::size_t>(this->Items[k].Id)];
-      this->ItemKey[k] = keys[static_cast<std::size_t>(this->Items[k].Id)];
-    }
-    if (!this->Nodes.empty())
-    {
-      this->Summarise(0);
-    }
-  }
-
-  /// The point minimising (distance - weight) among those whose key is below `keyLimit`, or
-  /// -1; `score` gets that minimum. Subtrees are pruned by their largest weight and smallest
-  /// key, so narrow or excluded parts of the set cost little.
-  Int32 NearestScored(const glm::dvec3& q, Int32 keyLimit, double& score) const
-  {
-    score = std::numeric_limits<double>::infinity();
-    Int32 best = -1;
-    if (!this->Nodes.empty())
-    {
-      const double p[3] = { q.x - this->Origin.x, q.y - this->Origin.y, q.z - this->Origin.z };
-      this->SearchScored(0, p, keyLimit, score, best);
-    }
-    return best;
-  }
-
 private:
   static constexpr Int32 LeafSize = 8;
-
-  void Summarise(Int32 id)
-  {
-    Node& n = this->Nodes[static_cast<std::size_t>(id)];
-    n.MaxWeight = 0.0;
-    n.MinKey = std::numeric_limits<Int32>::max();
-    if (n.Left < 0)
-    {
-      for (Int32 k = n.Begin; k < n.End; ++k)
-      {
-        n.MaxWeight = std::max(n.MaxWeight, this->ItemWeight[static_cast<std::size_t>(k)]);
-        n.MinKey = std::min(n.MinKey, this->ItemKey[static_cast<std::size_t>(k)]);
-      }
-      return;
-    }
-    this->Summarise(n.Left);
-    this->Summarise(n.Right);
-    const Node& l = this->Nodes[static_cast<std::size_t>(n.Left)];
-    const Node& r = this->Nodes[static_cast<std::size_t>(n.Right)];
-    Node& m = this->Nodes[static_cast<std::size_t>(id)];
-    m.MaxWeight = std::max(l.MaxWeight, r.MaxWeight);
-    m.MinKey = std::min(l.MinKey, r.MinKey);
-  }
-
-  void SearchScored(Int32 id, const double* q, Int32 keyLimit, double& score, Int32& best) const
-  {
-    const Node& n = this->Nodes[static_cast<std::size_t>(id)];
-    if (n.MinKey >= keyLimit)
-    {
-      return;
-    }
-    if (n.Left < 0)
-    {
-      for (Int32 k = n.Begin; k < n.End; ++k)
-      {
-        const Item& it = this->Items[static_cast<std::size_t>(k)];
-        if (this->ItemKey[static_cast<std::size_t>(k)] >= keyLimit)
-        {
-          continue;
-        }
-        const double dx = double(it.P[0]) - q[0], dy = double(it.P[1]) - q[1],
-                     dz = double(it.P[2]) - q[2];
-        const double s =
-          std::sqrt(dx * dx + dy * dy + dz * dz) - this->ItemWeight[static_cast<std::size_t>(k)];
-        if (s < score || (s == score && it.Id < best))
-        {
-          score = s;
-          best = it.Id;
-        }
-      }
-      return;
-    }
-    const double diff = q[n.Axis] - n.Split;
-    const Int32 nearSide = diff < 0.0 ? n.Left : n.Right;
-    const Int32 farSide = diff < 0.0 ? n.Right : n.Left;
-    this->SearchScored(nearSide, q, keyLimit, score, best);
-    if (std::fabs(diff) - this->Nodes[static_cast<std::size_t>(farSide)].MaxWeight <= score)
-    {
-      this->SearchScored(farSide, q, keyLimit, score, best);
-    }
-  }
 
   struct Item
   {
@@ -203,8 +111,6 @@ private:
     Int32 Left, Right; // children, -1 for a leaf
     int Axis;
     double Split;
-    double MaxWeight = 0.0; // of the subtree (NearestScored)
-    Int32 MinKey = 0;
   };
 
   struct Box
@@ -237,7 +143,7 @@ private:
   /// its split: no pass over the items per node). Any split axis keeps the search exact.
   Int32 BuildNode(Int32 id, Int32 begin, Int32 end, const Box& box, int depth)
   {
-    this->Nodes[static_cast<std::size_t>(id)] = Node{ begin, end, -1, -1, 0, 0.0, 0.0, 0 };
+    this->Nodes[static_cast<std::size_t>(id)] = Node{ begin, end, -1, -1, 0, 0.0 };
     if (end - begin <= LeafSize)
     {
       return id;
@@ -308,8 +214,267 @@ private:
   std::vector<Item> Items;
   std::vector<Node> Nodes;
   std::unordered_map<Int32, Int32> SubtreeNodes; // NodeCount's memo
-  std::vector<double> ItemWeight; // per item (in Items order), for NearestScored only
-  std::vector<Int32> ItemKey;
+};
+
+/// Bounding-box tree over centre-line segments, each with a width at either end, for the
+/// hierarchy of group-less files: exact distances to a piece's centre line, where points
+/// sampled along it would need to lie a fraction of a width apart (millions of them in a
+/// large crown). Each segment has a key (its piece's width rank): a search takes only keys
+/// below a limit, and subtrees are pruned by their box, largest half width and smallest key.
+class SegmentTree
+{
+public:
+  struct Segment
+  {
+    glm::dvec3 A, B;
+    double HalfA, HalfB; // half widths at A and B
+    Int32 Owner, Key;
+    bool RootPart; // in its piece's first width: seen by NearestRatio only
+  };
+
+  void Build(std::vector<Segment> segments)
+  {
+    this->Items = std::move(segments);
+    this->Nodes.assign(this->Items.empty()
+        ? 0
+        : static_cast<std::size_t>(this->NodeCount(static_cast<Int32>(this->Items.size()))),
+      Node{});
+    if (!this->Items.empty())
+    {
+      this->BuildNode(0, 0, static_cast<Int32>(this->Items.size()), 0);
+    }
+  }
+
+  /// The owner of the segment minimising (distance - half width there) among the segments
+  /// outside a root part with key below `keyLimit`, or -1; `score` gets that minimum.
+  Int32 NearestScored(const glm::dvec3& q, Int32 keyLimit, double& score) const
+  {
+    Best best;
+    if (!this->Nodes.empty())
+    {
+      auto any = [](Int32) { return true; };
+      this->Search(0, q, keyLimit, false, best, any);
+    }
+    score = best.Value;
+    return best.Owner;
+  }
+
+  /// The owner, accepted by `accept(owner)`, of the segment minimising distance over half
+  /// width there among those with key below `keyLimit`, or -1 if none is below `limit`;
+  /// `ratio` gets that minimum.
+  template<typename Accept>
+  Int32 NearestRatio(const glm::dvec3& q,
+    Int32 keyLimit,
+    double limit,
+    double& ratio,
+    Accept&& accept) const
+  {
+    Best best;
+    best.Value = limit;
+    if (!this->Nodes.empty())
+    {
+      this->Search(0, q, keyLimit, true, best, accept);
+    }
+    ratio = best.Value;
+    return best.Owner;
+  }
+
+private:
+  static constexpr Int32 LeafSize = 8;
+
+  struct Node
+  {
+    double Lo[3], Hi[3];
+    Int32 Begin = 0, End = 0, Left = -1, Right = -1;
+    double MaxHalf = 0.0;
+    Int32 MinKey = 0;
+  };
+
+  struct Best
+  {
+    double Value = std::numeric_limits<double>::infinity();
+    Int32 Owner = -1;
+    Int32 Key = std::numeric_limits<Int32>::max();
+  };
+
+  Int32 NodeCount(Int32 n)
+  {
+    if (n <= LeafSize)
+    {
+      return 1;
+    }
+    const auto it = this->SubtreeNodes.find(n);
+    if (it != this->SubtreeNodes.end())
+    {
+      return it->second;
+    }
+    const Int32 count = 1 + this->NodeCount(n / 2) + this->NodeCount(n - n / 2);
+    this->SubtreeNodes.emplace(n, count);
+    return count;
+  }
+
+  Int32 KnownNodeCount(Int32 n) const { return n <= LeafSize ? 1 : this->SubtreeNodes.at(n); }
+
+  /// Node `id` over items [begin, end), split at the median segment midpoint along the
+  /// longest axis of the midpoints' box; its left subtree takes the ids right after it.
+  void BuildNode(Int32 id, Int32 begin, Int32 end, int depth)
+  {
+    Node& node = this->Nodes[static_cast<std::size_t>(id)];
+    node.Begin = begin;
+    node.End = end;
+    if (end - begin <= LeafSize)
+    {
+      for (int a = 0; a < 3; ++a)
+      {
+        node.Lo[a] = std::numeric_limits<double>::infinity();
+        node.Hi[a] = -std::numeric_limits<double>::infinity();
+      }
+      node.MinKey = std::numeric_limits<Int32>::max();
+      for (Int32 k = begin; k < end; ++k)
+      {
+        const Segment& s = this->Items[static_cast<std::size_t>(k)];
+        for (int a = 0; a < 3; ++a)
+        {
+          node.Lo[a] = std::min({ node.Lo[a], s.A[a], s.B[a] });
+          node.Hi[a] = std::max({ node.Hi[a], s.A[a], s.B[a] });
+        }
+        node.MaxHalf = std::max({ node.MaxHalf, s.HalfA, s.HalfB });
+        node.MinKey = std::min(node.MinKey, s.Key);
+      }
+      return;
+    }
+    glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-lo);
+    for (Int32 k = begin; k < end; ++k)
+    {
+      const Segment& s = this->Items[static_cast<std::size_t>(k)];
+      const glm::dvec3 m = s.A + s.B;
+      lo = glm::min(lo, m);
+      hi = glm::max(hi, m);
+    }
+    int axis = 0;
+    for (int a = 1; a < 3; ++a)
+    {
+      axis = hi[a] - lo[a] > hi[axis] - lo[axis] ? a : axis;
+    }
+    const Int32 mid = begin + (end - begin) / 2;
+    std::nth_element(this->Items.begin() + begin,
+      this->Items.begin() + mid,
+      this->Items.begin() + end,
+      [axis](const Segment& x, const Segment& y)
+      { return x.A[axis] + x.B[axis] < y.A[axis] + y.B[axis]; });
+    const Int32 left = id + 1;
+    const Int32 right = left + this->KnownNodeCount(mid - begin);
+    if (depth == 0 && end - begin > 100000 && std::thread::hardware_concurrency() > 1)
+    {
+      std::thread other([&] { this->BuildNode(left, begin, mid, depth + 1); });
+      this->BuildNode(right, mid, end, depth + 1);
+      other.join();
+    }
+    else
+    {
+      this->BuildNode(left, begin, mid, depth + 1);
+      this->BuildNode(right, mid, end, depth + 1);
+    }
+    Node& n = this->Nodes[static_cast<std::size_t>(id)];
+    const Node& l = this->Nodes[static_cast<std::size_t>(left)];
+    const Node& r = this->Nodes[static_cast<std::size_t>(right)];
+    n.Left = left;
+    n.Right = right;
+    for (int a = 0; a < 3; ++a)
+    {
+      n.Lo[a] = std::min(l.Lo[a], r.Lo[a]);
+      n.Hi[a] = std::max(l.Hi[a], r.Hi[a]);
+    }
+    n.MaxHalf = std::max(l.MaxHalf, r.MaxHalf);
+    n.MinKey = std::min(l.MinKey, r.MinKey);
+  }
+
+  static double BoxDistance(const Node& n, const glm::dvec3& q)
+  {
+    double d2 = 0.0;
+    for (int a = 0; a < 3; ++a)
+    {
+      const double d = std::max({ n.Lo[a] - q[a], 0.0, q[a] - n.Hi[a] });
+      d2 += d * d;
+    }
+    return std::sqrt(d2);
+  }
+
+  /// The smallest value a segment of the subtree can reach (its box's distance less, or
+  /// over, its largest half width).
+  static double LowerBound(const Node& n, const glm::dvec3& q, bool ratio)
+  {
+    const double d = BoxDistance(n, q);
+    if (!ratio)
+    {
+      return d - n.MaxHalf;
+    }
+    return n.MaxHalf > 0.0 ? d / n.MaxHalf : std::numeric_limits<double>::infinity();
+  }
+
+  template<typename Accept>
+  void Search(Int32 id, const glm::dvec3& q, Int32 keyLimit, bool ratio, Best& best, Accept& accept)
+    const
+  {
+    const Node& n = this->Nodes[static_cast<std::size_t>(id)];
+    if (n.MinKey >= keyLimit)
+    {
+      return;
+    }
+    if (n.Left < 0)
+    {
+      for (Int32 k = n.Begin; k < n.End; ++k)
+      {
+        const Segment& s = this->Items[static_cast<std::size_t>(k)];
+        if (s.Key >= keyLimit || (s.RootPart && !ratio))
+        {
+          continue;
+        }
+        const glm::dvec3 ab = s.B - s.A;
+        const double len2 = glm::dot(ab, ab);
+        const double t = len2 > 0.0 ? glm::clamp(glm::dot(q - s.A, ab) / len2, 0.0, 1.0) : 0.0;
+        const double d = glm::distance(q, s.A + t * ab);
+        const double half = s.HalfA + t * (s.HalfB - s.HalfA);
+        double v;
+        if (ratio)
+        {
+          if (!(half > 0.0))
+          {
+            continue;
+          }
+          v = d / half;
+        }
+        else
+        {
+          v = d - half;
+        }
+        if ((v < best.Value || (v == best.Value && s.Key < best.Key)) && accept(s.Owner))
+        {
+          best.Value = v;
+          best.Owner = s.Owner;
+          best.Key = s.Key;
+        }
+      }
+      return;
+    }
+    const Node& l = this->Nodes[static_cast<std::size_t>(n.Left)];
+    const Node& r = this->Nodes[static_cast<std::size_t>(n.Right)];
+    const double bl = LowerBound(l, q, ratio), br = LowerBound(r, q, ratio);
+    const Int32 first = bl <= br ? n.Left : n.Right, second = bl <= br ? n.Right : n.Left;
+    const double bFirst = std::min(bl, br), bSecond = std::max(bl, br);
+    if (bFirst <= best.Value)
+    {
+      this->Search(first, q, keyLimit, ratio, best, accept);
+    }
+    if (bSecond <= best.Value)
+    {
+      this->Search(second, q, keyLimit, ratio, best, accept);
+    }
+  }
+
+  std::vector<Segment> Items;
+  std::vector<Node> Nodes;
+  std::unordered_map<Int32, Int32> SubtreeNodes; // NodeCount's memo
 };
 
 double Median(std::vector<double> v)
@@ -2046,10 +2211,11 @@ private:
   }
 
   /// Piece mode: the hierarchy from the geometry. The widest piece is a trunk; each other
-  /// piece hangs from the wider piece whose surface is nearest to either of its ends, unless it
-  /// is trunk-wide and stands apart (another tree's trunk). Its level is its depth. Given level
-  /// names name the depths. One k-d tree over the sampled centre lines, searched for the nearest
-  /// surface among the wider pieces.
+  /// piece hangs from the wider piece whose centre line passes nearest its root relative to
+  /// that piece's width, if its root lies inside one, else from the wider piece whose surface
+  /// is nearest to either of its ends, unless it is trunk-wide and stands apart (another
+  /// tree's trunk). Its level is its depth. Given level names name the depths. One tree over
+  /// the centre lines' segments answers both searches among the wider pieces.
   bool PieceLevels(std::string& error)
   {
     auto& branches = this->Tree.Branches;
@@ -2069,14 +2235,14 @@ private:
     {
       rankOf[rank[r]] = r;
     }
-    // Every piece's centre line, sampled at most half a width apart (sections of a long trunk
-    // can be far apart: their centres alone would lose it to a nearby twig), in one k-d tree.
-    // A piece's first width from its root end (its wider end) is left out, except the
-    // trunk's: that part of a child lies inside its own parent, where a sibling leaving
-    // beside it would otherwise find it nearer than the parent's surface.
-    std::vector<glm::dvec3> points;
-    std::vector<double> halfWidth;
-    std::vector<Int32> owner;
+    // Every piece's centre line, one segment between consecutive sections, in one tree. A
+    // piece's first width from its root end (its wider end), except the trunk's, is marked:
+    // that part of a child lies inside its own parent, where a sibling leaving beside it
+    // would otherwise find it nearer than the parent's surface. Only the root test sees it.
+    std::vector<SegmentTree::Segment> segments;
+    std::vector<glm::dvec3> rootCenter(n);
+    std::vector<double> rootWidth(n, 0.0);
+    std::vector<double> arc;
     for (std::size_t b = 0; b < n; ++b)
     {
       const SectionList& secs = branches[b].Sections;
@@ -2085,52 +2251,48 @@ private:
         continue;
       }
       const bool reversed = secs.back().Width > secs.front().Width;
-      const double skip = rankOf[b] == 0 ? -1.0 : (reversed ? secs.back() : secs.front()).Width;
-      std::vector<double> arc(secs.size(), 0.0);
+      const CrossSection& rootSection = reversed ? secs.back() : secs.front();
+      rootCenter[b] = rootSection.Center;
+      rootWidth[b] = rootSection.Width;
+      const double skip = rankOf[b] == 0 ? -1.0 : rootSection.Width;
+      const Int32 key = static_cast<Int32>(rankOf[b]);
+      arc.assign(secs.size(), 0.0);
       for (std::size_t k = 1; k < secs.size(); ++k)
       {
         arc[k] = arc[k - 1] + glm::distance(secs[k - 1].Center, secs[k].Center);
       }
-      auto add = [&](const glm::dvec3& p, double width, double at)
+      auto add = [&](const glm::dvec3& a, double wa, const glm::dvec3& c, double wc, bool root)
       {
-        const double fromRoot = reversed ? arc.back() - at : at;
-        if (fromRoot >= skip || (reversed ? at <= 0.0 : at >= arc.back()))
-        {
-          points.push_back(p);
-          halfWidth.push_back(0.5 * width);
-          owner.push_back(static_cast<Int32>(b));
-        }
+        segments.push_back(
+          SegmentTree::Segment{ a, c, 0.5 * wa, 0.5 * wc, static_cast<Int32>(b), key, root });
       };
-      for (std::size_t k = 0; k < secs.size(); ++k)
+      for (std::size_t k = 0; k + 1 < secs.size(); ++k)
       {
-        add(secs[k].Center, secs[k].Width, arc[k]);
-        if (k + 1 < secs.size())
+        const CrossSection& x = secs[k];
+        const CrossSection& y = secs[k + 1];
+        const double fx = reversed ? arc.back() - arc[k] : arc[k];
+        const double fy = reversed ? arc.back() - arc[k + 1] : arc[k + 1];
+        if ((fx < skip) == (fy < skip))
         {
-          const CrossSection& x = secs[k];
-          const CrossSection& y = secs[k + 1];
-          const double w = std::max(1e-12, 0.5 * std::min(x.Width, y.Width));
-          // In double first: a tiny width against a long segment does not fit an int.
-          const int steps = static_cast<int>(std::min(16.0, glm::distance(x.Center, y.Center) / w));
-          for (int i = 1; i < steps; ++i)
-          {
-            const double f = static_cast<double>(i) / steps;
-            add(x.Center + f * (y.Center - x.Center),
-              x.Width + f * (y.Width - x.Width),
-              arc[k] + f * (arc[k + 1] - arc[k]));
-          }
+          add(x.Center, x.Width, y.Center, y.Width, fx < skip);
+          continue;
         }
+        // Cut where the root part ends.
+        const double f = (skip - fx) / (fy - fx);
+        const glm::dvec3 m = x.Center + f * (y.Center - x.Center);
+        const double wm = x.Width + f * (y.Width - x.Width);
+        add(x.Center, x.Width, m, wm, fx < skip);
+        add(m, wm, y.Center, y.Width, fy < skip);
+      }
+      // The tip always counts, even on a piece shorter than its width.
+      const CrossSection& tip = reversed ? secs.front() : secs.back();
+      if (secs.size() == 1 || arc.back() < skip)
+      {
+        add(tip.Center, tip.Width, tip.Center, tip.Width, false);
       }
     }
-    std::vector<Int32> ownerRank(owner.size());
-    for (std::size_t i = 0; i < owner.size(); ++i)
-    {
-      ownerRank[i] = static_cast<Int32>(rankOf[static_cast<std::size_t>(owner[i])]);
-    }
-    PointGrid grid;
-    grid.Build(points);
-    grid.SetWeightsAndKeys(halfWidth, ownerRank);
-    std::vector<glm::dvec3>().swap(points); // the grid holds its own copy
-    std::vector<double>().swap(halfWidth);
+    SegmentTree tree;
+    tree.Build(std::move(segments));
     // Parents do not depend on one another: found on every core, then depths in width order.
     // A trunk-wide piece far from every wider piece's surface (more than 4 of its widths)
     // stands on its own: it is the trunk of another tree. A thinner one far from the rest
@@ -2147,10 +2309,32 @@ private:
         {
           continue;
         }
-        // A probe half a width beyond each end along the piece: a child starts on or inside
-        // its parent, so the probe beyond its root lies in the parent, nearer the parent's
-        // centre line than any sibling starting beside it. The score is the distance to a
-        // wider piece's surface (its sampled centre line less half its width there).
+        // A child's root joint sits on or near its parent's centre line. Where it lies inside
+        // wider pieces (a limb that still runs inside the trunk, a neighbour crossing a
+        // crowded crown), the one whose centre line it is nearest relative to that piece's
+        // width there holds it: the true parent's centre line passes close by, a crossing
+        // piece's anywhere within its width. A wider sibling leaving from about the same
+        // point (a whorl) holds this root in its own root part: its parent holds both.
+        const glm::dvec3& root = rootCenter[b];
+        double ratio = 0.0;
+        const Int32 inside = tree.NearestRatio(root,
+          static_cast<Int32>(r),
+          1.0,
+          ratio,
+          [&](Int32 c)
+          {
+            return glm::distance(rootCenter[static_cast<std::size_t>(c)], root) >=
+              0.5 * rootWidth[static_cast<std::size_t>(c)];
+          });
+        if (inside >= 0 && ratio < 1.0)
+        {
+          parentOf[b] = inside;
+          continue;
+        }
+        // Otherwise a probe half a width beyond each end along the piece: a child starts on
+        // or inside its parent, so the probe beyond its root lies in the parent, nearer the
+        // parent's centre line than any sibling starting beside it. The score is the distance
+        // to a wider piece's surface (its centre line less half its width there).
         const CrossSection& first = secs.front();
         const CrossSection& last = secs.back();
         const glm::dvec3 along = last.Center - first.Center;
@@ -2166,11 +2350,11 @@ private:
         for (const int end : { wider, 1 - wider })
         {
           double score = 0.0;
-          const Int32 i = grid.NearestScored(probes[end], static_cast<Int32>(r), score);
-          if (i >= 0 && score < best)
+          const Int32 c = tree.NearestScored(probes[end], static_cast<Int32>(r), score);
+          if (c >= 0 && score < best)
           {
             best = score;
-            parentOf[b] = owner[static_cast<std::size_t>(i)];
+            parentOf[b] = c;
           }
           if (end == wider && best < 0.0 && first.Width != last.Width)
           {

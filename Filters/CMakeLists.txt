@@ -6,6 +6,7 @@ set(classes
   vtkSkeletonExtractor
   vtkSkinDeformer
   vtkSkinWeighter
+  vtkTreeForestReader
   vtkTreeGLTFWriter
   vtkTreeRefinement
   vtkTreeRemodeler

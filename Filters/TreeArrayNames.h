@@ -96,6 +96,16 @@ constexpr const char* SourceBranchId = "SourceBranchId"; // the reader's BranchI
 // vtkTreeRefinement's output
 constexpr const char* Normals = "Normals";
 constexpr const char* SourceFaceId = "SourceFaceId";
+
+// forests (vtkTreeForestReader and every filter that takes its collection; docs/design.md,
+// "Forests"): per tree, in its polydata's field data
+constexpr const char* ForestTreeId = "ForestTreeId";
+constexpr const char* TreeSourceId = "TreeSourceId";
+constexpr const char* TreeSource = "TreeSource";
+constexpr const char* TreePlacement = "TreePlacement";
+// in the collection's field data
+constexpr const char* FailedTrees = "FailedTrees";
+constexpr const char* ForestUpAxis = "ForestUpAxis";
 } // namespace arrays
 } // namespace treeremodel
 #endif

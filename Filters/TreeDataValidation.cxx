@@ -370,6 +370,324 @@ bool CheckAcyclic(vtkDataArray* parentArray, std::string& error)
     "BoneParent has a cycle through bone " + std::to_string(smallest) + " (it is its own ancestor)";
   return false;
 }
+
+/// The mesh one validation reads, and the counts its parts check against.
+struct TreeData
+{
+  vtkPointData* PointData = nullptr;
+  vtkCellData* CellData = nullptr;
+  vtkFieldData* FieldData = nullptr;
+  vtkIdType NumPoints = 0;
+  vtkIdType NumCells = 0; ///< valid once the cell arrays are checked
+  vtkIdType NumBones = 0; ///< valid once CheckBoneEnds has run
+};
+
+vtkDataArray* NeedBoneArray(const TreeData& tree,
+  const char* name,
+  int components,
+  std::string& error)
+{
+  return Need(tree.FieldData, "field", name, tree.NumBones, components, "bone", WrapperHint, error);
+}
+
+std::string BoneIndexText(const char* what,
+  vtkIdType i,
+  const char* verb,
+  double v,
+  vtkIdType bones)
+{
+  return std::string(what) + " " + std::to_string(i) + verb + Number(v) + " (there are " +
+    Plural(bones, "bone", "bones");
+}
+
+bool CheckAttributeSizesPart(TreeData& tree, std::string& error)
+{
+  return CheckAttributeSizes(tree.PointData, tree.NumPoints, "point", "points", error) &&
+    CheckAttributeSizes(tree.CellData, tree.NumCells, "cell", "cells", error);
+}
+
+/// BoneStart (whose tuples are the bones) and BoneEnd.
+bool CheckBoneEnds(TreeData& tree, std::string& error)
+{
+  vtkFieldData* fd = tree.FieldData;
+  vtkDataArray* start = fd ? fd->GetArray(arrays::BoneStart) : nullptr;
+  if (!start)
+  {
+    error = std::string("no bone table (field array BoneStart); ") + WrapperHint;
+    return false;
+  }
+  tree.NumBones = start->GetNumberOfTuples();
+  if (!NeedBoneArray(tree, arrays::BoneStart, 3, error) ||
+    !AllFinite(start, 3, "BoneStart of bone", error))
+  {
+    return false;
+  }
+  vtkDataArray* end = NeedBoneArray(tree, arrays::BoneEnd, 3, error);
+  return end && AllFinite(end, 3, "BoneEnd of bone", error);
+}
+
+bool CheckBoneLevels(const TreeData& tree, std::string& error)
+{
+  vtkDataArray* level = NeedBoneArray(tree, arrays::BoneLevel, 1, error);
+  return level &&
+    AllIndices(
+      level,
+      0.0,
+      MaxTreeLevel + 1.0,
+      [](vtkIdType i, double v) { return LevelText(arrays::BoneLevel, "bone", i, v); },
+      error);
+}
+
+bool CheckBoneBranchWidths(const TreeData& tree, std::string& error)
+{
+  for (const char* name : { arrays::BoneBranchLength, arrays::BoneBranchRootWidth })
+  {
+    vtkDataArray* array = NeedBoneArray(tree, name, 1, error);
+    if (!array || !AllFinite(array, 1, std::string(name) + " of bone", error))
+    {
+      return false;
+    }
+  }
+  return true;
+}
+
+bool CheckBoneShape(TreeData& tree, std::string& error)
+{
+  vtkDataArray* arc = NeedBoneArray(tree, arrays::BoneArcLength, 2, error);
+  return arc && AllFinite(arc, 2, "BoneArcLength of bone", error) && CheckBoneLevels(tree, error) &&
+    CheckBoneBranchWidths(tree, error);
+}
+
+bool CheckBoneHierarchy(TreeData& tree, std::string& error)
+{
+  const vtkIdType numBones = tree.NumBones;
+  vtkDataArray* parent = NeedBoneArray(tree, arrays::BoneParent, 1, error);
+  if (!parent ||
+    !AllIndices(
+      parent,
+      -1.0,
+      static_cast<double>(numBones),
+      [numBones](vtkIdType i, double v) {
+        return BoneIndexText("BoneParent of bone", i, " is ", v, numBones) + "; -1 marks a root)";
+      },
+      error))
+  {
+    return false;
+  }
+  for (vtkIdType k = 0; k < numBones; ++k)
+  {
+    if (parent->GetComponent(k, 0) == static_cast<double>(k))
+    {
+      error = "BoneParent of bone " + std::to_string(k) + " is the bone itself";
+      return false;
+    }
+  }
+  if (!CheckAcyclic(parent, error) || !CheckBoneLevels(tree, error))
+  {
+    return false;
+  }
+  vtkDataArray* branch = NeedBoneArray(tree, arrays::BoneBranch, 1, error);
+  return branch &&
+    AllIndices(
+      branch,
+      0.0,
+      static_cast<double>(INT_MAX),
+      [](vtkIdType i, double v)
+      {
+        return "BoneBranch of bone " + std::to_string(i) + " is " + Number(v) +
+          " (branch ids are integers from 0)";
+      },
+      error) &&
+    CheckBoneBranchWidths(tree, error);
+}
+
+/// FaceArea (finite, not negative) and Level of every face.
+bool CheckFaceAreaAndLevel(const TreeData& tree, std::string& error)
+{
+  vtkDataArray* area =
+    Need(tree.CellData, "cell", arrays::FaceArea, tree.NumCells, 1, "face", WeighterHint, error);
+  if (!area || !AllFinite(area, 1, "FaceArea of face", error))
+  {
+    return false;
+  }
+  for (vtkIdType f = 0; f < tree.NumCells; ++f)
+  {
+    if (area->GetComponent(f, 0) < 0.0)
+    {
+      error = "FaceArea of face " + std::to_string(f) + " is negative (" +
+        Number(area->GetComponent(f, 0)) + ")";
+      return false;
+    }
+  }
+  vtkDataArray* level =
+    Need(tree.CellData, "cell", arrays::Level, tree.NumCells, 1, "face", WeighterHint, error);
+  return level &&
+    AllIndices(
+      level,
+      0.0,
+      MaxTreeLevel + 1.0,
+      [](vtkIdType i, double v) { return LevelText(arrays::Level, "face", i, v); },
+      error);
+}
+
+/// Every face's FaceBones range [offset, offset + count) lies inside FaceBones.
+bool CheckFaceRanges(vtkDataArray* offset,
+  vtkDataArray* count,
+  vtkIdType numFaces,
+  vtkIdType numEntries,
+  std::string& error)
+{
+  const std::string entries = Plural(numEntries, "entry", "entries");
+  for (vtkIdType f = 0; f < numFaces; ++f)
+  {
+    const double first = offset->GetComponent(f, 0);
+    const double n = count->GetComponent(f, 0);
+    if (!IsIndex(first, 0.0, numEntries + 1.0))
+    {
+      error = "FaceBoneOffset of face " + std::to_string(f) + " is " + Number(first) +
+        " (FaceBones has " + entries + ")";
+      return false;
+    }
+    if (!IsIndex(n, 0.0, MaxBonesPerFace + 1.0))
+    {
+      error = "FaceBoneCount of face " + std::to_string(f) + " is " + Number(n) +
+        " (a face lists 0 to " + std::to_string(MaxBonesPerFace) + " bones)";
+      return false;
+    }
+    if (first + n > static_cast<double>(numEntries))
+    {
+      error = "FaceBoneOffset and FaceBoneCount of face " + std::to_string(f) + " give entries " +
+        Number(first) + " to " + Number(first + n - 1) + ", past the end of FaceBones (" + entries +
+        ")";
+      return false;
+    }
+  }
+  return true;
+}
+
+bool CheckFaceBones(TreeData& tree, std::string& error)
+{
+  if (!CheckFaceAreaAndLevel(tree, error))
+  {
+    return false;
+  }
+  vtkCellData* cd = tree.CellData;
+  vtkFieldData* fd = tree.FieldData;
+  const vtkIdType numCells = tree.NumCells;
+  vtkDataArray* offset =
+    Need(cd, "cell", arrays::FaceBoneOffset, numCells, 1, "face", WeighterHint, error);
+  vtkDataArray* count = offset
+    ? Need(cd, "cell", arrays::FaceBoneCount, numCells, 1, "face", WeighterHint, error)
+    : nullptr;
+  vtkDataArray* faceBones =
+    count ? Need(fd, "field", arrays::FaceBones, -1, 1, "entry", WeighterHint, error) : nullptr;
+  if (!faceBones)
+  {
+    return false;
+  }
+  const vtkIdType numEntries = faceBones->GetNumberOfTuples();
+  vtkDataArray* weights = Need(
+    fd, "field", arrays::FaceBoneWeights, numEntries, 3, "FaceBones entry", WeighterHint, error);
+  if (!weights || !AllFinite(weights, 3, "FaceBoneWeights of entry", error) ||
+    !CheckFaceRanges(offset, count, numCells, numEntries, error))
+  {
+    return false;
+  }
+  const vtkIdType numBones = tree.NumBones;
+  return AllIndices(
+    faceBones,
+    0.0,
+    static_cast<double>(numBones),
+    [numBones](vtkIdType e, double v)
+    { return BoneIndexText("FaceBones entry", e, " names bone ", v, numBones) + ")"; },
+    error);
+}
+
+bool CheckPointBones(TreeData& tree, std::string& error)
+{
+  vtkPointData* pd = tree.PointData;
+  const vtkIdType numBones = tree.NumBones;
+  vtkDataArray* ids =
+    Need(pd, "point", arrays::BoneIds, tree.NumPoints, 4, "point", WeighterHint, error);
+  if (!ids ||
+    !AllIndices(
+      ids,
+      -1.0,
+      static_cast<double>(numBones),
+      [numBones](vtkIdType i, double v)
+      { return BoneIndexText("BoneIds of point", i, " names bone ", v, numBones) + ")"; },
+      error))
+  {
+    return false;
+  }
+  vtkDataArray* weights =
+    Need(pd, "point", arrays::BoneWeights, tree.NumPoints, 4, "point", WeighterHint, error);
+  return weights && AllFinite(weights, 4, "BoneWeights of point", error);
+}
+
+/// One finite tuple of `components` (at least, with `atLeast`) per point; `name` is the
+/// array's own, or `fallback`.
+bool CheckPointTuples(vtkDataArray* array,
+  vtkIdType numPoints,
+  int components,
+  bool atLeast,
+  const char* fallback,
+  std::string& name,
+  std::string& error)
+{
+  name = array->GetName() ? array->GetName() : fallback;
+  const int n = array->GetNumberOfComponents();
+  if (array->GetNumberOfTuples() != numPoints || (atLeast ? n < components : n != components))
+  {
+    error = name + " must hold " + std::to_string(numPoints) + " tuples of " +
+      std::to_string(components) + " components (one per point); it holds " +
+      std::to_string(array->GetNumberOfTuples()) + " of " + ComponentsText(n);
+    return false;
+  }
+  return AllFinite(array, components, name + " of point", error);
+}
+
+bool CheckTextureCoordinates(TreeData& tree, std::string& error)
+{
+  vtkDataArray* active = tree.PointData->GetTCoords();
+  vtkDataArray* named = tree.PointData->GetArray(arrays::TextureCoordinates);
+  for (vtkDataArray* tcoords : { active, named == active ? nullptr : named })
+  {
+    std::string name;
+    if (!tcoords)
+    {
+      continue;
+    }
+    if (!CheckPointTuples(tcoords, tree.NumPoints, 2, true, "(texture coordinates)", name, error))
+    {
+      return false;
+    }
+    for (vtkIdType i = 0; i < tree.NumPoints; ++i)
+    {
+      const double u = tcoords->GetComponent(i, 0), v = tcoords->GetComponent(i, 1);
+      if (std::fabs(u) > MaxTextureCoordinate || std::fabs(v) > MaxTextureCoordinate)
+      {
+        error = name + " of point " + std::to_string(i) + " is " + TupleText(tcoords, i, 2) +
+          ", beyond +-" + Number(MaxTextureCoordinate);
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
+bool CheckNormals(TreeData& tree, std::string& error)
+{
+  vtkDataArray* normals = tree.PointData->GetNormals();
+  std::string name;
+  return !normals || CheckPointTuples(normals, tree.NumPoints, 3, false, "(normals)", name, error);
+}
+
+bool CheckBonePoseField(TreeData& tree, std::string& error)
+{
+  vtkDataArray* poses = tree.FieldData ? tree.FieldData->GetArray(arrays::BonePose) : nullptr;
+  return !poses || ValidateBonePoses(poses, tree.NumBones, error);
+}
 } // namespace
 
 bool ValidateBonePoses(vtkDataArray* poses, vtkIdType numberOfBones, std::string& error)
@@ -403,11 +721,11 @@ bool ValidateRemodelledTree(vtkPolyData* mesh, unsigned parts, std::string& erro
   {
     parts |= TreeBoneEnds; // they need the number of bones
   }
-  const vtkIdType numPoints = mesh->GetNumberOfPoints();
-  vtkPointData* pd = mesh->GetPointData();
-  vtkCellData* cd = mesh->GetCellData();
-  vtkFieldData* fd = mesh->GetFieldData();
-
+  TreeData tree;
+  tree.NumPoints = mesh->GetNumberOfPoints();
+  tree.PointData = mesh->GetPointData();
+  tree.CellData = mesh->GetCellData();
+  tree.FieldData = mesh->GetFieldData();
   if ((parts & TreePoints) && mesh->GetPoints() &&
     !AllFinite(mesh->GetPoints()->GetData(), 3, "point", error))
   {
@@ -418,290 +736,23 @@ bool ValidateRemodelledTree(vtkPolyData* mesh, unsigned parts, std::string& erro
     return false;
   }
   // Only now is the number of cells what the offsets say.
-  const vtkIdType numCells = mesh->GetNumberOfCells();
-  if ((parts & TreeAttributeSizes) &&
-    (!CheckAttributeSizes(pd, numPoints, "point", "points", error) ||
-      !CheckAttributeSizes(cd, numCells, "cell", "cells", error)))
-  {
-    return false;
-  }
-
-  vtkIdType numBones = 0;
-  if (parts & TreeBoneEnds)
-  {
-    vtkDataArray* start = fd ? fd->GetArray(arrays::BoneStart) : nullptr;
-    if (!start)
-    {
-      error = std::string("no bone table (field array BoneStart); ") + WrapperHint;
-      return false;
-    }
-    numBones = start->GetNumberOfTuples();
-    if (!Need(fd, "field", arrays::BoneStart, numBones, 3, "bone", WrapperHint, error) ||
-      !AllFinite(start, 3, "BoneStart of bone", error))
-    {
-      return false;
-    }
-    vtkDataArray* end = Need(fd, "field", arrays::BoneEnd, numBones, 3, "bone", WrapperHint, error);
-    if (!end || !AllFinite(end, 3, "BoneEnd of bone", error))
-    {
-      return false;
-    }
-  }
-  auto boneLevels = [&]() -> bool
-  {
-    vtkDataArray* level =
-      Need(fd, "field", arrays::BoneLevel, numBones, 1, "bone", WrapperHint, error);
-    return level &&
-      AllIndices(
-        level,
-        0.0,
-        MaxTreeLevel + 1.0,
-        [](vtkIdType i, double v) { return LevelText(arrays::BoneLevel, "bone", i, v); },
-        error);
+  tree.NumCells = mesh->GetNumberOfCells();
+  // In this order: the bone table first, as the later parts index it.
+  using PartCheck = bool (*)(TreeData&, std::string&);
+  static const std::pair<unsigned, PartCheck> checks[] = {
+    { TreeAttributeSizes, CheckAttributeSizesPart },
+    { TreeBoneEnds, CheckBoneEnds },
+    { TreeBoneShape, CheckBoneShape },
+    { TreeBoneHierarchy, CheckBoneHierarchy },
+    { TreeFaceBones, CheckFaceBones },
+    { TreePointBones, CheckPointBones },
+    { TreeTextureCoordinates, CheckTextureCoordinates },
+    { TreeNormals, CheckNormals },
+    { TreeBonePose, CheckBonePoseField },
   };
-  auto boneBranchWidths = [&]() -> bool
+  for (const auto& [part, check] : checks)
   {
-    for (const char* name : { arrays::BoneBranchLength, arrays::BoneBranchRootWidth })
-    {
-      vtkDataArray* array = Need(fd, "field", name, numBones, 1, "bone", WrapperHint, error);
-      if (!array || !AllFinite(array, 1, std::string(name) + " of bone", error))
-      {
-        return false;
-      }
-    }
-    return true;
-  };
-  if (parts & TreeBoneShape)
-  {
-    vtkDataArray* arc =
-      Need(fd, "field", arrays::BoneArcLength, numBones, 2, "bone", WrapperHint, error);
-    if (!arc || !AllFinite(arc, 2, "BoneArcLength of bone", error) || !boneLevels() ||
-      !boneBranchWidths())
-    {
-      return false;
-    }
-  }
-  if (parts & TreeBoneHierarchy)
-  {
-    vtkDataArray* parent =
-      Need(fd, "field", arrays::BoneParent, numBones, 1, "bone", WrapperHint, error);
-    if (!parent ||
-      !AllIndices(
-        parent,
-        -1.0,
-        static_cast<double>(numBones),
-        [numBones](vtkIdType i, double v)
-        {
-          return "BoneParent of bone " + std::to_string(i) + " is " + Number(v) + " (there are " +
-            Plural(numBones, "bone", "bones") + "; -1 marks a root)";
-        },
-        error))
-    {
-      return false;
-    }
-    for (vtkIdType k = 0; k < numBones; ++k)
-    {
-      if (parent->GetComponent(k, 0) == static_cast<double>(k))
-      {
-        error = "BoneParent of bone " + std::to_string(k) + " is the bone itself";
-        return false;
-      }
-    }
-    if (!CheckAcyclic(parent, error) || !boneLevels())
-    {
-      return false;
-    }
-    vtkDataArray* branch =
-      Need(fd, "field", arrays::BoneBranch, numBones, 1, "bone", WrapperHint, error);
-    if (!branch ||
-      !AllIndices(
-        branch,
-        0.0,
-        static_cast<double>(INT_MAX),
-        [](vtkIdType i, double v)
-        {
-          return "BoneBranch of bone " + std::to_string(i) + " is " + Number(v) +
-            " (branch ids are integers from 0)";
-        },
-        error) ||
-      !boneBranchWidths())
-    {
-      return false;
-    }
-  }
-
-  if (parts & TreeFaceBones)
-  {
-    vtkDataArray* area =
-      Need(cd, "cell", arrays::FaceArea, numCells, 1, "face", WeighterHint, error);
-    if (!area || !AllFinite(area, 1, "FaceArea of face", error))
-    {
-      return false;
-    }
-    for (vtkIdType f = 0; f < numCells; ++f)
-    {
-      if (area->GetComponent(f, 0) < 0.0)
-      {
-        error = "FaceArea of face " + std::to_string(f) + " is negative (" +
-          Number(area->GetComponent(f, 0)) + ")";
-        return false;
-      }
-    }
-    vtkDataArray* level = Need(cd, "cell", arrays::Level, numCells, 1, "face", WeighterHint, error);
-    if (!level ||
-      !AllIndices(
-        level,
-        0.0,
-        MaxTreeLevel + 1.0,
-        [](vtkIdType i, double v) { return LevelText(arrays::Level, "face", i, v); },
-        error))
-    {
-      return false;
-    }
-    vtkDataArray* offset =
-      Need(cd, "cell", arrays::FaceBoneOffset, numCells, 1, "face", WeighterHint, error);
-    vtkDataArray* count = offset
-      ? Need(cd, "cell", arrays::FaceBoneCount, numCells, 1, "face", WeighterHint, error)
-      : nullptr;
-    vtkDataArray* faceBones =
-      count ? Need(fd, "field", arrays::FaceBones, -1, 1, "entry", WeighterHint, error) : nullptr;
-    if (!faceBones)
-    {
-      return false;
-    }
-    const vtkIdType numEntries = faceBones->GetNumberOfTuples();
-    vtkDataArray* weights = Need(
-      fd, "field", arrays::FaceBoneWeights, numEntries, 3, "FaceBones entry", WeighterHint, error);
-    if (!weights || !AllFinite(weights, 3, "FaceBoneWeights of entry", error))
-    {
-      return false;
-    }
-    const std::string entries = Plural(numEntries, "entry", "entries");
-    for (vtkIdType f = 0; f < numCells; ++f)
-    {
-      const double first = offset->GetComponent(f, 0);
-      const double n = count->GetComponent(f, 0);
-      if (!IsIndex(first, 0.0, numEntries + 1.0))
-      {
-        error = "FaceBoneOffset of face " + std::to_string(f) + " is " + Number(first) +
-          " (FaceBones has " + entries + ")";
-        return false;
-      }
-      if (!IsIndex(n, 0.0, MaxBonesPerFace + 1.0))
-      {
-        error = "FaceBoneCount of face " + std::to_string(f) + " is " + Number(n) +
-          " (a face lists 0 to " + std::to_string(MaxBonesPerFace) + " bones)";
-        return false;
-      }
-      if (first + n > static_cast<double>(numEntries))
-      {
-        error = "FaceBoneOffset and FaceBoneCount of face " + std::to_string(f) + " give entries " +
-          Number(first) + " to " + Number(first + n - 1) + ", past the end of FaceBones (" +
-          entries + ")";
-        return false;
-      }
-    }
-    if (!AllIndices(
-          faceBones,
-          0.0,
-          static_cast<double>(numBones),
-          [numBones](vtkIdType e, double v)
-          {
-            return "FaceBones entry " + std::to_string(e) + " names bone " + Number(v) +
-              " (there are " + Plural(numBones, "bone", "bones") + ")";
-          },
-          error))
-    {
-      return false;
-    }
-  }
-
-  if (parts & TreePointBones)
-  {
-    vtkDataArray* ids =
-      Need(pd, "point", arrays::BoneIds, numPoints, 4, "point", WeighterHint, error);
-    if (!ids ||
-      !AllIndices(
-        ids,
-        -1.0,
-        static_cast<double>(numBones),
-        [numBones](vtkIdType i, double v)
-        {
-          return "BoneIds of point " + std::to_string(i) + " names bone " + Number(v) +
-            " (there are " + Plural(numBones, "bone", "bones") + ")";
-        },
-        error))
-    {
-      return false;
-    }
-    vtkDataArray* weights =
-      Need(pd, "point", arrays::BoneWeights, numPoints, 4, "point", WeighterHint, error);
-    if (!weights || !AllFinite(weights, 4, "BoneWeights of point", error))
-    {
-      return false;
-    }
-  }
-
-  if (parts & TreeTextureCoordinates)
-  {
-    vtkDataArray* active = pd->GetTCoords();
-    vtkDataArray* named = pd->GetArray(arrays::TextureCoordinates);
-    for (vtkDataArray* tcoords : { active, named == active ? nullptr : named })
-    {
-      if (!tcoords)
-      {
-        continue;
-      }
-      const std::string name = tcoords->GetName() ? tcoords->GetName() : "(texture coordinates)";
-      if (tcoords->GetNumberOfTuples() != numPoints || tcoords->GetNumberOfComponents() < 2)
-      {
-        error = name + " must hold " + std::to_string(numPoints) +
-          " tuples of 2 components (one per point); it holds " +
-          std::to_string(tcoords->GetNumberOfTuples()) + " of " +
-          ComponentsText(tcoords->GetNumberOfComponents());
-        return false;
-      }
-      if (!AllFinite(tcoords, 2, name + " of point", error))
-      {
-        return false;
-      }
-      for (vtkIdType i = 0; i < numPoints; ++i)
-      {
-        const double u = tcoords->GetComponent(i, 0), v = tcoords->GetComponent(i, 1);
-        if (std::fabs(u) > MaxTextureCoordinate || std::fabs(v) > MaxTextureCoordinate)
-        {
-          error = name + " of point " + std::to_string(i) + " is " + TupleText(tcoords, i, 2) +
-            ", beyond +-" + Number(MaxTextureCoordinate);
-          return false;
-        }
-      }
-    }
-  }
-
-  if (parts & TreeNormals)
-  {
-    if (vtkDataArray* normals = pd->GetNormals())
-    {
-      const std::string name = normals->GetName() ? normals->GetName() : "(normals)";
-      if (normals->GetNumberOfTuples() != numPoints || normals->GetNumberOfComponents() != 3)
-      {
-        error = name + " must hold " + std::to_string(numPoints) +
-          " tuples of 3 components (one per point); it holds " +
-          std::to_string(normals->GetNumberOfTuples()) + " of " +
-          ComponentsText(normals->GetNumberOfComponents());
-        return false;
-      }
-      if (!AllFinite(normals, 3, name + " of point", error))
-      {
-        return false;
-      }
-    }
-  }
-
-  if (parts & TreeBonePose)
-  {
-    vtkDataArray* poses = fd ? fd->GetArray(arrays::BonePose) : nullptr;
-    if (poses && !ValidateBonePoses(poses, numBones, error))
+    if ((parts & part) && !check(tree, error))
     {
       return false;
     }

@@ -297,6 +297,394 @@ glm::vec3 SkinByJoints(glm::vec3 p,
   }
   return treeremodel::SkinPoint(p, ids, weights, 4, skin);
 }
+
+/// A primitive's skin before merging: per point (bark: per input point; leaves: per vertex),
+/// what the merge's displacement check skins with every bone.
+struct RestSkin
+{
+  std::vector<glm::vec3> Points;
+  std::vector<int> BoneIds;       // 4 per point
+  std::vector<float> BoneWeights; // 4 per point
+};
+
+/// The input's points and their four bones and weights.
+RestSkin ReadPointSkin(vtkPolyData* input, vtkDataArray* ids, vtkDataArray* weights)
+{
+  const vtkIdType numPoints = input->GetNumberOfPoints();
+  RestSkin skin;
+  skin.Points.resize(static_cast<std::size_t>(numPoints));
+  skin.BoneIds.resize(static_cast<std::size_t>(4 * numPoints));
+  skin.BoneWeights.resize(static_cast<std::size_t>(4 * numPoints));
+  for (vtkIdType i = 0; i < numPoints; ++i)
+  {
+    double p[3];
+    input->GetPoint(i, p);
+    skin.Points[static_cast<std::size_t>(i)] = glm::vec3(p[0], p[1], p[2]);
+    for (int k = 0; k < 4; ++k)
+    {
+      skin.BoneIds[static_cast<std::size_t>(4 * i + k)] = static_cast<int>(ids->GetComponent(i, k));
+      skin.BoneWeights[static_cast<std::size_t>(4 * i + k)] =
+        static_cast<float>(weights->GetComponent(i, k));
+    }
+  }
+  return skin;
+}
+
+/// The corners of `polys`, triangles (validated).
+std::vector<std::array<vtkIdType, 3>> ReadTriangles(vtkCellArray* polys)
+{
+  std::vector<std::array<vtkIdType, 3>> triangles(
+    static_cast<std::size_t>(polys->GetNumberOfCells()));
+  vtkIdType npts = 0;
+  const vtkIdType* pts = nullptr;
+  vtkIdType t = 0;
+  for (polys->InitTraversal(); polys->GetNextCell(npts, pts); ++t)
+  {
+    triangles[static_cast<std::size_t>(t)] = { pts[0], pts[1], pts[2] };
+  }
+  return triangles;
+}
+
+/// Area-weighted vertex normals (unnormalised), for a mesh that has none.
+std::vector<glm::dvec3> AreaWeightedNormals(const std::vector<glm::vec3>& points,
+  const std::vector<std::array<vtkIdType, 3>>& triangles)
+{
+  std::vector<glm::dvec3> sum(points.size(), glm::dvec3(0.0));
+  for (const auto& tri : triangles)
+  {
+    const glm::dvec3 a(points[static_cast<std::size_t>(tri[0])]);
+    const glm::dvec3 b(points[static_cast<std::size_t>(tri[1])]);
+    const glm::dvec3 c(points[static_cast<std::size_t>(tri[2])]);
+    const glm::dvec3 n = glm::cross(b - a, c - a);
+    for (int k = 0; k < 3; ++k)
+    {
+      sum[static_cast<std::size_t>(tri[static_cast<std::size_t>(k)])] += n;
+    }
+  }
+  return sum;
+}
+
+/// `n` as the float triple a primitive stores: unit length, +z where it has none.
+std::array<float, 3> UnitNormal(glm::dvec3 n)
+{
+  const double len = glm::length(n);
+  n = len > 0.0 && std::isfinite(len) ? n / len : glm::dvec3(0.0, 0.0, 1.0);
+  return { static_cast<float>(n.x), static_cast<float>(n.y), static_cast<float>(n.z) };
+}
+
+/// Appends a vertex's four merged joints and weights to `prim`.
+void AppendJoints(SkinnedPrimitive& prim,
+  const int* ids,
+  const float* weights,
+  const std::vector<int>& boneJoint)
+{
+  std::array<std::uint16_t, 4> j;
+  std::array<float, 4> w;
+  treeremodel::JointWeights(ids, weights, 4, boneJoint, j, w);
+  prim.Joints.insert(prim.Joints.end(), j.begin(), j.end());
+  prim.Weights.insert(prim.Weights.end(), w.begin(), w.end());
+}
+
+/// The largest distance, over `prim`'s vertices, between skinning by every bone (`poses`)
+/// and by the merged joints (`skin`); `worst` is the largest so far. Bark vertices copy input
+/// points (`source`); leaf vertices are the rest skin's points in order (`source` null).
+double MergeDisplacement(const SkinnedPrimitive& prim,
+  const std::vector<vtkIdType>* source,
+  const RestSkin& rest,
+  const std::vector<treeremodel::BonePose>& poses,
+  const std::vector<treeremodel::BonePose>& skin,
+  double worst)
+{
+  const std::size_t nv = prim.VertexCount();
+  std::vector<double> distance(nv, 0.0);
+  vtkSMPTools::For(0,
+    static_cast<vtkIdType>(nv),
+    [&](vtkIdType begin, vtkIdType end)
+    {
+      for (vtkIdType v = begin; v < end; ++v)
+      {
+        const auto u = static_cast<std::size_t>(v);
+        const auto src = source ? static_cast<std::size_t>((*source)[u]) : u;
+        const glm::vec3 p = rest.Points[src];
+        const glm::vec3 a =
+          treeremodel::SkinPoint(p, &rest.BoneIds[4 * src], &rest.BoneWeights[4 * src], 4, poses);
+        const glm::vec3 b = SkinByJoints(p, &prim.Joints[4 * u], &prim.Weights[4 * u], skin);
+        distance[u] = glm::distance(glm::dvec3(a), glm::dvec3(b));
+      }
+    });
+  for (double d : distance)
+  {
+    worst = std::max(worst, d);
+  }
+  return worst;
+}
+
+/// A PNG image in the buffer, its texture and sampler: the texture's index, -1 on failure.
+int AddTexture(tinygltf::Model& model,
+  BufferBuilder& buffer,
+  vtkImageData* image,
+  const std::string& name,
+  int wrap)
+{
+  const std::vector<unsigned char> png = EncodePNG(image);
+  if (png.empty())
+  {
+    return -1;
+  }
+  tinygltf::Image gltfImage;
+  gltfImage.name = name;
+  gltfImage.mimeType = "image/png";
+  gltfImage.bufferView = buffer.AddView(png.data(), png.size(), -1);
+  model.images.push_back(gltfImage);
+  tinygltf::Sampler sampler;
+  sampler.magFilter = TINYGLTF_TEXTURE_FILTER_LINEAR;
+  sampler.minFilter = TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_LINEAR;
+  sampler.wrapS = sampler.wrapT = wrap;
+  model.samplers.push_back(sampler);
+  tinygltf::Texture texture;
+  texture.name = name;
+  texture.source = static_cast<int>(model.images.size() - 1);
+  texture.sampler = static_cast<int>(model.samplers.size() - 1);
+  model.textures.push_back(texture);
+  return static_cast<int>(model.textures.size() - 1);
+}
+
+/// A baked normal map as an RGB image, its row j in the map's row j from the top.
+vtkSmartPointer<vtkImageData> NormalMapImage(const treeremodel::NormalMap& normals)
+{
+  const std::vector<std::uint8_t> rgb = treeremodel::EncodeNormalMap(normals);
+  vtkNew<vtkImageData> image;
+  image->SetDimensions(normals.Width, normals.Height, 1);
+  image->AllocateScalars(VTK_UNSIGNED_CHAR, 3);
+  auto* texels = static_cast<unsigned char*>(image->GetScalarPointer());
+  const auto rowBytes = static_cast<std::size_t>(3 * normals.Width);
+  for (int j = 0; j < normals.Height; ++j) // map row j is the PNG's row j: VTK's H-1-j
+  {
+    std::memcpy(texels + static_cast<std::size_t>(normals.Height - 1 - j) * rowBytes,
+      rgb.data() + static_cast<std::size_t>(j) * rowBytes,
+      rowBytes);
+  }
+  return image;
+}
+
+/// `prim`'s attributes and indices in the buffer, with the smallest index types that hold them.
+tinygltf::Primitive AddPrimitive(BufferBuilder& buffer,
+  const SkinnedPrimitive& prim,
+  std::size_t numJoints)
+{
+  tinygltf::Primitive p;
+  p.mode = TINYGLTF_MODE_TRIANGLES;
+  p.material = prim.Material;
+  auto attribute = [&](const std::vector<float>& values, int type, int components, bool bounds)
+  {
+    return buffer.AddArray(values,
+      TINYGLTF_COMPONENT_TYPE_FLOAT,
+      type,
+      components,
+      TINYGLTF_TARGET_ARRAY_BUFFER,
+      bounds);
+  };
+  p.attributes["POSITION"] = attribute(prim.Positions, TINYGLTF_TYPE_VEC3, 3, true);
+  p.attributes["NORMAL"] = attribute(prim.Normals, TINYGLTF_TYPE_VEC3, 3, false);
+  p.attributes["TEXCOORD_0"] = attribute(prim.TexCoords, TINYGLTF_TYPE_VEC2, 2, false);
+  if (!prim.Tangents.empty())
+  {
+    p.attributes["TANGENT"] = attribute(prim.Tangents, TINYGLTF_TYPE_VEC4, 4, false);
+  }
+  if (!prim.TexCoords1.empty())
+  {
+    p.attributes["TEXCOORD_1"] = attribute(prim.TexCoords1, TINYGLTF_TYPE_VEC2, 2, false);
+  }
+  if (numJoints <= 256)
+  {
+    std::vector<std::uint8_t> small(prim.Joints.begin(), prim.Joints.end());
+    p.attributes["JOINTS_0"] = buffer.AddArray(small,
+      TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
+      TINYGLTF_TYPE_VEC4,
+      4,
+      TINYGLTF_TARGET_ARRAY_BUFFER);
+  }
+  else
+  {
+    p.attributes["JOINTS_0"] = buffer.AddArray(prim.Joints,
+      TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
+      TINYGLTF_TYPE_VEC4,
+      4,
+      TINYGLTF_TARGET_ARRAY_BUFFER);
+  }
+  p.attributes["WEIGHTS_0"] = attribute(prim.Weights, TINYGLTF_TYPE_VEC4, 4, false);
+  if (prim.VertexCount() <= 65535)
+  {
+    std::vector<std::uint16_t> small(prim.Indices.begin(), prim.Indices.end());
+    p.indices = buffer.AddArray(small,
+      TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
+      TINYGLTF_TYPE_SCALAR,
+      1,
+      TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
+  }
+  else
+  {
+    p.indices = buffer.AddArray(prim.Indices,
+      TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT,
+      TINYGLTF_TYPE_SCALAR,
+      1,
+      TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
+  }
+  return p;
+}
+
+// Nodes: 0 the mesh, 1 the skeleton root, 2 + j joint j.
+constexpr int FirstJointNode = 2;
+
+/// The mesh node, the skeleton's root and one node per joint at its rest translation, and
+/// the skin with its inverse bind matrices (translations to the joints' bone starts).
+void AddSkeleton(tinygltf::Model& model,
+  BufferBuilder& buffer,
+  const treeremodel::BoneTable& bones,
+  const treeremodel::JointMerge& merge,
+  const std::vector<treeremodel::JointTransform>& restLocal)
+{
+  const std::size_t numJoints = merge.JointBone.size();
+  tinygltf::Node meshNode;
+  meshNode.name = "Tree";
+  meshNode.mesh = 0;
+  meshNode.skin = 0;
+  model.nodes.push_back(meshNode);
+  tinygltf::Node rootNode;
+  rootNode.name = "TreeSkeleton";
+  model.nodes.push_back(rootNode);
+  for (std::size_t j = 0; j < numJoints; ++j)
+  {
+    tinygltf::Node node;
+    node.name = "bone_" + std::to_string(merge.JointBone[j]);
+    const glm::dvec3 t = restLocal[j].Translation;
+    node.translation = { t.x, t.y, t.z };
+    model.nodes.push_back(node);
+  }
+  for (std::size_t j = 0; j < numJoints; ++j)
+  {
+    const int p = merge.JointParent[j];
+    const int parentNode = p < 0 ? 1 : FirstJointNode + p;
+    model.nodes[static_cast<std::size_t>(parentNode)].children.push_back(
+      FirstJointNode + static_cast<int>(j));
+  }
+  tinygltf::Skin skin;
+  skin.name = "TreeSkin";
+  skin.skeleton = 1;
+  std::vector<float> inverseBind(16 * numJoints, 0.0f);
+  for (std::size_t j = 0; j < numJoints; ++j)
+  {
+    const glm::vec3 s = bones.Start[static_cast<std::size_t>(merge.JointBone[j])];
+    float* m = &inverseBind[16 * j]; // column-major
+    m[0] = m[5] = m[10] = m[15] = 1.0f;
+    m[12] = -s.x;
+    m[13] = -s.y;
+    m[14] = -s.z;
+    skin.joints.push_back(FirstJointNode + static_cast<int>(j));
+  }
+  skin.inverseBindMatrices =
+    buffer.AddArray(inverseBind, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_MAT4, 16, -1);
+  model.skins.push_back(skin);
+}
+
+/// The wind clip: every joint's rotation at every keyframe, and translations only for the
+/// joints whose local translation moves beyond float noise (`noise`, world units).
+void AddWindAnimation(tinygltf::Model& model,
+  BufferBuilder& buffer,
+  const std::vector<float>& times,
+  const std::vector<std::vector<treeremodel::JointTransform>>& frames,
+  const std::vector<treeremodel::JointTransform>& restLocal,
+  double noise)
+{
+  const std::size_t numJoints = restLocal.size();
+  tinygltf::Animation animation;
+  animation.name = "Wind";
+  const int input =
+    buffer.AddArray(times, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_SCALAR, 1, -1, true);
+  const std::size_t nf = frames.size();
+  // Rotations of every joint in one view, one accessor per joint.
+  std::vector<float> rotations(4 * nf * numJoints);
+  for (std::size_t j = 0; j < numJoints; ++j)
+  {
+    glm::dquat previous = frames[0][j].Rotation;
+    for (std::size_t f = 0; f < nf; ++f)
+    {
+      glm::dquat q = frames[f][j].Rotation;
+      if (glm::dot(q, previous) < 0.0) // the short way round between keyframes
+      {
+        q = -q;
+      }
+      previous = q;
+      float* r = &rotations[4 * (j * nf + f)];
+      r[0] = static_cast<float>(q.x);
+      r[1] = static_cast<float>(q.y);
+      r[2] = static_cast<float>(q.z);
+      r[3] = static_cast<float>(q.w);
+    }
+  }
+  const int rotationView = buffer.AddView(rotations.data(), rotations.size() * sizeof(float), -1);
+  std::vector<std::size_t> moving;
+  for (std::size_t j = 0; j < numJoints; ++j)
+  {
+    for (std::size_t f = 0; f < nf; ++f)
+    {
+      if (glm::distance(frames[f][j].Translation, restLocal[j].Translation) > noise)
+      {
+        moving.push_back(j);
+        break;
+      }
+    }
+  }
+  std::vector<float> translations(3 * nf * moving.size());
+  for (std::size_t m = 0; m < moving.size(); ++m)
+  {
+    for (std::size_t f = 0; f < nf; ++f)
+    {
+      const glm::dvec3 t = frames[f][moving[m]].Translation;
+      float* o = &translations[3 * (m * nf + f)];
+      o[0] = static_cast<float>(t.x);
+      o[1] = static_cast<float>(t.y);
+      o[2] = static_cast<float>(t.z);
+    }
+  }
+  const int translationView = moving.empty()
+    ? -1
+    : buffer.AddView(translations.data(), translations.size() * sizeof(float), -1);
+  // One sampler and channel per joint and path; the accessors slice the shared views.
+  auto channel = [&](int view, std::size_t slice, int type, std::size_t joint, const char* path)
+  {
+    const std::size_t components = type == TINYGLTF_TYPE_VEC4 ? 4 : 3;
+    tinygltf::AnimationSampler sampler;
+    sampler.input = input;
+    sampler.output = buffer.AddAccessor(
+      view, components * sizeof(float) * nf * slice, TINYGLTF_COMPONENT_TYPE_FLOAT, nf, type);
+    sampler.interpolation = "LINEAR";
+    animation.samplers.push_back(sampler);
+    tinygltf::AnimationChannel c;
+    c.sampler = static_cast<int>(animation.samplers.size() - 1);
+    c.target_node = FirstJointNode + static_cast<int>(joint);
+    c.target_path = path;
+    animation.channels.push_back(c);
+  };
+  for (std::size_t j = 0; j < numJoints; ++j)
+  {
+    channel(rotationView, j, TINYGLTF_TYPE_VEC4, j, "rotation");
+  }
+  for (std::size_t m = 0; m < moving.size(); ++m)
+  {
+    channel(translationView, m, TINYGLTF_TYPE_VEC3, moving[m], "translation");
+  }
+  model.animations.push_back(animation);
+}
+
+/// The length of `data`'s bounding box diagonal.
+double BoundsDiagonal(vtkDataSet* data)
+{
+  double b[6];
+  data->GetBounds(b);
+  const double dx = b[1] - b[0], dy = b[3] - b[2], dz = b[5] - b[4];
+  return std::sqrt(dx * dx + dy * dy + dz * dz);
+}
 } // namespace
 
 vtkTreeGLTFWriter::vtkTreeGLTFWriter()
@@ -349,6 +737,32 @@ int vtkTreeGLTFWriter::FillInputPortInformation(int port, vtkInformation* info)
   return 1;
 }
 
+/// What WriteData's steps hand on to each other.
+struct vtkTreeGLTFWriter::ExportState
+{
+  vtkPolyData* Input = nullptr;
+  treeremodel::BoneTable Bones;
+  treeremodel::JointMerge Merge;
+  RestSkin BarkRest; // per input point
+  RestSkin LeafRest; // per leaf vertex
+  SkinnedPrimitive Bark;
+  SkinnedPrimitive LeafCards;
+  std::vector<treeremodel::JointTransform> RestLocal;
+  std::vector<float> Times;
+  std::vector<std::vector<treeremodel::JointTransform>> Frames;
+  tinygltf::Model Model;
+  BufferBuilder Buffer{ Model };
+  std::string Error;
+  std::size_t NumberOfJoints() const { return this->Merge.JointBone.size(); }
+  bool HasLeaves() const { return !this->LeafCards.Indices.empty(); }
+};
+
+void vtkTreeGLTFWriter::Fail(const std::string& message, unsigned long code)
+{
+  vtkErrorMacro(<< message);
+  this->SetErrorCode(code);
+}
+
 void vtkTreeGLTFWriter::WriteData()
 {
   this->NumberOfJoints = this->NumberOfMergedBranches = this->NumberOfKeyframes = 0;
@@ -358,103 +772,137 @@ void vtkTreeGLTFWriter::WriteData()
   this->NumberOfLeafVertices = this->NumberOfLeafTriangles = 0;
   this->LeafSourcePointIds.clear();
   const std::string file = this->FileName ? this->FileName : "";
-  auto fail = [&](const std::string& message, unsigned long code)
-  {
-    vtkErrorMacro(<< message);
-    this->SetErrorCode(code);
-  };
   if (file.empty())
   {
-    fail("No FileName to write the glTF file to.", vtkErrorCode::NoFileNameError);
+    this->Fail("No FileName to write the glTF file to.", vtkErrorCode::NoFileNameError);
     return;
   }
+  ExportState state;
+  if (!this->ReadSkeleton(state))
+  {
+    return;
+  }
+  this->UpdateProgress(0.1);
+  this->BuildBark(state);
+  if (!this->BuildLeaves(state))
+  {
+    return;
+  }
+  this->UpdateProgress(0.3);
+  state.RestLocal = treeremodel::JointLocalTransforms(state.Bones, state.Merge, {});
+  if (this->AnimationDuration > 0.0 && !this->SampleWindClip(state))
+  {
+    return;
+  }
+
+  tinygltf::Model& model = state.Model;
+  model.asset.version = "2.0";
+  model.asset.generator = "TreeRemodel vtkTreeGLTFWriter";
+  if (!this->AddBarkMaterial(state) || !this->AddLeafMaterial(state))
+  {
+    return;
+  }
+  tinygltf::Mesh mesh;
+  mesh.name = "Tree";
+  mesh.primitives.push_back(AddPrimitive(state.Buffer, state.Bark, state.NumberOfJoints()));
+  if (state.HasLeaves())
+  {
+    mesh.primitives.push_back(AddPrimitive(state.Buffer, state.LeafCards, state.NumberOfJoints()));
+  }
+  model.meshes.push_back(mesh);
+  AddSkeleton(model, state.Buffer, state.Bones, state.Merge, state.RestLocal);
+  if (!state.Frames.empty())
+  {
+    AddWindAnimation(model,
+      state.Buffer,
+      state.Times,
+      state.Frames,
+      state.RestLocal,
+      1e-6 * BoundsDiagonal(state.Input));
+  }
+  state.Buffer.Finish();
+  tinygltf::Scene scene;
+  scene.name = "Tree";
+  scene.nodes = { 0, 1 };
+  model.scenes.push_back(scene);
+  model.defaultScene = 0;
+  this->UpdateProgress(0.9);
+  this->WriteModel(state, file);
+}
+
+bool vtkTreeGLTFWriter::ReadSkeleton(ExportState& state)
+{
   vtkPolyData* input = vtkPolyData::SafeDownCast(this->GetInput());
-  vtkPointData* pd = input ? input->GetPointData() : nullptr;
-  vtkFieldData* fd = input ? input->GetFieldData() : nullptr;
   if (!input || input->GetNumberOfPolys() == 0)
   {
-    fail("The input has no triangles: nothing to write.", vtkErrorCode::UserError);
-    return;
+    this->Fail("The input has no triangles: nothing to write.", vtkErrorCode::UserError);
+    return false;
   }
+  vtkPointData* pd = input->GetPointData();
+  vtkFieldData* fd = input->GetFieldData();
   if (!pd->GetArray("BoneIds") || !pd->GetArray("BoneWeights") || !fd->GetArray("BoneStart"))
   {
-    fail("The input is not a remodelled tree (no point BoneIds/BoneWeights or field "
-         "BoneStart: no skin to write); remodel it first (vtkTreeRemodeler, "
-         "tree-remodel remodel --mesh). Nothing written.",
+    this->Fail("The input is not a remodelled tree (no point BoneIds/BoneWeights or field "
+               "BoneStart: no skin to write); remodel it first (vtkTreeRemodeler, "
+               "tree-remodel remodel --mesh). Nothing written.",
       vtkErrorCode::UserError);
-    return;
+    return false;
   }
-  std::string error;
   if (!treeremodel::ValidateRemodelledTree(input,
         treeremodel::TreePoints | treeremodel::TreeTriangles | treeremodel::TreeAttributeSizes |
           treeremodel::TreePointBones | treeremodel::TreeTextureCoordinates |
           treeremodel::TreeNormals | treeremodel::TreeBoneHierarchy,
-        error))
+        state.Error) ||
+    !treeremodel::BoneTableFromFieldData(fd, state.Bones, state.Error))
   {
-    fail("Invalid input: " + error + ". Nothing written.", vtkErrorCode::UserError);
-    return;
+    this->Fail("Invalid input: " + state.Error + ". Nothing written.", vtkErrorCode::UserError);
+    return false;
   }
-  treeremodel::BoneTable bones;
-  if (!treeremodel::BoneTableFromFieldData(fd, bones, error))
-  {
-    fail("Invalid input: " + error + ". Nothing written.", vtkErrorCode::UserError);
-    return;
-  }
-  const auto numBones = static_cast<int>(bones.size());
+  const auto numBones = static_cast<int>(state.Bones.size());
   if (numBones == 0)
   {
-    fail("The input has no bones. Nothing written.", vtkErrorCode::UserError);
-    return;
+    this->Fail("The input has no bones. Nothing written.", vtkErrorCode::UserError);
+    return false;
   }
   // JOINTS_0 is at most 16-bit: a bigger skeleton must be merged.
   const int cap = this->MaxJoints > 0 ? this->MaxJoints : 65536;
   if (this->MaxJoints == 0 && numBones > cap)
   {
-    fail("The tree has " + std::to_string(numBones) +
+    this->Fail("The tree has " + std::to_string(numBones) +
         " bones; glTF's JOINTS_0 holds at most 65536 joints: set MaxJoints (--max-joints) to " +
         "merge the smallest branches. Nothing written.",
       vtkErrorCode::UserError);
-    return;
+    return false;
   }
-  const treeremodel::JointMerge merge = treeremodel::MergeJoints(bones, cap);
-  if (!merge.Error.empty())
+  state.Merge = treeremodel::MergeJoints(state.Bones, cap);
+  if (!state.Merge.Error.empty())
   {
-    fail("Cannot fit the skin: " + merge.Error + ". Nothing written.", vtkErrorCode::UserError);
-    return;
+    this->Fail(
+      "Cannot fit the skin: " + state.Merge.Error + ". Nothing written.", vtkErrorCode::UserError);
+    return false;
   }
-  const std::size_t numJoints = merge.JointBone.size();
-  this->NumberOfJoints = static_cast<int>(numJoints);
-  this->NumberOfMergedBranches = merge.MergedBranches;
-  this->UpdateProgress(0.1);
+  state.Input = input;
+  this->NumberOfJoints = static_cast<int>(state.NumberOfJoints());
+  this->NumberOfMergedBranches = state.Merge.MergedBranches;
+  return true;
+}
 
-  // --- The bark primitive -------------------------------------------------------------
+void vtkTreeGLTFWriter::BuildBark(ExportState& state)
+{
+  vtkPolyData* input = state.Input;
+  vtkPointData* pd = input->GetPointData();
   const vtkIdType numPoints = input->GetNumberOfPoints();
-  vtkDataArray* ids = pd->GetArray("BoneIds");
-  vtkDataArray* weights = pd->GetArray("BoneWeights");
   vtkDataArray* tcoords = pd->GetTCoords() ? pd->GetTCoords() : pd->GetArray("TextureCoordinates");
   vtkDataArray* pointBranch = pd->GetArray("BranchId");
   vtkDataArray* normals = pd->GetNormals();
-  std::vector<int> boneIds(static_cast<std::size_t>(4 * numPoints));
-  std::vector<float> boneWeights(static_cast<std::size_t>(4 * numPoints));
-  std::vector<glm::vec3> rest(static_cast<std::size_t>(numPoints));
-  for (vtkIdType i = 0; i < numPoints; ++i)
-  {
-    double p[3];
-    input->GetPoint(i, p);
-    rest[static_cast<std::size_t>(i)] = glm::vec3(p[0], p[1], p[2]);
-    for (int k = 0; k < 4; ++k)
-    {
-      boneIds[static_cast<std::size_t>(4 * i + k)] = static_cast<int>(ids->GetComponent(i, k));
-      boneWeights[static_cast<std::size_t>(4 * i + k)] =
-        static_cast<float>(weights->GetComponent(i, k));
-    }
-  }
+  state.BarkRest = ReadPointSkin(input, pd->GetArray("BoneIds"), pd->GetArray("BoneWeights"));
+  const RestSkin& rest = state.BarkRest;
+  const treeremodel::BoneTable& bones = state.Bones;
   // v in world units: the wrapper writes arc length / the branch's root width.
   std::map<int, double> branchRootWidth;
-  for (int k = 0; k < numBones; ++k)
+  for (std::size_t k = 0; k < bones.size(); ++k)
   {
-    branchRootWidth.emplace(bones.Branch[static_cast<std::size_t>(k)],
-      bones.BranchRootWidth[static_cast<std::size_t>(k)]);
+    branchRootWidth.emplace(bones.Branch[k], bones.BranchRootWidth[k]);
   }
   auto vScale = [&](vtkIdType i)
   {
@@ -465,34 +913,15 @@ void vtkTreeGLTFWriter::WriteData()
     }
     else
     {
-      const int b = boneIds[static_cast<std::size_t>(4 * i)];
+      const int b = rest.BoneIds[static_cast<std::size_t>(4 * i)];
       branch = b >= 0 ? bones.Branch[static_cast<std::size_t>(b)] : -1;
     }
     const auto it = branchRootWidth.find(branch);
     return it == branchRootWidth.end() ? 1.0 : it->second;
   };
-  // Area-weighted vertex normals where the input has none.
-  std::vector<glm::dvec3> vertexNormal(static_cast<std::size_t>(numPoints), glm::dvec3(0.0));
-  vtkCellArray* polys = input->GetPolys();
-  const vtkIdType numTriangles = polys->GetNumberOfCells();
-  std::vector<std::array<vtkIdType, 3>> triangles(static_cast<std::size_t>(numTriangles));
-  {
-    vtkIdType npts = 0;
-    const vtkIdType* pts = nullptr;
-    vtkIdType t = 0;
-    for (polys->InitTraversal(); polys->GetNextCell(npts, pts); ++t)
-    {
-      triangles[static_cast<std::size_t>(t)] = { pts[0], pts[1], pts[2] };
-      const glm::dvec3 a(rest[static_cast<std::size_t>(pts[0])]);
-      const glm::dvec3 b(rest[static_cast<std::size_t>(pts[1])]);
-      const glm::dvec3 c(rest[static_cast<std::size_t>(pts[2])]);
-      const glm::dvec3 n = glm::cross(b - a, c - a);
-      for (int k = 0; k < 3; ++k)
-      {
-        vertexNormal[static_cast<std::size_t>(pts[k])] += n;
-      }
-    }
-  }
+  const std::vector<std::array<vtkIdType, 3>> triangles = ReadTriangles(input->GetPolys());
+  const auto numTriangles = static_cast<vtkIdType>(triangles.size());
+  std::vector<glm::dvec3> vertexNormal(static_cast<std::size_t>(numPoints));
   if (normals)
   {
     for (vtkIdType i = 0; i < numPoints; ++i)
@@ -502,8 +931,12 @@ void vtkTreeGLTFWriter::WriteData()
       vertexNormal[static_cast<std::size_t>(i)] = glm::dvec3(n[0], n[1], n[2]);
     }
   }
+  else
+  {
+    vertexNormal = AreaWeightedNormals(rest.Points, triangles);
+  }
 
-  SkinnedPrimitive bark;
+  SkinnedPrimitive& bark = state.Bark;
   // Vertices: one per (input point, u shifted by a turn or not), made on first use.
   std::vector<std::array<std::int64_t, 2>> vertexOf(
     static_cast<std::size_t>(numPoints), { { -1, -1 } });
@@ -516,25 +949,18 @@ void vtkTreeGLTFWriter::WriteData()
     }
     v = static_cast<std::int64_t>(this->SourcePointIds.size());
     this->SourcePointIds.push_back(i);
-    const glm::vec3 p = rest[static_cast<std::size_t>(i)];
+    const glm::vec3 p = rest.Points[static_cast<std::size_t>(i)];
     bark.Positions.insert(bark.Positions.end(), { p.x, p.y, p.z });
-    glm::dvec3 n = vertexNormal[static_cast<std::size_t>(i)];
-    const double len = glm::length(n);
-    n = len > 0.0 && std::isfinite(len) ? n / len : glm::dvec3(0.0, 0.0, 1.0);
-    bark.Normals.insert(bark.Normals.end(),
-      { static_cast<float>(n.x), static_cast<float>(n.y), static_cast<float>(n.z) });
+    const std::array<float, 3> n = UnitNormal(vertexNormal[static_cast<std::size_t>(i)]);
+    bark.Normals.insert(bark.Normals.end(), n.begin(), n.end());
     bark.TexCoords.insert(
       bark.TexCoords.end(), { uv.x, static_cast<float>(static_cast<double>(uv.y) * vScale(i)) });
     if (this->BakeNormalMap) // the displacement map's own address, as the mapper reads it
     {
       bark.TexCoords1.insert(bark.TexCoords1.end(), { uv.x, uv.y });
     }
-    std::array<std::uint16_t, 4> j;
-    std::array<float, 4> w;
     const auto o = static_cast<std::size_t>(4 * i);
-    treeremodel::JointWeights(&boneIds[o], &boneWeights[o], 4, merge.BoneJoint, j, w);
-    bark.Joints.insert(bark.Joints.end(), j.begin(), j.end());
-    bark.Weights.insert(bark.Weights.end(), w.begin(), w.end());
+    AppendJoints(bark, &rest.BoneIds[o], &rest.BoneWeights[o], state.Merge.BoneJoint);
     return static_cast<std::uint32_t>(v);
   };
   bark.Indices.reserve(static_cast<std::size_t>(3 * numTriangles));
@@ -565,268 +991,231 @@ void vtkTreeGLTFWriter::WriteData()
   {
     bark.Tangents = Tangents(bark.Positions, bark.Normals, bark.TexCoords1, bark.Indices);
   }
+}
 
-  // --- The leaf primitive -------------------------------------------------------------
-  SkinnedPrimitive leafCards;
+bool vtkTreeGLTFWriter::CheckLeaves(vtkPolyData* leaves, ExportState& state)
+{
+  vtkPointData* lpd = leaves->GetPointData();
+  vtkDataArray* leafStart = leaves->GetFieldData()->GetArray("BoneStart");
+  if (!lpd->GetArray("BoneIds") || !lpd->GetArray("BoneWeights") || !leafStart)
+  {
+    this->Fail("The leaves are not hung on the bones (no point BoneIds/BoneWeights or field "
+               "BoneStart): attach them first (vtkTreeRemodeler's port 2, vtkLeafAttacher). "
+               "Nothing written.",
+      vtkErrorCode::UserError);
+    return false;
+  }
+  if (!treeremodel::ValidateRemodelledTree(leaves,
+        treeremodel::TreePoints | treeremodel::TreePointBones | treeremodel::TreeNormals |
+          treeremodel::TreeBoneHierarchy,
+        state.Error))
+  {
+    this->Fail("Invalid leaves: " + state.Error + ". Nothing written.", vtkErrorCode::UserError);
+    return false;
+  }
+  // The leaves' weights index the mesh's bones: the tables must be the same.
+  const auto numBones = static_cast<int>(state.Bones.size());
+  bool sameBones = leafStart->GetNumberOfTuples() == numBones;
+  for (int b = 0; sameBones && b < numBones; ++b)
+  {
+    double s[3];
+    leafStart->GetTuple(b, s);
+    const glm::vec3 d =
+      glm::vec3(s[0], s[1], s[2]) - state.Bones.Start[static_cast<std::size_t>(b)];
+    sameBones =
+      glm::length(d) <= 1e-6f * static_cast<float>(1.0 + glm::length(glm::vec3(s[0], s[1], s[2])));
+  }
+  if (!sameBones)
+  {
+    this->Fail("The leaves hang on another skeleton (" +
+        std::to_string(leafStart->GetNumberOfTuples()) + " bones, the mesh has " +
+        std::to_string(numBones) +
+        ", or their starts differ): attach them to this mesh. Nothing written.",
+      vtkErrorCode::UserError);
+    return false;
+  }
+  return true;
+}
+
+bool vtkTreeGLTFWriter::BuildLeaves(ExportState& state)
+{
+  SkinnedPrimitive& leafCards = state.LeafCards;
   leafCards.Material = 1;
-  std::vector<glm::vec3> leafRest;
-  std::vector<int> leafBoneIds;
-  std::vector<float> leafBoneWeights;
   vtkPolyData* leaves = this->ExportLeaves && this->GetNumberOfInputConnections(1) > 0
     ? vtkPolyData::SafeDownCast(this->GetInputDataObject(1, 0))
     : nullptr;
-  if (leaves && leaves->GetNumberOfPolys() > 0)
+  if (!leaves || leaves->GetNumberOfPolys() == 0)
   {
-    vtkPointData* lpd = leaves->GetPointData();
-    vtkDataArray* leafStart = leaves->GetFieldData()->GetArray("BoneStart");
-    if (!lpd->GetArray("BoneIds") || !lpd->GetArray("BoneWeights") || !leafStart)
+    return true;
+  }
+  if (!this->CheckLeaves(leaves, state))
+  {
+    return false;
+  }
+  vtkPointData* lpd = leaves->GetPointData();
+  vtkDataArray* leafIds = lpd->GetArray("BoneIds");
+  vtkDataArray* leafWeights = lpd->GetArray("BoneWeights");
+  vtkDataArray* leafNormals = lpd->GetNormals() ? lpd->GetNormals() : lpd->GetArray("Normals");
+  vtkDataArray* leafUV =
+    lpd->GetTCoords() ? lpd->GetTCoords() : lpd->GetArray("TextureCoordinates");
+  if (leafUV && leafUV->GetNumberOfComponents() < 2)
+  {
+    leafUV = nullptr;
+  }
+  RestSkin& rest = state.LeafRest;
+  std::vector<std::int64_t> leafVertexOf(static_cast<std::size_t>(leaves->GetNumberOfPoints()), -1);
+  auto addLeafVertex = [&](vtkIdType i, const glm::dvec3& faceNormal)
+  {
+    std::int64_t& v = leafVertexOf[static_cast<std::size_t>(i)];
+    if (v >= 0)
     {
-      fail("The leaves are not hung on the bones (no point BoneIds/BoneWeights or field "
-           "BoneStart): attach them first (vtkTreeRemodeler's port 2, vtkLeafAttacher). "
-           "Nothing written.",
-        vtkErrorCode::UserError);
-      return;
-    }
-    if (!treeremodel::ValidateRemodelledTree(leaves,
-          treeremodel::TreePoints | treeremodel::TreePointBones | treeremodel::TreeNormals |
-            treeremodel::TreeBoneHierarchy,
-          error))
-    {
-      fail("Invalid leaves: " + error + ". Nothing written.", vtkErrorCode::UserError);
-      return;
-    }
-    // The leaves' weights index the mesh's bones: the tables must be the same.
-    bool sameBones = leafStart->GetNumberOfTuples() == numBones;
-    for (int b = 0; sameBones && b < numBones; ++b)
-    {
-      double s[3];
-      leafStart->GetTuple(b, s);
-      const glm::vec3 d = glm::vec3(s[0], s[1], s[2]) - bones.Start[static_cast<std::size_t>(b)];
-      sameBones = glm::length(d) <=
-        1e-6f * static_cast<float>(1.0 + glm::length(glm::vec3(s[0], s[1], s[2])));
-    }
-    if (!sameBones)
-    {
-      fail("The leaves hang on another skeleton (" +
-          std::to_string(leafStart->GetNumberOfTuples()) + " bones, the mesh has " +
-          std::to_string(numBones) +
-          ", or their starts differ): attach them to this mesh. Nothing written.",
-        vtkErrorCode::UserError);
-      return;
-    }
-    vtkDataArray* leafIds = lpd->GetArray("BoneIds");
-    vtkDataArray* leafWeights = lpd->GetArray("BoneWeights");
-    vtkDataArray* leafNormals = lpd->GetNormals() ? lpd->GetNormals() : lpd->GetArray("Normals");
-    vtkDataArray* leafUV =
-      lpd->GetTCoords() ? lpd->GetTCoords() : lpd->GetArray("TextureCoordinates");
-    if (leafUV && leafUV->GetNumberOfComponents() < 2)
-    {
-      leafUV = nullptr;
-    }
-    const vtkIdType numLeafPoints = leaves->GetNumberOfPoints();
-    std::vector<std::int64_t> leafVertexOf(static_cast<std::size_t>(numLeafPoints), -1);
-    auto addLeafVertex = [&](vtkIdType i, const glm::dvec3& faceNormal)
-    {
-      std::int64_t& v = leafVertexOf[static_cast<std::size_t>(i)];
-      if (v >= 0)
-      {
-        return static_cast<std::uint32_t>(v);
-      }
-      v = static_cast<std::int64_t>(this->LeafSourcePointIds.size());
-      this->LeafSourcePointIds.push_back(i);
-      double p[3];
-      leaves->GetPoint(i, p);
-      leafRest.emplace_back(p[0], p[1], p[2]);
-      leafCards.Positions.insert(leafCards.Positions.end(),
-        { static_cast<float>(p[0]), static_cast<float>(p[1]), static_cast<float>(p[2]) });
-      glm::dvec3 n = faceNormal;
-      if (leafNormals)
-      {
-        double q[3];
-        leafNormals->GetTuple(i, q);
-        n = glm::dvec3(q[0], q[1], q[2]);
-      }
-      const double len = glm::length(n);
-      n = len > 0.0 && std::isfinite(len) ? n / len : glm::dvec3(0.0, 0.0, 1.0);
-      leafCards.Normals.insert(leafCards.Normals.end(),
-        { static_cast<float>(n.x), static_cast<float>(n.y), static_cast<float>(n.z) });
-      leafCards.TexCoords.insert(leafCards.TexCoords.end(),
-        { leafUV ? static_cast<float>(leafUV->GetComponent(i, 0)) : 0.0f,
-          leafUV ? static_cast<float>(leafUV->GetComponent(i, 1)) : 0.0f });
-      int idsOf[4];
-      float weightsOf[4];
-      for (int k = 0; k < 4; ++k)
-      {
-        idsOf[k] = static_cast<int>(leafIds->GetComponent(i, k));
-        weightsOf[k] = static_cast<float>(leafWeights->GetComponent(i, k));
-        leafBoneIds.push_back(idsOf[k]);
-        leafBoneWeights.push_back(weightsOf[k]);
-      }
-      std::array<std::uint16_t, 4> j;
-      std::array<float, 4> w;
-      treeremodel::JointWeights(idsOf, weightsOf, 4, merge.BoneJoint, j, w);
-      leafCards.Joints.insert(leafCards.Joints.end(), j.begin(), j.end());
-      leafCards.Weights.insert(leafCards.Weights.end(), w.begin(), w.end());
       return static_cast<std::uint32_t>(v);
-    };
-    vtkIdType npts = 0;
-    const vtkIdType* pts = nullptr;
-    vtkCellArray* leafPolys = leaves->GetPolys();
-    for (leafPolys->InitTraversal(); leafPolys->GetNextCell(npts, pts);)
-    {
-      if (npts < 3)
-      {
-        continue;
-      }
-      // A card is planar and convex: a fan from its first corner.
-      double a[3], b[3], c[3];
-      leaves->GetPoint(pts[0], a);
-      leaves->GetPoint(pts[1], b);
-      leaves->GetPoint(pts[2], c);
-      const glm::dvec3 faceNormal =
-        glm::cross(glm::dvec3(b[0], b[1], b[2]) - glm::dvec3(a[0], a[1], a[2]),
-          glm::dvec3(c[0], c[1], c[2]) - glm::dvec3(a[0], a[1], a[2]));
-      for (vtkIdType k = 1; k + 1 < npts; ++k)
-      {
-        leafCards.Indices.push_back(addLeafVertex(pts[0], faceNormal));
-        leafCards.Indices.push_back(addLeafVertex(pts[k], faceNormal));
-        leafCards.Indices.push_back(addLeafVertex(pts[k + 1], faceNormal));
-      }
     }
-    this->NumberOfLeafVertices = static_cast<vtkIdType>(leafCards.VertexCount());
-    this->NumberOfLeafTriangles = static_cast<vtkIdType>(leafCards.Indices.size() / 3);
+    v = static_cast<std::int64_t>(this->LeafSourcePointIds.size());
+    this->LeafSourcePointIds.push_back(i);
+    double p[3];
+    leaves->GetPoint(i, p);
+    rest.Points.emplace_back(p[0], p[1], p[2]);
+    leafCards.Positions.insert(leafCards.Positions.end(),
+      { static_cast<float>(p[0]), static_cast<float>(p[1]), static_cast<float>(p[2]) });
+    glm::dvec3 n = faceNormal;
+    if (leafNormals)
+    {
+      double q[3];
+      leafNormals->GetTuple(i, q);
+      n = glm::dvec3(q[0], q[1], q[2]);
+    }
+    const std::array<float, 3> unit = UnitNormal(n);
+    leafCards.Normals.insert(leafCards.Normals.end(), unit.begin(), unit.end());
+    leafCards.TexCoords.insert(leafCards.TexCoords.end(),
+      { leafUV ? static_cast<float>(leafUV->GetComponent(i, 0)) : 0.0f,
+        leafUV ? static_cast<float>(leafUV->GetComponent(i, 1)) : 0.0f });
+    int idsOf[4];
+    float weightsOf[4];
+    for (int k = 0; k < 4; ++k)
+    {
+      idsOf[k] = static_cast<int>(leafIds->GetComponent(i, k));
+      weightsOf[k] = static_cast<float>(leafWeights->GetComponent(i, k));
+      rest.BoneIds.push_back(idsOf[k]);
+      rest.BoneWeights.push_back(weightsOf[k]);
+    }
+    AppendJoints(leafCards, idsOf, weightsOf, state.Merge.BoneJoint);
+    return static_cast<std::uint32_t>(v);
+  };
+  vtkIdType npts = 0;
+  const vtkIdType* pts = nullptr;
+  vtkCellArray* leafPolys = leaves->GetPolys();
+  for (leafPolys->InitTraversal(); leafPolys->GetNextCell(npts, pts);)
+  {
+    if (npts < 3)
+    {
+      continue;
+    }
+    // A card is planar and convex: a fan from its first corner.
+    double a[3], b[3], c[3];
+    leaves->GetPoint(pts[0], a);
+    leaves->GetPoint(pts[1], b);
+    leaves->GetPoint(pts[2], c);
+    const glm::dvec3 faceNormal =
+      glm::cross(glm::dvec3(b[0], b[1], b[2]) - glm::dvec3(a[0], a[1], a[2]),
+        glm::dvec3(c[0], c[1], c[2]) - glm::dvec3(a[0], a[1], a[2]));
+    for (vtkIdType k = 1; k + 1 < npts; ++k)
+    {
+      leafCards.Indices.push_back(addLeafVertex(pts[0], faceNormal));
+      leafCards.Indices.push_back(addLeafVertex(pts[k], faceNormal));
+      leafCards.Indices.push_back(addLeafVertex(pts[k + 1], faceNormal));
+    }
   }
-  const bool hasLeaves = !leafCards.Indices.empty();
-  this->UpdateProgress(0.3);
+  this->NumberOfLeafVertices = static_cast<vtkIdType>(leafCards.VertexCount());
+  this->NumberOfLeafTriangles = static_cast<vtkIdType>(leafCards.Indices.size() / 3);
+  return true;
+}
 
-  // --- Joints and the clip ------------------------------------------------------------
-  const std::vector<treeremodel::JointTransform> restLocal =
-    treeremodel::JointLocalTransforms(bones, merge, {});
-  double lo[3], hi[3];
+bool vtkTreeGLTFWriter::SampleWindClip(ExportState& state)
+{
+  const treeremodel::BoneTable& bones = state.Bones;
+  const std::size_t numBones = bones.size();
+  const double duration = this->AnimationDuration;
+  const int steps = std::max(1, static_cast<int>(std::lround(duration * this->FramesPerSecond)));
+  // Each keyframe holds every joint's transform: refuse a clip that would not fit in memory.
+  if (static_cast<double>(steps + 1) * static_cast<double>(state.NumberOfJoints()) > 1e8)
   {
-    double b[6];
-    input->GetBounds(b);
-    for (int k = 0; k < 3; ++k)
-    {
-      lo[k] = b[2 * k];
-      hi[k] = b[2 * k + 1];
-    }
+    this->Fail("A clip of " + std::to_string(steps + 1) + " keyframes x " +
+        std::to_string(state.NumberOfJoints()) +
+        " joints is too large (at most 1e8): shorten it, lower the keyframe rate or the "
+        "joints. Nothing written.",
+      vtkErrorCode::UserError);
+    return false;
   }
-  const double diagonal = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) +
-    (hi[1] - lo[1]) * (hi[1] - lo[1]) + (hi[2] - lo[2]) * (hi[2] - lo[2]));
-  std::vector<float> times;
-  std::vector<std::vector<treeremodel::JointTransform>> frames;
-  if (this->AnimationDuration > 0.0)
+  const treeremodel::JointMerge all = treeremodel::MergeJoints(bones, 0);
+  vtkNew<vtkPolyData> copy;
+  copy->ShallowCopy(state.Input);
+  this->WindAnimator->SetInputData(copy);
+  auto posesAt = [&](double time, std::vector<treeremodel::BonePose>& poses)
   {
-    const double duration = this->AnimationDuration;
-    const int steps = std::max(1, static_cast<int>(std::lround(duration * this->FramesPerSecond)));
-    // Each keyframe holds every joint's transform: refuse a clip that would not fit in memory.
-    if (static_cast<double>(steps + 1) * static_cast<double>(numJoints) > 1e8)
+    this->WindAnimator->UpdateTimeStep(time);
+    vtkPolyData* posed = this->WindAnimator->GetOutput();
+    vtkDataArray* array =
+      posed ? posed->GetFieldData()->GetArray(treeremodel::BonePoseArrayName) : nullptr;
+    return array && treeremodel::BonePosesFromArray(array, numBones, poses, state.Error);
+  };
+  for (int f = 0; f <= steps; ++f)
+  {
+    const double t = duration * f / steps;
+    std::vector<treeremodel::BonePose> poses;
+    if (!posesAt(this->LoopAnimation ? t + duration : t, poses))
     {
-      fail("A clip of " + std::to_string(steps + 1) + " keyframes x " + std::to_string(numJoints) +
-          " joints is too large (at most 1e8): shorten it, lower the keyframe rate or the "
-          "joints. Nothing written.",
+      this->WindAnimator->SetInputData(nullptr);
+      this->Fail("The wind animator could not pose the tree" +
+          (state.Error.empty() ? std::string() : ": " + state.Error) + ". Nothing written.",
         vtkErrorCode::UserError);
-      return;
+      return false;
     }
-    const treeremodel::JointMerge all = treeremodel::MergeJoints(bones, 0);
-    vtkNew<vtkPolyData> copy;
-    copy->ShallowCopy(input);
-    this->WindAnimator->SetInputData(copy);
-    auto posesAt = [&](double time, std::vector<treeremodel::BonePose>& poses)
+    if (this->LoopAnimation)
     {
-      this->WindAnimator->UpdateTimeStep(time);
-      vtkPolyData* posed = this->WindAnimator->GetOutput();
-      vtkDataArray* array =
-        posed ? posed->GetFieldData()->GetArray(treeremodel::BonePoseArrayName) : nullptr;
-      return array &&
-        treeremodel::BonePosesFromArray(array, static_cast<std::size_t>(numBones), poses, error);
-    };
-    std::vector<float> skinnedOriginal;
-    for (int f = 0; f <= steps; ++f)
-    {
-      const double t = duration * f / steps;
-      std::vector<treeremodel::BonePose> poses;
-      if (!posesAt(this->LoopAnimation ? t + duration : t, poses))
+      // Cross-fade from the pose at t + D to the pose at t: equal ends, no jump.
+      std::vector<treeremodel::BonePose> now;
+      posesAt(t, now);
+      std::vector<treeremodel::JointTransform> a =
+        treeremodel::JointLocalTransforms(bones, all, poses);
+      const std::vector<treeremodel::JointTransform> b =
+        treeremodel::JointLocalTransforms(bones, all, now);
+      const double s = static_cast<double>(f) / steps;
+      for (std::size_t k = 0; k < a.size(); ++k)
       {
-        this->WindAnimator->SetInputData(nullptr);
-        fail("The wind animator could not pose the tree" +
-            (error.empty() ? std::string() : ": " + error) + ". Nothing written.",
-          vtkErrorCode::UserError);
-        return;
+        a[k].Translation = glm::mix(a[k].Translation, b[k].Translation, s);
+        a[k].Rotation = glm::slerp(a[k].Rotation, b[k].Rotation, s);
       }
-      if (this->LoopAnimation)
-      {
-        // Cross-fade from the pose at t + D to the pose at t: equal ends, no jump.
-        std::vector<treeremodel::BonePose> now;
-        posesAt(t, now);
-        std::vector<treeremodel::JointTransform> a =
-          treeremodel::JointLocalTransforms(bones, all, poses);
-        const std::vector<treeremodel::JointTransform> b =
-          treeremodel::JointLocalTransforms(bones, all, now);
-        const double s = static_cast<double>(f) / steps;
-        for (std::size_t k = 0; k < a.size(); ++k)
-        {
-          a[k].Translation = glm::mix(a[k].Translation, b[k].Translation, s);
-          a[k].Rotation = glm::slerp(a[k].Rotation, b[k].Rotation, s);
-        }
-        poses = treeremodel::JointSkinMatrices(bones, all, a);
-      }
-      frames.push_back(treeremodel::JointLocalTransforms(bones, merge, poses));
-      times.push_back(static_cast<float>(t));
-      if (merge.MergedBranches > 0)
-      {
-        // What the merge costs at this keyframe: the file's skinning against every bone's.
-        const std::vector<treeremodel::BonePose> skin =
-          treeremodel::JointSkinMatrices(bones, merge, frames.back());
-        // Bark vertices copy input points (SourcePointIds); leaf vertices are in order.
-        auto cost = [&](const SkinnedPrimitive& prim,
-                      const std::vector<vtkIdType>* source,
-                      const std::vector<glm::vec3>& points,
-                      const std::vector<int>& pointBones,
-                      const std::vector<float>& pointWeights)
-        {
-          const std::size_t nv = prim.VertexCount();
-          std::vector<double> worst(nv, 0.0);
-          vtkSMPTools::For(0,
-            static_cast<vtkIdType>(nv),
-            [&](vtkIdType begin, vtkIdType end)
-            {
-              for (vtkIdType v = begin; v < end; ++v)
-              {
-                const auto u = static_cast<std::size_t>(v);
-                const auto src = source ? static_cast<std::size_t>((*source)[u]) : u;
-                const glm::vec3 p = points[src];
-                const glm::vec3 a =
-                  treeremodel::SkinPoint(p, &pointBones[4 * src], &pointWeights[4 * src], 4, poses);
-                const glm::vec3 b =
-                  SkinByJoints(p, &prim.Joints[4 * u], &prim.Weights[4 * u], skin);
-                worst[u] = glm::distance(glm::dvec3(a), glm::dvec3(b));
-              }
-            });
-          for (double d : worst)
-          {
-            this->MergeDisplacementClip = std::max(this->MergeDisplacementClip, d);
-          }
-        };
-        cost(bark, &this->SourcePointIds, rest, boneIds, boneWeights);
-        if (hasLeaves)
-        {
-          cost(leafCards, nullptr, leafRest, leafBoneIds, leafBoneWeights);
-        }
-      }
-      this->UpdateProgress(0.3 + 0.5 * f / steps);
+      poses = treeremodel::JointSkinMatrices(bones, all, a);
     }
-    this->WindAnimator->SetInputData(nullptr);
-    this->NumberOfKeyframes = static_cast<int>(times.size());
+    state.Frames.push_back(treeremodel::JointLocalTransforms(bones, state.Merge, poses));
+    state.Times.push_back(static_cast<float>(t));
+    if (state.Merge.MergedBranches > 0)
+    {
+      // What the merge costs at this keyframe: the file's skinning against every bone's.
+      const std::vector<treeremodel::BonePose> skin =
+        treeremodel::JointSkinMatrices(bones, state.Merge, state.Frames.back());
+      this->MergeDisplacementClip = MergeDisplacement(state.Bark,
+        &this->SourcePointIds,
+        state.BarkRest,
+        poses,
+        skin,
+        this->MergeDisplacementClip);
+      if (state.HasLeaves())
+      {
+        this->MergeDisplacementClip = MergeDisplacement(
+          state.LeafCards, nullptr, state.LeafRest, poses, skin, this->MergeDisplacementClip);
+      }
+    }
+    this->UpdateProgress(0.3 + 0.5 * f / steps);
   }
+  this->WindAnimator->SetInputData(nullptr);
+  this->NumberOfKeyframes = static_cast<int>(state.Times.size());
+  return true;
+}
 
-  // --- The glTF model -----------------------------------------------------------------
-  tinygltf::Model model;
-  model.asset.version = "2.0";
-  model.asset.generator = "TreeRemodel vtkTreeGLTFWriter";
-  BufferBuilder buffer(model);
-
+bool vtkTreeGLTFWriter::AddBarkMaterial(ExportState& state)
+{
   tinygltf::Material material;
   material.name = "Bark";
   material.pbrMetallicRoughness.baseColorFactor = {
@@ -834,42 +1223,17 @@ void vtkTreeGLTFWriter::WriteData()
   };
   material.pbrMetallicRoughness.metallicFactor = 0.0;
   material.pbrMetallicRoughness.roughnessFactor = 0.9;
-  // A PNG image in the buffer, its texture and sampler: the texture's index, -1 on failure.
-  auto addTexture = [&](vtkImageData* image, const std::string& name, int wrap)
-  {
-    const std::vector<unsigned char> png = EncodePNG(image);
-    if (png.empty())
-    {
-      return -1;
-    }
-    tinygltf::Image gltfImage;
-    gltfImage.name = name;
-    gltfImage.mimeType = "image/png";
-    gltfImage.bufferView = buffer.AddView(png.data(), png.size(), -1);
-    model.images.push_back(gltfImage);
-    tinygltf::Sampler sampler;
-    sampler.magFilter = TINYGLTF_TEXTURE_FILTER_LINEAR;
-    sampler.minFilter = TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_LINEAR;
-    sampler.wrapS = sampler.wrapT = wrap;
-    model.samplers.push_back(sampler);
-    tinygltf::Texture texture;
-    texture.name = name;
-    texture.source = static_cast<int>(model.images.size() - 1);
-    texture.sampler = static_cast<int>(model.samplers.size() - 1);
-    model.textures.push_back(texture);
-    return static_cast<int>(model.textures.size() - 1);
-  };
   if (this->BakeNormalMap)
   {
     // The map the mapper displaces with (its built-in bark without one), as RGB.
     treeremodel::refine::DisplacementMap displacement;
     if (this->DisplacementMap)
     {
-      if (!treeremodel::DisplacementMapFromImage(this->DisplacementMap, displacement, error))
+      if (!treeremodel::DisplacementMapFromImage(this->DisplacementMap, displacement, state.Error))
       {
-        fail(
-          "Cannot bake the normal map: " + error + ". Nothing written.", vtkErrorCode::UserError);
-        return;
+        this->Fail("Cannot bake the normal map: " + state.Error + ". Nothing written.",
+          vtkErrorCode::UserError);
+        return false;
       }
     }
     else
@@ -877,318 +1241,93 @@ void vtkTreeGLTFWriter::WriteData()
       displacement.Width = displacement.Height = 256;
       displacement.Values = treeremodel::refine::BuildBarkMap(256);
     }
-    const treeremodel::NormalMap normals =
-      treeremodel::BakeNormalMap(displacement, this->DisplacementScale);
-    const std::vector<std::uint8_t> rgb = treeremodel::EncodeNormalMap(normals);
-    vtkNew<vtkImageData> image;
-    image->SetDimensions(normals.Width, normals.Height, 1);
-    image->AllocateScalars(VTK_UNSIGNED_CHAR, 3);
-    auto* texels = static_cast<unsigned char*>(image->GetScalarPointer());
-    const auto rowBytes = static_cast<std::size_t>(3 * normals.Width);
-    for (int j = 0; j < normals.Height; ++j) // map row j is the PNG's row j: VTK's H-1-j
-    {
-      std::memcpy(texels + static_cast<std::size_t>(normals.Height - 1 - j) * rowBytes,
-        rgb.data() + static_cast<std::size_t>(j) * rowBytes,
-        rowBytes);
-    }
-    const int texture = addTexture(image, "BarkNormal", TINYGLTF_TEXTURE_WRAP_REPEAT);
+    const int texture = AddTexture(state.Model,
+      state.Buffer,
+      NormalMapImage(treeremodel::BakeNormalMap(displacement, this->DisplacementScale)),
+      "BarkNormal",
+      TINYGLTF_TEXTURE_WRAP_REPEAT);
     if (texture < 0)
     {
-      fail("Cannot encode the bark normal map as PNG. Nothing written.", vtkErrorCode::UserError);
-      return;
+      this->Fail(
+        "Cannot encode the bark normal map as PNG. Nothing written.", vtkErrorCode::UserError);
+      return false;
     }
     material.normalTexture.index = texture;
     material.normalTexture.texCoord = 1;
   }
-  model.materials.push_back(material);
-  if (hasLeaves)
-  {
-    tinygltf::Material leafMaterial;
-    leafMaterial.name = "Leaf";
-    leafMaterial.doubleSided = true; // cards are seen from both sides
-    leafMaterial.pbrMetallicRoughness.metallicFactor = 0.0;
-    leafMaterial.pbrMetallicRoughness.roughnessFactor = 0.7;
-    leafMaterial.pbrMetallicRoughness.baseColorFactor = {
-      this->LeafColor[0], this->LeafColor[1], this->LeafColor[2], 1.0
-    };
-    vtkImageData* leafImage = this->LeafTexture;
-    int leafDims[3] = { 0, 0, 0 };
-    if (leafImage)
-    {
-      leafImage->GetDimensions(leafDims);
-    }
-    if (leafImage && leafImage->GetPointData()->GetScalars() &&
-      leafImage->GetScalarType() == VTK_UNSIGNED_CHAR && leafDims[0] > 0 && leafDims[1] > 0 &&
-      leafDims[2] == 1)
-    {
-      const int texture =
-        addTexture(FlippedRows(leafImage), "Leaf", TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE);
-      if (texture < 0)
-      {
-        fail("Cannot encode the leaf texture as PNG. Nothing written.", vtkErrorCode::UserError);
-        return;
-      }
-      leafMaterial.pbrMetallicRoughness.baseColorTexture.index = texture;
-      leafMaterial.pbrMetallicRoughness.baseColorFactor = { 1.0, 1.0, 1.0, 1.0 };
-      if (leafImage->GetNumberOfScalarComponents() == 4 ||
-        leafImage->GetNumberOfScalarComponents() == 2)
-      {
-        leafMaterial.alphaMode = "MASK"; // the leaf's outline, as the CLI's alpha test
-        leafMaterial.alphaCutoff = 0.5;
-      }
-    }
-    else if (leafImage)
-    {
-      vtkWarningMacro(<< "LeafTexture is not a 2D 8-bit image: leaves written with LeafColor.");
-    }
-    model.materials.push_back(leafMaterial);
-  }
+  state.Model.materials.push_back(material);
+  return true;
+}
 
-  tinygltf::Mesh mesh;
-  mesh.name = "Tree";
-  std::vector<const SkinnedPrimitive*> primitives = { &bark };
-  if (hasLeaves)
+bool vtkTreeGLTFWriter::AddLeafMaterial(ExportState& state)
+{
+  if (!state.HasLeaves())
   {
-    primitives.push_back(&leafCards);
+    return true;
   }
-  for (const SkinnedPrimitive* prim : primitives)
+  tinygltf::Material leafMaterial;
+  leafMaterial.name = "Leaf";
+  leafMaterial.doubleSided = true; // cards are seen from both sides
+  leafMaterial.pbrMetallicRoughness.metallicFactor = 0.0;
+  leafMaterial.pbrMetallicRoughness.roughnessFactor = 0.7;
+  leafMaterial.pbrMetallicRoughness.baseColorFactor = {
+    this->LeafColor[0], this->LeafColor[1], this->LeafColor[2], 1.0
+  };
+  vtkImageData* leafImage = this->LeafTexture;
+  int leafDims[3] = { 0, 0, 0 };
+  if (leafImage)
   {
-    tinygltf::Primitive p;
-    p.mode = TINYGLTF_MODE_TRIANGLES;
-    p.material = prim->Material;
-    p.attributes["POSITION"] = buffer.AddArray(prim->Positions,
-      TINYGLTF_COMPONENT_TYPE_FLOAT,
-      TINYGLTF_TYPE_VEC3,
-      3,
-      TINYGLTF_TARGET_ARRAY_BUFFER,
-      true);
-    p.attributes["NORMAL"] = buffer.AddArray(prim->Normals,
-      TINYGLTF_COMPONENT_TYPE_FLOAT,
-      TINYGLTF_TYPE_VEC3,
-      3,
-      TINYGLTF_TARGET_ARRAY_BUFFER);
-    p.attributes["TEXCOORD_0"] = buffer.AddArray(prim->TexCoords,
-      TINYGLTF_COMPONENT_TYPE_FLOAT,
-      TINYGLTF_TYPE_VEC2,
-      2,
-      TINYGLTF_TARGET_ARRAY_BUFFER);
-    if (!prim->Tangents.empty())
-    {
-      p.attributes["TANGENT"] = buffer.AddArray(prim->Tangents,
-        TINYGLTF_COMPONENT_TYPE_FLOAT,
-        TINYGLTF_TYPE_VEC4,
-        4,
-        TINYGLTF_TARGET_ARRAY_BUFFER);
-    }
-    if (!prim->TexCoords1.empty())
-    {
-      p.attributes["TEXCOORD_1"] = buffer.AddArray(prim->TexCoords1,
-        TINYGLTF_COMPONENT_TYPE_FLOAT,
-        TINYGLTF_TYPE_VEC2,
-        2,
-        TINYGLTF_TARGET_ARRAY_BUFFER);
-    }
-    if (numJoints <= 256)
-    {
-      std::vector<std::uint8_t> small(prim->Joints.begin(), prim->Joints.end());
-      p.attributes["JOINTS_0"] = buffer.AddArray(small,
-        TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
-        TINYGLTF_TYPE_VEC4,
-        4,
-        TINYGLTF_TARGET_ARRAY_BUFFER);
-    }
-    else
-    {
-      p.attributes["JOINTS_0"] = buffer.AddArray(prim->Joints,
-        TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
-        TINYGLTF_TYPE_VEC4,
-        4,
-        TINYGLTF_TARGET_ARRAY_BUFFER);
-    }
-    p.attributes["WEIGHTS_0"] = buffer.AddArray(prim->Weights,
-      TINYGLTF_COMPONENT_TYPE_FLOAT,
-      TINYGLTF_TYPE_VEC4,
-      4,
-      TINYGLTF_TARGET_ARRAY_BUFFER);
-    if (prim->VertexCount() <= 65535)
-    {
-      std::vector<std::uint16_t> small(prim->Indices.begin(), prim->Indices.end());
-      p.indices = buffer.AddArray(small,
-        TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
-        TINYGLTF_TYPE_SCALAR,
-        1,
-        TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
-    }
-    else
-    {
-      p.indices = buffer.AddArray(prim->Indices,
-        TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT,
-        TINYGLTF_TYPE_SCALAR,
-        1,
-        TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
-    }
-    mesh.primitives.push_back(p);
+    leafImage->GetDimensions(leafDims);
   }
-  model.meshes.push_back(mesh);
+  if (leafImage && leafImage->GetPointData()->GetScalars() &&
+    leafImage->GetScalarType() == VTK_UNSIGNED_CHAR && leafDims[0] > 0 && leafDims[1] > 0 &&
+    leafDims[2] == 1)
+  {
+    const int texture = AddTexture(state.Model,
+      state.Buffer,
+      FlippedRows(leafImage),
+      "Leaf",
+      TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE);
+    if (texture < 0)
+    {
+      this->Fail(
+        "Cannot encode the leaf texture as PNG. Nothing written.", vtkErrorCode::UserError);
+      return false;
+    }
+    leafMaterial.pbrMetallicRoughness.baseColorTexture.index = texture;
+    leafMaterial.pbrMetallicRoughness.baseColorFactor = { 1.0, 1.0, 1.0, 1.0 };
+    if (leafImage->GetNumberOfScalarComponents() == 4 ||
+      leafImage->GetNumberOfScalarComponents() == 2)
+    {
+      leafMaterial.alphaMode = "MASK"; // the leaf's outline, as the CLI's alpha test
+      leafMaterial.alphaCutoff = 0.5;
+    }
+  }
+  else if (leafImage)
+  {
+    vtkWarningMacro(<< "LeafTexture is not a 2D 8-bit image: leaves written with LeafColor.");
+  }
+  state.Model.materials.push_back(leafMaterial);
+  return true;
+}
 
-  // Nodes: 0 the mesh, 1 the skeleton root, 2 + j joint j.
-  tinygltf::Node meshNode;
-  meshNode.name = "Tree";
-  meshNode.mesh = 0;
-  meshNode.skin = 0;
-  model.nodes.push_back(meshNode);
-  tinygltf::Node rootNode;
-  rootNode.name = "TreeSkeleton";
-  model.nodes.push_back(rootNode);
-  constexpr int firstJointNode = 2;
-  for (std::size_t j = 0; j < numJoints; ++j)
-  {
-    tinygltf::Node node;
-    node.name = "bone_" + std::to_string(merge.JointBone[j]);
-    const glm::dvec3 t = restLocal[j].Translation;
-    node.translation = { t.x, t.y, t.z };
-    model.nodes.push_back(node);
-  }
-  for (std::size_t j = 0; j < numJoints; ++j)
-  {
-    const int p = merge.JointParent[j];
-    const int parentNode = p < 0 ? 1 : firstJointNode + p;
-    model.nodes[static_cast<std::size_t>(parentNode)].children.push_back(
-      firstJointNode + static_cast<int>(j));
-  }
-  tinygltf::Skin skin;
-  skin.name = "TreeSkin";
-  skin.skeleton = 1;
-  std::vector<float> inverseBind(16 * numJoints, 0.0f);
-  for (std::size_t j = 0; j < numJoints; ++j)
-  {
-    const glm::vec3 s = bones.Start[static_cast<std::size_t>(merge.JointBone[j])];
-    float* m = &inverseBind[16 * j]; // column-major
-    m[0] = m[5] = m[10] = m[15] = 1.0f;
-    m[12] = -s.x;
-    m[13] = -s.y;
-    m[14] = -s.z;
-    skin.joints.push_back(firstJointNode + static_cast<int>(j));
-  }
-  skin.inverseBindMatrices =
-    buffer.AddArray(inverseBind, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_MAT4, 16, -1);
-  model.skins.push_back(skin);
-
-  if (!frames.empty())
-  {
-    tinygltf::Animation animation;
-    animation.name = "Wind";
-    const int input =
-      buffer.AddArray(times, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_SCALAR, 1, -1, true);
-    const std::size_t nf = frames.size();
-    // Rotations of every joint in one view, one accessor per joint.
-    std::vector<float> rotations(4 * nf * numJoints);
-    for (std::size_t j = 0; j < numJoints; ++j)
-    {
-      glm::dquat previous = frames[0][j].Rotation;
-      for (std::size_t f = 0; f < nf; ++f)
-      {
-        glm::dquat q = frames[f][j].Rotation;
-        if (glm::dot(q, previous) < 0.0) // the short way round between keyframes
-        {
-          q = -q;
-        }
-        previous = q;
-        float* r = &rotations[4 * (j * nf + f)];
-        r[0] = static_cast<float>(q.x);
-        r[1] = static_cast<float>(q.y);
-        r[2] = static_cast<float>(q.z);
-        r[3] = static_cast<float>(q.w);
-      }
-    }
-    const int rotationView = buffer.AddView(rotations.data(), rotations.size() * sizeof(float), -1);
-    // Translations only where a joint's local translation moves (beyond float noise).
-    std::vector<std::size_t> moving;
-    for (std::size_t j = 0; j < numJoints; ++j)
-    {
-      for (std::size_t f = 0; f < nf; ++f)
-      {
-        if (glm::distance(frames[f][j].Translation, restLocal[j].Translation) > 1e-6 * diagonal)
-        {
-          moving.push_back(j);
-          break;
-        }
-      }
-    }
-    std::vector<float> translations(3 * nf * moving.size());
-    for (std::size_t m = 0; m < moving.size(); ++m)
-    {
-      for (std::size_t f = 0; f < nf; ++f)
-      {
-        const glm::dvec3 t = frames[f][moving[m]].Translation;
-        float* o = &translations[3 * (m * nf + f)];
-        o[0] = static_cast<float>(t.x);
-        o[1] = static_cast<float>(t.y);
-        o[2] = static_cast<float>(t.z);
-      }
-    }
-    const int translationView = moving.empty()
-      ? -1
-      : buffer.AddView(translations.data(), translations.size() * sizeof(float), -1);
-    auto channel = [&](int output, std::size_t joint, const char* path)
-    {
-      tinygltf::AnimationSampler sampler;
-      sampler.input = input;
-      sampler.output = output;
-      sampler.interpolation = "LINEAR";
-      animation.samplers.push_back(sampler);
-      tinygltf::AnimationChannel c;
-      c.sampler = static_cast<int>(animation.samplers.size() - 1);
-      c.target_node = firstJointNode + static_cast<int>(joint);
-      c.target_path = path;
-      animation.channels.push_back(c);
-    };
-    for (std::size_t j = 0; j < numJoints; ++j)
-    {
-      channel(buffer.AddAccessor(rotationView,
-                4 * sizeof(float) * nf * j,
-                TINYGLTF_COMPONENT_TYPE_FLOAT,
-                nf,
-                TINYGLTF_TYPE_VEC4),
-        j,
-        "rotation");
-    }
-    for (std::size_t m = 0; m < moving.size(); ++m)
-    {
-      channel(buffer.AddAccessor(translationView,
-                3 * sizeof(float) * nf * m,
-                TINYGLTF_COMPONENT_TYPE_FLOAT,
-                nf,
-                TINYGLTF_TYPE_VEC3),
-        moving[m],
-        "translation");
-    }
-    model.animations.push_back(animation);
-  }
-  buffer.Finish();
-
-  tinygltf::Scene scene;
-  scene.name = "Tree";
-  scene.nodes = { 0, 1 };
-  model.scenes.push_back(scene);
-  model.defaultScene = 0;
-  this->UpdateProgress(0.9);
-
+void vtkTreeGLTFWriter::WriteModel(ExportState& state, const std::string& file)
+{
   const bool binary = this->Binary == 1 || (this->Binary == -1 && !EndsWith(file, ".gltf"));
   tinygltf::TinyGLTF gltf;
   std::ofstream out(file, std::ios::binary | std::ios::trunc);
   if (!out)
   {
-    fail("Cannot write " + file + ": " + std::strerror(errno) + ".",
+    this->Fail("Cannot write " + file + ": " + std::strerror(errno) + ".",
       vtkErrorCode::CannotOpenFileError);
     return;
   }
-  bool written = gltf.WriteGltfSceneToStream(&model, out, false, binary);
+  bool written = gltf.WriteGltfSceneToStream(&state.Model, out, false, binary);
   out.close();
   if (!written || !out)
   {
     std::remove(file.c_str()); // no half-written file
-    fail("Cannot write " + file + " (disk full?).", vtkErrorCode::OutOfDiskSpaceError);
+    this->Fail("Cannot write " + file + " (disk full?).", vtkErrorCode::OutOfDiskSpaceError);
   }
 }
 

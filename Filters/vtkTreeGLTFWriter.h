@@ -55,6 +55,7 @@
 #include "vtkSmartPointer.h"          // for the animator
 #include "vtkWriter.h"
 
+#include <string> // for Fail
 #include <vector> // for the source point ids
 
 class vtkAlgorithmOutput;
@@ -248,6 +249,18 @@ protected:
   std::vector<vtkIdType> LeafSourcePointIds;
 
 private:
+  // WriteData's passes, in order; each that can fail reports the error and returns false.
+  struct ExportState;
+  void Fail(const std::string& message, unsigned long code);
+  bool ReadSkeleton(ExportState& state); // input checks, bone table, joint merge
+  void BuildBark(ExportState& state);    // bark vertices, split at the u seam
+  bool CheckLeaves(vtkPolyData* leaves, ExportState& state);
+  bool BuildLeaves(ExportState& state);    // leaf cards as triangle fans
+  bool SampleWindClip(ExportState& state); // keyframes and the merge's displacement
+  bool AddBarkMaterial(ExportState& state);
+  bool AddLeafMaterial(ExportState& state);
+  void WriteModel(ExportState& state, const std::string& file);
+
   vtkTreeGLTFWriter(const vtkTreeGLTFWriter&) = delete;
   void operator=(const vtkTreeGLTFWriter&) = delete;
 };

@@ -2,15 +2,29 @@
 #include "vtkTreeRemodeler.h"
 
 #include "vtkCommand.h"
+#include "vtkCompositeDataSet.h"
 #include "vtkExecutive.h"
 #include "vtkFieldData.h"
+#include "vtkIdTypeArray.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
 #include "vtkLeafAttacher.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
+#include "vtkPartitionedDataSet.h"
+#include "vtkPartitionedDataSetCollection.h"
 #include "vtkPolyData.h"
+#include "vtkSMPTools.h"
 #include "vtkSkinWeighter.h"
+#include "vtkSmartPointer.h"
+#include "vtkStreamingDemandDrivenPipeline.h"
+#include "vtkStringArray.h"
+
+#include "TreeArrayNames.h"
+
+#include <atomic>
+#include <map>
+#include <thread>
 
 vtkStandardNewMacro(vtkTreeRemodeler);
 
@@ -88,9 +102,66 @@ vtkTreeRemodeler::vtkTreeRemodeler()
 }
 
 //------------------------------------------------------------------------------
+vtkTypeBool vtkTreeRemodeler::ProcessRequest(vtkInformation* request,
+  vtkInformationVector** inputVector,
+  vtkInformationVector* outputVector)
+{
+  if (request->Has(vtkDemandDrivenPipeline::REQUEST_DATA_OBJECT()))
+  {
+    return this->RequestDataObject(request, inputVector, outputVector);
+  }
+  return this->Superclass::ProcessRequest(request, inputVector, outputVector);
+}
+
+//------------------------------------------------------------------------------
+int vtkTreeRemodeler::FillOutputPortInformation(int, vtkInformation* info)
+{
+  // vtkPolyData or, for a forest, vtkPartitionedDataSetCollection (RequestDataObject).
+  info->Set(vtkDataObject::DATA_TYPE_NAME(), "vtkDataObject");
+  return 1;
+}
+
+//------------------------------------------------------------------------------
+int vtkTreeRemodeler::RequestDataObject(vtkInformation*,
+  vtkInformationVector** inputVector,
+  vtkInformationVector* outputVector)
+{
+  const bool forest =
+    vtkPartitionedDataSetCollection::SafeDownCast(vtkDataObject::GetData(inputVector[0], 0));
+  for (int port = 0; port < outputVector->GetNumberOfInformationObjects(); ++port)
+  {
+    vtkInformation* info = outputVector->GetInformationObject(port);
+    vtkDataObject* output = info->Get(vtkDataObject::DATA_OBJECT());
+    const bool fits = forest ? vtkPartitionedDataSetCollection::SafeDownCast(output) != nullptr
+                             : vtkPolyData::SafeDownCast(output) != nullptr;
+    if (!fits)
+    {
+      vtkSmartPointer<vtkDataObject> created;
+      if (forest)
+      {
+        created = vtkSmartPointer<vtkPartitionedDataSetCollection>::New();
+      }
+      else
+      {
+        created = vtkSmartPointer<vtkPolyData>::New();
+      }
+      info->Set(vtkDataObject::DATA_OBJECT(), created);
+    }
+  }
+  return 1;
+}
+
+//------------------------------------------------------------------------------
+vtkPartitionedDataSetCollection* vtkTreeRemodeler::GetForestOutput(int port)
+{
+  return vtkPartitionedDataSetCollection::SafeDownCast(this->GetOutputDataObject(port));
+}
+
+//------------------------------------------------------------------------------
 int vtkTreeRemodeler::FillInputPortInformation(int port, vtkInformation* info)
 {
   info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkPolyData");
+  info->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkPartitionedDataSetCollection");
   if (port == 1)
   {
     info->Set(vtkAlgorithm::INPUT_IS_OPTIONAL(), 1); // the leaves
@@ -115,6 +186,27 @@ int vtkTreeRemodeler::RequestData(vtkInformation*,
   vtkInformationVector** inputVector,
   vtkInformationVector* outputVector)
 {
+  if (auto* forest = vtkPartitionedDataSetCollection::GetData(inputVector[0], 0))
+  {
+    vtkPartitionedDataSetCollection* outputs[3];
+    for (int port = 0; port < 3; ++port)
+    {
+      outputs[port] = vtkPartitionedDataSetCollection::GetData(outputVector, port);
+      outputs[port]->Initialize();
+    }
+    this->TrianglesPerBone = 0.0;
+    this->WrapperWarnings.clear();
+    const int ok = this->RequestForest(
+      forest, vtkPartitionedDataSetCollection::GetData(inputVector[1], 0), outputs);
+    if (!ok)
+    {
+      for (auto* output : outputs)
+      {
+        output->Initialize();
+      }
+    }
+    return ok;
+  }
   vtkPolyData* input = vtkPolyData::GetData(inputVector[0], 0);
   vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
   vtkPolyData* skeletonOutput = vtkPolyData::GetData(outputVector, 1);
@@ -236,10 +328,245 @@ int vtkTreeRemodeler::RequestData(vtkInformation*,
 }
 
 //------------------------------------------------------------------------------
+namespace
+{
+/// Keeps a private remodeler's errors and warnings: reported by the forest's remodeler.
+class TreeCollector : public vtkCommand
+{
+public:
+  static TreeCollector* New() { return new TreeCollector; }
+  void Execute(vtkObject* caller, unsigned long event, void* data) override
+  {
+    if (event == vtkCommand::ErrorEvent && !vtkExecutive::SafeDownCast(caller))
+    {
+      this->Errors.push_back(MessageText(data));
+    }
+    else if (event == vtkCommand::WarningEvent)
+    {
+      this->Warnings.push_back(MessageText(data));
+    }
+  }
+  std::vector<std::string> Errors;
+  std::vector<std::string> Warnings;
+};
+
+/// One distinct source tree of a forest and its instances' blocks.
+struct ForestJob
+{
+  vtkSmartPointer<vtkPolyData> Tree;
+  vtkSmartPointer<vtkPolyData> Leaves;
+  std::vector<unsigned int> Blocks;
+  std::string Label; // TreeSource, or the block's name
+  vtkSmartPointer<vtkPolyData> Results[3];
+  std::string Error;
+  std::vector<std::string> Warnings;
+};
+
+vtkPolyData* BlockTree(vtkPartitionedDataSetCollection* forest, unsigned int block)
+{
+  if (!forest || block >= forest->GetNumberOfPartitionedDataSets())
+  {
+    return nullptr;
+  }
+  vtkPartitionedDataSet* partitions = forest->GetPartitionedDataSet(block);
+  return partitions && partitions->GetNumberOfPartitions() > 0
+    ? vtkPolyData::SafeDownCast(partitions->GetPartition(0))
+    : nullptr;
+}
+} // namespace
+
+int vtkTreeRemodeler::RequestForest(vtkPartitionedDataSetCollection* input,
+  vtkPartitionedDataSetCollection* leaves,
+  vtkPartitionedDataSetCollection* outputs[3])
+{
+  namespace names = treeremodel::arrays;
+  this->Failures.clear();
+  const unsigned int blocks = input->GetNumberOfPartitionedDataSets();
+  for (int port = 0; port < 3; ++port)
+  {
+    outputs[port]->SetNumberOfPartitionedDataSets(blocks);
+    for (unsigned int b = 0; b < blocks; ++b)
+    {
+      outputs[port]->SetPartitionedDataSet(b, vtkNew<vtkPartitionedDataSet>());
+      if (input->HasMetaData(b))
+      {
+        outputs[port]->GetMetaData(b)->Copy(input->GetMetaData(b));
+      }
+    }
+  }
+
+  // One job per distinct source; a block without TreeSourceId is its own source.
+  std::vector<ForestJob> jobs;
+  std::map<vtkIdType, std::size_t> jobOfSource;
+  for (unsigned int b = 0; b < blocks; ++b)
+  {
+    vtkPolyData* tree = BlockTree(input, b);
+    if (!tree)
+    {
+      continue;
+    }
+    auto* sourceIds =
+      vtkIdTypeArray::SafeDownCast(tree->GetFieldData()->GetAbstractArray(names::TreeSourceId));
+    const bool shared = sourceIds && sourceIds->GetNumberOfValues() == 1;
+    if (shared && jobOfSource.count(sourceIds->GetValue(0)))
+    {
+      jobs[jobOfSource[sourceIds->GetValue(0)]].Blocks.push_back(b);
+      continue;
+    }
+    if (shared)
+    {
+      jobOfSource[sourceIds->GetValue(0)] = jobs.size();
+    }
+    ForestJob job;
+    job.Tree = vtkSmartPointer<vtkPolyData>::New();
+    job.Tree->ShallowCopy(tree);
+    if (vtkPolyData* treeLeaves = BlockTree(leaves, b))
+    {
+      job.Leaves = vtkSmartPointer<vtkPolyData>::New();
+      job.Leaves->ShallowCopy(treeLeaves);
+    }
+    auto* source =
+      vtkStringArray::SafeDownCast(tree->GetFieldData()->GetAbstractArray(names::TreeSource));
+    const char* name =
+      input->HasMetaData(b) && input->GetMetaData(b)->Has(vtkCompositeDataSet::NAME())
+      ? input->GetMetaData(b)->Get(vtkCompositeDataSet::NAME())
+      : nullptr;
+    job.Label = source && source->GetNumberOfValues() > 0 ? source->GetValue(0)
+      : name                                              ? std::string(name)
+                                                          : "block " + std::to_string(b);
+    job.Blocks.push_back(b);
+    jobs.push_back(std::move(job));
+  }
+
+  // Each source in its own private chain: pipelines are not shared between threads.
+  const std::thread::id mainThread = std::this_thread::get_id();
+  std::atomic<std::size_t> done(0);
+  const bool simplify = this->Simplify;
+  const int orphans = this->OrphanPolicy;
+  const int widths = this->WidthModel;
+  vtkSMPTools::For(0,
+    static_cast<vtkIdType>(jobs.size()),
+    1,
+    [&](vtkIdType begin, vtkIdType end)
+    {
+      for (vtkIdType j = begin; j < end; ++j)
+      {
+        ForestJob& job = jobs[static_cast<std::size_t>(j)];
+        vtkNew<vtkTreeRemodeler> remodeler;
+        vtkNew<TreeCollector> collector;
+        remodeler->AddObserver(vtkCommand::ErrorEvent, collector);
+        remodeler->AddObserver(vtkCommand::WarningEvent, collector);
+        remodeler->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, collector);
+        remodeler->SetSimplify(simplify);
+        remodeler->SetOrphanPolicy(orphans);
+        remodeler->SetWidthModel(widths);
+        remodeler->SetInputData(job.Tree);
+        if (job.Leaves)
+        {
+          remodeler->SetLeavesData(job.Leaves);
+        }
+        const int ok = remodeler->GetExecutive()->Update();
+        job.Warnings = collector->Warnings;
+        auto* mesh = vtkPolyData::SafeDownCast(remodeler->GetOutputDataObject(0));
+        if (!ok || !collector->Errors.empty() || !mesh || mesh->GetNumberOfCells() == 0)
+        {
+          job.Error = !collector->Errors.empty() ? collector->Errors.front()
+            : ok                                 ? "the remodel gave no mesh (no branches?)"
+                                                 : "the remodel failed";
+        }
+        else
+        {
+          for (int port = 0; port < 3; ++port)
+          {
+            job.Results[port] = vtkSmartPointer<vtkPolyData>::New();
+            job.Results[port]->ShallowCopy(remodeler->GetOutputDataObject(port));
+          }
+        }
+        const std::size_t finished = ++done;
+        if (std::this_thread::get_id() == mainThread)
+        {
+          this->UpdateProgress(static_cast<double>(finished) / jobs.size());
+        }
+      }
+    });
+
+  std::vector<std::string> failures;
+  for (const ForestJob& job : jobs)
+  {
+    for (const auto& warning : job.Warnings)
+    {
+      vtkWarningMacro(<< job.Label << ": " << warning);
+    }
+    if (!job.Error.empty())
+    {
+      failures.push_back(job.Label + ": " + job.Error);
+      continue;
+    }
+    for (unsigned int b : job.Blocks)
+    {
+      vtkFieldData* own = BlockTree(input, b)->GetFieldData();
+      for (int port = 0; port < 3; ++port)
+      {
+        // The shared remodel, with the instance's own field data.
+        vtkNew<vtkPolyData> instance;
+        instance->ShallowCopy(job.Results[port]);
+        vtkNew<vtkFieldData> fields;
+        fields->ShallowCopy(job.Results[port]->GetFieldData());
+        for (const char* name :
+          { names::ForestTreeId, names::TreeSourceId, names::TreeSource, names::TreePlacement })
+        {
+          if (vtkAbstractArray* array = own->GetAbstractArray(name))
+          {
+            fields->AddArray(array);
+          }
+        }
+        instance->SetFieldData(fields);
+        outputs[port]->SetPartition(b, 0, instance);
+      }
+    }
+  }
+  for (const auto& failure : failures)
+  {
+    if (this->Strict)
+    {
+      vtkErrorMacro(<< "Tree failed (Strict): " << failure);
+    }
+    else
+    {
+      vtkWarningMacro(<< "Tree failed: " << failure);
+    }
+  }
+  if (this->Strict && !failures.empty())
+  {
+    return 0;
+  }
+  // The collection's field data: the input's, FailedTrees extended.
+  auto failed = vtkSmartPointer<vtkStringArray>::New();
+  failed->SetName(names::FailedTrees);
+  if (auto* before =
+        vtkStringArray::SafeDownCast(input->GetFieldData()->GetAbstractArray(names::FailedTrees)))
+  {
+    failed->DeepCopy(before);
+  }
+  for (const auto& failure : failures)
+  {
+    failed->InsertNextValue(failure);
+  }
+  for (int port = 0; port < 3; ++port)
+  {
+    outputs[port]->GetFieldData()->ShallowCopy(input->GetFieldData());
+    outputs[port]->GetFieldData()->AddArray(failed);
+  }
+  this->Failures = failures;
+  return 1;
+}
+
+//------------------------------------------------------------------------------
 void vtkTreeRemodeler::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "Simplify: " << this->Simplify << "\n";
   os << indent << "OrphanPolicy: " << this->OrphanPolicy << "\n";
   os << indent << "WidthModel: " << this->WidthModel << "\n";
+  os << indent << "Strict: " << (this->Strict ? "on" : "off") << "\n";
 }

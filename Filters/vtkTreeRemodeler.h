@@ -28,6 +28,17 @@
  * @warning If a stage fails, RequestData returns 0 with an error that names the
  * stage and repeats its message, and both outputs are empty.
  *
+ * Forests: a vtkPartitionedDataSetCollection input (vtkTreeForestReader's output, its
+ * leaves on input port 1) makes all three outputs collections with the same blocks, names
+ * and field data (`FailedTrees`, `ForestUpAxis`). Each distinct `TreeSourceId` (each block,
+ * where a block has none) is remodelled once, in a private filter chain of its own, the
+ * sources in parallel over the cores (vtkSMPTools); its instances get shallow copies of
+ * the result (the same points, cells and arrays) with their own field data, carrying
+ * their `ForestTreeId`, `TreeSourceId`, `TreeSource` and `TreePlacement`. Blocks without
+ * a partition stay empty. A tree that fails goes to `FailedTrees` ("FILE: message") with a
+ * warning, its blocks left empty; with Strict it is an error (RequestData returns 0, all
+ * outputs empty). Progress runs over the sources.
+ *
  * @sa vtkXfrogReader vtkSkeletonExtractor vtkBranchWrapper vtkSkinWeighter
  */
 #ifndef vtkTreeRemodeler_h
@@ -40,6 +51,8 @@
 
 #include <string> // for std::string
 #include <vector> // for std::vector
+
+class vtkPartitionedDataSetCollection;
 
 class TREEREMODELFILTERS_EXPORT vtkTreeRemodeler : public vtkPolyDataAlgorithm
 {
@@ -81,8 +94,21 @@ public:
   vtkGetMacro(WidthModel, int);
   ///@}
 
+  ///@{
+  /// A forest input: a tree that fails fails the whole execution. Default: off.
+  vtkSetMacro(Strict, bool);
+  vtkGetMacro(Strict, bool);
+  vtkBooleanMacro(Strict, bool);
+  ///@}
+
   /// The skeleton (output port 1).
   vtkPolyData* GetSkeletonOutput();
+
+  /// Output `port` for a forest input (null for a vtkPolyData input).
+  vtkPartitionedDataSetCollection* GetForestOutput(int port = 0);
+
+  /// A forest input: the trees that failed in the last execution ("FILE: message").
+  const std::vector<std::string>& GetFailures() const { return this->Failures; }
 
   /// The reader's leaves (input port 1, optional).
   void SetLeavesConnection(vtkAlgorithmOutput* output) { this->SetInputConnection(1, output); }
@@ -102,12 +128,21 @@ protected:
   vtkTreeRemodeler();
   ~vtkTreeRemodeler() override = default;
 
+  vtkTypeBool ProcessRequest(vtkInformation*,
+    vtkInformationVector**,
+    vtkInformationVector*) override;
   int FillInputPortInformation(int port, vtkInformation* info) override;
+  int FillOutputPortInformation(int port, vtkInformation* info) override;
+  int RequestDataObject(vtkInformation*, vtkInformationVector**, vtkInformationVector*);
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestForest(vtkPartitionedDataSetCollection* input,
+    vtkPartitionedDataSetCollection* leaves,
+    vtkPartitionedDataSetCollection* outputs[3]);
 
   bool Simplify = true;
   int OrphanPolicy = vtkSkeletonExtractor::ATTACH_TO_NEAREST_LOWER_LEVEL;
   int WidthModel = vtkBranchWrapper::AUTOMATIC;
+  bool Strict = false;
 
 private:
   vtkTreeRemodeler(const vtkTreeRemodeler&) = delete;
@@ -115,6 +150,7 @@ private:
 
   double TrianglesPerBone = 0.0;
   std::vector<std::string> WrapperWarnings;
+  std::vector<std::string> Failures;
 };
 
 #endif

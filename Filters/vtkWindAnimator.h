@@ -23,6 +23,14 @@
  * vtkTreeTessellationMapper draws the posed tree, vtkTreeRefinement refines it and
  * vtkSkinDeformer poses the base mesh on the CPU.
  *
+ * Forests: a vtkPartitionedDataSetCollection (vtkTreeRemodeler's forest output) gives a
+ * collection of the same blocks, posed tree by tree (instances keep their shared geometry
+ * and get a BonePose of their own; progress runs over the blocks). A tree with `TreePlacement`
+ * lives in its source coordinates: WindDirection, given in forest coordinates (keep it across the
+ * up axis), is turned into them, and the tree is posed at the time minus (its position along the
+ * wind direction) / GustFrontSpeed, so one gust front crosses the stand and trees that stand alike
+ * move alike.
+ *
  * @sa vtkSkinDeformer vtkTreeTessellationMapper vtkTreeRefinement
  */
 #ifndef vtkWindAnimator_h
@@ -72,7 +80,8 @@ public:
    * Several trees in one input (several trunks, TreeId): a gust front crosses them downwind
    * at this speed, in world units per second, so each tree gets the gusts when the front
    * reaches its trunk (plus up to half a second of its own), and neighbours sway alike.
-   * One tree is not affected. Default: 4.
+   * One tree is not affected. A forest's trees get the same front (see Forests above).
+   * Default: 4.
    */
   vtkSetClampMacro(GustFrontSpeed, double, 1e-6, 1e6);
   vtkGetMacro(GustFrontSpeed, double);
@@ -129,6 +138,13 @@ protected:
 
   int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  vtkTypeBool ProcessRequest(vtkInformation*,
+    vtkInformationVector**,
+    vtkInformationVector*) override;
+  int FillInputPortInformation(int port, vtkInformation* info) override;
+  int FillOutputPortInformation(int port, vtkInformation* info) override;
+  /// Poses one tree at `time` (forest coordinates) into `output`; 0 with an error if it cannot.
+  int PoseTree(vtkPolyData* input, vtkPolyData* output, double time);
 
   double WindStrength = 1.0;
   double WindDirection[3] = { 1.0, 0.0, 0.0 };

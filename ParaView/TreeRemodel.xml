@@ -31,6 +31,44 @@
         <ReaderFactory extensions="obj" file_description="Xfrog Tree OBJ" />
       </Hints>
     </SourceProxy>
+    <SourceProxy name="TreeForestReader" class="vtkTreeForestReader" label="Tree Forest Reader">
+      <Documentation short_help="Reads a forest: a directory, list file or placement table of trees."
+                     long_help="One block per tree (a vtkPartitionedDataSetCollection) with ForestTreeId, TreeSourceId, TreeSource and TreePlacement in each tree's field data; copies of one source share its geometry. Under MPI each rank reads its share of the trees.">
+        Output 0 holds the trees (Xfrog branches, QSM skeletons or remodelled meshes), output 1
+        the leaves, block for block. Trees that fail are listed in FailedTrees (FILE:LINE:
+        message) and their blocks left empty; Strict makes any failure an error.
+      </Documentation>
+      <OutputPort name="Trees" index="0" />
+      <OutputPort name="Leaves" index="1" />
+      <StringVectorProperty name="FileName" command="SetFileName" number_of_elements="1"
+                            animateable="0" panel_visibility="never">
+        <FileListDomain name="files" />
+        <Documentation>The directory, list file or placement table.</Documentation>
+      </StringVectorProperty>
+      <IntVectorProperty name="UpAxis" command="SetUpAxis" number_of_elements="1"
+                         default_values="1">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="X" />
+          <Entry value="1" text="Y" />
+          <Entry value="2" text="Z" />
+        </EnumerationDomain>
+        <Documentation>The axis a placement's rotation turns about (Y: Xfrog's).</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="Strict" command="SetStrict" number_of_elements="1"
+                         default_values="0">
+        <BooleanDomain name="bool" />
+        <Documentation>Any failed tree fails the whole read.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="ApplyPlacement" command="SetApplyPlacement"
+                         number_of_elements="1" default_values="0" panel_visibility="advanced">
+        <BooleanDomain name="bool" />
+        <Documentation>Bake each placement into the points, for drawing without the forest
+          mapper (leave off to remodel).</Documentation>
+      </IntVectorProperty>
+      <Hints>
+        <ReaderFactory extensions="list forest" file_description="Tree forest list" />
+      </Hints>
+    </SourceProxy>
     <SourceProxy name="QSMReader" class="vtkQSMReader" label="QSM Reader">
       <Documentation short_help="Reads a QSM cylinder table of a laser-scanned tree."
                      long_help="Reads a quantitative structure model (TreeQSM text, SimpleForest/rTwig or aRchi CSV) into the skeleton that Tree Skeleton writes, ready for Tree Branch Wrapper or Tree Remodel.">
@@ -212,6 +250,7 @@
         </ProxyGroupDomain>
         <DataTypeDomain name="input_type">
           <DataType value="vtkPolyData" />
+          <DataType value="vtkPartitionedDataSetCollection" />
         </DataTypeDomain>
         <Documentation>Branches read by the Xfrog Tree Reader.</Documentation>
       </InputProperty>
@@ -222,6 +261,7 @@
         </ProxyGroupDomain>
         <DataTypeDomain name="input_type">
           <DataType value="vtkPolyData" />
+          <DataType value="vtkPartitionedDataSetCollection" />
         </DataTypeDomain>
         <Hints>
           <Optional />
@@ -272,6 +312,7 @@
         </ProxyGroupDomain>
         <DataTypeDomain name="input_type">
           <DataType value="vtkPolyData" />
+          <DataType value="vtkPartitionedDataSetCollection" />
         </DataTypeDomain>
         <Documentation>A mesh made by Tree Skin Weights (it carries the bone table).</Documentation>
       </InputProperty>

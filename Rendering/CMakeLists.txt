@@ -1,4 +1,5 @@
 set(classes
+  vtkTreeForestMapper
   vtkTreeLeafMapper
   vtkTreeTessellationMapper)
 

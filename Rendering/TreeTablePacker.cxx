@@ -460,4 +460,14 @@ std::vector<float> PackPoseTable(vtkDataArray* poses, int numberOfBones, double 
   }
   return texels;
 }
+
+std::string InstanceLayoutGLSLDefines()
+{
+  constexpr int perTexel = tables::FloatsPerTexel;
+  static_assert(instance::Floats % perTexel == 0 && instance::Rows % perTexel == 0,
+    "instance records and their rows are whole texels");
+  return "#define TREE_INSTANCE_TEXELS " + std::to_string(instance::Floats / perTexel) +
+    "\n#define TREE_INSTANCE_ROWS " + std::to_string(instance::Rows) +
+    "\n#define TREE_INSTANCE_POSE_BASE " + std::to_string(instance::PoseBase) + "\n";
+}
 } // namespace treeremodel

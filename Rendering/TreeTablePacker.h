@@ -81,6 +81,19 @@ TREEREMODELRENDERING_EXPORT std::vector<float> PackLevelTable(
   const std::vector<double>& weights,
   double modelScale);
 
+/// `treeInstances` (vtkTreeForestMapper): one record per drawn instance of a source tree:
+/// rows 0-2 of its TreePlacement (model units) and where its bone poses start in the pose
+/// table (in bones). The shaders read it only where TREE_INSTANCED is defined.
+namespace instance
+{
+constexpr int Rows = 0;      ///< 12: row i is floats 4i..4i+3, translation at 4i+3
+constexpr int PoseBase = 12; ///< first bone of the instance's poses
+constexpr int Floats = 16;
+}
+
+/// The instance layout as GLSL #defines (TREE_INSTANCE_TEXELS, _ROWS, _POSE_BASE).
+TREEREMODELRENDERING_EXPORT std::string InstanceLayoutGLSLDefines();
+
 /// The pose table of `numberOfBones` poses (12 or 16 components each, already
 /// validated), translations times `modelScale`.
 TREEREMODELRENDERING_EXPORT std::vector<float> PackPoseTable(vtkDataArray* poses,

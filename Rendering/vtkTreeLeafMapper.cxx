@@ -277,6 +277,24 @@ void vtkTreeLeafMapper::CopyLevelCullDistances(vtkTreeTessellationMapper* bark)
 }
 
 //------------------------------------------------------------------------------
+vtkMTimeType vtkTreeLeafMapper::LODKey(vtkPolyData* input) const
+{
+  vtkCellData* cells = input->GetCellData();
+  vtkDataArray* leafIds = cells->GetArray(treeremodel::arrays::LeafId);
+  vtkDataArray* attach = cells->GetArray(treeremodel::arrays::LeafAttachPoint);
+  vtkDataArray* bones = cells->GetArray(treeremodel::arrays::LeafBone);
+  vtkDataArray* levels = input->GetFieldData()->GetArray(treeremodel::arrays::BoneLevel);
+  // The cells, their leaf arrays and the culls only (a flutter moves the points every frame,
+  // not these).
+  const vtkMTimeType key = std::max({ input->GetPolys()->GetMTime(),
+    this->CullTime.GetMTime(),
+    leafIds ? leafIds->GetMTime() : 0,
+    attach ? attach->GetMTime() : 0,
+    bones ? bones->GetMTime() : 0,
+    levels ? levels->GetMTime() : 0 });
+  return key * 31 + static_cast<vtkMTimeType>(input->GetNumberOfPoints());
+}
+
 vtkPolyData* vtkTreeLeafMapper::UpdateLODInput(vtkPolyData* input)
 {
   vtkCellData* cells = input->GetCellData();
@@ -286,15 +304,7 @@ vtkPolyData* vtkTreeLeafMapper::UpdateLODInput(vtkPolyData* input)
   vtkDataArray* levels = input->GetFieldData()->GetArray(treeremodel::arrays::BoneLevel);
   vtkCellArray* polys = input->GetPolys();
   const vtkIdType numPoints = input->GetNumberOfPoints();
-  // The per-point arrays depend on the cells, their leaf arrays and the culls only (a flutter
-  // moves the points every frame, not these).
-  vtkMTimeType key = std::max({ polys->GetMTime(),
-    this->CullTime.GetMTime(),
-    leafIds ? leafIds->GetMTime() : 0,
-    attach ? attach->GetMTime() : 0,
-    bones ? bones->GetMTime() : 0,
-    levels ? levels->GetMTime() : 0 });
-  key = key * 31 + static_cast<vtkMTimeType>(numPoints);
+  const vtkMTimeType key = this->LODKey(input);
   if (!this->LODPointArray || key != this->LODArraysKey ||
     this->LODPointArray->GetNumberOfTuples() != numPoints)
   {
@@ -423,6 +433,27 @@ void vtkTreeLeafMapper::CountDrawnLeaves(vtkRenderer* ren, vtkActor* act)
       this->LastDrawnCardArea += scale * scale;
     }
   }
+}
+
+vtkIdType vtkTreeLeafMapper::CountLeavesToDraw(vtkRenderer* ren, vtkActor* act)
+{
+  vtkPolyData* input = this->GetInput();
+  if (!ren || !act || !ren->GetActiveCamera() || !input || !this->LODPointArray ||
+    !input->GetPolys() || this->LODKey(input) != this->LODArraysKey)
+  {
+    return -1;
+  }
+  // The counts are those of the last draw again afterwards.
+  const vtkIdType drawn = this->LastDrawnLeafCount, unculled = this->LastUnculledLeafCount,
+                  triangles = this->LastDrawnLeafTriangles;
+  const double area = this->LastDrawnCardArea;
+  this->CountDrawnLeaves(ren, act);
+  const vtkIdType now = this->LastDrawnLeafCount;
+  this->LastDrawnLeafCount = drawn;
+  this->LastUnculledLeafCount = unculled;
+  this->LastDrawnLeafTriangles = triangles;
+  this->LastDrawnCardArea = area;
+  return now;
 }
 
 //------------------------------------------------------------------------------

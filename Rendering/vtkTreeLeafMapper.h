@@ -97,6 +97,12 @@ public:
   /// Triangles of the last draw's leaves (a polygon of n vertices counts n - 2).
   vtkIdType GetLastDrawnLeafTriangles() const { return this->LastDrawnLeafTriangles; }
 
+  /// Leaves a draw from `ren`'s camera now would draw (after culling and thinning), counted
+  /// on the CPU from the leaves of the last draw, without updating the input; -1 when that
+  /// is not known (no draw yet, or the input's cells, leaf arrays or the culls changed
+  /// since). Lets an animation skip posing leaves that would all be culled.
+  vtkIdType CountLeavesToDraw(vtkRenderer* ren, vtkActor* act);
+
   /// A new built-in leaf texture (the caller owns it): 64 x 128 RGBA, v from the stalk (0)
   /// to the tip (1), u across, as vtkLeafAttacher lays its texture coordinates; green with a
   /// lighter midrib, alpha 255 inside the outline (a short stalk, then a pointed ellipse) and
@@ -132,6 +138,8 @@ private:
   /// The camera's position in the actor's model coordinates.
   void EyeInModel(vtkRenderer* ren, vtkActor* act, double eye[3]) const;
   void CountDrawnLeaves(vtkRenderer* ren, vtkActor* act);
+  /// What the per-leaf level-of-detail data of `input` depend on (not its points).
+  vtkMTimeType LODKey(vtkPolyData* input) const;
 
   double ThinningStartDistance = 0.0;
   double ThinningExponent = 2.0;

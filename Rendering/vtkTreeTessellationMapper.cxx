@@ -518,6 +518,7 @@ bool vtkTreeTessellationMapper::UpdateTreeData(vtkOpenGLRenderWindow* renWin)
 void vtkTreeTessellationMapper::UploadTreeTables(vtkOpenGLRenderWindow* renWin,
   const treeremodel::TreeTableTexels& texels)
 {
+  ++this->TableUploads;
   UploadTexture(this->FaceBuffer, this->FaceTexture, renWin, texels.Faces);
   UploadTexture(this->FaceBoneBuffer, this->FaceBoneTexture, renWin, texels.FaceBones);
   UploadTexture(this->BoneBuffer, this->BoneTexture, renWin, texels.Bones);
@@ -740,6 +741,16 @@ std::vector<char> vtkTreeTessellationMapper::CulledRuns(vtkRenderer* ren, vtkAct
   return culled;
 }
 
+void vtkTreeTessellationMapper::DrawPatchBatch(std::size_t first, std::size_t count, int numVerts)
+{
+  glDrawRangeElements(GL_PATCHES,
+    0,
+    static_cast<GLuint>(numVerts - 1),
+    static_cast<GLsizei>(3 * count),
+    GL_UNSIGNED_INT,
+    reinterpret_cast<const void*>(first * 3 * sizeof(GLuint)));
+}
+
 void vtkTreeTessellationMapper::RenderPieceDraw(vtkRenderer* ren, vtkActor* act)
 {
   if (this->PrimitivesQuery == 0)
@@ -768,12 +779,7 @@ void vtkTreeTessellationMapper::RenderPieceDraw(vtkRenderer* ren, vtkActor* act)
         if (count > 0)
         {
           tris.Program->SetUniformi("treePrimitiveBase", static_cast<int>(first));
-          glDrawRangeElements(GL_PATCHES,
-            0,
-            static_cast<GLuint>(numVerts - 1),
-            static_cast<GLsizei>(3 * count),
-            GL_UNSIGNED_INT,
-            reinterpret_cast<const void*>(first * 3 * sizeof(GLuint)));
+          this->DrawPatchBatch(first, count, numVerts);
         }
         count = 0;
       };
@@ -920,7 +926,8 @@ bool vtkTreeTessellationMapper::BuildTessellationShaders(vtkOpenGLHelper& cellBO
   const unsigned int outputs = DeclareFragmentOutputs(fs);
   const std::string header = std::string(GLSLVersion) + SystemDeclarations;
   // the table layout, for the stages that read the tables
-  const std::string tableHeader = header + treeremodel::tables::TableLayoutGLSLDefines();
+  const std::string tableHeader =
+    header + treeremodel::tables::TableLayoutGLSLDefines() + this->GetShaderDefines();
   vtkShaderProgram::Substitute(fs,
     "//VTK::System::Dec",
     header + "#define varying in\n" + (primitiveId ? "flat in int treePrimitiveId;\n" : ""));
@@ -928,7 +935,7 @@ bool vtkTreeTessellationMapper::BuildTessellationShaders(vtkOpenGLHelper& cellBO
   std::string vs = vtkTreeTessellationVS;
   std::string tcs = vtkTreeTessellationTCS;
   std::string tes = vtkTreeTessellationTES;
-  vtkShaderProgram::Substitute(vs, "//VTK::System::Dec", header);
+  vtkShaderProgram::Substitute(vs, "//VTK::System::Dec", header + this->GetShaderDefines());
   vtkShaderProgram::Substitute(tcs, "//VTK::System::Dec", tableHeader);
   vtkShaderProgram::Substitute(tes, "//VTK::System::Dec", tableHeader);
   vtkShaderProgram::Substitute(tes, "//TREE::Output::Dec", outDec);

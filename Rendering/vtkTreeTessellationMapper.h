@@ -78,6 +78,7 @@
 
 #include <cstdint> // for std::uintptr_t
 #include <memory>  // for std::unique_ptr
+#include <string>  // for the shader hooks
 #include <vector>  // for the input state
 
 class vtkImageData;
@@ -170,6 +171,10 @@ public:
   /// Whether the last draw went through the tessellation stages.
   bool GetLastDrawTessellated() const { return this->LastDrawTessellated; }
 
+  /// How many times the face, face-bone and bone tables went to the GPU (once per
+  /// change of what they are built from; vtkTreeForestMapper's tests count them).
+  vtkIdType GetNumberOfTableUploads() const { return this->TableUploads; }
+
   /// Bounds of the input, grown by the widest branch's radius times
   /// (1 + DisplacementScale): rounding and displacement may leave the base mesh.
   /// Uninitialised for an invalid input.
@@ -198,12 +203,29 @@ protected:
   treeremodel::refine::Parameters Parameters;
   vtkImageData* DisplacementMap = nullptr;
 
+  // Hooks for vtkTreeForestMapper's instanced helper (the shaders' TREE_INSTANCED path).
+  /// #define lines added to every stage's header; none here.
+  virtual std::string GetShaderDefines() { return std::string(); }
+  /// Draws `count` patches from patch `first` (treePrimitiveBase is set); one
+  /// glDrawRangeElements here.
+  virtual void DrawPatchBatch(std::size_t first, std::size_t count, int numVerts);
+  /// One flag per patch run of Tables: 1 where the control stage would cull every face.
+  virtual std::vector<char> CulledRuns(vtkRenderer* ren, vtkActor* act);
+  /// Checks the input (once per change of it); false, with the error reported once, where
+  /// it is not to be drawn.
+  bool InputIsValid(vtkPolyData* input);
+  /// Whether CurrentInput can be drawn tessellated now (uploads its tables if needed).
+  bool CanTessellate(vtkRenderer* ren, vtkActor* act);
+  /// Whether this draw goes through the tessellation stages (set in RenderPieceStart).
+  bool Tessellating = false;
+  /// What drawing needs of the uploaded tables: the patch runs, ModelScale (the power of
+  /// two that brings the tree to about unit size on the GPU), levels and bones.
+  std::unique_ptr<treeremodel::TreeTableSummary> Tables;
+
 private:
   vtkTreeTessellationMapper(const vtkTreeTessellationMapper&) = delete;
   void operator=(const vtkTreeTessellationMapper&) = delete;
 
-  bool InputIsValid(vtkPolyData* input);
-  bool CanTessellate(vtkRenderer* ren, vtkActor* act);
   bool ContextSupportsTessellation(vtkOpenGLRenderWindow* renWin);
   bool UpdateTreeData(vtkOpenGLRenderWindow* renWin);
   void UploadTreeTables(vtkOpenGLRenderWindow* renWin, const treeremodel::TreeTableTexels& texels);
@@ -212,12 +234,11 @@ private:
   void UpdatePoseData(vtkOpenGLRenderWindow* renWin);
   vtkDataArray* CurrentBonePoses(vtkPolyData* input);
   vtkMTimeType TreeDataMTime(vtkPolyData* poly);
-  std::vector<char> CulledRuns(vtkRenderer* ren, vtkActor* act);
 
   bool BuildTessellationShaders(vtkOpenGLHelper& cellBO, vtkRenderer* ren, vtkActor* act);
 
   // what the draw in progress does
-  bool Tessellating = false;
+  vtkIdType TableUploads = 0;
   bool LastDrawTessellated = false;
   bool LastDrawPosed = false;
   bool Posed = false; // the draw in progress skins with PoseTexture
@@ -260,9 +281,6 @@ private:
   vtkTimeStamp DisplacementTime;
   bool TreeDataValid = false;
   bool DisplacementIsBuiltIn = false;
-  /// What drawing needs of the uploaded tables: the patch runs, ModelScale (the power of
-  /// two that brings the tree to about unit size on the GPU), levels and bones.
-  std::unique_ptr<treeremodel::TreeTableSummary> Tables;
   int ContextMajor = -1; // GL version of the context last checked
   vtkOpenGLRenderWindow* CheckedWindow = nullptr;
 };

@@ -13,12 +13,14 @@ add_executable(TreeRemodelFiltersTests
   Cxx/TestLeafAttacher.cxx
   Cxx/TestSkeletonExtractor.cxx
   Cxx/TestTreeDataValidation.cxx
+  Cxx/TestTreeForest.cxx
   Cxx/TestTreeRemodeler.cxx
   Cxx/TestQSMReader.cxx
   Cxx/TestXfrogReader.cxx)
 target_link_libraries(TreeRemodelFiltersTests PRIVATE
   TreeRemodel::Filters TreeRemodelCore GTest::gtest_main
-  VTK::CommonCore VTK::CommonDataModel VTK::FiltersCore VTK::IOXML VTK::IOGeometry)
+  VTK::CommonCore VTK::CommonDataModel VTK::FiltersCore VTK::IOXML VTK::IOParallelXML
+  VTK::IOGeometry)
 target_compile_definitions(TreeRemodelFiltersTests PRIVATE
   TREEREMODEL_TEST_DATA="${TREEREMODEL_TEST_DATA}"
   TREEREMODEL_TEST_TEMP="${TREEREMODEL_TEST_TEMP}")
@@ -234,6 +236,15 @@ treeremodel_cli_test(CLI.Hostile.DeviceFifoAndLinkOutputsAreNotReplaced SH
   "rm -rf '${h}-dev' && mkdir -p '${h}-dev' && mknod '${h}-dev/null' c 1 3 && mkfifo '${h}-dev/fifo.vtp' && ln -s '${sample}' '${h}-dev/link.vtp' && for out in null fifo.vtp link.vtp; do if timeout 60 '${cli}' remodel '${sample}' --mesh '${h}-dev/'\$out 2> '${h}-dev/err'; then exit 1; fi; grep -q 'not replaced' '${h}-dev/err' || exit 1; done; test -c '${h}-dev/null' && test -p '${h}-dev/fifo.vtp' && test -L '${h}-dev/link.vtp' && test -z \"\$(ls -A '${h}-dev' | grep tree-remodel)\"")
 treeremodel_cli_test(CLI.Hostile.LongOutputName SH
   "n=\$(printf 'm%.0s' \$(seq 1 250)) && rm -f '${tmp}/'\$n.vtp && '${cli}' remodel '${sample}' --mesh '${tmp}/'\$n.vtp && test -s '${tmp}/'\$n.vtp && rm -f '${tmp}/'\$n.vtp")
+# Forests (issue 18): generate a stand with its placement table, read it, remodel it into
+# .vtpc forests (all or nothing), failures listed by file and line, --strict.
+set(fz "${tmp}/cli-forest")
+treeremodel_cli_test(CLI.Forest.GenerateInfoRemodel SH
+  "rm -rf '${fz}' && mkdir -p '${fz}' && cd '${fz}' && '${cli}' generate stand --forest 3 --instances 7 --levels 2 && test \$(grep -c obj stand/forest.csv) = 7 && '${cli}' info stand/forest.csv | grep -q 'trees: 7 (3 source files, 0 failed)' && '${cli}' info stand --json | grep -q '\"sources\": 3' && '${cli}' remodel stand/forest.csv --mesh m.vtpc --leaves l.vtpc > out && grep -q '7 of 7 trees remodelled (3 sources)' out && test -s m.vtpc && test -s m/m_6_0.vtp && test -s l.vtpc && '${cli}' remodel stand/forest.csv --mesh m.vtpc && test -s m/m_0_0.vtp && test -z \"\$(ls -A | grep tree-remodel)\"")
+treeremodel_cli_test(CLI.Forest.FailuresAreListedAndStrictWritesNothing SH
+  "rm -rf '${fz}-bad' && mkdir -p '${fz}-bad' && cd '${fz}-bad' && '${cli}' generate stand --forest 2 --levels 2 && printf 'file,x,y,z\\ntree-000.obj,0,0,0\\ngone.obj,1,0,0\\ntree-001.obj,2,x,0\\n' > stand/bad.csv && '${cli}' remodel stand/bad.csv --mesh m.vtpc > out 2> err && grep -q 'failed: stand/bad.csv:3: no such tree file' out && grep -q \"failed: stand/bad.csv:4: bad number 'x' in column y\" out && grep -q warning err && test -s m/m_0_0.vtp && if '${cli}' remodel stand/bad.csv --mesh s.vtpc --strict 2> err; then exit 1; fi; grep -q 'bad.csv:3: no such tree file' err && test ! -e s.vtpc && test ! -e s && test -z \"\$(ls -A | grep tree-remodel)\"")
+treeremodel_cli_test(CLI.Forest.DataFolderThatIsNotAForestIsNotReplaced SH
+  "rm -rf '${fz}-dir' && mkdir -p '${fz}-dir' && cd '${fz}-dir' && '${cli}' generate stand --forest 2 --levels 2 && if '${cli}' remodel stand --mesh stand.vtpc 2> err; then exit 1; fi; grep -q 'not only an earlier forest' err && test -s stand/tree-000.obj && test ! -e stand.vtpc && if '${cli}' remodel stand --mesh m.vtp 2> err; then exit 1; fi; grep -q 'written as .vtpc' err")
 treeremodel_cli_test(CLI.Hostile.NumbersAreReadWhole SH
   "for bad in '--branches 12abc' '--branches 1e3' '--seed -1' '--levels 3x'; do if '${cli}' generate '${h}-n.obj' \$bad 2> '${h}-n.err'; then exit 1; fi; grep -q 'whole number' '${h}-n.err' || exit 1; done")
 treeremodel_cli_test(CLI.Hostile.ByteOrderMarkAndNonUtf8Json SH
@@ -407,6 +418,9 @@ treeremodel_cli_test(CLI.Export.BadLevelFails COMMAND tree-remodel export "${sam
 # They need an OpenGL context: the suite runs under scripts/run-headless.sh.
 set(rendering_tests
   TestBaseMeshRendering.cxx
+  TestTreeForestLOD.cxx
+  TestTreeForestMapper.cxx
+  TestTreeForestMatchesActors.cxx
   TestTreeAnimationMatchesCPU.cxx
   TestTreeAnimationPosed.cxx
   TestTreeAnimationRestPose.cxx
@@ -426,7 +440,8 @@ set(rendering_tests
   TestTreeLeavesMiddle.cxx
   TestTreeLeavesFar.cxx
   TestTreeLeavesWind.cxx
-  TestTreeLeavesWindLater.cxx)
+  TestTreeLeavesWindLater.cxx
+  TestTreeLeavesSharedPose.cxx)
 create_test_sourcelist(rendering_sources TreeRemodelRenderingTests.cxx ${rendering_tests})
 list(TRANSFORM rendering_tests PREPEND "Rendering/")
 add_executable(TreeRemodelRenderingTests TreeRemodelRenderingTests.cxx ${rendering_tests})
@@ -462,9 +477,20 @@ add_test(NAME Rendering.TestTreeTessellationScale
 # Counting tests: no image.
 foreach (test IN ITEMS TestTreeTessellationFallback TestTreeTessellationPrimitives
     TestTreeRefinementMatchesGPU TestTreeAnimationMatchesCPU TestTreeAnimationUploads
-    TestTreeLeafMapper TestTreeLeafLOD)
+    TestTreeLeafMapper TestTreeLeafLOD TestTreeLeavesSharedPose)
   add_test(NAME Rendering.${test}
     COMMAND TreeRemodelRenderingTests ${test} -D "${TREEREMODEL_TEST_DATA}")
+endforeach ()
+# Forests (issue 18): vtkTreeForestMapper's image, its match with one mapper per tree,
+# and its per-instance level of detail.
+add_test(NAME Rendering.TestTreeForestMapper
+  COMMAND TreeRemodelRenderingTests TestTreeForestMapper
+    -D "${TREEREMODEL_TEST_DATA}"
+    -V "${TREEREMODEL_TEST_DATA}/Baseline/TestTreeForestMapper.png"
+    -T "${TREEREMODEL_TEST_TEMP}")
+foreach (test IN ITEMS TestTreeForestMatchesActors TestTreeForestLOD)
+  add_test(NAME Rendering.${test}
+    COMMAND TreeRemodelRenderingTests ${test} -D "${TREEREMODEL_TEST_DATA}" -T "${TREEREMODEL_TEST_TEMP}")
 endforeach ()
 # A hostile remodelled tree (issue 14): not drawn, the error reported once, no crash.
 add_test(NAME Rendering.TestTreeTessellationInvalidInput

@@ -2,6 +2,7 @@
 #include "XfrogTree.h"
 
 #include "ObjParser.h"
+#include "Skeleton.h"
 #include "TreeGenerator.h"
 
 #include <gtest/gtest.h>
@@ -779,6 +780,76 @@ TEST(XfrogTree, GeneratedLargeTree)
   o.Seed = 2;
   o.Leaves = true;
   CheckGenerated(o, "3000 branches", 0.02);
+}
+
+TEST(XfrogTree, CrowdedGroupLessCrownsKeepTheirHierarchy)
+{
+  // Group-less tubes of 4-level trees (issue 12): children attach where their limb still runs
+  // inside the trunk, and in a crowded crown neighbours cross a child's root. Each of these
+  // trees got 5 to 23 levels wrong when the nearest surface alone picked the parent; the
+  // levels, the parents and the attach points are now those of the ground truth.
+  const std::pair<std::size_t, std::uint32_t> trees[] = {
+    { 300, 1 }, { 300, 2 }, { 300, 3 }, { 300, 8 }, { 1000, 2 }, { 1000, 4 }, { 1000, 8 }
+  };
+  for (const auto& [branches, seed] : trees)
+  {
+    const std::string what = std::to_string(branches) + " branches, seed " + std::to_string(seed);
+    TreeGeneratorOptions o = OptionsForBranchCount(branches, 4);
+    o.Seed = seed;
+    o.Layout = SectionLayout::Tube;
+    o.Grouping = BranchGrouping::None;
+    const GeneratedTree truth = GenerateTree(o);
+    const std::string text = XfrogObjText(truth, o);
+    ObjMesh mesh;
+    std::string error;
+    ASSERT_TRUE(ParseObjBuffer(text.data(), text.size(), "crowded.obj", mesh, error)) << error;
+    XfrogTree tree;
+    ASSERT_TRUE(BuildXfrogTree(mesh, "crowded.obj", XfrogTreeOptions{}, tree, error)) << error;
+    ASSERT_EQ(tree.Branches.size(), truth.Branches.size()) << what;
+    // Pieces are named <object>/<N> in file order, as the generator writes the branches.
+    auto truthOf = [&truth](const std::string& name)
+    { return static_cast<std::size_t>(std::stol(name.substr(name.rfind('/') + 1)) - 1); };
+    std::vector<SkeletonBranchInput> inputs(tree.Branches.size());
+    std::size_t wrongLevels = 0;
+    for (std::size_t b = 0; b < tree.Branches.size(); ++b)
+    {
+      const XfrogBranch& x = tree.Branches[b];
+      ASSERT_LT(truthOf(x.Name), truth.Branches.size()) << what << ": " << x.Name;
+      wrongLevels += x.Level == truth.Branches[truthOf(x.Name)].Level ? 0 : 1;
+      inputs[b].Name = x.Name;
+      inputs[b].Level = x.Level;
+      for (const CrossSection& c : x.Sections)
+      {
+        inputs[b].Joints.push_back(c.Center);
+        inputs[b].Widths.push_back(c.Width);
+      }
+      inputs[b].Normal = x.Sections.front().Normal;
+    }
+    EXPECT_EQ(wrongLevels, 0u) << what;
+    Skeleton skeleton;
+    SkeletonOptions so;
+    so.Simplify = false;
+    ASSERT_TRUE(BuildSkeleton(inputs, so, skeleton, error)) << what << ": " << error;
+    std::size_t wrongParents = 0, farAttach = 0;
+    for (const SkeletonBranch& b : skeleton.Branches)
+    {
+      const GroundTruthBranch& g = truth.Branches[truthOf(b.Name)];
+      if (b.Parent < 0 || g.Parent < 0)
+      {
+        wrongParents += (b.Parent < 0) == (g.Parent < 0) ? 0 : 1;
+        continue;
+      }
+      const std::size_t parent =
+        truthOf(skeleton.Branches[static_cast<std::size_t>(b.Parent)].Name);
+      wrongParents += parent == static_cast<std::size_t>(g.Parent) ? 0 : 1;
+      farAttach += glm::distance(b.AttachPoint, g.AttachPoint) <=
+          0.1 * truth.Branches[static_cast<std::size_t>(g.Parent)].Widths.front()
+        ? 0
+        : 1;
+    }
+    EXPECT_EQ(wrongParents, 0u) << what;
+    EXPECT_EQ(farAttach, 0u) << what;
+  }
 }
 
 TEST(XfrogTree, ADuplicatedGroupNameIsTwoBranches)

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The leaves beside the bark, for `tree-remodel render`/`animate` and `tree-viewer`:
 // vtkLeafAttacher's output (vtkTreeRemodeler's port 2, or a `remodel --leaves` .vtp),
-// posed by the bark's poses (their own vtkWindAnimator, the same seed and strength as the
-// bark's, so the same BonePose) with each leaf's own flutter (vtkLeafFlutter), skinned on the GPU
+// posed by the bark's BonePose (the same bone table; or their own vtkWindAnimator with the
+// bark's seed and strength) with each leaf's own flutter (vtkLeafFlutter), skinned on the GPU
 // by vtkTreeLeafMapper (or on the CPU by vtkSkinDeformer into vtkPolyDataMapper), with a built-in
 // alpha-tested leaf texture and two-sided lighting, in the opaque pass (correct depth against the
 // bark).
@@ -23,6 +23,7 @@
 #include "vtkPolyData.h"
 #include "vtkPolyDataMapper.h"
 #include "vtkProperty.h"
+#include "vtkRenderer.h"
 #include "vtkShaderProperty.h"
 #include "vtkSkinDeformer.h"
 #include "vtkSmartPointer.h"
@@ -309,15 +310,22 @@ vtkSmartPointer<vtkPolyData> LeavesNotCulled(vtkPolyData* leaves,
   return out;
 }
 
+/// The leaves of one tree, drawn beside its bark.
 struct LeafLayer
 {
-  vtkNew<vtkWindAnimator> Wind;
-  vtkNew<vtkLeafFlutter> Flutter; // each leaf's own turn, before the bones' pose
-  vtkNew<vtkSkinDeformer> Pose;   // the CPU path only
+  vtkNew<vtkWindAnimator> Wind;      // the leaves' own poses, where the bark's are not given
+  vtkNew<vtkPolyData> WithBarkPoses; // the leaves, shallow, with the bark's BonePose
+  vtkNew<vtkLeafFlutter> Flutter;    // each leaf's own turn, before the bones' pose
+  vtkNew<vtkSkinDeformer> Pose;      // the CPU path only
   vtkSmartPointer<vtkPolyDataMapper> Mapper;
   vtkNew<vtkActor> Actor;
   bool Animated = false;
   bool Gpu = true;
+  bool Shown = true;    // the user's switch (SetShown)
+  bool Skipped = false; // the last SetTime found every leaf culled or thinned away
+  bool OnBarkPoses = false;
+  vtkDataArray* BarkBones = nullptr; // identity only: the bone table last found equal
+  vtkMTimeType BarkBonesTime = 0;
 
   /// Draws `leaves`, posed by the wind at `strength` when `animated`: skinned on the GPU
   /// (vtkTreeLeafMapper), or with `gpu` false on the CPU (vtkSkinDeformer). `texture`:
@@ -337,6 +345,8 @@ struct LeafLayer
     {
       this->Wind->SetInputData(leaves);
       this->Wind->SetWindStrength(strength);
+      this->WithBarkPoses->ShallowCopy(leaves); // its own field data: the poses go there
+      this->OnBarkPoses = false;
       this->Flutter->SetInputConnection(this->Wind->GetOutputPort());
       this->Flutter->SetWindStrength(strength);
       this->Pose->SetInputConnection(this->Flutter->GetOutputPort());
@@ -356,13 +366,93 @@ struct LeafLayer
   /// the CPU path.
   vtkTreeLeafMapper* LeafMapper() const { return vtkTreeLeafMapper::SafeDownCast(this->Mapper); }
 
-  /// Poses the leaves at `seconds` (as the bark's animator is asked).
-  void SetTime(double seconds)
+  /// Shows or hides the leaves (the actor's visibility; SetTime may also hide them).
+  void SetShown(bool shown)
   {
-    if (this->Animated)
+    this->Shown = shown;
+    this->Actor->SetVisibility(shown && !this->Skipped);
+  }
+
+  /// Leaves the last draw drew: 0 while hidden or skipped.
+  long long LeavesDrawn() const
+  {
+    vtkTreeLeafMapper* mapper = this->LeafMapper();
+    return this->Shown && !this->Skipped && mapper ? mapper->GetLastDrawnLeafCount() : 0;
+  }
+
+  /// Poses the leaves at `seconds` with their own animator (the bark's seed, strength and
+  /// direction must be set on Wind for the same poses).
+  void SetTime(double seconds) { this->SetTime(seconds, nullptr, nullptr); }
+
+  /// Poses the leaves at `seconds` with the bark's poses: `barkPosed` is the bark's
+  /// vtkWindAnimator output at that time (its BonePose applies directly when its bone
+  /// table is the leaves'; else the leaves' own animator poses them). With `renderer`, when
+  /// the leaf mapper finds that its camera would draw no leaf (all culled with their twigs
+  /// or thinned away), nothing is updated and the actor is hidden for that frame: the next
+  /// frame that draws one poses them first, so they never show a stale pose.
+  void SetTime(double seconds, vtkPolyData* barkPosed, vtkRenderer* renderer = nullptr)
+  {
+    if (!this->Animated)
     {
-      (this->Gpu ? static_cast<vtkAlgorithm*>(this->Flutter) : this->Pose)->UpdateTimeStep(seconds);
+      return;
     }
+    vtkTreeLeafMapper* mapper = this->LeafMapper();
+    this->Skipped =
+      renderer && mapper && this->Shown && mapper->CountLeavesToDraw(renderer, this->Actor) == 0;
+    this->Actor->SetVisibility(this->Shown && !this->Skipped);
+    if (this->Skipped)
+    {
+      return;
+    }
+    vtkDataArray* poses = barkPosed ? barkPosed->GetFieldData()->GetArray("BonePose") : nullptr;
+    const bool shared = poses && this->SameBones(barkPosed);
+    if (shared != this->OnBarkPoses)
+    {
+      this->OnBarkPoses = shared;
+      shared ? this->Flutter->SetInputData(this->WithBarkPoses)
+             : this->Flutter->SetInputConnection(this->Wind->GetOutputPort());
+    }
+    if (shared)
+    {
+      this->WithBarkPoses->GetFieldData()->AddArray(poses); // replaces the last frame's
+    }
+    (this->Gpu ? static_cast<vtkAlgorithm*>(this->Flutter) : this->Pose)->UpdateTimeStep(seconds);
+  }
+
+private:
+  /// Whether `bark`'s bone table (BoneStart, BoneEnd) is the leaves' (checked again only
+  /// when the bark's array changes).
+  bool SameBones(vtkPolyData* bark)
+  {
+    vtkDataArray* start = bark->GetFieldData()->GetArray("BoneStart");
+    if (start && start == this->BarkBones && start->GetMTime() == this->BarkBonesTime)
+    {
+      return true;
+    }
+    this->BarkBones = nullptr;
+    for (const char* name : { "BoneStart", "BoneEnd" })
+    {
+      vtkDataArray* a = bark->GetFieldData()->GetArray(name);
+      vtkDataArray* b = this->WithBarkPoses->GetFieldData()->GetArray(name);
+      if (!a || !b || a->GetNumberOfTuples() != b->GetNumberOfTuples() ||
+        a->GetNumberOfComponents() != 3 || b->GetNumberOfComponents() != 3)
+      {
+        return false;
+      }
+      for (vtkIdType i = 0; i < a->GetNumberOfTuples(); ++i)
+      {
+        for (int k = 0; k < 3; ++k)
+        {
+          if (a->GetComponent(i, k) != b->GetComponent(i, k))
+          {
+            return false;
+          }
+        }
+      }
+    }
+    this->BarkBones = start;
+    this->BarkBonesTime = start->GetMTime();
+    return true;
   }
 };
 } // namespace treerender

@@ -24,16 +24,22 @@
 #include "vtkCell.h"
 #include "vtkCellData.h"
 #include "vtkCommand.h"
+#include "vtkCompositeDataSet.h"
 #include "vtkDataArray.h"
 #include "vtkDemandDrivenPipeline.h"
 #include "vtkExecutive.h"
 #include "vtkFieldData.h"
+#include "vtkIdTypeArray.h"
+#include "vtkInformation.h"
 #include "vtkIntArray.h"
 #include "vtkNew.h"
+#include "vtkPartitionedDataSet.h"
+#include "vtkPartitionedDataSetCollection.h"
 #include "vtkPolyData.h"
 #include "vtkSkeletonExtractor.h"
 #include "vtkSkinDeformer.h"
 #include "vtkStringArray.h"
+#include "vtkTreeForestReader.h"
 #include "vtkTreeGLTFWriter.h"
 #include "vtkTreeRefinement.h"
 #include "vtkTreeRemodeler.h"
@@ -47,6 +53,7 @@
 #include "QSMGenerator.h"
 #include "TreeDataValidation.h"
 #include "TreeFileReader.h"
+#include "TreeForestFiles.h"
 #include "TreeGenerator.h"
 #include "TreeLeafActor.h"
 #include "TreeMapperOptions.h"
@@ -77,11 +84,16 @@ namespace
 {
 constexpr const char* Usage =
   "usage:\n"
-  "  tree-remodel info FILE [--levels A,B,C] [--json] [--separate-trees]\n"
+  "  tree-remodel info FILE [--levels A,B,C] [--json] [--separate-trees] [--strict]\n"
   "  tree-remodel remodel FILE [--levels A,B,C] [--no-simplify] [--drop-orphans]\n"
   "                       [--file-widths | --expression1-widths] [--skeleton S.vtp]\n"
-  "                       [--mesh M.vtp [--leaves L.vtp]] [--separate-trees]\n"
+  "                       [--mesh M.vtp [--leaves L.vtp]] [--separate-trees] [--strict]\n"
   "                       [--compress lz4|zlib|none]\n"
+  "      FILE may be a forest: a directory of tree files, a list file (one path a line) or\n"
+  "      a placement table (CSV: file,x,y,z[,rotation,scale]); the outputs are then .vtpc\n"
+  "      forests, trees that fail are listed and skipped, or with --strict fail the run.\n"
+  "  tree-remodel generate DIR --forest N [--instances M] [tree options]   (N trees and\n"
+  "                       DIR/forest.csv planting M copies of them)\n"
   "  tree-remodel generate OUT.obj [--branches N] [--levels L] [--seed S]\n"
   "                       [--layout quads|triangles|tube|arbaro] [--names xfrog|lower|upper]\n"
   "                       [--leaves] [--z-up] [--whorls] [--truth TRUTH.json] [--trees N]\n"
@@ -361,6 +373,203 @@ void PrintTreeList(const nlohmann::json& trees)
   }
 }
 
+/// A forest given to info or remodel: a directory, a placement table or a list file.
+bool IsForestInput(const std::string& path)
+{
+  std::error_code ec;
+  return std::filesystem::is_directory(path, ec) ||
+    (std::filesystem::is_regular_file(path, ec) && vtkTreeForestReader::IsForest(path.c_str()));
+}
+
+/// The trees of a forest that are present (the blocks with a partition).
+vtkPolyData* ForestTree(vtkPartitionedDataSetCollection* forest, unsigned int block)
+{
+  vtkPartitionedDataSet* partitions = forest->GetPartitionedDataSet(block);
+  return partitions && partitions->GetNumberOfPartitions() > 0
+    ? vtkPolyData::SafeDownCast(partitions->GetPartition(0))
+    : nullptr;
+}
+
+std::string ForestName(vtkPartitionedDataSetCollection* forest, unsigned int block)
+{
+  vtkInformation* meta = forest->HasMetaData(block) ? forest->GetMetaData(block) : nullptr;
+  return meta && meta->Has(vtkCompositeDataSet::NAME()) ? meta->Get(vtkCompositeDataSet::NAME())
+                                                        : std::string();
+}
+
+std::vector<std::string> ForestFailures(vtkPartitionedDataSetCollection* forest)
+{
+  std::vector<std::string> failed;
+  auto* array =
+    vtkStringArray::SafeDownCast(forest->GetFieldData()->GetAbstractArray("FailedTrees"));
+  for (vtkIdType i = 0; array && i < array->GetNumberOfValues(); ++i)
+  {
+    failed.push_back(array->GetValue(i));
+  }
+  return failed;
+}
+
+/// `info FOREST`: the trees, their sources and the failures.
+int InfoForest(Arguments& args)
+{
+  vtkNew<ErrorCollector> errors;
+  vtkNew<vtkTreeForestReader> reader;
+  errors->Watch(reader);
+  reader->SetFileName(args.Positional[0].c_str());
+  reader->SetStrict(args.Options.count("--strict") > 0);
+  reader->Update();
+  vtkPartitionedDataSetCollection* forest = reader->GetOutput();
+  if (!errors->Errors.empty())
+  {
+    return FailAll(*errors, "no forest read from " + args.Positional[0], args.Positional[0]);
+  }
+  nlohmann::json trees = nlohmann::json::array();
+  for (unsigned int b = 0; b < forest->GetNumberOfPartitionedDataSets(); ++b)
+  {
+    vtkPolyData* tree = ForestTree(forest, b);
+    nlohmann::json entry{ { "name", ForestName(forest, b) }, { "loaded", tree != nullptr } };
+    if (tree)
+    {
+      auto* source =
+        vtkStringArray::SafeDownCast(tree->GetFieldData()->GetAbstractArray("TreeSource"));
+      auto* sourceId =
+        vtkIdTypeArray::SafeDownCast(tree->GetFieldData()->GetAbstractArray("TreeSourceId"));
+      entry["source"] = source ? std::string(source->GetValue(0)) : std::string();
+      entry["sourceId"] = sourceId ? sourceId->GetValue(0) : -1;
+      entry["cells"] = tree->GetNumberOfCells();
+      if (auto* m =
+            vtkDataArray::SafeDownCast(tree->GetFieldData()->GetAbstractArray("TreePlacement")))
+      {
+        entry["position"] = {
+          m->GetComponent(0, 3), m->GetComponent(0, 7), m->GetComponent(0, 11)
+        };
+      }
+    }
+    trees.push_back(entry);
+  }
+  const std::vector<std::string> failed = ForestFailures(forest);
+  if (args.Options.count("--json"))
+  {
+    nlohmann::json out{ { "file", args.Positional[0] },
+      { "trees", reader->GetNumberOfTrees() },
+      { "sources", reader->GetNumberOfSources() },
+      { "failed", failed },
+      { "forest", trees } };
+    std::cout << out.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
+    return 0;
+  }
+  std::cout << "forest: " << args.Positional[0] << "\n"
+            << "trees: " << reader->GetNumberOfTrees() << " (" << reader->GetNumberOfSources()
+            << " source files, " << failed.size() << " failed)\n";
+  for (const auto& entry : trees)
+  {
+    std::cout << "  " << entry["name"].get<std::string>() << ": "
+              << (entry["loaded"].get<bool>() ? std::to_string(entry["cells"].get<long long>()) +
+                       " cells from " + entry["source"].get<std::string>()
+                                              : std::string("failed"))
+              << "\n";
+  }
+  for (const auto& f : failed)
+  {
+    std::cout << "failed: " << f << "\n";
+  }
+  return 0;
+}
+
+/// `remodel FOREST`: every tree remodelled (each source once, over the cores), written as
+/// forests (.vtpc) together or not at all.
+int RemodelForest(Arguments& args, int compressor)
+{
+  std::string error;
+  treefiles::ForestOutputSet outputs;
+  for (const char* option : { "--skeleton", "--mesh", "--leaves" })
+  {
+    if (args.Options.count(option) && !outputs.Add(args.Options[option], args.Positional, error))
+    {
+      return Fail(error);
+    }
+  }
+  vtkNew<ErrorCollector> errors;
+  vtkNew<vtkTreeForestReader> reader;
+  errors->Watch(reader);
+  reader->SetFileName(args.Positional[0].c_str());
+  const bool strict = args.Options.count("--strict") > 0;
+  reader->SetStrict(strict);
+  vtkNew<vtkTreeRemodeler> remodeler;
+  errors->Watch(remodeler);
+  remodeler->SetInputConnection(reader->GetOutputPort(0));
+  remodeler->SetLeavesConnection(reader->GetOutputPort(1));
+  remodeler->SetStrict(strict);
+  remodeler->SetSimplify(!args.Options.count("--no-simplify"));
+  if (args.Options.count("--drop-orphans"))
+  {
+    remodeler->SetOrphanPolicy(vtkSkeletonExtractor::DROP_ORPHANS);
+  }
+  if (args.Options.count("--file-widths"))
+  {
+    remodeler->SetWidthModel(vtkBranchWrapper::FILE_WIDTHS);
+  }
+  if (args.Options.count("--expression1-widths"))
+  {
+    remodeler->SetWidthModel(vtkBranchWrapper::EXPRESSION_1);
+  }
+  const auto start = std::chrono::steady_clock::now();
+  remodeler->Update();
+  const double seconds =
+    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  vtkPartitionedDataSetCollection* meshes = remodeler->GetForestOutput(0);
+  if (!errors->Errors.empty() || !meshes)
+  {
+    return FailAll(
+      *errors, "no forest could be remodelled from " + args.Positional[0], args.Positional[0]);
+  }
+  for (const auto& w : errors->Warnings)
+  {
+    std::cerr << "tree-remodel: warning: " << w << (w.empty() || w.back() != '\n' ? "\n" : "");
+  }
+  unsigned int present = 0;
+  for (unsigned int b = 0; b < meshes->GetNumberOfPartitionedDataSets(); ++b)
+  {
+    present += ForestTree(meshes, b) ? 1 : 0;
+  }
+  if (present == 0)
+  {
+    return Fail("no tree of " + args.Positional[0] + " could be remodelled");
+  }
+  const std::pair<const char*, int> written[] = {
+    { "--mesh", 0 }, { "--skeleton", 1 }, { "--leaves", 2 }
+  };
+  for (const auto& [option, port] : written)
+  {
+    if (args.Options.count(option) &&
+      !outputs.Write(args.Options[option], remodeler->GetForestOutput(port), compressor, error))
+    {
+      return Fail(error);
+    }
+  }
+  if (!outputs.Commit(error))
+  {
+    return Fail(error);
+  }
+  const std::vector<std::string> failed = ForestFailures(meshes);
+  std::cout << "forest: " << present << " of " << meshes->GetNumberOfPartitionedDataSets()
+            << " trees remodelled (" << reader->GetNumberOfSources() << " sources) in " << seconds
+            << " s";
+  for (const char* option : { "--mesh", "--skeleton", "--leaves" })
+  {
+    if (args.Options.count(option))
+    {
+      std::cout << " -> " << args.Options[option];
+    }
+  }
+  std::cout << "\n";
+  for (const auto& f : failed)
+  {
+    std::cout << "failed: " << f << "\n";
+  }
+  return 0;
+}
+
 /// `info` of a QSM table: cylinders, branches per order, length and volume.
 int InfoQSM(Arguments& args)
 {
@@ -428,10 +637,15 @@ int Info(int argc, char* argv[])
 {
   Arguments args;
   std::string error;
-  if (!ParseArguments(argc, argv, { "--levels" }, { "--json", "--separate-trees" }, args, error) ||
+  if (!ParseArguments(
+        argc, argv, { "--levels" }, { "--json", "--separate-trees", "--strict" }, args, error) ||
     args.Positional.size() != 1)
   {
     return Fail(error.empty() ? std::string("info needs exactly one FILE\n") + Usage : error);
+  }
+  if (IsForestInput(args.Positional[0]))
+  {
+    return InfoForest(args);
   }
   if (!treefiles::CheckInputFile(args.Positional[0], error))
   {
@@ -555,7 +769,8 @@ int Remodel(int argc, char* argv[])
           "--drop-orphans",
           "--file-widths",
           "--expression1-widths",
-          "--separate-trees" },
+          "--separate-trees",
+          "--strict" },
         args,
         error) ||
     args.Positional.size() != 1)
@@ -575,6 +790,10 @@ int Remodel(int argc, char* argv[])
   if (compressor < 0)
   {
     return Fail("--compress must be zlib, lz4 or none, got '" + args.Options["--compress"] + "'");
+  }
+  if (IsForestInput(args.Positional[0]))
+  {
+    return RemodelForest(args, compressor);
   }
   // Outputs are checked before anything runs and written together at the end.
   treefiles::OutputSet outputs;
@@ -803,6 +1022,100 @@ int GenerateQSM(Arguments& args, const treeremodel::TreeGeneratorOptions& tree)
   return 0;
 }
 
+/// `generate --forest N DIR`: N trees of seeds S, S+1, ... (DIR/tree-000.obj ...) and
+/// DIR/forest.csv, a placement table planting M instances of them (--instances M, default N)
+/// on a grid one trunk length apart, each turned and scaled by its row: the ground truth of
+/// the forest tests. All of the files are written, or none.
+int GenerateForest(Arguments& args, treeremodel::TreeGeneratorOptions options)
+{
+  auto count = [&args](const char* option, long long high, long long& value)
+  {
+    const std::string& text = args.Options[option];
+    const bool digits = !text.empty() && text.size() <= 9 &&
+      std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
+    value = digits ? std::stoll(text) : -1;
+    return digits && value >= 1 && value <= high;
+  };
+  long long sources = 0, instances = 0;
+  if (!count("--forest", 10000, sources))
+  {
+    return Fail(
+      "--forest must be a whole number from 1 to 10000, got '" + args.Options["--forest"] + "'");
+  }
+  instances = sources;
+  if (args.Options.count("--instances") && !count("--instances", 1000000, instances))
+  {
+    return Fail("--instances must be a whole number from 1 to 1000000, got '" +
+      args.Options["--instances"] + "'");
+  }
+  if (options.ZUp || args.Options.count("--qsm") || args.Options.count("--truth"))
+  {
+    return Fail("--forest writes y-up Xfrog trees and its table: no --z-up, --qsm or --truth");
+  }
+  const std::string dir = args.Positional[0];
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec) && !std::filesystem::create_directory(dir, ec))
+  {
+    return Fail(dir + ": cannot make the folder: " + ec.message());
+  }
+  std::string error;
+  treefiles::OutputSet outputs;
+  std::vector<std::string> files;
+  for (long long i = 0; i < sources; ++i)
+  {
+    char name[32];
+    std::snprintf(name, sizeof(name), "tree-%03lld.obj", i);
+    files.push_back(name);
+    if (!outputs.Add(dir + "/" + name, {}, error))
+    {
+      return Fail(error);
+    }
+  }
+  const std::string table = dir + "/forest.csv";
+  if (!outputs.Add(table, {}, error))
+  {
+    return Fail(error);
+  }
+  const std::uint32_t seed = options.Seed;
+  std::size_t branches = 0;
+  for (long long i = 0; i < sources; ++i)
+  {
+    options.Seed = seed + static_cast<std::uint32_t>(i);
+    const auto tree = treeremodel::GenerateTree(options);
+    branches += tree.Branches.size();
+    const std::string path = dir + "/" + files[static_cast<std::size_t>(i)];
+    const std::string temporary = outputs.Temporary(path);
+    if (temporary.empty() || !treeremodel::WriteXfrogObjFile(tree, options, temporary, error))
+    {
+      return Fail("cannot write " + path);
+    }
+  }
+  const long long columns =
+    std::max(1LL, static_cast<long long>(std::ceil(std::sqrt(static_cast<double>(instances)))));
+  const double spacing = options.TrunkLength;
+  std::ostringstream rows;
+  rows << "file,x,y,z,rotation,scale\n";
+  rows << std::setprecision(17);
+  for (long long k = 0; k < instances; ++k)
+  {
+    rows << files[static_cast<std::size_t>(k % sources)] << "," << (k % columns) * spacing << ",0,"
+         << (k / columns) * spacing << "," << (k * 137) % 360 << ","
+         << 0.8 + 0.1 * static_cast<double>(k % 5) << "\n";
+  }
+  const std::string temporary = outputs.Temporary(table);
+  if (temporary.empty() || !WriteText(temporary, rows.str()))
+  {
+    return Fail("cannot write " + table);
+  }
+  if (!outputs.Commit(error))
+  {
+    return Fail(error);
+  }
+  std::cout << "generated a forest of " << instances << " trees from " << sources << " sources ("
+            << branches << " branches) -> " << table << "\n";
+  return 0;
+}
+
 int Generate(int argc, char* argv[])
 {
   Arguments args;
@@ -821,7 +1134,9 @@ int Generate(int argc, char* argv[])
           "--ring",
           "--tip",
           "--grouping",
-          "--trees" },
+          "--trees",
+          "--forest",
+          "--instances" },
         { "--leaves", "--z-up", "--whorls", "--oddities", "--shuffle", "--cap-base" },
         args,
         error) ||
@@ -936,6 +1251,10 @@ int Generate(int argc, char* argv[])
   options.ZUp = args.Options.count("--z-up") > 0;
   options.Whorls = args.Options.count("--whorls") > 0;
 
+  if (args.Options.count("--forest"))
+  {
+    return GenerateForest(args, options);
+  }
   if (args.Options.count("--qsm"))
   {
     return GenerateQSM(args, options);
@@ -1143,6 +1462,26 @@ vtkSmartPointer<vtkPolyData> LoadLeaves(Arguments& args,
   return leaves;
 }
 
+/// LoadMesh, then LoadLeaves (none with `ownFaces`): what render, animate and export draw.
+/// 0 when both loaded, else the exit code, the failure reported.
+int LoadTreeAndLeaves(Arguments& args,
+  const std::string& file,
+  bool ownFaces,
+  ErrorCollector& errors,
+  std::string& error,
+  vtkSmartPointer<vtkPolyData>& mesh,
+  vtkSmartPointer<vtkPolyData>& leaves)
+{
+  vtkSmartPointer<vtkPolyData> remodelledLeaves;
+  mesh = LoadMesh(file, ownFaces, errors, error, ownFaces ? nullptr : &remodelledLeaves);
+  if (!mesh)
+  {
+    return FailAll(errors, error, file);
+  }
+  leaves = ownFaces ? nullptr : LoadLeaves(args, file, remodelledLeaves, error);
+  return error.empty() ? 0 : Fail(error);
+}
+
 std::vector<std::string> Joined(std::vector<std::string> a, const std::vector<std::string>& b)
 {
   a.insert(a.end(), b.begin(), b.end());
@@ -1240,19 +1579,11 @@ int Render(int argc, char* argv[])
   // The mesh to draw: the remodelled base mesh, or with --static the file's own faces
   // (posed, --static needs the remodelled mesh: the file's faces have no weights).
   vtkNew<ErrorCollector> errors;
-  vtkSmartPointer<vtkPolyData> remodelledLeaves;
-  const bool ownFaces = isStatic && !animated;
-  vtkSmartPointer<vtkPolyData> mesh =
-    LoadMesh(file, ownFaces, *errors, error, ownFaces ? nullptr : &remodelledLeaves);
-  if (!mesh)
+  vtkSmartPointer<vtkPolyData> mesh, leaves;
+  if (const int failed =
+        LoadTreeAndLeaves(args, file, isStatic && !animated, *errors, error, mesh, leaves))
   {
-    return FailAll(*errors, error, file);
-  }
-  vtkSmartPointer<vtkPolyData> leaves =
-    ownFaces ? nullptr : LoadLeaves(args, file, remodelledLeaves, error);
-  if (!error.empty())
-  {
-    return Fail(error);
+    return failed;
   }
   // What the reader and the remodel warned about (a stray leaf hung on the nearest bone...).
   for (const auto& w : errors->Warnings)
@@ -1336,7 +1667,7 @@ int Render(int argc, char* argv[])
       EndsWithNoCase(file, ".obj") ? treerender::LeafTextureFromObj(file, leafTexture) : nullptr;
     leafTexture = texture ? leafTexture : "built-in";
     leafLayer.Setup(leaves, animated, wind, true, texture);
-    leafLayer.SetTime(time);
+    leafLayer.SetTime(time, animated ? animator->GetOutput() : nullptr); // the bark's poses
     scene.Renderer->AddActor(leafLayer.Actor);
   }
   // The leaves' level of detail: thinned with distance, culled with their twigs.
@@ -1485,16 +1816,10 @@ int Animate(int argc, char* argv[])
 
   // Everything that can fail on the input fails before DIR is touched.
   vtkNew<ErrorCollector> errors;
-  vtkSmartPointer<vtkPolyData> remodelledLeaves;
-  vtkSmartPointer<vtkPolyData> mesh = LoadMesh(file, false, *errors, error, &remodelledLeaves);
-  if (!mesh)
+  vtkSmartPointer<vtkPolyData> mesh, leaves;
+  if (const int failed = LoadTreeAndLeaves(args, file, false, *errors, error, mesh, leaves))
   {
-    return FailAll(*errors, error, file);
-  }
-  vtkSmartPointer<vtkPolyData> leaves = LoadLeaves(args, file, remodelledLeaves, error);
-  if (!error.empty())
-  {
-    return Fail(error);
+    return failed;
   }
   vtkNew<vtkWindAnimator> animator;
   errors->Watch(animator);
@@ -1564,8 +1889,8 @@ int Animate(int argc, char* argv[])
   for (int i = 0; i < frames; ++i)
   {
     animator->UpdateTimeStep(i / fps);
-    leafLayer.SetTime(i / fps);
-    scene.Renderer->ResetCameraClippingRange(); // posed twigs may leave the rest bounds
+    leafLayer.SetTime(i / fps, animator->GetOutput()); // the bark's poses
+    scene.Renderer->ResetCameraClippingRange();        // posed twigs may leave the rest bounds
     scene.Window->Render();
     if (!errors->Errors.empty())
     {
@@ -1663,17 +1988,11 @@ int Export(int argc, char* argv[])
   }
   const auto start = std::chrono::steady_clock::now();
   vtkNew<ErrorCollector> errors;
-  vtkSmartPointer<vtkPolyData> remodelledLeaves;
-  vtkSmartPointer<vtkPolyData> mesh = LoadMesh(file, false, *errors, error, &remodelledLeaves);
-  if (!mesh)
-  {
-    return FailAll(*errors, error, file);
-  }
   // The leaves as render draws them: the .obj's (with its map_Kd/map_d), or --leaves L.vtp.
-  vtkSmartPointer<vtkPolyData> leaves = LoadLeaves(args, file, remodelledLeaves, error);
-  if (!error.empty())
+  vtkSmartPointer<vtkPolyData> mesh, leaves;
+  if (const int failed = LoadTreeAndLeaves(args, file, false, *errors, error, mesh, leaves))
   {
-    return Fail(error);
+    return failed;
   }
   vtkSmartPointer<vtkTexture> leafTexture;
   if (leaves && EndsWithNoCase(file, ".obj"))

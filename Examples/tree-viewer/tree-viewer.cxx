@@ -107,7 +107,7 @@ struct Tree
   vtkNew<vtkTreeTessellationMapper> Mapper;
   vtkNew<vtkPolyDataMapper> BaseMapper;
   vtkNew<vtkActor> Actor;
-  treerender::LeafLayer Leaves; // posed on the CPU by the same seed's wind
+  treerender::LeafLayer Leaves; // posed by the bark's animator
 };
 
 /// The viewer's scene and state; Step() is one timer tick.
@@ -124,7 +124,8 @@ struct Viewer
   long long BaseTriangles = 0; // of one tree
   double Wind = 1.0;
   bool Tessellation = true;
-  Clock::time_point Start = Clock::now(), LastStep;
+  Clock::time_point Start = Clock::now(), LastStep, OverlayTime;
+  bool OverlayStale = false; // a key changed what the overlay shows
   double SmoothedFps = 0.0;
   int Steps = 0, PosedSteps = 0;
   std::set<double> Times;
@@ -244,9 +245,10 @@ struct Viewer
     {
       this->ShowLeaves = !this->ShowLeaves;
     }
+    this->OverlayStale = true;
     for (const auto& tree : this->Trees)
     {
-      tree->Leaves.Actor->SetVisibility(this->ShowLeaves && this->LeafData);
+      tree->Leaves.SetShown(this->ShowLeaves && this->LeafData);
       tree->Leaves.Wind->SetWindStrength(this->Wind);
       tree->Leaves.Flutter->SetWindStrength(this->Wind);
       tree->Mapper->SetMaxTessellationLevel(level);
@@ -286,19 +288,28 @@ struct Viewer
       last->UpdateTimeStep(time);
       if (this->LeafData && this->ShowLeaves)
       {
-        tree->Leaves.SetTime(time);
+        // The bark's poses, and nothing at all while every leaf is culled.
+        tree->Leaves.SetTime(time, tree->Animator->GetOutput(), this->Renderer);
       }
     }
-    std::ostringstream text;
-    text.setf(std::ios::fixed);
-    text.precision(1);
-    text << "fps " << this->SmoothedFps << "   wind " << std::setprecision(2) << this->Wind
-         << "   max level " << std::setprecision(0)
-         << this->FirstMapper()->GetMaxTessellationLevel() << "   tessellation "
-         << (this->Tessellation ? "on" : "off") << "   " << this->Primitives() << " primitives   "
-         << this->LeavesDrawn() << " leaves\n"
-         << "Up/Down wind, +/- level, t tessellation, l leaves, q quit";
-    this->Text->SetInput(text.str().c_str());
+    // New overlay text twice a second, and after a key: laying text out costs as much as
+    // drawing a far tree, and the counts in it change with every pose.
+    if (this->Steps == 0 || this->OverlayStale ||
+      now - this->OverlayTime > std::chrono::milliseconds(500))
+    {
+      this->OverlayTime = now;
+      this->OverlayStale = false;
+      std::ostringstream text;
+      text.setf(std::ios::fixed);
+      text.precision(1);
+      text << "fps " << this->SmoothedFps << "   wind " << std::setprecision(2) << this->Wind
+           << "   max level " << std::setprecision(0)
+           << this->FirstMapper()->GetMaxTessellationLevel() << "   tessellation "
+           << (this->Tessellation ? "on" : "off") << "   " << this->Primitives() << " primitives   "
+           << this->LeavesDrawn() << " leaves\n"
+           << "Up/Down wind, +/- level, t tessellation, l leaves, q quit";
+      this->Text->SetInput(text.str().c_str());
+    }
     this->Renderer->ResetCameraClippingRange(); // posed twigs may leave the rest bounds
     this->Window->Render();
     bool posed = true; // every tree
@@ -321,8 +332,7 @@ struct Viewer
     long long sum = 0;
     for (const auto& tree : this->Trees)
     {
-      vtkTreeLeafMapper* leaves = tree->Leaves.LeafMapper();
-      sum += this->ShowLeaves && this->LeafData && leaves ? leaves->GetLastDrawnLeafCount() : 0;
+      sum += this->ShowLeaves && this->LeafData ? tree->Leaves.LeavesDrawn() : 0;
     }
     return sum;
   }

@@ -31,6 +31,15 @@ uniform float treeMaxTessellationLevel;
 uniform float treeMaxTessellationDistance;
 uniform float treeTessellationStartDistance;
 
+// Model to eye of this patch: MCVCMatrix, times the instance's placement when drawn
+// instanced by vtkTreeForestMapper (TREE_INSTANCED; see TREE_INSTANCE_* in the layout).
+mat4 treeModelView;
+#ifdef TREE_INSTANCED
+flat in int treeInstanceVS[];
+patch out int treeInstanceTC;
+uniform samplerBuffer treeInstances;
+#endif
+
 // Level of face f. A pure function of the face's stored data and the view, so both
 // faces of an edge compute the same value for each other.
 float treeFaceLevel(int f)
@@ -38,7 +47,7 @@ float treeFaceLevel(int f)
   vec4 geometry = texelFetch(treeFaces, TREE_FACE_TEXELS * f + TREE_TEXEL(TREE_FACE_CENTROID));
   vec4 info = texelFetch(treeFaces, TREE_FACE_TEXELS * f + TREE_TEXEL(TREE_FACE_LEVEL));
   float distance =
-    length((MCVCMatrix * vec4(geometry.xyz * treeModelScaleInverse, 1.0)).xyz * treeModelScale);
+    length((treeModelView * vec4(geometry.xyz * treeModelScaleInverse, 1.0)).xyz * treeModelScale);
   int level = clamp(int(info[TREE_COMPONENT(TREE_FACE_LEVEL)] + 0.5), 0, treeNumberOfLevels - 1);
   vec4 perLevel =
     texelFetch(treeLevels, TREE_LEVEL_TEXELS * level + TREE_TEXEL(TREE_LEVEL_CULL_DISTANCE));
@@ -63,6 +72,17 @@ void main()
   positionMCTC[gl_InvocationID] = positionMCVS[gl_InvocationID];
   tcoordTC[gl_InvocationID] = tcoordVS[gl_InvocationID];
   colorTC[gl_InvocationID] = colorVS[gl_InvocationID];
+#ifdef TREE_INSTANCED
+  int instanceTexel = TREE_INSTANCE_TEXELS * treeInstanceVS[0];
+  treeInstanceTC = treeInstanceVS[0];
+  treeModelView = MCVCMatrix *
+    transpose(mat4(texelFetch(treeInstances, instanceTexel + TREE_TEXEL(TREE_INSTANCE_ROWS)),
+      texelFetch(treeInstances, instanceTexel + TREE_TEXEL(TREE_INSTANCE_ROWS) + 1),
+      texelFetch(treeInstances, instanceTexel + TREE_TEXEL(TREE_INSTANCE_ROWS) + 2),
+      vec4(0.0, 0.0, 0.0, 1.0)));
+#else
+  treeModelView = MCVCMatrix;
+#endif
 
   if (gl_InvocationID == 0)
   {

@@ -40,6 +40,16 @@ uniform float treeMaxTessellationLevel;
 uniform float treeMaxTessellationDistance;
 uniform float treeTessellationStartDistance;
 
+// Model to eye: MCVCMatrix, times the instance's placement when drawn instanced by
+// vtkTreeForestMapper (TREE_INSTANCED); bone poses of the instance start at treePoseBase.
+mat4 treeModelView;
+int treePoseBase;
+#ifdef TREE_INSTANCED
+patch in int treeInstanceTC;
+uniform samplerBuffer treeInstances;
+mat4 treeInstanceMatrix;
+#endif
+
 //TREE::Output::Dec
 
 int treeBoneOffset;
@@ -69,7 +79,7 @@ vec3 treeClosestOnBone(vec3 p, vec3 s, vec3 e, out float t)
 float treeDisplacementFade(vec3 p)
 {
   float distance =
-    length((MCVCMatrix * vec4(p * treeModelScaleInverse, 1.0)).xyz * treeModelScale);
+    length((treeModelView * vec4(p * treeModelScaleInverse, 1.0)).xyz * treeModelScale);
   if (distance >= treeTessellationStartDistance)
   {
     return 0.0;
@@ -220,7 +230,7 @@ void treeEvaluate(inout TreeSample q0, inout TreeSample q1, inout TreeSample q2,
     vec4 entry = texelFetch(treeFaceBones,
       TREE_FACE_BONE_TEXELS * (treeBoneOffset + k) + TREE_TEXEL(TREE_FACE_BONE_BONE));
     int bone = int(entry[TREE_COMPONENT(TREE_FACE_BONE_BONE)] + 0.5);
-    int poseTexel = TREE_POSE_TEXELS * bone + TREE_TEXEL(TREE_POSE_ROWS);
+    int poseTexel = TREE_POSE_TEXELS * (treePoseBase + bone) + TREE_TEXEL(TREE_POSE_ROWS);
     vec4 r0 = texelFetch(treeBonePoses, poseTexel);
     vec4 r1 = texelFetch(treeBonePoses, poseTexel + 1);
     vec4 r2 = texelFetch(treeBonePoses, poseTexel + 2);
@@ -249,7 +259,7 @@ vec3 treeSkinCorner(vec3 b, vec3 x)
     vec4 entry = texelFetch(treeFaceBones,
       TREE_FACE_BONE_TEXELS * (treeBoneOffset + k) + TREE_TEXEL(TREE_FACE_BONE_BONE));
     int bone = int(entry[TREE_COMPONENT(TREE_FACE_BONE_BONE)] + 0.5);
-    int poseTexel = TREE_POSE_TEXELS * bone + TREE_TEXEL(TREE_POSE_ROWS);
+    int poseTexel = TREE_POSE_TEXELS * (treePoseBase + bone) + TREE_TEXEL(TREE_POSE_ROWS);
     treeSkinBone(q, vec4(x, 1.0), entry, texelFetch(treeBonePoses, poseTexel),
       texelFetch(treeBonePoses, poseTexel + 1), texelFetch(treeBonePoses, poseTexel + 2));
   }
@@ -268,6 +278,20 @@ vec3 treeDifferenceSample(vec3 b, vec3 d, float h, out float sign)
 void main()
 {
   vec3 b = gl_TessCoord.xyz;
+#ifdef TREE_INSTANCED
+  int instanceTexel = TREE_INSTANCE_TEXELS * treeInstanceTC;
+  treeInstanceMatrix =
+    transpose(mat4(texelFetch(treeInstances, instanceTexel + TREE_TEXEL(TREE_INSTANCE_ROWS)),
+      texelFetch(treeInstances, instanceTexel + TREE_TEXEL(TREE_INSTANCE_ROWS) + 1),
+      texelFetch(treeInstances, instanceTexel + TREE_TEXEL(TREE_INSTANCE_ROWS) + 2),
+      vec4(0.0, 0.0, 0.0, 1.0)));
+  treeModelView = MCVCMatrix * treeInstanceMatrix;
+  vec4 instanceInfo = texelFetch(treeInstances, instanceTexel + TREE_TEXEL(TREE_INSTANCE_POSE_BASE));
+  treePoseBase = int(instanceInfo[TREE_COMPONENT(TREE_INSTANCE_POSE_BASE)] + 0.5);
+#else
+  treeModelView = MCVCMatrix;
+  treePoseBase = 0;
+#endif
   int faceTexel = TREE_FACE_TEXELS * (treePrimitiveBase + gl_PrimitiveID);
   vec4 info = texelFetch(treeFaces, faceTexel + TREE_TEXEL(TREE_FACE_ENTRY_OFFSET_LOW));
   vec4 lastTexel = texelFetch(treeFaces, faceTexel + TREE_TEXEL(TREE_FACE_ENTRY_OFFSET_HIGH));
@@ -319,6 +343,12 @@ void main()
   n /= nl;
 
   vec4 position = vec4(p * treeModelScaleInverse, 1.0); // model coordinates
+#ifdef TREE_INSTANCED
+  // into the forest's model coordinates (uniform scale and rotation: the normal
+  // turns with the linear part and is normalised by the fragment stage)
+  position = treeInstanceMatrix * position;
+  n = mat3(treeInstanceMatrix) * n;
+#endif
   gl_Position = MCDCMatrix * position;
   //TREE::Output::Impl
 }

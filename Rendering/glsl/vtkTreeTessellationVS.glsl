@@ -15,9 +15,19 @@ out vec4 colorVS;
 
 uniform float treeModelScale;
 
+#ifdef TREE_INSTANCED
+// vtkTreeForestMapper: which instance of the source tree this vertex belongs to
+// (an index into the instance table; the later stages have no gl_InstanceID).
+flat out int treeInstanceVS;
+uniform int treeInstanceBase;
+#endif
+
 void main()
 {
   positionMCVS = vertexMC.xyz / vertexMC.w * treeModelScale;
   tcoordVS = tcoord;
   colorVS = scalarColor;
+#ifdef TREE_INSTANCED
+  treeInstanceVS = treeInstanceBase + gl_InstanceID;
+#endif
 }

@@ -1,0 +1,131 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @class   vtkTreeForestReader
+ * @brief   Reads a forest: many tree files, or copies of a few planted by a table, into a
+ *          vtkPartitionedDataSetCollection with one block per tree.
+ *
+ * FileName is one of:
+ * - a directory: every tree file in it (`.obj`, `.csv`, `.txt`, `.mat`, `.vtp`), sorted by
+ *   name; a `.csv` in it whose header starts with `file` is a placement table and skipped;
+ * - a placement table: a `.csv` whose first line is a header naming the columns `file`,
+ *   `x`, `y`, `z` and optionally `rotation` (degrees about the up axis, default 0) and
+ *   `scale` (default 1), in any order; one tree per row;
+ * - a list file (any other extension, e.g. `.list`): one tree file per line;
+ * - a single tree file: a forest of one.
+ * In lists and tables, paths are relative to the list's folder, `#` starts a comment and
+ * blank lines are skipped.
+ *
+ * Tree files go to vtkXfrogReader (`.obj`: its port 0, the branches; its port 1, the
+ * leaves, goes to output port 1), vtkQSMReader (`.csv`, `.txt`, `.mat`: the skeleton) or
+ * vtkXMLPolyDataReader (`.vtp`: a remodelled tree, which must hold `FaceBones` and pass
+ * treeremodel::ValidateRemodelledTree whole, as the CLI checks a saved tree). Each distinct
+ * file is read once: the rows that plant it get shallow copies of one vtkPolyData (the
+ * same points, cells and arrays), each with its own field data.
+ *
+ * Output port 0: block i (a vtkPartitionedDataSet named, in its metadata's
+ * vtkCompositeDataSet::NAME(), after the file's stem, plus `#row` for table rows) holds
+ * tree i as one vtkPolyData with field `ForestTreeId` (i), `TreeSourceId` (its distinct
+ * file), `TreeSource` (the path) and, for table rows, `TreePlacement` (16 doubles, the
+ * row-major matrix translate * rotate(up axis) * scale). Output port 1: the leaves, block
+ * for block (an empty vtkPolyData where a tree has none). The collection's field data:
+ * `ForestUpAxis` and `FailedTrees` (see docs/design.md, "Forests").
+ *
+ * Bad input: a missing tree file, a tree that fails to read, a row with a bad number or a
+ * missing column each give a "FILE:LINE: message" in `FailedTrees` and a warning; the
+ * tree's block stays, with no partition, and the rest of the forest loads. With Strict,
+ * any of these is an error: RequestData returns 0 and both outputs are empty. A FileName
+ * that cannot be read at all is always an error.
+ *
+ * Pieces: a request for piece p of N reads only blocks [p*T/N, (p+1)*T/N) of the T trees;
+ * the others stay with zero partitions, so every piece has the same blocks and `mpiexec -np N
+ * pvbatch` reads each tree once. Progress runs over the trees read.
+ *
+ * @sa vtkTreeRemodeler vtkXfrogReader vtkQSMReader
+ */
+#ifndef vtkTreeForestReader_h
+#define vtkTreeForestReader_h
+
+#include "TreeRemodelFiltersModule.h" // for export macro
+#include "vtkPartitionedDataSetCollectionAlgorithm.h"
+
+#include <string> // for std::string
+#include <vector> // for std::vector
+
+class TREEREMODELFILTERS_EXPORT vtkTreeForestReader
+  : public vtkPartitionedDataSetCollectionAlgorithm
+{
+public:
+  static vtkTreeForestReader* New();
+  vtkTypeMacro(vtkTreeForestReader, vtkPartitionedDataSetCollectionAlgorithm);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  ///@{
+  /// The directory, list file, placement table or tree file. Default: none.
+  vtkSetStringMacro(FileName);
+  vtkGetStringMacro(FileName);
+  ///@}
+
+  ///@{
+  /**
+   * The axis (0, 1, 2: x, y, z) a table's rotation turns about, written to `ForestUpAxis`.
+   * Default: 1 (y), the up axis of Xfrog's OBJ export and of treeremodel::GenerateTree.
+   */
+  vtkSetClampMacro(UpAxis, int, 0, 2);
+  vtkGetMacro(UpAxis, int);
+  ///@}
+
+  ///@{
+  /**
+   * For consumers that do not know forests: each placed tree's points (and active point
+   * normals) are transformed by its TreePlacement into a deep copy of its own, and
+   * TreePlacement is dropped. Only the drawn geometry moves (not the section tables or the
+   * bone tables), so leave it off for a forest that is remodelled or animated. Default: off.
+   */
+  vtkSetMacro(ApplyPlacement, bool);
+  vtkGetMacro(ApplyPlacement, bool);
+  vtkBooleanMacro(ApplyPlacement, bool);
+  ///@}
+
+  ///@{
+  /// Any failed tree fails the whole read (see the class doc). Default: off.
+  vtkSetMacro(Strict, bool);
+  vtkGetMacro(Strict, bool);
+  vtkBooleanMacro(Strict, bool);
+  ///@}
+
+  /// True when `path` is a forest rather than one tree file: a directory, a placement
+  /// table or a list file (what FileName tells apart, see the class doc).
+  static bool IsForest(const char* path);
+
+  /// The leaves (output port 1).
+  vtkPartitionedDataSetCollection* GetLeavesOutput();
+
+  /// The failures of the last read ("FILE:LINE: message"), as in `FailedTrees`.
+  const std::vector<std::string>& GetFailures() const { return this->Failures; }
+
+  /// The trees the last read found (all pieces), and the distinct files among the ones read.
+  int GetNumberOfTrees() const { return this->NumberOfTrees; }
+  int GetNumberOfSources() const { return this->NumberOfSources; }
+
+protected:
+  vtkTreeForestReader();
+  ~vtkTreeForestReader() override;
+
+  int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+  char* FileName = nullptr;
+  int UpAxis = 1;
+  bool Strict = false;
+  bool ApplyPlacement = false;
+
+private:
+  vtkTreeForestReader(const vtkTreeForestReader&) = delete;
+  void operator=(const vtkTreeForestReader&) = delete;
+
+  std::vector<std::string> Failures;
+  int NumberOfTrees = 0;
+  int NumberOfSources = 0;
+};
+
+#endif

@@ -1,0 +1,1017 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vtkTreeForestMapper.h"
+
+#include "vtkActor.h"
+#include "vtkCamera.h"
+#include "vtkCellArray.h"
+#include "vtkCellData.h"
+#include "vtkCompositeDataSet.h"
+#include "vtkDataArray.h"
+#include "vtkFieldData.h"
+#include "vtkInformation.h"
+#include "vtkMath.h"
+#include "vtkMatrix4x4.h"
+#include "vtkNew.h"
+#include "vtkObjectFactory.h"
+#include "vtkOpenGLBufferObject.h"
+#include "vtkOpenGLRenderWindow.h"
+#include "vtkPartitionedDataSet.h"
+#include "vtkPartitionedDataSetCollection.h"
+#include "vtkPointData.h"
+#include "vtkPoints.h"
+#include "vtkPolyData.h"
+#include "vtkRenderer.h"
+#include "vtkShaderProgram.h"
+#include "vtkSmartPointer.h"
+#include "vtkTextureObject.h"
+#include "vtkTreeTessellationMapper.h"
+#include "vtk_glew.h"
+
+#include "TreeArrayNames.h"
+#include "TreeDataValidation.h"
+#include "TreeTableLayout.h"
+#include "TreeTablePacker.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace
+{
+namespace arrays = treeremodel::arrays;
+
+// Field arrays that belong to one instance, not to the shared source geometry.
+bool IsPerInstanceArray(const char* name)
+{
+  if (!name)
+  {
+    return false;
+  }
+  for (const char* n :
+    { arrays::BonePose, arrays::ForestTreeId, arrays::TreePlacement, arrays::TreeSource })
+  {
+    if (std::string(name) == n)
+    {
+      return true;
+    }
+  }
+  return false;
+}
+
+void UploadBufferTexture(vtkSmartPointer<vtkOpenGLBufferObject>& buffer,
+  vtkSmartPointer<vtkTextureObject>& texture,
+  vtkOpenGLRenderWindow* renWin,
+  const std::vector<float>& data)
+{
+  if (!buffer)
+  {
+    buffer = vtkSmartPointer<vtkOpenGLBufferObject>::New();
+    buffer->SetType(vtkOpenGLBufferObject::TextureBuffer);
+  }
+  if (!texture)
+  {
+    texture = vtkSmartPointer<vtkTextureObject>::New();
+  }
+  texture->SetContext(renWin);
+  constexpr int perTexel = treeremodel::tables::FloatsPerTexel;
+  static const std::vector<float> noData(perTexel, 0.0f);
+  const std::vector<float>& texels = data.empty() ? noData : data;
+  buffer->Upload(texels, vtkOpenGLBufferObject::TextureBuffer);
+  texture->CreateTextureBuffer(
+    static_cast<unsigned int>(texels.size() / perTexel), perTexel, VTK_FLOAT, buffer);
+}
+
+// Largest stretch of the linear part of a 4 x 4 matrix (its largest column norm).
+double LargestStretch(const vtkMatrix4x4* m)
+{
+  double scale = 0.0;
+  for (int j = 0; j < 3; ++j)
+  {
+    double column = 0.0;
+    for (int i = 0; i < 3; ++i)
+    {
+      column += m->GetElement(i, j) * m->GetElement(i, j);
+    }
+    scale = std::max(scale, std::sqrt(column));
+  }
+  return scale;
+}
+}
+
+//------------------------------------------------------------------------------
+// One instance of a source tree: where its polydata is in the forest and how it is placed.
+struct ForestInstance
+{
+  vtkIdType Block = -1;
+  vtkSmartPointer<vtkMatrix4x4> Placement; // model matrix in the forest
+  vtkDataArray* Poses = nullptr;           // its BonePose, if any (owned by its polydata)
+  int PoseBase = 0;                        // first bone of its poses in the pose table
+};
+
+// Draws every instance of one source tree: a vtkTreeTessellationMapper whose shaders
+// take the TREE_INSTANCED path, with the instance and pose tables beside its own.
+class vtkTreeForestHelper : public vtkTreeTessellationMapper
+{
+public:
+  static vtkTreeForestHelper* New();
+  vtkTypeMacro(vtkTreeForestHelper, vtkTreeTessellationMapper);
+
+  std::vector<ForestInstance>* Instances = nullptr;
+  long SingleInstance = -1; // >= 0: draw only this one (PerInstanceStatistics)
+  vtkIdType InstancesDrawn = 0;
+  vtkIdType PoseUploads = 0;
+  vtkIdType PoseArrays = 0;
+
+  void SetParametersFrom(const treeremodel::refine::Parameters& p)
+  {
+    this->Parameters = p;
+    this->Modified();
+  }
+
+  /// Whether the next RenderPiece would tessellate (after checking the input).
+  bool WillTessellate(vtkRenderer* ren, vtkActor* act)
+  {
+    vtkPolyData* input = this->GetInput();
+    if (!input || !this->InputIsValid(input))
+    {
+      return false;
+    }
+    this->CurrentInput = input;
+    return this->CanTessellate(ren, act);
+  }
+
+  void ReleaseGraphicsResources(vtkWindow* win) override
+  {
+    for (auto* texture : { &this->InstanceTexture, &this->InstancePoseTexture })
+    {
+      if (*texture)
+      {
+        (*texture)->ReleaseGraphicsResources(win);
+        *texture = nullptr;
+      }
+    }
+    for (auto* buffer : { &this->InstanceBuffer, &this->InstancePoseBuffer })
+    {
+      if (*buffer)
+      {
+        (*buffer)->ReleaseGraphicsResources();
+        *buffer = nullptr;
+      }
+    }
+    this->PoseState.clear();
+    this->Superclass::ReleaseGraphicsResources(win);
+  }
+
+protected:
+  vtkTreeForestHelper() = default;
+  ~vtkTreeForestHelper() override = default;
+
+  std::string GetShaderDefines() override
+  {
+    return "#define TREE_INSTANCED 1\n" + treeremodel::InstanceLayoutGLSLDefines();
+  }
+
+  // The batch is whole runs, those not culled for every instance; each class of
+  // instances draws its own runs of it, instanced.
+  void DrawPatchBatch(std::size_t first, std::size_t count, int) override
+  {
+    const std::vector<treeremodel::PatchRun>& runs = this->Tables->Runs;
+    auto begin = std::lower_bound(runs.begin(),
+      runs.end(),
+      first,
+      [](const treeremodel::PatchRun& run, std::size_t f) { return run.First < f; });
+    const std::size_t r0 = static_cast<std::size_t>(begin - runs.begin());
+    for (const CullClass& c : this->Classes)
+    {
+      std::size_t from = 0, patches = 0;
+      auto flush = [&]()
+      {
+        if (patches > 0)
+        {
+          this->DrawProgram->SetUniformi("treePrimitiveBase", static_cast<int>(from));
+          this->DrawProgram->SetUniformi("treeInstanceBase", static_cast<int>(c.First));
+          glDrawElementsInstanced(GL_PATCHES,
+            static_cast<GLsizei>(3 * patches),
+            GL_UNSIGNED_INT,
+            reinterpret_cast<const void*>(from * 3 * sizeof(GLuint)),
+            static_cast<GLsizei>(c.Count));
+        }
+        patches = 0;
+      };
+      for (std::size_t r = r0; r < runs.size() && runs[r].First < first + count; ++r)
+      {
+        if (c.Culled[r])
+        {
+          flush();
+          continue;
+        }
+        if (patches == 0)
+        {
+          from = runs[r].First;
+        }
+        patches += runs[r].Count;
+      }
+      flush();
+    }
+  }
+
+  std::vector<char> CulledRuns(vtkRenderer*, vtkActor*) override { return this->RunsCulled; }
+
+  void RenderPieceStart(vtkRenderer* ren, vtkActor* act) override
+  {
+    this->Superclass::RenderPieceStart(ren, act);
+    this->InstancesDrawn = 0;
+    this->InstancePosed = false;
+    if (!this->Tessellating)
+    {
+      return;
+    }
+    auto* renWin = static_cast<vtkOpenGLRenderWindow*>(ren->GetRenderWindow());
+    this->UpdateInstancePoses(renWin);
+    this->ChooseInstances(ren, act);
+    UploadBufferTexture(this->InstanceBuffer, this->InstanceTexture, renWin, this->InstanceTexels);
+    this->InstanceTexture->Activate();
+    if (this->InstancePosed)
+    {
+      this->InstancePoseTexture->Activate();
+    }
+    this->InstanceTexturesActive = true;
+  }
+
+  void RenderPieceFinish(vtkRenderer* ren, vtkActor* act) override
+  {
+    if (this->InstanceTexturesActive)
+    {
+      this->InstanceTexturesActive = false;
+      this->InstanceTexture->Deactivate();
+      if (this->InstancePosed)
+      {
+        this->InstancePoseTexture->Deactivate();
+      }
+    }
+    this->Superclass::RenderPieceFinish(ren, act);
+  }
+
+  void SetMapperShaderParameters(vtkOpenGLHelper& cellBO, vtkRenderer* ren, vtkActor* act) override
+  {
+    this->Superclass::SetMapperShaderParameters(cellBO, ren, act);
+    if (!this->Tessellating || !cellBO.Program || !this->InstanceTexture)
+    {
+      return;
+    }
+    vtkShaderProgram* program = cellBO.Program;
+    this->DrawProgram = program;
+    program->SetUniformi("treeInstances", this->InstanceTexture->GetTextureUnit());
+    program->SetUniformi("treeInstanceBase", 0);
+    if (this->InstancePosed)
+    {
+      program->SetUniformi("treeBonePoses", this->InstancePoseTexture->GetTextureUnit());
+      program->SetUniformi("treePosed", 1);
+    }
+  }
+
+private:
+  vtkTreeForestHelper(const vtkTreeForestHelper&) = delete;
+  void operator=(const vtkTreeForestHelper&) = delete;
+
+  // The pose table: an identity block (for instances without poses) and then each
+  // distinct valid pose array once; uploaded when any of them changes.
+  void UpdateInstancePoses(vtkOpenGLRenderWindow* renWin)
+  {
+    const int bones = this->Tables->NumberOfBones;
+    std::vector<std::uintptr_t> state;
+    std::vector<vtkDataArray*> distinct;
+    for (ForestInstance& instance : *this->Instances)
+    {
+      if (instance.Poses &&
+        std::find(distinct.begin(), distinct.end(), instance.Poses) == distinct.end())
+      {
+        distinct.push_back(instance.Poses);
+        state.push_back(reinterpret_cast<std::uintptr_t>(instance.Poses));
+        state.push_back(static_cast<std::uintptr_t>(instance.Poses->GetMTime()));
+      }
+    }
+    state.push_back(static_cast<std::uintptr_t>(bones));
+    if (distinct.empty() || bones <= 0)
+    {
+      for (ForestInstance& instance : *this->Instances)
+      {
+        instance.PoseBase = 0;
+      }
+      this->PoseState.clear();
+      return;
+    }
+    if (!this->InstancePoseTexture || state != this->PoseState)
+    {
+      this->PoseState = state;
+      this->ValidPoses.clear();
+      std::vector<float> texels(
+        static_cast<std::size_t>(bones) * treeremodel::tables::pose::Floats);
+      for (int b = 0; b < bones; ++b)
+      {
+        float* t = texels.data() + static_cast<std::size_t>(b) * treeremodel::tables::pose::Floats;
+        t[0] = t[5] = t[10] = 1.0f; // identity rows of [R | t]
+      }
+      for (vtkDataArray* poses : distinct)
+      {
+        std::string error;
+        if (!treeremodel::ValidateBonePoses(poses, bones, error))
+        {
+          if (!this->WarnedInstancePoses)
+          {
+            vtkWarningMacro(<< "Bone poses of a forest instance ignored (" << error
+                            << "); drawing it in the rest pose.");
+            this->WarnedInstancePoses = true;
+          }
+          continue;
+        }
+        const std::vector<float> packed =
+          treeremodel::PackPoseTable(poses, bones, this->Tables->ModelScale);
+        this->ValidPoses[poses] = static_cast<int>(
+          texels.size() / static_cast<std::size_t>(treeremodel::tables::pose::Floats));
+        texels.insert(texels.end(), packed.begin(), packed.end());
+      }
+      UploadBufferTexture(this->InstancePoseBuffer, this->InstancePoseTexture, renWin, texels);
+      ++this->PoseUploads;
+      this->PoseArrays = static_cast<vtkIdType>(this->ValidPoses.size());
+    }
+    for (ForestInstance& instance : *this->Instances)
+    {
+      auto found = instance.Poses ? this->ValidPoses.find(instance.Poses) : this->ValidPoses.end();
+      instance.PoseBase = found != this->ValidPoses.end() ? found->second : 0;
+    }
+    this->InstancePosed = !this->ValidPoses.empty();
+  }
+
+  // The instances to draw (in the view frustum, some face within its level's cull
+  // distance) into InstanceTexels, and the patch runs culled for all of them.
+  void ChooseInstances(vtkRenderer* ren, vtkActor* act)
+  {
+    const std::vector<treeremodel::PatchRun>& runs = this->Tables->Runs;
+    this->RunsCulled.assign(runs.size(), 1);
+    this->InstanceTexels.clear();
+    this->Classes.clear();
+    std::map<std::vector<char>, std::vector<float>> classes; // culled runs -> records
+    std::vector<char> mask(runs.size(), 0);
+    vtkCamera* camera = ren->GetActiveCamera();
+    double planes[24];
+    camera->GetFrustumPlanes(ren->GetTiledAspectRatio(), planes);
+    vtkNew<vtkMatrix4x4> world, eye;
+    double sphere[4] = { 0.0, 0.0, 0.0, 1.0 };
+    double radius = 0.0;
+    {
+      double b[6];
+      this->GetBounds(b); // padded, rest pose
+      if (!vtkMath::AreBoundsInitialized(b))
+      {
+        return;
+      }
+      for (int i = 0; i < 3; ++i)
+      {
+        sphere[i] = 0.5 * (b[2 * i] + b[2 * i + 1]);
+        radius += 0.25 * (b[2 * i + 1] - b[2 * i]) * (b[2 * i + 1] - b[2 * i]);
+      }
+      radius = std::sqrt(radius);
+    }
+    // posed instances may reach farther: their bounds come from the forest mapper
+    const bool anyCull = !this->Parameters.LevelCullDistances.empty();
+    std::vector<double> cull(runs.size(), 0.0);
+    for (std::size_t r = 0; r < runs.size(); ++r)
+    {
+      cull[r] = this->GetLevelCullDistance(runs[r].Level);
+    }
+    const std::vector<ForestInstance>& instances = *this->Instances;
+    for (std::size_t k = 0; k < instances.size(); ++k)
+    {
+      if (this->SingleInstance >= 0 && static_cast<long>(k) != this->SingleInstance)
+      {
+        continue;
+      }
+      const ForestInstance& instance = instances[k];
+      vtkMatrix4x4::Multiply4x4(act->GetMatrix(), instance.Placement, world);
+      double centre[4];
+      world->MultiplyPoint(sphere, centre);
+      const double worldRadius = LargestStretch(world) * radius * this->PoseReach;
+      bool inside = true;
+      for (int p = 0; p < 6 && inside; ++p)
+      {
+        const double* n = planes + 4 * p;
+        inside = n[0] * centre[0] + n[1] * centre[1] + n[2] * centre[2] + n[3] >= -worldRadius;
+      }
+      if (!inside)
+      {
+        continue;
+      }
+      bool drawn = !anyCull;
+      if (anyCull)
+      {
+        vtkMatrix4x4::Multiply4x4(camera->GetModelViewTransformMatrix(), world, eye);
+        const double scale = LargestStretch(eye);
+        for (std::size_t r = 0; r < runs.size(); ++r)
+        {
+          bool culled = false;
+          mask[r] = 0;
+          if (cull[r] > 0.0)
+          {
+            const double c[4] = { runs[r].Centre[0], runs[r].Centre[1], runs[r].Centre[2], 1.0 };
+            double e[4];
+            eye->MultiplyPoint(c, e);
+            const double nearest =
+              std::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]) - scale * runs[r].Radius;
+            culled = nearest > cull[r] * (1.0 + 1e-4); // the control stage's float margin
+          }
+          if (!culled)
+          {
+            drawn = true;
+          }
+          mask[r] = culled ? 1 : 0;
+        }
+      }
+      if (!drawn)
+      {
+        continue;
+      }
+      std::vector<float>& records = classes[mask];
+      const std::size_t at = records.size();
+      records.resize(at + treeremodel::instance::Floats, 0.0f);
+      float* t = records.data() + at;
+      for (int i = 0; i < 3; ++i)
+      {
+        for (int j = 0; j < 4; ++j)
+        {
+          t[treeremodel::instance::Rows + 4 * i + j] =
+            static_cast<float>(instance.Placement->GetElement(i, j));
+        }
+      }
+      t[treeremodel::instance::PoseBase] = static_cast<float>(instance.PoseBase);
+    }
+    // Instances whose same runs are culled are drawn together, so that no instance
+    // submits the patches it culls; past MaxClasses the smallest classes are merged
+    // (a run then drawn where any of them draws it).
+    std::vector<std::pair<std::vector<char>, std::vector<float>>> sorted(
+      classes.begin(), classes.end());
+    std::stable_sort(sorted.begin(),
+      sorted.end(),
+      [](const auto& a, const auto& b) { return a.second.size() > b.second.size(); });
+    constexpr std::size_t MaxClasses = 16;
+    for (std::size_t k = MaxClasses; k < sorted.size(); ++k)
+    {
+      auto& into = sorted[MaxClasses - 1];
+      for (std::size_t r = 0; r < runs.size(); ++r)
+      {
+        into.first[r] = into.first[r] && sorted[k].first[r] ? 1 : 0;
+      }
+      into.second.insert(into.second.end(), sorted[k].second.begin(), sorted[k].second.end());
+    }
+    sorted.resize(std::min(sorted.size(), MaxClasses));
+    for (auto& c : sorted)
+    {
+      CullClass cls;
+      cls.First =
+        static_cast<vtkIdType>(this->InstanceTexels.size() / treeremodel::instance::Floats);
+      cls.Count = static_cast<vtkIdType>(c.second.size() / treeremodel::instance::Floats);
+      cls.Culled = std::move(c.first);
+      for (std::size_t r = 0; r < runs.size(); ++r)
+      {
+        this->RunsCulled[r] = this->RunsCulled[r] && cls.Culled[r] ? 1 : 0;
+      }
+      this->InstanceTexels.insert(this->InstanceTexels.end(), c.second.begin(), c.second.end());
+      this->Classes.push_back(std::move(cls));
+    }
+    this->InstancesDrawn =
+      static_cast<vtkIdType>(this->InstanceTexels.size() / treeremodel::instance::Floats);
+  }
+
+public:
+  /// Posed instances reach up to this many times the rest sphere (from the forest
+  /// mapper's posed bounds), for the frustum test.
+  double PoseReach = 1.0;
+
+private:
+  struct CullClass
+  {
+    vtkIdType First = 0, Count = 0; // records in InstanceTexels
+    std::vector<char> Culled;       // per patch run
+  };
+  std::vector<float> InstanceTexels;
+  std::vector<CullClass> Classes;
+  std::vector<char> RunsCulled;            // culled for every class
+  vtkShaderProgram* DrawProgram = nullptr; // the program of the draw in progress
+  std::vector<std::uintptr_t> PoseState;
+  std::map<vtkDataArray*, int> ValidPoses; // first bone of each valid pose array
+  vtkSmartPointer<vtkOpenGLBufferObject> InstanceBuffer;
+  vtkSmartPointer<vtkTextureObject> InstanceTexture;
+  vtkSmartPointer<vtkOpenGLBufferObject> InstancePoseBuffer;
+  vtkSmartPointer<vtkTextureObject> InstancePoseTexture;
+  bool InstancePosed = false;
+  bool WarnedInstancePoses = false;
+  bool InstanceTexturesActive = false;
+};
+vtkStandardNewMacro(vtkTreeForestHelper);
+
+//------------------------------------------------------------------------------
+struct vtkTreeForestMapper::Group
+{
+  vtkSmartPointer<vtkTreeForestHelper> Helper;
+  vtkNew<vtkPolyData> Source; // the shared geometry, without per-instance arrays
+  std::vector<std::uintptr_t> SourceState;
+  std::vector<ForestInstance> Instances;
+  vtkIdType SourceId = -1;
+  vtkIdType FirstBlock = 0;
+  bool Seen = false;
+  // the standard path: one draw per instance, each with its own actor (the actor caches
+  // its matrices)
+  std::vector<vtkSmartPointer<vtkActor>> Proxies;
+};
+
+vtkStandardNewMacro(vtkTreeForestMapper);
+
+vtkTreeForestMapper::vtkTreeForestMapper() = default;
+vtkTreeForestMapper::~vtkTreeForestMapper() = default;
+
+int vtkTreeForestMapper::FillInputPortInformation(int, vtkInformation* info)
+{
+  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkPartitionedDataSetCollection");
+  return 1;
+}
+
+vtkPartitionedDataSetCollection* vtkTreeForestMapper::GetInput()
+{
+  return vtkPartitionedDataSetCollection::SafeDownCast(this->GetInputDataObject(0, 0));
+}
+
+//------------------------------------------------------------------------------
+void vtkTreeForestMapper::BuildGroups()
+{
+  for (auto& entry : this->Groups)
+  {
+    entry.second->Instances.clear();
+    entry.second->Seen = false;
+  }
+  this->Order.clear();
+  vtkPartitionedDataSetCollection* forest = this->GetInput();
+  const bool report = forest && forest->GetMTime() != this->ReportedInputTime;
+  if (forest)
+  {
+    this->ReportedInputTime = forest->GetMTime();
+  }
+  const unsigned int blocks = forest ? forest->GetNumberOfPartitionedDataSets() : 0;
+  for (unsigned int i = 0; i < blocks; ++i)
+  {
+    vtkPartitionedDataSet* block = forest->GetPartitionedDataSet(i);
+    const unsigned int parts = block ? block->GetNumberOfPartitions() : 0;
+    for (unsigned int p = 0; p < parts; ++p)
+    {
+      auto* tree = vtkPolyData::SafeDownCast(block->GetPartition(p));
+      auto name = [&]()
+      {
+        std::string text = "forest block " + std::to_string(i);
+        vtkInformation* meta = forest->HasMetaData(i) ? forest->GetMetaData(i) : nullptr;
+        if (meta && meta->Has(vtkCompositeDataSet::NAME()))
+        {
+          text += std::string(" (") + meta->Get(vtkCompositeDataSet::NAME()) + ")";
+        }
+        return text;
+      };
+      if (!tree)
+      {
+        if (block->GetPartition(p) && report)
+        {
+          vtkErrorMacro(<< name() << ": a " << block->GetPartition(p)->GetClassName()
+                        << ", not a vtkPolyData tree; not drawn.");
+        }
+        continue;
+      }
+      if (!tree->GetPoints() || tree->GetNumberOfPoints() == 0)
+      {
+        continue;
+      }
+      vtkFieldData* fd = tree->GetFieldData();
+      vtkNew<vtkMatrix4x4> placement;
+      if (vtkDataArray* m = fd ? fd->GetArray(arrays::TreePlacement) : nullptr)
+      {
+        bool ok = m->GetNumberOfComponents() == 16 && m->GetNumberOfTuples() == 1;
+        double values[16] = { 0.0 };
+        if (ok)
+        {
+          m->GetTuple(0, values);
+          for (double v : values)
+          {
+            ok = ok && std::isfinite(v);
+          }
+          ok =
+            ok && values[12] == 0.0 && values[13] == 0.0 && values[14] == 0.0 && values[15] == 1.0;
+        }
+        if (ok)
+        {
+          placement->DeepCopy(values);
+          ok = placement->Determinant() != 0.0;
+        }
+        if (!ok)
+        {
+          if (report)
+          {
+            vtkErrorMacro(<< name() << ": " << arrays::TreePlacement
+                          << " is not one finite affine 4 x 4 matrix (16 components, "
+                          << "1 tuple, last row 0 0 0 1, invertible); not drawn.");
+          }
+          continue;
+        }
+      }
+      vtkDataArray* sourceIds = fd ? fd->GetArray(arrays::TreeSourceId) : nullptr;
+      const bool hasId = sourceIds && sourceIds->GetNumberOfTuples() >= 1;
+      const std::pair<int, std::uintptr_t> key = hasId
+        ? std::make_pair(0, static_cast<std::uintptr_t>(sourceIds->GetTuple1(0)))
+        : std::make_pair(1, reinterpret_cast<std::uintptr_t>(tree->GetPoints()));
+      std::unique_ptr<Group>& group = this->Groups[key];
+      if (!group)
+      {
+        group = std::make_unique<Group>();
+        group->Helper = vtkSmartPointer<vtkTreeForestHelper>::New();
+        group->Helper->Instances = &group->Instances;
+        group->Helper->SetInputData(group->Source);
+        group->Helper->SetParametersFrom(this->Parameters);
+      }
+      if (!group->Seen)
+      {
+        group->Seen = true;
+        group->FirstBlock = i;
+        group->SourceId = hasId ? static_cast<vtkIdType>(sourceIds->GetTuple1(0)) : -1;
+        this->Order.push_back(group.get());
+        // The shared geometry: replaced only when what it is made of changes, so the
+        // helper's tables and vertex buffers stay while instances are re-posed.
+        std::vector<std::uintptr_t> state;
+        auto see = [&state](vtkObject* o)
+        {
+          state.push_back(reinterpret_cast<std::uintptr_t>(o));
+          state.push_back(o ? static_cast<std::uintptr_t>(o->GetMTime()) : 0);
+        };
+        see(tree->GetPoints());
+        see(tree->GetVerts());
+        see(tree->GetLines());
+        see(tree->GetPolys());
+        see(tree->GetStrips());
+        for (vtkFieldData* data : { static_cast<vtkFieldData*>(tree->GetPointData()),
+               static_cast<vtkFieldData*>(tree->GetCellData()),
+               fd })
+        {
+          for (int a = 0; data && a < data->GetNumberOfArrays(); ++a)
+          {
+            if (!IsPerInstanceArray(data->GetAbstractArray(a)->GetName()))
+            {
+              see(data->GetAbstractArray(a));
+            }
+          }
+        }
+        if (state != group->SourceState)
+        {
+          group->SourceState = state;
+          group->Source->ShallowCopy(tree);
+          vtkNew<vtkFieldData> shared;
+          for (int a = 0; fd && a < fd->GetNumberOfArrays(); ++a)
+          {
+            if (!IsPerInstanceArray(fd->GetAbstractArray(a)->GetName()))
+            {
+              shared->AddArray(fd->GetAbstractArray(a));
+            }
+          }
+          group->Source->SetFieldData(shared);
+        }
+      }
+      ForestInstance instance;
+      instance.Block = i;
+      instance.Placement = placement;
+      instance.Poses = fd ? fd->GetArray(arrays::BonePose) : nullptr;
+      group->Instances.push_back(instance);
+    }
+  }
+  // drop the source trees that are gone
+  for (auto it = this->Groups.begin(); it != this->Groups.end();)
+  {
+    if (!it->second->Seen)
+    {
+      this->RetiredTableUploads += it->second->Helper->GetNumberOfTableUploads();
+      this->RetiredPoseUploads += it->second->Helper->PoseUploads;
+      it = this->Groups.erase(it);
+    }
+    else
+    {
+      ++it;
+    }
+  }
+  // parameters, to every helper when they change
+  const bool sync = this->ParametersSyncTime < this->GetMTime();
+  for (Group* group : this->Order)
+  {
+    if (sync)
+    {
+      group->Helper->SetParametersFrom(this->Parameters);
+    }
+    group->Helper->SetTessellation(this->Tessellation);
+    group->Helper->SetScalarVisibility(this->ScalarVisibility);
+    group->Helper->SetStatic(this->Static);
+  }
+  if (sync)
+  {
+    this->ParametersSyncTime.Modified();
+  }
+}
+
+//------------------------------------------------------------------------------
+namespace
+{
+// Bounds b through matrix m (its eight corners).
+void TransformBounds(const double b[6], vtkMatrix4x4* m, double out[6])
+{
+  vtkMath::UninitializeBounds(out);
+  out[0] = out[2] = out[4] = VTK_DOUBLE_MAX;
+  out[1] = out[3] = out[5] = -VTK_DOUBLE_MAX;
+  for (int c = 0; c < 8; ++c)
+  {
+    const double p[4] = { b[c & 1], b[2 + ((c >> 1) & 1)], b[4 + ((c >> 2) & 1)], 1.0 };
+    double q[4];
+    m->MultiplyPoint(p, q);
+    for (int i = 0; i < 3; ++i)
+    {
+      out[2 * i] = std::min(out[2 * i], q[i]);
+      out[2 * i + 1] = std::max(out[2 * i + 1], q[i]);
+    }
+  }
+}
+
+// The helper's bounds of its source with the instance's poses (rest pose without).
+void SourceBounds(vtkTreeTessellationMapper* helper, vtkDataArray* poses, double b[6])
+{
+  helper->SetBonePoses(poses);
+  helper->GetBounds(b);
+  helper->SetBonePoses(nullptr);
+}
+}
+
+bool vtkTreeForestMapper::GetInstanceBounds(vtkIdType block, double bounds[6])
+{
+  vtkMath::UninitializeBounds(bounds);
+  if (!this->Static && this->GetNumberOfInputConnections(0) > 0)
+  {
+    this->GetInputAlgorithm()->Update();
+  }
+  this->BuildGroups();
+  for (Group* group : this->Order)
+  {
+    for (const ForestInstance& instance : group->Instances)
+    {
+      if (instance.Block == block)
+      {
+        double b[6];
+        SourceBounds(group->Helper, instance.Poses, b);
+        if (!vtkMath::AreBoundsInitialized(b))
+        {
+          return false;
+        }
+        TransformBounds(b, instance.Placement, bounds);
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+double* vtkTreeForestMapper::GetBounds()
+{
+  vtkMath::UninitializeBounds(this->Bounds);
+  if (!this->Static && this->GetNumberOfInputConnections(0) > 0)
+  {
+    this->GetInputAlgorithm()->Update();
+  }
+  this->BuildGroups();
+  bool any = false;
+  for (Group* group : this->Order)
+  {
+    double rest[6];
+    SourceBounds(group->Helper, nullptr, rest);
+    if (!vtkMath::AreBoundsInitialized(rest))
+    {
+      continue;
+    }
+    for (const ForestInstance& instance : group->Instances)
+    {
+      double b[6];
+      if (instance.Poses)
+      {
+        SourceBounds(group->Helper, instance.Poses, b);
+      }
+      else
+      {
+        std::copy(rest, rest + 6, b);
+      }
+      double placed[6];
+      TransformBounds(b, instance.Placement, placed);
+      for (int i = 0; i < 3; ++i)
+      {
+        this->Bounds[2 * i] = any ? std::min(this->Bounds[2 * i], placed[2 * i]) : placed[2 * i];
+        this->Bounds[2 * i + 1] =
+          any ? std::max(this->Bounds[2 * i + 1], placed[2 * i + 1]) : placed[2 * i + 1];
+      }
+      any = true;
+    }
+  }
+  return this->Bounds;
+}
+
+//------------------------------------------------------------------------------
+void vtkTreeForestMapper::Render(vtkRenderer* ren, vtkActor* act)
+{
+  if (!this->Static && this->GetNumberOfInputConnections(0) > 0)
+  {
+    this->GetInputAlgorithm()->Update();
+  }
+  this->BuildGroups();
+  this->Stats.clear();
+  this->InstancePrimitives.clear();
+  this->LastDrawTessellated = !this->Order.empty();
+  const vtkIdType total = static_cast<vtkIdType>(this->Order.size());
+  vtkIdType done = 0;
+  for (Group* group : this->Order)
+  {
+    vtkTreeForestHelper* helper = group->Helper;
+    SourceStats stats;
+    stats.SourceId = group->SourceId;
+    stats.Instances = static_cast<vtkIdType>(group->Instances.size());
+    // posed instances may reach beyond the rest sphere that the frustum test uses
+    helper->PoseReach = 1.0;
+    double rest[6];
+    SourceBounds(helper, nullptr, rest);
+    if (vtkMath::AreBoundsInitialized(rest))
+    {
+      const double restDiagonal = std::sqrt(
+        vtkMath::Distance2BetweenPoints(std::array<double, 3>{ rest[0], rest[2], rest[4] }.data(),
+          std::array<double, 3>{ rest[1], rest[3], rest[5] }.data()));
+      const double centre[3] = {
+        0.5 * (rest[0] + rest[1]), 0.5 * (rest[2] + rest[3]), 0.5 * (rest[4] + rest[5])
+      };
+      std::vector<vtkDataArray*> seen;
+      for (const ForestInstance& instance : group->Instances)
+      {
+        if (!instance.Poses || std::find(seen.begin(), seen.end(), instance.Poses) != seen.end())
+        {
+          continue;
+        }
+        seen.push_back(instance.Poses);
+        double b[6];
+        SourceBounds(helper, instance.Poses, b);
+        for (int c = 0; c < 8 && restDiagonal > 0.0; ++c)
+        {
+          const double p[3] = { b[c & 1], b[2 + ((c >> 1) & 1)], b[4 + ((c >> 2) & 1)] };
+          helper->PoseReach = std::max(helper->PoseReach,
+            2.0 * std::sqrt(vtkMath::Distance2BetweenPoints(p, centre)) / restDiagonal);
+        }
+      }
+    }
+    if (this->PerInstanceStatistics || !helper->WillTessellate(ren, act))
+    {
+      const bool tessellate = helper->WillTessellate(ren, act);
+      for (std::size_t k = 0; k < group->Instances.size(); ++k)
+      {
+        const ForestInstance& instance = group->Instances[k];
+        vtkActor* drawWith = act;
+        if (tessellate)
+        {
+          helper->SingleInstance = static_cast<long>(k);
+        }
+        else
+        {
+          // the standard path knows only the actor's matrix
+          if (group->Proxies.size() <= k)
+          {
+            group->Proxies.resize(k + 1);
+          }
+          vtkSmartPointer<vtkActor>& proxy = group->Proxies[k];
+          if (!proxy)
+          {
+            proxy = vtkSmartPointer<vtkActor>::New();
+            proxy->SetUserMatrix(vtkSmartPointer<vtkMatrix4x4>::New());
+          }
+          vtkNew<vtkMatrix4x4> world;
+          vtkMatrix4x4::Multiply4x4(act->GetMatrix(), instance.Placement, world);
+          proxy->GetUserMatrix()->DeepCopy(world);
+          proxy->SetProperty(act->GetProperty());
+          proxy->SetTexture(act->GetTexture());
+          drawWith = proxy;
+        }
+        helper->RenderPiece(ren, drawWith);
+        const vtkIdType primitives = std::max<vtkIdType>(helper->GetLastPrimitivesGenerated(), 0);
+        const bool drawn = tessellate ? helper->InstancesDrawn > 0 : primitives > 0;
+        stats.Drawn += drawn ? 1 : 0;
+        stats.Primitives += primitives;
+        this->InstancePrimitives[instance.Block] = primitives;
+        this->LastDrawTessellated = this->LastDrawTessellated && helper->GetLastDrawTessellated();
+      }
+      helper->SingleInstance = -1;
+    }
+    else
+    {
+      helper->SingleInstance = -1;
+      helper->RenderPiece(ren, act);
+      stats.Drawn = helper->InstancesDrawn;
+      stats.Primitives = std::max<vtkIdType>(helper->GetLastPrimitivesGenerated(), 0);
+      this->LastDrawTessellated = this->LastDrawTessellated && helper->GetLastDrawTessellated();
+    }
+    stats.PoseArrays = helper->PoseArrays;
+    this->Stats.push_back(stats);
+    this->UpdateProgress(static_cast<double>(++done) / static_cast<double>(total));
+  }
+}
+
+//------------------------------------------------------------------------------
+vtkIdType vtkTreeForestMapper::GetSourceTreeId(int s) const
+{
+  return s >= 0 && s < this->GetNumberOfSourceTrees() ? this->Stats[s].SourceId : -1;
+}
+
+vtkIdType vtkTreeForestMapper::GetSourceInstances(int s) const
+{
+  return s >= 0 && s < this->GetNumberOfSourceTrees() ? this->Stats[s].Instances : 0;
+}
+
+vtkIdType vtkTreeForestMapper::GetLastSourceInstancesDrawn(int s) const
+{
+  return s >= 0 && s < this->GetNumberOfSourceTrees() ? this->Stats[s].Drawn : 0;
+}
+
+vtkIdType vtkTreeForestMapper::GetLastSourcePrimitivesGenerated(int s) const
+{
+  return s >= 0 && s < this->GetNumberOfSourceTrees() ? this->Stats[s].Primitives : 0;
+}
+
+vtkIdType vtkTreeForestMapper::GetLastSourcePoseArrays(int s) const
+{
+  return s >= 0 && s < this->GetNumberOfSourceTrees() ? this->Stats[s].PoseArrays : 0;
+}
+
+vtkIdType vtkTreeForestMapper::GetLastInstancesDrawn() const
+{
+  vtkIdType n = 0;
+  for (const SourceStats& s : this->Stats)
+  {
+    n += s.Drawn;
+  }
+  return n;
+}
+
+vtkIdType vtkTreeForestMapper::GetLastPrimitivesGenerated() const
+{
+  vtkIdType n = 0;
+  for (const SourceStats& s : this->Stats)
+  {
+    n += s.Primitives;
+  }
+  return n;
+}
+
+vtkIdType vtkTreeForestMapper::GetLastInstancePrimitivesGenerated(vtkIdType block) const
+{
+  auto it = this->InstancePrimitives.find(block);
+  return it != this->InstancePrimitives.end() ? it->second : -1;
+}
+
+vtkIdType vtkTreeForestMapper::GetNumberOfTableUploads() const
+{
+  vtkIdType n = this->RetiredTableUploads;
+  for (const auto& entry : this->Groups)
+  {
+    n += entry.second->Helper->GetNumberOfTableUploads();
+  }
+  return n;
+}
+
+vtkIdType vtkTreeForestMapper::GetNumberOfPoseUploads() const
+{
+  vtkIdType n = this->RetiredPoseUploads;
+  for (const auto& entry : this->Groups)
+  {
+    n += entry.second->Helper->PoseUploads;
+  }
+  return n;
+}
+
+void vtkTreeForestMapper::ReleaseGraphicsResources(vtkWindow* win)
+{
+  for (auto& entry : this->Groups)
+  {
+    entry.second->Helper->ReleaseGraphicsResources(win);
+  }
+  this->Superclass::ReleaseGraphicsResources(win);
+}
+
+void vtkTreeForestMapper::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "Tessellation: " << (this->Tessellation ? "On" : "Off") << "\n";
+  os << indent << "PerInstanceStatistics: " << (this->PerInstanceStatistics ? "On" : "Off") << "\n";
+  treeremodel::PrintRefinementParameters(os, indent, this->Parameters);
+  os << indent << "Source trees (last render): " << this->Stats.size() << "\n";
+}

@@ -1,0 +1,590 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Forests (issue 18): vtkTreeForestReader's blocks, names, shared sources and placements,
+// its failures and piece requests; vtkTreeRemodeler on a collection against each file
+// remodelled alone; the shared wind field's gust front; the .vtpc round trip.
+#include "TestUtilities.h"
+
+#include "vtkCellData.h"
+#include "vtkCompositeDataSet.h"
+#include "vtkDataArray.h"
+#include "vtkDoubleArray.h"
+#include "vtkFieldData.h"
+#include "vtkIdTypeArray.h"
+#include "vtkInformation.h"
+#include "vtkIntArray.h"
+#include "vtkPartitionedDataSet.h"
+#include "vtkPartitionedDataSetCollection.h"
+#include "vtkPointData.h"
+#include "vtkPoints.h"
+#include "vtkSMPTools.h"
+#include "vtkStreamingDemandDrivenPipeline.h"
+#include "vtkStringArray.h"
+#include "vtkTreeForestReader.h"
+#include "vtkTreeRefinement.h"
+#include "vtkTreeRemodeler.h"
+#include "vtkWindAnimator.h"
+#include "vtkXMLPartitionedDataSetCollectionReader.h"
+#include "vtkXMLPartitionedDataSetCollectionWriter.h"
+#include "vtkXfrogReader.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <string>
+#include <vector>
+
+using namespace treeremodel;
+namespace fs = std::filesystem;
+
+namespace
+{
+/// A fresh folder under the test temporary folder.
+std::string Folder(const std::string& name)
+{
+  const fs::path path = fs::path(TREEREMODEL_TEST_TEMP) / ("forest-" + name);
+  fs::remove_all(path);
+  fs::create_directories(path);
+  return path.string();
+}
+
+/// A small generated tree (seed `seed`) written to `folder`/`stem`.obj.
+std::string SmallTree(const std::string& folder,
+  const std::string& stem,
+  unsigned seed,
+  bool leaves = false)
+{
+  TreeGeneratorOptions options;
+  options.Seed = seed;
+  options.Levels = 2;
+  options.ChildrenPerBranch = { 4 };
+  options.SectionsPerBranch = 4;
+  options.Leaves = leaves;
+  const std::string path = folder + "/" + stem + ".obj";
+  std::string error;
+  if (!WriteXfrogObjFile(GenerateTree(options), options, path, error))
+  {
+    throw std::runtime_error(error);
+  }
+  return path;
+}
+
+void WriteText(const std::string& path, const std::string& text)
+{
+  std::ofstream(path) << text;
+}
+
+vtkPolyData* Tree(vtkPartitionedDataSetCollection* forest, unsigned block)
+{
+  vtkPartitionedDataSet* p = forest->GetPartitionedDataSet(block);
+  return p && p->GetNumberOfPartitions() > 0 ? vtkPolyData::SafeDownCast(p->GetPartition(0))
+                                             : nullptr;
+}
+
+std::string Name(vtkPartitionedDataSetCollection* forest, unsigned block)
+{
+  return forest->HasMetaData(block) && forest->GetMetaData(block)->Has(vtkCompositeDataSet::NAME())
+    ? forest->GetMetaData(block)->Get(vtkCompositeDataSet::NAME())
+    : std::string();
+}
+
+vtkIdType IdOf(vtkPolyData* tree, const char* name)
+{
+  auto* a = vtkIdTypeArray::SafeDownCast(tree->GetFieldData()->GetAbstractArray(name));
+  return a && a->GetNumberOfValues() == 1 ? a->GetValue(0) : -1;
+}
+
+std::vector<std::string> Failed(vtkPartitionedDataSetCollection* forest)
+{
+  std::vector<std::string> failed;
+  auto* a = vtkStringArray::SafeDownCast(forest->GetFieldData()->GetAbstractArray("FailedTrees"));
+  for (vtkIdType i = 0; a && i < a->GetNumberOfValues(); ++i)
+  {
+    failed.push_back(a->GetValue(i));
+  }
+  return failed;
+}
+
+double MaxDifference(vtkDataArray* a, vtkDataArray* b)
+{
+  if (!a || !b || a->GetNumberOfValues() != b->GetNumberOfValues())
+  {
+    return HUGE_VAL;
+  }
+  double worst = 0.0;
+  for (vtkIdType i = 0; i < a->GetNumberOfValues(); ++i)
+  {
+    worst = std::max(
+      worst, std::abs(a->GetVariantValue(i).ToDouble() - b->GetVariantValue(i).ToDouble()));
+  }
+  return worst;
+}
+
+/// The placement table of the tests: 5 rows over two sources, rotations and scales.
+std::string PlacementTable(const std::string& folder)
+{
+  SmallTree(folder, "oak", 3, true);
+  SmallTree(folder, "ash", 7, true);
+  const std::string table = folder + "/stand.csv";
+  WriteText(table,
+    "file,x,y,z,rotation,scale\n"
+    "# two sources, five trees\n"
+    "oak.obj,0,0,0,0,1\n"
+    "ash.obj,10,0,0,45,1.5\n"
+    "oak.obj,1,2,3,90,2\n"
+    "\n"
+    "oak.obj,-5,0,4,180,0.5\n"
+    "ash.obj,20,0,0,0,1\n");
+  return table;
+}
+} // namespace
+
+TEST(ForestReader, DirectoryGivesOneNamedBlockPerFileSortedByName)
+{
+  const std::string folder = Folder("dir");
+  SmallTree(folder, "c-tree", 1);
+  SmallTree(folder, "a-tree", 2);
+  SmallTree(folder, "b-tree", 3);
+  WriteText(folder + "/placement.csv", "file,x,y,z\na-tree.obj,0,0,0\n"); // skipped: a table
+  WriteText(folder + "/notes.md", "not a tree\n");
+  vtkNew<vtkTreeForestReader> reader;
+  reader->SetFileName(folder.c_str());
+  ASSERT_EQ(UpdateQuietly(reader), 1);
+  vtkPartitionedDataSetCollection* forest = reader->GetOutput();
+  ASSERT_EQ(forest->GetNumberOfPartitionedDataSets(), 3u);
+  const char* names[] = { "a-tree", "b-tree", "c-tree" };
+  for (unsigned i = 0; i < 3; ++i)
+  {
+    EXPECT_EQ(Name(forest, i), names[i]);
+    vtkPolyData* tree = Tree(forest, i);
+    ASSERT_NE(tree, nullptr);
+    EXPECT_GT(tree->GetNumberOfCells(), 0);
+    EXPECT_EQ(IdOf(tree, "ForestTreeId"), static_cast<vtkIdType>(i));
+    EXPECT_EQ(IdOf(tree, "TreeSourceId"), static_cast<vtkIdType>(i));
+    EXPECT_EQ(tree->GetFieldData()->GetAbstractArray("TreePlacement"), nullptr);
+    auto* source =
+      vtkStringArray::SafeDownCast(tree->GetFieldData()->GetAbstractArray("TreeSource"));
+    ASSERT_NE(source, nullptr);
+    EXPECT_EQ(fs::path(std::string(source->GetValue(0))).filename().string(),
+      std::string(names[i]) + ".obj");
+  }
+  EXPECT_TRUE(Failed(forest).empty());
+  auto* up = vtkIntArray::SafeDownCast(forest->GetFieldData()->GetAbstractArray("ForestUpAxis"));
+  ASSERT_NE(up, nullptr);
+  EXPECT_EQ(up->GetValue(0), 1);
+  // The same tree as read alone.
+  vtkNew<vtkXfrogReader> alone;
+  alone->SetFileName((folder + "/b-tree.obj").c_str());
+  alone->Update();
+  EXPECT_EQ(MaxDifference(
+              Tree(forest, 1)->GetPoints()->GetData(), alone->GetOutput()->GetPoints()->GetData()),
+    0.0);
+}
+
+TEST(ForestReader, ListFileResolvesPathsAgainstItsFolder)
+{
+  const std::string folder = Folder("list");
+  fs::create_directories(folder + "/sub");
+  SmallTree(folder + "/sub", "one", 4);
+  SmallTree(folder, "two", 5);
+  WriteText(
+    folder + "/trees.list", "# the stand\nsub/one.obj\n\n" + folder + "/two.obj  # absolute\n");
+  vtkNew<vtkTreeForestReader> reader;
+  reader->SetFileName((folder + "/trees.list").c_str());
+  ASSERT_EQ(UpdateQuietly(reader), 1);
+  ASSERT_EQ(reader->GetOutput()->GetNumberOfPartitionedDataSets(), 2u);
+  EXPECT_EQ(Name(reader->GetOutput(), 0), "one");
+  EXPECT_EQ(Name(reader->GetOutput(), 1), "two");
+  EXPECT_NE(Tree(reader->GetOutput(), 0), nullptr);
+  EXPECT_NE(Tree(reader->GetOutput(), 1), nullptr);
+}
+
+TEST(ForestReader, PlacementTableSharesSourcesAndPlacesExactly)
+{
+  const std::string table = PlacementTable(Folder("table"));
+  vtkNew<vtkTreeForestReader> reader;
+  reader->SetFileName(table.c_str());
+  ASSERT_EQ(UpdateQuietly(reader), 1);
+  vtkPartitionedDataSetCollection* forest = reader->GetOutput();
+  ASSERT_EQ(forest->GetNumberOfPartitionedDataSets(), 5u);
+  EXPECT_EQ(reader->GetNumberOfSources(), 2);
+  EXPECT_EQ(Name(forest, 0), "oak#1");
+  EXPECT_EQ(Name(forest, 3), "oak#4");
+  EXPECT_EQ(Name(forest, 4), "ash#5");
+  const vtkIdType expectedSource[5] = { 0, 1, 0, 0, 1 };
+  for (unsigned i = 0; i < 5; ++i)
+  {
+    ASSERT_NE(Tree(forest, i), nullptr);
+    EXPECT_EQ(IdOf(Tree(forest, i), "TreeSourceId"), expectedSource[i]);
+    EXPECT_EQ(IdOf(Tree(forest, i), "ForestTreeId"), static_cast<vtkIdType>(i));
+  }
+  // Shallow copies of one read: the same points, cells and arrays, own field data.
+  vtkPolyData* a = Tree(forest, 0);
+  vtkPolyData* b = Tree(forest, 2);
+  EXPECT_EQ(a->GetPoints(), b->GetPoints());
+  EXPECT_EQ(a->GetPolys(), b->GetPolys());
+  EXPECT_EQ(a->GetCellData()->GetArray("BranchId"), b->GetCellData()->GetArray("BranchId"));
+  EXPECT_NE(a->GetFieldData(), b->GetFieldData());
+  EXPECT_NE(a->GetPoints(), Tree(forest, 1)->GetPoints());
+  // Leaves, block for block, shared the same way.
+  vtkPartitionedDataSetCollection* leaves = reader->GetLeavesOutput();
+  ASSERT_EQ(leaves->GetNumberOfPartitionedDataSets(), 5u);
+  ASSERT_NE(Tree(leaves, 0), nullptr);
+  EXPECT_GT(Tree(leaves, 0)->GetNumberOfCells(), 0);
+  EXPECT_EQ(Tree(leaves, 0)->GetPoints(), Tree(leaves, 2)->GetPoints());
+  // Row 3: (1, 2, 3), 90 degrees about y, scale 2: translate * rotate * scale, row-major.
+  auto* m = vtkDoubleArray::SafeDownCast(b->GetFieldData()->GetAbstractArray("TreePlacement"));
+  ASSERT_NE(m, nullptr);
+  ASSERT_EQ(m->GetNumberOfComponents(), 16);
+  const double expected[16] = { 0, 0, 2, 1, 0, 2, 0, 2, -2, 0, 0, 3, 0, 0, 0, 1 };
+  for (int k = 0; k < 16; ++k)
+  {
+    EXPECT_NEAR(m->GetValue(k), expected[k], 1e-12) << "component " << k;
+  }
+  // Row 4: 180 degrees, scale 0.5 at (-5, 0, 4).
+  auto* m4 = vtkDoubleArray::SafeDownCast(
+    Tree(forest, 3)->GetFieldData()->GetAbstractArray("TreePlacement"));
+  const double expected4[16] = { -0.5, 0, 0, -5, 0, 0.5, 0, 0, 0, 0, -0.5, 4, 0, 0, 0, 1 };
+  for (int k = 0; k < 16; ++k)
+  {
+    EXPECT_NEAR(m4->GetValue(k), expected4[k], 1e-12) << "component " << k;
+  }
+  // ApplyPlacement bakes the matrix into a copy of the points of the instance's own.
+  double source0[3];
+  a->GetPoint(0, source0);
+  vtkNew<vtkTreeForestReader> baked;
+  baked->SetFileName(table.c_str());
+  baked->ApplyPlacementOn();
+  ASSERT_EQ(UpdateQuietly(baked), 1);
+  vtkPolyData* moved = Tree(baked->GetOutput(), 2);
+  double p[3];
+  moved->GetPoint(0, p);
+  EXPECT_NEAR(p[0], 2 * source0[2] + 1, 1e-9);
+  EXPECT_NEAR(p[1], 2 * source0[1] + 2, 1e-9);
+  EXPECT_NEAR(p[2], -2 * source0[0] + 3, 1e-9);
+  EXPECT_EQ(moved->GetFieldData()->GetAbstractArray("TreePlacement"), nullptr);
+  EXPECT_NE(moved->GetPoints(), Tree(baked->GetOutput(), 3)->GetPoints());
+  double unmoved[3];
+  Tree(baked->GetOutput(), 0)->GetPoint(0, unmoved); // row 1: identity placement
+  EXPECT_NEAR(unmoved[0], source0[0], 1e-12);
+  // Up axis z turns in the xy plane.
+  reader->SetUpAxis(2);
+  ASSERT_EQ(UpdateQuietly(reader), 1);
+  auto* mz = vtkDoubleArray::SafeDownCast(
+    Tree(reader->GetOutput(), 2)->GetFieldData()->GetAbstractArray("TreePlacement"));
+  const double expectedZ[16] = { 0, -2, 0, 1, 2, 0, 0, 2, 0, 0, 2, 3, 0, 0, 0, 1 };
+  for (int k = 0; k < 16; ++k)
+  {
+    EXPECT_NEAR(mz->GetValue(k), expectedZ[k], 1e-12) << "component " << k;
+  }
+}
+
+TEST(ForestReader, BadTreesAreNamedWithFileAndLineAndTheRestLoads)
+{
+  const std::string folder = Folder("bad");
+  SmallTree(folder, "good", 2);
+  WriteText(folder + "/garbage.obj", "v 1 2\nf 1 2 3\n");
+  const std::string table = folder + "/stand.csv";
+  WriteText(table,
+    "file,x,y,z,rotation,scale\n"
+    "good.obj,0,0,0,0,1\n"
+    "missing.obj,1,0,0,0,1\n"
+    "good.obj,2,zero,0,0,1\n"
+    "garbage.obj,3,0,0,0,1\n"
+    "good.obj,4,0,0,0,-1\n"
+    "good.obj,5,0,0,0,1\n");
+  vtkNew<vtkTreeForestReader> reader;
+  reader->SetFileName(table.c_str());
+  std::string errors, warnings;
+  ASSERT_EQ(UpdateQuietly(reader, &errors, &warnings), 1) << errors;
+  vtkPartitionedDataSetCollection* forest = reader->GetOutput();
+  ASSERT_EQ(forest->GetNumberOfPartitionedDataSets(), 6u);
+  const std::vector<std::string> failed = Failed(forest);
+  ASSERT_EQ(failed.size(), 4u);
+  EXPECT_EQ(failed[0].rfind(table + ":3: no such tree file", 0), 0u) << failed[0];
+  EXPECT_NE(failed[0].find("missing.obj"), std::string::npos);
+  EXPECT_EQ(failed[1].rfind(table + ":4: bad number 'zero' in column y", 0), 0u) << failed[1];
+  EXPECT_EQ(failed[2].rfind(table + ":5: ", 0), 0u) << failed[2];
+  EXPECT_NE(failed[2].find("garbage.obj"), std::string::npos) << failed[2];
+  EXPECT_EQ(failed[3].rfind(table + ":6: scale -1 is not positive", 0), 0u) << failed[3];
+  EXPECT_NE(warnings.find("missing.obj"), std::string::npos);
+  for (unsigned i : { 0u, 5u })
+  {
+    EXPECT_NE(Tree(forest, i), nullptr) << "block " << i;
+  }
+  for (unsigned i : { 1u, 2u, 3u, 4u })
+  {
+    EXPECT_EQ(forest->GetPartitionedDataSet(i)->GetNumberOfPartitions(), 0u) << "block " << i;
+  }
+
+  // A list file's missing tree, by its line.
+  WriteText(folder + "/trees.list", "good.obj\n# none\nnope.obj\n");
+  reader->SetFileName((folder + "/trees.list").c_str());
+  ASSERT_EQ(UpdateQuietly(reader), 1);
+  ASSERT_EQ(Failed(reader->GetOutput()).size(), 1u);
+  EXPECT_EQ(
+    Failed(reader->GetOutput())[0].rfind(folder + "/trees.list:3: no such tree file", 0), 0u);
+
+  // Strict: any failure is an error, and nothing comes out.
+  reader->SetFileName(table.c_str());
+  reader->StrictOn();
+  ASSERT_EQ(UpdateQuietly(reader, &errors), 0);
+  EXPECT_NE(errors.find(":4: bad number"), std::string::npos) << errors;
+  EXPECT_EQ(reader->GetOutput()->GetNumberOfPartitionedDataSets(), 0u);
+  EXPECT_EQ(reader->GetLeavesOutput()->GetNumberOfPartitionedDataSets(), 0u);
+
+  // A table without the needed columns, or no forest at all, is always an error.
+  WriteText(folder + "/nocols.csv", "file,x,y\ngood.obj,0,0\n");
+  reader->StrictOff();
+  reader->SetFileName((folder + "/nocols.csv").c_str());
+  ASSERT_EQ(UpdateQuietly(reader, &errors), 0);
+  EXPECT_NE(
+    errors.find("nocols.csv:1: the placement table's header has no column 'z'"), std::string::npos)
+    << errors;
+  reader->SetFileName((folder + "/no-such-forest").c_str());
+  ASSERT_EQ(UpdateQuietly(reader, &errors), 0);
+  EXPECT_NE(errors.find("no-such-forest"), std::string::npos);
+}
+
+TEST(ForestReader, PiecesSplitTheTreesWithNoneTwiceAndNoneMissing)
+{
+  const std::string folder = Folder("pieces");
+  SmallTree(folder, "t", 1);
+  std::string rows = "file,x,y,z\n";
+  const int trees = 7;
+  for (int i = 0; i < trees; ++i)
+  {
+    rows += "t.obj," + std::to_string(3 * i) + ",0,0\n";
+  }
+  WriteText(folder + "/stand.csv", rows);
+  for (int pieces : { 1, 2, 3, 8 })
+  {
+    std::multiset<vtkIdType> seen;
+    for (int piece = 0; piece < pieces; ++piece)
+    {
+      vtkNew<vtkTreeForestReader> reader;
+      reader->SetFileName((folder + "/stand.csv").c_str());
+      reader->UpdatePiece(piece, pieces, 0);
+      vtkPartitionedDataSetCollection* forest = reader->GetOutput();
+      ASSERT_EQ(forest->GetNumberOfPartitionedDataSets(), static_cast<unsigned>(trees));
+      for (unsigned b = 0; b < static_cast<unsigned>(trees); ++b)
+      {
+        if (vtkPolyData* tree = Tree(forest, b))
+        {
+          seen.insert(IdOf(tree, "ForestTreeId"));
+          EXPECT_EQ(IdOf(tree, "ForestTreeId"), static_cast<vtkIdType>(b));
+        }
+      }
+    }
+    ASSERT_EQ(seen.size(), static_cast<std::size_t>(trees)) << pieces << " pieces";
+    for (vtkIdType i = 0; i < trees; ++i)
+    {
+      EXPECT_EQ(seen.count(i), 1u) << "tree " << i << " of " << pieces << " pieces";
+    }
+  }
+}
+
+TEST(ForestRemodeler, EachTreeEqualsItsFileRemodelledAloneAndInstancesShare)
+{
+  const std::string folder = Folder("remodel");
+  const std::string table = PlacementTable(folder);
+  vtkNew<vtkTreeForestReader> reader;
+  reader->SetFileName(table.c_str());
+  vtkNew<vtkTreeRemodeler> remodeler;
+  remodeler->SetInputConnection(reader->GetOutputPort(0));
+  remodeler->SetLeavesConnection(reader->GetOutputPort(1));
+  vtkSMPTools::Initialize(2);
+  ASSERT_EQ(UpdateQuietly(remodeler), 1);
+  vtkPartitionedDataSetCollection* meshes = remodeler->GetForestOutput(0);
+  vtkPartitionedDataSetCollection* skeletons = remodeler->GetForestOutput(1);
+  vtkPartitionedDataSetCollection* leaves = remodeler->GetForestOutput(2);
+  ASSERT_NE(meshes, nullptr);
+  ASSERT_NE(skeletons, nullptr);
+  ASSERT_NE(leaves, nullptr);
+  EXPECT_EQ(remodeler->GetOutput(), nullptr) << "a forest gives collections";
+  ASSERT_EQ(meshes->GetNumberOfPartitionedDataSets(), 5u);
+  EXPECT_EQ(Name(meshes, 2), "oak#3");
+  EXPECT_NE(meshes->GetFieldData()->GetAbstractArray("ForestUpAxis"), nullptr);
+  for (const char* stem : { "oak", "ash" })
+  {
+    vtkNew<vtkXfrogReader> file;
+    file->SetFileName((folder + "/" + stem + ".obj").c_str());
+    vtkNew<vtkTreeRemodeler> alone;
+    alone->SetInputConnection(file->GetOutputPort(0));
+    alone->SetLeavesConnection(file->GetOutputPort(1));
+    alone->Update();
+    vtkPolyData* mesh = alone->GetOutput();
+    ASSERT_GT(mesh->GetNumberOfCells(), 0);
+    for (unsigned b = 0; b < 5; ++b)
+    {
+      if (Name(meshes, b).rfind(stem, 0) != 0)
+      {
+        continue;
+      }
+      vtkPolyData* tree = Tree(meshes, b);
+      ASSERT_NE(tree, nullptr);
+      EXPECT_EQ(tree->GetNumberOfCells(), mesh->GetNumberOfCells());
+      EXPECT_EQ(MaxDifference(tree->GetPoints()->GetData(), mesh->GetPoints()->GetData()), 0.0);
+      for (const char* array : { "FaceBones", "FaceBoneWeights", "BoneStart", "BoneParent" })
+      {
+        EXPECT_EQ(
+          MaxDifference(vtkDataArray::SafeDownCast(tree->GetFieldData()->GetAbstractArray(array)),
+            vtkDataArray::SafeDownCast(mesh->GetFieldData()->GetAbstractArray(array))),
+          0.0)
+          << array;
+      }
+      EXPECT_EQ(MaxDifference(tree->GetPointData()->GetArray("BoneWeights"),
+                  mesh->GetPointData()->GetArray("BoneWeights")),
+        0.0);
+      EXPECT_EQ(
+        Tree(skeletons, b)->GetNumberOfCells(), alone->GetSkeletonOutput()->GetNumberOfCells());
+      EXPECT_EQ(Tree(leaves, b)->GetNumberOfCells(), alone->GetLeavesOutput()->GetNumberOfCells());
+      EXPECT_GT(Tree(leaves, b)->GetNumberOfCells(), 0);
+      EXPECT_EQ(IdOf(tree, "ForestTreeId"), static_cast<vtkIdType>(b));
+      EXPECT_NE(tree->GetFieldData()->GetAbstractArray("TreePlacement"), nullptr);
+    }
+  }
+  // One remodel per source: the instances share it.
+  EXPECT_EQ(Tree(meshes, 0)->GetPoints(), Tree(meshes, 2)->GetPoints());
+  EXPECT_EQ(Tree(meshes, 0)->GetPoints(), Tree(meshes, 3)->GetPoints());
+  EXPECT_EQ(Tree(meshes, 1)->GetPoints(), Tree(meshes, 4)->GetPoints());
+  EXPECT_NE(Tree(meshes, 0)->GetPoints(), Tree(meshes, 1)->GetPoints());
+  EXPECT_NE(Tree(meshes, 0)->GetFieldData(), Tree(meshes, 2)->GetFieldData());
+  vtkSMPTools::Initialize(0);
+}
+
+TEST(ForestRemodeler, TreeThatFailsIsReportedOrFailsWhenStrict)
+{
+  const std::string folder = Folder("remodel-bad");
+  vtkNew<vtkTreeForestReader> reader;
+  reader->SetFileName(SmallTree(folder, "fine", 9).c_str());
+  reader->Update();
+  vtkNew<vtkPartitionedDataSetCollection> forest;
+  forest->SetNumberOfPartitionedDataSets(3);
+  forest->SetPartition(0, 0, Tree(reader->GetOutput(), 0));
+  vtkNew<vtkPolyData> broken; // no branches: the skeleton stage fails
+  vtkNew<vtkStringArray> source;
+  source->SetName("TreeSource");
+  source->InsertNextValue("broken.obj");
+  broken->GetFieldData()->AddArray(source);
+  forest->SetPartition(1, 0, broken);
+  forest->SetPartitionedDataSet(2, vtkNew<vtkPartitionedDataSet>()); // another rank's tree
+  vtkNew<vtkTreeRemodeler> remodeler;
+  remodeler->SetInputData(forest);
+  std::string errors, warnings;
+  ASSERT_EQ(UpdateQuietly(remodeler, &errors, &warnings), 1) << errors;
+  vtkPartitionedDataSetCollection* meshes = remodeler->GetForestOutput(0);
+  ASSERT_EQ(meshes->GetNumberOfPartitionedDataSets(), 3u);
+  ASSERT_NE(Tree(meshes, 0), nullptr);
+  EXPECT_GT(Tree(meshes, 0)->GetNumberOfCells(), 0);
+  EXPECT_EQ(meshes->GetPartitionedDataSet(1)->GetNumberOfPartitions(), 0u);
+  EXPECT_EQ(meshes->GetPartitionedDataSet(2)->GetNumberOfPartitions(), 0u);
+  ASSERT_EQ(Failed(meshes).size(), 1u);
+  EXPECT_EQ(Failed(meshes)[0].rfind("broken.obj: ", 0), 0u) << Failed(meshes)[0];
+  EXPECT_NE(warnings.find("broken.obj"), std::string::npos);
+  remodeler->StrictOn();
+  ASSERT_EQ(UpdateQuietly(remodeler, &errors), 0);
+  EXPECT_NE(errors.find("broken.obj"), std::string::npos);
+  EXPECT_EQ(remodeler->GetForestOutput(0)->GetNumberOfPartitionedDataSets(), 0u);
+  EXPECT_EQ(remodeler->GetForestOutput(2)->GetNumberOfPartitionedDataSets(), 0u);
+}
+
+TEST(ForestWind, GustFrontShiftsEachTreeByItsPositionDownwind)
+{
+  const std::string folder = Folder("wind");
+  SmallTree(folder, "t", 11);
+  const double speed = 4.0, distance = 6.0;
+  // Two trees at one place, one a gust front's `distance` downwind, one across the wind.
+  WriteText(
+    folder + "/stand.csv", "file,x,y,z\nt.obj,0,0,0\nt.obj,0,0,0\nt.obj,6,0,0\nt.obj,0,0,6\n");
+  vtkNew<vtkTreeForestReader> reader;
+  reader->SetFileName((folder + "/stand.csv").c_str());
+  vtkNew<vtkTreeRemodeler> remodeler;
+  remodeler->SetInputConnection(reader->GetOutputPort());
+  vtkNew<vtkWindAnimator> wind;
+  wind->SetInputConnection(remodeler->GetOutputPort());
+  wind->SetWindDirection(1, 0, 0);
+  wind->SetGustFrontSpeed(speed);
+  auto posesAt = [&](double time)
+  {
+    wind->UpdateTimeStep(time);
+    auto* forest = vtkPartitionedDataSetCollection::SafeDownCast(wind->GetOutputDataObject(0));
+    std::vector<vtkSmartPointer<vtkDataArray>> poses;
+    for (unsigned b = 0; forest && b < forest->GetNumberOfPartitionedDataSets(); ++b)
+    {
+      vtkPolyData* tree = Tree(forest, b);
+      auto copy = vtkSmartPointer<vtkDataArray>::Take(tree
+          ? vtkDataArray::SafeDownCast(tree->GetFieldData()->GetArray("BonePose"))->NewInstance()
+          : nullptr);
+      if (copy)
+      {
+        copy->DeepCopy(tree->GetFieldData()->GetArray("BonePose"));
+      }
+      poses.push_back(copy);
+    }
+    return poses;
+  };
+  const double t = 3.0;
+  const auto now = posesAt(t);
+  ASSERT_EQ(now.size(), 4u);
+  for (const auto& p : now)
+  {
+    ASSERT_NE(p, nullptr);
+  }
+  EXPECT_EQ(MaxDifference(now[0], now[1]), 0.0) << "trees at one place pose alike";
+  EXPECT_EQ(MaxDifference(now[0], now[3]), 0.0)
+    << "across the wind, the front reaches both at once";
+  EXPECT_GT(MaxDifference(now[0], now[2]), 1e-4) << "downwind, the front comes later";
+  const auto earlier = posesAt(t - distance / speed);
+  EXPECT_LT(MaxDifference(now[2], earlier[0]), 1e-6)
+    << "the downwind tree poses now as the upwind one did distance/speed before";
+  // Per-instance poses, shared geometry.
+  auto* forest = vtkPartitionedDataSetCollection::SafeDownCast(wind->GetOutputDataObject(0));
+  EXPECT_EQ(Tree(forest, 0)->GetPoints(), Tree(forest, 2)->GetPoints());
+  EXPECT_NE(Tree(forest, 0)->GetFieldData()->GetArray("BonePose"),
+    Tree(forest, 2)->GetFieldData()->GetArray("BonePose"));
+
+  // The refinement takes the collection too, tree by tree.
+  vtkNew<vtkTreeRefinement> refinement;
+  refinement->SetInputConnection(wind->GetOutputPort());
+  ASSERT_EQ(UpdateQuietly(refinement), 1);
+  auto* refined = vtkPartitionedDataSetCollection::SafeDownCast(refinement->GetOutputDataObject(0));
+  ASSERT_NE(refined, nullptr);
+  ASSERT_EQ(refined->GetNumberOfPartitionedDataSets(), 4u);
+  for (unsigned b = 0; b < 4; ++b)
+  {
+    ASSERT_NE(Tree(refined, b), nullptr);
+    EXPECT_GT(Tree(refined, b)->GetNumberOfCells(), Tree(forest, b)->GetNumberOfCells());
+  }
+}
+
+TEST(ForestWriter, VtpcRoundTripKeepsBlocksNamesAndFieldData)
+{
+  const std::string folder = Folder("vtpc");
+  const std::string table = PlacementTable(folder);
+  WriteText(table, "file,x,y,z\noak.obj,0,0,0\nmissing.obj,1,0,0\nash.obj,2,0,0\n");
+  vtkNew<vtkTreeForestReader> reader;
+  reader->SetFileName(table.c_str());
+  vtkNew<vtkTreeRemodeler> remodeler;
+  remodeler->SetInputConnection(reader->GetOutputPort());
+  ASSERT_EQ(UpdateQuietly(remodeler), 1);
+  vtkNew<vtkXMLPartitionedDataSetCollectionWriter> writer;
+  writer->SetInputData(remodeler->GetForestOutput(0));
+  writer->SetFileName((folder + "/forest.vtpc").c_str());
+  ASSERT_EQ(writer->Write(), 1);
+  vtkNew<vtkXMLPartitionedDataSetCollectionReader> back;
+  back->SetFileName((folder + "/forest.vtpc").c_str());
+  back->Update();
+  auto* forest = vtkPartitionedDataSetCollection::SafeDownCast(back->GetOutputDataObject(0));
+  ASSERT_NE(forest, nullptr);
+  ASSERT_EQ(forest->GetNumberOfPartitionedDataSets(), 3u);
+  EXPECT_EQ(Name(forest, 0), "oak#1");
+  EXPECT_EQ(Name(forest, 2), "ash#3");
+  ASSERT_NE(Tree(forest, 0), nullptr);
+  EXPECT_EQ(Tree(forest, 0)->GetNumberOfCells(),
+    Tree(remodeler->GetForestOutput(0), 0)->GetNumberOfCells());
+  EXPECT_EQ(IdOf(Tree(forest, 2), "ForestTreeId"), 2);
+  EXPECT_EQ(forest->GetPartitionedDataSet(1)->GetNumberOfPartitions(), 0u);
+}

@@ -1,0 +1,47 @@
+"""Issue 18 under MPI (run by pvbatch, alone or under `mpiexec -np N`): the Tree Forest
+Reader and Tree Remodel on a forest, each rank reading and remodelling only its share.
+Writes OUT.json (per tree: the rank count that remodelled it, cells, points, a coordinate
+sum) and OUT.png (the forest drawn, composited over the ranks); compare_forest_mpi.py then
+checks the -np 2 run against the -np 1 run.
+
+    pvbatch test_forest_mpi.py PLUGIN FOREST.csv OUT
+"""
+import json
+import sys
+
+from paraview import servermanager
+from paraview.simple import (LoadPlugin, OutputPort, Render, ResetCamera, SaveScreenshot, Show,
+                             GetActiveViewOrCreate)
+
+plugin_path, forest_path, out = sys.argv[1:4]
+LoadPlugin(plugin_path, remote=False, ns=globals())
+ranks = servermanager.vtkProcessModule.GetProcessModule().GetNumberOfLocalPartitions()
+
+reader = TreeForestReader(FileName=forest_path)  # noqa: F821 (made by LoadPlugin)
+remodel = TreeRemodel(Input=OutputPort(reader, 0), Leaves=OutputPort(reader, 1))  # noqa: F821
+remodel.UpdatePipeline()
+# Fetch gathers every rank's partitions of each block: a tree remodelled on two ranks
+# would come back with two partitions.
+forest = servermanager.Fetch(remodel)
+trees = []
+for b in range(forest.GetNumberOfPartitionedDataSets()):
+    block = forest.GetPartitionedDataSet(b)
+    parts = [block.GetPartition(p) for p in range(block.GetNumberOfPartitions())]
+    parts = [p for p in parts if p is not None and p.GetNumberOfCells() > 0]
+    entry = {"block": b, "copies": len(parts)}
+    if parts:
+        mesh = parts[0]
+        points = mesh.GetPoints().GetData()
+        entry.update(cells=mesh.GetNumberOfCells(), points=mesh.GetNumberOfPoints(),
+                     sum=sum(points.GetComponent(i, c)
+                             for i in range(0, points.GetNumberOfTuples(), 7) for c in range(3)))
+    trees.append(entry)
+json.dump({"ranks": ranks, "trees": trees}, open(out + ".json", "w"), indent=1)
+
+view = GetActiveViewOrCreate("RenderView")
+view.ViewSize = [400, 300]
+Show(remodel, view)
+ResetCamera(view)
+Render(view)
+SaveScreenshot(out + ".png", view, ImageResolution=[400, 300])
+print(f"FOREST MPI RUN DONE on {ranks} ranks: {len(trees)} trees")
