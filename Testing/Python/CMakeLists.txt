@@ -28,7 +28,7 @@ add_executable(generate_qsm generate_qsm.cxx)
 target_link_libraries(generate_qsm PRIVATE TreeRemodelCore)
 set(qsm "${treeremodel_test_temp}/pv-qsm")
 add_test(NAME ParaView.QSMReader
-  COMMAND sh -c "mkdir -p '${treeremodel_test_temp}' && '$<TARGET_FILE:generate_qsm>' '${qsm}.csv' simpleforest 120 '${qsm}.json' && printf 'ID,parentID,startX,startY,startZ,endX,endY,endZ,radius\\n0,-1,0,0,0,0,0,1,0.1\\n1,9,0,0,1,0,0,2,0.1\\n' > '${qsm}-bad.csv' && '${PVBATCH_EXECUTABLE}' --force-offscreen-rendering '${CMAKE_CURRENT_SOURCE_DIR}/test_qsm_reader.py' '$<TARGET_FILE:TreeRemodel>' '${qsm}.csv' '${qsm}.json' '${qsm}-bad.csv'")
+  COMMAND sh -c "mkdir -p '${treeremodel_test_temp}' && '$<TARGET_FILE:generate_qsm>' '${qsm}.csv' simpleforest 120 '${qsm}.json' && printf 'ID,parentID,startX,startY,startZ,endX,endY,endZ,radius\\n0,-1,0,0,0,0,0,1,0.1\\n1,9,0,0,1,0,0,2,0.1\\n' > '${qsm}-bad.csv' && '${PVBATCH_EXECUTABLE}' --symmetric --force-offscreen-rendering '${CMAKE_CURRENT_SOURCE_DIR}/test_qsm_reader.py' '$<TARGET_FILE:TreeRemodel>' '${qsm}.csv' '${qsm}.json' '${qsm}-bad.csv'")
 set_tests_properties(ParaView.QSMReader PROPERTIES
   PASS_REGULAR_EXPRESSION "QSM READER TEST PASSED" TIMEOUT 300)
 # The Tree glTF 2.0 writer through SaveData: a .glb with its skin and wind clip.
@@ -47,7 +47,7 @@ target_link_libraries(generate_forest PRIVATE TreeRemodelCore)
 if (MPIEXEC_FOR_PVBATCH)
   set(fm "${treeremodel_test_temp}/pv-forest")
   add_test(NAME ParaView.ForestUnderMPI
-    COMMAND sh -c "rm -rf '${fm}' && mkdir -p '${fm}' && '$<TARGET_FILE:generate_forest>' '${fm}' 10 100 && export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 && '${MPIEXEC_FOR_PVBATCH}' -np 1 '${PVBATCH_EXECUTABLE}' --force-offscreen-rendering '${CMAKE_CURRENT_SOURCE_DIR}/test_forest_mpi.py' '$<TARGET_FILE:TreeRemodel>' '${fm}/forest.csv' '${fm}/np1' && '${MPIEXEC_FOR_PVBATCH}' -np 2 '${PVBATCH_EXECUTABLE}' --force-offscreen-rendering '${CMAKE_CURRENT_SOURCE_DIR}/test_forest_mpi.py' '$<TARGET_FILE:TreeRemodel>' '${fm}/forest.csv' '${fm}/np2' && '${PVBATCH_EXECUTABLE}' '${CMAKE_CURRENT_SOURCE_DIR}/compare_forest_mpi.py' '${fm}/np1' '${fm}/np2' 100")
+    COMMAND sh -c "rm -rf '${fm}' && mkdir -p '${fm}' && '$<TARGET_FILE:generate_forest>' '${fm}' 10 100 && export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 && '${MPIEXEC_FOR_PVBATCH}' -np 1 '${PVBATCH_EXECUTABLE}' --symmetric --force-offscreen-rendering '${CMAKE_CURRENT_SOURCE_DIR}/test_forest_mpi.py' '$<TARGET_FILE:TreeRemodel>' '${fm}/forest.csv' '${fm}/np1' && '${MPIEXEC_FOR_PVBATCH}' -np 2 '${PVBATCH_EXECUTABLE}' --symmetric --force-offscreen-rendering '${CMAKE_CURRENT_SOURCE_DIR}/test_forest_mpi.py' '$<TARGET_FILE:TreeRemodel>' '${fm}/forest.csv' '${fm}/np2' && '${PVBATCH_EXECUTABLE}' '${CMAKE_CURRENT_SOURCE_DIR}/compare_forest_mpi.py' '${fm}/np1' '${fm}/np2' 100")
   set_tests_properties(ParaView.ForestUnderMPI PROPERTIES
     PASS_REGULAR_EXPRESSION "FOREST MPI TEST PASSED" TIMEOUT 600)
 endif ()

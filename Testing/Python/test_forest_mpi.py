@@ -1,10 +1,10 @@
 """Issue 18 under MPI (run by pvbatch, alone or under `mpiexec -np N`): the Tree Forest
 Reader and Tree Remodel on a forest, each rank reading and remodelling only its share.
-Writes OUT.json (per tree: the rank count that remodelled it, cells, points, a coordinate
+Each rank writes OUT.rankR.json (per block it holds: the rank count that remodelled it, cells, points, a coordinate
 sum) and OUT.png (the forest drawn, composited over the ranks); compare_forest_mpi.py then
 checks the -np 2 run against the -np 1 run.
 
-    pvbatch test_forest_mpi.py PLUGIN FOREST.csv OUT
+    [mpiexec -np N] pvbatch --symmetric test_forest_mpi.py PLUGIN FOREST.csv OUT
 """
 import json
 import sys
@@ -15,18 +15,21 @@ from paraview.simple import (LoadPlugin, OutputPort, Render, ResetCamera, SaveSc
 
 plugin_path, forest_path, out = sys.argv[1:4]
 LoadPlugin(plugin_path, remote=False, ns=globals())
-ranks = servermanager.vtkProcessModule.GetProcessModule().GetNumberOfLocalPartitions()
+process = servermanager.vtkProcessModule.GetProcessModule()
+ranks = process.GetNumberOfLocalPartitions()
+rank = process.GetPartitionId()
 
 reader = TreeForestReader(FileName=forest_path)  # noqa: F821 (made by LoadPlugin)
 remodel = TreeRemodel(Input=OutputPort(reader, 0), Leaves=OutputPort(reader, 1))  # noqa: F821
 remodel.UpdatePipeline()
-# Fetch gathers every rank's partitions of each block: a tree remodelled on two ranks
-# would come back with two partitions.
-forest = servermanager.Fetch(remodel)
+# Run with --symmetric: every rank runs this script and reports the trees it holds itself
+# (ParaView 5.11's Fetch cannot gather a vtkPartitionedDataSetCollection). A tree remodelled
+# on two ranks shows up in two ranks' files; compare_forest_mpi.py counts them.
+forest = remodel.GetClientSideObject().GetOutputDataObject(0)
 trees = []
 for b in range(forest.GetNumberOfPartitionedDataSets()):
     block = forest.GetPartitionedDataSet(b)
-    parts = [block.GetPartition(p) for p in range(block.GetNumberOfPartitions())]
+    parts = [block.GetPartition(p) for p in range(block.GetNumberOfPartitions())] if block else []
     parts = [p for p in parts if p is not None and p.GetNumberOfCells() > 0]
     entry = {"block": b, "copies": len(parts)}
     if parts:
@@ -36,12 +39,13 @@ for b in range(forest.GetNumberOfPartitionedDataSets()):
                      sum=sum(points.GetComponent(i, c)
                              for i in range(0, points.GetNumberOfTuples(), 7) for c in range(3)))
     trees.append(entry)
-json.dump({"ranks": ranks, "trees": trees}, open(out + ".json", "w"), indent=1)
+json.dump({"ranks": ranks, "rank": rank, "trees": trees}, open(f"{out}.rank{rank}.json", "w"),
+          indent=1)
 
 view = GetActiveViewOrCreate("RenderView")
 view.ViewSize = [400, 300]
 Show(remodel, view)
 ResetCamera(view)
 Render(view)
-SaveScreenshot(out + ".png", view, ImageResolution=[400, 300])
-print(f"FOREST MPI RUN DONE on {ranks} ranks: {len(trees)} trees")
+SaveScreenshot(out + (".png" if rank == 0 else f".rank{rank}.png"), view, ImageResolution=[400, 300])
+print(f"FOREST MPI RUN DONE on rank {rank} of {ranks}: {len(trees)} blocks")
