@@ -57,7 +57,7 @@ endif ()
 find_package(MPI COMPONENTS C)
 find_package(VTK 9.1 REQUIRED COMPONENTS
   CommonCore CommonDataModel CommonExecutionModel CommonSystem
-  IOCore IOXML IOParallelXML IOGeometry IOImage IOImport IOExport IOInfovis FiltersCore
+  IOCore IOXML IOXMLParser IOParallelXML IOGeometry IOImage IOImport IOExport IOInfovis FiltersCore
   RenderingCore RenderingOpenGL2 RenderingFreeType RenderingUI InteractionStyle TestingRendering
   ChartsCore ViewsContext2D RenderingContextOpenGL2)
 

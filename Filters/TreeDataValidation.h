@@ -81,5 +81,12 @@ TREEREMODELFILTERS_EXPORT bool ValidateRemodelledTree(vtkPolyData* mesh,
 TREEREMODELFILTERS_EXPORT bool ValidateBonePoses(vtkDataArray* poses,
   vtkIdType numberOfBones,
   std::string& error);
+
+/// VTK 9.1's vtkXMLPolyDataReader dereferences attributes it never checks: a data array
+/// without `type` or `format`, or an `InformationKey` with fewer `Value`s than its `length`,
+/// crash it (found by fuzz_vtp_xml; Testing/Fuzz/vtk-xml-reader-crashes). Run this on a
+/// `.vtp` before the reader sees it: it parses the XML (VTK's own parser, which stops at the
+/// appended data) and refuses those forms, naming the file and the element.
+TREEREMODELFILTERS_EXPORT bool CheckVtpStructure(const std::string& file, std::string& error);
 } // namespace treeremodel
 #endif

@@ -251,6 +251,12 @@ Source ReadSource(const std::string& file)
   }
   else if (ext == ".vtp")
   {
+    std::string unreadable;
+    if (!treeremodel::CheckVtpStructure(file, unreadable))
+    {
+      source.Error = unreadable; // a form that would crash VTK 9.1's XML reader
+      return source;
+    }
     auto xml = vtkSmartPointer<vtkXMLPolyDataReader>::New();
     xml->SetFileName(file.c_str());
     reader = xml;

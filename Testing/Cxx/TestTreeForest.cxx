@@ -348,6 +348,46 @@ TEST(ForestReader, BadTreesAreNamedWithFileAndLineAndTheRestLoads)
   EXPECT_NE(errors.find("no-such-forest"), std::string::npos);
 }
 
+TEST(ForestReader, VtpFormsThatCrashVTKsXMLReaderAreRefusedByName)
+{
+  // The files that crash VTK 9.1's vtkXMLPolyDataReader (Testing/Fuzz/vtk-xml-reader-crashes):
+  // the forest lists each one beside a good tree, and loads the good tree.
+  const std::string folder = Folder("vtp-crashes");
+  SmallTree(folder, "good", 2);
+  const std::filesystem::path crashes =
+    std::filesystem::path(TREEREMODEL_TEST_DATA) / ".." / "Fuzz" / "vtk-xml-reader-crashes";
+  std::vector<std::string> names;
+  for (const auto& entry : std::filesystem::directory_iterator(crashes))
+  {
+    if (entry.path().extension() == ".vtp")
+    {
+      names.push_back(entry.path().filename().string());
+      std::filesystem::copy_file(entry.path(),
+        folder + "/" + names.back(),
+        std::filesystem::copy_options::overwrite_existing);
+    }
+  }
+  ASSERT_GE(names.size(), 3u);
+  std::string list = "good.obj\n";
+  for (const std::string& name : names)
+  {
+    list += name + "\n";
+  }
+  WriteText(folder + "/trees.list", list);
+  vtkNew<vtkTreeForestReader> reader;
+  reader->SetFileName((folder + "/trees.list").c_str());
+  ASSERT_EQ(UpdateQuietly(reader), 1);
+  const std::vector<std::string> failed = Failed(reader->GetOutput());
+  ASSERT_EQ(failed.size(), names.size());
+  for (std::size_t i = 0; i < names.size(); ++i)
+  {
+    EXPECT_EQ(failed[i].rfind(folder + "/trees.list:" + std::to_string(i + 2) + ": ", 0), 0u)
+      << failed[i];
+    EXPECT_NE(failed[i].find(names[i] + ": <VTKFile"), std::string::npos) << failed[i];
+  }
+  EXPECT_NE(Tree(reader->GetOutput(), 0), nullptr);
+}
+
 TEST(ForestReader, PiecesSplitTheTreesWithNoneTwiceAndNoneMissing)
 {
   const std::string folder = Folder("pieces");
