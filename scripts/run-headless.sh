@@ -10,4 +10,7 @@ osmesa_vtk() {
 if [ -n "${DISPLAY:-}" ] || osmesa_vtk; then
   exec "$@"
 fi
-exec xvfb-run -a -s "-screen 0 1280x1024x24" "$@"
+# -noreset: by default Xvfb resets whenever its last client disconnects, and a
+# client connecting during that reset is refused ("bad X server connection").
+# Two clients connecting in a loop saw 5 % refused without it, none with it.
+exec xvfb-run -a -s "-screen 0 1280x1024x24 -noreset" "$@"

@@ -54,7 +54,5 @@ bash scripts/install-deps.sh paraview
 cmake -S . -B build-paraview -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=ON \
   -DTREEREMODEL_PARAVIEW_PLUGIN=ON >/dev/null
 cmake --build build-paraview -j"$jobs"
-# One retry: pvbatch under mpiexec aborted once in five runs creating its X window on the
-# shared Xvfb (vtkXOpenGLRenderWindow::CreateAWindow), before any of our code ran.
-(cd build-paraview && bash ../scripts/run-headless.sh ctest --output-on-failure --timeout 600 --repeat until-pass:2)
+(cd build-paraview && bash ../scripts/run-headless.sh ctest --output-on-failure --timeout 600)
 stage_done "[4/4]"
