@@ -174,8 +174,14 @@ std::vector<int> ParentFirstOrder(const BoneTable& bones)
   return order;
 }
 
-std::vector<BonePose> ComposeBonePoses(const BoneTable& bones,
-  const std::vector<glm::mat3>& localRotations)
+namespace
+{
+// ComposeBonePoses into `poses`, for the bones with mask[k] != 0 (null: all); the others
+// get the rest pose.
+void ComposeMasked(const BoneTable& bones,
+  const std::vector<glm::mat3>& localRotations,
+  const std::vector<char>* mask,
+  std::vector<BonePose>& poses)
 {
   const std::size_t n = bones.size();
   // Stacked in double: a twig is the product of a dozen transforms.
@@ -184,6 +190,10 @@ std::vector<BonePose> ComposeBonePoses(const BoneTable& bones,
   for (const int k : ParentFirstOrder(bones))
   {
     const auto kk = static_cast<std::size_t>(k);
+    if (mask && !(*mask)[kk])
+    {
+      continue;
+    }
     const glm::dmat3 local =
       kk < localRotations.size() ? glm::dmat3(localRotations[kk]) : glm::dmat3(1.0);
     const glm::dvec3 s(bones.Start[kk]);
@@ -194,10 +204,15 @@ std::vector<BonePose> ComposeBonePoses(const BoneTable& bones,
     rotation[kk] = parentR * local;
     translation[kk] = parentR * (s - local * s) + parentT;
   }
-  std::vector<BonePose> poses(n);
+  poses.resize(n);
   for (std::size_t k = 0; k < n; ++k)
   {
     BonePose& m = poses[k];
+    if (mask && !(*mask)[k])
+    {
+      m = IdentityPose();
+      continue;
+    }
     for (int row = 0; row < 3; ++row)
     {
       for (int column = 0; column < 3; ++column)
@@ -208,6 +223,14 @@ std::vector<BonePose> ComposeBonePoses(const BoneTable& bones,
       m[static_cast<std::size_t>(4 * row + 3)] = static_cast<float>(translation[k][row]);
     }
   }
+}
+} // namespace
+
+std::vector<BonePose> ComposeBonePoses(const BoneTable& bones,
+  const std::vector<glm::mat3>& localRotations)
+{
+  std::vector<BonePose> poses;
+  ComposeMasked(bones, localRotations, nullptr, poses);
   return poses;
 }
 
@@ -250,7 +273,8 @@ std::vector<int> BoneTrees(const BoneTable& bones)
 std::vector<glm::mat3> WindRotations(const BoneTable& bones,
   const WindParameters& wind,
   double time,
-  unsigned threads)
+  unsigned threads,
+  const std::vector<char>* mask)
 {
   const std::size_t n = bones.size();
   std::vector<glm::mat3> rotations(n, glm::mat3(1.0f));
@@ -294,8 +318,16 @@ std::vector<glm::mat3> WindRotations(const BoneTable& bones,
     }
   }
 
+  if (mask && mask->size() != n)
+  {
+    mask = nullptr;
+  }
   auto rotate = [&](std::size_t k)
   {
+    if (mask && !(*mask)[k])
+    {
+      return; // not drawn this frame
+    }
     const glm::dvec3 d = glm::dvec3(bones.End[k]) - glm::dvec3(bones.Start[k]);
     const double length = glm::length(d);
     const double branchLength = bones.BranchLength[k];
@@ -369,6 +401,44 @@ std::vector<glm::mat3> WindRotations(const BoneTable& bones,
 std::vector<BonePose> WindPoses(const BoneTable& bones, const WindParameters& wind, double time)
 {
   return ComposeBonePoses(bones, WindRotations(bones, wind, time));
+}
+
+std::vector<char> BonesToPose(const BoneTable& bones,
+  int maximumLevel,
+  const std::vector<int>& levels)
+{
+  const std::size_t n = bones.size();
+  if (maximumLevel < 0)
+  {
+    return std::vector<char>(n, 1);
+  }
+  const std::vector<int>& level = levels.size() == n ? levels : bones.Level;
+  std::vector<char> mask(n, 0);
+  for (std::size_t k = 0; k < n; ++k)
+  {
+    mask[k] = level[k] <= maximumLevel ? 1 : 0;
+  }
+  // children after parents: walking backwards hands each flag up to the root
+  const std::vector<int> order = ParentFirstOrder(bones);
+  for (auto it = order.rbegin(); it != order.rend(); ++it)
+  {
+    const int p = bones.Parent[static_cast<std::size_t>(*it)];
+    if (p >= 0 && mask[static_cast<std::size_t>(*it)])
+    {
+      mask[static_cast<std::size_t>(p)] = 1;
+    }
+  }
+  return mask;
+}
+
+void WindPoses(const BoneTable& bones,
+  const WindParameters& wind,
+  double time,
+  const std::vector<char>& mask,
+  std::vector<BonePose>& poses)
+{
+  const std::vector<char>* m = mask.size() == bones.size() ? &mask : nullptr;
+  ComposeMasked(bones, WindRotations(bones, wind, time, 0, m), m, poses);
 }
 
 //------------------------------------------------------------------------------

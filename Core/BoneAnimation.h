@@ -95,10 +95,28 @@ std::vector<int> BoneTrees(const BoneTable& bones);
 std::vector<glm::mat3> WindRotations(const BoneTable& bones,
   const WindParameters& wind,
   double time,
-  unsigned threads = 0);
+  unsigned threads = 0,
+  const std::vector<char>* mask = nullptr);
 
 /// ComposeBonePoses(bones, WindRotations(bones, wind, time)).
 std::vector<BonePose> WindPoses(const BoneTable& bones, const WindParameters& wind, double time);
+
+/// The bones that drawing the levels <= maximumLevel needs posed: those whose
+/// `levels[k]` (empty: bones.Level) is <= maximumLevel, and every ancestor of them (a
+/// pose stacks its ancestors'). maximumLevel < 0: every bone. One flag per bone.
+std::vector<char> BonesToPose(const BoneTable& bones,
+  int maximumLevel,
+  const std::vector<int>& levels = std::vector<int>());
+
+/// WindPoses for the bones with mask[k] != 0 only, bit for bit the same as the full
+/// WindPoses there (a pose depends on its ancestors only: the mask must hold them, as
+/// BonesToPose gives). The other bones get the rest pose. `poses` is resized to the table
+/// and reused (no allocation when its size fits).
+void WindPoses(const BoneTable& bones,
+  const WindParameters& wind,
+  double time,
+  const std::vector<char>& mask,
+  std::vector<BonePose>& poses);
 
 /// Linear blend skinning of one point by up to `count` bones; ids < 0 and
 /// weights <= 0 are skipped. Without any weight the point stays where it is.

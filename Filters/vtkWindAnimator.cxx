@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkWindAnimator.h"
 
+#include "vtkCellData.h"
 #include "vtkCompositeDataSet.h"
 #include "vtkDataArray.h"
 #include "vtkFieldData.h"
@@ -26,7 +27,68 @@
 
 vtkStandardNewMacro(vtkWindAnimator);
 
-vtkWindAnimator::vtkWindAnimator() = default;
+// What stays while the input does not change: its checked bone table and, per bone, the
+// shallowest level that needs it posed (its own, or that of a face weighted to it); and the
+// buffers of the last pose.
+struct vtkWindAnimator::PoseCache
+{
+  vtkPolyData* Input = nullptr; // identity only
+  vtkMTimeType InputTime = 0;
+  treeremodel::BoneTable Bones;
+  std::vector<int> PoseLevels;
+  int MaskLevel = -2;
+  std::vector<char> Mask;
+  std::vector<treeremodel::BonePose> Poses;
+  vtkSmartPointer<vtkFloatArray> Array;
+};
+
+vtkWindAnimator::vtkWindAnimator()
+  : Cache(new PoseCache)
+{
+}
+
+vtkWindAnimator::~vtkWindAnimator() = default;
+
+namespace
+{
+// Per bone, the shallowest level of a face weighted to it, or its own level if shallower.
+std::vector<int> BonePoseLevels(vtkPolyData* input, const treeremodel::BoneTable& bones)
+{
+  std::vector<int> levels(bones.Level);
+  vtkDataArray* level = input->GetCellData()->GetArray(treeremodel::arrays::Level);
+  vtkDataArray* offset = input->GetCellData()->GetArray(treeremodel::arrays::FaceBoneOffset);
+  vtkDataArray* count = input->GetCellData()->GetArray(treeremodel::arrays::FaceBoneCount);
+  vtkDataArray* faceBones = vtkDataArray::SafeDownCast(
+    input->GetFieldData()->GetAbstractArray(treeremodel::arrays::FaceBones));
+  if (!level || !offset || !count || !faceBones)
+  {
+    return levels;
+  }
+  const vtkIdType cells = std::min(
+    { level->GetNumberOfTuples(), offset->GetNumberOfTuples(), count->GetNumberOfTuples() });
+  const vtkIdType entries = faceBones->GetNumberOfTuples();
+  for (vtkIdType c = 0; c < cells; ++c)
+  {
+    const double l = level->GetComponent(c, 0);
+    const auto first = static_cast<vtkIdType>(offset->GetComponent(c, 0));
+    const auto n = static_cast<vtkIdType>(count->GetComponent(c, 0));
+    if (!(l >= 0.0 && l < VTK_INT_MAX) || first < 0 || n < 0 || first > entries - n)
+    {
+      continue;
+    }
+    for (vtkIdType i = first; i < first + n; ++i)
+    {
+      const auto b = static_cast<vtkIdType>(faceBones->GetComponent(i, 0));
+      if (b >= 0 && b < static_cast<vtkIdType>(levels.size()))
+      {
+        int& bl = levels[static_cast<std::size_t>(b)];
+        bl = std::min(bl, static_cast<int>(l));
+      }
+    }
+  }
+  return levels;
+}
+} // namespace
 
 int vtkWindAnimator::RequestInformation(vtkInformation*,
   vtkInformationVector**,
@@ -107,6 +169,7 @@ int vtkWindAnimator::RequestData(vtkInformation*,
   {
     time = outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_TIME_STEP());
   }
+  this->LastPosedBones = 0;
   auto* forest = vtkPartitionedDataSetCollection::GetData(inputVector[0], 0);
   auto* forestOutput = vtkPartitionedDataSetCollection::GetData(outputVector, 0);
   if (forest && forestOutput)
@@ -157,7 +220,7 @@ int vtkWindAnimator::RequestData(vtkInformation*,
   {
     return 0;
   }
-  if (!this->PoseTree(input, output, time))
+  if (!this->PoseTree(input, output, time, true))
   {
     return 0;
   }
@@ -166,17 +229,31 @@ int vtkWindAnimator::RequestData(vtkInformation*,
   return 1;
 }
 
-int vtkWindAnimator::PoseTree(vtkPolyData* input, vtkPolyData* output, double time)
+int vtkWindAnimator::PoseTree(vtkPolyData* input, vtkPolyData* output, double time, bool reuse)
 {
-  treeremodel::BoneTable bones;
+  PoseCache& cache = *this->Cache;
+  treeremodel::BoneTable ownBones;
   std::string error;
-  // The bone table decides the poses of every frame downstream: checked whole, cycles too.
-  if (!treeremodel::ValidateRemodelledTree(input, treeremodel::TreeBoneHierarchy, error) ||
-    !treeremodel::BoneTableFromFieldData(input->GetFieldData(), bones, error))
+  const bool cached = reuse && cache.Input == input && cache.InputTime == input->GetMTime();
+  treeremodel::BoneTable& bones = reuse ? cache.Bones : ownBones;
+  if (!cached)
   {
-    vtkErrorMacro(<< "Invalid input: " << error << ".");
-    output->Initialize();
-    return 0;
+    cache.Input = nullptr;
+    // The bone table decides the poses of every frame downstream: checked whole, cycles too.
+    if (!treeremodel::ValidateRemodelledTree(input, treeremodel::TreeBoneHierarchy, error) ||
+      !treeremodel::BoneTableFromFieldData(input->GetFieldData(), bones, error))
+    {
+      vtkErrorMacro(<< "Invalid input: " << error << ".");
+      output->Initialize();
+      return 0;
+    }
+  }
+  if (reuse && !cached)
+  {
+    cache.Input = input;
+    cache.InputTime = input->GetMTime();
+    cache.PoseLevels = BonePoseLevels(input, bones);
+    cache.MaskLevel = -2;
   }
 
   treeremodel::WindParameters wind;
@@ -214,12 +291,40 @@ int vtkWindAnimator::PoseTree(vtkPolyData* input, vtkPolyData* output, double ti
     time -= delay;
     wind.Direction = local;
   }
-  const std::vector<treeremodel::BonePose> poses = treeremodel::WindPoses(bones, wind, time);
+  std::vector<char> localMask;
+  std::vector<char>& mask = reuse ? cache.Mask : localMask;
+  if (!reuse || cache.MaskLevel != this->MaximumPosedLevel)
+  {
+    mask = treeremodel::BonesToPose(
+      bones, this->MaximumPosedLevel, reuse ? cache.PoseLevels : BonePoseLevels(input, bones));
+    cache.MaskLevel = reuse ? this->MaximumPosedLevel : -2;
+  }
+  std::vector<treeremodel::BonePose> localPoses;
+  std::vector<treeremodel::BonePose>& poses = reuse ? cache.Poses : localPoses;
+  treeremodel::WindPoses(bones, wind, time, mask, poses);
+  this->LastPosedBones += static_cast<vtkIdType>(std::count(mask.begin(), mask.end(), 1));
 
   output->ShallowCopy(input);
-  vtkFloatArray* array = treeremodel::NewBonePoseArray(poses);
+  vtkSmartPointer<vtkFloatArray> array = reuse ? cache.Array : nullptr;
+  // Written in place only where nothing but the cache and this output holds it: whoever
+  // kept the last pose (a leaf layer, a caller) keeps it unchanged.
+  if (array && array->GetReferenceCount() <= 3 && !poses.empty() &&
+    array->GetNumberOfTuples() == static_cast<vtkIdType>(poses.size()) &&
+    array->GetNumberOfComponents() == 12)
+  {
+    // 84,000 bones are 4 MB a frame: written in place, no new pages
+    std::copy_n(poses.front().data(), 12 * poses.size(), array->GetPointer(0));
+    array->Modified();
+  }
+  else
+  {
+    array = vtk::TakeSmartPointer(treeremodel::NewBonePoseArray(poses));
+    if (reuse)
+    {
+      cache.Array = array;
+    }
+  }
   output->GetFieldData()->AddArray(array); // replaces an upstream BonePose
-  array->Delete();
   return 1;
 }
 
@@ -238,4 +343,5 @@ void vtkWindAnimator::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Time: " << this->Time << "\n";
   os << indent << "TimeRange: " << this->TimeRange[0] << " " << this->TimeRange[1] << "\n";
   os << indent << "NumberOfTimeSteps: " << this->NumberOfTimeSteps << "\n";
+  os << indent << "MaximumPosedLevel: " << this->MaximumPosedLevel << "\n";
 }

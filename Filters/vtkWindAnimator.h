@@ -31,6 +31,18 @@
  * wind direction) / GustFrontSpeed, so one gust front crosses the stand and trees that stand alike
  * move alike.
  *
+ * Level of detail: with MaximumPosedLevel L >= 0, only the bones that drawing the levels
+ * <= L needs are posed (bones of those levels, bones that faces of those levels are
+ * weighted to, and their ancestors), exactly as without the limit; every other bone gets
+ * the rest pose. vtkTreeTessellationMapper::GetDeepestDrawnLevel tells, before a frame,
+ * which level the mapper can draw at most: a far tree whose twigs are culled costs only
+ * the poses of its trunk and limbs.
+ *
+ * The single tree's `BonePose` array is reused between executions when its size fits and
+ * nothing but the output holds it (its values change in place and it is marked modified);
+ * an array that another object keeps a reference to is left as it is. The checked bone
+ * table is kept while the input is unchanged.
+ *
  * @sa vtkSkinDeformer vtkTreeTessellationMapper vtkTreeRefinement
  */
 #ifndef vtkWindAnimator_h
@@ -38,6 +50,8 @@
 
 #include "TreeRemodelFiltersModule.h" // for export macro
 #include "vtkPolyDataAlgorithm.h"
+
+#include <memory> // for std::unique_ptr
 
 class TREEREMODELFILTERS_EXPORT vtkWindAnimator : public vtkPolyDataAlgorithm
 {
@@ -129,12 +143,25 @@ public:
   vtkGetMacro(NumberOfTimeSteps, int);
   ///@}
 
+  ///@{
+  /**
+   * Deepest branch level whose bones are posed (see Level of detail above); bones that
+   * only deeper levels need keep the rest pose, for a renderer that will not draw them.
+   * -1 (the default): every bone.
+   */
+  vtkSetClampMacro(MaximumPosedLevel, int, -1, VTK_INT_MAX);
+  vtkGetMacro(MaximumPosedLevel, int);
+  ///@}
+
+  /// Bones the last execution posed (the rest were left at the rest pose).
+  vtkIdType GetLastPosedBones() const { return this->LastPosedBones; }
+
   /// The time the last output was posed at.
   double GetLastTime() const { return this->LastTime; }
 
 protected:
   vtkWindAnimator();
-  ~vtkWindAnimator() override = default;
+  ~vtkWindAnimator() override;
 
   int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
@@ -144,7 +171,8 @@ protected:
   int FillInputPortInformation(int port, vtkInformation* info) override;
   int FillOutputPortInformation(int port, vtkInformation* info) override;
   /// Poses one tree at `time` (forest coordinates) into `output`; 0 with an error if it cannot.
-  int PoseTree(vtkPolyData* input, vtkPolyData* output, double time);
+  /// `reuse`: write into the array of the last execution where it fits (one tree only).
+  int PoseTree(vtkPolyData* input, vtkPolyData* output, double time, bool reuse = false);
 
   double WindStrength = 1.0;
   double WindDirection[3] = { 1.0, 0.0, 0.0 };
@@ -157,12 +185,16 @@ protected:
   double Time = 0.0;
   double TimeRange[2] = { 0.0, 10.0 };
   int NumberOfTimeSteps = 241;
+  int MaximumPosedLevel = -1;
 
 private:
   vtkWindAnimator(const vtkWindAnimator&) = delete;
   void operator=(const vtkWindAnimator&) = delete;
 
   double LastTime = 0.0;
+  vtkIdType LastPosedBones = 0;
+  struct PoseCache;
+  std::unique_ptr<PoseCache> Cache;
 };
 
 #endif

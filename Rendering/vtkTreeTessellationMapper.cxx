@@ -741,6 +741,121 @@ std::vector<char> vtkTreeTessellationMapper::CulledRuns(vtkRenderer* ren, vtkAct
   return culled;
 }
 
+int vtkTreeTessellationMapper::GetDeepestDrawnLevel(vtkRenderer* ren, vtkActor* act)
+{
+  vtkPolyData* input = this->GetInput();
+  if (!ren || !act || !ren->GetActiveCamera() || !input || !this->Tessellation ||
+    !this->LastDrawTessellated || !this->TreeDataValid || input != this->TreeDataInput ||
+    !(this->TreeDataTime > this->TreeDataMTime(input)))
+  {
+    return -1;
+  }
+  const int numLevels = this->Tables->NumberOfLevels;
+  if (this->BoneSpheresTime != this->TreeDataTime.GetMTime())
+  {
+    // Leaves are culled with their bone's level at their attach point, which lies on the
+    // bone: spheres around runs of a branch's bones (at most 16) cover them.
+    this->BoneSpheres.clear();
+    vtkDataArray* start = FieldArray(input, treeremodel::arrays::BoneStart);
+    vtkDataArray* end = FieldArray(input, treeremodel::arrays::BoneEnd);
+    vtkDataArray* level = FieldArray(input, treeremodel::arrays::BoneLevel);
+    vtkDataArray* branch = FieldArray(input, treeremodel::arrays::BoneBranch);
+    const vtkIdType n = start && end && level
+      ? std::min(
+          { start->GetNumberOfTuples(), end->GetNumberOfTuples(), level->GetNumberOfTuples() })
+      : 0;
+    double box[6] = { 0, 0, 0, 0, 0, 0 };
+    int runLevel = -1, runLength = 0;
+    double runBranch = 0.0;
+    auto flush = [&]()
+    {
+      if (runLength > 0)
+      {
+        double r2 = 0.0;
+        this->BoneSpheres.push_back(runLevel);
+        for (int i = 0; i < 3; ++i)
+        {
+          this->BoneSpheres.push_back(0.5 * (box[2 * i] + box[2 * i + 1]));
+          r2 += 0.25 * (box[2 * i + 1] - box[2 * i]) * (box[2 * i + 1] - box[2 * i]);
+        }
+        this->BoneSpheres.push_back(std::sqrt(r2));
+      }
+      runLength = 0;
+    };
+    for (vtkIdType b = 0; b < n; ++b)
+    {
+      const int l =
+        std::min(std::max(static_cast<int>(level->GetComponent(b, 0)), 0), numLevels - 1);
+      const double br =
+        branch && b < branch->GetNumberOfTuples() ? branch->GetComponent(b, 0) : 0.0;
+      if (runLength == 32 || l != runLevel || br != runBranch)
+      {
+        flush();
+      }
+      runLevel = l;
+      runBranch = br;
+      for (vtkDataArray* ends : { start, end })
+      {
+        double p[3];
+        ends->GetTuple(b, p);
+        for (int i = 0; i < 3; ++i)
+        {
+          box[2 * i] = runLength ? std::min(box[2 * i], p[i]) : p[i];
+          box[2 * i + 1] = runLength ? std::max(box[2 * i + 1], p[i]) : p[i];
+        }
+        ++runLength;
+      }
+    }
+    flush();
+    this->BoneSpheresTime = this->TreeDataTime.GetMTime();
+  }
+  vtkNew<vtkMatrix4x4> modelView;
+  vtkMatrix4x4::Multiply4x4(
+    ren->GetActiveCamera()->GetModelViewTransformMatrix(), act->GetMatrix(), modelView);
+  double scale = 0.0; // largest stretch of the model-to-eye matrix, as CulledRuns
+  for (int j = 0; j < 3; ++j)
+  {
+    double column = 0.0;
+    for (int i = 0; i < 3; ++i)
+    {
+      column += modelView->GetElement(i, j) * modelView->GetElement(i, j);
+    }
+    scale = std::max(scale, std::sqrt(column));
+  }
+  // within the cull distance of `level`, seen as a sphere; the margin is CulledRuns'
+  auto reaches = [&](int level, const double centre[3], double radius)
+  {
+    const double cull = this->GetLevelCullDistance(level);
+    if (cull <= 0.0)
+    {
+      return true;
+    }
+    const double c[4] = { centre[0], centre[1], centre[2], 1.0 };
+    double e[4];
+    modelView->MultiplyPoint(c, e);
+    const double nearest = std::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]) - scale * radius;
+    return !(nearest > cull * (1.0 + 1e-4));
+  };
+  int deepest = 0;
+  for (const treeremodel::PatchRun& run : this->Tables->Runs)
+  {
+    if (run.Level > deepest && reaches(run.Level, run.Centre, run.Radius))
+    {
+      deepest = run.Level;
+    }
+  }
+  for (std::size_t i = 0; i + 5 <= this->BoneSpheres.size(); i += 5)
+  {
+    const double* sphere = &this->BoneSpheres[i];
+    const int l = static_cast<int>(sphere[0]);
+    if (l > deepest && reaches(l, sphere + 1, sphere[4]))
+    {
+      deepest = l;
+    }
+  }
+  return deepest;
+}
+
 void vtkTreeTessellationMapper::DrawPatchBatch(std::size_t first, std::size_t count, int numVerts)
 {
   glDrawRangeElements(GL_PATCHES,

@@ -168,6 +168,19 @@ public:
   /// that the control stage would all have culled, so the primitive count is the same.
   vtkIdType GetLastSkippedPatches() const { return this->LastSkippedPatches; }
 
+  /**
+   * The deepest branch level that a face (or a leaf, whose twig's level decides) can be
+   * drawn at when `ren`'s active camera draws `act` next: a level with a cull distance
+   * is counted where the nearest point of any of its patch runs, or of a branch's
+   * rest-pose bones of that level, is within that distance (with the draw's float margin), a level
+   * without one always. The levels of detail are chosen from the rest pose, so the wind's sway does
+   * not change the answer. Conservative: never shallower than what the GPU draws; for
+   * vtkWindAnimator::SetMaximumPosedLevel before the frame's update. -1 where it cannot
+   * tell (nothing drawn tessellated yet, the input changed since the last draw, the
+   * standard path): every level.
+   */
+  int GetDeepestDrawnLevel(vtkRenderer* ren, vtkActor* act);
+
   /// Whether the last draw went through the tessellation stages.
   bool GetLastDrawTessellated() const { return this->LastDrawTessellated; }
 
@@ -278,6 +291,9 @@ private:
   vtkPolyData* TreeDataInput = nullptr; // identity only, never dereferenced stale
   vtkTimeStamp TreeDataTime;
   vtkTimeStamp LevelDataTime;
+  // runs of rest-pose bones of one branch: level, centre, radius (GetDeepestDrawnLevel)
+  std::vector<double> BoneSpheres;
+  vtkMTimeType BoneSpheresTime = 0;
   vtkTimeStamp DisplacementTime;
   bool TreeDataValid = false;
   bool DisplacementIsBuiltIn = false;

@@ -441,7 +441,8 @@ set(rendering_tests
   TestTreeLeavesFar.cxx
   TestTreeLeavesWind.cxx
   TestTreeLeavesWindLater.cxx
-  TestTreeLeavesSharedPose.cxx)
+  TestTreeLeavesSharedPose.cxx
+  TestTreeAnimationPosedLevels.cxx)
 create_test_sourcelist(rendering_sources TreeRemodelRenderingTests.cxx ${rendering_tests})
 list(TRANSFORM rendering_tests PREPEND "Rendering/")
 add_executable(TreeRemodelRenderingTests TreeRemodelRenderingTests.cxx ${rendering_tests})
@@ -477,7 +478,7 @@ add_test(NAME Rendering.TestTreeTessellationScale
 # Counting tests: no image.
 foreach (test IN ITEMS TestTreeTessellationFallback TestTreeTessellationPrimitives
     TestTreeRefinementMatchesGPU TestTreeAnimationMatchesCPU TestTreeAnimationUploads
-    TestTreeLeafMapper TestTreeLeafLOD TestTreeLeavesSharedPose)
+    TestTreeLeafMapper TestTreeLeafLOD TestTreeLeavesSharedPose TestTreeAnimationPosedLevels)
   add_test(NAME Rendering.${test}
     COMMAND TreeRemodelRenderingTests ${test} -D "${TREEREMODEL_TEST_DATA}")
 endforeach ()

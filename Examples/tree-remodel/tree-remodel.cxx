@@ -1888,6 +1888,8 @@ int Animate(int argc, char* argv[])
   const auto start = std::chrono::steady_clock::now();
   for (int i = 0; i < frames; ++i)
   {
+    // Only the levels the mapper can draw from this camera are posed (all in the first frame).
+    animator->SetMaximumPosedLevel(mapper->GetDeepestDrawnLevel(scene.Renderer, scene.Actor));
     animator->UpdateTimeStep(i / fps);
     leafLayer.SetTime(i / fps, animator->GetOutput()); // the bark's poses
     scene.Renderer->ResetCameraClippingRange();        // posed twigs may leave the rest bounds

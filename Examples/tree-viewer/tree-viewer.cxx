@@ -285,6 +285,9 @@ struct Viewer
       vtkAlgorithm* last = this->Tessellation ? static_cast<vtkAlgorithm*>(tree->Animator)
                                               : static_cast<vtkAlgorithm*>(tree->Deformer);
       deformed.push_back(tree->Deformer->GetOutput()->GetMTime());
+      // Only the levels this frame's camera can draw are posed; the CPU deformer draws all.
+      tree->Animator->SetMaximumPosedLevel(
+        this->Tessellation ? tree->Mapper->GetDeepestDrawnLevel(this->Renderer, tree->Actor) : -1);
       last->UpdateTimeStep(time);
       if (this->LeafData && this->ShowLeaves)
       {

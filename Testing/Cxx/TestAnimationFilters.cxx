@@ -8,6 +8,7 @@
 #include "TreeRefinementMath.h"
 #include "TreeRefinementParameters.h"
 
+#include "vtkCellData.h"
 #include "vtkFieldData.h"
 #include "vtkFloatArray.h"
 #include "vtkImageData.h"
@@ -26,8 +27,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 using namespace treeremodel;
 
@@ -143,6 +146,111 @@ TEST(WindAnimator, RejectsInputWithoutBones)
   EXPECT_EQ(UpdateQuietly(wind, &errors), 0);
   EXPECT_NE(errors.find("BoneStart"), std::string::npos) << errors;
   EXPECT_EQ(wind->GetOutput()->GetNumberOfPoints(), 0);
+}
+
+// MaximumPosedLevel L: every bone that drawing the levels <= L needs (its own level, or a
+// face of those levels weighted to it) has exactly the full animator's pose; the rest keep
+// the rest pose, and going back to -1 poses every bone again.
+TEST(WindAnimator, MaximumPosedLevelPosesTheDrawnLevelsExactly)
+{
+  AnimatedPipeline full;
+  vtkNew<vtkWindAnimator> limited;
+  limited->SetInputConnection(full.Remodeler->GetOutputPort());
+  full.Wind->Update();
+  vtkPolyData* mesh = full.Remodeler->GetOutput();
+  vtkDataArray* boneLevel = mesh->GetFieldData()->GetArray("BoneLevel");
+  vtkDataArray* faceLevel = mesh->GetCellData()->GetArray("Level");
+  vtkDataArray* offset = mesh->GetCellData()->GetArray("FaceBoneOffset");
+  vtkDataArray* count = mesh->GetCellData()->GetArray("FaceBoneCount");
+  vtkDataArray* faceBones = mesh->GetFieldData()->GetArray("FaceBones");
+  ASSERT_TRUE(boneLevel && faceLevel && offset && count && faceBones);
+  const vtkIdType bones = boneLevel->GetNumberOfTuples();
+  int deepest = 0;
+  for (vtkIdType b = 0; b < bones; ++b)
+  {
+    deepest = std::max(deepest, static_cast<int>(boneLevel->GetComponent(b, 0)));
+  }
+  ASSERT_GE(deepest, 2) << "the sample tree has trunk, branches and twigs";
+  for (const double strength : { 0.5, 1.0, 3.0 })
+  {
+    full.Wind->SetWindStrength(strength);
+    limited->SetWindStrength(strength);
+    for (int level = 0; level < deepest; ++level)
+    {
+      limited->SetMaximumPosedLevel(level);
+      // the faces of the levels <= L and the bones they need
+      std::vector<char> needed(static_cast<std::size_t>(bones), 0);
+      for (vtkIdType b = 0; b < bones; ++b)
+      {
+        needed[static_cast<std::size_t>(b)] = boneLevel->GetComponent(b, 0) <= level;
+      }
+      for (vtkIdType c = 0; c < mesh->GetNumberOfCells(); ++c)
+      {
+        if (faceLevel->GetComponent(c, 0) <= level)
+        {
+          const auto first = static_cast<vtkIdType>(offset->GetComponent(c, 0));
+          for (vtkIdType i = 0; i < count->GetComponent(c, 0); ++i)
+          {
+            needed[static_cast<std::size_t>(faceBones->GetComponent(first + i, 0))] = 1;
+          }
+        }
+      }
+      for (const double time : { 0.3, 1.7, 4.2 })
+      {
+        ASSERT_EQ(full.Wind->UpdateTimeStep(time), 1);
+        ASSERT_EQ(limited->UpdateTimeStep(time), 1);
+        vtkDataArray* all = Poses(full.Wind->GetOutput());
+        vtkDataArray* some = Poses(limited->GetOutput());
+        ASSERT_EQ(some->GetNumberOfTuples(), bones);
+        EXPECT_LT(limited->GetLastPosedBones(), bones) << "level " << level;
+        vtkIdType rest = 0;
+        for (vtkIdType b = 0; b < bones; ++b)
+        {
+          bool same = true, identity = true;
+          for (int c = 0; c < 12; ++c)
+          {
+            same = same && some->GetComponent(b, c) == all->GetComponent(b, c);
+            identity =
+              identity && some->GetComponent(b, c) == ((c == 0 || c == 5 || c == 10) ? 1.0 : 0.0);
+          }
+          if (needed[static_cast<std::size_t>(b)])
+          {
+            ASSERT_TRUE(same) << "bone " << b << " of level " << boneLevel->GetComponent(b, 0)
+                              << ", posed levels <= " << level << ", t = " << time << ", strength "
+                              << strength;
+          }
+          else
+          {
+            ASSERT_TRUE(identity) << "bone " << b << " not drawn keeps the rest pose";
+            ++rest;
+          }
+        }
+        EXPECT_GT(rest, 0);
+      }
+    }
+  }
+  // Every level again, at the same time: the limit's change alone re-executes.
+  limited->SetMaximumPosedLevel(-1);
+  ASSERT_EQ(limited->UpdateTimeStep(4.2), 1);
+  EXPECT_EQ(limited->GetLastPosedBones(), bones);
+  EXPECT_EQ(MaxDifference(Poses(limited->GetOutput()), Poses(full.Wind->GetOutput())), 0.0);
+}
+
+// The pose array is reused between frames (no new 12-float array per bone each frame), and
+// marked modified so that the mapper uploads it again.
+TEST(WindAnimator, ReusesItsPoseArrayAndMarksItModified)
+{
+  AnimatedPipeline p;
+  ASSERT_EQ(p.Wind->UpdateTimeStep(1.0), 1);
+  vtkDataArray* first = Poses(p.Wind->GetOutput());
+  const vtkMTimeType firstTime = first->GetMTime();
+  vtkNew<vtkFloatArray> copy;
+  copy->DeepCopy(first);
+  ASSERT_EQ(p.Wind->UpdateTimeStep(2.0), 1);
+  vtkDataArray* second = Poses(p.Wind->GetOutput());
+  EXPECT_EQ(second, first);
+  EXPECT_GT(second->GetMTime(), firstTime);
+  EXPECT_GT(MaxDifference(copy, second), 1e-3) << "the values are the new time's";
 }
 
 TEST(SkinDeformer, StrongWindKeepsTheBaseMeshOneClosedSurface)
