@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "ObjParser.h"
+#include "ThreadCount.h"
 
 #include <fast_float/fast_float.h>
 
@@ -1020,8 +1021,7 @@ std::vector<ChunkResult> ParseChunks(const char* data,
   std::size_t size,
   const ObjParseOptions& options)
 {
-  std::size_t n = options.NumThreads > 0 ? static_cast<std::size_t>(options.NumThreads)
-                                         : std::max(1u, std::thread::hardware_concurrency());
+  std::size_t n = ResolveThreadCount(options.NumThreads);
   if (options.NumThreads <= 0)
   {
     // Threads are not worth it for small files.
@@ -1118,21 +1118,25 @@ std::string LineError(const std::string& name, Int64 line, const std::string& wh
   return name + ":" + std::to_string(line) + ": " + what;
 }
 
-bool Stitch(std::vector<ChunkResult>& chunks,
+/// Running totals of the chunks before chunk i: where its values go in the mesh.
+struct ChunkPrefix
+{
+  Int64 V = 0, T = 0, N = 0, Lines = 0, Faces = 0, Corners = 0;
+};
+
+/// Pass 1: sums each chunk's counts, failing at the first chunk with an error (an
+/// index it could not check alone, then its own parse error).
+bool CountChunks(const std::vector<ChunkResult>& chunks,
   const std::string& name,
-  ObjMesh& mesh,
+  std::vector<ChunkPrefix>& prefix,
   std::string& error)
 {
   const std::size_t n = chunks.size();
-  struct Prefix
-  {
-    Int64 V = 0, T = 0, N = 0, Lines = 0, Faces = 0, Corners = 0;
-  };
-  std::vector<Prefix> prefix(n + 1);
+  prefix.assign(n + 1, ChunkPrefix());
   for (std::size_t i = 0; i < n; ++i)
   {
     const ChunkResult& c = chunks[i];
-    const Prefix& p = prefix[i];
+    const ChunkPrefix& p = prefix[i];
     const Int64 have[3] = { p.V, p.T, p.N };
     for (const PendingCheck& check : c.Pending)
     {
@@ -1151,7 +1155,7 @@ bool Stitch(std::vector<ChunkResult>& chunks,
       error = LineError(name, p.Lines + c.ErrorLine + 1, c.ErrorWhat);
       return false;
     }
-    Prefix& q = prefix[i + 1];
+    ChunkPrefix& q = prefix[i + 1];
     q.V = p.V + static_cast<Int64>(c.Positions.size() / 3);
     q.T = p.T + c.NumTexCoords;
     q.N = p.N + c.NumNormals;
@@ -1159,14 +1163,29 @@ bool Stitch(std::vector<ChunkResult>& chunks,
     q.Faces = p.Faces + static_cast<Int64>(c.FaceEnds.size() - (c.First ? 1 : 0));
     q.Corners = p.Corners + static_cast<Int64>(c.Corners.size());
   }
-  const Prefix& total = prefix[n];
+  const ChunkPrefix& total = prefix[n];
   if (total.V > MaxIndex)
   {
     error = name + ": too many vertices (" + std::to_string(total.V) + ")";
     return false;
   }
+  return true;
+}
 
-  // Group names: `g` wins; `o` names groups only in files without any `g`.
+/// Each chunk's group states as mesh group indices, and the group and
+/// smoothing group in force where each chunk starts.
+struct ResolvedGroups
+{
+  std::vector<std::vector<Int32>> StateGroup;
+  std::vector<Int32> StartGroup, StartSmooth;
+};
+
+/// Pass 2: interns the group names in file order into mesh.GroupNames and
+/// resolves the states each chunk left unset from the chunks before it.
+/// `g` wins; `o` names groups only in files without any `g`.
+ResolvedGroups ResolveGroups(std::vector<ChunkResult>& chunks, ObjMesh& mesh)
+{
+  const std::size_t n = chunks.size();
   bool hasG = false;
   for (const ChunkResult& c : chunks)
   {
@@ -1196,16 +1215,18 @@ bool Stitch(std::vector<ChunkResult>& chunks,
     }
     return slot.Index;
   };
-  std::vector<std::vector<Int32>> stateGroup(n);
-  std::vector<Int32> startGroup(n), startSmooth(n);
+  ResolvedGroups groups;
+  groups.StateGroup.resize(n);
+  groups.StartGroup.resize(n);
+  groups.StartSmooth.resize(n);
   Int32 carriedG = 0, carriedO = 0, carriedSmooth = 0; // resolved: group index / smoothing
   for (std::size_t i = 0; i < n; ++i)
   {
     ChunkResult& c = chunks[i];
-    startGroup[i] = hasG ? carriedG : carriedO;
-    startSmooth[i] = carriedSmooth;
+    groups.StartGroup[i] = hasG ? carriedG : carriedO;
+    groups.StartSmooth[i] = carriedSmooth;
     Int32 g = carriedG, o = carriedO;
-    stateGroup[i].resize(c.States.size());
+    groups.StateGroup[i].resize(c.States.size());
     for (std::size_t s = 0; s < c.States.size(); ++s)
     {
       const GroupState& st = c.States[s];
@@ -1219,7 +1240,7 @@ bool Stitch(std::vector<ChunkResult>& chunks,
       };
       const Int32 sg = hasG ? resolve(st.G, carriedG) : carriedG;
       const Int32 so = hasG ? carriedO : resolve(st.O, carriedO);
-      stateGroup[i][s] = hasG ? sg : so;
+      groups.StateGroup[i][s] = hasG ? sg : so;
       g = sg;
       o = so;
     }
@@ -1231,50 +1252,65 @@ bool Stitch(std::vector<ChunkResult>& chunks,
     }
     std::vector<std::string>().swap(c.Names);
   }
+  return groups;
+}
 
-  // The first chunk's arrays are moved in (its values are already final or
-  // are fixed in place) and grown without filling (every value is written
-  // below); the others are appended array by array.
-  mesh.NumTexCoords = static_cast<std::size_t>(total.T);
-  mesh.NumNormals = static_cast<std::size_t>(total.N);
-  // Every chunk's values are split over all threads (not one chunk per
-  // thread): chunk 0 is in place already, and the first touch of the grown
-  // arrays costs more than the copy itself.
-  auto eachPart = [n](auto count, auto fn)
-  {
-    ParallelFor(n,
-      [&](std::size_t t)
-      {
-        for (std::size_t i = 0; i < n; ++i)
-        {
-          const std::size_t m = count(i);
-          fn(i, m * t / n, m * (t + 1) / n);
-        }
-      });
-  };
-  // Each array of the chunks is freed once copied: the peak stays near one
-  // copy of the data plus its largest array.
-  auto freeEach = [&chunks](auto release)
-  {
-    for (ChunkResult& c : chunks)
+// Pass 3 moves the first chunk's arrays into the mesh (its values are already
+// final or are fixed in place), grows them without filling (every value is
+// written) and appends the other chunks array by array. Each array of the
+// chunks is freed once copied: the peak stays near one copy of the data plus
+// its largest array.
+
+/// Runs fn(i, begin, end) over every chunk i's count(i) values, each chunk's
+/// values split over all threads (not one chunk per thread): chunk 0 is in
+/// place already, and the first touch of the grown arrays costs more than the
+/// copy itself.
+template<typename Count, typename Fn>
+void EachPart(std::size_t n, Count count, Fn fn)
+{
+  ParallelFor(n,
+    [&](std::size_t t)
     {
-      release(c);
-    }
-  };
+      for (std::size_t i = 0; i < n; ++i)
+      {
+        const std::size_t m = count(i);
+        fn(i, m * t / n, m * (t + 1) / n);
+      }
+    });
+}
+
+void AppendPositions(std::vector<ChunkResult>& chunks,
+  const std::vector<ChunkPrefix>& prefix,
+  ObjMesh& mesh)
+{
   mesh.Positions = std::move(chunks[0].Positions);
-  mesh.Positions.resize_uninitialized(static_cast<std::size_t>(total.V) * 3);
-  eachPart([&](std::size_t i) { return i > 0 ? chunks[i].Positions.size() : 0; },
+  mesh.Positions.resize_uninitialized(static_cast<std::size_t>(prefix.back().V) * 3);
+  EachPart(
+    chunks.size(),
+    [&](std::size_t i) { return i > 0 ? chunks[i].Positions.size() : 0; },
     [&](std::size_t i, std::size_t b, std::size_t e)
     {
       std::copy(chunks[i].Positions.begin() + b,
         chunks[i].Positions.begin() + e,
         mesh.Positions.begin() + prefix[i].V * 3 + b);
     });
-  freeEach([](ChunkResult& c) { LargeVector<float>().swap(c.Positions); });
-  // Chunk 0's relative corners need no shift (no vertices before it).
+  for (ChunkResult& c : chunks)
+  {
+    LargeVector<float>().swap(c.Positions);
+  }
+}
+
+/// Shifts the corners stored chunk-relative (RelBits) by the vertices before the
+/// chunk. Chunk 0's need no shift (no vertices before it).
+void AppendCorners(std::vector<ChunkResult>& chunks,
+  const std::vector<ChunkPrefix>& prefix,
+  ObjMesh& mesh)
+{
   mesh.FaceVertices = std::move(chunks[0].Corners);
-  mesh.FaceVertices.resize_uninitialized(static_cast<std::size_t>(total.Corners));
-  eachPart([&](std::size_t i) { return i > 0 ? chunks[i].Corners.size() : 0; },
+  mesh.FaceVertices.resize_uninitialized(static_cast<std::size_t>(prefix.back().Corners));
+  EachPart(
+    chunks.size(),
+    [&](std::size_t i) { return i > 0 ? chunks[i].Corners.size() : 0; },
     [&](std::size_t i, std::size_t b, std::size_t e)
     {
       const ChunkResult& c = chunks[i];
@@ -1286,16 +1322,23 @@ bool Stitch(std::vector<ChunkResult>& chunks,
         out[k] = c.Corners[k] + (rel ? add : 0);
       }
     });
-  freeEach(
-    [](ChunkResult& c)
-    {
-      LargeVector<Int32>().swap(c.Corners);
-      std::vector<std::uint64_t>().swap(c.RelBits);
-    });
-  // Chunk 0's FaceEnds already start with 0 and need no shift.
+  for (ChunkResult& c : chunks)
+  {
+    LargeVector<Int32>().swap(c.Corners);
+    std::vector<std::uint64_t>().swap(c.RelBits);
+  }
+}
+
+/// Chunk 0's FaceEnds already start with 0 and need no shift.
+void AppendFaceOffsets(std::vector<ChunkResult>& chunks,
+  const std::vector<ChunkPrefix>& prefix,
+  ObjMesh& mesh)
+{
   mesh.FaceOffsets = std::move(chunks[0].FaceEnds);
-  mesh.FaceOffsets.resize_uninitialized(static_cast<std::size_t>(total.Faces) + 1);
-  eachPart([&](std::size_t i) { return i > 0 ? chunks[i].FaceEnds.size() : 0; },
+  mesh.FaceOffsets.resize_uninitialized(static_cast<std::size_t>(prefix.back().Faces) + 1);
+  EachPart(
+    chunks.size(),
+    [&](std::size_t i) { return i > 0 ? chunks[i].FaceEnds.size() : 0; },
     [&](std::size_t i, std::size_t b, std::size_t e)
     {
       Int64* out = mesh.FaceOffsets.data() + prefix[i].Faces + 1;
@@ -1304,13 +1347,28 @@ bool Stitch(std::vector<ChunkResult>& chunks,
         out[k] = chunks[i].FaceEnds[k] + prefix[i].Corners;
       }
     });
-  freeEach([](ChunkResult& c) { LargeVector<Int64>().swap(c.FaceEnds); });
+  for (ChunkResult& c : chunks)
+  {
+    LargeVector<Int64>().swap(c.FaceEnds);
+  }
+}
+
+/// Replaces each face's chunk-local group state and smoothing by the resolved
+/// mesh values.
+void AppendFaceGroups(std::vector<ChunkResult>& chunks,
+  const std::vector<ChunkPrefix>& prefix,
+  const ResolvedGroups& groups,
+  ObjMesh& mesh)
+{
+  const std::size_t totalFaces = static_cast<std::size_t>(prefix.back().Faces);
   const std::size_t firstFaces = chunks[0].FaceState.size();
   mesh.FaceGroup = std::move(chunks[0].FaceState);
-  mesh.FaceGroup.resize_uninitialized(static_cast<std::size_t>(total.Faces));
+  mesh.FaceGroup.resize_uninitialized(totalFaces);
   mesh.FaceSmoothing = std::move(chunks[0].FaceSmooth);
-  mesh.FaceSmoothing.resize_uninitialized(static_cast<std::size_t>(total.Faces));
-  eachPart([&](std::size_t i) { return i == 0 ? firstFaces : chunks[i].FaceState.size(); },
+  mesh.FaceSmoothing.resize_uninitialized(totalFaces);
+  EachPart(
+    chunks.size(),
+    [&](std::size_t i) { return i == 0 ? firstFaces : chunks[i].FaceState.size(); },
     [&](std::size_t i, std::size_t b, std::size_t e)
     {
       const ChunkResult& c = chunks[i];
@@ -1322,21 +1380,30 @@ bool Stitch(std::vector<ChunkResult>& chunks,
       for (std::size_t k = b; k < e; ++k)
       {
         const Int32 st = state[k];
-        group[k] = st == Unset ? startGroup[i] : stateGroup[i][static_cast<std::size_t>(st)];
+        group[k] =
+          st == Unset ? groups.StartGroup[i] : groups.StateGroup[i][static_cast<std::size_t>(st)];
         const Int32 sm = smoothIn[k];
-        smooth[k] = sm == Unset ? startSmooth[i] : sm;
+        smooth[k] = sm == Unset ? groups.StartSmooth[i] : sm;
       }
     });
-  freeEach(
-    [](ChunkResult& c)
-    {
-      LargeVector<Int32>().swap(c.FaceState);
-      LargeVector<Int32>().swap(c.FaceSmooth);
-    });
+  for (ChunkResult& c : chunks)
+  {
+    LargeVector<Int32>().swap(c.FaceState);
+    LargeVector<Int32>().swap(c.FaceSmooth);
+  }
+}
+
+/// Chunk-local 0-based face lines become the file's 1-based lines.
+void AppendFaceLines(std::vector<ChunkResult>& chunks,
+  const std::vector<ChunkPrefix>& prefix,
+  ObjMesh& mesh)
+{
   const std::size_t firstLines = chunks[0].FaceLine.size();
   mesh.FaceLine = std::move(chunks[0].FaceLine);
-  mesh.FaceLine.resize_uninitialized(static_cast<std::size_t>(total.Faces));
-  eachPart([&](std::size_t i) { return i == 0 ? firstLines : chunks[i].FaceLine.size(); },
+  mesh.FaceLine.resize_uninitialized(static_cast<std::size_t>(prefix.back().Faces));
+  EachPart(
+    chunks.size(),
+    [&](std::size_t i) { return i == 0 ? firstLines : chunks[i].FaceLine.size(); },
     [&](std::size_t i, std::size_t b, std::size_t e)
     {
       Int64* out = mesh.FaceLine.data() + prefix[i].Faces;
@@ -1346,7 +1413,31 @@ bool Stitch(std::vector<ChunkResult>& chunks,
         out[k] = in[k] + prefix[i].Lines + 1;
       }
     });
-  freeEach([](ChunkResult& c) { LargeVector<Int64>().swap(c.FaceLine); });
+  for (ChunkResult& c : chunks)
+  {
+    LargeVector<Int64>().swap(c.FaceLine);
+  }
+}
+
+/// Joins the chunks parsed in parallel into one mesh, in file order.
+bool Stitch(std::vector<ChunkResult>& chunks,
+  const std::string& name,
+  ObjMesh& mesh,
+  std::string& error)
+{
+  std::vector<ChunkPrefix> prefix;
+  if (!CountChunks(chunks, name, prefix, error))
+  {
+    return false;
+  }
+  const ResolvedGroups groups = ResolveGroups(chunks, mesh);
+  mesh.NumTexCoords = static_cast<std::size_t>(prefix.back().T);
+  mesh.NumNormals = static_cast<std::size_t>(prefix.back().N);
+  AppendPositions(chunks, prefix, mesh);
+  AppendCorners(chunks, prefix, mesh);
+  AppendFaceOffsets(chunks, prefix, mesh);
+  AppendFaceGroups(chunks, prefix, groups, mesh);
+  AppendFaceLines(chunks, prefix, mesh);
   mesh.NumSkippedStatements = 0;
   for (const ChunkResult& c : chunks)
   {

@@ -131,6 +131,119 @@ double ArcLength(const std::vector<glm::dvec3>& joints)
   return length;
 }
 
+/// Where a child branch leaves its parent's chain.
+struct ParentAttachment
+{
+  glm::dvec3 Position{ 0.0 };
+  double ParentRadius = 0.0;
+  glm::dvec3 ParentAxis{ 0.0 };
+};
+
+/// The points branch bi's cylinders run through: a stem's joints, or a child's start on its
+/// parent's cylinder followed by its joints. Links a child into its parent's chain (parents
+/// come first).
+std::vector<ChainPoint> ChainPoints(const GeneratedTree& tree,
+  std::size_t bi,
+  std::vector<BranchChain>& chains,
+  ParentAttachment& start)
+{
+  const GroundTruthBranch& b = tree.Branches[bi];
+  BranchChain& chain = chains[bi];
+  std::vector<double> arc(1, 0.0);
+  for (std::size_t i = 1; i < b.Joints.size(); ++i)
+  {
+    arc.push_back(arc.back() + glm::distance(b.Joints[i], b.Joints[i - 1]));
+  }
+
+  std::vector<ChainPoint> points;
+  if (b.Parent < 0)
+  {
+    for (std::size_t i = 0; i < b.Joints.size(); ++i)
+    {
+      points.push_back({ b.Joints[i], arc[i], i, true });
+    }
+    return points;
+  }
+  BranchChain& parentChain = chains[static_cast<std::size_t>(b.Parent)];
+  const GroundTruthBranch& parent = tree.Branches[static_cast<std::size_t>(b.Parent)];
+  chain.ParentCylinder = CylinderAtArc(parentChain, b.AttachParameter * ArcLength(parent.Joints));
+  parentChain.Children.push_back(static_cast<int>(bi));
+  ChainCylinder& pc = parentChain.Cylinders[static_cast<std::size_t>(chain.ParentCylinder)];
+  const double u = ClosestParameter(b.AttachPoint, pc.Start, pc.End);
+  pc.ChildStarts.push_back(u);
+  // off the joints the AttachPoint is only near the written axis: start on the axis
+  start.Position = pc.OnJoints ? b.AttachPoint : pc.Start + u * (pc.End - pc.Start);
+  start.ParentRadius = pc.Radius;
+  start.ParentAxis = glm::normalize(pc.End - pc.Start);
+
+  points.push_back({ start.Position, 0.0, 0, false });
+  if (b.Joints.size() == 1)
+  {
+    points.push_back({ b.Joints[0], 0.0, 0, true });
+  }
+  for (std::size_t i = 1; i < b.Joints.size(); ++i)
+  {
+    points.push_back({ b.Joints[i], arc[i], i, true });
+  }
+  return points;
+}
+
+/// Moves a child's first point off its parent's axis, towards the child, so it leaves its
+/// parent's surface the way a scanned one would.
+void OffsetChildStart(std::vector<ChainPoint>& points, const ParentAttachment& start, double factor)
+{
+  std::size_t next = 1;
+  while (next + 1 < points.size() && glm::distance(points[next].Position, start.Position) <= 0.0)
+  {
+    ++next;
+  }
+  glm::dvec3 side = points[next].Position - start.Position;
+  side -= glm::dot(side, start.ParentAxis) * start.ParentAxis;
+  const double sideLength = glm::length(side);
+  side = sideLength > 1e-12 ? side / sideLength : AnyPerpendicular(start.ParentAxis);
+  points.front().Position = start.Position + factor * start.ParentRadius * side;
+}
+
+/// The stem's first cylinder continued below the scan, as an added cylinder.
+void AddStemBase(std::vector<ChainCylinder>& cylinders, double rootWidth)
+{
+  const ChainCylinder& first = cylinders.front();
+  const double below = 0.3 * rootWidth;
+  ChainCylinder base;
+  base.End = first.Start;
+  base.Start = first.Start - below * glm::normalize(first.End - first.Start);
+  base.Radius = first.Radius;
+  base.Added = true;
+  base.ArcStart = -below;
+  base.ArcEnd = 0.0;
+  cylinders.insert(cylinders.begin(), base);
+}
+
+/// Appends `cylinders` to the chain, splitting some inner ones in two (the second half an added
+/// cylinder). Draws for every cylinder, split or not.
+void AppendSplitCylinders(const std::vector<ChainCylinder>& cylinders,
+  const QSMGeneratorOptions& options,
+  Random& splitRng,
+  BranchChain& chain)
+{
+  for (std::size_t i = 0; i < cylinders.size(); ++i)
+  {
+    const bool inner = i > 0 && i + 1 < cylinders.size();
+    if (!splitRng.Chance(0.05) || !inner || !options.AddedCylinders || cylinders[i].Added)
+    {
+      chain.Cylinders.push_back(cylinders[i]);
+      continue;
+    }
+    ChainCylinder first = cylinders[i], second = cylinders[i];
+    first.End = second.Start = 0.5 * (cylinders[i].Start + cylinders[i].End);
+    first.ArcEnd = second.ArcStart = 0.5 * (cylinders[i].ArcStart + cylinders[i].ArcEnd);
+    first.OnJoints = second.OnJoints = false;
+    second.Added = true;
+    chain.Cylinders.push_back(first);
+    chain.Cylinders.push_back(second);
+  }
+}
+
 /// The chains of every branch, parents first, with child starts, splits and stem base.
 std::vector<BranchChain> BuildChains(const GeneratedTree& tree,
   const QSMGeneratorOptions& options,
@@ -148,49 +261,8 @@ std::vector<BranchChain> BuildChains(const GeneratedTree& tree,
   for (std::size_t bi = 0; bi < tree.Branches.size(); ++bi)
   {
     const GroundTruthBranch& b = tree.Branches[bi];
-    BranchChain& chain = chains[bi];
-    std::vector<double> arc(1, 0.0);
-    for (std::size_t i = 1; i < b.Joints.size(); ++i)
-    {
-      arc.push_back(arc.back() + glm::distance(b.Joints[i], b.Joints[i - 1]));
-    }
-
-    std::vector<ChainPoint> points;
-    glm::dvec3 childStart(0.0);
-    double parentRadius = 0.0;
-    glm::dvec3 parentAxis(0.0);
-    if (b.Parent < 0)
-    {
-      for (std::size_t i = 0; i < b.Joints.size(); ++i)
-      {
-        points.push_back({ b.Joints[i], arc[i], i, true });
-      }
-    }
-    else
-    {
-      BranchChain& parentChain = chains[static_cast<std::size_t>(b.Parent)];
-      const GroundTruthBranch& parent = tree.Branches[static_cast<std::size_t>(b.Parent)];
-      chain.ParentCylinder =
-        CylinderAtArc(parentChain, b.AttachParameter * ArcLength(parent.Joints));
-      parentChain.Children.push_back(static_cast<int>(bi));
-      ChainCylinder& pc = parentChain.Cylinders[static_cast<std::size_t>(chain.ParentCylinder)];
-      const double u = ClosestParameter(b.AttachPoint, pc.Start, pc.End);
-      pc.ChildStarts.push_back(u);
-      // off the joints the AttachPoint is only near the written axis: start on the axis
-      childStart = pc.OnJoints ? b.AttachPoint : pc.Start + u * (pc.End - pc.Start);
-      parentRadius = pc.Radius;
-      parentAxis = glm::normalize(pc.End - pc.Start);
-
-      points.push_back({ childStart, 0.0, 0, false });
-      if (b.Joints.size() == 1)
-      {
-        points.push_back({ b.Joints[0], 0.0, 0, true });
-      }
-      for (std::size_t i = 1; i < b.Joints.size(); ++i)
-      {
-        points.push_back({ b.Joints[i], arc[i], i, true });
-      }
-    }
+    ParentAttachment start;
+    std::vector<ChainPoint> points = ChainPoints(tree, bi, chains, start);
 
     // draw for every child whether asked or not: the options stay independent
     const bool offset = offsetRng.Chance(0.3);
@@ -199,17 +271,7 @@ std::vector<BranchChain> BuildChains(const GeneratedTree& tree,
     const double widerFactor = widerRng.Uniform(1.2, 1.5);
     if (b.Parent >= 0 && options.OffsetChildren && offset)
     {
-      // towards the child, so it leaves its parent's surface the way a scanned one would
-      std::size_t next = 1;
-      while (next + 1 < points.size() && glm::distance(points[next].Position, childStart) <= 0.0)
-      {
-        ++next;
-      }
-      glm::dvec3 side = points[next].Position - childStart;
-      side -= glm::dot(side, parentAxis) * parentAxis;
-      const double sideLength = glm::length(side);
-      side = sideLength > 1e-12 ? side / sideLength : AnyPerpendicular(parentAxis);
-      points.front().Position = childStart + offsetFactor * parentRadius * side;
+      OffsetChildStart(points, start, offsetFactor);
     }
 
     std::vector<ChainCylinder> cylinders = CylindersThrough(points, b.Widths, minRadius);
@@ -224,39 +286,13 @@ std::vector<BranchChain> BuildChains(const GeneratedTree& tree,
     }
     if (b.Parent >= 0 && options.WiderChildren && wider)
     {
-      cylinders.front().Radius = widerFactor * parentRadius;
+      cylinders.front().Radius = widerFactor * start.ParentRadius;
     }
-
     if (b.Parent < 0 && options.StemBaseBelowScan)
     {
-      const ChainCylinder& first = cylinders.front();
-      const double below = 0.3 * rootWidth;
-      ChainCylinder base;
-      base.End = first.Start;
-      base.Start = first.Start - below * glm::normalize(first.End - first.Start);
-      base.Radius = first.Radius;
-      base.Added = true;
-      base.ArcStart = -below;
-      base.ArcEnd = 0.0;
-      cylinders.insert(cylinders.begin(), base);
+      AddStemBase(cylinders, rootWidth);
     }
-
-    for (std::size_t i = 0; i < cylinders.size(); ++i)
-    {
-      const bool inner = i > 0 && i + 1 < cylinders.size();
-      if (!splitRng.Chance(0.05) || !inner || !options.AddedCylinders || cylinders[i].Added)
-      {
-        chain.Cylinders.push_back(cylinders[i]);
-        continue;
-      }
-      ChainCylinder first = cylinders[i], second = cylinders[i];
-      first.End = second.Start = 0.5 * (cylinders[i].Start + cylinders[i].End);
-      first.ArcEnd = second.ArcStart = 0.5 * (cylinders[i].ArcStart + cylinders[i].ArcEnd);
-      first.OnJoints = second.OnJoints = false;
-      second.Added = true;
-      chain.Cylinders.push_back(first);
-      chain.Cylinders.push_back(second);
-    }
+    AppendSplitCylinders(cylinders, options, splitRng, chains[bi]);
   }
   return chains;
 }
@@ -390,37 +426,53 @@ GeneratedQSM GenerateQSM(const TreeGeneratorOptions& treeOptions,
   return qsm;
 }
 
-std::string QSMText(const GeneratedQSM& qsm, const QSMGeneratorOptions& options)
+namespace
 {
-  const std::vector<QSMGroundTruthCylinder>& cylinders = qsm.Cylinders;
-  const std::size_t n = cylinders.size();
-  const long long firstId = FirstId(options.Format);
-  const long long noneId = firstId - 1;
-  const auto idOf = [&](std::size_t index) { return firstId + static_cast<long long>(index); };
-  const auto indexOf = [&](long long id) { return static_cast<std::size_t>(id - firstId); };
+/// Per cylinder, the columns that follow from the whole table: the next cylinder of the same
+/// branch (extension), the length of it and everything it carries (growth length), and the
+/// reverse branch order (1 at the tips).
+struct CylinderTopology
+{
+  std::vector<long long> Extension;
+  std::vector<double> GrowthLength;
+  std::vector<int> ReverseOrder;
+};
 
-  // extension: the next cylinder of the same branch, if any
-  std::vector<long long> extension(n, noneId);
-  std::vector<double> growthLength(n, 0.0);
-  std::vector<int> reverseOrder(n, 1);
+CylinderTopology ComputeTopology(const std::vector<QSMGroundTruthCylinder>& cylinders,
+  long long firstId)
+{
+  const std::size_t n = cylinders.size();
+  const long long noneId = firstId - 1;
+  CylinderTopology t;
+  t.Extension.assign(n, noneId);
+  t.GrowthLength.assign(n, 0.0);
+  t.ReverseOrder.assign(n, 1);
+  // children come after their parents: one backward pass sums up the tree
   for (std::size_t i = n; i-- > 0;)
   {
     const QSMGroundTruthCylinder& c = cylinders[i];
-    growthLength[i] += c.Length;
+    t.GrowthLength[i] += c.Length;
     if (c.Parent == noneId)
     {
       continue;
     }
-    const std::size_t p = indexOf(c.Parent);
-    growthLength[p] += growthLength[i];
+    const auto p = static_cast<std::size_t>(c.Parent - firstId);
+    t.GrowthLength[p] += t.GrowthLength[i];
     const bool continuation = cylinders[p].Branch == c.Branch;
     if (continuation)
     {
-      extension[p] = idOf(i);
+      t.Extension[p] = firstId + static_cast<long long>(i);
     }
-    reverseOrder[p] = std::max(reverseOrder[p], reverseOrder[i] + (continuation ? 0 : 1));
+    t.ReverseOrder[p] = std::max(t.ReverseOrder[p], t.ReverseOrder[i] + (continuation ? 0 : 1));
   }
+  return t;
+}
 
+/// The order the rows are written in: the cylinders' own, or shuffled where asked (never for
+/// TreeQSM text, whose ids are row numbers).
+std::vector<std::size_t> RowOrder(const GeneratedQSM& qsm, const QSMGeneratorOptions& options)
+{
+  const std::size_t n = qsm.Cylinders.size();
   std::vector<std::size_t> rows(n);
   for (std::size_t i = 0; i < n; ++i)
   {
@@ -435,89 +487,128 @@ std::string QSMText(const GeneratedQSM& qsm, const QSMGeneratorOptions& options)
         rows[i - 1], rows[static_cast<std::size_t>(rng.Integer(0, static_cast<int>(i - 1)))]);
     }
   }
+  return rows;
+}
 
+/// Appends values, each followed by its separator.
+struct RowWriter
+{
+  std::string& Text;
+
+  void Number(double v, char separator)
+  {
+    AppendNumber(this->Text, v);
+    this->Text.push_back(separator);
+  }
+  void Integer(long long v, char separator)
+  {
+    AppendInteger(this->Text, v);
+    this->Text.push_back(separator);
+  }
+  void Point(const glm::dvec3& p, char separator)
+  {
+    this->Number(p.x, separator);
+    this->Number(p.y, separator);
+    this->Number(p.z, separator);
+  }
+};
+
+void WriteSimpleForestRows(const GeneratedQSM& qsm,
+  const QSMGeneratorOptions& options,
+  const CylinderTopology& topology,
+  const std::vector<std::size_t>& rows,
+  RowWriter& w)
+{
+  w.Text += " ID, parentID, startX, startY, startZ, endX, endY, endZ, radius, length, "
+            "growthLength, averagePointDistance,segmentID, parentSegmentID, branchOrder, "
+            "reverseBranchOrder, branchID\n";
+  for (const std::size_t i : rows)
+  {
+    const QSMGroundTruthCylinder& c = qsm.Cylinders[i];
+    const GroundTruthBranch& b = qsm.Tree.Branches[static_cast<std::size_t>(c.Branch)];
+    w.Integer(c.Id, ',');
+    w.Integer(c.Parent, ',');
+    w.Point(c.Start, ',');
+    w.Point(c.End, ',');
+    w.Number(c.Radius, ',');
+    w.Number(c.Length, ',');
+    w.Number(topology.GrowthLength[i], ',');
+    w.Number(0.001 * options.Scale, ',');
+    w.Integer(c.Branch, ',');
+    w.Integer(b.Parent, ',');
+    w.Integer(b.Level, ',');
+    w.Integer(topology.ReverseOrder[i], ',');
+    w.Integer(c.Branch, '\n');
+  }
+}
+
+void WriteARchiRows(const GeneratedQSM& qsm,
+  const CylinderTopology& topology,
+  const std::vector<std::size_t>& rows,
+  RowWriter& w)
+{
+  w.Text += "startX,startY,startZ,endX,endY,endZ,cyl_ID,parent_ID,extension_ID,radius_cyl,"
+            "length,volume,axis_ID,segment_ID,node_ID,branching_order\n";
+  for (const std::size_t i : rows)
+  {
+    const QSMGroundTruthCylinder& c = qsm.Cylinders[i];
+    w.Point(c.Start, ',');
+    w.Point(c.End, ',');
+    w.Integer(c.Id, ',');
+    w.Integer(c.Parent, ',');
+    w.Integer(topology.Extension[i], ',');
+    w.Number(c.Radius, ',');
+    w.Number(c.Length, ',');
+    w.Number(Pi * c.Radius * c.Radius * c.Length, ',');
+    w.Integer(c.Branch + 1, ',');
+    w.Integer(c.Branch + 1, ',');
+    w.Integer(0, ',');
+    w.Integer(qsm.Tree.Branches[static_cast<std::size_t>(c.Branch)].Level, '\n');
+  }
+}
+
+void WriteTreeQSMRows(const GeneratedQSM& qsm,
+  const CylinderTopology& topology,
+  const std::vector<std::size_t>& rows,
+  RowWriter& w)
+{
+  for (const std::size_t i : rows)
+  {
+    const QSMGroundTruthCylinder& c = qsm.Cylinders[i];
+    w.Number(c.Radius, '\t');
+    w.Number(c.Length, '\t');
+    w.Point(c.Start, '\t');
+    w.Point(c.Axis, '\t');
+    w.Integer(c.Parent, '\t');
+    w.Integer(topology.Extension[i], '\t');
+    w.Integer(c.Branch + 1, '\t');
+    w.Integer(qsm.Tree.Branches[static_cast<std::size_t>(c.Branch)].Level, '\t');
+    w.Integer(c.PositionInBranch + 1, '\t');
+    // mad and SurfCov of a perfect fit, where TreeQSM 2.4 writes them
+    w.Integer(0, '\t');
+    w.Integer(1, '\t');
+    w.Integer(c.Added ? 1 : 0, '\n');
+  }
+}
+} // namespace
+
+std::string QSMText(const GeneratedQSM& qsm, const QSMGeneratorOptions& options)
+{
+  const CylinderTopology topology = ComputeTopology(qsm.Cylinders, FirstId(options.Format));
+  const std::vector<std::size_t> rows = RowOrder(qsm, options);
   std::string text;
-  text.reserve(256 * (n + 1));
-  const auto number = [&](double v, char separator)
-  {
-    AppendNumber(text, v);
-    text.push_back(separator);
-  };
-  const auto integer = [&](long long v, char separator)
-  {
-    AppendInteger(text, v);
-    text.push_back(separator);
-  };
-  const auto point = [&](const glm::dvec3& p, char separator)
-  {
-    number(p.x, separator);
-    number(p.y, separator);
-    number(p.z, separator);
-  };
-
+  text.reserve(256 * (qsm.Cylinders.size() + 1));
+  RowWriter w{ text };
   switch (options.Format)
   {
     case QSMWriteFormat::SimpleForest:
-      text += " ID, parentID, startX, startY, startZ, endX, endY, endZ, radius, length, "
-              "growthLength, averagePointDistance,segmentID, parentSegmentID, branchOrder, "
-              "reverseBranchOrder, branchID\n";
-      for (const std::size_t i : rows)
-      {
-        const QSMGroundTruthCylinder& c = cylinders[i];
-        const GroundTruthBranch& b = qsm.Tree.Branches[static_cast<std::size_t>(c.Branch)];
-        integer(c.Id, ',');
-        integer(c.Parent, ',');
-        point(c.Start, ',');
-        point(c.End, ',');
-        number(c.Radius, ',');
-        number(c.Length, ',');
-        number(growthLength[i], ',');
-        number(0.001 * options.Scale, ',');
-        integer(c.Branch, ',');
-        integer(b.Parent, ',');
-        integer(b.Level, ',');
-        integer(reverseOrder[i], ',');
-        integer(c.Branch, '\n');
-      }
+      WriteSimpleForestRows(qsm, options, topology, rows, w);
       break;
     case QSMWriteFormat::ARchi:
-      text += "startX,startY,startZ,endX,endY,endZ,cyl_ID,parent_ID,extension_ID,radius_cyl,"
-              "length,volume,axis_ID,segment_ID,node_ID,branching_order\n";
-      for (const std::size_t i : rows)
-      {
-        const QSMGroundTruthCylinder& c = cylinders[i];
-        point(c.Start, ',');
-        point(c.End, ',');
-        integer(c.Id, ',');
-        integer(c.Parent, ',');
-        integer(extension[i], ',');
-        number(c.Radius, ',');
-        number(c.Length, ',');
-        number(Pi * c.Radius * c.Radius * c.Length, ',');
-        integer(c.Branch + 1, ',');
-        integer(c.Branch + 1, ',');
-        integer(0, ',');
-        integer(qsm.Tree.Branches[static_cast<std::size_t>(c.Branch)].Level, '\n');
-      }
+      WriteARchiRows(qsm, topology, rows, w);
       break;
     case QSMWriteFormat::TreeQSMText:
-      for (const std::size_t i : rows)
-      {
-        const QSMGroundTruthCylinder& c = cylinders[i];
-        number(c.Radius, '\t');
-        number(c.Length, '\t');
-        point(c.Start, '\t');
-        point(c.Axis, '\t');
-        integer(c.Parent, '\t');
-        integer(extension[i], '\t');
-        integer(c.Branch + 1, '\t');
-        integer(qsm.Tree.Branches[static_cast<std::size_t>(c.Branch)].Level, '\t');
-        integer(c.PositionInBranch + 1, '\t');
-        // mad and SurfCov of a perfect fit, where TreeQSM 2.4 writes them
-        integer(0, '\t');
-        integer(1, '\t');
-        integer(c.Added ? 1 : 0, '\n');
-      }
+      WriteTreeQSMRows(qsm, topology, rows, w);
       break;
   }
   return text;

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "TreeRefinement.h"
+#include "ThreadCount.h"
 
 #include <algorithm>
 #include <cmath>
@@ -146,6 +147,170 @@ struct FaceOutput
   std::vector<std::array<int, 3>> Triangles; // local indices
 };
 
+// One polyline of a ring: side j runs from vertex A = j+1 to B = j+2 (mod 3), opposite
+// vertex j, with each point's parameter along the side (ring 0: the outer edge).
+struct Side
+{
+  std::vector<int> Ids;
+  std::vector<float> Parameter;
+};
+
+/// Barycentric coordinates of a point on side j: a at its start vertex, b at its end, c at the
+/// opposite vertex.
+glm::vec3 SideBarycentric(int j, float a, float b, float c)
+{
+  glm::vec3 r;
+  r[(j + 1) % 3] = a;
+  r[(j + 2) % 3] = b;
+  r[j] = c;
+  return r;
+}
+
+/// Face f's patch as the tessellation evaluation shader sees it.
+refine::Patch FacePatch(std::int64_t f,
+  const RefinementInput& input,
+  const std::vector<glm::vec4>& entries,
+  const std::vector<glm::vec4>& boneTable,
+  const std::vector<glm::vec4>& poseTable,
+  std::uint8_t displacementCorners)
+{
+  const auto& face = input.Faces[static_cast<std::size_t>(f)];
+  refine::Patch patch;
+  for (int k = 0; k < 3; ++k)
+  {
+    patch.Position[k] = input.Points[static_cast<std::size_t>(face[k])];
+    patch.UV[k] =
+      input.TCoords.empty() ? glm::vec2(0.0f) : input.TCoords[static_cast<std::size_t>(face[k])];
+  }
+  refine::FixSeam(patch.UV);
+  patch.Bones = entries.data() + input.FaceBoneOffset[static_cast<std::size_t>(f)];
+  patch.BoneCount = input.FaceBoneCount[static_cast<std::size_t>(f)];
+  patch.BoneTable = boneTable.data();
+  patch.Poses = poseTable.empty() ? nullptr : poseTable.data();
+  patch.DisplacementCorners = glm::vec3(static_cast<float>(displacementCorners & 1),
+    static_cast<float>((displacementCorners >> 1) & 1),
+    static_cast<float>((displacementCorners >> 2) & 1));
+  return patch;
+}
+
+/// Evaluates and appends one face's vertices to a FaceOutput.
+template<typename EyeDistance>
+struct FaceVertexAdder
+{
+  const refine::Patch& Patch;
+  const refine::Uniforms& Uniforms;
+  const refine::DisplacementMap& Displacement;
+  const EyeDistance& Eye;
+  FaceOutput& Out;
+
+  int operator()(glm::vec3 b, int kind, std::int64_t a, std::int64_t bb, int index) const
+  {
+    LocalVertex v{ kind, a, bb, index, glm::vec3(0.0f), glm::vec3(0.0f), b };
+    refine::EvaluateVertex(
+      this->Patch, b, this->Uniforms, this->Displacement, this->Eye, v.Position, v.Normal);
+    this->Out.Vertices.push_back(v);
+    return static_cast<int>(this->Out.Vertices.size() - 1);
+  }
+};
+
+/// The three outer edges, each split by its own level. An edge point is named by its index
+/// counted from the smaller base vertex, so both faces of an edge name it alike.
+template<typename Add>
+std::array<Side, 3> OuterSides(const Add& add,
+  const std::array<std::int64_t, 3>& face,
+  const int corner[3],
+  const FaceTessellation& levels,
+  const int outerN[3],
+  int maxTessGenLevel)
+{
+  std::array<Side, 3> outer;
+  for (int j = 0; j < 3; ++j)
+  {
+    const int a = (j + 1) % 3, b = (j + 2) % 3;
+    const std::vector<float> x = OddPattern(levels.Outer[j], maxTessGenLevel);
+    const int n = outerN[j];
+    outer[j].Ids.push_back(corner[a]);
+    outer[j].Parameter.push_back(0.0f);
+    const bool forward = face[a] < face[b];
+    for (int i = 1; i < n; ++i)
+    {
+      outer[j].Ids.push_back(
+        add(SideBarycentric(j, 1.0f - x[i], x[i], 0.0f), 1, face[a], face[b], forward ? i : n - i));
+      outer[j].Parameter.push_back(x[i]);
+    }
+    outer[j].Ids.push_back(corner[b]);
+    outer[j].Parameter.push_back(1.0f);
+  }
+  return outer;
+}
+
+/// Inner ring k of an inner pattern xi with m segments (GL 4.x, 11.2.2.1): its side opposite
+/// vertex j holds the pattern's points i = k .. m-k, at (1 - x_i - x_k/3, x_i - x_k/3, 2 x_k/3);
+/// where m = 2k the ring is the centre point alone.
+template<typename Add>
+std::array<Side, 3> InnerRing(const Add& add, int k, int m, const std::vector<float>& xi)
+{
+  std::array<Side, 3> ring;
+  const float xk = xi[static_cast<std::size_t>(k)];
+  if (m - 2 * k == 0)
+  {
+    const int centre = add(glm::vec3(1.0f / 3.0f), 2, 0, 0, 0);
+    for (int j = 0; j < 3; ++j)
+    {
+      ring[j].Ids = { centre };
+      ring[j].Parameter = { 0.5f };
+    }
+    return ring;
+  }
+  // corners first, shared by the two sides that meet there
+  int ringCorner[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    glm::vec3 b(2.0f * xk / 3.0f);
+    b[a] = 1.0f - 4.0f * xk / 3.0f;
+    ringCorner[a] = add(b, 2, 0, 0, 0);
+  }
+  const float span = 1.0f - 2.0f * xk;
+  for (int j = 0; j < 3; ++j)
+  {
+    const int a = (j + 1) % 3, b = (j + 2) % 3;
+    ring[j].Ids.push_back(ringCorner[a]);
+    ring[j].Parameter.push_back(0.0f);
+    for (int i = k + 1; i < m - k; ++i)
+    {
+      const float x = xi[static_cast<std::size_t>(i)];
+      ring[j].Ids.push_back(
+        add(SideBarycentric(j, 1.0f - x - xk / 3.0f, x - xk / 3.0f, 2.0f * xk / 3.0f), 2, 0, 0, 0));
+      ring[j].Parameter.push_back((x - xk) / span);
+    }
+    ring[j].Ids.push_back(ringCorner[b]);
+    ring[j].Parameter.push_back(1.0f);
+  }
+  return ring;
+}
+
+/// Triangulates the band between two polylines of neighbouring rings, advancing along
+/// whichever has the nearer next parameter.
+void Strip(const Side& p, const Side& q, FaceOutput& out)
+{
+  std::size_t i = 0, j = 0;
+  while (i + 1 < p.Ids.size() || j + 1 < q.Ids.size())
+  {
+    const bool advanceP =
+      j + 1 >= q.Ids.size() || (i + 1 < p.Ids.size() && p.Parameter[i + 1] <= q.Parameter[j + 1]);
+    if (advanceP)
+    {
+      out.Triangles.push_back({ { p.Ids[i], p.Ids[i + 1], q.Ids[j] } });
+      ++i;
+    }
+    else
+    {
+      out.Triangles.push_back({ { p.Ids[i], q.Ids[j + 1], q.Ids[j] } });
+      ++j;
+    }
+  }
+}
+
 // Fills `out` with face f's refined triangles (OpenGL's triangle tessellation layout).
 template<typename EyeDistance>
 void RefineFace(std::int64_t f,
@@ -168,29 +333,9 @@ void RefineFace(std::int64_t f,
     return;
   }
   const auto& face = input.Faces[static_cast<std::size_t>(f)];
-  refine::Patch patch;
-  for (int k = 0; k < 3; ++k)
-  {
-    patch.Position[k] = input.Points[static_cast<std::size_t>(face[k])];
-    patch.UV[k] =
-      input.TCoords.empty() ? glm::vec2(0.0f) : input.TCoords[static_cast<std::size_t>(face[k])];
-  }
-  refine::FixSeam(patch.UV);
-  patch.Bones = entries.data() + input.FaceBoneOffset[static_cast<std::size_t>(f)];
-  patch.BoneCount = input.FaceBoneCount[static_cast<std::size_t>(f)];
-  patch.BoneTable = boneTable.data();
-  patch.Poses = poseTable.empty() ? nullptr : poseTable.data();
-  patch.DisplacementCorners = glm::vec3(static_cast<float>(displacementCorners & 1),
-    static_cast<float>((displacementCorners >> 1) & 1),
-    static_cast<float>((displacementCorners >> 2) & 1));
-
-  auto add = [&](glm::vec3 b, int kind, std::int64_t a, std::int64_t bb, int index)
-  {
-    LocalVertex v{ kind, a, bb, index, glm::vec3(0.0f), glm::vec3(0.0f), b };
-    refine::EvaluateVertex(patch, b, uniforms, displacement, eye, v.Position, v.Normal);
-    out.Vertices.push_back(v);
-    return static_cast<int>(out.Vertices.size() - 1);
-  };
+  const refine::Patch patch =
+    FacePatch(f, input, entries, boneTable, poseTable, displacementCorners);
+  const FaceVertexAdder<EyeDistance> add{ patch, uniforms, displacement, eye, out };
   int corner[3];
   const glm::vec3 unit[3] = { glm::vec3(1, 0, 0), glm::vec3(0, 1, 0), glm::vec3(0, 0, 1) };
   for (int k = 0; k < 3; ++k)
@@ -218,105 +363,14 @@ void RefineFace(std::int64_t f,
   }
   const std::vector<float> xi = OddPattern(innerLevel, maxTessGenLevel);
 
-  // Side j runs from vertex A = j+1 to B = j+2 (mod 3), opposite vertex j. Each side
-  // is a polyline with its parameter along the side, per ring (ring 0: the outer edge).
-  struct Side
-  {
-    std::vector<int> Ids;
-    std::vector<float> Parameter;
-  };
-  auto bary = [](int j, float a, float b, float c)
-  {
-    glm::vec3 r;
-    r[(j + 1) % 3] = a;
-    r[(j + 2) % 3] = b;
-    r[j] = c;
-    return r;
-  };
-  std::array<Side, 3> outer;
-  for (int j = 0; j < 3; ++j)
-  {
-    const int a = (j + 1) % 3, b = (j + 2) % 3;
-    const std::vector<float> x = OddPattern(levels.Outer[j], maxTessGenLevel);
-    const int n = outerN[j];
-    outer[j].Ids.push_back(corner[a]);
-    outer[j].Parameter.push_back(0.0f);
-    const bool forward = face[a] < face[b];
-    for (int i = 1; i < n; ++i)
-    {
-      outer[j].Ids.push_back(
-        add(bary(j, 1.0f - x[i], x[i], 0.0f), 1, face[a], face[b], forward ? i : n - i));
-      outer[j].Parameter.push_back(x[i]);
-    }
-    outer[j].Ids.push_back(corner[b]);
-    outer[j].Parameter.push_back(1.0f);
-  }
-
-  // Concentric inner rings (GL 4.x, 11.2.2.1): ring k's side opposite vertex j holds
-  // the inner pattern's points i = k .. m-k, at (1 - x_i - x_k/3, x_i - x_k/3, 2 x_k/3).
-  auto strip = [&out](const Side& p, const Side& q)
-  {
-    std::size_t i = 0, j = 0;
-    while (i + 1 < p.Ids.size() || j + 1 < q.Ids.size())
-    {
-      const bool advanceP =
-        j + 1 >= q.Ids.size() || (i + 1 < p.Ids.size() && p.Parameter[i + 1] <= q.Parameter[j + 1]);
-      if (advanceP)
-      {
-        out.Triangles.push_back({ { p.Ids[i], p.Ids[i + 1], q.Ids[j] } });
-        ++i;
-      }
-      else
-      {
-        out.Triangles.push_back({ { p.Ids[i], q.Ids[j + 1], q.Ids[j] } });
-        ++j;
-      }
-    }
-  };
-  std::array<Side, 3> previous = outer;
+  // Concentric rings inwards, each stitched to the one outside it.
+  std::array<Side, 3> previous = OuterSides(add, face, corner, levels, outerN, maxTessGenLevel);
   for (int k = 1; m - 2 * k >= 0; ++k)
   {
-    std::array<Side, 3> ring;
-    const float xk = xi[static_cast<std::size_t>(k)];
-    if (m - 2 * k == 0)
-    {
-      const int centre = add(glm::vec3(1.0f / 3.0f), 2, 0, 0, 0);
-      for (int j = 0; j < 3; ++j)
-      {
-        ring[j].Ids = { centre };
-        ring[j].Parameter = { 0.5f };
-      }
-    }
-    else
-    {
-      // corners first, shared by the two sides that meet there
-      int ringCorner[3];
-      for (int a = 0; a < 3; ++a)
-      {
-        glm::vec3 b(2.0f * xk / 3.0f);
-        b[a] = 1.0f - 4.0f * xk / 3.0f;
-        ringCorner[a] = add(b, 2, 0, 0, 0);
-      }
-      const float span = 1.0f - 2.0f * xk;
-      for (int j = 0; j < 3; ++j)
-      {
-        const int a = (j + 1) % 3, b = (j + 2) % 3;
-        ring[j].Ids.push_back(ringCorner[a]);
-        ring[j].Parameter.push_back(0.0f);
-        for (int i = k + 1; i < m - k; ++i)
-        {
-          const float x = xi[static_cast<std::size_t>(i)];
-          ring[j].Ids.push_back(
-            add(bary(j, 1.0f - x - xk / 3.0f, x - xk / 3.0f, 2.0f * xk / 3.0f), 2, 0, 0, 0));
-          ring[j].Parameter.push_back((x - xk) / span);
-        }
-        ring[j].Ids.push_back(ringCorner[b]);
-        ring[j].Parameter.push_back(1.0f);
-      }
-    }
+    std::array<Side, 3> ring = InnerRing(add, k, m, xi);
     for (int j = 0; j < 3; ++j)
     {
-      strip(previous[j], ring[j]);
+      Strip(previous[j], ring[j], out);
     }
     if (m - 2 * k == 1)
     {
@@ -649,7 +703,7 @@ RefinementResult RefineTreeAtScale(const RefinementInput& input,
   // Faces refine independently; shared vertices are merged afterwards, in face order.
   if (threads == 0)
   {
-    threads = std::max(1u, std::thread::hardware_concurrency());
+    threads = ResolveThreadCount(0);
   }
   threads =
     static_cast<unsigned>(std::min<std::size_t>(threads, std::max<std::size_t>(numFaces / 64, 1)));

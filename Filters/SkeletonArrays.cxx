@@ -50,11 +50,11 @@ vtkNew<T> MakeArray(const char* name, int components, vtkIdType tuples)
   array->SetNumberOfTuples(tuples);
   return array;
 }
-} // namespace
 
-void SkeletonToPolyData(const Skeleton& skeleton, vtkPolyData* output)
+/// Points: each branch's joints, with their widths; lines: the bones, which join consecutive
+/// joints of a branch, with the bone cell data.
+void AddJointsAndBones(const Skeleton& skeleton, vtkPolyData* output)
 {
-  // Points: each branch's joints; bones join consecutive joints of a branch.
   vtkIdType numJoints = 0;
   for (const auto& branch : skeleton.Branches)
   {
@@ -67,36 +67,9 @@ void SkeletonToPolyData(const Skeleton& skeleton, vtkPolyData* output)
   auto jointWidth = MakeArray<vtkDoubleArray>("Width", 1, numJoints);
   vtkNew<vtkCellArray> lines;
   lines->AllocateExact(numBones, 2 * numBones);
-  auto boneId = MakeArray<vtkIntArray>("BoneId", 1, numBones);
-  auto boneBranch = MakeArray<vtkIntArray>("BranchId", 1, numBones);
-  auto boneLevel = MakeArray<vtkIntArray>("Level", 1, numBones);
-  auto parentBone = MakeArray<vtkIntArray>("ParentBoneId", 1, numBones);
-  auto position = MakeArray<vtkDoubleArray>("PositionAlongBranch", 2, numBones);
-  auto normalized = MakeArray<vtkDoubleArray>("NormalizedPosition", 2, numBones);
-  auto boneTree = MakeArray<vtkIntArray>("TreeId", 1, numBones);
-
-  const auto numOut = static_cast<vtkIdType>(skeleton.Branches.size());
-  vtkNew<vtkStringArray> branchName;
-  branchName->SetName("BranchName");
-  branchName->SetNumberOfValues(numOut);
-  auto branchLevel = MakeArray<vtkIntArray>("BranchLevel", 1, numOut);
-  auto branchParent = MakeArray<vtkIntArray>("BranchParent", 1, numOut);
-  auto attachPoint = MakeArray<vtkDoubleArray>("BranchAttachPoint", 3, numOut);
-  auto attachBone = MakeArray<vtkIntArray>("BranchAttachBone", 1, numOut);
-  auto attachParameter = MakeArray<vtkDoubleArray>("BranchAttachParameter", 1, numOut);
-  auto branchLength = MakeArray<vtkDoubleArray>("BranchLength", 1, numOut);
-  auto rootWidth = MakeArray<vtkDoubleArray>("BranchRootWidth", 1, numOut);
-  auto minWidth = MakeArray<vtkDoubleArray>("BranchMinWidth", 1, numOut);
-  auto maxWidth = MakeArray<vtkDoubleArray>("BranchMaxWidth", 1, numOut);
-  auto firstBone = MakeArray<vtkIntArray>("BranchFirstBone", 1, numOut);
-  auto boneCount = MakeArray<vtkIntArray>("BranchNumberOfBones", 1, numOut);
-  auto sourceId = MakeArray<vtkIntArray>("BranchSourceId", 1, numOut);
-  auto branchTree = MakeArray<vtkIntArray>("BranchTreeId", 1, numOut);
-
   vtkIdType joint = 0;
-  for (vtkIdType b = 0; b < numOut; ++b)
+  for (const auto& branch : skeleton.Branches)
   {
-    const auto& branch = skeleton.Branches[b];
     const vtkIdType firstJoint = joint;
     for (std::size_t j = 0; j < branch.Joints.size(); ++j, ++joint)
     {
@@ -113,21 +86,15 @@ void SkeletonToPolyData(const Skeleton& skeleton, vtkPolyData* output)
       const vtkIdType line[2] = { a, c };
       lines->InsertNextCell(2, line);
     }
-    branchName->SetValue(b, branch.Name);
-    branchLevel->SetValue(b, branch.Level);
-    branchParent->SetValue(b, branch.Parent);
-    attachPoint->SetTuple3(b, branch.AttachPoint.x, branch.AttachPoint.y, branch.AttachPoint.z);
-    attachBone->SetValue(b, branch.AttachBone);
-    attachParameter->SetValue(b, branch.AttachParameter);
-    branchLength->SetValue(b, branch.Length);
-    rootWidth->SetValue(b, branch.RootWidth);
-    minWidth->SetValue(b, branch.MinWidth);
-    maxWidth->SetValue(b, branch.MaxWidth);
-    firstBone->SetValue(b, branch.FirstBone);
-    boneCount->SetValue(b, branch.NumBones);
-    sourceId->SetValue(b, branch.InputIndex);
-    branchTree->SetValue(b, branch.Tree);
   }
+
+  auto boneId = MakeArray<vtkIntArray>("BoneId", 1, numBones);
+  auto boneBranch = MakeArray<vtkIntArray>("BranchId", 1, numBones);
+  auto boneLevel = MakeArray<vtkIntArray>("Level", 1, numBones);
+  auto parentBone = MakeArray<vtkIntArray>("ParentBoneId", 1, numBones);
+  auto position = MakeArray<vtkDoubleArray>("PositionAlongBranch", 2, numBones);
+  auto normalized = MakeArray<vtkDoubleArray>("NormalizedPosition", 2, numBones);
+  auto boneTree = MakeArray<vtkIntArray>("TreeId", 1, numBones);
   for (vtkIdType i = 0; i < numBones; ++i)
   {
     const auto& bone = skeleton.Bones[i];
@@ -154,6 +121,46 @@ void SkeletonToPolyData(const Skeleton& skeleton, vtkPolyData* output)
   cd->AddArray(normalized);
   cd->AddArray(boneTree);
   cd->SetActiveScalars("Level");
+}
+
+/// The branch table: one field-data tuple per branch.
+void AddBranchTable(const Skeleton& skeleton, vtkPolyData* output)
+{
+  const auto numOut = static_cast<vtkIdType>(skeleton.Branches.size());
+  vtkNew<vtkStringArray> branchName;
+  branchName->SetName("BranchName");
+  branchName->SetNumberOfValues(numOut);
+  auto branchLevel = MakeArray<vtkIntArray>("BranchLevel", 1, numOut);
+  auto branchParent = MakeArray<vtkIntArray>("BranchParent", 1, numOut);
+  auto attachPoint = MakeArray<vtkDoubleArray>("BranchAttachPoint", 3, numOut);
+  auto attachBone = MakeArray<vtkIntArray>("BranchAttachBone", 1, numOut);
+  auto attachParameter = MakeArray<vtkDoubleArray>("BranchAttachParameter", 1, numOut);
+  auto branchLength = MakeArray<vtkDoubleArray>("BranchLength", 1, numOut);
+  auto rootWidth = MakeArray<vtkDoubleArray>("BranchRootWidth", 1, numOut);
+  auto minWidth = MakeArray<vtkDoubleArray>("BranchMinWidth", 1, numOut);
+  auto maxWidth = MakeArray<vtkDoubleArray>("BranchMaxWidth", 1, numOut);
+  auto firstBone = MakeArray<vtkIntArray>("BranchFirstBone", 1, numOut);
+  auto boneCount = MakeArray<vtkIntArray>("BranchNumberOfBones", 1, numOut);
+  auto sourceId = MakeArray<vtkIntArray>("BranchSourceId", 1, numOut);
+  auto branchTree = MakeArray<vtkIntArray>("BranchTreeId", 1, numOut);
+  for (vtkIdType b = 0; b < numOut; ++b)
+  {
+    const auto& branch = skeleton.Branches[b];
+    branchName->SetValue(b, branch.Name);
+    branchLevel->SetValue(b, branch.Level);
+    branchParent->SetValue(b, branch.Parent);
+    attachPoint->SetTuple3(b, branch.AttachPoint.x, branch.AttachPoint.y, branch.AttachPoint.z);
+    attachBone->SetValue(b, branch.AttachBone);
+    attachParameter->SetValue(b, branch.AttachParameter);
+    branchLength->SetValue(b, branch.Length);
+    rootWidth->SetValue(b, branch.RootWidth);
+    minWidth->SetValue(b, branch.MinWidth);
+    maxWidth->SetValue(b, branch.MaxWidth);
+    firstBone->SetValue(b, branch.FirstBone);
+    boneCount->SetValue(b, branch.NumBones);
+    sourceId->SetValue(b, branch.InputIndex);
+    branchTree->SetValue(b, branch.Tree);
+  }
   vtkFieldData* ofd = output->GetFieldData();
   for (vtkAbstractArray* array : std::initializer_list<vtkAbstractArray*>{ branchName,
          branchLevel,
@@ -174,36 +181,59 @@ void SkeletonToPolyData(const Skeleton& skeleton, vtkPolyData* output)
   }
 }
 
-bool SkeletonFromPolyData(vtkPolyData* input, Skeleton& skeleton, std::string& error)
+/// The arrays SkeletonToPolyData writes, as SkeletonFromPolyData reads them back.
+struct SkeletonInputArrays
 {
-  skeleton = Skeleton{};
+  vtkStringArray* Names = nullptr;
+  vtkDataArray* Level = nullptr;
+  vtkDataArray* Parent = nullptr;
+  vtkDataArray* AttachPoint = nullptr;
+  vtkDataArray* AttachBone = nullptr;
+  vtkDataArray* AttachParameter = nullptr;
+  vtkDataArray* Length = nullptr;
+  vtkDataArray* RootWidth = nullptr;
+  vtkDataArray* MinWidth = nullptr;
+  vtkDataArray* MaxWidth = nullptr;
+  vtkDataArray* FirstBone = nullptr;
+  vtkDataArray* NumBones = nullptr;
+  vtkDataArray* BoneBranch = nullptr;
+  vtkDataArray* ParentBone = nullptr;
+  vtkDataArray* Position = nullptr;
+  vtkDataArray* Width = nullptr;
+};
+
+/// Finds the skeleton's arrays and checks their sizes and its cells; false with every missing
+/// or malformed array named.
+bool FindSkeletonArrays(vtkPolyData* input, SkeletonInputArrays& in, std::string& error)
+{
   vtkFieldData* fd = input->GetFieldData();
-  auto* names = vtkStringArray::SafeDownCast(fd->GetAbstractArray("BranchName"));
-  if (!names)
+  in.Names = vtkStringArray::SafeDownCast(fd->GetAbstractArray("BranchName"));
+  if (!in.Names)
   {
     error = "input is not a skeleton (no BranchName field data): connect vtkSkeletonExtractor";
     return false;
   }
-  const vtkIdType nb = names->GetNumberOfValues();
+  const vtkIdType nb = in.Names->GetNumberOfValues();
   const vtkIdType nbones = input->GetNumberOfCells();
   std::string missing;
-  vtkDataArray* level = Need(fd, "BranchLevel", nb, 1, missing);
-  vtkDataArray* parent = Need(fd, "BranchParent", nb, 1, missing);
-  vtkDataArray* attachPoint = Need(fd, "BranchAttachPoint", nb, 3, missing);
-  vtkDataArray* attachBone = Need(fd, "BranchAttachBone", nb, 1, missing);
-  vtkDataArray* attachParameter = Need(fd, "BranchAttachParameter", nb, 1, missing);
-  vtkDataArray* length = Need(fd, "BranchLength", nb, 1, missing);
-  vtkDataArray* rootWidth = Need(fd, "BranchRootWidth", nb, 1, missing);
-  vtkDataArray* minWidth = Need(fd, "BranchMinWidth", nb, 1, missing);
-  vtkDataArray* maxWidth = Need(fd, "BranchMaxWidth", nb, 1, missing);
-  vtkDataArray* firstBone = Need(fd, "BranchFirstBone", nb, 1, missing);
-  vtkDataArray* numBones = Need(fd, "BranchNumberOfBones", nb, 1, missing);
+  in.Level = Need(fd, "BranchLevel", nb, 1, missing);
+  in.Parent = Need(fd, "BranchParent", nb, 1, missing);
+  in.AttachPoint = Need(fd, "BranchAttachPoint", nb, 3, missing);
+  in.AttachBone = Need(fd, "BranchAttachBone", nb, 1, missing);
+  in.AttachParameter = Need(fd, "BranchAttachParameter", nb, 1, missing);
+  in.Length = Need(fd, "BranchLength", nb, 1, missing);
+  in.RootWidth = Need(fd, "BranchRootWidth", nb, 1, missing);
+  in.MinWidth = Need(fd, "BranchMinWidth", nb, 1, missing);
+  in.MaxWidth = Need(fd, "BranchMaxWidth", nb, 1, missing);
+  in.FirstBone = Need(fd, "BranchFirstBone", nb, 1, missing);
+  in.NumBones = Need(fd, "BranchNumberOfBones", nb, 1, missing);
   vtkCellData* cd = input->GetCellData();
-  vtkDataArray* boneBranch = cd->GetArray("BranchId");
-  vtkDataArray* parentBone = cd->GetArray("ParentBoneId");
-  vtkDataArray* position = cd->GetArray("PositionAlongBranch");
-  vtkDataArray* width = input->GetPointData()->GetArray("Width");
-  if (!boneBranch || !parentBone || !position || position->GetNumberOfComponents() != 2 || !width)
+  in.BoneBranch = cd->GetArray("BranchId");
+  in.ParentBone = cd->GetArray("ParentBoneId");
+  in.Position = cd->GetArray("PositionAlongBranch");
+  in.Width = input->GetPointData()->GetArray("Width");
+  if (!in.BoneBranch || !in.ParentBone || !in.Position ||
+    in.Position->GetNumberOfComponents() != 2 || !in.Width)
   {
     missing += std::string(missing.empty() ? "" : ", ") +
       "BranchId/ParentBoneId/PositionAlongBranch cell data or Width point data";
@@ -224,9 +254,20 @@ bool SkeletonFromPolyData(vtkPolyData* input, Skeleton& skeleton, std::string& e
     error = "skeleton input: " + error;
     return false;
   }
+  return true;
+}
 
+/// One bone per line cell; `ends` gets each bone's two point ids.
+bool ReadBones(vtkPolyData* input,
+  const SkeletonInputArrays& in,
+  Skeleton& skeleton,
+  std::vector<std::array<vtkIdType, 2>>& ends,
+  std::string& error)
+{
+  const vtkIdType nb = in.Names->GetNumberOfValues();
+  const vtkIdType nbones = input->GetNumberOfCells();
   skeleton.Bones.resize(static_cast<std::size_t>(nbones));
-  std::vector<std::array<vtkIdType, 2>> ends(static_cast<std::size_t>(nbones));
+  ends.resize(static_cast<std::size_t>(nbones));
   vtkNew<vtkIdList> ids;
   vtkCellArray* lines = input->GetLines();
   lines->InitTraversal();
@@ -245,13 +286,13 @@ bool SkeletonFromPolyData(vtkPolyData* input, Skeleton& skeleton, std::string& e
     input->GetPoint(ids->GetId(1), b);
     bone.Start = glm::dvec3(a[0], a[1], a[2]);
     bone.End = glm::dvec3(b[0], b[1], b[2]);
-    bone.StartWidth = width->GetComponent(ids->GetId(0), 0);
-    bone.EndWidth = width->GetComponent(ids->GetId(1), 0);
+    bone.StartWidth = in.Width->GetComponent(ids->GetId(0), 0);
+    bone.EndWidth = in.Width->GetComponent(ids->GetId(1), 0);
     bone.Length = glm::length(bone.End - bone.Start);
-    bone.ArcStart = position->GetComponent(i, 0);
-    bone.ArcEnd = position->GetComponent(i, 1);
-    bone.Branch = static_cast<int>(boneBranch->GetComponent(i, 0));
-    bone.ParentBone = static_cast<int>(parentBone->GetComponent(i, 0));
+    bone.ArcStart = in.Position->GetComponent(i, 0);
+    bone.ArcEnd = in.Position->GetComponent(i, 1);
+    bone.Branch = static_cast<int>(in.BoneBranch->GetComponent(i, 0));
+    bone.ParentBone = static_cast<int>(in.ParentBone->GetComponent(i, 0));
     if (bone.Branch < 0 || bone.Branch >= nb || bone.ParentBone < -1 || bone.ParentBone >= nbones)
     {
       error = "bone " + std::to_string(i) + " refers to a missing branch or parent bone";
@@ -270,25 +311,37 @@ bool SkeletonFromPolyData(vtkPolyData* input, Skeleton& skeleton, std::string& e
     error = "ParentBoneId has a cycle (a bone is its own ancestor)";
     return false;
   }
+  return true;
+}
 
+/// One branch per branch-table tuple, its joints gathered from its bones' ends; sets the bones'
+/// levels and trees.
+bool ReadBranches(vtkPolyData* input,
+  const SkeletonInputArrays& in,
+  const std::vector<std::array<vtkIdType, 2>>& ends,
+  Skeleton& skeleton,
+  std::string& error)
+{
+  const vtkIdType nb = in.Names->GetNumberOfValues();
+  const vtkIdType nbones = input->GetNumberOfCells();
   skeleton.Branches.resize(static_cast<std::size_t>(nb));
   for (vtkIdType b = 0; b < nb; ++b)
   {
     SkeletonBranch& branch = skeleton.Branches[static_cast<std::size_t>(b)];
-    branch.Name = names->GetValue(b);
-    branch.Level = static_cast<int>(level->GetComponent(b, 0));
-    branch.Parent = static_cast<int>(parent->GetComponent(b, 0));
-    branch.AttachBone = static_cast<int>(attachBone->GetComponent(b, 0));
-    branch.AttachParameter = attachParameter->GetComponent(b, 0);
-    branch.AttachPoint = glm::dvec3(attachPoint->GetComponent(b, 0),
-      attachPoint->GetComponent(b, 1),
-      attachPoint->GetComponent(b, 2));
-    branch.RootWidth = rootWidth->GetComponent(b, 0);
-    branch.Length = length->GetComponent(b, 0);
-    branch.MinWidth = minWidth->GetComponent(b, 0);
-    branch.MaxWidth = maxWidth->GetComponent(b, 0);
-    branch.FirstBone = static_cast<int>(firstBone->GetComponent(b, 0));
-    branch.NumBones = static_cast<int>(numBones->GetComponent(b, 0));
+    branch.Name = in.Names->GetValue(b);
+    branch.Level = static_cast<int>(in.Level->GetComponent(b, 0));
+    branch.Parent = static_cast<int>(in.Parent->GetComponent(b, 0));
+    branch.AttachBone = static_cast<int>(in.AttachBone->GetComponent(b, 0));
+    branch.AttachParameter = in.AttachParameter->GetComponent(b, 0);
+    branch.AttachPoint = glm::dvec3(in.AttachPoint->GetComponent(b, 0),
+      in.AttachPoint->GetComponent(b, 1),
+      in.AttachPoint->GetComponent(b, 2));
+    branch.RootWidth = in.RootWidth->GetComponent(b, 0);
+    branch.Length = in.Length->GetComponent(b, 0);
+    branch.MinWidth = in.MinWidth->GetComponent(b, 0);
+    branch.MaxWidth = in.MaxWidth->GetComponent(b, 0);
+    branch.FirstBone = static_cast<int>(in.FirstBone->GetComponent(b, 0));
+    branch.NumBones = static_cast<int>(in.NumBones->GetComponent(b, 0));
     branch.InputIndex = static_cast<int>(b);
     if (branch.NumBones < 1 || branch.FirstBone < 0 ||
       branch.FirstBone + branch.NumBones > nbones || branch.Parent >= b ||
@@ -311,7 +364,7 @@ bool SkeletonFromPolyData(vtkPolyData* input, Skeleton& skeleton, std::string& e
           double p[3];
           input->GetPoint(id, p);
           branch.Joints.emplace_back(p[0], p[1], p[2]);
-          branch.Widths.push_back(width->GetComponent(id, 0));
+          branch.Widths.push_back(in.Width->GetComponent(id, 0));
           last = id;
         }
       }
@@ -332,7 +385,12 @@ bool SkeletonFromPolyData(vtkPolyData* input, Skeleton& skeleton, std::string& e
       skeleton.Bones[static_cast<std::size_t>(branch.FirstBone + k)].Tree = branch.Tree;
     }
   }
-  // Children ordered along their parent, as the extractor made them.
+  return true;
+}
+
+/// Children ordered along their parent, as the extractor made them.
+void SortChildren(Skeleton& skeleton)
+{
   for (auto& branch : skeleton.Branches)
   {
     std::stable_sort(branch.Children.begin(),
@@ -345,12 +403,32 @@ bool SkeletonFromPolyData(vtkPolyData* input, Skeleton& skeleton, std::string& e
                                             : a.AttachParameter < c.AttachParameter;
       });
   }
+}
+} // namespace
+
+void SkeletonToPolyData(const Skeleton& skeleton, vtkPolyData* output)
+{
+  AddJointsAndBones(skeleton, output);
+  AddBranchTable(skeleton, output);
+}
+
+bool SkeletonFromPolyData(vtkPolyData* input, Skeleton& skeleton, std::string& error)
+{
+  skeleton = Skeleton{};
+  SkeletonInputArrays in;
+  std::vector<std::array<vtkIdType, 2>> ends;
+  if (!FindSkeletonArrays(input, in, error) || !ReadBones(input, in, skeleton, ends, error) ||
+    !ReadBranches(input, in, ends, skeleton, error))
+  {
+    return false;
+  }
+  SortChildren(skeleton);
   int maxLevel = 0;
   for (const auto& branch : skeleton.Branches)
   {
     maxLevel = std::max(maxLevel, branch.Level);
   }
-  skeleton.NumLevels = nb > 0 ? maxLevel + 1 : 0;
+  skeleton.NumLevels = skeleton.Branches.empty() ? 0 : maxLevel + 1;
   return true;
 }
 

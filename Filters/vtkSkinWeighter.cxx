@@ -20,6 +20,158 @@
 
 vtkStandardNewMacro(vtkSkinWeighter);
 
+namespace
+{
+/// The construction influences as flat int32 / float arrays: vtkBranchWrapper's own arrays are
+/// read in place; other types (e.g. an older file with double weights) are converted once.
+struct FlatInfluences
+{
+  std::vector<std::int32_t> BonesCopy;
+  std::vector<float> WeightsCopy;
+  const std::int32_t* Bones = nullptr;
+  const float* Weights = nullptr;
+
+  FlatInfluences(vtkDataArray* bones, vtkDataArray* weights, vtkIdType np, int nc)
+  {
+    const auto n = static_cast<std::size_t>(np) * static_cast<std::size_t>(nc);
+    if (auto* typed = vtkIntArray::SafeDownCast(bones))
+    {
+      this->Bones = typed->GetPointer(0);
+    }
+    else
+    {
+      this->BonesCopy.resize(n);
+      for (vtkIdType i = 0; i < np; ++i)
+      {
+        for (int c = 0; c < nc; ++c)
+        {
+          this->BonesCopy[static_cast<std::size_t>(i) * nc + c] =
+            static_cast<std::int32_t>(bones->GetComponent(i, c));
+        }
+      }
+      this->Bones = this->BonesCopy.data();
+    }
+    if (auto* typed = vtkFloatArray::SafeDownCast(weights))
+    {
+      this->Weights = typed->GetPointer(0);
+    }
+    else
+    {
+      this->WeightsCopy.resize(n);
+      for (vtkIdType i = 0; i < np; ++i)
+      {
+        for (int c = 0; c < nc; ++c)
+        {
+          this->WeightsCopy[static_cast<std::size_t>(i) * nc + c] =
+            static_cast<float>(weights->GetComponent(i, c));
+        }
+      }
+      this->Weights = this->WeightsCopy.data();
+    }
+  }
+};
+
+/// Triangles as a flat id array: the connectivity itself when it is 32-bit (all cells are
+/// triangles iff the offsets are 0, 3, 6, ...), else converted into `copy`. Null if a cell is
+/// not a triangle.
+const std::int32_t* FlatTriangles(vtkCellArray* polys,
+  vtkIdType nt,
+  std::vector<std::int32_t>& copy)
+{
+  const std::int32_t* tris = nullptr;
+  bool triangles = polys->GetNumberOfConnectivityIds() == 3 * nt;
+  if (triangles && polys->IsStorage64Bit())
+  {
+    const auto* offsets = polys->GetOffsetsArray64()->GetPointer(0);
+    const auto* conn = polys->GetConnectivityArray64()->GetPointer(0);
+    copy.resize(static_cast<std::size_t>(3 * nt));
+    for (vtkIdType c = 0; c < nt && triangles; ++c)
+    {
+      triangles = offsets[c + 1] - offsets[c] == 3;
+    }
+    for (vtkIdType i = 0; i < 3 * nt && triangles; ++i)
+    {
+      copy[static_cast<std::size_t>(i)] = static_cast<std::int32_t>(conn[i]);
+    }
+    tris = copy.data();
+  }
+  else if (triangles)
+  {
+    const auto* offsets = polys->GetOffsetsArray32()->GetPointer(0);
+    for (vtkIdType c = 0; c < nt && triangles; ++c)
+    {
+      triangles = offsets[c + 1] - offsets[c] == 3;
+    }
+    tris = polys->GetConnectivityArray32()->GetPointer(0);
+  }
+  return triangles ? tris : nullptr;
+}
+
+/// SelectedBoneWeight: each vertex's weight of `bone` (0 where it has none), the active scalars.
+void AddSelectedBoneWeight(vtkPolyData* output,
+  vtkIdType np,
+  const std::int32_t* ids,
+  const float* ws,
+  int bone)
+{
+  vtkNew<vtkFloatArray> selected;
+  selected->SetName("SelectedBoneWeight");
+  selected->SetNumberOfValues(np);
+  float* sel = selected->GetPointer(0);
+  for (vtkIdType i = 0; i < np; ++i)
+  {
+    float w = 0.0f;
+    for (int c = 0; c < 4; ++c)
+    {
+      if (ids[4 * i + c] == bone)
+      {
+        w = ws[4 * i + c];
+      }
+    }
+    sel[i] = w;
+  }
+  output->GetPointData()->AddArray(selected);
+  output->GetPointData()->SetActiveScalars("SelectedBoneWeight");
+}
+
+/// The per-face bone lists: cell data FaceBoneOffset / FaceBoneCount into the field data
+/// FaceBones / FaceBoneWeights.
+void AddFaceBones(vtkPolyData* output,
+  vtkIdType nt,
+  const std::int32_t* tris,
+  const std::int32_t* ids,
+  const float* ws)
+{
+  vtkNew<vtkIntArray> faceOffset;
+  faceOffset->SetName("FaceBoneOffset");
+  faceOffset->SetNumberOfValues(nt);
+  vtkNew<vtkIntArray> faceCount;
+  faceCount->SetName("FaceBoneCount");
+  faceCount->SetNumberOfValues(nt);
+  const std::size_t ne = treeremodel::CountFaceBones(
+    static_cast<std::size_t>(nt), tris, ids, faceOffset->GetPointer(0), faceCount->GetPointer(0));
+  output->GetCellData()->AddArray(faceOffset);
+  output->GetCellData()->AddArray(faceCount);
+
+  vtkNew<vtkIntArray> faceBones;
+  faceBones->SetName("FaceBones");
+  faceBones->SetNumberOfValues(static_cast<vtkIdType>(ne));
+  vtkNew<vtkFloatArray> faceBoneWeights;
+  faceBoneWeights->SetName("FaceBoneWeights");
+  faceBoneWeights->SetNumberOfComponents(3);
+  faceBoneWeights->SetNumberOfTuples(static_cast<vtkIdType>(ne));
+  treeremodel::FillFaceBones(static_cast<std::size_t>(nt),
+    tris,
+    ids,
+    ws,
+    faceOffset->GetPointer(0),
+    faceBones->GetPointer(0),
+    faceBoneWeights->GetPointer(0));
+  output->GetFieldData()->AddArray(faceBones);
+  output->GetFieldData()->AddArray(faceBoneWeights);
+}
+} // namespace
+
 //------------------------------------------------------------------------------
 int vtkSkinWeighter::RequestData(vtkInformation*,
   vtkInformationVector** inputVector,
@@ -52,80 +204,11 @@ int vtkSkinWeighter::RequestData(vtkInformation*,
     return 0;
   }
 
-  // The influences as flat int32 / float arrays: vtkBranchWrapper's own arrays are read in
-  // place; other types (e.g. an older file with double weights) are converted once.
   const int nc = bones->GetNumberOfComponents();
-  const auto n = static_cast<std::size_t>(np) * static_cast<std::size_t>(nc);
-  std::vector<std::int32_t> bonesCopy;
-  std::vector<float> weightsCopy;
-  const std::int32_t* ib = nullptr;
-  const float* iw = nullptr;
-  if (auto* typed = vtkIntArray::SafeDownCast(bones))
-  {
-    ib = typed->GetPointer(0);
-  }
-  else
-  {
-    bonesCopy.resize(n);
-    for (vtkIdType i = 0; i < np; ++i)
-    {
-      for (int c = 0; c < nc; ++c)
-      {
-        bonesCopy[static_cast<std::size_t>(i) * nc + c] =
-          static_cast<std::int32_t>(bones->GetComponent(i, c));
-      }
-    }
-    ib = bonesCopy.data();
-  }
-  if (auto* typed = vtkFloatArray::SafeDownCast(weights))
-  {
-    iw = typed->GetPointer(0);
-  }
-  else
-  {
-    weightsCopy.resize(n);
-    for (vtkIdType i = 0; i < np; ++i)
-    {
-      for (int c = 0; c < nc; ++c)
-      {
-        weightsCopy[static_cast<std::size_t>(i) * nc + c] =
-          static_cast<float>(weights->GetComponent(i, c));
-      }
-    }
-    iw = weightsCopy.data();
-  }
-
-  // Triangles as a flat id array: the connectivity itself when it is 32-bit (all cells are
-  // triangles iff the offsets are 0, 3, 6, ...), else converted.
-  vtkCellArray* polys = input->GetPolys();
+  const FlatInfluences influences(bones, weights, np, nc);
   std::vector<std::int32_t> trianglesCopy;
-  const std::int32_t* tris = nullptr;
-  bool triangles = polys->GetNumberOfConnectivityIds() == 3 * nt;
-  if (triangles && polys->IsStorage64Bit())
-  {
-    const auto* offsets = polys->GetOffsetsArray64()->GetPointer(0);
-    const auto* conn = polys->GetConnectivityArray64()->GetPointer(0);
-    trianglesCopy.resize(static_cast<std::size_t>(3 * nt));
-    for (vtkIdType c = 0; c < nt && triangles; ++c)
-    {
-      triangles = offsets[c + 1] - offsets[c] == 3;
-    }
-    for (vtkIdType i = 0; i < 3 * nt && triangles; ++i)
-    {
-      trianglesCopy[static_cast<std::size_t>(i)] = static_cast<std::int32_t>(conn[i]);
-    }
-    tris = trianglesCopy.data();
-  }
-  else if (triangles)
-  {
-    const auto* offsets = polys->GetOffsetsArray32()->GetPointer(0);
-    for (vtkIdType c = 0; c < nt && triangles; ++c)
-    {
-      triangles = offsets[c + 1] - offsets[c] == 3;
-    }
-    tris = polys->GetConnectivityArray32()->GetPointer(0);
-  }
-  if (!triangles)
+  const std::int32_t* tris = FlatTriangles(input->GetPolys(), nt, trianglesCopy);
+  if (!tris)
   {
     vtkErrorMacro(<< "Input must hold triangles only.");
     return 0;
@@ -152,60 +235,17 @@ int vtkSkinWeighter::RequestData(vtkInformation*,
   boneWeights->SetNumberOfTuples(np);
   std::int32_t* ids = boneIds->GetPointer(0);
   float* ws = boneWeights->GetPointer(0);
-  this->NumberOfTruncatedVertices = static_cast<vtkIdType>(
-    treeremodel::ComputeVertexWeights(static_cast<std::size_t>(np), nc, ib, iw, ids, ws));
+  this->NumberOfTruncatedVertices = static_cast<vtkIdType>(treeremodel::ComputeVertexWeights(
+    static_cast<std::size_t>(np), nc, influences.Bones, influences.Weights, ids, ws));
   output->GetPointData()->AddArray(boneIds);
   output->GetPointData()->AddArray(boneWeights);
   if (this->SelectedBone >= 0)
   {
-    vtkNew<vtkFloatArray> selected;
-    selected->SetName("SelectedBoneWeight");
-    selected->SetNumberOfValues(np);
-    float* sel = selected->GetPointer(0);
-    for (vtkIdType i = 0; i < np; ++i)
-    {
-      float w = 0.0f;
-      for (int c = 0; c < 4; ++c)
-      {
-        if (ids[4 * i + c] == this->SelectedBone)
-        {
-          w = ws[4 * i + c];
-        }
-      }
-      sel[i] = w;
-    }
-    output->GetPointData()->AddArray(selected);
-    output->GetPointData()->SetActiveScalars("SelectedBoneWeight");
+    AddSelectedBoneWeight(output, np, ids, ws, this->SelectedBone);
   }
   this->UpdateProgress(0.5);
 
-  vtkNew<vtkIntArray> faceOffset;
-  faceOffset->SetName("FaceBoneOffset");
-  faceOffset->SetNumberOfValues(nt);
-  vtkNew<vtkIntArray> faceCount;
-  faceCount->SetName("FaceBoneCount");
-  faceCount->SetNumberOfValues(nt);
-  const std::size_t ne = treeremodel::CountFaceBones(
-    static_cast<std::size_t>(nt), tris, ids, faceOffset->GetPointer(0), faceCount->GetPointer(0));
-  output->GetCellData()->AddArray(faceOffset);
-  output->GetCellData()->AddArray(faceCount);
-
-  vtkNew<vtkIntArray> faceBones;
-  faceBones->SetName("FaceBones");
-  faceBones->SetNumberOfValues(static_cast<vtkIdType>(ne));
-  vtkNew<vtkFloatArray> faceBoneWeights;
-  faceBoneWeights->SetName("FaceBoneWeights");
-  faceBoneWeights->SetNumberOfComponents(3);
-  faceBoneWeights->SetNumberOfTuples(static_cast<vtkIdType>(ne));
-  treeremodel::FillFaceBones(static_cast<std::size_t>(nt),
-    tris,
-    ids,
-    ws,
-    faceOffset->GetPointer(0),
-    faceBones->GetPointer(0),
-    faceBoneWeights->GetPointer(0));
-  output->GetFieldData()->AddArray(faceBones);
-  output->GetFieldData()->AddArray(faceBoneWeights);
+  AddFaceBones(output, nt, tris, ids, ws);
   this->UpdateProgress(1.0);
   return 1;
 }
