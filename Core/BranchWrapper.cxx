@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "BranchWrapper.h"
+#include "ThreadCount.h"
 
 #include <OpenMesh/Core/Mesh/PolyConnectivity.hh>
 
@@ -1585,9 +1586,7 @@ bool Wrapper::Run(std::string& error)
     return false;
   }
   ReserveOutput(joints);
-  const int threads = Options.NumberOfThreads > 0
-    ? Options.NumberOfThreads
-    : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int threads = static_cast<int>(ResolveThreadCount(Options.NumberOfThreads));
   Checker.Start(Out.Triangles, threads > 1 && nb > 64);
 
   bool ok = true;

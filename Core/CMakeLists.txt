@@ -29,7 +29,8 @@ add_library(TreeRemodelCore STATIC
   QSMTable.cxx
   QSMSkeleton.cxx
   SkinExport.cxx
-  LeafAttachment.cxx)
+  LeafAttachment.cxx
+  ThreadCount.cxx)
 target_include_directories(TreeRemodelCore PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(TreeRemodelCore PUBLIC glm::glm Threads::Threads)
 # OpenMesh stays an implementation detail of the mesh builder (no OpenMesh in headers).
@@ -56,7 +57,8 @@ if (TREEREMODEL_CORE_TESTS)
     Testing/TestSkinExport.cxx
     Testing/TestFuzzRegressions.cxx
     Testing/TestDegenerateChain.cxx
-    Testing/TestLeafAttachment.cxx)
+    Testing/TestLeafAttachment.cxx
+    Testing/TestThreadCount.cxx)
   target_link_libraries(TreeRemodelCoreTests PRIVATE TreeRemodelCore GTest::gtest_main
     nlohmann_json::nlohmann_json)
   # The fuzzers' bodies (Testing/Fuzz/FuzzTargets.h) replay the fuzz corpus and regressions.

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "Skeleton.h"
+#include "ThreadCount.h"
 
 #include <glm/geometric.hpp>
 
@@ -521,9 +522,7 @@ public:
     , Options(options)
     , NumLevels(numLevels)
     , Out(out)
-    , Threads(options.NumThreads > 0
-          ? options.NumThreads
-          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())))
+    , Threads(static_cast<int>(ResolveThreadCount(options.NumThreads)))
     , Bvhs(static_cast<std::size_t>(numLevels))
   {
   }

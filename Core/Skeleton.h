@@ -89,7 +89,7 @@ struct SkeletonOptions
   /// whose first sections sit around the parent project to slightly different points on a
   /// crooked centre line. 0 merges only coincident attach points.
   double AttachMergeFactor = 0.1;
-  /// Threads for the closest-point queries; 0 = std::thread::hardware_concurrency().
+  /// Threads for the closest-point queries; 0 = treeremodel::DefaultThreadCount().
   int NumThreads = 0;
   /// Each level-0 branch starts a tree of its own (a plant group, a stand); false makes more
   /// than one trunk an error.

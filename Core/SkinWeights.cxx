@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "SkinWeights.h"
+#include "ThreadCount.h"
 
 #include <algorithm>
 #include <thread>
@@ -17,8 +18,7 @@ constexpr int MaxLocal = 16; // influences gathered per vertex before truncation
 template<typename Fn>
 void ParallelChunks(std::size_t n, int threads, Fn&& fn)
 {
-  std::size_t t = threads > 0 ? static_cast<std::size_t>(threads)
-                              : std::max(1u, std::thread::hardware_concurrency());
+  std::size_t t = ResolveThreadCount(threads);
   t = std::max<std::size_t>(1, std::min(t, n / 65536));
   if (t == 1)
   {
@@ -67,8 +67,7 @@ std::size_t ComputeVertexWeights(std::size_t numberOfPoints,
   float* boneWeights,
   int threads)
 {
-  std::vector<std::size_t> truncated(
-    std::max<std::size_t>(1, threads > 0 ? threads : std::thread::hardware_concurrency()) + 1, 0);
+  std::vector<std::size_t> truncated(std::size_t{ ResolveThreadCount(threads) } + 1, 0);
   ParallelChunks(numberOfPoints,
     threads,
     [&](std::size_t begin, std::size_t end, std::size_t chunk)
@@ -155,8 +154,7 @@ std::size_t CountFaceBones(std::size_t numberOfTriangles,
 {
   // Counts (and chunk-local offsets) in parallel, then each chunk shifted by the entries of
   // the chunks before it.
-  const std::size_t slots =
-    std::max<std::size_t>(1, threads > 0 ? threads : std::thread::hardware_concurrency()) + 1;
+  const std::size_t slots = std::size_t{ ResolveThreadCount(threads) } + 1;
   std::vector<std::size_t> chunkEntries(slots, 0), chunkBegin(slots, 0), chunkEnd(slots, 0);
   ParallelChunks(numberOfTriangles,
     threads,

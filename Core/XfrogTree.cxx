@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "XfrogTree.h"
+#include "ThreadCount.h"
 
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
@@ -20,6 +21,40 @@ namespace
 {
 
 using Int32 = std::int32_t;
+
+/// Node counts of the balanced kd-trees below, which halve their items (n / 2 and
+/// n - n / 2) down to leaves of at most LeafSize: a subtree's size fixes its node count, so
+/// each subtree owns a known index range and the top levels build on two threads.
+struct BalancedTreeSize
+{
+  static constexpr Int32 LeafSize = 8;
+
+  /// Nodes of a subtree over n items: 1 for a leaf, else 1 plus its halves'. Memoised (two
+  /// sizes per depth); call it for the whole tree before the build reads Known from threads.
+  Int32 Count(Int32 n)
+  {
+    if (n <= LeafSize)
+    {
+      return 1;
+    }
+    const auto it = this->Memo.find(n);
+    if (it != this->Memo.end())
+    {
+      return it->second;
+    }
+    const Int32 count = 1 + this->Count(n / 2) + this->Count(n - n / 2);
+    this->Memo.emplace(n, count);
+    return count;
+  }
+
+  /// Count(n) of a size that Count has filled: read-only, safe from several threads.
+  Int32 Known(Int32 n) const { return n <= LeafSize ? 1 : this->Memo.at(n); }
+
+  void Clear() { this->Memo.clear(); }
+
+private:
+  std::unordered_map<Int32, Int32> Memo;
+};
 
 /// Kd-tree for nearest-point queries. Section centres lie on curves, so a
 /// uniform grid ends up with most cells empty and a few crowded ones. Points
@@ -54,12 +89,12 @@ public:
       };
     }
     this->Nodes.clear();
-    this->SubtreeNodes.clear();
+    this->Sizes.Clear();
     // Every subtree's node count is known from its size, so each subtree writes its own
     // index range and the top levels build on two threads.
     this->Nodes.resize(points.empty()
         ? 0
-        : static_cast<std::size_t>(this->NodeCount(static_cast<Int32>(points.size()))));
+        : static_cast<std::size_t>(this->Sizes.Count(static_cast<Int32>(points.size()))));
     if (!points.empty())
     {
       Box box;
@@ -97,7 +132,7 @@ public:
   }
 
 private:
-  static constexpr Int32 LeafSize = 8;
+  static constexpr Int32 LeafSize = BalancedTreeSize::LeafSize;
 
   struct Item
   {
@@ -117,26 +152,6 @@ private:
   {
     double Lo[3], Hi[3];
   };
-
-  /// Nodes of a subtree over n items: 1 for a leaf, else 1 plus its halves'. Memoised (two
-  /// sizes per depth), and filled for every size before the build reads it from two threads.
-  Int32 NodeCount(Int32 n)
-  {
-    if (n <= LeafSize)
-    {
-      return 1;
-    }
-    const auto it = this->SubtreeNodes.find(n);
-    if (it != this->SubtreeNodes.end())
-    {
-      return it->second;
-    }
-    const Int32 count = 1 + this->NodeCount(n / 2) + this->NodeCount(n - n / 2);
-    this->SubtreeNodes.emplace(n, count);
-    return count;
-  }
-
-  Int32 KnownNodeCount(Int32 n) const { return n <= LeafSize ? 1 : this->SubtreeNodes.at(n); }
 
   /// Node `id` over items [begin, end); its left subtree takes the ids right after it, its
   /// right subtree those after the left's. `box` bounds the items (the parent's box cut at
@@ -163,8 +178,8 @@ private:
     leftBox.Hi[axis] = split;
     rightBox.Lo[axis] = split;
     const Int32 left = id + 1;
-    const Int32 right = left + this->KnownNodeCount(mid - begin);
-    if (depth == 0 && end - begin > 200000 && std::thread::hardware_concurrency() > 1)
+    const Int32 right = left + this->Sizes.Known(mid - begin);
+    if (depth == 0 && end - begin > 200000 && ResolveThreadCount(0) > 1)
     {
       std::thread other([&] { this->BuildNode(left, begin, mid, leftBox, depth + 1); });
       this->BuildNode(right, mid, end, rightBox, depth + 1);
@@ -213,7 +228,7 @@ private:
   glm::dvec3 Origin{ 0.0 };
   std::vector<Item> Items;
   std::vector<Node> Nodes;
-  std::unordered_map<Int32, Int32> SubtreeNodes; // NodeCount's memo
+  BalancedTreeSize Sizes;
 };
 
 /// Bounding-box tree over centre-line segments, each with a width at either end, for the
@@ -237,7 +252,7 @@ public:
     this->Items = std::move(segments);
     this->Nodes.assign(this->Items.empty()
         ? 0
-        : static_cast<std::size_t>(this->NodeCount(static_cast<Int32>(this->Items.size()))),
+        : static_cast<std::size_t>(this->Sizes.Count(static_cast<Int32>(this->Items.size()))),
       Node{});
     if (!this->Items.empty())
     {
@@ -280,7 +295,7 @@ public:
   }
 
 private:
-  static constexpr Int32 LeafSize = 8;
+  static constexpr Int32 LeafSize = BalancedTreeSize::LeafSize;
 
   struct Node
   {
@@ -296,24 +311,6 @@ private:
     Int32 Owner = -1;
     Int32 Key = std::numeric_limits<Int32>::max();
   };
-
-  Int32 NodeCount(Int32 n)
-  {
-    if (n <= LeafSize)
-    {
-      return 1;
-    }
-    const auto it = this->SubtreeNodes.find(n);
-    if (it != this->SubtreeNodes.end())
-    {
-      return it->second;
-    }
-    const Int32 count = 1 + this->NodeCount(n / 2) + this->NodeCount(n - n / 2);
-    this->SubtreeNodes.emplace(n, count);
-    return count;
-  }
-
-  Int32 KnownNodeCount(Int32 n) const { return n <= LeafSize ? 1 : this->SubtreeNodes.at(n); }
 
   /// Node `id` over items [begin, end), split at the median segment midpoint along the
   /// longest axis of the midpoints' box; its left subtree takes the ids right after it.
@@ -363,8 +360,8 @@ private:
       [axis](const Segment& x, const Segment& y)
       { return x.A[axis] + x.B[axis] < y.A[axis] + y.B[axis]; });
     const Int32 left = id + 1;
-    const Int32 right = left + this->KnownNodeCount(mid - begin);
-    if (depth == 0 && end - begin > 100000 && std::thread::hardware_concurrency() > 1)
+    const Int32 right = left + this->Sizes.Known(mid - begin);
+    if (depth == 0 && end - begin > 100000 && ResolveThreadCount(0) > 1)
     {
       std::thread other([&] { this->BuildNode(left, begin, mid, depth + 1); });
       this->BuildNode(right, mid, end, depth + 1);
@@ -474,7 +471,7 @@ private:
 
   std::vector<Segment> Items;
   std::vector<Node> Nodes;
-  std::unordered_map<Int32, Int32> SubtreeNodes; // NodeCount's memo
+  BalancedTreeSize Sizes;
 };
 
 double Median(std::vector<double> v)
@@ -1953,8 +1950,8 @@ private:
     // Branches are independent: contiguous runs of them (balanced by face
     // count) go to the threads, and results are merged in branch order.
     const std::size_t nf = this->BranchFaces.size();
-    const std::size_t nt = std::max<std::size_t>(
-      1, std::min<std::size_t>({ std::thread::hardware_concurrency(), nf / 8192, nb }));
+    const std::size_t nt =
+      std::max<std::size_t>(1, std::min<std::size_t>({ ResolveThreadCount(0), nf / 8192, nb }));
     this->Workers.assign(nt, SectionWorker(this->Mesh, this->File));
     this->BranchWorker.assign(nb, 0);
     std::vector<std::size_t> bounds(nt + 1, nb);
@@ -2367,8 +2364,8 @@ private:
         }
       }
     };
-    const std::size_t threads = std::max<std::size_t>(
-      1, std::min<std::size_t>(std::thread::hardware_concurrency(), n / 2048));
+    const std::size_t threads =
+      std::max<std::size_t>(1, std::min<std::size_t>(ResolveThreadCount(0), n / 2048));
     std::vector<std::thread> pool;
     for (std::size_t t = 1; t < threads; ++t)
     {
@@ -2740,7 +2737,7 @@ private:
     };
     // Queries are independent: split them over the cores.
     const std::size_t nt = std::max<std::size_t>(
-      1, std::min<std::size_t>(std::thread::hardware_concurrency(), branchOf.size() / 4096));
+      1, std::min<std::size_t>(ResolveThreadCount(0), branchOf.size() / 4096));
     std::vector<std::thread> threads;
     for (std::size_t t = 1; t < nt; ++t)
     {

@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkTreeForestReader.h"
 
-#include "vtkCommand.h"
 #include "vtkCompositeDataSet.h"
 #include "vtkDoubleArray.h"
 #include "vtkExecutive.h"
@@ -27,6 +26,7 @@
 
 #include "TreeArrayNames.h"
 #include "TreeDataValidation.h"
+#include "TreeFilterMessages.h"
 
 #include <algorithm>
 #include <cctype>
@@ -122,49 +122,6 @@ bool IsPlacementTable(const fs::path& path)
   }
   return false;
 }
-
-/// VTK messages read "<KIND>: In <file>, line <n>\n<class> (<address>): <text>\n\n": the text.
-std::string MessageText(const void* data)
-{
-  std::string text = data ? static_cast<const char*>(data) : "";
-  const auto line = text.find('\n');
-  const auto banner = text.find("): ", line == std::string::npos ? 0 : line);
-  if (banner != std::string::npos)
-  {
-    text.erase(0, banner + 3);
-  }
-  while (!text.empty() && (text.back() == '\n' || text.back() == ' '))
-  {
-    text.pop_back();
-  }
-  return text;
-}
-
-/// Keeps a tree reader's errors and warnings (off the console: the forest reports them).
-class Collector : public vtkCommand
-{
-public:
-  static Collector* New() { return new Collector; }
-  void Execute(vtkObject* caller, unsigned long event, void* data) override
-  {
-    if (event == vtkCommand::ErrorEvent && !vtkExecutive::SafeDownCast(caller))
-    {
-      this->Errors.push_back(MessageText(data));
-    }
-    else if (event == vtkCommand::WarningEvent)
-    {
-      this->Warnings.push_back(MessageText(data));
-    }
-  }
-  void Watch(vtkAlgorithm* algorithm)
-  {
-    algorithm->AddObserver(vtkCommand::ErrorEvent, this);
-    algorithm->AddObserver(vtkCommand::WarningEvent, this);
-    algorithm->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, this);
-  }
-  std::vector<std::string> Errors;
-  std::vector<std::string> Warnings;
-};
 
 /// One tree of the forest, as its list names it.
 struct Entry
@@ -267,7 +224,7 @@ Source ReadSource(const std::string& file)
     qsm->SetFileName(file.c_str());
     reader = qsm;
   }
-  vtkNew<Collector> collector;
+  vtkNew<treeremodel::MessageRecorder> collector;
   collector->Watch(reader);
   const int ok = reader->GetExecutive()->Update();
   source.Warnings = collector->Warnings;
@@ -561,6 +518,7 @@ int vtkTreeForestReader::RequestData(vtkInformation*,
   leaves->SetNumberOfPartitionedDataSets(static_cast<unsigned int>(total));
   std::map<std::string, Source> sources; // by path: each file read once
   std::vector<std::string> failures;
+  int loaded = 0;
   for (int i = 0; i < total; ++i)
   {
     const Entry& entry = entries[i];
@@ -642,6 +600,7 @@ int vtkTreeForestReader::RequestData(vtkInformation*,
     }
     trees->SetPartition(static_cast<unsigned int>(i), 0, tree);
     leaves->SetPartition(static_cast<unsigned int>(i), 0, treeLeaves);
+    ++loaded;
     this->UpdateProgress(static_cast<double>(i - first + 1) / std::max(1, last - first));
     if (this->GetAbortExecute())
     {
@@ -653,18 +612,31 @@ int vtkTreeForestReader::RequestData(vtkInformation*,
     sources.end(),
     [](const std::pair<const std::string, Source>& s) { return s.second.Error.empty(); }));
   this->Failures = failures;
+  // A forest of which no tree loaded is no forest. Only a reader of the whole forest knows
+  // (one piece of several may hold only the failed trees).
+  const bool noneLoaded =
+    pieces == 1 && loaded == 0 && !failures.empty() && !this->GetAbortExecute();
   for (const auto& failure : failures)
   {
     if (this->Strict)
     {
       vtkErrorMacro(<< "Tree failed (Strict): " << failure);
     }
+    else if (noneLoaded)
+    {
+      vtkErrorMacro(<< "Tree failed: " << failure);
+    }
     else
     {
       vtkWarningMacro(<< "Tree failed: " << failure);
     }
   }
-  if (this->Strict && !failures.empty())
+  if (noneLoaded)
+  {
+    vtkErrorMacro(<< "No tree of the forest " << root.string() << " loaded: all " << total
+                  << " failed");
+  }
+  if ((this->Strict && !failures.empty()) || noneLoaded)
   {
     output->Initialize();
     leavesOutput->Initialize();

@@ -33,8 +33,10 @@
  * Bad input: a missing tree file, a tree that fails to read, a row with a bad number or a
  * missing column each give a "FILE:LINE: message" in `FailedTrees` and a warning; the
  * tree's block stays, with no partition, and the rest of the forest loads. With Strict,
- * any of these is an error: RequestData returns 0 and both outputs are empty. A FileName
- * that cannot be read at all is always an error.
+ * any of these is an error: RequestData returns 0 and both outputs are empty. A forest of
+ * which no tree loaded (every one failed) is an error even without Strict, each failure
+ * and the forest named; a piece of several is not (the other pieces may hold trees). A
+ * FileName that cannot be read at all is always an error.
  *
  * Pieces: a request for piece p of N reads only blocks [p*T/N, (p+1)*T/N) of the T trees;
  * the others stay with zero partitions, so every piece has the same blocks and `mpiexec -np N

@@ -20,7 +20,10 @@
 #include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkStringArray.h"
 
+#include "ThreadCount.h"
 #include "TreeArrayNames.h"
+#include "TreeFilterMessages.h"
+#include "TreeForestOutputs.h"
 
 #include <atomic>
 #include <map>
@@ -30,23 +33,6 @@ vtkStandardNewMacro(vtkTreeRemodeler);
 
 namespace
 {
-/// VTK messages read "<KIND>: In <file>, line <n>\n<class> (<address>): <text>\n\n": the text.
-std::string MessageText(const void* data)
-{
-  std::string text = data ? static_cast<const char*>(data) : "";
-  const auto line = text.find('\n');
-  const auto banner = text.find("): ", line == std::string::npos ? 0 : line);
-  if (banner != std::string::npos)
-  {
-    text.erase(0, banner + 3);
-  }
-  while (!text.empty() && (text.back() == '\n' || text.back() == ' '))
-  {
-    text.pop_back();
-  }
-  return text;
-}
-
 /// Watches one stage while it runs: keeps its errors for the remodeler's own error,
 /// repeats its warnings as the remodeler's, maps its progress into the remodeler's range
 /// and passes an abort on.
@@ -62,12 +48,12 @@ public:
       // message is the one to repeat.
       if (!vtkExecutive::SafeDownCast(caller))
       {
-        this->Errors.push_back(MessageText(data));
+        this->Errors.push_back(treeremodel::MessageText(data));
       }
     }
     else if (event == vtkCommand::WarningEvent)
     {
-      vtkWarningWithObjectMacro(this->Owner, << MessageText(data));
+      vtkWarningWithObjectMacro(this->Owner, << treeremodel::MessageText(data));
     }
     else if (event == vtkCommand::ProgressEvent && data)
     {
@@ -126,29 +112,7 @@ int vtkTreeRemodeler::RequestDataObject(vtkInformation*,
   vtkInformationVector** inputVector,
   vtkInformationVector* outputVector)
 {
-  const bool forest =
-    vtkPartitionedDataSetCollection::SafeDownCast(vtkDataObject::GetData(inputVector[0], 0));
-  for (int port = 0; port < outputVector->GetNumberOfInformationObjects(); ++port)
-  {
-    vtkInformation* info = outputVector->GetInformationObject(port);
-    vtkDataObject* output = info->Get(vtkDataObject::DATA_OBJECT());
-    const bool fits = forest ? vtkPartitionedDataSetCollection::SafeDownCast(output) != nullptr
-                             : vtkPolyData::SafeDownCast(output) != nullptr;
-    if (!fits)
-    {
-      vtkSmartPointer<vtkDataObject> created;
-      if (forest)
-      {
-        created = vtkSmartPointer<vtkPartitionedDataSetCollection>::New();
-      }
-      else
-      {
-        created = vtkSmartPointer<vtkPolyData>::New();
-      }
-      info->Set(vtkDataObject::DATA_OBJECT(), created);
-    }
-  }
-  return 1;
+  return treeremodel::MatchOutputsToInput(inputVector, outputVector);
 }
 
 //------------------------------------------------------------------------------
@@ -330,26 +294,6 @@ int vtkTreeRemodeler::RequestData(vtkInformation*,
 //------------------------------------------------------------------------------
 namespace
 {
-/// Keeps a private remodeler's errors and warnings: reported by the forest's remodeler.
-class TreeCollector : public vtkCommand
-{
-public:
-  static TreeCollector* New() { return new TreeCollector; }
-  void Execute(vtkObject* caller, unsigned long event, void* data) override
-  {
-    if (event == vtkCommand::ErrorEvent && !vtkExecutive::SafeDownCast(caller))
-    {
-      this->Errors.push_back(MessageText(data));
-    }
-    else if (event == vtkCommand::WarningEvent)
-    {
-      this->Warnings.push_back(MessageText(data));
-    }
-  }
-  std::vector<std::string> Errors;
-  std::vector<std::string> Warnings;
-};
-
 /// One distinct source tree of a forest and its instances' blocks.
 struct ForestJob
 {
@@ -444,6 +388,8 @@ int vtkTreeRemodeler::RequestForest(vtkPartitionedDataSetCollection* input,
   const bool simplify = this->Simplify;
   const int orphans = this->OrphanPolicy;
   const int widths = this->WidthModel;
+  // Trees in parallel: each tree's stages then take one thread, not every core each.
+  const int treeThreads = jobs.size() > 1 && vtkSMPTools::GetEstimatedNumberOfThreads() > 1 ? 1 : 0;
   vtkSMPTools::For(0,
     static_cast<vtkIdType>(jobs.size()),
     1,
@@ -452,11 +398,10 @@ int vtkTreeRemodeler::RequestForest(vtkPartitionedDataSetCollection* input,
       for (vtkIdType j = begin; j < end; ++j)
       {
         ForestJob& job = jobs[static_cast<std::size_t>(j)];
+        const treeremodel::ScopedThreadCount threads(treeThreads);
         vtkNew<vtkTreeRemodeler> remodeler;
-        vtkNew<TreeCollector> collector;
-        remodeler->AddObserver(vtkCommand::ErrorEvent, collector);
-        remodeler->AddObserver(vtkCommand::WarningEvent, collector);
-        remodeler->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, collector);
+        vtkNew<treeremodel::MessageRecorder> collector; // reported below, with job.Label
+        collector->Watch(remodeler);
         remodeler->SetSimplify(simplify);
         remodeler->SetOrphanPolicy(orphans);
         remodeler->SetWidthModel(widths);

@@ -32,7 +32,9 @@
  * leaves on input port 1) makes all three outputs collections with the same blocks, names
  * and field data (`FailedTrees`, `ForestUpAxis`). Each distinct `TreeSourceId` (each block,
  * where a block has none) is remodelled once, in a private filter chain of its own, the
- * sources in parallel over the cores (vtkSMPTools); its instances get shallow copies of
+ * sources in parallel over the cores (vtkSMPTools; each source's stages then run on one
+ * thread, treeremodel::ScopedThreadCount, so trees x threads do not oversubscribe the
+ * cores; a forest of one source keeps them all); its instances get shallow copies of
  * the result (the same points, cells and arrays) with their own field data, carrying
  * their `ForestTreeId`, `TreeSourceId`, `TreeSource` and `TreePlacement`. Blocks without
  * a partition stay empty. A tree that fails goes to `FailedTrees` ("FILE: message") with a

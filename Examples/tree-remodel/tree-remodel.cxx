@@ -53,6 +53,7 @@
 #include "QSMGenerator.h"
 #include "TreeDataValidation.h"
 #include "TreeFileReader.h"
+#include "TreeFilterMessages.h"
 #include "TreeForestFiles.h"
 #include "TreeGenerator.h"
 #include "TreeLeafActor.h"
@@ -91,7 +92,8 @@ constexpr const char* Usage =
   "                       [--compress lz4|zlib|none]\n"
   "      FILE may be a forest: a directory of tree files, a list file (one path a line) or\n"
   "      a placement table (CSV: file,x,y,z[,rotation,scale]); the outputs are then .vtpc\n"
-  "      forests, trees that fail are listed and skipped, or with --strict fail the run.\n"
+  "      forests, trees that fail are listed and skipped, or with --strict fail the run;\n"
+  "      a forest of which no tree loads always fails.\n"
   "  tree-remodel generate DIR --forest N [--instances M] [tree options]   (N trees and\n"
   "                       DIR/forest.csv planting M copies of them)\n"
   "  tree-remodel generate OUT.obj [--branches N] [--levels L] [--seed S]\n"
@@ -132,49 +134,21 @@ constexpr const char* Usage =
   "      CPU (vtkSkinDeformer). animate writes DIR/frame_0000.png ... at times i / F\n"
   "      (default F = 24 frames per second).\n";
 
-/// Collects VTK errors so they reach stderr once, cleanly, without VTK's banner.
-class ErrorCollector : public vtkCommand
+/// Collects VTK errors so they reach stderr once, cleanly, without VTK's banner. Unlike its
+/// base, keeps the executive's own errors (a wrong input type), all but its "returned failure
+/// for request" dump, which repeats the algorithm's error in pipeline jargon.
+class ErrorCollector : public treeremodel::MessageRecorder
 {
 public:
   static ErrorCollector* New() { return new ErrorCollector; }
   void Execute(vtkObject*, unsigned long event, void* data) override
   {
-    if (!data)
+    if (!data || std::strstr(static_cast<const char*>(data), "returned failure for request"))
     {
       return;
     }
-    const std::string message = static_cast<const char*>(data);
-    // The executive's own "returned failure for request" dump repeats the
-    // algorithm's error in pipeline jargon: the algorithm's message suffices.
-    if (message.find("returned failure for request") != std::string::npos)
-    {
-      return;
-    }
-    (event == vtkCommand::ErrorEvent ? this->Errors : this->Warnings).push_back(Strip(message));
-  }
-  void Watch(vtkAlgorithm* algorithm)
-  {
-    algorithm->AddObserver(vtkCommand::ErrorEvent, this);
-    algorithm->AddObserver(vtkCommand::WarningEvent, this);
-    algorithm->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, this);
-  }
-  std::vector<std::string> Errors, Warnings;
-
-private:
-  /// VTK messages read "ERROR: In file, line N\nclass (0x...): text": keep the text.
-  static std::string Strip(const std::string& message)
-  {
-    std::string text = message;
-    const auto banner = text.find("): ");
-    if (banner != std::string::npos)
-    {
-      text = text.substr(banner + 3);
-    }
-    while (!text.empty() && (text.back() == '\n' || text.back() == ' '))
-    {
-      text.pop_back();
-    }
-    return text;
+    (event == vtkCommand::ErrorEvent ? this->Errors : this->Warnings)
+      .push_back(treeremodel::MessageText(data));
   }
 };
 
@@ -409,19 +383,73 @@ std::vector<std::string> ForestFailures(vtkPartitionedDataSetCollection* forest)
   return failed;
 }
 
+unsigned int TreesPresent(vtkPartitionedDataSetCollection* forest)
+{
+  unsigned int present = 0;
+  for (unsigned int b = 0; b < forest->GetNumberOfPartitionedDataSets(); ++b)
+  {
+    present += ForestTree(forest, b) ? 1 : 0;
+  }
+  return present;
+}
+
+void PrintFailures(const std::vector<std::string>& failed)
+{
+  for (const auto& f : failed)
+  {
+    std::cout << "failed: " << f << "\n";
+  }
+}
+
+/// The reader of `info FOREST` and `remodel FOREST`: the forest args.Positional[0], --strict.
+void SetUpForestReader(vtkTreeForestReader* reader, Arguments& args, ErrorCollector* errors)
+{
+  errors->Watch(reader);
+  reader->SetFileName(args.Positional[0].c_str());
+  reader->SetStrict(args.Options.count("--strict") > 0);
+}
+
+/// `last` (the forest's reader, or the remodeler it feeds) updated: its forest (port 0), or
+/// null when the pipeline failed or no tree came out ("read", "remodelled": `done`), having
+/// printed why, each line naming the forest, the failed trees with it.
+vtkPartitionedDataSetCollection* UpdateForest(vtkAlgorithm* last,
+  const ErrorCollector& errors,
+  const Arguments& args,
+  const char* done)
+{
+  const std::string& name = args.Positional[0];
+  last->Update();
+  auto* forest = vtkPartitionedDataSetCollection::SafeDownCast(last->GetOutputDataObject(0));
+  if (!errors.Errors.empty() || !forest)
+  {
+    FailAll(errors, std::string("no forest ") + done + " from " + name, name);
+    return nullptr;
+  }
+  if (TreesPresent(forest) == 0)
+  {
+    const std::vector<std::string> failed = ForestFailures(forest);
+    for (const auto& f : failed)
+    {
+      std::cerr << "tree-remodel: error: tree failed: " << f << "\n";
+    }
+    Fail(failed.empty() ? "no tree in the forest " + name + " (it names none)"
+                        : "no tree of the forest " + name + " could be " + done + " (" +
+          std::to_string(failed.size()) + " failed)");
+    return nullptr;
+  }
+  return forest;
+}
+
 /// `info FOREST`: the trees, their sources and the failures.
 int InfoForest(Arguments& args)
 {
   vtkNew<ErrorCollector> errors;
   vtkNew<vtkTreeForestReader> reader;
-  errors->Watch(reader);
-  reader->SetFileName(args.Positional[0].c_str());
-  reader->SetStrict(args.Options.count("--strict") > 0);
-  reader->Update();
-  vtkPartitionedDataSetCollection* forest = reader->GetOutput();
-  if (!errors->Errors.empty())
+  SetUpForestReader(reader, args, errors);
+  vtkPartitionedDataSetCollection* forest = UpdateForest(reader, *errors, args, "read");
+  if (!forest)
   {
-    return FailAll(*errors, "no forest read from " + args.Positional[0], args.Positional[0]);
+    return 1;
   }
   nlohmann::json trees = nlohmann::json::array();
   for (unsigned int b = 0; b < forest->GetNumberOfPartitionedDataSets(); ++b)
@@ -469,10 +497,7 @@ int InfoForest(Arguments& args)
                                               : std::string("failed"))
               << "\n";
   }
-  for (const auto& f : failed)
-  {
-    std::cout << "failed: " << f << "\n";
-  }
+  PrintFailures(failed);
   return 0;
 }
 
@@ -491,15 +516,12 @@ int RemodelForest(Arguments& args, int compressor)
   }
   vtkNew<ErrorCollector> errors;
   vtkNew<vtkTreeForestReader> reader;
-  errors->Watch(reader);
-  reader->SetFileName(args.Positional[0].c_str());
-  const bool strict = args.Options.count("--strict") > 0;
-  reader->SetStrict(strict);
+  SetUpForestReader(reader, args, errors);
   vtkNew<vtkTreeRemodeler> remodeler;
   errors->Watch(remodeler);
   remodeler->SetInputConnection(reader->GetOutputPort(0));
   remodeler->SetLeavesConnection(reader->GetOutputPort(1));
-  remodeler->SetStrict(strict);
+  remodeler->SetStrict(reader->GetStrict());
   remodeler->SetSimplify(!args.Options.count("--no-simplify"));
   if (args.Options.count("--drop-orphans"))
   {
@@ -514,28 +536,18 @@ int RemodelForest(Arguments& args, int compressor)
     remodeler->SetWidthModel(vtkBranchWrapper::EXPRESSION_1);
   }
   const auto start = std::chrono::steady_clock::now();
-  remodeler->Update();
+  vtkPartitionedDataSetCollection* meshes = UpdateForest(remodeler, *errors, args, "remodelled");
   const double seconds =
     std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  vtkPartitionedDataSetCollection* meshes = remodeler->GetForestOutput(0);
-  if (!errors->Errors.empty() || !meshes)
+  if (!meshes)
   {
-    return FailAll(
-      *errors, "no forest could be remodelled from " + args.Positional[0], args.Positional[0]);
+    return 1;
   }
   for (const auto& w : errors->Warnings)
   {
     std::cerr << "tree-remodel: warning: " << w << (w.empty() || w.back() != '\n' ? "\n" : "");
   }
-  unsigned int present = 0;
-  for (unsigned int b = 0; b < meshes->GetNumberOfPartitionedDataSets(); ++b)
-  {
-    present += ForestTree(meshes, b) ? 1 : 0;
-  }
-  if (present == 0)
-  {
-    return Fail("no tree of " + args.Positional[0] + " could be remodelled");
-  }
+  const unsigned int present = TreesPresent(meshes);
   const std::pair<const char*, int> written[] = {
     { "--mesh", 0 }, { "--skeleton", 1 }, { "--leaves", 2 }
   };
@@ -563,10 +575,7 @@ int RemodelForest(Arguments& args, int compressor)
     }
   }
   std::cout << "\n";
-  for (const auto& f : failed)
-  {
-    std::cout << "failed: " << f << "\n";
-  }
+  PrintFailures(failed);
   return 0;
 }
 

@@ -348,6 +348,38 @@ TEST(ForestReader, BadTreesAreNamedWithFileAndLineAndTheRestLoads)
   EXPECT_NE(errors.find("no-such-forest"), std::string::npos);
 }
 
+TEST(ForestReader, ForestOfWhichNoTreeLoadsFailsWithoutStrict)
+{
+  const std::string folder = Folder("none-loaded");
+  SmallTree(folder, "good", 2);
+  WriteText(folder + "/garbage.obj", "v 1 2\nf 1 2 3\n");
+  const std::string table = folder + "/stand.csv";
+  WriteText(table, "file,x,y,z\nmissing.obj,0,0,0\ngarbage.obj,1,0,0\ngood.obj,2,0,0\n");
+  WriteText(folder + "/none.csv", "file,x,y,z\nmissing.obj,0,0,0\ngarbage.obj,1,0,0\n");
+  vtkNew<vtkTreeForestReader> reader;
+  reader->SetFileName((folder + "/none.csv").c_str());
+  std::string errors;
+  ASSERT_EQ(UpdateQuietly(reader, &errors), 0);
+  EXPECT_NE(errors.find("No tree of the forest " + folder + "/none.csv loaded"), std::string::npos)
+    << errors;
+  EXPECT_NE(errors.find("none.csv:2: no such tree file"), std::string::npos) << errors;
+  EXPECT_NE(errors.find("none.csv:3: "), std::string::npos) << errors;
+  EXPECT_EQ(reader->GetFailures().size(), 2u);
+  EXPECT_EQ(reader->GetOutput()->GetNumberOfPartitionedDataSets(), 0u);
+  EXPECT_EQ(reader->GetLeavesOutput()->GetNumberOfPartitionedDataSets(), 0u);
+
+  // A piece that holds only failed trees is no error: the other piece has the good one.
+  reader->SetFileName(table.c_str());
+  vtkNew<MessageCollector> quiet;
+  reader->AddObserver(vtkCommand::WarningEvent, quiet);
+  reader->AddObserver(vtkCommand::ErrorEvent, quiet);
+  ASSERT_EQ(reader->UpdatePiece(0, 2, 0), 1) << quiet->Errors;
+  EXPECT_EQ(reader->GetFailures().size(), 1u);
+  ASSERT_EQ(reader->UpdatePiece(1, 2, 0), 1) << quiet->Errors;
+  EXPECT_NE(Tree(reader->GetOutput(), 2), nullptr);
+  EXPECT_TRUE(quiet->Errors.empty()) << quiet->Errors;
+}
+
 TEST(ForestReader, VtpFormsThatCrashVTKsXMLReaderAreRefusedByName)
 {
   // The files that crash VTK 9.1's vtkXMLPolyDataReader (Testing/Fuzz/vtk-xml-reader-crashes):
