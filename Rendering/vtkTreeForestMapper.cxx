@@ -28,6 +28,7 @@
 #include "vtk_glew.h"
 
 #include "TreeArrayNames.h"
+#include "TreeBufferTexture.h"
 #include "TreeDataValidation.h"
 #include "TreeTableLayout.h"
 #include "TreeTablePacker.h"
@@ -62,29 +63,6 @@ bool IsPerInstanceArray(const char* name)
   return false;
 }
 
-void UploadBufferTexture(vtkSmartPointer<vtkOpenGLBufferObject>& buffer,
-  vtkSmartPointer<vtkTextureObject>& texture,
-  vtkOpenGLRenderWindow* renWin,
-  const std::vector<float>& data)
-{
-  if (!buffer)
-  {
-    buffer = vtkSmartPointer<vtkOpenGLBufferObject>::New();
-    buffer->SetType(vtkOpenGLBufferObject::TextureBuffer);
-  }
-  if (!texture)
-  {
-    texture = vtkSmartPointer<vtkTextureObject>::New();
-  }
-  texture->SetContext(renWin);
-  constexpr int perTexel = treeremodel::tables::FloatsPerTexel;
-  static const std::vector<float> noData(perTexel, 0.0f);
-  const std::vector<float>& texels = data.empty() ? noData : data;
-  buffer->Upload(texels, vtkOpenGLBufferObject::TextureBuffer);
-  texture->CreateTextureBuffer(
-    static_cast<unsigned int>(texels.size() / perTexel), perTexel, VTK_FLOAT, buffer);
-}
-
 // Largest stretch of the linear part of a 4 x 4 matrix (its largest column norm).
 double LargestStretch(const vtkMatrix4x4* m)
 {
@@ -107,6 +85,7 @@ double LargestStretch(const vtkMatrix4x4* m)
 struct ForestInstance
 {
   vtkIdType Block = -1;
+  unsigned int Partition = 0;
   vtkSmartPointer<vtkMatrix4x4> Placement; // model matrix in the forest
   vtkDataArray* Poses = nullptr;           // its BonePose, if any (owned by its polydata)
   int PoseBase = 0;                        // first bone of its poses in the pose table
@@ -233,7 +212,8 @@ protected:
     auto* renWin = static_cast<vtkOpenGLRenderWindow*>(ren->GetRenderWindow());
     this->UpdateInstancePoses(renWin);
     this->ChooseInstances(ren, act);
-    UploadBufferTexture(this->InstanceBuffer, this->InstanceTexture, renWin, this->InstanceTexels);
+    treeremodel::UploadBufferTexture(
+      this->InstanceBuffer, this->InstanceTexture, renWin, this->InstanceTexels);
     this->InstanceTexture->Activate();
     if (this->InstancePosed)
     {
@@ -335,7 +315,8 @@ private:
           texels.size() / static_cast<std::size_t>(treeremodel::tables::pose::Floats));
         texels.insert(texels.end(), packed.begin(), packed.end());
       }
-      UploadBufferTexture(this->InstancePoseBuffer, this->InstancePoseTexture, renWin, texels);
+      treeremodel::UploadBufferTexture(
+        this->InstancePoseBuffer, this->InstancePoseTexture, renWin, texels);
       ++this->PoseUploads;
       this->PoseArrays = static_cast<vtkIdType>(this->ValidPoses.size());
     }
@@ -545,6 +526,91 @@ vtkPartitionedDataSetCollection* vtkTreeForestMapper::GetInput()
 }
 
 //------------------------------------------------------------------------------
+namespace
+{
+// What grouping depends on, block by block: each partition's type, geometry, arrays
+// (their objects and times) and placement, but not its poses nor the partition object
+// itself (a re-executed vtkWindAnimator makes new ones sharing all of these).
+std::vector<std::uintptr_t> ForestStructure(vtkPartitionedDataSetCollection* forest)
+{
+  std::vector<std::uintptr_t> state;
+  auto see = [&state](vtkObject* o)
+  {
+    state.push_back(reinterpret_cast<std::uintptr_t>(o));
+    state.push_back(o ? static_cast<std::uintptr_t>(o->GetMTime()) : 0);
+  };
+  const unsigned int blocks = forest ? forest->GetNumberOfPartitionedDataSets() : 0;
+  state.push_back(blocks);
+  for (unsigned int i = 0; i < blocks; ++i)
+  {
+    vtkPartitionedDataSet* block = forest->GetPartitionedDataSet(i);
+    const unsigned int parts = block ? block->GetNumberOfPartitions() : 0;
+    state.push_back(parts);
+    for (unsigned int p = 0; p < parts; ++p)
+    {
+      vtkDataObject* part = block->GetPartition(p);
+      auto* tree = vtkPolyData::SafeDownCast(part);
+      if (!tree)
+      {
+        state.push_back(reinterpret_cast<std::uintptr_t>(part)); // reported by its object
+        continue;
+      }
+      see(tree->GetPoints());
+      see(tree->GetVerts());
+      see(tree->GetLines());
+      see(tree->GetPolys());
+      see(tree->GetStrips());
+      for (vtkFieldData* data : { static_cast<vtkFieldData*>(tree->GetPointData()),
+             static_cast<vtkFieldData*>(tree->GetCellData()),
+             tree->GetFieldData() })
+      {
+        for (int a = 0; data && a < data->GetNumberOfArrays(); ++a)
+        {
+          vtkAbstractArray* array = data->GetAbstractArray(a);
+          const char* name = array->GetName();
+          if (!name || std::string(name) != arrays::BonePose)
+          {
+            see(array);
+          }
+        }
+      }
+    }
+  }
+  return state;
+}
+
+// Whether the linear part of `m` is a rotation (or reflection) times a uniform scale: its
+// columns are orthogonal and of one length (to 1e-6 relative), and their lengths.
+bool IsSimilarity(const vtkMatrix4x4* m, double lengths[3])
+{
+  double gram[3][3];
+  for (int a = 0; a < 3; ++a)
+  {
+    for (int b = 0; b < 3; ++b)
+    {
+      gram[a][b] = 0.0;
+      for (int i = 0; i < 3; ++i)
+      {
+        gram[a][b] += m->GetElement(i, a) * m->GetElement(i, b);
+      }
+    }
+    lengths[a] = std::sqrt(gram[a][a]);
+  }
+  const double s2 = (gram[0][0] + gram[1][1] + gram[2][2]) / 3.0;
+  for (int a = 0; a < 3; ++a)
+  {
+    for (int b = 0; b < 3; ++b)
+    {
+      if (std::fabs(gram[a][b] - (a == b ? s2 : 0.0)) > 1e-6 * s2)
+      {
+        return false;
+      }
+    }
+  }
+  return s2 > 0.0;
+}
+}
+
 void vtkTreeForestMapper::BuildGroups()
 {
   for (auto& entry : this->Groups)
@@ -554,11 +620,6 @@ void vtkTreeForestMapper::BuildGroups()
   }
   this->Order.clear();
   vtkPartitionedDataSetCollection* forest = this->GetInput();
-  const bool report = forest && forest->GetMTime() != this->ReportedInputTime;
-  if (forest)
-  {
-    this->ReportedInputTime = forest->GetMTime();
-  }
   const unsigned int blocks = forest ? forest->GetNumberOfPartitionedDataSets() : 0;
   for (unsigned int i = 0; i < blocks; ++i)
   {
@@ -570,16 +631,29 @@ void vtkTreeForestMapper::BuildGroups()
       auto name = [&]()
       {
         std::string text = "forest block " + std::to_string(i);
+        std::vector<std::string> labels;
         vtkInformation* meta = forest->HasMetaData(i) ? forest->GetMetaData(i) : nullptr;
         if (meta && meta->Has(vtkCompositeDataSet::NAME()))
         {
-          text += std::string(" (") + meta->Get(vtkCompositeDataSet::NAME()) + ")";
+          labels.emplace_back(meta->Get(vtkCompositeDataSet::NAME()));
+        }
+        // the tree's own id, where a subset of a forest no longer numbers it by block
+        vtkFieldData* data = tree ? tree->GetFieldData() : nullptr;
+        vtkDataArray* id = data ? data->GetArray(arrays::ForestTreeId) : nullptr;
+        if (id && id->GetNumberOfTuples() > 0 && id->GetTuple1(0) != static_cast<double>(i))
+        {
+          labels.push_back(std::string(arrays::ForestTreeId) + " " +
+            std::to_string(static_cast<long long>(id->GetTuple1(0))));
+        }
+        for (std::size_t l = 0; l < labels.size(); ++l)
+        {
+          text += (l == 0 ? " (" : ", ") + labels[l] + (l + 1 == labels.size() ? ")" : "");
         }
         return text;
       };
       if (!tree)
       {
-        if (block->GetPartition(p) && report)
+        if (block->GetPartition(p))
         {
           vtkErrorMacro(<< name() << ": a " << block->GetPartition(p)->GetClassName()
                         << ", not a vtkPolyData tree; not drawn.");
@@ -613,12 +687,19 @@ void vtkTreeForestMapper::BuildGroups()
         }
         if (!ok)
         {
-          if (report)
-          {
-            vtkErrorMacro(<< name() << ": " << arrays::TreePlacement
-                          << " is not one finite affine 4 x 4 matrix (16 components, "
-                          << "1 tuple, last row 0 0 0 1, invertible); not drawn.");
-          }
+          vtkErrorMacro(<< name() << ": " << arrays::TreePlacement
+                        << " is not one finite affine 4 x 4 matrix (16 components, "
+                        << "1 tuple, last row 0 0 0 1, invertible); not drawn.");
+          continue;
+        }
+        double lengths[3];
+        if (!IsSimilarity(placement, lengths))
+        {
+          vtkErrorMacro(<< name() << ": " << arrays::TreePlacement
+                        << " scales unevenly or shears (its axes have lengths " << lengths[0]
+                        << ", " << lengths[1] << ", " << lengths[2]
+                        << "); the forest mapper's normals and culling need a rotation, "
+                        << "a uniform scale and a translation; not drawn.");
           continue;
         }
       }
@@ -684,6 +765,7 @@ void vtkTreeForestMapper::BuildGroups()
       }
       ForestInstance instance;
       instance.Block = i;
+      instance.Partition = p;
       instance.Placement = placement;
       instance.Poses = fd ? fd->GetArray(arrays::BonePose) : nullptr;
       group->Instances.push_back(instance);
@@ -702,6 +784,63 @@ void vtkTreeForestMapper::BuildGroups()
     {
       ++it;
     }
+  }
+}
+
+void vtkTreeForestMapper::RefreshPoses()
+{
+  vtkPartitionedDataSetCollection* forest = this->GetInput();
+  for (Group* group : this->Order)
+  {
+    for (ForestInstance& instance : group->Instances)
+    {
+      vtkFieldData* fd =
+        forest->GetPartition(static_cast<unsigned int>(instance.Block), instance.Partition)
+          ->GetFieldData();
+      instance.Poses = fd ? fd->GetArray(arrays::BonePose) : nullptr;
+    }
+  }
+}
+
+void vtkTreeForestMapper::UpdateGroups()
+{
+  vtkPartitionedDataSetCollection* forest = this->GetInput();
+  // A re-executed filter modifies its output collection; one editing a tree in place (or
+  // writing poses into their array) modifies only that tree: both times are watched.
+  const vtkMTimeType inputTime = forest ? forest->GetMTime() : 0;
+  vtkMTimeType blocksTime = 0;
+  const unsigned int blocks = forest ? forest->GetNumberOfPartitionedDataSets() : 0;
+  for (unsigned int i = 0; i < blocks; ++i)
+  {
+    if (vtkPartitionedDataSet* block = forest->GetPartitionedDataSet(i))
+    {
+      blocksTime = std::max(blocksTime, block->GetMTime());
+      for (unsigned int p = 0; p < block->GetNumberOfPartitions(); ++p)
+      {
+        if (vtkDataObject* part = block->GetPartition(p))
+        {
+          blocksTime = std::max(blocksTime, part->GetMTime());
+        }
+      }
+    }
+  }
+  if (this->GroupBuilds == 0 || forest != this->GroupedInput ||
+    inputTime != this->GroupedInputTime || blocksTime != this->GroupedBlocksTime)
+  {
+    std::vector<std::uintptr_t> structure = ForestStructure(forest);
+    if (this->GroupBuilds == 0 || structure != this->GroupedStructure)
+    {
+      this->GroupedStructure = std::move(structure);
+      this->BuildGroups();
+      ++this->GroupBuilds;
+    }
+    else
+    {
+      this->RefreshPoses();
+    }
+    this->GroupedInput = forest;
+    this->GroupedInputTime = inputTime;
+    this->GroupedBlocksTime = blocksTime;
   }
   // parameters, to every helper when they change
   const bool sync = this->ParametersSyncTime < this->GetMTime();
@@ -759,7 +898,7 @@ bool vtkTreeForestMapper::GetInstanceBounds(vtkIdType block, double bounds[6])
   {
     this->GetInputAlgorithm()->Update();
   }
-  this->BuildGroups();
+  this->UpdateGroups();
   for (Group* group : this->Order)
   {
     for (const ForestInstance& instance : group->Instances)
@@ -782,12 +921,23 @@ bool vtkTreeForestMapper::GetInstanceBounds(vtkIdType block, double bounds[6])
 
 double* vtkTreeForestMapper::GetBounds()
 {
-  vtkMath::UninitializeBounds(this->Bounds);
   if (!this->Static && this->GetNumberOfInputConnections(0) > 0)
   {
     this->GetInputAlgorithm()->Update();
   }
-  this->BuildGroups();
+  this->UpdateGroups();
+  // The renderer asks several times a frame; each posed instance's bounds go over its bones.
+  const std::array<vtkMTimeType, 4> key = { { static_cast<vtkMTimeType>(this->GroupBuilds),
+    this->GroupedInputTime,
+    this->GroupedBlocksTime,
+    this->GetMTime() } };
+  if (this->BoundsCached && key == this->BoundsKey)
+  {
+    return this->Bounds;
+  }
+  this->BoundsKey = key;
+  this->BoundsCached = true;
+  vtkMath::UninitializeBounds(this->Bounds);
   bool any = false;
   for (Group* group : this->Order)
   {
@@ -829,7 +979,7 @@ void vtkTreeForestMapper::Render(vtkRenderer* ren, vtkActor* act)
   {
     this->GetInputAlgorithm()->Update();
   }
-  this->BuildGroups();
+  this->UpdateGroups();
   this->Stats.clear();
   this->InstancePrimitives.clear();
   this->LastDrawTessellated = !this->Order.empty();

@@ -8,7 +8,15 @@
  * output) with field data `TreeSourceId` (which distinct source tree it copies),
  * `TreePlacement` (16 components, the row-major model matrix placing it; missing:
  * identity) and optionally `BonePose` (its own pose). Blocks with no partition (trees
- * that failed, or other ranks') are skipped.
+ * that failed, or other ranks') are skipped. A placement must be a rotation, a uniform
+ * scale and a translation (what vtkTreeForestReader writes): the normals and the culling
+ * distances assume it, so a block whose placement shears or scales unevenly is an error
+ * naming the block, and is not drawn (the rest of the forest is).
+ *
+ * The instances are grouped once per change of the forest's structure, not per frame:
+ * while only the blocks' poses change (a re-executed vtkWindAnimator makes new
+ * partitions that share their geometry and placement), each instance just takes its
+ * new poses (GetNumberOfGroupBuilds).
  *
  * Instances are grouped by `TreeSourceId` (without it, by their shared points
  * object). Each group is drawn by one internal vtkTreeTessellationMapper that uploads
@@ -59,6 +67,7 @@
 #include "TreeRemodelRenderingModule.h" // for export macro
 #include "vtkMapper.h"
 
+#include <array>   // for the bounds' cache key
 #include <cstdint> // for std::uintptr_t
 #include <map>     // for the helpers
 #include <memory>  // for std::unique_ptr
@@ -125,6 +134,12 @@ public:
   /// Distinct bone pose arrays in the last pose upload of source tree s.
   vtkIdType GetLastSourcePoseArrays(int s) const;
 
+  /// Times the instances were grouped by source tree since the mapper was made: once per
+  /// change of the forest's structure (its blocks, their partitions, placements, source
+  /// ids and shared geometry), not when only the poses change (a re-executed
+  /// vtkWindAnimator) or nothing does.
+  vtkIdType GetNumberOfGroupBuilds() const { return this->GroupBuilds; }
+
   /// Bounds of instance (block) i in the forest's coordinates (its source tree's
   /// padded bounds, posed if it has poses, through its placement); false where the
   /// block is not drawn.
@@ -154,8 +169,13 @@ private:
   vtkTreeForestMapper(const vtkTreeForestMapper&) = delete;
   void operator=(const vtkTreeForestMapper&) = delete;
 
-  /// Groups the input's instances by source tree (each call; cheap).
+  /// Groups the instances again where the forest's structure changed (ForestStructure),
+  /// else only takes the blocks' current poses; then passes the settings to the helpers.
+  void UpdateGroups();
+  /// Groups the input's instances by source tree, reporting the blocks it refuses.
   void BuildGroups();
+  /// Takes each instance's current BonePose array (the structure is unchanged).
+  void RefreshPoses();
 
   struct SourceStats
   {
@@ -172,7 +192,16 @@ private:
   bool LastDrawTessellated = false;
   vtkIdType RetiredTableUploads = 0; // of helpers already dropped
   vtkIdType RetiredPoseUploads = 0;
-  vtkMTimeType ReportedInputTime = 0; // errors about the input once per change of it
+  // The groups' cache: the input and the times that re-execution or an edit in place
+  // changes, and what grouping depends on (everything but the poses).
+  vtkPartitionedDataSetCollection* GroupedInput = nullptr; // compared, never dereferenced
+  vtkMTimeType GroupedInputTime = 0;
+  vtkMTimeType GroupedBlocksTime = 0;
+  std::vector<std::uintptr_t> GroupedStructure;
+  vtkIdType GroupBuilds = 0;
+  // GetBounds' union, while the groups, poses and parameters stay
+  std::array<vtkMTimeType, 4> BoundsKey = { { 0, 0, 0, 0 } };
+  bool BoundsCached = false;
   vtkTimeStamp ParametersSyncTime;
 };
 

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkTreeLeafMapper.h"
 #include "TreeArrayNames.h"
+#include "TreeBufferTexture.h"
 
 #include "vtkActor.h"
 #include "vtkCamera.h"
@@ -215,20 +216,10 @@ void vtkTreeLeafMapper::UpdatePoses(vtkRenderer* ren)
     // A sampler needs a texture: one identity pose, unused (leafPosed is 0).
     texels = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0 };
   }
-  auto* renWin = static_cast<vtkOpenGLRenderWindow*>(ren->GetRenderWindow());
-  if (!this->PoseBuffer)
-  {
-    this->PoseBuffer = vtkSmartPointer<vtkOpenGLBufferObject>::New();
-    this->PoseBuffer->SetType(vtkOpenGLBufferObject::TextureBuffer);
-  }
-  if (!this->PoseTexture)
-  {
-    this->PoseTexture = vtkSmartPointer<vtkTextureObject>::New();
-  }
-  this->PoseTexture->SetContext(renWin);
-  this->PoseBuffer->Upload(texels, vtkOpenGLBufferObject::TextureBuffer);
-  this->PoseTexture->CreateTextureBuffer(
-    static_cast<unsigned int>(texels.size() / 4), 4, VTK_FLOAT, this->PoseBuffer);
+  treeremodel::UploadBufferTexture(this->PoseBuffer,
+    this->PoseTexture,
+    static_cast<vtkOpenGLRenderWindow*>(ren->GetRenderWindow()),
+    texels);
 }
 
 //------------------------------------------------------------------------------

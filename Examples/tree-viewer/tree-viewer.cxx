@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // tree-viewer: the remodelled tree in the wind, interactively.
 //
-//   tree-viewer [FILE] [--size WxH] [--distance D] [--wind S] [--forest N]
+//   tree-viewer [FILE] [--size WxH] [--distance D] [--wind S] [--forest N | --forest FOREST]
 //               [--frames N [--offscreen] [--keys K1,K2,...] [--image OUT.png] [--json]]
 //
 // FILE is an Xfrog .obj or a QSM .csv/.txt (remodelled on start) or a .vtp from `tree-remodel
@@ -20,6 +20,12 @@
 // window or an interactor. --forest N plants N x N copies of the tree on a grid, each
 // turned and sized differently and swaying with its own gusts (its own animator seed
 // and mapper), so the level of detail and the culling differ from tree to tree.
+// --forest FOREST (an existing path: a placement table, a directory or a list of tree
+// files, as vtkTreeForestReader takes them) draws that forest instead of FILE:
+// vtkTreeForestReader -> vtkTreeRemodeler -> vtkWindAnimator (the time of each frame) ->
+// vtkTreeForestMapper, the camera framing the whole forest; its leaves are not drawn yet,
+// and t switches to the unposed base meshes. Failed trees are listed; a forest where no
+// tree loaded is an error. "Nd" distances are then diagonals of its first tree.
 // --image writes the last frame as PNG. The mapper options of `tree-remodel render`
 // (--max-level, --max-distance, --start-distance, --cull LEVEL=D, --no-cull, --no-tessellation,
 // --displacement) apply to every tree's mapper, on top of the mapper's own defaults.
@@ -32,6 +38,8 @@
 #include "vtkInteractorStyleTrackballCamera.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
+#include "vtkPartitionedDataSet.h"
+#include "vtkPartitionedDataSetCollection.h"
 #include "vtkPolyData.h"
 #include "vtkPolyDataMapper.h"
 #include "vtkProperty.h"
@@ -40,8 +48,11 @@
 #include "vtkRenderer.h"
 #include "vtkSkinDeformer.h"
 #include "vtkSmartPointer.h"
+#include "vtkStringArray.h"
 #include "vtkTextActor.h"
 #include "vtkTextProperty.h"
+#include "vtkTreeForestMapper.h"
+#include "vtkTreeForestReader.h"
 #include "vtkTreeRemodeler.h"
 #include "vtkTreeTessellationMapper.h"
 #include "vtkWindAnimator.h"
@@ -63,6 +74,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <map>
@@ -77,7 +89,8 @@ namespace
 using Clock = std::chrono::steady_clock;
 
 constexpr const char* Usage =
-  "usage: tree-viewer [FILE] [--size WxH] [--distance D] [--wind S] [--forest N]\n"
+  "usage: tree-viewer [FILE] [--size WxH] [--distance D] [--wind S] [--forest N | --forest "
+  "FOREST]\n"
   "                   [--frames N [--offscreen] [--keys K1,K2,...] [--image OUT.png] [--json]]\n"
   "                   [--leaves L.vtp | --no-leaves] [--max-level N] [--max-distance D]\n"
   "                   [--start-distance D] [--cull LEVEL=D ...] [--no-cull] [--no-tessellation]\n"
@@ -110,10 +123,24 @@ struct Tree
   treerender::LeafLayer Leaves; // posed by the bark's animator
 };
 
+/// A forest file's pipeline, drawn by one forest mapper (instanced).
+struct Forest
+{
+  vtkNew<vtkTreeForestReader> Reader;
+  vtkNew<vtkTreeRemodeler> Remodeler;
+  vtkNew<vtkWindAnimator> Animator;
+  vtkNew<vtkTreeForestMapper> Mapper;
+  vtkNew<vtkActor> Actor;
+  long long Instances = 0;     // trees that loaded
+  long long BaseTriangles = 0; // of all of them
+  vtkIdType PoseUploads = 0;   // the mapper's, before the last frame
+};
+
 /// The viewer's scene and state; Step() is one timer tick.
 struct Viewer
 {
   std::vector<std::unique_ptr<Tree>> Trees;
+  std::unique_ptr<Forest> Stand; // --forest FOREST: drawn instead of Trees
   vtkNew<vtkRenderer> Renderer;
   vtkNew<vtkRenderWindow> Window;
   vtkNew<vtkTextActor> Text;
@@ -131,6 +158,71 @@ struct Viewer
   std::set<double> Times;
 
   vtkTreeTessellationMapper* FirstMapper() const { return this->Trees.front()->Mapper; }
+  double MaxLevel() const
+  {
+    return this->Stand ? this->Stand->Mapper->GetMaxTessellationLevel()
+                       : this->FirstMapper()->GetMaxTessellationLevel();
+  }
+  /// Trees in the scene, and base-mesh triangles of all of them.
+  long long TreeCount() const
+  {
+    return this->Stand ? this->Stand->Instances : static_cast<long long>(this->Trees.size());
+  }
+  long long AllBaseTriangles() const
+  {
+    return this->Stand ? this->Stand->BaseTriangles
+                       : this->BaseTriangles * static_cast<long long>(this->Trees.size());
+  }
+
+  /// The forest of `stand` (its pipeline updated), framed whole.
+  void BuildForest(std::unique_ptr<Forest> stand,
+    int width,
+    int height,
+    double distance,
+    bool offscreen)
+  {
+    this->Stand = std::move(stand);
+    Forest& f = *this->Stand;
+    f.Animator->SetWindStrength(this->Wind);
+    f.Mapper->ScalarVisibilityOff();
+    f.Actor->SetMapper(f.Mapper);
+    vtkProperty* p = f.Actor->GetProperty();
+    p->SetColor(0.55, 0.40, 0.28);
+    p->SetAmbient(0.15);
+    p->SetDiffuse(0.85);
+    p->SetSpecular(0.1);
+    this->Renderer->AddActor(f.Actor);
+    this->SetUpWindow(width, height, offscreen);
+    double bounds[6];
+    f.Mapper->GetBounds(bounds);
+    const double centre[3] = {
+      0.5 * (bounds[0] + bounds[1]), 0.5 * (bounds[2] + bounds[3]), 0.5 * (bounds[4] + bounds[5])
+    };
+    const double diagonal = std::sqrt(std::pow(bounds[1] - bounds[0], 2) +
+      std::pow(bounds[3] - bounds[2], 2) + std::pow(bounds[5] - bounds[4], 2));
+    auto* forest =
+      vtkPartitionedDataSetCollection::SafeDownCast(f.Remodeler->GetOutputDataObject(0));
+    vtkDataArray* upAxis =
+      forest ? forest->GetFieldData()->GetArray(treeremodel::arrays::ForestUpAxis) : nullptr;
+    const int up = upAxis && upAxis->GetNumberOfTuples() > 0
+      ? std::clamp(static_cast<int>(upAxis->GetTuple1(0)), 0, 2)
+      : 1;
+    treerender::PlaceCamera(this->Renderer, centre, distance > 0.0 ? distance : 1.2 * diagonal, up);
+  }
+
+  void SetUpWindow(int width, int height, bool offscreen)
+  {
+    this->Renderer->SetBackground(1.0, 1.0, 1.0);
+    this->Text->GetTextProperty()->SetFontSize(14);
+    this->Text->GetTextProperty()->SetColor(0.1, 0.1, 0.1);
+    this->Text->SetDisplayPosition(10, 10);
+    this->Renderer->AddActor2D(this->Text);
+    this->Window->SetSize(width, height);
+    this->Window->SetMultiSamples(0);
+    this->Window->SetOffScreenRendering(offscreen ? 1 : 0);
+    this->Window->SetWindowName("TreeRemodel viewer");
+    this->Window->AddRenderer(this->Renderer);
+  }
 
   /// `forest` x `forest` trees (1: the tree alone, as it is).
   void Build(vtkPolyData* mesh, int width, int height, double distance, int forest, bool offscreen)
@@ -196,16 +288,7 @@ struct Viewer
       }
       this->Trees.push_back(std::move(tree));
     }
-    this->Renderer->SetBackground(1.0, 1.0, 1.0);
-    this->Text->GetTextProperty()->SetFontSize(14);
-    this->Text->GetTextProperty()->SetColor(0.1, 0.1, 0.1);
-    this->Text->SetDisplayPosition(10, 10);
-    this->Renderer->AddActor2D(this->Text);
-    this->Window->SetSize(width, height);
-    this->Window->SetMultiSamples(0);
-    this->Window->SetOffScreenRendering(offscreen ? 1 : 0);
-    this->Window->SetWindowName("TreeRemodel viewer");
-    this->Window->AddRenderer(this->Renderer);
+    this->SetUpWindow(width, height, offscreen);
     // A forest is seen whole: its diagonal grows with the grid.
     const double extent =
       std::sqrt(diagonal * diagonal + 2.0 * std::pow(spacing * (forest - 1), 2));
@@ -219,7 +302,7 @@ struct Viewer
     {
       return false;
     }
-    double level = this->FirstMapper()->GetMaxTessellationLevel();
+    double level = this->MaxLevel();
     if (key == "Up" || key == "w")
     {
       this->Wind = std::min(100.0, this->Wind + 0.25);
@@ -246,6 +329,13 @@ struct Viewer
       this->ShowLeaves = !this->ShowLeaves;
     }
     this->OverlayStale = true;
+    if (this->Stand)
+    {
+      // the forest mapper's standard path draws the base meshes unposed
+      this->Stand->Mapper->SetMaxTessellationLevel(level);
+      this->Stand->Mapper->SetTessellation(this->Tessellation);
+      this->Stand->Animator->SetWindStrength(this->Wind);
+    }
     for (const auto& tree : this->Trees)
     {
       tree->Leaves.SetShown(this->ShowLeaves && this->LeafData);
@@ -280,6 +370,11 @@ struct Viewer
     // Through the pipeline, as ParaView's animation would: the mapper's next update
     // keeps this request and re-executes the animator only.
     std::vector<vtkMTimeType> deformed;
+    if (this->Stand)
+    {
+      this->Stand->PoseUploads = this->Stand->Mapper->GetNumberOfPoseUploads();
+      this->Stand->Animator->UpdateTimeStep(time);
+    }
     for (const auto& tree : this->Trees)
     {
       vtkAlgorithm* last = this->Tessellation ? static_cast<vtkAlgorithm*>(tree->Animator)
@@ -306,8 +401,7 @@ struct Viewer
       text.setf(std::ios::fixed);
       text.precision(1);
       text << "fps " << this->SmoothedFps << "   wind " << std::setprecision(2) << this->Wind
-           << "   max level " << std::setprecision(0)
-           << this->FirstMapper()->GetMaxTessellationLevel() << "   tessellation "
+           << "   max level " << std::setprecision(0) << this->MaxLevel() << "   tessellation "
            << (this->Tessellation ? "on" : "off") << "   " << this->Primitives() << " primitives   "
            << this->LeavesDrawn() << " leaves\n"
            << "Up/Down wind, +/- level, t tessellation, l leaves, q quit";
@@ -315,7 +409,10 @@ struct Viewer
     }
     this->Renderer->ResetCameraClippingRange(); // posed twigs may leave the rest bounds
     this->Window->Render();
-    bool posed = true; // every tree
+    // every tree: the forest's poses went to the GPU this frame
+    bool posed = !this->Stand ||
+      (this->Tessellation && this->Stand->Mapper->GetLastDrawTessellated() &&
+        this->Stand->Mapper->GetNumberOfPoseUploads() > this->Stand->PoseUploads);
     for (std::size_t i = 0; i < this->Trees.size(); ++i)
     {
       const Tree& tree = *this->Trees[i];
@@ -324,7 +421,8 @@ struct Viewer
                             : tree.Deformer->GetOutput()->GetMTime() > deformed[i]);
     }
     this->PosedSteps += posed ? 1 : 0;
-    this->Times.insert(this->Trees.front()->Animator->GetLastTime());
+    this->Times.insert(this->Stand ? this->Stand->Animator->GetLastTime()
+                                   : this->Trees.front()->Animator->GetLastTime());
     ++this->Steps;
   }
 
@@ -343,6 +441,12 @@ struct Viewer
   /// Triangles of the last frame, all trees: the GPU's counts, or the base meshes'.
   long long Primitives() const
   {
+    if (this->Stand)
+    {
+      // its standard path counts the base triangles it draws
+      return std::max<long long>(
+        0, static_cast<long long>(this->Stand->Mapper->GetLastPrimitivesGenerated()));
+    }
     long long sum = 0;
     for (const auto& tree : this->Trees)
     {
@@ -489,6 +593,75 @@ vtkSmartPointer<vtkPolyData> LoadMesh(const std::string& file,
   return mesh;
 }
 
+/// Reads and remodels the forest at `path` into `stand`'s pipeline (errors of its filters
+/// go to `errors`, now and on later frames); false where no tree loaded.
+bool LoadForest(const std::string& path,
+  Forest& stand,
+  std::vector<std::string>& errors,
+  std::vector<std::string>& failed)
+{
+  vtkNew<vtkCallbackCommand> onError;
+  onError->SetCallback(CollectError);
+  onError->SetClientData(&errors);
+  for (vtkAlgorithm* a : std::vector<vtkAlgorithm*>{
+         stand.Reader.GetPointer(), stand.Remodeler.GetPointer(), stand.Animator.GetPointer() })
+  {
+    a->AddObserver(vtkCommand::ErrorEvent, onError);
+    a->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, onError);
+  }
+  stand.Reader->SetFileName(path.c_str());
+  stand.Remodeler->SetInputConnection(stand.Reader->GetOutputPort(0));
+  stand.Animator->SetInputConnection(stand.Remodeler->GetOutputPort(0));
+  stand.Mapper->SetInputConnection(stand.Animator->GetOutputPort());
+  stand.Remodeler->Update();
+  auto* forest =
+    vtkPartitionedDataSetCollection::SafeDownCast(stand.Remodeler->GetOutputDataObject(0));
+  auto* failures = forest ? vtkStringArray::SafeDownCast(forest->GetFieldData()->GetAbstractArray(
+                              treeremodel::arrays::FailedTrees))
+                          : nullptr;
+  for (vtkIdType i = 0; failures && i < failures->GetNumberOfValues(); ++i)
+  {
+    failed.push_back(failures->GetValue(i));
+  }
+  for (unsigned int b = 0; forest && b < forest->GetNumberOfPartitionedDataSets(); ++b)
+  {
+    vtkPartitionedDataSet* block = forest->GetPartitionedDataSet(b);
+    auto* tree = block && block->GetNumberOfPartitions() > 0
+      ? vtkPolyData::SafeDownCast(block->GetPartition(0))
+      : nullptr;
+    if (tree && tree->GetNumberOfCells() > 0)
+    {
+      ++stand.Instances;
+      stand.BaseTriangles += treerender::TriangleCount(tree);
+    }
+  }
+  if (stand.Instances == 0 && errors.empty())
+  {
+    errors.push_back("no tree of the forest loaded" +
+      (failed.empty() ? std::string() : " (" + std::to_string(failed.size()) + " failed)"));
+  }
+  return errors.empty() && stand.Instances > 0;
+}
+
+/// The first tree of the remodelled forest (for "Nd" distances).
+vtkPolyData* FirstForestTree(Forest& stand)
+{
+  auto* forest =
+    vtkPartitionedDataSetCollection::SafeDownCast(stand.Remodeler->GetOutputDataObject(0));
+  for (unsigned int b = 0; forest && b < forest->GetNumberOfPartitionedDataSets(); ++b)
+  {
+    vtkPartitionedDataSet* block = forest->GetPartitionedDataSet(b);
+    auto* tree = block && block->GetNumberOfPartitions() > 0
+      ? vtkPolyData::SafeDownCast(block->GetPartition(0))
+      : nullptr;
+    if (tree && tree->GetNumberOfCells() > 0)
+    {
+      return tree;
+    }
+  }
+  return nullptr;
+}
+
 bool ParseNumber(const std::string& text, double& value)
 {
   std::istringstream in(text);
@@ -509,6 +682,7 @@ int main(int argc, char* argv[])
   int width = 800, height = 900, frames = 0;
   double distance = 0.0, wind = 1.0;
   int forest = 1;
+  std::string forestFile; // --forest FOREST
   std::string image;
   bool offscreen = false, json = false, noLeaves = false;
   std::string leavesFile;
@@ -589,12 +763,24 @@ int main(int argc, char* argv[])
     }
     else if (arg == "--forest" && hasValue)
     {
+      // an existing path is a forest file; anything else the grid's trees per row
+      const std::string given = argv[++i];
+      std::error_code ec;
       double value = 0.0;
-      if (!ParseNumber(argv[++i], value) || value < 1 || value > 20 || value != std::floor(value))
+      if (std::filesystem::exists(given, ec))
       {
-        return Fail("--forest needs a whole number from 1 to 20 (trees per row)");
+        forestFile = given;
       }
-      forest = static_cast<int>(value);
+      else if (!ParseNumber(given, value) || value < 1 || value > 20 || value != std::floor(value))
+      {
+        return Fail("--forest " + given +
+          ": no such forest file or directory, and not a whole number from 1 to 20 (trees per " +
+          "row)");
+      }
+      else
+      {
+        forest = static_cast<int>(value);
+      }
     }
     else if (arg == "--keys" && hasValue)
     {
@@ -628,8 +814,33 @@ int main(int argc, char* argv[])
   }
 
   std::vector<std::string> errors;
+  if (!forestFile.empty())
+  {
+    file = forestFile;
+    noLeaves = true; // the forest mapper draws the bark only
+    leavesFile.clear();
+  }
+  auto stand = forestFile.empty() ? nullptr : std::make_unique<Forest>();
+  std::vector<std::string> failedTrees;
+  if (stand && !LoadForest(forestFile, *stand, errors, failedTrees))
+  {
+    for (const auto& f : failedTrees)
+    {
+      std::cerr << "tree-viewer: failed: " << f << "\n";
+    }
+    for (const auto& e : errors)
+    {
+      std::cerr << "tree-viewer: error: " << forestFile << ": " << e << "\n";
+    }
+    return 1;
+  }
+  for (const auto& f : failedTrees)
+  {
+    std::cerr << "tree-viewer: warning: " << forestFile << ": tree failed, skipped: " << f << "\n";
+  }
   vtkSmartPointer<vtkPolyData> leaves;
-  vtkSmartPointer<vtkPolyData> mesh = LoadMesh(file, errors, noLeaves ? nullptr : &leaves);
+  vtkSmartPointer<vtkPolyData> mesh = stand ? vtkSmartPointer<vtkPolyData>(FirstForestTree(*stand))
+                                            : LoadMesh(file, errors, noLeaves ? nullptr : &leaves);
   if (!mesh)
   {
     for (const auto& e : errors)
@@ -676,7 +887,15 @@ int main(int argc, char* argv[])
   {
     viewer.LeafTexture = treerender::LeafTextureFromObj(file, leafTexture);
   }
-  viewer.Build(mesh, width, height, distance, forest, offscreen);
+  if (stand)
+  {
+    viewer.BaseTriangles = treerender::TriangleCount(mesh);
+    viewer.BuildForest(std::move(stand), width, height, distance, offscreen);
+  }
+  else
+  {
+    viewer.Build(mesh, width, height, distance, forest, offscreen);
+  }
   // The mapper options apply to every tree's mapper; --no-tessellation starts with the
   // CPU-posed base mesh, as the t key does.
   nlohmann::json parameters;
@@ -685,6 +904,47 @@ int main(int argc, char* argv[])
     const double diagonal = treerender::CentreAndDiagonal(mesh, centre);
     std::map<std::string, std::string> options = mapperOptions;
     options.erase("--no-tessellation");
+    if (viewer.Stand)
+    {
+      // The CLI's options parsed onto a tessellation mapper of the first tree, then what
+      // they set copied to the forest mapper (the same parameters under the same names).
+      vtkNew<vtkTreeTessellationMapper> parsed;
+      parsed->SetInputData(mesh);
+      std::string error;
+      if (!treerender::ApplyMapperOptions(
+            options, false, parsed, mesh, diagonal, parameters, error))
+      {
+        return Fail(error);
+      }
+      vtkTreeForestMapper* m = viewer.Stand->Mapper;
+      if (options.count("--max-level"))
+      {
+        m->SetMaxTessellationLevel(parsed->GetMaxTessellationLevel());
+      }
+      if (options.count("--max-distance"))
+      {
+        m->SetMaxTessellationDistance(parsed->GetMaxTessellationDistance());
+      }
+      if (options.count("--start-distance"))
+      {
+        m->SetTessellationStartDistance(parsed->GetTessellationStartDistance());
+      }
+      if (options.count("--displacement"))
+      {
+        m->SetDisplacementScale(parsed->GetDisplacementScale());
+      }
+      if (options.count("--cull") || options.count("--no-cull"))
+      {
+        m->RemoveAllLevelCullDistances();
+        for (int level = 0; level < 64; ++level)
+        {
+          if (parsed->GetLevelCullDistance(level) > 0.0)
+          {
+            m->SetLevelCullDistance(level, parsed->GetLevelCullDistance(level));
+          }
+        }
+      }
+    }
     for (const auto& tree : viewer.Trees)
     {
       std::string error;
@@ -783,11 +1043,25 @@ int main(int argc, char* argv[])
     j["frames"] = viewer.Steps;
     j["fps"] = fps;
     j["wind"] = viewer.Wind;
-    j["maxLevel"] = viewer.FirstMapper()->GetMaxTessellationLevel();
-    j["trees"] = viewer.Trees.size();
+    j["maxLevel"] = viewer.MaxLevel();
+    j["trees"] = viewer.TreeCount();
     j["tessellation"] = viewer.Tessellation;
     j["primitives"] = viewer.Primitives();
-    j["baseTriangles"] = viewer.BaseTriangles * static_cast<long long>(viewer.Trees.size());
+    j["baseTriangles"] = viewer.AllBaseTriangles();
+    if (viewer.Stand)
+    {
+      vtkTreeForestMapper* m = viewer.Stand->Mapper;
+      j["forest"] = forestFile;
+      j["instancesDrawn"] = m->GetLastInstancesDrawn();
+      j["sourceTrees"] = m->GetNumberOfSourceTrees();
+      j["failedTrees"] = failedTrees;
+      nlohmann::json bounds = nlohmann::json::array();
+      for (int c = 0; c < 6; ++c)
+      {
+        bounds.push_back(m->GetBounds()[c]);
+      }
+      j["bounds"] = bounds;
+    }
     j["posedFrames"] = viewer.PosedSteps;
     j["leaves"] = viewer.LeavesDrawn();
     j["parameters"] = parameters;
@@ -797,10 +1071,17 @@ int main(int argc, char* argv[])
   }
   else
   {
+    if (viewer.Stand)
+    {
+      std::cout << "tree-viewer: forest " << forestFile << ": " << viewer.TreeCount() << " trees ("
+                << viewer.Stand->Mapper->GetNumberOfSourceTrees() << " sources, "
+                << failedTrees.size() << " failed), "
+                << viewer.Stand->Mapper->GetLastInstancesDrawn() << " drawn\n";
+    }
     std::cout << "tree-viewer: " << viewer.Steps << " frames, " << fps << " frames/s, wind "
-              << viewer.Wind << ", max level " << viewer.FirstMapper()->GetMaxTessellationLevel()
-              << ", tessellation " << (viewer.Tessellation ? "on" : "off") << ", "
-              << viewer.Primitives() << " primitives, " << viewer.PosedSteps << " frames posed\n";
+              << viewer.Wind << ", max level " << viewer.MaxLevel() << ", tessellation "
+              << (viewer.Tessellation ? "on" : "off") << ", " << viewer.Primitives()
+              << " primitives, " << viewer.PosedSteps << " frames posed\n";
   }
   return 0;
 }

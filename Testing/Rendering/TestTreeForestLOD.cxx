@@ -9,7 +9,6 @@
 #include "vtkActor.h"
 #include "vtkCamera.h"
 #include "vtkCellData.h"
-#include "vtkCommand.h"
 #include "vtkDataArray.h"
 #include "vtkDoubleArray.h"
 #include "vtkImageData.h"
@@ -20,22 +19,6 @@
 #include "vtkTreeForestMapper.h"
 
 #include <iostream>
-
-namespace
-{
-class ErrorCollector : public vtkCommand
-{
-public:
-  static ErrorCollector* New() { return new ErrorCollector; }
-  void Execute(vtkObject*, unsigned long, void* data) override
-  {
-    ++this->Count;
-    this->Text += std::string(" [") + static_cast<const char*>(data) + "]";
-  }
-  int Count = 0;
-  std::string Text;
-};
-}
 
 int TestTreeForestLOD(int argc, char* argv[])
 {
@@ -50,15 +33,7 @@ int TestTreeForestLOD(int argc, char* argv[])
     std::cerr << "the sample tree did not go through the pipeline\n";
     return EXIT_FAILURE;
   }
-  bool ok = true;
-  auto expect = [&ok](bool condition, const std::string& what)
-  {
-    if (!condition)
-    {
-      std::cerr << "FAILED: " << what << "\n";
-      ok = false;
-    }
-  };
+  foresttest::Checks expect;
   const double d = foresttest::Diagonal(tree);
   double b[6];
   tree->GetBounds(b);
@@ -74,9 +49,7 @@ int TestTreeForestLOD(int argc, char* argv[])
   // farther along the view direction, the last one behind the camera.
   vtkNew<vtkRenderer> renderer;
   vtkNew<vtkRenderWindow> window;
-  window->SetSize(200, 160);
-  window->SetMultiSamples(0);
-  window->AddRenderer(renderer);
+  foresttest::SetUpWindow(window, renderer, 200, 160);
   vtkCamera* camera = renderer->GetActiveCamera();
   const double eye[3] = { centre[0] + 0.3 * d, centre[1] + 0.2 * d, centre[2] + 1.1 * d };
   camera->SetFocalPoint(centre[0], centre[1], centre[2]);
@@ -182,7 +155,7 @@ int TestTreeForestLOD(int argc, char* argv[])
   second->GetFieldData()->AddArray(wrong);
   vtkNew<vtkImageData> image;
   bad->GetPartitionedDataSet(2)->SetPartition(0, image);
-  vtkNew<ErrorCollector> errors;
+  vtkNew<foresttest::ErrorCollector> errors;
   mapper->AddObserver(vtkCommand::ErrorEvent, errors);
   mapper->SetInputDataObject(bad);
   window->Render();
@@ -195,5 +168,5 @@ int TestTreeForestLOD(int argc, char* argv[])
       errors->Text.find("vtkImageData") != std::string::npos,
     "the partition error names its block and type");
   expect(mapper->GetLastInstancesDrawn() == trees - 3, "the other trees are drawn");
-  return ok ? EXIT_SUCCESS : EXIT_FAILURE;
+  return expect.Ok ? EXIT_SUCCESS : EXIT_FAILURE;
 }

@@ -4,7 +4,6 @@
 #include "TreeForestTestHelpers.h"
 
 #include "vtkActor.h"
-#include "vtkProperty.h"
 #include "vtkRegressionTestImage.h"
 #include "vtkRenderWindow.h"
 #include "vtkRenderWindowInteractor.h"
@@ -40,29 +39,16 @@ int TestTreeForestMapper(int argc, char* argv[])
   }
   vtkNew<vtkActor> actor;
   actor->SetMapper(mapper);
-  actor->GetProperty()->SetColor(0.55, 0.40, 0.28);
-  actor->GetProperty()->SetAmbient(0.15);
-  actor->GetProperty()->SetDiffuse(0.85);
+  foresttest::StyleBark(actor);
   vtkNew<vtkRenderer> renderer;
   renderer->AddActor(actor);
-  renderer->SetBackground(1.0, 1.0, 1.0);
   vtkNew<vtkRenderWindow> window;
-  window->SetSize(320, 240);
-  window->SetMultiSamples(0);
-  window->AddRenderer(renderer);
+  foresttest::SetUpWindow(window, renderer, 320, 240);
   treerender::PlaceCamera(renderer, scene.Centre, scene.CameraDistance);
   window->Render();
   window->Render(); // a second frame must not upload the tables again
 
-  bool ok = true;
-  auto expect = [&ok](bool condition, const std::string& what)
-  {
-    if (!condition)
-    {
-      std::cerr << "FAILED: " << what << "\n";
-      ok = false;
-    }
-  };
+  foresttest::Checks expect;
   expect(mapper->GetLastDrawTessellated(), "the forest was tessellated");
   expect(mapper->GetNumberOfSourceTrees() == 3, "3 source trees");
   expect(mapper->GetNumberOfTableUploads() == 3,
@@ -92,5 +78,5 @@ int TestTreeForestMapper(int argc, char* argv[])
     interactor->SetRenderWindow(window);
     interactor->Start();
   }
-  return ok && result != vtkRegressionTester::FAILED ? EXIT_SUCCESS : EXIT_FAILURE;
+  return expect.Ok && result != vtkRegressionTester::FAILED ? EXIT_SUCCESS : EXIT_FAILURE;
 }

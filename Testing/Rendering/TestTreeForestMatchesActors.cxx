@@ -6,7 +6,6 @@
 #include "TreeForestTestHelpers.h"
 
 #include "vtkActor.h"
-#include "vtkProperty.h"
 #include "vtkRenderWindow.h"
 #include "vtkRenderer.h"
 #include "vtkTesting.h"
@@ -32,30 +31,12 @@ int TestTreeForestMatchesActors(int argc, char* argv[])
     std::cerr << "the source trees did not go through the pipeline\n";
     return EXIT_FAILURE;
   }
-  bool ok = true;
-  auto expect = [&ok](bool condition, const std::string& what)
-  {
-    if (!condition)
-    {
-      std::cerr << "FAILED: " << what << "\n";
-      ok = false;
-    }
-    return condition;
-  };
+  foresttest::Checks expect;
   const double cull = scene.TwigCullDistance;
 
   vtkNew<vtkRenderer> renderer;
-  renderer->SetBackground(1.0, 1.0, 1.0);
   vtkNew<vtkRenderWindow> window;
-  window->SetSize(320, 240);
-  window->SetMultiSamples(0);
-  window->AddRenderer(renderer);
-  auto style = [](vtkActor* actor)
-  {
-    actor->GetProperty()->SetColor(0.55, 0.40, 0.28);
-    actor->GetProperty()->SetAmbient(0.15);
-    actor->GetProperty()->SetDiffuse(0.85);
-  };
+  foresttest::SetUpWindow(window, renderer, 320, 240);
 
   vtkNew<vtkTreeForestMapper> forest;
   forest->SetInputDataObject(scene.Forest);
@@ -66,7 +47,7 @@ int TestTreeForestMatchesActors(int argc, char* argv[])
   }
   vtkNew<vtkActor> forestActor;
   forestActor->SetMapper(forest);
-  style(forestActor);
+  foresttest::StyleBark(forestActor);
   renderer->AddActor(forestActor);
 
   std::vector<vtkSmartPointer<vtkTreeTessellationMapper>> mappers;
@@ -85,7 +66,7 @@ int TestTreeForestMatchesActors(int argc, char* argv[])
     vtkNew<vtkMatrix4x4> m;
     m->DeepCopy(in.Matrix.data());
     actor->SetUserMatrix(m);
-    style(actor);
+    foresttest::StyleBark(actor);
     actor->VisibilityOff();
     renderer->AddActor(actor);
     mappers.push_back(mapper);
@@ -240,5 +221,5 @@ int TestTreeForestMatchesActors(int argc, char* argv[])
     foresttest::PixelDifference(baseForest, foresttest::Capture(window), 40);
   std::cout << "base meshes: " << 100.0 * baseDifference << " % of pixels differ\n";
   expect(baseDifference < 0.005, "the base meshes are placed as the separate mappers' are");
-  return ok ? EXIT_SUCCESS : EXIT_FAILURE;
+  return expect.Ok ? EXIT_SUCCESS : EXIT_FAILURE;
 }

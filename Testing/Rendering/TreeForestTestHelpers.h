@@ -5,6 +5,8 @@
 #ifndef TreeForestTestHelpers_h
 #define TreeForestTestHelpers_h
 
+#include "vtkActor.h"
+#include "vtkCommand.h"
 #include "vtkCompositeDataSet.h"
 #include "vtkDoubleArray.h"
 #include "vtkFieldData.h"
@@ -16,7 +18,9 @@
 #include "vtkPartitionedDataSet.h"
 #include "vtkPartitionedDataSetCollection.h"
 #include "vtkPolyData.h"
+#include "vtkProperty.h"
 #include "vtkRenderWindow.h"
+#include "vtkRenderer.h"
 #include "vtkSmartPointer.h"
 #include "vtkStringArray.h"
 #include "vtkTreeRemodeler.h"
@@ -28,11 +32,58 @@
 #include <array>
 #include <cmath>
 #include <cstdlib>
+#include <iostream>
 #include <string>
 #include <vector>
 
 namespace foresttest
 {
+/// The tests' checks: each failed one is printed; Ok is whether all passed.
+struct Checks
+{
+  bool Ok = true;
+  bool operator()(bool condition, const std::string& what)
+  {
+    if (!condition)
+    {
+      std::cerr << "FAILED: " << what << "\n";
+      this->Ok = false;
+    }
+    return condition;
+  }
+};
+
+/// Collects the error messages of the object it observes.
+class ErrorCollector : public vtkCommand
+{
+public:
+  static ErrorCollector* New() { return new ErrorCollector; }
+  void Execute(vtkObject*, unsigned long, void* data) override
+  {
+    ++this->Count;
+    this->Text += std::string(" [") + static_cast<const char*>(data) + "]";
+  }
+  int Count = 0;
+  std::string Text;
+};
+
+/// The bark's look in the forest tests (the CLI's colours).
+inline void StyleBark(vtkActor* actor)
+{
+  actor->GetProperty()->SetColor(0.55, 0.40, 0.28);
+  actor->GetProperty()->SetAmbient(0.15);
+  actor->GetProperty()->SetDiffuse(0.85);
+}
+
+/// `window` of `width` x `height`, no multisampling, drawing `renderer` on white.
+inline void SetUpWindow(vtkRenderWindow* window, vtkRenderer* renderer, int width, int height)
+{
+  renderer->SetBackground(1.0, 1.0, 1.0);
+  window->SetSize(width, height);
+  window->SetMultiSamples(0);
+  window->AddRenderer(renderer);
+}
+
 /// A remodelled tree (vtkTreeRemodeler's output, the mappers' input).
 inline vtkSmartPointer<vtkPolyData> Remodel(const std::string& objFile)
 {
