@@ -2,6 +2,7 @@
 # (still, and posed with --time 1) against `tree-viewer --offscreen` (animated), alternating,
 # 3 rounds, medians of frames/s.
 #   python3 Benchmarks/leaves_animated.py BUILD [sample] [generated]  [--before OLD_VIEWER]
+#     [--papers 45.5,66.5] (only these paper distances) [--rounds N] (default 3)
 # "generated" needs big.vtp and big-leaves.vtp in the current folder:
 #   BUILD/bin/tree-remodel generate big.obj --branches 11000 --levels 3 --leaves --seed 2011
 #   BUILD/bin/tree-remodel remodel big.obj --mesh big.vtp --leaves big-leaves.vtp
@@ -11,6 +12,14 @@ OLD = None
 if "--before" in args:
   OLD = args[args.index("--before") + 1]
   del args[args.index("--before"):args.index("--before") + 2]
+PAPERS = None
+if "--papers" in args:
+  PAPERS = [float(x) for x in args[args.index("--papers") + 1].split(",")]
+  del args[args.index("--papers"):args.index("--papers") + 2]
+ROUNDS = 3
+if "--rounds" in args:
+  ROUNDS = int(args[args.index("--rounds") + 1])
+  del args[args.index("--rounds"):args.index("--rounds") + 2]
 B = os.path.abspath(args[0]) + "/bin"
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 S = ROOT + "/Testing/Data/sample-tree.obj"
@@ -29,11 +38,12 @@ def run(cmd):
     print("FAILED", cmd, out.stderr[-500:], flush=True); return None
   return json.loads(out.stdout[out.stdout.index("{"):])
 results = {}
-for rnd in range(3):
+for rnd in range(ROUNDS):
   print("round", rnd, "uptime:", open("/proc/loadavg").read().strip(), flush=True)
   for name in only:
     t = trees[name]
-    for paper, d, n in (t["dists"] if rnd % 2 == 0 else reversed(t["dists"])):
+    dists = [x for x in t["dists"] if PAPERS is None or x[0] in PAPERS]
+    for paper, d, n in (dists if rnd % 2 == 0 else list(reversed(dists))):
       viewer = ["--offscreen", "--frames", str(n + 1), "--size", "400x500", "--distance", str(d),
                 "--max-level", "64"] + t["cull"] + ["--leaf-thinning", "1d", "--json"]
       modes = [("still", [B + "/tree-remodel", "render"] + t["file"] + ["--distance", str(d), "--size", "400x500", "--frames", str(n), "--json"]),

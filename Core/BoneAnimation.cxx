@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "BoneAnimation.h"
+#include "ThreadCount.h"
 
 #include <algorithm>
 #include <cmath>
@@ -270,6 +271,143 @@ std::vector<int> BoneTrees(const BoneTable& bones)
   return tree;
 }
 
+namespace
+{
+// What every bone's wind rotation at one time shares: the trunk's axis, the wind across it,
+// and (several trees) each tree's gust-front delay.
+struct WindFrame
+{
+  glm::dvec3 Up, Along;
+  std::vector<double> TreeDelay;
+  const std::vector<int>* BoneTree = nullptr; // BoneTrees; null or empty for one tree
+};
+
+// `roots` the root bones in table order, `boneTree` BoneTrees (only with several roots).
+void MakeWindFrame(const BoneTable& bones,
+  const WindParameters& wind,
+  const glm::dvec3& up,
+  const std::vector<std::size_t>& roots,
+  WindFrame& frame)
+{
+  frame.Up = up;
+  // the wind blows across the trunk: its component along the trunk bends nothing
+  glm::dvec3 along = wind.Direction - glm::dot(wind.Direction, up) * up;
+  frame.Along = glm::length(along) > 1e-12 ? glm::normalize(along) : AnyPerpendicular(up);
+  // Several trees: the gust front reaches each tree's root in turn, downwind. One tree
+  // keeps no delay of its own (its animation does not depend on where it stands).
+  frame.TreeDelay.clear();
+  if (roots.size() > 1)
+  {
+    double upwind = std::numeric_limits<double>::infinity();
+    for (const std::size_t r : roots)
+    {
+      upwind = std::min(upwind, glm::dot(glm::dvec3(bones.Start[r]), frame.Along));
+    }
+    const double speed = std::max(wind.GustFrontSpeed, 1e-9);
+    for (std::size_t t = 0; t < roots.size(); ++t)
+    {
+      const double reach = glm::dot(glm::dvec3(bones.Start[roots[t]]), frame.Along) - upwind;
+      const double delay = reach / speed + 0.5 * Hash01(wind.Seed, static_cast<int>(t), 14);
+      frame.TreeDelay.push_back(std::isfinite(delay) ? delay : 0.0);
+    }
+  }
+}
+
+std::vector<std::size_t> RootBones(const BoneTable& bones)
+{
+  std::vector<std::size_t> roots;
+  for (std::size_t k = 0; k < bones.size(); ++k)
+  {
+    if (bones.Parent[k] < 0)
+    {
+      roots.push_back(k);
+    }
+  }
+  return roots;
+}
+
+// The local rotation of bone k at `time`.
+glm::mat3 BoneWindRotation(const BoneTable& bones,
+  std::size_t k,
+  const WindParameters& wind,
+  double time,
+  const WindFrame& frame)
+{
+  const glm::dvec3 d = glm::dvec3(bones.End[k]) - glm::dvec3(bones.Start[k]);
+  const double length = glm::length(d);
+  const double branchLength = bones.BranchLength[k];
+  if (!(length > 0.0) || !(branchLength > 0.0) || !std::isfinite(length))
+  {
+    return glm::mat3(1.0f); // a zero-length bone turns nothing
+  }
+  const glm::dvec3 dir = d / length;
+  glm::dvec3 bendAxis = glm::cross(dir, frame.Along); // turning about it tilts dir downwind
+  bendAxis = glm::length(bendAxis) > 1e-6 ? glm::normalize(bendAxis)
+                                          : glm::normalize(glm::cross(frame.Up, frame.Along));
+  glm::dvec3 swayAxis = frame.Along - glm::dot(frame.Along, dir) * dir; // tilts dir sideways
+  swayAxis = glm::length(swayAxis) > 1e-6 ? glm::normalize(swayAxis) : AnyPerpendicular(dir);
+
+  // How far the whole branch bends (radians at strength 1): slender and
+  // high-level branches give more. The bend is spread over the branch's bones by
+  // length, so a branch bends the same however finely it is segmented.
+  const int branch = bones.Branch[k];
+  const int level = std::max(0, bones.Level[k]);
+  const double width = std::max(static_cast<double>(bones.BranchRootWidth[k]), 1e-6 * branchLength);
+  const double slenderness = std::min(branchLength / width, 1000.0);
+  const double flex = std::min(wind.Flexibility * 0.0025 * slenderness * (1.0 + 0.5 * level), 1.5);
+  const double share = std::min(length / branchLength, 1.0);
+
+  // Each branch sways at its own frequency and phase; thin high levels faster.
+  const double frequency =
+    wind.SwayFrequency * (1.0 + 0.4 * level) * (0.8 + 0.4 * Hash01(wind.Seed, branch, 10));
+  const double phase = 2.0 * Pi * Hash01(wind.Seed, branch, 11);
+  const double crossPhase = 2.0 * Pi * Hash01(wind.Seed, branch, 12);
+  // the gust front reaches branches at slightly different times
+  const double delay = 0.5 * Hash01(wind.Seed, branch, 13) +
+    (frame.BoneTree && !frame.BoneTree->empty()
+        ? frame.TreeDelay[static_cast<std::size_t>((*frame.BoneTree)[k])]
+        : 0.0);
+  const double force = wind.Strength * (1.0 + wind.GustStrength * WindGust(wind, time - delay));
+  const double w = 2.0 * Pi * frequency * time;
+  const double bend = flex * share * force * (0.6 + 0.4 * std::sin(w + phase));
+  const double sway = flex * share * force * 0.25 * std::sin(1.37 * w + crossPhase);
+
+  return glm::mat3(AxisAngle(swayAxis, sway) * AxisAngle(bendAxis, bend));
+}
+
+// Calls rotate(i) for i in [0, n), split over `threads` (0: one below 8192, else every core).
+template<typename Rotate>
+void ForEachSplit(std::size_t n, unsigned threads, const Rotate& rotate)
+{
+  // Bones turn independently: a large tree is split over the cores (the animator runs
+  // once per frame, on the render thread).
+  if (threads == 0)
+  {
+    threads = n < 8192 ? 1u : ResolveThreadCount(0);
+  }
+  std::vector<std::thread> workers;
+  for (std::size_t t = 1; t < threads; ++t)
+  {
+    workers.emplace_back(
+      [&, t]
+      {
+        for (std::size_t i = t * n / threads; i < (t + 1) * n / threads; ++i)
+        {
+          rotate(i);
+        }
+      });
+  }
+  for (std::size_t i = 0; i < n / threads; ++i)
+  {
+    rotate(i);
+  }
+  for (std::thread& w : workers)
+  {
+    w.join();
+  }
+}
+} // namespace
+
 std::vector<glm::mat3> WindRotations(const BoneTable& bones,
   const WindParameters& wind,
   double time,
@@ -282,119 +420,24 @@ std::vector<glm::mat3> WindRotations(const BoneTable& bones,
   {
     return rotations; // exactly the rest pose
   }
-  const glm::dvec3 up = TrunkAxis(bones);
-  // the wind blows across the trunk: its component along the trunk bends nothing
-  glm::dvec3 along = wind.Direction - glm::dot(wind.Direction, up) * up;
-  along = glm::length(along) > 1e-12 ? glm::normalize(along) : AnyPerpendicular(up);
-
-  // Several trees: the gust front reaches each tree's root in turn, downwind. One tree
-  // keeps no delay of its own (its animation does not depend on where it stands).
-  std::vector<double> treeDelay;
-  std::vector<int> boneTree;
-  {
-    std::vector<std::size_t> roots;
-    for (std::size_t k = 0; k < n; ++k)
-    {
-      if (bones.Parent[k] < 0)
-      {
-        roots.push_back(k);
-      }
-    }
-    if (roots.size() > 1)
-    {
-      boneTree = BoneTrees(bones);
-      double upwind = std::numeric_limits<double>::infinity();
-      for (const std::size_t r : roots)
-      {
-        upwind = std::min(upwind, glm::dot(glm::dvec3(bones.Start[r]), along));
-      }
-      const double speed = std::max(wind.GustFrontSpeed, 1e-9);
-      for (std::size_t t = 0; t < roots.size(); ++t)
-      {
-        const double reach = glm::dot(glm::dvec3(bones.Start[roots[t]]), along) - upwind;
-        const double delay = reach / speed + 0.5 * Hash01(wind.Seed, static_cast<int>(t), 14);
-        treeDelay.push_back(std::isfinite(delay) ? delay : 0.0);
-      }
-    }
-  }
-
+  const std::vector<std::size_t> roots = RootBones(bones);
+  WindFrame frame;
+  MakeWindFrame(bones, wind, TrunkAxis(bones), roots, frame);
+  const std::vector<int> boneTree = roots.size() > 1 ? BoneTrees(bones) : std::vector<int>();
+  frame.BoneTree = &boneTree;
   if (mask && mask->size() != n)
   {
     mask = nullptr;
   }
-  auto rotate = [&](std::size_t k)
-  {
-    if (mask && !(*mask)[k])
+  ForEachSplit(n,
+    threads,
+    [&](std::size_t k)
     {
-      return; // not drawn this frame
-    }
-    const glm::dvec3 d = glm::dvec3(bones.End[k]) - glm::dvec3(bones.Start[k]);
-    const double length = glm::length(d);
-    const double branchLength = bones.BranchLength[k];
-    if (!(length > 0.0) || !(branchLength > 0.0) || !std::isfinite(length))
-    {
-      return; // a zero-length bone turns nothing
-    }
-    const glm::dvec3 dir = d / length;
-    glm::dvec3 bendAxis = glm::cross(dir, along); // turning about it tilts dir downwind
-    bendAxis = glm::length(bendAxis) > 1e-6 ? glm::normalize(bendAxis)
-                                            : glm::normalize(glm::cross(up, along));
-    glm::dvec3 swayAxis = along - glm::dot(along, dir) * dir; // tilts dir sideways
-    swayAxis = glm::length(swayAxis) > 1e-6 ? glm::normalize(swayAxis) : AnyPerpendicular(dir);
-
-    // How far the whole branch bends (radians at strength 1): slender and
-    // high-level branches give more. The bend is spread over the branch's bones by
-    // length, so a branch bends the same however finely it is segmented.
-    const int branch = bones.Branch[k];
-    const int level = std::max(0, bones.Level[k]);
-    const double width =
-      std::max(static_cast<double>(bones.BranchRootWidth[k]), 1e-6 * branchLength);
-    const double slenderness = std::min(branchLength / width, 1000.0);
-    const double flex =
-      std::min(wind.Flexibility * 0.0025 * slenderness * (1.0 + 0.5 * level), 1.5);
-    const double share = std::min(length / branchLength, 1.0);
-
-    // Each branch sways at its own frequency and phase; thin high levels faster.
-    const double frequency =
-      wind.SwayFrequency * (1.0 + 0.4 * level) * (0.8 + 0.4 * Hash01(wind.Seed, branch, 10));
-    const double phase = 2.0 * Pi * Hash01(wind.Seed, branch, 11);
-    const double crossPhase = 2.0 * Pi * Hash01(wind.Seed, branch, 12);
-    // the gust front reaches branches at slightly different times
-    const double delay = 0.5 * Hash01(wind.Seed, branch, 13) +
-      (boneTree.empty() ? 0.0 : treeDelay[static_cast<std::size_t>(boneTree[k])]);
-    const double force = wind.Strength * (1.0 + wind.GustStrength * WindGust(wind, time - delay));
-    const double w = 2.0 * Pi * frequency * time;
-    const double bend = flex * share * force * (0.6 + 0.4 * std::sin(w + phase));
-    const double sway = flex * share * force * 0.25 * std::sin(1.37 * w + crossPhase);
-
-    rotations[k] = glm::mat3(AxisAngle(swayAxis, sway) * AxisAngle(bendAxis, bend));
-  };
-  // Bones turn independently: a large tree is split over the cores (the animator runs
-  // once per frame, on the render thread).
-  if (threads == 0)
-  {
-    threads = n < 8192 ? 1u : std::max(1u, std::thread::hardware_concurrency());
-  }
-  std::vector<std::thread> workers;
-  for (std::size_t t = 1; t < threads; ++t)
-  {
-    workers.emplace_back(
-      [&, t]
+      if (!mask || (*mask)[k])
       {
-        for (std::size_t k = t * n / threads; k < (t + 1) * n / threads; ++k)
-        {
-          rotate(k);
-        }
-      });
-  }
-  for (std::size_t k = 0; k < n / threads; ++k)
-  {
-    rotate(k);
-  }
-  for (std::thread& w : workers)
-  {
-    w.join();
-  }
+        rotations[k] = BoneWindRotation(bones, k, wind, time, frame);
+      }
+    });
   return rotations;
 }
 
@@ -439,6 +482,80 @@ void WindPoses(const BoneTable& bones,
 {
   const std::vector<char>* m = mask.size() == bones.size() ? &mask : nullptr;
   ComposeMasked(bones, WindRotations(bones, wind, time, 0, m), m, poses);
+}
+
+void PrepareWindPoses(const BoneTable& bones,
+  const std::vector<char>& mask,
+  WindPoseWorkspace& work,
+  std::vector<BonePose>& poses)
+{
+  const std::size_t n = bones.size();
+  const bool all = mask.size() != n;
+  work.PosedOrder.clear();
+  for (const int k : ParentFirstOrder(bones))
+  {
+    if (all || mask[static_cast<std::size_t>(k)])
+    {
+      work.PosedOrder.push_back(k);
+    }
+  }
+  work.Roots = RootBones(bones);
+  work.BoneTree = work.Roots.size() > 1 ? BoneTrees(bones) : std::vector<int>();
+  work.Up = TrunkAxis(bones);
+  work.Rotations.resize(work.PosedOrder.size());
+  work.Rotation.assign(n, glm::dmat3(1.0));
+  work.Translation.assign(n, glm::dvec3(0.0));
+  poses.assign(n, IdentityPose());
+}
+
+void WindPoses(const BoneTable& bones,
+  const WindParameters& wind,
+  double time,
+  WindPoseWorkspace& work,
+  std::vector<BonePose>& poses)
+{
+  const std::vector<int>& order = work.PosedOrder;
+  if (wind.Strength == 0.0 || wind.Flexibility == 0.0)
+  {
+    std::fill(work.Rotations.begin(), work.Rotations.end(), glm::mat3(1.0f));
+  }
+  else
+  {
+    WindFrame frame;
+    MakeWindFrame(bones, wind, work.Up, work.Roots, frame);
+    frame.BoneTree = &work.BoneTree;
+    ForEachSplit(order.size(),
+      0,
+      [&](std::size_t i)
+      {
+        work.Rotations[i] =
+          BoneWindRotation(bones, static_cast<std::size_t>(order[i]), wind, time, frame);
+      });
+  }
+  // as ComposeMasked, over the posed bones only
+  for (std::size_t i = 0; i < order.size(); ++i)
+  {
+    const auto kk = static_cast<std::size_t>(order[i]);
+    const glm::dmat3 local(work.Rotations[i]);
+    const glm::dvec3 s(bones.Start[kk]);
+    const int p = bones.Parent[kk];
+    const glm::dmat3 parentR =
+      p >= 0 ? work.Rotation[static_cast<std::size_t>(p)] : glm::dmat3(1.0);
+    const glm::dvec3 parentT =
+      p >= 0 ? work.Translation[static_cast<std::size_t>(p)] : glm::dvec3(0.0);
+    work.Rotation[kk] = parentR * local;
+    work.Translation[kk] = parentR * (s - local * s) + parentT;
+    BonePose& m = poses[kk];
+    for (int row = 0; row < 3; ++row)
+    {
+      for (int column = 0; column < 3; ++column)
+      {
+        m[static_cast<std::size_t>(4 * row + column)] =
+          static_cast<float>(work.Rotation[kk][column][row]);
+      }
+      m[static_cast<std::size_t>(4 * row + 3)] = static_cast<float>(work.Translation[kk][row]);
+    }
+  }
 }
 
 //------------------------------------------------------------------------------

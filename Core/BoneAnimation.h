@@ -118,6 +118,35 @@ void WindPoses(const BoneTable& bones,
   const std::vector<char>& mask,
   std::vector<BonePose>& poses);
 
+/// What posing the same bones frame after frame keeps between frames (vtkWindAnimator
+/// holds one per tree), so that a frame allocates nothing and walks only the posed bones.
+struct WindPoseWorkspace
+{
+  std::vector<int> PosedOrder;         ///< the bones to pose, parents first
+  std::vector<std::size_t> Roots;      ///< the root bones, in table order
+  std::vector<int> BoneTree;           ///< BoneTrees (several roots only)
+  glm::dvec3 Up{ 0.0, 0.0, 1.0 };      ///< the trunk's axis
+  std::vector<glm::mat3> Rotations;    ///< local rotations, in PosedOrder's order
+  std::vector<glm::dmat3> Rotation;    ///< composed rotation per bone
+  std::vector<glm::dvec3> Translation; ///< composed translation per bone
+};
+
+/// Prepares `work` to pose the bones with mask[k] != 0 (a mask of another size: every
+/// bone; the mask must hold each posed bone's ancestors, as BonesToPose gives), and sets
+/// `poses` to the rest pose of every bone: the bones left out keep it.
+void PrepareWindPoses(const BoneTable& bones,
+  const std::vector<char>& mask,
+  WindPoseWorkspace& work,
+  std::vector<BonePose>& poses);
+
+/// One frame of the masked WindPoses with a prepared workspace: writes only the posed
+/// bones' entries of `poses` (bit for bit those of WindPoses with the same mask).
+void WindPoses(const BoneTable& bones,
+  const WindParameters& wind,
+  double time,
+  WindPoseWorkspace& work,
+  std::vector<BonePose>& poses);
+
 /// Linear blend skinning of one point by up to `count` bones; ids < 0 and
 /// weights <= 0 are skipped. Without any weight the point stays where it is.
 glm::vec3 SkinPoint(glm::vec3 p,

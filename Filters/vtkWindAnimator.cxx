@@ -19,6 +19,7 @@
 #include "SkeletonArrays.h"
 #include "TreeArrayNames.h"
 #include "TreeDataValidation.h"
+#include "TreeForestOutputs.h"
 
 #include <algorithm>
 #include <cmath>
@@ -39,7 +40,9 @@ struct vtkWindAnimator::PoseCache
   int MaskLevel = -2;
   std::vector<char> Mask;
   std::vector<treeremodel::BonePose> Poses;
+  treeremodel::WindPoseWorkspace Work; // prepared for Mask
   vtkSmartPointer<vtkFloatArray> Array;
+  bool ArrayStale = true; // Array's unposed bones are not yet the rest pose of Mask
 };
 
 vtkWindAnimator::vtkWindAnimator()
@@ -123,25 +126,7 @@ vtkTypeBool vtkWindAnimator::ProcessRequest(vtkInformation* request,
   if (request->Has(vtkDemandDrivenPipeline::REQUEST_DATA_OBJECT()))
   {
     // The output's type follows the input's: a forest gives a forest.
-    const bool forest =
-      vtkPartitionedDataSetCollection::SafeDownCast(vtkDataObject::GetData(inputVector[0], 0));
-    vtkInformation* info = outputVector->GetInformationObject(0);
-    vtkDataObject* output = info->Get(vtkDataObject::DATA_OBJECT());
-    if (forest ? !vtkPartitionedDataSetCollection::SafeDownCast(output)
-               : !vtkPolyData::SafeDownCast(output))
-    {
-      vtkSmartPointer<vtkDataObject> created;
-      if (forest)
-      {
-        created = vtkSmartPointer<vtkPartitionedDataSetCollection>::New();
-      }
-      else
-      {
-        created = vtkSmartPointer<vtkPolyData>::New();
-      }
-      info->Set(vtkDataObject::DATA_OBJECT(), created);
-    }
-    return 1;
+    return treeremodel::MatchOutputsToInput(inputVector, outputVector);
   }
   return this->Superclass::ProcessRequest(request, inputVector, outputVector);
 }
@@ -298,11 +283,25 @@ int vtkWindAnimator::PoseTree(vtkPolyData* input, vtkPolyData* output, double ti
     mask = treeremodel::BonesToPose(
       bones, this->MaximumPosedLevel, reuse ? cache.PoseLevels : BonePoseLevels(input, bones));
     cache.MaskLevel = reuse ? this->MaximumPosedLevel : -2;
+    if (reuse)
+    {
+      treeremodel::PrepareWindPoses(bones, mask, cache.Work, cache.Poses);
+      cache.ArrayStale = true;
+    }
   }
   std::vector<treeremodel::BonePose> localPoses;
   std::vector<treeremodel::BonePose>& poses = reuse ? cache.Poses : localPoses;
-  treeremodel::WindPoses(bones, wind, time, mask, poses);
-  this->LastPosedBones += static_cast<vtkIdType>(std::count(mask.begin(), mask.end(), 1));
+  if (reuse)
+  {
+    // each frame walks the posed bones only, and allocates nothing
+    treeremodel::WindPoses(bones, wind, time, cache.Work, poses);
+  }
+  else
+  {
+    treeremodel::WindPoses(bones, wind, time, mask, poses);
+  }
+  this->LastPosedBones += reuse ? static_cast<vtkIdType>(cache.Work.PosedOrder.size())
+                                : static_cast<vtkIdType>(std::count(mask.begin(), mask.end(), 1));
 
   output->ShallowCopy(input);
   vtkSmartPointer<vtkFloatArray> array = reuse ? cache.Array : nullptr;
@@ -312,8 +311,22 @@ int vtkWindAnimator::PoseTree(vtkPolyData* input, vtkPolyData* output, double ti
     array->GetNumberOfTuples() == static_cast<vtkIdType>(poses.size()) &&
     array->GetNumberOfComponents() == 12)
   {
-    // 84,000 bones are 4 MB a frame: written in place, no new pages
-    std::copy_n(poses.front().data(), 12 * poses.size(), array->GetPointer(0));
+    // 84,000 bones are 4 MB a frame: written in place, no new pages, and once the
+    // unposed bones hold the rest pose only the posed bones are written
+    float* values = array->GetPointer(0);
+    if (cache.ArrayStale)
+    {
+      std::copy_n(poses.front().data(), 12 * poses.size(), values);
+      cache.ArrayStale = false;
+    }
+    else
+    {
+      for (const int k : cache.Work.PosedOrder)
+      {
+        const auto kk = static_cast<std::size_t>(k);
+        std::copy_n(poses[kk].data(), 12, values + 12 * kk);
+      }
+    }
     array->Modified();
   }
   else
@@ -322,6 +335,7 @@ int vtkWindAnimator::PoseTree(vtkPolyData* input, vtkPolyData* output, double ti
     if (reuse)
     {
       cache.Array = array;
+      cache.ArrayStale = false;
     }
   }
   output->GetFieldData()->AddArray(array); // replaces an upstream BonePose

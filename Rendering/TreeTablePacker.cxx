@@ -9,6 +9,7 @@
 #include "vtkCellData.h"
 #include "vtkDataArray.h"
 #include "vtkFieldData.h"
+#include "vtkFloatArray.h"
 #include "vtkPointData.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
@@ -443,22 +444,50 @@ std::vector<float> PackLevelTable(const std::vector<double>& cullDistances,
 
 std::vector<float> PackPoseTable(vtkDataArray* poses, int numberOfBones, double modelScale)
 {
+  std::vector<float> texels;
+  PackPoseTable(poses, numberOfBones, modelScale, texels); // validated by the caller
+  return texels;
+}
+
+bool PackPoseTable(vtkDataArray* poses,
+  int numberOfBones,
+  double modelScale,
+  std::vector<float>& texels)
+{
   namespace pose = tables::pose;
-  std::vector<float> texels(static_cast<std::size_t>(pose::Floats * numberOfBones));
+  texels.resize(static_cast<std::size_t>(pose::Floats * numberOfBones));
+  // m holds the rows of [R | t] first (12 components, or a row-major 4 x 4); the
+  // translations (column 3) go in the tables' scaled coordinates
+  bool finite = true;
+  auto pack = [&](vtkIdType b, auto&& component)
+  {
+    float* t = &texels[static_cast<std::size_t>(pose::Floats * b)];
+    for (int i = 0; i < 12; ++i)
+    {
+      const double value = component(i);
+      finite = finite && std::isfinite(value);
+      t[pose::Rows + i] = static_cast<float>((i % 4 == 3) ? value * modelScale : value);
+    }
+  };
+  // the animator's float array every frame: read directly, not through a virtual per tuple
+  if (auto* floats = vtkFloatArray::FastDownCast(poses))
+  {
+    const int stride = floats->GetNumberOfComponents();
+    const float* values = floats->GetPointer(0);
+    for (vtkIdType b = 0; b < numberOfBones; ++b)
+    {
+      const float* m = values + stride * b;
+      pack(b, [m](int i) { return static_cast<double>(m[i]); });
+    }
+    return finite;
+  }
   double m[16];
   for (vtkIdType b = 0; b < numberOfBones; ++b)
   {
     poses->GetTuple(b, m);
-    float* t = &texels[static_cast<std::size_t>(pose::Floats * b)];
-    for (int i = 0; i < 12; ++i)
-    {
-      // m holds the rows of [R | t] first (12 components, or a row-major 4 x 4); the
-      // translations (column 3) in the tables' scaled coordinates
-      const double value = (i % 4 == 3) ? m[i] * modelScale : m[i];
-      t[pose::Rows + i] = static_cast<float>(value);
-    }
+    pack(b, [&m](int i) { return m[i]; });
   }
-  return texels;
+  return finite;
 }
 
 std::string InstanceLayoutGLSLDefines()

@@ -99,5 +99,11 @@ TREEREMODELRENDERING_EXPORT std::string InstanceLayoutGLSLDefines();
 TREEREMODELRENDERING_EXPORT std::vector<float> PackPoseTable(vtkDataArray* poses,
   int numberOfBones,
   double modelScale);
+/// The same into `texels` (resized; an animated mapper keeps one buffer between frames),
+/// for poses not yet validated: false if a value is not finite.
+TREEREMODELRENDERING_EXPORT bool PackPoseTable(vtkDataArray* poses,
+  int numberOfBones,
+  double modelScale,
+  std::vector<float>& texels);
 } // namespace treeremodel
 #endif

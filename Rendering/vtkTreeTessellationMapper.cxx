@@ -7,8 +7,10 @@
 #include "vtkCellData.h"
 #include "vtkCommand.h"
 #include "vtkDataArray.h"
+#include "vtkDataArrayRange.h"
 #include "vtkDataSetAttributes.h"
 #include "vtkFieldData.h"
+#include "vtkFloatArray.h"
 #include "vtkHardwareSelector.h"
 #include "vtkImageData.h"
 #include "vtkMath.h"
@@ -36,6 +38,7 @@
 #include "vtk_glew.h"
 
 #include "TreeArrayNames.h"
+#include "TreeBufferTexture.h"
 #include "TreeDataValidation.h"
 #include "TreeRefinement.h"
 #include "TreeRefinementMath.h"
@@ -50,6 +53,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <numeric>
 #include <sstream>
 #include <string>
@@ -201,30 +205,6 @@ bool TablesFitBufferTextures(const treeremodel::TreeTableTexels& texels, std::st
   }
   return true;
 }
-
-void UploadTexture(vtkSmartPointer<vtkOpenGLBufferObject>& buffer,
-  vtkSmartPointer<vtkTextureObject>& texture,
-  vtkOpenGLRenderWindow* renWin,
-  const std::vector<float>& data)
-{
-  if (!buffer)
-  {
-    buffer = vtkSmartPointer<vtkOpenGLBufferObject>::New();
-    buffer->SetType(vtkOpenGLBufferObject::TextureBuffer);
-  }
-  if (!texture)
-  {
-    texture = vtkSmartPointer<vtkTextureObject>::New();
-  }
-  texture->SetContext(renWin);
-  // a buffer texture cannot be empty: one zero texel stands for no data
-  constexpr int floatsPerTexel = treeremodel::tables::FloatsPerTexel;
-  static const std::vector<float> noData(floatsPerTexel, 0.0f);
-  const std::vector<float>& texels = data.empty() ? noData : data;
-  buffer->Upload(texels, vtkOpenGLBufferObject::TextureBuffer);
-  texture->CreateTextureBuffer(
-    static_cast<unsigned int>(texels.size() / floatsPerTexel), floatsPerTexel, VTK_FLOAT, buffer);
-}
 }
 
 //------------------------------------------------------------------------------
@@ -354,6 +334,23 @@ void vtkTreeTessellationMapper::RenderPiece(vtkRenderer* ren, vtkActor* act)
 void vtkTreeTessellationMapper::ComputeBounds()
 {
   vtkPolyData* input = this->GetInput();
+  vtkDataArray* poses = this->CurrentBonePoses(input);
+  // The input's MTime covers its field data (bone tables, an in-place pose array); a pose
+  // array set on the mapper is seen on its own.
+  const double scale = this->Parameters.DisplacementScale;
+  std::uintptr_t scaleBits = 0;
+  std::memcpy(&scaleBits, &scale, std::min(sizeof(scale), sizeof(scaleBits)));
+  const std::vector<std::uintptr_t> state = { reinterpret_cast<std::uintptr_t>(input),
+    input ? static_cast<std::uintptr_t>(input->GetMTime()) : 0,
+    reinterpret_cast<std::uintptr_t>(poses),
+    poses ? static_cast<std::uintptr_t>(poses->GetMTime()) : 0,
+    scaleBits };
+  if (input && state == this->BoundsState)
+  {
+    std::copy(this->CachedBounds, this->CachedBounds + 6, this->Bounds);
+    return;
+  }
+  this->BoundsState.clear();
   if (input && !this->InputIsValid(input))
   {
     vtkMath::UninitializeBounds(this->Bounds); // the cells are not to be read
@@ -372,41 +369,108 @@ void vtkTreeTessellationMapper::ComputeBounds()
       pad = std::max(pad, 0.5 * root->GetComponent(i, 0));
     }
   }
-  pad *= 1.0 + std::fabs(this->Parameters.DisplacementScale);
-  // A posed tree reaches where its posed bones (plus the widest radius) reach.
+  pad *= 1.0 + std::fabs(scale);
+  this->GrowBoundsByPosedBones(input);
+  for (int i = 0; i < 3; ++i)
+  {
+    this->Bounds[2 * i] -= pad;
+    this->Bounds[2 * i + 1] += pad;
+  }
+  std::copy(this->Bounds, this->Bounds + 6, this->CachedBounds);
+  this->BoundsState = state;
+}
+
+//------------------------------------------------------------------------------
+namespace
+{
+// Grows `bounds` by both ends of every bone under its pose (row-major 3x4 or 4x4), for
+// arrays of any type.
+void GrowByPosedEnds(vtkDataArray* poses,
+  vtkDataArray* start,
+  vtkDataArray* end,
+  vtkIdType bones,
+  double bounds[6])
+{
+  const auto poseTuples = vtk::DataArrayTupleRange(poses);
+  const auto startTuples = vtk::DataArrayTupleRange<3>(start);
+  const auto endTuples = vtk::DataArrayTupleRange<3>(end);
+  for (vtkIdType b = 0; b < bones; ++b)
+  {
+    const auto m = poseTuples[b];
+    for (const auto& p : { startTuples[b], endTuples[b] })
+    {
+      for (int i = 0; i < 3; ++i)
+      {
+        const double q = static_cast<double>(m[4 * i]) * p[0] +
+          static_cast<double>(m[4 * i + 1]) * p[1] + static_cast<double>(m[4 * i + 2]) * p[2] +
+          static_cast<double>(m[4 * i + 3]);
+        if (std::isfinite(q))
+        {
+          bounds[2 * i] = std::min(bounds[2 * i], q);
+          bounds[2 * i + 1] = std::max(bounds[2 * i + 1], q);
+        }
+      }
+    }
+  }
+}
+}
+
+//------------------------------------------------------------------------------
+// A posed tree reaches where its posed bones (plus the widest radius) reach.
+void vtkTreeTessellationMapper::GrowBoundsByPosedBones(vtkPolyData* input)
+{
   vtkDataArray* poses = this->CurrentBonePoses(input);
   vtkDataArray* start = FieldArray(input, treeremodel::arrays::BoneStart);
   vtkDataArray* end = FieldArray(input, treeremodel::arrays::BoneEnd);
-  if (poses && start && end && start->GetNumberOfComponents() == 3 &&
-    end->GetNumberOfComponents() == 3 && poses->GetNumberOfTuples() == start->GetNumberOfTuples() &&
-    end->GetNumberOfTuples() == start->GetNumberOfTuples() &&
-    (poses->GetNumberOfComponents() == 12 || poses->GetNumberOfComponents() == 16))
+  if (!poses || !start || !end || start->GetNumberOfComponents() != 3 ||
+    end->GetNumberOfComponents() != 3 || poses->GetNumberOfTuples() != start->GetNumberOfTuples() ||
+    end->GetNumberOfTuples() != start->GetNumberOfTuples() ||
+    (poses->GetNumberOfComponents() != 12 && poses->GetNumberOfComponents() != 16))
   {
-    double m[16];
-    for (vtkIdType b = 0; b < start->GetNumberOfTuples(); ++b)
+    return;
+  }
+  const vtkIdType bones = start->GetNumberOfTuples();
+  // The remodeler's and the animator's float arrays (every frame of an animation) are read
+  // in place; anything else through the generic vtkDataArray API.
+  auto* poseFloats = vtkFloatArray::FastDownCast(poses);
+  auto* startFloats = vtkFloatArray::FastDownCast(start);
+  auto* endFloats = vtkFloatArray::FastDownCast(end);
+  if (!poseFloats || !startFloats || !endFloats)
+  {
+    GrowByPosedEnds(poses, start, end, bones, this->Bounds);
+    return;
+  }
+  const int stride = poseFloats->GetNumberOfComponents();
+  const float* pose = poseFloats->GetPointer(0);
+  const float* ends[2] = { startFloats->GetPointer(0), endFloats->GetPointer(0) };
+  double low[3], high[3];
+  for (int i = 0; i < 3; ++i)
+  {
+    low[i] = this->Bounds[2 * i];
+    high[i] = this->Bounds[2 * i + 1];
+  }
+  for (vtkIdType b = 0; b < bones; ++b, pose += stride)
+  {
+    for (const float* e : ends)
     {
-      poses->GetTuple(b, m);
-      for (vtkDataArray* ends : { start, end })
+      const float* p = e + 3 * b;
+      for (int i = 0; i < 3; ++i)
       {
-        double p[3];
-        ends->GetTuple(b, p);
-        for (int i = 0; i < 3; ++i)
+        const float* row = pose + 4 * i;
+        const double q = static_cast<double>(row[0]) * p[0] + static_cast<double>(row[1]) * p[1] +
+          static_cast<double>(row[2]) * p[2] + static_cast<double>(row[3]);
+        if (std::isfinite(q))
         {
-          const double q =
-            m[4 * i] * p[0] + m[4 * i + 1] * p[1] + m[4 * i + 2] * p[2] + m[4 * i + 3];
-          if (std::isfinite(q))
-          {
-            this->Bounds[2 * i] = std::min(this->Bounds[2 * i], q);
-            this->Bounds[2 * i + 1] = std::max(this->Bounds[2 * i + 1], q);
-          }
+          low[i] = std::min(low[i], q);
+          high[i] = std::max(high[i], q);
         }
       }
     }
   }
   for (int i = 0; i < 3; ++i)
   {
-    this->Bounds[2 * i] -= pad;
-    this->Bounds[2 * i + 1] += pad;
+    this->Bounds[2 * i] = low[i];
+    this->Bounds[2 * i + 1] = high[i];
   }
 }
 
@@ -519,9 +583,10 @@ void vtkTreeTessellationMapper::UploadTreeTables(vtkOpenGLRenderWindow* renWin,
   const treeremodel::TreeTableTexels& texels)
 {
   ++this->TableUploads;
-  UploadTexture(this->FaceBuffer, this->FaceTexture, renWin, texels.Faces);
-  UploadTexture(this->FaceBoneBuffer, this->FaceBoneTexture, renWin, texels.FaceBones);
-  UploadTexture(this->BoneBuffer, this->BoneTexture, renWin, texels.Bones);
+  treeremodel::UploadBufferTexture(this->FaceBuffer, this->FaceTexture, renWin, texels.Faces);
+  treeremodel::UploadBufferTexture(
+    this->FaceBoneBuffer, this->FaceBoneTexture, renWin, texels.FaceBones);
+  treeremodel::UploadBufferTexture(this->BoneBuffer, this->BoneTexture, renWin, texels.Bones);
 }
 
 void vtkTreeTessellationMapper::UpdateLevelData(vtkOpenGLRenderWindow* renWin)
@@ -541,7 +606,7 @@ void vtkTreeTessellationMapper::UpdateLevelData(vtkOpenGLRenderWindow* renWin)
   }
   const std::vector<float> levels =
     treeremodel::PackLevelTable(cullDistances, weights, this->Tables->ModelScale);
-  UploadTexture(this->LevelBuffer, this->LevelTexture, renWin, levels);
+  treeremodel::UploadBufferTexture(this->LevelBuffer, this->LevelTexture, renWin, levels);
   this->LevelDataTime.Modified();
 }
 
@@ -564,8 +629,15 @@ void vtkTreeTessellationMapper::UpdatePoseData(vtkOpenGLRenderWindow* renWin)
   this->PoseArrayMTime = poses->GetMTime();
   this->PoseValid = false;
   std::string error;
-  if (!treeremodel::ValidateBonePoses(poses, this->Tables->NumberOfBones, error))
+  // Checked while packed (one pass over the poses of each frame); the full check only
+  // words the warning.
+  const int components = poses->GetNumberOfComponents();
+  if (poses->GetNumberOfTuples() != this->Tables->NumberOfBones ||
+    (components != 12 && components != 16) ||
+    !treeremodel::PackPoseTable(
+      poses, this->Tables->NumberOfBones, this->Tables->ModelScale, this->PoseTexels))
   {
+    treeremodel::ValidateBonePoses(poses, this->Tables->NumberOfBones, error);
     if (!this->WarnedBadPoses)
     {
       vtkWarningMacro(<< "Bone poses ignored (" << error << "); drawing the rest pose.");
@@ -573,9 +645,7 @@ void vtkTreeTessellationMapper::UpdatePoseData(vtkOpenGLRenderWindow* renWin)
     }
     return;
   }
-  const std::vector<float> texels =
-    treeremodel::PackPoseTable(poses, this->Tables->NumberOfBones, this->Tables->ModelScale);
-  UploadTexture(this->PoseBuffer, this->PoseTexture, renWin, texels);
+  treeremodel::UploadBufferTexture(this->PoseBuffer, this->PoseTexture, renWin, this->PoseTexels);
   this->PoseDataTime.Modified();
   this->PoseValid = true;
   this->Posed = true;

@@ -247,6 +247,7 @@ private:
   void UpdatePoseData(vtkOpenGLRenderWindow* renWin);
   vtkDataArray* CurrentBonePoses(vtkPolyData* input);
   vtkMTimeType TreeDataMTime(vtkPolyData* poly);
+  void GrowBoundsByPosedBones(vtkPolyData* input);
 
   bool BuildTessellationShaders(vtkOpenGLHelper& cellBO, vtkRenderer* ren, vtkActor* act);
 
@@ -262,6 +263,14 @@ private:
   // the last input check: what it saw (objects and their MTimes) and its verdict
   std::vector<std::uintptr_t> CheckedInputState;
   bool CheckedInputValid = false;
+
+  // ComputeBounds' last result and what it was computed from (GetBounds is called several
+  // times a frame, and a posed tree's bounds pass over every bone)
+  std::vector<std::uintptr_t> BoundsState;
+  double CachedBounds[6];
+
+  // the pose table's texels, kept between frames (an animated tree packs one every frame)
+  std::vector<float> PoseTexels;
 
   // once-only warnings
   bool WarnedNoTessellation = false;

@@ -245,6 +245,20 @@ treeremodel_cli_test(CLI.Forest.FailuresAreListedAndStrictWritesNothing SH
   "rm -rf '${fz}-bad' && mkdir -p '${fz}-bad' && cd '${fz}-bad' && '${cli}' generate stand --forest 2 --levels 2 && printf 'file,x,y,z\\ntree-000.obj,0,0,0\\ngone.obj,1,0,0\\ntree-001.obj,2,x,0\\n' > stand/bad.csv && '${cli}' remodel stand/bad.csv --mesh m.vtpc > out 2> err && grep -q 'failed: stand/bad.csv:3: no such tree file' out && grep -q \"failed: stand/bad.csv:4: bad number 'x' in column y\" out && grep -q warning err && test -s m/m_0_0.vtp && if '${cli}' remodel stand/bad.csv --mesh s.vtpc --strict 2> err; then exit 1; fi; grep -q 'bad.csv:3: no such tree file' err && test ! -e s.vtpc && test ! -e s && test -z \"\$(ls -A | grep tree-remodel)\"")
 treeremodel_cli_test(CLI.Forest.DataFolderThatIsNotAForestIsNotReplaced SH
   "rm -rf '${fz}-dir' && mkdir -p '${fz}-dir' && cd '${fz}-dir' && '${cli}' generate stand --forest 2 --levels 2 && if '${cli}' remodel stand --mesh stand.vtpc 2> err; then exit 1; fi; grep -q 'not only an earlier forest' err && test -s stand/tree-000.obj && test ! -e stand.vtpc && if '${cli}' remodel stand --mesh m.vtp 2> err; then exit 1; fi; grep -q 'written as .vtpc' err")
+# treeremodel_forest_test(NAME SCRIPT): SCRIPT runs in a fresh folder holding `stand`, a
+# generated forest of two 2-level trees (tree-000.obj, tree-001.obj, forest.csv).
+function (treeremodel_forest_test name script)
+  string(REGEX REPLACE ".*\\." "" dir "${name}")
+  treeremodel_cli_test(${name} SH
+    "rm -rf '${fz}-${dir}' && mkdir -p '${fz}-${dir}' && cd '${fz}-${dir}' && '${cli}' generate stand --forest 2 --levels 2 > /dev/null && ${script}")
+endfunction ()
+# A forest of which no tree loads fails without --strict, naming the forest and each
+# failure, and writes nothing: a table, a folder of broken files, an empty folder.
+treeremodel_forest_test(CLI.Forest.NothingLoadedFails
+  "printf 'file,x,y,z\\ngone.obj,0,0,0\\ntree-000.obj,1,x,0\\n' > stand/bad.csv && for cmd in info 'remodel --mesh m.vtpc --skeleton s.vtpc'; do if '${cli}' \$cmd stand/bad.csv > out 2> err; then exit 1; fi; grep -q 'No tree of the forest stand/bad.csv loaded' err && grep -q 'bad.csv:2: no such tree file' err && grep -q \"bad.csv:3: bad number 'x' in column y\" err || exit 1; done; test ! -e m.vtpc && test ! -e m && test ! -e s.vtpc && test ! -e s && mkdir broken empty && printf 'v 1 2\\nf 1 2 3\\n' > broken/a.obj && if '${cli}' info broken 2> err; then exit 1; fi; grep -q 'No tree of the forest broken loaded' err && grep -q 'broken/a.obj' err && if '${cli}' info empty 2> err; then exit 1; fi; grep -q 'no tree in the forest empty' err && test -z \"\$(ls -A | grep tree-remodel)\"")
+# A forest of which some trees fail still exits 0 without --strict, listing them.
+treeremodel_forest_test(CLI.Forest.PartlyFailedExitsZero
+  "printf 'file,x,y,z\\ntree-000.obj,0,0,0\\ngone.obj,1,0,0\\n' > stand/part.csv && '${cli}' info stand/part.csv > out && grep -q 'trees: 2 (1 source files, 1 failed)' out && grep -q 'failed: stand/part.csv:3: no such tree file' out && '${cli}' remodel stand/part.csv --mesh m.vtpc > out && grep -q '1 of 2 trees remodelled' out && grep -q 'failed: stand/part.csv:3: no such tree file' out && test -s m/m_0_0.vtp")
 treeremodel_cli_test(CLI.Hostile.NumbersAreReadWhole SH
   "for bad in '--branches 12abc' '--branches 1e3' '--seed -1' '--levels 3x'; do if '${cli}' generate '${h}-n.obj' \$bad 2> '${h}-n.err'; then exit 1; fi; grep -q 'whole number' '${h}-n.err' || exit 1; done")
 treeremodel_cli_test(CLI.Hostile.ByteOrderMarkAndNonUtf8Json SH
@@ -350,6 +364,16 @@ treeremodel_cli_test(Viewer.BadForestFails COMMAND tree-viewer --offscreen --fra
   WILL_FAIL)
 treeremodel_cli_test(Viewer.BadFileFails COMMAND tree-viewer "${tmp}/no-such.obj" --offscreen --frames 2
   WILL_FAIL)
+# A forest file (issue 18): a generated placement table of 5 copies of 2 trees, through the
+# forest reader, remodeler, wind and forest mapper, framed whole; near, untessellated, as a
+# directory, with a missing tree; a missing forest file and a forest with no tree fail.
+set(check_viewer_forest "${CMAKE_CURRENT_SOURCE_DIR}/Python/check_viewer_forest.py")
+set(vf "${tmp}/viewer-forest-file")
+treeremodel_cli_test(Viewer.ForestFile SH
+  "rm -rf '${vf}' && mkdir -p '${vf}' && cd '${vf}' && '${cli}' generate stand --forest 2 --instances 5 --levels 2 && '${viewer}' --forest stand/forest.csv --offscreen --frames 4 --size 200x150 --keys Up --image f.png --json > f.json && python3 '${check_viewer_forest}' f.json 4 5 2 0 on f.png && '${viewer}' --forest stand/forest.csv --offscreen --frames 3 --size 200x150 --distance 12 --json > near.json && python3 '${check_viewer_forest}' near.json 3 5 2 0 near && '${viewer}' --forest stand/forest.csv --offscreen --frames 2 --size 200x150 --no-tessellation --json > off.json && python3 '${check_viewer_forest}' off.json 2 5 2 0 off && '${viewer}' --forest stand --offscreen --frames 2 --size 200x150 --json > dir.json && python3 '${check_viewer_forest}' dir.json 2 2 2 0 on && printf 'file,x,y,z\\ngone.obj,0,0,0\\ntree-001.obj,9,0,0\\n' > stand/half.csv && '${viewer}' --forest stand/half.csv --offscreen --frames 2 --size 200x150 --json > half.json 2> half.err && python3 '${check_viewer_forest}' half.json 2 1 1 1 on && grep -q 'half.csv:2: no such tree file' half.err")
+treeremodel_cli_test(Viewer.ForestFileFails SH
+  "rm -rf '${vf}-bad' && mkdir -p '${vf}-bad' && cd '${vf}-bad' && if '${viewer}' --forest no-such.csv --offscreen --frames 2 2> err; then exit 1; fi; grep -q 'error: --forest no-such.csv: no such forest file' err && printf 'file,x,y,z\\ngone.obj,0,0,0\\n' > none.csv && if '${viewer}' --forest none.csv --offscreen --frames 2 --image none.png 2> err; then exit 1; fi; grep -q 'error: none.csv: .*none.csv:2: no such tree file' err && test ! -e none.png")
+set_tests_properties(Viewer.ForestFile PROPERTIES TIMEOUT 120)
 
 # glTF export (issue 17). Every kind of export goes through the Khronos glTF-Validator (npm
 # gltf-validator, installed by scripts/install-deps.sh vtk into build-tools/): 0 errors and
@@ -418,6 +442,8 @@ treeremodel_cli_test(CLI.Export.BadLevelFails COMMAND tree-remodel export "${sam
 # They need an OpenGL context: the suite runs under scripts/run-headless.sh.
 set(rendering_tests
   TestBaseMeshRendering.cxx
+  TestTreeForestBadScale.cxx
+  TestTreeForestGroupCache.cxx
   TestTreeForestLOD.cxx
   TestTreeForestMapper.cxx
   TestTreeForestMatchesActors.cxx
@@ -483,13 +509,15 @@ foreach (test IN ITEMS TestTreeTessellationFallback TestTreeTessellationPrimitiv
     COMMAND TreeRemodelRenderingTests ${test} -D "${TREEREMODEL_TEST_DATA}")
 endforeach ()
 # Forests (issue 18): vtkTreeForestMapper's image, its match with one mapper per tree,
-# and its per-instance level of detail.
+# its per-instance level of detail, its grouping once per change of the forest, and the
+# placements it refuses.
 add_test(NAME Rendering.TestTreeForestMapper
   COMMAND TreeRemodelRenderingTests TestTreeForestMapper
     -D "${TREEREMODEL_TEST_DATA}"
     -V "${TREEREMODEL_TEST_DATA}/Baseline/TestTreeForestMapper.png"
     -T "${TREEREMODEL_TEST_TEMP}")
-foreach (test IN ITEMS TestTreeForestMatchesActors TestTreeForestLOD)
+foreach (test IN ITEMS TestTreeForestMatchesActors TestTreeForestLOD TestTreeForestGroupCache
+    TestTreeForestBadScale)
   add_test(NAME Rendering.${test}
     COMMAND TreeRemodelRenderingTests ${test} -D "${TREEREMODEL_TEST_DATA}" -T "${TREEREMODEL_TEST_TEMP}")
 endforeach ()

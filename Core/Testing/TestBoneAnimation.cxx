@@ -11,6 +11,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <random>
@@ -291,6 +292,51 @@ TEST(BoneAnimation, EachTreeGetsTheGustsWhenTheFrontReachesIt)
   }
   // The upwind tree does not depend on where the other stands.
   EXPECT_LT(difference(WindRotations(near, wind, 2.0), WindRotations(far, wind, 2.0), 0), 1e-6f);
+}
+
+TEST(BoneAnimation, APreparedWorkspacePosesExactlyTheMaskedBones)
+{
+  // One tree, and two trees in one table (each tree its own gust front).
+  const BoneTable one = TableOf(GeneratedSkeleton(200, 4));
+  BoneTable two = one;
+  const std::size_t n = one.size();
+  for (std::size_t k = 0; k < n; ++k)
+  {
+    two.Start.push_back(one.Start[k] + glm::vec3(7.0f, 0.0f, 0.0f));
+    two.End.push_back(one.End[k] + glm::vec3(7.0f, 0.0f, 0.0f));
+    two.Parent.push_back(one.Parent[k] < 0 ? -1 : one.Parent[k] + static_cast<int>(n));
+    two.Level.push_back(one.Level[k]);
+    two.Branch.push_back(one.Branch[k]);
+    two.BranchLength.push_back(one.BranchLength[k]);
+    two.BranchRootWidth.push_back(one.BranchRootWidth[k]);
+  }
+  WindParameters wind;
+  wind.Strength = 2.0;
+  for (const BoneTable* bones : std::vector<const BoneTable*>{ &one, &two })
+  {
+    WindPoseWorkspace work;
+    std::vector<BonePose> poses;
+    // up and down the levels: a bone posed before and left out now returns to rest
+    for (const int level : { 0, 2, 1, -1, 0 })
+    {
+      const std::vector<char> mask = BonesToPose(*bones, level);
+      PrepareWindPoses(*bones, mask, work, poses);
+      ASSERT_EQ(
+        work.PosedOrder.size(), static_cast<std::size_t>(std::count(mask.begin(), mask.end(), 1)));
+      for (const double time : { 0.4, 2.5, 7.1 })
+      {
+        WindPoses(*bones, wind, time, work, poses);
+        const std::vector<BonePose> all = WindPoses(*bones, wind, time);
+        ASSERT_EQ(poses.size(), bones->size());
+        for (std::size_t k = 0; k < bones->size(); ++k)
+        {
+          ASSERT_EQ(poses[k], mask[k] ? all[k] : IdentityPose())
+            << "bone " << k << " of level " << bones->Level[k] << ", mask level " << level
+            << ", t = " << time;
+        }
+      }
+    }
+  }
 }
 
 TEST(BoneAnimation, ThreadsGiveTheSameRotations)

@@ -175,7 +175,14 @@ TEST(WindAnimator, MaximumPosedLevelPosesTheDrawnLevelsExactly)
   {
     full.Wind->SetWindStrength(strength);
     limited->SetWindStrength(strength);
+    // up and back down: a bone posed before and left out now returns to the rest pose
+    std::vector<int> levels;
     for (int level = 0; level < deepest; ++level)
+    {
+      levels.push_back(level);
+    }
+    levels.insert(levels.end(), levels.rbegin() + 1, levels.rend());
+    for (const int level : levels)
     {
       limited->SetMaximumPosedLevel(level);
       // the faces of the levels <= L and the bones they need
