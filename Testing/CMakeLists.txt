@@ -94,6 +94,11 @@ treeremodel_cli_test(CLI.InfoJson COMMAND tree-remodel info "${sample}" --json
   PASS "\"branches\": [1-9][0-9]*")
 treeremodel_cli_test(CLI.InfoText COMMAND tree-remodel info "${sample}"
   PASS "levels \\(inferred, root first\\)")
+# info of remodel's three .vtp outputs, and of a .vtp that is not a remodelled tree
+treeremodel_cli_test(CLI.InfoVtp SH
+  "'${cli}' remodel '${sample}' --skeleton '${tmp}/info-s.vtp' --mesh '${tmp}/info-m.vtp' --leaves '${tmp}/info-l.vtp' > /dev/null && for f in s m l; do '${cli}' info '${tmp}/info-'\$f.vtp --json > '${tmp}/info-'\$f.json || exit 1; done && '${cli}' info '${sample}' --json > '${tmp}/info-obj.json' && python3 '${CMAKE_CURRENT_SOURCE_DIR}/Python/check_info_vtp.py' '${tmp}/info-s.json' '${tmp}/info-m.json' '${tmp}/info-l.json' '${tmp}/info-obj.json'")
+treeremodel_cli_test(CLI.InfoPlainVtpFails SH
+  "'${cli}' info '${TREEREMODEL_TEST_DATA}/plain-polydata.vtp' 2> '${tmp}/info-plain.err'; rc=\$?; test \$rc -eq 1 && grep -q 'error: .*plain-polydata.vtp: not a remodelled tree' '${tmp}/info-plain.err'")
 treeremodel_cli_test(CLI.MissingFileFails COMMAND tree-remodel info "${tmp}/no-such.obj"
   WILL_FAIL)
 treeremodel_cli_test(CLI.MissingFileNamesFile COMMAND tree-remodel info "${tmp}/no-such.obj"
@@ -115,6 +120,8 @@ foreach (crash IN LISTS vtk_reader_crashes)
   get_filename_component(name "${crash}" NAME_WE)
   treeremodel_cli_test(CLI.Hostile.VtkXmlReaderCrash.${name} SH
     "'${cli}' render '${crash}' --frames 1 2> '${tmp}/cli-xml-${name}.err'; rc=\$?; test \$rc -eq 1 && grep -q 'error: .*${name}.vtp: <VTKFile>' '${tmp}/cli-xml-${name}.err'")
+  treeremodel_cli_test(CLI.Hostile.VtkXmlReaderCrash.info.${name} SH
+    "'${cli}' info '${crash}' 2> '${tmp}/cli-info-xml-${name}.err'; rc=\$?; test \$rc -eq 1 && grep -q 'error: .*${name}.vtp: <VTKFile>' '${tmp}/cli-info-xml-${name}.err'")
   add_test(NAME Viewer.Hostile.VtkXmlReaderCrash.${name} COMMAND sh -c
     "'$<TARGET_FILE:tree-viewer>' '${crash}' --frames 1 --offscreen 2> '${tmp}/viewer-xml-${name}.err'; rc=\$?; test \$rc -eq 1 && grep -q '${name}.vtp: <VTKFile>' '${tmp}/viewer-xml-${name}.err'")
 endforeach ()

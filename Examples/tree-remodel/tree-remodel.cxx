@@ -51,6 +51,8 @@
 #include "vtkXfrogReader.h"
 
 #include "QSMGenerator.h"
+#include "SkeletonArrays.h"
+#include "TreeArrayNames.h"
 #include "TreeDataValidation.h"
 #include "TreeFileReader.h"
 #include "TreeFilterMessages.h"
@@ -77,6 +79,7 @@
 #include <iomanip>
 #include <iostream>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -86,6 +89,8 @@ namespace
 constexpr const char* Usage =
   "usage:\n"
   "  tree-remodel info FILE [--levels A,B,C] [--json] [--separate-trees] [--strict]\n"
+  "      FILE may also be a .vtp that remodel wrote (--mesh, --skeleton or --leaves): its\n"
+  "      kind and counts, checked as the filters check it.\n"
   "  tree-remodel remodel FILE [--levels A,B,C] [--no-simplify] [--drop-orphans]\n"
   "                       [--file-widths | --expression1-widths] [--skeleton S.vtp]\n"
   "                       [--mesh M.vtp [--leaves L.vtp]] [--separate-trees] [--strict]\n"
@@ -642,6 +647,108 @@ int InfoQSM(Arguments& args)
   return 0;
 }
 
+/// `info` of a .vtp that `remodel` wrote: its --mesh, --skeleton or --leaves output, each
+/// checked as the filters that read it check it.
+int InfoVtp(Arguments& args)
+{
+  const std::string& file = args.Positional[0];
+  std::string error;
+  if (!CheckVtpStructure(file, error))
+  {
+    return Fail(error);
+  }
+  vtkNew<ErrorCollector> errors;
+  vtkNew<vtkXMLPolyDataReader> reader;
+  errors->Watch(reader);
+  reader->SetFileName(file.c_str());
+  reader->Update();
+  vtkPolyData* poly = reader->GetOutput();
+  if (!errors->Errors.empty())
+  {
+    return FailAll(*errors, "cannot read " + file, file);
+  }
+  namespace arrays = treeremodel::arrays;
+  vtkFieldData* fields = poly->GetFieldData();
+  auto levelsOf = [](vtkDataArray* level)
+  {
+    double range[2] = { 0.0, -1.0 };
+    if (level && level->GetNumberOfTuples() > 0)
+    {
+      level->GetRange(range, 0);
+    }
+    return static_cast<long long>(range[1]) + 1;
+  };
+  nlohmann::ordered_json out; // printed in this order
+  out["file"] = file;
+  out["kind"] = "";
+  out["points"] = poly->GetNumberOfPoints();
+  out["cells"] = poly->GetNumberOfCells();
+  if (vtkDataArray* leafId = poly->GetCellData()->GetArray(arrays::LeafId))
+  {
+    std::set<long long> leaves;
+    for (vtkIdType c = 0; c < leafId->GetNumberOfTuples(); ++c)
+    {
+      leaves.insert(static_cast<long long>(leafId->GetComponent(c, 0)));
+    }
+    out["kind"] = "leaves";
+    out["leaves"] = leaves.size();
+    out["bones"] = fields->GetArray(arrays::BoneStart)
+      ? fields->GetArray(arrays::BoneStart)->GetNumberOfTuples()
+      : 0;
+  }
+  else if (fields->GetArray(arrays::BoneStart) &&
+    poly->GetCellData()->GetArray(arrays::FaceBoneOffset))
+  {
+    if (!treeremodel::ValidateRemodelledTree(poly, treeremodel::AllTreeParts, error))
+    {
+      return Fail(file + ": not a valid remodelled mesh: " + error);
+    }
+    out["kind"] = "mesh";
+    out["triangles"] = poly->GetNumberOfCells();
+    out["bones"] = fields->GetArray(arrays::BoneStart)->GetNumberOfTuples();
+    out["levels"] = levelsOf(fields->GetArray(arrays::BoneLevel));
+    out["posed"] = fields->GetArray(arrays::BonePose) != nullptr;
+  }
+  else if (fields->GetAbstractArray("BranchFirstBone") &&
+    fields->GetAbstractArray(arrays::BranchParent))
+  {
+    treeremodel::Skeleton skeleton;
+    if (!treeremodel::SkeletonFromPolyData(poly, skeleton, error))
+    {
+      return Fail(file + ": not a valid skeleton: " + error);
+    }
+    int deepest = -1, roots = 0;
+    for (const auto& branch : skeleton.Branches)
+    {
+      deepest = std::max(deepest, branch.Level);
+      roots += branch.Parent < 0 ? 1 : 0;
+    }
+    out["kind"] = "skeleton";
+    out["branches"] = skeleton.Branches.size();
+    out["bones"] = skeleton.Bones.size();
+    out["levels"] = deepest + 1;
+    out["trees"] = roots;
+  }
+  else
+  {
+    return Fail(file +
+      ": not a remodelled tree: no mesh (field BoneStart, cell FaceBoneOffset), skeleton "
+      "(field BranchFirstBone, BranchParent) or leaves (cell LeafId) arrays");
+  }
+  if (args.Options.count("--json"))
+  {
+    std::cout << out.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
+    return 0;
+  }
+  for (const auto& item : out.items())
+  {
+    std::cout << std::left << std::setw(11) << (item.key() + ":") << " "
+              << (item.value().is_string() ? item.value().get<std::string>() : item.value().dump())
+              << "\n";
+  }
+  return 0;
+}
+
 int Info(int argc, char* argv[])
 {
   Arguments args;
@@ -663,6 +770,10 @@ int Info(int argc, char* argv[])
   if (IsQSMFile(args.Positional[0]))
   {
     return InfoQSM(args);
+  }
+  if (EndsWithNoCase(args.Positional[0], ".vtp"))
+  {
+    return InfoVtp(args);
   }
   vtkNew<ErrorCollector> errors;
   vtkNew<vtkXfrogReader> reader;

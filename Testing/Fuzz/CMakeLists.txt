@@ -29,7 +29,7 @@ set(sanitize -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=u
 add_library(FuzzCore STATIC
   ${core}/ObjParser.cxx ${core}/XfrogTree.cxx ${core}/Skeleton.cxx
   ${core}/BranchWrapper.cxx ${core}/SkinWeights.cxx ${core}/BoneAnimation.cxx
-  ${core}/QSMTable.cxx ${core}/QSMSkeleton.cxx)
+  ${core}/QSMTable.cxx ${core}/QSMSkeleton.cxx ${core}/ThreadCount.cxx)
 target_include_directories(FuzzCore PUBLIC "${core}")
 target_compile_options(FuzzCore PUBLIC ${sanitize})
 target_link_options(FuzzCore PUBLIC -fsanitize=address,undefined)
@@ -92,7 +92,7 @@ if (TREEREMODEL_FUZZ_VTK)
   list(FILTER filter_sources EXCLUDE REGEX "/vtkTreeGLTFWriter\\.cxx$")
   add_library(FuzzFilters STATIC ${filter_sources}
     ${rendering}/vtkTreeTessellationMapper.cxx ${rendering}/vtkTreeTessellationProgram.cxx
-    ${rendering}/TreeTablePacker.cxx
+    ${rendering}/TreeTablePacker.cxx ${rendering}/TreeBufferTexture.cxx
     ${shader_sources})
   target_include_directories(FuzzFilters PUBLIC "${filters}" "${rendering}" "${generated}"
     "${CMAKE_CURRENT_BINARY_DIR}")
