@@ -7,10 +7,14 @@
 
 namespace treeremodel
 {
-// External linkage on purpose: the static Core is linked into several shared libraries,
-// whose exported symbols resolve to one copy, so the default really is process-wide.
+namespace
+{
+// Internal: the static Core is linked into several shared libraries and executables, and
+// one global defined in each is an ODR violation (AddressSanitizer aborts on it). The
+// functions below are exported, so calls resolve to one copy and see its state.
 std::atomic<int> ProcessDefaultThreadCount{ 0 };
 thread_local int ThreadDefaultThreadCount = 0;
+}
 
 unsigned DefaultThreadCount()
 {
