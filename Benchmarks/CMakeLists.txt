@@ -35,3 +35,7 @@ add_executable(treeremodel-forest-remodel-bench forest-remodel-bench.cxx)
 target_link_libraries(treeremodel-forest-remodel-bench PRIVATE
   TreeRemodel::Filters TreeRemodelCore VTK::CommonCore VTK::CommonDataModel)
 vtk_module_autoinit(TARGETS treeremodel-forest-remodel-bench MODULES TreeRemodel::Filters)
+# Group-less files (issue 12): the hierarchy against the generator's truth, with and without
+# the reader's parents.
+add_executable(treeremodel-hierarchy-bench hierarchy-bench.cxx)
+target_link_libraries(treeremodel-hierarchy-bench PRIVATE TreeRemodelCore)

@@ -630,11 +630,24 @@ public:
         for (std::size_t k = b; k < e; ++k)
         {
           Work& w = Works[ids[k]];
-          hits[k] = Orient(w, [&bvh](const dvec3& p) { return bvh.Closest(p); });
-          Attach(w, hits[k]);
-          const double limit =
-            Options.OrphanDistanceFactor * std::max({ w.RootWidth, w.W.front(), OrphanEps });
-          w.Orphan = w.RootDistance > limit;
+          auto attach = [&](auto&& query)
+          {
+            hits[k] = Orient(w, query);
+            Attach(w, hits[k]);
+            const double limit =
+              Options.OrphanDistanceFactor * std::max({ w.RootWidth, w.W.front(), OrphanEps });
+            w.Orphan = w.RootDistance > limit;
+          };
+          const int named = NamedParent(ids[k], level);
+          if (named >= 0)
+          {
+            attach([&](const dvec3& p) { return ClosestOnWork(named, p); });
+            if (!w.Orphan)
+            {
+              continue;
+            }
+          }
+          attach([&bvh](const dvec3& p) { return bvh.Closest(p); });
         }
       });
     std::size_t orphans = 0;
@@ -870,6 +883,39 @@ private:
       }
     }
     Bvhs[level].Build(std::move(segs));
+  }
+
+  /// The parent the input names for branch `wi` of `level`, or -1 where it names none or one
+  /// not of the level above.
+  int NamedParent(int wi, int level) const
+  {
+    const int parent = Input[static_cast<std::size_t>(wi)].Parent;
+    return parent >= 0 && static_cast<std::size_t>(parent) < Input.size() && parent != wi &&
+        Works[static_cast<std::size_t>(parent)].Level == level - 1
+      ? parent
+      : -1;
+  }
+
+  /// The closest point to p on the bones of one branch (its segments as BuildBvh makes them).
+  Hit ClosestOnWork(int wi, const dvec3& p) const
+  {
+    const Work& w = Works[static_cast<std::size_t>(wi)];
+    Hit best;
+    const std::size_t segments = w.J.size() == 1 ? 1 : w.J.size() - 1;
+    for (std::size_t k = 0; k < segments; ++k)
+    {
+      Hit h;
+      ClosestOnSegment(p, w.J[k], w.J[std::min(k + 1, w.J.size() - 1)], h.T, h.Point);
+      const dvec3 d = h.Point - p;
+      h.Dist2 = glm::dot(d, d);
+      h.Work = wi;
+      h.Bone = static_cast<int>(k);
+      if (h.Better(best))
+      {
+        best = h;
+      }
+    }
+    return best;
   }
 
   /// Flips w so its root is the end nearer to `query`'s geometry; returns the root's hit.

@@ -21,7 +21,11 @@
  * - Parent: the closest point on the bone segments of level L-1 to the root joint (exact
  *   point-to-segment distance through a per-level AABB tree; a one-joint branch is a point).
  *   Ties go to the lower input index, then the lower bone. A root past the parent's tip or
- *   before its root attaches to that end (parameter 1 or 0).
+ *   before its root attaches to that end (parameter 1 or 0). A branch whose input names its
+ *   parent (SkeletonBranchInput::Parent, of level L-1) takes the closest point on that
+ *   branch's segments instead: the reader saw which piece holds it, where the nearest one
+ *   may be a cousin crossing its root. Should that parent be farther than the orphan
+ *   distance, the named parent is dropped and the level is searched as above.
  * - Orphan: a root farther than OrphanDistanceFactor x max(parent width at the closest point,
  *   own root width, 1e-6 x bounding-box diagonal) from level L-1. Each orphan gets a warning
  *   naming it and the distance. AttachToNearestLowerLevel: attaches to the closest point of all
@@ -66,6 +70,10 @@ struct SkeletonBranchInput
   std::vector<glm::dvec3> Joints;
   std::vector<double> Widths;
   glm::dvec3 Normal{ 0.0 }; ///< a section normal, used for one-section branches
+  /// Input index of the branch this one hangs from, where the reader knows it (pieces
+  /// without branch groups, whose levels come from that hierarchy); -1: found here. A
+  /// parent that is not of level Level - 1 is ignored (see "Parent" above).
+  int Parent = -1;
 };
 
 enum class OrphanPolicy

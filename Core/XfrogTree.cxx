@@ -2395,6 +2395,7 @@ private:
     {
       branches[b].Level = depth[b];
       branches[b].LevelName = names[static_cast<std::size_t>(depth[b])];
+      branches[b].Parent = depth[b] == 0 ? -1 : parentOf[b];
     }
     this->Tree.LevelNames = names;
     this->Tree.LevelsInferred = this->Options.LevelNames.empty();
@@ -2634,6 +2635,13 @@ private:
         }
         branches[j] = std::move(branches[from]);
         j = from;
+      }
+    }
+    for (XfrogBranch& branch : branches)
+    {
+      if (branch.Parent >= 0)
+      {
+        branch.Parent = this->NewIndex[static_cast<std::size_t>(branch.Parent)];
       }
     }
   }

@@ -66,6 +66,10 @@ struct XfrogBranch
   std::string LevelName; ///< e.g. "Branch"
   long Number = 0;       ///< e.g. 12
   int Level = -1;        ///< index into XfrogTree::LevelNames, 0 = trunk level
+  /// Index into XfrogTree::Branches of the piece this one hangs from, where the pieces'
+  /// geometry gave the levels (no branch groups); -1 for a trunk, and where group names
+  /// gave the levels (the skeleton then finds the parent).
+  int Parent = -1;
   /// In file order, duplicates merged. Ordering root->tip is the skeleton's job.
   SectionList Sections;
 };

@@ -17,6 +17,7 @@ constexpr const char* CrossSection = "CrossSection";
 constexpr const char* BranchName = "BranchName";
 constexpr const char* BranchLevel = "BranchLevel";
 constexpr const char* BranchSectionOffset = "BranchSectionOffset";
+constexpr const char* BranchPieceParent = "BranchPieceParent";
 constexpr const char* SectionCenter = "SectionCenter";
 constexpr const char* SectionNormal = "SectionNormal";
 constexpr const char* SectionWidth = "SectionWidth";

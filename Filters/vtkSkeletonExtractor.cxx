@@ -46,6 +46,8 @@ int vtkSkeletonExtractor::RequestData(vtkInformation*,
   auto* centers = vtkDoubleArray::SafeDownCast(fd->GetArray("SectionCenter"));
   auto* widths = vtkDoubleArray::SafeDownCast(fd->GetArray("SectionWidth"));
   auto* normals = vtkDoubleArray::SafeDownCast(fd->GetArray("SectionNormal"));
+  // optional: the reader's parents of group-less pieces
+  auto* pieceParents = vtkIntArray::SafeDownCast(fd->GetArray("BranchPieceParent"));
   if (!names || !levels || !offsets || !centers || !widths || !normals ||
     names->GetNumberOfValues() == 0)
   {
@@ -63,7 +65,8 @@ int vtkSkeletonExtractor::RequestData(vtkInformation*,
   const vtkIdType numSections = centers->GetNumberOfTuples();
   if (levels->GetNumberOfValues() != numBranches ||
     offsets->GetNumberOfValues() != numBranches + 1 || widths->GetNumberOfValues() != numSections ||
-    normals->GetNumberOfTuples() != numSections || offsets->GetValue(numBranches) != numSections)
+    normals->GetNumberOfTuples() != numSections || offsets->GetValue(numBranches) != numSections ||
+    (pieceParents && pieceParents->GetNumberOfValues() != numBranches))
   {
     vtkErrorMacro(<< "Inconsistent branch table in the input field data.");
     return 0;
@@ -75,6 +78,7 @@ int vtkSkeletonExtractor::RequestData(vtkInformation*,
     auto& branch = branches[b];
     branch.Name = names->GetValue(b);
     branch.Level = levels->GetValue(b);
+    branch.Parent = pieceParents ? pieceParents->GetValue(b) : -1;
     const int first = offsets->GetValue(b);
     const int last = offsets->GetValue(b + 1);
     if (first < 0 || last < first || last > numSections)

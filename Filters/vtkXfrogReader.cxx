@@ -338,13 +338,13 @@ typename Array::ValueType* PreparedValues(Array* array,
 }
 
 /// Port 0's arrays: per face BranchId, Level, CrossSection; per branch BranchName,
-/// BranchLevel, BranchSectionOffset (one more: the end); per section SectionCenter,
-/// SectionNormal, SectionWidth.
+/// BranchLevel, BranchPieceParent, BranchSectionOffset (one more: the end); per section
+/// SectionCenter, SectionNormal, SectionWidth.
 struct BranchArrays
 {
   vtkNew<vtkIntArray> BranchId, Level, CrossSection;
   vtkNew<vtkStringArray> BranchName;
-  vtkSmartPointer<vtkIntArray> BranchLevel, SectionOffset;
+  vtkSmartPointer<vtkIntArray> BranchLevel, PieceParent, SectionOffset;
   vtkNew<vtkDoubleArray> SectionCenter, SectionNormal, SectionWidth;
 };
 
@@ -364,6 +364,7 @@ void AllocateBranchArrays(BranchArrays& a,
   a.BranchName->SetName(treeremodel::arrays::BranchName);
   a.BranchName->SetNumberOfValues(numBranches);
   a.BranchLevel = MakeIntArray(treeremodel::arrays::BranchLevel, numBranches);
+  a.PieceParent = MakeIntArray(treeremodel::arrays::BranchPieceParent, numBranches);
   a.SectionOffset = MakeIntArray(treeremodel::arrays::BranchSectionOffset, numBranches + 1);
   a.SectionCenter->SetName(treeremodel::arrays::SectionCenter);
   a.SectionCenter->SetNumberOfComponents(3);
@@ -444,6 +445,7 @@ void FillBranchArrays(const treeremodel::XfrogTree& tree, BranchArrays& a)
   {
     a.BranchName->SetValue(b, tree.Branches[b].Name);
     a.BranchLevel->SetValue(b, tree.Branches[b].Level);
+    a.PieceParent->SetValue(b, tree.Branches[b].Parent);
   }
 }
 
@@ -467,6 +469,7 @@ void AddBranchArrays(BranchArrays& a,
   vtkFieldData* fd = branches->GetFieldData();
   fd->AddArray(a.BranchName);
   fd->AddArray(a.BranchLevel);
+  fd->AddArray(a.PieceParent);
   fd->AddArray(names);
   fd->AddArray(a.SectionOffset);
   fd->AddArray(a.SectionCenter);

@@ -12,7 +12,10 @@
  *   `Level`, `CrossSection` (index of the face's cross-section in its branch).
  *   Field data `BranchName`, `BranchLevel`, `LevelNames` (root level first),
  *   `BranchSectionOffset` (per branch plus one, into the section arrays),
- *   `SectionCenter` (3), `SectionWidth`, `SectionNormal` (3).
+ *   `SectionCenter` (3), `SectionWidth`, `SectionNormal` (3), and
+ *   `BranchPieceParent`: where no branch groups separate the branches, the
+ *   branch each piece hangs from, as the pieces' geometry gave the levels
+ *   (-1 for a trunk, and for every branch of a file with branch groups).
  * - Output port 1: leaves and other non-branch groups. Cell data `LeafId` and
  *   `BranchId` (the branch each leaf sits on, -1 where it cannot be told).
  *

@@ -1121,3 +1121,63 @@ TEST(Skeleton, ScalingSanity)
     EXPECT_EQ(s.Branches.size() + s.DroppedInputs.size(), in.size());
   }
 }
+
+TEST(Skeleton, ANamedParentIsTakenWhereItIsNearEnough)
+{
+  // Two limbs cross where a twig starts (issue 12): the twig's root is nearer Branch2's
+  // centre line, but the reader saw that Branch1 holds it. The named parent wins, attached at
+  // the closest point on its own bones; a parent of the wrong level, or one beyond the orphan
+  // distance, is not taken and the nearest level-1 branch is.
+  auto limb = [](const std::string& name, dvec3 root, dvec3 d)
+  { return Line(name, 1, root, root + 4.0 * d, 5, 0.4, 0.1); };
+  const dvec3 crossing(1.5, 5.0, 0.0);
+  SkeletonBranchInput twig =
+    Line("Twig1", 2, crossing + dvec3(0, 0, 0.02), crossing + dvec3(0, 0, 1.5), 4, 0.1, 0.02);
+  std::vector<SkeletonBranchInput> in{ Trunk(),
+    limb("Branch1", dvec3(0.2, 4.0, 0.0), glm::normalize(dvec3(1.3, 1.0, 0.0))),
+    limb("Branch2", dvec3(0.2, 5.0, 0.02), dvec3(1, 0, 0)),
+    twig };
+  SkeletonOptions opt;
+  opt.Simplify = false;
+  // Unnamed: the nearest, Branch2 (its centre line passes through the root, Branch1's 0.02
+  // from it).
+  const Skeleton nearest = Build(in, opt);
+  const SkeletonBranch& free = ByName(nearest, "Twig1");
+  EXPECT_EQ(nearest.Branches[static_cast<std::size_t>(free.Parent)].Name, "Branch2");
+
+  in[3].Parent = 1;
+  const Skeleton named = Build(in, opt);
+  const SkeletonBranch& held = ByName(named, "Twig1");
+  const SkeletonBranch& branch1 = ByName(named, "Branch1");
+  EXPECT_EQ(named.Branches[static_cast<std::size_t>(held.Parent)].Name, "Branch1");
+  // The closest point on Branch1's centre line, its width there, and a bone of Branch1.
+  const dvec3 a = in[1].Joints.front(), b = in[1].Joints.back();
+  const double t = glm::dot(twig.Joints.front() - a, b - a) / glm::dot(b - a, b - a);
+  EXPECT_TRUE(Near(held.AttachPoint, a + t * (b - a), 1e-9));
+  EXPECT_NEAR(held.RootWidth, 0.4 + t * (0.1 - 0.4), 1e-9);
+  EXPECT_GE(held.AttachBone, branch1.FirstBone);
+  EXPECT_LT(held.AttachBone, branch1.FirstBone + branch1.NumBones);
+  EXPECT_TRUE(named.Warnings.empty());
+
+  // The trunk is level 0, not the level above the twig: ignored.
+  in[3].Parent = 0;
+  const Skeleton wrongLevel = Build(in, opt);
+  const SkeletonBranch& ignored = ByName(wrongLevel, "Twig1");
+  EXPECT_EQ(wrongLevel.Branches[static_cast<std::size_t>(ignored.Parent)].Name, "Branch2");
+
+  // Out of range: ignored.
+  in[3].Parent = 17;
+  const Skeleton outOfRange = Build(in, opt);
+  EXPECT_EQ(outOfRange.Branches[static_cast<std::size_t>(ByName(outOfRange, "Twig1").Parent)].Name,
+    "Branch2");
+
+  // A named parent far from the root (a limb on the other side of the trunk): the twig would
+  // be its orphan, so the level is searched and the nearest branch holds it, with no warning.
+  in.push_back(limb("Branch3", dvec3(-0.2, 2.0, 0.0), dvec3(-1, 0, 0)));
+  in[3].Parent = 4;
+  const Skeleton far = Build(in, opt);
+  const SkeletonBranch& rescued = ByName(far, "Twig1");
+  EXPECT_EQ(far.Branches[static_cast<std::size_t>(rescued.Parent)].Name, "Branch2");
+  EXPECT_FALSE(rescued.Orphan);
+  EXPECT_TRUE(far.Warnings.empty());
+}

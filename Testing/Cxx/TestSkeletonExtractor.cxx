@@ -173,6 +173,85 @@ TEST(SkeletonExtractor, OutputSurvivesAVtpRoundTrip)
   EXPECT_TRUE(in->GetFieldData()->GetAbstractArray("BranchName"));
 }
 
+TEST(SkeletonExtractor, AttachesGroupLessPiecesToTheReadersParents)
+{
+  // Without branch groups the reader finds each piece's parent from the pieces' geometry
+  // (BranchPieceParent, issue 12); the skeleton attaches each piece there, not to whichever
+  // branch of the level above passes nearest (in a crowded crown, a cousin crossing its root).
+  // With branch groups there is no such parent (-1 everywhere).
+  for (const auto grouping : { BranchGrouping::None, BranchGrouping::PerBranch })
+  {
+    // 1,000 branches, seed 5: a crown where the nearest level-above branch is not the parent
+    TreeGeneratorOptions options = OptionsForBranchCount(1000, 4);
+    options.Seed = 5;
+    options.Layout = SectionLayout::Tube;
+    options.Grouping = grouping;
+    const auto tree = GenerateTree(options);
+    const auto path = WriteTemporaryTree(tree, options, "skeleton-piece-parents");
+    vtkNew<vtkXfrogReader> reader;
+    reader->SetFileName(path.c_str());
+    ASSERT_EQ(UpdateQuietly(reader), 1);
+    vtkFieldData* rfd = reader->GetOutput()->GetFieldData();
+    auto* readerNames = vtkStringArray::SafeDownCast(rfd->GetAbstractArray("BranchName"));
+    auto* readerLevels = vtkIntArray::SafeDownCast(rfd->GetArray("BranchLevel"));
+    auto* pieceParents = vtkIntArray::SafeDownCast(rfd->GetArray("BranchPieceParent"));
+    ASSERT_TRUE(readerNames && readerLevels && pieceParents);
+    ASSERT_EQ(pieceParents->GetNumberOfValues(), readerNames->GetNumberOfValues());
+
+    vtkNew<vtkSkeletonExtractor> extractor;
+    extractor->SetInputConnection(reader->GetOutputPort());
+    ASSERT_EQ(UpdateQuietly(extractor), 1);
+    const auto t = Tables(extractor->GetOutput());
+    ASSERT_TRUE(t.Name && t.Parent);
+    std::map<std::string, std::string> skeletonParent;
+    for (vtkIdType b = 0; b < t.Name->GetNumberOfValues(); ++b)
+    {
+      const int parent = t.Parent->GetValue(b);
+      skeletonParent[t.Name->GetValue(b)] = parent < 0 ? "" : t.Name->GetValue(parent);
+    }
+    std::size_t named = 0;
+    for (vtkIdType b = 0; b < readerNames->GetNumberOfValues(); ++b)
+    {
+      const int parent = pieceParents->GetValue(b);
+      const std::string name = readerNames->GetValue(b);
+      if (grouping == BranchGrouping::PerBranch)
+      {
+        EXPECT_EQ(parent, -1) << name;
+        continue;
+      }
+      ASSERT_LT(parent, readerNames->GetNumberOfValues()) << name;
+      EXPECT_EQ(parent < 0, readerLevels->GetValue(b) == 0) << name;
+      if (parent >= 0)
+      {
+        EXPECT_EQ(readerLevels->GetValue(parent), readerLevels->GetValue(b) - 1) << name;
+        EXPECT_EQ(skeletonParent.at(name), readerNames->GetValue(parent)) << name;
+        ++named;
+      }
+    }
+    if (grouping == BranchGrouping::None)
+    {
+      EXPECT_EQ(named + 1, static_cast<std::size_t>(readerNames->GetNumberOfValues()));
+    }
+
+    // A table of the wrong size is an inconsistent input, not a silent guess.
+    vtkNew<vtkPolyData> bad;
+    bad->ShallowCopy(reader->GetOutput());
+    vtkNew<vtkFieldData> fd;
+    fd->DeepCopy(rfd);
+    vtkNew<vtkIntArray> shortTable;
+    shortTable->SetName("BranchPieceParent");
+    shortTable->SetNumberOfValues(2);
+    shortTable->FillValue(-1);
+    fd->AddArray(shortTable);
+    bad->SetFieldData(fd);
+    vtkNew<vtkSkeletonExtractor> rejecting;
+    rejecting->SetInputData(bad);
+    std::string errors;
+    EXPECT_EQ(UpdateQuietly(rejecting, &errors), 0);
+    EXPECT_NE(errors.find("Inconsistent branch table"), std::string::npos) << errors;
+  }
+}
+
 TEST(SkeletonExtractor, RejectsInputWithoutBranchTable)
 {
   vtkNew<vtkPolyData> plain;
