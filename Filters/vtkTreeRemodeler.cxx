@@ -485,6 +485,13 @@ int vtkTreeRemodeler::RequestForest(vtkPartitionedDataSetCollection* input,
   {
     return 0;
   }
+  if (!jobs.empty() && failures.size() == jobs.size())
+  {
+    // Nothing to hand on: an empty forest downstream would only hide the failures.
+    vtkErrorMacro(<< "No tree of the forest could be remodelled (" << failures.size()
+                  << " failed; the first: " << failures.front() << ").");
+    return 0;
+  }
   // The collection's field data: the input's, FailedTrees extended.
   auto failed = vtkSmartPointer<vtkStringArray>::New();
   failed->SetName(names::FailedTrees);

@@ -39,7 +39,8 @@
  * their `ForestTreeId`, `TreeSourceId`, `TreeSource` and `TreePlacement`. Blocks without
  * a partition stay empty. A tree that fails goes to `FailedTrees` ("FILE: message") with a
  * warning, its blocks left empty; with Strict it is an error (RequestData returns 0, all
- * outputs empty). Progress runs over the sources.
+ * outputs empty), and so it is, Strict or not, when every tree fails. Progress runs over
+ * the sources.
  *
  * @sa vtkXfrogReader vtkSkeletonExtractor vtkBranchWrapper vtkSkinWeighter
  */

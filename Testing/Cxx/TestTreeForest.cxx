@@ -561,6 +561,18 @@ TEST(ForestRemodeler, TreeThatFailsIsReportedOrFailsWhenStrict)
   EXPECT_NE(errors.find("broken.obj"), std::string::npos);
   EXPECT_EQ(remodeler->GetForestOutput(0)->GetNumberOfPartitionedDataSets(), 0u);
   EXPECT_EQ(remodeler->GetForestOutput(2)->GetNumberOfPartitionedDataSets(), 0u);
+
+  // Every tree failing is an error without Strict too, naming the first failure.
+  vtkNew<vtkPartitionedDataSetCollection> allBroken;
+  allBroken->SetNumberOfPartitionedDataSets(2);
+  allBroken->SetPartition(0, 0, broken);
+  allBroken->SetPartitionedDataSet(1, vtkNew<vtkPartitionedDataSet>());
+  remodeler->StrictOff();
+  remodeler->SetInputData(allBroken);
+  ASSERT_EQ(UpdateQuietly(remodeler, &errors), 0);
+  EXPECT_NE(errors.find("No tree of the forest"), std::string::npos) << errors;
+  EXPECT_NE(errors.find("broken.obj"), std::string::npos) << errors;
+  EXPECT_EQ(remodeler->GetForestOutput(0)->GetNumberOfPartitionedDataSets(), 0u);
 }
 
 TEST(ForestWind, GustFrontShiftsEachTreeByItsPositionDownwind)
