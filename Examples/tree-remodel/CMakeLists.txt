@@ -5,8 +5,8 @@ add_executable(tree-remodel tree-remodel.cxx)
 target_include_directories(tree-remodel PRIVATE "${PROJECT_SOURCE_DIR}/Filters")
 target_link_libraries(tree-remodel PRIVATE
   TreeRemodel::Filters TreeRemodel::Rendering TreeRemodelCore nlohmann_json::nlohmann_json
-  VTK::CommonCore VTK::CommonDataModel VTK::IOXML VTK::IOParallelXML VTK::IOImage VTK::RenderingCore
-  VTK::RenderingOpenGL2)
+  VTK::CommonCore VTK::CommonDataModel VTK::FiltersCore VTK::IOXML VTK::IOParallelXML VTK::IOImage
+  VTK::RenderingCore VTK::RenderingOpenGL2)
 vtk_module_autoinit(TARGETS tree-remodel
   MODULES TreeRemodel::Filters TreeRemodel::Rendering VTK::IOXML VTK::IOImage
     VTK::RenderingOpenGL2)

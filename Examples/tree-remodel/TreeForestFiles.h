@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // A forest written by tree-remodel: OUT.vtpc (vtkXMLPartitionedDataSetCollectionWriter), the
-// index, beside its data folder OUT/ of one .vtp per tree, which VTK names after the index.
+// index, beside its data folder OUT/ of one .vtp per tree, which VTK names after the index;
+// or OUT.vtm, the same blocks as a multiblock (vtkXMLMultiBlockDataWriter) for the readers
+// that predate .vtpc (the collection's field data, FailedTrees among it, kept as well).
 // All of a run's forests are written into one temporary folder (`.tree-remodel-XXXXXX`
 // beside the first) and moved into place only when every one is written: all or nothing,
 // as treefiles::OutputSet does for single files. A data folder that exists already is
@@ -10,7 +12,11 @@
 
 #include "TreeOutputFiles.h"
 
+#include "vtkConvertToMultiBlockDataSet.h"
+#include "vtkMultiBlockDataSet.h"
+#include "vtkMultiPieceDataSet.h"
 #include "vtkPartitionedDataSetCollection.h"
+#include "vtkXMLMultiBlockDataWriter.h"
 #include "vtkXMLPartitionedDataSetCollectionWriter.h"
 
 #include <filesystem>
@@ -27,14 +33,15 @@ public:
   ForestOutputSet& operator=(const ForestOutputSet&) = delete;
   ~ForestOutputSet() { this->Abandon(); }
 
-  /// Checks `path` (OUT.vtpc) and its data folder OUT/ as an output; false with a message.
+  /// Checks `path` (OUT.vtpc or OUT.vtm) and its data folder OUT/ as an output; false with a
+  /// message.
   bool Add(const std::string& path, const std::vector<std::string>& inputs, std::string& error)
   {
     namespace fs = std::filesystem;
     const fs::path index(path);
-    if (index.extension() != ".vtpc")
+    if (index.extension() != ".vtpc" && index.extension() != ".vtm")
     {
-      error = path + ": a forest is written as .vtpc";
+      error = path + ": a forest is written as .vtpc (or .vtm)";
       return false;
     }
     if (!this->Checks.Add(path, inputs, error))
@@ -98,11 +105,34 @@ public:
       fs::path(this->Folder) / std::to_string(this->Written.size()) / fs::path(path).filename();
     std::error_code ec;
     fs::create_directories(place.parent_path(), ec);
-    vtkNew<vtkXMLPartitionedDataSetCollectionWriter> writer;
-    writer->SetInputData(forest);
-    writer->SetFileName(place.string().c_str());
-    writer->SetCompressorType(compressor);
-    if (ec || !writer->Write() || writer->GetErrorCode() != 0)
+    bool written = false;
+    if (place.extension() == ".vtm")
+    {
+      vtkNew<vtkConvertToMultiBlockDataSet> convert;
+      convert->SetInputData(forest);
+      convert->Update();
+      vtkMultiBlockDataSet* blocks = convert->GetOutput();
+      for (unsigned int b = 0; b < blocks->GetNumberOfBlocks(); ++b)
+      {
+        // A failed tree's block has no piece, which VTK 9.1's writer takes for a failure;
+        // an empty block (its name kept) writes as an entry without a file.
+        auto* pieces = vtkMultiPieceDataSet::SafeDownCast(blocks->GetBlock(b));
+        if (pieces && pieces->GetNumberOfPieces() == 0)
+        {
+          blocks->SetBlock(b, nullptr);
+        }
+      }
+      vtkNew<vtkXMLMultiBlockDataWriter> writer;
+      writer->SetInputData(blocks);
+      written = !ec && WriteWith(writer.Get(), place, compressor);
+    }
+    else
+    {
+      vtkNew<vtkXMLPartitionedDataSetCollectionWriter> writer;
+      writer->SetInputData(forest);
+      written = !ec && WriteWith(writer.Get(), place, compressor);
+    }
+    if (!written)
     {
       error = "cannot write " + path;
       return false;
@@ -165,6 +195,14 @@ public:
   }
 
 private:
+  template<typename Writer>
+  static bool WriteWith(Writer* writer, const std::filesystem::path& place, int compressor)
+  {
+    writer->SetFileName(place.string().c_str());
+    writer->SetCompressorType(compressor);
+    return writer->Write() && writer->GetErrorCode() == 0;
+  }
+
   OutputSet Checks; // the index file's checks; never written through
   std::vector<std::string> Paths;
   std::vector<std::pair<std::string, std::string>> Written;

@@ -97,7 +97,8 @@ constexpr const char* Usage =
   "                       [--compress lz4|zlib|none]\n"
   "      FILE may be a forest: a directory of tree files, a list file (one path a line) or\n"
   "      a placement table (CSV: file,x,y,z[,rotation,scale]); the outputs are then .vtpc\n"
-  "      forests, trees that fail are listed and skipped, or with --strict fail the run;\n"
+  "      (or multiblock .vtm) forests, trees that fail are listed and skipped, or with --strict "
+  "fail the run;\n"
   "      a forest of which no tree loads always fails.\n"
   "  tree-remodel generate DIR --forest N [--instances M] [tree options]   (N trees and\n"
   "                       DIR/forest.csv planting M copies of them)\n"
@@ -507,7 +508,7 @@ int InfoForest(Arguments& args)
 }
 
 /// `remodel FOREST`: every tree remodelled (each source once, over the cores), written as
-/// forests (.vtpc) together or not at all.
+/// forests (.vtpc or .vtm) together or not at all.
 int RemodelForest(Arguments& args, int compressor)
 {
   std::string error;
