@@ -36,6 +36,7 @@
 #include "vtkPartitionedDataSet.h"
 #include "vtkPartitionedDataSetCollection.h"
 #include "vtkPolyData.h"
+#include "vtkSMPTools.h"
 #include "vtkSkeletonExtractor.h"
 #include "vtkSkinDeformer.h"
 #include "vtkStringArray.h"
@@ -52,6 +53,7 @@
 
 #include "QSMGenerator.h"
 #include "SkeletonArrays.h"
+#include "ThreadCount.h"
 #include "TreeArrayNames.h"
 #include "TreeDataValidation.h"
 #include "TreeFileReader.h"
@@ -138,7 +140,9 @@ constexpr const char* Usage =
   "      --time T poses the tree in the wind (vtkWindAnimator) at T seconds, with wind\n"
   "      strength S (default 1); with --static the remodelled base mesh is posed on the\n"
   "      CPU (vtkSkinDeformer). animate writes DIR/frame_0000.png ... at times i / F\n"
-  "      (default F = 24 frames per second).\n";
+  "      (default F = 24 frames per second).\n"
+  "  Every command takes --threads N: at most N threads in each stage and across the\n"
+  "      trees of a forest (default: every core).\n";
 
 /// Collects VTK errors so they reach stderr once, cleanly, without VTK's banner. Unlike its
 /// base, keeps the executive's own errors (a wrong input type), all but its "returned failure
@@ -852,6 +856,7 @@ int Info(int argc, char* argv[])
         { "crossSections", levelSections[l] } });
     }
     out["trees"] = trees;
+    out["threads"] = treeremodel::DefaultThreadCount();
     out["warnings"] = errors->Warnings;
     std::cout << out.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
     return 0;
@@ -2236,8 +2241,51 @@ int Export(int argc, char* argv[])
 }
 } // namespace
 
+/// Takes `--threads N` out of the arguments and makes N the default of the thread-count
+/// policy (Core/ThreadCount.h) and of vtkSMPTools; false with a message when N is no whole
+/// number from 1 to 1024.
+bool TakeThreadsOption(std::vector<char*>& args, std::string& error)
+{
+  for (std::size_t i = 1; i < args.size(); ++i)
+  {
+    if (std::string(args[i]) != "--threads")
+    {
+      continue;
+    }
+    const std::string text = i + 1 < args.size() ? args[i + 1] : "";
+    const bool digits = !text.empty() && text.size() <= 4 &&
+      std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
+    const int threads = digits ? std::stoi(text) : 0;
+    if (threads < 1 || threads > 1024)
+    {
+      error = "--threads must be a whole number from 1 to 1024, got '" + text + "'";
+      return false;
+    }
+    treeremodel::SetDefaultThreadCount(threads);
+    // One thread is VTK's sequential backend: TBB limited to one worker warns on every
+    // parallel loop that asks for more.
+    if (threads > 1 || !vtkSMPTools::SetBackend("Sequential"))
+    {
+      vtkSMPTools::Initialize(threads);
+    }
+    args.erase(args.begin() + static_cast<std::ptrdiff_t>(i),
+      args.begin() + static_cast<std::ptrdiff_t>(i) + 2);
+    --i;
+  }
+  return true;
+}
+
 int main(int argc, char* argv[])
 {
+  std::vector<char*> kept(argv, argv + argc);
+  std::string threadsError;
+  if (!TakeThreadsOption(kept, threadsError))
+  {
+    return Fail(threadsError);
+  }
+  kept.push_back(nullptr);
+  argc = static_cast<int>(kept.size()) - 1;
+  argv = kept.data();
   if (argc < 2)
   {
     std::cerr << Usage;
