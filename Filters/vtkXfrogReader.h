@@ -71,7 +71,8 @@ public:
   ///@}
 
   ///@{
-  /// Threads used to parse; 0 (default) uses every core.
+  /// Threads used to parse; 0 (default): treeremodel::DefaultThreadCount() (every core,
+  /// unless the process or the calling job sets fewer: Core/ThreadCount.h).
   vtkSetClampMacro(NumberOfThreads, int, 0, 256);
   vtkGetMacro(NumberOfThreads, int);
   ///@}
