@@ -91,7 +91,7 @@ std::vector<int> BoneTrees(const BoneTable& bones);
 /// frequency of its own. Several trees each get the gusts at their own time: when the
 /// gust front (GustFrontSpeed) reaches their root, plus a jitter of up to half a second
 /// of their own. Deterministic for a given seed and time, whatever the
-/// number of threads (0: one below 8192 bones, else every core).
+/// number of threads (0: one below 8192 bones, else DefaultThreadCount(), Core/ThreadCount.h).
 std::vector<glm::mat3> WindRotations(const BoneTable& bones,
   const WindParameters& wind,
   double time,

@@ -490,104 +490,147 @@ std::vector<std::size_t> RowOrder(const GeneratedQSM& qsm, const QSMGeneratorOpt
   return rows;
 }
 
-/// Appends values, each followed by its separator.
-struct RowWriter
+/// The values a format's row can hold, per cylinder.
+enum class Field
 {
-  std::string& Text;
-
-  void Number(double v, char separator)
-  {
-    AppendNumber(this->Text, v);
-    this->Text.push_back(separator);
-  }
-  void Integer(long long v, char separator)
-  {
-    AppendInteger(this->Text, v);
-    this->Text.push_back(separator);
-  }
-  void Point(const glm::dvec3& p, char separator)
-  {
-    this->Number(p.x, separator);
-    this->Number(p.y, separator);
-    this->Number(p.z, separator);
-  }
+  Id,
+  Parent,
+  StartX,
+  StartY,
+  StartZ,
+  EndX,
+  EndY,
+  EndZ,
+  AxisX,
+  AxisY,
+  AxisZ,
+  Radius,
+  Length,
+  Volume,
+  GrowthLength,
+  PointDistance, ///< a perfect fit's average point distance, 1 mm of the scaled tree
+  BranchIndex,
+  BranchNumber, ///< the branch index from 1
+  ParentBranch,
+  BranchLevel,
+  ReverseOrder,
+  Extension,
+  PositionInBranch, ///< from 1
+  Added,
+  Zero,
+  One
 };
 
-void WriteSimpleForestRows(const GeneratedQSM& qsm,
+/// A format's header line ("" for none), separator and columns.
+struct RowLayout
+{
+  const char* Header;
+  char Separator;
+  std::vector<Field> Columns;
+};
+
+const RowLayout& LayoutOf(QSMWriteFormat format)
+{
+  using F = Field;
+  // A row a format, kept as a table.
+  // clang-format off
+  static const RowLayout simpleForest{ " ID, parentID, startX, startY, startZ, endX, endY, endZ, "
+                                       "radius, length, growthLength, averagePointDistance,"
+                                       "segmentID, parentSegmentID, branchOrder, "
+                                       "reverseBranchOrder, branchID\n",
+    ',',
+    { F::Id, F::Parent, F::StartX, F::StartY, F::StartZ, F::EndX, F::EndY, F::EndZ, F::Radius,
+      F::Length, F::GrowthLength, F::PointDistance, F::BranchIndex, F::ParentBranch,
+      F::BranchLevel, F::ReverseOrder, F::BranchIndex } };
+  static const RowLayout aRchi{ "startX,startY,startZ,endX,endY,endZ,cyl_ID,parent_ID,"
+                                "extension_ID,radius_cyl,length,volume,axis_ID,segment_ID,"
+                                "node_ID,branching_order\n",
+    ',',
+    { F::StartX, F::StartY, F::StartZ, F::EndX, F::EndY, F::EndZ, F::Id, F::Parent, F::Extension,
+      F::Radius, F::Length, F::Volume, F::BranchNumber, F::BranchNumber, F::Zero,
+      F::BranchLevel } };
+  // mad (0) and SurfCov (1) of a perfect fit, where TreeQSM 2.4 writes them
+  static const RowLayout treeQSM{ "", '\t',
+    { F::Radius, F::Length, F::StartX, F::StartY, F::StartZ, F::AxisX, F::AxisY, F::AxisZ,
+      F::Parent, F::Extension, F::BranchNumber, F::BranchLevel, F::PositionInBranch, F::Zero,
+      F::One, F::Added } };
+  // clang-format on
+  switch (format)
+  {
+    case QSMWriteFormat::SimpleForest:
+      return simpleForest;
+    case QSMWriteFormat::ARchi:
+      return aRchi;
+    case QSMWriteFormat::TreeQSMText:
+      break;
+  }
+  return treeQSM;
+}
+
+/// Appends cylinder `i`'s `field`: integers as integers, lengths as numbers.
+void AppendField(std::string& text,
+  Field field,
+  const GeneratedQSM& qsm,
   const QSMGeneratorOptions& options,
   const CylinderTopology& topology,
-  const std::vector<std::size_t>& rows,
-  RowWriter& w)
+  std::size_t i)
 {
-  w.Text += " ID, parentID, startX, startY, startZ, endX, endY, endZ, radius, length, "
-            "growthLength, averagePointDistance,segmentID, parentSegmentID, branchOrder, "
-            "reverseBranchOrder, branchID\n";
-  for (const std::size_t i : rows)
+  const QSMGroundTruthCylinder& c = qsm.Cylinders[i];
+  const GroundTruthBranch& b = qsm.Tree.Branches[static_cast<std::size_t>(c.Branch)];
+  switch (field)
   {
-    const QSMGroundTruthCylinder& c = qsm.Cylinders[i];
-    const GroundTruthBranch& b = qsm.Tree.Branches[static_cast<std::size_t>(c.Branch)];
-    w.Integer(c.Id, ',');
-    w.Integer(c.Parent, ',');
-    w.Point(c.Start, ',');
-    w.Point(c.End, ',');
-    w.Number(c.Radius, ',');
-    w.Number(c.Length, ',');
-    w.Number(topology.GrowthLength[i], ',');
-    w.Number(0.001 * options.Scale, ',');
-    w.Integer(c.Branch, ',');
-    w.Integer(b.Parent, ',');
-    w.Integer(b.Level, ',');
-    w.Integer(topology.ReverseOrder[i], ',');
-    w.Integer(c.Branch, '\n');
-  }
-}
-
-void WriteARchiRows(const GeneratedQSM& qsm,
-  const CylinderTopology& topology,
-  const std::vector<std::size_t>& rows,
-  RowWriter& w)
-{
-  w.Text += "startX,startY,startZ,endX,endY,endZ,cyl_ID,parent_ID,extension_ID,radius_cyl,"
-            "length,volume,axis_ID,segment_ID,node_ID,branching_order\n";
-  for (const std::size_t i : rows)
-  {
-    const QSMGroundTruthCylinder& c = qsm.Cylinders[i];
-    w.Point(c.Start, ',');
-    w.Point(c.End, ',');
-    w.Integer(c.Id, ',');
-    w.Integer(c.Parent, ',');
-    w.Integer(topology.Extension[i], ',');
-    w.Number(c.Radius, ',');
-    w.Number(c.Length, ',');
-    w.Number(Pi * c.Radius * c.Radius * c.Length, ',');
-    w.Integer(c.Branch + 1, ',');
-    w.Integer(c.Branch + 1, ',');
-    w.Integer(0, ',');
-    w.Integer(qsm.Tree.Branches[static_cast<std::size_t>(c.Branch)].Level, '\n');
-  }
-}
-
-void WriteTreeQSMRows(const GeneratedQSM& qsm,
-  const CylinderTopology& topology,
-  const std::vector<std::size_t>& rows,
-  RowWriter& w)
-{
-  for (const std::size_t i : rows)
-  {
-    const QSMGroundTruthCylinder& c = qsm.Cylinders[i];
-    w.Number(c.Radius, '\t');
-    w.Number(c.Length, '\t');
-    w.Point(c.Start, '\t');
-    w.Point(c.Axis, '\t');
-    w.Integer(c.Parent, '\t');
-    w.Integer(topology.Extension[i], '\t');
-    w.Integer(c.Branch + 1, '\t');
-    w.Integer(qsm.Tree.Branches[static_cast<std::size_t>(c.Branch)].Level, '\t');
-    w.Integer(c.PositionInBranch + 1, '\t');
-    // mad and SurfCov of a perfect fit, where TreeQSM 2.4 writes them
-    w.Integer(0, '\t');
-    w.Integer(1, '\t');
-    w.Integer(c.Added ? 1 : 0, '\n');
+    case Field::Id:
+      return AppendInteger(text, c.Id);
+    case Field::Parent:
+      return AppendInteger(text, c.Parent);
+    case Field::StartX:
+      return AppendNumber(text, c.Start.x);
+    case Field::StartY:
+      return AppendNumber(text, c.Start.y);
+    case Field::StartZ:
+      return AppendNumber(text, c.Start.z);
+    case Field::EndX:
+      return AppendNumber(text, c.End.x);
+    case Field::EndY:
+      return AppendNumber(text, c.End.y);
+    case Field::EndZ:
+      return AppendNumber(text, c.End.z);
+    case Field::AxisX:
+      return AppendNumber(text, c.Axis.x);
+    case Field::AxisY:
+      return AppendNumber(text, c.Axis.y);
+    case Field::AxisZ:
+      return AppendNumber(text, c.Axis.z);
+    case Field::Radius:
+      return AppendNumber(text, c.Radius);
+    case Field::Length:
+      return AppendNumber(text, c.Length);
+    case Field::Volume:
+      return AppendNumber(text, Pi * c.Radius * c.Radius * c.Length);
+    case Field::GrowthLength:
+      return AppendNumber(text, topology.GrowthLength[i]);
+    case Field::PointDistance:
+      return AppendNumber(text, 0.001 * options.Scale);
+    case Field::BranchIndex:
+      return AppendInteger(text, c.Branch);
+    case Field::BranchNumber:
+      return AppendInteger(text, c.Branch + 1);
+    case Field::ParentBranch:
+      return AppendInteger(text, b.Parent);
+    case Field::BranchLevel:
+      return AppendInteger(text, b.Level);
+    case Field::ReverseOrder:
+      return AppendInteger(text, topology.ReverseOrder[i]);
+    case Field::Extension:
+      return AppendInteger(text, topology.Extension[i]);
+    case Field::PositionInBranch:
+      return AppendInteger(text, c.PositionInBranch + 1);
+    case Field::Added:
+      return AppendInteger(text, c.Added ? 1 : 0);
+    case Field::Zero:
+      return AppendInteger(text, 0);
+    case Field::One:
+      return AppendInteger(text, 1);
   }
 }
 } // namespace
@@ -596,20 +639,17 @@ std::string QSMText(const GeneratedQSM& qsm, const QSMGeneratorOptions& options)
 {
   const CylinderTopology topology = ComputeTopology(qsm.Cylinders, FirstId(options.Format));
   const std::vector<std::size_t> rows = RowOrder(qsm, options);
+  const RowLayout& layout = LayoutOf(options.Format);
   std::string text;
   text.reserve(256 * (qsm.Cylinders.size() + 1));
-  RowWriter w{ text };
-  switch (options.Format)
+  text += layout.Header;
+  for (const std::size_t i : rows)
   {
-    case QSMWriteFormat::SimpleForest:
-      WriteSimpleForestRows(qsm, options, topology, rows, w);
-      break;
-    case QSMWriteFormat::ARchi:
-      WriteARchiRows(qsm, topology, rows, w);
-      break;
-    case QSMWriteFormat::TreeQSMText:
-      WriteTreeQSMRows(qsm, topology, rows, w);
-      break;
+    for (std::size_t k = 0; k < layout.Columns.size(); ++k)
+    {
+      AppendField(text, layout.Columns[k], qsm, options, topology, i);
+      text.push_back(k + 1 < layout.Columns.size() ? layout.Separator : '\n');
+    }
   }
   return text;
 }

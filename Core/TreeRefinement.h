@@ -118,7 +118,8 @@ std::vector<FaceTessellation> ComputeFaceLevels(const RefinementInput& input,
   const RefinementParameters& parameters,
   std::string& error);
 
-/// The whole refinement: levels, pattern, Expression 3 placement. `threads` 0: all cores.
+/// The whole refinement: levels, pattern, Expression 3 placement. `threads` 0:
+/// DefaultThreadCount() (Core/ThreadCount.h).
 RefinementResult RefineTree(const RefinementInput& input,
   const RefinementParameters& parameters,
   unsigned threads = 0);

@@ -215,28 +215,36 @@ bool FindSkeletonArrays(vtkPolyData* input, SkeletonInputArrays& in, std::string
   }
   const vtkIdType nb = in.Names->GetNumberOfValues();
   const vtkIdType nbones = input->GetNumberOfCells();
-  std::string missing;
-  in.Level = Need(fd, "BranchLevel", nb, 1, missing);
-  in.Parent = Need(fd, "BranchParent", nb, 1, missing);
-  in.AttachPoint = Need(fd, "BranchAttachPoint", nb, 3, missing);
-  in.AttachBone = Need(fd, "BranchAttachBone", nb, 1, missing);
-  in.AttachParameter = Need(fd, "BranchAttachParameter", nb, 1, missing);
-  in.Length = Need(fd, "BranchLength", nb, 1, missing);
-  in.RootWidth = Need(fd, "BranchRootWidth", nb, 1, missing);
-  in.MinWidth = Need(fd, "BranchMinWidth", nb, 1, missing);
-  in.MaxWidth = Need(fd, "BranchMaxWidth", nb, 1, missing);
-  in.FirstBone = Need(fd, "BranchFirstBone", nb, 1, missing);
-  in.NumBones = Need(fd, "BranchNumberOfBones", nb, 1, missing);
-  vtkCellData* cd = input->GetCellData();
-  in.BoneBranch = cd->GetArray("BranchId");
-  in.ParentBone = cd->GetArray("ParentBoneId");
-  in.Position = cd->GetArray("PositionAlongBranch");
-  in.Width = input->GetPointData()->GetArray("Width");
-  if (!in.BoneBranch || !in.ParentBone || !in.Position ||
-    in.Position->GetNumberOfComponents() != 2 || !in.Width)
+  // The branch table (a tuple per branch), the bones' cell data and the joints' widths.
+  vtkFieldData* cd = input->GetCellData();
+  vtkFieldData* pd = input->GetPointData();
+  const vtkIdType npoints = input->GetNumberOfPoints();
+  const struct
   {
-    missing += std::string(missing.empty() ? "" : ", ") +
-      "BranchId/ParentBoneId/PositionAlongBranch cell data or Width point data";
+    vtkDataArray* SkeletonInputArrays::*Member;
+    vtkFieldData* Data;
+    const char* Name;
+    vtkIdType Tuples;
+    int Components;
+  } wanted[] = { { &SkeletonInputArrays::Level, fd, "BranchLevel", nb, 1 },
+    { &SkeletonInputArrays::Parent, fd, "BranchParent", nb, 1 },
+    { &SkeletonInputArrays::AttachPoint, fd, "BranchAttachPoint", nb, 3 },
+    { &SkeletonInputArrays::AttachBone, fd, "BranchAttachBone", nb, 1 },
+    { &SkeletonInputArrays::AttachParameter, fd, "BranchAttachParameter", nb, 1 },
+    { &SkeletonInputArrays::Length, fd, "BranchLength", nb, 1 },
+    { &SkeletonInputArrays::RootWidth, fd, "BranchRootWidth", nb, 1 },
+    { &SkeletonInputArrays::MinWidth, fd, "BranchMinWidth", nb, 1 },
+    { &SkeletonInputArrays::MaxWidth, fd, "BranchMaxWidth", nb, 1 },
+    { &SkeletonInputArrays::FirstBone, fd, "BranchFirstBone", nb, 1 },
+    { &SkeletonInputArrays::NumBones, fd, "BranchNumberOfBones", nb, 1 },
+    { &SkeletonInputArrays::BoneBranch, cd, "BranchId", nbones, 1 },
+    { &SkeletonInputArrays::ParentBone, cd, "ParentBoneId", nbones, 1 },
+    { &SkeletonInputArrays::Position, cd, "PositionAlongBranch", nbones, 2 },
+    { &SkeletonInputArrays::Width, pd, "Width", npoints, 1 } };
+  std::string missing;
+  for (const auto& w : wanted)
+  {
+    in.*w.Member = Need(w.Data, w.Name, w.Tuples, w.Components, missing);
   }
   if (!missing.empty())
   {

@@ -14,7 +14,9 @@
 #include "vtkPolyData.h"
 
 #include "SkinWeights.h"
+#include "TreeArrayNames.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -205,6 +207,27 @@ int vtkSkinWeighter::RequestData(vtkInformation*,
   }
 
   const int nc = bones->GetNumberOfComponents();
+  if (this->SelectedBone >= 0)
+  {
+    // The bones: vtkBranchWrapper's bone table, else those the influences name.
+    vtkDataArray* table = input->GetFieldData()->GetArray(treeremodel::arrays::BoneStart);
+    double largest = -1.0;
+    for (vtkIdType i = 0; !table && i < np; ++i)
+    {
+      for (int c = 0; c < nc; ++c)
+      {
+        largest = std::max(largest, bones->GetComponent(i, c));
+      }
+    }
+    const vtkIdType count =
+      table ? table->GetNumberOfTuples() : static_cast<vtkIdType>(largest + 1.0);
+    if (this->SelectedBone >= count)
+    {
+      vtkErrorMacro(<< "SelectedBone " << this->SelectedBone << " is out of range: the tree has "
+                    << count << " bones.");
+      return 0;
+    }
+  }
   const FlatInfluences influences(bones, weights, np, nc);
   std::vector<std::int32_t> trianglesCopy;
   const std::int32_t* tris = FlatTriangles(input->GetPolys(), nt, trianglesCopy);

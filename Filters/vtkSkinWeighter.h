@@ -38,7 +38,9 @@ public:
   /**
    * Also output point data `SelectedBoneWeight`: the weight of this bone at every
    * vertex (0 where it does not reach), to colour the mesh by one bone's influence
-   * (paper, Figure 3b). Default: -1 (no such array).
+   * (paper, Figure 3b). A bone the tree does not have (vtkBranchWrapper's bone table,
+   * else the bones the influences name) is an error: no output. Default: -1 (no such
+   * array).
    */
   vtkSetClampMacro(SelectedBone, int, -1, VTK_INT_MAX);
   vtkGetMacro(SelectedBone, int);

@@ -24,8 +24,10 @@ endforeach ()
 
 vtk_module_add_module(TreeRemodel::Rendering
   CLASSES ${classes}
-  SOURCES vtkTreeTessellationProgram.cxx TreeTablePacker.cxx TreeBufferTexture.cxx ${shader_sources}
+  SOURCES vtkTreeTessellationProgram.cxx TreeTablePacker.cxx TreeBufferTexture.cxx
+    TreePolyDataState.cxx ${shader_sources}
   PRIVATE_HEADERS vtkTreeTessellationProgram.h TreeTablePacker.h TreeBufferTexture.h
+    TreePolyDataState.h
     ${shader_headers})
 
 # The tessellation stages are compiled with direct GL calls (VTK 9.1's vtkShader

@@ -30,6 +30,7 @@
 #include "TreeArrayNames.h"
 #include "TreeBufferTexture.h"
 #include "TreeDataValidation.h"
+#include "TreePolyDataState.h"
 #include "TreeTableLayout.h"
 #include "TreeTablePacker.h"
 
@@ -534,11 +535,6 @@ namespace
 std::vector<std::uintptr_t> ForestStructure(vtkPartitionedDataSetCollection* forest)
 {
   std::vector<std::uintptr_t> state;
-  auto see = [&state](vtkObject* o)
-  {
-    state.push_back(reinterpret_cast<std::uintptr_t>(o));
-    state.push_back(o ? static_cast<std::uintptr_t>(o->GetMTime()) : 0);
-  };
   const unsigned int blocks = forest ? forest->GetNumberOfPartitionedDataSets() : 0;
   state.push_back(blocks);
   for (unsigned int i = 0; i < blocks; ++i)
@@ -555,25 +551,7 @@ std::vector<std::uintptr_t> ForestStructure(vtkPartitionedDataSetCollection* for
         state.push_back(reinterpret_cast<std::uintptr_t>(part)); // reported by its object
         continue;
       }
-      see(tree->GetPoints());
-      see(tree->GetVerts());
-      see(tree->GetLines());
-      see(tree->GetPolys());
-      see(tree->GetStrips());
-      for (vtkFieldData* data : { static_cast<vtkFieldData*>(tree->GetPointData()),
-             static_cast<vtkFieldData*>(tree->GetCellData()),
-             tree->GetFieldData() })
-      {
-        for (int a = 0; data && a < data->GetNumberOfArrays(); ++a)
-        {
-          vtkAbstractArray* array = data->GetAbstractArray(a);
-          const char* name = array->GetName();
-          if (!name || std::string(name) != arrays::BonePose)
-          {
-            see(array);
-          }
-        }
-      }
+      treeremodel::AppendPolyDataState(state, tree, treeremodel::IsBonePoseArray);
     }
   }
   return state;
@@ -726,28 +704,7 @@ void vtkTreeForestMapper::BuildGroups()
         // The shared geometry: replaced only when what it is made of changes, so the
         // helper's tables and vertex buffers stay while instances are re-posed.
         std::vector<std::uintptr_t> state;
-        auto see = [&state](vtkObject* o)
-        {
-          state.push_back(reinterpret_cast<std::uintptr_t>(o));
-          state.push_back(o ? static_cast<std::uintptr_t>(o->GetMTime()) : 0);
-        };
-        see(tree->GetPoints());
-        see(tree->GetVerts());
-        see(tree->GetLines());
-        see(tree->GetPolys());
-        see(tree->GetStrips());
-        for (vtkFieldData* data : { static_cast<vtkFieldData*>(tree->GetPointData()),
-               static_cast<vtkFieldData*>(tree->GetCellData()),
-               fd })
-        {
-          for (int a = 0; data && a < data->GetNumberOfArrays(); ++a)
-          {
-            if (!IsPerInstanceArray(data->GetAbstractArray(a)->GetName()))
-            {
-              see(data->GetAbstractArray(a));
-            }
-          }
-        }
+        treeremodel::AppendPolyDataState(state, tree, IsPerInstanceArray);
         if (state != group->SourceState)
         {
           group->SourceState = state;

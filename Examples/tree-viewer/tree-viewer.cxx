@@ -21,7 +21,8 @@
 // turned and sized differently and swaying with its own gusts (its own animator seed
 // and mapper), so the level of detail and the culling differ from tree to tree.
 // --forest FOREST (an existing path: a placement table, a directory or a list of tree
-// files, as vtkTreeForestReader takes them) draws that forest instead of FILE:
+// files, as vtkTreeForestReader takes them; a number is always N, so a forest file named
+// like one is given with a separator or an extension, ./3) draws that forest instead of FILE:
 // vtkTreeForestReader -> vtkTreeRemodeler -> vtkWindAnimator (the time of each frame) ->
 // vtkTreeForestMapper, the camera framing the whole forest; its leaves are not drawn yet,
 // and t switches to the unposed base meshes. Failed trees are listed; a forest where no
@@ -74,6 +75,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -96,6 +98,8 @@ constexpr const char* Usage =
   "                   [--start-distance D] [--cull LEVEL=D ...] [--no-cull] [--no-tessellation]\n"
   "                   [--displacement S] [--leaf-thinning D | --no-leaf-thinning]\n"
   "                   (D: world units or Nd bounding diagonals)\n"
+  "  --forest N: an N x N grid of the tree (1-20), even where a file N exists;\n"
+  "  --forest FOREST: a placement table, directory or list (a number-like name as ./N)\n"
   "  keys: Up/w Down/s wind, +/- maximum tessellation level, t tessellation, l leaves, q quit\n";
 
 /// Whether the viewer uses `key` (a VTK key symbol).
@@ -593,6 +597,17 @@ vtkSmartPointer<vtkPolyData> LoadMesh(const std::string& file,
   return mesh;
 }
 
+/// The forest reader's warnings, but for its "Tree failed" ones: the viewer lists the failed
+/// trees itself (FailedTrees), once.
+void ForwardWarning(vtkObject*, unsigned long, void*, void* callData)
+{
+  const char* text = static_cast<const char*>(callData);
+  if (text && !std::strstr(text, "Tree failed: "))
+  {
+    vtkOutputWindowDisplayWarningText(text);
+  }
+}
+
 /// Reads and remodels the forest at `path` into `stand`'s pipeline (errors of its filters
 /// go to `errors`, now and on later frames); false where no tree loaded.
 bool LoadForest(const std::string& path,
@@ -609,6 +624,9 @@ bool LoadForest(const std::string& path,
     a->AddObserver(vtkCommand::ErrorEvent, onError);
     a->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, onError);
   }
+  vtkNew<vtkCallbackCommand> onWarning;
+  onWarning->SetCallback(ForwardWarning);
+  stand.Reader->AddObserver(vtkCommand::WarningEvent, onWarning);
   stand.Reader->SetFileName(path.c_str());
   stand.Remodeler->SetInputConnection(stand.Reader->GetOutputPort(0));
   stand.Animator->SetInputConnection(stand.Remodeler->GetOutputPort(0));
@@ -763,23 +781,37 @@ int main(int argc, char* argv[])
     }
     else if (arg == "--forest" && hasValue)
     {
-      // an existing path is a forest file; anything else the grid's trees per row
+      // A number is the grid's trees per row, even where a file of that name exists: such a
+      // forest is named with a path separator or an extension (./3, 3.csv).
       const std::string given = argv[++i];
       std::error_code ec;
+      const bool exists = std::filesystem::exists(given, ec);
+      const bool pathLike =
+        given.find('/') != std::string::npos || std::filesystem::path(given).has_extension();
       double value = 0.0;
-      if (std::filesystem::exists(given, ec))
+      if (exists && pathLike)
       {
         forestFile = given;
       }
-      else if (!ParseNumber(given, value) || value < 1 || value > 20 || value != std::floor(value))
+      else if (ParseNumber(given, value))
+      {
+        if (value < 1 || value > 20 || value != std::floor(value))
+        {
+          return Fail("--forest " + given +
+            ": the grid takes a whole number from 1 to 20 (trees per row); a forest file of " +
+            "that name is given as ./" + given);
+        }
+        forest = static_cast<int>(value);
+      }
+      else if (exists)
+      {
+        forestFile = given;
+      }
+      else
       {
         return Fail("--forest " + given +
           ": no such forest file or directory, and not a whole number from 1 to 20 (trees per " +
           "row)");
-      }
-      else
-      {
-        forest = static_cast<int>(value);
       }
     }
     else if (arg == "--keys" && hasValue)

@@ -25,15 +25,18 @@ set(core "${CMAKE_CURRENT_SOURCE_DIR}/../../Core")
 set(sanitize -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
   -fno-omit-frame-pointer)
 
-# The cores, instrumented for coverage and checked by ASan/UBSan.
-add_library(FuzzCore STATIC
-  ${core}/ObjParser.cxx ${core}/XfrogTree.cxx ${core}/Skeleton.cxx
-  ${core}/BranchWrapper.cxx ${core}/SkinWeights.cxx ${core}/BoneAnimation.cxx
-  ${core}/QSMTable.cxx ${core}/QSMSkeleton.cxx ${core}/ThreadCount.cxx)
+# Every core, instrumented for coverage and checked by ASan/UBSan (a static library: each
+# fuzzer links only what it reaches); but the glTF skin export (tinygltf), which no fuzzer
+# reads through and which is the slowest to compile.
+find_package(nlohmann_json 3 REQUIRED) # the QSM generator's ground truth
+file(GLOB core_sources CONFIGURE_DEPENDS "${core}/*.cxx")
+list(FILTER core_sources EXCLUDE REGEX "/SkinExport\\.cxx$")
+add_library(FuzzCore STATIC ${core_sources})
 target_include_directories(FuzzCore PUBLIC "${core}")
 target_compile_options(FuzzCore PUBLIC ${sanitize})
 target_link_options(FuzzCore PUBLIC -fsanitize=address,undefined)
-target_link_libraries(FuzzCore PUBLIC glm::glm Threads::Threads PRIVATE OpenMeshCore)
+target_link_libraries(FuzzCore PUBLIC glm::glm Threads::Threads
+  PRIVATE OpenMeshCore nlohmann_json::nlohmann_json)
 
 foreach (target IN ITEMS fuzz_reader fuzz_chain fuzz_qsm)
   add_executable(${target} ${target}.cxx)
@@ -42,7 +45,6 @@ foreach (target IN ITEMS fuzz_reader fuzz_chain fuzz_qsm)
 endforeach ()
 
 # Writes the seed corpus (small generated trees in every layout); not instrumented.
-find_package(nlohmann_json 3 REQUIRED) # the QSM generator's ground truth
 add_executable(make_fuzz_seeds make_fuzz_seeds.cxx ${core}/TreeGenerator.cxx
   ${core}/QSMGenerator.cxx)
 target_include_directories(make_fuzz_seeds PRIVATE "${core}")
@@ -76,27 +78,17 @@ if (TREEREMODEL_FUZZ_VTK)
       HEADER_OUTPUT header SOURCE_OUTPUT source)
     list(APPEND shader_sources "${source}")
   endforeach ()
-  # Every core and filter source (the filters change often; a static library links only
-  # what the fuzzers reach), the cores FuzzCore already holds left out.
-  file(GLOB core_sources CONFIGURE_DEPENDS "${core}/*.cxx")
-  get_target_property(fuzz_core_sources FuzzCore SOURCES)
-  foreach (source IN LISTS fuzz_core_sources)
-    get_filename_component(name "${source}" NAME)
-    list(FILTER core_sources EXCLUDE REGEX "/${name}$")
-  endforeach ()
-  list(FILTER core_sources EXCLUDE REGEX "/SkinExport\\.cxx$")
-  add_library(FuzzCoreVtk STATIC ${core_sources})
-  target_link_libraries(FuzzCoreVtk PUBLIC FuzzCore PRIVATE OpenMeshCore)
+  # Every filter and rendering source (they change often; a static library links only what
+  # the fuzzers reach), but the glTF writer (tinygltf, on Core/SkinExport) and the forest and
+  # leaf mappers: they read no .vtp of their own and are the slowest to compile.
   file(GLOB filter_sources CONFIGURE_DEPENDS "${filters}/*.cxx")
-  # The glTF writer (tinygltf, on Core/SkinExport) reads no .vtp and is the slowest to compile.
   list(FILTER filter_sources EXCLUDE REGEX "/vtkTreeGLTFWriter\\.cxx$")
-  add_library(FuzzFilters STATIC ${filter_sources}
-    ${rendering}/vtkTreeTessellationMapper.cxx ${rendering}/vtkTreeTessellationProgram.cxx
-    ${rendering}/TreeTablePacker.cxx ${rendering}/TreeBufferTexture.cxx
-    ${shader_sources})
+  file(GLOB rendering_sources CONFIGURE_DEPENDS "${rendering}/*.cxx")
+  list(FILTER rendering_sources EXCLUDE REGEX "/vtkTree(Forest|Leaf)Mapper\\.cxx$")
+  add_library(FuzzFilters STATIC ${filter_sources} ${rendering_sources} ${shader_sources})
   target_include_directories(FuzzFilters PUBLIC "${filters}" "${rendering}" "${generated}"
     "${CMAKE_CURRENT_BINARY_DIR}")
-  target_link_libraries(FuzzFilters PUBLIC FuzzCoreVtk VTK::CommonCore VTK::CommonDataModel
+  target_link_libraries(FuzzFilters PUBLIC FuzzCore VTK::CommonCore VTK::CommonDataModel
     VTK::CommonExecutionModel VTK::CommonSystem VTK::IOXML VTK::IOXMLParser VTK::RenderingCore
     VTK::RenderingOpenGL2 VTK::glew OpenGL::GL)
   target_compile_definitions(FuzzFilters PUBLIC TREEREMODEL_FUZZ_MAPPER=1)

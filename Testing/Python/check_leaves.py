@@ -24,10 +24,10 @@ usage: check_leaves.py lod CLI FILE            the defaults at the paper's four 
 """
 import json
 import os
-import struct
 import subprocess
 import sys
-import zlib
+
+from png_image import read_png, write_png
 
 PAPER = [13.5, 25.0, 45.5, 66.5]  # the paper's Table 1 distances; 66.5 = 3.5 diagonals
 
@@ -43,48 +43,6 @@ def render_json(cli, args):
     return json.loads(run([cli, "render"] + args + ["--json"]).stdout)
 
 
-def read_png(path):
-    """(width, height, rows of RGB(A) bytes) of an 8-bit RGB or RGBA PNG."""
-    data = open(path, "rb").read()
-    if data[:8] != b"\x89PNG\r\n\x1a\n":
-        sys.exit(f"{path} is not a PNG")
-    pos, idat, width = 8, b"", 0
-    while pos < len(data):
-        length, kind = struct.unpack(">I4s", data[pos:pos + 8])
-        body = data[pos + 8:pos + 8 + length]
-        if kind == b"IHDR":
-            width, height, depth, colour = struct.unpack(">IIBB", body[:10])
-            if depth != 8 or colour not in (2, 6):
-                sys.exit(f"{path}: unexpected PNG format {depth} {colour}")
-            channels = 3 if colour == 2 else 4
-        elif kind == b"IDAT":
-            idat += body
-        pos += 12 + length
-    raw = zlib.decompress(idat)
-    stride = width * channels
-    rows, prev = [], bytearray(stride)
-    for y in range(height):
-        f = raw[y * (stride + 1)]
-        line = bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
-        for i in range(stride):
-            a = line[i - channels] if i >= channels else 0
-            b = prev[i]
-            c = prev[i - channels] if i >= channels else 0
-            if f == 1:
-                line[i] = (line[i] + a) & 255
-            elif f == 2:
-                line[i] = (line[i] + b) & 255
-            elif f == 3:
-                line[i] = (line[i] + (a + b) // 2) & 255
-            elif f == 4:
-                p = a + b - c
-                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
-                line[i] = (line[i] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
-        rows.append(bytes(line))
-        prev = line
-    return width, height, channels, rows
-
-
 def green_mask(path):
     """Pixels that are leaf green (the bark is brown, the background white)."""
     width, height, channels, rows = read_png(path)
@@ -95,15 +53,6 @@ def green_mask(path):
             if g > r + 20 and g > b + 20:
                 mask.add((x, y))
     return mask
-
-
-def write_png(path, width, height, rgba):
-    raw = b"".join(b"\x00" + bytes(rgba) * width for _ in range(height))
-    def chunk(kind, body):
-        return struct.pack(">I", len(body)) + kind + body + struct.pack(">I", zlib.crc32(kind + body))
-    data = b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", width, height, 8, 6, 0, 0, 0)) \
-        + chunk(b"IDAT", zlib.compress(raw)) + chunk(b"IEND", b"")
-    open(path, "wb").write(data)
 
 
 def colour_mask(path, test):

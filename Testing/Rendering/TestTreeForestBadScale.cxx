@@ -17,15 +17,9 @@
 
 int TestTreeForestBadScale(int argc, char* argv[])
 {
-  vtkNew<vtkTesting> testing;
-  for (int i = 0; i < argc; ++i)
-  {
-    testing->AddArgument(argv[i]);
-  }
-  auto tree = foresttest::Remodel(std::string(testing->GetDataRoot()) + "/sample-tree.obj");
+  auto tree = foresttest::SampleTree(argc, argv);
   if (!tree)
   {
-    std::cerr << "the sample tree did not go through the pipeline\n";
     return EXIT_FAILURE;
   }
   foresttest::Checks expect;
@@ -48,17 +42,12 @@ int TestTreeForestBadScale(int argc, char* argv[])
     forest->GetPartition(2, 0)->GetFieldData()->GetArray(treeremodel::arrays::ForestTreeId);
   id->SetTuple1(0, 17.0);
 
-  vtkNew<vtkTreeForestMapper> mapper;
-  mapper->SetInputDataObject(forest);
-  mapper->ScalarVisibilityOff();
+  foresttest::ForestView view(forest, 240, 120, false);
+  vtkTreeForestMapper* mapper = view.Mapper;
+  vtkRenderer* renderer = view.Renderer;
+  vtkRenderWindow* window = view.Window;
   vtkNew<foresttest::ErrorCollector> errors;
   mapper->AddObserver(vtkCommand::ErrorEvent, errors);
-  vtkNew<vtkActor> actor;
-  actor->SetMapper(mapper);
-  vtkNew<vtkRenderer> renderer;
-  renderer->AddActor(actor);
-  vtkNew<vtkRenderWindow> window;
-  foresttest::SetUpWindow(window, renderer, 240, 120);
   const double centre[3] = { 1.8 * d, 0.4 * d, 0.0 };
   treerender::PlaceCamera(renderer, centre, 4.0 * d);
   window->Render();

@@ -19,15 +19,9 @@
 
 int TestTreeForestGroupCache(int argc, char* argv[])
 {
-  vtkNew<vtkTesting> testing;
-  for (int i = 0; i < argc; ++i)
-  {
-    testing->AddArgument(argv[i]);
-  }
-  auto tree = foresttest::Remodel(std::string(testing->GetDataRoot()) + "/sample-tree.obj");
+  auto tree = foresttest::SampleTree(argc, argv);
   if (!tree)
   {
-    std::cerr << "the sample tree did not go through the pipeline\n";
     return EXIT_FAILURE;
   }
   foresttest::Checks expect;
@@ -42,16 +36,10 @@ int TestTreeForestGroupCache(int argc, char* argv[])
   }
   auto forest = foresttest::MakeForest({ tree }, instances);
 
-  vtkNew<vtkTreeForestMapper> mapper;
-  mapper->SetInputDataObject(forest);
-  mapper->ScalarVisibilityOff();
-  vtkNew<vtkActor> actor;
-  actor->SetMapper(mapper);
-  foresttest::StyleBark(actor);
-  vtkNew<vtkRenderer> renderer;
-  renderer->AddActor(actor);
-  vtkNew<vtkRenderWindow> window;
-  foresttest::SetUpWindow(window, renderer, 240, 180);
+  foresttest::ForestView view(forest, 240, 180);
+  vtkTreeForestMapper* mapper = view.Mapper;
+  vtkRenderer* renderer = view.Renderer;
+  vtkRenderWindow* window = view.Window;
   const double centre[3] = { 0.35 * d, 0.3 * d, 0.35 * d };
   treerender::PlaceCamera(renderer, centre, 3.5 * d);
 

@@ -22,15 +22,9 @@
 
 int TestTreeForestLOD(int argc, char* argv[])
 {
-  vtkNew<vtkTesting> testing;
-  for (int i = 0; i < argc; ++i)
-  {
-    testing->AddArgument(argv[i]);
-  }
-  auto tree = foresttest::Remodel(std::string(testing->GetDataRoot()) + "/sample-tree.obj");
+  auto tree = foresttest::SampleTree(argc, argv);
   if (!tree)
   {
-    std::cerr << "the sample tree did not go through the pipeline\n";
     return EXIT_FAILURE;
   }
   foresttest::Checks expect;
@@ -47,15 +41,7 @@ int TestTreeForestLOD(int argc, char* argv[])
 
   // The camera looks at the first tree from 1.2 diagonals; tree k sits k diagonals
   // farther along the view direction, the last one behind the camera.
-  vtkNew<vtkRenderer> renderer;
-  vtkNew<vtkRenderWindow> window;
-  foresttest::SetUpWindow(window, renderer, 200, 160);
-  vtkCamera* camera = renderer->GetActiveCamera();
   const double eye[3] = { centre[0] + 0.3 * d, centre[1] + 0.2 * d, centre[2] + 1.1 * d };
-  camera->SetFocalPoint(centre[0], centre[1], centre[2]);
-  camera->SetPosition(eye[0], eye[1], eye[2]);
-  camera->SetViewUp(0.0, 1.0, 0.0);
-  camera->SetClippingRange(0.01 * d, 40.0 * d);
   double dir[3] = { centre[0] - eye[0], centre[1] - eye[1], centre[2] - eye[2] };
   vtkMath::Normalize(dir);
   const int trees = 8;
@@ -82,18 +68,20 @@ int TestTreeForestLOD(int argc, char* argv[])
       t = c[i] + 2.0 * t - moved[i];
     }
   }
-  vtkNew<vtkTreeForestMapper> mapper;
-  mapper->SetInputDataObject(foresttest::MakeForest({ tree }, instances));
-  mapper->ScalarVisibilityOff();
+  foresttest::ForestView view(foresttest::MakeForest({ tree }, instances), 200, 160, false);
+  vtkTreeForestMapper* mapper = view.Mapper;
+  vtkRenderWindow* window = view.Window;
+  vtkCamera* camera = view.Renderer->GetActiveCamera();
+  camera->SetFocalPoint(centre[0], centre[1], centre[2]);
+  camera->SetPosition(eye[0], eye[1], eye[2]);
+  camera->SetViewUp(0.0, 1.0, 0.0);
+  camera->SetClippingRange(0.01 * d, 40.0 * d);
   const double twigCull = 5.5 * d;
   mapper->SetLevelCullDistance(2, twigCull);
   mapper->SetLevelCullDistance(3, twigCull);
   mapper->SetLevelCullDistance(4, twigCull);
   mapper->SetLevelCullDistance(5, twigCull);
   mapper->PerInstanceStatisticsOn();
-  vtkNew<vtkActor> actor;
-  actor->SetMapper(mapper);
-  renderer->AddActor(actor);
   window->Render();
 
   // default MaxTessellationDistance: 3 diagonals of the source tree

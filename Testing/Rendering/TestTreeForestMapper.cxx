@@ -17,33 +17,19 @@
 
 int TestTreeForestMapper(int argc, char* argv[])
 {
-  vtkNew<vtkTesting> testing;
-  for (int i = 0; i < argc; ++i)
-  {
-    testing->AddArgument(argv[i]);
-  }
   foresttest::NineTrees scene;
-  if (!foresttest::MakeNineTrees(scene,
-        std::string(testing->GetDataRoot()) + "/sample-tree.obj",
-        testing->GetTempDirectory()))
+  if (!foresttest::MakeNineTrees(scene, argc, argv))
   {
-    std::cerr << "the source trees did not go through the pipeline\n";
     return EXIT_FAILURE;
   }
-  vtkNew<vtkTreeForestMapper> mapper;
-  mapper->SetInputDataObject(scene.Forest);
-  mapper->ScalarVisibilityOff();
+  foresttest::ForestView view(scene.Forest, 320, 240);
+  vtkTreeForestMapper* mapper = view.Mapper;
+  vtkRenderer* renderer = view.Renderer;
+  vtkRenderWindow* window = view.Window;
   for (int level = 2; level < 6; ++level)
   {
     mapper->SetLevelCullDistance(level, scene.TwigCullDistance);
   }
-  vtkNew<vtkActor> actor;
-  actor->SetMapper(mapper);
-  foresttest::StyleBark(actor);
-  vtkNew<vtkRenderer> renderer;
-  renderer->AddActor(actor);
-  vtkNew<vtkRenderWindow> window;
-  foresttest::SetUpWindow(window, renderer, 320, 240);
   treerender::PlaceCamera(renderer, scene.Centre, scene.CameraDistance);
   window->Render();
   window->Render(); // a second frame must not upload the tables again

@@ -18,37 +18,23 @@
 
 int TestTreeForestMatchesActors(int argc, char* argv[])
 {
-  vtkNew<vtkTesting> testing;
-  for (int i = 0; i < argc; ++i)
-  {
-    testing->AddArgument(argv[i]);
-  }
   foresttest::NineTrees scene;
-  if (!foresttest::MakeNineTrees(scene,
-        std::string(testing->GetDataRoot()) + "/sample-tree.obj",
-        testing->GetTempDirectory()))
+  if (!foresttest::MakeNineTrees(scene, argc, argv))
   {
-    std::cerr << "the source trees did not go through the pipeline\n";
     return EXIT_FAILURE;
   }
   foresttest::Checks expect;
   const double cull = scene.TwigCullDistance;
 
-  vtkNew<vtkRenderer> renderer;
-  vtkNew<vtkRenderWindow> window;
-  foresttest::SetUpWindow(window, renderer, 320, 240);
-
-  vtkNew<vtkTreeForestMapper> forest;
-  forest->SetInputDataObject(scene.Forest);
-  forest->ScalarVisibilityOff();
+  foresttest::ForestView view(scene.Forest, 320, 240);
+  vtkTreeForestMapper* forest = view.Mapper;
+  vtkActor* forestActor = view.Actor;
+  vtkRenderer* renderer = view.Renderer;
+  vtkRenderWindow* window = view.Window;
   for (int level = 2; level < 6; ++level)
   {
     forest->SetLevelCullDistance(level, cull);
   }
-  vtkNew<vtkActor> forestActor;
-  forestActor->SetMapper(forest);
-  foresttest::StyleBark(forestActor);
-  renderer->AddActor(forestActor);
 
   std::vector<vtkSmartPointer<vtkTreeTessellationMapper>> mappers;
   std::vector<vtkSmartPointer<vtkActor>> actors;

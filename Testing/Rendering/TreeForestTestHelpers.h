@@ -23,6 +23,8 @@
 #include "vtkRenderer.h"
 #include "vtkSmartPointer.h"
 #include "vtkStringArray.h"
+#include "vtkTesting.h"
+#include "vtkTreeForestMapper.h"
 #include "vtkTreeRemodeler.h"
 #include "vtkXfrogReader.h"
 
@@ -96,6 +98,52 @@ inline vtkSmartPointer<vtkPolyData> Remodel(const std::string& objFile)
   tree->ShallowCopy(remodeler->GetOutput());
   return tree->GetNumberOfCells() > 0 ? tree : nullptr;
 }
+
+/// The vtkTesting of a test's arguments (its data root and temporary directory).
+inline vtkSmartPointer<vtkTesting> TestingOf(int argc, char* argv[])
+{
+  auto testing = vtkSmartPointer<vtkTesting>::New();
+  for (int i = 0; i < argc; ++i)
+  {
+    testing->AddArgument(argv[i]);
+  }
+  return testing;
+}
+
+/// The data root's sample tree, remodelled; nullptr (said on stderr) where it did not go
+/// through the pipeline.
+inline vtkSmartPointer<vtkPolyData> SampleTree(int argc, char* argv[])
+{
+  auto tree = Remodel(std::string(TestingOf(argc, argv)->GetDataRoot()) + "/sample-tree.obj");
+  if (!tree)
+  {
+    std::cerr << "the sample tree did not go through the pipeline\n";
+  }
+  return tree;
+}
+
+/// `forest` drawn the tests' way: by Mapper (no scalar colours) through Actor (the bark's
+/// look unless `bark` is false) in Renderer, on a `width` x `height` Window (SetUpWindow).
+struct ForestView
+{
+  vtkNew<vtkTreeForestMapper> Mapper;
+  vtkNew<vtkActor> Actor;
+  vtkNew<vtkRenderer> Renderer;
+  vtkNew<vtkRenderWindow> Window;
+
+  ForestView(vtkDataObject* forest, int width, int height, bool bark = true)
+  {
+    this->Mapper->SetInputDataObject(forest);
+    this->Mapper->ScalarVisibilityOff();
+    this->Actor->SetMapper(this->Mapper);
+    if (bark)
+    {
+      StyleBark(this->Actor);
+    }
+    this->Renderer->AddActor(this->Actor);
+    SetUpWindow(this->Window, this->Renderer, width, height);
+  }
+};
 
 /// `count` source trees: the sample tree, then generated trees of seeds 2, 3, ...
 /// (written to `tempDir`). Empty on failure.
@@ -292,8 +340,22 @@ inline bool MakeNineTrees(NineTrees& scene,
   return true;
 }
 
-/// Fraction of pixels whose RGB differ by more than `tolerance` in some channel,
-/// between two renders of `window` captured with Capture.
+/// MakeNineTrees from a test's arguments: the data root's sample tree, generated trees in
+/// its temporary directory; false (said on stderr) where a tree did not go through.
+inline bool MakeNineTrees(NineTrees& scene, int argc, char* argv[])
+{
+  vtkSmartPointer<vtkTesting> testing = TestingOf(argc, argv);
+  if (!MakeNineTrees(scene,
+        std::string(testing->GetDataRoot()) + "/sample-tree.obj",
+        testing->GetTempDirectory()))
+  {
+    std::cerr << "the source trees did not go through the pipeline\n";
+    return false;
+  }
+  return true;
+}
+
+/// The RGB pixels of `window`'s last render (its back buffer), rows from the bottom.
 inline std::vector<unsigned char> Capture(vtkRenderWindow* window)
 {
   const int* size = window->GetSize();
@@ -303,6 +365,8 @@ inline std::vector<unsigned char> Capture(vtkRenderWindow* window)
   return pixels;
 }
 
+/// Fraction of pixels whose RGB differ by more than `tolerance` in some channel, between
+/// two images of Capture.
 inline double PixelDifference(const std::vector<unsigned char>& a,
   const std::vector<unsigned char>& b,
   int tolerance)

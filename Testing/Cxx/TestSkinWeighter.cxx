@@ -1,0 +1,197 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// vtkSkinWeighter's SelectedBone output (paper, Figure 3b): the one bone's weight at every
+// vertex, as the skin and the face lists give it, a different field for another bone, a
+// partition of unity over all bones, and a bone the tree does not have refused.
+#include "TestUtilities.h"
+
+#include "vtkBranchWrapper.h"
+#include "vtkCellArray.h"
+#include "vtkCellData.h"
+#include "vtkDataArray.h"
+#include "vtkFieldData.h"
+#include "vtkIdList.h"
+#include "vtkPointData.h"
+#include "vtkPolyData.h"
+#include "vtkSkeletonExtractor.h"
+#include "vtkSkinWeighter.h"
+#include "vtkXfrogReader.h"
+
+#include "TreeArrayNames.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+using namespace treeremodel;
+
+namespace
+{
+struct WeightedTree
+{
+  vtkNew<vtkXfrogReader> Reader;
+  vtkNew<vtkSkeletonExtractor> Skeleton;
+  vtkNew<vtkBranchWrapper> Wrapper;
+  vtkNew<vtkSkinWeighter> Weighter;
+
+  WeightedTree()
+  {
+    TreeGeneratorOptions options;
+    options.Seed = 4;
+    options.Levels = 3;
+    options.ChildrenPerBranch = { 3, 2 };
+    const auto path = WriteTemporaryTree(GenerateTree(options), options, "skin-selected");
+    this->Reader->SetFileName(path.c_str());
+    this->Skeleton->SetInputConnection(this->Reader->GetOutputPort());
+    this->Wrapper->SetInputConnection(this->Skeleton->GetOutputPort());
+    this->Weighter->SetInputConnection(this->Wrapper->GetOutputPort());
+  }
+
+  vtkIdType Bones()
+  {
+    return this->Wrapper->GetOutput()
+      ->GetFieldData()
+      ->GetArray(arrays::BoneStart)
+      ->GetNumberOfTuples();
+  }
+
+  /// SelectedBoneWeight for `bone` (empty where the filter failed or wrote none).
+  std::vector<double> Selected(int bone, std::string* errors = nullptr)
+  {
+    this->Weighter->SetSelectedBone(bone);
+    std::vector<double> values;
+    if (UpdateQuietly(this->Weighter, errors) != 1)
+    {
+      return values;
+    }
+    vtkDataArray* a = this->Weighter->GetOutput()->GetPointData()->GetArray("SelectedBoneWeight");
+    for (vtkIdType i = 0; a && i < a->GetNumberOfTuples(); ++i)
+    {
+      values.push_back(a->GetComponent(i, 0));
+    }
+    return values;
+  }
+};
+} // namespace
+
+TEST(SkinWeighter, SelectedBoneWeightIsThatBonesSkinWeight)
+{
+  WeightedTree tree;
+  ASSERT_TRUE(tree.Selected(-1).empty()) << "no SelectedBoneWeight unless asked";
+  ASSERT_EQ(UpdateQuietly(tree.Weighter), 1);
+  ASSERT_EQ(tree.Weighter->GetOutput()->GetPointData()->GetArray("SelectedBoneWeight"), nullptr);
+  const vtkIdType bones = tree.Bones();
+  ASSERT_GT(bones, 4);
+
+  const int bone = 1;
+  const std::vector<double> selected = tree.Selected(bone);
+  vtkPolyData* mesh = tree.Weighter->GetOutput();
+  const vtkIdType np = mesh->GetNumberOfPoints();
+  ASSERT_EQ(static_cast<vtkIdType>(selected.size()), np);
+  vtkPointData* pd = mesh->GetPointData();
+  ASSERT_NE(pd->GetScalars(), nullptr);
+  EXPECT_STREQ(pd->GetScalars()->GetName(), "SelectedBoneWeight") << "the active scalars";
+
+  // Each vertex: the weight its BoneIds/BoneWeights give the bone, 0 where it has none.
+  vtkDataArray* ids = pd->GetArray("BoneIds");
+  vtkDataArray* weights = pd->GetArray("BoneWeights");
+  ASSERT_TRUE(ids && weights);
+  vtkIdType reached = 0;
+  for (vtkIdType i = 0; i < np; ++i)
+  {
+    double expected = 0.0;
+    for (int c = 0; c < 4; ++c)
+    {
+      if (static_cast<int>(ids->GetComponent(i, c)) == bone)
+      {
+        expected = weights->GetComponent(i, c);
+      }
+    }
+    ASSERT_FLOAT_EQ(selected[static_cast<std::size_t>(i)], expected) << "vertex " << i;
+    reached += expected > 0.0 ? 1 : 0;
+  }
+  EXPECT_GT(reached, 0) << "bone " << bone << " moves some vertices";
+  EXPECT_LT(reached, np / 2) << "but not most of the tree";
+
+  // The face lists say the same: where a face lists the bone, its weights at the face's
+  // three vertices are the selected ones.
+  vtkDataArray* offset = mesh->GetCellData()->GetArray("FaceBoneOffset");
+  vtkDataArray* count = mesh->GetCellData()->GetArray("FaceBoneCount");
+  vtkDataArray* faceBones = mesh->GetFieldData()->GetArray("FaceBones");
+  vtkDataArray* faceWeights = mesh->GetFieldData()->GetArray("FaceBoneWeights");
+  ASSERT_TRUE(offset && count && faceBones && faceWeights);
+  vtkNew<vtkIdList> corners;
+  vtkIdType listed = 0;
+  for (vtkIdType f = 0; f < mesh->GetNumberOfCells(); ++f)
+  {
+    mesh->GetCellPoints(f, corners);
+    ASSERT_EQ(corners->GetNumberOfIds(), 3);
+    const auto first = static_cast<vtkIdType>(offset->GetComponent(f, 0));
+    for (vtkIdType e = first; e < first + static_cast<vtkIdType>(count->GetComponent(f, 0)); ++e)
+    {
+      if (static_cast<int>(faceBones->GetComponent(e, 0)) != bone)
+      {
+        continue;
+      }
+      ++listed;
+      for (int k = 0; k < 3; ++k)
+      {
+        EXPECT_FLOAT_EQ(
+          faceWeights->GetComponent(e, k), selected[static_cast<std::size_t>(corners->GetId(k))])
+          << "face " << f << " corner " << k;
+      }
+    }
+  }
+  EXPECT_GT(listed, 0);
+
+  // Another bone is another field.
+  const std::vector<double> other = tree.Selected(bone + 2);
+  ASSERT_EQ(other.size(), selected.size());
+  vtkIdType differ = 0;
+  for (std::size_t i = 0; i < other.size(); ++i)
+  {
+    differ += std::abs(other[i] - selected[i]) > 1e-6 ? 1 : 0;
+  }
+  EXPECT_GT(differ, 0) << "bones " << bone << " and " << bone + 2 << " give the same weights";
+
+  // Over all the bones, every vertex's selected weights sum to 1 (its skin is normalised).
+  std::vector<double> sum(selected.size(), 0.0);
+  for (int b = 0; b < bones; ++b)
+  {
+    const std::vector<double> w = tree.Selected(b);
+    ASSERT_EQ(w.size(), sum.size()) << "bone " << b;
+    for (std::size_t i = 0; i < w.size(); ++i)
+    {
+      ASSERT_GE(w[i], 0.0);
+      sum[i] += w[i];
+    }
+  }
+  for (std::size_t i = 0; i < sum.size(); ++i)
+  {
+    ASSERT_NEAR(sum[i], 1.0, 1e-5) << "vertex " << i;
+  }
+}
+
+TEST(SkinWeighter, SelectedBoneOutOfRangeIsAnError)
+{
+  WeightedTree tree;
+  ASSERT_FALSE(tree.Selected(0).empty());
+  const auto bones = static_cast<int>(tree.Bones());
+  EXPECT_FALSE(tree.Selected(bones - 1).empty()) << "the last bone is a bone";
+  for (const int bone : { bones, bones + 100 })
+  {
+    std::string errors;
+    EXPECT_TRUE(tree.Selected(bone, &errors).empty()) << "bone " << bone;
+    EXPECT_NE(
+      errors.find("SelectedBone " + std::to_string(bone) + " is out of range"), std::string::npos)
+      << errors;
+    EXPECT_NE(errors.find(std::to_string(bones) + " bones"), std::string::npos) << errors;
+    EXPECT_EQ(tree.Weighter->GetOutput()->GetNumberOfPoints(), 0) << "no half output";
+  }
+  // Below -1 is clamped to -1: no array, no error.
+  tree.Weighter->SetSelectedBone(-5);
+  EXPECT_EQ(tree.Weighter->GetSelectedBone(), -1);
+  std::string errors;
+  EXPECT_EQ(UpdateQuietly(tree.Weighter, &errors), 1) << errors;
+  EXPECT_EQ(tree.Weighter->GetOutput()->GetPointData()->GetArray("SelectedBoneWeight"), nullptr);
+}
