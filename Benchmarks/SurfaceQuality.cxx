@@ -2,6 +2,7 @@
 #include "SurfaceQuality.h"
 
 #include "vtkCellArray.h"
+#include "vtkCellData.h"
 #include "vtkDataArray.h"
 #include "vtkFieldData.h"
 #include "vtkIdList.h"
@@ -172,11 +173,13 @@ double SectionRoundness(const std::vector<glm::dvec3>& points,
   const std::vector<std::array<vtkIdType, 3>>& triangles,
   const glm::dvec3& centre,
   const glm::dvec3& axis,
-  double width)
+  double width,
+  std::vector<std::size_t>& loopTriangles)
 {
   std::unordered_map<std::uint64_t, int> pointOfEdge;
   std::vector<glm::dvec3> cut;
   std::vector<std::array<int, 2>> segments;
+  std::vector<std::size_t> segmentTriangle;
   const double reach = 1.5 * width;
   auto edgePoint = [&](vtkIdType a, vtkIdType b, double da, double db)
   {
@@ -193,8 +196,9 @@ double SectionRoundness(const std::vector<glm::dvec3>& points,
     pointOfEdge.emplace(key, static_cast<int>(cut.size() - 1));
     return static_cast<int>(cut.size() - 1);
   };
-  for (const auto& t : triangles)
+  for (std::size_t ti = 0; ti < triangles.size(); ++ti)
   {
+    const auto& t = triangles[ti];
     double d[3];
     bool near = false;
     for (int k = 0; k < 3; ++k)
@@ -219,6 +223,7 @@ double SectionRoundness(const std::vector<glm::dvec3>& points,
     if (n == 2)
     {
       segments.push_back({ ends[0], ends[1] });
+      segmentTriangle.push_back(ti);
     }
   }
   // Loops: the components of the segment graph. The one whose centre is nearest the bone's
@@ -293,6 +298,14 @@ double SectionRoundness(const std::vector<glm::dvec3>& points,
     {
       bestDistance = distance;
       roundness = (hi - lo) / mean;
+      loopTriangles.clear();
+      for (std::size_t s = 0; s < segments.size(); ++s)
+      {
+        if (component[static_cast<std::size_t>(segments[s][0])] == static_cast<int>(seed))
+        {
+          loopTriangles.push_back(segmentTriangle[s]);
+        }
+      }
     }
   }
   return roundness;
@@ -334,6 +347,54 @@ bool MeasureSurface(vtkPolyData* base, vtkPolyData* refined, SurfaceQuality& q, 
       normals.push_back(length > 0.0 ? n / length : glm::dvec3(0.0));
     }
   }
+  // Per refined triangle its base face, and per base face its triangles and bones.
+  vtkDataArray* sourceFace = refined->GetCellData()->GetArray("SourceFaceId");
+  vtkDataArray* faceBoneCount = base->GetCellData()->GetArray("FaceBoneCount");
+  std::vector<int> trianglesOfFace(static_cast<std::size_t>(base->GetNumberOfCells()), 0);
+  std::vector<vtkIdType> source(triangles.size(), -1);
+  if (sourceFace && sourceFace->GetNumberOfTuples() == static_cast<vtkIdType>(triangles.size()))
+  {
+    for (std::size_t t = 0; t < triangles.size(); ++t)
+    {
+      const auto f = static_cast<vtkIdType>(sourceFace->GetComponent(static_cast<vtkIdType>(t), 0));
+      if (f >= 0 && f < base->GetNumberOfCells())
+      {
+        source[t] = f;
+        ++trianglesOfFace[static_cast<std::size_t>(f)];
+      }
+    }
+  }
+  vtkDataArray* faceBoneOffset = base->GetCellData()->GetArray("FaceBoneOffset");
+  vtkDataArray* faceBones = base->GetFieldData()->GetArray("FaceBones");
+  auto severalBranches = [&](vtkIdType f)
+  {
+    if (!faceBoneOffset || !faceBones || !faceBoneCount || f < 0)
+    {
+      return false;
+    }
+    const auto first = static_cast<vtkIdType>(faceBoneOffset->GetComponent(f, 0));
+    const auto n = static_cast<vtkIdType>(faceBoneCount->GetComponent(f, 0));
+    int branch = -1;
+    for (vtkIdType e = first; e < first + n && e < faceBones->GetNumberOfTuples(); ++e)
+    {
+      const auto b = static_cast<std::size_t>(faceBones->GetComponent(e, 0));
+      if (b < bones.size())
+      {
+        if (branch >= 0 && bones[b].Branch != branch)
+        {
+          return true;
+        }
+        branch = bones[b].Branch;
+      }
+    }
+    return false;
+  };
+  vtkDataArray* levelArray = refined->GetCellData()->GetArray("Level");
+  auto bonesOf = [&](vtkIdType f)
+  { return faceBoneCount && f >= 0 ? static_cast<int>(faceBoneCount->GetComponent(f, 0)) : 1; };
+  auto trianglesOf = [&](vtkIdType f)
+  { return f >= 0 ? trianglesOfFace[static_cast<std::size_t>(f)] : 0; };
+
   // Creases.
   std::unordered_map<std::uint64_t, std::array<int, 3>> faces; // first face, second, count
   faces.reserve(triangles.size() * 2);
@@ -366,8 +427,35 @@ bool MeasureSurface(vtkPolyData* base, vtkPolyData* refined, SurfaceQuality& q, 
     const double degrees =
       std::acos(std::clamp(glm::dot(n1, n2), -1.0, 1.0)) * 180.0 / 3.14159265358979323846;
     ++q.Edges;
+    const int branchLevel = levelArray
+      ? std::min(4, std::max(0, static_cast<int>(levelArray->GetComponent(entry.second[0], 0))))
+      : 0;
+    ++q.EdgesByLevel[branchLevel];
+    q.CreasesByLevel[branchLevel] += degrees > 40.0;
+    const bool junction = severalBranches(source[static_cast<std::size_t>(entry.second[0])]) ||
+      severalBranches(source[static_cast<std::size_t>(entry.second[1])]);
+    q.EdgesJunction += junction;
     q.EdgesAbove20 += degrees > 20.0;
     q.EdgesAbove40 += degrees > 40.0;
+    if (degrees > 40.0)
+    {
+      const vtkIdType f1 = source[static_cast<std::size_t>(entry.second[0])];
+      const vtkIdType f2 = source[static_cast<std::size_t>(entry.second[1])];
+      q.CreasesBorder += f1 != f2;
+      if (trianglesOf(f1) == 1 || trianglesOf(f2) == 1)
+      {
+        ++q.CreasesLevel1;
+      }
+      else if (bonesOf(f1) > 1 || bonesOf(f2) > 1)
+      {
+        ++q.CreasesBlend;
+        q.CreasesJunction += junction;
+      }
+      else
+      {
+        ++q.CreasesOneBone;
+      }
+    }
     q.EdgesAbove60 += degrees > 60.0;
   }
   // Roundness, mid-bone on levels 0-2, away from the branch's root and tip and from every
@@ -416,13 +504,50 @@ bool MeasureSurface(vtkPolyData* base, vtkPolyData* refined, SurfaceQuality& q, 
     {
       continue;
     }
-    const double roundness = SectionRoundness(points, triangles, centre, axis, width);
+    std::vector<std::size_t> loop;
+    const double roundness = SectionRoundness(points, triangles, centre, axis, width, loop);
     if (roundness < 0.0)
     {
       continue;
     }
     ++q.SectionsCut;
     all.push_back(roundness);
+    if (roundness > q.WorstRoundness)
+    {
+      q.WorstSectionFewestTriangles = 1 << 30;
+      q.WorstSectionMostBones = 0;
+      for (const std::size_t t : loop)
+      {
+        q.WorstSectionFewestTriangles =
+          std::min(q.WorstSectionFewestTriangles, trianglesOf(source[t]));
+        q.WorstSectionMostBones = std::max(q.WorstSectionMostBones, bonesOf(source[t]));
+      }
+      double lo = 1e300, hi = 0.0, sum = 0.0;
+      int n = 0;
+      for (const std::size_t t : loop)
+      {
+        if (source[t] < 0)
+        {
+          continue;
+        }
+        const vtkIdType* ids;
+        vtkIdType count;
+        base->GetCellPoints(source[t], count, ids);
+        for (vtkIdType k = 0; k < count; ++k)
+        {
+          double x[3];
+          base->GetPoint(ids[k], x);
+          glm::dvec3 v = glm::dvec3(x[0], x[1], x[2]) - bone.Start;
+          v -= glm::dot(v, axis) * axis;
+          const double r = glm::length(v);
+          lo = std::min(lo, r);
+          hi = std::max(hi, r);
+          sum += r;
+          ++n;
+        }
+      }
+      q.WorstSectionCornerSpread = n > 0 && sum > 0.0 ? (hi - lo) / (sum / n) : 0.0;
+    }
     q.WorstRoundness = std::max(q.WorstRoundness, roundness);
     (bone.Level == 0 ? q.TrunkRoundness : q.LimbRoundness) =
       std::max(bone.Level == 0 ? q.TrunkRoundness : q.LimbRoundness, roundness);

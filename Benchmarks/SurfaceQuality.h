@@ -22,6 +22,25 @@ struct SurfaceQuality
   double MedianRoundness = 0.0; // the same, median section
   double TrunkRoundness = 0.0;  // worst section on level 0
   double LimbRoundness = 0.0;   // worst section on levels 1-2
+  // Where the edges above 40 degrees lie (each counted in the first class that holds):
+  // beside a base face the refinement left at level 1, on a face several bones blend
+  // (junctions, knuckles), or on a refined one-bone face; and across two base faces
+  // (Border) or inside one patch.
+  long long CreasesLevel1 = 0;
+  long long CreasesBlend = 0;
+  long long CreasesJunction = 0;  // of CreasesBlend: the face's bones belong to several branches
+  long long EdgesJunction = 0;    // all measured edges beside such a face
+  long long EdgesByLevel[5] = {}; // measured edges by the branch level of their first face (4: 4+)
+  long long CreasesByLevel[5] = {}; // ... of them above 40 degrees
+  long long CreasesOneBone = 0;
+  long long CreasesBorder = 0;
+  // The worst section's cause: the fewest refined triangles per base face among the
+  // triangles it cuts, and the most bones on one of those faces.
+  int WorstSectionFewestTriangles = 0;
+  int WorstSectionMostBones = 0;
+  // ... and (max - min) / mean distance of those faces' base corners from the bone: the
+  // part of the non-roundness the base mesh brings (a ring off the bone's axis).
+  double WorstSectionCornerSpread = 0.0;
 
   double CreaseFraction() const { return Edges > 0 ? double(EdgesAbove40) / Edges : 0.0; }
 };

@@ -6,6 +6,8 @@
 # "generated" needs big.vtp and big-leaves.vtp in the current folder:
 #   BUILD/bin/tree-remodel generate big.obj --branches 11000 --levels 3 --leaves --seed 2011
 #   BUILD/bin/tree-remodel remodel big.obj --mesh big.vtp --leaves big-leaves.vtp
+# --before: a copy of an older build's tree-viewer; with shared libraries, copy BUILD/lib too and
+# give a script that runs the copy with LD_LIBRARY_PATH on that lib folder (RUNPATH yields to it).
 import json, subprocess, sys, statistics, os
 args = sys.argv[1:]
 OLD = None

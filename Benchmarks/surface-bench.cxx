@@ -10,9 +10,11 @@
 #include "vtkTreeRemodeler.h"
 #include "vtkXfrogReader.h"
 
+#include "RefinementParameters.h"
 #include "TreeGenerator.h"
 #include "TreeRenderTiming.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -56,10 +58,37 @@ std::string GeneratedTree(const std::string& dir, std::size_t branches, int leve
   return path;
 }
 
+std::string Num(double v)
+{
+  char text[32];
+  std::snprintf(text, sizeof(text), "%g", v);
+  return text;
+}
 }
 
-int BenchSurface(const std::string& sampleTree, const std::string& dir)
+int BenchSurface(const std::string& sampleTree, const std::string& dir, const std::string& variants)
 {
+  // RoundingLevel/DisplacementLevel pairs; "" for 1/1 (as before issue 20; the rounding about
+  // the bone's line stays) and the defaults
+  std::vector<std::pair<double, double>> levels;
+  for (std::size_t at = 0; at < variants.size();)
+  {
+    const std::size_t end = std::min(variants.find(',', at), variants.size());
+    double rounding = 0.0, displacement = 0.0;
+    if (std::sscanf(variants.substr(at, end - at).c_str(), "%lf/%lf", &rounding, &displacement) !=
+      2)
+    {
+      std::fprintf(stderr, "--variants needs RL/DL pairs, e.g. 1/1,3/16\n");
+      return 2;
+    }
+    levels.emplace_back(rounding, displacement);
+    at = end + 1;
+  }
+  if (levels.empty())
+  {
+    const treeremodel::refine::Parameters defaults;
+    levels = { { 1.0, 1.0 }, { defaults.RoundingLevel, defaults.DisplacementLevel } };
+  }
   std::vector<std::string> trees{ sampleTree };
   for (const auto& [branches, levels] : { std::pair<std::size_t, int>{ 60, 3 }, { 300, 4 } })
   {
@@ -71,10 +100,11 @@ int BenchSurface(const std::string& sampleTree, const std::string& dir)
     trees.push_back(path);
   }
   std::printf("surface quality of vtkTreeRefinement's mesh (MaxTessellationLevel 64)\n");
-  std::printf("%-28s %-32s %5s %9s %7s %7s %7s %6s %8s %8s %8s\n",
+  std::printf("%-28s %-32s %5s %6s %9s %7s %7s %7s %6s %8s %8s %8s\n",
     "tree",
     "view",
     "bark",
+    "RL/DL",
     "triangles",
     ">20 %",
     ">40 %",
@@ -109,41 +139,71 @@ int BenchSurface(const std::string& sampleTree, const std::string& dir)
       eye[ahead] = centre[ahead] + d * std::cos(elevation) * std::cos(azimuth);
       eye[aside] = centre[aside] + d * std::cos(elevation) * std::sin(azimuth);
       for (const bool bark : { false, true })
-      {
-        vtkNew<vtkTreeRefinement> refine;
-        refine->SetInputData(base);
-        refine->SetCameraPosition(eye);
-        refine->SetMaxTessellationLevel(64.0);
-        refine->SetLevelFalloff(view.LevelFalloff);
-        if (!bark)
+        for (const auto& [roundingLevel, displacementLevel] : levels)
         {
-          refine->SetDisplacementScale(0.0);
+          vtkNew<vtkTreeRefinement> refine;
+          refine->SetInputData(base);
+          refine->SetCameraPosition(eye);
+          refine->SetMaxTessellationLevel(64.0);
+          refine->SetLevelFalloff(view.LevelFalloff);
+          if (!bark)
+          {
+            refine->SetDisplacementScale(0.0);
+          }
+          refine->SetRoundingLevel(roundingLevel);
+          refine->SetDisplacementLevel(displacementLevel);
+          refine->Update();
+          treebench::SurfaceQuality q;
+          std::string error;
+          if (!treebench::MeasureSurface(base, refine->GetOutput(), q, error))
+          {
+            std::fprintf(stderr, "%s: %s\n", path.c_str(), error.c_str());
+            return 1;
+          }
+          const std::string name = path.substr(path.find_last_of('/') + 1);
+          const double edges = q.Edges > 0 ? 100.0 / q.Edges : 0.0;
+          std::printf("%-28s %-32s %5s %6s %9lld %7.2f %7.2f %7.2f %6d %8.3f %8.3f %8.3f\n",
+            name.c_str(),
+            view.Name,
+            bark ? "yes" : "no",
+            (Num(roundingLevel) + "/" + Num(displacementLevel)).c_str(),
+            static_cast<long long>(refine->GetOutput()->GetNumberOfCells()),
+            q.EdgesAbove20 * edges,
+            q.EdgesAbove40 * edges,
+            q.EdgesAbove60 * edges,
+            q.SectionsCut,
+            q.TrunkRoundness,
+            q.LimbRoundness,
+            q.MedianRoundness);
+          const double creases = q.EdgesAbove40 > 0 ? 100.0 / q.EdgesAbove40 : 0.0;
+          std::printf("    >40 deg: %.0f %% beside level-1 faces, %.0f %% on blended faces (%.0f "
+                      "%% at junctions, which hold %.0f %% of all edges), %.0f %% on "
+                      "one-bone faces; %.0f %% across base faces. worst section: >= %d triangles "
+                      "per base face, <= %d bones, base corners %.3f off\n",
+            q.CreasesLevel1 * creases,
+            q.CreasesBlend * creases,
+            q.CreasesJunction * creases,
+            q.Edges > 0 ? 100.0 * q.EdgesJunction / q.Edges : 0.0,
+            q.CreasesOneBone * creases,
+            q.CreasesBorder * creases,
+            q.WorstSectionFewestTriangles,
+            q.WorstSectionMostBones,
+            q.WorstSectionCornerSpread);
+          std::printf("    by branch level (share of edges, share above 40 deg):");
+          for (int l = 0; l < 5; ++l)
+          {
+            std::printf(" L%d %.0f %% %.1f %%;",
+              l,
+              q.Edges ? 100.0 * q.EdgesByLevel[l] / q.Edges : 0.0,
+              q.EdgesByLevel[l] ? 100.0 * q.CreasesByLevel[l] / q.EdgesByLevel[l] : 0.0);
+          }
+          std::printf("\n");
         }
-        refine->Update();
-        treebench::SurfaceQuality q;
-        std::string error;
-        if (!treebench::MeasureSurface(base, refine->GetOutput(), q, error))
-        {
-          std::fprintf(stderr, "%s: %s\n", path.c_str(), error.c_str());
-          return 1;
-        }
-        const std::string name = path.substr(path.find_last_of('/') + 1);
-        const double edges = q.Edges > 0 ? 100.0 / q.Edges : 0.0;
-        std::printf("%-28s %-32s %5s %9lld %7.2f %7.2f %7.2f %6d %8.3f %8.3f %8.3f\n",
-          name.c_str(),
-          view.Name,
-          bark ? "yes" : "no",
-          static_cast<long long>(refine->GetOutput()->GetNumberOfCells()),
-          q.EdgesAbove20 * edges,
-          q.EdgesAbove40 * edges,
-          q.EdgesAbove60 * edges,
-          q.SectionsCut,
-          q.TrunkRoundness,
-          q.LimbRoundness,
-          q.MedianRoundness);
-      }
     }
   }
+  std::printf(
+    "RL/DL: RoundingLevel / DisplacementLevel (1/1: no rounding floor and the bark in full\n"
+    "wherever the distance allows, as before issue 20).\n");
   std::printf("creases: edges whose two triangles' normals differ by more than 20/40/60 degrees,\n"
               "away from branch tips; cuts: mid-bone sections of levels 0-2 away from openings;\n"
               "trunk, limbs: the worst (max - min) / mean radius of those sections (level 0,\n"

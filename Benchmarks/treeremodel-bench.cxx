@@ -1204,7 +1204,9 @@ int BenchQSM(const std::string& dir, const std::string& file)
 }
 
 // Benchmarks/surface-bench.cxx (issue 20).
-int BenchSurface(const std::string& sampleTree, const std::string& dir);
+int BenchSurface(const std::string& sampleTree,
+  const std::string& dir,
+  const std::string& variants);
 
 int main(int argc, char* argv[])
 {
@@ -1214,7 +1216,7 @@ int main(int argc, char* argv[])
                  "       treeremodel-bench qsm [--dir D] [--qsm FILE.csv]\n"
                  "       treeremodel-bench write [--branches N] [--dir D]\n"
                  "       treeremodel-bench pages\n"
-                 "       treeremodel-bench surface [--obj FILE] [--dir D]\n"
+                 "       treeremodel-bench surface [--obj FILE] [--dir D] [--variants RL/DL,...]\n"
                  "       treeremodel-bench table1 [--frames N] [--size WxH] [--obj FILE] "
                  "[--plot OUT.png] [--defaults]\n"
                  "       treeremodel-bench animation [--frames N] [--size WxH] [--obj FILE] "
@@ -1225,7 +1227,7 @@ int main(int argc, char* argv[])
   std::size_t branches = 100000;
   std::string dir = ".";
   int frames = 20, width = 400, height = 500, rounds = 3;
-  std::string obj = TREEREMODEL_SAMPLE_TREE, plot, qsmFile;
+  std::string obj = TREEREMODEL_SAMPLE_TREE, plot, qsmFile, variants;
   bool defaults = false;
   for (int i = 2; i < argc; i += 2)
   {
@@ -1262,6 +1264,10 @@ int main(int argc, char* argv[])
     else if (!std::strcmp(argv[i], "--obj"))
     {
       obj = argv[i + 1];
+    }
+    else if (!std::strcmp(argv[i], "--variants"))
+    {
+      variants = argv[i + 1];
     }
     else if (!std::strcmp(argv[i], "--rounds"))
     {
@@ -1302,7 +1308,7 @@ int main(int argc, char* argv[])
   }
   if (what == "surface")
   {
-    return BenchSurface(obj, dir);
+    return BenchSurface(obj, dir, variants);
   }
   if (what == "write")
   {

@@ -44,6 +44,17 @@ struct Parameters
   double TessellationStartDistance = 0.0;
   static constexpr Range DistanceRange{ 0.0, 1.0e+299 }; // VTK_DOUBLE_MAX (no VTK here)
 
+  /// Least level of a face near the viewer, whatever its area, so that thin limbs are
+  /// round: Expression 2's area factor leaves their faces at level 1, and a ring of four
+  /// corners is then a square. A face gets at least min(RoundingLevel, Expression 2
+  /// without the area factor), which fades with distance and branch level as Expression
+  /// 2 does. 3 gives a four-corner ring 12 segments around (3.4 % off a circle, 30
+  /// degrees between them), at 1.4-2.4 times the triangles near by and up to 10 times in
+  /// the middle distance on a big tree (docs/benchmarks.md, issue 20). The default 1
+  /// switches the floor off (the paper's Expression 2).
+  double RoundingLevel = 1.0;
+  static constexpr Range RoundingLevelRange{ 1.0, 64.0 };
+
   /// Weight of branch level L in the level computation: LevelFalloff^L, so the trunk
   /// (level 0) and large limbs refine first.
   double LevelFalloff = 0.5;
@@ -85,6 +96,16 @@ struct Parameters
   /// vertex's distance from the bone. 0 switches displacement off. Not clamped. The
   /// map itself: DisplacementMapFromImage (Filters), or the built-in bark map.
   double DisplacementScale = 0.15;
+
+  /// The tessellation level at which the displacement map shows in full. Around each
+  /// bone the map fades in from a quarter of it, by the level Expression 2 (with
+  /// RoundingLevel) gives the bone's mean face at that distance: at lower levels the
+  /// samples are too sparse for the bark, which would only add noise (aliasing), and
+  /// the paper's displacement "has no effect" there. Default 8 (the bark then shows on
+  /// the trunk near by at the mapper's default MaxTessellationLevel 16); 1 shows it in
+  /// full wherever the distance allows.
+  double DisplacementLevel = 8.0;
+  static constexpr Range DisplacementLevelRange{ 1.0, 64.0 };
 
   /// Sets `level`'s cull distance (negative counts as 0, which never culls). True if
   /// it changed; a negative level changes nothing.

@@ -322,6 +322,7 @@ void RefineFace(std::int64_t f,
   const std::vector<glm::vec4>& boneTable,
   const std::vector<glm::vec4>& poseTable,
   std::uint8_t displacementCorners,
+  const std::vector<refine::LevelEntry>& levelTable,
   const FaceTessellation& levels,
   int maxTessGenLevel,
   FaceOutput& out)
@@ -333,8 +334,9 @@ void RefineFace(std::int64_t f,
     return;
   }
   const auto& face = input.Faces[static_cast<std::size_t>(f)];
-  const refine::Patch patch =
-    FacePatch(f, input, entries, boneTable, poseTable, displacementCorners);
+  refine::Patch patch = FacePatch(f, input, entries, boneTable, poseTable, displacementCorners);
+  patch.Levels = levelTable.data();
+  patch.NumberOfLevels = static_cast<int>(levelTable.size());
   const FaceVertexAdder<EyeDistance> add{ patch, uniforms, displacement, eye, out };
   int corner[3];
   const glm::vec3 unit[3] = { glm::vec3(1, 0, 0), glm::vec3(0, 1, 0), glm::vec3(0, 0, 1) };
@@ -522,6 +524,41 @@ double ClampedMaxTessellationLevel(const refine::Parameters& parameters)
   const refine::Range range = refine::Parameters::MaxTessellationLevelRange;
   return std::min(std::max(parameters.MaxTessellationLevel, range.Min), range.Max);
 }
+
+double MaxFaceArea(const RefinementInput& input)
+{
+  double maxArea = 0.0;
+  for (const float a : input.FaceArea)
+  {
+    maxArea = std::max(maxArea, static_cast<double>(a));
+  }
+  return maxArea;
+}
+
+/// treeLevels: per branch level its cull distance and weight.
+std::vector<refine::LevelEntry> LevelTable(const RefinementInput& input,
+  const refine::Parameters& parameters)
+{
+  int maxLevel = 0;
+  for (const int level : input.FaceLevel)
+  {
+    maxLevel = std::max(maxLevel, std::max(0, level));
+  }
+  std::vector<refine::LevelEntry> levels(static_cast<std::size_t>(maxLevel + 1));
+  for (int l = 0; l <= maxLevel; ++l)
+  {
+    const double cull = std::max(parameters.GetLevelCullDistance(l), 0.0);
+    levels[static_cast<std::size_t>(l)].CullDistance = static_cast<float>(cull);
+    levels[static_cast<std::size_t>(l)].Weight = static_cast<float>(parameters.LevelWeight(l));
+  }
+  return levels;
+}
+
+float RoundingLevel(const refine::Parameters& parameters)
+{
+  const refine::Range range = refine::Parameters::RoundingLevelRange;
+  return static_cast<float>(std::min(std::max(parameters.RoundingLevel, range.Min), range.Max));
+}
 } // namespace
 
 std::vector<FaceTessellation> ComputeFaceLevels(const RefinementInput& input,
@@ -536,13 +573,7 @@ std::vector<FaceTessellation> ComputeFaceLevels(const RefinementInput& input,
     return result;
   }
   // The uniforms, as the mapper computes and uploads them.
-  double maxArea = 0.0;
-  int maxLevel = 0;
-  for (std::size_t f = 0; f < numFaces; ++f)
-  {
-    maxArea = std::max(maxArea, static_cast<double>(input.FaceArea[f]));
-    maxLevel = std::max(maxLevel, std::max(0, input.FaceLevel[f]));
-  }
+  const double maxArea = MaxFaceArea(input);
   if (maxArea <= 0.0)
   {
     error = "FaceArea is zero everywhere (a mesh too small for float areas?)";
@@ -554,15 +585,10 @@ std::vector<FaceTessellation> ComputeFaceLevels(const RefinementInput& input,
   u.MaxTessellationLevel = static_cast<float>(ClampedMaxTessellationLevel(parameters));
   u.MaxTessellationDistance = static_cast<float>(parameters.MaxDistance(diagonal));
   u.TessellationStartDistance = static_cast<float>(parameters.StartDistance(diagonal));
+  u.RoundingLevel = static_cast<float>(RoundingLevel(parameters));
 
-  const int numLevels = maxLevel + 1;
-  std::vector<refine::LevelEntry> levels(static_cast<std::size_t>(numLevels));
-  for (int l = 0; l < numLevels; ++l)
-  {
-    const double cull = std::max(parameters.GetLevelCullDistance(l), 0.0);
-    levels[static_cast<std::size_t>(l)].CullDistance = static_cast<float>(cull);
-    levels[static_cast<std::size_t>(l)].Weight = static_cast<float>(parameters.LevelWeight(l));
-  }
+  const std::vector<refine::LevelEntry> levels = LevelTable(input, parameters);
+  const int numLevels = static_cast<int>(levels.size());
 
   const glm::vec3 eye(parameters.CameraPosition);
   std::vector<float> own(numFaces);
@@ -657,13 +683,28 @@ RefinementResult RefineTreeAtScale(const RefinementInput& input,
     }
     entries[e] = glm::vec4(static_cast<float>(input.FaceBones[e]), input.FaceBoneWeights[e]);
   }
+  // Each bone's mean face area, weighted by its summed corner weights (the packer's).
+  std::vector<double> areaSum(numBones, 0.0), weightSum(numBones, 0.0);
+  for (std::size_t f = 0; f < numFaces; ++f)
+  {
+    for (int e = input.FaceBoneOffset[f]; e < input.FaceBoneOffset[f] + input.FaceBoneCount[f]; ++e)
+    {
+      const glm::vec3& w = input.FaceBoneWeights[static_cast<std::size_t>(e)];
+      const double sum = static_cast<double>(w.x) + w.y + w.z;
+      areaSum[static_cast<std::size_t>(input.FaceBones[static_cast<std::size_t>(e)])] +=
+        sum * input.FaceArea[f];
+      weightSum[static_cast<std::size_t>(input.FaceBones[static_cast<std::size_t>(e)])] += sum;
+    }
+  }
   std::vector<glm::vec4> boneTable(3 * numBones);
   for (std::size_t b = 0; b < numBones; ++b)
   {
     boneTable[3 * b] = glm::vec4(input.BoneStart[b], input.BoneArcLength[b].x);
     boneTable[3 * b + 1] = glm::vec4(input.BoneEnd[b], input.BoneArcLength[b].y);
-    boneTable[3 * b + 2] =
-      glm::vec4(input.BoneBranchLength[b], input.BoneBranchRootWidth[b], input.BoneLevel[b], 0.0f);
+    boneTable[3 * b + 2] = glm::vec4(input.BoneBranchLength[b],
+      input.BoneBranchRootWidth[b],
+      input.BoneLevel[b],
+      static_cast<float>(weightSum[b] > 0.0 ? areaSum[b] / weightSum[b] : 0.0));
   }
   // treeBonePoses: the rows of each pose
   std::vector<glm::vec4> poseTable(3 * input.BonePoses.size());
@@ -688,7 +729,13 @@ RefinementResult RefineTreeAtScale(const RefinementInput& input,
     u.MinimumWidthFraction = static_cast<float>(parameters.MinimumWidthFraction);
     u.JunctionFalloff = static_cast<float>(parameters.JunctionFalloff);
     u.DisplacementScale = static_cast<float>(parameters.DisplacementScale);
+    u.DisplacementLevel = static_cast<float>(std::min(
+      std::max(parameters.DisplacementLevel, refine::Parameters::DisplacementLevelRange.Min),
+      refine::Parameters::DisplacementLevelRange.Max));
+    u.RoundingLevel = RoundingLevel(parameters);
+    u.MaxFaceArea = static_cast<float>(MaxFaceArea(input));
   }
+  const std::vector<refine::LevelEntry> levelTable = LevelTable(input, parameters);
   refine::DisplacementMap builtIn;
   const refine::DisplacementMap* displacement = &parameters.Displacement;
   if (parameters.Displacement.Values.empty())
@@ -721,6 +768,7 @@ RefinementResult RefineTreeAtScale(const RefinementInput& input,
         boneTable,
         poseTable,
         result.DisplacementCorners[f],
+        levelTable,
         result.Levels[f],
         parameters.MaxTessGenLevel,
         outputs[f]);

@@ -29,12 +29,14 @@ struct Uniforms
 {
   float MaxFaceArea = 1.0f;
   float MaxTessellationLevel = 16.0f;
+  float RoundingLevel = 1.0f;
   float MaxTessellationDistance = 1.0f;
   float TessellationStartDistance = 1.0f;
   int WidthMode = 1; // 0: Expression 1, 1: interpolated from the base mesh
   float MinimumWidthFraction = 0.05f;
   float JunctionFalloff = 2.0f;
   float DisplacementScale = 0.0f;
+  float DisplacementLevel = 8.0f;
 };
 
 /// treeLevels texel: (cull distance, 0 = never; level weight).
@@ -102,9 +104,10 @@ inline float FaceLevel(float distance, float area, const LevelEntry& perLevel, c
   {
     return 1.0f;
   }
-  // Expression 2, weighted per branch level
-  const float t = (1.0f - distance / u.MaxTessellationDistance) * (area / u.MaxFaceArea) *
-    u.MaxTessellationLevel * perLevel.Weight;
+  // Expression 2, weighted per branch level, and the rounding floor
+  const float near =
+    (1.0f - distance / u.MaxTessellationDistance) * u.MaxTessellationLevel * perLevel.Weight;
+  const float t = std::max(near * (area / u.MaxFaceArea), std::min(near, u.RoundingLevel));
   return glm::clamp(t, 1.0f, u.MaxTessellationLevel);
 }
 
@@ -120,6 +123,8 @@ struct Patch
   const glm::vec4* BoneTable;            ///< treeBones: 3 texels per bone
   const glm::vec4* Poses = nullptr;      ///< treeBonePoses: 3 texels (rows) per bone; nullptr: rest
   glm::vec3 DisplacementCorners{ 1.0f }; ///< treeDisplacementCorners (TreeRefinement.h)
+  const LevelEntry* Levels = nullptr;    ///< treeLevels, for the displacement's fade
+  int NumberOfLevels = 0;
 };
 
 inline float Expression1(float x, float rootWidth)
@@ -127,12 +132,17 @@ inline float Expression1(float x, float rootWidth)
   return ((1.0f / (3.0f * x + 1.0f)) - 0.25f) / 0.75f * rootWidth;
 }
 
-inline glm::vec3 ClosestOnBone(glm::vec3 p, glm::vec3 s, glm::vec3 e, float& t)
+/// treeOnBoneLine: p's foot on the bone's line (not clamped to the bone: past a joint the
+/// next bone's tube continues straight instead of closing into a sphere around the end,
+/// which would pull a blend of the two towards the axis and crease it); `t` is the foot's
+/// parameter clamped to the bone, for the arc length.
+inline glm::vec3 OnBoneLine(glm::vec3 p, glm::vec3 s, glm::vec3 e, float& t)
 {
   const glm::vec3 axis = e - s;
   const float len2 = glm::dot(axis, axis);
-  t = len2 > 0.0f ? glm::clamp(glm::dot(p - s, axis) / len2, 0.0f, 1.0f) : 0.0f;
-  return s + t * axis;
+  const float along = len2 > 0.0f ? glm::dot(p - s, axis) / len2 : 0.0f;
+  t = glm::clamp(along, 0.0f, 1.0f);
+  return s + along * axis;
 }
 
 /// Each corner's rest distance from the bone s..e. Constant per face and bone, so
@@ -144,20 +154,31 @@ inline glm::vec3 CornerDistances(const glm::vec3 corner[3], glm::vec3 s, glm::ve
   for (int k = 0; k < 3; ++k)
   {
     float t;
-    r[k] = glm::length(corner[k] - ClosestOnBone(corner[k], s, e, t));
+    r[k] = glm::length(corner[k] - OnBoneLine(corner[k], s, e, t));
   }
   return r;
 }
 
-/// treeDisplacementFade; `distance` is the point's length in eye coordinates.
-inline float DisplacementFade(float distance, const Uniforms& u)
+/// treeDisplacementFade: how much of the map shows around one bone, at eye distance
+/// `distance`. FaceLevel of a typical face of the bone (`faceArea`: the bone's mean face
+/// area, `weight`: its branch level's), from which the map fades in between a quarter of
+/// DisplacementLevel and DisplacementLevel: below that the samples are too sparse for
+/// the bark and would only alias. A function of the point and the bone, so the two
+/// faces of an edge agree.
+inline float DisplacementFade(float distance, float faceArea, float weight, const Uniforms& u)
 {
   if (distance >= u.TessellationStartDistance)
   {
     return 0.0f;
   }
-  const float level = (1.0f - distance / u.MaxTessellationDistance) * u.MaxTessellationLevel;
-  return glm::clamp((level - 2.0f) / 4.0f, 0.0f, 1.0f);
+  const float near =
+    (1.0f - distance / u.MaxTessellationDistance) * u.MaxTessellationLevel * weight;
+  const float level =
+    glm::clamp(std::max(near * (faceArea / u.MaxFaceArea), std::min(near, u.RoundingLevel)),
+      1.0f,
+      u.MaxTessellationLevel);
+  return glm::clamp(
+    (level - 0.25f * u.DisplacementLevel) / (0.75f * u.DisplacementLevel), 0.0f, 1.0f);
 }
 
 /// The seam fix of the evaluation stage's main (u wraps around the branch).
@@ -185,11 +206,12 @@ glm::vec3 Evaluate(const Patch& patch,
   const glm::vec3 p = b.x * patch.Position[0] + b.y * patch.Position[1] + b.z * patch.Position[2];
   const glm::vec2 uv = b.x * patch.UV[0] + b.y * patch.UV[1] + b.z * patch.UV[2];
   float bump = 0.0f;
+  float distance = 0.0f;
   if (u.DisplacementScale != 0.0f)
   {
     const float h = displacement.Sample(uv);
-    bump = u.DisplacementScale * DisplacementFade(eye(p), u) *
-      glm::dot(b, patch.DisplacementCorners) * (2.0f * h - 1.0f);
+    bump = u.DisplacementScale * glm::dot(b, patch.DisplacementCorners) * (2.0f * h - 1.0f);
+    distance = eye(p);
   }
 
   glm::vec3 sum(0.0f);
@@ -208,7 +230,7 @@ glm::vec3 Evaluate(const Patch& patch,
     const glm::vec4 m = patch.BoneTable[3 * bone + 2];
 
     float t;
-    const glm::vec3 c = ClosestOnBone(p, glm::vec3(s), glm::vec3(e), t);
+    const glm::vec3 c = OnBoneLine(p, glm::vec3(s), glm::vec3(e), t);
     const glm::vec3 offset = p - c;
     const float r = glm::length(offset);
     if (r <= 1e-12f)
@@ -226,7 +248,13 @@ glm::vec3 Evaluate(const Patch& patch,
       const float w1 = std::max(Expression1(x, m.y), u.MinimumWidthFraction * m.y);
       radius = std::max(radius, 0.5f * w1);
     }
-    radius += bump * 0.5f * m.y;
+    if (bump != 0.0f)
+    {
+      const int level =
+        std::min(std::max(static_cast<int>(m.z + 0.5f), 0), std::max(patch.NumberOfLevels - 1, 0));
+      const float weight = patch.Levels ? patch.Levels[level].Weight : 1.0f;
+      radius += bump * DisplacementFade(distance, m.w, weight, u) * 0.5f * m.y;
+    }
 
     w *= std::pow(u.JunctionFalloff, -m.z);
     sum += w * (c + radius * direction);

@@ -54,6 +54,7 @@ constexpr int EndArcLength = 7;
 constexpr int BranchLength = 8;
 constexpr int BranchRootWidth = 9;
 constexpr int Level = 10;
+constexpr int FaceArea = 11; ///< mean area of its faces, by its weights: the displacement's fade
 constexpr int Floats = 12;
 }
 
@@ -92,9 +93,9 @@ static_assert(
 static_assert(face::EntryOffsetLow / 4 == face::BoneCount / 4 &&
     face::EntryOffsetLow / 4 == face::DisplacementCorners / 4,
   "the evaluation stage reads the bone range and the corners from one texel");
-static_assert(
-  bone::BranchLength / 4 == bone::BranchRootWidth / 4 && bone::BranchLength / 4 == bone::Level / 4,
-  "the evaluation stage reads the branch length, root width and level from one texel");
+static_assert(bone::BranchLength / 4 == bone::BranchRootWidth / 4 &&
+    bone::BranchLength / 4 == bone::Level / 4 && bone::BranchLength / 4 == bone::FaceArea / 4,
+  "the evaluation stage reads the branch length, root width, level and face area from one texel");
 static_assert(level::CullDistance / 4 == level::Weight / 4,
   "the control stage reads a level's cull distance and weight from one texel");
 static_assert(pose::Rows == 0 && pose::Floats == 12, "three texels, one per row of [R | t]");
@@ -130,6 +131,7 @@ inline std::string TableLayoutGLSLDefines()
     { "TREE_BONE_BRANCH_LENGTH", bone::BranchLength },
     { "TREE_BONE_BRANCH_ROOT_WIDTH", bone::BranchRootWidth },
     { "TREE_BONE_LEVEL", bone::Level },
+    { "TREE_BONE_FACE_AREA", bone::FaceArea },
     { "TREE_LEVEL_TEXELS", level::Floats / FloatsPerTexel },
     { "TREE_LEVEL_CULL_DISTANCE", level::CullDistance },
     { "TREE_LEVEL_WEIGHT", level::Weight },

@@ -93,8 +93,8 @@ TREEREMODELFILTERS_EXPORT void PrintRefinementParameters(ostream& os,
  * The Set/Get methods of every treeremodel::refine::Parameters field, over the
  * refine::Parameters member `member` (meaning, default and range: see there):
  * MaxTessellationLevel, MaxTessellationDistance, TessellationStartDistance, LevelFalloff,
- * WidthMode, MinimumWidthFraction, JunctionFalloff (each with Get...MinValue and
- * Get...MaxValue), DisplacementScale; SetLevelCullDistance(level, distance),
+ * RoundingLevel, WidthMode, MinimumWidthFraction, JunctionFalloff (each with Get...MinValue and
+ * Get...MaxValue), DisplacementScale, DisplacementLevel; SetLevelCullDistance(level, distance),
  * GetLevelCullDistance(level), RemoveAllLevelCullDistances(). Every change calls
  * Modified().
  */
@@ -103,6 +103,7 @@ TREEREMODELFILTERS_EXPORT void PrintRefinementParameters(ostream& os,
   vtkTreeRefinementRangeMacro(member, MaxTessellationDistance, double, DistanceRange);             \
   vtkTreeRefinementRangeMacro(member, TessellationStartDistance, double, DistanceRange);           \
   vtkTreeRefinementRangeMacro(member, LevelFalloff, double, LevelFalloffRange);                    \
+  vtkTreeRefinementRangeMacro(member, RoundingLevel, double, RoundingLevelRange);                  \
   vtkTreeRefinementSetGetClampMacro(member,                                                        \
     WidthMode,                                                                                     \
     int,                                                                                           \
@@ -111,6 +112,7 @@ TREEREMODELFILTERS_EXPORT void PrintRefinementParameters(ostream& os,
   vtkTreeRefinementRangeMacro(member, MinimumWidthFraction, double, MinimumWidthFractionRange);    \
   vtkTreeRefinementRangeMacro(member, JunctionFalloff, double, JunctionFalloffRange);              \
   vtkTreeRefinementSetGetMacro(member, DisplacementScale, double);                                 \
+  vtkTreeRefinementRangeMacro(member, DisplacementLevel, double, DisplacementLevelRange);          \
   void SetLevelCullDistance(int level, double distance)                                            \
   {                                                                                                \
     if (level < 0)                                                                                 \

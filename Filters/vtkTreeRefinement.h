@@ -72,8 +72,12 @@ public:
    * The refinement parameters, shared with vtkTreeTessellationMapper under the same
    * names, defaults and ranges (documented in treeremodel::refine::Parameters,
    * Core/RefinementParameters.h): Set/Get MaxTessellationLevel, MaxTessellationDistance,
-   * TessellationStartDistance, LevelFalloff, WidthMode (0: Expression 1, 1: base mesh),
-   * MinimumWidthFraction, JunctionFalloff, DisplacementScale; SetLevelCullDistance(level,
+   * TessellationStartDistance, LevelFalloff, RoundingLevel (default 1, off; 3: near the
+   * viewer a face gets at least that level, area aside, so thin limbs are round), WidthMode
+   * (0: Expression 1, 1: base mesh),
+   * MinimumWidthFraction, JunctionFalloff, DisplacementScale, DisplacementLevel (default 8:
+   * the level at which the bark shows in full, faded in per bone from a quarter of it, so
+   * that sparse samples do not alias it); SetLevelCullDistance(level,
    * distance), GetLevelCullDistance(level), RemoveAllLevelCullDistances().
    */
   vtkTreeRefinementParametersMacro(Parameters);

@@ -7,6 +7,7 @@
 #include "vtkFieldData.h"
 #include "vtkFloatArray.h"
 #include "vtkInformation.h"
+#include "vtkInformationIntegerVectorKey.h"
 #include "vtkInformationVector.h"
 #include "vtkObjectFactory.h"
 #include "vtkPartitionedDataSet.h"
@@ -27,6 +28,7 @@
 #include <vector>
 
 vtkStandardNewMacro(vtkWindAnimator);
+vtkInformationKeyMacro(vtkWindAnimator, POSED_BONES, IntegerVector);
 
 // What stays while the input does not change: its checked bone table and, per bone, the
 // shallowest level that needs it posed (its own, or that of a face weighted to it); and the
@@ -42,7 +44,9 @@ struct vtkWindAnimator::PoseCache
   std::vector<treeremodel::BonePose> Poses;
   treeremodel::WindPoseWorkspace Work; // prepared for Mask
   vtkSmartPointer<vtkFloatArray> Array;
-  bool ArrayStale = true; // Array's unposed bones are not yet the rest pose of Mask
+  bool ArrayStale = true;              // Array's unposed bones are not yet the rest pose of Mask
+  std::vector<int> PosedIds;           // POSED_BONES: Mask's bones, ascending; empty: every bone
+  vtkFloatArray* KeyedArray = nullptr; // identity of the array that carries PosedIds
 };
 
 vtkWindAnimator::vtkWindAnimator()
@@ -287,6 +291,18 @@ int vtkWindAnimator::PoseTree(vtkPolyData* input, vtkPolyData* output, double ti
     {
       treeremodel::PrepareWindPoses(bones, mask, cache.Work, cache.Poses);
       cache.ArrayStale = true;
+      cache.PosedIds.clear();
+      if (cache.Work.PosedOrder.size() < bones.size())
+      {
+        for (std::size_t k = 0; k < mask.size(); ++k)
+        {
+          if (mask[k])
+          {
+            cache.PosedIds.push_back(static_cast<int>(k));
+          }
+        }
+      }
+      cache.KeyedArray = nullptr;
     }
   }
   std::vector<treeremodel::BonePose> localPoses;
@@ -336,6 +352,21 @@ int vtkWindAnimator::PoseTree(vtkPolyData* input, vtkPolyData* output, double ti
     {
       cache.Array = array;
       cache.ArrayStale = false;
+      cache.KeyedArray = nullptr; // a new array, maybe at a freed one's address
+    }
+  }
+  if (reuse && array != cache.KeyedArray)
+  {
+    // which bones moved, for the mapper: it keeps what the others give (bounds, pose rows)
+    cache.KeyedArray = array;
+    if (cache.PosedIds.empty())
+    {
+      array->GetInformation()->Remove(POSED_BONES());
+    }
+    else
+    {
+      array->GetInformation()->Set(
+        POSED_BONES(), cache.PosedIds.data(), static_cast<int>(cache.PosedIds.size()));
     }
   }
   output->GetFieldData()->AddArray(array); // replaces an upstream BonePose

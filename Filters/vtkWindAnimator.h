@@ -38,6 +38,12 @@
  * which level the mapper can draw at most: a far tree whose twigs are culled costs only
  * the poses of its trunk and limbs.
  *
+ * Posed bones: where some bones were left out, the single tree's `BonePose` array carries
+ * POSED_BONES() in its information: the ids of the posed bones, ascending; every other bone
+ * holds the rest (identity) pose. vtkTreeTessellationMapper then keeps the bounds and pose
+ * rows of the unposed bones and, frame after frame, packs and uploads only the posed ones.
+ * Where every bone is posed (and for a forest's trees) the key is absent.
+ *
  * The single tree's `BonePose` array is reused between executions when its size fits and
  * nothing but the output holds it (its values change in place and it is marked modified);
  * an array that another object keeps a reference to is left as it is. The checked bone
@@ -52,6 +58,8 @@
 #include "vtkPolyDataAlgorithm.h"
 
 #include <memory> // for std::unique_ptr
+
+class vtkInformationIntegerVectorKey;
 
 class TREEREMODELFILTERS_EXPORT vtkWindAnimator : public vtkPolyDataAlgorithm
 {
@@ -155,6 +163,14 @@ public:
 
   /// Bones the last execution posed (the rest were left at the rest pose).
   vtkIdType GetLastPosedBones() const { return this->LastPosedBones; }
+
+  /**
+   * Key on the information of the output's `BonePose` array (one tree): the ids, ascending,
+   * of the bones posed; every bone not listed holds the identity pose. Absent where every
+   * bone is posed. A consumer may keep what it derived from the unlisted bones while the
+   * list stays the same.
+   */
+  static vtkInformationIntegerVectorKey* POSED_BONES();
 
   /// The time the last output was posed at.
   double GetLastTime() const { return this->LastTime; }

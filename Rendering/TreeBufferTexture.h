@@ -7,6 +7,8 @@
 
 #include "vtkSmartPointer.h"
 
+#include <cstddef>
+#include <utility>
 #include <vector>
 
 class vtkOpenGLBufferObject;
@@ -22,6 +24,13 @@ void UploadBufferTexture(vtkSmartPointer<vtkOpenGLBufferObject>& buffer,
   vtkSmartPointer<vtkTextureObject>& texture,
   vtkOpenGLRenderWindow* renWin,
   const std::vector<float>& data);
+
+/// Rewrites the float ranges [first, first + count) of a buffer that UploadBufferTexture
+/// filled with `data` (same size: the texture stays as it is), one glBufferSubData each:
+/// an animated frame sends only its posed bones' rows.
+void UpdateBufferTextureRanges(vtkOpenGLBufferObject* buffer,
+  const std::vector<float>& data,
+  const std::vector<std::pair<std::size_t, std::size_t>>& ranges);
 }
 
 #endif

@@ -83,6 +83,8 @@ private:
   vtkDataArray* RootWidth = nullptr;
   float Scale = 1.0f;
   std::vector<std::array<std::int64_t, 3>> Triangles;
+  // per bone: sum of (summed corner weight x face area), and of the weights
+  std::vector<double> BoneAreaSum, BoneWeightSum;
 };
 
 // The input's shape: triangles only, every array there, the tables' sizes consistent.
@@ -309,6 +311,8 @@ bool TablePacker::PackFaceBones(std::string& why)
   vtkPoints* points = this->Poly->GetPoints();
   std::vector<float>& entries = this->Texels.FaceBones;
   entries.clear();
+  this->BoneAreaSum.assign(static_cast<std::size_t>(this->NumberOfBones), 0.0);
+  this->BoneWeightSum.assign(static_cast<std::size_t>(this->NumberOfBones), 0.0);
   entries.reserve(static_cast<std::size_t>(faceBone::Floats * this->NumberOfEntries));
   for (vtkIdType f = 0; f < this->NumberOfFaces; ++f)
   {
@@ -344,11 +348,17 @@ bool TablePacker::PackFaceBones(std::string& why)
       entries.resize(record + faceBone::Floats, 0.0f);
       float* entry = &entries[record];
       entry[faceBone::Bone] = static_cast<float>(b);
+      double weight = 0.0;
       for (int k = 0; k < 3; ++k)
       {
         entry[faceBone::Weights + k] = static_cast<float>(this->FaceWeights->GetComponent(e, k));
         entry[faceBone::CornerDistances + k] = r[k];
+        weight += static_cast<double>(entry[faceBone::Weights + k]);
       }
+      // as vtkTreeRefinement, from the float weights (the area in double: a huge tree's
+      // area overflows float before ModelScale brings it to unit size)
+      this->BoneAreaSum[static_cast<std::size_t>(b)] += weight * this->Area->GetComponent(f, 0);
+      this->BoneWeightSum[static_cast<std::size_t>(b)] += weight;
     }
   }
   return true;
@@ -372,6 +382,11 @@ void TablePacker::PackBones()
     t[bone::BranchLength] = static_cast<float>(this->BranchLength->GetComponent(b, 0)) * scale;
     t[bone::BranchRootWidth] = static_cast<float>(this->RootWidth->GetComponent(b, 0)) * scale;
     t[bone::Level] = static_cast<float>(this->BoneLevel->GetComponent(b, 0));
+    const std::size_t i = static_cast<std::size_t>(b);
+    const double area =
+      this->BoneWeightSum[i] > 0.0 ? this->BoneAreaSum[i] / this->BoneWeightSum[i] : 0.0;
+    t[bone::FaceArea] =
+      static_cast<float>(area * this->Summary.ModelScale * this->Summary.ModelScale);
   }
   this->Summary.NumberOfBones = static_cast<int>(this->NumberOfBones);
 }
@@ -449,13 +464,17 @@ std::vector<float> PackPoseTable(vtkDataArray* poses, int numberOfBones, double 
   return texels;
 }
 
-bool PackPoseTable(vtkDataArray* poses,
-  int numberOfBones,
+namespace
+{
+// Packs the rows of the bones that `bones` lists (any iterable of ids) into `texels`, which
+// holds every bone's; false if a value is not finite.
+template<typename Bones>
+bool PackPoseRowsOf(vtkDataArray* poses,
+  const Bones& bones,
   double modelScale,
   std::vector<float>& texels)
 {
   namespace pose = tables::pose;
-  texels.resize(static_cast<std::size_t>(pose::Floats * numberOfBones));
   // m holds the rows of [R | t] first (12 components, or a row-major 4 x 4); the
   // translations (column 3) go in the tables' scaled coordinates
   bool finite = true;
@@ -474,20 +493,57 @@ bool PackPoseTable(vtkDataArray* poses,
   {
     const int stride = floats->GetNumberOfComponents();
     const float* values = floats->GetPointer(0);
-    for (vtkIdType b = 0; b < numberOfBones; ++b)
+    for (const auto b : bones)
     {
-      const float* m = values + stride * b;
-      pack(b, [m](int i) { return static_cast<double>(m[i]); });
+      const float* m = values + stride * static_cast<vtkIdType>(b);
+      pack(static_cast<vtkIdType>(b), [m](int i) { return static_cast<double>(m[i]); });
     }
     return finite;
   }
   double m[16];
-  for (vtkIdType b = 0; b < numberOfBones; ++b)
+  for (const auto b : bones)
   {
-    poses->GetTuple(b, m);
-    pack(b, [&m](int i) { return m[i]; });
+    poses->GetTuple(static_cast<vtkIdType>(b), m);
+    pack(static_cast<vtkIdType>(b), [&m](int i) { return m[i]; });
   }
   return finite;
+}
+
+// 0, 1, ..., n - 1
+struct AllBones
+{
+  struct Iterator
+  {
+    vtkIdType B;
+    vtkIdType operator*() const { return this->B; }
+    Iterator& operator++()
+    {
+      ++this->B;
+      return *this;
+    }
+    bool operator!=(const Iterator& o) const { return this->B != o.B; }
+  };
+  vtkIdType N;
+  Iterator begin() const { return { 0 }; }
+  Iterator end() const { return { this->N }; }
+};
+}
+
+bool PackPoseTable(vtkDataArray* poses,
+  int numberOfBones,
+  double modelScale,
+  std::vector<float>& texels)
+{
+  texels.resize(static_cast<std::size_t>(tables::pose::Floats * numberOfBones));
+  return PackPoseRowsOf(poses, AllBones{ numberOfBones }, modelScale, texels);
+}
+
+bool PackPoseRows(vtkDataArray* poses,
+  const std::vector<int>& bones,
+  double modelScale,
+  std::vector<float>& texels)
+{
+  return PackPoseRowsOf(poses, bones, modelScale, texels);
 }
 
 std::string InstanceLayoutGLSLDefines()

@@ -105,5 +105,11 @@ TREEREMODELRENDERING_EXPORT bool PackPoseTable(vtkDataArray* poses,
   int numberOfBones,
   double modelScale,
   std::vector<float>& texels);
+/// Repacks only the rows of `bones` (ids in range) into `texels`, a pose table packed
+/// before from an array of the same shape: false if one of their values is not finite.
+TREEREMODELRENDERING_EXPORT bool PackPoseRows(vtkDataArray* poses,
+  const std::vector<int>& bones,
+  double modelScale,
+  std::vector<float>& texels);
 } // namespace treeremodel
 #endif

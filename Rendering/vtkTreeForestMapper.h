@@ -92,8 +92,9 @@ public:
   /**
    * The refinement parameters of vtkTreeTessellationMapper (same names, defaults and
    * ranges; see treeremodel::refine::Parameters): MaxTessellationLevel,
-   * MaxTessellationDistance, TessellationStartDistance, LevelFalloff, WidthMode,
-   * MinimumWidthFraction, JunctionFalloff, DisplacementScale, SetLevelCullDistance.
+   * MaxTessellationDistance, TessellationStartDistance, LevelFalloff, RoundingLevel, WidthMode,
+   * MinimumWidthFraction, JunctionFalloff, DisplacementScale, DisplacementLevel,
+   * SetLevelCullDistance.
    * They apply to every source tree (defaults relative to each source's diagonal).
    */
   vtkTreeRefinementParametersMacro(Parameters);

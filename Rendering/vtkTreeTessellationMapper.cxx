@@ -13,6 +13,8 @@
 #include "vtkFloatArray.h"
 #include "vtkHardwareSelector.h"
 #include "vtkImageData.h"
+#include "vtkInformation.h"
+#include "vtkInformationIntegerVectorKey.h"
 #include "vtkMath.h"
 #include "vtkMatrix4x4.h"
 #include "vtkObjectFactory.h"
@@ -35,11 +37,13 @@
 #include "vtkTexture.h"
 #include "vtkTextureObject.h"
 #include "vtkTreeTessellationProgram.h"
+#include "vtkWindAnimator.h"
 #include "vtk_glew.h"
 
 #include "TreeArrayNames.h"
 #include "TreeBufferTexture.h"
 #include "TreeDataValidation.h"
+#include "TreePolyDataState.h"
 #include "TreeRefinement.h"
 #include "TreeRefinementMath.h"
 #include "TreeTableLayout.h"
@@ -255,37 +259,7 @@ vtkDataArray* vtkTreeTessellationMapper::CurrentBonePoses(vtkPolyData* input)
 bool vtkTreeTessellationMapper::InputIsValid(vtkPolyData* input)
 {
   std::vector<std::uintptr_t> state;
-  auto see = [&state](vtkObject* o)
-  {
-    state.push_back(reinterpret_cast<std::uintptr_t>(o));
-    state.push_back(o ? static_cast<std::uintptr_t>(o->GetMTime()) : 0);
-  };
-  see(input->GetPoints());
-  for (vtkCellArray* cells :
-    { input->GetVerts(), input->GetLines(), input->GetPolys(), input->GetStrips() })
-  {
-    see(cells);
-    see(cells ? cells->GetOffsetsArray() : nullptr);
-    see(cells ? cells->GetConnectivityArray() : nullptr);
-  }
-  vtkPointData* pd = input->GetPointData();
-  see(pd->GetTCoords());
-  see(pd->GetNormals());
-  for (vtkFieldData* data : { static_cast<vtkFieldData*>(pd),
-         static_cast<vtkFieldData*>(input->GetCellData()),
-         input->GetFieldData() })
-  {
-    const int arrays = data ? data->GetNumberOfArrays() : 0;
-    state.push_back(static_cast<std::uintptr_t>(arrays));
-    for (int i = 0; i < arrays; ++i)
-    {
-      vtkAbstractArray* array = data->GetAbstractArray(i);
-      if (!array->GetName() || std::string(array->GetName()) != treeremodel::arrays::BonePose)
-      {
-        see(array);
-      }
-    }
-  }
+  treeremodel::AppendPolyDataState(state, input, treeremodel::IsBonePoseArray);
   if (state != this->CheckedInputState)
   {
     this->CheckedInputState = std::move(state);
@@ -331,6 +305,130 @@ void vtkTreeTessellationMapper::RenderPiece(vtkRenderer* ren, vtkActor* act)
 }
 
 //------------------------------------------------------------------------------
+namespace
+{
+// vtkWindAnimator::POSED_BONES of `poses`, if it lists ascending ids below `bones`.
+const int* PosedBonesOf(vtkDataArray* poses, vtkIdType bones, int& count)
+{
+  count = 0;
+  vtkInformation* info = poses && poses->HasInformation() ? poses->GetInformation() : nullptr;
+  if (!info || !info->Has(vtkWindAnimator::POSED_BONES()))
+  {
+    return nullptr;
+  }
+  const int n = info->Length(vtkWindAnimator::POSED_BONES());
+  const int* ids = info->Get(vtkWindAnimator::POSED_BONES());
+  for (int i = 0; i < n; ++i)
+  {
+    if (ids[i] < 0 || ids[i] >= bones || (i > 0 && ids[i] <= ids[i - 1]))
+    {
+      return nullptr;
+    }
+  }
+  count = n;
+  return n > 0 ? ids : nullptr;
+}
+
+bool SameBones(const std::vector<int>& kept, const int* ids, int count)
+{
+  return ids && kept.size() == static_cast<std::size_t>(count) &&
+    std::equal(kept.begin(), kept.end(), ids);
+}
+
+// 0, 1, ..., N - 1
+struct AllBones
+{
+  struct Iterator
+  {
+    vtkIdType B;
+    vtkIdType operator*() const { return this->B; }
+    Iterator& operator++()
+    {
+      ++this->B;
+      return *this;
+    }
+    bool operator!=(const Iterator& o) const { return this->B != o.B; }
+  };
+  vtkIdType N;
+  Iterator begin() const { return { 0 }; }
+  Iterator end() const { return { this->N }; }
+};
+
+// Grows `bounds` by both ends of each bone that `bones` lists under its pose (row-major
+// 3x4 or 4x4); `pose(b)`, `start(b)` and `end(b)` give indexable rows and points.
+template<typename Pose, typename Start, typename End, typename Bones>
+void GrowByPosedEnds(const Pose& pose,
+  const Start& start,
+  const End& end,
+  const Bones& bones,
+  double bounds[6])
+{
+  double low[3], high[3];
+  for (int i = 0; i < 3; ++i)
+  {
+    low[i] = bounds[2 * i];
+    high[i] = bounds[2 * i + 1];
+  }
+  for (const auto bone : bones)
+  {
+    const auto b = static_cast<vtkIdType>(bone);
+    const auto m = pose(b);
+    for (const auto& p : { start(b), end(b) })
+    {
+      for (int i = 0; i < 3; ++i)
+      {
+        const double q = static_cast<double>(m[4 * i]) * p[0] +
+          static_cast<double>(m[4 * i + 1]) * p[1] + static_cast<double>(m[4 * i + 2]) * p[2] +
+          static_cast<double>(m[4 * i + 3]);
+        if (std::isfinite(q))
+        {
+          low[i] = std::min(low[i], q);
+          high[i] = std::max(high[i], q);
+        }
+      }
+    }
+  }
+  for (int i = 0; i < 3; ++i)
+  {
+    bounds[2 * i] = low[i];
+    bounds[2 * i + 1] = high[i];
+  }
+}
+
+// What the bounds of the mesh and of the unposed bones depend on: the mesh's points and
+// cells, the bone ends, the widths, the poses' shape (not their values) and the scale.
+std::vector<std::uintptr_t> StaticBoundsInputs(vtkPolyData* input,
+  vtkDataArray* poses,
+  std::uintptr_t scaleBits)
+{
+  std::vector<std::uintptr_t> state;
+  auto see = [&state](vtkObject* o)
+  {
+    state.push_back(reinterpret_cast<std::uintptr_t>(o));
+    state.push_back(o ? static_cast<std::uintptr_t>(o->GetMTime()) : 0);
+  };
+  state.push_back(reinterpret_cast<std::uintptr_t>(input));
+  see(input->GetPoints());
+  for (vtkCellArray* cells :
+    { input->GetVerts(), input->GetLines(), input->GetPolys(), input->GetStrips() })
+  {
+    see(cells);
+    see(cells ? cells->GetOffsetsArray() : nullptr);
+    see(cells ? cells->GetConnectivityArray() : nullptr);
+  }
+  for (const char* name : { treeremodel::arrays::BoneStart,
+         treeremodel::arrays::BoneEnd,
+         treeremodel::arrays::BoneBranchRootWidth })
+  {
+    see(FieldArray(input, name));
+  }
+  state.push_back(static_cast<std::uintptr_t>(poses->GetNumberOfTuples()));
+  state.push_back(static_cast<std::uintptr_t>(poses->GetNumberOfComponents()));
+  state.push_back(scaleBits);
+  return state;
+}
+}
+
 void vtkTreeTessellationMapper::ComputeBounds()
 {
   vtkPolyData* input = this->GetInput();
@@ -353,9 +451,39 @@ void vtkTreeTessellationMapper::ComputeBounds()
   this->BoundsState.clear();
   if (input && !this->InputIsValid(input))
   {
+    this->StaticBoundsState.clear();
     vtkMath::UninitializeBounds(this->Bounds); // the cells are not to be read
     return;
   }
+  auto finish = [&](double pad)
+  {
+    for (int i = 0; i < 3; ++i)
+    {
+      this->Bounds[2 * i] -= pad;
+      this->Bounds[2 * i + 1] += pad;
+    }
+    std::copy(this->Bounds, this->Bounds + 6, this->CachedBounds);
+    this->BoundsState = state;
+  };
+  // An animated frame whose posed bones are listed: the mesh's and the other bones' bounds
+  // are kept, and only the posed bones are walked.
+  int listed = 0;
+  const int* posedBones =
+    input && poses ? PosedBonesOf(poses, poses->GetNumberOfTuples(), listed) : nullptr;
+  std::vector<std::uintptr_t> staticState;
+  if (posedBones)
+  {
+    staticState = StaticBoundsInputs(input, poses, scaleBits);
+    if (staticState == this->StaticBoundsState &&
+      SameBones(this->StaticPosedBones, posedBones, listed))
+    {
+      std::copy(this->StaticBounds, this->StaticBounds + 6, this->Bounds);
+      this->GrowBoundsByPosedBones(input, &this->StaticPosedBones);
+      finish(this->StaticPad);
+      return;
+    }
+  }
+  this->StaticBoundsState.clear();
   this->Superclass::ComputeBounds();
   if (!input || !vtkMath::AreBoundsInitialized(this->Bounds))
   {
@@ -370,54 +498,43 @@ void vtkTreeTessellationMapper::ComputeBounds()
     }
   }
   pad *= 1.0 + std::fabs(scale);
-  this->GrowBoundsByPosedBones(input);
-  for (int i = 0; i < 3; ++i)
+  if (posedBones)
   {
-    this->Bounds[2 * i] -= pad;
-    this->Bounds[2 * i + 1] += pad;
-  }
-  std::copy(this->Bounds, this->Bounds + 6, this->CachedBounds);
-  this->BoundsState = state;
-}
-
-//------------------------------------------------------------------------------
-namespace
-{
-// Grows `bounds` by both ends of every bone under its pose (row-major 3x4 or 4x4), for
-// arrays of any type.
-void GrowByPosedEnds(vtkDataArray* poses,
-  vtkDataArray* start,
-  vtkDataArray* end,
-  vtkIdType bones,
-  double bounds[6])
-{
-  const auto poseTuples = vtk::DataArrayTupleRange(poses);
-  const auto startTuples = vtk::DataArrayTupleRange<3>(start);
-  const auto endTuples = vtk::DataArrayTupleRange<3>(end);
-  for (vtkIdType b = 0; b < bones; ++b)
-  {
-    const auto m = poseTuples[b];
-    for (const auto& p : { startTuples[b], endTuples[b] })
+    // min and max are exact: the unposed bones first, then the posed ones, give the bounds
+    // of all bones at once
+    std::vector<int> unposed;
+    unposed.reserve(static_cast<std::size_t>(poses->GetNumberOfTuples() - listed));
+    for (int b = 0, i = 0; b < poses->GetNumberOfTuples(); ++b)
     {
-      for (int i = 0; i < 3; ++i)
+      if (i < listed && posedBones[i] == b)
       {
-        const double q = static_cast<double>(m[4 * i]) * p[0] +
-          static_cast<double>(m[4 * i + 1]) * p[1] + static_cast<double>(m[4 * i + 2]) * p[2] +
-          static_cast<double>(m[4 * i + 3]);
-        if (std::isfinite(q))
-        {
-          bounds[2 * i] = std::min(bounds[2 * i], q);
-          bounds[2 * i + 1] = std::max(bounds[2 * i + 1], q);
-        }
+        ++i;
+      }
+      else
+      {
+        unposed.push_back(b);
       }
     }
+    if (this->GrowBoundsByPosedBones(input, &unposed))
+    {
+      std::copy(this->Bounds, this->Bounds + 6, this->StaticBounds);
+      this->StaticPad = pad;
+      this->StaticPosedBones.assign(posedBones, posedBones + listed);
+      this->StaticBoundsState = std::move(staticState);
+      this->GrowBoundsByPosedBones(input, &this->StaticPosedBones);
+    }
   }
-}
+  else
+  {
+    this->GrowBoundsByPosedBones(input, nullptr);
+  }
+  finish(pad);
 }
 
 //------------------------------------------------------------------------------
 // A posed tree reaches where its posed bones (plus the widest radius) reach.
-void vtkTreeTessellationMapper::GrowBoundsByPosedBones(vtkPolyData* input)
+bool vtkTreeTessellationMapper::GrowBoundsByPosedBones(vtkPolyData* input,
+  const std::vector<int>* bones)
 {
   vtkDataArray* poses = this->CurrentBonePoses(input);
   vtkDataArray* start = FieldArray(input, treeremodel::arrays::BoneStart);
@@ -427,51 +544,43 @@ void vtkTreeTessellationMapper::GrowBoundsByPosedBones(vtkPolyData* input)
     end->GetNumberOfTuples() != start->GetNumberOfTuples() ||
     (poses->GetNumberOfComponents() != 12 && poses->GetNumberOfComponents() != 16))
   {
-    return;
+    return false;
   }
-  const vtkIdType bones = start->GetNumberOfTuples();
+  const AllBones all{ start->GetNumberOfTuples() };
   // The remodeler's and the animator's float arrays (every frame of an animation) are read
   // in place; anything else through the generic vtkDataArray API.
   auto* poseFloats = vtkFloatArray::FastDownCast(poses);
   auto* startFloats = vtkFloatArray::FastDownCast(start);
   auto* endFloats = vtkFloatArray::FastDownCast(end);
-  if (!poseFloats || !startFloats || !endFloats)
+  auto grow = [&](const auto& pose, const auto& from, const auto& to)
   {
-    GrowByPosedEnds(poses, start, end, bones, this->Bounds);
-    return;
-  }
-  const int stride = poseFloats->GetNumberOfComponents();
-  const float* pose = poseFloats->GetPointer(0);
-  const float* ends[2] = { startFloats->GetPointer(0), endFloats->GetPointer(0) };
-  double low[3], high[3];
-  for (int i = 0; i < 3; ++i)
-  {
-    low[i] = this->Bounds[2 * i];
-    high[i] = this->Bounds[2 * i + 1];
-  }
-  for (vtkIdType b = 0; b < bones; ++b, pose += stride)
-  {
-    for (const float* e : ends)
+    if (bones)
     {
-      const float* p = e + 3 * b;
-      for (int i = 0; i < 3; ++i)
-      {
-        const float* row = pose + 4 * i;
-        const double q = static_cast<double>(row[0]) * p[0] + static_cast<double>(row[1]) * p[1] +
-          static_cast<double>(row[2]) * p[2] + static_cast<double>(row[3]);
-        if (std::isfinite(q))
-        {
-          low[i] = std::min(low[i], q);
-          high[i] = std::max(high[i], q);
-        }
-      }
+      GrowByPosedEnds(pose, from, to, *bones, this->Bounds);
     }
-  }
-  for (int i = 0; i < 3; ++i)
+    else
+    {
+      GrowByPosedEnds(pose, from, to, all, this->Bounds);
+    }
+  };
+  if (poseFloats && startFloats && endFloats)
   {
-    this->Bounds[2 * i] = low[i];
-    this->Bounds[2 * i + 1] = high[i];
+    const int stride = poseFloats->GetNumberOfComponents();
+    const float* pose = poseFloats->GetPointer(0);
+    const float* s = startFloats->GetPointer(0);
+    const float* e = endFloats->GetPointer(0);
+    grow([pose, stride](vtkIdType b) { return pose + stride * b; },
+      [s](vtkIdType b) { return s + 3 * b; },
+      [e](vtkIdType b) { return e + 3 * b; });
+    return true;
   }
+  const auto poseTuples = vtk::DataArrayTupleRange(poses);
+  const auto startTuples = vtk::DataArrayTupleRange<3>(start);
+  const auto endTuples = vtk::DataArrayTupleRange<3>(end);
+  grow([&poseTuples](vtkIdType b) { return poseTuples[b]; },
+    [&startTuples](vtkIdType b) { return startTuples[b]; },
+    [&endTuples](vtkIdType b) { return endTuples[b]; });
+  return true;
 }
 
 //------------------------------------------------------------------------------
@@ -575,6 +684,7 @@ bool vtkTreeTessellationMapper::UpdateTreeData(vtkOpenGLRenderWindow* renWin)
   *this->Tables = std::move(summary);
   this->LevelDataTime = vtkTimeStamp(); // levels may have changed with the input
   this->PoseArray = nullptr;            // poses are checked against the new bone table
+  this->PosePartial = false;
   this->TreeDataValid = true;
   return true;
 }
@@ -627,13 +737,36 @@ void vtkTreeTessellationMapper::UpdatePoseData(vtkOpenGLRenderWindow* renWin)
   }
   this->PoseArray = poses;
   this->PoseArrayMTime = poses->GetMTime();
+  const bool wasValid = this->PoseValid;
   this->PoseValid = false;
   std::string error;
+  const int components = poses->GetNumberOfComponents();
+  const int bones = this->Tables->NumberOfBones;
+  const bool shaped = poses->GetNumberOfTuples() == bones && (components == 12 || components == 16);
+  int listed = 0;
+  const int* posedBones = shaped ? PosedBonesOf(poses, bones, listed) : nullptr;
+  // The same posed bones as the full pack in the buffer: the others still hold the
+  // identity there, so only the posed rows are packed, checked and sent.
+  if (posedBones && this->PosePartial && wasValid && this->PoseTexture &&
+    this->PoseTexels.size() ==
+      static_cast<std::size_t>(treeremodel::tables::pose::Floats) * bones &&
+    SameBones(this->PackedPosedBones, posedBones, listed))
+  {
+    if (treeremodel::PackPoseRows(
+          poses, this->PackedPosedBones, this->Tables->ModelScale, this->PoseTexels))
+    {
+      treeremodel::UpdateBufferTextureRanges(this->PoseBuffer, this->PoseTexels, this->PoseRanges);
+      this->LastUploadedPoses = this->PoseRangeBones;
+      this->PoseDataTime.Modified();
+      this->PoseValid = true;
+      this->Posed = true;
+      return;
+    }
+  }
+  this->PosePartial = false;
   // Checked while packed (one pass over the poses of each frame); the full check only
   // words the warning.
-  const int components = poses->GetNumberOfComponents();
-  if (poses->GetNumberOfTuples() != this->Tables->NumberOfBones ||
-    (components != 12 && components != 16) ||
+  if (!shaped ||
     !treeremodel::PackPoseTable(
       poses, this->Tables->NumberOfBones, this->Tables->ModelScale, this->PoseTexels))
   {
@@ -646,6 +779,29 @@ void vtkTreeTessellationMapper::UpdatePoseData(vtkOpenGLRenderWindow* renWin)
     return;
   }
   treeremodel::UploadBufferTexture(this->PoseBuffer, this->PoseTexture, renWin, this->PoseTexels);
+  this->LastUploadedPoses = bones;
+  if (posedBones)
+  {
+    // runs of posed bones, a gap of up to 16 bones sent with them (fewer calls)
+    constexpr int gap = 16;
+    constexpr std::size_t floats = treeremodel::tables::pose::Floats;
+    this->PackedPosedBones.assign(posedBones, posedBones + listed);
+    this->PoseRanges.clear();
+    this->PoseRangeBones = 0;
+    for (int i = 0; i < listed;)
+    {
+      int j = i;
+      while (j + 1 < listed && posedBones[j + 1] - posedBones[j] <= gap + 1)
+      {
+        ++j;
+      }
+      const int count = posedBones[j] - posedBones[i] + 1;
+      this->PoseRanges.emplace_back(floats * posedBones[i], floats * count);
+      this->PoseRangeBones += count;
+      i = j + 1;
+    }
+    this->PosePartial = true;
+  }
   this->PoseDataTime.Modified();
   this->PoseValid = true;
   this->Posed = true;
@@ -878,6 +1034,58 @@ int vtkTreeTessellationMapper::GetDeepestDrawnLevel(vtkRenderer* ren, vtkActor* 
     }
     flush();
     this->BoneSpheresTime = this->TreeDataTime.GetMTime();
+    // per level: the middle of its elements' centres, and a radius that holds them all
+    std::vector<double> levelBox(6 * static_cast<std::size_t>(numLevels), 0.0);
+    std::vector<char> seen(static_cast<std::size_t>(numLevels), 0);
+    auto each = [&](const auto& visit)
+    {
+      for (const treeremodel::PatchRun& run : this->Tables->Runs)
+      {
+        visit(run.Level, run.Centre, run.Radius);
+      }
+      for (std::size_t i = 0; i + 5 <= this->BoneSpheres.size(); i += 5)
+      {
+        visit(static_cast<int>(this->BoneSpheres[i]),
+          &this->BoneSpheres[i + 1],
+          this->BoneSpheres[i + 4]);
+      }
+    };
+    each(
+      [&](int l, const double* c, double)
+      {
+        if (l < 0 || l >= numLevels)
+        {
+          return;
+        }
+        double* b = &levelBox[6 * static_cast<std::size_t>(l)];
+        for (int i = 0; i < 3; ++i)
+        {
+          b[2 * i] = seen[l] ? std::min(b[2 * i], c[i]) : c[i];
+          b[2 * i + 1] = seen[l] ? std::max(b[2 * i + 1], c[i]) : c[i];
+        }
+        seen[l] = 1;
+      });
+    this->LevelSpheres.assign(4 * static_cast<std::size_t>(numLevels), 0.0);
+    for (int l = 0; l < numLevels; ++l)
+    {
+      for (int i = 0; i < 3; ++i)
+      {
+        this->LevelSpheres[4 * l + i] =
+          0.5 * (levelBox[6 * l + 2 * i] + levelBox[6 * l + 2 * i + 1]);
+      }
+    }
+    each(
+      [&](int l, const double* c, double r)
+      {
+        if (l < 0 || l >= numLevels)
+        {
+          return;
+        }
+        double* sphere = &this->LevelSpheres[4 * static_cast<std::size_t>(l)];
+        const double d = std::sqrt((c[0] - sphere[0]) * (c[0] - sphere[0]) +
+          (c[1] - sphere[1]) * (c[1] - sphere[1]) + (c[2] - sphere[2]) * (c[2] - sphere[2]));
+        sphere[3] = std::max(sphere[3], (d + r) * (1.0 + 1e-9));
+      });
   }
   vtkNew<vtkMatrix4x4> modelView;
   vtkMatrix4x4::Multiply4x4(
@@ -906,10 +1114,35 @@ int vtkTreeTessellationMapper::GetDeepestDrawnLevel(vtkRenderer* ren, vtkActor* 
     const double nearest = std::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]) - scale * radius;
     return !(nearest > cull * (1.0 + 1e-4));
   };
+  // A level whose whole sphere is beyond its cull distance, by more than the rounding of the
+  // tests below, has no element within it (the Frobenius norm bounds every stretch).
+  double frobenius = 0.0;
+  for (int i = 0; i < 3; ++i)
+  {
+    for (int j = 0; j < 3; ++j)
+    {
+      frobenius += modelView->GetElement(i, j) * modelView->GetElement(i, j);
+    }
+  }
+  frobenius = std::sqrt(frobenius);
+  std::vector<char> away(static_cast<std::size_t>(numLevels), 0);
+  for (int l = 1; l < numLevels && 4 * static_cast<std::size_t>(l) + 4 <= this->LevelSpheres.size();
+       ++l)
+  {
+    const double cull = this->GetLevelCullDistance(l);
+    const double* sphere = &this->LevelSpheres[4 * static_cast<std::size_t>(l)];
+    const double c[4] = { sphere[0], sphere[1], sphere[2], 1.0 };
+    double e[4];
+    modelView->MultiplyPoint(c, e);
+    const double centre = std::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
+    const double reach = frobenius * sphere[3];
+    away[l] = cull > 0.0 && centre - reach > cull * (1.0 + 1e-4) + 1e-9 * (centre + reach) ? 1 : 0;
+  }
+  auto skipped = [&](int l) { return l >= 0 && l < numLevels && away[l]; };
   int deepest = 0;
   for (const treeremodel::PatchRun& run : this->Tables->Runs)
   {
-    if (run.Level > deepest && reaches(run.Level, run.Centre, run.Radius))
+    if (run.Level > deepest && !skipped(run.Level) && reaches(run.Level, run.Centre, run.Radius))
     {
       deepest = run.Level;
     }
@@ -918,7 +1151,7 @@ int vtkTreeTessellationMapper::GetDeepestDrawnLevel(vtkRenderer* ren, vtkActor* 
   {
     const double* sphere = &this->BoneSpheres[i];
     const int l = static_cast<int>(sphere[0]);
-    if (l > deepest && reaches(l, sphere + 1, sphere[4]))
+    if (l > deepest && !skipped(l) && reaches(l, sphere + 1, sphere[4]))
     {
       deepest = l;
     }
@@ -1240,6 +1473,7 @@ void vtkTreeTessellationMapper::SetMapperShaderParameters(vtkOpenGLHelper& cellB
   program->SetUniformf("treeModelScaleInverse", static_cast<float>(1.0 / scale));
   program->SetUniformf("treeMaxFaceArea", static_cast<float>(tables.MaxFaceArea * scale * scale));
   program->SetUniformf("treeMaxTessellationLevel", static_cast<float>(p.MaxTessellationLevel));
+  program->SetUniformf("treeRoundingLevel", static_cast<float>(p.RoundingLevel));
   program->SetUniformf(
     "treeMaxTessellationDistance", static_cast<float>(p.MaxDistance(tables.InputDiagonal) * scale));
   program->SetUniformf("treeTessellationStartDistance",
@@ -1247,6 +1481,7 @@ void vtkTreeTessellationMapper::SetMapperShaderParameters(vtkOpenGLHelper& cellB
   program->SetUniformf("treeMinimumWidthFraction", static_cast<float>(p.MinimumWidthFraction));
   program->SetUniformf("treeJunctionFalloff", static_cast<float>(p.JunctionFalloff));
   program->SetUniformf("treeDisplacementScale", static_cast<float>(p.DisplacementScale));
+  program->SetUniformf("treeDisplacementLevel", static_cast<float>(p.DisplacementLevel));
 }
 
 //------------------------------------------------------------------------------
@@ -1290,6 +1525,7 @@ void vtkTreeTessellationMapper::ReleaseGraphicsResources(vtkWindow* win)
   this->ProgramFailed = false;
   this->TreeDataInput = nullptr; // uploads again on the next render
   this->PoseArray = nullptr;
+  this->PosePartial = false;
   this->CheckedWindow = nullptr;
   this->Superclass::ReleaseGraphicsResources(win);
 }

@@ -12,6 +12,7 @@ add_executable(TreeRemodelFiltersTests
   Cxx/TestBranchWrapperFilter.cxx
   Cxx/TestLeafAttacher.cxx
   Cxx/TestSkeletonExtractor.cxx
+  Cxx/TestSkinWeighter.cxx
   Cxx/TestTreeDataValidation.cxx
   Cxx/TestTreeForest.cxx
   Cxx/TestTreeRemodeler.cxx
@@ -64,6 +65,19 @@ target_compile_definitions(TreeRemodelTablePackerTests PRIVATE
   TREEREMODEL_TEST_DATA="${TREEREMODEL_TEST_DATA}")
 vtk_module_autoinit(TARGETS TreeRemodelTablePackerTests MODULES TreeRemodel::Filters)
 gtest_discover_tests(TreeRemodelTablePackerTests DISCOVERY_TIMEOUT 60)
+
+# Close-up surface quality (issue 20): the bench's measure (Benchmarks/SurfaceQuality.cxx) of
+# the CPU refinement near by, against thresholds the defaults meet and the old code fails.
+add_executable(TreeRemodelSurfaceTests Cxx/TestSurfaceQuality.cxx
+  "${PROJECT_SOURCE_DIR}/Benchmarks/SurfaceQuality.cxx")
+target_include_directories(TreeRemodelSurfaceTests PRIVATE "${PROJECT_SOURCE_DIR}/Benchmarks")
+target_link_libraries(TreeRemodelSurfaceTests PRIVATE
+  TreeRemodel::Filters TreeRemodelCore GTest::gtest_main
+  VTK::CommonCore VTK::CommonDataModel)
+target_compile_definitions(TreeRemodelSurfaceTests PRIVATE
+  TREEREMODEL_TEST_TEMP="${TREEREMODEL_TEST_TEMP}")
+vtk_module_autoinit(TARGETS TreeRemodelSurfaceTests MODULES TreeRemodel::Filters)
+gtest_discover_tests(TreeRemodelSurfaceTests DISCOVERY_TIMEOUT 60)
 
 # The cores must stay free of VTK (TTK's rule): they are reused and fuzzed alone.
 add_test(NAME CoreHasNoVTKInclude
@@ -266,6 +280,15 @@ treeremodel_forest_test(CLI.Forest.NothingLoadedFails
 # A forest of which some trees fail still exits 0 without --strict, listing them.
 treeremodel_forest_test(CLI.Forest.PartlyFailedExitsZero
   "printf 'file,x,y,z\\ntree-000.obj,0,0,0\\ngone.obj,1,0,0\\n' > stand/part.csv && '${cli}' info stand/part.csv > out && grep -q 'trees: 2 (1 source files, 1 failed)' out && grep -q 'failed: stand/part.csv:3: no such tree file' out && '${cli}' remodel stand/part.csv --mesh m.vtpc > out && grep -q '1 of 2 trees remodelled' out && grep -q 'failed: stand/part.csv:3: no such tree file' out && test -s m/m_0_0.vtp")
+# A forest as a multiblock .vtm (for readers older than .vtpc): one named block per tree at
+# its index (a failed tree's is left out), the collection's FailedTrees kept, written beside
+# a .vtpc in one run, all or nothing.
+treeremodel_forest_test(CLI.Forest.MultiblockVtm
+  "printf 'file,x,y,z\\ntree-000.obj,0,0,0\\ngone.obj,1,0,0\\ntree-001.obj,2,0,0\\n' > stand/part.csv && '${cli}' remodel stand/part.csv --mesh m.vtm --skeleton s.vtpc > out && grep -q '2 of 3 trees remodelled' out && test -s m/m_0.vtp && test -s m/m_2.vtp && test ! -e m/m_1.vtp && grep -q 'type=\"vtkMultiBlockDataSet\"' m.vtm && test \$(grep -c '<Piece name=' m.vtm) = 2 && grep -q 'name=\"tree-001#3\" index=\"2\"' m.vtm && grep -q 'Name=\"FailedTrees\" NumberOfTuples=\"1\"' m.vtm && test -s s/s_0_0.vtp && '${cli}' remodel stand/part.csv --mesh m.vtm > /dev/null && test -s m/m_2.vtp && touch m/notes.txt && if '${cli}' remodel stand/part.csv --mesh m.vtm --skeleton s2.vtpc 2> err; then exit 1; fi; grep -q 'not only an earlier forest' err && test ! -e s2.vtpc && test -z \"\$(ls -A | grep tree-remodel)\"")
+# --threads N, on any command, sets the thread-count policy (info --json reports it) and
+# changes nothing in the results; a count that is no whole number from 1 to 1024 fails.
+treeremodel_cli_test(CLI.ThreadsOption SH
+  "cd '${tmp}' && '${cli}' info '${sample}' --json --threads 1 | grep -q '\"threads\": 1,' && '${cli}' --threads 3 info '${sample}' --json | grep -q '\"threads\": 3,' && '${cli}' remodel '${sample}' --mesh threads-1.vtp --threads 1 > /dev/null && '${cli}' remodel '${sample}' --mesh threads-2.vtp --threads 2 > /dev/null && cmp threads-1.vtp threads-2.vtp && for bad in 0 1025 1e3 x; do if '${cli}' info '${sample}' --threads \$bad 2> threads.err; then exit 1; fi; grep -q 'threads must be a whole number' threads.err || exit 1; done; if '${cli}' info '${sample}' --threads 2> threads.err; then exit 1; fi; rm -f threads-1.vtp threads-2.vtp")
 treeremodel_cli_test(CLI.Hostile.NumbersAreReadWhole SH
   "for bad in '--branches 12abc' '--branches 1e3' '--seed -1' '--levels 3x'; do if '${cli}' generate '${h}-n.obj' \$bad 2> '${h}-n.err'; then exit 1; fi; grep -q 'whole number' '${h}-n.err' || exit 1; done")
 treeremodel_cli_test(CLI.Hostile.ByteOrderMarkAndNonUtf8Json SH
@@ -381,6 +404,13 @@ treeremodel_cli_test(Viewer.ForestFile SH
 treeremodel_cli_test(Viewer.ForestFileFails SH
   "rm -rf '${vf}-bad' && mkdir -p '${vf}-bad' && cd '${vf}-bad' && if '${viewer}' --forest no-such.csv --offscreen --frames 2 2> err; then exit 1; fi; grep -q 'error: --forest no-such.csv: no such forest file' err && printf 'file,x,y,z\\ngone.obj,0,0,0\\n' > none.csv && if '${viewer}' --forest none.csv --offscreen --frames 2 --image none.png 2> err; then exit 1; fi; grep -q 'error: none.csv: .*none.csv:2: no such tree file' err && test ! -e none.png")
 set_tests_properties(Viewer.ForestFile PROPERTIES TIMEOUT 120)
+# A failed tree of a forest is reported once (by the viewer, not again by the reader); a
+# whole number is the grid's trees per row even where a file or directory of that name
+# exists, which is then named as a path (./2, 2/forest.csv).
+treeremodel_cli_test(Viewer.ForestFailedTreeOnce SH
+  "rm -rf '${vf}-once' && mkdir -p '${vf}-once' && cd '${vf}-once' && '${cli}' generate stand --forest 1 --levels 2 && printf 'file,x,y,z\\ngone.obj,0,0,0\\ntree-000.obj,9,0,0\\n' > stand/half.csv && '${viewer}' --forest stand/half.csv --offscreen --frames 1 --size 80x60 > out 2> err && cat err && test \"$(grep -c 'half.csv:2: no such tree file' err)\" = 1")
+treeremodel_cli_test(Viewer.ForestNumberIsGrid SH
+  "rm -rf '${vf}-number' && mkdir -p '${vf}-number' && cd '${vf}-number' && '${cli}' generate 2 --forest 2 --instances 3 --levels 2 && touch 0 && if '${viewer}' --forest 0 --offscreen --frames 1 2> err; then exit 1; fi; grep -q 'error: --forest 0: the grid takes a whole number from 1 to 20' err && '${viewer}' --forest 2 --offscreen --frames 1 --size 80x60 --json > grid.json && '${viewer}' --forest ./2 --offscreen --frames 1 --size 80x60 --json > dir.json && '${viewer}' --forest 2/forest.csv --offscreen --frames 1 --size 80x60 --json > table.json && python3 -c \"import json,sys; g,d,t=[json.load(open(n+'.json')) for n in ('grid','dir','table')]; print(g['trees'],d.get('forest'),d['trees'],t['trees']); sys.exit(0 if 'forest' not in g and g['trees']==4 and d['forest']=='./2' and d['trees']==2 and t['trees']==3 else 1)\"")
 
 # glTF export (issue 17). Every kind of export goes through the Khronos glTF-Validator (npm
 # gltf-validator, installed by scripts/install-deps.sh vtk into build-tools/): 0 errors and
@@ -475,7 +505,8 @@ set(rendering_tests
   TestTreeLeavesWind.cxx
   TestTreeLeavesWindLater.cxx
   TestTreeLeavesSharedPose.cxx
-  TestTreeAnimationPosedLevels.cxx)
+  TestTreeAnimationPosedLevels.cxx
+  TestTreeAnimationPosedUploads.cxx)
 create_test_sourcelist(rendering_sources TreeRemodelRenderingTests.cxx ${rendering_tests})
 list(TRANSFORM rendering_tests PREPEND "Rendering/")
 add_executable(TreeRemodelRenderingTests TreeRemodelRenderingTests.cxx ${rendering_tests})
@@ -511,7 +542,8 @@ add_test(NAME Rendering.TestTreeTessellationScale
 # Counting tests: no image.
 foreach (test IN ITEMS TestTreeTessellationFallback TestTreeTessellationPrimitives
     TestTreeRefinementMatchesGPU TestTreeAnimationMatchesCPU TestTreeAnimationUploads
-    TestTreeLeafMapper TestTreeLeafLOD TestTreeLeavesSharedPose TestTreeAnimationPosedLevels)
+    TestTreeLeafMapper TestTreeLeafLOD TestTreeLeavesSharedPose TestTreeAnimationPosedLevels
+    TestTreeAnimationPosedUploads)
   add_test(NAME Rendering.${test}
     COMMAND TreeRemodelRenderingTests ${test} -D "${TREEREMODEL_TEST_DATA}")
 endforeach ()

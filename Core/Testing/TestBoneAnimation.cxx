@@ -464,7 +464,8 @@ double LargestEdgeGap(const RefinementInput& in,
   }
   u.MaxTessellationDistance = 1e6f;
   u.TessellationStartDistance = 1e6f;
-  u.DisplacementScale = displacementScale; // at full strength everywhere (eye distance 0)
+  u.DisplacementScale = displacementScale; // at full strength everywhere (eye distance 0,
+  u.DisplacementLevel = 1.0f;              // and no fade by the faces' level)
   refine::DisplacementMap bark;
   bark.Width = bark.Height = 256;
   bark.Values = refine::BuildBarkMap(256);

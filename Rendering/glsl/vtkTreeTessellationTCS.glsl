@@ -30,6 +30,7 @@ uniform float treeMaxFaceArea;
 uniform float treeMaxTessellationLevel;
 uniform float treeMaxTessellationDistance;
 uniform float treeTessellationStartDistance;
+uniform float treeRoundingLevel;
 
 // Model to eye of this patch: MCVCMatrix, times the instance's placement when drawn
 // instanced by vtkTreeForestMapper (TREE_INSTANCED; see TREE_INSTANCE_* in the layout).
@@ -60,10 +61,12 @@ float treeFaceLevel(int f)
   {
     return 1.0;
   }
-  // Expression 2, weighted per branch level so that the trunk and large limbs refine first.
+  // Expression 2, weighted per branch level so that the trunk and large limbs refine first;
+  // at least the rounding level without the area factor, so thin limbs are round near by.
   float area = geometry[TREE_COMPONENT(TREE_FACE_AREA)];
-  float t = (1.0 - distance / treeMaxTessellationDistance) * (area / treeMaxFaceArea) *
-    treeMaxTessellationLevel * perLevel[TREE_COMPONENT(TREE_LEVEL_WEIGHT)];
+  float nearLevel = (1.0 - distance / treeMaxTessellationDistance) * treeMaxTessellationLevel *
+    perLevel[TREE_COMPONENT(TREE_LEVEL_WEIGHT)];
+  float t = max(nearLevel * (area / treeMaxFaceArea), min(nearLevel, treeRoundingLevel));
   return clamp(t, 1.0, treeMaxTessellationLevel);
 }
 

@@ -17,6 +17,8 @@ uniform samplerBuffer treeFaces;     // per face
 uniform samplerBuffer treeFaceBones; // per (face, bone) entry
 uniform samplerBuffer treeBones;     // per bone
 uniform sampler2D treeDisplacement;
+uniform samplerBuffer treeLevels; // per branch level: its weight, for the displacement's fade
+uniform int treeNumberOfLevels;
 // per bone, the rows of its rest-to-posed transform [R | t]; read only when treePosed
 // is 1 (the input or the mapper has bone poses).
 uniform samplerBuffer treeBonePoses;
@@ -39,6 +41,9 @@ uniform float treeDisplacementScale;
 uniform float treeMaxTessellationLevel;
 uniform float treeMaxTessellationDistance;
 uniform float treeTessellationStartDistance;
+uniform float treeMaxFaceArea;
+uniform float treeRoundingLevel;
+uniform float treeDisplacementLevel;
 
 // Model to eye: MCVCMatrix, times the instance's placement when drawn instanced by
 // vtkTreeForestMapper (TREE_INSTANCED); bone poses of the instance start at treePoseBase.
@@ -65,27 +70,35 @@ float treeExpression1(float x, float rootWidth)
   return ((1.0 / (3.0 * x + 1.0)) - 0.25) / 0.75 * rootWidth;
 }
 
-vec3 treeClosestOnBone(vec3 p, vec3 s, vec3 e, out float t)
+// p's foot on the bone's line, not clamped to the bone: past a joint the next bone's tube
+// continues straight instead of closing into a sphere around the end, which would pull a
+// blend of the two towards the axis and crease it. t: the foot clamped to the bone.
+vec3 treeOnBoneLine(vec3 p, vec3 s, vec3 e, out float t)
 {
   vec3 axis = e - s;
   float len2 = dot(axis, axis);
-  t = len2 > 0.0 ? clamp(dot(p - s, axis) / len2, 0.0, 1.0) : 0.0;
-  return s + t * axis;
+  float along = len2 > 0.0 ? dot(p - s, axis) / len2 : 0.0;
+  t = clamp(along, 0.0, 1.0);
+  return s + along * axis;
 }
 
-// How much of the displacement map shows at model point p: none beyond the distance
-// where tessellation starts, rising with the level the largest faces get there.
-// A function of position only, so shared edges and vertices agree.
-float treeDisplacementFade(vec3 p)
+// How much of the displacement map shows around one bone at eye distance `distance`:
+// the control stage's level of a typical face of the bone (its mean face area and its
+// branch level's weight), from which the map fades in between a quarter of
+// treeDisplacementLevel and treeDisplacementLevel. Sparser samples would only alias the
+// bark. A function of the point and the bone, so shared edges and vertices agree.
+float treeDisplacementFade(float distance, float faceArea, float weight)
 {
-  float distance =
-    length((treeModelView * vec4(p * treeModelScaleInverse, 1.0)).xyz * treeModelScale);
   if (distance >= treeTessellationStartDistance)
   {
     return 0.0;
   }
-  float level = (1.0 - distance / treeMaxTessellationDistance) * treeMaxTessellationLevel;
-  return clamp((level - 2.0) / 4.0, 0.0, 1.0);
+  float nearLevel =
+    (1.0 - distance / treeMaxTessellationDistance) * treeMaxTessellationLevel * weight;
+  float level = clamp(max(nearLevel * (faceArea / treeMaxFaceArea), min(nearLevel, treeRoundingLevel)),
+    1.0, treeMaxTessellationLevel);
+  return clamp(
+    (level - 0.25 * treeDisplacementLevel) / (0.75 * treeDisplacementLevel), 0.0, 1.0);
 }
 
 // One surface sample: barycentric coordinates, the interpolated (unrefined) point,
@@ -95,6 +108,7 @@ struct TreeSample
   vec3 b;
   vec3 p;
   float bump;
+  float distance; // of p from the eye
   vec3 sum;
   float weightSum;
   vec3 skinSum;
@@ -107,12 +121,14 @@ TreeSample treeStartSample(vec3 b)
   q.b = b;
   q.p = b.x * positionMCTC[0] + b.y * positionMCTC[1] + b.z * positionMCTC[2];
   q.bump = 0.0;
+  q.distance = 0.0;
   if (treeDisplacementScale != 0.0)
   {
     vec2 uv = b.x * treeUV[0] + b.y * treeUV[1] + b.z * treeUV[2];
     float h = textureLod(treeDisplacement, uv, 0.0).r;
-    q.bump = treeDisplacementScale * treeDisplacementFade(q.p) * dot(b, treeDisplacementCorners) *
-      (2.0 * h - 1.0);
+    q.bump = treeDisplacementScale * dot(b, treeDisplacementCorners) * (2.0 * h - 1.0);
+    q.distance =
+      length((treeModelView * vec4(q.p * treeModelScaleInverse, 1.0)).xyz * treeModelScale);
   }
   q.sum = vec3(0.0);
   q.weightSum = 0.0;
@@ -123,7 +139,8 @@ TreeSample treeStartSample(vec3 b)
 // weights, the weights as .yzw; radii: the corners' rest distances; s, e, m: the bone
 // table's texels of the start, the end and the branch) is fetched once per bone for
 // all samples of the vertex.
-void treeAddBone(inout TreeSample q, vec4 entry, vec3 radii, vec4 s, vec4 e, vec4 m, float falloff)
+void treeAddBone(inout TreeSample q, vec4 entry, vec3 radii, vec4 s, vec4 e, vec4 m, float falloff,
+  float levelWeight)
 {
   float w = max(dot(q.b, entry.yzw), 0.0);
   if (w <= 0.0)
@@ -131,7 +148,7 @@ void treeAddBone(inout TreeSample q, vec4 entry, vec3 radii, vec4 s, vec4 e, vec
     return;
   }
   float t;
-  vec3 c = treeClosestOnBone(q.p, s.xyz, e.xyz, t);
+  vec3 c = treeOnBoneLine(q.p, s.xyz, e.xyz, t);
   vec3 offset = q.p - c;
   float r = length(offset);
   if (r <= 1e-12)
@@ -161,7 +178,13 @@ void treeAddBone(inout TreeSample q, vec4 entry, vec3 radii, vec4 s, vec4 e, vec
   }
   // relative to the branch's root radius, not the local one: a knuckle vertex far
   // from a bone would otherwise be pushed by a large amount
-  radius += q.bump * 0.5 * m[TREE_COMPONENT(TREE_BONE_BRANCH_ROOT_WIDTH)];
+  // faded per bone by the level its faces get (see treeDisplacementFade)
+  if (q.bump != 0.0)
+  {
+    radius += q.bump * treeDisplacementFade(q.distance, m[TREE_COMPONENT(TREE_BONE_FACE_AREA)],
+                         levelWeight) *
+      0.5 * m[TREE_COMPONENT(TREE_BONE_BRANCH_ROOT_WIDTH)];
+  }
 
   // Junctions: a bone one level lower counts treeJunctionFalloff times more, so the
   // trunk's influence fades more slowly than the limb's. Within one level the factor
@@ -211,9 +234,13 @@ void treeEvaluate(inout TreeSample q0, inout TreeSample q1, inout TreeSample q2,
     vec4 e = texelFetch(treeBones, boneTexel + TREE_TEXEL(TREE_BONE_END));
     vec4 m = texelFetch(treeBones, boneTexel + TREE_TEXEL(TREE_BONE_BRANCH_LENGTH));
     float falloff = pow(treeJunctionFalloff, -m[TREE_COMPONENT(TREE_BONE_LEVEL)]);
-    treeAddBone(q0, entry, radii, s, e, m, falloff);
-    treeAddBone(q1, entry, radii, s, e, m, falloff);
-    treeAddBone(q2, entry, radii, s, e, m, falloff);
+    int level =
+      clamp(int(m[TREE_COMPONENT(TREE_BONE_LEVEL)] + 0.5), 0, max(treeNumberOfLevels - 1, 0));
+    float levelWeight = texelFetch(treeLevels, TREE_LEVEL_TEXELS * level +
+      TREE_TEXEL(TREE_LEVEL_WEIGHT))[TREE_COMPONENT(TREE_LEVEL_WEIGHT)];
+    treeAddBone(q0, entry, radii, s, e, m, falloff, levelWeight);
+    treeAddBone(q1, entry, radii, s, e, m, falloff, levelWeight);
+    treeAddBone(q2, entry, radii, s, e, m, falloff, levelWeight);
   }
   p0 = treeRestPoint(q0);
   p1 = treeRestPoint(q1);

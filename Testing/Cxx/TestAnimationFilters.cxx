@@ -13,6 +13,7 @@
 #include "vtkFloatArray.h"
 #include "vtkImageData.h"
 #include "vtkInformation.h"
+#include "vtkInformationIntegerVectorKey.h"
 #include "vtkPointData.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
@@ -210,6 +211,23 @@ TEST(WindAnimator, MaximumPosedLevelPosesTheDrawnLevelsExactly)
         vtkDataArray* some = Poses(limited->GetOutput());
         ASSERT_EQ(some->GetNumberOfTuples(), bones);
         EXPECT_LT(limited->GetLastPosedBones(), bones) << "level " << level;
+        // POSED_BONES lists the posed bones, ascending: every bone drawn, and no other
+        // bone but an identity
+        ASSERT_TRUE(
+          some->HasInformation() && some->GetInformation()->Has(vtkWindAnimator::POSED_BONES()))
+          << "level " << level;
+        EXPECT_FALSE(
+          all->HasInformation() && all->GetInformation()->Has(vtkWindAnimator::POSED_BONES()))
+          << "every bone posed: no key";
+        const int listed = some->GetInformation()->Length(vtkWindAnimator::POSED_BONES());
+        const int* ids = some->GetInformation()->Get(vtkWindAnimator::POSED_BONES());
+        EXPECT_EQ(listed, limited->GetLastPosedBones());
+        std::vector<char> inList(static_cast<std::size_t>(bones), 0);
+        for (int i = 0; i < listed; ++i)
+        {
+          ASSERT_TRUE(ids[i] >= 0 && ids[i] < bones && (i == 0 || ids[i] > ids[i - 1]));
+          inList[static_cast<std::size_t>(ids[i])] = 1;
+        }
         vtkIdType rest = 0;
         for (vtkIdType b = 0; b < bones; ++b)
         {
@@ -220,6 +238,10 @@ TEST(WindAnimator, MaximumPosedLevelPosesTheDrawnLevelsExactly)
             identity =
               identity && some->GetComponent(b, c) == ((c == 0 || c == 5 || c == 10) ? 1.0 : 0.0);
           }
+          ASSERT_TRUE(inList[static_cast<std::size_t>(b)] || identity)
+            << "bone " << b << " is not listed as posed but moved";
+          ASSERT_TRUE(inList[static_cast<std::size_t>(b)] || !needed[static_cast<std::size_t>(b)])
+            << "bone " << b << " is drawn but not listed as posed";
           if (needed[static_cast<std::size_t>(b)])
           {
             ASSERT_TRUE(same) << "bone " << b << " of level " << boneLevel->GetComponent(b, 0)
@@ -241,6 +263,10 @@ TEST(WindAnimator, MaximumPosedLevelPosesTheDrawnLevelsExactly)
   ASSERT_EQ(limited->UpdateTimeStep(4.2), 1);
   EXPECT_EQ(limited->GetLastPosedBones(), bones);
   EXPECT_EQ(MaxDifference(Poses(limited->GetOutput()), Poses(full.Wind->GetOutput())), 0.0);
+  vtkDataArray* every = Poses(limited->GetOutput());
+  EXPECT_FALSE(
+    every->HasInformation() && every->GetInformation()->Has(vtkWindAnimator::POSED_BONES()))
+    << "every bone posed again: the key goes";
 }
 
 // The pose array is reused between frames (no new 12-float array per bone each frame), and

@@ -37,33 +37,44 @@ int TestTreeRefinementMatchesGPU(int argc, char* argv[])
   int failures = 0;
   vtkCamera* camera = scene.Renderer->GetActiveCamera();
 
-  // 1. Counts, from close up (levels up to 17 segments) to beyond the start distance.
-  for (double f : { 0.35, 0.7, 1.2, 1.9, 2.7 })
-  {
-    treetest::PlaceCamera(scene, scene.Centre, f * h);
-    scene.Window->Render();
-    const vtkIdType generated = gpu->GetLastPrimitivesGenerated();
-    cpu->SetCameraPosition(camera->GetPosition());
-    cpu->Update();
-    const vtkIdType triangles = cpu->GetOutput()->GetNumberOfCells();
-    std::cout << "distance " << f << " x tree size: GPU " << generated << ", CPU " << triangles
-              << " triangles\n";
-    if (!gpu->GetLastDrawTessellated() || generated != triangles)
+  // 1. Counts, from close up (levels up to 17 segments) to beyond the start distance, with
+  // the defaults and with the rounding floor (RoundingLevel 3) in both control stages.
+  for (const double roundingLevel : { 1.0, 3.0 })
+    for (double f : { 0.35, 0.7, 1.2, 1.9, 2.7 })
     {
-      std::cerr << "  the CPU refinement does not generate the GPU's triangles\n";
-      ++failures;
+      gpu->SetRoundingLevel(roundingLevel);
+      cpu->SetRoundingLevel(roundingLevel);
+      treetest::PlaceCamera(scene, scene.Centre, f * h);
+      scene.Window->Render();
+      const vtkIdType generated = gpu->GetLastPrimitivesGenerated();
+      cpu->SetCameraPosition(camera->GetPosition());
+      cpu->Update();
+      const vtkIdType triangles = cpu->GetOutput()->GetNumberOfCells();
+      std::cout << "RoundingLevel " << roundingLevel << ", distance " << f << " x tree size: GPU "
+                << generated << ", CPU " << triangles << " triangles\n";
+      if (!gpu->GetLastDrawTessellated() || generated != triangles)
+      {
+        std::cerr << "  the CPU refinement does not generate the GPU's triangles\n";
+        ++failures;
+      }
+      // Beyond the twigs' cull distance whole runs of twig faces are skipped on the CPU;
+      // the counts above show that the skipping drops nothing the GPU would draw.
+      std::cout << "  patches skipped as culled: " << gpu->GetLastSkippedPatches() << "\n";
+      if (f > 2.5 && gpu->GetLastSkippedPatches() == 0)
+      {
+        std::cerr << "  no culled run was skipped beyond the cull distance\n";
+        ++failures;
+      }
     }
-    // Beyond the twigs' cull distance whole runs of twig faces are skipped on the CPU;
-    // the counts above show that the skipping drops nothing the GPU would draw.
-    std::cout << "  patches skipped as culled: " << gpu->GetLastSkippedPatches() << "\n";
-    if (f > 2.5 && gpu->GetLastSkippedPatches() == 0)
-    {
-      std::cerr << "  no culled run was skipped beyond the cull distance\n";
-      ++failures;
-    }
-  }
 
-  // 2. Shape: depth buffers of the two at the same camera and clipping range.
+  // 2. Shape: depth buffers of the two at the same camera and clipping range. The bark in
+  // full everywhere (DisplacementLevel 1), so that the controls can see it, and no rounding
+  // floor: faces at fractional levels carry the bark where the CPU and Mesa place their
+  // short segments differently (see the thresholds).
+  gpu->SetRoundingLevel(1.0);
+  gpu->SetDisplacementLevel(1.0);
+  cpu->SetRoundingLevel(1.0);
+  cpu->SetDisplacementLevel(1.0);
   vtkNew<vtkPolyDataMapper> plain;
   plain->ScalarVisibilityOff();
   for (double f : { 0.5, 1.2 })
