@@ -58,6 +58,13 @@ vtkWindAnimator::~vtkWindAnimator() = default;
 
 namespace
 {
+/// An id read from an array of any type; -1 (no id) for NaN, negatives and values past
+/// vtkIdType, which a cast would make undefined.
+vtkIdType IdOf(double value)
+{
+  return value >= 0.0 && value < 9.0e18 ? static_cast<vtkIdType>(value) : -1;
+}
+
 // Per bone, the shallowest level of a face weighted to it, or its own level if shallower.
 std::vector<int> BonePoseLevels(vtkPolyData* input, const treeremodel::BoneTable& bones)
 {
@@ -77,15 +84,15 @@ std::vector<int> BonePoseLevels(vtkPolyData* input, const treeremodel::BoneTable
   for (vtkIdType c = 0; c < cells; ++c)
   {
     const double l = level->GetComponent(c, 0);
-    const auto first = static_cast<vtkIdType>(offset->GetComponent(c, 0));
-    const auto n = static_cast<vtkIdType>(count->GetComponent(c, 0));
+    const vtkIdType first = IdOf(offset->GetComponent(c, 0));
+    const vtkIdType n = IdOf(count->GetComponent(c, 0));
     if (!(l >= 0.0 && l < VTK_INT_MAX) || first < 0 || n < 0 || first > entries - n)
     {
       continue;
     }
     for (vtkIdType i = first; i < first + n; ++i)
     {
-      const auto b = static_cast<vtkIdType>(faceBones->GetComponent(i, 0));
+      const vtkIdType b = IdOf(faceBones->GetComponent(i, 0));
       if (b >= 0 && b < static_cast<vtkIdType>(levels.size()))
       {
         int& bl = levels[static_cast<std::size_t>(b)];
