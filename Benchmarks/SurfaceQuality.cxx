@@ -7,6 +7,7 @@
 #include "vtkFieldData.h"
 #include "vtkIdList.h"
 #include "vtkNew.h"
+#include "vtkPointData.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
 
@@ -311,10 +312,226 @@ double SectionRoundness(const std::vector<glm::dvec3>& points,
   return roundness;
 }
 
+/// The round tubes the knuckles are measured against: each bone a cone with the skeleton's
+/// widths at its two joints. A width is the cross-section's (for Xfrog, a square's side), so
+/// the radius is calibrated once per tree: the median ratio of the base-mesh vertices'
+/// distance from the one bone they hang from (their rings, between joints) to half the width
+/// there.
+class WidthTubes
+{
+public:
+  bool Build(vtkPolyData* base, vtkPolyData* skeleton, const std::vector<Bone>& bones)
+  {
+    vtkDataArray* widths = skeleton ? skeleton->GetPointData()->GetArray("Width") : nullptr;
+    if (!widths || skeleton->GetNumberOfCells() != static_cast<vtkIdType>(bones.size()))
+    {
+      return false;
+    }
+    this->Bones = &bones;
+    this->Widths.resize(bones.size());
+    for (vtkIdType c = 0; c < skeleton->GetNumberOfCells(); ++c)
+    {
+      const vtkIdType* ids;
+      vtkIdType count;
+      skeleton->GetCellPoints(c, count, ids);
+      if (count != 2)
+      {
+        return false;
+      }
+      this->Widths[static_cast<std::size_t>(c)] = { widths->GetComponent(ids[0], 0),
+        widths->GetComponent(ids[1], 0) };
+    }
+    std::vector<double> ratios;
+    vtkDataArray* boneIds = base->GetPointData()->GetArray("BoneIds");
+    vtkDataArray* boneWeights = base->GetPointData()->GetArray("BoneWeights");
+    for (vtkIdType p = 0; boneIds && boneWeights && p < base->GetNumberOfPoints(); ++p)
+    {
+      const double b = boneIds->GetComponent(p, 0);
+      if (boneWeights->GetComponent(p, 0) < 0.999 || !(b >= 0.0) ||
+        b >= static_cast<double>(bones.size()))
+      {
+        continue;
+      }
+      double x[3];
+      base->GetPoint(p, x);
+      double t = 0.0;
+      const double d = this->Distance(static_cast<std::size_t>(b), glm::dvec3(x[0], x[1], x[2]), t);
+      const double half = this->HalfWidth(static_cast<std::size_t>(b), t);
+      if (t > 0.02 && t < 0.98 && half > 0.0)
+      {
+        ratios.push_back(d / half);
+      }
+    }
+    if (!ratios.empty())
+    {
+      std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
+      this->Scale = ratios[ratios.size() / 2];
+    }
+    return true;
+  }
+
+  /// The tube radius of bone b at t (0..1 along it).
+  double Radius(std::size_t b, double t) const { return this->Scale * this->HalfWidth(b, t); }
+
+  /// How far p lies outside bone b's tube (negative inside).
+  double Outside(std::size_t b, const glm::dvec3& p) const
+  {
+    double t = 0.0;
+    const double d = this->Distance(b, p, t);
+    return d - this->Radius(b, t);
+  }
+
+  /// Distance from p to bone b, and the parameter of its closest point.
+  double Distance(std::size_t b, const glm::dvec3& p, double& t) const
+  {
+    const Bone& bone = (*this->Bones)[b];
+    const glm::dvec3 ab = bone.End - bone.Start;
+    const double length2 = glm::dot(ab, ab);
+    t = length2 > 0.0 ? std::clamp(glm::dot(p - bone.Start, ab) / length2, 0.0, 1.0) : 0.0;
+    return glm::distance(p, bone.Start + t * ab);
+  }
+
+  double Scale = 1.0;
+
+private:
+  double HalfWidth(std::size_t b, double t) const
+  {
+    return 0.5 * (this->Widths[b][0] + t * (this->Widths[b][1] - this->Widths[b][0]));
+  }
+
+  const std::vector<Bone>* Bones = nullptr;
+  std::vector<std::array<double, 2>> Widths;
+};
+
+/// Knuckle protrusion (SurfaceQuality::Junctions ... KnucklesAboveGoal).
+void MeasureKnuckles(vtkPolyData* base,
+  vtkPolyData* skeleton,
+  const std::vector<Bone>& bones,
+  const std::vector<glm::dvec3>& points,
+  SurfaceQuality& q)
+{
+  WidthTubes tubes;
+  if (!tubes.Build(base, skeleton, bones))
+  {
+    return;
+  }
+  q.TubeScale = tubes.Scale;
+  struct Junction
+  {
+    glm::dvec3 Centre;
+    double Reach, ChildWidth;
+  };
+  std::vector<Junction> junctions;
+  for (std::size_t b = 0; b < bones.size(); ++b)
+  {
+    const Bone& child = bones[b];
+    if (child.ArcStart > 0.0 || child.Level < 1 || child.Level > 3 || child.Parent < 0 ||
+      static_cast<std::size_t>(child.Parent) >= bones.size())
+    {
+      continue;
+    }
+    const auto parent = static_cast<std::size_t>(child.Parent);
+    double t = 0.0;
+    tubes.Distance(parent, child.Start, t);
+    const Bone& p = bones[parent];
+    const double childRadius = tubes.Radius(b, 0.0);
+    if (childRadius <= 0.0)
+    {
+      continue;
+    }
+    junctions.push_back({ p.Start + t * (p.End - p.Start),
+      tubes.Radius(parent, t) + 4.0 * childRadius,
+      2.0 * childRadius });
+  }
+  if (junctions.empty())
+  {
+    return;
+  }
+  // The refined vertices in a hash grid of the median reach.
+  std::vector<double> reaches;
+  for (const Junction& j : junctions)
+  {
+    reaches.push_back(j.Reach);
+  }
+  std::nth_element(reaches.begin(), reaches.begin() + reaches.size() / 2, reaches.end());
+  const double cell = std::max(1e-9, reaches[reaches.size() / 2]);
+  auto cellOf = [cell](const glm::dvec3& p)
+  {
+    return std::array<long long, 3>{ static_cast<long long>(std::floor(p.x / cell)),
+      static_cast<long long>(std::floor(p.y / cell)),
+      static_cast<long long>(std::floor(p.z / cell)) };
+  };
+  auto key = [](long long x, long long y, long long z)
+  {
+    return (static_cast<std::uint64_t>(x) * 0x9E3779B97F4A7C15ull) ^
+      (static_cast<std::uint64_t>(y) * 0xC2B2AE3D27D4EB4Full) ^
+      (static_cast<std::uint64_t>(z) * 0x165667B19E3779F9ull);
+  };
+  std::unordered_map<std::uint64_t, std::vector<std::size_t>> grid;
+  for (std::size_t p = 0; p < points.size(); ++p)
+  {
+    const auto c = cellOf(points[p]);
+    grid[key(c[0], c[1], c[2])].push_back(p);
+  }
+  std::vector<double> protrusions;
+  std::vector<std::size_t> near;
+  for (const Junction& j : junctions)
+  {
+    near.clear();
+    for (std::size_t b = 0; b < bones.size(); ++b)
+    {
+      if (tubes.Outside(b, j.Centre) < j.Reach)
+      {
+        near.push_back(b);
+      }
+    }
+    double worst = 0.0;
+    const auto lo = cellOf(j.Centre - j.Reach), hi = cellOf(j.Centre + j.Reach);
+    for (long long x = lo[0]; x <= hi[0]; ++x)
+      for (long long y = lo[1]; y <= hi[1]; ++y)
+        for (long long z = lo[2]; z <= hi[2]; ++z)
+        {
+          const auto it = grid.find(key(x, y, z));
+          if (it == grid.end())
+          {
+            continue;
+          }
+          for (const std::size_t p : it->second)
+          {
+            if (glm::distance(points[p], j.Centre) > j.Reach)
+            {
+              continue;
+            }
+            double outside = 1e300;
+            for (const std::size_t b : near)
+            {
+              outside = std::min(outside, tubes.Outside(b, points[p]));
+            }
+            worst = std::max(worst, outside);
+          }
+        }
+    protrusions.push_back(worst / j.ChildWidth);
+  }
+  q.Junctions = static_cast<int>(protrusions.size());
+  for (const double p : protrusions)
+  {
+    q.WorstKnuckle = std::max(q.WorstKnuckle, p);
+    q.KnucklesAboveGoal += p > 0.1;
+  }
+  std::nth_element(
+    protrusions.begin(), protrusions.begin() + protrusions.size() / 2, protrusions.end());
+  q.MedianKnuckle = protrusions[protrusions.size() / 2];
 }
 
-bool MeasureSurface(vtkPolyData* base, vtkPolyData* refined, SurfaceQuality& q, std::string& error)
+}
+
+bool MeasureSurface(vtkPolyData* base,
+  vtkPolyData* refined,
+  SurfaceQuality& q,
+  std::string& error,
+  vtkPolyData* skeleton)
 {
+
   std::vector<Bone> bones;
   if (!ReadBones(base, bones, error))
   {
@@ -557,6 +774,7 @@ bool MeasureSurface(vtkPolyData* base, vtkPolyData* refined, SurfaceQuality& q, 
     std::nth_element(all.begin(), all.begin() + all.size() / 2, all.end());
     q.MedianRoundness = all[all.size() / 2];
   }
+  MeasureKnuckles(base, skeleton, bones, points, q);
   return true;
 }
 

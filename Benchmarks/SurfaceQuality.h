@@ -42,6 +42,15 @@ struct SurfaceQuality
   // part of the non-roundness the base mesh brings (a ring off the bone's axis).
   double WorstSectionCornerSpread = 0.0;
 
+  // Knuckle protrusion, with the skeleton only: at each junction of a level 1-3 branch with
+  // its parent, how far the surface near the junction stands outside the union of the round
+  // tubes there, over the child's width.
+  int Junctions = 0;
+  double WorstKnuckle = 0.0;
+  double MedianKnuckle = 0.0;
+  int KnucklesAboveGoal = 0; // junctions whose protrusion is above 0.1 of the child's width
+  double TubeScale = 0.0;    // a tube's radius over half the skeleton's width (see below)
+
   double CreaseFraction() const { return Edges > 0 ? double(EdgesAbove40) / Edges : 0.0; }
 };
 
@@ -53,8 +62,19 @@ struct SurfaceQuality
 ///  - Roundness: the refined surface cut by the plane through each bone's middle, across the
 ///    bone, on levels 0-2. Only the closed loop around the bone counts, and only where no
 ///    child's opening crosses the cut.
+///  - Knuckles (with `skeleton`, vtkTreeRemodeler's port 1): the refined vertices within
+///    reach of each junction (the closest point on the parent's bone to the child's root;
+///    reach: the parent's tube radius plus four of the child's) against every bone tube that
+///    passes within that reach. A bone's tube is a cone with the skeleton's widths at its
+///    joints, times one scale per tree: the median ratio of the base mesh's ring vertices'
+///    distance from their bone to half the width there. Measuring the base mesh itself
+///    (`refined` = `base`) gives the static mesh's figure.
 /// False, with `error`, where the tables are missing.
-bool MeasureSurface(vtkPolyData* base, vtkPolyData* refined, SurfaceQuality& q, std::string& error);
+bool MeasureSurface(vtkPolyData* base,
+  vtkPolyData* refined,
+  SurfaceQuality& q,
+  std::string& error,
+  vtkPolyData* skeleton = nullptr);
 
 }
 

@@ -93,20 +93,10 @@ int main(int argc, char** argv)
       return 1;
     }
     std::size_t wrongLevels = 0;
-    std::vector<SkeletonBranchInput> inputs(tree.Branches.size());
-    for (std::size_t b = 0; b < tree.Branches.size(); ++b)
+    std::vector<SkeletonBranchInput> inputs = SkeletonInputs(tree);
+    for (const XfrogBranch& x : tree.Branches)
     {
-      const XfrogBranch& x = tree.Branches[b];
       wrongLevels += x.Level == truth.Branches[TruthIndex(x.Name)].Level ? 0 : 1;
-      inputs[b].Name = x.Name;
-      inputs[b].Level = x.Level;
-      inputs[b].Parent = x.Parent;
-      for (const CrossSection& c : x.Sections)
-      {
-        inputs[b].Joints.push_back(c.Center);
-        inputs[b].Widths.push_back(c.Width);
-      }
-      inputs[b].Normal = x.Sections.front().Normal;
     }
     Counts counts[2];
     for (int named = 1; named >= 0; --named)

@@ -129,6 +129,23 @@ int BenchSurface(const std::string& sampleTree, const std::string& dir, const st
     double centre[3];
     const double diagonal = treerender::CentreAndDiagonal(base, centre);
     const int up = treerender::TreeUpAxis(base);
+    vtkPolyData* skeleton = remodel->GetOutput(1);
+    {
+      // The static mesh's knuckles: what the refinement should improve on.
+      treebench::SurfaceQuality q;
+      std::string error;
+      if (treebench::MeasureSurface(base, base, q, error, skeleton))
+      {
+        std::printf("%-28s base mesh knuckles: %d junctions, median %.3f, worst %.3f, %d above "
+                    "0.1 (tube scale %.3f)\n",
+          path.substr(path.find_last_of('/') + 1).c_str(),
+          q.Junctions,
+          q.MedianKnuckle,
+          q.WorstKnuckle,
+          q.KnucklesAboveGoal,
+          q.TubeScale);
+      }
+    }
     for (const View& view : Views)
     {
       // As treerender::PlaceCamera places the renderer's camera.
@@ -155,7 +172,7 @@ int BenchSurface(const std::string& sampleTree, const std::string& dir, const st
           refine->Update();
           treebench::SurfaceQuality q;
           std::string error;
-          if (!treebench::MeasureSurface(base, refine->GetOutput(), q, error))
+          if (!treebench::MeasureSurface(base, refine->GetOutput(), q, error, skeleton))
           {
             std::fprintf(stderr, "%s: %s\n", path.c_str(), error.c_str());
             return 1;
@@ -189,6 +206,12 @@ int BenchSurface(const std::string& sampleTree, const std::string& dir, const st
             q.WorstSectionFewestTriangles,
             q.WorstSectionMostBones,
             q.WorstSectionCornerSpread);
+          std::printf("    knuckles: %d junctions, protrusion over the child's width: median "
+                      "%.3f, worst %.3f, %d above 0.1\n",
+            q.Junctions,
+            q.MedianKnuckle,
+            q.WorstKnuckle,
+            q.KnucklesAboveGoal);
           std::printf("    by branch level (share of edges, share above 40 deg):");
           for (int l = 0; l < 5; ++l)
           {
@@ -204,10 +227,13 @@ int BenchSurface(const std::string& sampleTree, const std::string& dir, const st
   std::printf(
     "RL/DL: RoundingLevel / DisplacementLevel (1/1: no rounding floor and the bark in full\n"
     "wherever the distance allows, as before issue 20).\n");
-  std::printf("creases: edges whose two triangles' normals differ by more than 20/40/60 degrees,\n"
-              "away from branch tips; cuts: mid-bone sections of levels 0-2 away from openings;\n"
-              "trunk, limbs: the worst (max - min) / mean radius of those sections (level 0,\n"
-              "levels 1-2), median: of all of them. Goals (issue 20): under 1 %% above 40 degrees\n"
-              "without bark, at most twice that with bark, roundness within 0.05.\n");
+  std::printf(
+    "creases: edges whose two triangles' normals differ by more than 20/40/60 degrees,\n"
+    "away from branch tips; cuts: mid-bone sections of levels 0-2 away from openings;\n"
+    "trunk, limbs: the worst (max - min) / mean radius of those sections (level 0,\n"
+    "levels 1-2), median: of all of them; knuckles: how far the surface near each junction\n"
+    "of a level 1-3 branch stands outside the round tubes there, over the child's width.\n"
+    "Goals (issue 20): under 1 %% above 40 degrees without bark, at most twice that with\n"
+    "bark, roundness within 0.05, knuckle protrusion under 0.1.\n");
   return 0;
 }

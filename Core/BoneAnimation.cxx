@@ -1,12 +1,11 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "BoneAnimation.h"
-#include "ThreadCount.h"
+#include "ParallelFor.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <thread>
 
 namespace treeremodel
 {
@@ -375,7 +374,8 @@ glm::mat3 BoneWindRotation(const BoneTable& bones,
   return glm::mat3(AxisAngle(swayAxis, sway) * AxisAngle(bendAxis, bend));
 }
 
-// Calls rotate(i) for i in [0, n), split over `threads` (0: one below 8192, else every core).
+// Calls rotate(i) for i in [0, n), split over `threads` (0: one below 8192, else the
+// thread-count policy's default, Core/ThreadCount.h).
 template<typename Rotate>
 void ForEachSplit(std::size_t n, unsigned threads, const Rotate& rotate)
 {
@@ -385,26 +385,15 @@ void ForEachSplit(std::size_t n, unsigned threads, const Rotate& rotate)
   {
     threads = n < 8192 ? 1u : ResolveThreadCount(0);
   }
-  std::vector<std::thread> workers;
-  for (std::size_t t = 1; t < threads; ++t)
-  {
-    workers.emplace_back(
-      [&, t]
+  ParallelChunks(n,
+    threads,
+    [&](std::size_t begin, std::size_t end, std::size_t)
+    {
+      for (std::size_t i = begin; i < end; ++i)
       {
-        for (std::size_t i = t * n / threads; i < (t + 1) * n / threads; ++i)
-        {
-          rotate(i);
-        }
-      });
-  }
-  for (std::size_t i = 0; i < n / threads; ++i)
-  {
-    rotate(i);
-  }
-  for (std::thread& w : workers)
-  {
-    w.join();
-  }
+        rotate(i);
+      }
+    });
 }
 } // namespace
 

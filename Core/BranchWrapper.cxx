@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "BranchWrapper.h"
-#include "ThreadCount.h"
+#include "ParallelFor.h"
 
 #include <OpenMesh/Core/Mesh/PolyConnectivity.hh>
 
@@ -26,7 +26,8 @@ using WrapMesh = OpenMesh::PolyConnectivity;
 
 /// Feeds the triangles, in order, to OpenMesh's add_face, on a second thread while the
 /// wrapper produces them (or all at the end). Elements [0, published) of the triangle array
-/// are complete and the array never reallocates while the thread runs.
+/// are complete and the array never reallocates while the thread runs. Not a pool: a
+/// consumer that follows the producer as it goes, which a fork-join loop cannot express.
 class ManifoldChecker
 {
 public:
@@ -1589,10 +1590,18 @@ bool Wrapper::Run(std::string& error)
   const int threads = static_cast<int>(ResolveThreadCount(Options.NumberOfThreads));
   Checker.Start(Out.Triangles, threads > 1 && nb > 64);
 
-  bool ok = true;
+  // Progress per branch (0.9 when all are wrapped), then the manifold check's end.
+  const WorkRange work(Options.Control);
+  const WorkRange branches = work.Part(0.0, 0.9);
+  bool ok = ReportOrStop(work, 0.0, "wrapper", error);
   for (std::size_t b = 0; b < nb && ok; ++b)
   {
     ok = WrapBranch(static_cast<int>(b), error) && Checker.Failure() < 0;
+    if (ok && !branches.Step(b + 1, nb, 16))
+    {
+      error = std::string("wrapper: ") + WorkAbortedMessage;
+      ok = false;
+    }
   }
   if (ok)
   {
@@ -1637,7 +1646,7 @@ bool Wrapper::Run(std::string& error)
                    : "each of the " + std::to_string(trunks) + " base rings");
     return false;
   }
-  return true;
+  return ReportOrStop(work, 1.0, "wrapper", error);
 }
 
 } // namespace

@@ -170,13 +170,17 @@ struct BranchWrapperOptions
   /// side is width / sqrt 2), so the rounded surface the mapper draws (Expression 3, which
   /// rounds through the corners) has the measured diameter and encloses the measured volume.
   bool RoundSections = false;
-  /// Threads: 0 = hardware concurrency, 1 = none. With two or more, OpenMesh's manifold checks
-  /// (add_face) run on a second thread while the wrapper places the next rings.
+  /// Threads: 0 = DefaultThreadCount() (Core/ThreadCount.h), 1 = none. With two or more,
+  /// OpenMesh's manifold checks (add_face) run on a second thread while the wrapper places
+  /// the next rings.
   int NumberOfThreads = 0;
   /// Optional: called once the mesh is complete, while OpenMesh may still be checking it on
   /// the second thread, so a caller can copy the arrays out meanwhile. The mesh is valid only
   /// if WrapSkeleton then returns true (it is cleared when it returns false).
   std::function<void(const WrappedMesh&)> Generated;
+  /// Optional progress and abort (Core/ParallelFor.h), per branch; aborted: WrapSkeleton
+  /// fails with "wrapper: aborted". Default none.
+  WorkControl* Control = nullptr;
 };
 
 /// Wrap `skeleton`. Returns false with an error naming the branch on failure.

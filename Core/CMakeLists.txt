@@ -58,7 +58,8 @@ if (TREEREMODEL_CORE_TESTS)
     Testing/TestFuzzRegressions.cxx
     Testing/TestDegenerateChain.cxx
     Testing/TestLeafAttachment.cxx
-    Testing/TestThreadCount.cxx)
+    Testing/TestThreadCount.cxx
+    Testing/TestParallelFor.cxx)
   target_link_libraries(TreeRemodelCoreTests PRIVATE TreeRemodelCore GTest::gtest_main
     nlohmann_json::nlohmann_json)
   # The fuzzers' bodies (Testing/Fuzz/FuzzTargets.h) replay the fuzz corpus and regressions.

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "ObjParser.h"
-#include "ThreadCount.h"
+#include "ParallelFor.h"
 
 #include <fast_float/fast_float.h>
 
@@ -15,7 +15,6 @@
 #include <cstring>
 #include <limits>
 #include <string_view>
-#include <thread>
 
 namespace treeremodel
 {
@@ -997,26 +996,6 @@ private:
   std::string Error;
 };
 
-/// Runs fn(i) for i in [0, n) on n threads (the caller's thread takes i = 0).
-template<typename Fn>
-void ParallelFor(std::size_t n, Fn fn)
-{
-  std::vector<std::thread> threads;
-  threads.reserve(n > 0 ? n - 1 : 0);
-  for (std::size_t i = 1; i < n; ++i)
-  {
-    threads.emplace_back(fn, i);
-  }
-  if (n > 0)
-  {
-    fn(std::size_t(0));
-  }
-  for (auto& t : threads)
-  {
-    t.join();
-  }
-}
-
 std::vector<ChunkResult> ParseChunks(const char* data,
   std::size_t size,
   const ObjParseOptions& options)
@@ -1061,7 +1040,7 @@ std::vector<ChunkResult> ParseChunks(const char* data,
     chunks[i].ReserveBytes = i == 0 ? size : 0;
     prev = end;
   }
-  ParallelFor(n, [&chunks](std::size_t i) { ChunkParser(chunks[i]).Run(); });
+  ParallelJobs(n, [&chunks](std::size_t i) { ChunkParser(chunks[i]).Run(); });
   return chunks;
 }
 
@@ -1268,7 +1247,7 @@ ResolvedGroups ResolveGroups(std::vector<ChunkResult>& chunks, ObjMesh& mesh)
 template<typename Count, typename Fn>
 void EachPart(std::size_t n, Count count, Fn fn)
 {
-  ParallelFor(n,
+  ParallelJobs(n,
     [&](std::size_t t)
     {
       for (std::size_t i = 0; i < n; ++i)
@@ -1480,8 +1459,15 @@ bool ParseObjBuffer(const char* data,
     error = name + ": empty file";
     return false;
   }
+  // Progress between the two passes: the chunks are parsed in parallel, then stitched.
+  const WorkRange work(options.Control);
+  if (!ReportOrStop(work, 0.0, name, error))
+  {
+    return false;
+  }
   std::vector<ChunkResult> chunks = ParseChunks(data, size, options);
-  if (!Stitch(chunks, name, mesh, error))
+  if (!ReportOrStop(work, 0.7, name, error) || !Stitch(chunks, name, mesh, error) ||
+    !ReportOrStop(work, 1.0, name, error))
   {
     mesh = ObjMesh{};
     return false;

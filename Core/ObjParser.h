@@ -19,6 +19,7 @@
 
 namespace treeremodel
 {
+class WorkControl;
 
 /// Raw geometry of an OBJ file, in file order. Indices are 0-based and already
 /// resolved (negative/relative indices turned absolute) and range-checked.
@@ -47,7 +48,10 @@ struct ObjMesh
 
 struct ObjParseOptions
 {
-  int NumThreads = 0; ///< 0 = hardware concurrency
+  int NumThreads = 0; ///< 0: DefaultThreadCount() (Core/ThreadCount.h)
+  /// Optional progress and abort (Core/ParallelFor.h); aborted: the parse fails with
+  /// "<path>: aborted". Default none.
+  WorkControl* Control = nullptr;
 };
 
 /// Parse `path`. On failure returns false and sets `error` to

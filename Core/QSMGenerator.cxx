@@ -2,6 +2,7 @@
 #include "QSMGenerator.h"
 
 #include "GeneratorRandom.h"
+#include "QSMTable.h" // the column roles
 
 #include <glm/geometric.hpp>
 
@@ -490,36 +491,8 @@ std::vector<std::size_t> RowOrder(const GeneratedQSM& qsm, const QSMGeneratorOpt
   return rows;
 }
 
-/// The values a format's row can hold, per cylinder.
-enum class Field
-{
-  Id,
-  Parent,
-  StartX,
-  StartY,
-  StartZ,
-  EndX,
-  EndY,
-  EndZ,
-  AxisX,
-  AxisY,
-  AxisZ,
-  Radius,
-  Length,
-  Volume,
-  GrowthLength,
-  PointDistance, ///< a perfect fit's average point distance, 1 mm of the scaled tree
-  BranchIndex,
-  BranchNumber, ///< the branch index from 1
-  ParentBranch,
-  BranchLevel,
-  ReverseOrder,
-  Extension,
-  PositionInBranch, ///< from 1
-  Added,
-  Zero,
-  One
-};
+/// The values a format's row can hold, per cylinder (BranchOrder: the branch's level).
+using Field = qsm::Column;
 
 /// A format's header line ("" for none), separator and columns.
 struct RowLayout
@@ -540,19 +513,19 @@ const RowLayout& LayoutOf(QSMWriteFormat format)
                                        "reverseBranchOrder, branchID\n",
     ',',
     { F::Id, F::Parent, F::StartX, F::StartY, F::StartZ, F::EndX, F::EndY, F::EndZ, F::Radius,
-      F::Length, F::GrowthLength, F::PointDistance, F::BranchIndex, F::ParentBranch,
-      F::BranchLevel, F::ReverseOrder, F::BranchIndex } };
+      F::Length, F::GrowthLength, F::PointDistance, F::Branch, F::ParentBranch,
+      F::BranchOrder, F::ReverseOrder, F::Branch } };
   static const RowLayout aRchi{ "startX,startY,startZ,endX,endY,endZ,cyl_ID,parent_ID,"
                                 "extension_ID,radius_cyl,length,volume,axis_ID,segment_ID,"
                                 "node_ID,branching_order\n",
     ',',
     { F::StartX, F::StartY, F::StartZ, F::EndX, F::EndY, F::EndZ, F::Id, F::Parent, F::Extension,
       F::Radius, F::Length, F::Volume, F::BranchNumber, F::BranchNumber, F::Zero,
-      F::BranchLevel } };
+      F::BranchOrder } };
   // mad (0) and SurfCov (1) of a perfect fit, where TreeQSM 2.4 writes them
   static const RowLayout treeQSM{ "", '\t',
     { F::Radius, F::Length, F::StartX, F::StartY, F::StartZ, F::AxisX, F::AxisY, F::AxisZ,
-      F::Parent, F::Extension, F::BranchNumber, F::BranchLevel, F::PositionInBranch, F::Zero,
+      F::Parent, F::Extension, F::BranchNumber, F::BranchOrder, F::PositionInBranch, F::Zero,
       F::One, F::Added } };
   // clang-format on
   switch (format)
@@ -611,13 +584,13 @@ void AppendField(std::string& text,
       return AppendNumber(text, topology.GrowthLength[i]);
     case Field::PointDistance:
       return AppendNumber(text, 0.001 * options.Scale);
-    case Field::BranchIndex:
+    case Field::Branch:
       return AppendInteger(text, c.Branch);
     case Field::BranchNumber:
       return AppendInteger(text, c.Branch + 1);
     case Field::ParentBranch:
       return AppendInteger(text, b.Parent);
-    case Field::BranchLevel:
+    case Field::BranchOrder:
       return AppendInteger(text, b.Level);
     case Field::ReverseOrder:
       return AppendInteger(text, topology.ReverseOrder[i]);

@@ -2,6 +2,7 @@
 #include "QSMSkeleton.h"
 
 #include "BranchWrapper.h" // Expression1Width
+#include "ParallelFor.h"
 
 #include <glm/geometric.hpp>
 
@@ -213,19 +214,32 @@ bool QSMSkeletonBuilder::Run()
     Error = Table.FileName + ": no cylinders";
     return false;
   }
-  if (!LinkParents() || !OrderCylinders())
+  // Progress after each pass and per branch attached; aborted, the result is left empty.
+  const WorkRange work(Options.Control);
+  const auto at = [&](double fraction)
+  {
+    if (ReportOrStop(work, fraction, Table.FileName, Error))
+    {
+      return true;
+    }
+    Out = QSMSkeleton{};
+    return false;
+  };
+  if (!at(0.0) || !LinkParents() || !OrderCylinders() || !at(0.2))
   {
     return false;
   }
   ChooseContinuations();
   CollectBranches();
-  if (!SetJointsAndWidths())
+  if (!SetJointsAndWidths() || !at(0.4))
   {
     return false;
   }
   // Attach points and simplification, parents first.
-  for (BranchWork& w : Works)
+  const WorkRange attach = work.Part(0.4, 0.8);
+  for (std::size_t k = 0; k < Works.size(); ++k)
   {
+    BranchWork& w = Works[k];
     if (w.Parent >= 0)
     {
       AttachToParent(w);
@@ -236,11 +250,17 @@ bool QSMSkeletonBuilder::Run()
       w.RootWidth = w.Widths[0];
     }
     SimplifyBranch(w);
+    if (!attach.Step(k + 1, Works.size()))
+    {
+      Error = Table.FileName + ": " + WorkAbortedMessage;
+      Out = QSMSkeleton{};
+      return false;
+    }
   }
   OrderOutput();
   EmitBranches();
   AddFigures();
-  return true;
+  return at(1.0);
 }
 
 /// Parent links by id; the roots. One root unless SeparateTrees.

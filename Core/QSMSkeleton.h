@@ -69,6 +69,9 @@ struct QSMSkeletonOptions
   /// such cylinder starts a stem. Off, that is an error (most tables hold one tree, and a
   /// lost parent link would otherwise pass as a second tree).
   bool SeparateTrees = false;
+  /// Optional progress and abort (Core/ParallelFor.h), per pass and branch; aborted:
+  /// BuildQSMSkeleton fails with "<file>: aborted". Default none.
+  WorkControl* Control = nullptr;
 };
 
 struct QSMSkeleton

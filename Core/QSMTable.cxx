@@ -19,27 +19,7 @@ namespace treeremodel
 namespace
 {
 
-enum Role
-{
-  Id,
-  Parent,
-  StartX,
-  StartY,
-  StartZ,
-  EndX,
-  EndY,
-  EndZ,
-  AxisX,
-  AxisY,
-  AxisZ,
-  Length,
-  Radius,
-  Branch,
-  BranchOrder,
-  Extension,
-  Added,
-  NumberOfRoles
-};
+using namespace qsm; // the column roles index the rows
 
 /// Role names as QSMReadOptions::Columns spells them.
 constexpr std::array<const char*, NumberOfRoles> RoleNames = { "id",

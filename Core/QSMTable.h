@@ -52,6 +52,45 @@ enum class QSMFormat
   Named         ///< a header whose columns QSMReadOptions::Columns names
 };
 
+/// The columns of a QSM table: first the roles the reader matches in a file (Id to Added, in
+/// the order QSMReadOptions::Columns lists them), then the other values the generator writes
+/// (QSMGenerator's formats). Unscoped, for indexing, in a namespace of its own.
+namespace qsm
+{
+enum Column : int
+{
+  Id,
+  Parent,
+  StartX,
+  StartY,
+  StartZ,
+  EndX,
+  EndY,
+  EndZ,
+  AxisX,
+  AxisY,
+  AxisZ,
+  Length,
+  Radius,
+  Branch,      ///< the file's branch id
+  BranchOrder, ///< the branch's level
+  Extension,
+  Added,
+  // written only
+  Volume,
+  GrowthLength,
+  PointDistance, ///< a perfect fit's average point distance
+  BranchNumber,  ///< the branch index from 1
+  ParentBranch,
+  ReverseOrder,
+  PositionInBranch, ///< from 1
+  Zero,
+  One
+};
+/// The reader's roles: Id .. Added.
+constexpr int NumberOfRoles = Added + 1;
+}
+
 /// The format's name as `info` prints it ("SimpleForest/rTwig CSV", ...).
 const char* QSMFormatName(QSMFormat format);
 

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "Skeleton.h"
-#include "ThreadCount.h"
+#include "ParallelFor.h"
 
 #include <glm/geometric.hpp>
 
@@ -9,7 +9,6 @@
 #include <limits>
 #include <numeric>
 #include <sstream>
-#include <thread>
 
 namespace treeremodel
 {
@@ -230,32 +229,13 @@ private:
   std::vector<Node> Nodes;
 };
 
+/// Runs fn(begin, end) over [0, n) in chunks; threads only pay off for large levels, small
+/// ones run inline.
 template<typename F>
 void ParallelFor(std::size_t n, int threads, F&& fn)
 {
-  // Threads only pay off for large levels; small ones run inline.
-  const std::size_t minPerThread = 1024;
-  std::size_t t = std::max(1, threads);
-  t = std::min(t, std::max<std::size_t>(1, n / minPerThread));
-  if (t <= 1)
-  {
-    fn(std::size_t(0), n);
-    return;
-  }
-  std::vector<std::thread> pool;
-  const std::size_t chunk = (n + t - 1) / t;
-  for (std::size_t k = 0; k < t; ++k)
-  {
-    const std::size_t b = k * chunk, e = std::min(n, b + chunk);
-    if (b < e)
-    {
-      pool.emplace_back([&fn, b, e] { fn(b, e); });
-    }
-  }
-  for (std::thread& th : pool)
-  {
-    th.join();
-  }
+  ParallelChunks(
+    n, PartCount(n, threads, 1024), [&fn](std::size_t b, std::size_t e, std::size_t) { fn(b, e); });
 }
 
 std::string Label(const std::vector<SkeletonBranchInput>& in, std::size_t i)
@@ -985,21 +965,37 @@ bool BuildSkeleton(const std::vector<SkeletonBranchInput>& input,
   {
     return false;
   }
+  // Progress per pass; the levels' attachment is most of the work.
+  const WorkRange work(options.Control);
+  const auto at = [&](double fraction) { return ReportOrStop(work, fraction, "skeleton", error); };
   SkeletonBuilder builder(input, options, numLevels, skeleton);
-  builder.Prepare();
-  builder.OrientTrunks();
-  for (int level = 1; level < numLevels; ++level)
+  bool ok = at(0.0);
+  if (ok)
   {
-    if (!builder.AttachLevel(level, error))
-    {
-      skeleton = Skeleton();
-      return false;
-    }
+    builder.Prepare();
+    builder.OrientTrunks();
+    ok = at(0.1);
   }
-  builder.OrderBranches();
-  builder.EmitBranches();
-  builder.EmitBones();
-  return true;
+  for (int level = 1; ok && level < numLevels; ++level)
+  {
+    ok = builder.AttachLevel(level, error) && at(0.1 + 0.75 * level / numLevels);
+  }
+  if (ok)
+  {
+    builder.OrderBranches();
+    builder.EmitBranches();
+    ok = at(0.9);
+  }
+  if (ok)
+  {
+    builder.EmitBones();
+    ok = at(1.0);
+  }
+  if (!ok)
+  {
+    skeleton = Skeleton();
+  }
+  return ok;
 }
 
 void AppendBranchBones(Skeleton& skeleton, int branch)

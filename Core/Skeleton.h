@@ -60,6 +60,7 @@
 
 namespace treeremodel
 {
+class WorkControl;
 
 /// What the skeleton needs of one branch: its cross-section centres and widths (in any
 /// order, see "Order" above), and the level it belongs to.
@@ -102,6 +103,9 @@ struct SkeletonOptions
   /// Each level-0 branch starts a tree of its own (a plant group, a stand); false makes more
   /// than one trunk an error.
   bool SeveralTrees = true;
+  /// Optional progress and abort (Core/ParallelFor.h), per level attached; aborted:
+  /// BuildSkeleton fails with "skeleton: aborted". Default none.
+  WorkControl* Control = nullptr;
 };
 
 struct Bone

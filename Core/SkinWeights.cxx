@@ -1,9 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "SkinWeights.h"
-#include "ThreadCount.h"
+#include "ParallelFor.h"
 
 #include <algorithm>
-#include <thread>
 
 namespace treeremodel
 {
@@ -13,29 +12,10 @@ namespace
 
 constexpr int MaxLocal = 16; // influences gathered per vertex before truncation
 
-/// Runs fn(begin, end, chunk) over [0, n) split into contiguous chunks, one per thread (the
-/// caller's thread takes the first). Small loops stay on the caller's thread.
-template<typename Fn>
-void ParallelChunks(std::size_t n, int threads, Fn&& fn)
+/// Contiguous chunks for a loop of n items: small loops stay on the caller's thread.
+std::size_t Chunks(std::size_t n, int threads)
 {
-  std::size_t t = ResolveThreadCount(threads);
-  t = std::max<std::size_t>(1, std::min(t, n / 65536));
-  if (t == 1)
-  {
-    fn(std::size_t(0), n, std::size_t(0));
-    return;
-  }
-  std::vector<std::thread> pool;
-  pool.reserve(t - 1);
-  for (std::size_t i = 1; i < t; ++i)
-  {
-    pool.emplace_back([&fn, i, n, t] { fn(i * n / t, (i + 1) * n / t, i); });
-  }
-  fn(std::size_t(0), n / t, std::size_t(0));
-  for (auto& th : pool)
-  {
-    th.join();
-  }
+  return PartCount(n, threads, 65536);
 }
 
 /// Distinct bones of a face's corners, in corner then slot order.
@@ -69,7 +49,7 @@ std::size_t ComputeVertexWeights(std::size_t numberOfPoints,
 {
   std::vector<std::size_t> truncated(std::size_t{ ResolveThreadCount(threads) } + 1, 0);
   ParallelChunks(numberOfPoints,
-    threads,
+    Chunks(numberOfPoints, threads),
     [&](std::size_t begin, std::size_t end, std::size_t chunk)
     {
       std::size_t count = 0;
@@ -157,7 +137,7 @@ std::size_t CountFaceBones(std::size_t numberOfTriangles,
   const std::size_t slots = std::size_t{ ResolveThreadCount(threads) } + 1;
   std::vector<std::size_t> chunkEntries(slots, 0), chunkBegin(slots, 0), chunkEnd(slots, 0);
   ParallelChunks(numberOfTriangles,
-    threads,
+    Chunks(numberOfTriangles, threads),
     [&, triangles, boneIds, faceOffset, faceCount](
       std::size_t begin, std::size_t end, std::size_t chunk)
     {
@@ -182,7 +162,7 @@ std::size_t CountFaceBones(std::size_t numberOfTriangles,
     total += chunkEntries[c];
   }
   ParallelChunks(numberOfTriangles,
-    threads,
+    Chunks(numberOfTriangles, threads),
     [&](std::size_t begin, std::size_t end, std::size_t chunk)
     {
       const auto s = static_cast<std::int32_t>(shift[chunk]);
@@ -207,7 +187,7 @@ void FillFaceBones(std::size_t numberOfTriangles,
   int threads)
 {
   ParallelChunks(numberOfTriangles,
-    threads,
+    Chunks(numberOfTriangles, threads),
     [=](std::size_t begin, std::size_t end, std::size_t)
     {
       std::int32_t bones[12];
@@ -251,9 +231,21 @@ void FillFaceBones(std::size_t numberOfTriangles,
     });
 }
 
-SkinWeights ComputeSkinWeights(const WrappedMesh& mesh, int threads)
+SkinWeights ComputeSkinWeights(const WrappedMesh& mesh, int threads, WorkControl* control)
 {
+  // Progress after each of the three passes; an abort leaves the weights empty.
+  const WorkRange work(control);
   SkinWeights out;
+  const auto stop = [&]
+  {
+    out = SkinWeights();
+    out.Aborted = true;
+    return out;
+  };
+  if (!work.Report(0.0))
+  {
+    return stop();
+  }
   const std::size_t nv = std::min(mesh.Points.size(),
     std::min(mesh.PointInfluenceBones.size(), mesh.PointInfluenceWeights.size()));
   out.BoneIds.assign(mesh.Points.size(), { { -1, -1, -1, -1 } });
@@ -266,17 +258,26 @@ SkinWeights ComputeSkinWeights(const WrappedMesh& mesh, int threads)
     out.BoneWeights.empty() ? nullptr : out.BoneWeights[0].data(),
     threads);
 
+  if (!work.Report(0.4))
+  {
+    return stop();
+  }
+
   // Per face: the union of its vertices' bones, each with its weight at the 3 corners.
   const std::size_t nf = mesh.Triangles.size();
   out.FaceOffset.resize(nf);
   out.FaceCount.resize(nf);
   if (nf == 0)
   {
-    return out;
+    return work.Report(1.0) ? out : stop();
   }
   const std::int32_t* tris = mesh.Triangles[0].data();
   const std::size_t ne = CountFaceBones(
     nf, tris, out.BoneIds[0].data(), out.FaceOffset.data(), out.FaceCount.data(), threads);
+  if (!work.Report(0.6))
+  {
+    return stop();
+  }
   out.FaceBones.resize(ne);
   out.FaceBoneWeights.resize(ne);
   if (ne > 0)
@@ -290,7 +291,7 @@ SkinWeights ComputeSkinWeights(const WrappedMesh& mesh, int threads)
       out.FaceBoneWeights[0].data(),
       threads);
   }
-  return out;
+  return work.Report(1.0) ? out : stop();
 }
 
 } // namespace treeremodel

@@ -7,7 +7,7 @@
  * the span functions below read flat arrays and write into caller-provided ones, so a caller
  * holding its own arrays (vtkSkinWeighter: the VTK arrays' raw pointers) copies nothing. The
  * face table is sized in a first pass (`CountFaceBones`) and filled in a second
- * (`FillFaceBones`). Each splits its loop over `threads` threads (0: hardware concurrency).
+ * (`FillFaceBones`). Each splits its loop over `threads` threads (0: DefaultThreadCount()).
  */
 #ifndef treeremodel_SkinWeights_h
 #define treeremodel_SkinWeights_h
@@ -21,6 +21,7 @@
 
 namespace treeremodel
 {
+class WorkControl;
 
 struct SkinWeights
 {
@@ -36,10 +37,15 @@ struct SkinWeights
   std::vector<std::int32_t> FaceCount;
   std::vector<std::int32_t> FaceBones;
   std::vector<std::array<float, 3>> FaceBoneWeights; ///< per entry: weight at vertex 0, 1, 2
+  bool Aborted = false; ///< stopped by its WorkControl: everything above is empty
 };
 
-/// Normalise the construction influences to sum to 1 and build the face lists.
-SkinWeights ComputeSkinWeights(const WrappedMesh& mesh, int threads = 0);
+/// Normalise the construction influences to sum to 1 and build the face lists. `control`:
+/// optional progress and abort (Core/ParallelFor.h); aborted, the result is empty with
+/// Aborted set.
+SkinWeights ComputeSkinWeights(const WrappedMesh& mesh,
+  int threads = 0,
+  WorkControl* control = nullptr);
 
 /// Per vertex: `influenceBones` / `influenceWeights` hold `components` values per point
 /// (bone -1 or weight <= 0: unused). Writes 4 bone ids and 4 weights per point into `boneIds`

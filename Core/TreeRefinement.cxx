@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "TreeRefinement.h"
-#include "ThreadCount.h"
+#include "ParallelFor.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <thread>
 #include <unordered_map>
 
 namespace treeremodel
@@ -629,16 +629,9 @@ std::vector<FaceTessellation> ComputeFaceLevels(const RefinementInput& input,
 
 namespace
 {
-RefinementResult RefineTreeAtScale(const RefinementInput& input,
-  const RefinementParameters& parameters,
-  unsigned threads)
+/// The input's table sizes and index ranges (ComputeFaceLevels checked the rest).
+bool CheckTables(const RefinementInput& input, std::string& error)
 {
-  RefinementResult result;
-  result.Levels = ComputeFaceLevels(input, parameters, result.Error);
-  if (!result.Error.empty())
-  {
-    return result;
-  }
   const std::size_t numFaces = input.Faces.size();
   const std::size_t numBones = input.BoneStart.size();
   const std::size_t numEntries = input.FaceBones.size();
@@ -649,39 +642,56 @@ RefinementResult RefineTreeAtScale(const RefinementInput& input,
     (!input.TCoords.empty() && input.TCoords.size() != input.Points.size()) ||
     (!input.BonePoses.empty() && input.BonePoses.size() != numBones))
   {
-    result.Error = "the face, bone or face-bone tables have inconsistent sizes";
-    return result;
+    error = "the face, bone or face-bone tables have inconsistent sizes";
+    return false;
   }
   for (std::size_t f = 0; f < numFaces; ++f)
   {
     const int o = input.FaceBoneOffset[f], n = input.FaceBoneCount[f];
     if (o < 0 || n < 0 || static_cast<std::size_t>(o) + static_cast<std::size_t>(n) > numEntries)
     {
-      result.Error = "a face's bone range lies outside FaceBones";
-      return result;
+      error = "a face's bone range lies outside FaceBones";
+      return false;
     }
     for (int k = 0; k < 3; ++k)
     {
       if (input.Faces[f][k] < 0 ||
         static_cast<std::size_t>(input.Faces[f][k]) >= input.Points.size())
       {
-        result.Error = "a triangle names a point that does not exist";
-        return result;
+        error = "a triangle names a point that does not exist";
+        return false;
       }
     }
   }
-  result.DisplacementCorners =
-    DisplacementCorners(input.Faces, input.TCoords, FaceNeighbours(input.Faces));
-  // The texture tables, as uploaded.
-  std::vector<glm::vec4> entries(numEntries);
+  for (const std::int32_t bone : input.FaceBones)
+  {
+    if (bone < 0 || static_cast<std::size_t>(bone) >= numBones)
+    {
+      error = "FaceBones names a bone that is not in the bone table";
+      return false;
+    }
+  }
+  return true;
+}
+
+/// The texture tables, as the mapper uploads them.
+struct PackedTables
+{
+  std::vector<glm::vec4> Entries;
+  std::vector<glm::vec4> Bones;
+  std::vector<glm::vec4> Poses; ///< treeBonePoses: the rows of each pose
+};
+
+PackedTables PackTables(const RefinementInput& input)
+{
+  const std::size_t numFaces = input.Faces.size();
+  const std::size_t numBones = input.BoneStart.size();
+  const std::size_t numEntries = input.FaceBones.size();
+  PackedTables tables;
+  tables.Entries.resize(numEntries);
   for (std::size_t e = 0; e < numEntries; ++e)
   {
-    if (input.FaceBones[e] < 0 || static_cast<std::size_t>(input.FaceBones[e]) >= numBones)
-    {
-      result.Error = "FaceBones names a bone that is not in the bone table";
-      return result;
-    }
-    entries[e] = glm::vec4(static_cast<float>(input.FaceBones[e]), input.FaceBoneWeights[e]);
+    tables.Entries[e] = glm::vec4(static_cast<float>(input.FaceBones[e]), input.FaceBoneWeights[e]);
   }
   // Each bone's mean face area, weighted by its summed corner weights (the packer's).
   std::vector<double> areaSum(numBones, 0.0), weightSum(numBones, 0.0);
@@ -696,45 +706,63 @@ RefinementResult RefineTreeAtScale(const RefinementInput& input,
       weightSum[static_cast<std::size_t>(input.FaceBones[static_cast<std::size_t>(e)])] += sum;
     }
   }
-  std::vector<glm::vec4> boneTable(3 * numBones);
+  tables.Bones.resize(3 * numBones);
   for (std::size_t b = 0; b < numBones; ++b)
   {
-    boneTable[3 * b] = glm::vec4(input.BoneStart[b], input.BoneArcLength[b].x);
-    boneTable[3 * b + 1] = glm::vec4(input.BoneEnd[b], input.BoneArcLength[b].y);
-    boneTable[3 * b + 2] = glm::vec4(input.BoneBranchLength[b],
+    tables.Bones[3 * b] = glm::vec4(input.BoneStart[b], input.BoneArcLength[b].x);
+    tables.Bones[3 * b + 1] = glm::vec4(input.BoneEnd[b], input.BoneArcLength[b].y);
+    tables.Bones[3 * b + 2] = glm::vec4(input.BoneBranchLength[b],
       input.BoneBranchRootWidth[b],
       input.BoneLevel[b],
       static_cast<float>(weightSum[b] > 0.0 ? areaSum[b] / weightSum[b] : 0.0));
   }
-  // treeBonePoses: the rows of each pose
-  std::vector<glm::vec4> poseTable(3 * input.BonePoses.size());
+  tables.Poses.resize(3 * input.BonePoses.size());
   for (std::size_t b = 0; b < input.BonePoses.size(); ++b)
   {
     const BonePose& m = input.BonePoses[b];
     for (int row = 0; row < 3; ++row)
     {
-      poseTable[3 * b + row] =
+      tables.Poses[3 * b + row] =
         glm::vec4(m[4 * row], m[4 * row + 1], m[4 * row + 2], m[4 * row + 3]);
     }
   }
+  return tables;
+}
 
-  // Uniforms of the evaluation stage (ComputeFaceLevels resolved the distances).
+/// Uniforms of the evaluation stage (ComputeFaceLevels resolved the distances).
+refine::Uniforms EvaluationUniforms(const RefinementInput& input,
+  const RefinementParameters& parameters)
+{
   refine::Uniforms u;
-  {
-    const double diagonal = InputDiagonal(input.Points);
-    u.MaxTessellationLevel = static_cast<float>(ClampedMaxTessellationLevel(parameters));
-    u.MaxTessellationDistance = static_cast<float>(parameters.MaxDistance(diagonal));
-    u.TessellationStartDistance = static_cast<float>(parameters.StartDistance(diagonal));
-    u.WidthMode = parameters.WidthMode;
-    u.MinimumWidthFraction = static_cast<float>(parameters.MinimumWidthFraction);
-    u.JunctionFalloff = static_cast<float>(parameters.JunctionFalloff);
-    u.DisplacementScale = static_cast<float>(parameters.DisplacementScale);
-    u.DisplacementLevel = static_cast<float>(std::min(
-      std::max(parameters.DisplacementLevel, refine::Parameters::DisplacementLevelRange.Min),
+  const double diagonal = InputDiagonal(input.Points);
+  u.MaxTessellationLevel = static_cast<float>(ClampedMaxTessellationLevel(parameters));
+  u.MaxTessellationDistance = static_cast<float>(parameters.MaxDistance(diagonal));
+  u.TessellationStartDistance = static_cast<float>(parameters.StartDistance(diagonal));
+  u.WidthMode = parameters.WidthMode;
+  u.MinimumWidthFraction = static_cast<float>(parameters.MinimumWidthFraction);
+  u.JunctionFalloff = static_cast<float>(parameters.JunctionFalloff);
+  u.DisplacementScale = static_cast<float>(parameters.DisplacementScale);
+  u.DisplacementLevel = static_cast<float>(
+    std::min(std::max(parameters.DisplacementLevel, refine::Parameters::DisplacementLevelRange.Min),
       refine::Parameters::DisplacementLevelRange.Max));
-    u.RoundingLevel = RoundingLevel(parameters);
-    u.MaxFaceArea = static_cast<float>(MaxFaceArea(input));
-  }
+  u.RoundingLevel = RoundingLevel(parameters);
+  u.MaxFaceArea = static_cast<float>(MaxFaceArea(input));
+  return u;
+}
+
+/// Refines every face on its own, over the threads. The caller's chunk (the first, of the
+/// same size as the others) reports for all and stops them all when told to abort. False
+/// when aborted.
+bool RefineFaces(const RefinementInput& input,
+  const RefinementParameters& parameters,
+  unsigned threads,
+  const RefinementResult& result,
+  std::vector<FaceOutput>& outputs,
+  const WorkRange& work)
+{
+  const std::size_t numFaces = input.Faces.size();
+  const PackedTables tables = PackTables(input);
+  const refine::Uniforms u = EvaluationUniforms(input, parameters);
   const std::vector<refine::LevelEntry> levelTable = LevelTable(input, parameters);
   refine::DisplacementMap builtIn;
   const refine::DisplacementMap* displacement = &parameters.Displacement;
@@ -747,53 +775,46 @@ RefinementResult RefineTreeAtScale(const RefinementInput& input,
   const glm::vec3 eye(parameters.CameraPosition);
   const auto eyeDistance = [eye](glm::vec3 p) { return glm::length(p - eye); };
 
-  // Faces refine independently; shared vertices are merged afterwards, in face order.
   if (threads == 0)
   {
     threads = ResolveThreadCount(0);
   }
   threads =
     static_cast<unsigned>(std::min<std::size_t>(threads, std::max<std::size_t>(numFaces / 64, 1)));
-  std::vector<FaceOutput> outputs(numFaces);
-  auto work = [&](std::size_t begin, std::size_t end)
-  {
-    for (std::size_t f = begin; f < end; ++f)
+  outputs.assign(numFaces, FaceOutput());
+  std::atomic<bool> stop{ false };
+  ParallelChunks(numFaces,
+    threads,
+    [&](std::size_t begin, std::size_t end, std::size_t chunk)
     {
-      RefineFace(static_cast<std::int64_t>(f),
-        input,
-        u,
-        *displacement,
-        eyeDistance,
-        entries,
-        boneTable,
-        poseTable,
-        result.DisplacementCorners[f],
-        levelTable,
-        result.Levels[f],
-        parameters.MaxTessGenLevel,
-        outputs[f]);
-    }
-  };
-  if (threads <= 1)
-  {
-    work(0, numFaces);
-  }
-  else
-  {
-    std::vector<std::thread> pool;
-    const std::size_t chunk = (numFaces + threads - 1) / threads;
-    for (unsigned t = 0; t < threads; ++t)
-    {
-      const std::size_t begin = std::min(numFaces, t * chunk);
-      const std::size_t end = std::min(numFaces, begin + chunk);
-      pool.emplace_back(work, begin, end);
-    }
-    for (auto& t : pool)
-    {
-      t.join();
-    }
-  }
+      for (std::size_t f = begin; f < end && !stop.load(std::memory_order_relaxed); ++f)
+      {
+        RefineFace(static_cast<std::int64_t>(f),
+          input,
+          u,
+          *displacement,
+          eyeDistance,
+          tables.Entries,
+          tables.Bones,
+          tables.Poses,
+          result.DisplacementCorners[f],
+          levelTable,
+          result.Levels[f],
+          parameters.MaxTessGenLevel,
+          outputs[f]);
+        if (chunk == 0 && !work.Step(f + 1 - begin, end - begin, 1024))
+        {
+          stop = true;
+        }
+      }
+    });
+  return !stop;
+}
 
+/// Welds the faces' vertices (corners by point, edge points by edge and index) in face order
+/// into `result`, freeing each face's output as it goes. False when aborted.
+bool MergeFaces(std::vector<FaceOutput>& outputs, RefinementResult& result, const WorkRange& work)
+{
   std::unordered_map<std::int64_t, std::int64_t> baseIds;
   struct EdgePointHash
   {
@@ -804,6 +825,7 @@ RefinementResult RefineTreeAtScale(const RefinementInput& input,
   };
   std::unordered_map<std::pair<std::uint64_t, int>, std::int64_t, EdgePointHash> edgeIds;
   std::vector<std::int64_t> global;
+  const std::size_t numFaces = outputs.size();
   for (std::size_t f = 0; f < numFaces; ++f)
   {
     const FaceOutput& o = outputs[f];
@@ -836,6 +858,45 @@ RefinementResult RefineTreeAtScale(const RefinementInput& input,
       result.SourceFace.push_back(static_cast<std::int64_t>(f));
     }
     outputs[f] = FaceOutput(); // free as we go
+    if (!work.Step(f + 1, numFaces, 4096))
+    {
+      return false;
+    }
+  }
+  return true;
+}
+
+RefinementResult RefineTreeAtScale(const RefinementInput& input,
+  const RefinementParameters& parameters,
+  unsigned threads,
+  WorkControl* control)
+{
+  const WorkRange work(control);
+  RefinementResult result;
+  const auto aborted = [&result]
+  {
+    result = RefinementResult();
+    result.Error = std::string("refinement: ") + WorkAbortedMessage;
+    return result;
+  };
+  if (!work.Report(0.0))
+  {
+    return aborted();
+  }
+  result.Levels = ComputeFaceLevels(input, parameters, result.Error);
+  if (!result.Error.empty() || !CheckTables(input, result.Error))
+  {
+    return result;
+  }
+  result.DisplacementCorners =
+    DisplacementCorners(input.Faces, input.TCoords, FaceNeighbours(input.Faces));
+  // Faces refine independently; shared vertices are merged afterwards, in face order.
+  std::vector<FaceOutput> outputs;
+  if (!work.Report(0.1) ||
+    !RefineFaces(input, parameters, threads, result, outputs, work.Part(0.1, 0.8)) ||
+    !MergeFaces(outputs, result, work.Part(0.8, 1.0)))
+  {
+    return aborted();
   }
   return result;
 }
@@ -860,7 +921,8 @@ bool AllFinite(const std::vector<T>& v)
 
 RefinementResult RefineTree(const RefinementInput& input,
   const RefinementParameters& parameters,
-  unsigned threads)
+  unsigned threads,
+  WorkControl* control)
 {
   RefinementResult result;
   if (!AllFinite(input.Points) || !AllFinite(input.FaceArea) || !AllFinite(input.BoneStart) ||
@@ -887,12 +949,12 @@ RefinementResult RefineTree(const RefinementInput& input,
   const double diagonal = input.Points.empty() ? 0.0 : glm::length(hi - lo);
   if (!(diagonal > 0.0))
   {
-    return RefineTreeAtScale(input, parameters, threads);
+    return RefineTreeAtScale(input, parameters, threads, control);
   }
   const int k = diagonal >= 0x1p-16 && diagonal <= 0x1p16 ? 0 : -std::ilogb(diagonal);
   if (k == 0)
   {
-    return RefineTreeAtScale(input, parameters, threads);
+    return RefineTreeAtScale(input, parameters, threads, control);
   }
   RefinementInput moved = input;
   auto scaleAll = [k](auto& values, int times)
@@ -928,7 +990,7 @@ RefinementResult RefineTree(const RefinementInput& input,
   {
     cull.second *= factor;
   }
-  result = RefineTreeAtScale(moved, p, threads);
+  result = RefineTreeAtScale(moved, p, threads, control);
   for (glm::vec3& q : result.Points)
   {
     for (int c = 0; c < 3; ++c)

@@ -30,6 +30,7 @@
 
 namespace treeremodel
 {
+class WorkControl;
 
 /// vtkSkinWeighter's output, as the mapper uploads it.
 struct RefinementInput
@@ -119,10 +120,12 @@ std::vector<FaceTessellation> ComputeFaceLevels(const RefinementInput& input,
   std::string& error);
 
 /// The whole refinement: levels, pattern, Expression 3 placement. `threads` 0:
-/// DefaultThreadCount() (Core/ThreadCount.h).
+/// DefaultThreadCount() (Core/ThreadCount.h). `control`: optional progress and abort
+/// (Core/ParallelFor.h); aborted, the result is empty with Error "refinement: aborted".
 RefinementResult RefineTree(const RefinementInput& input,
   const RefinementParameters& parameters,
-  unsigned threads = 0);
+  unsigned threads = 0,
+  WorkControl* control = nullptr);
 
 } // namespace treeremodel
 

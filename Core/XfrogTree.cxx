@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "XfrogTree.h"
-#include "ThreadCount.h"
+#include "ParallelFor.h"
+#include "Skeleton.h"
 
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
@@ -179,17 +180,11 @@ private:
     rightBox.Lo[axis] = split;
     const Int32 left = id + 1;
     const Int32 right = left + this->Sizes.Known(mid - begin);
-    if (depth == 0 && end - begin > 200000 && ResolveThreadCount(0) > 1)
-    {
-      std::thread other([&] { this->BuildNode(left, begin, mid, leftBox, depth + 1); });
-      this->BuildNode(right, mid, end, rightBox, depth + 1);
-      other.join();
-    }
-    else
-    {
-      this->BuildNode(left, begin, mid, leftBox, depth + 1);
-      this->BuildNode(right, mid, end, rightBox, depth + 1);
-    }
+    // The two halves fill disjoint, pre-sized node ranges: the top split is a task pair.
+    RunBoth(
+      depth == 0 && end - begin > 200000 && ResolveThreadCount(0) > 1,
+      [&] { this->BuildNode(right, mid, end, rightBox, depth + 1); },
+      [&] { this->BuildNode(left, begin, mid, leftBox, depth + 1); });
     Node& n = this->Nodes[static_cast<std::size_t>(id)];
     n.Left = left;
     n.Right = right;
@@ -361,17 +356,11 @@ private:
       { return x.A[axis] + x.B[axis] < y.A[axis] + y.B[axis]; });
     const Int32 left = id + 1;
     const Int32 right = left + this->Sizes.Known(mid - begin);
-    if (depth == 0 && end - begin > 100000 && ResolveThreadCount(0) > 1)
-    {
-      std::thread other([&] { this->BuildNode(left, begin, mid, depth + 1); });
-      this->BuildNode(right, mid, end, depth + 1);
-      other.join();
-    }
-    else
-    {
-      this->BuildNode(left, begin, mid, depth + 1);
-      this->BuildNode(right, mid, end, depth + 1);
-    }
+    // The two halves fill disjoint, pre-sized node ranges: the top split is a task pair.
+    RunBoth(
+      depth == 0 && end - begin > 100000 && ResolveThreadCount(0) > 1,
+      [&] { this->BuildNode(right, mid, end, depth + 1); },
+      [&] { this->BuildNode(left, begin, mid, depth + 1); });
     Node& n = this->Nodes[static_cast<std::size_t>(id)];
     const Node& l = this->Nodes[static_cast<std::size_t>(left)];
     const Node& r = this->Nodes[static_cast<std::size_t>(right)];
@@ -1627,15 +1616,23 @@ public:
 
   bool Run(std::string& error)
   {
-    if (!this->CheckMesh(error) || !this->Classify(error) || !this->Sections(error) ||
-      !this->Levels(error))
+    // Progress after each pass, by its rough share of the time on a large tree.
+    const WorkRange work(this->Options.Control);
+    const auto at = [&](double fraction)
+    { return ReportOrStop(work, fraction, this->File, error); };
+    if (!at(0.0) || !this->CheckMesh(error) || !at(0.05) || !this->Classify(error) || !at(0.25) ||
+      !this->Sections(error) || !at(0.65) || !this->Levels(error) || !at(0.85))
     {
       return false;
     }
     this->SortBranches();
     this->GatherFaces();
+    if (!at(0.9))
+    {
+      return false;
+    }
     this->Leaves();
-    return true;
+    return at(1.0);
   }
 
 private:
@@ -1725,43 +1722,12 @@ private:
   {
     const ObjMesh& m = this->Mesh;
     const std::size_t ng = m.GroupNames.size(), nf = m.NumFaces();
-    std::vector<std::size_t> start(ng + 1, 0);
-    for (std::size_t f = 0; f < nf; ++f)
-    {
-      ++start[static_cast<std::size_t>(m.FaceGroup[f]) + 1];
-    }
-    std::partial_sum(start.begin(), start.end(), start.begin());
-    std::vector<Int32> byGroup(nf);
-    {
-      std::vector<std::size_t> fill(start.begin(), start.end() - 1);
-      for (std::size_t f = 0; f < nf; ++f)
-      {
-        byGroup[fill[static_cast<std::size_t>(m.FaceGroup[f])]++] = static_cast<Int32>(f);
-      }
-    }
-
+    std::vector<std::size_t> start;
+    std::vector<Int32> byGroup;
+    this->FacesByGroup(start, byGroup);
     // Arbaro: some branch-like group holds several smoothing groups.
-    std::vector<std::string> patterns;
-    for (const std::string& pattern : this->Options.LeafPatterns)
-    {
-      patterns.push_back(Lower(pattern));
-    }
-    std::vector<char> leaf(ng, 0);
-    bool arbaro = false;
-    for (std::size_t g = 0; g < ng; ++g)
-    {
-      leaf[g] = IsLeafName(m.GroupNames[g], patterns);
-      Int32 first = 0;
-      for (std::size_t k = start[g]; k < start[g + 1] && !leaf[g] && !arbaro; ++k)
-      {
-        const Int32 s = this->Smoothing(static_cast<std::size_t>(byGroup[k]));
-        if (s != 0 && first != 0 && s != first)
-        {
-          arbaro = true;
-        }
-        first = first ? first : s;
-      }
-    }
+    std::vector<char> leaf;
+    const bool arbaro = this->LeafGroups(start, byGroup, leaf);
 
     this->LeafFace.assign(nf, 0);
     this->BranchFaces.reserve(nf);
@@ -1789,63 +1755,14 @@ private:
         {
           this->LeafFace[static_cast<std::size_t>(byGroup[k])] = 1;
         }
-        continue;
       }
-      if (!arbaro)
+      else if (!arbaro)
       {
-        // A name given to two groups (`g Branch1` again after other groups) is two branches:
-        // its faces run in file order, so a jump starts the second.
-        for (std::size_t k = start[g]; k < start[g + 1];)
-        {
-          std::size_t end = k + 1;
-          while (end < start[g + 1] && byGroup[end] == byGroup[end - 1] + 1)
-          {
-            ++end;
-          }
-          if (k > start[g])
-          {
-            this->Tree.Warnings.push_back(this->File + ":" + this->FaceLine(byGroup[k]) +
-              ": group '" + name + "' appears again (first on line " +
-              this->FaceLine(byGroup[start[g]]) + "): read as another branch of that name");
-          }
-          XfrogBranch& out = this->Tree.Branches.emplace_back();
-          out.Name = name;
-          out.LevelName = prefix;
-          out.Number = number;
-          BranchInput b;
-          b.Group = &name;
-          b.FaceBegin = this->BranchFaces.size();
-          this->BranchFaces.insert(
-            this->BranchFaces.end(), byGroup.begin() + k, byGroup.begin() + end);
-          b.FaceEnd = this->BranchFaces.size();
-          this->Inputs.push_back(b);
-          k = end;
-        }
-        continue;
+        this->GroupBranches(name, prefix, number, start[g], start[g + 1], byGroup);
       }
-      // Arbaro: the group is a level, each smoothing group one branch.
-      bySmoothing.clear();
-      for (std::size_t k = start[g]; k < start[g + 1]; ++k)
+      else
       {
-        bySmoothing.emplace_back(this->Smoothing(static_cast<std::size_t>(byGroup[k])), byGroup[k]);
-      }
-      std::sort(bySmoothing.begin(), bySmoothing.end());
-      for (std::size_t k = 0; k < bySmoothing.size();)
-      {
-        const Int32 s = bySmoothing[k].first;
-        XfrogBranch& out = this->Tree.Branches.emplace_back();
-        out.Name = name + "/s" + std::to_string(s);
-        out.LevelName = name;
-        out.Number = s;
-        BranchInput b;
-        b.Group = &name;
-        b.FaceBegin = this->BranchFaces.size();
-        for (; k < bySmoothing.size() && bySmoothing[k].first == s; ++k)
-        {
-          this->BranchFaces.push_back(bySmoothing[k].second);
-        }
-        b.FaceEnd = this->BranchFaces.size();
-        this->Inputs.push_back(b);
+        this->SmoothingBranches(name, start[g], start[g + 1], byGroup, bySmoothing);
       }
     }
     if (this->Inputs.empty() && !this->Pieces(start, byGroup, leaf))
@@ -1854,6 +1771,130 @@ private:
       return false;
     }
     return true;
+  }
+
+  /// The faces grouped by their group, in file order: group g's are
+  /// byGroup[start[g] .. start[g + 1]).
+  void FacesByGroup(std::vector<std::size_t>& start, std::vector<Int32>& byGroup) const
+  {
+    const ObjMesh& m = this->Mesh;
+    const std::size_t ng = m.GroupNames.size(), nf = m.NumFaces();
+    start.assign(ng + 1, 0);
+    for (std::size_t f = 0; f < nf; ++f)
+    {
+      ++start[static_cast<std::size_t>(m.FaceGroup[f]) + 1];
+    }
+    std::partial_sum(start.begin(), start.end(), start.begin());
+    byGroup.resize(nf);
+    {
+      std::vector<std::size_t> fill(start.begin(), start.end() - 1);
+      for (std::size_t f = 0; f < nf; ++f)
+      {
+        byGroup[fill[static_cast<std::size_t>(m.FaceGroup[f])]++] = static_cast<Int32>(f);
+      }
+    }
+  }
+
+  /// Which groups are leaves (by name); true for an Arbaro file, where some branch-like
+  /// group holds several smoothing groups.
+  bool LeafGroups(const std::vector<std::size_t>& start,
+    const std::vector<Int32>& byGroup,
+    std::vector<char>& leaf) const
+  {
+    const ObjMesh& m = this->Mesh;
+    const std::size_t ng = m.GroupNames.size();
+    std::vector<std::string> patterns;
+    for (const std::string& pattern : this->Options.LeafPatterns)
+    {
+      patterns.push_back(Lower(pattern));
+    }
+    leaf.assign(ng, 0);
+    bool arbaro = false;
+    for (std::size_t g = 0; g < ng; ++g)
+    {
+      leaf[g] = IsLeafName(m.GroupNames[g], patterns);
+      Int32 first = 0;
+      for (std::size_t k = start[g]; k < start[g + 1] && !leaf[g] && !arbaro; ++k)
+      {
+        const Int32 s = this->Smoothing(static_cast<std::size_t>(byGroup[k]));
+        if (s != 0 && first != 0 && s != first)
+        {
+          arbaro = true;
+        }
+        first = first ? first : s;
+      }
+    }
+
+    return arbaro;
+  }
+
+  /// The branches of a group named <Level><N>: byGroup[begin, end).
+  void GroupBranches(const std::string& name,
+    const std::string& prefix,
+    long number,
+    std::size_t begin,
+    std::size_t end,
+    const std::vector<Int32>& byGroup)
+  {
+    // A name given to two groups (`g Branch1` again after other groups) is two branches:
+    // its faces run in file order, so a jump starts the second.
+    for (std::size_t k = begin; k < end;)
+    {
+      std::size_t run = k + 1;
+      while (run < end && byGroup[run] == byGroup[run - 1] + 1)
+      {
+        ++run;
+      }
+      if (k > begin)
+      {
+        this->Tree.Warnings.push_back(this->File + ":" + this->FaceLine(byGroup[k]) + ": group '" +
+          name + "' appears again (first on line " + this->FaceLine(byGroup[begin]) +
+          "): read as another branch of that name");
+      }
+      XfrogBranch& out = this->Tree.Branches.emplace_back();
+      out.Name = name;
+      out.LevelName = prefix;
+      out.Number = number;
+      BranchInput b;
+      b.Group = &name;
+      b.FaceBegin = this->BranchFaces.size();
+      this->BranchFaces.insert(this->BranchFaces.end(), byGroup.begin() + k, byGroup.begin() + run);
+      b.FaceEnd = this->BranchFaces.size();
+      this->Inputs.push_back(b);
+      k = run;
+    }
+  }
+
+  /// Arbaro: the group is a level, each smoothing group one branch.
+  void SmoothingBranches(const std::string& name,
+    std::size_t begin,
+    std::size_t end,
+    const std::vector<Int32>& byGroup,
+    std::vector<std::pair<Int32, Int32>>& bySmoothing)
+  {
+    bySmoothing.clear();
+    for (std::size_t k = begin; k < end; ++k)
+    {
+      bySmoothing.emplace_back(this->Smoothing(static_cast<std::size_t>(byGroup[k])), byGroup[k]);
+    }
+    std::sort(bySmoothing.begin(), bySmoothing.end());
+    for (std::size_t k = 0; k < bySmoothing.size();)
+    {
+      const Int32 s = bySmoothing[k].first;
+      XfrogBranch& out = this->Tree.Branches.emplace_back();
+      out.Name = name + "/s" + std::to_string(s);
+      out.LevelName = name;
+      out.Number = s;
+      BranchInput b;
+      b.Group = &name;
+      b.FaceBegin = this->BranchFaces.size();
+      for (; k < bySmoothing.size() && bySmoothing[k].first == s; ++k)
+      {
+        this->BranchFaces.push_back(bySmoothing[k].second);
+      }
+      b.FaceEnd = this->BranchFaces.size();
+      this->Inputs.push_back(b);
+    }
   }
 
   /// No group names a branch (no groups at all, or one object for the whole tree, as Blender
@@ -1944,6 +1985,54 @@ private:
     return this->PieceMode;
   }
 
+  /// Worker t's branches [begin, end): their sections (or, in piece mode, whether each is a
+  /// leaf). False with `error` at the first that fails.
+  bool SectionsOfBranches(std::size_t t, std::size_t begin, std::size_t end, std::string& error)
+  {
+    SectionWorker& worker = this->Workers[t];
+    if (begin < end)
+    {
+      // Squares give at most one section per face: no regrowth (untouched
+      // capacity costs no memory).
+      worker.Secs.reserve(
+        this->Inputs[end - 1].FaceEnd - this->Inputs[begin].FaceBegin + end - begin);
+    }
+    for (std::size_t b = begin; b < end; ++b)
+    {
+      const BranchInput& in = this->Inputs[b];
+      XfrogBranch& out = this->Tree.Branches[b];
+      this->BranchWorker[b] = static_cast<Int32>(t);
+      this->SectionFirst[b] = worker.Secs.size();
+      const std::size_t faces = in.FaceEnd - in.FaceBegin;
+      if (this->PieceMode && PieceVertices(in) <= 4)
+      {
+        this->PieceLeaf[b] = 1; // a card: no branch is one square
+        continue;
+      }
+      if (!worker.BranchSections(in, this->BranchFaces.data() + in.FaceBegin, b, out, error))
+      {
+        if (this->PieceMode && faces <= 64)
+        {
+          // A small piece that is no tube: a leaf (a card, a leaf with a stalk).
+          worker.Secs.resize(this->SectionFirst[b]);
+          this->PieceLeaf[b] = 1;
+          error.clear();
+          continue;
+        }
+        if (this->PieceMode)
+        {
+          error = this->File + ":" + this->FaceLine(this->BranchFaces[in.FaceBegin]) + ": '" +
+            *in.Group + "' holds no cross-sections or tubes (piece " + std::to_string(out.Number) +
+            ", " + std::to_string(faces) +
+            " faces, is one welded surface): give each branch its own tube or group";
+        }
+        return false;
+      }
+      this->SectionCount[b] = worker.Secs.size() - this->SectionFirst[b];
+    }
+    return true;
+  }
+
   bool Sections(std::string& error)
   {
     const std::size_t nb = this->Inputs.size();
@@ -1971,61 +2060,9 @@ private:
     this->SectionFirst.assign(nb, 0);
     this->SectionCount.assign(nb, 0);
     this->PieceLeaf.assign(nb, 0);
-    auto run = [&](std::size_t t)
-    {
-      SectionWorker& worker = this->Workers[t];
-      if (bounds[t] < bounds[t + 1])
-      {
-        // Squares give at most one section per face: no regrowth (untouched
-        // capacity costs no memory).
-        worker.Secs.reserve(this->Inputs[bounds[t + 1] - 1].FaceEnd -
-          this->Inputs[bounds[t]].FaceBegin + bounds[t + 1] - bounds[t]);
-      }
-      for (std::size_t b = bounds[t]; b < bounds[t + 1]; ++b)
-      {
-        const BranchInput& in = this->Inputs[b];
-        XfrogBranch& out = this->Tree.Branches[b];
-        this->BranchWorker[b] = static_cast<Int32>(t);
-        this->SectionFirst[b] = worker.Secs.size();
-        const std::size_t faces = in.FaceEnd - in.FaceBegin;
-        if (this->PieceMode && PieceVertices(in) <= 4)
-        {
-          this->PieceLeaf[b] = 1; // a card: no branch is one square
-          continue;
-        }
-        if (!worker.BranchSections(in, this->BranchFaces.data() + in.FaceBegin, b, out, errors[t]))
-        {
-          if (this->PieceMode && faces <= 64)
-          {
-            // A small piece that is no tube: a leaf (a card, a leaf with a stalk).
-            worker.Secs.resize(this->SectionFirst[b]);
-            this->PieceLeaf[b] = 1;
-            errors[t].clear();
-            continue;
-          }
-          if (this->PieceMode)
-          {
-            errors[t] = this->File + ":" + this->FaceLine(this->BranchFaces[in.FaceBegin]) + ": '" +
-              *in.Group + "' holds no cross-sections or tubes (piece " +
-              std::to_string(out.Number) + ", " + std::to_string(faces) +
-              " faces, is one welded surface): give each branch its own tube or group";
-          }
-          failed[t] = 1;
-          return;
-        }
-        this->SectionCount[b] = worker.Secs.size() - this->SectionFirst[b];
-      }
-    };
-    std::vector<std::thread> threads;
-    for (std::size_t t = 1; t < nt; ++t)
-    {
-      threads.emplace_back(run, t);
-    }
-    run(0);
-    for (std::thread& t : threads)
-    {
-      t.join();
-    }
+    ParallelJobs(nt,
+      [&](std::size_t t)
+      { failed[t] = !this->SectionsOfBranches(t, bounds[t], bounds[t + 1], errors[t]); });
     for (std::size_t t = 0; t < nt; ++t)
     {
       if (failed[t])
@@ -2215,30 +2252,76 @@ private:
   /// the centre lines' segments answers both searches among the wider pieces.
   bool PieceLevels(std::string& error)
   {
-    auto& branches = this->Tree.Branches;
+    const std::size_t n = this->Tree.Branches.size();
+    PieceRanking p = this->RankPieces();
+    SegmentTree tree;
+    tree.Build(this->PieceSegments(p));
+    // Parents do not depend on one another: found on every core, then depths in width order.
+    // A trunk-wide piece far from every wider piece's surface (more than 4 of its widths)
+    // stands on its own: it is the trunk of another tree. A thinner one far from the rest
+    // still hangs from the nearest wider piece (a detached twig, not a tree).
+    std::vector<Int32> parentOf(n, static_cast<Int32>(n > 0 ? p.Rank[0] : 0));
+    const std::size_t threads =
+      std::max<std::size_t>(1, std::min<std::size_t>(ResolveThreadCount(0), n / 2048));
+    ParallelChunks(n,
+      threads,
+      [&](std::size_t from, std::size_t to, std::size_t)
+      {
+        for (std::size_t r = std::max<std::size_t>(from, 1); r < to; ++r)
+        {
+          this->PieceParent(p, tree, r, parentOf);
+        }
+      });
+    this->PieceDepths(p, parentOf);
+    (void)error;
+    return true;
+  }
+
+  /// Pieces by width, widest first, and their root sections.
+  struct PieceRanking
+  {
+    std::vector<double> Width;       ///< per piece: its widest section
+    std::vector<std::size_t> Rank;   ///< pieces, widest first (stable)
+    std::vector<std::size_t> RankOf; ///< per piece: its place in Rank
+    std::vector<glm::dvec3> RootCenter;
+    std::vector<double> RootWidth;
+  };
+
+  PieceRanking RankPieces() const
+  {
+    const auto& branches = this->Tree.Branches;
     const std::size_t n = branches.size();
-    std::vector<double> width(n);
+    PieceRanking p;
+    p.Width.resize(n);
     for (std::size_t b = 0; b < n; ++b)
     {
-      width[b] = MaxWidth(branches[b]);
+      p.Width[b] = MaxWidth(branches[b]);
     }
-    std::vector<std::size_t> rank(n);
-    std::iota(rank.begin(), rank.end(), 0);
-    std::stable_sort(rank.begin(),
-      rank.end(),
-      [&width](std::size_t x, std::size_t y) { return width[x] > width[y]; });
-    std::vector<std::size_t> rankOf(n);
+    p.Rank.resize(n);
+    std::iota(p.Rank.begin(), p.Rank.end(), 0);
+    std::stable_sort(p.Rank.begin(),
+      p.Rank.end(),
+      [&p](std::size_t x, std::size_t y) { return p.Width[x] > p.Width[y]; });
+    p.RankOf.resize(n);
     for (std::size_t r = 0; r < n; ++r)
     {
-      rankOf[rank[r]] = r;
+      p.RankOf[p.Rank[r]] = r;
     }
+    p.RootCenter.assign(n, glm::dvec3(0.0));
+    p.RootWidth.assign(n, 0.0);
+    return p;
+  }
+
+  /// The segments of every piece's centre line (and, into `p`, each root section).
+  std::vector<SegmentTree::Segment> PieceSegments(PieceRanking& p) const
+  {
+    const auto& branches = this->Tree.Branches;
+    const std::size_t n = branches.size();
     // Every piece's centre line, one segment between consecutive sections, in one tree. A
     // piece's first width from its root end (its wider end), except the trunk's, is marked:
     // that part of a child lies inside its own parent, where a sibling leaving beside it
     // would otherwise find it nearer than the parent's surface. Only the root test sees it.
     std::vector<SegmentTree::Segment> segments;
-    std::vector<glm::dvec3> rootCenter(n);
-    std::vector<double> rootWidth(n, 0.0);
     std::vector<double> arc;
     for (std::size_t b = 0; b < n; ++b)
     {
@@ -2249,10 +2332,10 @@ private:
       }
       const bool reversed = secs.back().Width > secs.front().Width;
       const CrossSection& rootSection = reversed ? secs.back() : secs.front();
-      rootCenter[b] = rootSection.Center;
-      rootWidth[b] = rootSection.Width;
-      const double skip = rankOf[b] == 0 ? -1.0 : rootSection.Width;
-      const Int32 key = static_cast<Int32>(rankOf[b]);
+      p.RootCenter[b] = rootSection.Center;
+      p.RootWidth[b] = rootSection.Width;
+      const double skip = p.RankOf[b] == 0 ? -1.0 : rootSection.Width;
+      const Int32 key = static_cast<Int32>(p.RankOf[b]);
       arc.assign(secs.size(), 0.0);
       for (std::size_t k = 1; k < secs.size(); ++k)
       {
@@ -2288,99 +2371,91 @@ private:
         add(tip.Center, tip.Width, tip.Center, tip.Width, false);
       }
     }
-    SegmentTree tree;
-    tree.Build(std::move(segments));
-    // Parents do not depend on one another: found on every core, then depths in width order.
-    // A trunk-wide piece far from every wider piece's surface (more than 4 of its widths)
-    // stands on its own: it is the trunk of another tree. A thinner one far from the rest
-    // still hangs from the nearest wider piece (a detached twig, not a tree).
-    std::vector<Int32> parentOf(n, static_cast<Int32>(rank[0]));
-    const double trunkWidth = n > 0 ? width[rank[0]] : 0.0;
-    auto findParents = [&](std::size_t from, std::size_t to)
+    return segments;
+  }
+
+  /// Sets parentOf of the piece of rank r (> 0) to the wider piece that holds it, or -1 for
+  /// another tree's trunk.
+  void PieceParent(const PieceRanking& p,
+    const SegmentTree& tree,
+    std::size_t r,
+    std::vector<Int32>& parentOf) const
+  {
+    const auto& branches = this->Tree.Branches;
+    const std::size_t b = p.Rank[r];
+    const SectionList& secs = branches[b].Sections;
+    if (secs.empty())
     {
-      for (std::size_t r = std::max<std::size_t>(from, 1); r < to; ++r)
+      return;
+    }
+    // A child's root joint sits on or near its parent's centre line. Where it lies inside
+    // wider pieces (a limb that still runs inside the trunk, a neighbour crossing a
+    // crowded crown), the one whose centre line it is nearest relative to that piece's
+    // width there holds it: the true parent's centre line passes close by, a crossing
+    // piece's anywhere within its width. A wider sibling leaving from about the same
+    // point (a whorl) holds this root in its own root part: its parent holds both.
+    const glm::dvec3& root = p.RootCenter[b];
+    double ratio = 0.0;
+    const Int32 inside = tree.NearestRatio(root,
+      static_cast<Int32>(r),
+      1.0,
+      ratio,
+      [&](Int32 c)
       {
-        const std::size_t b = rank[r];
-        const SectionList& secs = branches[b].Sections;
-        if (secs.empty())
-        {
-          continue;
-        }
-        // A child's root joint sits on or near its parent's centre line. Where it lies inside
-        // wider pieces (a limb that still runs inside the trunk, a neighbour crossing a
-        // crowded crown), the one whose centre line it is nearest relative to that piece's
-        // width there holds it: the true parent's centre line passes close by, a crossing
-        // piece's anywhere within its width. A wider sibling leaving from about the same
-        // point (a whorl) holds this root in its own root part: its parent holds both.
-        const glm::dvec3& root = rootCenter[b];
-        double ratio = 0.0;
-        const Int32 inside = tree.NearestRatio(root,
-          static_cast<Int32>(r),
-          1.0,
-          ratio,
-          [&](Int32 c)
-          {
-            return glm::distance(rootCenter[static_cast<std::size_t>(c)], root) >=
-              0.5 * rootWidth[static_cast<std::size_t>(c)];
-          });
-        if (inside >= 0 && ratio < 1.0)
-        {
-          parentOf[b] = inside;
-          continue;
-        }
-        // Otherwise a probe half a width beyond each end along the piece: a child starts on
-        // or inside its parent, so the probe beyond its root lies in the parent, nearer the
-        // parent's centre line than any sibling starting beside it. The score is the distance
-        // to a wider piece's surface (its centre line less half its width there).
-        const CrossSection& first = secs.front();
-        const CrossSection& last = secs.back();
-        const glm::dvec3 along = last.Center - first.Center;
-        const double length = glm::length(along);
-        const glm::dvec3 t = length > 0.0 ? along / length : glm::dvec3(0.0);
-        const double reach = 0.5 * std::max(first.Width, last.Width);
-        const glm::dvec3 probes[2] = { first.Center - reach * t, last.Center + reach * t };
-        // The root is the wider end (a piece tapers): when its probe lies inside a wider
-        // piece, that piece holds it, even where the tip pokes deeper into another (a twig
-        // curling back into the trunk); otherwise the end nearer a wider surface decides.
-        const int wider = last.Width > first.Width ? 1 : 0;
-        double best = std::numeric_limits<double>::infinity();
-        for (const int end : { wider, 1 - wider })
-        {
-          double score = 0.0;
-          const Int32 c = tree.NearestScored(probes[end], static_cast<Int32>(r), score);
-          if (c >= 0 && score < best)
-          {
-            best = score;
-            parentOf[b] = c;
-          }
-          if (end == wider && best < 0.0 && first.Width != last.Width)
-          {
-            break;
-          }
-        }
-        if (width[b] >= 0.25 * trunkWidth && best > 4.0 * width[b])
-        {
-          parentOf[b] = -1;
-        }
+        return glm::distance(p.RootCenter[static_cast<std::size_t>(c)], root) >=
+          0.5 * p.RootWidth[static_cast<std::size_t>(c)];
+      });
+    if (inside >= 0 && ratio < 1.0)
+    {
+      parentOf[b] = inside;
+      return;
+    }
+    // Otherwise a probe half a width beyond each end along the piece: a child starts on
+    // or inside its parent, so the probe beyond its root lies in the parent, nearer the
+    // parent's centre line than any sibling starting beside it. The score is the distance
+    // to a wider piece's surface (its centre line less half its width there).
+    const CrossSection& first = secs.front();
+    const CrossSection& last = secs.back();
+    const glm::dvec3 along = last.Center - first.Center;
+    const double length = glm::length(along);
+    const glm::dvec3 t = length > 0.0 ? along / length : glm::dvec3(0.0);
+    const double reach = 0.5 * std::max(first.Width, last.Width);
+    const glm::dvec3 probes[2] = { first.Center - reach * t, last.Center + reach * t };
+    // The root is the wider end (a piece tapers): when its probe lies inside a wider
+    // piece, that piece holds it, even where the tip pokes deeper into another (a twig
+    // curling back into the trunk); otherwise the end nearer a wider surface decides.
+    const int wider = last.Width > first.Width ? 1 : 0;
+    double best = std::numeric_limits<double>::infinity();
+    for (const int end : { wider, 1 - wider })
+    {
+      double score = 0.0;
+      const Int32 c = tree.NearestScored(probes[end], static_cast<Int32>(r), score);
+      if (c >= 0 && score < best)
+      {
+        best = score;
+        parentOf[b] = c;
       }
-    };
-    const std::size_t threads =
-      std::max<std::size_t>(1, std::min<std::size_t>(ResolveThreadCount(0), n / 2048));
-    std::vector<std::thread> pool;
-    for (std::size_t t = 1; t < threads; ++t)
-    {
-      pool.emplace_back(findParents, n * t / threads, n * (t + 1) / threads);
+      if (end == wider && best < 0.0 && first.Width != last.Width)
+      {
+        break;
+      }
     }
-    findParents(0, n / threads);
-    for (std::thread& t : pool)
+    if (p.Width[b] >= 0.25 * p.Width[p.Rank[0]] && best > 4.0 * p.Width[b])
     {
-      t.join();
+      parentOf[b] = -1;
     }
+  }
+
+  /// Levels (depths), level names and parents from the parents found.
+  void PieceDepths(const PieceRanking& p, const std::vector<Int32>& parentOf)
+  {
+    auto& branches = this->Tree.Branches;
+    const std::size_t n = branches.size();
     std::vector<int> depth(n, 0);
     int maxDepth = 0;
     for (std::size_t r = 1; r < n; ++r)
     {
-      const std::size_t b = rank[r];
+      const std::size_t b = p.Rank[r];
       depth[b] = parentOf[b] < 0 ? 0 : depth[static_cast<std::size_t>(parentOf[b])] + 1;
       maxDepth = std::max(maxDepth, depth[b]);
     }
@@ -2399,8 +2474,6 @@ private:
     }
     this->Tree.LevelNames = names;
     this->Tree.LevelsInferred = this->Options.LevelNames.empty();
-    (void)error;
-    return true;
   }
 
   bool Levels(std::string& error)
@@ -2409,45 +2482,83 @@ private:
     {
       return this->PieceLevels(error);
     }
-    auto& branches = this->Tree.Branches;
     if (!this->Options.LevelNames.empty())
     {
-      std::unordered_map<std::string, int> index;
-      for (std::size_t i = 0; i < this->Options.LevelNames.size(); ++i)
-      {
-        index.emplace(this->Options.LevelNames[i], static_cast<int>(i));
-      }
-      std::vector<char> used(this->Options.LevelNames.size(), 0);
-      for (std::size_t b = 0; b < branches.size(); ++b)
-      {
-        auto it = index.find(branches[b].LevelName);
-        if (it == index.end())
-        {
-          error = this->File + ": group '" + *this->Inputs[b].Group + "': level '" +
-            branches[b].LevelName + "' is not among the given level names (" +
-            JoinNames(this->Options.LevelNames) + ")";
-          return false;
-        }
-        branches[b].Level = it->second;
-        used[static_cast<std::size_t>(it->second)] = 1;
-      }
-      for (std::size_t i = 0; i < used.size(); ++i)
-      {
-        if (!used[i])
-        {
-          this->Tree.Warnings.push_back(
-            "level '" + this->Options.LevelNames[i] + "' has no branches");
-        }
-      }
-      this->Tree.LevelNames = this->Options.LevelNames;
-      this->Tree.LevelsInferred = false;
-      return true;
+      return this->NamedLevels(error);
     }
-
     // Infer: thicker levels come first.
-    std::unordered_map<std::string, int> index;
     std::vector<std::string> names;
     std::vector<std::vector<Int32>> members;
+    std::vector<std::size_t> order;
+    if (!this->OrderLevelsByWidth(names, members, order, error) ||
+      !this->CheckLevelStarts(names, members, order, error))
+    {
+      return false;
+    }
+    auto& branches = this->Tree.Branches;
+    const std::size_t nl = names.size();
+    std::vector<int> levelOf(nl);
+    for (std::size_t i = 0; i < nl; ++i)
+    {
+      levelOf[order[i]] = static_cast<int>(i);
+      this->Tree.LevelNames.push_back(names[order[i]]);
+    }
+    for (std::size_t l = 0; l < nl; ++l)
+    {
+      for (const Int32 b : members[l])
+      {
+        branches[static_cast<std::size_t>(b)].Level = levelOf[l];
+      }
+    }
+    this->Tree.LevelsInferred = true;
+    return true;
+  }
+
+  /// Levels from the given level names: each branch's prefix must be one of them.
+  bool NamedLevels(std::string& error)
+  {
+    auto& branches = this->Tree.Branches;
+    std::unordered_map<std::string, int> index;
+    for (std::size_t i = 0; i < this->Options.LevelNames.size(); ++i)
+    {
+      index.emplace(this->Options.LevelNames[i], static_cast<int>(i));
+    }
+    std::vector<char> used(this->Options.LevelNames.size(), 0);
+    for (std::size_t b = 0; b < branches.size(); ++b)
+    {
+      auto it = index.find(branches[b].LevelName);
+      if (it == index.end())
+      {
+        error = this->File + ": group '" + *this->Inputs[b].Group + "': level '" +
+          branches[b].LevelName + "' is not among the given level names (" +
+          JoinNames(this->Options.LevelNames) + ")";
+        return false;
+      }
+      branches[b].Level = it->second;
+      used[static_cast<std::size_t>(it->second)] = 1;
+    }
+    for (std::size_t i = 0; i < used.size(); ++i)
+    {
+      if (!used[i])
+      {
+        this->Tree.Warnings.push_back(
+          "level '" + this->Options.LevelNames[i] + "' has no branches");
+      }
+    }
+    this->Tree.LevelNames = this->Options.LevelNames;
+    this->Tree.LevelsInferred = false;
+    return true;
+  }
+
+  /// The levels (distinct prefixes: `names`, their branches `members`), widest median
+  /// first (`order`); false where two look alike.
+  bool OrderLevelsByWidth(std::vector<std::string>& names,
+    std::vector<std::vector<Int32>>& members,
+    std::vector<std::size_t>& order,
+    std::string& error) const
+  {
+    const auto& branches = this->Tree.Branches;
+    std::unordered_map<std::string, int> index;
     for (std::size_t b = 0; b < branches.size(); ++b)
     {
       auto it = index.emplace(branches[b].LevelName, static_cast<int>(names.size()));
@@ -2470,7 +2581,7 @@ private:
       }
       median[l] = Median(std::move(widths));
     }
-    std::vector<std::size_t> order(nl);
+    order.resize(nl);
     std::iota(order.begin(), order.end(), 0);
     std::stable_sort(order.begin(),
       order.end(),
@@ -2485,9 +2596,21 @@ private:
         return false;
       }
     }
+    return true;
+  }
+
+  /// Each level in `order` should start on the centre lines of the level before it rather
+  /// than on those of the level after; false where one does not.
+  bool CheckLevelStarts(const std::vector<std::string>& names,
+    const std::vector<std::vector<Int32>>& members,
+    const std::vector<std::size_t>& order,
+    std::string& error)
+  {
+    const auto& branches = this->Tree.Branches;
     // The widest level holds the trunks: one per tree (a plant group, a stand).
     // Each level should start on the centre lines of the level before it
     // rather than on those of the level after.
+    const std::size_t nl = names.size();
     std::vector<std::vector<Int32>> byLevel(nl);
     for (std::size_t i = 0; i < nl; ++i)
     {
@@ -2541,20 +2664,6 @@ private:
         return false;
       }
     }
-    std::vector<int> levelOf(nl);
-    for (std::size_t i = 0; i < nl; ++i)
-    {
-      levelOf[order[i]] = static_cast<int>(i);
-      this->Tree.LevelNames.push_back(names[order[i]]);
-    }
-    for (std::size_t l = 0; l < nl; ++l)
-    {
-      for (const Int32 b : members[l])
-      {
-        branches[static_cast<std::size_t>(b)].Level = levelOf[l];
-      }
-    }
-    this->Tree.LevelsInferred = true;
     return true;
   }
 
@@ -2576,12 +2685,16 @@ private:
       return;
     }
     // the lowest level is most of the work: give it a thread of its own
-    std::thread last(build, nl - 1);
-    for (std::size_t i = 0; i + 1 < nl; ++i)
-    {
-      build(i);
-    }
-    last.join();
+    RunBoth(
+      ResolveThreadCount(0) > 1,
+      [&]
+      {
+        for (std::size_t i = 0; i + 1 < nl; ++i)
+        {
+          build(i);
+        }
+      },
+      [&] { build(nl - 1); });
   }
 
   void SortBranches()
@@ -2746,16 +2859,8 @@ private:
     // Queries are independent: split them over the cores.
     const std::size_t nt = std::max<std::size_t>(
       1, std::min<std::size_t>(ResolveThreadCount(0), branchOf.size() / 4096));
-    std::vector<std::thread> threads;
-    for (std::size_t t = 1; t < nt; ++t)
-    {
-      threads.emplace_back(probeLeaves, branchOf.size() * t / nt, branchOf.size() * (t + 1) / nt);
-    }
-    probeLeaves(0, branchOf.size() / nt);
-    for (std::thread& t : threads)
-    {
-      t.join();
-    }
+    ParallelChunks(
+      branchOf.size(), nt, [&](std::size_t b, std::size_t e, std::size_t) { probeLeaves(b, e); });
     tree.LeafBranch.resize(tree.LeafFaces.size());
     for (std::size_t k = 0; k < tree.LeafFaces.size(); ++k)
     {
@@ -2859,6 +2964,31 @@ bool BuildXfrogTree(const ObjMesh& mesh,
     return false;
   }
   return true;
+}
+
+std::vector<SkeletonBranchInput> SkeletonInputs(const XfrogTree& tree)
+{
+  std::vector<SkeletonBranchInput> inputs(tree.Branches.size());
+  for (std::size_t b = 0; b < tree.Branches.size(); ++b)
+  {
+    const XfrogBranch& x = tree.Branches[b];
+    SkeletonBranchInput& in = inputs[b];
+    in.Name = x.Name;
+    in.Level = x.Level;
+    in.Parent = x.Parent;
+    in.Joints.reserve(x.Sections.size());
+    in.Widths.reserve(x.Sections.size());
+    for (const CrossSection& c : x.Sections)
+    {
+      in.Joints.push_back(c.Center);
+      in.Widths.push_back(c.Width);
+    }
+    if (!x.Sections.empty())
+    {
+      in.Normal = x.Sections.front().Normal;
+    }
+  }
+  return inputs;
 }
 
 } // namespace treeremodel

@@ -22,6 +22,7 @@
 
 namespace treeremodel
 {
+class WorkControl;
 
 /// One square plane (or ring) of a branch.
 struct CrossSection
@@ -113,6 +114,9 @@ struct XfrogTreeOptions
     "blossom",
     "frond",
     "foliage" }; // Blender names its leaf object "leaves"
+  /// Optional progress and abort (Core/ParallelFor.h); aborted: BuildXfrogTree fails with
+  /// "<file>: aborted". Default none.
+  WorkControl* Control = nullptr;
 };
 
 /// Split "Branch12" -> ("Branch", 12). Returns false if the name has no trailing
@@ -129,6 +133,13 @@ bool BuildXfrogTree(const ObjMesh& mesh,
   const XfrogTreeOptions& options,
   XfrogTree& tree,
   std::string& error);
+
+struct SkeletonBranchInput; // Skeleton.h
+
+/// The skeleton's input of each branch (BuildSkeleton, Skeleton.h), in branch order: name,
+/// level, the reader's parent, section centres as joints, their widths and the first
+/// section's normal.
+std::vector<SkeletonBranchInput> SkeletonInputs(const XfrogTree& tree);
 
 } // namespace treeremodel
 #endif

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "SkeletonArrays.h"
+#include "TreeArrayNames.h"
 #include "TreeDataValidation.h"
 
 #include "vtkCellArray.h"
@@ -64,7 +65,7 @@ void AddJointsAndBones(const Skeleton& skeleton, vtkPolyData* output)
   vtkNew<vtkPoints> points;
   points->SetDataTypeToDouble();
   points->SetNumberOfPoints(numJoints);
-  auto jointWidth = MakeArray<vtkDoubleArray>("Width", 1, numJoints);
+  auto jointWidth = MakeArray<vtkDoubleArray>(arrays::Width, 1, numJoints);
   vtkNew<vtkCellArray> lines;
   lines->AllocateExact(numBones, 2 * numBones);
   vtkIdType joint = 0;
@@ -88,13 +89,13 @@ void AddJointsAndBones(const Skeleton& skeleton, vtkPolyData* output)
     }
   }
 
-  auto boneId = MakeArray<vtkIntArray>("BoneId", 1, numBones);
-  auto boneBranch = MakeArray<vtkIntArray>("BranchId", 1, numBones);
-  auto boneLevel = MakeArray<vtkIntArray>("Level", 1, numBones);
-  auto parentBone = MakeArray<vtkIntArray>("ParentBoneId", 1, numBones);
-  auto position = MakeArray<vtkDoubleArray>("PositionAlongBranch", 2, numBones);
-  auto normalized = MakeArray<vtkDoubleArray>("NormalizedPosition", 2, numBones);
-  auto boneTree = MakeArray<vtkIntArray>("TreeId", 1, numBones);
+  auto boneId = MakeArray<vtkIntArray>(arrays::BoneId, 1, numBones);
+  auto boneBranch = MakeArray<vtkIntArray>(arrays::BranchId, 1, numBones);
+  auto boneLevel = MakeArray<vtkIntArray>(arrays::Level, 1, numBones);
+  auto parentBone = MakeArray<vtkIntArray>(arrays::ParentBoneId, 1, numBones);
+  auto position = MakeArray<vtkDoubleArray>(arrays::PositionAlongBranch, 2, numBones);
+  auto normalized = MakeArray<vtkDoubleArray>(arrays::NormalizedPosition, 2, numBones);
+  auto boneTree = MakeArray<vtkIntArray>(arrays::TreeId, 1, numBones);
   for (vtkIdType i = 0; i < numBones; ++i)
   {
     const auto& bone = skeleton.Bones[i];
@@ -120,7 +121,7 @@ void AddJointsAndBones(const Skeleton& skeleton, vtkPolyData* output)
   cd->AddArray(position);
   cd->AddArray(normalized);
   cd->AddArray(boneTree);
-  cd->SetActiveScalars("Level");
+  cd->SetActiveScalars(arrays::Level);
 }
 
 /// The branch table: one field-data tuple per branch.
@@ -128,21 +129,21 @@ void AddBranchTable(const Skeleton& skeleton, vtkPolyData* output)
 {
   const auto numOut = static_cast<vtkIdType>(skeleton.Branches.size());
   vtkNew<vtkStringArray> branchName;
-  branchName->SetName("BranchName");
+  branchName->SetName(arrays::BranchName);
   branchName->SetNumberOfValues(numOut);
-  auto branchLevel = MakeArray<vtkIntArray>("BranchLevel", 1, numOut);
-  auto branchParent = MakeArray<vtkIntArray>("BranchParent", 1, numOut);
-  auto attachPoint = MakeArray<vtkDoubleArray>("BranchAttachPoint", 3, numOut);
-  auto attachBone = MakeArray<vtkIntArray>("BranchAttachBone", 1, numOut);
-  auto attachParameter = MakeArray<vtkDoubleArray>("BranchAttachParameter", 1, numOut);
-  auto branchLength = MakeArray<vtkDoubleArray>("BranchLength", 1, numOut);
-  auto rootWidth = MakeArray<vtkDoubleArray>("BranchRootWidth", 1, numOut);
-  auto minWidth = MakeArray<vtkDoubleArray>("BranchMinWidth", 1, numOut);
-  auto maxWidth = MakeArray<vtkDoubleArray>("BranchMaxWidth", 1, numOut);
-  auto firstBone = MakeArray<vtkIntArray>("BranchFirstBone", 1, numOut);
-  auto boneCount = MakeArray<vtkIntArray>("BranchNumberOfBones", 1, numOut);
-  auto sourceId = MakeArray<vtkIntArray>("BranchSourceId", 1, numOut);
-  auto branchTree = MakeArray<vtkIntArray>("BranchTreeId", 1, numOut);
+  auto branchLevel = MakeArray<vtkIntArray>(arrays::BranchLevel, 1, numOut);
+  auto branchParent = MakeArray<vtkIntArray>(arrays::BranchParent, 1, numOut);
+  auto attachPoint = MakeArray<vtkDoubleArray>(arrays::BranchAttachPoint, 3, numOut);
+  auto attachBone = MakeArray<vtkIntArray>(arrays::BranchAttachBone, 1, numOut);
+  auto attachParameter = MakeArray<vtkDoubleArray>(arrays::BranchAttachParameter, 1, numOut);
+  auto branchLength = MakeArray<vtkDoubleArray>(arrays::BranchLength, 1, numOut);
+  auto rootWidth = MakeArray<vtkDoubleArray>(arrays::BranchRootWidth, 1, numOut);
+  auto minWidth = MakeArray<vtkDoubleArray>(arrays::BranchMinWidth, 1, numOut);
+  auto maxWidth = MakeArray<vtkDoubleArray>(arrays::BranchMaxWidth, 1, numOut);
+  auto firstBone = MakeArray<vtkIntArray>(arrays::BranchFirstBone, 1, numOut);
+  auto boneCount = MakeArray<vtkIntArray>(arrays::BranchNumberOfBones, 1, numOut);
+  auto sourceId = MakeArray<vtkIntArray>(arrays::BranchSourceId, 1, numOut);
+  auto branchTree = MakeArray<vtkIntArray>(arrays::BranchTreeId, 1, numOut);
   for (vtkIdType b = 0; b < numOut; ++b)
   {
     const auto& branch = skeleton.Branches[b];
@@ -207,7 +208,7 @@ struct SkeletonInputArrays
 bool FindSkeletonArrays(vtkPolyData* input, SkeletonInputArrays& in, std::string& error)
 {
   vtkFieldData* fd = input->GetFieldData();
-  in.Names = vtkStringArray::SafeDownCast(fd->GetAbstractArray("BranchName"));
+  in.Names = vtkStringArray::SafeDownCast(fd->GetAbstractArray(arrays::BranchName));
   if (!in.Names)
   {
     error = "input is not a skeleton (no BranchName field data): connect vtkSkeletonExtractor";
@@ -226,21 +227,21 @@ bool FindSkeletonArrays(vtkPolyData* input, SkeletonInputArrays& in, std::string
     const char* Name;
     vtkIdType Tuples;
     int Components;
-  } wanted[] = { { &SkeletonInputArrays::Level, fd, "BranchLevel", nb, 1 },
-    { &SkeletonInputArrays::Parent, fd, "BranchParent", nb, 1 },
-    { &SkeletonInputArrays::AttachPoint, fd, "BranchAttachPoint", nb, 3 },
-    { &SkeletonInputArrays::AttachBone, fd, "BranchAttachBone", nb, 1 },
-    { &SkeletonInputArrays::AttachParameter, fd, "BranchAttachParameter", nb, 1 },
-    { &SkeletonInputArrays::Length, fd, "BranchLength", nb, 1 },
-    { &SkeletonInputArrays::RootWidth, fd, "BranchRootWidth", nb, 1 },
-    { &SkeletonInputArrays::MinWidth, fd, "BranchMinWidth", nb, 1 },
-    { &SkeletonInputArrays::MaxWidth, fd, "BranchMaxWidth", nb, 1 },
-    { &SkeletonInputArrays::FirstBone, fd, "BranchFirstBone", nb, 1 },
-    { &SkeletonInputArrays::NumBones, fd, "BranchNumberOfBones", nb, 1 },
-    { &SkeletonInputArrays::BoneBranch, cd, "BranchId", nbones, 1 },
-    { &SkeletonInputArrays::ParentBone, cd, "ParentBoneId", nbones, 1 },
-    { &SkeletonInputArrays::Position, cd, "PositionAlongBranch", nbones, 2 },
-    { &SkeletonInputArrays::Width, pd, "Width", npoints, 1 } };
+  } wanted[] = { { &SkeletonInputArrays::Level, fd, arrays::BranchLevel, nb, 1 },
+    { &SkeletonInputArrays::Parent, fd, arrays::BranchParent, nb, 1 },
+    { &SkeletonInputArrays::AttachPoint, fd, arrays::BranchAttachPoint, nb, 3 },
+    { &SkeletonInputArrays::AttachBone, fd, arrays::BranchAttachBone, nb, 1 },
+    { &SkeletonInputArrays::AttachParameter, fd, arrays::BranchAttachParameter, nb, 1 },
+    { &SkeletonInputArrays::Length, fd, arrays::BranchLength, nb, 1 },
+    { &SkeletonInputArrays::RootWidth, fd, arrays::BranchRootWidth, nb, 1 },
+    { &SkeletonInputArrays::MinWidth, fd, arrays::BranchMinWidth, nb, 1 },
+    { &SkeletonInputArrays::MaxWidth, fd, arrays::BranchMaxWidth, nb, 1 },
+    { &SkeletonInputArrays::FirstBone, fd, arrays::BranchFirstBone, nb, 1 },
+    { &SkeletonInputArrays::NumBones, fd, arrays::BranchNumberOfBones, nb, 1 },
+    { &SkeletonInputArrays::BoneBranch, cd, arrays::BranchId, nbones, 1 },
+    { &SkeletonInputArrays::ParentBone, cd, arrays::ParentBoneId, nbones, 1 },
+    { &SkeletonInputArrays::Position, cd, arrays::PositionAlongBranch, nbones, 2 },
+    { &SkeletonInputArrays::Width, pd, arrays::Width, npoints, 1 } };
   std::string missing;
   for (const auto& w : wanted)
   {
@@ -299,9 +300,9 @@ bool ReadBones(vtkPolyData* input,
     bone.Length = glm::length(bone.End - bone.Start);
     bone.ArcStart = in.Position->GetComponent(i, 0);
     bone.ArcEnd = in.Position->GetComponent(i, 1);
-    bone.Branch = static_cast<int>(in.BoneBranch->GetComponent(i, 0));
-    bone.ParentBone = static_cast<int>(in.ParentBone->GetComponent(i, 0));
-    if (bone.Branch < 0 || bone.Branch >= nb || bone.ParentBone < -1 || bone.ParentBone >= nbones)
+    if (!IntFromValue(in.BoneBranch->GetComponent(i, 0), bone.Branch) ||
+      !IntFromValue(in.ParentBone->GetComponent(i, 0), bone.ParentBone) || bone.Branch < 0 ||
+      bone.Branch >= nb || bone.ParentBone < -1 || bone.ParentBone >= nbones)
     {
       error = "bone " + std::to_string(i) + " refers to a missing branch or parent bone";
       return false;
@@ -337,9 +338,11 @@ bool ReadBranches(vtkPolyData* input,
   {
     SkeletonBranch& branch = skeleton.Branches[static_cast<std::size_t>(b)];
     branch.Name = in.Names->GetValue(b);
-    branch.Level = static_cast<int>(in.Level->GetComponent(b, 0));
-    branch.Parent = static_cast<int>(in.Parent->GetComponent(b, 0));
-    branch.AttachBone = static_cast<int>(in.AttachBone->GetComponent(b, 0));
+    const bool integral = IntFromValue(in.Level->GetComponent(b, 0), branch.Level) &&
+      IntFromValue(in.Parent->GetComponent(b, 0), branch.Parent) &&
+      IntFromValue(in.AttachBone->GetComponent(b, 0), branch.AttachBone) &&
+      IntFromValue(in.FirstBone->GetComponent(b, 0), branch.FirstBone) &&
+      IntFromValue(in.NumBones->GetComponent(b, 0), branch.NumBones);
     branch.AttachParameter = in.AttachParameter->GetComponent(b, 0);
     branch.AttachPoint = glm::dvec3(in.AttachPoint->GetComponent(b, 0),
       in.AttachPoint->GetComponent(b, 1),
@@ -348,10 +351,8 @@ bool ReadBranches(vtkPolyData* input,
     branch.Length = in.Length->GetComponent(b, 0);
     branch.MinWidth = in.MinWidth->GetComponent(b, 0);
     branch.MaxWidth = in.MaxWidth->GetComponent(b, 0);
-    branch.FirstBone = static_cast<int>(in.FirstBone->GetComponent(b, 0));
-    branch.NumBones = static_cast<int>(in.NumBones->GetComponent(b, 0));
     branch.InputIndex = static_cast<int>(b);
-    if (branch.NumBones < 1 || branch.FirstBone < 0 ||
+    if (!integral || branch.NumBones < 1 || branch.FirstBone < 0 ||
       branch.FirstBone + branch.NumBones > nbones || branch.Parent >= b ||
       (branch.Parent >= 0 && (branch.AttachBone < 0 || branch.AttachBone >= nbones)))
     {
@@ -454,17 +455,17 @@ void AddBoneTable(const Skeleton& skeleton, vtkFieldData* fd, const std::vector<
     array->Delete();
     return array;
   };
-  vtkDataArray* start = make("BoneStart", 3, true);
-  vtkDataArray* end = make("BoneEnd", 3, true);
-  vtkDataArray* length = make("BoneLength", 1, true);
-  vtkDataArray* arc = make("BoneArcLength", 2, true);
-  vtkDataArray* branch = make("BoneBranch", 1, false);
-  vtkDataArray* level = make("BoneLevel", 1, false);
-  vtkDataArray* parent = make("BoneParent", 1, false);
-  vtkDataArray* branchLength = make("BoneBranchLength", 1, true);
-  vtkDataArray* widthRange = make("BoneBranchWidthRange", 2, true);
-  vtkDataArray* rootWidth = make("BoneBranchRootWidth", 1, true);
-  vtkDataArray* tree = make("BoneTree", 1, false);
+  vtkDataArray* start = make(arrays::BoneStart, 3, true);
+  vtkDataArray* end = make(arrays::BoneEnd, 3, true);
+  vtkDataArray* length = make(arrays::BoneLength, 1, true);
+  vtkDataArray* arc = make(arrays::BoneArcLength, 2, true);
+  vtkDataArray* branch = make(arrays::BoneBranch, 1, false);
+  vtkDataArray* level = make(arrays::BoneLevel, 1, false);
+  vtkDataArray* parent = make(arrays::BoneParent, 1, false);
+  vtkDataArray* branchLength = make(arrays::BoneBranchLength, 1, true);
+  vtkDataArray* widthRange = make(arrays::BoneBranchWidthRange, 2, true);
+  vtkDataArray* rootWidth = make(arrays::BoneBranchRootWidth, 1, true);
+  vtkDataArray* tree = make(arrays::BoneTree, 1, false);
   for (vtkIdType i = 0; i < n; ++i)
   {
     const Bone& bone = skeleton.Bones[static_cast<std::size_t>(i)];
@@ -486,7 +487,7 @@ void AddBoneTable(const Skeleton& skeleton, vtkFieldData* fd, const std::vector<
 
 bool BoneTableFromFieldData(vtkFieldData* fd, BoneTable& bones, std::string& error)
 {
-  vtkDataArray* startArray = fd ? fd->GetArray("BoneStart") : nullptr;
+  vtkDataArray* startArray = fd ? fd->GetArray(arrays::BoneStart) : nullptr;
   if (!startArray || startArray->GetNumberOfComponents() != 3)
   {
     error = "no bone table (field data BoneStart); run vtkBranchWrapper first";
@@ -494,13 +495,13 @@ bool BoneTableFromFieldData(vtkFieldData* fd, BoneTable& bones, std::string& err
   }
   const vtkIdType n = startArray->GetNumberOfTuples();
   std::string missing;
-  vtkDataArray* start = Need(fd, "BoneStart", n, 3, missing);
-  vtkDataArray* end = Need(fd, "BoneEnd", n, 3, missing);
-  vtkDataArray* parent = Need(fd, "BoneParent", n, 1, missing);
-  vtkDataArray* level = Need(fd, "BoneLevel", n, 1, missing);
-  vtkDataArray* branch = Need(fd, "BoneBranch", n, 1, missing);
-  vtkDataArray* branchLength = Need(fd, "BoneBranchLength", n, 1, missing);
-  vtkDataArray* rootWidth = Need(fd, "BoneBranchRootWidth", n, 1, missing);
+  vtkDataArray* start = Need(fd, arrays::BoneStart, n, 3, missing);
+  vtkDataArray* end = Need(fd, arrays::BoneEnd, n, 3, missing);
+  vtkDataArray* parent = Need(fd, arrays::BoneParent, n, 1, missing);
+  vtkDataArray* level = Need(fd, arrays::BoneLevel, n, 1, missing);
+  vtkDataArray* branch = Need(fd, arrays::BoneBranch, n, 1, missing);
+  vtkDataArray* branchLength = Need(fd, arrays::BoneBranchLength, n, 1, missing);
+  vtkDataArray* rootWidth = Need(fd, arrays::BoneBranchRootWidth, n, 1, missing);
   if (!missing.empty())
   {
     error = "the bone table lacks or has wrongly sized arrays: " + missing;
@@ -523,9 +524,15 @@ bool BoneTableFromFieldData(vtkFieldData* fd, BoneTable& bones, std::string& err
     end->GetTuple(i, e);
     bones.Start[k] = glm::vec3(s[0], s[1], s[2]);
     bones.End[k] = glm::vec3(e[0], e[1], e[2]);
-    bones.Parent[k] = static_cast<int>(parent->GetComponent(i, 0));
-    bones.Level[k] = static_cast<int>(level->GetComponent(i, 0));
-    bones.Branch[k] = static_cast<int>(branch->GetComponent(i, 0));
+    // the callers check TreeBoneHierarchy first; this only keeps a cast defined without it
+    if (!IntFromValue(parent->GetComponent(i, 0), bones.Parent[k]) ||
+      !IntFromValue(level->GetComponent(i, 0), bones.Level[k]) ||
+      !IntFromValue(branch->GetComponent(i, 0), bones.Branch[k]))
+    {
+      error =
+        "BoneParent, BoneLevel or BoneBranch of bone " + std::to_string(i) + " is not an integer";
+      return false;
+    }
     bones.BranchLength[k] = static_cast<float>(branchLength->GetComponent(i, 0));
     bones.BranchRootWidth[k] = static_cast<float>(rootWidth->GetComponent(i, 0));
   }
@@ -542,7 +549,8 @@ bool BonePosesFromArray(vtkDataArray* array,
   if (!array || (components != 12 && components != 16) ||
     static_cast<std::size_t>(array->GetNumberOfTuples()) != numberOfBones)
   {
-    error = std::string("array ") + (array && array->GetName() ? array->GetName() : "BonePose") +
+    error = std::string("array ") +
+      (array && array->GetName() ? array->GetName() : arrays::BonePose) +
       " must hold one pose per bone (" + std::to_string(numberOfBones) +
       " tuples of 12 or 16 components); it has " +
       (array ? std::to_string(array->GetNumberOfTuples()) + " of " + std::to_string(components)
@@ -570,7 +578,7 @@ bool BonePosesFromArray(vtkDataArray* array,
 vtkFloatArray* NewBonePoseArray(const std::vector<BonePose>& poses)
 {
   vtkFloatArray* array = vtkFloatArray::New();
-  array->SetName(BonePoseArrayName);
+  array->SetName(arrays::BonePose);
   array->SetNumberOfComponents(12);
   array->SetNumberOfTuples(static_cast<vtkIdType>(poses.size()));
   float* out = array->GetPointer(0);

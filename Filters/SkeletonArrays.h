@@ -40,10 +40,6 @@ void AddBoneTable(const Skeleton& skeleton,
 /// with a message naming what is missing or wrong.
 bool BoneTableFromFieldData(vtkFieldData* fd, BoneTable& bones, std::string& error);
 
-/// Name of the per-bone pose array (12 components: rows of [R | t]; 16: a 4 x 4
-/// row-major matrix), in field data.
-constexpr const char* BonePoseArrayName = "BonePose";
-
 /// Reads `numberOfBones` poses from `array` (12 or 16 components). Returns false with
 /// a message when its shape does not fit or a value is not finite.
 bool BonePosesFromArray(vtkDataArray* array,

@@ -32,6 +32,7 @@ namespace
 {
 const char* const WeighterHint = "run vtkSkinWeighter first";
 const char* const WrapperHint = "run vtkBranchWrapper first";
+const char* const LeafHint = "run vtkLeafAttacher first";
 
 // Values as a reader would write them: 1000000, -1, nan, 0.5 (indices exactly, others to
 // float precision).
@@ -694,6 +695,60 @@ bool CheckBonePoseField(TreeData& tree, std::string& error)
   vtkDataArray* poses = tree.FieldData ? tree.FieldData->GetArray(arrays::BonePose) : nullptr;
   return !poses || ValidateBonePoses(poses, tree.NumBones, error);
 }
+
+/// vtkLeafAttacher's per-leaf cell arrays, those present.
+bool CheckLeaves(TreeData& tree, std::string& error)
+{
+  vtkCellData* cd = tree.CellData;
+  if (cd && cd->GetArray(arrays::LeafId))
+  {
+    vtkDataArray* ids = Need(cd, "cell", arrays::LeafId, tree.NumCells, 1, "cell", LeafHint, error);
+    if (!ids ||
+      !AllIndices(
+        ids,
+        static_cast<double>(INT_MIN),
+        static_cast<double>(INT_MAX) + 1.0,
+        [](vtkIdType i, double v)
+        { return "LeafId of cell " + std::to_string(i) + " is " + Number(v) + " (not an int)"; },
+        error))
+    {
+      return false;
+    }
+  }
+  for (const char* name : { arrays::LeafAttachPoint, arrays::LeafAcross })
+  {
+    if (cd && cd->GetArray(name))
+    {
+      vtkDataArray* array = Need(cd, "cell", name, tree.NumCells, 3, "cell", LeafHint, error);
+      if (!array || !AllFinite(array, 3, std::string(name) + " of cell", error))
+      {
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
+/// vtkLeafAttacher's cell LeafBone, if present.
+bool CheckLeafBones(TreeData& tree, std::string& error)
+{
+  vtkCellData* cd = tree.CellData;
+  if (!cd || !cd->GetArray(arrays::LeafBone))
+  {
+    return true;
+  }
+  const vtkIdType numBones = tree.NumBones;
+  vtkDataArray* bones =
+    Need(cd, "cell", arrays::LeafBone, tree.NumCells, 1, "cell", LeafHint, error);
+  return bones &&
+    AllIndices(
+      bones,
+      0.0,
+      static_cast<double>(numBones),
+      [numBones](vtkIdType i, double v)
+      { return BoneIndexText("LeafBone of cell", i, " names bone ", v, numBones) + ")"; },
+      error);
+}
 } // namespace
 
 bool ValidateBonePoses(vtkDataArray* poses, vtkIdType numberOfBones, std::string& error)
@@ -727,6 +782,15 @@ bool ValidateRemodelledTree(vtkPolyData* mesh, unsigned parts, std::string& erro
   {
     parts |= TreeBoneEnds; // they need the number of bones
   }
+  if ((parts & TreeLeafBones) && mesh->GetCellData() &&
+    mesh->GetCellData()->GetArray(arrays::LeafBone))
+  {
+    parts |= TreeBoneEnds;
+  }
+  if (parts & (TreeLeaves | TreeLeafBones))
+  {
+    parts |= TreeCells; // the count of cells the leaf arrays are checked against
+  }
   TreeData tree;
   tree.NumPoints = mesh->GetNumberOfPoints();
   tree.PointData = mesh->GetPointData();
@@ -755,6 +819,8 @@ bool ValidateRemodelledTree(vtkPolyData* mesh, unsigned parts, std::string& erro
     { TreeTextureCoordinates, CheckTextureCoordinates },
     { TreeNormals, CheckNormals },
     { TreeBonePose, CheckBonePoseField },
+    { TreeLeaves, CheckLeaves },
+    { TreeLeafBones, CheckLeafBones },
   };
   for (const auto& [part, check] : checks)
   {

@@ -11,6 +11,7 @@
 #include "TreeRemodelFiltersModule.h" // for export macro
 #include "vtkType.h"                  // for vtkIdType
 
+#include <climits> // for INT_MIN, INT_MAX
 #include <string>
 
 class vtkDataArray;
@@ -52,13 +53,18 @@ enum RemodelledTreePart : unsigned
   TreeBoneHierarchy = 1u << 10,
   /// Field BonePose, where present (ValidateBonePoses).
   TreeBonePose = 1u << 11,
+  /// Leaves (vtkLeafAttacher's output), where their arrays are present: cell LeafId (one
+  /// integer within int per cell), LeafAttachPoint and LeafAcross (3 finite components).
+  TreeLeaves = 1u << 12,
+  /// Cell LeafBone, where present: one bone id in [0, bones) per cell.
+  TreeLeafBones = 1u << 13,
 };
 
 /// Levels (face Level, BoneLevel) run from 0 to this: consumers size per-level tables.
 /// Everything a remodelled tree holds (what `tree-remodel render` checks in a saved .vtp).
 constexpr unsigned AllTreeParts = TreePoints | TreeCells | TreeTriangles | TreeAttributeSizes |
   TreeFaceBones | TreePointBones | TreeTextureCoordinates | TreeNormals | TreeBoneEnds |
-  TreeBoneShape | TreeBoneHierarchy | TreeBonePose;
+  TreeBoneShape | TreeBoneHierarchy | TreeBonePose | TreeLeaves | TreeLeafBones;
 
 constexpr int MaxTreeLevel = 65535;
 
@@ -68,6 +74,33 @@ constexpr double MaxTextureCoordinate = 1048576.0;
 
 /// Bones one face may list: four for each of its three corners (vtkSkinWeighter).
 constexpr int MaxBonesPerFace = 12;
+
+/// A value read from an array of any type (GetComponent) as an index in [0, end): the
+/// index, or -1 where it is none (NaN, infinite, negative, fractional, at or past `end`),
+/// with no undefined cast. Code that reads an id that no check above covers converts it
+/// with this.
+inline vtkIdType IndexFromValue(double value, vtkIdType end)
+{
+  // NaN fails the first comparison; below 2^63 the cast is defined
+  return value >= 0.0 && value < static_cast<double>(end) &&
+      value == static_cast<double>(static_cast<vtkIdType>(value))
+    ? static_cast<vtkIdType>(value)
+    : -1;
+}
+
+/// A value read from an array of any type as an int: false (and `out` as it was) where it is
+/// no integer within int (NaN, infinite, fractional or beyond), which a cast would make
+/// undefined.
+inline bool IntFromValue(double value, int& out)
+{
+  if (!(value >= static_cast<double>(INT_MIN) && value <= static_cast<double>(INT_MAX)) ||
+    value != static_cast<double>(static_cast<int>(value)))
+  {
+    return false;
+  }
+  out = static_cast<int>(value);
+  return true;
+}
 
 /// Checks the `parts` of `mesh` that its caller reads. Returns false with `error` naming
 /// the array and its first bad tuple, e.g. "triangle 17 refers to point 1000000 (the mesh

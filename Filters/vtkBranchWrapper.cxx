@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkBranchWrapper.h"
 
+#include "TreeArrayNames.h"
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
 #include "vtkDoubleArray.h"
@@ -19,6 +20,7 @@
 
 #include "BranchWrapper.h"
 #include "SkeletonArrays.h"
+#include "TreeWorkControl.h"
 
 #include <algorithm>
 #include <cstring>
@@ -66,7 +68,7 @@ vtkSmartPointer<ArrayT> NamedAdopted(const char* name,
 /// A skeleton whose field data `MeasuredWidths` is 1 (vtkQSMReader's) holds measured diameters.
 bool HasMeasuredWidths(vtkPolyData* skeleton)
 {
-  vtkDataArray* measured = skeleton->GetFieldData()->GetArray("MeasuredWidths");
+  vtkDataArray* measured = skeleton->GetFieldData()->GetArray(treeremodel::arrays::MeasuredWidths);
   return measured && measured->GetNumberOfTuples() > 0 && measured->GetComponent(0, 0) != 0.0;
 }
 
@@ -82,7 +84,7 @@ vtkSmartPointer<vtkIntArray> TreeIds(const treeremodel::LargeVector<std::int32_t
   const treeremodel::Skeleton& skeleton)
 {
   auto ids = vtkSmartPointer<vtkIntArray>::New();
-  ids->SetName("TreeId");
+  ids->SetName(treeremodel::arrays::TreeId);
   ids->SetNumberOfValues(static_cast<vtkIdType>(branches.size()));
   int* out = ids->GetPointer(0);
   for (std::size_t i = 0; i < branches.size(); ++i)
@@ -132,24 +134,27 @@ void MoveMesh(treeremodel::WrappedMesh& mesh,
   // Cell data.
   vtkCellData* cd = output->GetCellData();
   auto triangleTrees = TreeIds(mesh.TriangleBranch, skeleton); // before BranchId moves
-  cd->AddArray(NamedAdopted<vtkIntArray>("BranchId", 1, nt, mesh.TriangleBranch));
-  cd->AddArray(NamedAdopted<vtkIntArray>("Level", 1, nt, mesh.TriangleLevel));
-  cd->AddArray(NamedAdopted<vtkDoubleArray>("FaceArea", 1, nt, mesh.TriangleArea));
+  cd->AddArray(
+    NamedAdopted<vtkIntArray>(treeremodel::arrays::BranchId, 1, nt, mesh.TriangleBranch));
+  cd->AddArray(NamedAdopted<vtkIntArray>(treeremodel::arrays::Level, 1, nt, mesh.TriangleLevel));
+  cd->AddArray(
+    NamedAdopted<vtkDoubleArray>(treeremodel::arrays::FaceArea, 1, nt, mesh.TriangleArea));
   cd->AddArray(triangleTrees);
-  cd->SetActiveScalars("Level");
+  cd->SetActiveScalars(treeremodel::arrays::Level);
 
   // Point data.
   static_assert(treeremodel::MaxPointInfluences == MaxInfluences, "8 components");
   vtkPointData* pd = output->GetPointData();
-  pd->SetTCoords(NamedAdopted<vtkFloatArray>("TextureCoordinates", 2, np, mesh.TextureCoords));
+  pd->SetTCoords(NamedAdopted<vtkFloatArray>(
+    treeremodel::arrays::TextureCoordinates, 2, np, mesh.TextureCoords));
   auto pointTrees = TreeIds(mesh.PointBranch, skeleton);
-  pd->AddArray(NamedAdopted<vtkIntArray>("BranchId", 1, np, mesh.PointBranch));
-  pd->AddArray(NamedAdopted<vtkIntArray>("JointId", 1, np, mesh.PointJoint));
+  pd->AddArray(NamedAdopted<vtkIntArray>(treeremodel::arrays::BranchId, 1, np, mesh.PointBranch));
+  pd->AddArray(NamedAdopted<vtkIntArray>(treeremodel::arrays::JointId, 1, np, mesh.PointJoint));
   pd->AddArray(pointTrees);
-  pd->AddArray(
-    NamedAdopted<vtkIntArray>("InfluenceBones", MaxInfluences, np, mesh.PointInfluenceBones));
-  pd->AddArray(
-    NamedAdopted<vtkFloatArray>("InfluenceWeights", MaxInfluences, np, mesh.PointInfluenceWeights));
+  pd->AddArray(NamedAdopted<vtkIntArray>(
+    treeremodel::arrays::InfluenceBones, MaxInfluences, np, mesh.PointInfluenceBones));
+  pd->AddArray(NamedAdopted<vtkFloatArray>(
+    treeremodel::arrays::InfluenceWeights, MaxInfluences, np, mesh.PointInfluenceWeights));
 }
 }
 
@@ -184,6 +189,8 @@ int vtkBranchWrapper::RequestData(vtkInformation*,
                                                            : treeremodel::WidthModel::Expression1;
   options.MinimumWidthFraction = this->MinimumWidthFraction;
   options.RoundSections = HasMeasuredWidths(input);
+  treeremodel::WorkControl control = treeremodel::AlgorithmWorkControl(this, 0.1, 0.7);
+  options.Control = &control;
   treeremodel::WrappedMesh mesh;
   if (!treeremodel::WrapSkeleton(skeleton, options, mesh, error))
   {
@@ -202,11 +209,11 @@ int vtkBranchWrapper::RequestData(vtkInformation*,
   {
     vtkDebugMacro(<< warning);
   }
-  this->UpdateProgress(0.7);
   if (this->GetAbortExecute())
   {
+    vtkErrorMacro(<< "wrapper: " << treeremodel::WorkAbortedMessage);
     output->Initialize();
-    return 1;
+    return 0;
   }
 
   if (mesh.OverfullVertices)
@@ -219,8 +226,11 @@ int vtkBranchWrapper::RequestData(vtkInformation*,
   // Field data: the bone table (for the mapper) and the branch table.
   vtkFieldData* fd = output->GetFieldData();
   treeremodel::AddBoneTable(skeleton, fd, &mesh.BranchRootWidth);
-  for (const char* name :
-    { "BranchName", "BranchLevel", "BranchParent", "BranchTreeId", "LevelNames" })
+  for (const char* name : { treeremodel::arrays::BranchName,
+         treeremodel::arrays::BranchLevel,
+         treeremodel::arrays::BranchParent,
+         treeremodel::arrays::BranchTreeId,
+         treeremodel::arrays::LevelNames })
   {
     if (vtkAbstractArray* array = input->GetFieldData()->GetAbstractArray(name))
     {
@@ -228,7 +238,7 @@ int vtkBranchWrapper::RequestData(vtkInformation*,
     }
   }
   vtkNew<vtkIntArray> baseRing;
-  baseRing->SetName("BaseRing");
+  baseRing->SetName(treeremodel::arrays::BaseRing);
   for (const auto id : mesh.BaseRing)
   {
     baseRing->InsertNextValue(id);

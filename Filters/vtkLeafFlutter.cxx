@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkLeafFlutter.h"
 #include "TreeArrayNames.h"
+#include "TreeDataValidation.h"
 
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
@@ -59,6 +60,14 @@ int vtkLeafFlutter::RequestData(vtkInformation*,
                      "LeafAcross (vtkLeafAttacher's output).");
     return 0;
   }
+  // A saved leaf set is hostile input: the cells are walked and LeafId becomes an int.
+  std::string invalid;
+  if (!treeremodel::ValidateRemodelledTree(
+        input, treeremodel::TreeCells | treeremodel::TreeLeaves, invalid))
+  {
+    vtkErrorMacro(<< "Invalid leaves: " << invalid << ".");
+    return 0;
+  }
   treeremodel::LeafFlutterOptions options;
   options.Amplitude = this->Amplitude;
   options.Frequency = this->Frequency;
@@ -82,7 +91,7 @@ int vtkLeafFlutter::RequestData(vtkInformation*,
     double a[3], k[3], x[3];
     attach->GetTuple(c, a);
     across->GetTuple(c, k);
-    const int leaf = static_cast<int>(leafId->GetComponent(c, 0));
+    const int leaf = static_cast<int>(leafId->GetComponent(c, 0)); // TreeLeaves: an int
     const glm::dvec3 pivot(a[0], a[1], a[2]), axis(k[0], k[1], k[2]);
     const double length = glm::length(axis);
     const glm::dvec3 unit = length > 0.0 && std::isfinite(length) ? axis / length : glm::dvec3(0.0);

@@ -16,6 +16,7 @@
 #include "QSMTable.h"
 #include "SkeletonArrays.h"
 #include "TreeArrayNames.h"
+#include "TreeWorkControl.h"
 
 #include <chrono>
 
@@ -99,12 +100,10 @@ int vtkQSMReader::RequestData(vtkInformation*,
     return 0;
   }
   this->UpdateProgress(0.4);
-  if (this->GetAbortExecute())
-  {
-    return 1;
-  }
 
   treeremodel::QSMSkeletonOptions options;
+  treeremodel::WorkControl control = treeremodel::AlgorithmWorkControl(this, 0.4, 0.7);
+  options.Control = &control;
   options.Simplify = this->Simplify;
   options.Tolerance = this->SimplifyTolerance;
   options.SeparateTrees = this->SeparateTrees;
@@ -118,7 +117,6 @@ int vtkQSMReader::RequestData(vtkInformation*,
     vtkErrorMacro(<< error);
     return 0;
   }
-  this->UpdateProgress(0.7);
 
   treeremodel::SkeletonToPolyData(qsm.Skeleton, output);
   vtkCellData* cd = output->GetCellData();

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkSkeletonExtractor.h"
 
+#include "TreeArrayNames.h"
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
 #include "vtkDoubleArray.h"
@@ -16,6 +17,7 @@
 
 #include "Skeleton.h"
 #include "SkeletonArrays.h"
+#include "TreeWorkControl.h"
 
 #include <algorithm>
 #include <initializer_list>
@@ -40,14 +42,15 @@ int vtkSkeletonExtractor::RequestData(vtkInformation*,
     return 0;
   }
   vtkFieldData* fd = input->GetFieldData();
-  auto* names = vtkStringArray::SafeDownCast(fd->GetAbstractArray("BranchName"));
-  auto* levels = vtkIntArray::SafeDownCast(fd->GetArray("BranchLevel"));
-  auto* offsets = vtkIntArray::SafeDownCast(fd->GetArray("BranchSectionOffset"));
-  auto* centers = vtkDoubleArray::SafeDownCast(fd->GetArray("SectionCenter"));
-  auto* widths = vtkDoubleArray::SafeDownCast(fd->GetArray("SectionWidth"));
-  auto* normals = vtkDoubleArray::SafeDownCast(fd->GetArray("SectionNormal"));
+  auto* names = vtkStringArray::SafeDownCast(fd->GetAbstractArray(treeremodel::arrays::BranchName));
+  auto* levels = vtkIntArray::SafeDownCast(fd->GetArray(treeremodel::arrays::BranchLevel));
+  auto* offsets = vtkIntArray::SafeDownCast(fd->GetArray(treeremodel::arrays::BranchSectionOffset));
+  auto* centers = vtkDoubleArray::SafeDownCast(fd->GetArray(treeremodel::arrays::SectionCenter));
+  auto* widths = vtkDoubleArray::SafeDownCast(fd->GetArray(treeremodel::arrays::SectionWidth));
+  auto* normals = vtkDoubleArray::SafeDownCast(fd->GetArray(treeremodel::arrays::SectionNormal));
   // optional: the reader's parents of group-less pieces
-  auto* pieceParents = vtkIntArray::SafeDownCast(fd->GetArray("BranchPieceParent"));
+  auto* pieceParents =
+    vtkIntArray::SafeDownCast(fd->GetArray(treeremodel::arrays::BranchPieceParent));
   if (!names || !levels || !offsets || !centers || !widths || !normals ||
     names->GetNumberOfValues() == 0)
   {
@@ -101,12 +104,10 @@ int vtkSkeletonExtractor::RequestData(vtkInformation*,
     }
   }
   this->UpdateProgress(0.2);
-  if (this->GetAbortExecute())
-  {
-    return 1;
-  }
 
   treeremodel::SkeletonOptions options;
+  treeremodel::WorkControl control = treeremodel::AlgorithmWorkControl(this, 0.2, 0.7);
+  options.Control = &control;
   options.Simplify = this->Simplify;
   options.OrphanDistanceFactor = this->OrphanDistanceFactor;
   options.Orphans = this->OrphanPolicy == DROP_ORPHANS
@@ -124,11 +125,9 @@ int vtkSkeletonExtractor::RequestData(vtkInformation*,
   {
     vtkWarningMacro(<< warning);
   }
-  this->UpdateProgress(0.7);
-
   treeremodel::SkeletonToPolyData(skeleton, output);
   vtkFieldData* ofd = output->GetFieldData();
-  if (auto* levelNames = fd->GetAbstractArray("LevelNames"))
+  if (auto* levelNames = fd->GetAbstractArray(treeremodel::arrays::LevelNames))
   {
     ofd->AddArray(levelNames);
   }

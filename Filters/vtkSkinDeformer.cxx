@@ -89,7 +89,7 @@ int vtkSkinDeformer::RequestData(vtkInformation*,
     return 0;
   }
 
-  // Bones and weights once, as the skinning reads them.
+  // Bones and weights once, as the skinning reads them (ids in [-1, bones): TreePointBones).
   std::vector<int> boneIds(static_cast<std::size_t>(4 * numPoints));
   std::vector<float> boneWeights(static_cast<std::size_t>(4 * numPoints));
   for (vtkIdType i = 0; i < numPoints; ++i)

@@ -13,6 +13,7 @@
 #include "vtkPointData.h"
 #include "vtkPolyData.h"
 
+#include "ParallelFor.h"
 #include "SkinWeights.h"
 #include "TreeArrayNames.h"
 
@@ -138,28 +139,30 @@ void AddSelectedBoneWeight(vtkPolyData* output,
 
 /// The per-face bone lists: cell data FaceBoneOffset / FaceBoneCount into the field data
 /// FaceBones / FaceBoneWeights.
-void AddFaceBones(vtkPolyData* output,
+void AddFaceBones(vtkAlgorithm* self,
+  vtkPolyData* output,
   vtkIdType nt,
   const std::int32_t* tris,
   const std::int32_t* ids,
   const float* ws)
 {
   vtkNew<vtkIntArray> faceOffset;
-  faceOffset->SetName("FaceBoneOffset");
+  faceOffset->SetName(treeremodel::arrays::FaceBoneOffset);
   faceOffset->SetNumberOfValues(nt);
   vtkNew<vtkIntArray> faceCount;
-  faceCount->SetName("FaceBoneCount");
+  faceCount->SetName(treeremodel::arrays::FaceBoneCount);
   faceCount->SetNumberOfValues(nt);
   const std::size_t ne = treeremodel::CountFaceBones(
     static_cast<std::size_t>(nt), tris, ids, faceOffset->GetPointer(0), faceCount->GetPointer(0));
   output->GetCellData()->AddArray(faceOffset);
   output->GetCellData()->AddArray(faceCount);
+  self->UpdateProgress(0.75);
 
   vtkNew<vtkIntArray> faceBones;
-  faceBones->SetName("FaceBones");
+  faceBones->SetName(treeremodel::arrays::FaceBones);
   faceBones->SetNumberOfValues(static_cast<vtkIdType>(ne));
   vtkNew<vtkFloatArray> faceBoneWeights;
-  faceBoneWeights->SetName("FaceBoneWeights");
+  faceBoneWeights->SetName(treeremodel::arrays::FaceBoneWeights);
   faceBoneWeights->SetNumberOfComponents(3);
   faceBoneWeights->SetNumberOfTuples(static_cast<vtkIdType>(ne));
   treeremodel::FillFaceBones(static_cast<std::size_t>(nt),
@@ -188,8 +191,8 @@ int vtkSkinWeighter::RequestData(vtkInformation*,
     vtkWarningMacro(<< "Empty mesh: no weights.");
     return 1;
   }
-  vtkDataArray* bones = input->GetPointData()->GetArray("InfluenceBones");
-  vtkDataArray* weights = input->GetPointData()->GetArray("InfluenceWeights");
+  vtkDataArray* bones = input->GetPointData()->GetArray(treeremodel::arrays::InfluenceBones);
+  vtkDataArray* weights = input->GetPointData()->GetArray(treeremodel::arrays::InfluenceWeights);
   if (!bones || !weights || bones->GetNumberOfComponents() != weights->GetNumberOfComponents() ||
     bones->GetNumberOfTuples() != input->GetNumberOfPoints() ||
     weights->GetNumberOfTuples() != input->GetNumberOfPoints())
@@ -245,15 +248,29 @@ int vtkSkinWeighter::RequestData(vtkInformation*,
     }
   }
   this->UpdateProgress(0.2);
+  const auto aborted = [this, output]
+  {
+    if (!this->GetAbortExecute())
+    {
+      return false;
+    }
+    vtkErrorMacro(<< "skin weights: " << treeremodel::WorkAbortedMessage);
+    output->Initialize();
+    return true;
+  };
+  if (aborted())
+  {
+    return 0;
+  }
 
   // Computed straight into the output arrays (no intermediate copies).
   output->ShallowCopy(input);
   vtkNew<vtkIntArray> boneIds;
-  boneIds->SetName("BoneIds");
+  boneIds->SetName(treeremodel::arrays::BoneIds);
   boneIds->SetNumberOfComponents(4);
   boneIds->SetNumberOfTuples(np);
   vtkNew<vtkFloatArray> boneWeights;
-  boneWeights->SetName("BoneWeights");
+  boneWeights->SetName(treeremodel::arrays::BoneWeights);
   boneWeights->SetNumberOfComponents(4);
   boneWeights->SetNumberOfTuples(np);
   std::int32_t* ids = boneIds->GetPointer(0);
@@ -267,8 +284,16 @@ int vtkSkinWeighter::RequestData(vtkInformation*,
     AddSelectedBoneWeight(output, np, ids, ws, this->SelectedBone);
   }
   this->UpdateProgress(0.5);
+  if (aborted())
+  {
+    return 0;
+  }
 
-  AddFaceBones(output, nt, tris, ids, ws);
+  AddFaceBones(this, output, nt, tris, ids, ws);
+  if (aborted())
+  {
+    return 0;
+  }
   this->UpdateProgress(1.0);
   return 1;
 }

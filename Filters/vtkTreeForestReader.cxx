@@ -309,6 +309,285 @@ vtkSmartPointer<ArrayT> OneValue(const char* name, int components = 1)
   array->SetNumberOfTuples(1);
   return array;
 }
+
+/// A directory's tree files (not its placement tables), sorted by name.
+bool DirectoryEntries(const fs::path& root, std::vector<Entry>& entries, std::string& error)
+{
+  std::error_code ec;
+  std::vector<fs::path> files;
+  for (const auto& item : fs::directory_iterator(root, ec))
+  {
+    if (item.is_regular_file(ec) && IsTreeFile(item.path()) && !IsPlacementTable(item.path()))
+    {
+      files.push_back(item.path());
+    }
+  }
+  if (ec)
+  {
+    error = "Cannot list the directory " + root.string() + ": " + ec.message();
+    return false;
+  }
+  std::sort(files.begin(), files.end());
+  for (const auto& file : files)
+  {
+    Entry entry;
+    entry.Path = file.string();
+    entry.Where = entry.Path;
+    entry.Name = file.stem().string();
+    entries.push_back(entry);
+  }
+  return true;
+}
+
+/// The columns a placement table's header names; false if one it needs is missing.
+bool TableColumns(const std::vector<std::string>& fields,
+  const std::string& where,
+  std::map<std::string, std::size_t>& column,
+  std::string& error)
+{
+  for (std::size_t c = 0; c < fields.size(); ++c)
+  {
+    column[Lower(fields[c])] = c;
+  }
+  for (const char* needed : { "file", "x", "y", "z" })
+  {
+    if (!column.count(needed))
+    {
+      error = where + ": the placement table's header has no column '" + needed +
+        "' (it needs file, x, y, z; rotation and scale are optional)";
+      return false;
+    }
+  }
+  return true;
+}
+
+/// One row of a placement table; a bad row keeps its Error (the tree fails, not the table).
+Entry TableRow(const fs::path& root,
+  const std::vector<std::string>& fields,
+  std::map<std::string, std::size_t>& column,
+  int row,
+  const std::string& where,
+  int upAxis)
+{
+  Entry entry;
+  entry.Where = where;
+  const std::string file = fields.size() > column["file"] ? fields[column["file"]] : "";
+  entry.Name = (file.empty() ? root.stem().string() : fs::path(file).stem().string()) + "#" +
+    std::to_string(row);
+  entry.Path = file.empty() ? std::string() : Resolve(root, file).string();
+  entry.Placed = true;
+  double values[5] = { 0.0, 0.0, 0.0, 0.0, 1.0 };
+  const char* const keys[5] = { "x", "y", "z", "rotation", "scale" };
+  if (file.empty())
+  {
+    entry.Error = "the row names no file";
+  }
+  for (int k = 0; k < 5 && entry.Error.empty(); ++k)
+  {
+    if (!column.count(keys[k]))
+    {
+      continue; // rotation and scale are optional
+    }
+    const std::size_t c = column[keys[k]];
+    const std::string text = c < fields.size() ? fields[c] : std::string();
+    if (!ParseFinite(text, values[k]))
+    {
+      entry.Error = std::string("bad number '") + text + "' in column " + keys[k];
+    }
+    else if (k == 4 && !(values[k] > 0.0))
+    {
+      entry.Error = "scale " + text + " is not positive";
+    }
+  }
+  PlacementMatrix(values, values[3], values[4], upAxis, entry.Matrix);
+  return entry;
+}
+
+/// A list file's trees (one a line) or a placement table's rows.
+bool ListOrTableEntries(const fs::path& root,
+  int upAxis,
+  std::vector<Entry>& entries,
+  std::string& error)
+{
+  const bool table = IsPlacementTable(root);
+  std::vector<std::string> lines;
+  if (!ReadLines(root, lines))
+  {
+    error = "Cannot read " + root.string();
+    return false;
+  }
+  std::map<std::string, std::size_t> column; // the table's, from its header
+  bool header = table;
+  int row = 0;
+  for (std::size_t n = 0; n < lines.size(); ++n)
+  {
+    const std::string content = Content(lines[n]);
+    if (content.empty())
+    {
+      continue;
+    }
+    const std::string where = root.string() + ":" + std::to_string(n + 1);
+    if (!table)
+    {
+      Entry entry;
+      entry.Path = Resolve(root, content).string();
+      entry.Where = where;
+      entry.Name = fs::path(content).stem().string();
+      entries.push_back(entry);
+      continue;
+    }
+    const std::vector<std::string> fields = SplitComma(content);
+    if (header)
+    {
+      header = false;
+      if (!TableColumns(fields, where, column, error))
+      {
+        return false;
+      }
+      continue;
+    }
+    entries.push_back(TableRow(root, fields, column, ++row, where, upAxis));
+  }
+  return true;
+}
+
+/// The trees FileName names, in block order (see the class doc).
+bool ListEntries(const fs::path& root, int upAxis, std::vector<Entry>& entries, std::string& error)
+{
+  std::error_code ec;
+  if (fs::is_directory(root, ec))
+  {
+    return DirectoryEntries(root, entries, error);
+  }
+  if (IsPlacementTable(root) || !IsTreeFile(root))
+  {
+    return ListOrTableEntries(root, upAxis, entries, error);
+  }
+  Entry entry;
+  entry.Path = root.string();
+  entry.Where = entry.Path;
+  entry.Name = root.stem().string();
+  entries.push_back(entry);
+  return true;
+}
+
+/// Block i's tree and leaves: shallow copies of its source's, with field data of their own.
+void PlantTree(const Entry& entry,
+  const Source& source,
+  int i,
+  bool applyPlacement,
+  vtkPolyData* tree,
+  vtkPolyData* treeLeaves)
+{
+  // Instances share the source's points, cells and arrays; the field data is their own.
+  tree->ShallowCopy(source.Tree);
+  vtkNew<vtkFieldData> fields;
+  fields->ShallowCopy(source.Tree->GetFieldData());
+  tree->SetFieldData(fields);
+  auto treeId = OneValue<vtkIdTypeArray>(names::ForestTreeId);
+  treeId->SetValue(0, i);
+  auto sourceId = OneValue<vtkIdTypeArray>(names::TreeSourceId);
+  sourceId->SetValue(0, source.Id);
+  auto sourcePath = OneValue<vtkStringArray>(names::TreeSource);
+  sourcePath->SetValue(0, entry.Path);
+  fields->AddArray(treeId);
+  fields->AddArray(sourceId);
+  fields->AddArray(sourcePath);
+  if (entry.Placed)
+  {
+    auto placement = OneValue<vtkDoubleArray>(names::TreePlacement, 16);
+    std::copy(entry.Matrix, entry.Matrix + 16, placement->GetPointer(0));
+    fields->AddArray(placement);
+  }
+  if (entry.Placed && applyPlacement)
+  {
+    Bake(tree, entry.Matrix);
+  }
+  treeLeaves->ShallowCopy(source.Leaves);
+  vtkNew<vtkFieldData> leafFields;
+  leafFields->ShallowCopy(source.Leaves->GetFieldData());
+  for (vtkAbstractArray* array : { static_cast<vtkAbstractArray*>(treeId),
+         static_cast<vtkAbstractArray*>(sourceId),
+         static_cast<vtkAbstractArray*>(sourcePath) })
+  {
+    leafFields->AddArray(array);
+  }
+  if (entry.Placed)
+  {
+    leafFields->AddArray(fields->GetAbstractArray(names::TreePlacement));
+  }
+  treeLeaves->SetFieldData(leafFields);
+  if (entry.Placed && applyPlacement)
+  {
+    Bake(treeLeaves, entry.Matrix);
+  }
+}
+
+/// Every block named, and blocks [first, last) read (each source once) and planted; the
+/// number planted. Warnings, progress and abort go through `owner`.
+int LoadEntries(vtkAlgorithm* owner,
+  const std::vector<Entry>& entries,
+  int first,
+  int last,
+  bool applyPlacement,
+  vtkPartitionedDataSetCollection* trees,
+  vtkPartitionedDataSetCollection* leaves,
+  std::map<std::string, Source>& sources,
+  std::vector<std::string>& failures)
+{
+  const int total = static_cast<int>(entries.size());
+  trees->SetNumberOfPartitionedDataSets(static_cast<unsigned int>(total));
+  leaves->SetNumberOfPartitionedDataSets(static_cast<unsigned int>(total));
+  int loaded = 0;
+  for (int i = 0; i < total; ++i)
+  {
+    const Entry& entry = entries[i];
+    for (vtkPartitionedDataSetCollection* forest : { trees, leaves })
+    {
+      forest->SetPartitionedDataSet(static_cast<unsigned int>(i), vtkNew<vtkPartitionedDataSet>());
+      forest->GetMetaData(static_cast<unsigned int>(i))
+        ->Set(vtkCompositeDataSet::NAME(), entry.Name.c_str());
+    }
+    if (i < first || i >= last)
+    {
+      continue;
+    }
+    if (!entry.Error.empty())
+    {
+      failures.push_back(entry.Where + ": " + entry.Error);
+      continue;
+    }
+    auto found = sources.find(entry.Path);
+    if (found == sources.end())
+    {
+      Source source = ReadSource(entry.Path);
+      source.Id = static_cast<vtkIdType>(sources.size());
+      for (const auto& warning : source.Warnings)
+      {
+        vtkWarningWithObjectMacro(owner, << entry.Path << ": " << warning);
+      }
+      found = sources.emplace(entry.Path, std::move(source)).first;
+    }
+    const Source& source = found->second;
+    if (!source.Error.empty())
+    {
+      failures.push_back(entry.Where + ": " + source.Error);
+      continue;
+    }
+    vtkNew<vtkPolyData> tree;
+    vtkNew<vtkPolyData> treeLeaves;
+    PlantTree(entry, source, i, applyPlacement, tree, treeLeaves);
+    trees->SetPartition(static_cast<unsigned int>(i), 0, tree);
+    leaves->SetPartition(static_cast<unsigned int>(i), 0, treeLeaves);
+    ++loaded;
+    owner->UpdateProgress(static_cast<double>(i - first + 1) / std::max(1, last - first));
+    if (owner->GetAbortExecute())
+    {
+      break;
+    }
+  }
+  return loaded;
+}
 } // namespace
 
 //------------------------------------------------------------------------------
@@ -379,125 +658,12 @@ int vtkTreeForestReader::RequestData(vtkInformation*,
     vtkErrorMacro(<< "No such forest: " << root.string());
     return 0;
   }
-
-  // The trees, in block order.
   std::vector<Entry> entries;
-  if (fs::is_directory(root, ec))
+  std::string error;
+  if (!ListEntries(root, this->UpAxis, entries, error))
   {
-    std::vector<fs::path> files;
-    for (const auto& item : fs::directory_iterator(root, ec))
-    {
-      if (item.is_regular_file(ec) && IsTreeFile(item.path()) && !IsPlacementTable(item.path()))
-      {
-        files.push_back(item.path());
-      }
-    }
-    if (ec)
-    {
-      vtkErrorMacro(<< "Cannot list the directory " << root.string() << ": " << ec.message());
-      return 0;
-    }
-    std::sort(files.begin(), files.end());
-    for (const auto& file : files)
-    {
-      Entry entry;
-      entry.Path = file.string();
-      entry.Where = entry.Path;
-      entry.Name = file.stem().string();
-      entries.push_back(entry);
-    }
-  }
-  else if (IsPlacementTable(root) || !IsTreeFile(root))
-  {
-    const bool table = IsPlacementTable(root);
-    std::vector<std::string> lines;
-    if (!ReadLines(root, lines))
-    {
-      vtkErrorMacro(<< "Cannot read " << root.string());
-      return 0;
-    }
-    // The table's columns, from its header.
-    std::map<std::string, std::size_t> column;
-    bool header = table;
-    int row = 0;
-    for (std::size_t n = 0; n < lines.size(); ++n)
-    {
-      const std::string content = Content(lines[n]);
-      if (content.empty())
-      {
-        continue;
-      }
-      const std::string where = root.string() + ":" + std::to_string(n + 1);
-      if (!table)
-      {
-        Entry entry;
-        entry.Path = Resolve(root, content).string();
-        entry.Where = where;
-        entry.Name = fs::path(content).stem().string();
-        entries.push_back(entry);
-        continue;
-      }
-      const std::vector<std::string> fields = SplitComma(content);
-      if (header)
-      {
-        header = false;
-        for (std::size_t c = 0; c < fields.size(); ++c)
-        {
-          column[Lower(fields[c])] = c;
-        }
-        for (const char* needed : { "file", "x", "y", "z" })
-        {
-          if (!column.count(needed))
-          {
-            vtkErrorMacro(<< where << ": the placement table's header has no column '" << needed
-                          << "' (it needs file, x, y, z; rotation and scale are optional)");
-            return 0;
-          }
-        }
-        continue;
-      }
-      ++row;
-      Entry entry;
-      entry.Where = where;
-      const std::string file = fields.size() > column["file"] ? fields[column["file"]] : "";
-      entry.Name = (file.empty() ? root.stem().string() : fs::path(file).stem().string()) + "#" +
-        std::to_string(row);
-      entry.Path = file.empty() ? std::string() : Resolve(root, file).string();
-      entry.Placed = true;
-      double values[5] = { 0.0, 0.0, 0.0, 0.0, 1.0 };
-      const char* const keys[5] = { "x", "y", "z", "rotation", "scale" };
-      if (file.empty())
-      {
-        entry.Error = "the row names no file";
-      }
-      for (int k = 0; k < 5 && entry.Error.empty(); ++k)
-      {
-        if (!column.count(keys[k]))
-        {
-          continue; // rotation and scale are optional
-        }
-        const std::size_t c = column[keys[k]];
-        const std::string text = c < fields.size() ? fields[c] : std::string();
-        if (!ParseFinite(text, values[k]))
-        {
-          entry.Error = std::string("bad number '") + text + "' in column " + keys[k];
-        }
-        else if (k == 4 && !(values[k] > 0.0))
-        {
-          entry.Error = "scale " + text + " is not positive";
-        }
-      }
-      PlacementMatrix(values, values[3], values[4], this->UpAxis, entry.Matrix);
-      entries.push_back(entry);
-    }
-  }
-  else
-  {
-    Entry entry;
-    entry.Path = root.string();
-    entry.Where = entry.Path;
-    entry.Name = root.stem().string();
-    entries.push_back(entry);
+    vtkErrorMacro(<< error);
+    return 0;
   }
 
   // This piece's share of the blocks.
@@ -512,101 +678,10 @@ int vtkTreeForestReader::RequestData(vtkInformation*,
   const int first = static_cast<int>(static_cast<long long>(total) * piece / pieces);
   const int last = static_cast<int>(static_cast<long long>(total) * (piece + 1) / pieces);
 
-  vtkPartitionedDataSetCollection* trees = output;
-  vtkPartitionedDataSetCollection* leaves = leavesOutput;
-  trees->SetNumberOfPartitionedDataSets(static_cast<unsigned int>(total));
-  leaves->SetNumberOfPartitionedDataSets(static_cast<unsigned int>(total));
   std::map<std::string, Source> sources; // by path: each file read once
   std::vector<std::string> failures;
-  int loaded = 0;
-  for (int i = 0; i < total; ++i)
-  {
-    const Entry& entry = entries[i];
-    for (vtkPartitionedDataSetCollection* forest : { trees, leaves })
-    {
-      forest->SetPartitionedDataSet(static_cast<unsigned int>(i), vtkNew<vtkPartitionedDataSet>());
-      forest->GetMetaData(static_cast<unsigned int>(i))
-        ->Set(vtkCompositeDataSet::NAME(), entry.Name.c_str());
-    }
-    if (i < first || i >= last)
-    {
-      continue;
-    }
-    if (!entry.Error.empty())
-    {
-      failures.push_back(entry.Where + ": " + entry.Error);
-      continue;
-    }
-    auto found = sources.find(entry.Path);
-    if (found == sources.end())
-    {
-      Source source = ReadSource(entry.Path);
-      source.Id = static_cast<vtkIdType>(sources.size());
-      for (const auto& warning : source.Warnings)
-      {
-        vtkWarningMacro(<< entry.Path << ": " << warning);
-      }
-      found = sources.emplace(entry.Path, std::move(source)).first;
-    }
-    const Source& source = found->second;
-    if (!source.Error.empty())
-    {
-      failures.push_back(entry.Where + ": " + source.Error);
-      continue;
-    }
-    // Instances share the source's points, cells and arrays; the field data is their own.
-    vtkNew<vtkPolyData> tree;
-    tree->ShallowCopy(source.Tree);
-    vtkNew<vtkFieldData> fields;
-    fields->ShallowCopy(source.Tree->GetFieldData());
-    tree->SetFieldData(fields);
-    auto treeId = OneValue<vtkIdTypeArray>(names::ForestTreeId);
-    treeId->SetValue(0, i);
-    auto sourceId = OneValue<vtkIdTypeArray>(names::TreeSourceId);
-    sourceId->SetValue(0, source.Id);
-    auto sourcePath = OneValue<vtkStringArray>(names::TreeSource);
-    sourcePath->SetValue(0, entry.Path);
-    fields->AddArray(treeId);
-    fields->AddArray(sourceId);
-    fields->AddArray(sourcePath);
-    if (entry.Placed)
-    {
-      auto placement = OneValue<vtkDoubleArray>(names::TreePlacement, 16);
-      std::copy(entry.Matrix, entry.Matrix + 16, placement->GetPointer(0));
-      fields->AddArray(placement);
-    }
-    if (entry.Placed && this->ApplyPlacement)
-    {
-      Bake(tree, entry.Matrix);
-    }
-    vtkNew<vtkPolyData> treeLeaves;
-    treeLeaves->ShallowCopy(source.Leaves);
-    vtkNew<vtkFieldData> leafFields;
-    leafFields->ShallowCopy(source.Leaves->GetFieldData());
-    for (vtkAbstractArray* array : { static_cast<vtkAbstractArray*>(treeId),
-           static_cast<vtkAbstractArray*>(sourceId),
-           static_cast<vtkAbstractArray*>(sourcePath) })
-    {
-      leafFields->AddArray(array);
-    }
-    if (entry.Placed)
-    {
-      leafFields->AddArray(fields->GetAbstractArray(names::TreePlacement));
-    }
-    treeLeaves->SetFieldData(leafFields);
-    if (entry.Placed && this->ApplyPlacement)
-    {
-      Bake(treeLeaves, entry.Matrix);
-    }
-    trees->SetPartition(static_cast<unsigned int>(i), 0, tree);
-    leaves->SetPartition(static_cast<unsigned int>(i), 0, treeLeaves);
-    ++loaded;
-    this->UpdateProgress(static_cast<double>(i - first + 1) / std::max(1, last - first));
-    if (this->GetAbortExecute())
-    {
-      break;
-    }
-  }
+  const int loaded = LoadEntries(
+    this, entries, first, last, this->ApplyPlacement, output, leavesOutput, sources, failures);
   this->NumberOfTrees = total;
   this->NumberOfSources = static_cast<int>(std::count_if(sources.begin(),
     sources.end(),
@@ -650,7 +725,7 @@ int vtkTreeForestReader::RequestData(vtkInformation*,
   }
   auto up = OneValue<vtkIntArray>(names::ForestUpAxis);
   up->SetValue(0, this->UpAxis);
-  for (vtkPartitionedDataSetCollection* forest : { trees, leaves })
+  for (vtkPartitionedDataSetCollection* forest : { output, leavesOutput })
   {
     forest->GetFieldData()->AddArray(failed);
     forest->GetFieldData()->AddArray(up);

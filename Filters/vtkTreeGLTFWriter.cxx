@@ -20,6 +20,7 @@
 #include "BoneAnimation.h"
 #include "SkeletonArrays.h"
 #include "SkinExport.h"
+#include "TreeArrayNames.h"
 #include "TreeDataValidation.h"
 #include "TreeRefinementMath.h"       // refine::FixSeam, the mapper's u unwrapping
 #include "TreeRefinementParameters.h" // DisplacementMapFromImage, as the mapper reads it
@@ -307,7 +308,8 @@ struct RestSkin
   std::vector<float> BoneWeights; // 4 per point
 };
 
-/// The input's points and their four bones and weights.
+/// The input's points and their four bones and weights (ids in [-1, bones): the caller
+/// checks TreePointBones).
 RestSkin ReadPointSkin(vtkPolyData* input, vtkDataArray* ids, vtkDataArray* weights)
 {
   const vtkIdType numPoints = input->GetNumberOfPoints();
@@ -840,7 +842,9 @@ bool vtkTreeGLTFWriter::ReadSkeleton(ExportState& state)
   }
   vtkPointData* pd = input->GetPointData();
   vtkFieldData* fd = input->GetFieldData();
-  if (!pd->GetArray("BoneIds") || !pd->GetArray("BoneWeights") || !fd->GetArray("BoneStart"))
+  if (!pd->GetArray(treeremodel::arrays::BoneIds) ||
+    !pd->GetArray(treeremodel::arrays::BoneWeights) ||
+    !fd->GetArray(treeremodel::arrays::BoneStart))
   {
     this->Fail("The input is not a remodelled tree (no point BoneIds/BoneWeights or field "
                "BoneStart: no skin to write); remodel it first (vtkTreeRemodeler, "
@@ -892,10 +896,13 @@ void vtkTreeGLTFWriter::BuildBark(ExportState& state)
   vtkPolyData* input = state.Input;
   vtkPointData* pd = input->GetPointData();
   const vtkIdType numPoints = input->GetNumberOfPoints();
-  vtkDataArray* tcoords = pd->GetTCoords() ? pd->GetTCoords() : pd->GetArray("TextureCoordinates");
-  vtkDataArray* pointBranch = pd->GetArray("BranchId");
+  vtkDataArray* tcoords =
+    pd->GetTCoords() ? pd->GetTCoords() : pd->GetArray(treeremodel::arrays::TextureCoordinates);
+  vtkDataArray* pointBranch = pd->GetArray(treeremodel::arrays::BranchId);
   vtkDataArray* normals = pd->GetNormals();
-  state.BarkRest = ReadPointSkin(input, pd->GetArray("BoneIds"), pd->GetArray("BoneWeights"));
+  state.BarkRest = ReadPointSkin(input,
+    pd->GetArray(treeremodel::arrays::BoneIds),
+    pd->GetArray(treeremodel::arrays::BoneWeights));
   const RestSkin& rest = state.BarkRest;
   const treeremodel::BoneTable& bones = state.Bones;
   // v in world units: the wrapper writes arc length / the branch's root width.
@@ -909,7 +916,7 @@ void vtkTreeGLTFWriter::BuildBark(ExportState& state)
     int branch = -1;
     if (pointBranch && pointBranch->GetNumberOfComponents() == 1)
     {
-      branch = static_cast<int>(pointBranch->GetComponent(i, 0));
+      treeremodel::IntFromValue(pointBranch->GetComponent(i, 0), branch); // unchecked array
     }
     else
     {
@@ -996,8 +1003,9 @@ void vtkTreeGLTFWriter::BuildBark(ExportState& state)
 bool vtkTreeGLTFWriter::CheckLeaves(vtkPolyData* leaves, ExportState& state)
 {
   vtkPointData* lpd = leaves->GetPointData();
-  vtkDataArray* leafStart = leaves->GetFieldData()->GetArray("BoneStart");
-  if (!lpd->GetArray("BoneIds") || !lpd->GetArray("BoneWeights") || !leafStart)
+  vtkDataArray* leafStart = leaves->GetFieldData()->GetArray(treeremodel::arrays::BoneStart);
+  if (!lpd->GetArray(treeremodel::arrays::BoneIds) ||
+    !lpd->GetArray(treeremodel::arrays::BoneWeights) || !leafStart)
   {
     this->Fail("The leaves are not hung on the bones (no point BoneIds/BoneWeights or field "
                "BoneStart): attach them first (vtkTreeRemodeler's port 2, vtkLeafAttacher). "
@@ -1053,11 +1061,12 @@ bool vtkTreeGLTFWriter::BuildLeaves(ExportState& state)
     return false;
   }
   vtkPointData* lpd = leaves->GetPointData();
-  vtkDataArray* leafIds = lpd->GetArray("BoneIds");
-  vtkDataArray* leafWeights = lpd->GetArray("BoneWeights");
-  vtkDataArray* leafNormals = lpd->GetNormals() ? lpd->GetNormals() : lpd->GetArray("Normals");
+  vtkDataArray* leafIds = lpd->GetArray(treeremodel::arrays::BoneIds);
+  vtkDataArray* leafWeights = lpd->GetArray(treeremodel::arrays::BoneWeights);
+  vtkDataArray* leafNormals =
+    lpd->GetNormals() ? lpd->GetNormals() : lpd->GetArray(treeremodel::arrays::Normals);
   vtkDataArray* leafUV =
-    lpd->GetTCoords() ? lpd->GetTCoords() : lpd->GetArray("TextureCoordinates");
+    lpd->GetTCoords() ? lpd->GetTCoords() : lpd->GetArray(treeremodel::arrays::TextureCoordinates);
   if (leafUV && leafUV->GetNumberOfComponents() < 2)
   {
     leafUV = nullptr;
@@ -1094,7 +1103,7 @@ bool vtkTreeGLTFWriter::BuildLeaves(ExportState& state)
     float weightsOf[4];
     for (int k = 0; k < 4; ++k)
     {
-      idsOf[k] = static_cast<int>(leafIds->GetComponent(i, k));
+      idsOf[k] = static_cast<int>(leafIds->GetComponent(i, k)); // TreePointBones
       weightsOf[k] = static_cast<float>(leafWeights->GetComponent(i, k));
       rest.BoneIds.push_back(idsOf[k]);
       rest.BoneWeights.push_back(weightsOf[k]);
@@ -1156,7 +1165,7 @@ bool vtkTreeGLTFWriter::SampleWindClip(ExportState& state)
     this->WindAnimator->UpdateTimeStep(time);
     vtkPolyData* posed = this->WindAnimator->GetOutput();
     vtkDataArray* array =
-      posed ? posed->GetFieldData()->GetArray(treeremodel::BonePoseArrayName) : nullptr;
+      posed ? posed->GetFieldData()->GetArray(treeremodel::arrays::BonePose) : nullptr;
     return array && treeremodel::BonePosesFromArray(array, numBones, poses, state.Error);
   };
   for (int f = 0; f <= steps; ++f)

@@ -22,6 +22,7 @@
 #include "TreeArrayNames.h"
 #include "TreeDataValidation.h"
 #include "TreeRefinement.h"
+#include "TreeWorkControl.h"
 
 #include <algorithm>
 #include <array>
@@ -73,13 +74,14 @@ int vtkTreeRefinement::RequestData(vtkInformation*,
     return 0;
   }
 
-  // Progress: the refinement itself is most of the work; an abort between the steps
-  // leaves the output empty.
+  // Progress: the refinement itself is most of the work (0.1-0.8, reported by the core); an
+  // abort, there or between the steps, fails with the output empty.
   auto aborted = [this, output](double progress)
   {
     this->UpdateProgress(progress);
     if (this->GetAbortExecute())
     {
+      vtkErrorMacro(<< "refinement: " << treeremodel::WorkAbortedMessage);
       output->Initialize();
       return true;
     }
@@ -99,10 +101,11 @@ int vtkTreeRefinement::RequestData(vtkInformation*,
   }
   if (aborted(0.1))
   {
-    return 1;
+    return 0;
   }
+  treeremodel::WorkControl control = treeremodel::AlgorithmWorkControl(this, 0.1, 0.8);
   const treeremodel::RefinementResult r =
-    treeremodel::RefineTree(in, p, static_cast<unsigned>(this->NumberOfThreads));
+    treeremodel::RefineTree(in, p, static_cast<unsigned>(this->NumberOfThreads), &control);
   if (!r.Error.empty())
   {
     vtkErrorMacro(<< "Cannot refine the input: " << r.Error << ".");
@@ -111,7 +114,7 @@ int vtkTreeRefinement::RequestData(vtkInformation*,
   }
   if (aborted(0.8))
   {
-    return 1;
+    return 0;
   }
   this->WriteMesh(r, input->GetCellData(), output);
   if (this->SkinnedOutput)
@@ -177,6 +180,8 @@ void vtkTreeRefinement::GatherMesh(vtkPolyData* input, treeremodel::RefinementIn
       in.Faces.push_back({ { pts[0], pts[1], pts[2] } });
     }
   }
+  // TreeFaceBones (RequestData's check): Level, FaceBoneOffset, FaceBoneCount and FaceBones
+  // are integers in range, so these casts are defined
   for (vtkIdType f = 0; f < numFaces; ++f)
   {
     in.FaceArea.push_back(static_cast<float>(area->GetComponent(f, 0)));
@@ -341,7 +346,10 @@ void vtkTreeRefinement::WriteMesh(const treeremodel::RefinementResult& r,
     to->SetNumberOfValues(numTriangles);
     for (vtkIdType t = 0; t < numTriangles; ++t)
     {
-      to->SetValue(t, static_cast<int>(from->GetComponent(source->GetValue(t), 0)));
+      // BranchId and TreeId are not checked (nothing indexes with them here): not an int is -1
+      int value = -1;
+      treeremodel::IntFromValue(from->GetComponent(source->GetValue(t), 0), value);
+      to->SetValue(t, value);
     }
     output->GetCellData()->AddArray(to);
   }

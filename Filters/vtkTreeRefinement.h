@@ -29,8 +29,8 @@
  * The actor is taken as untransformed (model = world coordinates).
  *
  * Progress is reported between the steps (reading the tables, refining, writing the
- * mesh); an abort (SetAbortExecute) is honoured there and leaves the output empty. The
- * refinement itself (RefineTree) runs to its end once started.
+ * mesh) and through the refinement itself; an abort (SetAbortExecute) stops it there and
+ * makes RequestData fail ("refinement: aborted") with the output empty.
  *
  * @sa vtkTreeTessellationMapper vtkSkinWeighter
  */
@@ -93,7 +93,8 @@ public:
   ///@}
 
   ///@{
-  /// Threads refining faces; 0: all cores. Default: 0.
+  /// Threads refining faces; 0: the thread-count policy's default (every core unless the
+  /// application sets another, Core/ThreadCount.h). Default: 0.
   vtkSetClampMacro(NumberOfThreads, int, 0, 1024);
   vtkGetMacro(NumberOfThreads, int);
   ///@}

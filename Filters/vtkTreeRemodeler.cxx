@@ -75,8 +75,9 @@ public:
 bool IsSkeleton(vtkPolyData* input)
 {
   vtkFieldData* fd = input->GetFieldData();
-  return fd->GetAbstractArray("BranchFirstBone") && fd->GetAbstractArray("BranchParent") &&
-    !fd->GetAbstractArray("BranchSectionOffset");
+  return fd->GetAbstractArray(treeremodel::arrays::BranchFirstBone) &&
+    fd->GetAbstractArray(treeremodel::arrays::BranchParent) &&
+    !fd->GetAbstractArray(treeremodel::arrays::BranchSectionOffset);
 }
 } // namespace
 
@@ -209,23 +210,50 @@ int vtkTreeRemodeler::RequestData(vtkInformation*,
   wrapper->SetWidthModel(this->WidthModel);
   vtkNew<vtkSkinWeighter> weighter;
   weighter->SetInputConnection(wrapper->GetOutputPort());
+  if (!this->RunStages(isSkeleton ? nullptr : skeleton.GetPointer(), wrapper, weighter))
+  {
+    return 0;
+  }
 
+  // The leaves last (after the weights: they take the mesh's bone table).
+  vtkNew<vtkPolyData> mesh;
+  mesh->ShallowCopy(weighter->GetOutput());
+  vtkNew<vtkPolyData> bones;
+  bones->ShallowCopy(isSkeleton ? tree.GetPointer() : skeleton->GetOutput());
+  if (leavesInput && leavesInput->GetNumberOfCells() > 0 &&
+    !this->AttachLeaves(leavesInput, mesh, bones, leavesOutput))
+  {
+    return 0;
+  }
+
+  output->ShallowCopy(mesh);
+  skeletonOutput->ShallowCopy(bones);
+  this->TrianglesPerBone = wrapper->GetTrianglesPerBone();
+  this->WrapperWarnings = wrapper->GetWarnings();
+  return 1;
+}
+
+//------------------------------------------------------------------------------
+bool vtkTreeRemodeler::RunStages(vtkAlgorithm* skeleton,
+  vtkAlgorithm* wrapper,
+  vtkAlgorithm* weighter)
+{
   struct Stage
   {
     vtkAlgorithm* Filter;
     const char* Name;
     double Start, End;
   };
-  const double wrapStart = isSkeleton ? 0.0 : 0.3;
+  const double wrapStart = skeleton ? 0.3 : 0.0;
   const Stage stages[] = { { skeleton, "skeleton stage (vtkSkeletonExtractor)", 0.0, 0.3 },
     { wrapper, "wrap stage (vtkBranchWrapper)", wrapStart, 0.8 },
     { weighter, "weights stage (vtkSkinWeighter)", 0.8, 1.0 } };
   // One stage at a time, so a failure is known by its stage.
   for (const Stage& stage : stages)
   {
-    if (isSkeleton && stage.Filter == skeleton.GetPointer())
+    if (!stage.Filter)
     {
-      continue;
+      continue; // a skeleton input skips the extractor
     }
     vtkNew<StageObserver> observer;
     observer->Owner = this;
@@ -239,6 +267,12 @@ int vtkTreeRemodeler::RequestData(vtkInformation*,
     }
     stage.Filter->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, observer);
     const int ok = stage.Filter->GetExecutive()->Update();
+    if (this->GetAbortExecute())
+    {
+      // As the stages do: an aborted update fails, with empty outputs.
+      vtkErrorMacro(<< "vtkTreeRemodeler: aborted");
+      return false;
+    }
     if (!ok || !observer->Errors.empty())
     {
       std::string message;
@@ -248,47 +282,38 @@ int vtkTreeRemodeler::RequestData(vtkInformation*,
       }
       vtkErrorMacro(<< "The " << stage.Name
                     << " failed: " << (message.empty() ? std::string("no message") : message));
-      return 0;
-    }
-    if (this->GetAbortExecute())
-    {
-      return 1;
+      return false;
     }
   }
+  return true;
+}
 
-  // The leaves last (after the weights: they take the mesh's bone table).
-  vtkNew<vtkPolyData> mesh;
-  mesh->ShallowCopy(weighter->GetOutput());
-  vtkNew<vtkPolyData> bones;
-  bones->ShallowCopy(isSkeleton ? tree.GetPointer() : skeleton->GetOutput());
+//------------------------------------------------------------------------------
+bool vtkTreeRemodeler::AttachLeaves(vtkPolyData* leavesInput,
+  vtkPolyData* mesh,
+  vtkPolyData* bones,
+  vtkPolyData* leavesOutput)
+{
   vtkNew<vtkLeafAttacher> attacher;
-  if (leavesInput && leavesInput->GetNumberOfCells() > 0)
+  vtkNew<vtkPolyData> leaves;
+  leaves->ShallowCopy(leavesInput);
+  attacher->SetInputData(leaves);
+  attacher->SetMeshData(mesh);
+  attacher->SetSkeletonData(bones);
+  vtkNew<StageObserver> observer;
+  observer->Owner = this;
+  attacher->AddObserver(vtkCommand::ErrorEvent, observer);
+  attacher->AddObserver(vtkCommand::WarningEvent, observer);
+  attacher->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, observer);
+  if (!attacher->GetExecutive()->Update() || !observer->Errors.empty())
   {
-    vtkNew<vtkPolyData> leaves;
-    leaves->ShallowCopy(leavesInput);
-    attacher->SetInputData(leaves);
-    attacher->SetMeshData(mesh);
-    attacher->SetSkeletonData(bones);
-    vtkNew<StageObserver> observer;
-    observer->Owner = this;
-    attacher->AddObserver(vtkCommand::ErrorEvent, observer);
-    attacher->AddObserver(vtkCommand::WarningEvent, observer);
-    attacher->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, observer);
-    if (!attacher->GetExecutive()->Update() || !observer->Errors.empty())
-    {
-      vtkErrorMacro(<< "The leaf stage (vtkLeafAttacher) failed: "
-                    << (observer->Errors.empty() ? std::string("no message")
-                                                 : observer->Errors.front()));
-      return 0;
-    }
-    leavesOutput->ShallowCopy(attacher->GetOutput());
+    vtkErrorMacro(<< "The leaf stage (vtkLeafAttacher) failed: "
+                  << (observer->Errors.empty() ? std::string("no message")
+                                               : observer->Errors.front()));
+    return false;
   }
-
-  output->ShallowCopy(mesh);
-  skeletonOutput->ShallowCopy(bones);
-  this->TrianglesPerBone = wrapper->GetTrianglesPerBone();
-  this->WrapperWarnings = wrapper->GetWarnings();
-  return 1;
+  leavesOutput->ShallowCopy(attacher->GetOutput());
+  return true;
 }
 
 //------------------------------------------------------------------------------
@@ -317,29 +342,12 @@ vtkPolyData* BlockTree(vtkPartitionedDataSetCollection* forest, unsigned int blo
     ? vtkPolyData::SafeDownCast(partitions->GetPartition(0))
     : nullptr;
 }
-} // namespace
-
-int vtkTreeRemodeler::RequestForest(vtkPartitionedDataSetCollection* input,
-  vtkPartitionedDataSetCollection* leaves,
-  vtkPartitionedDataSetCollection* outputs[3])
+// One job per distinct source; a block without TreeSourceId is its own source.
+std::vector<ForestJob> GatherForestJobs(vtkPartitionedDataSetCollection* input,
+  vtkPartitionedDataSetCollection* leaves)
 {
   namespace names = treeremodel::arrays;
-  this->Failures.clear();
   const unsigned int blocks = input->GetNumberOfPartitionedDataSets();
-  for (int port = 0; port < 3; ++port)
-  {
-    outputs[port]->SetNumberOfPartitionedDataSets(blocks);
-    for (unsigned int b = 0; b < blocks; ++b)
-    {
-      outputs[port]->SetPartitionedDataSet(b, vtkNew<vtkPartitionedDataSet>());
-      if (input->HasMetaData(b))
-      {
-        outputs[port]->GetMetaData(b)->Copy(input->GetMetaData(b));
-      }
-    }
-  }
-
-  // One job per distinct source; a block without TreeSourceId is its own source.
   std::vector<ForestJob> jobs;
   std::map<vtkIdType, std::size_t> jobOfSource;
   for (unsigned int b = 0; b < blocks; ++b)
@@ -382,12 +390,20 @@ int vtkTreeRemodeler::RequestForest(vtkPartitionedDataSetCollection* input,
     jobs.push_back(std::move(job));
   }
 
-  // Each source in its own private chain: pipelines are not shared between threads.
+  return jobs;
+}
+
+// Each source in its own private chain: pipelines are not shared between threads. Progress
+// goes to `owner` from the calling thread.
+void RemodelForestJobs(std::vector<ForestJob>& jobs,
+  vtkTreeRemodeler* settings,
+  vtkAlgorithm* owner)
+{
   const std::thread::id mainThread = std::this_thread::get_id();
   std::atomic<std::size_t> done(0);
-  const bool simplify = this->Simplify;
-  const int orphans = this->OrphanPolicy;
-  const int widths = this->WidthModel;
+  const bool simplify = settings->GetSimplify();
+  const int orphans = settings->GetOrphanPolicy();
+  const int widths = settings->GetWidthModel();
   // Trees in parallel: each tree's stages then take one thread, not every core each.
   const int treeThreads = jobs.size() > 1 && vtkSMPTools::GetEstimatedNumberOfThreads() > 1 ? 1 : 0;
   vtkSMPTools::For(0,
@@ -430,17 +446,26 @@ int vtkTreeRemodeler::RequestForest(vtkPartitionedDataSetCollection* input,
         const std::size_t finished = ++done;
         if (std::this_thread::get_id() == mainThread)
         {
-          this->UpdateProgress(static_cast<double>(finished) / jobs.size());
+          owner->UpdateProgress(static_cast<double>(finished) / jobs.size());
         }
       }
     });
+}
 
+// The shared remodels into each instance's block, with the instance's own field data; the
+// failed jobs' "label: error".
+std::vector<std::string> PlaceForestResults(vtkAlgorithm* owner,
+  vtkPartitionedDataSetCollection* input,
+  const std::vector<ForestJob>& jobs,
+  vtkPartitionedDataSetCollection* outputs[3])
+{
+  namespace names = treeremodel::arrays;
   std::vector<std::string> failures;
   for (const ForestJob& job : jobs)
   {
     for (const auto& warning : job.Warnings)
     {
-      vtkWarningMacro(<< job.Label << ": " << warning);
+      vtkWarningWithObjectMacro(owner, << job.Label << ": " << warning);
     }
     if (!job.Error.empty())
     {
@@ -470,6 +495,33 @@ int vtkTreeRemodeler::RequestForest(vtkPartitionedDataSetCollection* input,
       }
     }
   }
+  return failures;
+}
+} // namespace
+
+int vtkTreeRemodeler::RequestForest(vtkPartitionedDataSetCollection* input,
+  vtkPartitionedDataSetCollection* leaves,
+  vtkPartitionedDataSetCollection* outputs[3])
+{
+  namespace names = treeremodel::arrays;
+  this->Failures.clear();
+  const unsigned int blocks = input->GetNumberOfPartitionedDataSets();
+  for (int port = 0; port < 3; ++port)
+  {
+    outputs[port]->SetNumberOfPartitionedDataSets(blocks);
+    for (unsigned int b = 0; b < blocks; ++b)
+    {
+      outputs[port]->SetPartitionedDataSet(b, vtkNew<vtkPartitionedDataSet>());
+      if (input->HasMetaData(b))
+      {
+        outputs[port]->GetMetaData(b)->Copy(input->GetMetaData(b));
+      }
+    }
+  }
+
+  std::vector<ForestJob> jobs = GatherForestJobs(input, leaves);
+  RemodelForestJobs(jobs, this, this);
+  const std::vector<std::string> failures = PlaceForestResults(this, input, jobs, outputs);
   for (const auto& failure : failures)
   {
     if (this->Strict)

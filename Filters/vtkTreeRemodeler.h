@@ -151,6 +151,15 @@ private:
   vtkTreeRemodeler(const vtkTreeRemodeler&) = delete;
   void operator=(const vtkTreeRemodeler&) = delete;
 
+  // RequestData's passes for one tree. The stages in order (`skeleton` null for a skeleton
+  // input), progress mapped into this filter's; false, with an error naming the stage.
+  bool RunStages(vtkAlgorithm* skeleton, vtkAlgorithm* wrapper, vtkAlgorithm* weighter);
+  // The leaves on the weighted mesh's bones into `leavesOutput`; false, with an error.
+  bool AttachLeaves(vtkPolyData* leavesInput,
+    vtkPolyData* mesh,
+    vtkPolyData* bones,
+    vtkPolyData* leavesOutput);
+
   double TrianglesPerBone = 0.0;
   std::vector<std::string> WrapperWarnings;
   std::vector<std::string> Failures;

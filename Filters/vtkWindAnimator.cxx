@@ -62,7 +62,7 @@ namespace
 /// vtkIdType, which a cast would make undefined.
 vtkIdType IdOf(double value)
 {
-  return value >= 0.0 && value < 9.0e18 ? static_cast<vtkIdType>(value) : -1;
+  return treeremodel::IndexFromValue(value, VTK_ID_MAX);
 }
 
 // Per bone, the shallowest level of a face weighted to it, or its own level if shallower.
@@ -229,9 +229,44 @@ int vtkWindAnimator::PoseTree(vtkPolyData* input, vtkPolyData* output, double ti
 {
   PoseCache& cache = *this->Cache;
   treeremodel::BoneTable ownBones;
+  treeremodel::BoneTable& bones = reuse ? cache.Bones : ownBones;
+  treeremodel::WindParameters wind;
+  if (!this->ReadBones(input, reuse, bones) || !this->TreeWind(input, wind, time))
+  {
+    output->Initialize();
+    return 0;
+  }
+  std::vector<char> localMask;
+  std::vector<char>& mask = reuse ? cache.Mask : localMask;
+  if (!reuse || cache.MaskLevel != this->MaximumPosedLevel)
+  {
+    this->ChooseBonesToPose(input, bones, reuse, mask);
+  }
+  std::vector<treeremodel::BonePose> localPoses;
+  std::vector<treeremodel::BonePose>& poses = reuse ? cache.Poses : localPoses;
+  if (reuse)
+  {
+    // each frame walks the posed bones only, and allocates nothing
+    treeremodel::WindPoses(bones, wind, time, cache.Work, poses);
+  }
+  else
+  {
+    treeremodel::WindPoses(bones, wind, time, mask, poses);
+  }
+  this->LastPosedBones += reuse ? static_cast<vtkIdType>(cache.Work.PosedOrder.size())
+                                : static_cast<vtkIdType>(std::count(mask.begin(), mask.end(), 1));
+
+  // before PoseArray: the copy drops the output's hold on the last pose array
+  output->ShallowCopy(input);
+  output->GetFieldData()->AddArray(this->PoseArray(poses, reuse)); // replaces an upstream BonePose
+  return 1;
+}
+
+bool vtkWindAnimator::ReadBones(vtkPolyData* input, bool reuse, treeremodel::BoneTable& bones)
+{
+  PoseCache& cache = *this->Cache;
   std::string error;
   const bool cached = reuse && cache.Input == input && cache.InputTime == input->GetMTime();
-  treeremodel::BoneTable& bones = reuse ? cache.Bones : ownBones;
   if (!cached)
   {
     cache.Input = nullptr;
@@ -240,8 +275,7 @@ int vtkWindAnimator::PoseTree(vtkPolyData* input, vtkPolyData* output, double ti
       !treeremodel::BoneTableFromFieldData(input->GetFieldData(), bones, error))
     {
       vtkErrorMacro(<< "Invalid input: " << error << ".");
-      output->Initialize();
-      return 0;
+      return false;
     }
   }
   if (reuse && !cached)
@@ -251,8 +285,11 @@ int vtkWindAnimator::PoseTree(vtkPolyData* input, vtkPolyData* output, double ti
     cache.PoseLevels = BonePoseLevels(input, bones);
     cache.MaskLevel = -2;
   }
+  return true;
+}
 
-  treeremodel::WindParameters wind;
+bool vtkWindAnimator::TreeWind(vtkPolyData* input, treeremodel::WindParameters& wind, double& time)
+{
   wind.Strength = this->WindStrength;
   wind.Direction =
     glm::dvec3(this->WindDirection[0], this->WindDirection[1], this->WindDirection[2]);
@@ -281,52 +318,48 @@ int vtkWindAnimator::PoseTree(vtkPolyData* input, vtkPolyData* output, double ti
     if (!std::isfinite(delay) || !std::isfinite(glm::length(local)))
     {
       vtkErrorMacro(<< "Invalid input: TreePlacement is not finite.");
-      output->Initialize();
-      return 0;
+      return false;
     }
     time -= delay;
     wind.Direction = local;
   }
-  std::vector<char> localMask;
-  std::vector<char>& mask = reuse ? cache.Mask : localMask;
-  if (!reuse || cache.MaskLevel != this->MaximumPosedLevel)
+  return true;
+}
+
+void vtkWindAnimator::ChooseBonesToPose(vtkPolyData* input,
+  const treeremodel::BoneTable& bones,
+  bool reuse,
+  std::vector<char>& mask)
+{
+  PoseCache& cache = *this->Cache;
+  mask = treeremodel::BonesToPose(
+    bones, this->MaximumPosedLevel, reuse ? cache.PoseLevels : BonePoseLevels(input, bones));
+  cache.MaskLevel = reuse ? this->MaximumPosedLevel : -2;
+  if (!reuse)
   {
-    mask = treeremodel::BonesToPose(
-      bones, this->MaximumPosedLevel, reuse ? cache.PoseLevels : BonePoseLevels(input, bones));
-    cache.MaskLevel = reuse ? this->MaximumPosedLevel : -2;
-    if (reuse)
+    return;
+  }
+  treeremodel::PrepareWindPoses(bones, mask, cache.Work, cache.Poses);
+  cache.ArrayStale = true;
+  cache.PosedIds.clear();
+  if (cache.Work.PosedOrder.size() < bones.size())
+  {
+    for (std::size_t k = 0; k < mask.size(); ++k)
     {
-      treeremodel::PrepareWindPoses(bones, mask, cache.Work, cache.Poses);
-      cache.ArrayStale = true;
-      cache.PosedIds.clear();
-      if (cache.Work.PosedOrder.size() < bones.size())
+      if (mask[k])
       {
-        for (std::size_t k = 0; k < mask.size(); ++k)
-        {
-          if (mask[k])
-          {
-            cache.PosedIds.push_back(static_cast<int>(k));
-          }
-        }
+        cache.PosedIds.push_back(static_cast<int>(k));
       }
-      cache.KeyedArray = nullptr;
     }
   }
-  std::vector<treeremodel::BonePose> localPoses;
-  std::vector<treeremodel::BonePose>& poses = reuse ? cache.Poses : localPoses;
-  if (reuse)
-  {
-    // each frame walks the posed bones only, and allocates nothing
-    treeremodel::WindPoses(bones, wind, time, cache.Work, poses);
-  }
-  else
-  {
-    treeremodel::WindPoses(bones, wind, time, mask, poses);
-  }
-  this->LastPosedBones += reuse ? static_cast<vtkIdType>(cache.Work.PosedOrder.size())
-                                : static_cast<vtkIdType>(std::count(mask.begin(), mask.end(), 1));
+  cache.KeyedArray = nullptr;
+}
 
-  output->ShallowCopy(input);
+vtkSmartPointer<vtkFloatArray> vtkWindAnimator::PoseArray(
+  const std::vector<treeremodel::BonePose>& poses,
+  bool reuse)
+{
+  PoseCache& cache = *this->Cache;
   vtkSmartPointer<vtkFloatArray> array = reuse ? cache.Array : nullptr;
   // Written in place only where nothing but the cache and this output holds it: whoever
   // kept the last pose (a leaf layer, a caller) keeps it unchanged.
@@ -376,8 +409,7 @@ int vtkWindAnimator::PoseTree(vtkPolyData* input, vtkPolyData* output, double ti
         POSED_BONES(), cache.PosedIds.data(), static_cast<int>(cache.PosedIds.size()));
     }
   }
-  output->GetFieldData()->AddArray(array); // replaces an upstream BonePose
-  return 1;
+  return array;
 }
 
 void vtkWindAnimator::PrintSelf(ostream& os, vtkIndent indent)

@@ -57,9 +57,19 @@
 #include "TreeRemodelFiltersModule.h" // for export macro
 #include "vtkPolyDataAlgorithm.h"
 
-#include <memory> // for std::unique_ptr
+#include "vtkSmartPointer.h" // for vtkSmartPointer
 
+#include <array>  // for std::array
+#include <memory> // for std::unique_ptr
+#include <vector> // for std::vector
+
+class vtkFloatArray;
 class vtkInformationIntegerVectorKey;
+namespace treeremodel
+{
+struct BoneTable;
+struct WindParameters;
+}
 
 class TREEREMODELFILTERS_EXPORT vtkWindAnimator : public vtkPolyDataAlgorithm
 {
@@ -211,6 +221,20 @@ private:
   vtkIdType LastPosedBones = 0;
   struct PoseCache;
   std::unique_ptr<PoseCache> Cache;
+
+  // PoseTree's passes. The bone table checked (and, with `reuse`, cached with each bone's
+  // posed level); false, with an error, if invalid.
+  bool ReadBones(vtkPolyData* input, bool reuse, treeremodel::BoneTable& bones);
+  // The wind and time in the tree's own frame (its TreePlacement); false if not finite.
+  bool TreeWind(vtkPolyData* input, treeremodel::WindParameters& wind, double& time);
+  // The bones MaximumPosedLevel poses; with `reuse`, the cache's workspace prepared for them.
+  void ChooseBonesToPose(vtkPolyData* input,
+    const treeremodel::BoneTable& bones,
+    bool reuse,
+    std::vector<char>& mask);
+  // The BonePose array, with `reuse` the last one written in place where nothing else holds it.
+  vtkSmartPointer<vtkFloatArray> PoseArray(const std::vector<std::array<float, 12>>& poses,
+    bool reuse);
 };
 
 #endif

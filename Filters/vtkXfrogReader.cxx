@@ -19,7 +19,9 @@
 
 #include "LargeAllocation.h"
 #include "ObjParser.h"
+#include "ParallelFor.h"
 #include "TreeArrayNames.h"
+#include "TreeWorkControl.h"
 #include "XfrogTree.h"
 
 #include <algorithm>
@@ -257,6 +259,7 @@ public:
   {
     try
     {
+      // Not a pool: one background job that overlaps the parse, taken (joined) on first use.
       this->Worker = std::thread([this] { this->Prepare(); });
     }
     catch (const std::system_error&)
@@ -424,23 +427,8 @@ void FillBranchArrays(const treeremodel::XfrogTree& tree, BranchArrays& a)
     ? numBranches
     : static_cast<vtkIdType>(
         std::upper_bound(offsetOut, offsetOut + numBranches, section / 2) - offsetOut);
-  std::thread second;
-  if (half < numBranches)
-  {
-    try
-    {
-      second = std::thread(fill, half, numBranches);
-    }
-    catch (const std::system_error&)
-    {
-      fill(half, numBranches);
-    }
-  }
-  fill(0, half); // cannot throw: the thread is always joined
-  if (second.joinable())
-  {
-    second.join();
-  }
+  treeremodel::RunBoth(
+    half < numBranches, [&] { fill(0, half); }, [&] { fill(half, numBranches); });
   for (vtkIdType b = 0; b < numBranches; ++b)
   {
     a.BranchName->SetValue(b, tree.Branches[b].Name);
@@ -556,28 +544,26 @@ int vtkXfrogReader::RequestData(vtkInformation*,
   std::string error;
   treeremodel::ObjParseOptions parseOptions;
   parseOptions.NumThreads = this->NumberOfThreads;
+  treeremodel::WorkControl parseControl = treeremodel::AlgorithmWorkControl(this, 0.0, 0.5);
+  parseOptions.Control = &parseControl;
   if (!treeremodel::ParseObjFile(this->FileName, mesh, error, parseOptions))
   {
     vtkErrorMacro(<< error);
     return 0;
-  }
-  this->UpdateProgress(0.5);
-  if (this->GetAbortExecute())
-  {
-    return 1;
   }
 
   PreparedArrays prepared(mesh.NumFaces());
   treeremodel::XfrogTreeOptions treeOptions;
   treeOptions.LevelNames = SplitList(this->LevelNames);
   treeOptions.LeafPatterns = SplitList(this->LeafPatterns);
+  treeremodel::WorkControl treeControl = treeremodel::AlgorithmWorkControl(this, 0.5, 0.7);
+  treeOptions.Control = &treeControl;
   treeremodel::XfrogTree tree;
   if (!treeremodel::BuildXfrogTree(mesh, this->FileName, treeOptions, tree, error))
   {
     vtkErrorMacro(<< error);
     return 0;
   }
-  this->UpdateProgress(0.7);
   // Not needed for the output: free them before it is built (lower peak).
   treeremodel::LargeVector<std::int64_t>().swap(mesh.FaceLine);
   treeremodel::LargeVector<std::int32_t>().swap(mesh.FaceGroup);
@@ -598,6 +584,12 @@ int vtkXfrogReader::RequestData(vtkInformation*,
   FillBranchArrays(tree, arrays);
   AddBranchArrays(arrays, tree.LevelNames, branches);
   this->UpdateProgress(0.9);
+  if (this->GetAbortExecute())
+  {
+    vtkErrorMacro(<< this->FileName << ": " << treeremodel::WorkAbortedMessage);
+    branches->Initialize();
+    return 0;
+  }
 
   // Port 1: leaves and other non-branch geometry.
   this->NumberOfLeaves = WriteLeaves(mesh, tree, leaves);

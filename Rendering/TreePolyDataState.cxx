@@ -16,23 +16,30 @@
 
 namespace treeremodel
 {
+void AppendObjectState(std::vector<std::uintptr_t>& state, vtkObject* o)
+{
+  state.push_back(reinterpret_cast<std::uintptr_t>(o));
+  state.push_back(o ? static_cast<std::uintptr_t>(o->GetMTime()) : 0);
+}
+
+void AppendPointsAndCellsState(std::vector<std::uintptr_t>& state, vtkPolyData* poly)
+{
+  AppendObjectState(state, poly->GetPoints());
+  for (vtkCellArray* cells :
+    { poly->GetVerts(), poly->GetLines(), poly->GetPolys(), poly->GetStrips() })
+  {
+    AppendObjectState(state, cells);
+    AppendObjectState(state, cells ? cells->GetOffsetsArray() : nullptr);
+    AppendObjectState(state, cells ? cells->GetConnectivityArray() : nullptr);
+  }
+}
+
 void AppendPolyDataState(std::vector<std::uintptr_t>& state,
   vtkPolyData* poly,
   StateArrayFilter skipArray)
 {
-  auto see = [&state](vtkObject* o)
-  {
-    state.push_back(reinterpret_cast<std::uintptr_t>(o));
-    state.push_back(o ? static_cast<std::uintptr_t>(o->GetMTime()) : 0);
-  };
-  see(poly->GetPoints());
-  for (vtkCellArray* cells :
-    { poly->GetVerts(), poly->GetLines(), poly->GetPolys(), poly->GetStrips() })
-  {
-    see(cells);
-    see(cells ? cells->GetOffsetsArray() : nullptr);
-    see(cells ? cells->GetConnectivityArray() : nullptr);
-  }
+  auto see = [&state](vtkObject* o) { AppendObjectState(state, o); };
+  AppendPointsAndCellsState(state, poly);
   vtkPointData* pd = poly->GetPointData();
   see(pd ? pd->GetTCoords() : nullptr);
   see(pd ? pd->GetNormals() : nullptr);

@@ -10,9 +10,12 @@
 #include "vtkDataArray.h"
 #include "vtkFieldData.h"
 #include "vtkFloatArray.h"
+#include "vtkInformation.h"
+#include "vtkInformationIntegerVectorKey.h"
 #include "vtkPointData.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
+#include "vtkWindAnimator.h"
 
 #include <algorithm>
 #include <array>
@@ -206,6 +209,7 @@ bool TablePacker::PackFaces(std::string& why)
       }
     }
     const double a = this->Area->GetComponent(f, 0);
+    // the mapper's check (TreeFaceBones) keeps Level an integer in 0 .. MaxTreeLevel
     const int lv = std::max(0, static_cast<int>(this->Level->GetComponent(f, 0)));
     this->Summary.MaxFaceArea = std::max(this->Summary.MaxFaceArea, a);
     maxLevel = std::max(maxLevel, lv);
@@ -509,24 +513,6 @@ bool PackPoseRowsOf(vtkDataArray* poses,
   return finite;
 }
 
-// 0, 1, ..., n - 1
-struct AllBones
-{
-  struct Iterator
-  {
-    vtkIdType B;
-    vtkIdType operator*() const { return this->B; }
-    Iterator& operator++()
-    {
-      ++this->B;
-      return *this;
-    }
-    bool operator!=(const Iterator& o) const { return this->B != o.B; }
-  };
-  vtkIdType N;
-  Iterator begin() const { return { 0 }; }
-  Iterator end() const { return { this->N }; }
-};
 }
 
 bool PackPoseTable(vtkDataArray* poses,
@@ -544,6 +530,56 @@ bool PackPoseRows(vtkDataArray* poses,
   std::vector<float>& texels)
 {
   return PackPoseRowsOf(poses, bones, modelScale, texels);
+}
+
+const int* PosedBonesOf(vtkDataArray* poses, vtkIdType bones, int& count)
+{
+  count = 0;
+  vtkInformation* info = poses && poses->HasInformation() ? poses->GetInformation() : nullptr;
+  if (!info || !info->Has(vtkWindAnimator::POSED_BONES()))
+  {
+    return nullptr;
+  }
+  const int n = info->Length(vtkWindAnimator::POSED_BONES());
+  const int* ids = info->Get(vtkWindAnimator::POSED_BONES());
+  for (int i = 0; i < n; ++i)
+  {
+    if (ids[i] < 0 || ids[i] >= bones || (i > 0 && ids[i] <= ids[i - 1]))
+    {
+      return nullptr;
+    }
+  }
+  count = n;
+  return n > 0 ? ids : nullptr;
+}
+
+bool SameBones(const std::vector<int>& kept, const int* ids, int count)
+{
+  return ids && kept.size() == static_cast<std::size_t>(count) &&
+    std::equal(kept.begin(), kept.end(), ids);
+}
+
+std::vector<std::pair<std::size_t, std::size_t>> PoseRowRanges(const int* ids,
+  int count,
+  vtkIdType& bonesCovered)
+{
+  constexpr int gap = 16;
+  constexpr std::size_t floats = tables::pose::Floats;
+  std::vector<std::pair<std::size_t, std::size_t>> ranges;
+  bonesCovered = 0;
+  for (int i = 0; i < count;)
+  {
+    int j = i;
+    while (j + 1 < count && ids[j + 1] - ids[j] <= gap + 1)
+    {
+      ++j;
+    }
+    const int run = ids[j] - ids[i] + 1;
+    ranges.emplace_back(floats * static_cast<std::size_t>(ids[i]), floats * run);
+    bonesCovered += run;
+    i = j + 1;
+  }
+  return ranges;
 }
 
 std::string InstanceLayoutGLSLDefines()

@@ -8,8 +8,11 @@
 #include "TreeArrayNames.h"
 #include "TreeRemodelRenderingModule.h" // for export macro
 
+#include "vtkType.h" // for vtkIdType
+
 #include <cstddef>
 #include <string>
+#include <utility>
 #include <vector>
 
 class vtkDataArray;
@@ -111,5 +114,41 @@ TREEREMODELRENDERING_EXPORT bool PackPoseRows(vtkDataArray* poses,
   const std::vector<int>& bones,
   double modelScale,
   std::vector<float>& texels);
+
+/// The bone ids 0, 1, ..., N - 1 as a range (for code that takes a list of bones).
+struct AllBones
+{
+  struct Iterator
+  {
+    vtkIdType B;
+    vtkIdType operator*() const { return this->B; }
+    Iterator& operator++()
+    {
+      ++this->B;
+      return *this;
+    }
+    bool operator!=(const Iterator& o) const { return this->B != o.B; }
+  };
+  vtkIdType N;
+  Iterator begin() const { return { 0 }; }
+  Iterator end() const { return { this->N }; }
+};
+
+/// vtkWindAnimator::POSED_BONES of `poses` (its `count` ids), if it lists ascending ids
+/// below `bones`; else nullptr and a count of 0 (every bone is posed).
+TREEREMODELRENDERING_EXPORT const int* PosedBonesOf(vtkDataArray* poses,
+  vtkIdType bones,
+  int& count);
+
+/// Whether `kept` is the list of `count` ids at `ids` (not null).
+TREEREMODELRENDERING_EXPORT bool SameBones(const std::vector<int>& kept, const int* ids, int count);
+
+/// The float ranges (first, count) of a pose table that cover the rows of the `count`
+/// ascending bone ids at `ids`: runs of bones, each gap of up to 16 bones sent with its run
+/// (fewer calls). `bonesCovered` is how many bones the ranges hold.
+TREEREMODELRENDERING_EXPORT std::vector<std::pair<std::size_t, std::size_t>> PoseRowRanges(
+  const int* ids,
+  int count,
+  vtkIdType& bonesCovered);
 } // namespace treeremodel
 #endif

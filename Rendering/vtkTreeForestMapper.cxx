@@ -39,6 +39,7 @@
 #include <cmath>
 #include <cstdint>
 #include <map>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -345,22 +346,11 @@ private:
     vtkNew<vtkMatrix4x4> world, eye;
     double sphere[4] = { 0.0, 0.0, 0.0, 1.0 };
     double radius = 0.0;
+    if (!this->RestSphere(sphere, radius))
     {
-      double b[6];
-      this->GetBounds(b); // padded, rest pose
-      if (!vtkMath::AreBoundsInitialized(b))
-      {
-        return;
-      }
-      for (int i = 0; i < 3; ++i)
-      {
-        sphere[i] = 0.5 * (b[2 * i] + b[2 * i + 1]);
-        radius += 0.25 * (b[2 * i + 1] - b[2 * i]) * (b[2 * i + 1] - b[2 * i]);
-      }
-      radius = std::sqrt(radius);
+      return;
     }
     // posed instances may reach farther: their bounds come from the forest mapper
-    const bool anyCull = !this->Parameters.LevelCullDistances.empty();
     std::vector<double> cull(runs.size(), 0.0);
     for (std::size_t r = 0; r < runs.size(); ++r)
     {
@@ -384,36 +374,7 @@ private:
         const double* n = planes + 4 * p;
         inside = n[0] * centre[0] + n[1] * centre[1] + n[2] * centre[2] + n[3] >= -worldRadius;
       }
-      if (!inside)
-      {
-        continue;
-      }
-      bool drawn = !anyCull;
-      if (anyCull)
-      {
-        vtkMatrix4x4::Multiply4x4(camera->GetModelViewTransformMatrix(), world, eye);
-        const double scale = LargestStretch(eye);
-        for (std::size_t r = 0; r < runs.size(); ++r)
-        {
-          bool culled = false;
-          mask[r] = 0;
-          if (cull[r] > 0.0)
-          {
-            const double c[4] = { runs[r].Centre[0], runs[r].Centre[1], runs[r].Centre[2], 1.0 };
-            double e[4];
-            eye->MultiplyPoint(c, e);
-            const double nearest =
-              std::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]) - scale * runs[r].Radius;
-            culled = nearest > cull[r] * (1.0 + 1e-4); // the control stage's float margin
-          }
-          if (!culled)
-          {
-            drawn = true;
-          }
-          mask[r] = culled ? 1 : 0;
-        }
-      }
-      if (!drawn)
+      if (!inside || !this->CullRuns(camera, world, eye, cull, mask))
       {
         continue;
       }
@@ -431,9 +392,68 @@ private:
       }
       t[treeremodel::instance::PoseBase] = static_cast<float>(instance.PoseBase);
     }
-    // Instances whose same runs are culled are drawn together, so that no instance
-    // submits the patches it culls; past MaxClasses the smallest classes are merged
-    // (a run then drawn where any of them draws it).
+    this->StoreClasses(classes);
+  }
+
+  // The sphere about the padded rest-pose bounds; false while they are not set.
+  bool RestSphere(double sphere[4], double& radius)
+  {
+    double b[6];
+    this->GetBounds(b); // padded, rest pose
+    if (!vtkMath::AreBoundsInitialized(b))
+    {
+      return false;
+    }
+    for (int i = 0; i < 3; ++i)
+    {
+      sphere[i] = 0.5 * (b[2 * i] + b[2 * i + 1]);
+      radius += 0.25 * (b[2 * i + 1] - b[2 * i]) * (b[2 * i + 1] - b[2 * i]);
+    }
+    radius = std::sqrt(radius);
+    return true;
+  }
+
+  // The patch runs one instance (model-to-world `world`) culls into `mask`; whether it draws
+  // any. Without cull distances every run is drawn and `mask` is left as it is (all 0).
+  // `eye`: scratch for the model-to-eye matrix.
+  bool CullRuns(vtkCamera* camera,
+    vtkMatrix4x4* world,
+    vtkMatrix4x4* eye,
+    const std::vector<double>& cull,
+    std::vector<char>& mask)
+  {
+    if (this->Parameters.LevelCullDistances.empty())
+    {
+      return true;
+    }
+    const std::vector<treeremodel::PatchRun>& runs = this->Tables->Runs;
+    vtkMatrix4x4::Multiply4x4(camera->GetModelViewTransformMatrix(), world, eye);
+    const double scale = LargestStretch(eye);
+    bool drawn = false;
+    for (std::size_t r = 0; r < runs.size(); ++r)
+    {
+      bool culled = false;
+      if (cull[r] > 0.0)
+      {
+        const double c[4] = { runs[r].Centre[0], runs[r].Centre[1], runs[r].Centre[2], 1.0 };
+        double e[4];
+        eye->MultiplyPoint(c, e);
+        const double nearest =
+          std::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]) - scale * runs[r].Radius;
+        culled = nearest > cull[r] * (1.0 + 1e-4); // the control stage's float margin
+      }
+      drawn = drawn || !culled;
+      mask[r] = culled ? 1 : 0;
+    }
+    return drawn;
+  }
+
+  // Instances whose same runs are culled are drawn together, so that no instance
+  // submits the patches it culls; past MaxClasses the smallest classes are merged
+  // (a run then drawn where any of them draws it).
+  void StoreClasses(const std::map<std::vector<char>, std::vector<float>>& classes)
+  {
+    const std::vector<treeremodel::PatchRun>& runs = this->Tables->Runs;
     std::vector<std::pair<std::vector<char>, std::vector<float>>> sorted(
       classes.begin(), classes.end());
     std::stable_sort(sorted.begin(),
@@ -587,6 +607,77 @@ bool IsSimilarity(const vtkMatrix4x4* m, double lengths[3])
   }
   return s2 > 0.0;
 }
+
+// How the errors name a block: its index, name and, where a subset of a forest no longer
+// numbers it by block, the tree's own ForestTreeId.
+std::string BlockName(vtkPartitionedDataSetCollection* forest, unsigned int i, vtkPolyData* tree)
+{
+  std::string text = "forest block " + std::to_string(i);
+  std::vector<std::string> labels;
+  vtkInformation* meta = forest->HasMetaData(i) ? forest->GetMetaData(i) : nullptr;
+  if (meta && meta->Has(vtkCompositeDataSet::NAME()))
+  {
+    labels.emplace_back(meta->Get(vtkCompositeDataSet::NAME()));
+  }
+  vtkFieldData* data = tree ? tree->GetFieldData() : nullptr;
+  vtkDataArray* id = data ? data->GetArray(arrays::ForestTreeId) : nullptr;
+  if (id && id->GetNumberOfTuples() > 0 && id->GetTuple1(0) != static_cast<double>(i))
+  {
+    labels.push_back(std::string(arrays::ForestTreeId) + " " +
+      std::to_string(static_cast<long long>(id->GetTuple1(0))));
+  }
+  for (std::size_t l = 0; l < labels.size(); ++l)
+  {
+    text += (l == 0 ? " (" : ", ") + labels[l] + (l + 1 == labels.size() ? ")" : "");
+  }
+  return text;
+}
+
+// A tree's TreePlacement into `placement` (identity without one); false, with the reason, for
+// one the mapper cannot draw.
+bool ReadPlacement(vtkFieldData* fd, vtkMatrix4x4* placement, std::string& error)
+{
+  vtkDataArray* m = fd ? fd->GetArray(arrays::TreePlacement) : nullptr;
+  if (!m)
+  {
+    return true;
+  }
+  bool ok = m->GetNumberOfComponents() == 16 && m->GetNumberOfTuples() == 1;
+  double values[16] = { 0.0 };
+  if (ok)
+  {
+    m->GetTuple(0, values);
+    for (double v : values)
+    {
+      ok = ok && std::isfinite(v);
+    }
+    ok = ok && values[12] == 0.0 && values[13] == 0.0 && values[14] == 0.0 && values[15] == 1.0;
+  }
+  if (ok)
+  {
+    placement->DeepCopy(values);
+    ok = placement->Determinant() != 0.0;
+  }
+  if (!ok)
+  {
+    error = std::string(arrays::TreePlacement) +
+      " is not one finite affine 4 x 4 matrix (16 components, 1 tuple, last row 0 0 0 1, "
+      "invertible); not drawn.";
+    return false;
+  }
+  double lengths[3];
+  if (!IsSimilarity(placement, lengths))
+  {
+    std::ostringstream text;
+    text << arrays::TreePlacement << " scales unevenly or shears (its axes have lengths "
+         << lengths[0] << ", " << lengths[1] << ", " << lengths[2]
+         << "); the forest mapper's normals and culling need a rotation, "
+         << "a uniform scale and a translation; not drawn.";
+    error = text.str();
+    return false;
+  }
+  return true;
+}
 }
 
 void vtkTreeForestMapper::BuildGroups()
@@ -606,34 +697,12 @@ void vtkTreeForestMapper::BuildGroups()
     for (unsigned int p = 0; p < parts; ++p)
     {
       auto* tree = vtkPolyData::SafeDownCast(block->GetPartition(p));
-      auto name = [&]()
-      {
-        std::string text = "forest block " + std::to_string(i);
-        std::vector<std::string> labels;
-        vtkInformation* meta = forest->HasMetaData(i) ? forest->GetMetaData(i) : nullptr;
-        if (meta && meta->Has(vtkCompositeDataSet::NAME()))
-        {
-          labels.emplace_back(meta->Get(vtkCompositeDataSet::NAME()));
-        }
-        // the tree's own id, where a subset of a forest no longer numbers it by block
-        vtkFieldData* data = tree ? tree->GetFieldData() : nullptr;
-        vtkDataArray* id = data ? data->GetArray(arrays::ForestTreeId) : nullptr;
-        if (id && id->GetNumberOfTuples() > 0 && id->GetTuple1(0) != static_cast<double>(i))
-        {
-          labels.push_back(std::string(arrays::ForestTreeId) + " " +
-            std::to_string(static_cast<long long>(id->GetTuple1(0))));
-        }
-        for (std::size_t l = 0; l < labels.size(); ++l)
-        {
-          text += (l == 0 ? " (" : ", ") + labels[l] + (l + 1 == labels.size() ? ")" : "");
-        }
-        return text;
-      };
       if (!tree)
       {
         if (block->GetPartition(p))
         {
-          vtkErrorMacro(<< name() << ": a " << block->GetPartition(p)->GetClassName()
+          vtkErrorMacro(<< BlockName(forest, i, tree) << ": a "
+                        << block->GetPartition(p)->GetClassName()
                         << ", not a vtkPolyData tree; not drawn.");
         }
         continue;
@@ -644,88 +713,18 @@ void vtkTreeForestMapper::BuildGroups()
       }
       vtkFieldData* fd = tree->GetFieldData();
       vtkNew<vtkMatrix4x4> placement;
-      if (vtkDataArray* m = fd ? fd->GetArray(arrays::TreePlacement) : nullptr)
+      std::string error;
+      if (!ReadPlacement(fd, placement, error))
       {
-        bool ok = m->GetNumberOfComponents() == 16 && m->GetNumberOfTuples() == 1;
-        double values[16] = { 0.0 };
-        if (ok)
-        {
-          m->GetTuple(0, values);
-          for (double v : values)
-          {
-            ok = ok && std::isfinite(v);
-          }
-          ok =
-            ok && values[12] == 0.0 && values[13] == 0.0 && values[14] == 0.0 && values[15] == 1.0;
-        }
-        if (ok)
-        {
-          placement->DeepCopy(values);
-          ok = placement->Determinant() != 0.0;
-        }
-        if (!ok)
-        {
-          vtkErrorMacro(<< name() << ": " << arrays::TreePlacement
-                        << " is not one finite affine 4 x 4 matrix (16 components, "
-                        << "1 tuple, last row 0 0 0 1, invertible); not drawn.");
-          continue;
-        }
-        double lengths[3];
-        if (!IsSimilarity(placement, lengths))
-        {
-          vtkErrorMacro(<< name() << ": " << arrays::TreePlacement
-                        << " scales unevenly or shears (its axes have lengths " << lengths[0]
-                        << ", " << lengths[1] << ", " << lengths[2]
-                        << "); the forest mapper's normals and culling need a rotation, "
-                        << "a uniform scale and a translation; not drawn.");
-          continue;
-        }
-      }
-      vtkDataArray* sourceIds = fd ? fd->GetArray(arrays::TreeSourceId) : nullptr;
-      const bool hasId = sourceIds && sourceIds->GetNumberOfTuples() >= 1;
-      const std::pair<int, std::uintptr_t> key = hasId
-        ? std::make_pair(0, static_cast<std::uintptr_t>(sourceIds->GetTuple1(0)))
-        : std::make_pair(1, reinterpret_cast<std::uintptr_t>(tree->GetPoints()));
-      std::unique_ptr<Group>& group = this->Groups[key];
-      if (!group)
-      {
-        group = std::make_unique<Group>();
-        group->Helper = vtkSmartPointer<vtkTreeForestHelper>::New();
-        group->Helper->Instances = &group->Instances;
-        group->Helper->SetInputData(group->Source);
-        group->Helper->SetParametersFrom(this->Parameters);
-      }
-      if (!group->Seen)
-      {
-        group->Seen = true;
-        group->FirstBlock = i;
-        group->SourceId = hasId ? static_cast<vtkIdType>(sourceIds->GetTuple1(0)) : -1;
-        this->Order.push_back(group.get());
-        // The shared geometry: replaced only when what it is made of changes, so the
-        // helper's tables and vertex buffers stay while instances are re-posed.
-        std::vector<std::uintptr_t> state;
-        treeremodel::AppendPolyDataState(state, tree, IsPerInstanceArray);
-        if (state != group->SourceState)
-        {
-          group->SourceState = state;
-          group->Source->ShallowCopy(tree);
-          vtkNew<vtkFieldData> shared;
-          for (int a = 0; fd && a < fd->GetNumberOfArrays(); ++a)
-          {
-            if (!IsPerInstanceArray(fd->GetAbstractArray(a)->GetName()))
-            {
-              shared->AddArray(fd->GetAbstractArray(a));
-            }
-          }
-          group->Source->SetFieldData(shared);
-        }
+        vtkErrorMacro(<< BlockName(forest, i, tree) << ": " << error);
+        continue;
       }
       ForestInstance instance;
       instance.Block = i;
       instance.Partition = p;
       instance.Placement = placement;
       instance.Poses = fd ? fd->GetArray(arrays::BonePose) : nullptr;
-      group->Instances.push_back(instance);
+      this->GroupOf(tree, i)->Instances.push_back(instance);
     }
   }
   // drop the source trees that are gone
@@ -742,6 +741,52 @@ void vtkTreeForestMapper::BuildGroups()
       ++it;
     }
   }
+}
+
+vtkTreeForestMapper::Group* vtkTreeForestMapper::GroupOf(vtkPolyData* tree, unsigned int block)
+{
+  vtkFieldData* fd = tree->GetFieldData();
+  vtkDataArray* sourceIds = fd ? fd->GetArray(arrays::TreeSourceId) : nullptr;
+  const bool hasId = sourceIds && sourceIds->GetNumberOfTuples() >= 1;
+  const std::pair<int, std::uintptr_t> key = hasId
+    ? std::make_pair(0, static_cast<std::uintptr_t>(sourceIds->GetTuple1(0)))
+    : std::make_pair(1, reinterpret_cast<std::uintptr_t>(tree->GetPoints()));
+  std::unique_ptr<Group>& group = this->Groups[key];
+  if (!group)
+  {
+    group = std::make_unique<Group>();
+    group->Helper = vtkSmartPointer<vtkTreeForestHelper>::New();
+    group->Helper->Instances = &group->Instances;
+    group->Helper->SetInputData(group->Source);
+    group->Helper->SetParametersFrom(this->Parameters);
+  }
+  if (group->Seen)
+  {
+    return group.get();
+  }
+  group->Seen = true;
+  group->FirstBlock = block;
+  group->SourceId = hasId ? static_cast<vtkIdType>(sourceIds->GetTuple1(0)) : -1;
+  this->Order.push_back(group.get());
+  // The shared geometry: replaced only when what it is made of changes, so the
+  // helper's tables and vertex buffers stay while instances are re-posed.
+  std::vector<std::uintptr_t> state;
+  treeremodel::AppendPolyDataState(state, tree, IsPerInstanceArray);
+  if (state != group->SourceState)
+  {
+    group->SourceState = state;
+    group->Source->ShallowCopy(tree);
+    vtkNew<vtkFieldData> shared;
+    for (int a = 0; fd && a < fd->GetNumberOfArrays(); ++a)
+    {
+      if (!IsPerInstanceArray(fd->GetAbstractArray(a)->GetName()))
+      {
+        shared->AddArray(fd->GetAbstractArray(a));
+      }
+    }
+    group->Source->SetFieldData(shared);
+  }
+  return group.get();
 }
 
 void vtkTreeForestMapper::RefreshPoses()

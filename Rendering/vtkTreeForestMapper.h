@@ -74,6 +74,7 @@
 #include <vector>  // for the statistics
 
 class vtkPartitionedDataSetCollection;
+class vtkPolyData;
 
 class TREEREMODELRENDERING_EXPORT vtkTreeForestMapper : public vtkMapper
 {
@@ -175,6 +176,9 @@ private:
   void UpdateGroups();
   /// Groups the input's instances by source tree, reporting the blocks it refuses.
   void BuildGroups();
+  /// The group of `tree`'s source (made on first sight), its shared geometry refreshed on its
+  /// first instance of this build.
+  Group* GroupOf(vtkPolyData* tree, unsigned int block);
   /// Takes each instance's current BonePose array (the structure is unchanged).
   void RefreshPoses();
 

@@ -2,6 +2,8 @@
 #include "vtkTreeLeafMapper.h"
 #include "TreeArrayNames.h"
 #include "TreeBufferTexture.h"
+#include "TreePolyDataState.h"
+#include "TreeTablePacker.h"
 
 #include "vtkActor.h"
 #include "vtkCamera.h"
@@ -185,41 +187,91 @@ void vtkTreeLeafMapper::UpdatePoses(vtkRenderer* ren)
   this->PoseArrayMTime = poses ? poses->GetMTime() : 0;
   this->InputMTime = input ? input->GetMTime() : 0;
   this->Posed = false;
-  std::vector<float> texels;
-  if (poses)
+  auto* renWin = static_cast<vtkOpenGLRenderWindow*>(ren->GetRenderWindow());
+  vtkDataArray* start =
+    input ? input->GetFieldData()->GetArray(treeremodel::arrays::BoneStart) : nullptr;
+  std::string error;
+  // The points and their bones are checked when they change (a flutter moves the points
+  // every frame, not their bones); the poses while they are packed.
+  bool valid = poses && start;
+  if (valid)
   {
-    std::string error;
-    if (treeremodel::ValidateRemodelledTree(input,
-          treeremodel::TreePoints | treeremodel::TreePointBones | treeremodel::TreeBonePose,
-          error))
+    std::vector<std::uintptr_t> pointsState;
+    treeremodel::AppendObjectState(pointsState, input->GetPoints());
+    if (pointsState != this->CheckedPointsState)
     {
-      texels.resize(static_cast<std::size_t>(12 * poses->GetNumberOfTuples()));
-      double m[16];
-      for (vtkIdType b = 0; b < poses->GetNumberOfTuples(); ++b)
-      {
-        poses->GetTuple(b, m);
-        for (int i = 0; i < 12; ++i)
-        {
-          texels[static_cast<std::size_t>(12 * b + i)] = static_cast<float>(m[i]);
-        }
-      }
-      this->Posed = !texels.empty();
+      this->CheckedPointsState = std::move(pointsState);
+      this->CheckedPointsError.clear();
+      treeremodel::ValidateRemodelledTree(input, treeremodel::TreePoints, this->CheckedPointsError);
     }
-    else if (!this->Warned)
+    std::vector<std::uintptr_t> bonesState;
+    for (vtkObject* o :
+      { static_cast<vtkObject*>(input->GetPointData()->GetArray(treeremodel::arrays::BoneIds)),
+        static_cast<vtkObject*>(input->GetPointData()->GetArray(treeremodel::arrays::BoneWeights)),
+        static_cast<vtkObject*>(start),
+        static_cast<vtkObject*>(input->GetFieldData()->GetArray(treeremodel::arrays::BoneEnd)) })
+    {
+      treeremodel::AppendObjectState(bonesState, o);
+    }
+    bonesState.push_back(static_cast<std::uintptr_t>(input->GetNumberOfPoints()));
+    if (bonesState != this->CheckedBonesState)
+    {
+      this->CheckedBonesState = std::move(bonesState);
+      this->CheckedBonesError.clear();
+      this->PosePartial = false;
+      treeremodel::ValidateRemodelledTree(
+        input, treeremodel::TreePointBones, this->CheckedBonesError);
+    }
+    error = this->CheckedPointsError.empty() ? this->CheckedBonesError : this->CheckedPointsError;
+    valid = error.empty();
+  }
+  const vtkIdType bones = start ? start->GetNumberOfTuples() : 0;
+  const int components = poses ? poses->GetNumberOfComponents() : 0;
+  valid = valid && poses->GetNumberOfTuples() == bones && (components == 12 || components == 16);
+  int listed = 0;
+  const int* posedBones = valid ? treeremodel::PosedBonesOf(poses, bones, listed) : nullptr;
+  // The same posed bones as the full pack in the buffer: the others still hold the
+  // identity there, so only the posed rows are packed, checked and sent.
+  if (posedBones && this->PosePartial && this->PoseTexture &&
+    this->PoseTexels.size() == static_cast<std::size_t>(12 * bones) &&
+    treeremodel::SameBones(this->PackedPosedBones, posedBones, listed) &&
+    treeremodel::PackPoseRows(poses, this->PackedPosedBones, 1.0, this->PoseTexels))
+  {
+    treeremodel::UpdateBufferTextureRanges(this->PoseBuffer, this->PoseTexels, this->PoseRanges);
+    this->LastUploadedPoses = this->PoseRangeBones;
+    this->Posed = true;
+    return;
+  }
+  this->PosePartial = false;
+  // the leaves' poses act on model coordinates: a scale of 1
+  valid =
+    valid && treeremodel::PackPoseTable(poses, static_cast<int>(bones), 1.0, this->PoseTexels);
+  if (!valid)
+  {
+    if (poses && error.empty())
+    {
+      // the whole check words the warning
+      treeremodel::ValidateRemodelledTree(input,
+        treeremodel::TreePoints | treeremodel::TreePointBones | treeremodel::TreeBonePose,
+        error);
+    }
+    if (poses && !this->Warned)
     {
       vtkWarningMacro(<< "Leaves drawn in the rest pose: " << error << ".");
       this->Warned = true;
     }
-  }
-  if (texels.empty())
-  {
     // A sampler needs a texture: one identity pose, unused (leafPosed is 0).
-    texels = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0 };
+    this->PoseTexels = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0 };
   }
-  treeremodel::UploadBufferTexture(this->PoseBuffer,
-    this->PoseTexture,
-    static_cast<vtkOpenGLRenderWindow*>(ren->GetRenderWindow()),
-    texels);
+  treeremodel::UploadBufferTexture(this->PoseBuffer, this->PoseTexture, renWin, this->PoseTexels);
+  this->LastUploadedPoses = valid ? bones : 0;
+  this->Posed = valid && bones > 0;
+  if (this->Posed && posedBones)
+  {
+    this->PackedPosedBones.assign(posedBones, posedBones + listed);
+    this->PoseRanges = treeremodel::PoseRowRanges(posedBones, listed, this->PoseRangeBones);
+    this->PosePartial = true;
+  }
 }
 
 //------------------------------------------------------------------------------
@@ -327,19 +379,22 @@ vtkPolyData* vtkTreeLeafMapper::UpdateLODInput(vtkPolyData* input)
     const vtkIdType* pts = nullptr;
     for (vtkIdType c = 0; usable && c < numCells; ++c)
     {
-      const long long id = leafIds && leafIds->GetNumberOfTuples() > c
-        ? static_cast<long long>(leafIds->GetComponent(c, 0))
-        : static_cast<long long>(c);
+      // ids and levels of an unchecked input: converted only where they are in range
+      const vtkIdType given = leafIds && leafIds->GetNumberOfTuples() > c
+        ? treeremodel::IndexFromValue(leafIds->GetComponent(c, 0), VTK_ID_MAX)
+        : -1;
+      const long long id = static_cast<long long>(given >= 0 ? given : c);
       double a[3];
       attach->GetTuple(c, a);
       double cull = 0.0;
       if (bones && levels && bones->GetNumberOfTuples() > c)
       {
-        const double bone = bones->GetComponent(c, 0);
-        if (bone >= 0.0 && bone < static_cast<double>(levels->GetNumberOfTuples()))
+        const vtkIdType bone =
+          treeremodel::IndexFromValue(bones->GetComponent(c, 0), levels->GetNumberOfTuples());
+        int level = -1;
+        if (bone >= 0 && treeremodel::IntFromValue(levels->GetComponent(bone, 0), level))
         {
-          cull = this->GetLevelCullDistance(
-            static_cast<int>(levels->GetComponent(static_cast<vtkIdType>(bone), 0)));
+          cull = this->GetLevelCullDistance(level);
         }
       }
       const double rank = treeremodel::LeafRank(id);
@@ -591,6 +646,7 @@ void vtkTreeLeafMapper::ReleaseGraphicsResources(vtkWindow* window)
     this->PoseBuffer = nullptr;
   }
   this->PoseArray = nullptr;
+  this->PosePartial = false;
   this->LODSource = nullptr;
   this->LODInput = nullptr;
   this->Superclass::ReleaseGraphicsResources(window);

@@ -10,7 +10,10 @@
  * or its MTime changes), as vtkSkinDeformer does on the CPU; everything else (lighting,
  * texture, colour, the actor's property and shader replacements) is
  * vtkOpenGLPolyDataMapper's. Without `BonePose`, or with poses or point bones that do
- * not fit the bone table, the rest pose is drawn (a warning once per input change).
+ * not fit the bone table, the rest pose is drawn (a warning once per input change). An
+ * animated frame costs only its posed bones, as vtkTreeTessellationMapper's does: with
+ * vtkWindAnimator::POSED_BONES on the poses, their rows alone are packed and sent
+ * (GetLastUploadedPoses).
  *
  * Level of detail (on the vertex stage, from the camera's distance to each leaf's rest
  * attach point, cell `LeafAttachPoint`): a leaf whose bone's level (`LeafBone`, field
@@ -34,8 +37,11 @@
 #include "vtkOpenGLPolyDataMapper.h"
 #include "vtkSmartPointer.h" // for vtkSmartPointer
 
-#include <map>    // for the cull distances
-#include <vector> // for the per-leaf level-of-detail data
+#include <cstdint> // for the checked states
+#include <map>     // for the cull distances
+#include <string>  // for the checks' errors
+#include <utility> // for the pose ranges
+#include <vector>  // for the per-leaf level-of-detail data
 
 class vtkActor;
 class vtkFloatArray;
@@ -54,6 +60,12 @@ public:
 
   /// Whether the last draw was skinned with the input's BonePose (false before any draw).
   bool GetLastDrawPosed() const { return this->LastDrawPosed; }
+
+  /// Bone poses sent to the GPU by the last draw that changed them: every bone, or, from the
+  /// second frame of poses that carry vtkWindAnimator::POSED_BONES with the same list, only
+  /// (the runs around) the posed bones, whose rows alone are repacked (the others hold the
+  /// identity); 0 for the rest pose.
+  vtkIdType GetLastUploadedPoses() const { return this->LastUploadedPoses; }
 
   ///@{
   /// Thinning with distance: beyond ThinningStartDistance (world units; <= 0 turns thinning
@@ -164,6 +176,20 @@ private:
   vtkIdType LastUnculledLeafCount = 0;
   vtkIdType LastDrawnLeafTriangles = 0;
   double LastDrawnCardArea = 0.0;
+
+  // the last checks of the points and of their bones: what they saw and their errors
+  std::vector<std::uintptr_t> CheckedPointsState;
+  std::string CheckedPointsError;
+  std::vector<std::uintptr_t> CheckedBonesState;
+  std::string CheckedBonesError;
+  // the pose table's texels, kept between frames; with POSED_BONES, the list the full pack
+  // in PoseTexels and PoseBuffer was made with and the float ranges that cover its bones
+  std::vector<float> PoseTexels;
+  std::vector<int> PackedPosedBones;
+  std::vector<std::pair<std::size_t, std::size_t>> PoseRanges;
+  vtkIdType PoseRangeBones = 0;
+  bool PosePartial = false; // the next pack may be of PackedPosedBones only
+  vtkIdType LastUploadedPoses = 0;
 
   vtkSmartPointer<vtkOpenGLBufferObject> PoseBuffer;
   vtkSmartPointer<vtkTextureObject> PoseTexture;

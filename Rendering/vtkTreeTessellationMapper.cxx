@@ -307,52 +307,8 @@ void vtkTreeTessellationMapper::RenderPiece(vtkRenderer* ren, vtkActor* act)
 //------------------------------------------------------------------------------
 namespace
 {
-// vtkWindAnimator::POSED_BONES of `poses`, if it lists ascending ids below `bones`.
-const int* PosedBonesOf(vtkDataArray* poses, vtkIdType bones, int& count)
-{
-  count = 0;
-  vtkInformation* info = poses && poses->HasInformation() ? poses->GetInformation() : nullptr;
-  if (!info || !info->Has(vtkWindAnimator::POSED_BONES()))
-  {
-    return nullptr;
-  }
-  const int n = info->Length(vtkWindAnimator::POSED_BONES());
-  const int* ids = info->Get(vtkWindAnimator::POSED_BONES());
-  for (int i = 0; i < n; ++i)
-  {
-    if (ids[i] < 0 || ids[i] >= bones || (i > 0 && ids[i] <= ids[i - 1]))
-    {
-      return nullptr;
-    }
-  }
-  count = n;
-  return n > 0 ? ids : nullptr;
-}
-
-bool SameBones(const std::vector<int>& kept, const int* ids, int count)
-{
-  return ids && kept.size() == static_cast<std::size_t>(count) &&
-    std::equal(kept.begin(), kept.end(), ids);
-}
-
-// 0, 1, ..., N - 1
-struct AllBones
-{
-  struct Iterator
-  {
-    vtkIdType B;
-    vtkIdType operator*() const { return this->B; }
-    Iterator& operator++()
-    {
-      ++this->B;
-      return *this;
-    }
-    bool operator!=(const Iterator& o) const { return this->B != o.B; }
-  };
-  vtkIdType N;
-  Iterator begin() const { return { 0 }; }
-  Iterator end() const { return { this->N }; }
-};
+using treeremodel::PosedBonesOf;
+using treeremodel::SameBones;
 
 // Grows `bounds` by both ends of each bone that `bones` lists under its pose (row-major
 // 3x4 or 4x4); `pose(b)`, `start(b)` and `end(b)` give indexable rows and points.
@@ -402,25 +358,13 @@ std::vector<std::uintptr_t> StaticBoundsInputs(vtkPolyData* input,
   std::uintptr_t scaleBits)
 {
   std::vector<std::uintptr_t> state;
-  auto see = [&state](vtkObject* o)
-  {
-    state.push_back(reinterpret_cast<std::uintptr_t>(o));
-    state.push_back(o ? static_cast<std::uintptr_t>(o->GetMTime()) : 0);
-  };
   state.push_back(reinterpret_cast<std::uintptr_t>(input));
-  see(input->GetPoints());
-  for (vtkCellArray* cells :
-    { input->GetVerts(), input->GetLines(), input->GetPolys(), input->GetStrips() })
-  {
-    see(cells);
-    see(cells ? cells->GetOffsetsArray() : nullptr);
-    see(cells ? cells->GetConnectivityArray() : nullptr);
-  }
+  treeremodel::AppendPointsAndCellsState(state, input);
   for (const char* name : { treeremodel::arrays::BoneStart,
          treeremodel::arrays::BoneEnd,
          treeremodel::arrays::BoneBranchRootWidth })
   {
-    see(FieldArray(input, name));
+    treeremodel::AppendObjectState(state, FieldArray(input, name));
   }
   state.push_back(static_cast<std::uintptr_t>(poses->GetNumberOfTuples()));
   state.push_back(static_cast<std::uintptr_t>(poses->GetNumberOfComponents()));
@@ -546,7 +490,7 @@ bool vtkTreeTessellationMapper::GrowBoundsByPosedBones(vtkPolyData* input,
   {
     return false;
   }
-  const AllBones all{ start->GetNumberOfTuples() };
+  const treeremodel::AllBones all{ start->GetNumberOfTuples() };
   // The remodeler's and the animator's float arrays (every frame of an animation) are read
   // in place; anything else through the generic vtkDataArray API.
   auto* poseFloats = vtkFloatArray::FastDownCast(poses);
@@ -782,24 +726,8 @@ void vtkTreeTessellationMapper::UpdatePoseData(vtkOpenGLRenderWindow* renWin)
   this->LastUploadedPoses = bones;
   if (posedBones)
   {
-    // runs of posed bones, a gap of up to 16 bones sent with them (fewer calls)
-    constexpr int gap = 16;
-    constexpr std::size_t floats = treeremodel::tables::pose::Floats;
     this->PackedPosedBones.assign(posedBones, posedBones + listed);
-    this->PoseRanges.clear();
-    this->PoseRangeBones = 0;
-    for (int i = 0; i < listed;)
-    {
-      int j = i;
-      while (j + 1 < listed && posedBones[j + 1] - posedBones[j] <= gap + 1)
-      {
-        ++j;
-      }
-      const int count = posedBones[j] - posedBones[i] + 1;
-      this->PoseRanges.emplace_back(floats * posedBones[i], floats * count);
-      this->PoseRangeBones += count;
-      i = j + 1;
-    }
+    this->PoseRanges = treeremodel::PoseRowRanges(posedBones, listed, this->PoseRangeBones);
     this->PosePartial = true;
   }
   this->PoseDataTime.Modified();
@@ -967,6 +895,172 @@ std::vector<char> vtkTreeTessellationMapper::CulledRuns(vtkRenderer* ren, vtkAct
   return culled;
 }
 
+namespace
+{
+// Leaves are culled with their bone's level at their attach point, which lies on the
+// bone: spheres around runs of a branch's bones (at most 16) cover them. Five values a
+// sphere: level, centre, radius.
+std::vector<double> BoneRunSpheres(vtkPolyData* input, int numLevels)
+{
+  std::vector<double> spheres;
+  vtkDataArray* start = FieldArray(input, treeremodel::arrays::BoneStart);
+  vtkDataArray* end = FieldArray(input, treeremodel::arrays::BoneEnd);
+  vtkDataArray* level = FieldArray(input, treeremodel::arrays::BoneLevel);
+  vtkDataArray* branch = FieldArray(input, treeremodel::arrays::BoneBranch);
+  const vtkIdType n = start && end && level
+    ? std::min({ start->GetNumberOfTuples(), end->GetNumberOfTuples(), level->GetNumberOfTuples() })
+    : 0;
+  double box[6] = { 0, 0, 0, 0, 0, 0 };
+  int runLevel = -1, runLength = 0;
+  double runBranch = 0.0;
+  auto flush = [&]()
+  {
+    if (runLength > 0)
+    {
+      double r2 = 0.0;
+      spheres.push_back(runLevel);
+      for (int i = 0; i < 3; ++i)
+      {
+        spheres.push_back(0.5 * (box[2 * i] + box[2 * i + 1]));
+        r2 += 0.25 * (box[2 * i + 1] - box[2 * i]) * (box[2 * i + 1] - box[2 * i]);
+      }
+      spheres.push_back(std::sqrt(r2));
+    }
+    runLength = 0;
+  };
+  for (vtkIdType b = 0; b < n; ++b)
+  {
+    const int l = std::min(std::max(static_cast<int>(level->GetComponent(b, 0)), 0), numLevels - 1);
+    const double br = branch && b < branch->GetNumberOfTuples() ? branch->GetComponent(b, 0) : 0.0;
+    if (runLength == 32 || l != runLevel || br != runBranch)
+    {
+      flush();
+    }
+    runLevel = l;
+    runBranch = br;
+    for (vtkDataArray* ends : { start, end })
+    {
+      double p[3];
+      ends->GetTuple(b, p);
+      for (int i = 0; i < 3; ++i)
+      {
+        box[2 * i] = runLength ? std::min(box[2 * i], p[i]) : p[i];
+        box[2 * i + 1] = runLength ? std::max(box[2 * i + 1], p[i]) : p[i];
+      }
+      ++runLength;
+    }
+  }
+  flush();
+  return spheres;
+}
+
+// Per level, a sphere (centre, radius) about its patch runs and bone spheres: the middle of
+// their centres, and a radius that holds them all.
+std::vector<double> LevelSpheresOf(const std::vector<treeremodel::PatchRun>& runs,
+  const std::vector<double>& boneSpheres,
+  int numLevels)
+{
+  std::vector<double> levelBox(6 * static_cast<std::size_t>(numLevels), 0.0);
+  std::vector<char> seen(static_cast<std::size_t>(numLevels), 0);
+  auto each = [&](const auto& visit)
+  {
+    for (const treeremodel::PatchRun& run : runs)
+    {
+      visit(run.Level, run.Centre, run.Radius);
+    }
+    for (std::size_t i = 0; i + 5 <= boneSpheres.size(); i += 5)
+    {
+      visit(static_cast<int>(boneSpheres[i]), &boneSpheres[i + 1], boneSpheres[i + 4]);
+    }
+  };
+  each(
+    [&](int l, const double* c, double)
+    {
+      if (l < 0 || l >= numLevels)
+      {
+        return;
+      }
+      double* b = &levelBox[6 * static_cast<std::size_t>(l)];
+      for (int i = 0; i < 3; ++i)
+      {
+        b[2 * i] = seen[l] ? std::min(b[2 * i], c[i]) : c[i];
+        b[2 * i + 1] = seen[l] ? std::max(b[2 * i + 1], c[i]) : c[i];
+      }
+      seen[l] = 1;
+    });
+  std::vector<double> spheres(4 * static_cast<std::size_t>(numLevels), 0.0);
+  for (int l = 0; l < numLevels; ++l)
+  {
+    for (int i = 0; i < 3; ++i)
+    {
+      spheres[4 * l + i] = 0.5 * (levelBox[6 * l + 2 * i] + levelBox[6 * l + 2 * i + 1]);
+    }
+  }
+  each(
+    [&](int l, const double* c, double r)
+    {
+      if (l < 0 || l >= numLevels)
+      {
+        return;
+      }
+      double* sphere = &spheres[4 * static_cast<std::size_t>(l)];
+      const double d = std::sqrt((c[0] - sphere[0]) * (c[0] - sphere[0]) +
+        (c[1] - sphere[1]) * (c[1] - sphere[1]) + (c[2] - sphere[2]) * (c[2] - sphere[2]));
+      sphere[3] = std::max(sphere[3], (d + r) * (1.0 + 1e-9));
+    });
+  return spheres;
+}
+
+// The largest stretch of the linear part (its largest column norm), as CulledRuns takes it.
+double LargestColumnNorm(vtkMatrix4x4* m)
+{
+  double scale = 0.0;
+  for (int j = 0; j < 3; ++j)
+  {
+    double column = 0.0;
+    for (int i = 0; i < 3; ++i)
+    {
+      column += m->GetElement(i, j) * m->GetElement(i, j);
+    }
+    scale = std::max(scale, std::sqrt(column));
+  }
+  return scale;
+}
+
+// Per level, whether its whole sphere is beyond its cull distance (`cullOf(level)`) by more
+// than the rounding of the per-element tests, so that none of its elements is within it (the
+// Frobenius norm of the linear part bounds every stretch). Level 0 is never away.
+template<typename CullOf>
+std::vector<char> LevelsAway(const std::vector<double>& levelSpheres,
+  int numLevels,
+  vtkMatrix4x4* modelView,
+  CullOf cullOf)
+{
+  double frobenius = 0.0;
+  for (int i = 0; i < 3; ++i)
+  {
+    for (int j = 0; j < 3; ++j)
+    {
+      frobenius += modelView->GetElement(i, j) * modelView->GetElement(i, j);
+    }
+  }
+  frobenius = std::sqrt(frobenius);
+  std::vector<char> away(static_cast<std::size_t>(numLevels), 0);
+  for (int l = 1; l < numLevels && 4 * static_cast<std::size_t>(l) + 4 <= levelSpheres.size(); ++l)
+  {
+    const double cull = cullOf(l);
+    const double* sphere = &levelSpheres[4 * static_cast<std::size_t>(l)];
+    const double c[4] = { sphere[0], sphere[1], sphere[2], 1.0 };
+    double e[4];
+    modelView->MultiplyPoint(c, e);
+    const double centre = std::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
+    const double reach = frobenius * sphere[3];
+    away[l] = cull > 0.0 && centre - reach > cull * (1.0 + 1e-4) + 1e-9 * (centre + reach) ? 1 : 0;
+  }
+  return away;
+}
+}
+
 int vtkTreeTessellationMapper::GetDeepestDrawnLevel(vtkRenderer* ren, vtkActor* act)
 {
   vtkPolyData* input = this->GetInput();
@@ -979,127 +1073,14 @@ int vtkTreeTessellationMapper::GetDeepestDrawnLevel(vtkRenderer* ren, vtkActor* 
   const int numLevels = this->Tables->NumberOfLevels;
   if (this->BoneSpheresTime != this->TreeDataTime.GetMTime())
   {
-    // Leaves are culled with their bone's level at their attach point, which lies on the
-    // bone: spheres around runs of a branch's bones (at most 16) cover them.
-    this->BoneSpheres.clear();
-    vtkDataArray* start = FieldArray(input, treeremodel::arrays::BoneStart);
-    vtkDataArray* end = FieldArray(input, treeremodel::arrays::BoneEnd);
-    vtkDataArray* level = FieldArray(input, treeremodel::arrays::BoneLevel);
-    vtkDataArray* branch = FieldArray(input, treeremodel::arrays::BoneBranch);
-    const vtkIdType n = start && end && level
-      ? std::min(
-          { start->GetNumberOfTuples(), end->GetNumberOfTuples(), level->GetNumberOfTuples() })
-      : 0;
-    double box[6] = { 0, 0, 0, 0, 0, 0 };
-    int runLevel = -1, runLength = 0;
-    double runBranch = 0.0;
-    auto flush = [&]()
-    {
-      if (runLength > 0)
-      {
-        double r2 = 0.0;
-        this->BoneSpheres.push_back(runLevel);
-        for (int i = 0; i < 3; ++i)
-        {
-          this->BoneSpheres.push_back(0.5 * (box[2 * i] + box[2 * i + 1]));
-          r2 += 0.25 * (box[2 * i + 1] - box[2 * i]) * (box[2 * i + 1] - box[2 * i]);
-        }
-        this->BoneSpheres.push_back(std::sqrt(r2));
-      }
-      runLength = 0;
-    };
-    for (vtkIdType b = 0; b < n; ++b)
-    {
-      const int l =
-        std::min(std::max(static_cast<int>(level->GetComponent(b, 0)), 0), numLevels - 1);
-      const double br =
-        branch && b < branch->GetNumberOfTuples() ? branch->GetComponent(b, 0) : 0.0;
-      if (runLength == 32 || l != runLevel || br != runBranch)
-      {
-        flush();
-      }
-      runLevel = l;
-      runBranch = br;
-      for (vtkDataArray* ends : { start, end })
-      {
-        double p[3];
-        ends->GetTuple(b, p);
-        for (int i = 0; i < 3; ++i)
-        {
-          box[2 * i] = runLength ? std::min(box[2 * i], p[i]) : p[i];
-          box[2 * i + 1] = runLength ? std::max(box[2 * i + 1], p[i]) : p[i];
-        }
-        ++runLength;
-      }
-    }
-    flush();
+    this->BoneSpheres = BoneRunSpheres(input, numLevels);
     this->BoneSpheresTime = this->TreeDataTime.GetMTime();
-    // per level: the middle of its elements' centres, and a radius that holds them all
-    std::vector<double> levelBox(6 * static_cast<std::size_t>(numLevels), 0.0);
-    std::vector<char> seen(static_cast<std::size_t>(numLevels), 0);
-    auto each = [&](const auto& visit)
-    {
-      for (const treeremodel::PatchRun& run : this->Tables->Runs)
-      {
-        visit(run.Level, run.Centre, run.Radius);
-      }
-      for (std::size_t i = 0; i + 5 <= this->BoneSpheres.size(); i += 5)
-      {
-        visit(static_cast<int>(this->BoneSpheres[i]),
-          &this->BoneSpheres[i + 1],
-          this->BoneSpheres[i + 4]);
-      }
-    };
-    each(
-      [&](int l, const double* c, double)
-      {
-        if (l < 0 || l >= numLevels)
-        {
-          return;
-        }
-        double* b = &levelBox[6 * static_cast<std::size_t>(l)];
-        for (int i = 0; i < 3; ++i)
-        {
-          b[2 * i] = seen[l] ? std::min(b[2 * i], c[i]) : c[i];
-          b[2 * i + 1] = seen[l] ? std::max(b[2 * i + 1], c[i]) : c[i];
-        }
-        seen[l] = 1;
-      });
-    this->LevelSpheres.assign(4 * static_cast<std::size_t>(numLevels), 0.0);
-    for (int l = 0; l < numLevels; ++l)
-    {
-      for (int i = 0; i < 3; ++i)
-      {
-        this->LevelSpheres[4 * l + i] =
-          0.5 * (levelBox[6 * l + 2 * i] + levelBox[6 * l + 2 * i + 1]);
-      }
-    }
-    each(
-      [&](int l, const double* c, double r)
-      {
-        if (l < 0 || l >= numLevels)
-        {
-          return;
-        }
-        double* sphere = &this->LevelSpheres[4 * static_cast<std::size_t>(l)];
-        const double d = std::sqrt((c[0] - sphere[0]) * (c[0] - sphere[0]) +
-          (c[1] - sphere[1]) * (c[1] - sphere[1]) + (c[2] - sphere[2]) * (c[2] - sphere[2]));
-        sphere[3] = std::max(sphere[3], (d + r) * (1.0 + 1e-9));
-      });
+    this->LevelSpheres = LevelSpheresOf(this->Tables->Runs, this->BoneSpheres, numLevels);
   }
   vtkNew<vtkMatrix4x4> modelView;
   vtkMatrix4x4::Multiply4x4(
     ren->GetActiveCamera()->GetModelViewTransformMatrix(), act->GetMatrix(), modelView);
-  double scale = 0.0; // largest stretch of the model-to-eye matrix, as CulledRuns
-  for (int j = 0; j < 3; ++j)
-  {
-    double column = 0.0;
-    for (int i = 0; i < 3; ++i)
-    {
-      column += modelView->GetElement(i, j) * modelView->GetElement(i, j);
-    }
-    scale = std::max(scale, std::sqrt(column));
-  }
+  const double scale = LargestColumnNorm(modelView);
   // within the cull distance of `level`, seen as a sphere; the margin is CulledRuns'
   auto reaches = [&](int level, const double centre[3], double radius)
   {
@@ -1114,30 +1095,10 @@ int vtkTreeTessellationMapper::GetDeepestDrawnLevel(vtkRenderer* ren, vtkActor* 
     const double nearest = std::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]) - scale * radius;
     return !(nearest > cull * (1.0 + 1e-4));
   };
-  // A level whose whole sphere is beyond its cull distance, by more than the rounding of the
-  // tests below, has no element within it (the Frobenius norm bounds every stretch).
-  double frobenius = 0.0;
-  for (int i = 0; i < 3; ++i)
-  {
-    for (int j = 0; j < 3; ++j)
-    {
-      frobenius += modelView->GetElement(i, j) * modelView->GetElement(i, j);
-    }
-  }
-  frobenius = std::sqrt(frobenius);
-  std::vector<char> away(static_cast<std::size_t>(numLevels), 0);
-  for (int l = 1; l < numLevels && 4 * static_cast<std::size_t>(l) + 4 <= this->LevelSpheres.size();
-       ++l)
-  {
-    const double cull = this->GetLevelCullDistance(l);
-    const double* sphere = &this->LevelSpheres[4 * static_cast<std::size_t>(l)];
-    const double c[4] = { sphere[0], sphere[1], sphere[2], 1.0 };
-    double e[4];
-    modelView->MultiplyPoint(c, e);
-    const double centre = std::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
-    const double reach = frobenius * sphere[3];
-    away[l] = cull > 0.0 && centre - reach > cull * (1.0 + 1e-4) + 1e-9 * (centre + reach) ? 1 : 0;
-  }
+  const std::vector<char> away = LevelsAway(this->LevelSpheres,
+    numLevels,
+    modelView,
+    [this](int l) { return this->GetLevelCullDistance(l); });
   auto skipped = [&](int l) { return l >= 0 && l < numLevels && away[l]; };
   int deepest = 0;
   for (const treeremodel::PatchRun& run : this->Tables->Runs)

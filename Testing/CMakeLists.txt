@@ -17,7 +17,8 @@ add_executable(TreeRemodelFiltersTests
   Cxx/TestTreeForest.cxx
   Cxx/TestTreeRemodeler.cxx
   Cxx/TestQSMReader.cxx
-  Cxx/TestXfrogReader.cxx)
+  Cxx/TestXfrogReader.cxx
+  Cxx/TestFilterProgress.cxx)
 target_link_libraries(TreeRemodelFiltersTests PRIVATE
   TreeRemodel::Filters TreeRemodelCore GTest::gtest_main
   VTK::CommonCore VTK::CommonDataModel VTK::FiltersCore VTK::IOXML VTK::IOParallelXML
@@ -82,6 +83,15 @@ gtest_discover_tests(TreeRemodelSurfaceTests DISCOVERY_TIMEOUT 60)
 # The cores must stay free of VTK (TTK's rule): they are reused and fuzzed alone.
 add_test(NAME CoreHasNoVTKInclude
   COMMAND sh -c "! grep -rnE '#include [<\"]vtk' '${PROJECT_SOURCE_DIR}/Core'")
+
+# No function of the libraries over 120 lines (issue 15): long ones are split along their steps.
+set(check_function_length "${CMAKE_CURRENT_SOURCE_DIR}/Tools/check_function_length.py")
+add_test(NAME Style.FunctionLength
+  COMMAND python3 "${check_function_length}" --root "${PROJECT_SOURCE_DIR}"
+    --allow-file "${CMAKE_CURRENT_SOURCE_DIR}/Tools/function-length-allow.txt"
+    Core Filters Rendering)
+add_test(NAME Style.FunctionLengthSelfTest
+  COMMAND python3 "${check_function_length}" --self-test)
 
 # Command-line program. treeremodel_cli_test(NAME (COMMAND args... | SH script) [WILL_FAIL]
 # [PASS regex]): SH runs a shell script (sh -c), for tests that chain commands and check the
@@ -506,7 +516,8 @@ set(rendering_tests
   TestTreeLeavesWindLater.cxx
   TestTreeLeavesSharedPose.cxx
   TestTreeAnimationPosedLevels.cxx
-  TestTreeAnimationPosedUploads.cxx)
+  TestTreeAnimationPosedUploads.cxx
+  TestTreeLeavesPosedUploads.cxx)
 create_test_sourcelist(rendering_sources TreeRemodelRenderingTests.cxx ${rendering_tests})
 list(TRANSFORM rendering_tests PREPEND "Rendering/")
 add_executable(TreeRemodelRenderingTests TreeRemodelRenderingTests.cxx ${rendering_tests})
@@ -543,7 +554,7 @@ add_test(NAME Rendering.TestTreeTessellationScale
 foreach (test IN ITEMS TestTreeTessellationFallback TestTreeTessellationPrimitives
     TestTreeRefinementMatchesGPU TestTreeAnimationMatchesCPU TestTreeAnimationUploads
     TestTreeLeafMapper TestTreeLeafLOD TestTreeLeavesSharedPose TestTreeAnimationPosedLevels
-    TestTreeAnimationPosedUploads)
+    TestTreeAnimationPosedUploads TestTreeLeavesPosedUploads)
   add_test(NAME Rendering.${test}
     COMMAND TreeRemodelRenderingTests ${test} -D "${TREEREMODEL_TEST_DATA}")
 endforeach ()

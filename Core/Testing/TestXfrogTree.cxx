@@ -811,22 +811,13 @@ TEST(XfrogTree, CrowdedGroupLessCrownsKeepTheirHierarchy)
     // Pieces are named <object>/<N> in file order, as the generator writes the branches.
     auto truthOf = [&truth](const std::string& name)
     { return static_cast<std::size_t>(std::stol(name.substr(name.rfind('/') + 1)) - 1); };
-    std::vector<SkeletonBranchInput> inputs(tree.Branches.size());
+    // the reader's parents go on, as vtkSkeletonExtractor hands them on
+    const std::vector<SkeletonBranchInput> inputs = SkeletonInputs(tree);
     std::size_t wrongLevels = 0;
-    for (std::size_t b = 0; b < tree.Branches.size(); ++b)
+    for (const XfrogBranch& x : tree.Branches)
     {
-      const XfrogBranch& x = tree.Branches[b];
       ASSERT_LT(truthOf(x.Name), truth.Branches.size()) << what << ": " << x.Name;
       wrongLevels += x.Level == truth.Branches[truthOf(x.Name)].Level ? 0 : 1;
-      inputs[b].Name = x.Name;
-      inputs[b].Level = x.Level;
-      for (const CrossSection& c : x.Sections)
-      {
-        inputs[b].Joints.push_back(c.Center);
-        inputs[b].Widths.push_back(c.Width);
-      }
-      inputs[b].Normal = x.Sections.front().Normal;
-      inputs[b].Parent = x.Parent; // as vtkSkeletonExtractor hands it on
       EXPECT_EQ(x.Parent < 0, x.Level == 0) << what << ": " << x.Name;
     }
     EXPECT_EQ(wrongLevels, 0u) << what;

@@ -9,6 +9,7 @@
 #ifndef TreeLeafActor_h
 #define TreeLeafActor_h
 
+#include "TreeArrayNames.h"
 #include "vtkActor.h"
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
@@ -224,9 +225,9 @@ inline vtkSmartPointer<vtkTexture> LeafTextureFromObj(const std::string& objFile
 /// checked as the bark is. False with the reason otherwise.
 inline bool LeavesArePoseable(vtkPolyData* leaves, std::string& error)
 {
-  if (!leaves->GetPointData()->GetArray("BoneIds") ||
-    !leaves->GetPointData()->GetArray("BoneWeights") ||
-    !leaves->GetFieldData()->GetArray("BoneStart"))
+  if (!leaves->GetPointData()->GetArray(treeremodel::arrays::BoneIds) ||
+    !leaves->GetPointData()->GetArray(treeremodel::arrays::BoneWeights) ||
+    !leaves->GetFieldData()->GetArray(treeremodel::arrays::BoneStart))
   {
     error = "leaves without bones (no point BoneIds/BoneWeights or field BoneStart: not "
             "remodel --leaves output)";
@@ -241,7 +242,8 @@ inline bool LeavesArePoseable(vtkPolyData* leaves, std::string& error)
 /// Distinct leaves (LeafIds) of an attached leaf set.
 inline long long LeafCount(vtkPolyData* leaves)
 {
-  vtkDataArray* ids = leaves ? leaves->GetCellData()->GetArray("LeafId") : nullptr;
+  vtkDataArray* ids =
+    leaves ? leaves->GetCellData()->GetArray(treeremodel::arrays::LeafId) : nullptr;
   if (!ids)
   {
     return 0;
@@ -264,9 +266,9 @@ vtkSmartPointer<vtkPolyData> LeavesNotCulled(vtkPolyData* leaves,
   Mapper* mapper,
   const double eye[3])
 {
-  vtkDataArray* bone = leaves->GetCellData()->GetArray("LeafBone");
-  vtkDataArray* attach = leaves->GetCellData()->GetArray("LeafAttachPoint");
-  vtkDataArray* level = leaves->GetFieldData()->GetArray("BoneLevel");
+  vtkDataArray* bone = leaves->GetCellData()->GetArray(treeremodel::arrays::LeafBone);
+  vtkDataArray* attach = leaves->GetCellData()->GetArray(treeremodel::arrays::LeafAttachPoint);
+  vtkDataArray* level = leaves->GetFieldData()->GetArray(treeremodel::arrays::BoneLevel);
   if (!bone || !attach || !level)
   {
     return leaves;
@@ -404,7 +406,8 @@ struct LeafLayer
     {
       return;
     }
-    vtkDataArray* poses = barkPosed ? barkPosed->GetFieldData()->GetArray("BonePose") : nullptr;
+    vtkDataArray* poses =
+      barkPosed ? barkPosed->GetFieldData()->GetArray(treeremodel::arrays::BonePose) : nullptr;
     const bool shared = poses && this->SameBones(barkPosed);
     if (shared != this->OnBarkPoses)
     {
@@ -424,13 +427,13 @@ private:
   /// when the bark's array changes).
   bool SameBones(vtkPolyData* bark)
   {
-    vtkDataArray* start = bark->GetFieldData()->GetArray("BoneStart");
+    vtkDataArray* start = bark->GetFieldData()->GetArray(treeremodel::arrays::BoneStart);
     if (start && start == this->BarkBones && start->GetMTime() == this->BarkBonesTime)
     {
       return true;
     }
     this->BarkBones = nullptr;
-    for (const char* name : { "BoneStart", "BoneEnd" })
+    for (const char* name : { treeremodel::arrays::BoneStart, treeremodel::arrays::BoneEnd })
     {
       vtkDataArray* a = bark->GetFieldData()->GetArray(name);
       vtkDataArray* b = this->WithBarkPoses->GetFieldData()->GetArray(name);

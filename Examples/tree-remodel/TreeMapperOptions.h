@@ -8,6 +8,7 @@
 #ifndef TreeMapperOptions_h
 #define TreeMapperOptions_h
 
+#include "TreeArrayNames.h"
 #include "vtkDataArray.h"
 #include "vtkFieldData.h"
 #include "vtkPolyData.h"
@@ -148,7 +149,7 @@ inline bool ApplyMapperOptions(std::map<std::string, std::string> options,
   }
   else if (paperDefaults && !options.count("--no-cull"))
   {
-    vtkDataArray* levels = mesh->GetFieldData()->GetArray("BoneLevel");
+    vtkDataArray* levels = mesh->GetFieldData()->GetArray(treeremodel::arrays::BoneLevel);
     const int lowest =
       levels && levels->GetNumberOfTuples() > 0 ? static_cast<int>(levels->GetRange(0)[1]) : 0;
     if (lowest >= 1)

@@ -4,6 +4,7 @@
 #ifndef TreeRenderTiming_h
 #define TreeRenderTiming_h
 
+#include "TreeArrayNames.h"
 #include "vtkActor.h"
 #include "vtkCamera.h"
 #include "vtkCellArray.h"
@@ -65,9 +66,9 @@ inline double CentreAndDiagonal(vtkPolyData* data, double centre[3])
 inline int TreeUpAxis(vtkPolyData* mesh)
 {
   vtkFieldData* fd = mesh->GetFieldData();
-  vtkDataArray* start = fd->GetArray("BoneStart");
-  vtkDataArray* end = fd->GetArray("BoneEnd");
-  vtkDataArray* branch = fd->GetArray("BoneBranch");
+  vtkDataArray* start = fd->GetArray(treeremodel::arrays::BoneStart);
+  vtkDataArray* end = fd->GetArray(treeremodel::arrays::BoneEnd);
+  vtkDataArray* branch = fd->GetArray(treeremodel::arrays::BoneBranch);
   if (!start || !end || !branch || start->GetNumberOfComponents() != 3 ||
     end->GetNumberOfComponents() != 3 || start->GetNumberOfTuples() == 0 ||
     end->GetNumberOfTuples() != start->GetNumberOfTuples() ||

@@ -274,11 +274,11 @@ nlohmann::json TreeList(vtkPolyData* skeleton)
 {
   nlohmann::json trees = nlohmann::json::array();
   vtkFieldData* fd = skeleton->GetFieldData();
-  auto* names = vtkStringArray::SafeDownCast(fd->GetAbstractArray("BranchName"));
-  vtkDataArray* branchTree = fd->GetArray("BranchTreeId");
-  vtkDataArray* parent = fd->GetArray("BranchParent");
-  vtkDataArray* firstBone = fd->GetArray("BranchFirstBone");
-  vtkDataArray* boneTree = skeleton->GetCellData()->GetArray("TreeId");
+  auto* names = vtkStringArray::SafeDownCast(fd->GetAbstractArray(treeremodel::arrays::BranchName));
+  vtkDataArray* branchTree = fd->GetArray(treeremodel::arrays::BranchTreeId);
+  vtkDataArray* parent = fd->GetArray(treeremodel::arrays::BranchParent);
+  vtkDataArray* firstBone = fd->GetArray(treeremodel::arrays::BranchFirstBone);
+  vtkDataArray* boneTree = skeleton->GetCellData()->GetArray(treeremodel::arrays::TreeId);
   if (!names || !branchTree || !parent || !firstBone || !boneTree)
   {
     return trees;
@@ -384,8 +384,8 @@ std::string ForestName(vtkPartitionedDataSetCollection* forest, unsigned int blo
 std::vector<std::string> ForestFailures(vtkPartitionedDataSetCollection* forest)
 {
   std::vector<std::string> failed;
-  auto* array =
-    vtkStringArray::SafeDownCast(forest->GetFieldData()->GetAbstractArray("FailedTrees"));
+  auto* array = vtkStringArray::SafeDownCast(
+    forest->GetFieldData()->GetAbstractArray(treeremodel::arrays::FailedTrees));
   for (vtkIdType i = 0; array && i < array->GetNumberOfValues(); ++i)
   {
     failed.push_back(array->GetValue(i));
@@ -468,15 +468,15 @@ int InfoForest(Arguments& args)
     nlohmann::json entry{ { "name", ForestName(forest, b) }, { "loaded", tree != nullptr } };
     if (tree)
     {
-      auto* source =
-        vtkStringArray::SafeDownCast(tree->GetFieldData()->GetAbstractArray("TreeSource"));
-      auto* sourceId =
-        vtkIdTypeArray::SafeDownCast(tree->GetFieldData()->GetAbstractArray("TreeSourceId"));
+      auto* source = vtkStringArray::SafeDownCast(
+        tree->GetFieldData()->GetAbstractArray(treeremodel::arrays::TreeSource));
+      auto* sourceId = vtkIdTypeArray::SafeDownCast(
+        tree->GetFieldData()->GetAbstractArray(treeremodel::arrays::TreeSourceId));
       entry["source"] = source ? std::string(source->GetValue(0)) : std::string();
       entry["sourceId"] = sourceId ? sourceId->GetValue(0) : -1;
       entry["cells"] = tree->GetNumberOfCells();
-      if (auto* m =
-            vtkDataArray::SafeDownCast(tree->GetFieldData()->GetAbstractArray("TreePlacement")))
+      if (auto* m = vtkDataArray::SafeDownCast(
+            tree->GetFieldData()->GetAbstractArray(treeremodel::arrays::TreePlacement)))
       {
         entry["position"] = {
           m->GetComponent(0, 3), m->GetComponent(0, 7), m->GetComponent(0, 11)
@@ -714,7 +714,7 @@ int InfoVtp(Arguments& args)
     out["levels"] = levelsOf(fields->GetArray(arrays::BoneLevel));
     out["posed"] = fields->GetArray(arrays::BonePose) != nullptr;
   }
-  else if (fields->GetAbstractArray("BranchFirstBone") &&
+  else if (fields->GetAbstractArray(treeremodel::arrays::BranchFirstBone) &&
     fields->GetAbstractArray(arrays::BranchParent))
   {
     treeremodel::Skeleton skeleton;
@@ -799,9 +799,10 @@ int Info(int argc, char* argv[])
   // Per level: branches and cross-sections.
   const int numLevels = reader->GetNumberOfLevels();
   std::vector<long> levelBranches(numLevels, 0), levelSections(numLevels, 0);
-  auto* branchLevel = vtkIntArray::SafeDownCast(branches->GetFieldData()->GetArray("BranchLevel"));
-  auto* sectionOffset =
-    vtkIntArray::SafeDownCast(branches->GetFieldData()->GetArray("BranchSectionOffset"));
+  auto* branchLevel =
+    vtkIntArray::SafeDownCast(branches->GetFieldData()->GetArray(treeremodel::arrays::BranchLevel));
+  auto* sectionOffset = vtkIntArray::SafeDownCast(
+    branches->GetFieldData()->GetArray(treeremodel::arrays::BranchSectionOffset));
   for (vtkIdType b = 0; b < reader->GetNumberOfBranches(); ++b)
   {
     const int level = branchLevel->GetValue(b);
@@ -826,8 +827,8 @@ int Info(int argc, char* argv[])
   else if (numLevels > 0)
   {
     // One tree: all of it (bones, base and height would need the skeleton stage).
-    auto* names =
-      vtkStringArray::SafeDownCast(branches->GetFieldData()->GetAbstractArray("BranchName"));
+    auto* names = vtkStringArray::SafeDownCast(
+      branches->GetFieldData()->GetAbstractArray(treeremodel::arrays::BranchName));
     for (vtkIdType b = 0; names && b < reader->GetNumberOfBranches(); ++b)
     {
       if (branchLevel->GetValue(b) == 0)
@@ -1050,7 +1051,9 @@ int Remodel(int argc, char* argv[])
   if (args.Options.count("--skeleton"))
   {
     std::cout << "skeleton: " << skeleton->GetNumberOfCells() << " bones, "
-              << skeleton->GetFieldData()->GetAbstractArray("BranchName")->GetNumberOfValues()
+              << skeleton->GetFieldData()
+                   ->GetAbstractArray(treeremodel::arrays::BranchName)
+                   ->GetNumberOfValues()
               << " branches -> " << args.Options["--skeleton"] << "\n";
   }
   if (wantMesh)
@@ -1061,7 +1064,7 @@ int Remodel(int argc, char* argv[])
   }
   if (args.Options.count("--leaves"))
   {
-    vtkDataArray* leafIds = leaves->GetCellData()->GetArray("LeafId");
+    vtkDataArray* leafIds = leaves->GetCellData()->GetArray(treeremodel::arrays::LeafId);
     std::cout << "leaves: " << (leafIds ? static_cast<vtkIdType>(leafIds->GetRange()[1]) + 1 : 0)
               << " leaves, " << leaves->GetNumberOfCells() << " faces -> "
               << args.Options["--leaves"] << "\n";
@@ -1523,7 +1526,7 @@ vtkSmartPointer<vtkPolyData> LoadMesh(const std::string& file,
     error = "nothing to render in " + file;
     return nullptr;
   }
-  if (!ownFaces && !mesh->GetFieldData()->GetArray("FaceBones"))
+  if (!ownFaces && !mesh->GetFieldData()->GetArray(treeremodel::arrays::FaceBones))
   {
     errors.Errors.clear();
     error = file + " is not a remodelled mesh (no FaceBones); write one with remodel --mesh";
@@ -1834,8 +1837,8 @@ int Render(int argc, char* argv[])
     // Posed on the CPU: the deformer consumed the animator's BonePose.
     vtkPolyData* drawn = deformer->GetOutput();
     posed = drawn->GetNumberOfPoints() == mesh->GetNumberOfPoints() &&
-      animator->GetOutput()->GetFieldData()->GetArray("BonePose") &&
-      !drawn->GetFieldData()->GetArray("BonePose");
+      animator->GetOutput()->GetFieldData()->GetArray(treeremodel::arrays::BonePose) &&
+      !drawn->GetFieldData()->GetArray(treeremodel::arrays::BonePose);
   }
 
   if (args.Options.count("--image") &&

@@ -6,7 +6,11 @@
 // before the issue-20 changes and after them (docs/benchmarks.md), so reverting any one fails.
 #include "SurfaceQuality.h"
 
+#include "vtkDataArray.h"
+#include "vtkFieldData.h"
 #include "vtkNew.h"
+#include "vtkPointData.h"
+#include "vtkPoints.h"
 #include "vtkPolyData.h"
 #include "vtkTreeRefinement.h"
 #include "vtkTreeRemodeler.h"
@@ -16,6 +20,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -82,8 +87,8 @@ protected:
       }
       refine->Update();
       std::string error;
-      EXPECT_TRUE(
-        treebench::MeasureSurface(base, refine->GetOutput(), bark ? m.Bark : m.Plain, error))
+      EXPECT_TRUE(treebench::MeasureSurface(
+        base, refine->GetOutput(), bark ? m.Bark : m.Plain, error, Remodel->GetOutput(1)))
         << error;
     }
     return m;
@@ -140,6 +145,62 @@ TEST_F(SurfaceQualityTest, ControlsFailTheThresholds)
   EXPECT_GT(Share(before.Plain.CreasesByLevel[2], before.Plain.EdgesByLevel[2]), 0.34);
   EXPECT_GT(before.Bark.CreaseFraction(), 2.0 * before.Plain.CreaseFraction());
   EXPECT_GT(before.Plain.MedianRoundness, 0.2);
+}
+
+TEST_F(SurfaceQualityTest, KnucklesAreMeasuredAgainstTheRoundTubes)
+{
+  vtkPolyData* base = Remodel->GetOutput();
+  vtkPolyData* skeleton = Remodel->GetOutput(1);
+  std::string error;
+  // The static mesh's ring vertices lie on the tubes: the calibration finds the squares'
+  // corners at sqrt(2) half widths, and the median junction stands 3 % of the child's width
+  // out (its knuckle vertices).
+  treebench::SurfaceQuality still;
+  ASSERT_TRUE(treebench::MeasureSurface(base, base, still, error, skeleton)) << error;
+  ASSERT_GT(still.Junctions, 50);
+  EXPECT_NEAR(still.TubeScale, std::sqrt(2.0), 0.15);
+  EXPECT_LT(still.MedianKnuckle, 0.06);
+  // Without a skeleton there is nothing to measure against.
+  treebench::SurfaceQuality none;
+  ASSERT_TRUE(treebench::MeasureSurface(base, base, none, error));
+  EXPECT_EQ(none.Junctions, 0);
+  // A control: every vertex pushed 30 % further from its bone stands out.
+  vtkNew<vtkPolyData> swollen;
+  swollen->DeepCopy(base);
+  vtkDataArray* ids = swollen->GetPointData()->GetArray("BoneIds");
+  vtkDataArray* starts = base->GetFieldData()->GetArray("BoneStart");
+  vtkDataArray* ends = base->GetFieldData()->GetArray("BoneEnd");
+  ASSERT_TRUE(ids && starts && ends);
+  for (vtkIdType p = 0; p < swollen->GetNumberOfPoints(); ++p)
+  {
+    const auto b = static_cast<vtkIdType>(ids->GetComponent(p, 0));
+    double x[3], a[3], e[3];
+    swollen->GetPoint(p, x);
+    starts->GetTuple(b, a);
+    ends->GetTuple(b, e);
+    double ab[3] = { e[0] - a[0], e[1] - a[1], e[2] - a[2] };
+    const double l2 = ab[0] * ab[0] + ab[1] * ab[1] + ab[2] * ab[2];
+    double t =
+      l2 > 0 ? ((x[0] - a[0]) * ab[0] + (x[1] - a[1]) * ab[1] + (x[2] - a[2]) * ab[2]) / l2 : 0;
+    t = std::min(1.0, std::max(0.0, t));
+    for (int k = 0; k < 3; ++k)
+    {
+      const double foot = a[k] + t * ab[k];
+      x[k] = foot + 1.3 * (x[k] - foot);
+    }
+    swollen->GetPoints()->SetPoint(p, x);
+  }
+  treebench::SurfaceQuality swell;
+  ASSERT_TRUE(treebench::MeasureSurface(base, swollen, swell, error, skeleton)) << error;
+  EXPECT_GT(swell.MedianKnuckle, still.MedianKnuckle + 0.1);
+  // The refined surface today: its knuckles stand further out than the static mesh's
+  // (median 0.23 of the child's width, worst 1.06: the rounding about the child's bone
+  // takes the far corners of the junction's faces as its radius). The issue's goal, under
+  // 0.1, is not met; this guards against it getting worse.
+  const Measured now = Measure(1.0, 8.0);
+  EXPECT_EQ(now.Plain.Junctions, still.Junctions);
+  EXPECT_LT(now.Plain.MedianKnuckle, 0.3);
+  EXPECT_LT(now.Plain.WorstKnuckle, 1.3);
 }
 
 }

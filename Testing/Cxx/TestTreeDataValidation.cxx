@@ -10,6 +10,8 @@
 
 #include "vtkBranchWrapper.h"
 #include "vtkCellData.h"
+#include "vtkDoubleArray.h"
+#include "vtkLeafFlutter.h"
 #include "vtkSkinDeformer.h"
 #include "vtkTreeRefinement.h"
 #include "vtkTreeRemodeler.h"
@@ -29,7 +31,7 @@ namespace
 {
 constexpr unsigned EveryPart = TreePoints | TreeCells | TreeTriangles | TreeAttributeSizes |
   TreeFaceBones | TreePointBones | TreeTextureCoordinates | TreeNormals | TreeBoneEnds |
-  TreeBoneShape | TreeBoneHierarchy | TreeBonePose;
+  TreeBoneShape | TreeBoneHierarchy | TreeBonePose | TreeLeaves | TreeLeafBones;
 
 class TreeDataValidation : public ::testing::Test
 {
@@ -247,6 +249,120 @@ TEST_F(TreeDataValidation, AHostileSkeletonIsRefusedByTheWrapper)
   EXPECT_NE(run.Errors.find("skeleton input: line 0 refers to point 1000000"), std::string::npos)
     << run.Errors;
   EXPECT_EQ(run.OutputPoints, 0);
+}
+
+// Ids read from an array of any type convert only where they are what they claim.
+TEST(TreeDataConversions, IdsConvertOnlyInRange)
+{
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(IndexFromValue(0.0, 5), 0);
+  EXPECT_EQ(IndexFromValue(4.0, 5), 4);
+  for (const double bad : { 5.0, -1.0, 2.5, nan, inf, -inf, 1.8e19, 9.3e18 })
+  {
+    EXPECT_EQ(IndexFromValue(bad, 5), -1) << bad;
+  }
+  EXPECT_EQ(IndexFromValue(9.2e18, VTK_ID_MAX), static_cast<vtkIdType>(9.2e18));
+  EXPECT_EQ(IndexFromValue(1.8e19, VTK_ID_MAX), -1);
+  int out = 7;
+  EXPECT_TRUE(IntFromValue(-1.0, out));
+  EXPECT_EQ(out, -1);
+  EXPECT_TRUE(IntFromValue(2147483647.0, out));
+  EXPECT_EQ(out, 2147483647);
+  for (const double bad : { 2147483648.0, -2147483649.0, 0.5, nan, inf, 1.8e19 })
+  {
+    out = 7;
+    EXPECT_FALSE(IntFromValue(bad, out)) << bad;
+    EXPECT_EQ(out, 7) << bad;
+  }
+}
+
+// A saved skeleton's ids are doubles in a .vtp as well: 1.8e19 is refused, not cast.
+TEST_F(TreeDataValidation, AHugeSkeletonIdIsRefusedNotCast)
+{
+  for (const char* name : { "ParentBoneId", "BranchId" })
+  {
+    SCOPED_TRACE(name);
+    vtkNew<vtkPolyData> huge;
+    huge->DeepCopy(Skeleton);
+    vtkNew<vtkDoubleArray> ids;
+    ids->DeepCopy(huge->GetCellData()->GetArray(name));
+    ids->SetName(name);
+    ids->SetComponent(2, 0, 1.8e19);
+    huge->GetCellData()->AddArray(ids);
+    const FilterRun run = RunFilter<vtkBranchWrapper>(huge);
+    EXPECT_EQ(run.Result, 0);
+    EXPECT_NE(
+      run.Errors.find("bone 2 refers to a missing branch or parent bone"), std::string::npos)
+      << run.Errors;
+    EXPECT_EQ(run.OutputPoints, 0);
+  }
+}
+
+// The leaves' own arrays (vtkLeafAttacher's): each bad LeafId is refused by the flutter,
+// which reads it, before it becomes an int; a LeafBone outside the bone table by the check
+// of the leaf bones, which the flutter does not read.
+TEST_F(TreeDataValidation, LeafIdsAndLeafBonesAreCheckedBeforeTheyAreRead)
+{
+  vtkNew<vtkXfrogReader> reader;
+  reader->SetFileName(TREEREMODEL_TEST_DATA "/sample-tree.obj");
+  vtkNew<vtkTreeRemodeler> remodeler;
+  remodeler->SetInputConnection(reader->GetOutputPort(0));
+  remodeler->SetLeavesConnection(reader->GetOutputPort(1));
+  remodeler->Update();
+  vtkPolyData* leaves = remodeler->GetLeavesOutput();
+  ASSERT_GT(leaves->GetNumberOfCells(), 10);
+  std::string error;
+  constexpr unsigned leafParts = TreePoints | TreeCells | TreePointBones | TreeBoneHierarchy |
+    TreeLeaves | TreeLeafBones; // leaves are quads: no TreeTriangles
+  ASSERT_TRUE(ValidateRemodelledTree(leaves, leafParts, error)) << error;
+  const FilterRun fluttered = RunFilter<vtkLeafFlutter>(leaves);
+  ASSERT_EQ(fluttered.Result, 1) << fluttered.Errors;
+  ASSERT_EQ(fluttered.OutputCells, leaves->GetNumberOfCells());
+
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const std::pair<double, std::string> badIds[] = {
+    { 1.8e19, "1.8e+19" }, { nan, "nan" }, { 2147483648.0, "2147483648" }, { 0.5, "0.5" }
+  };
+  for (const auto& [value, shown] : badIds)
+  {
+    SCOPED_TRACE(shown);
+    vtkNew<vtkPolyData> bad;
+    bad->DeepCopy(leaves);
+    vtkNew<vtkDoubleArray> ids;
+    ids->DeepCopy(bad->GetCellData()->GetArray("LeafId"));
+    ids->SetName("LeafId");
+    ids->SetComponent(3, 0, value);
+    bad->GetCellData()->AddArray(ids);
+    const std::string expected = "LeafId of cell 3 is " + shown + " (not an int)";
+    EXPECT_FALSE(ValidateRemodelledTree(bad, TreeLeaves, error));
+    EXPECT_NE(error.find(expected), std::string::npos) << error;
+    const FilterRun run = RunFilter<vtkLeafFlutter>(bad);
+    EXPECT_EQ(run.Result, 0);
+    EXPECT_NE(run.Errors.find("Invalid leaves: " + expected), std::string::npos) << run.Errors;
+    EXPECT_EQ(run.OutputPoints, 0);
+    EXPECT_EQ(run.OutputCells, 0);
+  }
+
+  const vtkIdType bones = treecorrupt::NumberOfBones(leaves);
+  for (const double value : { static_cast<double>(bones), -1.0, 1.8e19, nan })
+  {
+    SCOPED_TRACE(value);
+    vtkNew<vtkPolyData> bad;
+    bad->DeepCopy(leaves);
+    vtkNew<vtkDoubleArray> ids;
+    ids->DeepCopy(bad->GetCellData()->GetArray("LeafBone"));
+    ids->SetName("LeafBone");
+    ids->SetComponent(5, 0, value);
+    bad->GetCellData()->AddArray(ids);
+    EXPECT_FALSE(ValidateRemodelledTree(bad, TreeLeafBones, error));
+    EXPECT_NE(error.find("LeafBone of cell 5 names bone "), std::string::npos) << error;
+    EXPECT_NE(error.find("(there are " + std::to_string(bones) + " bones)"), std::string::npos)
+      << error;
+    EXPECT_FALSE(ValidateRemodelledTree(bad, leafParts, error));
+    const FilterRun run = RunFilter<vtkLeafFlutter>(bad); // reads no bone
+    EXPECT_EQ(run.Result, 1) << run.Errors;
+  }
 }
 
 TEST_F(TreeDataValidation, RandomCorruptionsNeverCrashAConsumer)

@@ -11,11 +11,14 @@
 #include "vtkDataArray.h"
 #include "vtkFieldData.h"
 #include "vtkFloatArray.h"
+#include "vtkInformation.h"
+#include "vtkInformationIntegerVectorKey.h"
 #include "vtkNew.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
 #include "vtkSmartPointer.h"
 #include "vtkTreeRemodeler.h"
+#include "vtkWindAnimator.h"
 #include "vtkXfrogReader.h"
 
 #include <gtest/gtest.h>
@@ -199,4 +202,38 @@ TEST(TreeTablePacker, RefusesAPlainMesh)
   std::string why;
   EXPECT_FALSE(PackTreeTables(mesh, 256, summary, texels, why));
   EXPECT_EQ(why, "no array FaceArea; run vtkSkinWeighter first");
+}
+
+// The posed rows an animated frame sends: runs of posed bones, gaps of up to 16 bones sent
+// with their run, in floats of the pose table; only ascending ids in range are a list.
+TEST(TreeTablePacker, PosedRowRanges)
+{
+  constexpr std::size_t floats = tables::pose::Floats;
+  const int ids[] = { 0, 1, 2, 20, 37, 100 };
+  vtkIdType covered = 0;
+  const auto ranges = PoseRowRanges(ids, 6, covered);
+  ASSERT_EQ(ranges.size(), 3u); // 0-2, 20-37 (a gap of 16), 100
+  EXPECT_EQ(ranges[0], std::make_pair(std::size_t(0), 3 * floats));
+  EXPECT_EQ(ranges[1], std::make_pair(20 * floats, 18 * floats));
+  EXPECT_EQ(ranges[2], std::make_pair(100 * floats, floats));
+  EXPECT_EQ(covered, 3 + 18 + 1);
+  EXPECT_TRUE(PoseRowRanges(ids, 0, covered).empty());
+  EXPECT_EQ(covered, 0);
+
+  vtkNew<vtkFloatArray> poses;
+  poses->SetNumberOfComponents(12);
+  poses->SetNumberOfTuples(101);
+  int count = -1;
+  EXPECT_EQ(PosedBonesOf(poses, 101, count), nullptr); // no key: every bone
+  EXPECT_EQ(count, 0);
+  poses->GetInformation()->Set(vtkWindAnimator::POSED_BONES(), ids, 6);
+  EXPECT_EQ(
+    PosedBonesOf(poses, 101, count), poses->GetInformation()->Get(vtkWindAnimator::POSED_BONES()));
+  EXPECT_EQ(count, 6);
+  EXPECT_TRUE(SameBones({ 0, 1, 2, 20, 37, 100 }, ids, 6));
+  EXPECT_FALSE(SameBones({ 0, 1, 2, 20, 37 }, ids, 6));
+  EXPECT_EQ(PosedBonesOf(poses, 100, count), nullptr); // 100 is past the table
+  const int unordered[] = { 3, 2 };
+  poses->GetInformation()->Set(vtkWindAnimator::POSED_BONES(), unordered, 2);
+  EXPECT_EQ(PosedBonesOf(poses, 101, count), nullptr);
 }

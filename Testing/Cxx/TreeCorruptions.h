@@ -9,6 +9,7 @@
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
 #include "vtkDataArray.h"
+#include "vtkDoubleArray.h"
 #include "vtkFieldData.h"
 #include "vtkFloatArray.h"
 #include "vtkIdList.h"
@@ -195,6 +196,30 @@ inline std::vector<Corruption> Corruptions(vtkPolyData* mesh)
       Field(m, "FaceBones")->SetComponent(7, 0, static_cast<double>(bones));
       Field(m, "FaceBones")->Modified();
     } });
+  // A .vtp may store any type: a double FaceBones holds what an int one cannot.
+  const struct
+  {
+    const char* Name;
+    double Value;
+    const char* Shown;
+  } badEntries[] = { { "a negative FaceBones entry", -1.0, "-1" },
+    { "a FaceBones entry of 1.8e19", 1.8e19, "1.8e+19" },
+    { "a NaN FaceBones entry", nan, "nan" },
+    { "a fractional FaceBones entry", 2.5, "2.5" } };
+  for (const auto& bad : badEntries)
+  {
+    all.push_back({ bad.Name,
+      std::string("FaceBones entry 8 names bone ") + bad.Shown + boneCount,
+      Refinement | Mapper,
+      [bad](vtkPolyData* m)
+      {
+        vtkNew<vtkDoubleArray> entries;
+        entries->DeepCopy(Field(m, "FaceBones"));
+        entries->SetName("FaceBones");
+        entries->SetComponent(8, 0, bad.Value);
+        m->GetFieldData()->AddArray(entries); // replaces the int array of that name
+      } });
+  }
   all.push_back({ "a NaN face-bone weight",
     "FaceBoneWeights of entry 9 is not finite",
     Refinement | Mapper,

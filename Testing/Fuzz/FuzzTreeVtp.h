@@ -861,8 +861,10 @@ inline vtkImageData* SmallDisplacementMap()
 inline void RunTreeConsumers(vtkPolyData* mesh, std::uint8_t knobs)
 {
   std::string error;
-  bool partOk[12];
-  for (int bit = 0; bit < 12; ++bit)
+  constexpr int parts = 14; // TreePoints .. TreeLeafBones
+  static_assert(AllTreeParts == (1u << parts) - 1, "every part is checked alone");
+  bool partOk[parts];
+  for (int bit = 0; bit < parts; ++bit)
   {
     partOk[bit] = Check(mesh, 1u << bit, error);
   }
@@ -873,11 +875,11 @@ inline void RunTreeConsumers(vtkPolyData* mesh, std::uint8_t knobs)
   {
     setOk[i] = Check(mesh, sets[i], error);
   }
-  for (int i = 0; allOk && i < 16; ++i)
+  for (int i = 0; allOk && i < parts + 4; ++i)
   {
-    if (!(i < 12 ? partOk[i] : setOk[i - 12]))
+    if (!(i < parts ? partOk[i] : setOk[i - parts]))
     {
-      Check(mesh, i < 12 ? 1u << i : sets[i - 12], error);
+      Check(mesh, i < parts ? 1u << i : sets[i - parts], error);
       VtpFail("the check accepts the whole tree but refuses a part of it: " + error);
     }
   }

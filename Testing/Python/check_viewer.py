@@ -11,15 +11,15 @@ tessellating (the default camera refines the trunk), exactly those when not.
 TREES (default 1): the number of trees drawn (--forest); IMAGE: a PNG file that
 --image wrote.
 """
-import json
 import sys
+
+from viewer_result import check_frames, check_primitives, finish, load
 
 
 def main():
     if len(sys.argv) not in (6, 7, 8):
         sys.exit(__doc__)
-    with open(sys.argv[1]) as f:
-        result = json.load(f)
+    result = load(sys.argv[1])
     frames, wind, level = int(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4])
     tessellation = sys.argv[5] == "on"
     failures = []
@@ -30,26 +30,14 @@ def main():
         with open(sys.argv[7], "rb") as f:
             if f.read(8) != b"\x89PNG\r\n\x1a\n":
                 failures.append(f"{sys.argv[7]} is not a PNG file")
-    if result["frames"] != frames:
-        failures.append(f"ran {result['frames']} frames, not {frames}")
     if not result["fps"] > 0:
         failures.append(f"fps {result['fps']}")
     if abs(result["wind"] - wind) > 1e-9 or result["maxLevel"] != level:
         failures.append(f"wind {result['wind']} level {result['maxLevel']}, expected {wind} {level}")
-    if result["tessellation"] != tessellation:
-        failures.append(f"tessellation {result['tessellation']}, expected {tessellation}")
-    if result["posedFrames"] != frames:
-        failures.append(f"{result['posedFrames']} of {frames} frames posed")
-    if result["distinctTimes"] != frames:
-        failures.append(f"{result['distinctTimes']} distinct times in {frames} frames")
-    base = result["baseTriangles"]
-    if tessellation and not result["primitives"] > base:
-        failures.append(f"{result['primitives']} primitives tessellated, base mesh {base}")
-    if not tessellation and result["primitives"] != base:
-        failures.append(f"{result['primitives']} primitives untessellated, base mesh {base}")
-    if failures:
-        sys.exit("; ".join(failures) + f"\n{result}")
-    print(f"viewer OK: {frames} frames at {result['fps']:.1f} fps, {result['primitives']} primitives")
+    check_frames(result, frames, failures)
+    check_primitives(result, tessellation, failures)
+    finish(failures, result,
+           f"viewer OK: {frames} frames at {result['fps']:.1f} fps, {result['primitives']} primitives")
 
 
 if __name__ == "__main__":

@@ -11,17 +11,16 @@ when not ("off"). IMAGE: the PNG --image wrote shows bark (brown pixels) across 
 width of the view, none of it cut by the left or right edge (the camera frames the whole
 forest).
 """
-import json
 import sys
 
 from png_image import read_png
+from viewer_result import check_frames, check_primitives, finish, load
 
 
 def main():
     if len(sys.argv) not in (7, 8):
         sys.exit(__doc__)
-    with open(sys.argv[1]) as f:
-        result = json.load(f)
+    result = load(sys.argv[1])
     frames, trees, sources, failed = (int(a) for a in sys.argv[2:6])
     mode = sys.argv[6]
     failures = []
@@ -35,20 +34,9 @@ def main():
         failures.append(f"{result.get('sourceTrees')} source trees, expected {sources}")
     if len(result.get("failedTrees", [])) != failed:
         failures.append(f"failed trees {result.get('failedTrees')}, expected {failed}")
-    if result["frames"] != frames or result["distinctTimes"] != frames:
-        failures.append(f"{result['frames']} frames at {result['distinctTimes']} times, "
-                        f"expected {frames}")
-    base, primitives = result["baseTriangles"], result["primitives"]
-    if not base > 0:
-        failures.append(f"base triangles {base}")
-    if mode == "off":
-        if result["tessellation"] or primitives != base:
-            failures.append(f"untessellated: {primitives} primitives, base meshes {base}")
-    else:
-        if not result["tessellation"] or primitives < base or (mode == "near" and primitives <= base):
-            failures.append(f"tessellated ({mode}): {primitives} primitives, base meshes {base}")
-        if result["posedFrames"] != frames:
-            failures.append(f"{result['posedFrames']} of {frames} frames posed")
+    # poses are checked while tessellating only: the forest's instances are posed on the GPU
+    check_frames(result, frames, failures, posed=mode != "off")
+    check_primitives(result, mode != "off", failures, refined=mode == "near")
     if len(sys.argv) > 7:
         width, height, channels, rows = read_png(sys.argv[7])
         columns, bark = set(), 0
@@ -65,9 +53,8 @@ def main():
             failures.append(f"{sys.argv[7]}: bark only in columns {min(columns)}-{max(columns)}")
         elif min(columns) == 0 or max(columns) == width - 1:
             failures.append(f"{sys.argv[7]}: the forest is cut by the edge of the view")
-    if failures:
-        sys.exit("; ".join(failures) + f"\n{result}")
-    print(f"forest viewer OK: {trees} trees, {primitives} primitives, {result['fps']:.1f} fps")
+    finish(failures, result,
+           f"forest viewer OK: {trees} trees, {result['primitives']} primitives, {result['fps']:.1f} fps")
 
 
 if __name__ == "__main__":
