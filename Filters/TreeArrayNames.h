@@ -98,8 +98,8 @@ constexpr const char* SourceBranchId = "SourceBranchId"; // the reader's BranchI
 constexpr const char* Normals = "Normals";
 constexpr const char* SourceFaceId = "SourceFaceId";
 
-// forests (vtkTreeForestReader and every filter that takes its collection; docs/design.md,
-// "Forests"): per tree, in its polydata's field data
+// forests (vtkTreeForestReader and every filter that takes its collection; docs/forests.md):
+// per tree, in its polydata's field data
 constexpr const char* ForestTreeId = "ForestTreeId";
 constexpr const char* TreeSourceId = "TreeSourceId";
 constexpr const char* TreeSource = "TreeSource";

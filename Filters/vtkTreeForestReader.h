@@ -28,7 +28,7 @@
  * file), `TreeSource` (the path) and, for table rows, `TreePlacement` (16 doubles, the
  * row-major matrix translate * rotate(up axis) * scale). Output port 1: the leaves, block
  * for block (an empty vtkPolyData where a tree has none). The collection's field data:
- * `ForestUpAxis` and `FailedTrees` (see docs/design.md, "Forests").
+ * `ForestUpAxis` and `FailedTrees` (see docs/forests.md).
  *
  * Bad input: a missing tree file, a tree that fails to read, a row with a bad number or a
  * missing column each give a "FILE:LINE: message" in `FailedTrees` and a warning; the

@@ -4,7 +4,7 @@
  * @brief   Draws a forest (many placed trees) with one GPU table set per source tree.
  *
  * The input is a forest: a vtkPartitionedDataSetCollection whose block i is tree
- * instance i (docs/design.md, "Forests"): a remodelled tree (vtkSkinWeighter's
+ * instance i (docs/forests.md): a remodelled tree (vtkSkinWeighter's
  * output) with field data `TreeSourceId` (which distinct source tree it copies),
  * `TreePlacement` (16 components, the row-major model matrix placing it; missing:
  * identity) and optionally `BonePose` (its own pose). Blocks with no partition (trees

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Shared set-up of the forest mapper tests (and the forest benchmark): source trees
 // remodelled once, instances as shallow copies with the forest contract's field arrays
-// (docs/design.md, "Forests") in a vtkPartitionedDataSetCollection.
+// (docs/forests.md) in a vtkPartitionedDataSetCollection.
 #ifndef TreeForestTestHelpers_h
 #define TreeForestTestHelpers_h
 
