@@ -25,9 +25,9 @@ endforeach ()
 vtk_module_add_module(TreeRemodel::Rendering
   CLASSES ${classes}
   SOURCES vtkTreeTessellationProgram.cxx TreeTablePacker.cxx TreeBufferTexture.cxx
-    TreePolyDataState.cxx ${shader_sources}
+    TreePolyDataState.cxx TreeRunCulling.cxx TreeTessellationShaders.cxx ${shader_sources}
   PRIVATE_HEADERS vtkTreeTessellationProgram.h TreeTablePacker.h TreeBufferTexture.h
-    TreePolyDataState.h
+    TreePolyDataState.h TreeRunCulling.h TreeTessellationShaders.h
     ${shader_headers})
 
 # The tessellation stages are compiled with direct GL calls (VTK 9.1's vtkShader

@@ -46,12 +46,10 @@
 #include "TreePolyDataState.h"
 #include "TreeRefinement.h"
 #include "TreeRefinementMath.h"
+#include "TreeRunCulling.h"
 #include "TreeTableLayout.h"
 #include "TreeTablePacker.h"
-
-#include "vtkTreeTessellationTCS.h"
-#include "vtkTreeTessellationTES.h"
-#include "vtkTreeTessellationVS.h"
+#include "TreeTessellationShaders.h"
 
 #include <algorithm>
 #include <array>
@@ -59,7 +57,6 @@
 #include <cstdint>
 #include <cstring>
 #include <numeric>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -73,98 +70,6 @@ namespace
 // gl_PrimitiveID offset by a uniform. Runs of culled faces are skipped between
 // batches (see CulledRuns).
 constexpr std::size_t PatchBatch = 256;
-
-// Tessellation stages need GLSL 4.00; all five stages use it so that they link.
-const char* const GLSLVersion = "#version 400 core\n";
-
-const char* const SystemDeclarations = "#define highp\n"
-                                       "#define mediump\n"
-                                       "#define lowp\n"
-                                       "#define texelFetchBuffer texelFetch\n"
-                                       "#define texture1D texture\n"
-                                       "#define texture2D texture\n"
-                                       "#define texture3D texture\n";
-
-// The fragment inputs that the evaluation stage knows how to feed, with the
-// expression (in the evaluation stage's main) that gives each.
-struct Varying
-{
-  const char* Type;
-  const char* Name;
-  const char* Value;
-};
-const Varying KnownVaryings[] = {
-  { "vec4", "vertexVCVSOutput", "MCVCMatrix * position" },
-  { "vec3", "normalVCVSOutput", "normalMatrix * n" },
-  { "vec4", "vertexColorVSOutput", "b.x * colorTC[0] + b.y * colorTC[1] + b.z * colorTC[2]" },
-  { "vec2", "tcoordVCVSOutput", "b.x * treeUV[0] + b.y * treeUV[1] + b.z * treeUV[2]" },
-};
-
-std::string Trim(const std::string& s)
-{
-  const auto first = s.find_first_not_of(" \t\r");
-  if (first == std::string::npos)
-  {
-    return std::string();
-  }
-  const auto last = s.find_last_not_of(" \t\r");
-  return s.substr(first, last - first + 1);
-}
-
-// The evaluation stage's declarations and assignments of the varyings that fragment
-// source `fs` reads; false with the first input it cannot feed in `unknown`.
-bool EvaluationOutputsFor(const std::string& fs,
-  std::string& outDec,
-  std::string& outImpl,
-  std::string& unknown)
-{
-  std::istringstream lines(fs);
-  std::string line;
-  while (std::getline(lines, line))
-  {
-    const std::string l = Trim(line);
-    if (l.compare(0, 3, "in ") != 0 && l.compare(0, 8, "flat in ") != 0)
-    {
-      continue;
-    }
-    bool known = false;
-    for (const Varying& v : KnownVaryings)
-    {
-      if (l == std::string("in ") + v.Type + " " + v.Name + ";")
-      {
-        known = true;
-        outDec += std::string("out ") + v.Type + " " + v.Name + ";\n";
-        outImpl += std::string("  ") + v.Name + " = " + v.Value + ";\n";
-      }
-    }
-    if (!known)
-    {
-      unknown = l;
-      return false;
-    }
-  }
-  return true;
-}
-
-// gl_FragData[i] becomes a declared output fragOutput<i>, as vtkOpenGLShaderCache does
-// for core profiles; returns the number of outputs.
-unsigned int DeclareFragmentOutputs(std::string& fs)
-{
-  unsigned int outputs = 0;
-  std::string fragDecls;
-  for (;; ++outputs)
-  {
-    const std::string from = "gl_FragData[" + std::to_string(outputs) + "]";
-    const std::string to = "fragOutput" + std::to_string(outputs);
-    if (!vtkShaderProgram::Substitute(fs, from, to))
-    {
-      break;
-    }
-    fragDecls += "out vec4 " + to + ";\n";
-  }
-  vtkShaderProgram::Substitute(fs, "//VTK::Output::Dec", fragDecls);
-  return outputs;
-}
 
 // The bark map is shared with the CPU refinement (vtkTreeRefinement).
 std::vector<float> BuildBarkMap(int size)
@@ -853,56 +758,19 @@ void vtkTreeTessellationMapper::RenderPieceStart(vtkRenderer* ren, vtkActor* act
   }
 }
 
-// Runs whose every face the control stage would cull (its level has a cull distance
-// and every face centroid's eye-space distance exceeds it): the nearest point of the
-// run's centroid sphere, in eye coordinates, is beyond the cull distance. Conservative,
-// so the primitive count is the same as without it. One flag per run.
-std::vector<char> vtkTreeTessellationMapper::CulledRuns(vtkRenderer* ren, vtkActor* act)
-{
-  std::vector<char> culled(this->Tables->Runs.size(), 0);
-  if (this->Parameters.LevelCullDistances.empty())
-  {
-    return culled;
-  }
-  vtkNew<vtkMatrix4x4> modelView;
-  vtkMatrix4x4::Multiply4x4(
-    ren->GetActiveCamera()->GetModelViewTransformMatrix(), act->GetMatrix(), modelView);
-  double scale = 0.0; // largest stretch of the model-to-eye matrix
-  for (int j = 0; j < 3; ++j)
-  {
-    double column = 0.0;
-    for (int i = 0; i < 3; ++i)
-    {
-      column += modelView->GetElement(i, j) * modelView->GetElement(i, j);
-    }
-    scale = std::max(scale, std::sqrt(column));
-  }
-  for (std::size_t r = 0; r < this->Tables->Runs.size(); ++r)
-  {
-    const treeremodel::PatchRun& run = this->Tables->Runs[r];
-    const double cull = this->GetLevelCullDistance(run.Level);
-    if (cull <= 0.0)
-    {
-      continue;
-    }
-    const double c[4] = { run.Centre[0], run.Centre[1], run.Centre[2], 1.0 };
-    double e[4];
-    modelView->MultiplyPoint(c, e);
-    const double nearest = std::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]) - scale * run.Radius;
-    // a margin for the float arithmetic of the control stage
-    culled[r] = nearest > cull * (1.0 + 1e-4) ? 1 : 0;
-  }
-  return culled;
-}
-
+// The model-to-eye matrix of a draw: the camera's model-view times the actor's matrix.
 namespace
 {
-// Leaves are culled with their bone's level at their attach point, which lies on the
-// bone: spheres around runs of a branch's bones (at most 16) cover them. Five values a
-// sphere: level, centre, radius.
-std::vector<double> BoneRunSpheres(vtkPolyData* input, int numLevels)
+void ModelToEye(vtkRenderer* ren, vtkActor* act, vtkMatrix4x4* modelToEye)
 {
-  std::vector<double> spheres;
+  vtkMatrix4x4::Multiply4x4(
+    ren->GetActiveCamera()->GetModelViewTransformMatrix(), act->GetMatrix(), modelToEye);
+}
+
+// The rest-pose bone ends, levels and branches of `input`, for treeremodel::BoneRunSpheres.
+treeremodel::CullBones CullBonesOf(vtkPolyData* input)
+{
+  treeremodel::CullBones bones;
   vtkDataArray* start = FieldArray(input, treeremodel::arrays::BoneStart);
   vtkDataArray* end = FieldArray(input, treeremodel::arrays::BoneEnd);
   vtkDataArray* level = FieldArray(input, treeremodel::arrays::BoneLevel);
@@ -910,155 +778,33 @@ std::vector<double> BoneRunSpheres(vtkPolyData* input, int numLevels)
   const vtkIdType n = start && end && level
     ? std::min({ start->GetNumberOfTuples(), end->GetNumberOfTuples(), level->GetNumberOfTuples() })
     : 0;
-  double box[6] = { 0, 0, 0, 0, 0, 0 };
-  int runLevel = -1, runLength = 0;
-  double runBranch = 0.0;
-  auto flush = [&]()
-  {
-    if (runLength > 0)
-    {
-      double r2 = 0.0;
-      spheres.push_back(runLevel);
-      for (int i = 0; i < 3; ++i)
-      {
-        spheres.push_back(0.5 * (box[2 * i] + box[2 * i + 1]));
-        r2 += 0.25 * (box[2 * i + 1] - box[2 * i]) * (box[2 * i + 1] - box[2 * i]);
-      }
-      spheres.push_back(std::sqrt(r2));
-    }
-    runLength = 0;
-  };
+  bones.Starts.resize(3 * static_cast<std::size_t>(n));
+  bones.Ends.resize(3 * static_cast<std::size_t>(n));
+  bones.Levels.resize(static_cast<std::size_t>(n));
   for (vtkIdType b = 0; b < n; ++b)
   {
-    const int l = std::min(std::max(static_cast<int>(level->GetComponent(b, 0)), 0), numLevels - 1);
-    const double br = branch && b < branch->GetNumberOfTuples() ? branch->GetComponent(b, 0) : 0.0;
-    if (runLength == 32 || l != runLevel || br != runBranch)
-    {
-      flush();
-    }
-    runLevel = l;
-    runBranch = br;
-    for (vtkDataArray* ends : { start, end })
-    {
-      double p[3];
-      ends->GetTuple(b, p);
-      for (int i = 0; i < 3; ++i)
-      {
-        box[2 * i] = runLength ? std::min(box[2 * i], p[i]) : p[i];
-        box[2 * i + 1] = runLength ? std::max(box[2 * i + 1], p[i]) : p[i];
-      }
-      ++runLength;
-    }
+    start->GetTuple(b, &bones.Starts[3 * b]);
+    end->GetTuple(b, &bones.Ends[3 * b]);
+    bones.Levels[b] = level->GetComponent(b, 0);
   }
-  flush();
-  return spheres;
+  for (vtkIdType b = 0; branch && b < std::min(n, branch->GetNumberOfTuples()); ++b)
+  {
+    bones.Branches.push_back(branch->GetComponent(b, 0));
+  }
+  return bones;
+}
 }
 
-// Per level, a sphere (centre, radius) about its patch runs and bone spheres: the middle of
-// their centres, and a radius that holds them all.
-std::vector<double> LevelSpheresOf(const std::vector<treeremodel::PatchRun>& runs,
-  const std::vector<double>& boneSpheres,
-  int numLevels)
+// The decision is treeremodel::CulledRuns' (TreeRunCulling.h), from this draw's matrices.
+std::vector<char> vtkTreeTessellationMapper::CulledRuns(vtkRenderer* ren, vtkActor* act)
 {
-  std::vector<double> levelBox(6 * static_cast<std::size_t>(numLevels), 0.0);
-  std::vector<char> seen(static_cast<std::size_t>(numLevels), 0);
-  auto each = [&](const auto& visit)
+  if (this->Parameters.LevelCullDistances.empty())
   {
-    for (const treeremodel::PatchRun& run : runs)
-    {
-      visit(run.Level, run.Centre, run.Radius);
-    }
-    for (std::size_t i = 0; i + 5 <= boneSpheres.size(); i += 5)
-    {
-      visit(static_cast<int>(boneSpheres[i]), &boneSpheres[i + 1], boneSpheres[i + 4]);
-    }
-  };
-  each(
-    [&](int l, const double* c, double)
-    {
-      if (l < 0 || l >= numLevels)
-      {
-        return;
-      }
-      double* b = &levelBox[6 * static_cast<std::size_t>(l)];
-      for (int i = 0; i < 3; ++i)
-      {
-        b[2 * i] = seen[l] ? std::min(b[2 * i], c[i]) : c[i];
-        b[2 * i + 1] = seen[l] ? std::max(b[2 * i + 1], c[i]) : c[i];
-      }
-      seen[l] = 1;
-    });
-  std::vector<double> spheres(4 * static_cast<std::size_t>(numLevels), 0.0);
-  for (int l = 0; l < numLevels; ++l)
-  {
-    for (int i = 0; i < 3; ++i)
-    {
-      spheres[4 * l + i] = 0.5 * (levelBox[6 * l + 2 * i] + levelBox[6 * l + 2 * i + 1]);
-    }
+    return std::vector<char>(this->Tables->Runs.size(), 0);
   }
-  each(
-    [&](int l, const double* c, double r)
-    {
-      if (l < 0 || l >= numLevels)
-      {
-        return;
-      }
-      double* sphere = &spheres[4 * static_cast<std::size_t>(l)];
-      const double d = std::sqrt((c[0] - sphere[0]) * (c[0] - sphere[0]) +
-        (c[1] - sphere[1]) * (c[1] - sphere[1]) + (c[2] - sphere[2]) * (c[2] - sphere[2]));
-      sphere[3] = std::max(sphere[3], (d + r) * (1.0 + 1e-9));
-    });
-  return spheres;
-}
-
-// The largest stretch of the linear part (its largest column norm), as CulledRuns takes it.
-double LargestColumnNorm(vtkMatrix4x4* m)
-{
-  double scale = 0.0;
-  for (int j = 0; j < 3; ++j)
-  {
-    double column = 0.0;
-    for (int i = 0; i < 3; ++i)
-    {
-      column += m->GetElement(i, j) * m->GetElement(i, j);
-    }
-    scale = std::max(scale, std::sqrt(column));
-  }
-  return scale;
-}
-
-// Per level, whether its whole sphere is beyond its cull distance (`cullOf(level)`) by more
-// than the rounding of the per-element tests, so that none of its elements is within it (the
-// Frobenius norm of the linear part bounds every stretch). Level 0 is never away.
-template<typename CullOf>
-std::vector<char> LevelsAway(const std::vector<double>& levelSpheres,
-  int numLevels,
-  vtkMatrix4x4* modelView,
-  CullOf cullOf)
-{
-  double frobenius = 0.0;
-  for (int i = 0; i < 3; ++i)
-  {
-    for (int j = 0; j < 3; ++j)
-    {
-      frobenius += modelView->GetElement(i, j) * modelView->GetElement(i, j);
-    }
-  }
-  frobenius = std::sqrt(frobenius);
-  std::vector<char> away(static_cast<std::size_t>(numLevels), 0);
-  for (int l = 1; l < numLevels && 4 * static_cast<std::size_t>(l) + 4 <= levelSpheres.size(); ++l)
-  {
-    const double cull = cullOf(l);
-    const double* sphere = &levelSpheres[4 * static_cast<std::size_t>(l)];
-    const double c[4] = { sphere[0], sphere[1], sphere[2], 1.0 };
-    double e[4];
-    modelView->MultiplyPoint(c, e);
-    const double centre = std::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
-    const double reach = frobenius * sphere[3];
-    away[l] = cull > 0.0 && centre - reach > cull * (1.0 + 1e-4) + 1e-9 * (centre + reach) ? 1 : 0;
-  }
-  return away;
-}
+  vtkNew<vtkMatrix4x4> modelToEye;
+  ModelToEye(ren, act, modelToEye);
+  return treeremodel::CulledRuns(this->Tables->Runs, modelToEye->GetData(), this->Parameters);
 }
 
 int vtkTreeTessellationMapper::GetDeepestDrawnLevel(vtkRenderer* ren, vtkActor* act)
@@ -1073,51 +819,19 @@ int vtkTreeTessellationMapper::GetDeepestDrawnLevel(vtkRenderer* ren, vtkActor* 
   const int numLevels = this->Tables->NumberOfLevels;
   if (this->BoneSpheresTime != this->TreeDataTime.GetMTime())
   {
-    this->BoneSpheres = BoneRunSpheres(input, numLevels);
+    this->BoneSpheres = treeremodel::BoneRunSpheres(CullBonesOf(input), numLevels);
     this->BoneSpheresTime = this->TreeDataTime.GetMTime();
-    this->LevelSpheres = LevelSpheresOf(this->Tables->Runs, this->BoneSpheres, numLevels);
+    this->LevelSpheres =
+      treeremodel::LevelSpheres(this->Tables->Runs, this->BoneSpheres, numLevels);
   }
-  vtkNew<vtkMatrix4x4> modelView;
-  vtkMatrix4x4::Multiply4x4(
-    ren->GetActiveCamera()->GetModelViewTransformMatrix(), act->GetMatrix(), modelView);
-  const double scale = LargestColumnNorm(modelView);
-  // within the cull distance of `level`, seen as a sphere; the margin is CulledRuns'
-  auto reaches = [&](int level, const double centre[3], double radius)
-  {
-    const double cull = this->GetLevelCullDistance(level);
-    if (cull <= 0.0)
-    {
-      return true;
-    }
-    const double c[4] = { centre[0], centre[1], centre[2], 1.0 };
-    double e[4];
-    modelView->MultiplyPoint(c, e);
-    const double nearest = std::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]) - scale * radius;
-    return !(nearest > cull * (1.0 + 1e-4));
-  };
-  const std::vector<char> away = LevelsAway(this->LevelSpheres,
+  vtkNew<vtkMatrix4x4> modelToEye;
+  ModelToEye(ren, act, modelToEye);
+  return treeremodel::DeepestDrawnLevel(this->Tables->Runs,
+    this->BoneSpheres,
+    this->LevelSpheres,
     numLevels,
-    modelView,
-    [this](int l) { return this->GetLevelCullDistance(l); });
-  auto skipped = [&](int l) { return l >= 0 && l < numLevels && away[l]; };
-  int deepest = 0;
-  for (const treeremodel::PatchRun& run : this->Tables->Runs)
-  {
-    if (run.Level > deepest && !skipped(run.Level) && reaches(run.Level, run.Centre, run.Radius))
-    {
-      deepest = run.Level;
-    }
-  }
-  for (std::size_t i = 0; i + 5 <= this->BoneSpheres.size(); i += 5)
-  {
-    const double* sphere = &this->BoneSpheres[i];
-    const int l = static_cast<int>(sphere[0]);
-    if (l > deepest && !skipped(l) && reaches(l, sphere + 1, sphere[4]))
-    {
-      deepest = l;
-    }
-  }
-  return deepest;
+    modelToEye->GetData(),
+    this->Parameters);
 }
 
 void vtkTreeTessellationMapper::DrawPatchBatch(std::size_t first, std::size_t count, int numVerts)
@@ -1240,19 +954,8 @@ void vtkTreeTessellationMapper::ReplaceShaderNormal(std::map<vtkShader::Type, vt
     this->Superclass::ReplaceShaderNormal(shaders, ren, act);
     return;
   }
-  // The refined surface's normal comes from the evaluation stage; the base mesh's
-  // normals (if any) describe the unrefined facets and are not used.
   std::string fs = shaders[vtkShader::Fragment]->GetSource();
-  vtkShaderProgram::Substitute(fs,
-    "//VTK::Normal::Dec",
-    "//VTK::Normal::Dec\n"
-    "uniform mat3 normalMatrix;\n"
-    "in vec3 normalVCVSOutput;");
-  vtkShaderProgram::Substitute(fs,
-    "//VTK::Normal::Impl",
-    "vec3 normalVCVSOutput = normalize(normalVCVSOutput);\n"
-    "  if (gl_FrontFacing == false) { normalVCVSOutput = -normalVCVSOutput; }\n"
-    "//VTK::Normal::Impl");
+  treeremodel::ReplaceFragmentNormal(fs);
   shaders[vtkShader::Fragment]->SetSource(fs);
 }
 
@@ -1281,44 +984,17 @@ bool vtkTreeTessellationMapper::BuildTessellationShaders(vtkOpenGLHelper& cellBO
     this->ProgramFailed = true; // not retried every frame; ReleaseGraphicsResources resets it
     return false;
   };
-  if (!Trim(gss->GetSource()).empty())
+  treeremodel::TessellationSources sources;
+  std::string why;
+  if (!treeremodel::AssembleTessellationSources(
+        gss->GetSource(), fss->GetSource(), this->GetShaderDefines(), sources, why))
   {
-    return fail("VTK asked for a geometry stage, which the tessellated path does not have");
+    return fail(why);
   }
-
-  // The fragment inputs: each must be one that the evaluation stage can produce.
-  std::string fs = fss->GetSource();
-  std::string outDec, outImpl, unknown;
-  if (!EvaluationOutputsFor(fs, outDec, outImpl, unknown))
-  {
-    return fail("The fragment stage reads '" + unknown + "', which tessellation cannot provide");
-  }
-  // Cell data (colours, picking ids) is indexed by the base face: the patch id.
-  const bool primitiveId = vtkShaderProgram::Substitute(fs, "gl_PrimitiveID", "treePrimitiveId");
-  if (primitiveId)
-  {
-    outDec += "flat out int treePrimitiveId;\n";
-    outImpl += "  treePrimitiveId = treePrimitiveBase + gl_PrimitiveID;\n";
-  }
-
-  // What vtkOpenGLShaderCache would do for the version and outputs, at GLSL 4.00.
-  const unsigned int outputs = DeclareFragmentOutputs(fs);
-  const std::string header = std::string(GLSLVersion) + SystemDeclarations;
-  // the table layout, for the stages that read the tables
-  const std::string tableHeader =
-    header + treeremodel::tables::TableLayoutGLSLDefines() + this->GetShaderDefines();
-  vtkShaderProgram::Substitute(fs,
-    "//VTK::System::Dec",
-    header + "#define varying in\n" + (primitiveId ? "flat in int treePrimitiveId;\n" : ""));
-
-  std::string vs = vtkTreeTessellationVS;
-  std::string tcs = vtkTreeTessellationTCS;
-  std::string tes = vtkTreeTessellationTES;
-  vtkShaderProgram::Substitute(vs, "//VTK::System::Dec", header + this->GetShaderDefines());
-  vtkShaderProgram::Substitute(tcs, "//VTK::System::Dec", tableHeader);
-  vtkShaderProgram::Substitute(tes, "//VTK::System::Dec", tableHeader);
-  vtkShaderProgram::Substitute(tes, "//TREE::Output::Dec", outDec);
-  vtkShaderProgram::Substitute(tes, "//TREE::Output::Impl", outImpl);
+  const std::string& vs = sources.Vertex;
+  const std::string& fs = sources.Fragment;
+  const std::string& tcs = sources.TessControl;
+  const std::string& tes = sources.TessEvaluation;
 
   // Reuse the compiled program while the sources stay the same (parameter changes
   // only touch uniforms and buffers).
@@ -1337,7 +1013,7 @@ bool vtkTreeTessellationMapper::BuildTessellationShaders(vtkOpenGLHelper& cellBO
     program->GetFragmentShader()->SetSource(fs);
     program->SetTessControlSource(tcs);
     program->SetTessEvaluationSource(tes);
-    program->SetNumberOfOutputs(outputs);
+    program->SetNumberOfOutputs(sources.FragmentOutputs);
   }
 
   // The shader cache compiles (through our CompileShader) and binds it.

@@ -68,6 +68,19 @@
  * the tree to about unit size, so a tree measured in units of 1e-15 or of 1e20
  * refines as one of unit size (float squares of lengths would under- or overflow).
  *
+ * Parts: the tables are packed by TreeTablePacker.h, the culling decided by
+ * TreeRunCulling.h and the shader sources assembled by TreeTessellationShaders.h (all
+ * without GL); the mapper gathers their inputs, owns the GL resources and uploads, and draws.
+ * VTK 9.1 internals it relies on (re-check them on a VTK upgrade): vtkOpenGLPolyDataMapper's
+ * RenderPieceStart/Draw/Finish split, its protected UpdateShaders, BuildShaders,
+ * GetNeedToRebuildShaders (which records PrimitiveInfo[LastBoundBO].LastLightComplexity, read
+ * by ReplaceShaderNormal), the Set*ShaderParameters calls, VBOBuildState/TempState and
+ * CurrentInput; the cell BO layout: Primitives[PrimitiveTris]'s IBO holds 3 indices per
+ * triangle in cell order (drawn as patches, so gl_PrimitiveID is the face) and the VBO group's
+ * "vertexMC"; vtkOpenGLHelper's Program, VAO, ShaderSourceTime and AttributeUpdateTime;
+ * vtkOpenGLShaderCache::ReadyShaderProgram(vtkShaderProgram*) compiling through the program's
+ * virtual CompileShader (vtkTreeTessellationProgram) and replacing no template tags.
+ *
  * @sa vtkSkinWeighter vtkBranchWrapper
  */
 #ifndef vtkTreeTessellationMapper_h
@@ -92,6 +105,7 @@ class vtkTextureObject;
 class vtkTreeTessellationProgram;
 namespace treeremodel
 {
+struct CullSphere;
 struct TreeTableSummary;
 struct TreeTableTexels;
 }
@@ -330,11 +344,11 @@ private:
   vtkPolyData* TreeDataInput = nullptr; // identity only, never dereferenced stale
   vtkTimeStamp TreeDataTime;
   vtkTimeStamp LevelDataTime;
-  // runs of rest-pose bones of one branch: level, centre, radius (GetDeepestDrawnLevel)
-  std::vector<double> BoneSpheres;
+  // runs of rest-pose bones of one branch (GetDeepestDrawnLevel)
+  std::vector<treeremodel::CullSphere> BoneSpheres;
   // per level, a sphere around all its patch runs and bone spheres: a level out of reach
   // skips the test of each of them (a far tree's frame)
-  std::vector<double> LevelSpheres;
+  std::vector<treeremodel::CullSphere> LevelSpheres;
   vtkMTimeType BoneSpheresTime = 0;
   vtkTimeStamp DisplacementTime;
   bool TreeDataValid = false;

@@ -67,6 +67,13 @@ target_compile_definitions(TreeRemodelTablePackerTests PRIVATE
 vtk_module_autoinit(TARGETS TreeRemodelTablePackerTests MODULES TreeRemodel::Filters)
 gtest_discover_tests(TreeRemodelTablePackerTests DISCOVERY_TIMEOUT 60)
 
+# The mapper's GL-free parts (issue 15): the CPU culling decisions and the shader assembly.
+add_executable(TreeRemodelMapperPartsTests Cxx/TestTreeMapperParts.cxx)
+target_include_directories(TreeRemodelMapperPartsTests PRIVATE "${PROJECT_SOURCE_DIR}/Rendering")
+target_link_libraries(TreeRemodelMapperPartsTests PRIVATE
+  TreeRemodel::Rendering TreeRemodelCore GTest::gtest_main VTK::CommonCore)
+gtest_discover_tests(TreeRemodelMapperPartsTests DISCOVERY_TIMEOUT 60)
+
 # Close-up surface quality (issue 20): the bench's measure (Benchmarks/SurfaceQuality.cxx) of
 # the CPU refinement near by, against thresholds the defaults meet and the old code fails.
 add_executable(TreeRemodelSurfaceTests Cxx/TestSurfaceQuality.cxx
@@ -517,12 +524,14 @@ set(rendering_tests
   TestTreeLeavesSharedPose.cxx
   TestTreeAnimationPosedLevels.cxx
   TestTreeAnimationPosedUploads.cxx
-  TestTreeLeavesPosedUploads.cxx)
+  TestTreeLeavesPosedUploads.cxx
+  TestTreeTessellationShaderSources.cxx)
 create_test_sourcelist(rendering_sources TreeRemodelRenderingTests.cxx ${rendering_tests})
 list(TRANSFORM rendering_tests PREPEND "Rendering/")
 add_executable(TreeRemodelRenderingTests TreeRemodelRenderingTests.cxx ${rendering_tests})
 target_include_directories(TreeRemodelRenderingTests PRIVATE
-  "${PROJECT_SOURCE_DIR}/Examples/tree-remodel") # TreeRenderTiming.h, shared with the CLI
+  "${PROJECT_SOURCE_DIR}/Examples/tree-remodel" # TreeRenderTiming.h, shared with the CLI
+  "${PROJECT_SOURCE_DIR}/Rendering") # vtkTreeTessellationProgram.h (shader sources test)
 target_link_libraries(TreeRemodelRenderingTests PRIVATE
   TreeRemodel::Filters TreeRemodel::Rendering VTK::CommonCore VTK::RenderingCore
   VTK::RenderingOpenGL2 VTK::InteractionStyle VTK::TestingRendering
@@ -554,7 +563,7 @@ add_test(NAME Rendering.TestTreeTessellationScale
 foreach (test IN ITEMS TestTreeTessellationFallback TestTreeTessellationPrimitives
     TestTreeRefinementMatchesGPU TestTreeAnimationMatchesCPU TestTreeAnimationUploads
     TestTreeLeafMapper TestTreeLeafLOD TestTreeLeavesSharedPose TestTreeAnimationPosedLevels
-    TestTreeAnimationPosedUploads TestTreeLeavesPosedUploads)
+    TestTreeAnimationPosedUploads TestTreeLeavesPosedUploads TestTreeTessellationShaderSources)
   add_test(NAME Rendering.${test}
     COMMAND TreeRemodelRenderingTests ${test} -D "${TREEREMODEL_TEST_DATA}")
 endforeach ()
