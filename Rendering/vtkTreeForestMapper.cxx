@@ -31,6 +31,7 @@
 #include "TreeBufferTexture.h"
 #include "TreeDataValidation.h"
 #include "TreePolyDataState.h"
+#include "TreeRunCulling.h"
 #include "TreeTableLayout.h"
 #include "TreeTablePacker.h"
 
@@ -63,22 +64,6 @@ bool IsPerInstanceArray(const char* name)
     }
   }
   return false;
-}
-
-// Largest stretch of the linear part of a 4 x 4 matrix (its largest column norm).
-double LargestStretch(const vtkMatrix4x4* m)
-{
-  double scale = 0.0;
-  for (int j = 0; j < 3; ++j)
-  {
-    double column = 0.0;
-    for (int i = 0; i < 3; ++i)
-    {
-      column += m->GetElement(i, j) * m->GetElement(i, j);
-    }
-    scale = std::max(scale, std::sqrt(column));
-  }
-  return scale;
 }
 }
 
@@ -367,7 +352,8 @@ private:
       vtkMatrix4x4::Multiply4x4(act->GetMatrix(), instance.Placement, world);
       double centre[4];
       world->MultiplyPoint(sphere, centre);
-      const double worldRadius = LargestStretch(world) * radius * this->PoseReach;
+      const double worldRadius =
+        treeremodel::LargestStretch(world->GetData()) * radius * this->PoseReach;
       bool inside = true;
       for (int p = 0; p < 6 && inside; ++p)
       {
@@ -428,20 +414,13 @@ private:
     }
     const std::vector<treeremodel::PatchRun>& runs = this->Tables->Runs;
     vtkMatrix4x4::Multiply4x4(camera->GetModelViewTransformMatrix(), world, eye);
-    const double scale = LargestStretch(eye);
+    const double scale = treeremodel::LargestStretch(eye->GetData());
     bool drawn = false;
     for (std::size_t r = 0; r < runs.size(); ++r)
     {
-      bool culled = false;
-      if (cull[r] > 0.0)
-      {
-        const double c[4] = { runs[r].Centre[0], runs[r].Centre[1], runs[r].Centre[2], 1.0 };
-        double e[4];
-        eye->MultiplyPoint(c, e);
-        const double nearest =
-          std::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]) - scale * runs[r].Radius;
-        culled = nearest > cull[r] * (1.0 + 1e-4); // the control stage's float margin
-      }
+      // The tessellation mapper's test (TreeRunCulling), with this instance's distances.
+      const bool culled = !treeremodel::SphereWithinCull(
+        eye->GetData(), scale, runs[r].Centre, runs[r].Radius, cull[r]);
       drawn = drawn || !culled;
       mask[r] = culled ? 1 : 0;
     }
