@@ -324,6 +324,10 @@ foreach (case IN LISTS cases)
   treeremodel_cli_test(CLI.Hostile.CorruptVtp.${i} SH
     "'${cli}' remodel '${sample}' --mesh '${v}-good.vtp' && ${corrupt} '${v}-good.vtp' '${v}.vtp' ${case_args} && for run in \"'${cli}' render '${v}.vtp' --size 80x100 --frames 1\" \"'${cli}' animate '${v}.vtp' --frames 1 --size 80x100 --out '${v}-frames'\" \"'${viewer_bin}' '${v}.vtp' --offscreen --frames 1\"; do if sh -c \"\$run\" 2> '${v}.err'; then exit 1; fi; grep -q 'cli-corrupt-${i}.vtp: not a valid remodelled tree' '${v}.err' || exit 1; done; test ! -e '${v}-frames'")
 endforeach ()
+# Leaves whose bone is out of the table: refused by name before they are posed, the bark
+# still drawn (render and the viewer).
+treeremodel_cli_test(CLI.Hostile.CorruptLeafBone SH
+  "'${cli}' remodel '${sample}' --mesh '${h}-lb.vtp' --leaves '${h}-lb-good.vtp' && ${corrupt} '${h}-lb-good.vtp' '${h}-lb-leaves.vtp' leafbone 99999 && '${cli}' render '${h}-lb.vtp' --leaves '${h}-lb-leaves.vtp' --size 80x100 --frames 1 --json > '${h}-lb.json' 2> '${h}-lb.err' && grep -q 'leaves refused: .*LeafBone' '${h}-lb.err' && grep -q '\"leaves\": 0' '${h}-lb.json' && '${viewer_bin}' '${h}-lb.vtp' --leaves '${h}-lb-leaves.vtp' --offscreen --frames 1 2> '${h}-lbv.err' && grep -q 'leaves refused: .*LeafBone' '${h}-lbv.err'")
 treeremodel_cli_test(CLI.Hostile.UpperCaseVtpSuffix SH
   "'${cli}' remodel '${sample}' --mesh '${h}-upper.VTP' && '${cli}' render '${h}-upper.VTP' --size 80x100 --frames 1 --json > '${h}-upper.json' && python3 '${CMAKE_CURRENT_SOURCE_DIR}/Python/check_render_json.py' '${h}-upper.json' tessellated")
 

@@ -234,8 +234,9 @@ inline bool LeavesArePoseable(vtkPolyData* leaves, std::string& error)
     return false;
   }
   return treeremodel::ValidateRemodelledTree(leaves,
-    treeremodel::TreePoints | treeremodel::TreePointBones | treeremodel::TreeNormals |
-      treeremodel::TreeBoneHierarchy,
+    treeremodel::TreePoints | treeremodel::TreeCells | treeremodel::TreeAttributeSizes |
+      treeremodel::TreePointBones | treeremodel::TreeNormals | treeremodel::TreeBoneHierarchy |
+      treeremodel::TreeLeaves | treeremodel::TreeLeafBones,
     error);
 }
 
