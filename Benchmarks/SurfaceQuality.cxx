@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "SurfaceQuality.h"
 
+#include "TreeArrayNames.h"
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
 #include "vtkDataArray.h"
@@ -42,19 +43,21 @@ struct Bone
 bool ReadBones(vtkPolyData* base, std::vector<Bone>& bones, std::string& error)
 {
   vtkFieldData* fd = base->GetFieldData();
-  const char* names[] = { "BoneStart",
-    "BoneEnd",
-    "BoneParent",
-    "BoneBranch",
-    "BoneLevel",
-    "BoneArcLength",
-    "BoneBranchLength",
-    "BoneBranchWidthRange" };
+  const char* names[] = { treeremodel::arrays::BoneStart,
+    treeremodel::arrays::BoneEnd,
+    treeremodel::arrays::BoneParent,
+    treeremodel::arrays::BoneBranch,
+    treeremodel::arrays::BoneLevel,
+    treeremodel::arrays::BoneArcLength,
+    treeremodel::arrays::BoneBranchLength,
+    treeremodel::arrays::BoneBranchWidthRange };
   vtkDataArray* a[8];
   for (int i = 0; i < 8; ++i)
   {
     a[i] = fd->GetArray(names[i]);
-    if (!a[i] || a[i]->GetNumberOfTuples() != fd->GetArray("BoneStart")->GetNumberOfTuples())
+    if (!a[i] ||
+      a[i]->GetNumberOfTuples() !=
+        fd->GetArray(treeremodel::arrays::BoneStart)->GetNumberOfTuples())
     {
       error = std::string("the base mesh lacks the bone table array ") + names[i];
       return false;
@@ -322,7 +325,8 @@ class WidthTubes
 public:
   bool Build(vtkPolyData* base, vtkPolyData* skeleton, const std::vector<Bone>& bones)
   {
-    vtkDataArray* widths = skeleton ? skeleton->GetPointData()->GetArray("Width") : nullptr;
+    vtkDataArray* widths =
+      skeleton ? skeleton->GetPointData()->GetArray(treeremodel::arrays::Width) : nullptr;
     if (!widths || skeleton->GetNumberOfCells() != static_cast<vtkIdType>(bones.size()))
     {
       return false;
@@ -342,8 +346,8 @@ public:
         widths->GetComponent(ids[1], 0) };
     }
     std::vector<double> ratios;
-    vtkDataArray* boneIds = base->GetPointData()->GetArray("BoneIds");
-    vtkDataArray* boneWeights = base->GetPointData()->GetArray("BoneWeights");
+    vtkDataArray* boneIds = base->GetPointData()->GetArray(treeremodel::arrays::BoneIds);
+    vtkDataArray* boneWeights = base->GetPointData()->GetArray(treeremodel::arrays::BoneWeights);
     for (vtkIdType p = 0; boneIds && boneWeights && p < base->GetNumberOfPoints(); ++p)
     {
       const double b = boneIds->GetComponent(p, 0);
@@ -565,8 +569,8 @@ bool MeasureSurface(vtkPolyData* base,
     }
   }
   // Per refined triangle its base face, and per base face its triangles and bones.
-  vtkDataArray* sourceFace = refined->GetCellData()->GetArray("SourceFaceId");
-  vtkDataArray* faceBoneCount = base->GetCellData()->GetArray("FaceBoneCount");
+  vtkDataArray* sourceFace = refined->GetCellData()->GetArray(treeremodel::arrays::SourceFaceId);
+  vtkDataArray* faceBoneCount = base->GetCellData()->GetArray(treeremodel::arrays::FaceBoneCount);
   std::vector<int> trianglesOfFace(static_cast<std::size_t>(base->GetNumberOfCells()), 0);
   std::vector<vtkIdType> source(triangles.size(), -1);
   if (sourceFace && sourceFace->GetNumberOfTuples() == static_cast<vtkIdType>(triangles.size()))
@@ -581,8 +585,8 @@ bool MeasureSurface(vtkPolyData* base,
       }
     }
   }
-  vtkDataArray* faceBoneOffset = base->GetCellData()->GetArray("FaceBoneOffset");
-  vtkDataArray* faceBones = base->GetFieldData()->GetArray("FaceBones");
+  vtkDataArray* faceBoneOffset = base->GetCellData()->GetArray(treeremodel::arrays::FaceBoneOffset);
+  vtkDataArray* faceBones = base->GetFieldData()->GetArray(treeremodel::arrays::FaceBones);
   auto severalBranches = [&](vtkIdType f)
   {
     if (!faceBoneOffset || !faceBones || !faceBoneCount || f < 0)
@@ -606,7 +610,7 @@ bool MeasureSurface(vtkPolyData* base,
     }
     return false;
   };
-  vtkDataArray* levelArray = refined->GetCellData()->GetArray("Level");
+  vtkDataArray* levelArray = refined->GetCellData()->GetArray(treeremodel::arrays::Level);
   auto bonesOf = [&](vtkIdType f)
   { return faceBoneCount && f >= 0 ? static_cast<int>(faceBoneCount->GetComponent(f, 0)) : 1; };
   auto trianglesOf = [&](vtkIdType f)

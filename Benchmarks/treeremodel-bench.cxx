@@ -28,6 +28,7 @@
 // Each measurement runs in a forked child so its peak memory is its own.
 // Trees come from the project's generator and are cached in --dir.
 
+#include "TreeArrayNames.h"
 #include "vtkAxis.h"
 #include "vtkBranchWrapper.h"
 #include "vtkCellData.h"
@@ -651,7 +652,7 @@ void ConfigureTable1(vtkTreeTessellationMapper* mapper,
     return;
   }
   int levels = 1;
-  if (vtkDataArray* level = base->GetCellData()->GetArray("Level"))
+  if (vtkDataArray* level = base->GetCellData()->GetArray(treeremodel::arrays::Level))
   {
     levels = static_cast<int>(level->GetRange()[1]) + 1;
   }
@@ -824,7 +825,8 @@ int BenchAnimation(const std::string& obj, int frames, int width, int height, in
   auto nextPoses = [&]()
   {
     nextTime();
-    ownPoses->DeepCopy(animator->GetOutput()->GetFieldData()->GetArray("BonePose"));
+    ownPoses->DeepCopy(
+      animator->GetOutput()->GetFieldData()->GetArray(treeremodel::arrays::BonePose));
     ownPoses->Modified();
   };
 
@@ -845,7 +847,8 @@ int BenchAnimation(const std::string& obj, int frames, int width, int height, in
               "%d frames per measurement, median of %d alternating rounds\n",
     obj.c_str(),
     static_cast<long long>(base->GetNumberOfCells()),
-    static_cast<long long>(base->GetFieldData()->GetArray("BoneStart")->GetNumberOfTuples()),
+    static_cast<long long>(
+      base->GetFieldData()->GetArray(treeremodel::arrays::BoneStart)->GetNumberOfTuples()),
     width,
     height,
     frames,

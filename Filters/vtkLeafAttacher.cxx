@@ -211,7 +211,8 @@ void CopyTreeTables(vtkPolyData* mesh, vtkPolyData* output)
   {
     vtkAbstractArray* array = meshFd->GetAbstractArray(a);
     const std::string name = array && array->GetName() ? array->GetName() : "";
-    if (name.rfind("Bone", 0) == 0 || name.rfind("Branch", 0) == 0 || name == "LevelNames")
+    if (name.rfind("Bone", 0) == 0 || name.rfind("Branch", 0) == 0 ||
+      name == treeremodel::arrays::LevelNames)
     {
       output->GetFieldData()->AddArray(array);
     }
