@@ -18,6 +18,8 @@
 #include <stdexcept>
 #include <string>
 
+#include <unistd.h> // for getpid
+
 namespace treeremodel
 {
 /// Writes a generated tree to the test temporary folder and returns the path.
@@ -25,7 +27,10 @@ inline std::string WriteTemporaryTree(const GeneratedTree& tree,
   const TreeGeneratorOptions& options,
   const std::string& stem)
 {
-  const std::string path = std::string(TREEREMODEL_TEST_TEMP) + "/" + stem + ".obj";
+  // ctest runs each test in its own process, several at once: the process id keeps two tests
+  // that use the same stem from writing one file while the other reads it.
+  const std::string path = std::string(TREEREMODEL_TEST_TEMP) + "/" + stem + "-" +
+    std::to_string(static_cast<long>(getpid())) + ".obj";
   std::string error;
   if (!WriteXfrogObjFile(tree, options, path, error))
   {
