@@ -24,6 +24,8 @@
 #include <cmath>
 #include <string>
 
+#include <unistd.h> // for getpid
+
 namespace
 {
 
@@ -39,7 +41,9 @@ protected:
   {
     auto options = treeremodel::OptionsForBranchCount(60, 3);
     options.Seed = 2011;
-    const std::string path = std::string(TREEREMODEL_TEST_TEMP) + "/surface-quality-60-L3.obj";
+    // One file per process: ctest runs this suite's tests at once, each set-up writing it.
+    const std::string path = std::string(TREEREMODEL_TEST_TEMP) + "/surface-quality-60-L3-" +
+      std::to_string(static_cast<long>(getpid())) + ".obj";
     std::string error;
     ASSERT_TRUE(
       treeremodel::WriteXfrogObjFile(treeremodel::GenerateTree(options), options, path, error))
