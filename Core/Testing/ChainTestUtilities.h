@@ -19,8 +19,8 @@
 
 namespace treeremodel
 {
-/// The skeleton of a generated tree, from its ground-truth joints and widths.
-inline Skeleton SkeletonOf(const GeneratedTree& tree, bool simplify = true)
+/// The skeleton's inputs for a generated tree: its ground-truth joints and widths.
+inline std::vector<SkeletonBranchInput> SkeletonInputsOf(const GeneratedTree& tree)
 {
   std::vector<SkeletonBranchInput> in;
   for (const GroundTruthBranch& g : tree.Branches)
@@ -33,6 +33,13 @@ inline Skeleton SkeletonOf(const GeneratedTree& tree, bool simplify = true)
     b.Normal = g.Tangents.empty() ? glm::dvec3(0, 1, 0) : g.Tangents.front();
     in.push_back(b);
   }
+  return in;
+}
+
+/// The skeleton of a generated tree, from its ground-truth joints and widths.
+inline Skeleton SkeletonOf(const GeneratedTree& tree, bool simplify = true)
+{
+  const std::vector<SkeletonBranchInput> in = SkeletonInputsOf(tree);
   SkeletonOptions so;
   so.Simplify = simplify;
   Skeleton s;

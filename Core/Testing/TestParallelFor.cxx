@@ -3,6 +3,7 @@
 // and abort (WorkControl): progress rises to 1 from the caller's thread; an abort stops the
 // core early with an "aborted" failure and an empty result.
 #include "BranchWrapper.h"
+#include "ChainTestUtilities.h"
 #include "ObjParser.h"
 #include "ParallelFor.h"
 #include "QSMGenerator.h"
@@ -198,6 +199,35 @@ bool Contains(const std::string& text, const std::string& part)
 {
   return text.find(part) != std::string::npos;
 }
+
+/// Runs a core to the end into `kept` (its progress must rise to one), then again into a
+/// fresh output with an abort after `abortAt` reports: that run must fail with an error
+/// holding `abortedError`, stop early and leave `isEmpty` true. `reports`, where given,
+/// gets the number of progress reports of the full run.
+template<typename Output, typename Run, typename IsEmpty>
+void ExpectFinishesThenAborts(const char* what,
+  int abortAt,
+  const std::string& abortedError,
+  Output& kept,
+  Run run,
+  IsEmpty isEmpty,
+  std::size_t* reports = nullptr)
+{
+  std::string error;
+  Recorder finish;
+  ASSERT_TRUE(run(&finish.Control, kept, error)) << what << ": " << error;
+  finish.ExpectRoseToOne(what);
+  if (reports)
+  {
+    *reports = finish.Seen.size();
+  }
+  Recorder stop(abortAt);
+  Output aborted;
+  EXPECT_FALSE(run(&stop.Control, aborted, error)) << what;
+  EXPECT_TRUE(Contains(error, abortedError)) << what << ": " << error;
+  EXPECT_TRUE(isEmpty(aborted)) << what;
+  stop.ExpectStoppedEarly(what);
+}
 } // namespace
 
 TEST(ParallelFor, LongCoresReportProgressToOneAndStopWhenAborted)
@@ -208,113 +238,97 @@ TEST(ParallelFor, LongCoresReportProgressToOneAndStopWhenAborted)
 
   // The OBJ parse and the Xfrog tree.
   ObjMesh mesh;
-  std::string error;
-  {
-    Recorder parse;
-    ObjParseOptions po;
-    po.Control = &parse.Control;
-    ASSERT_TRUE(ParseObjBuffer(obj.data(), obj.size(), "gen.obj", mesh, error, po)) << error;
-    parse.ExpectRoseToOne("parse");
-    Recorder stop(1);
-    po.Control = &stop.Control;
-    ObjMesh aborted;
-    EXPECT_FALSE(ParseObjBuffer(obj.data(), obj.size(), "gen.obj", aborted, error, po));
-    EXPECT_EQ(error, "gen.obj: aborted");
-    EXPECT_EQ(aborted.NumFaces(), 0u);
-    stop.ExpectStoppedEarly("parse");
-  }
+  ExpectFinishesThenAborts(
+    "parse",
+    1,
+    "gen.obj: aborted",
+    mesh,
+    [&](WorkControl* control, ObjMesh& out, std::string& error)
+    {
+      ObjParseOptions po;
+      po.Control = control;
+      return ParseObjBuffer(obj.data(), obj.size(), "gen.obj", out, error, po);
+    },
+    [](const ObjMesh& out) { return out.NumFaces() == 0; });
   XfrogTree tree;
-  {
-    Recorder build;
-    XfrogTreeOptions xo;
-    xo.Control = &build.Control;
-    ASSERT_TRUE(BuildXfrogTree(mesh, "gen.obj", xo, tree, error)) << error;
-    build.ExpectRoseToOne("tree");
-    Recorder stop(3);
-    xo.Control = &stop.Control;
-    XfrogTree aborted;
-    EXPECT_FALSE(BuildXfrogTree(mesh, "gen.obj", xo, aborted, error));
-    EXPECT_EQ(error, "gen.obj: aborted");
-    EXPECT_TRUE(aborted.Branches.empty());
-    stop.ExpectStoppedEarly("tree");
-  }
+  ExpectFinishesThenAborts(
+    "tree",
+    3,
+    "gen.obj: aborted",
+    tree,
+    [&](WorkControl* control, XfrogTree& out, std::string& error)
+    {
+      XfrogTreeOptions xo;
+      xo.Control = control;
+      return BuildXfrogTree(mesh, "gen.obj", xo, out, error);
+    },
+    [](const XfrogTree& out) { return out.Branches.empty(); });
 
   // The skeleton, from the ground truth.
-  std::vector<SkeletonBranchInput> inputs;
-  for (const GroundTruthBranch& g : generated.Branches)
-  {
-    SkeletonBranchInput b;
-    b.Name = g.Name;
-    b.Level = g.Level;
-    b.Joints = g.Joints;
-    b.Widths = g.Widths;
-    inputs.push_back(b);
-  }
+  const std::vector<SkeletonBranchInput> inputs = SkeletonInputsOf(generated);
   Skeleton skeleton;
-  {
-    Recorder build;
-    SkeletonOptions so;
-    so.Control = &build.Control;
-    ASSERT_TRUE(BuildSkeleton(inputs, so, skeleton, error)) << error;
-    build.ExpectRoseToOne("skeleton");
-    Recorder stop(2);
-    so.Control = &stop.Control;
-    Skeleton aborted;
-    EXPECT_FALSE(BuildSkeleton(inputs, so, aborted, error));
-    EXPECT_EQ(error, "skeleton: aborted");
-    EXPECT_TRUE(aborted.Branches.empty());
-    stop.ExpectStoppedEarly("skeleton");
-  }
+  ExpectFinishesThenAborts(
+    "skeleton",
+    2,
+    "skeleton: aborted",
+    skeleton,
+    [&](WorkControl* control, Skeleton& out, std::string& error)
+    {
+      SkeletonOptions so;
+      so.Control = control;
+      return BuildSkeleton(inputs, so, out, error);
+    },
+    [](const Skeleton& out) { return out.Branches.empty(); });
 
   // The wrapper (per branch) and the weights.
   WrappedMesh wrapped;
-  {
-    Recorder wrap;
-    BranchWrapperOptions wo;
-    wo.Control = &wrap.Control;
-    ASSERT_TRUE(WrapSkeleton(skeleton, wo, wrapped, error)) << error;
-    wrap.ExpectRoseToOne("wrapper");
-    EXPECT_GE(wrap.Seen.size(), 20u); // per branch, not per pass
-    Recorder stop(5);
-    wo.Control = &stop.Control;
-    WrappedMesh aborted;
-    EXPECT_FALSE(WrapSkeleton(skeleton, wo, aborted, error));
-    EXPECT_EQ(error, "wrapper: aborted");
-    EXPECT_TRUE(aborted.Triangles.empty());
-    stop.ExpectStoppedEarly("wrapper");
-  }
-  {
-    Recorder weigh;
-    const SkinWeights weights = ComputeSkinWeights(wrapped, 0, &weigh.Control);
-    EXPECT_FALSE(weights.Aborted);
-    EXPECT_EQ(weights.BoneIds.size(), wrapped.Points.size());
-    weigh.ExpectRoseToOne("weights");
-    Recorder stop(2);
-    const SkinWeights aborted = ComputeSkinWeights(wrapped, 0, &stop.Control);
-    EXPECT_TRUE(aborted.Aborted);
-    EXPECT_TRUE(aborted.BoneIds.empty());
-    EXPECT_TRUE(aborted.FaceBones.empty());
-    stop.ExpectStoppedEarly("weights");
-  }
+  std::size_t wrapReports = 0;
+  ExpectFinishesThenAborts(
+    "wrapper",
+    5,
+    "wrapper: aborted",
+    wrapped,
+    [&](WorkControl* control, WrappedMesh& out, std::string& error)
+    {
+      BranchWrapperOptions wo;
+      wo.Control = control;
+      return WrapSkeleton(skeleton, wo, out, error);
+    },
+    [](const WrappedMesh& out) { return out.Triangles.empty(); },
+    &wrapReports);
+  EXPECT_GE(wrapReports, 20u); // per branch, not per pass
+  SkinWeights weights;
+  ExpectFinishesThenAborts(
+    "weights",
+    2,
+    "",
+    weights,
+    [&](WorkControl* control, SkinWeights& out, std::string&)
+    {
+      out = ComputeSkinWeights(wrapped, 0, control);
+      return !out.Aborted;
+    },
+    [](const SkinWeights& out)
+    { return out.Aborted && out.BoneIds.empty() && out.FaceBones.empty(); });
+  EXPECT_EQ(weights.BoneIds.size(), wrapped.Points.size());
 
   // The QSM skeleton.
   const GeneratedQSM qsm = GenerateQSM(go, QSMGeneratorOptions());
   const std::string text = QSMText(qsm, QSMGeneratorOptions());
   QSMTable table;
+  std::string error;
   ASSERT_TRUE(ParseQSMBuffer(text.data(), text.size(), "gen.csv", {}, table, error)) << error;
-  {
-    Recorder build;
-    QSMSkeletonOptions qo;
-    qo.Control = &build.Control;
-    QSMSkeleton result;
-    ASSERT_TRUE(BuildQSMSkeleton(table, qo, result, error)) << error;
-    build.ExpectRoseToOne("QSM skeleton");
-    Recorder stop(4);
-    qo.Control = &stop.Control;
-    QSMSkeleton aborted;
-    EXPECT_FALSE(BuildQSMSkeleton(table, qo, aborted, error));
-    EXPECT_TRUE(Contains(error, "gen.csv: aborted")) << error;
-    EXPECT_TRUE(aborted.Skeleton.Branches.empty());
-    stop.ExpectStoppedEarly("QSM skeleton");
-  }
+  QSMSkeleton result;
+  ExpectFinishesThenAborts(
+    "QSM skeleton",
+    4,
+    "gen.csv: aborted",
+    result,
+    [&](WorkControl* control, QSMSkeleton& out, std::string& error)
+    {
+      QSMSkeletonOptions qo;
+      qo.Control = control;
+      return BuildQSMSkeleton(table, qo, out, error);
+    },
+    [](const QSMSkeleton& out) { return out.Skeleton.Branches.empty(); });
 }

@@ -38,6 +38,15 @@ QUALIFIERS = re.compile(
     r"noexcept\s*(\([^()]*(\([^()]*\))*[^()]*\))?|throw\s*\(\s*\)))*\s*(->.*)?$", re.S)
 
 
+def quoted_end(src, i):
+    """Index just past the string or character literal whose opening quote is at `i` (or past
+    the end of its line, where it is not closed there)."""
+    quote, j, n = src[i], i + 1, len(src)
+    while j < n and src[j] != quote and src[j] != "\n":
+        j += 2 if src[j] == "\\" else 1
+    return j + 1
+
+
 def strip_source(src):
     """The source with comments, literals and preprocessor lines blanked; newlines kept, so
     that offsets still give the right line numbers."""
@@ -91,11 +100,8 @@ def strip_source(src):
                     out.append('""' + "\n" * src.count("\n", i, e))
                     i = e
                     continue
-            j = i + 1
-            while j < n and src[j] != '"' and src[j] != "\n":
-                j += 2 if src[j] == "\\" else 1
             out.append('""')
-            i = j + 1
+            i = quoted_end(src, i)
             continue
         if c == "'":
             # a digit separator (1'000'000) is part of its number
@@ -106,11 +112,8 @@ def strip_source(src):
                 out.append(c)
                 i += 1
                 continue
-            j = i + 1
-            while j < n and src[j] != "'" and src[j] != "\n":
-                j += 2 if src[j] == "\\" else 1
             out.append("''")
-            i = j + 1
+            i = quoted_end(src, i)
             continue
         out.append(c)
         i += 1
