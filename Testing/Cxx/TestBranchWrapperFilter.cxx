@@ -189,7 +189,7 @@ TEST(BranchWrapperFilter, SavedVtpHoldsEverythingTheMapperNeeds)
   const auto path = WriteTemporaryTree(GenerateTree(options), options, "wrap-vtp");
   Pipeline pipeline(path);
   ASSERT_EQ(UpdateQuietly(pipeline.Weighter), 1);
-  const std::string vtp = std::string(TREEREMODEL_TEST_TEMP) + "/mesh.vtp";
+  const std::string vtp = TemporaryPath("mesh.vtp");
   vtkNew<vtkXMLPolyDataWriter> writer;
   writer->SetFileName(vtp.c_str());
   writer->SetInputConnection(pipeline.Weighter->GetOutputPort());

@@ -140,7 +140,7 @@ TEST(FilterProgress, EachLongFilterRisesToOneAndStopsWhenAborted)
   ExpectProgressAndAbort(remodel, "vtkTreeRemodeler", 20);
 
   const GeneratedQSM qsm = GenerateQSM(options, QSMGeneratorOptions());
-  const std::string qsmPath = std::string(TREEREMODEL_TEST_TEMP) + "/progress-qsm.csv";
+  const std::string qsmPath = TemporaryPath("progress-qsm.csv");
   std::string error;
   ASSERT_TRUE(WriteQSMFile(qsm, QSMGeneratorOptions(), qsmPath, error)) << error;
   vtkNew<vtkQSMReader> qsmReader;

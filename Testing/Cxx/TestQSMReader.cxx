@@ -55,7 +55,7 @@ std::string WriteQSM(const GeneratedQSM& qsm,
   const QSMGeneratorOptions& options,
   const std::string& name)
 {
-  const std::string path = std::string(TREEREMODEL_TEST_TEMP) + "/" + name;
+  const std::string path = TemporaryPath(name);
   std::string error;
   EXPECT_TRUE(WriteQSMFile(qsm, options, path, error)) << error;
   return path;
@@ -63,7 +63,7 @@ std::string WriteQSM(const GeneratedQSM& qsm,
 
 std::string WriteText(const std::string& text, const std::string& name)
 {
-  const std::string path = std::string(TREEREMODEL_TEST_TEMP) + "/" + name;
+  const std::string path = TemporaryPath(name);
   std::ofstream(path) << text;
   return path;
 }

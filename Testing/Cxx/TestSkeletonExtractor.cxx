@@ -151,7 +151,7 @@ TEST(SkeletonExtractor, OutputSurvivesAVtpRoundTrip)
   extractor->SetInputConnection(reader->GetOutputPort());
   ASSERT_EQ(UpdateQuietly(extractor), 1);
 
-  const std::string vtp = std::string(TREEREMODEL_TEST_TEMP) + "/skeleton.vtp";
+  const std::string vtp = TemporaryPath("skeleton.vtp");
   vtkNew<vtkXMLPolyDataWriter> writer;
   writer->SetFileName(vtp.c_str());
   writer->SetInputConnection(extractor->GetOutputPort());

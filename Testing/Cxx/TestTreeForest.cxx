@@ -44,7 +44,7 @@ namespace
 /// A fresh folder under the test temporary folder.
 std::string Folder(const std::string& name)
 {
-  const fs::path path = fs::path(TREEREMODEL_TEST_TEMP) / ("forest-" + name);
+  const fs::path path = fs::path(TemporaryPath("forest-" + name));
   fs::remove_all(path);
   fs::create_directories(path);
   return path.string();

@@ -53,7 +53,7 @@ const std::string Sample = std::string(TREEREMODEL_TEST_DATA) + "/sample-tree.ob
 
 std::string Temp(const std::string& name)
 {
-  return std::string(TREEREMODEL_TEST_TEMP) + "/" + name;
+  return treeremodel::TemporaryPath(name);
 }
 
 bool Exists(const std::string& path)

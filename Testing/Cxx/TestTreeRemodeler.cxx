@@ -381,7 +381,7 @@ TEST(TreeRemodeler, FailingStageIsNamedAndOutputsStayEmpty)
   tree->ShallowCopy(reader->GetOutput(0));
 
   // A trunk of one point with no width: the skeleton builds, the wrapper fails.
-  const std::string point = std::string(TREEREMODEL_TEST_TEMP) + "/remodeler-one-point.obj";
+  const std::string point = TemporaryPath("remodeler-one-point.obj");
   std::ofstream(point) << "g Trunk1\nv 1 1 1\nv 1 1 1\nv 1 1 1\nv 1 1 1\nf 1 2 3 4\n";
   vtkNew<vtkXfrogReader> pointReader;
   pointReader->SetFileName(point.c_str());

@@ -18,10 +18,23 @@
 #include <stdexcept>
 #include <string>
 
+#include <filesystem>
 #include <unistd.h> // for getpid
 
 namespace treeremodel
 {
+/// `name` in a folder of the test temporary folder that belongs to this process (made on
+/// first use). ctest runs each test in its own process, several at once: two tests that write
+/// the same name must not read each other's half-written file. The name itself is kept, so
+/// messages that quote it read as the test expects.
+inline std::string TemporaryPath(const std::string& name)
+{
+  const std::filesystem::path folder = std::filesystem::path(TREEREMODEL_TEST_TEMP) /
+    ("process-" + std::to_string(static_cast<long>(getpid())));
+  std::filesystem::create_directories(folder);
+  return (folder / name).string();
+}
+
 /// Writes a generated tree to the test temporary folder and returns the path.
 inline std::string WriteTemporaryTree(const GeneratedTree& tree,
   const TreeGeneratorOptions& options,

@@ -217,7 +217,7 @@ TEST(XfrogReader, BadInputFailsThroughThePipelineAndLeavesOutputEmpty)
 
   for (const auto& c : cases)
   {
-    const std::string path = std::string(TREEREMODEL_TEST_TEMP) + "/bad-" + c.Name + ".obj";
+    const std::string path = TemporaryPath(std::string("bad-") + c.Name + ".obj");
     std::ofstream(path, std::ios::binary) << c.Text;
     reader->SetFileName(path.c_str());
     std::string message;
