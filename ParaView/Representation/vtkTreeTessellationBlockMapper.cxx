@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkTreeTessellationBlockMapper.h"
 
+#include "TreeArrayNames.h"
 #include "vtkCellData.h"
 #include "vtkCompositeDataIterator.h"
 #include "vtkCompositeDataSet.h"
@@ -25,8 +26,9 @@ vtkTreeTessellationMapper* vtkTreeTessellationBlockMapper::GetTessellationMapper
 
 bool vtkTreeTessellationBlockMapper::IsLeafBlock(vtkPolyData* poly)
 {
-  return poly && poly->GetNumberOfCells() > 0 && poly->GetCellData()->GetArray("LeafId") &&
-    poly->GetCellData()->GetArray("LeafAttachPoint");
+  namespace arrays = treeremodel::arrays;
+  return poly && poly->GetNumberOfCells() > 0 && poly->GetCellData()->GetArray(arrays::LeafId) &&
+    poly->GetCellData()->GetArray(arrays::LeafAttachPoint);
 }
 
 vtkPolyData* vtkTreeTessellationBlockMapper::FindLeaves(vtkDataObject* data)
