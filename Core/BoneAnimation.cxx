@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <map>
+#include <tuple>
 
 namespace treeremodel
 {
@@ -325,26 +327,28 @@ std::vector<std::size_t> RootBones(const BoneTable& bones)
   return roots;
 }
 
-// The local rotation of bone k at `time`.
-glm::mat3 BoneWindRotation(const BoneTable& bones,
+// What bone k's rotation takes from the table and the wind's fixed parameters; `clock` its
+// branch's sway clock. False for a bone that turns nothing (zero length).
+bool BoneWindTermsOf(const BoneTable& bones,
   std::size_t k,
   const WindParameters& wind,
-  double time,
-  const WindFrame& frame)
+  const WindFrame& frame,
+  BoneWindTerms& terms,
+  BranchWindClock& clock)
 {
   const glm::dvec3 d = glm::dvec3(bones.End[k]) - glm::dvec3(bones.Start[k]);
   const double length = glm::length(d);
   const double branchLength = bones.BranchLength[k];
   if (!(length > 0.0) || !(branchLength > 0.0) || !std::isfinite(length))
   {
-    return glm::mat3(1.0f); // a zero-length bone turns nothing
+    return false; // a zero-length bone turns nothing
   }
   const glm::dvec3 dir = d / length;
   glm::dvec3 bendAxis = glm::cross(dir, frame.Along); // turning about it tilts dir downwind
-  bendAxis = glm::length(bendAxis) > 1e-6 ? glm::normalize(bendAxis)
-                                          : glm::normalize(glm::cross(frame.Up, frame.Along));
+  terms.BendAxis = glm::length(bendAxis) > 1e-6 ? glm::normalize(bendAxis)
+                                                : glm::normalize(glm::cross(frame.Up, frame.Along));
   glm::dvec3 swayAxis = frame.Along - glm::dot(frame.Along, dir) * dir; // tilts dir sideways
-  swayAxis = glm::length(swayAxis) > 1e-6 ? glm::normalize(swayAxis) : AnyPerpendicular(dir);
+  terms.SwayAxis = glm::length(swayAxis) > 1e-6 ? glm::normalize(swayAxis) : AnyPerpendicular(dir);
 
   // How far the whole branch bends (radians at strength 1): slender and
   // high-level branches give more. The bend is spread over the branch's bones by
@@ -355,23 +359,100 @@ glm::mat3 BoneWindRotation(const BoneTable& bones,
   const double slenderness = std::min(branchLength / width, 1000.0);
   const double flex = std::min(wind.Flexibility * 0.0025 * slenderness * (1.0 + 0.5 * level), 1.5);
   const double share = std::min(length / branchLength, 1.0);
+  terms.Flex = flex * share;
 
   // Each branch sways at its own frequency and phase; thin high levels faster.
-  const double frequency =
+  clock.Frequency =
     wind.SwayFrequency * (1.0 + 0.4 * level) * (0.8 + 0.4 * Hash01(wind.Seed, branch, 10));
-  const double phase = 2.0 * Pi * Hash01(wind.Seed, branch, 11);
-  const double crossPhase = 2.0 * Pi * Hash01(wind.Seed, branch, 12);
+  clock.Phase = 2.0 * Pi * Hash01(wind.Seed, branch, 11);
+  clock.CrossPhase = 2.0 * Pi * Hash01(wind.Seed, branch, 12);
   // the gust front reaches branches at slightly different times
-  const double delay = 0.5 * Hash01(wind.Seed, branch, 13) +
+  clock.Delay = 0.5 * Hash01(wind.Seed, branch, 13) +
     (frame.BoneTree && !frame.BoneTree->empty()
         ? frame.TreeDelay[static_cast<std::size_t>((*frame.BoneTree)[k])]
         : 0.0);
-  const double force = wind.Strength * (1.0 + wind.GustStrength * WindGust(wind, time - delay));
-  const double w = 2.0 * Pi * frequency * time;
-  const double bend = flex * share * force * (0.6 + 0.4 * std::sin(w + phase));
-  const double sway = flex * share * force * 0.25 * std::sin(1.37 * w + crossPhase);
+  return true;
+}
 
-  return glm::mat3(AxisAngle(swayAxis, sway) * AxisAngle(bendAxis, bend));
+// A clock's force and its bend and sway factors at `time`.
+void ClockAt(const BranchWindClock& clock,
+  const WindParameters& wind,
+  double time,
+  double& force,
+  double& bend,
+  double& sway)
+{
+  force = wind.Strength * (1.0 + wind.GustStrength * WindGust(wind, time - clock.Delay));
+  const double w = 2.0 * Pi * clock.Frequency * time;
+  bend = 0.6 + 0.4 * std::sin(w + clock.Phase);
+  sway = std::sin(1.37 * w + clock.CrossPhase);
+}
+
+// The local rotation from a bone's terms and its clock's factors at some time.
+glm::mat3 RotationOf(const BoneWindTerms& terms, double force, double bendFactor, double swayFactor)
+{
+  const double bend = terms.Flex * force * bendFactor;
+  const double sway = terms.Flex * force * 0.25 * swayFactor;
+  return glm::mat3(AxisAngle(terms.SwayAxis, sway) * AxisAngle(terms.BendAxis, bend));
+}
+
+// The local rotation of bone k at `time`.
+glm::mat3 BoneWindRotation(const BoneTable& bones,
+  std::size_t k,
+  const WindParameters& wind,
+  double time,
+  const WindFrame& frame)
+{
+  BoneWindTerms terms;
+  BranchWindClock clock;
+  if (!BoneWindTermsOf(bones, k, wind, frame, terms, clock))
+  {
+    return glm::mat3(1.0f);
+  }
+  double force, bend, sway;
+  ClockAt(clock, wind, time, force, bend, sway);
+  return RotationOf(terms, force, bend, sway);
+}
+
+// Whether terms made for `a` hold for `b`: all but the strengths and the gusts' frequency.
+bool SameWindTerms(const WindParameters& a, const WindParameters& b)
+{
+  return a.Direction == b.Direction && a.Flexibility == b.Flexibility &&
+    a.SwayFrequency == b.SwayFrequency && a.GustFrontSpeed == b.GustFrontSpeed && a.Seed == b.Seed;
+}
+
+// The workspace's terms and clocks for `wind`: bones of one branch and one tree share a
+// clock (of one level too: their frequency, phases and delay are the same numbers).
+void MakeWindTerms(const BoneTable& bones, const WindParameters& wind, WindPoseWorkspace& work)
+{
+  WindFrame frame;
+  MakeWindFrame(bones, wind, work.Up, work.Roots, frame);
+  frame.BoneTree = &work.BoneTree;
+  work.Terms.assign(work.PosedOrder.size(), BoneWindTerms());
+  work.Clocks.clear();
+  std::map<std::tuple<int, int, int>, int> clockOf; // (tree, branch, level) -> clock
+  for (std::size_t i = 0; i < work.PosedOrder.size(); ++i)
+  {
+    const auto k = static_cast<std::size_t>(work.PosedOrder[i]);
+    BranchWindClock clock;
+    if (!BoneWindTermsOf(bones, k, wind, frame, work.Terms[i], clock))
+    {
+      continue;
+    }
+    const int tree = work.BoneTree.empty() ? 0 : work.BoneTree[k];
+    const auto found = clockOf.emplace(std::make_tuple(tree, bones.Branch[k], bones.Level[k]), 0);
+    if (found.second)
+    {
+      found.first->second = static_cast<int>(work.Clocks.size());
+      work.Clocks.push_back(clock);
+    }
+    work.Terms[i].Clock = found.first->second;
+  }
+  work.ClockForce.resize(work.Clocks.size());
+  work.ClockBend.resize(work.Clocks.size());
+  work.ClockSway.resize(work.Clocks.size());
+  work.TermsWind = wind;
+  work.TermsValid = true;
 }
 
 // Calls rotate(i) for i in [0, n), split over `threads` (0: one below 8192, else the
@@ -492,6 +573,7 @@ void PrepareWindPoses(const BoneTable& bones,
   work.BoneTree = work.Roots.size() > 1 ? BoneTrees(bones) : std::vector<int>();
   work.Up = TrunkAxis(bones);
   work.Rotations.resize(work.PosedOrder.size());
+  work.TermsValid = false; // other bones: their terms are made at the next frame
   work.Rotation.assign(n, glm::dmat3(1.0));
   work.Translation.assign(n, glm::dvec3(0.0));
   poses.assign(n, IdentityPose());
@@ -510,15 +592,25 @@ void WindPoses(const BoneTable& bones,
   }
   else
   {
-    WindFrame frame;
-    MakeWindFrame(bones, wind, work.Up, work.Roots, frame);
-    frame.BoneTree = &work.BoneTree;
+    if (!work.TermsValid || work.Terms.size() != order.size() ||
+      !SameWindTerms(work.TermsWind, wind))
+    {
+      MakeWindTerms(bones, wind, work);
+    }
+    // what depends on the time: once per branch, then per bone only its two turns
+    for (std::size_t c = 0; c < work.Clocks.size(); ++c)
+    {
+      ClockAt(work.Clocks[c], wind, time, work.ClockForce[c], work.ClockBend[c], work.ClockSway[c]);
+    }
     ForEachSplit(order.size(),
       0,
       [&](std::size_t i)
       {
-        work.Rotations[i] =
-          BoneWindRotation(bones, static_cast<std::size_t>(order[i]), wind, time, frame);
+        const BoneWindTerms& terms = work.Terms[i];
+        const auto c = static_cast<std::size_t>(terms.Clock);
+        work.Rotations[i] = terms.Clock < 0
+          ? glm::mat3(1.0f)
+          : RotationOf(terms, work.ClockForce[c], work.ClockBend[c], work.ClockSway[c]);
       });
   }
   // as ComposeMasked, over the posed bones only

@@ -118,17 +118,39 @@ void WindPoses(const BoneTable& bones,
   const std::vector<char>& mask,
   std::vector<BonePose>& poses);
 
+/// What a bone's wind rotation takes from the bone table and the wind's time-independent
+/// parameters: its axes, its share of the branch's bend, and its branch's sway clock.
+struct BoneWindTerms
+{
+  glm::dvec3 BendAxis{ 0.0 }, SwayAxis{ 0.0 };
+  double Flex = 0.0; ///< the branch's flexibility times this bone's share of it
+  int Clock = -1;    ///< index into WindPoseWorkspace::Clocks; -1: a bone that never turns
+};
+
+/// A branch's sway clock: what every bone of one branch (of one tree) shares at a time.
+struct BranchWindClock
+{
+  double Frequency = 0.0, Phase = 0.0, CrossPhase = 0.0, Delay = 0.0;
+};
+
 /// What posing the same bones frame after frame keeps between frames (vtkWindAnimator
 /// holds one per tree), so that a frame allocates nothing and walks only the posed bones.
+/// The wind terms are kept while the wind's direction, flexibility, sway frequency, gust
+/// front speed and seed stay the same; a frame then turns only what depends on the time.
 struct WindPoseWorkspace
 {
-  std::vector<int> PosedOrder;         ///< the bones to pose, parents first
-  std::vector<std::size_t> Roots;      ///< the root bones, in table order
-  std::vector<int> BoneTree;           ///< BoneTrees (several roots only)
-  glm::dvec3 Up{ 0.0, 0.0, 1.0 };      ///< the trunk's axis
-  std::vector<glm::mat3> Rotations;    ///< local rotations, in PosedOrder's order
-  std::vector<glm::dmat3> Rotation;    ///< composed rotation per bone
-  std::vector<glm::dvec3> Translation; ///< composed translation per bone
+  std::vector<int> PosedOrder;                          ///< the bones to pose, parents first
+  std::vector<std::size_t> Roots;                       ///< the root bones, in table order
+  std::vector<int> BoneTree;                            ///< BoneTrees (several roots only)
+  glm::dvec3 Up{ 0.0, 0.0, 1.0 };                       ///< the trunk's axis
+  std::vector<glm::mat3> Rotations;                     ///< local rotations, in PosedOrder's order
+  std::vector<glm::dmat3> Rotation;                     ///< composed rotation per bone
+  std::vector<glm::dvec3> Translation;                  ///< composed translation per bone
+  std::vector<BoneWindTerms> Terms;                     ///< per posed bone, in PosedOrder's order
+  std::vector<BranchWindClock> Clocks;                  ///< one per posed branch
+  std::vector<double> ClockForce, ClockBend, ClockSway; ///< per clock, this frame's
+  bool TermsValid = false;                              ///< Terms and Clocks hold TermsWind's
+  WindParameters TermsWind;                             ///< the wind they were made for
 };
 
 /// Prepares `work` to pose the bones with mask[k] != 0 (a mask of another size: every

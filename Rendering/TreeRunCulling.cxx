@@ -245,4 +245,34 @@ int DeepestDrawnLevel(const std::vector<PatchRun>& runs,
   }
   return deepest;
 }
+
+int DeepestLevelCache::Find(const double modelToEye[16],
+  unsigned long long stampA,
+  unsigned long long stampB) const
+{
+  if (!this->Valid || stampA != this->Stamps[0] || stampB != this->Stamps[1])
+  {
+    return -2;
+  }
+  for (int i = 0; i < 16; ++i)
+  {
+    if (!(modelToEye[i] == this->ModelToEye[i]))
+    {
+      return -2;
+    }
+  }
+  return this->Level;
+}
+
+void DeepestLevelCache::Store(const double modelToEye[16],
+  unsigned long long stampA,
+  unsigned long long stampB,
+  int level)
+{
+  std::copy_n(modelToEye, 16, this->ModelToEye);
+  this->Stamps[0] = stampA;
+  this->Stamps[1] = stampB;
+  this->Level = level;
+  this->Valid = true;
+}
 } // namespace treeremodel

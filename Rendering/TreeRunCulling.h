@@ -76,6 +76,24 @@ TREEREMODELRENDERING_EXPORT int DeepestDrawnLevel(const std::vector<PatchRun>& r
   int numLevels,
   const double modelToEye[16],
   const refine::Parameters& parameters);
+
+/// DeepestDrawnLevel's last answer, for a caller that asks every frame: kept while the
+/// model-to-eye matrix is the same to the bit and the two stamps of the state it came from
+/// (the caller's: the tables' and the parameters' times) are the same.
+struct DeepestLevelCache
+{
+  bool Valid = false;
+  double ModelToEye[16] = {};
+  unsigned long long Stamps[2] = { 0, 0 };
+  int Level = -1;
+
+  /// The kept level where the matrix and stamps match, else -2.
+  int Find(const double modelToEye[16], unsigned long long stampA, unsigned long long stampB) const;
+  void Store(const double modelToEye[16],
+    unsigned long long stampA,
+    unsigned long long stampB,
+    int level);
+};
 } // namespace treeremodel
 
 #endif

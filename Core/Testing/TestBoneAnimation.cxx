@@ -13,9 +13,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 using namespace treeremodel;
@@ -336,6 +338,60 @@ TEST(BoneAnimation, APreparedWorkspacePosesExactlyTheMaskedBones)
         }
       }
     }
+  }
+}
+
+TEST(BoneAnimation, APreparedWorkspaceFollowsEveryChangeOfTheWind)
+{
+  // The workspace keeps each bone's wind terms between frames: a change of any wind
+  // parameter, without a new PrepareWindPoses, must give that wind's poses, not the last.
+  const BoneTable one = TableOf(GeneratedSkeleton(120, 3));
+  BoneTable bones = one; // two trees: the gust front speed matters
+  const std::size_t n = one.size();
+  for (std::size_t k = 0; k < n; ++k)
+  {
+    bones.Start.push_back(one.Start[k] + glm::vec3(5.0f, 0.0f, 0.0f));
+    bones.End.push_back(one.End[k] + glm::vec3(5.0f, 0.0f, 0.0f));
+    bones.Parent.push_back(one.Parent[k] < 0 ? -1 : one.Parent[k] + static_cast<int>(n));
+    bones.Level.push_back(one.Level[k]);
+    bones.Branch.push_back(one.Branch[k]);
+    bones.BranchLength.push_back(one.BranchLength[k]);
+    bones.BranchRootWidth.push_back(one.BranchRootWidth[k]);
+  }
+  const std::vector<char> mask = BonesToPose(bones, 1);
+  WindPoseWorkspace work;
+  std::vector<BonePose> poses;
+  PrepareWindPoses(bones, mask, work, poses);
+  WindParameters wind;
+  wind.Strength = 2.0;
+  std::vector<std::pair<std::string, std::function<void(WindParameters&)>>> changes = {
+    { "none", [](WindParameters&) {} },
+    { "direction", [](WindParameters& w) { w.Direction = glm::dvec3(0.3, 0.0, 1.0); } },
+    { "flexibility", [](WindParameters& w) { w.Flexibility = 1.7; } },
+    { "sway frequency", [](WindParameters& w) { w.SwayFrequency = 0.8; } },
+    { "gust front speed", [](WindParameters& w) { w.GustFrontSpeed = 0.5; } },
+    { "seed", [](WindParameters& w) { w.Seed = 7u; } },
+    { "strength", [](WindParameters& w) { w.Strength = 3.0; } },
+    { "gust strength", [](WindParameters& w) { w.GustStrength = 1.4; } },
+    { "gust frequency", [](WindParameters& w) { w.GustFrequency = 0.4; } },
+  };
+  const double time = 3.3;
+  std::vector<BonePose> last;
+  for (const auto& change : changes)
+  {
+    change.second(wind);
+    WindPoses(bones, wind, time, work, poses);
+    const std::vector<BonePose> all = WindPoses(bones, wind, time);
+    for (std::size_t k = 0; k < bones.size(); ++k)
+    {
+      ASSERT_EQ(poses[k], mask[k] ? all[k] : IdentityPose())
+        << "bone " << k << " after a change of the " << change.first;
+    }
+    if (!last.empty())
+    {
+      EXPECT_NE(poses, last) << "the " << change.first << " changed no pose";
+    }
+    last = poses;
   }
 }
 

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -131,6 +132,27 @@ TEST(TreeRunCulling, DeepestLevelDropsWithDistance)
   EXPECT_EQ(treeremodel::DeepestDrawnLevel(runs, boneSpheres, levels, numLevels, m.data(), p), 1);
   m = EyeMatrix(44.0, 1.0);
   EXPECT_EQ(treeremodel::DeepestDrawnLevel(runs, boneSpheres, levels, numLevels, m.data(), p), 0);
+}
+
+TEST(TreeRunCulling, TheLevelCacheAnswersOnlyForTheSameMatrixAndState)
+{
+  // vtkTreeTessellationMapper::GetDeepestDrawnLevel keeps its last answer in one: a moved
+  // camera or actor (any bit of the matrix), new tables or new parameters must miss.
+  treeremodel::DeepestLevelCache cache;
+  const std::vector<double> m = EyeMatrix(30.0);
+  EXPECT_EQ(cache.Find(m.data(), 5, 9), -2); // nothing kept yet
+  cache.Store(m.data(), 5, 9, 1);
+  EXPECT_EQ(cache.Find(m.data(), 5, 9), 1);
+  std::vector<double> moved = m;
+  moved[11] = std::nextafter(moved[11], 0.0); // the camera a hair nearer
+  EXPECT_EQ(cache.Find(moved.data(), 5, 9), -2);
+  const std::vector<double> scaled = EyeMatrix(30.0, 2.0); // the actor scaled
+  EXPECT_EQ(cache.Find(scaled.data(), 5, 9), -2);
+  EXPECT_EQ(cache.Find(m.data(), 6, 9), -2);  // the tables rebuilt
+  EXPECT_EQ(cache.Find(m.data(), 5, 10), -2); // a cull distance set
+  cache.Store(moved.data(), 5, 9, -1);        // "every level" is an answer too
+  EXPECT_EQ(cache.Find(moved.data(), 5, 9), -1);
+  EXPECT_EQ(cache.Find(m.data(), 5, 9), -2);
 }
 
 TEST(TreeRunCulling, BoneRunsSplitByLevelBranchAndLength)
