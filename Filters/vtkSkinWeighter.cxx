@@ -16,6 +16,7 @@
 #include "ParallelFor.h"
 #include "SkinWeights.h"
 #include "TreeArrayNames.h"
+#include "TreeWorkControl.h"
 
 #include <algorithm>
 #include <cstdint>
@@ -249,15 +250,7 @@ int vtkSkinWeighter::RequestData(vtkInformation*,
   }
   this->UpdateProgress(0.2);
   const auto aborted = [this, output]
-  {
-    if (!this->GetAbortExecute())
-    {
-      return false;
-    }
-    vtkErrorMacro(<< "skin weights: " << treeremodel::WorkAbortedMessage);
-    output->Initialize();
-    return true;
-  };
+  { return treeremodel::ReportAborted(this, "skin weights", output); };
   if (aborted())
   {
     return 0;

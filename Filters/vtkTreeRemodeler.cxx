@@ -24,6 +24,7 @@
 #include "TreeArrayNames.h"
 #include "TreeFilterMessages.h"
 #include "TreeForestOutputs.h"
+#include "TreeWorkControl.h"
 
 #include <atomic>
 #include <map>
@@ -267,10 +268,9 @@ bool vtkTreeRemodeler::RunStages(vtkAlgorithm* skeleton,
     }
     stage.Filter->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, observer);
     const int ok = stage.Filter->GetExecutive()->Update();
-    if (this->GetAbortExecute())
+    // As the stages do (the outputs are emptied before the stages run).
+    if (treeremodel::ReportAborted(this, "vtkTreeRemodeler", nullptr))
     {
-      // As the stages do: an aborted update fails, with empty outputs.
-      vtkErrorMacro(<< "vtkTreeRemodeler: aborted");
       return false;
     }
     if (!ok || !observer->Errors.empty())

@@ -22,15 +22,27 @@ foreach (file IN LISTS shader_files)
   list(APPEND shader_headers "${header}")
 endforeach ()
 
+# VTK 9.4 compiles tessellation stages itself (vtkShader::TessControl, TessEvaluation); before
+# it, vtkTreeTessellationProgram compiles them with direct GL calls (TreeTessellationProgram.h).
+if (VTK_VERSION VERSION_GREATER_EQUAL "9.4")
+  set(vtk_tessellation_stages 1)
+  set(tessellation_program_sources)
+  set(tessellation_program_headers)
+else ()
+  set(vtk_tessellation_stages 0)
+  set(tessellation_program_sources vtkTreeTessellationProgram.cxx)
+  set(tessellation_program_headers vtkTreeTessellationProgram.h)
+endif ()
+
 vtk_module_add_module(TreeRemodel::Rendering
   CLASSES ${classes}
-  SOURCES vtkTreeTessellationProgram.cxx TreeTablePacker.cxx TreeBufferTexture.cxx
-    TreePolyDataState.cxx TreeRunCulling.cxx TreeTessellationShaders.cxx ${shader_sources}
-  PRIVATE_HEADERS vtkTreeTessellationProgram.h TreeTablePacker.h TreeBufferTexture.h
-    TreePolyDataState.h TreeRunCulling.h TreeTessellationShaders.h
+  SOURCES ${tessellation_program_sources} TreeTessellationProgram.cxx TreeTablePacker.cxx TreeBufferTexture.cxx
+    TreeGPUTables.cxx TreePoseUpload.cxx TreePolyDataState.cxx TreeRunCulling.cxx TreeTessellationShaders.cxx ${shader_sources}
+  PRIVATE_HEADERS ${tessellation_program_headers} TreeTessellationProgram.h TreeTablePacker.h TreeBufferTexture.h
+    TreeGPUTables.h TreePoseUpload.h TreePolyDataState.h TreeRunCulling.h TreeTessellationShaders.h
     ${shader_headers})
 
-# The tessellation stages are compiled with direct GL calls (VTK 9.1's vtkShader
-# knows no such stage).
+vtk_module_definitions(TreeRemodel::Rendering
+  PRIVATE TREEREMODEL_VTK_TESSELLATION_STAGES=${vtk_tessellation_stages})
 find_package(OpenGL REQUIRED)
 vtk_module_link(TreeRemodel::Rendering PRIVATE OpenGL::GL TreeRemodelCore)

@@ -1,9 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkTreeLeafMapper.h"
 #include "TreeArrayNames.h"
-#include "TreeBufferTexture.h"
 #include "TreePolyDataState.h"
-#include "TreeTablePacker.h"
+#include "TreePoseUpload.h"
 
 #include "vtkActor.h"
 #include "vtkCamera.h"
@@ -16,7 +15,6 @@
 #include "vtkMatrix4x4.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
-#include "vtkOpenGLBufferObject.h"
 #include "vtkOpenGLHelper.h"
 #include "vtkOpenGLRenderWindow.h"
 #include "vtkOpenGLVertexBufferObject.h"
@@ -154,6 +152,7 @@ int ReplaceAll(std::string& text, const std::string& from, const std::string& to
 
 //------------------------------------------------------------------------------
 vtkTreeLeafMapper::vtkTreeLeafMapper()
+  : Poses(std::make_unique<treeremodel::PoseUpload>())
 {
   // The poses act on model coordinates: the vertex buffer must stay in that frame.
   this->SetVBOShiftScaleMethod(vtkOpenGLVertexBufferObject::DISABLE_SHIFT_SCALE);
@@ -171,13 +170,18 @@ vtkTreeLeafMapper::vtkTreeLeafMapper()
 
 vtkTreeLeafMapper::~vtkTreeLeafMapper() = default;
 
+vtkIdType vtkTreeLeafMapper::GetLastUploadedPoses() const
+{
+  return this->Poses->GetLastUploadedPoses();
+}
+
 //------------------------------------------------------------------------------
 void vtkTreeLeafMapper::UpdatePoses(vtkRenderer* ren)
 {
   vtkPolyData* input = this->GetInput();
   vtkDataArray* poses =
     input ? input->GetFieldData()->GetArray(treeremodel::arrays::BonePose) : nullptr;
-  if (this->PoseTexture && poses == this->PoseArray &&
+  if (this->Poses->GetTexture() && poses == this->PoseArray &&
     (!poses || poses->GetMTime() == this->PoseArrayMTime) && input &&
     input->GetMTime() == this->InputMTime)
   {
@@ -218,7 +222,7 @@ void vtkTreeLeafMapper::UpdatePoses(vtkRenderer* ren)
     {
       this->CheckedBonesState = std::move(bonesState);
       this->CheckedBonesError.clear();
-      this->PosePartial = false;
+      this->Poses->ForgetPartial();
       treeremodel::ValidateRemodelledTree(
         input, treeremodel::TreePointBones, this->CheckedBonesError);
     }
@@ -226,52 +230,26 @@ void vtkTreeLeafMapper::UpdatePoses(vtkRenderer* ren)
     valid = error.empty();
   }
   const vtkIdType bones = start ? start->GetNumberOfTuples() : 0;
-  const int components = poses ? poses->GetNumberOfComponents() : 0;
-  valid = valid && poses->GetNumberOfTuples() == bones && (components == 12 || components == 16);
-  int listed = 0;
-  const int* posedBones = valid ? treeremodel::PosedBonesOf(poses, bones, listed) : nullptr;
-  // The same posed bones as the full pack in the buffer: the others still hold the
-  // identity there, so only the posed rows are packed, checked and sent.
-  if (posedBones && this->PosePartial && this->PoseTexture &&
-    this->PoseTexels.size() == static_cast<std::size_t>(12 * bones) &&
-    treeremodel::SameBones(this->PackedPosedBones, posedBones, listed) &&
-    treeremodel::PackPoseRows(poses, this->PackedPosedBones, 1.0, this->PoseTexels))
+  // the leaves' poses act on model coordinates: a scale of 1
+  if (valid && this->Poses->Update(renWin, poses, static_cast<int>(bones), 1.0))
   {
-    treeremodel::UpdateBufferTextureRanges(this->PoseBuffer, this->PoseTexels, this->PoseRanges);
-    this->LastUploadedPoses = this->PoseRangeBones;
-    this->Posed = true;
+    this->Posed = bones > 0;
     return;
   }
-  this->PosePartial = false;
-  // the leaves' poses act on model coordinates: a scale of 1
-  valid =
-    valid && treeremodel::PackPoseTable(poses, static_cast<int>(bones), 1.0, this->PoseTexels);
-  if (!valid)
+  if (poses && error.empty())
   {
-    if (poses && error.empty())
-    {
-      // the whole check words the warning
-      treeremodel::ValidateRemodelledTree(input,
-        treeremodel::TreePoints | treeremodel::TreePointBones | treeremodel::TreeBonePose,
-        error);
-    }
-    if (poses && !this->Warned)
-    {
-      vtkWarningMacro(<< "Leaves drawn in the rest pose: " << error << ".");
-      this->Warned = true;
-    }
-    // A sampler needs a texture: one identity pose, unused (leafPosed is 0).
-    this->PoseTexels = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0 };
+    // the whole check words the warning
+    treeremodel::ValidateRemodelledTree(input,
+      treeremodel::TreePoints | treeremodel::TreePointBones | treeremodel::TreeBonePose,
+      error);
   }
-  treeremodel::UploadBufferTexture(this->PoseBuffer, this->PoseTexture, renWin, this->PoseTexels);
-  this->LastUploadedPoses = valid ? bones : 0;
-  this->Posed = valid && bones > 0;
-  if (this->Posed && posedBones)
+  if (poses && !this->Warned)
   {
-    this->PackedPosedBones.assign(posedBones, posedBones + listed);
-    this->PoseRanges = treeremodel::PoseRowRanges(posedBones, listed, this->PoseRangeBones);
-    this->PosePartial = true;
+    vtkWarningMacro(<< "Leaves drawn in the rest pose: " << error << ".");
+    this->Warned = true;
   }
+  // A sampler needs a texture: one identity pose, unused (leafPosed is 0).
+  this->Poses->UploadIdentity(renWin);
 }
 
 //------------------------------------------------------------------------------
@@ -510,15 +488,15 @@ void vtkTreeLeafMapper::RenderPieceStart(vtkRenderer* ren, vtkActor* act)
   this->CountDrawnLeaves(ren, act);
   this->Superclass::RenderPieceStart(ren, act);
   this->UpdatePoses(ren);
-  this->PoseTexture->Activate();
+  this->Poses->GetTexture()->Activate();
   this->LastDrawPosed = this->Posed;
 }
 
 void vtkTreeLeafMapper::RenderPieceFinish(vtkRenderer* ren, vtkActor* act)
 {
-  if (this->PoseTexture)
+  if (vtkTextureObject* poses = this->Poses->GetTexture())
   {
-    this->PoseTexture->Deactivate();
+    poses->Deactivate();
   }
   this->Superclass::RenderPieceFinish(ren, act);
 }
@@ -552,9 +530,9 @@ void vtkTreeLeafMapper::SetMapperShaderParameters(vtkOpenGLHelper& cellBO,
 {
   this->Superclass::SetMapperShaderParameters(cellBO, ren, act);
   vtkShaderProgram* program = cellBO.Program;
-  if (program && this->PoseTexture && program->IsUniformUsed("leafPoses"))
+  if (program && this->Poses->GetTexture() && program->IsUniformUsed("leafPoses"))
   {
-    program->SetUniformi("leafPoses", this->PoseTexture->GetTextureUnit());
+    program->SetUniformi("leafPoses", this->Poses->GetTexture()->GetTextureUnit());
     program->SetUniformi("leafPosed", this->Posed ? 1 : 0);
   }
   if (program && program->IsUniformUsed("leafEyeMC"))
@@ -635,18 +613,8 @@ void vtkTreeLeafMapper::SetUpLeafActor(vtkActor* actor, vtkTexture* texture)
 //------------------------------------------------------------------------------
 void vtkTreeLeafMapper::ReleaseGraphicsResources(vtkWindow* window)
 {
-  if (this->PoseTexture)
-  {
-    this->PoseTexture->ReleaseGraphicsResources(window);
-    this->PoseTexture = nullptr;
-  }
-  if (this->PoseBuffer)
-  {
-    this->PoseBuffer->ReleaseGraphicsResources();
-    this->PoseBuffer = nullptr;
-  }
+  this->Poses->ReleaseGraphicsResources(window);
   this->PoseArray = nullptr;
-  this->PosePartial = false;
   this->LODSource = nullptr;
   this->LODInput = nullptr;
   this->Superclass::ReleaseGraphicsResources(window);

@@ -39,17 +39,20 @@
 
 #include <cstdint> // for the checked states
 #include <map>     // for the cull distances
+#include <memory>  // for std::unique_ptr
 #include <string>  // for the checks' errors
-#include <utility> // for the pose ranges
 #include <vector>  // for the per-leaf level-of-detail data
 
 class vtkActor;
 class vtkFloatArray;
-class vtkOpenGLBufferObject;
 class vtkPolyData;
 class vtkTexture;
 class vtkTextureObject;
 class vtkTreeTessellationMapper;
+namespace treeremodel
+{
+class PoseUpload;
+}
 
 class TREEREMODELRENDERING_EXPORT vtkTreeLeafMapper : public vtkOpenGLPolyDataMapper
 {
@@ -65,7 +68,7 @@ public:
   /// second frame of poses that carry vtkWindAnimator::POSED_BONES with the same list, only
   /// (the runs around) the posed bones, whose rows alone are repacked (the others hold the
   /// identity); 0 for the rest pose.
-  vtkIdType GetLastUploadedPoses() const { return this->LastUploadedPoses; }
+  vtkIdType GetLastUploadedPoses() const;
 
   ///@{
   /// Thinning with distance: beyond ThinningStartDistance (world units; <= 0 turns thinning
@@ -182,17 +185,8 @@ private:
   std::string CheckedPointsError;
   std::vector<std::uintptr_t> CheckedBonesState;
   std::string CheckedBonesError;
-  // the pose table's texels, kept between frames; with POSED_BONES, the list the full pack
-  // in PoseTexels and PoseBuffer was made with and the float ranges that cover its bones
-  std::vector<float> PoseTexels;
-  std::vector<int> PackedPosedBones;
-  std::vector<std::pair<std::size_t, std::size_t>> PoseRanges;
-  vtkIdType PoseRangeBones = 0;
-  bool PosePartial = false; // the next pack may be of PackedPosedBones only
-  vtkIdType LastUploadedPoses = 0;
-
-  vtkSmartPointer<vtkOpenGLBufferObject> PoseBuffer;
-  vtkSmartPointer<vtkTextureObject> PoseTexture;
+  // the pose table on the GPU (full or, with POSED_BONES, partial uploads)
+  std::unique_ptr<treeremodel::PoseUpload> Poses;
   vtkDataArray* PoseArray = nullptr; // identity only: never dereferenced unless current
   vtkMTimeType PoseArrayMTime = 0;
   vtkMTimeType InputMTime = 0;

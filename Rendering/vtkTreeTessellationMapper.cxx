@@ -18,7 +18,6 @@
 #include "vtkMath.h"
 #include "vtkMatrix4x4.h"
 #include "vtkObjectFactory.h"
-#include "vtkOpenGLBufferObject.h"
 #include "vtkOpenGLCellToVTKCellMap.h"
 #include "vtkOpenGLHelper.h"
 #include "vtkOpenGLIndexBufferObject.h"
@@ -36,19 +35,18 @@
 #include "vtkShaderProgram.h"
 #include "vtkTexture.h"
 #include "vtkTextureObject.h"
-#include "vtkTreeTessellationProgram.h"
 #include "vtkWindAnimator.h"
 #include "vtk_glew.h"
 
 #include "TreeArrayNames.h"
-#include "TreeBufferTexture.h"
 #include "TreeDataValidation.h"
+#include "TreeGPUTables.h"
 #include "TreePolyDataState.h"
 #include "TreeRefinement.h"
 #include "TreeRefinementMath.h"
 #include "TreeRunCulling.h"
-#include "TreeTableLayout.h"
 #include "TreeTablePacker.h"
+#include "TreeTessellationProgram.h"
 #include "TreeTessellationShaders.h"
 
 #include <algorithm>
@@ -71,49 +69,11 @@ namespace
 // batches (see CulledRuns).
 constexpr std::size_t PatchBatch = 256;
 
-// The bark map is shared with the CPU refinement (vtkTreeRefinement).
-std::vector<float> BuildBarkMap(int size)
-{
-  return treeremodel::refine::BuildBarkMap(size);
-}
-
-vtkDataArray* CellArray(vtkPolyData* poly, const char* name)
-{
-  return poly->GetCellData()->GetArray(name);
-}
-
 vtkDataArray* FieldArray(vtkPolyData* poly, const char* name)
 {
   return poly->GetFieldData() ? poly->GetFieldData()->GetArray(name) : nullptr;
 }
 
-// Texels that one buffer texture may hold in this context.
-std::size_t MaxTexelsPerBuffer()
-{
-  GLint texels = 0;
-  glGetIntegerv(GL_MAX_TEXTURE_BUFFER_SIZE, &texels);
-  return texels > 0 ? static_cast<std::size_t>(texels) : 65536; // GL 3.1's minimum
-}
-
-// Whether each table fits one buffer texture of this context; else why not.
-bool TablesFitBufferTextures(const treeremodel::TreeTableTexels& texels, std::string& why)
-{
-  const std::size_t maxTexels = MaxTexelsPerBuffer();
-  constexpr std::size_t floatsPerTexel = treeremodel::tables::FloatsPerTexel;
-  for (const auto& table : { std::make_pair("face", texels.Faces.size() / floatsPerTexel),
-         std::make_pair("face-bone", texels.FaceBones.size() / floatsPerTexel),
-         std::make_pair("bone", texels.Bones.size() / floatsPerTexel) })
-  {
-    if (table.second > maxTexels)
-    {
-      why = std::string("its ") + table.first + " table needs " + std::to_string(table.second) +
-        " texels, more than this OpenGL's " + "GL_MAX_TEXTURE_BUFFER_SIZE of " +
-        std::to_string(maxTexels);
-      return false;
-    }
-  }
-  return true;
-}
 }
 
 //------------------------------------------------------------------------------
@@ -122,6 +82,7 @@ vtkTreeTessellationMapper::vtkTreeTessellationMapper()
   // The bones are model coordinates; the vertex buffer must stay in that frame.
   this->SetVBOShiftScaleMethod(vtkOpenGLVertexBufferObject::DISABLE_SHIFT_SCALE);
   this->Tables = std::make_unique<treeremodel::TreeTableSummary>();
+  this->GPUTables = std::make_unique<treeremodel::TreeGPUTables>(this);
 }
 
 vtkTreeTessellationMapper::~vtkTreeTessellationMapper()
@@ -145,6 +106,16 @@ void vtkTreeTessellationMapper::SetBonePoses(vtkDataArray* poses)
 vtkDataArray* vtkTreeTessellationMapper::GetBonePoses()
 {
   return this->BonePoses;
+}
+
+vtkIdType vtkTreeTessellationMapper::GetLastUploadedPoses() const
+{
+  return this->GPUTables->GetLastUploadedPoses();
+}
+
+vtkIdType vtkTreeTessellationMapper::GetNumberOfTableUploads() const
+{
+  return this->GPUTables->GetNumberOfTableUploads();
 }
 
 vtkDataArray* vtkTreeTessellationMapper::CurrentBonePoses(vtkPolyData* input)
@@ -471,212 +442,10 @@ bool vtkTreeTessellationMapper::CanTessellate(vtkRenderer* ren, vtkActor* act)
   {
     return false;
   }
-  return this->UpdateTreeData(renWin);
+  return this->GPUTables->UpdateTreeData(renWin, this->CurrentInput, PatchBatch, *this->Tables);
 }
 
 //------------------------------------------------------------------------------
-// The newest of what the face and bone tables are built from. Not the polydata's
-// own MTime: vtkWindAnimator shallow-copies the same arrays into a new output every
-// frame, and only the poses should go to the GPU again then.
-vtkMTimeType vtkTreeTessellationMapper::TreeDataMTime(vtkPolyData* poly)
-{
-  vtkMTimeType newest = 0;
-  auto see = [&newest](vtkObject* o)
-  {
-    if (o)
-    {
-      newest = std::max(newest, o->GetMTime());
-    }
-  };
-  see(poly->GetPoints());
-  see(poly->GetPolys());
-  see(poly->GetVerts());
-  see(poly->GetLines());
-  see(poly->GetStrips());
-  for (const char* name : treeremodel::TreeTableCellArrays)
-  {
-    see(CellArray(poly, name));
-  }
-  for (const char* name : treeremodel::TreeTableFieldArrays)
-  {
-    see(FieldArray(poly, name));
-  }
-  return newest;
-}
-
-// Face, face-bone and bone tables into buffer textures, once per input change.
-bool vtkTreeTessellationMapper::UpdateTreeData(vtkOpenGLRenderWindow* renWin)
-{
-  vtkPolyData* poly = this->CurrentInput;
-  if (poly == this->TreeDataInput && this->TreeDataTime > this->TreeDataMTime(poly))
-  {
-    return this->TreeDataValid;
-  }
-  this->TreeDataInput = poly;
-  this->TreeDataTime.Modified();
-  this->TreeDataValid = false;
-
-  treeremodel::TreeTableSummary summary;
-  treeremodel::TreeTableTexels texels;
-  std::string why;
-  if (!treeremodel::PackTreeTables(poly, PatchBatch, summary, texels, why) ||
-    !TablesFitBufferTextures(texels, why))
-  {
-    if (!this->WarnedBadInput)
-    {
-      vtkWarningMacro(<< "Input cannot be tessellated (" << why << "): drawing the base mesh.");
-      this->WarnedBadInput = true;
-    }
-    return false;
-  }
-  this->UploadTreeTables(renWin, texels);
-  *this->Tables = std::move(summary);
-  this->LevelDataTime = vtkTimeStamp(); // levels may have changed with the input
-  this->PoseArray = nullptr;            // poses are checked against the new bone table
-  this->PosePartial = false;
-  this->TreeDataValid = true;
-  return true;
-}
-
-void vtkTreeTessellationMapper::UploadTreeTables(vtkOpenGLRenderWindow* renWin,
-  const treeremodel::TreeTableTexels& texels)
-{
-  ++this->TableUploads;
-  treeremodel::UploadBufferTexture(this->FaceBuffer, this->FaceTexture, renWin, texels.Faces);
-  treeremodel::UploadBufferTexture(
-    this->FaceBoneBuffer, this->FaceBoneTexture, renWin, texels.FaceBones);
-  treeremodel::UploadBufferTexture(this->BoneBuffer, this->BoneTexture, renWin, texels.Bones);
-}
-
-void vtkTreeTessellationMapper::UpdateLevelData(vtkOpenGLRenderWindow* renWin)
-{
-  if (this->LevelTexture && this->LevelDataTime > this->GetMTime() &&
-    this->LevelDataTime > this->TreeDataTime)
-  {
-    return;
-  }
-  const int numLevels = this->Tables->NumberOfLevels;
-  std::vector<double> cullDistances(static_cast<std::size_t>(numLevels));
-  std::vector<double> weights(static_cast<std::size_t>(numLevels));
-  for (int l = 0; l < numLevels; ++l)
-  {
-    cullDistances[static_cast<std::size_t>(l)] = this->GetLevelCullDistance(l);
-    weights[static_cast<std::size_t>(l)] = this->Parameters.LevelWeight(l);
-  }
-  const std::vector<float> levels =
-    treeremodel::PackLevelTable(cullDistances, weights, this->Tables->ModelScale);
-  treeremodel::UploadBufferTexture(this->LevelBuffer, this->LevelTexture, renWin, levels);
-  this->LevelDataTime.Modified();
-}
-
-// The bone poses (rows of [R | t], 3 texels per bone), when they change: the one
-// upload per frame of an animation.
-void vtkTreeTessellationMapper::UpdatePoseData(vtkOpenGLRenderWindow* renWin)
-{
-  vtkDataArray* poses = this->CurrentBonePoses(this->CurrentInput);
-  this->Posed = false;
-  if (!poses)
-  {
-    return;
-  }
-  if (this->PoseTexture && poses == this->PoseArray && poses->GetMTime() == this->PoseArrayMTime)
-  {
-    this->Posed = this->PoseValid;
-    return;
-  }
-  this->PoseArray = poses;
-  this->PoseArrayMTime = poses->GetMTime();
-  const bool wasValid = this->PoseValid;
-  this->PoseValid = false;
-  std::string error;
-  const int components = poses->GetNumberOfComponents();
-  const int bones = this->Tables->NumberOfBones;
-  const bool shaped = poses->GetNumberOfTuples() == bones && (components == 12 || components == 16);
-  int listed = 0;
-  const int* posedBones = shaped ? PosedBonesOf(poses, bones, listed) : nullptr;
-  // The same posed bones as the full pack in the buffer: the others still hold the
-  // identity there, so only the posed rows are packed, checked and sent.
-  if (posedBones && this->PosePartial && wasValid && this->PoseTexture &&
-    this->PoseTexels.size() ==
-      static_cast<std::size_t>(treeremodel::tables::pose::Floats) * bones &&
-    SameBones(this->PackedPosedBones, posedBones, listed))
-  {
-    if (treeremodel::PackPoseRows(
-          poses, this->PackedPosedBones, this->Tables->ModelScale, this->PoseTexels))
-    {
-      treeremodel::UpdateBufferTextureRanges(this->PoseBuffer, this->PoseTexels, this->PoseRanges);
-      this->LastUploadedPoses = this->PoseRangeBones;
-      this->PoseDataTime.Modified();
-      this->PoseValid = true;
-      this->Posed = true;
-      return;
-    }
-  }
-  this->PosePartial = false;
-  // Checked while packed (one pass over the poses of each frame); the full check only
-  // words the warning.
-  if (!shaped ||
-    !treeremodel::PackPoseTable(
-      poses, this->Tables->NumberOfBones, this->Tables->ModelScale, this->PoseTexels))
-  {
-    treeremodel::ValidateBonePoses(poses, this->Tables->NumberOfBones, error);
-    if (!this->WarnedBadPoses)
-    {
-      vtkWarningMacro(<< "Bone poses ignored (" << error << "); drawing the rest pose.");
-      this->WarnedBadPoses = true;
-    }
-    return;
-  }
-  treeremodel::UploadBufferTexture(this->PoseBuffer, this->PoseTexture, renWin, this->PoseTexels);
-  this->LastUploadedPoses = bones;
-  if (posedBones)
-  {
-    this->PackedPosedBones.assign(posedBones, posedBones + listed);
-    this->PoseRanges = treeremodel::PoseRowRanges(posedBones, listed, this->PoseRangeBones);
-    this->PosePartial = true;
-  }
-  this->PoseDataTime.Modified();
-  this->PoseValid = true;
-  this->Posed = true;
-}
-
-void vtkTreeTessellationMapper::UpdateDisplacementTexture(vtkOpenGLRenderWindow* renWin)
-{
-  const bool builtIn = this->DisplacementMap == nullptr;
-  if (this->DisplacementTexture && builtIn == this->DisplacementIsBuiltIn &&
-    (builtIn || this->DisplacementTime > this->DisplacementMap->GetMTime()))
-  {
-    return;
-  }
-  treeremodel::refine::DisplacementMap map;
-  std::string error;
-  if (!builtIn && !treeremodel::DisplacementMapFromImage(this->DisplacementMap, map, error))
-  {
-    vtkErrorMacro(<< error << "; using the built-in bark map.");
-  }
-  if (map.Values.empty())
-  {
-    map.Width = map.Height = 256;
-    map.Values = BuildBarkMap(map.Width);
-  }
-  if (!this->DisplacementTexture)
-  {
-    this->DisplacementTexture = vtkSmartPointer<vtkTextureObject>::New();
-  }
-  this->DisplacementTexture->SetContext(renWin);
-  this->DisplacementTexture->SetWrapS(vtkTextureObject::Repeat);
-  this->DisplacementTexture->SetWrapT(vtkTextureObject::Repeat);
-  this->DisplacementTexture->SetMinificationFilter(vtkTextureObject::Linear);
-  this->DisplacementTexture->SetMagnificationFilter(vtkTextureObject::Linear);
-  this->DisplacementTexture->Create2DFromRaw(static_cast<unsigned int>(map.Width),
-    static_cast<unsigned int>(map.Height),
-    1,
-    VTK_FLOAT,
-    map.Values.data());
-  this->DisplacementIsBuiltIn = builtIn;
-  this->DisplacementTime.Modified();
-}
-
 //------------------------------------------------------------------------------
 // As the superclass decides, but watching what the vertex buffers are built from (the
 // points, the cells, the point and cell arrays and which are active) instead of the
@@ -742,18 +511,11 @@ void vtkTreeTessellationMapper::RenderPieceStart(vtkRenderer* ren, vtkActor* act
   if (this->Tessellating)
   {
     auto* renWin = static_cast<vtkOpenGLRenderWindow*>(ren->GetRenderWindow());
-    this->UpdateLevelData(renWin);
-    this->UpdateDisplacementTexture(renWin);
-    this->UpdatePoseData(renWin);
-    if (this->Posed)
-    {
-      this->PoseTexture->Activate();
-    }
-    this->FaceTexture->Activate();
-    this->FaceBoneTexture->Activate();
-    this->BoneTexture->Activate();
-    this->LevelTexture->Activate();
-    this->DisplacementTexture->Activate();
+    this->GPUTables->UpdateLevelData(renWin, this->Parameters, this->GetMTime(), *this->Tables);
+    this->GPUTables->UpdateDisplacementTexture(renWin, this->DisplacementMap);
+    this->Posed = this->GPUTables->UpdatePoseData(
+      renWin, this->CurrentBonePoses(this->CurrentInput), *this->Tables);
+    this->GPUTables->Activate(this->Posed);
     this->TexturesActive = true;
   }
 }
@@ -811,27 +573,40 @@ int vtkTreeTessellationMapper::GetDeepestDrawnLevel(vtkRenderer* ren, vtkActor* 
 {
   vtkPolyData* input = this->GetInput();
   if (!ren || !act || !ren->GetActiveCamera() || !input || !this->Tessellation ||
-    !this->LastDrawTessellated || !this->TreeDataValid || input != this->TreeDataInput ||
-    !(this->TreeDataTime > this->TreeDataMTime(input)))
+    !this->LastDrawTessellated || !this->GPUTables->IsCurrent(input))
   {
     return -1;
   }
   const int numLevels = this->Tables->NumberOfLevels;
-  if (this->BoneSpheresTime != this->TreeDataTime.GetMTime())
+  if (this->BoneSpheresTime != this->GPUTables->GetTreeDataTime())
   {
     this->BoneSpheres = treeremodel::BoneRunSpheres(CullBonesOf(input), numLevels);
-    this->BoneSpheresTime = this->TreeDataTime.GetMTime();
+    this->BoneSpheresTime = this->GPUTables->GetTreeDataTime();
     this->LevelSpheres =
       treeremodel::LevelSpheres(this->Tables->Runs, this->BoneSpheres, numLevels);
   }
   vtkNew<vtkMatrix4x4> modelToEye;
   ModelToEye(ren, act, modelToEye);
-  return treeremodel::DeepestDrawnLevel(this->Tables->Runs,
+  // asked before every frame: an unmoved camera, actor, tree and parameters give the last
+  // answer (the parameters' setters mark the mapper modified)
+  const vtkMTimeType tables = this->GPUTables->GetTreeDataTime(), state = this->GetMTime();
+  if (!this->LevelCache)
+  {
+    this->LevelCache = std::make_unique<treeremodel::DeepestLevelCache>();
+  }
+  const int kept = this->LevelCache->Find(modelToEye->GetData(), tables, state);
+  if (kept >= -1)
+  {
+    return kept;
+  }
+  const int level = treeremodel::DeepestDrawnLevel(this->Tables->Runs,
     this->BoneSpheres,
     this->LevelSpheres,
     numLevels,
     modelToEye->GetData(),
     this->Parameters);
+  this->LevelCache->Store(modelToEye->GetData(), tables, state, level);
+  return level;
 }
 
 void vtkTreeTessellationMapper::DrawPatchBatch(std::size_t first, std::size_t count, int numVerts)
@@ -920,18 +695,7 @@ void vtkTreeTessellationMapper::RenderPieceFinish(vtkRenderer* ren, vtkActor* ac
   if (this->TexturesActive)
   {
     this->TexturesActive = false;
-    for (vtkTextureObject* t : { this->FaceTexture.Get(),
-           this->FaceBoneTexture.Get(),
-           this->BoneTexture.Get(),
-           this->LevelTexture.Get(),
-           this->DisplacementTexture.Get() })
-    {
-      t->Deactivate();
-    }
-    if (this->Posed)
-    {
-      this->PoseTexture->Deactivate();
-    }
+    this->GPUTables->Deactivate(this->Posed);
   }
   this->Posed = false;
   this->Superclass::RenderPieceFinish(ren, act);
@@ -991,32 +755,16 @@ bool vtkTreeTessellationMapper::BuildTessellationShaders(vtkOpenGLHelper& cellBO
   {
     return fail(why);
   }
-  const std::string& vs = sources.Vertex;
-  const std::string& fs = sources.Fragment;
-  const std::string& tcs = sources.TessControl;
-  const std::string& tes = sources.TessEvaluation;
-
   // Reuse the compiled program while the sources stay the same (parameter changes
   // only touch uniforms and buffers).
-  vtkTreeTessellationProgram* program = this->Program;
-  if (!program || program->GetVertexShader()->GetSource() != vs ||
-    program->GetFragmentShader()->GetSource() != fs || program->GetTessControlSource() != tcs ||
-    program->GetTessEvaluationSource() != tes)
+  if (!treeremodel::HoldsTessellationSources(this->Program, sources))
   {
-    if (program)
-    {
-      program->ReleaseGraphicsResources(renWin);
-    }
-    this->Program = vtkSmartPointer<vtkTreeTessellationProgram>::New();
-    program = this->Program;
-    program->GetVertexShader()->SetSource(vs);
-    program->GetFragmentShader()->SetSource(fs);
-    program->SetTessControlSource(tcs);
-    program->SetTessEvaluationSource(tes);
-    program->SetNumberOfOutputs(sources.FragmentOutputs);
+    treeremodel::ReleaseTessellationProgram(this->Program, renWin);
+    this->Program = treeremodel::NewTessellationProgram(sources);
   }
+  vtkShaderProgram* program = this->Program;
 
-  // The shader cache compiles (through our CompileShader) and binds it.
+  // The shader cache compiles (all five stages, TreeTessellationProgram.h) and binds it.
   vtkShaderProgram* ready = renWin->GetShaderCache()->ReadyShaderProgram(program);
   if (!ready)
   {
@@ -1090,16 +838,7 @@ void vtkTreeTessellationMapper::SetMapperShaderParameters(vtkOpenGLHelper& cellB
     return;
   }
   vtkShaderProgram* program = cellBO.Program;
-  program->SetUniformi("treeFaces", this->FaceTexture->GetTextureUnit());
-  program->SetUniformi("treeFaceBones", this->FaceBoneTexture->GetTextureUnit());
-  program->SetUniformi("treeBones", this->BoneTexture->GetTextureUnit());
-  program->SetUniformi("treeLevels", this->LevelTexture->GetTextureUnit());
-  program->SetUniformi("treeDisplacement", this->DisplacementTexture->GetTextureUnit());
-  // Unposed, the sampler still needs a buffer texture's unit: two sampler types on
-  // one unit make the draw invalid even where the shader never samples.
-  program->SetUniformi("treeBonePoses",
-    this->Posed ? this->PoseTexture->GetTextureUnit() : this->BoneTexture->GetTextureUnit());
-  program->SetUniformi("treePosed", this->Posed ? 1 : 0);
+  this->GPUTables->SetSamplers(program, this->Posed);
   program->SetUniformi("treeNumberOfLevels", this->Tables->NumberOfLevels);
   const treeremodel::refine::Parameters& p = this->Parameters;
   program->SetUniformi("treeWidthMode", p.WidthMode);
@@ -1126,43 +865,16 @@ void vtkTreeTessellationMapper::ReleaseGraphicsResources(vtkWindow* win)
 {
   if (this->Program)
   {
-    this->Program->ReleaseGraphicsResources(win);
+    treeremodel::ReleaseTessellationProgram(this->Program, win);
     this->Program = nullptr;
   }
-  for (auto* texture : { &this->FaceTexture,
-         &this->FaceBoneTexture,
-         &this->BoneTexture,
-         &this->LevelTexture,
-         &this->DisplacementTexture,
-         &this->PoseTexture })
-  {
-    if (*texture)
-    {
-      (*texture)->ReleaseGraphicsResources(win);
-      *texture = nullptr;
-    }
-  }
-  for (auto* buffer : { &this->FaceBuffer,
-         &this->FaceBoneBuffer,
-         &this->BoneBuffer,
-         &this->LevelBuffer,
-         &this->PoseBuffer })
-  {
-    if (*buffer)
-    {
-      (*buffer)->ReleaseGraphicsResources();
-      *buffer = nullptr;
-    }
-  }
+  this->GPUTables->ReleaseGraphicsResources(win);
   if (this->PrimitivesQuery != 0 && win)
   {
     glDeleteQueries(1, &this->PrimitivesQuery);
   }
   this->PrimitivesQuery = 0;
   this->ProgramFailed = false;
-  this->TreeDataInput = nullptr; // uploads again on the next render
-  this->PoseArray = nullptr;
-  this->PosePartial = false;
   this->CheckedWindow = nullptr;
   this->Superclass::ReleaseGraphicsResources(win);
 }

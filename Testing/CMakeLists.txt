@@ -535,7 +535,7 @@ list(TRANSFORM rendering_tests PREPEND "Rendering/")
 add_executable(TreeRemodelRenderingTests TreeRemodelRenderingTests.cxx ${rendering_tests})
 target_include_directories(TreeRemodelRenderingTests PRIVATE
   "${PROJECT_SOURCE_DIR}/Examples/tree-remodel" # TreeRenderTiming.h, shared with the CLI
-  "${PROJECT_SOURCE_DIR}/Rendering") # vtkTreeTessellationProgram.h (shader sources test)
+  "${PROJECT_SOURCE_DIR}/Rendering") # TreeTessellationProgram.h (shader sources test)
 target_link_libraries(TreeRemodelRenderingTests PRIVATE
   TreeRemodel::Filters TreeRemodel::Rendering VTK::CommonCore VTK::RenderingCore
   VTK::RenderingOpenGL2 VTK::InteractionStyle VTK::TestingRendering

@@ -12,7 +12,6 @@
 #include "vtkFloatArray.h"
 #include "vtkInformation.h"
 #include "vtkInformationIntegerVectorKey.h"
-#include "vtkUnsignedCharArray.h"
 #include "vtkWindAnimator.h"
 
 #include <cstring>
@@ -20,11 +19,9 @@
 
 namespace
 {
-struct Frame
+struct Frame : treetest::FrameImage
 {
   double Bounds[6];
-  std::vector<unsigned char> Colour;
-  treetest::DepthImage Depth;
   vtkIdType Primitives = -1;
 };
 
@@ -35,11 +32,7 @@ Frame Draw(treetest::Scene& scene, vtkActor* shown, vtkActor* hidden)
   Frame f;
   shown->GetMapper()->GetBounds(f.Bounds);
   scene.Window->Render();
-  const int* size = scene.Window->GetSize();
-  vtkNew<vtkUnsignedCharArray> pixels;
-  scene.Window->GetRGBACharPixelData(0, 0, size[0] - 1, size[1] - 1, 0, pixels);
-  f.Colour.assign(pixels->GetPointer(0), pixels->GetPointer(0) + pixels->GetNumberOfValues());
-  f.Depth = treetest::GrabDepth(scene.Window);
+  static_cast<treetest::FrameImage&>(f) = treetest::GrabFrame(scene.Window);
   f.Primitives =
     vtkTreeTessellationMapper::SafeDownCast(shown->GetMapper())->GetLastPrimitivesGenerated();
   return f;

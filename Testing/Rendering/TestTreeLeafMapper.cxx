@@ -3,7 +3,7 @@
 // (vtkSkinDeformer) and drawn by vtkPolyDataMapper: same pixels and depths at two times in a
 // strong wind. The rest-pose leaves must fail that comparison (the poses matter), and
 // without BonePose the mapper draws the rest pose.
-#include "TreeTessellationTestHelpers.h"
+#include "TreeLeafTestHelpers.h"
 
 #include "vtkCamera.h"
 #include "vtkPolyDataMapper.h"
@@ -20,17 +20,11 @@ int TestTreeLeafMapper(int argc, char* argv[])
   {
     return EXIT_FAILURE;
   }
-  vtkNew<vtkXfrogReader> reader;
-  reader->SetFileName((std::string(scene.Testing->GetDataRoot()) + "/sample-tree.obj").c_str());
-  vtkNew<vtkTreeRemodeler> remodeler;
-  remodeler->SetInputConnection(reader->GetOutputPort(0));
-  remodeler->SetLeavesConnection(reader->GetOutputPort(1));
-  remodeler->Update();
-  if (remodeler->GetLeavesOutput()->GetNumberOfCells() == 0)
+  if (!treetest::RemodelLeaves(scene))
   {
-    std::cerr << "no leaves\n";
     return EXIT_FAILURE;
   }
+  vtkTreeRemodeler* remodeler = scene.Remodeler;
   vtkNew<vtkWindAnimator> wind;
   wind->SetInputConnection(remodeler->GetOutputPort(2));
   wind->SetWindStrength(4.0);

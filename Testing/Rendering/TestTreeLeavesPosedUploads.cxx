@@ -6,7 +6,7 @@
 // with a copy of the poses without the key (the full path), must give bit for bit the same
 // colour and depth image and leaf count, frame after frame, as the posed level goes up,
 // down, to every bone and back.
-#include "TreeTessellationTestHelpers.h"
+#include "TreeLeafTestHelpers.h"
 
 #include "vtkFieldData.h"
 #include "vtkFloatArray.h"
@@ -14,17 +14,14 @@
 #include "vtkInformationIntegerVectorKey.h"
 #include "vtkPointData.h"
 #include "vtkTreeLeafMapper.h"
-#include "vtkUnsignedCharArray.h"
 #include "vtkWindAnimator.h"
 
 #include <iostream>
 
 namespace
 {
-struct Frame
+struct Frame : treetest::FrameImage
 {
-  std::vector<unsigned char> Colour;
-  treetest::DepthImage Depth;
   vtkIdType Leaves = -1;
 };
 
@@ -34,11 +31,7 @@ Frame Draw(treetest::Scene& scene, vtkActor* shown, vtkActor* hidden)
   hidden->VisibilityOff();
   scene.Window->Render();
   Frame f;
-  const int* size = scene.Window->GetSize();
-  vtkNew<vtkUnsignedCharArray> pixels;
-  scene.Window->GetRGBACharPixelData(0, 0, size[0] - 1, size[1] - 1, 0, pixels);
-  f.Colour.assign(pixels->GetPointer(0), pixels->GetPointer(0) + pixels->GetNumberOfValues());
-  f.Depth = treetest::GrabDepth(scene.Window);
+  static_cast<treetest::FrameImage&>(f) = treetest::GrabFrame(scene.Window);
   f.Leaves = vtkTreeLeafMapper::SafeDownCast(shown->GetMapper())->GetLastDrawnLeafCount();
   return f;
 }
@@ -52,19 +45,13 @@ int TestTreeLeavesPosedUploads(int argc, char* argv[])
     return EXIT_FAILURE;
   }
   scene.Window->SwapBuffersOff(); // the image is read back from the back buffer
-  vtkNew<vtkXfrogReader> reader;
-  reader->SetFileName((std::string(scene.Testing->GetDataRoot()) + "/sample-tree.obj").c_str());
-  vtkNew<vtkTreeRemodeler> remodeler;
-  remodeler->SetInputConnection(reader->GetOutputPort(0));
-  remodeler->SetLeavesConnection(reader->GetOutputPort(1));
-  remodeler->Update();
-  vtkNew<vtkPolyData> leaves;
-  leaves->DeepCopy(remodeler->GetLeavesOutput());
-  if (leaves->GetNumberOfCells() == 0)
+  vtkPolyData* remodelled = treetest::RemodelLeaves(scene);
+  if (!remodelled)
   {
-    std::cerr << "no leaves\n";
     return EXIT_FAILURE;
   }
+  vtkNew<vtkPolyData> leaves;
+  leaves->DeepCopy(remodelled);
   // The leaves hang on twigs, which a posed level of 0-2 leaves unposed (the identity): hung
   // on their bones' ancestors of level 1 or less, they move with the posed rows.
   vtkDataArray* boneIds = leaves->GetPointData()->GetArray("BoneIds");

@@ -2,15 +2,16 @@
 // The program vtkTreeTessellationMapper compiles from VTK 9.1's own fragment stage
 // (TreeTessellationShaders.h, issue 15): every stage at GLSL 4.00, the table layout in the
 // control and evaluation stages, none of the tags that the mapper (in place of
-// vtkOpenGLShaderCache) must replace, and cell colours read through the patch id.
+// vtkOpenGLShaderCache) must replace, and cell colours read through the patch id. It reads
+// the program through TreeTessellationProgram.h, whichever way the VTK in use compiles it.
 #include "TreeTessellationTestHelpers.h"
 
 #include "vtkCallbackCommand.h"
 #include "vtkCommand.h"
 #include "vtkShader.h"
-#include "vtkTreeTessellationProgram.h"
 
 #include "TreeTableLayout.h"
+#include "TreeTessellationProgram.h"
 
 #include <iostream>
 #include <string>
@@ -27,16 +28,16 @@ void Capture(vtkObject*, unsigned long, void* clientData, void* callData)
 {
   auto* captured = static_cast<Captured*>(clientData);
   auto* program = static_cast<vtkShaderProgram*>(callData);
-  captured->Tessellation = program && program->IsA("vtkTreeTessellationProgram");
+  captured->Tessellation = treeremodel::IsTessellationProgram(program);
   if (!captured->Tessellation)
   {
     return;
   }
-  auto* tessellation = static_cast<vtkTreeTessellationProgram*>(program);
-  captured->Vertex = program->GetVertexShader()->GetSource();
-  captured->Fragment = program->GetFragmentShader()->GetSource();
-  captured->TessControl = tessellation->GetTessControlSource();
-  captured->TessEvaluation = tessellation->GetTessEvaluationSource();
+  const treeremodel::TessellationSources sources = treeremodel::TessellationSourcesOf(program);
+  captured->Vertex = sources.Vertex;
+  captured->Fragment = sources.Fragment;
+  captured->TessControl = sources.TessControl;
+  captured->TessEvaluation = sources.TessEvaluation;
 }
 
 int CheckSources(const Captured& c, const char* what)

@@ -18,6 +18,22 @@
 
 namespace treetest
 {
+/// Gives `scene`'s remodeler the sample tree's leaves (the reader's port 1) and updates it:
+/// its leaves output (port 2), or null, saying why, where the tree has no leaves.
+inline vtkPolyData* RemodelLeaves(Scene& scene)
+{
+  vtkAlgorithm* reader = scene.Remodeler->GetInputAlgorithm(0, 0);
+  scene.Remodeler->SetLeavesConnection(reader->GetOutputPort(1));
+  scene.Remodeler->Update();
+  vtkPolyData* leaves = scene.Remodeler->GetLeavesOutput();
+  if (leaves->GetNumberOfCells() == 0)
+  {
+    std::cerr << "the sample tree has no leaves\n";
+    return nullptr;
+  }
+  return leaves;
+}
+
 struct LeafScene
 {
   Scene Tree;
@@ -34,13 +50,9 @@ inline bool StartLeafScene(LeafScene& scene, int argc, char* argv[], double wind
   {
     return false;
   }
-  vtkAlgorithm* reader = scene.Tree.Remodeler->GetInputAlgorithm(0, 0);
-  scene.Tree.Remodeler->SetLeavesConnection(reader->GetOutputPort(1));
-  scene.Tree.Remodeler->Update();
-  scene.Leaves = scene.Tree.Remodeler->GetLeavesOutput();
-  if (scene.Leaves->GetNumberOfCells() == 0)
+  scene.Leaves = RemodelLeaves(scene.Tree);
+  if (!scene.Leaves)
   {
-    std::cerr << "the sample tree has no leaves\n";
     return false;
   }
   nlohmann::json parameters;

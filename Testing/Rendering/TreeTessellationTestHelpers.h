@@ -17,6 +17,7 @@
 #include "vtkTesting.h"
 #include "vtkTreeRemodeler.h"
 #include "vtkTreeTessellationMapper.h"
+#include "vtkUnsignedCharArray.h"
 #include "vtkXfrogReader.h"
 
 #include "TreeRenderTiming.h" // the CLI's camera, shared
@@ -205,6 +206,26 @@ inline DepthImage GrabDepth(vtkRenderWindow* window)
   image.Z.resize(static_cast<std::size_t>(size[0]) * size[1]);
   window->GetZbufferData(0, 0, size[0] - 1, size[1] - 1, image.Z.data());
   return image;
+}
+
+/// A rendered frame read back: its RGBA bytes and depths.
+struct FrameImage
+{
+  std::vector<unsigned char> Colour;
+  DepthImage Depth;
+};
+
+/// The frame just rendered in `window`, read from the back buffer (so the window renders
+/// with SwapBuffersOff).
+inline FrameImage GrabFrame(vtkRenderWindow* window)
+{
+  FrameImage frame;
+  const int* size = window->GetSize();
+  vtkNew<vtkUnsignedCharArray> pixels;
+  window->GetRGBACharPixelData(0, 0, size[0] - 1, size[1] - 1, 0, pixels);
+  frame.Colour.assign(pixels->GetPointer(0), pixels->GetPointer(0) + pixels->GetNumberOfValues());
+  frame.Depth = GrabDepth(window);
+  return frame;
 }
 
 struct Difference
