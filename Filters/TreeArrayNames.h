@@ -67,6 +67,7 @@ constexpr const char* FaceBoneOffset = "FaceBoneOffset";
 constexpr const char* FaceBoneCount = "FaceBoneCount";
 constexpr const char* FaceBones = "FaceBones";
 constexpr const char* FaceBoneWeights = "FaceBoneWeights";
+constexpr const char* SelectedBoneWeight = "SelectedBoneWeight"; // with SelectedBone >= 0
 constexpr const char* BoneIds = "BoneIds";
 constexpr const char* BoneWeights = "BoneWeights";
 

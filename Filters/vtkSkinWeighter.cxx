@@ -119,7 +119,7 @@ void AddSelectedBoneWeight(vtkPolyData* output,
   int bone)
 {
   vtkNew<vtkFloatArray> selected;
-  selected->SetName("SelectedBoneWeight");
+  selected->SetName(treeremodel::arrays::SelectedBoneWeight);
   selected->SetNumberOfValues(np);
   float* sel = selected->GetPointer(0);
   for (vtkIdType i = 0; i < np; ++i)
@@ -135,7 +135,7 @@ void AddSelectedBoneWeight(vtkPolyData* output,
     sel[i] = w;
   }
   output->GetPointData()->AddArray(selected);
-  output->GetPointData()->SetActiveScalars("SelectedBoneWeight");
+  output->GetPointData()->SetActiveScalars(treeremodel::arrays::SelectedBoneWeight);
 }
 
 /// The per-face bone lists: cell data FaceBoneOffset / FaceBoneCount into the field data

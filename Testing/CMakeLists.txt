@@ -100,6 +100,14 @@ add_test(NAME Style.FunctionLength
 add_test(NAME Style.FunctionLengthSelfTest
   COMMAND python3 "${check_function_length}" --self-test)
 
+# The array contract written once (issue 15): no name of Filters/TreeArrayNames.h spelled out
+# in the code, no test looking up a name the header lacks, every name described in docs/.
+set(check_array_names "${CMAKE_CURRENT_SOURCE_DIR}/Tools/check_array_names.py")
+add_test(NAME Style.ArrayNames
+  COMMAND python3 "${check_array_names}" --root "${PROJECT_SOURCE_DIR}")
+add_test(NAME Style.ArrayNamesSelfTest
+  COMMAND python3 "${check_array_names}" --self-test)
+
 # Command-line program. treeremodel_cli_test(NAME (COMMAND args... | SH script) [WILL_FAIL]
 # [PASS regex]): SH runs a shell script (sh -c), for tests that chain commands and check the
 # files they leave; PASS is a regular expression the output must match.
