@@ -84,6 +84,25 @@ float MaxRotationError(const BonePose& m)
   return err;
 }
 
+/// `one` and a copy of it moved by `offset`, in one table: two trees (the copy's roots have
+/// no parent, its parents are shifted by one's size).
+BoneTable TwoTreesOf(const BoneTable& one, const glm::vec3& offset)
+{
+  BoneTable two = one;
+  const std::size_t n = one.size();
+  for (std::size_t k = 0; k < n; ++k)
+  {
+    two.Start.push_back(one.Start[k] + offset);
+    two.End.push_back(one.End[k] + offset);
+    two.Parent.push_back(one.Parent[k] < 0 ? -1 : one.Parent[k] + static_cast<int>(n));
+    two.Level.push_back(one.Level[k]);
+    two.Branch.push_back(one.Branch[k]);
+    two.BranchLength.push_back(one.BranchLength[k]);
+    two.BranchRootWidth.push_back(one.BranchRootWidth[k]);
+  }
+  return two;
+}
+
 } // namespace
 
 TEST(BoneAnimation, IdentityRotationsGiveTheRestPoseExactly)
@@ -300,18 +319,7 @@ TEST(BoneAnimation, APreparedWorkspacePosesExactlyTheMaskedBones)
 {
   // One tree, and two trees in one table (each tree its own gust front).
   const BoneTable one = TableOf(GeneratedSkeleton(200, 4));
-  BoneTable two = one;
-  const std::size_t n = one.size();
-  for (std::size_t k = 0; k < n; ++k)
-  {
-    two.Start.push_back(one.Start[k] + glm::vec3(7.0f, 0.0f, 0.0f));
-    two.End.push_back(one.End[k] + glm::vec3(7.0f, 0.0f, 0.0f));
-    two.Parent.push_back(one.Parent[k] < 0 ? -1 : one.Parent[k] + static_cast<int>(n));
-    two.Level.push_back(one.Level[k]);
-    two.Branch.push_back(one.Branch[k]);
-    two.BranchLength.push_back(one.BranchLength[k]);
-    two.BranchRootWidth.push_back(one.BranchRootWidth[k]);
-  }
+  const BoneTable two = TwoTreesOf(one, glm::vec3(7.0f, 0.0f, 0.0f));
   WindParameters wind;
   wind.Strength = 2.0;
   for (const BoneTable* bones : std::vector<const BoneTable*>{ &one, &two })
@@ -346,18 +354,8 @@ TEST(BoneAnimation, APreparedWorkspaceFollowsEveryChangeOfTheWind)
   // The workspace keeps each bone's wind terms between frames: a change of any wind
   // parameter, without a new PrepareWindPoses, must give that wind's poses, not the last.
   const BoneTable one = TableOf(GeneratedSkeleton(120, 3));
-  BoneTable bones = one; // two trees: the gust front speed matters
-  const std::size_t n = one.size();
-  for (std::size_t k = 0; k < n; ++k)
-  {
-    bones.Start.push_back(one.Start[k] + glm::vec3(5.0f, 0.0f, 0.0f));
-    bones.End.push_back(one.End[k] + glm::vec3(5.0f, 0.0f, 0.0f));
-    bones.Parent.push_back(one.Parent[k] < 0 ? -1 : one.Parent[k] + static_cast<int>(n));
-    bones.Level.push_back(one.Level[k]);
-    bones.Branch.push_back(one.Branch[k]);
-    bones.BranchLength.push_back(one.BranchLength[k]);
-    bones.BranchRootWidth.push_back(one.BranchRootWidth[k]);
-  }
+  // two trees: the gust front speed matters
+  const BoneTable bones = TwoTreesOf(one, glm::vec3(5.0f, 0.0f, 0.0f));
   const std::vector<char> mask = BonesToPose(bones, 1);
   WindPoseWorkspace work;
   std::vector<BonePose> poses;
