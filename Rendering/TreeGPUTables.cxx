@@ -238,17 +238,22 @@ bool TreeGPUTables::UpdatePoseData(vtkOpenGLRenderWindow* renWin,
 }
 
 //------------------------------------------------------------------------------
+std::array<vtkTextureObject*, 5> TreeGPUTables::TableTextures() const
+{
+  return { this->FaceTexture.Get(),
+    this->FaceBoneTexture.Get(),
+    this->BoneTexture.Get(),
+    this->LevelTexture.Get(),
+    this->DisplacementTexture.Get() };
+}
+
 void TreeGPUTables::Activate(bool posed)
 {
   if (posed)
   {
     this->Poses.GetTexture()->Activate();
   }
-  for (vtkTextureObject* t : { this->FaceTexture.Get(),
-         this->FaceBoneTexture.Get(),
-         this->BoneTexture.Get(),
-         this->LevelTexture.Get(),
-         this->DisplacementTexture.Get() })
+  for (vtkTextureObject* t : this->TableTextures())
   {
     t->Activate();
   }
@@ -256,11 +261,7 @@ void TreeGPUTables::Activate(bool posed)
 
 void TreeGPUTables::Deactivate(bool posed)
 {
-  for (vtkTextureObject* t : { this->FaceTexture.Get(),
-         this->FaceBoneTexture.Get(),
-         this->BoneTexture.Get(),
-         this->LevelTexture.Get(),
-         this->DisplacementTexture.Get() })
+  for (vtkTextureObject* t : this->TableTextures())
   {
     t->Deactivate();
   }

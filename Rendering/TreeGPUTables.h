@@ -23,6 +23,7 @@
 #include "RefinementParameters.h" // for treeremodel::refine::Parameters
 #include "TreePoseUpload.h"
 
+#include <array> // for the table textures
 #include <cstddef>
 
 class vtkDataArray;
@@ -103,6 +104,8 @@ public:
   void ReleaseGraphicsResources(vtkWindow* win);
 
 private:
+  /// The five textures that every tessellated draw binds (the poses apart).
+  std::array<vtkTextureObject*, 5> TableTextures() const;
   vtkObject* Owner;
 
   vtkSmartPointer<vtkOpenGLBufferObject> FaceBuffer;
