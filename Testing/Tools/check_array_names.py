@@ -33,11 +33,9 @@ PY_LOOKUP = re.compile(
     r"|(?:PointData|CellData|FieldData)\s*\[\s*['\"]([A-Za-z][A-Za-z0-9_]*)['\"]")
 CONSTANT = re.compile(r"constexpr\s+const\s+char\s*\*\s*(\w+)\s*=\s*\"([^\"]+)\"\s*;")
 
-# Names that are not the chain's: VTK's own arrays and arrays a test makes for itself.
-OTHER_NAMES = {
-    "Normals", "TCoords", "Scalars", "vtkOriginalCellIds", "vtkOriginalPointIds", "RegionId",
-    "Colors", "Elevation", "Name", "Extra", "Unrelated", "Junk", "Bogus", "NotThere",
-}
+# VTK's own array names, which a test may look up beside the chain's (no test does today but
+# the self-test; add a test's own scratch names here when one needs them).
+OTHER_NAMES = {"Normals", "TCoords", "vtkOriginalCellIds", "vtkOriginalPointIds"}
 
 
 def header_names(root):
