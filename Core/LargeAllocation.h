@@ -150,13 +150,13 @@ public:
     this->resize(n, value);
   }
   void clear() noexcept { this->Size = 0; }
+  // The fast path is all that is inlined: with the growth inline too, GCC stops inlining
+  // push_back into the parser's long loop (a call per face, measured).
   void push_back(const T& value)
   {
     if (this->Size == this->Capacity)
     {
-      const T copy = value; // `value` may live in the old buffer
-      this->Grow(this->Size + 1);
-      this->Data[this->Size++] = copy;
+      this->GrowAndPush(value);
       return;
     }
     this->Data[this->Size++] = value;
@@ -209,6 +209,16 @@ private:
   void Grow(std::size_t need)
   {
     this->reserve(std::max(need, this->Capacity < 8 ? std::size_t(8) : 2 * this->Capacity));
+  }
+#if defined(__GNUC__)
+  [[gnu::noinline]]
+#endif
+  void
+  GrowAndPush(const T& value)
+  {
+    const T copy = value; // `value` may live in the old buffer
+    this->Grow(this->Size + 1);
+    this->Data[this->Size++] = copy;
   }
 
   T* Data = nullptr;

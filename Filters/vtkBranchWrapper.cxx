@@ -209,10 +209,8 @@ int vtkBranchWrapper::RequestData(vtkInformation*,
   {
     vtkDebugMacro(<< warning);
   }
-  if (this->GetAbortExecute())
+  if (treeremodel::ReportAborted(this, "wrapper", output))
   {
-    vtkErrorMacro(<< "wrapper: " << treeremodel::WorkAbortedMessage);
-    output->Initialize();
     return 0;
   }
 

@@ -79,13 +79,7 @@ int vtkTreeRefinement::RequestData(vtkInformation*,
   auto aborted = [this, output](double progress)
   {
     this->UpdateProgress(progress);
-    if (this->GetAbortExecute())
-    {
-      vtkErrorMacro(<< "refinement: " << treeremodel::WorkAbortedMessage);
-      output->Initialize();
-      return true;
-    }
-    return false;
+    return treeremodel::ReportAborted(this, "refinement", output);
   };
   treeremodel::RefinementInput in;
   if (!this->GatherInput(input, in))

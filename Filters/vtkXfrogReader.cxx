@@ -584,10 +584,8 @@ int vtkXfrogReader::RequestData(vtkInformation*,
   FillBranchArrays(tree, arrays);
   AddBranchArrays(arrays, tree.LevelNames, branches);
   this->UpdateProgress(0.9);
-  if (this->GetAbortExecute())
+  if (treeremodel::ReportAborted(this, this->FileName, branches))
   {
-    vtkErrorMacro(<< this->FileName << ": " << treeremodel::WorkAbortedMessage);
-    branches->Initialize();
     return 0;
   }
 

@@ -116,8 +116,17 @@ bool HoldsTessellationSources(vtkShaderProgram* program, const TessellationSourc
   {
     return false;
   }
-  const TessellationSources held = TessellationSourcesOf(program);
-  return held.Vertex == sources.Vertex && held.TessControl == sources.TessControl &&
-    held.TessEvaluation == sources.TessEvaluation && held.Fragment == sources.Fragment;
+  // Stage by stage, stopping at the first that differs: vtkShader::GetSource returns a copy.
+  // Called only where VTK asks for the shaders again, not per frame.
+#if TREEREMODEL_VTK_TESSELLATION_STAGES
+  return program->GetTessEvaluationShader()->GetSource() == sources.TessEvaluation &&
+    program->GetTessControlShader()->GetSource() == sources.TessControl &&
+#else
+  auto* tessellation = static_cast<vtkTreeTessellationProgram*>(program);
+  return tessellation->GetTessEvaluationSource() == sources.TessEvaluation &&
+    tessellation->GetTessControlSource() == sources.TessControl &&
+#endif
+    program->GetVertexShader()->GetSource() == sources.Vertex &&
+    program->GetFragmentShader()->GetSource() == sources.Fragment;
 }
 } // namespace treeremodel

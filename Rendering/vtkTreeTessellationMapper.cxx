@@ -157,6 +157,7 @@ bool vtkTreeTessellationMapper::InputIsValid(vtkPolyData* input)
   {
     // nothing of it is drawn, also where the renderer culls it for its empty bounds
     this->LastPrimitivesGenerated = 0;
+    this->PrimitivesQueryPending = false;
     this->LastSkippedPatches = 0;
     this->LastDrawTessellated = false;
     this->LastDrawPosed = false;
@@ -625,6 +626,7 @@ void vtkTreeTessellationMapper::RenderPieceDraw(vtkRenderer* ren, vtkActor* act)
   {
     glGenQueries(1, &this->PrimitivesQuery);
   }
+  this->ReadPrimitivesQuery(); // the last frame's, finished by now
   glBeginQuery(GL_PRIMITIVES_GENERATED, this->PrimitivesQuery);
 
   vtkOpenGLHelper& tris = this->Primitives[vtkOpenGLPolyDataMapper::PrimitiveTris];
@@ -701,11 +703,36 @@ void vtkTreeTessellationMapper::RenderPieceFinish(vtkRenderer* ren, vtkActor* ac
   this->Superclass::RenderPieceFinish(ren, act);
   if (this->PrimitivesQuery != 0)
   {
-    GLuint generated = 0;
-    glGetQueryObjectuiv(this->PrimitivesQuery, GL_QUERY_RESULT, &generated);
-    this->LastPrimitivesGenerated = static_cast<vtkIdType>(generated);
+    this->PrimitivesQueryPending = true;
+    this->PrimitivesQueryWindow = ren->GetRenderWindow();
   }
   this->Tessellating = false;
+}
+
+vtkIdType vtkTreeTessellationMapper::GetLastPrimitivesGenerated() const
+{
+  if (this->PrimitivesQueryPending && this->PrimitivesQueryWindow)
+  {
+    this->PrimitivesQueryWindow->MakeCurrent();
+  }
+  this->ReadPrimitivesQuery();
+  return this->LastPrimitivesGenerated;
+}
+
+void vtkTreeTessellationMapper::ReadPrimitivesQuery() const
+{
+  if (!this->PrimitivesQueryPending)
+  {
+    return;
+  }
+  this->PrimitivesQueryPending = false;
+  if (this->PrimitivesQuery == 0 || !this->PrimitivesQueryWindow)
+  {
+    return; // released with its window: the count is not known
+  }
+  GLuint generated = 0;
+  glGetQueryObjectuiv(this->PrimitivesQuery, GL_QUERY_RESULT, &generated);
+  this->LastPrimitivesGenerated = static_cast<vtkIdType>(generated);
 }
 
 //------------------------------------------------------------------------------
@@ -871,8 +898,10 @@ void vtkTreeTessellationMapper::ReleaseGraphicsResources(vtkWindow* win)
   this->GPUTables->ReleaseGraphicsResources(win);
   if (this->PrimitivesQuery != 0 && win)
   {
+    this->ReadPrimitivesQuery(); // its window's context is current here
     glDeleteQueries(1, &this->PrimitivesQuery);
   }
+  this->PrimitivesQueryPending = false;
   this->PrimitivesQuery = 0;
   this->ProgramFailed = false;
   this->CheckedWindow = nullptr;

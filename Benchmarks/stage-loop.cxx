@@ -1,0 +1,106 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The reader, or the wrapper and weights, in a loop, for instruction counts and wall times of
+// one library against another (docs/benchmarks.md, issue 15). Linked to the Filters library
+// only, with no copy of the cores of its own, so that LD_LIBRARY_PATH picks the build measured:
+//   treeremodel-stage-loop read FILE.obj [N]   N reads in one process (default 3): seconds,
+//                                              minor faults and system seconds of each
+//   treeremodel-stage-loop wrap FILE.obj       read and skeleton once, then wrap and weigh
+// Under valgrind: valgrind --tool=callgrind treeremodel-stage-loop read FILE 2, then
+// callgrind_annotate --inclusive=yes for vtkXfrogReader::RequestData and ParseChunks.
+#include "vtkBranchWrapper.h"
+#include "vtkNew.h"
+#include "vtkPolyData.h"
+#include "vtkSkeletonExtractor.h"
+#include "vtkSkinWeighter.h"
+#include "vtkXfrogReader.h"
+
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+namespace
+{
+double Seconds(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b)
+{
+  return std::chrono::duration<double>(b - a).count();
+}
+
+double SystemSeconds(const rusage& u)
+{
+  return static_cast<double>(u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_stime.tv_usec);
+}
+
+int ReadLoop(const char* path, int reads)
+{
+  for (int i = 0; i < reads; ++i)
+  {
+    rusage u0{}, u1{};
+    getrusage(RUSAGE_SELF, &u0);
+    const auto t0 = std::chrono::steady_clock::now();
+    vtkNew<vtkXfrogReader> reader;
+    reader->SetFileName(path);
+    reader->Update();
+    const auto t1 = std::chrono::steady_clock::now();
+    getrusage(RUSAGE_SELF, &u1);
+    if (reader->GetOutput()->GetNumberOfCells() == 0)
+    {
+      std::fprintf(stderr, "treeremodel-stage-loop: %s: nothing read\n", path);
+      return 1;
+    }
+    std::printf("read %d: %.4f s, %ld minor faults, %.3f system s, %lld cells\n",
+      i,
+      Seconds(t0, t1),
+      u1.ru_minflt - u0.ru_minflt,
+      SystemSeconds(u1) - SystemSeconds(u0),
+      static_cast<long long>(reader->GetOutput()->GetNumberOfCells()));
+  }
+  return 0;
+}
+
+int Wrap(const char* path)
+{
+  vtkNew<vtkXfrogReader> reader;
+  reader->SetFileName(path);
+  vtkNew<vtkSkeletonExtractor> extractor;
+  extractor->SetInputConnection(reader->GetOutputPort());
+  extractor->Update();
+  vtkNew<vtkBranchWrapper> wrapper;
+  wrapper->SetInputConnection(extractor->GetOutputPort());
+  vtkNew<vtkSkinWeighter> weighter;
+  weighter->SetInputConnection(wrapper->GetOutputPort());
+  const auto t0 = std::chrono::steady_clock::now();
+  wrapper->Update();
+  const auto t1 = std::chrono::steady_clock::now();
+  weighter->Update();
+  const auto t2 = std::chrono::steady_clock::now();
+  if (weighter->GetOutput()->GetNumberOfCells() == 0)
+  {
+    std::fprintf(stderr, "treeremodel-stage-loop: %s: nothing wrapped\n", path);
+    return 1;
+  }
+  std::printf("wrap %.4f s, weigh %.4f s, %lld triangles\n",
+    Seconds(t0, t1),
+    Seconds(t1, t2),
+    static_cast<long long>(weighter->GetOutput()->GetNumberOfCells()));
+  return 0;
+}
+} // namespace
+
+int main(int argc, char* argv[])
+{
+  const std::string mode = argc > 2 ? argv[1] : "";
+  if (mode == "read")
+  {
+    return ReadLoop(argv[2], argc > 3 ? std::max(1, std::atoi(argv[3])) : 3);
+  }
+  if (mode == "wrap")
+  {
+    return Wrap(argv[2]);
+  }
+  std::fprintf(stderr, "usage: treeremodel-stage-loop read FILE.obj [N] | wrap FILE.obj\n");
+  return 2;
+}
