@@ -22,13 +22,23 @@
  * file is read once: the rows that plant it get shallow copies of one vtkPolyData (the
  * same points, cells and arrays), each with its own field data.
  *
+ * Files of several trees (SplitTrees, default on): a QSM table with several parentless
+ * cylinders (always read with vtkQSMReader's SeparateTrees) or an OBJ with several trunks
+ * gives one block per tree, in the file's TreeId order. A QSM's skeleton is cut by TreeId,
+ * each tree's branches and bones renumbered from 0 (with its QSM ids), as the tree's own rows
+ * read alone give it. An OBJ is cut as vtkSkeletonExtractor assigns its branches to trees
+ * (run once here): each tree gets its branches' faces and tables and its branches' leaves,
+ * and remodels as that tree of the whole file. A `.vtp`, or a file of one tree, stays whole.
+ *
  * Output port 0: block i (a vtkPartitionedDataSet named, in its metadata's
- * vtkCompositeDataSet::NAME(), after the file's stem, plus `#row` for table rows) holds
- * tree i as one vtkPolyData with field `ForestTreeId` (i), `TreeSourceId` (its distinct
- * file), `TreeSource` (the path) and, for table rows, `TreePlacement` (16 doubles, the
- * row-major matrix translate * rotate(up axis) * scale). Output port 1: the leaves, block
- * for block (an empty vtkPolyData where a tree has none). The collection's field data:
- * `ForestUpAxis` and `FailedTrees` (see docs/forests.md).
+ * vtkCompositeDataSet::NAME(), after the file's stem, plus `#row` for table rows, plus
+ * `#tree<k>` for tree k of a file of several) holds tree i as one vtkPolyData with field
+ * `ForestTreeId` (i), `TreeSourceId` (its distinct source tree: one per file, or per tree of
+ * a split file; the same in every piece), `TreeSource` (the path, plus `#tree<k>` for a
+ * split tree) and, for table rows, `TreePlacement` (16 doubles, the row-major matrix
+ * translate * rotate(up axis) * scale). Output port 1: the leaves, block for block (an
+ * empty vtkPolyData where a tree has none). The collection's field data: `ForestUpAxis`
+ * and `FailedTrees` (see docs/forests.md).
  *
  * Bad input: a missing tree file, a tree that fails to read, a row with a bad number or a
  * missing column each give a "FILE:LINE: message" in `FailedTrees` and a warning; the
@@ -38,9 +48,11 @@
  * and the forest named; a piece of several is not (the other pieces may hold trees). A
  * FileName that cannot be read at all is always an error.
  *
- * Pieces: a request for piece p of N reads only blocks [p*T/N, (p+1)*T/N) of the T trees;
- * the others stay with zero partitions, so every piece has the same blocks and `mpiexec -np N
- * pvbatch` reads each tree once. Progress runs over the trees read.
+ * Pieces: a request for piece p of N plants only blocks [p*T/N, (p+1)*T/N) of the T trees
+ * (after the split); the others stay with zero partitions, so every piece has the same blocks
+ * and `mpiexec -np N pvbatch` remodels each tree once. To count the trees, SplitTrees reads
+ * every `.obj` and QSM file in every piece (the reads, not the remodels, are repeated).
+ * Progress runs over the files counted, then the trees planted.
  *
  * @sa vtkTreeRemodeler vtkXfrogReader vtkQSMReader
  */
@@ -89,6 +101,17 @@ public:
   ///@}
 
   ///@{
+  /**
+   * A file of several trees gives one block per tree (see the class doc): a QSM table with
+   * several parentless cylinders, an OBJ with several trunks. Off: one block per file, its
+   * trees told apart by `TreeId`. Default: on.
+   */
+  vtkSetMacro(SplitTrees, bool);
+  vtkGetMacro(SplitTrees, bool);
+  vtkBooleanMacro(SplitTrees, bool);
+  ///@}
+
+  ///@{
   /// Any failed tree fails the whole read (see the class doc). Default: off.
   vtkSetMacro(Strict, bool);
   vtkGetMacro(Strict, bool);
@@ -105,7 +128,8 @@ public:
   /// The failures of the last read ("FILE:LINE: message"), as in `FailedTrees`.
   const std::vector<std::string>& GetFailures() const { return this->Failures; }
 
-  /// The trees the last read found (all pieces), and the distinct files among the ones read.
+  /// The trees the last read found (all pieces), and the distinct source trees (files, or
+  /// trees of split files) among the ones read.
   int GetNumberOfTrees() const { return this->NumberOfTrees; }
   int GetNumberOfSources() const { return this->NumberOfSources; }
 
@@ -120,6 +144,7 @@ protected:
   int UpAxis = 1;
   bool Strict = false;
   bool ApplyPlacement = false;
+  bool SplitTrees = true;
 
 private:
   vtkTreeForestReader(const vtkTreeForestReader&) = delete;

@@ -59,6 +59,12 @@
         <BooleanDomain name="bool" />
         <Documentation>Any failed tree fails the whole read.</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="SplitTrees" command="SetSplitTrees" number_of_elements="1"
+                         default_values="1">
+        <BooleanDomain name="bool" />
+        <Documentation>A file of several trees (a QSM plot, an OBJ of several trunks) gives
+          one block per tree.</Documentation>
+      </IntVectorProperty>
       <IntVectorProperty name="ApplyPlacement" command="SetApplyPlacement"
                          number_of_elements="1" default_values="0" panel_visibility="advanced">
         <BooleanDomain name="bool" />

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Forests (issue 18): vtkTreeForestReader's blocks, names, shared sources and placements,
 // its failures and piece requests; vtkTreeRemodeler on a collection against each file
-// remodelled alone; the shared wind field's gust front; the .vtpc round trip.
+// remodelled alone; the shared wind field's gust front; the .vtpc round trip; files of
+// several trees (a QSM plot, an OBJ stand) split into one block per tree.
 #include "TestUtilities.h"
 
 #include "vtkCellData.h"
@@ -16,6 +17,7 @@
 #include "vtkPartitionedDataSetCollection.h"
 #include "vtkPointData.h"
 #include "vtkPoints.h"
+#include "vtkQSMReader.h"
 #include "vtkSMPTools.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkStringArray.h"
@@ -27,8 +29,11 @@
 #include "vtkXMLPartitionedDataSetCollectionWriter.h"
 #include "vtkXfrogReader.h"
 
+#include "QSMGenerator.h"
+
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -671,4 +676,420 @@ TEST(ForestWriter, VtpcRoundTripKeepsBlocksNamesAndFieldData)
     Tree(remodeler->GetForestOutput(0), 0)->GetNumberOfCells());
   EXPECT_EQ(IdOf(Tree(forest, 2), "ForestTreeId"), 2);
   EXPECT_EQ(forest->GetPartitionedDataSet(1)->GetNumberOfPartitions(), 0u);
+}
+
+namespace
+{
+/// A generated plot of `trees` trees as one SimpleForest table, `folder`/plot.csv, and each
+/// tree's own rows (the same ids) as `folder`/tree<t>.csv; the ground truth.
+GeneratedQSM QSMPlot(const std::string& folder, int trees)
+{
+  TreeGeneratorOptions options;
+  options.Seed = 21;
+  options.Levels = 3;
+  options.ChildrenPerBranch = { 4, 2 };
+  options.SectionsPerBranch = 5;
+  options.Trees = trees;
+  const QSMGeneratorOptions format;
+  GeneratedQSM plot = GenerateQSM(options, format);
+  const std::string text = QSMText(plot, format);
+  WriteText(folder + "/plot.csv", text);
+  std::vector<std::string> lines;
+  std::size_t start = 0;
+  for (std::size_t end; (end = text.find('\n', start)) != std::string::npos; start = end + 1)
+  {
+    lines.push_back(text.substr(start, end - start + 1));
+  }
+  if (lines.size() != plot.Cylinders.size() + 1)
+  {
+    throw std::runtime_error("the plot's rows are not one per cylinder");
+  }
+  for (int t = 0; t < trees; ++t)
+  {
+    std::string rows = lines[0];
+    for (std::size_t c = 0; c < plot.Cylinders.size(); ++c)
+    {
+      // Rows are in id order, one per cylinder (checked by the ids the reader keeps).
+      if (plot.Tree.Branches[plot.Cylinders[c].Branch].Tree == t)
+      {
+        rows += lines[c + 1];
+      }
+    }
+    WriteText(folder + "/tree" + std::to_string(t) + ".csv", rows);
+  }
+  return plot;
+}
+
+std::set<vtkIdType> CylinderIdsOf(vtkPolyData* tree)
+{
+  std::set<vtkIdType> ids;
+  vtkDataArray* a = tree->GetFieldData()->GetArray("QSMCylinderIds");
+  for (vtkIdType i = 0; a && i < a->GetNumberOfTuples(); ++i)
+  {
+    ids.insert(static_cast<vtkIdType>(a->GetComponent(i, 0)));
+  }
+  return ids;
+}
+
+std::vector<std::string> Strings(vtkPolyData* data, const char* name)
+{
+  std::vector<std::string> values;
+  auto* a = vtkStringArray::SafeDownCast(data->GetFieldData()->GetAbstractArray(name));
+  for (vtkIdType i = 0; a && i < a->GetNumberOfValues(); ++i)
+  {
+    values.push_back(a->GetValue(i));
+  }
+  return values;
+}
+
+bool Inside(const double inner[6], const double outer[6], double tolerance)
+{
+  for (int k = 0; k < 3; ++k)
+  {
+    if (inner[2 * k] < outer[2 * k] - tolerance || inner[2 * k + 1] > outer[2 * k + 1] + tolerance)
+    {
+      return false;
+    }
+  }
+  return true;
+}
+} // namespace
+
+TEST(ForestSplit, QSMPlotGivesOneSkeletonPerTreeEqualToThatTreeAlone)
+{
+  const std::string folder = Folder("split-qsm");
+  const int trees = 3;
+  const GeneratedQSM truth = QSMPlot(folder, trees);
+  vtkNew<vtkTreeForestReader> reader;
+  reader->SetFileName((folder + "/plot.csv").c_str());
+  EXPECT_TRUE(reader->GetSplitTrees()) << "on by default";
+  ASSERT_EQ(UpdateQuietly(reader), 1);
+  vtkPartitionedDataSetCollection* forest = reader->GetOutput();
+  ASSERT_EQ(forest->GetNumberOfPartitionedDataSets(), static_cast<unsigned>(trees));
+  EXPECT_EQ(reader->GetNumberOfSources(), trees);
+  for (int t = 0; t < trees; ++t)
+  {
+    SCOPED_TRACE("tree " + std::to_string(t));
+    const auto b = static_cast<unsigned>(t);
+    EXPECT_EQ(Name(forest, b), "plot#tree" + std::to_string(t));
+    vtkPolyData* tree = Tree(forest, b);
+    ASSERT_NE(tree, nullptr);
+    EXPECT_EQ(IdOf(tree, "ForestTreeId"), t);
+    EXPECT_EQ(IdOf(tree, "TreeSourceId"), t) << "each tree its own source";
+    auto* source =
+      vtkStringArray::SafeDownCast(tree->GetFieldData()->GetAbstractArray("TreeSource"));
+    ASSERT_NE(source, nullptr);
+    EXPECT_EQ(source->GetValue(0), folder + "/plot.csv#tree" + std::to_string(t));
+
+    // The truth: this tree's cylinders, and the box around their ends.
+    std::set<vtkIdType> ids;
+    double box[6] = { HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL };
+    for (const auto& cylinder : truth.Cylinders)
+    {
+      if (truth.Tree.Branches[cylinder.Branch].Tree == t)
+      {
+        ids.insert(static_cast<vtkIdType>(cylinder.Id));
+        for (const glm::dvec3& p : { cylinder.Start, cylinder.End })
+        {
+          for (int k = 0; k < 3; ++k)
+          {
+            box[2 * k] = std::min(box[2 * k], p[k]);
+            box[2 * k + 1] = std::max(box[2 * k + 1], p[k]);
+          }
+        }
+      }
+    }
+    ASSERT_FALSE(ids.empty());
+    EXPECT_EQ(CylinderIdsOf(tree), ids);
+    double bounds[6];
+    tree->GetBounds(bounds);
+    EXPECT_TRUE(Inside(bounds, box, 1e-9));
+    EXPECT_TRUE(Inside(box, bounds, 0.05 * (box[3] - box[2]))) << "the whole tree is there";
+    vtkDataArray* treeIds = tree->GetCellData()->GetArray("TreeId");
+    ASSERT_NE(treeIds, nullptr);
+    EXPECT_EQ(treeIds->GetRange()[0], 0.0);
+    EXPECT_EQ(treeIds->GetRange()[1], 0.0);
+
+    // The same skeleton as the tree's own rows read alone.
+    vtkNew<vtkQSMReader> alone;
+    alone->SetFileName((folder + "/tree" + std::to_string(t) + ".csv").c_str());
+    ASSERT_EQ(UpdateQuietly(alone), 1);
+    vtkPolyData* own = alone->GetOutput();
+    ASSERT_EQ(tree->GetNumberOfCells(), own->GetNumberOfCells());
+    EXPECT_EQ(MaxDifference(tree->GetPoints()->GetData(), own->GetPoints()->GetData()), 0.0);
+    for (const char* array :
+      { "BoneId", "BranchId", "ParentBoneId", "Level", "QSMCylinderId", "QSMCylinderCount" })
+    {
+      EXPECT_EQ(
+        MaxDifference(tree->GetCellData()->GetArray(array), own->GetCellData()->GetArray(array)),
+        0.0)
+        << array;
+    }
+    for (const char* array : { "BranchParent",
+           "BranchFirstBone",
+           "BranchAttachBone",
+           "BranchAttachParameter",
+           "QSMBranchId",
+           "QSMCylinderBone",
+           "QSMCylinderIds" })
+    {
+      EXPECT_EQ(
+        MaxDifference(tree->GetFieldData()->GetArray(array), own->GetFieldData()->GetArray(array)),
+        0.0)
+        << array;
+    }
+    EXPECT_EQ(MaxDifference(
+                tree->GetPointData()->GetArray("Width"), own->GetPointData()->GetArray("Width")),
+      0.0);
+    // The names, but for the stem's: the plot numbers its stems.
+    std::vector<std::string> branchNames = Strings(tree, "BranchName");
+    ASSERT_FALSE(branchNames.empty());
+    EXPECT_EQ(branchNames[0], "Stem" + std::to_string(t + 1));
+    branchNames[0] = "Stem";
+    EXPECT_EQ(branchNames, Strings(own, "BranchName"));
+  }
+
+  // Without the split: the file is one block of three trees.
+  reader->SplitTreesOff();
+  ASSERT_EQ(UpdateQuietly(reader), 1);
+  ASSERT_EQ(reader->GetOutput()->GetNumberOfPartitionedDataSets(), 1u);
+  EXPECT_EQ(Name(reader->GetOutput(), 0), "plot");
+  ASSERT_NE(Tree(reader->GetOutput(), 0), nullptr);
+  EXPECT_EQ(
+    Tree(reader->GetOutput(), 0)->GetCellData()->GetArray("TreeId")->GetRange()[1], trees - 1.0);
+}
+
+TEST(ForestSplit, RemodelerRemodelsEveryTreeOfAPlotAsThatTreeAlone)
+{
+  const std::string folder = Folder("split-remodel");
+  const int trees = 3;
+  QSMPlot(folder, trees);
+  vtkNew<vtkTreeForestReader> reader;
+  reader->SetFileName((folder + "/plot.csv").c_str());
+  vtkNew<vtkTreeRemodeler> remodeler;
+  remodeler->SetInputConnection(reader->GetOutputPort(0));
+  remodeler->SetLeavesConnection(reader->GetOutputPort(1));
+  ASSERT_EQ(UpdateQuietly(remodeler), 1);
+  vtkPartitionedDataSetCollection* meshes = remodeler->GetForestOutput(0);
+  ASSERT_NE(meshes, nullptr);
+  ASSERT_EQ(meshes->GetNumberOfPartitionedDataSets(), static_cast<unsigned>(trees));
+  EXPECT_TRUE(Failed(meshes).empty());
+  for (int t = 0; t < trees; ++t)
+  {
+    SCOPED_TRACE("tree " + std::to_string(t));
+    vtkPolyData* mesh = Tree(meshes, static_cast<unsigned>(t));
+    ASSERT_NE(mesh, nullptr);
+    vtkDataArray* baseRing = mesh->GetFieldData()->GetArray("BaseRing");
+    ASSERT_NE(baseRing, nullptr);
+    EXPECT_EQ(baseRing->GetNumberOfValues(), 4) << "one trunk base: one tree";
+    vtkNew<vtkQSMReader> file;
+    file->SetFileName((folder + "/tree" + std::to_string(t) + ".csv").c_str());
+    vtkNew<vtkTreeRemodeler> alone;
+    alone->SetInputConnection(file->GetOutputPort());
+    ASSERT_EQ(UpdateQuietly(alone), 1);
+    ASSERT_EQ(mesh->GetNumberOfCells(), alone->GetOutput()->GetNumberOfCells());
+    EXPECT_EQ(
+      MaxDifference(mesh->GetPoints()->GetData(), alone->GetOutput()->GetPoints()->GetData()), 0.0);
+    EXPECT_EQ(MaxDifference(mesh->GetFieldData()->GetArray("FaceBones"),
+                alone->GetOutput()->GetFieldData()->GetArray("FaceBones")),
+      0.0);
+  }
+
+  // A tree that fails to remodel is named by its file and tree; the others remodel.
+  vtkNew<vtkPartitionedDataSetCollection> forest;
+  forest->ShallowCopy(reader->GetOutput());
+  vtkNew<vtkPolyData> broken; // tree 1's field data (its name), no bones
+  broken->GetFieldData()->ShallowCopy(Tree(reader->GetOutput(), 1)->GetFieldData());
+  forest->SetPartition(1, 0, broken);
+  vtkNew<vtkTreeRemodeler> again;
+  again->SetInputData(forest);
+  ASSERT_EQ(UpdateQuietly(again), 1);
+  ASSERT_EQ(Failed(again->GetForestOutput(0)).size(), 1u);
+  EXPECT_EQ(Failed(again->GetForestOutput(0))[0].rfind(folder + "/plot.csv#tree1: ", 0), 0u)
+    << Failed(again->GetForestOutput(0))[0];
+  EXPECT_NE(Tree(again->GetForestOutput(0), 0), nullptr);
+  EXPECT_NE(Tree(again->GetForestOutput(0), 2), nullptr);
+}
+
+TEST(ForestSplit, PiecesAndPlacementsTakeEachTreeOfAPlotOnce)
+{
+  const std::string folder = Folder("split-pieces");
+  const int trees = 3;
+  QSMPlot(folder, trees);
+  SmallTree(folder, "single", 5);
+  // Two rows plant the plot (3 trees each), one the single tree: 7 blocks.
+  WriteText(folder + "/stand.csv",
+    "file,x,y,z,rotation\nplot.csv,0,0,0,0\nsingle.obj,50,0,0,0\nplot.csv,0,0,80,90\n");
+  const std::vector<std::string> names = { "plot#1#tree0",
+    "plot#1#tree1",
+    "plot#1#tree2",
+    "single#2",
+    "plot#3#tree0",
+    "plot#3#tree1",
+    "plot#3#tree2" };
+  const vtkIdType sources[7] = { 0, 1, 2, 3, 0, 1, 2 };
+  vtkNew<vtkTreeForestReader> whole;
+  whole->SetFileName((folder + "/stand.csv").c_str());
+  ASSERT_EQ(UpdateQuietly(whole), 1);
+  ASSERT_EQ(whole->GetOutput()->GetNumberOfPartitionedDataSets(), names.size());
+  EXPECT_EQ(whole->GetNumberOfSources(), 4);
+  // Instances of one tree share it; each has its row's placement.
+  EXPECT_EQ(Tree(whole->GetOutput(), 1)->GetPoints(), Tree(whole->GetOutput(), 5)->GetPoints());
+  EXPECT_NE(Tree(whole->GetOutput(), 1)->GetPoints(), Tree(whole->GetOutput(), 2)->GetPoints());
+  auto* m = vtkDoubleArray::SafeDownCast(
+    Tree(whole->GetOutput(), 6)->GetFieldData()->GetAbstractArray("TreePlacement"));
+  ASSERT_NE(m, nullptr);
+  EXPECT_EQ(m->GetValue(11), 80.0);
+  for (int pieces : { 2, 3 })
+  {
+    std::multiset<vtkIdType> seen;
+    for (int piece = 0; piece < pieces; ++piece)
+    {
+      vtkNew<vtkTreeForestReader> reader;
+      reader->SetFileName((folder + "/stand.csv").c_str());
+      vtkNew<MessageCollector> quiet;
+      reader->AddObserver(vtkCommand::WarningEvent, quiet);
+      ASSERT_EQ(reader->UpdatePiece(piece, pieces, 0), 1);
+      vtkPartitionedDataSetCollection* forest = reader->GetOutput();
+      ASSERT_EQ(forest->GetNumberOfPartitionedDataSets(), names.size()) << "piece " << piece;
+      for (unsigned b = 0; b < names.size(); ++b)
+      {
+        EXPECT_EQ(Name(forest, b), names[b]);
+        if (vtkPolyData* tree = Tree(forest, b))
+        {
+          seen.insert(IdOf(tree, "ForestTreeId"));
+          EXPECT_EQ(IdOf(tree, "ForestTreeId"), static_cast<vtkIdType>(b));
+          EXPECT_EQ(IdOf(tree, "TreeSourceId"), sources[b]) << "the same in every piece";
+          EXPECT_EQ(tree->GetNumberOfCells(), Tree(whole->GetOutput(), b)->GetNumberOfCells());
+        }
+      }
+    }
+    ASSERT_EQ(seen.size(), names.size()) << pieces << " pieces";
+    for (vtkIdType i = 0; i < static_cast<vtkIdType>(names.size()); ++i)
+    {
+      EXPECT_EQ(seen.count(i), 1u) << "tree " << i << " of " << pieces << " pieces";
+    }
+  }
+}
+
+TEST(ForestSplit, ObjWithSeveralTrunksGivesEachTreeItsBranchesAndLeaves)
+{
+  const std::string folder = Folder("split-obj");
+  TreeGeneratorOptions options;
+  options.Seed = 8;
+  options.Levels = 3;
+  options.ChildrenPerBranch = { 4, 2 };
+  options.SectionsPerBranch = 4;
+  options.Leaves = true;
+  options.Trees = 3;
+  const GeneratedTree truth = GenerateTree(options);
+  const std::string path = folder + "/stand.obj";
+  std::string error;
+  ASSERT_TRUE(WriteXfrogObjFile(truth, options, path, error)) << error;
+
+  // The whole file remodelled as one (the split off): each tree's part, by TreeId.
+  vtkNew<vtkXfrogReader> file;
+  file->SetFileName(path.c_str());
+  vtkNew<vtkTreeRemodeler> all;
+  all->SetInputConnection(file->GetOutputPort(0));
+  all->SetLeavesConnection(file->GetOutputPort(1));
+  ASSERT_EQ(UpdateQuietly(all), 1);
+  const vtkIdType allLeaves = file->GetOutput(1)->GetNumberOfCells();
+  ASSERT_GT(allLeaves, 0);
+
+  vtkNew<vtkTreeForestReader> reader;
+  reader->SetFileName(path.c_str());
+  vtkNew<vtkTreeRemodeler> remodeler;
+  remodeler->SetInputConnection(reader->GetOutputPort(0));
+  remodeler->SetLeavesConnection(reader->GetOutputPort(1));
+  ASSERT_EQ(UpdateQuietly(remodeler), 1);
+  vtkPartitionedDataSetCollection* forest = reader->GetOutput();
+  ASSERT_EQ(forest->GetNumberOfPartitionedDataSets(), static_cast<unsigned>(options.Trees));
+  vtkIdType leaves = 0;
+  for (int t = 0; t < options.Trees; ++t)
+  {
+    SCOPED_TRACE("tree " + std::to_string(t));
+    const auto b = static_cast<unsigned>(t);
+    EXPECT_EQ(Name(forest, b), "stand#tree" + std::to_string(t));
+    vtkPolyData* tree = Tree(forest, b);
+    ASSERT_NE(tree, nullptr);
+    EXPECT_EQ(IdOf(tree, "TreeSourceId"), t);
+    // Its branches are the generator's branches of one tree, all of them.
+    std::multiset<std::string> names;
+    for (const std::string& name : Strings(tree, "BranchName"))
+    {
+      names.insert(name);
+    }
+    std::multiset<std::string> expected;
+    for (const auto& branch : truth.Branches)
+    {
+      if (branch.Tree == t)
+      {
+        expected.insert(branch.Name);
+      }
+    }
+    EXPECT_EQ(names, expected);
+    // Its leaves: on its own branches.
+    vtkPolyData* treeLeaves = Tree(reader->GetLeavesOutput(), b);
+    ASSERT_NE(treeLeaves, nullptr);
+    EXPECT_GT(treeLeaves->GetNumberOfCells(), 0);
+    leaves += treeLeaves->GetNumberOfCells();
+    vtkDataArray* leafBranch = treeLeaves->GetCellData()->GetArray("BranchId");
+    ASSERT_NE(leafBranch, nullptr);
+    EXPECT_LT(leafBranch->GetRange()[1], static_cast<double>(names.size()));
+
+    // Remodelled: the whole file's tree t, bone for bone and triangle for triangle.
+    vtkPolyData* mesh = Tree(remodeler->GetForestOutput(0), b);
+    vtkPolyData* bones = Tree(remodeler->GetForestOutput(1), b);
+    ASSERT_TRUE(mesh && bones);
+    EXPECT_EQ(mesh->GetFieldData()->GetArray("BaseRing")->GetNumberOfValues(), 4);
+    auto countOf = [t](vtkDataArray* ids)
+    {
+      vtkIdType n = 0;
+      for (vtkIdType i = 0; ids && i < ids->GetNumberOfTuples(); ++i)
+      {
+        n += ids->GetComponent(i, 0) == t ? 1 : 0;
+      }
+      return n;
+    };
+    EXPECT_EQ(bones->GetNumberOfCells(),
+      countOf(all->GetSkeletonOutput()->GetCellData()->GetArray("TreeId")));
+    EXPECT_EQ(
+      mesh->GetNumberOfCells(), countOf(all->GetOutput()->GetCellData()->GetArray("TreeId")));
+    EXPECT_EQ(
+      Tree(remodeler->GetForestOutput(2), b)->GetNumberOfCells(), treeLeaves->GetNumberOfCells());
+    EXPECT_EQ(treeLeaves->GetNumberOfCells(),
+      countOf(all->GetLeavesOutput()->GetCellData()->GetArray("TreeId")))
+      << "the leaves the whole file hangs on tree t";
+    double wholeBox[6] = { HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL };
+    vtkPolyData* wholeMesh = all->GetOutput();
+    vtkDataArray* pointTree = wholeMesh->GetPointData()->GetArray("TreeId");
+    for (vtkIdType p = 0; p < wholeMesh->GetNumberOfPoints(); ++p)
+    {
+      if (pointTree->GetComponent(p, 0) == t)
+      {
+        double x[3];
+        wholeMesh->GetPoint(p, x);
+        for (int k = 0; k < 3; ++k)
+        {
+          wholeBox[2 * k] = std::min(wholeBox[2 * k], x[k]);
+          wholeBox[2 * k + 1] = std::max(wholeBox[2 * k + 1], x[k]);
+        }
+      }
+    }
+    double box[6];
+    mesh->GetBounds(box);
+    for (int k = 0; k < 6; ++k)
+    {
+      EXPECT_NEAR(box[k], wholeBox[k], 1e-9) << "bound " << k;
+    }
+  }
+  EXPECT_EQ(leaves, allLeaves) << "every leaf in one tree";
+
+  // Without the split: one block, all three trees.
+  reader->SplitTreesOff();
+  ASSERT_EQ(UpdateQuietly(reader), 1);
+  ASSERT_EQ(reader->GetOutput()->GetNumberOfPartitionedDataSets(), 1u);
+  EXPECT_EQ(
+    Tree(reader->GetOutput(), 0)->GetNumberOfCells(), file->GetOutput()->GetNumberOfCells());
 }
