@@ -591,4 +591,27 @@ std::string InstanceLayoutGLSLDefines()
     "\n#define TREE_INSTANCE_ROWS " + std::to_string(instance::Rows) +
     "\n#define TREE_INSTANCE_POSE_BASE " + std::to_string(instance::PoseBase) + "\n";
 }
+
+std::string LeafInstanceLayoutGLSLDefines()
+{
+  constexpr int perTexel = tables::FloatsPerTexel;
+  static_assert(leafinstance::Floats % perTexel == 0 && leafinstance::Rows % perTexel == 0 &&
+      leafinstance::Eye % perTexel == 0,
+    "leaf instance records, their rows and the eye are whole texels");
+  static_assert(leafinstance::Rows + 12 <= leafinstance::Eye &&
+      leafinstance::Eye + 3 <= leafinstance::ToWorld &&
+      leafinstance::FlutterPhase < leafinstance::Floats,
+    "the leaf instance fields do not overlap and fit the record");
+  auto scalar = [](const char* name, int field)
+  {
+    return std::string("#define TREE_LEAF_INSTANCE_") + name + "_TEXEL " +
+      std::to_string(field / perTexel) + "\n#define TREE_LEAF_INSTANCE_" + name + "_COMPONENT " +
+      std::to_string(field % perTexel) + "\n";
+  };
+  return "#define TREE_LEAF_INSTANCE_TEXELS " + std::to_string(leafinstance::Floats / perTexel) +
+    "\n#define TREE_LEAF_INSTANCE_ROWS " + std::to_string(leafinstance::Rows / perTexel) +
+    "\n#define TREE_LEAF_INSTANCE_EYE " + std::to_string(leafinstance::Eye / perTexel) + "\n" +
+    scalar("TO_WORLD", leafinstance::ToWorld) + scalar("POSE_BASE", leafinstance::PoseBase) +
+    scalar("FLUTTER_PHASE", leafinstance::FlutterPhase);
+}
 } // namespace treeremodel

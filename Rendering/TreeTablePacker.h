@@ -97,6 +97,22 @@ constexpr int Floats = 16;
 /// The instance layout as GLSL #defines (TREE_INSTANCE_TEXELS, _ROWS, _POSE_BASE).
 TREEREMODELRENDERING_EXPORT std::string InstanceLayoutGLSLDefines();
 
+/// `leafInstances` (vtkTreeForestMapper's leaves): one record per drawn instance of a leaf
+/// geometry. The leaf shader reads it only where TREE_LEAF_INSTANCED is defined.
+namespace leafinstance
+{
+constexpr int Rows = 0;          ///< 12: rows 0-2 of the placement, row i floats 4i..4i+3
+constexpr int Eye = 12;          ///< 3: the eye in the source tree's coordinates
+constexpr int ToWorld = 15;      ///< the largest stretch of actor matrix x placement
+constexpr int PoseBase = 16;     ///< first bone of the instance's poses (0: the rest pose)
+constexpr int FlutterPhase = 17; ///< added to the flutter's turn, radians
+constexpr int Floats = 20;
+}
+
+/// The leaf instance layout as GLSL #defines (TREE_LEAF_INSTANCE_TEXELS, _ROWS and _EYE as
+/// texels, and _TEXEL/_COMPONENT pairs for TO_WORLD, POSE_BASE and FLUTTER_PHASE).
+TREEREMODELRENDERING_EXPORT std::string LeafInstanceLayoutGLSLDefines();
+
 /// The pose table of `numberOfBones` poses (12 or 16 components each, already
 /// validated), translations times `modelScale`.
 TREEREMODELRENDERING_EXPORT std::vector<float> PackPoseTable(vtkDataArray* poses,

@@ -14,16 +14,21 @@
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkOpenGLBufferObject.h"
+#include "vtkOpenGLHelper.h"
+#include "vtkOpenGLIndexBufferObject.h"
 #include "vtkOpenGLRenderWindow.h"
 #include "vtkPartitionedDataSet.h"
 #include "vtkPartitionedDataSetCollection.h"
 #include "vtkPointData.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
+#include "vtkProperty.h"
 #include "vtkRenderer.h"
 #include "vtkShaderProgram.h"
 #include "vtkSmartPointer.h"
+#include "vtkTexture.h"
 #include "vtkTextureObject.h"
+#include "vtkTreeLeafMapper.h"
 #include "vtkTreeTessellationMapper.h"
 #include "vtk_glew.h"
 
@@ -40,6 +45,7 @@
 #include <cmath>
 #include <cstdint>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -76,6 +82,8 @@ struct ForestInstance
   vtkSmartPointer<vtkMatrix4x4> Placement; // model matrix in the forest
   vtkDataArray* Poses = nullptr;           // its BonePose, if any (owned by its polydata)
   int PoseBase = 0;                        // first bone of its poses in the pose table
+  vtkIdType TreeId = -1;                   // its ForestTreeId, else its block
+  vtkPolyData* Leaves = nullptr;           // its leaves, if any (owned by the leaves input)
 };
 
 // Draws every instance of one source tree: a vtkTreeTessellationMapper whose shaders
@@ -88,6 +96,7 @@ public:
 
   std::vector<ForestInstance>* Instances = nullptr;
   long SingleInstance = -1; // >= 0: draw only this one (PerInstanceStatistics)
+  std::vector<char> Chosen; // per instance: drawn by the last instanced draw
   vtkIdType InstancesDrawn = 0;
   vtkIdType PoseUploads = 0;
   vtkIdType PoseArrays = 0;
@@ -109,6 +118,14 @@ public:
     this->CurrentInput = input;
     return this->CanTessellate(ren, act);
   }
+
+  /// The pose table of the last draw (null where no instance is posed) and the scale of
+  /// its translations (the tables' ModelScale), for the leaves.
+  vtkTextureObject* GetPoseTexture() const
+  {
+    return this->InstancePosed ? this->InstancePoseTexture.Get() : nullptr;
+  }
+  double GetPoseScale() const { return this->Tables ? this->Tables->ModelScale : 1.0; }
 
   void ReleaseGraphicsResources(vtkWindow* win) override
   {
@@ -191,6 +208,7 @@ protected:
   {
     this->Superclass::RenderPieceStart(ren, act);
     this->InstancesDrawn = 0;
+    this->Chosen.clear();
     this->InstancePosed = false;
     if (!this->Tessellating)
     {
@@ -342,6 +360,7 @@ private:
       cull[r] = this->GetLevelCullDistance(runs[r].Level);
     }
     const std::vector<ForestInstance>& instances = *this->Instances;
+    this->Chosen.assign(instances.size(), 0);
     for (std::size_t k = 0; k < instances.size(); ++k)
     {
       if (this->SingleInstance >= 0 && static_cast<long>(k) != this->SingleInstance)
@@ -364,6 +383,7 @@ private:
       {
         continue;
       }
+      this->Chosen[k] = 1;
       std::vector<float>& records = classes[mask];
       const std::size_t at = records.size();
       records.resize(at + treeremodel::instance::Floats, 0.0f);
@@ -495,6 +515,175 @@ private:
 vtkStandardNewMacro(vtkTreeForestHelper);
 
 //------------------------------------------------------------------------------
+// Draws the leaves of every drawn instance of one leaf geometry: a vtkTreeLeafMapper whose
+// vertex stage takes the TREE_LEAF_INSTANCED path (placement, eye, pose base and flutter
+// phase per instance from a buffer texture), with one instanced draw.
+class vtkTreeForestLeafHelper : public vtkTreeLeafMapper
+{
+public:
+  static vtkTreeForestLeafHelper* New();
+  vtkTypeMacro(vtkTreeForestLeafHelper, vtkTreeLeafMapper);
+
+  static constexpr int RecordFloats = treeremodel::leafinstance::Floats;
+  struct Record
+  {
+    vtkIdType Block = -1;
+    double Eye[3] = { 0.0, 0.0, 0.0 }; // in the source's coordinates
+    double ToWorld = 1.0;
+    std::array<float, RecordFloats> Texels{};
+  };
+  std::vector<Record> Records;           // the instances to draw this frame
+  std::vector<vtkIdType> InstanceLeaves; // per record: leaves drawn by the last draw
+  vtkTextureObject* BarkPoses = nullptr; // the bark's pose table (null: rest pose)
+  double PoseScale = 1.0;
+  double FlutterAngle = 0.0; // min(1, amplitude x strength)
+  double FlutterTurn = 0.0;  // 2 pi frequency time, modulo 2 pi
+
+  /// Per-point flutter axes and phases for `seed` in the leaves' vertex buffer.
+  void UseFlutter(unsigned int seed) { this->SetFlutterAttributes(true, seed); }
+
+  vtkTreeForestLeafHelper()
+  {
+    this->MapDataArrayToVertexAttribute(
+      "leafFlutter", "LeafFlutter", vtkDataObject::FIELD_ASSOCIATION_POINTS, -1);
+  }
+
+  void ReleaseGraphicsResources(vtkWindow* win) override
+  {
+    if (this->InstanceTexture)
+    {
+      this->InstanceTexture->ReleaseGraphicsResources(win);
+      this->InstanceTexture = nullptr;
+    }
+    if (this->InstanceBuffer)
+    {
+      this->InstanceBuffer->ReleaseGraphicsResources();
+      this->InstanceBuffer = nullptr;
+    }
+    this->Superclass::ReleaseGraphicsResources(win);
+  }
+
+protected:
+  std::string GetShaderDefines() override
+  {
+    return "#define TREE_LEAF_INSTANCED 1\n" + treeremodel::LeafInstanceLayoutGLSLDefines();
+  }
+
+  void CountDrawnLeaves(vtkRenderer*, vtkActor*) override
+  {
+    this->ResetLeafCounts();
+    this->InstanceLeaves.clear();
+    for (const Record& r : this->Records)
+    {
+      this->InstanceLeaves.push_back(this->AccumulateLeafCounts(r.Eye, r.ToWorld));
+    }
+  }
+
+  void RenderPieceStart(vtkRenderer* ren, vtkActor* act) override
+  {
+    this->Superclass::RenderPieceStart(ren, act);
+    std::vector<float> texels;
+    texels.reserve(this->Records.size() * RecordFloats);
+    for (const Record& r : this->Records)
+    {
+      texels.insert(texels.end(), r.Texels.begin(), r.Texels.end());
+    }
+    treeremodel::UploadBufferTexture(this->InstanceBuffer,
+      this->InstanceTexture,
+      static_cast<vtkOpenGLRenderWindow*>(ren->GetRenderWindow()),
+      texels);
+    this->InstanceTexture->Activate();
+    if (this->BarkPoses)
+    {
+      this->BarkPoses->Activate();
+    }
+  }
+
+  void RenderPieceFinish(vtkRenderer* ren, vtkActor* act) override
+  {
+    if (this->BarkPoses)
+    {
+      this->BarkPoses->Deactivate();
+    }
+    this->InstanceTexture->Deactivate();
+    this->Superclass::RenderPieceFinish(ren, act);
+  }
+
+  void SetMapperShaderParameters(vtkOpenGLHelper& cellBO, vtkRenderer* ren, vtkActor* act) override
+  {
+    this->Superclass::SetMapperShaderParameters(cellBO, ren, act);
+    vtkShaderProgram* program = cellBO.Program;
+    if (!program || !program->IsUniformUsed("leafInstances"))
+    {
+      return;
+    }
+    this->DrawProgram = program;
+    program->SetUniformi("leafInstances", this->InstanceTexture->GetTextureUnit());
+    program->SetUniformi("leafInstanceBase", 0);
+    if (program->IsUniformUsed("leafPoses"))
+    {
+      if (this->BarkPoses)
+      {
+        program->SetUniformi("leafPoses", this->BarkPoses->GetTextureUnit());
+      }
+      program->SetUniformi("leafPosed", this->BarkPoses ? 1 : 0);
+      program->SetUniformf("leafPoseScale", static_cast<float>(1.0 / this->PoseScale));
+    }
+    program->SetUniformf("leafFlutterAngle", static_cast<float>(this->FlutterAngle));
+    program->SetUniformf("leafFlutterTurn", static_cast<float>(this->FlutterTurn));
+  }
+
+  // Leaves are polygons: their triangles, once per drawn instance (in batches that keep the
+  // instance table within the smallest buffer texture GL allows).
+  void RenderPieceDraw(vtkRenderer* ren, vtkActor* act) override
+  {
+    vtkOpenGLHelper& tris = this->Primitives[PrimitiveTris];
+    if (!tris.IBO->IndexCount || this->Records.empty())
+    {
+      return;
+    }
+    this->DrawingVertices = false;
+    this->UpdateShaders(tris, ren, act);
+    tris.IBO->Bind();
+    constexpr std::size_t Batch = 65536 / (RecordFloats / treeremodel::tables::FloatsPerTexel);
+    for (std::size_t first = 0; first < this->Records.size(); first += Batch)
+    {
+      if (this->DrawProgram)
+      {
+        this->DrawProgram->SetUniformi("leafInstanceBase", static_cast<int>(first));
+      }
+      glDrawElementsInstanced(GL_TRIANGLES,
+        static_cast<GLsizei>(tris.IBO->IndexCount),
+        GL_UNSIGNED_INT,
+        nullptr,
+        static_cast<GLsizei>(std::min(Batch, this->Records.size() - first)));
+    }
+    tris.IBO->Release();
+  }
+
+  ~vtkTreeForestLeafHelper() override = default;
+
+private:
+  vtkTreeForestLeafHelper(const vtkTreeForestLeafHelper&) = delete;
+  void operator=(const vtkTreeForestLeafHelper&) = delete;
+
+  vtkShaderProgram* DrawProgram = nullptr;
+  vtkSmartPointer<vtkOpenGLBufferObject> InstanceBuffer;
+  vtkSmartPointer<vtkTextureObject> InstanceTexture;
+};
+vtkStandardNewMacro(vtkTreeForestLeafHelper);
+
+// One leaf geometry of a source tree's instances (shallow copies share it).
+struct ForestLeafGroup
+{
+  vtkSmartPointer<vtkTreeForestLeafHelper> Helper;
+  vtkNew<vtkPolyData> Source; // the shared leaves, without per-instance arrays
+  std::vector<std::uintptr_t> SourceState;
+  std::vector<std::size_t> Members; // indices into the group's instances
+  bool Seen = false;
+};
+
+//------------------------------------------------------------------------------
 struct vtkTreeForestMapper::Group
 {
   vtkSmartPointer<vtkTreeForestHelper> Helper;
@@ -507,17 +696,75 @@ struct vtkTreeForestMapper::Group
   // the standard path: one draw per instance, each with its own actor (the actor caches
   // its matrices)
   std::vector<vtkSmartPointer<vtkActor>> Proxies;
+  // the instances' leaves, by the points and bone table they share
+  std::map<std::pair<std::uintptr_t, std::uintptr_t>, std::unique_ptr<ForestLeafGroup>> Leaves;
+};
+
+// The leaves' look: an actor set up by vtkTreeLeafMapper::SetUpLeafActor, its matrix the
+// forest actor's.
+struct vtkTreeForestMapper::LeafLook
+{
+  vtkNew<vtkActor> Actor;
+  vtkNew<vtkMatrix4x4> Matrix;
+  vtkTexture* Texture = nullptr; // as set up, compared only
+  bool Ready = false;
 };
 
 vtkStandardNewMacro(vtkTreeForestMapper);
 
-vtkTreeForestMapper::vtkTreeForestMapper() = default;
+vtkTreeForestMapper::vtkTreeForestMapper()
+  : Look(std::make_unique<LeafLook>())
+{
+  this->SetNumberOfInputPorts(2);
+}
 vtkTreeForestMapper::~vtkTreeForestMapper() = default;
 
-int vtkTreeForestMapper::FillInputPortInformation(int, vtkInformation* info)
+int vtkTreeForestMapper::FillInputPortInformation(int port, vtkInformation* info)
 {
   info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkPartitionedDataSetCollection");
+  if (port == 1)
+  {
+    info->Set(vtkAlgorithm::INPUT_IS_OPTIONAL(), 1);
+  }
   return 1;
+}
+
+void vtkTreeForestMapper::SetLeavesConnection(vtkAlgorithmOutput* output)
+{
+  this->SetInputConnection(1, output);
+}
+
+void vtkTreeForestMapper::SetLeavesData(vtkDataObject* leaves)
+{
+  this->SetInputDataObject(1, leaves);
+}
+
+vtkPartitionedDataSetCollection* vtkTreeForestMapper::GetLeaves()
+{
+  return this->GetNumberOfInputConnections(1) > 0
+    ? vtkPartitionedDataSetCollection::SafeDownCast(this->GetInputDataObject(1, 0))
+    : nullptr;
+}
+
+void vtkTreeForestMapper::SetLeafTexture(vtkTexture* texture)
+{
+  if (this->LeafTexture != texture)
+  {
+    this->LeafTexture = texture;
+    this->Modified();
+  }
+}
+
+vtkTexture* vtkTreeForestMapper::GetLeafTexture()
+{
+  return this->LeafTexture;
+}
+
+double vtkTreeForestMapper::GetInstanceFlutterPhase(vtkIdType id)
+{
+  const double golden = 0.6180339887498949;
+  const double f = static_cast<double>(id + 1) * golden;
+  return 2.0 * vtkMath::Pi() * (f - std::floor(f));
 }
 
 vtkPartitionedDataSetCollection* vtkTreeForestMapper::GetInput()
@@ -703,9 +950,13 @@ void vtkTreeForestMapper::BuildGroups()
       instance.Partition = p;
       instance.Placement = placement;
       instance.Poses = fd ? fd->GetArray(arrays::BonePose) : nullptr;
+      vtkDataArray* id = fd ? fd->GetArray(arrays::ForestTreeId) : nullptr;
+      instance.TreeId = id && id->GetNumberOfTuples() > 0 ? static_cast<vtkIdType>(id->GetTuple1(0))
+                                                          : static_cast<vtkIdType>(i);
       this->GroupOf(tree, i)->Instances.push_back(instance);
     }
   }
+  this->BuildLeafGroups();
   // drop the source trees that are gone
   for (auto it = this->Groups.begin(); it != this->Groups.end();)
   {
@@ -779,6 +1030,138 @@ void vtkTreeForestMapper::RefreshPoses()
         forest->GetPartition(static_cast<unsigned int>(instance.Block), instance.Partition)
           ->GetFieldData();
       instance.Poses = fd ? fd->GetArray(arrays::BonePose) : nullptr;
+      if (instance.Leaves)
+      {
+        // same structure, maybe new partitions (re-posed leaves)
+        instance.Leaves = vtkPolyData::SafeDownCast(this->GetLeaves()->GetPartition(
+          static_cast<unsigned int>(instance.Block), instance.Partition));
+      }
+    }
+  }
+}
+
+void vtkTreeForestMapper::BuildLeafGroups()
+{
+  for (Group* group : this->Order)
+  {
+    for (auto& entry : group->Leaves)
+    {
+      entry.second->Members.clear();
+      entry.second->Seen = false;
+    }
+  }
+  vtkPartitionedDataSetCollection* forest = this->GetInput();
+  vtkPartitionedDataSetCollection* leaves = this->DrawLeaves ? this->GetLeaves() : nullptr;
+  const unsigned int blocks = leaves ? leaves->GetNumberOfPartitionedDataSets() : 0;
+  if (leaves && blocks != forest->GetNumberOfPartitionedDataSets())
+  {
+    vtkErrorMacro(<< "The forest's leaves have " << blocks << " blocks, the forest "
+                  << forest->GetNumberOfPartitionedDataSets()
+                  << ": they are not the same forest's; no leaves drawn.");
+  }
+  std::set<std::pair<std::uintptr_t, std::uintptr_t>> refused; // reported once
+  for (Group* group : this->Order)
+  {
+    const vtkIdType bones = group->Source->GetFieldData()->GetArray(arrays::BoneStart)
+      ? group->Source->GetFieldData()->GetArray(arrays::BoneStart)->GetNumberOfTuples()
+      : -1;
+    for (std::size_t k = 0; k < group->Instances.size(); ++k)
+    {
+      ForestInstance& instance = group->Instances[k];
+      instance.Leaves = nullptr;
+      if (!leaves || blocks != forest->GetNumberOfPartitionedDataSets())
+      {
+        continue;
+      }
+      const auto block = static_cast<unsigned int>(instance.Block);
+      vtkDataObject* part = leaves->GetPartitionedDataSet(block) &&
+          instance.Partition < leaves->GetPartitionedDataSet(block)->GetNumberOfPartitions()
+        ? leaves->GetPartition(block, instance.Partition)
+        : nullptr;
+      auto* tree = vtkPolyData::SafeDownCast(part);
+      if (!tree || tree->GetNumberOfCells() == 0)
+      {
+        if (part && !tree)
+        {
+          vtkErrorMacro(<< "Leaves of " << BlockName(leaves, block, nullptr) << ": a "
+                        << part->GetClassName() << ", not vtkPolyData leaves; not drawn.");
+        }
+        continue; // a tree without leaves
+      }
+      // Checked once per geometry: the remodeler's leaves of one source share their points.
+      const auto key = std::make_pair(reinterpret_cast<std::uintptr_t>(tree->GetPoints()),
+        reinterpret_cast<std::uintptr_t>(tree->GetFieldData()->GetArray(arrays::BoneStart)));
+      if (refused.count(key))
+      {
+        continue;
+      }
+      std::unique_ptr<ForestLeafGroup>& leafGroup = group->Leaves[key];
+      if (!leafGroup || !leafGroup->Seen)
+      {
+        std::string error;
+        vtkDataArray* start = tree->GetFieldData()->GetArray(arrays::BoneStart);
+        const bool valid = treeremodel::ValidateRemodelledTree(tree,
+          treeremodel::TreePoints | treeremodel::TreeCells | treeremodel::TreePointBones,
+          error);
+        if (valid && (!start || start->GetNumberOfTuples() != bones))
+        {
+          error = "their bone table (" + std::to_string(start ? start->GetNumberOfTuples() : 0) +
+            " bones) is not their tree's (" + std::to_string(bones) + " bones)";
+        }
+        if (!error.empty())
+        {
+          vtkErrorMacro(<< "Leaves of " << BlockName(leaves, block, tree) << ": " << error
+                        << "; these leaves are not drawn (the bark is).");
+          group->Leaves.erase(key);
+          refused.insert(key);
+          continue;
+        }
+        if (!leafGroup)
+        {
+          leafGroup = std::make_unique<ForestLeafGroup>();
+          leafGroup->Helper = vtkSmartPointer<vtkTreeForestLeafHelper>::New();
+          leafGroup->Helper->SetInputData(leafGroup->Source);
+        }
+        leafGroup->Seen = true;
+        std::vector<std::uintptr_t> state;
+        treeremodel::AppendPolyDataState(state, tree, IsPerInstanceArray);
+        if (state != leafGroup->SourceState)
+        {
+          leafGroup->SourceState = state;
+          leafGroup->Source->ShallowCopy(tree);
+          vtkNew<vtkFieldData> shared;
+          vtkFieldData* fd = tree->GetFieldData();
+          for (int a = 0; fd && a < fd->GetNumberOfArrays(); ++a)
+          {
+            if (!IsPerInstanceArray(fd->GetAbstractArray(a)->GetName()))
+            {
+              shared->AddArray(fd->GetAbstractArray(a));
+            }
+          }
+          leafGroup->Source->SetFieldData(shared);
+        }
+      }
+      leafGroup->Members.push_back(k);
+      instance.Leaves = tree;
+    }
+    for (auto it = group->Leaves.begin(); it != group->Leaves.end();)
+    {
+      it = it->second->Seen ? std::next(it) : group->Leaves.erase(it);
+    }
+  }
+}
+
+void vtkTreeForestMapper::UpdateInputs()
+{
+  if (this->Static)
+  {
+    return;
+  }
+  for (int port = 0; port < 2; ++port)
+  {
+    if (this->GetNumberOfInputConnections(port) > 0)
+    {
+      this->GetInputAlgorithm(port, 0)->Update();
     }
   }
 }
@@ -786,29 +1169,38 @@ void vtkTreeForestMapper::RefreshPoses()
 void vtkTreeForestMapper::UpdateGroups()
 {
   vtkPartitionedDataSetCollection* forest = this->GetInput();
+  vtkPartitionedDataSetCollection* leaves = this->DrawLeaves ? this->GetLeaves() : nullptr;
   // A re-executed filter modifies its output collection; one editing a tree in place (or
-  // writing poses into their array) modifies only that tree: both times are watched.
-  const vtkMTimeType inputTime = forest ? forest->GetMTime() : 0;
+  // writing poses into their array) modifies only that tree: both times are watched, of the
+  // bark and of the leaves.
+  vtkMTimeType inputTime = 0;
   vtkMTimeType blocksTime = 0;
-  const unsigned int blocks = forest ? forest->GetNumberOfPartitionedDataSets() : 0;
-  for (unsigned int i = 0; i < blocks; ++i)
+  for (vtkPartitionedDataSetCollection* collection : { forest, leaves })
   {
-    if (vtkPartitionedDataSet* block = forest->GetPartitionedDataSet(i))
+    inputTime = std::max(inputTime, collection ? collection->GetMTime() : 0);
+    const unsigned int blocks = collection ? collection->GetNumberOfPartitionedDataSets() : 0;
+    for (unsigned int i = 0; i < blocks; ++i)
     {
-      blocksTime = std::max(blocksTime, block->GetMTime());
-      for (unsigned int p = 0; p < block->GetNumberOfPartitions(); ++p)
+      if (vtkPartitionedDataSet* block = collection->GetPartitionedDataSet(i))
       {
-        if (vtkDataObject* part = block->GetPartition(p))
+        blocksTime = std::max(blocksTime, block->GetMTime());
+        for (unsigned int p = 0; p < block->GetNumberOfPartitions(); ++p)
         {
-          blocksTime = std::max(blocksTime, part->GetMTime());
+          if (vtkDataObject* part = block->GetPartition(p))
+          {
+            blocksTime = std::max(blocksTime, part->GetMTime());
+          }
         }
       }
     }
   }
-  if (this->GroupBuilds == 0 || forest != this->GroupedInput ||
+  if (this->GroupBuilds == 0 || forest != this->GroupedInput || leaves != this->GroupedLeaves ||
     inputTime != this->GroupedInputTime || blocksTime != this->GroupedBlocksTime)
   {
     std::vector<std::uintptr_t> structure = ForestStructure(forest);
+    const std::vector<std::uintptr_t> leafStructure = ForestStructure(leaves);
+    structure.push_back(reinterpret_cast<std::uintptr_t>(leaves));
+    structure.insert(structure.end(), leafStructure.begin(), leafStructure.end());
     if (this->GroupBuilds == 0 || structure != this->GroupedStructure)
     {
       this->GroupedStructure = std::move(structure);
@@ -820,6 +1212,7 @@ void vtkTreeForestMapper::UpdateGroups()
       this->RefreshPoses();
     }
     this->GroupedInput = forest;
+    this->GroupedLeaves = leaves;
     this->GroupedInputTime = inputTime;
     this->GroupedBlocksTime = blocksTime;
   }
@@ -875,10 +1268,7 @@ void SourceBounds(vtkTreeTessellationMapper* helper, vtkDataArray* poses, double
 bool vtkTreeForestMapper::GetInstanceBounds(vtkIdType block, double bounds[6])
 {
   vtkMath::UninitializeBounds(bounds);
-  if (!this->Static && this->GetNumberOfInputConnections(0) > 0)
-  {
-    this->GetInputAlgorithm()->Update();
-  }
+  this->UpdateInputs();
   this->UpdateGroups();
   for (Group* group : this->Order)
   {
@@ -902,10 +1292,7 @@ bool vtkTreeForestMapper::GetInstanceBounds(vtkIdType block, double bounds[6])
 
 double* vtkTreeForestMapper::GetBounds()
 {
-  if (!this->Static && this->GetNumberOfInputConnections(0) > 0)
-  {
-    this->GetInputAlgorithm()->Update();
-  }
+  this->UpdateInputs();
   this->UpdateGroups();
   // The renderer asks several times a frame; each posed instance's bounds go over its bones.
   const std::array<vtkMTimeType, 4> key = { { static_cast<vtkMTimeType>(this->GroupBuilds),
@@ -941,6 +1328,17 @@ double* vtkTreeForestMapper::GetBounds()
       }
       double placed[6];
       TransformBounds(b, instance.Placement, placed);
+      if (instance.Leaves)
+      {
+        // the leaves' rest bounds (cards may reach past the twigs' padded bounds)
+        double leaves[6];
+        TransformBounds(instance.Leaves->GetBounds(), instance.Placement, leaves);
+        for (int i = 0; i < 3; ++i)
+        {
+          placed[2 * i] = std::min(placed[2 * i], leaves[2 * i]);
+          placed[2 * i + 1] = std::max(placed[2 * i + 1], leaves[2 * i + 1]);
+        }
+      }
       for (int i = 0; i < 3; ++i)
       {
         this->Bounds[2 * i] = any ? std::min(this->Bounds[2 * i], placed[2 * i]) : placed[2 * i];
@@ -956,13 +1354,12 @@ double* vtkTreeForestMapper::GetBounds()
 //------------------------------------------------------------------------------
 void vtkTreeForestMapper::Render(vtkRenderer* ren, vtkActor* act)
 {
-  if (!this->Static && this->GetNumberOfInputConnections(0) > 0)
-  {
-    this->GetInputAlgorithm()->Update();
-  }
+  this->UpdateInputs();
   this->UpdateGroups();
   this->Stats.clear();
   this->InstancePrimitives.clear();
+  this->InstanceLeaves.clear();
+  this->LeafGeometries = 0;
   this->LastDrawTessellated = !this->Order.empty();
   const vtkIdType total = static_cast<vtkIdType>(this->Order.size());
   vtkIdType done = 0;
@@ -1002,6 +1399,7 @@ void vtkTreeForestMapper::Render(vtkRenderer* ren, vtkActor* act)
         }
       }
     }
+    std::vector<char> drawnInstances(group->Instances.size(), 0); // whose leaves to draw
     if (this->PerInstanceStatistics || !helper->WillTessellate(ren, act))
     {
       const bool tessellate = helper->WillTessellate(ren, act);
@@ -1036,6 +1434,7 @@ void vtkTreeForestMapper::Render(vtkRenderer* ren, vtkActor* act)
         helper->RenderPiece(ren, drawWith);
         const vtkIdType primitives = std::max<vtkIdType>(helper->GetLastPrimitivesGenerated(), 0);
         const bool drawn = tessellate ? helper->InstancesDrawn > 0 : primitives > 0;
+        drawnInstances[k] = drawn ? 1 : 0;
         stats.Drawn += drawn ? 1 : 0;
         stats.Primitives += primitives;
         this->InstancePrimitives[instance.Block] = primitives;
@@ -1047,17 +1446,179 @@ void vtkTreeForestMapper::Render(vtkRenderer* ren, vtkActor* act)
     {
       helper->SingleInstance = -1;
       helper->RenderPiece(ren, act);
+      if (helper->Chosen.size() == drawnInstances.size())
+      {
+        drawnInstances = helper->Chosen;
+      }
       stats.Drawn = helper->InstancesDrawn;
       stats.Primitives = std::max<vtkIdType>(helper->GetLastPrimitivesGenerated(), 0);
       this->LastDrawTessellated = this->LastDrawTessellated && helper->GetLastDrawTessellated();
     }
     stats.PoseArrays = helper->PoseArrays;
+    if (!group->Leaves.empty())
+    {
+      const std::array<vtkIdType, 2> leaves = this->RenderLeaves(ren, act, group, drawnInstances);
+      stats.Leaves = leaves[0];
+      stats.LeafInstances = leaves[1];
+    }
     this->Stats.push_back(stats);
     this->UpdateProgress(static_cast<double>(++done) / static_cast<double>(total));
   }
 }
 
 //------------------------------------------------------------------------------
+std::array<vtkIdType, 2> vtkTreeForestMapper::RenderLeaves(vtkRenderer* ren,
+  vtkActor* act,
+  Group* group,
+  const std::vector<char>& drawn)
+{
+  LeafLook& look = *this->Look;
+  if (!look.Ready || look.Texture != this->LeafTexture.Get())
+  {
+    vtkTreeLeafMapper::SetUpLeafActor(look.Actor, this->LeafTexture);
+    look.Actor->SetUserMatrix(look.Matrix);
+    look.Texture = this->LeafTexture.Get();
+    look.Ready = true;
+  }
+  vtkMatrix4x4* actorMatrix = act->GetMatrix();
+  bool same = true;
+  for (int e = 0; e < 16 && same; ++e)
+  {
+    same = look.Matrix->GetElement(e / 4, e % 4) == actorMatrix->GetElement(e / 4, e % 4);
+  }
+  if (!same)
+  {
+    look.Matrix->DeepCopy(actorMatrix);
+  }
+  vtkTreeForestHelper* bark = group->Helper;
+  const bool tessellated = bark->GetLastDrawTessellated();
+  // the forest's time: the animator's, else LeafFlutterTime
+  vtkPartitionedDataSetCollection* forest = this->GetInput();
+  const double time = forest && forest->GetInformation()->Has(vtkDataObject::DATA_TIME_STEP())
+    ? forest->GetInformation()->Get(vtkDataObject::DATA_TIME_STEP())
+    : this->LeafFlutterTime;
+  const double turn =
+    std::fmod(2.0 * vtkMath::Pi() * this->LeafFlutterFrequency * time, 2.0 * vtkMath::Pi());
+  double cameraWorld[4] = { 0.0, 0.0, 0.0, 1.0 };
+  ren->GetActiveCamera()->GetPosition(cameraWorld);
+  vtkNew<vtkMatrix4x4> world, toSource;
+  std::array<vtkIdType, 2> counts = { { 0, 0 } }; // leaves drawn, instances that drew theirs
+  for (auto& entry : group->Leaves)
+  {
+    ForestLeafGroup& leaves = *entry.second;
+    vtkTreeForestLeafHelper* helper = leaves.Helper;
+    helper->Records.clear();
+    helper->InstanceLeaves.clear();
+    for (std::size_t k : leaves.Members)
+    {
+      if (!drawn[k])
+      {
+        continue; // culled with its bark
+      }
+      const ForestInstance& instance = group->Instances[k];
+      vtkTreeForestLeafHelper::Record r;
+      r.Block = instance.Block;
+      vtkMatrix4x4::Multiply4x4(actorMatrix, instance.Placement, world);
+      vtkMatrix4x4::Invert(world, toSource);
+      double eye[4];
+      toSource->MultiplyPoint(cameraWorld, eye);
+      for (int i = 0; i < 3; ++i)
+      {
+        r.Eye[i] = eye[i] / (eye[3] != 0.0 ? eye[3] : 1.0);
+      }
+      r.ToWorld = treeremodel::LargestStretch(world->GetData());
+      namespace slot = treeremodel::leafinstance;
+      auto at = [&r](int field) -> float& { return r.Texels[static_cast<std::size_t>(field)]; };
+      for (int i = 0; i < 3; ++i)
+      {
+        for (int j = 0; j < 4; ++j)
+        {
+          at(slot::Rows + 4 * i + j) = static_cast<float>(instance.Placement->GetElement(i, j));
+        }
+        at(slot::Eye + i) = static_cast<float>(r.Eye[i]);
+      }
+      at(slot::ToWorld) = static_cast<float>(r.ToWorld);
+      at(slot::PoseBase) = static_cast<float>(tessellated ? instance.PoseBase : 0);
+      at(slot::FlutterPhase) = static_cast<float>(GetInstanceFlutterPhase(instance.TreeId));
+      helper->Records.push_back(r);
+    }
+    if (helper->Records.empty())
+    {
+      continue;
+    }
+    ++this->LeafGeometries;
+    helper->SetThinningStartDistance(this->LeafThinningStartDistance);
+    helper->SetThinningExponent(this->LeafThinningExponent);
+    helper->SetThinningMinimumFraction(this->LeafThinningMinimumFraction);
+    helper->SetThinningFadeWidth(this->LeafThinningFadeWidth);
+    if (tessellated)
+    {
+      helper->CopyLevelCullDistances(bark); // the leaves go with their twigs
+    }
+    else
+    {
+      helper->RemoveAllLevelCullDistances(); // the base meshes keep every twig
+    }
+    helper->UseFlutter(this->LeafFlutterSeed);
+    helper->FlutterAngle = std::min(1.0, this->LeafFlutterAmplitude * this->LeafFlutterStrength);
+    helper->FlutterTurn = turn;
+    helper->BarkPoses = tessellated ? bark->GetPoseTexture() : nullptr;
+    helper->PoseScale = bark->GetPoseScale();
+    // as vtkActor::RenderOpaqueGeometry draws an actor
+    vtkActor* leafActor = look.Actor;
+    leafActor->GetProperty()->Render(leafActor, ren);
+    if (vtkTexture* texture = leafActor->GetTexture())
+    {
+      texture->Render(ren);
+    }
+    helper->RenderPiece(ren, leafActor);
+    leafActor->GetProperty()->PostRender(leafActor, ren);
+    if (vtkTexture* texture = leafActor->GetTexture())
+    {
+      texture->PostRender(ren);
+    }
+    for (std::size_t r = 0; r < helper->Records.size() && r < helper->InstanceLeaves.size(); ++r)
+    {
+      counts[0] += helper->InstanceLeaves[r];
+      counts[1] += 1;
+      this->InstanceLeaves[helper->Records[r].Block] = helper->InstanceLeaves[r];
+    }
+  }
+  return counts;
+}
+
+//------------------------------------------------------------------------------
+vtkIdType vtkTreeForestMapper::GetLastSourceLeavesDrawn(int s) const
+{
+  return s >= 0 && s < this->GetNumberOfSourceTrees() ? this->Stats[s].Leaves : 0;
+}
+
+vtkIdType vtkTreeForestMapper::GetLastLeavesDrawn() const
+{
+  vtkIdType n = 0;
+  for (const SourceStats& s : this->Stats)
+  {
+    n += s.Leaves;
+  }
+  return n;
+}
+
+vtkIdType vtkTreeForestMapper::GetLastLeafInstancesDrawn() const
+{
+  vtkIdType n = 0;
+  for (const SourceStats& s : this->Stats)
+  {
+    n += s.LeafInstances;
+  }
+  return n;
+}
+
+vtkIdType vtkTreeForestMapper::GetLastInstanceLeavesDrawn(vtkIdType block) const
+{
+  auto it = this->InstanceLeaves.find(block);
+  return it != this->InstanceLeaves.end() ? it->second : -1;
+}
+
 vtkIdType vtkTreeForestMapper::GetSourceTreeId(int s) const
 {
   return s >= 0 && s < this->GetNumberOfSourceTrees() ? this->Stats[s].SourceId : -1;
@@ -1134,6 +1695,18 @@ void vtkTreeForestMapper::ReleaseGraphicsResources(vtkWindow* win)
   for (auto& entry : this->Groups)
   {
     entry.second->Helper->ReleaseGraphicsResources(win);
+    for (auto& leaves : entry.second->Leaves)
+    {
+      leaves.second->Helper->ReleaseGraphicsResources(win);
+    }
+  }
+  if (this->LeafTexture)
+  {
+    this->LeafTexture->ReleaseGraphicsResources(win);
+  }
+  if (vtkTexture* texture = this->Look->Actor->GetTexture())
+  {
+    texture->ReleaseGraphicsResources(win);
   }
   this->Superclass::ReleaseGraphicsResources(win);
 }
@@ -1143,6 +1716,16 @@ void vtkTreeForestMapper::PrintSelf(ostream& os, vtkIndent indent)
   this->Superclass::PrintSelf(os, indent);
   os << indent << "Tessellation: " << (this->Tessellation ? "On" : "Off") << "\n";
   os << indent << "PerInstanceStatistics: " << (this->PerInstanceStatistics ? "On" : "Off") << "\n";
+  os << indent << "DrawLeaves: " << (this->DrawLeaves ? "On" : "Off") << "\n";
+  os << indent << "LeafThinningStartDistance: " << this->LeafThinningStartDistance << "\n";
+  os << indent << "LeafThinningExponent: " << this->LeafThinningExponent << "\n";
+  os << indent << "LeafThinningMinimumFraction: " << this->LeafThinningMinimumFraction << "\n";
+  os << indent << "LeafThinningFadeWidth: " << this->LeafThinningFadeWidth << "\n";
+  os << indent << "LeafFlutterStrength: " << this->LeafFlutterStrength << "\n";
+  os << indent << "LeafFlutterAmplitude: " << this->LeafFlutterAmplitude << "\n";
+  os << indent << "LeafFlutterFrequency: " << this->LeafFlutterFrequency << "\n";
+  os << indent << "LeafFlutterSeed: " << this->LeafFlutterSeed << "\n";
+  os << indent << "LeafFlutterTime: " << this->LeafFlutterTime << "\n";
   treeremodel::PrintRefinementParameters(os, indent, this->Parameters);
   os << indent << "Source trees (last render): " << this->Stats.size() << "\n";
 }

@@ -51,7 +51,25 @@
  * its draw. With PerInstanceStatistics on, every instance is drawn on its own, with
  * its own query (slower; for tests and diagnostics).
  *
- * Leaves are not drawn by this mapper (draw them per instance with vtkTreeLeafMapper).
+ * Leaves: SetLeavesConnection (input port 1, optional) takes the forest's leaves, a
+ * collection with the same blocks (vtkTreeRemodeler's port 2 for this forest): block i's
+ * leaves are instance i's. Right after each source tree's bark, in the same pass (opaque,
+ * alpha-tested, correct depth), its instances' leaves are drawn by one internal
+ * vtkTreeLeafMapper per distinct leaf geometry (instances' leaves that share their points,
+ * the remodeler's shallow copies, share one vertex upload) with one instanced draw
+ * (glDrawElementsInstanced): per drawn instance a record of its placement, the eye in its
+ * source's coordinates, its first pose and its flutter phase. The leaves are posed by their
+ * bark instance's `BonePose`, from the bark's own pose table (a `BonePose` on the leaves'
+ * block is not used), and drawn only for the instances whose bark is drawn (an instance
+ * culled whole draws no leaves); leaves on culled twigs go with them (the bark's cull
+ * distances, where it tessellates), and beyond LeafThinningStartDistance each instance's
+ * leaves thin with its own eye distance (vtkTreeLeafMapper's thinning, world units). With
+ * LeafFlutterStrength > 0 each leaf flutters on the GPU as vtkLeafFlutter turns it, each
+ * instance with its own phase: instance k flutters as vtkLeafFlutter at the time
+ * t + GetInstanceFlutterPhase(k) / (2 pi LeafFlutterFrequency), k its `ForestTreeId` (else its
+ * block), t the forest's DATA_TIME_STEP (vtkWindAnimator's) or else LeafFlutterTime. Leaf
+ * blocks that do not fit their bark (not leaves hung on its bones, another bone count) are
+ * an error naming the block, and only their leaves are not drawn.
  *
  * A vtkMapper rather than a vtkCompositePolyDataMapper2: VTK 9.1's composite mapper
  * keeps one helper and one set of vertex buffers per block and draws each block on
@@ -66,15 +84,19 @@
 #include "TreeRefinementParameters.h"   // for the parameters and their accessors
 #include "TreeRemodelRenderingModule.h" // for export macro
 #include "vtkMapper.h"
+#include "vtkSmartPointer.h" // for the leaf texture
 
 #include <array>   // for the bounds' cache key
 #include <cstdint> // for std::uintptr_t
 #include <map>     // for the helpers
 #include <memory>  // for std::unique_ptr
+#include <string>  // for the leaves' errors
 #include <vector>  // for the statistics
 
+class vtkAlgorithmOutput;
 class vtkPartitionedDataSetCollection;
 class vtkPolyData;
+class vtkTexture;
 
 class TREEREMODELRENDERING_EXPORT vtkTreeForestMapper : public vtkMapper
 {
@@ -110,6 +132,73 @@ public:
   ///@}
 
   vtkPartitionedDataSetCollection* GetInput();
+
+  ///@{
+  /// The forest's leaves (input port 1, optional; see the class doc).
+  void SetLeavesConnection(vtkAlgorithmOutput* output);
+  void SetLeavesData(vtkDataObject* leaves);
+  vtkPartitionedDataSetCollection* GetLeaves();
+  ///@}
+
+  ///@{
+  /// Draw the leaves of the leaves input. Default: on.
+  vtkSetMacro(DrawLeaves, bool);
+  vtkGetMacro(DrawLeaves, bool);
+  vtkBooleanMacro(DrawLeaves, bool);
+  ///@}
+
+  ///@{
+  /// The leaves' texture (alpha-tested, vtkTreeLeafMapper::SetUpLeafActor). Default: null,
+  /// the built-in leaf (vtkTreeLeafMapper::NewBuiltInLeafTexture).
+  void SetLeafTexture(vtkTexture* texture);
+  vtkTexture* GetLeafTexture();
+  ///@}
+
+  ///@{
+  /// Each instance's leaf thinning with its distance (vtkTreeLeafMapper's Thinning*
+  /// settings, the same defaults: start 0 = off, exponent 2, minimum fraction 0.1, fade
+  /// width 0.25); distances in world units.
+  vtkSetMacro(LeafThinningStartDistance, double);
+  vtkGetMacro(LeafThinningStartDistance, double);
+  vtkSetClampMacro(LeafThinningExponent, double, 0.0, 8.0);
+  vtkGetMacro(LeafThinningExponent, double);
+  vtkSetClampMacro(LeafThinningMinimumFraction, double, 0.001, 1.0);
+  vtkGetMacro(LeafThinningMinimumFraction, double);
+  vtkSetClampMacro(LeafThinningFadeWidth, double, 0.01, 4.0);
+  vtkGetMacro(LeafThinningFadeWidth, double);
+  ///@}
+
+  ///@{
+  /// The leaves' flutter on the GPU, as vtkLeafFlutter's (WindStrength, Amplitude,
+  /// Frequency, Seed, Time): LeafFlutterStrength 0 (the default) keeps them still;
+  /// amplitude 0.15 radians, 1.7 Hz, seed 2011; LeafFlutterTime (default 0) is used where the
+  /// forest carries no DATA_TIME_STEP.
+  vtkSetClampMacro(LeafFlutterStrength, double, 0.0, 100.0);
+  vtkGetMacro(LeafFlutterStrength, double);
+  vtkSetClampMacro(LeafFlutterAmplitude, double, 0.0, 1.0);
+  vtkGetMacro(LeafFlutterAmplitude, double);
+  vtkSetClampMacro(LeafFlutterFrequency, double, 0.0, 100.0);
+  vtkGetMacro(LeafFlutterFrequency, double);
+  vtkSetMacro(LeafFlutterSeed, unsigned int);
+  vtkGetMacro(LeafFlutterSeed, unsigned int);
+  vtkSetMacro(LeafFlutterTime, double);
+  vtkGetMacro(LeafFlutterTime, double);
+  ///@}
+
+  /// The flutter phase of forest tree `id` (radians in [0, 2 pi): the golden-ratio sequence).
+  static double GetInstanceFlutterPhase(vtkIdType id);
+
+  /// Leaves drawn (neither culled nor thinned away) in the last render: of source tree s,
+  /// in all, and of instance (block) i (-1 where its leaves were not drawn: the instance
+  /// culled whole, or without leaves).
+  vtkIdType GetLastSourceLeavesDrawn(int s) const;
+  vtkIdType GetLastLeavesDrawn() const;
+  vtkIdType GetLastInstanceLeavesDrawn(vtkIdType block) const;
+  /// Instances whose leaves the last render drew.
+  vtkIdType GetLastLeafInstancesDrawn() const;
+  /// Distinct leaf geometries (one vertex upload and one instanced draw each) of the last
+  /// render.
+  vtkIdType GetNumberOfLeafGeometries() const { return this->LeafGeometries; }
 
   /// Distinct source trees of the last render.
   int GetNumberOfSourceTrees() const { return static_cast<int>(this->Stats.size()); }
@@ -165,12 +254,24 @@ protected:
 
   bool Tessellation = true;
   bool PerInstanceStatistics = false;
+  bool DrawLeaves = true;
+  double LeafThinningStartDistance = 0.0;
+  double LeafThinningExponent = 2.0;
+  double LeafThinningMinimumFraction = 0.1;
+  double LeafThinningFadeWidth = 0.25;
+  double LeafFlutterStrength = 0.0;
+  double LeafFlutterAmplitude = 0.15;
+  double LeafFlutterFrequency = 1.7;
+  unsigned int LeafFlutterSeed = 2011;
+  double LeafFlutterTime = 0.0;
   treeremodel::refine::Parameters Parameters;
 
 private:
   vtkTreeForestMapper(const vtkTreeForestMapper&) = delete;
   void operator=(const vtkTreeForestMapper&) = delete;
 
+  /// Updates the bark's and the leaves' pipelines (unless Static).
+  void UpdateInputs();
   /// Groups the instances again where the forest's structure changed (ForestStructure),
   /// else only takes the blocks' current poses; then passes the settings to the helpers.
   void UpdateGroups();
@@ -181,6 +282,15 @@ private:
   Group* GroupOf(vtkPolyData* tree, unsigned int block);
   /// Takes each instance's current BonePose array (the structure is unchanged).
   void RefreshPoses();
+  /// Gives each group's instances their leaves (block for block), grouped by leaf geometry,
+  /// reporting the leaf blocks it refuses.
+  void BuildLeafGroups();
+  /// Draws the leaves of `group`'s instances flagged in `drawn`, after its bark; the leaves
+  /// drawn and the instances that drew theirs.
+  std::array<vtkIdType, 2> RenderLeaves(vtkRenderer* ren,
+    vtkActor* act,
+    Group* group,
+    const std::vector<char>& drawn);
 
   struct SourceStats
   {
@@ -189,17 +299,25 @@ private:
     vtkIdType Drawn = 0;
     vtkIdType Primitives = 0;
     vtkIdType PoseArrays = 0;
+    vtkIdType Leaves = 0;
+    vtkIdType LeafInstances = 0;
   };
   std::map<std::pair<int, std::uintptr_t>, std::unique_ptr<Group>> Groups;
   std::vector<Group*> Order; // groups in order of their first block
   std::vector<SourceStats> Stats;
   std::map<vtkIdType, vtkIdType> InstancePrimitives;
+  std::map<vtkIdType, vtkIdType> InstanceLeaves;
+  vtkIdType LeafGeometries = 0;
+  vtkSmartPointer<vtkTexture> LeafTexture;
+  struct LeafLook;
+  std::unique_ptr<LeafLook> Look; // the leaves' actor
   bool LastDrawTessellated = false;
   vtkIdType RetiredTableUploads = 0; // of helpers already dropped
   vtkIdType RetiredPoseUploads = 0;
   // The groups' cache: the input and the times that re-execution or an edit in place
   // changes, and what grouping depends on (everything but the poses).
-  vtkPartitionedDataSetCollection* GroupedInput = nullptr; // compared, never dereferenced
+  vtkPartitionedDataSetCollection* GroupedInput = nullptr;  // compared, never dereferenced
+  vtkPartitionedDataSetCollection* GroupedLeaves = nullptr; // compared, never dereferenced
   vtkMTimeType GroupedInputTime = 0;
   vtkMTimeType GroupedBlocksTime = 0;
   std::vector<std::uintptr_t> GroupedStructure;

@@ -32,6 +32,9 @@
 
 #include "LeafAttachment.h"
 #include "TreeDataValidation.h"
+#include "TreeRunCulling.h"
+
+#include <glm/vec3.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -48,18 +51,36 @@ namespace
 const char* SkinDeclarations = R"(
 uniform samplerBuffer leafPoses;
 uniform int leafPosed;
+uniform float leafPoseScale; // the pose table's translations are in units of 1 / this
 in vec4 leafBoneIds;
 in vec4 leafBoneWeights;
 // Level of detail: the leaf's rest attach point and rank, its level's cull distance (0: none);
-// the eye in model coordinates and the thinning (treeremodel::LeafCardScale, the same sums).
+// the eye in model coordinates, model-to-world scale and the thinning
+// (treeremodel::LeafCardScale, the same sums).
 in vec4 leafLOD;
 in float leafCullDistance;
 uniform vec3 leafEyeMC;
+uniform float leafToWorld;
 uniform int leafThinning;
 uniform float leafThinStart;
 uniform float leafThinExponent;
 uniform float leafThinMinimum;
 uniform float leafThinFade;
+#ifdef TREE_LEAF_INSTANCED
+// Per drawn instance, 5 texels from (leafInstanceBase + gl_InstanceID) * 5: rows 0-2 of its
+// placement, (the eye in the source's coordinates, model-to-world scale), (first bone of its
+// poses, flutter phase). Per point: flutter axis and the leaf's phase.
+uniform samplerBuffer leafInstances;
+uniform int leafInstanceBase;
+in vec4 leafFlutter;
+uniform float leafFlutterAngle; // min(1, amplitude x strength); 0: no flutter
+uniform float leafFlutterTurn;  // 2 pi frequency time, modulo 2 pi
+vec3 leafRotate(vec3 v, vec3 k, float a)
+{
+  float c = cos(a), s = sin(a);
+  return v * c + cross(k, v) * s + k * dot(k, v) * (1.0 - c);
+}
+#endif
 float leafCardScale(float rank, float d)
 {
   if (leafThinning == 0 || d <= leafThinStart)
@@ -84,9 +105,11 @@ float leafCardScale(float rank, float d)
 }
 vec3 leafApply(int b, vec3 p)
 {
-  vec4 p4 = vec4(p, 1.0);
-  return vec3(dot(texelFetch(leafPoses, 3 * b), p4), dot(texelFetch(leafPoses, 3 * b + 1), p4),
-    dot(texelFetch(leafPoses, 3 * b + 2), p4));
+  vec4 r0 = texelFetch(leafPoses, 3 * b);
+  vec4 r1 = texelFetch(leafPoses, 3 * b + 1);
+  vec4 r2 = texelFetch(leafPoses, 3 * b + 2);
+  return vec3(dot(r0.xyz, p), dot(r1.xyz, p), dot(r2.xyz, p)) +
+    leafPoseScale * vec3(r0.w, r1.w, r2.w);
 }
 vec3 leafTurn(int b, vec3 n)
 {
@@ -98,13 +121,41 @@ vec3 leafTurn(int b, vec3 n)
 std::string SkinCode(bool normals)
 {
   std::string code = R"(
+#ifdef TREE_LEAF_INSTANCED
+  // the record's layout: TREE_LEAF_INSTANCE_* (treeremodel::leafinstance, TreeTablePacker.h)
+  int leafRecord = TREE_LEAF_INSTANCE_TEXELS * (leafInstanceBase + gl_InstanceID);
+  vec4 leafRow0 = texelFetch(leafInstances, leafRecord + TREE_LEAF_INSTANCE_ROWS);
+  vec4 leafRow1 = texelFetch(leafInstances, leafRecord + TREE_LEAF_INSTANCE_ROWS + 1);
+  vec4 leafRow2 = texelFetch(leafInstances, leafRecord + TREE_LEAF_INSTANCE_ROWS + 2);
+  vec3 leafEyeHere = texelFetch(leafInstances, leafRecord + TREE_LEAF_INSTANCE_EYE).xyz;
+  float leafScaleToWorld = texelFetch(leafInstances,
+    leafRecord + TREE_LEAF_INSTANCE_TO_WORLD_TEXEL)[TREE_LEAF_INSTANCE_TO_WORLD_COMPONENT];
+  int leafPoseBase = int(texelFetch(leafInstances,
+    leafRecord + TREE_LEAF_INSTANCE_POSE_BASE_TEXEL)[TREE_LEAF_INSTANCE_POSE_BASE_COMPONENT] + 0.5);
+  float leafPhase = texelFetch(leafInstances,
+    leafRecord + TREE_LEAF_INSTANCE_FLUTTER_PHASE_TEXEL)[TREE_LEAF_INSTANCE_FLUTTER_PHASE_COMPONENT];
+#else
+  vec3 leafEyeHere = leafEyeMC;
+  float leafScaleToWorld = leafToWorld;
+  int leafPoseBase = 0;
+#endif
   // The card scaled about its attach point (0: culled with its twig, or thinned away).
-  float leafDistance = distance(leafEyeMC, leafLOD.xyz);
+  float leafDistance = leafScaleToWorld * distance(leafEyeHere, leafLOD.xyz);
   float leafScale = (leafCullDistance > 0.0 && leafDistance > leafCullDistance)
     ? 0.0 : leafCardScale(leafLOD.w, leafDistance);
-  vec3 leafRestMC = leafLOD.xyz + leafScale * (vertexMC.xyz / vertexMC.w - leafLOD.xyz);
-  vec4 leafSkinnedMC = vec4(leafRestMC, 1.0);
+  vec3 leafRestMC = vertexMC.xyz / vertexMC.w;
   NORMAL_REST
+#ifdef TREE_LEAF_INSTANCED
+  // vtkLeafFlutter's turn about the attach point, with the instance's phase
+  if (leafFlutterAngle > 0.0 && dot(leafFlutter.xyz, leafFlutter.xyz) > 0.0)
+  {
+    float leafAngle = leafFlutterAngle * sin(leafFlutterTurn + leafFlutter.w + leafPhase);
+    leafRestMC = leafLOD.xyz + leafRotate(leafRestMC - leafLOD.xyz, leafFlutter.xyz, leafAngle);
+    NORMAL_FLUTTER
+  }
+#endif
+  leafRestMC = leafLOD.xyz + leafScale * (leafRestMC - leafLOD.xyz);
+  vec4 leafSkinnedMC = vec4(leafRestMC, 1.0);
   if (leafPosed == 1)
   {
     vec3 p = vec3(0.0);
@@ -115,7 +166,7 @@ std::string SkinCode(bool normals)
       float w = leafBoneWeights[k];
       if (leafBoneIds[k] >= 0.0 && w > 0.0)
       {
-        int b = int(leafBoneIds[k] + 0.5);
+        int b = leafPoseBase + int(leafBoneIds[k] + 0.5);
         p += w * leafApply(b, leafRestMC);
         NORMAL_SKIN
         sum += w;
@@ -127,14 +178,54 @@ std::string SkinCode(bool normals)
       NORMAL_SET
     }
   }
+#ifdef TREE_LEAF_INSTANCED
+  // the instance's placement (a rotation, a uniform scale and a translation)
+  leafSkinnedMC = vec4(dot(leafRow0, leafSkinnedMC), dot(leafRow1, leafSkinnedMC),
+    dot(leafRow2, leafSkinnedMC), 1.0);
+  NORMAL_PLACE
+#endif
 )";
   auto put = [&](const std::string& tag, const std::string& text)
   { code.replace(code.find(tag), tag.size(), text); };
   put("NORMAL_REST", normals ? "vec3 leafSkinnedNormal = normalMC;" : "");
-  put("NORMAL_SKIN", normals ? "n += w * leafTurn(b, normalMC);" : "");
-  put(
-    "NORMAL_SET", normals ? "leafSkinnedNormal = length(n) > 0.0 ? normalize(n) : normalMC;" : "");
+  put("NORMAL_FLUTTER",
+    normals ? "leafSkinnedNormal = leafRotate(leafSkinnedNormal, leafFlutter.xyz, leafAngle);"
+            : "");
+  put("NORMAL_SKIN", normals ? "n += w * leafTurn(b, leafSkinnedNormal);" : "");
+  put("NORMAL_SET",
+    normals ? "leafSkinnedNormal = length(n) > 0.0 ? normalize(n) : leafSkinnedNormal;" : "");
+  put("NORMAL_PLACE",
+    normals ? "leafSkinnedNormal = normalize(vec3(dot(leafRow0.xyz, leafSkinnedNormal), "
+              "dot(leafRow1.xyz, leafSkinnedNormal), dot(leafRow2.xyz, leafSkinnedNormal)));"
+            : "");
   return code;
+}
+
+/// Leaf `leaf`'s flutter axis (unit `LeafAcross` of cell c, zero where it has none) and phase
+/// for `seed` into `out`. The phase is that of treeremodel::FlutterPoint, read back through
+/// it (its hash is private to Core): the angle is sin(phase) at frequency 0 and cos(phase) a
+/// quarter period later, at amplitude 1.
+void FlutterOf(vtkDataArray* across, vtkIdType c, int leaf, unsigned int seed, double out[4])
+{
+  double k[3];
+  across->GetTuple(c, k);
+  const double length = std::sqrt(k[0] * k[0] + k[1] * k[1] + k[2] * k[2]);
+  if (!(length > 0.0) || !std::isfinite(length))
+  {
+    return;
+  }
+  treeremodel::LeafFlutterOptions options;
+  options.Amplitude = 1.0;
+  options.Seed = seed;
+  const glm::dvec3 x(1.0, 0.0, 0.0), z(0.0, 0.0, 1.0);
+  options.Frequency = 0.0;
+  const glm::dvec3 a = treeremodel::FlutterDirection(x, leaf, z, 0.0, 1.0, options);
+  options.Frequency = 0.25;
+  const glm::dvec3 b = treeremodel::FlutterDirection(x, leaf, z, 1.0, 1.0, options);
+  out[0] = k[0] / length;
+  out[1] = k[1] / length;
+  out[2] = k[2] / length;
+  out[3] = std::atan2(std::atan2(a.y, a.x), std::atan2(b.y, b.x));
 }
 
 /// Replaces every `from` in `text` by `to`; the count replaced.
@@ -290,10 +381,32 @@ void vtkTreeLeafMapper::RemoveAllLevelCullDistances()
 
 void vtkTreeLeafMapper::CopyLevelCullDistances(vtkTreeTessellationMapper* bark)
 {
-  this->RemoveAllLevelCullDistances();
+  std::map<int, double> distances;
   for (int level = 0; bark && level < 64; ++level)
   {
-    this->SetLevelCullDistance(level, bark->GetLevelCullDistance(level));
+    const double d = bark->GetLevelCullDistance(level);
+    if (d > 0.0)
+    {
+      distances[level] = d;
+    }
+  }
+  if (distances == this->CullDistances)
+  {
+    return; // a forest copies them every frame: nothing to rebuild
+  }
+  this->CullDistances = distances;
+  this->CullTime.Modified();
+  this->Modified();
+}
+
+void vtkTreeLeafMapper::SetFlutterAttributes(bool on, unsigned int seed)
+{
+  if (on != this->FlutterAttributes || seed != this->FlutterSeed)
+  {
+    this->FlutterAttributes = on;
+    this->FlutterSeed = seed;
+    this->CullTime.Modified(); // the level-of-detail arrays are rebuilt
+    this->Modified();
   }
 }
 
@@ -337,6 +450,16 @@ vtkPolyData* vtkTreeLeafMapper::UpdateLODInput(vtkPolyData* input)
     this->CullPointArray = vtkSmartPointer<vtkFloatArray>::New();
     this->CullPointArray->SetName("LeafCullDistance");
     this->CullPointArray->SetNumberOfTuples(numPoints);
+    this->FlutterPointArray = nullptr;
+    vtkDataArray* across = cells->GetArray(treeremodel::arrays::LeafAcross);
+    if (this->FlutterAttributes)
+    {
+      this->FlutterPointArray = vtkSmartPointer<vtkFloatArray>::New();
+      this->FlutterPointArray->SetName("LeafFlutter");
+      this->FlutterPointArray->SetNumberOfComponents(4);
+      this->FlutterPointArray->SetNumberOfTuples(numPoints);
+      this->FlutterPointArray->Fill(0.0f);
+    }
     // Without attach points a point is its own pivot (no scaling), rank 0, never culled.
     for (vtkIdType p = 0; p < numPoints; ++p)
     {
@@ -384,6 +507,12 @@ vtkPolyData* vtkTreeLeafMapper::UpdateLODInput(vtkPolyData* input)
         this->LeafCulls.push_back(cull);
         this->LeafTriangles.push_back(0);
       }
+      double flutter[4] = { 0.0, 0.0, 0.0, 0.0 };
+      if (this->FlutterPointArray && across && across->GetNumberOfComponents() == 3 &&
+        across->GetNumberOfTuples() > c)
+      {
+        FlutterOf(across, c, static_cast<int>(id), this->FlutterSeed, flutter);
+      }
       polys->GetCellAtId(c, n, pts);
       this->LeafTriangles[record.first->second] += std::max<vtkIdType>(0, n - 2);
       for (vtkIdType k = 0; k < n; ++k)
@@ -392,6 +521,10 @@ vtkPolyData* vtkTreeLeafMapper::UpdateLODInput(vtkPolyData* input)
         {
           this->LODPointArray->SetTuple4(pts[k], a[0], a[1], a[2], rank);
           this->CullPointArray->SetValue(pts[k], static_cast<float>(cull));
+          if (this->FlutterPointArray)
+          {
+            this->FlutterPointArray->SetTuple(pts[k], flutter);
+          }
         }
       }
     }
@@ -408,6 +541,10 @@ vtkPolyData* vtkTreeLeafMapper::UpdateLODInput(vtkPolyData* input)
     this->LODInput->ShallowCopy(input);
     this->LODInput->GetPointData()->AddArray(this->LODPointArray);
     this->LODInput->GetPointData()->AddArray(this->CullPointArray);
+    if (this->FlutterPointArray)
+    {
+      this->LODInput->GetPointData()->AddArray(this->FlutterPointArray);
+    }
   }
   return this->LODInput;
 }
@@ -430,20 +567,32 @@ void vtkTreeLeafMapper::CountDrawnLeaves(vtkRenderer* ren, vtkActor* act)
 {
   double eye[3];
   this->EyeInModel(ren, act, eye);
+  this->ResetLeafCounts();
+  this->AccumulateLeafCounts(eye, treeremodel::LargestStretch(act->GetMatrix()->GetData()));
+}
+
+void vtkTreeLeafMapper::ResetLeafCounts()
+{
+  this->LastDrawnLeafCount = 0;
+  this->LastUnculledLeafCount = 0;
+  this->LastDrawnCardArea = 0.0;
+  this->LastDrawnLeafTriangles = 0;
+}
+
+vtkIdType vtkTreeLeafMapper::AccumulateLeafCounts(const double eye[3], double toWorld)
+{
+  const vtkIdType before = this->LastDrawnLeafCount;
   treeremodel::LeafThinningOptions thinning;
   thinning.StartDistance = this->ThinningStartDistance;
   thinning.Exponent = this->ThinningExponent;
   thinning.MinimumFraction = this->ThinningMinimumFraction;
   thinning.FadeWidth = this->ThinningFadeWidth;
-  this->LastDrawnLeafCount = 0;
-  this->LastUnculledLeafCount = 0;
-  this->LastDrawnCardArea = 0.0;
-  this->LastDrawnLeafTriangles = 0;
   for (std::size_t leaf = 0; leaf < this->LeafRanks.size(); ++leaf)
   {
     const double* a = &this->LeafAttach[3 * leaf];
-    const double d = std::sqrt((a[0] - eye[0]) * (a[0] - eye[0]) +
-      (a[1] - eye[1]) * (a[1] - eye[1]) + (a[2] - eye[2]) * (a[2] - eye[2]));
+    const double d = toWorld *
+      std::sqrt((a[0] - eye[0]) * (a[0] - eye[0]) + (a[1] - eye[1]) * (a[1] - eye[1]) +
+        (a[2] - eye[2]) * (a[2] - eye[2]));
     if (this->LeafCulls[leaf] > 0.0 && d > this->LeafCulls[leaf])
     {
       continue;
@@ -457,6 +606,7 @@ void vtkTreeLeafMapper::CountDrawnLeaves(vtkRenderer* ren, vtkActor* act)
       this->LastDrawnCardArea += scale * scale;
     }
   }
+  return this->LastDrawnLeafCount - before;
 }
 
 vtkIdType vtkTreeLeafMapper::CountLeavesToDraw(vtkRenderer* ren, vtkActor* act)
@@ -520,7 +670,7 @@ void vtkTreeLeafMapper::ReplaceShaderValues(std::map<vtkShader::Type, vtkShader*
   const bool normals =
     ReplaceAll(source, "normalMatrix * normalMC", "normalMatrix * leafSkinnedNormal") > 0;
   source.insert(body + 1, SkinCode(normals));
-  source.insert(main, SkinDeclarations);
+  source.insert(main, this->GetShaderDefines() + SkinDeclarations);
   vertex->SetSource(source);
 }
 
@@ -534,6 +684,7 @@ void vtkTreeLeafMapper::SetMapperShaderParameters(vtkOpenGLHelper& cellBO,
   {
     program->SetUniformi("leafPoses", this->Poses->GetTexture()->GetTextureUnit());
     program->SetUniformi("leafPosed", this->Posed ? 1 : 0);
+    program->SetUniformf("leafPoseScale", 1.0f);
   }
   if (program && program->IsUniformUsed("leafEyeMC"))
   {
@@ -543,6 +694,12 @@ void vtkTreeLeafMapper::SetMapperShaderParameters(vtkOpenGLHelper& cellBO,
       static_cast<float>(eye[0]), static_cast<float>(eye[1]), static_cast<float>(eye[2])
     };
     program->SetUniform3f("leafEyeMC", eyeF);
+    program->SetUniformf(
+      "leafToWorld", static_cast<float>(treeremodel::LargestStretch(act->GetMatrix()->GetData())));
+  }
+  // (a subclass's instanced path reads its eye from its instance records)
+  if (program && program->IsUniformUsed("leafThinning"))
+  {
     program->SetUniformi("leafThinning", this->ThinningStartDistance > 0.0 ? 1 : 0);
     program->SetUniformf("leafThinStart", static_cast<float>(this->ThinningStartDistance));
     program->SetUniformf("leafThinExponent", static_cast<float>(this->ThinningExponent));

@@ -24,7 +24,9 @@
  * (treeremodel::LeafCardScale, Core/LeafAttachment.h, with a stable per-leaf rank from
  * `LeafId`). A dropped leaf's card collapses onto its attach point and draws no pixel.
  * Leaves without `LeafAttachPoint` are neither thinned nor culled. The last draw's count of
- * leaves drawn and their total card area are reported.
+ * leaves drawn and their total card area are reported. Distances are in world units (the
+ * model distance times the actor matrix's largest stretch), as vtkTreeTessellationMapper's
+ * cull distances are, so a scaled actor's leaves still go with its twigs.
  *
  * Coordinate shift and scale is off: the poses act on model coordinates.
  *
@@ -135,6 +137,22 @@ protected:
   vtkTreeLeafMapper();
   ~vtkTreeLeafMapper() override;
 
+  /// GLSL lines put before the vertex stage's declarations (a subclass's #defines; the
+  /// forest mapper's instanced leaves define TREE_LEAF_INSTANCED).
+  virtual std::string GetShaderDefines() { return std::string(); }
+  /// Sets the last draw's counts (GetLastDrawnLeafCount ...) for a draw from `ren`'s camera.
+  virtual void CountDrawnLeaves(vtkRenderer* ren, vtkActor* act);
+  /// Zeroes the counts; then adds those of one copy of the leaves seen from `eye` (model
+  /// coordinates), model distances times `toWorld`: the leaves that copy draws.
+  void ResetLeafCounts();
+  vtkIdType AccumulateLeafCounts(const double eye[3], double toWorld);
+  /// With FlutterAttributes on, the level-of-detail input also gets point `LeafFlutter`
+  /// (the unit flutter axis `LeafAcross`, zero without one, and the leaf's flutter phase for
+  /// FlutterSeed, treeremodel::FlutterPoint's), for a subclass that flutters on the GPU.
+  void SetFlutterAttributes(bool on, unsigned int seed);
+  bool FlutterAttributes = false;
+  unsigned int FlutterSeed = 2011;
+
   void RenderPieceStart(vtkRenderer* ren, vtkActor* act) override;
   void RenderPieceFinish(vtkRenderer* ren, vtkActor* act) override;
   void ReplaceShaderValues(std::map<vtkShader::Type, vtkShader*> shaders,
@@ -152,7 +170,6 @@ private:
   vtkPolyData* UpdateLODInput(vtkPolyData* input);
   /// The camera's position in the actor's model coordinates.
   void EyeInModel(vtkRenderer* ren, vtkActor* act, double eye[3]) const;
-  void CountDrawnLeaves(vtkRenderer* ren, vtkActor* act);
   /// What the per-leaf level-of-detail data of `input` depend on (not its points).
   vtkMTimeType LODKey(vtkPolyData* input) const;
 
@@ -168,6 +185,7 @@ private:
   vtkSmartPointer<vtkPolyData> LODInput;
   vtkSmartPointer<vtkFloatArray> LODPointArray;
   vtkSmartPointer<vtkFloatArray> CullPointArray;
+  vtkSmartPointer<vtkFloatArray> FlutterPointArray;
   vtkMTimeType LODInputMTime = 0;
   vtkPolyData* LODSource = nullptr; // identity only
   vtkMTimeType LODArraysKey = 0;

@@ -184,6 +184,27 @@ TEST(TreeTablePacker, ShadersGetTheSameSlots)
   EXPECT_NE(defines.find("#define TREE_TEXEL(field) ((field) / 4)\n"), std::string::npos);
 }
 
+TEST(TreeTablePacker, LeafInstanceShadersGetTheSameSlots)
+{
+  // The leaf shader reads texel TEXEL, component COMPONENT of each scalar: both from the slot.
+  namespace slot = treeremodel::leafinstance;
+  const std::string defines = treeremodel::LeafInstanceLayoutGLSLDefines();
+  auto has = [&defines](const std::string& name, int value)
+  {
+    return defines.find("#define TREE_LEAF_INSTANCE_" + name + " " + std::to_string(value) +
+             "\n") != std::string::npos;
+  };
+  EXPECT_TRUE(has("TEXELS", slot::Floats / 4));
+  EXPECT_TRUE(has("ROWS", slot::Rows / 4));
+  EXPECT_TRUE(has("EYE", slot::Eye / 4));
+  EXPECT_TRUE(has("TO_WORLD_TEXEL", slot::ToWorld / 4));
+  EXPECT_TRUE(has("TO_WORLD_COMPONENT", slot::ToWorld % 4));
+  EXPECT_TRUE(has("POSE_BASE_TEXEL", slot::PoseBase / 4));
+  EXPECT_TRUE(has("POSE_BASE_COMPONENT", slot::PoseBase % 4));
+  EXPECT_TRUE(has("FLUTTER_PHASE_TEXEL", slot::FlutterPhase / 4));
+  EXPECT_TRUE(has("FLUTTER_PHASE_COMPONENT", slot::FlutterPhase % 4));
+}
+
 TEST(TreeTablePacker, RefusesAPlainMesh)
 {
   vtkNew<vtkPolyData> mesh;
