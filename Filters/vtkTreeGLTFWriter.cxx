@@ -11,9 +11,13 @@
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkPNGWriter.h"
+#include "vtkPartitionedDataSet.h"
+#include "vtkPartitionedDataSetCollection.h"
 #include "vtkPointData.h"
+#include "vtkPoints.h"
 #include "vtkPolyData.h"
 #include "vtkSMPTools.h"
+#include "vtkStringArray.h"
 #include "vtkUnsignedCharArray.h"
 #include "vtkWindAnimator.h"
 
@@ -535,25 +539,42 @@ tinygltf::Primitive AddPrimitive(BufferBuilder& buffer,
   return p;
 }
 
-// Nodes: 0 the mesh, 1 the skeleton root, 2 + j joint j.
+// One tree's nodes, from its first (one tree: 0): the mesh, the skeleton root, joint j.
 constexpr int FirstJointNode = 2;
 
+/// The names and placement of one tree's nodes and skin (one tree: these defaults).
+struct SkeletonNodes
+{
+  std::string Mesh = "Tree";
+  std::string Root = "TreeSkeleton";
+  std::string Skin = "TreeSkin";
+  int MeshIndex = 0;
+  std::vector<double> Matrix; // the root's, column-major; empty: none
+};
+
 /// The mesh node, the skeleton's root and one node per joint at its rest translation, and
-/// the skin with its inverse bind matrices (translations to the joints' bone starts).
-void AddSkeleton(tinygltf::Model& model,
+/// the skin with its inverse bind matrices (translations to the joints' bone starts; written
+/// where `inverseBind` is -1, which then holds their accessor, else shared). Returns the
+/// first joint's node.
+int AddSkeleton(tinygltf::Model& model,
   BufferBuilder& buffer,
   const treeremodel::BoneTable& bones,
   const treeremodel::JointMerge& merge,
-  const std::vector<treeremodel::JointTransform>& restLocal)
+  const std::vector<treeremodel::JointTransform>& restLocal,
+  const SkeletonNodes& names,
+  int& inverseBind)
 {
   const std::size_t numJoints = merge.JointBone.size();
+  const int rootIndex = static_cast<int>(model.nodes.size()) + 1;
+  const int firstJoint = rootIndex + 1;
   tinygltf::Node meshNode;
-  meshNode.name = "Tree";
-  meshNode.mesh = 0;
-  meshNode.skin = 0;
+  meshNode.name = names.Mesh;
+  meshNode.mesh = names.MeshIndex;
+  meshNode.skin = static_cast<int>(model.skins.size());
   model.nodes.push_back(meshNode);
   tinygltf::Node rootNode;
-  rootNode.name = "TreeSkeleton";
+  rootNode.name = names.Root;
+  rootNode.matrix = names.Matrix;
   model.nodes.push_back(rootNode);
   for (std::size_t j = 0; j < numJoints; ++j)
   {
@@ -566,43 +587,53 @@ void AddSkeleton(tinygltf::Model& model,
   for (std::size_t j = 0; j < numJoints; ++j)
   {
     const int p = merge.JointParent[j];
-    const int parentNode = p < 0 ? 1 : FirstJointNode + p;
+    const int parentNode = p < 0 ? rootIndex : firstJoint + p;
     model.nodes[static_cast<std::size_t>(parentNode)].children.push_back(
-      FirstJointNode + static_cast<int>(j));
+      firstJoint + static_cast<int>(j));
   }
   tinygltf::Skin skin;
-  skin.name = "TreeSkin";
-  skin.skeleton = 1;
-  std::vector<float> inverseBind(16 * numJoints, 0.0f);
+  skin.name = names.Skin;
+  skin.skeleton = rootIndex;
+  std::vector<float> matrices(16 * numJoints, 0.0f);
   for (std::size_t j = 0; j < numJoints; ++j)
   {
     const glm::vec3 s = bones.Start[static_cast<std::size_t>(merge.JointBone[j])];
-    float* m = &inverseBind[16 * j]; // column-major
+    float* m = &matrices[16 * j]; // column-major
     m[0] = m[5] = m[10] = m[15] = 1.0f;
     m[12] = -s.x;
     m[13] = -s.y;
     m[14] = -s.z;
-    skin.joints.push_back(FirstJointNode + static_cast<int>(j));
+    skin.joints.push_back(firstJoint + static_cast<int>(j));
   }
-  skin.inverseBindMatrices =
-    buffer.AddArray(inverseBind, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_MAT4, 16, -1);
+  if (inverseBind < 0)
+  {
+    inverseBind =
+      buffer.AddArray(matrices, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_MAT4, 16, -1);
+  }
+  skin.inverseBindMatrices = inverseBind;
   model.skins.push_back(skin);
+  return firstJoint;
 }
 
-/// The wind clip: every joint's rotation at every keyframe, and translations only for the
-/// joints whose local translation moves beyond float noise (`noise`, world units).
-void AddWindAnimation(tinygltf::Model& model,
+/// One skeleton's wind clip in `animation` (its joints' nodes from `firstJoint`): every
+/// joint's rotation at every keyframe, and translations only for the joints whose local
+/// translation moves beyond float noise (`noise`, world units). The keyframe times are
+/// written where `input` is -1, which then holds their accessor, else shared.
+void AddWindChannels(tinygltf::Animation& animation,
   BufferBuilder& buffer,
+  int& input,
   const std::vector<float>& times,
   const std::vector<std::vector<treeremodel::JointTransform>>& frames,
   const std::vector<treeremodel::JointTransform>& restLocal,
-  double noise)
+  double noise,
+  int firstJoint)
 {
   const std::size_t numJoints = restLocal.size();
-  tinygltf::Animation animation;
-  animation.name = "Wind";
-  const int input =
-    buffer.AddArray(times, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_SCALAR, 1, -1, true);
+  if (input < 0)
+  {
+    input =
+      buffer.AddArray(times, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_SCALAR, 1, -1, true);
+  }
   const std::size_t nf = frames.size();
   // Rotations of every joint in one view, one accessor per joint.
   std::vector<float> rotations(4 * nf * numJoints);
@@ -664,7 +695,7 @@ void AddWindAnimation(tinygltf::Model& model,
     animation.samplers.push_back(sampler);
     tinygltf::AnimationChannel c;
     c.sampler = static_cast<int>(animation.samplers.size() - 1);
-    c.target_node = FirstJointNode + static_cast<int>(joint);
+    c.target_node = firstJoint + static_cast<int>(joint);
     c.target_path = path;
     animation.channels.push_back(c);
   };
@@ -676,7 +707,6 @@ void AddWindAnimation(tinygltf::Model& model,
   {
     channel(translationView, m, TINYGLTF_TYPE_VEC3, moving[m], "translation");
   }
-  model.animations.push_back(animation);
 }
 
 /// The length of `data`'s bounding box diagonal.
@@ -732,6 +762,7 @@ void vtkTreeGLTFWriter::SetWindAnimator(vtkWindAnimator* animator)
 int vtkTreeGLTFWriter::FillInputPortInformation(int port, vtkInformation* info)
 {
   info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkPolyData");
+  info->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkPartitionedDataSetCollection");
   if (port == 1)
   {
     info->Set(vtkAlgorithm::INPUT_IS_OPTIONAL(), 1);
@@ -739,30 +770,79 @@ int vtkTreeGLTFWriter::FillInputPortInformation(int port, vtkInformation* info)
   return 1;
 }
 
-/// What WriteData's steps hand on to each other.
+struct vtkTreeGLTFWriter::ModelFile
+{
+  tinygltf::Model Model;
+  BufferBuilder Buffer{ Model };
+};
+
+struct vtkTreeGLTFWriter::Keyframes
+{
+  std::vector<float> Times;
+  std::vector<std::vector<treeremodel::JointTransform>> Frames; // per keyframe, per joint
+};
+
+/// What WriteData's steps hand on to each other: one tree's (a forest's source's) mesh.
 struct vtkTreeGLTFWriter::ExportState
 {
+  explicit ExportState(ModelFile& file)
+    : Model(file.Model)
+    , Buffer(file.Buffer)
+  {
+  }
   vtkPolyData* Input = nullptr;
+  vtkPolyData* Leaves = nullptr;
   treeremodel::BoneTable Bones;
   treeremodel::JointMerge Merge;
   RestSkin BarkRest; // per input point
   RestSkin LeafRest; // per leaf vertex
   SkinnedPrimitive Bark;
   SkinnedPrimitive LeafCards;
+  std::vector<vtkIdType> SourcePointIds, LeafSourcePointIds; // per bark / leaf vertex
   std::vector<treeremodel::JointTransform> RestLocal;
-  std::vector<float> Times;
-  std::vector<std::vector<treeremodel::JointTransform>> Frames;
-  tinygltf::Model Model;
-  BufferBuilder Buffer{ Model };
+  Keyframes Clip;
+  tinygltf::Model& Model;
+  BufferBuilder& Buffer;
   std::string Error;
+  vtkIdType SourceId = -1; // a forest's TreeSourceId
+  int Block = -1;          // a forest's block it was read from
+  std::string BlockName;   // and that block's name
   std::size_t NumberOfJoints() const { return this->Merge.JointBone.size(); }
   bool HasLeaves() const { return !this->LeafCards.Indices.empty(); }
 };
 
+/// One present tree of a forest.
+struct vtkTreeGLTFWriter::ForestInstance
+{
+  unsigned int Block = 0;
+  std::string Name;
+  vtkPolyData* Tree = nullptr;
+  vtkPolyData* Leaves = nullptr;
+  vtkIdType SourceId = -1;
+  std::vector<double> Matrix; // TreePlacement, column-major; empty: the identity
+  std::size_t Source = 0;     // its mesh
+  Keyframes Clip;
+};
+
 void vtkTreeGLTFWriter::Fail(const std::string& message, unsigned long code)
 {
-  vtkErrorMacro(<< message);
+  vtkErrorMacro(<< this->FailPrefix << message);
   this->SetErrorCode(code);
+}
+
+const std::vector<vtkIdType>& vtkTreeGLTFWriter::GetSourcePointIds(int mesh) const
+{
+  static const std::vector<vtkIdType> none;
+  return mesh >= 0 && static_cast<std::size_t>(mesh) < this->MeshSourcePointIds.size()
+    ? this->MeshSourcePointIds[static_cast<std::size_t>(mesh)]
+    : none;
+}
+
+int vtkTreeGLTFWriter::GetMeshBlock(int mesh) const
+{
+  return mesh >= 0 && static_cast<std::size_t>(mesh) < this->MeshBlocks.size()
+    ? this->MeshBlocks[static_cast<std::size_t>(mesh)]
+    : -1;
 }
 
 void vtkTreeGLTFWriter::WriteData()
@@ -773,26 +853,48 @@ void vtkTreeGLTFWriter::WriteData()
   this->SourcePointIds.clear();
   this->NumberOfLeafVertices = this->NumberOfLeafTriangles = 0;
   this->LeafSourcePointIds.clear();
+  this->NumberOfMeshes = this->NumberOfInstances = 0;
+  this->MeshSourcePointIds.clear();
+  this->MeshBlocks.clear();
+  this->FailPrefix.clear();
   const std::string file = this->FileName ? this->FileName : "";
   if (file.empty())
   {
     this->Fail("No FileName to write the glTF file to.", vtkErrorCode::NoFileNameError);
     return;
   }
-  ExportState state;
-  if (!this->ReadSkeleton(state))
+  if (auto* forest = vtkPartitionedDataSetCollection::SafeDownCast(this->GetInput()))
+  {
+    this->WriteForest(forest, file);
+    return;
+  }
+  vtkDataObject* leafData = this->ExportLeaves && this->GetNumberOfInputConnections(1) > 0
+    ? this->GetInputDataObject(1, 0)
+    : nullptr;
+  if (leafData && !vtkPolyData::SafeDownCast(leafData))
+  {
+    this->Fail("The leaves (port 1) are a forest but the input is one tree: give both as "
+               "forests or both as trees. Nothing written.",
+      vtkErrorCode::UserError);
+    return;
+  }
+  ModelFile out;
+  ExportState state(out);
+  if (!this->ReadSkeleton(state, vtkPolyData::SafeDownCast(this->GetInput())))
   {
     return;
   }
   this->UpdateProgress(0.1);
   this->BuildBark(state);
-  if (!this->BuildLeaves(state))
+  if (!this->BuildLeaves(state, vtkPolyData::SafeDownCast(leafData)))
   {
     return;
   }
+  this->SourcePointIds = state.SourcePointIds;
+  this->LeafSourcePointIds = state.LeafSourcePointIds;
   this->UpdateProgress(0.3);
   state.RestLocal = treeremodel::JointLocalTransforms(state.Bones, state.Merge, {});
-  if (this->AnimationDuration > 0.0 && !this->SampleWindClip(state))
+  if (this->AnimationDuration > 0.0 && !this->SampleWindClip(state, state.Input, state.Clip))
   {
     return;
   }
@@ -812,15 +914,23 @@ void vtkTreeGLTFWriter::WriteData()
     mesh.primitives.push_back(AddPrimitive(state.Buffer, state.LeafCards, state.NumberOfJoints()));
   }
   model.meshes.push_back(mesh);
-  AddSkeleton(model, state.Buffer, state.Bones, state.Merge, state.RestLocal);
-  if (!state.Frames.empty())
+  int inverseBind = -1;
+  AddSkeleton(
+    model, state.Buffer, state.Bones, state.Merge, state.RestLocal, SkeletonNodes(), inverseBind);
+  if (!state.Clip.Frames.empty())
   {
-    AddWindAnimation(model,
+    tinygltf::Animation animation;
+    animation.name = "Wind";
+    int input = -1;
+    AddWindChannels(animation,
       state.Buffer,
-      state.Times,
-      state.Frames,
+      input,
+      state.Clip.Times,
+      state.Clip.Frames,
       state.RestLocal,
-      1e-6 * BoundsDiagonal(state.Input));
+      1e-6 * BoundsDiagonal(state.Input),
+      FirstJointNode);
+    model.animations.push_back(animation);
   }
   state.Buffer.Finish();
   tinygltf::Scene scene;
@@ -829,12 +939,11 @@ void vtkTreeGLTFWriter::WriteData()
   model.scenes.push_back(scene);
   model.defaultScene = 0;
   this->UpdateProgress(0.9);
-  this->WriteModel(state, file);
+  this->WriteModel(out, file);
 }
 
-bool vtkTreeGLTFWriter::ReadSkeleton(ExportState& state)
+bool vtkTreeGLTFWriter::ReadSkeleton(ExportState& state, vtkPolyData* input)
 {
-  vtkPolyData* input = vtkPolyData::SafeDownCast(this->GetInput());
   if (!input || input->GetNumberOfPolys() == 0)
   {
     this->Fail("The input has no triangles: nothing to write.", vtkErrorCode::UserError);
@@ -954,8 +1063,8 @@ void vtkTreeGLTFWriter::BuildBark(ExportState& state)
     {
       return static_cast<std::uint32_t>(v);
     }
-    v = static_cast<std::int64_t>(this->SourcePointIds.size());
-    this->SourcePointIds.push_back(i);
+    v = static_cast<std::int64_t>(state.SourcePointIds.size());
+    state.SourcePointIds.push_back(i);
     const glm::vec3 p = rest.Points[static_cast<std::size_t>(i)];
     bark.Positions.insert(bark.Positions.end(), { p.x, p.y, p.z });
     const std::array<float, 3> n = UnitNormal(vertexNormal[static_cast<std::size_t>(i)]);
@@ -1045,13 +1154,11 @@ bool vtkTreeGLTFWriter::CheckLeaves(vtkPolyData* leaves, ExportState& state)
   return true;
 }
 
-bool vtkTreeGLTFWriter::BuildLeaves(ExportState& state)
+bool vtkTreeGLTFWriter::BuildLeaves(ExportState& state, vtkPolyData* leaves)
 {
   SkinnedPrimitive& leafCards = state.LeafCards;
   leafCards.Material = 1;
-  vtkPolyData* leaves = this->ExportLeaves && this->GetNumberOfInputConnections(1) > 0
-    ? vtkPolyData::SafeDownCast(this->GetInputDataObject(1, 0))
-    : nullptr;
+  state.Leaves = leaves;
   if (!leaves || leaves->GetNumberOfPolys() == 0)
   {
     return true;
@@ -1080,8 +1187,8 @@ bool vtkTreeGLTFWriter::BuildLeaves(ExportState& state)
     {
       return static_cast<std::uint32_t>(v);
     }
-    v = static_cast<std::int64_t>(this->LeafSourcePointIds.size());
-    this->LeafSourcePointIds.push_back(i);
+    v = static_cast<std::int64_t>(state.LeafSourcePointIds.size());
+    state.LeafSourcePointIds.push_back(i);
     double p[3];
     leaves->GetPoint(i, p);
     rest.Points.emplace_back(p[0], p[1], p[2]);
@@ -1140,7 +1247,7 @@ bool vtkTreeGLTFWriter::BuildLeaves(ExportState& state)
   return true;
 }
 
-bool vtkTreeGLTFWriter::SampleWindClip(ExportState& state)
+bool vtkTreeGLTFWriter::SampleWindClip(ExportState& state, vtkPolyData* tree, Keyframes& clip)
 {
   const treeremodel::BoneTable& bones = state.Bones;
   const std::size_t numBones = bones.size();
@@ -1158,7 +1265,7 @@ bool vtkTreeGLTFWriter::SampleWindClip(ExportState& state)
   }
   const treeremodel::JointMerge all = treeremodel::MergeJoints(bones, 0);
   vtkNew<vtkPolyData> copy;
-  copy->ShallowCopy(state.Input);
+  copy->ShallowCopy(tree); // a forest's instance: its TreePlacement gives its gust phase
   this->WindAnimator->SetInputData(copy);
   auto posesAt = [&](double time, std::vector<treeremodel::BonePose>& poses)
   {
@@ -1197,15 +1304,15 @@ bool vtkTreeGLTFWriter::SampleWindClip(ExportState& state)
       }
       poses = treeremodel::JointSkinMatrices(bones, all, a);
     }
-    state.Frames.push_back(treeremodel::JointLocalTransforms(bones, state.Merge, poses));
-    state.Times.push_back(static_cast<float>(t));
+    clip.Frames.push_back(treeremodel::JointLocalTransforms(bones, state.Merge, poses));
+    clip.Times.push_back(static_cast<float>(t));
     if (state.Merge.MergedBranches > 0)
     {
       // What the merge costs at this keyframe: the file's skinning against every bone's.
       const std::vector<treeremodel::BonePose> skin =
-        treeremodel::JointSkinMatrices(bones, state.Merge, state.Frames.back());
+        treeremodel::JointSkinMatrices(bones, state.Merge, clip.Frames.back());
       this->MergeDisplacementClip = MergeDisplacement(state.Bark,
-        &this->SourcePointIds,
+        &state.SourcePointIds,
         state.BarkRest,
         poses,
         skin,
@@ -1216,10 +1323,10 @@ bool vtkTreeGLTFWriter::SampleWindClip(ExportState& state)
           state.LeafCards, nullptr, state.LeafRest, poses, skin, this->MergeDisplacementClip);
       }
     }
-    this->UpdateProgress(0.3 + 0.5 * f / steps);
+    this->UpdateProgress(this->ClipProgress[0] + this->ClipProgress[1] * f / steps);
   }
   this->WindAnimator->SetInputData(nullptr);
-  this->NumberOfKeyframes = static_cast<int>(state.Times.size());
+  this->NumberOfKeyframes = static_cast<int>(clip.Times.size());
   return true;
 }
 
@@ -1320,7 +1427,7 @@ bool vtkTreeGLTFWriter::AddLeafMaterial(ExportState& state)
   return true;
 }
 
-void vtkTreeGLTFWriter::WriteModel(ExportState& state, const std::string& file)
+void vtkTreeGLTFWriter::WriteModel(ModelFile& model, const std::string& file)
 {
   const bool binary = this->Binary == 1 || (this->Binary == -1 && !EndsWith(file, ".gltf"));
   tinygltf::TinyGLTF gltf;
@@ -1331,13 +1438,408 @@ void vtkTreeGLTFWriter::WriteModel(ExportState& state, const std::string& file)
       vtkErrorCode::CannotOpenFileError);
     return;
   }
-  bool written = gltf.WriteGltfSceneToStream(&state.Model, out, false, binary);
+  bool written = gltf.WriteGltfSceneToStream(&model.Model, out, false, binary);
   out.close();
   if (!written || !out)
   {
     std::remove(file.c_str()); // no half-written file
     this->Fail("Cannot write " + file + " (disk full?).", vtkErrorCode::OutOfDiskSpaceError);
   }
+}
+
+namespace
+{
+/// `tree`'s TreePlacement as a glTF node matrix (column-major; empty: none or the identity).
+/// False, with `error`, where it is not 16 finite values of a rotation times a positive
+/// uniform scale plus a translation (to 1e-6), which glTF's TRS nodes hold exactly.
+bool PlacementMatrix(vtkPolyData* tree, std::vector<double>& matrix, std::string& error)
+{
+  matrix.clear();
+  auto* array = vtkDataArray::SafeDownCast(
+    tree->GetFieldData()->GetAbstractArray(treeremodel::arrays::TreePlacement));
+  if (!array)
+  {
+    return true;
+  }
+  if (array->GetNumberOfComponents() != 16 || array->GetNumberOfTuples() != 1)
+  {
+    error = "TreePlacement must be one tuple of 16 values";
+    return false;
+  }
+  double m[16]; // row-major
+  array->GetTuple(0, m);
+  glm::dvec3 column[3];
+  for (int c = 0; c < 3; ++c)
+  {
+    column[c] = glm::dvec3(m[c], m[4 + c], m[8 + c]);
+  }
+  const double scale = glm::length(column[0]);
+  bool good = std::all_of(m, m + 16, [](double v) { return std::isfinite(v); }) && scale > 0.0 &&
+    m[12] == 0.0 && m[13] == 0.0 && m[14] == 0.0 && m[15] == 1.0 &&
+    glm::dot(column[0], glm::cross(column[1], column[2])) > 0.0;
+  for (int c = 0; good && c < 3; ++c)
+  {
+    good = std::fabs(glm::length(column[c]) - scale) <= 1e-6 * scale &&
+      std::fabs(glm::dot(column[c], column[(c + 1) % 3])) <= 1e-6 * scale * scale;
+  }
+  if (!good)
+  {
+    error = "TreePlacement is not a rotation times a positive uniform scale plus a translation";
+    return false;
+  }
+  bool identity = true;
+  for (int k = 0; k < 16; ++k)
+  {
+    identity = identity && m[k] == (k % 5 == 0 ? 1.0 : 0.0);
+  }
+  if (!identity)
+  {
+    matrix.resize(16);
+    for (int r = 0; r < 4; ++r)
+    {
+      for (int c = 0; c < 4; ++c)
+      {
+        matrix[static_cast<std::size_t>(4 * c + r)] = m[4 * r + c];
+      }
+    }
+  }
+  return true;
+}
+
+/// Equal arrays: the same object, or the same shape and values.
+bool SameValues(vtkDataArray* a, vtkDataArray* b)
+{
+  if (a == b)
+  {
+    return true;
+  }
+  if (!a || !b || a->GetNumberOfTuples() != b->GetNumberOfTuples() ||
+    a->GetNumberOfComponents() != b->GetNumberOfComponents())
+  {
+    return false;
+  }
+  for (vtkIdType i = 0; i < a->GetNumberOfValues(); ++i)
+  {
+    if (a->GetVariantValue(i).ToDouble() != b->GetVariantValue(i).ToDouble())
+    {
+      return false;
+    }
+  }
+  return true;
+}
+
+/// Whether two trees can share one mesh: the same points, triangle count and bone starts (the
+/// forest remodeler's instances are shallow copies, sharing them all).
+bool SameTree(vtkPolyData* a, vtkPolyData* b)
+{
+  if (a == b)
+  {
+    return true;
+  }
+  if (a && b && a->GetNumberOfPoints() == 0 && b->GetNumberOfPoints() == 0)
+  {
+    return true; // two trees without leaves: each instance's empty leaf block is its own object
+  }
+  if (!a || !b || a->GetNumberOfPolys() != b->GetNumberOfPolys() || !a->GetPoints() ||
+    !b->GetPoints())
+  {
+    return false;
+  }
+  return SameValues(a->GetPoints()->GetData(), b->GetPoints()->GetData()) &&
+    SameValues(a->GetFieldData()->GetArray(treeremodel::arrays::BoneStart),
+      b->GetFieldData()->GetArray(treeremodel::arrays::BoneStart));
+}
+
+/// The block's name (vtkCompositeDataSet::NAME()), else "tree B".
+std::string BlockName(vtkPartitionedDataSetCollection* forest, unsigned int block)
+{
+  vtkInformation* meta = forest->HasMetaData(block) ? forest->GetMetaData(block) : nullptr;
+  const char* name = meta && meta->Has(vtkCompositeDataSet::NAME())
+    ? meta->Get(vtkCompositeDataSet::NAME())
+    : nullptr;
+  return name && *name ? std::string(name) : "tree " + std::to_string(block);
+}
+
+/// The first tree of `forest`'s block, or null.
+vtkPolyData* BlockTree(vtkPartitionedDataSetCollection* forest, unsigned int block)
+{
+  vtkPartitionedDataSet* partitions = forest && block < forest->GetNumberOfPartitionedDataSets()
+    ? forest->GetPartitionedDataSet(block)
+    : nullptr;
+  return partitions && partitions->GetNumberOfPartitions() > 0
+    ? vtkPolyData::SafeDownCast(partitions->GetPartition(0))
+    : nullptr;
+}
+
+/// A source's mesh name: its file's stem (TreeSource), else the name of its first block.
+std::string SourceName(vtkPolyData* tree, const std::string& block)
+{
+  auto* source = vtkStringArray::SafeDownCast(
+    tree->GetFieldData()->GetAbstractArray(treeremodel::arrays::TreeSource));
+  std::string path = source && source->GetNumberOfValues() > 0 ? source->GetValue(0) : "";
+  path =
+    path.substr(path.find_last_of("/\\") == std::string::npos ? 0 : path.find_last_of("/\\") + 1);
+  const std::size_t dot = path.find_last_of('.');
+  path = dot == std::string::npos || dot == 0 ? path : path.substr(0, dot);
+  return path.empty() ? block : path;
+}
+} // namespace
+
+bool vtkTreeGLTFWriter::CollectInstances(vtkPartitionedDataSetCollection* forest,
+  std::vector<ForestInstance>& instances)
+{
+  vtkDataObject* leafData = this->ExportLeaves && this->GetNumberOfInputConnections(1) > 0
+    ? this->GetInputDataObject(1, 0)
+    : nullptr;
+  auto* leafForest = vtkPartitionedDataSetCollection::SafeDownCast(leafData);
+  if (leafData && !leafForest)
+  {
+    this->Fail("The leaves (port 1) are one tree but the input is a forest: give the "
+               "remodeler's leaves forest (its port 2). Nothing written.",
+      vtkErrorCode::UserError);
+    return false;
+  }
+  std::vector<std::string> skipped;
+  const unsigned int blocks = forest->GetNumberOfPartitionedDataSets();
+  for (unsigned int b = 0; b < blocks; ++b)
+  {
+    ForestInstance instance;
+    instance.Block = b;
+    instance.Name = BlockName(forest, b);
+    instance.Tree = BlockTree(forest, b);
+    if (!instance.Tree)
+    {
+      skipped.push_back(instance.Name);
+      continue;
+    }
+    instance.Leaves = BlockTree(leafForest, b);
+    auto* sourceId = vtkDataArray::SafeDownCast(
+      instance.Tree->GetFieldData()->GetAbstractArray(treeremodel::arrays::TreeSourceId));
+    instance.SourceId = sourceId && sourceId->GetNumberOfValues() == 1
+      ? static_cast<vtkIdType>(sourceId->GetComponent(0, 0))
+      : -1;
+    std::string error;
+    if (!PlacementMatrix(instance.Tree, instance.Matrix, error))
+    {
+      this->Fail("Tree " + instance.Name + " (block " + std::to_string(b) + "): " + error +
+          ". Nothing written.",
+        vtkErrorCode::UserError);
+      return false;
+    }
+    instances.push_back(std::move(instance));
+  }
+  if (!skipped.empty())
+  {
+    std::string names;
+    for (const std::string& name : skipped)
+    {
+      names += (names.empty() ? "" : ", ") + name;
+    }
+    vtkWarningMacro(<< "Skipped " << skipped.size() << " failed tree"
+                    << (skipped.size() == 1 ? "" : "s")
+                    << " of the forest (no partition): " << names << ".");
+  }
+  if (instances.empty())
+  {
+    this->Fail("The forest has no tree to write (" + std::to_string(blocks) +
+        " blocks, none with a tree). Nothing written.",
+      vtkErrorCode::UserError);
+    return false;
+  }
+  return true;
+}
+
+bool vtkTreeGLTFWriter::BuildSources(std::vector<ForestInstance>& instances,
+  std::vector<std::unique_ptr<ExportState>>& sources,
+  ModelFile& file)
+{
+  for (std::size_t i = 0; i < instances.size(); ++i)
+  {
+    ForestInstance& instance = instances[i];
+    auto shared = std::find_if(sources.begin(),
+      sources.end(),
+      [&](const std::unique_ptr<ExportState>& s)
+      {
+        return instance.SourceId >= 0 && s->SourceId == instance.SourceId &&
+          SameTree(s->Input, instance.Tree) &&
+          (!this->ExportLeaves || SameTree(s->Leaves, instance.Leaves));
+      });
+    if (shared != sources.end())
+    {
+      instance.Source = static_cast<std::size_t>(shared - sources.begin());
+      continue;
+    }
+    auto state = std::make_unique<ExportState>(file);
+    state->SourceId = instance.SourceId;
+    state->Block = static_cast<int>(instance.Block);
+    state->BlockName = instance.Name;
+    this->FailPrefix = "Tree " + instance.Name + ": ";
+    if (!this->ReadSkeleton(*state, instance.Tree))
+    {
+      return false;
+    }
+    this->BuildBark(*state);
+    if (!this->BuildLeaves(*state, instance.Leaves))
+    {
+      return false;
+    }
+    state->RestLocal = treeremodel::JointLocalTransforms(state->Bones, state->Merge, {});
+    instance.Source = sources.size();
+    sources.push_back(std::move(state));
+    this->UpdateProgress(0.3 * static_cast<double>(i + 1) / instances.size());
+  }
+  this->FailPrefix.clear();
+  return true;
+}
+
+bool vtkTreeGLTFWriter::SampleForestClips(std::vector<ForestInstance>& instances,
+  std::vector<std::unique_ptr<ExportState>>& sources)
+{
+  if (this->AnimationDuration <= 0.0)
+  {
+    return true;
+  }
+  const double steps =
+    std::max(1.0, std::round(this->AnimationDuration * this->FramesPerSecond)) + 1.0;
+  double joints = 0.0;
+  for (const ForestInstance& instance : instances)
+  {
+    joints += static_cast<double>(sources[instance.Source]->NumberOfJoints());
+  }
+  if (steps * joints > 1e8)
+  {
+    this->Fail("A clip of " + std::to_string(static_cast<long long>(steps)) + " keyframes x " +
+        std::to_string(static_cast<long long>(joints)) +
+        " joints of the forest's instances is too large (at most 1e8): shorten it, lower the "
+        "keyframe rate or the joints. Nothing written.",
+      vtkErrorCode::UserError);
+    return false;
+  }
+  const auto n = static_cast<double>(instances.size());
+  for (std::size_t i = 0; i < instances.size(); ++i)
+  {
+    this->ClipProgress[0] = 0.3 + 0.5 * static_cast<double>(i) / n;
+    this->ClipProgress[1] = 0.5 / n;
+    this->FailPrefix = "Tree " + instances[i].Name + ": ";
+    if (!this->SampleWindClip(*sources[instances[i].Source], instances[i].Tree, instances[i].Clip))
+    {
+      return false;
+    }
+  }
+  this->ClipProgress[0] = 0.3;
+  this->ClipProgress[1] = 0.5;
+  this->FailPrefix.clear();
+  return true;
+}
+
+void vtkTreeGLTFWriter::AddForestModel(std::vector<ForestInstance>& instances,
+  std::vector<std::unique_ptr<ExportState>>& sources,
+  ModelFile& file)
+{
+  tinygltf::Model& model = file.Model;
+  for (const auto& source : sources)
+  {
+    tinygltf::Mesh mesh;
+    mesh.name = SourceName(source->Input, source->BlockName);
+    mesh.primitives.push_back(AddPrimitive(file.Buffer, source->Bark, source->NumberOfJoints()));
+    if (source->HasLeaves())
+    {
+      mesh.primitives.push_back(
+        AddPrimitive(file.Buffer, source->LeafCards, source->NumberOfJoints()));
+    }
+    model.meshes.push_back(mesh);
+  }
+  std::vector<int> inverseBind(sources.size(), -1); // one set per source
+  tinygltf::Animation animation;
+  animation.name = "Wind";
+  int times = -1;
+  tinygltf::Scene scene;
+  scene.name = "Forest";
+  for (const ForestInstance& instance : instances)
+  {
+    const ExportState& source = *sources[instance.Source];
+    SkeletonNodes names;
+    names.Mesh = instance.Name + " mesh";
+    names.Root = instance.Name;
+    names.Skin = instance.Name + " skin";
+    names.MeshIndex = static_cast<int>(instance.Source);
+    names.Matrix = instance.Matrix;
+    const int firstJoint = AddSkeleton(model,
+      file.Buffer,
+      source.Bones,
+      source.Merge,
+      source.RestLocal,
+      names,
+      inverseBind[instance.Source]);
+    scene.nodes.push_back(firstJoint - 2); // the mesh node, untransformed, at the root
+    scene.nodes.push_back(firstJoint - 1); // the placed skeleton
+    if (!instance.Clip.Frames.empty())
+    {
+      AddWindChannels(animation,
+        file.Buffer,
+        times,
+        instance.Clip.Times,
+        instance.Clip.Frames,
+        source.RestLocal,
+        1e-6 * BoundsDiagonal(instance.Tree),
+        firstJoint);
+    }
+  }
+  if (!animation.channels.empty())
+  {
+    model.animations.push_back(animation);
+  }
+  file.Buffer.Finish();
+  model.scenes.push_back(scene);
+  model.defaultScene = 0;
+}
+
+void vtkTreeGLTFWriter::WriteForest(vtkPartitionedDataSetCollection* forest,
+  const std::string& file)
+{
+  std::vector<ForestInstance> instances;
+  ModelFile out;
+  std::vector<std::unique_ptr<ExportState>> sources;
+  if (!this->CollectInstances(forest, instances) || !this->BuildSources(instances, sources, out) ||
+    !this->SampleForestClips(instances, sources))
+  {
+    return;
+  }
+  out.Model.asset.version = "2.0";
+  out.Model.asset.generator = "TreeRemodel vtkTreeGLTFWriter";
+  // The materials of the single tree: bark 0 (one normal map), leaves 1 if any tree has them.
+  const auto leafy = std::find_if(sources.begin(),
+    sources.end(),
+    [](const std::unique_ptr<ExportState>& s) { return s->HasLeaves(); });
+  if (!this->AddBarkMaterial(*sources[0]) ||
+    (leafy != sources.end() && !this->AddLeafMaterial(**leafy)))
+  {
+    return;
+  }
+  this->AddForestModel(instances, sources, out);
+  this->NumberOfMeshes = static_cast<int>(sources.size());
+  this->NumberOfInstances = static_cast<int>(instances.size());
+  this->NumberOfVertices = this->NumberOfTriangles = 0;
+  this->NumberOfLeafVertices = this->NumberOfLeafTriangles = 0;
+  this->NumberOfJoints = this->NumberOfMergedBranches = 0;
+  for (const auto& source : sources)
+  {
+    this->NumberOfVertices += static_cast<vtkIdType>(source->Bark.VertexCount());
+    this->NumberOfTriangles += static_cast<vtkIdType>(source->Bark.Indices.size() / 3);
+    this->NumberOfLeafVertices += static_cast<vtkIdType>(source->LeafCards.VertexCount());
+    this->NumberOfLeafTriangles += static_cast<vtkIdType>(source->LeafCards.Indices.size() / 3);
+    this->NumberOfMergedBranches += source->Merge.MergedBranches;
+    this->MeshSourcePointIds.push_back(source->SourcePointIds);
+    this->MeshBlocks.push_back(source->Block);
+  }
+  for (const ForestInstance& instance : instances)
+  {
+    this->NumberOfJoints += static_cast<int>(sources[instance.Source]->NumberOfJoints());
+  }
+  this->SourcePointIds = sources[0]->SourcePointIds;
+  this->LeafSourcePointIds = sources[0]->LeafSourcePointIds;
+  this->UpdateProgress(0.9);
+  this->WriteModel(out, file);
 }
 
 void vtkTreeGLTFWriter::PrintSelf(ostream& os, vtkIndent indent)

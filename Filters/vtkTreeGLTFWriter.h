@@ -38,6 +38,21 @@
  *   for the joints whose local translation moves (the root, or a joint whose parent
  *   bone was merged away). A viewer's skin matrices then equal the animator's BonePose.
  *
+ * Forests: a vtkPartitionedDataSetCollection on port 0 (vtkTreeRemodeler's forest output,
+ * docs/forests.md), its leaves collection (port 2 there) on port 1, block for block. One
+ * scene holds every present tree (a block's first partition); a block without one (a failed
+ * tree) is skipped and named in a warning. Instances of one `TreeSourceId` (with the same
+ * points, triangle count and bone starts, as the remodeler's shallow copies have) share one
+ * mesh, its buffers and inverse bind matrices written once; each instance has its own skin,
+ * joint hierarchy and root. A skinned mesh node's own transform is ignored (glTF 2.0, 3.7.3),
+ * so the instance's root joint node, named after the block, carries `TreePlacement` as its
+ * matrix (column-major; omitted where it is the identity) and the mesh node (the block's name
+ * and ` mesh`) stays at the scene root, untransformed. The `Wind` animation has channels for
+ * every instance, each sampled from WindAnimator with the instance's placement, so each has
+ * its own gust phase. A placement that is not a rotation times a positive uniform scale plus
+ * a translation (to 1e-6) is an error naming the block. The counts below are then totals:
+ * vertices and triangles over the meshes, joints over the skins.
+ *
  * MaxJoints caps the joints: the bones of the shortest branches are merged into the bone
  * they leave from (treeremodel::MergeJoints) and the vertices re-weighted. The largest
  * vertex displacement this costs is reported, in the rest pose and over the clip.
@@ -55,12 +70,14 @@
 #include "vtkSmartPointer.h"          // for the animator
 #include "vtkWriter.h"
 
+#include <memory> // for the forest's sources
 #include <string> // for Fail
 #include <vector> // for the source point ids
 
 class vtkAlgorithmOutput;
 class vtkDataObject;
 class vtkImageData;
+class vtkPartitionedDataSetCollection;
 class vtkPolyData;
 class vtkWindAnimator;
 
@@ -209,8 +226,19 @@ public:
   double GetMergeDisplacementClip() const { return this->MergeDisplacementClip; }
   ///@}
 
-  /// Per written vertex, the input point it copies (vertices are duplicated at the u seam).
+  ///@{
+  /// Of a forest's last write: the meshes (one per source) and the instances (nodes, skins).
+  int GetNumberOfMeshes() const { return this->NumberOfMeshes; }
+  int GetNumberOfInstances() const { return this->NumberOfInstances; }
+  ///@}
+
+  /// Per written vertex, the input point it copies (vertices are duplicated at the u seam);
+  /// of a forest, of its first mesh.
   const std::vector<vtkIdType>& GetSourcePointIds() const { return this->SourcePointIds; }
+  /// Of a forest's mesh `mesh` (in the file's order): its bark vertices' source points, and
+  /// the block whose tree it was written from. Empty and -1 for a mesh that is not there.
+  const std::vector<vtkIdType>& GetSourcePointIds(int mesh) const;
+  int GetMeshBlock(int mesh) const;
   /// Per written leaf vertex (the second primitive), the leaf point it copies.
   const std::vector<vtkIdType>& GetLeafSourcePointIds() const { return this->LeafSourcePointIds; }
 
@@ -247,19 +275,40 @@ protected:
   vtkIdType NumberOfLeafVertices = 0;
   vtkIdType NumberOfLeafTriangles = 0;
   std::vector<vtkIdType> LeafSourcePointIds;
+  int NumberOfMeshes = 0;
+  int NumberOfInstances = 0;
+  std::vector<std::vector<vtkIdType>> MeshSourcePointIds;
+  std::vector<int> MeshBlocks;
 
 private:
   // WriteData's passes, in order; each that can fail reports the error and returns false.
-  struct ExportState;
+  struct ExportState;    // one tree's (one source's) mesh and skin
+  struct ForestInstance; // one placed tree of a forest
+  struct ModelFile;      // the glTF model and its buffer
+  struct Keyframes;      // one skeleton's clip
   void Fail(const std::string& message, unsigned long code);
-  bool ReadSkeleton(ExportState& state); // input checks, bone table, joint merge
-  void BuildBark(ExportState& state);    // bark vertices, split at the u seam
+  bool ReadSkeleton(ExportState& state, vtkPolyData* input); // checks, bone table, merge
+  void BuildBark(ExportState& state);                        // bark vertices, u seam split
   bool CheckLeaves(vtkPolyData* leaves, ExportState& state);
-  bool BuildLeaves(ExportState& state);    // leaf cards as triangle fans
-  bool SampleWindClip(ExportState& state); // keyframes and the merge's displacement
+  bool BuildLeaves(ExportState& state, vtkPolyData* leaves); // leaf cards as triangle fans
+  // Keyframes of `tree` (the state's tree or an instance of it) and the merge's displacement.
+  bool SampleWindClip(ExportState& state, vtkPolyData* tree, Keyframes& clip);
+  void WriteForest(vtkPartitionedDataSetCollection* forest, const std::string& file);
+  bool CollectInstances(vtkPartitionedDataSetCollection* forest,
+    std::vector<ForestInstance>& instances);
+  bool BuildSources(std::vector<ForestInstance>& instances,
+    std::vector<std::unique_ptr<ExportState>>& sources,
+    ModelFile& file);
+  bool SampleForestClips(std::vector<ForestInstance>& instances,
+    std::vector<std::unique_ptr<ExportState>>& sources);
+  void AddForestModel(std::vector<ForestInstance>& instances,
+    std::vector<std::unique_ptr<ExportState>>& sources,
+    ModelFile& file);
   bool AddBarkMaterial(ExportState& state);
   bool AddLeafMaterial(ExportState& state);
-  void WriteModel(ExportState& state, const std::string& file);
+  void WriteModel(ModelFile& model, const std::string& file);
+  std::string FailPrefix;                // a forest's tree being written, for its errors
+  double ClipProgress[2] = { 0.3, 0.5 }; // the clip's share of the progress: start, span
 
   vtkTreeGLTFWriter(const vtkTreeGLTFWriter&) = delete;
   void operator=(const vtkTreeGLTFWriter&) = delete;

@@ -124,12 +124,15 @@ constexpr const char* Usage =
   "                       beyond 3d (the paper's set-up); leaves thinned from 1d on.\n"
   "  tree-remodel export FILE OUT.glb|OUT.gltf [--level N | --distance D] [--wind S]\n"
   "                       [--seconds T] [--fps F] [--loop] [--max-joints N]\n"
-  "                       [--leaves L.vtp | --no-leaves] [--normal-map]\n"
+  "                       [--leaves L.vtp | --no-leaves] [--normal-map] [--strict]\n"
   "      glTF 2.0 of the remodelled tree: skinned mesh, one joint per bone, and with --wind\n"
   "      or --seconds a wind clip (default 4 s at 24 keyframes/s, strength 1); --level and\n"
   "      --distance export the CPU refinement (vtkTreeRefinement) instead of the base mesh.\n"
   "      The leaves (an .obj's, or --leaves L.vtp) are a second primitive on the same skin;\n"
   "      --normal-map bakes a bark normal map from the displacement map.\n"
+  "      FILE may be a forest (as remodel takes it): one scene, one mesh per source tree,\n"
+  "      a skin and a skeleton placed by its row per tree, failed trees skipped and named\n"
+  "      (--strict: an error); no --level, --distance or --leaves there.\n"
   "      FILE: an Xfrog .obj or a QSM cylinder table (.csv: SimpleForest, rTwig, aRchi;\n"
   "      .txt: TreeQSM), remodelled on the fly, or a remodelled .vtp (remodel --mesh).\n"
   "      A file may hold several trees (one trunk each); a QSM table of several needs\n"
@@ -2048,6 +2051,105 @@ int Animate(int argc, char* argv[])
             << " s\n";
   return 0;
 }
+/// `export FOREST`: the forest's trees remodelled (each source once) and written as one glTF
+/// scene, one mesh per source, a skin and placed skeleton per tree (vtkTreeGLTFWriter).
+int ExportForest(Arguments& args,
+  treefiles::OutputSet& outputs,
+  double seconds,
+  double fps,
+  double wind,
+  int maxJoints)
+{
+  const std::string& file = args.Positional[0];
+  const std::string& out = args.Positional[1];
+  for (const char* option : { "--level", "--distance", "--leaves" })
+  {
+    if (args.Options.count(option))
+    {
+      return Fail(std::string(option) + " is not available for a forest (" + file +
+        "): export its trees one by one");
+    }
+  }
+  const auto start = std::chrono::steady_clock::now();
+  vtkNew<ErrorCollector> errors;
+  vtkNew<vtkTreeForestReader> reader;
+  SetUpForestReader(reader, args, errors);
+  vtkNew<vtkTreeRemodeler> remodeler;
+  errors->Watch(remodeler);
+  remodeler->SetInputConnection(reader->GetOutputPort(0));
+  remodeler->SetLeavesConnection(reader->GetOutputPort(1));
+  remodeler->SetStrict(reader->GetStrict());
+  vtkPartitionedDataSetCollection* trees = UpdateForest(remodeler, *errors, args, "remodelled");
+  if (!trees)
+  {
+    return 1;
+  }
+  const std::string temporary = outputs.Temporary(out);
+  if (temporary.empty())
+  {
+    return Fail(
+      out + ": cannot create a file in " + treefiles::FolderOf(out) + ": " + std::strerror(errno));
+  }
+  vtkNew<vtkTreeGLTFWriter> writer;
+  errors->Watch(writer);
+  writer->SetInputData(trees);
+  writer->SetLeavesData(remodeler->GetForestOutput(2));
+  writer->SetExportLeaves(!args.Options.count("--no-leaves"));
+  writer->SetFileName(temporary.c_str());
+  writer->SetBinary(EndsWithNoCase(out, ".glb") ? 1 : 0);
+  writer->SetMaxJoints(maxJoints);
+  writer->SetBakeNormalMap(args.Options.count("--normal-map") > 0);
+  writer->SetAnimationDuration(seconds);
+  writer->SetFramesPerSecond(fps);
+  writer->SetLoopAnimation(args.Options.count("--loop") > 0);
+  writer->GetWindAnimator()->SetWindStrength(wind);
+  if (writer->Write() != 1 || writer->GetErrorCode() != 0 || !errors->Errors.empty())
+  {
+    outputs.Abandon();
+    for (std::string& e : errors->Errors) // the user knows the output by its own name
+    {
+      for (auto at = e.find(temporary); at != std::string::npos; at = e.find(temporary))
+      {
+        e.replace(at, temporary.size(), out);
+      }
+    }
+    return FailAll(*errors, "cannot export " + file + " to " + out, file);
+  }
+  std::string error;
+  if (!outputs.Commit(error))
+  {
+    return Fail(error);
+  }
+  for (const auto& w : errors->Warnings)
+  {
+    std::cerr << "tree-remodel: warning: " << w << (w.empty() || w.back() != '\n' ? "\n" : "");
+  }
+  const std::vector<std::string> failed = ForestFailures(trees);
+  std::cout << "file:       " << out << "\n"
+            << "forest:     " << writer->GetNumberOfInstances() << " of "
+            << trees->GetNumberOfPartitionedDataSets() << " trees, " << writer->GetNumberOfMeshes()
+            << " meshes (one per source)\n"
+            << "triangles:  " << writer->GetNumberOfTriangles() << " in the meshes\n"
+            << "joints:     " << writer->GetNumberOfJoints() << " in "
+            << writer->GetNumberOfInstances() << " skins\n";
+  if (writer->GetNumberOfLeafTriangles() > 0)
+  {
+    std::cout << "leaves:     " << writer->GetNumberOfLeafTriangles()
+              << " triangles in the meshes\n";
+  }
+  if (seconds > 0.0)
+  {
+    std::cout << "animation:  " << writer->GetNumberOfKeyframes() << " keyframes over " << seconds
+              << " s per tree (wind " << wind << (args.Options.count("--loop") ? ", looped" : "")
+              << ")\n";
+  }
+  std::cout << "time:       "
+            << std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()
+            << " s\n";
+  PrintFailures(failed);
+  return 0;
+}
+
 /// `export`: glTF 2.0 through vtkTreeGLTFWriter, written to a temporary and renamed.
 int Export(int argc, char* argv[])
 {
@@ -2056,7 +2158,7 @@ int Export(int argc, char* argv[])
   if (!ParseArguments(argc,
         argv,
         { "--level", "--distance", "--wind", "--seconds", "--fps", "--max-joints", "--leaves" },
-        { "--loop", "--no-leaves", "--normal-map" },
+        { "--loop", "--no-leaves", "--normal-map", "--strict" },
         args,
         error) ||
     args.Positional.size() != 2)
@@ -2116,6 +2218,11 @@ int Export(int argc, char* argv[])
   if (!outputs.Add(out, { file }, error))
   {
     return Fail(error);
+  }
+  if (IsForestInput(file))
+  {
+    return ExportForest(
+      args, outputs, animate ? seconds : 0.0, fps, wind, static_cast<int>(maxJoints));
   }
   const auto start = std::chrono::steady_clock::now();
   vtkNew<ErrorCollector> errors;

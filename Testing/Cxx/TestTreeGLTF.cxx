@@ -5,19 +5,24 @@
 #include "vtkActor.h"
 #include "vtkActorCollection.h"
 #include "vtkCellArray.h"
+#include "vtkCompositeDataSet.h"
 #include "vtkDataArray.h"
 #include "vtkFieldData.h"
 #include "vtkGLTFImporter.h"
 #include "vtkImageData.h"
+#include "vtkInformation.h"
 #include "vtkMapper.h"
 #include "vtkNew.h"
 #include "vtkPNGReader.h"
+#include "vtkPartitionedDataSet.h"
+#include "vtkPartitionedDataSetCollection.h"
 #include "vtkPointData.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
 #include "vtkRenderWindow.h"
 #include "vtkRenderer.h"
 #include "vtkSkinDeformer.h"
+#include "vtkTreeForestReader.h"
 #include "vtkTreeGLTFWriter.h"
 #include "vtkTreeRefinement.h"
 #include "vtkTreeRemodeler.h"
@@ -26,6 +31,7 @@
 
 #include "SkinExport.h"
 #include "TestUtilities.h"
+#include "TreeGenerator.h"
 
 #define TINYGLTF_IMPLEMENTATION
 #define TINYGLTF_NO_STB_IMAGE
@@ -39,11 +45,16 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -1061,4 +1072,476 @@ TEST(TreeGLTF, RefusesLeavesWithoutBonesOrOnAnotherSkeleton)
   EXPECT_NE(mismatched->GetErrorCode(), 0u);
   EXPECT_NE(more->Errors.find("another skeleton"), std::string::npos) << more->Errors;
   EXPECT_FALSE(Exists(file));
+}
+
+// Forests (issue 18): a vtkTreeRemodeler collection in one scene, one mesh per source tree
+// shared by its instances, each instance with its own skin and placed skeleton.
+namespace
+{
+/// `folder`/`stem`.obj: a small generated tree (seed `seed`) with leaves.
+void SmallTree(const std::string& folder, const std::string& stem, unsigned seed)
+{
+  treeremodel::TreeGeneratorOptions options;
+  options.Seed = seed;
+  options.Levels = 2;
+  options.ChildrenPerBranch = { 4 };
+  options.SectionsPerBranch = 4;
+  options.Leaves = true;
+  std::string error;
+  ASSERT_TRUE(treeremodel::WriteXfrogObjFile(
+    treeremodel::GenerateTree(options), options, folder + "/" + stem + ".obj", error))
+    << error;
+}
+
+/// A placement table in a fresh folder (`rows` after the header), read and remodelled.
+struct Forest
+{
+  vtkNew<vtkTreeForestReader> Reader;
+  vtkNew<vtkTreeRemodeler> Remodeler;
+  std::string Folder;
+  Forest(const std::string& name, const std::string& rows)
+  {
+    this->Folder = Temp("gltf-forest-" + name);
+    std::filesystem::remove_all(this->Folder);
+    std::filesystem::create_directories(this->Folder);
+    SmallTree(this->Folder, "oak", 3);
+    SmallTree(this->Folder, "ash", 7);
+    std::ofstream(this->Folder + "/stand.csv") << "file,x,y,z,rotation,scale\n" << rows;
+    this->Reader->SetFileName((this->Folder + "/stand.csv").c_str());
+    this->Remodeler->SetInputConnection(this->Reader->GetOutputPort(0));
+    this->Remodeler->SetLeavesConnection(this->Reader->GetOutputPort(1));
+    treeremodel::UpdateQuietly(this->Remodeler); // a missing file is a warning
+  }
+  vtkPartitionedDataSetCollection* Trees() { return this->Remodeler->GetForestOutput(0); }
+  vtkPartitionedDataSetCollection* Leaves() { return this->Remodeler->GetForestOutput(2); }
+  vtkPolyData* Tree(unsigned int block)
+  {
+    vtkPartitionedDataSet* p = this->Trees()->GetPartitionedDataSet(block);
+    return p && p->GetNumberOfPartitions() > 0 ? vtkPolyData::SafeDownCast(p->GetPartition(0))
+                                               : nullptr;
+  }
+  std::string Name(unsigned int block)
+  {
+    return this->Trees()->GetMetaData(block)->Get(vtkCompositeDataSet::NAME());
+  }
+};
+
+/// The row-major TreePlacement of `tree` as a matrix.
+glm::dmat4 Placement(vtkPolyData* tree)
+{
+  double m[16];
+  tree->GetFieldData()->GetArray("TreePlacement")->GetTuple(0, m);
+  return glm::transpose(glm::make_mat4(m)); // make_mat4 reads column-major
+}
+
+/// A glTF viewer's world positions of primitive `primitive` of the mesh on node `meshNode`,
+/// skinned by that node's skin at `time` (< 0: no animation): nodes' matrices or TRS, the
+/// first animation's LINEAR channels, joint world matrices times inverse bind matrices.
+std::vector<glm::dvec3> SkinInstance(const tinygltf::Model& m,
+  int meshNode,
+  double time,
+  std::size_t primitive = 0)
+{
+  const std::size_t numNodes = m.nodes.size();
+  std::vector<glm::dvec3> t(numNodes, glm::dvec3(0.0));
+  std::vector<glm::dquat> r(numNodes, glm::dquat(1.0, 0.0, 0.0, 0.0));
+  std::vector<int> parent(numNodes, -1);
+  for (std::size_t n = 0; n < numNodes; ++n)
+  {
+    const tinygltf::Node& node = m.nodes[n];
+    if (node.translation.size() == 3)
+    {
+      t[n] = glm::make_vec3(node.translation.data());
+    }
+    if (node.rotation.size() == 4)
+    {
+      r[n] = glm::dquat(node.rotation[3], node.rotation[0], node.rotation[1], node.rotation[2]);
+    }
+    EXPECT_TRUE(node.scale.empty());
+    for (int c : node.children)
+    {
+      parent[static_cast<std::size_t>(c)] = static_cast<int>(n);
+    }
+  }
+  for (const tinygltf::AnimationChannel& c : time >= 0.0 && !m.animations.empty()
+      ? m.animations[0].channels
+      : std::vector<tinygltf::AnimationChannel>())
+  {
+    const tinygltf::AnimationSampler& s =
+      m.animations[0].samplers[static_cast<std::size_t>(c.sampler)];
+    const std::size_t count = m.accessors[static_cast<std::size_t>(s.input)].count;
+    std::size_t k = 0;
+    while (k + 2 < count && Element(m, s.input, k + 1)[0] <= time)
+    {
+      ++k;
+    }
+    const double t0 = Element(m, s.input, k)[0], t1 = Element(m, s.input, k + 1)[0];
+    const double a = std::clamp((time - t0) / (t1 - t0), 0.0, 1.0);
+    const std::vector<double> v0 = Element(m, s.output, k), v1 = Element(m, s.output, k + 1);
+    const auto node = static_cast<std::size_t>(c.target_node);
+    EXPECT_TRUE(m.nodes[node].matrix.empty()); // an animated node has no matrix
+    if (c.target_path == "rotation")
+    {
+      r[node] = glm::slerp(
+        glm::dquat(v0[3], v0[0], v0[1], v0[2]), glm::dquat(v1[3], v1[0], v1[1], v1[2]), a);
+    }
+    else
+    {
+      t[node] = glm::mix(glm::make_vec3(v0.data()), glm::make_vec3(v1.data()), a);
+    }
+  }
+  auto world = [&](int n)
+  {
+    glm::dmat4 w(1.0);
+    for (int k = n; k >= 0; k = parent[static_cast<std::size_t>(k)])
+    {
+      const tinygltf::Node& node = m.nodes[static_cast<std::size_t>(k)];
+      glm::dmat4 local = glm::mat4_cast(r[static_cast<std::size_t>(k)]);
+      local[3] = glm::dvec4(t[static_cast<std::size_t>(k)], 1.0);
+      w = (node.matrix.size() == 16 ? glm::make_mat4(node.matrix.data()) : local) * w;
+    }
+    return w;
+  };
+  const tinygltf::Node& node = m.nodes.at(static_cast<std::size_t>(meshNode));
+  // A skinned mesh node's own transform is ignored: it must have none, at the scene root.
+  EXPECT_TRUE(node.matrix.empty() && node.translation.empty() && node.rotation.empty());
+  EXPECT_EQ(parent[static_cast<std::size_t>(meshNode)], -1);
+  const tinygltf::Skin& skin = m.skins.at(static_cast<std::size_t>(node.skin));
+  std::vector<glm::dmat4> jointMatrix(skin.joints.size());
+  for (std::size_t j = 0; j < skin.joints.size(); ++j)
+  {
+    const std::vector<double> ibm = Element(m, skin.inverseBindMatrices, j);
+    jointMatrix[j] = world(skin.joints[j]) * glm::make_mat4(ibm.data());
+  }
+  const tinygltf::Primitive& prim =
+    m.meshes.at(static_cast<std::size_t>(node.mesh)).primitives.at(primitive);
+  const int pos = prim.attributes.at("POSITION");
+  std::vector<glm::dvec3> out(m.accessors[static_cast<std::size_t>(pos)].count);
+  for (std::size_t v = 0; v < out.size(); ++v)
+  {
+    const std::vector<double> p = Element(m, pos, v);
+    const std::vector<double> j = Element(m, prim.attributes.at("JOINTS_0"), v);
+    const std::vector<double> w = Element(m, prim.attributes.at("WEIGHTS_0"), v);
+    glm::dmat4 blend(0.0);
+    for (std::size_t k = 0; k < 4; ++k)
+    {
+      blend += w[k] * jointMatrix[static_cast<std::size_t>(j[k])];
+    }
+    out[v] = glm::dvec3(blend * glm::dvec4(p[0], p[1], p[2], 1.0));
+  }
+  return out;
+}
+
+/// The node called `name`, or -1.
+int NodeNamed(const tinygltf::Model& m, const std::string& name)
+{
+  for (std::size_t n = 0; n < m.nodes.size(); ++n)
+  {
+    if (m.nodes[n].name == name)
+    {
+      return static_cast<int>(n);
+    }
+  }
+  return -1;
+}
+
+/// Writes `forest` (and its leaves) to `file`; its warnings into `warnings`.
+bool WriteForest(vtkTreeGLTFWriter* writer,
+  Forest& forest,
+  const std::string& file,
+  std::string* warnings = nullptr)
+{
+  vtkNew<treeremodel::MessageCollector> messages;
+  writer->AddObserver(vtkCommand::WarningEvent, messages);
+  writer->SetInputData(forest.Trees());
+  writer->SetLeavesData(forest.Leaves());
+  writer->SetFileName(file.c_str());
+  const bool ok = writer->Write() == 1 && writer->GetErrorCode() == 0;
+  if (warnings)
+  {
+    *warnings = messages->Warnings;
+  }
+  return ok;
+}
+
+const char* StandRows = "oak.obj,0,0,0,0,1\n"
+                        "ash.obj,10,0,0,45,1.5\n"
+                        "oak.obj,6,0,-3,90,2\n"
+                        "gone.obj,3,0,3,0,1\n"
+                        "oak.obj,-5,0,4,180,0.5\n"
+                        "ash.obj,20,0,0,-30,1\n";
+} // namespace
+
+TEST(TreeGLTF, ForestSharesOneMeshPerSourceAndPlacesEachInstancesSkeleton)
+{
+  Forest forest("stand", StandRows);
+  ASSERT_EQ(forest.Trees()->GetNumberOfPartitionedDataSets(), 6u);
+  ASSERT_EQ(forest.Tree(3), nullptr); // gone.obj: a failed tree
+  const std::string file = Temp("gltf-forest.glb");
+  vtkNew<vtkTreeGLTFWriter> writer;
+  writer->SetAnimationDuration(1.0);
+  writer->SetFramesPerSecond(8.0);
+  writer->GetWindAnimator()->SetWindStrength(1.5);
+  std::string warnings;
+  ASSERT_TRUE(WriteForest(writer, forest, file, &warnings));
+  // The failed block is skipped and named.
+  EXPECT_NE(warnings.find("Skipped 1 failed tree"), std::string::npos) << warnings;
+  EXPECT_NE(warnings.find(forest.Name(3)), std::string::npos) << warnings;
+  const tinygltf::Model m = Load(file);
+  // One mesh per source (bark and leaves), its attributes written once; a skin per instance.
+  EXPECT_EQ(writer->GetNumberOfMeshes(), 2);
+  EXPECT_EQ(writer->GetNumberOfInstances(), 5);
+  ASSERT_EQ(m.meshes.size(), 2u);
+  ASSERT_EQ(m.skins.size(), 5u);
+  ASSERT_EQ(m.scenes.size(), 1u);
+  EXPECT_EQ(m.scenes[0].nodes.size(), 10u);
+  std::set<int> positions, inverseBinds;
+  for (const tinygltf::Mesh& mesh : m.meshes)
+  {
+    ASSERT_EQ(mesh.primitives.size(), 2u);
+    for (const tinygltf::Primitive& p : mesh.primitives)
+    {
+      positions.insert(p.attributes.at("POSITION"));
+    }
+  }
+  for (const tinygltf::Skin& skin : m.skins)
+  {
+    inverseBinds.insert(skin.inverseBindMatrices);
+  }
+  EXPECT_EQ(positions.size(), 4u);
+  EXPECT_EQ(inverseBinds.size(), 2u);
+  ASSERT_EQ(m.animations.size(), 1u);
+
+  std::set<int> joints;
+  std::vector<std::vector<glm::dvec3>> posedOaks; // source frame, per oak instance
+  for (unsigned int b = 0; b < 6; ++b)
+  {
+    vtkPolyData* tree = forest.Tree(b);
+    if (!tree)
+    {
+      EXPECT_EQ(NodeNamed(m, forest.Name(b)), -1);
+      continue;
+    }
+    SCOPED_TRACE(forest.Name(b));
+    const glm::dmat4 placement = Placement(tree);
+    // The skeleton's root, named after the block, holds the placement (column-major).
+    const int root = NodeNamed(m, forest.Name(b));
+    const int meshNode = NodeNamed(m, forest.Name(b) + " mesh");
+    ASSERT_GE(root, 0);
+    ASSERT_GE(meshNode, 0);
+    const tinygltf::Node& rootNode = m.nodes[static_cast<std::size_t>(root)];
+    if (b == 0)
+    {
+      EXPECT_TRUE(rootNode.matrix.empty()); // the identity is left out
+    }
+    else
+    {
+      ASSERT_EQ(rootNode.matrix.size(), 16u);
+      const glm::dmat4 matrix = glm::make_mat4(rootNode.matrix.data());
+      for (int c = 0; c < 4; ++c)
+      {
+        for (int r = 0; r < 4; ++r)
+        {
+          EXPECT_NEAR(matrix[c][r], placement[c][r], 1e-12);
+        }
+      }
+    }
+    const tinygltf::Node& node = m.nodes[static_cast<std::size_t>(meshNode)];
+    const tinygltf::Skin& skin = m.skins.at(static_cast<std::size_t>(node.skin));
+    EXPECT_EQ(skin.skeleton, root);
+    for (int j : skin.joints)
+    {
+      EXPECT_TRUE(joints.insert(j).second) << "joint node " << j << " in two skins";
+    }
+    // Its mesh is its source's.
+    const int block = writer->GetMeshBlock(node.mesh);
+    ASSERT_GE(block, 0);
+    EXPECT_EQ(forest.Tree(static_cast<unsigned>(block))->GetPoints(), tree->GetPoints());
+    const std::vector<vtkIdType>& source = writer->GetSourcePointIds(node.mesh);
+    // World positions through the nodes and the skin: the mesh placed by TreePlacement, at
+    // rest and posed by vtkSkinDeformer (each instance its own gust phase).
+    const double scale = glm::length(glm::dvec3(placement[0]));
+    const double tolerance = 1e-5 * tree->GetLength() * scale;
+    for (const double time : { -1.0, 0.0, 0.625, 1.0 }) // keyframes: no interpolation
+    {
+      vtkSmartPointer<vtkPolyData> posed =
+        time < 0.0 ? vtkSmartPointer<vtkPolyData>(tree) : Posed(tree, 1.5, time);
+      const std::vector<glm::dvec3> world = SkinInstance(m, meshNode, time);
+      ASSERT_EQ(world.size(), source.size());
+      double worst = 0.0;
+      for (std::size_t v = 0; v < world.size(); ++v)
+      {
+        double p[3];
+        posed->GetPoint(source[v], p);
+        const glm::dvec3 expected(placement * glm::dvec4(p[0], p[1], p[2], 1.0));
+        worst = std::max(worst, glm::distance(world[v], expected));
+      }
+      EXPECT_LT(worst, tolerance) << "t = " << time;
+      if (time == 0.625 && block == 0) // an oak
+      {
+        std::vector<glm::dvec3> local(world.size());
+        const glm::dmat4 inverse = glm::inverse(placement);
+        for (std::size_t v = 0; v < world.size(); ++v)
+        {
+          local[v] = glm::dvec3(inverse * glm::dvec4(world[v], 1.0));
+        }
+        posedOaks.push_back(local);
+      }
+    }
+  }
+  EXPECT_EQ(joints.size(), static_cast<std::size_t>(writer->GetNumberOfJoints()));
+  // The oaks stand at different places along the wind: their poses differ.
+  ASSERT_EQ(posedOaks.size(), 3u);
+  double apart = 0.0;
+  for (std::size_t v = 0; v < posedOaks[0].size(); ++v)
+  {
+    apart = std::max(apart, glm::distance(posedOaks[0][v], posedOaks[1][v]));
+  }
+  EXPECT_GT(apart, 1e-4 * forest.Tree(0)->GetLength());
+}
+
+TEST(TreeGLTF, ForestFileGrowsWithSourcesNotInstances)
+{
+  // One oak, ten oaks, ten trees of two sources; still (a clip grows with the instances).
+  std::string ten, mixed;
+  for (int i = 0; i < 10; ++i)
+  {
+    ten += "oak.obj," + std::to_string(3 * i) + ",0,0," + std::to_string(36 * i) + ",1\n";
+    mixed += std::string(i % 2 ? "ash" : "oak") + ".obj," + std::to_string(3 * i) + ",0,0,0,1\n";
+  }
+  Forest one("one", "oak.obj,0,0,0,0,1\n"), many("ten", ten), two("mixed", mixed);
+  struct Written
+  {
+    std::uintmax_t Bytes = 0;
+    std::size_t Buffer = 0, Meshes = 0, Skins = 0;
+    int Joints = 0;
+  };
+  auto write = [](Forest& forest, const std::string& name)
+  {
+    const std::string file = Temp("gltf-forest-size-" + name + ".glb");
+    vtkNew<vtkTreeGLTFWriter> writer;
+    EXPECT_TRUE(WriteForest(writer, forest, file));
+    const tinygltf::Model m = Load(file);
+    return Written{ std::filesystem::file_size(file),
+      m.buffers.at(0).data.size(),
+      m.meshes.size(),
+      m.skins.size(),
+      writer->GetNumberOfJoints() };
+  };
+  const Written a = write(one, "1"), b = write(many, "10"), c = write(two, "2x5");
+  std::cout << "forest file: 1 oak " << a.Bytes << " B, 10 oaks " << b.Bytes
+            << " B, 5 oaks + 5 ashes " << c.Bytes << " B\n";
+  EXPECT_EQ(a.Meshes, 1u);
+  EXPECT_EQ(b.Meshes, 1u);
+  EXPECT_EQ(c.Meshes, 2u);
+  EXPECT_EQ(b.Skins, 10u);
+  // The binary buffer is the source's alone: ten instances add no byte to it.
+  EXPECT_EQ(a.Buffer, b.Buffer);
+  // Each further instance costs its nodes' JSON alone: under 128 bytes a joint, and ten
+  // instances take under a quarter of ten files of one tree.
+  EXPECT_LT(static_cast<double>(b.Bytes - a.Bytes) / 9.0, 128.0 * a.Joints + 256.0)
+    << a.Joints << " joints a tree";
+  EXPECT_LT(b.Bytes, 10 * a.Bytes / 4);
+  // A second source adds its own mesh: about one more tree's buffer.
+  EXPECT_GT(c.Buffer, a.Buffer + a.Buffer / 2);
+}
+
+TEST(TreeGLTF, ForestRefusesBadPlacementsNoTreeAndOneTreesLeaves)
+{
+  Forest forest("bad", "oak.obj,0,0,0,0,1\nash.obj,4,0,0,0,1\n");
+  const std::string file = Temp("gltf-forest-bad.glb");
+  std::remove(file.c_str());
+  auto refused = [&](vtkDataObject* trees, vtkDataObject* leaves, const std::string& message)
+  {
+    vtkNew<vtkTreeGLTFWriter> writer;
+    vtkNew<treeremodel::MessageCollector> messages;
+    writer->AddObserver(vtkCommand::ErrorEvent, messages);
+    writer->AddObserver(vtkCommand::WarningEvent, messages);
+    writer->SetInputData(trees);
+    writer->SetLeavesData(leaves);
+    writer->SetFileName(file.c_str());
+    writer->Write();
+    EXPECT_NE(writer->GetErrorCode(), 0u) << message;
+    EXPECT_NE(messages->Errors.find(message), std::string::npos) << messages->Errors;
+    EXPECT_FALSE(Exists(file));
+  };
+  // A sheared placement: no glTF node holds it.
+  vtkNew<vtkPartitionedDataSetCollection> sheared;
+  sheared->ShallowCopy(forest.Trees());
+  vtkNew<vtkPolyData> ash;
+  ash->ShallowCopy(forest.Tree(1));
+  vtkNew<vtkFieldData> fd;
+  fd->DeepCopy(forest.Tree(1)->GetFieldData());
+  ash->SetFieldData(fd);
+  vtkDataArray* placement = fd->GetArray("TreePlacement");
+  placement->SetComponent(0, 1, 0.5);
+  vtkNew<vtkPartitionedDataSet> block;
+  block->SetPartition(0, ash);
+  sheared->SetPartitionedDataSet(1, block);
+  refused(
+    sheared, nullptr, "Tree " + forest.Name(1) + " (block 1): TreePlacement is not a rotation");
+  // A forest whose every tree failed.
+  vtkNew<vtkPartitionedDataSetCollection> empty;
+  empty->SetNumberOfPartitionedDataSets(2);
+  refused(empty, nullptr, "The forest has no tree to write (2 blocks");
+  // One tree's leaves beside a forest, and a forest's leaves beside one tree.
+  refused(forest.Trees(), forest.Tree(0), "are one tree but the input is a forest");
+  refused(forest.Tree(0), forest.Leaves(), "are a forest but the input is one tree");
+  // A tree of the forest that is not remodelled: named.
+  vtkNew<vtkPartitionedDataSetCollection> plain;
+  plain->ShallowCopy(forest.Trees());
+  vtkNew<vtkPolyData> bare;
+  bare->DeepCopy(forest.Tree(0));
+  bare->GetPointData()->RemoveArray("BoneIds");
+  vtkNew<vtkPartitionedDataSet> bareBlock;
+  bareBlock->SetPartition(0, bare);
+  plain->SetPartitionedDataSet(0, bareBlock);
+  refused(plain, nullptr, "Tree " + forest.Name(0) + ": The input is not a remodelled tree");
+}
+
+// docs/benchmarks.md: one forest file against one file per tree, the writer alone, one run.
+// TREEREMODEL_GLTF_FOREST_N trees (default 100) of two sources; still, then a 1 s clip.
+TEST(TreeGLTF, DISABLED_BenchForestAgainstSingleExports)
+{
+  const char* count = std::getenv("TREEREMODEL_GLTF_FOREST_N");
+  const int n = count ? std::max(1, std::atoi(count)) : 100;
+  std::string rows;
+  for (int i = 0; i < n; ++i)
+  {
+    rows += std::string(i % 2 ? "ash" : "oak") + ".obj," + std::to_string(5 * (i % 10)) + ",0," +
+      std::to_string(5 * (i / 10)) + "," + std::to_string(37 * i % 360) + "," +
+      std::to_string(0.8 + 0.04 * (i % 10)) + "\n";
+  }
+  Forest forest("bench", rows);
+  auto seconds = [](std::chrono::steady_clock::time_point since)
+  { return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count(); };
+  for (const double clip : { 0.0, 1.0 })
+  {
+    const std::string file = Temp("gltf-bench-forest.glb");
+    vtkNew<vtkTreeGLTFWriter> writer;
+    writer->SetAnimationDuration(clip);
+    auto start = std::chrono::steady_clock::now();
+    ASSERT_TRUE(WriteForest(writer, forest, file));
+    const double forestTime = seconds(start);
+    const auto forestBytes = std::filesystem::file_size(file);
+    std::uintmax_t singleBytes = 0;
+    start = std::chrono::steady_clock::now();
+    for (unsigned int b = 0; b < forest.Trees()->GetNumberOfPartitionedDataSets(); ++b)
+    {
+      const std::string single = Temp("gltf-bench-single.glb");
+      vtkNew<vtkTreeGLTFWriter> one;
+      one->SetAnimationDuration(clip);
+      one->SetInputData(forest.Tree(b));
+      one->SetLeavesData(
+        vtkPolyData::SafeDownCast(forest.Leaves()->GetPartitionedDataSet(b)->GetPartition(0)));
+      one->SetFileName(single.c_str());
+      ASSERT_EQ(one->Write(), 1);
+      singleBytes += std::filesystem::file_size(single);
+    }
+    const double singleTime = seconds(start);
+    std::cout << n << " trees, clip " << clip << " s: forest file " << forestBytes << " B in "
+              << forestTime << " s; " << n << " single files " << singleBytes << " B in "
+              << singleTime << " s; size " << static_cast<double>(singleBytes) / forestBytes
+              << "x, time " << singleTime / forestTime << "x smaller/faster\n";
+  }
 }
