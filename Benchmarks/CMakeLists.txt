@@ -23,6 +23,18 @@ target_link_libraries(treeremodel-forest-bench PRIVATE
   VTK::CommonDataModel VTK::RenderingCore VTK::RenderingOpenGL2)
 vtk_module_autoinit(TARGETS treeremodel-forest-bench
   MODULES TreeRemodel::Filters TreeRemodel::Rendering VTK::RenderingOpenGL2)
+# The forest's leaves: drawn by vtkTreeForestMapper against one vtkTreeLeafMapper per tree.
+add_executable(treeremodel-forest-leaves-bench forest-leaves-bench.cxx)
+target_include_directories(treeremodel-forest-leaves-bench PRIVATE
+  "${PROJECT_SOURCE_DIR}/Examples/tree-remodel" # TreeRenderTiming.h
+  "${PROJECT_SOURCE_DIR}/Testing/Rendering")    # TreeForestTestHelpers.h
+target_compile_definitions(treeremodel-forest-leaves-bench PRIVATE
+  TREEREMODEL_SAMPLE_TREE="${PROJECT_SOURCE_DIR}/Testing/Data/sample-tree.obj")
+target_link_libraries(treeremodel-forest-leaves-bench PRIVATE
+  TreeRemodel::Filters TreeRemodel::Rendering TreeRemodelCore VTK::CommonCore
+  VTK::CommonDataModel VTK::RenderingCore VTK::RenderingOpenGL2)
+vtk_module_autoinit(TARGETS treeremodel-forest-leaves-bench
+  MODULES TreeRemodel::Filters TreeRemodel::Rendering VTK::RenderingOpenGL2)
 # glTF export (issue 17): vtkTreeGLTFWriter beside VTK's vtkGLTFExporter on the same mesh.
 add_executable(treeremodel-gltf-bench gltf-bench.cxx)
 target_link_libraries(treeremodel-gltf-bench PRIVATE
@@ -35,6 +47,17 @@ add_executable(treeremodel-forest-remodel-bench forest-remodel-bench.cxx)
 target_link_libraries(treeremodel-forest-remodel-bench PRIVATE
   TreeRemodel::Filters TreeRemodelCore VTK::CommonCore VTK::CommonDataModel)
 vtk_module_autoinit(TARGETS treeremodel-forest-remodel-bench MODULES TreeRemodel::Filters)
+# Forests (issue 18): the reader's split of a file of several trees, against one block a file.
+add_executable(treeremodel-forest-split-bench forest-split-bench.cxx)
+target_link_libraries(treeremodel-forest-split-bench PRIVATE
+  TreeRemodel::Filters TreeRemodelCore VTK::CommonCore VTK::CommonDataModel)
+vtk_module_autoinit(TARGETS treeremodel-forest-split-bench MODULES TreeRemodel::Filters)
+# The reader, or the wrapper and weights, in a loop (issue 15's before/after): the Filters
+# library only, so that LD_LIBRARY_PATH picks the build measured.
+add_executable(treeremodel-stage-loop stage-loop.cxx)
+target_link_libraries(treeremodel-stage-loop PRIVATE
+  TreeRemodel::Filters VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel)
+vtk_module_autoinit(TARGETS treeremodel-stage-loop MODULES TreeRemodel::Filters)
 # Group-less files (issue 12): the hierarchy against the generator's truth, with and without
 # the reader's parents.
 add_executable(treeremodel-hierarchy-bench hierarchy-bench.cxx)

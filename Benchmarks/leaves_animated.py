@@ -1,6 +1,7 @@
 # Animated against still, with leaves (docs/benchmarks.md, issue 16): `render --distance D`
-# (still, and posed with --time 1) against `tree-viewer --offscreen` (animated), alternating,
-# 3 rounds, medians of frames/s.
+# (still, and posed with --time 1) and `tree-viewer --offscreen --still` (still, in the same
+# harness as the animated frames: overlay, clipping range, frame loop) against
+# `tree-viewer --offscreen` (animated), alternating, 3 rounds, medians of frames/s.
 #   python3 Benchmarks/leaves_animated.py BUILD [sample] [generated]  [--before OLD_VIEWER]
 #     [--papers 45.5,66.5] (only these paper distances) [--rounds N] (default 3)
 # "generated" needs big.vtp and big-leaves.vtp in the current folder:
@@ -49,7 +50,8 @@ for rnd in range(ROUNDS):
       viewer = ["--offscreen", "--frames", str(n + 1), "--size", "400x500", "--distance", str(d),
                 "--max-level", "64"] + t["cull"] + ["--leaf-thinning", "1d", "--json"]
       modes = [("still", [B + "/tree-remodel", "render"] + t["file"] + ["--distance", str(d), "--size", "400x500", "--frames", str(n), "--json"]),
-               ("animated", [B + "/tree-viewer"] + t["file"] + viewer)]
+               ("animated", [B + "/tree-viewer"] + t["file"] + viewer),
+               ("viewer-still", [B + "/tree-viewer"] + t["file"] + viewer + ["--still"])]
       if OLD:
         modes.append(("before", [OLD] + t["file"] + viewer))
       if name == "sample":

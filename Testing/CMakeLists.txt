@@ -419,6 +419,10 @@ treeremodel_cli_test(Viewer.Leaves SH
 # at 1.7 diagonals), thinned with --leaf-thinning, culled with their twigs by --cull.
 treeremodel_cli_test(Viewer.LeafLOD SH
   "'${viewer}' --offscreen --frames 2 --size 160x120 --distance 32 --json > '${tmp}/viewer-lod-all.json' && '${viewer}' --offscreen --frames 2 --size 160x120 --distance 32 --leaf-thinning 0.8d --json > '${tmp}/viewer-lod-thin.json' && '${viewer}' --offscreen --frames 2 --size 160x120 --distance 32 --cull 3=1.7d --json > '${tmp}/viewer-lod-cull.json' && python3 -c \"import json,sys; a,t,c=[json.load(open('${tmp}/viewer-lod-'+n+'.json')) for n in ('all','thin','cull')]; print(a['leaves'],t['leaves'],c['leaves']); sys.exit(0 if a['leaves']==82 and 0<t['leaves']<82 and t['parameters']['leaf_thinning_start']>0 and a['parameters']['leaf_thinning_start']==0 and c['leaves']<82 else 1)\"")
+# --still: the same viewer with its clock at 0 (the baseline of the animated frame rate in
+# docs/benchmarks.md): one time for every frame, against the clock's four.
+treeremodel_cli_test(Viewer.Still SH
+  "'${viewer}' --offscreen --frames 4 --size 160x120 --still --json > '${tmp}/viewer-still.json' && '${viewer}' --offscreen --frames 4 --size 160x120 --json > '${tmp}/viewer-moving.json' && python3 -c \"import json,sys; s,m=[json.load(open('${tmp}/viewer-'+n+'.json')) for n in ('still','moving')]; print(s['distinctTimes'],s['posedFrames'],m['distinctTimes'],m['posedFrames']); sys.exit(0 if s['still'] and s['distinctTimes']==1 and s['leaves']==82 and abs(s['primitives']-m['primitives'])<0.05*m['primitives'] and not m['still'] and m['distinctTimes']==4 and m['posedFrames']==4 else 1)\"")
 treeremodel_cli_test(Viewer.BadForestFails COMMAND tree-viewer --offscreen --frames 2 --forest 0
   WILL_FAIL)
 treeremodel_cli_test(Viewer.BadFileFails COMMAND tree-viewer "${tmp}/no-such.obj" --offscreen --frames 2
@@ -433,6 +437,11 @@ treeremodel_cli_test(Viewer.ForestFile SH
 treeremodel_cli_test(Viewer.ForestFileFails SH
   "rm -rf '${vf}-bad' && mkdir -p '${vf}-bad' && cd '${vf}-bad' && if '${viewer}' --forest no-such.csv --offscreen --frames 2 2> err; then exit 1; fi; grep -q 'error: --forest no-such.csv: no such forest file' err && printf 'file,x,y,z\\ngone.obj,0,0,0\\n' > none.csv && if '${viewer}' --forest none.csv --offscreen --frames 2 --image none.png 2> err; then exit 1; fi; grep -q 'error: none.csv: .*none.csv:2: no such tree file' err && test ! -e none.png")
 set_tests_properties(Viewer.ForestFile PROPERTIES TIMEOUT 120)
+# A forest file's leaves (issue 18): drawn by the forest mapper, l hides them, --no-leaves
+# leaves them out.
+treeremodel_cli_test(Viewer.ForestLeaves SH
+  "rm -rf '${vf}-leaves' && mkdir -p '${vf}-leaves' && cd '${vf}-leaves' && '${cli}' generate stand --forest 2 --instances 4 --levels 2 --leaves && '${viewer}' --forest stand/forest.csv --offscreen --frames 2 --size 160x120 --json > on.json && '${viewer}' --forest stand/forest.csv --offscreen --frames 3 --size 160x120 --keys l --json > key.json && '${viewer}' --forest stand/forest.csv --offscreen --frames 2 --size 160x120 --no-leaves --json > off.json && python3 -c \"import json,sys; on,key,off=[json.load(open(n+'.json')) for n in ('on','key','off')]; print(on['leaves'],key['leaves'],off['leaves']); sys.exit(0 if on['leaves']>0 and key['leaves']==0 and off['leaves']==0 else 1)\"")
+set_tests_properties(Viewer.ForestLeaves PROPERTIES TIMEOUT 120)
 # A failed tree of a forest is reported once (by the viewer, not again by the reader); a
 # whole number is the grid's trees per row even where a file or directory of that name
 # exists, which is then named as a path (./2, 2/forest.csv).
@@ -482,6 +491,15 @@ treeremodel_gltf_validation(QSM
 treeremodel_gltf_validation(Levels
   "'${cli}' remodel '${sample}' --mesh \"\$d/sample.vtp\" && '${cli}' export '${sample}' \"\$d/a-level4.glb\" --level 4 && '${cli}' export \"\$d/sample.vtp\" \"\$d/b-level16-wind.glb\" --level 16 --seconds 1 && '${cli}' export '${sample}' \"\$d/c-distance.gltf\" --distance 12 --seconds 1 && '${cli}' export '${sample}' \"\$d/d-level8-normal-map.glb\" --level 8 --normal-map"
   "a-level4.glb: 0 errors, 0 warnings.*0 animations.*b-level16-wind.glb: 0 errors, 0 warnings.*1 animations.*c-distance.gltf: 0 errors, 0 warnings.*1 animations.*d-level8-normal-map.glb: 0 errors, 0 warnings.*textures: true.*VALIDATION PASSED: 4 files")
+# A forest (issue 18): a placement table of 2 sources x 3 trees, still; its directory with a
+# clip (JSON); a table with a missing file, whose tree is skipped and named.
+treeremodel_gltf_validation(Forest
+  "'${cli}' generate \"\$d/stand\" --forest 2 --instances 6 --levels 2 --leaves > /dev/null && '${cli}' export \"\$d/stand/forest.csv\" \"\$d/a-forest.glb\" | grep -q '^forest: *6 of 6 trees, 2 meshes' && '${cli}' export \"\$d/stand\" \"\$d/b-forest-wind.gltf\" --seconds 1 --fps 8 --normal-map && printf 'file,x,y,z\\ngone.obj,0,0,0\\ntree-000.obj,9,0,0\\n' > \"\$d/stand/half.csv\" && '${cli}' export \"\$d/stand/half.csv\" \"\$d/c-half.glb\" --seconds 1 2> \"\$d/err\" | grep -q '^forest: *1 of 2 trees' && grep -q 'half.csv:2: no such tree file' \"\$d/err\" && grep -q 'Skipped 1 failed tree of the forest (no partition): gone' \"\$d/err\""
+  "a-forest.glb: 0 errors, 0 warnings.*0 animations, skins: true.*b-forest-wind.gltf: 0 errors, 0 warnings.*1 animations.*textures: true.*c-half.glb: 0 errors, 0 warnings.*1 animations.*VALIDATION PASSED: 3 files")
+# A stand without leaves shares its meshes too (each instance's empty leaf block is its own
+# object); no validator needed.
+treeremodel_cli_test(CLI.Export.ForestWithoutLeavesSharesMeshes SH
+  "rm -rf '${tmp}/cli-gltf-bare-stand' && mkdir -p '${tmp}/cli-gltf-bare-stand' && cd '${tmp}/cli-gltf-bare-stand' && '${cli}' generate stand --forest 2 --instances 6 --levels 2 > /dev/null && '${cli}' export stand/forest.csv stand.glb | grep -q '^forest: *6 of 6 trees, 2 meshes'")
 # The ParaView writer proxy, checked without ParaView: well-formed (xmllint where there is
 # one) and consistent with vtkTreeGLTFWriter's Set methods, defaults and ranges. The
 # pvbatch SaveData test is ParaView.GLTFWriter (Testing/Python).
@@ -510,6 +528,7 @@ set(rendering_tests
   TestBaseMeshRendering.cxx
   TestTreeForestBadScale.cxx
   TestTreeForestGroupCache.cxx
+  TestTreeForestLeaves.cxx
   TestTreeForestLOD.cxx
   TestTreeForestMapper.cxx
   TestTreeForestMatchesActors.cxx
@@ -588,7 +607,7 @@ add_test(NAME Rendering.TestTreeForestMapper
     -V "${TREEREMODEL_TEST_DATA}/Baseline/TestTreeForestMapper.png"
     -T "${TREEREMODEL_TEST_TEMP}")
 foreach (test IN ITEMS TestTreeForestMatchesActors TestTreeForestLOD TestTreeForestGroupCache
-    TestTreeForestBadScale)
+    TestTreeForestBadScale TestTreeForestLeaves)
   add_test(NAME Rendering.${test}
     COMMAND TreeRemodelRenderingTests ${test} -D "${TREEREMODEL_TEST_DATA}" -T "${TREEREMODEL_TEST_TEMP}")
 endforeach ()

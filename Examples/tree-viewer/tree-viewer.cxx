@@ -24,8 +24,10 @@
 // files, as vtkTreeForestReader takes them; a number is always N, so a forest file named
 // like one is given with a separator or an extension, ./3) draws that forest instead of FILE:
 // vtkTreeForestReader -> vtkTreeRemodeler -> vtkWindAnimator (the time of each frame) ->
-// vtkTreeForestMapper, the camera framing the whole forest; its leaves are not drawn yet,
-// and t switches to the unposed base meshes. Failed trees are listed; a forest where no
+// vtkTreeForestMapper, the camera framing the whole forest; the trees' leaves (an .obj's;
+// --no-leaves leaves them out) are drawn by the same mapper, posed by the bark's poses,
+// fluttering at the wind's strength and thinned with distance as the CLI's are (l toggles
+// them), and t switches to the unposed base meshes. Failed trees are listed; a forest where no
 // tree loaded is an error. "Nd" distances are then diagonals of its first tree.
 // --image writes the last frame as PNG. The mapper options of `tree-remodel render`
 // (--max-level, --max-distance, --start-distance, --cull LEVEL=D, --no-cull, --no-tessellation,
@@ -91,13 +93,14 @@ namespace
 using Clock = std::chrono::steady_clock;
 
 constexpr const char* Usage =
-  "usage: tree-viewer [FILE] [--size WxH] [--distance D] [--wind S] [--forest N | --forest "
-  "FOREST]\n"
+  "usage: tree-viewer [FILE] [--size WxH] [--distance D] [--wind S | --still] [--forest N | "
+  "--forest FOREST]\n"
   "                   [--frames N [--offscreen] [--keys K1,K2,...] [--image OUT.png] [--json]]\n"
   "                   [--leaves L.vtp | --no-leaves] [--max-level N] [--max-distance D]\n"
   "                   [--start-distance D] [--cull LEVEL=D ...] [--no-cull] [--no-tessellation]\n"
   "                   [--displacement S] [--leaf-thinning D | --no-leaf-thinning]\n"
   "                   (D: world units or Nd bounding diagonals)\n"
+  "  --still: the clock stays at 0 (the tree at rest, drawn as the animated one is)\n"
   "  --forest N: an N x N grid of the tree (1-20), even where a file N exists;\n"
   "  --forest FOREST: a placement table, directory or list (a number-like name as ./N)\n"
   "  keys: Up/w Down/s wind, +/- maximum tessellation level, t tessellation, l leaves, q quit\n";
@@ -154,6 +157,7 @@ struct Viewer
   bool ShowLeaves = true;
   long long BaseTriangles = 0; // of one tree
   double Wind = 1.0;
+  bool Still = false; // the clock stays at 0: nothing re-executes after the first frame
   bool Tessellation = true;
   Clock::time_point Start = Clock::now(), LastStep, OverlayTime;
   bool OverlayStale = false; // a key changed what the overlay shows
@@ -339,6 +343,8 @@ struct Viewer
       this->Stand->Mapper->SetMaxTessellationLevel(level);
       this->Stand->Mapper->SetTessellation(this->Tessellation);
       this->Stand->Animator->SetWindStrength(this->Wind);
+      this->Stand->Mapper->SetLeafFlutterStrength(this->Wind);
+      this->Stand->Mapper->SetDrawLeaves(this->ShowLeaves);
     }
     for (const auto& tree : this->Trees)
     {
@@ -363,7 +369,8 @@ struct Viewer
   void Step()
   {
     const Clock::time_point now = Clock::now();
-    const double time = std::chrono::duration<double>(now - this->Start).count();
+    const double time =
+      this->Still ? 0.0 : std::chrono::duration<double>(now - this->Start).count();
     if (this->Steps > 0)
     {
       const double dt = std::chrono::duration<double>(now - this->LastStep).count();
@@ -434,6 +441,11 @@ struct Viewer
   long long LeavesDrawn() const
   {
     // The leaf mappers' own counts: after culling and thinning, 0 while hidden.
+    if (this->Stand)
+    {
+      return this->ShowLeaves ? static_cast<long long>(this->Stand->Mapper->GetLastLeavesDrawn())
+                              : 0;
+    }
     long long sum = 0;
     for (const auto& tree : this->Trees)
     {
@@ -612,6 +624,7 @@ void ForwardWarning(vtkObject*, unsigned long, void*, void* callData)
 /// go to `errors`, now and on later frames); false where no tree loaded.
 bool LoadForest(const std::string& path,
   Forest& stand,
+  bool leaves,
   std::vector<std::string>& errors,
   std::vector<std::string>& failed)
 {
@@ -631,6 +644,12 @@ bool LoadForest(const std::string& path,
   stand.Remodeler->SetInputConnection(stand.Reader->GetOutputPort(0));
   stand.Animator->SetInputConnection(stand.Remodeler->GetOutputPort(0));
   stand.Mapper->SetInputConnection(stand.Animator->GetOutputPort());
+  if (leaves)
+  {
+    // the reader's leaves, hung by the remodeler; posed by the bark's poses in the mapper
+    stand.Remodeler->SetLeavesConnection(stand.Reader->GetOutputPort(1));
+    stand.Mapper->SetLeavesConnection(stand.Remodeler->GetOutputPort(2));
+  }
   stand.Remodeler->Update();
   auto* forest =
     vtkPartitionedDataSetCollection::SafeDownCast(stand.Remodeler->GetOutputDataObject(0));
@@ -702,7 +721,7 @@ int main(int argc, char* argv[])
   int forest = 1;
   std::string forestFile; // --forest FOREST
   std::string image;
-  bool offscreen = false, json = false, noLeaves = false;
+  bool offscreen = false, json = false, noLeaves = false, still = false;
   std::string leavesFile;
   std::map<std::string, std::string> mapperOptions; // the CLI's, on the mapper's defaults
   std::vector<std::string> keys;
@@ -727,6 +746,10 @@ int main(int argc, char* argv[])
     else if (arg == "--no-leaves")
     {
       noLeaves = true;
+    }
+    else if (arg == "--still")
+    {
+      still = true;
     }
     else if (arg == "--leaves" && hasValue)
     {
@@ -846,15 +869,17 @@ int main(int argc, char* argv[])
   }
 
   std::vector<std::string> errors;
+  bool forestLeaves = false;
   if (!forestFile.empty())
   {
     file = forestFile;
-    noLeaves = true; // the forest mapper draws the bark only
+    forestLeaves = !noLeaves;
+    noLeaves = true; // the forest mapper draws the forest's own leaves, not a tree's
     leavesFile.clear();
   }
   auto stand = forestFile.empty() ? nullptr : std::make_unique<Forest>();
   std::vector<std::string> failedTrees;
-  if (stand && !LoadForest(forestFile, *stand, errors, failedTrees))
+  if (stand && !LoadForest(forestFile, *stand, forestLeaves, errors, failedTrees))
   {
     for (const auto& f : failedTrees)
     {
@@ -913,6 +938,7 @@ int main(int argc, char* argv[])
 
   Viewer viewer;
   viewer.Wind = wind;
+  viewer.Still = still;
   viewer.LeafData = leaves;
   std::string leafTexture;
   if (leaves && EndsWithNoCase(file, ".obj"))
@@ -976,6 +1002,15 @@ int main(int argc, char* argv[])
           }
         }
       }
+      // the leaves: the CLI's thinning (on by default), fluttering at the wind's strength
+      vtkNew<vtkTreeLeafMapper> parsedLeaves;
+      if (!treerender::ApplyLeafOptions(
+            options, true, parsedLeaves, parsed, diagonal, parameters, error))
+      {
+        return Fail(error);
+      }
+      m->SetLeafThinningStartDistance(parsedLeaves->GetThinningStartDistance());
+      m->SetLeafFlutterStrength(viewer.Wind);
     }
     for (const auto& tree : viewer.Trees)
     {
@@ -1075,6 +1110,7 @@ int main(int argc, char* argv[])
     j["frames"] = viewer.Steps;
     j["fps"] = fps;
     j["wind"] = viewer.Wind;
+    j["still"] = viewer.Still;
     j["maxLevel"] = viewer.MaxLevel();
     j["trees"] = viewer.TreeCount();
     j["tessellation"] = viewer.Tessellation;
