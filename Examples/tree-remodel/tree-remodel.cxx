@@ -2053,6 +2053,31 @@ int Animate(int argc, char* argv[])
 }
 /// `export FOREST`: the forest's trees remodelled (each source once) and written as one glTF
 /// scene, one mesh per source, a skin and placed skeleton per tree (vtkTreeGLTFWriter).
+/// Writes the glTF into `temporary` and commits it as `out`. On failure every output is
+/// abandoned and the errors name `out`, not the temporary. 0, or the exit code.
+int WriteAndCommit(vtkTreeGLTFWriter* writer,
+  ErrorCollector& errors,
+  treefiles::OutputSet& outputs,
+  const std::string& temporary,
+  const std::string& file,
+  const std::string& out)
+{
+  if (writer->Write() != 1 || writer->GetErrorCode() != 0 || !errors.Errors.empty())
+  {
+    outputs.Abandon();
+    for (std::string& e : errors.Errors) // the user knows the output by its own name
+    {
+      for (auto at = e.find(temporary); at != std::string::npos; at = e.find(temporary))
+      {
+        e.replace(at, temporary.size(), out);
+      }
+    }
+    return FailAll(errors, "cannot export " + file + " to " + out, file);
+  }
+  std::string error;
+  return outputs.Commit(error) ? 0 : Fail(error);
+}
+
 int ExportForest(Arguments& args,
   treefiles::OutputSet& outputs,
   double seconds,
@@ -2103,22 +2128,9 @@ int ExportForest(Arguments& args,
   writer->SetFramesPerSecond(fps);
   writer->SetLoopAnimation(args.Options.count("--loop") > 0);
   writer->GetWindAnimator()->SetWindStrength(wind);
-  if (writer->Write() != 1 || writer->GetErrorCode() != 0 || !errors->Errors.empty())
+  if (const int failed = WriteAndCommit(writer, *errors, outputs, temporary, file, out))
   {
-    outputs.Abandon();
-    for (std::string& e : errors->Errors) // the user knows the output by its own name
-    {
-      for (auto at = e.find(temporary); at != std::string::npos; at = e.find(temporary))
-      {
-        e.replace(at, temporary.size(), out);
-      }
-    }
-    return FailAll(*errors, "cannot export " + file + " to " + out, file);
-  }
-  std::string error;
-  if (!outputs.Commit(error))
-  {
-    return Fail(error);
+    return failed;
   }
   for (const auto& w : errors->Warnings)
   {
@@ -2289,21 +2301,9 @@ int Export(int argc, char* argv[])
     writer->SetLoopAnimation(args.Options.count("--loop") > 0);
     writer->GetWindAnimator()->SetWindStrength(wind);
   }
-  if (writer->Write() != 1 || writer->GetErrorCode() != 0 || !errors->Errors.empty())
+  if (const int failed = WriteAndCommit(writer, *errors, outputs, temporary, file, out))
   {
-    outputs.Abandon();
-    for (std::string& e : errors->Errors) // the user knows the output by its own name
-    {
-      for (auto at = e.find(temporary); at != std::string::npos; at = e.find(temporary))
-      {
-        e.replace(at, temporary.size(), out);
-      }
-    }
-    return FailAll(*errors, "cannot export " + file + " to " + out, file);
-  }
-  if (!outputs.Commit(error))
-  {
-    return Fail(error);
+    return failed;
   }
   const double elapsed =
     std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
