@@ -11,6 +11,7 @@
 // looking into the stand; then frames/s of an M-instance stand with the forest mapper
 // alone. Each mode runs in a forked child, so its memory is its own. Run under
 // scripts/run-headless.sh.
+#include "ForkedRun.h"
 #include "TreeForestTestHelpers.h"
 
 #include "vtkActor.h"
@@ -213,26 +214,8 @@ bool RunForked(const std::vector<vtkSmartPointer<vtkPolyData>>& sources,
   bool distances,
   Figures& f)
 {
-  int fds[2];
-  if (pipe(fds) != 0)
-  {
-    return false;
-  }
-  const pid_t child = fork();
-  if (child == 0)
-  {
-    close(fds[0]);
-    const Figures figures = Run(sources, mode, n, frames, width, height, distances);
-    const bool written = write(fds[1], &figures, sizeof(figures)) == sizeof(figures);
-    close(fds[1]);
-    _exit(written ? 0 : 1);
-  }
-  close(fds[1]);
-  const bool read = ::read(fds[0], &f, sizeof(f)) == sizeof(f);
-  close(fds[0]);
-  int status = 0;
-  waitpid(child, &status, 0);
-  return read && WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  return treebench::RunInChild(
+    [&] { return Run(sources, mode, n, frames, width, height, distances); }, f);
 }
 }
 

@@ -13,6 +13,7 @@
 // one diagonal on, as the CLI does, no twig culled (so the far trees keep leaves). Each mode
 // runs in a forked child. Run under
 // scripts/run-headless.sh.
+#include "ForkedRun.h"
 #include "TreeForestTestHelpers.h"
 
 #include "vtkActor.h"
@@ -234,26 +235,8 @@ bool RunForked(vtkPolyData* bark,
   int height,
   Figures& f)
 {
-  int fds[2];
-  if (pipe(fds) != 0)
-  {
-    return false;
-  }
-  const pid_t child = fork();
-  if (child == 0)
-  {
-    close(fds[0]);
-    const Figures figures = Run(bark, leaves, mode, n, frames, width, height);
-    const bool written = write(fds[1], &figures, sizeof(figures)) == sizeof(figures);
-    close(fds[1]);
-    _exit(written ? 0 : 1);
-  }
-  close(fds[1]);
-  const bool read = ::read(fds[0], &f, sizeof(f)) == sizeof(f);
-  close(fds[0]);
-  int status = 0;
-  waitpid(child, &status, 0);
-  return read && WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  return treebench::RunInChild(
+    [&] { return Run(bark, leaves, mode, n, frames, width, height); }, f);
 }
 }
 

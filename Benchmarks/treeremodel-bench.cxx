@@ -28,6 +28,7 @@
 // Each measurement runs in a forked child so its peak memory is its own.
 // Trees come from the project's generator and are cached in --dir.
 
+#include "ForkedRun.h"
 #include "TreeArrayNames.h"
 #include "vtkAxis.h"
 #include "vtkBranchWrapper.h"
@@ -109,26 +110,8 @@ double ResidentMiB()
 template<typename Result>
 Result RunInChild(const std::function<Result()>& work)
 {
-  int fds[2];
-  if (pipe(fds) != 0)
-  {
-    std::perror("pipe");
-    std::exit(1);
-  }
-  const pid_t pid = fork();
-  if (pid == 0)
-  {
-    close(fds[0]);
-    const Result r = work();
-    _exit(write(fds[1], &r, sizeof(r)) == sizeof(r) ? 0 : 1);
-  }
-  close(fds[1]);
   Result r{};
-  const bool ok = read(fds[0], &r, sizeof(r)) == sizeof(r);
-  close(fds[0]);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  if (!ok || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+  if (!treebench::RunInChild(work, r))
   {
     std::cerr << "benchmark child failed\n";
     std::exit(1);
