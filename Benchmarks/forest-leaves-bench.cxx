@@ -51,17 +51,7 @@ struct Figures
 
 bool SampleWithLeaves(vtkSmartPointer<vtkPolyData>& bark, vtkSmartPointer<vtkPolyData>& leaves)
 {
-  vtkNew<vtkXfrogReader> reader;
-  reader->SetFileName(TREEREMODEL_SAMPLE_TREE);
-  vtkNew<vtkTreeRemodeler> remodeler;
-  remodeler->SetInputConnection(reader->GetOutputPort());
-  remodeler->SetLeavesConnection(reader->GetOutputPort(1));
-  remodeler->Update();
-  bark = vtkSmartPointer<vtkPolyData>::New();
-  bark->ShallowCopy(remodeler->GetOutput());
-  leaves = vtkSmartPointer<vtkPolyData>::New();
-  leaves->ShallowCopy(remodeler->GetLeavesOutput());
-  return bark->GetNumberOfCells() > 0 && leaves->GetNumberOfCells() > 0;
+  return foresttest::RemodelWithLeaves(TREEREMODEL_SAMPLE_TREE, bark, leaves);
 }
 
 // n instances on a square grid 0.6 diagonals apart, turned and scaled at random (fixed

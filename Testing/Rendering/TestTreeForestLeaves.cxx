@@ -58,19 +58,10 @@ bool SampleWithLeaves(int argc,
   vtkSmartPointer<vtkPolyData>& bark,
   vtkSmartPointer<vtkPolyData>& leaves)
 {
-  vtkNew<vtkXfrogReader> reader;
-  const std::string file =
-    std::string(foresttest::TestingOf(argc, argv)->GetDataRoot()) + "/sample-tree.obj";
-  reader->SetFileName(file.c_str());
-  vtkNew<vtkTreeRemodeler> remodeler;
-  remodeler->SetInputConnection(reader->GetOutputPort());
-  remodeler->SetLeavesConnection(reader->GetOutputPort(1));
-  remodeler->Update();
-  bark = vtkSmartPointer<vtkPolyData>::New();
-  bark->ShallowCopy(remodeler->GetOutput());
-  leaves = vtkSmartPointer<vtkPolyData>::New();
-  leaves->ShallowCopy(remodeler->GetLeavesOutput());
-  return bark->GetNumberOfCells() > 0 && leaves->GetNumberOfCells() > 0;
+  return foresttest::RemodelWithLeaves(
+    std::string(foresttest::TestingOf(argc, argv)->GetDataRoot()) + "/sample-tree.obj",
+    bark,
+    leaves);
 }
 }
 

@@ -99,6 +99,25 @@ inline vtkSmartPointer<vtkPolyData> Remodel(const std::string& objFile)
   return tree->GetNumberOfCells() > 0 ? tree : nullptr;
 }
 
+/// A remodelled tree and its leaves (vtkTreeRemodeler's ports 0 and 2); false where either
+/// is empty.
+inline bool RemodelWithLeaves(const std::string& objFile,
+  vtkSmartPointer<vtkPolyData>& bark,
+  vtkSmartPointer<vtkPolyData>& leaves)
+{
+  vtkNew<vtkXfrogReader> reader;
+  reader->SetFileName(objFile.c_str());
+  vtkNew<vtkTreeRemodeler> remodeler;
+  remodeler->SetInputConnection(reader->GetOutputPort());
+  remodeler->SetLeavesConnection(reader->GetOutputPort(1));
+  remodeler->Update();
+  bark = vtkSmartPointer<vtkPolyData>::New();
+  bark->ShallowCopy(remodeler->GetOutput());
+  leaves = vtkSmartPointer<vtkPolyData>::New();
+  leaves->ShallowCopy(remodeler->GetLeavesOutput());
+  return bark->GetNumberOfCells() > 0 && leaves->GetNumberOfCells() > 0;
+}
+
 /// The vtkTesting of a test's arguments (its data root and temporary directory).
 inline vtkSmartPointer<vtkTesting> TestingOf(int argc, char* argv[])
 {
