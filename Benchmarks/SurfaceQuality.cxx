@@ -407,11 +407,350 @@ private:
   std::vector<std::array<double, 2>> Widths;
 };
 
-/// Knuckle protrusion (SurfaceQuality::Junctions ... KnucklesAboveGoal).
+/// The polynomial smooth minimum: min(a, b) where they differ by more than k, else up to
+/// k / 4 below it (at a == b). As a distance, the union of two solids with a fillet in
+/// their crotch that stands at most k / 4 outside the sharp union.
+double SmoothMin(double a, double b, double k)
+{
+  if (k <= 0.0)
+  {
+    return std::min(a, b);
+  }
+  const double h = std::max(k - std::fabs(a - b), 0.0) / k;
+  return std::min(a, b) - 0.25 * k * h * h;
+}
+
+/// One junction of a level 1-3 branch with its parent.
+struct Junction
+{
+  glm::dvec3 Centre; // the closest point on the parent's bone to the child's root
+  double Reach, ChildWidth;
+  int ParentBone, ChildBone, ParentBranch, ChildBranch;
+};
+
+/// Where the worst point of one junction's collar stands (over the child's width).
+struct CollarResult
+{
+  double Blended = 0.0, Sharp = 0.0;
+  bool OnChild = false; // the blended worst on a face that weighs the child's branch
+};
+
+/// The knuckle measure's tables (SurfaceQuality::Junctions ... KnuckleLevel): per base face
+/// its bones and their branches, per measured vertex its triangles, the vertices in a hash
+/// grid; then one junction at a time.
+class CollarMeasure
+{
+public:
+  CollarMeasure(const std::vector<Bone>& bones,
+    const WidthTubes& tubes,
+    const std::vector<glm::dvec3>& points,
+    const std::vector<std::array<vtkIdType, 3>>& triangles,
+    const std::vector<vtkIdType>& faceOf,
+    const KnuckleOptions& options)
+    : Bones(bones)
+    , Tubes(tubes)
+    , Points(points)
+    , Triangles(triangles)
+    , FaceOf(faceOf)
+    , Options(options)
+    , Stamp(triangles.size(), -1)
+  {
+  }
+
+  /// Per base face its bones, and the (at most two) branches they belong to (-2: a third).
+  /// False without the face-bone tables.
+  bool ReadFaceBones(vtkPolyData* base)
+  {
+    vtkDataArray* offsets = base->GetCellData()->GetArray(treeremodel::arrays::FaceBoneOffset);
+    vtkDataArray* counts = base->GetCellData()->GetArray(treeremodel::arrays::FaceBoneCount);
+    vtkDataArray* entries = base->GetFieldData()->GetArray(treeremodel::arrays::FaceBones);
+    if (!offsets || !counts || !entries)
+    {
+      return false;
+    }
+    const auto faces = static_cast<std::size_t>(base->GetNumberOfCells());
+    this->BoneOffset.assign(faces + 1, 0);
+    this->FaceBranches.assign(faces, { -1, -1 });
+    for (std::size_t f = 0; f < faces; ++f)
+    {
+      const auto face = static_cast<vtkIdType>(f);
+      const auto first = static_cast<vtkIdType>(offsets->GetComponent(face, 0));
+      const auto n = static_cast<vtkIdType>(counts->GetComponent(face, 0));
+      auto& branches = this->FaceBranches[f];
+      for (vtkIdType e = std::max<vtkIdType>(first, 0);
+           e < first + n && e < entries->GetNumberOfTuples();
+           ++e)
+      {
+        const double id = entries->GetComponent(e, 0);
+        if (!(id >= 0.0) || id >= static_cast<double>(this->Bones.size()))
+        {
+          continue;
+        }
+        this->FaceBoneIds.push_back(static_cast<int>(id));
+        const int branch = this->Bones[static_cast<std::size_t>(id)].Branch;
+        if (branches[0] == -1 || branches[0] == branch)
+        {
+          branches[0] = branch;
+        }
+        else if (branches[1] == -1 || branches[1] == branch)
+        {
+          branches[1] = branch;
+        }
+        else
+        {
+          branches[0] = branches[1] = -2;
+        }
+      }
+      this->BoneOffset[f + 1] = this->FaceBoneIds.size();
+    }
+    return true;
+  }
+
+  /// Each level 1-3 branch's first bone with its parent bone.
+  std::vector<Junction> FindJunctions() const
+  {
+    std::vector<Junction> junctions;
+    for (std::size_t b = 0; b < this->Bones.size(); ++b)
+    {
+      const Bone& child = this->Bones[b];
+      if (child.ArcStart > 0.0 || child.Level < 1 || child.Level > 3 || child.Parent < 0 ||
+        static_cast<std::size_t>(child.Parent) >= this->Bones.size())
+      {
+        continue;
+      }
+      const auto parent = static_cast<std::size_t>(child.Parent);
+      double t = 0.0;
+      this->Tubes.Distance(parent, child.Start, t);
+      const Bone& p = this->Bones[parent];
+      const double childRadius = this->Tubes.Radius(b, 0.0);
+      if (childRadius <= 0.0 || p.Branch == child.Branch)
+      {
+        continue;
+      }
+      junctions.push_back({ p.Start + t * (p.End - p.Start),
+        this->Tubes.Radius(parent, t) + 4.0 * childRadius,
+        2.0 * childRadius,
+        static_cast<int>(parent),
+        static_cast<int>(b),
+        p.Branch,
+        child.Branch });
+    }
+    return junctions;
+  }
+
+  /// Per vertex its triangles, and the vertices in a hash grid of `cell`.
+  void Index(double cell)
+  {
+    this->Cell = std::max(1e-9, cell);
+    this->VertexOffset.assign(this->Points.size() + 1, 0);
+    for (const auto& t : this->Triangles)
+    {
+      for (const vtkIdType v : t)
+      {
+        ++this->VertexOffset[static_cast<std::size_t>(v) + 1];
+      }
+    }
+    for (std::size_t v = 0; v < this->Points.size(); ++v)
+    {
+      this->VertexOffset[v + 1] += this->VertexOffset[v];
+    }
+    this->VertexTriangles.resize(this->VertexOffset.back());
+    std::vector<std::size_t> fill(this->VertexOffset.begin(), this->VertexOffset.end() - 1);
+    for (std::size_t t = 0; t < this->Triangles.size(); ++t)
+    {
+      for (const vtkIdType v : this->Triangles[t])
+      {
+        this->VertexTriangles[fill[static_cast<std::size_t>(v)]++] = t;
+      }
+    }
+    for (std::size_t p = 0; p < this->Points.size(); ++p)
+    {
+      const auto c = this->CellOf(this->Points[p]);
+      this->Grid[Key(c[0], c[1], c[2])].push_back(p);
+    }
+  }
+
+  /// The worst point of junction `index`'s collar: each collar triangle with a corner within
+  /// reach, at its points within reach on the options' barycentric grid.
+  CollarResult Measure(const Junction& j, int index)
+  {
+    this->NearTubes(j);
+    CollarResult worst;
+    const int n = std::max(1, this->Options.Samples);
+    const auto lo = this->CellOf(j.Centre - j.Reach), hi = this->CellOf(j.Centre + j.Reach);
+    for (long long x = lo[0]; x <= hi[0]; ++x)
+      for (long long y = lo[1]; y <= hi[1]; ++y)
+        for (long long z = lo[2]; z <= hi[2]; ++z)
+        {
+          const auto it = this->Grid.find(Key(x, y, z));
+          for (std::size_t i = 0; it != this->Grid.end() && i < it->second.size(); ++i)
+          {
+            const std::size_t p = it->second[i];
+            if (glm::distance(this->Points[p], j.Centre) > j.Reach)
+            {
+              continue;
+            }
+            for (std::size_t e = this->VertexOffset[p]; e < this->VertexOffset[p + 1]; ++e)
+            {
+              const std::size_t t = this->VertexTriangles[e];
+              if (this->Stamp[t] == index || !this->CollarFace(this->FaceOf[t], j))
+              {
+                continue;
+              }
+              this->Stamp[t] = index;
+              const glm::dvec3& a = this->Points[static_cast<std::size_t>(this->Triangles[t][0])];
+              const glm::dvec3 ab =
+                this->Points[static_cast<std::size_t>(this->Triangles[t][1])] - a;
+              const glm::dvec3 ac =
+                this->Points[static_cast<std::size_t>(this->Triangles[t][2])] - a;
+              for (int u = 0; u <= n; ++u)
+              {
+                for (int v = 0; u + v <= n; ++v)
+                {
+                  this->MeasurePoint(
+                    a + (double(u) / n) * ab + (double(v) / n) * ac, this->FaceOf[t], j, worst);
+                }
+              }
+            }
+          }
+        }
+    worst.Blended /= j.ChildWidth;
+    worst.Sharp /= j.ChildWidth;
+    return worst;
+  }
+
+private:
+  /// The parent branch's and the child branch's tubes within reach (with CollarOnly off,
+  /// every tube within reach, as one sharp union).
+  void NearTubes(const Junction& j)
+  {
+    this->NearParent.clear();
+    this->NearChild.clear();
+    for (std::size_t b = 0; b < this->Bones.size(); ++b)
+    {
+      const int branch = this->Bones[b].Branch;
+      if ((!this->Options.CollarOnly || branch == j.ParentBranch || branch == j.ChildBranch) &&
+        this->Tubes.Outside(b, j.Centre) < j.Reach)
+      {
+        (this->Options.CollarOnly && branch == j.ChildBranch ? this->NearChild : this->NearParent)
+          .push_back(b);
+      }
+    }
+  }
+
+  void MeasurePoint(const glm::dvec3& x, vtkIdType face, const Junction& j, CollarResult& worst)
+  {
+    if (glm::distance(x, j.Centre) > j.Reach)
+    {
+      return;
+    }
+    double toParent = 1e300, toChild = 1e300;
+    for (const std::size_t b : this->NearParent)
+    {
+      toParent = std::min(toParent, this->Tubes.Outside(b, x));
+    }
+    for (const std::size_t b : this->NearChild)
+    {
+      toChild = std::min(toChild, this->Tubes.Outside(b, x));
+    }
+    worst.Sharp = std::max(worst.Sharp, std::min(toParent, toChild));
+    const double outside = SmoothMin(toParent, toChild, this->Options.Blend * j.ChildWidth);
+    if (outside > worst.Blended)
+    {
+      worst.Blended = outside;
+      worst.OnChild = this->WeighsBranch(face, j.ChildBranch);
+    }
+  }
+
+  /// A face belongs to the junction's collar when it weighs the junction's parent or child
+  /// bone and no bone outside the parent's and the child's branches: the knuckle, the
+  /// child's first rings and the parent's faces beside them, not a sibling's or a
+  /// grandchild's opening nearby (those are junctions of their own).
+  bool CollarFace(vtkIdType f, const Junction& j) const
+  {
+    if (!this->Options.CollarOnly)
+    {
+      return true;
+    }
+    if (f < 0 || static_cast<std::size_t>(f) >= this->FaceBranches.size())
+    {
+      return false;
+    }
+    for (const int branch : this->FaceBranches[static_cast<std::size_t>(f)])
+    {
+      if (branch != -1 && branch != j.ParentBranch && branch != j.ChildBranch)
+      {
+        return false;
+      }
+    }
+    for (std::size_t e = this->BoneOffset[static_cast<std::size_t>(f)];
+         e < this->BoneOffset[static_cast<std::size_t>(f) + 1];
+         ++e)
+    {
+      if (this->FaceBoneIds[e] == j.ParentBone || this->FaceBoneIds[e] == j.ChildBone)
+      {
+        return true;
+      }
+    }
+    return false;
+  }
+
+  bool WeighsBranch(vtkIdType f, int branch) const
+  {
+    if (f < 0 || static_cast<std::size_t>(f) >= this->FaceBranches.size())
+    {
+      return false;
+    }
+    for (std::size_t e = this->BoneOffset[static_cast<std::size_t>(f)];
+         e < this->BoneOffset[static_cast<std::size_t>(f) + 1];
+         ++e)
+    {
+      if (this->Bones[static_cast<std::size_t>(this->FaceBoneIds[e])].Branch == branch)
+      {
+        return true;
+      }
+    }
+    return false;
+  }
+
+  std::array<long long, 3> CellOf(const glm::dvec3& p) const
+  {
+    return { static_cast<long long>(std::floor(p.x / this->Cell)),
+      static_cast<long long>(std::floor(p.y / this->Cell)),
+      static_cast<long long>(std::floor(p.z / this->Cell)) };
+  }
+  static std::uint64_t Key(long long x, long long y, long long z)
+  {
+    return (static_cast<std::uint64_t>(x) * 0x9E3779B97F4A7C15ull) ^
+      (static_cast<std::uint64_t>(y) * 0xC2B2AE3D27D4EB4Full) ^
+      (static_cast<std::uint64_t>(z) * 0x165667B19E3779F9ull);
+  }
+
+  const std::vector<Bone>& Bones;
+  const WidthTubes& Tubes;
+  const std::vector<glm::dvec3>& Points;
+  const std::vector<std::array<vtkIdType, 3>>& Triangles;
+  const std::vector<vtkIdType>& FaceOf;
+  const KnuckleOptions& Options;
+  std::vector<std::size_t> BoneOffset;
+  std::vector<int> FaceBoneIds;
+  std::vector<std::array<int, 2>> FaceBranches;
+  std::vector<std::size_t> VertexOffset, VertexTriangles;
+  double Cell = 1.0;
+  std::unordered_map<std::uint64_t, std::vector<std::size_t>> Grid;
+  std::vector<int> Stamp; // the last junction that measured the triangle
+  std::vector<std::size_t> NearParent, NearChild;
+};
+
+/// Knuckle protrusion (SurfaceQuality::Junctions ... KnuckleLevel). `faceOf` gives each of
+/// `triangles` its base face (-1: none).
 void MeasureKnuckles(vtkPolyData* base,
   vtkPolyData* skeleton,
   const std::vector<Bone>& bones,
   const std::vector<glm::dvec3>& points,
+  const std::vector<std::array<vtkIdType, 3>>& triangles,
+  const std::vector<vtkIdType>& faceOf,
+  const KnuckleOptions& options,
   SurfaceQuality& q)
 {
   WidthTubes tubes;
@@ -419,123 +758,52 @@ void MeasureKnuckles(vtkPolyData* base,
   {
     return;
   }
-  q.TubeScale = tubes.Scale;
-  struct Junction
+  CollarMeasure collars(bones, tubes, points, triangles, faceOf, options);
+  if (!collars.ReadFaceBones(base))
   {
-    glm::dvec3 Centre;
-    double Reach, ChildWidth;
-  };
-  std::vector<Junction> junctions;
-  for (std::size_t b = 0; b < bones.size(); ++b)
-  {
-    const Bone& child = bones[b];
-    if (child.ArcStart > 0.0 || child.Level < 1 || child.Level > 3 || child.Parent < 0 ||
-      static_cast<std::size_t>(child.Parent) >= bones.size())
-    {
-      continue;
-    }
-    const auto parent = static_cast<std::size_t>(child.Parent);
-    double t = 0.0;
-    tubes.Distance(parent, child.Start, t);
-    const Bone& p = bones[parent];
-    const double childRadius = tubes.Radius(b, 0.0);
-    if (childRadius <= 0.0)
-    {
-      continue;
-    }
-    junctions.push_back({ p.Start + t * (p.End - p.Start),
-      tubes.Radius(parent, t) + 4.0 * childRadius,
-      2.0 * childRadius });
+    return;
   }
+  q.TubeScale = tubes.Scale;
+  const std::vector<Junction> junctions = collars.FindJunctions();
   if (junctions.empty())
   {
     return;
   }
-  // The refined vertices in a hash grid of the median reach.
   std::vector<double> reaches;
   for (const Junction& j : junctions)
   {
     reaches.push_back(j.Reach);
   }
   std::nth_element(reaches.begin(), reaches.begin() + reaches.size() / 2, reaches.end());
-  const double cell = std::max(1e-9, reaches[reaches.size() / 2]);
-  auto cellOf = [cell](const glm::dvec3& p)
+  collars.Index(reaches[reaches.size() / 2]);
+  std::vector<double> sharps;
+  for (std::size_t i = 0; i < junctions.size(); ++i)
   {
-    return std::array<long long, 3>{ static_cast<long long>(std::floor(p.x / cell)),
-      static_cast<long long>(std::floor(p.y / cell)),
-      static_cast<long long>(std::floor(p.z / cell)) };
-  };
-  auto key = [](long long x, long long y, long long z)
-  {
-    return (static_cast<std::uint64_t>(x) * 0x9E3779B97F4A7C15ull) ^
-      (static_cast<std::uint64_t>(y) * 0xC2B2AE3D27D4EB4Full) ^
-      (static_cast<std::uint64_t>(z) * 0x165667B19E3779F9ull);
-  };
-  std::unordered_map<std::uint64_t, std::vector<std::size_t>> grid;
-  for (std::size_t p = 0; p < points.size(); ++p)
-  {
-    const auto c = cellOf(points[p]);
-    grid[key(c[0], c[1], c[2])].push_back(p);
+    const CollarResult r = collars.Measure(junctions[i], static_cast<int>(i));
+    q.KnuckleByJunction.push_back(r.Blended);
+    q.KnuckleLevel.push_back(bones[static_cast<std::size_t>(junctions[i].ChildBone)].Level);
+    sharps.push_back(r.Sharp);
+    q.WorstKnuckle = std::max(q.WorstKnuckle, r.Blended);
+    q.SharpWorstKnuckle = std::max(q.SharpWorstKnuckle, r.Sharp);
+    q.KnucklesAboveGoal += r.Blended > 0.1;
+    q.KnucklesWorstOnChild += r.Blended > 0.1 && r.OnChild;
   }
-  std::vector<double> protrusions;
-  std::vector<std::size_t> near;
-  for (const Junction& j : junctions)
-  {
-    near.clear();
-    for (std::size_t b = 0; b < bones.size(); ++b)
-    {
-      if (tubes.Outside(b, j.Centre) < j.Reach)
-      {
-        near.push_back(b);
-      }
-    }
-    double worst = 0.0;
-    const auto lo = cellOf(j.Centre - j.Reach), hi = cellOf(j.Centre + j.Reach);
-    for (long long x = lo[0]; x <= hi[0]; ++x)
-      for (long long y = lo[1]; y <= hi[1]; ++y)
-        for (long long z = lo[2]; z <= hi[2]; ++z)
-        {
-          const auto it = grid.find(key(x, y, z));
-          if (it == grid.end())
-          {
-            continue;
-          }
-          for (const std::size_t p : it->second)
-          {
-            if (glm::distance(points[p], j.Centre) > j.Reach)
-            {
-              continue;
-            }
-            double outside = 1e300;
-            for (const std::size_t b : near)
-            {
-              outside = std::min(outside, tubes.Outside(b, points[p]));
-            }
-            worst = std::max(worst, outside);
-          }
-        }
-    protrusions.push_back(worst / j.ChildWidth);
-  }
-  q.Junctions = static_cast<int>(protrusions.size());
-  for (const double p : protrusions)
-  {
-    q.WorstKnuckle = std::max(q.WorstKnuckle, p);
-    q.KnucklesAboveGoal += p > 0.1;
-  }
-  std::nth_element(
-    protrusions.begin(), protrusions.begin() + protrusions.size() / 2, protrusions.end());
-  q.MedianKnuckle = protrusions[protrusions.size() / 2];
+  q.Junctions = static_cast<int>(junctions.size());
+  std::vector<double> blended = q.KnuckleByJunction;
+  std::nth_element(blended.begin(), blended.begin() + blended.size() / 2, blended.end());
+  q.MedianKnuckle = blended[blended.size() / 2];
+  std::nth_element(sharps.begin(), sharps.begin() + sharps.size() / 2, sharps.end());
+  q.SharpMedianKnuckle = sharps[sharps.size() / 2];
 }
-
 }
 
 bool MeasureSurface(vtkPolyData* base,
   vtkPolyData* refined,
   SurfaceQuality& q,
   std::string& error,
-  vtkPolyData* skeleton)
+  vtkPolyData* skeleton,
+  const KnuckleOptions& knuckles)
 {
-
   std::vector<Bone> bones;
   if (!ReadBones(base, bones, error))
   {
@@ -549,16 +817,19 @@ bool MeasureSurface(vtkPolyData* base,
     points[static_cast<std::size_t>(p)] = glm::dvec3(x[0], x[1], x[2]);
   }
   std::vector<std::array<vtkIdType, 3>> triangles;
+  std::vector<vtkIdType> cellOfTriangle;
   std::vector<glm::dvec3> normals;
   {
     vtkCellArray* polys = refined->GetPolys();
     vtkNew<vtkIdList> ids;
-    for (polys->InitTraversal(); polys->GetNextCell(ids);)
+    vtkIdType cell = 0;
+    for (polys->InitTraversal(); polys->GetNextCell(ids); ++cell)
     {
       if (ids->GetNumberOfIds() != 3)
       {
         continue;
       }
+      cellOfTriangle.push_back(cell);
       const std::array<vtkIdType, 3> t{ ids->GetId(0), ids->GetId(1), ids->GetId(2) };
       const glm::dvec3 n =
         glm::cross(points[static_cast<std::size_t>(t[1])] - points[static_cast<std::size_t>(t[0])],
@@ -778,7 +1049,21 @@ bool MeasureSurface(vtkPolyData* base,
     std::nth_element(all.begin(), all.begin() + all.size() / 2, all.end());
     q.MedianRoundness = all[all.size() / 2];
   }
-  MeasureKnuckles(base, skeleton, bones, points, q);
+  // The knuckles need every triangle's base face: SourceFaceId on a refined mesh, the
+  // triangle itself where the base mesh (or a copy of it) is measured as it stands.
+  std::vector<vtkIdType> faceOf(triangles.size(), -1);
+  const bool itself = !sourceFace && refined->GetNumberOfCells() == base->GetNumberOfCells() &&
+    refined->GetNumberOfPolys() == refined->GetNumberOfCells();
+  for (std::size_t t = 0; t < triangles.size(); ++t)
+  {
+    const vtkIdType cell = cellOfTriangle[t];
+    const vtkIdType f = itself ? cell
+      : sourceFace && cell < sourceFace->GetNumberOfTuples()
+      ? static_cast<vtkIdType>(sourceFace->GetComponent(cell, 0))
+      : -1;
+    faceOf[t] = f >= 0 && f < base->GetNumberOfCells() ? f : -1;
+  }
+  MeasureKnuckles(base, skeleton, bones, points, triangles, faceOf, knuckles, q);
   return true;
 }
 

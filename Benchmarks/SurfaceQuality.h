@@ -5,11 +5,27 @@
 #define TreeRemodelSurfaceQuality_h
 
 #include <string>
+#include <vector>
 
 class vtkPolyData;
 
 namespace treebench
 {
+
+/// How the knuckles are measured (see MeasureSurface).
+struct KnuckleOptions
+{
+  /// The fillet allowed for in the crotch, as a blend distance over the child's width (0:
+  /// the sharp union of the tubes).
+  double Blend = 0.4;
+  /// Each triangle is measured on a barycentric grid of this many steps per edge (1: its
+  /// corners only).
+  int Samples = 4;
+  /// false: the measure before the collar was singled out (for comparison), every triangle
+  /// within reach against every bone's tube within reach, sharp, at its corners (with
+  /// Blend 0 and Samples 1).
+  bool CollarOnly = true;
+};
 
 struct SurfaceQuality
 {
@@ -43,13 +59,22 @@ struct SurfaceQuality
   double WorstSectionCornerSpread = 0.0;
 
   // Knuckle protrusion, with the skeleton only: at each junction of a level 1-3 branch with
-  // its parent, how far the surface near the junction stands outside the union of the round
-  // tubes there, over the child's width.
+  // its parent, how far the collar (the faces that weigh the junction's parent or child
+  // bone and no other branch's) stands outside the union of the parent's and the child's
+  // round tubes, over the child's width: against the union blended by the fillet of
+  // MeasureSurface's `knuckles.Blend` (the headline figures) and against the sharp union.
   int Junctions = 0;
   double WorstKnuckle = 0.0;
   double MedianKnuckle = 0.0;
-  int KnucklesAboveGoal = 0; // junctions whose protrusion is above 0.1 of the child's width
-  double TubeScale = 0.0;    // a tube's radius over half the skeleton's width (see below)
+  double SharpWorstKnuckle = 0.0;
+  double SharpMedianKnuckle = 0.0;
+  int KnucklesAboveGoal = 0;    // junctions whose (blended) protrusion is above 0.1
+  int KnucklesWorstOnChild = 0; // ... whose worst point lies on a face weighing the child
+  double TubeScale = 0.0;       // a tube's radius over half the skeleton's width (see below)
+  // Per junction, in the order of the children's first bones: the (blended) protrusion and
+  // the child's branch level.
+  std::vector<double> KnuckleByJunction;
+  std::vector<int> KnuckleLevel;
 
   double CreaseFraction() const { return Edges > 0 ? double(EdgesAbove40) / Edges : 0.0; }
 };
@@ -62,19 +87,36 @@ struct SurfaceQuality
 ///  - Roundness: the refined surface cut by the plane through each bone's middle, across the
 ///    bone, on levels 0-2. Only the closed loop around the bone counts, and only where no
 ///    child's opening crosses the cut.
-///  - Knuckles (with `skeleton`, vtkTreeRemodeler's port 1): the refined vertices within
-///    reach of each junction (the closest point on the parent's bone to the child's root;
-///    reach: the parent's tube radius plus four of the child's) against every bone tube that
-///    passes within that reach. A bone's tube is a cone with the skeleton's widths at its
+///  - Knuckles (with `skeleton`, vtkTreeRemodeler's port 1): each junction of a level 1-3
+///    branch with its parent (centre: the closest point on the parent's bone to the child's
+///    root). Its collar is the triangles whose base face (`SourceFaceId`; a mesh with as
+///    many cells as `base` and no such array is taken face for face) weighs the junction's
+///    parent or child bone and no bone outside those two branches, so that a sibling's or a
+///    grandchild's opening nearby counts at its own junction, not here. Each collar
+///    triangle with a corner within reach (the parent's tube radius plus four of the
+///    child's) is measured at its points within reach on a grid of `knuckles.Samples` steps
+///    per edge: the triangles drawn, not only their corners, since a flat face between two
+///    rings can stand out where no vertex does. A point's distance outside the parent
+///    branch's nearest tube (dp) and the child branch's (dc) are blended: SmoothMin(dp, dc,
+///    k), k = `knuckles.Blend` x the child's width. That is a union with a fillet in the
+///    crotch standing at most k / 4 outside the sharp union, and the sharp union wherever
+///    dp and dc differ by more than k. Expression 3 blends the two tubes, so it cannot draw
+///    a crotch without some fillet; a swollen child root or parent beside it, which stands
+///    out where the other tube is far, counts in full. The default 0.4 lets the fillet
+///    stand at most 0.1 child widths out, the goal's own tolerance: a collar that meets the
+///    goal stands at most 0.2 child widths outside the sharp union, and only along the line
+///    where the tubes meet. A bone's tube is a cone with the skeleton's widths at its
 ///    joints, times one scale per tree: the median ratio of the base mesh's ring vertices'
 ///    distance from their bone to half the width there. Measuring the base mesh itself
-///    (`refined` = `base`) gives the static mesh's figure.
+///    (`refined` = `base`) gives the static mesh's figure. Without the face-bone tables
+///    nothing is measured (Junctions 0).
 /// False, with `error`, where the tables are missing.
 bool MeasureSurface(vtkPolyData* base,
   vtkPolyData* refined,
   SurfaceQuality& q,
   std::string& error,
-  vtkPolyData* skeleton = nullptr);
+  vtkPolyData* skeleton = nullptr,
+  const KnuckleOptions& knuckles = KnuckleOptions());
 
 }
 

@@ -131,19 +131,38 @@ int BenchSurface(const std::string& sampleTree, const std::string& dir, const st
     const int up = treerender::TreeUpAxis(base);
     vtkPolyData* skeleton = remodel->GetOutput(1);
     {
-      // The static mesh's knuckles: what the refinement should improve on.
-      treebench::SurfaceQuality q;
-      std::string error;
-      if (treebench::MeasureSurface(base, base, q, error, skeleton))
+      // The static mesh's knuckles: what the refinement should improve on; against the
+      // sharp union and fillets of a few sizes (the default's is in the rows below too).
+      // The first row: the measure as it was (every vertex near by against every tube).
+      const treebench::KnuckleOptions defaults;
+      for (const treebench::KnuckleOptions& options :
+        std::vector<treebench::KnuckleOptions>{ { 0.0, 1, false },
+          { 0.0, 1 },
+          { defaults.Blend, 1 },
+          { 0.0, defaults.Samples },
+          { 0.2, defaults.Samples },
+          defaults,
+          { 0.8, defaults.Samples } })
       {
-        std::printf("%-28s base mesh knuckles: %d junctions, median %.3f, worst %.3f, %d above "
-                    "0.1 (tube scale %.3f)\n",
-          path.substr(path.find_last_of('/') + 1).c_str(),
-          q.Junctions,
-          q.MedianKnuckle,
-          q.WorstKnuckle,
-          q.KnucklesAboveGoal,
-          q.TubeScale);
+        treebench::SurfaceQuality q;
+        std::string error;
+        if (treebench::MeasureSurface(base, base, q, error, skeleton, options))
+        {
+          std::printf("%-28s base mesh knuckles, %s, fillet %.1f widths, %d samples per edge: %d "
+                      "junctions, median %.3f, "
+                      "worst %.3f, %d above 0.1 (%d worst on the child's faces; tube scale "
+                      "%.3f)\n",
+            path.substr(path.find_last_of('/') + 1).c_str(),
+            options.CollarOnly ? "collar" : "as before",
+            options.Blend,
+            options.Samples,
+            q.Junctions,
+            q.MedianKnuckle,
+            q.WorstKnuckle,
+            q.KnucklesAboveGoal,
+            q.KnucklesWorstOnChild,
+            q.TubeScale);
+        }
       }
     }
     for (const View& view : Views)
@@ -177,6 +196,9 @@ int BenchSurface(const std::string& sampleTree, const std::string& dir, const st
             std::fprintf(stderr, "%s: %s\n", path.c_str(), error.c_str());
             return 1;
           }
+          treebench::SurfaceQuality before;
+          treebench::MeasureSurface(
+            base, refine->GetOutput(), before, error, skeleton, { 0.0, 1, false });
           const std::string name = path.substr(path.find_last_of('/') + 1);
           const double edges = q.Edges > 0 ? 100.0 / q.Edges : 0.0;
           std::printf("%-28s %-32s %5s %6s %9lld %7.2f %7.2f %7.2f %6d %8.3f %8.3f %8.3f\n",
@@ -206,12 +228,19 @@ int BenchSurface(const std::string& sampleTree, const std::string& dir, const st
             q.WorstSectionFewestTriangles,
             q.WorstSectionMostBones,
             q.WorstSectionCornerSpread);
-          std::printf("    knuckles: %d junctions, protrusion over the child's width: median "
-                      "%.3f, worst %.3f, %d above 0.1\n",
+          std::printf("    knuckles: %d junctions, collar protrusion over the child's width: "
+                      "median %.3f, worst %.3f, %d above 0.1 (%d worst on the child's faces); "
+                      "against the sharp union: median %.3f, worst %.3f; the measure as it "
+                      "was: median %.3f, worst %.3f\n",
             q.Junctions,
             q.MedianKnuckle,
             q.WorstKnuckle,
-            q.KnucklesAboveGoal);
+            q.KnucklesAboveGoal,
+            q.KnucklesWorstOnChild,
+            q.SharpMedianKnuckle,
+            q.SharpWorstKnuckle,
+            before.MedianKnuckle,
+            before.WorstKnuckle);
           std::printf("    by branch level (share of edges, share above 40 deg):");
           for (int l = 0; l < 5; ++l)
           {
@@ -231,9 +260,12 @@ int BenchSurface(const std::string& sampleTree, const std::string& dir, const st
     "creases: edges whose two triangles' normals differ by more than 20/40/60 degrees,\n"
     "away from branch tips; cuts: mid-bone sections of levels 0-2 away from openings;\n"
     "trunk, limbs: the worst (max - min) / mean radius of those sections (level 0,\n"
-    "levels 1-2), median: of all of them; knuckles: how far the surface near each junction\n"
-    "of a level 1-3 branch stands outside the round tubes there, over the child's width.\n"
+    "levels 1-2), median: of all of them; knuckles: how far the collar of each junction of\n"
+    "a level 1-3 branch (faces weighing its parent or child bone and no other branch)\n"
+    "stands outside the union of the two branches' round tubes, blended with a fillet of\n"
+    "%.1f child widths (at most a quarter of that out), over the child's width.\n"
     "Goals (issue 20): under 1 %% above 40 degrees without bark, at most twice that with\n"
-    "bark, roundness within 0.05, knuckle protrusion under 0.1.\n");
+    "bark, roundness within 0.05, knuckle protrusion under 0.1.\n",
+    treebench::KnuckleOptions().Blend);
   return 0;
 }

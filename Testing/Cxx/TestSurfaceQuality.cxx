@@ -6,16 +6,19 @@
 // before the issue-20 changes and after them (docs/benchmarks.md), so reverting any one fails.
 #include "SurfaceQuality.h"
 
+#include "vtkCell.h"
 #include "vtkDataArray.h"
 #include "vtkFieldData.h"
 #include "vtkNew.h"
 #include "vtkPointData.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
+#include "vtkSmartPointer.h"
 #include "vtkTreeRefinement.h"
 #include "vtkTreeRemodeler.h"
 #include "vtkXfrogReader.h"
 
+#include "TreeArrayNames.h"
 #include "TreeGenerator.h"
 
 #include <gtest/gtest.h>
@@ -151,60 +154,186 @@ TEST_F(SurfaceQualityTest, ControlsFailTheThresholds)
   EXPECT_GT(before.Plain.MedianRoundness, 0.2);
 }
 
+// A copy of the base mesh with some vertices moved: `move` gets the vertex, its bones and
+// weights (4 each) and changes the point in place.
+template<typename Move>
+vtkSmartPointer<vtkPolyData> Moved(vtkPolyData* base, const Move& move)
+{
+  auto moved = vtkSmartPointer<vtkPolyData>::New();
+  moved->DeepCopy(base);
+  vtkDataArray* ids = moved->GetPointData()->GetArray(treeremodel::arrays::BoneIds);
+  vtkDataArray* weights = moved->GetPointData()->GetArray(treeremodel::arrays::BoneWeights);
+  EXPECT_TRUE(ids && weights && ids->GetNumberOfComponents() == 4);
+  for (vtkIdType p = 0; ids && weights && p < moved->GetNumberOfPoints(); ++p)
+  {
+    double x[3], b[4], w[4];
+    moved->GetPoint(p, x);
+    ids->GetTuple(p, b);
+    weights->GetTuple(p, w);
+    move(x, b, w);
+    moved->GetPoints()->SetPoint(p, x);
+  }
+  return moved;
+}
+
+// p pushed away from the line of bone b by `by` (a length), or scaled from it by 1 + `by`
+// (relative).
+void PushFromBone(vtkPolyData* base, vtkIdType b, double x[3], double by, bool relative)
+{
+  double a[3], e[3];
+  base->GetFieldData()->GetArray(treeremodel::arrays::BoneStart)->GetTuple(b, a);
+  base->GetFieldData()->GetArray(treeremodel::arrays::BoneEnd)->GetTuple(b, e);
+  const double ab[3] = { e[0] - a[0], e[1] - a[1], e[2] - a[2] };
+  const double l2 = ab[0] * ab[0] + ab[1] * ab[1] + ab[2] * ab[2];
+  double t =
+    l2 > 0 ? ((x[0] - a[0]) * ab[0] + (x[1] - a[1]) * ab[1] + (x[2] - a[2]) * ab[2]) / l2 : 0;
+  t = std::min(1.0, std::max(0.0, t));
+  double r[3], length = 0.0;
+  for (int k = 0; k < 3; ++k)
+  {
+    r[k] = x[k] - (a[k] + t * ab[k]);
+    length += r[k] * r[k];
+  }
+  length = std::sqrt(length);
+  const double f = relative ? by : (length > 0.0 ? by / length : 0.0);
+  for (int k = 0; k < 3; ++k)
+  {
+    x[k] += f * r[k];
+  }
+}
+
 TEST_F(SurfaceQualityTest, KnucklesAreMeasuredAgainstTheRoundTubes)
 {
   vtkPolyData* base = Remodel->GetOutput();
   vtkPolyData* skeleton = Remodel->GetOutput(1);
   std::string error;
-  // The static mesh's ring vertices lie on the tubes: the calibration finds the squares'
-  // corners at sqrt(2) half widths, and the median junction stands 3 % of the child's width
-  // out (its knuckle vertices).
-  treebench::SurfaceQuality still;
+  // The static mesh's vertices lie on the tubes: the calibration finds the squares' corners
+  // at sqrt(2) half widths, and measured at its vertices alone the median collar stands
+  // about 0 out. Its flat faces do not: the funnel from a knuckle's opening (the parent's
+  // width across) to the child's first ring stands out of both tubes, 0.10 of the child's
+  // width at the median junction.
+  const treebench::KnuckleOptions defaults;
+  treebench::SurfaceQuality still, corners;
   ASSERT_TRUE(treebench::MeasureSurface(base, base, still, error, skeleton)) << error;
+  ASSERT_TRUE(
+    treebench::MeasureSurface(base, base, corners, error, skeleton, { defaults.Blend, 1 }))
+    << error;
   ASSERT_GT(still.Junctions, 50);
   EXPECT_NEAR(still.TubeScale, std::sqrt(2.0), 0.15);
-  EXPECT_LT(still.MedianKnuckle, 0.06);
+  EXPECT_LT(corners.MedianKnuckle, 0.02);
+  EXPECT_GT(still.MedianKnuckle, 0.05);
+  EXPECT_LT(still.MedianKnuckle, 0.15);
+  // The fillet only forgives: never more than the sharp union, and at most a quarter of the
+  // blend (0.4 widths) less; with no blend it is the sharp union.
+  EXPECT_LE(still.MedianKnuckle, still.SharpMedianKnuckle);
+  EXPECT_GE(still.WorstKnuckle, still.SharpWorstKnuckle - 0.25 * defaults.Blend);
+  treebench::SurfaceQuality sharp;
+  ASSERT_TRUE(
+    treebench::MeasureSurface(base, base, sharp, error, skeleton, { 0.0, defaults.Samples }))
+    << error;
+  EXPECT_EQ(sharp.MedianKnuckle, still.SharpMedianKnuckle);
+  EXPECT_EQ(sharp.WorstKnuckle, still.SharpWorstKnuckle);
   // Without a skeleton there is nothing to measure against.
   treebench::SurfaceQuality none;
   ASSERT_TRUE(treebench::MeasureSurface(base, base, none, error));
   EXPECT_EQ(none.Junctions, 0);
-  // A control: every vertex pushed 30 % further from its bone stands out.
-  vtkNew<vtkPolyData> swollen;
-  swollen->DeepCopy(base);
-  vtkDataArray* ids = swollen->GetPointData()->GetArray("BoneIds");
-  vtkDataArray* starts = base->GetFieldData()->GetArray("BoneStart");
-  vtkDataArray* ends = base->GetFieldData()->GetArray("BoneEnd");
-  ASSERT_TRUE(ids && starts && ends);
-  for (vtkIdType p = 0; p < swollen->GetNumberOfPoints(); ++p)
-  {
-    const auto b = static_cast<vtkIdType>(ids->GetComponent(p, 0));
-    double x[3], a[3], e[3];
-    swollen->GetPoint(p, x);
-    starts->GetTuple(b, a);
-    ends->GetTuple(b, e);
-    double ab[3] = { e[0] - a[0], e[1] - a[1], e[2] - a[2] };
-    const double l2 = ab[0] * ab[0] + ab[1] * ab[1] + ab[2] * ab[2];
-    double t =
-      l2 > 0 ? ((x[0] - a[0]) * ab[0] + (x[1] - a[1]) * ab[1] + (x[2] - a[2]) * ab[2]) / l2 : 0;
-    t = std::min(1.0, std::max(0.0, t));
-    for (int k = 0; k < 3; ++k)
-    {
-      const double foot = a[k] + t * ab[k];
-      x[k] = foot + 1.3 * (x[k] - foot);
-    }
-    swollen->GetPoints()->SetPoint(p, x);
-  }
+
+  // A control: every vertex pushed 30 % further from its first bone stands out past the goal.
+  const auto swollen = Moved(base,
+    [base](double x[3], const double b[4], const double*)
+    { PushFromBone(base, static_cast<vtkIdType>(b[0]), x, 0.3, true); });
   treebench::SurfaceQuality swell;
   ASSERT_TRUE(treebench::MeasureSurface(base, swollen, swell, error, skeleton)) << error;
   EXPECT_GT(swell.MedianKnuckle, still.MedianKnuckle + 0.1);
-  // The refined surface today: its knuckles stand further out than the static mesh's
-  // (median 0.23 of the child's width, worst 1.06: the rounding about the child's bone
-  // takes the far corners of the junction's faces as its radius). The issue's goal, under
-  // 0.1, is not met; this guards against it getting worse.
+  EXPECT_GT(swell.MedianKnuckle, 0.1);
+
+  // A control on the collar alone: only the vertices that weigh a child's first bone (its
+  // first rings, the knuckle's opening) pushed from that bone by 0.3 of the child's round
+  // width, a flare at every child's root and nothing else moved. A measure that left the
+  // collar faces out, or forgave a swollen root as a fillet, would not see it.
+  vtkDataArray* widths = skeleton->GetPointData()->GetArray(treeremodel::arrays::Width);
+  vtkDataArray* arcs = base->GetFieldData()->GetArray(treeremodel::arrays::BoneArcLength);
+  vtkDataArray* levels = base->GetFieldData()->GetArray(treeremodel::arrays::BoneLevel);
+  ASSERT_TRUE(widths && arcs && levels);
+  const double scale = still.TubeScale;
+  const auto flared = Moved(base,
+    [&](double x[3], const double b[4], const double w[4])
+    {
+      for (int k = 0; k < 4; ++k)
+      {
+        const auto bone = static_cast<vtkIdType>(b[k]);
+        if (w[k] > 0.0 && bone >= 0 && arcs->GetComponent(bone, 0) <= 0.0 &&
+          levels->GetComponent(bone, 0) >= 1.0)
+        {
+          const double width =
+            scale * widths->GetComponent(skeleton->GetCell(bone)->GetPointId(0), 0);
+          PushFromBone(base, bone, x, 0.3 * width, false);
+          return;
+        }
+      }
+    });
+  treebench::SurfaceQuality flare;
+  ASSERT_TRUE(treebench::MeasureSurface(base, flared, flare, error, skeleton)) << error;
+  EXPECT_GT(flare.MedianKnuckle, 0.1);
+  EXPECT_GT(flare.MedianKnuckle, still.MedianKnuckle + 0.1);
+  EXPECT_GT(flare.KnucklesAboveGoal, still.Junctions / 2);
+
+  // A control on the neighbours: only the roots of level-2 and -3 branches flared so. A
+  // level-1 limb's collar on the trunk stays as it was (those roots are junctions of their
+  // own), where the measure as it was (every vertex near by against every tube) counts them
+  // at the limb's junction too.
+  const auto deeper = Moved(base,
+    [&](double x[3], const double b[4], const double w[4])
+    {
+      for (int k = 0; k < 4; ++k)
+      {
+        const auto bone = static_cast<vtkIdType>(b[k]);
+        if (w[k] > 0.0 && bone >= 0 && arcs->GetComponent(bone, 0) <= 0.0 &&
+          levels->GetComponent(bone, 0) >= 2.0)
+        {
+          const double width =
+            scale * widths->GetComponent(skeleton->GetCell(bone)->GetPointId(0), 0);
+          PushFromBone(base, bone, x, 0.3 * width, false);
+          return;
+        }
+      }
+    });
+  const treebench::KnuckleOptions asBefore{ 0.0, 1, false };
+  treebench::SurfaceQuality deep, deepBefore, stillBefore;
+  ASSERT_TRUE(treebench::MeasureSurface(base, deeper, deep, error, skeleton)) << error;
+  ASSERT_TRUE(treebench::MeasureSurface(base, deeper, deepBefore, error, skeleton, asBefore));
+  ASSERT_TRUE(treebench::MeasureSurface(base, base, stillBefore, error, skeleton, asBefore));
+  ASSERT_EQ(deep.KnuckleByJunction.size(), still.KnuckleByJunction.size());
+  ASSERT_EQ(deepBefore.KnuckleByJunction.size(), still.KnuckleByJunction.size());
+  int limbs = 0, limbsChanged = 0, limbsChangedBefore = 0, deeperJunctions = 0, deeperRose = 0;
+  for (std::size_t i = 0; i < still.KnuckleByJunction.size(); ++i)
+  {
+    if (still.KnuckleLevel[i] == 1)
+    {
+      ++limbs;
+      limbsChanged += deep.KnuckleByJunction[i] != still.KnuckleByJunction[i];
+      limbsChangedBefore +=
+        deepBefore.KnuckleByJunction[i] > stillBefore.KnuckleByJunction[i] + 0.05;
+    }
+    else
+    {
+      ++deeperJunctions;
+      deeperRose += deep.KnuckleByJunction[i] > still.KnuckleByJunction[i] + 0.1;
+    }
+  }
+  EXPECT_GT(limbs, 5);
+  EXPECT_EQ(limbsChanged, 0);
+  EXPECT_GT(limbsChangedBefore, 0);
+  EXPECT_GT(deeperRose, deeperJunctions / 2);
+
+  // The refined surface today (near view, defaults): its collars stand about as far out as
+  // the static mesh's faces (median 0.12 of the child's width, worst 0.49: the refinement
+  // rounds the base mesh's funnels, it does not narrow them). The issue's goal, under 0.1,
+  // is not met; this guards against it getting worse.
   const Measured now = Measure(1.0, 8.0);
   EXPECT_EQ(now.Plain.Junctions, still.Junctions);
-  EXPECT_LT(now.Plain.MedianKnuckle, 0.3);
-  EXPECT_LT(now.Plain.WorstKnuckle, 1.3);
+  EXPECT_LT(now.Plain.MedianKnuckle, 0.15);
+  EXPECT_LT(now.Plain.WorstKnuckle, 0.65);
 }
 
 }
