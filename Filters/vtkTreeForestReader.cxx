@@ -155,11 +155,13 @@ struct Source
   vtkIdType FirstId = 0; // TreeSourceId of its first tree
 };
 
-/// A block of the forest: tree `Tree` of the file entry `Entry` names.
+/// A block of the forest: tree `Tree` of the `Count` the layout counted in the file entry
+/// `Entry` names.
 struct Block
 {
   int Entry = 0;
   int Tree = 0;
+  int Count = 1;
   std::string Name;
 };
 
@@ -1027,8 +1029,8 @@ bool ListEntries(const fs::path& root, int upAxis, std::vector<Entry>& entries, 
   return true;
 }
 
-/// Block i's tree and leaves: shallow copies of its source's, with field data of their own
-/// (TreeSourceId `id`, TreeSource `label`).
+/// Block i's tree and leaves (unless `treeLeaves` is null): shallow copies of its source's,
+/// with field data of their own (TreeSourceId `id`, TreeSource `label`).
 void PlantTree(const Entry& entry,
   const SourceTree& source,
   vtkIdType id,
@@ -1062,6 +1064,10 @@ void PlantTree(const Entry& entry,
   {
     Bake(tree, entry.Matrix);
   }
+  if (!treeLeaves)
+  {
+    return; // the source's shared empty leaves (SharedNoLeaves)
+  }
   treeLeaves->ShallowCopy(source.Leaves);
   vtkNew<vtkFieldData> leafFields;
   leafFields->ShallowCopy(source.Leaves->GetFieldData());
@@ -1080,6 +1086,33 @@ void PlantTree(const Entry& entry,
   {
     Bake(treeLeaves, entry.Matrix);
   }
+}
+
+/// Whether `data` holds nothing: a tree without leaves.
+bool IsEmpty(vtkPolyData* data)
+{
+  return !data || (data->GetNumberOfPoints() == 0 && data->GetNumberOfCells() == 0);
+}
+
+/// The one empty leaf block that every instance of source tree `id` without leaves shares
+/// (field data: its TreeSourceId and TreeSource), so a large stand holds one per source, not
+/// one per instance.
+vtkPolyData* SharedNoLeaves(std::map<vtkIdType, vtkSmartPointer<vtkPolyData>>& shared,
+  vtkIdType id,
+  const std::string& label)
+{
+  vtkSmartPointer<vtkPolyData>& leaves = shared[id];
+  if (!leaves)
+  {
+    leaves = vtkSmartPointer<vtkPolyData>::New();
+    auto sourceId = OneValue<vtkIdTypeArray>(names::TreeSourceId);
+    sourceId->SetValue(0, id);
+    auto sourcePath = OneValue<vtkStringArray>(names::TreeSource);
+    sourcePath->SetValue(0, label);
+    leaves->GetFieldData()->AddArray(sourceId);
+    leaves->GetFieldData()->AddArray(sourcePath);
+  }
+  return leaves;
 }
 
 /// The file an entry names, read (and split) once; each of its trees a source id of its own.
@@ -1110,12 +1143,28 @@ const Source& SourceOf(vtkAlgorithm* owner,
   return found->second;
 }
 
-/// The forest's blocks: one per entry, or with `split` one per tree of the entry's file
-/// (every such file read here, in every piece: the block count must be the same in all).
-/// Every file gets its source ids here, in entry order, so they are the same in all pieces.
+/// What the tree-count cache knows a file by: its path, size and modification time; empty
+/// where it cannot be looked at (then it is read).
+std::string CountKey(const std::string& path)
+{
+  std::error_code ec;
+  const auto size = fs::file_size(path, ec);
+  const auto time = ec ? fs::file_time_type() : fs::last_write_time(path, ec);
+  return ec ? std::string()
+            : path + "\n" + std::to_string(size) + "\n" +
+      std::to_string(static_cast<long long>(time.time_since_epoch().count()));
+}
+
+/// The forest's blocks: one per entry, or with `split` one per tree of the entry's file. The
+/// block count must be the same in every piece, so every such file is counted here: by its
+/// count in `known` (an earlier update's, the same file unchanged), else by reading it. The
+/// counts go to `counted`. Every file gets its source ids here, in entry order, so they are
+/// the same in all pieces.
 std::vector<Block> LayOutBlocks(vtkAlgorithm* owner,
   const std::vector<Entry>& entries,
   bool split,
+  const std::map<std::string, int>& known,
+  std::map<std::string, int>& counted,
   std::map<std::string, Source>& sources,
   std::map<std::string, vtkIdType>& ids,
   vtkIdType& nextId)
@@ -1127,8 +1176,27 @@ std::vector<Block> LayOutBlocks(vtkAlgorithm* owner,
     std::size_t count = 1;
     if (split && entry.Error.empty() && IsSplittable(entry.Path) && !owner->GetAbortExecute())
     {
-      const Source& source = SourceOf(owner, entry, split, sources, ids, nextId);
-      count = std::max<std::size_t>(1, source.Trees.size());
+      const std::string key = CountKey(entry.Path);
+      const auto cached = key.empty() ? known.end() : known.find(key);
+      if (cached != known.end() && !sources.count(entry.Path))
+      {
+        // Counted before: read only by the pieces that hold its trees.
+        count = static_cast<std::size_t>(cached->second);
+        if (!ids.count(entry.Path))
+        {
+          ids[entry.Path] = nextId;
+          nextId += static_cast<vtkIdType>(count);
+        }
+      }
+      else
+      {
+        const Source& source = SourceOf(owner, entry, split, sources, ids, nextId);
+        count = std::max<std::size_t>(1, source.Trees.size());
+      }
+      if (!key.empty())
+      {
+        counted[key] = static_cast<int>(count);
+      }
       owner->UpdateProgress(0.5 * static_cast<double>(n + 1) / entries.size());
     }
     else if (entry.Error.empty() && !ids.count(entry.Path))
@@ -1141,6 +1209,7 @@ std::vector<Block> LayOutBlocks(vtkAlgorithm* owner,
       block.Entry = static_cast<int>(n);
       block.Tree = static_cast<int>(k);
       block.Name = count > 1 ? entry.Name + "#tree" + std::to_string(k) : entry.Name;
+      block.Count = static_cast<int>(count);
       blocks.push_back(block);
     }
   }
@@ -1167,6 +1236,7 @@ int LoadBlocks(vtkAlgorithm* owner,
   trees->SetNumberOfPartitionedDataSets(static_cast<unsigned int>(total));
   leaves->SetNumberOfPartitionedDataSets(static_cast<unsigned int>(total));
   const double start = split ? 0.5 : 0.0;
+  std::map<vtkIdType, vtkSmartPointer<vtkPolyData>> noLeaves; // by TreeSourceId
   int loaded = 0;
   for (int i = 0; i < total; ++i)
   {
@@ -1192,17 +1262,30 @@ int LoadBlocks(vtkAlgorithm* owner,
       failures.push_back(entry.Where + ": " + source.Error);
       continue;
     }
-    const auto k = static_cast<std::size_t>(blocks[i].Tree); // the layout counted Trees
+    if (source.Trees.empty())
+    {
+      failures.push_back(entry.Where + ": no tree in " + entry.Path);
+      continue;
+    }
+    if (source.Trees.size() != static_cast<std::size_t>(blocks[i].Count))
+    {
+      // Counted by an earlier update, then changed within its file system's time resolution.
+      failures.push_back(entry.Where + ": " + entry.Path + " changed while the forest was read (" +
+        std::to_string(source.Trees.size()) + " trees, " + std::to_string(blocks[i].Count) +
+        " counted)");
+      continue;
+    }
+    const auto k = static_cast<std::size_t>(blocks[i].Tree);
+    const vtkIdType id = source.FirstId + static_cast<vtkIdType>(k);
+    const std::string label =
+      source.Trees.size() > 1 ? entry.Path + "#tree" + std::to_string(k) : entry.Path;
+    const bool leafless = IsEmpty(source.Trees[k].Leaves);
     vtkNew<vtkPolyData> tree;
-    vtkNew<vtkPolyData> treeLeaves;
-    PlantTree(entry,
-      source.Trees[k],
-      source.FirstId + static_cast<vtkIdType>(k),
-      source.Trees.size() > 1 ? entry.Path + "#tree" + std::to_string(k) : entry.Path,
-      i,
-      applyPlacement,
-      tree,
-      treeLeaves);
+    vtkSmartPointer<vtkPolyData> treeLeaves = leafless
+      ? vtkSmartPointer<vtkPolyData>(SharedNoLeaves(noLeaves, id, label))
+      : vtkSmartPointer<vtkPolyData>::New();
+    PlantTree(
+      entry, source.Trees[k], id, label, i, applyPlacement, tree, leafless ? nullptr : treeLeaves);
     trees->SetPartition(static_cast<unsigned int>(i), 0, tree);
     leaves->SetPartition(static_cast<unsigned int>(i), 0, treeLeaves);
     ++loaded;
@@ -1269,6 +1352,7 @@ int vtkTreeForestReader::RequestData(vtkInformation*,
   this->Failures.clear();
   this->NumberOfTrees = 0;
   this->NumberOfSources = 0;
+  this->NumberOfSourceFiles = 0;
   if (!this->FileName || !*this->FileName)
   {
     vtkErrorMacro(<< "No FileName.");
@@ -1292,8 +1376,10 @@ int vtkTreeForestReader::RequestData(vtkInformation*,
   std::map<std::string, Source> sources; // by path: each file read once
   std::map<std::string, vtkIdType> ids;  // by path: the TreeSourceId of its first tree
   vtkIdType nextId = 0;
+  std::map<std::string, int> counted;
   const std::vector<Block> blocks =
-    LayOutBlocks(this, entries, this->SplitTrees, sources, ids, nextId);
+    LayOutBlocks(this, entries, this->SplitTrees, this->TreeCounts, counted, sources, ids, nextId);
+  this->TreeCounts = counted; // this forest's files only
 
   // This piece's share of the blocks.
   const int total = static_cast<int>(blocks.size());
@@ -1323,9 +1409,11 @@ int vtkTreeForestReader::RequestData(vtkInformation*,
     failures);
   this->NumberOfTrees = total;
   this->NumberOfSources = 0;
+  this->NumberOfSourceFiles = 0;
   for (const auto& source : sources)
   {
     this->NumberOfSources += static_cast<int>(source.second.Trees.size());
+    this->NumberOfSourceFiles += source.second.Error.empty() ? 1 : 0;
   }
   this->Failures = failures;
   // A forest of which no tree loaded is no forest. Only a reader of the whole forest knows

@@ -36,9 +36,10 @@
  * `ForestTreeId` (i), `TreeSourceId` (its distinct source tree: one per file, or per tree of
  * a split file; the same in every piece), `TreeSource` (the path, plus `#tree<k>` for a
  * split tree) and, for table rows, `TreePlacement` (16 doubles, the row-major matrix
- * translate * rotate(up axis) * scale). Output port 1: the leaves, block for block (an
- * empty vtkPolyData where a tree has none). The collection's field data: `ForestUpAxis`
- * and `FailedTrees` (see docs/forests.md).
+ * translate * rotate(up axis) * scale). Output port 1: the leaves, block for block; where a
+ * tree has none, one empty vtkPolyData shared by every block of its source tree (its field
+ * data only `TreeSourceId` and `TreeSource`), so that a large stand holds one per source.
+ * The collection's field data: `ForestUpAxis` and `FailedTrees` (see docs/forests.md).
  *
  * Bad input: a missing tree file, a tree that fails to read, a row with a bad number or a
  * missing column each give a "FILE:LINE: message" in `FailedTrees` and a warning; the
@@ -51,8 +52,10 @@
  * Pieces: a request for piece p of N plants only blocks [p*T/N, (p+1)*T/N) of the T trees
  * (after the split); the others stay with zero partitions, so every piece has the same blocks
  * and `mpiexec -np N pvbatch` remodels each tree once. To count the trees, SplitTrees reads
- * every `.obj` and QSM file in every piece (the reads, not the remodels, are repeated).
- * Progress runs over the files counted, then the trees planted.
+ * every `.obj` and QSM file in the first update (the reads, not the remodels, are repeated
+ * across processes); the counts are kept, by each file's path, size and modification time,
+ * so a reader asked for several pieces in turn reads such a file again only in the pieces
+ * that hold its trees. Progress runs over the files counted, then the trees planted.
  *
  * @sa vtkTreeRemodeler vtkXfrogReader vtkQSMReader
  */
@@ -62,6 +65,7 @@
 #include "TreeRemodelFiltersModule.h" // for export macro
 #include "vtkPartitionedDataSetCollectionAlgorithm.h"
 
+#include <map>    // for the tree counts
 #include <string> // for std::string
 #include <vector> // for std::vector
 
@@ -128,10 +132,17 @@ public:
   /// The failures of the last read ("FILE:LINE: message"), as in `FailedTrees`.
   const std::vector<std::string>& GetFailures() const { return this->Failures; }
 
-  /// The trees the last read found (all pieces), and the distinct source trees (files, or
-  /// trees of split files) among the ones read.
+  ///@{
+  /**
+   * Of the last read: the trees (blocks) of the whole forest, all pieces; the distinct
+   * source trees among the ones read (one per file, or per tree of a split file); and the
+   * distinct tree files read without error. A piece of several reads every file of several
+   * trees (to count them) but only its own one-tree files.
+   */
   int GetNumberOfTrees() const { return this->NumberOfTrees; }
   int GetNumberOfSources() const { return this->NumberOfSources; }
+  int GetNumberOfSourceFiles() const { return this->NumberOfSourceFiles; }
+  ///@}
 
 protected:
   vtkTreeForestReader();
@@ -153,6 +164,9 @@ private:
   std::vector<std::string> Failures;
   int NumberOfTrees = 0;
   int NumberOfSources = 0;
+  int NumberOfSourceFiles = 0;
+  // Trees per file of several, by path, size and modification time (see Pieces).
+  std::map<std::string, int> TreeCounts;
 };
 
 #endif

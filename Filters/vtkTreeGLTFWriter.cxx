@@ -1538,7 +1538,7 @@ bool SameTree(vtkPolyData* a, vtkPolyData* b)
   }
   if (a && b && a->GetNumberOfPoints() == 0 && b->GetNumberOfPoints() == 0)
   {
-    return true; // two trees without leaves: each instance's empty leaf block is its own object
+    return true; // two trees without leaves (a forest may give each its own empty block)
   }
   if (!a || !b || a->GetNumberOfPolys() != b->GetNumberOfPolys() || !a->GetPoints() ||
     !b->GetPoints())

@@ -452,8 +452,31 @@ void RemodelForestJobs(std::vector<ForestJob>& jobs,
     });
 }
 
-// The shared remodels into each instance's block, with the instance's own field data; the
-// failed jobs' "label: error".
+bool IsEmpty(vtkPolyData* data)
+{
+  return !data || (data->GetNumberOfPoints() == 0 && data->GetNumberOfCells() == 0);
+}
+
+// The empty leaf block the instances of a source without leaves share: one object per
+// source, not one per instance (a 10,000-tree stand of a few sources), its field data the
+// source's `TreeSourceId` and `TreeSource` (from `own`, its first instance's); an
+// instance's own arrays (`ForestTreeId`, `TreePlacement`) stay on its bark and skeleton.
+vtkSmartPointer<vtkPolyData> SharedNoLeaves(vtkFieldData* own)
+{
+  namespace names = treeremodel::arrays;
+  auto leaves = vtkSmartPointer<vtkPolyData>::New();
+  for (const char* name : { names::TreeSourceId, names::TreeSource })
+  {
+    if (vtkAbstractArray* array = own->GetAbstractArray(name))
+    {
+      leaves->GetFieldData()->AddArray(array);
+    }
+  }
+  return leaves;
+}
+
+// The shared remodels into each instance's block, with the instance's own field data (but
+// for a source without leaves: one shared empty leaf block); the failed jobs' "label: error".
 std::vector<std::string> PlaceForestResults(vtkAlgorithm* owner,
   vtkPartitionedDataSetCollection* input,
   const std::vector<ForestJob>& jobs,
@@ -472,10 +495,18 @@ std::vector<std::string> PlaceForestResults(vtkAlgorithm* owner,
       failures.push_back(job.Label + ": " + job.Error);
       continue;
     }
+    // A source without leaves: its instances share one empty leaf block.
+    vtkSmartPointer<vtkPolyData> noLeaves = IsEmpty(job.Results[2])
+      ? SharedNoLeaves(BlockTree(input, job.Blocks.front())->GetFieldData())
+      : vtkSmartPointer<vtkPolyData>();
     for (unsigned int b : job.Blocks)
     {
       vtkFieldData* own = BlockTree(input, b)->GetFieldData();
-      for (int port = 0; port < 3; ++port)
+      if (noLeaves)
+      {
+        outputs[2]->SetPartition(b, 0, noLeaves);
+      }
+      for (int port = 0; port < (noLeaves ? 2 : 3); ++port)
       {
         // The shared remodel, with the instance's own field data.
         vtkNew<vtkPolyData> instance;

@@ -36,11 +36,13 @@
  * thread, treeremodel::ScopedThreadCount, so trees x threads do not oversubscribe the
  * cores; a forest of one source keeps them all); its instances get shallow copies of
  * the result (the same points, cells and arrays) with their own field data, carrying
- * their `ForestTreeId`, `TreeSourceId`, `TreeSource` and `TreePlacement`. Blocks without
- * a partition stay empty. A tree that fails goes to `FailedTrees` ("FILE: message") with a
- * warning, its blocks left empty; with Strict it is an error (RequestData returns 0, all
- * outputs empty), and so it is, Strict or not, when every tree fails. Progress runs over
- * the sources.
+ * their `ForestTreeId`, `TreeSourceId`, `TreeSource` and `TreePlacement`; of a source
+ * without leaves, every instance's block on port 2 holds one shared empty vtkPolyData (its
+ * field data only `TreeSourceId` and `TreeSource`), so a large stand holds one, not one per
+ * instance. Blocks without a partition stay empty. A tree that fails goes to `FailedTrees`
+ * ("FILE: message") with a warning, its blocks left empty; with Strict it is an error
+ * (RequestData returns 0, all outputs empty), and so it is, Strict or not, when every tree
+ * fails. Progress runs over the sources.
  *
  * @sa vtkXfrogReader vtkSkeletonExtractor vtkBranchWrapper vtkSkinWeighter
  */

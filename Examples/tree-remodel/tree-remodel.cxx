@@ -90,18 +90,22 @@ namespace
 {
 constexpr const char* Usage =
   "usage:\n"
-  "  tree-remodel info FILE [--levels A,B,C] [--json] [--separate-trees] [--strict]\n"
+  "  tree-remodel info FILE [--levels A,B,C] [--json] [--separate-trees] [--no-split-trees]\n"
+  "                       [--strict]\n"
   "      FILE may also be a .vtp that remodel wrote (--mesh, --skeleton or --leaves): its\n"
   "      kind and counts, checked as the filters check it.\n"
   "  tree-remodel remodel FILE [--levels A,B,C] [--no-simplify] [--drop-orphans]\n"
   "                       [--file-widths | --expression1-widths] [--skeleton S.vtp]\n"
   "                       [--mesh M.vtp [--leaves L.vtp]] [--separate-trees] [--strict]\n"
-  "                       [--compress lz4|zlib|none]\n"
+  "                       [--no-split-trees] [--compress lz4|zlib|none]\n"
   "      FILE may be a forest: a directory of tree files, a list file (one path a line) or\n"
   "      a placement table (CSV: file,x,y,z[,rotation,scale]); the outputs are then .vtpc\n"
   "      (or multiblock .vtm) forests, trees that fail are listed and skipped, or with --strict "
   "fail the run;\n"
-  "      a forest of which no tree loads always fails.\n"
+  "      a forest of which no tree loads always fails. A file of several trees in a forest\n"
+  "      (a QSM plot, an OBJ of several trunks) gives one tree per trunk; --no-split-trees\n"
+  "      keeps it one tree, its trunks told apart by TreeId (as a single FILE always is).\n"
+  "      info counts the forest's trees, the distinct source trees and the files read.\n"
   "  tree-remodel generate DIR --forest N [--instances M] [tree options]   (N trees and\n"
   "                       DIR/forest.csv planting M copies of them)\n"
   "  tree-remodel generate OUT.obj [--branches N] [--levels L] [--seed S]\n"
@@ -125,6 +129,7 @@ constexpr const char* Usage =
   "  tree-remodel export FILE OUT.glb|OUT.gltf [--level N | --distance D] [--wind S]\n"
   "                       [--seconds T] [--fps F] [--loop] [--max-joints N]\n"
   "                       [--leaves L.vtp | --no-leaves] [--normal-map] [--strict]\n"
+  "                       [--no-split-trees]\n"
   "      glTF 2.0 of the remodelled tree: skinned mesh, one joint per bone, and with --wind\n"
   "      or --seconds a wind clip (default 4 s at 24 keyframes/s, strength 1); --level and\n"
   "      --distance export the CPU refinement (vtkTreeRefinement) instead of the base mesh.\n"
@@ -132,7 +137,10 @@ constexpr const char* Usage =
   "      --normal-map bakes a bark normal map from the displacement map.\n"
   "      FILE may be a forest (as remodel takes it): one scene, one mesh per source tree,\n"
   "      a skin and a skeleton placed by its row per tree, failed trees skipped and named\n"
-  "      (--strict: an error); no --level, --distance or --leaves there.\n"
+  "      (--strict: an error). --level N refines every source mesh as for one tree;\n"
+  "      --distance D each tree as seen from D (world units) from its own centre, the\n"
+  "      trees of one source and scale sharing one mesh. No --leaves L.vtp there: a\n"
+  "      forest's leaves come from its .obj files (--no-leaves leaves them out).\n"
   "      FILE: an Xfrog .obj or a QSM cylinder table (.csv: SimpleForest, rTwig, aRchi;\n"
   "      .txt: TreeQSM), remodelled on the fly, or a remodelled .vtp (remodel --mesh).\n"
   "      A file may hold several trees (one trunk each); a QSM table of several needs\n"
@@ -414,12 +422,20 @@ void PrintFailures(const std::vector<std::string>& failed)
   }
 }
 
-/// The reader of `info FOREST` and `remodel FOREST`: the forest args.Positional[0], --strict.
+/// The reader of `info`, `remodel` and `export` of a FOREST: the forest args.Positional[0],
+/// --strict, --no-split-trees (a file of several trees stays one tree, told apart by TreeId).
 void SetUpForestReader(vtkTreeForestReader* reader, Arguments& args, ErrorCollector* errors)
 {
   errors->Watch(reader);
   reader->SetFileName(args.Positional[0].c_str());
   reader->SetStrict(args.Options.count("--strict") > 0);
+  reader->SetSplitTrees(args.Options.count("--no-split-trees") == 0);
+}
+
+/// "1 tree", "3 trees".
+std::string Counted(long long n, const std::string& noun)
+{
+  return std::to_string(n) + " " + noun + (n == 1 ? "" : "s");
 }
 
 /// `last` (the forest's reader, or the remodeler it feeds) updated: its forest (port 0), or
@@ -489,19 +505,25 @@ int InfoForest(Arguments& args)
     trees.push_back(entry);
   }
   const std::vector<std::string> failed = ForestFailures(forest);
+  // Trees: the forest's blocks; source trees: the distinct ones read (a file of several,
+  // split, gives one per tree); source files: the distinct tree files read.
   if (args.Options.count("--json"))
   {
     nlohmann::json out{ { "file", args.Positional[0] },
       { "trees", reader->GetNumberOfTrees() },
-      { "sources", reader->GetNumberOfSources() },
+      { "sourceTrees", reader->GetNumberOfSources() },
+      { "sourceFiles", reader->GetNumberOfSourceFiles() },
+      { "splitTrees", reader->GetSplitTrees() },
       { "failed", failed },
       { "forest", trees } };
     std::cout << out.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
     return 0;
   }
   std::cout << "forest: " << args.Positional[0] << "\n"
-            << "trees: " << reader->GetNumberOfTrees() << " (" << reader->GetNumberOfSources()
-            << " source files, " << failed.size() << " failed)\n";
+            << "trees: " << reader->GetNumberOfTrees() << " ("
+            << Counted(reader->GetNumberOfSources(), "source tree") << " from "
+            << Counted(reader->GetNumberOfSourceFiles(), "file") << ", " << failed.size()
+            << " failed)\n";
   for (const auto& entry : trees)
   {
     std::cout << "  " << entry["name"].get<std::string>() << ": "
@@ -761,8 +783,12 @@ int Info(int argc, char* argv[])
 {
   Arguments args;
   std::string error;
-  if (!ParseArguments(
-        argc, argv, { "--levels" }, { "--json", "--separate-trees", "--strict" }, args, error) ||
+  if (!ParseArguments(argc,
+        argv,
+        { "--levels" },
+        { "--json", "--separate-trees", "--no-split-trees", "--strict" },
+        args,
+        error) ||
     args.Positional.size() != 1)
   {
     return Fail(error.empty() ? std::string("info needs exactly one FILE\n") + Usage : error);
@@ -900,6 +926,7 @@ int Remodel(int argc, char* argv[])
           "--file-widths",
           "--expression1-widths",
           "--separate-trees",
+          "--no-split-trees",
           "--strict" },
         args,
         error) ||
@@ -2051,8 +2078,130 @@ int Animate(int argc, char* argv[])
             << " s\n";
   return 0;
 }
-/// `export FOREST`: the forest's trees remodelled (each source once) and written as one glTF
-/// scene, one mesh per source, a skin and placed skeleton per tree (vtkTreeGLTFWriter).
+/// `export --level N` or `--distance D` of one tree: the CPU refinement the GPU would draw,
+/// with every face at its level for a maximum of N (the viewer at the tree's centre), or from
+/// render's camera at D. `scale`, for --distance: the uniform scale of a forest tree's
+/// placement. D and the refinement's distances are world units, as the forest mapper takes
+/// them (its defaults relative to the source's diagonal, whatever the scale), so the tree in
+/// its own coordinates is seen from D / scale, with those distances divided by the scale.
+/// Null, with the errors in `errors`, where it fails or leaves nothing.
+vtkSmartPointer<vtkPolyData> RefineForExport(vtkPolyData* mesh,
+  double level,
+  double distance,
+  double scale,
+  ErrorCollector& errors)
+{
+  vtkNew<vtkTreeRefinement> refine;
+  errors.Watch(refine);
+  refine->SetInputData(mesh);
+  refine->SkinnedOutputOn();
+  double centre[3];
+  const double diagonal = treerender::CentreAndDiagonal(mesh, centre);
+  if (level > 0.0)
+  {
+    refine->SetMaxTessellationLevel(level);
+    refine->SetCameraPosition(centre);
+  }
+  else
+  {
+    vtkNew<vtkRenderer> renderer;
+    treerender::PlaceCamera(renderer, centre, distance / scale, treerender::TreeUpAxis(mesh));
+    refine->SetCameraPosition(renderer->GetActiveCamera()->GetPosition());
+    if (scale != 1.0)
+    {
+      refine->SetMaxTessellationDistance(
+        treeremodel::refine::Parameters().MaxDistance(diagonal) / scale);
+    }
+  }
+  refine->Update();
+  if (!errors.Errors.empty() || refine->GetOutput()->GetNumberOfPolys() == 0)
+  {
+    return nullptr;
+  }
+  auto refined = vtkSmartPointer<vtkPolyData>::New();
+  refined->ShallowCopy(refine->GetOutput());
+  return refined;
+}
+
+/// The uniform scale of a forest tree's TreePlacement: 1 without one, or where it is none
+/// (the writer then names the block).
+double PlacementScale(vtkPolyData* tree)
+{
+  auto* m = vtkDataArray::SafeDownCast(
+    tree->GetFieldData()->GetAbstractArray(treeremodel::arrays::TreePlacement));
+  if (!m || m->GetNumberOfComponents() != 16 || m->GetNumberOfTuples() != 1)
+  {
+    return 1.0;
+  }
+  const double x = m->GetComponent(0, 0), y = m->GetComponent(0, 4), z = m->GetComponent(0, 8);
+  const double scale = std::sqrt(x * x + y * y + z * z);
+  return std::isfinite(scale) && scale > 0.0 ? scale : 1.0;
+}
+
+/// `export FOREST --level N | --distance D`: each tree refined by RefineForExport (at its
+/// placement's scale for --distance). The trees of one remodel (the remodeler's instances
+/// share their points) and one scale share one refined mesh, each with the forest's arrays
+/// of its own, so the writer writes that mesh once. `baseTriangles`: of the meshes refined.
+/// Null, having printed why (naming the tree), where a refinement fails.
+vtkSmartPointer<vtkPartitionedDataSetCollection> RefineForest(
+  vtkPartitionedDataSetCollection* trees,
+  double level,
+  double distance,
+  ErrorCollector& errors,
+  const std::string& file,
+  vtkIdType& baseTriangles)
+{
+  namespace names = treeremodel::arrays;
+  auto refined = vtkSmartPointer<vtkPartitionedDataSetCollection>::New();
+  const unsigned int blocks = trees->GetNumberOfPartitionedDataSets();
+  refined->SetNumberOfPartitionedDataSets(blocks);
+  refined->GetFieldData()->ShallowCopy(trees->GetFieldData());
+  std::map<std::pair<vtkObject*, double>, vtkSmartPointer<vtkPolyData>> meshes;
+  for (unsigned int b = 0; b < blocks; ++b)
+  {
+    refined->SetPartitionedDataSet(b, vtkNew<vtkPartitionedDataSet>());
+    if (trees->HasMetaData(b))
+    {
+      refined->GetMetaData(b)->Copy(trees->GetMetaData(b));
+    }
+    vtkPolyData* tree = ForestTree(trees, b);
+    if (!tree)
+    {
+      continue; // a failed tree: the writer names it
+    }
+    const double scale = distance > 0.0 ? PlacementScale(tree) : 1.0;
+    vtkObject* remodel = tree->GetPoints() ? static_cast<vtkObject*>(tree->GetPoints()) : tree;
+    vtkSmartPointer<vtkPolyData>& mesh = meshes[{ remodel, scale }];
+    if (!mesh)
+    {
+      mesh = RefineForExport(tree, level, distance, scale, errors);
+      if (!mesh)
+      {
+        FailAll(errors,
+          file + ": tree " + ForestName(trees, b) + ": nothing left to export after the refinement",
+          file);
+        return nullptr;
+      }
+      baseTriangles += tree->GetNumberOfPolys();
+    }
+    vtkNew<vtkPolyData> instance;
+    instance->ShallowCopy(mesh);
+    vtkNew<vtkFieldData> fields;
+    fields->ShallowCopy(mesh->GetFieldData());
+    for (const char* name :
+      { names::ForestTreeId, names::TreeSourceId, names::TreeSource, names::TreePlacement })
+    {
+      if (vtkAbstractArray* array = tree->GetFieldData()->GetAbstractArray(name))
+      {
+        fields->AddArray(array);
+      }
+    }
+    instance->SetFieldData(fields);
+    refined->SetPartition(b, 0, instance);
+  }
+  return refined;
+}
+
 /// Writes the glTF into `temporary` and commits it as `out`. On failure every output is
 /// abandoned and the errors name `out`, not the temporary. 0, or the exit code.
 int WriteAndCommit(vtkTreeGLTFWriter* writer,
@@ -2078,22 +2227,26 @@ int WriteAndCommit(vtkTreeGLTFWriter* writer,
   return outputs.Commit(error) ? 0 : Fail(error);
 }
 
+/// `export FOREST`: the forest's trees remodelled (each source once), refined with --level or
+/// --distance (RefineForest), and written as one glTF scene, one mesh per source (per source
+/// and scale, refined by distance), a skin and placed skeleton per tree (vtkTreeGLTFWriter).
 int ExportForest(Arguments& args,
   treefiles::OutputSet& outputs,
   double seconds,
   double fps,
   double wind,
-  int maxJoints)
+  int maxJoints,
+  double level,
+  double distance)
 {
   const std::string& file = args.Positional[0];
   const std::string& out = args.Positional[1];
-  for (const char* option : { "--level", "--distance", "--leaves" })
+  if (args.Options.count("--leaves"))
   {
-    if (args.Options.count(option))
-    {
-      return Fail(std::string(option) + " is not available for a forest (" + file +
-        "): export its trees one by one");
-    }
+    // One leaves .vtp hangs on one remodelled tree's bones; a forest's trees are remodelled
+    // here, each with the leaves of its own file.
+    return Fail("--leaves L.vtp is for one remodelled .vtp, not a forest (" + file +
+      "): a forest's leaves come from its .obj files; --no-leaves leaves them out");
   }
   const auto start = std::chrono::steady_clock::now();
   vtkNew<ErrorCollector> errors;
@@ -2109,6 +2262,16 @@ int ExportForest(Arguments& args,
   {
     return 1;
   }
+  vtkSmartPointer<vtkPartitionedDataSetCollection> refined;
+  vtkIdType baseTriangles = 0;
+  if (level > 0.0 || distance > 0.0)
+  {
+    refined = RefineForest(trees, level, distance, *errors, file, baseTriangles);
+    if (!refined)
+    {
+      return 1;
+    }
+  }
   const std::string temporary = outputs.Temporary(out);
   if (temporary.empty())
   {
@@ -2117,7 +2280,7 @@ int ExportForest(Arguments& args,
   }
   vtkNew<vtkTreeGLTFWriter> writer;
   errors->Watch(writer);
-  writer->SetInputData(trees);
+  writer->SetInputData(refined ? refined.GetPointer() : trees);
   writer->SetLeavesData(remodeler->GetForestOutput(2));
   writer->SetExportLeaves(!args.Options.count("--no-leaves"));
   writer->SetFileName(temporary.c_str());
@@ -2141,7 +2304,9 @@ int ExportForest(Arguments& args,
             << "forest:     " << writer->GetNumberOfInstances() << " of "
             << trees->GetNumberOfPartitionedDataSets() << " trees, " << writer->GetNumberOfMeshes()
             << " meshes (one per source)\n"
-            << "triangles:  " << writer->GetNumberOfTriangles() << " in the meshes\n"
+            << "triangles:  " << writer->GetNumberOfTriangles() << " in the meshes"
+            << (refined ? " (refined from " + std::to_string(baseTriangles) + ")" : std::string())
+            << "\n"
             << "joints:     " << writer->GetNumberOfJoints() << " in "
             << writer->GetNumberOfInstances() << " skins\n";
   if (writer->GetNumberOfLeafTriangles() > 0)
@@ -2170,7 +2335,7 @@ int Export(int argc, char* argv[])
   if (!ParseArguments(argc,
         argv,
         { "--level", "--distance", "--wind", "--seconds", "--fps", "--max-joints", "--leaves" },
-        { "--loop", "--no-leaves", "--normal-map", "--strict" },
+        { "--loop", "--no-leaves", "--normal-map", "--strict", "--no-split-trees" },
         args,
         error) ||
     args.Positional.size() != 2)
@@ -2233,8 +2398,14 @@ int Export(int argc, char* argv[])
   }
   if (IsForestInput(file))
   {
-    return ExportForest(
-      args, outputs, animate ? seconds : 0.0, fps, wind, static_cast<int>(maxJoints));
+    return ExportForest(args,
+      outputs,
+      animate ? seconds : 0.0,
+      fps,
+      wind,
+      static_cast<int>(maxJoints),
+      level,
+      distance);
   }
   const auto start = std::chrono::steady_clock::now();
   vtkNew<ErrorCollector> errors;
@@ -2253,31 +2424,11 @@ int Export(int argc, char* argv[])
   vtkIdType baseTriangles = mesh->GetNumberOfPolys();
   if (level > 0.0 || distance > 0.0)
   {
-    // The CPU refinement the GPU would draw: from render's camera at D, or with every face
-    // at its level for a maximum of N (the viewer at the tree's centre).
-    vtkNew<vtkTreeRefinement> refine;
-    errors->Watch(refine);
-    refine->SetInputData(mesh);
-    refine->SkinnedOutputOn();
-    double centre[3];
-    treerender::CentreAndDiagonal(mesh, centre);
-    if (level > 0.0)
-    {
-      refine->SetMaxTessellationLevel(level);
-      refine->SetCameraPosition(centre);
-    }
-    else
-    {
-      vtkNew<vtkRenderer> renderer;
-      treerender::PlaceCamera(renderer, centre, distance, treerender::TreeUpAxis(mesh));
-      refine->SetCameraPosition(renderer->GetActiveCamera()->GetPosition());
-    }
-    refine->Update();
-    if (!errors->Errors.empty() || refine->GetOutput()->GetNumberOfPolys() == 0)
+    mesh = RefineForExport(mesh, level, distance, 1.0, *errors);
+    if (!mesh)
     {
       return FailAll(*errors, file + ": nothing left to export after the refinement", file);
     }
-    mesh = refine->GetOutput();
   }
   const std::string temporary = outputs.Temporary(out);
   if (temporary.empty())

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // tree-viewer: the remodelled tree in the wind, interactively.
 //
-//   tree-viewer [FILE] [--size WxH] [--distance D] [--wind S] [--forest N | --forest FOREST]
+//   tree-viewer [FILE] [--size WxH] [--distance D] [--wind S] [--forest N | --forest FOREST
+//               [--no-split-trees]]
 //               [--frames N [--offscreen] [--keys K1,K2,...] [--image OUT.png] [--json]]
 //
 // FILE is an Xfrog .obj or a QSM .csv/.txt (remodelled on start) or a .vtp from `tree-remodel
@@ -28,7 +29,9 @@
 // --no-leaves leaves them out) are drawn by the same mapper, posed by the bark's poses,
 // fluttering at the wind's strength and thinned with distance as the CLI's are (l toggles
 // them), and t switches to the unposed base meshes. Failed trees are listed; a forest where no
-// tree loaded is an error. "Nd" distances are then diagonals of its first tree.
+// tree loaded is an error. "Nd" distances are then diagonals of its first tree. A file of
+// several trees there (a QSM plot, an OBJ of several trunks) is one tree per trunk, or with
+// --no-split-trees one tree (the reader's SplitTrees).
 // --image writes the last frame as PNG. The mapper options of `tree-remodel render`
 // (--max-level, --max-distance, --start-distance, --cull LEVEL=D, --no-cull, --no-tessellation,
 // --displacement) apply to every tree's mapper, on top of the mapper's own defaults.
@@ -94,7 +97,7 @@ using Clock = std::chrono::steady_clock;
 
 constexpr const char* Usage =
   "usage: tree-viewer [FILE] [--size WxH] [--distance D] [--wind S | --still] [--forest N | "
-  "--forest FOREST]\n"
+  "--forest FOREST [--no-split-trees]]\n"
   "                   [--frames N [--offscreen] [--keys K1,K2,...] [--image OUT.png] [--json]]\n"
   "                   [--leaves L.vtp | --no-leaves] [--max-level N] [--max-distance D]\n"
   "                   [--start-distance D] [--cull LEVEL=D ...] [--no-cull] [--no-tessellation]\n"
@@ -102,7 +105,8 @@ constexpr const char* Usage =
   "                   (D: world units or Nd bounding diagonals)\n"
   "  --still: the clock stays at 0 (the tree at rest, drawn as the animated one is)\n"
   "  --forest N: an N x N grid of the tree (1-20), even where a file N exists;\n"
-  "  --forest FOREST: a placement table, directory or list (a number-like name as ./N)\n"
+  "  --forest FOREST: a placement table, directory or list (a number-like name as ./N);\n"
+  "      --no-split-trees: its files of several trees stay one tree each (TreeId)\n"
   "  keys: Up/w Down/s wind, +/- maximum tessellation level, t tessellation, l leaves, q quit\n";
 
 /// Whether the viewer uses `key` (a VTK key symbol).
@@ -721,7 +725,7 @@ int main(int argc, char* argv[])
   int forest = 1;
   std::string forestFile; // --forest FOREST
   std::string image;
-  bool offscreen = false, json = false, noLeaves = false, still = false;
+  bool offscreen = false, json = false, noLeaves = false, still = false, split = true;
   std::string leavesFile;
   std::map<std::string, std::string> mapperOptions; // the CLI's, on the mapper's defaults
   std::vector<std::string> keys;
@@ -750,6 +754,10 @@ int main(int argc, char* argv[])
     else if (arg == "--still")
     {
       still = true;
+    }
+    else if (arg == "--no-split-trees")
+    {
+      split = false; // a forest's file of several trees stays one (told apart by TreeId)
     }
     else if (arg == "--leaves" && hasValue)
     {
@@ -878,6 +886,10 @@ int main(int argc, char* argv[])
     leavesFile.clear();
   }
   auto stand = forestFile.empty() ? nullptr : std::make_unique<Forest>();
+  if (stand)
+  {
+    stand->Reader->SetSplitTrees(split);
+  }
   std::vector<std::string> failedTrees;
   if (stand && !LoadForest(forestFile, *stand, forestLeaves, errors, failedTrees))
   {

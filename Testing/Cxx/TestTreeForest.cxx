@@ -580,6 +580,102 @@ TEST(ForestRemodeler, TreeThatFailsIsReportedOrFailsWhenStrict)
   EXPECT_EQ(remodeler->GetForestOutput(0)->GetNumberOfPartitionedDataSets(), 0u);
 }
 
+// A stand of sources without leaves holds one empty leaf block per source, not one per
+// instance, in the reader's and the remodeler's leaves; sources with leaves keep a block of
+// their own per instance (their own ForestTreeId).
+TEST(ForestRemodeler, InstancesOfASourceWithoutLeavesShareOneEmptyLeafBlock)
+{
+  const std::string folder = Folder("shared-no-leaves");
+  SmallTree(folder, "bare", 5);
+  SmallTree(folder, "pine", 11);
+  SmallTree(folder, "leafy", 6, true);
+  WriteText(folder + "/stand.csv",
+    "file,x,y,z\n"
+    "bare.obj,0,0,0\n"
+    "leafy.obj,10,0,0\n"
+    "bare.obj,20,0,0\n"
+    "leafy.obj,30,0,0\n"
+    "pine.obj,40,0,0\n"
+    "bare.obj,50,0,0\n"
+    "pine.obj,60,0,0\n");
+  vtkNew<vtkTreeForestReader> reader;
+  reader->SetFileName((folder + "/stand.csv").c_str());
+  vtkNew<vtkTreeRemodeler> remodeler;
+  remodeler->SetInputConnection(reader->GetOutputPort(0));
+  remodeler->SetLeavesConnection(reader->GetOutputPort(1));
+  ASSERT_EQ(UpdateQuietly(remodeler), 1);
+  vtkPartitionedDataSetCollection* meshes = remodeler->GetForestOutput(0);
+  ASSERT_EQ(meshes->GetNumberOfPartitionedDataSets(), 7u);
+  const std::vector<unsigned> bare = { 0, 2, 5 }, pine = { 4, 6 }, leafy = { 1, 3 };
+  for (vtkPartitionedDataSetCollection* leaves :
+    { reader->GetLeavesOutput(), remodeler->GetForestOutput(2) })
+  {
+    SCOPED_TRACE(leaves == reader->GetLeavesOutput() ? "reader" : "remodeler");
+    ASSERT_EQ(leaves->GetNumberOfPartitionedDataSets(), 7u);
+    for (const std::vector<unsigned>* source : { &bare, &pine })
+    {
+      vtkPolyData* first = Tree(leaves, source->front());
+      ASSERT_NE(first, nullptr);
+      EXPECT_EQ(first->GetNumberOfPoints(), 0);
+      EXPECT_EQ(first->GetNumberOfCells(), 0);
+      for (unsigned b : *source)
+      {
+        EXPECT_EQ(Tree(leaves, b), first) << "block " << b << " shares its source's";
+        EXPECT_EQ(IdOf(Tree(leaves, b), "TreeSourceId"), IdOf(Tree(meshes, b), "TreeSourceId"));
+      }
+    }
+    EXPECT_NE(Tree(leaves, bare.front()), Tree(leaves, pine.front())) << "one per source";
+    EXPECT_EQ(IdOf(Tree(leaves, 0), "ForestTreeId"), -1) << "no one instance's";
+    for (unsigned b : leafy)
+    {
+      ASSERT_NE(Tree(leaves, b), nullptr);
+      EXPECT_GT(Tree(leaves, b)->GetNumberOfCells(), 0);
+      EXPECT_EQ(IdOf(Tree(leaves, b), "ForestTreeId"), static_cast<vtkIdType>(b));
+    }
+    EXPECT_NE(Tree(leaves, 1), Tree(leaves, 3));
+    EXPECT_EQ(Tree(leaves, 1)->GetPoints(), Tree(leaves, 3)->GetPoints());
+  }
+  // The bark and the skeleton stay one block per instance, with its own field data.
+  for (unsigned b = 0; b < 7; ++b)
+  {
+    ASSERT_NE(Tree(meshes, b), nullptr);
+    EXPECT_EQ(IdOf(Tree(meshes, b), "ForestTreeId"), static_cast<vtkIdType>(b));
+    EXPECT_EQ(
+      IdOf(Tree(remodeler->GetForestOutput(1), b), "ForestTreeId"), static_cast<vtkIdType>(b));
+  }
+}
+
+// What the reader counts (tree-remodel info): the forest's trees, the distinct source trees
+// and the distinct files, split or not.
+TEST(ForestReader, CountsTreesSourceTreesAndFiles)
+{
+  const std::string folder = Folder("counts");
+  TreeGeneratorOptions options;
+  options.Seed = 4;
+  options.Levels = 2;
+  options.ChildrenPerBranch = { 4 };
+  options.SectionsPerBranch = 4;
+  options.Trees = 3;
+  std::string error;
+  ASSERT_TRUE(WriteXfrogObjFile(GenerateTree(options), options, folder + "/three.obj", error))
+    << error;
+  SmallTree(folder, "one", 2);
+  WriteText(folder + "/stand.csv",
+    "file,x,y,z\nthree.obj,0,0,0\none.obj,10,0,0\nthree.obj,20,0,0\ngone.obj,30,0,0\n");
+  vtkNew<vtkTreeForestReader> reader;
+  reader->SetFileName((folder + "/stand.csv").c_str());
+  ASSERT_EQ(UpdateQuietly(reader), 1);
+  EXPECT_EQ(reader->GetNumberOfTrees(), 3 + 1 + 3 + 1) << "each row of three.obj: 3 blocks";
+  EXPECT_EQ(reader->GetNumberOfSources(), 3 + 1);
+  EXPECT_EQ(reader->GetNumberOfSourceFiles(), 2) << "gone.obj was not read";
+  EXPECT_EQ(reader->GetFailures().size(), 1u);
+  reader->SplitTreesOff();
+  ASSERT_EQ(UpdateQuietly(reader), 1);
+  EXPECT_EQ(reader->GetNumberOfTrees(), 4);
+  EXPECT_EQ(reader->GetNumberOfSources(), 2);
+  EXPECT_EQ(reader->GetNumberOfSourceFiles(), 2);
+}
+
 TEST(ForestWind, GustFrontShiftsEachTreeByItsPositionDownwind)
 {
   const std::string folder = Folder("wind");
@@ -970,6 +1066,66 @@ TEST(ForestSplit, PiecesAndPlacementsTakeEachTreeOfAPlotOnce)
       EXPECT_EQ(seen.count(i), 1u) << "tree " << i << " of " << pieces << " pieces";
     }
   }
+}
+
+// One reader asked for several pieces in turn: the tree counts of the files of several trees
+// are kept from its first update, so a later piece reads only the files that hold its trees
+// (its source counts say which were read), with the same blocks, names and source ids as a
+// reader of the whole forest; a file that changes is counted again.
+TEST(ForestSplit, OneReaderServingPiecesInTurnReadsOnlyTheFilesOfItsTrees)
+{
+  const std::string folder = Folder("split-pieces-in-turn");
+  auto stand = [&folder](const std::string& stem, int trees, unsigned seed)
+  {
+    TreeGeneratorOptions options;
+    options.Seed = seed;
+    options.Levels = 2;
+    options.ChildrenPerBranch = { 4 };
+    options.SectionsPerBranch = 4;
+    options.Trees = trees;
+    std::string error;
+    if (!WriteXfrogObjFile(GenerateTree(options), options, folder + "/" + stem + ".obj", error))
+    {
+      throw std::runtime_error(error);
+    }
+  };
+  stand("a", 3, 4);
+  stand("b", 2, 5);
+  WriteText(folder + "/stand.list", "a.obj\nb.obj\n");
+  vtkNew<vtkTreeForestReader> whole;
+  whole->SetFileName((folder + "/stand.list").c_str());
+  ASSERT_EQ(UpdateQuietly(whole), 1);
+  ASSERT_EQ(whole->GetNumberOfTrees(), 5);
+  vtkNew<vtkTreeForestReader> reader;
+  reader->SetFileName((folder + "/stand.list").c_str());
+  const int pieces = 5; // one tree each
+  for (int piece = 0; piece < pieces; ++piece)
+  {
+    SCOPED_TRACE("piece " + std::to_string(piece));
+    ASSERT_EQ(reader->UpdatePiece(piece, pieces, 0), 1);
+    vtkPartitionedDataSetCollection* forest = reader->GetOutput();
+    ASSERT_EQ(forest->GetNumberOfPartitionedDataSets(), 5u);
+    for (unsigned b = 0; b < 5; ++b)
+    {
+      EXPECT_EQ(Name(forest, b), Name(whole->GetOutput(), b));
+      vtkPolyData* tree = Tree(forest, b);
+      EXPECT_EQ(tree != nullptr, b == static_cast<unsigned>(piece));
+      if (tree)
+      {
+        EXPECT_EQ(IdOf(tree, "TreeSourceId"), IdOf(Tree(whole->GetOutput(), b), "TreeSourceId"));
+        EXPECT_EQ(tree->GetNumberOfCells(), Tree(whole->GetOutput(), b)->GetNumberOfCells());
+      }
+    }
+    // The first update reads both files to count their trees; later ones only their tree's.
+    EXPECT_EQ(reader->GetNumberOfSourceFiles(), piece == 0 ? 2 : 1);
+    EXPECT_EQ(reader->GetNumberOfSources(), piece == 0 ? 5 : (piece < 3 ? 3 : 2));
+  }
+  // b.obj changes (another size): counted again, the blocks follow.
+  stand("b", 4, 6);
+  reader->Modified();
+  ASSERT_EQ(reader->UpdatePiece(4, pieces, 0), 1);
+  EXPECT_EQ(reader->GetOutput()->GetNumberOfPartitionedDataSets(), 7u);
+  EXPECT_EQ(reader->GetFailures().size(), 0u);
 }
 
 TEST(ForestSplit, ObjWithSeveralTrunksGivesEachTreeItsBranchesAndLeaves)
