@@ -1,7 +1,7 @@
 <ServerManagerConfiguration>
   <ProxyGroup name="representations">
-    <!-- Surface with vtkTreeTessellationMapper as its mapper; the leaves of a leaf block
-         by a second actor (vtkTreeLeafMapper). -->
+    <!-- Surface with vtkTreeTessellationMapper as its mapper (vtkTreeForestMapper for a
+         forest); the leaves of a leaf block by a second actor (vtkTreeLeafMapper). -->
     <RepresentationProxy name="TreeTessellationRepresentation"
                          class="vtkTreeTessellationRepresentation"
                          processes="client|renderserver|dataserver"
@@ -10,7 +10,9 @@
       <Documentation short_help="Draws a remodelled tree refined by the GPU.">
         The Surface representation drawn with vtkTreeTessellationMapper: tessellation
         shaders refine, round and displace the low-poly tree mesh of Tree Remodel, Tree
-        Skin Weights or Tree Wind (Reynolds et al. 2011, section 3.3).
+        Skin Weights or Tree Wind (Reynolds et al. 2011, section 3.3). A forest (the Tree
+        Forest Reader's trees) is drawn by vtkTreeForestMapper, each tree at its placement
+        with its own level of detail.
       </Documentation>
       <IntVectorProperty name="Tessellation" command="SetTessellation"
                          number_of_elements="1" default_values="1">
@@ -42,12 +44,27 @@
                             number_of_elements="1" default_values="0.15">
         <Documentation>Bark relief, times the branch's root radius; 0: none.</Documentation>
       </DoubleVectorProperty>
+      <DoubleVectorProperty name="LevelCullDistances" command="SetLevelCullDistance"
+                            clean_command="RemoveAllLevelCullDistances" repeat_command="1"
+                            number_of_elements_per_command="2" number_of_elements="0">
+        <Documentation>Pairs (level, distance): faces of that branch level farther than the
+          distance (world units) from the eye are dropped, and the leaves on them; for a
+          forest, instance by instance. None by default.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="ForestPerInstanceStatistics"
+                         command="SetForestPerInstanceStatistics"
+                         number_of_elements="1" default_values="0">
+        <BooleanDomain name="bool" />
+        <Documentation>Forests: draw each tree on its own so that LastStatistics reports its
+          primitives (slower; for tests and diagnostics).</Documentation>
+      </IntVectorProperty>
       <IntVectorProperty name="Leaves" command="SetLeaves"
                          number_of_elements="1" default_values="1">
         <BooleanDomain name="bool" />
         <Documentation>Draw the leaves: the input's leaf block (Tree Remodel's Leaves output
-          grouped with its Mesh by Group Datasets), skinned by their bone poses, with a
-          built-in alpha-tested leaf texture.</Documentation>
+          grouped with its Mesh by Group Datasets; for a forest, each output through Convert
+          To MultiBlock first), skinned by their bone poses, with a built-in alpha-tested leaf
+          texture.</Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="LeafThinningStartDistance"
                             command="SetLeafThinningStartDistance"
@@ -61,6 +78,12 @@
         <SimpleIdTypeInformationHelper />
         <Documentation>Leaves drawn by the last render (after thinning).</Documentation>
       </IdTypeVectorProperty>
+      <StringVectorProperty name="LastStatistics" command="GetLastStatistics"
+                            information_only="1">
+        <SimpleStringInformationHelper />
+        <Documentation>The last draw as JSON: its path (standard, tree or forest) and, for a
+          forest, the primitives and leaves per source tree and per instance.</Documentation>
+      </StringVectorProperty>
       <IntVectorProperty name="LastDrawTessellated" command="GetLastDrawTessellated"
                          information_only="1" number_of_elements="1" default_values="0">
         <SimpleIntInformationHelper />
@@ -98,6 +121,7 @@
             <Property name="TessellationStartDistance" />
             <Property name="LevelFalloff" />
             <Property name="DisplacementScale" />
+            <Property name="LevelCullDistances" />
             <Property name="Leaves" />
             <Property name="LeafThinningStartDistance" />
             <Hints>
@@ -105,6 +129,8 @@
                                        property="Representation" value="Tree Tessellation" />
             </Hints>
           </PropertyGroup>
+          <Property name="ForestPerInstanceStatistics" panel_visibility="advanced" />
+          <Property name="LastStatistics" panel_visibility="never" />
           <Property name="LastDrawTessellated" panel_visibility="never" />
           <Property name="LastDrawPosed" panel_visibility="never" />
           <Property name="LastPrimitivesGenerated" panel_visibility="never" />

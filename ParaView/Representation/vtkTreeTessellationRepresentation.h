@@ -22,7 +22,18 @@
  * piece), so no second input is needed. `Leaves` switches them on and off (default on);
  * LeafThinningStartDistance thins them with distance (vtkTreeLeafMapper; default 0: off).
  *
- * @sa vtkTreeTessellationMapper
+ * Forests: where the trees carry the forest arrays (vtkTreeForestReader's, through Tree
+ * Remodel or Tree Wind), the mapper draws them all with a vtkTreeForestMapper (see
+ * vtkTreeTessellationBlockMapper): each tree at its TreePlacement, with its own distance,
+ * level of detail and culling, one table set per source tree. The same properties apply
+ * (Leaves and LeafThinningStartDistance to the forest's leaf blocks, grouped with the trees
+ * by Group Datasets after Convert To MultiBlock, and matched to them by ForestTreeId); the
+ * view's bounds are the placed trees' (as the forest mapper pads them); the interactive
+ * level-of-detail copy is not used (it would show the trees unplaced); colouring by an array
+ * and hardware selection do not apply to a forest. Under MPI each rank draws the trees it
+ * holds and ParaView composites the image.
+ *
+ * @sa vtkTreeTessellationMapper vtkTreeForestMapper
  */
 #ifndef vtkTreeTessellationRepresentation_h
 #define vtkTreeTessellationRepresentation_h
@@ -33,6 +44,7 @@
 #include "vtkNew.h" // for the leaf actor and mapper
 
 class vtkActor;
+class vtkTreeForestMapper;
 class vtkTreeLeafMapper;
 class vtkTreeTessellationBlockMapper;
 class vtkTreeTessellationMapper;
@@ -45,11 +57,15 @@ public:
   vtkTypeMacro(vtkTreeTessellationRepresentation, vtkGeometryRepresentationWithFaces);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
-  /// The mapper that draws the tree.
+  /// The mapper that draws one tree.
   vtkTreeTessellationMapper* GetTessellationMapper();
 
+  /// The mapper that draws a forest.
+  vtkTreeForestMapper* GetForestMapper();
+
   ///@{
-  /// Forwarded to vtkTreeTessellationMapper (same names and defaults).
+  /// Forwarded to vtkTreeTessellationMapper and vtkTreeForestMapper (same names and
+  /// defaults).
   void SetTessellation(int on);
   int GetTessellation();
   void SetMaxTessellationLevel(double level);
@@ -61,12 +77,33 @@ public:
   ///@}
 
   ///@{
-  /// The mapper's statistics of its last draw: not tessellated, not posed and -1
-  /// primitives before the first, or where the input was not one polydata.
+  /// The mappers' level cull distances (SetLevelCullDistance: faces of branch level `level`
+  /// farther than `distance` world units are dropped, and the leaves on them); `level` is
+  /// rounded, a negative one ignored. None by default. The single tree's leaves take the
+  /// bark's.
+  void SetLevelCullDistance(double level, double distance);
+  void RemoveAllLevelCullDistances();
+  ///@}
+
+  ///@{
+  /// vtkTreeForestMapper's PerInstanceStatistics: each instance drawn on its own, so that
+  /// LastStatistics reports its primitives (slower; for tests and diagnostics). Default: off.
+  void SetForestPerInstanceStatistics(int on);
+  int GetForestPerInstanceStatistics();
+  ///@}
+
+  ///@{
+  /// The mapper's statistics of its last draw (a forest's totals): not tessellated, not
+  /// posed and -1 primitives before the first, or where the input was neither one polydata
+  /// nor a forest.
   int GetLastDrawTessellated();
   int GetLastDrawPosed();
   vtkIdType GetLastPrimitivesGenerated();
   ///@}
+
+  /// The last draw's statistics as JSON, per source tree and per instance for a forest
+  /// (vtkTreeTessellationBlockMapper::GetLastStatistics).
+  const char* GetLastStatistics();
 
   ///@{
   /// Draw the leaf block of the input, if it has one. Default: on.
@@ -77,7 +114,8 @@ public:
   /// vtkTreeLeafMapper's ThinningStartDistance (world units; 0: no thinning, the default).
   void SetLeafThinningStartDistance(double distance);
 
-  /// Leaves drawn by the last render: 0 before it, with Leaves off or without a leaf block.
+  /// Leaves drawn by the last render (a forest's in all): 0 before it, with Leaves off or
+  /// without a leaf block.
   vtkIdType GetLastDrawnLeaves();
 
   /// The leaf mapper (vtkTreeLeafMapper) and its actor.
@@ -100,11 +138,14 @@ private:
   vtkTreeTessellationBlockMapper* GetBlockMapper();
   /// The leaf actor follows the tree actor's transform and visibility.
   void UpdateLeafActor(bool haveLeaves);
+  /// The single tree's leaves take the bark's cull distances while it tessellates.
+  void SyncLeafCulls();
 
   vtkNew<vtkTreeLeafMapper> LeafMapper;
   vtkNew<vtkActor> LeafActor;
   bool ShowLeaves = true;
-  bool HaveLeaves = false; // the last delivered piece had a leaf block
+  bool HaveLeaves = false;  // the last delivered piece had a leaf block
+  bool ForestPiece = false; // the last piece this rank made for the view is a forest
 
   vtkTreeTessellationRepresentation(const vtkTreeTessellationRepresentation&) = delete;
   void operator=(const vtkTreeTessellationRepresentation&) = delete;
