@@ -376,7 +376,7 @@ RemodelTimes TimeRemodel(const std::string& path)
 
 int BenchWrap(const std::string& dir)
 {
-  std::printf("%-9s %9s %10s %9s %9s %9s %9s %10s %12s %9s\n",
+  std::printf("%-9s %9s %10s %9s %9s %9s %9s %10s %10s %12s %9s\n",
     "branches",
     "bones",
     "triangles",
@@ -385,6 +385,7 @@ int BenchWrap(const std::string& dir)
     "wrap s",
     "weigh s",
     "ns/bone",
+    "whole/bone",
     "vtkOBJReader",
     "ratio");
   struct Row
@@ -397,20 +398,24 @@ int BenchWrap(const std::string& dir)
   for (const std::size_t target : { 1000u, 10000u, 100000u })
   {
     const std::string path = TreeFile(dir, target, 4);
+    // Three rounds, each the remodel then vtkOBJReader, and the best of each: one slow
+    // round (a load spike, the first touch of fresh memory) cannot tilt the ratio either way.
     RemodelTimes best;
-    double bestWrap = 1e300;
+    double bestWhole = 1e300;
+    double objSeconds = 1e300;
     for (int i = 0; i < 3; ++i)
     {
       const RemodelTimes t = TimeRemodel(path);
-      if (t.Wrap + t.Weigh < bestWrap)
+      const double whole = t.Read + t.Extract + t.Wrap + t.Weigh;
+      if (whole < bestWhole)
       {
-        bestWrap = t.Wrap + t.Weigh;
+        bestWhole = whole;
         best = t;
       }
+      objSeconds = std::min(objSeconds, InChild([&] { return ReadVtkObj(path); }).Seconds);
     }
-    const auto obj = InChild([&] { return ReadVtkObj(path); });
-    const double whole = best.Read + best.Extract + best.Wrap + best.Weigh;
-    std::printf("%-9zu %9ld %10ld %9.3f %9.3f %9.3f %9.3f %10.0f %12.3f %8.1fx\n",
+    const double whole = bestWhole;
+    std::printf("%-9zu %9ld %10ld %9.3f %9.3f %9.3f %9.3f %10.0f %10.0f %12.3f %8.1fx\n",
       target,
       best.Bones,
       best.Triangles,
@@ -419,11 +424,13 @@ int BenchWrap(const std::string& dir)
       best.Wrap,
       best.Weigh,
       1e9 * (best.Wrap + best.Weigh) / best.Bones,
-      obj.Seconds,
-      obj.Seconds / whole);
+      1e9 * whole / best.Bones,
+      objSeconds,
+      objSeconds / whole);
     rows.push_back({ target, FileMiB(path), best });
   }
-  std::printf("ratio = vtkOBJReader read time / whole remodel (read + extract + wrap + weigh)\n");
+  std::printf("ns/bone: wrap + weigh; whole/bone: read + extract + wrap + weigh, ns per bone\n"
+              "ratio = vtkOBJReader read time / whole remodel; both the best of 3 alternating rounds\n");
   std::printf("\nthe same runs: system s / minor faults per stage, peak resident memory\n");
   std::printf("%-9s %18s %18s %18s %18s %10s %8s\n",
     "branches",
