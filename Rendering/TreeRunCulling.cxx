@@ -87,20 +87,42 @@ std::vector<char> CulledRuns(const std::vector<PatchRun>& runs,
   const refine::Parameters& parameters)
 {
   std::vector<char> culled(runs.size(), 0);
-  if (parameters.LevelCullDistances.empty())
+  if (!parameters.LevelCullDistances.empty())
   {
-    return culled;
+    CullRunsInto(runs, modelToEye, RunCullDistances(runs, parameters), culled);
   }
-  const double stretch = LargestStretch(modelToEye);
+  return culled;
+}
+
+std::vector<double> RunCullDistances(const std::vector<PatchRun>& runs,
+  const refine::Parameters& parameters)
+{
+  std::vector<double> cull(runs.size(), 0.0);
   for (std::size_t r = 0; r < runs.size(); ++r)
   {
-    const double cull = parameters.GetLevelCullDistance(runs[r].Level);
+    cull[r] = std::max(parameters.GetLevelCullDistance(runs[r].Level), 0.0);
+  }
+  return cull;
+}
+
+bool CullRunsInto(const std::vector<PatchRun>& runs,
+  const double modelToEye[16],
+  const std::vector<double>& cullDistances,
+  std::vector<char>& culled)
+{
+  culled.assign(runs.size(), 0);
+  const double stretch = LargestStretch(modelToEye);
+  bool drawn = false;
+  for (std::size_t r = 0; r < runs.size(); ++r)
+  {
+    const double cull = r < cullDistances.size() ? cullDistances[r] : 0.0;
     culled[r] =
       cull > 0.0 && !SphereWithinCull(modelToEye, stretch, runs[r].Centre, runs[r].Radius, cull)
       ? 1
       : 0;
+    drawn = drawn || !culled[r];
   }
-  return culled;
+  return drawn;
 }
 
 std::vector<CullSphere> BoneRunSpheres(const CullBones& bones, int numLevels)

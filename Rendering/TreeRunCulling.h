@@ -55,6 +55,19 @@ TREEREMODELRENDERING_EXPORT std::vector<char> CulledRuns(const std::vector<Patch
   const double modelToEye[16],
   const refine::Parameters& parameters);
 
+/// Each run's cull distance (its level's; 0 where none), for CullRunsInto.
+TREEREMODELRENDERING_EXPORT std::vector<double> RunCullDistances(
+  const std::vector<PatchRun>& runs,
+  const refine::Parameters& parameters);
+
+/// CulledRuns with each run's cull distance given (RunCullDistances), for many draws of one
+/// tree under one set of parameters (the forest mapper's instances): `culled` gets one flag
+/// per run; returns whether any run is drawn.
+TREEREMODELRENDERING_EXPORT bool CullRunsInto(const std::vector<PatchRun>& runs,
+  const double modelToEye[16],
+  const std::vector<double>& cullDistances,
+  std::vector<char>& culled);
+
 /// Spheres around runs of at most 16 bones of one level and one branch: leaves are culled
 /// with their bone's level at their attach point, which lies on the bone.
 TREEREMODELRENDERING_EXPORT std::vector<CullSphere> BoneRunSpheres(const CullBones& bones,

@@ -354,11 +354,7 @@ private:
       return;
     }
     // posed instances may reach farther: their bounds come from the forest mapper
-    std::vector<double> cull(runs.size(), 0.0);
-    for (std::size_t r = 0; r < runs.size(); ++r)
-    {
-      cull[r] = this->GetLevelCullDistance(runs[r].Level);
-    }
+    const std::vector<double> cull = treeremodel::RunCullDistances(runs, this->Parameters);
     const std::vector<ForestInstance>& instances = *this->Instances;
     this->Chosen.assign(instances.size(), 0);
     for (std::size_t k = 0; k < instances.size(); ++k)
@@ -419,9 +415,10 @@ private:
     return true;
   }
 
-  // The patch runs one instance (model-to-world `world`) culls into `mask`; whether it draws
-  // any. Without cull distances every run is drawn and `mask` is left as it is (all 0).
-  // `eye`: scratch for the model-to-eye matrix.
+  // The patch runs one instance (model-to-world `world`) culls into `mask`
+  // (treeremodel::CullRunsInto, the tessellation mapper's test with this instance's
+  // matrices); whether it draws any. Without cull distances every run is drawn and `mask`
+  // is left as it is (all 0). `eye`: scratch for the model-to-eye matrix.
   bool CullRuns(vtkCamera* camera,
     vtkMatrix4x4* world,
     vtkMatrix4x4* eye,
@@ -432,19 +429,8 @@ private:
     {
       return true;
     }
-    const std::vector<treeremodel::PatchRun>& runs = this->Tables->Runs;
     vtkMatrix4x4::Multiply4x4(camera->GetModelViewTransformMatrix(), world, eye);
-    const double scale = treeremodel::LargestStretch(eye->GetData());
-    bool drawn = false;
-    for (std::size_t r = 0; r < runs.size(); ++r)
-    {
-      // The tessellation mapper's test (TreeRunCulling), with this instance's distances.
-      const bool culled = !treeremodel::SphereWithinCull(
-        eye->GetData(), scale, runs[r].Centre, runs[r].Radius, cull[r]);
-      drawn = drawn || !culled;
-      mask[r] = culled ? 1 : 0;
-    }
-    return drawn;
+    return treeremodel::CullRunsInto(this->Tables->Runs, eye->GetData(), cull, mask);
   }
 
   // Instances whose same runs are culled are drawn together, so that no instance
@@ -1451,7 +1437,7 @@ void vtkTreeForestMapper::Render(vtkRenderer* ren, vtkActor* act)
         drawnInstances = helper->Chosen;
       }
       stats.Drawn = helper->InstancesDrawn;
-      stats.Primitives = std::max<vtkIdType>(helper->GetLastPrimitivesGenerated(), 0);
+      stats.PrimitivesFrom = helper;
       this->LastDrawTessellated = this->LastDrawTessellated && helper->GetLastDrawTessellated();
     }
     stats.PoseArrays = helper->PoseArrays;
@@ -1634,9 +1620,18 @@ vtkIdType vtkTreeForestMapper::GetLastSourceInstancesDrawn(int s) const
   return s >= 0 && s < this->GetNumberOfSourceTrees() ? this->Stats[s].Drawn : 0;
 }
 
+vtkIdType vtkTreeForestMapper::PrimitivesOf(const SourceStats& stats)
+{
+  if (stats.PrimitivesFrom)
+  {
+    return std::max<vtkIdType>(stats.PrimitivesFrom->GetLastPrimitivesGenerated(), 0);
+  }
+  return stats.Primitives;
+}
+
 vtkIdType vtkTreeForestMapper::GetLastSourcePrimitivesGenerated(int s) const
 {
-  return s >= 0 && s < this->GetNumberOfSourceTrees() ? this->Stats[s].Primitives : 0;
+  return s >= 0 && s < this->GetNumberOfSourceTrees() ? PrimitivesOf(this->Stats[s]) : 0;
 }
 
 vtkIdType vtkTreeForestMapper::GetLastSourcePoseArrays(int s) const
@@ -1659,7 +1654,7 @@ vtkIdType vtkTreeForestMapper::GetLastPrimitivesGenerated() const
   vtkIdType n = 0;
   for (const SourceStats& s : this->Stats)
   {
-    n += s.Primitives;
+    n += PrimitivesOf(s);
   }
   return n;
 }

@@ -85,6 +85,7 @@
 #include "TreeRemodelRenderingModule.h" // for export macro
 #include "vtkMapper.h"
 #include "vtkSmartPointer.h" // for the leaf texture
+#include "vtkWeakPointer.h"  // for the sources' primitive queries
 
 #include <array>   // for the bounds' cache key
 #include <cstdint> // for std::uintptr_t
@@ -97,6 +98,7 @@ class vtkAlgorithmOutput;
 class vtkPartitionedDataSetCollection;
 class vtkPolyData;
 class vtkTexture;
+class vtkTreeTessellationMapper;
 
 class TREEREMODELRENDERING_EXPORT vtkTreeForestMapper : public vtkMapper
 {
@@ -298,10 +300,16 @@ private:
     vtkIdType Instances = 0;
     vtkIdType Drawn = 0;
     vtkIdType Primitives = 0;
+    // The source's one instanced draw: its primitive count is read from its query when
+    // asked for (the helper's GetLastPrimitivesGenerated), not mid-frame, where reading it
+    // would make the GL finish the frame's draws so far.
+    vtkWeakPointer<vtkTreeTessellationMapper> PrimitivesFrom;
     vtkIdType PoseArrays = 0;
     vtkIdType Leaves = 0;
     vtkIdType LeafInstances = 0;
   };
+  /// The source's primitives of the last render (read from its query if still pending).
+  static vtkIdType PrimitivesOf(const SourceStats& stats);
   std::map<std::pair<int, std::uintptr_t>, std::unique_ptr<Group>> Groups;
   std::vector<Group*> Order; // groups in order of their first block
   std::vector<SourceStats> Stats;

@@ -64,6 +64,38 @@ TEST(TreeRunCulling, RunBeyondItsCullDistanceIsCulledNearerKept)
   EXPECT_EQ(treeremodel::CulledRuns(runs, m.data(), p)[0], 1);
 }
 
+TEST(TreeRunCulling, GivenDistancesDecideAsTheParameters)
+{
+  // the forest mapper's form: each run's distance computed once, then one test per instance
+  Parameters p;
+  p.SetLevelCullDistance(2, 10.0);
+  p.SetLevelCullDistance(1, 30.0);
+  const std::vector<PatchRun> runs = {
+    MakeRun(2, 1.0), MakeRun(1, 1.0), MakeRun(0, 1.0), MakeRun(2, 1.0, 0, 0, 50)
+  };
+  const std::vector<double> cull = treeremodel::RunCullDistances(runs, p);
+  EXPECT_EQ(cull, (std::vector<double>{ 10.0, 30.0, 0.0, 10.0 }));
+  std::vector<char> mask(1, 7); // resized and overwritten
+  for (const double distance : { 5.0, 10.5, 12.0, 40.0, 1e6 })
+  {
+    const std::vector<double> m = EyeMatrix(distance);
+    const std::vector<char> expected = treeremodel::CulledRuns(runs, m.data(), p);
+    const bool drawn = treeremodel::CullRunsInto(runs, m.data(), cull, mask);
+    EXPECT_EQ(mask, expected) << "eye " << distance << " away";
+    // level 0 has no cull distance, so some run is always drawn
+    EXPECT_TRUE(drawn);
+  }
+  // only culled levels: nothing drawn from far away, something from near
+  const std::vector<PatchRun> twigs = { MakeRun(2, 1.0), MakeRun(2, 1.0, 0, 0, 50) };
+  const std::vector<double> twigCull = treeremodel::RunCullDistances(twigs, p);
+  std::vector<double> m = EyeMatrix(1e6);
+  EXPECT_FALSE(treeremodel::CullRunsInto(twigs, m.data(), twigCull, mask));
+  EXPECT_EQ(mask, std::vector<char>(2, 1));
+  m = EyeMatrix(5.0);
+  EXPECT_TRUE(treeremodel::CullRunsInto(twigs, m.data(), twigCull, mask));
+  EXPECT_EQ(mask, (std::vector<char>{ 0, 1 }));
+}
+
 TEST(TreeRunCulling, NoCullDistancesCullNothing)
 {
   const Parameters p;
