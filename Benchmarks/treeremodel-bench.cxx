@@ -429,8 +429,9 @@ int BenchWrap(const std::string& dir)
       objSeconds / whole);
     rows.push_back({ target, FileMiB(path), best });
   }
-  std::printf("ns/bone: wrap + weigh; whole/bone: read + extract + wrap + weigh, ns per bone\n"
-              "ratio = vtkOBJReader read time / whole remodel; both the best of 3 alternating rounds\n");
+  std::printf(
+    "ns/bone: wrap + weigh; whole/bone: read + extract + wrap + weigh, ns per bone\n"
+    "ratio = vtkOBJReader read time / whole remodel; both the best of 3 alternating rounds\n");
   std::printf("\nthe same runs: system s / minor faults per stage, peak resident memory\n");
   std::printf("%-9s %18s %18s %18s %18s %10s %8s\n",
     "branches",

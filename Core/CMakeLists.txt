@@ -27,6 +27,7 @@ add_library(TreeRemodelCore STATIC
   QSMGenerator.cxx
   BoneAnimation.cxx
   QSMTable.cxx
+  QSMMatFile.cxx
   QSMSkeleton.cxx
   SkinExport.cxx
   LeafAttachment.cxx
@@ -37,6 +38,10 @@ target_link_libraries(TreeRemodelCore PUBLIC glm::glm Threads::Threads)
 target_link_libraries(TreeRemodelCore PRIVATE OpenMeshCore)
 # The QSM generator's ground truth is JSON (header-only).
 target_link_libraries(TreeRemodelCore PRIVATE nlohmann_json::nlohmann_json)
+# TreeQSM's .mat files (QSMMatFile.cxx): Debian's libmatio (MAT 5, 7 and, through HDF5, 7.3).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET GLOBAL matio)
+target_link_libraries(TreeRemodelCore PRIVATE PkgConfig::MATIO)
 set_target_properties(TreeRemodelCore PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 if (TREEREMODEL_CORE_TESTS)
@@ -48,6 +53,7 @@ if (TREEREMODEL_CORE_TESTS)
     Testing/TestTreeGenerator.cxx
     Testing/TestQSMGenerator.cxx
     Testing/TestQSMTable.cxx
+    Testing/TestQSMMatFile.cxx
     Testing/TestQSMSkeleton.cxx
     Testing/TestSkeleton.cxx
     Testing/TestBranchWrapper.cxx
@@ -61,7 +67,7 @@ if (TREEREMODEL_CORE_TESTS)
     Testing/TestThreadCount.cxx
     Testing/TestParallelFor.cxx)
   target_link_libraries(TreeRemodelCoreTests PRIVATE TreeRemodelCore GTest::gtest_main
-    nlohmann_json::nlohmann_json)
+    nlohmann_json::nlohmann_json PkgConfig::MATIO)
   # The fuzzers' bodies (Testing/Fuzz/FuzzTargets.h) replay the fuzz corpus and regressions.
   get_filename_component(treeremodel_source "${CMAKE_CURRENT_SOURCE_DIR}/.." ABSOLUTE)
   target_include_directories(TreeRemodelCoreTests PRIVATE "${treeremodel_source}/Testing/Fuzz")

@@ -618,6 +618,8 @@ const char* QSMFormatName(QSMFormat format)
       return "TreeQSM text";
     case QSMFormat::Named:
       return "CSV with named columns";
+    case QSMFormat::TreeQSMMat:
+      return "TreeQSM .mat";
     default:
       return "automatic";
   }

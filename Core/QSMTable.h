@@ -49,7 +49,8 @@ enum class QSMFormat
   SimpleForest, ///< SimpleForest / rTwig CSV
   ARchi,        ///< aRchi CSV
   TreeQSMText,  ///< TreeQSM's headerless text export
-  Named         ///< a header whose columns QSMReadOptions::Columns names
+  Named,        ///< a header whose columns QSMReadOptions::Columns names
+  TreeQSMMat    ///< TreeQSM's own .mat file (QSMMatFile.h; never detected from text)
 };
 
 /// The columns of a QSM table: first the roles the reader matches in a file (Id to Added, in

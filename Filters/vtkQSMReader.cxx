@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkQSMReader.h"
 
+#include "QSMMatFile.h"
+
 #include "vtkCellData.h"
 #include "vtkDoubleArray.h"
 #include "vtkFieldData.h"
@@ -12,6 +14,7 @@
 #include "vtkPolyData.h"
 #include "vtkStringArray.h"
 
+#include "QSMMatFile.h"
 #include "QSMSkeleton.h"
 #include "QSMTable.h"
 #include "SkeletonArrays.h"
@@ -89,12 +92,16 @@ int vtkQSMReader::RequestData(vtkInformation*,
   const treeremodel::QSMFormat formats[] = { treeremodel::QSMFormat::Automatic,
     treeremodel::QSMFormat::SimpleForest,
     treeremodel::QSMFormat::ARchi,
-    treeremodel::QSMFormat::TreeQSMText };
+    treeremodel::QSMFormat::TreeQSMText,
+    treeremodel::QSMFormat::TreeQSMMat };
   readOptions.Format = formats[this->Format];
   readOptions.Columns = this->ColumnNames ? this->ColumnNames : "";
+  const bool mat = this->Format == TREEQSM_MAT ||
+    (this->Format == AUTOMATIC && treeremodel::IsQSMMatFileName(this->FileName));
   treeremodel::QSMTable table;
   std::string error;
-  if (!treeremodel::ReadQSMFile(this->FileName, readOptions, table, error))
+  if (!(mat ? treeremodel::ReadQSMMatFile(this->FileName, table, error)
+            : treeremodel::ReadQSMFile(this->FileName, readOptions, table, error)))
   {
     vtkErrorMacro(<< error);
     return 0;

@@ -4,11 +4,14 @@
  * @brief   Reads a quantitative structure model (a QSM cylinder table of a laser-scanned
  *          tree) into the skeleton that vtkSkeletonExtractor writes.
  *
- * Reads the cylinder tables of TreeQSM (text export), SimpleForest and rTwig (CSV) and
- * aRchi (CSV), told apart by their header, or any delimited table whose columns
- * ColumnNames names. The output is exactly vtkSkeletonExtractor's contract (bones as
- * lines, point `Width`, cell `BoneId`, `BranchId`, `Level`, `ParentBoneId`,
- * `PositionAlongBranch`, `NormalizedPosition`, the branch field data), so
+ * Reads the cylinder tables of TreeQSM (its own .mat files, MAT 5, 7 or 7.3, and its text
+ * export), SimpleForest and rTwig (CSV) and aRchi (CSV), told apart by their name (`.mat`)
+ * and header, or any delimited table whose columns ColumnNames names. A .mat holds the
+ * struct `QSM` of TreeQSM 2.3+ (the first model where it holds several, with a warning) or
+ * TreeQSM 2.0's variables `Rad`, `Len`, `Sta`, `Axe`, `CPar`, `CExt`, `BoC`; its errors name
+ * the cylinder's row where a text table's name its line (Core/QSMMatFile.h). The output is exactly
+ * vtkSkeletonExtractor's contract (bones as lines, point `Width`, cell `BoneId`, `BranchId`,
+ * `Level`, `ParentBoneId`, `PositionAlongBranch`, `NormalizedPosition`, the branch field data), so
  * vtkBranchWrapper, vtkTreeRemodeler and everything after them take it unchanged. On top:
  *
  * - field `MeasuredWidths` (1): the widths are the measured diameters (2 x radius), which
@@ -51,7 +54,7 @@ public:
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   ///@{
-  /// The table to read (.csv or .txt). Default: none.
+  /// The table to read (.csv, .txt or TreeQSM's .mat). Default: none.
   vtkSetStringMacro(FileName);
   vtkGetStringMacro(FileName);
   ///@}
@@ -61,12 +64,13 @@ public:
     AUTOMATIC = 0,    ///< from the header, or TreeQSM text when there is none
     SIMPLEFOREST = 1, ///< SimpleForest / rTwig CSV
     ARCHI = 2,        ///< aRchi CSV
-    TREEQSM_TEXT = 3  ///< TreeQSM's headerless text export
+    TREEQSM_TEXT = 3, ///< TreeQSM's headerless text export
+    TREEQSM_MAT = 4   ///< TreeQSM's .mat (AUTOMATIC picks it for a `.mat` file name)
   };
 
   ///@{
   /// The format the file must have. Default: AUTOMATIC.
-  vtkSetClampMacro(Format, int, AUTOMATIC, TREEQSM_TEXT);
+  vtkSetClampMacro(Format, int, AUTOMATIC, TREEQSM_MAT);
   vtkGetMacro(Format, int);
   ///@}
 

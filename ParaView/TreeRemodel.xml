@@ -77,7 +77,7 @@
     </SourceProxy>
     <SourceProxy name="QSMReader" class="vtkQSMReader" label="QSM Reader">
       <Documentation short_help="Reads a QSM cylinder table of a laser-scanned tree."
-                     long_help="Reads a quantitative structure model (TreeQSM text, SimpleForest/rTwig or aRchi CSV) into the skeleton that Tree Skeleton writes, ready for Tree Branch Wrapper or Tree Remodel.">
+                     long_help="Reads a quantitative structure model (TreeQSM .mat or text, SimpleForest/rTwig or aRchi CSV) into the skeleton that Tree Skeleton writes, ready for Tree Branch Wrapper or Tree Remodel.">
         The output is the bones as lines with Width, BoneId, BranchId, Level, ParentBoneId and
         the branch table, plus the QSM's own cylinder and branch ids (QSMCylinderId,
         QSMBranchId) and MeasuredWidths, so Tree Remodel keeps the measured diameters.
@@ -94,8 +94,10 @@
           <Entry value="1" text="SimpleForest / rTwig CSV" />
           <Entry value="2" text="aRchi CSV" />
           <Entry value="3" text="TreeQSM text" />
+          <Entry value="4" text="TreeQSM .mat" />
         </EnumerationDomain>
-        <Documentation>The table's format; Automatic tells them apart by the header.</Documentation>
+        <Documentation>The table's format; Automatic tells them apart by the name (.mat) and
+          the header.</Documentation>
       </IntVectorProperty>
       <StringVectorProperty name="ColumnNames" command="SetColumnNames" number_of_elements="1"
                             default_values="" panel_visibility="advanced">
@@ -132,7 +134,7 @@
         <Documentation>Move the stem base to the origin (field QSMOrigin keeps the shift).</Documentation>
       </IntVectorProperty>
       <Hints>
-        <ReaderFactory extensions="csv txt" file_description="QSM cylinder table" />
+        <ReaderFactory extensions="csv txt mat" file_description="QSM cylinder table" />
       </Hints>
     </SourceProxy>
   </ProxyGroup>

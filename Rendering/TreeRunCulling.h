@@ -56,8 +56,7 @@ TREEREMODELRENDERING_EXPORT std::vector<char> CulledRuns(const std::vector<Patch
   const refine::Parameters& parameters);
 
 /// Each run's cull distance (its level's; 0 where none), for CullRunsInto.
-TREEREMODELRENDERING_EXPORT std::vector<double> RunCullDistances(
-  const std::vector<PatchRun>& runs,
+TREEREMODELRENDERING_EXPORT std::vector<double> RunCullDistances(const std::vector<PatchRun>& runs,
   const refine::Parameters& parameters);
 
 /// CulledRuns with each run's cull distance given (RunCullDistances), for many draws of one

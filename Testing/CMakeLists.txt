@@ -256,6 +256,16 @@ foreach (format IN ITEMS simpleforest archi treeqsm)
   treeremodel_cli_test(CLI.QSMRemodel.${format} SH
     "'${cli}' generate '${qsm}-r.${ext}' --qsm ${format} --branches 150 && rm -f '${qsm}-mesh.vtp' '${qsm}-skel.vtp' && '${cli}' remodel '${qsm}-r.${ext}' --mesh '${qsm}-mesh.vtp' --skeleton '${qsm}-skel.vtp' && grep -q FaceBoneWeights '${qsm}-mesh.vtp' && grep -q QSMCylinderId '${qsm}-skel.vtp' && grep -q MeasuredWidths '${qsm}-skel.vtp'")
 endforeach ()
+# TreeQSM's own .mat (Core/QSMMatFile.h): the generator's QSM struct read back against its
+# ground truth as the text export is, remodelled to the text export's mesh, and a .mat that
+# is not one refused by name with nothing written.
+set(qsm "${tmp}/cli-qsm-mat")
+treeremodel_cli_test(CLI.QSMGenerateThenInfo.treeqsm-mat SH
+  "rm -f '${qsm}.mat' && '${cli}' generate '${qsm}.mat' --qsm treeqsm --branches 150 --oddities --truth '${qsm}.json' && test ! -e '${qsm}.mat.partial' && '${cli}' info '${qsm}.mat' --json > '${qsm}-info.json' && grep -q 'TreeQSM .mat' '${qsm}-info.json' && python3 '${check_qsm_info}' '${qsm}-info.json' '${qsm}.json' added")
+treeremodel_cli_test(CLI.QSMRemodel.treeqsm-mat SH
+  "'${cli}' generate '${qsm}-r.mat' --qsm treeqsm --branches 150 && '${cli}' generate '${qsm}-r.txt' --qsm treeqsm --branches 150 && rm -f '${qsm}-mesh.vtp' '${qsm}-text.vtp' && '${cli}' remodel '${qsm}-r.mat' --mesh '${qsm}-mesh.vtp' > '${qsm}-mat.out' && '${cli}' remodel '${qsm}-r.txt' --mesh '${qsm}-text.vtp' > '${qsm}-text.out' && grep -q FaceBoneWeights '${qsm}-mesh.vtp' && sed 's/-r.mat/-r.txt/' '${qsm}-mat.out' | sed 's/-mesh.vtp/-text.vtp/' | cmp - '${qsm}-text.out'")
+treeremodel_cli_test(CLI.QSMBadMatWritesNothing SH
+  "printf 'not a mat file' > '${qsm}-bad.mat'; rm -f '${qsm}-bad.vtp'; if '${cli}' remodel '${qsm}-bad.mat' --mesh '${qsm}-bad.vtp' 2> '${qsm}-bad.err'; then exit 1; fi; grep -q 'error: .*cli-qsm-mat-bad.mat: not a MATLAB .mat file' '${qsm}-bad.err' && test ! -e '${qsm}-bad.vtp' && if '${cli}' generate '${qsm}-bad2.mat' --qsm archi 2> '${qsm}-bad2.err'; then exit 1; fi; grep -q 'TreeQSM' '${qsm}-bad2.err' && test ! -e '${qsm}-bad2.mat'")
 set(qsm "${tmp}/cli-qsm-geo")
 treeremodel_cli_test(CLI.QSMGeoreferencedInfo SH
   "'${cli}' generate '${qsm}.csv' --qsm simpleforest --offset 451234.5,5412345.25,253 --shuffle --scale 0.001 && '${cli}' info '${qsm}.csv' --json > '${qsm}.json' && grep -q '451234.5' '${qsm}.json' && grep -q 'shifted' '${qsm}.json'")

@@ -14,6 +14,7 @@ common=(build-essential cmake pkg-config python3 libopenmesh-dev libglm-dev libg
   libbenchmark-dev libfast-float-dev nlohmann-json3-dev xvfb xauth libgl1-mesa-dri
   libosmesa6-dev
   libtinygltf-dev # vtkTreeGLTFWriter (in the VTK and the ParaView builds) and its round trip
+  libmatio-dev # TreeQSM's .mat files (Core/QSMMatFile.cxx), in every build
   clang libclang-rt-14-dev) # libFuzzer targets (scripts/fuzz.sh); clang 14 on Debian 12
 vtk=(libvtk9-dev)
 paraview=(paraview-dev python3-paraview qtbase5-dev qttools5-dev libqt5svg5-dev libqt5opengl5-dev

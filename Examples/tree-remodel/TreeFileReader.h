@@ -31,10 +31,11 @@ inline bool EndsWithNoCase(const std::string& file, const std::string& tail)
       });
 }
 
-/// QSM tables: SimpleForest/rTwig/aRchi CSV, TreeQSM text.
+/// QSM tables: SimpleForest/rTwig/aRchi CSV, TreeQSM text and TreeQSM's .mat.
 inline bool IsQSMFile(const std::string& file)
 {
-  return EndsWithNoCase(file, ".csv") || EndsWithNoCase(file, ".txt");
+  return EndsWithNoCase(file, ".csv") || EndsWithNoCase(file, ".txt") ||
+    EndsWithNoCase(file, ".mat");
 }
 
 /// A reader for `file`, its file name set.

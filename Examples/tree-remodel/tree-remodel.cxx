@@ -52,6 +52,7 @@
 #include "vtkXfrogReader.h"
 
 #include "QSMGenerator.h"
+#include "QSMMatFile.h"
 #include "SkeletonArrays.h"
 #include "ThreadCount.h"
 #include "TreeArrayNames.h"
@@ -110,7 +111,8 @@ constexpr const char* Usage =
   "                       [--ring N] [--tip open|apex|polygon|fan] [--cap-base]\n"
   "                       [--grouping branch|none|object]   (with --layout tube)\n"
   "                       [--qsm simpleforest|archi|treeqsm [--oddities] [--shuffle]\n"
-  "                        [--offset X,Y,Z] [--scale S]]   (a QSM cylinder table instead)\n"
+  "                        [--offset X,Y,Z] [--scale S]]   (a QSM cylinder table instead;\n"
+  "                        treeqsm to OUT.mat: TreeQSM's own .mat, the QSM struct)\n"
   "  tree-remodel render FILE [--distance D] [--size WxH] [--frames N] [--image OUT.png]\n"
   "                       [--time T] [--wind S] [--static] [--json]\n"
   "                       [--leaves L.vtp | --no-leaves] [mapper options]\n"
@@ -134,7 +136,8 @@ constexpr const char* Usage =
   "      a skin and a skeleton placed by its row per tree, failed trees skipped and named\n"
   "      (--strict: an error); no --level, --distance or --leaves there.\n"
   "      FILE: an Xfrog .obj or a QSM cylinder table (.csv: SimpleForest, rTwig, aRchi;\n"
-  "      .txt: TreeQSM), remodelled on the fly, or a remodelled .vtp (remodel --mesh).\n"
+  "      .txt: TreeQSM's text export; .mat: TreeQSM's own file), remodelled on the fly, or a\n"
+  "      remodelled .vtp (remodel --mesh).\n"
   "      A file may hold several trees (one trunk each); a QSM table of several needs\n"
   "      --separate-trees (info, remodel, render, animate).\n"
   "      Draws offscreen with vtkTreeTessellationMapper, the camera D world units from the\n"
@@ -1138,16 +1141,48 @@ int GenerateQSM(Arguments& args, const treeremodel::TreeGeneratorOptions& tree)
   }
   const treeremodel::GeneratedQSM qsm = treeremodel::GenerateQSM(tree, options);
   const std::string out = args.Positional[0];
-  std::vector<std::pair<std::string, std::string>> files{ { out,
-    treeremodel::QSMText(qsm, options) } };
+  const bool mat = treeremodel::IsQSMMatFileName(out);
+  if (mat && options.Format != treeremodel::QSMWriteFormat::TreeQSMText)
+  {
+    return Fail("a .mat is TreeQSM's own file: --qsm treeqsm, not " + format);
+  }
+  std::vector<std::pair<std::string, std::string>> files;
+  if (!mat)
+  {
+    files.push_back({ out, treeremodel::QSMText(qsm, options) });
+  }
   if (args.Options.count("--truth"))
   {
     files.push_back({ args.Options["--truth"], treeremodel::QSMTruthJson(qsm) + "\n" });
   }
   std::string error;
+  // TreeQSM's .mat: the text export's table, saved as TreeQSM saves a model; written beside
+  // its final name and renamed last, so a failure leaves neither file.
+  const std::string matTemporary = out + ".partial";
+  if (mat)
+  {
+    const std::string text = treeremodel::QSMText(qsm, options);
+    treeremodel::QSMTable table;
+    if (!treeremodel::ParseQSMBuffer(text.data(), text.size(), out, {}, table, error) ||
+      !treeremodel::WriteQSMMatFile(table, matTemporary, false, error))
+    {
+      std::remove(matTemporary.c_str());
+      return Fail(error);
+    }
+  }
   if (!WriteTextFiles(files, error))
   {
+    std::remove(matTemporary.c_str());
     return Fail(error);
+  }
+  if (mat && std::rename(matTemporary.c_str(), out.c_str()) != 0)
+  {
+    std::remove(matTemporary.c_str());
+    if (args.Options.count("--truth"))
+    {
+      std::remove(args.Options["--truth"].c_str());
+    }
+    return Fail("cannot write " + out);
   }
   std::cout << "generated " << qsm.Cylinders.size() << " cylinders, " << qsm.Tree.Branches.size()
             << " branches (" << format << ") -> " << out << "\n";

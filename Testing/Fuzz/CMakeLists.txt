@@ -35,8 +35,11 @@ add_library(FuzzCore STATIC ${core_sources})
 target_include_directories(FuzzCore PUBLIC "${core}")
 target_compile_options(FuzzCore PUBLIC ${sanitize})
 target_link_options(FuzzCore PUBLIC -fsanitize=address,undefined)
+# TreeQSM's .mat files (Core/QSMMatFile.cxx) through Debian's libmatio.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET GLOBAL matio)
 target_link_libraries(FuzzCore PUBLIC glm::glm Threads::Threads
-  PRIVATE OpenMeshCore nlohmann_json::nlohmann_json)
+  PRIVATE OpenMeshCore nlohmann_json::nlohmann_json PkgConfig::MATIO)
 
 foreach (target IN ITEMS fuzz_reader fuzz_chain fuzz_qsm)
   add_executable(${target} ${target}.cxx)
