@@ -41,7 +41,8 @@ target_link_libraries(TreeRemodelCore PRIVATE nlohmann_json::nlohmann_json)
 # TreeQSM's .mat files (QSMMatFile.cxx): Debian's libmatio (MAT 5, 7 and, through HDF5, 7.3).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET GLOBAL matio)
-target_link_libraries(TreeRemodelCore PRIVATE PkgConfig::MATIO)
+find_package(ZLIB REQUIRED) # the .mat structure check inflates compressed variables
+target_link_libraries(TreeRemodelCore PRIVATE PkgConfig::MATIO ZLIB::ZLIB)
 set_target_properties(TreeRemodelCore PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 if (TREEREMODEL_CORE_TESTS)

@@ -2,6 +2,7 @@
 #include "QSMMatFile.h"
 
 #include <matio.h>
+#include <zlib.h>
 
 #include <sys/stat.h>
 
@@ -10,6 +11,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <memory>
 #include <vector>
 
@@ -38,6 +40,95 @@ std::size_t Elements(const matvar_t* var)
   return n;
 }
 
+/// Field `name` of element `index` of a struct, or null: looked up here, because libmatio's
+/// own lookup trusts a hostile file's struct to hold its field names and pointers.
+matvar_t* FieldOf(matvar_t* var, const char* name, std::size_t index)
+{
+  if (!var || var->class_type != MAT_C_STRUCT || !var->data)
+  {
+    return nullptr;
+  }
+  const unsigned fields = Mat_VarGetNumberOfFields(var);
+  const std::size_t elements = Elements(var);
+  if (fields == 0 || index >= elements ||
+    var->nbytes / sizeof(matvar_t*) < (index + 1) * static_cast<std::size_t>(fields))
+  {
+    return nullptr;
+  }
+  char* const* names = Mat_VarGetStructFieldnames(var);
+  if (!names)
+  {
+    return nullptr;
+  }
+  for (unsigned f = 0; f < fields; ++f)
+  {
+    if (names[f] && std::strcmp(names[f], name) == 0)
+    {
+      return static_cast<matvar_t**>(var->data)[index * fields + f];
+    }
+  }
+  return nullptr;
+}
+
+/// The bytes a variable's header says its data take (its fields' for a struct), in double
+/// so that hostile dimensions cannot overflow: checked before any data is read, because
+/// libmatio allocates what the header claims.
+double DeclaredBytes(matvar_t* var, int depth = 0)
+{
+  if (!var || depth > 8)
+  {
+    return 0.0;
+  }
+  double elements = var->rank > 0 ? 1.0 : 0.0;
+  for (int d = 0; d < var->rank && var->dims; ++d)
+  {
+    elements *= static_cast<double>(var->dims[d]);
+  }
+  if (var->class_type == MAT_C_STRUCT)
+  {
+    double bytes = 0.0;
+    const unsigned fields = Mat_VarGetNumberOfFields(var);
+    char* const* names = Mat_VarGetStructFieldnames(var);
+    const std::size_t count = elements < 1e6 ? static_cast<std::size_t>(elements) : 1000000;
+    for (std::size_t i = 0; i < count && names; ++i)
+    {
+      for (unsigned f = 0; f < fields; ++f)
+      {
+        bytes += DeclaredBytes(FieldOf(var, names[f], i), depth + 1);
+      }
+    }
+    return bytes + elements; // a struct array of absurd size is caught by its own count
+  }
+  const std::size_t size = Mat_SizeOfClass(var->class_type);
+  return elements * static_cast<double>(size > 0 ? size : 8);
+}
+
+/// Whether the variable `name` (if present) claims no more data than such a file can hold:
+/// zlib expands at most about 1032-fold, and the cap keeps a tree's table far below memory.
+bool PlausibleSize(mat_t* mat,
+  const char* name,
+  double fileBytes,
+  const std::string& fileName,
+  std::string& error)
+{
+  MatVar info(Mat_VarReadInfo(mat, name));
+  if (!info)
+  {
+    return true; // absent: the caller says what is missing
+  }
+  const double declared = DeclaredBytes(info.get());
+  const double limit = std::min(1100.0 * std::max(fileBytes, 1.0), 8.0 * 1024 * 1024 * 1024);
+  if (!(declared <= limit))
+  {
+    error = fileName + ": the variable " + name + " claims " +
+      std::to_string(static_cast<long long>(std::min(declared, 9.2e18))) +
+      " bytes, more than a file of " + std::to_string(static_cast<long long>(fileBytes)) +
+      " bytes can hold: not a valid .mat";
+    return false;
+  }
+  return true;
+}
+
 /// Element i of a real numeric (or logical) array as a double; false for any other class.
 bool NumericValues(const matvar_t* var, std::vector<double>& out)
 {
@@ -47,7 +138,9 @@ bool NumericValues(const matvar_t* var, std::vector<double>& out)
   {
     return true;
   }
-  if (!var->data || var->isComplex)
+  // the buffer must hold what the dimensions say (a hostile header may disagree)
+  if (!var->data || var->isComplex || var->class_type == MAT_C_STRUCT ||
+    var->nbytes / std::max<std::size_t>(Mat_SizeOfClass(var->class_type), 1) < n)
   {
     return false;
   }
@@ -292,6 +385,333 @@ std::string AsTreeQSMText(const CylinderColumns& c)
   }
   return text;
 }
+/// A MAT 5 (and 7) file's structure, walked before libmatio reads it: libmatio sizes its
+/// buffers from the headers alone, so a few hundred hostile bytes that claim a struct of 10^9
+/// elements cost it gigabytes and minutes. Each element must fit in its parent, each struct
+/// or cell may claim only as many members as the bytes left could hold, each numeric array
+/// only as many values as its data element holds, and a compressed element inflates to at
+/// most MaxInflated bytes.
+class MatStructureCheck
+{
+public:
+  static constexpr std::size_t MaxInflated = std::size_t(512) << 20;
+
+  bool Run(const std::vector<unsigned char>& file, std::string& why)
+  {
+    if (file.size() < 128)
+    {
+      why = "too short for a MATLAB 5 header";
+      return false;
+    }
+    this->Swap = file[126] == 'M' && file[127] == 'I';
+    if (!this->Swap && !(file[126] == 'I' && file[127] == 'M'))
+    {
+      why = "no MATLAB 5 header (not a MAT 5, 7 or 7.3 file)";
+      return false;
+    }
+    const unsigned version =
+      this->Swap ? (file[124] << 8 | file[125]) : (file[125] << 8 | file[124]);
+    if (version == 0x0200)
+    {
+      return true; // MAT 7.3: HDF5, read by libhdf5
+    }
+    return this->Elements(file.data() + 128, file.size() - 128, 0, true, why);
+  }
+
+private:
+  bool Swap = false;
+  std::size_t Inflated = 0;
+
+  std::uint32_t U32(const unsigned char* p) const
+  {
+    std::uint32_t v;
+    std::memcpy(&v, p, 4);
+    return this->Swap ? __builtin_bswap32(v) : v;
+  }
+
+  /// One data element at `p` (at most `size` bytes): its type, its payload and the bytes it
+  /// takes with its padding.
+  bool Tag(const unsigned char* p,
+    std::size_t size,
+    std::uint32_t& type,
+    const unsigned char*& data,
+    std::size_t& length,
+    std::size_t& taken,
+    bool padded) const
+  {
+    if (size < 8)
+    {
+      return false;
+    }
+    const std::uint32_t first = this->U32(p);
+    if (first >> 16)
+    {
+      // the small format: type and length in 4 bytes, up to 4 bytes of data
+      type = first & 0xffff;
+      length = first >> 16;
+      data = p + 4;
+      taken = 8;
+      return length <= 4;
+    }
+    type = first;
+    length = this->U32(p + 4);
+    data = p + 8;
+    // the last element of a buffer may go without its padding
+    taken = std::min(8 + (padded ? (length + 7) / 8 * 8 : length), size);
+    return length <= size - 8;
+  }
+
+  static std::size_t TypeSize(std::uint32_t type)
+  {
+    switch (type)
+    {
+      case 1:
+      case 2:
+      case 16:
+        return 1; // int8, uint8, utf8
+      case 3:
+      case 4:
+      case 17:
+        return 2; // int16, uint16, utf16
+      case 5:
+      case 6:
+      case 7:
+      case 18:
+        return 4; // int32, uint32, single, utf32
+      case 9:
+      case 12:
+      case 13:
+        return 8; // double, int64, uint64
+      default:
+        return 0;
+    }
+  }
+
+  bool Elements(const unsigned char* p, std::size_t size, int depth, bool top, std::string& why)
+  {
+    while (size > 0)
+    {
+      if (top && size < 8)
+      {
+        return true; // trailing padding
+      }
+      std::uint32_t type;
+      const unsigned char* data;
+      std::size_t length, taken;
+      const bool compressed = size >= 4 && this->U32(p) == 15; // not padded
+      if (!this->Tag(p, size, type, data, length, taken, !compressed))
+      {
+        why = "a data element runs past the end of its parent";
+        return false;
+      }
+      if (type == 15)
+      {
+        if (!this->Inflate(data, length, depth, why))
+        {
+          return false;
+        }
+      }
+      else if (type == 14)
+      {
+        if (!this->Matrix(data, length, depth, why))
+        {
+          return false;
+        }
+      }
+      else
+      {
+        why = "an element that is not a variable where one must be";
+        return false;
+      }
+      taken = std::min(taken, size);
+      p += taken;
+      size -= taken;
+      if (!top)
+      {
+        return true; // one element asked for
+      }
+    }
+    return true;
+  }
+
+  bool Inflate(const unsigned char* data, std::size_t length, int depth, std::string& why)
+  {
+    std::vector<unsigned char> out;
+    z_stream z{};
+    if (inflateInit(&z) != Z_OK)
+    {
+      why = "cannot inflate a compressed variable";
+      return false;
+    }
+    z.next_in = const_cast<unsigned char*>(data);
+    z.avail_in = static_cast<uInt>(std::min<std::size_t>(length, 0xffffffffu));
+    int status = Z_OK;
+    while (status == Z_OK)
+    {
+      if (this->Inflated + out.size() >= MaxInflated)
+      {
+        inflateEnd(&z);
+        why = "a compressed variable inflates past " + std::to_string(MaxInflated >> 20) + " MiB";
+        return false;
+      }
+      const std::size_t at = out.size();
+      out.resize(at + 65536);
+      z.next_out = out.data() + at;
+      z.avail_out = 65536;
+      status = inflate(&z, Z_NO_FLUSH);
+      out.resize(at + 65536 - z.avail_out);
+    }
+    inflateEnd(&z);
+    if (status != Z_STREAM_END)
+    {
+      why = "a compressed variable is damaged";
+      return false;
+    }
+    this->Inflated += out.size();
+    return this->Elements(out.data(), out.size(), depth + 1, false, why);
+  }
+
+  /// A cell's (class 1), struct's (2) or object's (3) members after the variable's name.
+  bool Members(const unsigned char* p,
+    std::size_t size,
+    double elements,
+    std::uint32_t matClass,
+    int depth,
+    std::string& why)
+  {
+    std::uint32_t type;
+    const unsigned char* data;
+    std::size_t length, taken;
+
+    double fields = 1.0;
+    if (matClass != 1)
+    {
+      if (matClass == 3)
+      {
+        // an object: its class name first
+        if (!this->Tag(p, size, type, data, length, taken, true) || taken > size)
+        {
+          return false;
+        }
+        p += taken;
+        size -= taken;
+      }
+      // field name length, then the names
+      if (!this->Tag(p, size, type, data, length, taken, true) || length != 4 || taken > size)
+      {
+        return false;
+      }
+      const std::uint32_t nameLength = this->U32(data);
+      p += taken;
+      size -= taken;
+      if (!this->Tag(p, size, type, data, length, taken, true) || taken > size || nameLength == 0 ||
+        length % nameLength != 0)
+      {
+        return false;
+      }
+      fields = static_cast<double>(length / nameLength);
+      p += taken;
+      size -= taken;
+    }
+    // each member is a matrix element of at least its 8-byte tag
+    if (elements * fields > static_cast<double>(size / 8))
+    {
+      why = "a struct or cell claims " +
+        std::to_string(static_cast<long long>(std::min(elements * fields, 9e18))) + " members in " +
+        std::to_string(size) + " bytes";
+      return false;
+    }
+    for (double m = 0; m < elements * fields; ++m)
+    {
+      if (!this->Elements(p, size, depth + 1, false, why))
+      {
+        return false;
+      }
+      if (!this->Tag(p, size, type, data, length, taken, true))
+      {
+        return false;
+      }
+      taken = std::min(taken, size);
+      p += taken;
+      size -= taken;
+    }
+    why.clear();
+    return true;
+  }
+
+  bool Matrix(const unsigned char* p, std::size_t size, int depth, std::string& why)
+  {
+    if (size == 0)
+    {
+      return true; // an empty matrix
+    }
+    if (depth > 16)
+    {
+      why = "variables nested more than 16 deep";
+      return false;
+    }
+    why = "a variable's header is damaged";
+    std::uint32_t type;
+    const unsigned char* data;
+    std::size_t length, taken;
+    // array flags: class in the low byte
+    if (!this->Tag(p, size, type, data, length, taken, true) || type != 6 || length < 8 ||
+      taken > size)
+    {
+      return false;
+    }
+    const std::uint32_t matClass = this->U32(data) & 0xff;
+    p += taken;
+    size -= taken;
+    // dimensions
+    if (!this->Tag(p, size, type, data, length, taken, true) || type != 5 || length < 8 ||
+      length % 4 != 0 || taken > size)
+    {
+      return false;
+    }
+    double elements = 1.0;
+    for (std::size_t d = 0; d < length / 4; ++d)
+    {
+      elements *= static_cast<double>(static_cast<std::int32_t>(this->U32(data + 4 * d)));
+    }
+    if (elements < 0.0)
+    {
+      return false;
+    }
+    p += taken;
+    size -= taken;
+    // name
+    if (!this->Tag(p, size, type, data, length, taken, true) || taken > size)
+    {
+      return false;
+    }
+    p += taken;
+    size -= taken;
+    if (matClass == 1 || matClass == 2 || matClass == 3)
+    {
+      return this->Members(p, size, elements, matClass, depth, why);
+    }
+    if (matClass == 5)
+    {
+      why.clear();
+      return true; // sparse: not a QSM field; libmatio reads its index lists as they stand
+    }
+    // numeric and char: the data must hold every element
+    if (!this->Tag(p, size, type, data, length, taken, true))
+    {
+      return false;
+    }
+    const std::size_t typeSize = TypeSize(type);
+    if (typeSize == 0 || elements > static_cast<double>(length / typeSize))
+    {
+      why = "a variable claims more values than its data holds";
+      return false;
+    }
+    why.clear();
+    return true;
+  }
+};
+
 } // namespace
 
 bool IsQSMMatFileName(const std::string& fileName)
@@ -322,6 +742,26 @@ bool ReadQSMMatFile(const std::string& fileName, QSMTable& table, std::string& e
     error = fileName + ": not a regular file";
     return false;
   }
+  {
+    std::vector<unsigned char> bytes(static_cast<std::size_t>(st.st_size));
+    FILE* in = std::fopen(fileName.c_str(), "rb");
+    const bool read = in && std::fread(bytes.data(), 1, bytes.size(), in) == bytes.size();
+    if (in)
+    {
+      std::fclose(in);
+    }
+    std::string why;
+    if (!read)
+    {
+      error = fileName + ": cannot read the file";
+      return false;
+    }
+    if (!MatStructureCheck().Run(bytes, why))
+    {
+      error = fileName + ": not a valid MATLAB .mat file: " + why;
+      return false;
+    }
+  }
   MatFile mat(Mat_Open(fileName.c_str(), MAT_ACC_RDONLY));
   if (!mat)
   {
@@ -330,6 +770,14 @@ bool ReadQSMMatFile(const std::string& fileName, QSMTable& table, std::string& e
   }
   CylinderColumns columns;
   std::vector<std::string> warnings;
+  const double fileBytes = static_cast<double>(st.st_size);
+  for (const char* name : { "QSM", "Rad", "Len", "Sta", "Axe", "CPar", "CExt", "BoC" })
+  {
+    if (!PlausibleSize(mat.get(), name, fileBytes, fileName, error))
+    {
+      return false;
+    }
+  }
   MatVar qsm(Mat_VarRead(mat.get(), "QSM"));
   if (qsm)
   {
@@ -345,7 +793,7 @@ bool ReadQSMMatFile(const std::string& fileName, QSMTable& table, std::string& e
       warnings.push_back(fileName + ": QSM holds " + std::to_string(models) +
         " models of the tree; the first, QSM(1), is read");
     }
-    matvar_t* cylinder = Mat_VarGetStructFieldByName(qsm.get(), "cylinder", 0);
+    matvar_t* cylinder = FieldOf(qsm.get(), "cylinder", 0);
     if (!cylinder || cylinder->class_type != MAT_C_STRUCT || Elements(cylinder) == 0)
     {
       error = fileName + ": QSM(1).cylinder is missing or not a struct";
@@ -355,7 +803,7 @@ bool ReadQSMMatFile(const std::string& fileName, QSMTable& table, std::string& e
       "radius", "length", "start", "axis", "parent", "extension", "branch", "BranchOrder"
     };
     const auto find = [cylinder](const char* name) -> const matvar_t*
-    { return Mat_VarGetStructFieldByName(cylinder, name, 0); };
+    { return FieldOf(cylinder, name, 0); };
     if (!ReadColumns(find, fileName + ": QSM(1).cylinder.", names, false, columns, error))
     {
       return false;

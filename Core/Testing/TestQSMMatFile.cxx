@@ -16,8 +16,11 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -267,7 +270,7 @@ TEST(QSMMatFile, BadFilesAreNamed)
   const std::string text = TempPath("text.mat");
   std::ofstream(text) << "0.1\t2\t0\t0\t0\t0\t0\t1\t0\t0\n";
   std::string error = ReadError(text);
-  EXPECT_NE(error.find(text + ": not a MATLAB .mat file"), std::string::npos) << error;
+  EXPECT_NE(error.find(text + ": not a valid MATLAB .mat file"), std::string::npos) << error;
   // missing, and a directory
   error = ReadError(TempPath("missing.mat"));
   EXPECT_NE(error.find("cannot open"), std::string::npos) << error;
@@ -334,6 +337,66 @@ TEST(QSMMatFile, BadFilesAreNamed)
     std::remove(path.c_str());
   }
   std::remove(text.c_str());
+}
+
+TEST(QSMMatFile, HostileHeadersAreRefusedBeforeLibmatioReadsThem)
+{
+  // libmatio sizes its buffers from the headers: a valid file whose QSM struct then claims
+  // 2^31 - 1 elements would cost it gigabytes; the structure check refuses it first.
+  const std::string path = TempPath("hostile.mat");
+  ASSERT_TRUE(WriteVariables(path, { QSMStruct(SmallCylinderFields()) }));
+  std::vector<char> bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  // header 128, the variable's tag 8, array flags 16, dimensions' tag 8: the dimensions
+  ASSERT_GT(bytes.size(), 168u);
+  std::int32_t dims[2];
+  std::memcpy(dims, bytes.data() + 160, sizeof(dims));
+  ASSERT_EQ(dims[0], 1);
+  ASSERT_EQ(dims[1], 1);
+  dims[1] = 0x7fffffff;
+  std::memcpy(bytes.data() + 160, dims, sizeof(dims));
+  std::ofstream(path, std::ios::binary)
+    .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  std::string error = ReadError(path);
+  EXPECT_NE(error.find("not a valid MATLAB .mat file: a struct or cell claims 2147483647 members"),
+    std::string::npos)
+    << error;
+  // cut short: an element runs past the end
+  bytes.resize(bytes.size() - 40);
+  std::ofstream(path, std::ios::binary)
+    .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  error = ReadError(path);
+  EXPECT_NE(error.find("not a valid MATLAB .mat file"), std::string::npos) << error;
+  std::remove(path.c_str());
+}
+
+TEST(QSMMatFile, FuzzCorpusReadsWithoutHarm)
+{
+  // Testing/Fuzz/corpus/mat: the seeds and what fuzz_mat found (libmatio faulting on a struct
+  // without field names, reserving gigabytes and freeing 10^9 members for a 716-byte file);
+  // each now reads or fails with a message naming the file.
+  const std::string dir = std::string(TREEREMODEL_SOURCE_DIR) + "/Testing/Fuzz/corpus/mat";
+  std::size_t files = 0, regressions = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir))
+  {
+    const std::string path = entry.path().string();
+    QSMTable table;
+    std::string error;
+    const bool read = ReadQSMMatFile(path, table, error);
+    if (!read)
+    {
+      EXPECT_EQ(error.rfind(path, 0), 0u) << error;
+    }
+    const bool regression = entry.path().filename().string().rfind("regression-", 0) == 0;
+    EXPECT_TRUE(read || regression) << path << ": " << error; // the seeds read
+    ++files;
+    regressions += regression ? 1 : 0;
+  }
+  EXPECT_GE(files, 7u);
+  EXPECT_GE(regressions, 5u);
 }
 
 TEST(QSMMatFile, NameTest)

@@ -38,10 +38,11 @@ target_link_options(FuzzCore PUBLIC -fsanitize=address,undefined)
 # TreeQSM's .mat files (Core/QSMMatFile.cxx) through Debian's libmatio.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET GLOBAL matio)
+find_package(ZLIB REQUIRED)
 target_link_libraries(FuzzCore PUBLIC glm::glm Threads::Threads
-  PRIVATE OpenMeshCore nlohmann_json::nlohmann_json PkgConfig::MATIO)
+  PRIVATE OpenMeshCore nlohmann_json::nlohmann_json PkgConfig::MATIO ZLIB::ZLIB)
 
-foreach (target IN ITEMS fuzz_reader fuzz_chain fuzz_qsm)
+foreach (target IN ITEMS fuzz_reader fuzz_chain fuzz_qsm fuzz_mat)
   add_executable(${target} ${target}.cxx)
   target_link_libraries(${target} PRIVATE FuzzCore)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
