@@ -52,6 +52,12 @@ add_executable(treeremodel-forest-split-bench forest-split-bench.cxx)
 target_link_libraries(treeremodel-forest-split-bench PRIVATE
   TreeRemodel::Filters TreeRemodelCore VTK::CommonCore VTK::CommonDataModel)
 vtk_module_autoinit(TARGETS treeremodel-forest-split-bench MODULES TreeRemodel::Filters)
+# One forest reader serving several pieces in turn, and the leafless stand's leaf blocks
+# (issue 18): docs/benchmarks.md, "a reader serving several pieces".
+add_executable(treeremodel-forest-pieces-bench forest-pieces-bench.cxx)
+target_link_libraries(treeremodel-forest-pieces-bench PRIVATE
+  TreeRemodel::Filters TreeRemodelCore VTK::CommonCore VTK::CommonDataModel)
+vtk_module_autoinit(TARGETS treeremodel-forest-pieces-bench MODULES TreeRemodel::Filters)
 # The reader, or the wrapper and weights, in a loop (issue 15's before/after): the Filters
 # library only, so that LD_LIBRARY_PATH picks the build measured.
 add_executable(treeremodel-stage-loop stage-loop.cxx)
