@@ -4,10 +4,10 @@
 #include <matio.h>
 #include <zlib.h>
 
-#include <sys/stat.h>
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -337,9 +337,11 @@ void AppendNumber(std::string& text, double v)
   {
     return; // an empty field: the value is missing
   }
+  // the shortest text that reads back to the same double (printf's %.17g took a quarter of
+  // a .mat's read)
   char buffer[32];
-  const int written = std::snprintf(buffer, sizeof(buffer), "%.17g", v);
-  text.append(buffer, static_cast<std::size_t>(std::max(written, 0)));
+  const std::to_chars_result written = std::to_chars(buffer, buffer + sizeof(buffer), v);
+  text.append(buffer, written.ptr);
 }
 
 /// The columns as TreeQSM's text export writes them (radius, length, start, axis, parent,
@@ -396,9 +398,13 @@ class MatStructureCheck
 public:
   static constexpr std::size_t MaxInflated = std::size_t(512) << 20;
 
-  bool Run(const std::vector<unsigned char>& file, std::string& why)
+  /// Whether `file` passes; `hdf5` tells a MAT 7.3 file, which it does not walk.
+  bool Run(const std::string& bytes, bool& hdf5, std::string& why)
   {
-    if (file.size() < 128)
+    const auto* file = reinterpret_cast<const unsigned char*>(bytes.data());
+    const std::size_t fileSize = bytes.size();
+    hdf5 = false;
+    if (fileSize < 128)
     {
       why = "too short for a MATLAB 5 header";
       return false;
@@ -413,9 +419,10 @@ public:
       this->Swap ? (file[124] << 8 | file[125]) : (file[125] << 8 | file[124]);
     if (version == 0x0200)
     {
+      hdf5 = true;
       return true; // MAT 7.3: HDF5, read by libhdf5
     }
-    return this->Elements(file.data() + 128, file.size() - 128, 0, true, why);
+    return this->Elements(file + 128, fileSize - 128, 0, true, why);
   }
 
 private:
@@ -731,36 +738,17 @@ bool IsQSMMatFileName(const std::string& fileName)
 bool ReadQSMMatFile(const std::string& fileName, QSMTable& table, std::string& error)
 {
   table = QSMTable{};
-  struct stat st;
-  if (::stat(fileName.c_str(), &st) != 0)
+  std::string bytes;
+  if (!ReadWholeRegularFile(fileName, bytes, error))
   {
-    error = fileName + ": cannot open the file";
     return false;
   }
-  if (!S_ISREG(st.st_mode))
+  bool hdf5 = false;
+  std::string why;
+  if (!MatStructureCheck().Run(bytes, hdf5, why))
   {
-    error = fileName + ": not a regular file";
+    error = fileName + ": not a valid MATLAB .mat file: " + why;
     return false;
-  }
-  {
-    std::vector<unsigned char> bytes(static_cast<std::size_t>(st.st_size));
-    FILE* in = std::fopen(fileName.c_str(), "rb");
-    const bool read = in && std::fread(bytes.data(), 1, bytes.size(), in) == bytes.size();
-    if (in)
-    {
-      std::fclose(in);
-    }
-    std::string why;
-    if (!read)
-    {
-      error = fileName + ": cannot read the file";
-      return false;
-    }
-    if (!MatStructureCheck().Run(bytes, why))
-    {
-      error = fileName + ": not a valid MATLAB .mat file: " + why;
-      return false;
-    }
   }
   MatFile mat(Mat_Open(fileName.c_str(), MAT_ACC_RDONLY));
   if (!mat)
@@ -770,10 +758,13 @@ bool ReadQSMMatFile(const std::string& fileName, QSMTable& table, std::string& e
   }
   CylinderColumns columns;
   std::vector<std::string> warnings;
-  const double fileBytes = static_cast<double>(st.st_size);
+  // The structure check bounds what a MAT 5/7 file's headers may claim; a MAT 7.3 file's
+  // headers (HDF5) are only compared with its size, variable by variable.
+  const double fileBytes = static_cast<double>(bytes.size());
+  bytes = std::string();
   for (const char* name : { "QSM", "Rad", "Len", "Sta", "Axe", "CPar", "CExt", "BoC" })
   {
-    if (!PlausibleSize(mat.get(), name, fileBytes, fileName, error))
+    if (hdf5 && !PlausibleSize(mat.get(), name, fileBytes, fileName, error))
     {
       return false;
     }

@@ -704,12 +704,9 @@ bool ParseQSMBuffer(const char* data,
   return true;
 }
 
-bool ReadQSMFile(const std::string& fileName,
-  const QSMReadOptions& options,
-  QSMTable& table,
-  std::string& error)
+bool ReadWholeRegularFile(const std::string& fileName, std::string& bytes, std::string& error)
 {
-  table = QSMTable{};
+  bytes.clear();
   struct stat st;
   if (::stat(fileName.c_str(), &st) != 0)
   {
@@ -727,14 +724,25 @@ bool ReadQSMFile(const std::string& fileName,
     error = fileName + ": cannot open the file";
     return false;
   }
-  std::string text(static_cast<std::size_t>(st.st_size), '\0');
-  in.read(&text[0], static_cast<std::streamsize>(text.size()));
-  if (static_cast<std::size_t>(in.gcount()) != text.size())
+  bytes.assign(static_cast<std::size_t>(st.st_size), '\0');
+  in.read(&bytes[0], static_cast<std::streamsize>(bytes.size()));
+  if (static_cast<std::size_t>(in.gcount()) != bytes.size())
   {
     error = fileName + ": cannot read the file";
     return false;
   }
-  return ParseQSMBuffer(text.data(), text.size(), fileName, options, table, error);
+  return true;
+}
+
+bool ReadQSMFile(const std::string& fileName,
+  const QSMReadOptions& options,
+  QSMTable& table,
+  std::string& error)
+{
+  table = QSMTable{};
+  std::string text;
+  return ReadWholeRegularFile(fileName, text, error) &&
+    ParseQSMBuffer(text.data(), text.size(), fileName, options, table, error);
 }
 
 } // namespace treeremodel

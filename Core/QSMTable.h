@@ -139,6 +139,10 @@ bool ParseQSMBuffer(const char* data,
   QSMTable& table,
   std::string& error);
 
+/// The whole of a regular file into `bytes`: only a regular file is opened (a FIFO or a
+/// device would block or never end); `error` names the file. The QSM readers' first step.
+bool ReadWholeRegularFile(const std::string& fileName, std::string& bytes, std::string& error);
+
 /// Reads a file: only a regular file is opened (a FIFO or a device would block or never end).
 bool ReadQSMFile(const std::string& fileName,
   const QSMReadOptions& options,
