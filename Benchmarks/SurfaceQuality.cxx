@@ -1003,6 +1003,7 @@ bool MeasureSurface(vtkPolyData* base,
       continue;
     }
     ++q.SectionsCut;
+    q.TrunkSectionsCut += bone.Level == 0;
     all.push_back(roundness);
     if (roundness > q.WorstRoundness)
     {
@@ -1048,6 +1049,50 @@ bool MeasureSurface(vtkPolyData* base,
   {
     std::nth_element(all.begin(), all.begin() + all.size() / 2, all.end());
     q.MedianRoundness = all[all.size() / 2];
+  }
+  // The trunk cut at eighths of each bone, not only its middle: a simplified trunk has a
+  // child at every joint, so most bone middles lie at an opening and are left out.
+  for (const Bone& bone : bones)
+  {
+    if (bone.Level != 0)
+    {
+      continue;
+    }
+    const glm::dvec3 along = bone.End - bone.Start;
+    if (glm::length(along) <= 0.0)
+    {
+      continue;
+    }
+    const glm::dvec3 axis = glm::normalize(along);
+    for (int eighth = 1; eighth < 8; ++eighth)
+    {
+      const double f = eighth / 8.0;
+      const double arc = bone.ArcStart + f * (bone.ArcEnd - bone.ArcStart);
+      const double width = bone.WidthAt(arc);
+      const glm::dvec3 centre = bone.Start + f * along;
+      if (width <= 0.0 || arc < 2.0 * bone.RootWidth || arc > bone.BranchLength - 2.0 * width)
+      {
+        continue;
+      }
+      bool opening = false;
+      for (const std::size_t r : roots)
+      {
+        const glm::dvec3 v = bones[r].Start - centre;
+        const double axial = std::fabs(glm::dot(v, axis));
+        const double radial = glm::length(v - glm::dot(v, axis) * axis);
+        opening = opening ||
+          (bones[r].Branch != bone.Branch && radial < 1.5 * width &&
+            axial < bones[r].RootWidth + 0.5 * width);
+      }
+      std::vector<std::size_t> loop;
+      const double roundness =
+        opening ? -1.0 : SectionRoundness(points, triangles, centre, axis, width, loop);
+      if (roundness >= 0.0)
+      {
+        ++q.TrunkEighthsCut;
+        q.TrunkEighthsRoundness = std::max(q.TrunkEighthsRoundness, roundness);
+      }
+    }
   }
   // The knuckles need every triangle's base face: SourceFaceId on a refined mesh, the
   // triangle itself where the base mesh (or a copy of it) is measured as it stands.

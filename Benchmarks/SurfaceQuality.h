@@ -29,15 +29,18 @@ struct KnuckleOptions
 
 struct SurfaceQuality
 {
-  long long Edges = 0;          // interior edges measured (two faces each, away from tips)
-  long long EdgesAbove20 = 0;   // dihedral angle above 20 degrees
-  long long EdgesAbove40 = 0;   // ... above 40
-  long long EdgesAbove60 = 0;   // ... above 60
-  int SectionsCut = 0;          // mid-bone sections of levels 0-2 measured
-  double WorstRoundness = 0.0;  // (max - min) / mean radius, worst section
-  double MedianRoundness = 0.0; // the same, median section
-  double TrunkRoundness = 0.0;  // worst section on level 0
-  double LimbRoundness = 0.0;   // worst section on levels 1-2
+  long long Edges = 0;                // interior edges measured (two faces each, away from tips)
+  long long EdgesAbove20 = 0;         // dihedral angle above 20 degrees
+  long long EdgesAbove40 = 0;         // ... above 40
+  long long EdgesAbove60 = 0;         // ... above 60
+  int SectionsCut = 0;                // mid-bone sections of levels 0-2 measured
+  int TrunkSectionsCut = 0;           // of them, on level 0
+  double WorstRoundness = 0.0;        // (max - min) / mean radius, worst section
+  double MedianRoundness = 0.0;       // the same, median section
+  double TrunkRoundness = 0.0;        // worst section on level 0
+  double LimbRoundness = 0.0;         // worst section on levels 1-2
+  int TrunkEighthsCut = 0;            // level-0 sections at eighths of each bone measured
+  double TrunkEighthsRoundness = 0.0; // the worst of them
   // Where the edges above 40 degrees lie (each counted in the first class that holds):
   // beside a base face the refinement left at level 1, on a face several bones blend
   // (junctions, knuckles), or on a refined one-bone face; and across two base faces

@@ -68,26 +68,37 @@ std::string Num(double v)
 
 int BenchSurface(const std::string& sampleTree, const std::string& dir, const std::string& variants)
 {
-  // RoundingLevel/DisplacementLevel pairs; "" for 1/1 (as before issue 20; the rounding about
-  // the bone's line stays) and the defaults
-  std::vector<std::pair<double, double>> levels;
+  // RoundingLevel/DisplacementLevel[/ChildWeightExponent]; "" for 1/1 (as before issue 20; the
+  // rounding about the bone's line stays) and the defaults
+  struct Variant
+  {
+    double Rounding, Displacement, ChildWeight;
+    bool ChildWeightGiven;
+  };
+  const treeremodel::refine::Parameters defaults;
+  std::vector<Variant> levels;
   for (std::size_t at = 0; at < variants.size();)
   {
     const std::size_t end = std::min(variants.find(',', at), variants.size());
-    double rounding = 0.0, displacement = 0.0;
-    if (std::sscanf(variants.substr(at, end - at).c_str(), "%lf/%lf", &rounding, &displacement) !=
-      2)
+    Variant v{ 0.0, 0.0, defaults.ChildWeightExponent, false };
+    const int read = std::sscanf(variants.substr(at, end - at).c_str(),
+      "%lf/%lf/%lf",
+      &v.Rounding,
+      &v.Displacement,
+      &v.ChildWeight);
+    if (read < 2)
     {
-      std::fprintf(stderr, "--variants needs RL/DL pairs, e.g. 1/1,3/16\n");
+      std::fprintf(stderr, "--variants needs RL/DL or RL/DL/CW, e.g. 1/1,3/16,1/8/1\n");
       return 2;
     }
-    levels.emplace_back(rounding, displacement);
+    v.ChildWeightGiven = read == 3;
+    levels.push_back(v);
     at = end + 1;
   }
   if (levels.empty())
   {
-    const treeremodel::refine::Parameters defaults;
-    levels = { { 1.0, 1.0 }, { defaults.RoundingLevel, defaults.DisplacementLevel } };
+    levels = { { 1.0, 1.0, defaults.ChildWeightExponent, false },
+      { defaults.RoundingLevel, defaults.DisplacementLevel, defaults.ChildWeightExponent, false } };
   }
   std::vector<std::string> trees{ sampleTree };
   for (const auto& [branches, levels] : { std::pair<std::size_t, int>{ 60, 3 }, { 300, 4 } })
@@ -175,8 +186,9 @@ int BenchSurface(const std::string& sampleTree, const std::string& dir, const st
       eye[ahead] = centre[ahead] + d * std::cos(elevation) * std::cos(azimuth);
       eye[aside] = centre[aside] + d * std::cos(elevation) * std::sin(azimuth);
       for (const bool bark : { false, true })
-        for (const auto& [roundingLevel, displacementLevel] : levels)
+        for (const Variant& variant : levels)
         {
+          const double roundingLevel = variant.Rounding, displacementLevel = variant.Displacement;
           vtkNew<vtkTreeRefinement> refine;
           refine->SetInputData(base);
           refine->SetCameraPosition(eye);
@@ -188,6 +200,7 @@ int BenchSurface(const std::string& sampleTree, const std::string& dir, const st
           }
           refine->SetRoundingLevel(roundingLevel);
           refine->SetDisplacementLevel(displacementLevel);
+          refine->SetChildWeightExponent(variant.ChildWeight);
           refine->Update();
           treebench::SurfaceQuality q;
           std::string error;
@@ -205,7 +218,9 @@ int BenchSurface(const std::string& sampleTree, const std::string& dir, const st
             name.c_str(),
             view.Name,
             bark ? "yes" : "no",
-            (Num(roundingLevel) + "/" + Num(displacementLevel)).c_str(),
+            (Num(roundingLevel) + "/" + Num(displacementLevel) +
+              (variant.ChildWeightGiven ? "/" + Num(variant.ChildWeight) : std::string()))
+              .c_str(),
             static_cast<long long>(refine->GetOutput()->GetNumberOfCells()),
             q.EdgesAbove20 * edges,
             q.EdgesAbove40 * edges,
@@ -218,7 +233,8 @@ int BenchSurface(const std::string& sampleTree, const std::string& dir, const st
           std::printf("    >40 deg: %.0f %% beside level-1 faces, %.0f %% on blended faces (%.0f "
                       "%% at junctions, which hold %.0f %% of all edges), %.0f %% on "
                       "one-bone faces; %.0f %% across base faces. worst section: >= %d triangles "
-                      "per base face, <= %d bones, base corners %.3f off\n",
+                      "per base face, <= %d bones, base corners %.3f off; %d of the cuts on "
+                      "the trunk; trunk cut at eighths of its bones: %d sections, worst %.3f\n",
             q.CreasesLevel1 * creases,
             q.CreasesBlend * creases,
             q.CreasesJunction * creases,
@@ -227,7 +243,10 @@ int BenchSurface(const std::string& sampleTree, const std::string& dir, const st
             q.CreasesBorder * creases,
             q.WorstSectionFewestTriangles,
             q.WorstSectionMostBones,
-            q.WorstSectionCornerSpread);
+            q.WorstSectionCornerSpread,
+            q.TrunkSectionsCut,
+            q.TrunkEighthsCut,
+            q.TrunkEighthsRoundness);
           std::printf("    knuckles: %d junctions, collar protrusion over the child's width: "
                       "median %.3f, worst %.3f, %d above 0.1 (%d worst on the child's faces); "
                       "against the sharp union: median %.3f, worst %.3f; the measure as it "
@@ -255,7 +274,8 @@ int BenchSurface(const std::string& sampleTree, const std::string& dir, const st
   }
   std::printf(
     "RL/DL: RoundingLevel / DisplacementLevel (1/1: no rounding floor and the bark in full\n"
-    "wherever the distance allows, as before issue 20).\n");
+    "wherever the distance allows, as before issue 20); RL/DL/CW: and ChildWeightExponent\n"
+    "(else the default, 3; 1: the children's first bones not sharpened).\n");
   std::printf(
     "creases: edges whose two triangles' normals differ by more than 20/40/60 degrees,\n"
     "away from branch tips; cuts: mid-bone sections of levels 0-2 away from openings;\n"

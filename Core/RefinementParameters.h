@@ -91,6 +91,16 @@ struct Parameters
   double JunctionFalloff = 2.0;
   static constexpr Range JunctionFalloffRange{ 1.0, 1000.0 };
 
+  /// At junctions, the power the interpolated weight of a branch's first bone (branches
+  /// above level 0) is raised to before the blend. The child's first bone weighs the
+  /// parent's faces around its opening, and its wide interpolated radius there pushes them
+  /// out of the parent's circle; sharpened, its weight counts only close to the child, so
+  /// the parent stays round: the trunk's worst section goes from 0.09-0.16 to 0.015-0.03 off
+  /// a circle with 3 (docs/benchmarks.md, issue 20). The rule depends on the point and the
+  /// bone only, so faces sharing an edge still agree. 1 gives the paper's plain Expression 3.
+  double ChildWeightExponent = 3.0;
+  static constexpr Range ChildWeightExponentRange{ 1.0, 16.0 };
+
   /// Amplitude of the displacement map as a fraction of the branch's root radius: a
   /// map value h in [0, 1] adds DisplacementScale * (2h - 1) * RootWidth / 2 to the
   /// vertex's distance from the bone. 0 switches displacement off. Not clamped. The
@@ -141,6 +151,13 @@ struct Parameters
   double MaxDistance(double diagonal) const
   {
     return this->MaxTessellationDistance > 0.0 ? this->MaxTessellationDistance : 3.0 * diagonal;
+  }
+
+  /// ChildWeightExponent within its range (the struct can be filled without the setters).
+  double ClampedChildWeightExponent() const
+  {
+    return std::min(std::max(this->ChildWeightExponent, ChildWeightExponentRange.Min),
+      ChildWeightExponentRange.Max);
   }
 
   /// TessellationStartDistance with its 0 resolved (MaxDistance).

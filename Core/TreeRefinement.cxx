@@ -741,6 +741,7 @@ refine::Uniforms EvaluationUniforms(const RefinementInput& input,
   u.WidthMode = parameters.WidthMode;
   u.MinimumWidthFraction = static_cast<float>(parameters.MinimumWidthFraction);
   u.JunctionFalloff = static_cast<float>(parameters.JunctionFalloff);
+  u.ChildWeightExponent = static_cast<float>(parameters.ClampedChildWeightExponent());
   u.DisplacementScale = static_cast<float>(parameters.DisplacementScale);
   u.DisplacementLevel = static_cast<float>(
     std::min(std::max(parameters.DisplacementLevel, refine::Parameters::DisplacementLevelRange.Min),

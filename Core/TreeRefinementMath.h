@@ -35,6 +35,7 @@ struct Uniforms
   int WidthMode = 1; // 0: Expression 1, 1: interpolated from the base mesh
   float MinimumWidthFraction = 0.05f;
   float JunctionFalloff = 2.0f;
+  float ChildWeightExponent = 3.0f;
   float DisplacementScale = 0.0f;
   float DisplacementLevel = 8.0f;
 };
@@ -256,6 +257,12 @@ glm::vec3 Evaluate(const Patch& patch,
       radius += bump * DisplacementFade(distance, m.w, weight, u) * 0.5f * m.y;
     }
 
+    // a branch's first bone (level above 0, starting at arc length 0) sharpened, so the
+    // child's root shapes only the faces close to it (Parameters::ChildWeightExponent)
+    if (m.z > 0.5f && s.w <= 0.0f && u.ChildWeightExponent != 1.0f)
+    {
+      w = std::pow(w, u.ChildWeightExponent);
+    }
     w *= std::pow(u.JunctionFalloff, -m.z);
     sum += w * (c + radius * direction);
     weightSum += w;

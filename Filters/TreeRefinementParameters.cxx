@@ -53,6 +53,7 @@ void PrintRefinementParameters(ostream& os, vtkIndent indent, const refine::Para
      << (p.WidthMode == refine::Parameters::WidthExpression1 ? "Expression1" : "BaseMesh") << "\n";
   os << indent << "MinimumWidthFraction: " << p.MinimumWidthFraction << "\n";
   os << indent << "JunctionFalloff: " << p.JunctionFalloff << "\n";
+  os << indent << "ChildWeightExponent: " << p.ChildWeightExponent << "\n";
   os << indent << "RoundingLevel: " << p.RoundingLevel << "\n";
   os << indent << "DisplacementScale: " << p.DisplacementScale << "\n";
   os << indent << "DisplacementLevel: " << p.DisplacementLevel << "\n";

@@ -93,10 +93,10 @@ TREEREMODELFILTERS_EXPORT void PrintRefinementParameters(ostream& os,
  * The Set/Get methods of every treeremodel::refine::Parameters field, over the
  * refine::Parameters member `member` (meaning, default and range: see there):
  * MaxTessellationLevel, MaxTessellationDistance, TessellationStartDistance, LevelFalloff,
- * RoundingLevel, WidthMode, MinimumWidthFraction, JunctionFalloff (each with Get...MinValue and
- * Get...MaxValue), DisplacementScale, DisplacementLevel; SetLevelCullDistance(level, distance),
- * GetLevelCullDistance(level), RemoveAllLevelCullDistances(). Every change calls
- * Modified().
+ * RoundingLevel, WidthMode, MinimumWidthFraction, JunctionFalloff, ChildWeightExponent (each with
+ * Get...MinValue and Get...MaxValue), DisplacementScale, DisplacementLevel;
+ * SetLevelCullDistance(level, distance), GetLevelCullDistance(level),
+ * RemoveAllLevelCullDistances(). Every change calls Modified().
  */
 #define vtkTreeRefinementParametersMacro(member)                                                   \
   vtkTreeRefinementRangeMacro(member, MaxTessellationLevel, double, MaxTessellationLevelRange);    \
@@ -111,6 +111,7 @@ TREEREMODELFILTERS_EXPORT void PrintRefinementParameters(ostream& os,
     treeremodel::refine::Parameters::WidthBaseMesh);                                               \
   vtkTreeRefinementRangeMacro(member, MinimumWidthFraction, double, MinimumWidthFractionRange);    \
   vtkTreeRefinementRangeMacro(member, JunctionFalloff, double, JunctionFalloffRange);              \
+  vtkTreeRefinementRangeMacro(member, ChildWeightExponent, double, ChildWeightExponentRange);      \
   vtkTreeRefinementSetGetMacro(member, DisplacementScale, double);                                 \
   vtkTreeRefinementRangeMacro(member, DisplacementLevel, double, DisplacementLevelRange);          \
   void SetLevelCullDistance(int level, double distance)                                            \

@@ -75,7 +75,9 @@ public:
    * TessellationStartDistance, LevelFalloff, RoundingLevel (default 1, off; 3: near the
    * viewer a face gets at least that level, area aside, so thin limbs are round), WidthMode
    * (0: Expression 1, 1: base mesh),
-   * MinimumWidthFraction, JunctionFalloff, DisplacementScale, DisplacementLevel (default 8:
+   * MinimumWidthFraction, JunctionFalloff, ChildWeightExponent (default 3: a branch's first
+   * bone counts only close to it, so the parent stays round), DisplacementScale,
+   * DisplacementLevel (default 8:
    * the level at which the bark shows in full, faded in per bone from a quarter of it, so
    * that sparse samples do not alias it); SetLevelCullDistance(level,
    * distance), GetLevelCullDistance(level), RemoveAllLevelCullDistances().

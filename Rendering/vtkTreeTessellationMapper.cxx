@@ -883,6 +883,8 @@ void vtkTreeTessellationMapper::SetMapperShaderParameters(vtkOpenGLHelper& cellB
     static_cast<float>(p.StartDistance(tables.InputDiagonal) * scale));
   program->SetUniformf("treeMinimumWidthFraction", static_cast<float>(p.MinimumWidthFraction));
   program->SetUniformf("treeJunctionFalloff", static_cast<float>(p.JunctionFalloff));
+  program->SetUniformf(
+    "treeChildWeightExponent", static_cast<float>(p.ClampedChildWeightExponent()));
   program->SetUniformf("treeDisplacementScale", static_cast<float>(p.DisplacementScale));
   program->SetUniformf("treeDisplacementLevel", static_cast<float>(p.DisplacementLevel));
 }

@@ -37,6 +37,7 @@ uniform float treeModelScaleInverse;
 uniform int treeWidthMode; // 0: Expression 1, 1: interpolated from the base mesh
 uniform float treeMinimumWidthFraction;
 uniform float treeJunctionFalloff;
+uniform float treeChildWeightExponent;
 uniform float treeDisplacementScale;
 uniform float treeMaxTessellationLevel;
 uniform float treeMaxTessellationDistance;
@@ -140,7 +141,7 @@ TreeSample treeStartSample(vec3 b)
 // table's texels of the start, the end and the branch) is fetched once per bone for
 // all samples of the vertex.
 void treeAddBone(inout TreeSample q, vec4 entry, vec3 radii, vec4 s, vec4 e, vec4 m, float falloff,
-  float levelWeight)
+  float exponent, float levelWeight)
 {
   float w = max(dot(q.b, entry.yzw), 0.0);
   if (w <= 0.0)
@@ -186,9 +187,15 @@ void treeAddBone(inout TreeSample q, vec4 entry, vec3 radii, vec4 s, vec4 e, vec
       0.5 * m[TREE_COMPONENT(TREE_BONE_BRANCH_ROOT_WIDTH)];
   }
 
-  // Junctions: a bone one level lower counts treeJunctionFalloff times more, so the
-  // trunk's influence fades more slowly than the limb's. Within one level the factor
-  // cancels in the normalisation.
+  // Junctions: a branch's first bone sharpened (exponent, see treeEvaluate), so the
+  // child's root shapes only the faces close to it and the parent stays round; then a
+  // bone one level lower counts treeJunctionFalloff times more, so the trunk's influence
+  // fades more slowly than the limb's. Within one level the factor cancels in the
+  // normalisation.
+  if (exponent != 1.0)
+  {
+    w = pow(w, exponent);
+  }
   w *= falloff;
   q.sum += w * (c + radius * direction);
   q.weightSum += w;
@@ -234,13 +241,18 @@ void treeEvaluate(inout TreeSample q0, inout TreeSample q1, inout TreeSample q2,
     vec4 e = texelFetch(treeBones, boneTexel + TREE_TEXEL(TREE_BONE_END));
     vec4 m = texelFetch(treeBones, boneTexel + TREE_TEXEL(TREE_BONE_BRANCH_LENGTH));
     float falloff = pow(treeJunctionFalloff, -m[TREE_COMPONENT(TREE_BONE_LEVEL)]);
+    // treeChildWeightExponent for a branch's first bone (above level 0, from arc length 0)
+    float exponent = m[TREE_COMPONENT(TREE_BONE_LEVEL)] > 0.5 &&
+        s[TREE_COMPONENT(TREE_BONE_START_ARC_LENGTH)] <= 0.0
+      ? treeChildWeightExponent
+      : 1.0;
     int level =
       clamp(int(m[TREE_COMPONENT(TREE_BONE_LEVEL)] + 0.5), 0, max(treeNumberOfLevels - 1, 0));
     float levelWeight = texelFetch(treeLevels, TREE_LEVEL_TEXELS * level +
       TREE_TEXEL(TREE_LEVEL_WEIGHT))[TREE_COMPONENT(TREE_LEVEL_WEIGHT)];
-    treeAddBone(q0, entry, radii, s, e, m, falloff, levelWeight);
-    treeAddBone(q1, entry, radii, s, e, m, falloff, levelWeight);
-    treeAddBone(q2, entry, radii, s, e, m, falloff, levelWeight);
+    treeAddBone(q0, entry, radii, s, e, m, falloff, exponent, levelWeight);
+    treeAddBone(q1, entry, radii, s, e, m, falloff, exponent, levelWeight);
+    treeAddBone(q2, entry, radii, s, e, m, falloff, exponent, levelWeight);
   }
   p0 = treeRestPoint(q0);
   p1 = treeRestPoint(q1);

@@ -25,6 +25,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <string>
 
 #include <unistd.h> // for getpid
@@ -42,20 +43,9 @@ class SurfaceQualityTest : public ::testing::Test
 protected:
   static void SetUpTestSuite()
   {
-    auto options = treeremodel::OptionsForBranchCount(60, 3);
-    options.Seed = 2011;
-    // One file per process: ctest runs this suite's tests at once, each set-up writing it.
-    const std::string path = std::string(TREEREMODEL_TEST_TEMP) + "/surface-quality-60-L3-" +
-      std::to_string(static_cast<long>(getpid())) + ".obj";
-    std::string error;
-    ASSERT_TRUE(
-      treeremodel::WriteXfrogObjFile(treeremodel::GenerateTree(options), options, path, error))
-      << error;
     Reader = vtkXfrogReader::New();
-    Reader->SetFileName(path.c_str());
     Remodel = vtkTreeRemodeler::New();
-    Remodel->SetInputConnection(Reader->GetOutputPort());
-    Remodel->Update();
+    ASSERT_TRUE(Load(60, 3, Reader, Remodel));
   }
   static void TearDownTestSuite()
   {
@@ -63,11 +53,42 @@ protected:
     Reader->Delete();
   }
 
-  // The bench's near view: Table 1's 13.5 at 3.5 bounding diagonals = 66.5, from the
-  // side and a little above, CLI level falloff.
-  static Measured Measure(double roundingLevel, double displacementLevel)
+  // Generates OptionsForBranchCount(branches, levels) (seed 2011, the bench's trees) and
+  // remodels it.
+  static bool Load(std::size_t branches,
+    int levels,
+    vtkXfrogReader* reader,
+    vtkTreeRemodeler* remodel)
   {
-    vtkPolyData* base = Remodel->GetOutput();
+    auto options = treeremodel::OptionsForBranchCount(branches, levels);
+    options.Seed = 2011;
+    // One file per process: ctest runs this suite's tests at once, each set-up writing it.
+    const std::string path = std::string(TREEREMODEL_TEST_TEMP) + "/surface-quality-" +
+      std::to_string(branches) + "-L" + std::to_string(levels) + "-" +
+      std::to_string(static_cast<long>(getpid())) + ".obj";
+    std::string error;
+    if (!treeremodel::WriteXfrogObjFile(treeremodel::GenerateTree(options), options, path, error))
+    {
+      ADD_FAILURE() << error;
+      return false;
+    }
+    reader->SetFileName(path.c_str());
+    remodel->SetInputConnection(reader->GetOutputPort());
+    remodel->Update();
+    return remodel->GetOutput()->GetNumberOfCells() > 0;
+  }
+
+  // The bench's near view: Table 1's 13.5 at 3.5 bounding diagonals = 66.5, from the
+  // side and a little above, CLI level falloff. The bark-less surface only when `bark` is
+  // false (Measured::Bark then stays empty).
+  static Measured Measure(double roundingLevel,
+    double displacementLevel,
+    double childWeightExponent = 3.0,
+    vtkTreeRemodeler* remodel = nullptr,
+    bool bark = true)
+  {
+    remodel = remodel ? remodel : Remodel;
+    vtkPolyData* base = remodel->GetOutput();
     double bounds[6];
     base->GetBounds(bounds);
     const double diagonal = std::sqrt((bounds[1] - bounds[0]) * (bounds[1] - bounds[0]) +
@@ -79,8 +100,12 @@ protected:
       0.5 * (bounds[2] + bounds[3]) + d * std::sin(0.15),
       0.5 * (bounds[4] + bounds[5]) + d * std::cos(0.15) * std::cos(0.5) };
     Measured m;
-    for (const bool bark : { false, true })
+    for (const bool withBark : { false, true })
     {
+      if (withBark && !bark)
+      {
+        break;
+      }
       vtkNew<vtkTreeRefinement> refine;
       refine->SetInputData(base);
       refine->SetCameraPosition(const_cast<double*>(eye));
@@ -88,14 +113,15 @@ protected:
       refine->SetLevelFalloff(0.6);
       refine->SetRoundingLevel(roundingLevel);
       refine->SetDisplacementLevel(displacementLevel);
-      if (!bark)
+      refine->SetChildWeightExponent(childWeightExponent);
+      if (!withBark)
       {
         refine->SetDisplacementScale(0.0);
       }
       refine->Update();
       std::string error;
       EXPECT_TRUE(treebench::MeasureSurface(
-        base, refine->GetOutput(), bark ? m.Bark : m.Plain, error, Remodel->GetOutput(1)))
+        base, refine->GetOutput(), withBark ? m.Bark : m.Plain, error, remodel->GetOutput(1)))
         << error;
     }
     return m;
@@ -118,12 +144,20 @@ TEST_F(SurfaceQualityTest, TheDefaultsRoundTheTrunkAndFadeTheBark)
   vtkNew<vtkTreeRefinement> defaults;
   ASSERT_EQ(defaults->GetRoundingLevel(), 1.0);
   ASSERT_EQ(defaults->GetDisplacementLevel(), 8.0);
+  ASSERT_EQ(defaults->GetChildWeightExponent(), 3.0);
   const Measured now = Measure(1.0, 8.0);
   ASSERT_GT(now.Plain.Edges, 10000);
   ASSERT_GT(now.Plain.SectionsCut, 40);
-  // The trunk round to 9 % (before: 19 %, the blend of a bone's cylinder with the sphere
-  // around its neighbour's end pulled joints towards the axis).
-  EXPECT_LT(now.Plain.TrunkRoundness, 0.12);
+  ASSERT_GE(now.Plain.TrunkSectionsCut, 1); // mid-bone, away from openings: 1 on this tree
+  // The trunk within the roundness goal, 5 % (1.5 %; 9 % with ChildWeightExponent 1,
+  // the children's first bones pushing the trunk's faces around their openings out, and 19 %
+  // before that, when the blend of a bone's cylinder with the sphere around its neighbour's
+  // end pulled joints towards the axis).
+  EXPECT_LT(now.Plain.TrunkRoundness, 0.05);
+  // ... also cut at eighths of its bones, away from openings (4 sections; 2.7 %, 12 % with
+  // ChildWeightExponent 1).
+  ASSERT_GE(now.Plain.TrunkEighthsCut, 3);
+  EXPECT_LT(now.Plain.TrunkEighthsRoundness, 0.05);
   // The trunk without creases (1-3 % of its edges above 40 degrees).
   EXPECT_LT(Share(now.Plain.CreasesByLevel[0], now.Plain.EdgesByLevel[0]), 0.045);
   // The bark adds less than the bark-less creases again (the goal; 1.77 times, before 2.6
@@ -145,13 +179,35 @@ TEST_F(SurfaceQualityTest, TheRoundingFloorRefinesTheThinLimbs)
 
 TEST_F(SurfaceQualityTest, ControlsFailTheThresholds)
 {
-  // Without the rounding floor the limbs' level-1 faces come back, and with the bark in
-  // full wherever the distance allows (DisplacementLevel 1) the bark aliases.
-  const Measured before = Measure(1.0, 1.0);
+  // Without the rounding floor the limbs' level-1 faces come back, with the bark in full
+  // wherever the distance allows (DisplacementLevel 1) the bark aliases, and with the
+  // children's first bones not sharpened (ChildWeightExponent 1) the trunk bulges around
+  // their openings.
+  const Measured before = Measure(1.0, 1.0, 1.0);
   EXPECT_GT(before.Plain.CreasesLevel1, 0);
   EXPECT_GT(Share(before.Plain.CreasesByLevel[2], before.Plain.EdgesByLevel[2]), 0.34);
   EXPECT_GT(before.Bark.CreaseFraction(), 2.0 * before.Plain.CreaseFraction());
   EXPECT_GT(before.Plain.MedianRoundness, 0.2);
+  EXPECT_GT(before.Plain.TrunkRoundness, 0.05);
+  EXPECT_GT(before.Plain.TrunkEighthsRoundness, 0.05);
+}
+
+TEST_F(SurfaceQualityTest, TheDefaultsRoundTheTrunkOfALargerTree)
+{
+  // The bench's 300-branch, 4-level tree near by, without bark: the trunk within 5 % with
+  // the defaults (1.7 % at its one bone middle away from openings), and not without the
+  // sharpening (8.7 %, the control).
+  vtkNew<vtkXfrogReader> reader;
+  vtkNew<vtkTreeRemodeler> remodel;
+  ASSERT_TRUE(Load(300, 4, reader, remodel));
+  const Measured now = Measure(1.0, 8.0, 3.0, remodel, false);
+  ASSERT_GE(now.Plain.TrunkSectionsCut, 1);
+  ASSERT_GE(now.Plain.TrunkEighthsCut, 2);
+  EXPECT_LT(now.Plain.TrunkRoundness, 0.05);
+  EXPECT_LT(now.Plain.TrunkEighthsRoundness, 0.05); // 1.8 %
+  const Measured control = Measure(1.0, 8.0, 1.0, remodel, false);
+  EXPECT_GT(control.Plain.TrunkRoundness, 0.05);
+  EXPECT_GT(control.Plain.TrunkEighthsRoundness, 0.05); // 8.9 %
 }
 
 // A copy of the base mesh with some vertices moved: `move` gets the vertex, its bones and
