@@ -2,6 +2,7 @@
 #include "SurfaceQuality.h"
 
 #include "TreeArrayNames.h"
+#include "TreeFaceBones.h"
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
 #include "vtkDataArray.h"
@@ -461,9 +462,10 @@ public:
   /// False without the face-bone tables.
   bool ReadFaceBones(vtkPolyData* base)
   {
-    vtkDataArray* offsets = base->GetCellData()->GetArray(treeremodel::arrays::FaceBoneOffset);
-    vtkDataArray* counts = base->GetCellData()->GetArray(treeremodel::arrays::FaceBoneCount);
-    vtkDataArray* entries = base->GetFieldData()->GetArray(treeremodel::arrays::FaceBones);
+    const treeremodel::FaceBoneArrays lists = treeremodel::FaceBonesOf(base);
+    vtkDataArray* offsets = lists.Offset;
+    vtkDataArray* counts = lists.Count;
+    vtkDataArray* entries = lists.Bones;
     if (!offsets || !counts || !entries)
     {
       return false;
@@ -841,7 +843,8 @@ bool MeasureSurface(vtkPolyData* base,
   }
   // Per refined triangle its base face, and per base face its triangles and bones.
   vtkDataArray* sourceFace = refined->GetCellData()->GetArray(treeremodel::arrays::SourceFaceId);
-  vtkDataArray* faceBoneCount = base->GetCellData()->GetArray(treeremodel::arrays::FaceBoneCount);
+  const treeremodel::FaceBoneArrays lists = treeremodel::FaceBonesOf(base);
+  vtkDataArray* faceBoneCount = lists.Count;
   std::vector<int> trianglesOfFace(static_cast<std::size_t>(base->GetNumberOfCells()), 0);
   std::vector<vtkIdType> source(triangles.size(), -1);
   if (sourceFace && sourceFace->GetNumberOfTuples() == static_cast<vtkIdType>(triangles.size()))
@@ -856,8 +859,8 @@ bool MeasureSurface(vtkPolyData* base,
       }
     }
   }
-  vtkDataArray* faceBoneOffset = base->GetCellData()->GetArray(treeremodel::arrays::FaceBoneOffset);
-  vtkDataArray* faceBones = base->GetFieldData()->GetArray(treeremodel::arrays::FaceBones);
+  vtkDataArray* faceBoneOffset = lists.Offset;
+  vtkDataArray* faceBones = lists.Bones;
   auto severalBranches = [&](vtkIdType f)
   {
     if (!faceBoneOffset || !faceBones || !faceBoneCount || f < 0)

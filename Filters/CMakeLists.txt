@@ -15,10 +15,10 @@ set(classes
 
 vtk_module_add_module(TreeRemodel::Filters
   CLASSES ${classes}
-  SOURCES SkeletonArrays.cxx TreeDataValidation.cxx TreeFilterMessages.cxx TreeForestOutputs.cxx
-    TreeRefinementParameters.cxx
-  PRIVATE_HEADERS SkeletonArrays.h TreeArrayNames.h TreeDataValidation.h TreeFilterMessages.h
-    TreeForestOutputs.h TreeRefinementParameters.h)
+  SOURCES SkeletonArrays.cxx TreeDataValidation.cxx TreeFaceBones.cxx TreeFilterMessages.cxx
+    TreeForestOutputs.cxx TreeRefinementParameters.cxx
+  PRIVATE_HEADERS SkeletonArrays.h TreeArrayNames.h TreeDataValidation.h TreeFaceBones.h
+    TreeFilterMessages.h TreeForestOutputs.h TreeRefinementParameters.h)
 vtk_module_link(TreeRemodel::Filters PRIVATE TreeRemodelCore)
 # vtkTreeGLTFWriter: tinygltf (header-only, Debian's libtinygltf-dev) on nlohmann-json.
 find_package(nlohmann_json 3 REQUIRED)

@@ -572,6 +572,8 @@ bool CheckFaceRanges(vtkDataArray* offset,
   return true;
 }
 
+bool CheckPointBones(TreeData& tree, std::string& error);
+
 bool CheckFaceBones(TreeData& tree, std::string& error)
 {
   if (!CheckFaceAreaAndLevel(tree, error))
@@ -580,6 +582,13 @@ bool CheckFaceBones(TreeData& tree, std::string& error)
   }
   vtkCellData* cd = tree.CellData;
   vtkFieldData* fd = tree.FieldData;
+  // Not stored: the readers derive them from the point bones (TreeFaceBones.h), which must
+  // hold then.
+  if (!(cd && cd->GetAbstractArray(arrays::FaceBoneOffset)) &&
+    !(fd && fd->GetAbstractArray(arrays::FaceBones)))
+  {
+    return CheckPointBones(tree, error);
+  }
   const vtkIdType numCells = tree.NumCells;
   vtkDataArray* offset =
     Need(cd, "cell", arrays::FaceBoneOffset, numCells, 1, "face", WeighterHint, error);

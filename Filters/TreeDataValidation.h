@@ -32,9 +32,11 @@ enum RemodelledTreePart : unsigned
   TreeTriangles = 1u << 2,
   /// Every point-data (cell-data) array holds one tuple per point (cell).
   TreeAttributeSizes = 1u << 3,
-  /// Cell FaceArea (finite, not negative), Level, FaceBoneOffset, FaceBoneCount (one value
-  /// per cell) and field FaceBones (bone ids), FaceBoneWeights (3 finite weights per
-  /// entry): every face's entry range lies inside FaceBones.
+  /// Cell FaceArea (finite, not negative), Level (one value per cell) and the per-face bone
+  /// lists: where stored, FaceBoneOffset, FaceBoneCount (one value per cell) and field
+  /// FaceBones (bone ids), FaceBoneWeights (3 finite weights per entry), every face's entry
+  /// range inside FaceBones; where not, TreePointBones, which they are derived from
+  /// (TreeFaceBones.h).
   TreeFaceBones = 1u << 4,
   /// Point BoneIds (ids in [-1, bones)) and BoneWeights (finite), 4 components each.
   TreePointBones = 1u << 5,

@@ -16,6 +16,7 @@
 #include "ParallelFor.h"
 #include "SkinWeights.h"
 #include "TreeArrayNames.h"
+#include "TreeFaceBones.h"
 #include "TreeWorkControl.h"
 
 #include <algorithm>
@@ -75,42 +76,6 @@ struct FlatInfluences
   }
 };
 
-/// Triangles as a flat id array: the connectivity itself when it is 32-bit (all cells are
-/// triangles iff the offsets are 0, 3, 6, ...), else converted into `copy`. Null if a cell is
-/// not a triangle.
-const std::int32_t* FlatTriangles(vtkCellArray* polys,
-  vtkIdType nt,
-  std::vector<std::int32_t>& copy)
-{
-  const std::int32_t* tris = nullptr;
-  bool triangles = polys->GetNumberOfConnectivityIds() == 3 * nt;
-  if (triangles && polys->IsStorage64Bit())
-  {
-    const auto* offsets = polys->GetOffsetsArray64()->GetPointer(0);
-    const auto* conn = polys->GetConnectivityArray64()->GetPointer(0);
-    copy.resize(static_cast<std::size_t>(3 * nt));
-    for (vtkIdType c = 0; c < nt && triangles; ++c)
-    {
-      triangles = offsets[c + 1] - offsets[c] == 3;
-    }
-    for (vtkIdType i = 0; i < 3 * nt && triangles; ++i)
-    {
-      copy[static_cast<std::size_t>(i)] = static_cast<std::int32_t>(conn[i]);
-    }
-    tris = copy.data();
-  }
-  else if (triangles)
-  {
-    const auto* offsets = polys->GetOffsetsArray32()->GetPointer(0);
-    for (vtkIdType c = 0; c < nt && triangles; ++c)
-    {
-      triangles = offsets[c + 1] - offsets[c] == 3;
-    }
-    tris = polys->GetConnectivityArray32()->GetPointer(0);
-  }
-  return triangles ? tris : nullptr;
-}
-
 /// SelectedBoneWeight: each vertex's weight of `bone` (0 where it has none), the active scalars.
 void AddSelectedBoneWeight(vtkPolyData* output,
   vtkIdType np,
@@ -138,43 +103,32 @@ void AddSelectedBoneWeight(vtkPolyData* output,
   output->GetPointData()->SetActiveScalars(treeremodel::arrays::SelectedBoneWeight);
 }
 
-/// The per-face bone lists: cell data FaceBoneOffset / FaceBoneCount into the field data
-/// FaceBones / FaceBoneWeights.
-void AddFaceBones(vtkAlgorithm* self,
-  vtkPolyData* output,
-  vtkIdType nt,
-  const std::int32_t* tris,
-  const std::int32_t* ids,
-  const float* ws)
+/// SelectedBone (if any) is one of the tree's bones: vtkBranchWrapper's bone table, else those
+/// the influences name. Reports an error if not.
+bool SelectedBoneExists(vtkAlgorithm* self, vtkPolyData* input, vtkDataArray* bones, int selected)
 {
-  vtkNew<vtkIntArray> faceOffset;
-  faceOffset->SetName(treeremodel::arrays::FaceBoneOffset);
-  faceOffset->SetNumberOfValues(nt);
-  vtkNew<vtkIntArray> faceCount;
-  faceCount->SetName(treeremodel::arrays::FaceBoneCount);
-  faceCount->SetNumberOfValues(nt);
-  const std::size_t ne = treeremodel::CountFaceBones(
-    static_cast<std::size_t>(nt), tris, ids, faceOffset->GetPointer(0), faceCount->GetPointer(0));
-  output->GetCellData()->AddArray(faceOffset);
-  output->GetCellData()->AddArray(faceCount);
-  self->UpdateProgress(0.75);
-
-  vtkNew<vtkIntArray> faceBones;
-  faceBones->SetName(treeremodel::arrays::FaceBones);
-  faceBones->SetNumberOfValues(static_cast<vtkIdType>(ne));
-  vtkNew<vtkFloatArray> faceBoneWeights;
-  faceBoneWeights->SetName(treeremodel::arrays::FaceBoneWeights);
-  faceBoneWeights->SetNumberOfComponents(3);
-  faceBoneWeights->SetNumberOfTuples(static_cast<vtkIdType>(ne));
-  treeremodel::FillFaceBones(static_cast<std::size_t>(nt),
-    tris,
-    ids,
-    ws,
-    faceOffset->GetPointer(0),
-    faceBones->GetPointer(0),
-    faceBoneWeights->GetPointer(0));
-  output->GetFieldData()->AddArray(faceBones);
-  output->GetFieldData()->AddArray(faceBoneWeights);
+  if (selected < 0)
+  {
+    return true;
+  }
+  vtkDataArray* table = input->GetFieldData()->GetArray(treeremodel::arrays::BoneStart);
+  double largest = -1.0;
+  for (vtkIdType i = 0; !table && i < bones->GetNumberOfTuples(); ++i)
+  {
+    for (int c = 0; c < bones->GetNumberOfComponents(); ++c)
+    {
+      largest = std::max(largest, bones->GetComponent(i, c));
+    }
+  }
+  const vtkIdType count =
+    table ? table->GetNumberOfTuples() : static_cast<vtkIdType>(largest + 1.0);
+  if (selected >= count)
+  {
+    vtkErrorWithObjectMacro(self,
+      << "SelectedBone " << selected << " is out of range: the tree has " << count << " bones.");
+    return false;
+  }
+  return true;
 }
 } // namespace
 
@@ -211,30 +165,13 @@ int vtkSkinWeighter::RequestData(vtkInformation*,
   }
 
   const int nc = bones->GetNumberOfComponents();
-  if (this->SelectedBone >= 0)
+  if (!SelectedBoneExists(this, input, bones, this->SelectedBone))
   {
-    // The bones: vtkBranchWrapper's bone table, else those the influences name.
-    vtkDataArray* table = input->GetFieldData()->GetArray(treeremodel::arrays::BoneStart);
-    double largest = -1.0;
-    for (vtkIdType i = 0; !table && i < np; ++i)
-    {
-      for (int c = 0; c < nc; ++c)
-      {
-        largest = std::max(largest, bones->GetComponent(i, c));
-      }
-    }
-    const vtkIdType count =
-      table ? table->GetNumberOfTuples() : static_cast<vtkIdType>(largest + 1.0);
-    if (this->SelectedBone >= count)
-    {
-      vtkErrorMacro(<< "SelectedBone " << this->SelectedBone << " is out of range: the tree has "
-                    << count << " bones.");
-      return 0;
-    }
+    return 0;
   }
   const FlatInfluences influences(bones, weights, np, nc);
   std::vector<std::int32_t> trianglesCopy;
-  const std::int32_t* tris = FlatTriangles(input->GetPolys(), nt, trianglesCopy);
+  const std::int32_t* tris = treeremodel::FlatTriangles(input->GetPolys(), nt, trianglesCopy);
   if (!tris)
   {
     vtkErrorMacro(<< "Input must hold triangles only.");
@@ -258,6 +195,12 @@ int vtkSkinWeighter::RequestData(vtkInformation*,
 
   // Computed straight into the output arrays (no intermediate copies).
   output->ShallowCopy(input);
+  if (!this->KeepInfluences)
+  {
+    // consumed here: the normalised BoneIds/BoneWeights below replace them
+    output->GetPointData()->RemoveArray(treeremodel::arrays::InfluenceBones);
+    output->GetPointData()->RemoveArray(treeremodel::arrays::InfluenceWeights);
+  }
   vtkNew<vtkIntArray> boneIds;
   boneIds->SetName(treeremodel::arrays::BoneIds);
   boneIds->SetNumberOfComponents(4);
@@ -282,10 +225,20 @@ int vtkSkinWeighter::RequestData(vtkInformation*,
     return 0;
   }
 
-  AddFaceBones(this, output, nt, tris, ids, ws);
-  if (aborted())
+  if (this->StoreFaceBones)
   {
-    return 0;
+    const treeremodel::FaceBoneArrays lists = treeremodel::DeriveFaceBones(output);
+    if (!lists)
+    {
+      vtkErrorMacro(<< "Cannot list the faces' bones.");
+      output->Initialize();
+      return 0;
+    }
+    treeremodel::AddFaceBones(output, lists);
+    if (aborted())
+    {
+      return 0;
+    }
   }
   this->UpdateProgress(1.0);
   return 1;
@@ -296,5 +249,7 @@ void vtkSkinWeighter::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "SelectedBone: " << this->SelectedBone << "\n";
+  os << indent << "StoreFaceBones: " << (this->StoreFaceBones ? "On" : "Off") << "\n";
+  os << indent << "KeepInfluences: " << (this->KeepInfluences ? "On" : "Off") << "\n";
   os << indent << "NumberOfTruncatedVertices: " << this->NumberOfTruncatedVertices << "\n";
 }

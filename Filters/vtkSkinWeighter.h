@@ -6,18 +6,21 @@
  * Every vertex of vtkBranchWrapper's mesh already knows the bones it was built
  * around: 0.5 from each of the two bones meeting at its joint, 1.0 from the
  * single bone at a branch end; vertices shared at a junction carry the influences
- * of both branches. This filter accumulates them, keeps the four strongest,
- * normalises them to sum to 1, and lists per face every bone that reaches any of
- * its three vertices with its weight at each vertex (0 where it does not reach).
+ * of both branches. This filter accumulates them, keeps the four strongest and
+ * normalises them to sum to 1.
  *
  * Output: the input mesh plus point data `BoneIds` (4 ints, -1 unused) and
- * `BoneWeights` (4 floats summing to 1); cell data `FaceBoneOffset` and
- * `FaceBoneCount`; field data `FaceBones` (bone id per entry) and
- * `FaceBoneWeights` (3 floats per entry: the weight at the face's vertices 0, 1, 2).
- * Optionally `SelectedBoneWeight` (see SetSelectedBone).
- * Face f's entries are [FaceBoneOffset[f], FaceBoneOffset[f] + FaceBoneCount[f]).
- * With the bone table that vtkBranchWrapper put in field data, a saved .vtp holds
- * everything the tessellation mapper needs.
+ * `BoneWeights` (4 floats summing to 1), less the construction influences they replace
+ * (`InfluenceBones`, `InfluenceWeights`; see KeepInfluences); optionally
+ * `SelectedBoneWeight` (see SetSelectedBone). With the bone table that vtkBranchWrapper put in
+ * field data, a saved .vtp holds everything the tessellation mapper needs.
+ *
+ * The per-face bone lists the tessellation blends (every bone reaching any of a face's
+ * three vertices, with its weight at each vertex: cell data `FaceBoneOffset`,
+ * `FaceBoneCount`, field data `FaceBones`, `FaceBoneWeights`) follow from the triangles
+ * and the point weights, and the mapper, vtkTreeRefinement and vtkWindAnimator derive
+ * them when a mesh does not store them (Filters/TreeFaceBones.h). They are about a third
+ * of the mesh, so they are stored only with StoreFaceBones on.
  *
  * @sa vtkBranchWrapper
  */
@@ -46,6 +49,28 @@ public:
   vtkGetMacro(SelectedBone, int);
   ///@}
 
+  ///@{
+  /**
+   * Also store the per-face bone lists (cell data FaceBoneOffset and FaceBoneCount, field
+   * data FaceBones and FaceBoneWeights) in the output, for tools outside this plugin that
+   * read them from a saved .vtp. The plugin's own consumers derive them. Default: off.
+   */
+  vtkSetMacro(StoreFaceBones, bool);
+  vtkGetMacro(StoreFaceBones, bool);
+  vtkBooleanMacro(StoreFaceBones, bool);
+  ///@}
+
+  ///@{
+  /**
+   * Pass the wrapper's construction influences (point data InfluenceBones and
+   * InfluenceWeights, 8 slots each: twice the size of BoneIds and BoneWeights) on to the
+   * output. No consumer reads them after this filter. Default: off.
+   */
+  vtkSetMacro(KeepInfluences, bool);
+  vtkGetMacro(KeepInfluences, bool);
+  vtkBooleanMacro(KeepInfluences, bool);
+  ///@}
+
   /// Vertices of the last output that had more than four influences (the four
   /// strongest were kept and renormalised).
   vtkIdType GetNumberOfTruncatedVertices() const { return this->NumberOfTruncatedVertices; }
@@ -57,6 +82,8 @@ protected:
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   int SelectedBone = -1;
+  bool StoreFaceBones = false;
+  bool KeepInfluences = false;
 
 private:
   vtkSkinWeighter(const vtkSkinWeighter&) = delete;

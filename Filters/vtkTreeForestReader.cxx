@@ -30,6 +30,7 @@
 #include "SkeletonArrays.h"
 #include "TreeArrayNames.h"
 #include "TreeDataValidation.h"
+#include "TreeFaceBones.h"
 #include "TreeFilterMessages.h"
 
 #include <algorithm>
@@ -783,9 +784,9 @@ Source ReadSource(const std::string& file, bool split)
   if (ext == ".vtp")
   {
     std::string invalid;
-    if (!tree->GetFieldData()->GetAbstractArray(names::FaceBones))
+    if (!treeremodel::IsRemodelledMesh(tree))
     {
-      source.Error = file + " is not a remodelled tree (no FaceBones)";
+      source.Error = file + " is not a remodelled tree (no cell FaceArea and point BoneIds)";
       return source;
     }
     if (!treeremodel::ValidateRemodelledTree(tree, treeremodel::AllTreeParts, invalid))

@@ -17,8 +17,8 @@
  *
  * Tree files go to vtkXfrogReader (`.obj`: its port 0, the branches; its port 1, the
  * leaves, goes to output port 1), vtkQSMReader (`.csv`, `.txt`, `.mat`: the skeleton) or
- * vtkXMLPolyDataReader (`.vtp`: a remodelled tree, which must hold `FaceBones` and pass
- * treeremodel::ValidateRemodelledTree whole, as the CLI checks a saved tree). Each distinct
+ * vtkXMLPolyDataReader (`.vtp`: a remodelled tree, which must hold `FaceArea` and `BoneIds` and
+ * pass treeremodel::ValidateRemodelledTree whole, as the CLI checks a saved tree). Each distinct
  * file is read once: the rows that plant it get shallow copies of one vtkPolyData (the
  * same points, cells and arrays), each with its own field data.
  *

@@ -21,6 +21,7 @@
 #include "SkeletonArrays.h"
 #include "TreeArrayNames.h"
 #include "TreeDataValidation.h"
+#include "TreeFaceBones.h"
 #include "TreeRefinement.h"
 #include "TreeWorkControl.h"
 
@@ -124,23 +125,32 @@ int vtkTreeRefinement::RequestData(vtkInformation*,
 // (vtkWindAnimator's or the user's own).
 bool vtkTreeRefinement::GatherInput(vtkPolyData* input, treeremodel::RefinementInput& in)
 {
-  vtkTreeRefinement::GatherMesh(input, in);
+  if (!vtkTreeRefinement::GatherMesh(input, in))
+  {
+    vtkErrorMacro(<< "Cannot list the faces' bones of the input.");
+    return false;
+  }
   return this->GatherBones(input->GetFieldData(), in);
 }
 
 // Points, texture coordinates, triangles and the per-face arrays and bone lists.
-void vtkTreeRefinement::GatherMesh(vtkPolyData* input, treeremodel::RefinementInput& in)
+bool vtkTreeRefinement::GatherMesh(vtkPolyData* input, treeremodel::RefinementInput& in)
 {
   vtkCellArray* polys = input->GetPolys();
   const vtkIdType numFaces = polys->GetNumberOfCells();
   vtkCellData* cd = input->GetCellData();
-  vtkFieldData* fd = input->GetFieldData();
   vtkDataArray* area = cd->GetArray(treeremodel::arrays::FaceArea);
   vtkDataArray* level = cd->GetArray(treeremodel::arrays::Level);
-  vtkDataArray* offset = cd->GetArray(treeremodel::arrays::FaceBoneOffset);
-  vtkDataArray* count = cd->GetArray(treeremodel::arrays::FaceBoneCount);
-  vtkDataArray* faceBones = fd->GetArray(treeremodel::arrays::FaceBones);
-  vtkDataArray* faceWeights = fd->GetArray(treeremodel::arrays::FaceBoneWeights);
+  // stored, or derived from the validated point bones
+  const treeremodel::FaceBoneArrays lists = treeremodel::FaceBonesOf(input);
+  vtkDataArray* offset = lists.Offset;
+  vtkDataArray* count = lists.Count;
+  vtkDataArray* faceBones = lists.Bones;
+  vtkDataArray* faceWeights = lists.Weights;
+  if (!lists)
+  {
+    return false;
+  }
 
   const vtkIdType numPoints = input->GetNumberOfPoints();
   in.Points.resize(static_cast<std::size_t>(numPoints));
@@ -193,6 +203,7 @@ void vtkTreeRefinement::GatherMesh(vtkPolyData* input, treeremodel::RefinementIn
       static_cast<float>(faceWeights->GetComponent(e, 1)),
       static_cast<float>(faceWeights->GetComponent(e, 2)));
   }
+  return true;
 }
 
 // The bone table and the poses; false (reported) where the poses do not fit.

@@ -132,7 +132,7 @@ private:
   /// The input's points, faces and tables as RefineTree reads them; false (reported)
   /// where its poses do not fit its bones.
   bool GatherInput(vtkPolyData* input, treeremodel::RefinementInput& in);
-  static void GatherMesh(vtkPolyData* input, treeremodel::RefinementInput& in);
+  static bool GatherMesh(vtkPolyData* input, treeremodel::RefinementInput& in);
   bool GatherBones(vtkFieldData* fields, treeremodel::RefinementInput& in);
   /// Adds the camera and the displacement map to `p`; false (reported) where the map
   /// cannot be sampled at the input's texture coordinates.

@@ -20,6 +20,7 @@
 #include "SkeletonArrays.h"
 #include "TreeArrayNames.h"
 #include "TreeDataValidation.h"
+#include "TreeFaceBones.h"
 #include "TreeForestOutputs.h"
 
 #include <algorithm>
@@ -70,10 +71,11 @@ std::vector<int> BonePoseLevels(vtkPolyData* input, const treeremodel::BoneTable
 {
   std::vector<int> levels(bones.Level);
   vtkDataArray* level = input->GetCellData()->GetArray(treeremodel::arrays::Level);
-  vtkDataArray* offset = input->GetCellData()->GetArray(treeremodel::arrays::FaceBoneOffset);
-  vtkDataArray* count = input->GetCellData()->GetArray(treeremodel::arrays::FaceBoneCount);
-  vtkDataArray* faceBones = vtkDataArray::SafeDownCast(
-    input->GetFieldData()->GetAbstractArray(treeremodel::arrays::FaceBones));
+  // the faces' bone lists as the mapper blends them: stored, or derived from the point bones
+  const treeremodel::FaceBoneArrays lists = treeremodel::FaceBonesOf(input);
+  vtkDataArray* offset = lists.Offset;
+  vtkDataArray* count = lists.Count;
+  vtkDataArray* faceBones = lists.Bones;
   if (!level || !offset || !count || !faceBones)
   {
     return levels;

@@ -217,9 +217,10 @@
     </SourceProxy>
     <SourceProxy name="SkinWeighter" class="vtkSkinWeighter" label="Tree Skin Weights">
       <Documentation short_help="Bone weights of a wrapped tree, known from construction."
-                     long_help="BoneIds and BoneWeights per vertex (four bones, summing to 1) and every influencing bone per face, packed for the GPU (Reynolds et al. 2011, section 3.2).">
-        Adds point data BoneIds and BoneWeights, cell data FaceBoneOffset and FaceBoneCount,
-        and field data FaceBones and FaceBoneWeights.
+                     long_help="BoneIds and BoneWeights per vertex (four bones, summing to 1), from which the tessellation derives every influencing bone per face (Reynolds et al. 2011, section 3.2).">
+        Adds point data BoneIds and BoneWeights; with Store Face Bones, also the per-face bone
+        lists (cell data FaceBoneOffset and FaceBoneCount, field data FaceBones and
+        FaceBoneWeights), which this plugin's own filters and representation derive.
       </Documentation>
       <InputProperty name="Input" command="SetInputConnection">
         <ProxyGroupDomain name="groups">
@@ -236,6 +237,18 @@
         <IntRangeDomain name="range" min="-1" />
         <Documentation>Bone whose weight is output as SelectedBoneWeight, to colour the mesh
           by that bone's influence; -1 for none.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="KeepInfluences" command="SetKeepInfluences" number_of_elements="1"
+                         default_values="0" panel_visibility="advanced">
+        <BooleanDomain name="bool" />
+        <Documentation>Pass the wrapper's construction influences (InfluenceBones,
+          InfluenceWeights) on; the normalised BoneIds and BoneWeights replace them.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="StoreFaceBones" command="SetStoreFaceBones" number_of_elements="1"
+                         default_values="0" panel_visibility="advanced">
+        <BooleanDomain name="bool" />
+        <Documentation>Also store the per-face bone lists (a third of the mesh's memory), for
+          tools outside this plugin that read them from a saved file.</Documentation>
       </IntVectorProperty>
       <Hints>
         <ShowInMenu category="Tree Remodel" />

@@ -9,6 +9,7 @@
 #include "vtkObject.h"
 #include "vtkOpenGLBufferObject.h"
 #include "vtkOpenGLRenderWindow.h"
+#include "vtkPointData.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
 #include "vtkSetGet.h"
@@ -94,6 +95,18 @@ vtkMTimeType TreeGPUTables::TreeDataMTime(vtkPolyData* poly)
   for (const char* name : TreeTableFieldArrays)
   {
     see(FieldArray(poly, name));
+  }
+  for (const char* name : TreeFaceBoneCellArrays)
+  {
+    see(CellArray(poly, name));
+  }
+  for (const char* name : TreeFaceBoneFieldArrays)
+  {
+    see(FieldArray(poly, name));
+  }
+  for (const char* name : TreeFaceBonePointArrays)
+  {
+    see(poly->GetPointData()->GetArray(name));
   }
   return newest;
 }

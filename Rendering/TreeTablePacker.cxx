@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "TreeTablePacker.h"
 
+#include "TreeFaceBones.h"
 #include "TreeRefinement.h"
 #include "TreeRefinementMath.h"
 #include "TreeTableLayout.h"
@@ -74,6 +75,7 @@ private:
   vtkIdType NumberOfEntries = 0;
   vtkDataArray* Area = nullptr;
   vtkDataArray* Level = nullptr;
+  FaceBoneArrays FaceLists; // stored or derived: held for the run
   vtkDataArray* Offset = nullptr;
   vtkDataArray* Count = nullptr;
   vtkDataArray* FaceBones = nullptr;
@@ -131,10 +133,17 @@ bool TablePacker::GatherInput(std::string& why)
   }
   this->Area = CellArray(poly, arrays::FaceArea);
   this->Level = CellArray(poly, arrays::Level);
-  this->Offset = CellArray(poly, arrays::FaceBoneOffset);
-  this->Count = CellArray(poly, arrays::FaceBoneCount);
-  this->FaceBones = FieldArray(poly, arrays::FaceBones);
-  this->FaceWeights = FieldArray(poly, arrays::FaceBoneWeights);
+  this->FaceLists = FaceBonesOf(poly);
+  if (!this->FaceLists)
+  {
+    why = "no per-face bone lists (FaceBoneOffset, FaceBoneCount, FaceBones, FaceBoneWeights) "
+          "and no point BoneIds / BoneWeights to derive them from; run vtkSkinWeighter first";
+    return false;
+  }
+  this->Offset = this->FaceLists.Offset;
+  this->Count = this->FaceLists.Count;
+  this->FaceBones = this->FaceLists.Bones;
+  this->FaceWeights = this->FaceLists.Weights;
   this->Start = FieldArray(poly, arrays::BoneStart);
   this->End = FieldArray(poly, arrays::BoneEnd);
   this->Arc = FieldArray(poly, arrays::BoneArcLength);
@@ -412,7 +421,9 @@ bool HasTreeTableArrays(vtkPolyData* poly)
       return false;
     }
   }
-  return true;
+  return HasStoredFaceBones(poly) ||
+    (poly->GetPointData()->GetArray(arrays::BoneIds) &&
+      poly->GetPointData()->GetArray(arrays::BoneWeights));
 }
 
 bool PackTreeTables(vtkPolyData* poly,

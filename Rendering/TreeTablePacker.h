@@ -20,21 +20,22 @@ class vtkPolyData;
 
 namespace treeremodel
 {
-/// The cell and field arrays the face and bone tables are built from.
-constexpr const char* TreeTableCellArrays[] = { arrays::FaceArea,
-  arrays::Level,
-  arrays::FaceBoneOffset,
-  arrays::FaceBoneCount };
-constexpr const char* TreeTableFieldArrays[] = { arrays::FaceBones,
-  arrays::FaceBoneWeights,
-  arrays::BoneStart,
+/// The cell and field arrays the face and bone tables are built from, besides the per-face
+/// bone lists (Filters/TreeFaceBones.h: stored, or derived from the points' BoneIds and
+/// BoneWeights; TreeFaceBoneArrays names both).
+constexpr const char* TreeTableCellArrays[] = { arrays::FaceArea, arrays::Level };
+constexpr const char* TreeTableFieldArrays[] = { arrays::BoneStart,
   arrays::BoneEnd,
   arrays::BoneArcLength,
   arrays::BoneLevel,
   arrays::BoneBranchLength,
   arrays::BoneBranchRootWidth };
+constexpr const char* TreeFaceBoneCellArrays[] = { arrays::FaceBoneOffset, arrays::FaceBoneCount };
+constexpr const char* TreeFaceBoneFieldArrays[] = { arrays::FaceBones, arrays::FaceBoneWeights };
+constexpr const char* TreeFaceBonePointArrays[] = { arrays::BoneIds, arrays::BoneWeights };
 
-/// Whether `poly` carries every array above (else it is a plain mesh).
+/// Whether `poly` carries every array above and the per-face bone lists or the point bones
+/// they are derived from (else it is a plain mesh).
 TREEREMODELRENDERING_EXPORT bool HasTreeTableArrays(vtkPolyData* poly);
 
 /// Consecutive faces of one level (a branch's), with a sphere around their centroids in

@@ -148,7 +148,7 @@ treeremodel_cli_test(CLI.GenerateThenInfo SH
 treeremodel_cli_test(CLI.RemodelSkeleton SH
   "rm -f '${tmp}/cli-skel.vtp' && '${cli}' remodel '${sample}' --skeleton '${tmp}/cli-skel.vtp' && test -s '${tmp}/cli-skel.vtp' && grep -q BranchParent '${tmp}/cli-skel.vtp'")
 treeremodel_cli_test(CLI.RemodelMesh SH
-  "rm -f '${tmp}/cli-mesh.vtp' && '${cli}' remodel '${sample}' --mesh '${tmp}/cli-mesh.vtp' && grep -q FaceBoneWeights '${tmp}/cli-mesh.vtp' && grep -q BoneBranchRootWidth '${tmp}/cli-mesh.vtp'")
+  "rm -f '${tmp}/cli-mesh.vtp' && '${cli}' remodel '${sample}' --mesh '${tmp}/cli-mesh.vtp' && grep -q 'Name=.BoneWeights' '${tmp}/cli-mesh.vtp' && ! grep -q FaceBones '${tmp}/cli-mesh.vtp' && grep -q BoneBranchRootWidth '${tmp}/cli-mesh.vtp'")
 treeremodel_cli_test(CLI.RemodelBadInputWritesNothing SH
   "printf 'v 1 2\\nf 1 2 3\\n' > '${tmp}/bad.obj'; rm -f '${tmp}/bad-skel.vtp'; if '${cli}' remodel '${tmp}/bad.obj' --skeleton '${tmp}/bad-skel.vtp'; then exit 1; fi; test ! -e '${tmp}/bad-skel.vtp' && test ! -e '${tmp}/bad-skel.vtp.tmp'")
 
@@ -195,7 +195,7 @@ foreach (form IN ITEMS "object;8;polygon;--cap-base" "none;4;apex;--z-up")
   list(GET form 3 extra)
   set(f "${tmp}/cli-form-${grouping}")
   treeremodel_cli_test(CLI.GenerateFormThenInfo.${grouping} SH
-    "'${cli}' generate '${f}.obj' --layout tube --ring ${ring} --tip ${tip} ${extra} --grouping ${grouping} --leaves --branches 60 --seed 5 --truth '${f}.json' && '${cli}' info '${f}.obj' --json > '${f}-info.json' && python3 '${CMAKE_CURRENT_SOURCE_DIR}/Python/compare_levels_truth.py' '${f}-info.json' '${f}.json' && '${cli}' remodel '${f}.obj' --mesh '${f}.vtp' && grep -q FaceBones '${f}.vtp'")
+    "'${cli}' generate '${f}.obj' --layout tube --ring ${ring} --tip ${tip} ${extra} --grouping ${grouping} --leaves --branches 60 --seed 5 --truth '${f}.json' && '${cli}' info '${f}.obj' --json > '${f}-info.json' && python3 '${CMAKE_CURRENT_SOURCE_DIR}/Python/compare_levels_truth.py' '${f}-info.json' '${f}.json' && '${cli}' remodel '${f}.obj' --mesh '${f}.vtp' && grep -q 'Name=.BoneWeights' '${f}.vtp'")
 endforeach ()
 
 # Several trees in one file (issue 12): Xfrog groups with one Trunk<N> each, and tubes without
@@ -234,10 +234,10 @@ treeremodel_cli_test(CLI.RemodelDegenerate.one-point-skeleton SH
   "printf 'g Trunk1\\nv 1 1 1\\nv 1 1 1\\nv 1 1 1\\nv 1 1 1\\nf 1 2 3 4\\n' > '${point_skeleton}.obj' && rm -f '${point_skeleton}.vtp' && '${cli}' remodel '${point_skeleton}.obj' --skeleton '${point_skeleton}.vtp' && grep -q BranchParent '${point_skeleton}.vtp'")
 set(one "${tmp}/cli-one-branch")
 treeremodel_cli_test(CLI.RemodelOneBranchTree SH
-  "printf 'g Trunk1\\nv 0 0 0\\nv 1 0 0\\nv 1 0 1\\nv 0 0 1\\nf 1 2 3 4\\nv 0 3 0\\nv 0.5 3 0\\nv 0.5 3 0.5\\nv 0 3 0.5\\nf 5 6 7 8\\n' > '${one}.obj' && rm -f '${one}.vtp' && '${cli}' remodel '${one}.obj' --mesh '${one}.vtp' && grep -q FaceBoneWeights '${one}.vtp' && test ! -e '${one}.vtp.tmp'")
+  "printf 'g Trunk1\\nv 0 0 0\\nv 1 0 0\\nv 1 0 1\\nv 0 0 1\\nf 1 2 3 4\\nv 0 3 0\\nv 0.5 3 0\\nv 0.5 3 0.5\\nv 0 3 0.5\\nf 5 6 7 8\\n' > '${one}.obj' && rm -f '${one}.vtp' && '${cli}' remodel '${one}.obj' --mesh '${one}.vtp' && grep -q 'Name=.BoneWeights' '${one}.vtp' && test ! -e '${one}.vtp.tmp'")
 set(single "${tmp}/cli-one-square")
 treeremodel_cli_test(CLI.RemodelOneSquareTree SH
-  "printf 'g Trunk1\\nv 0 0 0\\nv 1 0 0\\nv 1 0 1\\nv 0 0 1\\nf 1 2 3 4\\n' > '${single}.obj' && rm -f '${single}.vtp' && '${cli}' remodel '${single}.obj' --mesh '${single}.vtp' && grep -q FaceBoneWeights '${single}.vtp'")
+  "printf 'g Trunk1\\nv 0 0 0\\nv 1 0 0\\nv 1 0 1\\nv 0 0 1\\nf 1 2 3 4\\n' > '${single}.obj' && rm -f '${single}.vtp' && '${cli}' remodel '${single}.obj' --mesh '${single}.vtp' && grep -q 'Name=.BoneWeights' '${single}.vtp'")
 
 # QSM cylinder tables (issue 13): each format the generator writes, read back against its
 # ground truth, remodelled, drawn and animated; bad tables fail naming the file, line and
@@ -254,7 +254,7 @@ foreach (format IN ITEMS simpleforest archi treeqsm)
   treeremodel_cli_test(CLI.QSMGenerateThenInfo.${format} SH
     "'${cli}' generate '${qsm}.${ext}' --qsm ${format} --branches 150 --oddities --truth '${qsm}.json' && '${cli}' info '${qsm}.${ext}' --json > '${qsm}-info.json' && python3 '${check_qsm_info}' '${qsm}-info.json' '${qsm}.json' ${added}")
   treeremodel_cli_test(CLI.QSMRemodel.${format} SH
-    "'${cli}' generate '${qsm}-r.${ext}' --qsm ${format} --branches 150 && rm -f '${qsm}-mesh.vtp' '${qsm}-skel.vtp' && '${cli}' remodel '${qsm}-r.${ext}' --mesh '${qsm}-mesh.vtp' --skeleton '${qsm}-skel.vtp' && grep -q FaceBoneWeights '${qsm}-mesh.vtp' && grep -q QSMCylinderId '${qsm}-skel.vtp' && grep -q MeasuredWidths '${qsm}-skel.vtp'")
+    "'${cli}' generate '${qsm}-r.${ext}' --qsm ${format} --branches 150 && rm -f '${qsm}-mesh.vtp' '${qsm}-skel.vtp' && '${cli}' remodel '${qsm}-r.${ext}' --mesh '${qsm}-mesh.vtp' --skeleton '${qsm}-skel.vtp' && grep -q 'Name=.BoneWeights' '${qsm}-mesh.vtp' && grep -q QSMCylinderId '${qsm}-skel.vtp' && grep -q MeasuredWidths '${qsm}-skel.vtp'")
 endforeach ()
 # TreeQSM's own .mat (Core/QSMMatFile.h): the generator's QSM struct read back against its
 # ground truth as the text export is, remodelled to the text export's mesh, and a .mat that
@@ -263,7 +263,7 @@ set(qsm "${tmp}/cli-qsm-mat")
 treeremodel_cli_test(CLI.QSMGenerateThenInfo.treeqsm-mat SH
   "rm -f '${qsm}.mat' && '${cli}' generate '${qsm}.mat' --qsm treeqsm --branches 150 --oddities --truth '${qsm}.json' && test ! -e '${qsm}.mat.partial' && '${cli}' info '${qsm}.mat' --json > '${qsm}-info.json' && grep -q 'TreeQSM .mat' '${qsm}-info.json' && python3 '${check_qsm_info}' '${qsm}-info.json' '${qsm}.json' added")
 treeremodel_cli_test(CLI.QSMRemodel.treeqsm-mat SH
-  "'${cli}' generate '${qsm}-r.mat' --qsm treeqsm --branches 150 && '${cli}' generate '${qsm}-r.txt' --qsm treeqsm --branches 150 && rm -f '${qsm}-mesh.vtp' '${qsm}-text.vtp' && '${cli}' remodel '${qsm}-r.mat' --mesh '${qsm}-mesh.vtp' > '${qsm}-mat.out' && '${cli}' remodel '${qsm}-r.txt' --mesh '${qsm}-text.vtp' > '${qsm}-text.out' && grep -q FaceBoneWeights '${qsm}-mesh.vtp' && sed 's/-r.mat/-r.txt/' '${qsm}-mat.out' | sed 's/-mesh.vtp/-text.vtp/' | cmp - '${qsm}-text.out'")
+  "'${cli}' generate '${qsm}-r.mat' --qsm treeqsm --branches 150 && '${cli}' generate '${qsm}-r.txt' --qsm treeqsm --branches 150 && rm -f '${qsm}-mesh.vtp' '${qsm}-text.vtp' && '${cli}' remodel '${qsm}-r.mat' --mesh '${qsm}-mesh.vtp' > '${qsm}-mat.out' && '${cli}' remodel '${qsm}-r.txt' --mesh '${qsm}-text.vtp' > '${qsm}-text.out' && grep -q 'Name=.BoneWeights' '${qsm}-mesh.vtp' && sed 's/-r.mat/-r.txt/' '${qsm}-mat.out' | sed 's/-mesh.vtp/-text.vtp/' | cmp - '${qsm}-text.out'")
 treeremodel_cli_test(CLI.QSMBadMatWritesNothing SH
   "printf 'not a mat file' > '${qsm}-bad.mat'; rm -f '${qsm}-bad.vtp'; if '${cli}' remodel '${qsm}-bad.mat' --mesh '${qsm}-bad.vtp' 2> '${qsm}-bad.err'; then exit 1; fi; grep -q 'error: .*cli-qsm-mat-bad.mat: not a valid MATLAB .mat file' '${qsm}-bad.err' && test ! -e '${qsm}-bad.vtp' && if '${cli}' generate '${qsm}-bad2.mat' --qsm archi 2> '${qsm}-bad2.err'; then exit 1; fi; grep -q 'TreeQSM' '${qsm}-bad2.err' && test ! -e '${qsm}-bad2.mat'")
 set(qsm "${tmp}/cli-qsm-geo")

@@ -57,6 +57,7 @@
 #include "ThreadCount.h"
 #include "TreeArrayNames.h"
 #include "TreeDataValidation.h"
+#include "TreeFaceBones.h"
 #include "TreeFileReader.h"
 #include "TreeFilterMessages.h"
 #include "TreeForestFiles.h"
@@ -729,8 +730,7 @@ int InfoVtp(Arguments& args)
       ? fields->GetArray(arrays::BoneStart)->GetNumberOfTuples()
       : 0;
   }
-  else if (fields->GetArray(arrays::BoneStart) &&
-    poly->GetCellData()->GetArray(arrays::FaceBoneOffset))
+  else if (fields->GetArray(arrays::BoneStart) && treeremodel::IsRemodelledMesh(poly))
   {
     if (!treeremodel::ValidateRemodelledTree(poly, treeremodel::AllTreeParts, error))
     {
@@ -765,7 +765,7 @@ int InfoVtp(Arguments& args)
   else
   {
     return Fail(file +
-      ": not a remodelled tree: no mesh (field BoneStart, cell FaceBoneOffset), skeleton "
+      ": not a remodelled tree: no mesh (field BoneStart, cell FaceArea, point BoneIds), skeleton "
       "(field BranchFirstBone, BranchParent) or leaves (cell LeafId) arrays");
   }
   if (args.Options.count("--json"))
@@ -1591,10 +1591,12 @@ vtkSmartPointer<vtkPolyData> LoadMesh(const std::string& file,
     error = "nothing to render in " + file;
     return nullptr;
   }
-  if (!ownFaces && !mesh->GetFieldData()->GetArray(treeremodel::arrays::FaceBones))
+  if (!ownFaces && !treeremodel::IsRemodelledMesh(mesh))
   {
     errors.Errors.clear();
-    error = file + " is not a remodelled mesh (no FaceBones); write one with remodel --mesh";
+    error = file +
+      " is not a remodelled mesh (no cell FaceArea and point BoneIds); write one with remodel "
+      "--mesh";
     return nullptr;
   }
   // A saved tree is hostile input: every index it holds is checked before anything follows

@@ -67,6 +67,7 @@
 
 #include "TreeArrayNames.h"
 #include "TreeDataValidation.h"
+#include "TreeFaceBones.h"
 #include "TreeFileReader.h"
 #include "TreeLeafActor.h"
 #include "TreeMapperOptions.h"
@@ -596,11 +597,11 @@ vtkSmartPointer<vtkPolyData> LoadMesh(const std::string& file,
     }
   }
   if (!errors.empty() || !mesh || mesh->GetNumberOfCells() == 0 ||
-    !mesh->GetFieldData()->GetArray(treeremodel::arrays::FaceBones))
+    !treeremodel::IsRemodelledMesh(mesh))
   {
     if (errors.empty())
     {
-      errors.push_back(file + " is not a remodelled tree (no FaceBones)");
+      errors.push_back(file + " is not a remodelled tree (no cell FaceArea and point BoneIds)");
     }
     return nullptr;
   }

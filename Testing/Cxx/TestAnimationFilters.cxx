@@ -5,6 +5,7 @@
 // with the mapper (defaults, ranges, MTime) and the displacement image conversion.
 #include "TestUtilities.h"
 
+#include "TreeFaceBones.h"
 #include "TreeRefinementMath.h"
 #include "TreeRefinementParameters.h"
 
@@ -161,9 +162,10 @@ TEST(WindAnimator, MaximumPosedLevelPosesTheDrawnLevelsExactly)
   vtkPolyData* mesh = full.Remodeler->GetOutput();
   vtkDataArray* boneLevel = mesh->GetFieldData()->GetArray("BoneLevel");
   vtkDataArray* faceLevel = mesh->GetCellData()->GetArray("Level");
-  vtkDataArray* offset = mesh->GetCellData()->GetArray("FaceBoneOffset");
-  vtkDataArray* count = mesh->GetCellData()->GetArray("FaceBoneCount");
-  vtkDataArray* faceBones = mesh->GetFieldData()->GetArray("FaceBones");
+  const treeremodel::FaceBoneArrays lists = treeremodel::FaceBonesOf(mesh);
+  vtkDataArray* offset = lists.Offset;
+  vtkDataArray* count = lists.Count;
+  vtkDataArray* faceBones = lists.Bones;
   ASSERT_TRUE(boneLevel && faceLevel && offset && count && faceBones);
   const vtkIdType bones = boneLevel->GetNumberOfTuples();
   int deepest = 0;

@@ -20,6 +20,8 @@
 #include "vtkXMLPolyDataWriter.h"
 #include "vtkXfrogReader.h"
 
+#include "TreeFaceBones.h"
+
 #include <gtest/gtest.h>
 
 #include <map>
@@ -74,11 +76,13 @@ void CheckMesh(vtkPolyData* mesh, const std::string& what)
   // Weights: four bones per vertex summing to 1, face lists agree with them.
   auto* boneIds = vtkIntArray::SafeDownCast(mesh->GetPointData()->GetArray("BoneIds"));
   auto* boneWeights = vtkFloatArray::SafeDownCast(mesh->GetPointData()->GetArray("BoneWeights"));
-  auto* offset = vtkIntArray::SafeDownCast(mesh->GetCellData()->GetArray("FaceBoneOffset"));
-  auto* count = vtkIntArray::SafeDownCast(mesh->GetCellData()->GetArray("FaceBoneCount"));
-  auto* faceBones = vtkIntArray::SafeDownCast(mesh->GetFieldData()->GetArray("FaceBones"));
-  auto* faceWeights =
-    vtkFloatArray::SafeDownCast(mesh->GetFieldData()->GetArray("FaceBoneWeights"));
+  // the per-face lists as the mapper gets them (derived: the weighter does not store them)
+  EXPECT_FALSE(treeremodel::HasStoredFaceBones(mesh));
+  const treeremodel::FaceBoneArrays lists = treeremodel::FaceBonesOf(mesh);
+  auto* offset = vtkIntArray::SafeDownCast(lists.Offset);
+  auto* count = vtkIntArray::SafeDownCast(lists.Count);
+  auto* faceBones = vtkIntArray::SafeDownCast(lists.Bones);
+  auto* faceWeights = vtkFloatArray::SafeDownCast(lists.Weights);
   ASSERT_TRUE(boneIds && boneWeights && offset && count && faceBones && faceWeights);
   ASSERT_EQ(boneIds->GetNumberOfComponents(), 4);
   const vtkIdType numBones = mesh->GetFieldData()->GetArray("BoneStart")->GetNumberOfTuples();
@@ -159,6 +163,10 @@ TEST(BranchWrapperFilter, OneClosedManifoldSkinnedMeshForEveryLayout)
       vtkPointData* pd = pipeline.Wrapper->GetOutput()->GetPointData();
       EXPECT_NE(vtkIntArray::SafeDownCast(pd->GetArray("InfluenceBones")), nullptr);
       EXPECT_NE(vtkFloatArray::SafeDownCast(pd->GetArray("InfluenceWeights")), nullptr);
+      // consumed by the weights, which replace them: not passed on
+      vtkPointData* weighed = pipeline.Weighter->GetOutput()->GetPointData();
+      EXPECT_EQ(weighed->GetArray("InfluenceBones"), nullptr);
+      EXPECT_EQ(weighed->GetArray("InfluenceWeights"), nullptr);
     }
   }
 }
@@ -205,13 +213,11 @@ TEST(BranchWrapperFilter, SavedVtpHoldsEverythingTheMapperNeeds)
          "BoneArcLength",
          "BoneLevel",
          "BoneBranchWidthRange",
-         "BoneBranchRootWidth",
-         "FaceBones",
-         "FaceBoneWeights" })
+         "BoneBranchRootWidth" })
   {
     EXPECT_TRUE(mesh->GetFieldData()->GetArray(name)) << name;
   }
-  for (const char* name : { "BranchId", "Level", "FaceArea", "FaceBoneOffset", "FaceBoneCount" })
+  for (const char* name : { "BranchId", "Level", "FaceArea" })
   {
     EXPECT_TRUE(mesh->GetCellData()->GetArray(name)) << name;
   }

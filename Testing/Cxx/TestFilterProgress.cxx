@@ -128,7 +128,7 @@ TEST(FilterProgress, EachLongFilterRisesToOneAndStopsWhenAborted)
   ASSERT_EQ(UpdateQuietly(weighter), 1);
   ExpectProgressAndAbort(wrapper, "vtkBranchWrapper", 20);
   ASSERT_EQ(UpdateQuietly(weighter), 1);
-  ExpectProgressAndAbort(weighter, "vtkSkinWeighter", 3);
+  ExpectProgressAndAbort(weighter, "vtkSkinWeighter", 2);
   ASSERT_EQ(UpdateQuietly(refinement), 1);
   ExpectProgressAndAbort(refinement, "vtkTreeRefinement", 20);
 

@@ -149,7 +149,7 @@ TEST(QSMReader, RemodelsAsTheStageByStageChain)
   ASSERT_EQ(UpdateQuietly(remodeler, &errors), 1) << errors;
   vtkPolyData* mesh = remodeler->GetOutput();
   ASSERT_GT(mesh->GetNumberOfCells(), 0);
-  ASSERT_NE(mesh->GetFieldData()->GetArray("FaceBones"), nullptr);
+  ASSERT_NE(mesh->GetPointData()->GetArray("BoneIds"), nullptr);
   // The skeleton stage is skipped: port 1 is the reader's skeleton.
   EXPECT_EQ(
     remodeler->GetSkeletonOutput()->GetNumberOfCells(), reader->GetOutput()->GetNumberOfCells());

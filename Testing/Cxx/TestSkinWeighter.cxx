@@ -17,6 +17,7 @@
 #include "vtkXfrogReader.h"
 
 #include "TreeArrayNames.h"
+#include "TreeFaceBones.h"
 
 #include <gtest/gtest.h>
 
@@ -115,10 +116,11 @@ TEST(SkinWeighter, SelectedBoneWeightIsThatBonesSkinWeight)
 
   // The face lists say the same: where a face lists the bone, its weights at the face's
   // three vertices are the selected ones.
-  vtkDataArray* offset = mesh->GetCellData()->GetArray("FaceBoneOffset");
-  vtkDataArray* count = mesh->GetCellData()->GetArray("FaceBoneCount");
-  vtkDataArray* faceBones = mesh->GetFieldData()->GetArray("FaceBones");
-  vtkDataArray* faceWeights = mesh->GetFieldData()->GetArray("FaceBoneWeights");
+  const treeremodel::FaceBoneArrays lists = treeremodel::FaceBonesOf(mesh);
+  vtkDataArray* offset = lists.Offset;
+  vtkDataArray* count = lists.Count;
+  vtkDataArray* faceBones = lists.Bones;
+  vtkDataArray* faceWeights = lists.Weights;
   ASSERT_TRUE(offset && count && faceBones && faceWeights);
   vtkNew<vtkIdList> corners;
   vtkIdType listed = 0;
@@ -194,4 +196,64 @@ TEST(SkinWeighter, SelectedBoneOutOfRangeIsAnError)
   std::string errors;
   EXPECT_EQ(UpdateQuietly(tree.Weighter, &errors), 1) << errors;
   EXPECT_EQ(tree.Weighter->GetOutput()->GetPointData()->GetArray("SelectedBoneWeight"), nullptr);
+}
+
+// The per-face bone lists are derived data: stored only with StoreFaceBones, and then exactly
+// what the readers derive from the point bones (so a file written either way draws the same).
+TEST(SkinWeighter, StoredFaceBonesAreTheDerivedOnes)
+{
+  WeightedTree tree;
+  ASSERT_EQ(UpdateQuietly(tree.Weighter), 1);
+  vtkNew<vtkPolyData> derivedFrom;
+  derivedFrom->ShallowCopy(tree.Weighter->GetOutput());
+  EXPECT_FALSE(HasStoredFaceBones(derivedFrom)) << "not stored by default";
+  EXPECT_EQ(derivedFrom->GetFieldData()->GetArray(arrays::FaceBones), nullptr);
+
+  tree.Weighter->StoreFaceBonesOn();
+  ASSERT_EQ(UpdateQuietly(tree.Weighter), 1);
+  vtkPolyData* stored = tree.Weighter->GetOutput();
+  ASSERT_TRUE(HasStoredFaceBones(stored));
+  const FaceBoneArrays kept = FaceBonesOf(stored);
+  const FaceBoneArrays derived = FaceBonesOf(derivedFrom);
+  ASSERT_TRUE(kept && derived);
+  const vtkIdType faces = stored->GetNumberOfCells();
+  ASSERT_EQ(kept.Offset->GetNumberOfTuples(), faces);
+  ASSERT_EQ(derived.Offset->GetNumberOfTuples(), faces);
+  ASSERT_EQ(kept.Bones->GetNumberOfTuples(), derived.Bones->GetNumberOfTuples());
+  ASSERT_GT(kept.Bones->GetNumberOfTuples(), faces) << "faces near joints list several bones";
+  for (vtkIdType f = 0; f < faces; ++f)
+  {
+    ASSERT_EQ(kept.Offset->GetComponent(f, 0), derived.Offset->GetComponent(f, 0)) << f;
+    ASSERT_EQ(kept.Count->GetComponent(f, 0), derived.Count->GetComponent(f, 0)) << f;
+  }
+  for (vtkIdType e = 0; e < kept.Bones->GetNumberOfTuples(); ++e)
+  {
+    ASSERT_EQ(kept.Bones->GetComponent(e, 0), derived.Bones->GetComponent(e, 0)) << e;
+    for (int c = 0; c < 3; ++c)
+    {
+      ASSERT_EQ(kept.Weights->GetComponent(e, c), derived.Weights->GetComponent(e, c)) << e;
+    }
+  }
+
+  // Nothing to derive them from: no lists, rather than a guess.
+  derivedFrom->GetPointData()->RemoveArray(arrays::BoneWeights);
+  EXPECT_FALSE(DeriveFaceBones(derivedFrom));
+}
+
+// The construction influences are consumed: passed on only with KeepInfluences, unchanged.
+TEST(SkinWeighter, InfluencesArePassedOnlyWhenKept)
+{
+  WeightedTree tree;
+  ASSERT_EQ(UpdateQuietly(tree.Weighter), 1);
+  EXPECT_EQ(tree.Weighter->GetOutput()->GetPointData()->GetArray(arrays::InfluenceBones), nullptr);
+  EXPECT_EQ(
+    tree.Weighter->GetOutput()->GetPointData()->GetArray(arrays::InfluenceWeights), nullptr);
+  ASSERT_NE(tree.Weighter->GetOutput()->GetPointData()->GetArray(arrays::BoneIds), nullptr);
+  tree.Weighter->KeepInfluencesOn();
+  ASSERT_EQ(UpdateQuietly(tree.Weighter), 1);
+  vtkPointData* kept = tree.Weighter->GetOutput()->GetPointData();
+  vtkPointData* wrapped = tree.Wrapper->GetOutput()->GetPointData();
+  EXPECT_EQ(kept->GetArray(arrays::InfluenceBones), wrapped->GetArray(arrays::InfluenceBones));
+  EXPECT_EQ(kept->GetArray(arrays::InfluenceWeights), wrapped->GetArray(arrays::InfluenceWeights));
+  EXPECT_NE(kept->GetArray(arrays::InfluenceWeights), nullptr);
 }

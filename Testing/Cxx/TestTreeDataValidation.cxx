@@ -7,6 +7,7 @@
 #include "TreeCorruptions.h"
 
 #include "TreeDataValidation.h"
+#include "TreeFaceBones.h"
 
 #include "vtkBranchWrapper.h"
 #include "vtkCellData.h"
@@ -45,6 +46,9 @@ protected:
     remodeler->Update();
     Tree = vtkPolyData::New();
     Tree->DeepCopy(remodeler->GetOutput(0));
+    // Stored per-face bone lists, as in a file written with StoreFaceBones or before they were
+    // derived: the corruptions break them. DerivedFaceBones... below covers the default.
+    AddFaceBones(Tree, DeriveFaceBones(Tree));
     Skeleton = vtkPolyData::New();
     Skeleton->DeepCopy(remodeler->GetOutput(1));
   }
@@ -113,6 +117,59 @@ TEST_F(TreeDataValidation, TheRemodelledTreePassesWhole)
   const FilterRun wind = RunFilter<vtkWindAnimator>(Tree);
   EXPECT_EQ(wind.Result, 1) << wind.Errors;
   EXPECT_EQ(wind.OutputCells, Tree->GetNumberOfCells());
+}
+
+// The remodeler's own output stores no per-face bone lists: its readers derive them from the
+// point bones, so a bad BoneIds is refused by every one that blends faces, and the refinement
+// is the same either way.
+TEST_F(TreeDataValidation, DerivedFaceBonesAreCheckedThroughThePointBones)
+{
+  vtkNew<vtkPolyData> derived;
+  derived->DeepCopy(Tree);
+  derived->GetCellData()->RemoveArray("FaceBoneOffset");
+  derived->GetCellData()->RemoveArray("FaceBoneCount");
+  derived->GetFieldData()->RemoveArray("FaceBones");
+  derived->GetFieldData()->RemoveArray("FaceBoneWeights");
+  ASSERT_FALSE(HasStoredFaceBones(derived));
+  std::string error;
+  EXPECT_TRUE(ValidateRemodelledTree(derived, EveryPart, error)) << error;
+
+  vtkNew<vtkTreeRefinement> fromStored, fromDerived;
+  fromStored->SetInputData(Tree);
+  fromDerived->SetInputData(derived);
+  ASSERT_EQ(UpdateQuietly(fromStored), 1);
+  ASSERT_EQ(UpdateQuietly(fromDerived), 1);
+  vtkPolyData* a = fromStored->GetOutput();
+  vtkPolyData* b = fromDerived->GetOutput();
+  ASSERT_GT(a->GetNumberOfCells(), Tree->GetNumberOfCells());
+  ASSERT_EQ(a->GetNumberOfCells(), b->GetNumberOfCells());
+  ASSERT_EQ(a->GetNumberOfPoints(), b->GetNumberOfPoints());
+  for (vtkIdType i = 0; i < a->GetNumberOfPoints(); i += 17)
+  {
+    double p[3], q[3];
+    a->GetPoint(i, p);
+    b->GetPoint(i, q);
+    ASSERT_EQ(p[0], q[0]) << i;
+    ASSERT_EQ(p[1], q[1]) << i;
+    ASSERT_EQ(p[2], q[2]) << i;
+  }
+
+  const vtkIdType bones = treecorrupt::NumberOfBones(Tree);
+  vtkNew<vtkPolyData> bad;
+  bad->DeepCopy(derived);
+  bad->GetPointData()->GetArray("BoneIds")->SetComponent(3, 0, static_cast<double>(bones));
+  const std::string expected = "BoneIds of point 3 names bone " + std::to_string(bones);
+  ASSERT_FALSE(ValidateRemodelledTree(bad, TreeFaceBones, error));
+  EXPECT_NE(error.find(expected), std::string::npos) << error;
+  const FilterRun refined = RunFilter<vtkTreeRefinement>(bad);
+  EXPECT_EQ(refined.Result, 0);
+  EXPECT_NE(refined.Errors.find("Invalid input: " + expected), std::string::npos) << refined.Errors;
+  EXPECT_EQ(refined.OutputCells, 0);
+
+  bad->DeepCopy(derived);
+  bad->GetPointData()->RemoveArray("BoneWeights");
+  ASSERT_FALSE(ValidateRemodelledTree(bad, TreeFaceBones, error));
+  EXPECT_NE(error.find("BoneWeights"), std::string::npos) << error;
 }
 
 TEST_F(TreeDataValidation, EachCorruptionIsRefusedByItsReaders)

@@ -504,7 +504,7 @@ TEST(ForestRemodeler, EachTreeEqualsItsFileRemodelledAloneAndInstancesShare)
       ASSERT_NE(tree, nullptr);
       EXPECT_EQ(tree->GetNumberOfCells(), mesh->GetNumberOfCells());
       EXPECT_EQ(MaxDifference(tree->GetPoints()->GetData(), mesh->GetPoints()->GetData()), 0.0);
-      for (const char* array : { "FaceBones", "FaceBoneWeights", "BoneStart", "BoneParent" })
+      for (const char* array : { "BoneStart", "BoneParent", "BoneLevel" })
       {
         EXPECT_EQ(
           MaxDifference(vtkDataArray::SafeDownCast(tree->GetFieldData()->GetAbstractArray(array)),
@@ -512,9 +512,13 @@ TEST(ForestRemodeler, EachTreeEqualsItsFileRemodelledAloneAndInstancesShare)
           0.0)
           << array;
       }
-      EXPECT_EQ(MaxDifference(tree->GetPointData()->GetArray("BoneWeights"),
-                  mesh->GetPointData()->GetArray("BoneWeights")),
-        0.0);
+      for (const char* array : { "BoneIds", "BoneWeights" })
+      {
+        EXPECT_EQ(MaxDifference(
+                    tree->GetPointData()->GetArray(array), mesh->GetPointData()->GetArray(array)),
+          0.0)
+          << array;
+      }
       EXPECT_EQ(
         Tree(skeletons, b)->GetNumberOfCells(), alone->GetSkeletonOutput()->GetNumberOfCells());
       EXPECT_EQ(Tree(leaves, b)->GetNumberOfCells(), alone->GetLeavesOutput()->GetNumberOfCells());
@@ -986,8 +990,8 @@ TEST(ForestSplit, RemodelerRemodelsEveryTreeOfAPlotAsThatTreeAlone)
     ASSERT_EQ(mesh->GetNumberOfCells(), alone->GetOutput()->GetNumberOfCells());
     EXPECT_EQ(
       MaxDifference(mesh->GetPoints()->GetData(), alone->GetOutput()->GetPoints()->GetData()), 0.0);
-    EXPECT_EQ(MaxDifference(mesh->GetFieldData()->GetArray("FaceBones"),
-                alone->GetOutput()->GetFieldData()->GetArray("FaceBones")),
+    EXPECT_EQ(MaxDifference(mesh->GetPointData()->GetArray("BoneIds"),
+                alone->GetOutput()->GetPointData()->GetArray("BoneIds")),
       0.0);
   }
 

@@ -3,6 +3,7 @@
 // field of every record in the slot Core/TreeTableLayout.h gives it, and the same
 // slots in the #defines the shaders read.
 #include "TreeArrayNames.h"
+#include "TreeFaceBones.h"
 #include "TreeTableLayout.h"
 #include "TreeTablePacker.h"
 
@@ -61,8 +62,11 @@ TEST(TreeTablePacker, EveryFieldInItsSlot)
   ASSERT_TRUE(PackTreeTables(mesh, maxRun, summary, texels, why)) << why;
 
   const vtkIdType numFaces = mesh->GetNumberOfCells();
-  vtkDataArray* bonesOf = Field(mesh, arrays::FaceBones);
-  vtkDataArray* weightsOf = Field(mesh, arrays::FaceBoneWeights);
+  const FaceBoneArrays lists = FaceBonesOf(mesh); // derived: the remodeler stores none
+  ASSERT_FALSE(HasStoredFaceBones(mesh));
+  ASSERT_TRUE(lists);
+  vtkDataArray* bonesOf = lists.Bones;
+  vtkDataArray* weightsOf = lists.Weights;
   vtkDataArray* start = Field(mesh, arrays::BoneStart);
   vtkDataArray* end = Field(mesh, arrays::BoneEnd);
   const vtkIdType numBones = start->GetNumberOfTuples();
@@ -75,8 +79,8 @@ TEST(TreeTablePacker, EveryFieldInItsSlot)
 
   vtkDataArray* level = mesh->GetCellData()->GetArray(arrays::Level);
   vtkDataArray* area = mesh->GetCellData()->GetArray(arrays::FaceArea);
-  vtkDataArray* offset = mesh->GetCellData()->GetArray(arrays::FaceBoneOffset);
-  vtkDataArray* count = mesh->GetCellData()->GetArray(arrays::FaceBoneCount);
+  vtkDataArray* offset = lists.Offset;
+  vtkDataArray* count = lists.Count;
   vtkIdType npts;
   const vtkIdType* pts;
   vtkCellArray* polys = mesh->GetPolys();
@@ -153,6 +157,32 @@ TEST(TreeTablePacker, EveryFieldInItsSlot)
     covered += run.Count;
   }
   EXPECT_EQ(covered, static_cast<std::size_t>(numFaces));
+}
+
+// A mesh that stores its per-face bone lists (StoreFaceBones, or a file written before they
+// were derived) packs into exactly the tables of one that does not.
+TEST(TreeTablePacker, StoredFaceBonesPackAsDerivedOnes)
+{
+  vtkSmartPointer<vtkPolyData> derived = SampleTree();
+  vtkNew<vtkPolyData> stored;
+  stored->ShallowCopy(derived);
+  AddFaceBones(stored, DeriveFaceBones(derived));
+  ASSERT_TRUE(HasStoredFaceBones(stored));
+  ASSERT_TRUE(HasTreeTableArrays(stored));
+  TreeTableSummary fromDerived, fromStored;
+  TreeTableTexels derivedTexels, storedTexels;
+  std::string why;
+  ASSERT_TRUE(PackTreeTables(derived, 256, fromDerived, derivedTexels, why)) << why;
+  ASSERT_TRUE(PackTreeTables(stored, 256, fromStored, storedTexels, why)) << why;
+  EXPECT_EQ(derivedTexels.Faces, storedTexels.Faces);
+  EXPECT_EQ(derivedTexels.FaceBones, storedTexels.FaceBones);
+  EXPECT_EQ(derivedTexels.Bones, storedTexels.Bones);
+
+  // A stored list wins over the points: a corrupted one is what the tables show.
+  vtkDataArray* storedWeights = stored->GetFieldData()->GetArray(arrays::FaceBoneWeights);
+  storedWeights->SetComponent(0, 0, storedWeights->GetComponent(0, 0) + 0.125);
+  ASSERT_TRUE(PackTreeTables(stored, 256, fromStored, storedTexels, why)) << why;
+  EXPECT_NE(derivedTexels.FaceBones, storedTexels.FaceBones);
 }
 
 TEST(TreeTablePacker, LevelAndPoseTables)

@@ -100,7 +100,8 @@ inline vtkSmartPointer<vtkFloatArray> IdentityPoses(vtkIdType bones)
   return poses;
 }
 
-/// Every corruption of the remodelled tree `mesh` (used for sizes only).
+/// Every corruption of the remodelled tree `mesh` (used for sizes only), which must store its
+/// per-face bone lists (TreeFaceBones.h: AddFaceBones), as a file written with them does.
 inline std::vector<Corruption> Corruptions(vtkPolyData* mesh)
 {
   const vtkIdType points = mesh->GetNumberOfPoints();

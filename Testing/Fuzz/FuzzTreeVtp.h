@@ -30,6 +30,7 @@
 #define treeremodel_FuzzTreeVtp_h
 
 #include "TreeDataValidation.h"
+#include "TreeFaceBones.h"
 #include "TreeGenerator.h"
 
 #include "vtkAlgorithm.h"
@@ -192,7 +193,8 @@ inline vtkSmartPointer<vtkPolyData> RemodelGenerated(const TreeGeneratorOptions&
   return out;
 }
 
-/// 0: a two-level tree of quads; 1: a three-level tree of 6-vertex tubes; 2: tree 0 posed
+/// 0: a two-level tree of quads; 1: a three-level tree of 6-vertex tubes, with its per-face
+/// bone lists stored; 2: tree 0 posed
 /// by the wind (with BonePose); 3: tree 0's skeleton (lines: not a mesh at all).
 inline const std::vector<vtkSmartPointer<vtkPolyData>>& BaseTrees()
 {
@@ -214,6 +216,9 @@ inline const std::vector<vtkSmartPointer<vtkPolyData>>& BaseTrees()
     std::vector<vtkSmartPointer<vtkPolyData>> t;
     t.push_back(RemodelGenerated(small, 0));
     t.push_back(RemodelGenerated(tubes, 0));
+    // This one stores its per-face bone lists, as files written before they were derived do:
+    // both ways the readers get them are fuzzed.
+    treeremodel::AddFaceBones(t[1], treeremodel::DeriveFaceBones(t[1]));
     vtkNew<vtkWindAnimator> wind;
     wind->SetInputData(t[0]);
     wind->SetWindStrength(2.0);

@@ -55,6 +55,14 @@ for i in range(0, mesh.GetNumberOfPoints(), 7):
     assert abs(total - 1.0) < 1e-5, f"weights of point {i} sum to {total}"
 selected = mesh.GetPointData().GetArray("SelectedBoneWeight")
 assert selected is not None and selected.GetRange()[1] > 0.0
+# The per-face bone lists are derived by the plugin's consumers, stored only on request.
+assert mesh.GetFieldData().GetArray("FaceBones") is None
+stored = TreeSkinWeights(Input=mesh_filter, StoreFaceBones=1)  # noqa: F821
+stored.UpdatePipeline()
+stored_mesh = servermanager.Fetch(stored)
+offsets = stored_mesh.GetCellData().GetArray("FaceBoneOffset")
+assert offsets is not None and offsets.GetNumberOfTuples() == mesh.GetNumberOfCells()
+assert stored_mesh.GetFieldData().GetArray("FaceBones").GetNumberOfTuples() >= mesh.GetNumberOfCells()
 print(f"mesh: {mesh.GetNumberOfCells()} triangles")
 print("MESH TEST PASSED")
 
@@ -67,8 +75,8 @@ assert one_step.GetNumberOfCells() == mesh.GetNumberOfCells(), (
     f"{one_step.GetNumberOfCells()} triangles, the chain {mesh.GetNumberOfCells()}")
 assert one_step.GetNumberOfPoints() == mesh.GetNumberOfPoints()
 for data, names in ((lambda m: m.GetPointData(), ["BoneIds", "BoneWeights"]),
-                    (lambda m: m.GetCellData(), ["FaceBoneOffset", "FaceBoneCount"]),
-                    (lambda m: m.GetFieldData(), ["FaceBones", "FaceBoneWeights"])):
+                    (lambda m: m.GetCellData(), ["FaceArea", "Level"]),
+                    (lambda m: m.GetFieldData(), ["BoneStart", "BoneEnd"])):
     for name in names:
         assert data(one_step).GetArray(name) is not None, f"Tree Remodel has no {name}"
     chain_names = {data(mesh).GetArrayName(i) for i in range(data(mesh).GetNumberOfArrays())}

@@ -5,6 +5,7 @@
 // or asks it to draw. A corruption of an array the mapper does not read leaves it drawing,
 // and the valid tree afterwards is tessellated again. A plain mesh (no tables) with a bad
 // point id is refused too: the standard path would read it.
+#include "TreeFaceBones.h"
 #include "TreeTessellationTestHelpers.h"
 
 #include "../Cxx/TreeCorruptions.h"
@@ -12,6 +13,7 @@
 #include "vtkCommand.h"
 #include "vtkCullerCollection.h"
 #include "vtkMath.h"
+#include "vtkPointData.h"
 
 #include <iostream>
 #include <string>
@@ -53,6 +55,8 @@ int TestTreeTessellationInvalidInput(int argc, char* argv[])
   scene.Mapper->AddObserver(vtkCommand::WarningEvent, messages);
   vtkNew<vtkPolyData> tree;
   tree->DeepCopy(scene.Remodeler->GetOutput());
+  // stored per-face bone lists (a file written with StoreFaceBones): the corruptions break them
+  treeremodel::AddFaceBones(tree, treeremodel::DeriveFaceBones(tree));
   int failures = 0;
   auto fail = [&failures](const std::string& what, const std::string& why)
   {
@@ -76,6 +80,33 @@ int TestTreeTessellationInvalidInput(int argc, char* argv[])
   drawsTheTree("before");
   const vtkIdType valid = scene.Mapper->GetLastPrimitivesGenerated();
   std::cout << "valid tree: " << valid << " primitives\n";
+
+  // The remodeler's own output stores no per-face lists: the mapper derives them, draws the
+  // same, and refuses a bad bone id they would be derived from.
+  vtkPolyData* derived = scene.Remodeler->GetOutput();
+  scene.Mapper->SetInputData(derived);
+  messages->Clear();
+  scene.Window->Render();
+  if (treeremodel::HasStoredFaceBones(derived) ||
+    scene.Mapper->GetLastPrimitivesGenerated() != valid || messages->ErrorCount != 0)
+  {
+    fail("derived lists",
+      std::to_string(scene.Mapper->GetLastPrimitivesGenerated()) + " primitives, not " +
+        std::to_string(valid) + ": " + messages->Errors);
+  }
+  vtkNew<vtkPolyData> badIds;
+  badIds->DeepCopy(derived);
+  const vtkIdType bones = treecorrupt::NumberOfBones(derived);
+  badIds->GetPointData()->GetArray("BoneIds")->SetComponent(3, 0, static_cast<double>(bones));
+  scene.Mapper->SetInputData(badIds);
+  messages->Clear();
+  scene.Window->Render();
+  if (scene.Mapper->GetLastPrimitivesGenerated() != 0 || messages->ErrorCount != 1 ||
+    messages->Errors.find("BoneIds of point 3 names bone " + std::to_string(bones)) ==
+      std::string::npos)
+  {
+    fail("derived lists, a bad bone id", messages->Errors);
+  }
 
   for (const bool culled : { true, false })
   {

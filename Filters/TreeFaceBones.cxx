@@ -1,0 +1,199 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "TreeFaceBones.h"
+
+#include "vtkCellArray.h"
+#include "vtkCellData.h"
+#include "vtkDataArray.h"
+#include "vtkFieldData.h"
+#include "vtkFloatArray.h"
+#include "vtkIntArray.h"
+#include "vtkPointData.h"
+#include "vtkPolyData.h"
+
+#include "SkinWeights.h"
+#include "TreeArrayNames.h"
+#include "TreeDataValidation.h"
+
+#include <limits>
+
+namespace treeremodel
+{
+namespace
+{
+/// A point array of 4 components and one tuple per point as a flat array of T: the array's
+/// own values when it holds T, else converted into `copy` (`convert` maps each value).
+template<typename T, typename TypedArray, typename Convert>
+const T* FlatPointArray(vtkPolyData* mesh, const char* name, std::vector<T>& copy, Convert convert)
+{
+  vtkDataArray* array = mesh->GetPointData()->GetArray(name);
+  const vtkIdType np = mesh->GetNumberOfPoints();
+  if (!array || array->GetNumberOfComponents() != 4 || array->GetNumberOfTuples() != np)
+  {
+    return nullptr;
+  }
+  if (auto* typed = TypedArray::SafeDownCast(array))
+  {
+    return typed->GetPointer(0);
+  }
+  copy.resize(4 * static_cast<std::size_t>(np));
+  for (vtkIdType i = 0; i < np; ++i)
+  {
+    for (int c = 0; c < 4; ++c)
+    {
+      copy[4 * static_cast<std::size_t>(i) + c] = convert(array->GetComponent(i, c));
+    }
+  }
+  return copy.data();
+}
+} // namespace
+
+bool IsRemodelledMesh(vtkPolyData* mesh)
+{
+  return mesh && mesh->GetCellData()->GetAbstractArray(arrays::FaceArea) &&
+    mesh->GetPointData()->GetAbstractArray(arrays::BoneIds);
+}
+
+bool HasStoredFaceBones(vtkPolyData* mesh)
+{
+  return mesh &&
+    (mesh->GetCellData()->GetAbstractArray(arrays::FaceBoneOffset) ||
+      mesh->GetFieldData()->GetAbstractArray(arrays::FaceBones));
+}
+
+FaceBoneArrays DeriveFaceBones(vtkPolyData* mesh, int threads)
+{
+  FaceBoneArrays lists;
+  vtkCellArray* polys = mesh ? mesh->GetPolys() : nullptr;
+  const vtkIdType nt = polys ? polys->GetNumberOfCells() : 0;
+  const vtkIdType np = mesh ? mesh->GetNumberOfPoints() : 0;
+  // An empty offsets array counts -1 cells. 12 entries a face at most: the running offsets
+  // stay within int32.
+  if (!polys || nt < 0 || nt != mesh->GetNumberOfCells() ||
+    nt > std::numeric_limits<std::int32_t>::max() / MaxBonesPerFace)
+  {
+    return lists;
+  }
+  std::vector<std::int32_t> trianglesCopy;
+  const std::int32_t* tris = nt > 0 ? FlatTriangles(polys, nt, trianglesCopy) : nullptr;
+  if (nt > 0 && !tris)
+  {
+    return lists;
+  }
+  for (vtkIdType i = 0; i < 3 * nt; ++i)
+  {
+    if (tris[i] < 0 || tris[i] >= np)
+    {
+      return lists;
+    }
+  }
+  std::vector<std::int32_t> idsCopy;
+  std::vector<float> weightsCopy;
+  // Ids that are not integers within int become -1 (no bone); the validation reports them.
+  const std::int32_t* ids = FlatPointArray<std::int32_t, vtkIntArray>(mesh,
+    arrays::BoneIds,
+    idsCopy,
+    [](double v) { return static_cast<std::int32_t>(IndexFromValue(v, VTK_INT_MAX)); });
+  const float* ws = FlatPointArray<float, vtkFloatArray>(
+    mesh, arrays::BoneWeights, weightsCopy, [](double v) { return static_cast<float>(v); });
+  if (!ids || !ws)
+  {
+    return lists;
+  }
+
+  vtkNew<vtkIntArray> offset;
+  offset->SetName(arrays::FaceBoneOffset);
+  offset->SetNumberOfValues(nt);
+  vtkNew<vtkIntArray> count;
+  count->SetName(arrays::FaceBoneCount);
+  count->SetNumberOfValues(nt);
+  const std::size_t ne = nt > 0 ? CountFaceBones(static_cast<std::size_t>(nt),
+                                    tris,
+                                    ids,
+                                    offset->GetPointer(0),
+                                    count->GetPointer(0),
+                                    threads)
+                                : 0;
+  vtkNew<vtkIntArray> bones;
+  bones->SetName(arrays::FaceBones);
+  bones->SetNumberOfValues(static_cast<vtkIdType>(ne));
+  vtkNew<vtkFloatArray> weights;
+  weights->SetName(arrays::FaceBoneWeights);
+  weights->SetNumberOfComponents(3);
+  weights->SetNumberOfTuples(static_cast<vtkIdType>(ne));
+  if (ne > 0)
+  {
+    FillFaceBones(static_cast<std::size_t>(nt),
+      tris,
+      ids,
+      ws,
+      offset->GetPointer(0),
+      bones->GetPointer(0),
+      weights->GetPointer(0),
+      threads);
+  }
+  lists.Offset = offset;
+  lists.Count = count;
+  lists.Bones = bones;
+  lists.Weights = weights;
+  return lists;
+}
+
+FaceBoneArrays FaceBonesOf(vtkPolyData* mesh)
+{
+  if (!HasStoredFaceBones(mesh))
+  {
+    return DeriveFaceBones(mesh);
+  }
+  FaceBoneArrays lists;
+  lists.Offset = mesh->GetCellData()->GetArray(arrays::FaceBoneOffset);
+  lists.Count = mesh->GetCellData()->GetArray(arrays::FaceBoneCount);
+  lists.Bones = mesh->GetFieldData()->GetArray(arrays::FaceBones);
+  lists.Weights = mesh->GetFieldData()->GetArray(arrays::FaceBoneWeights);
+  return lists;
+}
+
+void AddFaceBones(vtkPolyData* mesh, const FaceBoneArrays& lists)
+{
+  mesh->GetCellData()->AddArray(lists.Offset);
+  mesh->GetCellData()->AddArray(lists.Count);
+  mesh->GetFieldData()->AddArray(lists.Bones);
+  mesh->GetFieldData()->AddArray(lists.Weights);
+}
+
+const std::int32_t* FlatTriangles(vtkCellArray* polys,
+  vtkIdType numberOfTriangles,
+  std::vector<std::int32_t>& copy)
+{
+  const vtkIdType nt = numberOfTriangles;
+  bool triangles = polys->GetNumberOfConnectivityIds() == 3 * nt;
+  if (!triangles)
+  {
+    return nullptr;
+  }
+  if (polys->IsStorage64Bit())
+  {
+    const auto* offsets = polys->GetOffsetsArray64()->GetPointer(0);
+    const auto* conn = polys->GetConnectivityArray64()->GetPointer(0);
+    copy.resize(static_cast<std::size_t>(3 * nt));
+    for (vtkIdType c = 0; c < nt && triangles; ++c)
+    {
+      triangles = offsets[c + 1] - offsets[c] == 3;
+    }
+    // ids past int32 become -1: a missing point to the caller's range check
+    for (vtkIdType i = 0; i < 3 * nt && triangles; ++i)
+    {
+      const auto id = conn[i];
+      copy[static_cast<std::size_t>(i)] = id >= 0 && id <= std::numeric_limits<std::int32_t>::max()
+        ? static_cast<std::int32_t>(id)
+        : -1;
+    }
+    return triangles ? copy.data() : nullptr;
+  }
+  const auto* offsets = polys->GetOffsetsArray32()->GetPointer(0);
+  for (vtkIdType c = 0; c < nt && triangles; ++c)
+  {
+    triangles = offsets[c + 1] - offsets[c] == 3;
+  }
+  return triangles ? polys->GetConnectivityArray32()->GetPointer(0) : nullptr;
+}
+} // namespace treeremodel
