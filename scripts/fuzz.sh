@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (Testing/Fuzz, clang, ASan+UBSan) and runs each for a
-# bounded time on the committed corpus (Testing/Fuzz/corpus/{chain,reader,qsm,vtp}: what the
+# bounded time on the committed corpus (Testing/Fuzz/corpus/{chain,reader,qsm,vtp,mat}: what the
 # fuzzers found beyond the seeds) plus freshly generated seeds (make_fuzz_seeds, make_vtp_seeds).
 # Fails on any crash, hang (-timeout), memory blow-up (-rss_limit_mb), leak or UB report.
 #   fuzz.sh [SECONDS_PER_FUZZER]        default 75
@@ -8,10 +8,6 @@
 #   FUZZ_VTP_XML=1 fuzz.sh ...          also fuzz_vtp_xml (.vtp bytes through VTK's XML reader):
 #                                       not in CI, VTK 9.1's reader itself crashes on some files
 #                                       (run with -fork=1 -ignore_crashes=1, see its log)
-#   FUZZ_MAT=1 fuzz.sh ...              also fuzz_mat (TreeQSM .mat files through libmatio, from
-#                                       corpus/mat): not in CI yet, it has run clean for 150 s
-#                                       (405,000 inputs) with large untouched reservations
-#                                       allowed (-malloc_limit_mb=16000)
 #   FUZZ_BUILD=DIR fuzz.sh ...          build in DIR instead of build-fuzz
 # Artifacts (the failing inputs) land in build-fuzz/artifacts/.
 set -euo pipefail
@@ -32,16 +28,16 @@ obj=(-dict=Testing/Fuzz/obj.dict -max_len=65536)
 
 # The fuzzers at once (on two cores); new inputs go to a scratch dir, not the repo.
 # fuzz_vtp's inputs are short corruption programs on generated trees (FuzzTreeVtp.h).
-fuzzers=(reader chain qsm vtp)
+# fuzz_mat: TreeQSM .mat files through the structure check and libmatio (corpus/mat).
+fuzzers=(reader chain qsm vtp mat)
 [ "${FUZZ_VTP_XML:-0}" = 1 ] && fuzzers+=(vtp_xml)
-[ "${FUZZ_MAT:-0}" = 1 ] && fuzzers+=(mat)
 pids=()
 for f in "${fuzzers[@]}"; do
   mkdir -p "$work/$f"
   case "$f" in
     qsm) args=("${obj[@]}" Testing/Fuzz/corpus/qsm "$work/seeds") ;;
     vtp) args=(-max_len=512 -len_control=20 Testing/Fuzz/corpus/vtp "$work/vtp-seeds") ;;
-    mat) args=(-max_len=20000 -malloc_limit_mb=16000 Testing/Fuzz/corpus/mat) ;; # read-only: new inputs go to $work/mat
+    mat) args=(-max_len=20000 Testing/Fuzz/corpus/mat) ;; # read-only: new inputs go to $work/mat
     vtp_xml)
       args=(-max_len=65536 -fork=1 -ignore_crashes=1 Testing/Fuzz/corpus/vtp-xml "$work/vtp-xml-seeds") ;;
     *) args=("${obj[@]}" Testing/Fuzz/corpus/chain Testing/Fuzz/corpus/reader "$work/seeds") ;;

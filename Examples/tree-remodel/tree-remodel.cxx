@@ -604,7 +604,8 @@ int RemodelForest(Arguments& args, int compressor)
   }
   const std::vector<std::string> failed = ForestFailures(meshes);
   std::cout << "forest: " << present << " of " << meshes->GetNumberOfPartitionedDataSets()
-            << " trees remodelled (" << reader->GetNumberOfSources() << " sources) in " << seconds
+            << " trees remodelled (" << reader->GetNumberOfSources()
+            << (reader->GetNumberOfSources() == 1 ? " source) in " : " sources) in ") << seconds
             << " s";
   for (const char* option : { "--mesh", "--skeleton", "--leaves" })
   {

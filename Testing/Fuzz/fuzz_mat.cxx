@@ -1,8 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // libFuzzer target: TreeQSM .mat files (Core/QSMMatFile.h) through the structure check,
 // libmatio and the skeleton. libmatio reads files only, so each input goes through a
-// scratch file. Run with -malloc_limit_mb above -rss_limit_mb: libmatio may reserve what a
-// header claims without touching it (see scripts/fuzz.sh, FUZZ_MAT=1).
+// scratch file (scripts/fuzz.sh runs it with the others).
 #include "QSMMatFile.h"
 #include "QSMSkeleton.h"
 
