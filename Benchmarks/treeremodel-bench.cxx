@@ -1210,7 +1210,7 @@ int main(int argc, char* argv[])
                  "       treeremodel-bench qsm [--dir D] [--qsm FILE.csv]\n"
                  "       treeremodel-bench write [--branches N] [--dir D]\n"
                  "       treeremodel-bench pages\n"
-                 "       treeremodel-bench surface [--obj FILE] [--dir D] [--variants RL/DL,...]\n"
+                 "       treeremodel-bench surface [--obj FILE] [--dir D] [--variants RL/DL[/CW],...]\n"
                  "       treeremodel-bench table1 [--frames N] [--size WxH] [--obj FILE] "
                  "[--plot OUT.png] [--defaults]\n"
                  "       treeremodel-bench animation [--frames N] [--size WxH] [--obj FILE] "

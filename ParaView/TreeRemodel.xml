@@ -478,6 +478,14 @@
         <Documentation>How much more a bone one level lower counts at a junction; 1: plain
           interpolation.</Documentation>
       </DoubleVectorProperty>
+      <DoubleVectorProperty name="ChildWeightExponent" command="SetChildWeightExponent"
+                            number_of_elements="1" default_values="3"
+                            panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="1" max="16" />
+        <Documentation>The power a branch's first bone's weight is raised to at its junction, so
+          the child's root shapes only the faces close to it and the parent stays round; 1: the
+          paper's plain blend.</Documentation>
+      </DoubleVectorProperty>
       <DoubleVectorProperty name="DisplacementScale" command="SetDisplacementScale"
                             number_of_elements="1" default_values="0.15">
         <Documentation>Bark relief: a map value h in [0, 1] moves the surface out by
