@@ -749,6 +749,14 @@ void Wrapper::AddInfluence(int v, int bone, double weight)
   auto& bones = Out.PointInfluenceBones[v];
   auto& weights = Out.PointInfluenceWeights[v];
   const int n = Out.InfluenceCount(v);
+  for (int k = 0; k < n; ++k)
+  {
+    if (bones[k] == bone)
+    {
+      weights[k] += static_cast<float>(weight); // multiples of 0.5: exact
+      return;
+    }
+  }
   if (n < MaxPointInfluences)
   {
     bones[n] = bone;

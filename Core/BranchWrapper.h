@@ -105,8 +105,10 @@ struct BoneInfluence
   double Weight = 0.0;
 };
 
-/// Construction influences kept per vertex (the strongest when there are more).
-constexpr int MaxPointInfluences = 8;
+/// Construction influences kept per vertex: the four SkinWeights keeps (the strongest when
+/// there are more, which only a knuckle vertex shared by several openings can be offered; on
+/// generated trees and the sample tree no vertex is offered more than four).
+constexpr int MaxPointInfluences = 4;
 
 struct WrappedMesh
 {
@@ -121,11 +123,11 @@ struct WrappedMesh
   /// 0.5 + 0.5 for the two bones at a joint, 1.0 at a branch end, accumulated where
   /// a vertex is shared by a parent's knuckle and a child's first ring, plus 0.5 of each bone
   /// that drives no ring of its own (see Influences above). In insertion order, padded with
-  /// bone -1 / weight 0; a bone may appear twice (SkinWeights sums). Weights are multiples of
+  /// bone -1 / weight 0; a bone offered twice is summed in its slot. Weights are multiples of
   /// 0.5, exact in float.
   LargeVector<std::array<std::int32_t, MaxPointInfluences>> PointInfluenceBones;
   LargeVector<std::array<float, MaxPointInfluences>> PointInfluenceWeights;
-  /// Vertices that were offered more than MaxPointInfluences influences (the strongest kept).
+  /// Vertices that were offered more than MaxPointInfluences bones (the strongest kept).
   std::size_t OverfullVertices = 0;
   // Per triangle:
   LargeVector<std::int32_t> TriangleBranch;

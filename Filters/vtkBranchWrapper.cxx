@@ -29,7 +29,7 @@ vtkStandardNewMacro(vtkBranchWrapper);
 
 namespace
 {
-constexpr int MaxInfluences = 8; // per vertex in the output arrays
+constexpr int MaxInfluences = 4; // per vertex in the output arrays: what vtkSkinWeighter keeps
 
 /// A named VTK array of `tuples` x `components` that takes over `from`'s buffer (both hold the
 /// values in the same layout): no copy, no fresh pages, and `from` is left empty.
@@ -143,7 +143,7 @@ void MoveMesh(treeremodel::WrappedMesh& mesh,
   cd->SetActiveScalars(treeremodel::arrays::Level);
 
   // Point data.
-  static_assert(treeremodel::MaxPointInfluences == MaxInfluences, "8 components");
+  static_assert(treeremodel::MaxPointInfluences == MaxInfluences, "4 components");
   vtkPointData* pd = output->GetPointData();
   pd->SetTCoords(NamedAdopted<vtkFloatArray>(
     treeremodel::arrays::TextureCoordinates, 2, np, mesh.TextureCoords));
@@ -216,8 +216,11 @@ int vtkBranchWrapper::RequestData(vtkInformation*,
 
   if (mesh.OverfullVertices)
   {
-    vtkWarningMacro(<< mesh.OverfullVertices << " vertices had more than " << MaxInfluences
-                    << " construction influences; the strongest were kept.");
+    // knuckle vertices shared by several openings: as vtkSkinWeighter would keep them
+    this->Warnings.push_back(std::to_string(mesh.OverfullVertices) +
+      " vertices were offered more than " + std::to_string(MaxInfluences) +
+      " bones; the strongest were kept");
+    vtkDebugMacro(<< this->Warnings.back());
   }
   this->NumberOfDisplacedBranches = static_cast<vtkIdType>(mesh.DisplacedBranches);
 

@@ -139,8 +139,8 @@ TEST(SkinWeights, SumsDuplicatesTruncatesAndNormalises)
   m.Triangles = { { 0, 1, 2 } };
   SetInfluences(m,
     {
-      { { 3, 0.5 }, { 4, 0.5 }, { 3, 1.0 } },                         // 3 summed to 1.5
-      { { 1, 0.1 }, { 2, 0.2 }, { 3, 0.3 }, { 4, 0.4 }, { 5, 0.5 } }, // five: truncated
+      { { 3, 0.5 }, { 4, 0.5 }, { 3, 1.0 } }, // 3 summed to 1.5
+      { { 2, 0.2 }, { 3, 0.3 }, { 4, 0.4 }, { 5, 0.5 } },
       { { 7, 1.0 } },
     });
   const SkinWeights w = ComputeSkinWeights(m);
@@ -149,9 +149,9 @@ TEST(SkinWeights, SumsDuplicatesTruncatesAndNormalises)
   EXPECT_EQ(w.BoneIds[0][1], 4);
   EXPECT_FLOAT_EQ(w.BoneWeights[0][1], 0.25f);
   EXPECT_EQ(w.BoneIds[0][2], -1);
-  EXPECT_EQ(w.TruncatedVertices, 1u);
+  EXPECT_EQ(w.TruncatedVertices, 0u);
   EXPECT_EQ(w.BoneIds[1][0], 5);
-  EXPECT_EQ(w.BoneIds[1][3], 2); // the smallest (bone 1) dropped
+  EXPECT_EQ(w.BoneIds[1][3], 2);
   EXPECT_FLOAT_EQ(w.BoneWeights[1][0], 0.5f / 1.4f);
   ASSERT_EQ(w.FaceCount[0], 5); // 3 4 | 5 4 3 2 | 7, without repeats: 3 4 5 2 7
   for (int e = 0; e < w.FaceCount[0]; ++e)
@@ -163,6 +163,17 @@ TEST(SkinWeights, SumsDuplicatesTruncatesAndNormalises)
       EXPECT_EQ(w.FaceBoneWeights[e][2], 1.f);
     }
   }
+
+  // Wider influence arrays (a file with more slots than the wrapper's four): five bones, the
+  // weakest dropped and counted.
+  const std::int32_t bones[8] = { 1, 2, 3, 4, 5, -1, -1, -1 };
+  const float weights[8] = { 0.1f, 0.2f, 0.3f, 0.4f, 0.5f, 0.f, 0.f, 0.f };
+  std::int32_t ids[4];
+  float kept[4];
+  EXPECT_EQ(ComputeVertexWeights(1, 8, bones, weights, ids, kept), 1u);
+  EXPECT_EQ(ids[0], 5);
+  EXPECT_EQ(ids[3], 2); // the smallest (bone 1) dropped
+  EXPECT_FLOAT_EQ(kept[0], 0.5f / 1.4f);
 }
 
 TEST(SkinWeights, GeneratedTrees)

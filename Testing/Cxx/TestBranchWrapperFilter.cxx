@@ -159,10 +159,12 @@ TEST(BranchWrapperFilter, OneClosedManifoldSkinnedMeshForEveryLayout)
         "layout " + std::to_string(static_cast<int>(layout)) + (whorls ? " whorls" : ""));
       EXPECT_GT(pipeline.Wrapper->GetTrianglesPerBone(), 2.0);
       EXPECT_LT(pipeline.Wrapper->GetTrianglesPerBone(), 16.0) << "low-poly budget";
-      // Construction influences: 8 int bones and 8 float weights per point.
+      // Construction influences: 4 int bones and 4 float weights per point.
       vtkPointData* pd = pipeline.Wrapper->GetOutput()->GetPointData();
-      EXPECT_NE(vtkIntArray::SafeDownCast(pd->GetArray("InfluenceBones")), nullptr);
-      EXPECT_NE(vtkFloatArray::SafeDownCast(pd->GetArray("InfluenceWeights")), nullptr);
+      ASSERT_NE(vtkIntArray::SafeDownCast(pd->GetArray("InfluenceBones")), nullptr);
+      ASSERT_NE(vtkFloatArray::SafeDownCast(pd->GetArray("InfluenceWeights")), nullptr);
+      EXPECT_EQ(pd->GetArray("InfluenceBones")->GetNumberOfComponents(), 4);
+      EXPECT_EQ(pd->GetArray("InfluenceWeights")->GetNumberOfComponents(), 4);
       // consumed by the weights, which replace them: not passed on
       vtkPointData* weighed = pipeline.Weighter->GetOutput()->GetPointData();
       EXPECT_EQ(weighed->GetArray("InfluenceBones"), nullptr);
