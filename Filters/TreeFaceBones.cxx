@@ -160,40 +160,59 @@ void AddFaceBones(vtkPolyData* mesh, const FaceBoneArrays& lists)
   mesh->GetFieldData()->AddArray(lists.Weights);
 }
 
+namespace
+{
+/// Offsets 0, 3, 6, ... (compared without overflow: a file may hold any offsets).
+template<typename Offset>
+bool AllTriangles(const Offset* offsets, vtkIdType nt)
+{
+  if (offsets[0] != 0)
+  {
+    return false;
+  }
+  for (vtkIdType c = 0; c < nt; ++c)
+  {
+    if (offsets[c + 1] != static_cast<Offset>(3 * (c + 1)))
+    {
+      return false;
+    }
+  }
+  return true;
+}
+} // namespace
+
 const std::int32_t* FlatTriangles(vtkCellArray* polys,
   vtkIdType numberOfTriangles,
   std::vector<std::int32_t>& copy)
 {
   const vtkIdType nt = numberOfTriangles;
-  bool triangles = polys->GetNumberOfConnectivityIds() == 3 * nt;
-  if (!triangles)
+  if (nt < 0 || polys->GetNumberOfConnectivityIds() != 3 * nt ||
+    3 * nt > std::numeric_limits<std::int32_t>::max())
   {
     return nullptr;
   }
   if (polys->IsStorage64Bit())
   {
-    const auto* offsets = polys->GetOffsetsArray64()->GetPointer(0);
+    if (!AllTriangles(polys->GetOffsetsArray64()->GetPointer(0), nt))
+    {
+      return nullptr;
+    }
     const auto* conn = polys->GetConnectivityArray64()->GetPointer(0);
     copy.resize(static_cast<std::size_t>(3 * nt));
-    for (vtkIdType c = 0; c < nt && triangles; ++c)
-    {
-      triangles = offsets[c + 1] - offsets[c] == 3;
-    }
     // ids past int32 become -1: a missing point to the caller's range check
-    for (vtkIdType i = 0; i < 3 * nt && triangles; ++i)
+    for (vtkIdType i = 0; i < 3 * nt; ++i)
     {
       const auto id = conn[i];
       copy[static_cast<std::size_t>(i)] = id >= 0 && id <= std::numeric_limits<std::int32_t>::max()
         ? static_cast<std::int32_t>(id)
         : -1;
     }
-    return triangles ? copy.data() : nullptr;
+    return copy.data();
   }
-  const auto* offsets = polys->GetOffsetsArray32()->GetPointer(0);
-  for (vtkIdType c = 0; c < nt && triangles; ++c)
+  if (!AllTriangles(polys->GetOffsetsArray32()->GetPointer(0), nt))
   {
-    triangles = offsets[c + 1] - offsets[c] == 3;
+    return nullptr;
   }
-  return triangles ? polys->GetConnectivityArray32()->GetPointer(0) : nullptr;
+  return polys->GetConnectivityArray32()->GetPointer(0);
 }
 } // namespace treeremodel
