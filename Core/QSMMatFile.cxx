@@ -4,7 +4,6 @@
 #include <matio.h>
 #include <zlib.h>
 
-
 #include <algorithm>
 #include <cctype>
 #include <charconv>
@@ -661,13 +660,15 @@ private:
     std::uint32_t type;
     const unsigned char* data;
     std::size_t length, taken;
-    // array flags: class in the low byte
+    const std::size_t matrixBytes = size;
+    // array flags: class in the low byte, a sparse array's nzmax in the second word
     if (!this->Tag(p, size, type, data, length, taken, true) || type != 6 || length < 8 ||
       taken > size)
     {
       return false;
     }
     const std::uint32_t matClass = this->U32(data) & 0xff;
+    const std::uint32_t nzmax = this->U32(data + 4);
     p += taken;
     size -= taken;
     // dimensions
@@ -677,6 +678,8 @@ private:
       return false;
     }
     double elements = 1.0;
+    const double columns =
+      length >= 8 ? static_cast<double>(static_cast<std::int32_t>(this->U32(data + 4))) : 1.0;
     for (std::size_t d = 0; d < length / 4; ++d)
     {
       elements *= static_cast<double>(static_cast<std::int32_t>(this->U32(data + 4 * d)));
@@ -700,8 +703,26 @@ private:
     }
     if (matClass == 5)
     {
+      // sparse (not a QSM field): libmatio reads row indices (int32), column offsets (int32,
+      // one per column and one more) and values, and allocates what they and nzmax claim, so
+      // all three must be there and fit in the bytes present
+      why = "a sparse variable claims more than its bytes hold";
+      if (static_cast<double>(nzmax) * 4.0 > static_cast<double>(matrixBytes))
+      {
+        return false;
+      }
+      for (int part = 0; part < 3; ++part)
+      {
+        if (!this->Tag(p, size, type, data, length, taken, true) || taken > size ||
+          (part < 2 && type != 5) || (part == 1 && static_cast<double>(length / 4) < columns + 1.0))
+        {
+          return false;
+        }
+        p += taken;
+        size -= taken;
+      }
       why.clear();
-      return true; // sparse: not a QSM field; libmatio reads its index lists as they stand
+      return true;
     }
     // numeric and char: the data must hold every element
     if (!this->Tag(p, size, type, data, length, taken, true))

@@ -28,7 +28,10 @@ obj=(-dict=Testing/Fuzz/obj.dict -max_len=65536)
 
 # The fuzzers at once (on two cores); new inputs go to a scratch dir, not the repo.
 # fuzz_vtp's inputs are short corruption programs on generated trees (FuzzTreeVtp.h).
-# fuzz_mat: TreeQSM .mat files through the structure check and libmatio (corpus/mat).
+# fuzz_mat: TreeQSM .mat files through the structure check and libmatio (corpus/mat). Its
+# malloc limit is above the RSS limit: libmatio reserves what a header claims without touching
+# it; the structure check refuses each such header found so far (sparse arrays among them),
+# and the RSS limit still fails any memory that is used.
 fuzzers=(reader chain qsm vtp mat)
 [ "${FUZZ_VTP_XML:-0}" = 1 ] && fuzzers+=(vtp_xml)
 pids=()
@@ -37,7 +40,7 @@ for f in "${fuzzers[@]}"; do
   case "$f" in
     qsm) args=("${obj[@]}" Testing/Fuzz/corpus/qsm "$work/seeds") ;;
     vtp) args=(-max_len=512 -len_control=20 Testing/Fuzz/corpus/vtp "$work/vtp-seeds") ;;
-    mat) args=(-max_len=20000 Testing/Fuzz/corpus/mat) ;; # read-only: new inputs go to $work/mat
+    mat) args=(-max_len=20000 -malloc_limit_mb=16000 Testing/Fuzz/corpus/mat) ;; # new inputs: $work/mat
     vtp_xml)
       args=(-max_len=65536 -fork=1 -ignore_crashes=1 Testing/Fuzz/corpus/vtp-xml "$work/vtp-xml-seeds") ;;
     *) args=("${obj[@]}" Testing/Fuzz/corpus/chain Testing/Fuzz/corpus/reader "$work/seeds") ;;
