@@ -6,7 +6,9 @@
 #include <atomic>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <limits>
+#include <string>
 #include <unordered_map>
 
 namespace treeremodel
@@ -106,7 +108,7 @@ float OddClampMax(int maxTessGenLevel)
 // of an edge (which walk it in opposite directions) agree.
 std::vector<float> OddPattern(float level, int maxTessGenLevel)
 {
-  const float f = std::min(std::max(level, 1.0f), OddClampMax(maxTessGenLevel));
+  const float f = level > 1.0f ? std::min(level, OddClampMax(maxTessGenLevel)) : 1.0f;
   const int n = OddSegments(level, maxTessGenLevel);
   std::vector<float> x(static_cast<std::size_t>(n) + 1, 0.0f);
   x[n] = 1.0f;
@@ -477,7 +479,8 @@ std::vector<std::uint8_t> DisplacementCorners(const std::vector<std::array<std::
 
 int OddSegments(float level, int maxTessGenLevel)
 {
-  const float f = std::min(std::max(level, 1.0f), OddClampMax(maxTessGenLevel));
+  // a NaN level counts as 1 (std::max would keep it, and casting it to int is undefined)
+  const float f = level > 1.0f ? std::min(level, OddClampMax(maxTessGenLevel)) : 1.0f;
   int n = static_cast<int>(std::ceil(f));
   return n % 2 == 1 ? n : n + 1;
 }
@@ -990,6 +993,19 @@ RefinementResult RefineTree(const RefinementInput& input,
   for (auto& cull : p.LevelCullDistances)
   {
     cull.second *= factor;
+  }
+  // Points and the other sizes come from separate arrays: scaled with the points, an area or
+  // a bone of another size (a corrupt file) can leave float range.
+  if (!AllFinite(moved.FaceArea) || !AllFinite(moved.BoneStart) || !AllFinite(moved.BoneEnd) ||
+    !AllFinite(moved.BoneArcLength) || !AllFinite(moved.BoneBranchLength) ||
+    !AllFinite(moved.BoneBranchRootWidth) || !AllFinite(moved.BonePoses))
+  {
+    char size[32];
+    std::snprintf(size, sizeof size, "%.3g", diagonal);
+    result.Error = std::string("the face areas or bone sizes do not fit the points' size: "
+                               "scaled with the points (bounding diagonal ") +
+      size + ") to unit size, they leave float range";
+    return result;
   }
   result = RefineTreeAtScale(moved, p, threads, control);
   for (glm::vec3& q : result.Points)

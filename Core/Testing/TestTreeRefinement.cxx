@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <map>
 #include <utility>
 
@@ -98,4 +99,56 @@ TEST(TreeRefinement, GeneratedTrianglesMatchTheCountAndShareEdges)
       EXPECT_LT(std::hypot(q.y, q.z), 1.01f);
     }
   }
+}
+
+// A level that is not a number (0/0 in Expression 2) is one segment, not a cast of NaN.
+TEST(TreeRefinement, NaNLevelIsOneSegment)
+{
+  EXPECT_EQ(OddSegments(std::numeric_limits<float>::quiet_NaN(), 64), 1);
+  FaceTessellation t;
+  t.Inner = std::numeric_limits<float>::quiet_NaN();
+  t.Outer = { { 3.0f, t.Inner, 1.0f } };
+  EXPECT_EQ(PatchTriangleCount(t, 64), 9); // as inner 1, outer (3, 1, 1)
+}
+
+// Points of 1e-15 beside areas and bones of unit size (a corrupt file): scaled up with the
+// points to unit size the areas leave float range, which is refused, not refined into NaN levels.
+// The same tree scaled whole refines.
+TEST(TreeRefinement, SizesThatDisagreeWithThePointsAreRefused)
+{
+  const float s = 1e-15f;
+  RefinementInput in = TwoFaces();
+  for (auto& q : in.Points)
+  {
+    q *= s * s;
+  }
+  RefinementParameters p;
+  p.CameraPosition = glm::dvec3(0.7, 0.3, 0.6) * static_cast<double>(s * s);
+  RefinementResult r = RefineTree(in, p, 1);
+  EXPECT_NE(r.Error.find("do not fit the points' size"), std::string::npos) << r.Error;
+  EXPECT_TRUE(r.Triangles.empty());
+
+  in = TwoFaces();
+  for (auto& q : in.Points)
+  {
+    q *= s;
+  }
+  for (auto& a : in.FaceArea)
+  {
+    a *= s * s;
+  }
+  for (auto* v : { &in.BoneStart, &in.BoneEnd })
+  {
+    for (auto& q : *v)
+    {
+      q *= s;
+    }
+  }
+  in.BoneArcLength[0] *= s;
+  in.BoneBranchLength[0] *= s;
+  in.BoneBranchRootWidth[0] *= s;
+  p.CameraPosition = glm::dvec3(0.7, 0.3, 0.6) * static_cast<double>(s);
+  r = RefineTree(in, p, 1);
+  EXPECT_TRUE(r.Error.empty()) << r.Error;
+  EXPECT_GT(r.Triangles.size(), 2u);
 }

@@ -578,6 +578,10 @@ inline void ApplyOp(FuzzBytes& in, vtkPolyData* mesh)
       vtkDataArray* a = s->Array;
       const vtkIdType old = a->GetNumberOfTuples();
       const vtkIdType n = FuzzCount(in, mesh, old);
+      if (n > old)
+      {
+        a->Resize(n); // SetNumberOfTuples alone reallocates without copying: garbage
+      }
       if (!s->Owner && !s->Cells)
       {
         mesh->GetPoints()->SetNumberOfPoints(n);
