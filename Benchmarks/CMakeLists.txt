@@ -62,7 +62,8 @@ vtk_module_autoinit(TARGETS treeremodel-forest-pieces-bench MODULES TreeRemodel:
 # library only, so that LD_LIBRARY_PATH picks the build measured.
 add_executable(treeremodel-stage-loop stage-loop.cxx)
 target_link_libraries(treeremodel-stage-loop PRIVATE
-  TreeRemodel::Filters VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel)
+  TreeRemodel::Filters VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel
+  VTK::IOXML)
 vtk_module_autoinit(TARGETS treeremodel-stage-loop MODULES TreeRemodel::Filters)
 # Group-less files (issue 12): the hierarchy against the generator's truth, with and without
 # the reader's parents.

@@ -5,6 +5,9 @@
 //   treeremodel-stage-loop read FILE.obj [N]   N reads in one process (default 3): seconds,
 //                                              minor faults and system seconds of each
 //   treeremodel-stage-loop wrap FILE.obj       read and skeleton once, then wrap and weigh
+//   treeremodel-stage-loop wind MESH.vtp       one vtkWindAnimator frame posing levels 0-1
+//                                              (MaximumPosedLevel reads every face's bones):
+//                                              seconds, minor faults, peak growth
 // Under valgrind: valgrind --tool=callgrind treeremodel-stage-loop read FILE 2, then
 // callgrind_annotate --inclusive=yes for vtkXfrogReader::RequestData and ParseChunks.
 #include "vtkBranchWrapper.h"
@@ -12,6 +15,8 @@
 #include "vtkPolyData.h"
 #include "vtkSkeletonExtractor.h"
 #include "vtkSkinWeighter.h"
+#include "vtkWindAnimator.h"
+#include "vtkXMLPolyDataReader.h"
 #include "vtkXfrogReader.h"
 
 #include <sys/resource.h>
@@ -88,6 +93,35 @@ int Wrap(const char* path)
     static_cast<long long>(weighter->GetOutput()->GetNumberOfCells()));
   return 0;
 }
+// The memory a pose asks for beyond the mesh: the peak's growth over the read.
+int Wind(const char* path)
+{
+  vtkNew<vtkXMLPolyDataReader> reader;
+  reader->SetFileName(path);
+  reader->Update();
+  vtkNew<vtkWindAnimator> wind;
+  wind->SetInputConnection(reader->GetOutputPort());
+  wind->SetMaximumPosedLevel(1);
+  rusage u0{}, u1{};
+  getrusage(RUSAGE_SELF, &u0);
+  const auto t0 = std::chrono::steady_clock::now();
+  wind->UpdateTimeStep(1.0);
+  const auto t1 = std::chrono::steady_clock::now();
+  getrusage(RUSAGE_SELF, &u1);
+  if (wind->GetLastPosedBones() <= 0)
+  {
+    std::fprintf(stderr, "treeremodel-stage-loop: %s: nothing posed\n", path);
+    return 1;
+  }
+  std::printf("wind %.4f s, %ld minor faults, peak +%ld KB over the read's %ld KB, %d bones "
+              "posed\n",
+    Seconds(t0, t1),
+    u1.ru_minflt - u0.ru_minflt,
+    u1.ru_maxrss - u0.ru_maxrss,
+    u0.ru_maxrss,
+    wind->GetLastPosedBones());
+  return 0;
+}
 } // namespace
 
 int main(int argc, char* argv[])
@@ -101,6 +135,11 @@ int main(int argc, char* argv[])
   {
     return Wrap(argv[2]);
   }
-  std::fprintf(stderr, "usage: treeremodel-stage-loop read FILE.obj [N] | wrap FILE.obj\n");
+  if (mode == "wind")
+  {
+    return Wind(argv[2]);
+  }
+  std::fprintf(
+    stderr, "usage: treeremodel-stage-loop read FILE.obj [N] | wrap FILE.obj | wind MESH.vtp\n");
   return 2;
 }

@@ -20,14 +20,17 @@ namespace treeremodel
 {
 namespace
 {
-/// A point array of 4 components and one tuple per point as a flat array of T: the array's
-/// own values when it holds T, else converted into `copy` (`convert` maps each value).
+/// `array` (`components` per tuple, `numberOfPoints` tuples) as a flat array of T: its own values
+/// when it holds T, else converted into `copy` (`convert` maps each value).
 template<typename T, typename TypedArray, typename Convert>
-const T* FlatPointArray(vtkPolyData* mesh, const char* name, std::vector<T>& copy, Convert convert)
+const T* FlatPointArray(vtkDataArray* array,
+  vtkIdType numberOfPoints,
+  int components,
+  std::vector<T>& copy,
+  Convert convert)
 {
-  vtkDataArray* array = mesh->GetPointData()->GetArray(name);
-  const vtkIdType np = mesh->GetNumberOfPoints();
-  if (!array || array->GetNumberOfComponents() != 4 || array->GetNumberOfTuples() != np)
+  if (!array || components < 1 || array->GetNumberOfComponents() != components ||
+    array->GetNumberOfTuples() != numberOfPoints)
   {
     return nullptr;
   }
@@ -35,17 +38,39 @@ const T* FlatPointArray(vtkPolyData* mesh, const char* name, std::vector<T>& cop
   {
     return typed->GetPointer(0);
   }
-  copy.resize(4 * static_cast<std::size_t>(np));
-  for (vtkIdType i = 0; i < np; ++i)
+  copy.resize(static_cast<std::size_t>(components) * static_cast<std::size_t>(numberOfPoints));
+  for (vtkIdType i = 0; i < numberOfPoints; ++i)
   {
-    for (int c = 0; c < 4; ++c)
+    for (int c = 0; c < components; ++c)
     {
-      copy[4 * static_cast<std::size_t>(i) + c] = convert(array->GetComponent(i, c));
+      copy[static_cast<std::size_t>(components) * static_cast<std::size_t>(i) + c] =
+        convert(array->GetComponent(i, c));
     }
   }
   return copy.data();
 }
 } // namespace
+
+const std::int32_t* FlatPointIds(vtkDataArray* array,
+  vtkIdType numberOfPoints,
+  int components,
+  std::vector<std::int32_t>& copy)
+{
+  return FlatPointArray<std::int32_t, vtkIntArray>(array,
+    numberOfPoints,
+    components,
+    copy,
+    [](double v) { return static_cast<std::int32_t>(IndexFromValue(v, VTK_INT_MAX)); });
+}
+
+const float* FlatPointWeights(vtkDataArray* array,
+  vtkIdType numberOfPoints,
+  int components,
+  std::vector<float>& copy)
+{
+  return FlatPointArray<float, vtkFloatArray>(
+    array, numberOfPoints, components, copy, [](double v) { return static_cast<float>(v); });
+}
 
 bool IsRemodelledMesh(vtkPolyData* mesh)
 {
@@ -89,12 +114,9 @@ FaceBoneArrays DeriveFaceBones(vtkPolyData* mesh, int threads)
   std::vector<std::int32_t> idsCopy;
   std::vector<float> weightsCopy;
   // Ids that are not integers within int become -1 (no bone); the validation reports them.
-  const std::int32_t* ids = FlatPointArray<std::int32_t, vtkIntArray>(mesh,
-    arrays::BoneIds,
-    idsCopy,
-    [](double v) { return static_cast<std::int32_t>(IndexFromValue(v, VTK_INT_MAX)); });
-  const float* ws = FlatPointArray<float, vtkFloatArray>(
-    mesh, arrays::BoneWeights, weightsCopy, [](double v) { return static_cast<float>(v); });
+  vtkPointData* pd = mesh->GetPointData();
+  const std::int32_t* ids = FlatPointIds(pd->GetArray(arrays::BoneIds), np, 4, idsCopy);
+  const float* ws = FlatPointWeights(pd->GetArray(arrays::BoneWeights), np, 4, weightsCopy);
   if (!ids || !ws)
   {
     return lists;

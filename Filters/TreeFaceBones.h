@@ -62,6 +62,21 @@ TREEREMODELFILTERS_EXPORT FaceBoneArrays FaceBonesOf(vtkPolyData* mesh);
 /// data.
 TREEREMODELFILTERS_EXPORT void AddFaceBones(vtkPolyData* mesh, const FaceBoneArrays& lists);
 
+/// A point array of `components` per tuple and `numberOfPoints` tuples as flat int32 bone ids:
+/// the array's own values when it is a vtkIntArray, else converted into `copy`, where a value
+/// that is not an integer within int (NaN, fractional, negative, too large) becomes -1, no bone.
+/// Null when the array is missing or of another shape.
+TREEREMODELFILTERS_EXPORT const std::int32_t* FlatPointIds(vtkDataArray* array,
+  vtkIdType numberOfPoints,
+  int components,
+  std::vector<std::int32_t>& copy);
+
+/// The same for weights, as float: a vtkFloatArray's own values, else converted into `copy`.
+TREEREMODELFILTERS_EXPORT const float* FlatPointWeights(vtkDataArray* array,
+  vtkIdType numberOfPoints,
+  int components,
+  std::vector<float>& copy);
+
 /// Triangles as a flat id array: the connectivity itself when it is 32-bit, else converted into
 /// `copy`. Null when a cell is not a triangle (the offsets are not 0, 3, 6, ...). Point ids
 /// are not checked.

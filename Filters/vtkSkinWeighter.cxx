@@ -27,55 +27,6 @@ vtkStandardNewMacro(vtkSkinWeighter);
 
 namespace
 {
-/// The construction influences as flat int32 / float arrays: vtkBranchWrapper's own arrays are
-/// read in place; other types (e.g. an older file with double weights) are converted once.
-struct FlatInfluences
-{
-  std::vector<std::int32_t> BonesCopy;
-  std::vector<float> WeightsCopy;
-  const std::int32_t* Bones = nullptr;
-  const float* Weights = nullptr;
-
-  FlatInfluences(vtkDataArray* bones, vtkDataArray* weights, vtkIdType np, int nc)
-  {
-    const auto n = static_cast<std::size_t>(np) * static_cast<std::size_t>(nc);
-    if (auto* typed = vtkIntArray::SafeDownCast(bones))
-    {
-      this->Bones = typed->GetPointer(0);
-    }
-    else
-    {
-      this->BonesCopy.resize(n);
-      for (vtkIdType i = 0; i < np; ++i)
-      {
-        for (int c = 0; c < nc; ++c)
-        {
-          this->BonesCopy[static_cast<std::size_t>(i) * nc + c] =
-            static_cast<std::int32_t>(bones->GetComponent(i, c));
-        }
-      }
-      this->Bones = this->BonesCopy.data();
-    }
-    if (auto* typed = vtkFloatArray::SafeDownCast(weights))
-    {
-      this->Weights = typed->GetPointer(0);
-    }
-    else
-    {
-      this->WeightsCopy.resize(n);
-      for (vtkIdType i = 0; i < np; ++i)
-      {
-        for (int c = 0; c < nc; ++c)
-        {
-          this->WeightsCopy[static_cast<std::size_t>(i) * nc + c] =
-            static_cast<float>(weights->GetComponent(i, c));
-        }
-      }
-      this->Weights = this->WeightsCopy.data();
-    }
-  }
-};
-
 /// SelectedBoneWeight: each vertex's weight of `bone` (0 where it has none), the active scalars.
 void AddSelectedBoneWeight(vtkPolyData* output,
   vtkIdType np,
@@ -169,7 +120,18 @@ int vtkSkinWeighter::RequestData(vtkInformation*,
   {
     return 0;
   }
-  const FlatInfluences influences(bones, weights, np, nc);
+  // vtkBranchWrapper's own arrays are read in place; other types (an older file with double
+  // weights) are converted once, ids that are not integers within int as no bone
+  std::vector<std::int32_t> influenceBonesCopy;
+  std::vector<float> influenceWeightsCopy;
+  const std::int32_t* influenceBones = treeremodel::FlatPointIds(bones, np, nc, influenceBonesCopy);
+  const float* influenceWeights =
+    treeremodel::FlatPointWeights(weights, np, nc, influenceWeightsCopy);
+  if (!influenceBones || !influenceWeights)
+  {
+    vtkErrorMacro(<< "InfluenceBones and InfluenceWeights must have one tuple per point.");
+    return 0;
+  }
   std::vector<std::int32_t> trianglesCopy;
   const std::int32_t* tris = treeremodel::FlatTriangles(input->GetPolys(), nt, trianglesCopy);
   if (!tris)
@@ -212,7 +174,7 @@ int vtkSkinWeighter::RequestData(vtkInformation*,
   std::int32_t* ids = boneIds->GetPointer(0);
   float* ws = boneWeights->GetPointer(0);
   this->NumberOfTruncatedVertices = static_cast<vtkIdType>(treeremodel::ComputeVertexWeights(
-    static_cast<std::size_t>(np), nc, influences.Bones, influences.Weights, ids, ws));
+    static_cast<std::size_t>(np), nc, influenceBones, influenceWeights, ids, ws));
   output->GetPointData()->AddArray(boneIds);
   output->GetPointData()->AddArray(boneWeights);
   if (this->SelectedBone >= 0)

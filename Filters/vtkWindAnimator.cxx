@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkWindAnimator.h"
 
+#include "vtkCellArray.h"
 #include "vtkCellData.h"
 #include "vtkCompositeDataSet.h"
 #include "vtkDataArray.h"
@@ -12,6 +13,7 @@
 #include "vtkObjectFactory.h"
 #include "vtkPartitionedDataSet.h"
 #include "vtkPartitionedDataSetCollection.h"
+#include "vtkPointData.h"
 #include "vtkPolyData.h"
 #include "vtkSmartPointer.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
@@ -25,6 +27,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -66,39 +69,80 @@ vtkIdType IdOf(double value)
   return treeremodel::IndexFromValue(value, VTK_ID_MAX);
 }
 
-// Per bone, the shallowest level of a face weighted to it, or its own level if shallower.
+// Per bone, the shallowest level of a face weighted to it, or its own level if shallower. A
+// face reaches the bones of its corners: those of its stored lists where the mesh has them (as
+// the mapper blends them), else its corners' BoneIds, read directly rather than deriving the
+// lists (a third of the mesh at 10^5 branches) for this alone.
 std::vector<int> BonePoseLevels(vtkPolyData* input, const treeremodel::BoneTable& bones)
 {
   std::vector<int> levels(bones.Level);
   vtkDataArray* level = input->GetCellData()->GetArray(treeremodel::arrays::Level);
-  // the faces' bone lists as the mapper blends them: stored, or derived from the point bones
-  const treeremodel::FaceBoneArrays lists = treeremodel::FaceBonesOf(input);
-  vtkDataArray* offset = lists.Offset;
-  vtkDataArray* count = lists.Count;
-  vtkDataArray* faceBones = lists.Bones;
-  if (!level || !offset || !count || !faceBones)
+  if (!level)
   {
     return levels;
   }
-  const vtkIdType cells = std::min(
-    { level->GetNumberOfTuples(), offset->GetNumberOfTuples(), count->GetNumberOfTuples() });
-  const vtkIdType entries = faceBones->GetNumberOfTuples();
+  auto lower = [&levels](vtkIdType bone, double faceLevel)
+  {
+    if (bone >= 0 && bone < static_cast<vtkIdType>(levels.size()))
+    {
+      int& bl = levels[static_cast<std::size_t>(bone)];
+      bl = std::min(bl, static_cast<int>(faceLevel));
+    }
+  };
+  if (treeremodel::HasStoredFaceBones(input))
+  {
+    const treeremodel::FaceBoneArrays lists = treeremodel::FaceBonesOf(input);
+    if (!lists)
+    {
+      return levels;
+    }
+    const vtkIdType cells = std::min({ level->GetNumberOfTuples(),
+      lists.Offset->GetNumberOfTuples(),
+      lists.Count->GetNumberOfTuples() });
+    const vtkIdType entries = lists.Bones->GetNumberOfTuples();
+    for (vtkIdType c = 0; c < cells; ++c)
+    {
+      const double l = level->GetComponent(c, 0);
+      const vtkIdType first = IdOf(lists.Offset->GetComponent(c, 0));
+      const vtkIdType n = IdOf(lists.Count->GetComponent(c, 0));
+      if (!(l >= 0.0 && l < VTK_INT_MAX) || first < 0 || n < 0 || first > entries - n)
+      {
+        continue;
+      }
+      for (vtkIdType i = first; i < first + n; ++i)
+      {
+        lower(IdOf(lists.Bones->GetComponent(i, 0)), l);
+      }
+    }
+    return levels;
+  }
+  vtkCellArray* polys = input->GetPolys();
+  const vtkIdType nt = polys ? polys->GetNumberOfCells() : 0;
+  const vtkIdType np = input->GetNumberOfPoints();
+  std::vector<std::int32_t> trianglesCopy, idsCopy;
+  const std::int32_t* tris = nt > 0 && nt == input->GetNumberOfCells()
+    ? treeremodel::FlatTriangles(polys, nt, trianglesCopy)
+    : nullptr;
+  const std::int32_t* ids = treeremodel::FlatPointIds(
+    input->GetPointData()->GetArray(treeremodel::arrays::BoneIds), np, 4, idsCopy);
+  if (!tris || !ids)
+  {
+    return levels;
+  }
+  const vtkIdType cells = std::min(nt, level->GetNumberOfTuples());
   for (vtkIdType c = 0; c < cells; ++c)
   {
     const double l = level->GetComponent(c, 0);
-    const vtkIdType first = IdOf(offset->GetComponent(c, 0));
-    const vtkIdType n = IdOf(count->GetComponent(c, 0));
-    if (!(l >= 0.0 && l < VTK_INT_MAX) || first < 0 || n < 0 || first > entries - n)
+    if (!(l >= 0.0 && l < VTK_INT_MAX))
     {
       continue;
     }
-    for (vtkIdType i = first; i < first + n; ++i)
+    for (int k = 0; k < 3; ++k)
     {
-      const vtkIdType b = IdOf(faceBones->GetComponent(i, 0));
-      if (b >= 0 && b < static_cast<vtkIdType>(levels.size()))
+      const std::int32_t p = tris[3 * c + k];
+      for (int slot = 0; p >= 0 && p < np && slot < 4; ++slot)
       {
-        int& bl = levels[static_cast<std::size_t>(b)];
-        bl = std::min(bl, static_cast<int>(l));
+        lower(ids[4 * static_cast<std::size_t>(p) + slot], l);
       }
     }
   }

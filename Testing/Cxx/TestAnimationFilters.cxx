@@ -271,6 +271,38 @@ TEST(WindAnimator, MaximumPosedLevelPosesTheDrawnLevelsExactly)
     << "every bone posed again: the key goes";
 }
 
+// A mesh that stores its face lists (StoreFaceBones) and one that derives them need the same
+// bones posed at each MaximumPosedLevel: the animator reads the stored lists of the one and the
+// corners' BoneIds of the other, which name the same bones.
+TEST(WindAnimator, MaximumPosedLevelIsTheSameWithStoredFaceLists)
+{
+  AnimatedPipeline derived;
+  derived.Remodeler->Update();
+  vtkNew<vtkPolyData> stored;
+  stored->ShallowCopy(derived.Remodeler->GetOutput());
+  treeremodel::AddFaceBones(stored, treeremodel::DeriveFaceBones(stored));
+  ASSERT_TRUE(treeremodel::HasStoredFaceBones(stored));
+  vtkNew<vtkWindAnimator> fromStored;
+  fromStored->SetInputData(stored);
+  int posedAtLevel0 = -1;
+  for (const int level : { 0, 1, 2 })
+  {
+    derived.Wind->SetMaximumPosedLevel(level);
+    fromStored->SetMaximumPosedLevel(level);
+    ASSERT_EQ(derived.Wind->UpdateTimeStep(1.3), 1);
+    ASSERT_EQ(fromStored->UpdateTimeStep(1.3), 1);
+    EXPECT_EQ(fromStored->GetLastPosedBones(), derived.Wind->GetLastPosedBones()) << level;
+    EXPECT_EQ(MaxDifference(Poses(fromStored->GetOutput()), Poses(derived.Wind->GetOutput())), 0.0)
+      << level;
+    if (level == 0)
+    {
+      posedAtLevel0 = derived.Wind->GetLastPosedBones();
+    }
+  }
+  // the limit matters: level 0 poses fewer bones than level 2
+  EXPECT_LT(posedAtLevel0, derived.Wind->GetLastPosedBones());
+}
+
 // The pose array is reused between frames (no new 12-float array per bone each frame), and
 // marked modified so that the mapper uploads it again.
 TEST(WindAnimator, ReusesItsPoseArrayAndMarksItModified)
