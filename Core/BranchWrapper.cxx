@@ -805,9 +805,6 @@ bool Wrapper::AddTriangle(int a, int b, int c, int branch, std::string&)
   }
   Out.Triangles.push_back({ { a, b, c } });
   Out.TriangleBranch.push_back(branch);
-  Out.TriangleLevel.push_back(Skel.Branches[branch].Level);
-  const dvec3& p0 = Out.Points[a];
-  Out.TriangleArea.push_back(0.5 * glm::length(glm::cross(Out.Points[b] - p0, Out.Points[c] - p0)));
   return true;
 }
 
@@ -1549,8 +1546,6 @@ void Wrapper::ReserveOutput(std::size_t joints)
   Out.PointInfluenceWeights.reserve(nv);
   Out.Triangles.reserve(nf);
   Out.TriangleBranch.reserve(nf);
-  Out.TriangleLevel.reserve(nf);
-  Out.TriangleArea.reserve(nf);
   Openings.assign(nb, Opening());
   Out.BranchOpening.assign(nb, { { -1, -1, -1, -1 } });
   Out.BranchRootWidth.assign(nb, 0.0);
@@ -1665,6 +1660,53 @@ double Expression1Width(double x, double rootWidth)
   return ((1.0 / (3.0 * x + 1.0)) - 0.25) / 0.75 * rootWidth;
 }
 
+namespace
+{
+/// Per triangle its branch's level and its area, once the manifold checker's halfedge mesh is
+/// freed rather than beside it (the wrap's peak memory, issue 19). The points do not move once
+/// placed, so the areas are those of the triangles as they were made.
+void AddTriangleLevelsAndAreas(const Skeleton& skeleton, int threads, WrappedMesh& mesh)
+{
+  const std::size_t nf = mesh.Triangles.size();
+  mesh.TriangleLevel.resize_uninitialized(nf);
+  mesh.TriangleArea.resize_uninitialized(nf);
+  ParallelChunks(nf,
+    PartCount(nf, threads, 1 << 16),
+    [&](std::size_t begin, std::size_t end, std::size_t)
+    {
+      for (std::size_t f = begin; f < end; ++f)
+      {
+        const auto& t = mesh.Triangles[f];
+        mesh.TriangleLevel[f] =
+          skeleton.Branches[static_cast<std::size_t>(mesh.TriangleBranch[f])].Level;
+        const dvec3& p0 = mesh.Points[static_cast<std::size_t>(t[0])];
+        mesh.TriangleArea[f] = 0.5 *
+          glm::length(glm::cross(mesh.Points[static_cast<std::size_t>(t[1])] - p0,
+            mesh.Points[static_cast<std::size_t>(t[2])] - p0));
+      }
+    });
+}
+
+bool WrapAndFinish(const Skeleton& skeleton,
+  const BranchWrapperOptions& options,
+  WrappedMesh& mesh,
+  std::string& error)
+{
+  bool ok = false;
+  {
+    Wrapper w(skeleton, options, mesh);
+    ok = w.Run(error);
+  }
+  if (!ok)
+  {
+    mesh = WrappedMesh();
+    return false;
+  }
+  AddTriangleLevelsAndAreas(skeleton, options.NumberOfThreads, mesh);
+  return true;
+}
+} // namespace
+
 bool WrapSkeleton(const Skeleton& skeleton,
   const BranchWrapperOptions& options,
   WrappedMesh& mesh,
@@ -1673,13 +1715,7 @@ bool WrapSkeleton(const Skeleton& skeleton,
   mesh = WrappedMesh();
   if (!options.RoundSections)
   {
-    Wrapper w(skeleton, options, mesh);
-    if (!w.Run(error))
-    {
-      mesh = WrappedMesh();
-      return false;
-    }
-    return true;
+    return WrapAndFinish(skeleton, options, mesh, error);
   }
   // The ring's corners go on the measured circle: its side is the diameter / sqrt 2.
   Skeleton squares = skeleton;
@@ -1699,13 +1735,7 @@ bool WrapSkeleton(const Skeleton& skeleton,
     bone.StartWidth *= side;
     bone.EndWidth *= side;
   }
-  Wrapper w(squares, options, mesh);
-  if (!w.Run(error))
-  {
-    mesh = WrappedMesh();
-    return false;
-  }
-  return true;
+  return WrapAndFinish(squares, options, mesh, error);
 }
 
 } // namespace treeremodel

@@ -178,7 +178,8 @@ struct BranchWrapperOptions
   int NumberOfThreads = 0;
   /// Optional: called once the mesh is complete, while OpenMesh may still be checking it on
   /// the second thread, so a caller can copy the arrays out meanwhile. The mesh is valid only
-  /// if WrapSkeleton then returns true (it is cleared when it returns false).
+  /// if WrapSkeleton then returns true (it is cleared when it returns false); TriangleLevel and
+  /// TriangleArea are not there yet (they are added once the checker's memory is freed).
   std::function<void(const WrappedMesh&)> Generated;
   /// Optional progress and abort (Core/ParallelFor.h), per branch; aborted: WrapSkeleton
   /// fails with "wrapper: aborted". Default none.

@@ -27,8 +27,30 @@
 #include <utility>
 #include <vector>
 
+#if defined(__GLIBC__)
+#include <malloc.h> // malloc_trim
+#endif
+
 namespace treeremodel
 {
+
+/// Gives the heap's free pages back to the system when a stage has freed about
+/// `freedBytes` (an estimate) of many small blocks, as the skeleton's per-branch lists are:
+/// glibc keeps them resident in its arenas, and the next stage's big arrays are fresh pages
+/// beside them (at 10^5 branches 78 MiB of the remodel's peak, issue 19). Below 32 MiB it does
+/// nothing: a trim walks the whole heap (20 ms at 10^5 branches), which a forest's many small
+/// trees should not pay each. A no-op without glibc.
+inline void ReleaseFreedHeap(std::size_t freedBytes)
+{
+#if defined(__GLIBC__)
+  if (freedBytes >= (std::size_t{ 32 } << 20))
+  {
+    malloc_trim(0);
+  }
+#else
+  (void)freedBytes;
+#endif
+}
 
 /// Like std::malloc (nullptr on failure, never for 0 bytes); release with std::free.
 inline void* AllocateLarge(std::size_t bytes)

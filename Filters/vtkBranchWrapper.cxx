@@ -19,6 +19,7 @@
 #include "vtkTypeInt32Array.h"
 
 #include "BranchWrapper.h"
+#include "LargeAllocation.h"
 #include "SkeletonArrays.h"
 #include "TreeWorkControl.h"
 
@@ -174,7 +175,16 @@ int vtkBranchWrapper::RequestData(vtkInformation*,
     vtkWarningMacro(<< "Empty skeleton: nothing to wrap.");
     return 1;
   }
+  const int ok = this->Wrap(input, output);
+  // The wrapper's own skeleton and its per-branch work just freed (about 300 bytes a joint)
+  // stay resident otherwise, beside the weights and the writer that come next.
+  treeremodel::ReleaseFreedHeap(300 * static_cast<std::size_t>(input->GetNumberOfPoints()));
+  return ok;
+}
 
+//------------------------------------------------------------------------------
+int vtkBranchWrapper::Wrap(vtkPolyData* input, vtkPolyData* output)
+{
   treeremodel::Skeleton skeleton;
   std::string error;
   if (!treeremodel::SkeletonFromPolyData(input, skeleton, error))

@@ -95,6 +95,7 @@ protected:
 
 private:
   vtkBranchWrapper(const vtkBranchWrapper&) = delete;
+  int Wrap(vtkPolyData* input, vtkPolyData* output);
   void operator=(const vtkBranchWrapper&) = delete;
 
   double TrianglesPerBone = 0.0;

@@ -15,6 +15,7 @@
 #include "vtkPolyData.h"
 #include "vtkStringArray.h"
 
+#include "LargeAllocation.h"
 #include "Skeleton.h"
 #include "SkeletonArrays.h"
 #include "TreeWorkControl.h"
@@ -41,6 +42,17 @@ int vtkSkeletonExtractor::RequestData(vtkInformation*,
     vtkErrorMacro(<< "No input.");
     return 0;
   }
+  const int ok = this->Extract(input, output);
+  // The per-branch lists just freed (about 200 bytes a section) stay resident otherwise.
+  auto* centers = input->GetFieldData()->GetAbstractArray(treeremodel::arrays::SectionCenter);
+  treeremodel::ReleaseFreedHeap(
+    centers ? 200 * static_cast<std::size_t>(centers->GetNumberOfTuples()) : 0);
+  return ok;
+}
+
+//------------------------------------------------------------------------------
+int vtkSkeletonExtractor::Extract(vtkPolyData* input, vtkPolyData* output)
+{
   vtkFieldData* fd = input->GetFieldData();
   auto* names = vtkStringArray::SafeDownCast(fd->GetAbstractArray(treeremodel::arrays::BranchName));
   auto* levels = vtkIntArray::SafeDownCast(fd->GetArray(treeremodel::arrays::BranchLevel));
@@ -89,6 +101,8 @@ int vtkSkeletonExtractor::RequestData(vtkInformation*,
       vtkErrorMacro(<< "Bad section range for branch '" << branch.Name << "'.");
       return 0;
     }
+    branch.Joints.reserve(static_cast<std::size_t>(last - first));
+    branch.Widths.reserve(static_cast<std::size_t>(last - first));
     for (int s = first; s < last; ++s)
     {
       double c[3];

@@ -8,8 +8,9 @@
  * trunk, its widest end) to its tip. Each branch of level L > 0 attaches to the
  * closest point on the bone segments of level L-1 (a BVH over bones keeps this
  * n log n), or, where the reader found which piece holds it (field data
- * `BranchPieceParent`, files without branch groups), on that branch's. With Simplify on, every branch above the lowest level is redefined
- * by its root plus the attach points of its children, ending at the last child.
+ * `BranchPieceParent`, files without branch groups), on that branch's. With Simplify on, every
+ * branch above the lowest level is redefined by its root plus the attach points of its children,
+ * ending at the last child.
  *
  * Output: one 2-point line per bone. Point data `Width`. Cell data `BoneId`,
  * `BranchId`, `Level`, `ParentBoneId` (-1 for the trunk's first bone; for a
@@ -92,6 +93,7 @@ protected:
 
 private:
   vtkSkeletonExtractor(const vtkSkeletonExtractor&) = delete;
+  int Extract(vtkPolyData* input, vtkPolyData* output);
   void operator=(const vtkSkeletonExtractor&) = delete;
 
   std::vector<std::string> Warnings;

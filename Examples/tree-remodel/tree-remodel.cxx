@@ -88,6 +88,10 @@
 #include <string>
 #include <vector>
 
+#if defined(__GLIBC__)
+#include <malloc.h> // mallopt
+#endif
+
 namespace
 {
 constexpr const char* Usage =
@@ -2576,6 +2580,13 @@ bool TakeThreadsOption(std::vector<char*>& args, std::string& error)
 
 int main(int argc, char* argv[])
 {
+#if defined(__GLIBC__)
+  // Arrays of a few to tens of MB come and go stage after stage. glibc raises its mmap
+  // threshold at the first large free, so later ones come from the heap, and one freed there
+  // stays resident beside the next stage's arrays: remodel --mesh of 10^5 branches peaked
+  // 70 MB higher (issue 19, docs/benchmarks.md). A fixed threshold keeps them mapped apart.
+  mallopt(M_MMAP_THRESHOLD, 4 << 20);
+#endif
   std::vector<char*> kept(argv, argv + argc);
   std::string threadsError;
   if (!TakeThreadsOption(kept, threadsError))
