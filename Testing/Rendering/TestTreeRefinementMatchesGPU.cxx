@@ -2,8 +2,9 @@
 // vtkTreeRefinement (CPU) against vtkTreeTessellationMapper (GPU) on the sample tree:
 // at every distance the CPU triangle count equals GL_PRIMITIVES_GENERATED exactly, and
 // the CPU mesh drawn by vtkPolyDataMapper covers the same pixels at the same depths as
-// the GPU tessellation. CPU meshes built with a diverged evaluation stage (displacement
-// off or doubled, no rounding) must fail the same comparison.
+// the GPU tessellation, at the default ChildWeightExponent and at two others. CPU meshes
+// built with a diverged evaluation stage (displacement off or doubled, no rounding, another
+// exponent) must fail the same comparison.
 #include "TreeTessellationTestHelpers.h"
 
 #include "vtkCamera.h"
@@ -137,6 +138,48 @@ int TestTreeRefinementMatchesGPU(int argc, char* argv[])
     cpu->SetDisplacementScale(gpu->GetDisplacementScale());
     cpu->SetMaxTessellationLevel(gpu->GetMaxTessellationLevel());
   }
+
+  // 3. ChildWeightExponent other than the default, on both sides, matches as well; the CPU left
+  // at the default against the GPU at 1 (the paper's plain weights) must not. Between 3 and 6
+  // the junctions differ by less than the bark's own CPU/GPU difference, so 6 has no control.
+  for (const double exponent : { 1.0, 6.0 })
+  {
+    treetest::PlaceCamera(scene, scene.Centre, 0.5 * h);
+    double range[2];
+    camera->GetClippingRange(range);
+    gpu->SetChildWeightExponent(exponent);
+    scene.Actor->SetMapper(gpu);
+    scene.Window->Render();
+    const treetest::DepthImage fromGPU = treetest::GrabDepth(scene.Window);
+    cpu->SetCameraPosition(camera->GetPosition());
+    for (const bool same : { true, false })
+    {
+      if (!same && exponent != 1.0)
+      {
+        continue;
+      }
+      cpu->SetChildWeightExponent(same ? exponent : 3.0);
+      cpu->Update();
+      vtkNew<vtkPolyData> mesh;
+      mesh->DeepCopy(cpu->GetOutput());
+      plain->SetInputData(mesh);
+      scene.Actor->SetMapper(plain);
+      camera->SetClippingRange(range);
+      scene.Window->Render();
+      const treetest::Difference d =
+        treetest::CompareDepth(fromGPU, treetest::GrabDepth(scene.Window), range, 0.002 * h);
+      const bool matches = d.Silhouette <= 0.001 && d.Depth <= 0.01;
+      std::cout << "ChildWeightExponent " << exponent << ", CPU at " << (same ? exponent : 3.0)
+                << ": silhouette " << d.Silhouette << ", depth " << d.Depth << "\n";
+      if (matches != same)
+      {
+        std::cerr << (same ? "  the CPU refinement does not follow the GPU's exponent\n"
+                           : "  the comparison cannot tell the exponent apart\n");
+        ++failures;
+      }
+    }
+  }
+  gpu->SetChildWeightExponent(3.0);
   scene.Actor->SetMapper(gpu);
   return failures == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
 }
