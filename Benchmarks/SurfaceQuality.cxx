@@ -578,7 +578,7 @@ public:
   {
     this->NearTubes(j);
     CollarResult worst;
-    const int n = std::max(1, this->Options.Samples);
+    const int n = std::min(std::max(1, this->Options.Samples), 1 << 10); // u + v stays within int
     const auto lo = this->CellOf(j.Centre - j.Reach), hi = this->CellOf(j.Centre + j.Reach);
     for (long long x = lo[0]; x <= hi[0]; ++x)
       for (long long y = lo[1]; y <= hi[1]; ++y)
@@ -607,7 +607,7 @@ public:
                 this->Points[static_cast<std::size_t>(this->Triangles[t][2])] - a;
               for (int u = 0; u <= n; ++u)
               {
-                for (int v = 0; u + v <= n; ++v)
+                for (int v = 0; v <= n - u; ++v)
                 {
                   this->MeasurePoint(
                     a + (double(u) / n) * ab + (double(v) / n) * ac, this->FaceOf[t], j, worst);

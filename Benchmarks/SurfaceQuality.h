@@ -19,7 +19,7 @@ struct KnuckleOptions
   /// the sharp union of the tubes).
   double Blend = 0.4;
   /// Each triangle is measured on a barycentric grid of this many steps per edge (1: its
-  /// corners only).
+  /// corners only; at most 1024).
   int Samples = 4;
   /// false: the measure before the collar was singled out (for comparison), every triangle
   /// within reach against every bone's tube within reach, sharp, at its corners (with

@@ -95,6 +95,7 @@ protected:
 
 private:
   vtkBranchWrapper(const vtkBranchWrapper&) = delete;
+  // RequestData's work, so that its own skeleton is freed before the heap is trimmed.
   int Wrap(vtkPolyData* input, vtkPolyData* output);
   void operator=(const vtkBranchWrapper&) = delete;
 

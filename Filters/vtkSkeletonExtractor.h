@@ -93,6 +93,7 @@ protected:
 
 private:
   vtkSkeletonExtractor(const vtkSkeletonExtractor&) = delete;
+  // RequestData's work, so that its per-branch lists are freed before the heap is trimmed.
   int Extract(vtkPolyData* input, vtkPolyData* output);
   void operator=(const vtkSkeletonExtractor&) = delete;
 
