@@ -77,14 +77,9 @@ int TestTreeAnimationMatchesCPU(int argc, char* argv[])
     {
       refinement->SetCameraPosition(camera->GetPosition());
       refinement->Update();
-      vtkNew<vtkPolyData> mesh;
-      mesh->DeepCopy(refinement->GetOutput());
-      plain->SetInputData(mesh);
-      scene.Actor->SetMapper(plain);
-      camera->SetClippingRange(range);
-      scene.Window->Render();
-      const treetest::Difference d =
-        treetest::CompareDepth(fromGPU, treetest::GrabDepth(scene.Window), range, tol);
+      vtkPolyData* mesh = refinement->GetOutput();
+      const treetest::Difference d = treetest::CompareDepth(
+        fromGPU, treetest::DepthOfMesh(scene, plain, mesh, range), range, tol);
       const bool posed = refinement == cpu.Get();
       std::cout << "distance " << f << ": " << (posed ? "posed" : "rest-pose")
                 << " CPU refinement vs GPU: " << mesh->GetNumberOfCells() << " vs " << generated

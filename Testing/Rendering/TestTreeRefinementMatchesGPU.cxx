@@ -91,13 +91,8 @@ int TestTreeRefinementMatchesGPU(int argc, char* argv[])
     cpu->SetJunctionFalloff(gpu->GetJunctionFalloff());
     cpu->SetWidthMode(gpu->GetWidthMode());
     cpu->Update();
-    vtkNew<vtkPolyData> same;
-    same->DeepCopy(cpu->GetOutput());
-    plain->SetInputData(same);
-    scene.Actor->SetMapper(plain);
-    camera->SetClippingRange(range);
-    scene.Window->Render();
-    const treetest::DepthImage fromCPU = treetest::GrabDepth(scene.Window);
+    const treetest::DepthImage fromCPU =
+      treetest::DepthOfMesh(scene, plain, cpu->GetOutput(), range);
 
     // Thresholds: measured on llvmpipe 6e-5 / 0.005 (the CPU places the two short
     // segments of a fractional edge beside the middle, Mesa's tessellator by its own
@@ -120,13 +115,8 @@ int TestTreeRefinementMatchesGPU(int argc, char* argv[])
       cpu->SetDisplacementScale(control == 0 ? 0.0 : control == 1 ? 2.0 * scale : scale);
       cpu->SetMaxTessellationLevel(control == 2 ? 1.0 : gpu->GetMaxTessellationLevel());
       cpu->Update();
-      vtkNew<vtkPolyData> other;
-      other->DeepCopy(cpu->GetOutput());
-      plain->SetInputData(other);
-      camera->SetClippingRange(range);
-      scene.Window->Render();
-      const treetest::Difference diverged =
-        treetest::CompareDepth(fromGPU, treetest::GrabDepth(scene.Window), range, tol);
+      const treetest::Difference diverged = treetest::CompareDepth(
+        fromGPU, treetest::DepthOfMesh(scene, plain, cpu->GetOutput(), range), range, tol);
       std::cout << "  control, " << names[control] << ": silhouette " << diverged.Silhouette
                 << ", depth " << diverged.Depth << "\n";
       if (diverged.Silhouette <= maxSilhouette && diverged.Depth <= maxDepth)
@@ -160,14 +150,8 @@ int TestTreeRefinementMatchesGPU(int argc, char* argv[])
       }
       cpu->SetChildWeightExponent(same ? exponent : 3.0);
       cpu->Update();
-      vtkNew<vtkPolyData> mesh;
-      mesh->DeepCopy(cpu->GetOutput());
-      plain->SetInputData(mesh);
-      scene.Actor->SetMapper(plain);
-      camera->SetClippingRange(range);
-      scene.Window->Render();
-      const treetest::Difference d =
-        treetest::CompareDepth(fromGPU, treetest::GrabDepth(scene.Window), range, 0.002 * h);
+      const treetest::Difference d = treetest::CompareDepth(
+        fromGPU, treetest::DepthOfMesh(scene, plain, cpu->GetOutput(), range), range, 0.002 * h);
       const bool matches = d.Silhouette <= 0.001 && d.Depth <= 0.01;
       std::cout << "ChildWeightExponent " << exponent << ", CPU at " << (same ? exponent : 3.0)
                 << ": silhouette " << d.Silhouette << ", depth " << d.Depth << "\n";

@@ -8,6 +8,7 @@
 #include "vtkCamera.h"
 #include "vtkNew.h"
 #include "vtkPolyData.h"
+#include "vtkPolyDataMapper.h"
 #include "vtkProperty.h"
 #include "vtkRegressionTestImage.h"
 #include "vtkRenderWindow.h"
@@ -206,6 +207,23 @@ inline DepthImage GrabDepth(vtkRenderWindow* window)
   image.Z.resize(static_cast<std::size_t>(size[0]) * size[1]);
   window->GetZbufferData(0, 0, size[0] - 1, size[1] - 1, image.Z.data());
   return image;
+}
+
+/// The depths of `mesh` (a CPU refinement's output) drawn untessellated by `plain` in the
+/// scene's actor, at the clipping range of the GPU image it is compared with. `mesh` is copied,
+/// so that its filter may run again for the next comparison.
+inline DepthImage DepthOfMesh(Scene& scene,
+  vtkPolyDataMapper* plain,
+  vtkPolyData* mesh,
+  const double range[2])
+{
+  vtkNew<vtkPolyData> copy;
+  copy->DeepCopy(mesh);
+  plain->SetInputData(copy);
+  scene.Actor->SetMapper(plain);
+  scene.Renderer->GetActiveCamera()->SetClippingRange(range[0], range[1]);
+  scene.Window->Render();
+  return GrabDepth(scene.Window);
 }
 
 /// A rendered frame read back: its RGBA bytes and depths.
