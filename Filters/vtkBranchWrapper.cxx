@@ -30,7 +30,8 @@ vtkStandardNewMacro(vtkBranchWrapper);
 
 namespace
 {
-constexpr int MaxInfluences = 4; // per vertex in the output arrays: what vtkSkinWeighter keeps
+// per vertex in the output arrays: what vtkSkinWeighter keeps
+constexpr int MaxInfluences = treeremodel::MaxPointInfluences;
 
 /// A named VTK array of `tuples` x `components` that takes over `from`'s buffer (both hold the
 /// values in the same layout): no copy, no fresh pages, and `from` is left empty.
@@ -144,7 +145,6 @@ void MoveMesh(treeremodel::WrappedMesh& mesh,
   cd->SetActiveScalars(treeremodel::arrays::Level);
 
   // Point data.
-  static_assert(treeremodel::MaxPointInfluences == MaxInfluences, "4 components");
   vtkPointData* pd = output->GetPointData();
   pd->SetTCoords(NamedAdopted<vtkFloatArray>(
     treeremodel::arrays::TextureCoordinates, 2, np, mesh.TextureCoords));
