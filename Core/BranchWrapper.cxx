@@ -291,17 +291,47 @@ struct KnuckleTally
   double Used = 0.0; ///< knuckle length plus gaps
 };
 
+/// Where a child attaches, read from the skeleton's bones before the wrap (so that a caller
+/// may free them, see WrapSkeletonFreeingBones).
+struct ChildAttach
+{
+  int OnBranch = -1; ///< the branch of the child's AttachBone (-1: none, a trunk)
+  double Arc = 0.0;  ///< arc length of the attach point along that branch
+};
+
+std::vector<ChildAttach> ChildAttaches(const Skeleton& skeleton)
+{
+  std::vector<ChildAttach> attaches(skeleton.Branches.size());
+  for (std::size_t c = 0; c < attaches.size(); ++c)
+  {
+    const SkeletonBranch& cb = skeleton.Branches[c];
+    if (cb.AttachBone >= 0 && static_cast<std::size_t>(cb.AttachBone) < skeleton.Bones.size())
+    {
+      const Bone& ab = skeleton.Bones[static_cast<std::size_t>(cb.AttachBone)];
+      attaches[c] = { ab.Branch, ab.ArcStart + cb.AttachParameter * ab.Length };
+    }
+  }
+  return attaches;
+}
+
+using InfluenceHalves = LargeVector<std::array<std::uint8_t, MaxPointInfluences>>;
+
 class Wrapper
 {
 public:
-  Wrapper(const Skeleton& s, const BranchWrapperOptions& o, WrappedMesh& m)
+  Wrapper(const Skeleton& s,
+    std::vector<ChildAttach> attaches,
+    const BranchWrapperOptions& o,
+    WrappedMesh& m)
     : Skel(s)
+    , Attaches(std::move(attaches))
     , Options(o)
     , Out(m)
   {
   }
 
   bool Run(std::string& error);
+  InfluenceHalves TakeInfluenceHalves() { return std::move(Halves); }
 
 private:
   bool CheckSkeleton(std::size_t& joints, std::size_t& trunks, std::string& error);
@@ -374,7 +404,8 @@ private:
     const std::vector<BoneInfluence>& inf);
   bool AddTriangle(int a, int b, int c, int branch, std::string& error);
 
-  const Skeleton& Skel;
+  const Skeleton& Skel; ///< its branches (its bones may be gone: Attaches has what is needed)
+  const std::vector<ChildAttach> Attaches;
   const BranchWrapperOptions& Options;
   WrappedMesh& Out;
   ManifoldChecker Checker;
@@ -417,7 +448,11 @@ private:
   };
   std::vector<OwnRing> OwnRings;
   std::vector<char> BoneUsed;
-  std::vector<int> Overfull; ///< vertices offered a ninth influence (with repeats)
+  std::vector<int> Overfull; ///< vertices offered a fifth influence (with repeats)
+  /// Per vertex, the weights of its PointInfluenceBones slots in halves (every construction
+  /// weight is 0.5 or 1.0): a quarter of the float weights' memory while the halfedge check
+  /// is held, expanded into Out.PointInfluenceWeights once it is freed (issue 19).
+  InfluenceHalves Halves;
 
   // Summary counters for warnings.
   int Extended = 0, Shifted = 0, Shared = 0, NarrowedChildren = 0, ApexPushed = 0, Collars = 0;
@@ -735,8 +770,7 @@ int Wrapper::AddVertex(const dvec3& p,
   std::array<std::int32_t, MaxPointInfluences> bones;
   bones.fill(-1);
   Out.PointInfluenceBones.push_back(bones);
-  Out.PointInfluenceWeights.emplace_back();
-  Out.PointInfluenceWeights.back().fill(0.f);
+  Halves.push_back({});
   for (const BoneInfluence& in : inf)
   {
     AddInfluence(v, in.Bone, in.Weight);
@@ -747,20 +781,21 @@ int Wrapper::AddVertex(const dvec3& p,
 void Wrapper::AddInfluence(int v, int bone, double weight)
 {
   auto& bones = Out.PointInfluenceBones[v];
-  auto& weights = Out.PointInfluenceWeights[v];
+  auto& halves = Halves[v];
+  const auto offered = static_cast<std::uint8_t>(std::lround(2.0 * weight));
   const int n = Out.InfluenceCount(v);
   for (int k = 0; k < n; ++k)
   {
     if (bones[k] == bone)
     {
-      weights[k] += static_cast<float>(weight); // multiples of 0.5: exact
+      halves[k] = static_cast<std::uint8_t>(std::min(255, halves[k] + offered));
       return;
     }
   }
   if (n < MaxPointInfluences)
   {
     bones[n] = bone;
-    weights[n] = static_cast<float>(weight);
+    halves[n] = offered;
     return;
   }
   // Full (only where a knuckle vertex is shared by several openings): keep the strongest.
@@ -768,15 +803,15 @@ void Wrapper::AddInfluence(int v, int bone, double weight)
   int weakest = 0;
   for (int k = 1; k < MaxPointInfluences; ++k)
   {
-    if (weights[k] < weights[weakest])
+    if (halves[k] < halves[weakest])
     {
       weakest = k;
     }
   }
-  if (static_cast<float>(weight) > weights[weakest])
+  if (offered > halves[weakest])
   {
     bones[weakest] = bone;
-    weights[weakest] = static_cast<float>(weight);
+    halves[weakest] = offered;
   }
 }
 
@@ -852,9 +887,8 @@ bool Wrapper::WrapBranch(int b, std::string& error)
 
 double Wrapper::AttachArc(int child, int b, double start) const
 {
-  const SkeletonBranch& cb = Skel.Branches[child];
-  const Bone& ab = Skel.Bones[cb.AttachBone];
-  return ab.Branch == b ? ab.ArcStart + cb.AttachParameter * ab.Length : start;
+  const ChildAttach& attach = Attaches[static_cast<std::size_t>(child)];
+  return attach.OnBranch == b ? attach.Arc : start;
 }
 
 double Wrapper::NominalWidth(int child) const
@@ -1543,7 +1577,7 @@ void Wrapper::ReserveOutput(std::size_t joints)
   Out.PointBranch.reserve(nv);
   Out.PointJoint.reserve(nv);
   Out.PointInfluenceBones.reserve(nv);
-  Out.PointInfluenceWeights.reserve(nv);
+  Halves.reserve(nv);
   Out.Triangles.reserve(nf);
   Out.TriangleBranch.reserve(nf);
   Openings.assign(nb, Opening());
@@ -1614,11 +1648,6 @@ bool Wrapper::Run(std::string& error)
     Out.DisplacedBranches = static_cast<std::size_t>(
       std::count(Out.BranchDisplaced.begin(), Out.BranchDisplaced.end(), 1));
     AddWarnings();
-    if (Options.Generated)
-    {
-      // The mesh is complete; the caller copies it out while the checker finishes.
-      Options.Generated(Out);
-    }
   }
   Checker.Stop();
   if (ok)
@@ -1687,38 +1716,51 @@ void AddTriangleLevelsAndAreas(const Skeleton& skeleton, int threads, WrappedMes
     });
 }
 
+/// The weights in halves as the float weights WrappedMesh holds; `halves` is freed.
+void ExpandInfluenceWeights(InfluenceHalves halves, WrappedMesh& mesh)
+{
+  mesh.PointInfluenceWeights.resize_uninitialized(halves.size());
+  for (std::size_t v = 0; v < halves.size(); ++v)
+  {
+    for (int k = 0; k < MaxPointInfluences; ++k)
+    {
+      mesh.PointInfluenceWeights[v][k] = 0.5f * static_cast<float>(halves[v][k]);
+    }
+  }
+}
+
 bool WrapAndFinish(const Skeleton& skeleton,
+  std::vector<ChildAttach> attaches,
   const BranchWrapperOptions& options,
   WrappedMesh& mesh,
   std::string& error)
 {
   bool ok = false;
+  InfluenceHalves halves;
   {
-    Wrapper w(skeleton, options, mesh);
+    Wrapper w(skeleton, std::move(attaches), options, mesh);
     ok = w.Run(error);
+    halves = w.TakeInfluenceHalves();
   }
   if (!ok)
   {
     mesh = WrappedMesh();
     return false;
   }
+  ExpandInfluenceWeights(std::move(halves), mesh);
   AddTriangleLevelsAndAreas(skeleton, options.NumberOfThreads, mesh);
   return true;
 }
-} // namespace
 
-bool WrapSkeleton(const Skeleton& skeleton,
-  const BranchWrapperOptions& options,
-  WrappedMesh& mesh,
-  std::string& error)
+/// The branches of a skeleton of round sections as square ones: the ring's corners go on the
+/// measured circle, so its side is the diameter / sqrt 2. Only what the wrapper reads (the
+/// branches) is copied.
+Skeleton SquareSections(const Skeleton& skeleton)
 {
-  mesh = WrappedMesh();
-  if (!options.RoundSections)
-  {
-    return WrapAndFinish(skeleton, options, mesh, error);
-  }
-  // The ring's corners go on the measured circle: its side is the diameter / sqrt 2.
-  Skeleton squares = skeleton;
+  Skeleton squares;
+  squares.Branches = skeleton.Branches;
+  squares.NumLevels = skeleton.NumLevels;
+  squares.NumTrees = skeleton.NumTrees;
   const double side = 1.0 / std::sqrt(2.0);
   for (SkeletonBranch& b : squares.Branches)
   {
@@ -1730,12 +1772,40 @@ bool WrapSkeleton(const Skeleton& skeleton,
     b.MinWidth *= side;
     b.MaxWidth *= side;
   }
-  for (Bone& bone : squares.Bones)
+  return squares;
+}
+
+bool Wrap(const Skeleton& skeleton,
+  std::vector<ChildAttach> attaches,
+  const BranchWrapperOptions& options,
+  WrappedMesh& mesh,
+  std::string& error)
+{
+  mesh = WrappedMesh();
+  if (!options.RoundSections)
   {
-    bone.StartWidth *= side;
-    bone.EndWidth *= side;
+    return WrapAndFinish(skeleton, std::move(attaches), options, mesh, error);
   }
-  return WrapAndFinish(squares, options, mesh, error);
+  return WrapAndFinish(SquareSections(skeleton), std::move(attaches), options, mesh, error);
+}
+} // namespace
+
+bool WrapSkeleton(const Skeleton& skeleton,
+  const BranchWrapperOptions& options,
+  WrappedMesh& mesh,
+  std::string& error)
+{
+  return Wrap(skeleton, ChildAttaches(skeleton), options, mesh, error);
+}
+
+bool WrapSkeletonFreeingBones(Skeleton& skeleton,
+  const BranchWrapperOptions& options,
+  WrappedMesh& mesh,
+  std::string& error)
+{
+  std::vector<ChildAttach> attaches = ChildAttaches(skeleton);
+  std::vector<Bone>().swap(skeleton.Bones);
+  return Wrap(skeleton, std::move(attaches), options, mesh, error);
 }
 
 } // namespace treeremodel

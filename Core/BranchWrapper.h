@@ -63,8 +63,11 @@
  * kept private to the .cxx) whose add_face refuses non-manifold additions; it runs on a second
  * thread while the rings are placed (consecutive triangle pairs of a ring join go in as one
  * quad: half the calls), so the wrapper never waits for it on two cores. All arrays are
- * reserved to an upper bound first (they never move while the checker reads them). The
- * result is flat arrays in the VTK layouts (influences as 8 int32 + 8 float slots per point,
+ * reserved to an upper bound first (they never move while the checker reads them). While the
+ * checker is held, the influence weights are kept in halves (one byte a slot), the bones are
+ * freed first where the caller allows it (WrapSkeletonFreeingBones), and the per-triangle
+ * levels and areas wait until it is freed: the wrap's end is a remodel's peak. The
+ * result is flat arrays in the VTK layouts (influences as 4 int32 + 4 float slots per point,
  * no per-point allocations). All but the points are LargeVectors, so vtkBranchWrapper hands
  * their buffers to VTK arrays (release()) instead of copying them: no second copy of the mesh
  * in memory and no fresh pages touched for it (issue 19).
@@ -81,7 +84,6 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
-#include <functional>
 #include <string>
 #include <vector>
 
@@ -176,11 +178,6 @@ struct BranchWrapperOptions
   /// OpenMesh's manifold checks (add_face) run on a second thread while the wrapper places
   /// the next rings.
   int NumberOfThreads = 0;
-  /// Optional: called once the mesh is complete, while OpenMesh may still be checking it on
-  /// the second thread, so a caller can copy the arrays out meanwhile. The mesh is valid only
-  /// if WrapSkeleton then returns true (it is cleared when it returns false); TriangleLevel and
-  /// TriangleArea are not there yet (they are added once the checker's memory is freed).
-  std::function<void(const WrappedMesh&)> Generated;
   /// Optional progress and abort (Core/ParallelFor.h), per branch; aborted: WrapSkeleton
   /// fails with "wrapper: aborted". Default none.
   WorkControl* Control = nullptr;
@@ -188,6 +185,16 @@ struct BranchWrapperOptions
 
 /// Wrap `skeleton`. Returns false with an error naming the branch on failure.
 bool WrapSkeleton(const Skeleton& skeleton,
+  const BranchWrapperOptions& options,
+  WrappedMesh& mesh,
+  std::string& error);
+
+/// WrapSkeleton for a caller done with `skeleton`'s bones: it reads where each child attaches
+/// along its parent, then frees them before it places the first ring (the wrapper reads only
+/// the branches). At 10^5 branches the bones are about 85 MB that would otherwise sit beside
+/// the mesh and the halfedge check at a remodel's peak (issue 19). The branches are kept;
+/// Bones is empty afterwards.
+bool WrapSkeletonFreeingBones(Skeleton& skeleton,
   const BranchWrapperOptions& options,
   WrappedMesh& mesh,
   std::string& error);

@@ -21,7 +21,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <initializer_list>
+#include <limits>
 
 namespace treeremodel
 {
@@ -42,6 +44,21 @@ vtkDataArray* Need(vtkFieldData* fd,
   }
   return array;
 }
+/// A new `tuples` x `components` array named `name` in `fd`; its values, to be filled.
+template<typename ArrayT>
+typename ArrayT::ValueType* NewFieldArray(vtkFieldData* fd,
+  const char* name,
+  int components,
+  vtkIdType tuples)
+{
+  vtkNew<ArrayT> array;
+  array->SetName(name);
+  array->SetNumberOfComponents(components);
+  array->SetNumberOfTuples(tuples);
+  fd->AddArray(array);
+  return array->GetPointer(0);
+}
+
 template<typename T>
 vtkNew<T> MakeArray(const char* name, int components, vtkIdType tuples)
 {
@@ -67,6 +84,11 @@ void AddJointsAndBones(const Skeleton& skeleton, vtkPolyData* output)
   points->SetNumberOfPoints(numJoints);
   auto jointWidth = MakeArray<vtkDoubleArray>(arrays::Width, 1, numJoints);
   vtkNew<vtkCellArray> lines;
+  if (numJoints < std::numeric_limits<std::int32_t>::max() / 2)
+  {
+    // As the mesh's cells: half the memory of 64-bit ids, held through the whole remodel.
+    lines->Use32BitStorage();
+  }
   lines->AllocateExact(numBones, 2 * numBones);
   vtkIdType joint = 0;
   for (const auto& branch : skeleton.Branches)
@@ -441,48 +463,69 @@ bool SkeletonFromPolyData(vtkPolyData* input, Skeleton& skeleton, std::string& e
   return true;
 }
 
-void AddBoneTable(const Skeleton& skeleton, vtkFieldData* fd, const std::vector<double>* rootWidths)
+bool AddBoneTable(vtkPolyData* skeletonData,
+  const Skeleton& skeleton,
+  vtkFieldData* fd,
+  const std::vector<double>* rootWidths,
+  std::string& error)
 {
-  const auto n = static_cast<vtkIdType>(skeleton.Bones.size());
-  auto make = [&](const char* name, int components, bool floating) -> vtkDataArray*
+  const vtkIdType n = skeletonData->GetNumberOfCells();
+  vtkCellData* cd = skeletonData->GetCellData();
+  std::string missing;
+  vtkDataArray* boneBranch = Need(cd, arrays::BranchId, n, 1, missing);
+  vtkDataArray* boneParent = Need(cd, arrays::ParentBoneId, n, 1, missing);
+  vtkDataArray* position = Need(cd, arrays::PositionAlongBranch, n, 2, missing);
+  if (!missing.empty() || skeletonData->GetNumberOfLines() != n)
   {
-    vtkDataArray* array = floating ? static_cast<vtkDataArray*>(vtkFloatArray::New())
-                                   : static_cast<vtkDataArray*>(vtkIntArray::New());
-    array->SetName(name);
-    array->SetNumberOfComponents(components);
-    array->SetNumberOfTuples(n);
-    fd->AddArray(array);
-    array->Delete();
-    return array;
-  };
-  vtkDataArray* start = make(arrays::BoneStart, 3, true);
-  vtkDataArray* end = make(arrays::BoneEnd, 3, true);
-  vtkDataArray* length = make(arrays::BoneLength, 1, true);
-  vtkDataArray* arc = make(arrays::BoneArcLength, 2, true);
-  vtkDataArray* branch = make(arrays::BoneBranch, 1, false);
-  vtkDataArray* level = make(arrays::BoneLevel, 1, false);
-  vtkDataArray* parent = make(arrays::BoneParent, 1, false);
-  vtkDataArray* branchLength = make(arrays::BoneBranchLength, 1, true);
-  vtkDataArray* widthRange = make(arrays::BoneBranchWidthRange, 2, true);
-  vtkDataArray* rootWidth = make(arrays::BoneBranchRootWidth, 1, true);
-  vtkDataArray* tree = make(arrays::BoneTree, 1, false);
+    error = "skeleton input lacks or has malformed arrays: " + missing;
+    return false;
+  }
+  float* start = NewFieldArray<vtkFloatArray>(fd, arrays::BoneStart, 3, n);
+  float* end = NewFieldArray<vtkFloatArray>(fd, arrays::BoneEnd, 3, n);
+  float* length = NewFieldArray<vtkFloatArray>(fd, arrays::BoneLength, 1, n);
+  float* arc = NewFieldArray<vtkFloatArray>(fd, arrays::BoneArcLength, 2, n);
+  int* branch = NewFieldArray<vtkIntArray>(fd, arrays::BoneBranch, 1, n);
+  int* level = NewFieldArray<vtkIntArray>(fd, arrays::BoneLevel, 1, n);
+  int* parent = NewFieldArray<vtkIntArray>(fd, arrays::BoneParent, 1, n);
+  float* branchLength = NewFieldArray<vtkFloatArray>(fd, arrays::BoneBranchLength, 1, n);
+  float* widthRange = NewFieldArray<vtkFloatArray>(fd, arrays::BoneBranchWidthRange, 2, n);
+  float* rootWidth = NewFieldArray<vtkFloatArray>(fd, arrays::BoneBranchRootWidth, 1, n);
+  int* tree = NewFieldArray<vtkIntArray>(fd, arrays::BoneTree, 1, n);
+  vtkCellArray* lines = skeletonData->GetLines();
+  const vtkIdType nb = static_cast<vtkIdType>(skeleton.Branches.size());
+  vtkNew<vtkIdList> ids;
   for (vtkIdType i = 0; i < n; ++i)
   {
-    const Bone& bone = skeleton.Bones[static_cast<std::size_t>(i)];
-    const SkeletonBranch& owner = skeleton.Branches[static_cast<std::size_t>(bone.Branch)];
-    start->SetTuple3(i, bone.Start.x, bone.Start.y, bone.Start.z);
-    end->SetTuple3(i, bone.End.x, bone.End.y, bone.End.z);
-    length->SetTuple1(i, bone.Length);
-    arc->SetTuple2(i, bone.ArcStart, bone.ArcEnd);
-    branch->SetTuple1(i, bone.Branch);
-    tree->SetTuple1(i, owner.Tree);
-    level->SetTuple1(i, owner.Level);
-    parent->SetTuple1(i, bone.ParentBone);
-    branchLength->SetTuple1(i, owner.Length);
-    widthRange->SetTuple2(i, owner.MinWidth, owner.MaxWidth);
-    rootWidth->SetTuple1(
-      i, rootWidths ? (*rootWidths)[static_cast<std::size_t>(bone.Branch)] : owner.RootWidth);
+    lines->GetCellAtId(i, ids);
+    int b = -1;
+    if (ids->GetNumberOfIds() != 2 || !IntFromValue(boneBranch->GetComponent(i, 0), b) || b < 0 ||
+      b >= nb || !IntFromValue(boneParent->GetComponent(i, 0), parent[i]))
+    {
+      error = "bone " + std::to_string(i) + " is not a 2-point line of a known branch";
+      return false;
+    }
+    const SkeletonBranch& owner = skeleton.Branches[static_cast<std::size_t>(b)];
+    double a[3], e[3];
+    skeletonData->GetPoint(ids->GetId(0), a);
+    skeletonData->GetPoint(ids->GetId(1), e);
+    for (int k = 0; k < 3; ++k)
+    {
+      start[3 * i + k] = static_cast<float>(a[k]);
+      end[3 * i + k] = static_cast<float>(e[k]);
+    }
+    length[i] = static_cast<float>(glm::length(glm::dvec3(e[0] - a[0], e[1] - a[1], e[2] - a[2])));
+    arc[2 * i] = static_cast<float>(position->GetComponent(i, 0));
+    arc[2 * i + 1] = static_cast<float>(position->GetComponent(i, 1));
+    branch[i] = b;
+    tree[i] = owner.Tree;
+    level[i] = owner.Level;
+    branchLength[i] = static_cast<float>(owner.Length);
+    widthRange[2 * i] = static_cast<float>(owner.MinWidth);
+    widthRange[2 * i + 1] = static_cast<float>(owner.MaxWidth);
+    rootWidth[i] =
+      static_cast<float>(rootWidths ? (*rootWidths)[static_cast<std::size_t>(b)] : owner.RootWidth);
   }
+  return true;
 }
 
 bool BoneTableFromFieldData(vtkFieldData* fd, BoneTable& bones, std::string& error)

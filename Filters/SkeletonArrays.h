@@ -30,10 +30,15 @@ bool SkeletonFromPolyData(vtkPolyData* input, Skeleton& skeleton, std::string& e
 /// Adds the per-bone table the GPU mapper needs to `fd`: BoneStart, BoneEnd (3),
 /// BoneLength, BoneArcLength (2: arc at start and end), BoneBranch, BoneLevel,
 /// BoneParent, BoneBranchLength, BoneBranchWidthRange (2: min, max),
-/// BoneBranchRootWidth (from `rootWidths` when given: the widths the mesh was built with).
-void AddBoneTable(const Skeleton& skeleton,
+/// BoneBranchRootWidth (from `rootWidths` when given: the widths the mesh was built with),
+/// BoneTree. The bones are read from `skeletonData` (a skeleton that SkeletonFromPolyData
+/// accepted), the rest from `skeleton`'s branches: its Bones are not needed (the wrapper
+/// frees them). Returns false with a message on a bone that does not fit.
+bool AddBoneTable(vtkPolyData* skeletonData,
+  const Skeleton& skeleton,
   vtkFieldData* fd,
-  const std::vector<double>* rootWidths = nullptr);
+  const std::vector<double>* rootWidths,
+  std::string& error);
 
 /// Reads the rest-pose bone table (BoneStart, BoneEnd, BoneParent, BoneLevel,
 /// BoneBranch, BoneBranchLength, BoneBranchRootWidth) back from `fd`. Returns false

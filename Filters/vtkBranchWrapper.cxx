@@ -202,7 +202,9 @@ int vtkBranchWrapper::Wrap(vtkPolyData* input, vtkPolyData* output)
   treeremodel::WorkControl control = treeremodel::AlgorithmWorkControl(this, 0.1, 0.7);
   options.Control = &control;
   treeremodel::WrappedMesh mesh;
-  if (!treeremodel::WrapSkeleton(skeleton, options, mesh, error))
+  // The bone table below is read from the input, so the wrapper may free the core skeleton's
+  // bones before its peak.
+  if (!treeremodel::WrapSkeletonFreeingBones(skeleton, options, mesh, error))
   {
     vtkErrorMacro(<< error);
     return 0;
@@ -236,7 +238,12 @@ int vtkBranchWrapper::Wrap(vtkPolyData* input, vtkPolyData* output)
 
   // Field data: the bone table (for the mapper) and the branch table.
   vtkFieldData* fd = output->GetFieldData();
-  treeremodel::AddBoneTable(skeleton, fd, &mesh.BranchRootWidth);
+  if (!treeremodel::AddBoneTable(input, skeleton, fd, &mesh.BranchRootWidth, error))
+  {
+    vtkErrorMacro(<< error);
+    output->Initialize();
+    return 0;
+  }
   for (const char* name : { treeremodel::arrays::BranchName,
          treeremodel::arrays::BranchLevel,
          treeremodel::arrays::BranchParent,
@@ -256,8 +263,9 @@ int vtkBranchWrapper::Wrap(vtkPolyData* input, vtkPolyData* output)
   }
   fd->AddArray(baseRing);
 
+  const vtkIdType numberOfBones = input->GetNumberOfCells();
   this->TrianglesPerBone =
-    skeleton.Bones.empty() ? 0.0 : numberOfTriangles / static_cast<double>(skeleton.Bones.size());
+    numberOfBones == 0 ? 0.0 : numberOfTriangles / static_cast<double>(numberOfBones);
   this->UpdateProgress(1.0);
   return 1;
 }

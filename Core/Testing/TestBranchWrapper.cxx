@@ -215,6 +215,18 @@ MeshReport CheckMesh(const Skeleton& s, const WrappedMesh& m, const std::string&
   EXPECT_EQ(m.TriangleLevel.size(), nf) << what;
   EXPECT_EQ(m.TriangleArea.size(), nf) << what;
   EXPECT_EQ(m.BaseRing.size(), 4u) << what;
+  // Construction weights: a positive multiple of 0.5 in each used slot, 0 in the rest.
+  std::size_t badWeights = 0;
+  for (std::size_t v = 0; v < nv && v < m.PointInfluenceWeights.size(); ++v)
+  {
+    for (int k = 0; k < MaxPointInfluences; ++k)
+    {
+      const float w = m.PointInfluenceWeights[v][k];
+      const bool used = m.PointInfluenceBones[v][k] >= 0;
+      badWeights += used ? !(w > 0.f && std::fmod(w, 0.5f) == 0.f) : w != 0.f;
+    }
+  }
+  EXPECT_EQ(badWeights, 0u) << what;
 
   // Directed edges: each used once, each interior one once in each direction.
   std::unordered_map<std::uint64_t, int> directed;
@@ -777,6 +789,40 @@ TEST(BranchWrapper, RandomTrees)
     double(triangles[0]) / double(bones[0]),
     minAngle * 180.0 / 3.14159265358979);
   EXPECT_LE(perBone, 12.0);
+}
+
+// WrapSkeletonFreeingBones (vtkBranchWrapper's) reads where the children attach before it frees
+// the bones: the mesh is the one WrapSkeleton makes, square and round sections alike.
+TEST(BranchWrapper, FreeingTheBonesWrapsTheSameMesh)
+{
+  for (std::uint32_t seed : { 2u, 7u })
+  {
+    const Skeleton s = SkeletonOf(GenerateTree(Small(seed)), true);
+    ASSERT_GT(s.Branches.size(), 10u);
+    for (const bool round : { false, true })
+    {
+      SCOPED_TRACE("seed " + std::to_string(seed) + (round ? " round" : " square"));
+      BranchWrapperOptions wo;
+      wo.Widths = seed % 2 ? WidthModel::FileWidths : WidthModel::Expression1;
+      wo.RoundSections = round;
+      WrappedMesh kept, freed;
+      std::string error;
+      ASSERT_TRUE(WrapSkeleton(s, wo, kept, error)) << error;
+      Skeleton copy = s;
+      ASSERT_TRUE(WrapSkeletonFreeingBones(copy, wo, freed, error)) << error;
+      EXPECT_TRUE(copy.Bones.empty());
+      ASSERT_EQ(copy.Branches.size(), s.Branches.size());
+      EXPECT_EQ(copy.Branches.back().Widths, s.Branches.back().Widths)
+        << "branches kept as they were";
+      EXPECT_EQ(freed.Points, kept.Points);
+      EXPECT_TRUE(freed.Triangles == kept.Triangles);
+      EXPECT_TRUE(freed.PointInfluenceBones == kept.PointInfluenceBones);
+      EXPECT_TRUE(freed.PointInfluenceWeights == kept.PointInfluenceWeights);
+      EXPECT_TRUE(freed.TriangleArea == kept.TriangleArea);
+      EXPECT_EQ(freed.BranchRootWidth, kept.BranchRootWidth);
+      CheckMesh(s, freed, "freed bones");
+    }
+  }
 }
 
 TEST(BranchWrapper, JunctionsDoNotSelfIntersect)

@@ -11,6 +11,7 @@
 #include "vtkFloatArray.h"
 #include "vtkIdList.h"
 #include "vtkIntArray.h"
+#include "vtkMath.h"
 #include "vtkPointData.h"
 #include "vtkPolyData.h"
 #include "vtkPolyDataConnectivityFilter.h"
@@ -24,6 +25,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <map>
 #include <set>
 #include <utility>
@@ -224,6 +226,68 @@ TEST(BranchWrapperFilter, SavedVtpHoldsEverythingTheMapperNeeds)
     EXPECT_TRUE(mesh->GetCellData()->GetArray(name)) << name;
   }
   EXPECT_TRUE(mesh->GetPointData()->GetTCoords());
+}
+
+// The bone table is read from the skeleton input (the wrapper frees its own copy of the bones
+// before its peak): each bone's row must be that line's joints, arcs, branch and parent.
+TEST(BranchWrapperFilter, BoneTableIsTheSkeletonsBones)
+{
+  TreeGeneratorOptions options;
+  options.Seed = 5;
+  const auto path = WriteTemporaryTree(GenerateTree(options), options, "wrap-bones");
+  Pipeline pipeline(path);
+  ASSERT_EQ(UpdateQuietly(pipeline.Wrapper), 1);
+  vtkPolyData* skeleton = pipeline.Skeleton->GetOutput();
+  vtkPolyData* mesh = pipeline.Wrapper->GetOutput();
+  vtkFieldData* table = mesh->GetFieldData();
+  vtkFieldData* branches = skeleton->GetFieldData();
+  const vtkIdType numBones = skeleton->GetNumberOfCells();
+  ASSERT_GT(numBones, 100);
+  ASSERT_EQ(table->GetArray("BoneStart")->GetNumberOfTuples(), numBones);
+  // 32-bit ids, as the mesh's: half the memory of VTK's default.
+  EXPECT_FALSE(skeleton->GetLines()->IsStorage64Bit());
+  vtkDataArray* position = skeleton->GetCellData()->GetArray("PositionAlongBranch");
+  vtkDataArray* parentBone = skeleton->GetCellData()->GetArray("ParentBoneId");
+  vtkDataArray* boneBranch = skeleton->GetCellData()->GetArray("BranchId");
+  vtkNew<vtkIdList> ids;
+  for (vtkIdType i = 0; i < numBones; ++i)
+  {
+    skeleton->GetLines()->GetCellAtId(i, ids);
+    ASSERT_EQ(ids->GetNumberOfIds(), 2);
+    double a[3], e[3], start[3], end[3];
+    skeleton->GetPoint(ids->GetId(0), a);
+    skeleton->GetPoint(ids->GetId(1), e);
+    table->GetArray("BoneStart")->GetTuple(i, start);
+    table->GetArray("BoneEnd")->GetTuple(i, end);
+    for (int k = 0; k < 3; ++k)
+    {
+      ASSERT_FLOAT_EQ(start[k], a[k]) << "bone " << i;
+      ASSERT_FLOAT_EQ(end[k], e[k]) << "bone " << i;
+    }
+    const double length = std::sqrt(vtkMath::Distance2BetweenPoints(a, e));
+    ASSERT_NEAR(table->GetArray("BoneLength")->GetComponent(i, 0), length, 1e-6 * (1 + length));
+    for (int k = 0; k < 2; ++k)
+    {
+      ASSERT_FLOAT_EQ(
+        table->GetArray("BoneArcLength")->GetComponent(i, k), position->GetComponent(i, k));
+    }
+    const auto branch = static_cast<vtkIdType>(boneBranch->GetComponent(i, 0));
+    ASSERT_EQ(table->GetArray("BoneBranch")->GetComponent(i, 0), branch);
+    ASSERT_EQ(table->GetArray("BoneParent")->GetComponent(i, 0), parentBone->GetComponent(i, 0));
+    ASSERT_EQ(table->GetArray("BoneLevel")->GetComponent(i, 0),
+      branches->GetArray("BranchLevel")->GetComponent(branch, 0));
+    ASSERT_EQ(table->GetArray("BoneTree")->GetComponent(i, 0),
+      branches->GetArray("BranchTreeId")->GetComponent(branch, 0));
+    ASSERT_FLOAT_EQ(table->GetArray("BoneBranchLength")->GetComponent(i, 0),
+      branches->GetArray("BranchLength")->GetComponent(branch, 0));
+    ASSERT_FLOAT_EQ(table->GetArray("BoneBranchWidthRange")->GetComponent(i, 0),
+      branches->GetArray("BranchMinWidth")->GetComponent(branch, 0));
+    ASSERT_FLOAT_EQ(table->GetArray("BoneBranchWidthRange")->GetComponent(i, 1),
+      branches->GetArray("BranchMaxWidth")->GetComponent(branch, 0));
+    // a child is never wider than its hole, so the width it was built with is at most nominal
+    ASSERT_LE(table->GetArray("BoneBranchRootWidth")->GetComponent(i, 0),
+      branches->GetArray("BranchRootWidth")->GetComponent(branch, 0) * (1 + 1e-6));
+  }
 }
 
 TEST(BranchWrapperFilter, RejectsInputThatIsNotASkeleton)
