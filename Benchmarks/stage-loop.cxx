@@ -4,7 +4,8 @@
 // only, with no copy of the cores of its own, so that LD_LIBRARY_PATH picks the build measured:
 //   treeremodel-stage-loop read FILE.obj [N]   N reads in one process (default 3): seconds,
 //                                              minor faults and system seconds of each
-//   treeremodel-stage-loop wrap FILE.obj       read and skeleton once, then wrap and weigh
+//   treeremodel-stage-loop wrap FILE.obj [N]   read and skeleton once, then N wraps and weights
+//                                              (default 1): seconds and minor faults of each
 //   treeremodel-stage-loop wind MESH.vtp       one vtkWindAnimator frame posing levels 0-1
 //                                              (MaximumPosedLevel reads every face's bones):
 //                                              seconds, minor faults, peak growth
@@ -66,7 +67,7 @@ int ReadLoop(const char* path, int reads)
   return 0;
 }
 
-int Wrap(const char* path)
+int Wrap(const char* path, int rounds)
 {
   vtkNew<vtkXfrogReader> reader;
   reader->SetFileName(path);
@@ -77,20 +78,28 @@ int Wrap(const char* path)
   wrapper->SetInputConnection(extractor->GetOutputPort());
   vtkNew<vtkSkinWeighter> weighter;
   weighter->SetInputConnection(wrapper->GetOutputPort());
-  const auto t0 = std::chrono::steady_clock::now();
-  wrapper->Update();
-  const auto t1 = std::chrono::steady_clock::now();
-  weighter->Update();
-  const auto t2 = std::chrono::steady_clock::now();
-  if (weighter->GetOutput()->GetNumberOfCells() == 0)
+  for (int i = 0; i < rounds; ++i)
   {
-    std::fprintf(stderr, "treeremodel-stage-loop: %s: nothing wrapped\n", path);
-    return 1;
+    wrapper->Modified(); // the first round pays the process's first touches, the rest do not
+    rusage u0{}, u1{};
+    getrusage(RUSAGE_SELF, &u0);
+    const auto t0 = std::chrono::steady_clock::now();
+    wrapper->Update();
+    const auto t1 = std::chrono::steady_clock::now();
+    weighter->Update();
+    const auto t2 = std::chrono::steady_clock::now();
+    getrusage(RUSAGE_SELF, &u1);
+    if (weighter->GetOutput()->GetNumberOfCells() == 0)
+    {
+      std::fprintf(stderr, "treeremodel-stage-loop: %s: nothing wrapped\n", path);
+      return 1;
+    }
+    std::printf("wrap %.4f s, weigh %.4f s, %ld minor faults, %lld triangles\n",
+      Seconds(t0, t1),
+      Seconds(t1, t2),
+      u1.ru_minflt - u0.ru_minflt,
+      static_cast<long long>(weighter->GetOutput()->GetNumberOfCells()));
   }
-  std::printf("wrap %.4f s, weigh %.4f s, %lld triangles\n",
-    Seconds(t0, t1),
-    Seconds(t1, t2),
-    static_cast<long long>(weighter->GetOutput()->GetNumberOfCells()));
   return 0;
 }
 // The memory a pose asks for beyond the mesh: the peak's growth over the read.
@@ -133,13 +142,13 @@ int main(int argc, char* argv[])
   }
   if (mode == "wrap")
   {
-    return Wrap(argv[2]);
+    return Wrap(argv[2], argc > 3 ? std::max(1, std::atoi(argv[3])) : 1);
   }
   if (mode == "wind")
   {
     return Wind(argv[2]);
   }
-  std::fprintf(
-    stderr, "usage: treeremodel-stage-loop read FILE.obj [N] | wrap FILE.obj | wind MESH.vtp\n");
+  std::fprintf(stderr,
+    "usage: treeremodel-stage-loop read FILE.obj [N] | wrap FILE.obj [N] | wind MESH.vtp\n");
   return 2;
 }

@@ -398,12 +398,15 @@ int BenchWrap(const std::string& dir)
   for (const std::size_t target : { 1000u, 10000u, 100000u })
   {
     const std::string path = TreeFile(dir, target, 4);
-    // Three rounds, each the remodel then vtkOBJReader, and the best of each: one slow
+    // Alternating rounds, each the remodel then vtkOBJReader, and the best of each: one slow
     // round (a load spike, the first touch of fresh memory) cannot tilt the ratio either way.
+    // The small trees take hundredths of a second, where this VM's speed wanders most: more
+    // rounds there (9, 5, 3), so the per-bone comparison across the sizes is of their floors.
+    const int rounds = target <= 1000u ? 9 : target <= 10000u ? 5 : 3;
     RemodelTimes best;
     double bestWhole = 1e300;
     double objSeconds = 1e300;
-    for (int i = 0; i < 3; ++i)
+    for (int i = 0; i < rounds; ++i)
     {
       const RemodelTimes t = TimeRemodel(path);
       const double whole = t.Read + t.Extract + t.Wrap + t.Weigh;
@@ -431,7 +434,8 @@ int BenchWrap(const std::string& dir)
   }
   std::printf(
     "ns/bone: wrap + weigh; whole/bone: read + extract + wrap + weigh, ns per bone\n"
-    "ratio = vtkOBJReader read time / whole remodel; both the best of 3 alternating rounds\n");
+    "ratio = vtkOBJReader read time / whole remodel; both the best of 9 / 5 / 3 alternating "
+    "rounds (10^3 / 10^4 / 10^5)\n");
   std::printf("\nthe same runs: system s / minor faults per stage, peak resident memory\n");
   std::printf("%-9s %18s %18s %18s %18s %10s %8s\n",
     "branches",
@@ -1206,15 +1210,16 @@ int main(int argc, char* argv[])
 {
   if (argc < 2)
   {
-    std::cerr << "usage: treeremodel-bench reader|skeleton|wrap [--branches N] [--dir D]\n"
-                 "       treeremodel-bench qsm [--dir D] [--qsm FILE.csv]\n"
-                 "       treeremodel-bench write [--branches N] [--dir D]\n"
-                 "       treeremodel-bench pages\n"
-                 "       treeremodel-bench surface [--obj FILE] [--dir D] [--variants RL/DL[/CW],...]\n"
-                 "       treeremodel-bench table1 [--frames N] [--size WxH] [--obj FILE] "
-                 "[--plot OUT.png] [--defaults]\n"
-                 "       treeremodel-bench animation [--frames N] [--size WxH] [--obj FILE] "
-                 "[--rounds R]\n";
+    std::cerr
+      << "usage: treeremodel-bench reader|skeleton|wrap [--branches N] [--dir D]\n"
+         "       treeremodel-bench qsm [--dir D] [--qsm FILE.csv]\n"
+         "       treeremodel-bench write [--branches N] [--dir D]\n"
+         "       treeremodel-bench pages\n"
+         "       treeremodel-bench surface [--obj FILE] [--dir D] [--variants RL/DL[/CW],...]\n"
+         "       treeremodel-bench table1 [--frames N] [--size WxH] [--obj FILE] "
+         "[--plot OUT.png] [--defaults]\n"
+         "       treeremodel-bench animation [--frames N] [--size WxH] [--obj FILE] "
+         "[--rounds R]\n";
     return 2;
   }
   const std::string what = argv[1];
