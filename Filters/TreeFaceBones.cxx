@@ -104,12 +104,9 @@ FaceBoneArrays DeriveFaceBones(vtkPolyData* mesh, int threads)
   {
     return lists;
   }
-  for (vtkIdType i = 0; i < 3 * nt; ++i)
+  if (FirstTriangleWithMissingPoint(tris, nt, np) >= 0)
   {
-    if (tris[i] < 0 || tris[i] >= np)
-    {
-      return lists;
-    }
+    return lists;
   }
   std::vector<std::int32_t> idsCopy;
   std::vector<float> weightsCopy;
@@ -202,6 +199,20 @@ bool AllTriangles(const Offset* offsets, vtkIdType nt)
   return true;
 }
 } // namespace
+
+vtkIdType FirstTriangleWithMissingPoint(const std::int32_t* triangles,
+  vtkIdType numberOfTriangles,
+  vtkIdType numberOfPoints)
+{
+  for (vtkIdType i = 0; i < 3 * numberOfTriangles; ++i)
+  {
+    if (triangles[i] < 0 || triangles[i] >= numberOfPoints)
+    {
+      return i / 3;
+    }
+  }
+  return -1;
+}
 
 const std::int32_t* FlatTriangles(vtkCellArray* polys,
   vtkIdType numberOfTriangles,

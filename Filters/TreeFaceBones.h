@@ -83,6 +83,12 @@ TREEREMODELFILTERS_EXPORT const float* FlatPointWeights(vtkDataArray* array,
 TREEREMODELFILTERS_EXPORT const std::int32_t* FlatTriangles(vtkCellArray* polys,
   vtkIdType numberOfTriangles,
   std::vector<std::int32_t>& copy);
+
+/// The first of `numberOfTriangles` flat triangles (FlatTriangles) with a point id outside
+/// [0, numberOfPoints), or -1 when every id names a point.
+TREEREMODELFILTERS_EXPORT vtkIdType FirstTriangleWithMissingPoint(const std::int32_t* triangles,
+  vtkIdType numberOfTriangles,
+  vtkIdType numberOfPoints);
 } // namespace treeremodel
 
 #endif

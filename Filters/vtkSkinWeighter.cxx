@@ -139,13 +139,11 @@ int vtkSkinWeighter::RequestData(vtkInformation*,
     vtkErrorMacro(<< "Input must hold triangles only.");
     return 0;
   }
-  for (vtkIdType i = 0; i < 3 * nt; ++i)
+  const vtkIdType missing = treeremodel::FirstTriangleWithMissingPoint(tris, nt, np);
+  if (missing >= 0)
   {
-    if (tris[i] < 0 || tris[i] >= np)
-    {
-      vtkErrorMacro(<< "Triangle " << i / 3 << " refers to a missing point.");
-      return 0;
-    }
+    vtkErrorMacro(<< "Triangle " << missing << " refers to a missing point.");
+    return 0;
   }
   this->UpdateProgress(0.2);
   const auto aborted = [this, output]

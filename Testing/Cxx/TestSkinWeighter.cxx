@@ -257,3 +257,33 @@ TEST(SkinWeighter, InfluencesArePassedOnlyWhenKept)
   EXPECT_EQ(kept->GetArray(arrays::InfluenceWeights), wrapped->GetArray(arrays::InfluenceWeights));
   EXPECT_NE(kept->GetArray(arrays::InfluenceWeights), nullptr);
 }
+
+// A triangle naming a point the mesh does not have is refused by name, by the weighter and by
+// the face-list derivation alike (FirstTriangleWithMissingPoint), and the same mesh unbroken
+// is accepted.
+TEST(SkinWeighter, TriangleWithAMissingPointIsRefusedByName)
+{
+  WeightedTree tree;
+  ASSERT_EQ(UpdateQuietly(tree.Wrapper), 1);
+  vtkNew<vtkPolyData> broken;
+  broken->DeepCopy(tree.Wrapper->GetOutput());
+  const vtkIdType np = broken->GetNumberOfPoints();
+  ASSERT_GT(broken->GetNumberOfCells(), 8);
+  vtkNew<vtkSkinWeighter> weighter;
+  weighter->SetInputData(broken);
+  std::string errors;
+  ASSERT_EQ(UpdateQuietly(weighter, &errors), 1) << errors;
+  EXPECT_TRUE(FaceBonesOf(weighter->GetOutput()).Offset) << "the control derives its lists";
+
+  vtkDataArray* connectivity = broken->GetPolys()->GetConnectivityArray();
+  connectivity->SetComponent(3 * 7 + 1, 0, static_cast<double>(np + 3));
+  broken->Modified();
+  EXPECT_EQ(UpdateQuietly(weighter, &errors), 0);
+  EXPECT_NE(errors.find("Triangle 7 refers to a missing point"), std::string::npos) << errors;
+  EXPECT_EQ(weighter->GetOutput()->GetNumberOfPoints(), 0) << "no half output";
+
+  const std::int32_t ids[] = { 0, 1, 2, 2, 1, static_cast<std::int32_t>(np) };
+  EXPECT_EQ(FirstTriangleWithMissingPoint(ids, 2, np), 1);
+  EXPECT_EQ(FirstTriangleWithMissingPoint(ids, 1, np), -1);
+  EXPECT_EQ(FirstTriangleWithMissingPoint(ids, 2, np + 1), -1);
+}
