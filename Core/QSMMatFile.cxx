@@ -661,8 +661,10 @@ private:
     const unsigned char* data;
     std::size_t length, taken;
     const std::size_t matrixBytes = size;
-    // array flags: class in the low byte, a sparse array's nzmax in the second word
-    if (!this->Tag(p, size, type, data, length, taken, true) || type != 6 || length < 8 ||
+    // array flags: class in the low byte, a sparse array's nzmax in the second word; exactly
+    // two words, since libmatio reads the dimensions right after them whatever the tag says
+    // (a longer flags element would have it take other bytes, a field name, as dimensions)
+    if (!this->Tag(p, size, type, data, length, taken, true) || type != 6 || length != 8 ||
       taken > size)
     {
       return false;

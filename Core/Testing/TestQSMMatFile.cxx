@@ -373,6 +373,43 @@ TEST(QSMMatFile, HostileHeadersAreRefusedBeforeLibmatioReadsThem)
   std::remove(path.c_str());
 }
 
+TEST(QSMMatFile, ArrayFlagsOfAnotherLengthAreRefused)
+{
+  // libmatio takes the 8 bytes after the array flags' two words as the dimensions' tag and
+  // reads the dimensions from there, whatever length the flags' tag gives; the check walked
+  // by that length. fuzz_mat's file (corpus/mat/regression-flags-length.mat) had flags of 86
+  // bytes, so libmatio read the field name "Branch" as 1851880002 x 26723 elements and asked
+  // calloc for 396 TB; the structure check now refuses any flags but two words.
+  const std::string path = TempPath("flags-length.mat");
+  ASSERT_TRUE(WriteVariables(path, { QSMStruct(SmallCylinderFields()) }));
+  std::vector<char> bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  // header 128, the variable's tag 8: the array flags' tag (type 6, length 8)
+  ASSERT_GT(bytes.size(), 160u);
+  std::uint32_t flagsTag[2];
+  std::memcpy(flagsTag, bytes.data() + 136, sizeof(flagsTag));
+  ASSERT_EQ(flagsTag[0], 6u);
+  ASSERT_EQ(flagsTag[1], 8u);
+  QSMTable table;
+  std::string error;
+  ASSERT_TRUE(ReadQSMMatFile(path, table, error)) << "the control reads: " << error;
+  for (const std::uint32_t length : { 16u, 86u, 4u })
+  {
+    flagsTag[1] = length;
+    std::memcpy(bytes.data() + 136, flagsTag, sizeof(flagsTag));
+    std::ofstream(path, std::ios::binary)
+      .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    error = ReadError(path);
+    EXPECT_NE(
+      error.find("not a valid MATLAB .mat file: a variable's header is damaged"), std::string::npos)
+      << "flags of " << length << " bytes: " << error;
+  }
+  std::remove(path.c_str());
+}
+
 TEST(QSMMatFile, FuzzCorpusReadsWithoutHarm)
 {
   // Testing/Fuzz/corpus/mat: the seeds and what fuzz_mat found (libmatio faulting on a struct
