@@ -44,21 +44,6 @@ vtkDataArray* Need(vtkFieldData* fd,
   }
   return array;
 }
-/// A new `tuples` x `components` array named `name` in `fd`; its values, to be filled.
-template<typename ArrayT>
-typename ArrayT::ValueType* NewFieldArray(vtkFieldData* fd,
-  const char* name,
-  int components,
-  vtkIdType tuples)
-{
-  vtkNew<ArrayT> array;
-  array->SetName(name);
-  array->SetNumberOfComponents(components);
-  array->SetNumberOfTuples(tuples);
-  fd->AddArray(array);
-  return array->GetPointer(0);
-}
-
 template<typename T>
 vtkNew<T> MakeArray(const char* name, int components, vtkIdType tuples)
 {
@@ -67,6 +52,18 @@ vtkNew<T> MakeArray(const char* name, int components, vtkIdType tuples)
   array->SetNumberOfComponents(components);
   array->SetNumberOfTuples(tuples);
   return array;
+}
+
+/// A MakeArray added to `fd`; its values, to be filled.
+template<typename ArrayT>
+typename ArrayT::ValueType* NewFieldArray(vtkFieldData* fd,
+  const char* name,
+  int components,
+  vtkIdType tuples)
+{
+  auto array = MakeArray<ArrayT>(name, components, tuples);
+  fd->AddArray(array);
+  return array->GetPointer(0);
 }
 
 /// Points: each branch's joints, with their widths; lines: the bones, which join consecutive
