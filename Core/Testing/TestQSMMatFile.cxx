@@ -33,6 +33,19 @@ std::string TempPath(const std::string& name)
   return testing::TempDir() + "qsmmat-" + std::to_string(::getpid()) + "-" + name;
 }
 
+/// A file's bytes, to be damaged and written back (WriteBytes) by the hostile-header tests.
+std::vector<char> ReadBytes(const std::string& path)
+{
+  std::ifstream in(path, std::ios::binary);
+  return std::vector<char>(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+void WriteBytes(const std::string& path, const std::vector<char>& bytes)
+{
+  std::ofstream(path, std::ios::binary)
+    .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+}
+
 /// The generator's TreeQSM text export of a 3-level tree with gap-filling cylinders, parsed:
 /// what a .mat of the same model must read as.
 QSMTable ReferenceTable(std::uint32_t seed = 11)
@@ -345,11 +358,7 @@ TEST(QSMMatFile, HostileHeadersAreRefusedBeforeLibmatioReadsThem)
   // 2^31 - 1 elements would cost it gigabytes; the structure check refuses it first.
   const std::string path = TempPath("hostile.mat");
   ASSERT_TRUE(WriteVariables(path, { QSMStruct(SmallCylinderFields()) }));
-  std::vector<char> bytes;
-  {
-    std::ifstream in(path, std::ios::binary);
-    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  }
+  std::vector<char> bytes = ReadBytes(path);
   // header 128, the variable's tag 8, array flags 16, dimensions' tag 8: the dimensions
   ASSERT_GT(bytes.size(), 168u);
   std::int32_t dims[2];
@@ -358,16 +367,14 @@ TEST(QSMMatFile, HostileHeadersAreRefusedBeforeLibmatioReadsThem)
   ASSERT_EQ(dims[1], 1);
   dims[1] = 0x7fffffff;
   std::memcpy(bytes.data() + 160, dims, sizeof(dims));
-  std::ofstream(path, std::ios::binary)
-    .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  WriteBytes(path, bytes);
   std::string error = ReadError(path);
   EXPECT_NE(error.find("not a valid MATLAB .mat file: a struct or cell claims 2147483647 members"),
     std::string::npos)
     << error;
   // cut short: an element runs past the end
   bytes.resize(bytes.size() - 40);
-  std::ofstream(path, std::ios::binary)
-    .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  WriteBytes(path, bytes);
   error = ReadError(path);
   EXPECT_NE(error.find("not a valid MATLAB .mat file"), std::string::npos) << error;
   std::remove(path.c_str());
@@ -382,11 +389,7 @@ TEST(QSMMatFile, ArrayFlagsOfAnotherLengthAreRefused)
   // calloc for 396 TB; the structure check now refuses any flags but two words.
   const std::string path = TempPath("flags-length.mat");
   ASSERT_TRUE(WriteVariables(path, { QSMStruct(SmallCylinderFields()) }));
-  std::vector<char> bytes;
-  {
-    std::ifstream in(path, std::ios::binary);
-    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  }
+  std::vector<char> bytes = ReadBytes(path);
   // header 128, the variable's tag 8: the array flags' tag (type 6, length 8)
   ASSERT_GT(bytes.size(), 160u);
   std::uint32_t flagsTag[2];
@@ -400,8 +403,7 @@ TEST(QSMMatFile, ArrayFlagsOfAnotherLengthAreRefused)
   {
     flagsTag[1] = length;
     std::memcpy(bytes.data() + 136, flagsTag, sizeof(flagsTag));
-    std::ofstream(path, std::ios::binary)
-      .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    WriteBytes(path, bytes);
     error = ReadError(path);
     EXPECT_NE(
       error.find("not a valid MATLAB .mat file: a variable's header is damaged"), std::string::npos)
