@@ -30,28 +30,48 @@
 
 namespace
 {
-double Seconds(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b)
+/// The clock and the process's resource use at one moment; two of them bound a measurement.
+struct Instant
 {
-  return std::chrono::duration<double>(b - a).count();
+  std::chrono::steady_clock::time_point Time;
+  rusage Usage{};
+
+  static Instant Now()
+  {
+    Instant now;
+    getrusage(RUSAGE_SELF, &now.Usage);
+    now.Time = std::chrono::steady_clock::now();
+    return now;
+  }
+};
+
+double Seconds(const Instant& a, const Instant& b)
+{
+  return std::chrono::duration<double>(b.Time - a.Time).count();
 }
 
-double SystemSeconds(const rusage& u)
+long MinorFaults(const Instant& a, const Instant& b)
 {
-  return static_cast<double>(u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_stime.tv_usec);
+  return b.Usage.ru_minflt - a.Usage.ru_minflt;
+}
+
+double SystemSeconds(const Instant& a, const Instant& b)
+{
+  const auto seconds = [](const rusage& u) {
+    return static_cast<double>(u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_stime.tv_usec);
+  };
+  return seconds(b.Usage) - seconds(a.Usage);
 }
 
 int ReadLoop(const char* path, int reads)
 {
   for (int i = 0; i < reads; ++i)
   {
-    rusage u0{}, u1{};
-    getrusage(RUSAGE_SELF, &u0);
-    const auto t0 = std::chrono::steady_clock::now();
+    const Instant t0 = Instant::Now();
     vtkNew<vtkXfrogReader> reader;
     reader->SetFileName(path);
     reader->Update();
-    const auto t1 = std::chrono::steady_clock::now();
-    getrusage(RUSAGE_SELF, &u1);
+    const Instant t1 = Instant::Now();
     if (reader->GetOutput()->GetNumberOfCells() == 0)
     {
       std::fprintf(stderr, "treeremodel-stage-loop: %s: nothing read\n", path);
@@ -60,8 +80,8 @@ int ReadLoop(const char* path, int reads)
     std::printf("read %d: %.4f s, %ld minor faults, %.3f system s, %lld cells\n",
       i,
       Seconds(t0, t1),
-      u1.ru_minflt - u0.ru_minflt,
-      SystemSeconds(u1) - SystemSeconds(u0),
+      MinorFaults(t0, t1),
+      SystemSeconds(t0, t1),
       static_cast<long long>(reader->GetOutput()->GetNumberOfCells()));
   }
   return 0;
@@ -81,14 +101,11 @@ int Wrap(const char* path, int rounds)
   for (int i = 0; i < rounds; ++i)
   {
     wrapper->Modified(); // the first round pays the process's first touches, the rest do not
-    rusage u0{}, u1{};
-    getrusage(RUSAGE_SELF, &u0);
-    const auto t0 = std::chrono::steady_clock::now();
+    const Instant t0 = Instant::Now();
     wrapper->Update();
-    const auto t1 = std::chrono::steady_clock::now();
+    const Instant t1 = Instant::Now();
     weighter->Update();
-    const auto t2 = std::chrono::steady_clock::now();
-    getrusage(RUSAGE_SELF, &u1);
+    const Instant t2 = Instant::Now();
     if (weighter->GetOutput()->GetNumberOfCells() == 0)
     {
       std::fprintf(stderr, "treeremodel-stage-loop: %s: nothing wrapped\n", path);
@@ -97,11 +114,12 @@ int Wrap(const char* path, int rounds)
     std::printf("wrap %.4f s, weigh %.4f s, %ld minor faults, %lld triangles\n",
       Seconds(t0, t1),
       Seconds(t1, t2),
-      u1.ru_minflt - u0.ru_minflt,
+      MinorFaults(t0, t2),
       static_cast<long long>(weighter->GetOutput()->GetNumberOfCells()));
   }
   return 0;
 }
+
 // The memory a pose asks for beyond the mesh: the peak's growth over the read.
 int Wind(const char* path)
 {
@@ -111,12 +129,9 @@ int Wind(const char* path)
   vtkNew<vtkWindAnimator> wind;
   wind->SetInputConnection(reader->GetOutputPort());
   wind->SetMaximumPosedLevel(1);
-  rusage u0{}, u1{};
-  getrusage(RUSAGE_SELF, &u0);
-  const auto t0 = std::chrono::steady_clock::now();
+  const Instant t0 = Instant::Now();
   wind->UpdateTimeStep(1.0);
-  const auto t1 = std::chrono::steady_clock::now();
-  getrusage(RUSAGE_SELF, &u1);
+  const Instant t1 = Instant::Now();
   if (wind->GetLastPosedBones() <= 0)
   {
     std::fprintf(stderr, "treeremodel-stage-loop: %s: nothing posed\n", path);
@@ -125,9 +140,9 @@ int Wind(const char* path)
   std::printf("wind %.4f s, %ld minor faults, peak +%ld KB over the read's %ld KB, %d bones "
               "posed\n",
     Seconds(t0, t1),
-    u1.ru_minflt - u0.ru_minflt,
-    u1.ru_maxrss - u0.ru_maxrss,
-    u0.ru_maxrss,
+    MinorFaults(t0, t1),
+    t1.Usage.ru_maxrss - t0.Usage.ru_maxrss,
+    t0.Usage.ru_maxrss,
     wind->GetLastPosedBones());
   return 0;
 }
