@@ -68,37 +68,42 @@ std::string Num(double v)
 
 int BenchSurface(const std::string& sampleTree, const std::string& dir, const std::string& variants)
 {
-  // RoundingLevel/DisplacementLevel[/ChildWeightExponent]; "" for 1/1 (as before issue 20; the
-  // rounding about the bone's line stays) and the defaults
+  // RoundingLevel/DisplacementLevel[/ChildWeightExponent[/DisplacementBandLimit]]; "" for
+  // 1/1 (as before issue 20; the rounding about the bone's line stays) and the defaults
   struct Variant
   {
-    double Rounding, Displacement, ChildWeight;
-    bool ChildWeightGiven;
+    double Rounding, Displacement, ChildWeight, BandLimit;
+    int Given; // how many of the four the variant names
   };
   const treeremodel::refine::Parameters defaults;
   std::vector<Variant> levels;
   for (std::size_t at = 0; at < variants.size();)
   {
     const std::size_t end = std::min(variants.find(',', at), variants.size());
-    Variant v{ 0.0, 0.0, defaults.ChildWeightExponent, false };
-    const int read = std::sscanf(variants.substr(at, end - at).c_str(),
-      "%lf/%lf/%lf",
+    Variant v{ 0.0, 0.0, defaults.ChildWeightExponent, defaults.DisplacementBandLimit, 0 };
+    v.Given = std::sscanf(variants.substr(at, end - at).c_str(),
+      "%lf/%lf/%lf/%lf",
       &v.Rounding,
       &v.Displacement,
-      &v.ChildWeight);
-    if (read < 2)
+      &v.ChildWeight,
+      &v.BandLimit);
+    if (v.Given < 2)
     {
-      std::fprintf(stderr, "--variants needs RL/DL or RL/DL/CW, e.g. 1/1,3/16,1/8/1\n");
+      std::fprintf(
+        stderr, "--variants needs RL/DL, RL/DL/CW or RL/DL/CW/BL, e.g. 1/1,3/16,1/8/1,1/8/3/-16\n");
       return 2;
     }
-    v.ChildWeightGiven = read == 3;
     levels.push_back(v);
     at = end + 1;
   }
   if (levels.empty())
   {
-    levels = { { 1.0, 1.0, defaults.ChildWeightExponent, false },
-      { defaults.RoundingLevel, defaults.DisplacementLevel, defaults.ChildWeightExponent, false } };
+    levels = { { 1.0, 1.0, defaults.ChildWeightExponent, defaults.DisplacementBandLimit, 2 },
+      { defaults.RoundingLevel,
+        defaults.DisplacementLevel,
+        defaults.ChildWeightExponent,
+        defaults.DisplacementBandLimit,
+        2 } };
   }
   std::vector<std::string> trees{ sampleTree };
   for (const auto& [branches, levels] : { std::pair<std::size_t, int>{ 60, 3 }, { 300, 4 } })
@@ -201,6 +206,7 @@ int BenchSurface(const std::string& sampleTree, const std::string& dir, const st
           refine->SetRoundingLevel(roundingLevel);
           refine->SetDisplacementLevel(displacementLevel);
           refine->SetChildWeightExponent(variant.ChildWeight);
+          refine->SetDisplacementBandLimit(variant.BandLimit);
           refine->Update();
           treebench::SurfaceQuality q;
           std::string error;
@@ -219,7 +225,8 @@ int BenchSurface(const std::string& sampleTree, const std::string& dir, const st
             view.Name,
             bark ? "yes" : "no",
             (Num(roundingLevel) + "/" + Num(displacementLevel) +
-              (variant.ChildWeightGiven ? "/" + Num(variant.ChildWeight) : std::string()))
+              (variant.Given >= 3 ? "/" + Num(variant.ChildWeight) : std::string()) +
+              (variant.Given >= 4 ? "/" + Num(variant.BandLimit) : std::string()))
               .c_str(),
             static_cast<long long>(refine->GetOutput()->GetNumberOfCells()),
             q.EdgesAbove20 * edges,
@@ -275,7 +282,8 @@ int BenchSurface(const std::string& sampleTree, const std::string& dir, const st
   std::printf(
     "RL/DL: RoundingLevel / DisplacementLevel (1/1: no rounding floor and the bark in full\n"
     "wherever the distance allows, as before issue 20); RL/DL/CW: and ChildWeightExponent\n"
-    "(else the default, 3; 1: the children's first bones not sharpened).\n");
+    "(else the default, 3; 1: the children's first bones not sharpened); RL/DL/CW/BL: and\n"
+    "DisplacementBandLimit (else the default, 1; -16: the bark map at full resolution).\n");
   std::printf(
     "creases: edges whose two triangles' normals differ by more than 20/40/60 degrees,\n"
     "away from branch tips; cuts: mid-bone sections of levels 0-2 away from openings;\n"

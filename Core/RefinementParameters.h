@@ -117,6 +117,16 @@ struct Parameters
   double DisplacementLevel = 8.0;
   static constexpr Range DisplacementLevelRange{ 1.0, 64.0 };
 
+  /// How far below what the tessellation can carry the displacement map is band-limited,
+  /// in octaves. Around each bone the map is sampled at the mipmap level whose finest
+  /// wavelength spans 2^(1 + DisplacementBandLimit) segments of the level its faces get
+  /// (the level of DisplacementLevel's fade): finer bark would only alias into creases
+  /// (docs/benchmarks.md, issue 20). Default 1 (four segments; 0 is the samples' Nyquist
+  /// limit). The minimum, -16, switches the band limit off: the map's full resolution
+  /// wherever it shows, as before.
+  double DisplacementBandLimit = 1.0;
+  static constexpr Range DisplacementBandLimitRange{ -16.0, 16.0 };
+
   /// Sets `level`'s cull distance (negative counts as 0, which never culls). True if
   /// it changed; a negative level changes nothing.
   bool SetLevelCullDistance(int level, double distance)

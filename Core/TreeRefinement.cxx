@@ -85,6 +85,37 @@ std::vector<float> BuildBarkMap(int size)
   }
   return out;
 }
+
+void BuildMipLevels(DisplacementMap& map)
+{
+  map.Mips.clear();
+  const DisplacementMap* from = &map;
+  while (from->Width > 1 || from->Height > 1)
+  {
+    DisplacementMap next;
+    next.Width = std::max(1, from->Width / 2);
+    next.Height = std::max(1, from->Height / 2);
+    next.Values.resize(static_cast<std::size_t>(next.Width) * next.Height);
+    for (int j = 0; j < next.Height; ++j)
+    {
+      for (int i = 0; i < next.Width; ++i)
+      {
+        float sum = 0.0f;
+        for (int dj = 0; dj < 2; ++dj)
+        {
+          for (int di = 0; di < 2; ++di)
+          {
+            const int x = (2 * i + di) % from->Width, y = (2 * j + dj) % from->Height;
+            sum += from->Values[static_cast<std::size_t>(y) * from->Width + x];
+          }
+        }
+        next.Values[static_cast<std::size_t>(j) * next.Width + i] = 0.25f * sum;
+      }
+    }
+    map.Mips.push_back(std::move(next));
+    from = &map.Mips.back();
+  }
+}
 } // namespace refine
 
 namespace
@@ -749,6 +780,9 @@ refine::Uniforms EvaluationUniforms(const RefinementInput& input,
   u.DisplacementLevel = static_cast<float>(
     std::min(std::max(parameters.DisplacementLevel, refine::Parameters::DisplacementLevelRange.Min),
       refine::Parameters::DisplacementLevelRange.Max));
+  u.DisplacementBandLimit = static_cast<float>(std::min(
+    std::max(parameters.DisplacementBandLimit, refine::Parameters::DisplacementBandLimitRange.Min),
+    refine::Parameters::DisplacementBandLimitRange.Max));
   u.RoundingLevel = RoundingLevel(parameters);
   u.MaxFaceArea = static_cast<float>(MaxFaceArea(input));
   return u;
@@ -769,13 +803,17 @@ bool RefineFaces(const RefinementInput& input,
   const refine::Uniforms u = EvaluationUniforms(input, parameters);
   const std::vector<refine::LevelEntry> levelTable = LevelTable(input, parameters);
   refine::DisplacementMap builtIn;
-  const refine::DisplacementMap* displacement = &parameters.Displacement;
   if (parameters.Displacement.Values.empty())
   {
     builtIn.Width = builtIn.Height = 256;
     builtIn.Values = refine::BuildBarkMap(256);
-    displacement = &builtIn;
   }
+  else
+  {
+    builtIn = parameters.Displacement;
+  }
+  refine::BuildMipLevels(builtIn);
+  const refine::DisplacementMap* displacement = &builtIn;
   const glm::vec3 eye(parameters.CameraPosition);
   const auto eyeDistance = [eye](glm::vec3 p) { return glm::length(p - eye); };
 

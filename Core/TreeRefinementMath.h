@@ -38,6 +38,7 @@ struct Uniforms
   float ChildWeightExponent = 3.0f;
   float DisplacementScale = 0.0f;
   float DisplacementLevel = 8.0f;
+  float DisplacementBandLimit = 1.0f;
 };
 
 /// treeLevels texel: (cull distance, 0 = never; level weight).
@@ -47,7 +48,7 @@ struct LevelEntry
   float Weight = 1.0f;
 };
 
-/// Single-channel map sampled like a GL_LINEAR / GL_REPEAT texture at level 0.
+/// Single-channel map sampled like a GL_LINEAR / GL_REPEAT texture (Sample: level 0).
 struct DisplacementMap
 {
   int Width = 0;
@@ -86,7 +87,33 @@ struct DisplacementMap
     const float b = at(x0, y1) + tx * (at(x1, y1) - at(x0, y1));
     return a + ty * (b - a);
   }
+
+  /// Coarser copies, each half the size of the one before down to 1 x 1 (BuildMipLevels):
+  /// the mipmap levels 1, 2, ... that the mapper uploads beside this level 0.
+  std::vector<DisplacementMap> Mips;
+
+  /// Sampled like a GL_LINEAR_MIPMAP_LINEAR texture with textureLod(uv, lod): bilinear on
+  /// the two levels around `lod`, mixed by its fraction. Level 0 alone without Mips.
+  float SampleLod(glm::vec2 uv, float lod) const
+  {
+    const int last = static_cast<int>(this->Mips.size());
+    lod = std::min(std::max(lod, 0.0f), static_cast<float>(last));
+    const int l0 = static_cast<int>(std::floor(lod));
+    const float f = lod - static_cast<float>(l0);
+    auto level = [this](int l) -> const DisplacementMap&
+    { return l == 0 ? *this : this->Mips[static_cast<std::size_t>(l - 1)]; };
+    const float a = level(l0).Sample(uv);
+    if (f <= 0.0f || l0 >= last)
+    {
+      return a;
+    }
+    return a + f * (level(l0 + 1).Sample(uv) - a);
+  }
 };
+
+/// Fills map.Mips: each level the 2 x 2 box average of the one before (wrapping, as the
+/// texture repeats), max(1, size / 2) on each side, down to 1 x 1.
+void BuildMipLevels(DisplacementMap& map);
 
 /// The built-in procedural bark map (furrows along v, noise), size x size, in [0, 1].
 /// The mapper uploads this very array when it has no DisplacementMap.
@@ -160,13 +187,11 @@ inline glm::vec3 CornerDistances(const glm::vec3 corner[3], glm::vec3 s, glm::ve
   return r;
 }
 
-/// treeDisplacementFade: how much of the map shows around one bone, at eye distance
-/// `distance`. FaceLevel of a typical face of the bone (`faceArea`: the bone's mean face
-/// area, `weight`: its branch level's), from which the map fades in between a quarter of
-/// DisplacementLevel and DisplacementLevel: below that the samples are too sparse for
-/// the bark and would only alias. A function of the point and the bone, so the two
-/// faces of an edge agree.
-inline float DisplacementFade(float distance, float faceArea, float weight, const Uniforms& u)
+/// treeBoneFaceLevel: the level the control stage gives a typical face of a bone at eye
+/// distance `distance` (`faceArea`: the bone's mean face area, `weight`: its branch
+/// level's), 0 beyond the start distance. The displacement is faded and band-limited by it,
+/// a function of the point and the bone, so the two faces of an edge agree.
+inline float BoneFaceLevel(float distance, float faceArea, float weight, const Uniforms& u)
 {
   if (distance >= u.TessellationStartDistance)
   {
@@ -174,12 +199,32 @@ inline float DisplacementFade(float distance, float faceArea, float weight, cons
   }
   const float near =
     (1.0f - distance / u.MaxTessellationDistance) * u.MaxTessellationLevel * weight;
-  const float level =
-    glm::clamp(std::max(near * (faceArea / u.MaxFaceArea), std::min(near, u.RoundingLevel)),
-      1.0f,
-      u.MaxTessellationLevel);
+  return glm::clamp(std::max(near * (faceArea / u.MaxFaceArea), std::min(near, u.RoundingLevel)),
+    1.0f,
+    u.MaxTessellationLevel);
+}
+
+/// treeDisplacementFade: how much of the map shows around a bone whose faces get `level`
+/// (BoneFaceLevel): it fades in between a quarter of DisplacementLevel and DisplacementLevel.
+inline float DisplacementFade(float level, const Uniforms& u)
+{
+  if (level <= 0.0f)
+  {
+    return 0.0f;
+  }
   return glm::clamp(
     (level - 0.25f * u.DisplacementLevel) / (0.75f * u.DisplacementLevel), 0.0f, 1.0f);
+}
+
+/// treeDisplacementLod: the mipmap level of a map `width` texels around the branch that
+/// faces at `level` can carry. A ring side spans a quarter of the map's width in `level`
+/// segments; level log2(texels per segment) holds wavelengths down to two segments (the
+/// samples' Nyquist limit), and DisplacementBandLimit octaves more keep the bark's relief
+/// and drop what would only alias into creases (docs/benchmarks.md, issue 20).
+inline float DisplacementLod(float level, float width, const Uniforms& u)
+{
+  const float texelsPerSegment = 0.25f * width / std::max(level, 1.0f);
+  return std::max(std::log2(std::max(texelsPerSegment, 1e-6f)) + u.DisplacementBandLimit, 0.0f);
 }
 
 /// The seam fix of the evaluation stage's main (u wraps around the branch).
@@ -206,12 +251,12 @@ glm::vec3 Evaluate(const Patch& patch,
 {
   const glm::vec3 p = b.x * patch.Position[0] + b.y * patch.Position[1] + b.z * patch.Position[2];
   const glm::vec2 uv = b.x * patch.UV[0] + b.y * patch.UV[1] + b.z * patch.UV[2];
-  float bump = 0.0f;
+  // the map is sampled per bone, band-limited by the bone's level (DisplacementLod)
+  float bumpScale = 0.0f;
   float distance = 0.0f;
   if (u.DisplacementScale != 0.0f)
   {
-    const float h = displacement.Sample(uv);
-    bump = u.DisplacementScale * glm::dot(b, patch.DisplacementCorners) * (2.0f * h - 1.0f);
+    bumpScale = u.DisplacementScale * glm::dot(b, patch.DisplacementCorners);
     distance = eye(p);
   }
 
@@ -249,12 +294,19 @@ glm::vec3 Evaluate(const Patch& patch,
       const float w1 = std::max(Expression1(x, m.y), u.MinimumWidthFraction * m.y);
       radius = std::max(radius, 0.5f * w1);
     }
-    if (bump != 0.0f)
+    if (bumpScale != 0.0f)
     {
       const int level =
         std::min(std::max(static_cast<int>(m.z + 0.5f), 0), std::max(patch.NumberOfLevels - 1, 0));
       const float weight = patch.Levels ? patch.Levels[level].Weight : 1.0f;
-      radius += bump * DisplacementFade(distance, m.w, weight, u) * 0.5f * m.y;
+      const float faceLevel = BoneFaceLevel(distance, m.w, weight, u);
+      const float fade = DisplacementFade(faceLevel, u);
+      if (fade > 0.0f)
+      {
+        const float h = displacement.SampleLod(
+          uv, DisplacementLod(faceLevel, static_cast<float>(displacement.Width), u));
+        radius += bumpScale * (2.0f * h - 1.0f) * fade * 0.5f * m.y;
+      }
     }
 
     // a branch's first bone (level above 0, starting at arc length 0) sharpened, so the

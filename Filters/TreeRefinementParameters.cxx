@@ -57,6 +57,7 @@ void PrintRefinementParameters(ostream& os, vtkIndent indent, const refine::Para
   os << indent << "RoundingLevel: " << p.RoundingLevel << "\n";
   os << indent << "DisplacementScale: " << p.DisplacementScale << "\n";
   os << indent << "DisplacementLevel: " << p.DisplacementLevel << "\n";
+  os << indent << "DisplacementBandLimit: " << p.DisplacementBandLimit << "\n";
 }
 
 } // namespace treeremodel

@@ -94,7 +94,7 @@ TREEREMODELFILTERS_EXPORT void PrintRefinementParameters(ostream& os,
  * refine::Parameters member `member` (meaning, default and range: see there):
  * MaxTessellationLevel, MaxTessellationDistance, TessellationStartDistance, LevelFalloff,
  * RoundingLevel, WidthMode, MinimumWidthFraction, JunctionFalloff, ChildWeightExponent (each with
- * Get...MinValue and Get...MaxValue), DisplacementScale, DisplacementLevel;
+ * Get...MinValue and Get...MaxValue), DisplacementScale, DisplacementLevel, DisplacementBandLimit;
  * SetLevelCullDistance(level, distance), GetLevelCullDistance(level),
  * RemoveAllLevelCullDistances(). Every change calls Modified().
  */
@@ -114,6 +114,7 @@ TREEREMODELFILTERS_EXPORT void PrintRefinementParameters(ostream& os,
   vtkTreeRefinementRangeMacro(member, ChildWeightExponent, double, ChildWeightExponentRange);      \
   vtkTreeRefinementSetGetMacro(member, DisplacementScale, double);                                 \
   vtkTreeRefinementRangeMacro(member, DisplacementLevel, double, DisplacementLevelRange);          \
+  vtkTreeRefinementRangeMacro(member, DisplacementBandLimit, double, DisplacementBandLimitRange);  \
   void SetLevelCullDistance(int level, double distance)                                            \
   {                                                                                                \
     if (level < 0)                                                                                 \

@@ -491,6 +491,14 @@
         <Documentation>Bark relief: a map value h in [0, 1] moves the surface out by
           DisplacementScale x (2h - 1) x the branch's root radius; 0: none.</Documentation>
       </DoubleVectorProperty>
+      <DoubleVectorProperty name="DisplacementBandLimit" command="SetDisplacementBandLimit"
+                            number_of_elements="1" default_values="1"
+                            panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="-16" max="16" />
+        <Documentation>Octaves below what the tessellation can carry that the bark map is
+          band-limited to (its mipmap level per bone), so coarse faces get no aliasing noise;
+          -16: the map's full resolution everywhere.</Documentation>
+      </DoubleVectorProperty>
       <IntVectorProperty name="NumberOfThreads" command="SetNumberOfThreads"
                          number_of_elements="1" default_values="0" panel_visibility="advanced">
         <IntRangeDomain name="range" min="0" max="1024" />

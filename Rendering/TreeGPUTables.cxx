@@ -204,17 +204,40 @@ void TreeGPUTables::UpdateDisplacementTexture(vtkOpenGLRenderWindow* renWin, vtk
   {
     this->DisplacementTexture = vtkSmartPointer<vtkTextureObject>::New();
   }
+  // The evaluation stage band-limits the map with textureLod: the mipmap levels are the
+  // CPU refinement's own (refine::BuildMipLevels), not the driver's, so both sample alike.
+  refine::BuildMipLevels(map);
   vtkTextureObject* texture = this->DisplacementTexture;
   texture->SetContext(renWin);
   texture->SetWrapS(vtkTextureObject::Repeat);
   texture->SetWrapT(vtkTextureObject::Repeat);
-  texture->SetMinificationFilter(vtkTextureObject::Linear);
+  texture->SetMinificationFilter(vtkTextureObject::LinearMipmapLinear);
   texture->SetMagnificationFilter(vtkTextureObject::Linear);
+  texture->SetGenerateMipmap(false);
+  texture->SetBaseLevel(0);
+  texture->SetMaxLevel(static_cast<int>(map.Mips.size()));
   texture->Create2DFromRaw(static_cast<unsigned int>(map.Width),
     static_cast<unsigned int>(map.Height),
     1,
     VTK_FLOAT,
     map.Values.data());
+  texture->Activate();
+  const GLint internalFormat = static_cast<GLint>(texture->GetInternalFormat(VTK_FLOAT, 1, false));
+  const GLenum format = texture->GetFormat(VTK_FLOAT, 1, false);
+  for (std::size_t level = 0; level < map.Mips.size(); ++level)
+  {
+    const refine::DisplacementMap& mip = map.Mips[level];
+    glTexImage2D(GL_TEXTURE_2D,
+      static_cast<GLint>(level + 1),
+      internalFormat,
+      mip.Width,
+      mip.Height,
+      0,
+      format,
+      GL_FLOAT,
+      mip.Values.data());
+  }
+  texture->Deactivate();
   this->DisplacementIsBuiltIn = builtIn;
   this->DisplacementTime.Modified();
 }

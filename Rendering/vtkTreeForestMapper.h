@@ -118,8 +118,8 @@ public:
    * The refinement parameters of vtkTreeTessellationMapper (same names, defaults and
    * ranges; see treeremodel::refine::Parameters): MaxTessellationLevel,
    * MaxTessellationDistance, TessellationStartDistance, LevelFalloff, RoundingLevel, WidthMode,
-   * MinimumWidthFraction, JunctionFalloff, DisplacementScale, DisplacementLevel,
-   * SetLevelCullDistance.
+   * MinimumWidthFraction, JunctionFalloff, ChildWeightExponent, DisplacementScale,
+   * DisplacementLevel, DisplacementBandLimit, SetLevelCullDistance.
    * They apply to every source tree (defaults relative to each source's diagonal).
    */
   vtkTreeRefinementParametersMacro(Parameters);

@@ -887,6 +887,10 @@ void vtkTreeTessellationMapper::SetMapperShaderParameters(vtkOpenGLHelper& cellB
     "treeChildWeightExponent", static_cast<float>(p.ClampedChildWeightExponent()));
   program->SetUniformf("treeDisplacementScale", static_cast<float>(p.DisplacementScale));
   program->SetUniformf("treeDisplacementLevel", static_cast<float>(p.DisplacementLevel));
+  program->SetUniformf("treeDisplacementBandLimit",
+    static_cast<float>(std::min(std::max(p.DisplacementBandLimit,
+                                  treeremodel::refine::Parameters::DisplacementBandLimitRange.Min),
+      treeremodel::refine::Parameters::DisplacementBandLimitRange.Max)));
 }
 
 //------------------------------------------------------------------------------

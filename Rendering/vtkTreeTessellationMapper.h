@@ -140,7 +140,9 @@ public:
    * bone counts only close to it, so the parent stays round), DisplacementScale,
    * DisplacementLevel (default 8:
    * the level at which the bark shows in full, faded in per bone from a quarter of it, so
-   * that sparse samples do not alias it); SetLevelCullDistance(level,
+   * that sparse samples do not alias it), DisplacementBandLimit (default 1: the map is sampled
+   * at the mipmap level the bone's faces can carry, an octave below their Nyquist limit;
+   * -16: full resolution); SetLevelCullDistance(level,
    * distance), GetLevelCullDistance(level), RemoveAllLevelCullDistances(). Each change
    * marks the mapper modified, so the level table and vertex buffers are rebuilt.
    */

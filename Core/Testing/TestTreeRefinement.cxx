@@ -152,3 +152,53 @@ TEST(TreeRefinement, SizesThatDisagreeWithThePointsAreRefused)
   EXPECT_TRUE(r.Error.empty()) << r.Error;
   EXPECT_GT(r.Triangles.size(), 2u);
 }
+
+TEST(TreeRefinement, MipLevelsHalveDownToOneTexelAndSampleLikeTextureLod)
+{
+  refine::DisplacementMap map;
+  map.Width = 8;
+  map.Height = 2;
+  for (int k = 0; k < map.Width * map.Height; ++k)
+  {
+    map.Values.push_back(static_cast<float>((k * 5) % 7) / 6.0f);
+  }
+  refine::BuildMipLevels(map);
+  // 8 x 2 -> 4 x 1 -> 2 x 1 -> 1 x 1, as GL sizes a mipmap chain
+  ASSERT_EQ(map.Mips.size(), 3u);
+  EXPECT_EQ(map.Mips[0].Width, 4);
+  EXPECT_EQ(map.Mips[0].Height, 1);
+  EXPECT_EQ(map.Mips[1].Width, 2);
+  EXPECT_EQ(map.Mips[2].Width, 1);
+  EXPECT_EQ(map.Mips[2].Height, 1);
+  // each texel the mean of its 2 x 2 block, so every level keeps the map's mean
+  EXPECT_FLOAT_EQ(map.Mips[0].Values[1],
+    0.25f * (map.Values[2] + map.Values[3] + map.Values[10] + map.Values[11]));
+  float mean = 0.0f;
+  for (const float v : map.Values)
+  {
+    mean += v / static_cast<float>(map.Values.size());
+  }
+  EXPECT_NEAR(map.Mips[2].Values[0], mean, 1e-6);
+
+  const glm::vec2 uv(0.3f, 0.7f);
+  EXPECT_EQ(map.SampleLod(uv, 0.0f), map.Sample(uv));
+  EXPECT_EQ(map.SampleLod(uv, -2.0f), map.Sample(uv));
+  EXPECT_EQ(map.SampleLod(uv, 2.0f), map.Mips[1].Sample(uv));
+  EXPECT_FLOAT_EQ(
+    map.SampleLod(uv, 1.25f), 0.75f * map.Mips[0].Sample(uv) + 0.25f * map.Mips[1].Sample(uv));
+  // past the last level: the 1 x 1 mean, wherever it is read
+  EXPECT_NEAR(map.SampleLod(glm::vec2(0.9f, 0.1f), 10.0f), mean, 1e-6);
+}
+
+TEST(TreeRefinement, TheBandLimitFollowsTheLevelOfTheFaces)
+{
+  refine::Uniforms u;
+  u.DisplacementBandLimit = 1.0f;
+  // a 256-texel map: a ring side is 64 texels; at level 64 one texel a segment (lod 1 with
+  // the default octave), at level 8 eight (lod 4); never below level 0
+  EXPECT_FLOAT_EQ(refine::DisplacementLod(64.0f, 256.0f, u), 1.0f);
+  EXPECT_FLOAT_EQ(refine::DisplacementLod(8.0f, 256.0f, u), 4.0f);
+  EXPECT_FLOAT_EQ(refine::DisplacementLod(64.0f, 64.0f, u), 0.0f);
+  u.DisplacementBandLimit = -16.0f; // off: full resolution
+  EXPECT_FLOAT_EQ(refine::DisplacementLod(1.0f, 256.0f, u), 0.0f);
+}

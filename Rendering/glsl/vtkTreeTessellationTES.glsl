@@ -45,6 +45,7 @@ uniform float treeTessellationStartDistance;
 uniform float treeMaxFaceArea;
 uniform float treeRoundingLevel;
 uniform float treeDisplacementLevel;
+uniform float treeDisplacementBandLimit;
 
 // Model to eye: MCVCMatrix, times the instance's placement when drawn instanced by
 // vtkTreeForestMapper (TREE_INSTANCED); bone poses of the instance start at treePoseBase.
@@ -64,6 +65,7 @@ int treeBoneCount;
 // two faces unwrap u differently, so the map fades out along it from both sides alike
 vec3 treeDisplacementCorners;
 vec2 treeUV[3];
+float treeDisplacementWidth; // the map's level-0 width in texels
 
 // Expression 1: width at normalised arc length x of a branch with the given root width.
 float treeExpression1(float x, float rootWidth)
@@ -83,12 +85,11 @@ vec3 treeOnBoneLine(vec3 p, vec3 s, vec3 e, out float t)
   return s + along * axis;
 }
 
-// How much of the displacement map shows around one bone at eye distance `distance`:
-// the control stage's level of a typical face of the bone (its mean face area and its
-// branch level's weight), from which the map fades in between a quarter of
-// treeDisplacementLevel and treeDisplacementLevel. Sparser samples would only alias the
-// bark. A function of the point and the bone, so shared edges and vertices agree.
-float treeDisplacementFade(float distance, float faceArea, float weight)
+// The level the control stage gives a typical face of a bone at eye distance
+// `distance` (its mean face area and its branch level's weight), 0 beyond the start
+// distance. The displacement is faded and band-limited by it: a function of the point
+// and the bone, so shared edges and vertices agree.
+float treeBoneFaceLevel(float distance, float faceArea, float weight)
 {
   if (distance >= treeTessellationStartDistance)
   {
@@ -96,10 +97,30 @@ float treeDisplacementFade(float distance, float faceArea, float weight)
   }
   float nearLevel =
     (1.0 - distance / treeMaxTessellationDistance) * treeMaxTessellationLevel * weight;
-  float level = clamp(max(nearLevel * (faceArea / treeMaxFaceArea), min(nearLevel, treeRoundingLevel)),
+  return clamp(max(nearLevel * (faceArea / treeMaxFaceArea), min(nearLevel, treeRoundingLevel)),
     1.0, treeMaxTessellationLevel);
+}
+
+// How much of the map shows around a bone whose faces get `level`: it fades in between a
+// quarter of treeDisplacementLevel and treeDisplacementLevel.
+float treeDisplacementFade(float level)
+{
+  if (level <= 0.0)
+  {
+    return 0.0;
+  }
   return clamp(
     (level - 0.25 * treeDisplacementLevel) / (0.75 * treeDisplacementLevel), 0.0, 1.0);
+}
+
+// The mipmap level that faces at `level` can carry: a ring side spans a quarter of the
+// map's width in `level` segments; log2(texels per segment) holds wavelengths down to two
+// segments, and treeDisplacementBandLimit octaves more keep the relief and drop what
+// would only alias into creases.
+float treeDisplacementLod(float level)
+{
+  float texelsPerSegment = 0.25 * treeDisplacementWidth / max(level, 1.0);
+  return max(log2(max(texelsPerSegment, 1e-6)) + treeDisplacementBandLimit, 0.0);
 }
 
 // One surface sample: barycentric coordinates, the interpolated (unrefined) point,
@@ -108,8 +129,9 @@ struct TreeSample
 {
   vec3 b;
   vec3 p;
-  float bump;
-  float distance; // of p from the eye
+  vec2 uv;
+  float bumpScale; // the displacement's amplitude there, before the map and the fade
+  float distance;  // of p from the eye
   vec3 sum;
   float weightSum;
   vec3 skinSum;
@@ -121,13 +143,13 @@ TreeSample treeStartSample(vec3 b)
   TreeSample q;
   q.b = b;
   q.p = b.x * positionMCTC[0] + b.y * positionMCTC[1] + b.z * positionMCTC[2];
-  q.bump = 0.0;
+  q.uv = b.x * treeUV[0] + b.y * treeUV[1] + b.z * treeUV[2];
+  q.bumpScale = 0.0;
   q.distance = 0.0;
   if (treeDisplacementScale != 0.0)
   {
-    vec2 uv = b.x * treeUV[0] + b.y * treeUV[1] + b.z * treeUV[2];
-    float h = textureLod(treeDisplacement, uv, 0.0).r;
-    q.bump = treeDisplacementScale * dot(b, treeDisplacementCorners) * (2.0 * h - 1.0);
+    // the map is sampled per bone, band-limited by the bone's level (treeAddBone)
+    q.bumpScale = treeDisplacementScale * dot(b, treeDisplacementCorners);
     q.distance =
       length((treeModelView * vec4(q.p * treeModelScaleInverse, 1.0)).xyz * treeModelScale);
   }
@@ -179,12 +201,17 @@ void treeAddBone(inout TreeSample q, vec4 entry, vec3 radii, vec4 s, vec4 e, vec
   }
   // relative to the branch's root radius, not the local one: a knuckle vertex far
   // from a bone would otherwise be pushed by a large amount
-  // faded per bone by the level its faces get (see treeDisplacementFade)
-  if (q.bump != 0.0)
+  // faded and band-limited per bone by the level its faces get (treeBoneFaceLevel)
+  if (q.bumpScale != 0.0)
   {
-    radius += q.bump * treeDisplacementFade(q.distance, m[TREE_COMPONENT(TREE_BONE_FACE_AREA)],
-                         levelWeight) *
-      0.5 * m[TREE_COMPONENT(TREE_BONE_BRANCH_ROOT_WIDTH)];
+    float level = treeBoneFaceLevel(q.distance, m[TREE_COMPONENT(TREE_BONE_FACE_AREA)], levelWeight);
+    float fade = treeDisplacementFade(level);
+    if (fade > 0.0)
+    {
+      float h = textureLod(treeDisplacement, q.uv, treeDisplacementLod(level)).r;
+      radius += q.bumpScale * (2.0 * h - 1.0) * fade * 0.5 *
+        m[TREE_COMPONENT(TREE_BONE_BRANCH_ROOT_WIDTH)];
+    }
   }
 
   // Junctions: a branch's first bone sharpened (exponent, see treeEvaluate), so the
@@ -340,6 +367,7 @@ void main()
   treeBoneCount = int(info[TREE_COMPONENT(TREE_FACE_BONE_COUNT)] + 0.5);
   int corners = int(info[TREE_COMPONENT(TREE_FACE_DISPLACEMENT_CORNERS)] + 0.5);
   treeDisplacementCorners = vec3(float(corners & 1), float((corners >> 1) & 1), float((corners >> 2) & 1));
+  treeDisplacementWidth = float(textureSize(treeDisplacement, 0).x);
 
   // u runs around the branch; a face across the u seam (0.75 .. 0) would otherwise
   // squeeze the whole map into one face. The map repeats in u, so 1.0 matches 0.0.

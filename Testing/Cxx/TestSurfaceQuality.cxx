@@ -85,7 +85,8 @@ protected:
     double displacementLevel,
     double childWeightExponent = 3.0,
     vtkTreeRemodeler* remodel = nullptr,
-    bool bark = true)
+    bool bark = true,
+    double displacementBandLimit = 1.0)
   {
     remodel = remodel ? remodel : Remodel;
     vtkPolyData* base = remodel->GetOutput();
@@ -114,6 +115,7 @@ protected:
       refine->SetRoundingLevel(roundingLevel);
       refine->SetDisplacementLevel(displacementLevel);
       refine->SetChildWeightExponent(childWeightExponent);
+      refine->SetDisplacementBandLimit(displacementBandLimit);
       if (!withBark)
       {
         refine->SetDisplacementScale(0.0);
@@ -165,6 +167,22 @@ TEST_F(SurfaceQualityTest, TheDefaultsRoundTheTrunkAndFadeTheBark)
   EXPECT_LT(now.Bark.CreaseFraction(), 2.0 * now.Plain.CreaseFraction());
 }
 
+TEST_F(SurfaceQualityTest, TheBandLimitKeepsTheBarkWithoutItsAliasing)
+{
+  // The map sampled at the mipmap level each bone's faces can carry (DisplacementBandLimit 1,
+  // the default): the bark adds a tenth to the bark-less creases (1.12 times) where at full
+  // resolution it adds 84 % (the control, band limit off), and its relief still shows: the
+  // trunk's sections stand 9 % off a circle with it, 1.5 % without.
+  vtkNew<vtkTreeRefinement> defaults;
+  ASSERT_EQ(defaults->GetDisplacementBandLimit(), 1.0);
+  const Measured now = Measure(1.0, 8.0);
+  EXPECT_LT(now.Bark.CreaseFraction(), 1.4 * now.Plain.CreaseFraction());
+  ASSERT_GE(now.Bark.TrunkSectionsCut, 1);
+  EXPECT_GT(now.Bark.TrunkRoundness, now.Plain.TrunkRoundness + 0.04);
+  const Measured control = Measure(1.0, 8.0, 3.0, nullptr, true, -16.0);
+  EXPECT_GT(control.Bark.CreaseFraction(), 1.4 * control.Plain.CreaseFraction());
+}
+
 TEST_F(SurfaceQualityTest, TheRoundingFloorRefinesTheThinLimbs)
 {
   // RoundingLevel 3 (opt-in: 1.4-2.4 times the triangles near by): no base face left at
@@ -180,10 +198,10 @@ TEST_F(SurfaceQualityTest, TheRoundingFloorRefinesTheThinLimbs)
 TEST_F(SurfaceQualityTest, ControlsFailTheThresholds)
 {
   // Without the rounding floor the limbs' level-1 faces come back, with the bark in full
-  // wherever the distance allows (DisplacementLevel 1) the bark aliases, and with the
-  // children's first bones not sharpened (ChildWeightExponent 1) the trunk bulges around
-  // their openings.
-  const Measured before = Measure(1.0, 1.0, 1.0);
+  // wherever the distance allows (DisplacementLevel 1) and at full resolution
+  // (DisplacementBandLimit -16) the bark aliases, and with the children's first bones not
+  // sharpened (ChildWeightExponent 1) the trunk bulges around their openings.
+  const Measured before = Measure(1.0, 1.0, 1.0, nullptr, true, -16.0);
   EXPECT_GT(before.Plain.CreasesLevel1, 0);
   EXPECT_GT(Share(before.Plain.CreasesByLevel[2], before.Plain.EdgesByLevel[2]), 0.34);
   EXPECT_GT(before.Bark.CreaseFraction(), 2.0 * before.Plain.CreaseFraction());

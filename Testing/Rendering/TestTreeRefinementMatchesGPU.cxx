@@ -4,7 +4,8 @@
 // the CPU mesh drawn by vtkPolyDataMapper covers the same pixels at the same depths as
 // the GPU tessellation, at the default ChildWeightExponent and at two others. CPU meshes
 // built with a diverged evaluation stage (displacement off or doubled, no rounding, another
-// exponent) must fail the same comparison.
+// exponent, the bark at full resolution against the band-limited one) must fail the same
+// comparison.
 #include "TreeTessellationTestHelpers.h"
 
 #include "vtkCamera.h"
@@ -74,8 +75,10 @@ int TestTreeRefinementMatchesGPU(int argc, char* argv[])
   // short segments differently (see the thresholds).
   gpu->SetRoundingLevel(1.0);
   gpu->SetDisplacementLevel(1.0);
+  gpu->SetDisplacementBandLimit(-16.0);
   cpu->SetRoundingLevel(1.0);
   cpu->SetDisplacementLevel(1.0);
+  cpu->SetDisplacementBandLimit(-16.0);
   vtkNew<vtkPolyDataMapper> plain;
   plain->ScalarVisibilityOff();
   for (double f : { 0.5, 1.2 })
@@ -164,6 +167,41 @@ int TestTreeRefinementMatchesGPU(int argc, char* argv[])
     }
   }
   gpu->SetChildWeightExponent(3.0);
+
+  // 4. The band limit (the default DisplacementBandLimit 1): the GPU samples the mipmap
+  // levels the CPU built at the CPU's levels of detail, so the two match; the CPU at full
+  // resolution (-16) against it must not. Three times the bark, so that its filtering shows.
+  {
+    treetest::PlaceCamera(scene, scene.Centre, 0.5 * h);
+    double range[2];
+    camera->GetClippingRange(range);
+    const double scale = gpu->GetDisplacementScale();
+    gpu->SetDisplacementScale(3.0 * scale);
+    gpu->SetDisplacementBandLimit(1.0);
+    scene.Actor->SetMapper(gpu);
+    scene.Window->Render();
+    const treetest::DepthImage fromGPU = treetest::GrabDepth(scene.Window);
+    cpu->SetCameraPosition(camera->GetPosition());
+    cpu->SetDisplacementScale(3.0 * scale);
+    for (const bool same : { true, false })
+    {
+      cpu->SetDisplacementBandLimit(same ? 1.0 : -16.0);
+      cpu->Update();
+      const treetest::Difference d = treetest::CompareDepth(
+        fromGPU, treetest::DepthOfMesh(scene, plain, cpu->GetOutput(), range), range, 0.002 * h);
+      const bool matches = d.Silhouette <= 0.001 && d.Depth <= 0.01;
+      std::cout << "DisplacementBandLimit 1, CPU at " << (same ? 1 : -16) << ": silhouette "
+                << d.Silhouette << ", depth " << d.Depth << "\n";
+      if (matches != same)
+      {
+        std::cerr << (same ? "  the CPU refinement does not follow the GPU's band limit\n"
+                           : "  the comparison cannot tell the band limit apart\n");
+        ++failures;
+      }
+    }
+    gpu->SetDisplacementScale(scale);
+    cpu->SetDisplacementScale(scale);
+  }
   scene.Actor->SetMapper(gpu);
   return failures == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
 }
