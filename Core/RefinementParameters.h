@@ -118,10 +118,11 @@ struct Parameters
   static constexpr Range DisplacementLevelRange{ 1.0, 64.0 };
 
   /// How far below what the tessellation can carry the displacement map is band-limited,
-  /// in octaves. Around each bone the map is sampled at the mipmap level whose finest
-  /// wavelength spans 2^(1 + DisplacementBandLimit) segments of the level its faces get
-  /// (the level of DisplacementLevel's fade): finer bark would only alias into creases
-  /// (docs/benchmarks.md, issue 20). Default 1 (four segments; 0 is the samples' Nyquist
+  /// in octaves. Each bone asks for the mipmap level whose finest wavelength spans
+  /// 2^(1 + DisplacementBandLimit) segments of the level its faces get (the level of
+  /// DisplacementLevel's fade), and the map is read at the mean of those levels, weighted
+  /// as the bones blend: finer bark would only alias into creases (docs/benchmarks.md,
+  /// issue 20). Default 1 (four segments; 0 is the samples' Nyquist
   /// limit). The minimum, -16, switches the band limit off: the map's full resolution
   /// wherever it shows, as before.
   double DisplacementBandLimit = 1.0;

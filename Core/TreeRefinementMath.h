@@ -251,7 +251,9 @@ glm::vec3 Evaluate(const Patch& patch,
 {
   const glm::vec3 p = b.x * patch.Position[0] + b.y * patch.Position[1] + b.z * patch.Position[2];
   const glm::vec2 uv = b.x * patch.UV[0] + b.y * patch.UV[1] + b.z * patch.UV[2];
-  // the map is sampled per bone, band-limited by the bone's level (DisplacementLod)
+  // The map is read once, after the bones: at the mean of their mipmap levels
+  // (DisplacementLod), weighted by how much of the bark each carries here, and added along
+  // their weighted, faded directions. A function of the point, as the weights are.
   float bumpScale = 0.0f;
   float distance = 0.0f;
   if (u.DisplacementScale != 0.0f)
@@ -262,6 +264,8 @@ glm::vec3 Evaluate(const Patch& patch,
 
   glm::vec3 sum(0.0f);
   float weightSum = 0.0f;
+  glm::vec3 bumpSum(0.0f);
+  float lodSum = 0.0f, lodWeight = 0.0f;
   for (int k = 0; k < patch.BoneCount; ++k)
   {
     const glm::vec4 entry = patch.Bones[k];
@@ -294,20 +298,6 @@ glm::vec3 Evaluate(const Patch& patch,
       const float w1 = std::max(Expression1(x, m.y), u.MinimumWidthFraction * m.y);
       radius = std::max(radius, 0.5f * w1);
     }
-    if (bumpScale != 0.0f)
-    {
-      const int level =
-        std::min(std::max(static_cast<int>(m.z + 0.5f), 0), std::max(patch.NumberOfLevels - 1, 0));
-      const float weight = patch.Levels ? patch.Levels[level].Weight : 1.0f;
-      const float faceLevel = BoneFaceLevel(distance, m.w, weight, u);
-      const float fade = DisplacementFade(faceLevel, u);
-      if (fade > 0.0f)
-      {
-        const float h = displacement.SampleLod(
-          uv, DisplacementLod(faceLevel, static_cast<float>(displacement.Width), u));
-        radius += bumpScale * (2.0f * h - 1.0f) * fade * 0.5f * m.y;
-      }
-    }
 
     // a branch's first bone (level above 0, starting at arc length 0) sharpened, so the
     // child's root shapes only the faces close to it (Parameters::ChildWeightExponent)
@@ -318,6 +308,25 @@ glm::vec3 Evaluate(const Patch& patch,
     w *= std::pow(u.JunctionFalloff, -m.z);
     sum += w * (c + radius * direction);
     weightSum += w;
+
+    if (bumpScale != 0.0f)
+    {
+      const int level =
+        std::min(std::max(static_cast<int>(m.z + 0.5f), 0), std::max(patch.NumberOfLevels - 1, 0));
+      const float weight = patch.Levels ? patch.Levels[level].Weight : 1.0f;
+      const float faceLevel = BoneFaceLevel(distance, m.w, weight, u);
+      const float fade = DisplacementFade(faceLevel, u);
+      // relative to the branch's root radius, not the local one: a knuckle vertex far from
+      // a bone would otherwise be pushed by a large amount
+      bumpSum += (w * fade * 0.5f * m.y) * direction;
+      lodSum += w * fade * DisplacementLod(faceLevel, static_cast<float>(displacement.Width), u);
+      lodWeight += w * fade;
+    }
+  }
+  if (lodWeight > 0.0f)
+  {
+    const float h = displacement.SampleLod(uv, lodSum / lodWeight);
+    sum += (bumpScale * (2.0f * h - 1.0f)) * bumpSum;
   }
   return weightSum > 0.0f ? sum / weightSum : p;
 }

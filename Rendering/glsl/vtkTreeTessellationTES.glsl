@@ -132,6 +132,11 @@ struct TreeSample
   vec2 uv;
   float bumpScale; // the displacement's amplitude there, before the map and the fade
   float distance;  // of p from the eye
+  // the bones' weighted, faded directions for the displacement and their mean mipmap level
+  // (treeRestPoint reads the map once)
+  vec3 bumpSum;
+  float lodSum;
+  float lodWeight;
   vec3 sum;
   float weightSum;
   vec3 skinSum;
@@ -155,6 +160,9 @@ TreeSample treeStartSample(vec3 b)
   }
   q.sum = vec3(0.0);
   q.weightSum = 0.0;
+  q.bumpSum = vec3(0.0);
+  q.lodSum = 0.0;
+  q.lodWeight = 0.0;
   return q;
 }
 
@@ -199,20 +207,6 @@ void treeAddBone(inout TreeSample q, vec4 entry, vec3 radii, vec4 s, vec4 e, vec
     float w1 = max(treeExpression1(x, rootWidth), treeMinimumWidthFraction * rootWidth);
     radius = max(radius, 0.5 * w1);
   }
-  // relative to the branch's root radius, not the local one: a knuckle vertex far
-  // from a bone would otherwise be pushed by a large amount
-  // faded and band-limited per bone by the level its faces get (treeBoneFaceLevel)
-  if (q.bumpScale != 0.0)
-  {
-    float level = treeBoneFaceLevel(q.distance, m[TREE_COMPONENT(TREE_BONE_FACE_AREA)], levelWeight);
-    float fade = treeDisplacementFade(level);
-    if (fade > 0.0)
-    {
-      float h = textureLod(treeDisplacement, q.uv, treeDisplacementLod(level)).r;
-      radius += q.bumpScale * (2.0 * h - 1.0) * fade * 0.5 *
-        m[TREE_COMPONENT(TREE_BONE_BRANCH_ROOT_WIDTH)];
-    }
-  }
 
   // Junctions: a branch's first bone sharpened (exponent, see treeEvaluate), so the
   // child's root shapes only the faces close to it and the parent stays round; then a
@@ -226,11 +220,28 @@ void treeAddBone(inout TreeSample q, vec4 entry, vec3 radii, vec4 s, vec4 e, vec
   w *= falloff;
   q.sum += w * (c + radius * direction);
   q.weightSum += w;
+
+  // the displacement, faded and band-limited per bone by the level its faces get
+  // (treeBoneFaceLevel), relative to the branch's root radius, not the local one: a
+  // knuckle vertex far from a bone would otherwise be pushed by a large amount
+  if (q.bumpScale != 0.0)
+  {
+    float level = treeBoneFaceLevel(q.distance, m[TREE_COMPONENT(TREE_BONE_FACE_AREA)], levelWeight);
+    float fade = treeDisplacementFade(level);
+    q.bumpSum += (w * fade * 0.5 * m[TREE_COMPONENT(TREE_BONE_BRANCH_ROOT_WIDTH)]) * direction;
+    q.lodSum += w * fade * treeDisplacementLod(level);
+    q.lodWeight += w * fade;
+  }
 }
 
 // The refined rest surface at the sample (Expression 3).
 vec3 treeRestPoint(TreeSample q)
 {
+  if (q.lodWeight > 0.0)
+  {
+    float h = textureLod(treeDisplacement, q.uv, q.lodSum / q.lodWeight).r;
+    q.sum += (q.bumpScale * (2.0 * h - 1.0)) * q.bumpSum;
+  }
   return q.weightSum > 0.0 ? q.sum / q.weightSum : q.p;
 }
 

@@ -171,7 +171,7 @@ TEST_F(SurfaceQualityTest, TheBandLimitKeepsTheBarkWithoutItsAliasing)
 {
   // The map sampled at the mipmap level each bone's faces can carry (DisplacementBandLimit 1,
   // the default): the bark adds a tenth to the bark-less creases (1.12 times) where at full
-  // resolution it adds 84 % (the control, band limit off), and its relief still shows: the
+  // resolution it adds 85 % (the control, band limit off), and its relief still shows: the
   // trunk's sections stand 9 % off a circle with it, 1.5 % without.
   vtkNew<vtkTreeRefinement> defaults;
   ASSERT_EQ(defaults->GetDisplacementBandLimit(), 1.0);
