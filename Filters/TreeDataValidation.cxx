@@ -11,18 +11,24 @@
 #include "vtkDoubleArray.h"
 #include "vtkFieldData.h"
 #include "vtkFloatArray.h"
+#include "vtkLZ4DataCompressor.h"
+#include "vtkLZMADataCompressor.h"
 #include "vtkNew.h"
 #include "vtkPointData.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
+#include "vtkSmartPointer.h"
 #include "vtkXMLDataElement.h"
 #include "vtkXMLDataParser.h"
+#include "vtkZLibDataCompressor.h"
 
 #include <algorithm>
 #include <climits>
 #include <cmath>
 #include <cstring>
+#include <fstream>
 #include <iterator>
+#include <set>
 #include <sstream>
 #include <vector>
 
@@ -840,8 +846,212 @@ bool ValidateRemodelledTree(vtkPolyData* mesh, unsigned parts, std::string& erro
   }
   return true;
 }
+namespace
+{
+/// The compressor a VTK XML file names on its root (none: nullptr with `known` true).
+vtkSmartPointer<vtkDataCompressor> FileCompressor(vtkXMLDataElement* root, bool& known)
+{
+  const char* name = root->GetAttribute("compressor");
+  known = true;
+  if (!name)
+  {
+    return nullptr;
+  }
+  if (std::strcmp(name, "vtkZLibDataCompressor") == 0)
+  {
+    return vtkSmartPointer<vtkZLibDataCompressor>::New();
+  }
+  if (std::strcmp(name, "vtkLZ4DataCompressor") == 0)
+  {
+    return vtkSmartPointer<vtkLZ4DataCompressor>::New();
+  }
+  if (std::strcmp(name, "vtkLZMADataCompressor") == 0)
+  {
+    return vtkSmartPointer<vtkLZMADataCompressor>::New();
+  }
+  known = false;
+  return nullptr;
+}
+
+/// How many strings the data of String array `e` holds, read as the reader reads it (whole
+/// '\0'-ended strings, and a last one without its end), stopping once past `limit`.
+vtkIdType CountStrings(vtkXMLDataParser* parser, vtkXMLDataElement* e, vtkIdType limit)
+{
+  const char* format = e->GetAttribute("format");
+  vtkTypeInt64 offset = 0;
+  const bool appended = format && std::strcmp(format, "appended") == 0;
+  if (appended && !e->GetScalarAttribute("offset", offset))
+  {
+    return 0;
+  }
+  const int ascii = format && std::strcmp(format, "ascii") == 0 ? 1 : 0;
+  std::vector<char> chunk(1 << 16);
+  vtkIdType strings = 0;
+  bool open = false; // the last chunk ended inside a string
+  for (vtkTypeUInt64 start = 0; strings <= limit;)
+  {
+    const std::size_t got = appended
+      ? parser->ReadAppendedData(offset, chunk.data(), start, chunk.size())
+      : parser->ReadInlineData(e, ascii, chunk.data(), start, chunk.size());
+    for (std::size_t k = 0; k < got; ++k)
+    {
+      strings += chunk[k] == '\0' ? 1 : 0;
+      open = chunk[k] != '\0';
+    }
+    if (got < chunk.size())
+    {
+      break;
+    }
+    start += got;
+  }
+  return strings + (open ? 1 : 0);
+}
+
+/// VTK 9.1's reader stores every string a String array's data holds, one tuple after the
+/// other, without checking them against the array's size: more strings than values write
+/// past its end, and a binary point array with fewer strings than points crashes it too
+/// (fuzz_vtp_xml found both within minutes). The strings are counted here: a file VTK
+/// wrote holds exactly one per value.
+bool CheckStringArrays(vtkXMLDataParser* parser, const std::string& file, std::string& error)
+{
+  vtkXMLDataElement* root = parser->GetRootElement();
+  bool known = true;
+  vtkSmartPointer<vtkDataCompressor> compressor = FileCompressor(root, known);
+  if (!known)
+  {
+    error = file + ": names a compressor VTK does not have (" +
+      std::string(root->GetAttribute("compressor")) + ")";
+    return false;
+  }
+  parser->SetCompressor(compressor);
+  auto pieceCount = [](vtkXMLDataElement* piece, bool points)
+  {
+    vtkIdType n = 0, count = 0;
+    for (const char* attribute :
+      { "NumberOfVerts", "NumberOfLines", "NumberOfStrips", "NumberOfPolys", "NumberOfCells" })
+    {
+      count +=
+        !points && piece && piece->GetScalarAttribute(attribute, n) ? std::max<vtkIdType>(n, 0) : 0;
+    }
+    return points ? (piece && piece->GetScalarAttribute("NumberOfPoints", n) ? n : 0) : count;
+  };
+  bool ok = true;
+  auto walk = [&](auto&& self,
+                vtkXMLDataElement* e,
+                vtkXMLDataElement* piece,
+                const char* holder,
+                std::string path) -> void
+  {
+    const char* name = e->GetName() ? e->GetName() : "";
+    const char* arrayName = e->GetAttribute("Name");
+    path += std::string("<") + name +
+      (arrayName ? std::string(" Name=\"") + arrayName + "\"" : std::string()) + ">";
+    const char* type = e->GetAttribute("type");
+    if (holder && type && std::strcmp(type, "String") == 0)
+    {
+      // point and cell arrays hold one tuple per point or cell of their piece, whatever
+      // NumberOfTuples says; field arrays as many as it says
+      vtkIdType tuples = 0;
+      int components = 1;
+      e->GetScalarAttribute("NumberOfComponents", components);
+      if (std::strcmp(holder, "FieldData") == 0)
+      {
+        e->GetScalarAttribute("NumberOfTuples", tuples);
+      }
+      else
+      {
+        tuples = pieceCount(piece, std::strcmp(holder, "PointData") == 0);
+      }
+      const vtkIdType values = std::max<vtkIdType>(tuples, 0) * std::max(components, 1);
+      const vtkIdType strings = CountStrings(parser, e, values);
+      if (strings != values)
+      {
+        error = file + ": " + path + " holds " +
+          (strings > values ? "more than its " + std::to_string(values)
+                            : std::to_string(strings) + " of its " + std::to_string(values)) +
+          " strings: its data is damaged";
+        ok = false;
+      }
+      return;
+    }
+    vtkXMLDataElement* inPiece = std::strcmp(name, "Piece") == 0 ? e : piece;
+    static const char* const holders[] = { "FieldData", "PointData", "CellData" };
+    const char* childHolder = nullptr;
+    for (const char* h : holders)
+    {
+      childHolder = std::strcmp(name, h) == 0 ? h : childHolder;
+    }
+    for (int c = 0; c < e->GetNumberOfNestedElements() && ok; ++c)
+    {
+      self(self, e->GetNestedElement(c), inPiece, childHolder, path);
+    }
+  };
+  walk(walk, root, nullptr, nullptr, std::string());
+  return ok;
+}
+/// What in element `e` (a data array when `isArray`, a holder of arrays when
+/// `childrenAreArrays`) VTK 9.1's reader would crash on, as " has ..." text; empty if
+/// nothing.
+std::string ElementProblem(vtkXMLDataElement* e, bool isArray, bool childrenAreArrays)
+{
+  const char* name = e->GetName();
+  if (isArray && (!e->GetAttribute("type") || !e->GetAttribute("format")))
+  {
+    return " has no type or format: not a data array VTK can read";
+  }
+  // An unknown type leaves the reader without an array to fill (fuzz_vtp_xml).
+  static const char* const types[] = { "Int8",
+    "Int16",
+    "Int32",
+    "Int64",
+    "UInt8",
+    "UInt16",
+    "UInt32",
+    "UInt64",
+    "Float32",
+    "Float64",
+    "String",
+    "Bit" };
+  const char* type = isArray ? e->GetAttribute("type") : nullptr;
+  if (type &&
+    std::none_of(std::begin(types),
+      std::end(types),
+      [type](const char* known) { return std::strcmp(type, known) == 0; }))
+  {
+    return std::string(" has type \"") + type + "\", which VTK does not know";
+  }
+  int length = 0;
+  if (name && std::strcmp(name, "InformationKey") == 0 && e->GetScalarAttribute("length", length))
+  {
+    int values = 0;
+    for (int c = 0; c < e->GetNumberOfNestedElements(); ++c)
+    {
+      const char* child = e->GetNestedElement(c)->GetName();
+      values += child && std::strcmp(child, "Value") == 0 ? 1 : 0;
+    }
+    if (values != length)
+    {
+      return " says length " + std::to_string(length) + " but holds " + std::to_string(values) +
+        " values";
+    }
+  }
+  // Two arrays of one name: the second replaces the first in the data, and VTK 9.1's
+  // reader goes on filling the one it freed (fuzz_vtp_xml).
+  std::set<std::string> names;
+  for (int c = 0; childrenAreArrays && c < e->GetNumberOfNestedElements(); ++c)
+  {
+    const char* arrayName = e->GetNestedElement(c)->GetAttribute("Name");
+    if (arrayName && !names.insert(arrayName).second)
+    {
+      return std::string(" holds two arrays named \"") + arrayName + "\"";
+    }
+  }
+  return std::string();
+}
+} // namespace
+
 //------------------------------------------------------------------------------
-bool CheckVtpStructure(const std::string& file, std::string& error)
+bool CheckVtpStructure(std::istream& stream, const std::string& file, std::string& error)
 {
   // The parser reports through VTK's error macro: a silent observer keeps it off stderr.
   class Quiet : public vtkCommand
@@ -854,7 +1064,8 @@ bool CheckVtpStructure(const std::string& file, std::string& error)
   vtkNew<vtkXMLDataParser> parser;
   parser->AddObserver(vtkCommand::ErrorEvent, quiet);
   parser->AddObserver(vtkCommand::WarningEvent, quiet);
-  parser->SetFileName(file.c_str());
+  // The parser keeps the stream, so that the string arrays' data can be read after it.
+  parser->SetStream(&stream);
   if (!parser->Parse() || !parser->GetRootElement())
   {
     error = file + ": not a VTK XML file (the XML does not parse)";
@@ -892,39 +1103,32 @@ bool CheckVtpStructure(const std::string& file, std::string& error)
       return;
     }
     path += step(e);
-    auto where = [&file, &path](vtkXMLDataElement*) { return file + ": " + path; };
-    const char* name = e->GetName();
-    if (isArray && (!e->GetAttribute("type") || !e->GetAttribute("format")))
+    const bool childrenAreArrays = isArrayParent(e->GetName());
+    const std::string problem = ElementProblem(e, isArray, childrenAreArrays);
+    if (!problem.empty())
     {
-      error = where(e) + " has no type or format: not a data array VTK can read";
+      error = file + ": " + path + problem;
       ok = false;
       return;
     }
-    int length = 0;
-    if (name && std::strcmp(name, "InformationKey") == 0 && e->GetScalarAttribute("length", length))
-    {
-      int values = 0;
-      for (int c = 0; c < e->GetNumberOfNestedElements(); ++c)
-      {
-        const char* child = e->GetNestedElement(c)->GetName();
-        values += child && std::strcmp(child, "Value") == 0 ? 1 : 0;
-      }
-      if (values != length)
-      {
-        error = where(e) + " says length " + std::to_string(length) + " but holds " +
-          std::to_string(values) + " values";
-        ok = false;
-        return;
-      }
-    }
-    const bool childrenAreArrays = isArrayParent(name);
     for (int c = 0; c < e->GetNumberOfNestedElements() && ok; ++c)
     {
       self(self, e->GetNestedElement(c), childrenAreArrays, path);
     }
   };
   walk(walk, parser->GetRootElement(), false, std::string());
-  return ok;
+  return ok && CheckStringArrays(parser, file, error);
+}
+
+bool CheckVtpStructure(const std::string& file, std::string& error)
+{
+  std::ifstream stream(file, std::ios::in | std::ios::binary);
+  if (!stream)
+  {
+    error = file + ": cannot open";
+    return false;
+  }
+  return CheckVtpStructure(stream, file, error);
 }
 
 } // namespace treeremodel

@@ -12,6 +12,7 @@
 #include "vtkType.h"                  // for vtkIdType
 
 #include <climits> // for INT_MIN, INT_MAX
+#include <iosfwd>
 #include <string>
 
 class vtkDataArray;
@@ -122,6 +123,12 @@ TREEREMODELFILTERS_EXPORT bool ValidateBonePoses(vtkDataArray* poses,
 /// crash it (found by fuzz_vtp_xml; Testing/Fuzz/vtk-xml-reader-crashes). Run this on a
 /// `.vtp` before the reader sees it: it parses the XML (VTK's own parser, which stops at the
 /// appended data) and refuses those forms, naming the file and the element.
+/// String arrays are read too: their data must not hold more strings than the array has values,
+/// which the reader would write past the array's end.
 TREEREMODELFILTERS_EXPORT bool CheckVtpStructure(const std::string& file, std::string& error);
+/// The same on a stream already open (the fuzzer's bytes); `file` names it in the error.
+TREEREMODELFILTERS_EXPORT bool CheckVtpStructure(std::istream& stream,
+  const std::string& file,
+  std::string& error);
 } // namespace treeremodel
 #endif

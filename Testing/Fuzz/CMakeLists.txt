@@ -60,7 +60,7 @@ if (TREEREMODEL_FUZZ_VTK)
   enable_language(C) # Debian's VTK config looks for MPI::MPI_C
   find_package(MPI COMPONENTS C)
   find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel CommonExecutionModel
-    CommonSystem IOXML IOXMLParser RenderingCore RenderingOpenGL2)
+    CommonSystem IOCore IOXML IOXMLParser RenderingCore RenderingOpenGL2)
   find_package(OpenGL REQUIRED)
   set(filters "${CMAKE_CURRENT_SOURCE_DIR}/../../Filters")
   set(rendering "${CMAKE_CURRENT_SOURCE_DIR}/../../Rendering")
@@ -93,7 +93,7 @@ if (TREEREMODEL_FUZZ_VTK)
   target_include_directories(FuzzFilters PUBLIC "${filters}" "${rendering}" "${generated}"
     "${CMAKE_CURRENT_BINARY_DIR}")
   target_link_libraries(FuzzFilters PUBLIC FuzzCore VTK::CommonCore VTK::CommonDataModel
-    VTK::CommonExecutionModel VTK::CommonSystem VTK::IOXML VTK::IOXMLParser VTK::RenderingCore
+    VTK::CommonExecutionModel VTK::CommonSystem VTK::IOCore VTK::IOXML VTK::IOXMLParser VTK::RenderingCore
     VTK::RenderingOpenGL2 VTK::glew OpenGL::GL)
   target_compile_definitions(FuzzFilters PUBLIC TREEREMODEL_FUZZ_MAPPER=1)
   foreach (target IN ITEMS fuzz_vtp fuzz_vtp_xml)

@@ -15,7 +15,7 @@
  * cells, bones, face-bone entries, each -1..+2), NaN, infinities, huge and raw numbers.
  *
  * FuzzTreeVtpXml: the bytes are a .vtp file, read from memory by vtkXMLPolyDataReader
- * (inputs that hit the reader's own known crashes are skipped, see HitsKnownVtkReaderCrash).
+ * after CheckVtpStructure, as the CLI reads one (inputs it refuses go no further).
  *
  * Both then run what `render`, `animate` and vtkTreeRefinement run, without GL: the input
  * check (ValidateRemodelledTree, every part alone and each consumer's set), vtkTreeRefinement,
@@ -64,8 +64,6 @@
 #include "vtkUnsignedIntArray.h"
 #include "vtkUnsignedLongLongArray.h"
 #include "vtkWindAnimator.h"
-#include "vtkXMLDataElement.h"
-#include "vtkXMLDataParser.h"
 #include "vtkXMLPolyDataReader.h"
 #include "vtkXMLPolyDataWriter.h"
 #include "vtkXfrogReader.h"
@@ -1038,75 +1036,17 @@ inline void FuzzTreeVtp(const std::uint8_t* data, std::size_t size)
   RunTreeConsumers(mesh, knobs);
 }
 
-// Whether the reader would meet what crashes VTK 9.1's reader itself
-// (Testing/Fuzz/vtk-xml-reader-crashes): an array element without a known type or format (or an
-// appended one without offset), an InformationKey without all of its values. Those inputs are
-// skipped: the crash is VTK's, before our code runs.
-inline bool HitsKnownVtkReaderCrash(vtkXMLDataElement* element, bool arrays)
-{
-  if (!element)
-  {
-    return false;
-  }
-  const char* name = element->GetName() ? element->GetName() : "";
-  int type = 0;
-  const char* format = element->GetAttribute("format");
-  if (arrays &&
-    (!element->GetWordTypeAttribute("type", type) || !format ||
-      (std::strcmp(format, "ascii") != 0 && std::strcmp(format, "binary") != 0 &&
-        (std::strcmp(format, "appended") != 0 || !element->GetAttribute("offset")))))
-  {
-    return true;
-  }
-  if (std::strcmp(name, "InformationKey") == 0)
-  {
-    // a vector key's values must be there, one per index
-    int length = 0;
-    if (!element->GetScalarAttribute("length", length))
-    {
-      return false;
-    }
-    std::vector<char> seen(static_cast<std::size_t>(std::max(0, std::min(length, 1 << 16))), 0);
-    for (int i = 0; i < element->GetNumberOfNestedElements(); ++i)
-    {
-      vtkXMLDataElement* value = element->GetNestedElement(i);
-      int index = -1;
-      if (!value || !value->GetName() || std::strcmp(value->GetName(), "Value") != 0 ||
-        !value->GetScalarAttribute("index", index) || index < 0 ||
-        index >= static_cast<int>(seen.size()) || !value->GetCharacterData())
-      {
-        return true;
-      }
-      seen[static_cast<std::size_t>(index)] = 1;
-    }
-    return length < 0 || length > (1 << 16) || std::count(seen.begin(), seen.end(), 0) > 0;
-  }
-  static const char* const holders[] = {
-    "FieldData", "PointData", "CellData", "Points", "Verts", "Lines", "Strips", "Polys"
-  };
-  const bool holder = std::any_of(std::begin(holders),
-    std::end(holders),
-    [name](const char* h) { return std::strcmp(name, h) == 0; });
-  for (int i = 0; i < element->GetNumberOfNestedElements(); ++i)
-  {
-    if (HitsKnownVtkReaderCrash(element->GetNestedElement(i), holder))
-    {
-      return true;
-    }
-  }
-  return false;
-}
-
 /// Reads the bytes as a .vtp (vtkXMLPolyDataReader, from memory) and runs the consumers;
 /// the last byte picks their options. Returns whether the reader took it.
 inline bool FuzzTreeVtpXml(const std::uint8_t* data, std::size_t size)
 {
   SilenceVTK();
   {
+    // What the CLI, the viewer and vtkTreeForestReader run before the reader: it refuses
+    // the forms that crash VTK 9.1's reader itself (Testing/Fuzz/vtk-xml-reader-crashes).
     std::istringstream stream(std::string(reinterpret_cast<const char*>(data), size));
-    vtkNew<vtkXMLDataParser> parser;
-    parser->SetStream(&stream);
-    if (!parser->Parse() || HitsKnownVtkReaderCrash(parser->GetRootElement(), false))
+    std::string error;
+    if (!CheckVtpStructure(stream, "fuzz input", error))
     {
       return false;
     }
