@@ -1,13 +1,18 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (Testing/Fuzz, clang, ASan+UBSan) and runs each for a
-# bounded time on the committed corpus (Testing/Fuzz/corpus/{chain,reader,qsm,vtp,mat}: what the
-# fuzzers found beyond the seeds) plus freshly generated seeds (make_fuzz_seeds, make_vtp_seeds).
-# Fails on any crash, hang (-timeout), memory blow-up (-rss_limit_mb), leak or UB report.
+# bounded time on the committed corpus (Testing/Fuzz/corpus/{chain,reader,qsm,vtp,mat,vtp-xml}:
+# what the fuzzers found beyond the seeds) plus freshly generated seeds (make_fuzz_seeds,
+# make_vtp_seeds). Fails on any crash, hang (-timeout), memory blow-up (-rss_limit_mb), leak or
+# UB report.
 #   fuzz.sh [SECONDS_PER_FUZZER]        default 75
 #   FUZZ_MERGE=1 fuzz.sh ...            afterwards merge what was found into the corpus
-#   FUZZ_VTP_XML=1 fuzz.sh ...          also fuzz_vtp_xml (.vtp bytes through VTK's XML reader):
-#                                       not in CI, VTK 9.1's reader itself crashes on some files
-#                                       (run with -fork=1 -ignore_crashes=1, see its log)
+# fuzz_vtp_xml (.vtp bytes through CheckVtpStructure, then VTK's XML reader and our consumers)
+# runs with a fixed seed and run count, and without leak reports: VTK 9.1's reader leaks some
+# of the arrays of a damaged file (its own objects, no frame of ours). Its run is the same on
+# every machine (a slower one runs a prefix of it), and it was clean here.
+#   FUZZ_VTP_XML=1 fuzz.sh ...          fuzz_vtp_xml to explore instead: any seed, leaks reported,
+#                                       -fork=1 -ignore_crashes=1 (each crash's stack says whether
+#                                       it is VTK's reader or ours; see its log)
 #   FUZZ_BUILD=DIR fuzz.sh ...          build in DIR instead of build-fuzz
 # Artifacts (the failing inputs) land in build-fuzz/artifacts/.
 set -euo pipefail
@@ -33,7 +38,7 @@ obj=(-dict=Testing/Fuzz/obj.dict -max_len=65536)
 # it; the structure check refuses each such header found so far (sparse arrays among them),
 # and the RSS limit still fails any memory that is used.
 fuzzers=(reader chain qsm vtp mat)
-[ "${FUZZ_VTP_XML:-0}" = 1 ] && fuzzers+=(vtp_xml)
+fuzzers+=(vtp_xml)
 pids=()
 for f in "${fuzzers[@]}"; do
   mkdir -p "$work/$f"
@@ -42,10 +47,18 @@ for f in "${fuzzers[@]}"; do
     vtp) args=(-max_len=512 -len_control=20 Testing/Fuzz/corpus/vtp "$work/vtp-seeds") ;;
     mat) args=(-max_len=20000 -malloc_limit_mb=16000 Testing/Fuzz/corpus/mat) ;; # new inputs: $work/mat
     vtp_xml)
-      args=(-max_len=65536 -fork=1 -ignore_crashes=1 Testing/Fuzz/corpus/vtp-xml "$work/vtp-xml-seeds") ;;
+      if [ "${FUZZ_VTP_XML:-0}" = 1 ]; then
+        args=(-max_len=65536 -fork=1 -ignore_crashes=1)
+      else
+        args=(-max_len=65536 -seed=1 -runs=30000 -detect_leaks=0)
+      fi
+      args+=(Testing/Fuzz/corpus/vtp-xml "$work/vtp-xml-seeds") ;;
     *) args=("${obj[@]}" Testing/Fuzz/corpus/chain Testing/Fuzz/corpus/reader "$work/seeds") ;;
   esac
-  "$build/fuzz_$f" "${flags[@]}" -artifact_prefix="$build/artifacts/$f-" "$work/$f" "${args[@]}" \
+  leaks=1
+  [ "$f" = vtp_xml ] && [ "${FUZZ_VTP_XML:-0}" != 1 ] && leaks=0
+  ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=$leaks" \
+    "$build/fuzz_$f" "${flags[@]}" -artifact_prefix="$build/artifacts/$f-" "$work/$f" "${args[@]}" \
     >"$work/$f.log" 2>&1 &
   pids+=($!)
 done
