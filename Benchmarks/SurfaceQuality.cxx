@@ -173,12 +173,17 @@ private:
 };
 
 /// (max - min) / mean radius of the closed loop where the plane through `centre` across
-/// `axis` cuts the surface around `centre`; negative where no closed loop lies there.
+/// `axis` cuts the surface around `centre`; -1 where no closed loop lies there, -2 where the
+/// loops there lie on another branch's surface: a loop counts only if at least half of its
+/// triangles are `onBranch` (their base faces weigh the measured bone's branch), else a branch
+/// that runs inside a neighbour is measured by the neighbour's tube.
+template<typename OnBranch>
 double SectionRoundness(const std::vector<glm::dvec3>& points,
   const std::vector<std::array<vtkIdType, 3>>& triangles,
   const glm::dvec3& centre,
   const glm::dvec3& axis,
   double width,
+  const OnBranch& onBranch,
   std::vector<std::size_t>& loopTriangles)
 {
   std::unordered_map<std::uint64_t, int> pointOfEdge;
@@ -266,6 +271,20 @@ double SectionRoundness(const std::vector<glm::dvec3>& points,
     }
     if (!closed || members.size() < 3)
     {
+      continue;
+    }
+    std::size_t own = 0, all = 0;
+    for (std::size_t k = 0; k < segments.size(); ++k)
+    {
+      if (component[static_cast<std::size_t>(segments[k][0])] == static_cast<int>(seed))
+      {
+        ++all;
+        own += onBranch(segmentTriangle[k]) ? 1 : 0;
+      }
+    }
+    if (2 * own < all)
+    {
+      roundness = roundness < 0.0 ? -2.0 : roundness;
       continue;
     }
     // Centre weighted by the length of loop around each point: dense and sparse stretches
@@ -884,6 +903,25 @@ bool MeasureSurface(vtkPolyData* base,
     }
     return false;
   };
+  // whether base face f weighs a bone of `branch` (a face of unknown origin counts as one)
+  auto weighsBranch = [&](vtkIdType f, int branch)
+  {
+    if (!faceBoneOffset || !faceBones || !faceBoneCount || f < 0)
+    {
+      return true;
+    }
+    const auto first = static_cast<vtkIdType>(faceBoneOffset->GetComponent(f, 0));
+    const auto n = static_cast<vtkIdType>(faceBoneCount->GetComponent(f, 0));
+    for (vtkIdType e = first; e < first + n && e < faceBones->GetNumberOfTuples(); ++e)
+    {
+      const auto b = static_cast<std::size_t>(faceBones->GetComponent(e, 0));
+      if (b < bones.size() && bones[b].Branch == branch)
+      {
+        return true;
+      }
+    }
+    return false;
+  };
   vtkDataArray* levelArray = refined->GetCellData()->GetArray(treeremodel::arrays::Level);
   auto bonesOf = [&](vtkIdType f)
   { return faceBoneCount && f >= 0 ? static_cast<int>(faceBoneCount->GetComponent(f, 0)) : 1; };
@@ -1000,7 +1038,10 @@ bool MeasureSurface(vtkPolyData* base,
       continue;
     }
     std::vector<std::size_t> loop;
-    const double roundness = SectionRoundness(points, triangles, centre, axis, width, loop);
+    const auto onBranch = [&](std::size_t t) { return weighsBranch(source[t], bone.Branch); };
+    const double roundness =
+      SectionRoundness(points, triangles, centre, axis, width, onBranch, loop);
+    q.SectionsOnAnotherBranch += roundness == -2.0 ? 1 : 0;
     if (roundness < 0.0)
     {
       continue;
@@ -1088,8 +1129,9 @@ bool MeasureSurface(vtkPolyData* base,
             axial < bones[r].RootWidth + 0.5 * width);
       }
       std::vector<std::size_t> loop;
+      const auto onBranch = [&](std::size_t t) { return weighsBranch(source[t], bone.Branch); };
       const double roundness =
-        opening ? -1.0 : SectionRoundness(points, triangles, centre, axis, width, loop);
+        opening ? -1.0 : SectionRoundness(points, triangles, centre, axis, width, onBranch, loop);
       if (roundness >= 0.0)
       {
         ++q.TrunkEighthsCut;

@@ -35,6 +35,7 @@ struct SurfaceQuality
   long long EdgesAbove60 = 0;         // ... above 60
   int SectionsCut = 0;                // mid-bone sections of levels 0-2 measured
   int TrunkSectionsCut = 0;           // of them, on level 0
+  int SectionsOnAnotherBranch = 0;    // cuts whose only loops lie on another branch's faces
   double WorstRoundness = 0.0;        // (max - min) / mean radius, worst section
   double MedianRoundness = 0.0;       // the same, median section
   double TrunkRoundness = 0.0;        // worst section on level 0

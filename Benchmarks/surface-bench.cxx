@@ -241,7 +241,8 @@ int BenchSurface(const std::string& sampleTree, const std::string& dir, const st
                       "%% at junctions, which hold %.0f %% of all edges), %.0f %% on "
                       "one-bone faces; %.0f %% across base faces. worst section: >= %d triangles "
                       "per base face, <= %d bones, base corners %.3f off; %d of the cuts on "
-                      "the trunk; trunk cut at eighths of its bones: %d sections, worst %.3f\n",
+                      "the trunk; %d cuts left out, on another branch's surface; trunk cut at "
+                      "eighths of its bones: %d sections, worst %.3f\n",
             q.CreasesLevel1 * creases,
             q.CreasesBlend * creases,
             q.CreasesJunction * creases,
@@ -252,6 +253,7 @@ int BenchSurface(const std::string& sampleTree, const std::string& dir, const st
             q.WorstSectionMostBones,
             q.WorstSectionCornerSpread,
             q.TrunkSectionsCut,
+            q.SectionsOnAnotherBranch,
             q.TrunkEighthsCut,
             q.TrunkEighthsRoundness);
           std::printf("    knuckles: %d junctions, collar protrusion over the child's width: "

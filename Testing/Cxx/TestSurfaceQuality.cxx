@@ -223,6 +223,9 @@ TEST_F(SurfaceQualityTest, TheDefaultsRoundTheTrunkOfALargerTree)
   ASSERT_GE(now.Plain.TrunkEighthsCut, 2);
   EXPECT_LT(now.Plain.TrunkRoundness, 0.05);
   EXPECT_LT(now.Plain.TrunkEighthsRoundness, 0.05); // 1.8 %
+  // Some limbs here run inside a neighbour (displaced children): their cut meets only the
+  // neighbour's tube, which is left out rather than measured as theirs (6 cuts).
+  EXPECT_GE(now.Plain.SectionsOnAnotherBranch, 1);
   const Measured control = Measure(1.0, 8.0, 1.0, remodel, false);
   EXPECT_GT(control.Plain.TrunkRoundness, 0.05);
   EXPECT_GT(control.Plain.TrunkEighthsRoundness, 0.05); // 8.9 %
