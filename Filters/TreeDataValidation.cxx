@@ -18,6 +18,7 @@
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
 #include "vtkSmartPointer.h"
+#include "vtkType.h"
 #include "vtkXMLDataElement.h"
 #include "vtkXMLDataParser.h"
 #include "vtkZLibDataCompressor.h"
@@ -30,6 +31,7 @@
 #include <iterator>
 #include <set>
 #include <sstream>
+#include <type_traits>
 #include <vector>
 
 namespace treeremodel
@@ -907,12 +909,121 @@ vtkIdType CountStrings(vtkXMLDataParser* parser, vtkXMLDataElement* e, vtkIdType
   return strings + (open ? 1 : 0);
 }
 
+/// Whether the data of array `e` reaches word `index`, and that word (as a 64-bit integer if
+/// the array's type is an integer one; `value` is left alone otherwise).
+bool HoldsWord(vtkXMLDataParser* parser, vtkXMLDataElement* e, vtkIdType index, long long& value)
+{
+  int type = 0;
+  const char* format = e->GetAttribute("format");
+  if (!format || !e->GetWordTypeAttribute("type", type) || type == VTK_BIT || index < 0)
+  {
+    return true; // refused or read elsewhere, or nothing to reach
+  }
+  alignas(8) unsigned char word[16] = {};
+  std::size_t got = 0;
+  if (std::strcmp(format, "appended") == 0)
+  {
+    vtkTypeInt64 offset = 0;
+    got = e->GetScalarAttribute("offset", offset)
+      ? parser->ReadAppendedData(offset, word, static_cast<vtkTypeUInt64>(index), 1, type)
+      : 0;
+  }
+  else
+  {
+    const int ascii = std::strcmp(format, "ascii") == 0 ? 1 : 0;
+    got = parser->ReadInlineData(e, ascii, word, static_cast<vtkTypeUInt64>(index), 1, type);
+  }
+  switch (type)
+  {
+    vtkTemplateMacro(value = std::is_integral<VTK_TT>::value
+        ? static_cast<long long>(*reinterpret_cast<VTK_TT*>(word))
+        : value);
+  }
+  return got == 1;
+}
+
+/// VTK 9.1's reader sizes every array from what the file claims (a piece's points and cells,
+/// a field array's NumberOfTuples, the last of a cell array's offsets) before it reads any
+/// data: a few hundred bytes claiming 10^11 points end in std::bad_alloc (an abort). Each
+/// array's data must reach its last claimed value; reading that one word costs little, and
+/// compressed data is decompressed a block at a time.
+std::string ClaimedSizeProblem(vtkXMLDataParser* parser,
+  vtkXMLDataElement* e,
+  const char* holder,
+  vtkIdType points,
+  vtkIdType cells,
+  vtkIdType holderCells,
+  vtkIdType lastOffset)
+{
+  int components = 1;
+  e->GetScalarAttribute("NumberOfComponents", components);
+  components = std::max(components, 1);
+  const char* arrayName = e->GetAttribute("Name");
+  vtkIdType values = -1;
+  if (std::strcmp(holder, "FieldData") == 0)
+  {
+    vtkIdType tuples = 0;
+    e->GetScalarAttribute("NumberOfTuples", tuples);
+    values = std::max<vtkIdType>(tuples, 0) * components;
+  }
+  else if (std::strcmp(holder, "PointData") == 0 || std::strcmp(holder, "Points") == 0)
+  {
+    values = points * components;
+  }
+  else if (std::strcmp(holder, "CellData") == 0)
+  {
+    values = cells * components;
+  }
+  else if (arrayName && std::strcmp(arrayName, "offsets") == 0)
+  {
+    values = holderCells;
+  }
+  else if (arrayName && std::strcmp(arrayName, "connectivity") == 0)
+  {
+    values = lastOffset;
+  }
+  long long last = 0;
+  if (values > 0 && !HoldsWord(parser, e, values - 1, last))
+  {
+    return " claims " + std::to_string(values) + " values, more than its data holds";
+  }
+  return std::string();
+}
+
+/// The last of the offsets of cell array holder `e` (Verts, Lines, Strips, Polys) of `piece`,
+/// into `last` when its data reaches it; false when it is negative.
+bool LastOffset(vtkXMLDataParser* parser,
+  vtkXMLDataElement* e,
+  vtkXMLDataElement* piece,
+  const char* holder,
+  vtkIdType& last)
+{
+  vtkIdType cells = 0;
+  if (!piece->GetScalarAttribute((std::string("NumberOf") + holder).c_str(), cells) || cells <= 0)
+  {
+    return true;
+  }
+  for (int c = 0; c < e->GetNumberOfNestedElements(); ++c)
+  {
+    vtkXMLDataElement* offsets = e->GetNestedElement(c);
+    const char* name = offsets->GetAttribute("Name");
+    long long value = 0;
+    if (name && std::strcmp(name, "offsets") == 0 && HoldsWord(parser, offsets, cells - 1, value))
+    {
+      last = static_cast<vtkIdType>(std::max(value, 0LL));
+      return value >= 0;
+    }
+  }
+  return true;
+}
+
 /// VTK 9.1's reader stores every string a String array's data holds, one tuple after the
 /// other, without checking them against the array's size: more strings than values write
 /// past its end, and a binary point array with fewer strings than points crashes it too
 /// (fuzz_vtp_xml found both within minutes). The strings are counted here: a file VTK
-/// wrote holds exactly one per value.
-bool CheckStringArrays(vtkXMLDataParser* parser, const std::string& file, std::string& error)
+/// wrote holds exactly one per value. Every other array's data must reach the last value it
+/// claims (ClaimedSizeProblem).
+bool CheckArrayData(vtkXMLDataParser* parser, const std::string& file, std::string& error)
 {
   vtkXMLDataElement* root = parser->GetRootElement();
   bool known = true;
@@ -936,6 +1047,7 @@ bool CheckStringArrays(vtkXMLDataParser* parser, const std::string& file, std::s
     return points ? (piece && piece->GetScalarAttribute("NumberOfPoints", n) ? n : 0) : count;
   };
   bool ok = true;
+  vtkIdType lastOffset = 0;
   auto walk = [&](auto&& self,
                 vtkXMLDataElement* e,
                 vtkXMLDataElement* piece,
@@ -974,12 +1086,44 @@ bool CheckStringArrays(vtkXMLDataParser* parser, const std::string& file, std::s
       }
       return;
     }
+    if (holder && type)
+    {
+      vtkIdType holderCells = 0;
+      if (piece)
+      {
+        const std::string count = std::string("NumberOf") + holder;
+        piece->GetScalarAttribute(count.c_str(), holderCells);
+      }
+      const std::string problem = ClaimedSizeProblem(parser,
+        e,
+        holder,
+        std::max<vtkIdType>(pieceCount(piece, true), 0),
+        pieceCount(piece, false),
+        std::max<vtkIdType>(holderCells, 0),
+        lastOffset);
+      if (!problem.empty())
+      {
+        error = file + ": " + path + problem;
+        ok = false;
+      }
+      return;
+    }
     vtkXMLDataElement* inPiece = std::strcmp(name, "Piece") == 0 ? e : piece;
-    static const char* const holders[] = { "FieldData", "PointData", "CellData" };
+    static const char* const holders[] = {
+      "FieldData", "PointData", "CellData", "Points", "Verts", "Lines", "Strips", "Polys"
+    };
     const char* childHolder = nullptr;
     for (const char* h : holders)
     {
       childHolder = std::strcmp(name, h) == 0 ? h : childHolder;
+    }
+    // a cell array's connectivity holds as many values as its last offset says
+    lastOffset = 0;
+    if (childHolder && inPiece && !LastOffset(parser, e, inPiece, childHolder, lastOffset))
+    {
+      error = file + ": " + path + " ends its offsets below 0";
+      ok = false;
+      return;
     }
     for (int c = 0; c < e->GetNumberOfNestedElements() && ok; ++c)
     {
@@ -1117,7 +1261,7 @@ bool CheckVtpStructure(std::istream& stream, const std::string& file, std::strin
     }
   };
   walk(walk, parser->GetRootElement(), false, std::string());
-  return ok && CheckStringArrays(parser, file, error);
+  return ok && CheckArrayData(parser, file, error);
 }
 
 bool CheckVtpStructure(const std::string& file, std::string& error)

@@ -123,8 +123,11 @@ TREEREMODELFILTERS_EXPORT bool ValidateBonePoses(vtkDataArray* poses,
 /// crash it (found by fuzz_vtp_xml; Testing/Fuzz/vtk-xml-reader-crashes). Run this on a
 /// `.vtp` before the reader sees it: it parses the XML (VTK's own parser, which stops at the
 /// appended data) and refuses those forms, naming the file and the element.
-/// String arrays are read too: their data must not hold more strings than the array has values,
-/// which the reader would write past the array's end.
+/// The arrays' data are read too, a word or a string count each: a String array must hold
+/// one string per value (more are written past the array's end), an unknown type, two arrays
+/// of one name in one holder, and an array whose data does not reach the size its piece,
+/// NumberOfTuples or last offset claims (the reader allocates that first: std::bad_alloc)
+/// are refused.
 TREEREMODELFILTERS_EXPORT bool CheckVtpStructure(const std::string& file, std::string& error);
 /// The same on a stream already open (the fuzzer's bytes); `file` names it in the error.
 TREEREMODELFILTERS_EXPORT bool CheckVtpStructure(std::istream& stream,
