@@ -1164,6 +1164,16 @@ std::string ElementProblem(vtkXMLDataElement* e, bool isArray, bool childrenAreA
   {
     return std::string(" has type \"") + type + "\", which VTK does not know";
   }
+  // A negative component count sizes the array's range cache from a huge number (a
+  // std::length_error out of the reader, fuzz_vtp_xml).
+  int components = 1;
+  if (isArray && e->GetAttribute("NumberOfComponents") &&
+    (!e->GetScalarAttribute("NumberOfComponents", components) || components < 1 ||
+      components > (1 << 20)))
+  {
+    return std::string(" has NumberOfComponents \"") + e->GetAttribute("NumberOfComponents") +
+      "\": not a count of components VTK can hold";
+  }
   int length = 0;
   if (name && std::strcmp(name, "InformationKey") == 0 && e->GetScalarAttribute("length", length))
   {

@@ -124,7 +124,8 @@ TREEREMODELFILTERS_EXPORT bool ValidateBonePoses(vtkDataArray* poses,
 /// `.vtp` before the reader sees it: it parses the XML (VTK's own parser, which stops at the
 /// appended data) and refuses those forms, naming the file and the element.
 /// The arrays' data are read too, a word or a string count each: a String array must hold
-/// one string per value (more are written past the array's end), an unknown type, two arrays
+/// one string per value (more are written past the array's end), an unknown type or a
+/// component count below 1, two arrays
 /// of one name in one holder, and an array whose data does not reach the size its piece,
 /// NumberOfTuples or last offset claims (the reader allocates that first: std::bad_alloc)
 /// are refused.
